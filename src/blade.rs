@@ -1,0 +1,192 @@
+//! Blade description: geometry, rotor speed, section properties and the
+//! generalized-coordinate counts (paper Sec. IV.A).
+//!
+//! Units are SI throughout. Section properties may be uniform (`[section]`) or
+//! tabulated at stations and interpolated piecewise-linearly.
+
+use serde::{Deserialize, Serialize};
+
+/// Cross-section properties at one spanwise station (SI units).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SectionProps {
+    /// EI flap, bending about the chord line, `w''` (N m^2).
+    pub flap_stiffness: f64,
+    /// EI lead-lag, `v''` (N m^2).
+    pub lag_stiffness: f64,
+    /// GJ (N m^2).
+    pub torsion_stiffness: f64,
+    /// Mass per unit length (kg/m).
+    pub mass: f64,
+    /// MI_yy, chordwise mass moment of inertia per unit length (kg m).
+    pub chordwise_inertia: f64,
+    /// MI_zz, flapwise mass moment of inertia per unit length (kg m).
+    pub flapwise_inertia: f64,
+}
+
+impl SectionProps {
+    /// Piecewise-linear interpolation between two stations' properties.
+    pub fn lerp(&self, other: &SectionProps, t: f64) -> SectionProps {
+        let l = |a: f64, b: f64| a + (b - a) * t;
+        SectionProps {
+            flap_stiffness: l(self.flap_stiffness, other.flap_stiffness),
+            lag_stiffness: l(self.lag_stiffness, other.lag_stiffness),
+            torsion_stiffness: l(self.torsion_stiffness, other.torsion_stiffness),
+            mass: l(self.mass, other.mass),
+            chordwise_inertia: l(self.chordwise_inertia, other.chordwise_inertia),
+            flapwise_inertia: l(self.flapwise_inertia, other.flapwise_inertia),
+        }
+    }
+}
+
+/// One tabulated station: spanwise position `x` (m from the blade root) and
+/// its properties.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Station {
+    pub x: f64,
+    pub props: SectionProps,
+}
+
+/// Section properties along the span.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub enum Sections {
+    Uniform(SectionProps),
+    /// Increasing stations covering `[0, L]`, piecewise-linear in between.
+    Tabulated(Vec<Station>),
+}
+
+/// Generalized-coordinate counts per series (Eqs. 9, 19).
+///
+/// `lag` and `flap` count `x` plus the cantilever modes; the root translation
+/// (the constant term) is not counted and is added only when
+/// `root_translation` is true. `torsion` counts the rigid `1` plus the
+/// cantilever torsion modes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Coordinates {
+    pub lag: usize,
+    pub flap: usize,
+    pub torsion: usize,
+    pub root_translation: bool,
+}
+
+impl Coordinates {
+    /// Largest count accepted per series.
+    pub const MAX_PER_SERIES: usize = 30;
+
+    /// Five coordinates in each series, as in the paper's examples.
+    pub fn paper() -> Self {
+        Coordinates {
+            lag: 5,
+            flap: 5,
+            torsion: 5,
+            root_translation: false,
+        }
+    }
+
+    /// Same count `n` in every series.
+    pub fn uniform(n: usize) -> Self {
+        Coordinates {
+            lag: n,
+            flap: n,
+            torsion: n,
+            root_translation: false,
+        }
+    }
+
+    /// Number of entries of the v series in q (Eq. 10).
+    pub fn n_v(&self) -> usize {
+        self.lag + usize::from(self.root_translation)
+    }
+    /// Number of entries of the w series in q.
+    pub fn n_w(&self) -> usize {
+        self.flap + usize::from(self.root_translation)
+    }
+    /// Number of entries of the phi series in q.
+    pub fn n_phi(&self) -> usize {
+        self.torsion
+    }
+    /// N, the order of q.
+    pub fn total(&self) -> usize {
+        self.n_v() + self.n_w() + self.n_phi()
+    }
+}
+
+/// A rotor blade: the data behind Eq. (1)'s [A], [B], [C].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Blade {
+    /// L (m).
+    pub length: f64,
+    /// Rotor speed (rpm).
+    pub rotor_speed_rpm: f64,
+    /// Radius of the blade's x = 0 from the shaft, e (m).
+    pub hub_radius: f64,
+    pub sections: Sections,
+    pub coordinates: Coordinates,
+}
+
+impl Blade {
+    /// The paper's sample blade (Sec. IV.A): uniform, 286 rpm, five coordinates
+    /// in each series, no root translation.
+    pub fn paper_sample() -> Blade {
+        Blade {
+            length: 7.4676,
+            rotor_speed_rpm: 286.0,
+            hub_radius: 0.0,
+            sections: Sections::Uniform(SectionProps {
+                flap_stiffness: 8.3225e4,
+                lag_stiffness: 1.7506e6,
+                torsion_stiffness: 7.1746e4,
+                mass: 14.341,
+                chordwise_inertia: 0.17682,
+                flapwise_inertia: 0.00842,
+            }),
+            coordinates: Coordinates::paper(),
+        }
+    }
+
+    /// Rotor speed Omega in rad/s.
+    pub fn omega(&self) -> f64 {
+        self.rotor_speed_rpm * std::f64::consts::PI / 30.0
+    }
+
+    /// Section properties at `x` (clamped to `[0, L]`).
+    pub fn props_at(&self, x: f64) -> SectionProps {
+        match &self.sections {
+            Sections::Uniform(p) => *p,
+            Sections::Tabulated(st) => {
+                let x = x.clamp(st[0].x, st[st.len() - 1].x);
+                let i = match st.iter().position(|s| s.x >= x) {
+                    Some(0) | None => return st[0].props,
+                    Some(i) => i,
+                };
+                let (a, b) = (&st[i - 1], &st[i]);
+                let t = if b.x > a.x { (x - a.x) / (b.x - a.x) } else { 1.0 };
+                a.props.lerp(&b.props, t)
+            }
+        }
+    }
+
+    /// Interval end points over which properties are smooth (for per-interval
+    /// quadrature): `[0, L]` for a uniform blade, the stations otherwise.
+    pub fn breakpoints(&self) -> Vec<f64> {
+        match &self.sections {
+            Sections::Uniform(_) => vec![0.0, self.length],
+            Sections::Tabulated(st) => st.iter().map(|s| s.x).collect(),
+        }
+    }
+
+    /// The same blade with other coordinate counts.
+    pub fn with_coordinates(&self, c: Coordinates) -> Blade {
+        Blade {
+            coordinates: c,
+            ..self.clone()
+        }
+    }
+
+    /// The same blade at another rotor speed (rpm).
+    pub fn with_rpm(&self, rpm: f64) -> Blade {
+        Blade {
+            rotor_speed_rpm: rpm,
+            ..self.clone()
+        }
+    }
+}

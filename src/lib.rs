@@ -1,0 +1,3 @@
+//! auxblade: auxiliary conditions for rotor-blade dynamics.
+pub mod blade;
+pub mod reference;

@@ -1,0 +1,1 @@
+//! Independent reference solutions.

@@ -1,6 +1,22 @@
-//! auxblade: auxiliary conditions for rotor-blade dynamics.
+//! # auxblade
+//!
+//! Auxiliary conditions for rotor-blade dynamics, after "Unified Treatment
+//! for Dealing with Auxiliary Conditions in Blade Dynamics": conditions
+//! written as text compile to constraint rows R1 q + R2 q' = r (Eq. 2) and
+//! root loads (Eq. 16) over a blade's generalized coordinates, imposed with
+//! Lagrange multipliers and solved as the augmented pencil of Eq. (28).
+
+// Lets code emitted by `constraint!` (which names `::auxblade::...`) work
+// inside this crate too.
+extern crate self as auxblade;
+
 pub mod basis;
 pub mod blade;
+pub mod conditions;
 pub mod recovery;
 pub mod reference;
 pub mod structural;
+
+pub use auxblade_macros::{constraint, include_constraints};
+pub use blade::Blade;
+pub use conditions::ConstraintSet;

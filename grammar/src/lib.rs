@@ -1,1 +1,34 @@
-pub fn f(){}
+//! # auxblade-grammar
+//!
+//! The auxiliary-condition language of auxblade: a pest grammar, a typed AST
+//! with spans, semantic checks, and the lowering to an IR of linear forms
+//! Σ coef_k(params, blade)·Quantity_k + rest(params) (paper Eqs. 2 and 16).
+//!
+//! Both front ends — `.aux` text files read at run time and the
+//! `constraint!` proc-macro — go through [`compile`], so they cannot disagree.
+//! This crate has no linear algebra: it never sees a basis or a matrix.
+
+//!
+//! The `parser` feature (default) holds the pest grammar, the AST, the
+//! checks and the lowering. Without it only the IR types remain: that is all
+//! code emitted by `constraint!` needs at run time.
+
+#[cfg(feature = "parser")]
+pub mod ast;
+pub mod diag;
+pub mod ir;
+#[cfg(feature = "parser")]
+pub mod lower;
+#[cfg(feature = "parser")]
+pub mod parse;
+#[cfg(feature = "parser")]
+pub mod print;
+pub mod span;
+
+pub use diag::{Code, Diagnostic, Diagnostics, Severity};
+pub use ir::Program;
+#[cfg(feature = "parser")]
+pub use lower::{compile, lower};
+#[cfg(feature = "parser")]
+pub use parse::{parse, parse_expr};
+pub use span::{LineIndex, Span};

@@ -1,0 +1,472 @@
+//! The intermediate representation both front ends consume.
+//!
+//! Every condition is a linear form (paper Eq. 2 for constraints, Eq. 16 for
+//! loads) at one station x:
+//!
+//! Σ_k coef_k(params, blade) · Quantity_k  +  rest(params, blade)
+//!
+//! where Quantity_k = (field, x-derivative order, time-derivative order).
+//! Coefficients are [`Scalar`] expressions: numbers, parameters, blade symbols
+//! evaluated at the station, and functions of those, never field quantities.
+//! The runtime fills R1 (time order 0), R2 (time order 1) and r = −rest for
+//! constraints; A_r, B_r, C_r and d for loads.
+//!
+//! The IR is kept open to non-linear conditions (a later issue): [`Body`] is
+//! the place a non-linear variant with its exact symbolic Jacobian will go.
+
+use crate::span::Span;
+use std::fmt;
+
+/// Binary operators of the language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Pow,
+}
+
+impl BinOp {
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Pow => "^",
+        }
+    }
+}
+
+/// The three displacement fields (paper Eq. 9).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Field {
+    /// Lead-lag displacement v (along y).
+    V,
+    /// Flap displacement w (along z).
+    W,
+    /// Elastic torsion φ about x.
+    Phi,
+}
+
+impl Field {
+    /// Highest x-derivative the basis recovers for this field.
+    pub fn max_x_order(self) -> u8 {
+        match self {
+            Field::V | Field::W => 3,
+            Field::Phi => 2,
+        }
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            Field::V => "v",
+            Field::W => "w",
+            Field::Phi => "phi",
+        }
+    }
+}
+
+/// What a term measures at the station.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum QuantityKind {
+    /// A field or one of its x-derivatives.
+    Field(Field),
+    /// M_eta = −EI_flap·w_e,xx (right-hand flap bending moment).
+    MEta,
+    /// M_zeta = EI_lag·v_e,xx (right-hand lead-lag bending moment).
+    MZeta,
+    /// M_x = GJ·φ_e,x (torsion moment).
+    MX,
+}
+
+/// A field quantity at the condition's station.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Quantity {
+    pub kind: QuantityKind,
+    /// Number of x-derivatives (primes); 0 for resultants.
+    pub x_order: u8,
+    /// 0: q, 1: q', 2: q'' (time derivatives).
+    pub t_order: u8,
+}
+
+impl Quantity {
+    pub fn field(f: Field, x_order: u8) -> Quantity {
+        Quantity {
+            kind: QuantityKind::Field(f),
+            x_order,
+            t_order: 0,
+        }
+    }
+    pub fn with_t_order(self, t_order: u8) -> Quantity {
+        Quantity { t_order, ..self }
+    }
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let base = match self.kind {
+            QuantityKind::Field(fl) => format!("{}{}", fl.name(), "'".repeat(self.x_order as usize)),
+            QuantityKind::MEta => "M_eta".into(),
+            QuantityKind::MZeta => "M_zeta".into(),
+            QuantityKind::MX => "M_x".into(),
+        };
+        match self.t_order {
+            0 => f.write_str(&base),
+            1 => write!(f, "dot({base})"),
+            _ => write!(f, "ddot({base})"),
+        }
+    }
+}
+
+/// Blade symbols, evaluated at the station. `index()` is the position in the
+/// `[f64; BladeSym::COUNT]` array the coefficient functions receive.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum BladeSym {
+    L,
+    Omega,
+    EiFlap,
+    EiLag,
+    Gj,
+    M,
+    IChord,
+    IFlap,
+}
+
+impl BladeSym {
+    pub const COUNT: usize = 8;
+    pub const ALL: [BladeSym; 8] = [
+        BladeSym::L,
+        BladeSym::Omega,
+        BladeSym::EiFlap,
+        BladeSym::EiLag,
+        BladeSym::Gj,
+        BladeSym::M,
+        BladeSym::IChord,
+        BladeSym::IFlap,
+    ];
+    pub fn index(self) -> usize {
+        self as usize
+    }
+    pub fn name(self) -> &'static str {
+        match self {
+            BladeSym::L => "L",
+            BladeSym::Omega => "Omega",
+            BladeSym::EiFlap => "EI_flap",
+            BladeSym::EiLag => "EI_lag",
+            BladeSym::Gj => "GJ",
+            BladeSym::M => "m",
+            BladeSym::IChord => "I_chord",
+            BladeSym::IFlap => "I_flap",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<BladeSym> {
+        BladeSym::ALL.into_iter().find(|b| b.name() == s)
+    }
+}
+
+/// Functions of the language.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Sqrt,
+    Exp,
+    Ln,
+    Abs,
+}
+
+impl Func {
+    pub const ALL: [Func; 7] = [Func::Sin, Func::Cos, Func::Tan, Func::Sqrt, Func::Exp, Func::Ln, Func::Abs];
+    pub fn name(self) -> &'static str {
+        match self {
+            Func::Sin => "sin",
+            Func::Cos => "cos",
+            Func::Tan => "tan",
+            Func::Sqrt => "sqrt",
+            Func::Exp => "exp",
+            Func::Ln => "ln",
+            Func::Abs => "abs",
+        }
+    }
+    pub fn from_name(s: &str) -> Option<Func> {
+        Func::ALL.into_iter().find(|f| f.name() == s)
+    }
+    /// The function's value. `tan` is infinite where |cos x| < 1e-12, so that
+    /// tan(90 deg) is reported as non-finite instead of as 1.6e16. Both the
+    /// text path and the code the macro emits call this.
+    pub fn apply(self, x: f64) -> f64 {
+        match self {
+            Func::Sin => x.sin(),
+            Func::Cos => x.cos(),
+            Func::Tan => checked_tan(x),
+            Func::Sqrt => x.sqrt(),
+            Func::Exp => x.exp(),
+            Func::Ln => x.ln(),
+            Func::Abs => x.abs(),
+        }
+    }
+}
+
+/// tan x, or ±∞ where cos x vanishes to rounding (|cos x| < 1e-12).
+pub fn checked_tan(x: f64) -> f64 {
+    let (s, c) = x.sin_cos();
+    if c.abs() < 1e-12 {
+        f64::INFINITY.copysign(s)
+    } else {
+        s / c
+    }
+}
+
+/// A coefficient expression: numbers, parameters (by index), blade symbols
+/// and functions — no field quantities.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Scalar {
+    Num(f64),
+    Param(usize),
+    Blade(BladeSym),
+    Neg(Box<Scalar>),
+    Bin(BinOp, Box<Scalar>, Box<Scalar>),
+    Call(Func, Box<Scalar>),
+}
+
+impl Scalar {
+    pub fn zero() -> Scalar {
+        Scalar::Num(0.0)
+    }
+    pub fn is_zero(&self) -> bool {
+        matches!(self, Scalar::Num(v) if *v == 0.0)
+    }
+    /// Evaluate with parameter values and blade symbols (indexed by
+    /// [`BladeSym::index`]).
+    pub fn eval(&self, params: &[f64], blade: &[f64; BladeSym::COUNT]) -> f64 {
+        match self {
+            Scalar::Num(v) => *v,
+            Scalar::Param(i) => params[*i],
+            Scalar::Blade(b) => blade[b.index()],
+            Scalar::Neg(a) => -a.eval(params, blade),
+            Scalar::Bin(op, a, b) => binop(*op, a.eval(params, blade), b.eval(params, blade)),
+            Scalar::Call(f, a) => f.apply(a.eval(params, blade)),
+        }
+    }
+    /// True when the value depends on a blade symbol.
+    pub fn uses_blade(&self) -> bool {
+        match self {
+            Scalar::Blade(_) => true,
+            Scalar::Num(_) | Scalar::Param(_) => false,
+            Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_blade(),
+            Scalar::Bin(_, a, b) => a.uses_blade() || b.uses_blade(),
+        }
+    }
+    /// Parameter indices this expression reads.
+    pub fn params_used(&self, out: &mut Vec<usize>) {
+        match self {
+            Scalar::Param(i) => {
+                if !out.contains(i) {
+                    out.push(*i)
+                }
+            }
+            Scalar::Num(_) | Scalar::Blade(_) => {}
+            Scalar::Neg(a) | Scalar::Call(_, a) => a.params_used(out),
+            Scalar::Bin(_, a, b) => {
+                a.params_used(out);
+                b.params_used(out)
+            }
+        }
+    }
+
+    // Smart constructors with constant folding, so printed coefficients stay
+    // readable (`-1`, not `-(1*1)`).
+    pub fn neg(a: Scalar) -> Scalar {
+        match a {
+            Scalar::Num(v) => Scalar::Num(-v),
+            Scalar::Neg(x) => *x,
+            a => Scalar::Neg(Box::new(a)),
+        }
+    }
+    pub fn bin(op: BinOp, a: Scalar, b: Scalar) -> Scalar {
+        use Scalar::Num;
+        match (op, &a, &b) {
+            (_, Num(x), Num(y)) => Num(binop(op, *x, *y)),
+            (BinOp::Mul, Num(z), _) | (BinOp::Mul, _, Num(z)) if *z == 0.0 => Num(0.0),
+            (BinOp::Div, Num(z), _) if *z == 0.0 => Num(0.0),
+            (BinOp::Add, Num(z), _) if *z == 0.0 => b,
+            (BinOp::Add | BinOp::Sub, _, Num(z)) if *z == 0.0 => a,
+            (BinOp::Sub, Num(z), _) if *z == 0.0 => Scalar::neg(b),
+            (BinOp::Mul, Num(o), _) if *o == 1.0 => b,
+            (BinOp::Mul | BinOp::Div, _, Num(o)) if *o == 1.0 => a,
+            (BinOp::Mul, Num(m), _) if *m == -1.0 => Scalar::neg(b),
+            (BinOp::Mul, _, Num(m)) if *m == -1.0 => Scalar::neg(a),
+            _ => Scalar::Bin(op, Box::new(a), Box::new(b)),
+        }
+    }
+    pub fn call(f: Func, a: Scalar) -> Scalar {
+        match a {
+            Scalar::Num(v) => Scalar::Num(f.apply(v)),
+            a => Scalar::Call(f, Box::new(a)),
+        }
+    }
+
+    fn prec(&self) -> u8 {
+        match self {
+            Scalar::Bin(BinOp::Add | BinOp::Sub, ..) => 1,
+            Scalar::Bin(BinOp::Mul | BinOp::Div, ..) => 2,
+            Scalar::Neg(_) => 3,
+            Scalar::Num(v) if *v < 0.0 => 3,
+            Scalar::Bin(BinOp::Pow, ..) => 4,
+            _ => 5,
+        }
+    }
+
+    /// Render with parameter names, in the language's own syntax.
+    pub fn display<'a>(&'a self, names: &'a [String]) -> ScalarDisplay<'a> {
+        ScalarDisplay { s: self, names }
+    }
+}
+
+/// `a op b` on values.
+pub fn binop(op: BinOp, a: f64, b: f64) -> f64 {
+    match op {
+        BinOp::Add => a + b,
+        BinOp::Sub => a - b,
+        BinOp::Mul => a * b,
+        BinOp::Div => a / b,
+        BinOp::Pow => a.powf(b),
+    }
+}
+
+/// Shortest decimal that reads back as the same f64, in the language's number
+/// syntax.
+pub fn fmt_num(v: f64) -> String {
+    let s = format!("{v:?}");
+    if s.contains("inf") || s.contains("NaN") {
+        return s;
+    }
+    s.strip_suffix(".0").map(str::to_string).unwrap_or(s)
+}
+
+pub struct ScalarDisplay<'a> {
+    s: &'a Scalar,
+    names: &'a [String],
+}
+
+impl fmt::Display for ScalarDisplay<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let names = self.names;
+        fn sub<'b>(s: &'b Scalar, names: &'b [String]) -> ScalarDisplay<'b> {
+            ScalarDisplay { s, names }
+        }
+        // Parenthesise a child whose precedence is lower than required.
+        let child = |f: &mut fmt::Formatter<'_>, c: &Scalar, min: u8| -> fmt::Result {
+            if c.prec() < min {
+                write!(f, "({})", sub(c, names))
+            } else {
+                write!(f, "{}", sub(c, names))
+            }
+        };
+        match self.s {
+            Scalar::Num(v) => f.write_str(&fmt_num(*v)),
+            Scalar::Param(i) => f.write_str(self.names.get(*i).map(String::as_str).unwrap_or("?")),
+            Scalar::Blade(b) => f.write_str(b.name()),
+            Scalar::Neg(a) => {
+                f.write_str("-")?;
+                child(f, a, 4)
+            }
+            Scalar::Bin(op, a, b) => {
+                let p = self.s.prec();
+                let (lmin, rmin) = match op {
+                    BinOp::Pow => (5, 4),
+                    _ => (p, p + 1),
+                };
+                child(f, a, lmin)?;
+                match op {
+                    BinOp::Pow => f.write_str("^")?,
+                    op => write!(f, " {} ", op.symbol())?,
+                }
+                child(f, b, rmin)
+            }
+            Scalar::Call(func, a) => write!(f, "{}({})", func.name(), sub(a, names)),
+        }
+    }
+}
+
+/// A declared parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Param {
+    pub name: String,
+    /// Default value in SI units (degrees already converted), if any.
+    pub default: Option<f64>,
+    pub span: Span,
+}
+
+/// One term coef · quantity of a linear form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Term {
+    pub quantity: Quantity,
+    pub coef: Scalar,
+    /// Where the quantity first appears in the source.
+    pub span: Span,
+}
+
+/// The body of a condition.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Body {
+    /// Σ coef_k · Quantity_k + rest.
+    Linear { terms: Vec<Term>, rest: Scalar },
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ConditionKind {
+    /// `lhs = rhs`, lowered as lhs − rhs = 0: rows of R1, R2 and r (Eq. 2).
+    Constraint,
+    /// A generalized force `load on Q = EXPR`, virtual work EXPR·δQ: rows of
+    /// A_r, B_r, C_r and d (Eq. 16). `spring`, `damper` and `mass` are
+    /// shorthands.
+    Load { target: Quantity },
+}
+
+/// One lowered condition or load.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Condition {
+    pub kind: ConditionKind,
+    /// The station x, an expression of numbers, parameters and L.
+    pub station: Scalar,
+    pub body: Body,
+    /// The statement's source text and position.
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
+}
+
+impl Condition {
+    pub fn terms(&self) -> &[Term] {
+        match &self.body {
+            Body::Linear { terms, .. } => terms,
+        }
+    }
+    pub fn rest(&self) -> &Scalar {
+        match &self.body {
+            Body::Linear { rest, .. } => rest,
+        }
+    }
+}
+
+/// A compiled `.aux` text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    pub params: Vec<Param>,
+    pub conditions: Vec<Condition>,
+    /// Non-fatal findings.
+    pub warnings: Vec<crate::Diagnostic>,
+}
+
+impl Program {
+    pub fn param_names(&self) -> Vec<String> {
+        self.params.iter().map(|p| p.name.clone()).collect()
+    }
+    pub fn param_index(&self, name: &str) -> Option<usize> {
+        self.params.iter().position(|p| p.name == name)
+    }
+}

@@ -1,0 +1,513 @@
+//! Semantic checks and lowering: [`ast::File`] → [`ir::Program`].
+//!
+//! Each condition is expanded symbolically into a linear form
+//! Σ coef_k·Quantity_k + rest. Products of field quantities, field quantities
+//! inside functions or divisors, and the other misuses listed in
+//! [`crate::Code`] are reported with their spans. All errors are collected.
+
+use crate::ast::{self, BinOp, Expr, ExprKind, Item, StatementKind, Target};
+use crate::diag::{did_you_mean, Code, Diagnostic, Diagnostics};
+use crate::ir::*;
+use crate::span::{LineIndex, Span};
+
+/// Names with a fixed meaning in the language.
+pub const FIELD_NAMES: [&str; 3] = ["v", "w", "phi"];
+pub const RESULTANT_NAMES: [&str; 3] = ["M_eta", "M_zeta", "M_x"];
+
+/// Parse and lower a text in one go.
+pub fn compile(src: &str) -> Result<Program, Diagnostics> {
+    let file = crate::parse(src)?;
+    lower(src, &file)
+}
+
+/// Lower a parsed file. `src` is the text it was parsed from (for positions).
+pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
+    let mut cx = Cx {
+        src,
+        index: LineIndex::new(src),
+        params: Vec::new(),
+        errors: Vec::new(),
+    };
+    let mut conditions = Vec::new();
+    let mut station: Option<Scalar> = None;
+    for item in &file.items {
+        match item {
+            Item::Param(p) => cx.declare(p),
+            Item::At(h) => station = cx.station(&h.station),
+            Item::Statement(s) => match &station {
+                Some(x) => {
+                    if let Some(c) = cx.statement(s, x.clone()) {
+                        conditions.push(c)
+                    }
+                }
+                None => {
+                    // A failed station already reported its own error.
+                    if !file.items.iter().any(|i| matches!(i, Item::At(_))) || cx.errors.is_empty() {
+                        cx.errors.push(
+                            Diagnostic::error(Code::StatementOutsideBlock, s.span, "condition outside an `at x = ...:` block")
+                                .with_label("no station for this condition")
+                                .with_help("open a block first, e.g. `at x = 0:`"),
+                        );
+                    }
+                }
+            },
+        }
+    }
+    if cx.errors.is_empty() {
+        Ok(Program {
+            params: cx.params,
+            conditions,
+            warnings: Vec::new(),
+        })
+    } else {
+        Err(Diagnostics(cx.errors))
+    }
+}
+
+struct Cx<'s> {
+    src: &'s str,
+    index: LineIndex,
+    params: Vec<Param>,
+    errors: Vec<Diagnostic>,
+}
+
+/// A linear form under construction.
+#[derive(Debug, Clone)]
+struct Lin {
+    terms: Vec<Term>,
+    rest: Scalar,
+}
+
+impl Lin {
+    fn constant(s: Scalar) -> Lin {
+        Lin {
+            terms: Vec::new(),
+            rest: s,
+        }
+    }
+    fn is_constant(&self) -> bool {
+        self.terms.is_empty()
+    }
+    fn scale(mut self, c: &Scalar) -> Lin {
+        for t in &mut self.terms {
+            t.coef = Scalar::bin(BinOp::Mul, c.clone(), std::mem::replace(&mut t.coef, Scalar::zero()));
+        }
+        self.rest = Scalar::bin(BinOp::Mul, c.clone(), self.rest);
+        self
+    }
+    fn divide(mut self, c: &Scalar) -> Lin {
+        for t in &mut self.terms {
+            t.coef = Scalar::bin(BinOp::Div, std::mem::replace(&mut t.coef, Scalar::zero()), c.clone());
+        }
+        self.rest = Scalar::bin(BinOp::Div, self.rest, c.clone());
+        self
+    }
+    fn add(mut self, other: Lin, sign: f64) -> Lin {
+        for t in other.terms {
+            let coef = if sign < 0.0 { Scalar::neg(t.coef) } else { t.coef };
+            match self.terms.iter_mut().find(|s| s.quantity == t.quantity) {
+                Some(s) => s.coef = Scalar::bin(BinOp::Add, std::mem::replace(&mut s.coef, Scalar::zero()), coef),
+                None => self.terms.push(Term { coef, ..t }),
+            }
+        }
+        let op = if sign < 0.0 { BinOp::Sub } else { BinOp::Add };
+        self.rest = Scalar::bin(op, self.rest, other.rest);
+        self
+    }
+}
+
+enum Resolved {
+    Field(Field),
+    Resultant(QuantityKind),
+    Blade(BladeSym),
+    Param(usize),
+    Pi,
+}
+
+impl<'s> Cx<'s> {
+    fn all_names(&self) -> Vec<&str> {
+        let mut v: Vec<&str> = FIELD_NAMES.iter().chain(RESULTANT_NAMES.iter()).copied().collect();
+        v.extend(BladeSym::ALL.iter().map(|b| b.name()));
+        v.extend(self.params.iter().map(|p| p.name.as_str()));
+        v.push("pi");
+        v
+    }
+
+    fn reserved(name: &str) -> bool {
+        FIELD_NAMES.contains(&name)
+            || RESULTANT_NAMES.contains(&name)
+            || BladeSym::from_name(name).is_some()
+            || Func::from_name(name).is_some()
+            || matches!(name, "pi" | "dot" | "ddot" | "x" | "deg" | "rad")
+    }
+
+    fn declare(&mut self, p: &ast::ParamDecl) {
+        let name = &p.name.name;
+        if Self::reserved(name) {
+            self.errors.push(
+                Diagnostic::error(Code::ReservedName, p.name.span, format!("`{name}` is a reserved name"))
+                    .with_label("cannot be a parameter")
+                    .with_help("field quantities, resultants, blade symbols, functions, `pi`, `x`, `deg` and `rad` are reserved"),
+            );
+            return;
+        }
+        if let Some(prev) = self.params.iter().find(|q| &q.name == name) {
+            let (l, c) = self.index.line_col(self.src, prev.span.start);
+            self.errors.push(
+                Diagnostic::error(Code::DuplicateParam, p.name.span, format!("parameter `{name}` is declared twice"))
+                    .with_label("second declaration")
+                    .with_help(format!("the first declaration is at {l}:{c}; remove one or rename it")),
+            );
+            return;
+        }
+        let default = p.default.as_ref().and_then(|e| {
+            let lin = self.lin(e, Ctx::ParamDefault)?;
+            let mut names = Vec::new();
+            lin.rest.params_used(&mut names);
+            if let Some(&i) = names.iter().find(|&&i| self.params[i].default.is_none()) {
+                self.errors.push(
+                    Diagnostic::error(
+                        Code::BadParamDefault,
+                        e.span,
+                        format!("default of `{name}` uses `{}`, which has no default", self.params[i].name),
+                    )
+                    .with_label("not a constant"),
+                );
+                return None;
+            }
+            let vals: Vec<f64> = self.params.iter().map(|q| q.default.unwrap_or(f64::NAN)).collect();
+            let v = lin.rest.eval(&vals, &[f64::NAN; BladeSym::COUNT]);
+            if !v.is_finite() {
+                self.errors.push(
+                    Diagnostic::error(Code::NonFinite, e.span, format!("default of `{name}` is not finite ({v})"))
+                        .with_label("evaluates to a non-finite value"),
+                );
+                return None;
+            }
+            Some(v)
+        });
+        self.params.push(Param {
+            name: name.clone(),
+            default,
+            span: p.name.span,
+        });
+    }
+
+    fn station(&mut self, e: &Expr) -> Option<Scalar> {
+        let lin = self.lin(e, Ctx::Station)?;
+        if let Scalar::Num(v) = lin.rest {
+            if v < 0.0 {
+                self.errors.push(
+                    Diagnostic::error(Code::BadStation, e.span, format!("station x = {v} is outside the blade [0, L]"))
+                        .with_label("negative station")
+                        .with_help("x runs from 0 at the root to L at the tip"),
+                );
+                return None;
+            }
+        }
+        Some(lin.rest)
+    }
+
+    fn target(&mut self, t: &Target) -> Option<Quantity> {
+        let name = t.name.name.as_str();
+        let field = match name {
+            "v" => Field::V,
+            "w" => Field::W,
+            "phi" => Field::Phi,
+            _ => {
+                self.errors.push(
+                    Diagnostic::error(Code::BadLoadTarget, t.span, format!("a load acts on a field quantity, not on `{name}`"))
+                        .with_label("not v, w or phi")
+                        .with_help("write the quantity the load does work on: v, w, phi or an x-derivative such as w'"),
+                );
+                return None;
+            }
+        };
+        self.check_order(field, t.primes, t.span)?;
+        Some(Quantity::field(field, t.primes as u8))
+    }
+
+    fn check_order(&mut self, f: Field, primes: u32, span: Span) -> Option<()> {
+        if primes > f.max_x_order() as u32 {
+            self.errors.push(
+                Diagnostic::error(
+                    Code::DerivativeOrder,
+                    span,
+                    format!(
+                        "`{}{}` is beyond the highest x-derivative defined for {} ({})",
+                        f.name(),
+                        "'".repeat(primes as usize),
+                        f.name(),
+                        "'".repeat(f.max_x_order() as usize)
+                    ),
+                )
+                .with_label("derivative order too high")
+                .with_help(format!("{} is defined up to {}{}", f.name(), f.name(), "'".repeat(f.max_x_order() as usize))),
+            );
+            return None;
+        }
+        Some(())
+    }
+
+    fn statement(&mut self, s: &ast::Statement, station: Scalar) -> Option<Condition> {
+        let (kind, body) = match &s.kind {
+            StatementKind::Constraint { lhs, rhs } => {
+                let (l, r) = (self.lin(lhs, Ctx::Condition), self.lin(rhs, Ctx::Condition));
+                let lin = l?.add(r?, -1.0);
+                if lin.is_constant() {
+                    self.errors.push(
+                        Diagnostic::error(Code::NoFieldQuantity, s.span, "this condition has no field quantity")
+                            .with_label("constrains nothing")
+                            .with_help("a condition relates v, w, phi (or M_eta, M_zeta, M_x) at the station"),
+                    );
+                    return None;
+                }
+                if let Some(t) = lin.terms.iter().find(|t| t.quantity.t_order >= 2) {
+                    self.errors.push(
+                        Diagnostic::error(Code::DdotInConstraint, t.span, "`ddot` is not allowed in a condition")
+                            .with_label("second time derivative")
+                            .with_help("Eq. 2 has only q and q'; a mass belongs in a load: `mass M on Q`"),
+                    );
+                    return None;
+                }
+                (ConditionKind::Constraint, lin)
+            }
+            StatementKind::Spring { rate, target } | StatementKind::Damper { rate, target } | StatementKind::Mass { rate, target } => {
+                let t_order = match s.kind {
+                    StatementKind::Spring { .. } => 0,
+                    StatementKind::Damper { .. } => 1,
+                    _ => 2,
+                };
+                let q = self.target(target);
+                let k = self.lin(rate, Ctx::Coefficient);
+                let (q, k) = (q?, k?);
+                let lin = Lin {
+                    terms: vec![Term {
+                        quantity: q.with_t_order(t_order),
+                        coef: Scalar::neg(k.rest),
+                        span: target.span,
+                    }],
+                    rest: Scalar::zero(),
+                };
+                (ConditionKind::Load { target: q }, lin)
+            }
+            StatementKind::Load { target, value } => {
+                let q = self.target(target);
+                let lin = self.lin(value, Ctx::Load);
+                (ConditionKind::Load { target: q? }, lin?)
+            }
+        };
+        let (line, col) = self.index.line_col(self.src, s.span.start);
+        Some(Condition {
+            kind,
+            station,
+            body: Body::Linear {
+                terms: body.terms,
+                rest: body.rest,
+            },
+            span: s.span,
+            line,
+            col,
+            text: self.src[s.span.range()].to_string(),
+        })
+    }
+
+    fn resolve(&mut self, id: &ast::Ident, cx: Ctx) -> Option<Resolved> {
+        let n = id.name.as_str();
+        let r = match n {
+            "v" => Resolved::Field(Field::V),
+            "w" => Resolved::Field(Field::W),
+            "phi" => Resolved::Field(Field::Phi),
+            "M_eta" => Resolved::Resultant(QuantityKind::MEta),
+            "M_zeta" => Resolved::Resultant(QuantityKind::MZeta),
+            "M_x" => Resolved::Resultant(QuantityKind::MX),
+            "pi" => Resolved::Pi,
+            _ => {
+                if let Some(i) = self.params.iter().position(|p| p.name == n) {
+                    Resolved::Param(i)
+                } else if let Some(b) = BladeSym::from_name(n) {
+                    Resolved::Blade(b)
+                } else {
+                    let mut d = Diagnostic::error(Code::UnknownName, id.span, format!("unknown name `{n}`")).with_label("not declared");
+                    let names = self.all_names();
+                    d.help = Some(match did_you_mean(n, names.iter().copied()) {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None if Func::from_name(n).is_some() || n == "dot" || n == "ddot" => format!("`{n}` is a function: write `{n}(...)`"),
+                        None => format!("declare it with `param {n} = VALUE`, or use one of: v, w, phi, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, pi"),
+                    });
+                    self.errors.push(d);
+                    return None;
+                }
+            }
+        };
+        let bad = match (&r, cx) {
+            (Resolved::Field(_) | Resolved::Resultant(_), Ctx::Station | Ctx::ParamDefault | Ctx::Coefficient) => true,
+            (Resolved::Blade(b), Ctx::Station) => *b != BladeSym::L,
+            (Resolved::Blade(_), Ctx::ParamDefault) => true,
+            _ => false,
+        };
+        if bad {
+            let what = match cx {
+                Ctx::Station => "a station is an expression of numbers, parameters and L",
+                Ctx::ParamDefault => "a parameter default is a constant: numbers, `pi` and earlier parameters",
+                _ => "a spring, damper or mass rate is a coefficient: it cannot contain field quantities",
+            };
+            self.errors.push(
+                Diagnostic::error(
+                    if cx == Ctx::Station { Code::BadStation } else if cx == Ctx::ParamDefault { Code::BadParamDefault } else { Code::NonLinear },
+                    id.span,
+                    format!("`{n}` cannot appear here"),
+                )
+                .with_label("not allowed here")
+                .with_help(what),
+            );
+            return None;
+        }
+        Some(r)
+    }
+
+    fn nonlinear(&mut self, span: Span, what: &str) -> Option<Lin> {
+        self.errors.push(
+            Diagnostic::error(Code::NonLinear, span, format!("non-linear use of a field quantity: {what}"))
+                .with_label("not linear in v, w, phi")
+                .with_help("auxiliary conditions and loads must be linear in the field quantities (Eq. 2); non-linear conditions come with time response"),
+        );
+        None
+    }
+
+    /// Expand `e` into a linear form.
+    fn lin(&mut self, e: &Expr, cx: Ctx) -> Option<Lin> {
+        match &e.kind {
+            ExprKind::Number { value, .. } => Some(Lin::constant(Scalar::Num(*value))),
+            ExprKind::Paren(a) => self.lin(a, cx),
+            ExprKind::Neg(a) => {
+                let l = self.lin(a, cx)?;
+                Some(l.scale(&Scalar::Num(-1.0)))
+            }
+            ExprKind::Name { ident, primes } => {
+                let r = self.resolve(ident, cx)?;
+                let q = match r {
+                    Resolved::Field(f) => {
+                        self.check_order(f, *primes, e.span)?;
+                        Quantity::field(f, *primes as u8)
+                    }
+                    other => {
+                        if *primes > 0 {
+                            self.errors.push(
+                                Diagnostic::error(Code::PrimesOnNonField, e.span, format!("`{}` cannot take x-derivatives", ident.name))
+                                    .with_label("primes here")
+                                    .with_help("primes (x-derivatives) apply to v, w and phi only"),
+                            );
+                            return None;
+                        }
+                        match other {
+                            Resolved::Resultant(k) => Quantity {
+                                kind: k,
+                                x_order: 0,
+                                t_order: 0,
+                            },
+                            Resolved::Blade(b) => return Some(Lin::constant(Scalar::Blade(b))),
+                            Resolved::Param(i) => return Some(Lin::constant(Scalar::Param(i))),
+                            Resolved::Pi => return Some(Lin::constant(Scalar::Num(std::f64::consts::PI))),
+                            Resolved::Field(_) => unreachable!(),
+                        }
+                    }
+                };
+                Some(Lin {
+                    terms: vec![Term {
+                        quantity: q,
+                        coef: Scalar::Num(1.0),
+                        span: e.span,
+                    }],
+                    rest: Scalar::zero(),
+                })
+            }
+            ExprKind::Binary { op, lhs, rhs } => {
+                let (a, b) = (self.lin(lhs, cx), self.lin(rhs, cx));
+                let (a, b) = (a?, b?);
+                match op {
+                    BinOp::Add => Some(a.add(b, 1.0)),
+                    BinOp::Sub => Some(a.add(b, -1.0)),
+                    BinOp::Mul => match (a.is_constant(), b.is_constant()) {
+                        (true, _) => Some(b.scale(&a.rest)),
+                        (_, true) => Some(a.scale(&b.rest)),
+                        _ => self.nonlinear(e.span, "a product of two field quantities"),
+                    },
+                    BinOp::Div => {
+                        if b.is_constant() {
+                            Some(a.divide(&b.rest))
+                        } else {
+                            self.nonlinear(rhs.span, "a field quantity as a divisor")
+                        }
+                    }
+                    BinOp::Pow => {
+                        if a.is_constant() && b.is_constant() {
+                            Some(Lin::constant(Scalar::bin(BinOp::Pow, a.rest, b.rest)))
+                        } else {
+                            self.nonlinear(e.span, "a power of a field quantity")
+                        }
+                    }
+                }
+            }
+            ExprKind::Call { func, args } => {
+                let n = func.name.as_str();
+                if args.len() != 1 {
+                    self.errors.push(
+                        Diagnostic::error(Code::BadCall, e.span, format!("`{n}` takes one argument, found {}", args.len()))
+                            .with_label("wrong number of arguments"),
+                    );
+                    return None;
+                }
+                let arg = &args[0];
+                if n == "dot" || n == "ddot" {
+                    if cx != Ctx::Condition && cx != Ctx::Load {
+                        self.errors.push(
+                            Diagnostic::error(Code::BadCall, e.span, format!("`{n}` cannot appear here"))
+                                .with_label("time derivative outside a condition or load"),
+                        );
+                        return None;
+                    }
+                    let by = if n == "dot" { 1 } else { 2 };
+                    let mut l = self.lin(arg, cx)?;
+                    for t in &mut l.terms {
+                        t.quantity.t_order += by;
+                        if t.quantity.t_order > 2 {
+                            self.errors.push(
+                                Diagnostic::error(Code::TimeDerivativeOrder, e.span, "time derivatives beyond the second are not defined")
+                                    .with_label("third or higher time derivative"),
+                            );
+                            return None;
+                        }
+                    }
+                    // The constant part is time-invariant: its derivative is 0.
+                    l.rest = Scalar::zero();
+                    return Some(l);
+                }
+                let Some(f) = Func::from_name(n) else {
+                    let names = Func::ALL.iter().map(|f| f.name()).chain(["dot", "ddot"]);
+                    let mut d = Diagnostic::error(Code::UnknownName, func.span, format!("unknown function `{n}`")).with_label("not a function");
+                    d.help = Some(match did_you_mean(n, names) {
+                        Some(s) => format!("did you mean `{s}`?"),
+                        None => "functions are sin, cos, tan, sqrt, exp, ln, abs, dot and ddot".into(),
+                    });
+                    self.errors.push(d);
+                    return None;
+                };
+                let l = self.lin(arg, cx)?;
+                if !l.is_constant() {
+                    return self.nonlinear(arg.span, &format!("a field quantity inside `{n}`"));
+                }
+                Some(Lin::constant(Scalar::call(f, l.rest)))
+            }
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Ctx {
+    Condition,
+    Load,
+    Coefficient,
+    Station,
+    ParamDefault,
+}

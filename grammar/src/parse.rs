@@ -1,0 +1,371 @@
+//! Text → [`ast::File`]. The pest grammar lives in `aux.pest`.
+
+use crate::ast::*;
+use crate::diag::{Code, Diagnostic, Diagnostics};
+use crate::span::Span;
+use pest::iterators::Pair;
+use pest::pratt_parser::{Assoc, Op, PrattParser};
+use pest::Parser as _;
+use std::sync::OnceLock;
+
+#[derive(pest_derive::Parser)]
+#[grammar = "aux.pest"]
+struct AuxParser;
+
+/// Deepest expression tree accepted (parentheses, operator chains, calls).
+/// Deeper input gets a clear nesting-limit error instead of exhausting the
+/// stack in the parser or in later passes.
+pub const MAX_DEPTH: usize = 200;
+
+fn pratt() -> &'static PrattParser<Rule> {
+    static P: OnceLock<PrattParser<Rule>> = OnceLock::new();
+    P.get_or_init(|| {
+        PrattParser::new()
+            .op(Op::infix(Rule::add, Assoc::Left) | Op::infix(Rule::sub, Assoc::Left))
+            .op(Op::infix(Rule::mul, Assoc::Left) | Op::infix(Rule::div, Assoc::Left))
+            .op(Op::prefix(Rule::neg) | Op::prefix(Rule::pos))
+            .op(Op::infix(Rule::pow, Assoc::Right))
+    })
+}
+
+/// Parse a whole `.aux` text.
+pub fn parse(src: &str) -> Result<File, Diagnostics> {
+    if let Some(d) = nesting_precheck(src) {
+        return Err(Diagnostics(vec![d]));
+    }
+    let mut pairs = AuxParser::parse(Rule::file, src).map_err(|e| Diagnostics(vec![syntax_error(src, e)]))?;
+    let file = pairs.next().expect("file rule always yields one pair");
+    let mut items = Vec::new();
+    let mut errors = Vec::new();
+    for p in file.into_inner() {
+        match p.as_rule() {
+            Rule::sep | Rule::EOI => {}
+            Rule::param_decl => match param_decl(p) {
+                Ok(d) => items.push(Item::Param(d)),
+                Err(e) => errors.push(e),
+            },
+            Rule::at_header => {
+                let span = p.as_span().into();
+                let e = p.into_inner().find(|q| q.as_rule() == Rule::expr).expect("at header has a station");
+                match expr(e) {
+                    Ok((station, _)) => items.push(Item::At(AtHeader { station, span })),
+                    Err(e) => errors.push(e),
+                }
+            }
+            _ => match statement(p) {
+                Ok(s) => items.push(Item::Statement(s)),
+                Err(e) => errors.push(e),
+            },
+        }
+    }
+    if errors.is_empty() {
+        Ok(File { items })
+    } else {
+        Err(Diagnostics(errors))
+    }
+}
+
+/// Parse one expression on its own (used by tests and the `--set` option).
+pub fn parse_expr(src: &str) -> Result<Expr, Diagnostics> {
+    let f = parse(&format!("param __e = {src}")).map_err(|Diagnostics(ds)| {
+        Diagnostics(
+            ds.into_iter()
+                .map(|mut d| {
+                    let sh = |x: usize| x.saturating_sub(12).min(src.len());
+                    d.span = Span::new(sh(d.span.start), sh(d.span.end));
+                    d
+                })
+                .collect(),
+        )
+    })?;
+    match f.items.into_iter().next() {
+        Some(Item::Param(ParamDecl { default: Some(e), .. })) => Ok(shift(e, 12)),
+        _ => Err(Diagnostics(vec![Diagnostic::error(Code::Syntax, Span::new(0, src.len()), "expected an expression")])),
+    }
+}
+
+fn shift(mut e: Expr, by: usize) -> Expr {
+    fn go(e: &mut Expr, by: usize) {
+        e.span = Span::new(e.span.start - by, e.span.end - by);
+        match &mut e.kind {
+            ExprKind::Number { .. } => {}
+            ExprKind::Name { ident, .. } => ident.span = Span::new(ident.span.start - by, ident.span.end - by),
+            ExprKind::Neg(a) | ExprKind::Paren(a) => go(a, by),
+            ExprKind::Binary { lhs, rhs, .. } => {
+                go(lhs, by);
+                go(rhs, by)
+            }
+            ExprKind::Call { func, args } => {
+                func.span = Span::new(func.span.start - by, func.span.end - by);
+                args.iter_mut().for_each(|a| go(a, by))
+            }
+        }
+    }
+    go(&mut e, by);
+    e
+}
+
+/// Parentheses deeper than [`MAX_DEPTH`] would recurse deeply inside pest
+/// itself, so they are rejected before parsing, in one linear scan.
+fn nesting_precheck(src: &str) -> Option<Diagnostic> {
+    let mut depth = 0usize;
+    let mut in_comment = false;
+    for (i, ch) in src.char_indices() {
+        match ch {
+            '#' => in_comment = true,
+            '\n' => {
+                in_comment = false;
+                depth = 0;
+            }
+            '(' if !in_comment => {
+                depth += 1;
+                if depth > MAX_DEPTH {
+                    return Some(nesting_error(Span::new(i, i + 1)));
+                }
+            }
+            ')' if !in_comment => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+    None
+}
+
+fn nesting_error(span: Span) -> Diagnostic {
+    Diagnostic::error(Code::NestingLimit, span, format!("expression nested more than {MAX_DEPTH} levels deep"))
+        .with_label("nesting limit reached here")
+        .with_help("split the expression into parameters or simpler conditions")
+}
+
+fn rule_words(r: &Rule) -> &'static str {
+    match r {
+        Rule::expr | Rule::primary | Rule::quantity_num | Rule::number | Rule::call | Rule::paren | Rule::name => "an expression",
+        Rule::ident | Rule::target => "a name",
+        Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow => "an operator",
+        Rule::neg | Rule::pos => "an expression",
+        Rule::sep | Rule::EOI => "end of statement",
+        Rule::eq => "`=`",
+        Rule::colon => "`:`",
+        Rule::lparen => "`(`",
+        Rule::rparen => "`)`",
+        Rule::comma => "`,`",
+        Rule::kw_on => "`on`",
+        Rule::x_var => "`x`",
+        Rule::unit => "a unit (`deg` or `rad`)",
+        Rule::primes => "`'`",
+        Rule::param_decl | Rule::at_header | Rule::spring | Rule::damper | Rule::mass | Rule::load | Rule::constraint => {
+            "a statement"
+        }
+        Rule::kw_param | Rule::kw_at | Rule::kw_spring | Rule::kw_damper | Rule::kw_mass | Rule::kw_load => "a statement",
+        _ => "something else",
+    }
+}
+
+fn found_at(src: &str, pos: usize) -> (String, Span) {
+    let rest = &src[pos.min(src.len())..];
+    match rest.chars().next() {
+        None => ("end of input".into(), Span::new(src.len(), src.len())),
+        Some('\n') => ("end of line".into(), Span::new(pos, pos + 1)),
+        Some(c) if c.is_alphanumeric() || c == '_' => {
+            let w: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.').collect();
+            (format!("`{w}`"), Span::new(pos, pos + w.len()))
+        }
+        Some(c) => (format!("`{c}`"), Span::new(pos, pos + c.len_utf8())),
+    }
+}
+
+fn syntax_error(src: &str, e: pest::error::Error<Rule>) -> Diagnostic {
+    use pest::error::{ErrorVariant, InputLocation};
+    let pos = match e.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    let (found, span) = found_at(src, pos);
+    let expected = match &e.variant {
+        ErrorVariant::ParsingError { positives, .. } => {
+            let mut words: Vec<&str> = positives.iter().map(rule_words).collect();
+            words.sort_unstable();
+            words.dedup();
+            if words.contains(&"an expression") {
+                words.retain(|w| *w != "a name" && *w != "`(`");
+            }
+            words
+        }
+        ErrorVariant::CustomError { .. } => vec![],
+    };
+    let list = match expected.len() {
+        0 => "valid input".to_string(),
+        1 => expected[0].to_string(),
+        n => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
+    };
+    let mut d = Diagnostic::error(Code::Syntax, span, format!("syntax error: expected {list}, found {found}"))
+        .with_label(format!("expected {list}"));
+    d.help = Some(
+        if found == "`=`" && src[..pos].trim_end().ends_with('=') {
+            "write `=` once; conditions read `lhs = rhs`".to_string()
+        } else if found.starts_with("`'") {
+            "primes (x-derivatives) go on v, w or phi: w', w'', phi'".to_string()
+        } else {
+            "statements are `param NAME = VALUE`, `at x = STATION:`, `LHS = RHS`, `spring K on Q`, `damper C on Q`, `mass M on Q` or `load on Q = EXPR`".to_string()
+        },
+    );
+    d
+}
+
+fn ident(p: Pair<Rule>) -> Ident {
+    Ident {
+        name: p.as_str().to_string(),
+        span: p.as_span().into(),
+    }
+}
+
+fn primes_of(p: Option<Pair<Rule>>) -> u32 {
+    p.map(|q| q.as_str().len() as u32).unwrap_or(0)
+}
+
+fn param_decl(p: Pair<Rule>) -> Result<ParamDecl, Diagnostic> {
+    let span = p.as_span().into();
+    let mut name = None;
+    let mut default = None;
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::ident => name = Some(ident(q)),
+            Rule::expr => default = Some(expr(q)?.0),
+            _ => {}
+        }
+    }
+    Ok(ParamDecl {
+        name: name.expect("param has a name"),
+        default,
+        span,
+    })
+}
+
+fn target(p: Pair<Rule>) -> Target {
+    let span = p.as_span().into();
+    let mut it = p.into_inner();
+    let name = ident(it.next().expect("target has a name"));
+    Target {
+        name,
+        primes: primes_of(it.next()),
+        span,
+    }
+}
+
+/// The statement's span without trailing blanks and comment.
+fn trimmed_span(p: &Pair<Rule>) -> Span {
+    let s = p.as_span();
+    let text = s.as_str();
+    let code = text.split('#').next().unwrap_or(text).trim_end();
+    Span::new(s.start(), s.start() + code.len())
+}
+
+fn statement(p: Pair<Rule>) -> Result<Statement, Diagnostic> {
+    let span = trimmed_span(&p);
+    let rule = p.as_rule();
+    let mut exprs = Vec::new();
+    let mut tgt = None;
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::expr => exprs.push(expr(q)?.0),
+            Rule::target => tgt = Some(target(q)),
+            _ => {}
+        }
+    }
+    let mut exprs = exprs.into_iter();
+    let mut next = || exprs.next().expect("grammar guarantees the expressions");
+    let kind = match rule {
+        Rule::constraint => StatementKind::Constraint { lhs: next(), rhs: next() },
+        Rule::spring => StatementKind::Spring { rate: next(), target: tgt.expect("target") },
+        Rule::damper => StatementKind::Damper { rate: next(), target: tgt.expect("target") },
+        Rule::mass => StatementKind::Mass { rate: next(), target: tgt.expect("target") },
+        Rule::load => StatementKind::Load { target: tgt.expect("target"), value: next() },
+        r => unreachable!("not a statement rule: {r:?}"),
+    };
+    Ok(Statement { kind, span })
+}
+
+type Built = Result<(Expr, usize), Diagnostic>;
+
+fn node(kind: ExprKind, span: Span, depth: usize) -> Built {
+    if depth > MAX_DEPTH {
+        return Err(nesting_error(span));
+    }
+    Ok((Expr { kind, span }, depth))
+}
+
+fn expr(p: Pair<Rule>) -> Built {
+    pratt()
+        .map_primary(primary)
+        .map_prefix(|op, rhs| {
+            let (rhs, d) = rhs?;
+            let span = Span::from(op.as_span()).join(rhs.span);
+            match op.as_rule() {
+                Rule::pos => Ok((rhs, d)),
+                _ => node(ExprKind::Neg(Box::new(rhs)), span, d + 1),
+            }
+        })
+        .map_infix(|lhs, op, rhs| {
+            let (lhs, dl) = lhs?;
+            let (rhs, dr) = rhs?;
+            let op = match op.as_rule() {
+                Rule::add => BinOp::Add,
+                Rule::sub => BinOp::Sub,
+                Rule::mul => BinOp::Mul,
+                Rule::div => BinOp::Div,
+                _ => BinOp::Pow,
+            };
+            let span = lhs.span.join(rhs.span);
+            node(ExprKind::Binary { op, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span, dl.max(dr) + 1)
+        })
+        .parse(p.into_inner())
+}
+
+fn primary(p: Pair<Rule>) -> Built {
+    let span: Span = p.as_span().into();
+    match p.as_rule() {
+        Rule::quantity_num => {
+            let mut it = p.into_inner();
+            let num = it.next().expect("number");
+            let text = num.as_str();
+            let value: f64 = text.parse().map_err(|_| {
+                Diagnostic::error(Code::Syntax, span, format!("`{text}` is not a number")).with_label("not a number")
+            })?;
+            let unit = it.next().map(|u| if u.as_str() == "deg" { Unit::Deg } else { Unit::Rad });
+            let value = if unit == Some(Unit::Deg) { value.to_radians() } else { value };
+            if !value.is_finite() {
+                return Err(Diagnostic::error(Code::NonFinite, span, format!("`{text}` overflows a 64-bit float"))
+                    .with_label("too large"));
+            }
+            node(ExprKind::Number { value, unit }, span, 1)
+        }
+        Rule::name => {
+            let mut it = p.into_inner();
+            let id = ident(it.next().expect("name"));
+            node(ExprKind::Name { ident: id, primes: primes_of(it.next()) }, span, 1)
+        }
+        Rule::paren => {
+            let inner = p.into_inner().find(|q| q.as_rule() == Rule::expr).expect("paren has expr");
+            let (e, d) = expr(inner)?;
+            node(ExprKind::Paren(Box::new(e)), span, d + 1)
+        }
+        Rule::call => {
+            let mut func = None;
+            let mut args = Vec::new();
+            let mut depth = 0;
+            for q in p.into_inner() {
+                match q.as_rule() {
+                    Rule::ident => func = Some(ident(q)),
+                    Rule::expr => {
+                        let (e, d) = expr(q)?;
+                        depth = depth.max(d);
+                        args.push(e)
+                    }
+                    _ => {}
+                }
+            }
+            node(ExprKind::Call { func: func.expect("call has a name"), args }, span, depth + 1)
+        }
+        Rule::expr => expr(p),
+        r => unreachable!("not a primary: {r:?}"),
+    }
+}

@@ -1,0 +1,117 @@
+//! Printing the AST back to source text (`parse → print → parse` is the
+//! identity up to spans), and the normalized form `auxblade check` shows.
+
+use crate::ast::*;
+use crate::ir::{fmt_num, Condition, ConditionKind, Program};
+use std::fmt::{self, Write};
+
+impl fmt::Display for Expr {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.kind {
+            ExprKind::Number { value, unit } => match unit {
+                Some(Unit::Deg) => write!(f, "{} deg", fmt_num(value.to_degrees())),
+                Some(Unit::Rad) => write!(f, "{} rad", fmt_num(*value)),
+                None => f.write_str(&fmt_num(*value)),
+            },
+            ExprKind::Name { ident, primes } => write!(f, "{}{}", ident.name, "'".repeat(*primes as usize)),
+            ExprKind::Neg(a) => write!(f, "-{a}"),
+            ExprKind::Binary { op, lhs, rhs } => write!(f, "{lhs} {} {rhs}", op.symbol()),
+            ExprKind::Call { func, args } => {
+                write!(f, "{}(", func.name)?;
+                for (i, a) in args.iter().enumerate() {
+                    if i > 0 {
+                        f.write_str(", ")?;
+                    }
+                    write!(f, "{a}")?;
+                }
+                f.write_str(")")
+            }
+            ExprKind::Paren(a) => write!(f, "({a})"),
+        }
+    }
+}
+
+impl fmt::Display for Target {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}{}", self.name.name, "'".repeat(self.primes as usize))
+    }
+}
+
+impl fmt::Display for Statement {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.kind {
+            StatementKind::Constraint { lhs, rhs } => write!(f, "{lhs} = {rhs}"),
+            StatementKind::Spring { rate, target } => write!(f, "spring {rate} on {target}"),
+            StatementKind::Damper { rate, target } => write!(f, "damper {rate} on {target}"),
+            StatementKind::Mass { rate, target } => write!(f, "mass {rate} on {target}"),
+            StatementKind::Load { target, value } => write!(f, "load on {target} = {value}"),
+        }
+    }
+}
+
+impl fmt::Display for File {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        for item in &self.items {
+            match item {
+                Item::Param(p) => match &p.default {
+                    Some(d) => writeln!(f, "param {} = {d}", p.name.name)?,
+                    None => writeln!(f, "param {}", p.name.name)?,
+                },
+                Item::At(h) => writeln!(f, "at x = {}:", h.station)?,
+                Item::Statement(s) => writeln!(f, "  {s}")?,
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The normalized form of one lowered condition, with coefficients as
+/// expressions; `values` are the coefficients evaluated at the defaults (one
+/// per term, then the rest), when the caller could evaluate them.
+pub fn normalized(p: &Program, c: &Condition, values: Option<&[f64]>) -> String {
+    let names = p.param_names();
+    let mut s = String::new();
+    let kind = match c.kind {
+        ConditionKind::Constraint => "constraint".to_string(),
+        ConditionKind::Load { target } => format!("load on {target}"),
+    };
+    let _ = writeln!(s, "{}:{}: {kind} at x = {}: {}", c.line, c.col, c.station.display(&names), c.text.trim());
+    for (i, t) in c.terms().iter().enumerate() {
+        let _ = write!(s, "    {:<12} × {}", t.quantity.to_string(), t.coef.display(&names));
+        if let Some(v) = values {
+            let _ = write!(s, "  = {}", fmt_g(v[i]));
+        }
+        s.push('\n');
+    }
+    if !c.rest().is_zero() {
+        let label = match c.kind {
+            ConditionKind::Constraint => "constant",
+            ConditionKind::Load { .. } => "force",
+        };
+        let _ = write!(s, "    {label:<12}   {}", c.rest().display(&names));
+        if let Some(v) = values {
+            let _ = write!(s, "  = {}", fmt_g(v[c.terms().len()]));
+        }
+        s.push('\n');
+    }
+    s
+}
+
+/// A compact, round-trippable-enough number for tables: `6.7787e4`, `0.5236`.
+pub fn fmt_g(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e5).contains(&a) {
+        let s = format!("{v:.6}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        let s = format!("{v:.6e}");
+        match s.split_once('e') {
+            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
+            None => s,
+        }
+    }
+}

@@ -278,7 +278,7 @@ impl Scalar {
 
     // Smart constructors with constant folding, so printed coefficients stay
     // readable (`-1`, not `-(1*1)`).
-    pub fn neg(a: Scalar) -> Scalar {
+    pub fn negate(a: Scalar) -> Scalar {
         match a {
             Scalar::Num(v) => Scalar::Num(-v),
             Scalar::Neg(x) => *x,
@@ -293,11 +293,11 @@ impl Scalar {
             (BinOp::Div, Num(z), _) if *z == 0.0 => Num(0.0),
             (BinOp::Add, Num(z), _) if *z == 0.0 => b,
             (BinOp::Add | BinOp::Sub, _, Num(z)) if *z == 0.0 => a,
-            (BinOp::Sub, Num(z), _) if *z == 0.0 => Scalar::neg(b),
+            (BinOp::Sub, Num(z), _) if *z == 0.0 => Scalar::negate(b),
             (BinOp::Mul, Num(o), _) if *o == 1.0 => b,
             (BinOp::Mul | BinOp::Div, _, Num(o)) if *o == 1.0 => a,
-            (BinOp::Mul, Num(m), _) if *m == -1.0 => Scalar::neg(b),
-            (BinOp::Mul, _, Num(m)) if *m == -1.0 => Scalar::neg(a),
+            (BinOp::Mul, Num(m), _) if *m == -1.0 => Scalar::negate(b),
+            (BinOp::Mul, _, Num(m)) if *m == -1.0 => Scalar::negate(a),
             _ => Scalar::Bin(op, Box::new(a), Box::new(b)),
         }
     }

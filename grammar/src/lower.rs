@@ -104,7 +104,7 @@ impl Lin {
     }
     fn add(mut self, other: Lin, sign: f64) -> Lin {
         for t in other.terms {
-            let coef = if sign < 0.0 { Scalar::neg(t.coef) } else { t.coef };
+            let coef = if sign < 0.0 { Scalar::negate(t.coef) } else { t.coef };
             match self.terms.iter_mut().find(|s| s.quantity == t.quantity) {
                 Some(s) => s.coef = Scalar::bin(BinOp::Add, std::mem::replace(&mut s.coef, Scalar::zero()), coef),
                 None => self.terms.push(Term { coef, ..t }),
@@ -284,7 +284,7 @@ impl<'s> Cx<'s> {
                 let lin = Lin {
                     terms: vec![Term {
                         quantity: q.with_t_order(t_order),
-                        coef: Scalar::neg(k.rest),
+                        coef: Scalar::negate(k.rest),
                         span: target.span,
                     }],
                     rest: Scalar::zero(),

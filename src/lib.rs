@@ -12,7 +12,9 @@ extern crate self as auxblade;
 
 pub mod basis;
 pub mod blade;
+pub mod assemble;
 pub mod conditions;
+pub mod eigen;
 pub mod recovery;
 pub mod reference;
 pub mod structural;

@@ -475,7 +475,7 @@ fn describe(sys: &System, blocks: &[std::ops::Range<usize>; 3], s: c64, mut q: V
         frequency_rad_s: freq,
         frequency_hz: freq / (2.0 * std::f64::consts::PI),
         per_rev: if sys.omega > 0.0 { Some(freq / sys.omega) } else { None },
-        damping_ratio: if s.norm() > 0.0 { -s.re / s.norm() } else { 0.0 },
+        damping_ratio: if s.norm() > 0.0 { -s.re / s.norm() + 0.0 } else { 0.0 },
         fractions,
         dominant,
         residual,

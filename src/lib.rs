@@ -12,11 +12,19 @@ extern crate self as auxblade;
 
 pub mod basis;
 pub mod blade;
+#[cfg(feature = "text")]
+pub mod cli;
 pub mod assemble;
 pub mod conditions;
+#[cfg(feature = "text")]
+pub mod diagnostics;
 pub mod eigen;
+#[cfg(feature = "text")]
+pub mod output;
+pub mod plot;
 pub mod recovery;
 pub mod reference;
+pub mod shapes;
 pub mod structural;
 
 pub use auxblade_macros::{constraint, include_constraints};

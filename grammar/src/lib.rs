@@ -15,6 +15,8 @@
 
 #[cfg(feature = "parser")]
 pub mod ast;
+#[cfg(feature = "codegen")]
+pub mod codegen;
 pub mod diag;
 pub mod ir;
 #[cfg(feature = "parser")]

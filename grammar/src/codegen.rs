@@ -1,0 +1,157 @@
+//! Rust code generation from the IR: what `constraint!` emits.
+//!
+//! Every coefficient, station and constant term becomes a plain Rust `fn`
+//! over the parameter values `p` and the blade symbols `b`, so the emitted
+//! code has no parser and no expression interpreter. Kept here, beside the
+//! IR, so that the proc-macro (`auxblade-macros`) and `auxblade codegen`
+//! print the same code, as pest keeps its generator apart from its derive.
+
+use crate::ir::{BinOp, Body, ConditionKind, Field, Func, Program, Quantity, QuantityKind, Scalar};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+pub fn float(v: f64) -> TokenStream {
+    if v.is_nan() {
+        quote!(::core::f64::NAN)
+    } else if v == f64::INFINITY {
+        quote!(::core::f64::INFINITY)
+    } else if v == f64::NEG_INFINITY {
+        quote!(::core::f64::NEG_INFINITY)
+    } else {
+        let l = Literal::f64_suffixed(v);
+        quote!(#l)
+    }
+}
+
+/// A [`Scalar`] as a Rust expression over `p: &[f64]` and `b: &BladeValues`.
+pub fn scalar_tokens(s: &Scalar) -> TokenStream {
+    match s {
+        Scalar::Num(v) => float(*v),
+        Scalar::Param(i) => quote!(p[#i]),
+        Scalar::Blade(bs) => {
+            let i = bs.index();
+            quote!(b[#i])
+        }
+        Scalar::Neg(a) => {
+            let a = scalar_tokens(a);
+            quote!((-(#a)))
+        }
+        Scalar::Bin(op, a, b) => {
+            let (a, b) = (scalar_tokens(a), scalar_tokens(b));
+            match op {
+                BinOp::Add => quote!((#a + #b)),
+                BinOp::Sub => quote!((#a - #b)),
+                BinOp::Mul => quote!((#a * #b)),
+                BinOp::Div => quote!((#a / #b)),
+                BinOp::Pow => quote!(f64::powf(#a, #b)),
+            }
+        }
+        Scalar::Call(f, a) => {
+            let a = scalar_tokens(a);
+            match f {
+                Func::Sin => quote!(f64::sin(#a)),
+                Func::Cos => quote!(f64::cos(#a)),
+                Func::Tan => quote!(::auxblade::conditions::checked_tan(#a)),
+                Func::Sqrt => quote!(f64::sqrt(#a)),
+                Func::Exp => quote!(f64::exp(#a)),
+                Func::Ln => quote!(f64::ln(#a)),
+                Func::Abs => quote!(f64::abs(#a)),
+            }
+        }
+    }
+}
+
+fn quantity_tokens(q: &Quantity) -> TokenStream {
+    let kind = match q.kind {
+        QuantityKind::Field(f) => {
+            let f = match f {
+                Field::V => quote!(V),
+                Field::W => quote!(W),
+                Field::Phi => quote!(Phi),
+            };
+            quote!(::auxblade::conditions::QuantityKind::Field(::auxblade::conditions::Field::#f))
+        }
+        QuantityKind::MEta => quote!(::auxblade::conditions::QuantityKind::MEta),
+        QuantityKind::MZeta => quote!(::auxblade::conditions::QuantityKind::MZeta),
+        QuantityKind::MX => quote!(::auxblade::conditions::QuantityKind::MX),
+    };
+    let (x, t) = (q.x_order, q.t_order);
+    quote!(::auxblade::conditions::Quantity { kind: #kind, x_order: #x, t_order: #t })
+}
+
+/// The Rust code building the `ConstraintSet` for `program`.
+pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
+    let mut fns = Vec::new();
+    let mut n_fn = 0usize;
+    let mut coef = |s: &Scalar, fns: &mut Vec<TokenStream>| -> TokenStream {
+        let id = format_ident!("__aux_coef_{}", n_fn);
+        n_fn += 1;
+        let e = scalar_tokens(s);
+        fns.push(quote! {
+            #[allow(unused_variables, clippy::all)]
+            fn #id(p: &[f64], b: &::auxblade::conditions::BladeValues) -> f64 { #e }
+        });
+        quote!(::auxblade::conditions::Coef::Native(#id))
+    };
+    let index = crate::LineIndex::new(src);
+    let params = program.params.iter().map(|p| {
+        let n = &p.name;
+        let d = match p.default {
+            Some(v) => {
+                let v = float(v);
+                quote!(::core::option::Option::Some(#v))
+            }
+            None => quote!(::core::option::Option::None),
+        };
+        let line = index.line_col(src, p.span.start).0;
+        quote!(::auxblade::conditions::ParamSpec { name: ::std::string::String::from(#n), default: #d, line: #line })
+    });
+    let params: Vec<_> = params.collect();
+    let mut conds = Vec::new();
+    for c in &program.conditions {
+        let kind = match c.kind {
+            ConditionKind::Constraint => quote!(::auxblade::conditions::ConditionKind::Constraint),
+            ConditionKind::Load { target } => {
+                let t = quantity_tokens(&target);
+                quote!(::auxblade::conditions::ConditionKind::Load { target: #t })
+            }
+        };
+        let mut used = Vec::new();
+        c.station.params_used(&mut used);
+        let station_uses = !used.is_empty();
+        let station = coef(&c.station, &mut fns);
+        let Body::Linear { terms, rest } = &c.body;
+        let terms: Vec<_> = terms
+            .iter()
+            .map(|t| {
+                let q = quantity_tokens(&t.quantity);
+                let f = coef(&t.coef, &mut fns);
+                quote!((#q, #f))
+            })
+            .collect();
+        let rest = coef(rest, &mut fns);
+        let (line, col, s0, s1, text) = (c.line, c.col, c.span.start, c.span.end, &c.text);
+        conds.push(quote! {
+            ::auxblade::conditions::CompiledCondition {
+                kind: #kind,
+                station: #station,
+                station_uses_params: #station_uses,
+                terms: ::std::vec![#(#terms),*],
+                rest: #rest,
+                origin: ::auxblade::conditions::Origin {
+                    line: #line, col: #col, span: (#s0, #s1), text: ::std::string::String::from(#text),
+                },
+            }
+        });
+    }
+    quote! {
+        #(#fns)*
+        ::auxblade::conditions::ConstraintSet {
+            name: ::std::string::String::from(#name),
+            source: ::std::sync::Arc::from(#src),
+            params: ::std::vec![#(#params),*],
+            conditions: ::std::vec![#(#conds),*],
+        }
+    }
+}
+

@@ -1,0 +1,370 @@
+//! The `auxblade` command line: argument definitions and the commands, each
+//! a thin layer over the library. `main` only maps [`CliError`] to exit
+//! codes: 0 success, 1 user-input error, 2 internal error.
+
+use crate::assemble::{assemble, AssembleError, System};
+use crate::blade::Blade;
+use crate::conditions::{blade_values, ConditionKind, ConstraintSet};
+use crate::diagnostics;
+use crate::eigen::{self, Method, Options, Solution};
+use crate::structural::StructuralModel;
+use auxblade_grammar::Code;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Parser)]
+#[command(name = "auxblade", version, about = "Rotor-blade dynamics with auxiliary conditions imposed by Lagrange multipliers")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check `.aux` files and print each lowered condition and load.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Blade for evaluating blade symbols (default: the paper's blade).
+        #[arg(long)]
+        blade: Option<PathBuf>,
+    },
+    /// Print the Rust code `constraint!` would emit for a file.
+    Codegen { file: PathBuf },
+    /// Complex eigenvalues of the constrained blade.
+    Modes {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// How many modes to print (default: all).
+        #[arg(long)]
+        count: Option<usize>,
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+    },
+    /// Mode shape and moment distributions of one mode along the span.
+    Shapes {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// Mode index as printed by `modes` (1-based).
+        #[arg(long)]
+        mode: usize,
+        #[arg(long, default_value_t = 51)]
+        points: usize,
+        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
+        format: ShapeFormat,
+        /// Also draw the shapes to this SVG (or PNG) file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ProblemArgs {
+    /// Blade TOML file (default: the paper's sample blade).
+    #[arg(long)]
+    pub blade: Option<PathBuf>,
+    /// Auxiliary conditions (`.aux`).
+    #[arg(long)]
+    pub aux: PathBuf,
+    /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Eigen method.
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    pub method: MethodArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+    Csv,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ShapeFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum MethodArg {
+    Auto,
+    Pencil,
+    NullSpace,
+}
+
+/// A failed command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad input: exit code 1. The message is already rendered.
+    #[error("{0}")]
+    User(String),
+    /// A bug or an environment failure: exit code 2.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::User(_) => 1,
+            CliError::Internal(_) => 2,
+        }
+    }
+}
+
+fn user(s: impl Into<String>) -> CliError {
+    CliError::User(s.into())
+}
+
+fn read(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| user(format!("error: cannot read `{}`: {e}", path.display())))
+}
+
+/// Load a blade file, or the built-in paper blade.
+pub fn load_blade(path: Option<&Path>) -> Result<Blade, CliError> {
+    match path {
+        None => Ok(Blade::paper_sample()),
+        Some(p) => {
+            let src = read(p)?;
+            Blade::from_toml_str(&src).map_err(|e| {
+                let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
+                user(diagnostics::render_at(
+                    &p.display().to_string(),
+                    &src,
+                    Code::Syntax,
+                    span,
+                    &e.to_string(),
+                    "here",
+                    e.hint.as_deref(),
+                ))
+            })
+        }
+    }
+}
+
+/// Compile an `.aux` file, rendering all diagnostics on failure.
+pub fn load_set(path: &Path) -> Result<ConstraintSet, CliError> {
+    let src = read(path)?;
+    let name = path.display().to_string();
+    ConstraintSet::from_text(&name, &src).map_err(|ds| user(ds.0.iter().map(|d| diagnostics::render(&name, &src, d)).collect::<String>()))
+}
+
+/// Parse `NAME=VALUE[unit]` (the value may be any constant expression of the
+/// language, such as `45deg` or `2*pi`).
+pub fn parse_set(s: &str) -> Result<(String, f64), CliError> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| user(format!("error: `--set {s}`: expected NAME=VALUE, e.g. `--set d3=45deg`")))?;
+    let name = name.trim();
+    let e = auxblade_grammar::parse_expr(value.trim()).map_err(|ds| {
+        user(format!(
+            "error: `--set {s}`: `{}` is not a value: {} (units: deg, rad)",
+            value.trim(),
+            ds.0.first().map(|d| d.message.clone()).unwrap_or_default()
+        ))
+    })?;
+    let prog = auxblade_grammar::compile(&format!("param __v = {e}")).map_err(|ds| {
+        user(format!(
+            "error: `--set {s}`: {}",
+            ds.0.first().map(|d| d.message.clone()).unwrap_or_default()
+        ))
+    })?;
+    match prog.params.first().and_then(|p| p.default) {
+        Some(v) => Ok((name.to_string(), v)),
+        None => Err(user(format!("error: `--set {s}`: not a constant value"))),
+    }
+}
+
+fn assemble_error(set: &ConstraintSet, e: AssembleError) -> CliError {
+    let origin = match &e {
+        AssembleError::StationOutside { origin, .. } | AssembleError::NonFinite { origin, .. } | AssembleError::Basis { origin, .. } => {
+            Some(origin.clone())
+        }
+        AssembleError::TooManyConstraints { .. } => None,
+    };
+    match origin {
+        Some(o) => {
+            let msg = e.to_string();
+            let msg = msg.split_once(": ").map(|(_, m)| m.to_string()).unwrap_or(msg);
+            let (msg, help) = match msg.split_once(" — ") {
+                Some((m, h)) => (m.to_string(), Some(h.to_string())),
+                None => (msg, None),
+            };
+            user(diagnostics::render_at(&set.name, &set.source, Code::NonFinite, o.span, &msg, "this condition", help.as_deref()))
+        }
+        None => user(format!("error: {}: {e}", set.name)),
+    }
+}
+
+/// Everything a solve needs, built once.
+pub struct Problem {
+    pub blade: Blade,
+    pub model: StructuralModel,
+    pub set: ConstraintSet,
+    pub params: Vec<f64>,
+    pub system: System,
+    pub options: Options,
+}
+
+impl Problem {
+    pub fn load(a: &ProblemArgs) -> Result<Problem, CliError> {
+        let blade = load_blade(a.blade.as_deref())?;
+        let set = load_set(&a.aux)?;
+        let sets = a.set.iter().map(|s| parse_set(s)).collect::<Result<Vec<_>, _>>()?;
+        let params = set.bind(&sets).map_err(|e| user(format!("error: {}: {e}", set.name)))?;
+        let model = StructuralModel::new(&blade);
+        let system = assemble(&model, model.omega(), &set, &params).map_err(|e| assemble_error(&set, e))?;
+        let method = match a.method {
+            MethodArg::Auto => Method::Auto,
+            MethodArg::Pencil => Method::Pencil,
+            MethodArg::NullSpace => Method::NullSpace,
+        };
+        Ok(Problem {
+            blade,
+            model,
+            set,
+            params,
+            system,
+            options: Options { method, ..Options::default() },
+        })
+    }
+
+    pub fn blocks(&self) -> [std::ops::Range<usize>; 3] {
+        use crate::basis::Field;
+        let b = &self.model.basis;
+        [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)]
+    }
+
+    pub fn solve(&self) -> Result<Solution, CliError> {
+        eigen::solve(&self.system, self.blocks(), &self.options).map_err(|e| match e {
+            eigen::EigenError::DependentRows { rank, rows, ref dependent } => {
+                let conds: Vec<String> = dependent
+                    .iter()
+                    .map(|&r| {
+                        let o = &self.set.conditions[self.system.row_condition[r]].origin;
+                        format!("  {}:{}:{}: {}", self.set.name, o.line, o.col, o.text)
+                    })
+                    .collect();
+                user(format!(
+                    "error: the conditions are linearly dependent (rank {rank} of {rows} rows, tolerance 1e-10 relative):\n{}\nhelp: remove or change one of them",
+                    conds.join("\n")
+                ))
+            }
+            eigen::EigenError::NeedsR2Zero | eigen::EigenError::MassNotDefinite | eigen::EigenError::NonFinite => user(format!("error: {e}")),
+            eigen::EigenError::NoConvergence => CliError::Internal(e.to_string()),
+        })
+    }
+}
+
+/// Run a parsed command line, returning what goes to stdout.
+pub fn run(cli: Cli) -> Result<String, CliError> {
+    match cli.command {
+        Command::Check { files, blade } => check(&files, blade.as_deref()),
+        Command::Codegen { file } => codegen(&file),
+        Command::Modes { problem, count, format } => modes(&problem, count, format),
+        Command::Shapes {
+            problem,
+            mode,
+            points,
+            format,
+            plot,
+        } => shapes(&problem, mode, points, format, plot.as_deref()),
+    }
+}
+
+fn check(files: &[PathBuf], blade: Option<&Path>) -> Result<String, CliError> {
+    let blade = load_blade(blade)?;
+    let mut out = String::new();
+    let mut errors = String::new();
+    for f in files {
+        let src = read(f)?;
+        let name = f.display().to_string();
+        let prog = match auxblade_grammar::compile(&src) {
+            Ok(p) => p,
+            Err(ds) => {
+                for d in &ds.0 {
+                    errors.push_str(&diagnostics::render(&name, &src, d));
+                }
+                continue;
+            }
+        };
+        let set = ConstraintSet::from_program(&name, &src, &prog);
+        let n_c = set.n_constraints();
+        let _ = writeln!(
+            out,
+            "{name}: {} parameter(s), {n_c} constraint(s), {} load(s)",
+            prog.params.len(),
+            set.conditions.len() - n_c
+        );
+        for p in &prog.params {
+            match p.default {
+                Some(v) => {
+                    let _ = writeln!(out, "  param {} = {}", p.name, auxblade_grammar::print::fmt_g(v));
+                }
+                None => {
+                    let _ = writeln!(out, "  param {} (no default: bind with --set)", p.name);
+                }
+            }
+        }
+        let vals: Vec<f64> = prog.params.iter().map(|p| p.default.unwrap_or(f64::NAN)).collect();
+        for (c, cc) in prog.conditions.iter().zip(&set.conditions) {
+            let x = cc.station.eval(&vals, &[f64::NAN; 8]);
+            let bv = blade_values(&blade, blade.omega(), if x.is_finite() { x.clamp(0.0, blade.length) } else { 0.0 });
+            let mut v: Vec<f64> = cc.terms.iter().map(|(_, k)| k.eval(&vals, &bv)).collect();
+            v.push(cc.rest.eval(&vals, &bv));
+            let text = auxblade_grammar::print::normalized(&prog, c, Some(&v));
+            for line in text.lines() {
+                let _ = writeln!(out, "  {line}");
+            }
+            if let ConditionKind::Constraint = c.kind {
+                if v.iter().any(|x| x.is_infinite()) {
+                    let _ = writeln!(out, "    warning: a coefficient is infinite at the defaults; write the condition multiplied through (e.g. `w'*sin(d3) - phi*cos(d3) = 0`)");
+                }
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(user(errors))
+    }
+}
+
+fn codegen(file: &Path) -> Result<String, CliError> {
+    let src = read(file)?;
+    let name = file.display().to_string();
+    let prog = auxblade_grammar::compile(&src).map_err(|ds| user(ds.0.iter().map(|d| diagnostics::render(&name, &src, d)).collect::<String>()))?;
+    let body = auxblade_grammar::codegen::emit(&prog, &src, &name);
+    let item = quote::quote! {
+        /// Generated by `auxblade codegen`: what `constraint!` emits for this file.
+        pub fn constraints() -> ::auxblade::conditions::ConstraintSet { #body }
+    };
+    let file: syn::File = syn::parse2(item).map_err(|e| CliError::Internal(format!("generated code does not parse: {e}")))?;
+    Ok(prettyplease::unparse(&file))
+}
+
+fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String, CliError> {
+    let p = Problem::load(a)?;
+    let sol = p.solve()?;
+    for w in &sol.warnings {
+        eprintln!("warning: {w}");
+    }
+    let modes = &sol.modes[..count.unwrap_or(sol.modes.len()).min(sol.modes.len())];
+    crate::output::modes(&p, modes, format)
+}
+
+fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: Option<&Path>) -> Result<String, CliError> {
+    let p = Problem::load(a)?;
+    let sol = p.solve()?;
+    let Some(mode) = k.checked_sub(1).and_then(|i| sol.modes.get(i)) else {
+        return Err(user(format!("error: --mode {k}: there are {} modes (1..={})", sol.modes.len(), sol.modes.len())));
+    };
+    let shape = crate::shapes::shape(&p.model, mode, points);
+    if let Some(path) = plot {
+        crate::plot::shape_plot(path, &shape, k, mode).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
+    }
+    crate::output::shape(&shape, format)
+}

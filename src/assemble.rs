@@ -192,8 +192,8 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                         }
                     }
                 }
-                for i in 0..n {
-                    sys.f[i] += rest * s[i];
+                for (fi, si) in sys.f.iter_mut().zip(&s) {
+                    *fi += rest * si;
                 }
             }
         }

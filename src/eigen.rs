@@ -429,8 +429,8 @@ fn multipliers(sys: &System, s: c64, q: &[c64]) -> Vec<c64> {
     let mut rhs_re = Mat::<f64>::zeros(n, 2);
     for i in 0..n {
         let mut acc = c64::new(0.0, 0.0);
-        for j in 0..n {
-            acc += (s * s * sys.a[(i, j)] + s * sys.b[(i, j)] + c64::new(sys.c[(i, j)], 0.0)) * q[j];
+        for (j, qj) in q.iter().enumerate() {
+            acc += (s * s * sys.a[(i, j)] + s * sys.b[(i, j)] + c64::new(sys.c[(i, j)], 0.0)) * qj;
         }
         rhs_re[(i, 0)] = -acc.re;
         rhs_re[(i, 1)] = -acc.im;
@@ -445,7 +445,6 @@ use faer::linalg::solvers::{Solve, SolveLstsq};
 
 /// Residual, fractions and labels of one eigenpair.
 fn describe(sys: &System, blocks: &[std::ops::Range<usize>; 3], s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
-    let n = sys.n();
     // Normalise: largest |q_i| = 1, real there.
     let (imax, qmax) = q.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.norm() > acc.1 { (i, v.norm()) } else { acc });
     if qmax > 0.0 {
@@ -469,7 +468,6 @@ fn describe(sys: &System, blocks: &[std::ops::Range<usize>; 3], s: c64, mut q: V
     let fractions = if tot > 0.0 { e.map(|v| v / tot) } else { [0.0; 3] };
     let dominant = [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| fractions[a].total_cmp(&fractions[b])).unwrap_or(0)];
     let freq = s.im.abs();
-    let _ = n;
     Mode {
         eigenvalue: [s.re, s.im],
         frequency_rad_s: freq,
@@ -496,8 +494,8 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
         for j in 0..n {
             acc += s * sys.a[(i, j)] * qd[j] + sys.b[(i, j)] * qd[j] + sys.c[(i, j)] * q[j];
         }
-        for k in 0..nl {
-            acc += s * sys.r2[(k, i)] * l[k] + sys.r1[(k, i)] * l[k];
+        for (k, lk) in l.iter().enumerate() {
+            acc += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
         }
         r2sum += acc.norm_sqr();
     }

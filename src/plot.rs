@@ -7,6 +7,16 @@ use std::path::Path;
 
 type DynErr = Box<dyn std::error::Error>;
 
+/// Plots use an embedded font (DejaVu Sans, from the `dejavu` crate), so they
+/// render the same on machines without system fonts.
+fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
 fn range(vals: &[&[f64]]) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for v in vals.iter().flat_map(|s| s.iter()) {
@@ -61,16 +71,16 @@ where
 
 /// Draw shape and moments of mode `k` to `path` (SVG, or PNG by extension).
 pub fn shape_plot(path: &Path, s: &Shape, k: usize, m: &Mode) -> Result<(), DynErr> {
+    register_fonts();
     let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if png {
-        let (w, h) = (900u32, 800u32);
-        let mut buf = vec![0u8; (w * h * 3) as usize];
+        // plotters' bitmap encoder writes the PNG; write beside and rename.
+        let tmp = path.with_extension(format!("tmp{}.png", std::process::id()));
         {
-            let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
+            let root = BitMapBackend::new(&tmp, (900, 800)).into_drawing_area();
             draw(root, s, k, m)?;
         }
-        let img = image_png(&buf, w, h)?;
-        crate::output::write_atomic(path, &img)?;
+        std::fs::rename(&tmp, path)?;
     } else {
         let mut svg = String::new();
         {
@@ -80,9 +90,4 @@ pub fn shape_plot(path: &Path, s: &Shape, k: usize, m: &Mode) -> Result<(), DynE
         crate::output::write_atomic(path, svg.as_bytes())?;
     }
     Ok(())
-}
-
-fn image_png(rgb: &[u8], w: u32, h: u32) -> Result<Vec<u8>, DynErr> {
-    let _ = (rgb, w, h);
-    Err("PNG output is not available yet; use an .svg file".into())
 }

@@ -1,0 +1,157 @@
+//! End-to-end tests of the `auxblade` binary: exit codes, golden stderr,
+//! output formats. Golden files are rewritten with `BLESS=1`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_auxblade")).args(args).output().expect("run auxblade");
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+fn golden(name: &str, actual: &str) {
+    let path = format!("tests/golden/{name}");
+    if std::env::var_os("BLESS").is_some() {
+        std::fs::write(&path, actual).unwrap();
+    }
+    let want = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("missing {path}; run with BLESS=1"));
+    assert_eq!(actual, want, "golden {path} differs");
+}
+
+#[test]
+fn check_passes_on_the_paper_cases() {
+    let (code, out, err) = run(&[
+        "check",
+        "examples/constraints/delta3_hinge.aux",
+        "examples/constraints/delta3_sincos.aux",
+        "examples/constraints/articulated.aux",
+        "examples/constraints/table1.aux",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // Eq. (21b): w'·tan(d3) − phi with d3 = 30°.
+    assert!(out.contains("w'           × tan(d3)  = 0.57735"), "{out}");
+    // Eq. (29d) and its root load.
+    assert!(out.contains("load on phi at x = 0: spring k_theta on phi"), "{out}");
+    assert!(out.contains("dot(phi)     × -c_theta"), "{out}");
+    assert!(out.contains("examples/constraints/articulated.aux: 6 parameter(s), 3 constraint(s), 6 load(s)"), "{out}");
+}
+
+#[test]
+fn check_reports_all_errors_with_positions_and_exit_1() {
+    let (code, out, err) = run(&["check", "tests/golden/bad.aux"]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert!(err.contains("tests/golden/bad.aux:4:3: non-linear use of a field quantity"), "{err}");
+    golden("check_bad.stderr", &err);
+}
+
+#[test]
+fn modes_json_has_the_documented_shape_and_physics() {
+    let (code, out, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["coordinates"]["total"], 15);
+    assert_eq!(v["constraints"], 3);
+    assert!((v["parameters"]["d3"].as_f64().unwrap() - 30f64.to_radians()).abs() < 1e-15);
+    let modes = v["modes"].as_array().unwrap();
+    let flap: Vec<&serde_json::Value> = modes.iter().filter(|m| m["dominant"] == "flap").collect();
+    // First flap mode of the δ3 = 30° hinge: essentially rigid flapping at 1/rev.
+    let f = flap[0]["frequency_rad_s"].as_f64().unwrap();
+    assert!((f - 29.9498).abs() < 0.01, "{f}");
+    assert!((flap[0]["per_rev"].as_f64().unwrap() - 1.0).abs() < 1e-3);
+    for m in modes {
+        assert!(m["residual"].as_f64().unwrap() <= 1e-10);
+        let fr = &m["fractions"];
+        let sum = fr["lag"].as_f64().unwrap() + fr["flap"].as_f64().unwrap() + fr["torsion"].as_f64().unwrap();
+        assert!((sum - 1.0).abs() < 1e-12);
+        assert!(m["frequency_hz"].as_f64().unwrap() * 2.0 * std::f64::consts::PI - m["frequency_rad_s"].as_f64().unwrap() < 1e-9);
+    }
+    // Sorted by frequency.
+    let fs: Vec<f64> = modes.iter().map(|m| m["frequency_rad_s"].as_f64().unwrap()).collect();
+    assert!(fs.windows(2).all(|w| w[0] <= w[1]));
+}
+
+#[test]
+fn modes_table_prints_the_delta3_30_modes() {
+    let (code, out, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--count", "4"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("freq (rad/s)") && out.contains("torsion"), "{out}");
+    assert_eq!(out.lines().count(), 2 + 4);
+}
+
+#[test]
+fn set_binds_parameters_with_units() {
+    let (_, a, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "csv", "--set", "d3=45deg"]);
+    let (_, b, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "csv", "--set", &format!("d3={}", 45f64.to_radians())]);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn set_of_an_undeclared_name_is_an_error() {
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--set", "d4=1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no parameter `d4` is declared (did you mean `d3`?)"), "{err}");
+}
+
+#[test]
+fn tan_of_90_degrees_is_reported_with_the_multiplied_through_form() {
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--set", "d3=90deg"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("delta3_hinge.aux:8:3"), "{err}");
+    assert!(err.contains("w'*sin(d3) - phi*cos(d3) = 0"), "{err}");
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_sincos.aux", "--set", "d3=90deg"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn missing_param_value_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("auxblade-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("nodefault.aux");
+    std::fs::write(&f, "param c_beta\nat x = 0:\n  damper c_beta on w'\n  v' = 0\n").unwrap();
+    let (code, _, err) = run(&["modes", "--aux", f.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("parameter `c_beta` (line 1) has no value"), "{err}");
+}
+
+#[test]
+fn shapes_csv_and_plot() {
+    let dir = std::env::temp_dir().join(format!("auxblade-shapes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("m2.svg");
+    let (code, out, err) = run(&[
+        "shapes", "--aux", "examples/constraints/articulated.aux", "--set", "k_beta=0", "--mode", "2", "--points", "11", "--plot", svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "x,v,w,phi,M_eta,M_zeta,M_x");
+    assert_eq!(lines.len(), 12);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("x (m)") && text.contains("moment (N m)"));
+    let png = dir.join("m2.png");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "2", "--plot", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "999"]);
+    assert_eq!(code, 1, "{err}");
+}
+
+#[test]
+fn codegen_prints_rust_functions() {
+    let (code, out, _) = run(&["codegen", "examples/constraints/delta3_hinge.aux"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("pub fn constraints() -> ::auxblade::conditions::ConstraintSet"), "{out}");
+    assert!(out.contains("fn __aux_coef_"));
+    assert!(out.contains("checked_tan(p[0usize])"), "{out}");
+}
+
+#[test]
+fn unreadable_file_is_a_user_error() {
+    let (code, _, err) = run(&["check", "no/such/file.aux"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read `no/such/file.aux`"));
+}

@@ -154,7 +154,9 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
         m => m,
     };
     check_rank(sys, opts)?;
+    let undamped = r2_zero && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c);
     let raw = match method {
+        Method::NullSpace if opts.method == Method::Auto && undamped => fast_undamped(sys)?,
         Method::NullSpace => null_space(sys, opts)?,
         _ => pencil(sys)?,
     };
@@ -194,6 +196,53 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
         method,
         warnings,
     })
+}
+
+fn is_symmetric(m: &Mat<f64>) -> bool {
+    let s = fro(m).max(1e-300);
+    (0..m.nrows()).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= 1e-13 * s))
+}
+
+/// Map one reduced eigenvalue μ = ω² to its eigenvalues s (s² = −μ).
+fn roots_of(mu: f64, mu_max: f64) -> Vec<c64> {
+    if mu.abs() <= 1e-12 * mu_max {
+        vec![c64::new(0.0, 0.0)]
+    } else if mu > 0.0 {
+        vec![c64::new(0.0, mu.sqrt())]
+    } else {
+        vec![c64::new(-(-mu).sqrt(), 0.0), c64::new((-mu).sqrt(), 0.0)]
+    }
+}
+
+/// The undamped case through the allocation-free kernel of [`crate::fast`].
+fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
+    let (n, nl) = (sys.n(), sys.n_lambda());
+    let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
+    let mut ws = crate::fast::Workspace::new(n);
+    let mu = ws
+        .solve(n, &flat(&sys.a), &flat(&sys.c), nl, &flat(&sys.r1), true)
+        .map_err(|e| match e {
+            crate::fast::FastError::MassNotDefinite => EigenError::MassNotDefinite,
+            crate::fast::FastError::Dependent => EigenError::DependentRows {
+                rank: nl.saturating_sub(1),
+                rows: nl,
+                dependent: (0..nl).collect(),
+            },
+            crate::fast::FastError::NoConvergence => EigenError::NoConvergence,
+        })?
+        .to_vec();
+    let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+    let mut out = Vec::new();
+    let mut q = vec![0.0; n];
+    for (j, &m) in mu.iter().enumerate() {
+        ws.vector(n, nl, j, &mut q);
+        for s in roots_of(m, mu_max) {
+            let qc: Vec<c64> = q.iter().map(|&v| c64::new(v, 0.0)).collect();
+            let l = multipliers(sys, s, &qc);
+            out.push((s, qc, l));
+        }
+    }
+    Ok(out)
 }
 
 /// Row-normalised [R1 | ω_ref R2]; ω_ref = sqrt(‖C̃‖/‖Ã‖).
@@ -377,15 +426,7 @@ fn null_space(sys: &System, _opts: &Options) -> Result<Raw, EigenError> {
             faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), yk.as_mut(), faer::Par::Seq);
             let q = &z * &yk;
             let qv: Vec<f64> = (0..n).map(|i| q[(i, 0)]).collect();
-            let m = mu[k];
-            let roots: Vec<c64> = if m.abs() <= 1e-12 * mu_max {
-                vec![c64::new(0.0, 0.0)]
-            } else if m > 0.0 {
-                vec![c64::new(0.0, m.sqrt())]
-            } else {
-                vec![c64::new(-(-m).sqrt(), 0.0), c64::new((-m).sqrt(), 0.0)]
-            };
-            for s in roots {
+            for s in roots_of(mu[k], mu_max) {
                 let qc: Vec<c64> = qv.iter().map(|&v| c64::new(v, 0.0)).collect();
                 let l = multipliers(sys, s, &qc);
                 out.push((s, qc, l));

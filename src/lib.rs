@@ -19,6 +19,7 @@ pub mod conditions;
 #[cfg(feature = "text")]
 pub mod diagnostics;
 pub mod eigen;
+pub mod fast;
 #[cfg(feature = "text")]
 pub mod output;
 pub mod plot;

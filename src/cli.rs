@@ -42,6 +42,40 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
     },
+    /// Solve over a grid of up to three varied parameters or the rotor
+    /// speed (a Campbell diagram), with mode tracking.
+    Sweep {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// NAME=SPEC, SPEC = lin:A:B:N, log:A:B:N or list:a,b,c (units deg,
+        /// rad, rpm); NAME a declared parameter or `rotor_speed_rpm`.
+        #[arg(long, value_name = "NAME=SPEC", required = true)]
+        vary: Vec<String>,
+        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
+        format: ShapeFormat,
+        /// Write to this file instead of stdout (CSV is streamed as points
+        /// are solved; JSON is written atomically at the end).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also draw frequency (and damping) against the first varied name.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Skip mode tracking (eigenvalues only; the track column stays empty).
+        #[arg(long)]
+        no_track: bool,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Keep the lowest N modes per point.
+        #[arg(long)]
+        count: Option<usize>,
+    },
+    /// Reproduce the paper's Sec. IV (Table 1, Figs. 2-4, a Campbell diagram)
+    /// into a directory: Markdown, CSV, SVG and PNG, and a report of the errors.
+    Paper {
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Mode shape and moment distributions of one mode along the span.
     Shapes {
         #[command(flatten)]
@@ -199,6 +233,34 @@ fn assemble_error(set: &ConstraintSet, e: AssembleError) -> CliError {
     }
 }
 
+/// The warnings of an assembly, one line each: conditions dropped because
+/// their row vanished, and negative spring, damper or mass rates.
+pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
+    let mut out = Vec::new();
+    for d in &sys.warnings {
+        let o = &d.origin;
+        let why = if d.coefficients_vanish {
+            "has all coefficients zero at these parameter values"
+        } else {
+            "is satisfied by the basis (its row of [R1 R2] is zero)"
+        };
+        out.push(format!("warning: {}:{}:{}: `{}` {why} and was dropped", set.name, o.line, o.col, o.text));
+    }
+    for r in &sys.negative_rates {
+        let o = &r.origin;
+        out.push(format!(
+            "warning: {}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade",
+            set.name,
+            o.line,
+            o.col,
+            o.text,
+            r.what,
+            auxblade_grammar::print::fmt_g(r.rate)
+        ));
+    }
+    out
+}
+
 /// Everything a solve needs, built once.
 pub struct Problem {
     pub blade: Blade,
@@ -217,6 +279,9 @@ impl Problem {
         let params = set.bind(&sets).map_err(|e| user(format!("error: {}: {e}", set.name)))?;
         let model = StructuralModel::new(&blade);
         let system = assemble(&model, model.omega(), &set, &params).map_err(|e| assemble_error(&set, e))?;
+        for w in assembly_warnings(&set, &system) {
+            eprintln!("{w}");
+        }
         let method = match a.method {
             MethodArg::Auto => Method::Auto,
             MethodArg::Pencil => Method::Pencil,
@@ -253,7 +318,11 @@ impl Problem {
                     conds.join("\n")
                 ))
             }
-            eigen::EigenError::NeedsR2Zero | eigen::EigenError::MassNotDefinite | eigen::EigenError::NonFinite => user(format!("error: {e}")),
+            eigen::EigenError::NeedsR2Zero
+            | eigen::EigenError::MassNotDefinite
+            | eigen::EigenError::MasslessMotion { .. }
+            | eigen::EigenError::SingularPencil { .. }
+            | eigen::EigenError::NonFinite => user(format!("error: {}: {e}", self.set.name)),
             eigen::EigenError::NoConvergence => CliError::Internal(e.to_string()),
         })
     }
@@ -265,6 +334,17 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Check { files, blade } => check(&files, blade.as_deref()),
         Command::Codegen { file } => codegen(&file),
         Command::Modes { problem, count, format } => modes(&problem, count, format),
+        Command::Sweep {
+            problem,
+            vary,
+            format,
+            out,
+            plot,
+            no_track,
+            threads,
+            count,
+        } => crate::sweep_cli::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count),
+        Command::Paper { out } => crate::report::paper(&out),
         Command::Shapes {
             problem,
             mode,

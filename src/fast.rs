@@ -184,6 +184,11 @@ impl Workspace {
         Ok(&self.d[..m])
     }
 
+    /// The eigenvalues of the last successful [`Workspace::solve`] (`m` of them).
+    pub fn solve_cached(&self, m: usize) -> &[f64] {
+        &self.d[..m]
+    }
+
     /// q (length n) of eigenvalue `j` of the last [`Workspace::solve`] with
     /// `vectors`: q = L⁻ᵀ Q [0; y_j].
     pub fn vector(&mut self, n: usize, nl: usize, j: usize, q: &mut [f64]) {

@@ -25,8 +25,14 @@ pub mod output;
 pub mod plot;
 pub mod recovery;
 pub mod reference;
+#[cfg(feature = "text")]
+pub mod report;
 pub mod shapes;
 pub mod structural;
+pub mod sweep;
+#[cfg(feature = "text")]
+pub mod sweep_cli;
+pub mod track;
 
 pub use auxblade_macros::{constraint, include_constraints};
 pub use blade::Blade;

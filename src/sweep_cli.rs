@@ -1,0 +1,218 @@
+//! `auxblade sweep`: grid set-up, streaming CSV / JSON output and the plot.
+
+use crate::cli::{CliError, Problem, ProblemArgs, ShapeFormat};
+use crate::sweep::{parse_vary, Axis, Grid, PointResult, RunOptions, Sweep, Target};
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+
+fn user(s: impl Into<String>) -> CliError {
+    CliError::User(s.into())
+}
+
+/// The CSV header: varied names as given, then the fixed columns.
+pub fn csv_header(axes: &[Axis]) -> String {
+    let mut h: Vec<String> = axes.iter().map(|a| a.name.clone()).collect();
+    h.extend(
+        [
+            "point",
+            "mode",
+            "track",
+            "eigenvalue_re",
+            "eigenvalue_im",
+            "frequency_rad_s",
+            "frequency_hz",
+            "per_rev",
+            "damping_ratio",
+            "dominant",
+        ]
+        .map(String::from),
+    );
+    h.join(",") + "\n"
+}
+
+/// CSV rows of one point.
+pub fn csv_rows(r: &PointResult, out: &mut String) {
+    use std::fmt::Write as _;
+    for (k, m) in r.modes.iter().enumerate() {
+        for v in &r.values {
+            let _ = write!(out, "{v:e},");
+        }
+        let per_rev = if r.omega > 0.0 { format!("{:e}", m.frequency_rad_s / r.omega) } else { String::new() };
+        let _ = writeln!(
+            out,
+            "{},{},{},{:e},{:e},{:e},{:e},{},{:e},{}",
+            r.point,
+            k + 1,
+            m.track.map(|t| t.to_string()).unwrap_or_default(),
+            m.s.re,
+            m.s.im,
+            m.frequency_rad_s,
+            m.frequency_rad_s / (2.0 * std::f64::consts::PI),
+            per_rev,
+            m.damping_ratio,
+            m.dominant.name()
+        );
+    }
+}
+
+/// Build the grid from `--vary` arguments.
+pub fn grid(p: &Problem, vary: &[String]) -> Result<Grid, CliError> {
+    if vary.len() > 3 {
+        return Err(user(format!("error: at most three --vary axes, got {}", vary.len())));
+    }
+    let mut axes = Vec::new();
+    for v in vary {
+        let (name, spec) = parse_vary(v).map_err(|e| user(format!("error: --vary {e}")))?;
+        let target = if name == "rotor_speed_rpm" {
+            Target::RotorSpeedRpm
+        } else {
+            match p.set.param_index(&name) {
+                Some(i) => Target::Param(i),
+                None => {
+                    let names: Vec<&str> = p.set.params.iter().map(|q| q.name.as_str()).chain(["rotor_speed_rpm"]).collect();
+                    let hint = auxblade_grammar::diag::did_you_mean(&name, names.iter().copied())
+                        .map(|s| format!(" (did you mean `{s}`?)"))
+                        .unwrap_or_default();
+                    return Err(user(format!(
+                        "error: --vary {v}: `{name}` is neither a parameter of {} nor `rotor_speed_rpm`{hint}",
+                        p.set.name
+                    )));
+                }
+            }
+        };
+        if axes.iter().any(|a: &Axis| a.name == name) {
+            return Err(user(format!("error: --vary {name} given twice")));
+        }
+        if target == Target::RotorSpeedRpm && spec.values().iter().any(|&x| x < 0.0) {
+            return Err(user(format!("error: --vary {v}: rotor speeds must be ≥ 0 rpm")));
+        }
+        let values = spec.values();
+        axes.push(Axis { name, target, spec, values });
+    }
+    Ok(Grid { axes })
+}
+
+#[allow(clippy::too_many_arguments)]
+pub fn sweep(
+    a: &ProblemArgs,
+    vary: &[String],
+    format: ShapeFormat,
+    out: Option<&Path>,
+    plot: Option<&Path>,
+    track: bool,
+    threads: usize,
+    count: Option<usize>,
+) -> Result<String, CliError> {
+    let p = Problem::load(a)?;
+    let grid = grid(&p, vary)?;
+    let header = csv_header(&grid.axes);
+    let sweep = Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
+    let opts = RunOptions {
+        threads,
+        track,
+        count,
+        progress: std::io::stderr().is_terminal(),
+    };
+    // Compact copy of the results for JSON and the plot.
+    let keep = plot.is_some() || matches!(format, ShapeFormat::Json);
+    let mut kept: Vec<PointResult> = Vec::new();
+    let mut stdout_buf = String::new();
+    let mut file = match (out, format) {
+        (Some(path), ShapeFormat::Csv) => {
+            let mut f = std::fs::File::create(path).map_err(|e| user(format!("error: cannot create `{}`: {e}", path.display())))?;
+            f.write_all(header.as_bytes()).map_err(|e| CliError::Internal(e.to_string()))?;
+            Some(f)
+        }
+        _ => None,
+    };
+    if out.is_none() && matches!(format, ShapeFormat::Csv) {
+        stdout_buf.push_str(&header);
+    }
+    let mut stdout = std::io::stdout().lock();
+    let mut rows = String::new();
+    let res = sweep.run(opts, |r| {
+        if matches!(format, ShapeFormat::Csv) {
+            rows.clear();
+            csv_rows(r, &mut rows);
+            match file.as_mut() {
+                Some(f) => f.write_all(rows.as_bytes())?,
+                None => {
+                    // Stream to stdout as well (one write per point).
+                    if !stdout_buf.is_empty() {
+                        stdout.write_all(stdout_buf.as_bytes())?;
+                        stdout_buf.clear();
+                    }
+                    stdout.write_all(rows.as_bytes())?;
+                }
+            }
+        }
+        if keep {
+            let mut c = r.clone();
+            c.modes.iter_mut().for_each(|m| m.q = Vec::new());
+            kept.push(c);
+        }
+        Ok(())
+    });
+    if let Some(f) = file.as_mut() {
+        let _ = f.flush();
+    }
+    let _ = stdout.flush();
+    res.or_else(|e| match e {
+        // A closed pipe (`| head`) is a normal end of output.
+        crate::sweep::RunError::Io(ref io) if io.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        e => Err(e),
+    })
+    .map_err(|e| match e {
+        crate::sweep::RunError::Point(pe) => user(format!("error: {}: {pe}", p.set.name)),
+        other => CliError::Internal(other.to_string()),
+    })?;
+    if let Some(path) = plot {
+        TEMP_PLOT(path, &sweep.grid, &kept).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
+    }
+    match format {
+        ShapeFormat::Csv => Ok(String::new()),
+        ShapeFormat::Json => {
+            let text = json(&sweep.grid, &kept);
+            match out {
+                Some(path) => {
+                    crate::output::write_atomic(path, text.as_bytes()).map_err(|e| user(format!("error: cannot write `{}`: {e}", path.display())))?;
+                    Ok(String::new())
+                }
+                None => Ok(text),
+            }
+        }
+    }
+}
+
+/// The sweep as JSON: the same content as the CSV, nested by point.
+pub fn json(grid: &Grid, points: &[PointResult]) -> String {
+    use serde_json::json;
+    let pts: Vec<serde_json::Value> = points
+        .iter()
+        .map(|r| {
+            let values: serde_json::Map<String, serde_json::Value> = grid.axes.iter().zip(&r.values).map(|(a, v)| (a.name.clone(), json!(v))).collect();
+            json!({
+                "point": r.point,
+                "values": values,
+                "modes": r.modes.iter().enumerate().map(|(k, m)| json!({
+                    "mode": k + 1,
+                    "track": m.track,
+                    "eigenvalue": [m.s.re, m.s.im],
+                    "frequency_rad_s": m.frequency_rad_s,
+                    "frequency_hz": m.frequency_rad_s / (2.0 * std::f64::consts::PI),
+                    "per_rev": if r.omega > 0.0 { Some(m.frequency_rad_s / r.omega) } else { None },
+                    "damping_ratio": m.damping_ratio,
+                    "dominant": m.dominant.name(),
+                })).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let doc = json!({
+        "varied": grid.axes.iter().map(|a| a.name.clone()).collect::<Vec<_>>(),
+        "points": pts,
+    });
+    serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
+}
+
+#[allow(non_snake_case)]
+fn TEMP_PLOT(_: &Path, _: &Grid, _: &[PointResult]) -> Result<(), String> { Err("todo".into()) }

@@ -1,0 +1,163 @@
+//! Sweeps: grid specs, agreement with single solves, mode tracking through
+//! the Fig. 2 veering, streaming output that survives a kill.
+
+mod common;
+use auxblade::eigen::Options;
+use auxblade::structural::StructuralModel;
+use auxblade::sweep::{parse_vary, Axis, Grid, PointResult, RunOptions, Spec, Sweep, Target};
+use auxblade::Blade;
+use common::*;
+
+fn run(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis>, track: bool) -> Vec<PointResult> {
+    let base = set.bind(&[]).unwrap();
+    let sw = Sweep::new(model, set, base, Grid { axes }, Options::default()).unwrap();
+    let mut out = Vec::new();
+    sw.run(RunOptions { threads: 2, track, count: None, progress: false }, |r| {
+        out.push(r.clone());
+        Ok(())
+    })
+    .unwrap();
+    out
+}
+
+fn axis(set: &auxblade::ConstraintSet, arg: &str) -> Axis {
+    let (name, spec) = parse_vary(arg).unwrap();
+    let target = if name == "rotor_speed_rpm" { Target::RotorSpeedRpm } else { Target::Param(set.param_index(&name).unwrap()) };
+    Axis { name, target, values: spec.values(), spec }
+}
+
+#[test]
+fn specs_parse_with_units_and_reject_bad_ones() {
+    let (_, s) = parse_vary("d3=lin:0deg:90deg:91").unwrap();
+    let v = s.values();
+    assert_eq!(v.len(), 91);
+    assert!((v[90] - std::f64::consts::FRAC_PI_2).abs() < 1e-15 && v[1] == 1f64.to_radians());
+    let (_, s) = parse_vary("k=log:1:1e9:10").unwrap();
+    let v = s.values();
+    assert!((v[9] - 1e9).abs() < 1e-3 && (v[1] - 10.0).abs() < 1e-12);
+    assert_eq!(parse_vary("rotor_speed_rpm=list:0,100rpm,286").unwrap().1, Spec::List(vec![0.0, 100.0, 286.0]));
+    for bad in ["k=log:0:1:5", "k=lin:0:1:0", "k=lin:0:1", "k=cubic:0:1:3", "k=list:", "k=lin:0:1x:3", "k"] {
+        assert!(parse_vary(bad).is_err(), "{bad} should be rejected");
+    }
+}
+
+#[test]
+fn sweep_equals_single_solves() {
+    let set = text("examples/constraints/articulated.aux");
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let res = run(&m, &set, vec![axis(&set, "k_beta=log:1:1e8:9"), axis(&set, "rotor_speed_rpm=list:0,150,286")], false);
+    assert_eq!(res.len(), 27);
+    for r in &res {
+        let (k, rpm) = (r.values[0], r.values[1]);
+        let single_model = model(&blade.with_rpm(rpm));
+        let sol = solve(&single_model, &set, &[("k_beta", k)]);
+        assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
+        for (a, b) in r.modes.iter().zip(&sol.modes) {
+            let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
+            assert!((sa - sb).norm() <= 1e-12 * sb.norm().max(1e-300) || (sa - sb).norm() == 0.0, "point {} ({k}, {rpm} rpm): {sa} vs {sb}", r.point);
+            assert_eq!(a.dominant, b.dominant);
+        }
+    }
+}
+
+/// Branches of a fine sweep followed by eigenvalue continuity alone (linear
+/// prediction, nearest frequency): the reference the tracker must agree with.
+fn continuity_branches(points: &[PointResult]) -> Vec<Vec<f64>> {
+    let n = points[0].modes.len();
+    let mut br: Vec<Vec<f64>> = (0..n).map(|i| vec![points[0].modes[i].frequency_rad_s]).collect();
+    for p in &points[1..] {
+        let f: Vec<f64> = p.modes.iter().map(|m| m.frequency_rad_s).collect();
+        let pred: Vec<f64> = br.iter().map(|b| if b.len() >= 2 { 2.0 * b[b.len() - 1] - b[b.len() - 2] } else { b[b.len() - 1] }).collect();
+        let cost: Vec<Vec<f64>> = pred.iter().map(|q| f.iter().map(|x| (q - x).abs()).collect()).collect();
+        let a = auxblade::track::assign(&cost);
+        for (i, j) in a.iter().enumerate() {
+            br[i].push(f[j.unwrap()]);
+        }
+    }
+    br
+}
+
+#[test]
+fn tracks_follow_the_smooth_branches_through_the_fig2_veering() {
+    let set = text("examples/constraints/delta3_sincos.aux");
+    let m = model(&Blade::paper_sample());
+    let fine = run(&m, &set, vec![axis(&set, "d3=lin:60deg:90deg:1201")], false);
+    let branches = continuity_branches(&fine);
+    let coarse = run(&m, &set, vec![axis(&set, "d3=lin:60deg:90deg:31")], true);
+    // Every track must stay on one continuity branch.
+    let mut tracks: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
+    for (k, p) in coarse.iter().enumerate() {
+        for mode in &p.modes {
+            tracks.entry(mode.track.unwrap()).or_default().push((k * 40, mode.frequency_rad_s));
+        }
+    }
+    let mut checked = 0;
+    for (id, pts) in &tracks {
+        let branch_of = |(i, f): (usize, f64)| branches.iter().position(|b| (b[i] - f).abs() <= 1e-9 * f.max(1.0)).unwrap();
+        let b0 = branch_of(pts[0]);
+        for &pt in pts {
+            assert_eq!(branch_of(pt), b0, "track {id} jumps branch at fine index {}", pt.0);
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, coarse[0].modes.len(), "one track per mode, none restarted");
+}
+
+#[test]
+fn interrupted_sweep_leaves_a_parsable_csv() {
+    let dir = std::env::temp_dir().join(format!("auxblade-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("big.csv");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .args(["sweep", "--aux", "examples/constraints/articulated.aux", "--vary", "k_beta=log:1:1e9:200000", "--threads", "1", "--out"])
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    // Wait until some rows are there, then kill.
+    let t0 = std::time::Instant::now();
+    loop {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let len = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+        if len > 50_000 || t0.elapsed().as_secs() > 60 {
+            break;
+        }
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert_eq!(header, "k_beta,point,mode,track,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant");
+    let rows: Vec<&str> = lines.collect();
+    assert!(rows.len() > 100, "{} rows", rows.len());
+    assert!(text.ends_with('\n'), "last row complete");
+    for r in rows {
+        let f: Vec<&str> = r.split(',').collect();
+        assert_eq!(f.len(), 11, "{r}");
+        f[0].parse::<f64>().unwrap();
+        f[6].parse::<f64>().unwrap();
+    }
+}
+
+#[test]
+fn tracks_keep_their_mode_through_true_crossings_of_a_campbell_diagram() {
+    // Rigid flap (≈ Ω) crosses the first lag mode near 230 rpm: uncoupled
+    // modes cross, and sorted index would swap them; tracks must not.
+    let set = text("examples/constraints/delta3_hinge.aux");
+    let m = model(&Blade::paper_sample());
+    let fine = run(&m, &set, vec![axis(&set, "rotor_speed_rpm=lin:0:400:4001")], false);
+    let branches = continuity_branches(&fine);
+    let coarse = run(&m, &set, vec![axis(&set, "rotor_speed_rpm=lin:0:400:41")], true);
+    let mut crossings = 0;
+    for (k, p) in coarse.iter().enumerate().skip(1) {
+        for mode in &p.modes {
+            let prev = coarse[k - 1].modes.iter().find(|q| q.track == mode.track).expect("track continues");
+            let b = |i: usize, f: f64| branches.iter().position(|b| (b[i] - f).abs() <= 1e-9 * f.max(1.0)).unwrap();
+            assert_eq!(b(k * 100, mode.frequency_rad_s), b((k - 1) * 100, prev.frequency_rad_s), "track {:?} jumps at {} rpm", mode.track, p.values[0]);
+            let (ia, ib) = (p.modes.iter().position(|q| q.track == mode.track).unwrap(), coarse[k - 1].modes.iter().position(|q| q.track == mode.track).unwrap());
+            crossings += usize::from(ia != ib);
+        }
+    }
+    assert!(crossings >= 2, "the test needs real crossings, found {crossings}");
+}

@@ -5,8 +5,9 @@
 //!
 //! cost_ij = (1 − MAC_ij) + 4·|s_i − s_j| / (|s_i| + |s_j| + s_ref),
 //!
-//! MAC_ij = |q_iᴴ Ã q_j|² (both Ã-normalised), so that matches follow both the
-//! shape and the continuity of the eigenvalue; a match costing more than
+//! with MAC_ij = |q_iᴴ q_j|² / (q_iᴴq_i · q_jᴴq_j) and s_ref = 2 % of the
+//! largest |s| at the two points, so that matches follow both the shape and
+//! the continuity of the eigenvalue; a match costing more than
 //! [`MAX_COST`] starts a new track instead. Track ids are stable along the
 //! sweep: each curve of a Campbell diagram or Fig. 2 keeps one id through
 //! crossings and veerings.

@@ -27,13 +27,24 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
         index: LineIndex::new(src),
         params: Vec::new(),
         errors: Vec::new(),
+        by_name: std::collections::HashMap::new(),
+        defaults: Vec::new(),
+        param_pos: Vec::new(),
+        cursor: (0, 1, 1),
+        suggestions: 0,
     };
     let mut conditions = Vec::new();
     let mut station: Option<Scalar> = None;
+    // Whether an `at` header has been seen (a failed one reported its own
+    // error, so its statements are not reported again).
+    let mut seen_at = false;
     for item in &file.items {
         match item {
             Item::Param(p) => cx.declare(p),
-            Item::At(h) => station = cx.station(&h.station),
+            Item::At(h) => {
+                seen_at = true;
+                station = cx.station(&h.station)
+            }
             Item::Statement(s) => match &station {
                 Some(x) => {
                     if let Some(c) = cx.statement(s, x.clone()) {
@@ -41,8 +52,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
                     }
                 }
                 None => {
-                    // A failed station already reported its own error.
-                    if !file.items.iter().any(|i| matches!(i, Item::At(_))) || cx.errors.is_empty() {
+                    if !seen_at {
                         cx.errors.push(
                             Diagnostic::error(Code::StatementOutsideBlock, s.span, "condition outside an `at x = ...:` block")
                                 .with_label("no station for this condition")
@@ -69,7 +79,23 @@ struct Cx<'s> {
     index: LineIndex,
     params: Vec<Param>,
     errors: Vec<Diagnostic>,
+    // The rest keeps lowering linear in the input size on hostile input
+    // (tens of thousands of parameters, statements or errors).
+    /// Parameter index by name.
+    by_name: std::collections::HashMap<String, usize>,
+    /// Parameter defaults so far (NaN when absent), for evaluating defaults.
+    defaults: Vec<f64>,
+    /// line:col of each parameter's declaration.
+    param_pos: Vec<(usize, usize)>,
+    /// Last position asked of [`Cx::line_col`]: (byte offset, line, col).
+    cursor: (usize, usize, usize),
+    /// "Did you mean" searches done so far (capped at [`MAX_SUGGESTIONS`]).
+    suggestions: usize,
 }
+
+/// Unknown names beyond this many get no "did you mean" search (each search
+/// is over every name in scope).
+const MAX_SUGGESTIONS: usize = 100;
 
 /// A linear form under construction.
 #[derive(Debug, Clone)]
@@ -125,6 +151,20 @@ enum Resolved {
 }
 
 impl<'s> Cx<'s> {
+    /// 1-based line:col of byte offset `at`. Positions are asked in source
+    /// order, so the column is counted on from the previous position when it
+    /// is on the same line: linear overall even on a single 1 MB line.
+    fn line_col(&mut self, at: usize) -> (usize, usize) {
+        let at = at.min(self.src.len());
+        let (c_at, c_line, c_col) = self.cursor;
+        let lc = match self.src.get(c_at..at) {
+            Some(gap) if !gap.contains('\n') => (c_line, c_col + gap.chars().count()),
+            _ => self.index.line_col(self.src, at),
+        };
+        self.cursor = (at, lc.0, lc.1);
+        lc
+    }
+
     fn all_names(&self) -> Vec<&str> {
         let mut v: Vec<&str> = FIELD_NAMES.iter().chain(RESULTANT_NAMES.iter()).copied().collect();
         v.extend(BladeSym::ALL.iter().map(|b| b.name()));
@@ -151,8 +191,8 @@ impl<'s> Cx<'s> {
             );
             return;
         }
-        if let Some(prev) = self.params.iter().find(|q| &q.name == name) {
-            let (l, c) = self.index.line_col(self.src, prev.span.start);
+        if let Some(&prev) = self.by_name.get(name) {
+            let (l, c) = self.param_pos[prev];
             self.errors.push(
                 Diagnostic::error(Code::DuplicateParam, p.name.span, format!("parameter `{name}` is declared twice"))
                     .with_label("second declaration")
@@ -175,8 +215,7 @@ impl<'s> Cx<'s> {
                 );
                 return None;
             }
-            let vals: Vec<f64> = self.params.iter().map(|q| q.default.unwrap_or(f64::NAN)).collect();
-            let v = lin.rest.eval(&vals, &[f64::NAN; BladeSym::COUNT]);
+            let v = lin.rest.eval(&self.defaults, &[f64::NAN; BladeSym::COUNT]);
             if !v.is_finite() {
                 self.errors.push(
                     Diagnostic::error(Code::NonFinite, e.span, format!("default of `{name}` is not finite ({v})"))
@@ -186,6 +225,10 @@ impl<'s> Cx<'s> {
             }
             Some(v)
         });
+        let pos = self.line_col(p.name.span.start);
+        self.by_name.insert(name.clone(), self.params.len());
+        self.defaults.push(default.unwrap_or(f64::NAN));
+        self.param_pos.push(pos);
         self.params.push(Param {
             name: name.clone(),
             default,
@@ -234,15 +277,21 @@ impl<'s> Cx<'s> {
                     Code::DerivativeOrder,
                     span,
                     format!(
-                        "`{}{}` is beyond the highest x-derivative defined for {} ({})",
+                        "`{}{}` is beyond the highest x-derivative of {} ({}{})",
                         f.name(),
                         "'".repeat(primes as usize),
+                        f.name(),
                         f.name(),
                         "'".repeat(f.max_x_order() as usize)
                     ),
                 )
                 .with_label("derivative order too high")
-                .with_help(format!("{} is defined up to {}{}", f.name(), f.name(), "'".repeat(f.max_x_order() as usize))),
+                .with_help(format!(
+                    "{} is defined up to {}{}: the basis recovers v and w to the third x-derivative, phi to the second",
+                    f.name(),
+                    f.name(),
+                    "'".repeat(f.max_x_order() as usize)
+                )),
             );
             return None;
         }
@@ -297,7 +346,7 @@ impl<'s> Cx<'s> {
                 (ConditionKind::Load { target: q? }, lin?)
             }
         };
-        let (line, col) = self.index.line_col(self.src, s.span.start);
+        let (line, col) = self.line_col(s.span.start);
         Some(Condition {
             kind,
             station,
@@ -323,13 +372,14 @@ impl<'s> Cx<'s> {
             "M_x" => Resolved::Resultant(QuantityKind::MX),
             "pi" => Resolved::Pi,
             _ => {
-                if let Some(i) = self.params.iter().position(|p| p.name == n) {
+                if let Some(&i) = self.by_name.get(n) {
                     Resolved::Param(i)
                 } else if let Some(b) = BladeSym::from_name(n) {
                     Resolved::Blade(b)
                 } else {
                     let mut d = Diagnostic::error(Code::UnknownName, id.span, format!("unknown name `{n}`")).with_label("not declared");
-                    let names = self.all_names();
+                    self.suggestions += 1;
+                    let names = if self.suggestions <= MAX_SUGGESTIONS { self.all_names() } else { Vec::new() };
                     d.help = Some(match did_you_mean(n, names.iter().copied()) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None if Func::from_name(n).is_some() || n == "dot" || n == "ddot" => format!("`{n}` is a function: write `{n}(...)`"),
@@ -370,7 +420,7 @@ impl<'s> Cx<'s> {
         self.errors.push(
             Diagnostic::error(Code::NonLinear, span, format!("non-linear use of a field quantity: {what}"))
                 .with_label("not linear in v, w, phi")
-                .with_help("auxiliary conditions and loads must be linear in the field quantities (Eq. 2); non-linear conditions come with time response"),
+                .with_help("conditions and loads must be linear in v, w, phi and the moments (Eq. 2); move parameters into the coefficients"),
         );
         None
     }

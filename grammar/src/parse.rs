@@ -106,25 +106,52 @@ fn shift(mut e: Expr, by: usize) -> Expr {
 }
 
 /// Parentheses deeper than [`MAX_DEPTH`] would recurse deeply inside pest
-/// itself, so they are rejected before parsing, in one linear scan.
+/// itself, so they are rejected before parsing, in one linear scan. So are
+/// the other chains that recurse in the operator-precedence parser before any
+/// node exists to count: more than [`MAX_DEPTH`] signs in prefix position (a
+/// unary `+` builds no node at all) or `^` operators (right-associative) in
+/// one statement.
 fn nesting_precheck(src: &str) -> Option<Diagnostic> {
     let mut depth = 0usize;
+    let mut chain = 0usize;
     let mut in_comment = false;
+    // Last significant character of the statement (`None` at its start).
+    let mut prev: Option<char> = None;
     for (i, ch) in src.char_indices() {
+        if in_comment && ch != '\n' {
+            continue;
+        }
         match ch {
             '#' => in_comment = true,
-            '\n' => {
+            '\n' | ';' => {
                 in_comment = false;
                 depth = 0;
+                chain = 0;
+                prev = None;
             }
-            '(' if !in_comment => {
+            '(' => {
                 depth += 1;
                 if depth > MAX_DEPTH {
                     return Some(nesting_error(Span::new(i, i + 1)));
                 }
             }
-            ')' if !in_comment => depth = depth.saturating_sub(1),
+            ')' => depth = depth.saturating_sub(1),
+            '+' | '-' if matches!(prev, None | Some('(' | ',' | '=' | ':' | '+' | '-' | '*' | '/' | '^')) => {
+                chain += 1;
+                if chain > MAX_DEPTH {
+                    return Some(nesting_error(Span::new(i, i + 1)));
+                }
+            }
+            '^' => {
+                chain += 1;
+                if chain > MAX_DEPTH {
+                    return Some(nesting_error(Span::new(i, i + 1)));
+                }
+            }
             _ => {}
+        }
+        if !ch.is_whitespace() && ch != '#' && ch != ';' && ch != '\n' {
+            prev = Some(ch);
         }
     }
     None

@@ -58,6 +58,7 @@ at x = 0:
     (
         "derivative_orders",
         "\
+param k = 1
 at x = 0:
   w'''' = 0
   phi''' = 0
@@ -80,7 +81,9 @@ at x = 0:
 ];
 
 fn golden_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests")
+        .join("golden")
 }
 
 fn render(src: &str) -> String {
@@ -108,15 +111,24 @@ fn golden_diagnostics() {
             mismatches.push(format!("--- {name}: want\n{want}--- got\n{got}"));
         }
     }
-    assert!(mismatches.is_empty(), "golden mismatches (BLESS=1 to update):\n{}", mismatches.join("\n"));
+    assert!(
+        mismatches.is_empty(),
+        "golden mismatches (BLESS=1 to update):\n{}",
+        mismatches.join("\n")
+    );
 }
 
 #[test]
 fn every_golden_file_has_a_case() {
-    let Ok(dir) = std::fs::read_dir(golden_dir()) else { return };
+    let Ok(dir) = std::fs::read_dir(golden_dir()) else {
+        return;
+    };
     for entry in dir {
         let name = entry.unwrap().file_name().into_string().unwrap();
         let stem = name.strip_suffix(".txt").unwrap_or(&name);
-        assert!(CASES.iter().any(|(n, _)| *n == stem), "stale golden file {name}");
+        assert!(
+            CASES.iter().any(|(n, _)| *n == stem),
+            "stale golden file {name}"
+        );
     }
 }

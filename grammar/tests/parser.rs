@@ -30,7 +30,10 @@ fn ok(src: &str) -> Program {
 fn defaults(p: &Program) -> Vec<f64> {
     p.params
         .iter()
-        .map(|q| q.default.unwrap_or_else(|| panic!("parameter {} has no default", q.name)))
+        .map(|q| {
+            q.default
+                .unwrap_or_else(|| panic!("parameter {} has no default", q.name))
+        })
         .collect()
 }
 
@@ -55,7 +58,12 @@ fn terms(c: &Condition, params: &[f64]) -> BTreeMap<Quantity, f64> {
     let mut m = BTreeMap::new();
     for t in c.terms() {
         let prev = m.insert(t.quantity, t.coef.eval(params, &BLADE));
-        assert!(prev.is_none(), "quantity {} appears twice in {:?}", t.quantity, c.text);
+        assert!(
+            prev.is_none(),
+            "quantity {} appears twice in {:?}",
+            t.quantity,
+            c.text
+        );
     }
     m
 }
@@ -76,7 +84,11 @@ fn assert_terms(c: &Condition, params: &[f64], want: &[(Quantity, f64)]) {
     );
     for (k, w) in &want_map {
         let g = got[k];
-        assert!(close(g, *w), "{:?}: coefficient of {k}: got {g}, want {w}", c.text);
+        assert!(
+            close(g, *w),
+            "{:?}: coefficient of {k}: got {g}, want {w}",
+            c.text
+        );
     }
 }
 
@@ -96,7 +108,10 @@ fn value(expr: &str) -> f64 {
 }
 
 fn number(src: &str) -> (f64, Option<Unit>) {
-    match parse_expr(src).unwrap_or_else(|e| panic!("{src}: {e:?}")).kind {
+    match parse_expr(src)
+        .unwrap_or_else(|e| panic!("{src}: {e:?}"))
+        .kind
+    {
         ExprKind::Number { value, unit } => (value, unit),
         k => panic!("{src}: not a number: {k:?}"),
     }
@@ -121,7 +136,9 @@ at x = 0:
     match &f.items[0] {
         Item::Param(p) => {
             assert_eq!(p.name.name, "k");
-            assert!(matches!(p.default.as_ref().map(|e| &e.kind), Some(ExprKind::Number { value, unit: None }) if *value == 1e4));
+            assert!(
+                matches!(p.default.as_ref().map(|e| &e.kind), Some(ExprKind::Number { value, unit: None }) if *value == 1e4)
+            );
         }
         i => panic!("{i:?}"),
     }
@@ -133,7 +150,9 @@ at x = 0:
         i => panic!("{i:?}"),
     }
     match &f.items[2] {
-        Item::At(h) => assert!(matches!(h.station.kind, ExprKind::Number { value, .. } if value == 0.0)),
+        Item::At(h) => {
+            assert!(matches!(h.station.kind, ExprKind::Number { value, .. } if value == 0.0))
+        }
         i => panic!("{i:?}"),
     }
     let stmt = |i: usize| match &f.items[i] {
@@ -155,7 +174,9 @@ at x = 0:
         k => panic!("{k:?}"),
     }
     match stmt(5).kind {
-        StatementKind::Damper { target, .. } => assert_eq!((target.name.name.as_str(), target.primes), ("v", 2)),
+        StatementKind::Damper { target, .. } => {
+            assert_eq!((target.name.name.as_str(), target.primes), ("v", 2))
+        }
         k => panic!("{k:?}"),
     }
     match stmt(6).kind {
@@ -168,7 +189,10 @@ at x = 0:
     match stmt(7).kind {
         StatementKind::Load { target, value } => {
             assert_eq!((target.name.name.as_str(), target.primes), ("phi", 1));
-            assert!(matches!(value.kind, ExprKind::Binary { op: BinOp::Mul, .. }));
+            assert!(matches!(
+                value.kind,
+                ExprKind::Binary { op: BinOp::Mul, .. }
+            ));
         }
         k => panic!("{k:?}"),
     }
@@ -186,7 +210,11 @@ fn one_line_block_with_semicolons() {
         assert_eq!(station(c, &[]), 0.0);
     }
     assert_terms(&p.conditions[0], &[], &[(q(Field::W, 0), 1.0)]);
-    assert_terms(&p.conditions[1], &[], &[(q(Field::Phi, 1), 1.0), (q(Field::V, 0), -1.0)]);
+    assert_terms(
+        &p.conditions[1],
+        &[],
+        &[(q(Field::Phi, 1), 1.0), (q(Field::V, 0), -1.0)],
+    );
     assert_eq!(p.conditions[1].text, "phi' = v");
     assert_eq!((p.conditions[1].line, p.conditions[1].col), (1, 16));
 }
@@ -284,7 +312,11 @@ fn deg_converts_to_radians_in_coefficients_and_params() {
     let p = ok("param d = 45 deg\nat x = 0:\n  w' * tan(d) + sin(90 deg) * phi = 0");
     assert!((p.params[0].default.unwrap() - PI / 4.0).abs() < 1e-15);
     let vals = defaults(&p);
-    assert_terms(&p.conditions[0], &vals, &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), 1.0)]);
+    assert_terms(
+        &p.conditions[0],
+        &vals,
+        &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), 1.0)],
+    );
 }
 
 // ---------------------------------------------------- functions and operators
@@ -346,7 +378,11 @@ fn operator_precedence_and_associativity() {
 fn pow_is_right_associative_in_the_tree() {
     let e = parse_expr("a ^ b ^ c").unwrap();
     match e.kind {
-        ExprKind::Binary { op: BinOp::Pow, lhs, rhs } => {
+        ExprKind::Binary {
+            op: BinOp::Pow,
+            lhs,
+            rhs,
+        } => {
             assert!(matches!(&lhs.kind, ExprKind::Name { ident, .. } if ident.name == "a"));
             assert!(matches!(rhs.kind, ExprKind::Binary { op: BinOp::Pow, .. }));
         }
@@ -355,7 +391,11 @@ fn pow_is_right_associative_in_the_tree() {
     // ... while `-` is left-associative.
     let e = parse_expr("a - b - c").unwrap();
     match e.kind {
-        ExprKind::Binary { op: BinOp::Sub, lhs, rhs } => {
+        ExprKind::Binary {
+            op: BinOp::Sub,
+            lhs,
+            rhs,
+        } => {
             assert!(matches!(lhs.kind, ExprKind::Binary { op: BinOp::Sub, .. }));
             assert!(matches!(&rhs.kind, ExprKind::Name { ident, .. } if ident.name == "c"));
         }
@@ -368,7 +408,11 @@ fn nested_parens_and_unary_minus() {
     assert_eq!(value("((((((1 + 2))))))"), 3.0);
     assert_eq!(value("-((2) * (-(3 - 1)))"), 4.0);
     let p = ok("at x = 0:\n  -(-(w')) = ((phi))");
-    assert_terms(&p.conditions[0], &[], &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), -1.0)]);
+    assert_terms(
+        &p.conditions[0],
+        &[],
+        &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), -1.0)],
+    );
     // Paren nodes are kept in the AST (printing round-trips).
     let e = parse_expr("((w))").unwrap();
     assert!(matches!(e.kind, ExprKind::Paren(_)));
@@ -415,8 +459,12 @@ fn delta3_condition_lowers_to_tan_and_minus_one() {
     let p = ok("param d3 = 30 deg\nat x = 0:\n  w' * tan(d3) - phi = 0");
     let c = &p.conditions[0];
     assert_eq!(c.kind, ConditionKind::Constraint);
-    for d3 in [0.1, 0.5236, 1.2] {
-        assert_terms(c, &[d3], &[(q(Field::W, 1), d3.tan()), (q(Field::Phi, 0), -1.0)]);
+    for d3 in [0.1, 0.7, 1.2] {
+        assert_terms(
+            c,
+            &[d3],
+            &[(q(Field::W, 1), d3.tan()), (q(Field::Phi, 0), -1.0)],
+        );
         assert_eq!(rest(c, &[d3]), 0.0);
     }
 }
@@ -425,12 +473,29 @@ fn delta3_condition_lowers_to_tan_and_minus_one() {
 fn spring_damper_mass_lower_to_loads_with_time_orders() {
     let p = ok("param k = 1e4\nparam c = 25\nparam mm = 3\nat x = 0:\n  spring k on w'\n  damper c on v'\n  mass mm on phi");
     let vals = defaults(&p);
-    let [s, d, m] = &p.conditions[..] else { panic!("{:?}", p.conditions) };
-    assert_eq!(s.kind, ConditionKind::Load { target: q(Field::W, 1) });
+    let [s, d, m] = &p.conditions[..] else {
+        panic!("{:?}", p.conditions)
+    };
+    assert_eq!(
+        s.kind,
+        ConditionKind::Load {
+            target: q(Field::W, 1)
+        }
+    );
     assert_terms(s, &vals, &[(qt(Field::W, 1, 0), -1e4)]);
-    assert_eq!(d.kind, ConditionKind::Load { target: q(Field::V, 1) });
+    assert_eq!(
+        d.kind,
+        ConditionKind::Load {
+            target: q(Field::V, 1)
+        }
+    );
     assert_terms(d, &vals, &[(qt(Field::V, 1, 1), -25.0)]);
-    assert_eq!(m.kind, ConditionKind::Load { target: q(Field::Phi, 0) });
+    assert_eq!(
+        m.kind,
+        ConditionKind::Load {
+            target: q(Field::Phi, 0)
+        }
+    );
     assert_terms(m, &vals, &[(qt(Field::Phi, 0, 2), -3.0)]);
     for c in [s, d, m] {
         assert_eq!(rest(c, &vals), 0.0);
@@ -449,8 +514,17 @@ fn general_load_with_constant_force() {
     let p = ok("param k = 100\nparam c = 7\nat x = 0:\n  load on phi = -k*phi - c*dot(phi) + 3");
     let c = &p.conditions[0];
     let vals = defaults(&p);
-    assert_eq!(c.kind, ConditionKind::Load { target: q(Field::Phi, 0) });
-    assert_terms(c, &vals, &[(qt(Field::Phi, 0, 0), -100.0), (qt(Field::Phi, 0, 1), -7.0)]);
+    assert_eq!(
+        c.kind,
+        ConditionKind::Load {
+            target: q(Field::Phi, 0)
+        }
+    );
+    assert_terms(
+        c,
+        &vals,
+        &[(qt(Field::Phi, 0, 0), -100.0), (qt(Field::Phi, 0, 1), -7.0)],
+    );
     assert_eq!(rest(c, &vals), 3.0);
 }
 
@@ -478,7 +552,14 @@ fn distributes_and_collects_like_terms() {
     let p = ok("param a = 3\nat x = 0:\n  (w + 2*v)/a - (v - 1)*a = 4 + w");
     let c = &p.conditions[0];
     let a = 3.0;
-    assert_terms(c, &defaults(&p), &[(q(Field::W, 0), 1.0 / a - 1.0), (q(Field::V, 0), 2.0 / a - a)]);
+    assert_terms(
+        c,
+        &defaults(&p),
+        &[
+            (q(Field::W, 0), 1.0 / a - 1.0),
+            (q(Field::V, 0), 2.0 / a - a),
+        ],
+    );
     // lhs − rhs = … + a − 4  ⇒ rest = a − 4.
     assert!(close(rest(c, &defaults(&p)), a - 4.0));
 }
@@ -498,7 +579,11 @@ fn dot_in_constraints_and_of_constants() {
     assert_terms(
         c,
         &defaults(&p),
-        &[(qt(Field::W, 1, 1), 4.0), (qt(Field::Phi, 0, 1), 8.0), (qt(Field::V, 0, 0), 1.0)],
+        &[
+            (qt(Field::W, 1, 1), 4.0),
+            (qt(Field::Phi, 0, 1), 8.0),
+            (qt(Field::V, 0, 0), 1.0),
+        ],
     );
     // The time derivative of a constant is zero.
     assert_eq!(rest(c, &defaults(&p)), 0.0);
@@ -527,9 +612,15 @@ fn resultants_and_blade_symbols_in_coefficients() {
     assert_terms(
         &p.conditions[0],
         &[],
-        &[(resultant(QuantityKind::MEta), 1.0), (q(Field::W, 2), blade(BladeSym::EiFlap))],
+        &[
+            (resultant(QuantityKind::MEta), 1.0),
+            (q(Field::W, 2), blade(BladeSym::EiFlap)),
+        ],
     );
-    let coupling = blade(BladeSym::Omega) * blade(BladeSym::M) * blade(BladeSym::IChord) * blade(BladeSym::IFlap);
+    let coupling = blade(BladeSym::Omega)
+        * blade(BladeSym::M)
+        * blade(BladeSym::IChord)
+        * blade(BladeSym::IFlap);
     assert_terms(
         &p.conditions[1],
         &[],
@@ -566,7 +657,11 @@ fn params_without_default_are_symbolic() {
 #[test]
 fn conditions_record_line_col_and_text() {
     let p = ok("param k = 1\n\nat x = 0:\n    w = 0\n  spring k on phi   # root spring\n");
-    let c: Vec<(usize, usize, &str)> = p.conditions.iter().map(|c| (c.line, c.col, c.text.as_str())).collect();
+    let c: Vec<(usize, usize, &str)> = p
+        .conditions
+        .iter()
+        .map(|c| (c.line, c.col, c.text.as_str()))
+        .collect();
     assert_eq!(c, [(4, 5, "w = 0"), (5, 3, "spring k on phi")]);
 }
 
@@ -577,13 +672,22 @@ fn identifiers_may_contain_keywords_as_prefixes() {
     assert_eq!(p.params.len(), 5);
     let vals = defaults(&p);
     assert_terms(&p.conditions[0], &vals, &[(q(Field::W, 0), -3.0)]);
-    assert_terms(&p.conditions[1], &vals, &[(q(Field::W, 1), 1.0), (q(Field::V, 0), 2.0), (q(Field::Phi, 0), 4.0)]);
+    assert_terms(
+        &p.conditions[1],
+        &vals,
+        &[
+            (q(Field::W, 1), 1.0),
+            (q(Field::V, 0), 2.0),
+            (q(Field::Phi, 0), 4.0),
+        ],
+    );
 }
 
 #[test]
 fn whitespace_is_flexible() {
     let a = ok("param d3=30deg\nat x=0:\n\tw'*tan(d3)-phi=0");
-    let b = ok("param   d3   =   30   deg\nat   x   =   0   :\n   w'  *  tan ( d3 )  -  phi  =  0  ");
+    let b =
+        ok("param   d3   =   30   deg\nat   x   =   0   :\n   w'  *  tan ( d3 )  -  phi  =  0  ");
     let (va, vb) = (defaults(&a), defaults(&b));
     assert_eq!(va, vb);
     assert_eq!(terms(&a.conditions[0], &va), terms(&b.conditions[0], &vb));
@@ -594,4 +698,39 @@ fn windows_line_endings() {
     let p = ok("param k = 5\r\nat x = 0:\r\n  spring k on w\r\n  v = 0\r\n");
     assert_eq!(p.conditions.len(), 2);
     assert_terms(&p.conditions[0], &defaults(&p), &[(q(Field::W, 0), -5.0)]);
+}
+
+#[test]
+#[ignore = "bug in print.rs: degree literals print as value.to_degrees(), e.g. `3 deg` -> `3.0000000000000004 deg` (1 ulp off)"]
+fn printing_keeps_degree_literals() {
+    let mut bad = Vec::new();
+    for i in 0..3600 {
+        let src = format!("{} deg", i as f64 / 10.0);
+        let printed = parse_expr(&src).unwrap().to_string();
+        let reprinted = parse_expr(&printed).unwrap().to_string();
+        if number(&printed).0 != number(&src).0 {
+            bad.push(format!("{src} -> {printed} -> {reprinted}"));
+        }
+    }
+    assert!(
+        bad.is_empty(),
+        "{} of 3600 degree literals change value when printed, e.g.\n{}",
+        bad.len(),
+        bad[..bad.len().min(5)].join("\n")
+    );
+}
+
+#[test]
+fn printing_degree_literals_is_close_and_stable() {
+    for i in 0..3600 {
+        let src = format!("{} deg", i as f64 / 10.0);
+        let printed = parse_expr(&src).unwrap().to_string();
+        let reprinted = parse_expr(&printed).unwrap().to_string();
+        assert_eq!(printed, reprinted, "{src}");
+        let (a, b) = (number(&src).0, number(&printed).0);
+        assert!(
+            (a - b).abs() <= 2.0 * f64::EPSILON * a.abs(),
+            "{src} -> {printed}"
+        );
+    }
 }

@@ -1,0 +1,3 @@
+fn main() {
+    let _set = auxblade_macros::constraint!(r#"at x = 0: w'''' = 0"#);
+}

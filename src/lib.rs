@@ -32,6 +32,8 @@ pub mod structural;
 pub mod sweep;
 #[cfg(feature = "text")]
 pub mod sweep_cli;
+#[cfg(feature = "text")]
+pub mod sweep_plot;
 pub mod track;
 
 pub use auxblade_macros::{constraint, include_constraints};

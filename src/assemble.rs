@@ -65,6 +65,33 @@ pub fn quantity_row(model: &StructuralModel, q: Quantity, x: f64, row: &mut [f64
     Ok(())
 }
 
+/// A condition whose row in [R1 R2] vanished, so it was left out of the
+/// system: the basis already satisfies it (e.g. `w = 0` at x = 0 when the
+/// basis has no root translation), or all its coefficients are zero at these
+/// parameter values. Keeping it would make [R1 R2] rank-deficient.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DroppedRow {
+    /// Index of the condition in the set.
+    pub condition: usize,
+    pub origin: Origin,
+    /// True when every coefficient of the condition is zero (rather than
+    /// the basis rows of its quantities).
+    pub coefficients_vanish: bool,
+}
+
+/// A spring, damper or mass load with a negative rate (allowed: it can model
+/// an aerodynamic or a centrifugal softening, but it may destabilise).
+#[derive(Debug, Clone, PartialEq)]
+pub struct NegativeRate {
+    /// Index of the load in the set.
+    pub condition: usize,
+    pub origin: Origin,
+    /// `spring`, `damper` or `mass`.
+    pub what: &'static str,
+    /// The rate (< 0).
+    pub rate: f64,
+}
+
 /// The constrained system of Eq. (17) with the condition rows of Eq. (2).
 #[derive(Debug, Clone)]
 pub struct System {
@@ -86,6 +113,10 @@ pub struct System {
     pub row_condition: Vec<usize>,
     /// Rotor speed Ω (rad/s) the system was assembled at.
     pub omega: f64,
+    /// Conditions left out because their row vanished (in set order).
+    pub warnings: Vec<DroppedRow>,
+    /// Loads with a negative spring, damper or mass rate (in set order).
+    pub negative_rates: Vec<NegativeRate>,
 }
 
 impl System {
@@ -120,15 +151,25 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         r: vec![0.0; n_lambda],
         row_condition: Vec::with_capacity(n_lambda),
         omega,
+        warnings: Vec::new(),
+        negative_rates: Vec::new(),
     };
     let mut g = vec![0.0; n];
     let mut s = vec![0.0; n];
     let mut row = 0;
     for (ci, c) in set.conditions.iter().enumerate() {
         let origin = &c.origin;
-        let nan_b = [f64::NAN; auxblade_grammar::ir::BladeSym::COUNT];
-        let x = c.station.eval(params, &nan_b);
-        if !x.is_finite() || x < -1e-12 * blade.length || x > blade.length * (1.0 + 1e-12) {
+        // A station may use L (and nothing else of the blade).
+        let x = c.station.eval(params, &crate::conditions::station_values(blade, omega));
+        if !x.is_finite() {
+            return Err(AssembleError::NonFinite {
+                origin: origin.clone(),
+                what: "the station x".into(),
+                value: x,
+                hint: non_finite_hint(&origin.text),
+            });
+        }
+        if x < -1e-12 * blade.length || x > blade.length * (1.0 + 1e-12) {
             return Err(AssembleError::StationOutside {
                 origin: origin.clone(),
                 x,
@@ -152,6 +193,8 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         let rest = check("the constant term", c.rest.eval(params, &bv))?;
         match c.kind {
             ConditionKind::Constraint => {
+                // Scale of the row's contributions: Σ |coef|·‖basis row‖.
+                let (mut scale, mut coef_max) = (0.0f64, 0.0f64);
                 for (q, coef) in &c.terms {
                     let k = check(&format!("the coefficient of {q}"), coef.eval(params, &bv))?;
                     quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis {
@@ -162,6 +205,32 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                     for j in 0..n {
                         target[(row, j)] += k * g[j];
                     }
+                    // The basis row's size along the blade, not at x (where
+                    // it may vanish to rounding, e.g. w at the root).
+                    let mut size = 0.0f64;
+                    for t in [0.25, 0.5, 0.75, 1.0] {
+                        if quantity_row(model, *q, t * blade.length, &mut s).is_ok() {
+                            size = size.max(s.iter().map(|v| v * v).sum::<f64>().sqrt());
+                        }
+                    }
+                    scale += k.abs() * size.max(g.iter().map(|v| v * v).sum::<f64>().sqrt());
+                    coef_max = coef_max.max(k.abs());
+                }
+                let norm = |m: &Mat<f64>| (0..n).map(|j| m[(row, j)].powi(2)).sum::<f64>().sqrt();
+                let tol = 1e-14 * scale;
+                if norm(&sys.r1) <= tol && norm(&sys.r2) <= tol {
+                    // Nothing to impose: leave the row out (it would only be
+                    // a zero row of [R1 R2]) and say so.
+                    for j in 0..n {
+                        sys.r1[(row, j)] = 0.0;
+                        sys.r2[(row, j)] = 0.0;
+                    }
+                    sys.warnings.push(DroppedRow {
+                        condition: ci,
+                        origin: origin.clone(),
+                        coefficients_vanish: coef_max == 0.0,
+                    });
+                    continue;
                 }
                 sys.r[row] = -rest;
                 sys.row_condition.push(ci);
@@ -178,6 +247,17 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                         origin: origin.clone(),
                         message,
                     })?;
+                    // A load on Q proportional to Q itself (or its rate or
+                    // acceleration) with k > 0 is a negative spring, damper
+                    // or mass: allowed, but worth a warning.
+                    if k > 0.0 && q.kind == target.kind && q.x_order == target.x_order {
+                        sys.negative_rates.push(NegativeRate {
+                            condition: ci,
+                            origin: origin.clone(),
+                            what: ["spring", "damper", "mass"][usize::from(q.t_order.min(2))],
+                            rate: -k,
+                        });
+                    }
                     // f_r = k s gᵀ (·) → Ã, B̃ or C̃ −= k s gᵀ (Eq. 18).
                     let m = match q.t_order {
                         0 => &mut sys.c,
@@ -197,6 +277,11 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                 }
             }
         }
+    }
+    if row < n_lambda {
+        sys.r1 = sys.r1.subrows(0, row).to_owned();
+        sys.r2 = sys.r2.subrows(0, row).to_owned();
+        sys.r.truncate(row);
     }
     Ok(sys)
 }

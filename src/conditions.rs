@@ -54,6 +54,16 @@ pub fn blade_values(blade: &Blade, omega: f64, x: f64) -> BladeValues {
     b
 }
 
+/// Blade symbols available to a station expression: `L` (and `Omega`);
+/// section properties are NaN there, since a station is "numbers,
+/// parameters and L".
+pub fn station_values(blade: &Blade, omega: f64) -> BladeValues {
+    let mut b = [f64::NAN; BladeSym::COUNT];
+    b[BladeSym::L.index()] = blade.length;
+    b[BladeSym::Omega.index()] = omega;
+    b
+}
+
 /// A declared parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParamSpec {

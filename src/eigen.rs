@@ -132,6 +132,13 @@ pub enum EigenError {
     DependentRows { rank: usize, rows: usize, dependent: Vec<usize> },
     #[error("non-finite entries in the system matrices")]
     NonFinite,
+    /// det(sE + F) vanishes for every s (checked at three sample values of
+    /// s on the scaled pencil): the eigenvalues are indeterminate.
+    #[error("the pencil sE + F of Eq. (28) is singular for every s (smallest relative singular value {sigma_min:.1e} at three sample s), so it determines no eigenvalues — {}", match family { Some(f) => format!("the conditions and loads leave a {} motion with no mass, stiffness or constraint (check mass loads and velocity (dot) conditions)", f.name()), None => "the constraint reactions (Lagrange multipliers) are indeterminate: a velocity condition repeats the time derivative of a position condition (e.g. `dot(phi) = 0` beside `phi = 0`); remove one of them".into() })]
+    SingularPencil { sigma_min: f64, family: Option<Family> },
+    /// ZᵀÃZ is not positive definite, with the offending motion's family.
+    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), match .family { Family::Lag => "v", Family::Flap => "w", Family::Torsion => "phi" })]
+    MasslessMotion { family: Family, min_eig: f64 },
 }
 
 fn fro(m: &Mat<f64>) -> f64 {
@@ -156,9 +163,15 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
     check_rank(sys, opts)?;
     let undamped = r2_zero && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c);
     let raw = match method {
-        Method::NullSpace if opts.method == Method::Auto && undamped => fast_undamped(sys)?,
-        Method::NullSpace => null_space(sys, opts)?,
-        _ => pencil(sys)?,
+        Method::NullSpace if opts.method == Method::Auto && undamped => fast_undamped(sys).map_err(|e| named_mass_error(sys, &blocks, e))?,
+        Method::NullSpace => null_space(sys, opts).map_err(|e| named_mass_error(sys, &blocks, e))?,
+        _ => pencil(sys).map_err(|e| match e {
+            EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil {
+                sigma_min,
+                family: singular_family(sys, &blocks),
+            },
+            e => e,
+        })?,
     };
     let mut warnings = Vec::new();
     let n_finite = raw.len();
@@ -189,6 +202,17 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
                 (-m.residual.log10()).floor().max(0.0)
             ));
         }
+    }
+    // Eigenvalues far below the largest are not resolved by the undamped
+    // paths (they snap |s|² ≤ 1e-12 max|s|² to 0): say so rather than let a
+    // nearly free motion pass for a free one.
+    let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
+    let resolution = 1e-6 * modes.iter().map(s_abs).fold(0.0, f64::max);
+    let tiny = modes.iter().filter(|m| s_abs(m) <= resolution).count();
+    if tiny > 0 && method == Method::NullSpace && undamped {
+        warnings.push(format!(
+            "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s (1e-6 of the largest |s|) are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring) whose frequency is not known to better than {resolution:.1e} rad/s"
+        ));
     }
     Ok(Solution {
         modes,
@@ -321,7 +345,9 @@ type Raw = Vec<(c64, Vec<c64>, Vec<c64>)>;
 
 /// Full pencil (Eq. 28) by QZ, in scaled variables: u = q̇/ω_ref,
 /// λ = ‖C̃‖·diag(1/ρ)·λ', σ = s/ω_ref, block rows divided by ‖C̃‖.
-fn pencil(sys: &System) -> Result<Raw, EigenError> {
+/// The scaled pencil: (E', F') with u = q̇/ω_ref, λ = ‖C̃‖·diag(1/ρ)·λ',
+/// σ = s/ω_ref, block rows divided by ‖C̃‖; also returns ρ, ω_ref, ‖C̃‖.
+fn scaled_pencil(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64, f64) {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let (r1, r2, rho, w) = scaled_rows(sys);
     let cn = fro(&sys.c).max(1e-300);
@@ -344,10 +370,68 @@ fn pencil(sys: &System) -> Result<Raw, EigenError> {
             f[(2 * n + k, n + i)] = r1[(k, i)];
         }
     }
+    (e, f, rho, w, cn)
+}
+
+/// Finite eigenvalues s of the full pencil (Eq. 28) by QZ without
+/// eigenvectors: the damped path of a sweep when tracking is off.
+pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
+    let (e, f, _, w, _) = scaled_pencil(sys);
+    let m = e.nrows();
+    let par = faer::Par::Seq;
+    let mut a = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
+    let e_norm = e.norm_l2();
+    let mut b = e;
+    let (mut sre, mut sim, mut beta) = (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
+    let none = faer::linalg::evd::ComputeEigenvectors::No;
+    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, Default::default()));
+    faer::linalg::gevd::gevd_real(
+        a.as_mut(),
+        b.as_mut(),
+        sre.as_mut(),
+        sim.as_mut(),
+        beta.as_mut(),
+        None,
+        None,
+        par,
+        faer::dyn_stack::MemStack::new(&mut mem),
+        Default::default(),
+    )
+    .map_err(|_| EigenError::NoConvergence)?;
+    let (sre, sim, beta) = (sre.column_vector(), sim.column_vector(), beta.column_vector());
+    let (en, fnm) = (e_norm, f.norm_l2());
+    if (0..m).any(|k| sre[k].hypot(sim[k]) <= 1e-10 * fnm && beta[k].abs() <= 1e-10 * en) {
+        // (b was overwritten by QZ: rebuild E for the check; rare path.)
+        let (e, f, _, _, _) = scaled_pencil(sys);
+        if let Some(sigma_min) = singular_pencil(&e, &f)? {
+            return Err(EigenError::SingularPencil { sigma_min, family: None });
+        }
+    }
+    Ok((0..m)
+        .filter_map(|k| {
+            let alpha = c64::new(sre[k], sim[k]);
+            (beta[k].abs() > 1e-9 * alpha.norm()).then(|| alpha / beta[k] * w)
+        })
+        .collect())
+}
+
+fn pencil(sys: &System) -> Result<Raw, EigenError> {
+    let (n, nl) = (sys.n(), sys.n_lambda());
+    let (e, f, rho, w, cn) = scaled_pencil(sys);
+    let m = 2 * n + nl;
     // (σE + F)X = 0  ⇔  (−F) X = σ E X.
     let neg_f = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
     let ge = neg_f.generalized_eigen(&e).map_err(|_| EigenError::NoConvergence)?;
     let (sa, sb, u) = (ge.S_a().column_vector(), ge.S_b().column_vector(), ge.U());
+    // A singular pencil shows as a pair with α ≈ β ≈ 0; confirm it by the
+    // smallest singular value of σE + F at three sample σ (on this O(1)
+    // pencil a regular one is far from singular at a generic σ).
+    let (en, fnm) = (e.norm_l2(), f.norm_l2());
+    if (0..m).any(|k| sa[k].norm() <= 1e-10 * fnm && sb[k].norm() <= 1e-10 * en) {
+        if let Some(sigma_min) = singular_pencil(&e, &f)? {
+            return Err(EigenError::SingularPencil { sigma_min, family: None });
+        }
+    }
     let mut out = Vec::new();
     for k in 0..m {
         let (alpha, beta) = (sa[k], sb[k]);
@@ -373,6 +457,85 @@ fn pencil(sys: &System) -> Result<Raw, EigenError> {
         out.push((s, q, l));
     }
     Ok(out)
+}
+
+/// Sample points for the singular-pencil test (scaled σ, O(1), generic).
+const SIGMA_SAMPLES: [(f64, f64); 3] = [(0.618_034, 0.681_292), (-0.414_214, 1.324_718), (1.732_051, -0.267_949)];
+
+/// `Some(largest relative smallest singular value)` when σE + F is
+/// numerically singular (≤ 1e-12 relative) at every sample σ.
+fn singular_pencil(e: &Mat<f64>, f: &Mat<f64>) -> Result<Option<f64>, EigenError> {
+    let m = e.nrows();
+    let mut worst = 0.0f64;
+    for (re, im) in SIGMA_SAMPLES {
+        let sigma = c64::new(re, im);
+        let p = Mat::<c64>::from_fn(m, m, |i, j| sigma * e[(i, j)] + c64::new(f[(i, j)], 0.0));
+        let sv = p.singular_values().map_err(|_| EigenError::NoConvergence)?;
+        let smax = sv.iter().copied().fold(0.0, f64::max);
+        let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
+        let rel = smin / smax.max(1e-300);
+        if rel > 1e-12 {
+            return Ok(None);
+        }
+        worst = worst.max(rel);
+    }
+    Ok(Some(worst))
+}
+
+/// Family of the indeterminate motion of a singular pencil, from the null
+/// vector of the scaled σE + F at a sample σ (as built in [`pencil`]);
+/// `None` when the null vector lies mostly in the multipliers λ (the
+/// constraint reactions are what is indeterminate).
+fn singular_family(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option<Family> {
+    let n = sys.n();
+    let (e, f, _, _, _) = scaled_pencil(sys);
+    let (re, im) = SIGMA_SAMPLES[0];
+    let x = null_vector(&e, &f, c64::new(re, im)).ok()?;
+    let motion: f64 = x[..2 * n].iter().map(|v| v.norm_sqr()).sum();
+    let total: f64 = x.iter().map(|v| v.norm_sqr()).sum();
+    if motion < 0.5 * total {
+        return None;
+    }
+    dominant_family(blocks, |i| x[i].norm_sqr() + x[n + i].norm_sqr())
+}
+
+/// The family holding most of Σ weight(i) over its q range.
+fn dominant_family(blocks: &[std::ops::Range<usize>; 3], weight: impl Fn(usize) -> f64) -> Option<Family> {
+    let e: Vec<f64> = blocks.iter().map(|r| r.clone().map(&weight).sum()).collect();
+    let k = (0..3).max_by(|&a, &b| e[a].total_cmp(&e[b]))?;
+    (e[k] > 0.0).then_some([Family::Lag, Family::Flap, Family::Torsion][k])
+}
+
+/// `MassNotDefinite` with the family of the least massive motion, when it
+/// can be found.
+fn named_mass_error(sys: &System, blocks: &[std::ops::Range<usize>; 3], e: EigenError) -> EigenError {
+    match e {
+        EigenError::MassNotDefinite => massless_motion(sys, blocks).unwrap_or(e),
+        e => e,
+    }
+}
+
+/// For a reduced mass matrix that is not positive definite: the family of
+/// its lowest eigenvector (mapped back to q).
+fn massless_motion(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option<EigenError> {
+    let (n, nl) = (sys.n(), sys.n_lambda());
+    let z = if nl == 0 {
+        Mat::<f64>::identity(n, n)
+    } else {
+        let (r1, _, _, _) = scaled_rows(sys);
+        let v = r1.svd().ok()?.V().to_owned();
+        Mat::from_fn(n, n - nl, |i, j| v[(i, nl + j)])
+    };
+    let mr = z.transpose() * &sys.a * &z;
+    let nr = mr.nrows();
+    let mr = Mat::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
+    let ev = mr.self_adjoint_eigen(Side::Lower).ok()?;
+    let (mu, y) = (ev.S().column_vector(), ev.U());
+    let mu_max = (0..nr).map(|i| mu[i].abs()).fold(0.0, f64::max).max(1e-300);
+    // Eigenvalues ascend: the first is the least massive motion.
+    let q = &z * y.col(0);
+    let family = dominant_family(blocks, |i| q[i] * q[i])?;
+    Some(EigenError::MasslessMotion { family, min_eig: mu[0] / mu_max })
 }
 
 /// Right singular vector of the smallest singular value of σE + F.

@@ -12,7 +12,9 @@
 //! a general library routine (allocation, dispatch, parallelism checks)
 //! costs more than the arithmetic, and design sweeps need ≈ µs per point.
 //! The tridiagonalisation and implicit QL iteration follow EISPACK's
-//! tred2/tql2 (as in JAMA). Tests check every result against faer.
+//! tred2/tql2 (as in JAMA), with `hypot` replaced by a plain square root
+//! (libm's overflow-safe hypot dominated the run time; the entries here are
+//! scaled by Ã and far from overflow). Tests check every result against faer.
 
 /// Reusable work arrays for problems up to `n` coordinates.
 #[derive(Debug, Clone)]
@@ -351,7 +353,7 @@ fn tql2(n: usize, a: &mut [f64], d: &mut [f64], e: &mut [f64], vectors: bool) ->
                 }
                 let mut g = d[l];
                 let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = p.hypot(1.0);
+                let mut r = (p * p + 1.0).sqrt();
                 if p < 0.0 {
                     r = -r;
                 }
@@ -373,7 +375,7 @@ fn tql2(n: usize, a: &mut [f64], d: &mut [f64], e: &mut [f64], vectors: bool) ->
                     s2 = s;
                     g = c * e[i];
                     h = c * p;
-                    r = p.hypot(e[i]);
+                    r = (p * p + e[i] * e[i]).sqrt();
                     e[i + 1] = s * r;
                     s = e[i] / r;
                     c = p / r;

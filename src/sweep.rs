@@ -158,7 +158,7 @@ impl Grid {
             return None;
         }
         let last = self.axes.last().map(|a| a.values.len()).unwrap_or(1);
-        Some(if p % last != 0 { p - 1 } else { p - last })
+        Some(if !p.is_multiple_of(last) { p - 1 } else { p - last })
     }
 }
 
@@ -247,7 +247,7 @@ impl<'a> Sweep<'a> {
         let mut dynamic_station = false;
         for c in &set.conditions {
             dynamic_station |= c.station_uses_params;
-            let x = c.station.eval(&base, &[f64::NAN; 8]).clamp(0.0, blade.length);
+            let x = c.station.eval(&base, &crate::conditions::station_values(blade, model.omega())).clamp(0.0, blade.length);
             let mut target = vec![0.0; n];
             if let ConditionKind::Load { target: t } = c.kind {
                 let _ = quantity_row(model, t, x, &mut target);
@@ -427,6 +427,23 @@ impl<'a> Sweep<'a> {
         Ok(PointResult { point: p, values, omega, modes })
     }
 
+    /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);
+    /// returns how many. The per-point cost that design sweeps pay.
+    pub fn kernel_eigenvalues(&self, s: &mut Scratch) -> Result<usize, FastError> {
+        let (n, nl) = (self.cache.n, self.set.n_constraints());
+        s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], false).map(|m| m.len())
+    }
+
+    /// As [`Sweep::kernel_eigenvalues`], plus every eigenvector q.
+    pub fn kernel_with_vectors(&self, s: &mut Scratch) -> Result<usize, FastError> {
+        let (n, nl) = (self.cache.n, self.set.n_constraints());
+        let m = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true)?.len();
+        for j in 0..m {
+            s.ws.vector(n, nl, j, &mut s.q);
+        }
+        Ok(m)
+    }
+
     fn kernel(&self, s: &mut Scratch, n: usize, nl: usize, blocks: &[std::ops::Range<usize>; 3]) -> Result<Vec<PointMode>, eigen::EigenError> {
         let mu_len = {
             let mu = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| match e {
@@ -574,12 +591,12 @@ impl<'a> Sweep<'a> {
                     r.modes.truncate(k);
                 }
                 if opts.track {
-                    let pred = if r.point % last != 0 { prev.as_deref() } else { line_start.as_deref() };
+                    let pred = if !r.point.is_multiple_of(last) { prev.as_deref() } else { line_start.as_deref() };
                     match pred {
                         Some(pm) => crate::track::link(pm, &mut r.modes, &mut next_id),
                         None => crate::track::start(&mut r.modes, &mut next_id),
                     }
-                    if r.point % last == 0 {
+                    if r.point.is_multiple_of(last) {
                         line_start = Some(r.modes.clone());
                     }
                     prev = Some(r.modes.clone());

@@ -167,7 +167,7 @@ pub fn sweep(
         other => CliError::Internal(other.to_string()),
     })?;
     if let Some(path) = plot {
-        TEMP_PLOT(path, &sweep.grid, &kept).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
+        crate::sweep_plot::draw(path, &sweep.grid, &kept).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
     }
     match format {
         ShapeFormat::Csv => Ok(String::new()),
@@ -214,5 +214,3 @@ pub fn json(grid: &Grid, points: &[PointResult]) -> String {
     serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
 }
 
-#[allow(non_snake_case)]
-fn TEMP_PLOT(_: &Path, _: &Grid, _: &[PointResult]) -> Result<(), String> { Err("todo".into()) }

@@ -51,3 +51,4 @@ fn damped_root_loads_agree_between_companion_and_pencil() {
         assert!(d <= 1e-8 * (x[0].hypot(x[1])), "{x:?} vs {y:?}");
     }
 }
+

@@ -1,0 +1,56 @@
+//! Per-point solve costs of design sweeps (issue "Sweeps"), on the paper
+//! blade (N = 15). Run: `cargo bench --bench solve`. Medians go to
+//! docs/performance.md.
+
+use auxblade::assemble::assemble;
+use auxblade::eigen::{pencil_eigenvalues, solve, Options};
+use auxblade::structural::StructuralModel;
+use auxblade::sweep::{Grid, Sweep};
+use auxblade::{Blade, ConstraintSet};
+use criterion::{black_box, criterion_group, criterion_main, Criterion};
+
+fn set(path: &str) -> ConstraintSet {
+    let src = std::fs::read_to_string(path).unwrap();
+    ConstraintSet::from_text(path, &src).unwrap()
+}
+
+fn bench(c: &mut Criterion) {
+    let model = StructuralModel::new(&Blade::paper_sample());
+    for (label, file) in [("delta3_3rows", "examples/constraints/delta3_hinge.aux"), ("articulated_3rows_6loads", "examples/constraints/articulated.aux")] {
+        let set = set(file);
+        let base = set.bind(&[]).unwrap();
+        let sw = Sweep::new(&model, &set, base, Grid { axes: vec![] }, Options::default()).unwrap();
+        let mut s = sw.scratch();
+        c.bench_function(&format!("refill/{label}"), |b| b.iter(|| sw.refill(black_box(&mut s), 29.95).unwrap()));
+        sw.refill(&mut s, model.omega()).unwrap();
+        c.bench_function(&format!("undamped_eigenvalues/{label}"), |b| b.iter(|| sw.kernel_eigenvalues(black_box(&mut s)).unwrap()));
+        c.bench_function(&format!("undamped_with_vectors/{label}"), |b| b.iter(|| sw.kernel_with_vectors(black_box(&mut s)).unwrap()));
+    }
+    // Damped: velocity rows (R2 ≠ 0), Table 1 style, on the full pencil.
+    let set = set("examples/constraints/articulated.aux");
+    let p = set.bind(&[("c_beta".into(), 300.0), ("c_theta".into(), 10.0), ("c_zeta".into(), 100.0)]).unwrap();
+    let sys = assemble(&model, model.omega(), &set, &p).unwrap();
+    c.bench_function("damped_eigenvalues/articulated_pencil_33", |b| b.iter(|| pencil_eigenvalues(black_box(&sys)).unwrap()));
+    let b3 = {
+        let bs = &model.basis;
+        use auxblade::basis::Field;
+        [bs.range(Field::V), bs.range(Field::W), bs.range(Field::Phi)]
+    };
+    c.bench_function("damped_with_vectors/articulated_pencil_33", |b| {
+        b.iter(|| solve(black_box(&sys), b3.clone(), &Options { method: auxblade::eigen::Method::Pencil, ..Options::default() }).unwrap())
+    });
+}
+
+fn compile(c: &mut Criterion) {
+    let mut src = String::from("param d3 = 30 deg\nparam k_beta = 1e4\nparam c_beta = 10\nparam k_theta = 67787\n");
+    src.push_str("at x = 0:\n");
+    for i in 0..4 {
+        src.push_str(&format!("  spring k_beta*{i} on w'; damper c_beta on w'\n  M_eta*cos(d3) - M_x*sin(d3) + {i}*dot(w') = 0\n  w'*sin(d3) - phi*cos(d3) = 0\n  load on phi = -k_theta*phi - 0.5*dot(phi) + {i}\n"));
+    }
+    let n_statements = src.lines().filter(|l| l.starts_with("  ")).map(|l| l.split(';').count()).sum::<usize>();
+    assert_eq!(n_statements, 20);
+    c.bench_function("compile/20_statements", |b| b.iter(|| ConstraintSet::from_text("bench.aux", black_box(&src)).unwrap()));
+}
+
+criterion_group!(benches, bench, compile);
+criterion_main!(benches);

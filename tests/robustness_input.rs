@@ -1,0 +1,382 @@
+//! Hostile input to the front ends: nothing panics, nothing overflows the
+//! stack, deep nesting gets a clear nesting-limit error, and compile time
+//! grows about linearly with the size of the input (no hang up to 1 MB).
+
+use auxblade::Blade;
+use auxblade_grammar::{compile, Code};
+use proptest::prelude::*;
+use std::time::{Duration, Instant};
+
+/// Compile on a thread with a deliberately small stack (1 MiB, half of a
+/// test thread's default), so a recursion that depends on the input fails
+/// here rather than only on some other machine.
+fn compile_small_stack(
+    src: String,
+) -> Result<auxblade_grammar::Program, auxblade_grammar::Diagnostics> {
+    std::thread::Builder::new()
+        .stack_size(1 << 20)
+        .spawn(move || compile(&src))
+        .expect("spawn")
+        .join()
+        .expect("compile panicked or overflowed")
+}
+
+#[track_caller]
+fn nesting_error(src: String) {
+    let ds = compile_small_stack(src).expect_err("must be rejected");
+    assert_eq!(ds.0.len(), 1, "{:?}", ds.0);
+    assert_eq!(ds.0[0].code, Code::NestingLimit, "{:?}", ds.0[0]);
+    assert!(
+        ds.0[0].message.contains("nested more than 200 levels"),
+        "{}",
+        ds.0[0].message
+    );
+}
+
+// ------------------------------------------------------------ deep nesting
+
+#[test]
+fn deep_parentheses_hit_the_nesting_limit() {
+    nesting_error(format!(
+        "at x = 0:\n  w = {}1{}\n",
+        "(".repeat(100_000),
+        ")".repeat(100_000)
+    ));
+    // Unbalanced: never closed.
+    nesting_error(format!("at x = 0:\n  w = {}\n", "(".repeat(100_000)));
+}
+
+#[test]
+fn deep_calls_hit_the_nesting_limit() {
+    nesting_error(format!(
+        "param a = {}1{}\n",
+        "sin(".repeat(50_000),
+        ")".repeat(50_000)
+    ));
+    nesting_error(format!(
+        "at x = 0:\n  w = {}w{}\n",
+        "dot(".repeat(50_000),
+        ")".repeat(50_000)
+    ));
+}
+
+#[test]
+fn long_prefix_chains_hit_the_nesting_limit() {
+    // Unary minus and unary plus recurse in the operator-precedence parser
+    // (unary plus builds no node at all, so only a pre-check can catch it).
+    nesting_error(format!("at x = 0:\n  w = {}1\n", "-".repeat(100_000)));
+    nesting_error(format!("at x = 0:\n  w = {}1\n", "+".repeat(100_000)));
+    nesting_error(format!("at x = 0:\n  w = {}1\n", "- + ".repeat(50_000)));
+    nesting_error(format!(
+        "param k = 1\nat x = 0:\n  spring {}k on w'\n",
+        "-".repeat(100_000)
+    ));
+}
+
+#[test]
+fn long_power_chains_hit_the_nesting_limit() {
+    // `^` is right-associative: each one nests.
+    nesting_error(format!("param a = {}2\n", "2^".repeat(100_000)));
+    nesting_error(format!("param a = {}2\n", "2^-".repeat(50_000)));
+}
+
+#[test]
+fn long_left_associative_chains_are_limited_not_overflowed() {
+    let ok = format!("at x = 0:\n  w = {}0\n", "1 + ".repeat(150));
+    compile_small_stack(ok).expect("150 terms compile");
+    nesting_error(format!("at x = 0:\n  w = {}0\n", "1 + ".repeat(100_000)));
+    nesting_error(format!("at x = 0:\n  w = {}0\n", "w * 2 - ".repeat(50_000)));
+}
+
+#[test]
+fn nesting_just_below_the_limit_compiles_on_a_small_stack() {
+    // 199 parentheses and a number: 200 levels.
+    compile_small_stack(format!(
+        "at x = 0:\n  w = {}1{}\n",
+        "(".repeat(199),
+        ")".repeat(199)
+    ))
+    .expect("199 parens");
+    compile_small_stack(format!("at x = 0:\n  w = {}1\n", "-".repeat(150)))
+        .expect("150 minus signs");
+    compile_small_stack(format!("param a = {}1\n", "1^".repeat(150))).expect("150 powers");
+    // Parentheses and prefixes together: each `(-` is two levels.
+    let src = format!("at x = 0:\n  w = {}1{}\n", "(-".repeat(99), ")".repeat(99));
+    compile_small_stack(src).expect("99 × (-");
+    nesting_error(format!(
+        "at x = 0:\n  w = {}1{}\n",
+        "(-".repeat(100),
+        ")".repeat(100)
+    ));
+}
+
+#[test]
+fn deep_nesting_in_comments_is_ignored() {
+    let src = format!(
+        "# {}\nat x = 0:\n  w = 0  # {}{}\n",
+        "(".repeat(10_000),
+        "-".repeat(10_000),
+        "^".repeat(10_000)
+    );
+    compile_small_stack(src).expect("comments are not parsed");
+}
+
+// ------------------------------------------------------- arbitrary input
+
+/// Fragments that exercise the grammar: keywords, names, operators,
+/// numbers with units, separators, comments and some junk.
+fn fragment() -> impl Strategy<Value = String> {
+    prop_oneof![
+        Just("param ".to_string()),
+        Just("at x = ".to_string()),
+        Just(":".to_string()),
+        Just("\n".to_string()),
+        Just(";".to_string()),
+        Just("spring ".to_string()),
+        Just("damper ".to_string()),
+        Just("mass ".to_string()),
+        Just("load on ".to_string()),
+        Just(" on ".to_string()),
+        Just("=".to_string()),
+        Just("(".to_string()),
+        Just(")".to_string()),
+        Just(",".to_string()),
+        prop::sample::select(vec!["+", "-", "*", "/", "^", "'", "''", "'''"])
+            .prop_map(str::to_string),
+        prop::sample::select(vec![
+            "v", "w", "phi", "M_eta", "M_zeta", "M_x", "L", "Omega", "EI_flap", "GJ", "m", "pi",
+            "x", "k", "d3"
+        ])
+        .prop_map(str::to_string),
+        prop::sample::select(vec![
+            "sin(", "cos(", "tan(", "sqrt(", "ln(", "exp(", "abs(", "dot(", "ddot(", "foo("
+        ])
+        .prop_map(str::to_string),
+        (
+            any::<f64>(),
+            prop::sample::select(vec!["", " deg", "rad", "e400", "e-400", "."])
+        )
+            .prop_map(|(v, u)| format!("{}{u}", v.abs())),
+        "[0-9]{1,3}(\\.[0-9]{0,3})?".prop_map(|s| s),
+        "# [^\n]{0,20}\n".prop_map(|s| s),
+        any::<char>().prop_map(|c| c.to_string()),
+        Just(" ".to_string()),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 512, ..ProptestConfig::default() })]
+
+    #[test]
+    fn token_soup_never_panics(parts in prop::collection::vec(fragment(), 0..60)) {
+        let src: String = parts.concat();
+        // Either a program or diagnostics; each diagnostic's span lies in the source.
+        match compile(&src) {
+            Ok(p) => {
+                for c in &p.conditions {
+                    prop_assert!(c.span.end <= src.len());
+                }
+            }
+            Err(ds) => {
+                prop_assert!(!ds.0.is_empty());
+                for d in &ds.0 {
+                    prop_assert!(d.span.start <= d.span.end && d.span.end <= src.len(), "{:?} in {:?}", d, src);
+                    prop_assert!(!d.message.is_empty());
+                    let _ = d.plain(&src);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..400)) {
+        let src = String::from_utf8_lossy(&bytes);
+        let _ = compile(&src);
+        let _ = auxblade_grammar::parse_expr(&src);
+        let _ = Blade::from_toml_str(&src);
+    }
+
+    #[test]
+    fn valid_programs_survive_mutation(cut in 0usize..400, insert in fragment()) {
+        let base = std::fs::read_to_string("examples/constraints/articulated.aux").unwrap();
+        let mut cut = cut.min(base.len());
+        while !base.is_char_boundary(cut) {
+            cut -= 1;
+        }
+        let src = format!("{}{insert}{}", &base[..cut], &base[cut..]);
+        let _ = compile(&src);
+    }
+
+    #[test]
+    fn blade_toml_soup_never_panics(parts in prop::collection::vec(prop_oneof![
+        Just("length = ".to_string()),
+        Just("rpm = ".to_string()),
+        Just("[section]\n".to_string()),
+        Just("[[station]]\n".to_string()),
+        Just("[coordinates]\n".to_string()),
+        Just("x = ".to_string()),
+        Just("mass = ".to_string()),
+        Just("flap_stiffness = ".to_string()),
+        Just("lag = ".to_string()),
+        Just("nan".to_string()),
+        Just("inf".to_string()),
+        Just("-inf".to_string()),
+        Just("-1".to_string()),
+        Just("0".to_string()),
+        Just("1e308".to_string()),
+        Just("9223372036854775807".to_string()),
+        Just("\"text\"".to_string()),
+        Just("[".to_string()),
+        Just("]".to_string()),
+        Just("{".to_string()),
+        Just("}".to_string()),
+        Just("\n".to_string()),
+        any::<f64>().prop_map(|v| format!("{v:?}")),
+    ], 0..40)) {
+        let src: String = parts.concat();
+        if let Err(e) = Blade::from_toml_str(&src) {
+            let _ = e.to_string();
+            if let Some(s) = &e.span {
+                prop_assert!(s.start <= s.end && s.end <= src.len());
+            }
+        }
+    }
+}
+
+#[test]
+fn deeply_nested_toml_is_an_error_not_a_crash() {
+    for open in ["[", "{a="] {
+        let src = format!("length = {}", open.repeat(100_000));
+        let r = std::thread::Builder::new()
+            .stack_size(1 << 20)
+            .spawn(move || Blade::from_toml_str(&src).map(|_| ()))
+            .unwrap()
+            .join()
+            .expect("TOML parse panicked or overflowed");
+        let e = r.expect_err("nested TOML is not a blade");
+        assert!(e.line >= 1, "{e}");
+    }
+}
+
+// ----------------------------------------------------- size and linearity
+
+/// A valid `.aux` file of about `bytes` bytes mixing every kind of bulk:
+/// many parameters with long names, long comments, long lines of
+/// `;`-separated statements, long expressions and many `at` blocks.
+fn generated(bytes: usize) -> String {
+    let mut s = String::with_capacity(bytes + 20_000);
+    let long_name = |i: usize| format!("p{i}_{}", "q".repeat(200));
+    let mut i = 0;
+    while s.len() < bytes {
+        // A parameter with a long name and a comment.
+        s.push_str(&format!(
+            "param {} = {i}.5 deg  # parameter {i}\n",
+            long_name(i)
+        ));
+        s.push_str(&format!("param k{i} = 1e3 * {i}\n"));
+        // A long comment line.
+        s.push_str("# ");
+        s.push_str(&"long comment (with [brackets] and ^ - + signs) ".repeat(40));
+        s.push('\n');
+        // A block with a long line of short statements.
+        s.push_str(&format!("at x = {}:\n  ", (i % 10) as f64 * 0.1));
+        for _ in 0..60 {
+            s.push_str("w' = 0; ");
+        }
+        s.push('\n');
+        // A long expression (within the nesting limit) using the parameters.
+        s.push_str("  M_eta + ");
+        for j in 0..40 {
+            let p = i.saturating_sub(j);
+            s.push_str(&format!("k{p} * w' + {} * dot(phi) + ", long_name(p)));
+        }
+        s.push_str("0 = 0\n");
+        s.push_str(&format!(
+            "  spring k{i} on w'; damper -k{i} on phi; mass 2 on v'\n"
+        ));
+        i += 1;
+    }
+    s
+}
+
+fn time_compile(src: &str) -> (Duration, usize) {
+    let t = Instant::now();
+    let p = compile(src)
+        .unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(src)));
+    (t.elapsed(), p.conditions.len())
+}
+
+#[test]
+fn compile_time_grows_linearly_up_to_one_megabyte() {
+    let small = generated(100_000);
+    let large = generated(1_000_000);
+    assert!(small.len() >= 100_000 && large.len() >= 1_000_000);
+    // Warm up (first-use initialisation), then take the best of two runs.
+    let _ = time_compile(&small);
+    let (ts, ns) = (0..2).map(|_| time_compile(&small)).min().unwrap();
+    let (tl, nl) = (0..2).map(|_| time_compile(&large)).min().unwrap();
+    assert!(
+        nl > 9 * ns,
+        "the large file should have ~10× the conditions: {nl} vs {ns}"
+    );
+    eprintln!(
+        "compile: {} bytes in {:.1} ms ({ns} conditions), {} bytes in {:.1} ms ({nl} conditions), ratio {:.1}",
+        small.len(),
+        ts.as_secs_f64() * 1e3,
+        large.len(),
+        tl.as_secs_f64() * 1e3,
+        tl.as_secs_f64() / ts.as_secs_f64()
+    );
+    assert!(tl < Duration::from_secs(5), "1 MB took {tl:?}");
+    // Robustness bound, not a speed target: 10× the input may take at most
+    // 20× the time (the small file's time has a floor to absorb timer noise).
+    let floor = Duration::from_millis(5);
+    assert!(
+        tl < 20 * ts.max(floor),
+        "1 MB took {tl:?}, 100 KB took {ts:?}: worse than linear"
+    );
+}
+
+#[test]
+fn one_megabyte_single_line_and_single_token_inputs() {
+    // One line of 1 MB of `;`-separated statements (columns are counted in
+    // characters from the line start: must not be quadratic).
+    let line = format!("at x = 0: {}\n", "w' = 0; ".repeat(130_000));
+    let t = Instant::now();
+    let p = compile(&line).expect("one long line");
+    assert_eq!(p.conditions.len(), 130_000);
+    let last = p.conditions.last().unwrap();
+    assert_eq!((last.line, last.col), (1, 11 + 8 * 129_999));
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+
+    // A 1 MB identifier, a 1 MB number, a 1 MB comment.
+    let t = Instant::now();
+    let ds =
+        compile(&format!("at x = 0:\n  {} = 0\n", "a".repeat(1 << 20))).expect_err("unknown name");
+    assert_eq!(ds.0[0].code, Code::UnknownName);
+    let p = compile(&format!("param a = {}\n", "9".repeat(1 << 20)));
+    assert_eq!(p.expect_err("overflow").0[0].code, Code::NonFinite);
+    let p = compile(&format!("param a = 0.{}1\n", "0".repeat(1 << 20))).expect("tiny number");
+    assert!(p.params[0].default.unwrap() >= 0.0);
+    compile(&format!("#{}\n", "x".repeat(1 << 20))).expect("comment");
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+}
+
+#[test]
+fn many_errors_are_collected_without_quadratic_blow_up() {
+    // 20 000 unknown names next to 5 000 parameters: "did you mean" must not
+    // turn this into minutes.
+    let mut s = String::new();
+    for i in 0..5_000 {
+        s.push_str(&format!("param alpha{i} = 1\n"));
+    }
+    s.push_str("at x = 0:\n");
+    for i in 0..20_000 {
+        s.push_str(&format!("  w' * beta{i} = 0\n"));
+    }
+    let t = Instant::now();
+    let ds = compile(&s).expect_err("unknown names");
+    assert!(ds.0.iter().all(|d| d.code == Code::UnknownName));
+    assert!(!ds.0.is_empty());
+    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
+}

@@ -158,7 +158,7 @@ impl ConstraintSet {
                 .map(|q| ParamSpec {
                     name: q.name.clone(),
                     default: q.default,
-                    line: index.line_col(source, q.span.start).0,
+                    line: index.line(q.span.start),
                 })
                 .collect(),
             conditions,

@@ -103,7 +103,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             }
             None => quote!(::core::option::Option::None),
         };
-        let line = index.line_col(src, p.span.start).0;
+        let line = index.line(p.span.start);
         quote!(::auxblade::conditions::ParamSpec { name: ::std::string::String::from(#n), default: #d, line: #line })
     });
     let params: Vec<_> = params.collect();

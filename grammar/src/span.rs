@@ -40,6 +40,11 @@ impl LineIndex {
         LineIndex { starts }
     }
 
+    /// 1-based line of byte offset `at` (O(log lines), no column count).
+    pub fn line(&self, at: usize) -> usize {
+        self.starts.partition_point(|&s| s <= at)
+    }
+
     /// 1-based (line, column) of byte offset `at` in `src`.
     pub fn line_col(&self, src: &str, at: usize) -> (usize, usize) {
         let at = at.min(src.len());

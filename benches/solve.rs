@@ -16,7 +16,9 @@ fn set(path: &str) -> ConstraintSet {
 
 fn bench(c: &mut Criterion) {
     let model = StructuralModel::new(&Blade::paper_sample());
-    for (label, file) in [("delta3_3rows", "examples/constraints/delta3_hinge.aux"), ("articulated_3rows_6loads", "examples/constraints/articulated.aux")] {
+    for (label, file) in
+        [("delta3_3rows", "examples/constraints/delta3_hinge.aux"), ("articulated_3rows_6loads", "examples/constraints/articulated.aux")]
+    {
         let set = set(file);
         let base = set.bind(&[]).unwrap();
         let sw = Sweep::new(&model, &set, base, Grid { axes: vec![] }, Options::default()).unwrap();

@@ -13,10 +13,7 @@ fn main() {
     let which = std::env::args().nth(1).unwrap_or_else(|| "damped".into());
     let (file, sets): (&str, Vec<(String, f64)>) = match which.as_str() {
         "undamped" => ("examples/constraints/delta3_hinge.aux", vec![]),
-        _ => (
-            "examples/constraints/articulated.aux",
-            vec![("c_beta".into(), 300.0), ("c_theta".into(), 10.0), ("c_zeta".into(), 100.0)],
-        ),
+        _ => ("examples/constraints/articulated.aux", vec![("c_beta".into(), 300.0), ("c_theta".into(), 10.0), ("c_zeta".into(), 100.0)]),
     };
     let src = std::fs::read_to_string(file).expect("run from the repository root");
     let set = ConstraintSet::from_text(file, &src).expect("valid file");

@@ -35,7 +35,8 @@ fn main() {
         let sys = assemble(&model, 0.0, &set, &p).expect("rows");
         let sol = solve(&sys, blocks.clone(), &Options::default()).expect("solve");
         let t: Vec<_> = sol.modes.iter().filter(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 0.0).take(2).collect();
-        let exact = torsion_bar_eigenvalues(p0.torsion_stiffness, p0.chordwise_inertia + p0.flapwise_inertia, blade.length, 67787.0, c, 2).expect("exact roots");
+        let exact = torsion_bar_eigenvalues(p0.torsion_stiffness, p0.chordwise_inertia + p0.flapwise_inertia, blade.length, 67787.0, c, 2)
+            .expect("exact roots");
         let fmt = |re: f64, im: f64| format!("{re:>11.4e} {im:>9.4}i");
         println!(
             "{c:>8} | {} {} | {} {}",

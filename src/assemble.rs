@@ -24,12 +24,7 @@ pub enum AssembleError {
     #[error("{line}:{col}: station x = {x} of `{text}` is outside the blade [0, {length}]", line = .origin.line, col = .origin.col, text = .origin.text)]
     StationOutside { origin: Origin, x: f64, length: f64 },
     #[error("{line}:{col}: {what} of `{text}` is not finite ({value}){hint}", line = .origin.line, col = .origin.col, text = .origin.text)]
-    NonFinite {
-        origin: Origin,
-        what: String,
-        value: f64,
-        hint: String,
-    },
+    NonFinite { origin: Origin, what: String, value: f64, hint: String },
     #[error("{line}:{col}: {message}", line = .origin.line, col = .origin.col)]
     Basis { origin: Origin, message: String },
     #[error("{count} constraints for {n} generalized coordinates: there must be fewer conditions than coordinates (Nλ < N)")]
@@ -170,11 +165,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
             });
         }
         if x < -1e-12 * blade.length || x > blade.length * (1.0 + 1e-12) {
-            return Err(AssembleError::StationOutside {
-                origin: origin.clone(),
-                x,
-                length: blade.length,
-            });
+            return Err(AssembleError::StationOutside { origin: origin.clone(), x, length: blade.length });
         }
         let x = x.clamp(0.0, blade.length);
         let bv = blade_values(blade, omega, x);
@@ -197,10 +188,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                 let (mut scale, mut coef_max) = (0.0f64, 0.0f64);
                 for (q, coef) in &c.terms {
                     let k = check(&format!("the coefficient of {q}"), coef.eval(params, &bv))?;
-                    quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis {
-                        origin: origin.clone(),
-                        message,
-                    })?;
+                    quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
                     let target = if q.t_order == 0 { &mut sys.r1 } else { &mut sys.r2 };
                     for j in 0..n {
                         target[(row, j)] += k * g[j];
@@ -225,11 +213,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                         sys.r1[(row, j)] = 0.0;
                         sys.r2[(row, j)] = 0.0;
                     }
-                    sys.warnings.push(DroppedRow {
-                        condition: ci,
-                        origin: origin.clone(),
-                        coefficients_vanish: coef_max == 0.0,
-                    });
+                    sys.warnings.push(DroppedRow { condition: ci, origin: origin.clone(), coefficients_vanish: coef_max == 0.0 });
                     continue;
                 }
                 sys.r[row] = -rest;
@@ -237,16 +221,10 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                 row += 1;
             }
             ConditionKind::Load { target } => {
-                quantity_row(model, target, x, &mut s).map_err(|message| AssembleError::Basis {
-                    origin: origin.clone(),
-                    message,
-                })?;
+                quantity_row(model, target, x, &mut s).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
                 for (q, coef) in &c.terms {
                     let k = check(&format!("the coefficient of {q}"), coef.eval(params, &bv))?;
-                    quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis {
-                        origin: origin.clone(),
-                        message,
-                    })?;
+                    quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
                     // A load on Q proportional to Q itself (or its rate or
                     // acceleration) with k > 0 is a negative spring, damper
                     // or mass: allowed, but worth a warning.

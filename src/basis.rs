@@ -89,11 +89,7 @@ pub enum BasisError {
     /// The requested x-derivative is not provided (above 4 for bending, 3 for
     /// torsion).
     #[error("derivative order {order} of the {field} series is not available (max {max})")]
-    OrderTooHigh {
-        field: Field,
-        order: usize,
-        max: usize,
-    },
+    OrderTooHigh { field: Field, order: usize, max: usize },
     /// The output slice has the wrong length.
     #[error("output slice has length {got}, expected {expected}")]
     LengthMismatch { expected: usize, got: usize },
@@ -119,12 +115,7 @@ impl Cantilever {
         let a = (s - c - ez) / (1.0 - ez * ez + 2.0 * ez * s);
         let one_minus_sigma = 2.0 * a * ez;
         let sigma = 1.0 - one_minus_sigma;
-        Cantilever {
-            beta: z / length,
-            a,
-            sigma,
-            half_1ps: 0.5 * (2.0 - one_minus_sigma),
-        }
+        Cantilever { beta: z / length, a, sigma, half_1ps: 0.5 * (2.0 - one_minus_sigma) }
     }
 
     /// d^k F / dx^k at x, k ≤ 4 (caller checks).
@@ -214,24 +205,13 @@ impl Basis {
     /// If `length` is not positive and finite, or a count exceeds
     /// [`Coordinates::MAX_PER_SERIES`] (TOML input is validated before this).
     pub fn new(coords: Coordinates, length: f64) -> Basis {
-        assert!(
-            length.is_finite() && length > 0.0,
-            "blade length must be positive"
-        );
+        assert!(length.is_finite() && length > 0.0, "blade length must be positive");
         let max = Coordinates::MAX_PER_SERIES;
-        assert!(
-            coords.lag <= max && coords.flap <= max && coords.torsion <= max,
-            "at most {max} coordinates per series"
-        );
+        assert!(coords.lag <= max && coords.flap <= max && coords.torsion <= max, "at most {max} coordinates per series");
         let mk = |count: usize| -> Vec<Cantilever> {
-            clamped_free_roots(count.saturating_sub(1))
-                .into_iter()
-                .map(|z| Cantilever::new(z, length))
-                .collect()
+            clamped_free_roots(count.saturating_sub(1)).into_iter().map(|z| Cantilever::new(z, length)).collect()
         };
-        let torsion = (1..coords.torsion)
-            .map(|l| (2 * l - 1) as f64 * PI / (2.0 * length))
-            .collect();
+        let torsion = (1..coords.torsion).map(|l| (2 * l - 1) as f64 * PI / (2.0 * length)).collect();
         let rt = usize::from(coords.root_translation);
         Basis {
             coords,
@@ -319,11 +299,7 @@ impl Basis {
             (Field::Phi, RigidTerm::Linear) => None,
             (_, RigidTerm::Constant) => rt.then_some(off),
             (Field::V | Field::W, RigidTerm::Linear) => {
-                let count = if f == Field::V {
-                    self.coords.lag
-                } else {
-                    self.coords.flap
-                };
+                let count = if f == Field::V { self.coords.lag } else { self.coords.flap };
                 (count >= 1).then_some(off + usize::from(rt))
             }
         }
@@ -346,36 +322,19 @@ impl Basis {
 
     /// Writes `d^k/dx^k` (k = `x_order`) of every shape function of the series
     /// `f` at `x` into `out` (`out.len() == self.len(f)`). Allocation-free.
-    pub fn eval(
-        &self,
-        f: Field,
-        x_order: usize,
-        x: f64,
-        out: &mut [f64],
-    ) -> Result<(), BasisError> {
+    pub fn eval(&self, f: Field, x_order: usize, x: f64, out: &mut [f64]) -> Result<(), BasisError> {
         let max = f.max_order();
         if x_order > max {
-            return Err(BasisError::OrderTooHigh {
-                field: f,
-                order: x_order,
-                max,
-            });
+            return Err(BasisError::OrderTooHigh { field: f, order: x_order, max });
         }
         let n = self.len(f);
         if out.len() != n {
-            return Err(BasisError::LengthMismatch {
-                expected: n,
-                got: out.len(),
-            });
+            return Err(BasisError::LengthMismatch { expected: n, got: out.len() });
         }
         let k = x_order;
         match f {
             Field::V | Field::W => {
-                let (count, modes) = if f == Field::V {
-                    (self.coords.lag, &self.lag)
-                } else {
-                    (self.coords.flap, &self.flap)
-                };
+                let (count, modes) = if f == Field::V { (self.coords.lag, &self.lag) } else { (self.coords.flap, &self.flap) };
                 let mut i = 0;
                 if self.coords.root_translation {
                     out[i] = if k == 0 { 1.0 } else { 0.0 };
@@ -416,27 +375,14 @@ impl Basis {
     /// Full-length row over q (`row.len() == self.n()`): the `x_order`-th
     /// derivative of field `f` at `x` is `row · q` (Eq. 9). Entries outside the
     /// series of `f` are zero. Allocation-free.
-    pub fn field_row(
-        &self,
-        f: Field,
-        x_order: usize,
-        x: f64,
-        row: &mut [f64],
-    ) -> Result<(), BasisError> {
+    pub fn field_row(&self, f: Field, x_order: usize, x: f64, row: &mut [f64]) -> Result<(), BasisError> {
         if row.len() != self.n() {
-            return Err(BasisError::LengthMismatch {
-                expected: self.n(),
-                got: row.len(),
-            });
+            return Err(BasisError::LengthMismatch { expected: self.n(), got: row.len() });
         }
         let r = self.range(f);
         // Check the order before touching `row`.
         if x_order > f.max_order() {
-            return Err(BasisError::OrderTooHigh {
-                field: f,
-                order: x_order,
-                max: f.max_order(),
-            });
+            return Err(BasisError::OrderTooHigh { field: f, order: x_order, max: f.max_order() });
         }
         row[..r.start].fill(0.0);
         row[r.end..].fill(0.0);
@@ -453,10 +399,7 @@ mod tests {
         for (n, z) in clamped_free_roots(30).into_iter().enumerate() {
             // cos z cosh z + 1 = 0, scaled form; |f'| ≈ 1, so the residual is
             // the rounding of z itself.
-            assert!(
-                (z.cos() + 1.0 / z.cosh()).abs() < 8.0 * f64::EPSILON * z,
-                "root {n}"
-            );
+            assert!((z.cos() + 1.0 / z.cosh()).abs() < 8.0 * f64::EPSILON * z, "root {n}");
         }
     }
 
@@ -473,12 +416,7 @@ mod tests {
 
     #[test]
     fn indices() {
-        let c = Coordinates {
-            lag: 3,
-            flap: 4,
-            torsion: 2,
-            root_translation: true,
-        };
+        let c = Coordinates { lag: 3, flap: 4, torsion: 2, root_translation: true };
         let b = Basis::new(c, 1.0);
         assert_eq!(b.n(), 4 + 5 + 2);
         assert_eq!(b.index_of_rigid(Field::V, RigidTerm::Constant), Some(0));

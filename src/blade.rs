@@ -74,22 +74,12 @@ impl Coordinates {
 
     /// Five coordinates in each series, as in the paper's examples.
     pub fn paper() -> Self {
-        Coordinates {
-            lag: 5,
-            flap: 5,
-            torsion: 5,
-            root_translation: false,
-        }
+        Coordinates { lag: 5, flap: 5, torsion: 5, root_translation: false }
     }
 
     /// Same count `n` in every series.
     pub fn uniform(n: usize) -> Self {
-        Coordinates {
-            lag: n,
-            flap: n,
-            torsion: n,
-            root_translation: false,
-        }
+        Coordinates { lag: n, flap: n, torsion: n, root_translation: false }
     }
 
     /// Number of entries of the v series in q (Eq. 10).
@@ -159,11 +149,7 @@ impl Blade {
                     Some(i) => i,
                 };
                 let (a, b) = (&st[i - 1], &st[i]);
-                let t = if b.x > a.x {
-                    (x - a.x) / (b.x - a.x)
-                } else {
-                    1.0
-                };
+                let t = if b.x > a.x { (x - a.x) / (b.x - a.x) } else { 1.0 };
                 a.props.lerp(&b.props, t)
             }
         }
@@ -180,18 +166,12 @@ impl Blade {
 
     /// The same blade with other coordinate counts.
     pub fn with_coordinates(&self, c: Coordinates) -> Blade {
-        Blade {
-            coordinates: c,
-            ..self.clone()
-        }
+        Blade { coordinates: c, ..self.clone() }
     }
 
     /// The same blade at another rotor speed (rpm).
     pub fn with_rpm(&self, rpm: f64) -> Blade {
-        Blade {
-            rotor_speed_rpm: rpm,
-            ..self.clone()
-        }
+        Blade { rotor_speed_rpm: rpm, ..self.clone() }
     }
 }
 
@@ -321,14 +301,7 @@ mod toml_input {
     use std::ops::Range;
     use toml::Spanned;
 
-    const PROP_KEYS: [&str; 6] = [
-        "flap_stiffness",
-        "lag_stiffness",
-        "torsion_stiffness",
-        "mass",
-        "chordwise_inertia",
-        "flapwise_inertia",
-    ];
+    const PROP_KEYS: [&str; 6] = ["flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass", "chordwise_inertia", "flapwise_inertia"];
 
     /// A TOML value with spans on every key and value.
     enum Node {
@@ -411,26 +384,12 @@ mod toml_input {
     }
 
     impl Ctx<'_> {
-        fn err(
-            &self,
-            kind: BladeErrorKind,
-            key: &str,
-            span: Option<Range<usize>>,
-            message: impl Into<String>,
-        ) -> BladeError {
+        fn err(&self, kind: BladeErrorKind, key: &str, span: Option<Range<usize>>, message: impl Into<String>) -> BladeError {
             let (line, col) = match &span {
                 Some(s) => line_col(self.src, s.start),
                 None => (1, 1),
             };
-            BladeError {
-                kind,
-                message: message.into(),
-                key: key.to_string(),
-                line,
-                col,
-                span: span.or(Some(0..0)),
-                hint: None,
-            }
+            BladeError { kind, message: message.into(), key: key.to_string(), line, col, span: span.or(Some(0..0)), hint: None }
         }
     }
 
@@ -484,24 +443,12 @@ mod toml_input {
         }
 
         fn get(&self, k: &str) -> Option<&'n Spanned<Node>> {
-            self.entries
-                .iter()
-                .find(|(key, _)| key.get_ref() == k)
-                .map(|(_, v)| v)
+            self.entries.iter().find(|(key, _)| key.get_ref() == k).map(|(_, v)| v)
         }
 
         fn missing(&self, cx: &Ctx, k: &str) -> BladeError {
-            let what = if self.path.is_empty() {
-                "the top level".to_string()
-            } else {
-                format!("`{}`", self.path)
-            };
-            cx.err(
-                BladeErrorKind::MissingKey,
-                &self.key_path(k),
-                self.span.clone(),
-                format!("missing key `{k}` in {what}"),
-            )
+            let what = if self.path.is_empty() { "the top level".to_string() } else { format!("`{}`", self.path) };
+            cx.err(BladeErrorKind::MissingKey, &self.key_path(k), self.span.clone(), format!("missing key `{k}` in {what}"))
         }
 
         fn number(&self, cx: &Ctx, k: &str) -> Result<Option<(f64, Range<usize>)>, BladeError> {
@@ -539,12 +486,7 @@ mod toml_input {
         fn positive(&self, cx: &Ctx, k: &str) -> Result<(f64, Range<usize>), BladeError> {
             let (x, s) = self.required(cx, k)?;
             if x <= 0.0 {
-                return Err(cx.err(
-                    BladeErrorKind::OutOfRange,
-                    &self.key_path(k),
-                    Some(s),
-                    format!("must be positive, found {x}"),
-                ));
+                return Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must be positive, found {x}")));
             }
             Ok((x, s))
         }
@@ -553,12 +495,9 @@ mod toml_input {
         fn non_negative(&self, cx: &Ctx, k: &str) -> Result<f64, BladeError> {
             match self.number(cx, k)? {
                 None => Ok(0.0),
-                Some((x, s)) if x < 0.0 => Err(cx.err(
-                    BladeErrorKind::OutOfRange,
-                    &self.key_path(k),
-                    Some(s),
-                    format!("must not be negative, found {x}"),
-                )),
+                Some((x, s)) if x < 0.0 => {
+                    Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must not be negative, found {x}")))
+                }
                 Some((x, _)) => Ok(x),
             }
         }
@@ -572,11 +511,7 @@ mod toml_input {
             path: String,
         ) -> Result<Table<'n>, BladeError> {
             match v.get_ref() {
-                Node::Table(entries) => Ok(Table {
-                    entries,
-                    path,
-                    span: Some(key_span),
-                }),
+                Node::Table(entries) => Ok(Table { entries, path, span: Some(key_span) }),
                 other => Err(cx.err(
                     BladeErrorKind::WrongType,
                     &self.key_path(k),
@@ -587,10 +522,7 @@ mod toml_input {
         }
 
         fn key_span(&self, k: &str) -> Option<Range<usize>> {
-            self.entries
-                .iter()
-                .find(|(key, _)| key.get_ref() == k)
-                .map(|(key, _)| key.span())
+            self.entries.iter().find(|(key, _)| key.get_ref() == k).map(|(key, _)| key.span())
         }
     }
 
@@ -655,12 +587,7 @@ mod toml_input {
     pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
         let cx = Ctx { src };
         let root: Node = toml::from_str(src).map_err(|e| {
-            let mut err = cx.err(
-                BladeErrorKind::Syntax,
-                "",
-                e.span(),
-                e.message().trim().replace('\n', "; "),
-            );
+            let mut err = cx.err(BladeErrorKind::Syntax, "", e.span(), e.message().trim().replace('\n', "; "));
             if e.span().is_none() {
                 err.span = None;
             }
@@ -669,22 +596,8 @@ mod toml_input {
         let Node::Table(entries) = &root else {
             return Err(cx.err(BladeErrorKind::Syntax, "", None, "expected a TOML table"));
         };
-        let top = Table {
-            entries,
-            path: String::new(),
-            span: Some(0..0),
-        };
-        top.check_keys(
-            &cx,
-            &[
-                "length",
-                "rotor_speed_rpm",
-                "hub_radius",
-                "section",
-                "station",
-                "coordinates",
-            ],
-        )?;
+        let top = Table { entries, path: String::new(), span: Some(0..0) };
+        top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "section", "station", "coordinates"])?;
         let (length, _) = top.positive(&cx, "length")?;
         let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
         if rpm < 0.0 {
@@ -749,30 +662,16 @@ mod toml_input {
                 }
             }
         };
-        Ok(Blade {
-            length,
-            rotor_speed_rpm: rpm,
-            hub_radius,
-            sections,
-            coordinates,
-        })
+        Ok(Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates })
     }
 
-    fn stations(
-        cx: &Ctx,
-        top: &Table,
-        v: &Spanned<Node>,
-        length: f64,
-    ) -> Result<Vec<Station>, BladeError> {
+    fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {
         let Node::Array(items) = v.get_ref() else {
             return Err(cx.err(
                 BladeErrorKind::WrongType,
                 "station",
                 Some(v.span()),
-                format!(
-                    "expected an array of tables (`[[station]]`), found {}",
-                    v.get_ref().type_name()
-                ),
+                format!("expected an array of tables (`[[station]]`), found {}", v.get_ref().type_name()),
             ));
         };
         let key_span = top.key_span("station");
@@ -781,10 +680,7 @@ mod toml_input {
                 BladeErrorKind::Stations,
                 "station",
                 key_span,
-                format!(
-                    "need at least two stations (x = 0 and x = L), found {}",
-                    items.len()
-                ),
+                format!("need at least two stations (x = 0 and x = L), found {}", items.len()),
             ));
         }
         let tol = 1e-9 * length;
@@ -799,47 +695,27 @@ mod toml_input {
                     format!("expected a table, found {}", item.get_ref().type_name()),
                 ));
             };
-            let t = Table {
-                entries,
-                path: path.clone(),
-                span: Some(item.span()),
-            };
+            let t = Table { entries, path: path.clone(), span: Some(item.span()) };
             let mut keys = vec!["x"];
             keys.extend(PROP_KEYS);
             t.check_keys(cx, &keys)?;
             let (mut x, xs) = t.required(cx, "x")?;
-            let bad = |msg: String| {
-                cx.err(
-                    BladeErrorKind::Stations,
-                    &format!("{path}.x"),
-                    Some(xs.clone()),
-                    msg,
-                )
-            };
+            let bad = |msg: String| cx.err(BladeErrorKind::Stations, &format!("{path}.x"), Some(xs.clone()), msg);
             if i == 0 {
                 if x.abs() > tol {
-                    return Err(bad(format!(
-                        "the first station must be at x = 0, found {x}"
-                    )));
+                    return Err(bad(format!("the first station must be at x = 0, found {x}")));
                 }
                 x = 0.0;
             } else if x <= out[i - 1].x {
-                return Err(bad(format!(
-                    "stations must be strictly increasing: x = {x} after x = {}",
-                    out[i - 1].x
-                )));
+                return Err(bad(format!("stations must be strictly increasing: x = {x} after x = {}", out[i - 1].x)));
             }
             if i == items.len() - 1 {
                 if (x - length).abs() > tol {
-                    return Err(bad(format!(
-                        "the last station must be at x = L = {length}, found {x}"
-                    )));
+                    return Err(bad(format!("the last station must be at x = L = {length}, found {x}")));
                 }
                 x = length;
             } else if x >= length - tol && i > 0 {
-                return Err(bad(format!(
-                    "station x = {x} reaches x = L = {length} before the last station"
-                )));
+                return Err(bad(format!("station x = {x} reaches x = L = {length} before the last station")));
             }
             let props = props(cx, &t)?;
             out.push(Station { x, props });

@@ -167,15 +167,7 @@ pub fn load_blade(path: Option<&Path>) -> Result<Blade, CliError> {
                 let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
                 // The renderer adds FILE:LINE:COL and the hint itself.
                 let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-                user(diagnostics::render_at(
-                    &p.display().to_string(),
-                    &src,
-                    Code::Syntax,
-                    span,
-                    &msg,
-                    "here",
-                    e.hint.as_deref(),
-                ))
+                user(diagnostics::render_at(&p.display().to_string(), &src, Code::Syntax, span, &msg, "here", e.hint.as_deref()))
             })
         }
     }
@@ -204,9 +196,7 @@ pub fn load_set(path: &Path) -> Result<ConstraintSet, CliError> {
 /// Parse `NAME=VALUE[unit]` (the value may be any constant expression of the
 /// language, such as `45deg` or `2*pi`).
 pub fn parse_set(s: &str) -> Result<(String, f64), CliError> {
-    let (name, value) = s
-        .split_once('=')
-        .ok_or_else(|| user(format!("error: `--set {s}`: expected NAME=VALUE, e.g. `--set d3=45deg`")))?;
+    let (name, value) = s.split_once('=').ok_or_else(|| user(format!("error: `--set {s}`: expected NAME=VALUE, e.g. `--set d3=45deg`")))?;
     let name = name.trim();
     let e = auxblade_grammar::parse_expr(value.trim()).map_err(|ds| {
         user(format!(
@@ -215,12 +205,8 @@ pub fn parse_set(s: &str) -> Result<(String, f64), CliError> {
             ds.0.first().map(|d| d.message.clone()).unwrap_or_default()
         ))
     })?;
-    let prog = auxblade_grammar::compile(&format!("param __v = {e}")).map_err(|ds| {
-        user(format!(
-            "error: `--set {s}`: {}",
-            ds.0.first().map(|d| d.message.clone()).unwrap_or_default()
-        ))
-    })?;
+    let prog = auxblade_grammar::compile(&format!("param __v = {e}"))
+        .map_err(|ds| user(format!("error: `--set {s}`: {}", ds.0.first().map(|d| d.message.clone()).unwrap_or_default())))?;
     match prog.params.first().and_then(|p| p.default) {
         Some(v) => Ok((name.to_string(), v)),
         None => Err(user(format!("error: `--set {s}`: not a constant value"))),
@@ -302,14 +288,7 @@ impl Problem {
             MethodArg::Pencil => Method::Pencil,
             MethodArg::NullSpace => Method::NullSpace,
         };
-        Ok(Problem {
-            blade,
-            model,
-            set,
-            params,
-            system,
-            options: Options { method, ..Options::default() },
-        })
+        Ok(Problem { blade, model, set, params, system, options: Options { method, ..Options::default() } })
     }
 
     pub fn blocks(&self) -> [std::ops::Range<usize>; 3] {
@@ -349,24 +328,11 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Check { files, blade } => check(&files, blade.as_deref()),
         Command::Codegen { file } => codegen(&file),
         Command::Modes { problem, count, format } => modes(&problem, count, format),
-        Command::Sweep {
-            problem,
-            vary,
-            format,
-            out,
-            plot,
-            no_track,
-            threads,
-            count,
-        } => crate::sweep_cli::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count),
+        Command::Sweep { problem, vary, format, out, plot, no_track, threads, count } => {
+            crate::sweep_cli::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count)
+        }
         Command::Paper { out } => crate::report::paper(&out),
-        Command::Shapes {
-            problem,
-            mode,
-            points,
-            format,
-            plot,
-        } => shapes(&problem, mode, points, format, plot.as_deref()),
+        Command::Shapes { problem, mode, points, format, plot } => shapes(&problem, mode, points, format, plot.as_deref()),
     }
 }
 
@@ -386,12 +352,7 @@ fn check(files: &[PathBuf], blade: Option<&Path>) -> Result<String, CliError> {
         };
         let set = ConstraintSet::from_program(&name, &src, &prog);
         let n_c = set.n_constraints();
-        let _ = writeln!(
-            out,
-            "{name}: {} parameter(s), {n_c} constraint(s), {} load(s)",
-            prog.params.len(),
-            set.conditions.len() - n_c
-        );
+        let _ = writeln!(out, "{name}: {} parameter(s), {n_c} constraint(s), {} load(s)", prog.params.len(), set.conditions.len() - n_c);
         for p in &prog.params {
             match p.default {
                 Some(v) => {

@@ -7,8 +7,8 @@
 //! `constraint!` emits native Rust functions ([`Coef::Native`]). Evaluating
 //! rows for new parameter values never parses or lowers again.
 
-pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, Quantity, QuantityKind, Scalar};
 use auxblade_grammar::diag::did_you_mean;
+pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, Quantity, QuantityKind, Scalar};
 use std::sync::Arc;
 
 use crate::blade::Blade;
@@ -139,12 +139,7 @@ impl ConstraintSet {
                     station_uses_params: !used.is_empty(),
                     terms: c.terms().iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
                     rest: Coef::Ir(c.rest().clone()),
-                    origin: Origin {
-                        line: c.line,
-                        col: c.col,
-                        span: (c.span.start, c.span.end),
-                        text: c.text.clone(),
-                    },
+                    origin: Origin { line: c.line, col: c.col, span: (c.span.start, c.span.end), text: c.text.clone() },
                 }
             })
             .collect();
@@ -155,11 +150,7 @@ impl ConstraintSet {
             params: p
                 .params
                 .iter()
-                .map(|q| ParamSpec {
-                    name: q.name.clone(),
-                    default: q.default,
-                    line: index.line(q.span.start),
-                })
+                .map(|q| ParamSpec { name: q.name.clone(), default: q.default, line: index.line(q.span.start) })
                 .collect(),
             conditions,
         }
@@ -192,11 +183,7 @@ impl ConstraintSet {
             }
             vals[i] = Some(*v);
         }
-        self.params
-            .iter()
-            .zip(vals)
-            .map(|(p, v)| v.ok_or_else(|| BindError::Missing { name: p.name.clone(), line: p.line }))
-            .collect()
+        self.params.iter().zip(vals).map(|(p, v)| v.ok_or_else(|| BindError::Missing { name: p.name.clone(), line: p.line })).collect()
     }
 
     pub fn param_index(&self, name: &str) -> Option<usize> {

@@ -75,11 +75,7 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Self {
-        Options {
-            method: Method::Auto,
-            rank_tol: 1e-10,
-            residual_warn: 1e-8,
-        }
+        Options { method: Method::Auto, rank_tol: 1e-10, residual_warn: 1e-8 }
     }
 }
 
@@ -163,13 +159,12 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
     check_rank(sys, opts)?;
     let undamped = r2_zero && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c);
     let raw = match method {
-        Method::NullSpace if opts.method == Method::Auto && undamped => fast_undamped(sys).map_err(|e| named_mass_error(sys, &blocks, e))?,
+        Method::NullSpace if opts.method == Method::Auto && undamped => {
+            fast_undamped(sys).map_err(|e| named_mass_error(sys, &blocks, e))?
+        }
         Method::NullSpace => null_space(sys, opts).map_err(|e| named_mass_error(sys, &blocks, e))?,
         _ => pencil(sys).map_err(|e| match e {
-            EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil {
-                sigma_min,
-                family: singular_family(sys, &blocks),
-            },
+            EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil { sigma_min, family: singular_family(sys, &blocks) },
             e => e,
         })?,
     };
@@ -188,11 +183,7 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
             Some(describe(sys, &blocks, s, q, l))
         })
         .collect();
-    modes.sort_by(|a, b| {
-        a.frequency_rad_s
-            .total_cmp(&b.frequency_rad_s)
-            .then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0]))
-    });
+    modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
     for m in &modes {
         if m.residual > opts.residual_warn {
             warnings.push(format!(
@@ -214,12 +205,7 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
             "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s (1e-6 of the largest |s|) are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring) whose frequency is not known to better than {resolution:.1e} rad/s"
         ));
     }
-    Ok(Solution {
-        modes,
-        n_finite,
-        method,
-        warnings,
-    })
+    Ok(Solution { modes, n_finite, method, warnings })
 }
 
 fn is_symmetric(m: &Mat<f64>) -> bool {
@@ -247,11 +233,9 @@ fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
         .solve(n, &flat(&sys.a), &flat(&sys.c), nl, &flat(&sys.r1), true)
         .map_err(|e| match e {
             crate::fast::FastError::MassNotDefinite => EigenError::MassNotDefinite,
-            crate::fast::FastError::Dependent => EigenError::DependentRows {
-                rank: nl.saturating_sub(1),
-                rows: nl,
-                dependent: (0..nl).collect(),
-            },
+            crate::fast::FastError::Dependent => {
+                EigenError::DependentRows { rank: nl.saturating_sub(1), rows: nl, dependent: (0..nl).collect() }
+            }
             crate::fast::FastError::NoConvergence => EigenError::NoConvergence,
         })?
         .to_vec();
@@ -382,7 +366,8 @@ pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
     let mut a = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
     let e_norm = e.norm_l2();
     let mut b = e;
-    let (mut sre, mut sim, mut beta) = (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
+    let (mut sre, mut sim, mut beta) =
+        (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
     let none = faer::linalg::evd::ComputeEigenvectors::No;
     let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, Default::default()));
     faer::linalg::gevd::gevd_real(

@@ -10,11 +10,11 @@
 // inside this crate too.
 extern crate self as auxblade;
 
+pub mod assemble;
 pub mod basis;
 pub mod blade;
 #[cfg(feature = "text")]
 pub mod cli;
-pub mod assemble;
 pub mod conditions;
 #[cfg(feature = "text")]
 pub mod diagnostics;

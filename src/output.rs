@@ -60,12 +60,7 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
     match format {
         Format::Json => {
             let out = ModesOut {
-                coordinates: Coordinates {
-                    lag: b.len(Field::V),
-                    flap: b.len(Field::W),
-                    torsion: b.len(Field::Phi),
-                    total: b.n(),
-                },
+                coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), total: b.n() },
                 constraints: p.system.n_lambda(),
                 parameters: p.set.params.iter().map(|q| q.name.as_str()).zip(p.params.iter().copied()).collect(),
                 rotor_speed_rad_s: p.system.omega,
@@ -80,11 +75,7 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
                         per_rev: m.per_rev,
                         damping_ratio: m.damping_ratio,
                         dominant: m.dominant.name(),
-                        fractions: Fractions {
-                            lag: m.fractions[0],
-                            flap: m.fractions[1],
-                            torsion: m.fractions[2],
-                        },
+                        fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
                         residual: m.residual,
                         reactions: m
                             .lambda
@@ -92,18 +83,13 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
                             .zip(&p.system.row_condition)
                             .map(|(l, &c)| {
                                 let o = &p.set.conditions[c].origin;
-                                Reaction {
-                                    condition: format!("{}:{}: {}", o.line, o.col, o.text),
-                                    value: [l.re, l.im],
-                                }
+                                Reaction { condition: format!("{}:{}: {}", o.line, o.col, o.text), value: [l.re, l.im] }
                             })
                             .collect(),
                     })
                     .collect(),
             };
-            serde_json::to_string_pretty(&out)
-                .map(|s| s + "\n")
-                .map_err(|e| CliError::Internal(e.to_string()))
+            serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         Format::Csv => {
             let mut s = String::from("mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual\n");
@@ -129,13 +115,8 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
         }
         Format::Table => {
             let mut s = String::new();
-            let params: Vec<String> = p
-                .set
-                .params
-                .iter()
-                .zip(&p.params)
-                .map(|(q, v)| format!("{} = {}", q.name, auxblade_grammar::print::fmt_g(*v)))
-                .collect();
+            let params: Vec<String> =
+                p.set.params.iter().zip(&p.params).map(|(q, v)| format!("{} = {}", q.name, auxblade_grammar::print::fmt_g(*v))).collect();
             let _ = writeln!(
                 s,
                 "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}",
@@ -152,7 +133,18 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
             let _ = writeln!(
                 s,
                 "{:>4}  {:>13}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10}  {:<7}  {:>5} {:>5} {:>5}  {:>8}",
-                "mode", "Re s (1/s)", "Im s (rad/s)", "freq (rad/s)", "freq (Hz)", "per-rev", "damping ζ", "family", "lag%", "flap%", "tor%", "residual"
+                "mode",
+                "Re s (1/s)",
+                "Im s (rad/s)",
+                "freq (rad/s)",
+                "freq (Hz)",
+                "per-rev",
+                "damping ζ",
+                "family",
+                "lag%",
+                "flap%",
+                "tor%",
+                "residual"
             );
             for (i, m) in modes.iter().enumerate() {
                 let _ = writeln!(
@@ -180,13 +172,12 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
 /// Render a mode shape.
 pub fn shape(s: &Shape, format: ShapeFormat) -> Result<String, CliError> {
     match format {
-        ShapeFormat::Json => serde_json::to_string_pretty(s)
-            .map(|s| s + "\n")
-            .map_err(|e| CliError::Internal(e.to_string())),
+        ShapeFormat::Json => serde_json::to_string_pretty(s).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string())),
         ShapeFormat::Csv => {
             let mut o = String::from("x,v,w,phi,M_eta,M_zeta,M_x\n");
             for i in 0..s.x.len() {
-                let _ = writeln!(o, "{:e},{:e},{:e},{:e},{:e},{:e},{:e}", s.x[i], s.v[i], s.w[i], s.phi[i], s.m_eta[i], s.m_zeta[i], s.m_x[i]);
+                let _ =
+                    writeln!(o, "{:e},{:e},{:e},{:e},{:e},{:e},{:e}", s.x[i], s.v[i], s.w[i], s.phi[i], s.m_eta[i], s.m_zeta[i], s.m_x[i]);
             }
             Ok(o)
         }

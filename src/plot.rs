@@ -22,11 +22,7 @@ type DynErr = Box<dyn std::error::Error>;
 fn register_fonts() {
     static ONCE: std::sync::Once = std::sync::Once::new();
     ONCE.call_once(|| {
-        let _ = plotters::style::register_font(
-            "sans-serif",
-            FontStyle::Normal,
-            dejavu::sans::regular(),
-        );
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
         let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
     });
 }
@@ -34,15 +30,8 @@ fn register_fonts() {
 /// Write `bytes` to `path` atomically (temporary file beside it, then a
 /// rename). Local so that plotting does not need the `text` feature.
 fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(
-        ".{}.tmp{}",
-        path.file_name().and_then(|n| n.to_str()).unwrap_or("plot"),
-        std::process::id()
-    ));
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(".{}.tmp{}", path.file_name().and_then(|n| n.to_str()).unwrap_or("plot"), std::process::id()));
     std::fs::write(&tmp, bytes)?;
     std::fs::rename(&tmp, path)
 }
@@ -58,10 +47,7 @@ trait Paint {
 /// Render `p` to `path`: PNG when the extension is `.png`, else SVG.
 fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
     register_fonts();
-    let png = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if png {
         // plotters' bitmap encoder writes the PNG itself (and picks the format
         // from the extension): write beside the target, then rename.
@@ -122,12 +108,7 @@ impl Paint for ShapePaint<'_> {
         root.fill(&WHITE)?;
         let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
         let l = *s.x.last().unwrap_or(&1.0);
-        let title = format!(
-            "Mode {k}: {:.3} rad/s ({:.3} Hz), {}",
-            m.frequency_rad_s,
-            m.frequency_hz,
-            m.dominant.name()
-        );
+        let title = format!("Mode {k}: {:.3} rad/s ({:.3} Hz), {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name());
         let (lo, hi) = range(&[&s.v, &s.w, &s.phi]);
         let mut c = ChartBuilder::on(&top)
             .caption(title, ("sans-serif", 20))
@@ -135,52 +116,22 @@ impl Paint for ShapePaint<'_> {
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..l, lo..hi)?;
-        c.configure_mesh()
-            .x_desc("x (m)")
-            .y_desc("displacement (m), twist (rad)")
-            .draw()?;
-        for (name, ys, col) in [
-            ("v (lag)", &s.v, BLUE),
-            ("w (flap)", &s.w, RED),
-            ("phi (torsion)", &s.phi, GREEN),
-        ] {
-            c.draw_series(LineSeries::new(
-                s.x.iter().copied().zip(ys.iter().copied()),
-                col.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        c.configure_mesh().x_desc("x (m)").y_desc("displacement (m), twist (rad)").draw()?;
+        for (name, ys, col) in [("v (lag)", &s.v, BLUE), ("w (flap)", &s.w, RED), ("phi (torsion)", &s.phi, GREEN)] {
+            c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         }
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         let (lo, hi) = range(&[&s.m_eta, &s.m_zeta, &s.m_x]);
-        let mut c = ChartBuilder::on(&bottom)
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..l, lo..hi)?;
-        c.configure_mesh()
-            .x_desc("x (m)")
-            .y_desc("moment (N m)")
-            .draw()?;
-        for (name, ys, col) in [
-            ("M_zeta (lag)", &s.m_zeta, BLUE),
-            ("M_eta (flap)", &s.m_eta, RED),
-            ("M_x (torsion)", &s.m_x, GREEN),
-        ] {
-            c.draw_series(LineSeries::new(
-                s.x.iter().copied().zip(ys.iter().copied()),
-                col.stroke_width(2),
-            ))?
-            .label(name)
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        let mut c = ChartBuilder::on(&bottom).margin(10).x_label_area_size(40).y_label_area_size(70).build_cartesian_2d(0.0..l, lo..hi)?;
+        c.configure_mesh().x_desc("x (m)").y_desc("moment (N m)").draw()?;
+        for (name, ys, col) in [("M_zeta (lag)", &s.m_zeta, BLUE), ("M_eta (flap)", &s.m_eta, RED), ("M_x (torsion)", &s.m_x, GREEN)] {
+            c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
         }
-        c.configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()?;
+        c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         Ok(())
     }
 }
@@ -293,11 +244,7 @@ enum LegendMark {
 }
 
 /// Draw a marker of overlay style `i` centred at pixel `c`.
-fn marker<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    i: usize,
-    c: (i32, i32),
-) -> Result<(), DynErr>
+fn marker<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, i: usize, c: (i32, i32)) -> Result<(), DynErr>
 where
     DB::ErrorType: 'static,
 {
@@ -316,11 +263,7 @@ fn overlay_colour(i: usize) -> RGBColor {
 
 /// The legend column: entries top to bottom, beside the plot so it never
 /// covers data.
-fn legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    entries: &[(String, LegendMark)],
-    top: i32,
-) -> Result<(), DynErr>
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[(String, LegendMark)], top: i32) -> Result<(), DynErr>
 where
     DB::ErrorType: 'static,
 {
@@ -329,22 +272,14 @@ where
     for (i, (label, mark)) in entries.iter().enumerate() {
         let y = top + row * i as i32;
         match mark {
-            LegendMark::Line(c) => {
-                area.draw(&PathElement::new(vec![(8, y), (40, y)], c.stroke_width(3)))?
-            }
-            LegendMark::Dashed(c) => {
-                area.draw(&PathElement::new(vec![(8, y), (18, y)], c.stroke_width(2)))?
-            }
+            LegendMark::Line(c) => area.draw(&PathElement::new(vec![(8, y), (40, y)], c.stroke_width(3)))?,
+            LegendMark::Dashed(c) => area.draw(&PathElement::new(vec![(8, y), (18, y)], c.stroke_width(2)))?,
             LegendMark::Marker(k) => marker(area, *k, (24, y))?,
         }
         if let LegendMark::Dashed(c) = mark {
             area.draw(&PathElement::new(vec![(26, y), (40, y)], c.stroke_width(2)))?;
         }
-        area.draw_text(
-            label,
-            &style.pos(Pos::new(HPos::Left, VPos::Center)),
-            (48, y),
-        )?;
+        area.draw_text(label, &style.pos(Pos::new(HPos::Left, VPos::Center)), (48, y))?;
     }
     Ok(())
 }
@@ -362,19 +297,13 @@ fn finite_x(p: &SweepPlot, x: f64) -> bool {
 fn track_points(p: &SweepPlot, t: &PlotTrack, panel: Panel) -> Vec<(f64, f64)> {
     t.points
         .iter()
-        .filter(|(x, f, d)| {
-            finite_x(p, *x) && f.is_finite() && (panel == Panel::Frequency || d.is_finite())
-        })
+        .filter(|(x, f, d)| finite_x(p, *x) && f.is_finite() && (panel == Panel::Frequency || d.is_finite()))
         .map(|&(x, f, d)| (x, if panel == Panel::Frequency { f } else { d }))
         .collect()
 }
 
 fn overlay_points(p: &SweepPlot, o: &OverlaySeries) -> Vec<(f64, f64)> {
-    o.points
-        .iter()
-        .copied()
-        .filter(|(x, f)| finite_x(p, *x) && f.is_finite())
-        .collect()
+    o.points.iter().copied().filter(|(x, f)| finite_x(p, *x) && f.is_finite()).collect()
 }
 
 /// Frequency per unit rotor speed in rpm, in the plot's unit.
@@ -387,10 +316,7 @@ fn per_rev_slope(p: &SweepPlot) -> f64 {
 }
 
 fn has_damping(p: &SweepPlot) -> bool {
-    p.tracks
-        .iter()
-        .flat_map(|t| t.points.iter())
-        .any(|&(x, _, d)| finite_x(p, x) && d.is_finite() && d.abs() > 1e-9)
+    p.tracks.iter().flat_map(|t| t.points.iter()).any(|&(x, _, d)| finite_x(p, x) && d.is_finite() && d.abs() > 1e-9)
 }
 
 /// One panel (frequency or damping) of a sweep plot on x coordinate `xc`.
@@ -410,11 +336,7 @@ where
     X: Ranged<ValueType = f64> + ValueFormatter<f64>,
 {
     // With a damping panel below, the x label is drawn once, under it.
-    let x_desc = if panel == Panel::Frequency && has_damping(p) {
-        ""
-    } else {
-        p.x_label.as_str()
-    };
+    let x_desc = if panel == Panel::Frequency && has_damping(p) { "" } else { p.x_label.as_str() };
     let mut chart = ChartBuilder::on(area)
         .margin_top(12)
         .margin_left(8)
@@ -440,9 +362,7 @@ where
         .draw()?;
     if panel == Panel::Frequency && p.campbell_rpm {
         let k = per_rev_slope(p);
-        let label_style = ("sans-serif", LABEL_FONT)
-            .into_font()
-            .color(&RGBColor(110, 110, 110));
+        let label_style = ("sans-serif", LABEL_FONT).into_font().color(&RGBColor(110, 110, 110));
         for n in 1..=6 {
             let slope = k * n as f64;
             let x0 = xr.start;
@@ -454,36 +374,20 @@ where
             let pts: Vec<(f64, f64)> = (0..=m)
                 .map(|i| {
                     let t = i as f64 / m as f64;
-                    let x = if p.log_x {
-                        x0 * (x1 / x0).powf(t)
-                    } else {
-                        x0 + (x1 - x0) * t
-                    };
+                    let x = if p.log_x { x0 * (x1 / x0).powf(t) } else { x0 + (x1 - x0) * t };
                     (x, slope * x)
                 })
                 .collect();
-            chart.draw_series(DashedLineSeries::new(
-                pts,
-                8,
-                5,
-                PER_REV_GREY.stroke_width(1),
-            ))?;
+            chart.draw_series(DashedLineSeries::new(pts, 8, 5, PER_REV_GREY.stroke_width(1)))?;
             // Label at the end of the line, inside the plot.
             let hits_top = x1 < xr.end;
-            let pos = if hits_top {
-                Pos::new(HPos::Right, VPos::Top)
-            } else {
-                Pos::new(HPos::Right, VPos::Bottom)
-            };
+            let pos = if hits_top { Pos::new(HPos::Right, VPos::Top) } else { Pos::new(HPos::Right, VPos::Bottom) };
             let (px, py) = chart.backend_coord(&(x1, slope * x1));
             let (dx, dy) = if hits_top { (-4, 3) } else { (-3, -3) };
             area.draw_text(
                 &format!("{n}P"),
                 &label_style.pos(pos),
-                (
-                    px + dx - area.get_base_pixel().0,
-                    py + dy - area.get_base_pixel().1,
-                ),
+                (px + dx - area.get_base_pixel().0, py + dy - area.get_base_pixel().1),
             )?;
         }
     }
@@ -501,18 +405,13 @@ where
             let col = overlay_colour(i);
             match i % 3 {
                 0 => {
-                    chart
-                        .draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2))))?;
+                    chart.draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2))))?;
                 }
                 1 => {
-                    chart.draw_series(
-                        pts.iter()
-                            .map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2))),
-                    )?;
+                    chart.draw_series(pts.iter().map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2))))?;
                 }
                 _ => {
-                    chart
-                        .draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2))))?;
+                    chart.draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2))))?;
                 }
             }
         }
@@ -543,30 +442,16 @@ impl SweepPaint<'_> {
             return if p.log_x { 1.0..10.0 } else { 0.0..1.0 };
         }
         if hi <= lo {
-            return if p.log_x {
-                lo / 10.0..hi * 10.0
-            } else {
-                lo - 1.0..hi + 1.0
-            };
+            return if p.log_x { lo / 10.0..hi * 10.0 } else { lo - 1.0..hi + 1.0 };
         }
         lo..hi
     }
 
     fn y_range(&self, panel: Panel) -> Range<f64> {
         let p = self.p;
-        let mut vals: Vec<f64> = p
-            .tracks
-            .iter()
-            .flat_map(|t| track_points(p, t, panel))
-            .map(|q| q.1)
-            .collect();
+        let mut vals: Vec<f64> = p.tracks.iter().flat_map(|t| track_points(p, t, panel)).map(|q| q.1).collect();
         if panel == Panel::Frequency {
-            vals.extend(
-                p.overlay
-                    .iter()
-                    .flat_map(|o| overlay_points(p, o))
-                    .map(|q| q.1),
-            );
+            vals.extend(p.overlay.iter().flat_map(|o| overlay_points(p, o)).map(|q| q.1));
             let hi = vals.iter().copied().fold(0.0f64, f64::max);
             let lo = vals.iter().copied().fold(0.0f64, f64::min);
             let hi = if hi > lo { hi } else { lo + 1.0 };
@@ -590,20 +475,11 @@ impl SweepPaint<'_> {
             .iter()
             .enumerate()
             .map(|(i, t)| {
-                let label = if t.family.is_empty() {
-                    format!("track {}", t.id)
-                } else {
-                    format!("track {} ({})", t.id, t.family)
-                };
+                let label = if t.family.is_empty() { format!("track {}", t.id) } else { format!("track {} ({})", t.id, t.family) };
                 (label, LegendMark::Line(colour(i)))
             })
             .collect();
-        e.extend(
-            p.overlay
-                .iter()
-                .enumerate()
-                .map(|(i, o)| (o.label.clone(), LegendMark::Marker(i))),
-        );
+        e.extend(p.overlay.iter().enumerate().map(|(i, o)| (o.label.clone(), LegendMark::Marker(i))));
         if p.campbell_rpm {
             e.push(("per-rev 1P..6P".into(), LegendMark::Dashed(PER_REV_GREY)));
         }
@@ -642,11 +518,7 @@ impl Paint for SweepPaint<'_> {
         let xr = self.x_range();
         for (area, panel) in &panels {
             let yr = self.y_range(*panel);
-            let desc = if *panel == Panel::Frequency {
-                freq_desc.as_str()
-            } else {
-                "damping ratio"
-            };
+            let desc = if *panel == Panel::Frequency { freq_desc.as_str() } else { "damping ratio" };
             if p.log_x {
                 let xc: plotters::coord::combinators::LogCoord<f64> = xr.clone().log_scale().into();
                 sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
@@ -670,11 +542,7 @@ pub fn sweep_plot(path: &Path, p: &SweepPlot) -> Result<(), Box<dyn std::error::
 }
 
 /// [`sweep_plot`] with a title above the plot.
-pub fn sweep_plot_titled(
-    path: &Path,
-    p: &SweepPlot,
-    title: Option<&str>,
-) -> Result<(), Box<dyn std::error::Error>> {
+pub fn sweep_plot_titled(path: &Path, p: &SweepPlot, title: Option<&str>) -> Result<(), Box<dyn std::error::Error>> {
     render(path, &SweepPaint { p, title })
 }
 
@@ -728,17 +596,8 @@ impl Paint for LinePaint<'_> {
         };
         let (w, _) = root.dim_in_pixel();
         let (plot, side) = root.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
-        let pts: Vec<Vec<(f64, f64)>> = p
-            .series
-            .iter()
-            .map(|s| {
-                s.points
-                    .iter()
-                    .copied()
-                    .filter(|(x, y)| x.is_finite() && y.is_finite())
-                    .collect()
-            })
-            .collect();
+        let pts: Vec<Vec<(f64, f64)>> =
+            p.series.iter().map(|s| s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect()).collect();
         let xs: Vec<f64> = pts.iter().flatten().map(|q| q.0).collect();
         let ys: Vec<f64> = pts.iter().flatten().map(|q| q.1).collect();
         let (xlo, xhi) = {
@@ -779,18 +638,10 @@ impl Paint for LinePaint<'_> {
                     let col = colour(line_i);
                     line_i += 1;
                     if s.style == SeriesStyle::Line {
-                        chart.draw_series(LineSeries::new(
-                            pts.iter().copied(),
-                            col.stroke_width(2),
-                        ))?;
+                        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
                         entries.push((s.label.clone(), LegendMark::Line(col)));
                     } else {
-                        chart.draw_series(DashedLineSeries::new(
-                            pts.iter().copied(),
-                            8,
-                            5,
-                            col.stroke_width(2),
-                        ))?;
+                        chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, col.stroke_width(2)))?;
                         entries.push((s.label.clone(), LegendMark::Dashed(col)));
                     }
                 }
@@ -800,20 +651,13 @@ impl Paint for LinePaint<'_> {
                     let col = overlay_colour(i);
                     match i % 3 {
                         0 => {
-                            chart.draw_series(
-                                pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2))),
-                            )?;
+                            chart.draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2))))?;
                         }
                         1 => {
-                            chart.draw_series(
-                                pts.iter()
-                                    .map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2))),
-                            )?;
+                            chart.draw_series(pts.iter().map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2))))?;
                         }
                         _ => {
-                            chart.draw_series(
-                                pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2))),
-                            )?;
+                            chart.draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2))))?;
                         }
                     }
                     entries.push((s.label.clone(), LegendMark::Marker(i)));

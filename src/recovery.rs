@@ -96,9 +96,7 @@ impl Recovery {
             let mut d2 = Mat::<f64>::zeros(ne, n);
             let mut buf = [0.0; Basis::MAX_SERIES_LEN];
             for &(x, w) in quad {
-                basis
-                    .eval(f, k, x, &mut buf[..len])
-                    .expect("orders 1, 2 always available");
+                basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
                 let fe = &buf[rig..len];
                 for a in 0..ne {
                     for b in 0..ne {
@@ -123,11 +121,7 @@ impl Recovery {
                 Err(_) => d1.partial_piv_lu().solve(&d2),
             }
         };
-        Recovery {
-            v: fam(Strain::VCurvature),
-            w: fam(Strain::WCurvature),
-            phi: fam(Strain::Twist),
-        }
+        Recovery { v: fam(Strain::VCurvature), w: fam(Strain::WCurvature), phi: fam(Strain::Twist) }
     }
 
     /// The `N_e × N` matrix `D1⁻¹D2` of one family.
@@ -153,9 +147,7 @@ impl StructuralModel {
         let len = self.basis.len(f);
         let rig = self.basis.rigid_count(f);
         let mut buf = [0.0; Basis::MAX_SERIES_LEN];
-        self.basis
-            .eval(f, k, x, &mut buf[..len])
-            .expect("orders 1, 2 always available");
+        self.basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
         let fe = &buf[rig..len];
         let r = self.recovery.matrix(s);
         for (j, out) in row.iter_mut().enumerate() {

@@ -83,20 +83,8 @@ struct Grids {
 impl Fidelity {
     fn grids(self) -> Grids {
         match self {
-            Fidelity::Full => Grids {
-                d3_step: 2.5,
-                d3_fe_step: 10.0,
-                k_per_decade: 4,
-                fe_decade_step: 1,
-                campbell_points: 41,
-            },
-            Fidelity::Quick => Grids {
-                d3_step: 10.0,
-                d3_fe_step: 30.0,
-                k_per_decade: 1,
-                fe_decade_step: 3,
-                campbell_points: 11,
-            },
+            Fidelity::Full => Grids { d3_step: 2.5, d3_fe_step: 10.0, k_per_decade: 4, fe_decade_step: 1, campbell_points: 41 },
+            Fidelity::Quick => Grids { d3_step: 10.0, d3_fe_step: 30.0, k_per_decade: 1, fe_decade_step: 3, campbell_points: 11 },
         }
     }
 }
@@ -115,12 +103,7 @@ fn blocks(model: &StructuralModel) -> [std::ops::Range<usize>; 3] {
 }
 
 /// Solve `set` on `model` at rotor speed `omega` (rad/s) with overrides.
-fn solve(
-    model: &StructuralModel,
-    set: &ConstraintSet,
-    overrides: &[(&str, f64)],
-    omega: f64,
-) -> Result<Solution, CliError> {
+fn solve(model: &StructuralModel, set: &ConstraintSet, overrides: &[(&str, f64)], omega: f64) -> Result<Solution, CliError> {
     let o: Vec<(String, f64)> = overrides.iter().map(|(n, v)| (n.to_string(), *v)).collect();
     let p = set.bind(&o).map_err(|e| internal(&set.name, e))?;
     let sys = assemble(model, omega, set, &p).map_err(|e| internal(&set.name, e))?;
@@ -155,12 +138,7 @@ fn family_freqs(sol: &Solution, family: Family) -> Vec<f64> {
 fn fe_family_freqs(sol: &fe::FeSolution, family: fe::Family) -> Vec<f64> {
     let mut out = Vec::new();
     let mut zero = false;
-    for m in sol
-        .modes
-        .iter()
-        .chain(&sol.real_modes)
-        .filter(|m| m.dominant() == family)
-    {
+    for m in sol.modes.iter().chain(&sol.real_modes).filter(|m| m.dominant() == family) {
         if m.s.1 > 1e-6 {
             out.push(m.s.1);
         } else if m.s.0.hypot(m.s.1) < 1e-6 && !zero {
@@ -174,29 +152,18 @@ fn fe_family_freqs(sol: &fe::FeSolution, family: fe::Family) -> Vec<f64> {
 
 /// Oscillatory flap/torsion frequencies (lag excluded), as in Fig. 2.
 fn flap_torsion(sol: &Solution) -> Vec<f64> {
-    sol.modes
-        .iter()
-        .filter(|m| m.dominant != Family::Lag && m.eigenvalue[1] > 1e-6)
-        .map(|m| m.eigenvalue[1])
-        .collect()
+    sol.modes.iter().filter(|m| m.dominant != Family::Lag && m.eigenvalue[1] > 1e-6).map(|m| m.eigenvalue[1]).collect()
 }
 
 fn fe_flap_torsion(sol: &fe::FeSolution) -> Vec<f64> {
-    let mut v: Vec<f64> = sol
-        .modes
-        .iter()
-        .filter(|m| m.dominant() != fe::Family::Lag && m.s.1 > 1e-6)
-        .map(|m| m.s.1)
-        .collect();
+    let mut v: Vec<f64> = sol.modes.iter().filter(|m| m.dominant() != fe::Family::Lag && m.s.1 > 1e-6).map(|m| m.s.1).collect();
     v.sort_by(f64::total_cmp);
     v
 }
 
 /// The first `n` entries, padded with NaN.
 fn first(v: &[f64], n: usize) -> Vec<f64> {
-    (0..n)
-        .map(|i| v.get(i).copied().unwrap_or(f64::NAN))
-        .collect()
+    (0..n).map(|i| v.get(i).copied().unwrap_or(f64::NAN)).collect()
 }
 
 fn csv_num(v: f64) -> String {
@@ -249,11 +216,7 @@ fn rel(got: f64, want: f64) -> f64 {
     }
 }
 
-fn plot_both(
-    stem: &str,
-    out: &Path,
-    draw: impl Fn(&Path) -> Result<(), Box<dyn std::error::Error>>,
-) -> Result<(), CliError> {
+fn plot_both(stem: &str, out: &Path, draw: impl Fn(&Path) -> Result<(), Box<dyn std::error::Error>>) -> Result<(), CliError> {
     for ext in ["svg", "png"] {
         let path = out.join(format!("{stem}.{ext}"));
         draw(&path).map_err(|e| internal(&format!("writing {}", path.display()), e))?;
@@ -263,8 +226,7 @@ fn plot_both(
 
 fn write(out: &Path, name: &str, text: &str) -> Result<(), CliError> {
     let path = out.join(name);
-    write_atomic(&path, text.as_bytes())
-        .map_err(|e| CliError::User(format!("error: cannot write `{}`: {e}", path.display())))
+    write_atomic(&path, text.as_bytes()).map_err(|e| CliError::User(format!("error: cannot write `{}`: {e}", path.display())))
 }
 
 // ---------------------------------------------------------------------------
@@ -272,36 +234,12 @@ fn write(out: &Path, name: &str, text: &str) -> Result<(), CliError> {
 
 /// (C_θ, present method [re1, im1, re2, im2], "exact" [same]) as printed.
 const TABLE1_PAPER: [(f64, [f64; 4], [f64; 4]); 6] = [
-    (
-        0.01,
-        [-0.234e-3, 114.8, -0.168e-2, 348.6],
-        [-0.234e-3, 114.8, -0.169e-2, 348.1],
-    ),
-    (
-        0.1,
-        [-0.234e-2, 114.8, -0.168e-1, 348.6],
-        [-0.234e-2, 114.8, -0.169e-1, 348.1],
-    ),
-    (
-        1.0,
-        [-0.234e-1, 114.8, -0.168, 348.6],
-        [-0.234e-1, 114.8, -0.169, 348.1],
-    ),
-    (
-        1e2,
-        [-2.308, 115.1, -15.55, 353.6],
-        [-2.307, 115.1, -15.77, 353.2],
-    ),
-    (
-        1e3,
-        [-7.616, 126.7, -9.399, 391.1],
-        [-7.616, 126.7, -9.399, 391.0],
-    ),
-    (
-        1e4,
-        [-0.9586, 130.9, -0.9605, 392.7],
-        [-0.9585, 130.9, -0.9605, 392.7],
-    ),
+    (0.01, [-0.234e-3, 114.8, -0.168e-2, 348.6], [-0.234e-3, 114.8, -0.169e-2, 348.1]),
+    (0.1, [-0.234e-2, 114.8, -0.168e-1, 348.6], [-0.234e-2, 114.8, -0.169e-1, 348.1]),
+    (1.0, [-0.234e-1, 114.8, -0.168, 348.6], [-0.234e-1, 114.8, -0.169, 348.1]),
+    (1e2, [-2.308, 115.1, -15.55, 353.6], [-2.307, 115.1, -15.77, 353.2]),
+    (1e3, [-7.616, 126.7, -9.399, 391.1], [-7.616, 126.7, -9.399, 391.0]),
+    (1e4, [-0.9586, 130.9, -0.9605, 392.7], [-0.9585, 130.9, -0.9605, 392.7]),
 ];
 
 /// Significant digits printed for each entry of a row (both columns).
@@ -336,33 +274,17 @@ fn table1() -> Result<Table1, CliError> {
     let set = load("table1.aux", TABLE1)?;
     let k = param_default(&set, "k_theta")?;
     let p = blade.props_at(0.0);
-    let (gj, ip) = (
-        p.torsion_stiffness,
-        p.chordwise_inertia + p.flapwise_inertia,
-    );
+    let (gj, ip) = (p.torsion_stiffness, p.chordwise_inertia + p.flapwise_inertia);
     let rows: Vec<([f64; 4], [f64; 4])> = TABLE1_PAPER
         .par_iter()
         .map(|&(c, _, _)| {
             let sol = solve(&model, &set, &[("c_theta", c)], 0.0)?;
-            let t: Vec<&Mode> = sol
-                .modes
-                .iter()
-                .filter(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 1e-6)
-                .collect();
+            let t: Vec<&Mode> = sol.modes.iter().filter(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 1e-6).collect();
             if t.len() < 2 {
-                return Err(internal(
-                    "Table 1",
-                    format!("fewer than two torsion modes at C = {c}"),
-                ));
+                return Err(internal("Table 1", format!("fewer than two torsion modes at C = {c}")));
             }
-            let ours = [
-                t[0].eigenvalue[0],
-                t[0].eigenvalue[1],
-                t[1].eigenvalue[0],
-                t[1].eigenvalue[1],
-            ];
-            let ex = torsion_bar_eigenvalues(gj, ip, blade.length, k, c, 2)
-                .map_err(|e| internal("exact torsion solver", e))?;
+            let ours = [t[0].eigenvalue[0], t[0].eigenvalue[1], t[1].eigenvalue[0], t[1].eigenvalue[1]];
+            let ex = torsion_bar_eigenvalues(gj, ip, blade.length, k, c, 2).map_err(|e| internal("exact torsion solver", e))?;
             let exact = [ex[0].s.re, ex[0].s.im, ex[1].s.re, ex[1].s.im];
             Ok((ours, exact))
         })
@@ -391,20 +313,11 @@ fn table1() -> Result<Table1, CliError> {
             let de = units(exact[r], exact_p[r], sg[r]).max(units(exact[i], exact_p[i], sg[i]));
             let part = |k: usize| if k == r { "Re" } else { "Im" };
             for k in [r, i] {
-                t.ours_units.add(units(ours[k], present[k], sg[k]), || {
-                    format!("C = {c}, mode {}, {}", mode + 1, part(k))
-                });
-                t.exact_units.add(units(exact[k], exact_p[k], sg[k]), || {
-                    format!("C = {c}, mode {}, {}", mode + 1, part(k))
-                });
+                t.ours_units.add(units(ours[k], present[k], sg[k]), || format!("C = {c}, mode {}, {}", mode + 1, part(k)));
+                t.exact_units.add(units(exact[k], exact_p[k], sg[k]), || format!("C = {c}, mode {}, {}", mode + 1, part(k)));
             }
-            let (so, se) = (
-                faer::c64::new(ours[r], ours[i]),
-                faer::c64::new(exact[r], exact[i]),
-            );
-            t.ours_vs_exact.add((so - se).norm() / se.norm(), || {
-                format!("C = {c}, mode {}", mode + 1)
-            });
+            let (so, se) = (faer::c64::new(ours[r], ours[i]), faer::c64::new(exact[r], exact[i]));
+            t.ours_vs_exact.add((so - se).norm() / se.norm(), || format!("C = {c}, mode {}", mode + 1));
             let _ = writeln!(
                 t.md,
                 "| {c} | {} | {} | {} | {du:.2} | {} | {} | {de:.2} |",
@@ -460,15 +373,9 @@ fn sweep_vs_fe(
     ours: impl Fn(&StructuralModel, f64) -> Result<Vec<f64>, CliError> + Sync,
     reference: impl Fn(&Blade, f64) -> Result<Vec<f64>, CliError> + Sync,
 ) -> Result<Compared, CliError> {
-    let blades: Vec<Blade> = COUNTS
-        .iter()
-        .map(|&n| Blade::paper_sample().with_coordinates(Coordinates::uniform(n)))
-        .collect();
+    let blades: Vec<Blade> = COUNTS.iter().map(|&n| Blade::paper_sample().with_coordinates(Coordinates::uniform(n))).collect();
     let models: Vec<StructuralModel> = blades.iter().map(StructuralModel::new).collect();
-    let sweep: Vec<Vec<f64>> = xs
-        .par_iter()
-        .map(|&x| ours(&models[0], x).map(|v| first(&v, modes)))
-        .collect::<Result<_, _>>()?;
+    let sweep: Vec<Vec<f64>> = xs.par_iter().map(|&x| ours(&models[0], x).map(|v| first(&v, modes))).collect::<Result<_, _>>()?;
     // FE points with ours at both coordinate counts.
     let at_fe: Vec<(Vec<f64>, [Vec<f64>; 2])> = fe_xs
         .par_iter()
@@ -483,9 +390,7 @@ fn sweep_vs_fe(
     for (&x, (r, o)) in fe_xs.iter().zip(&at_fe) {
         for (c, e) in err.iter_mut().enumerate() {
             for i in 0..modes {
-                e.add(rel(o[c][i], r[i]), || {
-                    format!("{x_name} = {}, mode {}", sig(x, 4), i + 1)
-                });
+                e.add(rel(o[c][i], r[i]), || format!("{x_name} = {}, mode {}", sig(x, 4), i + 1));
             }
         }
     }
@@ -503,11 +408,7 @@ fn sweep_vs_fe(
         .iter()
         .zip(&sweep)
         .map(|(&x, o)| {
-            let fe = fe_xs
-                .iter()
-                .position(|&f| same(f, x))
-                .map(|j| at_fe[j].0.clone())
-                .unwrap_or_else(|| vec![f64::NAN; modes]);
+            let fe = fe_xs.iter().position(|&f| same(f, x)).map(|j| at_fe[j].0.clone()).unwrap_or_else(|| vec![f64::NAN; modes]);
             (x, o.clone(), fe)
         })
         .collect();
@@ -534,25 +435,15 @@ fn sweep_vs_fe(
             .map(|i| PlotTrack {
                 id: i + 1,
                 family: family.to_string(),
-                points: xs
-                    .iter()
-                    .zip(&sweep)
-                    .map(|(&x, o)| (x, o[i], 0.0))
-                    .collect(),
+                points: xs.iter().zip(&sweep).map(|(&x, o)| (x, o[i], 0.0)).collect(),
             })
             .collect(),
         overlay: vec![OverlaySeries {
             label: format!("FE, {FE_ELEMENTS} elements"),
-            points: fe_xs
-                .iter()
-                .zip(&at_fe)
-                .flat_map(|(&x, (r, _))| r.iter().map(move |&f| (x, f)))
-                .collect(),
+            points: fe_xs.iter().zip(&at_fe).flat_map(|(&x, (r, _))| r.iter().map(move |&f| (x, f))).collect(),
         }],
     };
-    plot_both(stem, out, |path| {
-        plot::sweep_plot_titled(path, &p, Some(title))
-    })?;
+    plot_both(stem, out, |path| plot::sweep_plot_titled(path, &p, Some(title)))?;
     Ok(Compared { err })
 }
 
@@ -573,17 +464,9 @@ fn fig2(out: &Path, g: &Grids) -> Result<Compared, CliError> {
         "flap/torsion",
         &xs,
         &fe_xs,
-        |m, deg| {
-            Ok(flap_torsion(&solve(
-                m,
-                &set,
-                &[("d3", deg.to_radians())],
-                m.omega(),
-            )?))
-        },
+        |m, deg| Ok(flap_torsion(&solve(m, &set, &[("d3", deg.to_radians())], m.omega())?)),
         |b, deg| {
-            let s = fe::fe_modes(b, &FeRoot::delta3_hinge(deg.to_radians()), FE_ELEMENTS)
-                .map_err(|e| internal("FE", e))?;
+            let s = fe::fe_modes(b, &FeRoot::delta3_hinge(deg.to_radians()), FE_ELEMENTS).map_err(|e| internal("FE", e))?;
             Ok(fe_flap_torsion(&s))
         },
     )
@@ -594,30 +477,14 @@ fn fig3(out: &Path, g: &Grids, family: Family) -> Result<Compared, CliError> {
     let (stem, name, fe_fam, modes, what) = match family {
         Family::Flap => ("fig3a", "k_beta", fe::Family::Flap, 3, "first three flap"),
         Family::Lag => ("fig3b", "k_zeta", fe::Family::Lag, 2, "first two lag"),
-        Family::Torsion => (
-            "fig3c",
-            "k_theta",
-            fe::Family::Torsion,
-            2,
-            "first two torsion",
-        ),
+        Family::Torsion => ("fig3c", "k_theta", fe::Family::Torsion, 2, "first two torsion"),
     };
     let pd = g.k_per_decade;
     let mut xs = vec![0.0];
-    xs.extend((0..=9 * pd).map(|i| {
-        if i.is_multiple_of(pd) {
-            10f64.powi((i / pd) as i32)
-        } else {
-            10f64.powf(i as f64 / pd as f64)
-        }
-    }));
+    xs.extend((0..=9 * pd).map(|i| if i.is_multiple_of(pd) { 10f64.powi((i / pd) as i32) } else { 10f64.powf(i as f64 / pd as f64) }));
     let mut fe_xs = vec![0.0];
     fe_xs.extend((0..=9).step_by(g.fe_decade_step).map(|e| 10f64.powi(e)));
-    let defaults = [
-        param_default(&set, "k_zeta")?,
-        param_default(&set, "k_beta")?,
-        param_default(&set, "k_theta")?,
-    ];
+    let defaults = [param_default(&set, "k_zeta")?, param_default(&set, "k_beta")?, param_default(&set, "k_theta")?];
     let slot = match family {
         Family::Lag => 0,
         Family::Flap => 1,
@@ -626,10 +493,7 @@ fn fig3(out: &Path, g: &Grids, family: Family) -> Result<Compared, CliError> {
     sweep_vs_fe(
         out,
         stem,
-        &format!(
-            "Fig. 3{}: {what} frequencies vs {name} (286 rpm)",
-            &stem[4..]
-        ),
+        &format!("Fig. 3{}: {what} frequencies vs {name} (286 rpm)", &stem[4..]),
         name,
         &format!("{name} (N m/rad)"),
         true,
@@ -637,19 +501,10 @@ fn fig3(out: &Path, g: &Grids, family: Family) -> Result<Compared, CliError> {
         family.name(),
         &xs,
         &fe_xs,
-        |m, k| {
-            Ok(family_freqs(
-                &solve(m, &set, &[(name, k)], m.omega())?,
-                family,
-            ))
-        },
+        |m, k| Ok(family_freqs(&solve(m, &set, &[(name, k)], m.omega())?, family)),
         |b, k| {
-            let h = |i: usize| RootSlope::Hinge {
-                k: if i == slot { k } else { defaults[i] },
-                c: 0.0,
-            };
-            let s = fe::fe_modes(b, &FeRoot::new(h(0), h(1), h(2)), FE_ELEMENTS)
-                .map_err(|e| internal("FE", e))?;
+            let h = |i: usize| RootSlope::Hinge { k: if i == slot { k } else { defaults[i] }, c: 0.0 };
+            let s = fe::fe_modes(b, &FeRoot::new(h(0), h(1), h(2)), FE_ELEMENTS).map_err(|e| internal("FE", e))?;
             Ok(fe_family_freqs(&s, fe_fam))
         },
     )
@@ -677,13 +532,7 @@ struct Fig4 {
 
 /// `v / v[argmax |v|]`, and |v(0)| / max |v|.
 fn normalise(v: &[f64]) -> (Vec<f64>, f64) {
-    let (i, max) = v.iter().enumerate().fold((0, 0.0f64), |(bi, bm), (i, x)| {
-        if x.abs() > bm {
-            (i, x.abs())
-        } else {
-            (bi, bm)
-        }
-    });
+    let (i, max) = v.iter().enumerate().fold((0, 0.0f64), |(bi, bm), (i, x)| if x.abs() > bm { (i, x.abs()) } else { (bi, bm) });
     if max == 0.0 {
         return (v.to_vec(), 0.0);
     }
@@ -694,30 +543,17 @@ fn normalise(v: &[f64]) -> (Vec<f64>, f64) {
 fn fig4(out: &Path) -> Result<Fig4, CliError> {
     let set = load("articulated.aux", ARTICULATED)?;
     let mut without = set.clone();
-    without
-        .conditions
-        .retain(|c| !c.origin.text.trim_start().starts_with("M_eta"));
+    without.conditions.retain(|c| !c.origin.text.trim_start().starts_with("M_eta"));
     if without.conditions.len() + 1 != set.conditions.len() {
-        return Err(internal(
-            "Fig. 4",
-            "articulated.aux should have exactly one condition starting with M_eta",
-        ));
+        return Err(internal("Fig. 4", "articulated.aux should have exactly one condition starting with M_eta"));
     }
     let blade = Blade::paper_sample();
     let model = StructuralModel::new(&blade);
     let points = 101;
-    let second_flap = |model: &StructuralModel,
-                       s: &ConstraintSet|
-     -> Result<(Vec<f64>, Vec<f64>, f64), CliError> {
+    let second_flap = |model: &StructuralModel, s: &ConstraintSet| -> Result<(Vec<f64>, Vec<f64>, f64), CliError> {
         let sol = solve(model, s, &[("k_beta", 0.0)], model.omega())?;
-        let flap: Vec<&Mode> = sol
-            .modes
-            .iter()
-            .filter(|m| m.dominant == Family::Flap && m.eigenvalue[1] > 1e-6)
-            .collect();
-        let m = flap
-            .get(1)
-            .ok_or_else(|| internal("Fig. 4", "no second flap mode"))?;
+        let flap: Vec<&Mode> = sol.modes.iter().filter(|m| m.dominant == Family::Flap && m.eigenvalue[1] > 1e-6).collect();
+        let m = flap.get(1).ok_or_else(|| internal("Fig. 4", "no second flap mode"))?;
         let sh = crate::shapes::shape(model, m, points);
         Ok((sh.x, sh.m_eta, m.eigenvalue[1]))
     };
@@ -726,37 +562,20 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
     let model10 = StructuralModel::new(&blade.with_coordinates(Coordinates::uniform(10)));
     let (_, with10, _) = second_flap(&model10, &set)?;
     let root = FeRoot::new(
-        RootSlope::Hinge {
-            k: param_default(&set, "k_zeta")?,
-            c: 0.0,
-        },
+        RootSlope::Hinge { k: param_default(&set, "k_zeta")?, c: 0.0 },
         RootSlope::Hinge { k: 0.0, c: 0.0 },
-        RootSlope::Hinge {
-            k: param_default(&set, "k_theta")?,
-            c: 0.0,
-        },
+        RootSlope::Hinge { k: param_default(&set, "k_theta")?, c: 0.0 },
     );
     let fes = fe::fe_modes(&blade, &root, FE_ELEMENTS).map_err(|e| internal("FE", e))?;
-    let fe_flap: Vec<&fe::FeMode> = fes
-        .family_modes(fe::Family::Flap)
-        .into_iter()
-        .filter(|m| m.s.1 > 1e-6)
-        .collect();
-    let fm = fe_flap
-        .get(1)
-        .ok_or_else(|| internal("Fig. 4", "no second FE flap mode"))?;
+    let fe_flap: Vec<&fe::FeMode> = fes.family_modes(fe::Family::Flap).into_iter().filter(|m| m.s.1 > 1e-6).collect();
+    let fm = fe_flap.get(1).ok_or_else(|| internal("Fig. 4", "no second FE flap mode"))?;
     let fe_m: Vec<f64> = x.iter().map(|&xi| fes.flap_moment(fm, xi).re).collect();
     let (with_n, root_with) = normalise(&with);
     let (wo_n, root_without) = normalise(&wo);
     let (fe_n, root_fe) = normalise(&fe_m);
     let (with10_n, _) = normalise(&with10);
     let maxdiff = |a: &[f64], from: f64| {
-        a.iter()
-            .zip(&fe_n)
-            .zip(&x)
-            .filter(|(_, &xi)| xi >= from)
-            .map(|((p, q), _)| (p - q).abs())
-            .fold(0.0f64, f64::max)
+        a.iter().zip(&fe_n).zip(&x).filter(|(_, &xi)| xi >= from).map(|((p, q), _)| (p - q).abs()).fold(0.0f64, f64::max)
     };
     let l = blade.length;
     let r = Fig4 {
@@ -773,34 +592,17 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
     };
     let mut csv = String::from("x_m,m_eta_with_29c,m_eta_without_29c,m_eta_fe\n");
     for i in 0..x.len() {
-        let _ = writeln!(
-            csv,
-            "{},{},{},{}",
-            csv_num(x[i]),
-            csv_num(with_n[i]),
-            csv_num(wo_n[i]),
-            csv_num(fe_n[i])
-        );
+        let _ = writeln!(csv, "{},{},{},{}", csv_num(x[i]), csv_num(with_n[i]), csv_num(wo_n[i]), csv_num(fe_n[i]));
     }
     write(out, "fig4.csv", &csv)?;
     let zip = |v: &[f64]| x.iter().copied().zip(v.iter().copied()).collect::<Vec<_>>();
     let p = LinePlot {
-        title: Some(
-            "Fig. 4: flap bending moment of the second flap mode, k_beta = 0 (286 rpm)".into(),
-        ),
+        title: Some("Fig. 4: flap bending moment of the second flap mode, k_beta = 0 (286 rpm)".into()),
         x_label: "x (m)".into(),
         y_label: "M_eta / max |M_eta|".into(),
         series: vec![
-            NamedSeries {
-                label: "with Eq. (29c)".into(),
-                points: zip(&with_n),
-                style: SeriesStyle::Line,
-            },
-            NamedSeries {
-                label: "without Eq. (29c)".into(),
-                points: zip(&wo_n),
-                style: SeriesStyle::Dashed,
-            },
+            NamedSeries { label: "with Eq. (29c)".into(), points: zip(&with_n), style: SeriesStyle::Line },
+            NamedSeries { label: "without Eq. (29c)".into(), points: zip(&wo_n), style: SeriesStyle::Dashed },
             NamedSeries {
                 label: format!("FE, {FE_ELEMENTS} elements"),
                 points: zip(&fe_n).into_iter().step_by(4).collect(),
@@ -864,11 +666,7 @@ pub fn track_by_mac(steps: &[Vec<&Mode>], tracks: usize) -> (Vec<Vec<usize>>, f6
             }
         }
         for (t, path) in idx.iter_mut().enumerate() {
-            let c = if pick[t] == usize::MAX {
-                *path.last().expect("nonempty")
-            } else {
-                pick[t]
-            };
+            let c = if pick[t] == usize::MAX { *path.last().expect("nonempty") } else { pick[t] };
             path.push(c.min(cur.len().saturating_sub(1)));
         }
     }
@@ -885,17 +683,12 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
     let model = StructuralModel::new(&Blade::paper_sample());
     let n = g.campbell_points.max(2);
     let rpms: Vec<f64> = (0..n).map(|i| 400.0 * i as f64 / (n - 1) as f64).collect();
-    let sols: Vec<Solution> = rpms
-        .par_iter()
-        .map(|&rpm| solve(&model, &set, &[], rpm * std::f64::consts::PI / 30.0))
-        .collect::<Result<_, _>>()?;
+    let sols: Vec<Solution> =
+        rpms.par_iter().map(|&rpm| solve(&model, &set, &[], rpm * std::f64::consts::PI / 30.0)).collect::<Result<_, _>>()?;
     const TRACKS: usize = 6;
     // Candidates: the lowest TRACKS + 4 modes, so that a mode can move up
     // through the cut without being lost.
-    let steps: Vec<Vec<&Mode>> = sols
-        .iter()
-        .map(|s| s.modes.iter().take(TRACKS + 4).collect())
-        .collect();
+    let steps: Vec<Vec<&Mode>> = sols.iter().map(|s| s.modes.iter().take(TRACKS + 4).collect()).collect();
     let (idx, min_mac) = track_by_mac(&steps, TRACKS);
     let family_of = |path: &[usize]| -> &'static str {
         let mut count = [0usize; 3];
@@ -911,11 +704,7 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         .map(|(t, path)| PlotTrack {
             id: t + 1,
             family: family_of(path).to_string(),
-            points: path
-                .iter()
-                .enumerate()
-                .map(|(j, &c)| (rpms[j], steps[j][c].frequency_hz, steps[j][c].damping_ratio))
-                .collect(),
+            points: path.iter().enumerate().map(|(j, &c)| (rpms[j], steps[j][c].frequency_hz, steps[j][c].damping_ratio)).collect(),
         })
         .collect();
     let mut csv = String::from("rpm");
@@ -931,21 +720,10 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         csv.push('\n');
     }
     write(out, "campbell.csv", &csv)?;
-    let p = SweepPlot {
-        x_label: "rotor speed (rpm)".into(),
-        log_x: false,
-        campbell_rpm: true,
-        unit_hz: true,
-        tracks,
-        overlay: vec![],
-    };
+    let p = SweepPlot { x_label: "rotor speed (rpm)".into(), log_x: false, campbell_rpm: true, unit_hz: true, tracks, overlay: vec![] };
     let k = p.tracks.len();
     plot_both("campbell", out, |path| {
-        plot::sweep_plot_titled(
-            path,
-            &p,
-            Some("Campbell diagram, delta3 = 30 deg hinge (tracks by eigenvector MAC)"),
-        )
+        plot::sweep_plot_titled(path, &p, Some("Campbell diagram, delta3 = 30 deg hinge (tracks by eigenvector MAC)"))
     })?;
     Ok(Campbell { min_mac, tracks: k })
 }
@@ -963,8 +741,7 @@ pub fn paper(out: &Path) -> Result<String, CliError> {
 /// [`FILES`].
 pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
     let start = Instant::now();
-    std::fs::create_dir_all(out)
-        .map_err(|e| CliError::User(format!("error: cannot create `{}`: {e}", out.display())))?;
+    std::fs::create_dir_all(out).map_err(|e| CliError::User(format!("error: cannot create `{}`: {e}", out.display())))?;
     let g = fidelity.grids();
     // The figures are independent: run them side by side (each also
     // parallelises its own sweep).
@@ -972,18 +749,8 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
         || rayon::join(table1, || fig2(out, &g)),
         || {
             rayon::join(
-                || {
-                    rayon::join(
-                        || fig3(out, &g, Family::Flap),
-                        || fig3(out, &g, Family::Lag),
-                    )
-                },
-                || {
-                    rayon::join(
-                        || fig3(out, &g, Family::Torsion),
-                        || rayon::join(|| fig4(out), || campbell(out, &g)),
-                    )
-                },
+                || rayon::join(|| fig3(out, &g, Family::Flap), || fig3(out, &g, Family::Lag)),
+                || rayon::join(|| fig3(out, &g, Family::Torsion), || rayon::join(|| fig4(out), || campbell(out, &g))),
             )
         },
     );
@@ -1016,23 +783,11 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
         "- Table 1 (exact solver vs paper, exact): max deviation {:.2} units of the last printed digit ({}).",
         t1.exact_units.value, t1.exact_units.at
     );
-    let _ = writeln!(
-        r,
-        "- Table 1 (ours vs exact solver): max relative difference {:.2e} ({}).",
-        t1.ours_vs_exact.value, t1.ours_vs_exact.at
-    );
-    for (name, c) in [
-        ("Fig. 2", &f2),
-        ("Fig. 3a", &f3a),
-        ("Fig. 3b", &f3b),
-        ("Fig. 3c", &f3c),
-    ] {
+    let _ =
+        writeln!(r, "- Table 1 (ours vs exact solver): max relative difference {:.2e} ({}).", t1.ours_vs_exact.value, t1.ours_vs_exact.at);
+    for (name, c) in [("Fig. 2", &f2), ("Fig. 3a", &f3a), ("Fig. 3b", &f3b), ("Fig. 3c", &f3c)] {
         for (k, n) in COUNTS.iter().enumerate() {
-            let _ = writeln!(
-                r,
-                "- {name} ({n} coordinates) vs FE: max relative difference {:.2e} ({}).",
-                c.err[k].value, c.err[k].at
-            );
+            let _ = writeln!(r, "- {name} ({n} coordinates) vs FE: max relative difference {:.2e} ({}).", c.err[k].value, c.err[k].at);
         }
     }
     let _ = writeln!(
@@ -1045,21 +800,10 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
         "- Fig. 4 vs FE (normalised to max |M_eta| = 1): max difference {:.3} with Eq. (29c), {:.3} without ({:.3} beyond 10 % of the span); {:.3} with (29c) and 10 coordinates.",
         f4.diff_with, f4.diff_without, f4.diff_without_outer, f4.diff_with_10
     );
-    let _ = writeln!(
-        r,
-        "- Campbell diagram: {} tracks, smallest MAC between neighbouring speeds {:.3}.\n",
-        cb.tracks, cb.min_mac
-    );
+    let _ = writeln!(r, "- Campbell diagram: {} tracks, smallest MAC between neighbouring speeds {:.3}.\n", cb.tracks, cb.min_mac);
 
-    let _ = writeln!(
-        r,
-        "## Table 1\n\n[table1.md](table1.md), [table1.csv](table1.csv)\n"
-    );
-    let _ = writeln!(
-        r,
-        "{}",
-        t1.md.split_once("\n\n").map(|(_, b)| b).unwrap_or(&t1.md)
-    );
+    let _ = writeln!(r, "## Table 1\n\n[table1.md](table1.md), [table1.csv](table1.csv)\n");
+    let _ = writeln!(r, "{}", t1.md.split_once("\n\n").map(|(_, b)| b).unwrap_or(&t1.md));
     let fig = |r: &mut String, stem: &str, head: &str, text: &str| {
         let _ = writeln!(r, "## {head}\n\n{text}\n\n![{head}]({stem}.png)\n\n[{stem}.svg]({stem}.svg), [{stem}.png]({stem}.png), [{stem}.csv]({stem}.csv)\n");
     };
@@ -1125,32 +869,15 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
     );
     write(out, "report.md", &r)?;
 
-    let mut s = format!(
-        "wrote {} files to {} in {secs:.1} s\n",
-        FILES.len(),
-        out.display()
-    );
+    let mut s = format!("wrote {} files to {} in {secs:.1} s\n", FILES.len(), out.display());
     let _ = writeln!(
         s,
         "Table 1: ours vs paper max {:.2} units of the last digit; exact solver vs paper max {:.2}",
         t1.ours_units.value, t1.exact_units.value
     );
-    for (name, c) in [
-        ("Fig. 2", &f2),
-        ("Fig. 3a", &f3a),
-        ("Fig. 3b", &f3b),
-        ("Fig. 3c", &f3c),
-    ] {
-        let _ = writeln!(
-            s,
-            "{name}: max relative difference vs FE {:.2e} (5 coordinates), {:.2e} (10)",
-            c.err[0].value, c.err[1].value
-        );
+    for (name, c) in [("Fig. 2", &f2), ("Fig. 3a", &f3a), ("Fig. 3b", &f3b), ("Fig. 3c", &f3c)] {
+        let _ = writeln!(s, "{name}: max relative difference vs FE {:.2e} (5 coordinates), {:.2e} (10)", c.err[0].value, c.err[1].value);
     }
-    let _ = writeln!(
-        s,
-        "Fig. 4: root/max {:.1e} with (29c), {:.3} without",
-        f4.root_with, f4.root_without
-    );
+    let _ = writeln!(s, "Fig. 4: root/max {:.1e} with (29c), {:.3} without", f4.root_with, f4.root_without);
     Ok(s)
 }

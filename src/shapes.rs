@@ -29,15 +29,7 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
     let l = model.blade().length;
     let mut row = vec![0.0; n];
     let dot = |row: &[f64]| -> f64 { row.iter().zip(&mode.q).map(|(r, q)| r * q.re).sum() };
-    let mut s = Shape {
-        x: Vec::with_capacity(points),
-        v: vec![],
-        w: vec![],
-        phi: vec![],
-        m_eta: vec![],
-        m_zeta: vec![],
-        m_x: vec![],
-    };
+    let mut s = Shape { x: Vec::with_capacity(points), v: vec![], w: vec![], phi: vec![], m_eta: vec![], m_zeta: vec![], m_x: vec![] };
     for i in 0..points {
         let x = l * i as f64 / (points - 1) as f64;
         s.x.push(x);
@@ -45,11 +37,7 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
             model.field_row(f, 0, x, &mut row).expect("order 0 exists");
             out.push(dot(&row));
         }
-        for (r, out) in [
-            (Resultant::MEta, &mut s.m_eta),
-            (Resultant::MZeta, &mut s.m_zeta),
-            (Resultant::MX, &mut s.m_x),
-        ] {
+        for (r, out) in [(Resultant::MEta, &mut s.m_eta), (Resultant::MZeta, &mut s.m_zeta), (Resultant::MX, &mut s.m_x)] {
             model.resultant_row(r, x, &mut row);
             out.push(dot(&row));
         }

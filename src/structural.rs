@@ -123,12 +123,7 @@ impl Tension {
         let bp = blade.breakpoints();
         let mass: Vec<f64> = bp.iter().map(|&x| blade.props_at(x).mass).collect();
         let e = blade.hub_radius;
-        let mut t = Tension {
-            tail: vec![0.0; bp.len()],
-            bp,
-            mass,
-            e,
-        };
+        let mut t = Tension { tail: vec![0.0; bp.len()], bp, mass, e };
         for i in (0..t.bp.len().saturating_sub(1)).rev() {
             t.tail[i] = t.tail[i + 1] + t.partial(i, t.bp[i]);
         }
@@ -230,13 +225,9 @@ impl StructuralModel {
                 let (mass, kbuf, kcoef, tcoef, z2) = match f {
                     Field::V => (p.mass, &f2, p.lag_stiffness, th, -p.mass),
                     Field::W => (p.mass, &f2, p.flap_stiffness, th, 0.0),
-                    Field::Phi => (
-                        p.chordwise_inertia + p.flapwise_inertia,
-                        &f1,
-                        p.torsion_stiffness,
-                        0.0,
-                        p.chordwise_inertia - p.flapwise_inertia,
-                    ),
+                    Field::Phi => {
+                        (p.chordwise_inertia + p.flapwise_inertia, &f1, p.torsion_stiffness, 0.0, p.chordwise_inertia - p.flapwise_inertia)
+                    }
                 };
                 for j in 0..len {
                     for i in j..len {
@@ -304,10 +295,7 @@ impl StructuralModel {
     /// If `out` is not N × N.
     pub fn c_into(&self, omega: f64, out: &mut Mat<f64>) {
         let n = self.n();
-        assert!(
-            out.nrows() == n && out.ncols() == n,
-            "c_into: out must be {n}x{n}"
-        );
+        assert!(out.nrows() == n && out.ncols() == n, "c_into: out must be {n}x{n}");
         let w2 = omega * omega;
         for j in 0..n {
             for i in 0..n {
@@ -318,13 +306,7 @@ impl StructuralModel {
 
     /// Row over q of the `x_order`-th x-derivative of field `f` at `x`
     /// (Eq. 9); see [`Basis::field_row`].
-    pub fn field_row(
-        &self,
-        f: Field,
-        x_order: usize,
-        x: f64,
-        row: &mut [f64],
-    ) -> Result<(), BasisError> {
+    pub fn field_row(&self, f: Field, x_order: usize, x: f64, row: &mut [f64]) -> Result<(), BasisError> {
         self.basis.field_row(f, x_order, x, row)
     }
 }
@@ -338,16 +320,8 @@ mod tests {
         for n in [1, 2, 5, 40, 110] {
             let (x, w) = gauss_legendre(n);
             for deg in 0..(2 * n).min(60) {
-                let s: f64 = x
-                    .iter()
-                    .zip(&w)
-                    .map(|(&x, &w)| w * x.powi(deg as i32))
-                    .sum();
-                let exact = if deg % 2 == 1 {
-                    0.0
-                } else {
-                    2.0 / (deg as f64 + 1.0)
-                };
+                let s: f64 = x.iter().zip(&w).map(|(&x, &w)| w * x.powi(deg as i32)).sum();
+                let exact = if deg % 2 == 1 { 0.0 } else { 2.0 / (deg as f64 + 1.0) };
                 assert!((s - exact).abs() < 1e-13, "n={n} deg={deg}: {s} vs {exact}");
             }
         }

@@ -240,7 +240,13 @@ pub struct Scratch {
 }
 
 impl<'a> Sweep<'a> {
-    pub fn new(model: &'a StructuralModel, set: &'a ConstraintSet, base: Vec<f64>, grid: Grid, options: Options) -> Result<Sweep<'a>, AssembleError> {
+    pub fn new(
+        model: &'a StructuralModel,
+        set: &'a ConstraintSet,
+        base: Vec<f64>,
+        grid: Grid,
+        options: Options,
+    ) -> Result<Sweep<'a>, AssembleError> {
         let n = model.n();
         let blade = model.blade();
         let mut conds = Vec::new();
@@ -261,11 +267,7 @@ impl<'a> Sweep<'a> {
                     r
                 })
                 .collect();
-            conds.push(CondRows {
-                blade: blade_values(blade, model.omega(), x),
-                target,
-                terms,
-            });
+            conds.push(CondRows { blade: blade_values(blade, model.omega(), x), target, terms });
         }
         // Validate once with the base values (stations, finiteness, counts).
         assemble(model, model.omega(), set, &base)?;
@@ -275,15 +277,7 @@ impl<'a> Sweep<'a> {
             base,
             grid,
             options,
-            cache: Cache {
-                n,
-                a: flat(&model.a),
-                b: flat(&model.b),
-                c0: flat(&model.c0),
-                c2: flat(&model.c2),
-                conds,
-                dynamic_station,
-            },
+            cache: Cache { n, a: flat(&model.a), b: flat(&model.b), c0: flat(&model.c0), c2: flat(&model.c2), conds, dynamic_station },
         })
     }
 
@@ -344,12 +338,7 @@ impl<'a> Sweep<'a> {
                 if v.is_finite() {
                     Ok(v)
                 } else {
-                    Err(AssembleError::NonFinite {
-                        origin: c.origin.clone(),
-                        what: what.into(),
-                        value: v,
-                        hint: String::new(),
-                    })
+                    Err(AssembleError::NonFinite { origin: c.origin.clone(), what: what.into(), value: v, hint: String::new() })
                 }
             };
             match c.kind {
@@ -410,7 +399,8 @@ impl<'a> Sweep<'a> {
         let modes = if sym && self.options.method == eigen::Method::Auto {
             self.kernel(s, n, nl, blocks).map_err(|source| SweepError::Eigen { point: p, source })?
         } else {
-            let sys: System = assemble(self.model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
+            let sys: System =
+                assemble(self.model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
             let sol = eigen::solve(&sys, blocks.clone(), &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
             sol.modes
                 .into_iter()
@@ -444,15 +434,19 @@ impl<'a> Sweep<'a> {
         Ok(m)
     }
 
-    fn kernel(&self, s: &mut Scratch, n: usize, nl: usize, blocks: &[std::ops::Range<usize>; 3]) -> Result<Vec<PointMode>, eigen::EigenError> {
+    fn kernel(
+        &self,
+        s: &mut Scratch,
+        n: usize,
+        nl: usize,
+        blocks: &[std::ops::Range<usize>; 3],
+    ) -> Result<Vec<PointMode>, eigen::EigenError> {
         let mu_len = {
             let mu = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| match e {
                 FastError::MassNotDefinite => eigen::EigenError::MassNotDefinite,
-                FastError::Dependent => eigen::EigenError::DependentRows {
-                    rank: nl.saturating_sub(1),
-                    rows: nl,
-                    dependent: (0..nl).collect(),
-                },
+                FastError::Dependent => {
+                    eigen::EigenError::DependentRows { rank: nl.saturating_sub(1), rows: nl, dependent: (0..nl).collect() }
+                }
                 FastError::NoConvergence => eigen::EigenError::NoConvergence,
             })?;
             mu.len()
@@ -579,12 +573,8 @@ impl<'a> Sweep<'a> {
         let mut start = 0;
         while start < total {
             let end = (start + chunk).min(total);
-            let results: Vec<Result<PointResult, SweepError>> = pool.install(|| {
-                (start..end)
-                    .into_par_iter()
-                    .map_init(|| self.scratch(), |s, p| self.solve_point(p, s, &blocks))
-                    .collect()
-            });
+            let results: Vec<Result<PointResult, SweepError>> =
+                pool.install(|| (start..end).into_par_iter().map_init(|| self.scratch(), |s, p| self.solve_point(p, s, &blocks)).collect());
             for r in results {
                 let mut r = r?;
                 if let Some(k) = opts.count {

@@ -107,12 +107,7 @@ pub fn sweep(
     let grid = grid(&p, vary)?;
     let header = csv_header(&grid.axes);
     let sweep = Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
-    let opts = RunOptions {
-        threads,
-        track,
-        count,
-        progress: std::io::stderr().is_terminal(),
-    };
+    let opts = RunOptions { threads, track, count, progress: std::io::stderr().is_terminal() };
     // Compact copy of the results for JSON and the plot.
     let keep = plot.is_some() || matches!(format, ShapeFormat::Json);
     let mut kept: Vec<PointResult> = Vec::new();
@@ -167,7 +162,8 @@ pub fn sweep(
         other => CliError::Internal(other.to_string()),
     })?;
     if let Some(path) = plot {
-        crate::sweep_plot::draw(path, &sweep.grid, &kept).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
+        crate::sweep_plot::draw(path, &sweep.grid, &kept)
+            .map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
     }
     match format {
         ShapeFormat::Csv => Ok(String::new()),
@@ -175,7 +171,8 @@ pub fn sweep(
             let text = json(&sweep.grid, &kept);
             match out {
                 Some(path) => {
-                    crate::output::write_atomic(path, text.as_bytes()).map_err(|e| user(format!("error: cannot write `{}`: {e}", path.display())))?;
+                    crate::output::write_atomic(path, text.as_bytes())
+                        .map_err(|e| user(format!("error: cannot write `{}`: {e}", path.display())))?;
                     Ok(String::new())
                 }
                 None => Ok(text),
@@ -190,7 +187,8 @@ pub fn json(grid: &Grid, points: &[PointResult]) -> String {
     let pts: Vec<serde_json::Value> = points
         .iter()
         .map(|r| {
-            let values: serde_json::Map<String, serde_json::Value> = grid.axes.iter().zip(&r.values).map(|(a, v)| (a.name.clone(), json!(v))).collect();
+            let values: serde_json::Map<String, serde_json::Value> =
+                grid.axes.iter().zip(&r.values).map(|(a, v)| (a.name.clone(), json!(v))).collect();
             json!({
                 "point": r.point,
                 "values": values,
@@ -213,4 +211,3 @@ pub fn json(grid: &Grid, points: &[PointResult]) -> String {
     });
     serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
 }
-

@@ -29,11 +29,7 @@ pub fn draw(path: &std::path::Path, grid: &Grid, points: &[PointResult]) -> Resu
                 continue;
             }
             let id = m.track.unwrap_or(k);
-            let t = tracks.entry(id).or_insert_with(|| PlotTrack {
-                id,
-                family: m.dominant.name().to_string(),
-                points: Vec::new(),
-            });
+            let t = tracks.entry(id).or_insert_with(|| PlotTrack { id, family: m.dominant.name().to_string(), points: Vec::new() });
             t.points.push((x, m.frequency_rad_s / (2.0 * std::f64::consts::PI), m.damping_ratio));
         }
     }

@@ -5,9 +5,7 @@
 //! snapshot of the model's own output.
 
 use auxblade::basis::{clamped_free_roots, Basis, Field, RigidTerm};
-use auxblade::blade::{
-    Blade, BladeError, BladeErrorKind, Coordinates, SectionProps, Sections, Station,
-};
+use auxblade::blade::{Blade, BladeError, BladeErrorKind, Coordinates, SectionProps, Sections, Station};
 use auxblade::recovery::{Resultant, Strain};
 use auxblade::structural::{gauss_legendre, StructuralModel};
 use faer::{Mat, Side};
@@ -23,10 +21,7 @@ fn assert_close(what: &str, got: &[f64], want: &[f64], rel: f64, floor: f64) -> 
     for (i, (&g, &w)) in got.iter().zip(want).enumerate() {
         let scale = w.abs().max(floor);
         let err = (g - w).abs() / scale;
-        assert!(
-            err <= rel,
-            "{what}: index {i}: got {g:.15e}, want {w:.15e}, rel err {err:.3e} > {rel:.1e}"
-        );
+        assert!(err <= rel, "{what}: index {i}: got {g:.15e}, want {w:.15e}, rel err {err:.3e} > {rel:.1e}");
         worst = worst.max(err);
     }
     worst
@@ -137,20 +132,12 @@ fn check_basis(n_modes: usize) {
             }
         }
     }
-    let want: Vec<f64> = (0..k * k)
-        .map(|i| if i / k == i % k { l } else { 0.0 })
-        .collect();
+    let want: Vec<f64> = (0..k * k).map(|i| if i / k == i % k { l } else { 0.0 }).collect();
     let worst = assert_close(&format!("gram {n_modes}"), &gram, &want, 1e-10, l);
     eprintln!("{n_modes} modes: worst orthogonality error {worst:.2e}");
 
     // F'''' = β⁴ F at interior points; boundary conditions.
-    let mut d = [
-        vec![0.0; len],
-        vec![0.0; len],
-        vec![0.0; len],
-        vec![0.0; len],
-        vec![0.0; len],
-    ];
+    let mut d = [vec![0.0; len], vec![0.0; len], vec![0.0; len], vec![0.0; len], vec![0.0; len]];
     let mut worst: f64 = 0.0;
     for i in 0..=50 {
         let x = l * i as f64 / 50.0;
@@ -162,12 +149,7 @@ fn check_basis(n_modes: usize) {
         // Scale: β⁴ times the O(1) amplitude of F.
         for m in 0..k {
             let err = (got[m] - want[m]).abs() / (betas[m].powi(4) * 2.0);
-            assert!(
-                err < 1e-10,
-                "F'''' mode {m} at x={x}: {} vs {}",
-                got[m],
-                want[m]
-            );
+            assert!(err < 1e-10, "F'''' mode {m} at x={x}: {} vs {}", got[m], want[m]);
             worst = worst.max(err);
         }
     }
@@ -183,14 +165,8 @@ fn check_basis(n_modes: usize) {
         basis.eval(Field::W, o, l, di).unwrap();
     }
     for m in 0..k {
-        assert!(
-            d[2][rig + m].abs() < 1e-10 * betas[m].powi(2),
-            "F''(L) mode {m}"
-        );
-        assert!(
-            d[3][rig + m].abs() < 1e-10 * betas[m].powi(3),
-            "F'''(L) mode {m}"
-        );
+        assert!(d[2][rig + m].abs() < 1e-10 * betas[m].powi(2), "F''(L) mode {m}");
+        assert!(d[3][rig + m].abs() < 1e-10 * betas[m].powi(3), "F'''(L) mode {m}");
         // Tip value of the normalised clamped-free mode is ±2.
         assert!((d[0][rig + m].abs() - 2.0).abs() < 1e-10, "|F(L)| mode {m}");
     }
@@ -209,12 +185,7 @@ fn basis_30_modes() {
 #[test]
 fn torsion_and_rigid_shape_functions() {
     let l = 3.0;
-    let c = Coordinates {
-        lag: 3,
-        flap: 3,
-        torsion: 4,
-        root_translation: true,
-    };
+    let c = Coordinates { lag: 3, flap: 3, torsion: 4, root_translation: true };
     let b = Basis::new(c, l);
     let mut row = vec![0.0; b.n()];
     let x = 1.1;
@@ -227,14 +198,8 @@ fn torsion_and_rigid_shape_functions() {
     }
     assert!(row[..o].iter().all(|&v| v == 0.0));
     b.field_row(Field::V, 0, x, &mut row).unwrap();
-    assert_eq!(
-        row[b.index_of_rigid(Field::V, RigidTerm::Constant).unwrap()],
-        1.0
-    );
-    assert_eq!(
-        row[b.index_of_rigid(Field::V, RigidTerm::Linear).unwrap()],
-        x
-    );
+    assert_eq!(row[b.index_of_rigid(Field::V, RigidTerm::Constant).unwrap()], 1.0);
+    assert_eq!(row[b.index_of_rigid(Field::V, RigidTerm::Linear).unwrap()], x);
     assert!(b.field_row(Field::Phi, 4, x, &mut row).is_err());
     assert!(b.field_row(Field::V, 5, x, &mut row).is_err());
 }
@@ -243,10 +208,7 @@ fn torsion_and_rigid_shape_functions() {
 
 #[test]
 fn matrices_symmetric_and_mass_positive_definite() {
-    for blade in [
-        Blade::paper_sample(),
-        Blade::from_path(std::path::Path::new("examples/blades/tabulated.toml")).unwrap(),
-    ] {
+    for blade in [Blade::paper_sample(), Blade::from_path(std::path::Path::new("examples/blades/tabulated.toml")).unwrap()] {
         let m = StructuralModel::new(&blade);
         let c = m.c(m.omega());
         let n = m.n();
@@ -270,31 +232,18 @@ fn nonrotating_cantilever_frequencies() {
     let p = paper_props();
     let l = 7.4676f64;
     for count in [5, 20] {
-        let blade = Blade::paper_sample()
-            .with_rpm(0.0)
-            .with_coordinates(Coordinates::uniform(count));
+        let blade = Blade::paper_sample().with_rpm(0.0).with_coordinates(Coordinates::uniform(count));
         let m = StructuralModel::new(&blade);
         let z = roots_by_bisection(count - 1);
         for (f, ei) in [(Field::W, p.flap_stiffness), (Field::V, p.lag_stiffness)] {
             let got = frequencies(&m.a, &m.c0, &cantilever(&m.basis, f));
-            let want: Vec<f64> = z
-                .iter()
-                .map(|z| z * z * (ei / (p.mass * l.powi(4))).sqrt())
-                .collect();
-            let w = assert_close(
-                &format!("{f:?} cantilever, {count} coords"),
-                &got,
-                &want,
-                1e-6,
-                0.0,
-            );
+            let want: Vec<f64> = z.iter().map(|z| z * z * (ei / (p.mass * l.powi(4))).sqrt()).collect();
+            let w = assert_close(&format!("{f:?} cantilever, {count} coords"), &got, &want, 1e-6, 0.0);
             eprintln!("{f:?} {count} coords: worst rel err {w:.2e}");
         }
         let ip = p.chordwise_inertia + p.flapwise_inertia;
         let got = frequencies(&m.a, &m.c0, &cantilever(&m.basis, Field::Phi));
-        let want: Vec<f64> = (1..count)
-            .map(|k| (2 * k - 1) as f64 * PI / (2.0 * l) * (p.torsion_stiffness / ip).sqrt())
-            .collect();
+        let want: Vec<f64> = (1..count).map(|k| (2 * k - 1) as f64 * PI / (2.0 * l) * (p.torsion_stiffness / ip).sqrt()).collect();
         let w = assert_close(&format!("torsion, {count} coords"), &got, &want, 1e-6, 0.0);
         eprintln!("torsion {count} coords: worst rel err {w:.2e}");
     }
@@ -322,14 +271,9 @@ fn free_rigid_torsion_tennis_racquet() {
     let blade = Blade::paper_sample();
     let m = StructuralModel::new(&blade);
     let omega = m.omega();
-    let want = omega
-        * ((p.chordwise_inertia - p.flapwise_inertia) / (p.chordwise_inertia + p.flapwise_inertia))
-            .sqrt();
+    let want = omega * ((p.chordwise_inertia - p.flapwise_inertia) / (p.chordwise_inertia + p.flapwise_inertia)).sqrt();
     let c = m.c(omega);
-    let rigid = [m
-        .basis
-        .index_of_rigid(Field::Phi, RigidTerm::Constant)
-        .unwrap()];
+    let rigid = [m.basis.index_of_rigid(Field::Phi, RigidTerm::Constant).unwrap()];
     let got = frequencies(&m.a, &c, &rigid);
     assert_close("rigid torsion only", &got[..1], &[want], 1e-12, 0.0);
     let whole: Vec<usize> = m.basis.range(Field::Phi).collect();
@@ -356,17 +300,12 @@ fn rotating_cantilever_southwell() {
     let p = paper_props();
     let l = 7.4676f64;
     let z1 = roots_by_bisection(1)[0];
-    for (f, ei, k) in [
-        (Field::W, p.flap_stiffness, K),
-        (Field::V, p.lag_stiffness, K - 1.0),
-    ] {
+    for (f, ei, k) in [(Field::W, p.flap_stiffness, K), (Field::V, p.lag_stiffness, K - 1.0)] {
         let unit = (ei / (p.mass * l.powi(4))).sqrt();
         let w0 = z1 * z1 * unit;
         for (lambda, exact) in [(1.0, 3.6816), (2.0, 4.1373)] {
             let omega = lambda * unit;
-            let blade = Blade::paper_sample()
-                .with_rpm(rpm_of(omega))
-                .with_coordinates(Coordinates::uniform(10));
+            let blade = Blade::paper_sample().with_rpm(rpm_of(omega)).with_coordinates(Coordinates::uniform(10));
             let m = StructuralModel::new(&blade);
             let got = frequencies(&m.a, &m.c(omega), &cantilever(&m.basis, f))[0];
             let want = (w0 * w0 + k * omega * omega).sqrt();
@@ -384,42 +323,23 @@ fn rotating_cantilever_southwell() {
 
 #[test]
 fn tabulated_uniform_equals_uniform() {
-    let uni = Blade::paper_sample().with_coordinates(Coordinates {
-        lag: 8,
-        flap: 7,
-        torsion: 6,
-        root_translation: true,
-    });
+    let uni = Blade::paper_sample().with_coordinates(Coordinates { lag: 8, flap: 7, torsion: 6, root_translation: true });
     let p = paper_props();
     let l = uni.length;
     let mut tab = uni.clone();
     tab.hub_radius = 0.4;
     let mut uni = uni;
     uni.hub_radius = 0.4;
-    tab.sections = Sections::Tabulated(
-        [0.0, 0.3 * l, 0.55 * l, l]
-            .iter()
-            .map(|&x| Station { x, props: p })
-            .collect(),
-    );
+    tab.sections = Sections::Tabulated([0.0, 0.3 * l, 0.55 * l, l].iter().map(|&x| Station { x, props: p }).collect());
     let (mu, mt) = (StructuralModel::new(&uni), StructuralModel::new(&tab));
-    for (name, a, b) in [
-        ("A", &mu.a, &mt.a),
-        ("C0", &mu.c0, &mt.c0),
-        ("C2", &mu.c2, &mt.c2),
-    ] {
+    for (name, a, b) in [("A", &mu.a, &mt.a), ("C0", &mu.c0, &mt.c0), ("C2", &mu.c2, &mt.c2)] {
         let scale = max_abs(a);
         let n = a.nrows();
         let mut worst: f64 = 0.0;
         for i in 0..n {
             for j in 0..n {
                 let e = (a[(i, j)] - b[(i, j)]).abs() / scale;
-                assert!(
-                    e <= 1e-12,
-                    "{name}[{i},{j}]: {} vs {}",
-                    a[(i, j)],
-                    b[(i, j)]
-                );
+                assert!(e <= 1e-12, "{name}[{i},{j}]: {} vs {}", a[(i, j)], b[(i, j)]);
                 worst = worst.max(e);
             }
         }
@@ -435,20 +355,9 @@ fn quadrature_converged_at_30_modes() {
     let uni = Blade::paper_sample().with_coordinates(c);
     let p = paper_props();
     let mut tab = uni.clone();
-    tab.sections = Sections::Tabulated(
-        (0..=5)
-            .map(|i| Station {
-                x: uni.length * i as f64 / 5.0,
-                props: p,
-            })
-            .collect(),
-    );
+    tab.sections = Sections::Tabulated((0..=5).map(|i| Station { x: uni.length * i as f64 / 5.0, props: p }).collect());
     let (mu, mt) = (StructuralModel::new(&uni), StructuralModel::new(&tab));
-    for (name, a, b) in [
-        ("A", &mu.a, &mt.a),
-        ("C0", &mu.c0, &mt.c0),
-        ("C2", &mu.c2, &mt.c2),
-    ] {
+    for (name, a, b) in [("A", &mu.a, &mt.a), ("C0", &mu.c0, &mt.c0), ("C2", &mu.c2, &mt.c2)] {
         let n = a.nrows();
         // Entries that cancel to ~0 (e.g. the rigid-lag C2 term ∫T̂ − ∫m x² = 0)
         // are measured against a fraction of the matrix scale instead.
@@ -535,9 +444,7 @@ fn defaults() {
 
 /// 1-based line of the first occurrence of `needle` in `src`.
 fn line_of(src: &str, needle: &str) -> usize {
-    let pos = src
-        .find(needle)
-        .unwrap_or_else(|| panic!("needle {needle:?} not in source"));
+    let pos = src.find(needle).unwrap_or_else(|| panic!("needle {needle:?} not in source"));
     src[..pos].matches('\n').count() + 1
 }
 
@@ -569,21 +476,13 @@ fn toml_errors_are_located() {
     let s = sub("hub_radius = 0.0", "hub_radius = 0.0\ntwist = 3");
     expect_err(&s, BladeErrorKind::UnknownKey, "twist", "twist = 3");
     let s = sub("torsion = 5", "torsion = 5\nextension = 1");
-    expect_err(
-        &s,
-        BladeErrorKind::UnknownKey,
-        "coordinates.extension",
-        "extension",
-    );
+    expect_err(&s, BladeErrorKind::UnknownKey, "coordinates.extension", "extension");
     // Missing keys.
     let s = sub("mass = 14.341", "");
     expect_err(&s, BladeErrorKind::MissingKey, "section.mass", "[section]");
     let s = sub("length = 7.4676", "");
     let e = Blade::from_toml_str(&s).unwrap_err();
-    assert_eq!(
-        (e.kind, e.key.as_str(), e.line),
-        (BladeErrorKind::MissingKey, "length", 1)
-    );
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::MissingKey, "length", 1));
     // Non-finite.
     let s = sub("mass = 14.341", "mass = nan");
     expect_err(&s, BladeErrorKind::NonFinite, "section.mass", "mass = nan");
@@ -591,68 +490,28 @@ fn toml_errors_are_located() {
     expect_err(&s, BladeErrorKind::NonFinite, "length", "length = inf");
     // Ranges.
     let s = sub("lag_stiffness = 1.7506e6", "lag_stiffness = -1.0");
-    expect_err(
-        &s,
-        BladeErrorKind::OutOfRange,
-        "section.lag_stiffness",
-        "lag_stiffness = -1",
-    );
+    expect_err(&s, BladeErrorKind::OutOfRange, "section.lag_stiffness", "lag_stiffness = -1");
     let s = sub("flapwise_inertia = 0.00842", "flapwise_inertia = 0");
-    expect_err(
-        &s,
-        BladeErrorKind::OutOfRange,
-        "section.flapwise_inertia",
-        "flapwise_inertia = 0",
-    );
+    expect_err(&s, BladeErrorKind::OutOfRange, "section.flapwise_inertia", "flapwise_inertia = 0");
     let s = sub("length = 7.4676", "length = 0.0");
     expect_err(&s, BladeErrorKind::OutOfRange, "length", "length = 0.0");
     let s = sub("rotor_speed_rpm = 286", "rotor_speed_rpm = -1");
-    expect_err(
-        &s,
-        BladeErrorKind::OutOfRange,
-        "rotor_speed_rpm",
-        "rotor_speed_rpm = -1",
-    );
+    expect_err(&s, BladeErrorKind::OutOfRange, "rotor_speed_rpm", "rotor_speed_rpm = -1");
     let s = sub("hub_radius = 0.0", "hub_radius = -0.5");
-    expect_err(
-        &s,
-        BladeErrorKind::OutOfRange,
-        "hub_radius",
-        "hub_radius = -0.5",
-    );
+    expect_err(&s, BladeErrorKind::OutOfRange, "hub_radius", "hub_radius = -0.5");
     let s = sub("mass = 14.341", "mass = \"heavy\"");
-    expect_err(
-        &s,
-        BladeErrorKind::WrongType,
-        "section.mass",
-        "mass = \"heavy\"",
-    );
+    expect_err(&s, BladeErrorKind::WrongType, "section.mass", "mass = \"heavy\"");
     // Inertia order: rejected, with a hint.
     let s = sub("chordwise_inertia = 0.17682", "chordwise_inertia = 0.001");
-    let e = expect_err(
-        &s,
-        BladeErrorKind::InertiaOrder,
-        "section.chordwise_inertia",
-        "chordwise_inertia = 0.001",
-    );
+    let e = expect_err(&s, BladeErrorKind::InertiaOrder, "section.chordwise_inertia", "chordwise_inertia = 0.001");
     assert!(e.hint.as_deref().unwrap().contains("propeller"));
     // Coordinate counts.
     let s = sub("lag = 5", "lag = 0");
     expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.lag", "lag = 0");
     let s = sub("flap = 5", "flap = 31");
-    expect_err(
-        &s,
-        BladeErrorKind::OutOfRange,
-        "coordinates.flap",
-        "flap = 31",
-    );
+    expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.flap", "flap = 31");
     let s = sub("root_translation = false", "root_translation = 1");
-    expect_err(
-        &s,
-        BladeErrorKind::WrongType,
-        "coordinates.root_translation",
-        "root_translation = 1",
-    );
+    expect_err(&s, BladeErrorKind::WrongType, "coordinates.root_translation", "root_translation = 1");
 }
 
 #[test]
@@ -664,12 +523,7 @@ fn toml_station_errors() {
     };
     // Not increasing.
     let s = sub("x = 2.0", "x = 0.0");
-    expect_err(
-        &s,
-        BladeErrorKind::Stations,
-        "station[1].x",
-        "x = 0.0\nflap_stiffness = 9.0e4",
-    );
+    expect_err(&s, BladeErrorKind::Stations, "station[1].x", "x = 0.0\nflap_stiffness = 9.0e4");
     // Not covering [0, L].
     let s = sub("x = 7.4676", "x = 7.0");
     expect_err(&s, BladeErrorKind::Stations, "station[2].x", "x = 7.0");
@@ -678,35 +532,19 @@ fn toml_station_errors() {
     // Within 1e-9 L is accepted and snapped.
     let s = sub("x = 7.4676", "x = 7.46760000001");
     let b = Blade::from_toml_str(&s).unwrap();
-    let Sections::Tabulated(st) = &b.sections else {
-        panic!()
-    };
+    let Sections::Tabulated(st) = &b.sections else { panic!() };
     assert_eq!(st[2].x, b.length);
     // Unknown and missing keys inside a station.
     let s = sub("mass = 15.0", "mass = 15.0\ndensity = 3");
-    expect_err(
-        &s,
-        BladeErrorKind::UnknownKey,
-        "station[1].density",
-        "density",
-    );
+    expect_err(&s, BladeErrorKind::UnknownKey, "station[1].density", "density");
     let s = sub("x = 2.0\n", "");
     let e = Blade::from_toml_str(&s).unwrap_err();
-    assert_eq!(
-        (e.kind, e.key.as_str()),
-        (BladeErrorKind::MissingKey, "station[1].x"),
-        "{e}"
-    );
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "station[1].x"), "{e}");
     // Blamed on the second `[[station]]` header.
     let second = s.match_indices("[[station]]").nth(1).unwrap().0;
     assert_eq!(e.line, s[..second].matches('\n').count() + 1, "{e}");
     let s = sub("mass = 15.0", "mass = -15.0");
-    expect_err(
-        &s,
-        BladeErrorKind::OutOfRange,
-        "station[1].mass",
-        "mass = -15.0",
-    );
+    expect_err(&s, BladeErrorKind::OutOfRange, "station[1].mass", "mass = -15.0");
 }
 
 #[test]
@@ -728,10 +566,7 @@ fn odd_toml_never_panics() {
         let src = format!("{head}{tail}");
         let e = Blade::from_toml_str(&src).expect_err(&src);
         assert!(e.line >= 1, "{src}: {e}");
-        assert!(
-            e.span.as_ref().is_some_and(|s| s.end <= src.len()),
-            "{src}: {e}"
-        );
+        assert!(e.span.as_ref().is_some_and(|s| s.end <= src.len()), "{src}: {e}");
     }
     let e = Blade::from_path(std::path::Path::new("no/such/blade.toml")).unwrap_err();
     assert_eq!(e.kind, BladeErrorKind::Io);

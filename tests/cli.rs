@@ -5,11 +5,7 @@ use std::process::Command;
 
 fn run(args: &[&str]) -> (i32, String, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_auxblade")).args(args).output().expect("run auxblade");
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into_owned(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-    )
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
 }
 
 fn golden(name: &str, actual: &str) {
@@ -85,7 +81,15 @@ fn modes_table_prints_the_delta3_30_modes() {
 #[test]
 fn set_binds_parameters_with_units() {
     let (_, a, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "csv", "--set", "d3=45deg"]);
-    let (_, b, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "csv", "--set", &format!("d3={}", 45f64.to_radians())]);
+    let (_, b, _) = run(&[
+        "modes",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--format",
+        "csv",
+        "--set",
+        &format!("d3={}", 45f64.to_radians()),
+    ]);
     assert_eq!(a, b);
 }
 
@@ -123,7 +127,17 @@ fn shapes_csv_and_plot() {
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("m2.svg");
     let (code, out, err) = run(&[
-        "shapes", "--aux", "examples/constraints/articulated.aux", "--set", "k_beta=0", "--mode", "2", "--points", "11", "--plot", svg.to_str().unwrap(),
+        "shapes",
+        "--aux",
+        "examples/constraints/articulated.aux",
+        "--set",
+        "k_beta=0",
+        "--mode",
+        "2",
+        "--points",
+        "11",
+        "--plot",
+        svg.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();

@@ -43,7 +43,9 @@ fn damped_root_loads_agree_between_companion_and_pencil() {
     let set = auxblade::ConstraintSet::from_text("damped", src).unwrap();
     let a = solve_with(&m, &set, &[], &Options { method: Method::NullSpace, ..Options::default() });
     let b = solve_with(&m, &set, &[], &Options { method: Method::Pencil, ..Options::default() });
-    let pick = |s: &auxblade::eigen::Solution| -> Vec<[f64; 2]> { s.modes.iter().filter(|m| m.eigenvalue[1] > 1.0).take(8).map(|m| m.eigenvalue).collect() };
+    let pick = |s: &auxblade::eigen::Solution| -> Vec<[f64; 2]> {
+        s.modes.iter().filter(|m| m.eigenvalue[1] > 1.0).take(8).map(|m| m.eigenvalue).collect()
+    };
     let (pa, pb) = (pick(&a), pick(&b));
     assert!(pa.iter().any(|e| e[0] < -1e-3), "damping must show: {pa:?}");
     for (x, y) in pa.iter().zip(&pb) {
@@ -51,4 +53,3 @@ fn damped_root_loads_agree_between_companion_and_pencil() {
         assert!(d <= 1e-8 * (x[0].hypot(x[1])), "{x:?} vs {y:?}");
     }
 }
-

@@ -12,16 +12,12 @@ use faer::Mat;
 use proptest::prelude::*;
 use std::sync::LazyLock;
 
-static MODEL: LazyLock<StructuralModel> =
-    LazyLock::new(|| StructuralModel::new(&Blade::paper_sample()));
+static MODEL: LazyLock<StructuralModel> = LazyLock::new(|| StructuralModel::new(&Blade::paper_sample()));
 
 /// Both sets from one literal: `(macro, text)`.
 macro_rules! both {
     ($text:tt) => {
-        (
-            auxblade::constraint!($text),
-            ConstraintSet::from_text("text", $text).unwrap_or_else(|e| panic!("{e:?}")),
-        )
+        (auxblade::constraint!($text), ConstraintSet::from_text("text", $text).unwrap_or_else(|e| panic!("{e:?}")))
     };
 }
 
@@ -107,24 +103,11 @@ fn rel_close(a: f64, b: f64) -> bool {
 }
 
 fn assert_mat(what: &str, a: &Mat<f64>, b: &Mat<f64>) -> Result<(), TestCaseError> {
-    prop_assert_eq!(
-        (a.nrows(), a.ncols()),
-        (b.nrows(), b.ncols()),
-        "{} shape",
-        what
-    );
+    prop_assert_eq!((a.nrows(), a.ncols()), (b.nrows(), b.ncols()), "{} shape", what);
     for i in 0..a.nrows() {
         for j in 0..a.ncols() {
             let (x, y) = (a[(i, j)], b[(i, j)]);
-            prop_assert!(
-                rel_close(x, y),
-                "{}[{},{}]: macro {:e} vs text {:e}",
-                what,
-                i,
-                j,
-                x,
-                y
-            );
+            prop_assert!(rel_close(x, y), "{}[{},{}]: macro {:e} vs text {:e}", what, i, j, x, y);
         }
     }
     Ok(())
@@ -133,14 +116,7 @@ fn assert_mat(what: &str, a: &Mat<f64>, b: &Mat<f64>) -> Result<(), TestCaseErro
 fn assert_vec(what: &str, a: &[f64], b: &[f64]) -> Result<(), TestCaseError> {
     prop_assert_eq!(a.len(), b.len(), "{} length", what);
     for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        prop_assert!(
-            rel_close(*x, *y),
-            "{}[{}]: macro {:e} vs text {:e}",
-            what,
-            i,
-            x,
-            y
-        );
+        prop_assert!(rel_close(*x, *y), "{}[{}]: macro {:e} vs text {:e}", what, i, x, y);
     }
     Ok(())
 }
@@ -174,24 +150,15 @@ fn assert_same_structure(m: &ConstraintSet, t: &ConstraintSet) {
 }
 
 /// Assembles both sets with `overrides` and compares every output.
-fn check(
-    sets: &(ConstraintSet, ConstraintSet),
-    overrides: &[(&str, f64)],
-) -> Result<System, TestCaseError> {
+fn check(sets: &(ConstraintSet, ConstraintSet), overrides: &[(&str, f64)]) -> Result<System, TestCaseError> {
     let (m, t) = sets;
     let ov: Vec<(String, f64)> = overrides.iter().map(|(n, v)| (n.to_string(), *v)).collect();
-    let pm = m
-        .bind(&ov)
-        .map_err(|e| TestCaseError::fail(e.to_string()))?;
-    let pt = t
-        .bind(&ov)
-        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let pm = m.bind(&ov).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let pt = t.bind(&ov).map_err(|e| TestCaseError::fail(e.to_string()))?;
     prop_assert_eq!(&pm, &pt);
     let model = &*MODEL;
-    let sm =
-        assemble(model, model.omega(), m, &pm).map_err(|e| TestCaseError::fail(e.to_string()))?;
-    let st =
-        assemble(model, model.omega(), t, &pt).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let sm = assemble(model, model.omega(), m, &pm).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let st = assemble(model, model.omega(), t, &pt).map_err(|e| TestCaseError::fail(e.to_string()))?;
     assert_systems(&sm, &st)?;
     Ok(sm)
 }
@@ -224,21 +191,12 @@ fn defaults_agree_and_are_not_vacuous() {
     let model = &*MODEL;
     let s = check(&delta3(), &[]).unwrap();
     assert_eq!(s.n_lambda(), 3);
-    assert!(
-        (0..3).all(|i| row_is_nonzero(&s.r1, i)),
-        "delta-3 rows are all non-trivial"
-    );
+    assert!((0..3).all(|i| row_is_nonzero(&s.r1, i)), "delta-3 rows are all non-trivial");
 
     let s = check(&articulated(), &[("c_theta", 3.0)]).unwrap();
     assert_eq!(s.n_lambda(), 3);
-    assert!(
-        max_abs_diff(&s.c, &model.c(model.omega())) > 0.0,
-        "springs change C~"
-    );
-    assert!(
-        max_abs_diff(&s.b, &model.b) > 0.0,
-        "the pitch damper changes B~"
-    );
+    assert!(max_abs_diff(&s.c, &model.c(model.omega())) > 0.0, "springs change C~");
+    assert!(max_abs_diff(&s.b, &model.b) > 0.0, "the pitch damper changes B~");
     assert!(!s.r2_is_zero(), "c_theta*dot(phi) is an R2 term");
 
     let s = check(&loads(), &[]).unwrap();
@@ -253,10 +211,7 @@ fn defaults_agree_and_are_not_vacuous() {
 #[test]
 fn include_constraints_equals_from_text_of_the_file() {
     let m = auxblade::include_constraints!("examples/constraints/delta3_hinge.aux");
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/examples/constraints/delta3_hinge.aux"
-    );
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/constraints/delta3_hinge.aux");
     let src = std::fs::read_to_string(path).unwrap();
     let t = ConstraintSet::from_text("delta3_hinge.aux", &src).unwrap();
     assert_eq!(m.params, t.params);

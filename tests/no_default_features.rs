@@ -12,24 +12,17 @@ use auxblade::structural::StructuralModel;
 use auxblade::Blade;
 use std::sync::LazyLock;
 
-static MODEL: LazyLock<StructuralModel> =
-    LazyLock::new(|| StructuralModel::new(&Blade::paper_sample()));
+static MODEL: LazyLock<StructuralModel> = LazyLock::new(|| StructuralModel::new(&Blade::paper_sample()));
 
 fn row(f: Field, x_order: usize, x: f64) -> Vec<f64> {
     let mut r = vec![0.0; MODEL.n()];
     MODEL.field_row(f, x_order, x, &mut r).unwrap();
-    assert!(
-        r.iter().any(|&v| v != 0.0),
-        "{f:?}^({x_order}) row at x = {x} is zero"
-    );
+    assert!(r.iter().any(|&v| v != 0.0), "{f:?}^({x_order}) row at x = {x} is zero");
     r
 }
 
 fn assert_close(what: &str, got: f64, want: f64, scale: f64) {
-    assert!(
-        (got - want).abs() <= 1e-13 * scale,
-        "{what}: got {got:e}, want {want:e} (scale {scale:e})"
-    );
+    assert!((got - want).abs() <= 1e-13 * scale, "{what}: got {got:e}, want {want:e} (scale {scale:e})");
 }
 
 fn max_abs(v: &[f64]) -> f64 {
@@ -48,23 +41,13 @@ at x = 0: w' * tan(d3) - phi = 0"#
     let wp = row(Field::W, 1, 0.0);
     let phi = row(Field::Phi, 0, 0.0);
     // tan 30° = 1/√3, tan 60° = √3.
-    for (params, t) in [
-        (set.bind(&[]).unwrap(), 1.0 / 3f64.sqrt()),
-        (
-            set.bind(&[("d3".into(), 60f64.to_radians())]).unwrap(),
-            3f64.sqrt(),
-        ),
-    ] {
+    for (params, t) in [(set.bind(&[]).unwrap(), 1.0 / 3f64.sqrt()), (set.bind(&[("d3".into(), 60f64.to_radians())]).unwrap(), 3f64.sqrt())]
+    {
         let s = assemble(model, model.omega(), &set, &params).unwrap();
         assert_eq!((s.r1.nrows(), s.r1.ncols()), (1, n));
         let scale = max_abs(&wp) * t + max_abs(&phi);
         for j in 0..n {
-            assert_close(
-                &format!("R1[0,{j}]"),
-                s.r1[(0, j)],
-                t * wp[j] - phi[j],
-                scale,
-            );
+            assert_close(&format!("R1[0,{j}]"), s.r1[(0, j)], t * wp[j] - phi[j], scale);
         }
         assert!(s.r2_is_zero());
         assert_eq!(s.r, [0.0]);
@@ -121,19 +104,9 @@ at x = 7.4676:
     for i in 0..n {
         for j in 0..n {
             let cscale = c[(i, j)].abs() + cs;
-            assert_close(
-                &format!("C~[{i},{j}]"),
-                s.c[(i, j)],
-                c[(i, j)] + 5e3 * sp[i] * sp[j],
-                cscale,
-            );
+            assert_close(&format!("C~[{i},{j}]"), s.c[(i, j)], c[(i, j)] + 5e3 * sp[i] * sp[j], cscale);
             let ascale = model.a[(i, j)].abs() + as_;
-            assert_close(
-                &format!("A~[{i},{j}]"),
-                s.a[(i, j)],
-                model.a[(i, j)] + 2.0 * g[i] * g[j],
-                ascale,
-            );
+            assert_close(&format!("A~[{i},{j}]"), s.a[(i, j)], model.a[(i, j)] + 2.0 * g[i] * g[j], ascale);
             assert_eq!(s.b[(i, j)], model.b[(i, j)]);
         }
         assert_close(&format!("f~[{i}]"), s.f[i], 7.0 * h[i], 7.0 * max_abs(&h));

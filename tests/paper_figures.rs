@@ -20,11 +20,7 @@ fn ours(modes: &[&Mode]) -> Vec<f64> {
 }
 
 fn flap_torsion(sol: &auxblade::eigen::Solution) -> Vec<f64> {
-    sol.modes
-        .iter()
-        .filter(|m| m.dominant != Family::Lag && m.eigenvalue[1] > 1e-6)
-        .map(|m| m.eigenvalue[1])
-        .collect()
+    sol.modes.iter().filter(|m| m.dominant != Family::Lag && m.eigenvalue[1] > 1e-6).map(|m| m.eigenvalue[1]).collect()
 }
 
 fn fe_flap_torsion(sol: &fe::FeSolution) -> Vec<f64> {
@@ -91,7 +87,12 @@ fn fig3_root_springs_against_fe() {
             for k in [0.0, 1e2, 1e4, 1e6, 1e9] {
                 let (got, want) = articulated_case(&blade, family, k);
                 for i in 0..count {
-                    assert_rel(&format!("Fig. 3 {family:?}, {n} coordinates, k = {k:e}, mode {}", i + 1), &got[i..=i], &want[i..=i], tols[i]);
+                    assert_rel(
+                        &format!("Fig. 3 {family:?}, {n} coordinates, k = {k:e}, mode {}", i + 1),
+                        &got[i..=i],
+                        &want[i..=i],
+                        tols[i],
+                    );
                 }
             }
         }
@@ -111,11 +112,7 @@ fn fig3b_free_lag_hinge_has_zero_first_lag_frequency() {
 /// Flap bending moment along the span of the second flap mode at k_β = 0.
 fn fig4_moments(with_29c: bool) -> (f64, f64) {
     let base = std::fs::read_to_string("examples/constraints/articulated.aux").unwrap();
-    let src = if with_29c {
-        base
-    } else {
-        base.lines().filter(|l| !l.contains("Eq. (29c)")).collect::<Vec<_>>().join("\n")
-    };
+    let src = if with_29c { base } else { base.lines().filter(|l| !l.contains("Eq. (29c)")).collect::<Vec<_>>().join("\n") };
     let set = auxblade::ConstraintSet::from_text("fig4", &src).unwrap();
     let m = model(&Blade::paper_sample());
     let sol = solve(&m, &set, &[("k_beta", 0.0)]);

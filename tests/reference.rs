@@ -3,9 +3,7 @@
 //! column) and the FE blade model.
 
 use auxblade::blade::{Blade, SectionProps, Sections, Station};
-use auxblade::reference::fe::{
-    fe_modes, fe_modes_with, Family, FeError, FeOptions, FeRoot, FeSolution, RootSlope,
-};
+use auxblade::reference::fe::{fe_modes, fe_modes_with, Family, FeError, FeOptions, FeRoot, FeSolution, RootSlope};
 use auxblade::reference::torsion_exact::{torsion_bar_eigenvalues, ExactError, TorsionRoot};
 use faer::c64;
 use std::f64::consts::PI;
@@ -49,11 +47,7 @@ fn exact(c: f64, n: usize) -> Vec<TorsionRoot> {
 fn ulp_deviation(value: f64, printed: &str) -> f64 {
     let p: f64 = printed.parse().unwrap();
     let mantissa = printed.split(['E', 'e']).next().unwrap();
-    let exp: i32 = printed
-        .split(['E', 'e'])
-        .nth(1)
-        .map(|e| e.parse().unwrap())
-        .unwrap_or(0);
+    let exp: i32 = printed.split(['E', 'e']).nth(1).map(|e| e.parse().unwrap()).unwrap_or(0);
     let decimals = mantissa.split('.').nth(1).map_or(0, |d| d.len()) as i32;
     let unit = 10f64.powi(exp - decimals);
     (value - p).abs() / unit
@@ -175,19 +169,13 @@ fn exact_other_parameters() {
 
 #[test]
 fn exact_rejects_bad_input() {
-    assert!(matches!(
-        torsion_bar_eigenvalues(f64::NAN, IP, L, K_THETA, 1.0, 2),
-        Err(ExactError::InvalidInput { .. })
-    ));
+    assert!(matches!(torsion_bar_eigenvalues(f64::NAN, IP, L, K_THETA, 1.0, 2), Err(ExactError::InvalidInput { .. })));
     assert!(torsion_bar_eigenvalues(GJ, -1.0, L, K_THETA, 1.0, 2).is_err());
     assert!(torsion_bar_eigenvalues(GJ, IP, L, -5.0, 1.0, 2).is_err());
     assert!(torsion_bar_eigenvalues(GJ, IP, L, K_THETA, f64::NAN, 2).is_err());
     assert!(torsion_bar_eigenvalues(GJ, IP, L, K_THETA, -1.0, 2).is_err());
     assert!(torsion_bar_eigenvalues(GJ, IP, 0.0, K_THETA, 1.0, 2).is_err());
-    assert!(matches!(
-        torsion_bar_eigenvalues(GJ, IP, L, K_THETA, 1.0, 0),
-        Err(ExactError::NoModes)
-    ));
+    assert!(matches!(torsion_bar_eigenvalues(GJ, IP, L, K_THETA, 1.0, 0), Err(ExactError::NoModes)));
     // Free bar: the rigid root s = 0 is returned first.
     let r = torsion_bar_eigenvalues(GJ, IP, L, 0.0, 10.0, 2).unwrap();
     assert_eq!(r[0].s, c64::new(0.0, 0.0));
@@ -203,12 +191,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 fn omegas(sol: &FeSolution, fam: Family, n: usize) -> Vec<f64> {
-    let v: Vec<f64> = sol
-        .family_modes(fam)
-        .iter()
-        .take(n)
-        .map(|m| m.omega)
-        .collect();
+    let v: Vec<f64> = sol.family_modes(fam).iter().take(n).map(|m| m.omega).collect();
     assert_eq!(v.len(), n, "not enough {fam:?} modes");
     v
 }
@@ -216,11 +199,7 @@ fn omegas(sol: &FeSolution, fam: Family, n: usize) -> Vec<f64> {
 /// Cantilever roots of `cos βL cosh βL = −1`. The 8-digit values
 /// 1.8751041, 4.6940911, 7.8547574 are themselves off by up to 3.3e-8 in
 /// `(βL)²`, so full precision is used to show the FE accuracy.
-const BETA_L: [f64; 3] = [
-    1.875_104_068_711_961,
-    4.694_091_132_974_175,
-    7.854_757_438_237_613,
-];
+const BETA_L: [f64; 3] = [1.875_104_068_711_961, 4.694_091_132_974_175, 7.854_757_438_237_613];
 
 #[test]
 fn fe_nonrotating_clamped_free() {
@@ -228,10 +207,7 @@ fn fe_nonrotating_clamped_free() {
     let p = blade.props_at(0.0);
     let sol = fe_modes(&blade, &FeRoot::clamped(), 200).unwrap();
     let beam = |ei: f64, b: f64| b * b * (ei / (p.mass * L.powi(4))).sqrt();
-    for (fam, ei) in [
-        (Family::Flap, p.flap_stiffness),
-        (Family::Lag, p.lag_stiffness),
-    ] {
+    for (fam, ei) in [(Family::Flap, p.flap_stiffness), (Family::Lag, p.lag_stiffness)] {
         for (n, w) in omegas(&sol, fam, 3).iter().enumerate() {
             let exact = beam(ei, BETA_L[n]);
             let e = rel(*w, exact);
@@ -263,9 +239,7 @@ fn fe_flap_moment_matches_cantilever_mode() {
     let b = BETA_L[1] / L;
     let sigma = ((BETA_L[1]).cosh() + (BETA_L[1]).cos()) / ((BETA_L[1]).sinh() + (BETA_L[1]).sin());
     let w = |x: f64| (b * x).cosh() - (b * x).cos() - sigma * ((b * x).sinh() - (b * x).sin());
-    let wxx = |x: f64| {
-        b * b * ((b * x).cosh() + (b * x).cos() - sigma * ((b * x).sinh() + (b * x).sin()))
-    };
+    let wxx = |x: f64| b * b * ((b * x).cosh() + (b * x).cos() - sigma * ((b * x).sinh() + (b * x).sin()));
     // Scale the analytic shape to the FE one at the tip.
     let scale = mode.shape.w_at(L).re / w(L);
     let ei = blade.props_at(0.0).flap_stiffness;
@@ -274,11 +248,7 @@ fn fe_flap_moment_matches_cantilever_mode() {
     for (x, m) in dist {
         let analytic = -ei * scale * wxx(x);
         assert!(m.im == 0.0);
-        assert!(
-            (m.re - analytic).abs() <= 1e-3 * max,
-            "x = {x}: {} vs {analytic}",
-            m.re
-        );
+        assert!((m.re - analytic).abs() <= 1e-3 * max, "x = {x}: {} vs {analytic}", m.re);
     }
     // Nodal values against the analytic shape.
     for (x, wn) in mode.shape.nodes.iter().zip(&mode.shape.w) {
@@ -292,11 +262,7 @@ fn fe_flap_moment_matches_cantilever_mode() {
 fn fe_rotating_hinged_flap_is_once_per_rev() {
     let blade = Blade::paper_sample();
     assert_eq!(blade.hub_radius, 0.0);
-    let root = FeRoot::new(
-        RootSlope::Clamped,
-        RootSlope::Hinge { k: 0.0, c: 0.0 },
-        RootSlope::Clamped,
-    );
+    let root = FeRoot::new(RootSlope::Clamped, RootSlope::Hinge { k: 0.0, c: 0.0 }, RootSlope::Clamped);
     let sol = fe_modes(&blade, &root, 100).unwrap();
     let w = sol.family_modes(Family::Flap)[0].omega;
     let e = rel(w, blade.omega());
@@ -309,17 +275,10 @@ fn fe_delta3_90_rigid_torsion() {
     let blade = Blade::paper_sample();
     let sol = fe_modes(&blade, &FeRoot::delta3_hinge(PI / 2.0), 100).unwrap();
     // Lowest flap/torsion mode (the uncoupled lag family is not affected).
-    let m = sol
-        .modes
-        .iter()
-        .find(|m| m.dominant() != Family::Lag)
-        .unwrap();
+    let m = sol.modes.iter().find(|m| m.dominant() != Family::Lag).unwrap();
     let exact = blade.omega() * ((IC - IF) / (IC + IF)).sqrt();
     let e = rel(m.omega, exact);
-    println!(
-        "delta3 = 90: {} vs {exact} rel {e:.2e}, fractions {:?}",
-        m.omega, m.fractions
-    );
+    println!("delta3 = 90: {} vs {exact} rel {e:.2e}, fractions {:?}", m.omega, m.fractions);
     assert!(e <= 1e-6);
     assert_eq!(m.dominant(), Family::Torsion);
     assert!(m.fractions[2] > 1.0 - 1e-9);
@@ -348,11 +307,7 @@ fn fe_delta3_90_divergence_is_reported_unstable() {
 fn fe_torsion_spring_and_damper_match_exact() {
     let blade = Blade::paper_sample().with_rpm(0.0);
     let tors = |c: f64| {
-        let root = FeRoot::new(
-            RootSlope::Clamped,
-            RootSlope::Clamped,
-            RootSlope::Hinge { k: K_THETA, c },
-        );
+        let root = FeRoot::new(RootSlope::Clamped, RootSlope::Clamped, RootSlope::Hinge { k: K_THETA, c });
         fe_modes(&blade, &root, 100).unwrap()
     };
     // Undamped: x tan x = kL/GJ.
@@ -366,20 +321,12 @@ fn fe_torsion_spring_and_damper_match_exact() {
     // Damped: against the exact complex roots.
     for c in [1.0, 1e2, 1e3, 1e4] {
         let sol = tors(c);
-        let fe: Vec<c64> = sol
-            .family_modes(Family::Torsion)
-            .iter()
-            .take(2)
-            .map(|m| m.s_c64())
-            .collect();
+        let fe: Vec<c64> = sol.family_modes(Family::Torsion).iter().take(2).map(|m| m.s_c64()).collect();
         let ex = exact(c, 2);
         for (n, (a, b)) in fe.iter().zip(ex.iter()).enumerate() {
             let e = (a - b.s).norm() / b.s.norm();
             let ere = ((a.re - b.s.re) / b.s.re).abs();
-            println!(
-                "c = {c}: mode {n}: fe {a:.7} exact {:.7} |rel| {e:.2e} re rel {ere:.2e}",
-                b.s
-            );
+            println!("c = {c}: mode {n}: fe {a:.7} exact {:.7} |rel| {e:.2e} re rel {ere:.2e}", b.s);
             assert!(e <= 1e-4);
             assert!(ere <= 1e-4);
         }
@@ -416,14 +363,8 @@ fn fe_convergence_delta3_30() {
 fn fe_convergence_articulated_damped() {
     // Hinges with springs and dampers on all three families, rotating.
     let blade = Blade::paper_sample();
-    let root = FeRoot::new(
-        RootSlope::Hinge { k: 1e5, c: 50.0 },
-        RootSlope::Hinge { k: 1e3, c: 10.0 },
-        RootSlope::Hinge {
-            k: K_THETA,
-            c: 100.0,
-        },
-    );
+    let root =
+        FeRoot::new(RootSlope::Hinge { k: 1e5, c: 50.0 }, RootSlope::Hinge { k: 1e3, c: 10.0 }, RootSlope::Hinge { k: K_THETA, c: 100.0 });
     let sa = fe_modes(&blade, &root, 60).unwrap();
     let sb = fe_modes(&blade, &root, 120).unwrap();
     for fam in [Family::Lag, Family::Flap, Family::Torsion] {
@@ -443,11 +384,7 @@ fn fe_tabulated_uniform_equals_uniform() {
     let blade = Blade::paper_sample();
     let p = blade.props_at(0.0);
     let tab = Blade {
-        sections: Sections::Tabulated(vec![
-            Station { x: 0.0, props: p },
-            Station { x: 1.234, props: p },
-            Station { x: L, props: p },
-        ]),
+        sections: Sections::Tabulated(vec![Station { x: 0.0, props: p }, Station { x: 1.234, props: p }, Station { x: L, props: p }]),
         ..blade.clone()
     };
     let root = FeRoot::delta3_hinge(0.5);
@@ -457,17 +394,9 @@ fn fe_tabulated_uniform_equals_uniform() {
         assert!(rel(x.omega, y.omega) <= 1e-11);
     }
     // A tapered blade converges as well.
-    let tip = SectionProps {
-        mass: 0.5 * p.mass,
-        flap_stiffness: 0.5 * p.flap_stiffness,
-        ..p
-    };
+    let tip = SectionProps { mass: 0.5 * p.mass, flap_stiffness: 0.5 * p.flap_stiffness, ..p };
     let taper = Blade {
-        sections: Sections::Tabulated(vec![
-            Station { x: 0.0, props: p },
-            Station { x: 3.0, props: p },
-            Station { x: L, props: tip },
-        ]),
+        sections: Sections::Tabulated(vec![Station { x: 0.0, props: p }, Station { x: 3.0, props: p }, Station { x: L, props: tip }]),
         ..blade
     };
     let a = fe_modes(&taper, &FeRoot::clamped(), 50).unwrap();
@@ -481,10 +410,7 @@ fn fe_tabulated_uniform_equals_uniform() {
 fn fe_rejects_bad_input() {
     let blade = Blade::paper_sample();
     let root = FeRoot::clamped();
-    assert!(matches!(
-        fe_modes(&blade, &root, 0),
-        Err(FeError::ElementCount { .. })
-    ));
+    assert!(matches!(fe_modes(&blade, &root, 0), Err(FeError::ElementCount { .. })));
     let mut bad = blade.clone();
     bad.length = f64::NAN;
     assert!(fe_modes(&bad, &root, 10).is_err());
@@ -495,34 +421,14 @@ fn fe_rejects_bad_input() {
     if let Sections::Uniform(p) = &mut bad.sections {
         p.mass = -1.0;
     }
-    assert!(matches!(
-        fe_modes(&bad, &root, 10),
-        Err(FeError::InvalidSection { .. })
-    ));
-    let bad = Blade {
-        sections: Sections::Tabulated(vec![]),
-        ..blade.clone()
-    };
+    assert!(matches!(fe_modes(&bad, &root, 10), Err(FeError::InvalidSection { .. })));
+    let bad = Blade { sections: Sections::Tabulated(vec![]), ..blade.clone() };
     assert!(fe_modes(&bad, &root, 10).is_err());
-    let hinge = FeRoot::new(
-        RootSlope::Hinge {
-            k: f64::NAN,
-            c: 0.0,
-        },
-        RootSlope::Clamped,
-        RootSlope::Clamped,
-    );
+    let hinge = FeRoot::new(RootSlope::Hinge { k: f64::NAN, c: 0.0 }, RootSlope::Clamped, RootSlope::Clamped);
     assert!(fe_modes(&blade, &hinge, 10).is_err());
-    let hinge = FeRoot::new(
-        RootSlope::Clamped,
-        RootSlope::Hinge { k: 0.0, c: -1.0 },
-        RootSlope::Clamped,
-    );
+    let hinge = FeRoot::new(RootSlope::Clamped, RootSlope::Hinge { k: 0.0, c: -1.0 }, RootSlope::Clamped);
     assert!(fe_modes(&blade, &hinge, 10).is_err());
     assert!(fe_modes(&blade, &FeRoot::delta3_hinge(f64::INFINITY), 10).is_err());
-    let opts = FeOptions {
-        elements: 20,
-        max_modes: 5,
-    };
+    let opts = FeOptions { elements: 20, max_modes: 5 };
     assert_eq!(fe_modes_with(&blade, &root, &opts).unwrap().modes.len(), 5);
 }

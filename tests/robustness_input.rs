@@ -10,9 +10,7 @@ use std::time::{Duration, Instant};
 /// Compile on a thread with a deliberately small stack (1 MiB, half of a
 /// test thread's default), so a recursion that depends on the input fails
 /// here rather than only on some other machine.
-fn compile_small_stack(
-    src: String,
-) -> Result<auxblade_grammar::Program, auxblade_grammar::Diagnostics> {
+fn compile_small_stack(src: String) -> Result<auxblade_grammar::Program, auxblade_grammar::Diagnostics> {
     std::thread::Builder::new()
         .stack_size(1 << 20)
         .spawn(move || compile(&src))
@@ -26,38 +24,22 @@ fn nesting_error(src: String) {
     let ds = compile_small_stack(src).expect_err("must be rejected");
     assert_eq!(ds.0.len(), 1, "{:?}", ds.0);
     assert_eq!(ds.0[0].code, Code::NestingLimit, "{:?}", ds.0[0]);
-    assert!(
-        ds.0[0].message.contains("nested more than 200 levels"),
-        "{}",
-        ds.0[0].message
-    );
+    assert!(ds.0[0].message.contains("nested more than 200 levels"), "{}", ds.0[0].message);
 }
 
 // ------------------------------------------------------------ deep nesting
 
 #[test]
 fn deep_parentheses_hit_the_nesting_limit() {
-    nesting_error(format!(
-        "at x = 0:\n  w = {}1{}\n",
-        "(".repeat(100_000),
-        ")".repeat(100_000)
-    ));
+    nesting_error(format!("at x = 0:\n  w = {}1{}\n", "(".repeat(100_000), ")".repeat(100_000)));
     // Unbalanced: never closed.
     nesting_error(format!("at x = 0:\n  w = {}\n", "(".repeat(100_000)));
 }
 
 #[test]
 fn deep_calls_hit_the_nesting_limit() {
-    nesting_error(format!(
-        "param a = {}1{}\n",
-        "sin(".repeat(50_000),
-        ")".repeat(50_000)
-    ));
-    nesting_error(format!(
-        "at x = 0:\n  w = {}w{}\n",
-        "dot(".repeat(50_000),
-        ")".repeat(50_000)
-    ));
+    nesting_error(format!("param a = {}1{}\n", "sin(".repeat(50_000), ")".repeat(50_000)));
+    nesting_error(format!("at x = 0:\n  w = {}w{}\n", "dot(".repeat(50_000), ")".repeat(50_000)));
 }
 
 #[test]
@@ -67,10 +49,7 @@ fn long_prefix_chains_hit_the_nesting_limit() {
     nesting_error(format!("at x = 0:\n  w = {}1\n", "-".repeat(100_000)));
     nesting_error(format!("at x = 0:\n  w = {}1\n", "+".repeat(100_000)));
     nesting_error(format!("at x = 0:\n  w = {}1\n", "- + ".repeat(50_000)));
-    nesting_error(format!(
-        "param k = 1\nat x = 0:\n  spring {}k on w'\n",
-        "-".repeat(100_000)
-    ));
+    nesting_error(format!("param k = 1\nat x = 0:\n  spring {}k on w'\n", "-".repeat(100_000)));
 }
 
 #[test]
@@ -91,33 +70,18 @@ fn long_left_associative_chains_are_limited_not_overflowed() {
 #[test]
 fn nesting_just_below_the_limit_compiles_on_a_small_stack() {
     // 199 parentheses and a number: 200 levels.
-    compile_small_stack(format!(
-        "at x = 0:\n  w = {}1{}\n",
-        "(".repeat(199),
-        ")".repeat(199)
-    ))
-    .expect("199 parens");
-    compile_small_stack(format!("at x = 0:\n  w = {}1\n", "-".repeat(150)))
-        .expect("150 minus signs");
+    compile_small_stack(format!("at x = 0:\n  w = {}1{}\n", "(".repeat(199), ")".repeat(199))).expect("199 parens");
+    compile_small_stack(format!("at x = 0:\n  w = {}1\n", "-".repeat(150))).expect("150 minus signs");
     compile_small_stack(format!("param a = {}1\n", "1^".repeat(150))).expect("150 powers");
     // Parentheses and prefixes together: each `(-` is two levels.
     let src = format!("at x = 0:\n  w = {}1{}\n", "(-".repeat(99), ")".repeat(99));
     compile_small_stack(src).expect("99 × (-");
-    nesting_error(format!(
-        "at x = 0:\n  w = {}1{}\n",
-        "(-".repeat(100),
-        ")".repeat(100)
-    ));
+    nesting_error(format!("at x = 0:\n  w = {}1{}\n", "(-".repeat(100), ")".repeat(100)));
 }
 
 #[test]
 fn deep_nesting_in_comments_is_ignored() {
-    let src = format!(
-        "# {}\nat x = 0:\n  w = 0  # {}{}\n",
-        "(".repeat(10_000),
-        "-".repeat(10_000),
-        "^".repeat(10_000)
-    );
+    let src = format!("# {}\nat x = 0:\n  w = 0  # {}{}\n", "(".repeat(10_000), "-".repeat(10_000), "^".repeat(10_000));
     compile_small_stack(src).expect("comments are not parsed");
 }
 
@@ -141,22 +105,12 @@ fn fragment() -> impl Strategy<Value = String> {
         Just("(".to_string()),
         Just(")".to_string()),
         Just(",".to_string()),
-        prop::sample::select(vec!["+", "-", "*", "/", "^", "'", "''", "'''"])
+        prop::sample::select(vec!["+", "-", "*", "/", "^", "'", "''", "'''"]).prop_map(str::to_string),
+        prop::sample::select(vec!["v", "w", "phi", "M_eta", "M_zeta", "M_x", "L", "Omega", "EI_flap", "GJ", "m", "pi", "x", "k", "d3"])
             .prop_map(str::to_string),
-        prop::sample::select(vec![
-            "v", "w", "phi", "M_eta", "M_zeta", "M_x", "L", "Omega", "EI_flap", "GJ", "m", "pi",
-            "x", "k", "d3"
-        ])
-        .prop_map(str::to_string),
-        prop::sample::select(vec![
-            "sin(", "cos(", "tan(", "sqrt(", "ln(", "exp(", "abs(", "dot(", "ddot(", "foo("
-        ])
-        .prop_map(str::to_string),
-        (
-            any::<f64>(),
-            prop::sample::select(vec!["", " deg", "rad", "e400", "e-400", "."])
-        )
-            .prop_map(|(v, u)| format!("{}{u}", v.abs())),
+        prop::sample::select(vec!["sin(", "cos(", "tan(", "sqrt(", "ln(", "exp(", "abs(", "dot(", "ddot(", "foo("])
+            .prop_map(str::to_string),
+        (any::<f64>(), prop::sample::select(vec!["", " deg", "rad", "e400", "e-400", "."])).prop_map(|(v, u)| format!("{}{u}", v.abs())),
         "[0-9]{1,3}(\\.[0-9]{0,3})?".prop_map(|s| s),
         "# [^\n]{0,20}\n".prop_map(|s| s),
         any::<char>().prop_map(|c| c.to_string()),
@@ -269,10 +223,7 @@ fn generated(bytes: usize) -> String {
     let mut i = 0;
     while s.len() < bytes {
         // A parameter with a long name and a comment.
-        s.push_str(&format!(
-            "param {} = {i}.5 deg  # parameter {i}\n",
-            long_name(i)
-        ));
+        s.push_str(&format!("param {} = {i}.5 deg  # parameter {i}\n", long_name(i)));
         s.push_str(&format!("param k{i} = 1e3 * {i}\n"));
         // A long comment line.
         s.push_str("# ");
@@ -291,9 +242,7 @@ fn generated(bytes: usize) -> String {
             s.push_str(&format!("k{p} * w' + {} * dot(phi) + ", long_name(p)));
         }
         s.push_str("0 = 0\n");
-        s.push_str(&format!(
-            "  spring k{i} on w'; damper -k{i} on phi; mass 2 on v'\n"
-        ));
+        s.push_str(&format!("  spring k{i} on w'; damper -k{i} on phi; mass 2 on v'\n"));
         i += 1;
     }
     s
@@ -301,8 +250,7 @@ fn generated(bytes: usize) -> String {
 
 fn time_compile(src: &str) -> (Duration, usize) {
     let t = Instant::now();
-    let p = compile(src)
-        .unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(src)));
+    let p = compile(src).unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(src)));
     (t.elapsed(), p.conditions.len())
 }
 
@@ -315,10 +263,7 @@ fn compile_time_grows_linearly_up_to_one_megabyte() {
     let _ = time_compile(&small);
     let (ts, ns) = (0..2).map(|_| time_compile(&small)).min().unwrap();
     let (tl, nl) = (0..2).map(|_| time_compile(&large)).min().unwrap();
-    assert!(
-        nl > 9 * ns,
-        "the large file should have ~10× the conditions: {nl} vs {ns}"
-    );
+    assert!(nl > 9 * ns, "the large file should have ~10× the conditions: {nl} vs {ns}");
     eprintln!(
         "compile: {} bytes in {:.1} ms ({ns} conditions), {} bytes in {:.1} ms ({nl} conditions), ratio {:.1}",
         small.len(),
@@ -331,10 +276,7 @@ fn compile_time_grows_linearly_up_to_one_megabyte() {
     // Robustness bound, not a speed target: 10× the input may take at most
     // 20× the time (the small file's time has a floor to absorb timer noise).
     let floor = Duration::from_millis(5);
-    assert!(
-        tl < 20 * ts.max(floor),
-        "1 MB took {tl:?}, 100 KB took {ts:?}: worse than linear"
-    );
+    assert!(tl < 20 * ts.max(floor), "1 MB took {tl:?}, 100 KB took {ts:?}: worse than linear");
 }
 
 #[test]
@@ -351,8 +293,7 @@ fn one_megabyte_single_line_and_single_token_inputs() {
 
     // A 1 MB identifier, a 1 MB number, a 1 MB comment.
     let t = Instant::now();
-    let ds =
-        compile(&format!("at x = 0:\n  {} = 0\n", "a".repeat(1 << 20))).expect_err("unknown name");
+    let ds = compile(&format!("at x = 0:\n  {} = 0\n", "a".repeat(1 << 20))).expect_err("unknown name");
     assert_eq!(ds.0[0].code, Code::UnknownName);
     let p = compile(&format!("param a = {}\n", "9".repeat(1 << 20)));
     assert_eq!(p.expect_err("overflow").0[0].code, Code::NonFinite);

@@ -29,18 +29,14 @@ fn solve_checked(blade: &Blade, set: &auxblade::ConstraintSet, sets: &[(&str, f6
     let sets: Vec<(String, f64)> = sets.iter().map(|(n, v)| (n.to_string(), *v)).collect();
     let p = set.bind(&sets).expect("bind");
     let sys = auxblade::assemble::assemble(&m, m.omega(), set, &p).expect("assemble");
-    auxblade::eigen::solve(&sys, blocks(&m), &Options::default())
-        .unwrap_or_else(|e| panic!("solve {sets:?}: {e}"))
+    auxblade::eigen::solve(&sys, blocks(&m), &Options::default()).unwrap_or_else(|e| panic!("solve {sets:?}: {e}"))
 }
 
 /// Every mode's residual is ≤ 1e-8 or the solution carries a warning.
 #[track_caller]
 fn residuals_or_warning(label: &str, sol: &Solution) {
     let worst = sol.modes.iter().map(|m| m.residual).fold(0.0, f64::max);
-    assert!(
-        worst <= 1e-8 || !sol.warnings.is_empty(),
-        "{label}: residual {worst:e} without a warning"
-    );
+    assert!(worst <= 1e-8 || !sol.warnings.is_empty(), "{label}: residual {worst:e} without a warning");
 }
 
 /// Compare the first `count` oscillatory modes of `family` (complex s) with
@@ -49,61 +45,33 @@ fn residuals_or_warning(label: &str, sol: &Solution) {
 #[track_caller]
 fn compare(label: &str, sol: &Solution, fe: &fe::FeSolution, family: Family, count: usize) -> f64 {
     residuals_or_warning(label, sol);
-    let ours: Vec<[f64; 2]> = family_modes(sol, family)
-        .iter()
-        .map(|m| m.eigenvalue)
-        .collect();
-    let all: Vec<(f64, f64)> = fe
-        .family_modes(fe_fam(family))
-        .iter()
-        .filter(|m| m.s.1 > 1e-6)
-        .map(|m| m.s)
-        .collect();
+    let ours: Vec<[f64; 2]> = family_modes(sol, family).iter().map(|m| m.eigenvalue).collect();
+    let all: Vec<(f64, f64)> = fe.family_modes(fe_fam(family)).iter().filter(|m| m.s.1 > 1e-6).map(|m| m.s).collect();
     // FE modes below the solve's resolution (1e-6 of the largest |s|) read
     // as s ≈ 0 in ours, which must then say so.
     // (Only the undamped null-space path snaps small |s| to 0.)
     let resolution = match sol.method {
-        Method::NullSpace => {
-            1e-6 * sol
-                .modes
-                .iter()
-                .map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1]))
-                .fold(0.0, f64::max)
-        }
+        Method::NullSpace => 1e-6 * sol.modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).fold(0.0, f64::max),
         _ => 0.0,
     };
     type Modes = Vec<(f64, f64)>;
-    let (unresolved, want): (Modes, Modes) =
-        all.into_iter().partition(|s| s.0.hypot(s.1) <= resolution);
+    let (unresolved, want): (Modes, Modes) = all.into_iter().partition(|s| s.0.hypot(s.1) <= resolution);
     if !unresolved.is_empty() {
         assert!(
             sol.warnings.iter().any(|w| w.contains("below what the solve resolves")),
             "{label}: FE modes {unresolved:?} are below the resolution {resolution:e} but no warning: {:?}",
             sol.warnings
         );
-        eprintln!(
-            "{label}: FE modes {unresolved:?} below the resolution {resolution:.1e} rad/s, warned"
-        );
+        eprintln!("{label}: FE modes {unresolved:?} below the resolution {resolution:.1e} rad/s, warned");
     }
     let warned = sol.warnings.iter().any(|w| w.contains("residual"));
-    assert!(
-        ours.len() >= count && want.len() >= count,
-        "{label}: {} modes vs FE {}",
-        ours.len(),
-        want.len()
-    );
+    assert!(ours.len() >= count && want.len() >= count, "{label}: {} modes vs FE {}", ours.len(), want.len());
     let mut worst = 0.0f64;
     for i in 0..count {
         let (g, w) = (ours[i], want[i]);
         let err = (g[0] - w.0).hypot(g[1] - w.1) / w.0.hypot(w.1);
         worst = worst.max(err);
-        assert!(
-            err <= TOL || warned,
-            "{label}, mode {}: got {:?}, FE {:?}, relative error {err:.2e} > {TOL} and no warning",
-            i + 1,
-            g,
-            w
-        );
+        assert!(err <= TOL || warned, "{label}, mode {}: got {:?}, FE {:?}, relative error {err:.2e} > {TOL} and no warning", i + 1, g, w);
     }
     worst
 }
@@ -123,22 +91,12 @@ fn fe_root(set: &auxblade::ConstraintSet, family: Family, k: Option<f64>, c: f64
     let hinge = |f: Family| {
         let (kn, _) = param_names(f);
         if f == family {
-            RootSlope::Hinge {
-                k: k.unwrap_or_else(|| default(kn)),
-                c,
-            }
+            RootSlope::Hinge { k: k.unwrap_or_else(|| default(kn)), c }
         } else {
-            RootSlope::Hinge {
-                k: default(kn),
-                c: 0.0,
-            }
+            RootSlope::Hinge { k: default(kn), c: 0.0 }
         }
     };
-    FeRoot::new(
-        hinge(Family::Lag),
-        hinge(Family::Flap),
-        hinge(Family::Torsion),
-    )
+    FeRoot::new(hinge(Family::Lag), hinge(Family::Flap), hinge(Family::Torsion))
 }
 
 fn blade10() -> Blade {
@@ -153,13 +111,9 @@ fn root_springs_from_1e_minus_6_to_1e12() {
         let (kn, _) = param_names(family);
         for k in [1e-6, 1e-3, 1.0, 1e3, 1e6, 1e9, 1e12] {
             let sol = solve_checked(&blade, &set, &[(kn, k)]);
-            let fe =
-                fe::fe_modes(&blade, &fe_root(&set, family, Some(k), 0.0), FE_ELEMENTS).unwrap();
+            let fe = fe::fe_modes(&blade, &fe_root(&set, family, Some(k), 0.0), FE_ELEMENTS).unwrap();
             let e = compare(&format!("{kn} = {k:e}"), &sol, &fe, family, 2);
-            eprintln!(
-                "{kn} = {k:e}: worst relative error {e:.2e}, warnings {}",
-                sol.warnings.len()
-            );
+            eprintln!("{kn} = {k:e}: worst relative error {e:.2e}, warnings {}", sol.warnings.len());
         }
     }
 }
@@ -175,20 +129,13 @@ fn root_dampers_from_1e_minus_6_to_1e8() {
             assert_eq!(sol.method, Method::Pencil, "dampers give R2 ≠ 0");
             let fe = fe::fe_modes(&blade, &fe_root(&set, family, None, c), FE_ELEMENTS).unwrap();
             let e = compare(&format!("{cn} = {c:e}"), &sol, &fe, family, 2);
-            eprintln!(
-                "{cn} = {c:e}: worst relative error {e:.2e}, warnings {}",
-                sol.warnings.len()
-            );
+            eprintln!("{cn} = {c:e}: worst relative error {e:.2e}, warnings {}", sol.warnings.len());
         }
     }
 }
 
 fn flap_torsion(sol: &Solution) -> Vec<f64> {
-    sol.modes
-        .iter()
-        .filter(|m| m.dominant != Family::Lag && m.eigenvalue[1] > 1e-6)
-        .map(|m| m.eigenvalue[1])
-        .collect()
+    sol.modes.iter().filter(|m| m.dominant != Family::Lag && m.eigenvalue[1] > 1e-6).map(|m| m.eigenvalue[1]).collect()
 }
 
 #[test]
@@ -200,12 +147,7 @@ fn delta3_at_and_next_to_90_degrees() {
         let sol = solve_checked(&blade, &set, &[("d3", d3)]);
         residuals_or_warning(&format!("δ3 = {deg}°"), &sol);
         let fe = fe::fe_modes(&blade, &FeRoot::delta3_hinge(d3), FE_ELEMENTS).unwrap();
-        let mut want: Vec<f64> = fe
-            .modes
-            .iter()
-            .filter(|m| m.dominant() != fe::Family::Lag && m.s.1 > 1e-6)
-            .map(|m| m.s.1)
-            .collect();
+        let mut want: Vec<f64> = fe.modes.iter().filter(|m| m.dominant() != fe::Family::Lag && m.s.1 > 1e-6).map(|m| m.s.1).collect();
         want.sort_by(f64::total_cmp);
         let got = flap_torsion(&sol);
         assert_rel(&format!("δ3 = {deg}°"), &got[..3], &want[..3], TOL);
@@ -220,19 +162,11 @@ fn twenty_coordinates_per_series() {
     for family in [Family::Flap, Family::Lag, Family::Torsion] {
         let fe = fe::fe_modes(&blade, &fe_root(&set, family, None, 0.0), FE_ELEMENTS).unwrap();
         let e = compare(&format!("20 coordinates, {family:?}"), &sol, &fe, family, 3);
-        eprintln!(
-            "20 coordinates, {family:?}: worst relative error {e:.2e}, warnings {:?}",
-            sol.warnings
-        );
+        eprintln!("20 coordinates, {family:?}: worst relative error {e:.2e}, warnings {:?}", sol.warnings);
     }
     // Damped, through the pencil.
     let sol = solve_checked(&blade, &set, &[("c_beta", 100.0)]);
-    let fe = fe::fe_modes(
-        &blade,
-        &fe_root(&set, Family::Flap, None, 100.0),
-        FE_ELEMENTS,
-    )
-    .unwrap();
+    let fe = fe::fe_modes(&blade, &fe_root(&set, Family::Flap, None, 100.0), FE_ELEMENTS).unwrap();
     compare("20 coordinates, c_beta = 100", &sol, &fe, Family::Flap, 3);
 }
 

@@ -55,7 +55,11 @@ fn sweep_equals_single_solves() {
         assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
         for (a, b) in r.modes.iter().zip(&sol.modes) {
             let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
-            assert!((sa - sb).norm() <= 1e-12 * sb.norm().max(1e-300) || (sa - sb).norm() == 0.0, "point {} ({k}, {rpm} rpm): {sa} vs {sb}", r.point);
+            assert!(
+                (sa - sb).norm() <= 1e-12 * sb.norm().max(1e-300) || (sa - sb).norm() == 0.0,
+                "point {} ({k}, {rpm} rpm): {sa} vs {sb}",
+                r.point
+            );
             assert_eq!(a.dominant, b.dominant);
         }
     }
@@ -154,8 +158,17 @@ fn tracks_keep_their_mode_through_true_crossings_of_a_campbell_diagram() {
         for mode in &p.modes {
             let prev = coarse[k - 1].modes.iter().find(|q| q.track == mode.track).expect("track continues");
             let b = |i: usize, f: f64| branches.iter().position(|b| (b[i] - f).abs() <= 1e-9 * f.max(1.0)).unwrap();
-            assert_eq!(b(k * 100, mode.frequency_rad_s), b((k - 1) * 100, prev.frequency_rad_s), "track {:?} jumps at {} rpm", mode.track, p.values[0]);
-            let (ia, ib) = (p.modes.iter().position(|q| q.track == mode.track).unwrap(), coarse[k - 1].modes.iter().position(|q| q.track == mode.track).unwrap());
+            assert_eq!(
+                b(k * 100, mode.frequency_rad_s),
+                b((k - 1) * 100, prev.frequency_rad_s),
+                "track {:?} jumps at {} rpm",
+                mode.track,
+                p.values[0]
+            );
+            let (ia, ib) = (
+                p.modes.iter().position(|q| q.track == mode.track).unwrap(),
+                coarse[k - 1].modes.iter().position(|q| q.track == mode.track).unwrap(),
+            );
             crossings += usize::from(ia != ib);
         }
     }

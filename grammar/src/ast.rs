@@ -82,9 +82,15 @@ pub struct Expr {
 #[derive(Debug, Clone, PartialEq)]
 pub enum ExprKind {
     /// A literal, with its optional unit (already converted: `deg` → radians).
-    Number { value: f64, unit: Option<Unit> },
+    Number {
+        value: f64,
+        unit: Option<Unit>,
+    },
     /// A name with optional x-derivative primes: `d3`, `w''`.
-    Name { ident: Ident, primes: u32 },
+    Name {
+        ident: Ident,
+        primes: u32,
+    },
     Neg(Box<Expr>),
     Binary {
         op: BinOp,
@@ -92,7 +98,10 @@ pub enum ExprKind {
         rhs: Box<Expr>,
     },
     /// `f(args)`, including `dot(E)` and `ddot(E)`.
-    Call { func: Ident, args: Vec<Expr> },
+    Call {
+        func: Ident,
+        args: Vec<Expr>,
+    },
     /// `( E )`, kept so printing round-trips.
     Paren(Box<Expr>),
 }

@@ -154,4 +154,3 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         }
     }
 }
-

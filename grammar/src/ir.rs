@@ -92,11 +92,7 @@ pub struct Quantity {
 
 impl Quantity {
     pub fn field(f: Field, x_order: u8) -> Quantity {
-        Quantity {
-            kind: QuantityKind::Field(f),
-            x_order,
-            t_order: 0,
-        }
+        Quantity { kind: QuantityKind::Field(f), x_order, t_order: 0 }
     }
     pub fn with_t_order(self, t_order: u8) -> Quantity {
         Quantity { t_order, ..self }
@@ -135,16 +131,8 @@ pub enum BladeSym {
 
 impl BladeSym {
     pub const COUNT: usize = 8;
-    pub const ALL: [BladeSym; 8] = [
-        BladeSym::L,
-        BladeSym::Omega,
-        BladeSym::EiFlap,
-        BladeSym::EiLag,
-        BladeSym::Gj,
-        BladeSym::M,
-        BladeSym::IChord,
-        BladeSym::IFlap,
-    ];
+    pub const ALL: [BladeSym; 8] =
+        [BladeSym::L, BladeSym::Omega, BladeSym::EiFlap, BladeSym::EiLag, BladeSym::Gj, BladeSym::M, BladeSym::IChord, BladeSym::IFlap];
     pub fn index(self) -> usize {
         self as usize
     }

@@ -64,11 +64,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
         }
     }
     if cx.errors.is_empty() {
-        Ok(Program {
-            params: cx.params,
-            conditions,
-            warnings: Vec::new(),
-        })
+        Ok(Program { params: cx.params, conditions, warnings: Vec::new() })
     } else {
         Err(Diagnostics(cx.errors))
     }
@@ -106,10 +102,7 @@ struct Lin {
 
 impl Lin {
     fn constant(s: Scalar) -> Lin {
-        Lin {
-            terms: Vec::new(),
-            rest: s,
-        }
+        Lin { terms: Vec::new(), rest: s }
     }
     fn is_constant(&self) -> bool {
         self.terms.is_empty()
@@ -229,11 +222,7 @@ impl<'s> Cx<'s> {
         self.by_name.insert(name.clone(), self.params.len());
         self.defaults.push(default.unwrap_or(f64::NAN));
         self.param_pos.push(pos);
-        self.params.push(Param {
-            name: name.clone(),
-            default,
-            span: p.name.span,
-        });
+        self.params.push(Param { name: name.clone(), default, span: p.name.span });
     }
 
     fn station(&mut self, e: &Expr) -> Option<Scalar> {
@@ -331,11 +320,7 @@ impl<'s> Cx<'s> {
                 let k = self.lin(rate, Ctx::Coefficient);
                 let (q, k) = (q?, k?);
                 let lin = Lin {
-                    terms: vec![Term {
-                        quantity: q.with_t_order(t_order),
-                        coef: Scalar::negate(k.rest),
-                        span: target.span,
-                    }],
+                    terms: vec![Term { quantity: q.with_t_order(t_order), coef: Scalar::negate(k.rest), span: target.span }],
                     rest: Scalar::zero(),
                 };
                 (ConditionKind::Load { target: q }, lin)
@@ -350,10 +335,7 @@ impl<'s> Cx<'s> {
         Some(Condition {
             kind,
             station,
-            body: Body::Linear {
-                terms: body.terms,
-                rest: body.rest,
-            },
+            body: Body::Linear { terms: body.terms, rest: body.rest },
             span: s.span,
             line,
             col,
@@ -404,7 +386,13 @@ impl<'s> Cx<'s> {
             };
             self.errors.push(
                 Diagnostic::error(
-                    if cx == Ctx::Station { Code::BadStation } else if cx == Ctx::ParamDefault { Code::BadParamDefault } else { Code::NonLinear },
+                    if cx == Ctx::Station {
+                        Code::BadStation
+                    } else if cx == Ctx::ParamDefault {
+                        Code::BadParamDefault
+                    } else {
+                        Code::NonLinear
+                    },
                     id.span,
                     format!("`{n}` cannot appear here"),
                 )
@@ -420,7 +408,9 @@ impl<'s> Cx<'s> {
         self.errors.push(
             Diagnostic::error(Code::NonLinear, span, format!("non-linear use of a field quantity: {what}"))
                 .with_label("not linear in v, w, phi")
-                .with_help("conditions and loads must be linear in v, w, phi and the moments (Eq. 2); move parameters into the coefficients"),
+                .with_help(
+                    "conditions and loads must be linear in v, w, phi and the moments (Eq. 2); move parameters into the coefficients",
+                ),
         );
         None
     }
@@ -451,11 +441,7 @@ impl<'s> Cx<'s> {
                             return None;
                         }
                         match other {
-                            Resolved::Resultant(k) => Quantity {
-                                kind: k,
-                                x_order: 0,
-                                t_order: 0,
-                            },
+                            Resolved::Resultant(k) => Quantity { kind: k, x_order: 0, t_order: 0 },
                             Resolved::Blade(b) => return Some(Lin::constant(Scalar::Blade(b))),
                             Resolved::Param(i) => return Some(Lin::constant(Scalar::Param(i))),
                             Resolved::Pi => return Some(Lin::constant(Scalar::Num(std::f64::consts::PI))),
@@ -463,14 +449,7 @@ impl<'s> Cx<'s> {
                         }
                     }
                 };
-                Some(Lin {
-                    terms: vec![Term {
-                        quantity: q,
-                        coef: Scalar::Num(1.0),
-                        span: e.span,
-                    }],
-                    rest: Scalar::zero(),
-                })
+                Some(Lin { terms: vec![Term { quantity: q, coef: Scalar::Num(1.0), span: e.span }], rest: Scalar::zero() })
             }
             ExprKind::Binary { op, lhs, rhs } => {
                 let (a, b) = (self.lin(lhs, cx), self.lin(rhs, cx));
@@ -535,7 +514,8 @@ impl<'s> Cx<'s> {
                 }
                 let Some(f) = Func::from_name(n) else {
                     let names = Func::ALL.iter().map(|f| f.name()).chain(["dot", "ddot"]);
-                    let mut d = Diagnostic::error(Code::UnknownName, func.span, format!("unknown function `{n}`")).with_label("not a function");
+                    let mut d =
+                        Diagnostic::error(Code::UnknownName, func.span, format!("unknown function `{n}`")).with_label("not a function");
                     d.help = Some(match did_you_mean(n, names) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None => "functions are sin, cos, tan, sqrt, exp, ln, abs, dot and ddot".into(),

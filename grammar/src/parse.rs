@@ -179,9 +179,7 @@ fn rule_words(r: &Rule) -> &'static str {
         Rule::x_var => "`x`",
         Rule::unit => "a unit (`deg` or `rad`)",
         Rule::primes => "`'`",
-        Rule::param_decl | Rule::at_header | Rule::spring | Rule::damper | Rule::mass | Rule::load | Rule::constraint => {
-            "a statement"
-        }
+        Rule::param_decl | Rule::at_header | Rule::spring | Rule::damper | Rule::mass | Rule::load | Rule::constraint => "a statement",
         Rule::kw_param | Rule::kw_at | Rule::kw_spring | Rule::kw_damper | Rule::kw_mass | Rule::kw_load => "a statement",
         _ => "something else",
     }
@@ -226,23 +224,18 @@ fn syntax_error(src: &str, e: pest::error::Error<Rule>) -> Diagnostic {
     };
     let mut d = Diagnostic::error(Code::Syntax, span, format!("syntax error: expected {list}, found {found}"))
         .with_label(format!("expected {list}"));
-    d.help = Some(
-        if found == "`=`" && src[..pos].trim_end().ends_with('=') {
-            "write `=` once; conditions read `lhs = rhs`".to_string()
-        } else if found.starts_with("`'") {
-            "primes (x-derivatives) go on v, w or phi: w', w'', phi'".to_string()
-        } else {
-            "statements are `param NAME = VALUE`, `at x = STATION:`, `LHS = RHS`, `spring K on Q`, `damper C on Q`, `mass M on Q` or `load on Q = EXPR`".to_string()
-        },
-    );
+    d.help = Some(if found == "`=`" && src[..pos].trim_end().ends_with('=') {
+        "write `=` once; conditions read `lhs = rhs`".to_string()
+    } else if found.starts_with("`'") {
+        "primes (x-derivatives) go on v, w or phi: w', w'', phi'".to_string()
+    } else {
+        "statements are `param NAME = VALUE`, `at x = STATION:`, `LHS = RHS`, `spring K on Q`, `damper C on Q`, `mass M on Q` or `load on Q = EXPR`".to_string()
+    });
     d
 }
 
 fn ident(p: Pair<Rule>) -> Ident {
-    Ident {
-        name: p.as_str().to_string(),
-        span: p.as_span().into(),
-    }
+    Ident { name: p.as_str().to_string(), span: p.as_span().into() }
 }
 
 fn primes_of(p: Option<Pair<Rule>>) -> u32 {
@@ -260,22 +253,14 @@ fn param_decl(p: Pair<Rule>) -> Result<ParamDecl, Diagnostic> {
             _ => {}
         }
     }
-    Ok(ParamDecl {
-        name: name.expect("param has a name"),
-        default,
-        span,
-    })
+    Ok(ParamDecl { name: name.expect("param has a name"), default, span })
 }
 
 fn target(p: Pair<Rule>) -> Target {
     let span = p.as_span().into();
     let mut it = p.into_inner();
     let name = ident(it.next().expect("target has a name"));
-    Target {
-        name,
-        primes: primes_of(it.next()),
-        span,
-    }
+    Target { name, primes: primes_of(it.next()), span }
 }
 
 /// The statement's span without trailing blanks and comment.
@@ -354,14 +339,13 @@ fn primary(p: Pair<Rule>) -> Built {
             let mut it = p.into_inner();
             let num = it.next().expect("number");
             let text = num.as_str();
-            let value: f64 = text.parse().map_err(|_| {
-                Diagnostic::error(Code::Syntax, span, format!("`{text}` is not a number")).with_label("not a number")
-            })?;
+            let value: f64 = text
+                .parse()
+                .map_err(|_| Diagnostic::error(Code::Syntax, span, format!("`{text}` is not a number")).with_label("not a number"))?;
             let unit = it.next().map(|u| if u.as_str() == "deg" { Unit::Deg } else { Unit::Rad });
             let value = if unit == Some(Unit::Deg) { value.to_radians() } else { value };
             if !value.is_finite() {
-                return Err(Diagnostic::error(Code::NonFinite, span, format!("`{text}` overflows a 64-bit float"))
-                    .with_label("too large"));
+                return Err(Diagnostic::error(Code::NonFinite, span, format!("`{text}` overflows a 64-bit float")).with_label("too large"));
             }
             node(ExprKind::Number { value, unit }, span, 1)
         }

@@ -50,10 +50,7 @@ impl LineIndex {
         let at = at.min(src.len());
         let line = self.starts.partition_point(|&s| s <= at) - 1;
         let start = self.starts[line];
-        let col = src
-            .get(start..at)
-            .map(|s| s.chars().count())
-            .unwrap_or(at - start);
+        let col = src.get(start..at).map(|s| s.chars().count()).unwrap_or(at - start);
         (line + 1, col + 1)
     }
 }

@@ -8,10 +8,7 @@ use auxblade_grammar::{compile, Code, Diagnostic};
 
 fn errors(src: &str) -> Vec<Diagnostic> {
     match compile(src) {
-        Ok(p) => panic!(
-            "expected {src:?} to fail, it compiled to {} condition(s)",
-            p.conditions.len()
-        ),
+        Ok(p) => panic!("expected {src:?} to fail, it compiled to {} condition(s)", p.conditions.len()),
         Err(ds) => {
             assert!(!ds.0.is_empty(), "Err with no diagnostics for {src:?}");
             ds.0
@@ -24,40 +21,21 @@ fn errors(src: &str) -> Vec<Diagnostic> {
 fn only(src: &str, code: Code, at: &str, under: &str) -> Diagnostic {
     let ds = errors(src);
     let plain: Vec<String> = ds.iter().map(|d| d.plain(src)).collect();
-    assert_eq!(
-        ds.len(),
-        1,
-        "expected one diagnostic for {src:?}, got:\n{}",
-        plain.join("\n")
-    );
+    assert_eq!(ds.len(), 1, "expected one diagnostic for {src:?}, got:\n{}", plain.join("\n"));
     let d = ds.into_iter().next().unwrap();
     assert_eq!(d.code, code, "{}", plain[0]);
-    assert!(
-        plain[0].starts_with(&format!("{at}: ")),
-        "expected `{at}: ...`, got `{}`",
-        plain[0]
-    );
+    assert!(plain[0].starts_with(&format!("{at}: ")), "expected `{at}: ...`, got `{}`", plain[0]);
     assert_eq!(&src[d.span.range()], under, "span of `{}`", plain[0]);
-    assert!(
-        !d.label.is_empty(),
-        "every diagnostic has a label: {}",
-        plain[0]
-    );
+    assert!(!d.label.is_empty(), "every diagnostic has a label: {}", plain[0]);
     d
 }
 
 fn contains(d: &Diagnostic, needle: &str) {
-    assert!(
-        d.message.contains(needle),
-        "message `{}` lacks `{needle}`",
-        d.message
-    );
+    assert!(d.message.contains(needle), "message `{}` lacks `{needle}`", d.message);
 }
 
 fn hint(d: &Diagnostic) -> &str {
-    d.help
-        .as_deref()
-        .unwrap_or_else(|| panic!("no hint on `{}`", d.message))
+    d.help.as_deref().unwrap_or_else(|| panic!("no hint on `{}`", d.message))
 }
 
 /// Names of pest rules that must never leak into what a user reads.
@@ -102,17 +80,9 @@ const RULE_NAMES: &[&str] = &[
 ];
 
 fn assert_no_rule_names(d: &Diagnostic) {
-    let all = format!(
-        "{} {} {}",
-        d.message,
-        d.label,
-        d.help.as_deref().unwrap_or("")
-    );
+    let all = format!("{} {} {}", d.message, d.label, d.help.as_deref().unwrap_or(""));
     for word in all.split(|c: char| !(c.is_alphanumeric() || c == '_')) {
-        assert!(
-            !RULE_NAMES.contains(&word),
-            "rule name `{word}` leaks into `{all}`"
-        );
+        assert!(!RULE_NAMES.contains(&word), "rule name `{word}` leaks into `{all}`");
     }
 }
 
@@ -123,18 +93,11 @@ fn syntax(src: &str, at: &str, expected: &[&str], found: &str) -> Diagnostic {
     let d = ds.into_iter().next().unwrap();
     let plain = d.plain(src);
     assert_eq!(d.code, Code::Syntax, "{plain}");
-    assert!(
-        plain.starts_with(&format!("{at}: syntax error: expected ")),
-        "{plain}"
-    );
+    assert!(plain.starts_with(&format!("{at}: syntax error: expected ")), "{plain}");
     for e in expected {
         contains(&d, e);
     }
-    assert!(
-        d.message.ends_with(&format!("found {found}")),
-        "`{}` should end with `found {found}`",
-        d.message
-    );
+    assert!(d.message.ends_with(&format!("found {found}")), "`{}` should end with `found {found}`", d.message);
     assert_no_rule_names(&d);
     d
 }
@@ -143,12 +106,7 @@ fn syntax(src: &str, at: &str, expected: &[&str], found: &str) -> Diagnostic {
 
 #[test]
 fn syntax_missing_right_hand_side() {
-    syntax(
-        "at x = 0:\n  w = \n",
-        "2:7",
-        &["expected", "an expression"],
-        "end of line",
-    );
+    syntax("at x = 0:\n  w = \n", "2:7", &["expected", "an expression"], "end of line");
 }
 
 #[test]
@@ -159,12 +117,7 @@ fn syntax_missing_expression_at_end_of_input() {
 
 #[test]
 fn syntax_unclosed_paren() {
-    syntax(
-        "at x = 0:\n  w = (phi + 1\n",
-        "2:15",
-        &["`)`", "an operator"],
-        "end of line",
-    );
+    syntax("at x = 0:\n  w = (phi + 1\n", "2:15", &["`)`", "an operator"], "end of line");
 }
 
 #[test]
@@ -174,12 +127,7 @@ fn syntax_param_without_name() {
 
 #[test]
 fn syntax_header_without_colon() {
-    syntax(
-        "at x = 0\n  w = 0\n",
-        "1:9",
-        &["`:`", "an operator"],
-        "end of line",
-    );
+    syntax("at x = 0\n  w = 0\n", "1:9", &["`:`", "an operator"], "end of line");
 }
 
 #[test]
@@ -201,12 +149,7 @@ fn syntax_primes_on_a_number_have_a_specific_hint() {
 
 #[test]
 fn syntax_two_expressions_in_a_row() {
-    syntax(
-        "at x = 0:\n  w = 0 0\n",
-        "2:9",
-        &["an operator", "end of statement"],
-        "`0`",
-    );
+    syntax("at x = 0:\n  w = 0 0\n", "2:9", &["an operator", "end of statement"], "`0`");
 }
 
 #[test]
@@ -234,35 +177,20 @@ fn syntax_error_position_counts_characters_not_bytes() {
 
 #[test]
 fn unknown_identifier_with_did_you_mean() {
-    let d = only(
-        "at x = 0:\n  EI_flapp * w'' = 0\n",
-        Code::UnknownName,
-        "2:3",
-        "EI_flapp",
-    );
+    let d = only("at x = 0:\n  EI_flapp * w'' = 0\n", Code::UnknownName, "2:3", "EI_flapp");
     contains(&d, "unknown name `EI_flapp`");
     assert_eq!(hint(&d), "did you mean `EI_flap`?");
 }
 
 #[test]
 fn did_you_mean_finds_declared_params() {
-    let d = only(
-        "param k_flap = 1\nat x = 0:\n  spring k_flp on w'\n",
-        Code::UnknownName,
-        "3:10",
-        "k_flp",
-    );
+    let d = only("param k_flap = 1\nat x = 0:\n  spring k_flp on w'\n", Code::UnknownName, "3:10", "k_flp");
     assert_eq!(hint(&d), "did you mean `k_flap`?");
 }
 
 #[test]
 fn unknown_identifier_without_a_near_match_lists_the_names() {
-    let d = only(
-        "at x = 0:\n  zork * w = 0\n",
-        Code::UnknownName,
-        "2:3",
-        "zork",
-    );
+    let d = only("at x = 0:\n  zork * w = 0\n", Code::UnknownName, "2:3", "zork");
     let h = hint(&d);
     assert!(h.contains("param zork"), "{h}");
     for name in ["v", "w", "phi", "M_eta", "EI_flap", "GJ", "pi"] {
@@ -272,44 +200,21 @@ fn unknown_identifier_without_a_near_match_lists_the_names() {
 
 #[test]
 fn unknown_function_with_did_you_mean() {
-    let d = only(
-        "at x = 0:\n  sine(3) * w = 0\n",
-        Code::UnknownName,
-        "2:3",
-        "sine",
-    );
+    let d = only("at x = 0:\n  sine(3) * w = 0\n", Code::UnknownName, "2:3", "sine");
     contains(&d, "unknown function `sine`");
     assert_eq!(hint(&d), "did you mean `sin`?");
 }
 
 #[test]
 fn duplicate_param() {
-    let d = only(
-        "param k = 1\nparam j = 2\n  param k = 3\n",
-        Code::DuplicateParam,
-        "3:9",
-        "k",
-    );
+    let d = only("param k = 1\nparam j = 2\n  param k = 3\n", Code::DuplicateParam, "3:9", "k");
     contains(&d, "`k` is declared twice");
-    assert!(
-        hint(&d).contains("1:7"),
-        "hint names the first declaration: {:?}",
-        d.help
-    );
+    assert!(hint(&d).contains("1:7"), "hint names the first declaration: {:?}", d.help);
 }
 
 #[test]
 fn reserved_names() {
-    for (name, col) in [
-        ("GJ", 7),
-        ("phi", 7),
-        ("sin", 7),
-        ("pi", 7),
-        ("x", 7),
-        ("deg", 7),
-        ("M_x", 7),
-        ("ddot", 7),
-    ] {
+    for (name, col) in [("GJ", 7), ("phi", 7), ("sin", 7), ("pi", 7), ("x", 7), ("deg", 7), ("M_x", 7), ("ddot", 7)] {
         let src = format!("param {name} = 1\n");
         let d = only(&src, Code::ReservedName, &format!("1:{col}"), name);
         contains(&d, &format!("`{name}` is a reserved name"));
@@ -318,23 +223,13 @@ fn reserved_names() {
 
 #[test]
 fn product_of_field_quantities() {
-    let d = only(
-        "at x = 0:\n  w'*phi = 0\n",
-        Code::NonLinear,
-        "2:3",
-        "w'*phi",
-    );
+    let d = only("at x = 0:\n  w'*phi = 0\n", Code::NonLinear, "2:3", "w'*phi");
     contains(&d, "product of two field quantities");
 }
 
 #[test]
 fn product_via_parenthesised_sums() {
-    only(
-        "at x = 0:\n  2 + (w + 1)*(phi - 1) = 0\n",
-        Code::NonLinear,
-        "2:7",
-        "(w + 1)*(phi - 1)",
-    );
+    only("at x = 0:\n  2 + (w + 1)*(phi - 1) = 0\n", Code::NonLinear, "2:7", "(w + 1)*(phi - 1)");
 }
 
 #[test]
@@ -357,77 +252,42 @@ fn power_of_a_field() {
 
 #[test]
 fn field_in_a_spring_rate() {
-    only(
-        "at x = 0:\n  spring 3*w on w\n",
-        Code::NonLinear,
-        "2:12",
-        "w",
-    );
+    only("at x = 0:\n  spring 3*w on w\n", Code::NonLinear, "2:12", "w");
 }
 
 #[test]
 fn w_fourth_derivative() {
-    let d = only(
-        "at x = 0:\n  w'''' = 0\n",
-        Code::DerivativeOrder,
-        "2:3",
-        "w''''",
-    );
+    let d = only("at x = 0:\n  w'''' = 0\n", Code::DerivativeOrder, "2:3", "w''''");
     assert!(hint(&d).contains("w'''"), "{:?}", d.help);
 }
 
 #[test]
 fn phi_third_derivative() {
-    let d = only(
-        "at x = 0:\n  w = phi'''\n",
-        Code::DerivativeOrder,
-        "2:7",
-        "phi'''",
-    );
+    let d = only("at x = 0:\n  w = phi'''\n", Code::DerivativeOrder, "2:7", "phi'''");
     assert!(hint(&d).contains("phi''"), "{:?}", d.help);
 }
 
 #[test]
 fn derivative_order_on_a_load_target() {
-    only(
-        "at x = 0:\n  spring 1 on v''''\n",
-        Code::DerivativeOrder,
-        "2:15",
-        "v''''",
-    );
+    only("at x = 0:\n  spring 1 on v''''\n", Code::DerivativeOrder, "2:15", "v''''");
 }
 
 #[test]
 fn ddot_in_a_constraint() {
     // The span is the quantity under `ddot`, not the whole call.
-    let d = only(
-        "at x = 0:\n  w + ddot(w') = 0\n",
-        Code::DdotInConstraint,
-        "2:12",
-        "w'",
-    );
+    let d = only("at x = 0:\n  w + ddot(w') = 0\n", Code::DdotInConstraint, "2:12", "w'");
     contains(&d, "`ddot` is not allowed in a condition");
     assert!(hint(&d).contains("mass"), "{:?}", d.help);
 }
 
 #[test]
 fn dot_dot_in_a_constraint_is_a_second_derivative_too() {
-    only(
-        "at x = 0:\n  dot(dot(phi)) = 0\n",
-        Code::DdotInConstraint,
-        "2:11",
-        "phi",
-    );
+    only("at x = 0:\n  dot(dot(phi)) = 0\n", Code::DdotInConstraint, "2:11", "phi");
 }
 
 #[test]
 fn third_time_derivative() {
-    let d = only(
-        "at x = 0:\n  load on w = dot(dot(ddot(w)))\n",
-        Code::TimeDerivativeOrder,
-        "2:19",
-        "dot(ddot(w))",
-    );
+    let d = only("at x = 0:\n  load on w = dot(dot(ddot(w)))\n", Code::TimeDerivativeOrder, "2:19", "dot(ddot(w))");
     contains(&d, "beyond the second");
 }
 
@@ -439,12 +299,7 @@ fn negative_station() {
 
 #[test]
 fn negative_station_from_constant_arithmetic() {
-    only(
-        "at x = 2 - 3*1:\n  w = 0\n",
-        Code::BadStation,
-        "1:8",
-        "2 - 3*1",
-    );
+    only("at x = 2 - 3*1:\n  w = 0\n", Code::BadStation, "1:8", "2 - 3*1");
 }
 
 #[test]
@@ -454,88 +309,43 @@ fn field_in_a_station() {
 
 #[test]
 fn constraint_without_a_field_quantity() {
-    let d = only(
-        "param a = 1\nat x = 0:\n  a = 2 * pi   # oops\n",
-        Code::NoFieldQuantity,
-        "3:3",
-        "a = 2 * pi",
-    );
+    let d = only("param a = 1\nat x = 0:\n  a = 2 * pi   # oops\n", Code::NoFieldQuantity, "3:3", "a = 2 * pi");
     contains(&d, "no field quantity");
 }
 
 #[test]
 fn statement_before_any_at() {
-    let d = only(
-        "w = 0\nat x = 0:\n  v = 0\n",
-        Code::StatementOutsideBlock,
-        "1:1",
-        "w = 0",
-    );
+    let d = only("w = 0\nat x = 0:\n  v = 0\n", Code::StatementOutsideBlock, "1:1", "w = 0");
     assert!(hint(&d).contains("at x = 0:"), "{:?}", d.help);
 }
 
 #[test]
 fn statement_in_a_file_without_any_at() {
-    only(
-        "param k = 1\nspring k on w\n",
-        Code::StatementOutsideBlock,
-        "2:1",
-        "spring k on w",
-    );
+    only("param k = 1\nspring k on w\n", Code::StatementOutsideBlock, "2:1", "spring k on w");
 }
 
 #[test]
 fn load_on_a_resultant() {
-    let d = only(
-        "at x = 0:\n  spring 3 on M_x\n",
-        Code::BadLoadTarget,
-        "2:15",
-        "M_x",
-    );
+    let d = only("at x = 0:\n  spring 3 on M_x\n", Code::BadLoadTarget, "2:15", "M_x");
     contains(&d, "not on `M_x`");
-    only(
-        "param k = 1\nat x = 0:\n  load on k = w\n",
-        Code::BadLoadTarget,
-        "3:11",
-        "k",
-    );
+    only("param k = 1\nat x = 0:\n  load on k = w\n", Code::BadLoadTarget, "3:11", "k");
 }
 
 #[test]
 fn primes_on_a_param() {
-    let d = only(
-        "param k = 1\nat x = 0:\n  k' * w = 0\n",
-        Code::PrimesOnNonField,
-        "3:3",
-        "k'",
-    );
+    let d = only("param k = 1\nat x = 0:\n  k' * w = 0\n", Code::PrimesOnNonField, "3:3", "k'");
     contains(&d, "`k` cannot take x-derivatives");
 }
 
 #[test]
 fn primes_on_a_resultant_or_blade_symbol() {
-    only(
-        "at x = 0:\n  M_eta' = 0\n",
-        Code::PrimesOnNonField,
-        "2:3",
-        "M_eta'",
-    );
-    only(
-        "at x = 0:\n  GJ'*phi = 0\n",
-        Code::PrimesOnNonField,
-        "2:3",
-        "GJ'",
-    );
+    only("at x = 0:\n  M_eta' = 0\n", Code::PrimesOnNonField, "2:3", "M_eta'");
+    only("at x = 0:\n  GJ'*phi = 0\n", Code::PrimesOnNonField, "2:3", "GJ'");
 }
 
 #[test]
 fn wrong_number_of_arguments() {
-    let d = only(
-        "at x = 0:\n  sin(1, 2)*w = 0\n",
-        Code::BadCall,
-        "2:3",
-        "sin(1, 2)",
-    );
+    let d = only("at x = 0:\n  sin(1, 2)*w = 0\n", Code::BadCall, "2:3", "sin(1, 2)");
     contains(&d, "takes one argument, found 2");
 }
 
@@ -547,12 +357,7 @@ fn dot_outside_a_condition() {
 #[test]
 fn param_default_with_a_blade_symbol_or_an_unset_param() {
     only("param c = L\n", Code::BadParamDefault, "1:11", "L");
-    let d = only(
-        "param a\nparam b = a + 1\n",
-        Code::BadParamDefault,
-        "2:11",
-        "a + 1",
-    );
+    let d = only("param a\nparam b = a + 1\n", Code::BadParamDefault, "2:11", "a + 1");
     contains(&d, "uses `a`, which has no default");
 }
 
@@ -560,29 +365,15 @@ fn param_default_with_a_blade_symbol_or_an_unset_param() {
 fn non_finite_numbers() {
     let d = only("param a = 1e400\n", Code::NonFinite, "1:11", "1e400");
     contains(&d, "overflows");
-    only(
-        "param a = tan(90 deg)\n",
-        Code::NonFinite,
-        "1:11",
-        "tan(90 deg)",
-    );
-    only(
-        "param a = 0\nparam b = 1/a\n",
-        Code::NonFinite,
-        "2:11",
-        "1/a",
-    );
+    only("param a = tan(90 deg)\n", Code::NonFinite, "1:11", "tan(90 deg)");
+    only("param a = 0\nparam b = 1/a\n", Code::NonFinite, "2:11", "1/a");
 }
 
 // -------------------------------------------------------- nesting and depth
 
 #[test]
 fn parens_1000_deep_hit_the_nesting_limit() {
-    let src = format!(
-        "at x = 0:\n  w = {}1{}\n",
-        "(".repeat(1000),
-        ")".repeat(1000)
-    );
+    let src = format!("at x = 0:\n  w = {}1{}\n", "(".repeat(1000), ")".repeat(1000));
     let ds = errors(&src);
     assert_eq!(ds.len(), 1);
     assert_eq!(ds[0].code, Code::NestingLimit);
@@ -660,17 +451,10 @@ at x = 0:
   spring k on M_x
 ";
     let ds = errors(src);
-    let got: Vec<(Code, String)> = ds
-        .iter()
-        .map(|d| (d.code, d.plain(src).split(": ").next().unwrap().to_string()))
-        .collect();
+    let got: Vec<(Code, String)> = ds.iter().map(|d| (d.code, d.plain(src).split(": ").next().unwrap().to_string())).collect();
     assert_eq!(
         got,
-        [
-            (Code::DuplicateParam, "2:7".to_string()),
-            (Code::NonLinear, "4:3".to_string()),
-            (Code::BadLoadTarget, "5:15".to_string()),
-        ]
+        [(Code::DuplicateParam, "2:7".to_string()), (Code::NonLinear, "4:3".to_string()), (Code::BadLoadTarget, "5:15".to_string()),]
     );
 }
 
@@ -688,10 +472,7 @@ fn both_sides_of_one_condition_report() {
 fn errors_on_one_line_separated_by_semicolons() {
     let src = "at x = 0: w = 1; zork = 2; at x = 1: v*v = 0";
     let ds = errors(src);
-    let got: Vec<String> = ds
-        .iter()
-        .map(|d| d.plain(src).split(": ").next().unwrap().to_string())
-        .collect();
+    let got: Vec<String> = ds.iter().map(|d| d.plain(src).split(": ").next().unwrap().to_string()).collect();
     assert_eq!(got, ["1:18", "1:38"]);
 }
 

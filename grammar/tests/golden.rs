@@ -81,9 +81,7 @@ at x = 0:
 ];
 
 fn golden_dir() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("tests")
-        .join("golden")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests").join("golden")
 }
 
 fn render(src: &str) -> String {
@@ -105,17 +103,12 @@ fn golden_diagnostics() {
             std::fs::write(&path, &got).unwrap();
             continue;
         }
-        let want = std::fs::read_to_string(&path)
-            .unwrap_or_else(|e| panic!("{}: {e} (run with BLESS=1 to create it)", path.display()));
+        let want = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e} (run with BLESS=1 to create it)", path.display()));
         if got != want {
             mismatches.push(format!("--- {name}: want\n{want}--- got\n{got}"));
         }
     }
-    assert!(
-        mismatches.is_empty(),
-        "golden mismatches (BLESS=1 to update):\n{}",
-        mismatches.join("\n")
-    );
+    assert!(mismatches.is_empty(), "golden mismatches (BLESS=1 to update):\n{}", mismatches.join("\n"));
 }
 
 #[test]
@@ -126,9 +119,6 @@ fn every_golden_file_has_a_case() {
     for entry in dir {
         let name = entry.unwrap().file_name().into_string().unwrap();
         let stem = name.strip_suffix(".txt").unwrap_or(&name);
-        assert!(
-            CASES.iter().any(|(n, _)| *n == stem),
-            "stale golden file {name}"
-        );
+        assert!(CASES.iter().any(|(n, _)| *n == stem), "stale golden file {name}");
     }
 }

@@ -28,13 +28,7 @@ fn ok(src: &str) -> Program {
 
 /// Parameter values: the declared defaults.
 fn defaults(p: &Program) -> Vec<f64> {
-    p.params
-        .iter()
-        .map(|q| {
-            q.default
-                .unwrap_or_else(|| panic!("parameter {} has no default", q.name))
-        })
-        .collect()
+    p.params.iter().map(|q| q.default.unwrap_or_else(|| panic!("parameter {} has no default", q.name))).collect()
 }
 
 fn q(f: Field, x: u8) -> Quantity {
@@ -46,11 +40,7 @@ fn qt(f: Field, x: u8, t: u8) -> Quantity {
 }
 
 fn resultant(kind: QuantityKind) -> Quantity {
-    Quantity {
-        kind,
-        x_order: 0,
-        t_order: 0,
-    }
+    Quantity { kind, x_order: 0, t_order: 0 }
 }
 
 /// The terms of `c`, evaluated.
@@ -58,12 +48,7 @@ fn terms(c: &Condition, params: &[f64]) -> BTreeMap<Quantity, f64> {
     let mut m = BTreeMap::new();
     for t in c.terms() {
         let prev = m.insert(t.quantity, t.coef.eval(params, &BLADE));
-        assert!(
-            prev.is_none(),
-            "quantity {} appears twice in {:?}",
-            t.quantity,
-            c.text
-        );
+        assert!(prev.is_none(), "quantity {} appears twice in {:?}", t.quantity, c.text);
     }
     m
 }
@@ -76,19 +61,10 @@ fn close(got: f64, want: f64) -> bool {
 fn assert_terms(c: &Condition, params: &[f64], want: &[(Quantity, f64)]) {
     let got = terms(c, params);
     let want_map: BTreeMap<Quantity, f64> = want.iter().copied().collect();
-    assert_eq!(
-        got.keys().collect::<Vec<_>>(),
-        want_map.keys().collect::<Vec<_>>(),
-        "quantities of {:?}",
-        c.text
-    );
+    assert_eq!(got.keys().collect::<Vec<_>>(), want_map.keys().collect::<Vec<_>>(), "quantities of {:?}", c.text);
     for (k, w) in &want_map {
         let g = got[k];
-        assert!(
-            close(g, *w),
-            "{:?}: coefficient of {k}: got {g}, want {w}",
-            c.text
-        );
+        assert!(close(g, *w), "{:?}: coefficient of {k}: got {g}, want {w}", c.text);
     }
 }
 
@@ -108,10 +84,7 @@ fn value(expr: &str) -> f64 {
 }
 
 fn number(src: &str) -> (f64, Option<Unit>) {
-    match parse_expr(src)
-        .unwrap_or_else(|e| panic!("{src}: {e:?}"))
-        .kind
-    {
+    match parse_expr(src).unwrap_or_else(|e| panic!("{src}: {e:?}")).kind {
         ExprKind::Number { value, unit } => (value, unit),
         k => panic!("{src}: not a number: {k:?}"),
     }
@@ -136,9 +109,7 @@ at x = 0:
     match &f.items[0] {
         Item::Param(p) => {
             assert_eq!(p.name.name, "k");
-            assert!(
-                matches!(p.default.as_ref().map(|e| &e.kind), Some(ExprKind::Number { value, unit: None }) if *value == 1e4)
-            );
+            assert!(matches!(p.default.as_ref().map(|e| &e.kind), Some(ExprKind::Number { value, unit: None }) if *value == 1e4));
         }
         i => panic!("{i:?}"),
     }
@@ -189,10 +160,7 @@ at x = 0:
     match stmt(7).kind {
         StatementKind::Load { target, value } => {
             assert_eq!((target.name.name.as_str(), target.primes), ("phi", 1));
-            assert!(matches!(
-                value.kind,
-                ExprKind::Binary { op: BinOp::Mul, .. }
-            ));
+            assert!(matches!(value.kind, ExprKind::Binary { op: BinOp::Mul, .. }));
         }
         k => panic!("{k:?}"),
     }
@@ -210,11 +178,7 @@ fn one_line_block_with_semicolons() {
         assert_eq!(station(c, &[]), 0.0);
     }
     assert_terms(&p.conditions[0], &[], &[(q(Field::W, 0), 1.0)]);
-    assert_terms(
-        &p.conditions[1],
-        &[],
-        &[(q(Field::Phi, 1), 1.0), (q(Field::V, 0), -1.0)],
-    );
+    assert_terms(&p.conditions[1], &[], &[(q(Field::Phi, 1), 1.0), (q(Field::V, 0), -1.0)]);
     assert_eq!(p.conditions[1].text, "phi' = v");
     assert_eq!((p.conditions[1].line, p.conditions[1].col), (1, 16));
 }
@@ -312,11 +276,7 @@ fn deg_converts_to_radians_in_coefficients_and_params() {
     let p = ok("param d = 45 deg\nat x = 0:\n  w' * tan(d) + sin(90 deg) * phi = 0");
     assert!((p.params[0].default.unwrap() - PI / 4.0).abs() < 1e-15);
     let vals = defaults(&p);
-    assert_terms(
-        &p.conditions[0],
-        &vals,
-        &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), 1.0)],
-    );
+    assert_terms(&p.conditions[0], &vals, &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), 1.0)]);
 }
 
 // ---------------------------------------------------- functions and operators
@@ -324,15 +284,9 @@ fn deg_converts_to_radians_in_coefficients_and_params() {
 #[test]
 fn all_functions() {
     let x: f64 = 0.7;
-    for (f, want) in [
-        ("sin", x.sin()),
-        ("cos", x.cos()),
-        ("tan", x.tan()),
-        ("sqrt", x.sqrt()),
-        ("exp", x.exp()),
-        ("ln", x.ln()),
-        ("abs", x.abs()),
-    ] {
+    for (f, want) in
+        [("sin", x.sin()), ("cos", x.cos()), ("tan", x.tan()), ("sqrt", x.sqrt()), ("exp", x.exp()), ("ln", x.ln()), ("abs", x.abs())]
+    {
         let got = value(&format!("{f}(0.7)"));
         assert!(close(got, want), "{f}: {got} vs {want}");
     }
@@ -345,12 +299,7 @@ fn all_functions() {
     assert_terms(
         &p.conditions[0],
         &[a],
-        &[
-            (q(Field::W, 0), a.sqrt()),
-            (q(Field::V, 0), a.exp()),
-            (q(Field::Phi, 0), a.ln()),
-            (resultant(QuantityKind::MX), a.abs()),
-        ],
+        &[(q(Field::W, 0), a.sqrt()), (q(Field::V, 0), a.exp()), (q(Field::Phi, 0), a.ln()), (resultant(QuantityKind::MX), a.abs())],
     );
 }
 
@@ -378,11 +327,7 @@ fn operator_precedence_and_associativity() {
 fn pow_is_right_associative_in_the_tree() {
     let e = parse_expr("a ^ b ^ c").unwrap();
     match e.kind {
-        ExprKind::Binary {
-            op: BinOp::Pow,
-            lhs,
-            rhs,
-        } => {
+        ExprKind::Binary { op: BinOp::Pow, lhs, rhs } => {
             assert!(matches!(&lhs.kind, ExprKind::Name { ident, .. } if ident.name == "a"));
             assert!(matches!(rhs.kind, ExprKind::Binary { op: BinOp::Pow, .. }));
         }
@@ -391,11 +336,7 @@ fn pow_is_right_associative_in_the_tree() {
     // ... while `-` is left-associative.
     let e = parse_expr("a - b - c").unwrap();
     match e.kind {
-        ExprKind::Binary {
-            op: BinOp::Sub,
-            lhs,
-            rhs,
-        } => {
+        ExprKind::Binary { op: BinOp::Sub, lhs, rhs } => {
             assert!(matches!(lhs.kind, ExprKind::Binary { op: BinOp::Sub, .. }));
             assert!(matches!(&rhs.kind, ExprKind::Name { ident, .. } if ident.name == "c"));
         }
@@ -408,11 +349,7 @@ fn nested_parens_and_unary_minus() {
     assert_eq!(value("((((((1 + 2))))))"), 3.0);
     assert_eq!(value("-((2) * (-(3 - 1)))"), 4.0);
     let p = ok("at x = 0:\n  -(-(w')) = ((phi))");
-    assert_terms(
-        &p.conditions[0],
-        &[],
-        &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), -1.0)],
-    );
+    assert_terms(&p.conditions[0], &[], &[(q(Field::W, 1), 1.0), (q(Field::Phi, 0), -1.0)]);
     // Paren nodes are kept in the AST (printing round-trips).
     let e = parse_expr("((w))").unwrap();
     assert!(matches!(e.kind, ExprKind::Paren(_)));
@@ -460,11 +397,7 @@ fn delta3_condition_lowers_to_tan_and_minus_one() {
     let c = &p.conditions[0];
     assert_eq!(c.kind, ConditionKind::Constraint);
     for d3 in [0.1, 0.7, 1.2] {
-        assert_terms(
-            c,
-            &[d3],
-            &[(q(Field::W, 1), d3.tan()), (q(Field::Phi, 0), -1.0)],
-        );
+        assert_terms(c, &[d3], &[(q(Field::W, 1), d3.tan()), (q(Field::Phi, 0), -1.0)]);
         assert_eq!(rest(c, &[d3]), 0.0);
     }
 }
@@ -473,29 +406,12 @@ fn delta3_condition_lowers_to_tan_and_minus_one() {
 fn spring_damper_mass_lower_to_loads_with_time_orders() {
     let p = ok("param k = 1e4\nparam c = 25\nparam mm = 3\nat x = 0:\n  spring k on w'\n  damper c on v'\n  mass mm on phi");
     let vals = defaults(&p);
-    let [s, d, m] = &p.conditions[..] else {
-        panic!("{:?}", p.conditions)
-    };
-    assert_eq!(
-        s.kind,
-        ConditionKind::Load {
-            target: q(Field::W, 1)
-        }
-    );
+    let [s, d, m] = &p.conditions[..] else { panic!("{:?}", p.conditions) };
+    assert_eq!(s.kind, ConditionKind::Load { target: q(Field::W, 1) });
     assert_terms(s, &vals, &[(qt(Field::W, 1, 0), -1e4)]);
-    assert_eq!(
-        d.kind,
-        ConditionKind::Load {
-            target: q(Field::V, 1)
-        }
-    );
+    assert_eq!(d.kind, ConditionKind::Load { target: q(Field::V, 1) });
     assert_terms(d, &vals, &[(qt(Field::V, 1, 1), -25.0)]);
-    assert_eq!(
-        m.kind,
-        ConditionKind::Load {
-            target: q(Field::Phi, 0)
-        }
-    );
+    assert_eq!(m.kind, ConditionKind::Load { target: q(Field::Phi, 0) });
     assert_terms(m, &vals, &[(qt(Field::Phi, 0, 2), -3.0)]);
     for c in [s, d, m] {
         assert_eq!(rest(c, &vals), 0.0);
@@ -514,17 +430,8 @@ fn general_load_with_constant_force() {
     let p = ok("param k = 100\nparam c = 7\nat x = 0:\n  load on phi = -k*phi - c*dot(phi) + 3");
     let c = &p.conditions[0];
     let vals = defaults(&p);
-    assert_eq!(
-        c.kind,
-        ConditionKind::Load {
-            target: q(Field::Phi, 0)
-        }
-    );
-    assert_terms(
-        c,
-        &vals,
-        &[(qt(Field::Phi, 0, 0), -100.0), (qt(Field::Phi, 0, 1), -7.0)],
-    );
+    assert_eq!(c.kind, ConditionKind::Load { target: q(Field::Phi, 0) });
+    assert_terms(c, &vals, &[(qt(Field::Phi, 0, 0), -100.0), (qt(Field::Phi, 0, 1), -7.0)]);
     assert_eq!(rest(c, &vals), 3.0);
 }
 
@@ -534,11 +441,7 @@ fn load_may_couple_quantities_and_use_ddot() {
     assert_terms(
         &p.conditions[0],
         &[],
-        &[
-            (qt(Field::V, 2, 0), 2.0),
-            (qt(Field::W, 1, 2), -0.5),
-            (resultant(QuantityKind::MEta).with_t_order(1), 1.0),
-        ],
+        &[(qt(Field::V, 2, 0), 2.0), (qt(Field::W, 1, 2), -0.5), (resultant(QuantityKind::MEta).with_t_order(1), 1.0)],
     );
 }
 
@@ -552,14 +455,7 @@ fn distributes_and_collects_like_terms() {
     let p = ok("param a = 3\nat x = 0:\n  (w + 2*v)/a - (v - 1)*a = 4 + w");
     let c = &p.conditions[0];
     let a = 3.0;
-    assert_terms(
-        c,
-        &defaults(&p),
-        &[
-            (q(Field::W, 0), 1.0 / a - 1.0),
-            (q(Field::V, 0), 2.0 / a - a),
-        ],
-    );
+    assert_terms(c, &defaults(&p), &[(q(Field::W, 0), 1.0 / a - 1.0), (q(Field::V, 0), 2.0 / a - a)]);
     // lhs − rhs = … + a − 4  ⇒ rest = a − 4.
     assert!(close(rest(c, &defaults(&p)), a - 4.0));
 }
@@ -576,15 +472,7 @@ fn constants_on_both_sides_go_to_rest() {
 fn dot_in_constraints_and_of_constants() {
     let p = ok("param c = 4\nat x = 0:\n  c*dot(w' + 2*phi) + v = dot(5)");
     let c = &p.conditions[0];
-    assert_terms(
-        c,
-        &defaults(&p),
-        &[
-            (qt(Field::W, 1, 1), 4.0),
-            (qt(Field::Phi, 0, 1), 8.0),
-            (qt(Field::V, 0, 0), 1.0),
-        ],
-    );
+    assert_terms(c, &defaults(&p), &[(qt(Field::W, 1, 1), 4.0), (qt(Field::Phi, 0, 1), 8.0), (qt(Field::V, 0, 0), 1.0)]);
     // The time derivative of a constant is zero.
     assert_eq!(rest(c, &defaults(&p)), 0.0);
     // dot(dot(...)) is a second derivative, fine in a load.
@@ -609,26 +497,12 @@ fn every_field_derivative_up_to_the_limit() {
 #[test]
 fn resultants_and_blade_symbols_in_coefficients() {
     let p = ok("at x = 0:\n  M_eta + EI_flap*w'' = 0\n  M_zeta - EI_lag*v'' + Omega*m*I_chord*I_flap*M_x = 0");
-    assert_terms(
-        &p.conditions[0],
-        &[],
-        &[
-            (resultant(QuantityKind::MEta), 1.0),
-            (q(Field::W, 2), blade(BladeSym::EiFlap)),
-        ],
-    );
-    let coupling = blade(BladeSym::Omega)
-        * blade(BladeSym::M)
-        * blade(BladeSym::IChord)
-        * blade(BladeSym::IFlap);
+    assert_terms(&p.conditions[0], &[], &[(resultant(QuantityKind::MEta), 1.0), (q(Field::W, 2), blade(BladeSym::EiFlap))]);
+    let coupling = blade(BladeSym::Omega) * blade(BladeSym::M) * blade(BladeSym::IChord) * blade(BladeSym::IFlap);
     assert_terms(
         &p.conditions[1],
         &[],
-        &[
-            (resultant(QuantityKind::MZeta), 1.0),
-            (q(Field::V, 2), -blade(BladeSym::EiLag)),
-            (resultant(QuantityKind::MX), coupling),
-        ],
+        &[(resultant(QuantityKind::MZeta), 1.0), (q(Field::V, 2), -blade(BladeSym::EiLag)), (resultant(QuantityKind::MX), coupling)],
     );
 }
 
@@ -657,11 +531,7 @@ fn params_without_default_are_symbolic() {
 #[test]
 fn conditions_record_line_col_and_text() {
     let p = ok("param k = 1\n\nat x = 0:\n    w = 0\n  spring k on phi   # root spring\n");
-    let c: Vec<(usize, usize, &str)> = p
-        .conditions
-        .iter()
-        .map(|c| (c.line, c.col, c.text.as_str()))
-        .collect();
+    let c: Vec<(usize, usize, &str)> = p.conditions.iter().map(|c| (c.line, c.col, c.text.as_str())).collect();
     assert_eq!(c, [(4, 5, "w = 0"), (5, 3, "spring k on phi")]);
 }
 
@@ -672,22 +542,13 @@ fn identifiers_may_contain_keywords_as_prefixes() {
     assert_eq!(p.params.len(), 5);
     let vals = defaults(&p);
     assert_terms(&p.conditions[0], &vals, &[(q(Field::W, 0), -3.0)]);
-    assert_terms(
-        &p.conditions[1],
-        &vals,
-        &[
-            (q(Field::W, 1), 1.0),
-            (q(Field::V, 0), 2.0),
-            (q(Field::Phi, 0), 4.0),
-        ],
-    );
+    assert_terms(&p.conditions[1], &vals, &[(q(Field::W, 1), 1.0), (q(Field::V, 0), 2.0), (q(Field::Phi, 0), 4.0)]);
 }
 
 #[test]
 fn whitespace_is_flexible() {
     let a = ok("param d3=30deg\nat x=0:\n\tw'*tan(d3)-phi=0");
-    let b =
-        ok("param   d3   =   30   deg\nat   x   =   0   :\n   w'  *  tan ( d3 )  -  phi  =  0  ");
+    let b = ok("param   d3   =   30   deg\nat   x   =   0   :\n   w'  *  tan ( d3 )  -  phi  =  0  ");
     let (va, vb) = (defaults(&a), defaults(&b));
     assert_eq!(va, vb);
     assert_eq!(terms(&a.conditions[0], &va), terms(&b.conditions[0], &vb));
@@ -728,9 +589,6 @@ fn printing_degree_literals_is_close_and_stable() {
         let reprinted = parse_expr(&printed).unwrap().to_string();
         assert_eq!(printed, reprinted, "{src}");
         let (a, b) = (number(&src).0, number(&printed).0);
-        assert!(
-            (a - b).abs() <= 2.0 * f64::EPSILON * a.abs(),
-            "{src} -> {printed}"
-        );
+        assert!((a - b).abs() <= 2.0 * f64::EPSILON * a.abs(), "{src} -> {printed}");
     }
 }

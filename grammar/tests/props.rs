@@ -33,13 +33,9 @@ fn leaf() -> impl Strategy<Value = String> {
     prop_oneof![
         number(),
         select(PARAMS.to_vec()).prop_map(String::from),
-        (select(vec!["v", "w", "phi"]), 0usize..4)
-            .prop_map(|(f, n)| format!("{f}{}", "'".repeat(n))),
-        select(vec![
-            "M_eta", "M_zeta", "M_x", "L", "Omega", "EI_flap", "EI_lag", "GJ", "m", "I_chord",
-            "I_flap", "pi",
-        ])
-        .prop_map(String::from),
+        (select(vec!["v", "w", "phi"]), 0usize..4).prop_map(|(f, n)| format!("{f}{}", "'".repeat(n))),
+        select(vec!["M_eta", "M_zeta", "M_x", "L", "Omega", "EI_flap", "EI_lag", "GJ", "m", "I_chord", "I_flap", "pi",])
+            .prop_map(String::from),
     ]
 }
 
@@ -60,8 +56,7 @@ fn expr() -> impl Strategy<Value = String> {
 }
 
 fn target() -> impl Strategy<Value = String> {
-    (select(vec!["v", "w", "phi", "M_x", "k"]), 0usize..4)
-        .prop_map(|(f, n)| format!("{f}{}", "'".repeat(n)))
+    (select(vec!["v", "w", "phi", "M_x", "k"]), 0usize..4).prop_map(|(f, n)| format!("{f}{}", "'".repeat(n)))
 }
 
 fn statement() -> impl Strategy<Value = String> {
@@ -109,10 +104,9 @@ fn file() -> impl Strategy<Value = String> {
 /// Token soup: language tokens in random order.
 fn soup() -> impl Strategy<Value = String> {
     let tok = select(vec![
-        "at", "x", "=", ":", "param", "spring", "damper", "mass", "load", "on", "v", "w", "phi",
-        "'", "''", "'''", "(", ")", "+", "-", "*", "/", "^", ",", ";", "\n", "#", "1", "2.5", ".5",
-        "1e-3", "1e999", "deg", "rad", "dot", "ddot", "sin", "tan", "M_x", "M_eta", "L", "GJ",
-        "pi", "k", "d3", " ", "\t", "\r", "φ", "@",
+        "at", "x", "=", ":", "param", "spring", "damper", "mass", "load", "on", "v", "w", "phi", "'", "''", "'''", "(", ")", "+", "-", "*",
+        "/", "^", ",", ";", "\n", "#", "1", "2.5", ".5", "1e-3", "1e999", "deg", "rad", "dot", "ddot", "sin", "tan", "M_x", "M_eta", "L",
+        "GJ", "pi", "k", "d3", " ", "\t", "\r", "φ", "@",
     ]);
     proptest::collection::vec(tok, 0..1500).prop_map(|v| {
         let mut s = String::new();
@@ -136,12 +130,7 @@ fn check_diagnostics(src: &str) -> Result<(), TestCaseError> {
     if let Err(ds) = compile(src) {
         prop_assert!(!ds.0.is_empty());
         for d in &ds.0 {
-            prop_assert!(
-                d.span.start <= d.span.end && d.span.end <= src.len(),
-                "{:?} in {} bytes",
-                d.span,
-                src.len()
-            );
+            prop_assert!(d.span.start <= d.span.end && d.span.end <= src.len(), "{:?} in {} bytes", d.span, src.len());
             prop_assert!(src.is_char_boundary(d.span.start) && src.is_char_boundary(d.span.end));
             let p = d.plain(src);
             prop_assert!(p.contains(": "), "{p}");
@@ -163,17 +152,8 @@ fn evaluate(p: &Program) -> Summary {
     p.conditions
         .iter()
         .map(|c| {
-            let terms = c
-                .terms()
-                .iter()
-                .map(|t| (t.quantity.to_string(), t.coef.eval(&vals, &BLADE)))
-                .collect();
-            (
-                format!("{:?}", c.kind),
-                c.station.eval(&vals, &BLADE),
-                terms,
-                c.rest().eval(&vals, &BLADE),
-            )
+            let terms = c.terms().iter().map(|t| (t.quantity.to_string(), t.coef.eval(&vals, &BLADE))).collect();
+            (format!("{:?}", c.kind), c.station.eval(&vals, &BLADE), terms, c.rest().eval(&vals, &BLADE))
         })
         .collect()
 }

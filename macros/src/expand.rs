@@ -49,7 +49,11 @@ fn expand_text(src: &str, lit: &syn::LitStr, name: &str, track: Option<String>) 
             return quote!({ #(#errs)* ::core::unreachable!() });
         }
     };
-    let tracked = track.map(|p| quote!(const _: &str = ::core::include_str!(#p);));
+    let tracked = track.map(|p| {
+        quote!(
+            const _: &str = ::core::include_str!(#p);
+        )
+    });
     let body = emit(&program, src, name);
     quote!({ #tracked #body })
 }
@@ -79,8 +83,10 @@ mod tests {
 
     #[test]
     fn emits_native_functions_not_text_to_parse() {
-        let out = expand(quote!(r#"param d3 = 30 deg
-at x = 0: w' * tan(d3) - phi = 0"#))
+        let out = expand(quote!(
+            r#"param d3 = 30 deg
+at x = 0: w' * tan(d3) - phi = 0"#
+        ))
         .to_string();
         assert!(out.contains("fn __aux_coef_"), "{out}");
         assert!(out.contains("checked_tan (p [0usize])"), "{out}");
@@ -89,8 +95,10 @@ at x = 0: w' * tan(d3) - phi = 0"#))
 
     #[test]
     fn errors_become_compile_error_with_line_col() {
-        let out = expand(quote!(r#"at x = 0:
-  w * phi = 0"#))
+        let out = expand(quote!(
+            r#"at x = 0:
+  w * phi = 0"#
+        ))
         .to_string();
         assert!(out.contains("compile_error"), "{out}");
         assert!(out.contains("2:3: non-linear use of a field quantity"), "{out}");

@@ -79,9 +79,7 @@
 //! element-wise from the Hermite (resp. quadratic) interpolant.
 
 use crate::blade::{Blade, SectionProps, Sections};
-use faer::linalg::triangular_solve::{
-    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
-};
+use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{c64, Mat, Par, Side};
 use thiserror::Error;
 
@@ -110,30 +108,17 @@ pub struct FeRoot {
 impl FeRoot {
     /// Hingeless (cantilevered) blade.
     pub fn clamped() -> Self {
-        FeRoot {
-            lag: RootSlope::Clamped,
-            flap: RootSlope::Clamped,
-            torsion: RootSlope::Clamped,
-            delta3: None,
-        }
+        FeRoot { lag: RootSlope::Clamped, flap: RootSlope::Clamped, torsion: RootSlope::Clamped, delta3: None }
     }
 
     /// Fully articulated root with the given hinges and no δ3 coupling.
     pub fn new(lag: RootSlope, flap: RootSlope, torsion: RootSlope) -> Self {
-        FeRoot {
-            lag,
-            flap,
-            torsion,
-            delta3: None,
-        }
+        FeRoot { lag, flap, torsion, delta3: None }
     }
 
     /// The paper's Sec. IV.B root: `v = w = v' = 0`, δ3 hinge (radians).
     pub fn delta3_hinge(delta3: f64) -> Self {
-        FeRoot {
-            delta3: Some(delta3),
-            ..FeRoot::clamped()
-        }
+        FeRoot { delta3: Some(delta3), ..FeRoot::clamped() }
     }
 }
 
@@ -141,25 +126,13 @@ impl FeRoot {
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum FeError {
     #[error("invalid parameter {name} = {value}: {reason}")]
-    InvalidInput {
-        name: &'static str,
-        value: f64,
-        reason: &'static str,
-    },
+    InvalidInput { name: &'static str, value: f64, reason: &'static str },
     #[error("invalid section property {field} = {value} at x = {x}")]
-    InvalidSection {
-        x: f64,
-        field: &'static str,
-        value: f64,
-    },
+    InvalidSection { x: f64, field: &'static str, value: f64 },
     #[error("tabulated sections: {0}")]
     InvalidTable(&'static str),
     #[error("element count {elements} outside [{min}, {max}]")]
-    ElementCount {
-        elements: usize,
-        min: usize,
-        max: usize,
-    },
+    ElementCount { elements: usize, min: usize, max: usize },
     #[error("Cholesky factorization of K + sigma M failed (system unbounded below?)")]
     Factorization,
     #[error("eigen solver did not converge")]
@@ -190,10 +163,7 @@ pub const MAX_ELEMENTS: usize = 1000;
 
 impl FeOptions {
     pub fn new(elements: usize) -> Self {
-        FeOptions {
-            elements,
-            max_modes: 40,
-        }
+        FeOptions { elements, max_modes: 40 }
     }
 }
 
@@ -264,10 +234,7 @@ pub struct FeSolution {
 impl FeSolution {
     /// Modes whose dominant family is `family`, in frequency order.
     pub fn family_modes(&self, family: Family) -> Vec<&FeMode> {
-        self.modes
-            .iter()
-            .filter(|m| m.dominant() == family)
-            .collect()
+        self.modes.iter().filter(|m| m.dominant() == family).collect()
     }
 
     /// Flap bending moment `M_η(x) = −EI_flap(x) w''(x)` of a mode.
@@ -287,11 +254,7 @@ impl FeSolution {
 
     /// `M_η` sampled at `samples_per_element` interior points of every
     /// element, `ξ = (j + ½)/samples`; returns `(x, M_η)` pairs.
-    pub fn flap_moment_distribution(
-        &self,
-        mode: &FeMode,
-        samples_per_element: usize,
-    ) -> Vec<(f64, c64)> {
+    pub fn flap_moment_distribution(&self, mode: &FeMode, samples_per_element: usize) -> Vec<(f64, c64)> {
         let s = samples_per_element.max(1);
         let nodes = &mode.shape.nodes;
         let mut out = Vec::with_capacity(s * nodes.len());
@@ -365,34 +328,15 @@ impl FeShape {
 fn hermite_basis(xi: f64, h: f64, d: usize) -> [f64; 4] {
     let (x, x2, x3) = (xi, xi * xi, xi * xi * xi);
     match d {
-        0 => [
-            1.0 - 3.0 * x2 + 2.0 * x3,
-            h * (x - 2.0 * x2 + x3),
-            3.0 * x2 - 2.0 * x3,
-            h * (-x2 + x3),
-        ],
-        1 => [
-            -6.0 * x + 6.0 * x2,
-            h * (1.0 - 4.0 * x + 3.0 * x2),
-            6.0 * x - 6.0 * x2,
-            h * (-2.0 * x + 3.0 * x2),
-        ],
-        _ => [
-            -6.0 + 12.0 * x,
-            h * (-4.0 + 6.0 * x),
-            6.0 - 12.0 * x,
-            h * (-2.0 + 6.0 * x),
-        ],
+        0 => [1.0 - 3.0 * x2 + 2.0 * x3, h * (x - 2.0 * x2 + x3), 3.0 * x2 - 2.0 * x3, h * (-x2 + x3)],
+        1 => [-6.0 * x + 6.0 * x2, h * (1.0 - 4.0 * x + 3.0 * x2), 6.0 * x - 6.0 * x2, h * (-2.0 * x + 3.0 * x2)],
+        _ => [-6.0 + 12.0 * x, h * (-4.0 + 6.0 * x), 6.0 - 12.0 * x, h * (-2.0 + 6.0 * x)],
     }
 }
 
 /// Quadratic Lagrange shape functions, nodes `ξ = 0, ½, 1`.
 fn quad_basis(xi: f64) -> [f64; 3] {
-    [
-        (2.0 * xi - 1.0) * (xi - 1.0),
-        4.0 * xi * (1.0 - xi),
-        xi * (2.0 * xi - 1.0),
-    ]
+    [(2.0 * xi - 1.0) * (xi - 1.0), 4.0 * xi * (1.0 - xi), xi * (2.0 * xi - 1.0)]
 }
 
 /// ξ-derivatives of [`quad_basis`].
@@ -400,20 +344,9 @@ fn quad_basis_d(xi: f64) -> [f64; 3] {
     [4.0 * xi - 3.0, 4.0 - 8.0 * xi, 4.0 * xi - 1.0]
 }
 
-const GAUSS_X: [f64; 5] = [
-    -0.906_179_845_938_664,
-    -0.538_469_310_105_683_1,
-    0.0,
-    0.538_469_310_105_683_1,
-    0.906_179_845_938_664,
-];
-const GAUSS_W: [f64; 5] = [
-    0.236_926_885_056_189_1,
-    0.478_628_670_499_366_5,
-    0.568_888_888_888_888_9,
-    0.478_628_670_499_366_5,
-    0.236_926_885_056_189_1,
-];
+const GAUSS_X: [f64; 5] = [-0.906_179_845_938_664, -0.538_469_310_105_683_1, 0.0, 0.538_469_310_105_683_1, 0.906_179_845_938_664];
+const GAUSS_W: [f64; 5] =
+    [0.236_926_885_056_189_1, 0.478_628_670_499_366_5, 0.568_888_888_888_888_9, 0.478_628_670_499_366_5, 0.236_926_885_056_189_1];
 
 /// Gauss points `(x, weight)` on `[a, b]`, split at interior breakpoints.
 fn quadrature(a: f64, b: f64, breaks: &[f64]) -> Vec<(f64, f64)> {
@@ -443,21 +376,14 @@ fn check_props(x: f64, p: &SectionProps) -> Result<(), FeError> {
             return Err(FeError::InvalidSection { x, field, value });
         }
     }
-    for (field, value) in [
-        ("chordwise_inertia", p.chordwise_inertia),
-        ("flapwise_inertia", p.flapwise_inertia),
-    ] {
+    for (field, value) in [("chordwise_inertia", p.chordwise_inertia), ("flapwise_inertia", p.flapwise_inertia)] {
         if !(value.is_finite() && value >= 0.0) {
             return Err(FeError::InvalidSection { x, field, value });
         }
     }
     let ip = p.chordwise_inertia + p.flapwise_inertia;
     if ip <= 0.0 {
-        return Err(FeError::InvalidSection {
-            x,
-            field: "chordwise_inertia + flapwise_inertia",
-            value: ip,
-        });
+        return Err(FeError::InvalidSection { x, field: "chordwise_inertia + flapwise_inertia", value: ip });
     }
     Ok(())
 }
@@ -469,11 +395,7 @@ fn check_slope(name: &'static str, r: &RootSlope) -> Result<(), FeError> {
                 return Err(FeError::InvalidInput {
                     name,
                     value,
-                    reason: if what == "k" {
-                        "hinge spring k must be finite and >= 0"
-                    } else {
-                        "hinge damper c must be finite and >= 0"
-                    },
+                    reason: if what == "k" { "hinge spring k must be finite and >= 0" } else { "hinge damper c must be finite and >= 0" },
                 });
             }
         }
@@ -483,29 +405,17 @@ fn check_slope(name: &'static str, r: &RootSlope) -> Result<(), FeError> {
 
 fn validate(blade: &Blade, root: &FeRoot, elements: usize) -> Result<(), FeError> {
     if !(1..=MAX_ELEMENTS).contains(&elements) {
-        return Err(FeError::ElementCount {
-            elements,
-            min: 1,
-            max: MAX_ELEMENTS,
-        });
+        return Err(FeError::ElementCount { elements, min: 1, max: MAX_ELEMENTS });
     }
     let finite_nonneg = |name, value: f64| {
         if value.is_finite() && value >= 0.0 {
             Ok(())
         } else {
-            Err(FeError::InvalidInput {
-                name,
-                value,
-                reason: "must be finite and >= 0",
-            })
+            Err(FeError::InvalidInput { name, value, reason: "must be finite and >= 0" })
         }
     };
     if !(blade.length.is_finite() && blade.length > 0.0) {
-        return Err(FeError::InvalidInput {
-            name: "length",
-            value: blade.length,
-            reason: "must be finite and > 0",
-        });
+        return Err(FeError::InvalidInput { name: "length", value: blade.length, reason: "must be finite and > 0" });
     }
     finite_nonneg("rotor_speed_rpm", blade.rotor_speed_rpm)?;
     finite_nonneg("hub_radius", blade.hub_radius)?;
@@ -531,11 +441,7 @@ fn validate(blade: &Blade, root: &FeRoot, elements: usize) -> Result<(), FeError
     check_slope("torsion", &root.torsion)?;
     if let Some(d) = root.delta3 {
         if !d.is_finite() {
-            return Err(FeError::InvalidInput {
-                name: "delta3",
-                value: d,
-                reason: "must be finite (radians)",
-            });
+            return Err(FeError::InvalidInput { name: "delta3", value: d, reason: "must be finite (radians)" });
         }
     }
     Ok(())
@@ -575,15 +481,10 @@ impl Mesh {
             Sections::Uniform(_) => Vec::new(),
             Sections::Tabulated(_) => blade.breakpoints(),
         };
-        let nodes: Vec<f64> = (0..=n)
-            .map(|i| if i == n { l } else { i as f64 * l / n as f64 })
-            .collect();
+        let nodes: Vec<f64> = (0..=n).map(|i| if i == n { l } else { i as f64 * l / n as f64 }).collect();
         // ∫_a^b m(ξ)(e + ξ) dξ.
         let cf = |a: f64, b: f64| -> f64 {
-            quadrature(a, b, &breaks)
-                .iter()
-                .map(|&(x, w)| w * blade.props_at(x).mass * (e_hub + x))
-                .sum::<f64>()
+            quadrature(a, b, &breaks).iter().map(|&(x, w)| w * blade.props_at(x).mass * (e_hub + x)).sum::<f64>()
         };
         // Centrifugal tension at the nodes, tip to root.
         let mut t_node = vec![0.0; n + 1];
@@ -597,20 +498,11 @@ impl Mesh {
             for (x, w) in quadrature(a, b, &breaks) {
                 let props = blade.props_at(x);
                 check_props(x, &props)?;
-                pts.push(QPoint {
-                    xi: (x - a) / (b - a),
-                    w,
-                    props,
-                    tension: t_node[e + 1] + omega2 * cf(x, b),
-                });
+                pts.push(QPoint { xi: (x - a) / (b - a), w, props, tension: t_node[e + 1] + omega2 * cf(x, b) });
             }
             points.push(pts);
         }
-        Ok(Mesh {
-            nodes,
-            omega2,
-            points,
-        })
+        Ok(Mesh { nodes, omega2, points })
     }
 
     fn h(&self, e: usize) -> f64 {
@@ -625,10 +517,7 @@ impl Mesh {
         let omega2 = self.omega2;
         let nb = 2 * (n + 1);
         let nt = 2 * n + 1;
-        let zeros = |k| FamilyMatrices {
-            m: Mat::zeros(k, k),
-            k: Mat::zeros(k, k),
-        };
+        let zeros = |k| FamilyMatrices { m: Mat::zeros(k, k), k: Mat::zeros(k, k) };
         let (mut lag, mut flap, mut tor) = (zeros(nb), zeros(nb), zeros(nt));
         for (e, pts) in self.points.iter().enumerate() {
             let he = self.h(e);
@@ -650,8 +539,7 @@ impl Mesh {
                         let tt = q.tension * n1[i] * n1[j];
                         mb[i][j] += w * p.mass * nn;
                         kf[i][j] += w * (p.flap_stiffness * n2[i] * n2[j] + tt);
-                        kl[i][j] +=
-                            w * (p.lag_stiffness * n2[i] * n2[j] + tt - omega2 * p.mass * nn);
+                        kl[i][j] += w * (p.lag_stiffness * n2[i] * n2[j] + tt - omega2 * p.mass * nn);
                     }
                 }
                 let q0 = quad_basis(q.xi);
@@ -659,8 +547,7 @@ impl Mesh {
                 for i in 0..3 {
                     for j in 0..3 {
                         mt[i][j] += w * ip * q0[i] * q0[j];
-                        kt[i][j] += w
-                            * (p.torsion_stiffness * q1[i] * q1[j] + omega2 * dip * q0[i] * q0[j]);
+                        kt[i][j] += w * (p.torsion_stiffness * q1[i] * q1[j] + omega2 * dip * q0[i] * q0[j]);
                     }
                 }
             }
@@ -701,10 +588,8 @@ impl Mesh {
             let tp = &full[2][b..b + 3];
             for q in pts {
                 let p = &q.props;
-                let dot4 =
-                    |c: [f64; 4], v: &[f64]| -> f64 { c.iter().zip(v).map(|(a, b)| a * b).sum() };
-                let dot3 =
-                    |c: [f64; 3], v: &[f64]| -> f64 { c.iter().zip(v).map(|(a, b)| a * b).sum() };
+                let dot4 = |c: [f64; 4], v: &[f64]| -> f64 { c.iter().zip(v).map(|(a, b)| a * b).sum() };
+                let dot3 = |c: [f64; 3], v: &[f64]| -> f64 { c.iter().zip(v).map(|(a, b)| a * b).sum() };
                 let h0 = hermite_basis(q.xi, he, 0);
                 let h1 = hermite_basis(q.xi, he, 1);
                 let h2 = hermite_basis(q.xi, he, 2);
@@ -715,10 +600,7 @@ impl Mesh {
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
                 let dip = p.chordwise_inertia - p.flapwise_inertia;
                 num += q.w
-                    * (p.flap_stiffness * w2 * w2
-                        + p.lag_stiffness * v2 * v2
-                        + q.tension * (w1 * w1 + v1 * v1)
-                        - omega2 * p.mass * v * v
+                    * (p.flap_stiffness * w2 * w2 + p.lag_stiffness * v2 * v2 + q.tension * (w1 * w1 + v1 * v1) - omega2 * p.mass * v * v
                         + p.torsion_stiffness * phi1 * phi1
                         + omega2 * dip * phi * phi);
                 den += q.w * (p.mass * (v * v + w * w) + ip * phi * phi);
@@ -745,10 +627,7 @@ fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
     // per option.
     let bending = |fam: Family, opt: &RootSlope| -> Block {
         let mut dofs: Combo = Vec::new();
-        let mut block = Block {
-            dofs: Vec::new(),
-            springs: Vec::new(),
-        };
+        let mut block = Block { dofs: Vec::new(), springs: Vec::new() };
         if let RootSlope::Hinge { k, c } = *opt {
             block.springs.push((0, k, c));
             block.dofs.push(vec![(fam, 1, 1.0)]);
@@ -763,16 +642,12 @@ fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
     match root.delta3 {
         None => {
             blocks.push(bending(Family::Flap, &root.flap));
-            let mut tb = Block {
-                dofs: Vec::new(),
-                springs: Vec::new(),
-            };
+            let mut tb = Block { dofs: Vec::new(), springs: Vec::new() };
             if let RootSlope::Hinge { k, c } = root.torsion {
                 tb.springs.push((0, k, c));
                 tb.dofs.push(vec![(Family::Torsion, 0, 1.0)]);
             }
-            tb.dofs
-                .extend((1..nt).map(|i| vec![(Family::Torsion, i, 1.0)]));
+            tb.dofs.extend((1..nt).map(|i| vec![(Family::Torsion, i, 1.0)]));
             blocks.push(tb);
         }
         Some(d) => {
@@ -794,10 +669,7 @@ fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
             let mut dofs = vec![master];
             dofs.extend((2..nb).map(|i| vec![(Family::Flap, i, 1.0)]));
             dofs.extend((1..nt).map(|i| vec![(Family::Torsion, i, 1.0)]));
-            blocks.push(Block {
-                dofs,
-                springs: Vec::new(),
-            });
+            blocks.push(Block { dofs, springs: Vec::new() });
         }
     }
     blocks
@@ -882,9 +754,7 @@ fn modal_basis(m: &Mat<f64>, k: &Mat<f64>, omega2: f64) -> Result<(Vec<f64>, Mat
             b[(i, j)] = 0.5 * (bt[(i, j)] + bt[(j, i)]);
         }
     }
-    let evd = b
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| FeError::Eigen)?;
+    let evd = b.self_adjoint_eigen(Side::Lower).map_err(|_| FeError::Eigen)?;
     let nu = evd.S().column_vector();
     let y = evd.U();
     // Φ = L⁻ᵀ Y diag(ν^{-1/2}); order by λ ascending = ν descending.
@@ -906,36 +776,17 @@ fn modal_basis(m: &Mat<f64>, k: &Mat<f64>, omega2: f64) -> Result<(Vec<f64>, Mat
     Ok((lambdas, basis))
 }
 
-fn solve_block(
-    m: &Mat<f64>,
-    k: &Mat<f64>,
-    springs: &[(usize, f64, f64)],
-    omega2: f64,
-) -> Result<Vec<RawMode>, FeError> {
+fn solve_block(m: &Mat<f64>, k: &Mat<f64>, springs: &[(usize, f64, f64)], omega2: f64) -> Result<Vec<RawMode>, FeError> {
     let nr = m.nrows();
     let (lambdas, phi) = modal_basis(m, k, omega2)?;
-    let damped: Vec<(usize, f64)> = springs
-        .iter()
-        .filter(|s| s.2 > 0.0)
-        .map(|s| (s.0, s.2))
-        .collect();
+    let damped: Vec<(usize, f64)> = springs.iter().filter(|s| s.2 > 0.0).map(|s| (s.0, s.2)).collect();
     if damped.is_empty() {
         return Ok(lambdas
             .iter()
             .enumerate()
             .map(|(j, &lam)| {
-                let (s, unstable) = if lam >= 0.0 {
-                    (c64::new(0.0, lam.sqrt()), false)
-                } else {
-                    (c64::new((-lam).sqrt(), 0.0), true)
-                };
-                RawMode {
-                    s,
-                    unstable,
-                    real: false,
-                    undamped: true,
-                    x: (0..nr).map(|i| c64::new(phi[(i, j)], 0.0)).collect(),
-                }
+                let (s, unstable) = if lam >= 0.0 { (c64::new(0.0, lam.sqrt()), false) } else { (c64::new((-lam).sqrt(), 0.0), true) };
+                RawMode { s, unstable, real: false, undamped: true, x: (0..nr).map(|i| c64::new(phi[(i, j)], 0.0)).collect() }
             })
             .collect());
     }
@@ -993,13 +844,7 @@ fn solve_block(
                 acc
             })
             .collect();
-        out.push(RawMode {
-            s,
-            unstable: s.re > 0.0,
-            real,
-            undamped: false,
-            x,
-        });
+        out.push(RawMode { s, unstable: s.re > 0.0, real, undamped: false, x });
     }
     Ok(out)
 }
@@ -1012,11 +857,7 @@ pub fn fe_modes(blade: &Blade, root: &FeRoot, elements: usize) -> Result<FeSolut
 }
 
 /// [`fe_modes`] with options.
-pub fn fe_modes_with(
-    blade: &Blade,
-    root: &FeRoot,
-    options: &FeOptions,
-) -> Result<FeSolution, FeError> {
+pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Result<FeSolution, FeError> {
     let n = options.elements;
     validate(blade, root, n)?;
     let mesh = Mesh::new(blade, n)?;
@@ -1047,23 +888,12 @@ pub fn fe_modes_with(
         let (x, y) = (a.s.0.hypot(a.s.1), b.s.0.hypot(b.s.1));
         x.total_cmp(&y)
     });
-    Ok(FeSolution {
-        blade: blade.clone(),
-        root: *root,
-        elements: n,
-        modes,
-        real_modes,
-    })
+    Ok(FeSolution { blade: blade.clone(), root: *root, elements: n, modes, real_modes })
 }
 
 /// Expand a reduced eigenvector to the full family DOFs, normalize, and
 /// compute kinetic-energy fractions.
-fn finish_mode(
-    raw: &RawMode,
-    block: &Block,
-    fam: &[FamilyMatrices; 3],
-    mesh: &Mesh,
-) -> Result<FeMode, FeError> {
+fn finish_mode(raw: &RawMode, block: &Block, fam: &[FamilyMatrices; 3], mesh: &Mesh) -> Result<FeMode, FeError> {
     let sizes = [fam[0].m.nrows(), fam[1].m.nrows(), fam[2].m.nrows()];
     let mut full: [Vec<c64>; 3] = sizes.map(|s| vec![c64::new(0.0, 0.0); s]);
     for (r, combo) in block.dofs.iter().enumerate() {
@@ -1093,21 +923,10 @@ fn finish_mode(
     }
     let fractions = energy.map(|e| e / total);
     // Phase: largest nodal displacement of the dominant family real > 0.
-    let dom = (0..3)
-        .max_by(|&a, &b| fractions[a].total_cmp(&fractions[b]))
-        .unwrap_or(0);
+    let dom = (0..3).max_by(|&a, &b| fractions[a].total_cmp(&fractions[b])).unwrap_or(0);
     let step = if dom == 2 { 1 } else { 2 };
-    let pivot = full[dom]
-        .iter()
-        .step_by(step)
-        .copied()
-        .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-        .unwrap_or(c64::new(1.0, 0.0));
-    let phase = if pivot.norm() > 0.0 {
-        pivot.conj() * (1.0 / pivot.norm())
-    } else {
-        c64::new(1.0, 0.0)
-    };
+    let pivot = full[dom].iter().step_by(step).copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or(c64::new(1.0, 0.0));
+    let phase = if pivot.norm() > 0.0 { pivot.conj() * (1.0 / pivot.norm()) } else { c64::new(1.0, 0.0) };
     let scale = phase * (1.0 / total.sqrt());
     for v in full.iter_mut() {
         for z in v.iter_mut() {
@@ -1119,17 +938,9 @@ fn finish_mode(
     if raw.undamped {
         let re = |v: &Vec<c64>| v.iter().map(|z| z.re).collect::<Vec<f64>>();
         let real = [re(&full[0]), re(&full[1]), re(&full[2])];
-        let spring: f64 = block
-            .springs
-            .iter()
-            .map(|&(r, k, _)| k * (raw.x[r] * scale).re.powi(2))
-            .sum();
+        let spring: f64 = block.springs.iter().map(|&(r, k, _)| k * (raw.x[r] * scale).re.powi(2)).sum();
         if let Some(lam) = mesh.rayleigh(&real, spring) {
-            (s, unstable) = if lam >= 0.0 {
-                (c64::new(0.0, lam.sqrt()), false)
-            } else {
-                (c64::new((-lam).sqrt(), 0.0), true)
-            };
+            (s, unstable) = if lam >= 0.0 { (c64::new(0.0, lam.sqrt()), false) } else { (c64::new((-lam).sqrt(), 0.0), true) };
         }
     }
     let [lag, flap, tor] = full;
@@ -1142,11 +953,5 @@ fn finish_mode(
         phi: tor.iter().step_by(2).copied().collect(),
         phi_mid: tor.iter().skip(1).step_by(2).copied().collect(),
     };
-    Ok(FeMode {
-        s: (s.re, s.im),
-        omega: if raw.real { 0.0 } else { s.im.abs() },
-        unstable,
-        fractions,
-        shape,
-    })
+    Ok(FeMode { s: (s.re, s.im), omega: if raw.real { 0.0 } else { s.im.abs() }, unstable, fractions, shape })
 }

@@ -62,11 +62,7 @@ use thiserror::Error;
 pub enum ExactError {
     /// A parameter is NaN, infinite (where not allowed), negative or zero.
     #[error("invalid parameter {name} = {value}: {reason}")]
-    InvalidInput {
-        name: &'static str,
-        value: f64,
-        reason: &'static str,
-    },
+    InvalidInput { name: &'static str, value: f64, reason: &'static str },
     /// `n_modes` was zero.
     #[error("n_modes must be at least 1")]
     NoModes,
@@ -75,11 +71,7 @@ pub enum ExactError {
     NoConvergence { mode: usize, gamma: f64 },
     /// The final root did not reach the residual tolerance.
     #[error("torsion mode {mode}: relative residual {residual:e} above {tolerance:e}")]
-    Residual {
-        mode: usize,
-        residual: f64,
-        tolerance: f64,
-    },
+    Residual { mode: usize, residual: f64, tolerance: f64 },
 }
 
 /// One complex eigenvalue of the damped torsion bar.
@@ -120,29 +112,17 @@ impl TorsionBar {
             if value.is_finite() && value > 0.0 {
                 Ok(())
             } else {
-                Err(ExactError::InvalidInput {
-                    name,
-                    value,
-                    reason: "must be finite and positive",
-                })
+                Err(ExactError::InvalidInput { name, value, reason: "must be finite and positive" })
             }
         };
         positive("gj", self.gj)?;
         positive("ip", self.ip)?;
         positive("length", self.length)?;
         if !(self.k.is_finite() && self.k >= 0.0) {
-            return Err(ExactError::InvalidInput {
-                name: "k",
-                value: self.k,
-                reason: "must be finite and non-negative",
-            });
+            return Err(ExactError::InvalidInput { name: "k", value: self.k, reason: "must be finite and non-negative" });
         }
         if self.c.is_nan() || self.c < 0.0 {
-            return Err(ExactError::InvalidInput {
-                name: "c",
-                value: self.c,
-                reason: "must be non-negative (+inf allowed)",
-            });
+            return Err(ExactError::InvalidInput { name: "c", value: self.c, reason: "must be non-negative (+inf allowed)" });
         }
         Ok(())
     }
@@ -180,11 +160,7 @@ impl TorsionBar {
     pub fn relative_residual(&self, s: c64) -> f64 {
         let u = s * self.a_l();
         let gamma = self.gamma();
-        let (w0, w1) = if gamma.is_infinite() {
-            (0.0, 1.0)
-        } else {
-            (1.0, gamma)
-        };
+        let (w0, w1) = if gamma.is_infinite() { (0.0, 1.0) } else { (1.0, gamma) };
         let (g, _, scale) = homotopy(u, self.beta(), w0, w1);
         if scale == 0.0 {
             g.norm()
@@ -202,11 +178,7 @@ impl TorsionBar {
         let beta = self.beta();
         let gamma = self.gamma();
         // Final homotopy weights computed directly (no 1 − μ cancellation).
-        let (w0, w1) = if gamma.is_infinite() {
-            (0.0, 1.0)
-        } else {
-            (1.0 / (1.0 + gamma), gamma / (1.0 + gamma))
-        };
+        let (w0, w1) = if gamma.is_infinite() { (0.0, 1.0) } else { (1.0 / (1.0 + gamma), gamma / (1.0 + gamma)) };
         let thetas = undamped_roots(beta, n_modes);
         let scale = 1.0 / self.a_l();
         let mut roots = Vec::with_capacity(n_modes);
@@ -214,30 +186,16 @@ impl TorsionBar {
             let mode = idx + 1;
             if theta == 0.0 {
                 // Free bar (k = 0): rigid rotation, g(0) = 0 for every γ.
-                roots.push(TorsionRoot {
-                    s: c64::new(0.0, 0.0),
-                    residual: 0.0,
-                    iterations: 0,
-                    continuation_steps: 0,
-                });
+                roots.push(TorsionRoot { s: c64::new(0.0, 0.0), residual: 0.0, iterations: 0, continuation_steps: 0 });
                 continue;
             }
             let (u, iterations, steps) = follow_branch(beta, theta, w0, w1, mode)?;
             let s = u * scale;
             let residual = self.relative_residual(s);
             if residual > RESIDUAL_TOLERANCE {
-                return Err(ExactError::Residual {
-                    mode,
-                    residual,
-                    tolerance: RESIDUAL_TOLERANCE,
-                });
+                return Err(ExactError::Residual { mode, residual, tolerance: RESIDUAL_TOLERANCE });
             }
-            roots.push(TorsionRoot {
-                s,
-                residual,
-                iterations,
-                continuation_steps: steps,
-            });
+            roots.push(TorsionRoot { s, residual, iterations, continuation_steps: steps });
         }
         roots.sort_by(|a, b| a.s.im.total_cmp(&b.s.im));
         Ok(roots)
@@ -248,22 +206,8 @@ impl TorsionBar {
 /// of a uniform torsion bar with root spring `k` and root damper `c`, free
 /// tip; see the module documentation for the equations. `c = +∞` gives the
 /// clamped–free bar.
-pub fn torsion_bar_eigenvalues(
-    gj: f64,
-    ip: f64,
-    length: f64,
-    k: f64,
-    c: f64,
-    n_modes: usize,
-) -> Result<Vec<TorsionRoot>, ExactError> {
-    TorsionBar {
-        gj,
-        ip,
-        length,
-        k,
-        c,
-    }
-    .eigenvalues(n_modes)
+pub fn torsion_bar_eigenvalues(gj: f64, ip: f64, length: f64, k: f64, c: f64, n_modes: usize) -> Result<Vec<TorsionRoot>, ExactError> {
+    TorsionBar { gj, ip, length, k, c }.eigenvalues(n_modes)
 }
 
 /// Roots `θ_n ∈ [(n−1)π, (n−½)π)` of `θ tan θ = β` (β ≥ 0), by bisection on
@@ -342,22 +286,9 @@ fn newton(mut u: c64, beta: f64, w0: f64, w1: f64) -> Option<(c64, usize)> {
 }
 
 /// Follow the branch issuing from `u = iθ` (μ = 0) to the final weights.
-fn follow_branch(
-    beta: f64,
-    theta: f64,
-    w0_final: f64,
-    w1_final: f64,
-    mode: usize,
-) -> Result<(c64, usize, usize), ExactError> {
+fn follow_branch(beta: f64, theta: f64, w0_final: f64, w1_final: f64, mode: usize) -> Result<(c64, usize, usize), ExactError> {
     let mu_final = w1_final;
-    let fail = || ExactError::NoConvergence {
-        mode,
-        gamma: if w0_final == 0.0 {
-            f64::INFINITY
-        } else {
-            w1_final / w0_final
-        },
-    };
+    let fail = || ExactError::NoConvergence { mode, gamma: if w0_final == 0.0 { f64::INFINITY } else { w1_final / w0_final } };
     let mut u = c64::new(0.0, theta);
     let mut u_prev = u;
     let mut mu = 0.0_f64;
@@ -375,17 +306,9 @@ fn follow_branch(
         }
         let target_is_final = mu + step >= mu_final * (1.0 - 1e-15);
         let mu_next = if target_is_final { mu_final } else { mu + step };
-        let (w0, w1) = if target_is_final {
-            (w0_final, w1_final)
-        } else {
-            (1.0 - mu_next, mu_next)
-        };
+        let (w0, w1) = if target_is_final { (w0_final, w1_final) } else { (1.0 - mu_next, mu_next) };
         // Linear predictor from the last two accepted points.
-        let guess = if mu > mu_prev {
-            u + (u - u_prev) * ((mu_next - mu) / (mu - mu_prev))
-        } else {
-            u
-        };
+        let guess = if mu > mu_prev { u + (u - u_prev) * ((mu_next - mu) / (mu - mu_prev)) } else { u };
         match newton(guess, beta, w0, w1) {
             Some((r, it)) if (r - guess).norm() <= 0.25 + 0.05 * guess.norm() => {
                 u_prev = u;

@@ -6,7 +6,7 @@ use auxblade_grammar::{Diagnostic, Severity};
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, MietteDiagnostic, NamedSource, Report};
 
 fn handler() -> GraphicalReportHandler {
-    GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(100)
+    GraphicalReportHandler::new_themed(GraphicalTheme::unicode_nocolor()).with_width(100).with_wrap_lines(false)
 }
 
 /// Render one diagnostic against its source text.

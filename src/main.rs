@@ -11,8 +11,22 @@ fn main() {
         let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
         eprintln!("error: internal error{at}; please report it with the input that caused it");
     }));
-    let cli = auxblade::cli::Cli::parse();
-    let code = match std::panic::catch_unwind(|| auxblade::cli::run(cli)) {
+    // Usage errors are user-input errors (exit 1); --help/--version exit 0.
+    let cli = match auxblade::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            std::process::exit(if e.use_stderr() { 1 } else { 0 });
+        }
+    };
+    let code = match std::panic::catch_unwind(|| {
+        // Lets the test suite check that a panic becomes exit code 2 with no
+        // Rust panic text (nothing else in the CLI can be made to panic).
+        if std::env::var_os("AUXBLADE_TEST_INTERNAL_PANIC").is_some() {
+            panic!("deliberate panic for the exit-code test");
+        }
+        auxblade::cli::run(cli)
+    }) {
         Ok(Ok(out)) => {
             let _ = std::io::stdout().write_all(out.as_bytes());
             0

@@ -40,6 +40,9 @@ struct ModeOut<'a> {
     dominant: &'a str,
     fractions: Fractions,
     residual: f64,
+    /// The eigenvector's q (generalized coordinates, ordered v, w, phi as in
+    /// Eq. 10), normalised to a unit largest component.
+    eigenvector_q: Vec<[f64; 2]>,
     /// Lagrange multipliers: the constraint reactions, per condition.
     reactions: Vec<Reaction>,
 }
@@ -77,6 +80,7 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
                         dominant: m.dominant.name(),
                         fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
                         residual: m.residual,
+                        eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
                         reactions: m
                             .lambda
                             .iter()

@@ -169,3 +169,39 @@ fn unreadable_file_is_a_user_error() {
     assert_eq!(code, 1);
     assert!(err.contains("cannot read `no/such/file.aux`"));
 }
+
+#[test]
+fn an_internal_panic_is_exit_2_without_rust_panic_text() {
+    let out = Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .args(["check", "examples/constraints/delta3_hinge.aux"])
+        .env("AUXBLADE_TEST_INTERNAL_PANIC", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("internal error") && !err.contains("panicked at") && !err.contains("stack backtrace"), "{err}");
+}
+
+#[test]
+fn modes_json_carries_eigenvectors_and_reactions() {
+    let (code, out, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "json", "--count", "3"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for m in v["modes"].as_array().unwrap() {
+        let q = m["eigenvector_q"].as_array().unwrap();
+        assert_eq!(q.len(), 15);
+        let max = q.iter().map(|c| c[0].as_f64().unwrap().hypot(c[1].as_f64().unwrap())).fold(0.0, f64::max);
+        assert!((max - 1.0).abs() < 1e-12);
+        assert_eq!(m["reactions"].as_array().unwrap().len(), 3);
+    }
+}
+
+#[test]
+fn usage_errors_are_exit_1_and_help_is_exit_0() {
+    let (code, _, err) = run(&["modes", "--no-such-option"]);
+    assert_eq!(code, 1, "{err}");
+    let (code, out, _) = run(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("sweep") && out.contains("paper"));
+}

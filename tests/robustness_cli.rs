@@ -52,7 +52,7 @@ fn success_is_0_and_user_errors_are_1() {
     assert_eq!(modes(&bad, &[]).0, 1);
     assert_eq!(modes("no/such.aux", &[]).0, 1);
     assert_eq!(modes("examples/constraints/articulated.aux", &["--set", "k_beta"]).0, 1);
-    assert_eq!(run(&["modes", "--aux"]).0, 2, "clap's usage errors exit with 2");
+    assert_eq!(run(&["modes", "--aux"]).0, 1, "usage errors are user-input errors");
 }
 
 #[test]

@@ -544,8 +544,16 @@ pub struct RunOptions {
 impl<'a> Sweep<'a> {
     /// Solve every point in parallel, in chunks, and hand the results to
     /// `sink` in point order as soon as each chunk is done (so output can be
-    /// streamed and a killed sweep leaves everything before it).
-    pub fn run(&self, opts: RunOptions, mut sink: impl FnMut(&PointResult) -> std::io::Result<()>) -> Result<(), RunError> {
+    /// streamed and a killed sweep leaves everything before it). Within a
+    /// chunk the solves, the tracking matches (each point against its
+    /// predecessor) and `format` run in parallel; only the propagation of
+    /// track ids and `sink` are sequential.
+    pub fn run(
+        &self,
+        opts: RunOptions,
+        format: impl Fn(&PointResult, &mut String) + Sync,
+        mut sink: impl FnMut(&PointResult, &str) -> std::io::Result<()>,
+    ) -> Result<(), RunError> {
         use rayon::prelude::*;
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(opts.threads)
@@ -566,33 +574,106 @@ impl<'a> Sweep<'a> {
         use crate::basis::Field;
         let blocks = [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)];
         let last = self.grid.axes.last().map(|a| a.values.len()).unwrap_or(1);
-        let chunk = 256usize.max(2 * pool.current_num_threads());
-        let mut next_id = 0usize;
-        let mut prev: Option<Vec<PointMode>> = None;
-        let mut line_start: Option<Vec<PointMode>> = None;
-        let mut start = 0;
-        while start < total {
-            let end = (start + chunk).min(total);
-            let results: Vec<Result<PointResult, SweepError>> =
-                pool.install(|| (start..end).into_par_iter().map_init(|| self.scratch(), |s, p| self.solve_point(p, s, &blocks)).collect());
-            for r in results {
-                let mut r = r?;
+        let chunk = 2048usize.max(4 * pool.current_num_threads());
+        let pred_of = |p: usize| if !p.is_multiple_of(last) { p - 1 } else { p - last };
+        // Stage 1 of a chunk, all parallel: solve, truncate, and match each
+        // point's modes against its predecessor's (which needs no track ids,
+        // so the previous chunk may still be being written meanwhile).
+        let stage1 = |start: usize, end: usize, before: Option<&[PointResult]>, line_start: Option<&[PointMode]>| {
+            pool.install(|| -> Result<(Vec<PointResult>, Vec<Option<Vec<Option<usize>>>>), SweepError> {
+                let mut results = (start..end)
+                    .into_par_iter()
+                    .map_init(|| self.scratch(), |s, p| self.solve_point(p, s, &blocks))
+                    .collect::<Result<Vec<_>, _>>()?;
                 if let Some(k) = opts.count {
-                    r.modes.truncate(k);
+                    results.iter_mut().for_each(|r| r.modes.truncate(k));
                 }
-                if opts.track {
-                    let pred = if !r.point.is_multiple_of(last) { prev.as_deref() } else { line_start.as_deref() };
-                    match pred {
-                        Some(pm) => crate::track::link(pm, &mut r.modes, &mut next_id),
-                        None => crate::track::start(&mut r.modes, &mut next_id),
+                let found = if opts.track {
+                    results
+                        .par_iter()
+                        .map(|r| {
+                            let p = r.point;
+                            if p == 0 {
+                                return None;
+                            }
+                            let q = pred_of(p);
+                            let pm: &[PointMode] = if q >= start {
+                                &results[q - start].modes
+                            } else if !p.is_multiple_of(last) {
+                                &before?.last()?.modes
+                            } else {
+                                line_start?
+                            };
+                            Some(crate::track::matches(pm, &r.modes))
+                        })
+                        .collect()
+                } else {
+                    Vec::new()
+                };
+                Ok((results, found))
+            })
+        };
+        let mut next_id = 0usize;
+        let mut line_start: Option<Vec<PointMode>> = None;
+        // The previous chunk, tracked and formatted, waiting for `sink`.
+        let mut pending: Option<(Vec<PointResult>, Vec<String>)> = None;
+        let mut start = 0;
+        loop {
+            let end = (start + chunk).min(total);
+            // Stage 1 of this chunk overlaps the output of the previous one.
+            let (next, written) = std::thread::scope(|sc| {
+                let before = pending.as_ref().map(|(r, _)| r.as_slice());
+                let ls = line_start.as_deref();
+                let h = (start < end).then(|| sc.spawn(move || stage1(start, end, before, ls)));
+                let mut written: std::io::Result<()> = Ok(());
+                if let Some((results, texts)) = &pending {
+                    for (r, t) in results.iter().zip(texts) {
+                        written = sink(r, t);
+                        if written.is_err() {
+                            break;
+                        }
                     }
-                    if r.point.is_multiple_of(last) {
-                        line_start = Some(r.modes.clone());
-                    }
-                    prev = Some(r.modes.clone());
                 }
-                sink(&r)?;
+                (h.map(|h| h.join().expect("sweep worker panicked")), written)
+            });
+            written?;
+            let Some(next) = next else { break };
+            let (mut results, found) = next?;
+            if opts.track {
+                for (k, m) in found.iter().enumerate() {
+                    let p = results[k].point;
+                    let (before_k, rest) = results.split_at_mut(k);
+                    let cur = &mut rest[0].modes;
+                    match m {
+                        None => crate::track::start(cur, &mut next_id),
+                        Some(m) => {
+                            let q = pred_of(p);
+                            let pm: &[PointMode] = if q >= start {
+                                &before_k[q - start].modes
+                            } else if !p.is_multiple_of(last) {
+                                pending.as_ref().and_then(|(r, _)| r.last()).map(|r| r.modes.as_slice()).unwrap_or_default()
+                            } else {
+                                line_start.as_deref().unwrap_or_default()
+                            };
+                            crate::track::apply(pm, cur, m, &mut next_id);
+                        }
+                    }
+                    if p.is_multiple_of(last) {
+                        line_start = Some(cur.clone());
+                    }
+                }
             }
+            let texts: Vec<String> = pool.install(|| {
+                results
+                    .par_iter()
+                    .map(|r| {
+                        let mut s = String::new();
+                        format(r, &mut s);
+                        s
+                    })
+                    .collect()
+            });
+            pending = Some((results, texts));
             if let Some(b) = &bar {
                 b.set_position(end as u64);
             }

@@ -30,28 +30,67 @@ pub fn csv_header(axes: &[Axis]) -> String {
     h.join(",") + "\n"
 }
 
-/// CSV rows of one point.
+/// CSV rows of one point. Numbers are written with `ryu` (shortest
+/// round-trip form): std's float formatting was most of a sweep's run time.
 pub fn csv_rows(r: &PointResult, out: &mut String) {
-    use std::fmt::Write as _;
+    let mut b = ryu::Buffer::new();
+    let mut num = |out: &mut String, v: f64| {
+        if v.is_finite() {
+            out.push_str(b.format_finite(v));
+        } else {
+            out.push_str(if v.is_nan() {
+                "NaN"
+            } else if v > 0.0 {
+                "inf"
+            } else {
+                "-inf"
+            });
+        }
+    };
+    let mut ibuf = itoa_like::Buffer::default();
     for (k, m) in r.modes.iter().enumerate() {
         for v in &r.values {
-            let _ = write!(out, "{v:e},");
+            num(out, *v);
+            out.push(',');
         }
-        let per_rev = if r.omega > 0.0 { format!("{:e}", m.frequency_rad_s / r.omega) } else { String::new() };
-        let _ = writeln!(
-            out,
-            "{},{},{},{:e},{:e},{:e},{:e},{},{:e},{}",
-            r.point,
-            k + 1,
-            m.track.map(|t| t.to_string()).unwrap_or_default(),
-            m.s.re,
-            m.s.im,
-            m.frequency_rad_s,
-            m.frequency_rad_s / (2.0 * std::f64::consts::PI),
-            per_rev,
-            m.damping_ratio,
-            m.dominant.name()
-        );
+        out.push_str(ibuf.format(r.point));
+        out.push(',');
+        out.push_str(ibuf.format(k + 1));
+        out.push(',');
+        if let Some(t) = m.track {
+            out.push_str(ibuf.format(t));
+        }
+        out.push(',');
+        num(out, m.s.re);
+        out.push(',');
+        num(out, m.s.im);
+        out.push(',');
+        num(out, m.frequency_rad_s);
+        out.push(',');
+        num(out, m.frequency_rad_s / (2.0 * std::f64::consts::PI));
+        out.push(',');
+        if r.omega > 0.0 {
+            num(out, m.frequency_rad_s / r.omega);
+        }
+        out.push(',');
+        num(out, m.damping_ratio);
+        out.push(',');
+        out.push_str(m.dominant.name());
+        out.push('\n');
+    }
+}
+
+/// Integer formatting into a reused buffer.
+mod itoa_like {
+    #[derive(Default)]
+    pub struct Buffer(String);
+    impl Buffer {
+        pub fn format(&mut self, v: usize) -> &str {
+            use std::fmt::Write;
+            self.0.clear();
+            let _ = write!(self.0, "{v}");
+            &self.0
+        }
     }
 }
 
@@ -124,30 +163,35 @@ pub fn sweep(
         stdout_buf.push_str(&header);
     }
     let mut stdout = std::io::stdout().lock();
-    let mut rows = String::new();
-    let res = sweep.run(opts, |r| {
-        if matches!(format, ShapeFormat::Csv) {
-            rows.clear();
-            csv_rows(r, &mut rows);
-            match file.as_mut() {
-                Some(f) => f.write_all(rows.as_bytes())?,
-                None => {
-                    // Stream to stdout as well (one write per point).
-                    if !stdout_buf.is_empty() {
-                        stdout.write_all(stdout_buf.as_bytes())?;
-                        stdout_buf.clear();
+    let csv = matches!(format, ShapeFormat::Csv);
+    let res = sweep.run(
+        opts,
+        |r, s| {
+            if csv {
+                csv_rows(r, s)
+            }
+        },
+        |r, rows| {
+            if csv {
+                match file.as_mut() {
+                    Some(f) => f.write_all(rows.as_bytes())?,
+                    None => {
+                        if !stdout_buf.is_empty() {
+                            stdout.write_all(stdout_buf.as_bytes())?;
+                            stdout_buf.clear();
+                        }
+                        stdout.write_all(rows.as_bytes())?;
                     }
-                    stdout.write_all(rows.as_bytes())?;
                 }
             }
-        }
-        if keep {
-            let mut c = r.clone();
-            c.modes.iter_mut().for_each(|m| m.q = Vec::new());
-            kept.push(c);
-        }
-        Ok(())
-    });
+            if keep {
+                let mut c = r.clone();
+                c.modes.iter_mut().for_each(|m| m.q = Vec::new());
+                kept.push(c);
+            }
+            Ok(())
+        },
+    );
     if let Some(f) = file.as_mut() {
         let _ = f.flush();
     }

@@ -119,24 +119,40 @@ pub fn assign(cost: &[Vec<f64>]) -> Vec<Option<usize>> {
     out
 }
 
-/// Give the modes of `next` track ids from `prev` (already tracked); modes
-/// without a good match get fresh ids from `next_id`.
-pub fn link(prev: &[PointMode], next: &mut [PointMode], next_id: &mut usize) {
+/// For each mode of `next`, the index of the mode of `prev` it continues,
+/// or `None` (no match below [`MAX_COST`]). Independent of track ids, so the
+/// matches of many points can be computed in parallel.
+pub fn matches(prev: &[PointMode], next: &[PointMode]) -> Vec<Option<usize>> {
     let c = cost(prev, next);
-    let a = assign(&c);
-    for (i, j) in a.iter().enumerate() {
+    let mut out = vec![None; next.len()];
+    for (i, j) in assign(&c).iter().enumerate() {
         if let Some(j) = *j {
             if c[i][j] <= MAX_COST {
-                next[j].track = prev[i].track;
+                out[j] = Some(i);
             }
         }
     }
-    for m in next.iter_mut() {
-        if m.track.is_none() {
-            m.track = Some(*next_id);
-            *next_id += 1;
-        }
+    out
+}
+
+/// Give the modes of `next` the track ids of the `prev` modes they continue
+/// (`m` from [`matches`]); the others get fresh ids from `next_id`.
+pub fn apply(prev: &[PointMode], next: &mut [PointMode], m: &[Option<usize>], next_id: &mut usize) {
+    for (mode, src) in next.iter_mut().zip(m) {
+        mode.track = match src {
+            Some(i) => prev[*i].track,
+            None => {
+                *next_id += 1;
+                Some(*next_id - 1)
+            }
+        };
     }
+}
+
+/// Give the modes of `next` track ids from `prev` (already tracked).
+pub fn link(prev: &[PointMode], next: &mut [PointMode], next_id: &mut usize) {
+    let m = matches(prev, next);
+    apply(prev, next, &m, next_id);
 }
 
 /// Fresh ids for the first point.

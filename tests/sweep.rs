@@ -12,10 +12,14 @@ fn run(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis>, 
     let base = set.bind(&[]).unwrap();
     let sw = Sweep::new(model, set, base, Grid { axes }, Options::default()).unwrap();
     let mut out = Vec::new();
-    sw.run(RunOptions { threads: 2, track, count: None, progress: false }, |r| {
-        out.push(r.clone());
-        Ok(())
-    })
+    sw.run(
+        RunOptions { threads: 2, track, count: None, progress: false },
+        |_, _| {},
+        |r, _| {
+            out.push(r.clone());
+            Ok(())
+        },
+    )
     .unwrap();
     out
 }

@@ -517,6 +517,10 @@ fn a_normalised(a: &faer::Mat<f64>, mut q: Vec<c64>) -> Vec<c64> {
     q
 }
 
+/// For each mode of a point, the predecessor mode it continues; `None` for
+/// the first point (see [`crate::track::matches`]).
+type Matches = Option<Vec<Option<usize>>>;
+
 /// Why a sweep stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -580,7 +584,7 @@ impl<'a> Sweep<'a> {
         // point's modes against its predecessor's (which needs no track ids,
         // so the previous chunk may still be being written meanwhile).
         let stage1 = |start: usize, end: usize, before: Option<&[PointResult]>, line_start: Option<&[PointMode]>| {
-            pool.install(|| -> Result<(Vec<PointResult>, Vec<Option<Vec<Option<usize>>>>), SweepError> {
+            pool.install(|| -> Result<(Vec<PointResult>, Vec<Matches>), SweepError> {
                 let mut results = (start..end)
                     .into_par_iter()
                     .map_init(|| self.scratch(), |s, p| self.solve_point(p, s, &blocks))

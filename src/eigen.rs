@@ -137,6 +137,20 @@ pub enum EigenError {
     MasslessMotion { family: Family, min_eig: f64 },
 }
 
+impl EigenError {
+    /// The kernel's failure in this module's terms (`nl` condition rows; the
+    /// kernel does not say which rows depend on which, so all are named).
+    pub fn from_kernel(e: crate::fast::FastError, nl: usize) -> EigenError {
+        match e {
+            crate::fast::FastError::MassNotDefinite => EigenError::MassNotDefinite,
+            crate::fast::FastError::Dependent => {
+                EigenError::DependentRows { rank: nl.saturating_sub(1), rows: nl, dependent: (0..nl).collect() }
+            }
+            crate::fast::FastError::NoConvergence => EigenError::NoConvergence,
+        }
+    }
+}
+
 fn fro(m: &Mat<f64>) -> f64 {
     m.norm_l2()
 }
@@ -229,16 +243,7 @@ fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
     let mut ws = crate::fast::Workspace::new(n);
-    let mu = ws
-        .solve(n, &flat(&sys.a), &flat(&sys.c), nl, &flat(&sys.r1), true)
-        .map_err(|e| match e {
-            crate::fast::FastError::MassNotDefinite => EigenError::MassNotDefinite,
-            crate::fast::FastError::Dependent => {
-                EigenError::DependentRows { rank: nl.saturating_sub(1), rows: nl, dependent: (0..nl).collect() }
-            }
-            crate::fast::FastError::NoConvergence => EigenError::NoConvergence,
-        })?
-        .to_vec();
+    let mu = ws.solve(n, &flat(&sys.a), &flat(&sys.c), nl, &flat(&sys.r1), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
     let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
     let mut out = Vec::new();
     let mut q = vec![0.0; n];

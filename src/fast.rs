@@ -186,11 +186,6 @@ impl Workspace {
         Ok(&self.d[..m])
     }
 
-    /// The eigenvalues of the last successful [`Workspace::solve`] (`m` of them).
-    pub fn solve_cached(&self, m: usize) -> &[f64] {
-        &self.d[..m]
-    }
-
     /// q (length n) of eigenvalue `j` of the last [`Workspace::solve`] with
     /// `vectors`: q = L⁻ᵀ Q [0; y_j].
     pub fn vector(&mut self, n: usize, nl: usize, j: usize, q: &mut [f64]) {
@@ -313,9 +308,6 @@ fn tred2(n: usize, a: &mut [f64], d: &mut [f64], e: &mut [f64], vectors: bool) {
         }
         a[idx(n - 1, n - 1)] = 1.0;
     } else {
-        for j in 0..n {
-            d[j] = a[idx(n - 1, j)];
-        }
         // Without accumulation d[j] must still be the diagonal: tred2 keeps
         // it in a[i][i] before the accumulation pass.
         for (j, dj) in d.iter_mut().enumerate() {

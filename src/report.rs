@@ -617,20 +617,7 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
 // ---------------------------------------------------------------------------
 // Campbell diagram
 
-/// MAC(a, b) = |aᴴb|² / (aᴴa · bᴴb).
-pub fn mac(a: &[faer::c64], b: &[faer::c64]) -> f64 {
-    let mut ab = faer::c64::new(0.0, 0.0);
-    let (mut aa, mut bb) = (0.0, 0.0);
-    for (x, y) in a.iter().zip(b) {
-        ab += x.conj() * y;
-        aa += x.norm_sqr();
-        bb += y.norm_sqr();
-    }
-    if aa == 0.0 || bb == 0.0 {
-        return 0.0;
-    }
-    ab.norm_sqr() / (aa * bb)
-}
+pub use crate::track::mac;
 
 /// Follow modes across neighbouring sweep points by eigenvector MAC, greedily:
 /// at each step the pair (track, candidate) with the largest MAC is joined

@@ -441,21 +441,8 @@ impl<'a> Sweep<'a> {
         nl: usize,
         blocks: &[std::ops::Range<usize>; 3],
     ) -> Result<Vec<PointMode>, eigen::EigenError> {
-        let mu_len = {
-            let mu = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| match e {
-                FastError::MassNotDefinite => eigen::EigenError::MassNotDefinite,
-                FastError::Dependent => {
-                    eigen::EigenError::DependentRows { rank: nl.saturating_sub(1), rows: nl, dependent: (0..nl).collect() }
-                }
-                FastError::NoConvergence => eigen::EigenError::NoConvergence,
-            })?;
-            mu.len()
-        };
-        let mu: Vec<f64> = {
-            // Re-borrow the eigenvalues (the kernel keeps them in its workspace).
-            let m = s.ws.solve_cached(mu_len);
-            m.to_vec()
-        };
+        let mu: Vec<f64> =
+            s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| eigen::EigenError::from_kernel(e, nl))?.to_vec();
         let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
         let mut out = Vec::with_capacity(mu.len());
         for (j, &m) in mu.iter().enumerate() {

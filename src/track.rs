@@ -17,7 +17,8 @@ use crate::sweep::PointMode;
 /// Above this a pair is not the same mode.
 pub const MAX_COST: f64 = 2.5;
 
-fn mac(a: &[faer::c64], b: &[faer::c64]) -> f64 {
+/// MAC(a, b) = |aᴴb|² / (aᴴa · bᴴb), 0 for a zero vector.
+pub fn mac(a: &[faer::c64], b: &[faer::c64]) -> f64 {
     let mut ab = faer::c64::new(0.0, 0.0);
     let (mut aa, mut bb) = (0.0, 0.0);
     for (x, y) in a.iter().zip(b) {

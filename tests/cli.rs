@@ -205,3 +205,60 @@ fn usage_errors_are_exit_1_and_help_is_exit_0() {
     assert_eq!(code, 0);
     assert!(out.contains("sweep") && out.contains("paper"));
 }
+
+#[test]
+fn vary_specs_are_checked() {
+    let sweep = |v: &[&str]| {
+        let mut args = vec!["sweep", "--aux", "examples/constraints/articulated.aux"];
+        for x in v {
+            args.extend(["--vary", x]);
+        }
+        run(&args)
+    };
+    for (spec, needle) in [
+        ("k_beta=lin:0:1:0", "the point count N must be at least 1"),
+        ("k_beta=log:0:1e9:5", "log bounds must be positive"),
+        ("k_bta=log:1:1e9:5", "(did you mean `k_beta`?)"),
+        ("k_beta=lin:0:1x:3", "`1x` is not a number (units: deg, rad, rpm)"),
+    ] {
+        let (code, out, err) = sweep(&[spec]);
+        assert_eq!(code, 1, "{spec}: {err}");
+        assert!(out.is_empty() && err.contains(needle), "{spec}: {err}");
+    }
+    let (code, _, err) = sweep(&["k_beta=lin:1:2:2", "k_zeta=lin:1:2:2", "k_theta=lin:1:2:2", "rotor_speed_rpm=lin:0:1:2"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("at most three --vary axes, got 4"), "{err}");
+}
+
+#[test]
+fn sweep_json_holds_the_same_content_as_csv() {
+    let (c1, csv, _) = run(&["sweep", "--aux", "examples/constraints/delta3_hinge.aux", "--vary", "d3=list:10deg,40deg", "--count", "3"]);
+    let (c2, json, _) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--vary",
+        "d3=list:10deg,40deg",
+        "--count",
+        "3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!((c1, c2), (0, 0));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 6);
+    let mut k = 0;
+    for p in v["points"].as_array().unwrap() {
+        for m in p["modes"].as_array().unwrap() {
+            let r = &rows[k];
+            assert_eq!(r[1], p["point"].to_string());
+            assert_eq!(r[3], m["track"].to_string());
+            let f: f64 = r[6].parse().unwrap();
+            assert_eq!(f, m["frequency_rad_s"].as_f64().unwrap());
+            assert_eq!(r[10], m["dominant"].as_str().unwrap());
+            k += 1;
+        }
+    }
+    assert_eq!(k, 6);
+}

@@ -257,6 +257,20 @@ where
     Ok(())
 }
 
+/// Reference points: circles, triangles, crosses in turn (overlay `i`).
+fn draw_markers<DB: DrawingBackend, CT: plotters::coord::CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    pts: &[(f64, f64)],
+    i: usize,
+    col: RGBColor,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    match i % 3 {
+        0 => chart.draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2)))).map(|_| ()),
+        1 => chart.draw_series(pts.iter().map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2)))).map(|_| ()),
+        _ => chart.draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2)))).map(|_| ()),
+    }
+}
+
 fn overlay_colour(i: usize) -> RGBColor {
     [BLACK, RGBColor(90, 90, 90), RGBColor(120, 60, 0)][i % 3]
 }
@@ -403,17 +417,7 @@ where
         for (i, o) in p.overlay.iter().enumerate() {
             let pts = overlay_points(p, o);
             let col = overlay_colour(i);
-            match i % 3 {
-                0 => {
-                    chart.draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2))))?;
-                }
-                1 => {
-                    chart.draw_series(pts.iter().map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2))))?;
-                }
-                _ => {
-                    chart.draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2))))?;
-                }
-            }
+            draw_markers(&mut chart, &pts, i, col)?;
         }
     }
     Ok(())
@@ -649,17 +653,7 @@ impl Paint for LinePaint<'_> {
                     let i = marker_i;
                     marker_i += 1;
                     let col = overlay_colour(i);
-                    match i % 3 {
-                        0 => {
-                            chart.draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2))))?;
-                        }
-                        1 => {
-                            chart.draw_series(pts.iter().map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2))))?;
-                        }
-                        _ => {
-                            chart.draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2))))?;
-                        }
-                    }
+                    draw_markers(&mut chart, pts, i, col)?;
                     entries.push((s.label.clone(), LegendMark::Marker(i)));
                 }
             }

@@ -87,6 +87,30 @@ pub struct NegativeRate {
     pub rate: f64,
 }
 
+/// Size of the basis row of `q` along the blade (the largest of its norm
+/// at x = L/4, L/2, 3L/4, L and of `at_station`, its row at the station):
+/// the scale against which a condition row counts as zero, since at the
+/// station itself a row may vanish only to rounding (w at the root).
+pub fn row_size(model: &StructuralModel, q: Quantity, at_station: &[f64], buf: &mut [f64]) -> f64 {
+    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let mut size = norm(at_station);
+    for t in [0.25, 0.5, 0.75, 1.0] {
+        if quantity_row(model, q, t * model.blade().length, buf).is_ok() {
+            size = size.max(norm(buf));
+        }
+    }
+    size
+}
+
+/// A condition row [R1_i R2_i] the basis already satisfies: its norm is at
+/// most 1e-14 × `scale` = Σ |coef_k|·row_size_k. Such rows are dropped, with
+/// a warning, rather than kept as (noise) constraints.
+pub fn row_is_negligible(r1: &[f64], r2: &[f64], scale: f64) -> bool {
+    let norm = |r: &[f64]| r.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let tol = 1e-14 * scale;
+    norm(r1) <= tol && norm(r2) <= tol
+}
+
 /// The constrained system of Eq. (17) with the condition rows of Eq. (2).
 #[derive(Debug, Clone)]
 pub struct System {
@@ -193,20 +217,12 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
                     for j in 0..n {
                         target[(row, j)] += k * g[j];
                     }
-                    // The basis row's size along the blade, not at x (where
-                    // it may vanish to rounding, e.g. w at the root).
-                    let mut size = 0.0f64;
-                    for t in [0.25, 0.5, 0.75, 1.0] {
-                        if quantity_row(model, *q, t * blade.length, &mut s).is_ok() {
-                            size = size.max(s.iter().map(|v| v * v).sum::<f64>().sqrt());
-                        }
-                    }
-                    scale += k.abs() * size.max(g.iter().map(|v| v * v).sum::<f64>().sqrt());
+                    scale += k.abs() * row_size(model, *q, &g, &mut s);
                     coef_max = coef_max.max(k.abs());
                 }
-                let norm = |m: &Mat<f64>| (0..n).map(|j| m[(row, j)].powi(2)).sum::<f64>().sqrt();
-                let tol = 1e-14 * scale;
-                if norm(&sys.r1) <= tol && norm(&sys.r2) <= tol {
+                let row1: Vec<f64> = (0..n).map(|j| sys.r1[(row, j)]).collect();
+                let row2: Vec<f64> = (0..n).map(|j| sys.r2[(row, j)]).collect();
+                if row_is_negligible(&row1, &row2, scale) {
                     // Nothing to impose: leave the row out (it would only be
                     // a zero row of [R1 R2]) and say so.
                     for j in 0..n {

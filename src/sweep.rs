@@ -221,6 +221,8 @@ struct CondRows {
     blade: crate::conditions::BladeValues,
     target: Vec<f64>,
     terms: Vec<Vec<f64>>,
+    /// Per term, [`crate::assemble::row_size`]: the scale for dropping rows.
+    sizes: Vec<f64>,
 }
 
 fn flat(m: &faer::Mat<f64>) -> Vec<f64> {
@@ -237,6 +239,9 @@ pub struct Scratch {
     r2: Vec<f64>,
     q: Vec<f64>,
     params: Vec<f64>,
+    /// Constraint rows kept at the last refill (rows the basis satisfies
+    /// are dropped, as in [`assemble`]).
+    nl: usize,
 }
 
 impl<'a> Sweep<'a> {
@@ -258,16 +263,18 @@ impl<'a> Sweep<'a> {
             if let ConditionKind::Load { target: t } = c.kind {
                 let _ = quantity_row(model, t, x, &mut target);
             }
-            let terms = c
+            let mut buf = vec![0.0; n];
+            let (terms, sizes) = c
                 .terms
                 .iter()
                 .map(|(q, _)| {
                     let mut r = vec![0.0; n];
                     let _ = quantity_row(model, *q, x, &mut r);
-                    r
+                    let size = crate::assemble::row_size(model, *q, &r, &mut buf);
+                    (r, size)
                 })
-                .collect();
-            conds.push(CondRows { blade: blade_values(blade, model.omega(), x), target, terms });
+                .unzip();
+            conds.push(CondRows { blade: blade_values(blade, model.omega(), x), target, terms, sizes });
         }
         // Validate once with the base values (stations, finiteness, counts).
         assemble(model, model.omega(), set, &base)?;
@@ -293,6 +300,7 @@ impl<'a> Sweep<'a> {
             r2: vec![0.0; nl.max(1) * n],
             q: vec![0.0; n],
             params: self.base.clone(),
+            nl,
         }
     }
 
@@ -343,17 +351,25 @@ impl<'a> Sweep<'a> {
             };
             match c.kind {
                 ConditionKind::Constraint => {
-                    for ((q, coef), g) in c.terms.iter().zip(&rows.terms) {
+                    let (mut scale, mut velocity) = (0.0, false);
+                    for (((q, coef), g), size) in c.terms.iter().zip(&rows.terms).zip(&rows.sizes) {
                         let k = fin("a coefficient", coef.eval(&s.params, &bv))?;
                         let r = if q.t_order == 0 { &mut s.r1 } else { &mut s.r2 };
-                        if q.t_order > 0 && k != 0.0 {
-                            undamped = false;
-                        }
+                        velocity |= q.t_order > 0 && k != 0.0;
+                        scale += k.abs() * size;
                         for j in 0..n {
                             r[row * n + j] += k * g[j];
                         }
                     }
-                    row += 1;
+                    let span = row * n..(row + 1) * n;
+                    if crate::assemble::row_is_negligible(&s.r1[span.clone()], &s.r2[span.clone()], scale) {
+                        // The basis already satisfies it: dropped, as in `assemble`.
+                        s.r1[span.clone()].fill(0.0);
+                        s.r2[span].fill(0.0);
+                    } else {
+                        undamped &= !velocity;
+                        row += 1;
+                    }
                 }
                 ConditionKind::Load { .. } => {
                     for ((q, coef), g) in c.terms.iter().zip(&rows.terms) {
@@ -380,6 +396,7 @@ impl<'a> Sweep<'a> {
                 }
             }
         }
+        s.nl = row;
         Ok(undamped)
     }
 
@@ -389,7 +406,6 @@ impl<'a> Sweep<'a> {
         let (omega, values) = self.point_values(p, &mut params);
         s.params = params;
         let n = self.cache.n;
-        let nl = self.set.n_constraints();
         let undamped = if self.cache.dynamic_station {
             false
         } else {
@@ -397,6 +413,7 @@ impl<'a> Sweep<'a> {
         };
         let sym = undamped && is_sym(&s.a, n) && is_sym(&s.c, n);
         let modes = if sym && self.options.method == eigen::Method::Auto {
+            let nl = s.nl;
             self.kernel(s, n, nl, blocks).map_err(|source| SweepError::Eigen { point: p, source })?
         } else {
             let sys: System =
@@ -420,13 +437,13 @@ impl<'a> Sweep<'a> {
     /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);
     /// returns how many. The per-point cost that design sweeps pay.
     pub fn kernel_eigenvalues(&self, s: &mut Scratch) -> Result<usize, FastError> {
-        let (n, nl) = (self.cache.n, self.set.n_constraints());
+        let (n, nl) = (self.cache.n, s.nl);
         s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], false).map(|m| m.len())
     }
 
     /// As [`Sweep::kernel_eigenvalues`], plus every eigenvector q.
     pub fn kernel_with_vectors(&self, s: &mut Scratch) -> Result<usize, FastError> {
-        let (n, nl) = (self.cache.n, self.set.n_constraints());
+        let (n, nl) = (self.cache.n, s.nl);
         let m = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true)?.len();
         for j in 0..m {
             s.ws.vector(n, nl, j, &mut s.q);

@@ -178,3 +178,26 @@ fn tracks_keep_their_mode_through_true_crossings_of_a_campbell_diagram() {
     }
     assert!(crossings >= 2, "the test needs real crossings, found {crossings}");
 }
+
+#[test]
+fn rows_the_basis_satisfies_are_dropped_in_sweeps_as_in_single_solves() {
+    // `w = 0` at the root holds in the basis (no root translation); its row
+    // is rounding noise and must be dropped, not imposed, at every point.
+    let set = auxblade::ConstraintSet::from_text("z", "param k = 1e4\nat x = 0:\n  w = 0\n  v' = 0\n  spring k on w'\n").unwrap();
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let res = run(&m, &set, vec![axis(&set, "k=log:1:1e6:4")], false);
+    for r in &res {
+        let sol = solve(&m, &set, &[("k", r.values[0])]);
+        assert_eq!(sol.modes.len(), r.modes.len());
+        for (a, b) in r.modes.iter().zip(&sol.modes) {
+            assert!(
+                (a.frequency_rad_s - b.frequency_rad_s).abs() <= 1e-10 * b.frequency_rad_s.max(1.0),
+                "k = {}: {} vs {}",
+                r.values[0],
+                a.frequency_rad_s,
+                b.frequency_rad_s
+            );
+        }
+    }
+}

@@ -124,9 +124,14 @@ pub enum ShapeFormat {
 
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum MethodArg {
+    /// Undamped: null space; damped: the reduction, else the pencil.
     Auto,
+    /// The full pencil of Eq. (28) by QZ.
     Pencil,
+    /// Null-space reduction (R2 = 0 only).
     NullSpace,
+    /// Damped reduction to a standard problem of order 2(N − N_g).
+    Reduced,
 }
 
 /// A failed command.
@@ -287,6 +292,7 @@ impl Problem {
             MethodArg::Auto => Method::Auto,
             MethodArg::Pencil => Method::Pencil,
             MethodArg::NullSpace => Method::NullSpace,
+            MethodArg::Reduced => Method::Reduced,
         };
         Ok(Problem { blade, model, set, params, system, options: Options { method, ..Options::default() } })
     }
@@ -316,7 +322,8 @@ impl Problem {
             | eigen::EigenError::MassNotDefinite
             | eigen::EigenError::MasslessMotion { .. }
             | eigen::EigenError::SingularPencil { .. }
-            | eigen::EigenError::NonFinite => user(format!("error: {}: {e}", self.set.name)),
+            | eigen::EigenError::NonFinite
+            | eigen::EigenError::ReductionNotApplicable(_) => user(format!("error: {}: {e}", self.set.name)),
             eigen::EigenError::NoConvergence => CliError::Internal(e.to_string()),
         })
     }

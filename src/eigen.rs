@@ -53,14 +53,23 @@ impl Family {
 /// How to solve.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Method {
-    /// Null-space reduction when R2 = 0, else the full pencil.
+    /// Null-space reduction when R2 = 0 and B̃ = 0; otherwise the damped
+    /// reduction, falling back to the full pencil where the reduction does
+    /// not apply or leaves a residual above 1e-10.
     #[default]
     Auto,
     /// The full pencil of Eq. (28) by QZ.
     Pencil,
     /// Null-space reduction (requires R2 = 0).
     NullSpace,
+    /// The damped reduction of [`crate::damped`]: a standard eigenproblem
+    /// of order 2(N − N_g), N_g the rows with R2 = 0.
+    Reduced,
 }
+
+/// Largest residual accepted from the damped reduction under
+/// [`Method::Auto`] before the full pencil is used instead.
+const REDUCED_RESIDUAL_MAX: f64 = 1e-10;
 
 /// Options of [`solve`].
 #[derive(Debug, Clone, Copy)]
@@ -128,6 +137,8 @@ pub enum EigenError {
     DependentRows { rank: usize, rows: usize, dependent: Vec<usize> },
     #[error("non-finite entries in the system matrices")]
     NonFinite,
+    #[error("the damped reduction does not apply: {0}; use the pencil method")]
+    ReductionNotApplicable(&'static str),
     /// det(sE + F) vanishes for every s (checked at three sample values of
     /// s on the scaled pencil): the eigenvalues are indeterminate.
     #[error("the pencil sE + F of Eq. (28) is singular for every s (smallest relative singular value {sigma_min:.1e} at three sample s), so it determines no eigenvalues — {}", match family { Some(f) => format!("the conditions and loads leave a {} motion with no mass, stiffness or constraint (check mass loads and velocity (dot) conditions)", f.name()), None => "the constraint reactions (Lagrange multipliers) are indeterminate: a velocity condition repeats the time derivative of a position condition (e.g. `dot(phi) = 0` beside `phi = 0`); remove one of them".into() })]
@@ -138,6 +149,15 @@ pub enum EigenError {
 }
 
 impl EigenError {
+    /// The damped kernel's failure in this module's terms.
+    pub fn from_damped(e: crate::damped::DampedError) -> EigenError {
+        match e {
+            crate::damped::DampedError::NeedsPencil(why) => EigenError::ReductionNotApplicable(why),
+            crate::damped::DampedError::Dependent => EigenError::from_kernel(crate::fast::FastError::Dependent, 0),
+            crate::damped::DampedError::NoConvergence => EigenError::NoConvergence,
+        }
+    }
+
     /// The kernel's failure in this module's terms (`nl` condition rows; the
     /// kernel does not say which rows depend on which, so all are named).
     pub fn from_kernel(e: crate::fast::FastError, nl: usize) -> EigenError {
@@ -164,23 +184,30 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
         }
     }
     let r2_zero = sys.r2_is_zero();
+    let undamped = r2_zero && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c);
     let method = match opts.method {
-        Method::Auto if r2_zero => Method::NullSpace,
-        Method::Auto => Method::Pencil,
+        Method::Auto if undamped => Method::NullSpace,
         Method::NullSpace if !r2_zero => return Err(EigenError::NeedsR2Zero),
         m => m,
     };
     check_rank(sys, opts)?;
-    let undamped = r2_zero && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c);
-    let raw = match method {
-        Method::NullSpace if opts.method == Method::Auto && undamped => {
-            fast_undamped(sys).map_err(|e| named_mass_error(sys, &blocks, e))?
-        }
-        Method::NullSpace => null_space(sys, opts).map_err(|e| named_mass_error(sys, &blocks, e))?,
-        _ => pencil(sys).map_err(|e| match e {
+    let full_pencil = || {
+        pencil(sys).map_err(|e| match e {
             EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil { sigma_min, family: singular_family(sys, &blocks) },
             e => e,
-        })?,
+        })
+    };
+    let (raw, method) = match method {
+        Method::NullSpace if opts.method == Method::Auto && undamped => {
+            (fast_undamped(sys).map_err(|e| named_mass_error(sys, &blocks, e))?, Method::NullSpace)
+        }
+        Method::NullSpace => (null_space(sys, opts).map_err(|e| named_mass_error(sys, &blocks, e))?, Method::NullSpace),
+        Method::Auto => match reduced(sys) {
+            Ok(raw) if raw.iter().all(|(s, q, l)| residual(sys, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),
+            _ => (full_pencil()?, Method::Pencil),
+        },
+        Method::Reduced => (reduced(sys).map_err(EigenError::from_damped)?, Method::Reduced),
+        _ => (full_pencil()?, Method::Pencil),
     };
     let mut warnings = Vec::new();
     let n_finite = raw.len();
@@ -254,6 +281,28 @@ fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
             let l = multipliers(sys, s, &qc);
             out.push((s, qc, l));
         }
+    }
+    Ok(out)
+}
+
+/// The damped reduction of [`crate::damped`], with q and λ of every
+/// eigenvalue.
+fn reduced(sys: &System) -> Result<Raw, crate::damped::DampedError> {
+    let (n, nl) = (sys.n(), sys.n_lambda());
+    let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
+    let mut ws = crate::damped::DampedWorkspace::new(n);
+    let (re, im) = ws.solve(n, &flat(&sys.a), &flat(&sys.b), &flat(&sys.c), nl, &flat(&sys.r1), &flat(&sys.r2), true)?;
+    let (re, im) = (re.to_vec(), im.to_vec());
+    let s: Vec<c64> = re.iter().zip(&im).map(|(&r, &i)| c64::new(r, i)).collect();
+    let symmetric = is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c);
+    let (a, b, c, r1, r2) = (flat(&sys.a), flat(&sys.b), flat(&sys.c), flat(&sys.r1), flat(&sys.r2));
+    let mut out = Vec::with_capacity(s.len());
+    for (k, &sk) in s.iter().enumerate() {
+        let mut q = vec![c64::new(0.0, 0.0); n];
+        let mut l = vec![c64::new(0.0, 0.0); nl];
+        ws.vector(k, &mut q, &mut l);
+        let sk = if symmetric { crate::damped::rayleigh_polish(n, &a, &b, &c, nl, &r1, &r2, sk, &q, &l) } else { sk };
+        out.push((sk, q, l));
     }
     Ok(out)
 }

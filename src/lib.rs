@@ -16,6 +16,7 @@ pub mod blade;
 #[cfg(feature = "text")]
 pub mod cli;
 pub mod conditions;
+pub mod damped;
 #[cfg(feature = "text")]
 pub mod diagnostics;
 pub mod eigen;
@@ -27,6 +28,7 @@ pub mod recovery;
 pub mod reference;
 #[cfg(feature = "text")]
 pub mod report;
+pub mod schur;
 pub mod shapes;
 pub mod structural;
 pub mod sweep;

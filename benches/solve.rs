@@ -28,9 +28,24 @@ fn bench(c: &mut Criterion) {
         c.bench_function(&format!("undamped_eigenvalues/{label}"), |b| b.iter(|| sw.kernel_eigenvalues(black_box(&mut s)).unwrap()));
         c.bench_function(&format!("undamped_with_vectors/{label}"), |b| b.iter(|| sw.kernel_with_vectors(black_box(&mut s)).unwrap()));
     }
-    // Damped: velocity rows (R2 ≠ 0), Table 1 style, on the full pencil.
+    // Damped: velocity rows (R2 ≠ 0) and damper loads on all three root
+    // motions. The reduction of crate::damped (order 30) as a sweep runs
+    // it, and the full pencil (order 33) by faer's QZ for comparison.
     let set = set("examples/constraints/articulated.aux");
     let p = set.bind(&[("c_beta".into(), 300.0), ("c_theta".into(), 10.0), ("c_zeta".into(), 100.0)]).unwrap();
+    let sw = Sweep::new(&model, &set, p.clone(), Grid { axes: vec![] }, Options::default()).unwrap();
+    let mut s = sw.scratch();
+    sw.refill(&mut s, model.omega()).unwrap();
+    c.bench_function("damped_eigenvalues/articulated_reduced_30", |b| b.iter(|| sw.damped_eigenvalues(black_box(&mut s)).unwrap()));
+    c.bench_function("damped_with_vectors/articulated_reduced_30", |b| b.iter(|| sw.damped_with_vectors(black_box(&mut s)).unwrap()));
+    // One coupled block: a lag condition that reads M_eta and a δ3 hinge
+    // with a damper (order 2(15 − 1) = 28, no block splitting).
+    let coupled = ConstraintSet::from_text("coupled", COUPLED).unwrap();
+    let cw = Sweep::new(&model, &coupled, coupled.bind(&[]).unwrap(), Grid { axes: vec![] }, Options::default()).unwrap();
+    let mut cs = cw.scratch();
+    cw.refill(&mut cs, model.omega()).unwrap();
+    c.bench_function("damped_eigenvalues/coupled_reduced_28", |b| b.iter(|| cw.damped_eigenvalues(black_box(&mut cs)).unwrap()));
+    c.bench_function("damped_with_vectors/coupled_reduced_28", |b| b.iter(|| cw.damped_with_vectors(black_box(&mut cs)).unwrap()));
     let sys = assemble(&model, model.omega(), &set, &p).unwrap();
     c.bench_function("damped_eigenvalues/articulated_pencil_33", |b| b.iter(|| pencil_eigenvalues(black_box(&sys)).unwrap()));
     let b3 = {
@@ -42,6 +57,9 @@ fn bench(c: &mut Criterion) {
         b.iter(|| solve(black_box(&sys), b3.clone(), &Options { method: auxblade::eigen::Method::Pencil, ..Options::default() }).unwrap())
     });
 }
+
+/// Damped conditions that couple lag, flap and torsion into one block.
+const COUPLED: &str = "param c = 200\nat x = 0:\n  spring 1e4 on v'; damper c on v'\n  M_zeta - 1e4*v' - c*dot(v') + 0.3*M_eta = 0\n  w' * tan(30 deg) - phi = 0\n  damper 80 on w'\n  M_eta - M_x * tan(30 deg) + 80*dot(w') = 0\n";
 
 fn compile(c: &mut Criterion) {
     let mut src = String::from("param d3 = 30 deg\nparam k_beta = 1e4\nparam c_beta = 10\nparam k_theta = 67787\n");

@@ -8,6 +8,7 @@
 
 use crate::assemble::{assemble, quantity_row, AssembleError, System};
 use crate::conditions::{blade_values, ConditionKind, ConstraintSet};
+use crate::damped::{DampedError, DampedWorkspace};
 use crate::eigen::{self, Family, Options};
 use crate::fast::{FastError, Workspace};
 use crate::structural::StructuralModel;
@@ -232,6 +233,9 @@ fn flat(m: &faer::Mat<f64>) -> Vec<f64> {
 /// Per-thread buffers: allocated once per worker, reused for every point.
 pub struct Scratch {
     ws: Workspace,
+    dws: DampedWorkspace,
+    cq: Vec<c64>,
+    cl: Vec<c64>,
     a: Vec<f64>,
     c: Vec<f64>,
     b: Vec<f64>,
@@ -293,6 +297,9 @@ impl<'a> Sweep<'a> {
         let nl = self.set.n_constraints();
         Scratch {
             ws: Workspace::new(n),
+            dws: DampedWorkspace::new(n),
+            cq: vec![c64::new(0.0, 0.0); n],
+            cl: vec![c64::new(0.0, 0.0); nl.max(1)],
             a: vec![0.0; n * n],
             c: vec![0.0; n * n],
             b: vec![0.0; n * n],
@@ -412,9 +419,13 @@ impl<'a> Sweep<'a> {
             self.refill(s, omega).map_err(|source| SweepError::Assemble { point: p, source })?
         };
         let sym = undamped && is_sym(&s.a, n) && is_sym(&s.c, n);
-        let modes = if sym && self.options.method == eigen::Method::Auto {
+        let auto = self.options.method == eigen::Method::Auto;
+        let damped = if auto && !sym && !self.cache.dynamic_station { self.damped_kernel(s, blocks).ok() } else { None };
+        let modes = if sym && auto {
             let nl = s.nl;
             self.kernel(s, n, nl, blocks).map_err(|source| SweepError::Eigen { point: p, source })?
+        } else if let Some(modes) = damped {
+            modes
         } else {
             let sys: System =
                 assemble(self.model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
@@ -439,6 +450,65 @@ impl<'a> Sweep<'a> {
     pub fn kernel_eigenvalues(&self, s: &mut Scratch) -> Result<usize, FastError> {
         let (n, nl) = (self.cache.n, s.nl);
         s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], false).map(|m| m.len())
+    }
+
+    /// Eigenvalues of the refilled damped point by the reduction of
+    /// [`crate::damped`] (no vectors); returns how many.
+    pub fn damped_eigenvalues(&self, s: &mut Scratch) -> Result<usize, DampedError> {
+        let (n, nl) = (self.cache.n, s.nl);
+        s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], false).map(|(re, _)| re.len())
+    }
+
+    /// As [`Sweep::damped_eigenvalues`], plus every eigenvector q and λ.
+    pub fn damped_with_vectors(&self, s: &mut Scratch) -> Result<usize, DampedError> {
+        let (n, nl) = (self.cache.n, s.nl);
+        let m = s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], true)?.0.len();
+        for j in 0..m {
+            s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
+        }
+        Ok(m)
+    }
+
+    /// Modes of the refilled damped point (one per conjugate pair, sorted
+    /// by frequency as in [`eigen::solve`]), q unit in the Ã-norm.
+    fn damped_kernel(&self, s: &mut Scratch, blocks: &[std::ops::Range<usize>; 3]) -> Result<Vec<PointMode>, DampedError> {
+        let (n, nl) = (self.cache.n, s.nl);
+        let m = s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], true)?.0.len();
+        let symmetric = is_sym(&s.a, n) && is_sym(&s.b, n) && is_sym(&s.c, n);
+        let mut out = Vec::with_capacity(m / 2 + 1);
+        for j in 0..m {
+            let sv = s.dws.eigenvalue(j);
+            let is_real = sv.im.abs() <= 1e-9 * sv.norm().max(1e-12);
+            if !is_real && sv.im < 0.0 {
+                continue;
+            }
+            s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
+            // The same polish as eigen::solve, so sweeps equal `modes`.
+            let sv = if symmetric {
+                crate::damped::rayleigh_polish(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], sv, &s.cq, &s.cl[..nl])
+            } else {
+                sv
+            };
+            let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
+            let q = &s.cq;
+            let quad = |r: std::ops::Range<usize>| -> f64 {
+                r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
+            };
+            let e = [quad(blocks[0].clone()), quad(blocks[1].clone()), quad(blocks[2].clone())];
+            let tot = quad(0..n);
+            let dominant = [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap_or(0)];
+            let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
+            out.push(PointMode {
+                s: sv,
+                frequency_rad_s: sv.im.abs(),
+                damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
+                dominant,
+                q: q.iter().map(|&v| v * scale).collect(),
+                track: None,
+            });
+        }
+        out.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.s.re.total_cmp(&b.s.re)));
+        Ok(out)
     }
 
     /// As [`Sweep::kernel_eigenvalues`], plus every eigenvector q.

@@ -69,6 +69,50 @@ fn sweep_equals_single_solves() {
     }
 }
 
+#[test]
+fn damped_sweep_equals_single_solves_on_both_damped_paths() {
+    // Dampers in the natural conditions (R2 ≠ 0): the sweep's allocation-
+    // free reduction (crate::damped) against `eigen::solve` point by point,
+    // including a weak damper whose points both send to the full pencil.
+    let set = text("examples/constraints/articulated.aux");
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let base = set.bind(&[("c_beta".into(), 300.0), ("c_theta".into(), 10.0)]).unwrap();
+    let axes = vec![axis(&set, "c_zeta=list:0.01,30,300,3000,1e5"), axis(&set, "rotor_speed_rpm=list:0,286")];
+    let sw = Sweep::new(&m, &set, base, Grid { axes }, Options::default()).unwrap();
+    let mut res = Vec::new();
+    sw.run(
+        RunOptions { threads: 2, track: true, count: None, progress: false },
+        |_, _| {},
+        |r, _| {
+            res.push(r.clone());
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert_eq!(res.len(), 10);
+    // The kernel the damped points use: base c_zeta = 0 makes the lag row
+    // geometric, so the reduced order is 2(15 − 1) = 28.
+    let mut scratch = sw.scratch();
+    assert!(sw.refill(&mut scratch, m.omega()).is_ok_and(|undamped| !undamped));
+    assert_eq!(sw.damped_with_vectors(&mut scratch), Ok(28));
+    for r in &res {
+        let (c, rpm) = (r.values[0], r.values[1]);
+        let single_model = model(&blade.with_rpm(rpm));
+        let sol = solve(&single_model, &set, &[("c_beta", 300.0), ("c_theta", 10.0), ("c_zeta", c)]);
+        let want = if c < 1.0 { auxblade::eigen::Method::Pencil } else { auxblade::eigen::Method::Reduced };
+        assert_eq!(sol.method, want, "c_zeta = {c}");
+        assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
+        assert!(sol.modes.iter().any(|m| m.damping_ratio > 1e-3), "damping shows at c_zeta = {c}");
+        for (a, b) in r.modes.iter().zip(&sol.modes) {
+            let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
+            assert!((sa - sb).norm() <= 1e-12 * sb.norm().max(1.0), "point {} ({c}, {rpm} rpm): {sa} vs {sb}", r.point);
+            assert_eq!(a.dominant, b.dominant, "point {}: {sa}", r.point);
+            assert!(a.track.is_some());
+        }
+    }
+}
+
 /// Branches of a fine sweep followed by eigenvalue continuity alone (linear
 /// prediction, nearest frequency): the reference the tracker must agree with.
 fn continuity_branches(points: &[PointResult]) -> Vec<Vec<f64>> {

@@ -623,9 +623,10 @@ impl<'a> Sweep<'a> {
     /// Solve every point in parallel, in chunks, and hand the results to
     /// `sink` in point order as soon as each chunk is done (so output can be
     /// streamed and a killed sweep leaves everything before it). Within a
-    /// chunk the solves, the tracking matches (each point against its
-    /// predecessor) and `format` run in parallel; only the propagation of
-    /// track ids and `sink` are sequential.
+    /// chunk the solves and the tracking matches (each point against its
+    /// predecessor) run in parallel; the propagation of track ids is
+    /// sequential; `format` and `sink` run on the calling thread for one
+    /// chunk while the pool solves the next, so no core waits on output.
     pub fn run(
         &self,
         opts: RunOptions,
@@ -652,7 +653,7 @@ impl<'a> Sweep<'a> {
         use crate::basis::Field;
         let blocks = [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)];
         let last = self.grid.axes.last().map(|a| a.values.len()).unwrap_or(1);
-        let chunk = 2048usize.max(4 * pool.current_num_threads());
+        let chunk = 512usize.max(4 * pool.current_num_threads());
         let pred_of = |p: usize| if !p.is_multiple_of(last) { p - 1 } else { p - last };
         // Stage 1 of a chunk, all parallel: solve, truncate, and match each
         // point's modes against its predecessor's (which needs no track ids,
@@ -693,27 +694,42 @@ impl<'a> Sweep<'a> {
         };
         let mut next_id = 0usize;
         let mut line_start: Option<Vec<PointMode>> = None;
-        // The previous chunk, tracked and formatted, waiting for `sink`.
-        let mut pending: Option<(Vec<PointResult>, Vec<String>)> = None;
+        // The previous chunk, tracked, waiting to be formatted and written;
+        // and a copy of its last point (the predecessor of the next chunk's
+        // first point), so that the chunk itself can be handed whole to the
+        // writer and freed there.
+        let mut pending: Option<Vec<PointResult>> = None;
+        let mut prev_last: Option<PointResult> = None;
         let mut start = 0;
+        let mut text = String::new();
+        let serial = pool.current_num_threads() == 1;
         loop {
             let end = (start + chunk).min(total);
-            // Stage 1 of this chunk overlaps the output of the previous one.
-            let (next, written) = std::thread::scope(|sc| {
-                let before = pending.as_ref().map(|(r, _)| r.as_slice());
-                let ls = line_start.as_deref();
-                let h = (start < end).then(|| sc.spawn(move || stage1(start, end, before, ls)));
-                let mut written: std::io::Result<()> = Ok(());
-                if let Some((results, texts)) = &pending {
-                    for (r, t) in results.iter().zip(texts) {
-                        written = sink(r, t);
-                        if written.is_err() {
-                            break;
-                        }
-                    }
+            // Stage 1 of this chunk (solves and matches, on the pool) runs
+            // while this thread formats, writes and frees the previous
+            // chunk, so that no core waits on output.
+            let out = pending.take();
+            let mut emit = |out: Option<Vec<PointResult>>| -> std::io::Result<()> {
+                for r in out.iter().flatten() {
+                    text.clear();
+                    format(r, &mut text);
+                    sink(r, &text)?;
                 }
-                (h.map(|h| h.join().expect("sweep worker panicked")), written)
-            });
+                Ok(())
+            };
+            let before = prev_last.as_ref().map(std::slice::from_ref);
+            let ls = line_start.as_deref();
+            let (next, written) = if serial {
+                // One thread means one: output, then the next solves.
+                let written = emit(out);
+                ((start < end).then(|| stage1(start, end, before, ls)), written)
+            } else {
+                std::thread::scope(|sc| {
+                    let h = (start < end).then(|| sc.spawn(move || stage1(start, end, before, ls)));
+                    let written = emit(out);
+                    (h.map(|h| h.join().expect("sweep worker panicked")), written)
+                })
+            };
             written?;
             let Some(next) = next else { break };
             let (mut results, found) = next?;
@@ -729,7 +745,7 @@ impl<'a> Sweep<'a> {
                             let pm: &[PointMode] = if q >= start {
                                 &before_k[q - start].modes
                             } else if !p.is_multiple_of(last) {
-                                pending.as_ref().and_then(|(r, _)| r.last()).map(|r| r.modes.as_slice()).unwrap_or_default()
+                                prev_last.as_ref().map(|r| r.modes.as_slice()).unwrap_or_default()
                             } else {
                                 line_start.as_deref().unwrap_or_default()
                             };
@@ -741,17 +757,8 @@ impl<'a> Sweep<'a> {
                     }
                 }
             }
-            let texts: Vec<String> = pool.install(|| {
-                results
-                    .par_iter()
-                    .map(|r| {
-                        let mut s = String::new();
-                        format(r, &mut s);
-                        s
-                    })
-                    .collect()
-            });
-            pending = Some((results, texts));
+            prev_last = results.last().cloned();
+            pending = Some(results);
             if let Some(b) = &bar {
                 b.set_position(end as u64);
             }

@@ -2,7 +2,8 @@
 //! (n ≲ 40), for inner loops that solve thousands of such problems.
 //!
 //! A x = λ x is solved in three steps, all on buffers of a reusable
-//! [`SchurWorkspace`]:
+//! [`SchurWorkspace`] (EISPACK's path for a general real matrix, `rg`:
+//! balanc, elmhes, eltran, hqr/hqr2):
 //!
 //! 1. Balancing (EISPACK `balanc`, scaling only, no permutations): a diagonal
 //!    D of powers of two makes each row and column of A_b = D⁻¹ A D have
@@ -10,8 +11,13 @@
 //!    unchanged, but the rounding errors of the later steps (∝ ‖A_b‖ rather
 //!    than ‖A‖) shrink by orders of magnitude when the entries span many
 //!    decades. An eigenvector y of A_b gives x = D y for A.
-//! 2. Householder reduction to upper Hessenberg form H = Qᵀ A_b Q (EISPACK
-//!    `orthes`); Q is accumulated (`ortran`) only when vectors are wanted.
+//! 2. Reduction to upper Hessenberg form H = L⁻¹ A_b L by stabilised
+//!    elementary similarity transformations (EISPACK `elmhes`: Gaussian
+//!    elimination with partial pivoting, half the flops of Householder
+//!    `orthes`); L is formed (`eltran`) only when vectors are wanted. On
+//!    random and graded matrices up to 40×40 its eigenvalue errors and
+//!    eigenpair residuals stay at the 1e-15 level, on average within a
+//!    factor 2–3 of those of `orthes`/`ortran`.
 //! 3. Francis double-shift QR on H, with Wilkinson's and MATLAB's
 //!    exceptional shifts and a cap of 30·max(n, 10) sweeps in total. For
 //!    eigenvalues only (`hqr`) each sweep updates just the active unreduced
@@ -19,20 +25,34 @@
 //!    accumulates the transformations, giving the real Schur form
 //!    T = Zᵀ H Z; back-substitution then finds the eigenvectors of T (a
 //!    complex pair as adjacent real/imaginary columns, as in JAMA), and
-//!    x = D Q Z y.
+//!    x = D L Z y.
 //!
 //! Written by hand rather than calling faer: at n ≈ 25 the per-call setup
 //! of a general library routine (allocation, dispatch, parallelism checks)
 //! costs more than the arithmetic. Measured in release mode on random
 //! matrices, faer takes ≈ 135 µs (eigenvalues) / ≈ 165 µs (with vectors) at
-//! 24×24 and ≈ 270 / ≈ 350 µs at 33×33; this kernel ≈ 35 / ≈ 60 µs and
-//! ≈ 75 / ≈ 140 µs. At these sizes the bulge chase is bound by the latency
-//! of each step's square root and divisions, not by its short row and
-//! column updates. The iteration follows JAMA's `EigenvalueDecomposition`
-//! (itself EISPACK's orthes/hqr2). Its square roots are of sums of squares
-//! that are either in a safe range or pre-scaled to ≤ 3, so no
-//! overflow-safe `hypot` is needed. Tests check every result against faer
-//! and against A x = λ x.
+//! 24×24 and ≈ 270 / ≈ 350 µs at 33×33; this kernel ≈ 27 / ≈ 44 µs and
+//! ≈ 58 / ≈ 97 µs (≈ 35 / 60 and 75 / 140 with Householder reduction and a
+//! plain bulge chase). The 28×28 damped matrix of the `solve` benchmark
+//! takes 36 QR sweeps (1.3 per eigenvalue) and ≈ 28 µs: balancing 1.6,
+//! elimination 4.2, QR 22.
+//!
+//! At these sizes a QR sweep is bound by latency, not by the flops of its
+//! short row and column updates. Each step's reflector waits for a square
+//! root and two divisions, and for the entries the previous step has just
+//! written; those are rewritten with the window shifted by one column, so
+//! the 16-byte loads the compiler forms for neighbouring entries straddle
+//! the previous step's stores, store-to-load forwarding fails and the steps
+//! serialise. So each step updates the few entries the next reflector
+//! needs first, with scalar accesses (`scalar_fence`), computes that
+//! reflector, and only then does the rest of its updates, whose row part
+//! starts at an even column (QR of the benchmark matrix 25 → 22 µs). The
+//! other loops are written so that they vectorise: independent partial
+//! sums, and four rows at a time in the elimination. The iteration follows
+//! JAMA's `EigenvalueDecomposition` (itself EISPACK's hqr2). Its square
+//! roots are of sums of squares that are either in a safe range or
+//! pre-scaled to ≤ 3, so no overflow-safe `hypot` is needed. Tests check
+//! every result against faer and against A x = λ x.
 
 /// Reusable work arrays for matrices up to `nmax`×`nmax`.
 #[derive(Debug, Clone)]
@@ -46,9 +66,12 @@ pub struct SchurWorkspace {
     wi: Vec<f64>,
     /// Balancing scale factors d (A_b = D⁻¹ A D).
     scale: Vec<f64>,
-    /// Householder vectors of the Hessenberg reduction.
-    ort: Vec<f64>,
+    /// Off-diagonal column and row 1-norms, for the balancing.
+    norms: Vec<f64>,
+    /// Multipliers of one elimination step.
     work: Vec<f64>,
+    /// Pivot rows of the elimination.
+    perm: Vec<usize>,
     /// Transformations, then eigenvectors, column-major with stride `n`
     /// (`v[j * n + i]` is component i of column j).
     v: Vec<f64>,
@@ -73,8 +96,9 @@ impl SchurWorkspace {
             wr: z(nmax),
             wi: z(nmax),
             scale: z(nmax),
-            ort: z(nmax),
+            norms: z(2 * nmax),
             work: z(nmax),
+            perm: vec![0; nmax],
             v: z(nmax * nmax),
         }
     }
@@ -126,20 +150,23 @@ impl SchurWorkspace {
         self.n = n;
         self.vectors = false;
         let a = &mut a[..n * n];
-        if a.iter().any(|x| !x.is_finite()) {
+        // (A finite sum of |aᵢⱼ| proves every entry finite, and is cheaper to
+        // evaluate than a test per entry.)
+        if !sum_abs(a).is_finite() && a.iter().any(|x| !x.is_finite()) {
             return Err(SchurError::NonFinite);
         }
         let (wr, wi) = (&mut self.wr[..n], &mut self.wi[..n]);
-        let (scale, ort, work) = (&mut self.scale[..n], &mut self.ort[..n], &mut self.work[..n]);
-        balance(n, a, scale);
-        hessenberg(n, a, ort, work);
+        let (scale, work, perm) = (&mut self.scale[..n], &mut self.work[..n], &mut self.perm[..n]);
+        let (c, r) = self.norms[..2 * n].split_at_mut(n);
+        balance(n, a, scale, c, r);
+        eliminate(n, a, perm, work);
         let mut norm = 0.0;
         for i in 0..n {
-            norm += a[i * n + i.saturating_sub(1)..(i + 1) * n].iter().map(|x| x.abs()).sum::<f64>();
+            norm += sum_abs(&a[i * n + i.saturating_sub(1)..(i + 1) * n]);
         }
         if vectors {
             let v = &mut self.v[..n * n];
-            accumulate_hessenberg(n, a, ort, v);
+            accumulate_elimination(n, a, perm, v);
             francis::<true>(n, a, wr, wi, v, norm)?;
             if norm > 0.0 {
                 back_substitute(n, a, wr, wi, norm);
@@ -161,130 +188,287 @@ impl SchurWorkspace {
     }
 }
 
+/// Σ |xᵢ| with four independent partial sums, so that the loop vectorises.
+fn sum_abs(x: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let chunks = x.chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().map(|v| v.abs()).sum();
+    for c in chunks {
+        for (s, v) in acc.iter_mut().zip(c) {
+            *s += v.abs();
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
+}
+
+/// xᵀy with four independent partial sums, so that the loop vectorises.
+fn dot(x: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (xc, yc) = (x.chunks_exact(4), y.chunks_exact(4));
+    let rest: f64 = xc.remainder().iter().zip(yc.remainder()).map(|(a, b)| a * b).sum();
+    for (a, b) in xc.zip(yc) {
+        for k in 0..4 {
+            acc[k] += a[k] * b[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
+}
+
 /// EISPACK `balanc` without permutations: A ← D⁻¹ A D with D = diag(d) of
 /// powers of two, until no row/column pair's off-diagonal 1-norm sum drops
-/// by 5 % or more.
-fn balance(n: usize, a: &mut [f64], d: &mut [f64]) {
+/// by 5 % or more. The off-diagonal column and row norms (`c`, `r`) are
+/// computed in one row-wise pass and then updated as rows and columns are
+/// scaled; convergence is only accepted on freshly computed norms.
+fn balance(n: usize, a: &mut [f64], d: &mut [f64], c: &mut [f64], r: &mut [f64]) {
     const RADIX: f64 = 2.0;
     d.fill(1.0);
+    if n == 0 {
+        return;
+    }
+    let mut fresh = false;
+    let mut stale = true;
     // Every accepted step lowers the off-diagonal 1-norm by ≥ 5 % of a
     // row+column sum, so this terminates; the cap is only a safeguard.
     for _sweep in 0..100 {
+        if stale {
+            c.fill(0.0);
+            for (i, row) in a.chunks_exact_mut(n).enumerate() {
+                let diag = std::mem::replace(&mut row[i], 0.0);
+                for (cj, x) in c.iter_mut().zip(row.iter()) {
+                    *cj += x.abs();
+                }
+                r[i] = sum_abs(row);
+                row[i] = diag;
+            }
+            fresh = true;
+            stale = false;
+        }
         let mut converged = true;
         for i in 0..n {
-            let (mut c, mut r) = (0.0, 0.0);
-            for j in 0..n {
-                if j != i {
-                    c += a[j * n + i].abs();
-                    r += a[i * n + j].abs();
-                }
-            }
-            if c == 0.0 || r == 0.0 {
+            let (c0, r0) = (c[i], r[i]);
+            // (Updated norms may have drifted to ≤ 0 by cancellation.)
+            if !(c0 > 0.0 && r0 > 0.0) {
                 continue;
             }
-            let s = c + r;
+            let s = c0 + r0;
             if !s.is_finite() {
                 continue;
             }
+            let mut cc = c0;
             let mut f = 1.0;
-            let g = r / RADIX;
-            while c < g {
+            let g = r0 / RADIX;
+            while cc < g {
                 f *= RADIX;
-                c *= RADIX * RADIX;
+                cc *= RADIX * RADIX;
             }
-            let g = r * RADIX;
-            while c >= g {
+            let g = r0 * RADIX;
+            while cc >= g {
                 f /= RADIX;
-                c /= RADIX * RADIX;
+                cc /= RADIX * RADIX;
             }
-            if (c + r) / f < 0.95 * s {
+            if (cc + r0) / f < 0.95 * s {
                 converged = false;
+                fresh = false;
                 d[i] *= f;
                 let g = 1.0 / f;
-                a[i * n..(i + 1) * n].iter_mut().for_each(|x| *x *= g);
-                for j in 0..n {
-                    a[j * n + i] *= f;
+                let (gm1, fm1) = (g - 1.0, f - 1.0);
+                for (x, cj) in a[i * n..(i + 1) * n].iter_mut().zip(c.iter_mut()) {
+                    *cj += x.abs() * gm1;
+                    *x *= g;
                 }
+                for (row, rj) in a.chunks_exact_mut(n).zip(r.iter_mut()) {
+                    *rj += row[i].abs() * fm1;
+                    row[i] *= f;
+                }
+                // (Exact: the diagonal entry is unchanged.)
+                c[i] = c0 * f;
+                r[i] = r0 * g;
             }
         }
         if converged {
-            break;
+            if fresh {
+                break;
+            }
+            // Check on exact norms before stopping.
+            stale = true;
         }
     }
 }
 
-/// Householder reduction to upper Hessenberg form (EISPACK `orthes`). The
-/// vector of step m is left in `ort[m]` and below the subdiagonal of
-/// column m − 1, for [`accumulate_hessenberg`].
-fn hessenberg(n: usize, h: &mut [f64], ort: &mut [f64], work: &mut [f64]) {
+/// Reduction to upper Hessenberg form by stabilised elementary similarity
+/// transformations, Gaussian elimination with partial pivoting (EISPACK
+/// `elmhes`): half the flops of a Householder reduction. The multipliers of step m
+/// are left below the subdiagonal of column m − 1 and the pivot row in
+/// `perm[m]`, for [`accumulate_elimination`].
+fn eliminate(n: usize, a: &mut [f64], perm: &mut [usize], y: &mut [f64]) {
     for m in 1..n.saturating_sub(1) {
-        let scale: f64 = (m..n).map(|i| h[i * n + m - 1].abs()).sum();
-        if scale == 0.0 {
+        // Pivot: the first entry of largest magnitude of column m − 1 on or
+        // below row m (two interleaved searches, for a shorter chain).
+        let (mut p0, mut p1) = (m, m + 1);
+        let (mut x0, mut x1) = (a[m * n + m - 1].abs(), a[(m + 1) * n + m - 1].abs());
+        let mut j = m + 2;
+        while j + 1 < n {
+            let (t0, t1) = (a[j * n + m - 1].abs(), a[(j + 1) * n + m - 1].abs());
+            if t0 > x0 {
+                (x0, p0) = (t0, j);
+            }
+            if t1 > x1 {
+                (x1, p1) = (t1, j + 1);
+            }
+            j += 2;
+        }
+        if j < n && a[j * n + m - 1].abs() > x0 {
+            (x0, p0) = (a[j * n + m - 1].abs(), j);
+        }
+        let piv = if x1 > x0 || (x1 == x0 && p1 < p0) { p1 } else { p0 };
+        let x = a[piv * n + m - 1];
+        perm[m] = piv;
+        if piv != m {
+            // Swap rows piv and m (columns m − 1..), then columns piv and m.
+            let (top, bottom) = a.split_at_mut(piv * n);
+            top[m * n + m - 1..(m + 1) * n].swap_with_slice(&mut bottom[m - 1..n]);
+            for row in a.chunks_exact_mut(n) {
+                row.swap(m, piv);
+            }
+        }
+        if x == 0.0 {
             continue;
         }
-        let mut hh = 0.0;
-        for i in m..n {
-            ort[i] = h[i * n + m - 1] / scale;
-            hh += ort[i] * ort[i];
+        let inv = 1.0 / x;
+        for i in m + 1..n {
+            let t = a[i * n + m - 1] * inv;
+            a[i * n + m - 1] = t;
+            y[i] = t;
         }
-        let mut g = hh.sqrt();
-        if ort[m] > 0.0 {
-            g = -g;
-        }
-        hh -= ort[m] * g;
-        ort[m] -= g;
-        // H ← (I − u uᵀ/h) H on rows m.., columns m.. (row-wise, so the
-        // inner loops run along contiguous rows).
-        let w = &mut work[m..n];
-        w.fill(0.0);
-        for i in m..n {
-            let u = ort[i];
-            for (wj, &x) in w.iter_mut().zip(&h[i * n + m..(i + 1) * n]) {
-                *wj += u * x;
+        let ys = &y[m + 1..n];
+        // A ← (L⁻¹ A) L with L = I + y e_mᵀ: row i −= yᵢ row m (i > m,
+        // columns m..), then column m += Σᵢ yᵢ column i, fused row by row.
+        let (top, rest) = a.split_at_mut((m + 1) * n);
+        let pivot_row = &top[m * n + m..];
+        // (Four rows at a time, sharing the loads of the pivot row and y.)
+        let mut blocks = rest.chunks_exact_mut(4 * n);
+        let mut yb = ys.chunks_exact(4);
+        for (block, yb) in (&mut blocks).zip(&mut yb) {
+            let mut it = block.chunks_exact_mut(n);
+            let mut rows = [(); 4].map(|_| &mut it.next().unwrap()[m..]);
+            for (row, &yi) in rows.iter_mut().zip(yb) {
+                row[0] -= yi * pivot_row[0];
+            }
+            let d = axpy_dot4(&mut rows, yb, &pivot_row[1..], ys);
+            for (row, d) in rows.iter_mut().zip(d) {
+                row[0] += d;
             }
         }
-        w.iter_mut().for_each(|x| *x /= hh);
-        for i in m..n {
-            let u = ort[i];
-            for (x, &wj) in h[i * n + m..(i + 1) * n].iter_mut().zip(w.iter()) {
-                *x -= u * wj;
+        for (row, &yi) in blocks.into_remainder().chunks_exact_mut(n).zip(yb.remainder()) {
+            let row = &mut row[m..];
+            row[0] -= yi * pivot_row[0];
+            row[0] += axpy_dot(&mut row[1..], yi, &pivot_row[1..], ys);
+        }
+        let mut blocks = top.chunks_exact_mut(4 * n);
+        for block in &mut blocks {
+            let mut it = block.chunks_exact_mut(n);
+            let mut rows = [(); 4].map(|_| &mut it.next().unwrap()[m..]);
+            let d = dot4(&rows, ys);
+            for (row, d) in rows.iter_mut().zip(d) {
+                row[0] += d;
             }
         }
-        // H ← H (I − u uᵀ/h) on all rows, columns m...
-        for i in 0..n {
-            let row = &mut h[i * n + m..(i + 1) * n];
-            let f = row.iter().zip(&ort[m..]).map(|(x, u)| x * u).sum::<f64>() / hh;
-            for (x, &u) in row.iter_mut().zip(&ort[m..]) {
-                *x -= f * u;
-            }
+        for row in blocks.into_remainder().chunks_exact_mut(n) {
+            let (head, tail) = row.split_at_mut(m + 1);
+            head[m] += dot(tail, ys);
         }
-        ort[m] *= scale;
-        h[m * n + m - 1] = scale * g;
     }
 }
 
-/// Forms Q of [`hessenberg`] in `v` (column-major), EISPACK `ortran`.
-fn accumulate_hessenberg(n: usize, h: &[f64], ort: &mut [f64], v: &mut [f64]) {
+/// rᵀy for four rows r (each `row[1..]`), two partial sums per row.
+#[inline(always)]
+fn dot4(rows: &[&mut [f64]; 4], y: &[f64]) -> [f64; 4] {
+    let len = y.len();
+    let rows = [&rows[0][1..=len], &rows[1][1..=len], &rows[2][1..=len], &rows[3][1..=len]];
+    let mut acc = [[0.0; 2]; 4];
+    let mut j = 0;
+    while j + 2 <= len {
+        for (a, row) in acc.iter_mut().zip(rows) {
+            a[0] += row[j] * y[j];
+            a[1] += row[j + 1] * y[j + 1];
+        }
+        j += 2;
+    }
+    if j < len {
+        for (a, row) in acc.iter_mut().zip(rows) {
+            a[0] += row[j] * y[j];
+        }
+    }
+    acc.map(|a| a[0] + a[1])
+}
+
+/// For four rows r (each `row[1..]`): r ← r − aᵣ p, then rᵀy.
+#[inline(always)]
+fn axpy_dot4(rows: &mut [&mut [f64]; 4], a: &[f64], p: &[f64], y: &[f64]) -> [f64; 4] {
+    let len = y.len();
+    let p = &p[..len];
+    let [r0, r1, r2, r3] = rows;
+    let mut rows = [&mut r0[1..=len], &mut r1[1..=len], &mut r2[1..=len], &mut r3[1..=len]];
+    let mut acc = [[0.0; 2]; 4];
+    let mut j = 0;
+    while j + 2 <= len {
+        for ((s, row), &ar) in acc.iter_mut().zip(rows.iter_mut()).zip(a) {
+            let u = row[j] - ar * p[j];
+            let v = row[j + 1] - ar * p[j + 1];
+            row[j] = u;
+            row[j + 1] = v;
+            s[0] += u * y[j];
+            s[1] += v * y[j + 1];
+        }
+        j += 2;
+    }
+    if j < len {
+        for ((s, row), &ar) in acc.iter_mut().zip(rows.iter_mut()).zip(a) {
+            let u = row[j] - ar * p[j];
+            row[j] = u;
+            s[0] += u * y[j];
+        }
+    }
+    acc.map(|s| s[0] + s[1])
+}
+
+/// x ← x − a p, then returns xᵀy (four partial sums, so that it vectorises).
+fn axpy_dot(x: &mut [f64], a: f64, p: &[f64], y: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let xc = x.chunks_exact_mut(4);
+    let (pc, yc) = (p.chunks_exact(4), y.chunks_exact(4));
+    let mut rest = 0.0;
+    for ((x, &p), &y) in xc.into_remainder().iter_mut().zip(pc.remainder()).zip(yc.remainder()) {
+        *x -= a * p;
+        rest += *x * y;
+    }
+    for ((x, p), y) in x.chunks_exact_mut(4).zip(pc).zip(yc) {
+        for k in 0..4 {
+            x[k] -= a * p[k];
+            acc[k] += x[k] * y[k];
+        }
+    }
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + rest
+}
+
+/// Forms the transformation of [`eliminate`] in `v` (column-major),
+/// EISPACK `eltran`.
+fn accumulate_elimination(n: usize, a: &[f64], perm: &[usize], v: &mut [f64]) {
     v.fill(0.0);
     for i in 0..n {
         v[i * n + i] = 1.0;
     }
-    for m in (1..n.saturating_sub(1)).rev() {
-        let hm = h[m * n + m - 1];
-        if hm == 0.0 {
-            continue;
+    for mp in (1..n.saturating_sub(1)).rev() {
+        for i in mp + 1..n {
+            v[mp * n + i] = a[i * n + mp - 1];
         }
-        for i in m + 1..n {
-            ort[i] = h[i * n + m - 1];
-        }
-        for j in m..n {
-            let col = &mut v[j * n + m..(j + 1) * n];
-            let g = col.iter().zip(&ort[m..]).map(|(x, u)| x * u).sum::<f64>();
-            // Double division avoids possible underflow.
-            let g = (g / ort[m]) / hm;
-            for (x, &u) in col.iter_mut().zip(&ort[m..]) {
-                *x += g * u;
+        let i = perm[mp];
+        if i != mp {
+            for j in mp..n {
+                v[j * n + mp] = v[j * n + i];
+                v[j * n + i] = 0.0;
             }
+            v[mp * n + i] = 1.0;
         }
     }
 }
@@ -433,22 +617,18 @@ fn francis<const VECTORS: bool>(
         }
         iter += 1;
 
-        // Look for two consecutive small subdiagonal elements.
-        let (mut p, mut q, mut r);
+        // Look for two consecutive small subdiagonal elements. The test is
+        // homogeneous in the first column (p, q, r) of the step, so it is
+        // made on h₂₁ (p, q, r), without a division.
         let mut m = en - 2;
-        loop {
+        while m > l {
             let z = h[m * n + m];
+            let h21 = h[(m + 1) * n + m];
             let rr = x - z;
             let ss = y - z;
-            p = (rr * ss - w) / h[(m + 1) * n + m] + h[m * n + m + 1];
-            q = h[(m + 1) * n + m + 1] - z - rr - ss;
-            r = h[(m + 2) * n + m + 1];
-            // (EISPACK scales p, q, r by |p| + |q| + |r| here; the test
-            // below is homogeneous in them and the QR step rescales if
-            // needed, so that is left out.)
-            if m == l {
-                break;
-            }
+            let p = (rr * ss - w) + h[m * n + m + 1] * h21;
+            let q = (h[(m + 1) * n + m + 1] - z - rr - ss) * h21;
+            let r = h[(m + 2) * n + m + 1] * h21;
             let lhs = h[m * n + m - 1].abs() * (q.abs() + r.abs());
             let rhs = eps * (p.abs() * (h[(m - 1) * n + m - 1].abs() + z.abs() + h[(m + 1) * n + m + 1].abs()));
             if lhs < rhs {
@@ -456,68 +636,89 @@ fn francis<const VECTORS: bool>(
             }
             m -= 1;
         }
-        for i in m + 2..=en {
+        let z = h[m * n + m];
+        let rr = x - z;
+        let ss = y - z;
+        let (p, q, r) =
+            ((rr * ss - w) / h[(m + 1) * n + m] + h[m * n + m + 1], h[(m + 1) * n + m + 1] - z - rr - ss, h[(m + 2) * n + m + 1]);
+        for i in m + 2..en + 1 {
             h[i * n + i - 2] = 0.0;
             if i > m + 2 {
                 h[i * n + i - 3] = 0.0;
             }
         }
 
-        // Double QR step on rows l..=en and columns m..=en.
+        // Double QR step on rows l..=en and columns m..=en, software
+        // pipelined: each step first updates the entries that the next
+        // reflector depends on, then computes that reflector (a square root
+        // and two divisions of long latency), then does the rest of its
+        // updates, which overlap with it.
+        let jend = if VECTORS { n } else { en + 1 };
+        let istart = if VECTORS { 0 } else { l };
+        let mut next = Reflector::new(p, q, r);
         for k in m..en {
-            let notlast = k != en - 1;
-            // The reflector's first column (p, q, r) is used unscaled when
-            // its squared norm is safely representable (the update below is
-            // scale invariant), saving three divisions on the critical path
-            // of this inner loop; otherwise it is scaled as in EISPACK.
-            let mut scale = 1.0;
+            let Some(t) = next else {
+                next = if k + 1 < en { Reflector::at(h, n, k + 1, en) } else { None };
+                continue;
+            };
             if k != m {
-                p = h[k * n + k - 1];
-                q = h[(k + 1) * n + k - 1];
-                r = if notlast { h[(k + 2) * n + k - 1] } else { 0.0 };
-            }
-            let mut ss = p * p + q * q + r * r;
-            if !(ss > SAFE_MIN && ss < SAFE_MAX) {
-                scale = p.abs() + q.abs() + r.abs();
-                if scale == 0.0 {
-                    continue;
-                }
-                p /= scale;
-                q /= scale;
-                r /= scale;
-                ss = p * p + q * q + r * r;
-            }
-            let mut s = ss.sqrt();
-            if p < 0.0 {
-                s = -s;
-            }
-            if k != m {
-                h[k * n + k - 1] = -s * scale;
+                h[k * n + k - 1] = t.beta;
             } else if l != m {
                 h[k * n + k - 1] = -h[k * n + k - 1];
             }
-            p += s;
-            let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
-            let (x, y, z) = (p * inv_s, q * inv_s, r * inv_s);
-            let (q, r) = (q * inv_p, r * inv_p);
-            let jend = if VECTORS { n } else { en + 1 };
-            let istart = if VECTORS { 0 } else { l };
+            let Reflector { x, y, z, q, r, .. } = t;
             let iend = en.min(k + 3) + 1;
-            if notlast {
-                // Row modification.
-                let (r0, rest) = h[k * n..].split_at_mut(n);
-                let (r1, r2) = rest.split_at_mut(n);
-                for ((a, b), c) in r0[k..jend].iter_mut().zip(&mut r1[k..jend]).zip(&mut r2[k..jend]) {
-                    let p = *a + q * *b + r * *c;
-                    *a -= p * x;
-                    *b -= p * y;
-                    *c -= p * z;
+            if k + 1 < en {
+                // The 3×4 block of rows k..=k+2 from the left, then rows
+                // k+1..=k+3 of columns k..=k+2 from the right, with one
+                // scalar load and store per entry (see `scalar_fence`).
+                let split = (k + 4).min(jend);
+                {
+                    let (r0, rest) = h[k * n..(k + 3) * n].split_at_mut(n);
+                    let (r1, r2) = rest.split_at_mut(n);
+                    for j in k..split {
+                        let (a, b, c) = (r0[j], r1[j], r2[j]);
+                        let p = a + q * b + r * c;
+                        r0[j] = a - p * x;
+                        r1[j] = b - p * y;
+                        r2[j] = c - p * z;
+                        scalar_fence();
+                    }
                 }
-                // Column modification, bottom up: rows k+1..=k+3 hold the
-                // next step's reflector, so finishing them first shortens
-                // the loop-carried dependency chain.
-                for row in h[istart * n..iend * n].chunks_exact_mut(n).rev() {
-                    let e = &mut row[k..k + 3];
+                for i in (k + 1..iend).rev() {
+                    let e = &mut h[i * n + k..i * n + k + 3];
+                    let e0 = e[0];
+                    scalar_fence();
+                    let e1 = e[1];
+                    scalar_fence();
+                    let e2 = e[2];
+                    let p = x * e0 + y * e1 + z * e2;
+                    e[0] = e0 - p;
+                    scalar_fence();
+                    e[1] = e1 - p * q;
+                    scalar_fence();
+                    e[2] = e2 - p * r;
+                }
+                next = Reflector::at(h, n, k + 1, en);
+                // The rest: rows k..=k+2 right of column k+3, rows above
+                // k+1 of columns k..=k+2, and the transformations.
+                let (r0, rest) = h[k * n..(k + 3) * n].split_at_mut(n);
+                let (r1, r2) = rest.split_at_mut(n);
+                // (From an even column, so that the vector loads of the next
+                // step match the stores of this one; see `scalar_fence`.)
+                let mut j0 = split;
+                if j0 % 2 == 1 && j0 < jend {
+                    let (a, b, c) = (r0[j0], r1[j0], r2[j0]);
+                    let p = a + q * b + r * c;
+                    r0[j0] = a - p * x;
+                    r1[j0] = b - p * y;
+                    r2[j0] = c - p * z;
+                    scalar_fence();
+                    j0 += 1;
+                }
+                reflect3(&mut r0[j0..jend], &mut r1[j0..jend], &mut r2[j0..jend], [1.0, q, r, x, y, z]);
+                for i in (istart..k + 1).rev() {
+                    let e = &mut h[i * n + k..i * n + k + 3];
                     let p = x * e[0] + y * e[1] + z * e[2];
                     e[0] -= p;
                     e[1] -= p * q;
@@ -526,38 +727,115 @@ fn francis<const VECTORS: bool>(
                 if VECTORS {
                     let (c0, rest) = v[k * n..(k + 3) * n].split_at_mut(n);
                     let (c1, c2) = rest.split_at_mut(n);
-                    for ((a, b), c) in c0.iter_mut().zip(c1.iter_mut()).zip(c2.iter_mut()) {
-                        let p = x * *a + y * *b + z * *c;
-                        *a -= p;
-                        *b -= p * q;
-                        *c -= p * r;
-                    }
+                    reflect3(c0, c1, c2, [x, y, z, 1.0, q, r]);
                 }
             } else {
                 let (r0, r1) = h[k * n..(k + 2) * n].split_at_mut(n);
-                for (a, b) in r0[k..jend].iter_mut().zip(&mut r1[k..jend]) {
-                    let p = *a + q * *b;
-                    *a -= p * x;
-                    *b -= p * y;
-                }
-                for row in h[istart * n..iend * n].chunks_exact_mut(n).rev() {
-                    let e = &mut row[k..k + 2];
+                reflect2(&mut r0[k..jend], &mut r1[k..jend], [1.0, q, x, y]);
+                for i in (istart..iend).rev() {
+                    let e = &mut h[i * n + k..i * n + k + 2];
                     let p = x * e[0] + y * e[1];
                     e[0] -= p;
                     e[1] -= p * q;
                 }
                 if VECTORS {
                     let (c0, c1) = v[k * n..(k + 2) * n].split_at_mut(n);
-                    for (a, b) in c0.iter_mut().zip(c1.iter_mut()) {
-                        let p = x * *a + y * *b;
-                        *a -= p;
-                        *b -= p * q;
-                    }
+                    reflect2(c0, c1, [x, y, 1.0, q]);
                 }
+                next = None;
             }
         }
     }
     Ok(())
+}
+
+/// The Householder reflector I − (x, y, z)ᵀ (1, q, r) of one QR step,
+/// which maps its first column (p, q, r) to (β, 0, 0).
+#[derive(Clone, Copy)]
+struct Reflector {
+    beta: f64,
+    x: f64,
+    y: f64,
+    z: f64,
+    q: f64,
+    r: f64,
+}
+
+impl Reflector {
+    /// None for a zero column (the step is skipped).
+    #[inline(always)]
+    fn new(mut p: f64, mut q: f64, mut r: f64) -> Option<Reflector> {
+        // The column is used unscaled when its squared norm is safely
+        // representable (the reflector is scale invariant), saving three
+        // divisions on the critical path; otherwise it is scaled as in
+        // EISPACK.
+        let mut scale = 1.0;
+        let mut ss = p * p + q * q + r * r;
+        if !(ss > SAFE_MIN && ss < SAFE_MAX) {
+            scale = p.abs() + q.abs() + r.abs();
+            if scale == 0.0 {
+                return None;
+            }
+            p /= scale;
+            q /= scale;
+            r /= scale;
+            ss = p * p + q * q + r * r;
+        }
+        let mut s = ss.sqrt();
+        if p < 0.0 {
+            s = -s;
+        }
+        p += s;
+        let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
+        Some(Reflector { beta: -s * scale, x: p * inv_s, y: q * inv_s, z: r * inv_s, q: q * inv_p, r: r * inv_p })
+    }
+
+    /// The reflector of step k, from column k − 1 below the diagonal.
+    #[inline(always)]
+    fn at(h: &[f64], n: usize, k: usize, en: usize) -> Option<Reflector> {
+        let r = if k != en - 1 { h[(k + 2) * n + k - 1] } else { 0.0 };
+        Reflector::new(h[k * n + k - 1], h[(k + 1) * n + k - 1], r)
+    }
+}
+
+/// Keeps the compiler from merging the neighbouring loads and stores on
+/// either side into 16-byte vector ones (it emits no instruction). On the
+/// critical path of a QR step each entry is written by one step and read by
+/// the next with the window shifted by one column, so merged accesses
+/// straddle earlier stores, store-to-load forwarding fails, and every step
+/// waits for the previous one to retire; with scalar accesses the steps
+/// overlap (≈ 10 % faster sweeps, and the reason for the even start of the
+/// vectorised rest of each row update).
+#[inline(always)]
+fn scalar_fence() {
+    std::sync::atomic::compiler_fence(std::sync::atomic::Ordering::SeqCst);
+}
+
+/// (a, b, c) ← (a, b, c) − (w₃, w₄, w₅) (w₀ a + w₁ b + w₂ c), elementwise
+/// (a reflector applied to three rows or columns). As a function of its
+/// own, so that the compiler knows the slices do not overlap.
+#[inline(always)]
+fn reflect3(a: &mut [f64], b: &mut [f64], c: &mut [f64], w: [f64; 6]) {
+    let len = a.len();
+    let (b, c) = (&mut b[..len], &mut c[..len]);
+    for j in 0..len {
+        let p = w[0] * a[j] + w[1] * b[j] + w[2] * c[j];
+        a[j] -= p * w[3];
+        b[j] -= p * w[4];
+        c[j] -= p * w[5];
+    }
+}
+
+/// As [`reflect3`] for two rows or columns.
+#[inline(always)]
+fn reflect2(a: &mut [f64], b: &mut [f64], w: [f64; 4]) {
+    let len = a.len();
+    let b = &mut b[..len];
+    for j in 0..len {
+        let p = w[0] * a[j] + w[1] * b[j];
+        a[j] -= p * w[2];
+        b[j] -= p * w[3];
+    }
 }
 
 /// Complex division (xr + i xi) / (yr + i yi) without needless overflow.
@@ -571,6 +849,34 @@ fn cdiv(xr: f64, xi: f64, yr: f64, yi: f64) -> (f64, f64) {
         let d = yi + r * yr;
         ((r * xr + xi) / d, (r * xi - xr) / d)
     }
+}
+
+/// Σⱼ h[i, j] h[j, c] over j = l..=en for each column c of `cols`, with
+/// four partial sums each (the sums of back-substitution are otherwise
+/// bound by the latency of their additions).
+#[inline(always)]
+fn dot_columns<const C: usize>(h: &[f64], n: usize, i: usize, l: usize, en: usize, cols: [usize; C]) -> [f64; C] {
+    let row = &h[i * n + l..=i * n + en];
+    let mut acc = [[0.0; 4]; C];
+    let mut chunks = row.chunks_exact(4);
+    let mut j = l;
+    for ch in &mut chunks {
+        for (a, &c) in acc.iter_mut().zip(&cols) {
+            for t in 0..4 {
+                a[t] += ch[t] * h[(j + t) * n + c];
+            }
+        }
+        j += 4;
+    }
+    let mut out = [0.0; C];
+    for ((o, a), &c) in out.iter_mut().zip(&acc).zip(&cols) {
+        let mut rest = 0.0;
+        for (t, &x) in chunks.remainder().iter().enumerate() {
+            rest += x * h[(j + t) * n + c];
+        }
+        *o = (a[0] + a[1]) + (a[2] + a[3]) + rest;
+    }
+    out
 }
 
 /// Eigenvectors of the real Schur form `h` by back-substitution (the second
@@ -589,7 +895,7 @@ fn back_substitute(n: usize, h: &mut [f64], wr: &[f64], wi: &[f64], norm: f64) {
             h[en * n + en] = 1.0;
             for i in (0..en).rev() {
                 let w = h[i * n + i] - p;
-                let ra: f64 = (l..=en).map(|j| h[i * n + j] * h[j * n + en]).sum();
+                let ra = dot_columns::<1>(h, n, i, l, en, [en])[0];
                 if wi[i] < 0.0 {
                     z = w;
                     s = ra;
@@ -631,11 +937,7 @@ fn back_substitute(n: usize, h: &mut [f64], wr: &[f64], wi: &[f64], norm: f64) {
             h[en * n + na] = 0.0;
             h[en * n + en] = 1.0;
             for i in (0..na).rev() {
-                let (mut ra, mut sa) = (0.0, 0.0);
-                for j in l..=en {
-                    ra += h[i * n + j] * h[j * n + na];
-                    sa += h[i * n + j] * h[j * n + en];
-                }
+                let [ra, sa] = dot_columns::<2>(h, n, i, l, en, [na, en]);
                 let w = h[i * n + i] - p;
                 if wi[i] < 0.0 {
                     z = w;
@@ -691,10 +993,24 @@ fn back_transform(n: usize, h: &[f64], v: &mut [f64]) {
         let col = &mut right[..n];
         let d = h[j * n + j];
         col.iter_mut().for_each(|x| *x *= d);
-        for k in 0..j {
+        // Four columns at a time (one load and store of `col` for four
+        // updates; the sums are still formed in order).
+        let mut blocks = left.chunks_exact(4 * n);
+        for (b, block) in (&mut blocks).enumerate() {
+            let k = 4 * b;
+            let t = [h[k * n + j], h[(k + 1) * n + j], h[(k + 2) * n + j], h[(k + 3) * n + j]];
+            let (c0, rest) = block.split_at(n);
+            let (c1, rest) = rest.split_at(n);
+            let (c2, c3) = rest.split_at(n);
+            for ((((x, &a), &b), &c), &e) in col.iter_mut().zip(c0).zip(c1).zip(c2).zip(c3) {
+                *x = *x + t[0] * a + t[1] * b + t[2] * c + t[3] * e;
+            }
+        }
+        let k0 = j - j % 4;
+        for (k, y) in blocks.remainder().chunks_exact(n).enumerate().map(|(i, y)| (k0 + i, y)) {
             let t = h[k * n + j];
             if t != 0.0 {
-                for (x, &y) in col.iter_mut().zip(&left[k * n..(k + 1) * n]) {
+                for (x, &y) in col.iter_mut().zip(y) {
                     *x += t * y;
                 }
             }

@@ -414,7 +414,7 @@ fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String
         eprintln!("warning: {w}");
     }
     let modes = &sol.modes[..count.unwrap_or(sol.modes.len()).min(sol.modes.len())];
-    crate::output::modes(&p, modes, format)
+    crate::output::modes(&p, modes, sol.method, format)
 }
 
 fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: Option<&Path>) -> Result<String, CliError> {

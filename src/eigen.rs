@@ -13,7 +13,7 @@
 //! E is singular, so the pencil has infinite eigenvalues; the finite ones are
 //! the blade's modes.
 //!
-//! Two methods give the same finite spectrum:
+//! Three methods give the same finite spectrum:
 //! - [`Method::Pencil`]: the whole pencil by faer's real QZ, after a scaling
 //!   that makes the blocks O(1) (so that very large or very small spring and
 //!   damper rates do not blur finite and infinite eigenvalues), infinite
@@ -23,6 +23,12 @@
 //!   Then (s² ZᵀÃZ + s ZᵀB̃Z + ZᵀC̃Z) y = 0: a symmetric-definite problem of
 //!   order N − Nλ when B̃ = 0, otherwise its companion form. No infinite
 //!   eigenvalues arise, and λ follows from R1ᵀλ = −(s²Ã + sB̃ + C̃)q.
+//! - [`Method::Reduced`] (R2 ≠ 0 or B̃ ≠ 0): the structured reduction of
+//!   [`crate::damped`] to a real standard eigenproblem of order 2(N − N_g),
+//!   split into uncoupled blocks, each eigenvalue polished by a Rayleigh
+//!   step. [`Method::Auto`] takes it for damped problems and falls back to
+//!   the pencil where it declines (a vanishingly weak damper) or leaves a
+//!   residual above 1e-10.
 //!
 //! Every reported pair is checked on the unscaled pencil by the relative
 //! residual ‖(sE+F)X‖ / ((|s|‖E‖ + ‖F‖)‖X‖).
@@ -65,6 +71,28 @@ pub enum Method {
     /// The damped reduction of [`crate::damped`]: a standard eigenproblem
     /// of order 2(N − N_g), N_g the rows with R2 = 0.
     Reduced,
+}
+
+impl Method {
+    /// The name used on the command line and in JSON output.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Auto => "auto",
+            Method::Pencil => "pencil",
+            Method::NullSpace => "null-space",
+            Method::Reduced => "reduced",
+        }
+    }
+
+    /// What the method does, for reports.
+    pub fn describe(self) -> &'static str {
+        match self {
+            Method::Auto => "the automatic choice",
+            Method::Pencil => "QZ on the full pencil of Eq. (28)",
+            Method::NullSpace => "the null-space reduction (R2 = 0)",
+            Method::Reduced => "the damped reduction to a standard eigenproblem",
+        }
+    }
 }
 
 /// Largest residual accepted from the damped reduction under

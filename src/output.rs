@@ -53,11 +53,13 @@ struct ModesOut<'a> {
     constraints: usize,
     parameters: BTreeMap<&'a str, f64>,
     rotor_speed_rad_s: f64,
+    /// The solution path taken (`null-space`, `reduced` or `pencil`).
+    method: &'static str,
     modes: Vec<ModeOut<'a>>,
 }
 
 /// Render `modes` in `format`.
-pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliError> {
+pub fn modes(p: &Problem, modes: &[Mode], method: crate::eigen::Method, format: Format) -> Result<String, CliError> {
     use crate::basis::Field;
     let b = &p.model.basis;
     match format {
@@ -67,6 +69,7 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
                 constraints: p.system.n_lambda(),
                 parameters: p.set.params.iter().map(|q| q.name.as_str()).zip(p.params.iter().copied()).collect(),
                 rotor_speed_rad_s: p.system.omega,
+                method: method.name(),
                 modes: modes
                     .iter()
                     .enumerate()
@@ -123,7 +126,7 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
                 p.set.params.iter().zip(&p.params).map(|(q, v)| format!("{} = {}", q.name, auxblade_grammar::print::fmt_g(*v))).collect();
             let _ = writeln!(
                 s,
-                "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}",
+                "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",
                 p.set.name,
                 b.n(),
                 b.len(Field::V),
@@ -132,7 +135,8 @@ pub fn modes(p: &Problem, modes: &[Mode], format: Format) -> Result<String, CliE
                 p.system.n_lambda(),
                 p.system.omega,
                 if params.is_empty() { "" } else { "; " },
-                params.join(", ")
+                params.join(", "),
+                method.describe()
             );
             let _ = writeln!(
                 s,

@@ -262,3 +262,25 @@ fn sweep_json_holds_the_same_content_as_csv() {
     }
     assert_eq!(k, 6);
 }
+
+#[test]
+fn modes_say_which_solution_path_was_taken() {
+    // Undamped: the null-space kernel; dampers in the natural conditions:
+    // the damped reduction; a vanishingly weak damper: the full pencil.
+    let art = "examples/constraints/articulated.aux";
+    for (sets, table, json) in [
+        (vec![], "solved by the null-space reduction (R2 = 0)", "\"method\": \"null-space\""),
+        (vec!["--set", "c_zeta=100", "--set", "c_beta=300"], "solved by the damped reduction", "\"method\": \"reduced\""),
+        (vec!["--set", "c_zeta=1e-9"], "solved by QZ on the full pencil", "\"method\": \"pencil\""),
+    ] {
+        let mut args = vec!["modes", "--aux", art, "--count", "2"];
+        args.extend(&sets);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.lines().next().unwrap().contains(table), "{out}");
+        args.extend(["--format", "json"]);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(json), "{out}");
+    }
+}

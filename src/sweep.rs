@@ -2,7 +2,8 @@
 //! and C2 are built once; per point only the condition and load rows are
 //! refilled from rows cached at compile time (no parsing, no quadrature),
 //! and the undamped problem goes through the allocation-free kernel of
-//! [`crate::fast`]. Points are solved in parallel (rayon) and streamed out
+//! [`crate::fast`], the damped one through that of [`crate::damped`] (with
+//! the same fallback to the full pencil as [`eigen::solve`]). Points are solved in parallel (rayon) and streamed out
 //! in order; modes are tracked between neighbouring points by MAC and
 //! eigenvalue continuity (see [`crate::track`]).
 
@@ -625,8 +626,9 @@ impl<'a> Sweep<'a> {
     /// streamed and a killed sweep leaves everything before it). Within a
     /// chunk the solves and the tracking matches (each point against its
     /// predecessor) run in parallel; the propagation of track ids is
-    /// sequential; `format` and `sink` run on the calling thread for one
-    /// chunk while the pool solves the next, so no core waits on output.
+    /// sequential; `format` runs on the pool beside the next chunk's solves,
+    /// and `sink` on the calling thread meanwhile, so no core waits on
+    /// output.
     pub fn run(
         &self,
         opts: RunOptions,
@@ -658,11 +660,22 @@ impl<'a> Sweep<'a> {
         // Stage 1 of a chunk, all parallel: solve, truncate, and match each
         // point's modes against its predecessor's (which needs no track ids,
         // so the previous chunk may still be being written meanwhile).
+        let scratches: Vec<std::sync::Mutex<Scratch>> =
+            (0..pool.current_num_threads()).map(|_| std::sync::Mutex::new(self.scratch())).collect();
         let stage1 = |start: usize, end: usize, before: Option<&[PointResult]>, line_start: Option<&[PointMode]>| {
             pool.install(|| -> Result<(Vec<PointResult>, Vec<Matches>), SweepError> {
                 let mut results = (start..end)
                     .into_par_iter()
-                    .map_init(|| self.scratch(), |s, p| self.solve_point(p, s, &blocks))
+                    // Small tasks: the chunk ends on a barrier, and a large last task
+                    // would idle the other workers.
+                    .with_max_len(4)
+                    .map(|p| {
+                        // One scratch per worker for the whole run (rayon's
+                        // map_init would build one per split task).
+                        let i = rayon::current_thread_index().unwrap_or(0) % scratches.len();
+                        let mut s = scratches[i].lock().unwrap_or_else(|e| e.into_inner());
+                        self.solve_point(p, &mut s, &blocks)
+                    })
                     .collect::<Result<Vec<_>, _>>()?;
                 if let Some(k) = opts.count {
                     results.iter_mut().for_each(|r| r.modes.truncate(k));
@@ -670,6 +683,7 @@ impl<'a> Sweep<'a> {
                 let found = if opts.track {
                     results
                         .par_iter()
+                        .with_max_len(8)
                         .map(|r| {
                             let p = r.point;
                             if p == 0 {
@@ -694,44 +708,63 @@ impl<'a> Sweep<'a> {
         };
         let mut next_id = 0usize;
         let mut line_start: Option<Vec<PointMode>> = None;
-        // The previous chunk, tracked, waiting to be formatted and written;
-        // and a copy of its last point (the predecessor of the next chunk's
-        // first point), so that the chunk itself can be handed whole to the
-        // writer and freed there.
-        let mut pending: Option<Vec<PointResult>> = None;
+        // A three-stage pipeline over chunks: while the pool solves chunk i
+        // and, in the same parallel pass, formats chunk i − 1 (tracked by
+        // then), this thread writes chunk i − 2 and frees it. All the CPU
+        // work is on the pool; this thread only moves bytes. `prev_last` is
+        // a copy of the last point of the latest tracked chunk: the
+        // predecessor of the next chunk's first point.
+        let mut to_format: Option<Vec<PointResult>> = None;
+        let mut to_write: Option<(Vec<PointResult>, Vec<String>)> = None;
         let mut prev_last: Option<PointResult> = None;
         let mut start = 0;
-        let mut text = String::new();
         let serial = pool.current_num_threads() == 1;
-        loop {
+        let format_all = |v: Vec<PointResult>| -> (Vec<PointResult>, Vec<String>) {
+            let texts = pool.install(|| {
+                v.par_iter()
+                    .with_max_len(16)
+                    .map(|r| {
+                        let mut s = String::new();
+                        format(r, &mut s);
+                        s
+                    })
+                    .collect()
+            });
+            (v, texts)
+        };
+        while start < total || to_format.is_some() || to_write.is_some() {
             let end = (start + chunk).min(total);
-            // Stage 1 of this chunk (solves and matches, on the pool) runs
-            // while this thread formats, writes and frees the previous
-            // chunk, so that no core waits on output.
-            let out = pending.take();
-            let mut emit = |out: Option<Vec<PointResult>>| -> std::io::Result<()> {
-                for r in out.iter().flatten() {
-                    text.clear();
-                    format(r, &mut text);
-                    sink(r, &text)?;
+            let out = to_write.take();
+            let fmt = to_format.take();
+            let mut emit = |out: Option<(Vec<PointResult>, Vec<String>)>| -> std::io::Result<()> {
+                if let Some((results, texts)) = out {
+                    for (r, t) in results.iter().zip(&texts) {
+                        sink(r, t)?;
+                    }
                 }
                 Ok(())
             };
             let before = prev_last.as_ref().map(std::slice::from_ref);
             let ls = line_start.as_deref();
-            let (next, written) = if serial {
+            let work = || {
+                let (solved, formatted) =
+                    pool.install(|| rayon::join(|| (start < end).then(|| stage1(start, end, before, ls)), || fmt.map(format_all)));
+                (solved, formatted)
+            };
+            let ((next, formatted), written) = if serial {
                 // One thread means one: output, then the next solves.
                 let written = emit(out);
-                ((start < end).then(|| stage1(start, end, before, ls)), written)
+                (work(), written)
             } else {
                 std::thread::scope(|sc| {
-                    let h = (start < end).then(|| sc.spawn(move || stage1(start, end, before, ls)));
+                    let h = sc.spawn(work);
                     let written = emit(out);
-                    (h.map(|h| h.join().expect("sweep worker panicked")), written)
+                    (h.join().expect("sweep worker panicked"), written)
                 })
             };
             written?;
-            let Some(next) = next else { break };
+            to_write = formatted;
+            let Some(next) = next else { continue };
             let (mut results, found) = next?;
             if opts.track {
                 for (k, m) in found.iter().enumerate() {
@@ -758,7 +791,7 @@ impl<'a> Sweep<'a> {
                 }
             }
             prev_last = results.last().cloned();
-            pending = Some(results);
+            to_format = Some(results);
             if let Some(b) = &bar {
                 b.set_position(end as u64);
             }

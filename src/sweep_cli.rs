@@ -153,9 +153,22 @@ pub fn sweep(
     let mut stdout_buf = String::new();
     let mut file = match (out, format) {
         (Some(path), ShapeFormat::Csv) => {
+            // Replace an existing regular file by a new one rather than
+            // truncating it: ext4 flushes a truncated-and-rewritten file to
+            // disk on close (its auto_da_alloc heuristic), which cost a
+            // serial 50 ms at the end of a 37 MB sweep. (Only regular files:
+            // never /dev/null or a pipe.)
+            if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
+                let _ = std::fs::remove_file(path);
+            }
             let mut f = std::fs::File::create(path).map_err(|e| user(format!("error: cannot create `{}`: {e}", path.display())))?;
             f.write_all(header.as_bytes()).map_err(|e| CliError::Internal(e.to_string()))?;
-            Some(f)
+            // Whole points go into a 256 KiB buffer and reach the file in
+            // whole-point writes (BufWriter flushes before a point that does
+            // not fit), so a killed sweep still ends on a complete row and
+            // loses at most the last 256 KiB; 20 000 per-point write calls
+            // cost more than the formatting.
+            Some(std::io::BufWriter::with_capacity(256 * 1024, f))
         }
         _ => None,
     };

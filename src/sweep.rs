@@ -724,7 +724,8 @@ impl<'a> Sweep<'a> {
                 v.par_iter()
                     .with_max_len(16)
                     .map(|r| {
-                        let mut s = String::new();
+                        // ≈ 150 bytes per CSV row: no regrowth while formatting.
+                        let mut s = String::with_capacity(64 + 192 * r.modes.len());
                         format(r, &mut s);
                         s
                     })

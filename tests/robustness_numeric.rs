@@ -129,7 +129,13 @@ fn root_dampers_from_1e_minus_6_to_1e8() {
             // Dampers give R2 ≠ 0: the damped reduction, except where a weak
             // damper leaves eigenvalues ~ 1/c far beyond the blade's (then
             // the full pencil; crate::damped::SIGMA_MAX).
-            let want = if c >= 1e4 { Method::Reduced } else if c <= 1e-2 { Method::Pencil } else { sol.method };
+            let want = if c >= 1e4 {
+                Method::Reduced
+            } else if c <= 1e-2 {
+                Method::Pencil
+            } else {
+                sol.method
+            };
             assert_eq!(sol.method, want, "{cn} = {c:e}");
             let fe = fe::fe_modes(&blade, &fe_root(&set, family, None, c), FE_ELEMENTS).unwrap();
             let e = compare(&format!("{cn} = {c:e}"), &sol, &fe, family, 2);

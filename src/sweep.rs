@@ -171,7 +171,9 @@ pub struct PointMode {
     pub frequency_rad_s: f64,
     pub damping_ratio: f64,
     pub dominant: Family,
-    /// q, unit A-norm (for MAC tracking).
+    /// q, unit A-norm, for MAC tracking. [`Sweep::run`] frees it once a
+    /// point is matched (and never fills it with tracking off), so the
+    /// results handed to its `sink` carry an empty `q`.
     pub q: Vec<c64>,
     pub track: Option<usize>,
 }
@@ -247,6 +249,8 @@ pub struct Scratch {
     /// Constraint rows kept at the last refill (rows the basis satisfies
     /// are dropped, as in [`assemble`]).
     nl: usize,
+    /// Store each mode's q in the results (tracking needs it).
+    pub keep_q: bool,
 }
 
 impl<'a> Sweep<'a> {
@@ -309,6 +313,7 @@ impl<'a> Sweep<'a> {
             q: vec![0.0; n],
             params: self.base.clone(),
             nl,
+            keep_q: true,
         }
     }
 
@@ -438,7 +443,7 @@ impl<'a> Sweep<'a> {
                     frequency_rad_s: m.frequency_rad_s,
                     damping_ratio: m.damping_ratio,
                     dominant: m.dominant,
-                    q: a_normalised(&sys.a, m.q),
+                    q: if s.keep_q { a_normalised(&sys.a, m.q) } else { Vec::new() },
                     track: None,
                 })
                 .collect()
@@ -504,7 +509,7 @@ impl<'a> Sweep<'a> {
                 frequency_rad_s: sv.im.abs(),
                 damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
                 dominant,
-                q: q.iter().map(|&v| v * scale).collect(),
+                q: if s.keep_q { q.iter().map(|&v| v * scale).collect() } else { Vec::new() },
                 track: None,
             });
         }
@@ -561,7 +566,7 @@ impl<'a> Sweep<'a> {
                     frequency_rad_s: sv.im.abs(),
                     damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
                     dominant,
-                    q: s.q.iter().map(|&v| c64::new(v, 0.0)).collect(),
+                    q: if s.keep_q { s.q.iter().map(|&v| c64::new(v, 0.0)).collect() } else { Vec::new() },
                     track: None,
                 });
             }
@@ -660,8 +665,13 @@ impl<'a> Sweep<'a> {
         // Stage 1 of a chunk, all parallel: solve, truncate, and match each
         // point's modes against its predecessor's (which needs no track ids,
         // so the previous chunk may still be being written meanwhile).
-        let scratches: Vec<std::sync::Mutex<Scratch>> =
-            (0..pool.current_num_threads()).map(|_| std::sync::Mutex::new(self.scratch())).collect();
+        let scratches: Vec<std::sync::Mutex<Scratch>> = (0..pool.current_num_threads())
+            .map(|_| {
+                let mut s = self.scratch();
+                s.keep_q = opts.track;
+                std::sync::Mutex::new(s)
+            })
+            .collect();
         let stage1 = |start: usize, end: usize, before: Option<&[PointResult]>, line_start: Option<&[PointMode]>| {
             pool.install(|| -> Result<(Vec<PointResult>, Vec<Matches>), SweepError> {
                 let mut results = (start..end)
@@ -703,6 +713,18 @@ impl<'a> Sweep<'a> {
                 } else {
                     Vec::new()
                 };
+                // Matched: free the eigenvectors here, on the workers that
+                // made them, except where the next chunk still matches
+                // against them (its predecessor and line starts), which
+                // are copied after tracking and freed then.
+                if opts.track {
+                    let keep = |p: usize| p + 1 == end || p.is_multiple_of(last);
+                    results
+                        .par_iter_mut()
+                        .with_max_len(16)
+                        .filter(|r| !keep(r.point))
+                        .for_each(|r| r.modes.iter_mut().for_each(|m| m.q = Vec::new()));
+                }
                 Ok((results, found))
             })
         };
@@ -792,6 +814,9 @@ impl<'a> Sweep<'a> {
                 }
             }
             prev_last = results.last().cloned();
+            for r in results.iter_mut().filter(|r| r.modes.iter().any(|m| !m.q.is_empty())) {
+                r.modes.iter_mut().for_each(|m| m.q = Vec::new());
+            }
             to_format = Some(results);
             if let Some(b) = &bar {
                 b.set_position(end as u64);

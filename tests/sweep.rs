@@ -245,3 +245,41 @@ fn rows_the_basis_satisfies_are_dropped_in_sweeps_as_in_single_solves() {
         }
     }
 }
+
+#[test]
+fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
+    // 23 × 30 = 690 points: past the 512-point chunk, with line starts on
+    // both sides of the boundary. Track ids must not depend on the thread
+    // count or the chunking, and results reach the sink with q freed.
+    let set = text("examples/constraints/articulated.aux");
+    let m = model(&Blade::paper_sample());
+    let axes = || vec![axis(&set, "k_beta=log:1:1e8:23"), axis(&set, "rotor_speed_rpm=lin:0:400:30")];
+    let go = |threads: usize| {
+        let sw = Sweep::new(&m, &set, set.bind(&[]).unwrap(), Grid { axes: axes() }, Options::default()).unwrap();
+        let mut out = Vec::new();
+        sw.run(
+            RunOptions { threads, track: true, count: None, progress: false },
+            |_, _| {},
+            |r, _| {
+                out.push(r.clone());
+                Ok(())
+            },
+        )
+        .unwrap();
+        out
+    };
+    let (one, two) = (go(1), go(2));
+    assert_eq!(one.len(), 690);
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.point, b.point);
+        let ta: Vec<_> = a.modes.iter().map(|m| m.track).collect();
+        let tb: Vec<_> = b.modes.iter().map(|m| m.track).collect();
+        assert_eq!(ta, tb, "point {}", a.point);
+        assert!(a.modes.iter().all(|m| m.q.is_empty() && m.track.is_some()), "point {}", a.point);
+    }
+    // Tracks continue across the chunk boundary (points 511 → 512 lie on
+    // one rotor-speed line): most ids at 512 were already in use at 511.
+    let ids = |p: usize| one[p].modes.iter().filter_map(|m| m.track).collect::<std::collections::BTreeSet<_>>();
+    let shared = ids(511).intersection(&ids(512)).count();
+    assert!(shared >= one[512].modes.len() - 2, "{shared} of {} ids continue", one[512].modes.len());
+}

@@ -601,6 +601,9 @@ fn a_normalised(a: &faer::Mat<f64>, mut q: Vec<c64>) -> Vec<c64> {
 /// the first point (see [`crate::track::matches`]).
 type Matches = Option<Vec<Option<usize>>>;
 
+/// A chunk's results with their formatted output.
+type Formatted = (Vec<PointResult>, Vec<String>);
+
 /// Why a sweep stopped.
 #[derive(Debug, thiserror::Error)]
 pub enum RunError {
@@ -737,7 +740,8 @@ impl<'a> Sweep<'a> {
         // a copy of the last point of the latest tracked chunk: the
         // predecessor of the next chunk's first point.
         let mut to_format: Option<Vec<PointResult>> = None;
-        let mut to_write: Option<(Vec<PointResult>, Vec<String>)> = None;
+        let mut to_write: Option<Formatted> = None;
+        let mut to_free: Option<Formatted> = None;
         let mut prev_last: Option<PointResult> = None;
         let mut start = 0;
         let serial = pool.current_num_threads() == 1;
@@ -759,33 +763,53 @@ impl<'a> Sweep<'a> {
             let end = (start + chunk).min(total);
             let out = to_write.take();
             let fmt = to_format.take();
-            let mut emit = |out: Option<(Vec<PointResult>, Vec<String>)>| -> std::io::Result<()> {
-                if let Some((results, texts)) = out {
-                    for (r, t) in results.iter().zip(&texts) {
-                        sink(r, t)?;
+            // Written chunks go back to the pool to be freed next pass, by
+            // the workers whose allocator arenas hold them.
+            let mut emit = |out: Option<Formatted>| -> (std::io::Result<()>, Option<Formatted>) {
+                let mut written = Ok(());
+                if let Some((results, texts)) = &out {
+                    for (r, t) in results.iter().zip(texts) {
+                        written = sink(r, t);
+                        if written.is_err() {
+                            break;
+                        }
                     }
                 }
-                Ok(())
+                (written, out)
             };
+            let dead = to_free.take();
             let before = prev_last.as_ref().map(std::slice::from_ref);
             let ls = line_start.as_deref();
             let work = || {
-                let (solved, formatted) =
-                    pool.install(|| rayon::join(|| (start < end).then(|| stage1(start, end, before, ls)), || fmt.map(format_all)));
+                let (solved, formatted) = pool.install(|| {
+                    rayon::join(
+                        || (start < end).then(|| stage1(start, end, before, ls)),
+                        || {
+                            if let Some((r, t)) = dead {
+                                rayon::join(
+                                    || r.into_par_iter().with_max_len(64).for_each(drop),
+                                    || t.into_par_iter().with_max_len(64).for_each(drop),
+                                );
+                            }
+                            fmt.map(format_all)
+                        },
+                    )
+                });
                 (solved, formatted)
             };
-            let ((next, formatted), written) = if serial {
+            let ((next, formatted), (written, done)) = if serial {
                 // One thread means one: output, then the next solves.
-                let written = emit(out);
-                (work(), written)
+                let w = emit(out);
+                (work(), w)
             } else {
                 std::thread::scope(|sc| {
                     let h = sc.spawn(work);
-                    let written = emit(out);
-                    (h.join().expect("sweep worker panicked"), written)
+                    let w = emit(out);
+                    (h.join().expect("sweep worker panicked"), w)
                 })
             };
             written?;
+            to_free = done;
             to_write = formatted;
             let Some(next) = next else { continue };
             let (mut results, found) = next?;

@@ -36,12 +36,22 @@ pub fn mac(a: &[faer::c64], b: &[faer::c64]) -> f64 {
 /// Cost matrix between the modes of two points.
 pub fn cost(prev: &[PointMode], next: &[PointMode]) -> Vec<Vec<f64>> {
     let sref = prev.iter().chain(next).map(|m| m.s.norm()).fold(0.0, f64::max) * 0.02 + 1e-12;
+    // MAC as in [`mac`], with each vector's norm computed once, not per pair.
+    let norm2 = |q: &[faer::c64]| q.iter().map(|x| x.norm_sqr()).sum::<f64>();
+    let nb: Vec<f64> = next.iter().map(|b| norm2(&b.q)).collect();
     prev.iter()
         .map(|a| {
+            let aa = norm2(&a.q);
             next.iter()
-                .map(|b| {
+                .zip(&nb)
+                .map(|(b, &bb)| {
                     let ds = (a.s - b.s).norm() / (a.s.norm() + b.s.norm() + sref);
-                    (1.0 - mac(&a.q, &b.q)) + 4.0 * ds
+                    let mut ab = faer::c64::new(0.0, 0.0);
+                    for (x, y) in a.q.iter().zip(&b.q) {
+                        ab += x.conj() * y;
+                    }
+                    let m = if aa == 0.0 || bb == 0.0 { 0.0 } else { ab.norm_sqr() / (aa * bb) };
+                    (1.0 - m) + 4.0 * ds
                 })
                 .collect()
         })
@@ -66,11 +76,12 @@ pub fn assign(cost: &[Vec<f64>]) -> Vec<Option<usize>> {
     let (mut u, mut v) = (vec![0.0; n + 1], vec![0.0; n + 1]);
     let mut p = vec![0usize; n + 1];
     let mut way = vec![0usize; n + 1];
+    let (mut minv, mut used) = (vec![inf; n + 1], vec![false; n + 1]);
     for i in 1..=n {
         p[0] = i;
         let mut j0 = 0;
-        let mut minv = vec![inf; n + 1];
-        let mut used = vec![false; n + 1];
+        minv.fill(inf);
+        used.fill(false);
         loop {
             used[j0] = true;
             let i0 = p[j0];

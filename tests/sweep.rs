@@ -9,11 +9,15 @@ use auxblade::Blade;
 use common::*;
 
 fn run(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis>, track: bool) -> Vec<PointResult> {
+    run_on(model, set, axes, track, 2)
+}
+
+fn run_on(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis>, track: bool, threads: usize) -> Vec<PointResult> {
     let base = set.bind(&[]).unwrap();
     let sw = Sweep::new(model, set, base, Grid { axes }, Options::default()).unwrap();
     let mut out = Vec::new();
     sw.run(
-        RunOptions { threads: 2, track, count: None, progress: false },
+        RunOptions { threads, track, count: None, progress: false },
         |_, _| {},
         |r, _| {
             out.push(r.clone());
@@ -254,21 +258,7 @@ fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
     let set = text("examples/constraints/articulated.aux");
     let m = model(&Blade::paper_sample());
     let axes = || vec![axis(&set, "k_beta=log:1:1e8:23"), axis(&set, "rotor_speed_rpm=lin:0:400:30")];
-    let go = |threads: usize| {
-        let sw = Sweep::new(&m, &set, set.bind(&[]).unwrap(), Grid { axes: axes() }, Options::default()).unwrap();
-        let mut out = Vec::new();
-        sw.run(
-            RunOptions { threads, track: true, count: None, progress: false },
-            |_, _| {},
-            |r, _| {
-                out.push(r.clone());
-                Ok(())
-            },
-        )
-        .unwrap();
-        out
-    };
-    let (one, two) = (go(1), go(2));
+    let (one, two) = (run_on(&m, &set, axes(), true, 1), run_on(&m, &set, axes(), true, 2));
     assert_eq!(one.len(), 690);
     for (a, b) in one.iter().zip(&two) {
         assert_eq!(a.point, b.point);

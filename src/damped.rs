@@ -34,6 +34,11 @@
 //! dependent, the kernel returns [`DampedError::NeedsPencil`] and callers
 //! use the full-pencil QZ, which handles those cases.
 //!
+//! Coordinates that no entry of Ã, B̃, C̃ or of a row couples form separate
+//! blocks ([`DampedWorkspace`]), each reduced and solved on its own. Callers
+//! then polish each eigenvalue with [`rayleigh_polish`], which removes the
+//! ε·max|σ|² loss for the blade's own modes when the system is symmetric.
+//!
 //! Hand-written rather than built from faer calls for the same reason as
 //! [`crate::fast`]: at N ≈ 15 the per-call setup of general routines costs
 //! more than the arithmetic, and sweeps want tens of µs per point with no
@@ -50,9 +55,9 @@ const R_MIN: f64 = 1e-7;
 /// natural condition gives eigenvalues σ ~ 1/c, and with them entries
 /// ~ 1/c² in the reduced matrix (λ = R⁻ᵀ(π − Jζ) cancels terms ~ 1/c), so
 /// the other eigenvalues carry errors ≈ ε·max|σ|². Measured on the paper
-/// blade's articulated root against QZ: max|σ| = 1.3e3 → relative error
-/// 4e-11; 2.6e3 → 1.5e-10; 2.6e4 → 2e-9. Above this bound the pencil's QZ,
-/// which never forms R⁻¹, is used.
+/// blade's articulated root against QZ, before the Rayleigh polish:
+/// max|σ| = 1.3e3 → relative error 4e-11; 2.6e3 → 1.5e-10; 2.6e4 → 2e-9.
+/// Above this bound the pencil's QZ, which never forms R⁻¹, is used.
 const SIGMA_MAX: f64 = 2e3;
 
 /// Why the kernel did not solve.

@@ -187,8 +187,9 @@ impl Block {
         self.w = w;
         self.cn = cn;
 
-        // Rows: ρ_i = ‖[R1_i | ω R2_i]‖; geometric rows first.
-        let mut m1 = 0;
+        // Rows: ρ_i = ‖[R1_i | ω R2_i]‖; geometric rows from the front of
+        // `order`, damped ones from the back (then put back in row order).
+        let (mut m1, mut back) = (0, nl);
         for i in 0..nl {
             let s1: f64 = (0..n).map(|j| r1[i * n + j].powi(2)).sum();
             let s2: f64 = (0..n).map(|j| (w * r2[i * n + j]).powi(2)).sum();
@@ -200,16 +201,12 @@ impl Block {
             if s2.sqrt() <= 1e-15 * rho {
                 self.order[m1] = i;
                 m1 += 1;
+            } else {
+                back -= 1;
+                self.order[back] = i;
             }
         }
-        let mut pos = m1;
-        for i in 0..nl {
-            let s2: f64 = (0..n).map(|j| (w * r2[i * n + j]).powi(2)).sum();
-            if s2.sqrt() > 1e-15 * self.rho[i] {
-                self.order[pos] = i;
-                pos += 1;
-            }
-        }
+        self.order[m1..nl].reverse();
         let m2 = nl - m1;
         self.m1 = m1;
         self.m2 = m2;

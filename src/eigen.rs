@@ -277,6 +277,11 @@ pub fn solve(sys: &System, blocks: [std::ops::Range<usize>; 3], opts: &Options) 
     Ok(Solution { modes, n_finite, method, warnings })
 }
 
+/// Row-major copy of `m`, the layout of the allocation-free kernels.
+pub(crate) fn flat(m: &Mat<f64>) -> Vec<f64> {
+    (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect()
+}
+
 fn is_symmetric(m: &Mat<f64>) -> bool {
     let s = fro(m).max(1e-300);
     (0..m.nrows()).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= 1e-13 * s))
@@ -296,7 +301,6 @@ fn roots_of(mu: f64, mu_max: f64) -> Vec<c64> {
 /// The undamped case through the allocation-free kernel of [`crate::fast`].
 fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
-    let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
     let mut ws = crate::fast::Workspace::new(n);
     let mu = ws.solve(n, &flat(&sys.a), &flat(&sys.c), nl, &flat(&sys.r1), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
     let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
@@ -317,7 +321,6 @@ fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
 /// eigenvalue.
 fn reduced(sys: &System) -> Result<Raw, crate::damped::DampedError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
-    let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
     let mut ws = crate::damped::DampedWorkspace::new(n);
     let (re, im) = ws.solve(n, &flat(&sys.a), &flat(&sys.b), &flat(&sys.c), nl, &flat(&sys.r1), &flat(&sys.r2), true)?;
     let (re, im) = (re.to_vec(), im.to_vec());

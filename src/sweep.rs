@@ -10,7 +10,7 @@
 use crate::assemble::{assemble, quantity_row, AssembleError, System};
 use crate::conditions::{blade_values, ConditionKind, ConstraintSet};
 use crate::damped::{DampedError, DampedWorkspace};
-use crate::eigen::{self, Family, Options};
+use crate::eigen::{self, flat, Family, Options};
 use crate::fast::{FastError, Workspace};
 use crate::structural::StructuralModel;
 use faer::c64;
@@ -227,10 +227,6 @@ struct CondRows {
     terms: Vec<Vec<f64>>,
     /// Per term, [`crate::assemble::row_size`]: the scale for dropping rows.
     sizes: Vec<f64>,
-}
-
-fn flat(m: &faer::Mat<f64>) -> Vec<f64> {
-    (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect()
 }
 
 /// Per-thread buffers: allocated once per worker, reused for every point.

@@ -164,17 +164,13 @@ impl Grid {
     }
 }
 
-/// One mode at one point.
-#[derive(Debug, Clone)]
+/// One mode at one point (its eigenvector is [`PointResult::q`]).
+#[derive(Debug, Clone, Copy)]
 pub struct PointMode {
     pub s: c64,
     pub frequency_rad_s: f64,
     pub damping_ratio: f64,
     pub dominant: Family,
-    /// q, unit A-norm, for MAC tracking. [`Sweep::run`] frees it once a
-    /// point is matched (and never fills it with tracking off), so the
-    /// results handed to its `sink` carry an empty `q`.
-    pub q: Vec<c64>,
     pub track: Option<usize>,
 }
 
@@ -186,6 +182,27 @@ pub struct PointResult {
     pub values: Vec<f64>,
     pub omega: f64,
     pub modes: Vec<PointMode>,
+    /// The modes' eigenvectors q, unit Ã-norm, for MAC tracking, one after
+    /// another in one buffer (one allocation per point, not per mode; see
+    /// [`PointResult::q`]). Empty when the sweep does not track; [`Sweep::run`]
+    /// frees it once the point is matched, so the results handed to its
+    /// `sink` carry an empty `q`.
+    pub q: Vec<c64>,
+}
+
+impl PointResult {
+    /// Eigenvector of mode `k` (empty if the vectors are not kept).
+    pub fn q(&self, k: usize) -> &[c64] {
+        let n = self.q.len() / self.modes.len().max(1);
+        self.q.get(k * n..(k + 1) * n).unwrap_or_default()
+    }
+
+    /// Keep the first `k` modes and their vectors.
+    pub fn truncate(&mut self, k: usize) {
+        let n = self.q.len() / self.modes.len().max(1);
+        self.modes.truncate(k);
+        self.q.truncate(self.modes.len() * n);
+    }
 }
 
 /// Errors of a sweep point.
@@ -247,6 +264,37 @@ pub struct Scratch {
     nl: usize,
     /// Store each mode's q in the results (tracking needs it).
     pub keep_q: bool,
+    /// A point's modes and vectors before sorting, and the sort order.
+    modes: Vec<PointMode>,
+    qs: Vec<c64>,
+    order: Vec<usize>,
+    mu: Vec<f64>,
+}
+
+impl Scratch {
+    /// Start collecting a point's modes.
+    fn begin(&mut self) {
+        self.modes.clear();
+        self.qs.clear();
+    }
+
+    /// The collected modes sorted by frequency (then real part), as in
+    /// [`eigen::solve`], with their vectors in the same order.
+    fn finish(&mut self, n: usize) -> (Vec<PointMode>, Vec<c64>) {
+        let m = &self.modes;
+        self.order.clear();
+        self.order.extend(0..m.len());
+        self.order.sort_by(|&a, &b| m[a].frequency_rad_s.total_cmp(&m[b].frequency_rad_s).then(m[a].s.re.total_cmp(&m[b].s.re)));
+        let modes = self.order.iter().map(|&i| m[i]).collect();
+        let q = if self.keep_q {
+            let mut q = Vec::with_capacity(self.order.len() * n);
+            self.order.iter().for_each(|&i| q.extend_from_slice(&self.qs[i * n..(i + 1) * n]));
+            q
+        } else {
+            Vec::new()
+        };
+        (modes, q)
+    }
 }
 
 impl<'a> Sweep<'a> {
@@ -310,6 +358,10 @@ impl<'a> Sweep<'a> {
             params: self.base.clone(),
             nl,
             keep_q: true,
+            modes: Vec::with_capacity(2 * n),
+            qs: Vec::with_capacity(2 * n * n),
+            order: Vec::with_capacity(2 * n),
+            mu: Vec::with_capacity(n),
         }
     }
 
@@ -422,29 +474,37 @@ impl<'a> Sweep<'a> {
         };
         let sym = undamped && is_sym(&s.a, n) && is_sym(&s.c, n);
         let auto = self.options.method == eigen::Method::Auto;
-        let damped = if auto && !sym && !self.cache.dynamic_station { self.damped_kernel(s, blocks).ok() } else { None };
-        let modes = if sym && auto {
+        let damped = auto && !sym && !self.cache.dynamic_station && self.damped_kernel(s, blocks).is_ok();
+        let (modes, q) = if sym && auto {
             let nl = s.nl;
-            self.kernel(s, n, nl, blocks).map_err(|source| SweepError::Eigen { point: p, source })?
-        } else if let Some(modes) = damped {
-            modes
+            self.kernel(s, n, nl, blocks).map_err(|source| SweepError::Eigen { point: p, source })?;
+            s.finish(n)
+        } else if damped {
+            s.finish(n)
         } else {
             let sys: System =
                 assemble(self.model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
             let sol = eigen::solve(&sys, blocks.clone(), &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
-            sol.modes
+            let mut q = Vec::new();
+            let modes = sol
+                .modes
                 .into_iter()
-                .map(|m| PointMode {
-                    s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
-                    frequency_rad_s: m.frequency_rad_s,
-                    damping_ratio: m.damping_ratio,
-                    dominant: m.dominant,
-                    q: if s.keep_q { a_normalised(&sys.a, m.q) } else { Vec::new() },
-                    track: None,
+                .map(|m| {
+                    if s.keep_q {
+                        q.extend(a_normalised(&sys.a, m.q));
+                    }
+                    PointMode {
+                        s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
+                        frequency_rad_s: m.frequency_rad_s,
+                        damping_ratio: m.damping_ratio,
+                        dominant: m.dominant,
+                        track: None,
+                    }
                 })
-                .collect()
+                .collect();
+            (modes, q)
         };
-        Ok(PointResult { point: p, values, omega, modes })
+        Ok(PointResult { point: p, values, omega, modes, q })
     }
 
     /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);
@@ -471,13 +531,13 @@ impl<'a> Sweep<'a> {
         Ok(m)
     }
 
-    /// Modes of the refilled damped point (one per conjugate pair, sorted
-    /// by frequency as in [`eigen::solve`]), q unit in the Ã-norm.
-    fn damped_kernel(&self, s: &mut Scratch, blocks: &[std::ops::Range<usize>; 3]) -> Result<Vec<PointMode>, DampedError> {
+    /// Modes of the refilled damped point (one per conjugate pair), q unit
+    /// in the Ã-norm, collected in the scratch for [`Scratch::finish`].
+    fn damped_kernel(&self, s: &mut Scratch, blocks: &[std::ops::Range<usize>; 3]) -> Result<(), DampedError> {
         let (n, nl) = (self.cache.n, s.nl);
         let m = s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], true)?.0.len();
         let symmetric = is_sym(&s.a, n) && is_sym(&s.b, n) && is_sym(&s.c, n);
-        let mut out = Vec::with_capacity(m / 2 + 1);
+        s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);
             let is_real = sv.im.abs() <= 1e-9 * sv.norm().max(1e-12);
@@ -500,17 +560,18 @@ impl<'a> Sweep<'a> {
             let tot = quad(0..n);
             let dominant = [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap_or(0)];
             let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
-            out.push(PointMode {
+            if s.keep_q {
+                s.qs.extend(s.cq.iter().map(|&v| v * scale));
+            }
+            s.modes.push(PointMode {
                 s: sv,
                 frequency_rad_s: sv.im.abs(),
                 damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
                 dominant,
-                q: if s.keep_q { q.iter().map(|&v| v * scale).collect() } else { Vec::new() },
                 track: None,
             });
         }
-        out.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.s.re.total_cmp(&b.s.re)));
-        Ok(out)
+        Ok(())
     }
 
     /// As [`Sweep::kernel_eigenvalues`], plus every eigenvector q.
@@ -523,18 +584,14 @@ impl<'a> Sweep<'a> {
         Ok(m)
     }
 
-    fn kernel(
-        &self,
-        s: &mut Scratch,
-        n: usize,
-        nl: usize,
-        blocks: &[std::ops::Range<usize>; 3],
-    ) -> Result<Vec<PointMode>, eigen::EigenError> {
-        let mu: Vec<f64> =
-            s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| eigen::EigenError::from_kernel(e, nl))?.to_vec();
-        let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
-        let mut out = Vec::with_capacity(mu.len());
-        for (j, &m) in mu.iter().enumerate() {
+    fn kernel(&self, s: &mut Scratch, n: usize, nl: usize, blocks: &[std::ops::Range<usize>; 3]) -> Result<(), eigen::EigenError> {
+        let mu = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| eigen::EigenError::from_kernel(e, nl))?;
+        s.mu.clear();
+        s.mu.extend_from_slice(mu);
+        let mu_max = s.mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+        s.begin();
+        for j in 0..s.mu.len() {
+            let m = s.mu[j];
             s.ws.vector(n, nl, j, &mut s.q);
             // Kinetic-energy fractions from the family blocks of Ã (q is
             // A-normalised by construction: qᵀÃq = 1).
@@ -557,18 +614,19 @@ impl<'a> Sweep<'a> {
                 [c64::new(-(-m).sqrt(), 0.0), c64::new((-m).sqrt(), 0.0)]
             };
             for &sv in roots.iter().filter(|r| !r.re.is_nan()) {
-                out.push(PointMode {
+                if s.keep_q {
+                    s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));
+                }
+                s.modes.push(PointMode {
                     s: sv,
                     frequency_rad_s: sv.im.abs(),
                     damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
                     dominant,
-                    q: if s.keep_q { s.q.iter().map(|&v| c64::new(v, 0.0)).collect() } else { Vec::new() },
                     track: None,
                 });
             }
         }
-        out.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.s.re.total_cmp(&b.s.re)));
-        Ok(out)
+        Ok(())
     }
 }
 
@@ -596,6 +654,31 @@ fn a_normalised(a: &faer::Mat<f64>, mut q: Vec<c64>) -> Vec<c64> {
 /// For each mode of a point, the predecessor mode it continues; `None` for
 /// the first point (see [`crate::track::matches`]).
 type Matches = Option<Vec<Option<usize>>>;
+
+/// Where point p's predecessor (p − 1 along the last axis, else p −
+/// `last`) is: in p's own chunk (at this index, the chunk's first point
+/// being `first`), else the previous chunk's last point, or, for a 2- or
+/// 3-axis grid, the latest line start before the chunk.
+#[derive(Clone, Copy)]
+enum Pred {
+    InChunk(usize),
+    PrevLast,
+    LineStart,
+}
+
+fn predecessor(p: usize, last: usize, first: usize) -> Pred {
+    let q = if !p.is_multiple_of(last) { p - 1 } else { p - last };
+    if q >= first {
+        Pred::InChunk(q - first)
+    } else if !p.is_multiple_of(last) {
+        Pred::PrevLast
+    } else {
+        Pred::LineStart
+    }
+}
+
+/// A chunk's results with their track matches.
+type Matched = (Vec<PointResult>, Vec<Matches>);
 
 /// A chunk's results with their formatted output.
 type Formatted = (Vec<PointResult>, Vec<String>);
@@ -627,12 +710,16 @@ pub struct RunOptions {
 impl<'a> Sweep<'a> {
     /// Solve every point in parallel, in chunks, and hand the results to
     /// `sink` in point order as soon as each chunk is done (so output can be
-    /// streamed and a killed sweep leaves everything before it). Within a
-    /// chunk the solves and the tracking matches (each point against its
-    /// predecessor) run in parallel; the propagation of track ids is
-    /// sequential; `format` runs on the pool beside the next chunk's solves,
-    /// and `sink` on the calling thread meanwhile, so no core waits on
-    /// output.
+    /// streamed and a killed sweep leaves everything before it).
+    ///
+    /// A chunk goes through five stages, each a pass later than the last:
+    /// solve, match (each point's modes against its predecessor's, which
+    /// needs no track ids), apply (the sequential propagation of track ids),
+    /// format, and write. One pass runs the parallel stages of four chunks
+    /// at once on the pool (solve chunk i, match chunk i − 1, format chunk
+    /// i − 3, free chunk i − 5) while the calling thread applies the track
+    /// ids of chunk i − 2 and writes chunk i − 4, so each pass ends on a
+    /// single barrier and no core waits on tracking or output.
     pub fn run(
         &self,
         opts: RunOptions,
@@ -660,188 +747,192 @@ impl<'a> Sweep<'a> {
         let blocks = [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)];
         let last = self.grid.axes.last().map(|a| a.values.len()).unwrap_or(1);
         let chunk = 512usize.max(4 * pool.current_num_threads());
-        let pred_of = |p: usize| if !p.is_multiple_of(last) { p - 1 } else { p - last };
-        // Stage 1 of a chunk, all parallel: solve, truncate, and match each
-        // point's modes against its predecessor's (which needs no track ids,
-        // so the previous chunk may still be being written meanwhile).
+        let track = opts.track;
+        // One scratch per worker for the whole run (rayon's map_init would
+        // build one per split task).
         let scratches: Vec<std::sync::Mutex<Scratch>> = (0..pool.current_num_threads())
             .map(|_| {
                 let mut s = self.scratch();
-                s.keep_q = opts.track;
+                s.keep_q = track;
                 std::sync::Mutex::new(s)
             })
             .collect();
-        let stage1 = |start: usize, end: usize, before: Option<&[PointResult]>, line_start: Option<&[PointMode]>| {
-            pool.install(|| -> Result<(Vec<PointResult>, Vec<Matches>), SweepError> {
-                let mut results = (start..end)
-                    .into_par_iter()
-                    // Small tasks: the chunk ends on a barrier, and a large last task
-                    // would idle the other workers.
-                    .with_max_len(4)
-                    .map(|p| {
-                        // One scratch per worker for the whole run (rayon's
-                        // map_init would build one per split task).
-                        let i = rayon::current_thread_index().unwrap_or(0) % scratches.len();
-                        let mut s = scratches[i].lock().unwrap_or_else(|e| e.into_inner());
-                        self.solve_point(p, &mut s, &blocks)
-                    })
-                    .collect::<Result<Vec<_>, _>>()?;
-                if let Some(k) = opts.count {
-                    results.iter_mut().for_each(|r| r.modes.truncate(k));
-                }
-                let found = if opts.track {
-                    results
-                        .par_iter()
-                        .with_max_len(8)
+        let solve = |start: usize, end: usize| -> Result<Vec<PointResult>, SweepError> {
+            (start..end)
+                .into_par_iter()
+                // Small tasks: the pass ends on a barrier, and a large last
+                // task would idle the other workers.
+                .with_max_len(4)
+                .map(|p| {
+                    let i = rayon::current_thread_index().unwrap_or(0) % scratches.len();
+                    let mut s = scratches[i].lock().unwrap_or_else(|e| e.into_inner());
+                    let mut r = self.solve_point(p, &mut s, &blocks)?;
+                    if let Some(k) = opts.count {
+                        r.truncate(k);
+                    }
+                    Ok(r)
+                })
+                .collect()
+        };
+        let match_chunk = |c: &[PointResult], prev: &Option<PointResult>, line: &Option<PointResult>| -> Vec<Matches> {
+            c.par_iter()
+                .with_max_len(8)
+                .map(|r| {
+                    if r.point == 0 {
+                        return None;
+                    }
+                    let pm = match predecessor(r.point, last, c[0].point) {
+                        Pred::InChunk(i) => c.get(i),
+                        Pred::PrevLast => prev.as_ref(),
+                        Pred::LineStart => line.as_ref(),
+                    };
+                    pm.map(|pm| crate::track::matches(pm, r))
+                })
+                .collect()
+        };
+        // Formatting also frees the eigenvectors and the matches, on the
+        // workers (not on the calling thread, which would free into the
+        // workers' allocator arenas).
+        let format_chunk = |(mut v, found): Matched| -> Formatted {
+            let (texts, ()) = rayon::join(
+                || {
+                    v.par_iter_mut()
+                        .with_max_len(16)
                         .map(|r| {
-                            let p = r.point;
-                            if p == 0 {
-                                return None;
-                            }
-                            let q = pred_of(p);
-                            let pm: &[PointMode] = if q >= start {
-                                &results[q - start].modes
-                            } else if !p.is_multiple_of(last) {
-                                &before?.last()?.modes
-                            } else {
-                                line_start?
-                            };
-                            Some(crate::track::matches(pm, &r.modes))
+                            // ≈ 150 bytes per CSV row: no regrowth while formatting.
+                            let mut s = String::with_capacity(64 + 192 * r.modes.len());
+                            format(r, &mut s);
+                            r.q = Vec::new();
+                            s
                         })
                         .collect()
-                } else {
-                    Vec::new()
-                };
-                // Matched: free the eigenvectors here, on the workers that
-                // made them, except where the next chunk still matches
-                // against them (its predecessor and line starts), which
-                // are copied after tracking and freed then.
-                if opts.track {
-                    let keep = |p: usize| p + 1 == end || p.is_multiple_of(last);
-                    results
-                        .par_iter_mut()
-                        .with_max_len(16)
-                        .filter(|r| !keep(r.point))
-                        .for_each(|r| r.modes.iter_mut().for_each(|m| m.q = Vec::new()));
-                }
-                Ok((results, found))
-            })
-        };
-        let mut next_id = 0usize;
-        let mut line_start: Option<Vec<PointMode>> = None;
-        // A three-stage pipeline over chunks: while the pool solves chunk i
-        // and, in the same parallel pass, formats chunk i − 1 (tracked by
-        // then), this thread writes chunk i − 2 and frees it. All the CPU
-        // work is on the pool; this thread only moves bytes. `prev_last` is
-        // a copy of the last point of the latest tracked chunk: the
-        // predecessor of the next chunk's first point.
-        let mut to_format: Option<Vec<PointResult>> = None;
-        let mut to_write: Option<Formatted> = None;
-        let mut to_free: Option<Formatted> = None;
-        let mut prev_last: Option<PointResult> = None;
-        let mut start = 0;
-        let serial = pool.current_num_threads() == 1;
-        let format_all = |v: Vec<PointResult>| -> (Vec<PointResult>, Vec<String>) {
-            let texts = pool.install(|| {
-                v.par_iter()
-                    .with_max_len(16)
-                    .map(|r| {
-                        // ≈ 150 bytes per CSV row: no regrowth while formatting.
-                        let mut s = String::with_capacity(64 + 192 * r.modes.len());
-                        format(r, &mut s);
-                        s
-                    })
-                    .collect()
-            });
+                },
+                || found.into_par_iter().with_max_len(64).for_each(drop),
+            );
             (v, texts)
         };
-        while start < total || to_format.is_some() || to_write.is_some() {
+        // Pipeline state: a chunk moves one slot per pass.
+        let mut solved: Option<Vec<PointResult>> = None;
+        let mut matched: Option<Matched> = None;
+        let mut applied: Option<Matched> = None;
+        let mut formatted: Option<Formatted> = None;
+        let mut written: Option<Formatted> = None;
+        // Copies (with q) that the match stage needs from earlier chunks,
+        // and copies (with track ids) that the apply stage needs.
+        let (mut match_prev, mut match_line): (Option<PointResult>, Option<PointResult>) = (None, None);
+        let (mut apply_prev, mut apply_line): (Option<Vec<PointMode>>, Option<Vec<PointMode>>) = (None, None);
+        let mut next_id = 0usize;
+        let mut start = 0;
+        let serial = pool.current_num_threads() == 1;
+        while start < total || solved.is_some() || matched.is_some() || applied.is_some() || formatted.is_some() {
             let end = (start + chunk).min(total);
-            let out = to_write.take();
-            let fmt = to_format.take();
-            // Written chunks go back to the pool to be freed next pass, by
-            // the workers whose allocator arenas hold them.
-            let mut emit = |out: Option<Formatted>| -> (std::io::Result<()>, Option<Formatted>) {
-                let mut written = Ok(());
-                if let Some((results, texts)) = &out {
+            let to_match = solved.take();
+            let to_apply = matched.take();
+            let to_format = applied.take();
+            let to_write = formatted.take();
+            let to_free = written.take();
+            let (mp, ml) = (&match_prev, &match_line);
+            // The pool's share of a pass: every stage that can run in parallel.
+            let parallel = || {
+                rayon::join(
+                    || (start < end).then(|| solve(start, end)),
+                    || {
+                        rayon::join(
+                            || {
+                                to_match.map(|c| {
+                                    let found = if track { match_chunk(&c, mp, ml) } else { Vec::new() };
+                                    (c, found)
+                                })
+                            },
+                            || {
+                                rayon::join(
+                                    || to_format.map(format_chunk),
+                                    || {
+                                        // Freed by the workers whose allocator arenas hold them.
+                                        if let Some((r, t)) = to_free {
+                                            r.into_par_iter().with_max_len(64).for_each(drop);
+                                            t.into_par_iter().with_max_len(64).for_each(drop);
+                                        }
+                                    },
+                                )
+                            },
+                        )
+                    },
+                )
+            };
+            // The calling thread's share: track ids (sequential by nature)
+            // and output (the sink need not be `Send`).
+            let serial_part = || -> (Option<Matched>, std::io::Result<()>, Option<Formatted>) {
+                let applied = to_apply.map(|(mut c, found)| {
+                    if track {
+                        let first = c.first().map(|r| r.point).unwrap_or(0);
+                        for (k, m) in found.iter().enumerate() {
+                            let (before, rest) = c.split_at_mut(k);
+                            let p = rest[0].point;
+                            match m {
+                                None => crate::track::start(&mut rest[0].modes, &mut next_id),
+                                Some(m) => {
+                                    let pm = match predecessor(p, last, first) {
+                                        Pred::InChunk(i) => Some(before[i].modes.as_slice()),
+                                        Pred::PrevLast => apply_prev.as_deref(),
+                                        Pred::LineStart => apply_line.as_deref(),
+                                    };
+                                    crate::track::apply(pm.unwrap_or_default(), &mut rest[0].modes, m, &mut next_id);
+                                }
+                            }
+                        }
+                        if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
+                            apply_line = Some(r.modes.clone());
+                        }
+                        apply_prev = c.last().map(|r| r.modes.clone());
+                    }
+                    // The matches go back to the pool to be freed.
+                    (c, found)
+                });
+                let mut w = Ok(());
+                if let Some((results, texts)) = &to_write {
                     for (r, t) in results.iter().zip(texts) {
-                        written = sink(r, t);
-                        if written.is_err() {
+                        w = sink(r, t);
+                        if w.is_err() {
                             break;
                         }
                     }
                 }
-                (written, out)
+                (applied, w, to_write)
             };
-            let dead = to_free.take();
-            let before = prev_last.as_ref().map(std::slice::from_ref);
-            let ls = line_start.as_deref();
-            let work = || {
-                let (solved, formatted) = pool.install(|| {
-                    rayon::join(
-                        || (start < end).then(|| stage1(start, end, before, ls)),
-                        || {
-                            if let Some((r, t)) = dead {
-                                rayon::join(
-                                    || r.into_par_iter().with_max_len(64).for_each(drop),
-                                    || t.into_par_iter().with_max_len(64).for_each(drop),
-                                );
-                            }
-                            fmt.map(format_all)
-                        },
-                    )
-                });
-                (solved, formatted)
-            };
-            let ((next, formatted), (written, done)) = if serial {
-                // One thread means one: output, then the next solves.
-                let w = emit(out);
-                (work(), w)
+            let ((new_solved, (new_matched, (new_formatted, ()))), (new_applied, w, done)) = if serial {
+                // One thread means one: the caller's share, then the pool's.
+                let s = serial_part();
+                (pool.install(parallel), s)
             } else {
-                std::thread::scope(|sc| {
-                    let h = sc.spawn(work);
-                    let w = emit(out);
-                    (h.join().expect("sweep worker panicked"), w)
-                })
+                let mut par = None;
+                let s = pool.in_place_scope(|sc| {
+                    sc.spawn(|_| par = Some(parallel()));
+                    serial_part()
+                });
+                (par.expect("the pool ran the pass"), s)
             };
-            written?;
-            to_free = done;
-            to_write = formatted;
-            let Some(next) = next else { continue };
-            let (mut results, found) = next?;
-            if opts.track {
-                for (k, m) in found.iter().enumerate() {
-                    let p = results[k].point;
-                    let (before_k, rest) = results.split_at_mut(k);
-                    let cur = &mut rest[0].modes;
-                    match m {
-                        None => crate::track::start(cur, &mut next_id),
-                        Some(m) => {
-                            let q = pred_of(p);
-                            let pm: &[PointMode] = if q >= start {
-                                &before_k[q - start].modes
-                            } else if !p.is_multiple_of(last) {
-                                prev_last.as_ref().map(|r| r.modes.as_slice()).unwrap_or_default()
-                            } else {
-                                line_start.as_deref().unwrap_or_default()
-                            };
-                            crate::track::apply(pm, cur, m, &mut next_id);
-                        }
+            w?;
+            written = done;
+            formatted = new_formatted;
+            applied = new_applied;
+            if let Some((c, found)) = new_matched {
+                if track {
+                    // The next match stage's predecessors from this chunk.
+                    if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
+                        match_line = Some(r.clone());
                     }
-                    if p.is_multiple_of(last) {
-                        line_start = Some(cur.clone());
-                    }
+                    match_prev = c.last().cloned();
                 }
+                matched = Some((c, found));
             }
-            prev_last = results.last().cloned();
-            for r in results.iter_mut().filter(|r| r.modes.iter().any(|m| !m.q.is_empty())) {
-                r.modes.iter_mut().for_each(|m| m.q = Vec::new());
+            if let Some(s) = new_solved {
+                solved = Some(s?);
+                if let Some(b) = &bar {
+                    b.set_position(end as u64);
+                }
+                start = end;
             }
-            to_format = Some(results);
-            if let Some(b) = &bar {
-                b.set_position(end as u64);
-            }
-            start = end;
         }
         if let Some(b) = bar {
             b.finish_and_clear();

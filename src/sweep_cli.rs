@@ -199,7 +199,7 @@ pub fn sweep(
             }
             if keep {
                 let mut c = r.clone();
-                c.modes.iter_mut().for_each(|m| m.q = Vec::new());
+                c.q = Vec::new();
                 kept.push(c);
             }
             Ok(())

@@ -12,7 +12,7 @@
 //! sweep: each curve of a Campbell diagram or Fig. 2 keeps one id through
 //! crossings and veerings.
 
-use crate::sweep::PointMode;
+use crate::sweep::{PointMode, PointResult};
 
 /// Above this a pair is not the same mode.
 pub const MAX_COST: f64 = 2.5;
@@ -34,20 +34,24 @@ pub fn mac(a: &[faer::c64], b: &[faer::c64]) -> f64 {
 }
 
 /// Cost matrix between the modes of two points.
-pub fn cost(prev: &[PointMode], next: &[PointMode]) -> Vec<Vec<f64>> {
-    let sref = prev.iter().chain(next).map(|m| m.s.norm()).fold(0.0, f64::max) * 0.02 + 1e-12;
+pub fn cost(prev: &PointResult, next: &PointResult) -> Vec<Vec<f64>> {
+    let sref = prev.modes.iter().chain(&next.modes).map(|m| m.s.norm()).fold(0.0, f64::max) * 0.02 + 1e-12;
     // MAC as in [`mac`], with each vector's norm computed once, not per pair.
     let norm2 = |q: &[faer::c64]| q.iter().map(|x| x.norm_sqr()).sum::<f64>();
-    let nb: Vec<f64> = next.iter().map(|b| norm2(&b.q)).collect();
-    prev.iter()
-        .map(|a| {
-            let aa = norm2(&a.q);
-            next.iter()
+    let nb: Vec<f64> = (0..next.modes.len()).map(|j| norm2(next.q(j))).collect();
+    prev.modes
+        .iter()
+        .enumerate()
+        .map(|(i, a)| {
+            let (qa, aa) = (prev.q(i), norm2(prev.q(i)));
+            next.modes
+                .iter()
+                .enumerate()
                 .zip(&nb)
-                .map(|(b, &bb)| {
+                .map(|((j, b), &bb)| {
                     let ds = (a.s - b.s).norm() / (a.s.norm() + b.s.norm() + sref);
                     let mut ab = faer::c64::new(0.0, 0.0);
-                    for (x, y) in a.q.iter().zip(&b.q) {
+                    for (x, y) in qa.iter().zip(next.q(j)) {
                         ab += x.conj() * y;
                     }
                     let m = if aa == 0.0 || bb == 0.0 { 0.0 } else { ab.norm_sqr() / (aa * bb) };
@@ -134,9 +138,9 @@ pub fn assign(cost: &[Vec<f64>]) -> Vec<Option<usize>> {
 /// For each mode of `next`, the index of the mode of `prev` it continues,
 /// or `None` (no match below [`MAX_COST`]). Independent of track ids, so the
 /// matches of many points can be computed in parallel.
-pub fn matches(prev: &[PointMode], next: &[PointMode]) -> Vec<Option<usize>> {
+pub fn matches(prev: &PointResult, next: &PointResult) -> Vec<Option<usize>> {
     let c = cost(prev, next);
-    let mut out = vec![None; next.len()];
+    let mut out = vec![None; next.modes.len()];
     for (i, j) in assign(&c).iter().enumerate() {
         if let Some(j) = *j {
             if c[i][j] <= MAX_COST {
@@ -162,9 +166,9 @@ pub fn apply(prev: &[PointMode], next: &mut [PointMode], m: &[Option<usize>], ne
 }
 
 /// Give the modes of `next` track ids from `prev` (already tracked).
-pub fn link(prev: &[PointMode], next: &mut [PointMode], next_id: &mut usize) {
+pub fn link(prev: &PointResult, next: &mut PointResult, next_id: &mut usize) {
     let m = matches(prev, next);
-    apply(prev, next, &m, next_id);
+    apply(&prev.modes, &mut next.modes, &m, next_id);
 }
 
 /// Fresh ids for the first point.

@@ -265,11 +265,47 @@ fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
         let ta: Vec<_> = a.modes.iter().map(|m| m.track).collect();
         let tb: Vec<_> = b.modes.iter().map(|m| m.track).collect();
         assert_eq!(ta, tb, "point {}", a.point);
-        assert!(a.modes.iter().all(|m| m.q.is_empty() && m.track.is_some()), "point {}", a.point);
+        assert!(a.q.is_empty() && a.modes.iter().all(|m| m.track.is_some()), "point {}", a.point);
     }
     // Tracks continue across the chunk boundary (points 511 → 512 lie on
     // one rotor-speed line): most ids at 512 were already in use at 511.
     let ids = |p: usize| one[p].modes.iter().filter_map(|m| m.track).collect::<std::collections::BTreeSet<_>>();
     let shared = ids(511).intersection(&ids(512)).count();
     assert!(shared >= one[512].modes.len() - 2, "{shared} of {} ids continue", one[512].modes.len());
+}
+
+#[test]
+fn pipelined_tracks_equal_point_by_point_linking() {
+    // 3 × 1300 points: eight chunks, so every pipeline stage runs beside
+    // the others, and chunks 3–4 hold no line start (the line-start copy
+    // must carry over them). The reference solves each point on its own
+    // and links it to its grid predecessor in order, with no pipeline.
+    let set = text("examples/constraints/articulated.aux");
+    let m = model(&Blade::paper_sample());
+    let axes = || vec![axis(&set, "k_beta=list:0,300,1e5"), axis(&set, "rotor_speed_rpm=lin:0:400:1300")];
+    let piped = run_on(&m, &set, axes(), true, 2);
+    let sw = Sweep::new(&m, &set, set.bind(&[]).unwrap(), Grid { axes: axes() }, Options::default()).unwrap();
+    use auxblade::basis::Field;
+    let blocks = [m.basis.range(Field::V), m.basis.range(Field::W), m.basis.range(Field::Phi)];
+    let mut s = sw.scratch();
+    let mut seq: Vec<PointResult> = Vec::new();
+    let mut next_id = 0;
+    for p in 0..sw.grid.len() {
+        let mut r = sw.solve_point(p, &mut s, &blocks).unwrap();
+        match sw.grid.predecessor(p) {
+            None => auxblade::track::start(&mut r.modes, &mut next_id),
+            Some(q) => auxblade::track::link(&seq[q], &mut r, &mut next_id),
+        }
+        seq.push(r);
+    }
+    assert_eq!(piped.len(), seq.len());
+    for (a, b) in piped.iter().zip(&seq) {
+        assert_eq!(a.point, b.point);
+        let ta: Vec<_> = a.modes.iter().map(|m| m.track).collect();
+        let tb: Vec<_> = b.modes.iter().map(|m| m.track).collect();
+        assert_eq!(ta, tb, "point {}", a.point);
+        for (x, y) in a.modes.iter().zip(&b.modes) {
+            assert_eq!(x.s, y.s, "point {}", a.point);
+        }
+    }
 }

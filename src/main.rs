@@ -2,6 +2,13 @@
 //! (0 success, 1 user-input error, 2 internal error).
 
 use clap::Parser;
+
+// mimalloc, not glibc's malloc: a parallel sweep frees results on other
+// threads than the ones that allocated them, which under glibc costs arena
+// lock contention and heap grow/shrink `mprotect` calls (each a TLB
+// shootdown across cores). See docs/performance.md for the measurements.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
 use std::io::Write;
 
 fn main() {

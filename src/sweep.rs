@@ -715,16 +715,17 @@ impl<'a> Sweep<'a> {
     /// A chunk goes through five stages, each a pass later than the last:
     /// solve, match (each point's modes against its predecessor's, which
     /// needs no track ids), apply (the sequential propagation of track ids),
-    /// format, and write. One pass runs the parallel stages of four chunks
-    /// at once on the pool (solve chunk i, match chunk i − 1, format chunk
-    /// i − 3, free chunk i − 5) while the calling thread applies the track
-    /// ids of chunk i − 2 and writes chunk i − 4, so each pass ends on a
-    /// single barrier and no core waits on tracking or output.
+    /// format, and write. One pass on the pool runs the stages of five
+    /// chunks at once: solve chunk i, match i − 1, format i − 3 and free
+    /// i − 5 in parallel, and, as one more task beside them, apply the track
+    /// ids of i − 2 and write i − 4 (which is why `sink` must be `Send`).
+    /// Each pass ends on a single barrier, and no core waits on tracking or
+    /// output.
     pub fn run(
         &self,
         opts: RunOptions,
         format: impl Fn(&PointResult, &mut String) + Sync,
-        mut sink: impl FnMut(&PointResult, &str) -> std::io::Result<()>,
+        mut sink: impl FnMut(&PointResult, &str) -> std::io::Result<()> + Send,
     ) -> Result<(), RunError> {
         use rayon::prelude::*;
         let pool = rayon::ThreadPoolBuilder::new()
@@ -811,129 +812,126 @@ impl<'a> Sweep<'a> {
             );
             (v, texts)
         };
-        // Pipeline state: a chunk moves one slot per pass.
-        let mut solved: Option<Vec<PointResult>> = None;
-        let mut matched: Option<Matched> = None;
-        let mut applied: Option<Matched> = None;
-        let mut formatted: Option<Formatted> = None;
-        let mut written: Option<Formatted> = None;
-        // Copies (with q) that the match stage needs from earlier chunks,
-        // and copies (with track ids) that the apply stage needs.
-        let (mut match_prev, mut match_line): (Option<PointResult>, Option<PointResult>) = (None, None);
-        let (mut apply_prev, mut apply_line): (Option<Vec<PointMode>>, Option<Vec<PointMode>>) = (None, None);
-        let mut next_id = 0usize;
-        let mut start = 0;
-        let serial = pool.current_num_threads() == 1;
-        while start < total || solved.is_some() || matched.is_some() || applied.is_some() || formatted.is_some() {
-            let end = (start + chunk).min(total);
-            let to_match = solved.take();
-            let to_apply = matched.take();
-            let to_format = applied.take();
-            let to_write = formatted.take();
-            let to_free = written.take();
-            let (mp, ml) = (&match_prev, &match_line);
-            // The pool's share of a pass: every stage that can run in parallel.
-            let parallel = || {
-                rayon::join(
-                    || (start < end).then(|| solve(start, end)),
-                    || {
-                        rayon::join(
-                            || {
-                                to_match.map(|c| {
-                                    let found = if track { match_chunk(&c, mp, ml) } else { Vec::new() };
-                                    (c, found)
-                                })
-                            },
-                            || {
-                                rayon::join(
-                                    || to_format.map(format_chunk),
-                                    || {
-                                        // Freed by the workers whose allocator arenas hold them.
-                                        if let Some((r, t)) = to_free {
-                                            r.into_par_iter().with_max_len(64).for_each(drop);
-                                            t.into_par_iter().with_max_len(64).for_each(drop);
-                                        }
-                                    },
-                                )
-                            },
-                        )
-                    },
-                )
-            };
-            // The calling thread's share: track ids (sequential by nature)
-            // and output (the sink need not be `Send`).
-            let serial_part = || -> (Option<Matched>, std::io::Result<()>, Option<Formatted>) {
-                let applied = to_apply.map(|(mut c, found)| {
-                    if track {
-                        let first = c.first().map(|r| r.point).unwrap_or(0);
-                        for (k, m) in found.iter().enumerate() {
-                            let (before, rest) = c.split_at_mut(k);
-                            let p = rest[0].point;
-                            match m {
-                                None => crate::track::start(&mut rest[0].modes, &mut next_id),
-                                Some(m) => {
-                                    let pm = match predecessor(p, last, first) {
-                                        Pred::InChunk(i) => Some(before[i].modes.as_slice()),
-                                        Pred::PrevLast => apply_prev.as_deref(),
-                                        Pred::LineStart => apply_line.as_deref(),
-                                    };
-                                    crate::track::apply(pm.unwrap_or_default(), &mut rest[0].modes, m, &mut next_id);
+        // The whole pipeline runs on the pool, so a pass starts without
+        // waking a thread from outside it (in a VM, a woken thread placed
+        // beside its waker waited ≈ 0.3 ms per pass for the CPU).
+        pool.install(|| -> Result<(), RunError> {
+            // Pipeline state: a chunk moves one slot per pass.
+            let mut solved: Option<Vec<PointResult>> = None;
+            let mut matched: Option<Matched> = None;
+            let mut applied: Option<Matched> = None;
+            let mut formatted: Option<Formatted> = None;
+            let mut written: Option<Formatted> = None;
+            // Copies (with q) that the match stage needs from earlier chunks,
+            // and copies (with track ids) that the apply stage needs.
+            let (mut match_prev, mut match_line): (Option<PointResult>, Option<PointResult>) = (None, None);
+            let (mut apply_prev, mut apply_line): (Option<Vec<PointMode>>, Option<Vec<PointMode>>) = (None, None);
+            let mut next_id = 0usize;
+            let mut start = 0;
+            while start < total || solved.is_some() || matched.is_some() || applied.is_some() || formatted.is_some() {
+                let end = (start + chunk).min(total);
+                let to_match = solved.take();
+                let to_apply = matched.take();
+                let to_format = applied.take();
+                let to_write = formatted.take();
+                let to_free = written.take();
+                let (mp, ml) = (&match_prev, &match_line);
+                // The pool's share of a pass: every stage that can run in parallel.
+                let parallel = || {
+                    rayon::join(
+                        || (start < end).then(|| solve(start, end)),
+                        || {
+                            rayon::join(
+                                || {
+                                    to_match.map(|c| {
+                                        let found = if track { match_chunk(&c, mp, ml) } else { Vec::new() };
+                                        (c, found)
+                                    })
+                                },
+                                || {
+                                    rayon::join(
+                                        || to_format.map(format_chunk),
+                                        || {
+                                            // Freed by the workers whose allocator arenas hold them.
+                                            if let Some((r, t)) = to_free {
+                                                r.into_par_iter().with_max_len(64).for_each(drop);
+                                                t.into_par_iter().with_max_len(64).for_each(drop);
+                                            }
+                                        },
+                                    )
+                                },
+                            )
+                        },
+                    )
+                };
+                // The sequential share: track ids (sequential by nature) and
+                // output. It is one task beside the parallel ones, so it never
+                // oversubscribes the cores, and no thread outside the pool has
+                // to be woken between passes.
+                let serial_part = || -> (Option<Matched>, std::io::Result<()>, Option<Formatted>) {
+                    let applied = to_apply.map(|(mut c, found)| {
+                        if track {
+                            let first = c.first().map(|r| r.point).unwrap_or(0);
+                            for (k, m) in found.iter().enumerate() {
+                                let (before, rest) = c.split_at_mut(k);
+                                let p = rest[0].point;
+                                match m {
+                                    None => crate::track::start(&mut rest[0].modes, &mut next_id),
+                                    Some(m) => {
+                                        let pm = match predecessor(p, last, first) {
+                                            Pred::InChunk(i) => Some(before[i].modes.as_slice()),
+                                            Pred::PrevLast => apply_prev.as_deref(),
+                                            Pred::LineStart => apply_line.as_deref(),
+                                        };
+                                        crate::track::apply(pm.unwrap_or_default(), &mut rest[0].modes, m, &mut next_id);
+                                    }
                                 }
                             }
+                            if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
+                                apply_line = Some(r.modes.clone());
+                            }
+                            apply_prev = c.last().map(|r| r.modes.clone());
                         }
+                        // The matches go back to the pool to be freed.
+                        (c, found)
+                    });
+                    let mut w = Ok(());
+                    if let Some((results, texts)) = &to_write {
+                        for (r, t) in results.iter().zip(texts) {
+                            w = sink(r, t);
+                            if w.is_err() {
+                                break;
+                            }
+                        }
+                    }
+                    (applied, w, to_write)
+                };
+                // With one thread, the two shares simply run one after the other.
+                let ((new_solved, (new_matched, (new_formatted, ()))), (new_applied, w, done)) = rayon::join(parallel, serial_part);
+                w?;
+                written = done;
+                formatted = new_formatted;
+                applied = new_applied;
+                if let Some((c, found)) = new_matched {
+                    if track {
+                        // The next match stage's predecessors from this chunk.
                         if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
-                            apply_line = Some(r.modes.clone());
+                            match_line = Some(r.clone());
                         }
-                        apply_prev = c.last().map(|r| r.modes.clone());
+                        match_prev = c.last().cloned();
                     }
-                    // The matches go back to the pool to be freed.
-                    (c, found)
-                });
-                let mut w = Ok(());
-                if let Some((results, texts)) = &to_write {
-                    for (r, t) in results.iter().zip(texts) {
-                        w = sink(r, t);
-                        if w.is_err() {
-                            break;
-                        }
-                    }
+                    matched = Some((c, found));
                 }
-                (applied, w, to_write)
-            };
-            let ((new_solved, (new_matched, (new_formatted, ()))), (new_applied, w, done)) = if serial {
-                // One thread means one: the caller's share, then the pool's.
-                let s = serial_part();
-                (pool.install(parallel), s)
-            } else {
-                let mut par = None;
-                let s = pool.in_place_scope(|sc| {
-                    sc.spawn(|_| par = Some(parallel()));
-                    serial_part()
-                });
-                (par.expect("the pool ran the pass"), s)
-            };
-            w?;
-            written = done;
-            formatted = new_formatted;
-            applied = new_applied;
-            if let Some((c, found)) = new_matched {
-                if track {
-                    // The next match stage's predecessors from this chunk.
-                    if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
-                        match_line = Some(r.clone());
+                if let Some(s) = new_solved {
+                    solved = Some(s?);
+                    if let Some(b) = &bar {
+                        b.set_position(end as u64);
                     }
-                    match_prev = c.last().cloned();
+                    start = end;
                 }
-                matched = Some((c, found));
             }
-            if let Some(s) = new_solved {
-                solved = Some(s?);
-                if let Some(b) = &bar {
-                    b.set_position(end as u64);
-                }
-                start = end;
-            }
-        }
+            Ok(())
+        })?;
         if let Some(b) = bar {
             b.finish_and_clear();
         }

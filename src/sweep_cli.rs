@@ -175,7 +175,9 @@ pub fn sweep(
     if out.is_none() && matches!(format, ShapeFormat::Csv) {
         stdout_buf.push_str(&header);
     }
-    let mut stdout = std::io::stdout().lock();
+    // Stdout is line-buffered: without this buffer every point would be a
+    // write call. (A handle, not a lock: the sink runs on the sweep's pool.)
+    let mut stdout = std::io::BufWriter::with_capacity(256 * 1024, std::io::stdout());
     let csv = matches!(format, ShapeFormat::Csv);
     let res = sweep.run(
         opts,

@@ -47,14 +47,23 @@ pub fn csv_rows(r: &PointResult, out: &mut String) {
             });
         }
     };
-    let mut ibuf = itoa_like::Buffer::default();
-    for (k, m) in r.modes.iter().enumerate() {
-        for v in &r.values {
-            num(out, *v);
-            out.push(',');
-        }
-        out.push_str(ibuf.format(r.point));
+    let mut ibuf = itoa::Buffer::new();
+    // The varied values and the point index are the same on every row.
+    let start = out.len();
+    for v in &r.values {
+        num(out, *v);
         out.push(',');
+    }
+    out.push_str(ibuf.format(r.point));
+    out.push(',');
+    let prefix = start..out.len();
+    if r.modes.is_empty() {
+        out.truncate(start);
+    }
+    for (k, m) in r.modes.iter().enumerate() {
+        if k > 0 {
+            out.extend_from_within(prefix.clone());
+        }
         out.push_str(ibuf.format(k + 1));
         out.push(',');
         if let Some(t) = m.track {
@@ -77,20 +86,6 @@ pub fn csv_rows(r: &PointResult, out: &mut String) {
         out.push(',');
         out.push_str(m.dominant.name());
         out.push('\n');
-    }
-}
-
-/// Integer formatting into a reused buffer.
-mod itoa_like {
-    #[derive(Default)]
-    pub struct Buffer(String);
-    impl Buffer {
-        pub fn format(&mut self, v: usize) -> &str {
-            use std::fmt::Write;
-            self.0.clear();
-            let _ = write!(self.0, "{v}");
-            &self.0
-        }
     }
 }
 

@@ -39,17 +39,19 @@ pub fn cost(prev: &PointResult, next: &PointResult) -> Vec<Vec<f64>> {
     // MAC as in [`mac`], with each vector's norm computed once, not per pair.
     let norm2 = |q: &[faer::c64]| q.iter().map(|x| x.norm_sqr()).sum::<f64>();
     let nb: Vec<f64> = (0..next.modes.len()).map(|j| norm2(next.q(j))).collect();
+    // |s| of each mode once, not per pair (hypot was 3 % of a sweep).
+    let sb: Vec<f64> = next.modes.iter().map(|b| b.s.norm()).collect();
     prev.modes
         .iter()
         .enumerate()
         .map(|(i, a)| {
-            let (qa, aa) = (prev.q(i), norm2(prev.q(i)));
+            let (qa, aa, sa) = (prev.q(i), norm2(prev.q(i)), a.s.norm());
             next.modes
                 .iter()
                 .enumerate()
-                .zip(&nb)
-                .map(|((j, b), &bb)| {
-                    let ds = (a.s - b.s).norm() / (a.s.norm() + b.s.norm() + sref);
+                .zip(nb.iter().zip(&sb))
+                .map(|((j, b), (&bb, &sbj))| {
+                    let ds = (a.s - b.s).norm() / (sa + sbj + sref);
                     let mut ab = faer::c64::new(0.0, 0.0);
                     for (x, y) in qa.iter().zip(next.q(j)) {
                         ab += x.conj() * y;

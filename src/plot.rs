@@ -179,8 +179,10 @@ pub struct OverlaySeries {
     pub points: Vec<(f64, f64)>,
 }
 
-/// Ten distinguishable colours (the "tab10" palette).
-const PALETTE: [RGBColor; 10] = [
+/// Twenty distinguishable colours: the "tab10" palette, then ten darker
+/// ones, so a Campbell diagram of the paper blade's 12–15 tracks repeats
+/// none (grey is left to the per-rev lines).
+const PALETTE: [RGBColor; 20] = [
     RGBColor(31, 119, 180),
     RGBColor(214, 39, 40),
     RGBColor(44, 160, 44),
@@ -191,6 +193,16 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
     RGBColor(188, 189, 34),
     RGBColor(127, 127, 127),
+    RGBColor(0, 0, 128),
+    RGBColor(128, 0, 0),
+    RGBColor(0, 100, 0),
+    RGBColor(184, 134, 11),
+    RGBColor(75, 0, 130),
+    RGBColor(0, 128, 128),
+    RGBColor(199, 21, 133),
+    RGBColor(85, 107, 47),
+    RGBColor(255, 0, 255),
+    RGBColor(0, 0, 0),
 ];
 
 fn colour(i: usize) -> RGBColor {

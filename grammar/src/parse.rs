@@ -33,7 +33,7 @@ pub fn parse(src: &str) -> Result<File, Diagnostics> {
     if let Some(d) = nesting_precheck(src) {
         return Err(Diagnostics(vec![d]));
     }
-    let mut pairs = AuxParser::parse(Rule::file, src).map_err(|e| Diagnostics(vec![syntax_error(src, e)]))?;
+    let mut pairs = AuxParser::parse(Rule::file, src).map_err(|e| Diagnostics(syntax_errors(src, e)))?;
     let file = pairs.next().expect("file rule always yields one pair");
     let mut items = Vec::new();
     let mut errors = Vec::new();
@@ -198,14 +198,39 @@ fn found_at(src: &str, pos: usize) -> (String, Span) {
     }
 }
 
-fn syntax_error(src: &str, e: pest::error::Error<Rule>) -> Diagnostic {
-    use pest::error::{ErrorVariant, InputLocation};
-    let pos = match e.location {
-        InputLocation::Pos(p) => p,
-        InputLocation::Span((s, _)) => s,
-    };
+/// Every syntax error of `src`, whose whole-file parse failed with
+/// `first`. pest stops at the first error, but no statement spans a
+/// newline, so each line can be parsed on its own: one more linear pass,
+/// one diagnostic per bad line. A line keeps its newline, so that its
+/// messages read as in the whole file (the first equals `first`'s). Only
+/// syntax errors are reported then: names checked against a file with
+/// lines missing would give misleading errors.
+fn syntax_errors(src: &str, first: pest::error::Error<Rule>) -> Vec<Diagnostic> {
+    let mut out = Vec::new();
+    let mut start = 0;
+    for line in src.split_inclusive('\n') {
+        if let Err(e) = AuxParser::parse(Rule::file, line) {
+            out.push(syntax_error_at(src, start + error_pos(&e), &e.variant));
+        }
+        start += line.len();
+    }
+    if out.is_empty() {
+        out.push(syntax_error_at(src, error_pos(&first), &first.variant));
+    }
+    out
+}
+
+fn error_pos(e: &pest::error::Error<Rule>) -> usize {
+    match e.location {
+        pest::error::InputLocation::Pos(p) => p,
+        pest::error::InputLocation::Span((s, _)) => s,
+    }
+}
+
+fn syntax_error_at(src: &str, pos: usize, variant: &pest::error::ErrorVariant<Rule>) -> Diagnostic {
+    use pest::error::ErrorVariant;
     let (found, span) = found_at(src, pos);
-    let expected = match &e.variant {
+    let expected = match variant {
         ErrorVariant::ParsingError { positives, .. } => {
             let mut words: Vec<&str> = positives.iter().map(rule_words).collect();
             words.sort_unstable();

@@ -173,6 +173,27 @@ fn syntax_error_position_counts_characters_not_bytes() {
     assert!(plain.contains("found `φ`"), "{plain}");
 }
 
+#[test]
+fn every_bad_line_gets_its_syntax_error() {
+    // pest stops at the first error; the other bad lines must be reported
+    // too, each at its own line:col, in source order, and the first one
+    // exactly as when it is the only error. Good lines give nothing, and
+    // a `;` inside a comment is not a statement separator.
+    let src = "param k = 1   # a; b\nat x = 0:\n  w = \n  spring k on w'\n  spring 3 w; phi = 0\n  w = 0 0\n";
+    let ds = errors(src);
+    let plain: Vec<String> = ds.iter().map(|d| d.plain(src)).collect();
+    assert_eq!(plain.len(), 3, "{plain:#?}");
+    assert!(ds.iter().all(|d| d.code == Code::Syntax), "{plain:#?}");
+    for (p, at) in plain.iter().zip(["3:7: ", "5:12: ", "6:9: "]) {
+        assert!(p.starts_with(at), "expected `{at}…`, got `{p}`");
+    }
+    let alone = errors("param k = 1   # a; b\nat x = 0:\n  w = \n");
+    assert_eq!(alone.len(), 1);
+    assert_eq!(alone[0].plain(src), plain[0]);
+    assert!(ds[1].message.ends_with("found `w`"), "{}", ds[1].message);
+    ds.iter().for_each(assert_no_rule_names);
+}
+
 // --------------------------------------------------------- semantic errors
 
 #[test]
@@ -196,6 +217,18 @@ fn unknown_identifier_without_a_near_match_lists_the_names() {
     for name in ["v", "w", "phi", "M_eta", "EI_flap", "GJ", "pi"] {
         assert!(h.contains(name), "{h} lacks {name}");
     }
+}
+
+#[test]
+fn a_one_letter_name_is_not_suggested_for_another() {
+    // `k` is not a typo of the field `v` or `w`: no suggestion, the list
+    // of names instead; but a doubled letter still finds its name.
+    let d = only("at x = 0:\n  k * w = 0\n", Code::UnknownName, "2:3", "k");
+    let h = hint(&d);
+    assert!(!h.contains("did you mean"), "{h}");
+    assert!(h.contains("param k"), "{h}");
+    let d = only("param k = 1\nat x = 0:\n  spring kk on w'\n", Code::UnknownName, "3:10", "kk");
+    assert_eq!(hint(&d), "did you mean `k`?");
 }
 
 #[test]

@@ -5,11 +5,38 @@ use crate::ast::*;
 use crate::ir::{fmt_num, Condition, ConditionKind, Program};
 use std::fmt::{self, Write};
 
+/// The shortest decimal number of degrees that parses back to exactly
+/// `rad` (the parser converts with `f64::to_radians`), so that printing
+/// and parsing a degree literal keeps its value: `to_degrees` alone can be
+/// 1 ulp off (`3 deg` came back as `3.0000000000000004 deg`).
+fn degrees(rad: f64) -> String {
+    let d = rad.to_degrees();
+    let back = |v: f64| v.to_radians() == rad;
+    for digits in 0..17 {
+        if let Ok(v) = format!("{d:.digits$e}").parse::<f64>() {
+            if back(v) {
+                return fmt_num(v);
+            }
+        }
+    }
+    // No decimal rounding of `d` maps back: one of its neighbours does.
+    let (mut up, mut down) = (d, d);
+    for _ in 0..8 {
+        (up, down) = (up.next_up(), down.next_down());
+        for v in [up, down] {
+            if back(v) {
+                return fmt_num(v);
+            }
+        }
+    }
+    fmt_num(d)
+}
+
 impl fmt::Display for Expr {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match &self.kind {
             ExprKind::Number { value, unit } => match unit {
-                Some(Unit::Deg) => write!(f, "{} deg", fmt_num(value.to_degrees())),
+                Some(Unit::Deg) => write!(f, "{} deg", degrees(*value)),
                 Some(Unit::Rad) => write!(f, "{} rad", fmt_num(*value)),
                 None => f.write_str(&fmt_num(*value)),
             },

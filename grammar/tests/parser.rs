@@ -562,23 +562,17 @@ fn windows_line_endings() {
 }
 
 #[test]
-#[ignore = "bug in print.rs: degree literals print as value.to_degrees(), e.g. `3 deg` -> `3.0000000000000004 deg` (1 ulp off)"]
 fn printing_keeps_degree_literals() {
     let mut bad = Vec::new();
-    for i in 0..3600 {
-        let src = format!("{} deg", i as f64 / 10.0);
+    let extremes = ["1e-300 deg", "89.999 deg", "0.123456789012345678 deg", "1e300 deg", "12345.678 deg", "4.9e-324 deg"].map(String::from);
+    for src in (0..3600).map(|i| format!("{} deg", i as f64 / 10.0)).chain(extremes) {
         let printed = parse_expr(&src).unwrap().to_string();
         let reprinted = parse_expr(&printed).unwrap().to_string();
         if number(&printed).0 != number(&src).0 {
             bad.push(format!("{src} -> {printed} -> {reprinted}"));
         }
     }
-    assert!(
-        bad.is_empty(),
-        "{} of 3600 degree literals change value when printed, e.g.\n{}",
-        bad.len(),
-        bad[..bad.len().min(5)].join("\n")
-    );
+    assert!(bad.is_empty(), "{} degree literals change value when printed, e.g.\n{}", bad.len(), bad[..bad.len().min(5)].join("\n"));
 }
 
 #[test]

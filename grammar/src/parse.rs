@@ -160,7 +160,9 @@ fn nesting_precheck(src: &str) -> Option<Diagnostic> {
 fn nesting_error(span: Span) -> Diagnostic {
     Diagnostic::error(Code::NestingLimit, span, format!("expression nested more than {MAX_DEPTH} levels deep"))
         .with_label("nesting limit reached here")
-        .with_help("split the expression into parameters or simpler conditions")
+        .with_help(
+            "split the expression into parameters or simpler conditions (each operator of a chain, such as a long sum, counts one level)",
+        )
 }
 
 fn rule_words(r: &Rule) -> &'static str {

@@ -417,6 +417,18 @@ fn parens_1000_deep_hit_the_nesting_limit() {
 }
 
 #[test]
+fn a_long_flat_sum_counts_its_operators_and_the_hint_says_so() {
+    // 200 terms (199 operators) compile; 250 do not, with a hint that
+    // explains why a sum without parentheses is "nested".
+    let sum = |n: usize| format!("at x = 0:\n  {} = 0\n", vec!["w"; n].join(" + "));
+    assert!(auxblade_grammar::compile(&sum(200)).is_ok());
+    let ds = errors(&sum(250));
+    assert_eq!(ds.len(), 1);
+    assert_eq!(ds[0].code, Code::NestingLimit);
+    assert!(hint(&ds[0]).contains("such as a long sum"), "{}", hint(&ds[0]));
+}
+
+#[test]
 fn calls_1000_deep_hit_the_nesting_limit() {
     let src = format!("param a = {}1{}\n", "sin(".repeat(1000), ")".repeat(1000));
     let ds = errors(&src);

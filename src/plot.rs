@@ -116,7 +116,14 @@ impl Paint for ShapePaint<'_> {
             .x_label_area_size(40)
             .y_label_area_size(70)
             .build_cartesian_2d(0.0..l, lo..hi)?;
-        c.configure_mesh().x_desc("x (m)").y_desc("displacement (m), twist (rad)").draw()?;
+        let xfmt = |v: &f64| tick_in(*v, l);
+        let yfmt = |v: &f64| tick_in(*v, hi - lo);
+        c.configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("displacement (m), twist (rad)")
+            .x_label_formatter(&xfmt)
+            .y_label_formatter(&yfmt)
+            .draw()?;
         for (name, ys, col) in [("v (lag)", &s.v, BLUE), ("w (flap)", &s.w, RED), ("phi (torsion)", &s.phi, GREEN)] {
             c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
                 .label(name)
@@ -125,7 +132,8 @@ impl Paint for ShapePaint<'_> {
         c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         let (lo, hi) = range(&[&s.m_eta, &s.m_zeta, &s.m_x]);
         let mut c = ChartBuilder::on(&bottom).margin(10).x_label_area_size(40).y_label_area_size(70).build_cartesian_2d(0.0..l, lo..hi)?;
-        c.configure_mesh().x_desc("x (m)").y_desc("moment (N m)").draw()?;
+        let yfmt = |v: &f64| tick_in(*v, hi - lo);
+        c.configure_mesh().x_desc("x (m)").y_desc("moment (N m)").x_label_formatter(&xfmt).y_label_formatter(&yfmt).draw()?;
         for (name, ys, col) in [("M_zeta (lag)", &s.m_zeta, BLUE), ("M_eta (flap)", &s.m_eta, RED), ("M_x (torsion)", &s.m_x, GREEN)] {
             c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
                 .label(name)
@@ -231,6 +239,17 @@ fn tick(v: f64) -> String {
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
     s.to_string()
+}
+
+/// [`tick`] on an axis spanning `span`: values within 1e-9 of the span of
+/// zero are float noise of the tick positions (`-5.6e-17`, which plotters'
+/// default printed as `-0.0`) and print as `0`.
+fn tick_in(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        "0".into()
+    } else {
+        tick(v)
+    }
 }
 
 /// Tick label of a log axis: powers of ten as `1`, `10`, `100`, `1e3`, ….
@@ -372,7 +391,7 @@ where
         .y_label_area_size(78)
         .build_cartesian_2d(xc, yr.clone())?;
     let xfmt = |v: &f64| if p.log_x { log_tick(*v) } else { tick(*v) };
-    let yfmt = |v: &f64| tick(*v);
+    let yfmt = |v: &f64| tick_in(*v, yr.end - yr.start);
     chart
         .configure_mesh()
         .x_desc(x_desc)

@@ -122,6 +122,21 @@ fn missing_param_value_is_an_error() {
 }
 
 #[test]
+fn shape_plot_ticks_have_no_float_noise() {
+    // The δ3 hinge's third mode: a zero tick on the twist axis used to
+    // print as `-0.0`, and moments as `-2000.0`.
+    let dir = std::env::temp_dir().join(format!("auxblade-ticks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("m3.svg");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/delta3_hinge.aux", "--mode", "3", "--plot", svg.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let ticks: Vec<&str> = text.lines().filter(|l| l.parse::<f64>().is_ok()).collect();
+    assert!(ticks.contains(&"0") && ticks.contains(&"-2000"), "{ticks:?}");
+    assert!(ticks.iter().all(|t| *t != "-0" && *t != "-0.0" && !t.ends_with(".0")), "{ticks:?}");
+}
+
+#[test]
 fn shapes_csv_and_plot() {
     let dir = std::env::temp_dir().join(format!("auxblade-shapes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -721,6 +721,9 @@ impl<'a> Sweep<'a> {
     /// ids of i − 2 and write i − 4 (which is why `sink` must be `Send`).
     /// Each pass ends on a single barrier, and no core waits on tracking or
     /// output.
+    ///
+    /// If a point fails, nothing after it is solved, every point before it
+    /// still reaches `sink` (tracked), and then its error is returned.
     pub fn run(
         &self,
         opts: RunOptions,
@@ -758,8 +761,9 @@ impl<'a> Sweep<'a> {
                 std::sync::Mutex::new(s)
             })
             .collect();
-        let solve = |start: usize, end: usize| -> Result<Vec<PointResult>, SweepError> {
-            (start..end)
+        // A chunk's points up to the first that fails, and that failure.
+        let solve = |start: usize, end: usize| -> (Vec<PointResult>, Option<SweepError>) {
+            let all: Vec<Result<PointResult, SweepError>> = (start..end)
                 .into_par_iter()
                 // Small tasks: the pass ends on a barrier, and a large last
                 // task would idle the other workers.
@@ -773,7 +777,15 @@ impl<'a> Sweep<'a> {
                     }
                     Ok(r)
                 })
-                .collect()
+                .collect();
+            let mut ok = Vec::with_capacity(all.len());
+            for r in all {
+                match r {
+                    Ok(r) => ok.push(r),
+                    Err(e) => return (ok, Some(e)),
+                }
+            }
+            (ok, None)
         };
         let match_chunk = |c: &[PointResult], prev: &Option<PointResult>, line: &Option<PointResult>| -> Vec<Matches> {
             c.par_iter()
@@ -812,6 +824,7 @@ impl<'a> Sweep<'a> {
             );
             (v, texts)
         };
+        let mut failed: Option<SweepError> = None;
         // The whole pipeline runs on the pool, so a pass starts without
         // waking a thread from outside it (in a VM, a woken thread placed
         // beside its waker waited ≈ 0.3 ms per pass for the CPU).
@@ -922,12 +935,20 @@ impl<'a> Sweep<'a> {
                     }
                     matched = Some((c, found));
                 }
-                if let Some(s) = new_solved {
-                    solved = Some(s?);
+                if let Some((ok, err)) = new_solved {
                     if let Some(b) = &bar {
-                        b.set_position(end as u64);
+                        b.set_position((start + ok.len()) as u64);
+                    }
+                    if !ok.is_empty() {
+                        solved = Some(ok);
                     }
                     start = end;
+                    if let Some(e) = err {
+                        // Solve nothing more, but finish (and write) every
+                        // point before the one that failed.
+                        failed = Some(e);
+                        start = total;
+                    }
                 }
             }
             Ok(())
@@ -935,6 +956,9 @@ impl<'a> Sweep<'a> {
         if let Some(b) = bar {
             b.finish_and_clear();
         }
-        Ok(())
+        match failed {
+            Some(e) => Err(e.into()),
+            None => Ok(()),
+        }
     }
 }

@@ -309,3 +309,36 @@ fn pipelined_tracks_equal_point_by_point_linking() {
         }
     }
 }
+
+#[test]
+fn a_failing_point_ends_the_sweep_after_every_point_before_it_is_written() {
+    // tan(90°) makes a coefficient non-finite. Every point before the
+    // failing one reaches the sink, in order, tracked; none after it does,
+    // even though the chunk was solved in parallel past it.
+    let set = auxblade::ConstraintSet::from_text(
+        "tan.aux",
+        "param d3 = 30 deg\nat x = 0:\n  v' = 0\n  w' * tan(d3) - phi = 0\n  M_eta - M_x * tan(d3) = 0\n",
+    )
+    .unwrap();
+    let m = model(&Blade::paper_sample());
+    for (vary, bad) in [("d3=lin:0deg:90deg:1500", 1499), ("d3=list:0deg,10deg,90deg,20deg,30deg", 2)] {
+        let sw = Sweep::new(&m, &set, set.bind(&[]).unwrap(), Grid { axes: vec![axis(&set, vary)] }, Options::default()).unwrap();
+        for threads in [1, 2] {
+            let mut got = Vec::new();
+            let res = sw.run(
+                RunOptions { threads, track: true, count: None, progress: false },
+                |_, _| {},
+                |r, _| {
+                    got.push((r.point, r.modes.iter().all(|m| m.track.is_some())));
+                    Ok(())
+                },
+            );
+            match res {
+                Err(auxblade::sweep::RunError::Point(e)) => assert!(e.to_string().starts_with(&format!("point {bad}:")), "{e}"),
+                other => panic!("{vary}: expected the point error, got {other:?}"),
+            }
+            assert_eq!(got.len(), bad, "{vary}, {threads} thread(s)");
+            assert!(got.iter().enumerate().all(|(i, &(p, tracked))| p == i && tracked), "{vary}, {threads} thread(s)");
+        }
+    }
+}

@@ -828,7 +828,7 @@ impl<'a> Sweep<'a> {
         // The whole pipeline runs on the pool, so a pass starts without
         // waking a thread from outside it (in a VM, a woken thread placed
         // beside its waker waited ≈ 0.3 ms per pass for the CPU).
-        pool.install(|| -> Result<(), RunError> {
+        let piped = pool.install(|| -> Result<(), RunError> {
             // Pipeline state: a chunk moves one slot per pass.
             let mut solved: Option<Vec<PointResult>> = None;
             let mut matched: Option<Matched> = None;
@@ -952,10 +952,11 @@ impl<'a> Sweep<'a> {
                 }
             }
             Ok(())
-        })?;
+        });
         if let Some(b) = bar {
             b.finish_and_clear();
         }
+        piped?;
         match failed {
             Some(e) => Err(e.into()),
             None => Ok(()),

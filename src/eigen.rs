@@ -47,6 +47,12 @@ pub enum Family {
 }
 
 impl Family {
+    /// The family with the largest of `e` = [lag, flap, torsion] (the last
+    /// of equal ones, as `Iterator::max_by` picks).
+    pub fn dominant(e: &[f64; 3]) -> Family {
+        [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap_or(0)]
+    }
+
     pub fn name(self) -> &'static str {
         match self {
             Family::Lag => "lag",
@@ -571,9 +577,9 @@ fn singular_family(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option
 
 /// The family holding most of Σ weight(i) over its q range.
 fn dominant_family(blocks: &[std::ops::Range<usize>; 3], weight: impl Fn(usize) -> f64) -> Option<Family> {
-    let e: Vec<f64> = blocks.iter().map(|r| r.clone().map(&weight).sum()).collect();
-    let k = (0..3).max_by(|&a, &b| e[a].total_cmp(&e[b]))?;
-    (e[k] > 0.0).then_some([Family::Lag, Family::Flap, Family::Torsion][k])
+    let e = blocks.clone().map(|r| r.map(&weight).sum());
+    let f = Family::dominant(&e);
+    (e[f as usize] > 0.0).then_some(f)
 }
 
 /// `MassNotDefinite` with the family of the least massive motion, when it

@@ -174,6 +174,15 @@ pub struct PointMode {
     pub track: Option<usize>,
 }
 
+impl PointMode {
+    /// The mode of eigenvalue `s`: frequency |Im s|, damping ratio −Re s/|s|
+    /// (0 for s = 0), no track yet.
+    fn new(s: c64, dominant: Family) -> PointMode {
+        let damping_ratio = if s.norm() > 0.0 { -s.re / s.norm() + 0.0 } else { 0.0 };
+        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, track: None }
+    }
+}
+
 /// All modes at one grid point.
 #[derive(Debug, Clone)]
 pub struct PointResult {
@@ -558,18 +567,12 @@ impl<'a> Sweep<'a> {
             };
             let e = [quad(blocks[0].clone()), quad(blocks[1].clone()), quad(blocks[2].clone())];
             let tot = quad(0..n);
-            let dominant = [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap_or(0)];
+            let dominant = Family::dominant(&e);
             let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
             if s.keep_q {
                 s.qs.extend(s.cq.iter().map(|&v| v * scale));
             }
-            s.modes.push(PointMode {
-                s: sv,
-                frequency_rad_s: sv.im.abs(),
-                damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
-                dominant,
-                track: None,
-            });
+            s.modes.push(PointMode::new(sv, dominant));
         }
         Ok(())
     }
@@ -605,7 +608,7 @@ impl<'a> Sweep<'a> {
                 }
                 e[fi] = acc.max(0.0);
             }
-            let dominant = [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap_or(0)];
+            let dominant = Family::dominant(&e);
             let roots: &[c64] = &if m.abs() <= 1e-12 * mu_max {
                 [c64::new(0.0, 0.0), c64::new(f64::NAN, 0.0)]
             } else if m > 0.0 {
@@ -617,13 +620,7 @@ impl<'a> Sweep<'a> {
                 if s.keep_q {
                     s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));
                 }
-                s.modes.push(PointMode {
-                    s: sv,
-                    frequency_rad_s: sv.im.abs(),
-                    damping_ratio: if sv.norm() > 0.0 { -sv.re / sv.norm() + 0.0 } else { 0.0 },
-                    dominant,
-                    track: None,
-                });
+                s.modes.push(PointMode::new(sv, dominant));
             }
         }
         Ok(())

@@ -2,9 +2,9 @@
 //! blade (N = 15). Run: `cargo bench --bench solve`. Medians go to
 //! docs/performance.md.
 
-use auxblade::assemble::assemble;
-use auxblade::eigen::{pencil_eigenvalues, solve, Options};
-use auxblade::structural::StructuralModel;
+use auxblade::constraints::assemble::assemble;
+use auxblade::modal::{pencil_eigenvalues, solve, Options};
+use auxblade::model::structural::StructuralModel;
 use auxblade::sweep::{Grid, Sweep};
 use auxblade::{Blade, ConstraintSet};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
@@ -48,13 +48,9 @@ fn bench(c: &mut Criterion) {
     c.bench_function("damped_with_vectors/coupled_reduced_28", |b| b.iter(|| cw.damped_with_vectors(black_box(&mut cs)).unwrap()));
     let sys = assemble(&model, model.omega(), &set, &p).unwrap();
     c.bench_function("damped_eigenvalues/articulated_pencil_33", |b| b.iter(|| pencil_eigenvalues(black_box(&sys)).unwrap()));
-    let b3 = {
-        let bs = &model.basis;
-        use auxblade::basis::Field;
-        [bs.range(Field::V), bs.range(Field::W), bs.range(Field::Phi)]
-    };
+    let b3 = model.dofs();
     c.bench_function("damped_with_vectors/articulated_pencil_33", |b| {
-        b.iter(|| solve(black_box(&sys), b3.clone(), &Options { method: auxblade::eigen::Method::Pencil, ..Options::default() }).unwrap())
+        b.iter(|| solve(black_box(&sys), &b3, &Options { method: auxblade::modal::Method::Pencil, ..Options::default() }).unwrap())
     });
 }
 

@@ -6,18 +6,17 @@
 //!
 //! `cargo run --example articulated`
 
-use auxblade::assemble::assemble;
-use auxblade::basis::Field;
-use auxblade::eigen::{solve, Family, Options};
-use auxblade::structural::StructuralModel;
+use auxblade::constraints::assemble::assemble;
+use auxblade::modal::{solve, Family, Options};
+use auxblade::model::structural::StructuralModel;
 use auxblade::{include_constraints, Blade, ConstraintSet};
 
-fn flap_modes(model: &StructuralModel, set: &ConstraintSet, k_beta: f64) -> Vec<auxblade::eigen::Mode> {
+fn flap_modes(model: &StructuralModel, set: &ConstraintSet, k_beta: f64) -> Vec<auxblade::modal::Mode> {
     let b = &model.basis;
-    let blocks = [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)];
+    let blocks = auxblade::model::DofMap::new(b);
     let p = set.bind(&[("k_beta".into(), k_beta)]).expect("k_beta is declared");
     let sys = assemble(model, model.omega(), set, &p).expect("finite rows");
-    let sol = solve(&sys, blocks, &Options::default()).expect("solve");
+    let sol = solve(&sys, &blocks, &Options::default()).expect("solve");
     sol.modes.into_iter().filter(|m| m.dominant == Family::Flap && m.frequency_rad_s > 0.0).collect()
 }
 
@@ -38,8 +37,8 @@ fn main() {
     println!("  {:>6}  {:>14}  {:>14}", "x/L", "with (29c)", "without (29c)");
     let with_m = &flap_modes(&model, &set, 0.0)[1];
     let without_m = &flap_modes(&model, &without, 0.0)[1];
-    let a = auxblade::shapes::shape(&model, with_m, 11);
-    let b = auxblade::shapes::shape(&model, without_m, 11);
+    let a = auxblade::modal::shapes::shape(&model, with_m, 11);
+    let b = auxblade::modal::shapes::shape(&model, without_m, 11);
     // Same sign convention for both curves.
     let sign = if a.w.iter().zip(&b.w).map(|(x, y)| x * y).sum::<f64>() < 0.0 { -1.0 } else { 1.0 };
     for i in 0..a.x.len() {

@@ -3,10 +3,9 @@
 //!
 //! `cargo run --example delta3_hinge`
 
-use auxblade::assemble::assemble;
-use auxblade::basis::Field;
-use auxblade::eigen::{solve, Family, Options};
-use auxblade::structural::StructuralModel;
+use auxblade::constraints::assemble::assemble;
+use auxblade::modal::{solve, Family, Options};
+use auxblade::model::structural::StructuralModel;
 use auxblade::{constraint, Blade};
 
 fn main() {
@@ -23,12 +22,12 @@ fn main() {
     let blade = Blade::paper_sample();
     let model = StructuralModel::new(&blade); // A, B, C built once
     let b = &model.basis;
-    let blocks = [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)];
+    let blocks = auxblade::model::DofMap::new(b);
     println!("δ3 (deg)   first three flap/torsion modes (rad/s)");
     for deg in [0.0f64, 15.0, 30.0, 45.0, 60.0, 70.0, 80.0, 85.0, 90.0] {
         let p = set.bind(&[("d3".into(), deg.to_radians())]).expect("d3 is declared");
         let sys = assemble(&model, model.omega(), &set, &p).expect("finite rows");
-        let sol = solve(&sys, blocks.clone(), &Options::default()).expect("solve");
+        let sol = solve(&sys, &blocks, &Options::default()).expect("solve");
         let f: Vec<String> = sol
             .modes
             .iter()

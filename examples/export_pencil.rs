@@ -5,8 +5,8 @@
 //! (`undamped`: the δ3 = 30° hinge; `damped`: the articulated root with
 //! dampers).
 
-use auxblade::assemble::assemble;
-use auxblade::structural::StructuralModel;
+use auxblade::constraints::assemble::assemble;
+use auxblade::model::structural::StructuralModel;
 use auxblade::{Blade, ConstraintSet};
 
 fn main() {

@@ -4,11 +4,10 @@
 //!
 //! `cargo run --example table1`
 
-use auxblade::assemble::assemble;
-use auxblade::basis::Field;
-use auxblade::eigen::{solve, Family, Options};
+use auxblade::constraints::assemble::assemble;
+use auxblade::modal::{solve, Family, Options};
+use auxblade::model::structural::StructuralModel;
 use auxblade::reference::torsion_exact::torsion_bar_eigenvalues;
-use auxblade::structural::StructuralModel;
 use auxblade::{constraint, Blade};
 
 fn main() {
@@ -27,13 +26,13 @@ fn main() {
     let blade = Blade::paper_sample().with_rpm(0.0);
     let model = StructuralModel::new(&blade);
     let b = &model.basis;
-    let blocks = [b.range(Field::V), b.range(Field::W), b.range(Field::Phi)];
+    let blocks = auxblade::model::DofMap::new(b);
     let p0 = blade.props_at(0.0);
     println!("{:>8} | {:>22} {:>22} | {:>22} {:>22}", "C_theta", "present: mode 1", "mode 2", "exact: mode 1", "mode 2");
     for c in [0.01, 0.1, 1.0, 1e2, 1e3, 1e4] {
         let p = set.bind(&[("c_theta".into(), c)]).expect("declared");
         let sys = assemble(&model, 0.0, &set, &p).expect("rows");
-        let sol = solve(&sys, blocks.clone(), &Options::default()).expect("solve");
+        let sol = solve(&sys, &blocks, &Options::default()).expect("solve");
         let t: Vec<_> = sol.modes.iter().filter(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 0.0).take(2).collect();
         let exact = torsion_bar_eigenvalues(p0.torsion_stiffness, p0.chordwise_inertia + p0.flapwise_inertia, blade.length, 67787.0, c, 2)
             .expect("exact roots");

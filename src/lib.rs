@@ -5,39 +5,42 @@
 //! written as text compile to constraint rows R1 q + R2 q' = r (Eq. 2) and
 //! root loads (Eq. 16) over a blade's generalized coordinates, imposed with
 //! Lagrange multipliers and solved as the augmented pencil of Eq. (28).
+//!
+//! The data flow, one module per stage (docs/architecture.md):
+//!
+//! ```text
+//! text ──grammar──▶ IR ──constraints──▶ rows [R1 R2 r], loads ──▶ System
+//!                                   model: A, B, C (Eq. 1) ─────┘   │
+//!                         modal: pencil (Eq. 28) → modes ◀──────────┘
+//!                         sweep: grid → points → tracks
+//! ```
+//!
+//! - [`model`]: the blade, its basis (Eq. 19), A, B, C and the recovery of
+//!   resultants, and the [`model::DofMap`] of coordinate ranges;
+//! - [`constraints`]: the compiled condition set and its assembly into a
+//!   [`constraints::System`] (Eqs. 2, 16–18);
+//! - [`modal`]: the eigen solution and the description of every mode;
+//! - [`sweep`]: design sweeps over parameter grids and mode tracking;
+//! - [`study`]: a whole problem, blade + conditions + overrides → modes,
+//!   with warnings returned as values;
+//! - [`reference`]: independent reference solutions (finite elements, the
+//!   exact torsion bar) that the tests compare against.
+//!
+//! The library never prints: warnings are values, errors are typed.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
 
 // Lets code emitted by `constraint!` (which names `::auxblade::...`) work
 // inside this crate too.
 extern crate self as auxblade;
 
-pub mod assemble;
-pub mod basis;
-pub mod blade;
-#[cfg(feature = "text")]
-pub mod cli;
-pub mod conditions;
-pub mod damped;
-#[cfg(feature = "text")]
-pub mod diagnostics;
-pub mod eigen;
-pub mod fast;
-#[cfg(feature = "text")]
-pub mod output;
-pub mod plot;
-pub mod recovery;
+pub mod constraints;
+pub mod modal;
+pub mod model;
 pub mod reference;
-#[cfg(feature = "text")]
-pub mod report;
-pub mod schur;
-pub mod shapes;
-pub mod structural;
+pub mod study;
 pub mod sweep;
-#[cfg(feature = "text")]
-pub mod sweep_cli;
-#[cfg(feature = "text")]
-pub mod sweep_plot;
-pub mod track;
 
 pub use auxblade_macros::{constraint, include_constraints};
-pub use blade::Blade;
-pub use conditions::ConstraintSet;
+pub use constraints::ConstraintSet;
+pub use model::Blade;
+pub use study::Study;

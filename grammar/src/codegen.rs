@@ -51,7 +51,7 @@ pub fn scalar_tokens(s: &Scalar) -> TokenStream {
             match f {
                 Func::Sin => quote!(f64::sin(#a)),
                 Func::Cos => quote!(f64::cos(#a)),
-                Func::Tan => quote!(::auxblade::conditions::checked_tan(#a)),
+                Func::Tan => quote!(::auxblade::constraints::checked_tan(#a)),
                 Func::Sqrt => quote!(f64::sqrt(#a)),
                 Func::Exp => quote!(f64::exp(#a)),
                 Func::Ln => quote!(f64::ln(#a)),
@@ -69,14 +69,14 @@ fn quantity_tokens(q: &Quantity) -> TokenStream {
                 Field::W => quote!(W),
                 Field::Phi => quote!(Phi),
             };
-            quote!(::auxblade::conditions::QuantityKind::Field(::auxblade::conditions::Field::#f))
+            quote!(::auxblade::constraints::QuantityKind::Field(::auxblade::constraints::Field::#f))
         }
-        QuantityKind::MEta => quote!(::auxblade::conditions::QuantityKind::MEta),
-        QuantityKind::MZeta => quote!(::auxblade::conditions::QuantityKind::MZeta),
-        QuantityKind::MX => quote!(::auxblade::conditions::QuantityKind::MX),
+        QuantityKind::MEta => quote!(::auxblade::constraints::QuantityKind::MEta),
+        QuantityKind::MZeta => quote!(::auxblade::constraints::QuantityKind::MZeta),
+        QuantityKind::MX => quote!(::auxblade::constraints::QuantityKind::MX),
     };
     let (x, t) = (q.x_order, q.t_order);
-    quote!(::auxblade::conditions::Quantity { kind: #kind, x_order: #x, t_order: #t })
+    quote!(::auxblade::constraints::Quantity { kind: #kind, x_order: #x, t_order: #t })
 }
 
 /// The Rust code building the `ConstraintSet` for `program`.
@@ -89,9 +89,9 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         let e = scalar_tokens(s);
         fns.push(quote! {
             #[allow(unused_variables, clippy::all)]
-            fn #id(p: &[f64], b: &::auxblade::conditions::BladeValues) -> f64 { #e }
+            fn #id(p: &[f64], b: &::auxblade::constraints::BladeValues) -> f64 { #e }
         });
-        quote!(::auxblade::conditions::Coef::Native(#id))
+        quote!(::auxblade::constraints::Coef::Native(#id))
     };
     let index = crate::LineIndex::new(src);
     let params = program.params.iter().map(|p| {
@@ -104,16 +104,16 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             None => quote!(::core::option::Option::None),
         };
         let line = index.line(p.span.start);
-        quote!(::auxblade::conditions::ParamSpec { name: ::std::string::String::from(#n), default: #d, line: #line })
+        quote!(::auxblade::constraints::ParamSpec { name: ::std::string::String::from(#n), default: #d, line: #line })
     });
     let params: Vec<_> = params.collect();
     let mut conds = Vec::new();
     for c in &program.conditions {
         let kind = match c.kind {
-            ConditionKind::Constraint => quote!(::auxblade::conditions::ConditionKind::Constraint),
+            ConditionKind::Constraint => quote!(::auxblade::constraints::ConditionKind::Constraint),
             ConditionKind::Load { target } => {
                 let t = quantity_tokens(&target);
-                quote!(::auxblade::conditions::ConditionKind::Load { target: #t })
+                quote!(::auxblade::constraints::ConditionKind::Load { target: #t })
             }
         };
         let mut used = Vec::new();
@@ -132,13 +132,13 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         let rest = coef(rest, &mut fns);
         let (line, col, s0, s1, text) = (c.line, c.col, c.span.start, c.span.end, &c.text);
         conds.push(quote! {
-            ::auxblade::conditions::CompiledCondition {
+            ::auxblade::constraints::CompiledCondition {
                 kind: #kind,
                 station: #station,
                 station_uses_params: #station_uses,
                 terms: ::std::vec![#(#terms),*],
                 rest: #rest,
-                origin: ::auxblade::conditions::Origin {
+                origin: ::auxblade::constraints::Origin {
                     line: #line, col: #col, span: (#s0, #s1), text: ::std::string::String::from(#text),
                 },
             }
@@ -146,7 +146,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
     }
     quote! {
         #(#fns)*
-        ::auxblade::conditions::ConstraintSet {
+        ::auxblade::constraints::ConstraintSet {
             name: ::std::string::String::from(#name),
             source: ::std::sync::Arc::from(#src),
             params: ::std::vec![#(#params),*],

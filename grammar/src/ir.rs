@@ -51,6 +51,9 @@ pub enum Field {
 }
 
 impl Field {
+    /// All fields in q order (Eq. 10).
+    pub const ALL: [Field; 3] = [Field::V, Field::W, Field::Phi];
+
     /// Highest x-derivative the basis recovers for this field.
     pub fn max_x_order(self) -> u8 {
         match self {
@@ -64,6 +67,12 @@ impl Field {
             Field::W => "w",
             Field::Phi => "phi",
         }
+    }
+}
+
+impl fmt::Display for Field {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
     }
 }
 

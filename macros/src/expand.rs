@@ -9,7 +9,7 @@ use proc_macro2::{Span, TokenStream};
 use quote::quote;
 
 /// Expand `constraint!(r#"..."#)`.
-pub fn expand(input: TokenStream) -> TokenStream {
+pub(crate) fn expand(input: TokenStream) -> TokenStream {
     match syn::parse2::<syn::LitStr>(input) {
         Ok(lit) => expand_text(&lit.value(), &lit, "constraint!", None),
         Err(e) => e.to_compile_error(),
@@ -17,7 +17,7 @@ pub fn expand(input: TokenStream) -> TokenStream {
 }
 
 /// Expand `include_constraints!("path/relative/to/CARGO_MANIFEST_DIR.aux")`.
-pub fn expand_include(input: TokenStream) -> TokenStream {
+pub(crate) fn expand_include(input: TokenStream) -> TokenStream {
     let lit = match syn::parse2::<syn::LitStr>(input) {
         Ok(l) => l,
         Err(e) => return e.to_compile_error(),

@@ -10,7 +10,7 @@ extern crate proc_macro;
 mod expand;
 
 /// Compile auxiliary conditions written in the auxblade language into a
-/// `auxblade::conditions::ConstraintSet`. Errors point into the literal.
+/// `auxblade::constraints::ConstraintSet`. Errors point into the literal.
 #[proc_macro]
 pub fn constraint(input: proc_macro::TokenStream) -> proc_macro::TokenStream {
     expand::expand(input.into()).into()

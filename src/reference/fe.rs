@@ -78,7 +78,7 @@
 //! `M_η = −EI_flap w''`, `M_ζ = EI_lag v''`, `M_x = GJ φ'`, evaluated
 //! element-wise from the Hermite (resp. quadratic) interpolant.
 
-use crate::blade::{Blade, SectionProps, Sections};
+use crate::model::blade::{Blade, SectionProps, Sections};
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{c64, Mat, Par, Side};
 use thiserror::Error;

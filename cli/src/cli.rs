@@ -1,0 +1,412 @@
+//! The `auxblade` command line: argument definitions and the commands, each
+//! a thin layer over the library. `main` only maps [`CliError`] to exit
+//! codes: 0 success, 1 user-input error, 2 internal error.
+
+use crate::diagnostics;
+use auxblade::constraints::{blade_values, AssembleError, ConditionKind, ConstraintSet, System};
+use auxblade::modal::{self, Method, Options, Solution};
+use auxblade::model::Blade;
+use auxblade::study::{Study, StudyError};
+use auxblade_grammar::Code;
+use clap::{Parser, Subcommand, ValueEnum};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+#[derive(Debug, Parser)]
+#[command(name = "auxblade", version, about = "Rotor-blade dynamics with auxiliary conditions imposed by Lagrange multipliers")]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Check `.aux` files and print each lowered condition and load.
+    Check {
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Blade for evaluating blade symbols (default: the paper's blade).
+        #[arg(long)]
+        blade: Option<PathBuf>,
+    },
+    /// Print the Rust code `constraint!` would emit for a file.
+    Codegen { file: PathBuf },
+    /// Complex eigenvalues of the constrained blade.
+    Modes {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// How many modes to print (default: all).
+        #[arg(long)]
+        count: Option<usize>,
+        #[arg(long, value_enum, default_value_t = Format::Table)]
+        format: Format,
+    },
+    /// Solve over a grid of up to three varied parameters or the rotor
+    /// speed (a Campbell diagram), with mode tracking.
+    Sweep {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// NAME=SPEC, SPEC = lin:A:B:N, log:A:B:N or list:a,b,c (units deg,
+        /// rad, rpm); NAME a declared parameter or `rotor_speed_rpm`.
+        #[arg(long, value_name = "NAME=SPEC", required = true)]
+        vary: Vec<String>,
+        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
+        format: ShapeFormat,
+        /// Write to this file instead of stdout (CSV is streamed as points
+        /// are solved; JSON is written atomically at the end).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Also draw frequency (and damping) against the first varied name.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+        /// Skip mode tracking (eigenvalues only; the track column stays empty).
+        #[arg(long)]
+        no_track: bool,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Keep the lowest N modes per point.
+        #[arg(long)]
+        count: Option<usize>,
+    },
+    /// Reproduce the paper's Sec. IV (Table 1, Figs. 2-4, a Campbell diagram)
+    /// into a directory: Markdown, CSV, SVG and PNG, and a report of the errors.
+    Paper {
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Mode shape and moment distributions of one mode along the span.
+    Shapes {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// Mode index as printed by `modes` (1-based).
+        #[arg(long)]
+        mode: usize,
+        #[arg(long, default_value_t = 51)]
+        points: usize,
+        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
+        format: ShapeFormat,
+        /// Also draw the shapes to this SVG (or PNG) file.
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+}
+
+#[derive(Debug, clap::Args)]
+pub struct ProblemArgs {
+    /// Blade TOML file (default: the paper's sample blade).
+    #[arg(long)]
+    pub blade: Option<PathBuf>,
+    /// Auxiliary conditions (`.aux`).
+    #[arg(long)]
+    pub aux: PathBuf,
+    /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+    /// Eigen method.
+    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
+    pub method: MethodArg,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum Format {
+    Table,
+    Json,
+    Csv,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ShapeFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum MethodArg {
+    /// Undamped: null space; damped: the reduction, else the pencil.
+    Auto,
+    /// The full pencil of Eq. (28) by QZ.
+    Pencil,
+    /// Null-space reduction (R2 = 0 only).
+    NullSpace,
+    /// Damped reduction to a standard problem of order 2(N − N_g).
+    Reduced,
+}
+
+/// A failed command.
+#[derive(Debug, thiserror::Error)]
+pub enum CliError {
+    /// Bad input: exit code 1. The message is already rendered.
+    #[error("{0}")]
+    User(String),
+    /// A bug or an environment failure: exit code 2.
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+impl CliError {
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CliError::User(_) => 1,
+            CliError::Internal(_) => 2,
+        }
+    }
+}
+
+fn user(s: impl Into<String>) -> CliError {
+    CliError::User(s.into())
+}
+
+fn read(path: &Path) -> Result<String, CliError> {
+    std::fs::read_to_string(path).map_err(|e| user(format!("error: cannot read `{}`: {e}", path.display())))
+}
+
+/// Load a blade file, or the built-in paper blade.
+pub fn load_blade(path: Option<&Path>) -> Result<Blade, CliError> {
+    match path {
+        None => Ok(Blade::paper_sample()),
+        Some(p) => {
+            let src = read(p)?;
+            Blade::from_toml_str(&src).map_err(|e| {
+                let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
+                // The renderer adds FILE:LINE:COL and the hint itself.
+                let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+                user(diagnostics::render_at(&p.display().to_string(), &src, Code::Syntax, span, &msg, "here", e.hint.as_deref()))
+            })
+        }
+    }
+}
+
+/// Diagnostics rendered at most this many per file (each rendering copies
+/// and scans the source: tens of thousands of them would take minutes).
+const MAX_RENDERED: usize = 50;
+
+/// Render the first [`MAX_RENDERED`] diagnostics, and count the rest.
+fn render_diagnostics(name: &str, src: &str, ds: &[auxblade_grammar::Diagnostic]) -> String {
+    let mut out: String = ds.iter().take(MAX_RENDERED).map(|d| diagnostics::render(name, src, d)).collect();
+    if ds.len() > MAX_RENDERED {
+        let _ = writeln!(out, "error: {name}: {} more error(s) not shown ({} in all)", ds.len() - MAX_RENDERED, ds.len());
+    }
+    out
+}
+
+/// Compile an `.aux` file, rendering its diagnostics on failure.
+pub fn load_set(path: &Path) -> Result<ConstraintSet, CliError> {
+    let src = read(path)?;
+    let name = path.display().to_string();
+    ConstraintSet::from_text(&name, &src).map_err(|ds| user(render_diagnostics(&name, &src, &ds.0)))
+}
+
+/// Parse `NAME=VALUE[unit]` (the value may be any constant expression of the
+/// language, such as `45deg` or `2*pi`).
+pub fn parse_set(s: &str) -> Result<(String, f64), CliError> {
+    let (name, value) = s.split_once('=').ok_or_else(|| user(format!("error: `--set {s}`: expected NAME=VALUE, e.g. `--set d3=45deg`")))?;
+    let name = name.trim();
+    let e = auxblade_grammar::parse_expr(value.trim()).map_err(|ds| {
+        user(format!(
+            "error: `--set {s}`: `{}` is not a value: {} (units: deg, rad)",
+            value.trim(),
+            ds.0.first().map(|d| d.message.clone()).unwrap_or_default()
+        ))
+    })?;
+    let prog = auxblade_grammar::compile(&format!("param __v = {e}"))
+        .map_err(|ds| user(format!("error: `--set {s}`: {}", ds.0.first().map(|d| d.message.clone()).unwrap_or_default())))?;
+    match prog.params.first().and_then(|p| p.default) {
+        Some(v) => Ok((name.to_string(), v)),
+        None => Err(user(format!("error: `--set {s}`: not a constant value"))),
+    }
+}
+
+fn assemble_error(name: &str, source: &str, e: AssembleError) -> CliError {
+    let origin = match &e {
+        AssembleError::StationOutside { origin, .. } | AssembleError::NonFinite { origin, .. } | AssembleError::Basis { origin, .. } => {
+            Some(origin.clone())
+        }
+        AssembleError::TooManyConstraints { .. } => None,
+    };
+    match origin {
+        Some(o) => {
+            let msg = e.to_string();
+            let msg = msg.split_once(": ").map(|(_, m)| m.to_string()).unwrap_or(msg);
+            let (msg, help) = match msg.split_once(" — ") {
+                Some((m, h)) => (m.to_string(), Some(h.to_string())),
+                None => (msg, None),
+            };
+            user(diagnostics::render_at(name, source, Code::NonFinite, o.span, &msg, "this condition", help.as_deref()))
+        }
+        None => user(format!("error: {name}: {e}")),
+    }
+}
+
+/// The warnings of an assembly, one line each: conditions dropped because
+/// their row vanished, and negative spring, damper or mass rates.
+pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
+    let mut out = Vec::new();
+    for d in &sys.warnings {
+        let o = &d.origin;
+        let why = if d.coefficients_vanish {
+            "has all coefficients zero at these parameter values"
+        } else {
+            "is satisfied by the basis (its row of [R1 R2] is zero)"
+        };
+        out.push(format!("warning: {}:{}:{}: `{}` {why} and was dropped", set.name, o.line, o.col, o.text));
+    }
+    for r in &sys.negative_rates {
+        let o = &r.origin;
+        out.push(format!(
+            "warning: {}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade",
+            set.name,
+            o.line,
+            o.col,
+            o.text,
+            r.what,
+            auxblade_grammar::print::fmt_g(r.rate)
+        ));
+    }
+    out
+}
+
+/// Load the study a command names: the blade, the conditions and the
+/// `--set` overrides, assembled once. Prints the assembly's warnings.
+pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
+    let blade = load_blade(a.blade.as_deref())?;
+    let set = load_set(&a.aux)?;
+    let sets = a.set.iter().map(|s| parse_set(s)).collect::<Result<Vec<_>, _>>()?;
+    let method = match a.method {
+        MethodArg::Auto => Method::Auto,
+        MethodArg::Pencil => Method::Pencil,
+        MethodArg::NullSpace => Method::NullSpace,
+        MethodArg::Reduced => Method::Reduced,
+    };
+    let (name, source) = (set.name.clone(), set.source.clone());
+    let study = Study::new(blade, set, &sets, Options { method, ..Options::default() }).map_err(|e| match e {
+        StudyError::Assemble(e) => assemble_error(&name, &source, e),
+        e => user(format!("error: {name}: {e}")),
+    })?;
+    for w in assembly_warnings(&study.set, &study.system) {
+        eprintln!("{w}");
+    }
+    Ok(study)
+}
+
+/// Solve a study, rendering its errors.
+pub fn solve(study: &Study) -> Result<Solution, CliError> {
+    study.solve().map_err(|e| match e {
+        StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, dependent } => {
+            let conds: Vec<String> = dependent
+                .iter()
+                .map(|&c| {
+                    let o = &study.set.conditions[c].origin;
+                    format!("  {}:{}:{}: {}", study.set.name, o.line, o.col, o.text)
+                })
+                .collect();
+            user(format!(
+                "error: the conditions are linearly dependent (rank {rank} of {rows} rows, tolerance 1e-10 relative):\n{}\nhelp: remove or change one of them",
+                conds.join("\n")
+            ))
+        }
+        StudyError::Eigen { error: error @ modal::EigenError::NoConvergence, .. } => CliError::Internal(error.to_string()),
+        e => user(format!("error: {}: {e}", study.set.name)),
+    })
+}
+
+/// Run a parsed command line, returning what goes to stdout.
+pub fn run(cli: Cli) -> Result<String, CliError> {
+    match cli.command {
+        Command::Check { files, blade } => check(&files, blade.as_deref()),
+        Command::Codegen { file } => codegen(&file),
+        Command::Modes { problem, count, format } => modes(&problem, count, format),
+        Command::Sweep { problem, vary, format, out, plot, no_track, threads, count } => {
+            crate::sweep::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count)
+        }
+        Command::Paper { out } => crate::paper::paper(&out),
+        Command::Shapes { problem, mode, points, format, plot } => shapes(&problem, mode, points, format, plot.as_deref()),
+    }
+}
+
+fn check(files: &[PathBuf], blade: Option<&Path>) -> Result<String, CliError> {
+    let blade = load_blade(blade)?;
+    let mut out = String::new();
+    let mut errors = String::new();
+    for f in files {
+        let src = read(f)?;
+        let name = f.display().to_string();
+        let prog = match auxblade_grammar::compile(&src) {
+            Ok(p) => p,
+            Err(ds) => {
+                errors.push_str(&render_diagnostics(&name, &src, &ds.0));
+                continue;
+            }
+        };
+        let set = ConstraintSet::from_program(&name, &src, &prog);
+        let n_c = set.n_constraints();
+        let _ = writeln!(out, "{name}: {} parameter(s), {n_c} constraint(s), {} load(s)", prog.params.len(), set.conditions.len() - n_c);
+        for p in &prog.params {
+            match p.default {
+                Some(v) => {
+                    let _ = writeln!(out, "  param {} = {}", p.name, auxblade_grammar::print::fmt_g(v));
+                }
+                None => {
+                    let _ = writeln!(out, "  param {} (no default: bind with --set)", p.name);
+                }
+            }
+        }
+        let vals: Vec<f64> = prog.params.iter().map(|p| p.default.unwrap_or(f64::NAN)).collect();
+        for (c, cc) in prog.conditions.iter().zip(&set.conditions) {
+            let x = cc.station.eval(&vals, &auxblade::constraints::station_values(&blade, blade.omega()));
+            let bv = blade_values(&blade, blade.omega(), if x.is_finite() { x.clamp(0.0, blade.length) } else { 0.0 });
+            let mut v: Vec<f64> = cc.terms.iter().map(|(_, k)| k.eval(&vals, &bv)).collect();
+            v.push(cc.rest.eval(&vals, &bv));
+            let text = auxblade_grammar::print::normalized(&prog, c, Some(&v));
+            for line in text.lines() {
+                let _ = writeln!(out, "  {line}");
+            }
+            if let ConditionKind::Constraint = c.kind {
+                if v.iter().any(|x| x.is_infinite()) {
+                    let _ = writeln!(out, "    warning: a coefficient is infinite at the defaults; write the condition multiplied through (e.g. `w'*sin(d3) - phi*cos(d3) = 0`)");
+                }
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(user(errors))
+    }
+}
+
+fn codegen(file: &Path) -> Result<String, CliError> {
+    let src = read(file)?;
+    let name = file.display().to_string();
+    let prog = auxblade_grammar::compile(&src).map_err(|ds| user(render_diagnostics(&name, &src, &ds.0)))?;
+    let body = auxblade_grammar::codegen::emit(&prog, &src, &name);
+    let item = quote::quote! {
+        /// Generated by `auxblade codegen`: what `constraint!` emits for this file.
+        pub fn constraints() -> ::auxblade::constraints::ConstraintSet { #body }
+    };
+    let file: syn::File = syn::parse2(item).map_err(|e| CliError::Internal(format!("generated code does not parse: {e}")))?;
+    Ok(prettyplease::unparse(&file))
+}
+
+fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String, CliError> {
+    let p = load_study(a)?;
+    let sol = solve(&p)?;
+    for w in &sol.warnings {
+        eprintln!("warning: {w}");
+    }
+    let modes = &sol.modes[..count.unwrap_or(sol.modes.len()).min(sol.modes.len())];
+    crate::formats::modes(&p, modes, sol.method, format)
+}
+
+fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: Option<&Path>) -> Result<String, CliError> {
+    let p = load_study(a)?;
+    let sol = solve(&p)?;
+    let Some(mode) = k.checked_sub(1).and_then(|i| sol.modes.get(i)) else {
+        return Err(user(format!("error: --mode {k}: there are {} modes (1..={})", sol.modes.len(), sol.modes.len())));
+    };
+    let shape = modal::shapes::shape(&p.model, mode, points);
+    if let Some(path) = plot {
+        crate::plot::shape_plot(path, &shape, k, mode).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
+    }
+    crate::formats::shape(&shape, format)
+}

@@ -1,0 +1,203 @@
+//! Output formats of `modes` and `shapes`: a table for people, JSON and CSV
+//! for programs. The JSON field names are part of the interface.
+
+use crate::cli::{CliError, Format, ShapeFormat};
+use auxblade::modal::shapes::Shape;
+use auxblade::modal::Mode;
+use auxblade::Study;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+
+#[derive(Serialize)]
+struct Coordinates {
+    lag: usize,
+    flap: usize,
+    torsion: usize,
+    total: usize,
+}
+
+#[derive(Serialize)]
+struct Fractions {
+    lag: f64,
+    flap: f64,
+    torsion: f64,
+}
+
+#[derive(Serialize)]
+struct Reaction {
+    condition: String,
+    value: [f64; 2],
+}
+
+#[derive(Serialize)]
+struct ModeOut<'a> {
+    index: usize,
+    eigenvalue: [f64; 2],
+    frequency_rad_s: f64,
+    frequency_hz: f64,
+    per_rev: Option<f64>,
+    damping_ratio: f64,
+    dominant: &'a str,
+    fractions: Fractions,
+    residual: f64,
+    /// The eigenvector's q (generalized coordinates, ordered v, w, phi as in
+    /// Eq. 10), normalised to a unit largest component.
+    eigenvector_q: Vec<[f64; 2]>,
+    /// Lagrange multipliers: the constraint reactions, per condition.
+    reactions: Vec<Reaction>,
+}
+
+#[derive(Serialize)]
+struct ModesOut<'a> {
+    coordinates: Coordinates,
+    constraints: usize,
+    parameters: BTreeMap<&'a str, f64>,
+    rotor_speed_rad_s: f64,
+    /// The solution path taken (`null-space`, `reduced` or `pencil`).
+    method: &'static str,
+    modes: Vec<ModeOut<'a>>,
+}
+
+/// Render `modes` in `format`.
+pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format: Format) -> Result<String, CliError> {
+    use auxblade::model::basis::Field;
+    let b = &p.model.basis;
+    match format {
+        Format::Json => {
+            let out = ModesOut {
+                coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), total: b.n() },
+                constraints: p.system.n_lambda(),
+                parameters: p.set.params.iter().map(|q| q.name.as_str()).zip(p.params.iter().copied()).collect(),
+                rotor_speed_rad_s: p.system.omega,
+                method: method.name(),
+                modes: modes
+                    .iter()
+                    .enumerate()
+                    .map(|(i, m)| ModeOut {
+                        index: i + 1,
+                        eigenvalue: m.eigenvalue,
+                        frequency_rad_s: m.frequency_rad_s,
+                        frequency_hz: m.frequency_hz,
+                        per_rev: m.per_rev,
+                        damping_ratio: m.damping_ratio,
+                        dominant: m.dominant.name(),
+                        fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
+                        residual: m.residual,
+                        eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
+                        reactions: m
+                            .lambda
+                            .iter()
+                            .zip(&p.system.row_condition)
+                            .map(|(l, &c)| {
+                                let o = &p.set.conditions[c].origin;
+                                Reaction { condition: format!("{}:{}: {}", o.line, o.col, o.text), value: [l.re, l.im] }
+                            })
+                            .collect(),
+                    })
+                    .collect(),
+            };
+            serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
+        }
+        Format::Csv => {
+            let mut s = String::from("mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual\n");
+            for (i, m) in modes.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    "{},{:e},{:e},{:e},{:e},{},{:e},{},{:.6},{:.6},{:.6},{:.2e}",
+                    i + 1,
+                    m.eigenvalue[0],
+                    m.eigenvalue[1],
+                    m.frequency_rad_s,
+                    m.frequency_hz,
+                    m.per_rev.map(|v| format!("{v:e}")).unwrap_or_default(),
+                    m.damping_ratio,
+                    m.dominant.name(),
+                    m.fractions[0],
+                    m.fractions[1],
+                    m.fractions[2],
+                    m.residual
+                );
+            }
+            Ok(s)
+        }
+        Format::Table => {
+            let mut s = String::new();
+            let params: Vec<String> =
+                p.set.params.iter().zip(&p.params).map(|(q, v)| format!("{} = {}", q.name, auxblade_grammar::print::fmt_g(*v))).collect();
+            let _ = writeln!(
+                s,
+                "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",
+                p.set.name,
+                b.n(),
+                b.len(Field::V),
+                b.len(Field::W),
+                b.len(Field::Phi),
+                p.system.n_lambda(),
+                p.system.omega,
+                if params.is_empty() { "" } else { "; " },
+                params.join(", "),
+                method.describe()
+            );
+            let _ = writeln!(
+                s,
+                "{:>4}  {:>13}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10}  {:<7}  {:>5} {:>5} {:>5}  {:>8}",
+                "mode",
+                "Re s (1/s)",
+                "Im s (rad/s)",
+                "freq (rad/s)",
+                "freq (Hz)",
+                "per-rev",
+                "damping ζ",
+                "family",
+                "lag%",
+                "flap%",
+                "tor%",
+                "residual"
+            );
+            for (i, m) in modes.iter().enumerate() {
+                let _ = writeln!(
+                    s,
+                    "{:>4}  {:>13.6e}  {:>12.4}  {:>11.4}  {:>10.4}  {:>7}  {:>10.3e}  {:<7}  {:>5.1} {:>5.1} {:>5.1}  {:>8.1e}",
+                    i + 1,
+                    m.eigenvalue[0],
+                    m.eigenvalue[1],
+                    m.frequency_rad_s,
+                    m.frequency_hz,
+                    m.per_rev.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into()),
+                    m.damping_ratio,
+                    m.dominant.name(),
+                    100.0 * m.fractions[0],
+                    100.0 * m.fractions[1],
+                    100.0 * m.fractions[2],
+                    m.residual
+                );
+            }
+            Ok(s)
+        }
+    }
+}
+
+/// Render a mode shape.
+pub fn shape(s: &Shape, format: ShapeFormat) -> Result<String, CliError> {
+    match format {
+        ShapeFormat::Json => serde_json::to_string_pretty(s).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string())),
+        ShapeFormat::Csv => {
+            let mut o = String::from("x,v,w,phi,M_eta,M_zeta,M_x\n");
+            for i in 0..s.x.len() {
+                let _ =
+                    writeln!(o, "{:e},{:e},{:e},{:e},{:e},{:e},{:e}", s.x[i], s.v[i], s.w[i], s.phi[i], s.m_eta[i], s.m_zeta[i], s.m_x[i]);
+            }
+            Ok(o)
+        }
+    }
+}
+
+/// Write `bytes` to `path` atomically: a temporary file beside it, then a
+/// rename, so a crash never leaves a half-written file.
+pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let tmp = dir.join(format!(".{}.tmp{}", path.file_name().and_then(|n| n.to_str()).unwrap_or("out"), std::process::id()));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}

@@ -1,0 +1,17 @@
+//! # auxblade-cli
+//!
+//! The `auxblade` command line over the library's [`auxblade::Study`]:
+//! argument definitions and commands ([`cli`]), output formats
+//! ([`formats`]: table, JSON, CSV), sweeps with streamed output ([`sweep`]),
+//! plots ([`plot`], [`sweep_plot`]), the paper's Sec. IV report
+//! ([`paper`]) and diagnostics rendered once with miette
+//! ([`diagnostics`]). `main` is thin: it parses, calls [`cli::run`] and
+//! maps [`cli::CliError`] to an exit code.
+
+pub mod cli;
+pub mod diagnostics;
+pub mod formats;
+pub mod paper;
+pub mod plot;
+pub mod sweep;
+pub mod sweep_plot;

@@ -1,0 +1,51 @@
+//! `auxblade`: parse arguments, call the library, map errors to exit codes
+//! (0 success, 1 user-input error, 2 internal error).
+
+use clap::Parser;
+
+// mimalloc, not glibc's malloc: a parallel sweep frees results on other
+// threads than the ones that allocated them, which under glibc costs arena
+// lock contention and heap grow/shrink `mprotect` calls (each a TLB
+// shootdown across cores). See docs/performance.md for the measurements.
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+use std::io::Write;
+
+fn main() {
+    // A panic is a bug: report it as an internal error, without a Rust
+    // backtrace or panic message reaching the user.
+    std::panic::set_hook(Box::new(|info| {
+        let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
+        eprintln!("error: internal error{at}; please report it with the input that caused it");
+    }));
+    // Usage errors are user-input errors (exit 1); --help/--version exit 0.
+    let cli = match auxblade_cli::cli::Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => {
+            let _ = e.print();
+            std::process::exit(if e.use_stderr() { 1 } else { 0 });
+        }
+    };
+    let code = match std::panic::catch_unwind(|| {
+        // Lets the test suite check that a panic becomes exit code 2 with no
+        // Rust panic text (nothing else in the CLI can be made to panic).
+        if std::env::var_os("AUXBLADE_TEST_INTERNAL_PANIC").is_some() {
+            panic!("deliberate panic for the exit-code test");
+        }
+        auxblade_cli::cli::run(cli)
+    }) {
+        Ok(Ok(out)) => {
+            let _ = std::io::stdout().write_all(out.as_bytes());
+            0
+        }
+        Ok(Err(e)) => {
+            eprint!("{e}");
+            if !e.to_string().ends_with('\n') {
+                eprintln!();
+            }
+            e.exit_code()
+        }
+        Err(_) => 2,
+    };
+    std::process::exit(code);
+}

@@ -1,0 +1,701 @@
+//! Plots (plotters): mode shapes and moment distributions ([`shape_plot`]),
+//! frequency sweeps and Campbell diagrams ([`sweep_plot`]), and plain
+//! x–y line plots ([`line_plot`]).
+//!
+//! Every plot is an SVG, or a PNG when the file name ends in `.png`; files
+//! are written atomically (a temporary file beside the target, then a
+//! rename). Text uses an embedded font so PNGs render the same everywhere.
+
+use auxblade::modal::shapes::Shape;
+use auxblade::modal::Mode;
+use plotters::coord::ranged1d::{Ranged, ValueFormatter};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::ops::Range;
+use std::path::Path;
+
+type DynErr = Box<dyn std::error::Error>;
+
+/// Plots use an embedded font (DejaVu Sans, from the `dejavu` crate), so they
+/// render the same on machines without system fonts.
+fn register_fonts() {
+    static ONCE: std::sync::Once = std::sync::Once::new();
+    ONCE.call_once(|| {
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
+        let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
+    });
+}
+
+/// Write `bytes` to `path` atomically (temporary file beside it, then a
+/// rename). Local so that plotting does not need the `text` feature.
+fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let tmp = dir.join(format!(".{}.tmp{}", path.file_name().and_then(|n| n.to_str()).unwrap_or("plot"), std::process::id()));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// Something that draws itself on any plotters backend.
+trait Paint {
+    fn size(&self) -> (u32, u32);
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Render `p` to `path`: PNG when the extension is `.png`, else SVG.
+fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
+    register_fonts();
+    let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    if png {
+        // plotters' bitmap encoder writes the PNG itself (and picks the format
+        // from the extension): write beside the target, then rename.
+        let tmp = path.with_extension(format!("tmp{}.png", std::process::id()));
+        let res = (|| -> Result<(), DynErr> {
+            let root = BitMapBackend::new(&tmp, p.size()).into_drawing_area();
+            p.paint(&root)?;
+            root.present()?;
+            Ok(())
+        })();
+        match res {
+            Ok(()) => std::fs::rename(&tmp, path)?,
+            Err(e) => {
+                let _ = std::fs::remove_file(&tmp);
+                return Err(e);
+            }
+        }
+    } else {
+        let mut svg = String::new();
+        {
+            let root = SVGBackend::with_string(&mut svg, p.size()).into_drawing_area();
+            p.paint(&root)?;
+            root.present()?;
+        }
+        write_atomic(path, svg.as_bytes())?;
+    }
+    Ok(())
+}
+
+fn range(vals: &[&[f64]]) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in vals.iter().flat_map(|s| s.iter()) {
+        lo = lo.min(*v);
+        hi = hi.max(*v);
+    }
+    if !(lo.is_finite() && hi.is_finite()) || hi - lo < 1e-300 {
+        return (lo.min(0.0) - 1.0, hi.max(0.0) + 1.0);
+    }
+    let pad = 0.05 * (hi - lo);
+    (lo - pad, hi + pad)
+}
+
+struct ShapePaint<'a> {
+    s: &'a Shape,
+    k: usize,
+    m: &'a Mode,
+}
+
+impl Paint for ShapePaint<'_> {
+    fn size(&self) -> (u32, u32) {
+        (900, 800)
+    }
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    where
+        DB::ErrorType: 'static,
+    {
+        let (s, k, m) = (self.s, self.k, self.m);
+        root.fill(&WHITE)?;
+        let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
+        let l = *s.x.last().unwrap_or(&1.0);
+        let title = format!("Mode {k}: {:.3} rad/s ({:.3} Hz), {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name());
+        let (lo, hi) = range(&[&s.v, &s.w, &s.phi]);
+        let mut c = ChartBuilder::on(&top)
+            .caption(title, ("sans-serif", 20))
+            .margin(10)
+            .x_label_area_size(40)
+            .y_label_area_size(70)
+            .build_cartesian_2d(0.0..l, lo..hi)?;
+        let xfmt = |v: &f64| tick_in(*v, l);
+        let yfmt = |v: &f64| tick_in(*v, hi - lo);
+        c.configure_mesh()
+            .x_desc("x (m)")
+            .y_desc("displacement (m), twist (rad)")
+            .x_label_formatter(&xfmt)
+            .y_label_formatter(&yfmt)
+            .draw()?;
+        for (name, ys, col) in [("v (lag)", &s.v, BLUE), ("w (flap)", &s.w, RED), ("phi (torsion)", &s.phi, GREEN)] {
+            c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        }
+        c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        let (lo, hi) = range(&[&s.m_eta, &s.m_zeta, &s.m_x]);
+        let mut c = ChartBuilder::on(&bottom).margin(10).x_label_area_size(40).y_label_area_size(70).build_cartesian_2d(0.0..l, lo..hi)?;
+        let yfmt = |v: &f64| tick_in(*v, hi - lo);
+        c.configure_mesh().x_desc("x (m)").y_desc("moment (N m)").x_label_formatter(&xfmt).y_label_formatter(&yfmt).draw()?;
+        for (name, ys, col) in [("M_zeta (lag)", &s.m_zeta, BLUE), ("M_eta (flap)", &s.m_eta, RED), ("M_x (torsion)", &s.m_x, GREEN)] {
+            c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
+                .label(name)
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        }
+        c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        Ok(())
+    }
+}
+
+/// Draw shape and moments of mode `k` to `path` (SVG, or PNG by extension).
+pub fn shape_plot(path: &Path, s: &Shape, k: usize, m: &Mode) -> Result<(), DynErr> {
+    render(path, &ShapePaint { s, k, m })
+}
+
+// ---------------------------------------------------------------------------
+// Sweeps and Campbell diagrams
+
+/// A frequency sweep (or Campbell diagram) to draw with [`sweep_plot`].
+#[derive(Debug, Clone, Default)]
+pub struct SweepPlot {
+    /// x-axis label with its unit, e.g. `"k_beta (N m/rad)"`, `"delta3 (deg)"`,
+    /// `"rotor speed (rpm)"`.
+    pub x_label: String,
+    /// Logarithmic x axis (nonpositive x values are then not drawn).
+    pub log_x: bool,
+    /// x is the rotor speed in rpm: draw the per-rev lines 1P..6P
+    /// (n·rpm/60 Hz, or n·Ω rad/s).
+    pub campbell_rpm: bool,
+    /// Frequencies are in Hz (else rad/s).
+    pub unit_hz: bool,
+    pub tracks: Vec<PlotTrack>,
+    /// Reference points (e.g. FE), drawn as markers.
+    pub overlay: Vec<OverlaySeries>,
+}
+
+/// One mode followed across the sweep.
+#[derive(Debug, Clone, Default)]
+pub struct PlotTrack {
+    pub id: usize,
+    /// Family name for the legend, e.g. `"flap"`.
+    pub family: String,
+    /// (x, frequency, damping ratio).
+    pub points: Vec<(f64, f64, f64)>,
+}
+
+/// Reference points (x, frequency), drawn as markers.
+#[derive(Debug, Clone, Default)]
+pub struct OverlaySeries {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// Twenty distinguishable colours: the "tab10" palette, then ten darker
+/// ones, so a Campbell diagram of the paper blade's 12–15 tracks repeats
+/// none (grey is left to the per-rev lines).
+const PALETTE: [RGBColor; 20] = [
+    RGBColor(31, 119, 180),
+    RGBColor(214, 39, 40),
+    RGBColor(44, 160, 44),
+    RGBColor(255, 127, 14),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+    RGBColor(227, 119, 194),
+    RGBColor(23, 190, 207),
+    RGBColor(188, 189, 34),
+    RGBColor(127, 127, 127),
+    RGBColor(0, 0, 128),
+    RGBColor(128, 0, 0),
+    RGBColor(0, 100, 0),
+    RGBColor(184, 134, 11),
+    RGBColor(75, 0, 130),
+    RGBColor(0, 128, 128),
+    RGBColor(199, 21, 133),
+    RGBColor(85, 107, 47),
+    RGBColor(255, 0, 255),
+    RGBColor(0, 0, 0),
+];
+
+fn colour(i: usize) -> RGBColor {
+    PALETTE[i % PALETTE.len()]
+}
+
+const PER_REV_GREY: RGBColor = RGBColor(150, 150, 150);
+const LABEL_FONT: u32 = 16;
+const DESC_FONT: u32 = 18;
+const LEGEND_WIDTH: u32 = 250;
+
+/// Tick label: short, no float noise (`0.30000000000000004`).
+fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if !(1e-3..1e6).contains(&a) {
+        let e = a.log10().floor() as i32;
+        let m = v / 10f64.powi(e);
+        if (m - m.round()).abs() < 1e-9 {
+            return format!("{}e{e}", m.round());
+        }
+        return format!("{m:.2}e{e}");
+    }
+    let s = format!("{v:.6}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    s.to_string()
+}
+
+/// [`tick`] on an axis spanning `span`: values within 1e-9 of the span of
+/// zero are float noise of the tick positions (`-5.6e-17`, which plotters'
+/// default printed as `-0.0`) and print as `0`.
+fn tick_in(v: f64, span: f64) -> String {
+    if v.abs() <= 1e-9 * span.abs() {
+        "0".into()
+    } else {
+        tick(v)
+    }
+}
+
+/// Tick label of a log axis: powers of ten as `1`, `10`, `100`, `1e3`, ….
+fn log_tick(v: f64) -> String {
+    if v > 0.0 {
+        let e = v.log10();
+        if (e - e.round()).abs() < 1e-9 {
+            let e = e.round() as i32;
+            return match e {
+                -2..=2 => tick(10f64.powi(e)),
+                _ => format!("1e{e}"),
+            };
+        }
+    }
+    tick(v)
+}
+
+/// What the legend column shows for one entry.
+enum LegendMark {
+    Line(RGBColor),
+    Dashed(RGBColor),
+    Marker(usize),
+}
+
+/// Draw a marker of overlay style `i` centred at pixel `c`.
+fn marker<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, i: usize, c: (i32, i32)) -> Result<(), DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    let col = overlay_colour(i);
+    match i % 3 {
+        0 => area.draw(&Circle::new(c, 5, col.stroke_width(2)))?,
+        1 => area.draw(&TriangleMarker::new(c, 6, col.stroke_width(2)))?,
+        _ => area.draw(&Cross::new(c, 5, col.stroke_width(2)))?,
+    }
+    Ok(())
+}
+
+/// Reference points: circles, triangles, crosses in turn (overlay `i`).
+fn draw_markers<DB: DrawingBackend, CT: CoordTranslate<From = (f64, f64)>>(
+    chart: &mut ChartContext<'_, DB, CT>,
+    pts: &[(f64, f64)],
+    i: usize,
+    col: RGBColor,
+) -> Result<(), DrawingAreaErrorKind<DB::ErrorType>> {
+    match i % 3 {
+        0 => chart.draw_series(pts.iter().map(|&c| Circle::new(c, 5, col.stroke_width(2)))).map(|_| ()),
+        1 => chart.draw_series(pts.iter().map(|&c| TriangleMarker::new(c, 6, col.stroke_width(2)))).map(|_| ()),
+        _ => chart.draw_series(pts.iter().map(|&c| Cross::new(c, 5, col.stroke_width(2)))).map(|_| ()),
+    }
+}
+
+fn overlay_colour(i: usize) -> RGBColor {
+    [BLACK, RGBColor(90, 90, 90), RGBColor(120, 60, 0)][i % 3]
+}
+
+/// The legend column: entries top to bottom, beside the plot so it never
+/// covers data.
+fn legend<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, entries: &[(String, LegendMark)], top: i32) -> Result<(), DynErr>
+where
+    DB::ErrorType: 'static,
+{
+    let style = ("sans-serif", LABEL_FONT).into_font().color(&BLACK);
+    let row = 24;
+    for (i, (label, mark)) in entries.iter().enumerate() {
+        let y = top + row * i as i32;
+        match mark {
+            LegendMark::Line(c) => area.draw(&PathElement::new(vec![(8, y), (40, y)], c.stroke_width(3)))?,
+            LegendMark::Dashed(c) => area.draw(&PathElement::new(vec![(8, y), (18, y)], c.stroke_width(2)))?,
+            LegendMark::Marker(k) => marker(area, *k, (24, y))?,
+        }
+        if let LegendMark::Dashed(c) = mark {
+            area.draw(&PathElement::new(vec![(26, y), (40, y)], c.stroke_width(2)))?;
+        }
+        area.draw_text(label, &style.pos(Pos::new(HPos::Left, VPos::Center)), (48, y))?;
+    }
+    Ok(())
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Panel {
+    Frequency,
+    Damping,
+}
+
+fn finite_x(p: &SweepPlot, x: f64) -> bool {
+    x.is_finite() && (!p.log_x || x > 0.0)
+}
+
+fn track_points(p: &SweepPlot, t: &PlotTrack, panel: Panel) -> Vec<(f64, f64)> {
+    t.points
+        .iter()
+        .filter(|(x, f, d)| finite_x(p, *x) && f.is_finite() && (panel == Panel::Frequency || d.is_finite()))
+        .map(|&(x, f, d)| (x, if panel == Panel::Frequency { f } else { d }))
+        .collect()
+}
+
+fn overlay_points(p: &SweepPlot, o: &OverlaySeries) -> Vec<(f64, f64)> {
+    o.points.iter().copied().filter(|(x, f)| finite_x(p, *x) && f.is_finite()).collect()
+}
+
+/// Frequency per unit rotor speed in rpm, in the plot's unit.
+fn per_rev_slope(p: &SweepPlot) -> f64 {
+    if p.unit_hz {
+        1.0 / 60.0
+    } else {
+        std::f64::consts::PI / 30.0
+    }
+}
+
+fn has_damping(p: &SweepPlot) -> bool {
+    p.tracks.iter().flat_map(|t| t.points.iter()).any(|&(x, _, d)| finite_x(p, x) && d.is_finite() && d.abs() > 1e-9)
+}
+
+/// One panel (frequency or damping) of a sweep plot on x coordinate `xc`.
+#[allow(clippy::too_many_arguments)]
+fn sweep_panel<DB, X>(
+    area: &DrawingArea<DB, Shift>,
+    xc: X,
+    xr: Range<f64>,
+    yr: Range<f64>,
+    p: &SweepPlot,
+    panel: Panel,
+    y_desc: &str,
+) -> Result<(), DynErr>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    // With a damping panel below, the x label is drawn once, under it.
+    let x_desc = if panel == Panel::Frequency && has_damping(p) { "" } else { p.x_label.as_str() };
+    let mut chart = ChartBuilder::on(area)
+        .margin_top(12)
+        .margin_left(8)
+        .margin_right(18)
+        .margin_bottom(6)
+        .x_label_area_size(if x_desc.is_empty() { 32 } else { 52 })
+        .y_label_area_size(78)
+        .build_cartesian_2d(xc, yr.clone())?;
+    let xfmt = |v: &f64| if p.log_x { log_tick(*v) } else { tick(*v) };
+    let yfmt = |v: &f64| tick_in(*v, yr.end - yr.start);
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_labels(if p.log_x { 12 } else { 10 })
+        .y_labels(8)
+        .x_label_formatter(&xfmt)
+        .y_label_formatter(&yfmt)
+        .label_style(("sans-serif", LABEL_FONT))
+        .axis_desc_style(("sans-serif", DESC_FONT))
+        .light_line_style(RGBColor(246, 246, 246))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()?;
+    if panel == Panel::Frequency && p.campbell_rpm {
+        let k = per_rev_slope(p);
+        let label_style = ("sans-serif", LABEL_FONT).into_font().color(&RGBColor(110, 110, 110));
+        for n in 1..=6 {
+            let slope = k * n as f64;
+            let x0 = xr.start;
+            let x1 = xr.end.min(yr.end / slope);
+            if x1 <= x0 || slope * x0 >= yr.end {
+                continue;
+            }
+            let m = 64;
+            let pts: Vec<(f64, f64)> = (0..=m)
+                .map(|i| {
+                    let t = i as f64 / m as f64;
+                    let x = if p.log_x { x0 * (x1 / x0).powf(t) } else { x0 + (x1 - x0) * t };
+                    (x, slope * x)
+                })
+                .collect();
+            chart.draw_series(DashedLineSeries::new(pts, 8, 5, PER_REV_GREY.stroke_width(1)))?;
+            // Label at the end of the line, inside the plot.
+            let hits_top = x1 < xr.end;
+            let pos = if hits_top { Pos::new(HPos::Right, VPos::Top) } else { Pos::new(HPos::Right, VPos::Bottom) };
+            let (px, py) = chart.backend_coord(&(x1, slope * x1));
+            let (dx, dy) = if hits_top { (-4, 3) } else { (-3, -3) };
+            area.draw_text(
+                &format!("{n}P"),
+                &label_style.pos(pos),
+                (px + dx - area.get_base_pixel().0, py + dy - area.get_base_pixel().1),
+            )?;
+        }
+    }
+    for (i, t) in p.tracks.iter().enumerate() {
+        let pts = track_points(p, t, panel);
+        let col = colour(i);
+        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+        if pts.len() <= 80 {
+            chart.draw_series(pts.iter().map(|&c| Circle::new(c, 2, col.filled())))?;
+        }
+    }
+    if panel == Panel::Frequency {
+        for (i, o) in p.overlay.iter().enumerate() {
+            let pts = overlay_points(p, o);
+            let col = overlay_colour(i);
+            draw_markers(&mut chart, &pts, i, col)?;
+        }
+    }
+    Ok(())
+}
+
+struct SweepPaint<'a> {
+    p: &'a SweepPlot,
+    title: Option<&'a str>,
+}
+
+impl SweepPaint<'_> {
+    fn x_range(&self) -> Range<f64> {
+        let p = self.p;
+        let xs = p
+            .tracks
+            .iter()
+            .flat_map(|t| t.points.iter().map(|q| q.0))
+            .chain(p.overlay.iter().flat_map(|o| o.points.iter().map(|q| q.0)))
+            .filter(|&x| finite_x(p, x));
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for x in xs {
+            lo = lo.min(x);
+            hi = hi.max(x);
+        }
+        if !(lo.is_finite() && hi.is_finite()) {
+            return if p.log_x { 1.0..10.0 } else { 0.0..1.0 };
+        }
+        if hi <= lo {
+            return if p.log_x { lo / 10.0..hi * 10.0 } else { lo - 1.0..hi + 1.0 };
+        }
+        lo..hi
+    }
+
+    fn y_range(&self, panel: Panel) -> Range<f64> {
+        let p = self.p;
+        let mut vals: Vec<f64> = p.tracks.iter().flat_map(|t| track_points(p, t, panel)).map(|q| q.1).collect();
+        if panel == Panel::Frequency {
+            vals.extend(p.overlay.iter().flat_map(|o| overlay_points(p, o)).map(|q| q.1));
+            let hi = vals.iter().copied().fold(0.0f64, f64::max);
+            let lo = vals.iter().copied().fold(0.0f64, f64::min);
+            let hi = if hi > lo { hi } else { lo + 1.0 };
+            lo..hi + 0.06 * (hi - lo)
+        } else {
+            let lo = vals.iter().copied().fold(0.0f64, f64::min);
+            let hi = vals.iter().copied().fold(0.0f64, f64::max);
+            let span = hi - lo;
+            if span <= 0.0 {
+                return -0.01..0.01;
+            }
+            let pad = 0.06 * span;
+            (if lo < 0.0 { lo - pad } else { 0.0 })..(if hi > 0.0 { hi + pad } else { 0.0 })
+        }
+    }
+
+    fn legend_entries(&self) -> Vec<(String, LegendMark)> {
+        let p = self.p;
+        let mut e: Vec<(String, LegendMark)> = p
+            .tracks
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let label = if t.family.is_empty() { format!("track {}", t.id) } else { format!("track {} ({})", t.id, t.family) };
+                (label, LegendMark::Line(colour(i)))
+            })
+            .collect();
+        e.extend(p.overlay.iter().enumerate().map(|(i, o)| (o.label.clone(), LegendMark::Marker(i))));
+        if p.campbell_rpm {
+            e.push(("per-rev 1P..6P".into(), LegendMark::Dashed(PER_REV_GREY)));
+        }
+        e
+    }
+}
+
+impl Paint for SweepPaint<'_> {
+    fn size(&self) -> (u32, u32) {
+        let rows = self.legend_entries().len() as u32;
+        let base = if has_damping(self.p) { 900 } else { 600 };
+        (1050, base.max(80 + 24 * rows))
+    }
+
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    where
+        DB::ErrorType: 'static,
+    {
+        let p = self.p;
+        root.fill(&WHITE)?;
+        let root = match self.title {
+            Some(t) => root.titled(t, ("sans-serif", 22))?,
+            None => root.clone(),
+        };
+        let (w, h) = root.dim_in_pixel();
+        let (plots, side) = root.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
+        let unit = if p.unit_hz { "Hz" } else { "rad/s" };
+        let freq_desc = format!("frequency ({unit})");
+        let damping = has_damping(p);
+        let panels: Vec<(DrawingArea<DB, Shift>, Panel)> = if damping {
+            let (a, b) = plots.split_vertically((h as f64 * 0.6) as u32);
+            vec![(a, Panel::Frequency), (b, Panel::Damping)]
+        } else {
+            vec![(plots, Panel::Frequency)]
+        };
+        let xr = self.x_range();
+        for (area, panel) in &panels {
+            let yr = self.y_range(*panel);
+            let desc = if *panel == Panel::Frequency { freq_desc.as_str() } else { "damping ratio" };
+            if p.log_x {
+                let xc: LogCoord<f64> = xr.clone().log_scale().into();
+                sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
+            } else {
+                let xc: plotters::coord::types::RangedCoordf64 = xr.clone().into();
+                sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
+            }
+        }
+        legend(&side, &self.legend_entries(), 24)?;
+        Ok(())
+    }
+}
+
+/// Draw a frequency sweep or Campbell diagram to `path` (SVG, or PNG when the
+/// extension is `.png`): one colour per track, reference points as markers,
+/// a log x axis when `p.log_x`, the per-rev lines 1P..6P when
+/// `p.campbell_rpm`, and a second panel "damping ratio" when any track has
+/// |damping| > 1e-9.
+pub fn sweep_plot(path: &Path, p: &SweepPlot) -> Result<(), Box<dyn std::error::Error>> {
+    sweep_plot_titled(path, p, None)
+}
+
+/// [`sweep_plot`] with a title above the plot.
+pub fn sweep_plot_titled(path: &Path, p: &SweepPlot, title: Option<&str>) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &SweepPaint { p, title })
+}
+
+// ---------------------------------------------------------------------------
+// Line plots
+
+/// How a [`NamedSeries`] is drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum SeriesStyle {
+    #[default]
+    Line,
+    Dashed,
+    /// Markers only (reference points).
+    Markers,
+}
+
+/// One named x–y series of a [`LinePlot`].
+#[derive(Debug, Clone, Default)]
+pub struct NamedSeries {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+    pub style: SeriesStyle,
+}
+
+/// x against several named series, e.g. a moment distribution along the span.
+#[derive(Debug, Clone, Default)]
+pub struct LinePlot {
+    pub title: Option<String>,
+    /// Axis labels with units.
+    pub x_label: String,
+    pub y_label: String,
+    pub series: Vec<NamedSeries>,
+}
+
+struct LinePaint<'a>(&'a LinePlot);
+
+impl Paint for LinePaint<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1050, 600)
+    }
+
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    where
+        DB::ErrorType: 'static,
+    {
+        let p = self.0;
+        root.fill(&WHITE)?;
+        let root = match &p.title {
+            Some(t) => root.titled(t, ("sans-serif", 22))?,
+            None => root.clone(),
+        };
+        let (w, _) = root.dim_in_pixel();
+        let (plot, side) = root.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
+        let pts: Vec<Vec<(f64, f64)>> =
+            p.series.iter().map(|s| s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect()).collect();
+        let xs: Vec<f64> = pts.iter().flatten().map(|q| q.0).collect();
+        let ys: Vec<f64> = pts.iter().flatten().map(|q| q.1).collect();
+        let (xlo, xhi) = {
+            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            if lo.is_finite() && hi > lo {
+                (lo, hi)
+            } else {
+                range(&[&xs])
+            }
+        };
+        let (ylo, yhi) = range(&[&ys]);
+        let mut chart = ChartBuilder::on(&plot)
+            .margin_top(12)
+            .margin_left(8)
+            .margin_right(18)
+            .margin_bottom(6)
+            .x_label_area_size(52)
+            .y_label_area_size(78)
+            .build_cartesian_2d(xlo..xhi, ylo..yhi)?;
+        let fmt = |v: &f64| tick(*v);
+        chart
+            .configure_mesh()
+            .x_desc(p.x_label.as_str())
+            .y_desc(p.y_label.as_str())
+            .x_label_formatter(&fmt)
+            .y_label_formatter(&fmt)
+            .label_style(("sans-serif", LABEL_FONT))
+            .axis_desc_style(("sans-serif", DESC_FONT))
+            .light_line_style(RGBColor(246, 246, 246))
+            .bold_line_style(RGBColor(220, 220, 220))
+            .draw()?;
+        let mut entries = Vec::new();
+        let (mut line_i, mut marker_i) = (0, 0);
+        for (s, pts) in p.series.iter().zip(&pts) {
+            match s.style {
+                SeriesStyle::Line | SeriesStyle::Dashed => {
+                    let col = colour(line_i);
+                    line_i += 1;
+                    if s.style == SeriesStyle::Line {
+                        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+                        entries.push((s.label.clone(), LegendMark::Line(col)));
+                    } else {
+                        chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, col.stroke_width(2)))?;
+                        entries.push((s.label.clone(), LegendMark::Dashed(col)));
+                    }
+                }
+                SeriesStyle::Markers => {
+                    let i = marker_i;
+                    marker_i += 1;
+                    let col = overlay_colour(i);
+                    draw_markers(&mut chart, pts, i, col)?;
+                    entries.push((s.label.clone(), LegendMark::Marker(i)));
+                }
+            }
+        }
+        legend(&side, &entries, 24)?;
+        Ok(())
+    }
+}
+
+/// Draw x against several named series to `path` (SVG, or PNG by extension),
+/// legend beside the plot.
+pub fn line_plot(path: &Path, p: &LinePlot) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &LinePaint(p))
+}

@@ -1,0 +1,339 @@
+//! End-to-end tests of the `auxblade` binary: exit codes, golden stderr,
+//! output formats. Golden files are rewritten with `BLESS=1`.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_auxblade")).current_dir(crate::root()).args(args).output().expect("run auxblade");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+fn golden(name: &str, actual: &str) {
+    let path = format!("tests/golden/{name}");
+    if std::env::var_os("BLESS").is_some() {
+        std::fs::write(&path, actual).unwrap();
+    }
+    let want = std::fs::read_to_string(&path).unwrap_or_else(|_| panic!("missing {path}; run with BLESS=1"));
+    assert_eq!(actual, want, "golden {path} differs");
+}
+
+#[test]
+fn check_passes_on_the_paper_cases() {
+    let (code, out, err) = run(&[
+        "check",
+        "examples/constraints/delta3_hinge.aux",
+        "examples/constraints/delta3_sincos.aux",
+        "examples/constraints/articulated.aux",
+        "examples/constraints/table1.aux",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    // Eq. (21b): w'·tan(d3) − phi with d3 = 30°.
+    assert!(out.contains("w'           × tan(d3)  = 0.57735"), "{out}");
+    // Eq. (29d) and its root load.
+    assert!(out.contains("load on phi at x = 0: spring k_theta on phi"), "{out}");
+    assert!(out.contains("dot(phi)     × -c_theta"), "{out}");
+    assert!(out.contains("examples/constraints/articulated.aux: 6 parameter(s), 3 constraint(s), 6 load(s)"), "{out}");
+}
+
+#[test]
+fn check_reports_all_errors_with_positions_and_exit_1() {
+    let (code, out, err) = run(&["check", "cli/tests/golden/bad.aux"]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty());
+    assert!(err.contains("cli/tests/golden/bad.aux:4:3: non-linear use of a field quantity"), "{err}");
+    golden("check_bad.stderr", &err);
+}
+
+#[test]
+fn modes_json_has_the_documented_shape_and_physics() {
+    let (code, out, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["coordinates"]["total"], 15);
+    assert_eq!(v["constraints"], 3);
+    assert!((v["parameters"]["d3"].as_f64().unwrap() - 30f64.to_radians()).abs() < 1e-15);
+    let modes = v["modes"].as_array().unwrap();
+    let flap: Vec<&serde_json::Value> = modes.iter().filter(|m| m["dominant"] == "flap").collect();
+    // First flap mode of the δ3 = 30° hinge: essentially rigid flapping at 1/rev.
+    let f = flap[0]["frequency_rad_s"].as_f64().unwrap();
+    assert!((f - 29.9498).abs() < 0.01, "{f}");
+    assert!((flap[0]["per_rev"].as_f64().unwrap() - 1.0).abs() < 1e-3);
+    for m in modes {
+        assert!(m["residual"].as_f64().unwrap() <= 1e-10);
+        let fr = &m["fractions"];
+        let sum = fr["lag"].as_f64().unwrap() + fr["flap"].as_f64().unwrap() + fr["torsion"].as_f64().unwrap();
+        assert!((sum - 1.0).abs() < 1e-12);
+        assert!(m["frequency_hz"].as_f64().unwrap() * 2.0 * std::f64::consts::PI - m["frequency_rad_s"].as_f64().unwrap() < 1e-9);
+    }
+    // Sorted by frequency.
+    let fs: Vec<f64> = modes.iter().map(|m| m["frequency_rad_s"].as_f64().unwrap()).collect();
+    assert!(fs.windows(2).all(|w| w[0] <= w[1]));
+}
+
+#[test]
+fn modes_table_prints_the_delta3_30_modes() {
+    let (code, out, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--count", "4"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("freq (rad/s)") && out.contains("torsion"), "{out}");
+    assert_eq!(out.lines().count(), 2 + 4);
+}
+
+#[test]
+fn set_binds_parameters_with_units() {
+    let (_, a, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "csv", "--set", "d3=45deg"]);
+    let (_, b, _) = run(&[
+        "modes",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--format",
+        "csv",
+        "--set",
+        &format!("d3={}", 45f64.to_radians()),
+    ]);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn set_of_an_undeclared_name_is_an_error() {
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--set", "d4=1"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no parameter `d4` is declared (did you mean `d3`?)"), "{err}");
+}
+
+#[test]
+fn tan_of_90_degrees_is_reported_with_the_multiplied_through_form() {
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--set", "d3=90deg"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("delta3_hinge.aux:8:3"), "{err}");
+    assert!(err.contains("w'*sin(d3) - phi*cos(d3) = 0"), "{err}");
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_sincos.aux", "--set", "d3=90deg"]);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn missing_param_value_is_an_error() {
+    let dir = std::env::temp_dir().join(format!("auxblade-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join("nodefault.aux");
+    std::fs::write(&f, "param c_beta\nat x = 0:\n  damper c_beta on w'\n  v' = 0\n").unwrap();
+    let (code, _, err) = run(&["modes", "--aux", f.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("parameter `c_beta` (line 1) has no value"), "{err}");
+}
+
+#[test]
+fn shape_plot_ticks_have_no_float_noise() {
+    // The δ3 hinge's third mode: a zero tick on the twist axis used to
+    // print as `-0.0`, and moments as `-2000.0`.
+    let dir = std::env::temp_dir().join(format!("auxblade-ticks-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("m3.svg");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/delta3_hinge.aux", "--mode", "3", "--plot", svg.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let ticks: Vec<&str> = text.lines().filter(|l| l.parse::<f64>().is_ok()).collect();
+    assert!(ticks.contains(&"0") && ticks.contains(&"-2000"), "{ticks:?}");
+    assert!(ticks.iter().all(|t| *t != "-0" && *t != "-0.0" && !t.ends_with(".0")), "{ticks:?}");
+}
+
+#[test]
+fn shapes_csv_and_plot() {
+    let dir = std::env::temp_dir().join(format!("auxblade-shapes-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("m2.svg");
+    let (code, out, err) = run(&[
+        "shapes",
+        "--aux",
+        "examples/constraints/articulated.aux",
+        "--set",
+        "k_beta=0",
+        "--mode",
+        "2",
+        "--points",
+        "11",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines[0], "x,v,w,phi,M_eta,M_zeta,M_x");
+    assert_eq!(lines.len(), 12);
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.starts_with("<svg") && text.contains("x (m)") && text.contains("moment (N m)"));
+    let png = dir.join("m2.png");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "2", "--plot", png.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let bytes = std::fs::read(&png).unwrap();
+    assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "999"]);
+    assert_eq!(code, 1, "{err}");
+}
+
+#[test]
+fn codegen_prints_rust_functions() {
+    let (code, out, _) = run(&["codegen", "examples/constraints/delta3_hinge.aux"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("pub fn constraints() -> ::auxblade::constraints::ConstraintSet"), "{out}");
+    assert!(out.contains("fn __aux_coef_"));
+    assert!(out.contains("checked_tan(p[0usize])"), "{out}");
+}
+
+#[test]
+fn unreadable_file_is_a_user_error() {
+    let (code, _, err) = run(&["check", "no/such/file.aux"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot read `no/such/file.aux`"));
+}
+
+#[test]
+fn an_internal_panic_is_exit_2_without_rust_panic_text() {
+    let out = Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .current_dir(crate::root())
+        .args(["check", "examples/constraints/delta3_hinge.aux"])
+        .env("AUXBLADE_TEST_INTERNAL_PANIC", "1")
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("internal error") && !err.contains("panicked at") && !err.contains("stack backtrace"), "{err}");
+}
+
+#[test]
+fn modes_json_carries_eigenvectors_and_reactions() {
+    let (code, out, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "json", "--count", "3"]);
+    assert_eq!(code, 0);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    for m in v["modes"].as_array().unwrap() {
+        let q = m["eigenvector_q"].as_array().unwrap();
+        assert_eq!(q.len(), 15);
+        let max = q.iter().map(|c| c[0].as_f64().unwrap().hypot(c[1].as_f64().unwrap())).fold(0.0, f64::max);
+        assert!((max - 1.0).abs() < 1e-12);
+        assert_eq!(m["reactions"].as_array().unwrap().len(), 3);
+    }
+}
+
+#[test]
+fn usage_errors_are_exit_1_and_help_is_exit_0() {
+    let (code, _, err) = run(&["modes", "--no-such-option"]);
+    assert_eq!(code, 1, "{err}");
+    let (code, out, _) = run(&["--help"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("sweep") && out.contains("paper"));
+}
+
+#[test]
+fn vary_specs_are_checked() {
+    let sweep = |v: &[&str]| {
+        let mut args = vec!["sweep", "--aux", "examples/constraints/articulated.aux"];
+        for x in v {
+            args.extend(["--vary", x]);
+        }
+        run(&args)
+    };
+    for (spec, needle) in [
+        ("k_beta=lin:0:1:0", "the point count N must be at least 1"),
+        ("k_beta=log:0:1e9:5", "log bounds must be positive"),
+        ("k_bta=log:1:1e9:5", "(did you mean `k_beta`?)"),
+        ("k_beta=lin:0:1x:3", "`1x` is not a number (units: deg, rad, rpm)"),
+    ] {
+        let (code, out, err) = sweep(&[spec]);
+        assert_eq!(code, 1, "{spec}: {err}");
+        assert!(out.is_empty() && err.contains(needle), "{spec}: {err}");
+    }
+    let (code, _, err) = sweep(&["k_beta=lin:1:2:2", "k_zeta=lin:1:2:2", "k_theta=lin:1:2:2", "rotor_speed_rpm=lin:0:1:2"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("at most three --vary axes, got 4"), "{err}");
+}
+
+#[test]
+fn sweep_json_holds_the_same_content_as_csv() {
+    let (c1, csv, _) = run(&["sweep", "--aux", "examples/constraints/delta3_hinge.aux", "--vary", "d3=list:10deg,40deg", "--count", "3"]);
+    let (c2, json, _) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--vary",
+        "d3=list:10deg,40deg",
+        "--count",
+        "3",
+        "--format",
+        "json",
+    ]);
+    assert_eq!((c1, c2), (0, 0));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().skip(1).map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 6);
+    let mut k = 0;
+    for p in v["points"].as_array().unwrap() {
+        for m in p["modes"].as_array().unwrap() {
+            let r = &rows[k];
+            assert_eq!(r[1], p["point"].to_string());
+            assert_eq!(r[3], m["track"].to_string());
+            let f: f64 = r[6].parse().unwrap();
+            assert_eq!(f, m["frequency_rad_s"].as_f64().unwrap());
+            assert_eq!(r[10], m["dominant"].as_str().unwrap());
+            k += 1;
+        }
+    }
+    assert_eq!(k, 6);
+}
+
+#[test]
+fn modes_say_which_solution_path_was_taken() {
+    // Undamped: the null-space kernel; dampers in the natural conditions:
+    // the damped reduction; a vanishingly weak damper: the full pencil.
+    let art = "examples/constraints/articulated.aux";
+    for (sets, table, json) in [
+        (vec![], "solved by the null-space reduction (R2 = 0)", "\"method\": \"null-space\""),
+        (vec!["--set", "c_zeta=100", "--set", "c_beta=300"], "solved by the damped reduction", "\"method\": \"reduced\""),
+        (vec!["--set", "c_zeta=1e-9"], "solved by QZ on the full pencil", "\"method\": \"pencil\""),
+    ] {
+        let mut args = vec!["modes", "--aux", art, "--count", "2"];
+        args.extend(&sets);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.lines().next().unwrap().contains(table), "{out}");
+        args.extend(["--format", "json"]);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(out.contains(json), "{out}");
+    }
+}
+
+#[test]
+fn interrupted_sweep_leaves_a_parsable_csv() {
+    let dir = std::env::temp_dir().join(format!("auxblade-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("big.csv");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .current_dir(crate::root())
+        .args(["sweep", "--aux", "examples/constraints/articulated.aux", "--vary", "k_beta=log:1:1e9:200000", "--threads", "1", "--out"])
+        .arg(&out)
+        .spawn()
+        .unwrap();
+    // Wait until some rows are there, then kill.
+    let t0 = std::time::Instant::now();
+    loop {
+        std::thread::sleep(std::time::Duration::from_millis(50));
+        let len = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+        if len > 50_000 || t0.elapsed().as_secs() > 60 {
+            break;
+        }
+    }
+    child.kill().unwrap();
+    let _ = child.wait();
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert_eq!(header, "k_beta,point,mode,track,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant");
+    let rows: Vec<&str> = lines.collect();
+    assert!(rows.len() > 100, "{} rows", rows.len());
+    assert!(text.ends_with('\n'), "last row complete");
+    for r in rows {
+        let f: Vec<&str> = r.split(',').collect();
+        assert_eq!(f.len(), 11, "{r}");
+        f[0].parse::<f64>().unwrap();
+        f[6].parse::<f64>().unwrap();
+    }
+}

@@ -1,0 +1,291 @@
+//! Bad input and degenerate condition sets through the `auxblade` binary:
+//! exit codes (0 success, 1 user input, 2 internal), messages that name the
+//! conditions by file:line:col, warnings for what is accepted but suspect,
+//! and never a Rust panic message or backtrace.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+/// Run the binary with a backtrace requested, so that a panic would show one.
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .current_dir(crate::root())
+        .args(args)
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .expect("run auxblade");
+    let (code, stdout, stderr) = (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    );
+    assert!([0, 1, 2].contains(&code), "exit code {code}: {stderr}");
+    for bad in ["panicked", "stack backtrace", "RUST_BACKTRACE", "overflowed its stack", "thread 'main'"] {
+        assert!(!stderr.contains(bad) && !stdout.contains(bad), "`{bad}` reached the user: {stderr}");
+    }
+    (code, stdout, stderr)
+}
+
+fn dir() -> PathBuf {
+    let d = std::env::temp_dir().join(format!("auxblade-robust-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Write `text` to a fresh file named `name` and return its path.
+fn file(name: &str, text: &str) -> String {
+    let p = dir().join(name);
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_string()
+}
+
+fn modes(aux: &str, extra: &[&str]) -> (i32, String, String) {
+    let mut a = vec!["modes", "--aux", aux];
+    a.extend_from_slice(extra);
+    run(&a)
+}
+
+// ------------------------------------------------------------ exit codes
+
+#[test]
+fn success_is_0_and_user_errors_are_1() {
+    let (code, out, _) = modes("examples/constraints/articulated.aux", &["--count", "2"]);
+    assert_eq!(code, 0);
+    assert_eq!(out.lines().count(), 4, "{out}");
+    // Syntax error, unknown file, bad option value, bad `--set`.
+    let bad = file("syntax.aux", "at x = 0:\n  w' = = 0\n");
+    assert_eq!(modes(&bad, &[]).0, 1);
+    assert_eq!(modes("no/such.aux", &[]).0, 1);
+    assert_eq!(modes("examples/constraints/articulated.aux", &["--set", "k_beta"]).0, 1);
+    assert_eq!(run(&["modes", "--aux"]).0, 1, "usage errors are user-input errors");
+}
+
+#[test]
+fn deep_nesting_and_huge_input_through_the_binary() {
+    let deep = file("deep.aux", &format!("at x = 0:\n  w = {}1\n", "(".repeat(200_000)));
+    let (code, _, err) = run(&["check", &deep]);
+    assert_eq!(code, 1);
+    assert!(err.contains("deep.aux:2:207: expression nested more than 200 levels deep"), "{err}");
+    assert!(err.contains("aux::nesting_limit"), "{err}");
+    let plus = file("plus.aux", &format!("at x = 0:\n  w = {}1\n", "+".repeat(200_000)));
+    let (code, _, err) = run(&["check", &plus]);
+    assert_eq!(code, 1);
+    assert!(err.contains("nested more than 200 levels"), "{err}");
+    // Binary junk.
+    let junk = dir().join("junk.aux");
+    std::fs::write(&junk, [0xffu8, 0xfe, 0, 1, 2, b'(', 0x80, b'\n']).unwrap();
+    let (code, _, err) = run(&["check", junk.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("junk.aux"), "{err}");
+}
+
+#[test]
+fn twenty_thousand_errors_are_summarised_not_all_rendered() {
+    let mut s = String::new();
+    for i in 0..5_000 {
+        s.push_str(&format!("param alpha{i} = 1\n"));
+    }
+    s.push_str("at x = 0:\n");
+    for i in 0..20_000 {
+        s.push_str(&format!("  w' * beta{i} = 0\n"));
+    }
+    let f = file("manyerr.aux", &s);
+    let t = std::time::Instant::now();
+    let (code, _, err) = run(&["check", &f]);
+    assert_eq!(code, 1);
+    assert!(err.contains("manyerr.aux:5002:8: unknown name `beta0`"), "{}", &err[..err.len().min(2000)]);
+    assert!(err.contains("manyerr.aux: 19950 more error(s) not shown (20000 in all)"), "{}", &err[err.len().saturating_sub(500)..]);
+    assert_eq!(err.matches("unknown name `beta").count(), 50);
+    assert!(t.elapsed() < std::time::Duration::from_secs(20), "{:?}", t.elapsed());
+}
+
+// -------------------------------------------------- degenerate condition sets
+
+#[test]
+fn the_same_condition_twice_names_both_lines() {
+    let f = file("twice.aux", "at x = 0:\n  v' = 0\n  w' = 0\n  w' = 0   # again\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("the conditions are linearly dependent (rank 2 of 3 rows, tolerance 1e-10 relative)"), "{err}");
+    assert!(err.contains("twice.aux:3:3: w' = 0"), "{err}");
+    assert!(err.contains("twice.aux:4:3: w' = 0"), "{err}");
+    assert!(!err.contains("twice.aux:2:3"), "v' = 0 is independent: {err}");
+}
+
+#[test]
+fn delta3_zero_with_phi_zero_names_the_two_dependent_conditions() {
+    let f = file("dep.aux", "param d3 = 0 deg\nat x = 0:\n  w' = 0\n  w'*sin(d3) - phi*cos(d3) = 0\n  phi = 0\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("dep.aux:4:3: w'*sin(d3) - phi*cos(d3) = 0"), "{err}");
+    assert!(err.contains("dep.aux:5:3: phi = 0"), "{err}");
+    assert!(!err.contains("dep.aux:3:3"), "w' = 0 is not involved: {err}");
+    // Without `phi = 0` the δ3 hinge is fine at δ3 = 0.
+    let g = file("dep_ok.aux", "param d3 = 0 deg\nat x = 0:\n  v' = 0\n  w'*sin(d3) - phi*cos(d3) = 0\n");
+    assert_eq!(modes(&g, &[]).0, 0);
+}
+
+#[test]
+fn rows_the_basis_satisfies_are_dropped_with_a_warning() {
+    let f = file("basis.aux", "at x = 0:\n  w = 0\n  v = 0\n  phi = 0\n");
+    let (code, out, err) = modes(&f, &["--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: ")
+            && err.contains("basis.aux:2:3: `w = 0` is satisfied by the basis (its row of [R1 R2] is zero) and was dropped"),
+        "{err}"
+    );
+    assert!(err.contains("basis.aux:3:3: `v = 0` is satisfied by the basis"), "{err}");
+    assert!(!err.contains("basis.aux:4:3"), "phi(0) = 0 is a real condition: {err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["constraints"], 1, "only phi = 0 remains");
+    // A condition whose coefficients vanish at the bound parameters.
+    let g = file("zero.aux", "param a = 0\nat x = 0:\n  v' = 0\n  a*w' = 0\n");
+    let (code, _, err) = modes(&g, &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("zero.aux:4:3: `a*w' = 0` has all coefficients zero at these parameter values and was dropped"), "{err}");
+}
+
+#[test]
+fn too_many_conditions_is_an_error() {
+    let mut s = String::new();
+    for i in 0..15 {
+        s.push_str(&format!("at x = {}:\n  w = 0\n", 0.5 + 0.4 * i as f64));
+    }
+    let f = file("many.aux", &s);
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("15 constraints for 15 generalized coordinates: there must be fewer conditions than coordinates (Nλ < N)"),
+        "{err}"
+    );
+}
+
+#[test]
+fn singular_pencil_is_detected_and_explained() {
+    // φ(0) = 0 and its time derivative: the two multipliers are indeterminate.
+    let f = file("sing.aux", "at x = 0:\n  phi = 0\n  dot(phi) = 0\n");
+    let (code, out, err) = modes(&f, &[]);
+    assert_eq!(code, 1, "{out}");
+    assert!(err.contains("the pencil sE + F of Eq. (28) is singular for every s"), "{err}");
+    assert!(err.contains("constraint reactions (Lagrange multipliers) are indeterminate"), "{err}");
+    let (code, _, err) = modes(&f, &["--method", "pencil"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("singular for every s"), "{err}");
+}
+
+#[test]
+fn negative_mass_names_the_family() {
+    let f = file("negm.aux", "at x = 7.4676:\n  mass -1e6 on w\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("negm.aux:2:3: `mass -1e6 on w`: negative mass rate (-1e6) may destabilise the blade"), "{err}");
+    assert!(err.contains("not positive definite") && err.contains("negative-mass motion, mostly flap"), "{err}");
+    assert!(err.contains("check `mass` loads on w"), "{err}");
+}
+
+// ------------------------------------------------------------ non-finite
+
+#[test]
+fn non_finite_coefficient_station_and_parameter_are_errors_naming_the_condition() {
+    // Coefficient: ln(0) = -inf.
+    let f = file("coef.aux", "param a = 1\nat x = 0:\n  v' = 0\n  w' * ln(a - 1) = 0\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    // (miette wraps the heading at 100 columns.)
+    assert!(err.contains("coef.aux:4:3: the coefficient of w'") && err.contains("not finite (-inf)"), "{err}");
+    // Station: sqrt of a negative number.
+    let f = file("station.aux", "param a = 1\nat x = sqrt(a - 2):\n  w' = 0\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("station.aux:3:3: the station x of `w' = 0`") && err.contains("not finite (NaN)"), "{err}");
+    let f = file("outside.aux", "at x = 2*L:\n  w' = 0\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("outside.aux:2:3: station x = 14.9352 of `w' = 0`") && err.contains("blade [0, 7.4676]"), "{err}");
+    // Parameter: a value that overflows, NaN from an expression.
+    let (code, _, err) = modes("examples/constraints/articulated.aux", &["--set", "k_beta=1e400"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("`--set k_beta=1e400`") && err.contains("overflows a 64-bit float"), "{err}");
+    let (code, _, err) = modes("examples/constraints/articulated.aux", &["--set", "k_beta=sqrt(0-1)"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("`--set k_beta=sqrt(0-1)`") && err.contains("not finite"), "{err}");
+    // Division by zero in a condition.
+    let f = file("div.aux", "param a = 0\nat x = 0:\n  w' / a = 0\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 1);
+    assert!(err.contains("div.aux:3:3:") && err.contains("finite (inf)"), "{err}");
+}
+
+// ------------------------------------------------------ files and options
+
+#[test]
+fn negative_springs_are_allowed_but_warned_about() {
+    let (code, out, err) = modes("examples/constraints/articulated.aux", &["--set", "k_beta=-5", "--count", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.is_empty());
+    assert!(err.contains("articulated.aux:15:3: `spring k_beta on w'`: negative spring rate (-5) may destabilise the blade"), "{err}");
+    let f = file("negk.aux", "at x = 0:\n  v' = 0\n  spring -1e3 on w'; damper -2 on phi\n  M_eta - 1e3*w' = 0\n  M_x = 0\n");
+    let (code, _, err) = modes(&f, &[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("negk.aux:3:3: `spring -1e3 on w'`: negative spring rate (-1000) may destabilise the blade"), "{err}");
+    assert!(err.contains("`damper -2 on phi`: negative damper rate (-2) may destabilise the blade"), "{err}");
+    // Positive rates are not warned about.
+    let (_, _, err) = modes("examples/constraints/articulated.aux", &["--count", "1"]);
+    assert!(!err.contains("warning"), "{err}");
+}
+
+#[test]
+fn set_with_an_unknown_unit_or_name_is_an_error() {
+    let (code, _, err) = modes("examples/constraints/delta3_hinge.aux", &["--set", "d3=45grad"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("`--set d3=45grad`: `45grad` is not a value") && err.contains("(units: deg, rad)"), "{err}");
+    let (code, _, err) = modes("examples/constraints/delta3_hinge.aux", &["--set", "delta3=45deg"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no parameter `delta3` is declared"), "{err}");
+}
+
+#[test]
+fn blade_toml_errors_carry_line_col_and_key_path() {
+    let base = std::fs::read_to_string(crate::root().join("examples/blades/paper.toml")).unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("nan.toml", base.replace("mass = 14.341", "mass = nan"), "key `section.mass`"),
+        ("inf.toml", base.replace("length = 7.4676", "length = inf"), "key `length`"),
+        ("negative.toml", base.replace("flap_stiffness = 8.3225e4", "flap_stiffness = -8.3225e4"), "key `section.flap_stiffness`"),
+        ("count.toml", base.replace("flap = 5", "flap = -5"), "key `coordinates.flap`"),
+        ("syntax.toml", base.replace("mass = 14.341", "mass = = 14.341"), ".toml:"),
+        ("unknown.toml", base.replace("mass = 14.341", "mass = 14.341\nmas = 1"), "key `section.mas`"),
+    ];
+    for (name, text, want) in cases {
+        let f = file(name, &text);
+        let (code, _, err) = modes("examples/constraints/articulated.aux", &["--blade", &f]);
+        assert_eq!(code, 1, "{name}: {err}");
+        assert!(err.contains(want), "{name}: {err}");
+        // `FILE:LINE:COL:` in the heading.
+        let head = err.lines().find(|l| l.contains(name)).unwrap_or_else(|| panic!("{name}: {err}"));
+        let after = &head[head.find(name).unwrap() + name.len()..];
+        let mut it = after.trim_start_matches(':').split(':');
+        let (l, c) = (it.next().unwrap_or(""), it.next().unwrap_or(""));
+        assert!(l.parse::<usize>().is_ok() && c.parse::<usize>().is_ok(), "{name}: no line:col in {head}");
+    }
+}
+
+#[test]
+fn plots_are_written_atomically() {
+    let d = dir().join("plots");
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let svg = d.join("mode.svg");
+    let (code, _, err) =
+        run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "1", "--points", "5", "--plot", svg.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, vec!["mode.svg".to_string()], "temporary files left behind");
+    // Into a directory that does not exist: a user error, nothing written.
+    let bad = d.join("missing").join("mode.svg");
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "1", "--plot", bad.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("cannot write plot"), "{err}");
+    let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names, vec!["mode.svg".to_string()]);
+}

@@ -1,0 +1,7 @@
+//! The grammar crate's integration tests, one binary (linking one test
+//! binary per file dominated test time on 2 cores).
+
+mod errors;
+mod golden;
+mod parser;
+mod props;

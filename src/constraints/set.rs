@@ -1,0 +1,192 @@
+//! Compiled auxiliary-condition sets: what both front ends produce.
+//!
+//! A [`ConstraintSet`] holds, for every condition of Eq. (2) and every load
+//! of Eq. (16), its station and the coefficients of its linear form
+//! Σ coef_k·Quantity_k + rest as callable coefficient functions. Text files
+//! ([`ConstraintSet::from_text`], feature `text`) evaluate the grammar's IR;
+//! `constraint!` emits native Rust functions ([`Coef::Native`]). Evaluating
+//! rows for new parameter values never parses or lowers again.
+
+use auxblade_grammar::diag::did_you_mean;
+pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, Quantity, QuantityKind, Scalar};
+use std::sync::Arc;
+
+use crate::model::blade::Blade;
+
+/// Blade symbols at a station, indexed by [`BladeSym::index`].
+pub type BladeValues = [f64; BladeSym::COUNT];
+
+/// A coefficient function emitted by `constraint!`: parameter values and
+/// blade symbols at the station → value.
+pub type CoefFn = fn(&[f64], &BladeValues) -> f64;
+
+/// A coefficient of a linear form.
+#[derive(Debug, Clone)]
+pub enum Coef {
+    /// Compiled Rust code (the macro path). No interpreter involved.
+    Native(CoefFn),
+    /// The IR expression, evaluated directly (the text path).
+    Ir(Scalar),
+}
+
+impl Coef {
+    #[inline]
+    pub fn eval(&self, params: &[f64], blade: &BladeValues) -> f64 {
+        match self {
+            Coef::Native(f) => f(params, blade),
+            Coef::Ir(s) => s.eval(params, blade),
+        }
+    }
+}
+
+/// Blade symbols of `blade` at station `x`, with rotor speed `omega` (rad/s).
+pub fn blade_values(blade: &Blade, omega: f64, x: f64) -> BladeValues {
+    let p = blade.props_at(x);
+    let mut b = [0.0; BladeSym::COUNT];
+    b[BladeSym::L.index()] = blade.length;
+    b[BladeSym::Omega.index()] = omega;
+    b[BladeSym::EiFlap.index()] = p.flap_stiffness;
+    b[BladeSym::EiLag.index()] = p.lag_stiffness;
+    b[BladeSym::Gj.index()] = p.torsion_stiffness;
+    b[BladeSym::M.index()] = p.mass;
+    b[BladeSym::IChord.index()] = p.chordwise_inertia;
+    b[BladeSym::IFlap.index()] = p.flapwise_inertia;
+    b
+}
+
+/// Blade symbols available to a station expression: `L` (and `Omega`);
+/// section properties are NaN there, since a station is "numbers,
+/// parameters and L".
+pub fn station_values(blade: &Blade, omega: f64) -> BladeValues {
+    let mut b = [f64::NAN; BladeSym::COUNT];
+    b[BladeSym::L.index()] = blade.length;
+    b[BladeSym::Omega.index()] = omega;
+    b
+}
+
+/// A declared parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParamSpec {
+    pub name: String,
+    /// Default in SI units, if declared with one.
+    pub default: Option<f64>,
+    pub line: usize,
+}
+
+/// Where a condition came from, for messages: `file:line:col` and its text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Origin {
+    pub line: usize,
+    pub col: usize,
+    /// Byte range of the statement in the source.
+    pub span: (usize, usize),
+    pub text: String,
+}
+
+/// One compiled condition or load.
+#[derive(Debug, Clone)]
+pub struct CompiledCondition {
+    pub kind: ConditionKind,
+    pub station: Coef,
+    /// Whether the station depends on parameters (else rows can be cached).
+    pub station_uses_params: bool,
+    pub terms: Vec<(Quantity, Coef)>,
+    pub rest: Coef,
+    pub origin: Origin,
+}
+
+/// A compiled set of auxiliary conditions and root loads.
+#[derive(Debug, Clone)]
+pub struct ConstraintSet {
+    /// File name, or `constraint!` for sets built by the macro.
+    pub name: String,
+    /// The source text (for diagnostics).
+    pub source: Arc<str>,
+    pub params: Vec<ParamSpec>,
+    pub conditions: Vec<CompiledCondition>,
+}
+
+/// Errors binding parameter values.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BindError {
+    #[error("`--set {name}`: no parameter `{name}` is declared{}", hint(.suggestion))]
+    UnknownParam { name: String, suggestion: Option<String> },
+    #[error("parameter `{name}` (line {line}) has no value: give it a default or bind it with `--set {name}=VALUE`")]
+    Missing { name: String, line: usize },
+    #[error("parameter `{name}` = {value} is not finite")]
+    NonFinite { name: String, value: f64 },
+}
+
+fn hint(s: &Option<String>) -> String {
+    match s {
+        Some(s) => format!(" (did you mean `{s}`?)"),
+        None => String::new(),
+    }
+}
+
+impl ConstraintSet {
+    /// Build from the grammar's IR (the text path).
+    pub fn from_program(name: &str, source: &str, p: &auxblade_grammar::Program) -> ConstraintSet {
+        let conditions = p
+            .conditions
+            .iter()
+            .map(|c| {
+                let mut used = Vec::new();
+                c.station.params_used(&mut used);
+                CompiledCondition {
+                    kind: c.kind,
+                    station: Coef::Ir(c.station.clone()),
+                    station_uses_params: !used.is_empty(),
+                    terms: c.terms().iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
+                    rest: Coef::Ir(c.rest().clone()),
+                    origin: Origin { line: c.line, col: c.col, span: (c.span.start, c.span.end), text: c.text.clone() },
+                }
+            })
+            .collect();
+        let index = auxblade_grammar::LineIndex::new(source);
+        ConstraintSet {
+            name: name.to_string(),
+            source: Arc::from(source),
+            params: p
+                .params
+                .iter()
+                .map(|q| ParamSpec { name: q.name.clone(), default: q.default, line: index.line(q.span.start) })
+                .collect(),
+            conditions,
+        }
+    }
+
+    /// Parse, check and lower `source` (the text path).
+    #[cfg(feature = "text")]
+    pub fn from_text(name: &str, source: &str) -> Result<ConstraintSet, auxblade_grammar::Diagnostics> {
+        let p = auxblade_grammar::compile(source)?;
+        Ok(ConstraintSet::from_program(name, source, &p))
+    }
+
+    /// Number of constraint rows Nλ (loads excluded).
+    pub fn n_constraints(&self) -> usize {
+        self.conditions.iter().filter(|c| c.kind == ConditionKind::Constraint).count()
+    }
+
+    /// Parameter values: defaults overridden by `overrides` (SI units).
+    pub fn bind(&self, overrides: &[(String, f64)]) -> Result<Vec<f64>, BindError> {
+        let mut vals: Vec<Option<f64>> = self.params.iter().map(|p| p.default).collect();
+        for (name, v) in overrides {
+            let Some(i) = self.params.iter().position(|p| &p.name == name) else {
+                return Err(BindError::UnknownParam {
+                    name: name.clone(),
+                    suggestion: did_you_mean(name, self.params.iter().map(|p| p.name.as_str())).map(str::to_string),
+                });
+            };
+            if !v.is_finite() {
+                return Err(BindError::NonFinite { name: name.clone(), value: *v });
+            }
+            vals[i] = Some(*v);
+        }
+        self.params.iter().zip(vals).map(|(p, v)| v.ok_or_else(|| BindError::Missing { name: p.name.clone(), line: p.line })).collect()
+    }
+
+    pub fn param_index(&self, name: &str) -> Option<usize> {
+        self.params.iter().position(|p| p.name == name)
+    }
+}

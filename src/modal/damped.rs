@@ -1,0 +1,796 @@
+//! Allocation-free kernel for the damped constrained eigenproblem (R2 ≠ 0
+//! or B̃ ≠ 0): the structured reduction of the Eq. (28) pencil to a
+//! standard eigenproblem of order 2(N − N_g) before any dense QR.
+//!
+//! In Laplace form the constrained equations (Eqs. 7 and 28, R3 = R1ᵀ,
+//! R4 = R2ᵀ) read
+//!
+//! ```text
+//! (s²Ã + sB̃ + C̃) q + (R1 + sR2)ᵀ λ = 0,     (R1 + sR2) q = 0.
+//! ```
+//!
+//! Scaling as in [`crate::modal`]'s pencil path (σ = s/ω_ref, rows of
+//! [R1 | ω_ref R2] normalised) makes every block O(1). Then:
+//!
+//! 1. Ã = L Lᵀ (Cholesky) and p = Lᵀ q make the mass the identity.
+//! 2. The N_g rows with R2 = 0 (geometric) and the N_d damped rows are
+//!    split. One Householder QR of [Ĝ_gᵀ | Ĥ_dᵀ] (Ĝ = R1 L⁻ᵀ,
+//!    Ĥ = ω_ref R2 L⁻ᵀ) gives p = Q ζ̃ with ζ̃ = (0, ζ1, ζ2): the geometric
+//!    rows vanish identically, and the damped rows read
+//!    (Ga + σ R) ζ1 + Gb ζ2 = 0 with R (N_d × N_d) lower triangular.
+//! 3. So ζ1 is a first-order coordinate, σ ζ1 = J ζ with
+//!    J = −R⁻¹[Ga Gb], and the generalised momentum
+//!    π = σ ζ1 + D̄₁ ζ + Rᵀ λ obeys σ π = −K̄₁ ζ − Gaᵀ λ, with
+//!    λ = R⁻ᵀ(π − (J + D̄₁) ζ).
+//! 4. The state x = (ζ1, ζ2, σ ζ2, π) of order 2(N − N_g) then satisfies
+//!    σ x = A x, a real standard eigenproblem solved by the hand-written
+//!    balanced Hessenberg QR of [`auxblade_dense::real_eigen`]. Its eigenvalues are all
+//!    finite: the infinite eigenvalues of the pencil never arise.
+//!
+//! The only inverse is of R, the damped rows' velocity part in the mass
+//! metric. When a damper is so weak that R is nearly singular (the pencil
+//! then has eigenvalues ~ 1/c that approach infinity), when Ã is not
+//! positive definite, or when the damped rows' velocity parts are
+//! dependent, the kernel returns [`DampedError::NeedsPencil`] and callers
+//! use the full-pencil QZ, which handles those cases.
+//!
+//! Coordinates that no entry of Ã, B̃, C̃ or of a row couples form separate
+//! blocks ([`DampedWorkspace`]), each reduced and solved on its own. Callers
+//! then polish each eigenvalue with [`rayleigh_polish`], which removes the
+//! ε·max|σ|² loss for the blade's own modes when the system is symmetric.
+//!
+//! Hand-written rather than built from faer calls for the same reason as
+//! [`crate::modal::undamped`]: at N ≈ 15 the per-call setup of general routines costs
+//! more than the arithmetic, and sweeps want tens of µs per point with no
+//! allocation.
+
+use auxblade_dense::real_eigen::{SchurError, SchurWorkspace};
+use faer::c64;
+
+/// Smallest |R_ii| (damped rows' velocity parts in the mass metric, on the
+/// normalised pencil) for which the reduction is attempted at all.
+const R_MIN: f64 = 1e-7;
+
+/// Largest |σ| = |s|/ω_ref accepted from the reduction. A weak damper on a
+/// natural condition gives eigenvalues σ ~ 1/c, and with them entries
+/// ~ 1/c² in the reduced matrix (λ = R⁻ᵀ(π − Jζ) cancels terms ~ 1/c), so
+/// the other eigenvalues carry errors ≈ ε·max|σ|². Measured on the paper
+/// blade's articulated root against QZ, before the Rayleigh polish:
+/// max|σ| = 1.3e3 → relative error 4e-11; 2.6e3 → 1.5e-10; 2.6e4 → 2e-9.
+/// Above this bound the pencil's QZ, which never forms R⁻¹, is used.
+const SIGMA_MAX: f64 = 2e3;
+
+/// Why the kernel did not solve.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum DampedError {
+    /// The reduction does not apply or would be ill-conditioned; use the
+    /// full pencil.
+    #[error("the damped reduction does not apply ({0}); use the full pencil")]
+    NeedsPencil(&'static str),
+    #[error("condition rows are linearly dependent")]
+    Dependent,
+    #[error("the QR iteration did not converge")]
+    NoConvergence,
+}
+
+impl From<SchurError> for DampedError {
+    fn from(e: SchurError) -> DampedError {
+        match e {
+            SchurError::NoConvergence => DampedError::NoConvergence,
+            SchurError::NonFinite => DampedError::NeedsPencil("non-finite reduced matrix"),
+        }
+    }
+}
+
+/// The reduction of one uncoupled block of coordinates.
+#[derive(Debug, Clone)]
+struct Block {
+    nmax: usize,
+    // Problem of the last solve.
+    n: usize,
+    nl: usize,
+    m1: usize,
+    m2: usize,
+    w: f64,
+    cn: f64,
+    /// Row order: geometric rows first, then damped rows (original indices).
+    order: Vec<usize>,
+    rho: Vec<f64>,
+    l: Vec<f64>,
+    /// L⁻¹ K L⁻ᵀ then Qᵀ(·)Q; likewise for D.
+    k: Vec<f64>,
+    d: Vec<f64>,
+    /// QR columns (stored as rows): after the QR, row j holds R[0..=j][j].
+    cols: Vec<f64>,
+    /// Ĝ_d rows, transformed to Qᵀ ĝ.
+    gd: Vec<f64>,
+    v: Vec<f64>,
+    beta: Vec<f64>,
+    /// J (N_d × n'), Λζ (N_d × n'), Λπ (N_d × N_d).
+    j: Vec<f64>,
+    lz: Vec<f64>,
+    lp: Vec<f64>,
+    amat: Vec<f64>,
+    tmp: Vec<f64>,
+    tmp2: Vec<f64>,
+    xre: Vec<f64>,
+    xim: Vec<f64>,
+    sre: Vec<f64>,
+    sim: Vec<f64>,
+    cz: Vec<c64>,
+    cl: Vec<c64>,
+    cg: Vec<c64>,
+    schur: SchurWorkspace,
+}
+
+impl Block {
+    fn new(nmax: usize) -> Block {
+        let z = |m: usize| vec![0.0; m];
+        Block {
+            nmax,
+            n: 0,
+            nl: 0,
+            m1: 0,
+            m2: 0,
+            w: 1.0,
+            cn: 1.0,
+            order: vec![0; nmax],
+            rho: z(nmax),
+            l: z(nmax * nmax),
+            k: z(nmax * nmax),
+            d: z(nmax * nmax),
+            cols: z(nmax * nmax),
+            gd: z(nmax * nmax),
+            v: z(nmax * nmax),
+            beta: z(nmax),
+            j: z(nmax * nmax),
+            lz: z(nmax * nmax),
+            lp: z(nmax * nmax),
+            amat: z(4 * nmax * nmax),
+            tmp: z(2 * nmax),
+            tmp2: z(2 * nmax),
+            xre: z(2 * nmax),
+            xim: z(2 * nmax),
+            sre: z(2 * nmax),
+            sim: z(2 * nmax),
+            cz: vec![c64::new(0.0, 0.0); nmax],
+            cl: vec![c64::new(0.0, 0.0); nmax],
+            cg: vec![c64::new(0.0, 0.0); nmax],
+            schur: SchurWorkspace::new(2 * nmax),
+        }
+    }
+
+    /// As [`DampedWorkspace::solve`], for one block.
+    #[allow(clippy::too_many_arguments)]
+    fn solve(
+        &mut self,
+        n: usize,
+        a: &[f64],
+        b: &[f64],
+        c: &[f64],
+        nl: usize,
+        r1: &[f64],
+        r2: &[f64],
+        vectors: bool,
+    ) -> Result<(&[f64], &[f64]), DampedError> {
+        assert!(n <= self.nmax, "workspace too small");
+        if nl > n {
+            return Err(DampedError::Dependent);
+        }
+        self.n = n;
+        self.nl = nl;
+        let fro = |m: &[f64]| m.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let (an, cn) = (fro(&a[..n * n]), fro(&c[..n * n]));
+        let w = if an > 0.0 && cn > 0.0 { (cn / an).sqrt() } else { 1.0 };
+        let cn = cn.max(1e-300);
+        let an = an.max(1e-300);
+        self.w = w;
+        self.cn = cn;
+
+        // Rows: ρ_i = ‖[R1_i | ω R2_i]‖; geometric rows from the front of
+        // `order`, damped ones from the back (then put back in row order).
+        let (mut m1, mut back) = (0, nl);
+        for i in 0..nl {
+            let s1: f64 = (0..n).map(|j| r1[i * n + j].powi(2)).sum();
+            let s2: f64 = (0..n).map(|j| (w * r2[i * n + j]).powi(2)).sum();
+            let rho = (s1 + s2).sqrt();
+            if rho == 0.0 || !rho.is_finite() {
+                return Err(DampedError::Dependent);
+            }
+            self.rho[i] = rho;
+            if s2.sqrt() <= 1e-15 * rho {
+                self.order[m1] = i;
+                m1 += 1;
+            } else {
+                back -= 1;
+                self.order[back] = i;
+            }
+        }
+        self.order[m1..nl].reverse();
+        let m2 = nl - m1;
+        self.m1 = m1;
+        self.m2 = m2;
+
+        // Cholesky of M = Ã/‖Ã‖.
+        let l = &mut self.l;
+        for i in 0..n {
+            for j in 0..=i {
+                let mut s = a[i * n + j] / an;
+                for k in 0..j {
+                    s -= l[i * n + k] * l[j * n + k];
+                }
+                if i == j {
+                    if s <= 0.0 || !s.is_finite() {
+                        return Err(DampedError::NeedsPencil("Ã is not positive definite"));
+                    }
+                    l[i * n + i] = s.sqrt();
+                } else {
+                    l[i * n + j] = s / l[j * n + j];
+                }
+            }
+        }
+        // K̂ = L⁻¹ (C̃/‖C̃‖) L⁻ᵀ and D̂ = L⁻¹ (ω B̃/‖C̃‖) L⁻ᵀ (general).
+        congruence(n, l, c, 1.0 / cn, &mut self.k, &mut self.tmp2);
+        congruence(n, l, b, w / cn, &mut self.d, &mut self.tmp2);
+
+        // QR columns: ĝ of the geometric rows, then ĥ of the damped rows;
+        // and ĝ of the damped rows (transformed below with the reflectors).
+        for (jj, &row) in self.order[..nl].iter().enumerate() {
+            let s = 1.0 / self.rho[row];
+            let (src, f) = if jj < m1 { (r1, s) } else { (r2, w * s) };
+            forward(n, l, |i| f * src[row * n + i], &mut self.cols[jj * n..(jj + 1) * n]);
+            if jj >= m1 {
+                let g = &mut self.gd[(jj - m1) * n..(jj - m1 + 1) * n];
+                forward(n, l, |i| s * r1[row * n + i], g);
+            }
+        }
+        // Householder QR; each reflector also goes to K̂, D̂ (both sides) and
+        // to the damped rows' ĝ.
+        let (cols, v, beta, tmp) = (&mut self.cols, &mut self.v, &mut self.beta, &mut self.tmp);
+        for kk in 0..nl {
+            let alpha = (kk..n).map(|i| cols[kk * n + i].powi(2)).sum::<f64>().sqrt();
+            let scale = (0..n).map(|i| cols[kk * n + i].powi(2)).sum::<f64>().sqrt().max(1e-300);
+            if kk < m1 && alpha < 1e-10 {
+                return Err(DampedError::Dependent);
+            }
+            if kk >= m1 && (alpha < R_MIN || alpha < 1e-8 * scale) {
+                return Err(DampedError::NeedsPencil("the damped rows' velocity parts are nearly dependent or tiny"));
+            }
+            let x0 = cols[kk * n + kk];
+            let sgn = if x0 >= 0.0 { 1.0 } else { -1.0 };
+            for i in 0..n {
+                v[kk * n + i] = if i < kk { 0.0 } else { cols[kk * n + i] };
+            }
+            v[kk * n + kk] += sgn * alpha;
+            let vv: f64 = (kk..n).map(|i| v[kk * n + i].powi(2)).sum();
+            beta[kk] = 2.0 / vv;
+            let bk = beta[kk];
+            let vk = &v[kk * n..(kk + 1) * n];
+            cols[kk * n + kk] = -sgn * alpha;
+            for i in kk + 1..n {
+                cols[kk * n + i] = 0.0;
+            }
+            for jj in kk + 1..nl {
+                reflect_vec(kk, n, vk, bk, &mut cols[jj * n..(jj + 1) * n]);
+            }
+            for jj in 0..m2 {
+                reflect_vec(kk, n, vk, bk, &mut self.gd[jj * n..(jj + 1) * n]);
+            }
+            reflect_both(kk, n, vk, bk, &mut self.k, tmp);
+            reflect_both(kk, n, vk, bk, &mut self.d, tmp);
+        }
+
+        // Reduced coordinates ζ = ζ̃[m1..n]: n' = n − m1 = m2 + r.
+        let np = n - m1;
+        let r = np - m2;
+        let o = m1;
+        // R (lower triangular, N_d × N_d): R[i][j] = cols[m1+i][m1+j], j ≤ i.
+        let cols = &self.cols;
+        let rc = |i: usize, j: usize| cols[(m1 + i) * n + m1 + j];
+        let (jm, lz, lp, gd, dd) = (&mut self.j, &mut self.lz, &mut self.lp, &self.gd, &self.d);
+        // J = −R⁻¹ [Ga Gb] by forward substitution, column by column.
+        for col in 0..np {
+            for i in 0..m2 {
+                let mut s = -gd[i * n + o + col];
+                for kx in 0..i {
+                    s -= rc(i, kx) * jm[kx * np + col];
+                }
+                jm[i * np + col] = s / rc(i, i);
+            }
+        }
+        // Λζ = −R⁻ᵀ (J + D̄₁), Λπ = R⁻ᵀ (back substitution; Rᵀ upper).
+        for col in 0..np {
+            for i in (0..m2).rev() {
+                let mut s = -(jm[i * np + col] + dd[(o + i) * n + o + col]);
+                for kx in i + 1..m2 {
+                    s -= rc(kx, i) * lz[kx * np + col];
+                }
+                lz[i * np + col] = s / rc(i, i);
+            }
+        }
+        for col in 0..m2 {
+            for i in (0..m2).rev() {
+                let mut s = if i == col { 1.0 } else { 0.0 };
+                for kx in i + 1..m2 {
+                    s -= rc(kx, i) * lp[kx * m2 + col];
+                }
+                lp[i * m2 + col] = s / rc(i, i);
+            }
+        }
+        // The state matrix A (order 2n'): x = (ζ1, ζ2, u2 = σζ2, π).
+        let nn = 2 * np;
+        let am = &mut self.amat[..nn * nn];
+        am.fill(0.0);
+        let (iu, ip) = (m2 + r, m2 + 2 * r);
+        let (dd, kk_, gd, jm, lz, lp) = (&self.d, &self.k, &self.gd, &self.j, &self.lz, &self.lp);
+        for i in 0..m2 {
+            am[i * nn..i * nn + np].copy_from_slice(&jm[i * np..(i + 1) * np]);
+        }
+        for t in 0..r {
+            am[(m2 + t) * nn + iu + t] = 1.0;
+        }
+        for t in 0..r {
+            let ct = m2 + t;
+            let row = (iu + t) * nn;
+            for col in 0..np {
+                let mut s = -kk_[(o + ct) * n + o + col];
+                for l2 in 0..m2 {
+                    s -= dd[(o + ct) * n + o + l2] * jm[l2 * np + col];
+                    s -= gd[l2 * n + o + ct] * lz[l2 * np + col];
+                }
+                am[row + col] = s;
+            }
+            for t2 in 0..r {
+                am[row + iu + t2] = -dd[(o + ct) * n + o + m2 + t2];
+            }
+            for col in 0..m2 {
+                let s: f64 = (0..m2).map(|l2| gd[l2 * n + o + ct] * lp[l2 * m2 + col]).sum();
+                am[row + ip + col] = -s;
+            }
+        }
+        for i in 0..m2 {
+            let row = (ip + i) * nn;
+            for col in 0..np {
+                let mut s = -kk_[(o + i) * n + o + col];
+                for l2 in 0..m2 {
+                    s -= gd[l2 * n + o + i] * lz[l2 * np + col];
+                }
+                am[row + col] = s;
+            }
+            for col in 0..m2 {
+                let s: f64 = (0..m2).map(|l2| gd[l2 * n + o + i] * lp[l2 * m2 + col]).sum();
+                am[row + ip + col] = -s;
+            }
+        }
+        let (wr, wi) = if vectors { self.schur.eigen(nn, am)? } else { self.schur.eigenvalues(nn, am)? };
+        if wr.iter().zip(wi).any(|(r, i)| r.hypot(*i) > SIGMA_MAX) {
+            return Err(DampedError::NeedsPencil("a weak damper leaves eigenvalues far beyond the blade's (|s| > 2e3 ω_ref)"));
+        }
+        for i in 0..nn {
+            self.sre[i] = wr[i] * w;
+            self.sim[i] = wi[i] * w;
+        }
+        Ok((&self.sre[..nn], &self.sim[..nn]))
+    }
+
+    /// As [`DampedWorkspace::vector`], for one block.
+    #[allow(clippy::needless_range_loop)] // triangular solves, as written in the maths
+    fn vector(&mut self, idx: usize, q: &mut [c64], lambda: &mut [c64]) {
+        let (n, m1, m2) = (self.n, self.m1, self.m2);
+        let np = n - m1;
+        let nn = 2 * np;
+        self.schur.vector(idx, &mut self.xre[..nn], &mut self.xim[..nn]);
+        let sigma = c64::new(self.sre[idx], self.sim[idx]) / self.w;
+        let zero = c64::new(0.0, 0.0);
+        let x = |i: usize| c64::new(self.xre[i], self.xim[i]);
+        // ζ̃ = (0, ζ1, ζ2); λ'_d = Λζ ζ + Λπ π.
+        let zt = &mut self.cz[..n];
+        zt[..m1].fill(zero);
+        for (i, z) in zt[m1..].iter_mut().enumerate() {
+            *z = x(i);
+        }
+        let ip = nn - m2;
+        let ld = &mut self.cl[..m2];
+        for (i, li) in ld.iter_mut().enumerate() {
+            let mut acc = zero;
+            for col in 0..np {
+                acc += self.lz[i * np + col] * x(col);
+            }
+            for col in 0..m2 {
+                acc += self.lp[i * m2 + col] * x(ip + col);
+            }
+            *li = acc;
+        }
+        // λ'_g from the first m1 rows of Qᵀ(p-equation): R11 λ'_g = −f̃,
+        // with Qᵀĝ_d and Qᵀĥ_d = R[:, m1+jd] (their first m1 entries).
+        let lg = &mut self.cg[..m1];
+        for i in (0..m1).rev() {
+            let mut acc = zero;
+            for j in m1..n {
+                acc += (sigma * self.d[i * n + j] + self.k[i * n + j]) * zt[j];
+            }
+            for (jd, l) in ld.iter().enumerate() {
+                acc += (self.gd[jd * n + i] + sigma * self.cols[(m1 + jd) * n + i]) * l;
+            }
+            let mut s = -acc;
+            for kx in i + 1..m1 {
+                s -= self.cols[kx * n + i] * lg[kx];
+            }
+            lg[i] = s / self.cols[i * n + i];
+        }
+        // p = Q ζ̃, q = L⁻ᵀ p.
+        for kk in (0..self.nl).rev() {
+            let vk = &self.v[kk * n..(kk + 1) * n];
+            let mut dot = zero;
+            for i in kk..n {
+                dot += vk[i] * zt[i];
+            }
+            for i in kk..n {
+                zt[i] -= self.beta[kk] * dot * vk[i];
+            }
+        }
+        for i in (0..n).rev() {
+            let mut s = zt[i];
+            for kx in i + 1..n {
+                s -= self.l[kx * n + i] * q[kx];
+            }
+            q[i] = s / self.l[i * n + i];
+        }
+        // λ_true = ‖C̃‖ λ' / ρ.
+        for (jj, &row) in self.order[..self.nl].iter().enumerate() {
+            let lv = if jj < m1 { lg[jj] } else { ld[jj - m1] };
+            lambda[row] = lv * (self.cn / self.rho[row]);
+        }
+    }
+}
+
+/// Reusable work arrays for problems up to `nmax` coordinates.
+///
+/// Coordinates that no entry of Ã, B̃, C̃ and no condition row couples fall
+/// into separate blocks (e.g. lag, flap and torsion of a straight blade
+/// with an articulated root), each reduced and solved on its own: the
+/// eigenvalues of a block-diagonal problem are those of its blocks, and the
+/// dense QR's cost drops from (2N′)³ to the sum over blocks. Coupling is
+/// tested on exact zeros, so nothing is neglected.
+#[derive(Debug, Clone)]
+pub struct DampedWorkspace {
+    nmax: usize,
+    n: usize,
+    nl: usize,
+    blocks: Vec<Block>,
+    nb: usize,
+    parent: Vec<usize>,
+    comp: Vec<usize>,
+    /// Coordinates (rows) grouped by block; block k owns
+    /// perm[cstart[k]..cstart[k+1]] (rperm[rstart[k]..rstart[k+1]]).
+    perm: Vec<usize>,
+    cstart: Vec<usize>,
+    rperm: Vec<usize>,
+    rstart: Vec<usize>,
+    sa: Vec<f64>,
+    sb: Vec<f64>,
+    sc: Vec<f64>,
+    sr1: Vec<f64>,
+    sr2: Vec<f64>,
+    sre: Vec<f64>,
+    sim: Vec<f64>,
+    owner: Vec<(usize, usize)>,
+    qb: Vec<c64>,
+    lb: Vec<c64>,
+}
+
+fn find(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+fn union(parent: &mut [usize], i: usize, j: usize) {
+    let (a, b) = (find(parent, i), find(parent, j));
+    if a != b {
+        parent[a.max(b)] = a.min(b);
+    }
+}
+
+impl DampedWorkspace {
+    pub fn new(nmax: usize) -> DampedWorkspace {
+        let z = |m: usize| vec![0.0; m];
+        let zc = |m: usize| vec![c64::new(0.0, 0.0); m];
+        DampedWorkspace {
+            nmax,
+            n: 0,
+            nl: 0,
+            blocks: vec![Block::new(nmax)],
+            nb: 0,
+            parent: vec![0; nmax],
+            comp: vec![0; nmax],
+            perm: vec![0; nmax],
+            cstart: vec![0; nmax + 1],
+            rperm: vec![0; nmax],
+            rstart: vec![0; nmax + 1],
+            sa: z(nmax * nmax),
+            sb: z(nmax * nmax),
+            sc: z(nmax * nmax),
+            sr1: z(nmax * nmax),
+            sr2: z(nmax * nmax),
+            sre: z(2 * nmax),
+            sim: z(2 * nmax),
+            owner: vec![(0, 0); 2 * nmax],
+            qb: zc(nmax),
+            lb: zc(nmax),
+        }
+    }
+
+    /// Finite eigenvalues s of the pencil of Eq. (28) for Ã, B̃, C̃ (N×N,
+    /// row-major; Ã symmetric positive definite) and the rows R1, R2
+    /// (Nλ×N, row-major). Returns (Re s, Im s), conjugate pairs adjacent;
+    /// 2(N − N_g) of them, N_g the rows with R2 = 0. With `vectors`,
+    /// [`DampedWorkspace::vector`] then gives q and λ of each eigenvalue.
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        n: usize,
+        a: &[f64],
+        b: &[f64],
+        c: &[f64],
+        nl: usize,
+        r1: &[f64],
+        r2: &[f64],
+        vectors: bool,
+    ) -> Result<(&[f64], &[f64]), DampedError> {
+        assert!(n <= self.nmax, "workspace too small");
+        if nl > n {
+            return Err(DampedError::Dependent);
+        }
+        self.n = n;
+        self.nl = nl;
+        // Blocks: connected components of the coupling graph.
+        let parent = &mut self.parent[..n];
+        for (i, p) in parent.iter_mut().enumerate() {
+            *p = i;
+        }
+        for i in 0..n {
+            for j in i + 1..n {
+                let (ij, ji) = (i * n + j, j * n + i);
+                if a[ij] != 0.0 || a[ji] != 0.0 || b[ij] != 0.0 || b[ji] != 0.0 || c[ij] != 0.0 || c[ji] != 0.0 {
+                    union(parent, i, j);
+                }
+            }
+        }
+        for k in 0..nl {
+            let nz = |j: usize| r1[k * n + j] != 0.0 || r2[k * n + j] != 0.0;
+            let Some(first) = (0..n).find(|&j| nz(j)) else {
+                return Err(DampedError::Dependent);
+            };
+            for j in first + 1..n {
+                if nz(j) {
+                    union(parent, first, j);
+                }
+            }
+        }
+        // Dense block ids in order of first coordinate; group coordinates.
+        let mut nb = 0;
+        for i in 0..n {
+            let r = find(parent, i);
+            self.comp[i] = if r == i {
+                nb += 1;
+                nb - 1
+            } else {
+                self.comp[r]
+            };
+        }
+        self.nb = nb;
+        let counts = &mut self.cstart[..=nb];
+        counts.fill(0);
+        for i in 0..n {
+            counts[self.comp[i] + 1] += 1;
+        }
+        for k in 0..nb {
+            counts[k + 1] += counts[k];
+        }
+        for i in 0..n {
+            let k = self.comp[i];
+            // Position: next free slot of block k (count placed so far).
+            let placed = (0..i).filter(|&j| self.comp[j] == k).count();
+            self.perm[self.cstart[k] + placed] = i;
+        }
+        let rs = &mut self.rstart[..=nb];
+        rs.fill(0);
+        let row_block = |k: usize, comp: &[usize]| -> usize {
+            let j = (0..n).find(|&j| r1[k * n + j] != 0.0 || r2[k * n + j] != 0.0).unwrap_or(0);
+            comp[j]
+        };
+        for k in 0..nl {
+            rs[row_block(k, &self.comp) + 1] += 1;
+        }
+        for k in 0..nb {
+            rs[k + 1] += rs[k];
+        }
+        for k in 0..nl {
+            let bk = row_block(k, &self.comp);
+            let placed = (0..k).filter(|&j| row_block(j, &self.comp) == bk).count();
+            self.rperm[self.rstart[bk] + placed] = k;
+        }
+        while self.blocks.len() < nb {
+            self.blocks.push(Block::new(self.nmax));
+        }
+        // Solve each block on gathered copies.
+        let mut total = 0;
+        for k in 0..nb {
+            let cs = &self.perm[self.cstart[k]..self.cstart[k + 1]];
+            let rsl = &self.rperm[self.rstart[k]..self.rstart[k + 1]];
+            let (nc, nlc) = (cs.len(), rsl.len());
+            for (ii, &i) in cs.iter().enumerate() {
+                for (jj, &j) in cs.iter().enumerate() {
+                    self.sa[ii * nc + jj] = a[i * n + j];
+                    self.sb[ii * nc + jj] = b[i * n + j];
+                    self.sc[ii * nc + jj] = c[i * n + j];
+                }
+            }
+            for (kk, &row) in rsl.iter().enumerate() {
+                for (jj, &j) in cs.iter().enumerate() {
+                    self.sr1[kk * nc + jj] = r1[row * n + j];
+                    self.sr2[kk * nc + jj] = r2[row * n + j];
+                }
+            }
+            let (re, im) = self.blocks[k].solve(
+                nc,
+                &self.sa[..nc * nc],
+                &self.sb[..nc * nc],
+                &self.sc[..nc * nc],
+                nlc,
+                &self.sr1[..nlc * nc],
+                &self.sr2[..nlc * nc],
+                vectors,
+            )?;
+            for (j, (&x, &y)) in re.iter().zip(im).enumerate() {
+                self.sre[total] = x;
+                self.sim[total] = y;
+                self.owner[total] = (k, j);
+                total += 1;
+            }
+        }
+        Ok((&self.sre[..total], &self.sim[..total]))
+    }
+
+    /// q (length N) and λ (length Nλ, in the rows' original order and
+    /// units) of eigenvalue `idx` of the last [`DampedWorkspace::solve`]
+    /// with `vectors`.
+    pub fn vector(&mut self, idx: usize, q: &mut [c64], lambda: &mut [c64]) {
+        let (k, j) = self.owner[idx];
+        let cs = &self.perm[self.cstart[k]..self.cstart[k + 1]];
+        let rsl = &self.rperm[self.rstart[k]..self.rstart[k + 1]];
+        let (nc, nlc) = (cs.len(), rsl.len());
+        self.blocks[k].vector(j, &mut self.qb[..nc], &mut self.lb[..nlc]);
+        let zero = c64::new(0.0, 0.0);
+        q[..self.n].fill(zero);
+        lambda[..self.nl].fill(zero);
+        for (t, &i) in cs.iter().enumerate() {
+            q[i] = self.qb[t];
+        }
+        for (t, &r) in rsl.iter().enumerate() {
+            lambda[r] = self.lb[t];
+        }
+    }
+
+    /// Eigenvalue `idx` of the last [`DampedWorkspace::solve`].
+    pub fn eigenvalue(&self, idx: usize) -> c64 {
+        c64::new(self.sre[idx], self.sim[idx])
+    }
+
+    /// Uncoupled blocks found by the last [`DampedWorkspace::solve`].
+    pub fn blocks(&self) -> usize {
+        self.nb
+    }
+}
+
+/// out = L⁻¹ (f X) L⁻ᵀ for a general X (N×N row-major); `tmp` ≥ N.
+fn congruence(n: usize, l: &[f64], x: &[f64], f: f64, out: &mut [f64], tmp: &mut [f64]) {
+    // Y = L⁻¹ (f X), column by column, into out.
+    for col in 0..n {
+        forward(n, l, |i| f * x[i * n + col], &mut tmp[..n]);
+        for i in 0..n {
+            out[i * n + col] = tmp[i];
+        }
+    }
+    // out = Y L⁻ᵀ: each row y of Y solves L zᵀ = yᵀ.
+    for row in 0..n {
+        forward(n, l, |i| out[row * n + i], &mut tmp[..n]);
+        out[row * n..(row + 1) * n].copy_from_slice(&tmp[..n]);
+    }
+}
+
+/// Solve L x = b (L lower triangular, row-major) with b given by index.
+fn forward(n: usize, l: &[f64], b: impl Fn(usize) -> f64, x: &mut [f64]) {
+    for i in 0..n {
+        let mut s = b(i);
+        for k in 0..i {
+            s -= l[i * n + k] * x[k];
+        }
+        x[i] = s / l[i * n + i];
+    }
+}
+
+/// x ← (I − β v vᵀ) x, v zero before index k.
+fn reflect_vec(k: usize, n: usize, v: &[f64], beta: f64, x: &mut [f64]) {
+    let dot: f64 = (k..n).map(|i| v[i] * x[i]).sum();
+    let t = beta * dot;
+    for i in k..n {
+        x[i] -= t * v[i];
+    }
+}
+
+/// X ← H X H with H = I − β v vᵀ (X general N×N row-major).
+fn reflect_both(k: usize, n: usize, v: &[f64], beta: f64, x: &mut [f64], tmp: &mut [f64]) {
+    for col in 0..n {
+        let dot: f64 = (k..n).map(|i| v[i] * x[i * n + col]).sum();
+        tmp[col] = beta * dot;
+    }
+    for i in k..n {
+        for col in 0..n {
+            x[i * n + col] -= v[i] * tmp[col];
+        }
+    }
+    for row in 0..n {
+        let dot: f64 = (k..n).map(|i| x[row * n + i] * v[i]).sum();
+        let t = beta * dot;
+        for i in k..n {
+            x[row * n + i] -= t * v[i];
+        }
+    }
+}
+
+/// One Newton step on the two-sided Rayleigh functional of the bordered
+/// quadratic T(s) = [s²Ã + sB̃ + C̃, (R1 + sR2)ᵀ; R1 + sR2, 0], which is
+/// complex symmetric when Ã, B̃ and C̃ are symmetric, so that x = (q, λ) is
+/// its left eigenvector too: with f(s) = xᵀT(s)x,
+///
+/// ```text
+/// s ← s − f(s)/f′(s),   f′(s) = qᵀ(2sÃ + B̃)q + 2λᵀR2 q.
+/// ```
+///
+/// The eigenvalue error after the step is of the order of the square of
+/// the eigenvector's, which removes the ε·max|σ|² loss of the reduction
+/// (see `SIGMA_MAX`) for the blade's own modes. Only for symmetric Ã, B̃,
+/// C̃ (the caller checks); returns `s` unchanged when f′ vanishes.
+#[allow(clippy::too_many_arguments)]
+pub fn rayleigh_polish(n: usize, a: &[f64], b: &[f64], c: &[f64], nl: usize, r1: &[f64], r2: &[f64], s: c64, q: &[c64], l: &[c64]) -> c64 {
+    let zero = c64::new(0.0, 0.0);
+    let (mut qaq, mut qbq, mut qcq) = (zero, zero, zero);
+    for i in 0..n {
+        let (mut ai, mut bi, mut ci) = (zero, zero, zero);
+        for j in 0..n {
+            ai += a[i * n + j] * q[j];
+            bi += b[i * n + j] * q[j];
+            ci += c[i * n + j] * q[j];
+        }
+        qaq += q[i] * ai;
+        qbq += q[i] * bi;
+        qcq += q[i] * ci;
+    }
+    let (mut l1, mut l2) = (zero, zero);
+    for k in 0..nl {
+        let (mut g, mut h) = (zero, zero);
+        for j in 0..n {
+            g += r1[k * n + j] * q[j];
+            h += r2[k * n + j] * q[j];
+        }
+        l1 += l[k] * g;
+        l2 += l[k] * h;
+    }
+    let f = s * s * qaq + s * qbq + qcq + 2.0 * (l1 + s * l2);
+    let fp = 2.0 * s * qaq + qbq + 2.0 * l2;
+    let scale = (s.norm() * s.norm() * qaq.norm() + s.norm() * qbq.norm() + qcq.norm()).max(1e-300);
+    if fp.norm() * (s.norm() + 1e-300) <= 1e-8 * scale {
+        return s;
+    }
+    let ds = f / fp;
+    // A step is a correction: never let it move s by more than 1e-6 |s|.
+    if ds.norm() <= 1e-6 * s.norm().max(1e-300) {
+        s - ds
+    } else {
+        s
+    }
+}

@@ -1,0 +1,403 @@
+//! Shape functions of the generalized-coordinate series (paper Eqs. 9, 19).
+//!
+//! The displacement fields are expanded as (Eq. 9)
+//!
+//! ```text
+//! v(x,t) = Σ_j q_v(j) FV_(j)(x),  w(x,t) = Σ_k q_w(k) FW_(k)(x),  φ(x,t) = Σ_l q_φ(l) Fφ_(l)(x)
+//! ```
+//!
+//! with the "unified" choice of Eq. (19):
+//!
+//! * v and w: `1` (root translation, only if [`Coordinates::root_translation`]),
+//!   `x` (rigid rotation about the root, Eq. 19b), then clamped-free uniform-beam
+//!   eigenfunctions `F_n` (Eqs. 19c, 19d: `F(0) = F'(0) = 0`);
+//! * φ: `1` (rigid pitch, Eq. 19a), then the clamped-free torsion modes
+//!   `sin((2l−1)πx/2L)` (Eq. 19e).
+//!
+//! The ordering inside q follows Eq. (10): the v series, then w, then φ.
+//!
+//! # Numerically stable cantilever functions
+//!
+//! The textbook form `cosh βx − cos βx − σ (sinh βx − sin βx)` subtracts two
+//! numbers of size `e^{βL}` and loses every digit past about twelve modes. With
+//! `z = βL` it is rewritten exactly as
+//!
+//! ```text
+//! F(x) = A e^{−β(L−x)} + ½(1+σ) e^{−βx} − cos βx + σ sin βx,
+//! A    = (sin z − cos z − e^{−z}) / (1 − e^{−2z} + 2 e^{−z} sin z),   1 − σ = 2 A e^{−z},
+//! ```
+//!
+//! in which every term is bounded by a small constant on `[0, L]`, so values and
+//! all derivatives are accurate to a few ulps (relative to `β^k`) for any mode
+//! number. With this σ, `∫₀ᴸ F² dx = L`.
+
+use crate::model::blade::Coordinates;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// One of the three displacement fields of Eq. (9): the one `Field` of the
+/// project, shared with the condition language's IR.
+pub use auxblade_grammar::ir::Field;
+
+/// Highest x-derivative order the basis provides for `f`: 4 for bending
+/// (v, w), 3 for torsion.
+pub fn max_order(f: Field) -> usize {
+    match f {
+        Field::V | Field::W => 4,
+        Field::Phi => 3,
+    }
+}
+
+/// The rigid-body (root) terms of Eq. (19a, b).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum RigidTerm {
+    /// The constant `1` (root translation for v, w; rigid pitch for φ).
+    Constant,
+    /// The linear `x` (rigid rotation about the root; v and w only).
+    Linear,
+}
+
+/// Errors of the fallible evaluation routines.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum BasisError {
+    /// The requested x-derivative is not provided (above 4 for bending, 3 for
+    /// torsion).
+    #[error("derivative order {order} of the {field} series is not available (max {max})")]
+    OrderTooHigh { field: Field, order: usize, max: usize },
+    /// The output slice has the wrong length.
+    #[error("output slice has length {got}, expected {expected}")]
+    LengthMismatch { expected: usize, got: usize },
+}
+
+/// One clamped-free bending eigenfunction in the stable form (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Cantilever {
+    /// β (1/m).
+    beta: f64,
+    /// A (see module docs).
+    a: f64,
+    /// σ.
+    sigma: f64,
+    /// ½ (1 + σ).
+    half_1ps: f64,
+}
+
+impl Cantilever {
+    fn new(z: f64, length: f64) -> Self {
+        let ez = (-z).exp();
+        let (s, c) = z.sin_cos();
+        let a = (s - c - ez) / (1.0 - ez * ez + 2.0 * ez * s);
+        let one_minus_sigma = 2.0 * a * ez;
+        let sigma = 1.0 - one_minus_sigma;
+        Cantilever { beta: z / length, a, sigma, half_1ps: 0.5 * (2.0 - one_minus_sigma) }
+    }
+
+    /// d^k F / dx^k at x, k ≤ 4 (caller checks).
+    #[inline]
+    fn eval(&self, k: usize, x: f64, length: f64) -> f64 {
+        let b = self.beta;
+        let bx = b * x;
+        let grow = self.a * (-(b * (length - x))).exp();
+        let decay = self.half_1ps * (-bx).exp();
+        let (s, c) = bx.sin_cos();
+        let sg = self.sigma;
+        // d^k/dξ^k of (−cos ξ + σ sin ξ), ξ = βx.
+        let (trig, sign_decay) = match k {
+            0 => (-c + sg * s, 1.0),
+            1 => (s + sg * c, -1.0),
+            2 => (c - sg * s, 1.0),
+            3 => (-s - sg * c, -1.0),
+            _ => (-c + sg * s, 1.0),
+        };
+        let val = grow + sign_decay * decay + trig;
+        val * b.powi(k as i32)
+    }
+}
+
+/// β_n L, n = 1..=count, the roots of `cos z cosh z = −1` (clamped-free
+/// uniform beam, Eq. 19c/d shape functions).
+///
+/// Solved as `cos z + 1/cosh z = 0` (bounded, no overflow) by Newton's method
+/// safeguarded with bisection on the bracket `[(n−1)π, nπ]`, which contains
+/// exactly one root. Converges to full double precision for every n.
+pub fn clamped_free_roots(count: usize) -> Vec<f64> {
+    (1..=count).map(clamped_free_root).collect()
+}
+
+fn clamped_free_root(n: usize) -> f64 {
+    let f = |z: f64| z.cos() + 1.0 / z.cosh();
+    let df = |z: f64| -z.sin() - z.tanh() / z.cosh();
+    let (mut lo, mut hi) = ((n as f64 - 1.0) * PI, n as f64 * PI);
+    let flo = f(lo);
+    let mut z = (n as f64 - 0.5) * PI;
+    for _ in 0..100 {
+        let fz = f(z);
+        if fz == 0.0 {
+            return z;
+        }
+        if (fz > 0.0) == (flo > 0.0) {
+            lo = z;
+        } else {
+            hi = z;
+        }
+        let mut next = z - fz / df(z);
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - z).abs() <= 4.0 * f64::EPSILON * z {
+            return next;
+        }
+        z = next;
+    }
+    z
+}
+
+/// The shape functions of q (Eqs. 9, 10, 19) for one set of coordinate counts
+/// and a blade length.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Basis {
+    coords: Coordinates,
+    length: f64,
+    /// Cantilever modes of the v series.
+    lag: Vec<Cantilever>,
+    /// Cantilever modes of the w series.
+    flap: Vec<Cantilever>,
+    /// Wavenumbers (2l−1)π/2L of the torsion sines.
+    torsion: Vec<f64>,
+    n_v: usize,
+    n_w: usize,
+    n_phi: usize,
+}
+
+impl Basis {
+    /// Largest series length (rigid terms included) of any field.
+    pub const MAX_SERIES_LEN: usize = Coordinates::MAX_PER_SERIES + 1;
+
+    /// Builds the basis.
+    ///
+    /// # Panics
+    /// If `length` is not positive and finite, or a count exceeds
+    /// [`Coordinates::MAX_PER_SERIES`] (TOML input is validated before this).
+    pub fn new(coords: Coordinates, length: f64) -> Basis {
+        assert!(length.is_finite() && length > 0.0, "blade length must be positive");
+        let max = Coordinates::MAX_PER_SERIES;
+        assert!(coords.lag <= max && coords.flap <= max && coords.torsion <= max, "at most {max} coordinates per series");
+        let mk = |count: usize| -> Vec<Cantilever> {
+            clamped_free_roots(count.saturating_sub(1)).into_iter().map(|z| Cantilever::new(z, length)).collect()
+        };
+        let torsion = (1..coords.torsion).map(|l| (2 * l - 1) as f64 * PI / (2.0 * length)).collect();
+        let rt = usize::from(coords.root_translation);
+        Basis {
+            coords,
+            length,
+            lag: mk(coords.lag),
+            flap: mk(coords.flap),
+            torsion,
+            n_v: rt + coords.lag,
+            n_w: rt + coords.flap,
+            n_phi: coords.torsion,
+        }
+    }
+
+    /// N, the order of q (Eq. 10).
+    pub fn n(&self) -> usize {
+        self.n_v + self.n_w + self.n_phi
+    }
+
+    /// Number of shape functions of the series of `f`.
+    pub fn len(&self, f: Field) -> usize {
+        match f {
+            Field::V => self.n_v,
+            Field::W => self.n_w,
+            Field::Phi => self.n_phi,
+        }
+    }
+
+    /// Index in q of the first entry of the series of `f` (Eq. 10).
+    pub fn offset(&self, f: Field) -> usize {
+        match f {
+            Field::V => 0,
+            Field::W => self.n_v,
+            Field::Phi => self.n_v + self.n_w,
+        }
+    }
+
+    /// Range of q occupied by the series of `f`.
+    pub fn range(&self, f: Field) -> std::ops::Range<usize> {
+        let o = self.offset(f);
+        o..o + self.len(f)
+    }
+
+    /// The coordinate counts.
+    pub fn coordinates(&self) -> Coordinates {
+        self.coords
+    }
+
+    /// Blade length L (m).
+    pub fn length(&self) -> f64 {
+        self.length
+    }
+
+    /// Number of rigid terms (`1`, `x`) heading the series of `f`.
+    pub fn rigid_count(&self, f: Field) -> usize {
+        self.len(f) - self.cantilever_count(f)
+    }
+
+    /// Number of cantilever (Eq. 19c–e) shape functions of `f`.
+    pub fn cantilever_count(&self, f: Field) -> usize {
+        match f {
+            Field::V => self.lag.len(),
+            Field::W => self.flap.len(),
+            Field::Phi => self.torsion.len(),
+        }
+    }
+
+    /// Range of q occupied by the cantilever functions of `f`.
+    pub fn cantilever_range(&self, f: Field) -> std::ops::Range<usize> {
+        let r = self.range(f);
+        r.end - self.cantilever_count(f)..r.end
+    }
+
+    /// Index in q of the `k`-th (0-based) cantilever function of `f`.
+    pub fn index_of_cantilever(&self, f: Field, k: usize) -> Option<usize> {
+        (k < self.cantilever_count(f)).then(|| self.cantilever_range(f).start + k)
+    }
+
+    /// Index in q of a rigid term, if present in the series (`Linear` exists
+    /// only for v and w; `Constant` for v and w only with root translation).
+    pub fn index_of_rigid(&self, f: Field, t: RigidTerm) -> Option<usize> {
+        let off = self.offset(f);
+        let rt = self.coords.root_translation;
+        match (f, t) {
+            (Field::Phi, RigidTerm::Constant) => (self.n_phi >= 1).then_some(off),
+            (Field::Phi, RigidTerm::Linear) => None,
+            (_, RigidTerm::Constant) => rt.then_some(off),
+            (Field::V | Field::W, RigidTerm::Linear) => {
+                let count = if f == Field::V { self.coords.lag } else { self.coords.flap };
+                (count >= 1).then_some(off + usize::from(rt))
+            }
+        }
+    }
+
+    /// β_n (1/m) of the cantilever bending functions of v or w (empty for φ,
+    /// whose wavenumbers are [`Basis::torsion_wavenumbers`]).
+    pub fn bending_betas(&self, f: Field) -> Vec<f64> {
+        match f {
+            Field::V => self.lag.iter().map(|c| c.beta).collect(),
+            Field::W => self.flap.iter().map(|c| c.beta).collect(),
+            Field::Phi => Vec::new(),
+        }
+    }
+
+    /// (2l−1)π/2L, l = 1..torsion−1.
+    pub fn torsion_wavenumbers(&self) -> &[f64] {
+        &self.torsion
+    }
+
+    /// Writes `d^k/dx^k` (k = `x_order`) of every shape function of the series
+    /// `f` at `x` into `out` (`out.len() == self.len(f)`). Allocation-free.
+    pub fn eval(&self, f: Field, x_order: usize, x: f64, out: &mut [f64]) -> Result<(), BasisError> {
+        let max = max_order(f);
+        if x_order > max {
+            return Err(BasisError::OrderTooHigh { field: f, order: x_order, max });
+        }
+        let n = self.len(f);
+        if out.len() != n {
+            return Err(BasisError::LengthMismatch { expected: n, got: out.len() });
+        }
+        let k = x_order;
+        match f {
+            Field::V | Field::W => {
+                let (count, modes) = if f == Field::V { (self.coords.lag, &self.lag) } else { (self.coords.flap, &self.flap) };
+                let mut i = 0;
+                if self.coords.root_translation {
+                    out[i] = if k == 0 { 1.0 } else { 0.0 };
+                    i += 1;
+                }
+                if count >= 1 {
+                    out[i] = match k {
+                        0 => x,
+                        1 => 1.0,
+                        _ => 0.0,
+                    };
+                    i += 1;
+                }
+                for (o, m) in out[i..].iter_mut().zip(modes) {
+                    *o = m.eval(k, x, self.length);
+                }
+            }
+            Field::Phi => {
+                if n == 0 {
+                    return Ok(());
+                }
+                out[0] = if k == 0 { 1.0 } else { 0.0 };
+                for (o, &kw) in out[1..].iter_mut().zip(&self.torsion) {
+                    let (s, c) = (kw * x).sin_cos();
+                    let p = kw.powi(k as i32);
+                    *o = p * match k {
+                        0 => s,
+                        1 => c,
+                        2 => -s,
+                        _ => -c,
+                    };
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Full-length row over q (`row.len() == self.n()`): the `x_order`-th
+    /// derivative of field `f` at `x` is `row · q` (Eq. 9). Entries outside the
+    /// series of `f` are zero. Allocation-free.
+    pub fn field_row(&self, f: Field, x_order: usize, x: f64, row: &mut [f64]) -> Result<(), BasisError> {
+        if row.len() != self.n() {
+            return Err(BasisError::LengthMismatch { expected: self.n(), got: row.len() });
+        }
+        let r = self.range(f);
+        // Check the order before touching `row`.
+        if x_order > max_order(f) {
+            return Err(BasisError::OrderTooHigh { field: f, order: x_order, max: max_order(f) });
+        }
+        row[..r.start].fill(0.0);
+        row[r.end..].fill(0.0);
+        self.eval(f, x_order, x, &mut row[r])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn roots_satisfy_frequency_equation() {
+        for (n, z) in clamped_free_roots(30).into_iter().enumerate() {
+            // cos z cosh z + 1 = 0, scaled form; |f'| ≈ 1, so the residual is
+            // the rounding of z itself.
+            assert!((z.cos() + 1.0 / z.cosh()).abs() < 8.0 * f64::EPSILON * z, "root {n}");
+        }
+    }
+
+    #[test]
+    fn order_errors() {
+        let b = Basis::new(Coordinates::paper(), 2.0);
+        let mut row = vec![0.0; b.n()];
+        assert!(b.field_row(Field::Phi, 4, 0.3, &mut row).is_err());
+        assert!(b.field_row(Field::W, 5, 0.3, &mut row).is_err());
+        assert!(b.field_row(Field::W, 4, 0.3, &mut row).is_ok());
+        let mut short = vec![0.0; 2];
+        assert!(b.eval(Field::V, 0, 0.3, &mut short).is_err());
+    }
+
+    #[test]
+    fn indices() {
+        let c = Coordinates { lag: 3, flap: 4, torsion: 2, root_translation: true };
+        let b = Basis::new(c, 1.0);
+        assert_eq!(b.n(), 4 + 5 + 2);
+        assert_eq!(b.index_of_rigid(Field::V, RigidTerm::Constant), Some(0));
+        assert_eq!(b.index_of_rigid(Field::W, RigidTerm::Linear), Some(5));
+        assert_eq!(b.index_of_rigid(Field::Phi, RigidTerm::Constant), Some(9));
+        assert_eq!(b.index_of_rigid(Field::Phi, RigidTerm::Linear), None);
+        assert_eq!(b.cantilever_range(Field::W), 6..9);
+        assert_eq!(b.index_of_cantilever(Field::Phi, 0), Some(10));
+    }
+}

@@ -1,0 +1,17 @@
+//! The blade and its unconstrained equations [A] q̈ + [B] q̇ + [C] q = f
+//! (Eq. 1) over rigid plus cantilever generalized coordinates (Eq. 19),
+//! computed once per blade: [`blade`] (properties and blade files),
+//! [`basis`] (the shape functions), [`structural`] (A, B, C0, C2 by
+//! quadrature), [`recovery`] (resultants from q, Eqs. 11–14) and
+//! [`DofMap`] (which coordinates belong to which field).
+
+pub mod basis;
+pub mod blade;
+pub mod dofs;
+pub mod recovery;
+pub mod structural;
+
+pub use basis::Field;
+pub use blade::Blade;
+pub use dofs::DofMap;
+pub use structural::StructuralModel;

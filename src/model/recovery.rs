@@ -1,0 +1,176 @@
+//! Principal curvature / twist recovery and resultant moments (Eqs. 11–14).
+//!
+//! The curvature and twist distributions are expanded in their own series
+//! (Eq. 12): `v_e,xx = Σ q_ve FV''_e`, `w_e,xx = Σ q_we FW''_e`,
+//! `φ_e,x = Σ q_φe Fφ'_e`. Here the curvature shape functions are the second
+//! derivatives of the cantilever bending functions of the v and w series
+//! (`N_ve = lag − 1`, `N_we = flap − 1`) and the twist shape functions the first
+//! derivatives of the torsion sines (`N_φe = torsion − 1`).
+//!
+//! Equivalent strain energy gives Eq. (14), `q_e = D1⁻¹ (D2 + D3) q`, with
+//! `D1 = ∫ F_e F_eᵀ dx` and `D2 = ∫ F_e (∂ᵏ F_q)ᵀ dx` (k = 2 for bending, 1 for
+//! torsion). `D3 = 0` in the linear case. The moments follow Eq. (11) with the
+//! project's right-hand-rule signs (the flap sign corrected):
+//!
+//! ```text
+//! M_x = GJ φ_e,x,    M_ζ = EI_lag v_e,xx,    M_η = −EI_flap w_e,xx.
+//! ```
+
+use crate::model::basis::{Basis, Field};
+use crate::model::structural::StructuralModel;
+use faer::linalg::solvers::Solve;
+use faer::{Mat, Side};
+use serde::{Deserialize, Serialize};
+
+/// Cross-sectional resultant moments of Eq. (11).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Resultant {
+    /// Flap bending moment `M_η = −EI_flap w_e,xx` (Eq. 11b, sign corrected).
+    MEta,
+    /// Lead-lag bending moment `M_ζ = EI_lag v_e,xx` (Eq. 11a).
+    MZeta,
+    /// Torsion moment `M_x = GJ φ_e,x` (Eq. 11c).
+    MX,
+}
+
+/// Principal curvature and twist components of Eq. (12).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Strain {
+    /// `v_e,xx` (Eq. 12a).
+    VCurvature,
+    /// `w_e,xx` (Eq. 12b).
+    WCurvature,
+    /// `φ_e,x` (Eq. 12c).
+    Twist,
+}
+
+impl Strain {
+    /// The displacement field and the derivative order of its shape functions
+    /// that form this family's curvature shape functions.
+    pub fn field_and_order(self) -> (Field, usize) {
+        match self {
+            Strain::VCurvature => (Field::V, 2),
+            Strain::WCurvature => (Field::W, 2),
+            Strain::Twist => (Field::Phi, 1),
+        }
+    }
+}
+
+impl Resultant {
+    /// The strain this moment is proportional to.
+    pub fn strain(self) -> Strain {
+        match self {
+            Resultant::MEta => Strain::WCurvature,
+            Resultant::MZeta => Strain::VCurvature,
+            Resultant::MX => Strain::Twist,
+        }
+    }
+}
+
+/// `D1⁻¹ D2` of Eq. (14) per family, each `N_e × N` (columns over all of q).
+#[derive(Debug, Clone)]
+pub struct Recovery {
+    /// v curvature family (`N_ve × N`).
+    pub v: Mat<f64>,
+    /// w curvature family (`N_we × N`).
+    pub w: Mat<f64>,
+    /// Twist family (`N_φe × N`).
+    pub phi: Mat<f64>,
+}
+
+impl Recovery {
+    /// Builds `D1` and `D2` by the quadrature `quad` (nodes, weights on
+    /// `[0, L]`) and solves `D1 X = D2` by Cholesky.
+    pub(crate) fn new(basis: &Basis, quad: &[(f64, f64)]) -> Recovery {
+        let fam = |s: Strain| -> Mat<f64> {
+            let (f, k) = s.field_and_order();
+            let n = basis.n();
+            let len = basis.len(f);
+            let rig = basis.rigid_count(f);
+            let ne = basis.cantilever_count(f);
+            let off = basis.offset(f);
+            if ne == 0 {
+                return Mat::zeros(0, n);
+            }
+            let mut d1 = Mat::<f64>::zeros(ne, ne);
+            let mut d2 = Mat::<f64>::zeros(ne, n);
+            let mut buf = [0.0; Basis::MAX_SERIES_LEN];
+            for &(x, w) in quad {
+                basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
+                let fe = &buf[rig..len];
+                for a in 0..ne {
+                    for b in 0..ne {
+                        d1[(a, b)] += w * fe[a] * fe[b];
+                    }
+                    for (j, &fq) in buf[..len].iter().enumerate() {
+                        d2[(a, off + j)] += w * fe[a] * fq;
+                    }
+                }
+            }
+            for a in 0..ne {
+                for b in 0..a {
+                    let s = 0.5 * (d1[(a, b)] + d1[(b, a)]);
+                    d1[(a, b)] = s;
+                    d1[(b, a)] = s;
+                }
+            }
+            match d1.llt(Side::Lower) {
+                Ok(llt) => llt.solve(&d2),
+                // D1 is a Gram matrix of linearly independent functions
+                // (diagonal, β⁴L δ for bending); fall back to LU just in case.
+                Err(_) => d1.partial_piv_lu().solve(&d2),
+            }
+        };
+        Recovery { v: fam(Strain::VCurvature), w: fam(Strain::WCurvature), phi: fam(Strain::Twist) }
+    }
+
+    /// The `N_e × N` matrix `D1⁻¹D2` of one family.
+    pub fn matrix(&self, s: Strain) -> &Mat<f64> {
+        match s {
+            Strain::VCurvature => &self.v,
+            Strain::WCurvature => &self.w,
+            Strain::Twist => &self.phi,
+        }
+    }
+}
+
+impl StructuralModel {
+    /// Row over q (`row.len() == N`) with `strain(x) = row · q`:
+    /// `F_e(x)ᵀ D1⁻¹ D2` (Eqs. 12, 14). Allocation-free.
+    ///
+    /// # Panics
+    /// If `row.len() != N`.
+    pub fn strain_row(&self, s: Strain, x: f64, row: &mut [f64]) {
+        let n = self.n();
+        assert_eq!(row.len(), n, "strain_row: row must have length N = {n}");
+        let (f, k) = s.field_and_order();
+        let len = self.basis.len(f);
+        let rig = self.basis.rigid_count(f);
+        let mut buf = [0.0; Basis::MAX_SERIES_LEN];
+        self.basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
+        let fe = &buf[rig..len];
+        let r = self.recovery.matrix(s);
+        for (j, out) in row.iter_mut().enumerate() {
+            *out = fe.iter().enumerate().map(|(a, &fa)| fa * r[(a, j)]).sum();
+        }
+    }
+
+    /// Row over q (`row.len() == N`) with `moment(x) = row · q` (Eq. 11, with
+    /// `M_η = −EI_flap w_e,xx`), section properties taken at `x`.
+    /// Allocation-free.
+    ///
+    /// # Panics
+    /// If `row.len() != N`.
+    pub fn resultant_row(&self, r: Resultant, x: f64, row: &mut [f64]) {
+        self.strain_row(r.strain(), x, row);
+        let p = self.blade().props_at(x);
+        let scale = match r {
+            Resultant::MEta => -p.flap_stiffness,
+            Resultant::MZeta => p.lag_stiffness,
+            Resultant::MX => p.torsion_stiffness,
+        };
+        for v in row.iter_mut() {
+            *v *= scale;
+        }
+    }
+}

@@ -1,0 +1,346 @@
+//! Structural matrices [A], [B], [C] of Eq. (1) for the linear free vibration
+//! of an untwisted blade (c.g. on the elastic axis) about its undeformed
+//! rotating state.
+//!
+//! Energies per series (x from the blade root, e = hub radius, Ω = rotor speed):
+//!
+//! * flap w: `T = ½∫ m ẇ²`, `U = ½∫ EI_flap w''² + ½∫ T(x) w'²`;
+//! * lag v: `T = ½∫ m v̇²`, `U = ½∫ EI_lag v''² + ½∫ T(x) v'² − ½∫ m Ω² v²`;
+//! * torsion φ: `T = ½∫ (I_chord + I_flap) φ̇²`,
+//!   `U = ½∫ GJ φ'² + ½∫ Ω² (I_chord − I_flap) φ²` (propeller moment);
+//!
+//! with the centrifugal tension `T(x) = Ω² T̂(x)`, `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ) dξ`.
+//! Substituting Eq. (9) gives `A q̈ + B q̇ + C q = 0` with `C = C0 + Ω² C2`;
+//! `C2` collects `∫ T̂ F'F'ᵀ`, `−∫ m FV FVᵀ` and `∫ (I_c − I_f) Fφ Fφᵀ`. [B] is
+//! zero in this linear, untwisted model (kept for gyroscopic terms).
+//!
+//! # Quadrature
+//!
+//! Gauss–Legendre with [`quadrature_order`]`(coords) = 3·n_max + 20` nodes per
+//! smoothness interval ([`Blade::breakpoints`]), `n_max` the largest series
+//! count. The most oscillatory integrand, `F''_n²` of the highest cantilever
+//! mode, behaves like `cos(2βx)` with `2β_nL ≈ (2n−1)π`; a `p`-point rule is
+//! exact to degree `2p − 1 = 6 n_max + 39`, well past the `≈ e·β_nL/2` degree at
+//! which the Chebyshev coefficients of that integrand start their super-
+//! exponential decay, so 20–30 mode matrices are integrated to ~1e-14
+//! relative. Section properties are linear on each interval, so the
+//! integrands stay entire there. `T̂(x)` is evaluated exactly (2-point Gauss on
+//! the quadratic `m(ξ)(e+ξ)` of each interval).
+
+use crate::model::basis::{Basis, BasisError, Field};
+use crate::model::blade::{Blade, BladeSymbols, Coordinates};
+use crate::model::recovery::Recovery;
+use faer::Mat;
+
+/// Gauss–Legendre nodes and weights on `[−1, 1]` (`n ≥ 1`), computed by
+/// Newton's method on the three-term Legendre recurrence (no tables).
+pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut x = vec![0.0; n];
+    let mut w = vec![0.0; n];
+    let m = n.div_ceil(2);
+    for i in 0..m {
+        // Tricomi's initial guess.
+        let mut z = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            let (p, d) = legendre(n, z);
+            dp = d;
+            let dz = p / d;
+            z -= dz;
+            if dz.abs() < 1e-16 {
+                break;
+            }
+        }
+        let (_, d) = legendre(n, z);
+        if d != 0.0 {
+            dp = d;
+        }
+        x[i] = -z;
+        x[n - 1 - i] = z;
+        let wi = 2.0 / ((1.0 - z * z) * dp * dp);
+        w[i] = wi;
+        w[n - 1 - i] = wi;
+    }
+    if n % 2 == 1 {
+        x[n / 2] = 0.0;
+    }
+    (x, w)
+}
+
+/// P_n(z) and P_n'(z).
+fn legendre(n: usize, z: f64) -> (f64, f64) {
+    let (mut p0, mut p1) = (1.0, z);
+    if n == 0 {
+        return (1.0, 0.0);
+    }
+    for k in 2..=n {
+        let kf = k as f64;
+        let p2 = ((2.0 * kf - 1.0) * z * p1 - (kf - 1.0) * p0) / kf;
+        p0 = p1;
+        p1 = p2;
+    }
+    let d = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+    (p1, d)
+}
+
+/// Gauss–Legendre points per interval used for coordinate counts `c`
+/// (`3·max(lag, flap, torsion) + 20`; see the module docs).
+pub fn quadrature_order(c: &Coordinates) -> usize {
+    3 * c.lag.max(c.flap).max(c.torsion) + 20
+}
+
+/// Quadrature nodes and weights on `[0, L]`, per smoothness interval of the
+/// blade (module docs).
+pub(crate) fn blade_quadrature(blade: &Blade, order: usize) -> Vec<(f64, f64)> {
+    let (gx, gw) = gauss_legendre(order);
+    let bp = blade.breakpoints();
+    let mut out = Vec::with_capacity(order * bp.len());
+    for win in bp.windows(2) {
+        let (a, b) = (win[0], win[1]);
+        let (h, c) = (0.5 * (b - a), 0.5 * (a + b));
+        if h <= 0.0 {
+            continue;
+        }
+        for (&t, &wt) in gx.iter().zip(&gw) {
+            out.push((c + h * t, h * wt));
+        }
+    }
+    out
+}
+
+/// Exact `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ) dξ` for piecewise-linear `m`.
+#[derive(Debug, Clone)]
+struct Tension {
+    bp: Vec<f64>,
+    mass: Vec<f64>,
+    /// `tail[i] = T̂(bp[i])`.
+    tail: Vec<f64>,
+    e: f64,
+}
+
+impl Tension {
+    fn new(blade: &Blade) -> Tension {
+        let bp = blade.breakpoints();
+        let mass: Vec<f64> = bp.iter().map(|&x| blade.props_at(x).mass).collect();
+        let e = blade.hub_radius;
+        let mut t = Tension { tail: vec![0.0; bp.len()], bp, mass, e };
+        for i in (0..t.bp.len().saturating_sub(1)).rev() {
+            t.tail[i] = t.tail[i + 1] + t.partial(i, t.bp[i]);
+        }
+        t
+    }
+
+    /// ∫ from x to bp[i+1] of m(ξ)(e+ξ), m linear on interval i: 2-point
+    /// Gauss, exact for the quadratic integrand.
+    fn partial(&self, i: usize, x: f64) -> f64 {
+        let (a, b) = (self.bp[i], self.bp[i + 1]);
+        let (ma, mb) = (self.mass[i], self.mass[i + 1]);
+        let m = |xi: f64| {
+            if b > a {
+                ma + (mb - ma) * (xi - a) / (b - a)
+            } else {
+                ma
+            }
+        };
+        let (h, c) = (0.5 * (b - x), 0.5 * (b + x));
+        let g = 1.0 / 3f64.sqrt();
+        let f = |xi: f64| m(xi) * (self.e + xi);
+        h * (f(c - h * g) + f(c + h * g))
+    }
+
+    fn at(&self, x: f64) -> f64 {
+        let n = self.bp.len();
+        if n < 2 || x >= self.bp[n - 1] {
+            return 0.0;
+        }
+        // Interval containing x.
+        let i = match self.bp[1..].iter().position(|&b| x < b) {
+            Some(i) => i,
+            None => n - 2,
+        };
+        self.tail[i + 1] + self.partial(i, x.max(self.bp[0]))
+    }
+}
+
+/// The blade's structural model: basis and the matrices of Eq. (1),
+/// `A q̈ + B q̇ + (C0 + Ω² C2) q = 0`, plus the curvature recovery of Eq. (14).
+#[derive(Debug, Clone)]
+pub struct StructuralModel {
+    /// Shape functions (Eqs. 9, 19).
+    pub basis: Basis,
+    /// Mass matrix [A] (N × N, symmetric positive definite).
+    pub a: Mat<f64>,
+    /// Gyroscopic/damping matrix [B]; zero in this linear untwisted model.
+    pub b: Mat<f64>,
+    /// Ω-independent stiffness (EI, GJ terms).
+    pub c0: Mat<f64>,
+    /// Stiffness per Ω² (centrifugal tension, −m for lag, propeller moment).
+    pub c2: Mat<f64>,
+    /// Curvature/twist recovery D1⁻¹D2 (Eq. 14).
+    pub recovery: Recovery,
+    /// Gauss points per interval used.
+    pub quadrature_order: usize,
+    blade: Blade,
+    omega: f64,
+}
+
+impl StructuralModel {
+    /// Assembles [A], [B], C0, C2 and the recovery matrices for `blade`.
+    ///
+    /// # Panics
+    /// For blades that TOML input would reject: coordinate counts above
+    /// [`Coordinates::MAX_PER_SERIES`], non-positive length, or fewer than
+    /// two stations.
+    pub fn new(blade: &Blade) -> StructuralModel {
+        let basis = Basis::new(blade.coordinates, blade.length);
+        let n = basis.n();
+        let order = quadrature_order(&blade.coordinates);
+        let quad = blade_quadrature(blade, order);
+        let tension = Tension::new(blade);
+
+        let mut a = Mat::<f64>::zeros(n, n);
+        let mut c0 = Mat::<f64>::zeros(n, n);
+        let mut c2 = Mat::<f64>::zeros(n, n);
+
+        let mut f0 = [0.0; Basis::MAX_SERIES_LEN];
+        let mut f1 = [0.0; Basis::MAX_SERIES_LEN];
+        let mut f2 = [0.0; Basis::MAX_SERIES_LEN];
+
+        for &(x, wq) in &quad {
+            let p = blade.props_at(x);
+            let th = tension.at(x);
+            for f in Field::ALL {
+                let len = basis.len(f);
+                let off = basis.offset(f);
+                let ok: Result<(), BasisError> = (|| {
+                    basis.eval(f, 0, x, &mut f0[..len])?;
+                    basis.eval(f, 1, x, &mut f1[..len])?;
+                    if f != Field::Phi {
+                        basis.eval(f, 2, x, &mut f2[..len])?;
+                    }
+                    Ok(())
+                })();
+                ok.expect("basis orders 0..=2 are always available");
+                // (mass, stiffness-derivative buffer, stiffness, tension, Ω² zeroth-order)
+                let (mass, kbuf, kcoef, tcoef, z2) = match f {
+                    Field::V => (p.mass, &f2, p.lag_stiffness, th, -p.mass),
+                    Field::W => (p.mass, &f2, p.flap_stiffness, th, 0.0),
+                    Field::Phi => {
+                        (p.chordwise_inertia + p.flapwise_inertia, &f1, p.torsion_stiffness, 0.0, p.chordwise_inertia - p.flapwise_inertia)
+                    }
+                };
+                for j in 0..len {
+                    for i in j..len {
+                        let aij = wq * mass * f0[i] * f0[j];
+                        let kij = wq * kcoef * kbuf[i] * kbuf[j];
+                        let cij = wq * (tcoef * f1[i] * f1[j] + z2 * f0[i] * f0[j]);
+                        a[(off + i, off + j)] += aij;
+                        c0[(off + i, off + j)] += kij;
+                        c2[(off + i, off + j)] += cij;
+                    }
+                }
+            }
+        }
+        for m in [&mut a, &mut c0, &mut c2] {
+            for j in 0..n {
+                for i in 0..j {
+                    m[(i, j)] = m[(j, i)];
+                }
+            }
+        }
+        let recovery = Recovery::new(&basis, &quad);
+        StructuralModel {
+            a,
+            b: Mat::zeros(n, n),
+            c0,
+            c2,
+            recovery,
+            quadrature_order: order,
+            omega: blade.omega(),
+            blade: blade.clone(),
+            basis,
+        }
+    }
+
+    /// N, the order of q.
+    pub fn n(&self) -> usize {
+        self.basis.n()
+    }
+
+    /// The blade's own rotor speed Ω (rad/s).
+    /// The index range of every field in q.
+    pub fn dofs(&self) -> crate::model::DofMap {
+        crate::model::DofMap::new(&self.basis)
+    }
+
+    pub fn omega(&self) -> f64 {
+        self.omega
+    }
+
+    /// The blade this model was built from.
+    pub fn blade(&self) -> &Blade {
+        &self.blade
+    }
+
+    /// Section symbols at `x` (for constraint expressions).
+    pub fn symbols_at(&self, x: f64) -> BladeSymbols {
+        self.blade.symbols_at(x)
+    }
+
+    /// `[C](Ω) = C0 + Ω² C2`.
+    pub fn c(&self, omega: f64) -> Mat<f64> {
+        let mut out = Mat::zeros(self.n(), self.n());
+        self.c_into(omega, &mut out);
+        out
+    }
+
+    /// `[C](Ω)` written into `out` (N × N) without allocating.
+    ///
+    /// # Panics
+    /// If `out` is not N × N.
+    pub fn c_into(&self, omega: f64, out: &mut Mat<f64>) {
+        let n = self.n();
+        assert!(out.nrows() == n && out.ncols() == n, "c_into: out must be {n}x{n}");
+        let w2 = omega * omega;
+        for j in 0..n {
+            for i in 0..n {
+                out[(i, j)] = self.c0[(i, j)] + w2 * self.c2[(i, j)];
+            }
+        }
+    }
+
+    /// Row over q of the `x_order`-th x-derivative of field `f` at `x`
+    /// (Eq. 9); see [`Basis::field_row`].
+    pub fn field_row(&self, f: Field, x_order: usize, x: f64, row: &mut [f64]) -> Result<(), BasisError> {
+        self.basis.field_row(f, x_order, x, row)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gauss_legendre_integrates_polynomials() {
+        for n in [1, 2, 5, 40, 110] {
+            let (x, w) = gauss_legendre(n);
+            for deg in 0..(2 * n).min(60) {
+                let s: f64 = x.iter().zip(&w).map(|(&x, &w)| w * x.powi(deg as i32)).sum();
+                let exact = if deg % 2 == 1 { 0.0 } else { 2.0 / (deg as f64 + 1.0) };
+                assert!((s - exact).abs() < 1e-13, "n={n} deg={deg}: {s} vs {exact}");
+            }
+        }
+    }
+
+    #[test]
+    fn tension_uniform_closed_form() {
+        let mut b = Blade::paper_sample();
+        b.hub_radius = 0.7;
+        let t = Tension::new(&b);
+        let (m, l, e) = (14.341, b.length, 0.7);
+        for x in [0.0, 1.3, 5.0, l] {
+            let exact = m * (e * (l - x) + 0.5 * (l * l - x * x));
+            assert!((t.at(x) - exact).abs() <= 1e-12 * m * l * l, "{x}");
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! The per-point work of a sweep allocates nothing: refilling the rows and
+//! the undamped and damped kernels reuse the worker's scratch (issue
+//! "Sweeps": reuse workspaces, allocate nothing per point), and a whole
+//! point, results included, costs three allocations (its values, modes and
+//! eigenvector buffer). (The damped reduction sizes one workspace per
+//! uncoupled block at a worker's first point; that is not per point.) Counted by a global allocator that counts the
+//! allocations of the calling thread only, so other tests running
+//! beside these do not disturb the count.
+
+use auxblade::modal::Options;
+use auxblade::model::structural::StructuralModel;
+use auxblade::sweep::{parse_vary, Axis, Grid, Sweep, Target};
+use auxblade::{Blade, ConstraintSet};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static COUNT: Cell<usize> = const { Cell::new(0) };
+}
+
+fn count() {
+    // try_with: the thread-local may already be gone while a thread exits.
+    let _ = COUNT.try_with(|c| c.set(c.get() + 1));
+}
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, l: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc(l) }
+    }
+    unsafe fn alloc_zeroed(&self, l: Layout) -> *mut u8 {
+        count();
+        unsafe { System.alloc_zeroed(l) }
+    }
+    unsafe fn realloc(&self, p: *mut u8, l: Layout, new: usize) -> *mut u8 {
+        count();
+        unsafe { System.realloc(p, l, new) }
+    }
+    unsafe fn dealloc(&self, p: *mut u8, l: Layout) {
+        unsafe { System.dealloc(p, l) }
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: Counting = Counting;
+
+/// Allocations made by `f` on this thread.
+fn allocations(f: impl FnOnce()) -> usize {
+    let before = COUNT.with(|c| c.get());
+    f();
+    COUNT.with(|c| c.get()) - before
+}
+
+fn set(path: &str) -> ConstraintSet {
+    ConstraintSet::from_text(path, &std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+/// Rotor speeds (rad/s) of a Campbell sweep: each refill changes C̃ and the rows.
+const OMEGAS: [f64; 4] = [0.0, 12.0, 29.95, 41.9];
+
+#[test]
+fn refill_and_the_undamped_kernel_allocate_nothing() {
+    let model = StructuralModel::new(&Blade::paper_sample());
+    for file in ["examples/constraints/delta3_hinge.aux", "examples/constraints/articulated.aux"] {
+        let set = set(file);
+        let sw = Sweep::new(&model, &set, set.bind(&[]).unwrap(), Grid { axes: vec![] }, Options::default()).unwrap();
+        let mut s = sw.scratch();
+        for &omega in &OMEGAS {
+            let mut modes = (0, 0);
+            let n = allocations(|| {
+                sw.refill(&mut s, omega).unwrap();
+                modes = (sw.kernel_eigenvalues(&mut s).unwrap(), sw.kernel_with_vectors(&mut s).unwrap());
+            });
+            assert_eq!(modes.0, modes.1);
+            assert!(modes.0 >= 10, "{file}: {} modes", modes.0);
+            assert_eq!(n, 0, "{file} at Ω = {omega}: {n} allocations");
+        }
+    }
+}
+
+#[test]
+fn refill_and_the_damped_kernel_allocate_nothing() {
+    let model = StructuralModel::new(&Blade::paper_sample());
+    let set = set("examples/constraints/articulated.aux");
+    let p = set.bind(&[("c_beta".into(), 300.0), ("c_theta".into(), 10.0), ("c_zeta".into(), 100.0)]).unwrap();
+    let sw = Sweep::new(&model, &set, p, Grid { axes: vec![] }, Options::default()).unwrap();
+    let mut s = sw.scratch();
+    // The first solve sizes one workspace per uncoupled block (here lag,
+    // flap and torsion), once per worker; after that, nothing.
+    sw.refill(&mut s, 1.0).unwrap();
+    sw.damped_with_vectors(&mut s).unwrap();
+    for &omega in &OMEGAS {
+        let mut modes = (0, 0);
+        let n = allocations(|| {
+            sw.refill(&mut s, omega).unwrap();
+            modes = (sw.damped_eigenvalues(&mut s).unwrap(), sw.damped_with_vectors(&mut s).unwrap());
+        });
+        assert_eq!(modes.0, modes.1);
+        assert!(modes.0 >= 20, "{} eigenvalues", modes.0);
+        assert_eq!(n, 0, "at Ω = {omega}: {n} allocations");
+    }
+}
+
+#[test]
+fn a_whole_sweep_point_costs_three_allocations() {
+    // Undamped (the fast kernel) and damped (the reduction with its
+    // Rayleigh polish), tracked: values, modes and the one q buffer.
+    let model = StructuralModel::new(&Blade::paper_sample());
+
+    let b = &model.basis;
+    let blocks = auxblade::model::DofMap::new(b);
+    for (file, sets, vary) in [
+        ("examples/constraints/delta3_hinge.aux", vec![], "d3=lin:0deg:80deg:5"),
+        ("examples/constraints/articulated.aux", vec![("c_beta".to_string(), 300.0), ("c_theta".into(), 10.0)], "c_zeta=log:30:1e5:5"),
+    ] {
+        let set = set(file);
+        let (name, spec) = parse_vary(vary).unwrap();
+        let axis = Axis { target: Target::Param(set.param_index(&name).unwrap()), name, values: spec.values(), spec };
+        let sw = Sweep::new(&model, &set, set.bind(&sets).unwrap(), Grid { axes: vec![axis] }, Options::default()).unwrap();
+        let mut s = sw.scratch();
+        sw.solve_point(4, &mut s, &blocks).unwrap(); // sizes the block workspaces
+        for p in 0..5 {
+            let mut r = None;
+            let n = allocations(|| r = Some(sw.solve_point(p, &mut s, &blocks).unwrap()));
+            let r = r.unwrap();
+            assert!(r.modes.len() >= 10 && r.q.len() == r.modes.len() * model.n(), "{file} point {p}");
+            assert_eq!(n, 3, "{file} point {p}: {n} allocations");
+        }
+    }
+}

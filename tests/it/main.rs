@@ -1,0 +1,30 @@
+//! The library's integration tests, one binary (linking one test binary per
+//! file dominated test time on 2 cores). `no_default_features` also runs
+//! without the text front end:
+//! `cargo test -p auxblade --no-default-features --test it`.
+
+#[cfg(feature = "text")]
+mod allocation;
+#[cfg(feature = "text")]
+mod blade_model;
+#[cfg(feature = "text")]
+mod common;
+#[cfg(feature = "text")]
+mod eigen_methods;
+#[cfg(feature = "text")]
+mod macro_vs_text;
+mod no_default_features;
+#[cfg(feature = "text")]
+mod paper_figures;
+#[cfg(feature = "text")]
+mod paper_rows;
+#[cfg(feature = "text")]
+mod paper_table1;
+#[cfg(feature = "text")]
+mod reference;
+#[cfg(feature = "text")]
+mod robustness_input;
+#[cfg(feature = "text")]
+mod robustness_numeric;
+#[cfg(feature = "text")]
+mod sweep;

@@ -1,0 +1,307 @@
+//! Sweeps: grid specs, agreement with single solves, mode tracking through
+//! the Fig. 2 veering, streaming output that survives a kill.
+
+use crate::common::*;
+use auxblade::modal::Options;
+use auxblade::model::structural::StructuralModel;
+use auxblade::sweep::{parse_vary, Axis, Grid, PointResult, RunOptions, Spec, Sweep, Target};
+use auxblade::Blade;
+
+fn run(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis>, track: bool) -> Vec<PointResult> {
+    run_on(model, set, axes, track, 2)
+}
+
+fn run_on(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis>, track: bool, threads: usize) -> Vec<PointResult> {
+    let base = set.bind(&[]).unwrap();
+    let sw = Sweep::new(model, set, base, Grid { axes }, Options::default()).unwrap();
+    let mut out = Vec::new();
+    sw.run(
+        RunOptions { threads, track, count: None, progress: None },
+        |_, _| {},
+        |r, _| {
+            out.push(r.clone());
+            Ok(())
+        },
+    )
+    .unwrap();
+    out
+}
+
+fn axis(set: &auxblade::ConstraintSet, arg: &str) -> Axis {
+    let (name, spec) = parse_vary(arg).unwrap();
+    let target = if name == "rotor_speed_rpm" { Target::RotorSpeedRpm } else { Target::Param(set.param_index(&name).unwrap()) };
+    Axis { name, target, values: spec.values(), spec }
+}
+
+#[test]
+fn specs_parse_with_units_and_reject_bad_ones() {
+    let (_, s) = parse_vary("d3=lin:0deg:90deg:91").unwrap();
+    let v = s.values();
+    assert_eq!(v.len(), 91);
+    assert!((v[90] - std::f64::consts::FRAC_PI_2).abs() < 1e-15 && v[1] == 1f64.to_radians());
+    let (_, s) = parse_vary("k=log:1:1e9:10").unwrap();
+    let v = s.values();
+    assert!((v[9] - 1e9).abs() < 1e-3 && (v[1] - 10.0).abs() < 1e-12);
+    assert_eq!(parse_vary("rotor_speed_rpm=list:0,100rpm,286").unwrap().1, Spec::List(vec![0.0, 100.0, 286.0]));
+    for bad in ["k=log:0:1:5", "k=lin:0:1:0", "k=lin:0:1", "k=cubic:0:1:3", "k=list:", "k=lin:0:1x:3", "k"] {
+        assert!(parse_vary(bad).is_err(), "{bad} should be rejected");
+    }
+}
+
+#[test]
+fn sweep_equals_single_solves() {
+    let set = text("examples/constraints/articulated.aux");
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let res = run(&m, &set, vec![axis(&set, "k_beta=log:1:1e8:9"), axis(&set, "rotor_speed_rpm=list:0,150,286")], false);
+    assert_eq!(res.len(), 27);
+    for r in &res {
+        let (k, rpm) = (r.values[0], r.values[1]);
+        let single_model = model(&blade.with_rpm(rpm));
+        let sol = solve(&single_model, &set, &[("k_beta", k)]);
+        assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
+        for (a, b) in r.modes.iter().zip(&sol.modes) {
+            let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
+            assert!(
+                (sa - sb).norm() <= 1e-12 * sb.norm().max(1e-300) || (sa - sb).norm() == 0.0,
+                "point {} ({k}, {rpm} rpm): {sa} vs {sb}",
+                r.point
+            );
+            assert_eq!(a.dominant, b.dominant);
+        }
+    }
+}
+
+#[test]
+fn damped_sweep_equals_single_solves_on_both_damped_paths() {
+    // Dampers in the natural conditions (R2 ≠ 0): the sweep's allocation-
+    // free reduction (crate::damped) against `modal::solve` point by point,
+    // including a weak damper whose points both send to the full pencil.
+    let set = text("examples/constraints/articulated.aux");
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let base = set.bind(&[("c_beta".into(), 300.0), ("c_theta".into(), 10.0)]).unwrap();
+    let axes = vec![axis(&set, "c_zeta=list:0.01,30,300,3000,1e5"), axis(&set, "rotor_speed_rpm=list:0,286")];
+    let sw = Sweep::new(&m, &set, base, Grid { axes }, Options::default()).unwrap();
+    let mut res = Vec::new();
+    sw.run(
+        RunOptions { threads: 2, track: true, count: None, progress: None },
+        |_, _| {},
+        |r, _| {
+            res.push(r.clone());
+            Ok(())
+        },
+    )
+    .unwrap();
+    assert_eq!(res.len(), 10);
+    // The kernel the damped points use: base c_zeta = 0 makes the lag row
+    // geometric, so the reduced order is 2(15 − 1) = 28.
+    let mut scratch = sw.scratch();
+    assert!(sw.refill(&mut scratch, m.omega()).is_ok_and(|undamped| !undamped));
+    assert_eq!(sw.damped_with_vectors(&mut scratch), Ok(28));
+    for r in &res {
+        let (c, rpm) = (r.values[0], r.values[1]);
+        let single_model = model(&blade.with_rpm(rpm));
+        let sol = solve(&single_model, &set, &[("c_beta", 300.0), ("c_theta", 10.0), ("c_zeta", c)]);
+        let want = if c < 1.0 { auxblade::modal::Method::Pencil } else { auxblade::modal::Method::Reduced };
+        assert_eq!(sol.method, want, "c_zeta = {c}");
+        assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
+        assert!(sol.modes.iter().any(|m| m.damping_ratio > 1e-3), "damping shows at c_zeta = {c}");
+        for (a, b) in r.modes.iter().zip(&sol.modes) {
+            let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
+            assert!((sa - sb).norm() <= 1e-12 * sb.norm().max(1.0), "point {} ({c}, {rpm} rpm): {sa} vs {sb}", r.point);
+            assert_eq!(a.dominant, b.dominant, "point {}: {sa}", r.point);
+            assert!(a.track.is_some());
+        }
+    }
+}
+
+/// Branches of a fine sweep followed by eigenvalue continuity alone (linear
+/// prediction, nearest frequency): the reference the tracker must agree with.
+fn continuity_branches(points: &[PointResult]) -> Vec<Vec<f64>> {
+    let n = points[0].modes.len();
+    let mut br: Vec<Vec<f64>> = (0..n).map(|i| vec![points[0].modes[i].frequency_rad_s]).collect();
+    for p in &points[1..] {
+        let f: Vec<f64> = p.modes.iter().map(|m| m.frequency_rad_s).collect();
+        let pred: Vec<f64> = br.iter().map(|b| if b.len() >= 2 { 2.0 * b[b.len() - 1] - b[b.len() - 2] } else { b[b.len() - 1] }).collect();
+        let cost: Vec<Vec<f64>> = pred.iter().map(|q| f.iter().map(|x| (q - x).abs()).collect()).collect();
+        let a = auxblade::sweep::track::assign(&cost);
+        for (i, j) in a.iter().enumerate() {
+            br[i].push(f[j.unwrap()]);
+        }
+    }
+    br
+}
+
+#[test]
+fn tracks_follow_the_smooth_branches_through_the_fig2_veering() {
+    let set = text("examples/constraints/delta3_sincos.aux");
+    let m = model(&Blade::paper_sample());
+    let fine = run(&m, &set, vec![axis(&set, "d3=lin:60deg:90deg:1201")], false);
+    let branches = continuity_branches(&fine);
+    let coarse = run(&m, &set, vec![axis(&set, "d3=lin:60deg:90deg:31")], true);
+    // Every track must stay on one continuity branch.
+    let mut tracks: std::collections::BTreeMap<usize, Vec<(usize, f64)>> = Default::default();
+    for (k, p) in coarse.iter().enumerate() {
+        for mode in &p.modes {
+            tracks.entry(mode.track.unwrap()).or_default().push((k * 40, mode.frequency_rad_s));
+        }
+    }
+    let mut checked = 0;
+    for (id, pts) in &tracks {
+        let branch_of = |(i, f): (usize, f64)| branches.iter().position(|b| (b[i] - f).abs() <= 1e-9 * f.max(1.0)).unwrap();
+        let b0 = branch_of(pts[0]);
+        for &pt in pts {
+            assert_eq!(branch_of(pt), b0, "track {id} jumps branch at fine index {}", pt.0);
+        }
+        checked += 1;
+    }
+    assert_eq!(checked, coarse[0].modes.len(), "one track per mode, none restarted");
+}
+
+#[test]
+fn tracks_keep_their_mode_through_true_crossings_of_a_campbell_diagram() {
+    // Rigid flap (≈ Ω) crosses the first lag mode near 230 rpm: uncoupled
+    // modes cross, and sorted index would swap them; tracks must not.
+    let set = text("examples/constraints/delta3_hinge.aux");
+    let m = model(&Blade::paper_sample());
+    let fine = run(&m, &set, vec![axis(&set, "rotor_speed_rpm=lin:0:400:4001")], false);
+    let branches = continuity_branches(&fine);
+    let coarse = run(&m, &set, vec![axis(&set, "rotor_speed_rpm=lin:0:400:41")], true);
+    let mut crossings = 0;
+    for (k, p) in coarse.iter().enumerate().skip(1) {
+        for mode in &p.modes {
+            let prev = coarse[k - 1].modes.iter().find(|q| q.track == mode.track).expect("track continues");
+            let b = |i: usize, f: f64| branches.iter().position(|b| (b[i] - f).abs() <= 1e-9 * f.max(1.0)).unwrap();
+            assert_eq!(
+                b(k * 100, mode.frequency_rad_s),
+                b((k - 1) * 100, prev.frequency_rad_s),
+                "track {:?} jumps at {} rpm",
+                mode.track,
+                p.values[0]
+            );
+            let (ia, ib) = (
+                p.modes.iter().position(|q| q.track == mode.track).unwrap(),
+                coarse[k - 1].modes.iter().position(|q| q.track == mode.track).unwrap(),
+            );
+            crossings += usize::from(ia != ib);
+        }
+    }
+    assert!(crossings >= 2, "the test needs real crossings, found {crossings}");
+}
+
+#[test]
+fn rows_the_basis_satisfies_are_dropped_in_sweeps_as_in_single_solves() {
+    // `w = 0` at the root holds in the basis (no root translation); its row
+    // is rounding noise and must be dropped, not imposed, at every point.
+    let set = auxblade::ConstraintSet::from_text("z", "param k = 1e4\nat x = 0:\n  w = 0\n  v' = 0\n  spring k on w'\n").unwrap();
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let res = run(&m, &set, vec![axis(&set, "k=log:1:1e6:4")], false);
+    for r in &res {
+        let sol = solve(&m, &set, &[("k", r.values[0])]);
+        assert_eq!(sol.modes.len(), r.modes.len());
+        for (a, b) in r.modes.iter().zip(&sol.modes) {
+            assert!(
+                (a.frequency_rad_s - b.frequency_rad_s).abs() <= 1e-10 * b.frequency_rad_s.max(1.0),
+                "k = {}: {} vs {}",
+                r.values[0],
+                a.frequency_rad_s,
+                b.frequency_rad_s
+            );
+        }
+    }
+}
+
+#[test]
+fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
+    // 23 × 30 = 690 points: past the 512-point chunk, with line starts on
+    // both sides of the boundary. Track ids must not depend on the thread
+    // count or the chunking, and results reach the sink with q freed.
+    let set = text("examples/constraints/articulated.aux");
+    let m = model(&Blade::paper_sample());
+    let axes = || vec![axis(&set, "k_beta=log:1:1e8:23"), axis(&set, "rotor_speed_rpm=lin:0:400:30")];
+    let (one, two) = (run_on(&m, &set, axes(), true, 1), run_on(&m, &set, axes(), true, 2));
+    assert_eq!(one.len(), 690);
+    for (a, b) in one.iter().zip(&two) {
+        assert_eq!(a.point, b.point);
+        let ta: Vec<_> = a.modes.iter().map(|m| m.track).collect();
+        let tb: Vec<_> = b.modes.iter().map(|m| m.track).collect();
+        assert_eq!(ta, tb, "point {}", a.point);
+        assert!(a.q.is_empty() && a.modes.iter().all(|m| m.track.is_some()), "point {}", a.point);
+    }
+    // Tracks continue across the chunk boundary (points 511 → 512 lie on
+    // one rotor-speed line): most ids at 512 were already in use at 511.
+    let ids = |p: usize| one[p].modes.iter().filter_map(|m| m.track).collect::<std::collections::BTreeSet<_>>();
+    let shared = ids(511).intersection(&ids(512)).count();
+    assert!(shared >= one[512].modes.len() - 2, "{shared} of {} ids continue", one[512].modes.len());
+}
+
+#[test]
+fn pipelined_tracks_equal_point_by_point_linking() {
+    // 3 × 1300 points: eight chunks, so every pipeline stage runs beside
+    // the others, and chunks 3–4 hold no line start (the line-start copy
+    // must carry over them). The reference solves each point on its own
+    // and links it to its grid predecessor in order, with no pipeline.
+    let set = text("examples/constraints/articulated.aux");
+    let m = model(&Blade::paper_sample());
+    let axes = || vec![axis(&set, "k_beta=list:0,300,1e5"), axis(&set, "rotor_speed_rpm=lin:0:400:1300")];
+    let piped = run_on(&m, &set, axes(), true, 2);
+    let sw = Sweep::new(&m, &set, set.bind(&[]).unwrap(), Grid { axes: axes() }, Options::default()).unwrap();
+
+    let blocks = auxblade::model::DofMap::new(&m.basis);
+    let mut s = sw.scratch();
+    let mut seq: Vec<PointResult> = Vec::new();
+    let mut next_id = 0;
+    for p in 0..sw.grid.len() {
+        let mut r = sw.solve_point(p, &mut s, &blocks).unwrap();
+        match sw.grid.predecessor(p) {
+            None => auxblade::sweep::track::start(&mut r.modes, &mut next_id),
+            Some(q) => auxblade::sweep::track::link(&seq[q], &mut r, &mut next_id),
+        }
+        seq.push(r);
+    }
+    assert_eq!(piped.len(), seq.len());
+    for (a, b) in piped.iter().zip(&seq) {
+        assert_eq!(a.point, b.point);
+        let ta: Vec<_> = a.modes.iter().map(|m| m.track).collect();
+        let tb: Vec<_> = b.modes.iter().map(|m| m.track).collect();
+        assert_eq!(ta, tb, "point {}", a.point);
+        for (x, y) in a.modes.iter().zip(&b.modes) {
+            assert_eq!(x.s, y.s, "point {}", a.point);
+        }
+    }
+}
+
+#[test]
+fn a_failing_point_ends_the_sweep_after_every_point_before_it_is_written() {
+    // tan(90°) makes a coefficient non-finite. Every point before the
+    // failing one reaches the sink, in order, tracked; none after it does,
+    // even though the chunk was solved in parallel past it.
+    let set = auxblade::ConstraintSet::from_text(
+        "tan.aux",
+        "param d3 = 30 deg\nat x = 0:\n  v' = 0\n  w' * tan(d3) - phi = 0\n  M_eta - M_x * tan(d3) = 0\n",
+    )
+    .unwrap();
+    let m = model(&Blade::paper_sample());
+    for (vary, bad) in [("d3=lin:0deg:90deg:1500", 1499), ("d3=list:0deg,10deg,90deg,20deg,30deg", 2)] {
+        let sw = Sweep::new(&m, &set, set.bind(&[]).unwrap(), Grid { axes: vec![axis(&set, vary)] }, Options::default()).unwrap();
+        for threads in [1, 2] {
+            let mut got = Vec::new();
+            let res = sw.run(
+                RunOptions { threads, track: true, count: None, progress: None },
+                |_, _| {},
+                |r, _| {
+                    got.push((r.point, r.modes.iter().all(|m| m.track.is_some())));
+                    Ok(())
+                },
+            );
+            match res {
+                Err(auxblade::sweep::RunError::Point(e)) => assert!(e.to_string().starts_with(&format!("point {bad}:")), "{e}"),
+                other => panic!("{vary}: expected the point error, got {other:?}"),
+            }
+            assert_eq!(got.len(), bad, "{vary}, {threads} thread(s)");
+            assert!(got.iter().enumerate().all(|(i, &(p, tracked))| p == i && tracked), "{vary}, {threads} thread(s)");
+        }
+    }
+}

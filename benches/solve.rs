@@ -50,7 +50,7 @@ fn bench(c: &mut Criterion) {
     c.bench_function("damped_eigenvalues/articulated_pencil_33", |b| b.iter(|| pencil_eigenvalues(black_box(&sys)).unwrap()));
     let b3 = model.dofs();
     c.bench_function("damped_with_vectors/articulated_pencil_33", |b| {
-        b.iter(|| solve(black_box(&sys), &b3, &Options { method: auxblade::modal::Method::Pencil, ..Options::default() }).unwrap())
+        b.iter(|| solve(black_box(&sys), &b3, &Options { method: auxblade::modal::Method::Pencil, ..Options::default() }).unwrap());
     });
 }
 

@@ -23,7 +23,7 @@
 //! - [`sweep`]: design sweeps over parameter grids and mode tracking;
 //! - [`study`]: a whole problem, blade + conditions + overrides → modes,
 //!   with warnings returned as values;
-//! - [`reference`]: independent reference solutions (finite elements, the
+//! - [`reference`](mod@reference): independent reference solutions (finite elements, the
 //!   exact torsion bar) that the tests compare against.
 //!
 //! The library never prints: warnings are values, errors are typed.

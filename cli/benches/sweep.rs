@@ -34,7 +34,7 @@ fn sweeps(c: &mut Criterion) {
                         .status()
                         .expect("run auxblade");
                     assert!(st.success());
-                })
+                });
             });
         }
     }

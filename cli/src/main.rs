@@ -29,9 +29,7 @@ fn main() {
     let code = match std::panic::catch_unwind(|| {
         // Lets the test suite check that a panic becomes exit code 2 with no
         // Rust panic text (nothing else in the CLI can be made to panic).
-        if std::env::var_os("AUXBLADE_TEST_INTERNAL_PANIC").is_some() {
-            panic!("deliberate panic for the exit-code test");
-        }
+        assert!(std::env::var_os("AUXBLADE_TEST_INTERNAL_PANIC").is_none(), "deliberate panic for the exit-code test");
         auxblade_cli::cli::run(cli)
     }) {
         Ok(Ok(out)) => {

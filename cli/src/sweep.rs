@@ -194,7 +194,7 @@ pub fn sweep(
         opts,
         |r, s| {
             if csv {
-                csv_rows(r, s)
+                csv_rows(r, s);
             }
         },
         |r, rows| {

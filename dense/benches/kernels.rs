@@ -40,7 +40,7 @@ fn symmetric_eigen(c: &mut Criterion) {
                     symmetric_eigen::tridiagonalize(n, &mut a, &mut d, &mut e, vectors);
                     symmetric_eigen::tridiagonal_ql(n, &mut a, &mut d, &mut e, vectors).unwrap();
                     black_box(d[0])
-                })
+                });
             });
             let na = nalgebra::DMatrix::from_row_slice(n, n, &s);
             g.bench_with_input(BenchmarkId::new(format!("nalgebra/{tag}"), n), &n, |b, _| {
@@ -50,7 +50,7 @@ fn symmetric_eigen(c: &mut Criterion) {
                     } else {
                         black_box(black_box(&na).symmetric_eigenvalues()[0])
                     }
-                })
+                });
             });
             let fa = faer::Mat::<f64>::from_fn(n, n, |i, j| s[i * n + j]);
             g.bench_with_input(BenchmarkId::new(format!("faer/{tag}"), n), &n, |b, _| {
@@ -60,7 +60,7 @@ fn symmetric_eigen(c: &mut Criterion) {
                     } else {
                         black_box(black_box(&fa).self_adjoint_eigenvalues(faer::Side::Lower).unwrap()[0])
                     }
-                })
+                });
             });
         }
     }
@@ -77,22 +77,22 @@ fn real_eigen(c: &mut Criterion) {
             b.iter(|| {
                 a.copy_from_slice(&m);
                 black_box(ws.eigenvalues(n, &mut a).unwrap().0[0])
-            })
+            });
         });
         g.bench_with_input(BenchmarkId::new("hand/vectors", n), &n, |b, &n| {
             b.iter(|| {
                 a.copy_from_slice(&m);
                 black_box(ws.eigen(n, &mut a).unwrap().0[0])
-            })
+            });
         });
         let na = nalgebra::DMatrix::from_row_slice(n, n, &m);
         // nalgebra has no eigenvectors of a general real matrix: its Schur
         // form (T and the orthogonal Z) is the nearest equivalent.
         g.bench_with_input(BenchmarkId::new("nalgebra/values", n), &n, |b, _| {
-            b.iter(|| black_box(black_box(na.clone()).complex_eigenvalues()[0]))
+            b.iter(|| black_box(black_box(na.clone()).complex_eigenvalues()[0]));
         });
         g.bench_with_input(BenchmarkId::new("nalgebra/schur", n), &n, |b, _| {
-            b.iter(|| black_box(nalgebra::Schur::new(black_box(na.clone())).unpack().1[(0, 0)]))
+            b.iter(|| black_box(nalgebra::Schur::new(black_box(na.clone())).unpack().1[(0, 0)]));
         });
         let fa = faer::Mat::<f64>::from_fn(n, n, |i, j| m[i * n + j]);
         g.bench_with_input(BenchmarkId::new("faer/values", n), &n, |b, _| b.iter(|| black_box(black_box(&fa).eigenvalues().unwrap()[0])));
@@ -107,7 +107,7 @@ fn assignment(c: &mut Criterion) {
         let m = random(n, 7);
         let cost: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| m[i * n + j] + 0.5).collect()).collect();
         g.bench_with_input(BenchmarkId::new("hand", n), &n, |b, _| {
-            b.iter(|| black_box(auxblade_dense::assignment::assign(black_box(&cost))))
+            b.iter(|| black_box(auxblade_dense::assignment::assign(black_box(&cost))));
         });
     }
     g.finish();

@@ -15,7 +15,7 @@
 /// integer weights; the problem is at most a few dozen modes).
 pub fn assign(cost: &[Vec<f64>]) -> Vec<Option<usize>> {
     let rows = cost.len();
-    let cols = cost.first().map(|r| r.len()).unwrap_or(0);
+    let cols = cost.first().map(Vec::len).unwrap_or(0);
     if rows == 0 || cols == 0 {
         return vec![None; rows];
     }

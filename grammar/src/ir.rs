@@ -261,14 +261,14 @@ impl Scalar {
         match self {
             Scalar::Param(i) => {
                 if !out.contains(i) {
-                    out.push(*i)
+                    out.push(*i);
                 }
             }
             Scalar::Num(_) | Scalar::Blade(_) => {}
             Scalar::Neg(a) | Scalar::Call(_, a) => a.params_used(out),
             Scalar::Bin(_, a, b) => {
                 a.params_used(out);
-                b.params_used(out)
+                b.params_used(out);
             }
         }
     }

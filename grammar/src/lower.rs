@@ -1,4 +1,4 @@
-//! Semantic checks and lowering: [`ast::File`] → [`ir::Program`].
+//! Semantic checks and lowering: [`crate::ast::File`] → [`crate::ir::Program`].
 //!
 //! Each condition is expanded symbolically into a linear form
 //! Σ coef_k·Quantity_k + rest. Products of field quantities, field quantities
@@ -43,12 +43,12 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
             Item::Param(p) => cx.declare(p),
             Item::At(h) => {
                 seen_at = true;
-                station = cx.station(&h.station)
+                station = cx.station(&h.station);
             }
             Item::Statement(s) => match &station {
                 Some(x) => {
                     if let Some(c) = cx.statement(s, x.clone()) {
-                        conditions.push(c)
+                        conditions.push(c);
                     }
                 }
                 None => {

@@ -1,4 +1,4 @@
-//! Text → [`ast::File`]. The pest grammar lives in `aux.pest`.
+//! Text → [`crate::ast::File`]. The pest grammar lives in `aux.pest`.
 
 use crate::ast::*;
 use crate::diag::{Code, Diagnostic, Diagnostics};
@@ -93,11 +93,11 @@ fn shift(mut e: Expr, by: usize) -> Expr {
             ExprKind::Neg(a) | ExprKind::Paren(a) => go(a, by),
             ExprKind::Binary { lhs, rhs, .. } => {
                 go(lhs, by);
-                go(rhs, by)
+                go(rhs, by);
             }
             ExprKind::Call { func, args } => {
                 func.span = Span::new(func.span.start - by, func.span.end - by);
-                args.iter_mut().for_each(|a| go(a, by))
+                args.iter_mut().for_each(|a| go(a, by));
             }
         }
     }
@@ -396,7 +396,7 @@ fn primary(p: Pair<Rule>) -> Built {
                     Rule::expr => {
                         let (e, d) = expr(q)?;
                         depth = depth.max(d);
-                        args.push(e)
+                        args.push(e);
                     }
                     _ => {}
                 }

@@ -3,7 +3,7 @@
 //! `constraint!(r#"..."#)` compiles auxiliary conditions at build time, with
 //! the same grammar and lowering as `.aux` files (crate `auxblade-grammar`).
 //! Use it through `auxblade::constraint!`. The expansion lives in
-//! [`expand`](mod@expand) so it can be unit-tested without a compiler.
+//! the private module `expand` so it can be unit-tested without a compiler.
 
 extern crate proc_macro;
 

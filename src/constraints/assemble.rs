@@ -1,7 +1,7 @@
 //! Assembly of the constrained system from a blade model and a compiled
 //! condition set.
 //!
-//! Constraints give the rows of [R1], [R2] and {r} (Eq. 2): each term
+//! Constraints give the rows of \[R1\], \[R2\] and {r} (Eq. 2): each term
 //! coef·Quantity at station x contributes coef·(row of Quantity at x) to R1
 //! (time order 0) or R2 (time order 1), and r = −rest.
 //!

@@ -1,8 +1,7 @@
 //! Auxiliary conditions: the compiled set ([`set`]: conditions and loads as
 //! linear forms over field quantities, with their parameters) and its
-//! assembly against a blade model ([`assemble`]: the rows R1, R2, r of
-//! Eq. 2 and the load updates Ã, B̃, C̃ of Eqs. 16–18), both through one
-//! [`assemble::SystemView`] that every kernel reads.
+//! assembly against a blade model ([`assemble`](mod@assemble): the rows R1, R2, r of
+//! Eq. 2 and the load updates Ã, B̃, C̃ of Eqs. 16–18).
 
 pub mod assemble;
 pub mod set;

@@ -1,5 +1,5 @@
 //! Modes of the constrained blade: the finite eigenvalues of the augmented
-//! pencil of Eq. (28) ([`solve`]), by the null-space reduction
+//! pencil of Eq. (28) ([`solve`](mod@solve)), by the null-space reduction
 //! ([`undamped`], the allocation-free kernel of sweeps), the damped
 //! reduction ([`damped`]) or QZ on the whole pencil, each mode described
 //! once ([`describe`]: frequency, damping, energy fractions, family) and

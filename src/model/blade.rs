@@ -100,7 +100,7 @@ impl Coordinates {
     }
 }
 
-/// A rotor blade: the data behind Eq. (1)'s [A], [B], [C].
+/// A rotor blade: the data behind Eq. (1)'s \[A\], \[B\], \[C\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Blade {
     /// L (m).

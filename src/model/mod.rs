@@ -1,4 +1,4 @@
-//! The blade and its unconstrained equations [A] q̈ + [B] q̇ + [C] q = f
+//! The blade and its unconstrained equations \[A\] q̈ + \[B\] q̇ + \[C\] q = f
 //! (Eq. 1) over rigid plus cantilever generalized coordinates (Eq. 19),
 //! computed once per blade: [`blade`] (properties and blade files),
 //! [`basis`] (the shape functions), [`structural`] (A, B, C0, C2 by

@@ -1,4 +1,4 @@
-//! Structural matrices [A], [B], [C] of Eq. (1) for the linear free vibration
+//! Structural matrices \[A\], \[B\], \[C\] of Eq. (1) for the linear free vibration
 //! of an untwisted blade (c.g. on the elastic axis) about its undeformed
 //! rotating state.
 //!
@@ -11,7 +11,7 @@
 //!
 //! with the centrifugal tension `T(x) = Ω² T̂(x)`, `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ) dξ`.
 //! Substituting Eq. (9) gives `A q̈ + B q̇ + C q = 0` with `C = C0 + Ω² C2`;
-//! `C2` collects `∫ T̂ F'F'ᵀ`, `−∫ m FV FVᵀ` and `∫ (I_c − I_f) Fφ Fφᵀ`. [B] is
+//! `C2` collects `∫ T̂ F'F'ᵀ`, `−∫ m FV FVᵀ` and `∫ (I_c − I_f) Fφ Fφᵀ`. \[B\] is
 //! zero in this linear, untwisted model (kept for gyroscopic terms).
 //!
 //! # Quadrature
@@ -168,9 +168,9 @@ impl Tension {
 pub struct StructuralModel {
     /// Shape functions (Eqs. 9, 19).
     pub basis: Basis,
-    /// Mass matrix [A] (N × N, symmetric positive definite).
+    /// Mass matrix \[A\] (N × N, symmetric positive definite).
     pub a: Mat<f64>,
-    /// Gyroscopic/damping matrix [B]; zero in this linear untwisted model.
+    /// Gyroscopic/damping matrix \[B\]; zero in this linear untwisted model.
     pub b: Mat<f64>,
     /// Ω-independent stiffness (EI, GJ terms).
     pub c0: Mat<f64>,
@@ -185,7 +185,7 @@ pub struct StructuralModel {
 }
 
 impl StructuralModel {
-    /// Assembles [A], [B], C0, C2 and the recovery matrices for `blade`.
+    /// Assembles \[A\], \[B\], C0, C2 and the recovery matrices for `blade`.
     ///
     /// # Panics
     /// For blades that TOML input would reject: coordinate counts above

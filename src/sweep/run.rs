@@ -3,7 +3,7 @@
 //! refilled from rows cached at compile time (no parsing, no quadrature),
 //! and the undamped problem goes through the allocation-free kernel of
 //! [`crate::modal::undamped`], the damped one through that of [`crate::modal::damped`] (with
-//! the same fallback to the full pencil as [`modal::solve`]). Points are solved in parallel (rayon) and streamed out
+//! the same fallback to the full pencil as [`modal::solve`](fn@crate::modal::solve::solve)). Points are solved in parallel (rayon) and streamed out
 //! in order; modes are tracked between neighbouring points by MAC and
 //! eigenvalue continuity (see [`crate::sweep::track`]).
 

@@ -154,7 +154,7 @@ pub fn matches(prev: &PointResult, next: &PointResult) -> Vec<Option<usize>> {
 }
 
 /// Give the modes of `next` the track ids of the `prev` modes they continue
-/// (`m` from [`matches`]); the others get fresh ids from `next_id`.
+/// (`m` from [`matches`](fn@matches)); the others get fresh ids from `next_id`.
 pub fn apply(prev: &[PointMode], next: &mut [PointMode], m: &[Option<usize>], next_id: &mut usize) {
     for (mode, src) in next.iter_mut().zip(m) {
         mode.track = match src {

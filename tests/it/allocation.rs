@@ -48,9 +48,9 @@ static ALLOCATOR: Counting = Counting;
 
 /// Allocations made by `f` on this thread.
 fn allocations(f: impl FnOnce()) -> usize {
-    let before = COUNT.with(|c| c.get());
+    let before = COUNT.with(Cell::get);
     f();
-    COUNT.with(|c| c.get()) - before
+    COUNT.with(Cell::get) - before
 }
 
 fn set(path: &str) -> ConstraintSet {

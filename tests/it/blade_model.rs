@@ -57,9 +57,9 @@ fn roots_by_bisection(n: usize) -> Vec<f64> {
             for _ in 0..200 {
                 let mid = 0.5 * (lo + hi);
                 if (f(mid) > 0.0) == (f(lo) > 0.0) {
-                    lo = mid
+                    lo = mid;
                 } else {
-                    hi = mid
+                    hi = mid;
                 }
             }
             0.5 * (lo + hi)

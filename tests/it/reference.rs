@@ -48,7 +48,7 @@ fn ulp_deviation(value: f64, printed: &str) -> f64 {
     let p: f64 = printed.parse().unwrap();
     let mantissa = printed.split(['E', 'e']).next().unwrap();
     let exp: i32 = printed.split(['E', 'e']).nth(1).map(|e| e.parse().unwrap()).unwrap_or(0);
-    let decimals = mantissa.split('.').nth(1).map_or(0, |d| d.len()) as i32;
+    let decimals = mantissa.split('.').nth(1).map_or(0, str::len) as i32;
     let unit = 10f64.powi(exp - decimals);
     (value - p).abs() / unit
 }

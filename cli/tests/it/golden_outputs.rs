@@ -56,7 +56,7 @@ const EXAMPLES: [(&str, &str, Option<&str>); 4] = [
 /// The command lines whose stdout and stderr are golden, by name.
 fn cases() -> Vec<(String, Vec<String>)> {
     let mut cases = Vec::new();
-    let s = |v: &[&str]| v.iter().map(|x| x.to_string()).collect::<Vec<_>>();
+    let s = |v: &[&str]| v.iter().map(ToString::to_string).collect::<Vec<_>>();
     for (name, aux, blade) in EXAMPLES {
         let mut base = s(&["--aux", aux]);
         if let Some(b) = blade {

@@ -122,7 +122,7 @@ at x = 0:
     }
     match &f.items[2] {
         Item::At(h) => {
-            assert!(matches!(h.station.kind, ExprKind::Number { value, .. } if value == 0.0))
+            assert!(matches!(h.station.kind, ExprKind::Number { value, .. } if value == 0.0));
         }
         i => panic!("{i:?}"),
     }
@@ -146,7 +146,7 @@ at x = 0:
     }
     match stmt(5).kind {
         StatementKind::Damper { target, .. } => {
-            assert_eq!((target.name.name.as_str(), target.primes), ("v", 2))
+            assert_eq!((target.name.name.as_str(), target.primes), ("v", 2));
         }
         k => panic!("{k:?}"),
     }

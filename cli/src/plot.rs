@@ -6,6 +6,7 @@
 //! are written atomically (a temporary file beside the target, then a
 //! rename). Text uses an embedded font so PNGs render the same everywhere.
 
+use crate::formats::write_atomic;
 use auxblade::modal::shapes::Shape;
 use auxblade::modal::Mode;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
@@ -25,15 +26,6 @@ fn register_fonts() {
         let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, dejavu::sans::regular());
         let _ = plotters::style::register_font("sans-serif", FontStyle::Bold, dejavu::sans::bold());
     });
-}
-
-/// Write `bytes` to `path` atomically (temporary file beside it, then a
-/// rename). Local so that plotting does not need the `text` feature.
-fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
-    let tmp = dir.join(format!(".{}.tmp{}", path.file_name().and_then(|n| n.to_str()).unwrap_or("plot"), std::process::id()));
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
 }
 
 /// Something that draws itself on any plotters backend.

@@ -29,3 +29,40 @@ impl Family {
         }
     }
 }
+
+/// True when the n×n matrix with entries `at(i, j)` is symmetric to
+/// 1e-13 of its Frobenius norm (the test that selects the symmetric
+/// undamped kernel and the Rayleigh polish).
+pub fn is_symmetric(n: usize, at: impl Fn(usize, usize) -> f64) -> bool {
+    let s = (0..n * n).map(|k| at(k / n, k % n).powi(2)).sum::<f64>().sqrt().max(1e-300);
+    (0..n).all(|i| (0..i).all(|j| (at(i, j) - at(j, i)).abs() <= 1e-13 * s))
+}
+
+/// The eigenvalues s of one reduced undamped eigenvalue μ = ω² (s² = −μ):
+/// s = iω for μ > 0 (one per conjugate pair), s = ±√(−μ) for μ < 0, and
+/// s = 0 for |μ| ≤ 1e-12·max|μ|, below what the reduction resolves.
+pub fn roots_of(mu: f64, mu_max: f64) -> [Option<faer::c64>; 2] {
+    use faer::c64;
+    if mu.abs() <= 1e-12 * mu_max {
+        [Some(c64::new(0.0, 0.0)), None]
+    } else if mu > 0.0 {
+        [Some(c64::new(0.0, mu.sqrt())), None]
+    } else {
+        [Some(c64::new(-(-mu).sqrt(), 0.0)), Some(c64::new((-mu).sqrt(), 0.0))]
+    }
+}
+
+/// The kinetic energy of q in each field block of Ã, [lag, flap, torsion]:
+/// e_f = Re Σ_{i,j ∈ f} q̄_i Ã_ij q_j, clamped at 0. Divided by their sum
+/// they are the energy fractions; [`Family::dominant`] names the largest.
+pub fn block_energies(dofs: &crate::model::DofMap, q: &[faer::c64], a: impl Fn(usize, usize) -> f64) -> [f64; 3] {
+    dofs.ranges().clone().map(|r| {
+        let mut acc = faer::c64::new(0.0, 0.0);
+        for i in r.clone() {
+            for j in r.clone() {
+                acc += q[i].conj() * a(i, j) * q[j];
+            }
+        }
+        acc.re.max(0.0)
+    })
+}

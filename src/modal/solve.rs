@@ -35,6 +35,7 @@
 
 use crate::constraints::assemble::System;
 pub use crate::modal::describe::Family;
+use crate::modal::describe::{self, block_energies, roots_of};
 use crate::model::DofMap;
 use faer::{c64, Mat, Side};
 use serde::Serialize;
@@ -233,7 +234,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
                 return None;
             }
             let s = if is_real { c64::new(s.re, 0.0) } else { s };
-            Some(describe(sys, blocks, s, q, l))
+            Some(describe(sys, dofs, s, q, l))
         })
         .collect();
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
@@ -267,19 +268,7 @@ pub(crate) fn flat(m: &Mat<f64>) -> Vec<f64> {
 }
 
 fn is_symmetric(m: &Mat<f64>) -> bool {
-    let s = fro(m).max(1e-300);
-    (0..m.nrows()).all(|i| (0..i).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= 1e-13 * s))
-}
-
-/// Map one reduced eigenvalue μ = ω² to its eigenvalues s (s² = −μ).
-fn roots_of(mu: f64, mu_max: f64) -> Vec<c64> {
-    if mu.abs() <= 1e-12 * mu_max {
-        vec![c64::new(0.0, 0.0)]
-    } else if mu > 0.0 {
-        vec![c64::new(0.0, mu.sqrt())]
-    } else {
-        vec![c64::new(-(-mu).sqrt(), 0.0), c64::new((-mu).sqrt(), 0.0)]
-    }
+    describe::is_symmetric(m.nrows(), |i, j| m[(i, j)])
 }
 
 /// The undamped case through the allocation-free kernel of [`crate::modal::undamped`].
@@ -292,7 +281,7 @@ fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
     let mut q = vec![0.0; n];
     for (j, &m) in mu.iter().enumerate() {
         ws.vector(n, nl, j, &mut q);
-        for s in roots_of(m, mu_max) {
+        for s in roots_of(m, mu_max).into_iter().flatten() {
             let qc: Vec<c64> = q.iter().map(|&v| c64::new(v, 0.0)).collect();
             let l = multipliers(sys, s, &qc);
             out.push((s, qc, l));
@@ -643,7 +632,7 @@ fn null_space(sys: &System, _opts: &Options) -> Result<Raw, EigenError> {
             faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), yk.as_mut(), faer::Par::Seq);
             let q = &z * &yk;
             let qv: Vec<f64> = (0..n).map(|i| q[(i, 0)]).collect();
-            for s in roots_of(mu[k], mu_max) {
+            for s in roots_of(mu[k], mu_max).into_iter().flatten() {
                 let qc: Vec<c64> = qv.iter().map(|&v| c64::new(v, 0.0)).collect();
                 let l = multipliers(sys, s, &qc);
                 out.push((s, qc, l));
@@ -702,7 +691,7 @@ fn multipliers(sys: &System, s: c64, q: &[c64]) -> Vec<c64> {
 use faer::linalg::solvers::{Solve, SolveLstsq};
 
 /// Residual, fractions and labels of one eigenpair.
-fn describe(sys: &System, blocks: &[std::ops::Range<usize>; 3], s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
+fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
     // Normalise: largest |q_i| = 1, real there.
     let (imax, qmax) = q.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.norm() > acc.1 { (i, v.norm()) } else { acc });
     if qmax > 0.0 {
@@ -712,19 +701,10 @@ fn describe(sys: &System, blocks: &[std::ops::Range<usize>; 3], s: c64, mut q: V
     }
     let residual = residual(sys, s, &q, &l);
     // Kinetic-energy fractions from the diagonal family blocks of Ã.
-    let mut e = [0.0; 3];
-    for (fi, r) in blocks.iter().enumerate() {
-        let mut acc = c64::new(0.0, 0.0);
-        for i in r.clone() {
-            for j in r.clone() {
-                acc += q[i].conj() * sys.a[(i, j)] * q[j];
-            }
-        }
-        e[fi] = acc.re.max(0.0);
-    }
+    let e = block_energies(dofs, &q, |i, j| sys.a[(i, j)]);
     let tot: f64 = e.iter().sum();
     let fractions = if tot > 0.0 { e.map(|v| v / tot) } else { [0.0; 3] };
-    let dominant = [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| fractions[a].total_cmp(&fractions[b])).unwrap_or(0)];
+    let dominant = Family::dominant(&fractions);
     let freq = s.im.abs();
     Mode {
         eigenvalue: [s.re, s.im],

@@ -10,6 +10,7 @@
 use crate::constraints::assemble::{assemble, quantity_row, AssembleError, System};
 use crate::constraints::{blade_values, ConditionKind, ConstraintSet};
 use crate::modal::damped::{DampedError, DampedWorkspace};
+use crate::modal::describe::{block_energies, is_symmetric, roots_of};
 use crate::modal::undamped::{FastError, Workspace};
 use crate::modal::{self, flat, Family, Options};
 use crate::model::structural::StructuralModel;
@@ -566,7 +567,7 @@ impl<'a> Sweep<'a> {
             let quad = |r: std::ops::Range<usize>| -> f64 {
                 r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
             };
-            let e = dofs.ranges().clone().map(quad);
+            let e = block_energies(dofs, q, |i, k| s.a[i * n + k]);
             let tot = quad(0..n);
             let dominant = Family::dominant(&e);
             let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
@@ -599,27 +600,14 @@ impl<'a> Sweep<'a> {
             s.ws.vector(n, nl, j, &mut s.q);
             // Kinetic-energy fractions from the family blocks of Ã (q is
             // A-normalised by construction: qᵀÃq = 1).
-            let mut e = [0.0; 3];
-            for (fi, r) in dofs.ranges().iter().enumerate() {
-                let mut acc = 0.0;
-                for i in r.clone() {
-                    for k in r.clone() {
-                        acc += s.q[i] * s.a[i * n + k] * s.q[k];
-                    }
-                }
-                e[fi] = acc.max(0.0);
+            for (c, &v) in s.cq.iter_mut().zip(&s.q) {
+                *c = c64::new(v, 0.0);
             }
+            let e = block_energies(dofs, &s.cq, |i, k| s.a[i * n + k]);
             let dominant = Family::dominant(&e);
-            let roots: &[c64] = &if m.abs() <= 1e-12 * mu_max {
-                [c64::new(0.0, 0.0), c64::new(f64::NAN, 0.0)]
-            } else if m > 0.0 {
-                [c64::new(0.0, m.sqrt()), c64::new(f64::NAN, 0.0)]
-            } else {
-                [c64::new(-(-m).sqrt(), 0.0), c64::new((-m).sqrt(), 0.0)]
-            };
-            for &sv in roots.iter().filter(|r| !r.re.is_nan()) {
+            for sv in roots_of(m, mu_max).into_iter().flatten() {
                 if s.keep_q {
-                    s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));
+                    s.qs.extend_from_slice(&s.cq);
                 }
                 s.modes.push(PointMode::new(sv, dominant));
             }
@@ -629,8 +617,7 @@ impl<'a> Sweep<'a> {
 }
 
 fn is_sym(m: &[f64], n: usize) -> bool {
-    let s = m.iter().map(|v| v * v).sum::<f64>().sqrt().max(1e-300);
-    (0..n).all(|i| (0..i).all(|j| (m[i * n + j] - m[j * n + i]).abs() <= 1e-13 * s))
+    is_symmetric(n, |i, j| m[i * n + j])
 }
 
 /// Scale q to unit Ã-norm (qᴴÃq = 1) for MAC comparisons.

@@ -1,11 +1,12 @@
-//! Hand-written kernels against nalgebra and faer at the sizes auxblade
+//! This crate's kernels against nalgebra and faer at the sizes auxblade
 //! solves (issue 11, "hand-written kernels, measured"): the symmetric
-//! eigenproblem (the undamped reduced problem, order N − Nλ) and the real
-//! nonsymmetric one (the damped reduction, order 2(N − N_g)), each with and
-//! without eigenvectors, at n = 12, 24 and 40. Every library call includes
-//! its own allocation, as it would in the kernel's place; the hand-written
-//! kernels reuse a workspace, as the sweeps do. Results go to
-//! docs/performance.md.
+//! eigenproblem (the undamped reduced problem, order N − Nλ; now nalgebra
+//! behind a sorting wrapper, since the hand-written tred2/tql2 was not 1.5×
+//! faster) and the real nonsymmetric one (the damped reduction, order
+//! 2(N − N_g); hand-written), each with and without eigenvectors, at
+//! n = 12, 24 and 40. Every library call includes its own allocation, as it
+//! would in the kernel's place; the hand-written kernels reuse a workspace,
+//! as the sweeps do. Results go to docs/performance.md.
 
 use auxblade_dense::{real_eigen::SchurWorkspace, symmetric_eigen};
 use criterion::{black_box, criterion_group, criterion_main, BenchmarkId, Criterion};
@@ -33,14 +34,9 @@ fn symmetric_eigen(c: &mut Criterion) {
         let s = symmetric(n, n as u64);
         for vectors in [false, true] {
             let tag = if vectors { "vectors" } else { "values" };
-            let (mut a, mut d, mut e) = (vec![0.0; n * n], vec![0.0; n], vec![0.0; n]);
-            g.bench_with_input(BenchmarkId::new(format!("hand/{tag}"), n), &n, |b, &n| {
-                b.iter(|| {
-                    a.copy_from_slice(&s);
-                    symmetric_eigen::tridiagonalize(n, &mut a, &mut d, &mut e, vectors);
-                    symmetric_eigen::tridiagonal_ql(n, &mut a, &mut d, &mut e, vectors).unwrap();
-                    black_box(d[0])
-                });
+            let mut ws = symmetric_eigen::SymmetricEigen::new();
+            g.bench_with_input(BenchmarkId::new(format!("auxblade_dense/{tag}"), n), &n, |b, &n| {
+                b.iter(|| black_box(ws.solve(n, black_box(&s), vectors).unwrap()[0]));
             });
             let na = nalgebra::DMatrix::from_row_slice(n, n, &s);
             g.bench_with_input(BenchmarkId::new(format!("nalgebra/{tag}"), n), &n, |b, _| {

@@ -1,237 +1,93 @@
-//! Symmetric eigenproblem S v = μ v for small dense matrices (n ≲ 40), in
-//! two steps on caller-owned buffers (no allocation):
+//! Symmetric eigenproblem S v = μ v for small dense matrices, eigenvalues
+//! ascending, on reusable buffers: [`SymmetricEigen`].
 //!
-//! 1. [`tridiagonalize`]: Householder reduction S = Q T Qᵀ to a symmetric
-//!    tridiagonal T (EISPACK `tred2`), Q accumulated when vectors are wanted;
-//! 2. [`tridiagonal_ql`]: implicit QL iteration with Wilkinson shifts on T
-//!    (EISPACK `tql2`), giving T = Y Λ Yᵀ and, accumulated, V = Q Y,
-//!    eigenvalues ascending.
+//! It calls nalgebra's `SymmetricEigen` (Householder tridiagonalisation,
+//! then implicit symmetric QR with Wilkinson shifts) rather than a
+//! hand-written kernel. The hand-written EISPACK `tred2`/`tql2` pair that
+//! this module held before was measured against nalgebra and faer at the
+//! sizes auxblade solves (`cargo bench -p auxblade-dense --bench kernels`,
+//! docs/performance.md): with eigenvectors, which every mode description
+//! and every sweep needs, it was only 1.06× faster than nalgebra at n = 12
+//! and slower at n = 24 (0.89×) and n = 40 (0.67×); eigenvalues alone, it
+//! was 1.36–1.51× faster. Below the 1.5× that justifies keeping a
+//! hand-written kernel, so the library does the work.
 //!
-//! The iteration follows JAMA's `EigenvalueDecomposition`, with libm's
-//! overflow-safe `hypot` replaced by a plain square root: at these sizes
-//! `hypot` dominated the run time, and callers pass matrices already scaled
-//! by a Cholesky factor, far from overflow.
-//!
-//! Kept by hand rather than calling a library because it is measurably
-//! faster at the sizes this project solves (n = 12–40): see
-//! docs/performance.md, "Hand-written kernels against nalgebra and faer".
-//! Tests check the defining identities (S V = V Λ, VᵀV = I, S = V Λ Vᵀ)
-//! with faer as the oracle for the eigenvalues.
+//! nalgebra returns the eigenvalues unordered; [`SymmetricEigen::solve`]
+//! sorts them (and the vectors with them) ascending. Each call allocates
+//! nalgebra's matrices (a few small blocks); the buffers of this type are
+//! reused.
 
-/// The QL iteration did not converge in 30 iterations for some eigenvalue.
+use nalgebra::DMatrix;
+
+/// The iteration did not converge, or the matrix has a non-finite entry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct NoConvergence;
 
 impl std::fmt::Display for NoConvergence {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str("the QL iteration did not converge")
+        f.write_str("the symmetric eigen iteration did not converge")
     }
 }
 
 impl std::error::Error for NoConvergence {}
 
-/// Householder tridiagonalisation of the symmetric `a` (n×n row-major, in
-/// place; EISPACK tred2). On exit `d` is the diagonal, `e[1..]` the
-/// subdiagonal and, with `vectors`, `a` holds the orthogonal transformation.
-pub fn tridiagonalize(n: usize, a: &mut [f64], d: &mut [f64], e: &mut [f64], vectors: bool) {
-    let idx = |i: usize, j: usize| i * n + j;
-    for j in 0..n {
-        d[j] = a[idx(n - 1, j)];
-    }
-    for i in (1..n).rev() {
-        let mut scale = 0.0;
-        let mut h = 0.0;
-        for dk in d.iter().take(i) {
-            scale += dk.abs();
-        }
-        if scale == 0.0 {
-            e[i] = d[i - 1];
-            for j in 0..i {
-                d[j] = a[idx(i - 1, j)];
-                a[idx(i, j)] = 0.0;
-                a[idx(j, i)] = 0.0;
-            }
-        } else {
-            for dk in d.iter_mut().take(i) {
-                *dk /= scale;
-                h += *dk * *dk;
-            }
-            let mut f = d[i - 1];
-            let mut g = h.sqrt();
-            if f > 0.0 {
-                g = -g;
-            }
-            e[i] = scale * g;
-            h -= f * g;
-            d[i - 1] = f - g;
-            for ej in e.iter_mut().take(i) {
-                *ej = 0.0;
-            }
-            for j in 0..i {
-                f = d[j];
-                a[idx(j, i)] = f;
-                g = e[j] + a[idx(j, j)] * f;
-                for k in j + 1..i {
-                    g += a[idx(k, j)] * d[k];
-                    e[k] += a[idx(k, j)] * f;
-                }
-                e[j] = g;
-            }
-            f = 0.0;
-            for j in 0..i {
-                e[j] /= h;
-                f += e[j] * d[j];
-            }
-            let hh = f / (h + h);
-            for j in 0..i {
-                e[j] -= hh * d[j];
-            }
-            for j in 0..i {
-                f = d[j];
-                g = e[j];
-                for k in j..i {
-                    a[idx(k, j)] -= f * e[k] + g * d[k];
-                }
-                d[j] = a[idx(i - 1, j)];
-                a[idx(i, j)] = 0.0;
-            }
-        }
-        d[i] = h;
-    }
-    if vectors {
-        for i in 0..n.saturating_sub(1) {
-            a[idx(n - 1, i)] = a[idx(i, i)];
-            a[idx(i, i)] = 1.0;
-            let h = d[i + 1];
-            if h != 0.0 {
-                for k in 0..=i {
-                    d[k] = a[idx(k, i + 1)] / h;
-                }
-                for j in 0..=i {
-                    let mut g = 0.0;
-                    for k in 0..=i {
-                        g += a[idx(k, i + 1)] * a[idx(k, j)];
-                    }
-                    for k in 0..=i {
-                        a[idx(k, j)] -= g * d[k];
-                    }
-                }
-            }
-            for k in 0..=i {
-                a[idx(k, i + 1)] = 0.0;
-            }
-        }
-        for j in 0..n {
-            d[j] = a[idx(n - 1, j)];
-            a[idx(n - 1, j)] = 0.0;
-        }
-        a[idx(n - 1, n - 1)] = 1.0;
-    } else {
-        // Without accumulation d[j] must still be the diagonal: tred2 keeps
-        // it in a[i][i] before the accumulation pass.
-        for (j, dj) in d.iter_mut().enumerate() {
-            *dj = a[idx(j, j)];
-        }
-    }
-    e[0] = 0.0;
+/// Eigenvalues (ascending) and unit eigenvectors of the last solve.
+#[derive(Debug, Clone, Default)]
+pub struct SymmetricEigen {
+    n: usize,
+    values: Vec<f64>,
+    /// Eigenvector j is `vectors[j * n..(j + 1) * n]`.
+    vectors: Vec<f64>,
+    order: Vec<usize>,
+    raw: Vec<f64>,
 }
 
-/// Implicit QL on the tridiagonal (d, e) from [`tridiagonalize`] (EISPACK tql2);
-/// eigenvalues ascending in `d`, eigenvectors in the columns of `a`.
-pub fn tridiagonal_ql(n: usize, a: &mut [f64], d: &mut [f64], e: &mut [f64], vectors: bool) -> Result<(), NoConvergence> {
-    for i in 1..n {
-        e[i - 1] = e[i];
+impl SymmetricEigen {
+    pub fn new() -> SymmetricEigen {
+        SymmetricEigen::default()
     }
-    e[n - 1] = 0.0;
-    let mut f = 0.0;
-    let mut tst1: f64 = 0.0;
-    let eps = f64::EPSILON;
-    for l in 0..n {
-        tst1 = tst1.max(d[l].abs() + e[l].abs());
-        let mut m = l;
-        while m < n {
-            if e[m].abs() <= eps * tst1 {
-                break;
-            }
-            m += 1;
+
+    /// Eigenvalues, ascending, of the symmetric n×n matrix `a` (row-major;
+    /// only its lower triangle is read), and with `vectors` the eigenvectors
+    /// ([`SymmetricEigen::vector`]).
+    pub fn solve(&mut self, n: usize, a: &[f64], vectors: bool) -> Result<&[f64], NoConvergence> {
+        let a = &a[..n * n];
+        if a.iter().any(|v| !v.is_finite()) {
+            return Err(NoConvergence);
         }
-        if m > l {
-            let mut iter = 0;
-            loop {
-                iter += 1;
-                if iter > 60 {
-                    return Err(NoConvergence);
-                }
-                let mut g = d[l];
-                let mut p = (d[l + 1] - g) / (2.0 * e[l]);
-                let mut r = (p * p + 1.0).sqrt();
-                if p < 0.0 {
-                    r = -r;
-                }
-                d[l] = e[l] / (p + r);
-                d[l + 1] = e[l] * (p + r);
-                let dl1 = d[l + 1];
-                let mut h = g - d[l];
-                for di in d.iter_mut().take(n).skip(l + 2) {
-                    *di -= h;
-                }
-                f += h;
-                p = d[m];
-                let (mut c, mut c2, mut c3) = (1.0, 1.0, 1.0);
-                let el1 = e[l + 1];
-                let (mut s, mut s2) = (0.0, 0.0);
-                for i in (l..m).rev() {
-                    c3 = c2;
-                    c2 = c;
-                    s2 = s;
-                    g = c * e[i];
-                    h = c * p;
-                    r = (p * p + e[i] * e[i]).sqrt();
-                    e[i + 1] = s * r;
-                    s = e[i] / r;
-                    c = p / r;
-                    p = c * d[i] - s * g;
-                    d[i + 1] = h + s * (c * g + s * d[i]);
-                    if vectors {
-                        for k in 0..n {
-                            h = a[k * n + i + 1];
-                            a[k * n + i + 1] = s * a[k * n + i] + c * h;
-                            a[k * n + i] = c * a[k * n + i] - s * h;
-                        }
-                    }
-                }
-                p = -s * s2 * c3 * el1 * e[l] / dl1;
-                e[l] = s * p;
-                d[l] = c * p;
-                if e[l].abs() <= eps * tst1 {
-                    break;
-                }
+        self.n = n;
+        // Column-major from the lower triangle: entry (i, j), i ≥ j, is a[i n + j].
+        let m = DMatrix::from_fn(n, n, |i, j| if i >= j { a[i * n + j] } else { a[j * n + i] });
+        self.raw.clear();
+        let eigenvectors = if vectors {
+            let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 30 * n.max(10)).ok_or(NoConvergence)?;
+            self.raw.extend(e.eigenvalues.iter());
+            Some(e.eigenvectors)
+        } else {
+            self.raw.extend(m.symmetric_eigenvalues().iter());
+            None
+        };
+        self.order.clear();
+        self.order.extend(0..n);
+        let raw = &self.raw;
+        self.order.sort_by(|&x, &y| raw[x].total_cmp(&raw[y]));
+        self.values.clear();
+        self.values.extend(self.order.iter().map(|&k| raw[k]));
+        self.vectors.clear();
+        if let Some(v) = eigenvectors {
+            self.vectors.reserve(n * n);
+            for &k in &self.order {
+                self.vectors.extend(v.column(k).iter());
             }
         }
-        d[l] += f;
-        e[l] = 0.0;
+        Ok(&self.values)
     }
-    // Selection sort, ascending, with the vectors.
-    for i in 0..n.saturating_sub(1) {
-        let mut k = i;
-        let mut p = d[i];
-        for (j, &dj) in d.iter().enumerate().take(n).skip(i + 1) {
-            if dj < p {
-                k = j;
-                p = dj;
-            }
-        }
-        if k != i {
-            d[k] = d[i];
-            d[i] = p;
-            if vectors {
-                for j in 0..n {
-                    a.swap(j * n + i, j * n + k);
-                }
-            }
-        }
+
+    /// Eigenvector `j` (unit 2-norm) of the last [`SymmetricEigen::solve`]
+    /// with `vectors`.
+    pub fn vector(&self, j: usize) -> &[f64] {
+        &self.vectors[j * self.n..(j + 1) * self.n]
     }
-    Ok(())
 }
 
 #[cfg(test)]
@@ -249,13 +105,14 @@ mod tests {
         Mat::from_fn(n, n, |i, j| m[(i, j)] + m[(j, i)])
     }
 
+    /// Eigenvalues and the eigenvector matrix V (row-major, columns = vectors).
     fn solve(s: &Mat<f64>, vectors: bool) -> (Vec<f64>, Vec<f64>) {
         let n = s.nrows();
-        let mut a: Vec<f64> = (0..n * n).map(|k| s[(k / n, k % n)]).collect();
-        let (mut d, mut e) = (vec![0.0; n], vec![0.0; n]);
-        tridiagonalize(n, &mut a, &mut d, &mut e, vectors);
-        tridiagonal_ql(n, &mut a, &mut d, &mut e, vectors).unwrap();
-        (d, a)
+        let a: Vec<f64> = (0..n * n).map(|k| s[(k / n, k % n)]).collect();
+        let mut ws = SymmetricEigen::new();
+        let d = ws.solve(n, &a, vectors).unwrap().to_vec();
+        let v = if vectors { (0..n * n).map(|k| ws.vector(k % n)[k / n]).collect() } else { Vec::new() };
+        (d, v)
     }
 
     #[test]
@@ -291,6 +148,12 @@ mod tests {
             let rec = &vm * &lam * vm.transpose() - &s;
             assert!(rec.norm_l2() <= 1e-13 * scale * n as f64, "n={n}: ‖VΛVᵀ − S‖ = {:e}", rec.norm_l2());
         }
+    }
+
+    #[test]
+    fn non_finite_input_is_an_error() {
+        let mut ws = SymmetricEigen::new();
+        assert_eq!(ws.solve(2, &[1.0, f64::NAN, f64::NAN, 1.0], true), Err(NoConvergence));
     }
 
     #[test]

@@ -1,8 +1,9 @@
-//! The per-point work of a sweep allocates nothing: refilling the rows and
-//! the undamped and damped kernels reuse the worker's scratch (issue
-//! "Sweeps": reuse workspaces, allocate nothing per point), and a whole
-//! point, results included, costs three allocations (its values, modes and
-//! eigenvector buffer). (The damped reduction sizes one workspace per
+//! The per-point work of a sweep allocates almost nothing: refilling the
+//! rows and the damped kernel reuse the worker's scratch (issue "Sweeps":
+//! reuse workspaces, allocate nothing per point); the undamped kernel
+//! allocates only inside nalgebra's symmetric eigen solver, which replaced
+//! a hand-written one (issue 11); and a whole point, results included,
+//! costs three allocations more (its values, modes and eigenvector buffer). (The damped reduction sizes one workspace per
 //! uncoupled block at a worker's first point; that is not per point.) Counted by a global allocator that counts the
 //! allocations of the calling thread only, so other tests running
 //! beside these do not disturb the count.
@@ -60,22 +61,46 @@ fn set(path: &str) -> ConstraintSet {
 /// Rotor speeds (rad/s) of a Campbell sweep: each refill changes C̃ and the rows.
 const OMEGAS: [f64; 4] = [0.0, 12.0, 29.95, 41.9];
 
+/// Allocations of one warm `SymmetricEigen::solve` of order `m`: nalgebra's
+/// matrices, which the undamped kernel now calls (a hand-written tred2/tql2
+/// was not 1.5× faster; auxblade_dense::symmetric_eigen).
+fn symmetric_eigen_allocations(m: usize, vectors: bool) -> usize {
+    let a: Vec<f64> = (0..m * m).map(|k| if k / m == k % m { 2.0 + k as f64 } else { 0.1 }).collect();
+    let mut ws = auxblade_dense::symmetric_eigen::SymmetricEigen::new();
+    ws.solve(m, &a, vectors).unwrap();
+    allocations(|| {
+        ws.solve(m, &a, vectors).unwrap();
+    })
+}
+
 #[test]
-fn refill_and_the_undamped_kernel_allocate_nothing() {
+fn refill_allocates_nothing_and_the_undamped_kernel_only_its_eigen_solver() {
     let model = StructuralModel::new(&Blade::paper_sample());
     for file in ["examples/constraints/delta3_hinge.aux", "examples/constraints/articulated.aux"] {
         let set = set(file);
         let sw = Sweep::new(&model, &set, set.bind(&[]).unwrap(), Grid { axes: vec![] }, Options::default()).unwrap();
         let mut s = sw.scratch();
+        let m = model.n() - set.n_constraints();
+        let eig = symmetric_eigen_allocations(m, false) + symmetric_eigen_allocations(m, true);
+        assert!(eig <= 16, "nalgebra's symmetric eigen allocates {eig} times");
+        // The first solve sizes the eigen solver's buffers, once per worker.
+        sw.refill(&mut s, 1.0).unwrap();
+        sw.kernel_with_vectors(&mut s).unwrap();
         for &omega in &OMEGAS {
+            assert_eq!(
+                allocations(|| {
+                    sw.refill(&mut s, omega).unwrap();
+                }),
+                0,
+                "{file} at Ω = {omega}: refill allocates"
+            );
             let mut modes = (0, 0);
             let n = allocations(|| {
-                sw.refill(&mut s, omega).unwrap();
                 modes = (sw.kernel_eigenvalues(&mut s).unwrap(), sw.kernel_with_vectors(&mut s).unwrap());
             });
             assert_eq!(modes.0, modes.1);
             assert!(modes.0 >= 10, "{file}: {} modes", modes.0);
-            assert_eq!(n, 0, "{file} at Ω = {omega}: {n} allocations");
+            assert_eq!(n, eig, "{file} at Ω = {omega}: {n} allocations, of which {eig} are nalgebra's");
         }
     }
 }
@@ -104,9 +129,10 @@ fn refill_and_the_damped_kernel_allocate_nothing() {
 }
 
 #[test]
-fn a_whole_sweep_point_costs_three_allocations() {
-    // Undamped (the fast kernel) and damped (the reduction with its
-    // Rayleigh polish), tracked: values, modes and the one q buffer.
+fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solver() {
+    // Undamped (the null-space kernel) and damped (the reduction with its
+    // Rayleigh polish), tracked: values, modes and the one q buffer, plus,
+    // undamped, the allocations of nalgebra's symmetric eigen solver.
     let model = StructuralModel::new(&Blade::paper_sample());
 
     let b = &model.basis;
@@ -126,7 +152,8 @@ fn a_whole_sweep_point_costs_three_allocations() {
             let n = allocations(|| r = Some(sw.solve_point(p, &mut s, &blocks).unwrap()));
             let r = r.unwrap();
             assert!(r.modes.len() >= 10 && r.q.len() == r.modes.len() * model.n(), "{file} point {p}");
-            assert_eq!(n, 3, "{file} point {p}: {n} allocations");
+            let eig = if sets.is_empty() { symmetric_eigen_allocations(model.n() - set.n_constraints(), true) } else { 0 };
+            assert_eq!(n, 3 + eig, "{file} point {p}: {n} allocations ({eig} of them nalgebra's)");
         }
     }
 }

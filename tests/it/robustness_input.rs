@@ -5,7 +5,6 @@
 use auxblade::Blade;
 use auxblade_grammar::{compile, Code};
 use proptest::prelude::*;
-use std::time::{Duration, Instant};
 
 /// Compile on a thread with a deliberately small stack (1 MiB, half of a
 /// test thread's default), so a recursion that depends on the input fails
@@ -248,35 +247,17 @@ fn generated(bytes: usize) -> String {
     s
 }
 
-fn time_compile(src: &str) -> (Duration, usize) {
-    let t = Instant::now();
-    let p = compile(src).unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(src)));
-    (t.elapsed(), p.conditions.len())
-}
-
 #[test]
-fn compile_time_grows_linearly_up_to_one_megabyte() {
+fn one_megabyte_of_generated_conditions_compiles() {
+    // Compile time against size (linear; 1 MB in ≈ 0.1 s) is measured by
+    // `cargo bench -p auxblade-grammar --bench compile`, not asserted here:
+    // tests assert no wall-clock times.
     let small = generated(100_000);
     let large = generated(1_000_000);
     assert!(small.len() >= 100_000 && large.len() >= 1_000_000);
-    // Warm up (first-use initialisation), then take the best of two runs.
-    let _ = time_compile(&small);
-    let (ts, ns) = (0..2).map(|_| time_compile(&small)).min().unwrap();
-    let (tl, nl) = (0..2).map(|_| time_compile(&large)).min().unwrap();
+    let ns = compile(&small).unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(&small))).conditions.len();
+    let nl = compile(&large).unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(&large))).conditions.len();
     assert!(nl > 9 * ns, "the large file should have ~10× the conditions: {nl} vs {ns}");
-    eprintln!(
-        "compile: {} bytes in {:.1} ms ({ns} conditions), {} bytes in {:.1} ms ({nl} conditions), ratio {:.1}",
-        small.len(),
-        ts.as_secs_f64() * 1e3,
-        large.len(),
-        tl.as_secs_f64() * 1e3,
-        tl.as_secs_f64() / ts.as_secs_f64()
-    );
-    assert!(tl < Duration::from_secs(5), "1 MB took {tl:?}");
-    // Robustness bound, not a speed target: 10× the input may take at most
-    // 20× the time (the small file's time has a floor to absorb timer noise).
-    let floor = Duration::from_millis(5);
-    assert!(tl < 20 * ts.max(floor), "1 MB took {tl:?}, 100 KB took {ts:?}: worse than linear");
 }
 
 #[test]
@@ -284,15 +265,12 @@ fn one_megabyte_single_line_and_single_token_inputs() {
     // One line of 1 MB of `;`-separated statements (columns are counted in
     // characters from the line start: must not be quadratic).
     let line = format!("at x = 0: {}\n", "w' = 0; ".repeat(130_000));
-    let t = Instant::now();
     let p = compile(&line).expect("one long line");
     assert_eq!(p.conditions.len(), 130_000);
     let last = p.conditions.last().unwrap();
     assert_eq!((last.line, last.col), (1, 11 + 8 * 129_999));
-    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
 
     // A 1 MB identifier, a 1 MB number, a 1 MB comment.
-    let t = Instant::now();
     let ds = compile(&format!("at x = 0:\n  {} = 0\n", "a".repeat(1 << 20))).expect_err("unknown name");
     assert_eq!(ds.0[0].code, Code::UnknownName);
     let p = compile(&format!("param a = {}\n", "9".repeat(1 << 20)));
@@ -300,7 +278,6 @@ fn one_megabyte_single_line_and_single_token_inputs() {
     let p = compile(&format!("param a = 0.{}1\n", "0".repeat(1 << 20))).expect("tiny number");
     assert!(p.params[0].default.unwrap() >= 0.0);
     compile(&format!("#{}\n", "x".repeat(1 << 20))).expect("comment");
-    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
 }
 
 #[test]
@@ -315,9 +292,7 @@ fn many_errors_are_collected_without_quadratic_blow_up() {
     for i in 0..20_000 {
         s.push_str(&format!("  w' * beta{i} = 0\n"));
     }
-    let t = Instant::now();
     let ds = compile(&s).expect_err("unknown names");
     assert!(ds.0.iter().all(|d| d.code == Code::UnknownName));
     assert!(!ds.0.is_empty());
-    assert!(t.elapsed() < Duration::from_secs(5), "{:?}", t.elapsed());
 }

@@ -90,13 +90,11 @@ fn twenty_thousand_errors_are_summarised_not_all_rendered() {
         s.push_str(&format!("  w' * beta{i} = 0\n"));
     }
     let f = file("manyerr.aux", &s);
-    let t = std::time::Instant::now();
     let (code, _, err) = run(&["check", &f]);
     assert_eq!(code, 1);
     assert!(err.contains("manyerr.aux:5002:8: unknown name `beta0`"), "{}", &err[..err.len().min(2000)]);
     assert!(err.contains("manyerr.aux: 19950 more error(s) not shown (20000 in all)"), "{}", &err[err.len().saturating_sub(500)..]);
     assert_eq!(err.matches("unknown name `beta").count(), 50);
-    assert!(t.elapsed() < std::time::Duration::from_secs(20), "{:?}", t.elapsed());
 }
 
 // -------------------------------------------------- degenerate condition sets

@@ -20,6 +20,7 @@ use auxblade::model::blade::{Blade, Coordinates};
 use auxblade::model::structural::StructuralModel;
 use auxblade::reference::fe::{self, FeRoot, RootSlope};
 use auxblade::reference::torsion_exact::torsion_bar_eigenvalues;
+use auxblade::sweep::{track, PointResult};
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -611,44 +612,29 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
 // ---------------------------------------------------------------------------
 // Campbell diagram
 
-pub use auxblade::sweep::track::mac;
-
-/// Follow modes across neighbouring sweep points by eigenvector MAC, greedily:
-/// at each step the pair (track, candidate) with the largest MAC is joined
-/// first. `steps[j]` are the candidate modes at point j; the first `tracks`
-/// modes of point 0 start the tracks. Returns, per track, the index of its
-/// mode at every point, and the smallest MAC accepted.
-pub fn track_by_mac(steps: &[Vec<&Mode>], tracks: usize) -> (Vec<Vec<usize>>, f64) {
-    let Some(first) = steps.first() else {
-        return (Vec::new(), 1.0);
-    };
-    let k = tracks.min(first.len());
-    let mut idx: Vec<Vec<usize>> = (0..k).map(|t| vec![t]).collect();
+/// Follow the first `tracks` modes of the first point through `points`
+/// with the library's tracker (the same Hungarian assignment on MAC and
+/// eigenvalue continuity as `auxblade sweep`). Returns, per track, the index
+/// of its mode at every point (`None` where the track has ended), and the
+/// smallest MAC between neighbouring points along the tracks.
+pub fn follow_tracks(points: &mut [PointResult], tracks: usize) -> (Vec<Vec<Option<usize>>>, f64) {
+    let mut next_id = 0;
+    if let Some(first) = points.first_mut() {
+        track::start(&mut first.modes, &mut next_id);
+    }
+    for j in 1..points.len() {
+        let (done, rest) = points.split_at_mut(j);
+        track::link(&done[j - 1], &mut rest[0], &mut next_id);
+    }
+    let ids: Vec<usize> = points.first().map(|p| p.modes.iter().take(tracks).filter_map(|m| m.track).collect()).unwrap_or_default();
+    let idx: Vec<Vec<Option<usize>>> =
+        ids.iter().map(|&id| points.iter().map(|p| p.modes.iter().position(|m| m.track == Some(id))).collect()).collect();
     let mut min_mac = 1.0f64;
-    for j in 1..steps.len() {
-        let (prev, cur) = (&steps[j - 1], &steps[j]);
-        let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
-        for (t, path) in idx.iter().enumerate() {
-            let a = &prev[*path.last().expect("nonempty")].q;
-            for (c, m) in cur.iter().enumerate() {
-                pairs.push((mac(a, &m.q), t, c));
+    for path in &idx {
+        for j in 1..points.len() {
+            if let (Some(a), Some(b)) = (path[j - 1], path[j]) {
+                min_mac = min_mac.min(track::mac(points[j - 1].q(a), points[j].q(b)));
             }
-        }
-        pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut t_done = vec![false; k];
-        let mut c_done = vec![false; cur.len()];
-        let mut pick = vec![usize::MAX; k];
-        for (m, t, c) in pairs {
-            if !t_done[t] && !c_done[c] {
-                t_done[t] = true;
-                c_done[c] = true;
-                pick[t] = c;
-                min_mac = min_mac.min(m);
-            }
-        }
-        for (t, path) in idx.iter_mut().enumerate() {
-            let c = if pick[t] == usize::MAX { *path.last().expect("nonempty") } else { pick[t] };
-            path.push(c.min(cur.len().saturating_sub(1)));
         }
     }
     (idx, min_mac)
@@ -669,12 +655,23 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
     const TRACKS: usize = 6;
     // Candidates: the lowest TRACKS + 4 modes, so that a mode can move up
     // through the cut without being lost.
-    let steps: Vec<Vec<&Mode>> = sols.iter().map(|s| s.modes.iter().take(TRACKS + 4).collect()).collect();
-    let (idx, min_mac) = track_by_mac(&steps, TRACKS);
-    let family_of = |path: &[usize]| -> &'static str {
+    let mut points: Vec<PointResult> = sols
+        .iter()
+        .zip(&rpms)
+        .enumerate()
+        .map(|(j, (s, &rpm))| {
+            let k = s.modes.len().min(TRACKS + 4);
+            PointResult::from_modes(j, vec![rpm], rpm * std::f64::consts::PI / 30.0, &s.modes[..k])
+        })
+        .collect();
+    let (idx, min_mac) = follow_tracks(&mut points, TRACKS);
+    let steps: Vec<&[Mode]> = sols.iter().map(|s| &s.modes[..s.modes.len().min(TRACKS + 4)]).collect();
+    let family_of = |path: &[Option<usize>]| -> &'static str {
         let mut count = [0usize; 3];
-        for (j, &c) in path.iter().enumerate() {
-            count[steps[j][c].dominant as usize] += 1;
+        for (j, c) in path.iter().enumerate() {
+            if let Some(c) = c {
+                count[steps[j][*c].dominant as usize] += 1;
+            }
         }
         let best = (0..3).max_by_key(|&i| count[i]).unwrap_or(0);
         [Family::Lag, Family::Flap, Family::Torsion][best].name()
@@ -685,7 +682,14 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         .map(|(t, path)| PlotTrack {
             id: t + 1,
             family: family_of(path).to_string(),
-            points: path.iter().enumerate().map(|(j, &c)| (rpms[j], steps[j][c].frequency_hz, steps[j][c].damping_ratio)).collect(),
+            points: path
+                .iter()
+                .enumerate()
+                .map(|(j, c)| match c {
+                    Some(c) => (rpms[j], steps[j][*c].frequency_hz, steps[j][*c].damping_ratio),
+                    None => (rpms[j], f64::NAN, f64::NAN),
+                })
+                .collect(),
         })
         .collect();
     let mut csv = String::from("rpm");

@@ -202,6 +202,19 @@ pub struct PointResult {
 }
 
 impl PointResult {
+    /// A point from modes solved elsewhere (by [`modal::solve`](fn@crate::modal::solve::solve)),
+    /// with their eigenvectors for tracking (MAC is scale-invariant, so the
+    /// modes' own normalisation serves); no track ids yet.
+    pub fn from_modes(point: usize, values: Vec<f64>, omega: f64, modes: &[modal::Mode]) -> PointResult {
+        PointResult {
+            point,
+            values,
+            omega,
+            modes: modes.iter().map(|m| PointMode::new(c64::new(m.eigenvalue[0], m.eigenvalue[1]), m.dominant)).collect(),
+            q: modes.iter().flat_map(|m| m.q.iter().copied()).collect(),
+        }
+    }
+
     /// Eigenvector of mode `k` (empty if the vectors are not kept).
     pub fn q(&self, k: usize) -> &[c64] {
         let n = self.q.len() / self.modes.len().max(1);

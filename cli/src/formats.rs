@@ -102,22 +102,23 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
         Format::Csv => {
             let mut s = String::from("mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual\n");
             for (i, m) in modes.iter().enumerate() {
-                let _ = writeln!(
-                    s,
-                    "{},{:e},{:e},{:e},{:e},{},{:e},{},{:.6},{:.6},{:.6},{:.2e}",
-                    i + 1,
-                    m.eigenvalue[0],
-                    m.eigenvalue[1],
-                    m.frequency_rad_s,
-                    m.frequency_hz,
-                    m.per_rev.map(|v| format!("{v:e}")).unwrap_or_default(),
-                    m.damping_ratio,
-                    m.dominant.name(),
-                    m.fractions[0],
-                    m.fractions[1],
-                    m.fractions[2],
-                    m.residual
-                );
+                let _ = write!(s, "{},", i + 1);
+                for v in [m.eigenvalue[0], m.eigenvalue[1], m.frequency_rad_s, m.frequency_hz] {
+                    push_num(&mut s, v);
+                    s.push(',');
+                }
+                if let Some(v) = m.per_rev {
+                    push_num(&mut s, v);
+                }
+                s.push(',');
+                push_num(&mut s, m.damping_ratio);
+                let _ = write!(s, ",{},", m.dominant.name());
+                for v in [m.fractions[0], m.fractions[1], m.fractions[2]] {
+                    push_num(&mut s, v);
+                    s.push(',');
+                }
+                push_num(&mut s, m.residual);
+                s.push('\n');
             }
             Ok(s)
         }
@@ -185,12 +186,41 @@ pub fn shape(s: &Shape, format: ShapeFormat) -> Result<String, CliError> {
         ShapeFormat::Csv => {
             let mut o = String::from("x,v,w,phi,M_eta,M_zeta,M_x\n");
             for i in 0..s.x.len() {
-                let _ =
-                    writeln!(o, "{:e},{:e},{:e},{:e},{:e},{:e},{:e}", s.x[i], s.v[i], s.w[i], s.phi[i], s.m_eta[i], s.m_zeta[i], s.m_x[i]);
+                for (k, v) in [s.x[i], s.v[i], s.w[i], s.phi[i], s.m_eta[i], s.m_zeta[i], s.m_x[i]].into_iter().enumerate() {
+                    if k > 0 {
+                        o.push(',');
+                    }
+                    push_num(&mut o, v);
+                }
+                o.push('\n');
             }
             Ok(o)
         }
     }
+}
+
+/// The one number format of every CSV file: the shortest decimal that reads
+/// back as the same f64 (ryu), `NaN`, `inf` or `-inf` otherwise. std's
+/// float formatting was most of a sweep's run time; ryu is not.
+pub fn push_num(out: &mut String, v: f64) {
+    if v.is_finite() {
+        out.push_str(ryu::Buffer::new().format_finite(v));
+    } else {
+        out.push_str(if v.is_nan() {
+            "NaN"
+        } else if v > 0.0 {
+            "inf"
+        } else {
+            "-inf"
+        });
+    }
+}
+
+/// [`push_num`] into a new string.
+pub fn num(v: f64) -> String {
+    let mut s = String::new();
+    push_num(&mut s, v);
+    s
 }
 
 /// Write `bytes` to `path` atomically: a temporary file beside it, then a

@@ -161,9 +161,10 @@ fn first(v: &[f64], n: usize) -> Vec<f64> {
     (0..n).map(|i| v.get(i).copied().unwrap_or(f64::NAN)).collect()
 }
 
+/// A CSV cell: the one CSV number format, empty where there is no value.
 fn csv_num(v: f64) -> String {
     if v.is_finite() {
-        format!("{v:.10e}")
+        crate::formats::num(v)
     } else {
         String::new()
     }

@@ -31,23 +31,10 @@ pub fn csv_header(axes: &[Axis]) -> String {
     h.join(",") + "\n"
 }
 
-/// CSV rows of one point. Numbers are written with `ryu` (shortest
-/// round-trip form): std's float formatting was most of a sweep's run time.
+/// CSV rows of one point, numbers in the one CSV format
+/// ([`crate::formats::push_num`]).
 pub fn csv_rows(r: &PointResult, out: &mut String) {
-    let mut b = ryu::Buffer::new();
-    let mut num = |out: &mut String, v: f64| {
-        if v.is_finite() {
-            out.push_str(b.format_finite(v));
-        } else {
-            out.push_str(if v.is_nan() {
-                "NaN"
-            } else if v > 0.0 {
-                "inf"
-            } else {
-                "-inf"
-            });
-        }
-    };
+    let num = crate::formats::push_num;
     let mut ibuf = itoa::Buffer::new();
     // The varied values and the point index are the same on every row.
     let start = out.len();

@@ -1,7 +1,7 @@
 //! `auxblade sweep`: grid set-up, streaming CSV / JSON output and the plot.
 
 use crate::cli::{load_study, CliError, ProblemArgs, ShapeFormat};
-use auxblade::sweep::{parse_vary, Axis, Grid, PointResult, RunOptions, Sweep, Target};
+use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target};
 use auxblade::Study;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
@@ -109,7 +109,8 @@ pub fn grid(p: &Study, vary: &[String]) -> Result<Grid, CliError> {
             return Err(user(format!("error: --vary {v}: rotor speeds must be ≥ 0 rpm")));
         }
         let values = spec.values();
-        axes.push(Axis { name, target, spec, values });
+        let unit = AxisUnit::of(v.split_once('=').map_or("", |(_, s)| s), target);
+        axes.push(Axis { name, target, spec, values, unit });
     }
     Ok(Grid { axes })
 }

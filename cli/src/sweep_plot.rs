@@ -8,11 +8,10 @@ use std::collections::BTreeMap;
 
 pub fn draw(path: &std::path::Path, grid: &Grid, points: &[PointResult]) -> Result<(), Box<dyn std::error::Error>> {
     let ax = &grid.axes[0];
-    let deg = ax.name.contains("d3") || ax.name.contains("delta");
-    let x_label = match ax.target {
-        Target::RotorSpeedRpm => "rotor speed (rpm)".to_string(),
-        Target::Param(_) if deg => format!("{} (deg)", ax.name),
-        Target::Param(_) => ax.name.clone(),
+    let x_label = match (ax.target, ax.unit.symbol()) {
+        (Target::RotorSpeedRpm, _) => "rotor speed (rpm)".to_string(),
+        (Target::Param(_), Some(u)) => format!("{} ({u})", ax.name),
+        (Target::Param(_), None) => ax.name.clone(),
     };
     // With several axes, plot the line where the other axes are at their
     // first value.
@@ -23,7 +22,7 @@ pub fn draw(path: &std::path::Path, grid: &Grid, points: &[PointResult]) -> Resu
         if idx[1..].iter().any(|&i| i != 0) {
             continue;
         }
-        let x = if deg { r.values[0].to_degrees() } else { r.values[0] };
+        let x = ax.unit.show(r.values[0]);
         for (k, m) in r.modes.iter().enumerate() {
             if m.frequency_rad_s <= 0.0 {
                 continue;

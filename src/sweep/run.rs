@@ -125,13 +125,60 @@ pub enum Target {
     RotorSpeedRpm,
 }
 
+/// The unit an axis was given in and is shown in. Values are always held
+/// in SI (radians for angles, rpm for rotor speeds).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum AxisUnit {
+    /// No unit written: SI as the parameter is declared.
+    #[default]
+    Si,
+    /// Degrees (`45deg`): shown in degrees, held in radians.
+    Degrees,
+    /// Revolutions per minute (the rotor speed).
+    Rpm,
+}
+
+impl AxisUnit {
+    /// The unit of `spec` (the text after `NAME=`) for `target`: rpm for a
+    /// rotor speed, degrees when any of its values is written in `deg`.
+    pub fn of(spec: &str, target: Target) -> AxisUnit {
+        if target == Target::RotorSpeedRpm {
+            AxisUnit::Rpm
+        } else if spec.split([':', ',']).any(|v| v.trim().ends_with("deg")) {
+            AxisUnit::Degrees
+        } else {
+            AxisUnit::Si
+        }
+    }
+
+    /// A held (SI) value in this unit.
+    pub fn show(self, v: f64) -> f64 {
+        match self {
+            AxisUnit::Degrees => v.to_degrees(),
+            AxisUnit::Si | AxisUnit::Rpm => v,
+        }
+    }
+
+    /// The unit's symbol, `None` for [`AxisUnit::Si`].
+    pub fn symbol(self) -> Option<&'static str> {
+        match self {
+            AxisUnit::Si => None,
+            AxisUnit::Degrees => Some("deg"),
+            AxisUnit::Rpm => Some("rpm"),
+        }
+    }
+}
+
 /// One axis of the grid.
 #[derive(Debug, Clone)]
 pub struct Axis {
     pub name: String,
     pub target: Target,
     pub spec: Spec,
+    /// The grid values, in SI.
     pub values: Vec<f64>,
+    /// The unit the axis was given in, for labels.
+    pub unit: AxisUnit,
 }
 
 /// A grid of up to three axes; point index = row-major, last axis fastest.

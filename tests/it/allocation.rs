@@ -143,7 +143,8 @@ fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solver() {
     ] {
         let set = set(file);
         let (name, spec) = parse_vary(vary).unwrap();
-        let axis = Axis { target: Target::Param(set.param_index(&name).unwrap()), name, values: spec.values(), spec };
+        let axis =
+            Axis { target: Target::Param(set.param_index(&name).unwrap()), name, values: spec.values(), spec, unit: Default::default() };
         let sw = Sweep::new(&model, &set, set.bind(&sets).unwrap(), Grid { axes: vec![axis] }, Options::default()).unwrap();
         let mut s = sw.scratch();
         sw.solve_point(4, &mut s, &blocks).unwrap(); // sizes the block workspaces

@@ -30,7 +30,7 @@ fn run_on(model: &StructuralModel, set: &auxblade::ConstraintSet, axes: Vec<Axis
 fn axis(set: &auxblade::ConstraintSet, arg: &str) -> Axis {
     let (name, spec) = parse_vary(arg).unwrap();
     let target = if name == "rotor_speed_rpm" { Target::RotorSpeedRpm } else { Target::Param(set.param_index(&name).unwrap()) };
-    Axis { name, target, values: spec.values(), spec }
+    Axis { name, target, values: spec.values(), spec, unit: Default::default() }
 }
 
 #[test]
@@ -304,4 +304,18 @@ fn a_failing_point_ends_the_sweep_after_every_point_before_it_is_written() {
             assert!(got.iter().enumerate().all(|(i, &(p, tracked))| p == i && tracked), "{vary}, {threads} thread(s)");
         }
     }
+}
+
+#[test]
+fn axes_carry_the_unit_they_were_given_in() {
+    use auxblade::sweep::AxisUnit;
+    let p = Target::Param(0);
+    assert_eq!(AxisUnit::of("lin:0:80deg:9", p), AxisUnit::Degrees);
+    assert_eq!(AxisUnit::of("list:10deg,40deg", p), AxisUnit::Degrees);
+    assert_eq!(AxisUnit::of("log:1:1e9:60", p), AxisUnit::Si);
+    assert_eq!(AxisUnit::of("lin:0:400:81", Target::RotorSpeedRpm), AxisUnit::Rpm);
+    // Held in SI, shown in the unit given.
+    assert_eq!(AxisUnit::Degrees.show(std::f64::consts::FRAC_PI_2), 90.0);
+    assert_eq!(AxisUnit::Si.show(0.5), 0.5);
+    assert_eq!((AxisUnit::Degrees.symbol(), AxisUnit::Si.symbol()), (Some("deg"), None));
 }

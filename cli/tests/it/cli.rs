@@ -337,3 +337,21 @@ fn interrupted_sweep_leaves_a_parsable_csv() {
         f[6].parse::<f64>().unwrap();
     }
 }
+
+#[test]
+fn sweep_plot_axes_are_labelled_in_the_unit_given() {
+    let dir = std::env::temp_dir().join(format!("auxblade-axis-unit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (aux, vary, label, not) in [
+        ("examples/constraints/delta3_hinge.aux", "d3=lin:0:80deg:3", "d3 (deg)", "(rad)"),
+        ("examples/constraints/delta3_hinge.aux", "d3=lin:0:1.4:3", "d3", "(deg)"),
+        ("examples/constraints/articulated.aux", "k_beta=log:1:1e3:3", "k_beta", "(deg)"),
+    ] {
+        let svg = dir.join("p.svg");
+        let (code, _, err) = run(&["sweep", "--aux", aux, "--vary", vary, "--plot", svg.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        let text = std::fs::read_to_string(&svg).unwrap();
+        assert!(text.contains(label) && !text.contains(not), "{vary}: want {label}, not {not}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -12,7 +12,7 @@
 //! `spring k on Q` is the rank-one update C̃ = C + k s sᵀ. A, B and C are never
 //! modified: they are copied once and updated in place per point.
 
-use crate::constraints::{blade_values, ConditionKind, ConstraintSet, Origin, Quantity, QuantityKind};
+use crate::constraints::{blade_values, CompiledCondition, ConditionKind, ConstraintSet, Origin, Quantity, QuantityKind};
 use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
 use faer::Mat;
@@ -30,7 +30,7 @@ pub enum AssembleError {
     TooManyConstraints { count: usize, n: usize },
 }
 
-fn non_finite_hint(text: &str) -> String {
+pub(crate) fn non_finite_hint(text: &str) -> String {
     if text.contains("tan(") {
         " — multiply the condition through by the cosine so no coefficient is infinite, e.g. `w'*sin(d3) - phi*cos(d3) = 0` instead of `w'*tan(d3) - phi = 0`".into()
     } else {
@@ -139,9 +139,189 @@ impl System {
     pub fn n_lambda(&self) -> usize {
         self.r1.nrows()
     }
+    /// Row-major copies of Ã, B̃, C̃, R1 and R2, for the kernels.
+    pub fn row_major(&self) -> RowMajor {
+        let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
+        RowMajor {
+            n: self.n(),
+            n_lambda: self.n_lambda(),
+            a: flat(&self.a),
+            b: flat(&self.b),
+            c: flat(&self.c),
+            r1: flat(&self.r1),
+            r2: flat(&self.r2),
+        }
+    }
+
     /// True when no constraint involves velocities (R2 = 0).
     pub fn r2_is_zero(&self) -> bool {
         (0..self.r2.nrows()).all(|i| (0..self.r2.ncols()).all(|j| self.r2[(i, j)] == 0.0))
+    }
+}
+
+/// A row-major, mutable view of the constrained system being assembled
+/// (Ã, B̃, C̃ of Eq. 18 and the rows R1, R2 of Eq. 2): the one place where
+/// condition rows and load updates are written, by [`assemble`] and by a
+/// sweep's refill ([`crate::sweep::Sweep::refill`]).
+#[derive(Debug)]
+pub struct SystemMut<'a> {
+    pub n: usize,
+    pub a: &'a mut [f64],
+    pub b: &'a mut [f64],
+    pub c: &'a mut [f64],
+    /// At least Nλ rows of N.
+    pub r1: &'a mut [f64],
+    pub r2: &'a mut [f64],
+}
+
+/// A borrowed, row-major view of an assembled system: what every kernel
+/// reads ([`crate::modal::undamped`], [`crate::modal::damped`] and its
+/// Rayleigh polish), whether the system came from [`assemble`] or from a
+/// sweep's refilled scratch.
+#[derive(Debug, Clone, Copy)]
+pub struct SystemView<'a> {
+    /// N, the number of generalized coordinates.
+    pub n: usize,
+    /// Nλ, the number of constraint rows.
+    pub n_lambda: usize,
+    /// Ã (N × N).
+    pub a: &'a [f64],
+    /// B̃ (N × N).
+    pub b: &'a [f64],
+    /// C̃ (N × N).
+    pub c: &'a [f64],
+    /// R1 (Nλ × N).
+    pub r1: &'a [f64],
+    /// R2 (Nλ × N).
+    pub r2: &'a [f64],
+}
+
+/// A row-major copy of a [`System`]'s matrices, for the kernels
+/// ([`RowMajor::view`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RowMajor {
+    pub n: usize,
+    pub n_lambda: usize,
+    pub a: Vec<f64>,
+    pub b: Vec<f64>,
+    pub c: Vec<f64>,
+    pub r1: Vec<f64>,
+    pub r2: Vec<f64>,
+}
+
+impl RowMajor {
+    /// The borrowed view every kernel reads (R1 and R2 cut to Nλ rows).
+    pub fn view(&self) -> SystemView<'_> {
+        let rows = self.n_lambda * self.n;
+        SystemView { n: self.n, n_lambda: self.n_lambda, a: &self.a, b: &self.b, c: &self.c, r1: &self.r1[..rows], r2: &self.r2[..rows] }
+    }
+}
+
+/// The basis rows one condition needs at its station x: the row of every
+/// term's quantity with its [`row_size`], and for a load the row of its
+/// target. They depend on the station only, so a sweep computes them once.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConditionRows {
+    /// The row of a load's target quantity (empty for a constraint).
+    pub target: Vec<f64>,
+    /// Per term, the row of its quantity.
+    pub terms: Vec<Vec<f64>>,
+    /// Per term, [`row_size`]: the scale for dropping rows.
+    pub sizes: Vec<f64>,
+}
+
+impl ConditionRows {
+    /// The rows of condition `c` at station `x`; the error is the basis's
+    /// message (a derivative order the basis does not have).
+    pub fn at(model: &StructuralModel, c: &CompiledCondition, x: f64) -> Result<ConditionRows, String> {
+        let n = model.n();
+        let target = match c.kind {
+            ConditionKind::Load { target } => {
+                let mut t = vec![0.0; n];
+                quantity_row(model, target, x, &mut t)?;
+                t
+            }
+            ConditionKind::Constraint => Vec::new(),
+        };
+        let mut buf = vec![0.0; n];
+        let (mut terms, mut sizes) = (Vec::with_capacity(c.terms.len()), Vec::with_capacity(c.terms.len()));
+        for (q, _) in &c.terms {
+            let mut r = vec![0.0; n];
+            quantity_row(model, *q, x, &mut r)?;
+            sizes.push(row_size(model, *q, &r, &mut buf));
+            terms.push(r);
+        }
+        Ok(ConditionRows { target, terms, sizes })
+    }
+}
+
+/// What [`add_condition`] did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Added {
+    /// A constraint row was written at the given row; `velocity` when a
+    /// nonzero coefficient multiplies a rate (R2 ≠ 0).
+    Row { velocity: bool },
+    /// The constraint's row vanished (see [`row_is_negligible`]) and was
+    /// left out: its row is zero again. `coefficients_vanish` when every
+    /// coefficient is zero.
+    Dropped { coefficients_vanish: bool },
+    /// A load updated Ã, B̃ or C̃; `damping` when it wrote a nonzero
+    /// rate term into B̃.
+    Load { damping: bool },
+}
+
+/// Add one condition with coefficient values `k` (one per term) and basis
+/// rows `rows` into `m`: a constraint becomes row `row` of R1 (time order
+/// 0) and R2 (order 1), Σ k_i g_i (Eq. 2); a load `load on Q` with target
+/// row s updates C̃, B̃ or Ã by −k_i s g_iᵀ (Eqs. 16–18; a spring k on Q is
+/// C̃ = C + k s sᵀ).
+pub fn add_condition(m: &mut SystemMut<'_>, row: usize, c: &CompiledCondition, k: &[f64], rows: &ConditionRows) -> Added {
+    let n = m.n;
+    match c.kind {
+        ConditionKind::Constraint => {
+            let (mut scale, mut coef_max, mut velocity) = (0.0f64, 0.0f64, false);
+            for ((((q, _), &k), g), size) in c.terms.iter().zip(k).zip(&rows.terms).zip(&rows.sizes) {
+                let r = if q.t_order == 0 { &mut *m.r1 } else { &mut *m.r2 };
+                velocity |= q.t_order > 0 && k != 0.0;
+                scale += k.abs() * size;
+                coef_max = coef_max.max(k.abs());
+                for j in 0..n {
+                    r[row * n + j] += k * g[j];
+                }
+            }
+            let span = row * n..(row + 1) * n;
+            if row_is_negligible(&m.r1[span.clone()], &m.r2[span.clone()], scale) {
+                // Nothing to impose: leave the row out (it would only be a
+                // zero row of [R1 R2]).
+                m.r1[span.clone()].fill(0.0);
+                m.r2[span].fill(0.0);
+                Added::Dropped { coefficients_vanish: coef_max == 0.0 }
+            } else {
+                Added::Row { velocity }
+            }
+        }
+        ConditionKind::Load { .. } => {
+            let mut damping = false;
+            for (((q, _), &k), g) in c.terms.iter().zip(k).zip(&rows.terms) {
+                let target = match q.t_order {
+                    0 => &mut *m.c,
+                    1 => {
+                        damping |= k != 0.0;
+                        &mut *m.b
+                    }
+                    _ => &mut *m.a,
+                };
+                for (i, &si) in rows.target.iter().enumerate() {
+                    if si != 0.0 {
+                        let ks = k * si;
+                        for j in 0..n {
+                            target[i * n + j] -= ks * g[j];
+                        }
+                    }
+                }
+            }
+            Added::Load { damping }
+        }
     }
 }
 
@@ -154,26 +334,20 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         return Err(AssembleError::TooManyConstraints { count: n_lambda, n });
     }
     let blade = model.blade();
-    let mut sys = System {
-        a: model.a.clone(),
-        b: model.b.clone(),
-        c: model.c(omega),
-        f: vec![0.0; n],
-        r1: Mat::zeros(n_lambda, n),
-        r2: Mat::zeros(n_lambda, n),
-        r: vec![0.0; n_lambda],
-        row_condition: Vec::with_capacity(n_lambda),
-        omega,
-        warnings: Vec::new(),
-        negative_rates: Vec::new(),
-    };
-    let mut g = vec![0.0; n];
-    let mut s = vec![0.0; n];
+    let flat = |m: &Mat<f64>| -> Vec<f64> { (0..n * n).map(|k| m[(k / n, k % n)]).collect() };
+    let (mut a, mut b, mut c) = (flat(&model.a), flat(&model.b), flat(&model.c(omega)));
+    let (mut r1, mut r2) = (vec![0.0; n_lambda * n], vec![0.0; n_lambda * n]);
+    let mut f = vec![0.0; n];
+    let mut r = vec![0.0; n_lambda];
+    let mut row_condition = Vec::with_capacity(n_lambda);
+    let (mut warnings, mut negative_rates) = (Vec::new(), Vec::new());
+    let mut sys = SystemMut { n, a: &mut a, b: &mut b, c: &mut c, r1: &mut r1, r2: &mut r2 };
     let mut row = 0;
-    for (ci, c) in set.conditions.iter().enumerate() {
-        let origin = &c.origin;
+    let mut k = Vec::new();
+    for (ci, cond) in set.conditions.iter().enumerate() {
+        let origin = &cond.origin;
         // A station may use L (and nothing else of the blade).
-        let x = c.station.eval(params, &crate::constraints::station_values(blade, omega));
+        let x = cond.station.eval(params, &crate::constraints::station_values(blade, omega));
         if !x.is_finite() {
             return Err(AssembleError::NonFinite {
                 origin: origin.clone(),
@@ -187,89 +361,68 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         }
         let x = x.clamp(0.0, blade.length);
         let bv = blade_values(blade, omega, x);
-        let check = |what: &str, v: f64| -> Result<f64, AssembleError> {
-            if v.is_finite() {
-                Ok(v)
-            } else {
-                Err(AssembleError::NonFinite {
-                    origin: origin.clone(),
-                    what: what.to_string(),
-                    value: v,
-                    hint: non_finite_hint(&origin.text),
-                })
+        let rest = cond.rest.eval(params, &bv);
+        coefficient_values(cond, "the constant term", [rest])?;
+        k.clear();
+        k.extend(cond.terms.iter().map(|(_, coef)| coef.eval(params, &bv)));
+        coefficient_values(cond, "", k.iter().copied())?;
+        let rows = ConditionRows::at(model, cond, x).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
+        if let ConditionKind::Load { target } = cond.kind {
+            // A load on Q proportional to Q itself (or its rate or
+            // acceleration) with k > 0 is a negative spring, damper or
+            // mass: allowed, but worth a warning.
+            for ((q, _), &kq) in cond.terms.iter().zip(&k) {
+                if kq > 0.0 && q.kind == target.kind && q.x_order == target.x_order {
+                    negative_rates.push(NegativeRate {
+                        condition: ci,
+                        origin: origin.clone(),
+                        what: ["spring", "damper", "mass"][usize::from(q.t_order.min(2))],
+                        rate: -kq,
+                    });
+                }
             }
-        };
-        let rest = check("the constant term", c.rest.eval(params, &bv))?;
-        match c.kind {
-            ConditionKind::Constraint => {
-                // Scale of the row's contributions: Σ |coef|·‖basis row‖.
-                let (mut scale, mut coef_max) = (0.0f64, 0.0f64);
-                for (q, coef) in &c.terms {
-                    let k = check(&format!("the coefficient of {q}"), coef.eval(params, &bv))?;
-                    quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
-                    let target = if q.t_order == 0 { &mut sys.r1 } else { &mut sys.r2 };
-                    for j in 0..n {
-                        target[(row, j)] += k * g[j];
-                    }
-                    scale += k.abs() * row_size(model, *q, &g, &mut s);
-                    coef_max = coef_max.max(k.abs());
-                }
-                let row1: Vec<f64> = (0..n).map(|j| sys.r1[(row, j)]).collect();
-                let row2: Vec<f64> = (0..n).map(|j| sys.r2[(row, j)]).collect();
-                if row_is_negligible(&row1, &row2, scale) {
-                    // Nothing to impose: leave the row out (it would only be
-                    // a zero row of [R1 R2]) and say so.
-                    for j in 0..n {
-                        sys.r1[(row, j)] = 0.0;
-                        sys.r2[(row, j)] = 0.0;
-                    }
-                    sys.warnings.push(DroppedRow { condition: ci, origin: origin.clone(), coefficients_vanish: coef_max == 0.0 });
-                    continue;
-                }
-                sys.r[row] = -rest;
-                sys.row_condition.push(ci);
+        }
+        match add_condition(&mut sys, row, cond, &k, &rows) {
+            Added::Row { .. } => {
+                r[row] = -rest;
+                row_condition.push(ci);
                 row += 1;
             }
-            ConditionKind::Load { target } => {
-                quantity_row(model, target, x, &mut s).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
-                for (q, coef) in &c.terms {
-                    let k = check(&format!("the coefficient of {q}"), coef.eval(params, &bv))?;
-                    quantity_row(model, *q, x, &mut g).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
-                    // A load on Q proportional to Q itself (or its rate or
-                    // acceleration) with k > 0 is a negative spring, damper
-                    // or mass: allowed, but worth a warning.
-                    if k > 0.0 && q.kind == target.kind && q.x_order == target.x_order {
-                        sys.negative_rates.push(NegativeRate {
-                            condition: ci,
-                            origin: origin.clone(),
-                            what: ["spring", "damper", "mass"][usize::from(q.t_order.min(2))],
-                            rate: -k,
-                        });
-                    }
-                    // f_r = k s gᵀ (·) → Ã, B̃ or C̃ −= k s gᵀ (Eq. 18).
-                    let m = match q.t_order {
-                        0 => &mut sys.c,
-                        1 => &mut sys.b,
-                        _ => &mut sys.a,
-                    };
-                    for i in 0..n {
-                        if s[i] != 0.0 {
-                            for j in 0..n {
-                                m[(i, j)] -= k * s[i] * g[j];
-                            }
-                        }
-                    }
-                }
-                for (fi, si) in sys.f.iter_mut().zip(&s) {
+            Added::Dropped { coefficients_vanish } => {
+                warnings.push(DroppedRow { condition: ci, origin: origin.clone(), coefficients_vanish });
+            }
+            Added::Load { .. } => {
+                for (fi, si) in f.iter_mut().zip(&rows.target) {
                     *fi += rest * si;
                 }
             }
         }
     }
-    if row < n_lambda {
-        sys.r1 = sys.r1.subrows(0, row).to_owned();
-        sys.r2 = sys.r2.subrows(0, row).to_owned();
-        sys.r.truncate(row);
+    let mat = |v: &[f64], rows: usize| Mat::from_fn(rows, n, |i, j| v[i * n + j]);
+    r.truncate(row);
+    Ok(System {
+        a: mat(&a, n),
+        b: mat(&b, n),
+        c: mat(&c, n),
+        f,
+        r1: mat(&r1, row),
+        r2: mat(&r2, row),
+        r,
+        row_condition,
+        omega,
+        warnings,
+        negative_rates,
+    })
+}
+
+/// `Err(NonFinite)` naming the first non-finite value of `values`: the
+/// coefficient of the term it belongs to, or `what` when given.
+fn coefficient_values(c: &CompiledCondition, what: &str, values: impl IntoIterator<Item = f64>) -> Result<(), AssembleError> {
+    for (i, v) in values.into_iter().enumerate() {
+        if !v.is_finite() {
+            let what = if what.is_empty() { format!("the coefficient of {}", c.terms[i].0) } else { what.to_string() };
+            return Err(AssembleError::NonFinite { origin: c.origin.clone(), what, value: v, hint: non_finite_hint(&c.origin.text) });
+        }
     }
-    Ok(sys)
+    Ok(())
 }

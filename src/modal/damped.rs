@@ -44,6 +44,7 @@
 //! more than the arithmetic, and sweeps want tens of µs per point with no
 //! allocation.
 
+use crate::constraints::assemble::SystemView;
 use auxblade_dense::real_eigen::{SchurError, SchurWorkspace};
 use faer::c64;
 
@@ -523,23 +524,13 @@ impl DampedWorkspace {
         }
     }
 
-    /// Finite eigenvalues s of the pencil of Eq. (28) for Ã, B̃, C̃ (N×N,
-    /// row-major; Ã symmetric positive definite) and the rows R1, R2
-    /// (Nλ×N, row-major). Returns (Re s, Im s), conjugate pairs adjacent;
+    /// Finite eigenvalues s of the pencil of Eq. (28) for the system `sys`
+    /// (Ã symmetric positive definite). Returns (Re s, Im s), conjugate pairs adjacent;
     /// 2(N − N_g) of them, N_g the rows with R2 = 0. With `vectors`,
     /// [`DampedWorkspace::vector`] then gives q and λ of each eigenvalue.
-    #[allow(clippy::too_many_arguments)]
-    pub fn solve(
-        &mut self,
-        n: usize,
-        a: &[f64],
-        b: &[f64],
-        c: &[f64],
-        nl: usize,
-        r1: &[f64],
-        r2: &[f64],
-        vectors: bool,
-    ) -> Result<(&[f64], &[f64]), DampedError> {
+    pub fn solve(&mut self, sys: &SystemView<'_>, vectors: bool) -> Result<(&[f64], &[f64]), DampedError> {
+        let (n, nl, a, b, c) = (sys.n, sys.n_lambda, sys.a, sys.b, sys.c);
+        let (r1, r2) = (&sys.r1[..nl * n], &sys.r2[..nl * n]);
         assert!(n <= self.nmax, "workspace too small");
         if nl > n {
             return Err(DampedError::Dependent);
@@ -755,8 +746,8 @@ fn reflect_both(k: usize, n: usize, v: &[f64], beta: f64, x: &mut [f64], tmp: &m
 /// the eigenvector's, which removes the ε·max|σ|² loss of the reduction
 /// (see `SIGMA_MAX`) for the blade's own modes. Only for symmetric Ã, B̃,
 /// C̃ (the caller checks); returns `s` unchanged when f′ vanishes.
-#[allow(clippy::too_many_arguments)]
-pub fn rayleigh_polish(n: usize, a: &[f64], b: &[f64], c: &[f64], nl: usize, r1: &[f64], r2: &[f64], s: c64, q: &[c64], l: &[c64]) -> c64 {
+pub fn rayleigh_polish(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> c64 {
+    let (n, nl, a, b, c, r1, r2) = (sys.n, sys.n_lambda, sys.a, sys.b, sys.c, sys.r1, sys.r2);
     let zero = c64::new(0.0, 0.0);
     let (mut qaq, mut qbq, mut qcq) = (zero, zero, zero);
     for i in 0..n {

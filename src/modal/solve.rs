@@ -275,7 +275,8 @@ fn is_symmetric(m: &Mat<f64>) -> bool {
 fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::undamped::Workspace::new(n);
-    let mu = ws.solve(n, &flat(&sys.a), &flat(&sys.c), nl, &flat(&sys.r1), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
+    let rm = sys.row_major();
+    let mu = ws.solve(&rm.view(), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
     let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
     let mut out = Vec::new();
     let mut q = vec![0.0; n];
@@ -295,17 +296,17 @@ fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
 fn reduced(sys: &System) -> Result<Raw, crate::modal::damped::DampedError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::damped::DampedWorkspace::new(n);
-    let (re, im) = ws.solve(n, &flat(&sys.a), &flat(&sys.b), &flat(&sys.c), nl, &flat(&sys.r1), &flat(&sys.r2), true)?;
+    let rm = sys.row_major();
+    let (re, im) = ws.solve(&rm.view(), true)?;
     let (re, im) = (re.to_vec(), im.to_vec());
     let s: Vec<c64> = re.iter().zip(&im).map(|(&r, &i)| c64::new(r, i)).collect();
     let symmetric = is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c);
-    let (a, b, c, r1, r2) = (flat(&sys.a), flat(&sys.b), flat(&sys.c), flat(&sys.r1), flat(&sys.r2));
     let mut out = Vec::with_capacity(s.len());
     for (k, &sk) in s.iter().enumerate() {
         let mut q = vec![c64::new(0.0, 0.0); n];
         let mut l = vec![c64::new(0.0, 0.0); nl];
         ws.vector(k, &mut q, &mut l);
-        let sk = if symmetric { crate::modal::damped::rayleigh_polish(n, &a, &b, &c, nl, &r1, &r2, sk, &q, &l) } else { sk };
+        let sk = if symmetric { crate::modal::damped::rayleigh_polish(&rm.view(), sk, &q, &l) } else { sk };
         out.push((sk, q, l));
     }
     Ok(out)

@@ -17,6 +17,7 @@
 //! matrices are the only allocations of a solve. Tests check every result
 //! against faer.
 
+use crate::constraints::assemble::SystemView;
 use auxblade_dense::symmetric_eigen::SymmetricEigen;
 
 /// Reusable work arrays for problems up to `n` coordinates.
@@ -62,10 +63,12 @@ impl Workspace {
         }
     }
 
-    /// Eigenvalues μ = ω² (ascending) of the undamped constrained problem,
-    /// with `a`, `c` (N×N, row-major, symmetric) and `r1` (Nλ×N row-major).
+    /// Eigenvalues μ = ω² (ascending) of the undamped constrained problem of
+    /// `sys` (Ã, C̃ symmetric; R2 and B̃ are not read).
     /// With `vectors`, [`Workspace::vector`] then gives the q of each.
-    pub fn solve(&mut self, n: usize, a: &[f64], c: &[f64], nl: usize, r1: &[f64], vectors: bool) -> Result<&[f64], FastError> {
+    pub fn solve(&mut self, sys: &SystemView<'_>, vectors: bool) -> Result<&[f64], FastError> {
+        let (n, nl, a, c) = (sys.n, sys.n_lambda, sys.a, sys.c);
+        let r1 = &sys.r1[..nl * n];
         assert!(n <= self.n && nl < n, "workspace too small");
         let m = n - nl;
         // Cholesky Ã = L Lᵀ (lower, row-major).
@@ -230,7 +233,9 @@ mod tests {
         let r1 = Mat::<f64>::from_fn(nl, n, |_, _| lcg(&mut seed));
         let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
         let mut ws = Workspace::new(n);
-        let mu: Vec<f64> = ws.solve(n, &flat(&a), &flat(&c), nl, &flat(&r1), true).unwrap().to_vec();
+        let (fa, fc, fr1, zero) = (flat(&a), flat(&c), flat(&r1), vec![0.0; n * n]);
+        let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero };
+        let mu: Vec<f64> = ws.solve(&sys, true).unwrap().to_vec();
         assert_eq!(mu.len(), n - nl);
         let qr = r1.transpose().to_owned().qr();
         let qfull = qr.compute_Q();

@@ -7,8 +7,8 @@
 //! in order; modes are tracked between neighbouring points by MAC and
 //! eigenvalue continuity (see [`crate::sweep::track`]).
 
-use crate::constraints::assemble::{assemble, quantity_row, AssembleError, System};
-use crate::constraints::{blade_values, ConditionKind, ConstraintSet};
+use crate::constraints::assemble::{add_condition, assemble, Added, AssembleError, ConditionRows, RowMajor, System, SystemMut, SystemView};
+use crate::constraints::{blade_values, ConstraintSet};
 use crate::modal::damped::{DampedError, DampedWorkspace};
 use crate::modal::describe::{block_energies, is_symmetric, roots_of};
 use crate::modal::undamped::{FastError, Workspace};
@@ -311,10 +311,7 @@ struct Cache {
 
 struct CondRows {
     blade: crate::constraints::BladeValues,
-    target: Vec<f64>,
-    terms: Vec<Vec<f64>>,
-    /// Per term, [`crate::constraints::assemble::row_size`]: the scale for dropping rows.
-    sizes: Vec<f64>,
+    rows: ConditionRows,
 }
 
 /// Per-thread buffers: allocated once per worker, reused for every point.
@@ -323,16 +320,14 @@ pub struct Scratch {
     dws: DampedWorkspace,
     cq: Vec<c64>,
     cl: Vec<c64>,
-    a: Vec<f64>,
-    c: Vec<f64>,
-    b: Vec<f64>,
-    r1: Vec<f64>,
-    r2: Vec<f64>,
+    /// The refilled system; `n_lambda` is the number of constraint rows kept
+    /// at the last refill (rows the basis satisfies are dropped, as in
+    /// [`assemble`]).
+    sys: RowMajor,
     q: Vec<f64>,
     params: Vec<f64>,
-    /// Constraint rows kept at the last refill (rows the basis satisfies
-    /// are dropped, as in [`assemble`]).
-    nl: usize,
+    /// The coefficient values of one condition.
+    k: Vec<f64>,
     /// Store each mode's q in the results (tracking needs it).
     pub keep_q: bool,
     /// A point's modes and vectors before sorting, and the sort order.
@@ -343,6 +338,12 @@ pub struct Scratch {
 }
 
 impl Scratch {
+    /// The refilled system of the last [`Sweep::refill`], as the kernels
+    /// read it.
+    pub fn view(&self) -> SystemView<'_> {
+        self.sys.view()
+    }
+
     /// Start collecting a point's modes.
     fn begin(&mut self) {
         self.modes.clear();
@@ -380,28 +381,14 @@ impl<'a> Sweep<'a> {
         let blade = model.blade();
         let mut conds = Vec::new();
         let mut dynamic_station = false;
+        // Validate once with the base values (stations, finiteness, counts).
+        assemble(model, model.omega(), set, &base)?;
         for c in &set.conditions {
             dynamic_station |= c.station_uses_params;
             let x = c.station.eval(&base, &crate::constraints::station_values(blade, model.omega())).clamp(0.0, blade.length);
-            let mut target = vec![0.0; n];
-            if let ConditionKind::Load { target: t } = c.kind {
-                let _ = quantity_row(model, t, x, &mut target);
-            }
-            let mut buf = vec![0.0; n];
-            let (terms, sizes) = c
-                .terms
-                .iter()
-                .map(|(q, _)| {
-                    let mut r = vec![0.0; n];
-                    let _ = quantity_row(model, *q, x, &mut r);
-                    let size = crate::constraints::assemble::row_size(model, *q, &r, &mut buf);
-                    (r, size)
-                })
-                .unzip();
-            conds.push(CondRows { blade: blade_values(blade, model.omega(), x), target, terms, sizes });
+            let rows = ConditionRows::at(model, c, x).map_err(|message| AssembleError::Basis { origin: c.origin.clone(), message })?;
+            conds.push(CondRows { blade: blade_values(blade, model.omega(), x), rows });
         }
-        // Validate once with the base values (stations, finiteness, counts).
-        assemble(model, model.omega(), set, &base)?;
         Ok(Sweep {
             model,
             set,
@@ -420,14 +407,18 @@ impl<'a> Sweep<'a> {
             dws: DampedWorkspace::new(n),
             cq: vec![c64::new(0.0, 0.0); n],
             cl: vec![c64::new(0.0, 0.0); nl.max(1)],
-            a: vec![0.0; n * n],
-            c: vec![0.0; n * n],
-            b: vec![0.0; n * n],
-            r1: vec![0.0; nl.max(1) * n],
-            r2: vec![0.0; nl.max(1) * n],
+            sys: RowMajor {
+                n,
+                n_lambda: nl,
+                a: vec![0.0; n * n],
+                b: vec![0.0; n * n],
+                c: vec![0.0; n * n],
+                r1: vec![0.0; nl.max(1) * n],
+                r2: vec![0.0; nl.max(1) * n],
+            },
             q: vec![0.0; n],
             params: self.base.clone(),
-            nl,
+            k: Vec::with_capacity(self.set.conditions.iter().map(|c| c.terms.len()).max().unwrap_or(0)),
             keep_q: true,
             modes: Vec::with_capacity(2 * n),
             qs: Vec::with_capacity(2 * n * n),
@@ -462,73 +453,40 @@ impl<'a> Sweep<'a> {
         let n = cache.n;
         let w2 = omega * omega;
         for i in 0..n * n {
-            s.a[i] = cache.a[i];
-            s.b[i] = cache.b[i];
-            s.c[i] = cache.c0[i] + w2 * cache.c2[i];
+            s.sys.a[i] = cache.a[i];
+            s.sys.b[i] = cache.b[i];
+            s.sys.c[i] = cache.c0[i] + w2 * cache.c2[i];
         }
         let nl = self.set.n_constraints();
-        s.r1[..nl * n].fill(0.0);
-        s.r2[..nl * n].fill(0.0);
+        s.sys.r1[..nl * n].fill(0.0);
+        s.sys.r2[..nl * n].fill(0.0);
         let mut undamped = cache.b.iter().all(|&v| v == 0.0);
         let mut row = 0;
+        let mut m = SystemMut { n, a: &mut s.sys.a, b: &mut s.sys.b, c: &mut s.sys.c, r1: &mut s.sys.r1, r2: &mut s.sys.r2 };
         for (c, rows) in self.set.conditions.iter().zip(&cache.conds) {
             let mut bv = rows.blade;
             bv[crate::constraints::BladeSym::Omega.index()] = omega;
-            let fin = |what: &str, v: f64| -> Result<f64, AssembleError> {
-                if v.is_finite() {
-                    Ok(v)
-                } else {
-                    Err(AssembleError::NonFinite { origin: c.origin.clone(), what: what.into(), value: v, hint: String::new() })
+            s.k.clear();
+            s.k.extend(c.terms.iter().map(|(_, coef)| coef.eval(&s.params, &bv)));
+            if let Some(i) = s.k.iter().position(|v| !v.is_finite()) {
+                return Err(AssembleError::NonFinite {
+                    origin: c.origin.clone(),
+                    what: format!("the coefficient of {}", c.terms[i].0),
+                    value: s.k[i],
+                    hint: crate::constraints::assemble::non_finite_hint(&c.origin.text),
+                });
+            }
+            // The same row path as `assemble`.
+            match add_condition(&mut m, row, c, &s.k, &rows.rows) {
+                Added::Row { velocity } => {
+                    undamped &= !velocity;
+                    row += 1;
                 }
-            };
-            match c.kind {
-                ConditionKind::Constraint => {
-                    let (mut scale, mut velocity) = (0.0, false);
-                    for (((q, coef), g), size) in c.terms.iter().zip(&rows.terms).zip(&rows.sizes) {
-                        let k = fin("a coefficient", coef.eval(&s.params, &bv))?;
-                        let r = if q.t_order == 0 { &mut s.r1 } else { &mut s.r2 };
-                        velocity |= q.t_order > 0 && k != 0.0;
-                        scale += k.abs() * size;
-                        for j in 0..n {
-                            r[row * n + j] += k * g[j];
-                        }
-                    }
-                    let span = row * n..(row + 1) * n;
-                    if crate::constraints::assemble::row_is_negligible(&s.r1[span.clone()], &s.r2[span.clone()], scale) {
-                        // The basis already satisfies it: dropped, as in `assemble`.
-                        s.r1[span.clone()].fill(0.0);
-                        s.r2[span].fill(0.0);
-                    } else {
-                        undamped &= !velocity;
-                        row += 1;
-                    }
-                }
-                ConditionKind::Load { .. } => {
-                    for ((q, coef), g) in c.terms.iter().zip(&rows.terms) {
-                        let k = fin("a coefficient", coef.eval(&s.params, &bv))?;
-                        let m = match q.t_order {
-                            0 => &mut s.c,
-                            1 => {
-                                if k != 0.0 {
-                                    undamped = false;
-                                }
-                                &mut s.b
-                            }
-                            _ => &mut s.a,
-                        };
-                        for (i, &si) in rows.target.iter().enumerate() {
-                            if si != 0.0 {
-                                let ks = k * si;
-                                for j in 0..n {
-                                    m[i * n + j] -= ks * g[j];
-                                }
-                            }
-                        }
-                    }
-                }
+                Added::Dropped { .. } => {}
+                Added::Load { damping } => undamped &= !damping,
             }
         }
-        s.nl = row;
+        s.sys.n_lambda = row;
         Ok(undamped)
     }
 
@@ -543,11 +501,11 @@ impl<'a> Sweep<'a> {
         } else {
             self.refill(s, omega).map_err(|source| SweepError::Assemble { point: p, source })?
         };
-        let sym = undamped && is_sym(&s.a, n) && is_sym(&s.c, n);
+        let sym = undamped && is_sym(&s.sys.a, n) && is_sym(&s.sys.c, n);
         let auto = self.options.method == modal::Method::Auto;
         let damped = auto && !sym && !self.cache.dynamic_station && self.damped_kernel(s, dofs).is_ok();
         let (modes, q) = if sym && auto {
-            let nl = s.nl;
+            let nl = s.sys.n_lambda;
             self.kernel(s, n, nl, dofs).map_err(|source| SweepError::Eigen { point: p, source })?;
             s.finish(n)
         } else if damped {
@@ -581,21 +539,19 @@ impl<'a> Sweep<'a> {
     /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);
     /// returns how many. The per-point cost that design sweeps pay.
     pub fn kernel_eigenvalues(&self, s: &mut Scratch) -> Result<usize, FastError> {
-        let (n, nl) = (self.cache.n, s.nl);
-        s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], false).map(|m| m.len())
+        s.ws.solve(&s.sys.view(), false).map(|m| m.len())
     }
 
     /// Eigenvalues of the refilled damped point by the reduction of
     /// [`crate::modal::damped`] (no vectors); returns how many.
     pub fn damped_eigenvalues(&self, s: &mut Scratch) -> Result<usize, DampedError> {
-        let (n, nl) = (self.cache.n, s.nl);
-        s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], false).map(|(re, _)| re.len())
+        s.dws.solve(&s.sys.view(), false).map(|(re, _)| re.len())
     }
 
     /// As [`Sweep::damped_eigenvalues`], plus every eigenvector q and λ.
     pub fn damped_with_vectors(&self, s: &mut Scratch) -> Result<usize, DampedError> {
-        let (n, nl) = (self.cache.n, s.nl);
-        let m = s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], true)?.0.len();
+        let nl = s.sys.n_lambda;
+        let m = s.dws.solve(&s.sys.view(), true)?.0.len();
         for j in 0..m {
             s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
         }
@@ -605,9 +561,9 @@ impl<'a> Sweep<'a> {
     /// Modes of the refilled damped point (one per conjugate pair), q unit
     /// in the Ã-norm, collected in the scratch for [`Scratch::finish`].
     fn damped_kernel(&self, s: &mut Scratch, dofs: &DofMap) -> Result<(), DampedError> {
-        let (n, nl) = (self.cache.n, s.nl);
-        let m = s.dws.solve(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], true)?.0.len();
-        let symmetric = is_sym(&s.a, n) && is_sym(&s.b, n) && is_sym(&s.c, n);
+        let (n, nl) = (self.cache.n, s.sys.n_lambda);
+        let m = s.dws.solve(&s.sys.view(), true)?.0.len();
+        let symmetric = is_sym(&s.sys.a, n) && is_sym(&s.sys.b, n) && is_sym(&s.sys.c, n);
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);
@@ -617,17 +573,13 @@ impl<'a> Sweep<'a> {
             }
             s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
             // The same polish as modal::solve, so sweeps equal `modes`.
-            let sv = if symmetric {
-                modal::damped::rayleigh_polish(n, &s.a, &s.b, &s.c, nl, &s.r1[..nl * n], &s.r2[..nl * n], sv, &s.cq, &s.cl[..nl])
-            } else {
-                sv
-            };
+            let sv = if symmetric { modal::damped::rayleigh_polish(&s.sys.view(), sv, &s.cq, &s.cl[..nl]) } else { sv };
             let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
             let q = &s.cq;
             let quad = |r: std::ops::Range<usize>| -> f64 {
-                r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
+                r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.sys.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
             };
-            let e = block_energies(dofs, q, |i, k| s.a[i * n + k]);
+            let e = block_energies(dofs, q, |i, k| s.sys.a[i * n + k]);
             let tot = quad(0..n);
             let dominant = Family::dominant(&e);
             let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
@@ -641,8 +593,8 @@ impl<'a> Sweep<'a> {
 
     /// As [`Sweep::kernel_eigenvalues`], plus every eigenvector q.
     pub fn kernel_with_vectors(&self, s: &mut Scratch) -> Result<usize, FastError> {
-        let (n, nl) = (self.cache.n, s.nl);
-        let m = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true)?.len();
+        let (n, nl) = (self.cache.n, s.sys.n_lambda);
+        let m = s.ws.solve(&s.sys.view(), true)?.len();
         for j in 0..m {
             s.ws.vector(n, nl, j, &mut s.q);
         }
@@ -650,7 +602,7 @@ impl<'a> Sweep<'a> {
     }
 
     fn kernel(&self, s: &mut Scratch, n: usize, nl: usize, dofs: &DofMap) -> Result<(), modal::EigenError> {
-        let mu = s.ws.solve(n, &s.a, &s.c, nl, &s.r1[..nl * n], true).map_err(|e| modal::EigenError::from_kernel(e, nl))?;
+        let mu = s.ws.solve(&s.sys.view(), true).map_err(|e| modal::EigenError::from_kernel(e, nl))?;
         s.mu.clear();
         s.mu.extend_from_slice(mu);
         let mu_max = s.mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
@@ -663,7 +615,7 @@ impl<'a> Sweep<'a> {
             for (c, &v) in s.cq.iter_mut().zip(&s.q) {
                 *c = c64::new(v, 0.0);
             }
-            let e = block_energies(dofs, &s.cq, |i, k| s.a[i * n + k]);
+            let e = block_energies(dofs, &s.cq, |i, k| s.sys.a[i * n + k]);
             let dominant = Family::dominant(&e);
             for sv in roots_of(m, mu_max).into_iter().flatten() {
                 if s.keep_q {

@@ -140,11 +140,6 @@ fn auto_falls_back_to_the_pencil_when_a_damper_is_vanishingly_weak() {
     assert!(err.to_string().contains("use the pencil method"), "{err}");
 }
 
-/// Row-major copy of a faer matrix.
-fn flat(m: &faer::Mat<f64>) -> Vec<f64> {
-    (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect()
-}
-
 #[test]
 fn damped_reduction_splits_uncoupled_families_and_agrees_when_coupled() {
     // The articulated root leaves lag, flap and torsion uncoupled (three
@@ -158,12 +153,8 @@ fn damped_reduction_splits_uncoupled_families_and_agrees_when_coupled() {
     ] {
         let sets: Vec<(String, f64)> = p.iter().map(|(k, v)| (k.to_string(), *v)).collect();
         let sys = auxblade::constraints::assemble::assemble(&m, m.omega(), &set, &set.bind(&sets).unwrap()).unwrap();
-        let (n, nl) = (sys.n(), sys.n_lambda());
-        let mut ws = auxblade::modal::damped::DampedWorkspace::new(n);
-        let count = ws
-            .solve(n, &flat(&sys.a), &flat(&sys.b), &flat(&sys.c), nl, &flat(&sys.r1), &flat(&sys.r2), false)
-            .map(|(re, _)| re.len())
-            .unwrap();
+        let mut ws = auxblade::modal::damped::DampedWorkspace::new(sys.n());
+        let count = ws.solve(&sys.row_major().view(), false).map(|(re, _)| re.len()).unwrap();
         assert_eq!((ws.blocks(), count), (blocks_want, order), "{}", set.name);
         let red = solve_with(&m, &set, &p, &Options { method: Method::Reduced, ..Options::default() });
         let qz = solve_with(&m, &set, &p, &Options { method: Method::Pencil, ..Options::default() });

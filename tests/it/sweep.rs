@@ -319,3 +319,35 @@ fn axes_carry_the_unit_they_were_given_in() {
     assert_eq!(AxisUnit::Si.show(0.5), 0.5);
     assert_eq!((AxisUnit::Degrees.symbol(), AxisUnit::Si.symbol()), (Some("deg"), None));
 }
+
+#[test]
+fn refill_writes_exactly_the_rows_of_assemble() {
+    // One row path: a sweep's refilled scratch equals `assemble`'s system
+    // bit for bit, dropped rows included (w = 0 at the root is satisfied by
+    // the basis up to rounding: both must drop it).
+    let m = model(&Blade::paper_sample());
+    let extra = "param k = 5e3\nparam c = 40\nat x = 0:\n  w = 0\n  v' = 0\n  spring k on w'; damper c on w'\n  M_eta + k*w' + c*dot(w') = 0\nat x = 0.5*L:\n  mass 3 on w\n";
+    let sets = [
+        (text("examples/constraints/delta3_hinge.aux"), vec![("d3", 0.7)]),
+        (text("examples/constraints/articulated.aux"), vec![("c_beta", 300.0), ("c_theta", 10.0), ("c_zeta", 100.0)]),
+        (auxblade::ConstraintSet::from_text("extra.aux", extra).unwrap(), vec![]),
+    ];
+    for (set, p) in &sets {
+        let p: Vec<(String, f64)> = p.iter().map(|(k, v)| (k.to_string(), *v)).collect();
+        let base = set.bind(&p).unwrap();
+        let sw = Sweep::new(&m, set, base.clone(), Grid { axes: vec![] }, Options::default()).unwrap();
+        let mut s = sw.scratch();
+        for omega in [0.0, 12.0, m.omega(), 41.9] {
+            sw.refill(&mut s, omega).unwrap();
+            let sys = auxblade::constraints::assemble(&m, omega, set, &base).unwrap();
+            let want = sys.row_major();
+            let (got, want) = (s.view(), want.view());
+            assert_eq!(got.n_lambda, want.n_lambda, "{} at Ω = {omega}: rows kept", set.name);
+            for (name, g, w) in
+                [("A", got.a, want.a), ("B", got.b, want.b), ("C", got.c, want.c), ("R1", got.r1, want.r1), ("R2", got.r2, want.r2)]
+            {
+                assert!(g == w, "{} at Ω = {omega}: {name} differs", set.name);
+            }
+        }
+    }
+}

@@ -785,3 +785,174 @@ pub fn rayleigh_polish(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> c6
         s
     }
 }
+
+#[cfg(test)]
+mod tests {
+    //! The reduction's defining identities on random systems: every pair
+    //! (s, q, λ) satisfies Eq. (28), (s²Ã + sB̃ + C̃) q + (R1 + sR2)ᵀλ = 0 and
+    //! (R1 + sR2) q = 0; there are 2(N − N_g) eigenvalues, all finite; and
+    //! they are the finite eigenvalues of the full pencil (faer's QZ, the
+    //! oracle).
+    use super::*;
+    use faer::Mat;
+
+    fn lcg(seed: &mut u64) -> f64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        ((*seed >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+    }
+
+    struct Random {
+        n: usize,
+        nl: usize,
+        a: Vec<f64>,
+        b: Vec<f64>,
+        c: Vec<f64>,
+        r1: Vec<f64>,
+        r2: Vec<f64>,
+    }
+
+    impl Random {
+        /// SPD Ã, symmetric PSD B̃ and C̃ + shift, `ng` geometric rows
+        /// (R2 = 0) and `nd` damped rows.
+        fn new(n: usize, ng: usize, nd: usize, seed: &mut u64) -> Random {
+            let m = |s: &mut u64| Mat::<f64>::from_fn(n, n, |_, _| lcg(s));
+            let g = m(seed);
+            let a = &g * g.transpose() + Mat::<f64>::identity(n, n) * (0.5 * n as f64);
+            let h = m(seed);
+            let b = &h * h.transpose() * 0.1;
+            let k = m(seed);
+            let c = &k * k.transpose() + Mat::<f64>::identity(n, n) * 2.0;
+            let nl = ng + nd;
+            let r1 = Mat::<f64>::from_fn(nl, n, |_, _| lcg(seed));
+            let r2 = Mat::<f64>::from_fn(nl, n, |i, _| if i < ng { 0.0 } else { lcg(seed) });
+            let flat = |m: &Mat<f64>| (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect();
+            Random { n, nl, a: flat(&a), b: flat(&b), c: flat(&c), r1: flat(&r1), r2: flat(&r2) }
+        }
+
+        fn view(&self) -> SystemView<'_> {
+            SystemView { n: self.n, n_lambda: self.nl, a: &self.a, b: &self.b, c: &self.c, r1: &self.r1, r2: &self.r2 }
+        }
+
+        /// Relative residual of Eq. (28) for (s, q, λ).
+        fn residual(&self, s: c64, q: &[c64], l: &[c64]) -> f64 {
+            let (n, nl) = (self.n, self.nl);
+            let mut res = 0.0;
+            for i in 0..n {
+                let mut acc = c64::new(0.0, 0.0);
+                for (j, qj) in q.iter().enumerate() {
+                    let k = i * n + j;
+                    acc += (s * s * self.a[k] + s * self.b[k] + self.c[k]) * qj;
+                }
+                for (r, lr) in l.iter().enumerate() {
+                    acc += (self.r1[r * n + i] + s * self.r2[r * n + i]) * lr;
+                }
+                res += acc.norm_sqr();
+            }
+            for r in 0..nl {
+                let mut acc = c64::new(0.0, 0.0);
+                for (j, qj) in q.iter().enumerate() {
+                    acc += (self.r1[r * n + j] + s * self.r2[r * n + j]) * qj;
+                }
+                res += acc.norm_sqr();
+            }
+            let qn: f64 = q.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            let ln: f64 = l.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+            res.sqrt() / ((1.0 + s.norm()).powi(2) * (qn + ln) * n as f64)
+        }
+
+        /// Finite eigenvalues of the full pencil (Eq. 28) by faer's QZ.
+        fn pencil_eigenvalues(&self) -> Vec<c64> {
+            let (n, nl) = (self.n, self.nl);
+            let m = 2 * n + nl;
+            let mut e = Mat::<f64>::zeros(m, m);
+            let mut f = Mat::<f64>::zeros(m, m);
+            for i in 0..n {
+                for j in 0..n {
+                    e[(i, j)] = self.a[i * n + j];
+                    f[(i, j)] = self.b[i * n + j];
+                    f[(i, n + j)] = self.c[i * n + j];
+                }
+                e[(n + i, n + i)] = 1.0;
+                f[(n + i, i)] = -1.0;
+                for r in 0..nl {
+                    e[(i, 2 * n + r)] = self.r2[r * n + i];
+                    f[(i, 2 * n + r)] = self.r1[r * n + i];
+                    f[(2 * n + r, i)] = self.r2[r * n + i];
+                    f[(2 * n + r, n + i)] = self.r1[r * n + i];
+                }
+            }
+            let neg_f = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
+            let ge = neg_f.generalized_eigen(&e).unwrap();
+            let (sa, sb) = (ge.S_a().column_vector(), ge.S_b().column_vector());
+            (0..m).filter(|&k| sb[k].norm() > 1e-9 * sa[k].norm()).map(|k| sa[k] / sb[k]).collect()
+        }
+    }
+
+    #[test]
+    fn eigenpairs_satisfy_the_constrained_equations_of_eq_28() {
+        let mut seed = 5;
+        for (n, ng, nd) in [(6, 1, 1), (10, 2, 2), (15, 1, 3), (12, 0, 2)] {
+            let sys = Random::new(n, ng, nd, &mut seed);
+            let mut ws = DampedWorkspace::new(n);
+            let count = ws.solve(&sys.view(), true).unwrap().0.len();
+            assert_eq!(count, 2 * (n - ng), "n={n} ng={ng} nd={nd}: 2(N − N_g) eigenvalues");
+            let (mut q, mut l) = (vec![c64::new(0.0, 0.0); n], vec![c64::new(0.0, 0.0); ng + nd]);
+            for k in 0..count {
+                let s = ws.eigenvalue(k);
+                assert!(s.re.is_finite() && s.im.is_finite());
+                ws.vector(k, &mut q, &mut l);
+                let r = sys.residual(s, &q, &l);
+                assert!(r < 1e-10, "n={n} ng={ng} nd={nd} eigenvalue {k} = {s}: residual {r:e}");
+            }
+        }
+    }
+
+    #[test]
+    fn eigenvalues_are_the_finite_eigenvalues_of_the_full_pencil() {
+        let mut seed = 17;
+        for (n, ng, nd) in [(6, 1, 1), (10, 2, 2), (14, 1, 3)] {
+            let sys = Random::new(n, ng, nd, &mut seed);
+            let mut ws = DampedWorkspace::new(n);
+            let (re, im) = ws.solve(&sys.view(), false).unwrap();
+            let mut got: Vec<c64> = re.iter().zip(im).map(|(&r, &i)| c64::new(r, i)).collect();
+            let mut want = sys.pencil_eigenvalues();
+            assert_eq!(got.len(), want.len(), "n={n}: eigenvalue count against QZ");
+            let key = |s: &c64| (s.im, s.re);
+            got.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
+            want.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
+            let scale = want.iter().map(|s| s.norm()).fold(0.0, f64::max);
+            for (g, w) in got.iter().zip(&want) {
+                assert!((g - w).norm() <= 1e-9 * scale, "n={n}: {g} vs QZ {w}");
+            }
+        }
+    }
+
+    #[test]
+    fn rayleigh_polish_keeps_an_exact_eigenvalue_and_does_not_worsen_the_residual() {
+        let mut seed = 29;
+        let sys = Random::new(10, 2, 2, &mut seed);
+        let mut ws = DampedWorkspace::new(10);
+        let count = ws.solve(&sys.view(), true).unwrap().0.len();
+        let (mut q, mut l) = (vec![c64::new(0.0, 0.0); 10], vec![c64::new(0.0, 0.0); 4]);
+        for k in 0..count {
+            let s = ws.eigenvalue(k);
+            ws.vector(k, &mut q, &mut l);
+            let p = rayleigh_polish(&sys.view(), s, &q, &l);
+            assert!((p - s).norm() <= 1e-9 * (1.0 + s.norm()), "eigenvalue {k}: polish moved {s} to {p}");
+            assert!(sys.residual(p, &q, &l) <= 10.0 * sys.residual(s, &q, &l) + 1e-15, "eigenvalue {k}");
+        }
+    }
+
+    #[test]
+    fn a_vanishing_damper_asks_for_the_pencil() {
+        // R2 rows far below R1's scale make R nearly singular: eigenvalues
+        // ~1/c escape to infinity, and the kernel must decline.
+        let mut seed = 41;
+        let mut sys = Random::new(8, 1, 1, &mut seed);
+        for v in sys.r2.iter_mut() {
+            *v *= 1e-14;
+        }
+        let mut ws = DampedWorkspace::new(8);
+        assert!(matches!(ws.solve(&sys.view(), false), Err(DampedError::NeedsPencil(_))));
+    }
+}

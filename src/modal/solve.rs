@@ -754,3 +754,96 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
     let xn = (qd.iter().chain(q).chain(l).map(|v| v.norm_sqr()).sum::<f64>()).sqrt();
     r2sum.sqrt() / ((s.norm() * en + fnn) * xn).max(1e-300)
 }
+
+#[cfg(test)]
+mod tests {
+    //! Every method on small systems with exact eigenvalues (diffsol's
+    //! pattern: one analytic model, every method).
+    use super::*;
+
+    /// Ã = I, B̃ = diag(b), C̃ = diag(k), and the rows R1 (R2 = 0).
+    fn system(b: &[f64], k: &[f64], r1: &[&[f64]]) -> System {
+        let n = k.len();
+        let diag = |v: &[f64]| Mat::from_fn(n, n, |i, j| if i == j { v[i] } else { 0.0 });
+        System {
+            a: Mat::identity(n, n),
+            b: diag(b),
+            c: diag(k),
+            f: vec![0.0; n],
+            r1: Mat::from_fn(r1.len(), n, |i, j| r1[i][j]),
+            r2: Mat::zeros(r1.len(), n),
+            r: vec![0.0; r1.len()],
+            row_condition: (0..r1.len()).collect(),
+            omega: 0.0,
+            warnings: Vec::new(),
+            negative_rates: Vec::new(),
+        }
+    }
+
+    fn dofs(n: usize) -> DofMap {
+        DofMap::from_ranges([0..1, 1..2, 2..n])
+    }
+
+    fn eigenvalues(sol: &Solution) -> Vec<(f64, f64)> {
+        sol.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect()
+    }
+
+    #[test]
+    fn undamped_oscillators_with_one_coordinate_held_by_every_method() {
+        // q3 = 0 leaves ω² = 1 and 4: s = i and 2i, each by every method.
+        let sys = system(&[0.0; 3], &[1.0, 4.0, 9.0], &[&[0.0, 0.0, 1.0]]);
+        for method in [Method::Auto, Method::NullSpace, Method::Pencil, Method::Reduced] {
+            let sol = solve(&sys, &dofs(3), &Options { method, ..Options::default() }).unwrap();
+            let s = eigenvalues(&sol);
+            assert_eq!(s.len(), 2, "{method:?}: {s:?}");
+            for ((re, im), w) in s.iter().zip([1.0, 2.0]) {
+                assert!(re.abs() < 1e-12 && (im - w).abs() < 1e-12, "{method:?}: {re} + {im}i, want {w}i");
+            }
+            assert!(sol.modes.iter().all(|m| m.residual < 1e-12), "{method:?}");
+            // The held coordinate carries no energy: lag then flap.
+            assert_eq!(sol.modes[0].dominant, Family::Lag);
+            assert_eq!(sol.modes[1].dominant, Family::Flap);
+        }
+    }
+
+    #[test]
+    fn damped_oscillator_by_every_damped_method() {
+        // q2 = q3 = 0; q1: s² + 0.2 s + 1 = 0, s = −0.1 ± i√0.99.
+        let sys = system(&[0.2, 0.4, 0.0], &[1.0, 4.0, 9.0], &[&[0.0, 1.0, 0.0], &[0.0, 0.0, 1.0]]);
+        for method in [Method::Auto, Method::Pencil, Method::Reduced] {
+            let sol = solve(&sys, &dofs(3), &Options { method, ..Options::default() }).unwrap();
+            let s = eigenvalues(&sol);
+            assert_eq!(s.len(), 1, "{method:?}: {s:?}");
+            let (re, im) = s[0];
+            assert!((re + 0.1).abs() < 1e-12 && (im - 0.99f64.sqrt()).abs() < 1e-12, "{method:?}: {re} + {im}i");
+            let m = &sol.modes[0];
+            assert!((m.damping_ratio - 0.1).abs() < 1e-12, "{method:?}: ζ = {}", m.damping_ratio);
+            assert!((m.frequency_hz * 2.0 * std::f64::consts::PI - m.frequency_rad_s).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn the_multipliers_are_the_constraint_reactions() {
+        // Coupled pair k [[2, −1], [−1, 2]] with q2 = 0: the reaction λ on
+        // the held coordinate balances the coupling, R1ᵀλ = −(s²Ã + C̃)q,
+        // so λ = q1 (the spring force −(−1)·q1 on q2).
+        let mut sys = system(&[0.0; 3], &[2.0, 2.0, 5.0], &[&[0.0, 1.0, 0.0], &[0.0, 0.0, 1.0]]);
+        sys.c[(0, 1)] = -1.0;
+        sys.c[(1, 0)] = -1.0;
+        let sol = solve(&sys, &dofs(3), &Options::default()).unwrap();
+        assert_eq!(sol.modes.len(), 1);
+        let m = &sol.modes[0];
+        assert!((m.eigenvalue[1] - 2f64.sqrt()).abs() < 1e-12);
+        let (q1, l1) = (m.q[0], m.lambda[0]);
+        assert!((l1 - q1).norm() < 1e-12, "λ = {l1}, q1 = {q1}");
+    }
+
+    #[test]
+    fn dependent_rows_are_named() {
+        let sys = system(&[0.0; 3], &[1.0, 4.0, 9.0], &[&[0.0, 0.0, 1.0], &[0.0, 0.0, 2.0]]);
+        match solve(&sys, &dofs(3), &Options::default()) {
+            Err(EigenError::DependentRows { rank, rows, dependent }) => assert_eq!((rank, rows, dependent), (1, 2, vec![0, 1])),
+            other => panic!("{other:?}"),
+        }
+    }
+}

@@ -3,7 +3,7 @@
 //! codes: 0 success, 1 user-input error, 2 internal error.
 
 use crate::diagnostics;
-use auxblade::constraints::{blade_values, AssembleError, ConditionKind, ConstraintSet, System};
+use auxblade::constraints::{blade_values, AssembleError, BindError, ConditionKind, ConstraintSet, System};
 use auxblade::modal::{self, Method, Options, Solution};
 use auxblade::model::Blade;
 use auxblade::study::{Study, StudyError};
@@ -217,23 +217,20 @@ pub fn parse_set(s: &str) -> Result<(String, f64), CliError> {
     }
 }
 
+/// A binding error in the command line's terms (`--set`).
+fn bind_error(name: &str, e: &BindError) -> CliError {
+    match e {
+        BindError::UnknownParam { name: p, .. } => user(format!("error: {name}: `--set {p}`: {e}")),
+        BindError::Missing { name: p, line } => {
+            user(format!("error: {name}: parameter `{p}` (line {line}) has no value: give it a default or bind it with `--set {p}=VALUE`"))
+        }
+        BindError::NonFinite { .. } => user(format!("error: {name}: {e}")),
+    }
+}
+
 fn assemble_error(name: &str, source: &str, e: AssembleError) -> CliError {
-    let origin = match &e {
-        AssembleError::StationOutside { origin, .. } | AssembleError::NonFinite { origin, .. } | AssembleError::Basis { origin, .. } => {
-            Some(origin.clone())
-        }
-        AssembleError::TooManyConstraints { .. } => None,
-    };
-    match origin {
-        Some(o) => {
-            let msg = e.to_string();
-            let msg = msg.split_once(": ").map(|(_, m)| m.to_string()).unwrap_or(msg);
-            let (msg, help) = match msg.split_once(" — ") {
-                Some((m, h)) => (m.to_string(), Some(h.to_string())),
-                None => (msg, None),
-            };
-            user(diagnostics::render_at(name, source, Code::NonFinite, o.span, &msg, "this condition", help.as_deref()))
-        }
+    match e.origin() {
+        Some(o) => user(diagnostics::render_at(name, source, Code::NonFinite, o.span, &e.message(), "this condition", e.help())),
         None => user(format!("error: {name}: {e}")),
     }
 }
@@ -281,6 +278,7 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     let (name, source) = (set.name.clone(), set.source.clone());
     let study = Study::new(blade, set, &sets, Options { method, ..Options::default() }).map_err(|e| match e {
         StudyError::Assemble(e) => assemble_error(&name, &source, e),
+        StudyError::Bind(e) => bind_error(&name, &e),
         e => user(format!("error: {name}: {e}")),
     })?;
     for w in assembly_warnings(&study.set, &study.system) {

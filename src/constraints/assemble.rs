@@ -30,6 +30,39 @@ pub enum AssembleError {
     TooManyConstraints { count: usize, n: usize },
 }
 
+impl AssembleError {
+    /// The condition the error belongs to, if one.
+    pub fn origin(&self) -> Option<&Origin> {
+        match self {
+            AssembleError::StationOutside { origin, .. }
+            | AssembleError::NonFinite { origin, .. }
+            | AssembleError::Basis { origin, .. } => Some(origin),
+            AssembleError::TooManyConstraints { .. } => None,
+        }
+    }
+
+    /// The message without its position and help, for front ends that show
+    /// those themselves.
+    pub fn message(&self) -> String {
+        match self {
+            AssembleError::StationOutside { origin, x, length } => {
+                format!("station x = {x} of `{}` is outside the blade [0, {length}]", origin.text)
+            }
+            AssembleError::NonFinite { origin, what, value, .. } => format!("{what} of `{}` is not finite ({value})", origin.text),
+            AssembleError::Basis { message, .. } => message.clone(),
+            e @ AssembleError::TooManyConstraints { .. } => e.to_string(),
+        }
+    }
+
+    /// What to do about it, if there is advice.
+    pub fn help(&self) -> Option<&str> {
+        match self {
+            AssembleError::NonFinite { hint, .. } => hint.strip_prefix(" — ").filter(|h| !h.is_empty()),
+            _ => None,
+        }
+    }
+}
+
 pub(crate) fn non_finite_hint(text: &str) -> String {
     if text.contains("tan(") {
         " — multiply the condition through by the cosine so no coefficient is infinite, e.g. `w'*sin(d3) - phi*cos(d3) = 0` instead of `w'*tan(d3) - phi = 0`".into()

@@ -106,13 +106,17 @@ pub struct ConstraintSet {
     pub conditions: Vec<CompiledCondition>,
 }
 
-/// Errors binding parameter values.
+/// Errors binding parameter values. The messages name no front end: the
+/// command line adds `--set`, the Python bindings their keyword.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum BindError {
-    #[error("`--set {name}`: no parameter `{name}` is declared{}", hint(.suggestion))]
+    /// An override names no declared parameter.
+    #[error("no parameter `{name}` is declared{}", hint(.suggestion))]
     UnknownParam { name: String, suggestion: Option<String> },
-    #[error("parameter `{name}` (line {line}) has no value: give it a default or bind it with `--set {name}=VALUE`")]
+    /// A parameter has neither a default nor an override.
+    #[error("parameter `{name}` (line {line}) has no value: give it a default or a value")]
     Missing { name: String, line: usize },
+    /// An override or default is not finite.
     #[error("parameter `{name}` = {value} is not finite")]
     NonFinite { name: String, value: f64 },
 }

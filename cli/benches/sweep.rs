@@ -13,7 +13,7 @@ use std::time::Duration;
 fn sweeps(c: &mut Criterion) {
     let exe = env!("CARGO_BIN_EXE_auxblade");
     let out = std::env::temp_dir().join(format!("auxblade-bench-sweep-{}.csv", std::process::id()));
-    let aux = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/constraints");
+    let aux = concat!(env!("CARGO_MANIFEST_DIR"), "/../examples/constraints");
     let delta3 = format!("{aux}/delta3_hinge.aux");
     let articulated = format!("{aux}/articulated.aux");
     let cases: [(&str, Vec<&str>); 3] = [

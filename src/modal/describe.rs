@@ -34,7 +34,15 @@ impl Family {
 /// 1e-13 of its Frobenius norm (the test that selects the symmetric
 /// undamped kernel and the Rayleigh polish).
 pub fn is_symmetric(n: usize, at: impl Fn(usize, usize) -> f64) -> bool {
-    let s = (0..n * n).map(|k| at(k / n, k % n).powi(2)).sum::<f64>().sqrt().max(1e-300);
+    // One running sum in row order, no index division: this runs twice per
+    // sweep point.
+    let mut s2 = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            s2 += at(i, j) * at(i, j);
+        }
+    }
+    let s = s2.sqrt().max(1e-300);
     (0..n).all(|i| (0..i).all(|j| (at(i, j) - at(j, i)).abs() <= 1e-13 * s))
 }
 
@@ -52,17 +60,35 @@ pub fn roots_of(mu: f64, mu_max: f64) -> [Option<faer::c64>; 2] {
     }
 }
 
+/// A component of an eigenvector: real (undamped modes) or complex.
+pub trait Amplitude: Copy {
+    /// Re(ā · m · b), one term of the quadratic form aᴴ M b.
+    fn quad(self, m: f64, b: Self) -> f64;
+}
+
+impl Amplitude for f64 {
+    fn quad(self, m: f64, b: f64) -> f64 {
+        self * m * b
+    }
+}
+
+impl Amplitude for faer::c64 {
+    fn quad(self, m: f64, b: faer::c64) -> f64 {
+        (self.conj() * m * b).re
+    }
+}
+
 /// The kinetic energy of q in each field block of Ã, [lag, flap, torsion]:
 /// e_f = Re Σ_{i,j ∈ f} q̄_i Ã_ij q_j, clamped at 0. Divided by their sum
 /// they are the energy fractions; [`Family::dominant`] names the largest.
-pub fn block_energies(dofs: &crate::model::DofMap, q: &[faer::c64], a: impl Fn(usize, usize) -> f64) -> [f64; 3] {
+pub fn block_energies<T: Amplitude>(dofs: &crate::model::DofMap, q: &[T], a: impl Fn(usize, usize) -> f64) -> [f64; 3] {
     dofs.ranges().clone().map(|r| {
-        let mut acc = faer::c64::new(0.0, 0.0);
+        let mut acc = 0.0;
         for i in r.clone() {
             for j in r.clone() {
-                acc += q[i].conj() * a(i, j) * q[j];
+                acc += q[i].quad(a(i, j), q[j]);
             }
         }
-        acc.re.max(0.0)
+        acc.max(0.0)
     })
 }

@@ -612,14 +612,11 @@ impl<'a> Sweep<'a> {
             s.ws.vector(n, nl, j, &mut s.q);
             // Kinetic-energy fractions from the family blocks of Ã (q is
             // A-normalised by construction: qᵀÃq = 1).
-            for (c, &v) in s.cq.iter_mut().zip(&s.q) {
-                *c = c64::new(v, 0.0);
-            }
-            let e = block_energies(dofs, &s.cq, |i, k| s.sys.a[i * n + k]);
+            let e = block_energies(dofs, &s.q, |i, k| s.sys.a[i * n + k]);
             let dominant = Family::dominant(&e);
             for sv in roots_of(m, mu_max).into_iter().flatten() {
                 if s.keep_q {
-                    s.qs.extend_from_slice(&s.cq);
+                    s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));
                 }
                 s.modes.push(PointMode::new(sv, dominant));
             }

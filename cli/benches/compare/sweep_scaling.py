@@ -12,7 +12,7 @@ Medians of alternated runs, because a shared machine's timings drift by
 """
 import os, statistics, subprocess, sys, tempfile, time
 
-root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..")
 exe = os.path.join(root, "target", "release", "auxblade")
 aux = os.path.join(root, "examples", "constraints")
 rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 15

@@ -64,7 +64,10 @@ def main():
             ours.append(auxblade_per_point(binary, args, out))
             theirs.append(scipy_per_point(pencil))
         a, s = float(np.median(ours)), float(np.median(theirs))
-        print(f"{case}: auxblade {a * 1e6:.1f} us/point, scipy eig {s * 1e6:.1f} us/point, ratio {s / a:.1f}x "
+        # The machine drifts between rounds: the ratio of each round's pair,
+        # then their median, is steadier than the ratio of the medians.
+        r = float(np.median([t / o for o, t in zip(ours, theirs)]))
+        print(f"{case}: auxblade {a * 1e6:.1f} us/point, scipy eig {s * 1e6:.1f} us/point, ratio {r:.1f}x (median of per-round ratios) "
               f"(rounds: auxblade {', '.join(f'{x * 1e6:.1f}' for x in ours)}; scipy {', '.join(f'{x * 1e6:.1f}' for x in theirs)})")
 
 

@@ -1,12 +1,14 @@
 //! Modes of the constrained blade: the finite eigenvalues of the augmented
 //! pencil of Eq. (28) ([`solve`](mod@solve)), by the null-space reduction
-//! ([`undamped`], the allocation-free kernel of sweeps), the damped
-//! reduction ([`damped`]) or QZ on the whole pencil, each mode described
+//! ([`null_space`], with [`undamped`] the kernel of sweeps), the damped
+//! reduction ([`damped`]) or QZ on the whole pencil ([`pencil`]), each mode described
 //! once ([`describe`]: frequency, damping, energy fractions, family) and
 //! its shape recovered along the span ([`shapes`]).
 
 pub mod damped;
 pub mod describe;
+pub mod null_space;
+pub mod pencil;
 pub mod shapes;
 pub mod solve;
 pub mod undamped;

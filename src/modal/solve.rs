@@ -14,11 +14,11 @@
 //! the blade's modes.
 //!
 //! Three methods give the same finite spectrum:
-//! - [`Method::Pencil`]: the whole pencil by faer's real QZ, after a scaling
+//! - [`Method::Pencil`] ([`crate::modal::pencil`]): the whole pencil by faer's real QZ, after a scaling
 //!   that makes the blocks O(1) (so that very large or very small spring and
 //!   damper rates do not blur finite and infinite eigenvalues), infinite
 //!   eigenvalues filtered by |α/β|.
-//! - [`Method::NullSpace`] (R2 = 0 only): q = Z y with Z an orthonormal basis
+//! - [`Method::NullSpace`] (R2 = 0 only; [`crate::modal::null_space`]): q = Z y with Z an orthonormal basis
 //!   of the null space of R1 (from an SVD, which also reveals dependent rows).
 //!   Then (s² ZᵀÃZ + s ZᵀB̃Z + ZᵀC̃Z) y = 0: a symmetric-definite problem of
 //!   order N − Nλ when B̃ = 0, otherwise its companion form. No infinite
@@ -33,11 +33,14 @@
 //! Every reported pair is checked on the unscaled pencil by the relative
 //! residual ‖(sE+F)X‖ / ((|s|‖E‖ + ‖F‖)‖X‖).
 
+use super::null_space::{fast_undamped, named_mass_error, null_space};
+pub use super::pencil::pencil_eigenvalues;
+use super::pencil::{pencil, scaled_rows, singular_family};
 use crate::constraints::assemble::System;
 pub use crate::modal::describe::Family;
-use crate::modal::describe::{self, block_energies, roots_of};
+use crate::modal::describe::{self, block_energies};
 use crate::model::DofMap;
-use faer::{c64, Mat, Side};
+use faer::{c64, Mat};
 use serde::Serialize;
 
 /// How to solve.
@@ -183,7 +186,7 @@ impl EigenError {
     }
 }
 
-fn fro(m: &Mat<f64>) -> f64 {
+pub(crate) fn fro(m: &Mat<f64>) -> f64 {
     m.norm_l2()
 }
 
@@ -271,26 +274,6 @@ fn is_symmetric(m: &Mat<f64>) -> bool {
     describe::is_symmetric(m.nrows(), |i, j| m[(i, j)])
 }
 
-/// The undamped case through the allocation-free kernel of [`crate::modal::undamped`].
-fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let mut ws = crate::modal::undamped::Workspace::new(n);
-    let rm = sys.row_major();
-    let mu = ws.solve(&rm.view(), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
-    let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
-    let mut out = Vec::new();
-    let mut q = vec![0.0; n];
-    for (j, &m) in mu.iter().enumerate() {
-        ws.vector(n, nl, j, &mut q);
-        for s in roots_of(m, mu_max).into_iter().flatten() {
-            let qc: Vec<c64> = q.iter().map(|&v| c64::new(v, 0.0)).collect();
-            let l = multipliers(sys, s, &qc);
-            out.push((s, qc, l));
-        }
-    }
-    Ok(out)
-}
-
 /// The damped reduction of [`crate::modal::damped`], with q and λ of every
 /// eigenvalue.
 fn reduced(sys: &System) -> Result<Raw, crate::modal::damped::DampedError> {
@@ -310,40 +293,6 @@ fn reduced(sys: &System) -> Result<Raw, crate::modal::damped::DampedError> {
         out.push((sk, q, l));
     }
     Ok(out)
-}
-
-/// Row-normalised [R1 | ω_ref R2]; ω_ref = sqrt(‖C̃‖/‖Ã‖).
-fn scaled_rows(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64) {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let w = omega_ref(sys);
-    let mut r1 = sys.r1.clone();
-    let mut r2 = Mat::zeros(nl, n);
-    let mut rho = vec![1.0; nl];
-    for i in 0..nl {
-        let mut s2 = 0.0;
-        for j in 0..n {
-            r2[(i, j)] = w * sys.r2[(i, j)];
-            s2 += r1[(i, j)].powi(2) + r2[(i, j)].powi(2);
-        }
-        let s = s2.sqrt();
-        if s > 0.0 {
-            rho[i] = s;
-            for j in 0..n {
-                r1[(i, j)] /= s;
-                r2[(i, j)] /= s;
-            }
-        }
-    }
-    (r1, r2, rho, w)
-}
-
-fn omega_ref(sys: &System) -> f64 {
-    let (c, a) = (fro(&sys.c), fro(&sys.a));
-    if c > 0.0 && a > 0.0 {
-        (c / a).sqrt()
-    } else {
-        1.0
-    }
 }
 
 /// Rank-revealing check of the scaled [R1 R2] (SVD).
@@ -384,312 +333,14 @@ fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
     Ok(())
 }
 
-type Raw = Vec<(c64, Vec<c64>, Vec<c64>)>;
-
-/// Full pencil (Eq. 28) by QZ, in scaled variables: u = q̇/ω_ref,
-/// λ = ‖C̃‖·diag(1/ρ)·λ', σ = s/ω_ref, block rows divided by ‖C̃‖.
-/// The scaled pencil: (E', F') with u = q̇/ω_ref, λ = ‖C̃‖·diag(1/ρ)·λ',
-/// σ = s/ω_ref, block rows divided by ‖C̃‖; also returns ρ, ω_ref, ‖C̃‖.
-fn scaled_pencil(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64, f64) {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let (r1, r2, rho, w) = scaled_rows(sys);
-    let cn = fro(&sys.c).max(1e-300);
-    let an = fro(&sys.a).max(1e-300);
-    let m = 2 * n + nl;
-    let mut e = Mat::<f64>::zeros(m, m);
-    let mut f = Mat::<f64>::zeros(m, m);
-    for i in 0..n {
-        for j in 0..n {
-            e[(i, j)] = sys.a[(i, j)] / an;
-            f[(i, j)] = w * sys.b[(i, j)] / cn;
-            f[(i, n + j)] = sys.c[(i, j)] / cn;
-        }
-        e[(n + i, n + i)] = 1.0;
-        f[(n + i, i)] = -1.0;
-        for k in 0..nl {
-            e[(i, 2 * n + k)] = r2[(k, i)];
-            f[(i, 2 * n + k)] = r1[(k, i)];
-            f[(2 * n + k, i)] = r2[(k, i)];
-            f[(2 * n + k, n + i)] = r1[(k, i)];
-        }
-    }
-    (e, f, rho, w, cn)
-}
-
-/// Finite eigenvalues s of the full pencil (Eq. 28) by QZ without
-/// eigenvectors: the damped path of a sweep when tracking is off.
-pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
-    let (e, f, _, w, _) = scaled_pencil(sys);
-    let m = e.nrows();
-    let par = faer::Par::Seq;
-    let mut a = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
-    let e_norm = e.norm_l2();
-    let mut b = e;
-    let (mut sre, mut sim, mut beta) =
-        (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
-    let none = faer::linalg::evd::ComputeEigenvectors::No;
-    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, Default::default()));
-    faer::linalg::gevd::gevd_real(
-        a.as_mut(),
-        b.as_mut(),
-        sre.as_mut(),
-        sim.as_mut(),
-        beta.as_mut(),
-        None,
-        None,
-        par,
-        faer::dyn_stack::MemStack::new(&mut mem),
-        Default::default(),
-    )
-    .map_err(|_| EigenError::NoConvergence)?;
-    let (sre, sim, beta) = (sre.column_vector(), sim.column_vector(), beta.column_vector());
-    let (en, fnm) = (e_norm, f.norm_l2());
-    if (0..m).any(|k| sre[k].hypot(sim[k]) <= 1e-10 * fnm && beta[k].abs() <= 1e-10 * en) {
-        // (b was overwritten by QZ: rebuild E for the check; rare path.)
-        let (e, f, _, _, _) = scaled_pencil(sys);
-        if let Some(sigma_min) = singular_pencil(&e, &f)? {
-            return Err(EigenError::SingularPencil { sigma_min, family: None });
-        }
-    }
-    Ok((0..m)
-        .filter_map(|k| {
-            let alpha = c64::new(sre[k], sim[k]);
-            (beta[k].abs() > 1e-9 * alpha.norm()).then(|| alpha / beta[k] * w)
-        })
-        .collect())
-}
-
-fn pencil(sys: &System) -> Result<Raw, EigenError> {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let (e, f, rho, w, cn) = scaled_pencil(sys);
-    let m = 2 * n + nl;
-    // (σE + F)X = 0  ⇔  (−F) X = σ E X.
-    let neg_f = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
-    let ge = neg_f.generalized_eigen(&e).map_err(|_| EigenError::NoConvergence)?;
-    let (sa, sb, u) = (ge.S_a().column_vector(), ge.S_b().column_vector(), ge.U());
-    // A singular pencil shows as a pair with α ≈ β ≈ 0; confirm it by the
-    // smallest singular value of σE + F at three sample σ (on this O(1)
-    // pencil a regular one is far from singular at a generic σ).
-    let (en, fnm) = (e.norm_l2(), f.norm_l2());
-    if (0..m).any(|k| sa[k].norm() <= 1e-10 * fnm && sb[k].norm() <= 1e-10 * en) {
-        if let Some(sigma_min) = singular_pencil(&e, &f)? {
-            return Err(EigenError::SingularPencil { sigma_min, family: None });
-        }
-    }
-    let mut out = Vec::new();
-    for k in 0..m {
-        let (alpha, beta) = (sa[k], sb[k]);
-        // Infinite eigenvalues: |β| negligible against |α| on the O(1) pencil.
-        if beta.norm() <= 1e-9 * alpha.norm() || beta.norm() == 0.0 {
-            continue;
-        }
-        let sigma = alpha / beta;
-        if !sigma.re.is_finite() || !sigma.im.is_finite() {
-            continue;
-        }
-        let s = sigma * w;
-        let mut x: Vec<c64> = (0..m).map(|i| u[(i, k)]).collect();
-        let xn: f64 = x.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
-        if !xn.is_finite() || xn == 0.0 {
-            // QZ's back-substitution breaks down on defective eigenvalues
-            // (e.g. the double s = 0 of a free rigid mode at Ω = 0): take the
-            // null vector of σE + F from a complex SVD instead.
-            x = null_vector(&e, &f, sigma)?;
-        }
-        let q: Vec<c64> = (0..n).map(|i| x[n + i]).collect();
-        let l: Vec<c64> = (0..nl).map(|i| x[2 * n + i] * (cn / rho[i])).collect();
-        out.push((s, q, l));
-    }
-    Ok(out)
-}
-
-/// Sample points for the singular-pencil test (scaled σ, O(1), generic).
-const SIGMA_SAMPLES: [(f64, f64); 3] = [(0.618_034, 0.681_292), (-0.414_214, 1.324_718), (1.732_051, -0.267_949)];
-
-/// `Some(largest relative smallest singular value)` when σE + F is
-/// numerically singular (≤ 1e-12 relative) at every sample σ.
-fn singular_pencil(e: &Mat<f64>, f: &Mat<f64>) -> Result<Option<f64>, EigenError> {
-    let m = e.nrows();
-    let mut worst = 0.0f64;
-    for (re, im) in SIGMA_SAMPLES {
-        let sigma = c64::new(re, im);
-        let p = Mat::<c64>::from_fn(m, m, |i, j| sigma * e[(i, j)] + c64::new(f[(i, j)], 0.0));
-        let sv = p.singular_values().map_err(|_| EigenError::NoConvergence)?;
-        let smax = sv.iter().copied().fold(0.0, f64::max);
-        let smin = sv.iter().copied().fold(f64::INFINITY, f64::min);
-        let rel = smin / smax.max(1e-300);
-        if rel > 1e-12 {
-            return Ok(None);
-        }
-        worst = worst.max(rel);
-    }
-    Ok(Some(worst))
-}
-
-/// Family of the indeterminate motion of a singular pencil, from the null
-/// vector of the scaled σE + F at a sample σ (as built in [`pencil`]);
-/// `None` when the null vector lies mostly in the multipliers λ (the
-/// constraint reactions are what is indeterminate).
-fn singular_family(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option<Family> {
-    let n = sys.n();
-    let (e, f, _, _, _) = scaled_pencil(sys);
-    let (re, im) = SIGMA_SAMPLES[0];
-    let x = null_vector(&e, &f, c64::new(re, im)).ok()?;
-    let motion: f64 = x[..2 * n].iter().map(|v| v.norm_sqr()).sum();
-    let total: f64 = x.iter().map(|v| v.norm_sqr()).sum();
-    if motion < 0.5 * total {
-        return None;
-    }
-    dominant_family(blocks, |i| x[i].norm_sqr() + x[n + i].norm_sqr())
-}
+pub(crate) type Raw = Vec<(c64, Vec<c64>, Vec<c64>)>;
 
 /// The family holding most of Σ weight(i) over its q range.
-fn dominant_family(blocks: &[std::ops::Range<usize>; 3], weight: impl Fn(usize) -> f64) -> Option<Family> {
+pub(crate) fn dominant_family(blocks: &[std::ops::Range<usize>; 3], weight: impl Fn(usize) -> f64) -> Option<Family> {
     let e = blocks.clone().map(|r| r.map(&weight).sum());
     let f = Family::dominant(&e);
     (e[f as usize] > 0.0).then_some(f)
 }
-
-/// `MassNotDefinite` with the family of the least massive motion, when it
-/// can be found.
-fn named_mass_error(sys: &System, blocks: &[std::ops::Range<usize>; 3], e: EigenError) -> EigenError {
-    match e {
-        EigenError::MassNotDefinite => massless_motion(sys, blocks).unwrap_or(e),
-        e => e,
-    }
-}
-
-/// For a reduced mass matrix that is not positive definite: the family of
-/// its lowest eigenvector (mapped back to q).
-fn massless_motion(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option<EigenError> {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let z = if nl == 0 {
-        Mat::<f64>::identity(n, n)
-    } else {
-        let (r1, _, _, _) = scaled_rows(sys);
-        let v = r1.svd().ok()?.V().to_owned();
-        Mat::from_fn(n, n - nl, |i, j| v[(i, nl + j)])
-    };
-    let mr = z.transpose() * &sys.a * &z;
-    let nr = mr.nrows();
-    let mr = Mat::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
-    let ev = mr.self_adjoint_eigen(Side::Lower).ok()?;
-    let (mu, y) = (ev.S().column_vector(), ev.U());
-    let mu_max = (0..nr).map(|i| mu[i].abs()).fold(0.0, f64::max).max(1e-300);
-    // Eigenvalues ascend: the first is the least massive motion.
-    let q = &z * y.col(0);
-    let family = dominant_family(blocks, |i| q[i] * q[i])?;
-    Some(EigenError::MasslessMotion { family, min_eig: mu[0] / mu_max })
-}
-
-/// Right singular vector of the smallest singular value of σE + F.
-fn null_vector(e: &Mat<f64>, f: &Mat<f64>, sigma: c64) -> Result<Vec<c64>, EigenError> {
-    let m = e.nrows();
-    let p = Mat::<c64>::from_fn(m, m, |i, j| sigma * e[(i, j)] + c64::new(f[(i, j)], 0.0));
-    let svd = p.svd().map_err(|_| EigenError::NoConvergence)?;
-    let v = svd.V();
-    Ok((0..m).map(|i| v[(i, m - 1)]).collect())
-}
-
-/// Null-space reduction (R2 = 0).
-fn null_space(sys: &System, _opts: &Options) -> Result<Raw, EigenError> {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let z = if nl == 0 {
-        Mat::<f64>::identity(n, n)
-    } else {
-        let (r1, _, _, _) = scaled_rows(sys);
-        let svd = r1.svd().map_err(|_| EigenError::NoConvergence)?;
-        let v = svd.V();
-        // Rank was checked: the last N − Nλ right singular vectors span null(R1).
-        Mat::from_fn(n, n - nl, |i, j| v[(i, nl + j)])
-    };
-    let nr = n - nl;
-    let mr = z.transpose() * &sys.a * &z;
-    let kr = z.transpose() * &sys.c * &z;
-    let dr = z.transpose() * &sys.b * &z;
-    let sym = |m: &Mat<f64>| {
-        let s = fro(m).max(1e-300);
-        (0..nr).all(|i| (0..nr).all(|j| (m[(i, j)] - m[(j, i)]).abs() <= 1e-12 * s))
-    };
-    let undamped = fro(&dr) == 0.0 && sym(&kr) && sym(&mr);
-    let mut out = Vec::new();
-    if undamped {
-        let mr = Mat::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));
-        let kr = Mat::from_fn(nr, nr, |i, j| 0.5 * (kr[(i, j)] + kr[(j, i)]));
-        let llt = mr.llt(Side::Lower).map_err(|_| EigenError::MassNotDefinite)?;
-        let l = llt.L();
-        // K̂ = L⁻¹ K L⁻ᵀ, solved with triangular solves.
-        let mut t = kr.clone();
-        faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, t.as_mut(), faer::Par::Seq);
-        let mut t2 = t.transpose().to_owned();
-        faer::linalg::triangular_solve::solve_lower_triangular_in_place(l, t2.as_mut(), faer::Par::Seq);
-        let kh = Mat::from_fn(nr, nr, |i, j| 0.5 * (t2[(i, j)] + t2[(j, i)]));
-        let ev = kh.self_adjoint_eigen(Side::Lower).map_err(|_| EigenError::NoConvergence)?;
-        let (mu, y) = (ev.S().column_vector(), ev.U());
-        let mu_max = (0..nr).map(|i| mu[i].abs()).fold(0.0, f64::max);
-        for k in 0..nr {
-            // y = L⁻ᵀ ŷ.
-            let mut yk = Mat::from_fn(nr, 1, |i, _| y[(i, k)]);
-            faer::linalg::triangular_solve::solve_upper_triangular_in_place(l.transpose(), yk.as_mut(), faer::Par::Seq);
-            let q = &z * &yk;
-            let qv: Vec<f64> = (0..n).map(|i| q[(i, 0)]).collect();
-            for s in roots_of(mu[k], mu_max).into_iter().flatten() {
-                let qc: Vec<c64> = qv.iter().map(|&v| c64::new(v, 0.0)).collect();
-                let l = multipliers(sys, s, &qc);
-                out.push((s, qc, l));
-            }
-        }
-    } else {
-        // Companion form of (s²M + sD + K)y = 0: [y; s y].
-        let llt = mr.llt(Side::Lower).map_err(|_| EigenError::MassNotDefinite)?;
-        let minv_k = llt.solve(&kr);
-        let minv_d = llt.solve(&dr);
-        let m2 = 2 * nr;
-        let comp = Mat::from_fn(m2, m2, |i, j| match (i < nr, j < nr) {
-            (true, true) => 0.0,
-            (true, false) => f64::from(u8::from(i == j - nr)),
-            (false, true) => -minv_k[(i - nr, j)],
-            (false, false) => -minv_d[(i - nr, j - nr)],
-        });
-        let ev = comp.eigen().map_err(|_| EigenError::NoConvergence)?;
-        let (s_all, u) = (ev.S().column_vector(), ev.U());
-        for k in 0..m2 {
-            let s = s_all[k];
-            let mut q = vec![c64::new(0.0, 0.0); n];
-            for (i, qi) in q.iter_mut().enumerate() {
-                for j in 0..nr {
-                    *qi += u[(j, k)] * z[(i, j)];
-                }
-            }
-            let l = multipliers(sys, s, &q);
-            out.push((s, q, l));
-        }
-    }
-    Ok(out)
-}
-
-/// λ from R1ᵀλ = −(s²Ã + sB̃ + C̃)q (least squares; R1 has full row rank).
-fn multipliers(sys: &System, s: c64, q: &[c64]) -> Vec<c64> {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    if nl == 0 {
-        return Vec::new();
-    }
-    let mut rhs_re = Mat::<f64>::zeros(n, 2);
-    for i in 0..n {
-        let mut acc = c64::new(0.0, 0.0);
-        for (j, qj) in q.iter().enumerate() {
-            acc += (s * s * sys.a[(i, j)] + s * sys.b[(i, j)] + c64::new(sys.c[(i, j)], 0.0)) * qj;
-        }
-        rhs_re[(i, 0)] = -acc.re;
-        rhs_re[(i, 1)] = -acc.im;
-    }
-    let r1t = sys.r1.transpose().to_owned();
-    let qr = r1t.qr();
-    let sol = qr.solve_lstsq(&rhs_re);
-    (0..nl).map(|i| c64::new(sol[(i, 0)], sol[(i, 1)])).collect()
-}
-
-use faer::linalg::solvers::{Solve, SolveLstsq};
 
 /// Residual, fractions and labels of one eigenpair.
 fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {

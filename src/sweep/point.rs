@@ -1,0 +1,455 @@
+//! Design sweeps over parameter grids (Sec. II.C's motivation): A, B, C0
+//! and C2 are built once; per point only the condition and load rows are
+//! refilled from rows cached at compile time (no parsing, no quadrature),
+//! and the undamped problem goes through the allocation-free kernel of
+//! [`crate::modal::undamped`], the damped one through that of [`crate::modal::damped`] (with
+//! the same fallback to the full pencil as [`modal::solve`](fn@crate::modal::solve::solve)). Points are solved in parallel (rayon) and streamed out
+//! in order; modes are tracked between neighbouring points by MAC and
+//! eigenvalue continuity (see [`crate::sweep::track`]).
+
+//!
+//! This module holds one point's work: [`Sweep`], its cached rows, the
+//! per-worker [`Scratch`], the refill and the kernels.
+
+use super::grid::{Grid, Target};
+use crate::constraints::assemble::{add_condition, assemble, Added, AssembleError, ConditionRows, RowMajor, System, SystemMut, SystemView};
+use crate::constraints::{blade_values, ConstraintSet};
+use crate::modal::damped::{DampedError, DampedWorkspace};
+use crate::modal::describe::{block_energies, is_symmetric, roots_of};
+use crate::modal::undamped::{FastError, Workspace};
+use crate::modal::{self, flat, Family, Options};
+use crate::model::structural::StructuralModel;
+use crate::model::DofMap;
+use faer::c64;
+
+/// One mode at one point (its eigenvector is [`PointResult::q`]).
+#[derive(Debug, Clone, Copy)]
+pub struct PointMode {
+    pub s: c64,
+    pub frequency_rad_s: f64,
+    pub damping_ratio: f64,
+    pub dominant: Family,
+    pub track: Option<usize>,
+}
+
+impl PointMode {
+    /// The mode of eigenvalue `s`: frequency |Im s|, damping ratio −Re s/|s|
+    /// (0 for s = 0), no track yet.
+    fn new(s: c64, dominant: Family) -> PointMode {
+        let damping_ratio = if s.norm() > 0.0 { -s.re / s.norm() + 0.0 } else { 0.0 };
+        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, track: None }
+    }
+}
+
+/// All modes at one grid point.
+#[derive(Debug, Clone)]
+pub struct PointResult {
+    pub point: usize,
+    /// Values of the axes at this point (SI; rpm for the rotor speed).
+    pub values: Vec<f64>,
+    pub omega: f64,
+    pub modes: Vec<PointMode>,
+    /// The modes' eigenvectors q, unit Ã-norm, for MAC tracking, one after
+    /// another in one buffer (one allocation per point, not per mode; see
+    /// [`PointResult::q`]). Empty when the sweep does not track; [`Sweep::run`]
+    /// frees it once the point is matched, so the results handed to its
+    /// `sink` carry an empty `q`.
+    pub q: Vec<c64>,
+}
+
+impl PointResult {
+    /// A point from modes solved elsewhere (by [`modal::solve`](fn@crate::modal::solve::solve)),
+    /// with their eigenvectors for tracking (MAC is scale-invariant, so the
+    /// modes' own normalisation serves); no track ids yet.
+    pub fn from_modes(point: usize, values: Vec<f64>, omega: f64, modes: &[modal::Mode]) -> PointResult {
+        PointResult {
+            point,
+            values,
+            omega,
+            modes: modes.iter().map(|m| PointMode::new(c64::new(m.eigenvalue[0], m.eigenvalue[1]), m.dominant)).collect(),
+            q: modes.iter().flat_map(|m| m.q.iter().copied()).collect(),
+        }
+    }
+
+    /// Eigenvector of mode `k` (empty if the vectors are not kept).
+    pub fn q(&self, k: usize) -> &[c64] {
+        let n = self.q.len() / self.modes.len().max(1);
+        self.q.get(k * n..(k + 1) * n).unwrap_or_default()
+    }
+
+    /// Keep the first `k` modes and their vectors.
+    pub fn truncate(&mut self, k: usize) {
+        let n = self.q.len() / self.modes.len().max(1);
+        self.modes.truncate(k);
+        self.q.truncate(self.modes.len() * n);
+    }
+}
+
+/// Errors of a sweep point.
+#[derive(Debug, Clone, thiserror::Error)]
+pub enum SweepError {
+    #[error("point {point}: {source}")]
+    Assemble { point: usize, source: AssembleError },
+    #[error("point {point}: {source}")]
+    Eigen { point: usize, source: modal::EigenError },
+}
+
+/// A compiled sweep: model, set, base parameters and cached rows.
+pub struct Sweep<'a> {
+    pub model: &'a StructuralModel,
+    pub set: &'a ConstraintSet,
+    pub base: Vec<f64>,
+    pub grid: Grid,
+    pub options: Options,
+    cache: Cache,
+}
+
+/// Rows at fixed stations, evaluated once (a condition whose station
+/// depends on parameters is refilled through [`assemble`] instead).
+struct Cache {
+    n: usize,
+    a: Vec<f64>,
+    b: Vec<f64>,
+    c0: Vec<f64>,
+    c2: Vec<f64>,
+    /// Per condition: station-dependent blade values, target row (loads) and
+    /// per-term rows.
+    conds: Vec<CondRows>,
+    dynamic_station: bool,
+}
+
+struct CondRows {
+    blade: crate::constraints::BladeValues,
+    rows: ConditionRows,
+}
+
+/// Per-thread buffers: allocated once per worker, reused for every point.
+pub struct Scratch {
+    ws: Workspace,
+    dws: DampedWorkspace,
+    cq: Vec<c64>,
+    cl: Vec<c64>,
+    /// The refilled system; `n_lambda` is the number of constraint rows kept
+    /// at the last refill (rows the basis satisfies are dropped, as in
+    /// [`assemble`]).
+    sys: RowMajor,
+    q: Vec<f64>,
+    params: Vec<f64>,
+    /// The coefficient values of one condition.
+    k: Vec<f64>,
+    /// Store each mode's q in the results (tracking needs it).
+    pub keep_q: bool,
+    /// A point's modes and vectors before sorting, and the sort order.
+    modes: Vec<PointMode>,
+    qs: Vec<c64>,
+    order: Vec<usize>,
+    mu: Vec<f64>,
+}
+
+impl Scratch {
+    /// The refilled system of the last [`Sweep::refill`], as the kernels
+    /// read it.
+    pub fn view(&self) -> SystemView<'_> {
+        self.sys.view()
+    }
+
+    /// Start collecting a point's modes.
+    fn begin(&mut self) {
+        self.modes.clear();
+        self.qs.clear();
+    }
+
+    /// The collected modes sorted by frequency (then real part), as in
+    /// [`modal::solve`], with their vectors in the same order.
+    fn finish(&mut self, n: usize) -> (Vec<PointMode>, Vec<c64>) {
+        let m = &self.modes;
+        self.order.clear();
+        self.order.extend(0..m.len());
+        self.order.sort_by(|&a, &b| m[a].frequency_rad_s.total_cmp(&m[b].frequency_rad_s).then(m[a].s.re.total_cmp(&m[b].s.re)));
+        let modes = self.order.iter().map(|&i| m[i]).collect();
+        let q = if self.keep_q {
+            let mut q = Vec::with_capacity(self.order.len() * n);
+            self.order.iter().for_each(|&i| q.extend_from_slice(&self.qs[i * n..(i + 1) * n]));
+            q
+        } else {
+            Vec::new()
+        };
+        (modes, q)
+    }
+}
+
+impl<'a> Sweep<'a> {
+    pub fn new(
+        model: &'a StructuralModel,
+        set: &'a ConstraintSet,
+        base: Vec<f64>,
+        grid: Grid,
+        options: Options,
+    ) -> Result<Sweep<'a>, AssembleError> {
+        let n = model.n();
+        let blade = model.blade();
+        let mut conds = Vec::new();
+        let mut dynamic_station = false;
+        // Validate once with the base values (stations, finiteness, counts).
+        assemble(model, model.omega(), set, &base)?;
+        for c in &set.conditions {
+            dynamic_station |= c.station_uses_params;
+            let x = c.station.eval(&base, &crate::constraints::station_values(blade, model.omega())).clamp(0.0, blade.length);
+            let rows = ConditionRows::at(model, c, x).map_err(|message| AssembleError::Basis { origin: c.origin.clone(), message })?;
+            conds.push(CondRows { blade: blade_values(blade, model.omega(), x), rows });
+        }
+        Ok(Sweep {
+            model,
+            set,
+            base,
+            grid,
+            options,
+            cache: Cache { n, a: flat(&model.a), b: flat(&model.b), c0: flat(&model.c0), c2: flat(&model.c2), conds, dynamic_station },
+        })
+    }
+
+    pub fn scratch(&self) -> Scratch {
+        let n = self.cache.n;
+        let nl = self.set.n_constraints();
+        Scratch {
+            ws: Workspace::new(n),
+            dws: DampedWorkspace::new(n),
+            cq: vec![c64::new(0.0, 0.0); n],
+            cl: vec![c64::new(0.0, 0.0); nl.max(1)],
+            sys: RowMajor {
+                n,
+                n_lambda: nl,
+                a: vec![0.0; n * n],
+                b: vec![0.0; n * n],
+                c: vec![0.0; n * n],
+                r1: vec![0.0; nl.max(1) * n],
+                r2: vec![0.0; nl.max(1) * n],
+            },
+            q: vec![0.0; n],
+            params: self.base.clone(),
+            k: Vec::with_capacity(self.set.conditions.iter().map(|c| c.terms.len()).max().unwrap_or(0)),
+            keep_q: true,
+            modes: Vec::with_capacity(2 * n),
+            qs: Vec::with_capacity(2 * n * n),
+            order: Vec::with_capacity(2 * n),
+            mu: Vec::with_capacity(n),
+        }
+    }
+
+    /// Parameters and Ω of point `p` into `params`; returns (Ω, axis values).
+    fn point_values(&self, p: usize, params: &mut [f64]) -> (f64, Vec<f64>) {
+        let mut idx = [0usize; 3];
+        self.grid.indices(p, &mut idx[..self.grid.axes.len()]);
+        params.copy_from_slice(&self.base);
+        let mut omega = self.model.omega();
+        let mut vals = Vec::with_capacity(self.grid.axes.len());
+        for (k, ax) in self.grid.axes.iter().enumerate() {
+            let v = ax.values[idx[k]];
+            vals.push(v);
+            match ax.target {
+                Target::Param(i) => params[i] = v,
+                Target::RotorSpeedRpm => omega = v * std::f64::consts::PI / 30.0,
+            }
+        }
+        (omega, vals)
+    }
+
+    /// Refill the rows for `params` at rotor speed `omega` into the scratch
+    /// (Eqs. 2, 16–18). Returns false when a velocity or damping term is
+    /// present (the kernel's R2 = 0, B̃ = 0 case does not apply).
+    pub fn refill(&self, s: &mut Scratch, omega: f64) -> Result<bool, AssembleError> {
+        let cache = &self.cache;
+        let n = cache.n;
+        let w2 = omega * omega;
+        for i in 0..n * n {
+            s.sys.a[i] = cache.a[i];
+            s.sys.b[i] = cache.b[i];
+            s.sys.c[i] = cache.c0[i] + w2 * cache.c2[i];
+        }
+        let nl = self.set.n_constraints();
+        s.sys.r1[..nl * n].fill(0.0);
+        s.sys.r2[..nl * n].fill(0.0);
+        let mut undamped = cache.b.iter().all(|&v| v == 0.0);
+        let mut row = 0;
+        let mut m = SystemMut { n, a: &mut s.sys.a, b: &mut s.sys.b, c: &mut s.sys.c, r1: &mut s.sys.r1, r2: &mut s.sys.r2 };
+        for (c, rows) in self.set.conditions.iter().zip(&cache.conds) {
+            let mut bv = rows.blade;
+            bv[crate::constraints::BladeSym::Omega.index()] = omega;
+            s.k.clear();
+            s.k.extend(c.terms.iter().map(|(_, coef)| coef.eval(&s.params, &bv)));
+            if let Some(i) = s.k.iter().position(|v| !v.is_finite()) {
+                return Err(AssembleError::NonFinite {
+                    origin: c.origin.clone(),
+                    what: format!("the coefficient of {}", c.terms[i].0),
+                    value: s.k[i],
+                    hint: crate::constraints::assemble::non_finite_hint(&c.origin.text),
+                });
+            }
+            // The same row path as `assemble`.
+            match add_condition(&mut m, row, c, &s.k, &rows.rows) {
+                Added::Row { velocity } => {
+                    undamped &= !velocity;
+                    row += 1;
+                }
+                Added::Dropped { .. } => {}
+                Added::Load { damping } => undamped &= !damping,
+            }
+        }
+        s.sys.n_lambda = row;
+        Ok(undamped)
+    }
+
+    /// Solve point `p`.
+    pub fn solve_point(&self, p: usize, s: &mut Scratch, dofs: &DofMap) -> Result<PointResult, SweepError> {
+        let mut params = std::mem::take(&mut s.params);
+        let (omega, values) = self.point_values(p, &mut params);
+        s.params = params;
+        let n = self.cache.n;
+        let undamped = if self.cache.dynamic_station {
+            false
+        } else {
+            self.refill(s, omega).map_err(|source| SweepError::Assemble { point: p, source })?
+        };
+        let sym = undamped && is_sym(&s.sys.a, n) && is_sym(&s.sys.c, n);
+        let auto = self.options.method == modal::Method::Auto;
+        let damped = auto && !sym && !self.cache.dynamic_station && self.damped_kernel(s, dofs).is_ok();
+        let (modes, q) = if sym && auto {
+            let nl = s.sys.n_lambda;
+            self.kernel(s, n, nl, dofs).map_err(|source| SweepError::Eigen { point: p, source })?;
+            s.finish(n)
+        } else if damped {
+            s.finish(n)
+        } else {
+            let sys: System =
+                assemble(self.model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
+            let sol = modal::solve(&sys, dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
+            let mut q = Vec::new();
+            let modes = sol
+                .modes
+                .into_iter()
+                .map(|m| {
+                    if s.keep_q {
+                        q.extend(a_normalised(&sys.a, m.q));
+                    }
+                    PointMode {
+                        s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
+                        frequency_rad_s: m.frequency_rad_s,
+                        damping_ratio: m.damping_ratio,
+                        dominant: m.dominant,
+                        track: None,
+                    }
+                })
+                .collect();
+            (modes, q)
+        };
+        Ok(PointResult { point: p, values, omega, modes, q })
+    }
+
+    /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);
+    /// returns how many. The per-point cost that design sweeps pay.
+    pub fn kernel_eigenvalues(&self, s: &mut Scratch) -> Result<usize, FastError> {
+        s.ws.solve(&s.sys.view(), false).map(|m| m.len())
+    }
+
+    /// Eigenvalues of the refilled damped point by the reduction of
+    /// [`crate::modal::damped`] (no vectors); returns how many.
+    pub fn damped_eigenvalues(&self, s: &mut Scratch) -> Result<usize, DampedError> {
+        s.dws.solve(&s.sys.view(), false).map(|(re, _)| re.len())
+    }
+
+    /// As [`Sweep::damped_eigenvalues`], plus every eigenvector q and λ.
+    pub fn damped_with_vectors(&self, s: &mut Scratch) -> Result<usize, DampedError> {
+        let nl = s.sys.n_lambda;
+        let m = s.dws.solve(&s.sys.view(), true)?.0.len();
+        for j in 0..m {
+            s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
+        }
+        Ok(m)
+    }
+
+    /// Modes of the refilled damped point (one per conjugate pair), q unit
+    /// in the Ã-norm, collected in the scratch for [`Scratch::finish`].
+    fn damped_kernel(&self, s: &mut Scratch, dofs: &DofMap) -> Result<(), DampedError> {
+        let (n, nl) = (self.cache.n, s.sys.n_lambda);
+        let m = s.dws.solve(&s.sys.view(), true)?.0.len();
+        let symmetric = is_sym(&s.sys.a, n) && is_sym(&s.sys.b, n) && is_sym(&s.sys.c, n);
+        s.begin();
+        for j in 0..m {
+            let sv = s.dws.eigenvalue(j);
+            let is_real = sv.im.abs() <= 1e-9 * sv.norm().max(1e-12);
+            if !is_real && sv.im < 0.0 {
+                continue;
+            }
+            s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
+            // The same polish as modal::solve, so sweeps equal `modes`.
+            let sv = if symmetric { modal::damped::rayleigh_polish(&s.sys.view(), sv, &s.cq, &s.cl[..nl]) } else { sv };
+            let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
+            let q = &s.cq;
+            let quad = |r: std::ops::Range<usize>| -> f64 {
+                r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.sys.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
+            };
+            let e = block_energies(dofs, q, |i, k| s.sys.a[i * n + k]);
+            let tot = quad(0..n);
+            let dominant = Family::dominant(&e);
+            let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
+            if s.keep_q {
+                s.qs.extend(s.cq.iter().map(|&v| v * scale));
+            }
+            s.modes.push(PointMode::new(sv, dominant));
+        }
+        Ok(())
+    }
+
+    /// As [`Sweep::kernel_eigenvalues`], plus every eigenvector q.
+    pub fn kernel_with_vectors(&self, s: &mut Scratch) -> Result<usize, FastError> {
+        let (n, nl) = (self.cache.n, s.sys.n_lambda);
+        let m = s.ws.solve(&s.sys.view(), true)?.len();
+        for j in 0..m {
+            s.ws.vector(n, nl, j, &mut s.q);
+        }
+        Ok(m)
+    }
+
+    fn kernel(&self, s: &mut Scratch, n: usize, nl: usize, dofs: &DofMap) -> Result<(), modal::EigenError> {
+        let mu = s.ws.solve(&s.sys.view(), true).map_err(|e| modal::EigenError::from_kernel(e, nl))?;
+        s.mu.clear();
+        s.mu.extend_from_slice(mu);
+        let mu_max = s.mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+        s.begin();
+        for j in 0..s.mu.len() {
+            let m = s.mu[j];
+            s.ws.vector(n, nl, j, &mut s.q);
+            // Kinetic-energy fractions from the family blocks of Ã (q is
+            // A-normalised by construction: qᵀÃq = 1).
+            let e = block_energies(dofs, &s.q, |i, k| s.sys.a[i * n + k]);
+            let dominant = Family::dominant(&e);
+            for sv in roots_of(m, mu_max).into_iter().flatten() {
+                if s.keep_q {
+                    s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));
+                }
+                s.modes.push(PointMode::new(sv, dominant));
+            }
+        }
+        Ok(())
+    }
+}
+
+fn is_sym(m: &[f64], n: usize) -> bool {
+    is_symmetric(n, |i, j| m[i * n + j])
+}
+
+/// Scale q to unit Ã-norm (qᴴÃq = 1) for MAC comparisons.
+fn a_normalised(a: &faer::Mat<f64>, mut q: Vec<c64>) -> Vec<c64> {
+    let n = q.len();
+    let mut acc = 0.0;
+    for i in 0..n {
+        for j in 0..n {
+            acc += (q[i].conj() * a[(i, j)] * q[j]).re;
+        }
+    }
+    if acc > 0.0 {
+        let s = 1.0 / acc.sqrt();
+        q.iter_mut().for_each(|v| *v *= s);
+    }
+    q
+}

@@ -1,157 +1,18 @@
-//! The `auxblade` command line: argument definitions and the commands, each
-//! a thin layer over the library. `main` only maps [`CliError`] to exit
-//! codes: 0 success, 1 user-input error, 2 internal error.
+//! The commands, each a thin layer over the library: loading a study,
+//! rendering its errors and warnings, and `check`, `codegen`, `modes` and
+//! `shapes` (`sweep` is in [`crate::sweep`], `paper` in [`crate::paper`]).
+//! `main` only maps [`CliError`] to exit codes.
 
+pub use crate::args::{Cli, Command, Format, MethodArg, ProblemArgs, ShapeFormat};
 use crate::diagnostics;
+pub use crate::error::CliError;
 use auxblade::constraints::{blade_values, AssembleError, BindError, ConditionKind, ConstraintSet, System};
 use auxblade::modal::{self, Method, Options, Solution};
 use auxblade::model::Blade;
 use auxblade::study::{Study, StudyError};
 use auxblade_grammar::Code;
-use clap::{Parser, Subcommand, ValueEnum};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
-
-#[derive(Debug, Parser)]
-#[command(name = "auxblade", version, about = "Rotor-blade dynamics with auxiliary conditions imposed by Lagrange multipliers")]
-pub struct Cli {
-    #[command(subcommand)]
-    pub command: Command,
-}
-
-#[derive(Debug, Subcommand)]
-pub enum Command {
-    /// Check `.aux` files and print each lowered condition and load.
-    Check {
-        #[arg(required = true)]
-        files: Vec<PathBuf>,
-        /// Blade for evaluating blade symbols (default: the paper's blade).
-        #[arg(long)]
-        blade: Option<PathBuf>,
-    },
-    /// Print the Rust code `constraint!` would emit for a file.
-    Codegen { file: PathBuf },
-    /// Complex eigenvalues of the constrained blade.
-    Modes {
-        #[command(flatten)]
-        problem: ProblemArgs,
-        /// How many modes to print (default: all).
-        #[arg(long)]
-        count: Option<usize>,
-        #[arg(long, value_enum, default_value_t = Format::Table)]
-        format: Format,
-    },
-    /// Solve over a grid of up to three varied parameters or the rotor
-    /// speed (a Campbell diagram), with mode tracking.
-    Sweep {
-        #[command(flatten)]
-        problem: ProblemArgs,
-        /// NAME=SPEC, SPEC = lin:A:B:N, log:A:B:N or list:a,b,c (units deg,
-        /// rad, rpm); NAME a declared parameter or `rotor_speed_rpm`.
-        #[arg(long, value_name = "NAME=SPEC", required = true)]
-        vary: Vec<String>,
-        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
-        format: ShapeFormat,
-        /// Write to this file instead of stdout (CSV is streamed as points
-        /// are solved; JSON is written atomically at the end).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Also draw frequency (and damping) against the first varied name.
-        #[arg(long)]
-        plot: Option<PathBuf>,
-        /// Skip mode tracking (eigenvalues only; the track column stays empty).
-        #[arg(long)]
-        no_track: bool,
-        /// Worker threads (default: one per core).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Keep the lowest N modes per point.
-        #[arg(long)]
-        count: Option<usize>,
-    },
-    /// Reproduce the paper's Sec. IV (Table 1, Figs. 2-4, a Campbell diagram)
-    /// into a directory: Markdown, CSV, SVG and PNG, and a report of the errors.
-    Paper {
-        #[arg(long)]
-        out: PathBuf,
-    },
-    /// Mode shape and moment distributions of one mode along the span.
-    Shapes {
-        #[command(flatten)]
-        problem: ProblemArgs,
-        /// Mode index as printed by `modes` (1-based).
-        #[arg(long)]
-        mode: usize,
-        #[arg(long, default_value_t = 51)]
-        points: usize,
-        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
-        format: ShapeFormat,
-        /// Also draw the shapes to this SVG (or PNG) file.
-        #[arg(long)]
-        plot: Option<PathBuf>,
-    },
-}
-
-#[derive(Debug, clap::Args)]
-pub struct ProblemArgs {
-    /// Blade TOML file (default: the paper's sample blade).
-    #[arg(long)]
-    pub blade: Option<PathBuf>,
-    /// Auxiliary conditions (`.aux`).
-    #[arg(long)]
-    pub aux: PathBuf,
-    /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).
-    #[arg(long = "set", value_name = "NAME=VALUE")]
-    pub set: Vec<String>,
-    /// Eigen method.
-    #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
-    pub method: MethodArg,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum Format {
-    Table,
-    Json,
-    Csv,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ShapeFormat {
-    Csv,
-    Json,
-}
-
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum MethodArg {
-    /// Undamped: null space; damped: the reduction, else the pencil.
-    Auto,
-    /// The full pencil of Eq. (28) by QZ.
-    Pencil,
-    /// Null-space reduction (R2 = 0 only).
-    NullSpace,
-    /// Damped reduction to a standard problem of order 2(N − N_g).
-    Reduced,
-}
-
-/// A failed command.
-#[derive(Debug, thiserror::Error)]
-pub enum CliError {
-    /// Bad input: exit code 1. The message is already rendered.
-    #[error("{0}")]
-    User(String),
-    /// A bug or an environment failure: exit code 2.
-    #[error("internal error: {0}")]
-    Internal(String),
-}
-
-impl CliError {
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            CliError::User(_) => 1,
-            CliError::Internal(_) => 2,
-        }
-    }
-}
 
 fn user(s: impl Into<String>) -> CliError {
     CliError::User(s.into())

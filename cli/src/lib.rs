@@ -1,15 +1,18 @@
 //! # auxblade-cli
 //!
 //! The `auxblade` command line over the library's [`auxblade::Study`]:
-//! argument definitions and commands ([`cli`]), output formats
+//! arguments ([`args`]), commands ([`cli`]), the one error type and its
+//! exit codes ([`error`]), output formats
 //! ([`formats`]: table, JSON, CSV), sweeps with streamed output ([`sweep`]),
 //! plots ([`plot`], [`sweep_plot`]), the paper's Sec. IV report
 //! ([`paper`]) and diagnostics rendered once with miette
 //! ([`diagnostics`]). `main` is thin: it parses, calls [`cli::run`] and
 //! maps [`cli::CliError`] to an exit code.
 
+pub mod args;
 pub mod cli;
 pub mod diagnostics;
+pub mod error;
 pub mod formats;
 pub mod paper;
 pub mod plot;

@@ -1,0 +1,415 @@
+//! Blade files: the TOML front end of [`crate::model::Blade`]. A
+//! span-preserving value tree, then validation by hand, so that every
+//! error names its key path and source location and no input panics
+//! (format in docs/blade.md and `examples/blades/`).
+
+use crate::model::blade::*;
+use serde::de::{self, MapAccess, SeqAccess, Visitor};
+use serde::Deserialize;
+use std::ops::Range;
+use toml::Spanned;
+
+const PROP_KEYS: [&str; 6] = ["flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass", "chordwise_inertia", "flapwise_inertia"];
+
+/// A TOML value with spans on every key and value.
+enum Node {
+    Float(f64),
+    Int(i64),
+    Bool(bool),
+    Str,
+    Datetime,
+    Table(Vec<(Spanned<String>, Spanned<Node>)>),
+    Array(Vec<Spanned<Node>>),
+}
+
+impl Node {
+    fn type_name(&self) -> &'static str {
+        match self {
+            Node::Float(_) => "a float",
+            Node::Int(_) => "an integer",
+            Node::Bool(_) => "a boolean",
+            Node::Str => "a string",
+            Node::Datetime => "a datetime",
+            Node::Table(_) => "a table",
+            Node::Array(_) => "an array",
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for Node {
+    fn deserialize<D: de::Deserializer<'de>>(d: D) -> Result<Node, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = Node;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a TOML value")
+            }
+            fn visit_bool<E>(self, v: bool) -> Result<Node, E> {
+                Ok(Node::Bool(v))
+            }
+            fn visit_i64<E>(self, v: i64) -> Result<Node, E> {
+                Ok(Node::Int(v))
+            }
+            fn visit_u64<E>(self, v: u64) -> Result<Node, E> {
+                Ok(i64::try_from(v).map_or(Node::Float(v as f64), Node::Int))
+            }
+            fn visit_f64<E>(self, v: f64) -> Result<Node, E> {
+                Ok(Node::Float(v))
+            }
+            fn visit_str<E>(self, _: &str) -> Result<Node, E> {
+                Ok(Node::Str)
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut a: A) -> Result<Node, A::Error> {
+                let mut v = Vec::new();
+                while let Some(x) = a.next_element::<Spanned<Node>>()? {
+                    v.push(x);
+                }
+                Ok(Node::Array(v))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<Node, A::Error> {
+                let mut v = Vec::new();
+                while let Some(k) = a.next_key::<Spanned<String>>()? {
+                    if k.get_ref().starts_with("$__toml_private") {
+                        // Datetimes are encoded as a one-entry map.
+                        let _ = a.next_value::<de::IgnoredAny>()?;
+                        while a.next_key::<de::IgnoredAny>()?.is_some() {
+                            let _ = a.next_value::<de::IgnoredAny>()?;
+                        }
+                        return Ok(Node::Datetime);
+                    }
+                    let val = a.next_value::<Spanned<Node>>()?;
+                    v.push((k, val));
+                }
+                Ok(Node::Table(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+struct Ctx<'a> {
+    src: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, kind: BladeErrorKind, key: &str, span: Option<Range<usize>>, message: impl Into<String>) -> BladeError {
+        let (line, col) = match &span {
+            Some(s) => line_col(self.src, s.start),
+            None => (1, 1),
+        };
+        BladeError { kind, message: message.into(), key: key.to_string(), line, col, span: span.or(Some(0..0)), hint: None }
+    }
+}
+
+/// 1-based line and column (characters) of byte offset `pos`.
+fn line_col(src: &str, pos: usize) -> (usize, usize) {
+    let pos = pos.min(src.len());
+    let mut pos = pos;
+    while !src.is_char_boundary(pos) {
+        pos -= 1;
+    }
+    let before = &src[..pos];
+    let line = before.matches('\n').count() + 1;
+    let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+    let col = src[line_start..pos].chars().count() + 1;
+    (line, col)
+}
+
+type Entries = Vec<(Spanned<String>, Spanned<Node>)>;
+
+/// A table being validated: its entries, its path and a span to blame for
+/// missing keys.
+struct Table<'n> {
+    entries: &'n Entries,
+    path: String,
+    span: Option<Range<usize>>,
+}
+
+impl<'n> Table<'n> {
+    fn key_path(&self, k: &str) -> String {
+        if self.path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{}.{k}", self.path)
+        }
+    }
+
+    fn check_keys(&self, cx: &Ctx, allowed: &[&str]) -> Result<(), BladeError> {
+        for (k, _) in self.entries {
+            if !allowed.contains(&k.get_ref().as_str()) {
+                let mut e = cx.err(
+                    BladeErrorKind::UnknownKey,
+                    &self.key_path(k.get_ref()),
+                    Some(k.span()),
+                    format!("unknown key `{}`", k.get_ref()),
+                );
+                e.hint = Some(format!("expected one of: {}", allowed.join(", ")));
+                return Err(e);
+            }
+        }
+        Ok(())
+    }
+
+    fn get(&self, k: &str) -> Option<&'n Spanned<Node>> {
+        self.entries.iter().find(|(key, _)| key.get_ref() == k).map(|(_, v)| v)
+    }
+
+    fn missing(&self, cx: &Ctx, k: &str) -> BladeError {
+        let what = if self.path.is_empty() { "the top level".to_string() } else { format!("`{}`", self.path) };
+        cx.err(BladeErrorKind::MissingKey, &self.key_path(k), self.span.clone(), format!("missing key `{k}` in {what}"))
+    }
+
+    fn number(&self, cx: &Ctx, k: &str) -> Result<Option<(f64, Range<usize>)>, BladeError> {
+        let Some(v) = self.get(k) else {
+            return Ok(None);
+        };
+        let x = match v.get_ref() {
+            Node::Float(x) => *x,
+            Node::Int(i) => *i as f64,
+            other => {
+                return Err(cx.err(
+                    BladeErrorKind::WrongType,
+                    &self.key_path(k),
+                    Some(v.span()),
+                    format!("expected a number, found {}", other.type_name()),
+                ))
+            }
+        };
+        if !x.is_finite() {
+            return Err(cx.err(BladeErrorKind::NonFinite, &self.key_path(k), Some(v.span()), format!("value must be finite, found {x}")));
+        }
+        Ok(Some((x, v.span())))
+    }
+
+    fn required(&self, cx: &Ctx, k: &str) -> Result<(f64, Range<usize>), BladeError> {
+        self.number(cx, k)?.ok_or_else(|| self.missing(cx, k))
+    }
+
+    /// Required and > 0.
+    fn positive(&self, cx: &Ctx, k: &str) -> Result<(f64, Range<usize>), BladeError> {
+        let (x, s) = self.required(cx, k)?;
+        if x <= 0.0 {
+            return Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must be positive, found {x}")));
+        }
+        Ok((x, s))
+    }
+
+    /// Optional (default 0) and ≥ 0.
+    fn non_negative(&self, cx: &Ctx, k: &str) -> Result<f64, BladeError> {
+        match self.number(cx, k)? {
+            None => Ok(0.0),
+            Some((x, s)) if x < 0.0 => {
+                Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must not be negative, found {x}")))
+            }
+            Some((x, _)) => Ok(x),
+        }
+    }
+
+    fn sub_table(&self, cx: &Ctx, k: &str, v: &'n Spanned<Node>, key_span: Range<usize>, path: String) -> Result<Table<'n>, BladeError> {
+        match v.get_ref() {
+            Node::Table(entries) => Ok(Table { entries, path, span: Some(key_span) }),
+            other => Err(cx.err(
+                BladeErrorKind::WrongType,
+                &self.key_path(k),
+                Some(v.span()),
+                format!("expected a table, found {}", other.type_name()),
+            )),
+        }
+    }
+
+    fn key_span(&self, k: &str) -> Option<Range<usize>> {
+        self.entries.iter().find(|(key, _)| key.get_ref() == k).map(|(key, _)| key.span())
+    }
+}
+
+fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
+    let mut v = [0.0; 6];
+    for (slot, k) in v.iter_mut().zip(PROP_KEYS) {
+        *slot = t.positive(cx, k)?.0;
+    }
+    let p = SectionProps {
+        flap_stiffness: v[0],
+        lag_stiffness: v[1],
+        torsion_stiffness: v[2],
+        mass: v[3],
+        chordwise_inertia: v[4],
+        flapwise_inertia: v[5],
+    };
+    if p.chordwise_inertia < p.flapwise_inertia {
+        let span = t.get("chordwise_inertia").map(|s| s.span());
+        let mut e = cx.err(
+            BladeErrorKind::InertiaOrder,
+            &t.key_path("chordwise_inertia"),
+            span,
+            format!(
+                "chordwise_inertia (MI_yy = {}) is smaller than flapwise_inertia (MI_zz = {})",
+                p.chordwise_inertia, p.flapwise_inertia
+            ),
+        );
+        e.hint = Some(
+            "a real airfoil section has MI_yy (chordwise) >= MI_zz (flapwise); the \
+             propeller-moment stiffness Omega^2 (I_chord - I_flap) of torsion would be \
+             negative and soften torsion, which can go unstable at high rotor speed; \
+             check whether the two values are swapped (a Blade built in code is not checked)"
+                .to_string(),
+        );
+        return Err(e);
+    }
+    Ok(p)
+}
+
+fn count(cx: &Ctx, t: &Table, k: &str, default: usize) -> Result<usize, BladeError> {
+    let Some(v) = t.get(k) else {
+        return Ok(default);
+    };
+    let max = Coordinates::MAX_PER_SERIES;
+    match v.get_ref() {
+        Node::Int(i) if *i >= 1 && *i as u64 <= max as u64 => Ok(*i as usize),
+        Node::Int(i) => Err(cx.err(
+            BladeErrorKind::OutOfRange,
+            &t.key_path(k),
+            Some(v.span()),
+            format!("coordinate count must be between 1 and {max}, found {i}"),
+        )),
+        other => Err(cx.err(
+            BladeErrorKind::WrongType,
+            &t.key_path(k),
+            Some(v.span()),
+            format!("expected an integer, found {}", other.type_name()),
+        )),
+    }
+}
+
+pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
+    let cx = Ctx { src };
+    let root: Node = toml::from_str(src).map_err(|e| {
+        let mut err = cx.err(BladeErrorKind::Syntax, "", e.span(), e.message().trim().replace('\n', "; "));
+        if e.span().is_none() {
+            err.span = None;
+        }
+        err
+    })?;
+    let Node::Table(entries) = &root else {
+        return Err(cx.err(BladeErrorKind::Syntax, "", None, "expected a TOML table"));
+    };
+    let top = Table { entries, path: String::new(), span: Some(0..0) };
+    top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "section", "station", "coordinates"])?;
+    let (length, _) = top.positive(&cx, "length")?;
+    let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
+    if rpm < 0.0 {
+        return Err(cx.err(BladeErrorKind::OutOfRange, "rotor_speed_rpm", Some(rpm_span), format!("must not be negative, found {rpm}")));
+    }
+    let hub_radius = top.non_negative(&cx, "hub_radius")?;
+
+    let sections = match (top.get("section"), top.get("station")) {
+        (Some(_), Some(_)) => {
+            return Err(cx.err(
+                BladeErrorKind::UnknownKey,
+                "station",
+                top.key_span("station"),
+                "give either `[section]` (uniform) or `[[station]]` tables, not both",
+            ))
+        }
+        (None, None) => {
+            let mut e = top.missing(&cx, "section");
+            e.hint = Some("add a `[section]` table or `[[station]]` tables".into());
+            return Err(e);
+        }
+        (Some(v), None) => {
+            let ks = top.key_span("section").unwrap_or(0..0);
+            let t = top.sub_table(&cx, "section", v, ks, "section".into())?;
+            t.check_keys(&cx, &PROP_KEYS)?;
+            Sections::Uniform(props(&cx, &t)?)
+        }
+        (None, Some(v)) => Sections::Tabulated(stations(&cx, &top, v, length)?),
+    };
+
+    let coordinates = match top.get("coordinates") {
+        None => Coordinates::paper(),
+        Some(v) => {
+            let ks = top.key_span("coordinates").unwrap_or(0..0);
+            let t = top.sub_table(&cx, "coordinates", v, ks, "coordinates".into())?;
+            t.check_keys(&cx, &["lag", "flap", "torsion", "root_translation"])?;
+            let d = Coordinates::paper();
+            let root_translation = match t.get("root_translation") {
+                None => d.root_translation,
+                Some(b) => match b.get_ref() {
+                    Node::Bool(b) => *b,
+                    other => {
+                        return Err(cx.err(
+                            BladeErrorKind::WrongType,
+                            "coordinates.root_translation",
+                            Some(b.span()),
+                            format!("expected a boolean, found {}", other.type_name()),
+                        ))
+                    }
+                },
+            };
+            Coordinates {
+                lag: count(&cx, &t, "lag", d.lag)?,
+                flap: count(&cx, &t, "flap", d.flap)?,
+                torsion: count(&cx, &t, "torsion", d.torsion)?,
+                root_translation,
+            }
+        }
+    };
+    Ok(Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates })
+}
+
+fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {
+    let Node::Array(items) = v.get_ref() else {
+        return Err(cx.err(
+            BladeErrorKind::WrongType,
+            "station",
+            Some(v.span()),
+            format!("expected an array of tables (`[[station]]`), found {}", v.get_ref().type_name()),
+        ));
+    };
+    let key_span = top.key_span("station");
+    if items.len() < 2 {
+        return Err(cx.err(
+            BladeErrorKind::Stations,
+            "station",
+            key_span,
+            format!("need at least two stations (x = 0 and x = L), found {}", items.len()),
+        ));
+    }
+    let tol = 1e-9 * length;
+    let mut out: Vec<Station> = Vec::with_capacity(items.len());
+    for (i, item) in items.iter().enumerate() {
+        let path = format!("station[{i}]");
+        let Node::Table(entries) = item.get_ref() else {
+            return Err(cx.err(
+                BladeErrorKind::WrongType,
+                &path,
+                Some(item.span()),
+                format!("expected a table, found {}", item.get_ref().type_name()),
+            ));
+        };
+        let t = Table { entries, path: path.clone(), span: Some(item.span()) };
+        let mut keys = vec!["x"];
+        keys.extend(PROP_KEYS);
+        t.check_keys(cx, &keys)?;
+        let (mut x, xs) = t.required(cx, "x")?;
+        let bad = |msg: String| cx.err(BladeErrorKind::Stations, &format!("{path}.x"), Some(xs.clone()), msg);
+        if i == 0 {
+            if x.abs() > tol {
+                return Err(bad(format!("the first station must be at x = 0, found {x}")));
+            }
+            x = 0.0;
+        } else if x <= out[i - 1].x {
+            return Err(bad(format!("stations must be strictly increasing: x = {x} after x = {}", out[i - 1].x)));
+        }
+        if i == items.len() - 1 {
+            if (x - length).abs() > tol {
+                return Err(bad(format!("the last station must be at x = L = {length}, found {x}")));
+            }
+            x = length;
+        } else if x >= length - tol && i > 0 {
+            return Err(bad(format!("station x = {x} reaches x = L = {length} before the last station")));
+        }
+        let props = props(cx, &t)?;
+        out.push(Station { x, props });
+    }
+    Ok(out)
+}

@@ -213,53 +213,6 @@ fn deeply_nested_toml_is_an_error_not_a_crash() {
 
 // ----------------------------------------------------- size and linearity
 
-/// A valid `.aux` file of about `bytes` bytes mixing every kind of bulk:
-/// many parameters with long names, long comments, long lines of
-/// `;`-separated statements, long expressions and many `at` blocks.
-fn generated(bytes: usize) -> String {
-    let mut s = String::with_capacity(bytes + 20_000);
-    let long_name = |i: usize| format!("p{i}_{}", "q".repeat(200));
-    let mut i = 0;
-    while s.len() < bytes {
-        // A parameter with a long name and a comment.
-        s.push_str(&format!("param {} = {i}.5 deg  # parameter {i}\n", long_name(i)));
-        s.push_str(&format!("param k{i} = 1e3 * {i}\n"));
-        // A long comment line.
-        s.push_str("# ");
-        s.push_str(&"long comment (with [brackets] and ^ - + signs) ".repeat(40));
-        s.push('\n');
-        // A block with a long line of short statements.
-        s.push_str(&format!("at x = {}:\n  ", (i % 10) as f64 * 0.1));
-        for _ in 0..60 {
-            s.push_str("w' = 0; ");
-        }
-        s.push('\n');
-        // A long expression (within the nesting limit) using the parameters.
-        s.push_str("  M_eta + ");
-        for j in 0..40 {
-            let p = i.saturating_sub(j);
-            s.push_str(&format!("k{p} * w' + {} * dot(phi) + ", long_name(p)));
-        }
-        s.push_str("0 = 0\n");
-        s.push_str(&format!("  spring k{i} on w'; damper -k{i} on phi; mass 2 on v'\n"));
-        i += 1;
-    }
-    s
-}
-
-#[test]
-fn one_megabyte_of_generated_conditions_compiles() {
-    // Compile time against size (linear; 1 MB in ≈ 0.1 s) is measured by
-    // `cargo bench -p auxblade-grammar --bench compile`, not asserted here:
-    // tests assert no wall-clock times.
-    let small = generated(100_000);
-    let large = generated(1_000_000);
-    assert!(small.len() >= 100_000 && large.len() >= 1_000_000);
-    let ns = compile(&small).unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(&small))).conditions.len();
-    let nl = compile(&large).unwrap_or_else(|ds| panic!("generated file does not compile: {}", ds.0[0].plain(&large))).conditions.len();
-    assert!(nl > 9 * ns, "the large file should have ~10× the conditions: {nl} vs {ns}");
-}
-
 #[test]
 fn one_megabyte_single_line_and_single_token_inputs() {
     // One line of 1 MB of `;`-separated statements (columns are counted in

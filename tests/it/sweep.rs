@@ -125,7 +125,7 @@ fn continuity_branches(points: &[PointResult]) -> Vec<Vec<f64>> {
         let f: Vec<f64> = p.modes.iter().map(|m| m.frequency_rad_s).collect();
         let pred: Vec<f64> = br.iter().map(|b| if b.len() >= 2 { 2.0 * b[b.len() - 1] - b[b.len() - 2] } else { b[b.len() - 1] }).collect();
         let cost: Vec<Vec<f64>> = pred.iter().map(|q| f.iter().map(|x| (q - x).abs()).collect()).collect();
-        let a = auxblade::sweep::track::assign(&cost);
+        let a = auxblade_dense::assignment::assign(&cost);
         for (i, j) in a.iter().enumerate() {
             br[i].push(f[j.unwrap()]);
         }

@@ -2,6 +2,8 @@
 //! binary per file dominated test time on 2 cores).
 
 mod errors;
+mod generated;
 mod golden;
 mod parser;
 mod props;
+mod scaling;

@@ -27,6 +27,12 @@
 //!    complex pair as adjacent real/imaginary columns, as in JAMA), and
 //!    x = D L Z y.
 //!
+//! Kept by hand because it is measured to be at least 1.5× faster than the
+//! best library at this project's sizes (`cargo bench -p auxblade-dense
+//! --bench kernels`, docs/performance.md): 1.55× nalgebra's
+//! `complex_eigenvalues` at n = 12 and 24 and 1.8× at 40, and 3.4–4.3×
+//! faer, the only library with eigenvectors of a general real matrix.
+//!
 //! Written by hand rather than calling faer: at n ≈ 25 the per-call setup
 //! of a general library routine (allocation, dispatch, parallelism checks)
 //! costs more than the arithmetic. Measured in release mode on random

@@ -174,15 +174,14 @@ impl System {
     }
     /// Row-major copies of Ã, B̃, C̃, R1 and R2, for the kernels.
     pub fn row_major(&self) -> RowMajor {
-        let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
         RowMajor {
             n: self.n(),
             n_lambda: self.n_lambda(),
-            a: flat(&self.a),
-            b: flat(&self.b),
-            c: flat(&self.c),
-            r1: flat(&self.r1),
-            r2: flat(&self.r2),
+            a: row_major(&self.a),
+            b: row_major(&self.b),
+            c: row_major(&self.c),
+            r1: row_major(&self.r1),
+            r2: row_major(&self.r2),
         }
     }
 
@@ -227,6 +226,12 @@ pub struct SystemView<'a> {
     pub r1: &'a [f64],
     /// R2 (Nλ × N).
     pub r2: &'a [f64],
+}
+
+/// Row-major copy of `m`: the layout of [`SystemView`], [`SystemMut`] and
+/// the kernels.
+pub fn row_major(m: &Mat<f64>) -> Vec<f64> {
+    (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect()
 }
 
 /// A row-major copy of a [`System`]'s matrices, for the kernels
@@ -367,8 +372,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         return Err(AssembleError::TooManyConstraints { count: n_lambda, n });
     }
     let blade = model.blade();
-    let flat = |m: &Mat<f64>| -> Vec<f64> { (0..n * n).map(|k| m[(k / n, k % n)]).collect() };
-    let (mut a, mut b, mut c) = (flat(&model.a), flat(&model.b), flat(&model.c(omega)));
+    let (mut a, mut b, mut c) = (row_major(&model.a), row_major(&model.b), row_major(&model.c(omega)));
     let (mut r1, mut r2) = (vec![0.0; n_lambda * n], vec![0.0; n_lambda * n]);
     let mut f = vec![0.0; n];
     let mut r = vec![0.0; n_lambda];

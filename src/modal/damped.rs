@@ -825,7 +825,7 @@ mod tests {
             let nl = ng + nd;
             let r1 = Mat::<f64>::from_fn(nl, n, |_, _| lcg(seed));
             let r2 = Mat::<f64>::from_fn(nl, n, |i, _| if i < ng { 0.0 } else { lcg(seed) });
-            let flat = |m: &Mat<f64>| (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect();
+            let flat = crate::constraints::assemble::row_major;
             Random { n, nl, a: flat(&a), b: flat(&b), c: flat(&c), r1: flat(&r1), r2: flat(&r2) }
         }
 

@@ -265,11 +265,6 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     Ok(Solution { modes, n_finite, method, warnings })
 }
 
-/// Row-major copy of `m`, the layout of the allocation-free kernels.
-pub(crate) fn flat(m: &Mat<f64>) -> Vec<f64> {
-    (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect()
-}
-
 fn is_symmetric(m: &Mat<f64>) -> bool {
     describe::is_symmetric(m.nrows(), |i, j| m[(i, j)])
 }

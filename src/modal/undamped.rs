@@ -231,7 +231,7 @@ mod tests {
         let h = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
         let c = &h + h.transpose();
         let r1 = Mat::<f64>::from_fn(nl, n, |_, _| lcg(&mut seed));
-        let flat = |m: &Mat<f64>| -> Vec<f64> { (0..m.nrows() * m.ncols()).map(|k| m[(k / m.ncols(), k % m.ncols())]).collect() };
+        let flat = crate::constraints::assemble::row_major;
         let mut ws = Workspace::new(n);
         let (fa, fc, fr1, zero) = (flat(&a), flat(&c), flat(&r1), vec![0.0; n * n]);
         let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero };

@@ -12,12 +12,13 @@
 //! per-worker [`Scratch`], the refill and the kernels.
 
 use super::grid::{Grid, Target};
+use crate::constraints::assemble::row_major as flat;
 use crate::constraints::assemble::{add_condition, assemble, Added, AssembleError, ConditionRows, RowMajor, System, SystemMut, SystemView};
 use crate::constraints::{blade_values, ConstraintSet};
 use crate::modal::damped::{DampedError, DampedWorkspace};
 use crate::modal::describe::{block_energies, is_symmetric, roots_of};
 use crate::modal::undamped::{FastError, Workspace};
-use crate::modal::{self, flat, Family, Options};
+use crate::modal::{self, Family, Options};
 use crate::model::structural::StructuralModel;
 use crate::model::DofMap;
 use faer::c64;

@@ -25,8 +25,25 @@ fn bench(c: &mut Criterion) {
         let mut s = sw.scratch();
         c.bench_function(&format!("refill/{label}"), |b| b.iter(|| sw.refill(black_box(&mut s), 29.95).unwrap()));
         sw.refill(&mut s, model.omega()).unwrap();
-        c.bench_function(&format!("undamped_eigenvalues/{label}"), |b| b.iter(|| sw.kernel_eigenvalues(black_box(&mut s)).unwrap()));
-        c.bench_function(&format!("undamped_with_vectors/{label}"), |b| b.iter(|| sw.kernel_with_vectors(black_box(&mut s)).unwrap()));
+        // The full cost (Ã and C̃ factored at every point, as a sweep over a
+        // spring pays), then with the factorisation reused (a sweep that
+        // changes only condition rows, such as δ3).
+        c.bench_function(&format!("undamped_eigenvalues/{label}"), |b| {
+            b.iter(|| {
+                s.forget();
+                sw.kernel_eigenvalues(black_box(&mut s)).unwrap()
+            });
+        });
+        c.bench_function(&format!("undamped_with_vectors/{label}"), |b| {
+            b.iter(|| {
+                s.forget();
+                sw.kernel_with_vectors(black_box(&mut s)).unwrap()
+            });
+        });
+        c.bench_function(&format!("undamped_eigenvalues_reused/{label}"), |b| b.iter(|| sw.kernel_eigenvalues(black_box(&mut s)).unwrap()));
+        c.bench_function(&format!("undamped_with_vectors_reused/{label}"), |b| {
+            b.iter(|| sw.kernel_with_vectors(black_box(&mut s)).unwrap());
+        });
     }
     // Damped: velocity rows (R2 ≠ 0) and damper loads on all three root
     // motions. The reduction of crate::damped (order 30) as a sweep runs

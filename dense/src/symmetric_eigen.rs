@@ -83,6 +83,11 @@ impl SymmetricEigen {
         Ok(&self.values)
     }
 
+    /// The eigenvalues of the last [`SymmetricEigen::solve`], ascending.
+    pub fn values(&self) -> &[f64] {
+        &self.values
+    }
+
     /// Eigenvector `j` (unit 2-norm) of the last [`SymmetricEigen::solve`]
     /// with `vectors`.
     pub fn vector(&self, j: usize) -> &[f64] {

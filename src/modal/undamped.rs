@@ -8,6 +8,12 @@
 //! (Zᵀ Ĉ Z) y = ω² y of order N − Nλ (s = ±iω). This is the null-space
 //! reduction of [`crate::modal`], but on fixed-size workspaces.
 //!
+//! A design sweep over a condition parameter (δ3, a hinge angle) changes R1
+//! only: L and Ĉ are then reused from the previous point. Reuse is decided
+//! by comparing Ã and C̃ with the copies they were computed from, so it
+//! gives the same bits as a fresh factorisation; it saves about a quarter
+//! of an undamped point (docs/performance.md).
+//!
 //! The Cholesky factor, the triangular solves and the Householder QR are
 //! written out on fixed workspaces: at N ≈ 15 the per-call setup of a
 //! general library routine (allocation, dispatch, parallelism checks) costs
@@ -33,6 +39,15 @@ pub struct Workspace {
     sym: SymmetricEigen,
     k: Vec<f64>,
     beta: Vec<f64>,
+    /// Ã and C̃ of the last factorisation and Ĉ = L⁻¹ C̃ L⁻ᵀ from them:
+    /// a design sweep over condition parameters (δ3, a hinge angle) changes
+    /// only R1, so L and Ĉ are reused while Ã and C̃ are bit-for-bit the
+    /// same (compared, not assumed; the result is identical either way).
+    cached_a: Vec<f64>,
+    cached_c: Vec<f64>,
+    chat: Vec<f64>,
+    /// The eigenvectors q of the last solve, n × m (see `back_transform`).
+    qs: Vec<f64>,
 }
 
 /// Why the kernel could not solve.
@@ -60,6 +75,10 @@ impl Workspace {
             sym: SymmetricEigen::new(),
             k: z(n * n),
             beta: z(n),
+            cached_a: Vec::new(),
+            cached_c: Vec::new(),
+            chat: z(n * n),
+            qs: z(n * n),
         }
     }
 
@@ -71,45 +90,18 @@ impl Workspace {
         let r1 = &sys.r1[..nl * n];
         assert!(n <= self.n && nl < n, "workspace too small");
         let m = n - nl;
-        // Cholesky Ã = L Lᵀ (lower, row-major).
-        let l = &mut self.l;
-        for i in 0..n {
-            for j in 0..=i {
-                let mut s = a[i * n + j];
-                for k in 0..j {
-                    s -= l[i * n + k] * l[j * n + k];
-                }
-                if i == j {
-                    if s <= 0.0 || !s.is_finite() {
-                        return Err(FastError::MassNotDefinite);
-                    }
-                    l[i * n + i] = s.sqrt();
-                } else {
-                    l[i * n + j] = s / l[j * n + j];
-                }
-            }
+        let reuse = self.cached_a.as_slice() == &a[..n * n] && self.cached_c.as_slice() == &c[..n * n];
+        if reuse {
+            self.c[..n * n].copy_from_slice(&self.chat[..n * n]);
+        } else {
+            self.cached_a.clear();
+            self.cached_c.clear();
+            self.factor(n, a, c)?;
+            self.cached_a.extend_from_slice(&a[..n * n]);
+            self.cached_c.extend_from_slice(&c[..n * n]);
+            self.chat[..n * n].copy_from_slice(&self.c[..n * n]);
         }
-        // Y = L⁻¹ C (columns by forward substitution), stored in tmp matrix hv.
-        let (cw, hv) = (&mut self.c, &mut self.hv);
-        for col in 0..n {
-            for i in 0..n {
-                let mut s = c[i * n + col];
-                for k in 0..i {
-                    s -= l[i * n + k] * hv[k * n + col];
-                }
-                hv[i * n + col] = s / l[i * n + i];
-            }
-        }
-        // Ĉ = L⁻¹ Yᵀ.
-        for col in 0..n {
-            for i in 0..n {
-                let mut s = hv[col * n + i];
-                for k in 0..i {
-                    s -= l[i * n + k] * cw[k * n + col];
-                }
-                cw[i * n + col] = s / l[i * n + i];
-            }
-        }
+        let (l, cw) = (&self.l, &mut self.c);
         // R̂ = R1 L⁻ᵀ: each row solves L x = r, stored as rows of `r`.
         let rw = &mut self.r;
         for row in 0..nl {
@@ -160,10 +152,16 @@ impl Workspace {
                 }
             }
             // Ĉ ← H Ĉ H.
-            for col in 0..n {
-                let dot: f64 = (k..n).map(|i| v[k * n + i] * cw[i * n + col]).sum();
-                tmp[col] = b * dot;
+            // tmp = β vᵀĈ, accumulated row by row (contiguous, vectorisable),
+            // in the same order and from the same −0.0 as `Iterator::sum`.
+            tmp[..n].fill(-0.0);
+            for i in k..n {
+                let vi = v[k * n + i];
+                for (t, &x) in tmp[..n].iter_mut().zip(&cw[i * n..i * n + n]) {
+                    *t += vi * x;
+                }
             }
+            tmp[..n].iter_mut().for_each(|t| *t *= b);
             for i in k..n {
                 for col in 0..n {
                     cw[i * n + col] -= v[k * n + i] * tmp[col];
@@ -184,29 +182,128 @@ impl Workspace {
                 kk[i * m + j] = 0.5 * (cw[(nl + i) * n + nl + j] + cw[(nl + j) * n + nl + i]);
             }
         }
-        self.sym.solve(m, &kk[..m * m], vectors).map_err(|_| FastError::NoConvergence)
+        self.sym.solve(m, &kk[..m * m], vectors).map_err(|_| FastError::NoConvergence)?;
+        if vectors {
+            self.back_transform(n, nl);
+        }
+        Ok(self.sym.values())
+    }
+
+    /// Every q_j = L⁻ᵀ Q [0; y_j] at once, into `qs` (n × m, row i holding
+    /// component i of every vector): the reflectors and the back
+    /// substitution run along rows, contiguous and vectorisable, and each
+    /// vector sees the operations of a one-vector substitution in the same
+    /// order (the same bits).
+    fn back_transform(&mut self, n: usize, nl: usize) {
+        let m = n - nl;
+        let (v, beta, l, qs, dot) = (&self.v, &self.beta, &self.l, &mut self.qs, &mut self.tmp);
+        qs[..nl * m].fill(0.0);
+        for j in 0..m {
+            let y = self.sym.vector(j);
+            for i in nl..n {
+                qs[i * m + j] = y[i - nl];
+            }
+        }
+        for k in (0..nl).rev() {
+            dot[..m].fill(-0.0);
+            for i in k..n {
+                let vi = v[k * n + i];
+                for (d, &x) in dot[..m].iter_mut().zip(&qs[i * m..i * m + m]) {
+                    *d += vi * x;
+                }
+            }
+            for i in k..n {
+                let vi = v[k * n + i];
+                for (x, &d) in qs[i * m..i * m + m].iter_mut().zip(&dot[..m]) {
+                    *x -= beta[k] * d * vi;
+                }
+            }
+        }
+        // Lᵀ q = p (back substitution), row i from rows k > i.
+        for i in (0..n).rev() {
+            let (head, done) = qs.split_at_mut((i + 1) * m);
+            let row = &mut head[i * m..];
+            for k in i + 1..n {
+                let lki = l[k * n + i];
+                for (x, &y) in row.iter_mut().zip(&done[(k - i - 1) * m..(k - i) * m]) {
+                    *x -= lki * y;
+                }
+            }
+            let d = l[i * n + i];
+            row.iter_mut().for_each(|x| *x /= d);
+        }
+    }
+
+    /// Cholesky Ã = L Lᵀ and Ĉ = L⁻¹ C̃ L⁻ᵀ (into `l` and `c`).
+    fn factor(&mut self, n: usize, a: &[f64], c: &[f64]) -> Result<(), FastError> {
+        // Cholesky Ã = L Lᵀ (lower, row-major).
+        let l = &mut self.l;
+        for i in 0..n {
+            for j in 0..=i {
+                let mut s = a[i * n + j];
+                for k in 0..j {
+                    s -= l[i * n + k] * l[j * n + k];
+                }
+                if i == j {
+                    if s <= 0.0 || !s.is_finite() {
+                        return Err(FastError::MassNotDefinite);
+                    }
+                    l[i * n + i] = s.sqrt();
+                } else {
+                    l[i * n + j] = s / l[j * n + j];
+                }
+            }
+        }
+        // Y = L⁻¹ C̃ by forward substitution, all columns of a row at once
+        // (row i of Y from rows k < i: contiguous and vectorisable; each
+        // entry sees the same operations in the same order as a column-wise
+        // substitution).
+        let (cw, hv) = (&mut self.c, &mut self.hv);
+        for i in 0..n {
+            let (done, rest) = hv.split_at_mut(i * n);
+            let row = &mut rest[..n];
+            row.copy_from_slice(&c[i * n..i * n + n]);
+            for k in 0..i {
+                let lik = l[i * n + k];
+                for (x, &y) in row.iter_mut().zip(&done[k * n..k * n + n]) {
+                    *x -= lik * y;
+                }
+            }
+            let d = l[i * n + i];
+            row.iter_mut().for_each(|x| *x /= d);
+        }
+        // Ĉ = L⁻¹ Yᵀ, the same way.
+        for i in 0..n {
+            let (done, rest) = cw.split_at_mut(i * n);
+            let row = &mut rest[..n];
+            for (col, x) in row.iter_mut().enumerate() {
+                *x = hv[col * n + i];
+            }
+            for k in 0..i {
+                let lik = l[i * n + k];
+                for (x, &y) in row.iter_mut().zip(&done[k * n..k * n + n]) {
+                    *x -= lik * y;
+                }
+            }
+            let d = l[i * n + i];
+            row.iter_mut().for_each(|x| *x /= d);
+        }
+        Ok(())
+    }
+
+    /// Drop the cached factorisation, so that the next solve factors Ã
+    /// again (what a point whose Ã or C̃ changed costs; benchmarks use it).
+    pub fn forget(&mut self) {
+        self.cached_a.clear();
+        self.cached_c.clear();
     }
 
     /// q (length n) of eigenvalue `j` of the last [`Workspace::solve`] with
     /// `vectors`: q = L⁻ᵀ Q [0; y_j].
-    pub fn vector(&mut self, n: usize, nl: usize, j: usize, q: &mut [f64]) {
-        let (v, beta, l, y) = (&self.v, &self.beta, &self.l, self.sym.vector(j));
+    pub fn vector(&self, n: usize, nl: usize, j: usize, q: &mut [f64]) {
+        let m = n - nl;
         for (i, qi) in q.iter_mut().enumerate().take(n) {
-            *qi = if i < nl { 0.0 } else { y[i - nl] };
-        }
-        for k in (0..nl).rev() {
-            let dot: f64 = (k..n).map(|i| v[k * n + i] * q[i]).sum();
-            for i in k..n {
-                q[i] -= beta[k] * dot * v[k * n + i];
-            }
-        }
-        // Lᵀ q = p (back substitution).
-        for i in (0..n).rev() {
-            let mut s = q[i];
-            for k in i + 1..n {
-                s -= l[k * n + i] * q[k];
-            }
-            q[i] = s / l[i * n + i];
+            *qi = self.qs[i * m + j];
         }
     }
 }
@@ -252,6 +349,43 @@ mod tests {
             let rq = &r1 * &qm;
             for i in 0..nl {
                 assert!(rq[(i, 0)].abs() < 1e-10, "constraint {i} violated");
+            }
+        }
+    }
+
+    #[test]
+    fn the_reused_factorisation_gives_the_same_bits_as_a_fresh_one() {
+        // One workspace through a sequence that changes R1 only (reuse), then
+        // C̃, then Ã (both invalidate): every result equals a fresh workspace's
+        // bit for bit.
+        let mut seed = 5;
+        let (n, nl) = (12usize, 3usize);
+        let g = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+        let a0 = &g * g.transpose() + Mat::<f64>::identity(n, n);
+        let h = Mat::<f64>::from_fn(n, n, |_, _| lcg(&mut seed));
+        let c0 = &h + h.transpose();
+        let flat = crate::constraints::assemble::row_major;
+        let zero = vec![0.0; n * n];
+        let mut reused = Workspace::new(n);
+        for step in 0..6 {
+            let r1 = Mat::<f64>::from_fn(nl, n, |_, _| lcg(&mut seed));
+            let c = if step >= 3 { &c0 * 2.0 } else { c0.clone() };
+            let a = if step >= 5 { &a0 * 3.0 } else { a0.clone() };
+            let (fa, fc, fr1) = (flat(&a), flat(&c), flat(&r1));
+            let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero };
+            let got = reused.solve(&sys, true).unwrap().to_vec();
+            let mut fresh = Workspace::new(n);
+            let want = fresh.solve(&sys, true).unwrap().to_vec();
+            assert_eq!(
+                got.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                want.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+                "step {step}"
+            );
+            let (mut qg, mut qw) = (vec![0.0; n], vec![0.0; n]);
+            for j in 0..n - nl {
+                reused.vector(n, nl, j, &mut qg);
+                fresh.vector(n, nl, j, &mut qw);
+                assert_eq!(qg, qw, "step {step}, vector {j}");
             }
         }
     }

@@ -154,6 +154,12 @@ impl Scratch {
         self.sys.view()
     }
 
+    /// Drop the undamped kernel's cached factorisation of Ã and C̃ (see
+    /// [`crate::modal::undamped`]): the next point pays the full cost.
+    pub fn forget(&mut self) {
+        self.ws.forget();
+    }
+
     /// Start collecting a point's modes.
     fn begin(&mut self) {
         self.modes.clear();
@@ -390,10 +396,11 @@ impl<'a> Sweep<'a> {
                 r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.sys.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
             };
             let e = block_energies(dofs, q, |i, k| s.sys.a[i * n + k]);
-            let tot = quad(0..n);
             let dominant = Family::dominant(&e);
-            let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
             if s.keep_q {
+                // Unit Ã-norm for MAC tracking (not needed without tracking).
+                let tot = quad(0..n);
+                let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
                 s.qs.extend(s.cq.iter().map(|&v| v * scale));
             }
             s.modes.push(PointMode::new(sv, dominant));

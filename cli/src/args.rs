@@ -27,8 +27,8 @@ pub enum Command {
     Modes {
         #[command(flatten)]
         problem: ProblemArgs,
-        /// How many modes to print (default: all).
-        #[arg(long)]
+        /// How many modes to print (default: all; at least 1).
+        #[arg(long, value_parser = at_least(1))]
         count: Option<usize>,
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
@@ -54,11 +54,11 @@ pub enum Command {
         /// Skip mode tracking (eigenvalues only; the track column stays empty).
         #[arg(long)]
         no_track: bool,
-        /// Worker threads (default: one per core).
-        #[arg(long)]
+        /// Worker threads (default: one per core; never more than points).
+        #[arg(long, value_parser = at_least(1))]
         threads: Option<usize>,
-        /// Keep the lowest N modes per point.
-        #[arg(long)]
+        /// Keep the lowest N modes per point (at least 1).
+        #[arg(long, value_parser = at_least(1))]
         count: Option<usize>,
     },
     /// Reproduce the paper's Sec. IV (Table 1, Figs. 2-4, a Campbell diagram)
@@ -72,9 +72,10 @@ pub enum Command {
         #[command(flatten)]
         problem: ProblemArgs,
         /// Mode index as printed by `modes` (1-based).
-        #[arg(long)]
+        #[arg(long, value_parser = at_least(1))]
         mode: usize,
-        #[arg(long, default_value_t = 51)]
+        /// Stations along the span, root and tip included (at least 2).
+        #[arg(long, default_value_t = 51, value_parser = at_least(2))]
         points: usize,
         #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
         format: ShapeFormat,
@@ -123,4 +124,14 @@ pub enum MethodArg {
     NullSpace,
     /// Damped reduction to a standard problem of order 2(N − N_g).
     Reduced,
+}
+
+/// A whole-number option with a lower bound (`--count 0` is an error, not
+/// an empty result).
+fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    move |s: &str| match s.trim().parse::<usize>() {
+        Ok(n) if n >= min => Ok(n),
+        Ok(n) => Err(format!("{n} is less than {min}")),
+        Err(_) => Err(format!("`{s}` is not a whole number")),
+    }
 }

@@ -258,6 +258,9 @@ fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String
 }
 
 fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: Option<&Path>) -> Result<String, CliError> {
+    if let Some(path) = plot {
+        crate::plot::check_path(path)?;
+    }
     let p = load_study(a)?;
     let sol = solve(&p)?;
     let Some(mode) = k.checked_sub(1).and_then(|i| sol.modes.get(i)) else {
@@ -265,7 +268,7 @@ fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: O
     };
     let shape = modal::shapes::shape(&p.model, mode, points);
     if let Some(path) = plot {
-        crate::plot::shape_plot(path, &shape, k, mode).map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
+        crate::plot::shape_plot(path, &shape, k, mode).map_err(|e| crate::plot::plot_error(path, e))?;
     }
     crate::formats::shape(&shape, format)
 }

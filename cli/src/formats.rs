@@ -222,12 +222,3 @@ pub fn num(v: f64) -> String {
     push_num(&mut s, v);
     s
 }
-
-/// Write `bytes` to `path` atomically: a temporary file beside it, then a
-/// rename, so a crash never leaves a half-written file.
-pub fn write_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-    let tmp = dir.join(format!(".{}.tmp{}", path.file_name().and_then(|n| n.to_str()).unwrap_or("out"), std::process::id()));
-    std::fs::write(&tmp, bytes)?;
-    std::fs::rename(&tmp, path)
-}

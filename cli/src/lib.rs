@@ -3,7 +3,8 @@
 //! The `auxblade` command line over the library's [`auxblade::Study`]:
 //! arguments ([`args`]), commands ([`cli`]), the one error type and its
 //! exit codes ([`error`]), output formats
-//! ([`formats`]: table, JSON, CSV), sweeps with streamed output ([`sweep`]),
+//! ([`formats`]: table, JSON, CSV), the one way output is written
+//! ([`output`]), sweeps with streamed output ([`sweep`]),
 //! plots ([`plot`], [`sweep_plot`]), the paper's Sec. IV report
 //! ([`paper`]) and diagnostics rendered once with miette
 //! ([`diagnostics`]). `main` is thin: it parses, calls [`cli::run`] and
@@ -14,6 +15,7 @@ pub mod cli;
 pub mod diagnostics;
 pub mod error;
 pub mod formats;
+pub mod output;
 pub mod paper;
 pub mod plot;
 pub mod sweep;

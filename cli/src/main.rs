@@ -1,5 +1,5 @@
 //! `auxblade`: parse arguments, call the library, map errors to exit codes
-//! (0 success, 1 user-input error, 2 internal error).
+//! (0 success, 1 user-input error, 2 internal error, 3 output not written).
 
 use clap::Parser;
 
@@ -9,7 +9,6 @@ use clap::Parser;
 // shootdown across cores). See docs/performance.md for the measurements.
 #[global_allocator]
 static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-use std::io::Write;
 
 fn main() {
     // A panic is a bug: report it as an internal error, without a Rust
@@ -32,10 +31,13 @@ fn main() {
         assert!(std::env::var_os("AUXBLADE_TEST_INTERNAL_PANIC").is_none(), "deliberate panic for the exit-code test");
         auxblade_cli::cli::run(cli)
     }) {
-        Ok(Ok(out)) => {
-            let _ = std::io::stdout().write_all(out.as_bytes());
-            0
-        }
+        Ok(Ok(out)) => match auxblade_cli::output::write_output(None, out.as_bytes()) {
+            Ok(()) => 0,
+            Err(e) => {
+                eprintln!("{e}");
+                e.exit_code()
+            }
+        },
         Ok(Err(e)) => {
             eprint!("{e}");
             if !e.to_string().ends_with('\n') {

@@ -11,7 +11,7 @@
 //! ([`auxblade::reference::fe`], 120 elements) as the reference for the figures.
 
 use crate::cli::CliError;
-use crate::formats::write_atomic;
+use crate::output::write_output;
 use crate::plot::{self, LinePlot, NamedSeries, OverlaySeries, PlotTrack, SeriesStyle, SweepPlot};
 use auxblade::constraints::assemble::assemble;
 use auxblade::constraints::ConstraintSet;
@@ -215,14 +215,14 @@ fn rel(got: f64, want: f64) -> f64 {
 fn plot_both(stem: &str, out: &Path, draw: impl Fn(&Path) -> Result<(), Box<dyn std::error::Error>>) -> Result<(), CliError> {
     for ext in ["svg", "png"] {
         let path = out.join(format!("{stem}.{ext}"));
-        draw(&path).map_err(|e| internal(&format!("writing {}", path.display()), e))?;
+        draw(&path).map_err(|e| plot::plot_error(&path, e))?;
     }
     Ok(())
 }
 
 fn write(out: &Path, name: &str, text: &str) -> Result<(), CliError> {
     let path = out.join(name);
-    write_atomic(&path, text.as_bytes()).map_err(|e| CliError::User(format!("error: cannot write `{}`: {e}", path.display())))
+    write_output(Some(&path), text.as_bytes())
 }
 
 // ---------------------------------------------------------------------------

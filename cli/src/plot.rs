@@ -6,7 +6,8 @@
 //! are written atomically (a temporary file beside the target, then a
 //! rename). Text uses an embedded font so PNGs render the same everywhere.
 
-use crate::formats::write_atomic;
+use crate::error::CliError;
+use crate::output::write_output;
 use auxblade::modal::shapes::Shape;
 use auxblade::modal::Mode;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
@@ -36,27 +37,49 @@ trait Paint {
         DB::ErrorType: 'static;
 }
 
+/// The plot formats: `.svg` and `.png`. Anything else is refused before
+/// any work is done (a `.pdf` or `.jpg` would otherwise get SVG bytes).
+pub fn check_path(path: &Path) -> Result<(), CliError> {
+    match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
+        Some("svg" | "png") => Ok(()),
+        _ => Err(CliError::User(format!(
+            "error: cannot plot to `{}`: the plot format comes from the extension, `.svg` or `.png`",
+            path.display()
+        ))),
+    }
+}
+
+/// A failed plot as the CLI reports it: an output error keeps its exit
+/// code 3; anything else is the plot's own failure.
+pub fn plot_error(path: &Path, e: DynErr) -> CliError {
+    match e.downcast::<CliError>() {
+        Ok(e) => *e,
+        Err(e) => CliError::Internal(format!("cannot draw plot `{}`: {e}", path.display())),
+    }
+}
+
 /// Render `p` to `path`: PNG when the extension is `.png`, else SVG.
 fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
     register_fonts();
     let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
     if png {
-        // plotters' bitmap encoder writes the PNG itself (and picks the format
-        // from the extension): write beside the target, then rename.
-        let tmp = path.with_extension(format!("tmp{}.png", std::process::id()));
-        let res = (|| -> Result<(), DynErr> {
+        // plotters' bitmap encoder writes the PNG file itself: render into a
+        // private temporary directory, then hand the bytes to the one output
+        // path (symlinks, devices, permissions, no half-written file).
+        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+        let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let dir = std::env::temp_dir().join(format!("auxblade-plot-{}-{k}", std::process::id()));
+        std::fs::create_dir_all(&dir)?;
+        let tmp = dir.join("plot.png");
+        let res = (|| -> Result<Vec<u8>, DynErr> {
             let root = BitMapBackend::new(&tmp, p.size()).into_drawing_area();
             p.paint(&root)?;
             root.present()?;
-            Ok(())
+            drop(root);
+            Ok(std::fs::read(&tmp)?)
         })();
-        match res {
-            Ok(()) => std::fs::rename(&tmp, path)?,
-            Err(e) => {
-                let _ = std::fs::remove_file(&tmp);
-                return Err(e);
-            }
-        }
+        let _ = std::fs::remove_dir_all(&dir);
+        write_output(Some(path), &res?)?;
     } else {
         let mut svg = String::new();
         {
@@ -64,7 +87,7 @@ fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
             p.paint(&root)?;
             root.present()?;
         }
-        write_atomic(path, svg.as_bytes())?;
+        write_output(Some(path), svg.as_bytes())?;
     }
     Ok(())
 }

@@ -3,7 +3,7 @@
 use crate::cli::{load_study, CliError, ProblemArgs, ShapeFormat};
 use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target};
 use auxblade::Study;
-use std::io::{IsTerminal, Write};
+use std::io::IsTerminal;
 use std::path::Path;
 
 fn user(s: impl Into<String>) -> CliError {
@@ -77,6 +77,10 @@ pub fn csv_rows(r: &PointResult, out: &mut String) {
     }
 }
 
+/// The largest grid one run takes (the values of every axis are held in
+/// memory, and the point index must fit).
+pub const MAX_POINTS: usize = 1_000_000_000;
+
 /// Build the grid from `--vary` arguments.
 pub fn grid(p: &Study, vary: &[String]) -> Result<Grid, CliError> {
     if vary.len() > 3 {
@@ -126,8 +130,26 @@ pub fn sweep(
     threads: usize,
     count: Option<usize>,
 ) -> Result<String, CliError> {
+    // Everything is checked before the first solve.
+    if let Some(path) = plot {
+        crate::plot::check_path(path)?;
+    }
+    for v in vary {
+        let name = v.split_once('=').map_or(v.as_str(), |(n, _)| n).trim();
+        if let Some(s) = a.set.iter().find(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == name)) {
+            return Err(user(format!("error: --set {s} and --vary {v} both give `{name}`: drop one")));
+        }
+    }
     let p = load_study(a)?;
     let grid = grid(&p, vary)?;
+    if grid.len() > MAX_POINTS {
+        return Err(user(format!(
+            "error: the grid has {} points, more than the {MAX_POINTS} one run takes: split it (a coarser grid, or several runs over parts of an axis)",
+            grid.len()
+        )));
+    }
+    // More workers than points only costs start-up time.
+    let threads = if threads == 0 { 0 } else { threads.min(grid.len().max(1)) };
     let header = csv_header(&grid.axes);
     let sweep = Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
     // A progress bar on a terminal; the library only reports counts.
@@ -147,37 +169,17 @@ pub fn sweep(
     };
     let opts = RunOptions { threads, track, count, progress: Some(&report) };
     // Compact copy of the results for JSON and the plot.
-    let keep = plot.is_some() || matches!(format, ShapeFormat::Json);
+    let keep = plot.is_some();
     let mut kept: Vec<PointResult> = Vec::new();
-    let mut stdout_buf = String::new();
-    let mut file = match (out, format) {
-        (Some(path), ShapeFormat::Csv) => {
-            // Replace an existing regular file by a new one rather than
-            // truncating it: ext4 flushes a truncated-and-rewritten file to
-            // disk on close (its auto_da_alloc heuristic), which cost a
-            // serial 50 ms at the end of a 37 MB sweep. (Only regular files:
-            // never /dev/null or a pipe.)
-            if std::fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_file()) {
-                let _ = std::fs::remove_file(path);
-            }
-            let mut f = std::fs::File::create(path).map_err(|e| user(format!("error: cannot create `{}`: {e}", path.display())))?;
-            f.write_all(header.as_bytes()).map_err(|e| CliError::Internal(e.to_string()))?;
-            // Whole points go into a 256 KiB buffer and reach the file in
-            // whole-point writes (BufWriter flushes before a point that does
-            // not fit), so a killed sweep still ends on a complete row and
-            // loses at most the last 256 KiB; 20 000 per-point write calls
-            // cost more than the formatting.
-            Some(std::io::BufWriter::with_capacity(256 * 1024, f))
-        }
-        _ => None,
-    };
-    if out.is_none() && matches!(format, ShapeFormat::Csv) {
-        stdout_buf.push_str(&header);
-    }
-    // Stdout is line-buffered: without this buffer every point would be a
-    // write call. (A handle, not a lock: the sink runs on the sweep's pool.)
-    let mut stdout = std::io::BufWriter::with_capacity(256 * 1024, std::io::stdout());
+    // Both formats stream to the file or stdout a whole point at a time
+    // (see crate::output::Stream): CSV straight into the file, so a killed
+    // sweep keeps its complete rows; JSON into a temporary file renamed at
+    // the end, as a JSON document is only valid whole. Memory stays flat.
     let csv = matches!(format, ShapeFormat::Csv);
+    let mut stream = if csv { crate::output::Stream::open(out)? } else { crate::output::Stream::open_atomic(out)? };
+    // Into the empty buffer: this cannot write, so it cannot fail.
+    let _ = stream.record(if csv { header.as_bytes() } else { b"{\n  \"points\": [\n" });
+    let mut first = true;
     let res = sweep.run(
         opts,
         |r, s| {
@@ -187,16 +189,12 @@ pub fn sweep(
         },
         |r, rows| {
             if csv {
-                match file.as_mut() {
-                    Some(f) => f.write_all(rows.as_bytes())?,
-                    None => {
-                        if !stdout_buf.is_empty() {
-                            stdout.write_all(stdout_buf.as_bytes())?;
-                            stdout_buf.clear();
-                        }
-                        stdout.write_all(rows.as_bytes())?;
-                    }
-                }
+                stream.record(rows.as_bytes())?;
+            } else {
+                let mut text = if first { String::new() } else { ",\n".to_string() };
+                first = false;
+                indent(&mut text, &serde_json::to_string_pretty(&point_json(&sweep.grid, r)).unwrap_or_default(), "    ", true);
+                stream.record(text.as_bytes())?;
             }
             if keep {
                 let mut c = r.clone();
@@ -209,66 +207,66 @@ pub fn sweep(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    if let Some(f) = file.as_mut() {
-        let _ = f.flush();
-    }
-    let _ = stdout.flush();
-    res.or_else(|e| match e {
-        // A closed pipe (`| head`) is a normal end of output.
-        auxblade::sweep::RunError::Io(ref io) if io.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        e => Err(e),
-    })
-    .map_err(|e| match e {
-        auxblade::sweep::RunError::Point(pe) => user(format!("error: {}: {pe}", p.set.name)),
-        other => CliError::Internal(other.to_string()),
-    })?;
-    if let Some(path) = plot {
-        crate::sweep_plot::draw(path, &sweep.grid, &kept)
-            .map_err(|e| user(format!("error: cannot write plot `{}`: {e}", path.display())))?;
-    }
-    match format {
-        ShapeFormat::Csv => Ok(String::new()),
-        ShapeFormat::Json => {
-            let text = json(&sweep.grid, &kept);
-            match out {
-                Some(path) => {
-                    crate::formats::write_atomic(path, text.as_bytes())
-                        .map_err(|e| user(format!("error: cannot write `{}`: {e}", path.display())))?;
-                    Ok(String::new())
-                }
-                None => Ok(text),
+    let flushed = if csv || res.is_err() {
+        stream.flush_records()
+    } else {
+        let varied: Vec<&str> = sweep.grid.axes.iter().map(|a| a.name.as_str()).collect();
+        let mut text = String::from("\n  ],\n  \"varied\": ");
+        indent(&mut text, &serde_json::to_string_pretty(&varied).unwrap_or_default(), "  ", false);
+        text.push_str("\n}\n");
+        stream.record(text.as_bytes()).and_then(|()| stream.flush_records())
+    };
+    let res = res.and_then(|()| flushed.map_err(auxblade::sweep::RunError::Io));
+    match res {
+        Ok(()) => {}
+        Err(auxblade::sweep::RunError::Point(pe)) => return Err(user(format!("error: {}: {pe}", p.set.name))),
+        Err(auxblade::sweep::RunError::Io(e)) => {
+            // A closed pipe (`| head`) is a normal end of output.
+            if let Some(err) = stream.error(e) {
+                return Err(err);
             }
         }
+        Err(other) => return Err(CliError::Internal(other.to_string())),
+    }
+    if let Some(path) = plot {
+        crate::sweep_plot::draw(path, &sweep.grid, &kept).map_err(|e| crate::plot::plot_error(path, e))?;
+    }
+    stream.finish()?;
+    Ok(String::new())
+}
+
+/// Append `text` to `out` with every line but the first (or every line,
+/// with `first`) indented by `pad`: a pretty-printed value nested in the
+/// document being streamed.
+fn indent(out: &mut String, text: &str, pad: &str, first: bool) {
+    for (i, line) in text.lines().enumerate() {
+        if i > 0 {
+            out.push('\n');
+        }
+        if i > 0 || first {
+            out.push_str(pad);
+        }
+        out.push_str(line);
     }
 }
 
-/// The sweep as JSON: the same content as the CSV, nested by point.
-pub fn json(grid: &Grid, points: &[PointResult]) -> String {
+/// One point of the JSON sweep: the same content as its CSV rows.
+pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
     use serde_json::json;
-    let pts: Vec<serde_json::Value> = points
-        .iter()
-        .map(|r| {
-            let values: serde_json::Map<String, serde_json::Value> =
-                grid.axes.iter().zip(&r.values).map(|(a, v)| (a.name.clone(), json!(v))).collect();
-            json!({
-                "point": r.point,
-                "values": values,
-                "modes": r.modes.iter().enumerate().map(|(k, m)| json!({
-                    "mode": k + 1,
-                    "track": m.track,
-                    "eigenvalue": [m.s.re, m.s.im],
-                    "frequency_rad_s": m.frequency_rad_s,
-                    "frequency_hz": m.frequency_rad_s / (2.0 * std::f64::consts::PI),
-                    "per_rev": if r.omega > 0.0 { Some(m.frequency_rad_s / r.omega) } else { None },
-                    "damping_ratio": m.damping_ratio,
-                    "dominant": m.dominant.name(),
-                })).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
-    let doc = json!({
-        "varied": grid.axes.iter().map(|a| a.name.clone()).collect::<Vec<_>>(),
-        "points": pts,
-    });
-    serde_json::to_string_pretty(&doc).unwrap_or_default() + "\n"
+    let values: serde_json::Map<String, serde_json::Value> =
+        grid.axes.iter().zip(&r.values).map(|(a, v)| (a.name.clone(), json!(v))).collect();
+    json!({
+        "point": r.point,
+        "values": values,
+        "modes": r.modes.iter().enumerate().map(|(k, m)| json!({
+            "mode": k + 1,
+            "track": m.track,
+            "eigenvalue": [m.s.re, m.s.im],
+            "frequency_rad_s": m.frequency_rad_s,
+            "frequency_hz": m.frequency_rad_s / (2.0 * std::f64::consts::PI),
+            "per_rev": if r.omega > 0.0 { Some(m.frequency_rad_s / r.omega) } else { None },
+            "damping_ratio": m.damping_ratio,
+            "dominant": m.dominant.name(),
+        })).collect::<Vec<_>>(),
+    })
 }

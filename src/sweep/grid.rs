@@ -34,8 +34,10 @@ pub enum SpecError {
     Form(String),
     #[error("`{spec}`: `{value}` is not a number (units: deg, rad, rpm)")]
     Number { spec: String, value: String },
-    #[error("`{0}`: the point count N must be at least 1")]
+    #[error("`{0}`: the point count N must be a whole number of at least 1")]
     Count(String),
+    #[error("`{spec}`: more than {max} points on one axis")]
+    TooMany { spec: String, max: usize },
     #[error("`{0}`: log bounds must be positive")]
     LogBounds(String),
     #[error("`{0}`: values must be finite")]
@@ -58,6 +60,20 @@ pub fn parse_value(s: &str) -> Option<f64> {
     num.trim().parse::<f64>().ok().map(|v| v * factor)
 }
 
+/// The most points one axis takes (its values are held in memory).
+pub const MAX_AXIS: usize = 10_000_000;
+
+/// A point count: a whole number ≥ 1, written as an integer (`81`) or in
+/// exponent form with an integer value (`1e3`).
+fn parse_count(s: &str) -> Option<usize> {
+    let s = s.trim();
+    if let Ok(n) = s.parse::<u64>() {
+        return (n >= 1).then(|| usize::try_from(n).unwrap_or(usize::MAX));
+    }
+    let v = s.parse::<f64>().ok()?;
+    (v.is_finite() && v >= 1.0 && v.fract() == 0.0).then_some(if v >= usize::MAX as f64 { usize::MAX } else { v as usize })
+}
+
 /// Parse `NAME=SPEC`.
 pub fn parse_vary(arg: &str) -> Result<(String, Spec), SpecError> {
     let (name, spec) = arg.split_once('=').ok_or_else(|| SpecError::Form(arg.into()))?;
@@ -70,14 +86,13 @@ pub fn parse_vary(arg: &str) -> Result<(String, Spec), SpecError> {
                 return Err(SpecError::Form(arg.into()));
             }
             let (a, b) = (num(parts[0])?, num(parts[1])?);
-            let n: i64 = parts[2].trim().parse().map_err(|_| SpecError::Count(arg.into()))?;
-            if n < 1 {
-                return Err(SpecError::Count(arg.into()));
+            let n = parse_count(parts[2]).ok_or_else(|| SpecError::Count(arg.into()))?;
+            if n > MAX_AXIS {
+                return Err(SpecError::TooMany { spec: arg.into(), max: MAX_AXIS });
             }
             if !a.is_finite() || !b.is_finite() {
                 return Err(SpecError::NonFinite(arg.into()));
             }
-            let n = n as usize;
             if kind == "log" {
                 if a <= 0.0 || b <= 0.0 {
                     return Err(SpecError::LogBounds(arg.into()));
@@ -175,7 +190,8 @@ pub struct Grid {
 
 impl Grid {
     pub fn len(&self) -> usize {
-        self.axes.iter().map(|a| a.values.len()).product()
+        // Saturating: three huge axes must not wrap around to a small count.
+        self.axes.iter().fold(1usize, |n, a| n.saturating_mul(a.values.len()))
     }
     pub fn is_empty(&self) -> bool {
         self.len() == 0

@@ -232,7 +232,9 @@ fn vary_specs_are_checked() {
         run(&args)
     };
     for (spec, needle) in [
-        ("k_beta=lin:0:1:0", "the point count N must be at least 1"),
+        ("k_beta=lin:0:1:0", "the point count N must be a whole number of at least 1"),
+        ("k_beta=lin:0:1:2.5", "the point count N must be a whole number of at least 1"),
+        ("k_beta=lin:0:1:99999999999999", "more than 10000000 points on one axis"),
         ("k_beta=log:0:1e9:5", "log bounds must be positive"),
         ("k_bta=log:1:1e9:5", "(did you mean `k_beta`?)"),
         ("k_beta=lin:0:1x:3", "`1x` is not a number (units: deg, rad, rpm)"),

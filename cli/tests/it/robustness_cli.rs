@@ -19,7 +19,7 @@ fn run(args: &[&str]) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stdout).into_owned(),
         String::from_utf8_lossy(&out.stderr).into_owned(),
     );
-    assert!([0, 1, 2].contains(&code), "exit code {code}: {stderr}");
+    assert!([0, 1, 2, 3].contains(&code), "exit code {code}: {stderr}");
     for bad in ["panicked", "stack backtrace", "RUST_BACKTRACE", "overflowed its stack", "thread 'main'"] {
         assert!(!stderr.contains(bad) && !stdout.contains(bad), "`{bad}` reached the user: {stderr}");
     }
@@ -279,11 +279,111 @@ fn plots_are_written_atomically() {
     assert_eq!(code, 0, "{err}");
     let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert_eq!(names, vec!["mode.svg".to_string()], "temporary files left behind");
-    // Into a directory that does not exist: a user error, nothing written.
+    // Into a directory that does not exist: an output error (exit 3) that
+    // names the path, nothing written.
     let bad = d.join("missing").join("mode.svg");
     let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "1", "--plot", bad.to_str().unwrap()]);
-    assert_eq!(code, 1, "{err}");
-    assert!(err.contains("cannot write plot"), "{err}");
+    assert_eq!(code, 3, "{err}");
+    assert!(err.contains(&format!("cannot write `{}`", bad.display())), "{err}");
     let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert_eq!(names, vec!["mode.svg".to_string()]);
+}
+
+/// Run with stdout sent to `stdout` (a file or a device).
+fn run_to(args: &[&str], stdout: std::fs::File) -> (i32, String) {
+    let out =
+        Command::new(env!("CARGO_BIN_EXE_auxblade")).current_dir(crate::root()).args(args).stdout(stdout).output().expect("run auxblade");
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn a_full_disk_is_an_output_error_with_exit_code_3() {
+    if !std::path::Path::new("/dev/full").exists() {
+        eprintln!("no /dev/full on this machine: skipped");
+        return;
+    }
+    let d3 = "examples/constraints/delta3_hinge.aux";
+    // Stdout on a full disk: modes, shapes and check fail loudly.
+    for args in [
+        vec!["modes", "--aux", d3],
+        vec!["shapes", "--aux", d3, "--mode", "1"],
+        vec!["check", d3],
+        vec!["sweep", "--aux", d3, "--vary", "d3=lin:0:1:3"],
+    ] {
+        let (code, err) = run_to(&args, std::fs::OpenOptions::new().write(true).open("/dev/full").unwrap());
+        assert_eq!(code, 3, "{args:?}: {err}");
+        assert!(err.contains("cannot write `standard output`: No space left on device"), "{args:?}: {err}");
+    }
+    // --out and --plot on a device are written, never replaced.
+    for args in [
+        vec!["sweep", "--aux", d3, "--vary", "d3=lin:0:1:3", "--out", "/dev/full"],
+        vec!["sweep", "--aux", d3, "--vary", "d3=lin:0:1:3", "--format", "json", "--out", "/dev/full"],
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 3, "{args:?}: {err}");
+        assert!(err.contains("cannot write `/dev/full`: No space left on device"), "{args:?}: {err}");
+    }
+    // A plot path without a plot extension is refused before any work.
+    let (code, _, err) = run(&["shapes", "--aux", d3, "--mode", "1", "--plot", "/dev/full"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(!std::fs::metadata("/dev/full").unwrap().is_file(), "/dev/full was replaced by a file");
+}
+
+#[cfg(unix)]
+#[test]
+fn outputs_write_through_symlinks_keep_permissions_and_accept_dash() {
+    use std::os::unix::fs::{symlink, PermissionsExt};
+    let d = dir().join("links");
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let d3 = "examples/constraints/delta3_hinge.aux";
+    for (format, name) in [("csv", "s.csv"), ("json", "s.json")] {
+        let target = d.join(name);
+        std::fs::write(&target, "old").unwrap();
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o600)).unwrap();
+        let link = d.join(format!("link-{name}"));
+        symlink(&target, &link).unwrap();
+        let (code, _, err) = run(&["sweep", "--aux", d3, "--vary", "d3=lin:0:1:2", "--format", format, "--out", link.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+        assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "{format}: the link was replaced");
+        let text = std::fs::read_to_string(&target).unwrap();
+        assert!(text.starts_with(if format == "csv" { "d3," } else { "{" }), "{format}: the target was not written: {text}");
+        assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o600, "{format}: permissions changed");
+    }
+    // `-` is standard output.
+    let (code, out, err) = run(&["sweep", "--aux", d3, "--vary", "d3=lin:0:1:2", "--out", "-"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.starts_with("d3,point,mode"), "{out}");
+    let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(names.len(), 4, "temporary files left behind: {names:?}");
+}
+
+#[test]
+fn sweeps_check_everything_before_the_first_solve() {
+    let d3 = "examples/constraints/delta3_hinge.aux";
+    let d = dir().join("prechecks");
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let pdf = d.join("f.pdf");
+    for (args, needle) in [
+        (vec!["--vary", "d3=lin:0:1:3", "--plot", pdf.to_str().unwrap()], "the plot format comes from the extension, `.svg` or `.png`"),
+        (vec!["--vary", "d3=lin:0:1:3", "--set", "d3=0.2"], "--set d3=0.2 and --vary d3=lin:0:1:3 both give `d3`"),
+        (vec!["--vary", "d3=lin:0:1:1e3.5"], "the point count N must be a whole number"),
+        (vec!["--vary", "d3=list:0,1", "--count", "0"], "0 is less than 1"),
+        (vec!["--vary", "d3=list:0,1", "--threads", "0"], "0 is less than 1"),
+    ] {
+        let mut all = vec!["sweep", "--aux", d3];
+        all.extend(&args);
+        let (code, out, err) = run(&all);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(out.is_empty() && err.contains(needle), "{args:?}: {err}");
+    }
+    assert!(std::fs::read_dir(&d).unwrap().next().is_none(), "a refused sweep wrote a file");
+    // `1e3` is a whole number; 10000 threads on 3 points start 3.
+    let (code, out, err) = run(&["sweep", "--aux", d3, "--vary", "d3=lin:0:1:1e3", "--count", "1", "--threads", "10000", "--no-track"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 1001);
+    let (code, _, err) = run(&["shapes", "--aux", d3, "--mode", "1", "--points", "0"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("0 is less than 2"), "{err}");
 }

@@ -159,13 +159,13 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
             for (i, m) in modes.iter().enumerate() {
                 let _ = writeln!(
                     s,
-                    "{:>4}  {:>13.6e}  {:>12.4}  {:>11.4}  {:>10.4}  {:>7}  {:>10.3e}  {:<7}  {:>5.1} {:>5.1} {:>5.1}  {:>8.1e}",
+                    "{:>4}  {:>13.6e}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10.3e}  {:<7}  {:>5.1} {:>5.1} {:>5.1}  {:>8.1e}",
                     i + 1,
                     m.eigenvalue[0],
-                    m.eigenvalue[1],
-                    m.frequency_rad_s,
-                    m.frequency_hz,
-                    m.per_rev.map(|v| format!("{v:.3}")).unwrap_or_else(|| "-".into()),
+                    fixed_or_exp(m.eigenvalue[1], 4),
+                    fixed_or_exp(m.frequency_rad_s, 4),
+                    fixed_or_exp(m.frequency_hz, 4),
+                    m.per_rev.map(|v| fixed_or_exp(v, 3)).unwrap_or_else(|| "-".into()),
                     m.damping_ratio,
                     m.dominant.name(),
                     100.0 * m.fractions[0],
@@ -221,4 +221,14 @@ pub fn num(v: f64) -> String {
     let mut s = String::new();
     push_num(&mut s, v);
     s
+}
+
+/// `v` with `digits` decimals, or in exponent form from 1e7 up (a stiff
+/// spring's own mode would otherwise print a hundred digits).
+fn fixed_or_exp(v: f64, digits: usize) -> String {
+    if v.abs() >= 1e7 {
+        format!("{v:.digits$e}")
+    } else {
+        format!("{v:.digits$}")
+    }
 }

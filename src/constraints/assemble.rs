@@ -13,6 +13,7 @@
 //! modified: they are copied once and updated in place per point.
 
 use crate::constraints::{blade_values, CompiledCondition, ConditionKind, ConstraintSet, Origin, Quantity, QuantityKind};
+pub use crate::modal::stiff::StiffSpring;
 use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
 use faer::Mat;
@@ -163,6 +164,9 @@ pub struct System {
     pub warnings: Vec<DroppedRow>,
     /// Loads with a negative spring, damper or mass rate (in set order).
     pub negative_rates: Vec<NegativeRate>,
+    /// Springs far stiffer than the blade, kept out of C̃ (see
+    /// [`crate::modal::stiff`]): C̃ holds the blade without them.
+    pub stiff: Vec<StiffSpring>,
 }
 
 impl System {
@@ -182,7 +186,24 @@ impl System {
             c: row_major(&self.c),
             r1: row_major(&self.r1),
             r2: row_major(&self.r2),
+            stiff: self.stiff.clone(),
         }
+    }
+
+    /// The system with its stiff springs added to C̃ (C̃ + Σ k s sᵀ), for
+    /// the paths that do not split them off; it loses the soft modes'
+    /// accuracy that [`crate::modal::stiff`] keeps (u·k absolute).
+    pub fn folded(&self) -> System {
+        let mut out = self.clone();
+        for sp in std::mem::take(&mut out.stiff) {
+            let n = self.n();
+            for i in 0..n {
+                for j in 0..n {
+                    out.c[(i, j)] += sp.k * sp.s[i] * sp.s[j];
+                }
+            }
+        }
+        out
     }
 
     /// True when no constraint involves velocities (R2 = 0).
@@ -204,6 +225,8 @@ pub struct SystemMut<'a> {
     /// At least Nλ rows of N.
     pub r1: &'a mut [f64],
     pub r2: &'a mut [f64],
+    /// Springs kept out of C̃ because they are far stiffer than the blade.
+    pub stiff: &'a mut Vec<StiffSpring>,
 }
 
 /// A borrowed, row-major view of an assembled system: what every kernel
@@ -226,6 +249,8 @@ pub struct SystemView<'a> {
     pub r1: &'a [f64],
     /// R2 (Nλ × N).
     pub r2: &'a [f64],
+    /// Springs kept out of C̃ (see [`crate::modal::stiff`]).
+    pub stiff: &'a [StiffSpring],
 }
 
 /// Row-major copy of `m`: the layout of [`SystemView`], [`SystemMut`] and
@@ -245,13 +270,23 @@ pub struct RowMajor {
     pub c: Vec<f64>,
     pub r1: Vec<f64>,
     pub r2: Vec<f64>,
+    pub stiff: Vec<StiffSpring>,
 }
 
 impl RowMajor {
     /// The borrowed view every kernel reads (R1 and R2 cut to Nλ rows).
     pub fn view(&self) -> SystemView<'_> {
         let rows = self.n_lambda * self.n;
-        SystemView { n: self.n, n_lambda: self.n_lambda, a: &self.a, b: &self.b, c: &self.c, r1: &self.r1[..rows], r2: &self.r2[..rows] }
+        SystemView {
+            n: self.n,
+            n_lambda: self.n_lambda,
+            a: &self.a,
+            b: &self.b,
+            c: &self.c,
+            r1: &self.r1[..rows],
+            r2: &self.r2[..rows],
+            stiff: &self.stiff,
+        }
     }
 }
 
@@ -297,8 +332,10 @@ impl ConditionRows {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Added {
     /// A constraint row was written at the given row; `velocity` when a
-    /// nonzero coefficient multiplies a rate (R2 ≠ 0).
-    Row { velocity: bool },
+    /// nonzero coefficient multiplies a rate (R2 ≠ 0). The row was divided
+    /// by `divisor` (1 unless it held a stiff spring's quantity, see
+    /// [`add_condition`]): its right-hand side must be too.
+    Row { velocity: bool, divisor: f64 },
     /// The constraint's row vanished (see [`row_is_negligible`]) and was
     /// left out: its row is zero again. `coefficients_vanish` when every
     /// coefficient is zero.
@@ -313,18 +350,58 @@ pub enum Added {
 /// 0) and R2 (order 1), Σ k_i g_i (Eq. 2); a load `load on Q` with target
 /// row s updates C̃, B̃ or Ã by −k_i s g_iᵀ (Eqs. 16–18; a spring k on Q is
 /// C̃ = C + k s sᵀ).
-pub fn add_condition(m: &mut SystemMut<'_>, row: usize, c: &CompiledCondition, k: &[f64], rows: &ConditionRows) -> Added {
+pub fn add_condition(m: &mut SystemMut<'_>, row: usize, ci: usize, c: &CompiledCondition, k: &[f64], rows: &ConditionRows) -> Added {
     let n = m.n;
     match c.kind {
         ConditionKind::Constraint => {
-            let (mut scale, mut coef_max, mut velocity) = (0.0f64, 0.0f64, false);
-            for ((((q, _), &k), g), size) in c.terms.iter().zip(k).zip(&rows.terms).zip(&rows.sizes) {
+            let velocity = c.terms.iter().zip(k).any(|((q, _), &k)| q.t_order > 0 && k != 0.0);
+            // A position row that holds a stiff spring's quantity (its
+            // natural condition, `M_x - k*phi = 0` beside `spring k on phi`):
+            // written as G/c + s = 0 with the spring's energy k (sᵀq)² =
+            // (k/c²)(Gq)² on the rows' null space, exact and well scaled at
+            // any k (c the coefficient of the spring's quantity, G the rest).
+            // Only where the rewritten energy (k/c²)(Gq)² is itself soft: a
+            // natural condition, whose c is the spring's k. A geometric row
+            // that merely couples the quantity (`w'*tan(d3) - phi = 0`)
+            // would move the stiffness onto G; its spring stays split off.
+            let spring = (!velocity)
+                .then(|| {
+                    c.terms.iter().zip(k).zip(&rows.terms).enumerate().find_map(|(t, (((q, _), &kt), g))| {
+                        (q.t_order == 0 && kt != 0.0).then(|| m.stiff.iter().position(|sp| sp.s == *g).map(|i| (t, i, kt))).flatten()
+                    })
+                })
+                .flatten()
+                .filter(|&(p, i, kt)| {
+                    let g = rest_of_row(n, k, &rows.terms, p);
+                    !is_stiff(m, m.stiff[i].k / (kt * kt), &g)
+                });
+            let (mut scale, mut coef_max) = (0.0f64, 0.0f64);
+            let divisor = spring.map_or(1.0, |(_, _, kt)| kt);
+            for (t, ((((q, _), &kt), g), size)) in c.terms.iter().zip(k).zip(&rows.terms).zip(&rows.sizes).enumerate() {
                 let r = if q.t_order == 0 { &mut *m.r1 } else { &mut *m.r2 };
-                velocity |= q.t_order > 0 && k != 0.0;
-                scale += k.abs() * size;
-                coef_max = coef_max.max(k.abs());
-                for j in 0..n {
-                    r[row * n + j] += k * g[j];
+                scale += kt.abs() * size;
+                coef_max = coef_max.max(kt.abs());
+                if spring.is_some_and(|(p, _, _)| p == t) {
+                    for j in 0..n {
+                        r[row * n + j] += g[j];
+                    }
+                } else {
+                    let kt = kt / divisor;
+                    for j in 0..n {
+                        r[row * n + j] += kt * g[j];
+                    }
+                }
+            }
+            let scale = scale / divisor.abs();
+            if let Some((p, i, kt)) = spring {
+                // C̃ += (k/c²) G Gᵀ, G = Σ_{t≠p} k_t g_t.
+                let sp = m.stiff.remove(i);
+                let g = rest_of_row(n, k, &rows.terms, p);
+                let w = sp.k / (kt * kt);
+                for i in 0..n {
+                    for j in 0..n {
+                        m.c[i * n + j] += w * g[i] * g[j];
+                    }
                 }
             }
             let span = row * n..(row + 1) * n;
@@ -335,10 +412,18 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, c: &CompiledCondition, k
                 m.r2[span].fill(0.0);
                 Added::Dropped { coefficients_vanish: coef_max == 0.0 }
             } else {
-                Added::Row { velocity }
+                Added::Row { velocity, divisor }
             }
         }
-        ConditionKind::Load { .. } => {
+        ConditionKind::Load { target } => {
+            // A spring (a load −k·Q on Q itself, k > 0) far stiffer than the
+            // blade is kept out of C̃ (see crate::modal::stiff).
+            if let [(q, _)] = c.terms.as_slice() {
+                if *q == target && k[0] < 0.0 && rows.terms[0] == rows.target && is_stiff(m, -k[0], &rows.target) {
+                    m.stiff.push(StiffSpring { k: -k[0], s: rows.target.clone(), condition: ci });
+                    return Added::Load { damping: false };
+                }
+            }
             let mut damping = false;
             for (((q, _), &k), g) in c.terms.iter().zip(k).zip(&rows.terms) {
                 let target = match q.t_order {
@@ -363,6 +448,34 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, c: &CompiledCondition, k
     }
 }
 
+/// G = Σ_{t≠p} k_t g_t: a row without its term `p`.
+fn rest_of_row(n: usize, k: &[f64], terms: &[Vec<f64>], p: usize) -> Vec<f64> {
+    let mut g = vec![0.0; n];
+    for (t, (&kt, gt)) in k.iter().zip(terms).enumerate() {
+        if t != p {
+            for j in 0..n {
+                g[j] += kt * gt[j];
+            }
+        }
+    }
+    g
+}
+
+/// Stiffness ratio above which a spring is kept out of C̃: the spring's
+/// own k·sᵀdiag(Ã)⁻¹s against the blade's largest C̃ᵢᵢ/Ãᵢᵢ (a cheap,
+/// scale-free proxy for k‖L⁻¹s‖² / ‖L⁻¹C̃L⁻ᵀ‖). Below it the direct
+/// formation loses at most about 1e-12 of the lowest mode (measured on the
+/// paper blade, docs/verification.md).
+pub const STIFF_RATIO: f64 = 100.0;
+
+fn is_stiff(m: &SystemMut<'_>, k: f64, s: &[f64]) -> bool {
+    let n = m.n;
+    let diag = |v: &[f64], i: usize| v[i * n + i];
+    let blade = (0..n).filter(|&i| diag(m.a, i) > 0.0).map(|i| diag(m.c, i) / diag(m.a, i)).fold(0.0f64, f64::max);
+    let own: f64 = (0..n).filter(|&i| diag(m.a, i) > 0.0).map(|i| s[i] * s[i] / diag(m.a, i)).sum();
+    blade > 0.0 && k * own > STIFF_RATIO * blade
+}
+
 /// Assemble the system for `set` with parameter values `params` at rotor
 /// speed `omega` (rad/s; pass `model.omega()` for the blade's own speed).
 pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params: &[f64]) -> Result<System, AssembleError> {
@@ -378,9 +491,15 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
     let mut r = vec![0.0; n_lambda];
     let mut row_condition = Vec::with_capacity(n_lambda);
     let (mut warnings, mut negative_rates) = (Vec::new(), Vec::new());
-    let mut sys = SystemMut { n, a: &mut a, b: &mut b, c: &mut c, r1: &mut r1, r2: &mut r2 };
+    let mut stiff = Vec::new();
+    let mut sys = SystemMut { n, a: &mut a, b: &mut b, c: &mut c, r1: &mut r1, r2: &mut r2, stiff: &mut stiff };
     let mut row = 0;
     let mut k = Vec::new();
+    // Loads first, then the constraint rows in set order: a row that holds
+    // a stiff spring's quantity is written with the spring known (see
+    // add_condition). Loads only touch Ã, B̃, C̃ and rows only R1, R2, so
+    // the order between the two kinds changes nothing else.
+    let mut pending: Vec<(usize, f64, Vec<f64>, ConditionRows)> = Vec::new();
     for (ci, cond) in set.conditions.iter().enumerate() {
         let origin = &cond.origin;
         // A station may use L (and nothing else of the blade).
@@ -404,35 +523,40 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         k.extend(cond.terms.iter().map(|(_, coef)| coef.eval(params, &bv)));
         coefficient_values(cond, "", k.iter().copied())?;
         let rows = ConditionRows::at(model, cond, x).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
-        if let ConditionKind::Load { target } = cond.kind {
-            // A load on Q proportional to Q itself (or its rate or
-            // acceleration) with k > 0 is a negative spring, damper or
-            // mass: allowed, but worth a warning.
-            for ((q, _), &kq) in cond.terms.iter().zip(&k) {
-                if kq > 0.0 && q.kind == target.kind && q.x_order == target.x_order {
-                    negative_rates.push(NegativeRate {
-                        condition: ci,
-                        origin: origin.clone(),
-                        what: ["spring", "damper", "mass"][usize::from(q.t_order.min(2))],
-                        rate: -kq,
-                    });
-                }
+        let ConditionKind::Load { target } = cond.kind else {
+            pending.push((ci, rest, k.clone(), rows));
+            continue;
+        };
+        // A load on Q proportional to Q itself (or its rate or
+        // acceleration) with k > 0 is a negative spring, damper or
+        // mass: allowed, but worth a warning.
+        for ((q, _), &kq) in cond.terms.iter().zip(&k) {
+            if kq > 0.0 && q.kind == target.kind && q.x_order == target.x_order {
+                negative_rates.push(NegativeRate {
+                    condition: ci,
+                    origin: origin.clone(),
+                    what: ["spring", "damper", "mass"][usize::from(q.t_order.min(2))],
+                    rate: -kq,
+                });
             }
         }
-        match add_condition(&mut sys, row, cond, &k, &rows) {
-            Added::Row { .. } => {
-                r[row] = -rest;
+        add_condition(&mut sys, row, ci, cond, &k, &rows);
+        for (fi, si) in f.iter_mut().zip(&rows.target) {
+            *fi += rest * si;
+        }
+    }
+    for (ci, rest, k, rows) in pending {
+        let cond = &set.conditions[ci];
+        match add_condition(&mut sys, row, ci, cond, &k, &rows) {
+            Added::Row { divisor, .. } => {
+                r[row] = -rest / divisor;
                 row_condition.push(ci);
                 row += 1;
             }
             Added::Dropped { coefficients_vanish } => {
-                warnings.push(DroppedRow { condition: ci, origin: origin.clone(), coefficients_vanish });
+                warnings.push(DroppedRow { condition: ci, origin: cond.origin.clone(), coefficients_vanish });
             }
-            Added::Load { .. } => {
-                for (fi, si) in f.iter_mut().zip(&rows.target) {
-                    *fi += rest * si;
-                }
-            }
+            Added::Load { .. } => {}
         }
     }
     let mat = |v: &[f64], rows: usize| Mat::from_fn(rows, n, |i, j| v[i * n + j]);
@@ -449,6 +573,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         omega,
         warnings,
         negative_rates,
+        stiff,
     })
 }
 

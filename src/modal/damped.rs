@@ -830,7 +830,7 @@ mod tests {
         }
 
         fn view(&self) -> SystemView<'_> {
-            SystemView { n: self.n, n_lambda: self.nl, a: &self.a, b: &self.b, c: &self.c, r1: &self.r1, r2: &self.r2 }
+            SystemView { n: self.n, n_lambda: self.nl, a: &self.a, b: &self.b, c: &self.c, r1: &self.r1, r2: &self.r2, stiff: &[] }
         }
 
         /// Relative residual of Eq. (28) for (s, q, λ).

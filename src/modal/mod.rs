@@ -1,7 +1,8 @@
 //! Modes of the constrained blade: the finite eigenvalues of the augmented
 //! pencil of Eq. (28) ([`solve`](mod@solve)), by the null-space reduction
 //! ([`null_space`], with [`undamped`] the kernel of sweeps), the damped
-//! reduction ([`damped`]) or QZ on the whole pencil ([`pencil`]), each mode described
+//! reduction ([`damped`]) or QZ on the whole pencil ([`pencil`]), with
+//! springs far stiffer than the blade split off ([`stiff`]), each mode described
 //! once ([`describe`]: frequency, damping, energy fractions, family) and
 //! its shape recovered along the span ([`shapes`]).
 
@@ -11,6 +12,7 @@ pub mod null_space;
 pub mod pencil;
 pub mod shapes;
 pub mod solve;
+pub mod stiff;
 pub mod undamped;
 
 pub use describe::Family;

@@ -13,23 +13,26 @@ use faer::linalg::solvers::{Solve, SolveLstsq};
 use faer::{c64, Mat, Side};
 
 /// The undamped case through the allocation-free kernel of [`crate::modal::undamped`].
-pub(crate) fn fast_undamped(sys: &System) -> Result<Raw, EigenError> {
+pub(crate) fn fast_undamped(sys: &System) -> Result<(Raw, f64), EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::undamped::Workspace::new(n);
     let rm = sys.row_major();
     let mu = ws.solve(&rm.view(), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
-    let mu_max = mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+    let mu_max = ws.scale();
     let mut out = Vec::new();
     let mut q = vec![0.0; n];
     for (j, &m) in mu.iter().enumerate() {
         ws.vector(n, nl, j, &mut q);
+        let forces: Vec<c64> = ws.forces(j).iter().map(|&f| c64::new(f, 0.0)).collect();
         for s in roots_of(m, mu_max).into_iter().flatten() {
             let qc: Vec<c64> = q.iter().map(|&v| c64::new(v, 0.0)).collect();
-            let l = multipliers(sys, s, &qc);
+            // λ, then the stiff springs' forces (see solve::residual).
+            let mut l = multipliers_with(sys, s, &qc, &forces);
+            l.extend_from_slice(&forces);
             out.push((s, qc, l));
         }
     }
-    Ok(out)
+    Ok((out, mu_max))
 }
 
 /// Null-space reduction (R2 = 0).
@@ -143,6 +146,12 @@ pub(crate) fn named_mass_error(sys: &System, blocks: &[std::ops::Range<usize>; 3
 
 /// λ from R1ᵀλ = −(s²Ã + sB̃ + C̃)q (least squares; R1 has full row rank).
 pub(crate) fn multipliers(sys: &System, s: c64, q: &[c64]) -> Vec<c64> {
+    multipliers_with(sys, s, q, &[])
+}
+
+/// λ from R1ᵀλ = −((s²Ã + sB̃ + C̃) q + Σ sᵢ fᵢ) in the least-squares sense,
+/// fᵢ the forces of the stiff springs kept out of C̃ (`sys.stiff`).
+pub(crate) fn multipliers_with(sys: &System, s: c64, q: &[c64], forces: &[c64]) -> Vec<c64> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     if nl == 0 {
         return Vec::new();
@@ -152,6 +161,9 @@ pub(crate) fn multipliers(sys: &System, s: c64, q: &[c64]) -> Vec<c64> {
         let mut acc = c64::new(0.0, 0.0);
         for (j, qj) in q.iter().enumerate() {
             acc += (s * s * sys.a[(i, j)] + s * sys.b[(i, j)] + c64::new(sys.c[(i, j)], 0.0)) * qj;
+        }
+        for (sp, f) in sys.stiff.iter().zip(forces) {
+            acc += sp.s[i] * f;
         }
         rhs_re[(i, 0)] = -acc.re;
         rhs_re[(i, 1)] = -acc.im;

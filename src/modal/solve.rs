@@ -193,6 +193,17 @@ pub(crate) fn fro(m: &Mat<f64>) -> f64 {
 /// Solve the constrained eigenproblem of `sys`; `dofs` gives the q ranges of
 /// lag, flap and torsion for the energy fractions.
 pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, EigenError> {
+    let mut warnings = Vec::new();
+    // Stiff springs kept out of C̃ are split off by the undamped kernel
+    // only; every other path gets them back in C̃, with what that costs.
+    let folded;
+    let sys = if sys.stiff.is_empty() || (opts.method == Method::Auto && undamped_problem(sys)) {
+        sys
+    } else {
+        folded = sys.folded();
+        warnings.push(folded_warning(sys, &folded));
+        &folded
+    };
     let blocks = dofs.ranges();
     for m in [&sys.a, &sys.b, &sys.c, &sys.r1, &sys.r2] {
         if !m.is_all_finite() {
@@ -200,7 +211,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         }
     }
     let r2_zero = sys.r2_is_zero();
-    let undamped = r2_zero && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c);
+    let undamped = undamped_problem(sys);
     let method = match opts.method {
         Method::Auto if undamped => Method::NullSpace,
         Method::NullSpace if !r2_zero => return Err(EigenError::NeedsR2Zero),
@@ -213,9 +224,12 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             e => e,
         })
     };
+    let mut kernel_scale = None;
     let (raw, method) = match method {
         Method::NullSpace if opts.method == Method::Auto && undamped => {
-            (fast_undamped(sys).map_err(|e| named_mass_error(sys, blocks, e))?, Method::NullSpace)
+            let (raw, scale) = fast_undamped(sys).map_err(|e| named_mass_error(sys, blocks, e))?;
+            kernel_scale = Some(scale);
+            (raw, Method::NullSpace)
         }
         Method::NullSpace => (null_space(sys, opts).map_err(|e| named_mass_error(sys, blocks, e))?, Method::NullSpace),
         Method::Auto => match reduced(sys) {
@@ -225,7 +239,6 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         Method::Reduced => (reduced(sys).map_err(EigenError::from_damped)?, Method::Reduced),
         _ => (full_pencil()?, Method::Pencil),
     };
-    let mut warnings = Vec::new();
     let n_finite = raw.len();
     let mut modes: Vec<Mode> = raw
         .into_iter()
@@ -255,7 +268,8 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // paths (they snap |s|² ≤ 1e-12 max|s|² to 0): say so rather than let a
     // nearly free motion pass for a free one.
     let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
-    let resolution = 1e-6 * modes.iter().map(s_abs).fold(0.0, f64::max);
+    // Judged against the soft modes when stiff springs were split off.
+    let resolution = 1e-6 * kernel_scale.map_or_else(|| modes.iter().map(s_abs).fold(0.0, f64::max), f64::sqrt);
     let tiny = modes.iter().filter(|m| s_abs(m) <= resolution).count();
     if tiny > 0 && method == Method::NullSpace && undamped {
         warnings.push(format!(
@@ -267,6 +281,26 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
 
 fn is_symmetric(m: &Mat<f64>) -> bool {
     describe::is_symmetric(m.nrows(), |i, j| m[(i, j)])
+}
+
+/// R2 = 0, B̃ = 0 and Ã, C̃ symmetric: the undamped kernel's problem.
+fn undamped_problem(sys: &System) -> bool {
+    sys.r2_is_zero() && fro(&sys.b) == 0.0 && is_symmetric(&sys.a) && is_symmetric(&sys.c)
+}
+
+/// What folding stiff springs back into C̃ costs: the eigenvalues s² of
+/// the folded system carry absolute errors of about 1e3·u·max C̃ᵢᵢ/Ãᵢᵢ
+/// (the bound measured for these kernels, docs/verification.md).
+fn folded_warning(sys: &System, folded: &System) -> String {
+    let n = sys.n();
+    let scale = (0..n).filter(|&i| folded.a[(i, i)] > 0.0).map(|i| folded.c[(i, i)] / folded.a[(i, i)]).fold(0.0f64, f64::max);
+    let bound = 1e3 * f64::EPSILON / 2.0 * n as f64 * scale;
+    let names: Vec<String> = sys.stiff.iter().map(|sp| format!("condition {} (k = {:e})", sp.condition + 1, sp.k)).collect();
+    format!(
+        "stiff spring(s) {}: far stiffer than the blade; with damping (or this --method) they stay in C̃, so |s|² is resolved only to about ±{bound:.1e} (rad/s)²: frequencies below {:.1e} rad/s are unreliable. The undamped solve splits stiff springs off exactly; a rigid connection is best written as a constraint (e.g. `phi = 0`)",
+        names.join(", "),
+        bound.sqrt() * 1e3
+    )
 }
 
 /// The damped reduction of [`crate::modal::damped`], with q and λ of every
@@ -371,9 +405,18 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
 /// X = (s q, q, λ).
 pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
     let (n, nl) = (sys.n(), sys.n_lambda());
+    // The residual is homogeneous in X: scale X by 2^-2e with 2^e ≥ |s|, so
+    // that s²Ãq stays finite for the stiffest spring's mode (exact: a power
+    // of two changes no digit).
+    let e = s.norm().max(1.0).log2().ceil();
+    let sc = (-2.0 * e).exp2();
+    let scaled = |v: &[c64]| -> Vec<c64> { v.iter().map(|x| *x * sc).collect() };
+    let (q, l) = (&scaled(q)[..], scaled(l));
+    let (l, forces) = l.split_at(nl.min(l.len()));
     let qd: Vec<c64> = q.iter().map(|v| s * *v).collect();
     let mut r2sum = 0.0;
-    // Block 1: s(Ã q̇ + R2ᵀλ) + B̃ q̇ + C̃ q + R1ᵀ λ.
+    // Block 1: s(Ã q̇ + R2ᵀλ) + B̃ q̇ + C̃ q + R1ᵀ λ (+ Σ sᵢ fᵢ, the stiff
+    // springs kept out of C̃, with their forces after λ).
     for i in 0..n {
         let mut acc = c64::new(0.0, 0.0);
         for j in 0..n {
@@ -382,7 +425,17 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
         for (k, lk) in l.iter().enumerate() {
             acc += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
         }
+        for (sp, f) in sys.stiff.iter().zip(forces) {
+            acc += sp.s[i] * f;
+        }
         r2sum += acc.norm_sqr();
+    }
+    // The springs' compliance rows sᵢᵀq − fᵢ/kᵢ = 0, scaled like block 1
+    // (‖C̃‖ per unit of q).
+    let cn = fro(&sys.c).max(1e-300);
+    for (sp, f) in sys.stiff.iter().zip(forces) {
+        let sq: c64 = sp.s.iter().zip(q).map(|(a, b)| *a * b).sum();
+        r2sum += (cn * (sq - f / sp.k)).norm_sqr();
     }
     // Block 2: s q − q̇ = 0 holds by construction of X.
     // Block 3: R2 q̇ + R1 q.
@@ -397,7 +450,8 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
     let (a, b, c, r1, r2) = (fro(&sys.a), fro(&sys.b), fro(&sys.c), fro(&sys.r1), fro(&sys.r2));
     let en = (a * a + n as f64 + r2 * r2).sqrt();
     let fnn = (b * b + c * c + n as f64 + 2.0 * r1 * r1 + r2 * r2).sqrt();
-    let xn = (qd.iter().chain(q).chain(l).map(|v| v.norm_sqr()).sum::<f64>()).sqrt();
+    let fsum: f64 = forces.iter().map(|f| f.norm_sqr()).sum::<f64>() / (cn * cn);
+    let xn = (qd.iter().chain(q).chain(l).map(|v| v.norm_sqr()).sum::<f64>() + fsum).sqrt();
     r2sum.sqrt() / ((s.norm() * en + fnn) * xn).max(1e-300)
 }
 
@@ -423,6 +477,7 @@ mod tests {
             omega: 0.0,
             warnings: Vec::new(),
             negative_rates: Vec::new(),
+            stiff: Vec::new(),
         }
     }
 

@@ -48,6 +48,8 @@ pub struct Workspace {
     chat: Vec<f64>,
     /// The eigenvectors q of the last solve, n × m (see `back_transform`).
     qs: Vec<f64>,
+    /// The last solve's eigenpairs when stiff springs were split off.
+    split: Option<crate::modal::stiff::Split>,
 }
 
 /// Why the kernel could not solve.
@@ -79,6 +81,7 @@ impl Workspace {
             cached_c: Vec::new(),
             chat: z(n * n),
             qs: z(n * n),
+            split: None,
         }
     }
 
@@ -182,11 +185,76 @@ impl Workspace {
                 kk[i * m + j] = 0.5 * (cw[(nl + i) * n + nl + j] + cw[(nl + j) * n + nl + i]);
             }
         }
-        self.sym.solve(m, &kk[..m * m], vectors).map_err(|_| FastError::NoConvergence)?;
+        self.split = None;
+        if !sys.stiff.is_empty() {
+            // Springs far stiffer than the blade (crate::modal::stiff): their
+            // directions tᵢ = (Q̂ᵀ L⁻¹ sᵢ)[Nλ..] in the reduced coordinates.
+            let t: Vec<Vec<f64>> = sys.stiff.iter().map(|sp| self.reduced_direction(n, nl, &sp.s)).collect();
+            let ks: Vec<f64> = sys.stiff.iter().map(|sp| sp.k).collect();
+            let h0 = nalgebra::DMatrix::from_fn(m, m, |i, j| self.k[i * m + j]);
+            match crate::modal::stiff::split(&h0, &t, &ks) {
+                Some(sp) => self.split = Some(sp),
+                None => {
+                    // Not stiff enough to split: add them as usual (accurate
+                    // at this separation).
+                    for (ti, &k) in t.iter().zip(&ks) {
+                        for i in 0..m {
+                            for j in 0..m {
+                                self.k[i * m + j] += k * ti[i] * ti[j];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if self.split.is_none() {
+            self.sym.solve(m, &self.k[..m * m], vectors).map_err(|_| FastError::NoConvergence)?;
+        }
         if vectors {
             self.back_transform(n, nl);
         }
-        Ok(self.sym.values())
+        Ok(match &self.split {
+            Some(sp) => &sp.values,
+            None => self.sym.values(),
+        })
+    }
+
+    /// (Q̂ᵀ L⁻¹ s)[Nλ..]: a row s of C̃'s space in the reduced coordinates
+    /// of the last solve.
+    fn reduced_direction(&self, n: usize, nl: usize, s: &[f64]) -> Vec<f64> {
+        let l = &self.l;
+        let mut x = vec![0.0; n];
+        for i in 0..n {
+            let mut acc = s[i];
+            for k in 0..i {
+                acc -= l[i * n + k] * x[k];
+            }
+            x[i] = acc / l[i * n + i];
+        }
+        for k in 0..nl {
+            let v = &self.v[k * n..(k + 1) * n];
+            let d: f64 = (k..n).map(|i| v[i] * x[i]).sum();
+            for i in k..n {
+                x[i] -= self.beta[k] * d * v[i];
+            }
+        }
+        x[nl..n].to_vec()
+    }
+
+    /// The scale the last solve's eigenvalues are resolved against: the
+    /// largest |μ|, or with stiff springs split off the largest |μ| of the
+    /// soft modes.
+    pub fn scale(&self) -> f64 {
+        match &self.split {
+            Some(sp) => sp.soft_scale,
+            None => self.sym.values().iter().fold(0.0f64, |a, v| a.max(v.abs())),
+        }
+    }
+
+    /// The stiff springs' forces fᵢ = kᵢ sᵢᵀq of eigenvalue `j` of the last
+    /// solve (empty when no spring was split off).
+    pub fn forces(&self, j: usize) -> &[f64] {
+        self.split.as_ref().map_or(&[], |sp| &sp.forces[j])
     }
 
     /// Every q_j = L⁻ᵀ Q [0; y_j] at once, into `qs` (n × m, row i holding
@@ -199,7 +267,10 @@ impl Workspace {
         let (v, beta, l, qs, dot) = (&self.v, &self.beta, &self.l, &mut self.qs, &mut self.tmp);
         qs[..nl * m].fill(0.0);
         for j in 0..m {
-            let y = self.sym.vector(j);
+            let y = match &self.split {
+                Some(sp) => sp.vectors[j].as_slice(),
+                None => self.sym.vector(j),
+            };
             for i in nl..n {
                 qs[i * m + j] = y[i - nl];
             }
@@ -331,7 +402,7 @@ mod tests {
         let flat = crate::constraints::assemble::row_major;
         let mut ws = Workspace::new(n);
         let (fa, fc, fr1, zero) = (flat(&a), flat(&c), flat(&r1), vec![0.0; n * n]);
-        let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero };
+        let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero, stiff: &[] };
         let mu: Vec<f64> = ws.solve(&sys, true).unwrap().to_vec();
         assert_eq!(mu.len(), n - nl);
         let qr = r1.transpose().to_owned().qr();
@@ -372,7 +443,7 @@ mod tests {
             let c = if step >= 3 { &c0 * 2.0 } else { c0.clone() };
             let a = if step >= 5 { &a0 * 3.0 } else { a0.clone() };
             let (fa, fc, fr1) = (flat(&a), flat(&c), flat(&r1));
-            let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero };
+            let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero, stiff: &[] };
             let got = reused.solve(&sys, true).unwrap().to_vec();
             let mut fresh = Workspace::new(n);
             let want = fresh.solve(&sys, true).unwrap().to_vec();

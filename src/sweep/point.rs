@@ -231,6 +231,7 @@ impl<'a> Sweep<'a> {
                 c: vec![0.0; n * n],
                 r1: vec![0.0; nl.max(1) * n],
                 r2: vec![0.0; nl.max(1) * n],
+                stiff: Vec::new(),
             },
             q: vec![0.0; n],
             params: self.base.clone(),
@@ -278,28 +279,43 @@ impl<'a> Sweep<'a> {
         s.sys.r2[..nl * n].fill(0.0);
         let mut undamped = cache.b.iter().all(|&v| v == 0.0);
         let mut row = 0;
-        let mut m = SystemMut { n, a: &mut s.sys.a, b: &mut s.sys.b, c: &mut s.sys.c, r1: &mut s.sys.r1, r2: &mut s.sys.r2 };
-        for (c, rows) in self.set.conditions.iter().zip(&cache.conds) {
-            let mut bv = rows.blade;
-            bv[crate::constraints::BladeSym::Omega.index()] = omega;
-            s.k.clear();
-            s.k.extend(c.terms.iter().map(|(_, coef)| coef.eval(&s.params, &bv)));
-            if let Some(i) = s.k.iter().position(|v| !v.is_finite()) {
-                return Err(AssembleError::NonFinite {
-                    origin: c.origin.clone(),
-                    what: format!("the coefficient of {}", c.terms[i].0),
-                    value: s.k[i],
-                    hint: crate::constraints::assemble::non_finite_hint(&c.origin.text),
-                });
-            }
-            // The same row path as `assemble`.
-            match add_condition(&mut m, row, c, &s.k, &rows.rows) {
-                Added::Row { velocity } => {
-                    undamped &= !velocity;
-                    row += 1;
+        s.sys.stiff.clear();
+        let mut m = SystemMut {
+            n,
+            a: &mut s.sys.a,
+            b: &mut s.sys.b,
+            c: &mut s.sys.c,
+            r1: &mut s.sys.r1,
+            r2: &mut s.sys.r2,
+            stiff: &mut s.sys.stiff,
+        };
+        // Loads, then rows, as `assemble` does.
+        for pass_loads in [true, false] {
+            for (ci, (c, rows)) in self.set.conditions.iter().zip(&cache.conds).enumerate() {
+                if matches!(c.kind, crate::constraints::ConditionKind::Load { .. }) != pass_loads {
+                    continue;
                 }
-                Added::Dropped { .. } => {}
-                Added::Load { damping } => undamped &= !damping,
+                let mut bv = rows.blade;
+                bv[crate::constraints::BladeSym::Omega.index()] = omega;
+                s.k.clear();
+                s.k.extend(c.terms.iter().map(|(_, coef)| coef.eval(&s.params, &bv)));
+                if let Some(i) = s.k.iter().position(|v| !v.is_finite()) {
+                    return Err(AssembleError::NonFinite {
+                        origin: c.origin.clone(),
+                        what: format!("the coefficient of {}", c.terms[i].0),
+                        value: s.k[i],
+                        hint: crate::constraints::assemble::non_finite_hint(&c.origin.text),
+                    });
+                }
+                // The same row path as `assemble`.
+                match add_condition(&mut m, row, ci, c, &s.k, &rows.rows) {
+                    Added::Row { velocity, .. } => {
+                        undamped &= !velocity;
+                        row += 1;
+                    }
+                    Added::Dropped { .. } => {}
+                    Added::Load { damping } => undamped &= !damping,
+                }
             }
         }
         s.sys.n_lambda = row;
@@ -319,6 +335,18 @@ impl<'a> Sweep<'a> {
         };
         let sym = undamped && is_sym(&s.sys.a, n) && is_sym(&s.sys.c, n);
         let auto = self.options.method == modal::Method::Auto;
+        let kernel_splits = sym && auto;
+        if !kernel_splits && !s.sys.stiff.is_empty() {
+            // Only the undamped kernel splits stiff springs off; the damped
+            // kernel gets them back in C̃ (as `modal::solve` does).
+            for sp in std::mem::take(&mut s.sys.stiff) {
+                for i in 0..n {
+                    for j in 0..n {
+                        s.sys.c[i * n + j] += sp.k * sp.s[i] * sp.s[j];
+                    }
+                }
+            }
+        }
         let damped = auto && !sym && !self.cache.dynamic_station && self.damped_kernel(s, dofs).is_ok();
         let (modes, q) = if sym && auto {
             let nl = s.sys.n_lambda;
@@ -422,7 +450,7 @@ impl<'a> Sweep<'a> {
         let mu = s.ws.solve(&s.sys.view(), true).map_err(|e| modal::EigenError::from_kernel(e, nl))?;
         s.mu.clear();
         s.mu.extend_from_slice(mu);
-        let mu_max = s.mu.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+        let mu_max = s.ws.scale();
         s.begin();
         for j in 0..s.mu.len() {
             let m = s.mu[j];

@@ -27,4 +27,6 @@ mod robustness_input;
 #[cfg(feature = "text")]
 mod robustness_numeric;
 #[cfg(feature = "text")]
+mod stiff_springs;
+#[cfg(feature = "text")]
 mod sweep;

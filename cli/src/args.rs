@@ -99,6 +99,11 @@ pub struct ProblemArgs {
     /// Eigen method.
     #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
     pub method: MethodArg,
+    /// Also list the roots that damped natural conditions add to Eq. (28)
+    /// (kind `artefact`, not blade modes: docs/verification.md), and keep
+    /// them in mode numbers, counts, tracks and plots.
+    #[arg(long)]
+    pub show_artefacts: bool,
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

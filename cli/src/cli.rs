@@ -253,8 +253,35 @@ fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String
     for w in &sol.warnings {
         eprintln!("warning: {w}");
     }
-    let modes = &sol.modes[..count.unwrap_or(sol.modes.len()).min(sol.modes.len())];
-    crate::formats::modes(&p, modes, sol.method, format)
+    let listed = listed_modes(a, &sol.modes);
+    let modes = &listed[..count.unwrap_or(listed.len()).min(listed.len())];
+    crate::formats::modes(&p, modes, sol.method, format, a.show_artefacts)
+}
+
+/// The modes a command lists and numbers: the blade's, plus the artefact
+/// roots of damped natural conditions with `--show-artefacts`. Hidden
+/// artefacts are named in a note on stderr.
+fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
+    let hidden: Vec<&modal::Mode> = modes.iter().filter(|m| m.kind == modal::Kind::Artefact).collect();
+    if a.show_artefacts || hidden.is_empty() {
+        return modes.to_vec();
+    }
+    let roots: Vec<String> = hidden
+        .iter()
+        .map(|m| {
+            if m.eigenvalue[1] == 0.0 {
+                format!("{:.4}", m.eigenvalue[0])
+            } else {
+                format!("{:.4} ± {:.4}i", m.eigenvalue[0], m.eigenvalue[1].abs())
+            }
+        })
+        .collect();
+    eprintln!(
+        "note: {} root(s) that the damped natural conditions add to Eq. (28) are not blade modes and are not listed ({}); --show-artefacts lists them (docs/verification.md)",
+        hidden.len(),
+        roots.join(", ")
+    );
+    modes.iter().filter(|m| m.kind == modal::Kind::Blade).cloned().collect()
 }
 
 fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: Option<&Path>) -> Result<String, CliError> {
@@ -263,8 +290,9 @@ fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: O
     }
     let p = load_study(a)?;
     let sol = solve(&p)?;
-    let Some(mode) = k.checked_sub(1).and_then(|i| sol.modes.get(i)) else {
-        return Err(user(format!("error: --mode {k}: there are {} modes (1..={})", sol.modes.len(), sol.modes.len())));
+    let listed = listed_modes(a, &sol.modes);
+    let Some(mode) = k.checked_sub(1).and_then(|i| listed.get(i)) else {
+        return Err(user(format!("error: --mode {k}: there are {} modes (1..={})", listed.len(), listed.len())));
     };
     let shape = modal::shapes::shape(&p.model, mode, points);
     if let Some(path) = plot {

@@ -39,6 +39,8 @@ struct ModeOut<'a> {
     per_rev: Option<f64>,
     damping_ratio: f64,
     dominant: &'a str,
+    /// `blade`, or `artefact` for a root of a damped natural condition.
+    kind: &'a str,
     fractions: Fractions,
     residual: f64,
     /// The eigenvector's q (generalized coordinates, ordered v, w, phi as in
@@ -60,7 +62,7 @@ struct ModesOut<'a> {
 }
 
 /// Render `modes` in `format`.
-pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format: Format) -> Result<String, CliError> {
+pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format: Format, kinds: bool) -> Result<String, CliError> {
     use auxblade::model::basis::Field;
     let b = &p.model.basis;
     match format {
@@ -82,6 +84,7 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                         per_rev: m.per_rev,
                         damping_ratio: m.damping_ratio,
                         dominant: m.dominant.name(),
+                        kind: m.kind.name(),
                         fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
                         residual: m.residual,
                         eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
@@ -100,7 +103,9 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         Format::Csv => {
-            let mut s = String::from("mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual\n");
+            let mut s = String::from("mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual");
+            // With --show-artefacts the rows are of two kinds: say which.
+            s.push_str(if kinds { ",kind\n" } else { "\n" });
             for (i, m) in modes.iter().enumerate() {
                 let _ = write!(s, "{},", i + 1);
                 for v in [m.eigenvalue[0], m.eigenvalue[1], m.frequency_rad_s, m.frequency_hz] {
@@ -118,6 +123,9 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                     s.push(',');
                 }
                 push_num(&mut s, m.residual);
+                if kinds {
+                    let _ = write!(s, ",{}", m.kind.name());
+                }
                 s.push('\n');
             }
             Ok(s)
@@ -167,7 +175,7 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                     fixed_or_exp(m.frequency_hz, 4),
                     m.per_rev.map(|v| fixed_or_exp(v, 3)).unwrap_or_else(|| "-".into()),
                     m.damping_ratio,
-                    m.dominant.name(),
+                    if m.kind == auxblade::modal::Kind::Artefact { "artefact" } else { m.dominant.name() },
                     100.0 * m.fractions[0],
                     100.0 * m.fractions[1],
                     100.0 * m.fractions[2],

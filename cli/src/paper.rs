@@ -15,7 +15,7 @@ use crate::output::write_output;
 use crate::plot::{self, LinePlot, NamedSeries, OverlaySeries, PlotTrack, SeriesStyle, SweepPlot};
 use auxblade::constraints::assemble::assemble;
 use auxblade::constraints::ConstraintSet;
-use auxblade::modal::{self, Family, Mode, Options, Solution};
+use auxblade::modal::{self, Family, Kind, Mode, Options, Solution};
 use auxblade::model::blade::{Blade, Coordinates};
 use auxblade::model::structural::StructuralModel;
 use auxblade::reference::fe::{self, FeRoot, RootSlope};
@@ -275,7 +275,8 @@ fn table1() -> Result<Table1, CliError> {
         .par_iter()
         .map(|&(c, _, _)| {
             let sol = solve(&model, &set, &[("c_theta", c)], 0.0)?;
-            let t: Vec<&Mode> = sol.modes.iter().filter(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 1e-6).collect();
+            let t: Vec<&Mode> =
+                sol.modes.iter().filter(|m| m.kind == Kind::Blade && m.dominant == Family::Torsion && m.eigenvalue[1] > 1e-6).collect();
             if t.len() < 2 {
                 return Err(internal("Table 1", format!("fewer than two torsion modes at C = {c}")));
             }

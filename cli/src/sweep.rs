@@ -11,7 +11,9 @@ fn user(s: impl Into<String>) -> CliError {
 }
 
 /// The CSV header: varied names as given, then the fixed columns.
-pub fn csv_header(axes: &[Axis]) -> String {
+/// With `kinds` (`--show-artefacts`) a last column `kind` says which rows
+/// are blade modes and which artefact roots.
+pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
     let mut h: Vec<String> = axes.iter().map(|a| a.name.clone()).collect();
     h.extend(
         [
@@ -28,12 +30,15 @@ pub fn csv_header(axes: &[Axis]) -> String {
         ]
         .map(String::from),
     );
+    if kinds {
+        h.push("kind".into());
+    }
     h.join(",") + "\n"
 }
 
 /// CSV rows of one point, numbers in the one CSV format
 /// ([`crate::formats::push_num`]).
-pub fn csv_rows(r: &PointResult, out: &mut String) {
+pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool) {
     let num = crate::formats::push_num;
     let mut ibuf = itoa::Buffer::new();
     // The varied values and the point index are the same on every row.
@@ -73,6 +78,10 @@ pub fn csv_rows(r: &PointResult, out: &mut String) {
         num(out, m.damping_ratio);
         out.push(',');
         out.push_str(m.dominant.name());
+        if kinds {
+            out.push(',');
+            out.push_str(m.kind.name());
+        }
         out.push('\n');
     }
 }
@@ -150,8 +159,10 @@ pub fn sweep(
     }
     // More workers than points only costs start-up time.
     let threads = if threads == 0 { 0 } else { threads.min(grid.len().max(1)) };
-    let header = csv_header(&grid.axes);
-    let sweep = Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
+    let header = csv_header(&grid.axes, a.show_artefacts);
+    let mut sweep =
+        Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
+    sweep.show_artefacts = a.show_artefacts;
     // A progress bar on a terminal; the library only reports counts.
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(0);
@@ -184,7 +195,7 @@ pub fn sweep(
         opts,
         |r, s| {
             if csv {
-                csv_rows(r, s);
+                csv_rows(r, s, a.show_artefacts);
             }
         },
         |r, rows| {
@@ -267,6 +278,7 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
             "per_rev": if r.omega > 0.0 { Some(m.frequency_rad_s / r.omega) } else { None },
             "damping_ratio": m.damping_ratio,
             "dominant": m.dominant.name(),
+            "kind": m.kind.name(),
         })).collect::<Vec<_>>(),
     })
 }

@@ -747,6 +747,17 @@ fn reflect_both(k: usize, n: usize, v: &[f64], beta: f64, x: &mut [f64], tmp: &m
 /// (see `SIGMA_MAX`) for the blade's own modes. Only for symmetric Ã, B̃,
 /// C̃ (the caller checks); returns `s` unchanged when f′ vanishes.
 pub fn rayleigh_polish(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> c64 {
+    polish_and_sensitivity(sys, s, q, l).0
+}
+
+/// [`rayleigh_polish`] and, from the same quadratic forms, the sensitivity
+/// S = d ln s / d ln ε of the root to R2 → εR2 (the artefact test of
+/// [`crate::modal::describe::artefact_flags`]). For symmetric Ã, B̃, C̃ the
+/// bordered matrix M(s) = [s²Ã + sB̃ + C̃, (R1 + sR2)ᵀ; R1 + sR2, 0] is
+/// symmetric, so x = (q, λ) is also its left null vector and
+/// ds/dε = −xᵀ(∂M/∂ε)x / xᵀ(∂M/∂s)x, i.e.
+/// S = −2λᵀR2q / (qᵀ(2sÃ + B̃)q + 2λᵀR2q): no extra solve.
+pub fn polish_and_sensitivity(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> (c64, c64) {
     let (n, nl, a, b, c, r1, r2) = (sys.n, sys.n_lambda, sys.a, sys.b, sys.c, sys.r1, sys.r2);
     let zero = c64::new(0.0, 0.0);
     let (mut qaq, mut qbq, mut qcq) = (zero, zero, zero);
@@ -774,15 +785,16 @@ pub fn rayleigh_polish(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> c6
     let f = s * s * qaq + s * qbq + qcq + 2.0 * (l1 + s * l2);
     let fp = 2.0 * s * qaq + qbq + 2.0 * l2;
     let scale = (s.norm() * s.norm() * qaq.norm() + s.norm() * qbq.norm() + qcq.norm()).max(1e-300);
+    let sensitivity = if fp.norm() > 0.0 { -2.0 * l2 / fp } else { c64::new(0.0, 0.0) };
     if fp.norm() * (s.norm() + 1e-300) <= 1e-8 * scale {
-        return s;
+        return (s, sensitivity);
     }
     let ds = f / fp;
     // A step is a correction: never let it move s by more than 1e-6 |s|.
     if ds.norm() <= 1e-6 * s.norm().max(1e-300) {
-        s - ds
+        (s - ds, sensitivity)
     } else {
-        s
+        (s, sensitivity)
     }
 }
 

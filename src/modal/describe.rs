@@ -1,7 +1,8 @@
 //! The description of a mode, shared by single solves and sweeps: from an
 //! eigenvalue s and its eigenvector q, the frequency |Im s|, the damping
 //! ratio −Re s/|s|, the kinetic-energy fractions qᴴÃ_ff q / qᴴÃq over the
-//! field blocks of Ã, and the dominant family.
+//! field blocks of Ã, the dominant family, and whether the root is an
+//! artefact of a damped natural condition ([`artefact_flags`]).
 
 use serde::Serialize;
 
@@ -91,4 +92,69 @@ pub fn block_energies<T: Amplitude>(dofs: &crate::model::DofMap, q: &[T], a: imp
         }
         acc.max(0.0)
     })
+}
+
+/// What a root of Eq. (28) is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum Kind {
+    /// A mode of the blade.
+    #[default]
+    Blade,
+    /// A root that exists only through the velocity terms R2 of damped
+    /// natural conditions (see [`artefact_flags`]).
+    Artefact,
+}
+
+impl Kind {
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Blade => "blade",
+            Kind::Artefact => "artefact",
+        }
+    }
+}
+
+/// The relative step of R2 for [`artefact_flags`]: R2 → (1 + H)·R2.
+pub const ARTEFACT_STEP: f64 = 1e-6;
+
+/// A root is an artefact when Re S is below this (see [`artefact_flags`]).
+pub const ARTEFACT_THRESHOLD: f64 = -0.5;
+
+/// Which roots `s` are artefacts of the damped natural conditions, from the
+/// roots `perturbed` of the same system with every velocity row scaled
+/// R2 → (1 + [`ARTEFACT_STEP`])·R2 and the loads unchanged.
+///
+/// A velocity row (R1 + sR2)q = 0 makes its multiplier a state (it enters
+/// Eq. 7 as R2ᵀλ̇), so each such row adds two finite roots that the
+/// continuous blade does not have (docs/verification.md). They exist only
+/// through R2 and scale with it: the sensitivity S = d ln s / d ln ε of a
+/// root to R2 → εR2 is −1 for the complex pair (s ∝ 1/ε) and −2 for the real
+/// root it leaves behind once overdamped, while a blade mode's S is
+/// proportional to the reaction of a natural condition the loads already
+/// satisfy, and tends to 0 (measured ≥ −0.003 for c = 0.01 … 1e6 and 5 … 40
+/// coordinates per series). A root is an artefact when Re S < −1/2; S is a
+/// logarithmic derivative, so the test does not depend on the root's size.
+/// Here S is taken by a forward difference, each root matched to the
+/// nearest perturbed one; s = 0 is never an artefact. For symmetric Ã, B̃, C̃
+/// [`crate::modal::damped::polish_and_sensitivity`] gives S in closed form
+/// from (q, λ) instead, with no extra solve.
+pub fn artefact_flags(s: &[faer::c64], perturbed: &[faer::c64]) -> Vec<bool> {
+    s.iter().map(|&si| is_artefact(si, perturbed)).collect()
+}
+
+/// [`artefact_flags`] for one root `si` (no allocation).
+pub fn is_artefact(si: faer::c64, perturbed: &[faer::c64]) -> bool {
+    let h = (1.0 + ARTEFACT_STEP).ln();
+    if si.norm() == 0.0 {
+        return false;
+    }
+    let Some(&sp) = perturbed.iter().min_by(|a, b| (**a - si).norm().total_cmp(&(**b - si).norm())) else {
+        return false;
+    };
+    if sp.norm() == 0.0 {
+        return false;
+    }
+    // Re ln(sp/si) = ln|sp/si|: the real part of S.
+    (sp.norm() / si.norm()).ln() / h < ARTEFACT_THRESHOLD
 }

@@ -37,8 +37,8 @@ use super::null_space::{fast_undamped, named_mass_error, null_space};
 pub use super::pencil::pencil_eigenvalues;
 use super::pencil::{pencil, scaled_rows, singular_family};
 use crate::constraints::assemble::System;
-pub use crate::modal::describe::Family;
 use crate::modal::describe::{self, block_energies};
+pub use crate::modal::describe::{Family, Kind};
 use crate::model::DofMap;
 use faer::{c64, Mat};
 use serde::Serialize;
@@ -121,6 +121,8 @@ pub struct Mode {
     pub dominant: Family,
     /// Relative residual on the unscaled pencil.
     pub residual: f64,
+    /// A blade mode, or an artefact of a damped natural condition.
+    pub kind: Kind,
     /// q of the eigenvector, normalised to unit largest component.
     #[serde(skip)]
     pub q: Vec<c64>,
@@ -240,17 +242,38 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         _ => (full_pencil()?, Method::Pencil),
     };
     let n_finite = raw.len();
+    // Roots that exist only through velocity rows (R2 ≠ 0): artefacts.
+    let artefact = if r2_zero {
+        vec![false; raw.len()]
+    } else if is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c) {
+        // Closed form from (q, λ), as the sweep's damped kernel does.
+        let rm = sys.row_major();
+        raw.iter()
+            .map(|(s, q, l)| {
+                let l = &l[..sys.n_lambda().min(l.len())];
+                crate::modal::damped::polish_and_sensitivity(&rm.view(), *s, q, l).1.re < describe::ARTEFACT_THRESHOLD
+            })
+            .collect()
+    } else {
+        let roots: Vec<c64> = raw.iter().map(|r| r.0).collect();
+        describe::artefact_flags(&roots, &perturbed_roots(sys, method)?)
+    };
     let mut modes: Vec<Mode> = raw
         .into_iter()
-        .filter(|(s, _, _)| s.im >= -1e-9 * s.norm().max(1e-300))
-        .filter_map(|(s, q, l)| {
+        .zip(artefact)
+        .filter(|((s, _, _), _)| s.im >= -1e-9 * s.norm().max(1e-300))
+        .filter_map(|((s, q, l), artefact)| {
             // Keep one of each conjugate pair: real ones and those with Im > 0.
             let is_real = s.im.abs() <= 1e-9 * s.norm().max(1e-12);
             if !is_real && s.im < 0.0 {
                 return None;
             }
             let s = if is_real { c64::new(s.re, 0.0) } else { s };
-            Some(describe(sys, dofs, s, q, l))
+            let mut m = describe(sys, dofs, s, q, l);
+            if artefact {
+                m.kind = Kind::Artefact;
+            }
+            Some(m)
         })
         .collect();
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
@@ -396,8 +419,32 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
         fractions,
         dominant,
         residual,
+        kind: Kind::Blade,
         q,
         lambda: l,
+    }
+}
+
+/// The roots of `sys` with every velocity row scaled R2 → (1 + h)R2, by
+/// `method` (eigenvalues only), for [`describe::artefact_flags`].
+fn perturbed_roots(sys: &System, method: Method) -> Result<Vec<c64>, EigenError> {
+    let mut p = sys.clone();
+    let step = 1.0 + describe::ARTEFACT_STEP;
+    for i in 0..p.r2.nrows() {
+        for j in 0..p.r2.ncols() {
+            p.r2[(i, j)] *= step;
+        }
+    }
+    match method {
+        Method::Reduced => {
+            let mut ws = crate::modal::damped::DampedWorkspace::new(p.n());
+            let rm = p.row_major();
+            let (re, im) = ws.solve(&rm.view(), false).map_err(EigenError::from_damped)?;
+            Ok(re.iter().zip(im).map(|(&r, &i)| c64::new(r, i)).collect())
+        }
+        // (The full QZ with vectors: `pencil_eigenvalues` drops finite roots
+        // of weakly damped pencils.)
+        _ => Ok(pencil(&p)?.into_iter().map(|r| r.0).collect()),
     }
 }
 

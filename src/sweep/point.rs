@@ -16,7 +16,7 @@ use crate::constraints::assemble::row_major as flat;
 use crate::constraints::assemble::{add_condition, assemble, Added, AssembleError, ConditionRows, RowMajor, System, SystemMut, SystemView};
 use crate::constraints::{blade_values, ConstraintSet};
 use crate::modal::damped::{DampedError, DampedWorkspace};
-use crate::modal::describe::{block_energies, is_symmetric, roots_of};
+use crate::modal::describe::{block_energies, is_artefact, is_symmetric, roots_of, Kind, ARTEFACT_STEP, ARTEFACT_THRESHOLD};
 use crate::modal::undamped::{FastError, Workspace};
 use crate::modal::{self, Family, Options};
 use crate::model::structural::StructuralModel;
@@ -30,6 +30,8 @@ pub struct PointMode {
     pub frequency_rad_s: f64,
     pub damping_ratio: f64,
     pub dominant: Family,
+    /// A blade mode, or an artefact root of a damped natural condition.
+    pub kind: Kind,
     pub track: Option<usize>,
 }
 
@@ -38,7 +40,7 @@ impl PointMode {
     /// (0 for s = 0), no track yet.
     fn new(s: c64, dominant: Family) -> PointMode {
         let damping_ratio = if s.norm() > 0.0 { -s.re / s.norm() + 0.0 } else { 0.0 };
-        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, track: None }
+        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None }
     }
 }
 
@@ -67,7 +69,10 @@ impl PointResult {
             point,
             values,
             omega,
-            modes: modes.iter().map(|m| PointMode::new(c64::new(m.eigenvalue[0], m.eigenvalue[1]), m.dominant)).collect(),
+            modes: modes
+                .iter()
+                .map(|m| PointMode { kind: m.kind, ..PointMode::new(c64::new(m.eigenvalue[0], m.eigenvalue[1]), m.dominant) })
+                .collect(),
             q: modes.iter().flat_map(|m| m.q.iter().copied()).collect(),
         }
     }
@@ -76,6 +81,24 @@ impl PointResult {
     pub fn q(&self, k: usize) -> &[c64] {
         let n = self.q.len() / self.modes.len().max(1);
         self.q.get(k * n..(k + 1) * n).unwrap_or_default()
+    }
+
+    /// Drop the artefact roots and their vectors.
+    pub fn drop_artefacts(&mut self) {
+        // In place: no allocation per point.
+        let n = self.q.len() / self.modes.len().max(1);
+        let mut kept = 0;
+        for i in 0..self.modes.len() {
+            if self.modes[i].kind == Kind::Blade {
+                self.modes[kept] = self.modes[i];
+                if n > 0 {
+                    self.q.copy_within(i * n..(i + 1) * n, kept * n);
+                }
+                kept += 1;
+            }
+        }
+        self.modes.truncate(kept);
+        self.q.truncate(kept * n);
     }
 
     /// Keep the first `k` modes and their vectors.
@@ -102,6 +125,10 @@ pub struct Sweep<'a> {
     pub base: Vec<f64>,
     pub grid: Grid,
     pub options: Options,
+    /// Keep the artefact roots of damped natural conditions in the results
+    /// (labelled [`Kind::Artefact`]); by default they are dropped before
+    /// counting and tracking.
+    pub show_artefacts: bool,
     cache: Cache,
 }
 
@@ -145,6 +172,11 @@ pub struct Scratch {
     qs: Vec<c64>,
     order: Vec<usize>,
     mu: Vec<f64>,
+    /// R2 while the artefact test scales it, its own workspace (sized once,
+    /// like the other), and the roots it gives.
+    r2_saved: Vec<f64>,
+    dws_perturbed: DampedWorkspace,
+    perturbed: Vec<c64>,
 }
 
 impl Scratch {
@@ -211,6 +243,7 @@ impl<'a> Sweep<'a> {
             base,
             grid,
             options,
+            show_artefacts: false,
             cache: Cache { n, a: flat(&model.a), b: flat(&model.b), c0: flat(&model.c0), c2: flat(&model.c2), conds, dynamic_station },
         })
     }
@@ -241,6 +274,9 @@ impl<'a> Sweep<'a> {
             qs: Vec::with_capacity(2 * n * n),
             order: Vec::with_capacity(2 * n),
             mu: Vec::with_capacity(n),
+            r2_saved: Vec::with_capacity(nl * n),
+            dws_perturbed: DampedWorkspace::new(n),
+            perturbed: Vec::with_capacity(2 * n),
         }
     }
 
@@ -371,13 +407,18 @@ impl<'a> Sweep<'a> {
                         frequency_rad_s: m.frequency_rad_s,
                         damping_ratio: m.damping_ratio,
                         dominant: m.dominant,
+                        kind: m.kind,
                         track: None,
                     }
                 })
                 .collect();
             (modes, q)
         };
-        Ok(PointResult { point: p, values, omega, modes, q })
+        let mut r = PointResult { point: p, values, omega, modes, q };
+        if !self.show_artefacts && r.modes.iter().any(|m| m.kind == Kind::Artefact) {
+            r.drop_artefacts();
+        }
+        Ok(r)
     }
 
     /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);
@@ -416,8 +457,14 @@ impl<'a> Sweep<'a> {
                 continue;
             }
             s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
-            // The same polish as modal::solve, so sweeps equal `modes`.
-            let sv = if symmetric { modal::damped::rayleigh_polish(&s.sys.view(), sv, &s.cq, &s.cl[..nl]) } else { sv };
+            // The same polish as modal::solve, so sweeps equal `modes`; with it
+            // the root's sensitivity to R2 (the artefact test, no extra solve).
+            let (sv, artefact) = if symmetric {
+                let (p, sens) = modal::damped::polish_and_sensitivity(&s.sys.view(), sv, &s.cq, &s.cl[..nl]);
+                (p, nl > 0 && sens.re < ARTEFACT_THRESHOLD)
+            } else {
+                (sv, false)
+            };
             let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
             let q = &s.cq;
             let quad = |r: std::ops::Range<usize>| -> f64 {
@@ -431,7 +478,27 @@ impl<'a> Sweep<'a> {
                 let scale = if tot > 0.0 { 1.0 / tot.sqrt() } else { 1.0 };
                 s.qs.extend(s.cq.iter().map(|&v| v * scale));
             }
-            s.modes.push(PointMode::new(sv, dominant));
+            let kind = if artefact { Kind::Artefact } else { Kind::Blade };
+            s.modes.push(PointMode { kind, ..PointMode::new(sv, dominant) });
+        }
+        if nl > 0 && !symmetric {
+            // Not symmetric: the artefact test by a forward difference, the
+            // roots again with every velocity row scaled by 1 + h (rows
+            // restored bit for bit).
+            s.r2_saved.clear();
+            s.r2_saved.extend_from_slice(&s.sys.r2[..nl * n]);
+            s.sys.r2[..nl * n].iter_mut().for_each(|v| *v *= 1.0 + ARTEFACT_STEP);
+            let solved = s.dws_perturbed.solve(&s.sys.view(), false).map(|(re, im)| {
+                s.perturbed.clear();
+                s.perturbed.extend(re.iter().zip(im).map(|(&r, &i)| c64::new(r, i)));
+            });
+            s.sys.r2[..nl * n].copy_from_slice(&s.r2_saved);
+            solved?;
+            for m in s.modes.iter_mut() {
+                if is_artefact(m.s, &s.perturbed) {
+                    m.kind = Kind::Artefact;
+                }
+            }
         }
         Ok(())
     }

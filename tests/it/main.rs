@@ -6,6 +6,8 @@
 #[cfg(feature = "text")]
 mod allocation;
 #[cfg(feature = "text")]
+mod artefacts;
+#[cfg(feature = "text")]
 mod blade_model;
 #[cfg(feature = "text")]
 mod common;

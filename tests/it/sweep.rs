@@ -59,8 +59,11 @@ fn sweep_equals_single_solves() {
         let (k, rpm) = (r.values[0], r.values[1]);
         let single_model = model(&blade.with_rpm(rpm));
         let sol = solve(&single_model, &set, &[("k_beta", k)]);
-        assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
-        for (a, b) in r.modes.iter().zip(&sol.modes) {
+        // The sweep drops the artefact roots of the damped natural
+        // conditions (tests/it/artefacts.rs); compare the blade's modes.
+        let blade_modes: Vec<&auxblade::modal::Mode> = sol.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Blade).collect();
+        assert_eq!(blade_modes.len(), r.modes.len(), "point {}", r.point);
+        for (a, b) in r.modes.iter().zip(blade_modes.iter().copied()) {
             let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
             assert!(
                 (sa - sb).norm() <= 1e-12 * sb.norm().max(1e-300) || (sa - sb).norm() == 0.0,
@@ -105,9 +108,12 @@ fn damped_sweep_equals_single_solves_on_both_damped_paths() {
         let sol = solve(&single_model, &set, &[("c_beta", 300.0), ("c_theta", 10.0), ("c_zeta", c)]);
         let want = if c < 1.0 { auxblade::modal::Method::Pencil } else { auxblade::modal::Method::Reduced };
         assert_eq!(sol.method, want, "c_zeta = {c}");
-        assert_eq!(sol.modes.len(), r.modes.len(), "point {}", r.point);
+        // The sweep drops the artefact roots of the damped natural
+        // conditions (tests/it/artefacts.rs); compare the blade's modes.
+        let blade_modes: Vec<&auxblade::modal::Mode> = sol.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Blade).collect();
+        assert_eq!(blade_modes.len(), r.modes.len(), "point {}", r.point);
         assert!(sol.modes.iter().any(|m| m.damping_ratio > 1e-3), "damping shows at c_zeta = {c}");
-        for (a, b) in r.modes.iter().zip(&sol.modes) {
+        for (a, b) in r.modes.iter().zip(blade_modes.iter().copied()) {
             let (sa, sb) = (a.s, faer::c64::new(b.eigenvalue[0], b.eigenvalue[1]));
             assert!((sa - sb).norm() <= 1e-12 * sb.norm().max(1.0), "point {} ({c}, {rpm} rpm): {sa} vs {sb}", r.point);
             assert_eq!(a.dominant, b.dominant, "point {}: {sa}", r.point);

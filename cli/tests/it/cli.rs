@@ -357,3 +357,36 @@ fn sweep_plot_axes_are_labelled_in_the_unit_given() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn artefact_roots_are_named_not_listed_and_shown_on_request() {
+    let base = ["--aux", "examples/constraints/table1.aux", "--blade", "examples/blades/paper_0rpm.toml", "--set", "c_theta=100"];
+    let with = |extra: &[&str]| {
+        let mut a = vec!["modes"];
+        a.extend(base);
+        a.extend(extra);
+        run(&a)
+    };
+    let (code, out, err) = with(&[]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("artefact"), "{out}");
+    assert!(err.contains("note: 1 root(s) that the damped natural conditions add to Eq. (28) are not blade modes and are not listed (-1370.7761 ± 411.7403i)"), "{err}");
+    let (code, out, err) = with(&["--show-artefacts"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.lines().any(|l| l.contains("-1.370776e3") && l.contains("artefact")), "{out}");
+    let (_, out, _) = with(&["--show-artefacts", "--format", "json"]);
+    assert_eq!(out.matches("\"kind\": \"artefact\"").count(), 1, "{out}");
+    let (_, out, _) = with(&["--show-artefacts", "--format", "csv"]);
+    assert!(out.starts_with("mode,") && out.lines().next().unwrap().ends_with(",kind"), "{out}");
+    // A sweep keeps them out of its rows and plot unless asked.
+    let mut sweep = vec!["sweep"];
+    sweep.extend(&base[..4]);
+    sweep.extend(["--vary", "c_theta=log:0.01:1e4:5"]);
+    let (code, out, err) = run(&sweep);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.lines().any(|l| l.contains("-1446")), "{out}");
+    sweep.push("--show-artefacts");
+    let (_, out, _) = run(&sweep);
+    assert!(out.lines().next().unwrap().ends_with(",kind"));
+    assert_eq!(out.lines().filter(|l| l.ends_with(",artefact")).count(), 5, "{out}");
+}

@@ -78,6 +78,41 @@ pub fn parse_set(s: &str) -> Result<(String, f64), CliError> {
     }
 }
 
+/// The unit written in a `--set` value (`45deg`, `0.5 rad`), if any.
+fn written_unit(value: &str) -> Option<auxblade::constraints::Unit> {
+    fn walk(e: &auxblade_grammar::ast::Expr) -> Option<auxblade::constraints::Unit> {
+        use auxblade_grammar::ast::ExprKind;
+        match &e.kind {
+            ExprKind::Number { unit, .. } => *unit,
+            ExprKind::Neg(inner) => walk(inner),
+            ExprKind::Binary { lhs, rhs, .. } => walk(lhs).or_else(|| walk(rhs)),
+            ExprKind::Call { args, .. } => args.iter().find_map(walk),
+            _ => None,
+        }
+    }
+    auxblade_grammar::parse_expr(value.trim()).ok().as_ref().and_then(walk)
+}
+
+/// `--set NAME=VALUE` against the parameter's declared unit: a bare value
+/// is in that unit (`--set d3=45` is 45° for `param d3 = 30 deg`); a unit
+/// on a parameter declared without one is an error.
+fn bind_units(set: &ConstraintSet, raw: &str, name: &str, si: f64) -> Result<f64, CliError> {
+    let value = raw.split_once('=').map_or("", |(_, v)| v);
+    let written = written_unit(value);
+    let Some(p) = set.param_index(name).map(|i| &set.params[i]) else {
+        return Ok(si);
+    };
+    match (p.unit, written) {
+        (Some(auxblade::constraints::Unit::Deg), None) => Ok(si.to_radians()),
+        (None, Some(_)) => Err(user(format!(
+            "error: `--set {raw}`: `{name}` is declared without a unit (line {}), so its values take none: write `--set {name}={}`",
+            p.line,
+            value.trim().trim_end_matches("deg").trim_end_matches("rad").trim()
+        ))),
+        _ => Ok(si),
+    }
+}
+
 /// A binding error in the command line's terms (`--set`).
 fn bind_error(name: &str, e: &BindError) -> CliError {
     match e {
@@ -129,7 +164,11 @@ pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
 pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     let blade = load_blade(a.blade.as_deref())?;
     let set = load_set(&a.aux)?;
-    let sets = a.set.iter().map(|s| parse_set(s)).collect::<Result<Vec<_>, _>>()?;
+    let sets = a
+        .set
+        .iter()
+        .map(|s| parse_set(s).and_then(|(name, v)| bind_units(&set, s, &name, v).map(|v| (name, v))))
+        .collect::<Result<Vec<_>, _>>()?;
     let method = match a.method {
         MethodArg::Auto => Method::Auto,
         MethodArg::Pencil => Method::Pencil,

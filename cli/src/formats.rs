@@ -50,11 +50,18 @@ struct ModeOut<'a> {
     reactions: Vec<Reaction>,
 }
 
+/// A parameter's value in its declared unit (`unit` null: SI, as declared).
+#[derive(Serialize)]
+struct Param {
+    value: f64,
+    unit: Option<&'static str>,
+}
+
 #[derive(Serialize)]
 struct ModesOut<'a> {
     coordinates: Coordinates,
     constraints: usize,
-    parameters: BTreeMap<&'a str, f64>,
+    parameters: BTreeMap<&'a str, Param>,
     rotor_speed_rad_s: f64,
     /// The solution path taken (`null-space`, `reduced` or `pencil`).
     method: &'static str,
@@ -70,7 +77,13 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
             let out = ModesOut {
                 coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), total: b.n() },
                 constraints: p.system.n_lambda(),
-                parameters: p.set.params.iter().map(|q| q.name.as_str()).zip(p.params.iter().copied()).collect(),
+                parameters: p
+                    .set
+                    .params
+                    .iter()
+                    .zip(&p.params)
+                    .map(|(q, &v)| (q.name.as_str(), Param { value: q.show(v), unit: q.unit_symbol() }))
+                    .collect(),
                 rotor_speed_rad_s: p.system.omega,
                 method: method.name(),
                 modes: modes
@@ -132,8 +145,16 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
         }
         Format::Table => {
             let mut s = String::new();
-            let params: Vec<String> =
-                p.set.params.iter().zip(&p.params).map(|(q, v)| format!("{} = {}", q.name, auxblade_grammar::print::fmt_g(*v))).collect();
+            let params: Vec<String> = p
+                .set
+                .params
+                .iter()
+                .zip(&p.params)
+                .map(|(q, v)| {
+                    let unit = q.unit_symbol().map(|u| format!(" {u}")).unwrap_or_default();
+                    format!("{} = {}{unit}", q.name, auxblade_grammar::print::fmt_g(q.show(*v)))
+                })
+                .collect();
             let _ = writeln!(
                 s,
                 "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",

@@ -1,7 +1,7 @@
 //! `auxblade sweep`: grid set-up, streaming CSV / JSON output and the plot.
 
 use crate::cli::{load_study, CliError, ProblemArgs, ShapeFormat};
-use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target};
+use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Spec, Sweep, Target};
 use auxblade::Study;
 use std::io::IsTerminal;
 use std::path::Path;
@@ -121,8 +121,39 @@ pub fn grid(p: &Study, vary: &[String]) -> Result<Grid, CliError> {
         if target == Target::RotorSpeedRpm && spec.values().iter().any(|&x| x < 0.0) {
             return Err(user(format!("error: --vary {v}: rotor speeds must be ≥ 0 rpm")));
         }
+        // Units: a bare value is in the parameter's declared unit (degrees
+        // for `param d3 = 30 deg`); a unit on a parameter declared without
+        // one, or an angle on the rotor speed, is an error.
+        let text = v.split_once('=').map_or("", |(_, s)| s);
+        let values_text: Vec<&str> = text.split_once(':').map_or("", |(_, r)| r).split([':', ',']).map(str::trim).collect();
+        let has = |u: &str| values_text.iter().any(|x| x.ends_with(u));
+        let declared = match target {
+            Target::Param(i) => p.set.params[i].unit,
+            Target::RotorSpeedRpm => None,
+        };
+        let angle_written = has("deg") || has("rad");
+        if target != Target::RotorSpeedRpm && has("rpm") {
+            return Err(user(format!("error: --vary {v}: `{name}` takes no rpm (only `rotor_speed_rpm` does)")));
+        }
+        if declared.is_none() && angle_written {
+            let what = if target == Target::RotorSpeedRpm {
+                "the rotor speed takes rpm".to_string()
+            } else {
+                format!("`{name}` is declared without a unit")
+            };
+            return Err(user(format!("error: --vary {v}: {what}, so its values take no angle unit")));
+        }
+        let mut spec = spec;
+        let mut unit = AxisUnit::of(text, target);
+        if declared == Some(auxblade::constraints::Unit::Deg) && !angle_written {
+            spec = match spec {
+                Spec::Lin { a, b, n } => Spec::Lin { a: a.to_radians(), b: b.to_radians(), n },
+                Spec::Log { a, b, n } => Spec::Log { a: a.to_radians(), b: b.to_radians(), n },
+                Spec::List(v) => Spec::List(v.into_iter().map(f64::to_radians).collect()),
+            };
+            unit = AxisUnit::Degrees;
+        }
         let values = spec.values();
-        let unit = AxisUnit::of(v.split_once('=').map_or("", |(_, s)| s), target);
         axes.push(Axis { name, target, spec, values, unit });
     }
     Ok(Grid { axes })

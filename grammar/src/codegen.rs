@@ -104,7 +104,12 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             None => quote!(::core::option::Option::None),
         };
         let line = index.line(p.span.start);
-        quote!(::auxblade::constraints::ParamSpec { name: ::std::string::String::from(#n), default: #d, line: #line })
+        let unit = match p.unit {
+            Some(crate::ast::Unit::Deg) => quote!(::core::option::Option::Some(::auxblade::constraints::Unit::Deg)),
+            Some(crate::ast::Unit::Rad) => quote!(::core::option::Option::Some(::auxblade::constraints::Unit::Rad)),
+            None => quote!(::core::option::Option::None),
+        };
+        quote!(::auxblade::constraints::ParamSpec { name: ::std::string::String::from(#n), default: #d, unit: #unit, line: #line })
     });
     let params: Vec<_> = params.collect();
     let mut conds = Vec::new();

@@ -394,6 +394,9 @@ pub struct Param {
     pub name: String,
     /// Default value in SI units (degrees already converted), if any.
     pub default: Option<f64>,
+    /// The unit its default was written in (`param d3 = 30 deg`): values
+    /// given without a unit (`--set d3=45`) are in this unit.
+    pub unit: Option<crate::ast::Unit>,
     pub span: Span,
 }
 

@@ -222,7 +222,8 @@ impl<'s> Cx<'s> {
         self.by_name.insert(name.clone(), self.params.len());
         self.defaults.push(default.unwrap_or(f64::NAN));
         self.param_pos.push(pos);
-        self.params.push(Param { name: name.clone(), default, span: p.name.span });
+        let unit = p.default.as_ref().and_then(literal_unit);
+        self.params.push(Param { name: name.clone(), default, unit, span: p.name.span });
     }
 
     fn station(&mut self, e: &Expr) -> Option<Scalar> {
@@ -540,4 +541,14 @@ enum Ctx {
     Coefficient,
     Station,
     ParamDefault,
+}
+
+/// The unit of a default written as a literal with a unit (`30 deg`,
+/// `-0.5 rad`): the parameter's declared unit.
+fn literal_unit(e: &Expr) -> Option<ast::Unit> {
+    match &e.kind {
+        ExprKind::Number { unit, .. } => *unit,
+        ExprKind::Neg(inner) => literal_unit(inner),
+        _ => None,
+    }
 }

@@ -7,6 +7,7 @@
 //! `constraint!` emits native Rust functions ([`Coef::Native`]). Evaluating
 //! rows for new parameter values never parses or lowers again.
 
+pub use auxblade_grammar::ast::Unit;
 use auxblade_grammar::diag::did_you_mean;
 pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, Quantity, QuantityKind, Scalar};
 use std::sync::Arc;
@@ -70,7 +71,34 @@ pub struct ParamSpec {
     pub name: String,
     /// Default in SI units, if declared with one.
     pub default: Option<f64>,
+    /// The unit the default was written in (`param d3 = 30 deg`): bare
+    /// values on the command line are in it, and it is shown with them.
+    pub unit: Option<Unit>,
     pub line: usize,
+}
+
+impl ParamSpec {
+    /// A value held in SI (radians) in the declared unit. Degrees are
+    /// rounded to 15 significant digits, so that `30 deg` shows as 30 and
+    /// not as the 29.999999999999996 that the round trip through radians
+    /// gives (a change of at most 5e-16 relative).
+    pub fn show(&self, si: f64) -> f64 {
+        if self.unit == Some(Unit::Deg) {
+            let d = si.to_degrees();
+            format!("{d:.14e}").parse().unwrap_or(d)
+        } else {
+            si
+        }
+    }
+
+    /// The declared unit's symbol.
+    pub fn unit_symbol(&self) -> Option<&'static str> {
+        match self.unit {
+            Some(Unit::Deg) => Some("deg"),
+            Some(Unit::Rad) => Some("rad"),
+            None => None,
+        }
+    }
 }
 
 /// Where a condition came from, for messages: `file:line:col` and its text.
@@ -154,7 +182,7 @@ impl ConstraintSet {
             params: p
                 .params
                 .iter()
-                .map(|q| ParamSpec { name: q.name.clone(), default: q.default, line: index.line(q.span.start) })
+                .map(|q| ParamSpec { name: q.name.clone(), default: q.default, unit: q.unit, line: index.line(q.span.start) })
                 .collect(),
             conditions,
         }

@@ -51,7 +51,9 @@ fn modes_json_has_the_documented_shape_and_physics() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["coordinates"]["total"], 15);
     assert_eq!(v["constraints"], 3);
-    assert!((v["parameters"]["d3"].as_f64().unwrap() - 30f64.to_radians()).abs() < 1e-15);
+    // In its declared unit, with the unit.
+    assert_eq!(v["parameters"]["d3"]["value"].as_f64(), Some(30.0));
+    assert_eq!(v["parameters"]["d3"]["unit"], "deg");
     let modes = v["modes"].as_array().unwrap();
     let flap: Vec<&serde_json::Value> = modes.iter().filter(|m| m["dominant"] == "flap").collect();
     // First flap mode of the δ3 = 30° hinge: essentially rigid flapping at 1/rev.
@@ -80,17 +82,35 @@ fn modes_table_prints_the_delta3_30_modes() {
 
 #[test]
 fn set_binds_parameters_with_units() {
-    let (_, a, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "csv", "--set", "d3=45deg"]);
-    let (_, b, _) = run(&[
-        "modes",
-        "--aux",
-        "examples/constraints/delta3_hinge.aux",
-        "--format",
-        "csv",
-        "--set",
-        &format!("d3={}", 45f64.to_radians()),
-    ]);
-    assert_eq!(a, b);
+    // `param d3 = 30 deg`: a bare value is in degrees, and any unit may be
+    // written explicitly.
+    let d3 = "examples/constraints/delta3_hinge.aux";
+    let csv = |v: &str| run(&["modes", "--aux", d3, "--format", "csv", "--set", v]).1;
+    let a = csv("d3=45deg");
+    assert_eq!(a, csv("d3=45"));
+    assert_eq!(a, csv(&format!("d3={}rad", 45f64.to_radians())));
+    // The case: mode 4 is 126.6 rad/s at 45°, not 118.8 (45 rad).
+    let (code, out, err) = run(&["modes", "--aux", d3, "--set", "d3=45", "--count", "4"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.lines().last().unwrap().contains("126.5636"), "{out}");
+    assert!(out.lines().next().unwrap().contains("d3 = 45 deg"), "{out}");
+    // A unit on a parameter declared without one is an error.
+    let (code, _, err) = run(&["modes", "--aux", "examples/constraints/articulated.aux", "--set", "k_beta=1deg"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("`k_beta` is declared without a unit (line 7), so its values take none"), "{err}");
+    for (aux, vary, needle) in [
+        ("examples/constraints/articulated.aux", "k_beta=list:1deg", "`k_beta` is declared without a unit"),
+        (d3, "rotor_speed_rpm=list:10deg", "the rotor speed takes rpm"),
+        (d3, "d3=list:1rpm", "`d3` takes no rpm"),
+    ] {
+        let (code, _, err) = run(&["sweep", "--aux", aux, "--vary", vary]);
+        assert_eq!(code, 1, "{vary}");
+        assert!(err.contains(needle), "{vary}: {err}");
+    }
+    // A bare sweep value is in the declared unit too.
+    let (_, bare, _) = run(&["sweep", "--aux", d3, "--vary", "d3=list:45", "--count", "4"]);
+    let (_, deg, _) = run(&["sweep", "--aux", d3, "--vary", "d3=list:45deg", "--count", "4"]);
+    assert_eq!(bare, deg);
 }
 
 #[test]
@@ -346,7 +366,8 @@ fn sweep_plot_axes_are_labelled_in_the_unit_given() {
     std::fs::create_dir_all(&dir).unwrap();
     for (aux, vary, label, not) in [
         ("examples/constraints/delta3_hinge.aux", "d3=lin:0:80deg:3", "d3 (deg)", "(rad)"),
-        ("examples/constraints/delta3_hinge.aux", "d3=lin:0:1.4:3", "d3", "(deg)"),
+        ("examples/constraints/delta3_hinge.aux", "d3=lin:0:80:3", "d3 (deg)", "(rad)"),
+        ("examples/constraints/delta3_hinge.aux", "d3=lin:0rad:1.4rad:3", "d3", "(deg)"),
         ("examples/constraints/articulated.aux", "k_beta=log:1:1e3:3", "k_beta", "(deg)"),
     ] {
         let svg = dir.join("p.svg");

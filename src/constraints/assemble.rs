@@ -379,7 +379,8 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, ci: usize, c: &CompiledC
             let divisor = spring.map_or(1.0, |(_, _, kt)| kt);
             for (t, ((((q, _), &kt), g), size)) in c.terms.iter().zip(k).zip(&rows.terms).zip(&rows.sizes).enumerate() {
                 let r = if q.t_order == 0 { &mut *m.r1 } else { &mut *m.r2 };
-                scale += kt.abs() * size;
+                // Divided first: k·size may overflow where k/c·size does not.
+                scale += (kt / divisor).abs() * size;
                 coef_max = coef_max.max(kt.abs());
                 if spring.is_some_and(|(p, _, _)| p == t) {
                     for j in 0..n {
@@ -392,7 +393,6 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, ci: usize, c: &CompiledC
                     }
                 }
             }
-            let scale = scale / divisor.abs();
             if let Some((p, i, kt)) = spring {
                 // C̃ += (k/c²) G Gᵀ, G = Σ_{t≠p} k_t g_t.
                 let sp = m.stiff.remove(i);

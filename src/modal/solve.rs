@@ -451,17 +451,71 @@ fn perturbed_roots(sys: &System, method: Method) -> Result<Vec<c64>, EigenError>
 /// ‖(sE+F)X‖ / ((|s|‖E‖ + ‖F‖)‖X‖) on the unscaled pencil of Eq. (28),
 /// X = (s q, q, λ).
 pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
+    // The residual is homogeneous in X: X is scaled by a power of two
+    // (exact), and the sums of squares are taken plainly or, where they
+    // would overflow (a stiff spring's own mode near 1e154 rad/s), scaled.
+    let plain = residual_scaled(sys, s, q, l, 2.0, false);
+    if plain.is_finite() {
+        plain
+    } else {
+        residual_scaled(sys, s, q, l, 1.0, true)
+    }
+}
+
+/// Σ|vᵢ|² as (scale, ssq) with the sum = scale²·ssq (LAPACK's dnrm2), or
+/// plainly.
+struct SumSq {
+    scaled: bool,
+    scale: f64,
+    ssq: f64,
+}
+
+impl SumSq {
+    fn new(scaled: bool) -> SumSq {
+        SumSq { scaled, scale: 0.0, ssq: if scaled { 1.0 } else { 0.0 } }
+    }
+    fn add(&mut self, v: f64) {
+        if !self.scaled {
+            self.ssq += v * v;
+            return;
+        }
+        let a = v.abs();
+        if a == 0.0 {
+            return;
+        }
+        if self.scale < a {
+            self.ssq = 1.0 + self.ssq * (self.scale / a) * (self.scale / a);
+            self.scale = a;
+        } else {
+            self.ssq += (a / self.scale) * (a / self.scale);
+        }
+    }
+    fn add_c(&mut self, v: c64) {
+        if self.scaled {
+            self.add(v.re);
+            self.add(v.im);
+        } else {
+            self.ssq += v.norm_sqr();
+        }
+    }
+    fn norm(&self) -> f64 {
+        if self.scaled {
+            self.scale * self.ssq.sqrt()
+        } else {
+            self.ssq.sqrt()
+        }
+    }
+}
+
+fn residual_scaled(sys: &System, s: c64, q: &[c64], l: &[c64], power: f64, scaled: bool) -> f64 {
     let (n, nl) = (sys.n(), sys.n_lambda());
-    // The residual is homogeneous in X: scale X by 2^-2e with 2^e ≥ |s|, so
-    // that s²Ãq stays finite for the stiffest spring's mode (exact: a power
-    // of two changes no digit).
     let e = s.norm().max(1.0).log2().ceil();
-    let sc = (-2.0 * e).exp2();
-    let scaled = |v: &[c64]| -> Vec<c64> { v.iter().map(|x| *x * sc).collect() };
-    let (q, l) = (&scaled(q)[..], scaled(l));
+    let sc = (-power * e).exp2();
+    let times_sc = |v: &[c64]| -> Vec<c64> { v.iter().map(|x| *x * sc).collect() };
+    let (q, l) = (&times_sc(q)[..], times_sc(l));
     let (l, forces) = l.split_at(nl.min(l.len()));
     let qd: Vec<c64> = q.iter().map(|v| s * *v).collect();
-    let mut r2sum = 0.0;
+    let mut r2sum = SumSq::new(scaled);
     // Block 1: s(Ã q̇ + R2ᵀλ) + B̃ q̇ + C̃ q + R1ᵀ λ (+ Σ sᵢ fᵢ, the stiff
     // springs kept out of C̃, with their forces after λ).
     for i in 0..n {
@@ -475,14 +529,14 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
         for (sp, f) in sys.stiff.iter().zip(forces) {
             acc += sp.s[i] * f;
         }
-        r2sum += acc.norm_sqr();
+        r2sum.add_c(acc);
     }
     // The springs' compliance rows sᵢᵀq − fᵢ/kᵢ = 0, scaled like block 1
     // (‖C̃‖ per unit of q).
     let cn = fro(&sys.c).max(1e-300);
     for (sp, f) in sys.stiff.iter().zip(forces) {
         let sq: c64 = sp.s.iter().zip(q).map(|(a, b)| *a * b).sum();
-        r2sum += (cn * (sq - f / sp.k)).norm_sqr();
+        r2sum.add_c(cn * (sq - f / sp.k));
     }
     // Block 2: s q − q̇ = 0 holds by construction of X.
     // Block 3: R2 q̇ + R1 q.
@@ -491,15 +545,21 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
         for j in 0..n {
             acc += sys.r2[(k, j)] * qd[j] + sys.r1[(k, j)] * q[j];
         }
-        r2sum += acc.norm_sqr();
+        r2sum.add_c(acc);
     }
     // Frobenius norms of E and F.
     let (a, b, c, r1, r2) = (fro(&sys.a), fro(&sys.b), fro(&sys.c), fro(&sys.r1), fro(&sys.r2));
     let en = (a * a + n as f64 + r2 * r2).sqrt();
     let fnn = (b * b + c * c + n as f64 + 2.0 * r1 * r1 + r2 * r2).sqrt();
-    let fsum: f64 = forces.iter().map(|f| f.norm_sqr()).sum::<f64>() / (cn * cn);
-    let xn = (qd.iter().chain(q).chain(l).map(|v| v.norm_sqr()).sum::<f64>() + fsum).sqrt();
-    r2sum.sqrt() / ((s.norm() * en + fnn) * xn).max(1e-300)
+    let mut xs = SumSq::new(scaled);
+    if scaled {
+        qd.iter().chain(q).chain(l).for_each(|v| xs.add_c(*v));
+        forces.iter().for_each(|f| xs.add_c(*f / cn));
+    } else {
+        let fsum: f64 = forces.iter().map(|f| f.norm_sqr()).sum::<f64>() / (cn * cn);
+        xs.ssq = qd.iter().chain(q).chain(l).map(|v| v.norm_sqr()).sum::<f64>() + fsum;
+    }
+    r2sum.norm() / ((s.norm() * en + fnn) * xs.norm()).max(1e-300)
 }
 
 #[cfg(test)]

@@ -52,7 +52,9 @@ pub struct StiffSpring {
 }
 
 /// The eigenpairs of H₀ + Σ kᵢ tᵢ tᵢᵀ: ascending values, unit vectors y
-/// (length m) and the spring forces of each (length r).
+/// (length m) and the spring forces of each (length r). A stiff spring's
+/// own mode above [`STIFF_MODE_MAX`] (k above about 1e250) is left out, so
+/// there may be fewer than m pairs.
 #[derive(Debug, Clone, Default)]
 pub struct Split {
     pub values: Vec<f64>,
@@ -64,6 +66,10 @@ pub struct Split {
 }
 
 const U: f64 = f64::EPSILON / 2.0;
+
+/// The largest stiff-spring eigenvalue ν = ω² that is reported (|s| up to
+/// 1e125 rad/s); a spring's own mode above it is left out of the result.
+pub const STIFF_MODE_MAX: f64 = 1e250;
 
 /// Separation below which the fixed point is not used (see module docs).
 pub const SEPARATION: f64 = 10.0;
@@ -286,7 +292,11 @@ pub fn split(h0: &DMatrix<f64>, t: &[Vec<f64>], k: &[f64]) -> Option<Split> {
             }
             let y2 = -shifted.lu().solve(&(&blocks.b * &x))?;
             let f: Vec<f64> = (0..r).map(|l| blocks.k[l] * (0..r).map(|i| blocks.rr[(i, l)] * x[i]).sum::<f64>()).collect();
-            push(&mut out, &blocks, nu, x.as_slice(), y2.as_slice(), f);
+            // Beyond what the rest of a solve can carry (s²Ã q and the
+            // multipliers overflow near ν ~ 1e300): left out.
+            if nu.is_finite() && nu.abs() <= STIFF_MODE_MAX && f.iter().all(|v| v.is_finite()) {
+                push(&mut out, &blocks, nu, x.as_slice(), y2.as_slice(), f);
+            }
         }
     }
     let soft_scale = out.values[..m - r].iter().fold(0.0f64, |a, v| a.max(v.abs()));
@@ -340,7 +350,8 @@ mod tests {
         let mut prev_gap = f64::INFINITY;
         for k in [1e4, 1e8, 1e15, 1e100, 1e300] {
             let s = split(&h0, std::slice::from_ref(&t), &[k]).expect("stiff enough");
-            assert_eq!(s.values.len(), m);
+            // The spring's own mode is left out above STIFF_MODE_MAX.
+            assert_eq!(s.values.len(), if k * tv.norm_squared() > STIFF_MODE_MAX { m - 1 } else { m }, "k={k:e}");
             for (j, mu) in s.values.iter().enumerate() {
                 let y = DVector::from_column_slice(&s.vectors[j]);
                 let f = s.forces[j][0];

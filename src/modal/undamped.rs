@@ -265,8 +265,11 @@ impl Workspace {
     fn back_transform(&mut self, n: usize, nl: usize) {
         let m = n - nl;
         let (v, beta, l, qs, dot) = (&self.v, &self.beta, &self.l, &mut self.qs, &mut self.tmp);
-        qs[..nl * m].fill(0.0);
-        for j in 0..m {
+        qs[..n * m].fill(0.0);
+        // A split may return fewer than m pairs: a stiff spring's own mode
+        // beyond the range of f64 is left out (crate::modal::stiff).
+        let count = self.split.as_ref().map_or(m, |sp| sp.vectors.len());
+        for j in 0..count {
             let y = match &self.split {
                 Some(sp) => sp.vectors[j].as_slice(),
                 None => self.sym.vector(j),

@@ -47,7 +47,7 @@ fn stiff_springs_converge_to_the_constrained_limit_on_every_family() {
         let limit = freqs(&solve(&m, &set(&format!("at x = 0:\n  {q} = 0\n  {others}\n")), &[]));
         for (form, src) in sources(q, natural, others).iter().enumerate() {
             let s = set(src);
-            for k in [1e15, 1e20, 1e50, 1e100, 1e200, 1e300] {
+            for k in [1e15, 1e20, 1e50, 1e100, 1e200, 1e300, 1e308] {
                 let sol = solve(&m, &s, &[("k", k)]);
                 assert!(sol.modes.iter().all(|m| m.residual <= 1e-10), "{q} form {form} k = {k:e}: residuals");
                 let got = freqs(&sol);
@@ -116,7 +116,7 @@ fn a_stiff_spring_coupled_through_a_delta3_row_is_split_exactly() {
 fn sweeps_split_stiff_springs_as_single_solves_do() {
     let m = model(&Blade::paper_sample());
     let s = set(&sources("phi", "M_x - k*phi = 0", "v' = 0\n  w' = 0")[0]);
-    let values = vec![1e3, 1e9, 1e15, 1e20, 1e300];
+    let values = vec![1e3, 1e9, 1e15, 1e20, 1e300, 1e308];
     let axis = Axis {
         name: "k".into(),
         target: Target::Param(0),

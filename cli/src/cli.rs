@@ -32,7 +32,7 @@ pub fn load_blade(path: Option<&Path>) -> Result<Blade, CliError> {
                 let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
                 // The renderer adds FILE:LINE:COL and the hint itself.
                 let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-                user(diagnostics::render_at(&p.display().to_string(), &src, Code::Syntax, span, &msg, "here", e.hint.as_deref()))
+                user(diagnostics::render_at(&p.display().to_string(), &src, Code::BladeFile, span, &msg, "here", e.hint.as_deref()))
             })
         }
     }
@@ -125,8 +125,13 @@ fn bind_error(name: &str, e: &BindError) -> CliError {
 }
 
 fn assemble_error(name: &str, source: &str, e: AssembleError) -> CliError {
+    let code = match e {
+        AssembleError::StationOutside { .. } => Code::BadStation,
+        AssembleError::Basis { .. } => Code::DerivativeOrder,
+        _ => Code::NonFinite,
+    };
     match e.origin() {
-        Some(o) => user(diagnostics::render_at(name, source, Code::NonFinite, o.span, &e.message(), "this condition", e.help())),
+        Some(o) => user(diagnostics::render_at(name, source, code, o.span, &e.message(), "this condition", e.help())),
         None => user(format!("error: {name}: {e}")),
     }
 }

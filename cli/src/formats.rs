@@ -41,6 +41,8 @@ struct ModeOut<'a> {
     dominant: &'a str,
     /// `blade`, or `artefact` for a root of a damped natural condition.
     kind: &'a str,
+    /// false when Re s > 0 (divergence or flutter).
+    stable: bool,
     fractions: Fractions,
     residual: f64,
     /// The eigenvector's q (generalized coordinates, ordered v, w, phi as in
@@ -98,6 +100,7 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                         damping_ratio: m.damping_ratio,
                         dominant: m.dominant.name(),
                         kind: m.kind.name(),
+                        stable: m.stable,
                         fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
                         residual: m.residual,
                         eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
@@ -202,6 +205,11 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                     100.0 * m.fractions[2],
                     m.residual
                 );
+                if !m.stable {
+                    // The row just written, marked at its end.
+                    s.pop();
+                    s.push_str("  UNSTABLE (Re s > 0)\n");
+                }
             }
             Ok(s)
         }

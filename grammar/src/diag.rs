@@ -33,6 +33,8 @@ pub enum Code {
     BadCall,
     BadParamDefault,
     NonFinite,
+    /// An error in a blade file (TOML), not in the `.aux` language.
+    BladeFile,
 }
 
 impl Code {
@@ -55,6 +57,7 @@ impl Code {
             Code::BadCall => "aux::call",
             Code::BadParamDefault => "aux::param_default",
             Code::NonFinite => "aux::non_finite",
+            Code::BladeFile => "blade::file",
         }
     }
 }

@@ -123,6 +123,9 @@ pub struct Mode {
     pub residual: f64,
     /// A blade mode, or an artefact of a damped natural condition.
     pub kind: Kind,
+    /// Re s ≤ 1e-9 |s|: false for a divergence (real s > 0) or flutter
+    /// (a growing oscillation).
+    pub stable: bool,
     /// q of the eigenvector, normalised to unit largest component.
     #[serde(skip)]
     pub q: Vec<c64>,
@@ -287,6 +290,19 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             ));
         }
     }
+    let unstable: Vec<String> = modes
+        .iter()
+        .filter(|m| !m.stable && m.kind == Kind::Blade)
+        .map(|m| format!("s = {:.6e} {} {:.6e}i", m.eigenvalue[0], if m.eigenvalue[1] < 0.0 { '-' } else { '+' }, m.eigenvalue[1].abs()))
+        .map(|t| t.replace(" + 0.000000e0i", ""))
+        .collect();
+    if !unstable.is_empty() {
+        warnings.push(format!(
+            "{} mode(s) with Re s > 0: the blade is unstable at these parameters (divergence if s is real, flutter if not): {}",
+            unstable.len(),
+            unstable.join(", ")
+        ));
+    }
     // Eigenvalues far below the largest are not resolved by the undamped
     // paths (they snap |s|² ≤ 1e-12 max|s|² to 0): say so rather than let a
     // nearly free motion pass for a free one.
@@ -420,6 +436,7 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
         dominant,
         residual,
         kind: Kind::Blade,
+        stable: s.re <= 1e-9 * s.norm(),
         q,
         lambda: l,
     }

@@ -125,6 +125,13 @@ struct Table<'n> {
     span: Option<Range<usize>>,
 }
 
+/// The magnitudes a positive blade quantity may take (SI units): far
+/// outside any blade, and inside what the model's double-precision
+/// matrices carry (a length of 1e-300 m made its stiffness matrix
+/// non-finite, a mass of 1e-300 kg/m made the constraint rows look
+/// dependent).
+pub const PHYSICAL_RANGE: (f64, f64) = (1e-20, 1e20);
+
 impl<'n> Table<'n> {
     fn key_path(&self, k: &str) -> String {
         if self.path.is_empty() {
@@ -185,22 +192,39 @@ impl<'n> Table<'n> {
         self.number(cx, k)?.ok_or_else(|| self.missing(cx, k))
     }
 
-    /// Required and > 0.
+    /// Required and > 0, within [`PHYSICAL_RANGE`].
     fn positive(&self, cx: &Ctx, k: &str) -> Result<(f64, Range<usize>), BladeError> {
         let (x, s) = self.required(cx, k)?;
         if x <= 0.0 {
             return Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must be positive, found {x}")));
         }
+        if !(PHYSICAL_RANGE.0..=PHYSICAL_RANGE.1).contains(&x) {
+            return Err(cx.err(
+                BladeErrorKind::OutOfRange,
+                &self.key_path(k),
+                Some(s),
+                format!(
+                    "{x:e} is outside the range auxblade resolves ({:e} … {:e} in SI units): the model's matrices would underflow, overflow or lose every digit",
+                    PHYSICAL_RANGE.0, PHYSICAL_RANGE.1
+                ),
+            ));
+        }
         Ok((x, s))
     }
 
-    /// Optional (default 0) and ≥ 0.
+    /// Optional (default 0) and ≥ 0, within [`PHYSICAL_RANGE`] when > 0.
     fn non_negative(&self, cx: &Ctx, k: &str) -> Result<f64, BladeError> {
         match self.number(cx, k)? {
             None => Ok(0.0),
             Some((x, s)) if x < 0.0 => {
                 Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must not be negative, found {x}")))
             }
+            Some((x, s)) if x > PHYSICAL_RANGE.1 || (x > 0.0 && x < PHYSICAL_RANGE.0) => Err(cx.err(
+                BladeErrorKind::OutOfRange,
+                &self.key_path(k),
+                Some(s),
+                format!("{x:e} is outside the range auxblade resolves ({:e} … {:e} in SI units)", PHYSICAL_RANGE.0, PHYSICAL_RANGE.1),
+            )),
             Some((x, _)) => Ok(x),
         }
     }

@@ -411,3 +411,32 @@ fn artefact_roots_are_named_not_listed_and_shown_on_request() {
     assert!(out.lines().next().unwrap().ends_with(",kind"));
     assert_eq!(out.lines().filter(|l| l.ends_with(",artefact")).count(), 5, "{out}");
 }
+
+#[test]
+fn instability_is_flagged_in_the_table_in_json_and_by_a_warning() {
+    let dir = std::env::temp_dir().join(format!("auxblade-unstable-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let aux = dir.join("neg.aux");
+    std::fs::write(&aux, "param k_zeta = -1e8\nat x = 0:\n  spring k_zeta on v'\n  w' = 0\n  phi = 0\n").unwrap();
+    let aux = aux.to_str().unwrap();
+    let (code, out, err) = run(&["modes", "--aux", aux, "--count", "3"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains(
+            "1 mode(s) with Re s > 0: the blade is unstable at these parameters (divergence if s is real, flutter if not): s = 8.807928e3"
+        ),
+        "{err}"
+    );
+    let marked: Vec<&str> = out.lines().filter(|l| l.ends_with("UNSTABLE (Re s > 0)")).collect();
+    assert_eq!(marked.len(), 1, "{out}");
+    assert!(marked[0].contains("8.807928e3"), "{out}");
+    let (_, out, _) = run(&["modes", "--aux", aux, "--format", "json"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let unstable: Vec<&serde_json::Value> = v["modes"].as_array().unwrap().iter().filter(|m| m["stable"] == false).collect();
+    assert_eq!(unstable.len(), 1);
+    assert!(unstable[0]["eigenvalue"][0].as_f64().unwrap() > 8.8e3);
+    // A stable blade has no mark and no warning.
+    let (_, out, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux"]);
+    assert!(!out.contains("UNSTABLE") && !err.contains("unstable"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

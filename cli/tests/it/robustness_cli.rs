@@ -387,3 +387,27 @@ fn sweeps_check_everything_before_the_first_solve() {
     assert_eq!(code, 1);
     assert!(err.contains("0 is less than 2"), "{err}");
 }
+
+#[test]
+fn extreme_blade_values_and_stations_get_located_errors_with_their_own_codes() {
+    let blade = std::fs::read_to_string(crate::root().join("examples/blades/paper_0rpm.toml")).unwrap();
+    for (key, line_start, value) in
+        [("length", "length =", "1e-300"), ("section.mass", "mass =", "1e-300"), ("length", "length =", "1e300")]
+    {
+        let text: String = blade
+            .lines()
+            .map(|l| if l.trim_start().starts_with(line_start) { format!("{line_start} {value}") } else { l.to_string() })
+            .collect::<Vec<_>>()
+            .join("\n");
+        let path = file(&format!("extreme-{}-{value}.toml", key.replace('.', "_")), &text);
+        let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--blade", &path]);
+        assert_eq!(code, 1, "{key} = {value}: {err}");
+        assert!(err.contains("blade::file"), "{key}: {err}");
+        assert!(err.contains(&format!("key `{key}`: {}", value.replace("1e-300", "1e-300").replace("1e300", "1e300"))), "{key}: {err}");
+        assert!(err.contains("is outside the range auxblade resolves (1e-20 … 1e20 in SI units)"), "{key}: {err}");
+    }
+    let outside = file("outside.aux", "at x = 2*L:\n  w' = 0\n");
+    let (code, _, err) = run(&["modes", "--aux", &outside]);
+    assert_eq!(code, 1);
+    assert!(err.contains("aux::station") && err.contains("is outside the blade"), "{err}");
+}

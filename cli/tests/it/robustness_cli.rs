@@ -403,7 +403,7 @@ fn extreme_blade_values_and_stations_get_located_errors_with_their_own_codes() {
         let (code, _, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--blade", &path]);
         assert_eq!(code, 1, "{key} = {value}: {err}");
         assert!(err.contains("blade::file"), "{key}: {err}");
-        assert!(err.contains(&format!("key `{key}`: {}", value.replace("1e-300", "1e-300").replace("1e300", "1e300"))), "{key}: {err}");
+        assert!(err.contains(&format!("key `{key}`: {value}")), "{key}: {err}");
         assert!(err.contains("is outside the range auxblade resolves (1e-20 … 1e20 in SI units)"), "{key}: {err}");
     }
     let outside = file("outside.aux", "at x = 2*L:\n  w' = 0\n");

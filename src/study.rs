@@ -30,6 +30,11 @@ pub enum StudyWarning {
     Dropped(DroppedRow),
     /// A spring, damper or mass load with a negative rate.
     NegativeRate(NegativeRate),
+    /// Families whose root motion (the rigid coordinate of the series: the
+    /// root slope of v and w, the root pitch of phi) no condition, spring,
+    /// damper or mass touches: the conditions imply a free hinge there.
+    /// An empty set is free in all three, not a cantilever.
+    FreeRoot(Vec<modal::Family>),
 }
 
 /// Why a study could not be built or solved.
@@ -67,7 +72,33 @@ impl Study {
     /// negative rates.
     pub fn warnings(&self) -> Vec<StudyWarning> {
         let dropped = self.system.warnings.iter().cloned().map(StudyWarning::Dropped);
-        dropped.chain(self.system.negative_rates.iter().cloned().map(StudyWarning::NegativeRate)).collect()
+        let mut out: Vec<StudyWarning> =
+            dropped.chain(self.system.negative_rates.iter().cloned().map(StudyWarning::NegativeRate)).collect();
+        let free = self.free_root();
+        if !free.is_empty() {
+            out.push(StudyWarning::FreeRoot(free));
+        }
+        out
+    }
+
+    /// The families left free at the root (see [`StudyWarning::FreeRoot`]):
+    /// no constraint row has an entry at the family's rigid coordinate, and
+    /// no load changed Ã, B̃ or C̃ there.
+    pub fn free_root(&self) -> Vec<modal::Family> {
+        let sys = &self.system;
+        let c0 = self.model.c(sys.omega);
+        [modal::Family::Lag, modal::Family::Flap, modal::Family::Torsion]
+            .into_iter()
+            .zip(self.dofs().ranges().iter())
+            .filter(|(_, r)| {
+                let k = r.start;
+                let rows = (0..sys.n_lambda()).any(|i| sys.r1[(i, k)] != 0.0 || sys.r2[(i, k)] != 0.0);
+                let loads = sys.a[(k, k)] != self.model.a[(k, k)] || sys.b[(k, k)] != self.model.b[(k, k)] || sys.c[(k, k)] != c0[(k, k)];
+                let stiff = sys.stiff.iter().any(|sp| sp.s[k] != 0.0);
+                !(rows || loads || stiff)
+            })
+            .map(|(f, _)| f)
+            .collect()
     }
 
     /// The modes (Eq. 28), sorted by frequency.

@@ -189,6 +189,20 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     for w in assembly_warnings(&study.set, &study.system) {
         eprintln!("{w}");
     }
+    let free = study.free_root();
+    if !free.is_empty() {
+        let names: Vec<&str> = free.iter().map(|f| if *f == modal::Family::Torsion { "pitch" } else { f.name() }).collect();
+        let list = match names.as_slice() {
+            [a] => a.to_string(),
+            [a, b] => format!("{a} and {b}"),
+            _ => format!("{} and {}", names[..names.len() - 1].join(", "), names[names.len() - 1]),
+        };
+        let hinges = if names.len() == 1 { "hinge" } else { "hinges" };
+        eprintln!(
+            "warning: {}: nothing restrains {list} at the root, so the conditions imply free {list} {hinges} there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0` at x = 0 (examples/constraints/cantilever.aux)",
+            study.set.name
+        );
+    }
     Ok(study)
 }
 

@@ -440,3 +440,30 @@ fn instability_is_flagged_in_the_table_in_json_and_by_a_warning() {
     assert!(!out.contains("UNSTABLE") && !err.contains("unstable"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn an_empty_set_is_named_free_hinges_not_a_cantilever() {
+    let dir = std::env::temp_dir().join(format!("auxblade-free-root-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (text, needle) in [
+        ("# nothing\n", "nothing restrains lag, flap and pitch at the root, so the conditions imply free lag, flap and pitch hinges there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0`"),
+        ("at x = 0:\n  v' = 0\n  w' = 0\n", "nothing restrains pitch at the root, so the conditions imply free pitch hinge there"),
+    ] {
+        let p = dir.join("s.aux");
+        std::fs::write(&p, text).unwrap();
+        let (code, _, err) = run(&["modes", "--aux", p.to_str().unwrap(), "--count", "1"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains(needle), "{err}");
+    }
+    // The shipped cantilever, and every example: no such warning; the
+    // cantilever's first modes are the clamped blade's.
+    for f in ["cantilever", "articulated", "delta3_hinge", "delta3_sincos", "table1"] {
+        let (code, out, err) = run(&["modes", "--aux", &format!("examples/constraints/{f}.aux")]);
+        assert_eq!(code, 0, "{f}: {err}");
+        assert!(!err.contains("nothing restrains"), "{f}: {err}");
+        if f == "cantilever" {
+            assert!(out.lines().nth(2).unwrap().contains("25.2771"), "{out}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

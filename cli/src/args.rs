@@ -14,6 +14,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 pub enum Command {
     /// Check `.aux` files and print each lowered condition and load.
+    #[command(after_help = "Example:\n  auxblade check examples/constraints/delta3_hinge.aux")]
     Check {
         #[arg(required = true)]
         files: Vec<PathBuf>,
@@ -22,19 +23,30 @@ pub enum Command {
         blade: Option<PathBuf>,
     },
     /// Print the Rust code `constraint!` would emit for a file.
-    Codegen { file: PathBuf },
+    #[command(after_help = "Example:\n  auxblade codegen examples/constraints/articulated.aux > articulated.rs")]
+    Codegen {
+        /// The `.aux` file.
+        file: PathBuf,
+    },
     /// Complex eigenvalues of the constrained blade.
+    #[command(
+        after_help = "Examples:\n  auxblade modes --aux examples/constraints/delta3_hinge.aux --set d3=45\n  auxblade modes --aux examples/constraints/table1.aux --blade examples/blades/paper_0rpm.toml --set c_theta=100 --format json"
+    )]
     Modes {
         #[command(flatten)]
         problem: ProblemArgs,
         /// How many modes to print (default: all; at least 1).
         #[arg(long, value_parser = at_least(1))]
         count: Option<usize>,
+        /// Output format: a table for people, JSON or CSV for programs.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
     },
     /// Solve over a grid of up to three varied parameters or the rotor
     /// speed (a Campbell diagram), with mode tracking.
+    #[command(
+        after_help = "Examples:\n  auxblade sweep --aux examples/constraints/delta3_hinge.aux --vary d3=lin:0:80:81 --out d3.csv --plot d3.svg\n  auxblade sweep --aux examples/constraints/delta3_hinge.aux --vary rotor_speed_rpm=lin:0:400:41 --plot campbell.svg"
+    )]
     Sweep {
         #[command(flatten)]
         problem: ProblemArgs,
@@ -42,6 +54,7 @@ pub enum Command {
         /// rad, rpm); NAME a declared parameter or `rotor_speed_rpm`.
         #[arg(long, value_name = "NAME=SPEC", required = true)]
         vary: Vec<String>,
+        /// Output format.
         #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
         format: ShapeFormat,
         /// Write to this file instead of stdout (CSV is streamed as points
@@ -63,11 +76,21 @@ pub enum Command {
     },
     /// Reproduce the paper's Sec. IV (Table 1, Figs. 2-4, a Campbell diagram)
     /// into a directory: Markdown, CSV, SVG and PNG, and a report of the errors.
+    #[command(after_help = "Example:\n  auxblade paper --out paper-report")]
     Paper {
+        /// Directory to write the report into (created if missing).
         #[arg(long)]
         out: PathBuf,
     },
+    /// Start a project: write a commented blade file and a cantilever `.aux`
+    /// into DIR (existing files are never overwritten).
+    #[command(after_help = "Example:\n  auxblade init myblade && auxblade modes --blade myblade/blade.toml --aux myblade/root.aux")]
+    Init {
+        /// Directory to create the files in (created if missing).
+        dir: PathBuf,
+    },
     /// Mode shape and moment distributions of one mode along the span.
+    #[command(after_help = "Example:\n  auxblade shapes --aux examples/constraints/delta3_hinge.aux --mode 4 --plot mode4.svg")]
     Shapes {
         #[command(flatten)]
         problem: ProblemArgs,
@@ -77,6 +100,7 @@ pub enum Command {
         /// Stations along the span, root and tip included (at least 2).
         #[arg(long, default_value_t = 51, value_parser = at_least(2))]
         points: usize,
+        /// Output format.
         #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
         format: ShapeFormat,
         /// Also draw the shapes to this SVG (or PNG) file.

@@ -237,8 +237,31 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
             crate::sweep::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count)
         }
         Command::Paper { out } => crate::paper::paper(&out),
+        Command::Init { dir } => init(&dir),
         Command::Shapes { problem, mode, points, format, plot } => shapes(&problem, mode, points, format, plot.as_deref()),
     }
+}
+
+/// The files `init` writes: a commented copy of the paper's sample blade
+/// (the blade file format, every key explained) and a cantilever root.
+const INIT_BLADE: &str = include_str!("init/blade.toml");
+const INIT_AUX: &str = include_str!("init/root.aux");
+
+/// `auxblade init DIR`: write `blade.toml` and `root.aux` to start from.
+/// Nothing that exists is overwritten: all are checked before any is written.
+fn init(dir: &Path) -> Result<String, CliError> {
+    let files = [("blade.toml", INIT_BLADE), ("root.aux", INIT_AUX)];
+    for (name, _) in files {
+        let p = dir.join(name);
+        if std::fs::symlink_metadata(&p).is_ok() {
+            return Err(user(format!("error: `{}` exists: init never overwrites a file (choose another directory)", p.display())));
+        }
+    }
+    std::fs::create_dir_all(dir).map_err(|e| CliError::Io { path: dir.display().to_string(), source: e })?;
+    for (name, text) in files {
+        crate::output::write_output(Some(&dir.join(name)), text.as_bytes())?;
+    }
+    Ok(format!("wrote {0}/blade.toml and {0}/root.aux; next:\n  auxblade modes --blade {0}/blade.toml --aux {0}/root.aux\n", dir.display()))
 }
 
 fn check(files: &[PathBuf], blade: Option<&Path>) -> Result<String, CliError> {

@@ -467,3 +467,45 @@ fn an_empty_set_is_named_free_hinges_not_a_cantilever() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn every_subcommand_has_a_purpose_and_a_worked_example() {
+    for cmd in ["check", "codegen", "modes", "sweep", "paper", "init", "shapes"] {
+        let (code, out, err) = run(&[cmd, "--help"]);
+        assert_eq!(code, 0, "{cmd}: {err}");
+        let first = out.lines().next().unwrap_or_default();
+        assert!(!first.trim().is_empty() && !first.starts_with("Usage"), "{cmd}: no one-line purpose: {out}");
+        assert!(out.contains("Example") && out.contains(&format!("auxblade {cmd}")), "{cmd}: no worked example: {out}");
+        // Every option has help text in the short help: something beside
+        // the flag, its value name and clap's [default: …] notes.
+        let (_, short, _) = run(&[cmd, "-h"]);
+        for line in short.lines().map(str::trim).filter(|l| l.starts_with("--") || l.starts_with('-')) {
+            let text: String =
+                line.split_whitespace().skip_while(|w| w.starts_with('-') || w.starts_with('<')).collect::<Vec<_>>().join(" ");
+            let text = text.split('[').next().unwrap_or_default().trim().to_string();
+            assert!(!text.is_empty(), "{cmd}: option without help text: `{line}`");
+        }
+    }
+}
+
+#[test]
+fn init_writes_a_blade_and_a_cantilever_that_solve_and_never_overwrites() {
+    let dir = std::env::temp_dir().join(format!("auxblade-init-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let (code, out, err) = run(&["init", d]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("blade.toml") && out.contains("root.aux"), "{out}");
+    let (blade, aux) = (dir.join("blade.toml"), dir.join("root.aux"));
+    let (code, out, err) = run(&["modes", "--blade", blade.to_str().unwrap(), "--aux", aux.to_str().unwrap(), "--count", "2"]);
+    assert_eq!(code, 0, "{err}");
+    // The sample blade, clamped: the cantilever's first lag mode.
+    assert!(out.lines().nth(2).unwrap().contains("25.2771"), "{out}");
+    assert!(!err.contains("nothing restrains"), "{err}");
+    std::fs::write(&aux, "# mine\n").unwrap();
+    let (code, _, err) = run(&["init", d]);
+    assert_eq!(code, 1);
+    assert!(err.contains("exists: init never overwrites a file"), "{err}");
+    assert_eq!(std::fs::read_to_string(&aux).unwrap(), "# mine\n");
+    let _ = std::fs::remove_dir_all(&dir);
+}

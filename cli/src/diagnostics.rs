@@ -17,17 +17,52 @@ pub fn render(name: &str, src: &str, d: &Diagnostic) -> String {
         Severity::Warning => miette::Severity::Warning,
     };
     let len = d.span.end.saturating_sub(d.span.start);
-    let mut md = MietteDiagnostic::new(format!("{name}:{line}:{col}: {}", d.message))
-        .with_code(d.code.as_str())
-        .with_severity(sev)
-        .with_label(LabeledSpan::new(Some(d.label.clone()).filter(|l| !l.is_empty()), d.span.start, len));
+    let mut md = MietteDiagnostic::new(format!("{name}:{line}:{col}: {}", d.message)).with_code(d.code.as_str()).with_severity(sev);
     if let Some(h) = &d.help {
         md = md.with_help(h.clone());
     }
-    let report = Report::new(md).with_source_code(NamedSource::new(name, src.to_string()));
+    // The source shown under the message: the file, or around a very long
+    // line (or one with control characters) only an escaped window of it,
+    // so that a 3 MB line gives a short message.
+    let (shown, start, len) = window(src, d.span.start, len);
+    let windowed = start != d.span.start || shown.len() != src.len();
+    md = md.with_labels([LabeledSpan::new(Some(d.label.clone()).filter(|l| !l.is_empty()), start, len)]);
+    let source_name = if windowed { format!("excerpt of {name} line {line}") } else { name.to_string() };
+    let report = Report::new(md).with_source_code(NamedSource::new(source_name, shown));
     let mut out = String::new();
     let _ = handler().render_report(&mut out, report.as_ref());
     out
+}
+
+/// Longest source line rendered as it is.
+const MAX_LINE: usize = 300;
+
+/// The text to render and the span in it: `src` itself, or, when the line
+/// holding `start` is longer than [`MAX_LINE`] bytes or holds control
+/// characters, an escaped window of about 60 characters either side.
+fn window(src: &str, start: usize, len: usize) -> (String, usize, usize) {
+    let start = start.min(src.len());
+    let line_start = src[..start].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = src[start..].find('\n').map_or(src.len(), |i| start + i);
+    let line = &src[line_start..line_end];
+    if line.len() <= MAX_LINE && !line.chars().any(|c| c.is_control() && c != '\t' && c != '\r') {
+        return (src.to_string(), start, len);
+    }
+    let floor = |mut i: usize| {
+        while !src.is_char_boundary(i) {
+            i -= 1;
+        }
+        i
+    };
+    let a = floor(start.saturating_sub(60).max(line_start));
+    let b = floor((start + len.min(60) + 60).min(line_end));
+    let esc = auxblade_grammar::diag::escape_controls;
+    let before = esc(&src[a..start]);
+    let marked = esc(&src[start..floor((start + len).min(b).max(start))]);
+    let lead = if a > line_start { "…" } else { "" };
+    let tail = if b < line_end { "…" } else { "" };
+    let text = format!("{lead}{before}{marked}{}{tail}", esc(&src[floor((start + len).min(b).max(start))..b]));
+    (text, lead.len() + before.len(), marked.len().max(1))
 }
 
 /// Render a plain error that points at a byte range of a source text (for

@@ -139,3 +139,23 @@ pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str
         .min_by_key(|(d, _)| *d)
         .map(|(_, c)| c)
 }
+
+/// A name or token as messages quote it: control characters escaped, and
+/// cut to 40 characters with its length when longer (a 3 MB identifier
+/// made 19.5 MB of diagnostics).
+pub fn excerpt(text: &str) -> String {
+    let n = text.chars().count();
+    let escaped = escape_controls;
+    if n <= 60 {
+        escaped(text)
+    } else {
+        let head: String = text.chars().take(40).collect();
+        format!("{}… ({n} characters)", escaped(&head))
+    }
+}
+
+/// `text` with control characters (NUL, escapes; not tab) written as
+/// escapes (`\0`, `\u{1b}`), everything else as it is.
+pub fn escape_controls(text: &str) -> String {
+    text.chars().map(|c| if c.is_control() && c != '\t' { c.escape_debug().to_string() } else { c.to_string() }).collect()
+}

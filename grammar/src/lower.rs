@@ -360,13 +360,14 @@ impl<'s> Cx<'s> {
                 } else if let Some(b) = BladeSym::from_name(n) {
                     Resolved::Blade(b)
                 } else {
-                    let mut d = Diagnostic::error(Code::UnknownName, id.span, format!("unknown name `{n}`")).with_label("not declared");
+                    let mut d = Diagnostic::error(Code::UnknownName, id.span, format!("unknown name `{}`", crate::diag::excerpt(n)))
+                        .with_label("not declared");
                     self.suggestions += 1;
                     let names = if self.suggestions <= MAX_SUGGESTIONS { self.all_names() } else { Vec::new() };
                     d.help = Some(match did_you_mean(n, names.iter().copied()) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None if Func::from_name(n).is_some() || n == "dot" || n == "ddot" => format!("`{n}` is a function: write `{n}(...)`"),
-                        None => format!("declare it with `param {n} = VALUE`, or use one of: v, w, phi, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, pi"),
+                        None => format!("declare it with `param {} = VALUE`, or use one of: v, w, phi, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, pi", crate::diag::excerpt(n)),
                     });
                     self.errors.push(d);
                     return None;

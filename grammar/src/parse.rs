@@ -194,9 +194,10 @@ fn found_at(src: &str, pos: usize) -> (String, Span) {
         Some('\n') => ("end of line".into(), Span::new(pos, pos + 1)),
         Some(c) if c.is_alphanumeric() || c == '_' => {
             let w: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_' || *c == '.').collect();
-            (format!("`{w}`"), Span::new(pos, pos + w.len()))
+            (format!("`{}`", crate::diag::excerpt(&w)), Span::new(pos, pos + w.len()))
         }
-        Some(c) => (format!("`{c}`"), Span::new(pos, pos + c.len_utf8())),
+        // Control characters (a NUL byte, a stray escape) are shown escaped.
+        Some(c) => (format!("`{}`", crate::diag::escape_controls(&c.to_string())), Span::new(pos, pos + c.len_utf8())),
     }
 }
 

@@ -411,3 +411,19 @@ fn extreme_blade_values_and_stations_get_located_errors_with_their_own_codes() {
     assert_eq!(code, 1);
     assert!(err.contains("aux::station") && err.contains("is outside the blade"), "{err}");
 }
+
+#[test]
+fn a_bom_is_accepted_and_nul_bytes_and_huge_identifiers_get_short_escaped_messages() {
+    let bom = file("bom.aux", "\u{feff}at x = 0:\n  v' = 0\n");
+    let (code, _, err) = run(&["check", &bom]);
+    assert_eq!(code, 0, "{err}");
+    let nul = file("nul.aux", "at x = 0:\n  v' = 0\0\n");
+    let (code, _, err) = run(&["check", &nul]);
+    assert_eq!(code, 1);
+    assert!(err.contains("nul.aux:2:9: syntax error") && err.contains("found `\\0`") && !err.contains('\0'), "{err}");
+    let big = file("big.aux", &format!("at x = 0:\n  {} = 0\n", "a".repeat(3_000_000)));
+    let (code, _, err) = run(&["check", &big]);
+    assert_eq!(code, 1);
+    assert!(err.len() < 4000, "{} bytes of stderr", err.len());
+    assert!(err.contains("unknown name `aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa… (3000000 characters)`"), "{err}");
+}

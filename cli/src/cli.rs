@@ -167,11 +167,25 @@ pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
 /// Load the study a command names: the blade, the conditions and the
 /// `--set` overrides, assembled once. Prints the assembly's warnings.
 pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
-    let blade = load_blade(a.blade.as_deref())?;
+    let mut blade = load_blade(a.blade.as_deref())?;
     let set = load_set(&a.aux)?;
-    let sets = a
-        .set
-        .iter()
+    // `--set rotor_speed_rpm=N` (or `Nrpm`) sets the blade's rotor speed.
+    let (speed, others): (Vec<&String>, Vec<&String>) =
+        a.set.iter().partition(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == "rotor_speed_rpm"));
+    if let Some(s) = speed.last() {
+        let value = s.split_once('=').map_or("", |(_, v)| v).trim();
+        let bare = value.strip_suffix("rpm").unwrap_or(value).trim();
+        if written_unit(bare).is_some() {
+            return Err(user(format!("error: `--set {s}`: the rotor speed takes rpm, not an angle unit")));
+        }
+        let (_, rpm) = parse_set(&format!("rotor_speed_rpm={bare}"))?;
+        if rpm.is_nan() || rpm < 0.0 || !rpm.is_finite() {
+            return Err(user(format!("error: `--set {s}`: the rotor speed must be a finite value ≥ 0 rpm")));
+        }
+        blade = blade.with_rpm(rpm);
+    }
+    let sets = others
+        .into_iter()
         .map(|s| parse_set(s).and_then(|(name, v)| bind_units(&set, s, &name, v).map(|v| (name, v))))
         .collect::<Result<Vec<_>, _>>()?;
     let method = match a.method {
@@ -336,7 +350,9 @@ fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String
     }
     let listed = listed_modes(a, &sol.modes);
     let modes = &listed[..count.unwrap_or(listed.len()).min(listed.len())];
-    crate::formats::modes(&p, modes, sol.method, format, a.show_artefacts)
+    let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
+    let view = crate::formats::ModesView { modes, method: sol.method, kinds: a.show_artefacts, blade: &blade };
+    crate::formats::modes(&p, &view, format)
 }
 
 /// The modes a command lists and numbers: the blade's, plus the artefact

@@ -52,6 +52,34 @@ struct ModeOut<'a> {
     reactions: Vec<Reaction>,
 }
 
+/// The units of the JSON fields (SI; parameters carry their own).
+#[derive(Serialize)]
+struct Units {
+    eigenvalue: &'static str,
+    frequency_rad_s: &'static str,
+    frequency_hz: &'static str,
+    per_rev: &'static str,
+    damping_ratio: &'static str,
+    fractions: &'static str,
+    rotor_speed_rad_s: &'static str,
+    rotor_speed_rpm: &'static str,
+}
+
+impl Default for Units {
+    fn default() -> Units {
+        Units {
+            eigenvalue: "1/s",
+            frequency_rad_s: "rad/s",
+            frequency_hz: "Hz",
+            per_rev: "1 (frequency / rotor speed)",
+            damping_ratio: "1",
+            fractions: "1 (kinetic-energy share)",
+            rotor_speed_rad_s: "rad/s",
+            rotor_speed_rpm: "rpm",
+        }
+    }
+}
+
 /// A parameter's value in its declared unit (`unit` null: SI, as declared).
 #[derive(Serialize)]
 struct Param {
@@ -65,13 +93,32 @@ struct ModesOut<'a> {
     constraints: usize,
     parameters: BTreeMap<&'a str, Param>,
     rotor_speed_rad_s: f64,
+    rotor_speed_rpm: f64,
+    /// The blade file, or `built-in paper blade`.
+    blade: &'a str,
+    /// The units of the fields above and of every mode's fields.
+    units: Units,
+    /// `auxblade` and its version.
+    program: String,
     /// The solution path taken (`null-space`, `reduced` or `pencil`).
     method: &'static str,
     modes: Vec<ModeOut<'a>>,
 }
 
+/// What `modes` prints: the modes and how they were solved.
+#[derive(Clone, Copy)]
+pub struct ModesView<'a> {
+    pub modes: &'a [Mode],
+    pub method: auxblade::modal::Method,
+    /// With `--show-artefacts`: say each row's kind.
+    pub kinds: bool,
+    /// The blade file, or `built-in paper blade`.
+    pub blade: &'a str,
+}
+
 /// Render `modes` in `format`.
-pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format: Format, kinds: bool) -> Result<String, CliError> {
+pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, CliError> {
+    let ModesView { modes, method, kinds, blade } = *view;
     use auxblade::model::basis::Field;
     let b = &p.model.basis;
     match format {
@@ -87,6 +134,10 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                     .map(|(q, &v)| (q.name.as_str(), Param { value: q.show(v), unit: q.unit_symbol() }))
                     .collect(),
                 rotor_speed_rad_s: p.system.omega,
+                rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
+                blade,
+                units: Units::default(),
+                program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
                 method: method.name(),
                 modes: modes
                     .iter()
@@ -158,6 +209,13 @@ pub fn modes(p: &Study, modes: &[Mode], method: auxblade::modal::Method, format:
                     format!("{} = {}{unit}", q.name, auxblade_grammar::print::fmt_g(q.show(*v)))
                 })
                 .collect();
+            let _ = writeln!(
+                s,
+                "auxblade {}; blade: {blade}; rotor speed {} rpm (Ω = {:.4} rad/s)",
+                env!("CARGO_PKG_VERSION"),
+                auxblade_grammar::print::fmt_g(p.system.omega * 30.0 / std::f64::consts::PI),
+                p.system.omega
+            );
             let _ = writeln!(
                 s,
                 "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",

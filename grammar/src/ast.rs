@@ -67,11 +67,9 @@ pub enum StatementKind {
 
 pub use crate::ir::BinOp;
 
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Unit {
-    Deg,
-    Rad,
-}
+/// The unit of a literal (defined in the IR, which builds without the
+/// parser).
+pub use crate::ir::Unit;
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct Expr {

@@ -105,8 +105,8 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         };
         let line = index.line(p.span.start);
         let unit = match p.unit {
-            Some(crate::ast::Unit::Deg) => quote!(::core::option::Option::Some(::auxblade::constraints::Unit::Deg)),
-            Some(crate::ast::Unit::Rad) => quote!(::core::option::Option::Some(::auxblade::constraints::Unit::Rad)),
+            Some(crate::ir::Unit::Deg) => quote!(::core::option::Option::Some(::auxblade::constraints::Unit::Deg)),
+            Some(crate::ir::Unit::Rad) => quote!(::core::option::Option::Some(::auxblade::constraints::Unit::Rad)),
             None => quote!(::core::option::Option::None),
         };
         quote!(::auxblade::constraints::ParamSpec { name: ::std::string::String::from(#n), default: #d, unit: #unit, line: #line })

@@ -388,6 +388,13 @@ impl fmt::Display for ScalarDisplay<'_> {
     }
 }
 
+/// An angle unit written on a number: `deg` or `rad`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unit {
+    Deg,
+    Rad,
+}
+
 /// A declared parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Param {
@@ -396,7 +403,7 @@ pub struct Param {
     pub default: Option<f64>,
     /// The unit its default was written in (`param d3 = 30 deg`): values
     /// given without a unit (`--set d3=45`) are in this unit.
-    pub unit: Option<crate::ast::Unit>,
+    pub unit: Option<Unit>,
     pub span: Span,
 }
 

@@ -546,7 +546,7 @@ enum Ctx {
 
 /// The unit of a default written as a literal with a unit (`30 deg`,
 /// `-0.5 rad`): the parameter's declared unit.
-fn literal_unit(e: &Expr) -> Option<ast::Unit> {
+fn literal_unit(e: &Expr) -> Option<Unit> {
     match &e.kind {
         ExprKind::Number { unit, .. } => *unit,
         ExprKind::Neg(inner) => literal_unit(inner),

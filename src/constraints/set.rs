@@ -7,8 +7,8 @@
 //! `constraint!` emits native Rust functions ([`Coef::Native`]). Evaluating
 //! rows for new parameter values never parses or lowers again.
 
-pub use auxblade_grammar::ast::Unit;
 use auxblade_grammar::diag::did_you_mean;
+pub use auxblade_grammar::ir::Unit;
 pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, Quantity, QuantityKind, Scalar};
 use std::sync::Arc;
 

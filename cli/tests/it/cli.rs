@@ -77,7 +77,8 @@ fn modes_table_prints_the_delta3_30_modes() {
     let (code, out, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--count", "4"]);
     assert_eq!(code, 0);
     assert!(out.contains("freq (rad/s)") && out.contains("torsion"), "{out}");
-    assert_eq!(out.lines().count(), 2 + 4);
+    // The program line, the problem line, the column header, four modes.
+    assert_eq!(out.lines().count(), 3 + 4);
 }
 
 #[test]
@@ -93,7 +94,7 @@ fn set_binds_parameters_with_units() {
     let (code, out, err) = run(&["modes", "--aux", d3, "--set", "d3=45", "--count", "4"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.lines().last().unwrap().contains("126.5636"), "{out}");
-    assert!(out.lines().next().unwrap().contains("d3 = 45 deg"), "{out}");
+    assert!(out.lines().nth(1).unwrap().contains("d3 = 45 deg"), "{out}");
     // A unit on a parameter declared without one is an error.
     let (code, _, err) = run(&["modes", "--aux", "examples/constraints/articulated.aux", "--set", "k_beta=1deg"]);
     assert_eq!(code, 1);
@@ -315,7 +316,7 @@ fn modes_say_which_solution_path_was_taken() {
         args.extend(&sets);
         let (code, out, err) = run(&args);
         assert_eq!(code, 0, "{err}");
-        assert!(out.lines().next().unwrap().contains(table), "{out}");
+        assert!(out.lines().nth(1).unwrap().contains(table), "{out}");
         args.extend(["--format", "json"]);
         let (code, out, err) = run(&args);
         assert_eq!(code, 0, "{err}");
@@ -462,7 +463,7 @@ fn an_empty_set_is_named_free_hinges_not_a_cantilever() {
         assert_eq!(code, 0, "{f}: {err}");
         assert!(!err.contains("nothing restrains"), "{f}: {err}");
         if f == "cantilever" {
-            assert!(out.lines().nth(2).unwrap().contains("25.2771"), "{out}");
+            assert!(out.lines().nth(3).unwrap().contains("25.2771"), "{out}");
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -500,7 +501,7 @@ fn init_writes_a_blade_and_a_cantilever_that_solve_and_never_overwrites() {
     let (code, out, err) = run(&["modes", "--blade", blade.to_str().unwrap(), "--aux", aux.to_str().unwrap(), "--count", "2"]);
     assert_eq!(code, 0, "{err}");
     // The sample blade, clamped: the cantilever's first lag mode.
-    assert!(out.lines().nth(2).unwrap().contains("25.2771"), "{out}");
+    assert!(out.lines().nth(3).unwrap().contains("25.2771"), "{out}");
     assert!(!err.contains("nothing restrains"), "{err}");
     std::fs::write(&aux, "# mine\n").unwrap();
     let (code, _, err) = run(&["init", d]);
@@ -508,4 +509,35 @@ fn init_writes_a_blade_and_a_cantilever_that_solve_and_never_overwrites() {
     assert!(err.contains("exists: init never overwrites a file"), "{err}");
     assert_eq!(std::fs::read_to_string(&aux).unwrap(), "# mine\n");
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn the_header_and_json_say_what_was_solved_and_rotor_speed_is_a_set() {
+    let d3 = "examples/constraints/delta3_hinge.aux";
+    let (code, out, err) = run(&["modes", "--aux", d3, "--count", "1"]);
+    assert_eq!(code, 0, "{err}");
+    let first = out.lines().next().unwrap();
+    assert!(
+        first.starts_with(&format!("auxblade {}; blade: built-in paper blade; rotor speed 286 rpm", env!("CARGO_PKG_VERSION"))),
+        "{first}"
+    );
+    let (_, out, _) = run(&["modes", "--aux", d3, "--format", "json", "--blade", "examples/blades/paper_0rpm.toml"]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["blade"], "examples/blades/paper_0rpm.toml");
+    assert_eq!(v["rotor_speed_rpm"].as_f64(), Some(0.0));
+    assert_eq!(v["units"]["frequency_hz"], "Hz");
+    assert!(v["program"].as_str().unwrap().starts_with("auxblade "));
+    // --set rotor_speed_rpm equals a blade file at that speed.
+    let csv = |extra: &[&str]| {
+        let mut a = vec!["modes", "--aux", d3, "--format", "csv"];
+        a.extend(extra);
+        run(&a)
+    };
+    let (code, a, err) = csv(&["--set", "rotor_speed_rpm=0"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(a, csv(&["--blade", "examples/blades/paper_0rpm.toml"]).1);
+    assert_eq!(a, csv(&["--set", "rotor_speed_rpm=0rpm"]).1);
+    let (code, _, err) = csv(&["--set", "rotor_speed_rpm=10deg"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("the rotor speed takes rpm"), "{err}");
 }

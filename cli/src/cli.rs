@@ -203,6 +203,9 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     for w in assembly_warnings(&study.set, &study.system) {
         eprintln!("{w}");
     }
+    for l in auxblade::constraints::lint::two_places(&study.set, &study.params, &study.blade, study.system.omega) {
+        eprintln!("{}", lint_message(&study.set.name, &l));
+    }
     let free = study.free_root();
     if !free.is_empty() {
         let names: Vec<&str> = free.iter().map(|f| if *f == modal::Family::Torsion { "pitch" } else { f.name() }).collect();
@@ -218,6 +221,50 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
         );
     }
     Ok(study)
+}
+
+/// One line for a [`auxblade::constraints::lint::Lint`].
+fn lint_message(name: &str, l: &auxblade::constraints::lint::Lint) -> String {
+    use auxblade::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
+    let what = |q: &auxblade::constraints::Quantity| if q.t_order == 1 { "damper" } else { "spring" };
+    match l {
+        Lint::NaturalOnly { constraint: o, quantity: q, rate, station } => {
+            let kind = what(q);
+            let q0 = auxblade::constraints::Quantity { t_order: 0, ..*q };
+            format!(
+                "warning: {name}:{}:{}: `{}` holds a {kind} term on {q0} (rate {}) but no `{kind} … on {q0}` acts at x = {}: a {kind} only in its natural condition gives wrong physics (Table 1: 93 rad/s instead of 114.8) that drifts as coordinates are added; add `{kind} RATE on {q0}` at that station, or end the line with `# {ALLOW_NATURAL_ONLY}` where this is intended",
+                o.line,
+                o.col,
+                o.text,
+                auxblade_grammar::print::fmt_g(*rate),
+                auxblade_grammar::print::fmt_g(*station)
+            )
+        }
+        Lint::RatesDiffer { constraint, load, quantity: q, in_constraint, in_load } => {
+            let kind = what(q);
+            format!(
+                "warning: {name}:{}:{}: `{}` holds a {kind} rate {} on {q}, but `{}` ({name}:{}:{}) has rate {}: a {kind} must act with the same rate in both places",
+                constraint.line,
+                constraint.col,
+                constraint.text,
+                auxblade_grammar::print::fmt_g(*in_constraint),
+                load.text,
+                load.line,
+                load.col,
+                auxblade_grammar::print::fmt_g(*in_load)
+            )
+        }
+        Lint::LoadOnly { load: o, quantity: q, station } => {
+            let kind = what(q);
+            format!(
+                "note: {name}:{}:{}: `{}` acts only as a load (no natural condition holds {q} at x = {}): it converges, but more slowly than with its natural condition beside it (Table 1's form, e.g. `M_x - k*phi = 0` for a {kind} on phi)",
+                o.line,
+                o.col,
+                o.text,
+                auxblade_grammar::print::fmt_g(*station)
+            )
+        }
+    }
 }
 
 /// Solve a study, rendering its errors.

@@ -4,6 +4,7 @@
 //! Eq. 2 and the load updates Ã, B̃, C̃ of Eqs. 16–18).
 
 pub mod assemble;
+pub mod lint;
 pub mod set;
 
 pub use assemble::{assemble, AssembleError, System};

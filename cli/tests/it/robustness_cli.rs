@@ -427,3 +427,35 @@ fn a_bom_is_accepted_and_nul_bytes_and_huge_identifiers_get_short_escaped_messag
     assert!(err.len() < 4000, "{} bytes of stderr", err.len());
     assert!(err.contains("unknown name `aaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaaa… (3000000 characters)`"), "{err}");
 }
+
+#[test]
+fn a_spring_in_only_one_place_is_linted() {
+    let nat = file("nat.aux", "param k_theta = 67787\nat x = 0:\n  v' = 0\n  w' = 0\n  M_x - k_theta*phi = 0\n");
+    let (code, _, err) = run(&["modes", "--aux", &nat, "--count", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("nat.aux:5:3: `M_x - k_theta*phi = 0` holds a spring term on phi (rate 67787) but no `spring … on phi` acts at x = 0: a spring only in its natural condition gives wrong physics"),
+        "{err}"
+    );
+    assert!(err.contains("end the line with `# allow(natural-only)`"), "{err}");
+    let allowed =
+        file("nat_ok.aux", "param k_theta = 67787\nat x = 0:\n  v' = 0\n  w' = 0\n  M_x - k_theta*phi = 0  # allow(natural-only)\n");
+    let (_, _, err) = run(&["modes", "--aux", &allowed, "--count", "1"]);
+    assert!(!err.contains("natural condition"), "{err}");
+    let rates = file("rates.aux", "param k = 67787\nat x = 0:\n  spring 2*k on phi\n  M_x - k*phi = 0\n  v' = 0\n  w' = 0\n");
+    let (_, _, err) = run(&["modes", "--aux", &rates, "--count", "1"]);
+    assert!(
+        err.contains("rates.aux:4:3: `M_x - k*phi = 0` holds a spring rate 67787 on phi, but `spring 2*k on phi`")
+            && err.contains("rates.aux:3:3) has rate 1.35574e5"),
+        "{err}"
+    );
+    let load = file("load.aux", "at x = 0:\n  spring 1e4 on phi\n  v' = 0\n  w' = 0\n");
+    let (_, _, err) = run(&["modes", "--aux", &load, "--count", "1"]);
+    assert!(err.contains("note: ") && err.contains("load.aux:2:3: `spring 1e4 on phi` acts only as a load"), "{err}");
+    // Table 1's form (both places) and the δ3 hinge: no lint.
+    for f in ["examples/constraints/table1.aux", "examples/constraints/articulated.aux", "examples/constraints/delta3_hinge.aux"] {
+        let (_, _, err) =
+            run(&["modes", "--aux", f, "--set", if f.contains("delta3") { "d3=30" } else { "k_theta=67787" }, "--count", "1"]);
+        assert!(!err.contains("natural condition gives") && !err.contains("acts only as a load") && !err.contains("rates"), "{f}: {err}");
+    }
+}

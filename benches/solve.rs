@@ -85,5 +85,25 @@ fn compile(c: &mut Criterion) {
     c.bench_function("compile/20_statements", |b| b.iter(|| ConstraintSet::from_text("bench.aux", black_box(&src)).unwrap()));
 }
 
-criterion_group!(benches, bench, compile);
+/// Model assembly against the number of `[[station]]` tables (issue #12,
+/// item 9: linear since the station lookup bisects; it was quadratic).
+fn stations(c: &mut Criterion) {
+    use auxblade::model::blade::{Sections, Station};
+    let base = Blade::paper_sample();
+    let p = base.props_at(0.0);
+    let mut g = c.benchmark_group("model_new/tabulated_stations");
+    g.sample_size(10);
+    for n in [100usize, 1000, 10_000] {
+        let mut b = base.clone();
+        b.sections = Sections::Tabulated(
+            (0..n)
+                .map(|i| Station { x: if i + 1 == n { base.length } else { base.length * i as f64 / (n - 1) as f64 }, props: p })
+                .collect(),
+        );
+        g.bench_function(n.to_string(), |bch| bch.iter(|| StructuralModel::new(black_box(&b))));
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench, compile, stations);
 criterion_main!(benches);

@@ -144,9 +144,13 @@ impl Blade {
             Sections::Uniform(p) => *p,
             Sections::Tabulated(st) => {
                 let x = x.clamp(st[0].x, st[st.len() - 1].x);
-                let i = match st.iter().position(|s| s.x >= x) {
-                    Some(0) | None => return st[0].props,
-                    Some(i) => i,
+                // First station with s.x >= x, by bisection: a linear scan here
+                // made model assembly quadratic in the station count (one call
+                // per quadrature point, and the points grow with the stations).
+                let i = match st.partition_point(|s| s.x < x) {
+                    0 => return st[0].props,
+                    i if i == st.len() => return st[0].props,
+                    i => i,
                 };
                 let (a, b) = (&st[i - 1], &st[i]);
                 let t = if b.x > a.x { (x - a.x) / (b.x - a.x) } else { 1.0 };

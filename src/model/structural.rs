@@ -80,11 +80,8 @@ impl Tension {
         if n < 2 || x >= self.bp[n - 1] {
             return 0.0;
         }
-        // Interval containing x.
-        let i = match self.bp[1..].iter().position(|&b| x < b) {
-            Some(i) => i,
-            None => n - 2,
-        };
+        // Interval containing x, by bisection (linear in the stations overall).
+        let i = self.bp[1..].partition_point(|&b| b <= x).min(n - 2);
         self.tail[i + 1] + self.partial(i, x.max(self.bp[0]))
     }
 }

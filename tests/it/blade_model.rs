@@ -347,6 +347,70 @@ fn tabulated_uniform_equals_uniform() {
     }
 }
 
+/// A linear taper `p(x) = p0 + (p1 − p0) x / L`, exact at every station.
+fn taper(p0: SectionProps, x: f64, l: f64) -> SectionProps {
+    let t = x / l;
+    SectionProps {
+        flap_stiffness: p0.flap_stiffness * (1.0 - 0.5 * t),
+        lag_stiffness: p0.lag_stiffness * (1.0 - 0.4 * t),
+        torsion_stiffness: p0.torsion_stiffness * (1.0 - 0.3 * t),
+        mass: p0.mass * (1.0 - 0.35 * t),
+        chordwise_inertia: p0.chordwise_inertia * (1.0 - 0.25 * t),
+        flapwise_inertia: p0.flapwise_inertia * (1.0 - 0.2 * t),
+    }
+}
+
+#[test]
+fn many_stations_describe_the_same_taper_as_three() {
+    // Issue #12, item 9: model assembly was quadratic in the station count (a
+    // linear scan per quadrature point; 16 000 stations took 5 s, now 0.8 s,
+    // measured by hand with the release binary and not asserted here). A
+    // linear taper given by 3 stations or by 4 001 is the same function, so the
+    // interpolated properties agree at arbitrary points and the matrices agree
+    // to quadrature accuracy.
+    let base = Blade::paper_sample().with_coordinates(Coordinates { lag: 6, flap: 6, torsion: 5, root_translation: false });
+    let (l, p0) = (base.length, paper_props());
+    let tabulated = |n: usize| {
+        let mut b = base.clone();
+        b.sections = Sections::Tabulated(
+            (0..n)
+                .map(|i| {
+                    let x = if i + 1 == n { l } else { l * i as f64 / (n - 1) as f64 };
+                    Station { x, props: taper(p0, x, l) }
+                })
+                .collect(),
+        );
+        b
+    };
+    let (few, many) = (tabulated(3), tabulated(4001));
+    for k in 0..=997 {
+        let x = l * (k as f64 * 0.618_033_988_749).fract();
+        let (got, want) = (many.props_at(x), taper(p0, x, l));
+        for (g, w, name) in [
+            (got.flap_stiffness, want.flap_stiffness, "EI_flap"),
+            (got.lag_stiffness, want.lag_stiffness, "EI_lag"),
+            (got.torsion_stiffness, want.torsion_stiffness, "GJ"),
+            (got.mass, want.mass, "m"),
+            (got.chordwise_inertia, want.chordwise_inertia, "MI_yy"),
+            (got.flapwise_inertia, want.flapwise_inertia, "MI_zz"),
+        ] {
+            assert!((g - w).abs() <= 1e-12 * w.abs(), "{name} at x = {x}: {g} vs {w}");
+        }
+    }
+    let (mf, mm) = (StructuralModel::new(&few), StructuralModel::new(&many));
+    for (name, a, b) in [("A", &mf.a, &mm.a), ("C0", &mf.c0, &mm.c0), ("C2", &mf.c2, &mm.c2)] {
+        // Entries that cancel to ~0 (the rigid-lag C2 term) against a fraction of the scale.
+        let floor = 1e-4 * max_abs(a);
+        for i in 0..a.nrows() {
+            for j in 0..a.ncols() {
+                let s = (a[(i, i)].abs() * a[(j, j)].abs()).sqrt().max(floor);
+                let e = (a[(i, j)] - b[(i, j)]).abs() / s;
+                assert!(e < 1e-9, "{name}[{i},{j}]: 3 stations {} vs 4001 stations {} (rel {e:e})", a[(i, j)], b[(i, j)]);
+            }
+        }
+    }
+}
+
 #[test]
 fn quadrature_converged_at_30_modes() {
     // Doubling the points must not change the 30-mode matrices: compare the

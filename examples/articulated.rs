@@ -39,11 +39,14 @@ fn main() {
     let without_m = &flap_modes(&model, &without, 0.0)[1];
     let a = auxblade::modal::shapes::shape(&model, with_m, 11);
     let b = auxblade::modal::shapes::shape(&model, without_m, 11);
+    // Undamped modes: the shapes are real (their Im is rounding).
+    let re = |v: &[faer::c64]| -> Vec<f64> { v.iter().map(|z| z.re).collect() };
+    let (aw, bw, am, bm) = (re(&a.fields.w), re(&b.fields.w), re(&a.fields.m_eta), re(&b.fields.m_eta));
     // Same sign convention for both curves.
-    let sign = if a.w.iter().zip(&b.w).map(|(x, y)| x * y).sum::<f64>() < 0.0 { -1.0 } else { 1.0 };
+    let sign = if aw.iter().zip(&bw).map(|(x, y)| x * y).sum::<f64>() < 0.0 { -1.0 } else { 1.0 };
     for i in 0..a.x.len() {
-        println!("  {:6.2}  {:14.4}  {:14.4}", a.x[i] / model.blade().length, a.m_eta[i], sign * b.m_eta[i]);
+        println!("  {:6.2}  {:14.4}  {:14.4}", a.x[i] / model.blade().length, am[i], sign * bm[i]);
     }
-    let max = a.m_eta.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-    println!("  root moment / max: with {:.1e}, without {:.1e}", a.m_eta[0].abs() / max, b.m_eta[0].abs() / max);
+    let max = am.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    println!("  root moment / max: with {:.1e}, without {:.1e}", am[0].abs() / max, bm[0].abs() / max);
 }

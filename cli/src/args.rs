@@ -103,10 +103,33 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
         format: ShapeFormat,
+        /// How each complex field is written: real and imaginary parts
+        /// (`v_re_m`, `v_im_m`, …) or amplitude and phase (`v_amp_m`,
+        /// `v_phase_deg`, …). The motion is Re[(re + i·im)·e^(s t)]; the
+        /// eigenvector is scaled so its largest generalized coordinate is real and 1.
+        #[arg(long, value_enum, default_value_t = ComplexForm::ReIm)]
+        complex: ComplexForm,
         /// Also draw the shapes to this SVG (or PNG) file.
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum ComplexForm {
+    /// Real and imaginary parts.
+    ReIm,
+    /// Amplitude and phase (degrees).
+    AmpPhase,
+}
+
+impl From<ComplexForm> for auxblade::modal::shapes::ShapeForm {
+    fn from(c: ComplexForm) -> Self {
+        match c {
+            ComplexForm::ReIm => Self::ReIm,
+            ComplexForm::AmpPhase => Self::AmpPhase,
+        }
+    }
 }
 
 #[derive(Debug, clap::Args)]

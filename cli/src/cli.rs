@@ -299,7 +299,9 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         }
         Command::Paper { out } => crate::paper::paper(&out),
         Command::Init { dir } => init(&dir),
-        Command::Shapes { problem, mode, points, format, plot } => shapes(&problem, mode, points, format, plot.as_deref()),
+        Command::Shapes { problem, mode, points, format, complex, plot } => {
+            shapes(&problem, mode, points, format, complex.into(), plot.as_deref())
+        }
     }
 }
 
@@ -428,7 +430,14 @@ fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
     modes.iter().filter(|m| m.kind == modal::Kind::Blade).cloned().collect()
 }
 
-fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: Option<&Path>) -> Result<String, CliError> {
+fn shapes(
+    a: &ProblemArgs,
+    k: usize,
+    points: usize,
+    format: ShapeFormat,
+    form: modal::shapes::ShapeForm,
+    plot: Option<&Path>,
+) -> Result<String, CliError> {
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
     }
@@ -442,5 +451,6 @@ fn shapes(a: &ProblemArgs, k: usize, points: usize, format: ShapeFormat, plot: O
     if let Some(path) = plot {
         crate::plot::shape_plot(path, &shape, k, mode).map_err(|e| crate::plot::plot_error(path, e))?;
     }
-    crate::formats::shape(&shape, format)
+    let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
+    crate::formats::shape(&p, &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form }, format)
 }

@@ -2,7 +2,7 @@
 //! for programs. The JSON field names are part of the interface.
 
 use crate::cli::{CliError, Format, ShapeFormat};
-use auxblade::modal::shapes::Shape;
+use auxblade::modal::shapes::{Column, Shape, ShapeForm};
 use auxblade::modal::Mode;
 use auxblade::Study;
 use serde::Serialize;
@@ -274,18 +274,121 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
     }
 }
 
-/// Render a mode shape.
-pub fn shape(s: &Shape, format: ShapeFormat) -> Result<String, CliError> {
+/// The scaling of every shape, as written into the JSON.
+pub const SHAPE_NORMALISATION: &str = "eigenvector q scaled so that its largest component is real and 1 (1 rad for a rigid rotation, 1 m for a cantilever-mode amplitude); each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]";
+
+/// Columns as one JSON object, in output order (serde_json's map sorts).
+struct Ordered<'a>(&'a [Column]);
+
+impl Serialize for Ordered<'_> {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = ser.serialize_map(Some(self.0.len()))?;
+        for c in self.0 {
+            m.serialize_entry(&c.name, &c.values)?;
+        }
+        m.end()
+    }
+}
+
+/// Column units as one JSON object, in output order.
+struct OrderedUnits<'a>(&'a [Column]);
+
+impl Serialize for OrderedUnits<'_> {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = ser.serialize_map(Some(self.0.len()))?;
+        for c in self.0 {
+            m.serialize_entry(&c.name, c.unit.replace('_', " ").as_str())?;
+        }
+        m.end()
+    }
+}
+
+#[derive(Serialize)]
+struct ShapeMode<'a> {
+    index: usize,
+    eigenvalue: [f64; 2],
+    frequency_rad_s: f64,
+    frequency_hz: f64,
+    damping_ratio: f64,
+    dominant: &'a str,
+    kind: &'a str,
+    stable: bool,
+}
+
+#[derive(Serialize)]
+struct ShapeOut<'a> {
+    program: String,
+    blade: &'a str,
+    rotor_speed_rpm: f64,
+    parameters: BTreeMap<&'a str, Param>,
+    mode: ShapeMode<'a>,
+    normalisation: &'static str,
+    /// `re-im` or `amp-phase`.
+    form: &'static str,
+    /// Unit of each column (the names carry it as a suffix too).
+    units: OrderedUnits<'a>,
+    /// The columns, named as in the CSV header.
+    columns: Ordered<'a>,
+}
+
+/// What `shapes` writes: mode `k` of `p` sampled along the span.
+pub struct ShapeView<'a> {
+    pub shape: &'a Shape,
+    pub k: usize,
+    pub mode: &'a Mode,
+    pub blade: &'a str,
+    pub form: ShapeForm,
+}
+
+/// Render a mode shape. CSV and JSON share [`Shape::columns`]' names
+/// (`x_m`, `v_re_m`, …, `M_x_im_N_m`, units as the suffix).
+pub fn shape(p: &Study, view: &ShapeView<'_>, format: ShapeFormat) -> Result<String, CliError> {
+    let cols = view.shape.columns(view.form);
     match format {
-        ShapeFormat::Json => serde_json::to_string_pretty(s).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string())),
+        ShapeFormat::Json => {
+            let m = view.mode;
+            let out = ShapeOut {
+                program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
+                blade: view.blade,
+                rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
+                parameters: p
+                    .set
+                    .params
+                    .iter()
+                    .zip(&p.params)
+                    .map(|(q, &v)| (q.name.as_str(), Param { value: q.show(v), unit: q.unit_symbol() }))
+                    .collect(),
+                mode: ShapeMode {
+                    index: view.k,
+                    eigenvalue: m.eigenvalue,
+                    frequency_rad_s: m.frequency_rad_s,
+                    frequency_hz: m.frequency_hz,
+                    damping_ratio: m.damping_ratio,
+                    dominant: m.dominant.name(),
+                    kind: m.kind.name(),
+                    stable: m.stable,
+                },
+                normalisation: SHAPE_NORMALISATION,
+                form: match view.form {
+                    ShapeForm::ReIm => "re-im",
+                    ShapeForm::AmpPhase => "amp-phase",
+                },
+                units: OrderedUnits(&cols),
+                columns: Ordered(&cols),
+            };
+            serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
+        }
         ShapeFormat::Csv => {
-            let mut o = String::from("x,v,w,phi,M_eta,M_zeta,M_x\n");
-            for i in 0..s.x.len() {
-                for (k, v) in [s.x[i], s.v[i], s.w[i], s.phi[i], s.m_eta[i], s.m_zeta[i], s.m_x[i]].into_iter().enumerate() {
+            let mut o = cols.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(",");
+            o.push('\n');
+            for i in 0..view.shape.x.len() {
+                for (k, c) in cols.iter().enumerate() {
                     if k > 0 {
                         o.push(',');
                     }
-                    push_num(&mut o, v);
+                    push_num(&mut o, c.values[i]);
                 }
                 o.push('\n');
             }

@@ -552,7 +552,7 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
         let flap: Vec<&Mode> = sol.modes.iter().filter(|m| m.dominant == Family::Flap && m.eigenvalue[1] > 1e-6).collect();
         let m = flap.get(1).ok_or_else(|| internal("Fig. 4", "no second flap mode"))?;
         let sh = modal::shapes::shape(model, m, points);
-        Ok((sh.x, sh.m_eta, m.eigenvalue[1]))
+        Ok((sh.x, sh.fields.m_eta.iter().map(|z| z.re).collect(), m.eigenvalue[1]))
     };
     let (x, with, freq_with) = second_flap(&model, &set)?;
     let (_, wo, freq_without) = second_flap(&model, &without)?;

@@ -123,38 +123,48 @@ impl Paint for ShapePaint<'_> {
         root.fill(&WHITE)?;
         let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
         let l = *s.x.last().unwrap_or(&1.0);
-        let title = format!("Mode {k}: {:.3} rad/s ({:.3} Hz), {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name());
-        let (lo, hi) = range(&[&s.v, &s.w, &s.phi]);
-        let mut c = ChartBuilder::on(&top)
-            .caption(title, ("sans-serif", 20))
-            .margin(10)
-            .x_label_area_size(40)
-            .y_label_area_size(70)
-            .build_cartesian_2d(0.0..l, lo..hi)?;
-        let xfmt = |v: &f64| tick_in(*v, l);
-        let yfmt = |v: &f64| tick_in(*v, hi - lo);
-        c.configure_mesh()
-            .x_desc("x (m)")
-            .y_desc("displacement (m), twist (rad)")
-            .x_label_formatter(&xfmt)
-            .y_label_formatter(&yfmt)
-            .draw()?;
-        for (name, ys, col) in [("v (lag)", &s.v, BLUE), ("w (flap)", &s.w, RED), ("phi (torsion)", &s.phi, GREEN)] {
-            c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
-                .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+        // A damped mode's phase varies along the span: draw Im dashed beside Re.
+        let complex = s.imaginary_share() > 1e-6;
+        let zeta = if m.damping_ratio != 0.0 { format!(", ζ = {:.4}", m.damping_ratio) } else { String::new() };
+        let title = format!("Mode {k}: {:.3} rad/s ({:.3} Hz){zeta}, {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name());
+        let f = &s.fields;
+        let parts = |v: &[faer::c64]| -> (Vec<f64>, Vec<f64>) { (v.iter().map(|z| z.re).collect(), v.iter().map(|z| z.im).collect()) };
+        let panels = [
+            (
+                "displacement (m), twist (rad)",
+                [("v (lag)", parts(&f.v), BLUE), ("w (flap)", parts(&f.w), RED), ("phi (torsion)", parts(&f.phi), GREEN)],
+            ),
+            (
+                "moment (N m)",
+                [("M_zeta (lag)", parts(&f.m_zeta), BLUE), ("M_eta (flap)", parts(&f.m_eta), RED), ("M_x (torsion)", parts(&f.m_x), GREEN)],
+            ),
+        ];
+        for (pi, (area, (y_desc, series))) in [top, bottom].iter().zip(panels.iter()).enumerate() {
+            let all: Vec<&[f64]> =
+                series.iter().flat_map(|(_, (re, im), _)| if complex { vec![&re[..], &im[..]] } else { vec![&re[..]] }).collect();
+            let (lo, hi) = range(&all);
+            let mut b = ChartBuilder::on(area);
+            if pi == 0 {
+                b.caption(title.as_str(), ("sans-serif", 20));
+            }
+            let mut c = b.margin(10).x_label_area_size(40).y_label_area_size(70).build_cartesian_2d(0.0..l, lo..hi)?;
+            let xfmt = |v: &f64| tick_in(*v, l);
+            let yfmt = |v: &f64| tick_in(*v, hi - lo);
+            c.configure_mesh().x_desc("x (m)").y_desc(*y_desc).x_label_formatter(&xfmt).y_label_formatter(&yfmt).draw()?;
+            for (name, (re, im), col) in series.iter() {
+                let col = *col;
+                let label = if complex { format!("{name}, Re") } else { name.to_string() };
+                c.draw_series(LineSeries::new(s.x.iter().copied().zip(re.iter().copied()), col.stroke_width(2)))?
+                    .label(label)
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
+                if complex {
+                    c.draw_series(DashedLineSeries::new(s.x.iter().copied().zip(im.iter().copied()), 6, 4, col.stroke_width(2)))?
+                        .label(format!("{name}, Im"))
+                        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], col.stroke_width(2)));
+                }
+            }
+            c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         }
-        c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
-        let (lo, hi) = range(&[&s.m_eta, &s.m_zeta, &s.m_x]);
-        let mut c = ChartBuilder::on(&bottom).margin(10).x_label_area_size(40).y_label_area_size(70).build_cartesian_2d(0.0..l, lo..hi)?;
-        let yfmt = |v: &f64| tick_in(*v, hi - lo);
-        c.configure_mesh().x_desc("x (m)").y_desc("moment (N m)").x_label_formatter(&xfmt).y_label_formatter(&yfmt).draw()?;
-        for (name, ys, col) in [("M_zeta (lag)", &s.m_zeta, BLUE), ("M_eta (flap)", &s.m_eta, RED), ("M_x (torsion)", &s.m_x, GREEN)] {
-            c.draw_series(LineSeries::new(s.x.iter().copied().zip(ys.iter().copied()), col.stroke_width(2)))?
-                .label(name)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-        }
-        c.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
         Ok(())
     }
 }

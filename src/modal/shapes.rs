@@ -1,25 +1,126 @@
 //! Physical mode shapes along the span: v, w, φ and the moments M_eta,
 //! M_zeta, M_x of a mode, recovered from q with the same rows the
 //! conditions use (Eqs. 9, 11–14).
+//!
+//! # Normalisation and complex shapes
+//!
+//! A mode is the eigenpair `(s, q)` of the constrained system, scaled by
+//! [`crate::modal::Mode::q`]'s rule: the largest `|q_i|` is real and equal to 1.
+//! Each field is the complex row product `u(x) = r(x)ᵀ q` (`r` the field or
+//! resultant row of Eq. 9 or Eq. 14), and the blade moves as
+//!
+//! ```text
+//! u(x, t) = Re[ u(x) e^{s t} ] = Re[(u_re + i u_im) e^{s t}]
+//! ```
+//!
+//! An undamped mode has `u_im = 0` to rounding and `u_re` is its shape. A damped
+//! mode has a phase that varies along the span; it is given as real and
+//! imaginary parts ([`ShapeForm::ReIm`]) or as amplitude `|u|` and phase
+//! `arg u` in degrees ([`ShapeForm::AmpPhase`]). Values are in m (v, w), rad (φ)
+//! and N m (moments) for the mode so scaled: the largest generalized coordinate
+//! is 1 rad for a rigid rotation or 1 m for a cantilever-mode amplitude.
+//!
+//! [`Shape::columns`] is the one list of column names and units; the CLI's CSV
+//! header and JSON keys both come from it.
 
 use crate::modal::Mode;
 use crate::model::basis::Field;
 use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
-use serde::Serialize;
+use faer::c64;
 
-/// Shape of one mode at `points` stations from root to tip. Complex values
-/// are given as their real part after the mode's normalisation (largest q
-/// component real and 1), which is the physical shape of an undamped mode.
-#[derive(Debug, Clone, Serialize)]
+/// Complex values of the six fields at each station.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Fields {
+    pub v: Vec<c64>,
+    pub w: Vec<c64>,
+    pub phi: Vec<c64>,
+    pub m_eta: Vec<c64>,
+    pub m_zeta: Vec<c64>,
+    pub m_x: Vec<c64>,
+}
+
+/// Shape of one mode at evenly spaced stations from root to tip.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Shape {
+    /// Stations (m).
     pub x: Vec<f64>,
-    pub v: Vec<f64>,
-    pub w: Vec<f64>,
-    pub phi: Vec<f64>,
-    pub m_eta: Vec<f64>,
-    pub m_zeta: Vec<f64>,
-    pub m_x: Vec<f64>,
+    /// The complex fields `r(x)ᵀ q` (see the module docs for the scaling).
+    pub fields: Fields,
+}
+
+/// How [`Shape::columns`] splits each complex field into two real columns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ShapeForm {
+    /// `NAME_re_UNIT`, `NAME_im_UNIT`.
+    #[default]
+    ReIm,
+    /// `NAME_amp_UNIT` (|u|) and `NAME_phase_deg` (arg u in (−180°, 180°]).
+    AmpPhase,
+}
+
+/// One output column: its name (unit as the suffix, as in `frequency_rad_s`),
+/// its unit and its values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Column {
+    pub name: String,
+    pub unit: &'static str,
+    pub values: Vec<f64>,
+}
+
+impl Shape {
+    /// The six fields with their output names and units, in output order.
+    pub fn named_fields(&self) -> [(&'static str, &'static str, &[c64]); 6] {
+        let f = &self.fields;
+        [
+            ("v", "m", &f.v),
+            ("w", "m", &f.w),
+            ("phi", "rad", &f.phi),
+            ("M_eta", "N_m", &f.m_eta),
+            ("M_zeta", "N_m", &f.m_zeta),
+            ("M_x", "N_m", &f.m_x),
+        ]
+    }
+
+    /// `x_m`, then two columns per field in `form`. The names are those of the
+    /// CSV header and the JSON keys.
+    pub fn columns(&self, form: ShapeForm) -> Vec<Column> {
+        let mut out = vec![Column { name: "x_m".into(), unit: "m", values: self.x.clone() }];
+        for (name, unit, vals) in self.named_fields() {
+            match form {
+                ShapeForm::ReIm => {
+                    out.push(Column { name: format!("{name}_re_{unit}"), unit, values: vals.iter().map(|z| z.re).collect() });
+                    out.push(Column { name: format!("{name}_im_{unit}"), unit, values: vals.iter().map(|z| z.im).collect() });
+                }
+                ShapeForm::AmpPhase => {
+                    out.push(Column { name: format!("{name}_amp_{unit}"), unit, values: vals.iter().map(|z| z.norm()).collect() });
+                    out.push(Column {
+                        name: format!("{name}_phase_deg"),
+                        unit: "deg",
+                        values: vals.iter().map(|z| if z.norm() == 0.0 { 0.0 } else { z.im.atan2(z.re).to_degrees() }).collect(),
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Largest `|Im u| / max |u|` over the fields: 0 for an undamped mode
+    /// (to rounding), O(1) for a mode whose phase varies along the span.
+    pub fn imaginary_share(&self) -> f64 {
+        self.named_fields()
+            .iter()
+            .map(|(_, _, v)| {
+                let amp = v.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                let im = v.iter().map(|z| z.im.abs()).fold(0.0, f64::max);
+                if amp > 0.0 {
+                    im / amp
+                } else {
+                    0.0
+                }
+            })
+            .fold(0.0, f64::max)
+    }
 }
 
 /// Sample `mode` at `points` (≥ 2) evenly spaced stations.
@@ -28,16 +129,17 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
     let n = model.n();
     let l = model.blade().length;
     let mut row = vec![0.0; n];
-    let dot = |row: &[f64]| -> f64 { row.iter().zip(&mode.q).map(|(r, q)| r * q.re).sum() };
-    let mut s = Shape { x: Vec::with_capacity(points), v: vec![], w: vec![], phi: vec![], m_eta: vec![], m_zeta: vec![], m_x: vec![] };
+    let dot = |row: &[f64]| -> c64 { row.iter().zip(&mode.q).fold(c64::new(0.0, 0.0), |acc, (r, q)| acc + *q * *r) };
+    let mut s = Shape { x: Vec::with_capacity(points), fields: Fields::default() };
     for i in 0..points {
         let x = l * i as f64 / (points - 1) as f64;
         s.x.push(x);
-        for (f, out) in [(Field::V, &mut s.v), (Field::W, &mut s.w), (Field::Phi, &mut s.phi)] {
-            model.field_row(f, 0, x, &mut row).expect("order 0 exists");
+        let f = &mut s.fields;
+        for (field, out) in [(Field::V, &mut f.v), (Field::W, &mut f.w), (Field::Phi, &mut f.phi)] {
+            model.field_row(field, 0, x, &mut row).expect("order 0 exists");
             out.push(dot(&row));
         }
-        for (r, out) in [(Resultant::MEta, &mut s.m_eta), (Resultant::MZeta, &mut s.m_zeta), (Resultant::MX, &mut s.m_x)] {
+        for (r, out) in [(Resultant::MEta, &mut f.m_eta), (Resultant::MZeta, &mut f.m_zeta), (Resultant::MX, &mut f.m_x)] {
             model.resultant_row(r, x, &mut row);
             out.push(dot(&row));
         }

@@ -29,6 +29,8 @@ mod robustness_input;
 #[cfg(feature = "text")]
 mod robustness_numeric;
 #[cfg(feature = "text")]
+mod shapes;
+#[cfg(feature = "text")]
 mod stiff_springs;
 #[cfg(feature = "text")]
 mod sweep;

@@ -117,8 +117,9 @@ fn fig4_moments(with_29c: bool) -> (f64, f64) {
     let sol = solve(&m, &set, &[("k_beta", 0.0)]);
     let flap = family_modes(&sol, Family::Flap);
     let shape = auxblade::modal::shapes::shape(&m, flap[1], 101);
-    let max = shape.m_eta.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-    (shape.m_eta[0].abs(), max)
+    let m_eta: Vec<f64> = shape.fields.m_eta.iter().map(|z| z.re).collect();
+    let max = m_eta.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+    (m_eta[0].abs(), max)
 }
 
 #[test]

@@ -177,7 +177,10 @@ fn shapes_csv_and_plot() {
     ]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().collect();
-    assert_eq!(lines[0], "x,v,w,phi,M_eta,M_zeta,M_x");
+    assert_eq!(
+        lines[0],
+        "x_m,v_re_m,v_im_m,w_re_m,w_im_m,phi_re_rad,phi_im_rad,M_eta_re_N_m,M_eta_im_N_m,M_zeta_re_N_m,M_zeta_im_N_m,M_x_re_N_m,M_x_im_N_m"
+    );
     assert_eq!(lines.len(), 12);
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(text.starts_with("<svg") && text.contains("x (m)") && text.contains("moment (N m)"));
@@ -188,6 +191,49 @@ fn shapes_csv_and_plot() {
     assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
     let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/articulated.aux", "--mode", "999"]);
     assert_eq!(code, 1, "{err}");
+}
+
+#[test]
+fn damped_shapes_give_the_same_columns_in_csv_and_json_with_units() {
+    // Issue #12, item 12: a damped mode's shape is complex; CSV header and JSON
+    // keys are the same names, with the unit as the suffix.
+    let base = ["shapes", "--aux", "examples/constraints/articulated.aux", "--set", "c_zeta=3000", "--mode", "1", "--points", "5"];
+    for form in ["re-im", "amp-phase"] {
+        let (code, csv, err) = run(&[&base[..], &["--complex", form]].concat());
+        assert_eq!(code, 0, "{err}");
+        let (code, json, err) = run(&[&base[..], &["--complex", form, "--format", "json"]].concat());
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+        let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+        // serde_json::Value sorts keys: compare as sets, then the written order.
+        let mut sorted = header.clone();
+        sorted.sort_unstable();
+        let keys: Vec<&str> = v["columns"].as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        let units: Vec<&str> = v["units"].as_object().unwrap().keys().map(|k| k.as_str()).collect();
+        assert_eq!(sorted, keys, "{form}");
+        assert_eq!(sorted, units, "{form}");
+        let columns_at = json.find("\"columns\"").unwrap();
+        let pos: Vec<usize> = header.iter().map(|h| columns_at + json[columns_at..].find(&format!("\"{h}\":")).unwrap()).collect();
+        assert!(pos.windows(2).all(|w| w[0] < w[1]), "{form}: JSON columns in CSV order");
+        assert_eq!(v["form"], form);
+        assert!(v["normalisation"].as_str().unwrap().contains("largest component is real and 1"));
+        assert!(v["mode"]["damping_ratio"].as_f64().unwrap() > 0.01);
+        // The CSV rows are the JSON columns, number for number.
+        for (i, row) in csv.lines().skip(1).enumerate() {
+            for (name, cell) in header.iter().zip(row.split(',')) {
+                assert_eq!(cell.parse::<f64>().unwrap(), v["columns"][*name][i].as_f64().unwrap(), "{form} {name} row {i}");
+            }
+        }
+        if form == "re-im" {
+            // The lag mode's tip deflection has an imaginary part: its phase varies along the span.
+            let im = v["columns"]["v_im_m"][4].as_f64().unwrap();
+            let re = v["columns"]["v_re_m"][4].as_f64().unwrap();
+            assert!(im.abs() > 1e-3 * re.abs(), "tip v = {re} + {im}i");
+        } else {
+            assert_eq!(header[2], "v_phase_deg");
+            assert_eq!(v["units"]["v_phase_deg"], "deg");
+        }
+    }
 }
 
 #[test]

@@ -1,0 +1,118 @@
+//! Complex mode shapes of damped modes (issue 12, item 12) against the FE
+//! reference (`auxblade::reference::fe`, Hermite beam elements with root
+//! springs and dampers, no shared code with the modal path). Both shapes have
+//! an arbitrary complex scale, so each is divided by its own tip value; what
+//! remains, u(x)/u(L), is a property of the mode, with a phase that varies
+//! along the span for a damped mode.
+
+use crate::common::*;
+use auxblade::modal::shapes::{shape, ShapeForm};
+use auxblade::modal::{Family, Kind, Mode};
+use auxblade::model::blade::Coordinates;
+use auxblade::reference::fe::{fe_modes, Family as FeFamily, FeMode, FeRoot, FeSolution, RootSlope};
+use auxblade::Blade;
+use faer::c64;
+
+const K_BETA: f64 = 1e4;
+const K_ZETA: f64 = 1e5;
+const K_THETA: f64 = 67787.0;
+
+fn nearest(fe: &FeSolution, family: FeFamily, s: c64) -> &FeMode {
+    fe.family_modes(family).into_iter().min_by(|a, b| (a.s_c64() - s).norm().total_cmp(&(b.s_c64() - s).norm())).unwrap()
+}
+
+#[test]
+fn damped_shapes_match_the_fe_reference_in_amplitude_and_phase() {
+    let (cz, cb, ct) = (3e4, 3e3, 30.0);
+    let blade = Blade::paper_sample().with_coordinates(Coordinates::uniform(14));
+    let m = model(&blade);
+    let set = text("examples/constraints/articulated.aux");
+    let sol = solve(&m, &set, &[("c_zeta", cz), ("c_beta", cb), ("c_theta", ct)]);
+    let root =
+        FeRoot::new(RootSlope::Hinge { k: K_ZETA, c: cz }, RootSlope::Hinge { k: K_BETA, c: cb }, RootSlope::Hinge { k: K_THETA, c: ct });
+    let fe = fe_modes(&blade, &root, 120).unwrap();
+    let mut checked = 0;
+    for (family, fe_family) in [(Family::Lag, FeFamily::Lag), (Family::Flap, FeFamily::Flap)] {
+        let ours: Vec<&Mode> =
+            sol.modes.iter().filter(|md| md.kind == Kind::Blade && md.dominant == family && md.eigenvalue[1] > 1e-6).take(2).collect();
+        for md in ours {
+            let s = c64::new(md.eigenvalue[0], md.eigenvalue[1]);
+            let fm = nearest(&fe, fe_family, s);
+            assert!((fm.s_c64() - s).norm() <= 1e-3 * s.norm(), "{family:?}: eigenvalue {s} vs FE {}", fm.s_c64());
+            let sh = shape(&m, md, 21);
+            let (ours_f, fe_f): (Vec<c64>, Vec<c64>) = match family {
+                Family::Lag => (sh.fields.v.clone(), sh.x.iter().map(|&x| fm.shape.v_at(x)).collect()),
+                _ => (sh.fields.w.clone(), sh.x.iter().map(|&x| fm.shape.w_at(x)).collect()),
+            };
+            let (ot, ft) = (*ours_f.last().unwrap(), *fe_f.last().unwrap());
+            let mut phase_spread: f64 = 0.0;
+            let biggest = fe_f.iter().map(|b| (b / ft).norm()).fold(0.0, f64::max);
+            for (i, (&a, &b)) in ours_f.iter().zip(&fe_f).enumerate().skip(1) {
+                let (ra, rb) = (a / ot, b / ft);
+                assert!((ra - rb).norm() <= 1e-3 * biggest, "{family:?} s = {s:.4}, x = {}: {ra:.6} vs FE {rb:.6}", sh.x[i]);
+                phase_spread = phase_spread.max(rb.im.atan2(rb.re).abs());
+            }
+            // The moment along the span, relative to the tip displacement: modal
+            // series converge slowly in moments near the root (Fig. 4), so 3 % of
+            // the peak (2.6 % is the worst, at x = 0.37 m of the first flap mode).
+            for (i, &x) in sh.x.iter().enumerate().take(sh.x.len() - 2) {
+                let (a, b) = match family {
+                    Family::Lag => (sh.fields.m_zeta[i] / ot, fe.lag_moment(fm, x) / ft),
+                    _ => (sh.fields.m_eta[i] / ot, fe.flap_moment(fm, x) / ft),
+                };
+                let along = match family {
+                    Family::Lag => &sh.fields.m_zeta,
+                    _ => &sh.fields.m_eta,
+                };
+                let scale = along.iter().map(|z| z.norm()).fold(0.0, f64::max) / ot.norm();
+                assert!((a - b).norm() <= 3e-2 * scale, "{family:?} s = {s:.4}, moment at x = {x}: {a:.3} vs FE {b:.3} (scale {scale:.3})");
+            }
+            eprintln!("{family:?} s = {s:.4}: phase of u(x)/u(L) spans {:.3} deg", phase_spread.to_degrees());
+            checked += 1;
+        }
+    }
+    assert_eq!(checked, 4);
+}
+
+#[test]
+fn undamped_shapes_are_real_and_both_forms_describe_the_same_field() {
+    let m = model(&Blade::paper_sample());
+    let set = text("examples/constraints/articulated.aux");
+    let undamped = solve(&m, &set, &[]);
+    for md in undamped.modes.iter().take(6) {
+        let sh = shape(&m, md, 11);
+        assert!(sh.imaginary_share() < 1e-9, "undamped mode at {:?}: imaginary share {}", md.eigenvalue, sh.imaginary_share());
+    }
+    let damped = solve(&m, &set, &[("c_zeta", 3e4)]);
+    let md = damped.modes.iter().find(|md| md.dominant == Family::Lag && md.damping_ratio > 0.01 && md.eigenvalue[1] > 1e-6).unwrap();
+    let sh = shape(&m, md, 11);
+    assert!(sh.imaginary_share() > 1e-3, "a damped lag mode has a complex shape: {}", sh.imaginary_share());
+    let (ri, ap) = (sh.columns(ShapeForm::ReIm), sh.columns(ShapeForm::AmpPhase));
+    let names: Vec<&str> = ri.iter().map(|c| c.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            "x_m",
+            "v_re_m",
+            "v_im_m",
+            "w_re_m",
+            "w_im_m",
+            "phi_re_rad",
+            "phi_im_rad",
+            "M_eta_re_N_m",
+            "M_eta_im_N_m",
+            "M_zeta_re_N_m",
+            "M_zeta_im_N_m",
+            "M_x_re_N_m",
+            "M_x_im_N_m"
+        ]
+    );
+    assert_eq!(ap[2].name, "v_phase_deg");
+    for k in 0..6 {
+        for i in 0..sh.x.len() {
+            let (re, im) = (ri[1 + 2 * k].values[i], ri[2 + 2 * k].values[i]);
+            let (amp, ph) = (ap[1 + 2 * k].values[i], ap[2 + 2 * k].values[i].to_radians());
+            assert!((amp * ph.cos() - re).abs() <= 1e-12 * amp.max(1e-300) && (amp * ph.sin() - im).abs() <= 1e-12 * amp.max(1e-300));
+        }
+    }
+}

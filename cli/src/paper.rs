@@ -432,6 +432,7 @@ fn sweep_vs_fe(
             .map(|i| PlotTrack {
                 id: i + 1,
                 family: family.to_string(),
+                style: 0,
                 points: xs.iter().zip(&sweep).map(|(&x, o)| (x, o[i], 0.0)).collect(),
             })
             .collect(),
@@ -439,6 +440,7 @@ fn sweep_vs_fe(
             label: format!("FE, {FE_ELEMENTS} elements"),
             points: fe_xs.iter().zip(&at_fe).flat_map(|(&x, (r, _))| r.iter().map(move |&f| (x, f))).collect(),
         }],
+        families: vec![],
     };
     plot_both(stem, out, |path| plot::sweep_plot_titled(path, &p, Some(title)))?;
     Ok(Compared { err })
@@ -684,6 +686,7 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         .map(|(t, path)| PlotTrack {
             id: t + 1,
             family: family_of(path).to_string(),
+            style: 0,
             points: path
                 .iter()
                 .enumerate()
@@ -707,7 +710,15 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         csv.push('\n');
     }
     write(out, "campbell.csv", &csv)?;
-    let p = SweepPlot { x_label: "rotor speed (rpm)".into(), log_x: false, campbell_rpm: true, unit_hz: true, tracks, overlay: vec![] };
+    let p = SweepPlot {
+        x_label: "rotor speed (rpm)".into(),
+        log_x: false,
+        campbell_rpm: true,
+        unit_hz: true,
+        tracks,
+        overlay: vec![],
+        families: vec![],
+    };
     let k = p.tracks.len();
     plot_both("campbell", out, |path| {
         plot::sweep_plot_titled(path, &p, Some("Campbell diagram, delta3 = 30 deg hinge (tracks by eigenvector MAC)"))

@@ -59,37 +59,44 @@ pub fn plot_error(path: &Path, e: DynErr) -> CliError {
 }
 
 /// Render `p` to `path`: PNG when the extension is `.png`, else SVG.
+///
+/// A PNG is the SVG rasterised by resvg (anti-aliased lines and text, the
+/// same embedded DejaVu font). plotters' own bitmap backend draws lines
+/// without anti-aliasing, which made every diagonal of a PNG plot jagged.
 fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
     register_fonts();
     let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, p.size()).into_drawing_area();
+        p.paint(&root)?;
+        root.present()?;
+    }
     if png {
-        // plotters' bitmap encoder writes the PNG file itself: render into a
-        // private temporary directory, then hand the bytes to the one output
-        // path (symlinks, devices, permissions, no half-written file).
-        static NEXT: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-        let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let dir = std::env::temp_dir().join(format!("auxblade-plot-{}-{k}", std::process::id()));
-        std::fs::create_dir_all(&dir)?;
-        let tmp = dir.join("plot.png");
-        let res = (|| -> Result<Vec<u8>, DynErr> {
-            let root = BitMapBackend::new(&tmp, p.size()).into_drawing_area();
-            p.paint(&root)?;
-            root.present()?;
-            drop(root);
-            Ok(std::fs::read(&tmp)?)
-        })();
-        let _ = std::fs::remove_dir_all(&dir);
-        write_output(Some(path), &res?)?;
+        write_output(Some(path), &rasterise(&svg)?)?;
     } else {
-        let mut svg = String::new();
-        {
-            let root = SVGBackend::with_string(&mut svg, p.size()).into_drawing_area();
-            p.paint(&root)?;
-            root.present()?;
-        }
         write_output(Some(path), svg.as_bytes())?;
     }
     Ok(())
+}
+
+/// SVG text → PNG bytes, anti-aliased, with `sans-serif` as DejaVu Sans.
+pub fn rasterise(svg: &str) -> Result<Vec<u8>, DynErr> {
+    use resvg::{tiny_skia, usvg};
+    let mut opt = usvg::Options::default();
+    {
+        let db = opt.fontdb_mut();
+        db.load_font_data(dejavu::sans::regular().to_vec());
+        db.load_font_data(dejavu::sans::bold().to_vec());
+        db.set_sans_serif_family("DejaVu Sans");
+    }
+    opt.font_family = "DejaVu Sans".into();
+    let tree = usvg::Tree::from_str(svg, &opt)?;
+    let size = tree.size().to_int_size();
+    let mut pixmap = tiny_skia::Pixmap::new(size.width(), size.height()).ok_or("the plot has no area")?;
+    pixmap.fill(tiny_skia::Color::WHITE);
+    resvg::render(&tree, tiny_skia::Transform::default(), &mut pixmap.as_mut());
+    Ok(pixmap.encode_png()?)
 }
 
 fn range(vals: &[&[f64]]) -> (f64, f64) {
@@ -193,6 +200,10 @@ pub struct SweepPlot {
     pub tracks: Vec<PlotTrack>,
     /// Reference points (e.g. FE), drawn as markers.
     pub overlay: Vec<OverlaySeries>,
+    /// Curve families (e.g. `k_zeta = 1e4`, one per value of a second
+    /// varied parameter): track `style` `i` is drawn with dash pattern `i`
+    /// and the legend names each. Empty: one family, solid lines.
+    pub families: Vec<String>,
 }
 
 /// One mode followed across the sweep.
@@ -201,6 +212,8 @@ pub struct PlotTrack {
     pub id: usize,
     /// Family name for the legend, e.g. `"flap"`.
     pub family: String,
+    /// Curve family (index into [`SweepPlot::families`]; 0 when there is one).
+    pub style: usize,
     /// (x, frequency, damping ratio).
     pub points: Vec<(f64, f64, f64)>,
 }
@@ -242,10 +255,24 @@ fn colour(i: usize) -> RGBColor {
     PALETTE[i % PALETTE.len()]
 }
 
+/// Dash pattern (dash, gap) in px of curve family `i`; (0, 0) is solid.
+const FAMILY_DASHES: [(u32, u32); 6] = [(0, 0), (10, 5), (3, 4), (18, 6), (6, 3), (1, 6)];
+
+/// The colour of each track: by its id, so a track keeps its colour across
+/// curve families.
+fn track_colours(p: &SweepPlot) -> Vec<RGBColor> {
+    let mut ids: Vec<usize> = p.tracks.iter().map(|t| t.id).collect();
+    ids.sort_unstable();
+    ids.dedup();
+    p.tracks.iter().map(|t| colour(ids.binary_search(&t.id).unwrap_or(0))).collect()
+}
+
 const PER_REV_GREY: RGBColor = RGBColor(150, 150, 150);
 const LABEL_FONT: u32 = 16;
 const DESC_FONT: u32 = 18;
 const LEGEND_WIDTH: u32 = 250;
+/// Least distance (px) between the centres of two per-rev labels.
+const PER_REV_LABEL_GAP: i32 = 16;
 
 /// Tick label: short, no float noise (`0.30000000000000004`).
 fn tick(v: f64) -> String {
@@ -295,6 +322,8 @@ fn log_tick(v: f64) -> String {
 /// What the legend column shows for one entry.
 enum LegendMark {
     Line(RGBColor),
+    /// A curve family's dash pattern, in black.
+    Pattern((u32, u32)),
     Dashed(RGBColor),
     Marker(usize),
 }
@@ -345,6 +374,15 @@ where
             LegendMark::Line(c) => area.draw(&PathElement::new(vec![(8, y), (40, y)], c.stroke_width(3)))?,
             LegendMark::Dashed(c) => area.draw(&PathElement::new(vec![(8, y), (18, y)], c.stroke_width(2)))?,
             LegendMark::Marker(k) => marker(area, *k, (24, y))?,
+            LegendMark::Pattern((0, _)) => area.draw(&PathElement::new(vec![(8, y), (40, y)], BLACK.stroke_width(2)))?,
+            LegendMark::Pattern((dash, gap)) => {
+                let mut x = 8;
+                while x < 40 {
+                    let end = (x + *dash as i32).min(40);
+                    area.draw(&PathElement::new(vec![(x, y), (end, y)], BLACK.stroke_width(2)))?;
+                    x = end + *gap as i32;
+                }
+            }
         }
         if let LegendMark::Dashed(c) = mark {
             area.draw(&PathElement::new(vec![(26, y), (40, y)], c.stroke_width(2)))?;
@@ -407,10 +445,12 @@ where
 {
     // With a damping panel below, the x label is drawn once, under it.
     let x_desc = if panel == Panel::Frequency && has_damping(p) { "" } else { p.x_label.as_str() };
+    // Room outside the plot for the per-rev labels (right and top).
+    let (mt, mr) = if p.campbell_rpm && panel == Panel::Frequency { (24, 40) } else { (12, 18) };
     let mut chart = ChartBuilder::on(area)
-        .margin_top(12)
+        .margin_top(mt)
         .margin_left(8)
-        .margin_right(18)
+        .margin_right(mr)
         .margin_bottom(6)
         .x_label_area_size(if x_desc.is_empty() { 32 } else { 52 })
         .y_label_area_size(78)
@@ -433,6 +473,14 @@ where
     if panel == Panel::Frequency && p.campbell_rpm {
         let k = per_rev_slope(p);
         let label_style = ("sans-serif", LABEL_FONT).into_font().color(&RGBColor(110, 110, 110));
+        // Labels go outside the plotting area, where there is no data: beside
+        // the right edge for a line that ends there, above the top edge for one
+        // that leaves through it; then pushed apart so none overlaps another.
+        // (x px, y px, n) of each label.
+        let mut right: Vec<(i32, i32, usize)> = Vec::new();
+        let mut top: Vec<(i32, i32, usize)> = Vec::new();
+        let (px_range, py_range) = chart.plotting_area().get_pixel_range();
+        let base = area.get_base_pixel();
         for n in 1..=6 {
             let slope = k * n as f64;
             let x0 = xr.start;
@@ -449,23 +497,40 @@ where
                 })
                 .collect();
             chart.draw_series(DashedLineSeries::new(pts, 8, 5, PER_REV_GREY.stroke_width(1)))?;
-            // Label at the end of the line, inside the plot.
-            let hits_top = x1 < xr.end;
-            let pos = if hits_top { Pos::new(HPos::Right, VPos::Top) } else { Pos::new(HPos::Right, VPos::Bottom) };
             let (px, py) = chart.backend_coord(&(x1, slope * x1));
-            let (dx, dy) = if hits_top { (-4, 3) } else { (-3, -3) };
-            area.draw_text(
-                &format!("{n}P"),
-                &label_style.pos(pos),
-                (px + dx - area.get_base_pixel().0, py + dy - area.get_base_pixel().1),
-            )?;
+            if x1 < xr.end {
+                top.push((px - base.0, py_range.start - base.1 - 3, n));
+            } else {
+                right.push((px_range.end - base.0 + 4, py - base.1, n));
+            }
+        }
+        right.sort_by_key(|l| l.1);
+        for i in 1..right.len() {
+            right[i].1 = right[i].1.max(right[i - 1].1 + PER_REV_LABEL_GAP);
+        }
+        top.sort_by_key(|l| l.0);
+        for i in 1..top.len() {
+            top[i].0 = top[i].0.max(top[i - 1].0 + 2 * PER_REV_LABEL_GAP);
+        }
+        for (x, y, n) in right {
+            area.draw_text(&format!("{n}P"), &label_style.pos(Pos::new(HPos::Left, VPos::Center)), (x, y))?;
+        }
+        for (x, y, n) in top {
+            area.draw_text(&format!("{n}P"), &label_style.pos(Pos::new(HPos::Center, VPos::Bottom)), (x, y))?;
         }
     }
-    for (i, t) in p.tracks.iter().enumerate() {
+    let colours = track_colours(p);
+    for (t, &col) in p.tracks.iter().zip(&colours) {
         let pts = track_points(p, t, panel);
-        let col = colour(i);
-        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
-        if pts.len() <= 80 {
+        match FAMILY_DASHES[t.style % FAMILY_DASHES.len()] {
+            (0, _) => {
+                chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+            }
+            (dash, gap) => {
+                chart.draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, col.stroke_width(2)))?;
+            }
+        }
+        if pts.len() <= 80 && p.families.len() <= 1 {
             chart.draw_series(pts.iter().map(|&c| Circle::new(c, 2, col.filled())))?;
         }
     }
@@ -530,15 +595,21 @@ impl SweepPaint<'_> {
 
     fn legend_entries(&self) -> Vec<(String, LegendMark)> {
         let p = self.p;
+        // One entry per track id (the first family's), then one per family.
+        let mut seen = std::collections::BTreeSet::new();
         let mut e: Vec<(String, LegendMark)> = p
             .tracks
             .iter()
-            .enumerate()
-            .map(|(i, t)| {
+            .zip(track_colours(p))
+            .filter(|(t, _)| seen.insert(t.id))
+            .map(|(t, col)| {
                 let label = if t.family.is_empty() { format!("track {}", t.id) } else { format!("track {} ({})", t.id, t.family) };
-                (label, LegendMark::Line(colour(i)))
+                (label, LegendMark::Line(col))
             })
             .collect();
+        if p.families.len() > 1 {
+            e.extend(p.families.iter().enumerate().map(|(i, f)| (f.clone(), LegendMark::Pattern(FAMILY_DASHES[i % FAMILY_DASHES.len()]))));
+        }
         e.extend(p.overlay.iter().enumerate().map(|(i, o)| (o.label.clone(), LegendMark::Marker(i))));
         if p.campbell_rpm {
             e.push(("per-rev 1P..6P".into(), LegendMark::Dashed(PER_REV_GREY)));
@@ -580,7 +651,10 @@ impl Paint for SweepPaint<'_> {
             let yr = self.y_range(*panel);
             let desc = if *panel == Panel::Frequency { freq_desc.as_str() } else { "damping ratio" };
             if p.log_x {
-                let xc: LogCoord<f64> = xr.clone().log_scale().into();
+                // 1 % of a decade beyond both ends: a decade at the very end of
+                // the range (1e9 of `log:1:1e9:N`) lost its tick to rounding.
+                let pad = 10f64.powf(0.01);
+                let xc: LogCoord<f64> = (xr.start / pad..xr.end * pad).log_scale().into();
                 sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
             } else {
                 let xc: plotters::coord::types::RangedCoordf64 = xr.clone().into();

@@ -59,8 +59,9 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool) {
         }
         out.push_str(ibuf.format(k + 1));
         out.push(',');
+        // Tracks are numbered from 1, as modes are (the library counts from 0).
         if let Some(t) = m.track {
-            out.push_str(ibuf.format(t));
+            out.push_str(ibuf.format(t + 1));
         }
         out.push(',');
         num(out, m.s.re);
@@ -271,7 +272,9 @@ pub fn sweep(
         Err(other) => return Err(CliError::Internal(other.to_string())),
     }
     if let Some(path) = plot {
-        crate::sweep_plot::draw(path, &sweep.grid, &kept).map_err(|e| crate::plot::plot_error(path, e))?;
+        if let Some(note) = crate::sweep_plot::draw(path, &sweep.grid, &kept, &p.set).map_err(|e| crate::plot::plot_error(path, e))? {
+            eprintln!("{note}");
+        }
     }
     stream.finish()?;
     Ok(String::new())
@@ -302,7 +305,7 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
         "values": values,
         "modes": r.modes.iter().enumerate().map(|(k, m)| json!({
             "mode": k + 1,
-            "track": m.track,
+            "track": m.track.map(|t| t + 1),
             "eigenvalue": [m.s.re, m.s.im],
             "frequency_rad_s": m.frequency_rad_s,
             "frequency_hz": m.frequency_rad_s / (2.0 * std::f64::consts::PI),

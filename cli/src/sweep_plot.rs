@@ -1,25 +1,66 @@
 //! Turn sweep results into the plot of [`crate::plot::sweep_plot`]:
 //! frequency (and damping) against the first varied axis, one curve per
-//! track, per-rev lines for rotor-speed sweeps.
+//! track (numbered from 1, as everywhere), per-rev lines for rotor-speed
+//! sweeps, a title naming the file and what is held fixed.
+//!
+//! Several axes: with two, and at most [`MAX_FAMILIES`] values on the
+//! second, one curve family per value of the second (same colour per track,
+//! one dash pattern per value); otherwise the slice where the other axes
+//! take their first values, said in the title and in a note on stderr.
 
 use crate::plot::{PlotTrack, SweepPlot};
-use auxblade::sweep::{Grid, PointResult, Target};
+use auxblade::constraints::ConstraintSet;
+use auxblade::sweep::{Axis, AxisUnit, Grid, PointResult, Target};
 use std::collections::BTreeMap;
 
-pub fn draw(path: &std::path::Path, grid: &Grid, points: &[PointResult]) -> Result<(), Box<dyn std::error::Error>> {
-    let ax = &grid.axes[0];
-    let x_label = match (ax.target, ax.unit.symbol()) {
+/// The most values of a second axis drawn as curve families (one dash
+/// pattern each).
+pub const MAX_FAMILIES: usize = 6;
+
+/// An axis name with its unit: declared (`deg`), given (`rpm`), or implied by
+/// the parameter's use as a spring, damper or mass rate (`N m/rad`).
+pub fn axis_label(ax: &Axis, set: &ConstraintSet) -> String {
+    match (ax.target, ax.unit) {
         (Target::RotorSpeedRpm, _) => "rotor speed (rpm)".to_string(),
-        (Target::Param(_), Some(u)) => format!("{} ({u})", ax.name),
-        (Target::Param(_), None) => ax.name.clone(),
-    };
-    // With several axes, plot the line where the other axes are at their
-    // first value.
+        (Target::Param(_), AxisUnit::Degrees) => format!("{} (deg)", ax.name),
+        (Target::Param(i), _) => match set.param_rate_unit(i) {
+            Some(u) => format!("{} ({u})", ax.name),
+            None => format!("{} (SI)", ax.name),
+        },
+    }
+}
+
+/// `name = value unit` for a title or legend.
+fn value_label(ax: &Axis, v: f64) -> String {
+    let shown = ax.unit.show(v);
+    // Shortest round-trip digits: `1e4`, `2.5e5`, `30`, `0.25`.
+    let shown: f64 = format!("{shown:.9e}").parse().unwrap_or(shown);
+    let num = if shown != 0.0 && !(1e-3..1e4).contains(&shown.abs()) { format!("{shown:e}") } else { format!("{shown}") };
+    match (ax.target, ax.unit) {
+        (Target::RotorSpeedRpm, _) => format!("{num} rpm"),
+        (_, AxisUnit::Degrees) => format!("{} = {num} deg", ax.name),
+        _ => format!("{} = {num}", ax.name),
+    }
+}
+
+/// Draw the plot; returns a note for stderr when the plot shows only part
+/// of the grid.
+pub fn draw(
+    path: &std::path::Path,
+    grid: &Grid,
+    points: &[PointResult],
+    set: &ConstraintSet,
+) -> Result<Option<String>, Box<dyn std::error::Error>> {
+    let ax = &grid.axes[0];
+    let x_label = axis_label(ax, set);
+    let families = grid.axes.len() == 2 && grid.axes[1].values.len() <= MAX_FAMILIES;
     let mut idx = vec![0usize; grid.axes.len()];
-    let mut tracks: BTreeMap<usize, PlotTrack> = BTreeMap::new();
+    // (family, track id) → curve.
+    let mut tracks: BTreeMap<(usize, usize), PlotTrack> = BTreeMap::new();
     for r in points {
         grid.indices(r.point, &mut idx);
-        if idx[1..].iter().any(|&i| i != 0) {
+        let family = if families { idx[1] } else { 0 };
+        if !families && idx[1..].iter().any(|&i| i != 0) {
             continue;
         }
         let x = ax.unit.show(r.values[0]);
@@ -27,10 +68,38 @@ pub fn draw(path: &std::path::Path, grid: &Grid, points: &[PointResult]) -> Resu
             if m.frequency_rad_s <= 0.0 {
                 continue;
             }
-            let id = m.track.unwrap_or(k);
-            let t = tracks.entry(id).or_insert_with(|| PlotTrack { id, family: m.dominant.name().to_string(), points: Vec::new() });
+            let id = m.track.unwrap_or(k) + 1;
+            let t = tracks.entry((family, id)).or_insert_with(|| PlotTrack {
+                id,
+                family: m.dominant.name().to_string(),
+                style: family,
+                points: Vec::new(),
+            });
             t.points.push((x, m.frequency_rad_s / (2.0 * std::f64::consts::PI), m.damping_ratio));
         }
+    }
+    let what = match ax.target {
+        Target::RotorSpeedRpm => "Campbell diagram".to_string(),
+        Target::Param(_) => format!("frequencies against {}", ax.name),
+    };
+    let mut title = format!("{}: {what}", set.name.rsplit('/').next().unwrap_or(&set.name));
+    let mut note = None;
+    let mut family_labels = Vec::new();
+    if families {
+        let second = &grid.axes[1];
+        family_labels = second.values.iter().map(|&v| value_label(second, v)).collect();
+        title.push_str(&format!(
+            ", one line style per {}",
+            if second.target == Target::RotorSpeedRpm { "rotor speed" } else { &second.name }
+        ));
+    } else if grid.axes.len() > 1 {
+        let fixed: Vec<String> = grid.axes[1..].iter().map(|a| value_label(a, a.values[0])).collect();
+        title.push_str(&format!(" at {}", fixed.join(", ")));
+        note = Some(format!(
+            "note: the plot shows the slice {} of the {}-axis grid (curve families are drawn for two axes with at most {MAX_FAMILIES} values on the second); the data output holds every point",
+            fixed.join(", "),
+            grid.axes.len()
+        ));
     }
     let p = SweepPlot {
         x_label,
@@ -39,6 +108,8 @@ pub fn draw(path: &std::path::Path, grid: &Grid, points: &[PointResult]) -> Resu
         unit_hz: true,
         tracks: tracks.into_values().collect(),
         overlay: Vec::new(),
+        families: family_labels,
     };
-    crate::plot::sweep_plot(path, &p)
+    crate::plot::sweep_plot_titled(path, &p, Some(&title))?;
+    Ok(note)
 }

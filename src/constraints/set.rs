@@ -221,4 +221,56 @@ impl ConstraintSet {
     pub fn param_index(&self, name: &str) -> Option<usize> {
         self.params.iter().position(|p| p.name == name)
     }
+
+    /// The SI unit parameter `i` carries by its use, for labels: a parameter
+    /// that is (up to a numeric factor) the whole rate of a `spring`, `damper`
+    /// or `mass` load (Eq. 16) has the unit of that rate, e.g. `N m/rad` for
+    /// `spring k on w'` and `N s/m` for `damper c on v`. None when no load
+    /// uses it alone, when loads disagree, or for the macro path (compiled
+    /// coefficients cannot be inspected).
+    pub fn param_rate_unit(&self, i: usize) -> Option<&'static str> {
+        use auxblade_grammar::ir::{QuantityKind, Scalar};
+        fn lone_param(s: &Scalar) -> Option<usize> {
+            match s {
+                Scalar::Param(i) => Some(*i),
+                Scalar::Neg(a) => lone_param(a),
+                Scalar::Bin(auxblade_grammar::ir::BinOp::Mul, a, b) => match (a.as_ref(), b.as_ref()) {
+                    (Scalar::Num(_), x) | (x, Scalar::Num(_)) => lone_param(x),
+                    _ => None,
+                },
+                _ => None,
+            }
+        }
+        let mut found: Option<&'static str> = None;
+        for c in &self.conditions {
+            let ConditionKind::Load { target } = c.kind else { continue };
+            let QuantityKind::Field(f) = target.kind else { continue };
+            // Rotational for slopes and for the twist; translational otherwise.
+            let rotational = f == Field::Phi || target.x_order == 1;
+            if target.x_order > 1 {
+                continue;
+            }
+            for (q, coef) in &c.terms {
+                let Coef::Ir(s) = coef else { continue };
+                if q.kind != target.kind || q.x_order != target.x_order || lone_param(s) != Some(i) {
+                    continue;
+                }
+                let unit = match (q.t_order, rotational) {
+                    (0, true) => "N m/rad",
+                    (0, false) => "N/m",
+                    (1, true) => "N m s/rad",
+                    (1, false) => "N s/m",
+                    (2, true) => "kg m^2",
+                    (_, false) => "kg",
+                    (_, true) => continue,
+                };
+                match found {
+                    None => found = Some(unit),
+                    Some(u) if u == unit => {}
+                    Some(_) => return None,
+                }
+            }
+        }
+        found
+    }
 }

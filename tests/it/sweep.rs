@@ -357,3 +357,22 @@ fn refill_writes_exactly_the_rows_of_assemble() {
         }
     }
 }
+
+#[test]
+fn a_parameter_used_as_a_rate_carries_its_unit() {
+    // For plot axis labels (issue 12, item 13): the unit of a parameter that
+    // is a whole spring, damper or mass rate.
+    let src = "param k = 1\nparam kt = 2\nparam c = 3\nparam cw = 4\nparam mt = 5\nparam j = 6\nparam mixed = 7\nparam free = 8\n\
+               at x = 0:\n  spring k on w'; spring 2*kt on w\n  damper c on phi; damper -cw on v\n  mass mt on v; mass j on phi\n\
+               at x = L:\n  spring mixed on w; spring mixed on phi\n  w' = free * w\n";
+    let set = auxblade::ConstraintSet::from_text("units.aux", src).unwrap();
+    let unit = |n: &str| set.param_rate_unit(set.param_index(n).unwrap());
+    assert_eq!(unit("k"), Some("N m/rad"));
+    assert_eq!(unit("kt"), Some("N/m"));
+    assert_eq!(unit("c"), Some("N m s/rad"));
+    assert_eq!(unit("cw"), Some("N s/m"));
+    assert_eq!(unit("mt"), Some("kg"));
+    assert_eq!(unit("j"), Some("kg m^2"));
+    assert_eq!(unit("mixed"), None, "two uses with different units");
+    assert_eq!(unit("free"), None, "not a load rate");
+}

@@ -587,3 +587,205 @@ fn the_header_and_json_say_what_was_solved_and_rotor_speed_is_a_set() {
     assert_eq!(code, 1);
     assert!(err.contains("the rotor speed takes rpm"), "{err}");
 }
+
+// ------------------------------------------------------------ sweep plots
+
+/// `(x, y, text)` of every `<text>` element of a plotters SVG.
+fn svg_texts(svg: &str) -> Vec<(f64, f64, String)> {
+    let attr = |tag: &str, name: &str| -> f64 {
+        let tag = format!(" {tag}");
+        let k = tag.find(&format!(" {name}=\"")).unwrap() + name.len() + 3;
+        tag[k..k + tag[k..].find('"').unwrap()].parse().unwrap()
+    };
+    svg.split("<text ")
+        .skip(1)
+        .map(|t| {
+            let (tag, rest) = t.split_once('>').unwrap();
+            let body = rest.split("</text>").next().unwrap().trim().to_string();
+            (attr(tag, "x"), attr(tag, "y"), body)
+        })
+        .collect()
+}
+
+/// Every polyline vertex of a plotters SVG left of `x_max` (the legend).
+fn svg_vertices(svg: &str, x_max: f64) -> Vec<(f64, f64)> {
+    svg.split("points=\"")
+        .skip(1)
+        .flat_map(|t| {
+            t[..t.find('"').unwrap()]
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse::<f64>().unwrap(), y.parse::<f64>().unwrap())
+                })
+                .collect::<Vec<_>>()
+        })
+        .filter(|&(x, _)| x < x_max)
+        .collect()
+}
+
+#[test]
+fn sweep_plots_number_tracks_from_1_with_title_units_and_every_decade() {
+    // Issue #12, item 13.
+    let dir = std::env::temp_dir().join(format!("auxblade-plot13-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (svg, csv) = (dir.join("kb.svg"), dir.join("kb.csv"));
+    let (code, _, err) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/articulated.aux",
+        "--vary",
+        "k_beta=log:1:1e9:10",
+        "--count",
+        "3",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--out",
+        csv.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let csv = std::fs::read_to_string(&csv).unwrap();
+    let tracks: Vec<usize> = csv.lines().skip(1).map(|l| l.split(',').nth(3).unwrap().parse().unwrap()).collect();
+    assert_eq!((tracks.iter().min(), tracks.iter().max()), (Some(&1), Some(&3)), "tracks numbered 1..=3 in the CSV");
+    let texts: Vec<String> = svg_texts(&std::fs::read_to_string(&svg).unwrap()).into_iter().map(|t| t.2).collect();
+    for want in ["articulated.aux: frequencies against k_beta", "k_beta (N m/rad)", "track 1 (lag)", "1", "1e3", "1e8", "1e9"] {
+        assert!(texts.iter().any(|t| t == want), "no `{want}` in the plot: {texts:?}");
+    }
+    assert!(!texts.iter().any(|t| t.starts_with("track 0")), "{texts:?}");
+    // The JSON numbers tracks from 1 too.
+    let (code, json, err) =
+        run(&["sweep", "--aux", "examples/constraints/articulated.aux", "--vary", "k_beta=list:1,10", "--count", "2", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(json.contains("\"track\": 1") && !json.contains("\"track\": 0"), "{json}");
+}
+
+#[test]
+fn per_rev_labels_sit_outside_the_data_and_apart() {
+    let dir = std::env::temp_dir().join(format!("auxblade-perrev-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // At 1500 rpm the steep per-rev lines leave through the top and the
+    // shallow ones end at the right edge.
+    for (rpm, both_sides) in [("lin:0:1500:16", true), ("lin:0:400:9", false)] {
+        let svg = dir.join("c.svg");
+        let (code, _, err) = run(&[
+            "sweep",
+            "--aux",
+            "examples/constraints/delta3_hinge.aux",
+            "--vary",
+            &format!("rotor_speed_rpm={rpm}"),
+            "--count",
+            "6",
+            "--plot",
+            svg.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let text = std::fs::read_to_string(&svg).unwrap();
+        let legend_x = 1050.0 - 250.0;
+        let v = svg_vertices(&text, legend_x);
+        let right = v.iter().map(|p| p.0).fold(f64::MIN, f64::max);
+        let top = v.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        let labels: Vec<(f64, f64)> =
+            svg_texts(&text).into_iter().filter(|t| t.2.len() == 2 && t.2.ends_with('P')).map(|t| (t.0, t.1)).collect();
+        assert_eq!(labels.len(), 6, "{rpm}: six labels");
+        let beside = labels.iter().filter(|l| l.0 > right).count();
+        let above = labels.iter().filter(|l| l.1 < top).count();
+        assert_eq!(beside + above, 6, "{rpm}: every label beside or above the plot: {labels:?}, plot right {right} top {top}");
+        if both_sides {
+            assert!(above >= 1 && beside >= 1, "{rpm}: labels on both sides expected: {labels:?}");
+        }
+        for (i, a) in labels.iter().enumerate() {
+            for b in &labels[i + 1..] {
+                assert!((a.0 - b.0).abs() >= 16.0 || (a.1 - b.1).abs() >= 16.0, "{rpm}: labels {a:?} and {b:?} overlap");
+            }
+        }
+    }
+}
+
+#[test]
+fn two_parameter_sweeps_draw_curve_families_or_say_what_they_drew() {
+    let dir = std::env::temp_dir().join(format!("auxblade-families-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let svg = dir.join("f.svg");
+    let (code, _, err) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/articulated.aux",
+        "--vary",
+        "k_beta=log:1:1e6:4",
+        "--vary",
+        "k_zeta=list:1e4,1e5,1e6",
+        "--count",
+        "3",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("the plot shows"), "{err}");
+    let texts: Vec<String> = svg_texts(&std::fs::read_to_string(&svg).unwrap()).into_iter().map(|t| t.2).collect();
+    for want in ["k_zeta = 1e4", "k_zeta = 1e5", "k_zeta = 1e6", "articulated.aux: frequencies against k_beta, one line style per k_zeta"] {
+        assert!(texts.iter().any(|t| t == want), "no `{want}`: {texts:?}");
+    }
+    // Seven values on the second axis: the slice, said in the title and on stderr.
+    let (code, _, err) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--vary",
+        "d3=lin:0:60:4",
+        "--vary",
+        "rotor_speed_rpm=lin:0:300:7",
+        "--count",
+        "3",
+        "--plot",
+        svg.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("note: the plot shows the slice 0 rpm of the 2-axis grid"), "{err}");
+    let texts: Vec<String> = svg_texts(&std::fs::read_to_string(&svg).unwrap()).into_iter().map(|t| t.2).collect();
+    assert!(texts.iter().any(|t| t == "delta3_hinge.aux: frequencies against d3 at 0 rpm"), "{texts:?}");
+    assert!(texts.iter().any(|t| t == "d3 (deg)"), "{texts:?}");
+}
+
+#[test]
+fn png_plots_are_the_svg_rasterised_with_anti_aliasing() {
+    // The PNG is the SVG rasterised by resvg (anti-aliased lines and text);
+    // plotters' bitmap backend drew 1-px lines (per-rev lines, grid) without
+    // anti-aliasing. The PNG must be exactly that rasterisation of the SVG of
+    // the same plot, and its track lines' edges must blend into the white.
+    let dir = std::env::temp_dir().join(format!("auxblade-aa-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plot = |ext: &str| {
+        let path = dir.join(format!("c.{ext}"));
+        let args = [
+            "sweep",
+            "--aux",
+            "examples/constraints/delta3_hinge.aux",
+            "--vary",
+            "rotor_speed_rpm=lin:0:1500:16",
+            "--count",
+            "4",
+            "--plot",
+        ];
+        let (code, _, err) = run(&[&args[..], &[path.to_str().unwrap()]].concat());
+        assert_eq!(code, 0, "{err}");
+        path
+    };
+    let (svg, png) = (plot("svg"), plot("png"));
+    let want =
+        resvg::tiny_skia::Pixmap::decode_png(&auxblade_cli::plot::rasterise(&std::fs::read_to_string(&svg).unwrap()).unwrap()).unwrap();
+    let got = resvg::tiny_skia::Pixmap::load_png(&png).unwrap();
+    assert_eq!((got.width(), got.height()), (want.width(), want.height()));
+    assert!(got.data() == want.data(), "the PNG is not the SVG's rasterisation");
+    // Edge pixels: blends a·C + (1 − a)·white of track 1's colour C.
+    let c = [31.0, 119.0, 180.0];
+    let blends = got
+        .pixels()
+        .iter()
+        .filter(|p| {
+            let a = (255.0 - p.red() as f64) / (255.0 - c[0]);
+            (0.1..=0.9).contains(&a)
+                && [p.red(), p.green(), p.blue()].iter().zip(c).all(|(&v, ci)| (v as f64 - (a * ci + (1.0 - a) * 255.0)).abs() <= 3.0)
+        })
+        .count();
+    assert!(blends > 100, "{blends} anti-aliased edge pixels of track 1");
+}

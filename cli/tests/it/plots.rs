@@ -19,6 +19,7 @@ fn tracks(xs: &[f64], zeta: f64) -> Vec<PlotTrack> {
         .map(|i| PlotTrack {
             id: i + 1,
             family: ["flap", "lag", "torsion"][i].to_string(),
+            style: 0,
             points: xs.iter().map(|&x| (x, (i + 1) as f64 * (10.0 + (1.0 + x.abs()).ln()), zeta)).collect(),
         })
         .collect()
@@ -35,6 +36,7 @@ fn sweep(x_label: &str, xs: &[f64], zeta: f64) -> SweepPlot {
             label: "FE reference".into(),
             points: xs.iter().step_by(3).map(|&x| (x, 10.0 + (1.0 + x.abs()).ln())).collect(),
         }],
+        families: vec![],
     }
 }
 
@@ -119,7 +121,7 @@ fn empty_and_degenerate_sweeps_still_render() {
     sweep_plot(&d.join("e.svg"), &p).unwrap();
     let one = SweepPlot {
         x_label: "x".into(),
-        tracks: vec![PlotTrack { id: 1, family: "flap".into(), points: vec![(1.0, 5.0, 0.0), (2.0, f64::NAN, 0.0)] }],
+        tracks: vec![PlotTrack { id: 1, family: "flap".into(), style: 0, points: vec![(1.0, 5.0, 0.0), (2.0, f64::NAN, 0.0)] }],
         ..SweepPlot::default()
     };
     sweep_plot(&d.join("one.png"), &one).unwrap();

@@ -38,15 +38,26 @@ fn expand_text(src: &str, lit: &syn::LitStr, name: &str, track: Option<String>) 
     let program = match auxblade_grammar::compile(src) {
         Ok(p) => p,
         Err(ds) => {
-            let errs = ds.0.iter().map(|d| {
-                let span = sub_span(lit, src, d.span.start, d.span.end, track.is_some());
-                let msg = match track {
-                    Some(_) => format!("{name}:{}", d.plain(src)),
-                    None => d.plain(src),
-                };
-                quote::quote_spanned!(span=> ::core::compile_error!(#msg);)
-            });
-            return quote!({ #(#errs)* ::core::unreachable!() });
+            // Every error but the last as a statement, the last as the block's
+            // value: a `compile_error!` in expression position has rustc's error
+            // type, which stands in for the `ConstraintSet` without diverging.
+            // (A diverging placeholder such as `unreachable!()` made rustc also
+            // warn "unreachable statement" at the call site.)
+            let errs: Vec<TokenStream> =
+                ds.0.iter()
+                    .map(|d| {
+                        let span = sub_span(lit, src, d.span.start, d.span.end, track.is_some());
+                        let msg = match track {
+                            Some(_) => format!("{name}:{}", d.plain(src)),
+                            None => d.plain(src),
+                        };
+                        quote::quote_spanned!(span=> ::core::compile_error!(#msg))
+                    })
+                    .collect();
+            return match errs.split_last() {
+                Some((last, rest)) => quote!({ #(#rest;)* #last }),
+                None => quote!(::core::compile_error!("the conditions did not compile")),
+            };
         }
     };
     let tracked = track.map(|p| {

@@ -125,14 +125,28 @@ fn bind_error(name: &str, e: &BindError) -> CliError {
 }
 
 fn assemble_error(name: &str, source: &str, e: AssembleError) -> CliError {
+    assemble_error_at(name, source, e, None)
+}
+
+/// An assembly error as a located diagnostic (file, line, the condition
+/// underlined, the help); `at` says where in a sweep it happened
+/// (`point 3 (d3 = 90 deg)`).
+pub(crate) fn assemble_error_at(name: &str, source: &str, e: AssembleError, at: Option<&str>) -> CliError {
     let code = match e {
         AssembleError::StationOutside { .. } => Code::BadStation,
         AssembleError::Basis { .. } => Code::DerivativeOrder,
         _ => Code::NonFinite,
     };
+    let message = match at {
+        Some(at) => format!("{at}: {}", e.message()),
+        None => e.message(),
+    };
     match e.origin() {
-        Some(o) => user(diagnostics::render_at(name, source, code, o.span, &e.message(), "this condition", e.help())),
-        None => user(format!("error: {name}: {e}")),
+        Some(o) => user(diagnostics::render_at(name, source, code, o.span, &message, "this condition", e.help())),
+        None => user(match at {
+            Some(at) => format!("error: {name}: {at}: {e}"),
+            None => format!("error: {name}: {e}"),
+        }),
     }
 }
 

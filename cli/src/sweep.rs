@@ -14,7 +14,7 @@ fn user(s: impl Into<String>) -> CliError {
 /// With `kinds` (`--show-artefacts`) a last column `kind` says which rows
 /// are blade modes and which artefact roots.
 pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
-    let mut h: Vec<String> = axes.iter().map(|a| a.name.clone()).collect();
+    let mut h: Vec<String> = axes.iter().map(axis_column).collect();
     h.extend(
         [
             "point",
@@ -36,15 +36,25 @@ pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
     h.join(",") + "\n"
 }
 
+/// The column (and JSON key) of a varied axis: its name, with `_deg` for an
+/// angle given in degrees, whose values are then written in degrees (the
+/// rotor speed's name already carries its unit).
+pub fn axis_column(a: &Axis) -> String {
+    match a.unit {
+        AxisUnit::Degrees => format!("{}_deg", a.name),
+        AxisUnit::Si | AxisUnit::Rpm => a.name.clone(),
+    }
+}
+
 /// CSV rows of one point, numbers in the one CSV format
-/// ([`crate::formats::push_num`]).
-pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool) {
+/// ([`crate::formats::push_num`]); axis values in the axes' `units`.
+pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit]) {
     let num = crate::formats::push_num;
     let mut ibuf = itoa::Buffer::new();
     // The varied values and the point index are the same on every row.
     let start = out.len();
-    for v in &r.values {
-        num(out, *v);
+    for (v, u) in r.values.iter().zip(units) {
+        num(out, u.show(*v));
         out.push(',');
     }
     out.push_str(ibuf.format(r.point));
@@ -192,6 +202,7 @@ pub fn sweep(
     // More workers than points only costs start-up time.
     let threads = if threads == 0 { 0 } else { threads.min(grid.len().max(1)) };
     let header = csv_header(&grid.axes, a.show_artefacts);
+    let units: Vec<AxisUnit> = grid.axes.iter().map(|ax| ax.unit).collect();
     let mut sweep =
         Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
     sweep.show_artefacts = a.show_artefacts;
@@ -227,7 +238,7 @@ pub fn sweep(
         opts,
         |r, s| {
             if csv {
-                csv_rows(r, s, a.show_artefacts);
+                csv_rows(r, s, a.show_artefacts, &units);
             }
         },
         |r, rows| {
@@ -253,7 +264,7 @@ pub fn sweep(
     let flushed = if csv || res.is_err() {
         stream.flush_records()
     } else {
-        let varied: Vec<&str> = sweep.grid.axes.iter().map(|a| a.name.as_str()).collect();
+        let varied: Vec<String> = sweep.grid.axes.iter().map(axis_column).collect();
         let mut text = String::from("\n  ],\n  \"varied\": ");
         indent(&mut text, &serde_json::to_string_pretty(&varied).unwrap_or_default(), "  ", false);
         text.push_str("\n}\n");
@@ -262,7 +273,13 @@ pub fn sweep(
     let res = res.and_then(|()| flushed.map_err(auxblade::sweep::RunError::Io));
     match res {
         Ok(()) => {}
-        Err(auxblade::sweep::RunError::Point(pe)) => return Err(user(format!("error: {}: {pe}", p.set.name))),
+        Err(auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Assemble { point, source })) => {
+            let at = point_label(&sweep.grid, point);
+            return Err(crate::cli::assemble_error_at(&p.set.name, &p.set.source, source, Some(&at)));
+        }
+        Err(auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Eigen { point, source })) => {
+            return Err(user(format!("error: {}: {}: {source}", p.set.name, point_label(&sweep.grid, point))));
+        }
         Err(auxblade::sweep::RunError::Io(e)) => {
             // A closed pipe (`| head`) is a normal end of output.
             if let Some(err) = stream.error(e) {
@@ -278,6 +295,28 @@ pub fn sweep(
     }
     stream.finish()?;
     Ok(String::new())
+}
+
+/// `point 3 (d3 = 90 deg, k = 1e4)`: a sweep point (numbered as the CSV's
+/// `point` column) and its axis values, in the units the axes were given in.
+fn point_label(grid: &Grid, point: usize) -> String {
+    let mut idx = vec![0usize; grid.axes.len()];
+    grid.indices(point, &mut idx);
+    let values: Vec<String> = grid
+        .axes
+        .iter()
+        .zip(&idx)
+        .map(|(a, &i)| {
+            // 12 significant digits: 90 deg, not 90.00000000000001.
+            let v: f64 = format!("{:.11e}", a.unit.show(a.values[i])).parse().unwrap_or(f64::NAN);
+            match a.unit {
+                AxisUnit::Degrees => format!("{} = {v} deg", a.name),
+                AxisUnit::Rpm => format!("{} = {v} rpm", a.name),
+                AxisUnit::Si => format!("{} = {v}", a.name),
+            }
+        })
+        .collect();
+    format!("point {point} ({})", values.join(", "))
 }
 
 /// Append `text` to `out` with every line but the first (or every line,
@@ -299,7 +338,7 @@ fn indent(out: &mut String, text: &str, pad: &str, first: bool) {
 pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
     use serde_json::json;
     let values: serde_json::Map<String, serde_json::Value> =
-        grid.axes.iter().zip(&r.values).map(|(a, v)| (a.name.clone(), json!(v))).collect();
+        grid.axes.iter().zip(&r.values).map(|(a, v)| (axis_column(a), json!(a.unit.show(*v)))).collect();
     json!({
         "point": r.point,
         "values": values,

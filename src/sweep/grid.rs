@@ -152,10 +152,24 @@ impl AxisUnit {
         }
     }
 
-    /// A held (SI) value in this unit.
+    /// A held (SI) value in this unit. Degrees are rounded to 12 significant
+    /// digits, which undoes the radian round trip (`30deg` shows as 30, not
+    /// 29.999999999999996) and is far below any angle a user gives.
     pub fn show(self, v: f64) -> f64 {
         match self {
-            AxisUnit::Degrees => v.to_degrees(),
+            AxisUnit::Degrees => {
+                let d = v.to_degrees();
+                if d == 0.0 || !d.is_finite() {
+                    return d;
+                }
+                let scale = 10f64.powi(11 - d.abs().log10().floor() as i32);
+                let r = (d * scale).round() / scale;
+                if r.is_finite() {
+                    r
+                } else {
+                    d
+                }
+            }
             AxisUnit::Si | AxisUnit::Rpm => v,
         }
     }

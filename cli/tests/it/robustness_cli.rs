@@ -347,13 +347,13 @@ fn outputs_write_through_symlinks_keep_permissions_and_accept_dash() {
         assert_eq!(code, 0, "{err}");
         assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink(), "{format}: the link was replaced");
         let text = std::fs::read_to_string(&target).unwrap();
-        assert!(text.starts_with(if format == "csv" { "d3," } else { "{" }), "{format}: the target was not written: {text}");
+        assert!(text.starts_with(if format == "csv" { "d3_deg," } else { "{" }), "{format}: the target was not written: {text}");
         assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o600, "{format}: permissions changed");
     }
     // `-` is standard output.
     let (code, out, err) = run(&["sweep", "--aux", d3, "--vary", "d3=lin:0:1:2", "--out", "-"]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.starts_with("d3,point,mode"), "{out}");
+    assert!(out.starts_with("d3_deg,point,mode"), "{out}");
     let names: Vec<String> = std::fs::read_dir(&d).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
     assert_eq!(names.len(), 4, "temporary files left behind: {names:?}");
 }
@@ -386,6 +386,26 @@ fn sweeps_check_everything_before_the_first_solve() {
     let (code, _, err) = run(&["shapes", "--aux", d3, "--mode", "1", "--points", "0"]);
     assert_eq!(code, 1);
     assert!(err.contains("0 is less than 2"), "{err}");
+}
+
+#[test]
+fn sweep_errors_are_located_like_modes_errors_and_name_the_point() {
+    // Issue #12, item 8: a sweep point that cannot be assembled gets the same
+    // underlined, located diagnostic as `modes`, plus the point and its values.
+    let aux = file("tan90.aux", "param d3 = 30 deg\nat x = 0:\n  v' = 0\n  w'*tan(d3) - phi = 0\n");
+    let (code, modes_out, modes_err) = run(&["modes", "--aux", &aux, "--set", "d3=90deg"]);
+    assert_eq!(code, 1, "{modes_err}");
+    assert!(modes_out.is_empty());
+    let (code, out, err) = run(&["sweep", "--aux", &aux, "--vary", "d3=list:0deg,45deg,90deg", "--no-track"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("tan90.aux:4:3: point 2 (d3 = 90 deg): the coefficient of w' of `w'*tan(d3) - phi = 0` is not finite"), "{err}");
+    // The same snippet and help as `modes` shows.
+    for line in ["4 │   w'*tan(d3) - phi = 0", "╰── this condition", "help: multiply the condition through by the cosine"] {
+        assert!(err.contains(line) && modes_err.contains(line), "`{line}` in both:\nsweep: {err}\nmodes: {modes_err}");
+    }
+    // The points before it were written (CSV streams), whole.
+    assert!(out.starts_with("d3_deg,point,"), "{out}");
+    assert!(out.lines().skip(1).all(|l| l.starts_with("0.0,0,") || l.starts_with("45.0,1,")), "{out}");
 }
 
 #[test]

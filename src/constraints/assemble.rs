@@ -12,7 +12,7 @@
 //! `spring k on Q` is the rank-one update C̃ = C + k s sᵀ. A, B and C are never
 //! modified: they are copied once and updated in place per point.
 
-use crate::constraints::{blade_values, CompiledCondition, ConditionKind, ConstraintSet, Origin, Quantity, QuantityKind};
+use crate::constraints::{blade_values, CompiledCondition, ConditionKind, ConstraintSet, Field, Origin, Quantity, QuantityKind};
 pub use crate::modal::stiff::StiffSpring;
 use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
@@ -227,6 +227,8 @@ pub struct SystemMut<'a> {
     pub r2: &'a mut [f64],
     /// Springs kept out of C̃ because they are far stiffer than the blade.
     pub stiff: &'a mut Vec<StiffSpring>,
+    /// Ω², for the centrifugal terms of point masses.
+    pub omega2: f64,
 }
 
 /// A borrowed, row-major view of an assembled system: what every kernel
@@ -301,6 +303,10 @@ pub struct ConditionRows {
     pub terms: Vec<Vec<f64>>,
     /// Per term, [`row_size`]: the scale for dropping rows.
     pub sizes: Vec<f64>,
+    /// For a load on v or w (a point mass's translation): `(e + x) G(x)`,
+    /// G the slope Gram matrix of [`StructuralModel::slope_gram`], N × N
+    /// row-major; empty otherwise.
+    pub tension: Vec<f64>,
 }
 
 impl ConditionRows {
@@ -316,6 +322,19 @@ impl ConditionRows {
             }
             ConditionKind::Constraint => Vec::new(),
         };
+        // A mass on a displacement v or w is a point mass at radius e + x:
+        // it carries centrifugal tension on the span inboard of it.
+        let tension = match c.kind {
+            ConditionKind::Load { target: Quantity { kind: QuantityKind::Field(f @ (Field::V | Field::W)), x_order: 0, .. } }
+                if c.terms.iter().any(|(q, _)| q.t_order == 2) =>
+            {
+                let r = model.blade().hub_radius + x;
+                let mut g = model.slope_gram(f, x);
+                g.iter_mut().for_each(|v| *v *= r);
+                g
+            }
+            _ => Vec::new(),
+        };
         let mut buf = vec![0.0; n];
         let (mut terms, mut sizes) = (Vec::with_capacity(c.terms.len()), Vec::with_capacity(c.terms.len()));
         for (q, _) in &c.terms {
@@ -324,7 +343,7 @@ impl ConditionRows {
             sizes.push(row_size(model, *q, &r, &mut buf));
             terms.push(r);
         }
-        Ok(ConditionRows { target, terms, sizes })
+        Ok(ConditionRows { target, terms, sizes, tension })
     }
 }
 
@@ -426,6 +445,27 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, ci: usize, c: &CompiledC
             }
             let mut damping = false;
             for (((q, _), &k), g) in c.terms.iter().zip(k).zip(&rows.terms) {
+                // A point mass M = −k on its own displacement v or w (`mass M
+                // on w`): besides its inertia, Ω² M (e + x) G in C̃ (the
+                // tension it adds inboard, [`StructuralModel::slope_gram`])
+                // and, in the plane of rotation, −Ω² M s sᵀ (the softening
+                // that the distributed −m Ω² v² of C2 gives the blade).
+                if q.t_order == 2 && q.kind == target.kind && q.x_order == target.x_order && !rows.tension.is_empty() && k != 0.0 {
+                    let mass = -k;
+                    let w = m.omega2 * mass;
+                    for (ci, ti) in m.c.iter_mut().zip(&rows.tension) {
+                        *ci += w * ti;
+                    }
+                    if target.kind == QuantityKind::Field(Field::V) {
+                        for (i, &si) in rows.target.iter().enumerate() {
+                            if si != 0.0 {
+                                for j in 0..n {
+                                    m.c[i * n + j] -= w * si * rows.target[j];
+                                }
+                            }
+                        }
+                    }
+                }
                 let target = match q.t_order {
                     0 => &mut *m.c,
                     1 => {
@@ -492,7 +532,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
     let mut row_condition = Vec::with_capacity(n_lambda);
     let (mut warnings, mut negative_rates) = (Vec::new(), Vec::new());
     let mut stiff = Vec::new();
-    let mut sys = SystemMut { n, a: &mut a, b: &mut b, c: &mut c, r1: &mut r1, r2: &mut r2, stiff: &mut stiff };
+    let mut sys = SystemMut { n, a: &mut a, b: &mut b, c: &mut c, r1: &mut r1, r2: &mut r2, stiff: &mut stiff, omega2: omega * omega };
     let mut row = 0;
     let mut k = Vec::new();
     // Loads first, then the constraint rows in set order: a row that holds

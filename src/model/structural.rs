@@ -238,6 +238,40 @@ impl StructuralModel {
     pub fn field_row(&self, f: Field, x_order: usize, x: f64, row: &mut [f64]) -> Result<(), BasisError> {
         self.basis.field_row(f, x_order, x, row)
     }
+
+    /// The slope Gram matrix `G(x_m) = ∫₀^{x_m} F_f'(x) F_f'(x)ᵀ dx` of field
+    /// `f` (N × N, row-major; zero outside f's block), by Gauss–Legendre of
+    /// [`Self::quadrature_order`] points: the basis is smooth, so this is
+    /// converged as the model's own matrices are.
+    ///
+    /// A point mass M at radius `e + x_m` pulls with `Ω² M (e + x_m)` on the
+    /// span inboard of it; its energy `½ Ω² M (e + x_m) ∫₀^{x_m} w'² dx` is
+    /// `½ qᵀ [Ω² M (e + x_m) G] q`, the point-mass analogue of the C2 tension
+    /// term `∫ T̂ F'F'ᵀ` (Eq. 1).
+    pub fn slope_gram(&self, f: Field, x_m: f64) -> Vec<f64> {
+        let n = self.n();
+        let mut g = vec![0.0; n * n];
+        if x_m <= 0.0 {
+            return g;
+        }
+        let (gx, gw) = gauss_legendre(self.quadrature_order);
+        let mut row = vec![0.0; n];
+        for (&t, &wt) in gx.iter().zip(&gw) {
+            let x = 0.5 * x_m * (t + 1.0);
+            if self.basis.field_row(f, 1, x, &mut row).is_err() {
+                continue;
+            }
+            let w = 0.5 * x_m * wt;
+            for i in 0..n {
+                if row[i] != 0.0 {
+                    for j in 0..n {
+                        g[i * n + j] += w * row[i] * row[j];
+                    }
+                }
+            }
+        }
+        g
+    }
 }
 
 #[cfg(test)]

@@ -20,6 +20,11 @@
 //! T(x) = Ω² ∫_x^L m(ξ) (e + ξ) dξ     (centrifugal tension)
 //! ```
 //!
+//! A tip mass `M` ([`FeOptions::tip_mass`]) adds `½ M (v̇(L)² + ẇ(L)²)` to T,
+//! `Ω² M (e + L)` to the tension `T(x)` at every x (its centrifugal force,
+//! carried by the whole span) and `−½ M Ω² v(L)²` to V (the in-plane
+//! softening, as the distributed `−½∫ m Ω² v²`).
+//!
 //! plus root springs `½ k θ²` and root dampers (Rayleigh function `½ c θ̇²`)
 //! on the root slopes / root pitch.
 //!
@@ -156,6 +161,10 @@ pub struct FeOptions {
     pub elements: usize,
     /// Keep at most this many oscillatory modes (the lowest).
     pub max_modes: usize,
+    /// A point mass M (kg) at the tip, x = L: nodal mass in v and w, the
+    /// centrifugal tension Ω² M (e + L) it adds along the whole span, and
+    /// its in-plane softening −Ω² M v(L)² (see the module docs).
+    pub tip_mass: f64,
 }
 
 /// Largest accepted element count (dense matrices).
@@ -163,7 +172,7 @@ pub const MAX_ELEMENTS: usize = 1000;
 
 impl FeOptions {
     pub fn new(elements: usize) -> Self {
-        FeOptions { elements, max_modes: 40 }
+        FeOptions { elements, max_modes: 40, tip_mass: 0.0 }
     }
 }
 
@@ -470,10 +479,12 @@ struct Mesh {
     omega2: f64,
     /// Quadrature points per element.
     points: Vec<Vec<QPoint>>,
+    /// Point mass at the tip node.
+    tip_mass: f64,
 }
 
 impl Mesh {
-    fn new(blade: &Blade, n: usize) -> Result<Mesh, FeError> {
+    fn new(blade: &Blade, n: usize, tip_mass: f64) -> Result<Mesh, FeError> {
         let l = blade.length;
         let omega2 = blade.omega().powi(2);
         let e_hub = blade.hub_radius;
@@ -486,8 +497,9 @@ impl Mesh {
         let cf = |a: f64, b: f64| -> f64 {
             quadrature(a, b, &breaks).iter().map(|&(x, w)| w * blade.props_at(x).mass * (e_hub + x)).sum::<f64>()
         };
-        // Centrifugal tension at the nodes, tip to root.
-        let mut t_node = vec![0.0; n + 1];
+        // Centrifugal tension at the nodes, tip to root; a tip mass pulls on
+        // the whole span.
+        let mut t_node = vec![omega2 * tip_mass * (e_hub + l); n + 1];
         for e in (0..n).rev() {
             t_node[e] = t_node[e + 1] + omega2 * cf(nodes[e], nodes[e + 1]);
         }
@@ -502,7 +514,7 @@ impl Mesh {
             }
             points.push(pts);
         }
-        Ok(Mesh { nodes, omega2, points })
+        Ok(Mesh { nodes, omega2, points, tip_mass })
     }
 
     fn h(&self, e: usize) -> f64 {
@@ -567,6 +579,11 @@ impl Mesh {
                 }
             }
         }
+        // The tip mass on the tip displacements v(L) = DOF 2n, w(L) likewise.
+        let tip = 2 * n;
+        lag.m[(tip, tip)] += self.tip_mass;
+        flap.m[(tip, tip)] += self.tip_mass;
+        lag.k[(tip, tip)] -= omega2 * self.tip_mass;
         [lag, flap, tor]
     }
 
@@ -606,6 +623,11 @@ impl Mesh {
                 den += q.w * (p.mass * (v * v + w * w) + ip * phi * phi);
             }
         }
+        // The tip mass (tension is in q.tension already).
+        let tip = full[0].len() - 2;
+        let (vl, wl) = (full[0][tip], full[1][tip]);
+        num -= omega2 * self.tip_mass * vl * vl;
+        den += self.tip_mass * (vl * vl + wl * wl);
         (den > 0.0 && num.is_finite()).then(|| num / den)
     }
 }
@@ -860,7 +882,10 @@ pub fn fe_modes(blade: &Blade, root: &FeRoot, elements: usize) -> Result<FeSolut
 pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Result<FeSolution, FeError> {
     let n = options.elements;
     validate(blade, root, n)?;
-    let mesh = Mesh::new(blade, n)?;
+    if !(options.tip_mass.is_finite() && options.tip_mass >= 0.0) {
+        return Err(FeError::InvalidInput { name: "tip_mass", value: options.tip_mass, reason: "must be finite and non-negative (kg)" });
+    }
+    let mesh = Mesh::new(blade, n, options.tip_mass)?;
     let fam = mesh.assemble();
     let omega2 = mesh.omega2;
     let mut modes = Vec::new();

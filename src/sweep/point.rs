@@ -324,6 +324,7 @@ impl<'a> Sweep<'a> {
             r1: &mut s.sys.r1,
             r2: &mut s.sys.r2,
             stiff: &mut s.sys.stiff,
+            omega2: w2,
         };
         // Loads, then rows, as `assemble` does.
         for pass_loads in [true, false] {

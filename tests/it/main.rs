@@ -23,6 +23,8 @@ mod paper_rows;
 #[cfg(feature = "text")]
 mod paper_table1;
 #[cfg(feature = "text")]
+mod point_mass;
+#[cfg(feature = "text")]
 mod reference;
 #[cfg(feature = "text")]
 mod robustness_input;

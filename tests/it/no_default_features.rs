@@ -94,12 +94,21 @@ at x = 7.4676:
     }
     assert_eq!(s.r, [3.0]);
 
-    // spring k on phi' at L: C~ = C + k s sᵀ; mass mm on w at L: A~ = A + mm g gᵀ;
-    // load on v' = 7: f~ = 7 · (row of v' at L).
+    // spring k on phi' at L: C~ = C + k s sᵀ; mass mm on w at L: A~ = A + mm g gᵀ
+    // and, a point mass in rotation, C~ += Ω² mm (e + L) G_w(L) (its tension
+    // inboard; G_w is checked against Bir's table and the FE model in
+    // point_mass.rs); load on v' = 7: f~ = 7 · (row of v' at L).
     let sp = row(Field::Phi, 1, l);
     let g = row(Field::W, 0, l);
     let h = row(Field::V, 1, l);
-    let c = model.c(model.omega());
+    let mut c = model.c(model.omega());
+    let gram = model.slope_gram(Field::W, l);
+    let pull = model.omega().powi(2) * 2.0 * (model.blade().hub_radius + l);
+    for i in 0..n {
+        for j in 0..n {
+            c[(i, j)] += pull * gram[i * n + j];
+        }
+    }
     let (cs, as_) = (max_abs(&sp).powi(2) * 5e3, max_abs(&g).powi(2) * 2.0);
     for i in 0..n {
         for j in 0..n {

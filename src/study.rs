@@ -9,6 +9,7 @@
 use crate::constraints::assemble::{DroppedRow, NegativeRate};
 use crate::constraints::{assemble, AssembleError, BindError, ConstraintSet, System};
 use crate::modal::{self, EigenError, Options, Solution};
+use crate::model::blade::Coordinates;
 use crate::model::{Blade, DofMap, StructuralModel};
 
 /// Everything a solve needs, built once.
@@ -52,7 +53,74 @@ pub enum StudyError {
     Eigen { error: EigenError, dependent: Vec<usize> },
 }
 
+/// The estimated discretisation error of each mode of a solve (issue 13,
+/// item 5): `|s − s_fine| / |s_fine|`, with `s_fine` the matching mode of the
+/// same problem solved with [`refined`](Self::refined) coordinates.
+///
+/// The series of Eq. (9) is a Ritz basis, so the frequencies of an undamped
+/// blade converge from above as coordinates are added and the change to a
+/// finer basis bounds the coarse basis's error from below; with the
+/// algebraic convergence of cantilever modes the change is, in practice, the
+/// same order as the error (tests/it/error_estimate.rs measures the ratio
+/// against converged and exact references).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ErrorEstimates {
+    /// The coordinate counts of the reference solve.
+    pub refined: Coordinates,
+    /// Per mode of the solution, in its order; None where no mode of the
+    /// same kind and family was left to match.
+    pub per_mode: Vec<Option<f64>>,
+}
+
 impl Study {
+    /// The same problem with other coordinate counts: A, B, C and the rows
+    /// rebuilt (Eqs. 1, 2), the parameters and rotor speed kept.
+    pub fn with_coordinates(&self, c: Coordinates) -> Result<Study, StudyError> {
+        let blade = self.blade.with_coordinates(c);
+        let model = StructuralModel::new(&blade);
+        let system = assemble(&model, self.system.omega, &self.set, &self.params)?;
+        Ok(Study { blade, model, set: self.set.clone(), params: self.params.clone(), system, options: self.options })
+    }
+
+    /// The counts of the reference solve of [`Self::error_estimates`]: each
+    /// series grows by half, by at least 3, up to
+    /// [`Coordinates::MAX_PER_SERIES`]. None when every series is at the cap.
+    pub fn refined(c: Coordinates) -> Option<Coordinates> {
+        let up = |n: usize| (n + (n / 2).max(3)).min(Coordinates::MAX_PER_SERIES);
+        let r = Coordinates { lag: up(c.lag), flap: up(c.flap), torsion: up(c.torsion), ..c };
+        (r != c).then_some(r)
+    }
+
+    /// Estimate each mode's discretisation error by a second solve with
+    /// [`Self::refined`] coordinates. Modes are matched in order, each to the
+    /// nearest unmatched mode of the same kind and family. None when the
+    /// series are already at the cap.
+    pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, StudyError> {
+        let Some(refined) = Self::refined(self.blade.coordinates) else {
+            return Ok(None);
+        };
+        let fine = self.with_coordinates(refined)?.solve()?;
+        let mut used = vec![false; fine.modes.len()];
+        let per_mode = sol
+            .modes
+            .iter()
+            .map(|m| {
+                let s = faer::c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+                let best = fine
+                    .modes
+                    .iter()
+                    .enumerate()
+                    .filter(|(j, f)| !used[*j] && f.kind == m.kind && f.dominant == m.dominant)
+                    .map(|(j, f)| (j, faer::c64::new(f.eigenvalue[0], f.eigenvalue[1])))
+                    .min_by(|a, b| (a.1 - s).norm().total_cmp(&(b.1 - s).norm()))?;
+                used[best.0] = true;
+                let scale = best.1.norm();
+                Some(if scale > 0.0 { (best.1 - s).norm() / scale } else { (best.1 - s).norm() })
+            })
+            .collect();
+        Ok(Some(ErrorEstimates { refined, per_mode }))
+    }
+
     /// Bind `overrides` (name, SI value) over the set's defaults, build A, B
     /// and C for `blade` and assemble the constrained system at the blade's
     /// rotor speed.

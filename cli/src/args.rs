@@ -41,6 +41,14 @@ pub enum Command {
         /// Output format: a table for people, JSON or CSV for programs.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
+        /// Coordinates per series (lag, flap and torsion alike, 1..=30), or
+        /// `auto`: grow the series until every listed mode's error estimate
+        /// is below --tol. Default: the blade file's counts.
+        #[arg(long, value_parser = parse_coordinates)]
+        coordinates: Option<CoordinatesArg>,
+        /// The relative error `--coordinates auto` aims for.
+        #[arg(long, default_value_t = 1e-4, value_parser = positive_f64)]
+        tol: f64,
     },
     /// Solve over a grid of up to three varied parameters or the rotor
     /// speed (a Campbell diagram), with mode tracking.
@@ -113,6 +121,31 @@ pub enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+}
+
+/// `--coordinates N` or `--coordinates auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CoordinatesArg {
+    PerSeries(usize),
+    Auto,
+}
+
+fn parse_coordinates(s: &str) -> Result<CoordinatesArg, String> {
+    if s == "auto" {
+        return Ok(CoordinatesArg::Auto);
+    }
+    let max = auxblade::model::blade::Coordinates::MAX_PER_SERIES;
+    match s.parse::<usize>() {
+        Ok(n) if (1..=max).contains(&n) => Ok(CoordinatesArg::PerSeries(n)),
+        _ => Err(format!("`{s}`: give a count per series from 1 to {max}, or `auto`")),
+    }
+}
+
+fn positive_f64(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
+        _ => Err(format!("`{s}`: give a positive number, e.g. 1e-4")),
+    }
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

@@ -3,13 +3,13 @@
 //! `shapes` (`sweep` is in [`crate::sweep`], `paper` in [`crate::paper`]).
 //! `main` only maps [`CliError`] to exit codes.
 
-pub use crate::args::{Cli, Command, Format, MethodArg, ProblemArgs, ShapeFormat};
+pub use crate::args::{Cli, Command, CoordinatesArg, Format, MethodArg, ProblemArgs, ShapeFormat};
 use crate::diagnostics;
 pub use crate::error::CliError;
 use auxblade::constraints::{blade_values, AssembleError, BindError, ConditionKind, ConstraintSet, System};
 use auxblade::modal::{self, Method, Options, Solution};
 use auxblade::model::Blade;
-use auxblade::study::{Study, StudyError};
+use auxblade::study::{ErrorEstimates, Study, StudyError};
 use auxblade_grammar::Code;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -283,7 +283,12 @@ fn lint_message(name: &str, l: &auxblade::constraints::lint::Lint) -> String {
 
 /// Solve a study, rendering its errors.
 pub fn solve(study: &Study) -> Result<Solution, CliError> {
-    study.solve().map_err(|e| match e {
+    study.solve().map_err(|e| study_error(study, e))
+}
+
+/// A [`StudyError`] as the command line reports it.
+fn study_error(study: &Study, e: StudyError) -> CliError {
+    match e {
         StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, dependent } => {
             let conds: Vec<String> = dependent
                 .iter()
@@ -299,7 +304,7 @@ pub fn solve(study: &Study) -> Result<Solution, CliError> {
         }
         StudyError::Eigen { error: error @ modal::EigenError::NoConvergence, .. } => CliError::Internal(error.to_string()),
         e => user(format!("error: {}: {e}", study.set.name)),
-    })
+    }
 }
 
 /// Run a parsed command line, returning what goes to stdout.
@@ -307,7 +312,7 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
     match cli.command {
         Command::Check { files, blade } => check(&files, blade.as_deref()),
         Command::Codegen { file } => codegen(&file),
-        Command::Modes { problem, count, format } => modes(&problem, count, format),
+        Command::Modes { problem, count, format, coordinates, tol } => modes(&problem, count, format, coordinates, tol),
         Command::Sweep { problem, vary, format, out, plot, no_track, threads, count } => {
             crate::sweep::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count)
         }
@@ -405,26 +410,95 @@ fn codegen(file: &Path) -> Result<String, CliError> {
     Ok(prettyplease::unparse(&file))
 }
 
-fn modes(a: &ProblemArgs, count: Option<usize>, format: Format) -> Result<String, CliError> {
-    let p = load_study(a)?;
-    let sol = solve(&p)?;
+fn modes(a: &ProblemArgs, count: Option<usize>, format: Format, coordinates: Option<CoordinatesArg>, tol: f64) -> Result<String, CliError> {
+    let mut p = load_study(a)?;
+    if let Some(CoordinatesArg::PerSeries(k)) = coordinates {
+        let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..p.blade.coordinates };
+        p = p.with_coordinates(c).map_err(|e| study_error(&p, e))?;
+    }
+    let (mut sol, mut est) = solve_and_estimate(&p)?;
+    let shown = |sol: &Solution, est: &Option<ErrorEstimates>| -> Vec<Option<f64>> {
+        let e = listed(a, &sol.modes, est.as_ref().map(|e| e.per_mode.as_slice()));
+        let n = count.unwrap_or(e.len()).min(e.len());
+        e[..n].iter().map(|(_, x)| *x).collect()
+    };
+    if coordinates == Some(CoordinatesArg::Auto) {
+        // Grow the series until every listed mode meets the tolerance.
+        loop {
+            let worst = shown(&sol, &est).iter().map(|e| e.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
+            if worst <= tol {
+                break;
+            }
+            let Some(next) = Study::refined(p.blade.coordinates) else {
+                eprintln!(
+                    "warning: --coordinates auto: the listed modes did not reach --tol {tol:e} at the cap of {} coordinates per series; the worst error estimate is {worst:.1e}",
+                    auxblade::model::blade::Coordinates::MAX_PER_SERIES
+                );
+                break;
+            };
+            p = p.with_coordinates(next).map_err(|e| study_error(&p, e))?;
+            (sol, est) = solve_and_estimate(&p)?;
+        }
+    }
     for w in &sol.warnings {
         eprintln!("warning: {w}");
     }
-    let listed = listed_modes(a, &sol.modes);
-    let modes = &listed[..count.unwrap_or(listed.len()).min(listed.len())];
+    note_hidden_artefacts(a, &sol.modes);
+    let rows = listed(a, &sol.modes, est.as_ref().map(|e| e.per_mode.as_slice()));
+    let rows = &rows[..count.unwrap_or(rows.len()).min(rows.len())];
+    let modes: Vec<modal::Mode> = rows.iter().map(|(m, _)| (*m).clone()).collect();
+    let estimates: Vec<Option<f64>> = rows.iter().map(|(_, e)| *e).collect();
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
-    let view = crate::formats::ModesView { modes, method: sol.method, kinds: a.show_artefacts, blade: &blade };
+    let view = crate::formats::ModesView {
+        modes: &modes,
+        method: sol.method,
+        kinds: a.show_artefacts,
+        blade: &blade,
+        estimates: &estimates,
+        refined: est.as_ref().map(|e| e.refined),
+    };
     crate::formats::modes(&p, &view, format)
+}
+
+/// Solve, and estimate each mode's discretisation error by a solve with
+/// more coordinates (none at the 30-per-series cap).
+fn solve_and_estimate(p: &Study) -> Result<(Solution, Option<ErrorEstimates>), CliError> {
+    let sol = solve(p)?;
+    let est = match p.error_estimates(&sol) {
+        Ok(e) => e,
+        Err(e) => {
+            // The modes stand; only their estimate is missing.
+            eprintln!("warning: no error estimate: the solve with more coordinates failed: {e}");
+            None
+        }
+    };
+    Ok((sol, est))
+}
+
+/// The listed modes (blade modes, and artefacts with `--show-artefacts`)
+/// with their error estimates.
+fn listed<'m>(a: &ProblemArgs, modes: &'m [modal::Mode], est: Option<&[Option<f64>]>) -> Vec<(&'m modal::Mode, Option<f64>)> {
+    modes
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| a.show_artefacts || m.kind == modal::Kind::Blade)
+        .map(|(i, m)| (m, est.and_then(|e| e.get(i).copied().flatten())))
+        .collect()
 }
 
 /// The modes a command lists and numbers: the blade's, plus the artefact
 /// roots of damped natural conditions with `--show-artefacts`. Hidden
 /// artefacts are named in a note on stderr.
 fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
+    note_hidden_artefacts(a, modes);
+    listed(a, modes, None).into_iter().map(|(m, _)| m.clone()).collect()
+}
+
+/// Name the artefact roots that are not listed (without `--show-artefacts`).
+fn note_hidden_artefacts(a: &ProblemArgs, modes: &[modal::Mode]) {
     let hidden: Vec<&modal::Mode> = modes.iter().filter(|m| m.kind == modal::Kind::Artefact).collect();
     if a.show_artefacts || hidden.is_empty() {
-        return modes.to_vec();
+        return;
     }
     let roots: Vec<String> = hidden
         .iter()
@@ -441,7 +515,6 @@ fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
         hidden.len(),
         roots.join(", ")
     );
-    modes.iter().filter(|m| m.kind == modal::Kind::Blade).cloned().collect()
 }
 
 fn shapes(

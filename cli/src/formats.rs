@@ -45,6 +45,9 @@ struct ModeOut<'a> {
     stable: bool,
     fractions: Fractions,
     residual: f64,
+    /// Estimated discretisation error |Δs|/|s| (see `error_estimate` at the
+    /// top); null where it could not be estimated.
+    error_estimate: Option<f64>,
     /// The eigenvector's q (generalized coordinates, ordered v, w, phi as in
     /// Eq. 10), normalised to a unit largest component.
     eigenvector_q: Vec<[f64; 2]>,
@@ -102,8 +105,19 @@ struct ModesOut<'a> {
     program: String,
     /// The solution path taken (`null-space`, `reduced` or `pencil`).
     method: &'static str,
+    /// How each mode's `error_estimate` was obtained; null at the cap.
+    error_estimate: Option<EstimateOut>,
     modes: Vec<ModeOut<'a>>,
 }
+
+#[derive(Serialize)]
+struct EstimateOut {
+    method: &'static str,
+    refined_coordinates: Coordinates,
+}
+
+/// What the error estimates are, in the table header and the JSON.
+const ESTIMATE_METHOD: &str = "|s - s_fine| / |s_fine| against the same problem solved with more coordinates";
 
 /// What `modes` prints: the modes and how they were solved.
 #[derive(Clone, Copy)]
@@ -114,11 +128,23 @@ pub struct ModesView<'a> {
     pub kinds: bool,
     /// The blade file, or `built-in paper blade`.
     pub blade: &'a str,
+    /// Per mode, its estimated discretisation error.
+    pub estimates: &'a [Option<f64>],
+    /// The coordinate counts the estimates were measured against (None: at
+    /// the cap, no estimate).
+    pub refined: Option<auxblade::model::blade::Coordinates>,
 }
 
 /// Render `modes` in `format`.
 pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, CliError> {
-    let ModesView { modes, method, kinds, blade } = *view;
+    let ModesView { modes, method, kinds, blade, estimates, refined } = *view;
+    let estimate = |i: usize| estimates.get(i).copied().flatten();
+    let refined_counts = |c: auxblade::model::blade::Coordinates| Coordinates {
+        lag: c.lag + usize::from(c.root_translation),
+        flap: c.flap + usize::from(c.root_translation),
+        torsion: c.torsion,
+        total: 0,
+    };
     use auxblade::model::basis::Field;
     let b = &p.model.basis;
     match format {
@@ -139,6 +165,11 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 units: Units::default(),
                 program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
                 method: method.name(),
+                error_estimate: refined.map(|c| {
+                    let mut k = refined_counts(c);
+                    k.total = k.lag + k.flap + k.torsion;
+                    EstimateOut { method: ESTIMATE_METHOD, refined_coordinates: k }
+                }),
                 modes: modes
                     .iter()
                     .enumerate()
@@ -154,6 +185,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         stable: m.stable,
                         fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
                         residual: m.residual,
+                        error_estimate: estimate(i),
                         eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
                         reactions: m
                             .lambda
@@ -170,7 +202,9 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         Format::Csv => {
-            let mut s = String::from("mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual");
+            let mut s = String::from(
+                "mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual,error_estimate",
+            );
             // With --show-artefacts the rows are of two kinds: say which.
             s.push_str(if kinds { ",kind\n" } else { "\n" });
             for (i, m) in modes.iter().enumerate() {
@@ -190,6 +224,10 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     s.push(',');
                 }
                 push_num(&mut s, m.residual);
+                s.push(',');
+                if let Some(e) = estimate(i) {
+                    push_num(&mut s, e);
+                }
                 if kinds {
                     let _ = write!(s, ",{}", m.kind.name());
                 }
@@ -230,9 +268,26 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 params.join(", "),
                 method.describe()
             );
+            match refined {
+                Some(c) => {
+                    let k = refined_counts(c);
+                    let _ = writeln!(
+                        s,
+                        "error estimate: |Δs|/|s| against a solve with {} lag, {} flap, {} torsion coordinates (--coordinates auto --tol T grows the series)",
+                        k.lag, k.flap, k.torsion
+                    );
+                }
+                None => {
+                    let _ = writeln!(
+                        s,
+                        "error estimate: none (the series are at the cap of {} coordinates)",
+                        auxblade::model::blade::Coordinates::MAX_PER_SERIES
+                    );
+                }
+            }
             let _ = writeln!(
                 s,
-                "{:>4}  {:>13}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10}  {:<7}  {:>5} {:>5} {:>5}  {:>8}",
+                "{:>4}  {:>13}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10}  {:<7}  {:>5} {:>5} {:>5}  {:>8}  {:>8}",
                 "mode",
                 "Re s (1/s)",
                 "Im s (rad/s)",
@@ -244,12 +299,13 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 "lag%",
                 "flap%",
                 "tor%",
-                "residual"
+                "residual",
+                "err est"
             );
             for (i, m) in modes.iter().enumerate() {
                 let _ = writeln!(
                     s,
-                    "{:>4}  {:>13.6e}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10.3e}  {:<7}  {:>5.1} {:>5.1} {:>5.1}  {:>8.1e}",
+                    "{:>4}  {:>13.6e}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10.3e}  {:<7}  {:>5.1} {:>5.1} {:>5.1}  {:>8.1e}  {:>8}",
                     i + 1,
                     m.eigenvalue[0],
                     fixed_or_exp(m.eigenvalue[1], 4),
@@ -261,7 +317,8 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     100.0 * m.fractions[0],
                     100.0 * m.fractions[1],
                     100.0 * m.fractions[2],
-                    m.residual
+                    m.residual,
+                    estimate(i).map_or_else(|| "-".to_string(), |e| format!("{e:.1e}"))
                 );
                 if !m.stable {
                     // The row just written, marked at its end.

@@ -14,6 +14,8 @@ mod common;
 #[cfg(feature = "text")]
 mod eigen_methods;
 #[cfg(feature = "text")]
+mod error_estimate;
+#[cfg(feature = "text")]
 mod macro_vs_text;
 mod no_default_features;
 #[cfg(feature = "text")]

@@ -77,8 +77,9 @@ fn modes_table_prints_the_delta3_30_modes() {
     let (code, out, _) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--count", "4"]);
     assert_eq!(code, 0);
     assert!(out.contains("freq (rad/s)") && out.contains("torsion"), "{out}");
-    // The program line, the problem line, the column header, four modes.
-    assert_eq!(out.lines().count(), 3 + 4);
+    // The program line, the problem line, the error-estimate line, the
+    // column header, four modes.
+    assert_eq!(out.lines().count(), 4 + 4);
 }
 
 #[test]
@@ -509,7 +510,7 @@ fn an_empty_set_is_named_free_hinges_not_a_cantilever() {
         assert_eq!(code, 0, "{f}: {err}");
         assert!(!err.contains("nothing restrains"), "{f}: {err}");
         if f == "cantilever" {
-            assert!(out.lines().nth(3).unwrap().contains("25.2771"), "{out}");
+            assert!(out.lines().nth(4).unwrap().contains("25.2771"), "{out}");
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -547,7 +548,7 @@ fn init_writes_a_blade_and_a_cantilever_that_solve_and_never_overwrites() {
     let (code, out, err) = run(&["modes", "--blade", blade.to_str().unwrap(), "--aux", aux.to_str().unwrap(), "--count", "2"]);
     assert_eq!(code, 0, "{err}");
     // The sample blade, clamped: the cantilever's first lag mode.
-    assert!(out.lines().nth(3).unwrap().contains("25.2771"), "{out}");
+    assert!(out.lines().nth(4).unwrap().contains("25.2771"), "{out}");
     assert!(!err.contains("nothing restrains"), "{err}");
     std::fs::write(&aux, "# mine\n").unwrap();
     let (code, _, err) = run(&["init", d]);
@@ -788,4 +789,34 @@ fn png_plots_are_the_svg_rasterised_with_anti_aliasing() {
         })
         .count();
     assert!(blends > 100, "{blends} anti-aliased edge pixels of track 1");
+}
+
+#[test]
+fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
+    // Issue #13, item 5: every mode carries its estimated discretisation error.
+    let d = "examples/constraints/articulated.aux";
+    let (code, json, err) = run(&["modes", "--aux", d, "--count", "6", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["error_estimate"]["refined_coordinates"]["flap"], 8);
+    let est: Vec<f64> = v["modes"].as_array().unwrap().iter().map(|m| m["error_estimate"].as_f64().unwrap()).collect();
+    assert_eq!(est.len(), 6);
+    // The sixth mode (second elastic flap) is the worst at 5 per series: 3e-3.
+    assert!(est[5] > 1e-3 && est.iter().take(5).all(|&e| e < 2e-4), "{est:?}");
+    let (code, csv, _) = run(&["modes", "--aux", d, "--count", "1", "--format", "csv"]);
+    assert_eq!(code, 0);
+    assert!(csv.lines().next().unwrap().ends_with(",residual,error_estimate"), "{csv}");
+    // auto: the series grow until all six listed modes are below 1e-5.
+    let (code, json, err) = run(&["modes", "--aux", d, "--count", "6", "--format", "json", "--coordinates", "auto", "--tol", "1e-5"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert!(v["coordinates"]["flap"].as_u64().unwrap() > 5, "{}", v["coordinates"]);
+    assert!(v["modes"].as_array().unwrap().iter().all(|m| m["error_estimate"].as_f64().unwrap() <= 1e-5), "{json}");
+    // At the cap there is no estimate, and the table says so; a count above it is refused.
+    let (code, out, _) = run(&["modes", "--aux", d, "--count", "1", "--coordinates", "30"]);
+    assert_eq!(code, 0);
+    assert!(out.contains("error estimate: none (the series are at the cap of 30 coordinates)"), "{out}");
+    let (code, _, err) = run(&["modes", "--aux", d, "--coordinates", "31"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("give a count per series from 1 to 30, or `auto`"), "{err}");
 }

@@ -51,7 +51,7 @@ fn modes(aux: &str, extra: &[&str]) -> (i32, String, String) {
 fn success_is_0_and_user_errors_are_1() {
     let (code, out, _) = modes("examples/constraints/articulated.aux", &["--count", "2"]);
     assert_eq!(code, 0);
-    assert_eq!(out.lines().count(), 5, "{out}");
+    assert_eq!(out.lines().count(), 6, "{out}");
     // Syntax error, unknown file, bad option value, bad `--set`.
     let bad = file("syntax.aux", "at x = 0:\n  w' = = 0\n");
     assert_eq!(modes(&bad, &[]).0, 1);

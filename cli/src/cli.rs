@@ -217,8 +217,25 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     for w in assembly_warnings(&study.set, &study.system) {
         eprintln!("{w}");
     }
+    // Each kind of lint is shown at most LINTS_SHOWN times, then counted: a
+    // generated file with thousands of load-only springs gave as many notes.
+    let mut shown = [0usize; 3];
     for l in auxblade::constraints::lint::two_places(&study.set, &study.params, &study.blade, study.system.omega) {
-        eprintln!("{}", lint_message(&study.set.name, &l));
+        let kind = match l {
+            auxblade::constraints::lint::Lint::NaturalOnly { .. } => 0,
+            auxblade::constraints::lint::Lint::RatesDiffer { .. } => 1,
+            auxblade::constraints::lint::Lint::LoadOnly { .. } => 2,
+        };
+        shown[kind] += 1;
+        if shown[kind] <= LINTS_SHOWN {
+            eprintln!("{}", lint_message(&study.set.name, &l));
+        }
+    }
+    for (kind, &n) in shown.iter().enumerate() {
+        if n > LINTS_SHOWN {
+            let what = ["warning", "warning", "note"][kind];
+            eprintln!("{what}: {}: … and {} more like the {LINTS_SHOWN} above", study.set.name, n - LINTS_SHOWN);
+        }
     }
     let free = study.free_root();
     if !free.is_empty() {
@@ -236,6 +253,9 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     }
     Ok(study)
 }
+
+/// How many lints of one kind are printed before the rest are counted.
+const LINTS_SHOWN: usize = 5;
 
 /// One line for a [`auxblade::constraints::lint::Lint`].
 fn lint_message(name: &str, l: &auxblade::constraints::lint::Lint) -> String {

@@ -389,6 +389,21 @@ fn sweeps_check_everything_before_the_first_solve() {
 }
 
 #[test]
+fn repeated_lints_are_shown_five_times_then_counted() {
+    // 12 springs that act only as loads: five notes, then a count (a
+    // generated file with 8000 such springs printed 8000 notes).
+    let mut text = String::from("at x = 0:\n  v' = 0; w' = 0; phi = 0\n");
+    for i in 1..=12 {
+        text.push_str(&format!("at x = {}:\n  spring 10 on w\n", 0.5 * i as f64));
+    }
+    let aux = file("many_lints.aux", &text);
+    let (code, _, err) = run(&["modes", "--aux", &aux, "--count", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(err.matches("acts only as a load").count(), 5, "{err}");
+    assert!(err.contains("note: ") && err.contains("… and 7 more like the 5 above"), "{err}");
+}
+
+#[test]
 fn sweep_errors_are_located_like_modes_errors_and_name_the_point() {
     // Issue #12, item 8: a sweep point that cannot be assembled gets the same
     // underlined, located diagnostic as `modes`, plus the point and its values.

@@ -121,6 +121,36 @@ impl Study {
         Ok(Some(ErrorEstimates { refined, per_mode }))
     }
 
+    /// The loads that put a rotary inertia (`mass J on phi`, `on v'`, `on
+    /// w'`) at the free tip, x = L, as indices into
+    /// [`ConstraintSet::conditions`]. The basis has zero twist rate and
+    /// curvature there, so the tip moment such an inertia needs converges
+    /// only as ~1/N (a tip disk J = I_p L: 1.9e-2 at 10, 6e-3 at 30
+    /// coordinates per series) and [`Self::error_estimates`] underestimates
+    /// it several times: front ends say so.
+    pub fn slow_tip_inertias(&self) -> Vec<usize> {
+        use crate::constraints::{ConditionKind, Field, QuantityKind};
+        let l = self.blade.length;
+        self.set
+            .conditions
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| {
+                let ConditionKind::Load { target } = c.kind else { return false };
+                let rotary = matches!(
+                    (target.kind, target.x_order),
+                    (QuantityKind::Field(Field::Phi), 0) | (QuantityKind::Field(Field::V | Field::W), 1)
+                );
+                let x = c.station.eval(&self.params, &crate::constraints::station_values(&self.blade, self.system.omega));
+                let mass = c.terms.iter().any(|(q, coef)| {
+                    q.t_order == 2 && coef.eval(&self.params, &crate::constraints::blade_values(&self.blade, self.system.omega, x)) != 0.0
+                });
+                rotary && mass && (x - l).abs() <= 1e-9 * l
+            })
+            .map(|(i, _)| i)
+            .collect()
+    }
+
     /// Bind `overrides` (name, SI value) over the set's defaults, build A, B
     /// and C for `blade` and assemble the constrained system at the blade's
     /// rotor speed.

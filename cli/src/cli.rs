@@ -237,6 +237,13 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
             eprintln!("{what}: {}: … and {} more like the {LINTS_SHOWN} above", study.set.name, n - LINTS_SHOWN);
         }
     }
+    for ci in study.slow_tip_inertias() {
+        let o = &study.set.conditions[ci].origin;
+        eprintln!(
+            "warning: {}:{}:{}: `{}` puts a rotary inertia at the free tip, where the basis has zero twist rate and curvature: the modes it moves converge only as ~1/N (0.6 % off at 30 coordinates per series for a tip disk J = I_p L) and their error estimate is several times too small; compare --coordinates 30",
+            study.set.name, o.line, o.col, o.text
+        );
+    }
     let free = study.free_root();
     if !free.is_empty() {
         let names: Vec<&str> = free.iter().map(|f| if *f == modal::Family::Torsion { "pitch" } else { f.name() }).collect();

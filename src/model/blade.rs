@@ -100,6 +100,20 @@ impl Coordinates {
     }
 }
 
+/// A point mass at the tip, x = L, on the elastic axis: the mass of BModes'
+/// tip-mass block. Part of the blade: it enters \[A\] and C2 of Eq. (1) (see
+/// [`crate::model::structural`]). Its offsets, products of inertia and rotary
+/// inertias are refused in a blade file: the rotary inertias because the
+/// cantilever basis has zero curvature and twist rate at the free tip, so a
+/// tip moment converges as ~1/N (a flap-slope inertia is still 2 % off at 30
+/// coordinates per series, with an error estimate 10× too small).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct TipMass {
+    /// M (kg): inertia in v and w, centrifugal tension Ω² M (e + L) along the
+    /// span, in-plane softening −Ω² M v(L)².
+    pub mass: f64,
+}
+
 /// A rotor blade: the data behind Eq. (1)'s \[A\], \[B\], \[C\].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Blade {
@@ -111,6 +125,9 @@ pub struct Blade {
     pub hub_radius: f64,
     pub sections: Sections,
     pub coordinates: Coordinates,
+    /// The tip body (zero by default).
+    #[serde(default)]
+    pub tip_mass: TipMass,
 }
 
 impl Blade {
@@ -130,6 +147,7 @@ impl Blade {
                 flapwise_inertia: 0.00842,
             }),
             coordinates: Coordinates::paper(),
+            tip_mass: TipMass::default(),
         }
     }
 
@@ -260,6 +278,8 @@ pub enum BladeErrorKind {
     InertiaOrder,
     /// Stations not increasing or not covering `[0, L]`.
     Stations,
+    /// A property auxblade does not model, given nonzero.
+    NotModelled,
 }
 
 /// An error in a blade description, located in the source.

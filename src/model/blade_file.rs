@@ -317,7 +317,7 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
         return Err(cx.err(BladeErrorKind::Syntax, "", None, "expected a TOML table"));
     };
     let top = Table { entries, path: String::new(), span: Some(0..0) };
-    top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "section", "station", "coordinates"])?;
+    top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "section", "station", "coordinates", "tip_mass"])?;
     let (length, _) = top.positive(&cx, "length")?;
     let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
     if rpm < 0.0 {
@@ -377,7 +377,35 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
             }
         }
     };
-    Ok(Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates })
+    let tip_mass = match top.get("tip_mass") {
+        None => TipMass::default(),
+        Some(v) => {
+            let ks = top.key_span("tip_mass").unwrap_or(0..0);
+            let t = top.sub_table(&cx, "tip_mass", v, ks, "tip_mass".into())?;
+            t.check_keys(&cx, &["mass", "lag_inertia", "flap_inertia", "pitch_inertia", "cm_offset", "cm_axial", "ixy", "izx", "iyz"])?;
+            // Given but not modelled: never ignored without a word.
+            for (k, why) in [
+                ("cm_offset", "tip-mass offsets are not modelled"),
+                ("cm_axial", "tip-mass offsets are not modelled"),
+                ("ixy", "products of inertia are not modelled"),
+                ("izx", "products of inertia are not modelled"),
+                ("iyz", "products of inertia are not modelled"),
+                ("lag_inertia", "a rotary inertia at the free tip converges too slowly in the cantilever basis (it has zero curvature there): 2 % off at 30 coordinates per series"),
+                ("flap_inertia", "a rotary inertia at the free tip converges too slowly in the cantilever basis (it has zero curvature there): 2 % off at 30 coordinates per series"),
+                ("pitch_inertia", "a pitch inertia at the free tip converges too slowly in the sine basis (it has zero twist rate there): 0.6 % off at 30 coordinates per series"),
+            ] {
+                if let Some((x, span)) = t.number(&cx, k)? {
+                    if x != 0.0 {
+                        let mut e = cx.err(BladeErrorKind::NotModelled, &t.key_path(k), Some(span), format!("{x}: {why}"));
+                        e.hint = Some("give 0 (or remove the key); only the tip `mass` on the elastic axis is modelled".into());
+                        return Err(e);
+                    }
+                }
+            }
+            TipMass { mass: t.non_negative(&cx, "mass")? }
+        }
+    };
+    Ok(Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass })
 }
 
 fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {

@@ -173,7 +173,7 @@ impl StructuralModel {
             }
         }
         let recovery = Recovery::new(&basis, &quad);
-        StructuralModel {
+        let mut model = StructuralModel {
             a,
             b: Mat::zeros(n, n),
             c0,
@@ -183,6 +183,39 @@ impl StructuralModel {
             omega: blade.omega(),
             blade: blade.clone(),
             basis,
+        };
+        model.add_tip_mass();
+        model
+    }
+
+    /// The blade's [`crate::model::blade::TipMass`] at x = L, as a point mass
+    /// of the conditions enters (see [`Self::slope_gram`]):
+    ///
+    /// ```text
+    /// A  += M (s_v s_vᵀ + s_w s_wᵀ)
+    /// C2 += M (e + L) (G_v(L) + G_w(L)) − M s_v s_vᵀ
+    /// ```
+    ///
+    /// with s the rows of v and w at the tip (Eq. 9).
+    fn add_tip_mass(&mut self) {
+        let m = self.blade.tip_mass.mass;
+        if m == 0.0 {
+            return;
+        }
+        let (n, l, e) = (self.n(), self.blade.length, self.blade.hub_radius);
+        let mut row = vec![0.0; n];
+        for f in [Field::V, Field::W] {
+            if self.basis.field_row(f, 0, l, &mut row).is_err() {
+                continue;
+            }
+            let g = self.slope_gram(f, l);
+            let soft = if f == Field::V { m } else { 0.0 };
+            for i in 0..n {
+                for j in 0..n {
+                    self.a[(i, j)] += m * row[i] * row[j];
+                    self.c2[(i, j)] += m * (e + l) * g[i * n + j] - soft * row[i] * row[j];
+                }
+            }
         }
     }
 

@@ -23,7 +23,8 @@
 //! A tip mass `M` ([`FeOptions::tip_mass`]) adds `½ M (v̇(L)² + ẇ(L)²)` to T,
 //! `Ω² M (e + L)` to the tension `T(x)` at every x (its centrifugal force,
 //! carried by the whole span) and `−½ M Ω² v(L)²` to V (the in-plane
-//! softening, as the distributed `−½∫ m Ω² v²`).
+//! softening, as the distributed `−½∫ m Ω² v²`). The blade's own
+//! [`crate::model::blade::TipMass`] adds its mass the same way.
 //!
 //! plus root springs `½ k θ²` and root dampers (Rayleigh function `½ c θ̇²`)
 //! on the root slopes / root pitch.
@@ -885,7 +886,7 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
     if !(options.tip_mass.is_finite() && options.tip_mass >= 0.0) {
         return Err(FeError::InvalidInput { name: "tip_mass", value: options.tip_mass, reason: "must be finite and non-negative (kg)" });
     }
-    let mesh = Mesh::new(blade, n, options.tip_mass)?;
+    let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass)?;
     let fam = mesh.assemble();
     let omega2 = mesh.omega2;
     let mut modes = Vec::new();

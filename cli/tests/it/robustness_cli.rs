@@ -389,6 +389,23 @@ fn sweeps_check_everything_before_the_first_solve() {
 }
 
 #[test]
+fn a_rotary_inertia_at_the_free_tip_is_warned_about() {
+    // Issue #13: the basis cannot carry a tip moment, so these modes converge
+    // as ~1/N and their error estimate is too small: say so.
+    let aux = file("disk.aux", "param j = 1.1e-3\nat x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  mass j on phi\n  mass 2 on w\n");
+    let (code, _, err) = run(&["modes", "--aux", &aux, "--count", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("disk.aux:5:3: `mass j on phi` puts a rotary inertia at the free tip"), "{err}");
+    assert_eq!(err.matches("rotary inertia at the free tip").count(), 1, "a mass on w is not a rotary inertia: {err}");
+    // Not at the tip, or zero: no warning.
+    let aux =
+        file("mid.aux", "param j = 0\nat x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  mass j on phi\nat x = L/2:\n  mass 1e-3 on phi\n");
+    let (code, _, err) = run(&["modes", "--aux", &aux, "--count", "1"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("rotary inertia"), "{err}");
+}
+
+#[test]
 fn repeated_lints_are_shown_five_times_then_counted() {
     // 12 springs that act only as loads: five notes, then a count (a
     // generated file with 8000 such springs printed 8000 notes).

@@ -70,7 +70,7 @@ pub struct Coordinates {
 
 impl Coordinates {
     /// Largest count accepted per series.
-    pub const MAX_PER_SERIES: usize = 30;
+    pub const MAX_PER_SERIES: usize = 60;
 
     /// Five coordinates in each series, as in the paper's examples.
     pub fn paper() -> Self {

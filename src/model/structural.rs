@@ -313,7 +313,7 @@ mod tests {
 
     #[test]
     fn gauss_legendre_integrates_polynomials() {
-        for n in [1, 2, 5, 40, 110] {
+        for n in [1, 2, 5, 40, 110, 200] {
             let (x, w) = gauss_legendre(n);
             for deg in 0..(2 * n).min(60) {
                 let s: f64 = x.iter().zip(&w).map(|(&x, &w)| w * x.powi(deg as i32)).sum();

@@ -572,8 +572,8 @@ fn toml_errors_are_located() {
     // Coordinate counts.
     let s = sub("lag = 5", "lag = 0");
     expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.lag", "lag = 0");
-    let s = sub("flap = 5", "flap = 31");
-    expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.flap", "flap = 31");
+    let s = sub("flap = 5", "flap = 61");
+    expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.flap", "flap = 61");
     let s = sub("root_translation = false", "root_translation = 1");
     expect_err(&s, BladeErrorKind::WrongType, "coordinates.root_translation", "root_translation = 1");
 }
@@ -634,4 +634,28 @@ fn odd_toml_never_panics() {
     }
     let e = Blade::from_path(std::path::Path::new("no/such/blade.toml")).unwrap_err();
     assert_eq!(e.kind, BladeErrorKind::Io);
+}
+
+#[test]
+fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
+    // Issue #13, item 5: the cap was 30 functions per series. On the tapered
+    // example blade, against the FE model at 400 elements, the first three
+    // flap modes go 2e-3 (5) → 5e-7 (30) → 2e-8 (60): the cap is now 60.
+    use auxblade::reference::fe::{fe_modes, Family as FeFamily, FeRoot};
+    let tab = Blade::from_path(std::path::Path::new("examples/blades/tabulated.toml")).unwrap();
+    let fe = fe_modes(&tab, &FeRoot::clamped(), 400).unwrap();
+    let fe_flap: Vec<f64> = fe.family_modes(FeFamily::Flap).iter().take(3).map(|x| x.omega).collect();
+    let set = auxblade::ConstraintSet::from_text("c.aux", "at x = 0:\n  v' = 0; w' = 0; phi = 0\n").unwrap();
+    let worst = |n: usize| {
+        let m = StructuralModel::new(&tab.with_coordinates(Coordinates::uniform(n)));
+        let sys = auxblade::constraints::assemble::assemble(&m, m.omega(), &set, &set.bind(&[]).unwrap()).unwrap();
+        let sol = auxblade::modal::solve(&sys, &m.dofs(), &auxblade::modal::Options::default()).unwrap();
+        let ours: Vec<f64> =
+            sol.modes.iter().filter(|x| x.dominant == auxblade::modal::Family::Flap).take(3).map(|x| x.frequency_rad_s).collect();
+        ours.iter().zip(&fe_flap).map(|(a, b)| (a - b).abs() / b).fold(0.0, f64::max)
+    };
+    let (e30, e60) = (worst(30), worst(Coordinates::MAX_PER_SERIES));
+    eprintln!("tapered blade, worst of flap 1-3 against FE: {e30:.1e} at 30, {e60:.1e} at 60 per series");
+    assert_eq!(Coordinates::MAX_PER_SERIES, 60);
+    assert!(e30 < 1e-6 && e60 < 5e-8 && e60 < e30 / 10.0, "{e30:e} → {e60:e}");
 }

@@ -1,6 +1,6 @@
 //! Per-mode discretisation error estimates (issue 13, item 5): the change
 //! against a solve with more coordinates, measured here against the error
-//! itself: the distance to a converged reference (the 30-per-series solve,
+//! itself: the distance to a converged reference (the 60-per-series solve,
 //! checked against the FE model elsewhere, and the FE model directly).
 
 use crate::common::*;
@@ -61,8 +61,9 @@ fn the_cap_gives_no_estimate_and_refinement_grows_by_half() {
     let c = |n| Coordinates::uniform(n);
     assert_eq!(Study::refined(c(5)), Some(c(8)));
     assert_eq!(Study::refined(c(12)), Some(c(18)));
-    assert_eq!(Study::refined(c(25)), Some(c(30)));
-    assert_eq!(Study::refined(c(30)), None);
-    let s = study("examples/constraints/articulated.aux", 30, &[]);
+    assert_eq!(Study::refined(c(30)), Some(c(45)));
+    assert_eq!(Study::refined(c(45)), Some(c(60)));
+    assert_eq!(Study::refined(c(60)), None);
+    let s = study("examples/constraints/articulated.aux", 60, &[]);
     assert_eq!(s.error_estimates(&s.solve().unwrap()).unwrap(), None);
 }

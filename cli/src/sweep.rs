@@ -267,6 +267,31 @@ pub fn sweep(
         let varied: Vec<String> = sweep.grid.axes.iter().map(axis_column).collect();
         let mut text = String::from("\n  ],\n  \"varied\": ");
         indent(&mut text, &serde_json::to_string_pretty(&varied).unwrap_or_default(), "  ", false);
+        // What was solved, as `modes` JSON says it.
+        let about = serde_json::json!({
+            "program": format!("auxblade {}", env!("CARGO_PKG_VERSION")),
+            "blade": a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string()),
+            "conditions": p.set.name,
+            "units": {
+                "eigenvalue": "1/s",
+                "frequency_rad_s": "rad/s",
+                "frequency_hz": "Hz",
+                "per_rev": "1 (frequency / rotor speed)",
+                "damping_ratio": "1",
+                "axes": sweep.grid.axes.iter().map(|ax| {
+                    let unit = match (ax.unit, ax.target) {
+                        (AxisUnit::Degrees, _) => "deg",
+                        (AxisUnit::Rpm, _) | (_, Target::RotorSpeedRpm) => "rpm",
+                        (AxisUnit::Si, Target::Param(i)) => p.set.param_rate_unit(i).unwrap_or("SI"),
+                    };
+                    (axis_column(ax), serde_json::Value::from(unit))
+                }).collect::<serde_json::Map<String, serde_json::Value>>(),
+            },
+        });
+        for key in ["program", "blade", "conditions", "units"] {
+            text.push_str(&format!(",\n  \"{key}\": "));
+            indent(&mut text, &serde_json::to_string_pretty(&about[key]).unwrap_or_default(), "  ", false);
+        }
         text.push_str("\n}\n");
         stream.record(text.as_bytes()).and_then(|()| stream.flush_records())
     };

@@ -658,6 +658,11 @@ fn sweep_plots_number_tracks_from_1_with_title_units_and_every_decade() {
         run(&["sweep", "--aux", "examples/constraints/articulated.aux", "--vary", "k_beta=list:1,10", "--count", "2", "--format", "json"]);
     assert_eq!(code, 0, "{err}");
     assert!(json.contains("\"track\": 1") && !json.contains("\"track\": 0"), "{json}");
+    // And says what was solved, as `modes` JSON does.
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["units"]["axes"]["k_beta"], "N m/rad");
+    assert_eq!(v["units"]["frequency_hz"], "Hz");
+    assert!(v["program"].as_str().unwrap().starts_with("auxblade ") && v["blade"] == "built-in paper blade", "{json}");
 }
 
 #[test]

@@ -41,14 +41,15 @@ pub enum Command {
         /// Output format: a table for people, JSON or CSV for programs.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
-        /// Coordinates per series (lag, flap and torsion alike, 1..=30), or
-        /// `auto`: grow the series until every listed mode's error estimate
-        /// is below --tol. Default: the blade file's counts.
+        /// Coordinates per series (lag, flap and torsion alike, 1..=60), or
+        /// `auto`: grow the series until each of the first --count modes has
+        /// an error estimate below --tol (needs --count: a series' top modes
+        /// never converge). Default: the blade file's counts.
         #[arg(long, value_parser = parse_coordinates)]
         coordinates: Option<CoordinatesArg>,
-        /// The relative error `--coordinates auto` aims for.
-        #[arg(long, default_value_t = 1e-4, value_parser = positive_f64)]
-        tol: f64,
+        /// The relative error `--coordinates auto` aims for (default 1e-4).
+        #[arg(long, value_parser = positive_f64)]
+        tol: Option<f64>,
     },
     /// Solve over a grid of up to three varied parameters or the rotor
     /// speed (a Campbell diagram), with mode tracking.

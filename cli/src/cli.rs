@@ -240,7 +240,7 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
     for ci in study.slow_tip_inertias() {
         let o = &study.set.conditions[ci].origin;
         eprintln!(
-            "warning: {}:{}:{}: `{}` puts a rotary inertia at the free tip, where the basis has zero twist rate and curvature: the modes it moves converge only as ~1/N (0.6 % off at 30 coordinates per series for a tip disk J = I_p L) and their error estimate is several times too small; compare --coordinates 30",
+            "warning: {}:{}:{}: `{}` puts a rotary inertia at the free tip, where the basis carries no tip moment (zero curvature of v and w, zero twist rate of phi there): the modes it moves converge only as ~1/N (a flap-slope inertia is 2 % off, a tip disk 0.6 %, at 30 coordinates per series) and their error estimate is several times too small; compare --coordinates 60",
             study.set.name, o.line, o.col, o.text
         );
     }
@@ -437,34 +437,61 @@ fn codegen(file: &Path) -> Result<String, CliError> {
     Ok(prettyplease::unparse(&file))
 }
 
-fn modes(a: &ProblemArgs, count: Option<usize>, format: Format, coordinates: Option<CoordinatesArg>, tol: f64) -> Result<String, CliError> {
+fn modes(
+    a: &ProblemArgs,
+    count: Option<usize>,
+    format: Format,
+    coordinates: Option<CoordinatesArg>,
+    tol: Option<f64>,
+) -> Result<String, CliError> {
+    let auto = coordinates == Some(CoordinatesArg::Auto);
+    if auto && count.is_none() {
+        return Err(user(
+            "error: --coordinates auto needs --count N, the modes to converge: the top modes of a series never do".to_string(),
+        ));
+    }
+    if tol.is_some() && !auto {
+        return Err(user("error: --tol is the target of --coordinates auto; give both".to_string()));
+    }
+    let tol = tol.unwrap_or(1e-4);
     let mut p = load_study(a)?;
     if let Some(CoordinatesArg::PerSeries(k)) = coordinates {
         let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..p.blade.coordinates };
         p = p.with_coordinates(c).map_err(|e| study_error(&p, e))?;
     }
-    let (mut sol, mut est) = solve_and_estimate(&p)?;
+    let (mut sol, mut est, mut est_failed) = solve_and_estimate(&p)?;
     let shown = |sol: &Solution, est: &Option<ErrorEstimates>| -> Vec<Option<f64>> {
         let e = listed(a, &sol.modes, est.as_ref().map(|e| e.per_mode.as_slice()));
         let n = count.unwrap_or(e.len()).min(e.len());
         e[..n].iter().map(|(_, x)| *x).collect()
     };
-    if coordinates == Some(CoordinatesArg::Auto) {
-        // Grow the series until every listed mode meets the tolerance.
+    if auto {
+        // Grow the series until every listed mode meets the tolerance; a mode
+        // with no partner in the finer solve counts as not converged.
+        let mut last: Option<(usize, f64)> = None;
         loop {
-            let worst = shown(&sol, &est).iter().map(|e| e.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
+            let e = shown(&sol, &est);
+            let worst = e.iter().map(|e| e.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
             if worst <= tol {
                 break;
             }
+            if e.iter().any(Option::is_some) {
+                last = Some((p.blade.coordinates.flap, worst));
+            }
             let Some(next) = Study::refined(p.blade.coordinates) else {
+                let at = match last {
+                    Some((n, w)) if w.is_finite() => format!("; the worst error estimate was {w:.1e} at {n} per series"),
+                    _ => "; some listed modes had no partner in the finer solve (their count or order changed)".to_string(),
+                };
                 eprintln!(
-                    "warning: --coordinates auto: the listed modes did not reach --tol {tol:e} at the cap of {} coordinates per series; the worst error estimate is {worst:.1e}",
+                    "warning: --coordinates auto: the first {} modes did not reach --tol {tol:e} by the cap of {} coordinates per series{at}",
+                    e.len(),
                     auxblade::model::blade::Coordinates::MAX_PER_SERIES
                 );
                 break;
             };
             p = p.with_coordinates(next).map_err(|e| study_error(&p, e))?;
-            (sol, est) = solve_and_estimate(&p)?;
+            (sol, est, est_failed) = solve_and_estimate(&p)?;
         }
     }
     for w in &sol.warnings {
@@ -483,23 +510,23 @@ fn modes(a: &ProblemArgs, count: Option<usize>, format: Format, coordinates: Opt
         blade: &blade,
         estimates: &estimates,
         refined: est.as_ref().map(|e| e.refined),
+        estimate_failed: est_failed.as_deref(),
     };
+    if let Some(why) = &est_failed {
+        eprintln!("warning: no error estimate: the solve with more coordinates failed: {why}");
+    }
     crate::formats::modes(&p, &view, format)
 }
 
 /// Solve, and estimate each mode's discretisation error by a solve with
 /// more coordinates (none at the 30-per-series cap).
-fn solve_and_estimate(p: &Study) -> Result<(Solution, Option<ErrorEstimates>), CliError> {
+fn solve_and_estimate(p: &Study) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), CliError> {
     let sol = solve(p)?;
-    let est = match p.error_estimates(&sol) {
-        Ok(e) => e,
-        Err(e) => {
-            // The modes stand; only their estimate is missing.
-            eprintln!("warning: no error estimate: the solve with more coordinates failed: {e}");
-            None
-        }
-    };
-    Ok((sol, est))
+    match p.error_estimates(&sol) {
+        Ok(e) => Ok((sol, e, None)),
+        // The modes stand; only their estimate is missing, and the output says why.
+        Err(e) => Ok((sol, None, Some(e.to_string()))),
+    }
 }
 
 /// The listed modes (blade modes, and artefacts with `--show-artefacts`)

@@ -131,13 +131,15 @@ pub struct ModesView<'a> {
     /// Per mode, its estimated discretisation error.
     pub estimates: &'a [Option<f64>],
     /// The coordinate counts the estimates were measured against (None: at
-    /// the cap, no estimate).
+    /// the cap, or the finer solve failed).
     pub refined: Option<auxblade::model::blade::Coordinates>,
+    /// Why the finer solve failed, when it did.
+    pub estimate_failed: Option<&'a str>,
 }
 
 /// Render `modes` in `format`.
 pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, CliError> {
-    let ModesView { modes, method, kinds, blade, estimates, refined } = *view;
+    let ModesView { modes, method, kinds, blade, estimates, refined, estimate_failed } = *view;
     let estimate = |i: usize| estimates.get(i).copied().flatten();
     let refined_counts = |c: auxblade::model::blade::Coordinates| Coordinates {
         lag: c.lag + usize::from(c.root_translation),
@@ -277,13 +279,18 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         k.lag, k.flap, k.torsion
                     );
                 }
-                None => {
-                    let _ = writeln!(
-                        s,
-                        "error estimate: none (the series are at the cap of {} coordinates)",
-                        auxblade::model::blade::Coordinates::MAX_PER_SERIES
-                    );
-                }
+                None => match estimate_failed {
+                    Some(why) => {
+                        let _ = writeln!(s, "error estimate: none (the solve with more coordinates failed: {why})");
+                    }
+                    None => {
+                        let _ = writeln!(
+                            s,
+                            "error estimate: none (the series are at the cap of {} coordinates)",
+                            auxblade::model::blade::Coordinates::MAX_PER_SERIES
+                        );
+                    }
+                },
             }
             let _ = writeln!(
                 s,

@@ -508,6 +508,15 @@ where
         for i in 1..right.len() {
             right[i].1 = right[i].1.max(right[i - 1].1 + PER_REV_LABEL_GAP);
         }
+        // Pushed below the plot's bottom edge (lines crowded at a low rotor
+        // speed): stack them upwards from the bottom instead.
+        let bottom = py_range.end - base.1 - PER_REV_LABEL_GAP / 2;
+        if let Some(last) = right.last_mut() {
+            last.1 = last.1.min(bottom);
+        }
+        for i in (0..right.len().saturating_sub(1)).rev() {
+            right[i].1 = right[i].1.min(right[i + 1].1 - PER_REV_LABEL_GAP);
+        }
         top.sort_by_key(|l| l.0);
         for i in 1..top.len() {
             top[i].0 = top[i].0.max(top[i - 1].0 + 2 * PER_REV_LABEL_GAP);

@@ -55,7 +55,8 @@ pub enum ShapeForm {
     /// `NAME_re_UNIT`, `NAME_im_UNIT`.
     #[default]
     ReIm,
-    /// `NAME_amp_UNIT` (|u|) and `NAME_phase_deg` (arg u in (−180°, 180°]).
+    /// `NAME_amp_UNIT` (|u|) and `NAME_phase_deg` (arg u in (−180°, 180°];
+    /// 0 where |u| is below 1e-12 of the field's largest value).
     AmpPhase,
 }
 
@@ -93,11 +94,14 @@ impl Shape {
                     out.push(Column { name: format!("{name}_im_{unit}"), unit, values: vals.iter().map(|z| z.im).collect() });
                 }
                 ShapeForm::AmpPhase => {
+                    // A phase of a value at rounding level (1e-12 of the field's
+                    // largest) is noise: written as 0.
+                    let floor = 1e-12 * vals.iter().map(|z| z.norm()).fold(0.0, f64::max);
                     out.push(Column { name: format!("{name}_amp_{unit}"), unit, values: vals.iter().map(|z| z.norm()).collect() });
                     out.push(Column {
                         name: format!("{name}_phase_deg"),
                         unit: "deg",
-                        values: vals.iter().map(|z| if z.norm() == 0.0 { 0.0 } else { z.im.atan2(z.re).to_degrees() }).collect(),
+                        values: vals.iter().map(|z| if z.norm() <= floor { 0.0 } else { z.im.atan2(z.re).to_degrees() }).collect(),
                     });
                 }
             }

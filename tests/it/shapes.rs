@@ -109,10 +109,16 @@ fn undamped_shapes_are_real_and_both_forms_describe_the_same_field() {
     );
     assert_eq!(ap[2].name, "v_phase_deg");
     for k in 0..6 {
+        // Phases of values below 1e-12 of the field's largest are written as 0.
+        let floor = 1e-12 * ap[1 + 2 * k].values.iter().copied().fold(0.0, f64::max);
         for i in 0..sh.x.len() {
             let (re, im) = (ri[1 + 2 * k].values[i], ri[2 + 2 * k].values[i]);
             let (amp, ph) = (ap[1 + 2 * k].values[i], ap[2 + 2 * k].values[i].to_radians());
-            assert!((amp * ph.cos() - re).abs() <= 1e-12 * amp.max(1e-300) && (amp * ph.sin() - im).abs() <= 1e-12 * amp.max(1e-300));
+            if amp <= floor {
+                assert_eq!(ph, 0.0, "k {k} i {i} amp {amp:e} floor {floor:e} re {re:e} im {im:e}");
+                continue;
+            }
+            assert!((amp * ph.cos() - re).abs() <= 1e-12 * amp && (amp * ph.sin() - im).abs() <= 1e-12 * amp);
         }
     }
 }

@@ -671,7 +671,8 @@ fn per_rev_labels_sit_outside_the_data_and_apart() {
     std::fs::create_dir_all(&dir).unwrap();
     // At 1500 rpm the steep per-rev lines leave through the top and the
     // shallow ones end at the right edge.
-    for (rpm, both_sides) in [("lin:0:1500:16", true), ("lin:0:400:9", false)] {
+    // At 100 rpm all six crowd near the bottom: stacked upwards, above the x axis.
+    for (rpm, both_sides, count) in [("lin:0:1500:16", true, "6"), ("lin:0:400:9", false, "6"), ("lin:0:100:11", false, "12")] {
         let svg = dir.join("c.svg");
         let (code, _, err) = run(&[
             "sweep",
@@ -680,7 +681,7 @@ fn per_rev_labels_sit_outside_the_data_and_apart() {
             "--vary",
             &format!("rotor_speed_rpm={rpm}"),
             "--count",
-            "6",
+            count,
             "--plot",
             svg.to_str().unwrap(),
         ]);
@@ -690,12 +691,14 @@ fn per_rev_labels_sit_outside_the_data_and_apart() {
         let v = svg_vertices(&text, legend_x);
         let right = v.iter().map(|p| p.0).fold(f64::MIN, f64::max);
         let top = v.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+        let bottom = v.iter().map(|p| p.1).fold(f64::MIN, f64::max);
         let labels: Vec<(f64, f64)> =
             svg_texts(&text).into_iter().filter(|t| t.2.len() == 2 && t.2.ends_with('P')).map(|t| (t.0, t.1)).collect();
         assert_eq!(labels.len(), 6, "{rpm}: six labels");
         let beside = labels.iter().filter(|l| l.0 > right).count();
         let above = labels.iter().filter(|l| l.1 < top).count();
         assert_eq!(beside + above, 6, "{rpm}: every label beside or above the plot: {labels:?}, plot right {right} top {top}");
+        assert!(labels.iter().all(|l| l.1 < bottom), "{rpm}: a label below the x axis (y {bottom}): {labels:?}");
         if both_sides {
             assert!(above >= 1 && beside >= 1, "{rpm}: labels on both sides expected: {labels:?}");
         }
@@ -824,4 +827,20 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
     let (code, _, err) = run(&["modes", "--aux", d, "--coordinates", "61"]);
     assert_eq!(code, 1);
     assert!(err.contains("give a count per series from 1 to 60, or `auto`"), "{err}");
+    // auto needs the modes to converge; --tol means nothing without auto.
+    let (code, _, err) = run(&["modes", "--aux", d, "--coordinates", "auto"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--coordinates auto needs --count N"), "{err}");
+    let (code, _, err) = run(&["modes", "--aux", d, "--tol", "1e-3"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--tol is the target of --coordinates auto"), "{err}");
+    // When the finer solve fails, the table says why (not "at the cap").
+    let dir = std::env::temp_dir().join(format!("auxblade-est-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let neg = dir.join("neg.aux");
+    std::fs::write(&neg, "at x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  mass -5 on w\n").unwrap();
+    let (code, out, err) = run(&["modes", "--aux", neg.to_str().unwrap(), "--count", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("error estimate: none (the solve with more coordinates failed: the reduced mass matrix"), "{out}");
+    assert!(err.contains("warning: no error estimate"), "{err}");
 }

@@ -205,7 +205,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
         }
         Format::Csv => {
             let mut s = String::from(
-                "mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual,error_estimate",
+                "mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual,error_estimate,stable",
             );
             // With --show-artefacts the rows are of two kinds: say which.
             s.push_str(if kinds { ",kind\n" } else { "\n" });
@@ -230,6 +230,8 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 if let Some(e) = estimate(i) {
                     push_num(&mut s, e);
                 }
+                // false for a divergence or flutter (Re s > 0), as in the JSON.
+                s.push_str(if m.stable { ",true" } else { ",false" });
                 if kinds {
                     let _ = write!(s, ",{}", m.kind.name());
                 }

@@ -483,6 +483,12 @@ fn instability_is_flagged_in_the_table_in_json_and_by_a_warning() {
     let unstable: Vec<&serde_json::Value> = v["modes"].as_array().unwrap().iter().filter(|m| m["stable"] == false).collect();
     assert_eq!(unstable.len(), 1);
     assert!(unstable[0]["eigenvalue"][0].as_f64().unwrap() > 8.8e3);
+    // And the CSV says it in its `stable` column.
+    let (_, out, _) = run(&["modes", "--aux", aux, "--format", "csv"]);
+    let rows: Vec<&str> = out.lines().skip(1).filter(|l| l.ends_with(",false")).collect();
+    assert_eq!(rows.len(), 1, "{out}");
+    assert!(rows[0].starts_with("2,8807.9"), "{out}");
+    assert!(out.lines().next().unwrap().ends_with(",error_estimate,stable"), "{out}");
     // A stable blade has no mark and no warning.
     let (_, out, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux"]);
     assert!(!out.contains("UNSTABLE") && !err.contains("unstable"), "{err}");
@@ -813,7 +819,7 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
     assert!(est[5] > 1e-3 && est.iter().take(5).all(|&e| e < 2e-4), "{est:?}");
     let (code, csv, _) = run(&["modes", "--aux", d, "--count", "1", "--format", "csv"]);
     assert_eq!(code, 0);
-    assert!(csv.lines().next().unwrap().ends_with(",residual,error_estimate"), "{csv}");
+    assert!(csv.lines().next().unwrap().ends_with(",residual,error_estimate,stable"), "{csv}");
     // auto: the series grow until all six listed modes are below 1e-5.
     let (code, json, err) = run(&["modes", "--aux", d, "--count", "6", "--format", "json", "--coordinates", "auto", "--tol", "1e-5"]);
     assert_eq!(code, 0, "{err}");

@@ -83,6 +83,11 @@ impl Default for Units {
     }
 }
 
+/// Every parameter's value in its declared unit, by name.
+fn parameters(p: &Study) -> BTreeMap<&str, Param> {
+    p.set.params.iter().zip(&p.params).map(|(q, &v)| (q.name.as_str(), Param { value: q.show(v), unit: q.unit_symbol() })).collect()
+}
+
 /// A parameter's value in its declared unit (`unit` null: SI, as declared).
 #[derive(Serialize)]
 struct Param {
@@ -154,13 +159,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             let out = ModesOut {
                 coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), total: b.n() },
                 constraints: p.system.n_lambda(),
-                parameters: p
-                    .set
-                    .params
-                    .iter()
-                    .zip(&p.params)
-                    .map(|(q, &v)| (q.name.as_str(), Param { value: q.show(v), unit: q.unit_symbol() }))
-                    .collect(),
+                parameters: parameters(p),
                 rotor_speed_rad_s: p.system.omega,
                 rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
                 blade,
@@ -419,13 +418,7 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: ShapeFormat) -> Result<Str
                 program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
                 blade: view.blade,
                 rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
-                parameters: p
-                    .set
-                    .params
-                    .iter()
-                    .zip(&p.params)
-                    .map(|(q, &v)| (q.name.as_str(), Param { value: q.show(v), unit: q.unit_symbol() }))
-                    .collect(),
+                parameters: parameters(p),
                 mode: ShapeMode {
                     index: view.k,
                     eigenvalue: m.eigenvalue,

@@ -303,8 +303,8 @@ pub struct ConditionRows {
     pub terms: Vec<Vec<f64>>,
     /// Per term, [`row_size`]: the scale for dropping rows.
     pub sizes: Vec<f64>,
-    /// For a load on v or w (a point mass's translation): `(e + x) G(x)`,
-    /// G the slope Gram matrix of [`StructuralModel::slope_gram`], N × N
+    /// For a load on v or w (a point mass's translation): its stiffness per
+    /// unit mass and Ω², [`StructuralModel::point_mass_stiffness`], N × N
     /// row-major; empty otherwise.
     pub tension: Vec<f64>,
 }
@@ -328,10 +328,7 @@ impl ConditionRows {
             ConditionKind::Load { target: Quantity { kind: QuantityKind::Field(f @ (Field::V | Field::W)), x_order: 0, .. } }
                 if c.terms.iter().any(|(q, _)| q.t_order == 2) =>
             {
-                let r = model.blade().hub_radius + x;
-                let mut g = model.slope_gram(f, x);
-                g.iter_mut().for_each(|v| *v *= r);
-                g
+                model.point_mass_stiffness(f, x)
             }
             _ => Vec::new(),
         };
@@ -446,24 +443,13 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, ci: usize, c: &CompiledC
             let mut damping = false;
             for (((q, _), &k), g) in c.terms.iter().zip(k).zip(&rows.terms) {
                 // A point mass M = −k on its own displacement v or w (`mass M
-                // on w`): besides its inertia, Ω² M (e + x) G in C̃ (the
-                // tension it adds inboard, [`StructuralModel::slope_gram`])
-                // and, in the plane of rotation, −Ω² M s sᵀ (the softening
-                // that the distributed −m Ω² v² of C2 gives the blade).
+                // on w`): besides its inertia, Ω² M K in C̃, K the tension it
+                // adds inboard and, on v, its in-plane softening
+                // ([`StructuralModel::point_mass_stiffness`]).
                 if q.t_order == 2 && q.kind == target.kind && q.x_order == target.x_order && !rows.tension.is_empty() && k != 0.0 {
-                    let mass = -k;
-                    let w = m.omega2 * mass;
+                    let w = -m.omega2 * k;
                     for (ci, ti) in m.c.iter_mut().zip(&rows.tension) {
                         *ci += w * ti;
-                    }
-                    if target.kind == QuantityKind::Field(Field::V) {
-                        for (i, &si) in rows.target.iter().enumerate() {
-                            if si != 0.0 {
-                                for j in 0..n {
-                                    m.c[i * n + j] -= w * si * rows.target[j];
-                                }
-                            }
-                        }
                     }
                 }
                 let target = match q.t_order {

@@ -202,18 +202,17 @@ impl StructuralModel {
         if m == 0.0 {
             return;
         }
-        let (n, l, e) = (self.n(), self.blade.length, self.blade.hub_radius);
+        let (n, l) = (self.n(), self.blade.length);
         let mut row = vec![0.0; n];
         for f in [Field::V, Field::W] {
             if self.basis.field_row(f, 0, l, &mut row).is_err() {
                 continue;
             }
-            let g = self.slope_gram(f, l);
-            let soft = if f == Field::V { m } else { 0.0 };
+            let k = self.point_mass_stiffness(f, l);
             for i in 0..n {
                 for j in 0..n {
                     self.a[(i, j)] += m * row[i] * row[j];
-                    self.c2[(i, j)] += m * (e + l) * g[i * n + j] - soft * row[i] * row[j];
+                    self.c2[(i, j)] += m * k[i * n + j];
                 }
             }
         }
@@ -281,6 +280,27 @@ impl StructuralModel {
     /// span inboard of it; its energy `½ Ω² M (e + x_m) ∫₀^{x_m} w'² dx` is
     /// `½ qᵀ [Ω² M (e + x_m) G] q`, the point-mass analogue of the C2 tension
     /// term `∫ T̂ F'F'ᵀ` (Eq. 1).
+    /// The stiffness per unit mass and per Ω² of a point mass at `x_m` moving
+    /// in field `f` (v or w), N × N row-major: `(e + x_m) G_f(x_m)`, minus
+    /// `s sᵀ` (s the row of v at x_m) in the plane of rotation. The one
+    /// formula behind `mass M on v|w` ([`crate::constraints::assemble::add_condition`]) and
+    /// the blade's tip mass.
+    pub fn point_mass_stiffness(&self, f: Field, x_m: f64) -> Vec<f64> {
+        let n = self.n();
+        let r = self.blade.hub_radius + x_m;
+        let mut k = self.slope_gram(f, x_m);
+        k.iter_mut().for_each(|v| *v *= r);
+        let mut s = vec![0.0; n];
+        if f == Field::V && self.basis.field_row(f, 0, x_m, &mut s).is_ok() {
+            for i in 0..n {
+                for j in 0..n {
+                    k[i * n + j] -= s[i] * s[j];
+                }
+            }
+        }
+        k
+    }
+
     pub fn slope_gram(&self, f: Field, x_m: f64) -> Vec<f64> {
         let n = self.n();
         let mut g = vec![0.0; n * n];

@@ -50,21 +50,7 @@ fn frequencies(a: &Mat<f64>, c: &Mat<f64>, idx: &[usize]) -> Vec<f64> {
 
 /// β_nL by plain bisection on `cos z cosh z + 1` (independent of the crate).
 fn roots_by_bisection(n: usize) -> Vec<f64> {
-    (1..=n)
-        .map(|k| {
-            let f = |z: f64| z.cos() * z.cosh() + 1.0;
-            let (mut lo, mut hi) = ((k as f64 - 1.0) * PI, k as f64 * PI);
-            for _ in 0..200 {
-                let mid = 0.5 * (lo + hi);
-                if (f(mid) > 0.0) == (f(lo) > 0.0) {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            0.5 * (lo + hi)
-        })
-        .collect()
+    (1..=n).map(|k| crate::common::bisect(|z: f64| z.cos() * z.cosh() + 1.0, (k as f64 - 1.0) * PI, k as f64 * PI)).collect()
 }
 
 fn paper_props() -> SectionProps {

@@ -56,3 +56,17 @@ pub(crate) fn assert_printed(label: &str, got: f64, printed: f64, sig: i32, unit
     let err = (got - printed).abs();
     assert!(err <= units * ulp + 1e-15, "{label}: got {got}, paper prints {printed} ({sig} digits): off by {:.2} units", err / ulp);
 }
+
+/// The root of `f` in `(lo, hi)` by plain bisection (200 halvings; f must
+/// change sign): independent of the crate's solvers.
+pub(crate) fn bisect(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if (f(mid) > 0.0) == (f(lo) > 0.0) {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}

@@ -156,18 +156,8 @@ fn a_blade_file_tip_mass_is_the_point_mass_of_the_conditions_and_matches_fe() {
 /// Independent bisection for the n-th root of `β tan β = I_p L / J` (a
 /// torsion bar clamped at x = 0 with a tip disk of inertia J; ω = β/L·√(GJ/I_p)).
 fn tip_disk_beta(ratio: f64, n: usize) -> f64 {
-    let f = |b: f64| b * b.sin() - ratio * b.cos();
     let pi = std::f64::consts::PI;
-    let (mut lo, mut hi) = ((n as f64 - 1.0) * pi + 1e-12, (n as f64 - 0.5) * pi);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if (f(mid) > 0.0) == (f(lo) > 0.0) {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-    }
-    0.5 * (lo + hi)
+    bisect(|b| b * b.sin() - ratio * b.cos(), (n as f64 - 1.0) * pi + 1e-12, (n as f64 - 0.5) * pi)
 }
 
 #[test]

@@ -50,6 +50,72 @@ pub struct Workspace {
     qs: Vec<f64>,
     /// The last solve's eigenpairs when stiff springs were split off.
     split: Option<crate::modal::stiff::Split>,
+    /// The last solve's eigenpairs when its spectrum was too wide for one
+    /// standard solve (see [`GRADED_SPREAD`]).
+    graded: Option<Graded>,
+}
+
+/// Above this ratio `μ_max / μ_min` of the reduced eigenvalues (μ = ω²),
+/// the standard solve's absolute error `ε μ_max` is more than 1e-10 of the
+/// lowest mode, and the lower modes are taken from a solve of the inverse.
+///
+/// A symmetric eigensolver resolves every eigenvalue to about `ε ‖K‖`, so
+/// the lowest ones lose `log10(μ_max/μ_min)` digits: on a blade whose
+/// torsion is 100× stiffer than its bending (BModes' and pyBmodes'
+/// convention for ElastoDyn blades) `μ_max/μ_min ≈ 1e13`, and the first flap
+/// and lag modes were read as s = 0. The inverse `K⁻¹` (by Cholesky, when K
+/// is positive definite) resolves `ν = 1/μ` to `ε/μ_min`, i.e. each low mode
+/// to `ε μ/μ_min` of itself. Mode j is taken from the solve with the smaller
+/// bound: the inverse for `μ_j < √(μ_min μ_max)`, so no mode is worse than
+/// `ε √(μ_max/μ_min)` (2e-10 at a spread of 1e13).
+pub const GRADED_SPREAD: f64 = 1e6;
+
+/// Eigenpairs merged from the standard and the inverted solve.
+#[derive(Debug, Clone)]
+struct Graded {
+    values: Vec<f64>,
+    vectors: Vec<Vec<f64>>,
+    /// The scale for [`Workspace::scale`]: the smallest `|y|ᵀ|K||y|` of the
+    /// modes taken from the inverse (the rounding scale of their values), so
+    /// that `roots_of` snaps none that the per-mode test kept.
+    scale: f64,
+}
+
+/// Eigenpairs of the symmetric positive-definite `k` (m × m, row-major)
+/// from its inverse, ascending in μ, each with its noise scale
+/// `|y|ᵀ|K||y|`; `None` if `k` is not definite.
+#[allow(clippy::type_complexity)]
+fn inverted(m: usize, k: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, Vec<f64>)> {
+    let km = nalgebra::DMatrix::from_fn(m, m, |i, j| if i >= j { k[i * m + j] } else { k[j * m + i] });
+    let inv = km.cholesky()?.inverse();
+    let flat: Vec<f64> = (0..m * m).map(|x| 0.5 * (inv[(x / m, x % m)] + inv[(x % m, x / m)])).collect();
+    let mut se = SymmetricEigen::new();
+    let nu = se.solve(m, &flat, true).ok()?.to_vec();
+    if nu.iter().any(|&v| v.is_nan() || v <= 0.0) {
+        return None;
+    }
+    // ν ascending is μ descending. Each value is the Rayleigh quotient
+    // yᵀ K y of its unit vector, which carries the rounding of the mode's
+    // own entries of K rather than that of K⁻¹ (whose computed entries
+    // are only cond(K)·ε accurate); |y|ᵀ|K||y| bounds that rounding.
+    let vecs: Vec<Vec<f64>> = (0..m).rev().map(|j| se.vector(j).to_vec()).collect();
+    let mut values = Vec::with_capacity(m);
+    let mut noise = Vec::with_capacity(m);
+    for (y, &v) in vecs.iter().zip(nu.iter().rev()) {
+        let (mut q, mut a) = (0.0, 0.0);
+        for i in 0..m {
+            let (mut row, mut abs) = (0.0, 0.0);
+            for j in 0..m {
+                row += k[i * m + j] * y[j];
+                abs += (k[i * m + j] * y[j]).abs();
+            }
+            q += y[i] * row;
+            a += y[i].abs() * abs;
+        }
+        values.push(if q > 0.0 { q } else { 1.0 / v });
+        noise.push(a);
+    }
+    Some((values, vecs, noise))
 }
 
 /// Why the kernel could not solve.
@@ -82,6 +148,7 @@ impl Workspace {
             chat: z(n * n),
             qs: z(n * n),
             split: None,
+            graded: None,
         }
     }
 
@@ -207,15 +274,44 @@ impl Workspace {
                 }
             }
         }
+        self.graded = None;
         if self.split.is_none() {
             self.sym.solve(m, &self.k[..m * m], vectors).map_err(|_| FastError::NoConvergence)?;
+            let vals = self.sym.values();
+            let (lo, hi) = (vals.first().copied().unwrap_or(0.0), vals.last().copied().unwrap_or(0.0));
+            // A wide spectrum (positive definite, else there is a free
+            // motion the inverse cannot take): the low modes from K⁻¹.
+            if lo > 0.0 && hi > GRADED_SPREAD * lo {
+                if let Some((inv_values, inv_vectors, noise)) = inverted(m, &self.k[..m * m]) {
+                    let cross = (inv_values[0] * hi).sqrt();
+                    let mut values = Vec::with_capacity(m);
+                    let mut vecs = Vec::with_capacity(if vectors { m } else { 0 });
+                    let mut scale = f64::INFINITY;
+                    for j in 0..m {
+                        let low = inv_values[j] < cross;
+                        // A value within the rounding of its own entries of
+                        // K (1e-12 of |y|ᵀ|K||y|, the floor `roots_of`
+                        // applies to the largest μ) is a free motion: 0.
+                        let v = if low { inv_values[j] } else { vals[j] };
+                        if low {
+                            scale = scale.min(noise[j]);
+                        }
+                        values.push(if low && v.abs() <= 1e-12 * noise[j] { 0.0 } else { v });
+                        if vectors {
+                            vecs.push(if low { inv_vectors[j].clone() } else { self.sym.vector(j).to_vec() });
+                        }
+                    }
+                    self.graded = Some(Graded { values, vectors: vecs, scale });
+                }
+            }
         }
         if vectors {
             self.back_transform(n, nl);
         }
-        Ok(match &self.split {
-            Some(sp) => &sp.values,
-            None => self.sym.values(),
+        Ok(match (&self.split, &self.graded) {
+            (Some(sp), _) => &sp.values,
+            (None, Some(g)) => &g.values,
+            (None, None) => self.sym.values(),
         })
     }
 
@@ -245,9 +341,10 @@ impl Workspace {
     /// largest |μ|, or with stiff springs split off the largest |μ| of the
     /// soft modes.
     pub fn scale(&self) -> f64 {
-        match &self.split {
-            Some(sp) => sp.soft_scale,
-            None => self.sym.values().iter().fold(0.0f64, |a, v| a.max(v.abs())),
+        match (&self.split, &self.graded) {
+            (Some(sp), _) => sp.soft_scale,
+            (None, Some(g)) => g.scale,
+            (None, None) => self.sym.values().iter().fold(0.0f64, |a, v| a.max(v.abs())),
         }
     }
 
@@ -270,9 +367,10 @@ impl Workspace {
         // beyond the range of f64 is left out (crate::modal::stiff).
         let count = self.split.as_ref().map_or(m, |sp| sp.vectors.len());
         for j in 0..count {
-            let y = match &self.split {
-                Some(sp) => sp.vectors[j].as_slice(),
-                None => self.sym.vector(j),
+            let y = match (&self.split, &self.graded) {
+                (Some(sp), _) => sp.vectors[j].as_slice(),
+                (None, Some(g)) => g.vectors[j].as_slice(),
+                (None, None) => self.sym.vector(j),
             };
             for i in nl..n {
                 qs[i * m + j] = y[i - nl];
@@ -461,6 +559,52 @@ mod tests {
                 fresh.vector(n, nl, j, &mut qw);
                 assert_eq!(qg, qw, "step {step}, vector {j}");
             }
+        }
+    }
+
+    #[test]
+    fn a_wide_spectrum_keeps_its_low_modes_and_does_not_snap_them_to_zero() {
+        // Ã = I and C̃ = diag(Q₁ diag(μ_low) Q₁ᵀ, Q₂ diag(μ_high) Q₂ᵀ): a
+        // blade whose torsion is 1e13 stiffer (in μ = ω²) than its bending,
+        // as BModes' and pyBmodes' ElastoDyn convention GJ = 100·EI gives.
+        // The exact eigenvalues are the μ. Before the graded solve the scale
+        // was the largest μ, so `roots_of` read every μ below 1e-12 of it
+        // (here 1 … 3.2) as s = 0: the NREL 5MW blade's first flap and lag
+        // modes came out at 0 Hz.
+        let mut seed = 7;
+        let n = 14usize;
+        let mu: Vec<f64> = (0..n).map(|i| if i < 7 { 1.0 + i as f64 * 0.37 } else { 1e13 * (1.0 + i as f64) }).collect();
+        let mut c = Mat::<f64>::zeros(n, n);
+        for (lo, hi) in [(0usize, 7usize), (7, n)] {
+            let h = Mat::<f64>::from_fn(hi - lo, hi - lo, |_, _| lcg(&mut seed));
+            let q = h.qr().compute_Q();
+            for i in 0..hi - lo {
+                for j in 0..hi - lo {
+                    c[(lo + i, lo + j)] = (0..hi - lo).map(|k| q[(i, k)] * mu[lo + k] * q[(j, k)]).sum();
+                }
+            }
+        }
+        let c = Mat::<f64>::from_fn(n, n, |i, j| 0.5 * (c[(i, j)] + c[(j, i)]));
+        let flat = crate::constraints::assemble::row_major;
+        let (fa, fc, zero) = (flat(&Mat::<f64>::identity(n, n)), flat(&c), vec![0.0; n * n]);
+        let sys = SystemView { n, n_lambda: 0, a: &fa, b: &zero, c: &fc, r1: &[], r2: &zero, stiff: &[] };
+        let mut ws = Workspace::new(n);
+        let got = ws.solve(&sys, true).unwrap().to_vec();
+        for i in 0..n {
+            let err = (got[i] - mu[i]).abs() / mu[i];
+            assert!(err < 1e-12, "mode {i}: {} vs {}, error {err:.1e}", got[i], mu[i]);
+        }
+        for &m in &mu[..7] {
+            let [s, _] = crate::modal::describe::roots_of(m, ws.scale());
+            let s = s.expect("an oscillatory root");
+            assert!((s.im - m.sqrt()).abs() <= 1e-12 * m.sqrt(), "μ = {m} read as s = {s}");
+        }
+        // Each vector satisfies C̃ q = μ Ã q to its own scale.
+        let mut q = vec![0.0; n];
+        for (j, &m) in got.iter().enumerate() {
+            ws.vector(n, 0, j, &mut q);
+            let r: f64 = (0..n).map(|i| ((0..n).map(|k| c[(i, k)] * q[k]).sum::<f64>() - m * q[i]).powi(2)).sum::<f64>().sqrt();
+            assert!(r <= 1e-10 * m, "vector {j}: residual {r:.1e}");
         }
     }
 }

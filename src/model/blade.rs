@@ -7,7 +7,14 @@
 use serde::{Deserialize, Serialize};
 
 /// Cross-section properties at one spanwise station (SI units).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+///
+/// The last five fields describe a twisted section with offsets (all zero on
+/// a straight, untwisted blade with the centre of mass on the elastic axis;
+/// see docs/blade.md, "Pretwist and offsets"). Angles are in radians here
+/// (the blade file takes degrees), measured about +x in the sense of φ, from
+/// the v (lag, in-plane) axis towards w (flap). Offsets are in metres along
+/// the chord, positive towards the leading edge (+v at zero twist).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct SectionProps {
     /// EI flap, bending about the chord line, `w''` (N m^2).
     pub flap_stiffness: f64,
@@ -21,9 +28,47 @@ pub struct SectionProps {
     pub chordwise_inertia: f64,
     /// MI_zz, flapwise mass moment of inertia per unit length (kg m).
     pub flapwise_inertia: f64,
+    /// θ_s, structural twist (rad): the angle of the principal bending axis
+    /// of `lag_stiffness` from the v axis. `lag_stiffness` and
+    /// `flap_stiffness` are the principal values.
+    #[serde(default)]
+    pub structural_twist: f64,
+    /// θ_i, inertial twist (rad): the angle of the principal axis of
+    /// `chordwise_inertia` from the v axis.
+    #[serde(default)]
+    pub inertial_twist: f64,
+    /// e_g, centre-of-mass offset from the elastic axis along the chord (m).
+    /// The inertias are about the elastic axis (they include m e_g²), as in
+    /// BModes.
+    #[serde(default)]
+    pub cg_offset: f64,
+    /// e_t, tension-centre offset from the elastic axis along the chord (m).
+    #[serde(default)]
+    pub tension_centre_offset: f64,
+    /// e_s, shear-centre offset from the elastic axis along the chord (m).
+    #[serde(default)]
+    pub shear_centre_offset: f64,
 }
 
 impl SectionProps {
+    /// True when the section is straight, untwisted and has no offsets.
+    pub fn is_plain(&self) -> bool {
+        self.structural_twist == 0.0
+            && self.inertial_twist == 0.0
+            && self.cg_offset == 0.0
+            && self.tension_centre_offset == 0.0
+            && self.shear_centre_offset == 0.0
+    }
+
+    /// Bending stiffnesses in the blade's (v, w) axes, the principal values
+    /// rotated by θ_s:
+    /// `(EI_vv, EI_ww, EI_vw) = (EI_lag c² + EI_flap s², EI_lag s² + EI_flap c², (EI_lag − EI_flap) s c)`.
+    pub fn bending_stiffness(&self) -> (f64, f64, f64) {
+        let (s, c) = self.structural_twist.sin_cos();
+        let (el, ef) = (self.lag_stiffness, self.flap_stiffness);
+        (el * c * c + ef * s * s, el * s * s + ef * c * c, (el - ef) * s * c)
+    }
+
     /// Piecewise-linear interpolation between two stations' properties.
     pub fn lerp(&self, other: &SectionProps, t: f64) -> SectionProps {
         let l = |a: f64, b: f64| a + (b - a) * t;
@@ -34,6 +79,11 @@ impl SectionProps {
             mass: l(self.mass, other.mass),
             chordwise_inertia: l(self.chordwise_inertia, other.chordwise_inertia),
             flapwise_inertia: l(self.flapwise_inertia, other.flapwise_inertia),
+            structural_twist: l(self.structural_twist, other.structural_twist),
+            inertial_twist: l(self.inertial_twist, other.inertial_twist),
+            cg_offset: l(self.cg_offset, other.cg_offset),
+            tension_centre_offset: l(self.tension_centre_offset, other.tension_centre_offset),
+            shear_centre_offset: l(self.shear_centre_offset, other.shear_centre_offset),
         }
     }
 }
@@ -70,7 +120,7 @@ pub struct Coordinates {
 
 impl Coordinates {
     /// Largest count accepted per series.
-    pub const MAX_PER_SERIES: usize = 60;
+    pub const MAX_PER_SERIES: usize = 120;
 
     /// Five coordinates in each series, as in the paper's examples.
     pub fn paper() -> Self {
@@ -145,6 +195,7 @@ impl Blade {
                 mass: 14.341,
                 chordwise_inertia: 0.17682,
                 flapwise_inertia: 0.00842,
+                ..SectionProps::default()
             }),
             coordinates: Coordinates::paper(),
             tip_mass: TipMass::default(),
@@ -174,6 +225,15 @@ impl Blade {
                 let t = if b.x > a.x { (x - a.x) / (b.x - a.x) } else { 1.0 };
                 a.props.lerp(&b.props, t)
             }
+        }
+    }
+
+    /// True when every section is straight, untwisted and without offsets
+    /// ([`SectionProps::is_plain`]): lag, flap and torsion then decouple.
+    pub fn is_plain(&self) -> bool {
+        match &self.sections {
+            Sections::Uniform(p) => p.is_plain(),
+            Sections::Tabulated(st) => st.iter().all(|s| s.props.is_plain()),
         }
     }
 
@@ -252,6 +312,7 @@ impl Blade {
             col: 0,
             span: None,
             hint: None,
+            file: None,
         })?;
         Blade::from_toml_str(&src)
     }
@@ -293,13 +354,16 @@ pub struct BladeError {
     /// Key path, e.g. `section.mass`, `station[2].x`; empty for syntax errors.
     pub key: String,
     /// 1-based line (0 when there is no location, e.g. I/O errors).
-    pub line: usize,
+    pub line: u32,
     /// 1-based column (in characters).
-    pub col: usize,
+    pub col: u32,
     /// Byte range into the source.
     pub span: Option<std::ops::Range<usize>>,
     /// Extra explanation, if any.
     pub hint: Option<String>,
+    /// The file the location refers to, when it is not the file that was
+    /// read (a BModes section-property file, an ElastoDyn blade file).
+    pub file: Option<Box<std::path::PathBuf>>,
 }
 
 impl std::fmt::Display for BladeError {

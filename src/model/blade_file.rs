@@ -11,6 +11,23 @@ use toml::Spanned;
 
 const PROP_KEYS: [&str; 6] = ["flap_stiffness", "lag_stiffness", "torsion_stiffness", "mass", "chordwise_inertia", "flapwise_inertia"];
 
+/// Optional section columns (default 0): twists in degrees, offsets in m.
+const OPTIONAL_KEYS: [&str; 5] =
+    ["structural_twist_deg", "inertial_twist_deg", "cg_offset", "tension_centre_offset", "shear_centre_offset"];
+
+/// Section columns that are read but not modelled: refused when nonzero
+/// unless ignored ([`crate::model::readers::ReadOptions::ignore`]).
+pub(crate) const NOT_MODELLED_SECTION: [(&str, &str); 2] = [
+    (
+        "tension_centre_offset",
+        "the tension-centre offset is not modelled: BModes couples it to axial stretch (EA), which this inextensional model (paper Sec. III.A) does not have, and its centrifugal coupling with torsion is not derived here",
+    ),
+    (
+        "shear_centre_offset",
+        "the shear-centre offset is not modelled: the model's reference axis is the elastic axis (shear centre), and BModes uses the shear-centre offset only with the tension-centre offset in the axial coupling",
+    ),
+];
+
 /// A TOML value with spans on every key and value.
 enum Node {
     Float(f64),
@@ -97,7 +114,16 @@ impl Ctx<'_> {
             Some(s) => line_col(self.src, s.start),
             None => (1, 1),
         };
-        BladeError { kind, message: message.into(), key: key.to_string(), line, col, span: span.or(Some(0..0)), hint: None }
+        BladeError {
+            kind,
+            message: message.into(),
+            key: key.to_string(),
+            line: line as u32,
+            col: col as u32,
+            span: span.or(Some(0..0)),
+            hint: None,
+            file: None,
+        }
     }
 }
 
@@ -251,6 +277,10 @@ fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
     for (slot, k) in v.iter_mut().zip(PROP_KEYS) {
         *slot = t.positive(cx, k)?.0;
     }
+    let mut o = [0.0; 5];
+    for (slot, k) in o.iter_mut().zip(OPTIONAL_KEYS) {
+        *slot = t.number(cx, k)?.map_or(0.0, |(x, _)| x);
+    }
     let p = SectionProps {
         flap_stiffness: v[0],
         lag_stiffness: v[1],
@@ -258,6 +288,11 @@ fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
         mass: v[3],
         chordwise_inertia: v[4],
         flapwise_inertia: v[5],
+        structural_twist: o[0].to_radians(),
+        inertial_twist: o[1].to_radians(),
+        cg_offset: o[2],
+        tension_centre_offset: o[3],
+        shear_centre_offset: o[4],
     };
     if p.chordwise_inertia < p.flapwise_inertia {
         let span = t.get("chordwise_inertia").map(|s| s.span());
@@ -305,6 +340,13 @@ fn count(cx: &Ctx, t: &Table, k: &str, default: usize) -> Result<usize, BladeErr
 }
 
 pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
+    parse_with(src, &[]).map(|(b, _)| b)
+}
+
+/// [`parse`], with the not-modelled section columns named in `ignore`
+/// dropped (set to 0) instead of refused; returns one warning per dropped
+/// column.
+pub(crate) fn parse_with(src: &str, ignore: &[String]) -> Result<(Blade, Vec<String>), BladeError> {
     let cx = Ctx { src };
     let root: Node = toml::from_str(src).map_err(|e| {
         let mut err = cx.err(BladeErrorKind::Syntax, "", e.span(), e.message().trim().replace('\n', "; "));
@@ -342,7 +384,8 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
         (Some(v), None) => {
             let ks = top.key_span("section").unwrap_or(0..0);
             let t = top.sub_table(&cx, "section", v, ks, "section".into())?;
-            t.check_keys(&cx, &PROP_KEYS)?;
+            let keys: Vec<&str> = PROP_KEYS.iter().chain(&OPTIONAL_KEYS).copied().collect();
+            t.check_keys(&cx, &keys)?;
             Sections::Uniform(props(&cx, &t)?)
         }
         (None, Some(v)) => Sections::Tabulated(stations(&cx, &top, v, length)?),
@@ -405,7 +448,70 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
             TipMass { mass: t.non_negative(&cx, "mass")? }
         }
     };
-    Ok(Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass })
+    let mut blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass };
+    let warnings = not_modelled(&mut blade, ignore, |k, i| {
+        let (table, path) = match (top.get("section"), top.get("station")) {
+            (Some(v), _) => (v, "section".to_string()),
+            (_, Some(v)) => match v.get_ref() {
+                Node::Array(items) => (items.get(i)?, format!("station[{i}]")),
+                _ => return None,
+            },
+            _ => return None,
+        };
+        let Node::Table(entries) = table.get_ref() else { return None };
+        let t = Table { entries, path, span: None };
+        Some((t.key_path(k), t.get(k)?.span(), line_col(src, t.get(k)?.span().start)))
+    })?;
+    Ok((blade, warnings))
+}
+
+/// Refuse (or, when ignored, zero with a warning) the section columns of
+/// [`NOT_MODELLED_SECTION`]. `locate(key, station)` gives the key path, the
+/// span and the line:col of that station's value, for the error.
+pub(crate) fn not_modelled(
+    blade: &mut Blade,
+    ignore: &[String],
+    locate: impl Fn(&str, usize) -> Option<(String, Range<usize>, (usize, usize))>,
+) -> Result<Vec<String>, BladeError> {
+    let mut warnings = Vec::new();
+    for (k, why) in NOT_MODELLED_SECTION {
+        let get = |p: &SectionProps| if k == "tension_centre_offset" { p.tension_centre_offset } else { p.shear_centre_offset };
+        let values: Vec<f64> = match &blade.sections {
+            Sections::Uniform(p) => vec![get(p)],
+            Sections::Tabulated(st) => st.iter().map(|s| get(&s.props)).collect(),
+        };
+        let Some((i, &x)) = values.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())) else { continue };
+        if x == 0.0 {
+            continue;
+        }
+        if ignore.iter().any(|g| g == k) {
+            let zero = |p: &mut SectionProps| {
+                if k == "tension_centre_offset" {
+                    p.tension_centre_offset = 0.0;
+                } else {
+                    p.shear_centre_offset = 0.0;
+                }
+            };
+            match &mut blade.sections {
+                Sections::Uniform(p) => zero(p),
+                Sections::Tabulated(st) => st.iter_mut().for_each(|s| zero(&mut s.props)),
+            }
+            warnings.push(format!("`{k}` (largest value {x} m) is ignored (--ignore {k}): {why}"));
+            continue;
+        }
+        let (key, span, (line, col)) = locate(k, i).unwrap_or_else(|| (k.to_string(), 0..0, (0, 0)));
+        return Err(BladeError {
+            kind: BladeErrorKind::NotModelled,
+            message: format!("{x} m (the largest value): {why}"),
+            key,
+            line: line as u32,
+            col: col as u32,
+            span: Some(span),
+            hint: Some(format!("give 0, or run with `--ignore {k}` to go on without it (with a warning)")),
+            file: None,
+        });
+    }
+    Ok(warnings)
 }
 
 fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {
@@ -441,6 +547,7 @@ fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec
         let t = Table { entries, path: path.clone(), span: Some(item.span()) };
         let mut keys = vec!["x"];
         keys.extend(PROP_KEYS);
+        keys.extend(OPTIONAL_KEYS);
         t.check_keys(cx, &keys)?;
         let (mut x, xs) = t.required(cx, "x")?;
         let bad = |msg: String| cx.err(BladeErrorKind::Stations, &format!("{path}.x"), Some(xs.clone()), msg);

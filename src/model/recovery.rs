@@ -156,21 +156,44 @@ impl StructuralModel {
     }
 
     /// Row over q (`row.len() == N`) with `moment(x) = row · q` (Eq. 11, with
-    /// `M_η = −EI_flap w_e,xx`), section properties taken at `x`.
+    /// `M_η = −EI_flap w_e,xx`), section properties taken at `x`. On a
+    /// twisted section (θ_s ≠ 0) the bending moments are about the blade's
+    /// fixed axes: `M_ζ = EI_vv v_e,xx + EI_vw w_e,xx`,
+    /// `M_η = −(EI_vw v_e,xx + EI_ww w_e,xx)` ([`crate::model::blade::SectionProps::bending_stiffness`]).
     /// Allocation-free.
     ///
     /// # Panics
     /// If `row.len() != N`.
     pub fn resultant_row(&self, r: Resultant, x: f64, row: &mut [f64]) {
-        self.strain_row(r.strain(), x, row);
         let p = self.blade().props_at(x);
-        let scale = match r {
-            Resultant::MEta => -p.flap_stiffness,
-            Resultant::MZeta => p.lag_stiffness,
-            Resultant::MX => p.torsion_stiffness,
+        let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
+        // The moments about the blade's fixed y (lag) and z (flap) axes; on
+        // a twisted section each takes both curvatures.
+        let (first, second) = match r {
+            Resultant::MEta => ((Strain::WCurvature, -ei_ww), Some((Strain::VCurvature, -ei_vw))),
+            Resultant::MZeta => ((Strain::VCurvature, ei_vv), Some((Strain::WCurvature, ei_vw))),
+            Resultant::MX => ((Strain::Twist, p.torsion_stiffness), None),
         };
+        self.strain_row(first.0, x, row);
         for v in row.iter_mut() {
-            *v *= scale;
+            *v *= first.1;
+        }
+        if let Some((s, k)) = second.filter(|&(_, k)| k != 0.0) {
+            self.strain_row_add(s, x, k, row);
+        }
+    }
+
+    /// `row += scale · (strain row of s at x)`, allocation-free.
+    fn strain_row_add(&self, s: Strain, x: f64, scale: f64, row: &mut [f64]) {
+        let (f, k) = s.field_and_order();
+        let len = self.basis.len(f);
+        let rig = self.basis.rigid_count(f);
+        let mut buf = [0.0; Basis::MAX_SERIES_LEN];
+        self.basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
+        let fe = &buf[rig..len];
+        let r = self.recovery.matrix(s);
+        for (j, out) in row.iter_mut().enumerate() {
+            *out += scale * fe.iter().enumerate().map(|(a, &fa)| fa * r[(a, j)]).sum::<f64>();
         }
     }
 }

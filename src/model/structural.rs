@@ -12,7 +12,17 @@
 //! with the centrifugal tension `T(x) = Ω² T̂(x)`, `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ) dξ`.
 //! Substituting Eq. (9) gives `A q̈ + B q̇ + C q = 0` with `C = C0 + Ω² C2`;
 //! `C2` collects `∫ T̂ F'F'ᵀ`, `−∫ m FV FVᵀ` and `∫ (I_c − I_f) Fφ Fφᵀ`. \[B\] is
-//! zero in this linear, untwisted model (kept for gyroscopic terms).
+//! zero in this linear model (kept for gyroscopic terms).
+//!
+//! A twisted section with a cg offset ([`crate::model::blade::SectionProps`]:
+//! θ_s, θ_i, e_g; docs/blade.md, "Pretwist and offsets") adds, with
+//! s = sin θ_s, c = cos θ_s and r = e + x:
+//!
+//! * C0: the bending energy in the blade's axes,
+//!   `½∫ EI_vv v''² + 2 EI_vw v''w'' + EI_ww w''²` (rotated principal values);
+//! * A: `∫ m e_g (−s v̇ + c ẇ) φ̇` (the offset cg moves as the section turns);
+//! * C2: `∫ m e_g (s (v − r v') + c r w') φ` (its centrifugal potential), and
+//!   the propeller term scaled by `cos 2θ_i`.
 //!
 //! # Quadrature
 //!
@@ -126,42 +136,82 @@ impl StructuralModel {
         let mut c0 = Mat::<f64>::zeros(n, n);
         let mut c2 = Mat::<f64>::zeros(n, n);
 
-        let mut f0 = [0.0; Basis::MAX_SERIES_LEN];
-        let mut f1 = [0.0; Basis::MAX_SERIES_LEN];
-        let mut f2 = [0.0; Basis::MAX_SERIES_LEN];
+        // ev[field][order][function]: F, F', F'' of each series at x.
+        let mut ev = [[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3];
+        let (v, w, ph) = (Field::V as usize, Field::W as usize, Field::Phi as usize);
+        let r0 = blade.hub_radius;
 
         for &(x, wq) in &quad {
             let p = blade.props_at(x);
             let th = tension.at(x);
             for f in Field::ALL {
                 let len = basis.len(f);
-                let off = basis.offset(f);
+                let e = &mut ev[f as usize];
                 let ok: Result<(), BasisError> = (|| {
-                    basis.eval(f, 0, x, &mut f0[..len])?;
-                    basis.eval(f, 1, x, &mut f1[..len])?;
-                    if f != Field::Phi {
-                        basis.eval(f, 2, x, &mut f2[..len])?;
+                    for (k, buf) in e.iter_mut().enumerate().take(if f == Field::Phi { 2 } else { 3 }) {
+                        basis.eval(f, k, x, &mut buf[..len])?;
                     }
                     Ok(())
                 })();
                 ok.expect("basis orders 0..=2 are always available");
-                // (mass, stiffness-derivative buffer, stiffness, tension, Ω² zeroth-order)
-                let (mass, kbuf, kcoef, tcoef, z2) = match f {
-                    Field::V => (p.mass, &f2, p.lag_stiffness, th, -p.mass),
-                    Field::W => (p.mass, &f2, p.flap_stiffness, th, 0.0),
-                    Field::Phi => {
-                        (p.chordwise_inertia + p.flapwise_inertia, &f1, p.torsion_stiffness, 0.0, p.chordwise_inertia - p.flapwise_inertia)
-                    }
+            }
+            let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
+            let (s_s, c_s) = p.structural_twist.sin_cos();
+            let cos2i = (2.0 * p.inertial_twist).cos();
+            // Diagonal blocks: (mass, derivative order and coefficient of
+            // the elastic term, tension, Ω² zeroth-order coefficient).
+            for f in Field::ALL {
+                let (len, off) = (basis.len(f), basis.offset(f));
+                let e = &ev[f as usize];
+                let (mass, kd, kcoef, tcoef, z2) = match f {
+                    Field::V => (p.mass, 2, ei_vv, th, -p.mass),
+                    Field::W => (p.mass, 2, ei_ww, th, 0.0),
+                    Field::Phi => (
+                        p.chordwise_inertia + p.flapwise_inertia,
+                        1,
+                        p.torsion_stiffness,
+                        0.0,
+                        (p.chordwise_inertia - p.flapwise_inertia) * cos2i,
+                    ),
                 };
+                let (f0, f1, fk) = (&e[0], &e[1], &e[kd]);
                 for j in 0..len {
                     for i in j..len {
-                        let aij = wq * mass * f0[i] * f0[j];
-                        let kij = wq * kcoef * kbuf[i] * kbuf[j];
-                        let cij = wq * (tcoef * f1[i] * f1[j] + z2 * f0[i] * f0[j]);
-                        a[(off + i, off + j)] += aij;
-                        c0[(off + i, off + j)] += kij;
-                        c2[(off + i, off + j)] += cij;
+                        a[(off + i, off + j)] += wq * mass * f0[i] * f0[j];
+                        c0[(off + i, off + j)] += wq * kcoef * fk[i] * fk[j];
+                        c2[(off + i, off + j)] += wq * (tcoef * f1[i] * f1[j] + z2 * f0[i] * f0[j]);
                     }
+                }
+            }
+            if p.is_plain() {
+                continue;
+            }
+            // Off-diagonal blocks of a twisted section with a cg offset
+            // (docs/blade.md, "Pretwist and offsets"), stored in the lower
+            // triangle (row field after column field in q: w after v, φ
+            // after both).
+            let (ov, ow, op) = (basis.offset(Field::V), basis.offset(Field::W), basis.offset(Field::Phi));
+            let (nv, nw, np) = (basis.len(Field::V), basis.len(Field::W), basis.len(Field::Phi));
+            let r = r0 + x;
+            let meg = p.mass * p.cg_offset;
+            for j in 0..nv {
+                for i in 0..nw {
+                    // ∫ EI_vw v'' w''.
+                    c0[(ow + i, ov + j)] += wq * ei_vw * ev[w][2][i] * ev[v][2][j];
+                }
+                for i in 0..np {
+                    let fp = ev[ph][0][i];
+                    // T: −m e_g sinθ_s v̇ φ̇;  U/Ω²: m e_g sinθ_s (v − r v') φ.
+                    a[(op + i, ov + j)] -= wq * meg * s_s * ev[v][0][j] * fp;
+                    c2[(op + i, ov + j)] += wq * meg * s_s * (ev[v][0][j] - r * ev[v][1][j]) * fp;
+                }
+            }
+            for j in 0..nw {
+                for i in 0..np {
+                    let fp = ev[ph][0][i];
+                    // T: +m e_g cosθ_s ẇ φ̇;  U/Ω²: m e_g cosθ_s r w' φ.
+                    a[(op + i, ow + j)] += wq * meg * c_s * ev[w][0][j] * fp;
+                    c2[(op + i, ow + j)] += wq * meg * c_s * r * ev[w][1][j] * fp;
                 }
             }
         }

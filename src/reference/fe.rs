@@ -26,6 +26,12 @@
 //! softening, as the distributed `−½∫ m Ω² v²`). The blade's own
 //! [`crate::model::blade::TipMass`] adds its mass the same way.
 //!
+//! A twisted section with a cg offset adds the same energies as the modal
+//! model ([`crate::model::structural`]; docs/blade.md): the rotated bending
+//! stiffness with its v''–w'' coupling, `∫ m e_g (−s v̇ + c ẇ) φ̇` to T and
+//! `Ω² ∫ m e_g (s (v − r v') + c r w') φ` to V, and `cos 2θ_i` on the
+//! propeller term; all families are then solved as one block.
+//!
 //! plus root springs `½ k θ²` and root dampers (Rayleigh function `½ c θ̇²`)
 //! on the root slopes / root pitch.
 //!
@@ -247,14 +253,18 @@ impl FeSolution {
         self.modes.iter().filter(|m| m.dominant() == family).collect()
     }
 
-    /// Flap bending moment `M_η(x) = −EI_flap(x) w''(x)` of a mode.
+    /// Flap bending moment `M_η(x) = −EI_flap(x) w''(x)` of a mode; on a
+    /// twisted section `−(EI_vw v'' + EI_ww w'')`.
     pub fn flap_moment(&self, mode: &FeMode, x: f64) -> c64 {
-        -mode.shape.w_xx(x) * self.blade.props_at(x).flap_stiffness
+        let (_, ww, vw) = self.blade.props_at(x).bending_stiffness();
+        -(mode.shape.w_xx(x) * ww + mode.shape.v_xx(x) * vw)
     }
 
-    /// Lag bending moment `M_ζ(x) = EI_lag(x) v''(x)`.
+    /// Lag bending moment `M_ζ(x) = EI_lag(x) v''(x)`; on a twisted
+    /// section `EI_vv v'' + EI_vw w''`.
     pub fn lag_moment(&self, mode: &FeMode, x: f64) -> c64 {
-        mode.shape.v_xx(x) * self.blade.props_at(x).lag_stiffness
+        let (vv, _, vw) = self.blade.props_at(x).bending_stiffness();
+        mode.shape.v_xx(x) * vv + mode.shape.w_xx(x) * vw
     }
 
     /// Torsion moment `M_x(x) = GJ(x) φ'(x)`.
@@ -463,6 +473,58 @@ struct FamilyMatrices {
     k: Mat<f64>,
 }
 
+/// Couplings between families on a twisted section with a cg offset (zero
+/// otherwise): `k_vw` (bending DOFs × bending DOFs), and mass and stiffness
+/// of v–φ and w–φ (bending DOFs × torsion DOFs).
+struct Cross {
+    k_vw: Mat<f64>,
+    m_vp: Mat<f64>,
+    k_vp: Mat<f64>,
+    m_wp: Mat<f64>,
+    k_wp: Mat<f64>,
+}
+
+impl Cross {
+    /// Entry `(fa, ia), (fb, ib)` of the coupled mass or stiffness between
+    /// two different families.
+    fn get(&self, fa: Family, ia: usize, fb: Family, ib: usize, stiffness: bool) -> f64 {
+        use Family::*;
+        match (fa, fb) {
+            (Lag, Flap) if stiffness => self.k_vw[(ia, ib)],
+            (Flap, Lag) if stiffness => self.k_vw[(ib, ia)],
+            (Lag, Torsion) => {
+                if stiffness {
+                    self.k_vp[(ia, ib)]
+                } else {
+                    self.m_vp[(ia, ib)]
+                }
+            }
+            (Torsion, Lag) => {
+                if stiffness {
+                    self.k_vp[(ib, ia)]
+                } else {
+                    self.m_vp[(ib, ia)]
+                }
+            }
+            (Flap, Torsion) => {
+                if stiffness {
+                    self.k_wp[(ia, ib)]
+                } else {
+                    self.m_wp[(ia, ib)]
+                }
+            }
+            (Torsion, Flap) => {
+                if stiffness {
+                    self.k_wp[(ib, ia)]
+                } else {
+                    self.m_wp[(ib, ia)]
+                }
+            }
+            _ => 0.0,
+        }
+    }
+}
+
 /// One quadrature point of an element with the data evaluated there.
 struct QPoint {
     /// Local coordinate `ξ ∈ [0, 1]`.
@@ -472,6 +534,8 @@ struct QPoint {
     props: SectionProps,
     /// Centrifugal tension `T(x)`.
     tension: f64,
+    /// Radius from the shaft, `e + x`.
+    r: f64,
 }
 
 /// Mesh and quadrature data shared by assembly and the energy evaluation.
@@ -511,7 +575,7 @@ impl Mesh {
             for (x, w) in quadrature(a, b, &breaks) {
                 let props = blade.props_at(x);
                 check_props(x, &props)?;
-                pts.push(QPoint { xi: (x - a) / (b - a), w, props, tension: t_node[e + 1] + omega2 * cf(x, b) });
+                pts.push(QPoint { xi: (x - a) / (b - a), w, props, tension: t_node[e + 1] + omega2 * cf(x, b), r: e_hub + x });
             }
             points.push(pts);
         }
@@ -525,34 +589,45 @@ impl Mesh {
     /// Assemble lag, flap and torsion matrices with all root DOFs present.
     /// Lag/flap DOF order: `(v_0, v'_0, v_1, v'_1, …)`; torsion: node `i` at
     /// `2i`, the midpoint of element `e` at `2e + 1`.
-    fn assemble(&self) -> [FamilyMatrices; 3] {
+    fn assemble(&self) -> ([FamilyMatrices; 3], Cross) {
         let n = self.points.len();
         let omega2 = self.omega2;
         let nb = 2 * (n + 1);
         let nt = 2 * n + 1;
         let zeros = |k| FamilyMatrices { m: Mat::zeros(k, k), k: Mat::zeros(k, k) };
         let (mut lag, mut flap, mut tor) = (zeros(nb), zeros(nb), zeros(nt));
+        let mut cross = Cross {
+            k_vw: Mat::zeros(nb, nb),
+            m_vp: Mat::zeros(nb, nt),
+            k_vp: Mat::zeros(nb, nt),
+            m_wp: Mat::zeros(nb, nt),
+            k_wp: Mat::zeros(nb, nt),
+        };
         for (e, pts) in self.points.iter().enumerate() {
             let he = self.h(e);
             let mut mb = [[0.0; 4]; 4];
             let mut kf = [[0.0; 4]; 4];
             let mut kl = [[0.0; 4]; 4];
+            let mut kvw = [[0.0; 4]; 4];
             let mut mt = [[0.0; 3]; 3];
             let mut kt = [[0.0; 3]; 3];
+            let (mut mvp, mut kvp, mut mwp, mut kwp) = ([[0.0; 3]; 4], [[0.0; 3]; 4], [[0.0; 3]; 4], [[0.0; 3]; 4]);
             for q in pts {
                 let (p, w) = (&q.props, q.w);
                 let n0 = hermite_basis(q.xi, he, 0);
                 let n1 = hermite_basis(q.xi, he, 1).map(|v| v / he);
                 let n2 = hermite_basis(q.xi, he, 2).map(|v| v / (he * he));
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
-                let dip = p.chordwise_inertia - p.flapwise_inertia;
+                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos();
+                let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
                 for i in 0..4 {
                     for j in 0..4 {
                         let nn = n0[i] * n0[j];
                         let tt = q.tension * n1[i] * n1[j];
                         mb[i][j] += w * p.mass * nn;
-                        kf[i][j] += w * (p.flap_stiffness * n2[i] * n2[j] + tt);
-                        kl[i][j] += w * (p.lag_stiffness * n2[i] * n2[j] + tt - omega2 * p.mass * nn);
+                        kf[i][j] += w * (ei_ww * n2[i] * n2[j] + tt);
+                        kl[i][j] += w * (ei_vv * n2[i] * n2[j] + tt - omega2 * p.mass * nn);
+                        kvw[i][j] += w * ei_vw * n2[i] * n2[j];
                     }
                 }
                 let q0 = quad_basis(q.xi);
@@ -563,6 +638,20 @@ impl Mesh {
                         kt[i][j] += w * (p.torsion_stiffness * q1[i] * q1[j] + omega2 * dip * q0[i] * q0[j]);
                     }
                 }
+                // cg offset along the chord at θ_s: T ⊃ m e_g (−s v̇ + c ẇ) φ̇,
+                // V ⊃ Ω² m e_g (s (v − r v') + c r w') φ.
+                let meg = p.mass * p.cg_offset;
+                if meg != 0.0 {
+                    let (s_t, c_t) = p.structural_twist.sin_cos();
+                    for i in 0..4 {
+                        for j in 0..3 {
+                            mvp[i][j] -= w * meg * s_t * n0[i] * q0[j];
+                            mwp[i][j] += w * meg * c_t * n0[i] * q0[j];
+                            kvp[i][j] += w * omega2 * meg * s_t * (n0[i] - q.r * n1[i]) * q0[j];
+                            kwp[i][j] += w * omega2 * meg * c_t * q.r * n1[i] * q0[j];
+                        }
+                    }
+                }
             }
             let base = 2 * e;
             for i in 0..4 {
@@ -571,6 +660,13 @@ impl Mesh {
                     flap.m[(base + i, base + j)] += mb[i][j];
                     flap.k[(base + i, base + j)] += kf[i][j];
                     lag.k[(base + i, base + j)] += kl[i][j];
+                    cross.k_vw[(base + i, base + j)] += kvw[i][j];
+                }
+                for j in 0..3 {
+                    cross.m_vp[(base + i, base + j)] += mvp[i][j];
+                    cross.k_vp[(base + i, base + j)] += kvp[i][j];
+                    cross.m_wp[(base + i, base + j)] += mwp[i][j];
+                    cross.k_wp[(base + i, base + j)] += kwp[i][j];
                 }
             }
             for i in 0..3 {
@@ -585,7 +681,7 @@ impl Mesh {
         lag.m[(tip, tip)] += self.tip_mass;
         flap.m[(tip, tip)] += self.tip_mass;
         lag.k[(tip, tip)] -= omega2 * self.tip_mass;
-        [lag, flap, tor]
+        ([lag, flap, tor], cross)
     }
 
     /// Rayleigh quotient `2V / (2T/ω²)` of a real displacement field given by
@@ -616,12 +712,17 @@ impl Mesh {
                 let phi = dot3(quad_basis(q.xi), tp);
                 let phi1 = dot3(quad_basis_d(q.xi), tp) / he;
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
-                let dip = p.chordwise_inertia - p.flapwise_inertia;
+                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos();
+                let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
+                let (s_t, c_t) = p.structural_twist.sin_cos();
+                let meg = p.mass * p.cg_offset;
                 num += q.w
-                    * (p.flap_stiffness * w2 * w2 + p.lag_stiffness * v2 * v2 + q.tension * (w1 * w1 + v1 * v1) - omega2 * p.mass * v * v
+                    * (ei_ww * w2 * w2 + ei_vv * v2 * v2 + 2.0 * ei_vw * v2 * w2 + q.tension * (w1 * w1 + v1 * v1)
+                        - omega2 * p.mass * v * v
                         + p.torsion_stiffness * phi1 * phi1
-                        + omega2 * dip * phi * phi);
-                den += q.w * (p.mass * (v * v + w * w) + ip * phi * phi);
+                        + omega2 * dip * phi * phi
+                        + 2.0 * omega2 * meg * (s_t * (v - q.r * v1) + c_t * q.r * w1) * phi);
+                den += q.w * (p.mass * (v * v + w * w) + ip * phi * phi + 2.0 * meg * (c_t * w - s_t * v) * phi);
             }
         }
         // The tip mass (tension is in q.tension already).
@@ -699,7 +800,7 @@ fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
 }
 
 /// Reduced matrix `Tᵀ A T` of a block for the family matrices `pick`.
-fn reduce(block: &Block, fam: &[FamilyMatrices; 3], stiffness: bool) -> Mat<f64> {
+fn reduce(block: &Block, fam: &[FamilyMatrices; 3], cross: &Cross, stiffness: bool) -> Mat<f64> {
     let nr = block.dofs.len();
     let mut out = Mat::zeros(nr, nr);
     for a in 0..nr {
@@ -711,6 +812,8 @@ fn reduce(block: &Block, fam: &[FamilyMatrices; 3], stiffness: bool) -> Mat<f64>
                         let m = &fam[fa as usize];
                         let mat = if stiffness { &m.k } else { &m.m };
                         s += ca * cb * mat[(ia, ib)];
+                    } else {
+                        s += ca * cb * cross.get(fa, ia, fb, ib, stiffness);
                     }
                 }
             }
@@ -887,13 +990,24 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
         return Err(FeError::InvalidInput { name: "tip_mass", value: options.tip_mass, reason: "must be finite and non-negative (kg)" });
     }
     let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass)?;
-    let fam = mesh.assemble();
+    let (fam, cross) = mesh.assemble();
     let omega2 = mesh.omega2;
     let mut modes = Vec::new();
     let mut real_modes = Vec::new();
-    for block in build_blocks(root, n) {
-        let m = reduce(&block, &fam, false);
-        let k = reduce(&block, &fam, true);
+    let mut blocks = build_blocks(root, n);
+    if !blade.is_plain() {
+        // Twist or a cg offset couple every family: one block.
+        let mut one = Block { dofs: Vec::new(), springs: Vec::new() };
+        for b in blocks.drain(..) {
+            let shift = one.dofs.len();
+            one.springs.extend(b.springs.iter().map(|&(r, k, c)| (r + shift, k, c)));
+            one.dofs.extend(b.dofs);
+        }
+        blocks.push(one);
+    }
+    for block in blocks {
+        let m = reduce(&block, &fam, &cross, false);
+        let k = reduce(&block, &fam, &cross, true);
         let mut raws = solve_block(&m, &k, &block.springs, omega2)?;
         // Only the lowest `max_modes` oscillatory modes of a block can survive
         // the final truncation; skip expanding the rest.

@@ -343,6 +343,7 @@ fn taper(p0: SectionProps, x: f64, l: f64) -> SectionProps {
         mass: p0.mass * (1.0 - 0.35 * t),
         chordwise_inertia: p0.chordwise_inertia * (1.0 - 0.25 * t),
         flapwise_inertia: p0.flapwise_inertia * (1.0 - 0.2 * t),
+        ..p0
     }
 }
 
@@ -503,7 +504,7 @@ fn expect_err(src: &str, kind: BladeErrorKind, key: &str, needle: &str) -> Blade
     assert_eq!(e.kind, kind, "{e}");
     assert_eq!(e.key, key, "{e}");
     let line = line_of(src, needle);
-    assert_eq!(e.line, line, "{e}");
+    assert_eq!(e.line as usize, line, "{e}");
     assert!(e.to_string().starts_with(&format!("{line}:")), "{e}");
     let span = e.span.clone().expect("span");
     assert!(span.start <= src.len());
@@ -558,8 +559,8 @@ fn toml_errors_are_located() {
     // Coordinate counts.
     let s = sub("lag = 5", "lag = 0");
     expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.lag", "lag = 0");
-    let s = sub("flap = 5", "flap = 61");
-    expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.flap", "flap = 61");
+    let s = sub("flap = 5", "flap = 121");
+    expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.flap", "flap = 121");
     let s = sub("root_translation = false", "root_translation = 1");
     expect_err(&s, BladeErrorKind::WrongType, "coordinates.root_translation", "root_translation = 1");
 }
@@ -592,7 +593,7 @@ fn toml_station_errors() {
     assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "station[1].x"), "{e}");
     // Blamed on the second `[[station]]` header.
     let second = s.match_indices("[[station]]").nth(1).unwrap().0;
-    assert_eq!(e.line, s[..second].matches('\n').count() + 1, "{e}");
+    assert_eq!(e.line as usize, s[..second].matches('\n').count() + 1, "{e}");
     let s = sub("mass = 15.0", "mass = -15.0");
     expect_err(&s, BladeErrorKind::OutOfRange, "station[1].mass", "mass = -15.0");
 }
@@ -640,8 +641,8 @@ fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
             sol.modes.iter().filter(|x| x.dominant == auxblade::modal::Family::Flap).take(3).map(|x| x.frequency_rad_s).collect();
         ours.iter().zip(&fe_flap).map(|(a, b)| (a - b).abs() / b).fold(0.0, f64::max)
     };
-    let (e30, e60) = (worst(30), worst(Coordinates::MAX_PER_SERIES));
+    let (e30, e60) = (worst(30), worst(60));
     eprintln!("tapered blade, worst of flap 1-3 against FE: {e30:.1e} at 30, {e60:.1e} at 60 per series");
-    assert_eq!(Coordinates::MAX_PER_SERIES, 60);
+    assert_eq!(Coordinates::MAX_PER_SERIES, 120);
     assert!(e30 < 1e-6 && e60 < 5e-8 && e60 < e30 / 10.0, "{e30:e} → {e60:e}");
 }

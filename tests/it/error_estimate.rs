@@ -62,8 +62,9 @@ fn the_cap_gives_no_estimate_and_refinement_grows_by_half() {
     assert_eq!(Study::refined(c(5)), Some(c(8)));
     assert_eq!(Study::refined(c(12)), Some(c(18)));
     assert_eq!(Study::refined(c(30)), Some(c(45)));
-    assert_eq!(Study::refined(c(45)), Some(c(60)));
-    assert_eq!(Study::refined(c(60)), None);
-    let s = study("examples/constraints/articulated.aux", 60, &[]);
+    assert_eq!(Study::refined(c(45)), Some(c(67)));
+    assert_eq!(Study::refined(c(90)), Some(c(120)));
+    assert_eq!(Study::refined(c(120)), None);
+    let s = study("examples/constraints/articulated.aux", 120, &[]);
     assert_eq!(s.error_estimates(&s.solve().unwrap()).unwrap(), None);
 }

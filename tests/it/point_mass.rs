@@ -24,6 +24,7 @@ fn unit_blade(lambda: f64, per_series: usize) -> Blade {
         mass: 1.0,
         chordwise_inertia: 1e-3,
         flapwise_inertia: 1e-4,
+        ..SectionProps::default()
     });
     b.with_rpm(lambda * 30.0 / std::f64::consts::PI)
 }

@@ -827,12 +827,12 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
     assert!(v["coordinates"]["flap"].as_u64().unwrap() > 5, "{}", v["coordinates"]);
     assert!(v["modes"].as_array().unwrap().iter().all(|m| m["error_estimate"].as_f64().unwrap() <= 1e-5), "{json}");
     // At the cap there is no estimate, and the table says so; a count above it is refused.
-    let (code, out, _) = run(&["modes", "--aux", d, "--count", "1", "--coordinates", "60"]);
+    let (code, out, _) = run(&["modes", "--aux", d, "--count", "1", "--coordinates", "120"]);
     assert_eq!(code, 0);
-    assert!(out.contains("error estimate: none (the series are at the cap of 60 coordinates)"), "{out}");
-    let (code, _, err) = run(&["modes", "--aux", d, "--coordinates", "61"]);
+    assert!(out.contains("error estimate: none (the series are at the cap of 120 coordinates)"), "{out}");
+    let (code, _, err) = run(&["modes", "--aux", d, "--coordinates", "121"]);
     assert_eq!(code, 1);
-    assert!(err.contains("give a count per series from 1 to 60, or `auto`"), "{err}");
+    assert!(err.contains("give a count per series from 1 to 120, or `auto`"), "{err}");
     // auto needs the modes to converge; --tol means nothing without auto.
     let (code, _, err) = run(&["modes", "--aux", d, "--coordinates", "auto"]);
     assert_eq!(code, 1);

@@ -21,6 +21,26 @@ pub enum Command {
         /// Blade for evaluating blade symbols (default: the paper's blade).
         #[arg(long)]
         blade: Option<PathBuf>,
+        /// Go on without a blade-file field that is not modelled (see `modes --ignore`).
+        #[arg(long, value_name = "FIELD")]
+        ignore: Vec<String>,
+    },
+    /// Write a BModes or ElastoDyn blade as an auxblade TOML blade file with
+    /// comments, and the root conditions it implies as an `.aux` file.
+    #[command(after_help = "Example:\n  auxblade convert tests/data/nrel5mw/nrel5mw_blade.bmi --out nrel5mw.toml")]
+    Convert {
+        /// The blade file (BModes `.bmi`, ElastoDyn main `.dat` or TOML).
+        file: PathBuf,
+        /// The TOML blade file to write.
+        #[arg(long)]
+        out: PathBuf,
+        /// The `.aux` file of root conditions (default: next to --out, with
+        /// the extension `.aux`).
+        #[arg(long)]
+        aux: Option<PathBuf>,
+        /// Go on without a field that is not modelled (see `modes --ignore`).
+        #[arg(long, value_name = "FIELD")]
+        ignore: Vec<String>,
     },
     /// Print the Rust code `constraint!` would emit for a file.
     #[command(after_help = "Example:\n  auxblade codegen examples/constraints/articulated.aux > articulated.rs")]
@@ -41,7 +61,7 @@ pub enum Command {
         /// Output format: a table for people, JSON or CSV for programs.
         #[arg(long, value_enum, default_value_t = Format::Table)]
         format: Format,
-        /// Coordinates per series (lag, flap and torsion alike, 1..=60), or
+        /// Coordinates per series (lag, flap and torsion alike, 1..=120), or
         /// `auto`: grow the series until each of the first --count modes has
         /// an error estimate below --tol (needs --count: a series' top modes
         /// never converge). Default: the blade file's counts.
@@ -168,12 +188,18 @@ impl From<ComplexForm> for auxblade::modal::shapes::ShapeForm {
 
 #[derive(Debug, clap::Args)]
 pub struct ProblemArgs {
-    /// Blade TOML file (default: the paper's sample blade).
+    /// Blade file: auxblade TOML, BModes `.bmi` or ElastoDyn main `.dat`,
+    /// told apart by content (default: the paper's sample blade).
     #[arg(long)]
     pub blade: Option<PathBuf>,
-    /// Auxiliary conditions (`.aux`).
+    /// Auxiliary conditions (`.aux`). May be left out when the blade file
+    /// implies root conditions (BModes `hub_conn`, ElastoDyn's cantilever).
     #[arg(long)]
-    pub aux: PathBuf,
+    pub aux: Option<PathBuf>,
+    /// Go on without a blade-file field that is given but not modelled
+    /// (e.g. `precone`, `BldFlDmp`), with a warning. Repeatable.
+    #[arg(long, value_name = "FIELD")]
+    pub ignore: Vec<String>,
     /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,

@@ -22,20 +22,45 @@ fn read(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| user(format!("error: cannot read `{}`: {e}", path.display())))
 }
 
-/// Load a blade file, or the built-in paper blade.
-pub fn load_blade(path: Option<&Path>) -> Result<Blade, CliError> {
-    match path {
-        None => Ok(Blade::paper_sample()),
-        Some(p) => {
-            let src = read(p)?;
-            Blade::from_toml_str(&src).map_err(|e| {
-                let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
-                // The renderer adds FILE:LINE:COL and the hint itself.
-                let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-                user(diagnostics::render_at(&p.display().to_string(), &src, Code::BladeFile, span, &msg, "here", e.hint.as_deref()))
-            })
+/// Load a blade file of any format, or the built-in paper blade; prints
+/// the reader's warnings and notes to stderr.
+pub fn load_blade(path: Option<&Path>, ignore: &[String]) -> Result<auxblade::model::readers::BladeInput, CliError> {
+    use auxblade::model::readers::{read_blade, BladeFormat, BladeInput, ReadOptions};
+    let Some(p) = path else {
+        return Ok(BladeInput {
+            blade: Blade::paper_sample(),
+            format: BladeFormat::Toml,
+            warnings: Vec::new(),
+            notes: Vec::new(),
+            root_conditions: None,
+            sources: Vec::new(),
+        });
+    };
+    let input = read_blade(p, &ReadOptions { ignore: ignore.to_vec() }).map_err(|e| {
+        let file = e.file.clone().map_or_else(|| p.to_path_buf(), |b| *b);
+        if e.line == 0 {
+            return user(format!("error: {}: {}", file.display(), e.message));
         }
+        let src = std::fs::read(&file)
+            .map(|b| String::from_utf8(b).unwrap_or_else(|e| e.into_bytes().iter().map(|&b| b as char).collect()))
+            .unwrap_or_default();
+        let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
+        // The renderer adds FILE:LINE:COL and the hint itself.
+        let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+        let code = match auxblade::model::readers::detect(&std::fs::read_to_string(p).unwrap_or_default()) {
+            BladeFormat::Toml => Code::BladeFile,
+            BladeFormat::BModes => Code::BladeBModes,
+            BladeFormat::ElastoDyn | BladeFormat::ElastoDynBlade => Code::BladeElastoDyn,
+        };
+        user(diagnostics::render_at(&file.display().to_string(), &src, code, span, &msg, "here", e.hint.as_deref()))
+    })?;
+    for w in &input.warnings {
+        eprintln!("warning: {}: {w}", p.display());
     }
+    for n in &input.notes {
+        eprintln!("note: {}: {n}", p.display());
+    }
+    Ok(input)
 }
 
 /// Diagnostics rendered at most this many per file (each rendering copies
@@ -181,8 +206,17 @@ pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
 /// Load the study a command names: the blade, the conditions and the
 /// `--set` overrides, assembled once. Prints the assembly's warnings.
 pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
-    let mut blade = load_blade(a.blade.as_deref())?;
-    let set = load_set(&a.aux)?;
+    let input = load_blade(a.blade.as_deref(), &a.ignore)?;
+    let mut blade = input.blade;
+    let set = match (&a.aux, &input.root_conditions, &a.blade) {
+        (Some(aux), _, _) => load_set(aux)?,
+        (None, Some(text), Some(bp)) => {
+            let name = format!("{} (root conditions)", bp.display());
+            eprintln!("note: no --aux: using the root conditions {} implies ({})", bp.display(), text.lines().next().unwrap_or("").trim_start_matches("# "));
+            ConstraintSet::from_text(&name, text).map_err(|ds| user(render_diagnostics(&name, text, &ds.0)))?
+        }
+        _ => return Err(user("error: --aux FILE is required: the blade file implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)")),
+    };
     // `--set rotor_speed_rpm=N` (or `Nrpm`) sets the blade's rotor speed.
     let (speed, others): (Vec<&String>, Vec<&String>) =
         a.set.iter().partition(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == "rotor_speed_rpm"));
@@ -337,7 +371,8 @@ fn study_error(study: &Study, e: StudyError) -> CliError {
 /// Run a parsed command line, returning what goes to stdout.
 pub fn run(cli: Cli) -> Result<String, CliError> {
     match cli.command {
-        Command::Check { files, blade } => check(&files, blade.as_deref()),
+        Command::Check { files, blade, ignore } => check(&files, blade.as_deref(), &ignore),
+        Command::Convert { file, out, aux, ignore } => convert(&file, &out, aux.as_deref(), &ignore),
         Command::Codegen { file } => codegen(&file),
         Command::Modes { problem, count, format, coordinates, tol } => modes(&problem, count, format, coordinates, tol),
         Command::Sweep { problem, vary, format, out, plot, no_track, threads, count } => {
@@ -373,8 +408,33 @@ fn init(dir: &Path) -> Result<String, CliError> {
     Ok(format!("wrote {0}/blade.toml and {0}/root.aux; next:\n  auxblade modes --blade {0}/blade.toml --aux {0}/root.aux\n", dir.display()))
 }
 
-fn check(files: &[PathBuf], blade: Option<&Path>) -> Result<String, CliError> {
-    let blade = load_blade(blade)?;
+/// `auxblade convert FILE --out blade.toml`: the blade as TOML with
+/// comments, and its root conditions (if the format implies any) as `.aux`.
+fn convert(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Result<String, CliError> {
+    let input = load_blade(Some(file), ignore)?;
+    let mut source = format!("{} ({})", file.display(), input.format.name());
+    for w in &input.warnings {
+        source.push_str(&format!("\n# warning: {w}"));
+    }
+    for n in &input.notes {
+        source.push_str(&format!("\n# note: {n}"));
+    }
+    let toml = auxblade::model::readers::to_toml(&input.blade, &source);
+    let mut wrote = vec![out.display().to_string()];
+    let aux_path = aux.map(Path::to_path_buf).unwrap_or_else(|| out.with_extension("aux"));
+    if input.root_conditions.is_some() && aux_path == out {
+        return Err(user(format!("error: --aux {} is the same file as --out", aux_path.display())));
+    }
+    crate::output::write_output(Some(out), toml.as_bytes())?;
+    if let Some(text) = &input.root_conditions {
+        crate::output::write_output(Some(&aux_path), format!("# root conditions of {}\n{text}", file.display()).as_bytes())?;
+        wrote.push(aux_path.display().to_string());
+    }
+    Ok(format!("wrote {}\n", wrote.join(" and ")))
+}
+
+fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<String, CliError> {
+    let blade = load_blade(blade, ignore)?.blade;
     let mut out = String::new();
     let mut errors = String::new();
     for f in files {

@@ -35,6 +35,10 @@ pub enum Code {
     NonFinite,
     /// An error in a blade file (TOML), not in the `.aux` language.
     BladeFile,
+    /// An error in a BModes `.bmi` or section-property file.
+    BladeBModes,
+    /// An error in an ElastoDyn main or blade file.
+    BladeElastoDyn,
 }
 
 impl Code {
@@ -58,6 +62,8 @@ impl Code {
             Code::BadParamDefault => "aux::param_default",
             Code::NonFinite => "aux::non_finite",
             Code::BladeFile => "blade::file",
+            Code::BladeBModes => "blade::bmodes",
+            Code::BladeElastoDyn => "blade::elastodyn",
         }
     }
 }

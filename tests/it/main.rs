@@ -26,6 +26,9 @@ mod paper_rows;
 mod paper_table1;
 #[cfg(feature = "text")]
 mod point_mass;
+/// Real blades through the BModes and ElastoDyn readers (issue 13).
+#[cfg(feature = "text")]
+mod real_blades;
 #[cfg(feature = "text")]
 mod reference;
 #[cfg(feature = "text")]
@@ -38,3 +41,6 @@ mod shapes;
 mod stiff_springs;
 #[cfg(feature = "text")]
 mod sweep;
+/// Pretwist and cg offsets against the FE reference (issue 13, item 2).
+#[cfg(feature = "text")]
+mod twist;

@@ -1,0 +1,259 @@
+//! Real blades (issue 13, items 3 and 4): the BModes and ElastoDyn readers
+//! on the NREL 5MW, IEA-3.4-130 and IEA-15-240 blades of tests/data/,
+//! against pyBmodes 1.19.1 results recorded once (provenance below) and
+//! against the in-project FE reference.
+
+use crate::common::*;
+use auxblade::model::blade::{BladeErrorKind, Coordinates, Sections};
+use auxblade::model::readers::{read_blade, to_toml, BladeFormat, ReadOptions};
+use auxblade::Blade;
+use std::path::Path;
+
+fn ignore_precone() -> ReadOptions {
+    ReadOptions { ignore: vec!["precone".into()] }
+}
+
+/// A scratch directory for files a test writes (removed first).
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("auxblade-readers-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// The NREL 5MW BModes pair copied into `dir`, with `edit` applied to the
+/// main file and `edit_sp` to the section-property file.
+fn nrel_copy(dir: &Path, edit: impl Fn(&str) -> String, edit_sp: impl Fn(&str) -> String) -> std::path::PathBuf {
+    let main = std::fs::read_to_string("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi").unwrap();
+    let sp = std::fs::read_to_string("tests/data/nrel5mw/01_nrel5mw_land_blade_sec_props.dat").unwrap();
+    std::fs::write(dir.join("01_nrel5mw_land_blade_sec_props.dat"), edit_sp(&sp)).unwrap();
+    let p = dir.join("blade.toml"); // the extension is not trusted: detected by content
+    std::fs::write(&p, edit(&main)).unwrap();
+    p
+}
+
+#[test]
+fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
+    let d = scratch("refuse");
+    let p = nrel_copy(&d, |s| s.to_string(), |s| s.to_string());
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!(e.kind, BladeErrorKind::NotModelled);
+    assert_eq!((e.key.as_str(), e.line, e.col), ("precone", 11, 1), "{e}");
+    assert!(e.message.contains("-2.5") && e.hint.as_deref().unwrap_or("").contains("--ignore precone"), "{e}");
+    // --ignore precone: read, with a warning naming it; axial stiffness noted.
+    let ok = read_blade(&p, &ignore_precone()).unwrap();
+    assert_eq!(ok.format, BladeFormat::BModes);
+    assert!(ok.warnings.iter().any(|w| w.contains("precone")), "{:?}", ok.warnings);
+    assert!(ok.notes.iter().any(|n| n.contains("axial stiffness")), "{:?}", ok.notes);
+    assert_eq!(ok.sources.len(), 2);
+    // A tip-mass rotary inertia, and a tension-centre offset in the section file.
+    let p = nrel_copy(&d, |s| s.replacen("0.        iyy_tip", "2.5       iyy_tip", 1), |s| s.to_string());
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "iyy_tip", 23), "{e}");
+    let p = nrel_copy(
+        &d,
+        |s| s.to_string(),
+        |s| {
+            let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
+            let row = &mut lines[9];
+            let mut cols: Vec<&str> = row.split_whitespace().collect();
+            cols[12] = "0.25";
+            *row = cols.join("  ");
+            lines.join("\n") + "\n"
+        },
+    );
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "tc_offst", 10), "{e}");
+    assert!(e.file.as_ref().is_some_and(|f| f.ends_with("01_nrel5mw_land_blade_sec_props.dat")), "{e:?}");
+    let ok = read_blade(&p, &ReadOptions { ignore: vec!["precone".into(), "tension_centre_offset".into()] }).unwrap();
+    assert!(ok.warnings.iter().any(|w| w.contains("tension_centre_offset") && w.contains("0.25")), "{:?}", ok.warnings);
+}
+
+#[test]
+fn malformed_bmodes_files_name_the_file_line_and_field() {
+    let d = scratch("malformed");
+    // A row with a column missing.
+    let p = nrel_copy(
+        &d,
+        |s| s.to_string(),
+        |s| {
+            let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
+            let cols: Vec<&str> = lines[6].split_whitespace().collect();
+            lines[6] = cols[..12].join("  ");
+            lines.join("\n") + "\n"
+        },
+    );
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.line), (BladeErrorKind::Syntax, 7), "{e}");
+    assert!(e.message.contains("12 columns"), "{e}");
+    // A word where a number belongs, in the main file.
+    let p = nrel_copy(&d, |s| s.replacen("12.1       rot_rpm", "fast       rot_rpm", 1), |s| s.to_string());
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line, e.col), (BladeErrorKind::WrongType, "rot_rpm", 7, 1), "{e}");
+    // n_secs larger than the table.
+    let p = nrel_copy(&d, |s| s.to_string(), |s| s.replacen("49         n_secs", "60         n_secs", 1));
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::Stations, "n_secs"), "{e}");
+    // The section file missing: the error points at sec_props_file.
+    let p = nrel_copy(&d, |s| s.replace("01_nrel5mw_land_blade_sec_props.dat", "gone.dat"), |s| s.to_string());
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::Io, "sec_props_file", 31), "{e}");
+}
+
+#[test]
+fn hub_conn_maps_to_root_conditions() {
+    let d = scratch("hubconn");
+    for (hc, translation, rows) in [(1, false, 3), (2, true, 0), (3, true, 1), (4, false, 1)] {
+        let p = nrel_copy(&d, |s| s.replacen("1         hub_conn", &format!("{hc}         hub_conn"), 1), |s| s.to_string());
+        let input = read_blade(&p, &ignore_precone()).unwrap();
+        assert_eq!(input.blade.coordinates.root_translation, translation, "hub_conn {hc}");
+        let text = input.root_conditions.unwrap();
+        let set = auxblade::ConstraintSet::from_text("hub.aux", &text).unwrap_or_else(|e| panic!("hub_conn {hc}: {e:?}\n{text}"));
+        assert_eq!(set.conditions.len(), rows, "hub_conn {hc}:\n{text}");
+    }
+    let p = nrel_copy(&d, |s| s.replacen("1         hub_conn", "7         hub_conn", 1), |s| s.to_string());
+    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::OutOfRange, "hub_conn"), "{e}");
+}
+
+#[test]
+fn elastodyn_main_file_reads_the_blade_it_names() {
+    let main = Path::new("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");
+    let all = ReadOptions { ignore: ["precone", "BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
+    let e = read_blade(main, &ReadOptions { ignore: vec!["precone".into()] }).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "BldFlDmp", 5), "{e}");
+    let ed = read_blade(main, &all).unwrap();
+    assert_eq!(ed.format, BladeFormat::ElastoDyn);
+    assert!(ed.notes.iter().any(|n| n.contains("no torsion")), "{:?}", ed.notes);
+    // The same blade as the BModes file pyBmodes derived from it, except
+    // AdjBlMs = 1.04536, which the BModes file leaves out; 5 printed digits.
+    let bm = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ignore_precone()).unwrap().blade;
+    assert_eq!((ed.blade.length, ed.blade.hub_radius, ed.blade.rotor_speed_rpm), (61.5, 1.5, 12.1));
+    let (Sections::Tabulated(a), Sections::Tabulated(b)) = (&ed.blade.sections, &bm.sections) else { panic!() };
+    assert_eq!(a.len(), b.len());
+    for (s, t) in a.iter().zip(b) {
+        let close = |x: f64, y: f64| (x - y).abs() <= 6e-5 * y.abs().max(1e-30);
+        assert!((s.x - t.x).abs() < 1e-9 * 61.5);
+        assert!(close(s.props.mass / 1.04536, t.props.mass), "mass at {}", s.x);
+        assert!(close(s.props.flap_stiffness, t.props.flap_stiffness) && close(s.props.lag_stiffness, t.props.lag_stiffness));
+        assert!(close(s.props.torsion_stiffness, t.props.torsion_stiffness), "GJ at {}", s.x);
+        assert!((s.props.structural_twist - t.props.structural_twist).abs() < 1e-6);
+    }
+    // An ElastoDyn blade file alone has no length or speed.
+    let e = read_blade(Path::new("tests/data/nrel5mw/NRELOffshrBsline5MW_Blade.dat"), &all).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "NBlInpSt"), "{e}");
+}
+
+#[test]
+fn convert_writes_toml_that_reads_back_as_the_same_blade() {
+    for path in ["tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", "tests/data/iea15/05_iea15_monopile_blade.bmi"] {
+        let b = read_blade(Path::new(path), &ignore_precone()).unwrap().blade;
+        let text = to_toml(&b, path);
+        let back = Blade::from_toml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
+        assert_eq!(
+            (back.length, back.hub_radius, back.rotor_speed_rpm, back.coordinates),
+            (b.length, b.hub_radius, b.rotor_speed_rpm, b.coordinates)
+        );
+        let (Sections::Tabulated(a), Sections::Tabulated(c)) = (&b.sections, &back.sections) else { panic!() };
+        for (s, t) in a.iter().zip(c) {
+            assert_eq!(
+                (s.x, s.props.mass, s.props.flap_stiffness, s.props.cg_offset),
+                (t.x, t.props.mass, t.props.flap_stiffness, t.props.cg_offset)
+            );
+            // Twist goes through degrees and back.
+            assert!((s.props.structural_twist - t.props.structural_twist).abs() <= 1e-15, "{path}");
+        }
+    }
+}
+
+#[test]
+fn toml_twist_and_offset_columns_are_read_and_unmodelled_offsets_refused() {
+    let base = std::fs::read_to_string("examples/blades/tabulated.toml").unwrap();
+    let twisted = base.replacen("[[station]]\n", "[[station]]\nstructural_twist_deg = 10\ncg_offset = 0.02\n", 1);
+    let b = Blade::from_toml_str(&twisted).unwrap();
+    let Sections::Tabulated(st) = &b.sections else { panic!() };
+    assert!((st[0].props.structural_twist - 10f64.to_radians()).abs() < 1e-15 && st[0].props.cg_offset == 0.02);
+    assert!(!b.is_plain());
+    let tc = base.replacen("[[station]]\n", "[[station]]\ntension_centre_offset = 0.1\n", 1);
+    let e = Blade::from_toml_str(&tc).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::NotModelled, "station[0].tension_centre_offset"), "{e}");
+}
+
+/// pyBmodes 1.19.1 (`pip install pybmodes==1.19.1`, numpy 2.4.6,
+/// OPENBLAS_NUM_THREADS=1), run on 2026-12-15 by
+/// `benches/compare/pybmodes_compare.py` on these files with precone set to
+/// 0: element boundaries on every section station, each interval split into
+/// k = 8 and 16 elements, and the Richardson value f16 + (f16 − f8)/3 (its
+/// elements take midpoint properties, so it converges as h²). Hz, first six
+/// modes. (k = 32 moves NREL 5MW the other way by up to 3e-5, pyBmodes'
+/// round-off; the FE model below agrees with these values to 5e-7.)
+const PYBMODES: [(&str, f64, [f64; 6]); 6] = [
+    ("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", 12.1, [0.7435745, 1.1193516, 2.0562124, 4.1209985, 4.7112100, 8.3118570]),
+    ("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", 0.0, [0.6928988, 1.1108061, 1.9981573, 4.0989806, 4.6579418, 8.2577642]),
+    ("tests/data/iea34/03_iea34_land_blade.bmi", 5.0, [0.7999957, 1.0341051, 2.3946776, 3.2230660, 5.3066096, 7.5571351]),
+    ("tests/data/iea34/03_iea34_land_blade.bmi", 0.0, [0.7931088, 1.0323424, 2.3864118, 3.2182322, 5.2992174, 7.5524314]),
+    ("tests/data/iea15/05_iea15_monopile_blade.bmi", 7.55, [0.5628533, 0.7336376, 1.6293254, 2.2950543, 3.2909120, 4.6241306]),
+    ("tests/data/iea15/05_iea15_monopile_blade.bmi", 0.0, [0.5387624, 0.7279556, 1.6034831, 2.2806565, 3.2653448, 4.6088897]),
+];
+
+fn hz(blade: &Blade, root: &str) -> Vec<f64> {
+    let set = auxblade::ConstraintSet::from_text("root.aux", root).unwrap();
+    let sol = solve(&model(blade), &set, &[]);
+    sol.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0).take(6).map(|m| m.frequency_hz).collect()
+}
+
+#[test]
+fn reference_blades_match_converged_pybmodes_within_1e_4() {
+    // The issue's target: within 1e-4 of converged pyBmodes on the first
+    // six modes, at rated speed and at 0 rpm, twist on, precone 0 on both
+    // sides. 80 per series: the IEA-3.4 blade's fifth mode (flap) converges
+    // slowly in the smooth basis (8.7e-5 off at 60, 4.2e-5 at 80).
+    for (path, rpm, want) in PYBMODES {
+        let input = read_blade(Path::new(path), &ignore_precone()).unwrap();
+        let n = if path.contains("iea34") { 80 } else { 60 };
+        let blade = input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(n));
+        let got = hz(&blade, input.root_conditions.as_deref().unwrap());
+        eprintln!("{path} at {rpm} rpm: {got:?}");
+        assert_rel(&format!("{path} at {rpm} rpm"), &got, &want, 1e-4);
+    }
+}
+
+#[test]
+fn fe_reference_matches_pybmodes_on_the_twisted_nrel_5mw_blade() {
+    // The twisted-blade FE model against pyBmodes: an independent check of
+    // the rotated bending stiffness (with 200 elements it agrees to 5e-7).
+    for (path, rpm, want) in &PYBMODES[..2] {
+        let blade = read_blade(Path::new(path), &ignore_precone()).unwrap().blade.with_rpm(*rpm);
+        let fe = auxblade::reference::fe::fe_modes(&blade, &auxblade::reference::fe::FeRoot::clamped(), 60).unwrap();
+        let got: Vec<f64> = fe.modes.iter().take(6).map(|m| m.omega / (2.0 * std::f64::consts::PI)).collect();
+        assert_rel(&format!("FE, {rpm} rpm"), &got, want, 2e-5);
+    }
+}
+
+/// pyBmodes 1.19.1 on tests/data/cg_twist (made by its make.py), the same
+/// way as [`PYBMODES`] (Richardson from k = 8, 16; k = 32 changes it by
+/// ≤ 2e-7). Hz, first six modes, at 200 and 0 rpm.
+const PYBMODES_CG: [(f64, [f64; 6]); 2] = [
+    (200.0, [2.5605330, 3.7494364, 8.3008624, 12.9451171, 13.6334370, 15.3723129]),
+    (0.0, [0.4801687, 2.0033912, 2.7513556, 6.7311371, 11.6615227, 13.1446610]),
+];
+
+#[test]
+fn twist_and_cg_offset_match_pybmodes() {
+    // The independent check of the coupled terms (docs/blade.md, "Pretwist
+    // and offsets"): the cg offset's inertia and centrifugal couplings with
+    // torsion, the rotated bending stiffness and the propeller moment at
+    // cos 2θ_i. Inertias ∝ m, since pyBmodes interpolates I/m, not I: with
+    // I tapered apart from m the two codes model different blades (1.3e-4
+    // apart on the torsion-coupled modes at 200 rpm, FE siding with auxblade).
+    let input = read_blade(Path::new("tests/data/cg_twist/cg_blade.bmi"), &ReadOptions::default()).unwrap();
+    assert!(!input.blade.is_plain());
+    for (rpm, want) in PYBMODES_CG {
+        let blade = input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(60));
+        let got = hz(&blade, input.root_conditions.as_deref().unwrap());
+        assert_rel(&format!("cg blade at {rpm} rpm"), &got, &want, 2e-6);
+        let fe = auxblade::reference::fe::fe_modes(&blade, &auxblade::reference::fe::FeRoot::clamped(), 60).unwrap();
+        let fe: Vec<f64> = fe.modes.iter().take(6).map(|m| m.omega / (2.0 * std::f64::consts::PI)).collect();
+        assert_rel(&format!("FE, cg blade at {rpm} rpm"), &fe, &want, 2e-6);
+    }
+}

@@ -178,6 +178,11 @@ pub struct Blade {
     /// The tip body (zero by default).
     #[serde(default)]
     pub tip_mass: TipMass,
+    /// β_p, the precone (rad): the blade axis leans out of the plane of
+    /// rotation by β_p, so a point at x is at radius `e + x cos β_p` from the
+    /// shaft ([`Blade::radius`]). See docs/blade.md, "Precone".
+    #[serde(default)]
+    pub precone: f64,
 }
 
 impl Blade {
@@ -199,7 +204,13 @@ impl Blade {
             }),
             coordinates: Coordinates::paper(),
             tip_mass: TipMass::default(),
+            precone: 0.0,
         }
+    }
+
+    /// Radius from the shaft of the blade axis at x: `e + x cos β_p`.
+    pub fn radius(&self, x: f64) -> f64 {
+        self.hub_radius + x * self.precone.cos()
     }
 
     /// Rotor speed Omega in rad/s.

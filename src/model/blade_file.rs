@@ -359,13 +359,25 @@ pub(crate) fn parse_with(src: &str, ignore: &[String]) -> Result<(Blade, Vec<Str
         return Err(cx.err(BladeErrorKind::Syntax, "", None, "expected a TOML table"));
     };
     let top = Table { entries, path: String::new(), span: Some(0..0) };
-    top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "section", "station", "coordinates", "tip_mass"])?;
+    top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "precone_deg", "section", "station", "coordinates", "tip_mass"])?;
     let (length, _) = top.positive(&cx, "length")?;
     let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
     if rpm < 0.0 {
         return Err(cx.err(BladeErrorKind::OutOfRange, "rotor_speed_rpm", Some(rpm_span), format!("must not be negative, found {rpm}")));
     }
     let hub_radius = top.non_negative(&cx, "hub_radius")?;
+    let precone = match top.number(&cx, "precone_deg")? {
+        None => 0.0,
+        Some((x, span)) if x.abs() >= 90.0 => {
+            return Err(cx.err(
+                BladeErrorKind::OutOfRange,
+                "precone_deg",
+                Some(span),
+                format!("the precone must be between -90 and 90 deg, found {x}"),
+            ))
+        }
+        Some((x, _)) => x.to_radians(),
+    };
 
     let sections = match (top.get("section"), top.get("station")) {
         (Some(_), Some(_)) => {
@@ -448,7 +460,10 @@ pub(crate) fn parse_with(src: &str, ignore: &[String]) -> Result<(Blade, Vec<Str
             TipMass { mass: t.non_negative(&cx, "mass")? }
         }
     };
-    let mut blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass };
+    let mut blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone };
+    if let Some(e) = precone_with_offset(&blade) {
+        return Err(cx.err(BladeErrorKind::NotModelled, "precone_deg", top.get("precone_deg").map(|v| v.span()), e));
+    }
     let warnings = not_modelled(&mut blade, ignore, |k, i| {
         let (table, path) = match (top.get("section"), top.get("station")) {
             (Some(v), _) => (v, "section".to_string()),
@@ -463,6 +478,21 @@ pub(crate) fn parse_with(src: &str, ignore: &[String]) -> Result<(Blade, Vec<Str
         Some((t.key_path(k), t.get(k)?.span(), line_col(src, t.get(k)?.span().start)))
     })?;
     Ok((blade, warnings))
+}
+
+/// The message when a precone and a cg offset come together: their joint
+/// centrifugal terms are not derived (docs/blade.md, "Precone").
+pub(crate) fn precone_with_offset(blade: &Blade) -> Option<String> {
+    let cg = match &blade.sections {
+        Sections::Uniform(p) => p.cg_offset.abs(),
+        Sections::Tabulated(st) => st.iter().map(|s| s.props.cg_offset.abs()).fold(0.0, f64::max),
+    };
+    (blade.precone != 0.0 && cg != 0.0).then(|| {
+        format!(
+            "a precone ({} deg) together with a cg offset (largest {cg} m) is not modelled: their joint centrifugal terms are not derived",
+            blade.precone.to_degrees()
+        )
+    })
 }
 
 /// Refuse (or, when ignored, zero with a warning) the section columns of

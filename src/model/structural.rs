@@ -45,7 +45,8 @@ use faer::Mat;
 use crate::model::quadrature::blade_quadrature;
 pub use crate::model::quadrature::{gauss_legendre, quadrature_order};
 
-/// Exact `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ) dξ` for piecewise-linear `m`.
+/// Exact `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ cos β) cos β dξ` for piecewise-linear `m`
+/// (β the precone; the centrifugal force per length along the blade axis).
 #[derive(Debug, Clone)]
 struct Tension {
     bp: Vec<f64>,
@@ -53,6 +54,8 @@ struct Tension {
     /// `tail[i] = T̂(bp[i])`.
     tail: Vec<f64>,
     e: f64,
+    /// cos β_p.
+    cb: f64,
 }
 
 impl Tension {
@@ -60,14 +63,15 @@ impl Tension {
         let bp = blade.breakpoints();
         let mass: Vec<f64> = bp.iter().map(|&x| blade.props_at(x).mass).collect();
         let e = blade.hub_radius;
-        let mut t = Tension { tail: vec![0.0; bp.len()], bp, mass, e };
+        let cb = blade.precone.cos();
+        let mut t = Tension { tail: vec![0.0; bp.len()], bp, mass, e, cb };
         for i in (0..t.bp.len().saturating_sub(1)).rev() {
             t.tail[i] = t.tail[i + 1] + t.partial(i, t.bp[i]);
         }
         t
     }
 
-    /// ∫ from x to bp[i+1] of m(ξ)(e+ξ), m linear on interval i: 2-point
+    /// ∫ from x to bp[i+1] of m(ξ)(e+ξ cos β) cos β, m linear on interval i: 2-point
     /// Gauss, exact for the quadratic integrand.
     fn partial(&self, i: usize, x: f64) -> f64 {
         let (a, b) = (self.bp[i], self.bp[i + 1]);
@@ -81,7 +85,7 @@ impl Tension {
         };
         let (h, c) = (0.5 * (b - x), 0.5 * (b + x));
         let g = 1.0 / 3f64.sqrt();
-        let f = |xi: f64| m(xi) * (self.e + xi);
+        let f = |xi: f64| m(xi) * (self.e + xi * self.cb) * self.cb;
         h * (f(c - h * g) + f(c + h * g))
     }
 
@@ -140,6 +144,10 @@ impl StructuralModel {
         let mut ev = [[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3];
         let (v, w, ph) = (Field::V as usize, Field::W as usize, Field::Phi as usize);
         let r0 = blade.hub_radius;
+        // Precone β: the flap direction leans towards the shaft by β, so w
+        // moves a point radially by −w sin β (softening −m Ω² sin²β w²), and
+        // the propeller moment acts about the leaning axis (cos²β).
+        let (sb, cb) = blade.precone.sin_cos();
 
         for &(x, wq) in &quad {
             let p = blade.props_at(x);
@@ -165,13 +173,13 @@ impl StructuralModel {
                 let e = &ev[f as usize];
                 let (mass, kd, kcoef, tcoef, z2) = match f {
                     Field::V => (p.mass, 2, ei_vv, th, -p.mass),
-                    Field::W => (p.mass, 2, ei_ww, th, 0.0),
+                    Field::W => (p.mass, 2, ei_ww, th, -p.mass * sb * sb),
                     Field::Phi => (
                         p.chordwise_inertia + p.flapwise_inertia,
                         1,
                         p.torsion_stiffness,
                         0.0,
-                        (p.chordwise_inertia - p.flapwise_inertia) * cos2i,
+                        (p.chordwise_inertia - p.flapwise_inertia) * cos2i * cb * cb,
                     ),
                 };
                 let (f0, f1, fk) = (&e[0], &e[1], &e[kd]);
@@ -192,7 +200,7 @@ impl StructuralModel {
             // after both).
             let (ov, ow, op) = (basis.offset(Field::V), basis.offset(Field::W), basis.offset(Field::Phi));
             let (nv, nw, np) = (basis.len(Field::V), basis.len(Field::W), basis.len(Field::Phi));
-            let r = r0 + x;
+            let r = r0 + x * cb;
             let meg = p.mass * p.cg_offset;
             for j in 0..nv {
                 for i in 0..nw {
@@ -331,20 +339,29 @@ impl StructuralModel {
     /// `½ qᵀ [Ω² M (e + x_m) G] q`, the point-mass analogue of the C2 tension
     /// term `∫ T̂ F'F'ᵀ` (Eq. 1).
     /// The stiffness per unit mass and per Ω² of a point mass at `x_m` moving
-    /// in field `f` (v or w), N × N row-major: `(e + x_m) G_f(x_m)`, minus
-    /// `s sᵀ` (s the row of v at x_m) in the plane of rotation. The one
+    /// in field `f` (v or w), N × N row-major: `(e + x_m cos β) cos β G_f(x_m)`,
+    /// minus `s sᵀ` (s the row of v at x_m) in the plane of rotation, or
+    /// `sin²β s sᵀ` for w (β the precone). The one
     /// formula behind `mass M on v|w` ([`crate::constraints::assemble::add_condition`]) and
     /// the blade's tip mass.
     pub fn point_mass_stiffness(&self, f: Field, x_m: f64) -> Vec<f64> {
         let n = self.n();
-        let r = self.blade.hub_radius + x_m;
+        let (sb, cb) = self.blade.precone.sin_cos();
+        // Its pull along the (preconed) blade axis, and its radial softening:
+        // v moves it radially in full, w by −w sin β.
+        let r = self.blade.radius(x_m) * cb;
+        let soft = match f {
+            Field::V => 1.0,
+            Field::W => sb * sb,
+            Field::Phi => 0.0,
+        };
         let mut k = self.slope_gram(f, x_m);
         k.iter_mut().for_each(|v| *v *= r);
         let mut s = vec![0.0; n];
-        if f == Field::V && self.basis.field_row(f, 0, x_m, &mut s).is_ok() {
+        if soft != 0.0 && self.basis.field_row(f, 0, x_m, &mut s).is_ok() {
             for i in 0..n {
                 for j in 0..n {
-                    k[i * n + j] -= s[i] * s[j];
+                    k[i * n + j] -= soft * s[i] * s[j];
                 }
             }
         }

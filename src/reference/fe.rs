@@ -26,6 +26,10 @@
 //! softening, as the distributed `−½∫ m Ω² v²`). The blade's own
 //! [`crate::model::blade::TipMass`] adds its mass the same way.
 //!
+//! A precone β ([`Blade::precone`]) takes the tension as
+//! `Ω² ∫ m (e + ξ cos β) cos β dξ`, adds `−½∫ m Ω² sin²β w²` (and the tip
+//! mass's share) and scales the propeller term by cos²β.
+//!
 //! A twisted section with a cg offset adds the same energies as the modal
 //! model ([`crate::model::structural`]; docs/blade.md): the rotated bending
 //! stiffness with its v''–w'' coupling, `∫ m e_g (−s v̇ + c ẇ) φ̇` to T and
@@ -546,6 +550,8 @@ struct Mesh {
     points: Vec<Vec<QPoint>>,
     /// Point mass at the tip node.
     tip_mass: f64,
+    /// sin²β of the precone β: the radial softening share of w.
+    sin2: f64,
 }
 
 impl Mesh {
@@ -553,6 +559,7 @@ impl Mesh {
         let l = blade.length;
         let omega2 = blade.omega().powi(2);
         let e_hub = blade.hub_radius;
+        let cb = blade.precone.cos();
         let breaks: Vec<f64> = match &blade.sections {
             Sections::Uniform(_) => Vec::new(),
             Sections::Tabulated(_) => blade.breakpoints(),
@@ -560,11 +567,11 @@ impl Mesh {
         let nodes: Vec<f64> = (0..=n).map(|i| if i == n { l } else { i as f64 * l / n as f64 }).collect();
         // ∫_a^b m(ξ)(e + ξ) dξ.
         let cf = |a: f64, b: f64| -> f64 {
-            quadrature(a, b, &breaks).iter().map(|&(x, w)| w * blade.props_at(x).mass * (e_hub + x)).sum::<f64>()
+            quadrature(a, b, &breaks).iter().map(|&(x, w)| w * blade.props_at(x).mass * (e_hub + x * cb) * cb).sum::<f64>()
         };
         // Centrifugal tension at the nodes, tip to root; a tip mass pulls on
         // the whole span.
-        let mut t_node = vec![omega2 * tip_mass * (e_hub + l); n + 1];
+        let mut t_node = vec![omega2 * tip_mass * (e_hub + l * cb) * cb; n + 1];
         for e in (0..n).rev() {
             t_node[e] = t_node[e + 1] + omega2 * cf(nodes[e], nodes[e + 1]);
         }
@@ -575,11 +582,11 @@ impl Mesh {
             for (x, w) in quadrature(a, b, &breaks) {
                 let props = blade.props_at(x);
                 check_props(x, &props)?;
-                pts.push(QPoint { xi: (x - a) / (b - a), w, props, tension: t_node[e + 1] + omega2 * cf(x, b), r: e_hub + x });
+                pts.push(QPoint { xi: (x - a) / (b - a), w, props, tension: t_node[e + 1] + omega2 * cf(x, b), r: e_hub + x * cb });
             }
             points.push(pts);
         }
-        Ok(Mesh { nodes, omega2, points, tip_mass })
+        Ok(Mesh { nodes, omega2, points, tip_mass, sin2: blade.precone.sin().powi(2) })
     }
 
     fn h(&self, e: usize) -> f64 {
@@ -618,14 +625,14 @@ impl Mesh {
                 let n1 = hermite_basis(q.xi, he, 1).map(|v| v / he);
                 let n2 = hermite_basis(q.xi, he, 2).map(|v| v / (he * he));
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
-                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos();
+                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos() * (1.0 - self.sin2);
                 let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
                 for i in 0..4 {
                     for j in 0..4 {
                         let nn = n0[i] * n0[j];
                         let tt = q.tension * n1[i] * n1[j];
                         mb[i][j] += w * p.mass * nn;
-                        kf[i][j] += w * (ei_ww * n2[i] * n2[j] + tt);
+                        kf[i][j] += w * (ei_ww * n2[i] * n2[j] + tt - omega2 * self.sin2 * p.mass * nn);
                         kl[i][j] += w * (ei_vv * n2[i] * n2[j] + tt - omega2 * p.mass * nn);
                         kvw[i][j] += w * ei_vw * n2[i] * n2[j];
                     }
@@ -681,6 +688,7 @@ impl Mesh {
         lag.m[(tip, tip)] += self.tip_mass;
         flap.m[(tip, tip)] += self.tip_mass;
         lag.k[(tip, tip)] -= omega2 * self.tip_mass;
+        flap.k[(tip, tip)] -= omega2 * self.sin2 * self.tip_mass;
         ([lag, flap, tor], cross)
     }
 
@@ -712,13 +720,13 @@ impl Mesh {
                 let phi = dot3(quad_basis(q.xi), tp);
                 let phi1 = dot3(quad_basis_d(q.xi), tp) / he;
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
-                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos();
+                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos() * (1.0 - self.sin2);
                 let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
                 let (s_t, c_t) = p.structural_twist.sin_cos();
                 let meg = p.mass * p.cg_offset;
                 num += q.w
                     * (ei_ww * w2 * w2 + ei_vv * v2 * v2 + 2.0 * ei_vw * v2 * w2 + q.tension * (w1 * w1 + v1 * v1)
-                        - omega2 * p.mass * v * v
+                        - omega2 * p.mass * (v * v + self.sin2 * w * w)
                         + p.torsion_stiffness * phi1 * phi1
                         + omega2 * dip * phi * phi
                         + 2.0 * omega2 * meg * (s_t * (v - q.r * v1) + c_t * q.r * w1) * phi);
@@ -728,7 +736,7 @@ impl Mesh {
         // The tip mass (tension is in q.tension already).
         let tip = full[0].len() - 2;
         let (vl, wl) = (full[0][tip], full[1][tip]);
-        num -= omega2 * self.tip_mass * vl * vl;
+        num -= omega2 * self.tip_mass * (vl * vl + self.sin2 * wl * wl);
         den += self.tip_mass * (vl * vl + wl * wl);
         (den > 0.0 && num.is_finite()).then(|| num / den)
     }

@@ -31,6 +31,7 @@ pub(crate) fn twisted_blade(rpm: f64, per_series: usize, cg: f64) -> Blade {
         sections: Sections::Tabulated([0.0, 0.3, 1.0].iter().map(|&t| Station { x: t * l, props: p(t) }).collect()),
         coordinates: Coordinates::uniform(per_series),
         tip_mass: Default::default(),
+        precone: 0.0,
     }
 }
 
@@ -80,4 +81,57 @@ fn twist_and_offset_move_the_frequencies() {
     let moved = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(p, q)| ((p - q) / q).abs()).fold(0.0, f64::max);
     eprintln!("twist moves by {:.2e}, the cg offset by {:.2e}", moved(&a, &b), moved(&b, &c));
     assert!(moved(&a, &b) > 1e-3 && moved(&b, &c) > 1e-3);
+}
+
+/// Frequencies (rad/s) of the first `count` blade modes of each family.
+fn by_family(blade: &Blade, count: usize) -> Vec<f64> {
+    let sol = solve(&model(blade), &text("examples/constraints/cantilever.aux"), &[]);
+    let mut out = Vec::new();
+    for fam in [auxblade::modal::Family::Lag, auxblade::modal::Family::Flap, auxblade::modal::Family::Torsion] {
+        out.extend(
+            sol.modes
+                .iter()
+                .filter(|m| m.kind == Kind::Blade && m.dominant == fam && m.eigenvalue[1] > 0.0)
+                .take(count)
+                .map(|m| m.frequency_rad_s),
+        );
+    }
+    out
+}
+
+#[test]
+fn precone_is_a_slower_rotor_with_a_radial_softening() {
+    // With precone β the tension is Ω² cos β ∫ m (e + ξ cos β), which is the
+    // tension of an unconed blade at Ω' = Ω cos β with hub e' = e / cos β;
+    // the flap direction leans by β, so w moves a point radially by −w sin β
+    // and softens by −m Ω² sin²β, and lag's −m Ω² becomes −m Ω'² − m Ω² sin²β.
+    // Bending: ω²(β, Ω, e) = ω₀²(Ω cos β, e / cos β) − Ω² sin²β; torsion
+    // (propeller moment about the leaning axis, × cos²β): ω² = ω₀²(Ω cos β).
+    // Exact for a straight, untwisted blade; checked on the modal model and
+    // on the FE model, each against itself unconed.
+    let (beta, rpm, e) = (20f64.to_radians(), 300.0, 0.4);
+    let mut coned = Blade::paper_sample().with_coordinates(Coordinates::uniform(24)).with_rpm(rpm);
+    coned.hub_radius = e;
+    coned.precone = beta;
+    let mut slow = coned.with_rpm(rpm * beta.cos());
+    slow.precone = 0.0;
+    slow.hub_radius = e / beta.cos();
+    let omega2_s2 = (rpm * std::f64::consts::PI / 30.0).powi(2) * beta.sin().powi(2);
+    let shifted = |w: &[f64], torsion_from: usize| -> Vec<f64> {
+        w.iter().enumerate().map(|(i, &x)| if i < torsion_from { (x * x - omega2_s2).sqrt() } else { x }).collect()
+    };
+    let got = by_family(&coned, 3);
+    let want = shifted(&by_family(&slow, 3), 6);
+    assert_rel("modal model", &got, &want, 1e-9);
+    let fe = |b: &Blade| -> Vec<f64> {
+        let s = fe_modes(b, &FeRoot::clamped(), 120).unwrap();
+        let mut out = Vec::new();
+        for fam in [auxblade::reference::fe::Family::Lag, auxblade::reference::fe::Family::Flap, auxblade::reference::fe::Family::Torsion] {
+            out.extend(s.family_modes(fam).iter().take(3).map(|m| m.omega));
+        }
+        out
+    };
+    assert_rel("FE model", &fe(&coned), &shifted(&fe(&slow), 6), 1e-9);
+    // And the two models agree on the coned blade.
+    assert_rel("modal vs FE, coned", &got, &fe(&coned), 1e-5);
 }

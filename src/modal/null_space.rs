@@ -32,7 +32,7 @@ pub(crate) fn fast_undamped(sys: &System) -> Result<(Raw, f64), EigenError> {
             out.push((s, qc, l));
         }
     }
-    Ok((out, mu_max))
+    Ok((out, ws.resolution_scale()))
 }
 
 /// Null-space reduction (R2 = 0).

@@ -309,10 +309,12 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
     // Judged against the soft modes when stiff springs were split off.
     let resolution = 1e-6 * kernel_scale.map_or_else(|| modes.iter().map(s_abs).fold(0.0, f64::max), f64::sqrt);
-    let tiny = modes.iter().filter(|m| s_abs(m) <= resolution).count();
+    // Those read as 0: the graded solve may keep modes below the standard
+    // resolution, resolved.
+    let tiny = modes.iter().filter(|m| s_abs(m) <= resolution && s_abs(m) == 0.0).count();
     if tiny > 0 && method == Method::NullSpace && undamped {
         warnings.push(format!(
-            "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s (1e-6 of the largest |s|) are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring) whose frequency is not known to better than {resolution:.1e} rad/s"
+            "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; --method pencil works in the original coordinates and may resolve it"
         ));
     }
     Ok(Solution { modes, n_finite, method, warnings })

@@ -67,7 +67,9 @@ pub struct Workspace {
 /// is positive definite) resolves `ν = 1/μ` to `ε/μ_min`, i.e. each low mode
 /// to `ε μ/μ_min` of itself. Mode j is taken from the solve with the smaller
 /// bound: the inverse for `μ_j < √(μ_min μ_max)`, so no mode is worse than
-/// `ε √(μ_max/μ_min)` (2e-10 at a spread of 1e13).
+/// `ε √(μ_max/μ_min)` (2e-10 at a spread of 1e13). A mode whose two values
+/// from the inverse disagree (cond(K) near 1/ε, or a free motion) keeps
+/// the standard solve's value and its floor: never worse than before.
 pub const GRADED_SPREAD: f64 = 1e6;
 
 /// Eigenpairs merged from the standard and the inverted solve.
@@ -75,17 +77,33 @@ pub const GRADED_SPREAD: f64 = 1e6;
 struct Graded {
     values: Vec<f64>,
     vectors: Vec<Vec<f64>>,
-    /// The scale for [`Workspace::scale`]: the smallest `|y|ᵀ|K||y|` of the
-    /// modes taken from the inverse (the rounding scale of their values), so
-    /// that `roots_of` snaps none that the per-mode test kept.
+    /// The scale for [`Workspace::scale`]: 1e12 × the smallest rounding
+    /// estimate of the modes kept from the inverse, so that `roots_of`
+    /// snaps none of them.
     scale: f64,
+    /// The largest μ-bound under which a mode was read as 0 (0 if none):
+    /// [`Workspace::resolution_scale`].
+    zero_bound: f64,
 }
 
 /// Eigenpairs of the symmetric positive-definite `k` (m × m, row-major)
-/// from its inverse, ascending in μ, each with its noise scale
-/// `|y|ᵀ|K||y|`; `None` if `k` is not definite.
+/// from its inverse, ascending in μ, each with an estimate of its own
+/// rounding; `None` if `k` is not definite.
+///
+/// Each value is the Rayleigh quotient `yᵀ K y` of its unit vector, which
+/// carries the rounding of the mode's own entries of K rather than that of
+/// K⁻¹ (whose computed entries are only cond(K)·ε accurate). The rounding
+/// estimate is the largest of its distance to the other value the solve
+/// gives, `1/ν` (two computations that agree for a resolved mode and not
+/// for one at the rounding level), the quotient's own rounding
+/// `ε |y|ᵀ|K||y|`, and the rounding K was formed with on the rows the mode
+/// lives on, `ε Σ |y_i| Σ_j |K_ij|` (a free hinge, μ = 0, is computed alike
+/// both ways, at that level); with it, whether the two values agree
+/// to 1e-2 (when they do not, the inverse did not resolve the mode). On the
+/// NREL 5MW blade at 60 per series the estimate is 1e-4 to 9e-4 of the
+/// value while the value is within 2e-5 of pyBmodes: a bound, not an error.
 #[allow(clippy::type_complexity)]
-fn inverted(m: usize, k: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, Vec<f64>)> {
+fn inverted(m: usize, k: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, Vec<(f64, bool)>)> {
     let km = nalgebra::DMatrix::from_fn(m, m, |i, j| if i >= j { k[i * m + j] } else { k[j * m + i] });
     let inv = km.cholesky()?.inverse();
     let flat: Vec<f64> = (0..m * m).map(|x| 0.5 * (inv[(x / m, x % m)] + inv[(x % m, x / m)])).collect();
@@ -94,13 +112,13 @@ fn inverted(m: usize, k: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, Vec<f64>)> 
     if nu.iter().any(|&v| v.is_nan() || v <= 0.0) {
         return None;
     }
-    // ν ascending is μ descending. Each value is the Rayleigh quotient
-    // yᵀ K y of its unit vector, which carries the rounding of the mode's
-    // own entries of K rather than that of K⁻¹ (whose computed entries
-    // are only cond(K)·ε accurate); |y|ᵀ|K||y| bounds that rounding.
+    // ν ascending is μ descending.
     let vecs: Vec<Vec<f64>> = (0..m).rev().map(|j| se.vector(j).to_vec()).collect();
     let mut values = Vec::with_capacity(m);
-    let mut noise = Vec::with_capacity(m);
+    let mut spread = Vec::with_capacity(m);
+    // Row sums of |K|: K was formed (L⁻¹ C̃ L⁻ᵀ, the reflectors) with
+    // rounding ε of its rows' size, which no later solve removes.
+    let rows: Vec<f64> = (0..m).map(|i| (0..m).map(|j| k[i * m + j].abs()).sum()).collect();
     for (y, &v) in vecs.iter().zip(nu.iter().rev()) {
         let (mut q, mut a) = (0.0, 0.0);
         for i in 0..m {
@@ -112,10 +130,16 @@ fn inverted(m: usize, k: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, Vec<f64>)> 
             q += y[i] * row;
             a += y[i].abs() * abs;
         }
-        values.push(if q > 0.0 { q } else { 1.0 / v });
-        noise.push(a);
+        values.push(q);
+        // The largest of three estimates: the two values' disagreement, the
+        // rounding of the quotient (ε |y|ᵀ|K||y|) and that of forming K on
+        // the rows the mode lives on (ε Σ |y_i| Σ_j |K_ij|). A free hinge
+        // is computed alike both ways, and its value is the formation's.
+        let formed: f64 = f64::EPSILON * (0..m).map(|i| y[i].abs() * rows[i]).sum::<f64>();
+        let apart = (q - 1.0 / v).abs();
+        spread.push((apart.max(f64::EPSILON * a).max(formed), apart <= 1e-2 * q.abs()));
     }
-    Some((values, vecs, noise))
+    Some((values, vecs, spread))
 }
 
 /// Why the kernel could not solve.
@@ -282,26 +306,38 @@ impl Workspace {
             // A wide spectrum (positive definite, else there is a free
             // motion the inverse cannot take): the low modes from K⁻¹.
             if lo > 0.0 && hi > GRADED_SPREAD * lo {
-                if let Some((inv_values, inv_vectors, noise)) = inverted(m, &self.k[..m * m]) {
-                    let cross = (inv_values[0] * hi).sqrt();
+                if let Some((inv_values, inv_vectors, spread)) = inverted(m, &self.k[..m * m]) {
+                    // The crossover between the two solves' error bounds, from
+                    // the standard solve's own (positive) lowest value.
+                    let cross = (lo * hi).sqrt();
                     let mut values = Vec::with_capacity(m);
                     let mut vecs = Vec::with_capacity(if vectors { m } else { 0 });
-                    let mut scale = f64::INFINITY;
+                    // Per low mode: the inverse's Rayleigh quotient when its
+                    // two values agree (to 1e-2), read as 0 within its
+                    // rounding bound; otherwise the inverse did not resolve it and
+                    // the standard solve's value stands, read as 0 below
+                    // 1e-12 of the largest μ as before. `kept` is the
+                    // smallest rounding estimate of the modes taken from the
+                    // inverse, `snapped` the largest bound a 0 was read under.
+                    let floor = 1e-12 * hi;
+                    let (mut kept, mut snapped) = (f64::INFINITY, 0.0f64);
                     for j in 0..m {
-                        let low = inv_values[j] < cross;
-                        // A value within the rounding of its own entries of
-                        // K (1e-12 of |y|ᵀ|K||y|, the floor `roots_of`
-                        // applies to the largest μ) is a free motion: 0.
-                        let v = if low { inv_values[j] } else { vals[j] };
-                        if low {
-                            scale = scale.min(noise[j]);
+                        let (q, (est, agree)) = (inv_values[j], spread[j]);
+                        let inverse = q < cross && agree;
+                        let (v, bound) = if inverse { (q, est) } else { (vals[j], floor) };
+                        let zero = v.abs() <= bound;
+                        if zero {
+                            snapped = snapped.max(bound);
+                        } else if inverse {
+                            kept = kept.min(est);
                         }
-                        values.push(if low && v.abs() <= 1e-12 * noise[j] { 0.0 } else { v });
+                        values.push(if zero { 0.0 } else { v });
                         if vectors {
-                            vecs.push(if low { inv_vectors[j].clone() } else { self.sym.vector(j).to_vec() });
+                            vecs.push(if inverse { inv_vectors[j].clone() } else { self.sym.vector(j).to_vec() });
                         }
                     }
-                    self.graded = Some(Graded { values, vectors: vecs, scale });
+                    let scale = if kept.is_finite() { (1e12 * kept).min(hi) } else { hi };
+                    self.graded = Some(Graded { values, vectors: vecs, scale, zero_bound: snapped });
                 }
             }
         }
@@ -345,6 +381,17 @@ impl Workspace {
             (Some(sp), _) => sp.soft_scale,
             (None, Some(g)) => g.scale,
             (None, None) => self.sym.values().iter().fold(0.0f64, |a, v| a.max(v.abs())),
+        }
+    }
+
+    /// The scale the last solve's resolution is reported against (|s| below
+    /// 1e-6·√scale is not told from 0): [`Self::scale`], or with the graded
+    /// solve 1e12 × the largest bound under which it read a mode as 0, so
+    /// that the bound named is √ of it.
+    pub fn resolution_scale(&self) -> f64 {
+        match &self.graded {
+            Some(g) if self.split.is_none() && g.zero_bound > 0.0 => self.scale().max(1e12 * g.zero_bound),
+            _ => self.scale(),
         }
     }
 

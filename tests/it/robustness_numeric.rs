@@ -54,7 +54,10 @@ fn compare(label: &str, sol: &Solution, fe: &fe::FeSolution, family: Family, cou
         _ => 0.0,
     };
     type Modes = Vec<(f64, f64)>;
-    let (unresolved, want): (Modes, Modes) = all.into_iter().partition(|s| s.0.hypot(s.1) <= resolution);
+    // The graded solve (modal::undamped::GRADED_SPREAD) may resolve such a
+    // mode after all: then it must match FE to 1e-2.
+    let matched = |s: &(f64, f64)| ours.iter().any(|g| (g[0] - s.0).hypot(g[1] - s.1) <= 1e-2 * s.0.hypot(s.1));
+    let (unresolved, want): (Modes, Modes) = all.into_iter().partition(|s| s.0.hypot(s.1) <= resolution && !matched(s));
     if !unresolved.is_empty() {
         assert!(
             sol.warnings.iter().any(|w| w.contains("below what the solve resolves")),

@@ -6,8 +6,8 @@
 
 For each blade (NREL 5MW, IEA-3.4-130, IEA-15-240; the BModes files pyBmodes
 ships, Apache-2.0) at its rated speed and at 0 rpm, with precone set to 0 on
-both sides (pyBmodes does not model it; auxblade refuses it unless told
-`--ignore precone`):
+both sides (pyBmodes does not model it; auxblade does, so both read a copy
+with precone 0):
 
 * pyBmodes on meshes that put element boundaries on every section station
   and split each station interval into k = 8, 16 and 32 elements. pyBmodes
@@ -70,7 +70,7 @@ def pyb(path: pathlib.Path, k: int) -> np.ndarray:
 
 
 def aux(exe: str, bmi: pathlib.Path, rpm: float | None):
-    cmd = [exe, "modes", "--blade", str(bmi), "--ignore", "precone", "--coordinates", "60", "--count", str(MODES), "--format", "json"]
+    cmd = [exe, "modes", "--blade", str(bmi), "--coordinates", "60", "--count", str(MODES), "--format", "json"]
     if rpm is not None:
         cmd += ["--set", f"rotor_speed_rpm={rpm}"]
     d = json.loads(subprocess.run(cmd, check=True, capture_output=True, text=True).stdout)
@@ -93,8 +93,8 @@ def main():
             with tempfile.TemporaryDirectory() as t:
                 p = prepared(bmi, rpm, pathlib.Path(t))
                 f8, f16, f32 = (pyb(p, k) for k in (8, 16, 32))
+                got, est, fam = aux(a.auxblade, p, rpm)
             conv = f16 + (f16 - f8) / 3.0
-            got, est, fam = aux(a.auxblade, bmi, rpm)
             print(f"### {name} at {rpm:g} rpm\n")
             print("| mode | family | pyBmodes k=8 | k=16 | k=32 | R (Hz) | auxblade N=60 (Hz) | auxblade − R |")
             print("|---:|---|---:|---:|---:|---:|---:|---:|")
@@ -128,8 +128,9 @@ def main():
             times[label] = time.perf_counter() - t0
     with tempfile.TemporaryDirectory() as t:
         out = pathlib.Path(t) / "s.csv"
+        p = prepared(bmi, None, pathlib.Path(t))
         t0 = time.perf_counter()
-        subprocess.run([a.auxblade, "sweep", "--blade", str(bmi), "--ignore", "precone", "--vary",
+        subprocess.run([a.auxblade, "sweep", "--blade", str(p), "--vary",
                         f"rotor_speed_rpm=lin:0:{r}:{a.points}", "--threads", "1", "--out", str(out)], check=True, capture_output=True)
         t_aux = time.perf_counter() - t0
     print(f"Sweep of {name}, rotor speed 0..{r:g} rpm, {a.points} points, one thread; auxblade (20 per series, whole process) {t_aux:.2f} s")

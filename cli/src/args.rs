@@ -27,7 +27,7 @@ pub enum Command {
     },
     /// Write a BModes or ElastoDyn blade as an auxblade TOML blade file with
     /// comments, and the root conditions it implies as an `.aux` file.
-    #[command(after_help = "Example:\n  auxblade convert tests/data/nrel5mw/nrel5mw_blade.bmi --out nrel5mw.toml")]
+    #[command(after_help = "Example:\n  auxblade convert tests/data/nrel5mw/01_nrel5mw_land_blade.bmi --out nrel5mw.toml")]
     Convert {
         /// The blade file (BModes `.bmi`, ElastoDyn main `.dat` or TOML).
         file: PathBuf,
@@ -99,7 +99,7 @@ pub enum Command {
         /// Worker threads (default: one per core; never more than points).
         #[arg(long, value_parser = at_least(1))]
         threads: Option<usize>,
-        /// Keep the lowest N modes per point (at least 1).
+        /// Keep the lowest N modes per point (at least 1; default 12).
         #[arg(long, value_parser = at_least(1))]
         count: Option<usize>,
     },

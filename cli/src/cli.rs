@@ -54,11 +54,29 @@ pub fn load_blade(path: Option<&Path>, ignore: &[String]) -> Result<auxblade::mo
         };
         user(diagnostics::render_at(&file.display().to_string(), &src, code, span, &msg, "here", e.hint.as_deref()))
     })?;
+    for f in &input.sources {
+        crate::output::register_input(f);
+    }
     for w in &input.warnings {
         eprintln!("warning: {}: {w}", p.display());
     }
     for n in &input.notes {
         eprintln!("note: {}: {n}", p.display());
+    }
+    // An --ignore that matched nothing is a typo or a field of another
+    // format: say so rather than accept it without a word.
+    for name in ignore {
+        let alias = match name.as_str() {
+            "tc_offst" => "tension_centre_offset",
+            "sc_offst" => "shear_centre_offset",
+            n => n,
+        };
+        if !input.warnings.iter().any(|w| w.contains(&format!("--ignore {name}")) || w.contains(&format!("--ignore {alias}"))) {
+            eprintln!(
+                "warning: {}: `--ignore {name}` matched no refused field of this file (the names are those the refusals give, e.g. `precone`, `tc_offst`, `BldFlDmp`)",
+                p.display()
+            );
+        }
     }
     Ok(input)
 }
@@ -78,6 +96,7 @@ fn render_diagnostics(name: &str, src: &str, ds: &[auxblade_grammar::Diagnostic]
 
 /// Compile an `.aux` file, rendering its diagnostics on failure.
 pub fn load_set(path: &Path) -> Result<ConstraintSet, CliError> {
+    crate::output::register_input(path);
     let src = read(path)?;
     let name = path.display().to_string();
     ConstraintSet::from_text(&name, &src).map_err(|ds| user(render_diagnostics(&name, &src, &ds.0)))
@@ -424,6 +443,18 @@ fn convert(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Re
     let aux_path = aux.map(Path::to_path_buf).unwrap_or_else(|| out.with_extension("aux"));
     if input.root_conditions.is_some() && aux_path == out {
         return Err(user(format!("error: --aux {} is the same file as --out", aux_path.display())));
+    }
+    // Both or neither: a directory that is not there fails before either
+    // file is written.
+    for p in [Some(out), input.root_conditions.as_ref().map(|_| aux_path.as_path())].into_iter().flatten() {
+        crate::output::check_not_input(p)?;
+        let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        if !dir.is_dir() {
+            return Err(CliError::Io {
+                path: p.display().to_string(),
+                source: std::io::Error::new(std::io::ErrorKind::NotFound, "its directory does not exist"),
+            });
+        }
     }
     crate::output::write_output(Some(out), toml.as_bytes())?;
     if let Some(text) = &input.root_conditions {

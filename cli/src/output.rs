@@ -22,6 +22,44 @@ use std::fs::{File, OpenOptions};
 use std::io::{ErrorKind, Write};
 use std::path::{Path, PathBuf};
 
+/// The files this run reads (blade, section and `.aux` files), canonical:
+/// no output may be written over one of them.
+static INPUTS: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+/// Record `path` as an input of this run: no output may replace it.
+pub fn register_input(path: &Path) {
+    if let Ok(p) = std::fs::canonicalize(path) {
+        if let Ok(mut v) = INPUTS.lock() {
+            v.push(p);
+        }
+    }
+}
+
+/// Refuse a path that is an input of this run, before anything is written (a command with
+/// several outputs checks them all first).
+pub fn check_not_input(path: &Path) -> Result<(), CliError> {
+    refuse_inputs(&Target::of(Some(path)))
+}
+
+/// An output that would replace an input of this run is bad input (exit
+/// 1), caught before anything is written: `convert m.bmi --out m.bmi` and
+/// `sweep --out blade.toml` overwrote their own inputs.
+fn refuse_inputs(target: &Target) -> Result<(), CliError> {
+    let p = match target {
+        Target::Stdout => return Ok(()),
+        Target::Direct(p) | Target::InPlace(p) | Target::Replace(p) => p,
+    };
+    let real = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
+    let inputs = INPUTS.lock().map(|v| v.clone()).unwrap_or_default();
+    if inputs.contains(&real) {
+        return Err(CliError::User(format!(
+            "error: refusing to write `{}`: it is an input of this run; choose another output path",
+            p.display()
+        )));
+    }
+    Ok(())
+}
+
 /// How a path is to be written (see the module docs).
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Target {
@@ -104,6 +142,7 @@ pub fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<(), CliError> {
 /// Write to `target` with `fill`, which may fail part-way (tests inject
 /// faults through it).
 pub fn write_with(target: &Target, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), CliError> {
+    refuse_inputs(target)?;
     match target {
         Target::Stdout => {
             let mut out = std::io::stdout().lock();
@@ -183,6 +222,7 @@ impl Stream {
     /// 37 MB sweep); the others are written as [`write_output`] does.
     pub fn open(path: Option<&Path>) -> Result<Stream, CliError> {
         let target = Target::of(path);
+        refuse_inputs(&target)?;
         let (out, file): (Box<dyn Write + Send>, Option<File>) = match &target {
             Target::Stdout => (Box::new(std::io::stdout()), None),
             Target::Direct(p) => (Box::new(OpenOptions::new().write(true).open(p).map_err(|e| io_error(&target, e))?), None),
@@ -212,6 +252,7 @@ impl Stream {
     /// streamed as [`Stream::open`] does.
     pub fn open_atomic(path: Option<&Path>) -> Result<Stream, CliError> {
         let target = Target::of(path);
+        refuse_inputs(&target)?;
         let Target::Replace(p) = &target else {
             return Stream::open(path);
         };

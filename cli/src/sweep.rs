@@ -181,6 +181,9 @@ pub fn sweep(
     threads: usize,
     count: Option<usize>,
 ) -> Result<String, CliError> {
+    /// Modes kept per point when --count is not given (the paper blade's
+    /// 5-per-series problem has exactly 12).
+    const DEFAULT_COUNT: usize = 12;
     // Everything is checked before the first solve.
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
@@ -220,6 +223,18 @@ pub fn sweep(
             b.set_length(total as u64);
             b.set_position(done as u64);
         }
+    };
+    // Without --count, the lowest DEFAULT_COUNT modes: a real blade's 57
+    // modes at 20 per series reach its placeholder torsion at 1e6 Hz, and
+    // a plot of them all showed the modes of interest flat at the bottom.
+    let n_modes = p.model.n() - p.system.n_lambda();
+    let count = match count {
+        Some(c) => Some(c),
+        None if n_modes > DEFAULT_COUNT => {
+            eprintln!("note: keeping the lowest {DEFAULT_COUNT} of {n_modes} modes per point (--count N for more or fewer)");
+            Some(DEFAULT_COUNT)
+        }
+        None => None,
     };
     let opts = RunOptions { threads, track, count, progress: Some(&report) };
     // Compact copy of the results for JSON and the plot.

@@ -13,6 +13,8 @@
 //! not used, because the model is inextensional (paper Sec. III.A): a note
 //! says so once.
 //!
+//! Precone is modelled (docs/blade.md, "Precone"); pyBmodes ignores it.
+//!
 //! BModes `hub_conn` becomes root conditions ([`BladeInput::root_conditions`],
 //! the text of an `.aux` file): 1 cantilever (`v' = w' = phi = 0`), 2
 //! free-free (root translation on, no condition), 3 axial and torsion only
@@ -78,12 +80,16 @@ pub struct BladeInput {
 /// by their labels, everything else is taken for TOML.
 pub fn detect(src: &str) -> BladeFormat {
     let has_label = |label: &str| src.lines().any(|l| l.split_whitespace().nth(1).is_some_and(|t| t.trim_end_matches(':') == label));
-    if has_label("hub_conn") && has_label("beam_type") {
+    let first = src.lines().find(|l| !l.trim().is_empty()).unwrap_or("").to_ascii_uppercase();
+    // Any one of a format's own labels, or its header line: a file with a
+    // line missing is still told apart (and then gets that format's error).
+    if ["hub_conn", "beam_type", "sec_props_file", "rot_rpm", "rpm_mult"].iter().any(|l| has_label(l)) || first.contains("MAIN INPUT FILE")
+    {
         BladeFormat::BModes
-    } else if has_label("TipRad") && (has_label("BldFile(1)") || has_label("BldFile1")) {
-        BladeFormat::ElastoDyn
-    } else if has_label("NBlInpSt") {
+    } else if has_label("NBlInpSt") || has_label("BlFract") || (first.contains("ELASTODYN") && first.contains("BLADE")) {
         BladeFormat::ElastoDynBlade
+    } else if ["TipRad", "HubRad", "BldFile(1)", "BldFile1", "PreCone(1)"].iter().any(|l| has_label(l)) || first.contains("ELASTODYN") {
+        BladeFormat::ElastoDyn
     } else {
         BladeFormat::Toml
     }
@@ -114,6 +120,18 @@ fn read_text(p: &Path) -> Result<String, BladeError> {
 /// Read a blade file of any supported format.
 pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let src = read_text(path)?;
+    if src.trim().is_empty() {
+        return Err(BladeError {
+            kind: BladeErrorKind::Syntax,
+            message: "the blade file is empty".into(),
+            key: String::new(),
+            line: 0,
+            col: 0,
+            span: None,
+            hint: None,
+            file: Some(Box::new(path.to_path_buf())),
+        });
+    }
     let format = detect(&src);
     let mut input = match format {
         BladeFormat::Toml => {
@@ -175,13 +193,22 @@ impl<'a> Lines<'a> {
         Lines { src, lines, file }
     }
 
+    /// The whitespace-separated tokens of line `i`; a token that starts
+    /// with a quote runs to the matching quote (file names with spaces).
     fn tokens(&self, i: usize) -> Vec<Token<'a>> {
         let (start, l) = self.lines[i];
         let mut out = Vec::new();
         let mut pos = 0;
-        for t in l.split_whitespace() {
-            let at = pos + l[pos..].find(t).unwrap_or(0);
-            pos = at + t.len();
+        while let Some(off) = l[pos..].find(|c: char| !c.is_whitespace()) {
+            let at = pos + off;
+            let rest = &l[at..];
+            let q = rest.chars().next().filter(|c| *c == '\'' || *c == '"');
+            let len = match q.and_then(|q| rest[1..].find(q)) {
+                Some(close) => close + 2,
+                None => rest.find(char::is_whitespace).unwrap_or(rest.len()),
+            };
+            let t = &l[at..at + len];
+            pos = at + len;
             out.push(Token { text: t, line: i + 1, col: l[..at].chars().count() + 1, span: start + at..start + at + t.len() });
         }
         out
@@ -224,6 +251,55 @@ impl<'a> Lines<'a> {
     }
 }
 
+/// The labels of a BModes blade main file, in order.
+const BMODES_LABELS: [&str; 45] = [
+    "Echo",
+    "beam_type",
+    "rot_rpm",
+    "rpm_mult",
+    "radius",
+    "hub_rad",
+    "precone",
+    "bl_thp",
+    "hub_conn",
+    "modepr",
+    "TabDelim",
+    "mid_node_tw",
+    "tip_mass",
+    "cm_loc",
+    "cm_axial",
+    "ixx_tip",
+    "iyy_tip",
+    "izz_tip",
+    "ixy_tip",
+    "izx_tip",
+    "iyz_tip",
+    "id_mat",
+    "sec_props_file",
+    "sec_mass_mult",
+    "flp_iner_mult",
+    "lag_iner_mult",
+    "flp_stff_mult",
+    "edge_stff_mult",
+    "tor_stff_mult",
+    "axial_stff_mult",
+    "cg_offst_mult",
+    "sc_offst_mult",
+    "tc_offst_mult",
+    "nselt",
+    "tow_support",
+    "wire_stiff",
+    "th_wire",
+    "n_attach",
+    "mass_den",
+    "flp_stff",
+    "edge_stff",
+    "tor_stff",
+    "axial_stff",
+    "cg_offst",
+    "tc_offst",
+];
+
 /// Reads BModes' positional layout as BModes does: `com` skips a line as it
 /// is (blank or not), `var` takes the first token of the next non-blank
 /// line.
@@ -246,6 +322,20 @@ impl<'a> Cursor<'_, 'a> {
         }
         let t = self.lines.tokens(self.pos);
         self.pos += 1;
+        // BModes reads by position, so a missing or extra line shifts every
+        // value after it: the label beside the value must be the expected
+        // one (when the file gives one).
+        if let Some(label) = t.get(1).map(|l| l.text.trim_end_matches(':')) {
+            let known = BMODES_LABELS.iter().any(|k| k.eq_ignore_ascii_case(label));
+            if known && !label.eq_ignore_ascii_case(key) {
+                return Err(self.lines.error(
+                    BladeErrorKind::Syntax,
+                    key,
+                    Some(&t[1]),
+                    format!("expected the line of `{key}` here, found `{label}`: a line is missing or out of order"),
+                ));
+            }
+        }
         Ok(t[0].clone())
     }
 
@@ -269,7 +359,8 @@ fn not_modelled(
         return Ok(());
     }
     if options.ignore.iter().any(|g| g == key) {
-        warnings.push(format!("`{key}` = {value} is ignored (--ignore {key}): {why}"));
+        let at = lines.file.as_ref().map_or(format!("line {}", at.line), |f| format!("{}:{}", f.display(), at.line));
+        warnings.push(format!("`{key}` = {value} ({at}) is ignored (--ignore {key}): {why}"));
         return Ok(());
     }
     let mut e = lines.error(BladeErrorKind::NotModelled, key, Some(at), format!("{value}: {why}"));
@@ -296,7 +387,7 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
             BladeErrorKind::NotModelled,
             "beam_type",
             Some(&bt),
-            format!("beam_type {beam_type}: only blades (1) are modelled, not towers (2)"),
+            format!("beam_type {beam_type}: only blades (beam_type 1) are modelled (2 is a tower)"),
         ));
     }
     let (rpm, rpm_t) = c.num("rot_rpm")?;
@@ -327,7 +418,14 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
             format!("the blade length radius − hub_rad = {length} must be positive"),
         ));
     }
-    not_modelled(&lines, options, &mut warnings, "precone", precone, &pc, "precone is not modelled (pyBmodes ignores it without a word)")?;
+    if precone.abs() >= 90.0 {
+        return Err(lines.error(
+            BladeErrorKind::OutOfRange,
+            "precone",
+            Some(&pc),
+            format!("the precone must be between -90 and 90 deg, found {precone}"),
+        ));
+    }
     if pitch != 0.0 {
         notes.push(format!(
             "the pitch setting bl_thp = {pitch} deg is added to the structural and inertial twist (the section turns as a whole)"
@@ -468,6 +566,17 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
         }
         table.push((v, t));
     }
+    if let Some(&i) = rows.get(4 + n_secs) {
+        let t = sp.tokens(i);
+        if t.len() == 13 && t.iter().all(|x| sp.number("", x).is_ok()) {
+            return Err(sp.error(
+                BladeErrorKind::Stations,
+                "n_secs",
+                Some(&n_tok),
+                format!("n_secs = {n_secs}, but the table has more rows (line {} is one)", i + 1),
+            ));
+        }
+    }
     let mut stations = Vec::with_capacity(n_secs);
     let mut axial = false;
     for (k, (v, t)) in table.iter().enumerate() {
@@ -547,7 +656,11 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
         sections: Sections::Tabulated(stations),
         coordinates: Coordinates { root_translation: matches!(hub_conn as i64, 2 | 3), ..Coordinates::uniform(DEFAULT_COORDINATES) },
         tip_mass: TipMass { mass: tip },
+        precone: precone.to_radians(),
     };
+    if let Some(m) = blade_file::precone_with_offset(&blade) {
+        return Err(lines.error(BladeErrorKind::NotModelled, "precone", Some(&pc), m));
+    }
     warnings.extend(
         blade_file::not_modelled(&mut blade, &options.ignore, |k, i| {
             let j = if k == "tension_centre_offset" { 12 } else { 11 };
@@ -592,14 +705,8 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
     let (hub_rad, ht) = get("HubRad")?;
     let (rpm, rt) = get("RotSpeed")?;
     let (precone, pc) = get("PreCone(1)")?;
-    let tip = match lines.find("TipMass(1)") {
-        Some(t) => lines.number("TipMass(1)", &t)?,
-        None => 0.0,
-    };
-    let pitch = match lines.find("BlPitch(1)") {
-        Some(t) => lines.number("BlPitch(1)", &t)?,
-        None => 0.0,
-    };
+    let (tip, _) = get("TipMass(1)")?;
+    let (pitch, _) = get("BlPitch(1)")?;
     if rpm < 0.0 {
         return Err(lines.error(BladeErrorKind::OutOfRange, "RotSpeed", Some(&rt), format!("must not be negative, found {rpm}")));
     }
@@ -623,7 +730,14 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
             format!("the blade length TipRad − HubRad = {length} must be positive"),
         ));
     }
-    not_modelled(&lines, options, &mut warnings, "precone", precone, &pc, "precone is not modelled (pyBmodes ignores it without a word)")?;
+    if precone.abs() >= 90.0 {
+        return Err(lines.error(
+            BladeErrorKind::OutOfRange,
+            "PreCone(1)",
+            Some(&pc),
+            format!("the precone must be between -90 and 90 deg, found {precone}"),
+        ));
+    }
     if pitch != 0.0 {
         notes.push(format!("the initial pitch BlPitch(1) = {pitch} deg is added to the structural twist (the section turns as a whole)"));
     }
@@ -762,6 +876,20 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
         let v = cols.iter().zip(&t).map(|(c, tok)| b.number(c, tok)).collect::<Result<Vec<f64>, _>>()?;
         rows.push((v, t));
     }
+    while i < b.lines.len() && b.lines[i].1.trim().is_empty() {
+        i += 1;
+    }
+    if i < b.lines.len() {
+        let t = b.tokens(i);
+        if t.len() == cols.len() && t.iter().all(|x| b.number("", x).is_ok()) {
+            return Err(b.error(
+                BladeErrorKind::Stations,
+                "NBlInpSt",
+                Some(&nt),
+                format!("NBlInpSt = {n}, but the table has more rows (line {} is one)", i + 1),
+            ));
+        }
+    }
     let mut axial = false;
     let mut stations = Vec::with_capacity(n);
     for (k, (v, t)) in rows.iter().enumerate() {
@@ -852,7 +980,11 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
         sections: Sections::Tabulated(stations),
         coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
         tip_mass: TipMass { mass: tip },
+        precone: precone.to_radians(),
     };
+    if let Some(m) = blade_file::precone_with_offset(&blade) {
+        return Err(lines.error(BladeErrorKind::NotModelled, "PreCone(1)", Some(&pc), m));
+    }
     Ok(BladeInput {
         blade,
         format: BladeFormat::ElastoDyn,
@@ -884,6 +1016,9 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
     let _ = writeln!(o, "length = {}                # L (m)", num(blade.length));
     let _ = writeln!(o, "rotor_speed_rpm = {}", num(blade.rotor_speed_rpm));
     let _ = writeln!(o, "hub_radius = {}            # e (m)", num(blade.hub_radius));
+    if blade.precone != 0.0 {
+        let _ = writeln!(o, "precone_deg = {}       # the blade axis leans out of the rotor plane", num(blade.precone.to_degrees()));
+    }
     let c = &blade.coordinates;
     let _ = writeln!(o, "\n[coordinates]   # per series; `--coordinates auto` grows them until the modes meet a tolerance");
     let _ = writeln!(o, "lag = {}\nflap = {}\ntorsion = {}\nroot_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);

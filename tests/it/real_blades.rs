@@ -9,8 +9,12 @@ use auxblade::model::readers::{read_blade, to_toml, BladeFormat, ReadOptions};
 use auxblade::Blade;
 use std::path::Path;
 
-fn ignore_precone() -> ReadOptions {
-    ReadOptions { ignore: vec!["precone".into()] }
+/// The blade of `path` with its precone set to 0, as pyBmodes (which does
+/// not model precone) sees it.
+fn unconed(path: &str) -> auxblade::model::readers::BladeInput {
+    let mut input = read_blade(Path::new(path), &ReadOptions::default()).unwrap();
+    input.blade.precone = 0.0;
+    input
 }
 
 /// A scratch directory for files a test writes (removed first).
@@ -35,20 +39,24 @@ fn nrel_copy(dir: &Path, edit: impl Fn(&str) -> String, edit_sp: impl Fn(&str) -
 #[test]
 fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     let d = scratch("refuse");
+    // The precone is modelled; axial stiffness gets a note.
     let p = nrel_copy(&d, |s| s.to_string(), |s| s.to_string());
-    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!(e.kind, BladeErrorKind::NotModelled);
-    assert_eq!((e.key.as_str(), e.line, e.col), ("precone", 11, 1), "{e}");
-    assert!(e.message.contains("-2.5") && e.hint.as_deref().unwrap_or("").contains("--ignore precone"), "{e}");
-    // --ignore precone: read, with a warning naming it; axial stiffness noted.
-    let ok = read_blade(&p, &ignore_precone()).unwrap();
+    let ok = read_blade(&p, &ReadOptions::default()).unwrap();
     assert_eq!(ok.format, BladeFormat::BModes);
-    assert!(ok.warnings.iter().any(|w| w.contains("precone")), "{:?}", ok.warnings);
+    assert!((ok.blade.precone - (-2.5f64).to_radians()).abs() < 1e-15);
+    assert!(ok.warnings.is_empty(), "{:?}", ok.warnings);
     assert!(ok.notes.iter().any(|n| n.contains("axial stiffness")), "{:?}", ok.notes);
     assert_eq!(ok.sources.len(), 2);
+    // A precone with a cg offset is not: their joint terms are not derived.
+    let cg = std::fs::read_to_string("tests/data/cg_twist/cg_blade.bmi").unwrap();
+    std::fs::copy("tests/data/cg_twist/cg_sec_props.dat", d.join("cg_sec_props.dat")).unwrap();
+    let p = d.join("coned.bmi");
+    std::fs::write(&p, cg.replacen("0.0        precone", "-2.5        precone", 1)).unwrap();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "precone", 11), "{e}");
     // A tip-mass rotary inertia, and a tension-centre offset in the section file.
     let p = nrel_copy(&d, |s| s.replacen("0.        iyy_tip", "2.5       iyy_tip", 1), |s| s.to_string());
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "iyy_tip", 23), "{e}");
     let p = nrel_copy(
         &d,
@@ -62,10 +70,10 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
             lines.join("\n") + "\n"
         },
     );
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "tc_offst", 10), "{e}");
     assert!(e.file.as_ref().is_some_and(|f| f.ends_with("01_nrel5mw_land_blade_sec_props.dat")), "{e:?}");
-    let ok = read_blade(&p, &ReadOptions { ignore: vec!["precone".into(), "tension_centre_offset".into()] }).unwrap();
+    let ok = read_blade(&p, &ReadOptions { ignore: vec!["tension_centre_offset".into()] }).unwrap();
     assert!(ok.warnings.iter().any(|w| w.contains("tension_centre_offset") && w.contains("0.25")), "{:?}", ok.warnings);
 }
 
@@ -83,20 +91,20 @@ fn malformed_bmodes_files_name_the_file_line_and_field() {
             lines.join("\n") + "\n"
         },
     );
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.line), (BladeErrorKind::Syntax, 7), "{e}");
     assert!(e.message.contains("12 columns"), "{e}");
     // A word where a number belongs, in the main file.
     let p = nrel_copy(&d, |s| s.replacen("12.1       rot_rpm", "fast       rot_rpm", 1), |s| s.to_string());
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line, e.col), (BladeErrorKind::WrongType, "rot_rpm", 7, 1), "{e}");
     // n_secs larger than the table.
     let p = nrel_copy(&d, |s| s.to_string(), |s| s.replacen("49         n_secs", "60         n_secs", 1));
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::Stations, "n_secs"), "{e}");
     // The section file missing: the error points at sec_props_file.
     let p = nrel_copy(&d, |s| s.replace("01_nrel5mw_land_blade_sec_props.dat", "gone.dat"), |s| s.to_string());
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::Io, "sec_props_file", 31), "{e}");
 }
 
@@ -105,30 +113,31 @@ fn hub_conn_maps_to_root_conditions() {
     let d = scratch("hubconn");
     for (hc, translation, rows) in [(1, false, 3), (2, true, 0), (3, true, 1), (4, false, 1)] {
         let p = nrel_copy(&d, |s| s.replacen("1         hub_conn", &format!("{hc}         hub_conn"), 1), |s| s.to_string());
-        let input = read_blade(&p, &ignore_precone()).unwrap();
+        let input = read_blade(&p, &ReadOptions::default()).unwrap();
         assert_eq!(input.blade.coordinates.root_translation, translation, "hub_conn {hc}");
         let text = input.root_conditions.unwrap();
         let set = auxblade::ConstraintSet::from_text("hub.aux", &text).unwrap_or_else(|e| panic!("hub_conn {hc}: {e:?}\n{text}"));
         assert_eq!(set.conditions.len(), rows, "hub_conn {hc}:\n{text}");
     }
     let p = nrel_copy(&d, |s| s.replacen("1         hub_conn", "7         hub_conn", 1), |s| s.to_string());
-    let e = read_blade(&p, &ignore_precone()).unwrap_err();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::OutOfRange, "hub_conn"), "{e}");
 }
 
 #[test]
 fn elastodyn_main_file_reads_the_blade_it_names() {
     let main = Path::new("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");
-    let all = ReadOptions { ignore: ["precone", "BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
-    let e = read_blade(main, &ReadOptions { ignore: vec!["precone".into()] }).unwrap_err();
+    let all = ReadOptions { ignore: ["BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
+    let e = read_blade(main, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "BldFlDmp", 5), "{e}");
     let ed = read_blade(main, &all).unwrap();
     assert_eq!(ed.format, BladeFormat::ElastoDyn);
     assert!(ed.notes.iter().any(|n| n.contains("no torsion")), "{:?}", ed.notes);
     // The same blade as the BModes file pyBmodes derived from it, except
     // AdjBlMs = 1.04536, which the BModes file leaves out; 5 printed digits.
-    let bm = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ignore_precone()).unwrap().blade;
+    let bm = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ReadOptions::default()).unwrap().blade;
     assert_eq!((ed.blade.length, ed.blade.hub_radius, ed.blade.rotor_speed_rpm), (61.5, 1.5, 12.1));
+    assert!((ed.blade.precone - (-2.5f64).to_radians()).abs() < 1e-15);
     let (Sections::Tabulated(a), Sections::Tabulated(b)) = (&ed.blade.sections, &bm.sections) else { panic!() };
     assert_eq!(a.len(), b.len());
     for (s, t) in a.iter().zip(b) {
@@ -147,7 +156,7 @@ fn elastodyn_main_file_reads_the_blade_it_names() {
 #[test]
 fn convert_writes_toml_that_reads_back_as_the_same_blade() {
     for path in ["tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", "tests/data/iea15/05_iea15_monopile_blade.bmi"] {
-        let b = read_blade(Path::new(path), &ignore_precone()).unwrap().blade;
+        let b = read_blade(Path::new(path), &ReadOptions::default()).unwrap().blade;
         let text = to_toml(&b, path);
         let back = Blade::from_toml_str(&text).unwrap_or_else(|e| panic!("{path}: {e}"));
         assert_eq!(
@@ -209,7 +218,7 @@ fn reference_blades_match_converged_pybmodes_within_1e_4() {
     // sides. 80 per series: the IEA-3.4 blade's fifth mode (flap) converges
     // slowly in the smooth basis (8.7e-5 off at 60, 4.2e-5 at 80).
     for (path, rpm, want) in PYBMODES {
-        let input = read_blade(Path::new(path), &ignore_precone()).unwrap();
+        let input = unconed(path);
         let n = if path.contains("iea34") { 80 } else { 60 };
         let blade = input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(n));
         let got = hz(&blade, input.root_conditions.as_deref().unwrap());
@@ -223,7 +232,7 @@ fn fe_reference_matches_pybmodes_on_the_twisted_nrel_5mw_blade() {
     // The twisted-blade FE model against pyBmodes: an independent check of
     // the rotated bending stiffness (with 200 elements it agrees to 5e-7).
     for (path, rpm, want) in &PYBMODES[..2] {
-        let blade = read_blade(Path::new(path), &ignore_precone()).unwrap().blade.with_rpm(*rpm);
+        let blade = unconed(path).blade.with_rpm(*rpm);
         let fe = auxblade::reference::fe::fe_modes(&blade, &auxblade::reference::fe::FeRoot::clamped(), 60).unwrap();
         let got: Vec<f64> = fe.modes.iter().take(6).map(|m| m.omega / (2.0 * std::f64::consts::PI)).collect();
         assert_rel(&format!("FE, {rpm} rpm"), &got, want, 2e-5);

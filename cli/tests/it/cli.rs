@@ -850,3 +850,76 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
     assert!(out.contains("error estimate: none (the solve with more coordinates failed: the reduced mass matrix"), "{out}");
     assert!(err.contains("warning: no error estimate"), "{err}");
 }
+
+#[test]
+fn real_blade_files_through_the_binary() {
+    let dir = std::env::temp_dir().join(format!("auxblade-readers-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let bmi = dir.join("b.bmi");
+    let data = crate::root().join("tests/data/nrel5mw");
+    std::fs::copy(data.join("01_nrel5mw_land_blade.bmi"), &bmi).unwrap();
+    std::fs::copy(data.join("01_nrel5mw_land_blade_sec_props.dat"), dir.join("01_nrel5mw_land_blade_sec_props.dat")).unwrap();
+    let b = bmi.to_str().unwrap();
+    // No --aux: hub_conn's cantilever; the first flap mode at 12.1 rpm.
+    let (code, out, err) = run(&["modes", "--blade", b, "--count", "1", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("hub_conn = 1: cantilever"), "{err}");
+    let hz: f64 = out.lines().nth(1).unwrap().split(',').nth(4).unwrap().parse().unwrap();
+    assert!((hz - 0.7436).abs() < 2e-4, "{out}");
+    // An --ignore that matches nothing is named.
+    let (code, _, err) = run(&["modes", "--blade", b, "--count", "1", "--ignore", "bogus"]);
+    assert_eq!(code, 0);
+    assert!(err.contains("`--ignore bogus` matched no refused field"), "{err}");
+    // Outputs never replace inputs: the blade, its section file, the .aux.
+    let before = std::fs::read(&bmi).unwrap();
+    for args in [
+        vec!["convert", b, "--out", b],
+        vec![
+            "convert",
+            b,
+            "--out",
+            dir.join("c.toml").to_str().unwrap(),
+            "--aux",
+            dir.join("01_nrel5mw_land_blade_sec_props.dat").to_str().unwrap(),
+        ],
+        vec!["sweep", "--blade", b, "--vary", "rotor_speed_rpm=list:0,5", "--out", b],
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains("is an input of this run"), "{args:?}: {err}");
+    }
+    assert_eq!(std::fs::read(&bmi).unwrap(), before);
+    assert!(!dir.join("c.toml").exists(), "nothing written when one output is refused");
+    // convert writes both files or neither.
+    let (code, _, _) =
+        run(&["convert", b, "--out", dir.join("ok.toml").to_str().unwrap(), "--aux", dir.join("nodir/c.aux").to_str().unwrap()]);
+    assert_eq!(code, 3);
+    assert!(!dir.join("ok.toml").exists());
+    let (code, out, err) = run(&["convert", b, "--out", dir.join("n.toml").to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("n.toml") && dir.join("n.aux").exists());
+    // And what it wrote reads back to the same first mode.
+    let (code, out, err) = run(&[
+        "modes",
+        "--blade",
+        dir.join("n.toml").to_str().unwrap(),
+        "--aux",
+        dir.join("n.aux").to_str().unwrap(),
+        "--count",
+        "1",
+        "--format",
+        "csv",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let back: f64 = out.lines().nth(1).unwrap().split(',').nth(4).unwrap().parse().unwrap();
+    // Twist and precone go through degrees and back (1e-16), which the
+    // solve of this blade turns into ~4e-10.
+    assert!((back - hz).abs() <= 1e-8 * hz, "{back} vs {hz}");
+    // A sweep of a real blade keeps the lowest 12 modes unless told.
+    let (code, out, err) = run(&["sweep", "--blade", b, "--vary", "rotor_speed_rpm=list:0,5"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("keeping the lowest 12 of 57 modes"), "{err}");
+    assert_eq!(out.lines().count(), 1 + 2 * 12);
+    let _ = std::fs::remove_dir_all(&dir);
+}

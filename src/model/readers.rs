@@ -346,26 +346,48 @@ impl<'a> Cursor<'_, 'a> {
 }
 
 /// A field given but not modelled: refused when nonzero unless ignored.
+/// A field given but not modelled: a warning when ignored, else a refusal
+/// kept in `refused` (every one is reported at once, by [`refusals`]).
+#[allow(clippy::too_many_arguments)]
 fn not_modelled(
     lines: &Lines,
     options: &ReadOptions,
     warnings: &mut Vec<String>,
+    refused: &mut Vec<BladeError>,
     key: &str,
     value: f64,
     at: &Token,
     why: &str,
-) -> Result<(), BladeError> {
+) {
     if value == 0.0 {
-        return Ok(());
+        return;
     }
     if options.ignore.iter().any(|g| g == key) {
         let at = lines.file.as_ref().map_or(format!("line {}", at.line), |f| format!("{}:{}", f.display(), at.line));
         warnings.push(format!("`{key}` = {value} ({at}) is ignored (--ignore {key}): {why}"));
-        return Ok(());
+        return;
     }
     let mut e = lines.error(BladeErrorKind::NotModelled, key, Some(at), format!("{value}: {why}"));
     e.hint = Some(format!("give 0, or run with `--ignore {key}` to go on without it (with a warning)"));
-    Err(e)
+    refused.push(e);
+}
+
+/// The first refusal, its hint naming every refused field and the one
+/// `--ignore` list that passes them all (a file used to need one run per
+/// field).
+fn refusals(mut refused: Vec<BladeError>) -> Result<(), BladeError> {
+    if refused.is_empty() {
+        return Ok(());
+    }
+    let all: Vec<String> = refused.iter().map(|e| e.key.clone()).collect();
+    let mut first = refused.remove(0);
+    if !refused.is_empty() {
+        let others: Vec<String> = refused.iter().map(|e| format!("`{}` (line {})", e.key, e.line)).collect();
+        let flags: Vec<String> = all.iter().map(|k| format!("--ignore {k}")).collect();
+        first.hint =
+            Some(format!("give 0; also refused: {}; `{}` goes on without all of them (with warnings)", others.join(", "), flags.join(" ")));
+    }
+    Err(first)
 }
 
 const AXIAL_NOTE: &str = "axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)";
@@ -375,6 +397,7 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
     let lines = Lines::new(src, None);
     let mut c = Cursor { lines: &lines, pos: 0 };
     let mut warnings = Vec::new();
+    let mut refused = Vec::new();
     let mut notes = Vec::new();
     c.com();
     c.com(); // title
@@ -461,7 +484,7 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
             } else {
                 "tip-mass rotary inertias and products are not modelled (docs/blade.md, \"Point masses in rotation\")"
             };
-            not_modelled(&lines, options, &mut warnings, key, x, &t, why)?;
+            not_modelled(&lines, options, &mut warnings, &mut refused, key, x, &t, why);
         }
     }
     c.com();
@@ -552,11 +575,11 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
             ));
         };
         let t = sp.tokens(i);
-        if t.len() < 13 {
+        if t.len() != 13 {
             return Err(sp.error(
                 BladeErrorKind::Syntax,
                 COLS[t.len().min(12)],
-                t.last(),
+                t.get(13).or(t.last()),
                 format!("row {} has {} columns, expected 13 ({})", k + 1, t.len(), COLS.join(" ")),
             ));
         }
@@ -661,18 +684,29 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
     if let Some(m) = blade_file::precone_with_offset(&blade) {
         return Err(lines.error(BladeErrorKind::NotModelled, "precone", Some(&pc), m));
     }
-    warnings.extend(
-        blade_file::not_modelled(&mut blade, &options.ignore, |k, i| {
-            let j = if k == "tension_centre_offset" { 12 } else { 11 };
-            let t = &table.get(i)?.1[j];
-            Some((if j == 12 { "tc_offst".into() } else { "sc_offst".into() }, t.span.clone(), (t.line, t.col)))
+    // The BModes column names are accepted for --ignore, as the error gives them.
+    let ignore: Vec<String> = options
+        .ignore
+        .iter()
+        .map(|g| match g.as_str() {
+            "tc_offst" => "tension_centre_offset".to_string(),
+            "sc_offst" => "shear_centre_offset".to_string(),
+            _ => g.clone(),
         })
-        .map_err(|mut e| {
+        .collect();
+    match blade_file::not_modelled(&mut blade, &ignore, |k, i| {
+        let j = if k == "tension_centre_offset" { 12 } else { 11 };
+        let t = &table.get(i)?.1[j];
+        Some((if j == 12 { "tc_offst".into() } else { "sc_offst".into() }, t.span.clone(), (t.line, t.col)))
+    }) {
+        Ok(w) => warnings.extend(w),
+        Err(mut e) => {
             e.file = Some(Box::new(sp_path.clone()));
             e.hint = e.hint.map(|h| h.replace("tension_centre_offset", "tc_offst").replace("shear_centre_offset", "sc_offst"));
-            e
-        })?,
-    );
+            refused.push(e);
+        }
+    }
+    refusals(refused)?;
     Ok(BladeInput {
         blade,
         format: BladeFormat::BModes,
@@ -694,6 +728,7 @@ pub const DEFAULT_COORDINATES: usize = 20;
 fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let lines = Lines::new(src, None);
     let mut warnings = Vec::new();
+    let mut refused = Vec::new();
     let mut notes = Vec::new();
     let get = |key: &str| -> Result<(f64, Token), BladeError> {
         let t = lines
@@ -771,36 +806,48 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
             format!("need a whole number of at least 2 stations, found {n}"),
         ));
     }
-    for key in ["BldFlDmp(1)", "BldFlDmp(2)", "BldEdDmp(1)"] {
-        if let (x, Some(t)) = bget(key, Some(0.0))? {
-            let base = &key[..8];
-            not_modelled(
-                &b,
-                options,
-                &mut warnings,
-                base,
-                x,
-                &t,
-                "structural damping is not modelled (the blade is undamped; damping enters through conditions)",
-            )?;
+    for base in ["BldFlDmp", "BldEdDmp"] {
+        // One refusal (or warning) per field, for its largest value.
+        let mut worst: Option<(f64, Token)> = None;
+        for key in [format!("{base}(1)"), format!("{base}(2)")] {
+            if let (x, Some(t)) = bget(&key, Some(0.0))? {
+                if worst.as_ref().is_none_or(|(w, _)| x.abs() > w.abs()) {
+                    worst = Some((x, t));
+                }
+            }
+        }
+        if let Some((x, t)) = worst {
+            let why = "structural damping is not modelled (the blade is undamped; damping enters through conditions)";
+            not_modelled(&b, options, &mut warnings, &mut refused, base, x, &t, why);
         }
     }
     for key in ["FlStTunr(1)", "FlStTunr(2)"] {
         if let (x, Some(t)) = bget(key, Some(1.0))? {
-            not_modelled(
-                &b,
-                options,
-                &mut warnings,
-                "FlStTunr",
-                x - 1.0,
-                &t,
-                "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)",
-            )?;
+            if x == 1.0 {
+                continue;
+            }
+            let why =
+                "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)";
+            if options.ignore.iter().any(|g| g == "FlStTunr") {
+                warnings.push(format!("`{key}` = {x} (line {}) is ignored (--ignore FlStTunr): {why}", t.line));
+            } else {
+                let mut e = b.error(BladeErrorKind::NotModelled, "FlStTunr", Some(&t), format!("{key} = {x}: {why}"));
+                e.hint = Some("give 1, or run with `--ignore FlStTunr` to go on without it (with a warning)".into());
+                refused.push(e);
+            }
         }
     }
-    let adj_ms = bget("AdjBlMs", Some(1.0))?.0;
-    let adj_fl = bget("AdjFlSt", Some(1.0))?.0;
-    let adj_ed = bget("AdjEdSt", Some(1.0))?.0;
+    // Required by ElastoDyn, and never defaulted here: a missing line would
+    // change the blade without a word.
+    let adj = |key: &str| -> Result<f64, BladeError> {
+        let (x, t) = bget(key, None)?;
+        if x > 0.0 {
+            Ok(x)
+        } else {
+            Err(b.error(BladeErrorKind::OutOfRange, key, t.as_ref(), format!("{key} must be positive, found {x}")))
+        }
+    };
+    let (adj_ms, adj_fl, adj_ed) = (adj("AdjBlMs")?, adj("AdjFlSt")?, adj("AdjEdSt")?);
     // The table: the header line holding BlFract, a units line, n rows.
     let head = (0..b.lines.len()).find(|&i| b.tokens(i).iter().any(|t| t.text == "BlFract")).ok_or_else(|| {
         b.error(BladeErrorKind::MissingKey, "BlFract", None, "missing the distributed-properties table (a header line with BlFract)")
@@ -865,11 +912,11 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
         if t.is_empty() {
             continue;
         }
-        if t.len() < cols.len() {
+        if t.len() != cols.len() {
             return Err(b.error(
                 BladeErrorKind::Syntax,
-                &cols[t.len()],
-                t.last(),
+                &cols[t.len().min(cols.len() - 1)],
+                t.get(cols.len()).or(t.last()),
                 format!("this row has {} columns, the header {}", t.len(), cols.len()),
             ));
         }
@@ -937,7 +984,7 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
                     "Alpha" => "bend–twist coupling is not modelled",
                     _ => "flapwise cg and elastic-axis offsets are not modelled (only the chordwise cg offset is)",
                 };
-                not_modelled(&b, options, &mut warnings, name, x, tok, why)?;
+                not_modelled(&b, options, &mut warnings, &mut refused, name, x, tok, why);
             }
         }
         axial |= val("EAStff").is_some_and(|(x, _)| x != 0.0);
@@ -985,6 +1032,7 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
     if let Some(m) = blade_file::precone_with_offset(&blade) {
         return Err(lines.error(BladeErrorKind::NotModelled, "PreCone(1)", Some(&pc), m));
     }
+    refusals(refused)?;
     Ok(BladeInput {
         blade,
         format: BladeFormat::ElastoDyn,

@@ -75,6 +75,9 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     assert!(e.file.as_ref().is_some_and(|f| f.ends_with("01_nrel5mw_land_blade_sec_props.dat")), "{e:?}");
     let ok = read_blade(&p, &ReadOptions { ignore: vec!["tension_centre_offset".into()] }).unwrap();
     assert!(ok.warnings.iter().any(|w| w.contains("tension_centre_offset") && w.contains("0.25")), "{:?}", ok.warnings);
+    // The BModes column name the error suggests works as well.
+    assert!(e.hint.as_deref().unwrap_or("").contains("--ignore tc_offst"), "{e}");
+    assert!(read_blade(&p, &ReadOptions { ignore: vec!["tc_offst".into()] }).is_ok());
 }
 
 #[test]
@@ -130,6 +133,11 @@ fn elastodyn_main_file_reads_the_blade_it_names() {
     let all = ReadOptions { ignore: ["BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
     let e = read_blade(main, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "BldFlDmp", 5), "{e}");
+    // Every refused field at once, with the --ignore list that passes them.
+    assert!(
+        e.hint.as_deref().is_some_and(|h| h.contains("`BldEdDmp` (line 7)") && h.contains("--ignore BldFlDmp --ignore BldEdDmp")),
+        "{e}"
+    );
     let ed = read_blade(main, &all).unwrap();
     assert_eq!(ed.format, BladeFormat::ElastoDyn);
     assert!(ed.notes.iter().any(|n| n.contains("no torsion")), "{:?}", ed.notes);

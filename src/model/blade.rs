@@ -315,16 +315,7 @@ impl Blade {
 
     /// Reads and parses a blade file. I/O errors have no location (`line = 0`).
     pub fn from_path(p: &std::path::Path) -> Result<Blade, BladeError> {
-        let src = std::fs::read_to_string(p).map_err(|e| BladeError {
-            kind: BladeErrorKind::Io,
-            message: format!("cannot read {}: {e}", p.display()),
-            key: String::new(),
-            line: 0,
-            col: 0,
-            span: None,
-            hint: None,
-            file: None,
-        })?;
+        let src = std::fs::read_to_string(p).map_err(|e| BladeError::io(p, &e))?;
         Blade::from_toml_str(&src)
     }
 }
@@ -375,6 +366,22 @@ pub struct BladeError {
     /// The file the location refers to, when it is not the file that was
     /// read (a BModes section-property file, an ElastoDyn blade file).
     pub file: Option<Box<std::path::PathBuf>>,
+}
+
+impl BladeError {
+    /// A file that could not be read: no location (`line = 0`), the file named.
+    pub fn io(p: &std::path::Path, e: &std::io::Error) -> BladeError {
+        BladeError {
+            kind: BladeErrorKind::Io,
+            message: format!("cannot read {}: {e}", p.display()),
+            key: String::new(),
+            line: 0,
+            col: 0,
+            span: None,
+            hint: None,
+            file: Some(Box::new(p.to_path_buf())),
+        }
+    }
 }
 
 impl std::fmt::Display for BladeError {

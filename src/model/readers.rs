@@ -95,21 +95,8 @@ pub fn detect(src: &str) -> BladeFormat {
     }
 }
 
-fn io_error(p: &Path, e: std::io::Error) -> BladeError {
-    BladeError {
-        kind: BladeErrorKind::Io,
-        message: format!("cannot read {}: {e}", p.display()),
-        key: String::new(),
-        line: 0,
-        col: 0,
-        span: None,
-        hint: None,
-        file: Some(Box::new(p.to_path_buf())),
-    }
-}
-
 fn read_text(p: &Path) -> Result<String, BladeError> {
-    let bytes = std::fs::read(p).map_err(|e| io_error(p, e))?;
+    let bytes = std::fs::read(p).map_err(|e| BladeError::io(p, &e))?;
     // BModes and OpenFAST files are often Latin-1: read them byte for byte.
     Ok(match String::from_utf8(bytes) {
         Ok(s) => s,
@@ -390,6 +377,19 @@ fn refusals(mut refused: Vec<BladeError>) -> Result<(), BladeError> {
     Err(first)
 }
 
+/// A precone in degrees, as radians: |β| < 90°.
+fn precone_rad(lines: &Lines, key: &str, at: &Token, deg: f64) -> Result<f64, BladeError> {
+    if deg.abs() >= 90.0 {
+        return Err(lines.error(
+            BladeErrorKind::OutOfRange,
+            key,
+            Some(at),
+            format!("the precone must be between -90 and 90 deg, found {deg}"),
+        ));
+    }
+    Ok(deg.to_radians())
+}
+
 const AXIAL_NOTE: &str = "axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)";
 
 /// BModes `.bmi` (blade, `beam_type = 1`) and its section-property file.
@@ -441,14 +441,7 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
             format!("the blade length radius − hub_rad = {length} must be positive"),
         ));
     }
-    if precone.abs() >= 90.0 {
-        return Err(lines.error(
-            BladeErrorKind::OutOfRange,
-            "precone",
-            Some(&pc),
-            format!("the precone must be between -90 and 90 deg, found {precone}"),
-        ));
-    }
+    let precone = precone_rad(&lines, "precone", &pc, precone)?;
     if pitch != 0.0 {
         notes.push(format!(
             "the pitch setting bl_thp = {pitch} deg is added to the structural and inertial twist (the section turns as a whole)"
@@ -679,7 +672,7 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
         sections: Sections::Tabulated(stations),
         coordinates: Coordinates { root_translation: matches!(hub_conn as i64, 2 | 3), ..Coordinates::uniform(DEFAULT_COORDINATES) },
         tip_mass: TipMass { mass: tip },
-        precone: precone.to_radians(),
+        precone,
     };
     if let Some(m) = blade_file::precone_with_offset(&blade) {
         return Err(lines.error(BladeErrorKind::NotModelled, "precone", Some(&pc), m));
@@ -765,14 +758,7 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
             format!("the blade length TipRad − HubRad = {length} must be positive"),
         ));
     }
-    if precone.abs() >= 90.0 {
-        return Err(lines.error(
-            BladeErrorKind::OutOfRange,
-            "PreCone(1)",
-            Some(&pc),
-            format!("the precone must be between -90 and 90 deg, found {precone}"),
-        ));
-    }
+    let precone = precone_rad(&lines, "PreCone(1)", &pc, precone)?;
     if pitch != 0.0 {
         notes.push(format!("the initial pitch BlPitch(1) = {pitch} deg is added to the structural twist (the section turns as a whole)"));
     }
@@ -1027,7 +1013,7 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
         sections: Sections::Tabulated(stations),
         coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
         tip_mass: TipMass { mass: tip },
-        precone: precone.to_radians(),
+        precone,
     };
     if let Some(m) = blade_file::precone_with_offset(&blade) {
         return Err(lines.error(BladeErrorKind::NotModelled, "PreCone(1)", Some(&pc), m));

@@ -143,16 +143,8 @@ impl StructuralModel {
     pub fn strain_row(&self, s: Strain, x: f64, row: &mut [f64]) {
         let n = self.n();
         assert_eq!(row.len(), n, "strain_row: row must have length N = {n}");
-        let (f, k) = s.field_and_order();
-        let len = self.basis.len(f);
-        let rig = self.basis.rigid_count(f);
-        let mut buf = [0.0; Basis::MAX_SERIES_LEN];
-        self.basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
-        let fe = &buf[rig..len];
-        let r = self.recovery.matrix(s);
-        for (j, out) in row.iter_mut().enumerate() {
-            *out = fe.iter().enumerate().map(|(a, &fa)| fa * r[(a, j)]).sum();
-        }
+        row.fill(0.0);
+        self.strain_row_add(s, x, 1.0, row);
     }
 
     /// Row over q (`row.len() == N`) with `moment(x) = row · q` (Eq. 11, with
@@ -174,16 +166,17 @@ impl StructuralModel {
             Resultant::MZeta => ((Strain::VCurvature, ei_vv), Some((Strain::WCurvature, ei_vw))),
             Resultant::MX => ((Strain::Twist, p.torsion_stiffness), None),
         };
-        self.strain_row(first.0, x, row);
-        for v in row.iter_mut() {
-            *v *= first.1;
-        }
+        let n = self.n();
+        assert_eq!(row.len(), n, "resultant_row: row must have length N = {n}");
+        row.fill(0.0);
+        self.strain_row_add(first.0, x, first.1, row);
         if let Some((s, k)) = second.filter(|&(_, k)| k != 0.0) {
             self.strain_row_add(s, x, k, row);
         }
     }
 
-    /// `row += scale · (strain row of s at x)`, allocation-free.
+    /// `row += scale · (strain row of s at x)`, allocation-free: the one
+    /// evaluation behind [`Self::strain_row`] and [`Self::resultant_row`].
     fn strain_row_add(&self, s: Strain, x: f64, scale: f64, row: &mut [f64]) {
         let (f, k) = s.field_and_order();
         let len = self.basis.len(f);

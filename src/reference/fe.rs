@@ -493,37 +493,14 @@ impl Cross {
     /// two different families.
     fn get(&self, fa: Family, ia: usize, fb: Family, ib: usize, stiffness: bool) -> f64 {
         use Family::*;
+        let pick = |k: &Mat<f64>, m: &Mat<f64>, i: usize, j: usize| if stiffness { k[(i, j)] } else { m[(i, j)] };
         match (fa, fb) {
             (Lag, Flap) if stiffness => self.k_vw[(ia, ib)],
             (Flap, Lag) if stiffness => self.k_vw[(ib, ia)],
-            (Lag, Torsion) => {
-                if stiffness {
-                    self.k_vp[(ia, ib)]
-                } else {
-                    self.m_vp[(ia, ib)]
-                }
-            }
-            (Torsion, Lag) => {
-                if stiffness {
-                    self.k_vp[(ib, ia)]
-                } else {
-                    self.m_vp[(ib, ia)]
-                }
-            }
-            (Flap, Torsion) => {
-                if stiffness {
-                    self.k_wp[(ia, ib)]
-                } else {
-                    self.m_wp[(ia, ib)]
-                }
-            }
-            (Torsion, Flap) => {
-                if stiffness {
-                    self.k_wp[(ib, ia)]
-                } else {
-                    self.m_wp[(ib, ia)]
-                }
-            }
+            (Lag, Torsion) => pick(&self.k_vp, &self.m_vp, ia, ib),
+            (Torsion, Lag) => pick(&self.k_vp, &self.m_vp, ib, ia),
+            (Flap, Torsion) => pick(&self.k_wp, &self.m_wp, ia, ib),
+            (Torsion, Flap) => pick(&self.k_wp, &self.m_wp, ib, ia),
             _ => 0.0,
         }
     }
@@ -589,6 +566,11 @@ impl Mesh {
         Ok(Mesh { nodes, omega2, points, tip_mass, sin2: blade.precone.sin().powi(2) })
     }
 
+    /// The propeller-moment stiffness per Ω²: `(I_c − I_f) cos 2θ_i cos²β`.
+    fn propeller(&self, p: &SectionProps) -> f64 {
+        (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos() * (1.0 - self.sin2)
+    }
+
     fn h(&self, e: usize) -> f64 {
         self.nodes[e + 1] - self.nodes[e]
     }
@@ -625,7 +607,7 @@ impl Mesh {
                 let n1 = hermite_basis(q.xi, he, 1).map(|v| v / he);
                 let n2 = hermite_basis(q.xi, he, 2).map(|v| v / (he * he));
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
-                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos() * (1.0 - self.sin2);
+                let dip = self.propeller(p);
                 let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
                 for i in 0..4 {
                     for j in 0..4 {
@@ -720,7 +702,7 @@ impl Mesh {
                 let phi = dot3(quad_basis(q.xi), tp);
                 let phi1 = dot3(quad_basis_d(q.xi), tp) / he;
                 let ip = p.chordwise_inertia + p.flapwise_inertia;
-                let dip = (p.chordwise_inertia - p.flapwise_inertia) * (2.0 * p.inertial_twist).cos() * (1.0 - self.sin2);
+                let dip = self.propeller(p);
                 let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
                 let (s_t, c_t) = p.structural_twist.sin_cos();
                 let meg = p.mass * p.cg_offset;

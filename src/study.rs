@@ -77,7 +77,7 @@ impl Study {
     /// rebuilt (Eqs. 1, 2), the parameters and rotor speed kept.
     pub fn with_coordinates(&self, c: Coordinates) -> Result<Study, StudyError> {
         let blade = self.blade.with_coordinates(c);
-        let model = StructuralModel::new(&blade);
+        let model = assemble::jointed(&StructuralModel::new(&blade), &self.set, &self.params)?.into_owned();
         let system = assemble(&model, self.system.omega, &self.set, &self.params)?;
         Ok(Study { blade, model, set: self.set.clone(), params: self.params.clone(), system, options: self.options })
     }
@@ -156,7 +156,8 @@ impl Study {
     /// rotor speed.
     pub fn new(blade: Blade, set: ConstraintSet, overrides: &[(String, f64)], options: Options) -> Result<Study, StudyError> {
         let params = set.bind(overrides)?;
-        let model = StructuralModel::new(&blade);
+        // The smooth blade once (Eq. 1), then the joints' border.
+        let model = assemble::jointed(&StructuralModel::new(&blade), &set, &params)?.into_owned();
         let system = assemble(&model, model.omega(), &set, &params)?;
         Ok(Study { blade, model, set, params, system, options })
     }

@@ -179,6 +179,8 @@ pub(crate) fn assemble_error_at(name: &str, source: &str, e: AssembleError, at: 
     let code = match e {
         AssembleError::StationOutside { .. } => Code::BadStation,
         AssembleError::Basis { .. } => Code::DerivativeOrder,
+        AssembleError::JointStation { .. } | AssembleError::JointTwice { .. } | AssembleError::JointsNotInModel { .. } => Code::BadJoint,
+        AssembleError::Ambiguous { .. } | AssembleError::NoJoint { .. } => Code::AmbiguousAtJoint,
         _ => Code::NonFinite,
     };
     let message = match at {

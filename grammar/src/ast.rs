@@ -43,12 +43,22 @@ pub struct Statement {
     pub span: Span,
 }
 
-/// The field quantity a load acts on: `v`, `w''`, `phi`, ...
+/// The field quantity a load acts on: `v`, `w''`, `phi`, `jump(w')`, ...
 #[derive(Debug, Clone, PartialEq)]
 pub struct Target {
     pub name: Ident,
     pub primes: u32,
+    /// `jump(...)`, `inboard(...)` or `outboard(...)` around it.
+    pub side: crate::ir::Side,
     pub span: Span,
+}
+
+/// An option of a joint statement: `spring K`, `damper C`, `moment M`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointOption {
+    Spring,
+    Damper,
+    Moment,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -63,6 +73,10 @@ pub enum StatementKind {
     Mass { rate: Expr, target: Target },
     /// `load on Q = EXPR`: virtual work EXPR·δQ.
     Load { target: Target, value: Expr },
+    /// `flap hinge`, `lag hinge`, `pitch joint`, with options.
+    Joint { kind: crate::ir::JointKind, options: Vec<(JointOption, Expr, Span)> },
+    /// `release Q`: the plain form of a joint.
+    Release { target: Target },
 }
 
 pub use crate::ir::BinOp;

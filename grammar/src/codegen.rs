@@ -6,7 +6,7 @@
 //! IR, so that the proc-macro (`auxblade-macros`) and `auxblade codegen`
 //! print the same code, as pest keeps its generator apart from its derive.
 
-use crate::ir::{BinOp, Body, ConditionKind, Field, Func, Program, Quantity, QuantityKind, Scalar};
+use crate::ir::{BinOp, Body, ConditionKind, Field, Func, JointKind, Program, Quantity, QuantityKind, Scalar, Side};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -61,22 +61,33 @@ pub fn scalar_tokens(s: &Scalar) -> TokenStream {
     }
 }
 
+fn field_tokens(f: Field) -> TokenStream {
+    let f = match f {
+        Field::V => quote!(V),
+        Field::W => quote!(W),
+        Field::Phi => quote!(Phi),
+    };
+    quote!(::auxblade::constraints::Field::#f)
+}
+
 fn quantity_tokens(q: &Quantity) -> TokenStream {
     let kind = match q.kind {
         QuantityKind::Field(f) => {
-            let f = match f {
-                Field::V => quote!(V),
-                Field::W => quote!(W),
-                Field::Phi => quote!(Phi),
-            };
-            quote!(::auxblade::constraints::QuantityKind::Field(::auxblade::constraints::Field::#f))
+            let f = field_tokens(f);
+            quote!(::auxblade::constraints::QuantityKind::Field(#f))
         }
         QuantityKind::MEta => quote!(::auxblade::constraints::QuantityKind::MEta),
         QuantityKind::MZeta => quote!(::auxblade::constraints::QuantityKind::MZeta),
         QuantityKind::MX => quote!(::auxblade::constraints::QuantityKind::MX),
     };
     let (x, t) = (q.x_order, q.t_order);
-    quote!(::auxblade::constraints::Quantity { kind: #kind, x_order: #x, t_order: #t })
+    let side = match q.side {
+        Side::Plain => quote!(Plain),
+        Side::Inboard => quote!(Inboard),
+        Side::Outboard => quote!(Outboard),
+        Side::Jump => quote!(Jump),
+    };
+    quote!(::auxblade::constraints::Quantity { kind: #kind, x_order: #x, t_order: #t, side: ::auxblade::constraints::Side::#side })
 }
 
 /// The Rust code building the `ConstraintSet` for `program`.
@@ -149,12 +160,39 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             }
         });
     }
+    let mut joints = Vec::new();
+    for j in &program.joints {
+        let mut used = Vec::new();
+        j.station.params_used(&mut used);
+        let station_uses = !used.is_empty();
+        let station = coef(&j.station, &mut fns);
+        let kind = match j.kind {
+            JointKind::FlapHinge => quote!(FlapHinge),
+            JointKind::LagHinge => quote!(LagHinge),
+            JointKind::PitchJoint => quote!(PitchJoint),
+            JointKind::Release => quote!(Release),
+        };
+        let field = field_tokens(j.field);
+        let (line, col, s0, s1, text) = (j.line, j.col, j.span.start, j.span.end, &j.text);
+        joints.push(quote! {
+            ::auxblade::constraints::CompiledJoint {
+                kind: ::auxblade::constraints::JointKind::#kind,
+                field: #field,
+                station: #station,
+                station_uses_params: #station_uses,
+                origin: ::auxblade::constraints::Origin {
+                    line: #line, col: #col, span: (#s0, #s1), text: ::std::string::String::from(#text),
+                },
+            }
+        });
+    }
     quote! {
         #(#fns)*
         ::auxblade::constraints::ConstraintSet {
             name: ::std::string::String::from(#name),
             source: ::std::sync::Arc::from(#src),
             params: ::std::vec![#(#params),*],
+            joints: ::std::vec![#(#joints),*],
             conditions: ::std::vec![#(#conds),*],
         }
     }

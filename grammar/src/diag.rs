@@ -33,6 +33,10 @@ pub enum Code {
     BadCall,
     BadParamDefault,
     NonFinite,
+    /// A malformed joint (`flap hinge`, `pitch joint`, `release Q`).
+    BadJoint,
+    /// A quantity that jumps at a joint, written without a side.
+    AmbiguousAtJoint,
     /// An error in a blade file (TOML), not in the `.aux` language.
     BladeFile,
     /// An error in a BModes `.bmi` or section-property file.
@@ -61,6 +65,8 @@ impl Code {
             Code::BadCall => "aux::call",
             Code::BadParamDefault => "aux::param_default",
             Code::NonFinite => "aux::non_finite",
+            Code::BadJoint => "aux::joint",
+            Code::AmbiguousAtJoint => "aux::joint_side",
             Code::BladeFile => "blade::file",
             Code::BladeBModes => "blade::bmodes",
             Code::BladeElastoDyn => "blade::elastodyn",

@@ -89,6 +89,41 @@ pub enum QuantityKind {
     MX,
 }
 
+/// Which side of a joint station a quantity is taken on (issue 14,
+/// docs/dsl.md "Joints"): `inboard(w')`, `outboard(w')`, `jump(w')`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum Side {
+    /// No side: the quantity must be continuous at the station.
+    #[default]
+    Plain,
+    /// The limit from the root side.
+    Inboard,
+    /// The limit from the tip side.
+    Outboard,
+    /// Outboard minus inboard.
+    Jump,
+}
+
+impl Side {
+    /// The function that writes it (`None` for a plain quantity).
+    pub fn function(self) -> Option<&'static str> {
+        match self {
+            Side::Plain => None,
+            Side::Inboard => Some("inboard"),
+            Side::Outboard => Some("outboard"),
+            Side::Jump => Some("jump"),
+        }
+    }
+    pub fn from_function(s: &str) -> Option<Side> {
+        match s {
+            "inboard" => Some(Side::Inboard),
+            "outboard" => Some(Side::Outboard),
+            "jump" => Some(Side::Jump),
+            _ => None,
+        }
+    }
+}
+
 /// A field quantity at the condition's station.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Quantity {
@@ -97,11 +132,19 @@ pub struct Quantity {
     pub x_order: u8,
     /// 0: q, 1: q', 2: q'' (time derivatives).
     pub t_order: u8,
+    /// The side of a joint it is taken on.
+    pub side: Side,
 }
 
 impl Quantity {
     pub fn field(f: Field, x_order: u8) -> Quantity {
-        Quantity { kind: QuantityKind::Field(f), x_order, t_order: 0 }
+        Quantity { kind: QuantityKind::Field(f), x_order, t_order: 0, side: Side::Plain }
+    }
+    pub fn resultant(kind: QuantityKind) -> Quantity {
+        Quantity { kind, x_order: 0, t_order: 0, side: Side::Plain }
+    }
+    pub fn with_side(self, side: Side) -> Quantity {
+        Quantity { side, ..self }
     }
     pub fn with_t_order(self, t_order: u8) -> Quantity {
         Quantity { t_order, ..self }
@@ -115,6 +158,10 @@ impl fmt::Display for Quantity {
             QuantityKind::MEta => "M_eta".into(),
             QuantityKind::MZeta => "M_zeta".into(),
             QuantityKind::MX => "M_x".into(),
+        };
+        let base = match self.side.function() {
+            Some(f) => format!("{f}({base})"),
+            None => base,
         };
         match self.t_order {
             0 => f.write_str(&base),
@@ -460,10 +507,73 @@ impl Condition {
     }
 }
 
+/// What a joint statement was written as.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum JointKind {
+    /// `flap hinge`: w' may jump.
+    FlapHinge,
+    /// `lag hinge`: v' may jump.
+    LagHinge,
+    /// `pitch joint`: phi may jump.
+    PitchJoint,
+    /// `release Q`, the plain form.
+    Release,
+}
+
+impl JointKind {
+    pub fn name(self) -> &'static str {
+        match self {
+            JointKind::FlapHinge => "flap hinge",
+            JointKind::LagHinge => "lag hinge",
+            JointKind::PitchJoint => "pitch joint",
+            JointKind::Release => "release",
+        }
+    }
+}
+
+/// A joint: the quantity `field` (of x-derivative order 1 for v and w, 0
+/// for phi) may jump at the station. Its springs, dampers and moment are
+/// ordinary loads on `jump(Q)` in [`Program::conditions`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Joint {
+    pub kind: JointKind,
+    pub field: Field,
+    /// The station, an expression of numbers, parameters and L.
+    pub station: Scalar,
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
+}
+
+impl Joint {
+    /// The quantity released: v', w' or phi.
+    pub fn quantity(&self) -> Quantity {
+        Quantity::field(self.field, Self::order(self.field))
+    }
+    /// `v'`, `w'` or `phi`: what a joint of `field` releases.
+    pub fn order_name(field: Field) -> &'static str {
+        match field {
+            Field::V => "v'",
+            Field::W => "w'",
+            Field::Phi => "phi",
+        }
+    }
+    /// The x-derivative order a joint of `field` releases.
+    pub fn order(field: Field) -> u8 {
+        match field {
+            Field::V | Field::W => 1,
+            Field::Phi => 0,
+        }
+    }
+}
+
 /// A compiled `.aux` text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Program {
     pub params: Vec<Param>,
+    /// Joints (issue 14), in source order.
+    pub joints: Vec<Joint>,
     pub conditions: Vec<Condition>,
     /// Non-fatal findings.
     pub warnings: Vec<crate::Diagnostic>,

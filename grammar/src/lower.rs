@@ -10,6 +10,9 @@ use crate::diag::{did_you_mean, Code, Diagnostic, Diagnostics};
 use crate::ir::*;
 use crate::span::{LineIndex, Span};
 
+/// Most joints that may release one quantity (v', w' or phi) on a blade.
+pub const MAX_JOINTS_PER_FIELD: usize = 8;
+
 /// Names with a fixed meaning in the language.
 pub const FIELD_NAMES: [&str; 3] = ["v", "w", "phi"];
 pub const RESULTANT_NAMES: [&str; 3] = ["M_eta", "M_zeta", "M_x"];
@@ -32,6 +35,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
         param_pos: Vec::new(),
         cursor: (0, 1, 1),
         suggestions: 0,
+        joints: Vec::new(),
     };
     let mut conditions = Vec::new();
     let mut station: Option<Scalar> = None;
@@ -46,11 +50,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
                 station = cx.station(&h.station);
             }
             Item::Statement(s) => match &station {
-                Some(x) => {
-                    if let Some(c) = cx.statement(s, x.clone()) {
-                        conditions.push(c);
-                    }
-                }
+                Some(x) => conditions.extend(cx.statement(s, x.clone())),
                 None => {
                     if !seen_at {
                         cx.errors.push(
@@ -63,8 +63,9 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
             },
         }
     }
+    cx.check_sides(&conditions);
     if cx.errors.is_empty() {
-        Ok(Program { params: cx.params, conditions, warnings: Vec::new() })
+        Ok(Program { params: cx.params, joints: cx.joints, conditions, warnings: Vec::new() })
     } else {
         Err(Diagnostics(cx.errors))
     }
@@ -87,6 +88,8 @@ struct Cx<'s> {
     cursor: (usize, usize, usize),
     /// "Did you mean" searches done so far (capped at [`MAX_SUGGESTIONS`]).
     suggestions: usize,
+    /// Joints so far.
+    joints: Vec<Joint>,
 }
 
 /// Unknown names beyond this many get no "did you mean" search (each search
@@ -257,7 +260,7 @@ impl<'s> Cx<'s> {
             }
         };
         self.check_order(field, t.primes, t.span)?;
-        Some(Quantity::field(field, t.primes as u8))
+        Some(Quantity::field(field, t.primes as u8).with_side(t.side))
     }
 
     fn check_order(&mut self, f: Field, primes: u32, span: Span) -> Option<()> {
@@ -288,7 +291,154 @@ impl<'s> Cx<'s> {
         Some(())
     }
 
-    fn statement(&mut self, s: &ast::Statement, station: Scalar) -> Option<Condition> {
+    /// A joint statement: the joint itself, and its options as loads on
+    /// `jump(Q)` (docs/dsl.md, "Joints").
+    fn joint(&mut self, s: &ast::Statement, station: Scalar) -> Vec<Condition> {
+        let (kind, field, options): (JointKind, Field, &[(ast::JointOption, Expr, Span)]) = match &s.kind {
+            StatementKind::Joint { kind, options } => {
+                let f = match kind {
+                    JointKind::FlapHinge => Field::W,
+                    JointKind::LagHinge => Field::V,
+                    _ => Field::Phi,
+                };
+                (*kind, f, options)
+            }
+            StatementKind::Release { target } => {
+                let Some(q) = self.target(target) else { return Vec::new() };
+                let QuantityKind::Field(f) = q.kind else { return Vec::new() };
+                if q.side != Side::Plain || q.x_order != Joint::order(f) {
+                    self.errors.push(
+                        Diagnostic::error(Code::BadJoint, target.span, format!("`release {target}` is not a joint"))
+                            .with_label("cannot be released")
+                            .with_help("a joint releases the lag slope `v'`, the flap slope `w'` or the twist `phi`: `release w'`, or write `flap hinge`, `lag hinge`, `pitch joint`"),
+                    );
+                    return Vec::new();
+                }
+                (JointKind::Release, f, &[])
+            }
+            _ => unreachable!("joint() is called for joint statements"),
+        };
+        if let Scalar::Num(v) = station {
+            if v <= 0.0 {
+                self.errors.push(
+                    Diagnostic::error(Code::BadJoint, s.span, format!("a joint at x = {} is at the root", fmt_num(v)))
+                        .with_label("joint at the root")
+                        .with_help("a root hinge is a root condition: leave the root slope free (no `w' = 0`) and add `spring K on w'`; joints sit strictly inside the blade"),
+                );
+                return Vec::new();
+            }
+        }
+        if let Some(j) = self.joints.iter().find(|j| j.field == field && j.station == station) {
+            let (l, c) = (j.line, j.col);
+            self.errors.push(
+                Diagnostic::error(Code::BadJoint, s.span, format!("a second joint releases {} at this station", Joint::order_name(field)))
+                    .with_label("duplicate joint")
+                    .with_help(format!("the first is at {l}:{c}; one joint per quantity and station")),
+            );
+            return Vec::new();
+        }
+        if self.joints.iter().filter(|j| j.field == field).count() >= MAX_JOINTS_PER_FIELD {
+            self.errors.push(
+                Diagnostic::error(
+                    Code::BadJoint,
+                    s.span,
+                    format!("more than {MAX_JOINTS_PER_FIELD} joints release {}", Joint::order_name(field)),
+                )
+                .with_label("too many joints")
+                .with_help("each joint adds one coordinate; merge joints that sit at the same place"),
+            );
+            return Vec::new();
+        }
+        let (line, col) = self.line_col(s.span.start);
+        self.joints.push(Joint {
+            kind,
+            field,
+            station: station.clone(),
+            span: s.span,
+            line,
+            col,
+            text: self.src[s.span.range()].to_string(),
+        });
+        let q = Quantity::field(field, Joint::order(field)).with_side(Side::Jump);
+        let mut out = Vec::new();
+        let mut seen: Vec<ast::JointOption> = Vec::new();
+        for (opt, e, ospan) in options {
+            if seen.contains(opt) {
+                self.errors.push(
+                    Diagnostic::error(Code::BadJoint, *ospan, "this joint option is given twice")
+                        .with_label("second time")
+                        .with_help("give each of `spring`, `damper` and `moment` at most once; add rates inside the expression"),
+                );
+                continue;
+            }
+            seen.push(*opt);
+            let Some(v) = self.lin(e, Ctx::Coefficient) else { continue };
+            let (word, terms, rest) = match opt {
+                ast::JointOption::Spring => {
+                    ("spring", vec![Term { quantity: q, coef: Scalar::negate(v.rest), span: *ospan }], Scalar::zero())
+                }
+                ast::JointOption::Damper => {
+                    ("damper", vec![Term { quantity: q.with_t_order(1), coef: Scalar::negate(v.rest), span: *ospan }], Scalar::zero())
+                }
+                ast::JointOption::Moment => ("moment", Vec::new(), v.rest),
+            };
+            let (line, col) = self.line_col(ospan.start);
+            let text = match opt {
+                ast::JointOption::Moment => format!("load on {q} = {e}"),
+                _ => format!("{word} {e} on {q}"),
+            };
+            out.push(Condition {
+                kind: ConditionKind::Load { target: q },
+                station: station.clone(),
+                body: Body::Linear { terms, rest },
+                span: *ospan,
+                line,
+                col,
+                text,
+            });
+        }
+        out
+    }
+
+    /// At a joint's station, a quantity that jumps there must name its side
+    /// (`inboard(w')`, `outboard(w')`, `jump(w')`), and a side is only
+    /// meaningful where a joint is. Stations are compared as written; the
+    /// assembly compares their values too.
+    fn check_sides(&mut self, conditions: &[Condition]) {
+        for c in conditions {
+            let joints: Vec<&Joint> = self.joints.iter().filter(|j| j.station == c.station).collect();
+            let target = match c.kind {
+                ConditionKind::Load { target } => Some((target, c.span)),
+                ConditionKind::Constraint => None,
+            };
+            for (q, span) in c.terms().iter().map(|t| (t.quantity, t.span)).chain(target) {
+                let QuantityKind::Field(f) = q.kind else { continue };
+                if q.side == Side::Plain {
+                    if let Some(j) = joints.iter().find(|j| j.field == f && q.x_order == Joint::order(f)) {
+                        let base = Quantity { t_order: 0, ..q };
+                        self.errors.push(
+                            Diagnostic::error(
+                                Code::AmbiguousAtJoint,
+                                span,
+                                format!("`{base}` jumps at the {} of {}:{}: say which side", j.kind.name(), j.line, j.col),
+                            )
+                            .with_label("two values here")
+                            .with_help(format!("write `inboard({base})`, `outboard({base})` or `jump({base})`")),
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    fn statement(&mut self, s: &ast::Statement, station: Scalar) -> Vec<Condition> {
+        if matches!(s.kind, StatementKind::Joint { .. } | StatementKind::Release { .. }) {
+            return self.joint(s, station);
+        }
+        self.condition(s, station).into_iter().collect()
+    }
+
+    fn condition(&mut self, s: &ast::Statement, station: Scalar) -> Option<Condition> {
         let (kind, body) = match &s.kind {
             StatementKind::Constraint { lhs, rhs } => {
                 let (l, r) = (self.lin(lhs, Ctx::Condition), self.lin(rhs, Ctx::Condition));
@@ -331,6 +481,7 @@ impl<'s> Cx<'s> {
                 let lin = self.lin(value, Ctx::Load);
                 (ConditionKind::Load { target: q? }, lin?)
             }
+            StatementKind::Joint { .. } | StatementKind::Release { .. } => unreachable!("joints are lowered by joint()"),
         };
         let (line, col) = self.line_col(s.span.start);
         Some(Condition {
@@ -443,7 +594,7 @@ impl<'s> Cx<'s> {
                             return None;
                         }
                         match other {
-                            Resolved::Resultant(k) => Quantity { kind: k, x_order: 0, t_order: 0 },
+                            Resolved::Resultant(k) => Quantity::resultant(k),
                             Resolved::Blade(b) => return Some(Lin::constant(Scalar::Blade(b))),
                             Resolved::Param(i) => return Some(Lin::constant(Scalar::Param(i))),
                             Resolved::Pi => return Some(Lin::constant(Scalar::Num(std::f64::consts::PI))),
@@ -490,6 +641,32 @@ impl<'s> Cx<'s> {
                     return None;
                 }
                 let arg = &args[0];
+                if let Some(side) = Side::from_function(n) {
+                    if cx != Ctx::Condition && cx != Ctx::Load {
+                        self.errors.push(
+                            Diagnostic::error(Code::BadCall, e.span, format!("`{n}` cannot appear here"))
+                                .with_label("a side of a joint outside a condition or load"),
+                        );
+                        return None;
+                    }
+                    let mut l = self.lin(arg, cx)?;
+                    for t in &mut l.terms {
+                        if t.quantity.side != Side::Plain {
+                            self.errors.push(
+                                Diagnostic::error(Code::BadCall, e.span, format!("`{n}` of a quantity that already has a side"))
+                                    .with_label("nested sides")
+                                    .with_help("write one of inboard(Q), outboard(Q), jump(Q) around a plain quantity"),
+                            );
+                            return None;
+                        }
+                        t.quantity.side = side;
+                    }
+                    // A constant has no jump; its sides are itself.
+                    if side == Side::Jump {
+                        l.rest = Scalar::zero();
+                    }
+                    return Some(l);
+                }
                 if n == "dot" || n == "ddot" {
                     if cx != Ctx::Condition && cx != Ctx::Load {
                         self.errors.push(
@@ -515,12 +692,12 @@ impl<'s> Cx<'s> {
                     return Some(l);
                 }
                 let Some(f) = Func::from_name(n) else {
-                    let names = Func::ALL.iter().map(|f| f.name()).chain(["dot", "ddot"]);
+                    let names = Func::ALL.iter().map(|f| f.name()).chain(["dot", "ddot", "jump", "inboard", "outboard"]);
                     let mut d =
                         Diagnostic::error(Code::UnknownName, func.span, format!("unknown function `{n}`")).with_label("not a function");
                     d.help = Some(match did_you_mean(n, names) {
                         Some(s) => format!("did you mean `{s}`?"),
-                        None => "functions are sin, cos, tan, sqrt, exp, ln, abs, dot and ddot".into(),
+                        None => "functions are sin, cos, tan, sqrt, exp, ln, abs, dot, ddot, and jump, inboard, outboard at a joint".into(),
                     });
                     self.errors.push(d);
                     return None;

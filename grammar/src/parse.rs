@@ -168,7 +168,10 @@ fn nesting_error(span: Span) -> Diagnostic {
 fn rule_words(r: &Rule) -> &'static str {
     match r {
         Rule::expr | Rule::primary | Rule::quantity_num | Rule::number | Rule::call | Rule::paren | Rule::name => "an expression",
-        Rule::ident | Rule::target => "a name",
+        Rule::ident | Rule::target | Rule::plain_target | Rule::sided_target => "a name",
+        Rule::side_fn => "`jump`, `inboard` or `outboard`",
+        Rule::joint | Rule::joint_kind | Rule::release | Rule::kw_release => "a statement",
+        Rule::joint_opt | Rule::joint_word => "a joint option (`spring K`, `damper C`, `moment M`)",
         Rule::add | Rule::sub | Rule::mul | Rule::div | Rule::pow => "an operator",
         Rule::neg | Rule::pos => "an expression",
         Rule::sep | Rule::EOI => "end of statement",
@@ -257,7 +260,7 @@ fn syntax_error_at(src: &str, pos: usize, variant: &pest::error::ErrorVariant<Ru
     } else if found.starts_with("`'") {
         "primes (x-derivatives) go on v, w or phi: w', w'', phi'".to_string()
     } else {
-        "statements are `param NAME = VALUE`, `at x = STATION:`, `LHS = RHS`, `spring K on Q`, `damper C on Q`, `mass M on Q` or `load on Q = EXPR`".to_string()
+        "statements are `param NAME = VALUE`, `at x = STATION:`, `LHS = RHS`, `spring K on Q`, `damper C on Q`, `mass M on Q`, `load on Q = EXPR`, `flap hinge`, `lag hinge`, `pitch joint` or `release Q`".to_string()
     });
     d
 }
@@ -286,9 +289,19 @@ fn param_decl(p: Pair<Rule>) -> Result<ParamDecl, Diagnostic> {
 
 fn target(p: Pair<Rule>) -> Target {
     let span = p.as_span().into();
-    let mut it = p.into_inner();
+    let inner = p.into_inner().next().expect("target has a body");
+    let (side, plain) = match inner.as_rule() {
+        Rule::sided_target => {
+            let mut it = inner.into_inner();
+            let f = it.next().expect("side function");
+            let side = crate::ir::Side::from_function(f.as_str()).expect("grammar's side functions");
+            (side, it.find(|q| q.as_rule() == Rule::plain_target).expect("sided target has a quantity"))
+        }
+        _ => (crate::ir::Side::Plain, inner),
+    };
+    let mut it = plain.into_inner();
     let name = ident(it.next().expect("target has a name"));
-    Target { name, primes: primes_of(it.next()), span }
+    Target { name, primes: primes_of(it.next()), side, span }
 }
 
 /// The statement's span without trailing blanks and comment.
@@ -304,10 +317,32 @@ fn statement(p: Pair<Rule>) -> Result<Statement, Diagnostic> {
     let rule = p.as_rule();
     let mut exprs = Vec::new();
     let mut tgt = None;
+    let mut joint = None;
+    let mut options = Vec::new();
     for q in p.into_inner() {
         match q.as_rule() {
             Rule::expr => exprs.push(expr(q)?.0),
             Rule::target => tgt = Some(target(q)),
+            Rule::joint_kind => {
+                let words: Vec<&str> = q.as_str().split_whitespace().collect();
+                joint = Some(match words.first() {
+                    Some(&"flap") => crate::ir::JointKind::FlapHinge,
+                    Some(&"lag") => crate::ir::JointKind::LagHinge,
+                    _ => crate::ir::JointKind::PitchJoint,
+                });
+            }
+            Rule::joint_opt => {
+                let ospan: Span = q.as_span().into();
+                let mut it = q.into_inner();
+                let word = it.next().expect("joint option word");
+                let which = match word.as_str() {
+                    "spring" => JointOption::Spring,
+                    "damper" => JointOption::Damper,
+                    _ => JointOption::Moment,
+                };
+                let e = expr(it.next().expect("joint option value"))?.0;
+                options.push((which, e, ospan));
+            }
             _ => {}
         }
     }
@@ -319,6 +354,8 @@ fn statement(p: Pair<Rule>) -> Result<Statement, Diagnostic> {
         Rule::damper => StatementKind::Damper { rate: next(), target: tgt.expect("target") },
         Rule::mass => StatementKind::Mass { rate: next(), target: tgt.expect("target") },
         Rule::load => StatementKind::Load { target: tgt.expect("target"), value: next() },
+        Rule::joint => StatementKind::Joint { kind: joint.expect("joint kind"), options },
+        Rule::release => StatementKind::Release { target: tgt.expect("target") },
         r => unreachable!("not a statement rule: {r:?}"),
     };
     Ok(Statement { kind, span })

@@ -60,7 +60,11 @@ impl fmt::Display for Expr {
 
 impl fmt::Display for Target {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}{}", self.name.name, "'".repeat(self.primes as usize))
+        let q = format!("{}{}", self.name.name, "'".repeat(self.primes as usize));
+        match self.side.function() {
+            Some(s) => write!(f, "{s}({q})"),
+            None => f.write_str(&q),
+        }
     }
 }
 
@@ -72,6 +76,19 @@ impl fmt::Display for Statement {
             StatementKind::Damper { rate, target } => write!(f, "damper {rate} on {target}"),
             StatementKind::Mass { rate, target } => write!(f, "mass {rate} on {target}"),
             StatementKind::Load { target, value } => write!(f, "load on {target} = {value}"),
+            StatementKind::Joint { kind, options } => {
+                f.write_str(kind.name())?;
+                for (o, e, _) in options {
+                    let w = match o {
+                        JointOption::Spring => "spring",
+                        JointOption::Damper => "damper",
+                        JointOption::Moment => "moment",
+                    };
+                    write!(f, ", {w} {e}")?;
+                }
+                Ok(())
+            }
+            StatementKind::Release { target } => write!(f, "release {target}"),
         }
     }
 }

@@ -12,8 +12,9 @@
 //! `spring k on Q` is the rank-one update C̃ = C + k s sᵀ. A, B and C are never
 //! modified: they are copied once and updated in place per point.
 
-use crate::constraints::{blade_values, CompiledCondition, ConditionKind, ConstraintSet, Field, Origin, Quantity, QuantityKind};
+use crate::constraints::{blade_values, CompiledCondition, ConditionKind, ConstraintSet, Field, Origin, Quantity, QuantityKind, Side};
 pub use crate::modal::stiff::StiffSpring;
+use crate::model::basis::Release;
 use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
 use faer::Mat;
@@ -29,6 +30,21 @@ pub enum AssembleError {
     Basis { origin: Origin, message: String },
     #[error("{count} constraints for {n} generalized coordinates: there must be fewer conditions than coordinates (Nλ < N)")]
     TooManyConstraints { count: usize, n: usize },
+    /// A joint's station is not strictly inside the blade.
+    #[error("{line}:{col}: the joint `{text}` at x = {x} is not inside the blade (0, {length})", line = .origin.line, col = .origin.col, text = .origin.text)]
+    JointStation { origin: Origin, x: f64, length: f64 },
+    /// Two joints release the same quantity at the same station.
+    #[error("{line}:{col}: `{text}` releases the same quantity at x = {x} as the joint of line {other}", line = .origin.line, col = .origin.col, text = .origin.text)]
+    JointTwice { origin: Origin, x: f64, other: usize },
+    /// A quantity that jumps at a joint is written without a side.
+    #[error("{line}:{col}: `{quantity}` jumps at the joint of line {joint} (x = {x}): write inboard({quantity}), outboard({quantity}) or jump({quantity})", line = .origin.line, col = .origin.col)]
+    Ambiguous { origin: Origin, quantity: String, x: f64, joint: usize },
+    /// A sided quantity (`jump(w')`) at a station with no joint of its field.
+    #[error("{line}:{col}: `{quantity}` at x = {x}: no joint is there", line = .origin.line, col = .origin.col)]
+    NoJoint { origin: Origin, quantity: String, x: f64 },
+    /// The model's joints are not the set's ([`jointed`] builds the model).
+    #[error("the structural model has {model} joint(s) where the conditions have {set}: build it with `constraints::assemble::jointed`")]
+    JointsNotInModel { model: usize, set: usize },
 }
 
 impl AssembleError {
@@ -37,8 +53,12 @@ impl AssembleError {
         match self {
             AssembleError::StationOutside { origin, .. }
             | AssembleError::NonFinite { origin, .. }
-            | AssembleError::Basis { origin, .. } => Some(origin),
-            AssembleError::TooManyConstraints { .. } => None,
+            | AssembleError::Basis { origin, .. }
+            | AssembleError::JointStation { origin, .. }
+            | AssembleError::JointTwice { origin, .. }
+            | AssembleError::Ambiguous { origin, .. }
+            | AssembleError::NoJoint { origin, .. } => Some(origin),
+            AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. } => None,
         }
     }
 
@@ -51,7 +71,15 @@ impl AssembleError {
             }
             AssembleError::NonFinite { origin, what, value, .. } => format!("{what} of `{}` is not finite ({value})", origin.text),
             AssembleError::Basis { message, .. } => message.clone(),
-            e @ AssembleError::TooManyConstraints { .. } => e.to_string(),
+            AssembleError::JointStation { origin, x, length } => {
+                format!("the joint `{}` at x = {x} is not inside the blade (0, {length})", origin.text)
+            }
+            AssembleError::JointTwice { origin, x, other } => {
+                format!("`{}` releases the same quantity at x = {x} as the joint of line {other}", origin.text)
+            }
+            AssembleError::Ambiguous { quantity, x, joint, .. } => format!("`{quantity}` jumps at the joint of line {joint} (x = {x})"),
+            AssembleError::NoJoint { quantity, x, .. } => format!("`{quantity}` at x = {x}: no joint is there"),
+            e @ (AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. }) => e.to_string(),
         }
     }
 
@@ -59,6 +87,9 @@ impl AssembleError {
     pub fn help(&self) -> Option<&str> {
         match self {
             AssembleError::NonFinite { hint, .. } => hint.strip_prefix(" — ").filter(|h| !h.is_empty()),
+            AssembleError::Ambiguous { .. } => Some("at a joint the released quantity has two values: name the side, inboard(Q), outboard(Q), or the jump, jump(Q)"),
+            AssembleError::NoJoint { .. } => Some("inboard, outboard and jump are defined at a joint's station: put the condition in the joint's `at` block"),
+            AssembleError::JointStation { .. } => Some("a joint sits strictly between the root and the tip; a root hinge is a root condition (a free root slope with `spring K on w'`)"),
             _ => None,
         }
     }
@@ -75,16 +106,125 @@ pub(crate) fn non_finite_hint(text: &str) -> String {
 /// Row over q of `quantity` at `x` (time order ignored): the field and its
 /// x-derivatives through the basis (Eq. 9), resultants through the curvature
 /// and twist recovery (Eqs. 11–14).
+///
+/// At a joint the side picks the limit ([`crate::model::basis::Side`]);
+/// `jump(Q)` is outboard minus inboard, zero for every quantity but the one
+/// the joint releases. Moments are continuous across a joint (the release
+/// functions strain nothing), so their sides are the plain row and their
+/// jump is zero.
 pub fn quantity_row(model: &StructuralModel, q: Quantity, x: f64, row: &mut [f64]) -> Result<(), String> {
+    use crate::model::basis::Side as B;
     let r = match q.kind {
         QuantityKind::Field(f) => {
-            return model.field_row(f, q.x_order as usize, x, row).map_err(|e| e.to_string());
+            let o = q.x_order as usize;
+            let err = |e: crate::model::basis::BasisError| e.to_string();
+            return match q.side {
+                Side::Plain | Side::Inboard => model.basis.field_row_sided(f, o, x, B::Inboard, row).map_err(err),
+                Side::Outboard => model.basis.field_row_sided(f, o, x, B::Outboard, row).map_err(err),
+                Side::Jump => {
+                    model.basis.field_row_sided(f, o, x, B::Outboard, row).map_err(err)?;
+                    let mut inb = vec![0.0; row.len()];
+                    model.basis.field_row_sided(f, o, x, B::Inboard, &mut inb).map_err(err)?;
+                    // Only the joint's own release differs between the sides.
+                    for (r, i) in row.iter_mut().zip(&inb) {
+                        *r = if *r == *i { 0.0 } else { *r - *i };
+                    }
+                    Ok(())
+                }
+            };
         }
         QuantityKind::MEta => Resultant::MEta,
         QuantityKind::MZeta => Resultant::MZeta,
         QuantityKind::MX => Resultant::MX,
     };
+    if q.side == Side::Jump {
+        row.fill(0.0);
+        return Ok(());
+    }
     model.resultant_row(r, x, row);
+    Ok(())
+}
+
+/// The joints of `set` at parameter values `params`, as releases of the
+/// basis ([`crate::model::basis::Release`]), in set order; each station is
+/// checked to lie strictly inside the blade and to be released once.
+pub fn releases(set: &ConstraintSet, blade: &crate::model::Blade, omega: f64, params: &[f64]) -> Result<Vec<Release>, AssembleError> {
+    let mut out: Vec<Release> = Vec::with_capacity(set.joints.len());
+    for (i, j) in set.joints.iter().enumerate() {
+        let x = j.station.eval(params, &crate::constraints::station_values(blade, omega));
+        if !x.is_finite() {
+            return Err(AssembleError::NonFinite {
+                origin: j.origin.clone(),
+                what: "the station x".into(),
+                value: x,
+                hint: non_finite_hint(&j.origin.text),
+            });
+        }
+        if !(x > 0.0 && x < blade.length) {
+            return Err(AssembleError::JointStation { origin: j.origin.clone(), x, length: blade.length });
+        }
+        if let Some(k) = out.iter().position(|r| r.field == j.field && (r.station - x).abs() <= 1e-12 * blade.length) {
+            return Err(AssembleError::JointTwice { origin: j.origin.clone(), x, other: set.joints[k].origin.line });
+        }
+        let _ = i;
+        out.push(Release { field: j.field, station: x });
+    }
+    Ok(out)
+}
+
+/// The model `set`'s joints need at `params`: `model` itself when its
+/// releases are those joints (always for a set without joints), else the
+/// smooth model with them ([`StructuralModel::with_joints`]: only the
+/// joints' border of A and C is integrated).
+pub fn jointed<'m>(
+    model: &'m StructuralModel,
+    set: &ConstraintSet,
+    params: &[f64],
+) -> Result<std::borrow::Cow<'m, StructuralModel>, AssembleError> {
+    let rel = releases(set, model.blade(), model.omega(), params)?;
+    if same_releases(model, &rel) {
+        Ok(std::borrow::Cow::Borrowed(model))
+    } else {
+        Ok(std::borrow::Cow::Owned(model.with_joints(&rel)))
+    }
+}
+
+/// True when the model's releases are `rel` (in any order).
+fn same_releases(model: &StructuralModel, rel: &[Release]) -> bool {
+    let have = model.basis.releases();
+    let tol = 1e-12 * model.blade().length;
+    have.len() == rel.len() && rel.iter().all(|r| have.iter().any(|h| h.field == r.field && (h.station - r.station).abs() <= tol))
+}
+
+/// `Err` when a plain quantity of condition `c` at `x` jumps at a joint
+/// there, or a sided one has no joint there.
+/// `rel` are the set's joints in set order ([`releases`]).
+fn check_sides(model: &StructuralModel, set: &ConstraintSet, rel: &[Release], c: &CompiledCondition, x: f64) -> Result<(), AssembleError> {
+    let tol = 1e-12 * model.blade().length;
+    let target = match c.kind {
+        ConditionKind::Load { target } => Some(target),
+        ConditionKind::Constraint => None,
+    };
+    for q in c.terms.iter().map(|(q, _)| *q).chain(target) {
+        let here: Vec<(usize, &Release)> = rel.iter().enumerate().filter(|(_, r)| (r.station - x).abs() <= tol).collect();
+        let base = Quantity { t_order: 0, ..q };
+        match (q.kind, q.side) {
+            (QuantityKind::Field(f), Side::Plain) => {
+                if let Some((k, _)) = here.iter().find(|(_, r)| r.field == f && r.order() == q.x_order as usize) {
+                    let joint = set.joints[*k].origin.line;
+                    return Err(AssembleError::Ambiguous { origin: c.origin.clone(), quantity: base.to_string(), x, joint });
+                }
+            }
+            (QuantityKind::Field(f), _) if !here.iter().any(|(_, r)| r.field == f) => {
+                return Err(AssembleError::NoJoint { origin: c.origin.clone(), quantity: base.to_string(), x });
+            }
+            (_, Side::Plain) => {}
+            (_, _) if here.is_empty() => {
+                return Err(AssembleError::NoJoint { origin: c.origin.clone(), quantity: base.to_string(), x });
+            }
+            _ => {}
+        }
+    }
     Ok(())
 }
 
@@ -511,6 +651,10 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         return Err(AssembleError::TooManyConstraints { count: n_lambda, n });
     }
     let blade = model.blade();
+    let rel = releases(set, blade, omega, params)?;
+    if !same_releases(model, &rel) {
+        return Err(AssembleError::JointsNotInModel { model: model.basis.releases().len(), set: rel.len() });
+    }
     let (mut a, mut b, mut c) = (row_major(&model.a), row_major(&model.b), row_major(&model.c(omega)));
     let (mut r1, mut r2) = (vec![0.0; n_lambda * n], vec![0.0; n_lambda * n]);
     let mut f = vec![0.0; n];
@@ -542,6 +686,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
             return Err(AssembleError::StationOutside { origin: origin.clone(), x, length: blade.length });
         }
         let x = x.clamp(0.0, blade.length);
+        check_sides(model, set, &rel, cond, x)?;
         let bv = blade_values(blade, omega, x);
         let rest = cond.rest.eval(params, &bv);
         coefficient_values(cond, "the constant term", [rest])?;

@@ -9,7 +9,7 @@
 
 use auxblade_grammar::diag::did_you_mean;
 pub use auxblade_grammar::ir::Unit;
-pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, Quantity, QuantityKind, Scalar};
+pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, JointKind, Quantity, QuantityKind, Scalar, Side};
 use std::sync::Arc;
 
 use crate::model::blade::Blade;
@@ -123,6 +123,21 @@ pub struct CompiledCondition {
     pub origin: Origin,
 }
 
+/// One compiled joint (issue 14): `field` (v' for a lag hinge, w' for a
+/// flap hinge, phi for a pitch joint) may jump at the station. Its springs,
+/// dampers and moment are loads on `jump(Q)` in
+/// [`ConstraintSet::conditions`].
+#[derive(Debug, Clone)]
+pub struct CompiledJoint {
+    pub kind: JointKind,
+    pub field: Field,
+    pub station: Coef,
+    /// Whether the station depends on parameters (the model is rebuilt per
+    /// point then).
+    pub station_uses_params: bool,
+    pub origin: Origin,
+}
+
 /// A compiled set of auxiliary conditions and root loads.
 #[derive(Debug, Clone)]
 pub struct ConstraintSet {
@@ -131,6 +146,8 @@ pub struct ConstraintSet {
     /// The source text (for diagnostics).
     pub source: Arc<str>,
     pub params: Vec<ParamSpec>,
+    /// Joints (issue 14), in source order.
+    pub joints: Vec<CompiledJoint>,
     pub conditions: Vec<CompiledCondition>,
 }
 
@@ -175,10 +192,26 @@ impl ConstraintSet {
                 }
             })
             .collect();
+        let joints = p
+            .joints
+            .iter()
+            .map(|j| {
+                let mut used = Vec::new();
+                j.station.params_used(&mut used);
+                CompiledJoint {
+                    kind: j.kind,
+                    field: j.field,
+                    station: Coef::Ir(j.station.clone()),
+                    station_uses_params: !used.is_empty(),
+                    origin: Origin { line: j.line, col: j.col, span: (j.span.start, j.span.end), text: j.text.clone() },
+                }
+            })
+            .collect();
         let index = auxblade_grammar::LineIndex::new(source);
         ConstraintSet {
             name: name.to_string(),
             source: Arc::from(source),
+            joints,
             params: p
                 .params
                 .iter()

@@ -152,6 +152,65 @@ fn clamped_free_root(n: usize) -> f64 {
     z
 }
 
+/// A quantity released at a joint station (issue 14, docs/joints.md): the
+/// series of `field` gains one discontinuous function that is zero inboard
+/// of `station`,
+///
+/// ```text
+/// v, w:  R(x) = (x − a)₊      (a slope jump: flap or lag hinge; R' = H(x − a), R'' = 0)
+/// φ:     S(x) = H(x − a)      (a twist jump: pitch joint; S' = 0)
+/// ```
+///
+/// Its coordinate is the jump itself: `jump(w')` for a ramp, `jump(phi)` for
+/// a step. The derivatives are the regular parts (the Dirac term at `a` is
+/// the joint's rotation, which strains nothing), so bending and torsion
+/// energies see only the smooth series and the free joint carries no
+/// moment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Release {
+    /// v (lag hinge), w (flap hinge) or φ (pitch joint).
+    pub field: Field,
+    /// Joint station a (m from the root), 0 < a < L.
+    pub station: f64,
+}
+
+impl Release {
+    /// The x-derivative order that jumps: 1 (slope) for v and w, 0 for φ.
+    pub fn order(&self) -> usize {
+        match self.field {
+            Field::V | Field::W => 1,
+            Field::Phi => 0,
+        }
+    }
+
+    /// d^k/dx^k of the release function at `x`; at `x == a` the inboard
+    /// value unless `outboard`.
+    #[inline]
+    fn eval(&self, k: usize, x: f64, outboard: bool) -> f64 {
+        let a = self.station;
+        let out = x > a || (outboard && x == a);
+        if !out {
+            return 0.0;
+        }
+        match (self.field, k) {
+            (Field::Phi, 0) => 1.0,
+            (Field::Phi, _) => 0.0,
+            (_, 0) => x - a,
+            (_, 1) => 1.0,
+            _ => 0.0,
+        }
+    }
+}
+
+/// Which side of a joint station a row is taken on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Side {
+    /// The limit from the root side (also the value of a plain row).
+    Inboard,
+    /// The limit from the tip side.
+    Outboard,
+}
+
 /// The shape functions of q (Eqs. 9, 10, 19) for one set of coordinate counts
 /// and a blade length.
 #[derive(Debug, Clone, PartialEq)]
@@ -164,14 +223,21 @@ pub struct Basis {
     flap: Vec<Cantilever>,
     /// Wavenumbers (2l−1)π/2L of the torsion sines.
     torsion: Vec<f64>,
+    /// Released quantities, sorted by field then station; each series ends
+    /// with the functions of its releases.
+    releases: Vec<Release>,
     n_v: usize,
     n_w: usize,
     n_phi: usize,
 }
 
 impl Basis {
-    /// Largest series length (rigid terms included) of any field.
-    pub const MAX_SERIES_LEN: usize = Coordinates::MAX_PER_SERIES + 1;
+    /// Most releases (joints) one field may have.
+    pub const MAX_RELEASES: usize = 8;
+
+    /// Largest series length (rigid terms and releases included) of any
+    /// field.
+    pub const MAX_SERIES_LEN: usize = Coordinates::MAX_PER_SERIES + 1 + Self::MAX_RELEASES;
 
     /// Builds the basis.
     ///
@@ -193,10 +259,67 @@ impl Basis {
             lag: mk(coords.lag),
             flap: mk(coords.flap),
             torsion,
+            releases: Vec::new(),
             n_v: rt + coords.lag,
             n_w: rt + coords.flap,
             n_phi: coords.torsion,
         }
+    }
+
+    /// The same basis with `releases` appended to their series (issue 14):
+    /// the smooth functions keep their order within each series, and each
+    /// series ends with its releases sorted by station. Releases the basis
+    /// had already are replaced.
+    ///
+    /// # Panics
+    /// If a field gets more than [`Self::MAX_RELEASES`] releases (the
+    /// condition set is validated before this).
+    pub fn with_releases(&self, releases: &[Release]) -> Basis {
+        let mut rel: Vec<Release> = releases.to_vec();
+        rel.sort_by(|a, b| a.field.cmp(&b.field).then(a.station.total_cmp(&b.station)));
+        let count = |f: Field| rel.iter().filter(|r| r.field == f).count();
+        for f in Field::ALL {
+            assert!(count(f) <= Self::MAX_RELEASES, "at most {} releases per field", Self::MAX_RELEASES);
+        }
+        let smooth = |f: Field| self.len(f) - self.release_count(f);
+        Basis {
+            n_v: smooth(Field::V) + count(Field::V),
+            n_w: smooth(Field::W) + count(Field::W),
+            n_phi: smooth(Field::Phi) + count(Field::Phi),
+            releases: rel,
+            ..self.clone()
+        }
+    }
+
+    /// The released quantities, sorted by field then station.
+    pub fn releases(&self) -> &[Release] {
+        &self.releases
+    }
+
+    /// Number of release functions ending the series of `f`.
+    pub fn release_count(&self, f: Field) -> usize {
+        self.releases.iter().filter(|r| r.field == f).count()
+    }
+
+    /// Range of q occupied by the release functions of `f`.
+    pub fn release_range(&self, f: Field) -> std::ops::Range<usize> {
+        let r = self.range(f);
+        r.end - self.release_count(f)..r.end
+    }
+
+    /// Index in q of the coordinate of each release, in [`Self::releases`]
+    /// order.
+    pub fn release_indices(&self) -> Vec<usize> {
+        let mut out = Vec::with_capacity(self.releases.len());
+        for f in Field::ALL {
+            out.extend(self.release_range(f));
+        }
+        out
+    }
+
+    /// True when q index `i` is the coordinate of a release.
+    pub fn is_release(&self, i: usize) -> bool {
+        Field::ALL.iter().any(|&f| self.release_range(f).contains(&i))
     }
 
     /// N, the order of q (Eq. 10).
@@ -240,7 +363,7 @@ impl Basis {
 
     /// Number of rigid terms (`1`, `x`) heading the series of `f`.
     pub fn rigid_count(&self, f: Field) -> usize {
-        self.len(f) - self.cantilever_count(f)
+        self.len(f) - self.cantilever_count(f) - self.release_count(f)
     }
 
     /// Number of cantilever (Eq. 19c–e) shape functions of `f`.
@@ -254,8 +377,8 @@ impl Basis {
 
     /// Range of q occupied by the cantilever functions of `f`.
     pub fn cantilever_range(&self, f: Field) -> std::ops::Range<usize> {
-        let r = self.range(f);
-        r.end - self.cantilever_count(f)..r.end
+        let end = self.release_range(f).start;
+        end - self.cantilever_count(f)..end
     }
 
     /// Index in q of the `k`-th (0-based) cantilever function of `f`.
@@ -296,7 +419,15 @@ impl Basis {
 
     /// Writes `d^k/dx^k` (k = `x_order`) of every shape function of the series
     /// `f` at `x` into `out` (`out.len() == self.len(f)`). Allocation-free.
+    /// At a joint station a release function takes its inboard value (see
+    /// [`Self::eval_sided`]).
     pub fn eval(&self, f: Field, x_order: usize, x: f64, out: &mut [f64]) -> Result<(), BasisError> {
+        self.eval_sided(f, x_order, x, Side::Inboard, out)
+    }
+
+    /// [`Self::eval`] with the release functions of a joint at exactly `x`
+    /// taken on `side`.
+    pub fn eval_sided(&self, f: Field, x_order: usize, x: f64, side: Side, out: &mut [f64]) -> Result<(), BasisError> {
         let max = max_order(f);
         if x_order > max {
             return Err(BasisError::OrderTooHigh { field: f, order: x_order, max });
@@ -343,6 +474,13 @@ impl Basis {
                 }
             }
         }
+        let nr = self.release_count(f);
+        if nr > 0 {
+            let outboard = side == Side::Outboard;
+            for (o, r) in out[n - nr..].iter_mut().zip(self.releases.iter().filter(|r| r.field == f)) {
+                *o = r.eval(k, x, outboard);
+            }
+        }
         Ok(())
     }
 
@@ -350,6 +488,11 @@ impl Basis {
     /// derivative of field `f` at `x` is `row · q` (Eq. 9). Entries outside the
     /// series of `f` are zero. Allocation-free.
     pub fn field_row(&self, f: Field, x_order: usize, x: f64, row: &mut [f64]) -> Result<(), BasisError> {
+        self.field_row_sided(f, x_order, x, Side::Inboard, row)
+    }
+
+    /// [`Self::field_row`] with a joint at exactly `x` taken on `side`.
+    pub fn field_row_sided(&self, f: Field, x_order: usize, x: f64, side: Side, row: &mut [f64]) -> Result<(), BasisError> {
         if row.len() != self.n() {
             return Err(BasisError::LengthMismatch { expected: self.n(), got: row.len() });
         }
@@ -360,7 +503,7 @@ impl Basis {
         }
         row[..r.start].fill(0.0);
         row[r.end..].fill(0.0);
-        self.eval(f, x_order, x, &mut row[r])
+        self.eval_sided(f, x_order, x, side, &mut row[r])
     }
 }
 

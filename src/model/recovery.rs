@@ -97,7 +97,7 @@ impl Recovery {
             let mut buf = [0.0; Basis::MAX_SERIES_LEN];
             for &(x, w) in quad {
                 basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
-                let fe = &buf[rig..len];
+                let fe = &buf[rig..rig + ne];
                 for a in 0..ne {
                     for b in 0..ne {
                         d1[(a, b)] += w * fe[a] * fe[b];
@@ -122,6 +122,24 @@ impl Recovery {
             }
         };
         Recovery { v: fam(Strain::VCurvature), w: fam(Strain::WCurvature), phi: fam(Strain::Twist) }
+    }
+
+    /// The recovery of a model with joints ([`StructuralModel::with_joints`]):
+    /// column `j` of q moves to `map[j]` of the enriched q (N = `n`). The
+    /// release functions have no regular curvature or twist rate (R'' = 0,
+    /// S' = 0), so their columns of D2 are zero: a free joint strains
+    /// nothing.
+    pub(crate) fn embed(&self, map: &[usize], n: usize) -> Recovery {
+        let e = |m: &Mat<f64>| {
+            let mut out = Mat::<f64>::zeros(m.nrows(), n);
+            for (s, &t) in map.iter().enumerate() {
+                for a in 0..m.nrows() {
+                    out[(a, t)] = m[(a, s)];
+                }
+            }
+            out
+        };
+        Recovery { v: e(&self.v), w: e(&self.w), phi: e(&self.phi) }
     }
 
     /// The `N_e × N` matrix `D1⁻¹D2` of one family.
@@ -181,9 +199,10 @@ impl StructuralModel {
         let (f, k) = s.field_and_order();
         let len = self.basis.len(f);
         let rig = self.basis.rigid_count(f);
+        let ne = self.basis.cantilever_count(f);
         let mut buf = [0.0; Basis::MAX_SERIES_LEN];
         self.basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
-        let fe = &buf[rig..len];
+        let fe = &buf[rig..rig + ne];
         let r = self.recovery.matrix(s);
         for (j, out) in row.iter_mut().enumerate() {
             *out += scale * fe.iter().enumerate().map(|(a, &fa)| fa * r[(a, j)]).sum::<f64>();

@@ -37,7 +37,7 @@
 //! integrands stay entire there. `T̂(x)` is evaluated exactly (2-point Gauss on
 //! the quadratic `m(ξ)(e+ξ)` of each interval).
 
-use crate::model::basis::{Basis, BasisError, Field};
+use crate::model::basis::{Basis, BasisError, Field, Release};
 use crate::model::blade::{Blade, BladeSymbols};
 use crate::model::recovery::Recovery;
 use faer::Mat;
@@ -120,6 +120,9 @@ pub struct StructuralModel {
     pub quadrature_order: usize,
     blade: Blade,
     omega: f64,
+    /// The smooth model a model with joints was built from
+    /// ([`Self::with_joints`]); None for the smooth model itself.
+    smooth: Option<std::sync::Arc<StructuralModel>>,
 }
 
 impl StructuralModel {
@@ -142,93 +145,30 @@ impl StructuralModel {
 
         // ev[field][order][function]: F, F', F'' of each series at x.
         let mut ev = [[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3];
-        let (v, w, ph) = (Field::V as usize, Field::W as usize, Field::Phi as usize);
-        let r0 = blade.hub_radius;
-        // Precone β: the flap direction leans towards the shaft by β, so w
-        // moves a point radially by −w sin β (softening −m Ω² sin²β w²), and
-        // the propeller moment acts about the leaning axis (cos²β).
-        let (sb, cb) = blade.precone.sin_cos();
-
+        let ranges = Field::ALL.map(|f| basis.range(f));
         for &(x, wq) in &quad {
-            let p = blade.props_at(x);
-            let th = tension.at(x);
-            for f in Field::ALL {
-                let len = basis.len(f);
-                let e = &mut ev[f as usize];
-                let ok: Result<(), BasisError> = (|| {
-                    for (k, buf) in e.iter_mut().enumerate().take(if f == Field::Phi { 2 } else { 3 }) {
-                        basis.eval(f, k, x, &mut buf[..len])?;
+            let d = Density::at(blade, &tension, x);
+            eval_point(&basis, x, &mut ev);
+            for (fi, ri) in Field::ALL.into_iter().zip(&ranges) {
+                for (fj, rj) in Field::ALL.into_iter().zip(&ranges).take(fi as usize + 1) {
+                    if fi != fj && d.plain {
+                        continue;
                     }
-                    Ok(())
-                })();
-                ok.expect("basis orders 0..=2 are always available");
-            }
-            let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
-            let (s_s, c_s) = p.structural_twist.sin_cos();
-            let cos2i = (2.0 * p.inertial_twist).cos();
-            // Diagonal blocks: (mass, derivative order and coefficient of
-            // the elastic term, tension, Ω² zeroth-order coefficient).
-            for f in Field::ALL {
-                let (len, off) = (basis.len(f), basis.offset(f));
-                let e = &ev[f as usize];
-                let (mass, kd, kcoef, tcoef, z2) = match f {
-                    Field::V => (p.mass, 2, ei_vv, th, -p.mass),
-                    Field::W => (p.mass, 2, ei_ww, th, -p.mass * sb * sb),
-                    Field::Phi => (
-                        p.chordwise_inertia + p.flapwise_inertia,
-                        1,
-                        p.torsion_stiffness,
-                        0.0,
-                        (p.chordwise_inertia - p.flapwise_inertia) * cos2i * cb * cb,
-                    ),
-                };
-                let (f0, f1, fk) = (&e[0], &e[1], &e[kd]);
-                for j in 0..len {
-                    for i in j..len {
-                        a[(off + i, off + j)] += wq * mass * f0[i] * f0[j];
-                        c0[(off + i, off + j)] += wq * kcoef * fk[i] * fk[j];
-                        c2[(off + i, off + j)] += wq * (tcoef * f1[i] * f1[j] + z2 * f0[i] * f0[j]);
+                    let (ei, ej) = (&ev[fi as usize], &ev[fj as usize]);
+                    for (jj, j) in rj.clone().enumerate() {
+                        let lo = if fi == fj { jj } else { 0 };
+                        for (ii, i) in ri.clone().enumerate().skip(lo) {
+                            let [da, d0, d2] = d.pair(wq, fi, [ei[0][ii], ei[1][ii], ei[2][ii]], fj, [ej[0][jj], ej[1][jj], ej[2][jj]]);
+                            a[(i, j)] += da;
+                            c0[(i, j)] += d0;
+                            c2[(i, j)] += d2;
+                        }
                     }
-                }
-            }
-            if p.is_plain() {
-                continue;
-            }
-            // Off-diagonal blocks of a twisted section with a cg offset
-            // (docs/blade.md, "Pretwist and offsets"), stored in the lower
-            // triangle (row field after column field in q: w after v, φ
-            // after both).
-            let (ov, ow, op) = (basis.offset(Field::V), basis.offset(Field::W), basis.offset(Field::Phi));
-            let (nv, nw, np) = (basis.len(Field::V), basis.len(Field::W), basis.len(Field::Phi));
-            let r = r0 + x * cb;
-            let meg = p.mass * p.cg_offset;
-            for j in 0..nv {
-                for i in 0..nw {
-                    // ∫ EI_vw v'' w''.
-                    c0[(ow + i, ov + j)] += wq * ei_vw * ev[w][2][i] * ev[v][2][j];
-                }
-                for i in 0..np {
-                    let fp = ev[ph][0][i];
-                    // T: −m e_g sinθ_s v̇ φ̇;  U/Ω²: m e_g sinθ_s (v − r v') φ.
-                    a[(op + i, ov + j)] -= wq * meg * s_s * ev[v][0][j] * fp;
-                    c2[(op + i, ov + j)] += wq * meg * s_s * (ev[v][0][j] - r * ev[v][1][j]) * fp;
-                }
-            }
-            for j in 0..nw {
-                for i in 0..np {
-                    let fp = ev[ph][0][i];
-                    // T: +m e_g cosθ_s ẇ φ̇;  U/Ω²: m e_g cosθ_s r w' φ.
-                    a[(op + i, ow + j)] += wq * meg * c_s * ev[w][0][j] * fp;
-                    c2[(op + i, ow + j)] += wq * meg * c_s * r * ev[w][1][j] * fp;
                 }
             }
         }
         for m in [&mut a, &mut c0, &mut c2] {
-            for j in 0..n {
-                for i in 0..j {
-                    m[(i, j)] = m[(j, i)];
-                }
-            }
+            symmetrize_lower(m);
         }
         let recovery = Recovery::new(&basis, &quad);
         let mut model = StructuralModel {
@@ -241,8 +181,123 @@ impl StructuralModel {
             omega: blade.omega(),
             blade: blade.clone(),
             basis,
+            smooth: None,
         };
-        model.add_tip_mass();
+        model.add_tip_mass(false);
+        model
+    }
+
+    /// The model with joints (issue 14): `releases` appended to the basis
+    /// ([`Basis::with_releases`]). The smooth blocks of A, C0, C2 and the
+    /// recovery are copied, never recomputed; only the border of the
+    /// release functions is integrated, over `[a, L]` where they live (split
+    /// at the blade's stations and at the other joints), plus their share of
+    /// the tip mass. Its cost is O(N · releases) per quadrature point.
+    ///
+    /// On a model that has joints already, the joints are replaced: the
+    /// result is always the smooth model plus `releases`.
+    pub fn with_joints(&self, releases: &[Release]) -> StructuralModel {
+        let arc = match &self.smooth {
+            Some(s) => s.clone(),
+            None => std::sync::Arc::new(self.clone()),
+        };
+        let smooth: &StructuralModel = &arc;
+        if releases.is_empty() {
+            return smooth.clone();
+        }
+        smooth.enrich(releases, arc.clone())
+    }
+
+    /// The smooth model (no joints) this one was built from, or itself.
+    pub fn smooth(&self) -> &StructuralModel {
+        self.smooth.as_deref().unwrap_or(self)
+    }
+
+    fn enrich(&self, releases: &[Release], arc: std::sync::Arc<StructuralModel>) -> StructuralModel {
+        let basis = self.basis.with_releases(releases);
+        let n = basis.n();
+        // Smooth index (position in self's q) → index in the enriched q.
+        let mut map = Vec::with_capacity(self.n());
+        for f in Field::ALL {
+            let eo = basis.offset(f);
+            map.extend((0..self.basis.len(f)).map(|k| eo + k));
+        }
+        let embed = |m: &Mat<f64>| {
+            let mut out = Mat::<f64>::zeros(n, n);
+            for (sj, &ej) in map.iter().enumerate() {
+                for (si, &ei) in map.iter().enumerate() {
+                    out[(ei, ej)] = m[(si, sj)];
+                }
+            }
+            out
+        };
+        let (mut a, mut c0, mut c2) = (embed(&self.a), embed(&self.c0), embed(&self.c2));
+        let blade = &self.blade;
+        let tension = Tension::new(blade);
+        let mut ev = [[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3];
+        let field_of = |i: usize| Field::ALL.into_iter().find(|&f| basis.range(f).contains(&i)).expect("index in q");
+        // Breakpoints of the border integrals: the blade's stations and the
+        // joints, from the innermost joint out.
+        let a0 = basis.releases().iter().map(|r| r.station).fold(blade.length, f64::min);
+        let mut bp: Vec<f64> =
+            blade.breakpoints().into_iter().chain(basis.releases().iter().map(|r| r.station)).filter(|&x| x >= a0).collect();
+        bp.push(a0);
+        bp.sort_by(f64::total_cmp);
+        bp.dedup();
+        let (gx, gw) = gauss_legendre(self.quadrature_order);
+        for win in bp.windows(2) {
+            let (lo, hi) = (win[0], win[1]);
+            let (h, c) = (0.5 * (hi - lo), 0.5 * (hi + lo));
+            if h <= 0.0 {
+                continue;
+            }
+            for (&t, &wt) in gx.iter().zip(&gw) {
+                let (x, wq) = (c + h * t, h * wt);
+                let d = Density::at(blade, &tension, x);
+                eval_point(&basis, x, &mut ev);
+                for p in basis.release_indices() {
+                    let fp = field_of(p);
+                    let kp = p - basis.offset(fp);
+                    let ep = &ev[fp as usize];
+                    let dp = [ep[0][kp], ep[1][kp], ep[2][kp]];
+                    if dp == [0.0; 3] {
+                        continue;
+                    }
+                    for i in 0..n {
+                        // Each release–release pair once.
+                        if basis.is_release(i) && i > p {
+                            continue;
+                        }
+                        let fi = field_of(i);
+                        if fi != fp && d.plain {
+                            continue;
+                        }
+                        let ki = i - basis.offset(fi);
+                        let e = &ev[fi as usize];
+                        let [da, d0, d2] = d.pair(wq, fp, dp, fi, [e[0][ki], e[1][ki], e[2][ki]]);
+                        for (m, v) in [(&mut a, da), (&mut c0, d0), (&mut c2, d2)] {
+                            m[(p, i)] += v;
+                            if i != p {
+                                m[(i, p)] += v;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        let mut model = StructuralModel {
+            a,
+            b: Mat::zeros(n, n),
+            c0,
+            c2,
+            recovery: self.recovery.embed(&map, n),
+            quadrature_order: self.quadrature_order,
+            omega: self.omega,
+            blade: self.blade.clone(),
+            basis,
+            smooth: Some(arc),
+        };
+        model.add_tip_mass(true);
         model
     }
 
@@ -254,14 +309,17 @@ impl StructuralModel {
     /// C2 += M (e + L) (G_v(L) + G_w(L)) − M s_v s_vᵀ
     /// ```
     ///
-    /// with s the rows of v and w at the tip (Eq. 9).
-    fn add_tip_mass(&mut self) {
+    /// with s the rows of v and w at the tip (Eq. 9). With `releases_only`,
+    /// only the entries of release coordinates (the smooth ones are in place
+    /// already, see [`Self::with_joints`]).
+    fn add_tip_mass(&mut self, releases_only: bool) {
         let m = self.blade.tip_mass.mass;
         if m == 0.0 {
             return;
         }
         let (n, l) = (self.n(), self.blade.length);
         let mut row = vec![0.0; n];
+        let rel: Vec<bool> = (0..n).map(|i| self.basis.is_release(i)).collect();
         for f in [Field::V, Field::W] {
             if self.basis.field_row(f, 0, l, &mut row).is_err() {
                 continue;
@@ -269,6 +327,9 @@ impl StructuralModel {
             let k = self.point_mass_stiffness(f, l);
             for i in 0..n {
                 for j in 0..n {
+                    if releases_only && !(rel[i] || rel[j]) {
+                        continue;
+                    }
                     self.a[(i, j)] += m * row[i] * row[j];
                     self.c2[(i, j)] += m * k[i * n + j];
                 }
@@ -376,21 +437,131 @@ impl StructuralModel {
         }
         let (gx, gw) = gauss_legendre(self.quadrature_order);
         let mut row = vec![0.0; n];
-        for (&t, &wt) in gx.iter().zip(&gw) {
-            let x = 0.5 * x_m * (t + 1.0);
-            if self.basis.field_row(f, 1, x, &mut row).is_err() {
-                continue;
-            }
-            let w = 0.5 * x_m * wt;
-            for i in 0..n {
-                if row[i] != 0.0 {
-                    for j in 0..n {
-                        g[i * n + j] += w * row[i] * row[j];
+        // Split at the joints inboard of x_m: a slope jump is a kink there.
+        let mut bp: Vec<f64> = self.basis.releases().iter().map(|r| r.station).filter(|&a| a > 0.0 && a < x_m).collect();
+        bp.push(0.0);
+        bp.push(x_m);
+        bp.sort_by(f64::total_cmp);
+        bp.dedup();
+        for win in bp.windows(2) {
+            let (lo, hi) = (win[0], win[1]);
+            let h = 0.5 * (hi - lo);
+            for (&t, &wt) in gx.iter().zip(&gw) {
+                let x = lo + h * (t + 1.0);
+                if self.basis.field_row(f, 1, x, &mut row).is_err() {
+                    continue;
+                }
+                let w = h * wt;
+                for i in 0..n {
+                    if row[i] != 0.0 {
+                        for j in 0..n {
+                            g[i * n + j] += w * row[i] * row[j];
+                        }
                     }
                 }
             }
         }
         g
+    }
+}
+
+/// F, F', F'' of every series at `x` into `ev[field][order][function]`.
+fn eval_point(basis: &Basis, x: f64, ev: &mut [[[f64; Basis::MAX_SERIES_LEN]; 3]; 3]) {
+    for f in Field::ALL {
+        let len = basis.len(f);
+        let e = &mut ev[f as usize];
+        for (k, buf) in e.iter_mut().enumerate().take(if f == Field::Phi { 2 } else { 3 }) {
+            basis.eval(f, k, x, &mut buf[..len]).expect("basis orders 0..=2 are always available");
+        }
+    }
+}
+
+/// Copies the lower triangle of `m` onto the upper.
+fn symmetrize_lower(m: &mut Mat<f64>) {
+    for j in 0..m.ncols() {
+        for i in 0..j {
+            m[(i, j)] = m[(j, i)];
+        }
+    }
+}
+
+/// The energy densities of the blade at one point x (module docs): the one
+/// formula behind the smooth matrices and a joint's border
+/// ([`StructuralModel::with_joints`]).
+struct Density {
+    mass: f64,
+    /// I_c + I_f.
+    ip: f64,
+    ei_vv: f64,
+    ei_ww: f64,
+    ei_vw: f64,
+    gj: f64,
+    /// T̂(x).
+    tension: f64,
+    /// Ω² zeroth-order coefficients of v, w and φ: −m, −m sin²β,
+    /// (I_c − I_f) cos 2θ_i cos²β.
+    z2: [f64; 3],
+    /// m e_g sin θ_s, m e_g cos θ_s.
+    meg_s: f64,
+    meg_c: f64,
+    /// Radius e + x cos β.
+    r: f64,
+    /// No twist and no offset: the families do not couple.
+    plain: bool,
+}
+
+impl Density {
+    fn at(blade: &Blade, tension: &Tension, x: f64) -> Density {
+        let p = blade.props_at(x);
+        let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
+        let (s_s, c_s) = p.structural_twist.sin_cos();
+        // Precone β: the flap direction leans towards the shaft by β, so w
+        // moves a point radially by −w sin β (softening −m Ω² sin²β w²), and
+        // the propeller moment acts about the leaning axis (cos²β).
+        let (sb, cb) = blade.precone.sin_cos();
+        let cos2i = (2.0 * p.inertial_twist).cos();
+        let meg = p.mass * p.cg_offset;
+        Density {
+            mass: p.mass,
+            ip: p.chordwise_inertia + p.flapwise_inertia,
+            ei_vv,
+            ei_ww,
+            ei_vw,
+            gj: p.torsion_stiffness,
+            tension: tension.at(x),
+            z2: [-p.mass, -p.mass * sb * sb, (p.chordwise_inertia - p.flapwise_inertia) * cos2i * cb * cb],
+            meg_s: meg * s_s,
+            meg_c: meg * c_s,
+            r: blade.hub_radius + x * cb,
+            plain: p.is_plain(),
+        }
+    }
+
+    /// (A, C0, C2) densities of the pair of shape functions `i` (series
+    /// `fi`, values `[F, F', F'']`) and `j`, times the weight `wq`.
+    #[inline]
+    fn pair(&self, wq: f64, fi: Field, i: [f64; 3], fj: Field, j: [f64; 3]) -> [f64; 3] {
+        use Field::*;
+        match (fi, fj) {
+            (V, V) | (W, W) => {
+                let ei = if fi == V { self.ei_vv } else { self.ei_ww };
+                [
+                    wq * self.mass * i[0] * j[0],
+                    wq * ei * i[2] * j[2],
+                    wq * (self.tension * i[1] * j[1] + self.z2[fi as usize] * i[0] * j[0]),
+                ]
+            }
+            (Phi, Phi) => [wq * self.ip * i[0] * j[0], wq * self.gj * i[1] * j[1], wq * (self.z2[2] * i[0] * j[0])],
+            // ∫ EI_vw v'' w''.
+            (W, V) => [0.0, wq * self.ei_vw * i[2] * j[2], 0.0],
+            (V, W) => self.pair(wq, W, j, V, i),
+            // T: −m e_g sinθ_s v̇ φ̇;  U/Ω²: m e_g sinθ_s (v − r v') φ.
+            (Phi, V) => [-(wq * self.meg_s * j[0] * i[0]), 0.0, wq * self.meg_s * (j[0] - self.r * j[1]) * i[0]],
+            (V, Phi) => self.pair(wq, Phi, j, V, i),
+            // T: +m e_g cosθ_s ẇ φ̇;  U/Ω²: m e_g cosθ_s r w' φ.
+            (Phi, W) => [wq * self.meg_c * j[0] * i[0], 0.0, wq * self.meg_c * self.r * j[1] * i[0]],
+            (W, Phi) => self.pair(wq, Phi, j, W, i),
+        }
     }
 }
 

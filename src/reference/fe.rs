@@ -39,6 +39,16 @@
 //! plus root springs `½ k θ²` and root dampers (Rayleigh function `½ c θ̇²`)
 //! on the root slopes / root pitch.
 //!
+//! # Joints (double nodes)
+//!
+//! A joint ([`FeJoint`], [`FeOptions::joints`]) at station `a` puts a node
+//! at `a` and gives the element outboard of it its own copy of the released
+//! DOF: its own slope `w'(a⁺)` (flap hinge) or `v'(a⁺)` (lag hinge), or its
+//! own twist `φ(a⁺)` (pitch joint). The displacement stays shared. A joint
+//! spring and damper act on the jump, `½ k (θ⁺ − θ⁻)²` and `½ c (θ̇⁺ − θ̇⁻)²`.
+//! The mesh is uniform between the joints (element counts proportional to
+//! the segment lengths).
+//!
 //! # Discretization
 //!
 //! `n` equal elements. Flap `w` and lag `v` use Hermite cubic elements (nodal
@@ -165,8 +175,21 @@ pub enum Family {
     Torsion = 2,
 }
 
-/// Options of [`fe_modes_with`].
+/// A joint of the FE model: a released DOF at a node (module docs, "Joints").
 #[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FeJoint {
+    /// Lag (v' released), Flap (w' released) or Torsion (φ released).
+    pub family: Family,
+    /// Station (m), strictly inside the blade.
+    pub x: f64,
+    /// Spring on the jump (N m/rad), ≥ 0.
+    pub k: f64,
+    /// Damper on the jump (N m s/rad), ≥ 0.
+    pub c: f64,
+}
+
+/// Options of [`fe_modes_with`].
+#[derive(Debug, Clone, PartialEq)]
 pub struct FeOptions {
     /// Number of elements (1..=[`MAX_ELEMENTS`]); 100–200 recommended.
     pub elements: usize,
@@ -176,6 +199,8 @@ pub struct FeOptions {
     /// centrifugal tension Ω² M (e + L) it adds along the whole span, and
     /// its in-plane softening −Ω² M v(L)² (see the module docs).
     pub tip_mass: f64,
+    /// Joints with released DOFs (module docs, "Joints").
+    pub joints: Vec<FeJoint>,
 }
 
 /// Largest accepted element count (dense matrices).
@@ -183,7 +208,7 @@ pub const MAX_ELEMENTS: usize = 1000;
 
 impl FeOptions {
     pub fn new(elements: usize) -> Self {
-        FeOptions { elements, max_modes: 40, tip_mass: 0.0 }
+        FeOptions { elements, max_modes: 40, tip_mass: 0.0, joints: Vec::new() }
     }
 }
 
@@ -202,6 +227,9 @@ pub struct FeShape {
     pub phi: Vec<c64>,
     /// `φ` at the element midpoints (interior node of the quadratic element).
     pub phi_mid: Vec<c64>,
+    /// At each joint node, the released DOF of the element outboard of it:
+    /// (family, node index, value of `v'`, `w'` or `φ` on the tip side).
+    pub released: Vec<(Family, usize, c64)>,
 }
 
 /// One eigenmode.
@@ -296,53 +324,69 @@ impl FeSolution {
 impl FeShape {
     /// Element index, local coordinate `ξ ∈ [0,1]` and length for `x`
     /// (clamped to the blade).
+    /// Element index, local coordinate `ξ ∈ [0,1]` and length for `x`
+    /// (clamped to the blade); at a node, the element outboard of it.
     fn locate(&self, x: f64) -> (usize, f64, f64) {
         let n = self.nodes.len() - 1;
         let l = self.nodes[n];
         let x = if x.is_nan() { 0.0 } else { x.clamp(0.0, l) };
-        let h = l / n as f64;
-        let e = ((x / h).floor() as usize).min(n - 1);
+        let e = self.nodes[1..].partition_point(|&b| b <= x).min(n - 1);
+        let h = self.nodes[e + 1] - self.nodes[e];
         let xi = ((x - self.nodes[e]) / h).clamp(0.0, 1.0);
         (e, xi, h)
     }
 
-    fn hermite(vals: &[c64], slopes: &[c64], e: usize, xi: f64, h: f64, d: usize) -> c64 {
+    /// The value of the released DOF of `family` on the tip side of node
+    /// `node`, if a joint is there.
+    fn released_at(&self, family: Family, node: usize) -> Option<c64> {
+        self.released.iter().find(|r| r.0 == family && r.1 == node).map(|r| r.2)
+    }
+
+    fn hermite(&self, family: Family, x: f64, d: usize) -> c64 {
+        let (vals, slopes) = if family == Family::Lag { (&self.v, &self.v_x) } else { (&self.w, &self.w_x) };
+        let (e, xi, h) = self.locate(x);
         let n = hermite_basis(xi, h, d);
         let scale = h.powi(-(d as i32));
-        (vals[e] * n[0] + slopes[e] * n[1] + vals[e + 1] * n[2] + slopes[e + 1] * n[3]) * scale
+        let left = self.released_at(family, e).unwrap_or(slopes[e]);
+        (vals[e] * n[0] + left * n[1] + vals[e + 1] * n[2] + slopes[e + 1] * n[3]) * scale
     }
 
     /// `w(x)`.
     pub fn w_at(&self, x: f64) -> c64 {
-        let (e, xi, h) = self.locate(x);
-        Self::hermite(&self.w, &self.w_x, e, xi, h, 0)
+        self.hermite(Family::Flap, x, 0)
+    }
+    /// `w'(x)`; at a flap hinge, the tip side.
+    pub fn w_x_at(&self, x: f64) -> c64 {
+        self.hermite(Family::Flap, x, 1)
     }
     /// `w''(x)` (element-wise second derivative of the Hermite cubic).
     pub fn w_xx(&self, x: f64) -> c64 {
-        let (e, xi, h) = self.locate(x);
-        Self::hermite(&self.w, &self.w_x, e, xi, h, 2)
+        self.hermite(Family::Flap, x, 2)
     }
     /// `v(x)`.
     pub fn v_at(&self, x: f64) -> c64 {
-        let (e, xi, h) = self.locate(x);
-        Self::hermite(&self.v, &self.v_x, e, xi, h, 0)
+        self.hermite(Family::Lag, x, 0)
     }
     /// `v''(x)`.
     pub fn v_xx(&self, x: f64) -> c64 {
-        let (e, xi, h) = self.locate(x);
-        Self::hermite(&self.v, &self.v_x, e, xi, h, 2)
+        self.hermite(Family::Lag, x, 2)
     }
-    /// `φ(x)` (quadratic interpolant).
+    fn phi_nodes(&self, e: usize) -> (c64, c64, c64) {
+        (self.released_at(Family::Torsion, e).unwrap_or(self.phi[e]), self.phi_mid[e], self.phi[e + 1])
+    }
+    /// `φ(x)` (quadratic interpolant); at a pitch joint, the tip side.
     pub fn phi_at(&self, x: f64) -> c64 {
         let (e, xi, _) = self.locate(x);
         let n = quad_basis(xi);
-        self.phi[e] * n[0] + self.phi_mid[e] * n[1] + self.phi[e + 1] * n[2]
+        let (a, m, b) = self.phi_nodes(e);
+        a * n[0] + m * n[1] + b * n[2]
     }
     /// `φ'(x)`.
     pub fn phi_x(&self, x: f64) -> c64 {
         let (e, xi, h) = self.locate(x);
         let d = quad_basis_d(xi);
-        (self.phi[e] * d[0] + self.phi_mid[e] * d[1] + self.phi[e + 1] * d[2]) * (1.0 / h)
+        let (a, m, b) = self.phi_nodes(e);
+        (a * d[0] + m * d[1] + b * d[2]) * (1.0 / h)
     }
 }
 
@@ -529,10 +573,14 @@ struct Mesh {
     tip_mass: f64,
     /// sin²β of the precone β: the radial softening share of w.
     sin2: f64,
+    /// Joints: (family, node, index of the extra DOF in its family).
+    released: Vec<(Family, usize, usize)>,
+    /// DOFs per family with the joints' extra DOFs: [lag, flap, torsion].
+    sizes: [usize; 3],
 }
 
 impl Mesh {
-    fn new(blade: &Blade, n: usize, tip_mass: f64) -> Result<Mesh, FeError> {
+    fn new(blade: &Blade, n: usize, tip_mass: f64, joints: &[FeJoint]) -> Result<Mesh, FeError> {
         let l = blade.length;
         let omega2 = blade.omega().powi(2);
         let e_hub = blade.hub_radius;
@@ -541,7 +589,25 @@ impl Mesh {
             Sections::Uniform(_) => Vec::new(),
             Sections::Tabulated(_) => blade.breakpoints(),
         };
-        let nodes: Vec<f64> = (0..=n).map(|i| if i == n { l } else { i as f64 * l / n as f64 }).collect();
+        // Uniform between the joints, with a node at each joint.
+        let mut cuts: Vec<f64> = joints.iter().map(|j| j.x).collect();
+        cuts.push(0.0);
+        cuts.push(l);
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let mut nodes = vec![0.0];
+        for w in cuts.windows(2) {
+            let k = ((n as f64 * (w[1] - w[0]) / l).round() as usize).max(1);
+            nodes.extend((1..=k).map(|i| if i == k { w[1] } else { w[0] + i as f64 * (w[1] - w[0]) / k as f64 }));
+        }
+        let n = nodes.len() - 1;
+        let mut sizes = [2 * (n + 1), 2 * (n + 1), 2 * n + 1];
+        let mut released = Vec::new();
+        for j in joints {
+            let node = nodes.iter().position(|&x| x == j.x).expect("a node at every joint");
+            released.push((j.family, node, sizes[j.family as usize]));
+            sizes[j.family as usize] += 1;
+        }
         // ∫_a^b m(ξ)(e + ξ) dξ.
         let cf = |a: f64, b: f64| -> f64 {
             quadrature(a, b, &breaks).iter().map(|&(x, w)| w * blade.props_at(x).mass * (e_hub + x * cb) * cb).sum::<f64>()
@@ -563,7 +629,27 @@ impl Mesh {
             }
             points.push(pts);
         }
-        Ok(Mesh { nodes, omega2, points, tip_mass, sin2: blade.precone.sin().powi(2) })
+        Ok(Mesh { nodes, omega2, points, tip_mass, sin2: blade.precone.sin().powi(2), released, sizes })
+    }
+
+    /// Global DOFs of element `e` in a bending family (`v, v'` resp. `w, w'`
+    /// at both nodes), the left slope replaced by a joint's extra DOF.
+    fn bend_dofs(&self, fam: Family, e: usize) -> [usize; 4] {
+        let mut d = [2 * e, 2 * e + 1, 2 * e + 2, 2 * e + 3];
+        if let Some(r) = self.released.iter().find(|r| r.0 == fam && r.1 == e) {
+            d[1] = r.2;
+        }
+        d
+    }
+
+    /// Global torsion DOFs of element `e` (left node, midpoint, right node),
+    /// the left node replaced by a pitch joint's extra DOF.
+    fn tors_dofs(&self, e: usize) -> [usize; 3] {
+        let mut d = [2 * e, 2 * e + 1, 2 * e + 2];
+        if let Some(r) = self.released.iter().find(|r| r.0 == Family::Torsion && r.1 == e) {
+            d[0] = r.2;
+        }
+        d
     }
 
     /// The propeller-moment stiffness per Ω²: `(I_c − I_f) cos 2θ_i cos²β`.
@@ -581,16 +667,15 @@ impl Mesh {
     fn assemble(&self) -> ([FamilyMatrices; 3], Cross) {
         let n = self.points.len();
         let omega2 = self.omega2;
-        let nb = 2 * (n + 1);
-        let nt = 2 * n + 1;
+        let [nv, nw, nt] = self.sizes;
         let zeros = |k| FamilyMatrices { m: Mat::zeros(k, k), k: Mat::zeros(k, k) };
-        let (mut lag, mut flap, mut tor) = (zeros(nb), zeros(nb), zeros(nt));
+        let (mut lag, mut flap, mut tor) = (zeros(nv), zeros(nw), zeros(nt));
         let mut cross = Cross {
-            k_vw: Mat::zeros(nb, nb),
-            m_vp: Mat::zeros(nb, nt),
-            k_vp: Mat::zeros(nb, nt),
-            m_wp: Mat::zeros(nb, nt),
-            k_wp: Mat::zeros(nb, nt),
+            k_vw: Mat::zeros(nv, nw),
+            m_vp: Mat::zeros(nv, nt),
+            k_vp: Mat::zeros(nv, nt),
+            m_wp: Mat::zeros(nw, nt),
+            k_wp: Mat::zeros(nw, nt),
         };
         for (e, pts) in self.points.iter().enumerate() {
             let he = self.h(e);
@@ -642,26 +727,26 @@ impl Mesh {
                     }
                 }
             }
-            let base = 2 * e;
+            let (dv, dw, dt) = (self.bend_dofs(Family::Lag, e), self.bend_dofs(Family::Flap, e), self.tors_dofs(e));
             for i in 0..4 {
                 for j in 0..4 {
-                    lag.m[(base + i, base + j)] += mb[i][j];
-                    flap.m[(base + i, base + j)] += mb[i][j];
-                    flap.k[(base + i, base + j)] += kf[i][j];
-                    lag.k[(base + i, base + j)] += kl[i][j];
-                    cross.k_vw[(base + i, base + j)] += kvw[i][j];
+                    lag.m[(dv[i], dv[j])] += mb[i][j];
+                    flap.m[(dw[i], dw[j])] += mb[i][j];
+                    flap.k[(dw[i], dw[j])] += kf[i][j];
+                    lag.k[(dv[i], dv[j])] += kl[i][j];
+                    cross.k_vw[(dv[i], dw[j])] += kvw[i][j];
                 }
                 for j in 0..3 {
-                    cross.m_vp[(base + i, base + j)] += mvp[i][j];
-                    cross.k_vp[(base + i, base + j)] += kvp[i][j];
-                    cross.m_wp[(base + i, base + j)] += mwp[i][j];
-                    cross.k_wp[(base + i, base + j)] += kwp[i][j];
+                    cross.m_vp[(dv[i], dt[j])] += mvp[i][j];
+                    cross.k_vp[(dv[i], dt[j])] += kvp[i][j];
+                    cross.m_wp[(dw[i], dt[j])] += mwp[i][j];
+                    cross.k_wp[(dw[i], dt[j])] += kwp[i][j];
                 }
             }
             for i in 0..3 {
                 for j in 0..3 {
-                    tor.m[(base + i, base + j)] += mt[i][j];
-                    tor.k[(base + i, base + j)] += kt[i][j];
+                    tor.m[(dt[i], dt[j])] += mt[i][j];
+                    tor.k[(dt[i], dt[j])] += kt[i][j];
                 }
             }
         }
@@ -686,10 +771,10 @@ impl Mesh {
         let (mut num, mut den) = (spring, 0.0);
         for (e, pts) in self.points.iter().enumerate() {
             let he = self.h(e);
-            let b = 2 * e;
-            let lv = &full[0][b..b + 4];
-            let fw = &full[1][b..b + 4];
-            let tp = &full[2][b..b + 3];
+            let gather4 = |f: Family| self.bend_dofs(f, e).map(|i| full[f as usize][i]);
+            let (lv, fw) = (gather4(Family::Lag), gather4(Family::Flap));
+            let tp = self.tors_dofs(e).map(|i| full[2][i]);
+            let (lv, fw, tp) = (&lv[..], &fw[..], &tp[..]);
             for q in pts {
                 let p = &q.props;
                 let dot4 = |c: [f64; 4], v: &[f64]| -> f64 { c.iter().zip(v).map(|(a, b)| a * b).sum() };
@@ -716,7 +801,7 @@ impl Mesh {
             }
         }
         // The tip mass (tension is in q.tension already).
-        let tip = full[0].len() - 2;
+        let tip = 2 * self.points.len();
         let (vl, wl) = (full[0][tip], full[1][tip]);
         num -= omega2 * self.tip_mass * (vl * vl + self.sin2 * wl * wl);
         den += self.tip_mass * (vl * vl + wl * wl);
@@ -727,25 +812,35 @@ impl Mesh {
 /// A reduced DOF: a combination of full DOFs `(family, index, coefficient)`.
 type Combo = Vec<(Family, usize, f64)>;
 
+/// A spring `k` and damper `c` on the combination `Σ coef · x_r` of reduced
+/// DOFs (a root slope, or the jump across a joint).
+type Spring = (Vec<(usize, f64)>, f64, f64);
+
 /// One independently solvable block of reduced DOFs.
 struct Block {
     dofs: Vec<Combo>,
-    /// `(reduced index, k, c)` root spring/damper on a reduced DOF.
-    springs: Vec<(usize, f64, f64)>,
+    springs: Vec<Spring>,
 }
 
-fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
-    let nb = 2 * (n + 1);
-    let nt = 2 * n + 1;
+impl Block {
+    /// Reduced index of the plain full DOF `(fam, i)`.
+    fn index_of(&self, fam: Family, i: usize) -> Option<usize> {
+        self.dofs.iter().position(|d| d.len() == 1 && d[0].0 == fam && d[0].1 == i)
+    }
+}
+
+fn build_blocks(root: &FeRoot, mesh: &Mesh, joints: &[FeJoint]) -> Vec<Block> {
+    let [nv, nw, nt] = mesh.sizes;
     // Bending family: drop the root translation (index 0); slope (index 1)
     // per option.
     let bending = |fam: Family, opt: &RootSlope| -> Block {
         let mut dofs: Combo = Vec::new();
         let mut block = Block { dofs: Vec::new(), springs: Vec::new() };
         if let RootSlope::Hinge { k, c } = *opt {
-            block.springs.push((0, k, c));
+            block.springs.push((vec![(0, 1.0)], k, c));
             block.dofs.push(vec![(fam, 1, 1.0)]);
         }
+        let nb = if fam == Family::Lag { nv } else { nw };
         for i in 2..nb {
             dofs.push((fam, i, 1.0));
         }
@@ -758,7 +853,7 @@ fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
             blocks.push(bending(Family::Flap, &root.flap));
             let mut tb = Block { dofs: Vec::new(), springs: Vec::new() };
             if let RootSlope::Hinge { k, c } = root.torsion {
-                tb.springs.push((0, k, c));
+                tb.springs.push((vec![(0, 1.0)], k, c));
                 tb.dofs.push(vec![(Family::Torsion, 0, 1.0)]);
             }
             tb.dofs.extend((1..nt).map(|i| vec![(Family::Torsion, i, 1.0)]));
@@ -781,9 +876,19 @@ fn build_blocks(root: &FeRoot, n: usize) -> Vec<Block> {
                 master.push((Family::Torsion, 0, sn));
             }
             let mut dofs = vec![master];
-            dofs.extend((2..nb).map(|i| vec![(Family::Flap, i, 1.0)]));
+            dofs.extend((2..nw).map(|i| vec![(Family::Flap, i, 1.0)]));
             dofs.extend((1..nt).map(|i| vec![(Family::Torsion, i, 1.0)]));
             blocks.push(Block { dofs, springs: Vec::new() });
+        }
+    }
+    // Joint springs and dampers on the jump: the extra DOF minus the
+    // inboard one (the node's slope, or its twist).
+    for (j, &(fam, node, extra)) in joints.iter().zip(&mesh.released) {
+        let inboard = if fam == Family::Torsion { 2 * node } else { 2 * node + 1 };
+        for b in blocks.iter_mut() {
+            if let (Some(p), Some(m)) = (b.index_of(fam, extra), b.index_of(fam, inboard)) {
+                b.springs.push((vec![(p, 1.0), (m, -1.0)], j.k, j.c));
+            }
         }
     }
     blocks
@@ -811,8 +916,12 @@ fn reduce(block: &Block, fam: &[FamilyMatrices; 3], cross: &Cross, stiffness: bo
         }
     }
     if stiffness {
-        for &(r, k, _) in &block.springs {
-            out[(r, r)] += k;
+        for (s, k, _) in &block.springs {
+            for &(a, ca) in s {
+                for &(b, cb) in s {
+                    out[(a, b)] += k * ca * cb;
+                }
+            }
         }
     }
     out
@@ -892,10 +1001,10 @@ fn modal_basis(m: &Mat<f64>, k: &Mat<f64>, omega2: f64) -> Result<(Vec<f64>, Mat
     Ok((lambdas, basis))
 }
 
-fn solve_block(m: &Mat<f64>, k: &Mat<f64>, springs: &[(usize, f64, f64)], omega2: f64) -> Result<Vec<RawMode>, FeError> {
+fn solve_block(m: &Mat<f64>, k: &Mat<f64>, springs: &[Spring], omega2: f64) -> Result<Vec<RawMode>, FeError> {
     let nr = m.nrows();
     let (lambdas, phi) = modal_basis(m, k, omega2)?;
-    let damped: Vec<(usize, f64)> = springs.iter().filter(|s| s.2 > 0.0).map(|s| (s.0, s.2)).collect();
+    let damped: Vec<(&[(usize, f64)], f64)> = springs.iter().filter(|s| s.2 > 0.0).map(|s| (&s.0[..], s.2)).collect();
     if damped.is_empty() {
         return Ok(lambdas
             .iter()
@@ -906,13 +1015,13 @@ fn solve_block(m: &Mat<f64>, k: &Mat<f64>, springs: &[(usize, f64, f64)], omega2
             })
             .collect());
     }
-    // D = Φᵀ C Φ with C diagonal on the damped DOFs.
+    // D = Φᵀ C Φ with C = Σ c s sᵀ over the dampers.
     let mut d = Mat::<f64>::zeros(nr, nr);
-    for &(r, c) in &damped {
+    for &(s, c) in &damped {
+        let g: Vec<f64> = (0..nr).map(|i| s.iter().map(|&(r, cr)| cr * phi[(r, i)]).sum()).collect();
         for i in 0..nr {
-            let pi = c * phi[(r, i)];
             for j in 0..nr {
-                d[(i, j)] += pi * phi[(r, j)];
+                d[(i, j)] += c * g[i] * g[j];
             }
         }
     }
@@ -979,18 +1088,26 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
     if !(options.tip_mass.is_finite() && options.tip_mass >= 0.0) {
         return Err(FeError::InvalidInput { name: "tip_mass", value: options.tip_mass, reason: "must be finite and non-negative (kg)" });
     }
-    let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass)?;
+    for j in &options.joints {
+        if !(j.x.is_finite() && j.x > 0.0 && j.x < blade.length) {
+            return Err(FeError::InvalidInput { name: "joint x", value: j.x, reason: "must be strictly inside the blade" });
+        }
+        if !(j.k.is_finite() && j.k >= 0.0 && j.c.is_finite() && j.c >= 0.0) {
+            return Err(FeError::InvalidInput { name: "joint k, c", value: j.k, reason: "must be finite and >= 0" });
+        }
+    }
+    let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass, &options.joints)?;
     let (fam, cross) = mesh.assemble();
     let omega2 = mesh.omega2;
     let mut modes = Vec::new();
     let mut real_modes = Vec::new();
-    let mut blocks = build_blocks(root, n);
+    let mut blocks = build_blocks(root, &mesh, &options.joints);
     if !blade.is_plain() {
         // Twist or a cg offset couple every family: one block.
         let mut one = Block { dofs: Vec::new(), springs: Vec::new() };
         for b in blocks.drain(..) {
             let shift = one.dofs.len();
-            one.springs.extend(b.springs.iter().map(|&(r, k, c)| (r + shift, k, c)));
+            one.springs.extend(b.springs.iter().map(|(s, k, c)| (s.iter().map(|&(r, cr)| (r + shift, cr)).collect(), *k, *c)));
             one.dofs.extend(b.dofs);
         }
         blocks.push(one);
@@ -1018,7 +1135,7 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
         let (x, y) = (a.s.0.hypot(a.s.1), b.s.0.hypot(b.s.1));
         x.total_cmp(&y)
     });
-    Ok(FeSolution { blade: blade.clone(), root: *root, elements: n, modes, real_modes })
+    Ok(FeSolution { blade: blade.clone(), root: *root, elements: mesh.points.len(), modes, real_modes })
 }
 
 /// Expand a reduced eigenvector to the full family DOFs, normalize, and
@@ -1040,7 +1157,10 @@ fn finish_mode(raw: &RawMode, block: &Block, fam: &[FamilyMatrices; 3], mesh: &M
                 continue;
             }
             let mut row = c64::new(0.0, 0.0);
-            for j in i.saturating_sub(3)..(i + 4).min(v.len()) {
+            // The element band, plus the joints' extra DOFs at the end.
+            let band = i.saturating_sub(3)..(i + 4).min(v.len());
+            let extra = (mesh.sizes[f] - mesh.released.iter().filter(|r| r.0 as usize == f).count()).max(band.end)..v.len();
+            for j in band.chain(extra) {
                 row += v[j] * m[(i, j)];
             }
             e += (v[i].conj() * row).re;
@@ -1055,7 +1175,8 @@ fn finish_mode(raw: &RawMode, block: &Block, fam: &[FamilyMatrices; 3], mesh: &M
     // Phase: largest nodal displacement of the dominant family real > 0.
     let dom = (0..3).max_by(|&a, &b| fractions[a].total_cmp(&fractions[b])).unwrap_or(0);
     let step = if dom == 2 { 1 } else { 2 };
-    let pivot = full[dom].iter().step_by(step).copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or(c64::new(1.0, 0.0));
+    let nodal = if dom == 2 { 2 * mesh.points.len() + 1 } else { 2 * (mesh.points.len() + 1) };
+    let pivot = full[dom][..nodal].iter().step_by(step).copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or(c64::new(1.0, 0.0));
     let phase = if pivot.norm() > 0.0 { pivot.conj() * (1.0 / pivot.norm()) } else { c64::new(1.0, 0.0) };
     let scale = phase * (1.0 / total.sqrt());
     for v in full.iter_mut() {
@@ -1068,20 +1189,24 @@ fn finish_mode(raw: &RawMode, block: &Block, fam: &[FamilyMatrices; 3], mesh: &M
     if raw.undamped {
         let re = |v: &Vec<c64>| v.iter().map(|z| z.re).collect::<Vec<f64>>();
         let real = [re(&full[0]), re(&full[1]), re(&full[2])];
-        let spring: f64 = block.springs.iter().map(|&(r, k, _)| k * (raw.x[r] * scale).re.powi(2)).sum();
+        let spring: f64 =
+            block.springs.iter().map(|(s, k, _)| k * s.iter().map(|&(r, cr)| cr * (raw.x[r] * scale).re).sum::<f64>().powi(2)).sum();
         if let Some(lam) = mesh.rayleigh(&real, spring) {
             (s, unstable) = if lam >= 0.0 { (c64::new(0.0, lam.sqrt()), false) } else { (c64::new((-lam).sqrt(), 0.0), true) };
         }
     }
+    let released = mesh.released.iter().map(|&(f, node, i)| (f, node, full[f as usize][i])).collect();
     let [lag, flap, tor] = full;
+    let (nb, nt) = (2 * (mesh.points.len() + 1), 2 * mesh.points.len() + 1);
     let shape = FeShape {
         nodes: mesh.nodes.clone(),
-        v: lag.iter().step_by(2).copied().collect(),
-        v_x: lag.iter().skip(1).step_by(2).copied().collect(),
-        w: flap.iter().step_by(2).copied().collect(),
-        w_x: flap.iter().skip(1).step_by(2).copied().collect(),
-        phi: tor.iter().step_by(2).copied().collect(),
-        phi_mid: tor.iter().skip(1).step_by(2).copied().collect(),
+        v: lag[..nb].iter().step_by(2).copied().collect(),
+        v_x: lag[..nb].iter().skip(1).step_by(2).copied().collect(),
+        w: flap[..nb].iter().step_by(2).copied().collect(),
+        w_x: flap[..nb].iter().skip(1).step_by(2).copied().collect(),
+        phi: tor[..nt].iter().step_by(2).copied().collect(),
+        phi_mid: tor[..nt].iter().skip(1).step_by(2).copied().collect(),
+        released,
     };
     Ok(FeMode { s: (s.re, s.im), omega: if raw.real { 0.0 } else { s.im.abs() }, unstable, fractions, shape })
 }

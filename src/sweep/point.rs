@@ -231,6 +231,9 @@ impl<'a> Sweep<'a> {
         let mut dynamic_station = false;
         // Validate once with the base values (stations, finiteness, counts).
         assemble(model, model.omega(), set, &base)?;
+        // A joint whose station moves changes the model itself: each point
+        // then takes the full path with the model rebuilt for its joints.
+        dynamic_station |= set.joints.iter().any(|j| j.station_uses_params);
         for c in &set.conditions {
             dynamic_station |= c.station_uses_params;
             let x = c.station.eval(&base, &crate::constraints::station_values(blade, model.omega())).clamp(0.0, blade.length);
@@ -392,8 +395,9 @@ impl<'a> Sweep<'a> {
         } else if damped {
             s.finish(n)
         } else {
-            let sys: System =
-                assemble(self.model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
+            let model = crate::constraints::assemble::jointed(self.model, self.set, &s.params)
+                .map_err(|source| SweepError::Assemble { point: p, source })?;
+            let sys: System = assemble(&model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
             let sol = modal::solve(&sys, dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
             let mut q = Vec::new();
             let modes = sol

@@ -96,6 +96,27 @@ at x = L:
     )
 }
 
+/// Joints (issue 14): the sugar, the plain forms and sided quantities, at a
+/// station that is a parameter.
+fn joints() -> (ConstraintSet, ConstraintSet) {
+    both!(
+        r#"param a = 0.3
+param kh = 1e3
+at x = 0:
+  v' = 0; w' = 0; phi = 0
+at x = a*L:
+  flap hinge, spring kh, damper 5
+  M_eta + kh*jump(w') = 0
+at x = 0.8*L:
+  pitch joint, moment 20
+  load on outboard(phi) = -3*jump(phi)
+at x = 0.9*L:
+  release v'
+  spring 2e4 on jump(v')
+"#
+    )
+}
+
 // ---------------------------------------------------------------- compare
 
 fn rel_close(a: f64, b: f64) -> bool {
@@ -138,6 +159,10 @@ fn assert_same_structure(m: &ConstraintSet, t: &ConstraintSet) {
     assert_eq!(m.name, "constraint!");
     assert_eq!(m.params, t.params);
     assert_eq!(&*m.source, &*t.source);
+    assert_eq!(m.joints.len(), t.joints.len());
+    for (a, b) in m.joints.iter().zip(&t.joints) {
+        assert_eq!((a.kind, a.field, &a.origin, a.station_uses_params), (b.kind, b.field, &b.origin, b.station_uses_params));
+    }
     assert_eq!(m.conditions.len(), t.conditions.len());
     for (a, b) in m.conditions.iter().zip(&t.conditions) {
         assert_eq!(a.kind, b.kind);
@@ -156,9 +181,9 @@ fn check(sets: &(ConstraintSet, ConstraintSet), overrides: &[(&str, f64)]) -> Re
     let pm = m.bind(&ov).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let pt = t.bind(&ov).map_err(|e| TestCaseError::fail(e.to_string()))?;
     prop_assert_eq!(&pm, &pt);
-    let model = &*MODEL;
-    let sm = assemble(model, model.omega(), m, &pm).map_err(|e| TestCaseError::fail(e.to_string()))?;
-    let st = assemble(model, model.omega(), t, &pt).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let model = auxblade::constraints::assemble::jointed(&MODEL, t, &pt).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let sm = assemble(&model, model.omega(), m, &pm).map_err(|e| TestCaseError::fail(e.to_string()))?;
+    let st = assemble(&model, model.omega(), t, &pt).map_err(|e| TestCaseError::fail(e.to_string()))?;
     assert_systems(&sm, &st)?;
     Ok(sm)
 }
@@ -181,9 +206,21 @@ fn row_is_nonzero(m: &Mat<f64>, i: usize) -> bool {
 
 #[test]
 fn structures_agree() {
-    for (m, t) in [delta3(), articulated(), loads(), stations_in_l()] {
+    for (m, t) in [delta3(), articulated(), loads(), stations_in_l(), joints()] {
         assert_same_structure(&m, &t);
     }
+}
+
+#[test]
+fn joints_agree_and_move_with_their_parameter() {
+    let j = joints();
+    assert_eq!(j.1.joints.len(), 3);
+    let a = check(&j, &[]).unwrap();
+    let b = check(&j, &[("a", 0.55), ("kh", 40.0)]).unwrap();
+    assert_eq!(a.n(), MODEL.n() + 3, "one coordinate per joint");
+    assert!(max_abs_diff(&a.a, &b.a) > 0.0, "moving the hinge changes the border of A");
+    // The moment M_c = 20 of the pitch joint is the constant load on jump(phi).
+    assert!(a.f.iter().any(|&v| v == 20.0), "{:?}", a.f);
 }
 
 #[test]

@@ -15,6 +15,9 @@ mod common;
 mod eigen_methods;
 #[cfg(feature = "text")]
 mod error_estimate;
+/// Joints anywhere on the blade (issue 14).
+#[cfg(feature = "text")]
+mod joints;
 #[cfg(feature = "text")]
 mod macro_vs_text;
 mod no_default_features;

@@ -429,6 +429,6 @@ fn fe_rejects_bad_input() {
     let hinge = FeRoot::new(RootSlope::Clamped, RootSlope::Hinge { k: 0.0, c: -1.0 }, RootSlope::Clamped);
     assert!(fe_modes(&blade, &hinge, 10).is_err());
     assert!(fe_modes(&blade, &FeRoot::delta3_hinge(f64::INFINITY), 10).is_err());
-    let opts = FeOptions { elements: 20, max_modes: 5, tip_mass: 0.0 };
+    let opts = FeOptions { max_modes: 5, ..FeOptions::new(20) };
     assert_eq!(fe_modes_with(&blade, &root, &opts).unwrap().modes.len(), 5);
 }

@@ -40,7 +40,7 @@ fn qt(f: Field, x: u8, t: u8) -> Quantity {
 }
 
 fn resultant(kind: QuantityKind) -> Quantity {
-    Quantity { kind, x_order: 0, t_order: 0 }
+    Quantity::resultant(kind)
 }
 
 /// The terms of `c`, evaluated.

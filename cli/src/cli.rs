@@ -482,7 +482,13 @@ fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<S
         };
         let set = ConstraintSet::from_program(&name, &src, &prog);
         let n_c = set.n_constraints();
-        let _ = writeln!(out, "{name}: {} parameter(s), {n_c} constraint(s), {} load(s)", prog.params.len(), set.conditions.len() - n_c);
+        let joints = if prog.joints.is_empty() { String::new() } else { format!(", {} joint(s)", prog.joints.len()) };
+        let _ = writeln!(
+            out,
+            "{name}: {} parameter(s), {n_c} constraint(s), {} load(s){joints}",
+            prog.params.len(),
+            set.conditions.len() - n_c
+        );
         for p in &prog.params {
             match p.default {
                 Some(v) => {
@@ -494,6 +500,21 @@ fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<S
             }
         }
         let vals: Vec<f64> = prog.params.iter().map(|p| p.default.unwrap_or(f64::NAN)).collect();
+        let names = prog.param_names();
+        for j in &prog.joints {
+            let q = auxblade_grammar::ir::Joint::order_name(j.field);
+            let (what, function) = match j.field {
+                auxblade_grammar::ir::Field::Phi => ("phi", "the step H(x - a)"),
+                auxblade_grammar::ir::Field::V => ("v", "the ramp (x - a)+"),
+                auxblade_grammar::ir::Field::W => ("w", "the ramp (x - a)+"),
+            };
+            let _ = writeln!(out, "  {}:{}: joint at x = {}: {}", j.line, j.col, j.station.display(&names), j.text.trim());
+            let _ = writeln!(
+                out,
+                "      releases {q}: one coordinate, {function} in the {what} series, whose value is jump({q}); \
+                 its spring, damper and moment are the loads on jump({q}) below"
+            );
+        }
         for (c, cc) in prog.conditions.iter().zip(&set.conditions) {
             let x = cc.station.eval(&vals, &auxblade::constraints::station_values(&blade, blade.omega()));
             let bv = blade_values(&blade, blade.omega(), if x.is_finite() { x.clamp(0.0, blade.length) } else { 0.0 });

@@ -13,7 +13,7 @@
 use crate::cli::CliError;
 use crate::output::write_output;
 use crate::plot::{self, LinePlot, NamedSeries, OverlaySeries, PlotTrack, SeriesStyle, SweepPlot};
-use auxblade::constraints::assemble::assemble;
+use auxblade::constraints::assemble::{assemble, jointed};
 use auxblade::constraints::ConstraintSet;
 use auxblade::modal::{self, Family, Kind, Mode, Options, Solution};
 use auxblade::model::blade::{Blade, Coordinates};
@@ -30,6 +30,7 @@ const DELTA3_HINGE: &str = include_str!("../../examples/constraints/delta3_hinge
 const DELTA3_SINCOS: &str = include_str!("../../examples/constraints/delta3_sincos.aux");
 const ARTICULATED: &str = include_str!("../../examples/constraints/articulated.aux");
 const TABLE1: &str = include_str!("../../examples/constraints/table1.aux");
+const OUTBOARD_HINGE: &str = include_str!("../../examples/constraints/outboard_hinge.aux");
 
 /// Elements of the FE reference.
 pub const FE_ELEMENTS: usize = 120;
@@ -54,6 +55,9 @@ pub const FILES: &[&str] = &[
     "fig4.svg",
     "fig4.png",
     "fig4.csv",
+    "hinge.svg",
+    "hinge.png",
+    "hinge.csv",
     "campbell.svg",
     "campbell.png",
     "campbell.csv",
@@ -101,7 +105,8 @@ fn load(name: &str, src: &str) -> Result<ConstraintSet, CliError> {
 fn solve(model: &StructuralModel, set: &ConstraintSet, overrides: &[(&str, f64)], omega: f64) -> Result<Solution, CliError> {
     let o: Vec<(String, f64)> = overrides.iter().map(|(n, v)| (n.to_string(), *v)).collect();
     let p = set.bind(&o).map_err(|e| internal(&set.name, e))?;
-    let sys = assemble(model, omega, set, &p).map_err(|e| internal(&set.name, e))?;
+    let model = jointed(model, set, &p).map_err(|e| internal(&set.name, e))?;
+    let sys = assemble(&model, omega, set, &p).map_err(|e| internal(&set.name, e))?;
     modal::solve(&sys, &model.dofs(), &Options::default()).map_err(|e| internal(&set.name, e))
 }
 
@@ -471,6 +476,36 @@ fn fig2(out: &Path, g: &Grids) -> Result<Compared, CliError> {
     )
 }
 
+/// The paper's outboard hinge (its conclusions: conditions anywhere on the
+/// blade): the first three flap frequencies of a clamped blade with a free
+/// flap hinge at x = a·L (`outboard_hinge.aux`, 286 rpm), against a, with
+/// FE markers (a double node at the hinge, `FeOptions::joints`).
+fn hinge(out: &Path, g: &Grids) -> Result<Compared, CliError> {
+    let set = load("outboard_hinge.aux", OUTBOARD_HINGE)?;
+    let n = (0.8 / (g.d3_step / 90.0)).round() as usize;
+    let xs: Vec<f64> = (0..=n).map(|i| 0.1 + 0.8 * i as f64 / n as f64).collect();
+    let fe_xs: Vec<f64> = (1..=9).step_by(if g.d3_fe_step > 10.0 { 4 } else { 1 }).map(|i| i as f64 / 10.0).collect();
+    sweep_vs_fe(
+        out,
+        "hinge",
+        "Outboard flap hinge: first three flap frequencies vs hinge station (286 rpm)",
+        "a",
+        "hinge station a = x/L",
+        false,
+        3,
+        "flap",
+        &xs,
+        &fe_xs,
+        |m, a| Ok(family_freqs(&solve(m, &set, &[("a", a)], m.omega())?, Family::Flap)),
+        |b, a| {
+            let joints = vec![fe::FeJoint { family: fe::Family::Flap, x: a * b.length, k: 0.0, c: 0.0 }];
+            let s = fe::fe_modes_with(b, &FeRoot::clamped(), &fe::FeOptions { joints, ..fe::FeOptions::new(FE_ELEMENTS) })
+                .map_err(|e| internal("FE", e))?;
+            Ok(fe_family_freqs(&s, fe::Family::Flap))
+        },
+    )
+}
+
 fn fig3(out: &Path, g: &Grids, family: Family) -> Result<Compared, CliError> {
     let set = load("articulated.aux", ARTICULATED)?;
     let (stem, name, fe_fam, modes, what) = match family {
@@ -743,16 +778,16 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
     let g = fidelity.grids();
     // The figures are independent: run them side by side (each also
     // parallelises its own sweep).
-    let ((t1, f2), ((f3a, f3b), (f3c, (f4, cb)))) = rayon::join(
+    let ((t1, f2), ((f3a, f3b), ((f3c, hg), (f4, cb)))) = rayon::join(
         || rayon::join(table1, || fig2(out, &g)),
         || {
             rayon::join(
                 || rayon::join(|| fig3(out, &g, Family::Flap), || fig3(out, &g, Family::Lag)),
-                || rayon::join(|| fig3(out, &g, Family::Torsion), || rayon::join(|| fig4(out), || campbell(out, &g))),
+                || rayon::join(|| rayon::join(|| fig3(out, &g, Family::Torsion), || hinge(out, &g)), || rayon::join(|| fig4(out), || campbell(out, &g))),
             )
         },
     );
-    let (t1, f2, f3a, f3b, f3c, f4, cb) = (t1?, f2?, f3a?, f3b?, f3c?, f4?, cb?);
+    let (t1, f2, f3a, f3b, f3c, hg, f4, cb) = (t1?, f2?, f3a?, f3b?, f3c?, hg?, f4?, cb?);
     write(out, "table1.md", &t1.md)?;
     write(out, "table1.csv", &t1.csv)?;
     let secs = start.elapsed().as_secs_f64();
@@ -783,7 +818,7 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
     );
     let _ =
         writeln!(r, "- Table 1 (ours vs exact solver): max relative difference {:.2e} ({}).", t1.ours_vs_exact.value, t1.ours_vs_exact.at);
-    for (name, c) in [("Fig. 2", &f2), ("Fig. 3a", &f3a), ("Fig. 3b", &f3b), ("Fig. 3c", &f3c)] {
+    for (name, c) in [("Fig. 2", &f2), ("Fig. 3a", &f3a), ("Fig. 3b", &f3b), ("Fig. 3c", &f3c), ("Outboard hinge", &hg)] {
         for (k, n) in COUNTS.iter().enumerate() {
             let _ = writeln!(r, "- {name} ({n} coordinates) vs FE: max relative difference {:.2e} ({}).", c.err[k].value, c.err[k].at);
         }
@@ -858,6 +893,17 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
             f4.diff_with_10
         ),
     );
+    fig(
+        &mut r,
+        "hinge",
+        "Outboard flap hinge",
+        &format!(
+            "The paper's conclusions claim conditions anywhere on the blade. A clamped blade with a free flap hinge at x = a·L \
+             (`outboard_hinge.aux`: the enriched basis of docs/joints.md), first three flap frequencies against a at 286 rpm, \
+             FE markers with a double node at the hinge. Max relative difference vs FE: {:.2e} with 5 coordinates ({}), {:.2e} with 10 ({}).",
+            hg.err[0].value, hg.err[0].at, hg.err[1].value, hg.err[1].at
+        ),
+    );
     let _ = writeln!(
         r,
         "## Campbell diagram\n\nThe δ3 = 30° blade (`delta3_hinge.aux`) from 0 to 400 rpm ({} speeds), frequencies in Hz, per-rev lines 1P–6P. \
@@ -873,7 +919,7 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
         "Table 1: ours vs paper max {:.2} units of the last digit; exact solver vs paper max {:.2}",
         t1.ours_units.value, t1.exact_units.value
     );
-    for (name, c) in [("Fig. 2", &f2), ("Fig. 3a", &f3a), ("Fig. 3b", &f3b), ("Fig. 3c", &f3c)] {
+    for (name, c) in [("Fig. 2", &f2), ("Fig. 3a", &f3a), ("Fig. 3b", &f3b), ("Fig. 3c", &f3c), ("Outboard hinge", &hg)] {
         let _ = writeln!(s, "{name}: max relative difference vs FE {:.2e} (5 coordinates), {:.2e} (10)", c.err[0].value, c.err[1].value);
     }
     let _ = writeln!(s, "Fig. 4: root/max {:.1e} with (29c), {:.3} without", f4.root_with, f4.root_without);

@@ -362,6 +362,22 @@ impl<'s> Cx<'s> {
         let q = Quantity::field(field, Joint::order(field)).with_side(Side::Jump);
         let mut out = Vec::new();
         let mut seen: Vec<ast::JointOption> = Vec::new();
+        // The joint's natural condition, imposed as a constraint (as a root
+        // spring's is, paper Eq. 29): the moment on both sides is the one the
+        // spring, damper and moment carry,
+        //   flap:  M_eta + k·jump(w') + c·dot(jump(w')) = M
+        //   lag:   M_zeta − k·jump(v') − c·dot(jump(v')) = −M
+        //   pitch: M_x − k·jump(phi) − c·dot(jump(phi)) = −M.
+        // `release Q` is the bare joint: no condition.
+        let natural = kind != JointKind::Release;
+        let (moment, sign) = match field {
+            Field::W => (QuantityKind::MEta, 1.0),
+            Field::V => (QuantityKind::MZeta, -1.0),
+            Field::Phi => (QuantityKind::MX, -1.0),
+        };
+        let mut nat_terms = vec![Term { quantity: Quantity::resultant(moment), coef: Scalar::Num(1.0), span: s.span }];
+        let mut nat_rest = Scalar::zero();
+        let mut nat_text: Vec<String> = Vec::new();
         for (opt, e, ospan) in options {
             if seen.contains(opt) {
                 self.errors.push(
@@ -373,6 +389,19 @@ impl<'s> Cx<'s> {
             }
             seen.push(*opt);
             let Some(v) = self.lin(e, Ctx::Coefficient) else { continue };
+            let signed = |x: Scalar| if sign < 0.0 { Scalar::negate(x) } else { x };
+            match opt {
+                ast::JointOption::Spring => {
+                    nat_terms.push(Term { quantity: q, coef: signed(v.rest.clone()), span: *ospan });
+                    nat_text.push(format!("{} ({e})*{q}", if sign < 0.0 { "-" } else { "+" }));
+                }
+                ast::JointOption::Damper => {
+                    nat_terms.push(Term { quantity: q.with_t_order(1), coef: signed(v.rest.clone()), span: *ospan });
+                    nat_text.push(format!("{} ({e})*dot({q})", if sign < 0.0 { "-" } else { "+" }));
+                }
+                // lhs − rhs = 0 with rhs = sign·M.
+                ast::JointOption::Moment => nat_rest = Scalar::negate(signed(v.rest.clone())),
+            }
             let (word, terms, rest) = match opt {
                 ast::JointOption::Spring => {
                     ("spring", vec![Term { quantity: q, coef: Scalar::negate(v.rest), span: *ospan }], Scalar::zero())
@@ -395,6 +424,33 @@ impl<'s> Cx<'s> {
                 line,
                 col,
                 text,
+            });
+        }
+        if natural {
+            let rhs = match seen.iter().find(|o| **o == ast::JointOption::Moment) {
+                Some(_) => {
+                    let m = options.iter().find(|o| o.0 == ast::JointOption::Moment).map(|o| o.1.to_string()).unwrap_or_default();
+                    if sign < 0.0 {
+                        format!("-({m})")
+                    } else {
+                        m
+                    }
+                }
+                None => "0".into(),
+            };
+            let name = match moment {
+                QuantityKind::MEta => "M_eta",
+                QuantityKind::MZeta => "M_zeta",
+                _ => "M_x",
+            };
+            out.push(Condition {
+                kind: ConditionKind::Constraint,
+                station,
+                body: Body::Linear { terms: nat_terms, rest: nat_rest },
+                span: s.span,
+                line,
+                col,
+                text: format!("{name} {} = {rhs}", nat_text.join(" ")).replace("  ", " ").replace(" =", " =").trim().to_string(),
             });
         }
         out

@@ -24,7 +24,7 @@
 //! header and JSON keys both come from it.
 
 use crate::modal::Mode;
-use crate::model::basis::Field;
+use crate::model::basis::{Field, Side};
 use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
 use faer::c64;
@@ -127,20 +127,31 @@ impl Shape {
     }
 }
 
-/// Sample `mode` at `points` (≥ 2) evenly spaced stations.
+/// Sample `mode` at `points` (≥ 2) evenly spaced stations, plus both sides
+/// of every joint (the same x twice, inboard then outboard: a jump of phi at
+/// a pitch joint shows as two values at one x).
 pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
     let points = points.max(2);
     let n = model.n();
     let l = model.blade().length;
     let mut row = vec![0.0; n];
     let dot = |row: &[f64]| -> c64 { row.iter().zip(&mode.q).fold(c64::new(0.0, 0.0), |acc, (r, q)| acc + *q * *r) };
-    let mut s = Shape { x: Vec::with_capacity(points), fields: Fields::default() };
-    for i in 0..points {
-        let x = l * i as f64 / (points - 1) as f64;
+    // Uniform samples, and both sides of every joint: at a pitch joint phi
+    // takes two values at one x, so a plotted curve shows the jump.
+    let mut at: Vec<(f64, Side)> = (0..points).map(|i| (l * i as f64 / (points - 1) as f64, Side::Inboard)).collect();
+    for r in model.basis.releases() {
+        at.retain(|&(x, _)| x != r.station);
+        at.push((r.station, Side::Inboard));
+        at.push((r.station, Side::Outboard));
+    }
+    at.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1 == Side::Outboard).cmp(&(b.1 == Side::Outboard))));
+    at.dedup();
+    let mut s = Shape { x: Vec::with_capacity(at.len()), fields: Fields::default() };
+    for &(x, side) in &at {
         s.x.push(x);
         let f = &mut s.fields;
         for (field, out) in [(Field::V, &mut f.v), (Field::W, &mut f.w), (Field::Phi, &mut f.phi)] {
-            model.field_row(field, 0, x, &mut row).expect("order 0 exists");
+            model.basis.field_row_sided(field, 0, x, side, &mut row).expect("order 0 exists");
             out.push(dot(&row));
         }
         for (r, out) in [(Resultant::MEta, &mut f.m_eta), (Resultant::MZeta, &mut f.m_zeta), (Resultant::MX, &mut f.m_x)] {

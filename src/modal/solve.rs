@@ -126,6 +126,11 @@ pub struct Mode {
     /// Re s ≤ 1e-9 |s|: false for a divergence (real s > 0) or flutter
     /// (a growing oscillation).
     pub stable: bool,
+    /// A zero root in the coordinates nothing restrains ([`is_mechanism`]):
+    /// a free rigid motion (an unrestrained joint at rest, a free root),
+    /// exactly 0 rad/s, not an unresolved small root.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub mechanism: bool,
     /// q of the eigenvector, normalised to unit largest component.
     #[serde(skip)]
     pub q: Vec<c64>,
@@ -311,13 +316,61 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     let resolution = 1e-6 * kernel_scale.map_or_else(|| modes.iter().map(s_abs).fold(0.0, f64::max), f64::sqrt);
     // Those read as 0: the graded solve may keep modes below the standard
     // resolution, resolved.
-    let tiny = modes.iter().filter(|m| s_abs(m) <= resolution && s_abs(m) == 0.0).count();
+    let free = free_coordinates(sys);
+    for m in modes.iter_mut().filter(|m| s_abs(m) == 0.0) {
+        m.mechanism = is_mechanism(sys, &free, &m.q);
+    }
+    let mechanisms: Vec<String> = modes.iter().enumerate().filter(|(_, m)| m.mechanism).map(|(i, _)| (i + 1).to_string()).collect();
+    if !mechanisms.is_empty() {
+        warnings.push(format!(
+            "mode(s) {} are mechanisms: s = 0 exactly, a motion of coordinates that no stiffness, spring or condition restrains: a free rigid motion of the blade or of a part of it, such as a joint with no spring at rest",
+            mechanisms.join(", ")
+        ));
+    }
+    let tiny = modes.iter().filter(|m| s_abs(m) <= resolution && s_abs(m) == 0.0 && !m.mechanism).count();
     if tiny > 0 && method == Method::NullSpace && undamped {
         warnings.push(format!(
             "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; --method pencil works in the original coordinates and may resolve it"
         ));
     }
     Ok(Solution { modes, n_finite, method, warnings })
+}
+
+/// The coordinates that nothing restrains: their row of C̃ is exactly zero,
+/// no condition row and no stiff spring touches them. A unit motion of one
+/// is an exact zero root (Eq. 28 with s = 0): the ramp of a joint with no
+/// spring at rest, the root slope of a free root at rest.
+pub fn free_coordinates(sys: &System) -> Vec<usize> {
+    let n = sys.n();
+    (0..n)
+        .filter(|&k| {
+            (0..n).all(|j| sys.c[(k, j)] == 0.0)
+                && (0..sys.n_lambda()).all(|i| sys.r1[(i, k)] == 0.0 && sys.r2[(i, k)] == 0.0)
+                && sys.stiff.iter().all(|sp| sp.s[k] == 0.0)
+                && (0..n).all(|j| sys.b[(k, j)] == 0.0)
+        })
+        .collect()
+}
+
+/// True when the zero root with vector `q` is a mechanism: all but 1e-8 of
+/// its kinetic energy qᴴÃq lies in [`free_coordinates`] (`free`), so it is
+/// the exact zero root of those coordinates, not an unresolved small one.
+pub fn is_mechanism(sys: &System, free: &[usize], q: &[c64]) -> bool {
+    if free.is_empty() || q.len() < sys.n() {
+        return false;
+    }
+    let n = sys.n();
+    let energy = |idx: &dyn Fn(usize) -> bool| -> f64 {
+        let mut e = 0.0;
+        for i in (0..n).filter(|&i| idx(i)) {
+            for j in (0..n).filter(|&j| idx(j)) {
+                e += (q[i].conj() * q[j] * sys.a[(i, j)]).re;
+            }
+        }
+        e
+    };
+    let total = energy(&|_| true);
+    total > 0.0 && energy(&|i| free.contains(&i)) >= (1.0 - 1e-8) * total
 }
 
 fn is_symmetric(m: &Mat<f64>) -> bool {
@@ -438,6 +491,7 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
         dominant,
         residual,
         kind: Kind::Blade,
+        mechanism: false,
         stable: s.re <= 1e-9 * s.norm(),
         q,
         lambda: l,

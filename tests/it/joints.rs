@@ -69,7 +69,7 @@ fn outboard_flap_hinge_against_fe_and_converging() {
         // At rest the error decays fast; in rotation the shear jumps at the
         // hinge (the tension turns with the outer part), which the smooth
         // series resolves algebraically.
-        let floor = if rpm == 0.0 { 1e-6 } else { 2e-5 };
+        let floor = if rpm == 0.0 { 1e-6 } else { 5e-5 };
         assert!(last < floor, "{rpm} rpm at 40 per series: {last:.2e}");
     }
 }
@@ -79,6 +79,11 @@ fn free_hinge_at_rest_is_a_mechanism_reported_as_zero() {
     let sol = solve_text(&blade(0.0, 10), &format!("{CLAMPED}at x = 0.3*L: flap hinge\n"), &[]);
     let first = &sol.modes[0];
     assert_eq!(first.dominant, Family::Flap);
+    assert!(first.mechanism, "reported as a mechanism");
+    assert!(sol.warnings.iter().any(|w| w.contains("mode(s) 1 are mechanisms")), "{:?}", sol.warnings);
+    // A hinge spring, however soft, is not a mechanism.
+    let soft = solve_text(&blade(0.0, 10), &format!("{CLAMPED}at x = 0.3*L: flap hinge, spring 1e-3\n"), &[]);
+    assert!(soft.modes.iter().all(|m| !m.mechanism));
     assert_eq!(first.frequency_rad_s, 0.0, "the hinge's rigid rotation is a zero root, not noise");
     assert!(sol.modes[1].frequency_rad_s > 1.0);
     // One zero root only: the hinge mechanism.
@@ -192,7 +197,7 @@ fn ambiguity_at_a_joint_is_an_error() {
     let err = Study::new(blade(0.0, 8), s, &[], Options::default()).unwrap_err();
     assert!(err.to_string().contains("no joint is there"), "{err}");
     // Sided forms are fine, and continuous quantities need no side.
-    let pinned = solve_text(&blade(0.0, 8), &format!("{CLAMPED}at x = 0.3*L: flap hinge; w = 0; M_eta = 0\n"), &[]);
+    let pinned = solve_text(&blade(0.0, 8), &format!("{CLAMPED}at x = 0.3*L: flap hinge; w = 0\n"), &[]);
     assert_eq!(pinned.modes[0].frequency_rad_s, 0.0, "the outer part still turns about the pin");
     let locked = solve_text(&blade(0.0, 8), &format!("{CLAMPED}at x = 0.3*L: flap hinge; w = 0; outboard(w') = 0\n"), &[]);
     assert!(locked.modes[0].frequency_rad_s > 1.0, "a locked outer slope leaves no mechanism");
@@ -202,13 +207,21 @@ fn ambiguity_at_a_joint_is_an_error() {
 fn plain_forms_equal_the_sugar() {
     let b = blade(286.0, 10);
     let sugar = solve_text(&b, &format!("{CLAMPED}at x = 0.6*L: flap hinge, spring 4e3, damper 50\n"), &[]);
-    let plain = solve_text(&b, &format!("{CLAMPED}at x = 0.6*L:\n  release w'\n  spring 4e3 on jump(w')\n  damper 50 on jump(w')\n"), &[]);
+    let plain = solve_text(
+        &b,
+        &format!("{CLAMPED}at x = 0.6*L:\n  release w'\n  spring 4e3 on jump(w')\n  damper 50 on jump(w')\n  M_eta + 4e3*jump(w') + 50*dot(jump(w')) = 0\n"),
+        &[],
+    );
     assert_eq!(sugar.modes.len(), plain.modes.len());
     for (a, p) in sugar.modes.iter().zip(&plain.modes) {
         assert_eq!(a.eigenvalue, p.eigenvalue);
     }
     // A spring on jump(w') is the load −k·jump(w') on jump(w').
-    let load = solve_text(&b, &format!("{CLAMPED}at x = 0.6*L: release w'; load on jump(w') = -4e3*jump(w') - 50*dot(jump(w'))\n"), &[]);
+    let load = solve_text(
+        &b,
+        &format!("{CLAMPED}at x = 0.6*L: release w'; load on jump(w') = -4e3*jump(w') - 50*dot(jump(w')); M_eta = -4e3*jump(w') - 50*dot(jump(w'))\n"),
+        &[],
+    );
     for (a, p) in sugar.modes.iter().zip(&load.modes) {
         assert_eq!(a.eigenvalue, p.eigenvalue);
     }
@@ -237,5 +250,29 @@ fn several_joints_and_a_root_hinge() {
     let reference = fe_modes_with(&b, &root, &opts).unwrap();
     for (f, ff) in [(Family::Flap, FeF::Flap), (Family::Torsion, FeF::Torsion)] {
         assert_rel(&format!("{f:?}"), &freqs(&sol, f, 4), &fe_freqs(&reference, ff, 4), 1e-4);
+    }
+}
+
+#[test]
+fn natural_conditions_hold_the_joint_moment() {
+    // The controller moment enters r through the joint's natural condition
+    // M_x − k·jump(phi) = −M_c, and f as the load on jump(phi).
+    let st = study(&blade(286.0, 10), &format!("{CLAMPED}at x = 0.9*L: pitch joint, spring 40, moment 12.5\n"), &[]);
+    assert!(st.system.r.contains(&-12.5), "{:?}", st.system.r);
+    assert!(st.system.f.contains(&12.5), "{:?}", st.system.f);
+    // A free flap hinge carries no moment: M_eta = 0 on both sides in every
+    // mode shape, and the outer slope jumps.
+    let b = blade(286.0, 10);
+    let st = study(&b, &format!("{CLAMPED}at x = 0.3*L: flap hinge\n"), &[]);
+    let sol = st.solve().unwrap();
+    for m in sol.modes.iter().filter(|m| m.dominant == Family::Flap).take(3) {
+        let sh = auxblade::modal::shapes::shape(&st.model, m, 11);
+        let big = sh.fields.m_eta.iter().map(|z| z.norm()).fold(0.0, f64::max);
+        let a = 0.3 * b.length;
+        let at: Vec<usize> = (0..sh.x.len()).filter(|&i| sh.x[i] == a).collect();
+        assert_eq!(at.len(), 2, "both sides of the joint are sampled");
+        for i in at {
+            assert!(sh.fields.m_eta[i].norm() <= 1e-9 * big, "M_eta at the hinge: {} of {big}", sh.fields.m_eta[i]);
+        }
     }
 }

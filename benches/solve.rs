@@ -105,5 +105,31 @@ fn stations(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench, compile, stations);
+/// Joints (issue 14): what moving a hinge costs. `with_joints` copies the
+/// smooth A, C0, C2 and integrates the hinge's border; a hinge-placement
+/// sweep point is that plus the full assemble and solve.
+fn joints(c: &mut Criterion) {
+    let src = std::fs::read_to_string("examples/constraints/outboard_hinge.aux").unwrap();
+    let set = ConstraintSet::from_text("outboard_hinge.aux", &src).unwrap();
+    for n in [10usize, 30] {
+        let blade = Blade::paper_sample().with_coordinates(auxblade::model::blade::Coordinates::uniform(n));
+        let model = StructuralModel::new(&blade);
+        let at = |a: f64| [auxblade::model::basis::Release { field: auxblade::model::basis::Field::W, station: a * blade.length }];
+        // Moving the hinge of a model that has one, as a sweep point does
+        // (the smooth model is shared, not copied).
+        let hinged = model.with_joints(&at(0.3));
+        c.bench_function(&format!("joints/with_joints_{n}"), |b| b.iter(|| hinged.with_joints(black_box(&at(0.55)))));
+        c.bench_function(&format!("joints/structural_model_{n}"), |b| b.iter(|| StructuralModel::new(black_box(&blade))));
+        let p = set.bind(&[]).unwrap();
+        c.bench_function(&format!("joints/hinge_point_{n}"), |b| {
+            b.iter(|| {
+                let m = auxblade::constraints::assemble::jointed(&hinged, &set, black_box(&p)).unwrap();
+                let sys = assemble(&m, m.omega(), &set, &p).unwrap();
+                solve(&sys, &m.dofs(), &Options::default()).unwrap()
+            });
+        });
+    }
+}
+
+criterion_group!(benches, bench, compile, stations, joints);
 criterion_main!(benches);

@@ -30,6 +30,20 @@ struct Reaction {
     value: [f64; 2],
 }
 
+/// What a joint carries in one mode (issue 14).
+#[derive(Serialize)]
+struct JointOut {
+    /// `line:col: text` of the joint statement.
+    joint: String,
+    x_m: f64,
+    /// jump(w'), jump(v') or jump(phi) (rad), in the eigenvector's scaling.
+    jump: [f64; 2],
+    /// The moment the joint carries (N m): M_eta, M_zeta or M_x there.
+    moment: [f64; 2],
+    /// The shear force at the joint, inboard side (N); 0 for a pitch joint.
+    force: [f64; 2],
+}
+
 #[derive(Serialize)]
 struct ModeOut<'a> {
     index: usize,
@@ -53,6 +67,12 @@ struct ModeOut<'a> {
     eigenvector_q: Vec<[f64; 2]>,
     /// Lagrange multipliers: the constraint reactions, per condition.
     reactions: Vec<Reaction>,
+    /// Per joint: its jump, internal moment and force (absent without joints).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    joints: Vec<JointOut>,
+    /// s = 0 exactly, a motion nothing restrains (absent when false).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    mechanism: bool,
 }
 
 /// The units of the JSON fields (SI; parameters carry their own).
@@ -197,6 +217,21 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                                 Reaction { condition: format!("{}:{}: {}", o.line, o.col, o.text), value: [l.re, l.im] }
                             })
                             .collect(),
+                        joints: auxblade::modal::shapes::joint_loads(&p.model, &p.set, &p.params, m)
+                            .unwrap_or_default()
+                            .into_iter()
+                            .map(|j| {
+                                let o = &p.set.joints[j.joint].origin;
+                                JointOut {
+                                    joint: format!("{}:{}: {}", o.line, o.col, o.text),
+                                    x_m: j.x,
+                                    jump: [j.jump.re, j.jump.im],
+                                    moment: [j.moment.re, j.moment.im],
+                                    force: [j.force.re, j.force.im],
+                                }
+                            })
+                            .collect(),
+                        mechanism: m.mechanism,
                     })
                     .collect(),
             };

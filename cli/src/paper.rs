@@ -783,7 +783,12 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
         || {
             rayon::join(
                 || rayon::join(|| fig3(out, &g, Family::Flap), || fig3(out, &g, Family::Lag)),
-                || rayon::join(|| rayon::join(|| fig3(out, &g, Family::Torsion), || hinge(out, &g)), || rayon::join(|| fig4(out), || campbell(out, &g))),
+                || {
+                    rayon::join(
+                        || rayon::join(|| fig3(out, &g, Family::Torsion), || hinge(out, &g)),
+                        || rayon::join(|| fig4(out), || campbell(out, &g)),
+                    )
+                },
             )
         },
     );

@@ -450,7 +450,7 @@ impl<'s> Cx<'s> {
                 span: s.span,
                 line,
                 col,
-                text: format!("{name} {} = {rhs}", nat_text.join(" ")).replace("  ", " ").replace(" =", " =").trim().to_string(),
+                text: format!("{} = {rhs}", std::iter::once(name.to_string()).chain(nat_text).collect::<Vec<_>>().join(" ")),
             });
         }
         out

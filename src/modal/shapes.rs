@@ -161,3 +161,65 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
     }
     s
 }
+
+/// What one joint carries in a mode (issue 14): its jump, and the internal
+/// moment and force at the joint, in the mode's scaling (q as in
+/// [`Mode::q`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct JointLoad {
+    /// Index of the joint in [`crate::constraints::ConstraintSet::joints`].
+    pub joint: usize,
+    /// Its station (m).
+    pub x: f64,
+    /// The jump of the released quantity: jump(w'), jump(v') (rad) or
+    /// jump(phi) (rad).
+    pub jump: c64,
+    /// The moment the joint carries: M_eta (flap hinge), M_zeta (lag hinge)
+    /// or M_x (pitch joint) at the station (N m), continuous across it.
+    pub moment: c64,
+    /// The transverse shear force at the station on the inboard side (N):
+    /// −d/dx(EI_flap w'') for a flap hinge, −d/dx(EI_lag v'') for a lag
+    /// hinge (EI taken at the station, w''' from the series); zero for a
+    /// pitch joint.
+    pub force: c64,
+}
+
+/// The loads of every joint of `set` (at parameter values `params`) in
+/// `mode` of `model` (a model built for those joints,
+/// [`crate::constraints::assemble::jointed`]). The joint rows' Lagrange
+/// multipliers are reported with the other reactions; these are the
+/// physical internal moment and force at the joint.
+pub fn joint_loads(
+    model: &StructuralModel,
+    set: &crate::constraints::ConstraintSet,
+    params: &[f64],
+    mode: &Mode,
+) -> Result<Vec<JointLoad>, crate::constraints::AssembleError> {
+    use crate::constraints::{Quantity, Side as QSide};
+    let rel = crate::constraints::assemble::releases(set, model.blade(), model.omega(), params)?;
+    let n = model.n();
+    let mut row = vec![0.0; n];
+    let dot = |row: &[f64]| -> c64 { row.iter().zip(&mode.q).fold(c64::new(0.0, 0.0), |acc, (r, q)| acc + *q * *r) };
+    let mut out = Vec::with_capacity(rel.len());
+    for (i, r) in rel.iter().enumerate() {
+        let q = Quantity::field(r.field, r.order() as u8).with_side(QSide::Jump);
+        crate::constraints::assemble::quantity_row(model, q, r.station, &mut row)
+            .map_err(|message| crate::constraints::AssembleError::Basis { origin: set.joints[i].origin.clone(), message })?;
+        let jump = dot(&row);
+        let (res, ei) = match r.field {
+            Field::W => (Resultant::MEta, model.blade().props_at(r.station).flap_stiffness),
+            Field::V => (Resultant::MZeta, model.blade().props_at(r.station).lag_stiffness),
+            Field::Phi => (Resultant::MX, 0.0),
+        };
+        model.resultant_row(res, r.station, &mut row);
+        let moment = dot(&row);
+        let force = if r.field == Field::Phi {
+            c64::new(0.0, 0.0)
+        } else {
+            model.basis.field_row_sided(r.field, 3, r.station, Side::Inboard, &mut row).expect("order 3 exists for v, w");
+            dot(&row) * (-ei)
+        };
+        out.push(JointLoad { joint: i, x: r.station, jump, moment, force });
+    }
+    Ok(out)
+}

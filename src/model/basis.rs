@@ -112,6 +112,20 @@ impl Cantilever {
         let val = grow + sign_decay * decay + trig;
         val * b.powi(k as i32)
     }
+
+    /// F, F', F'' at x with one exponential pair and one sin_cos: the same
+    /// operations as [`Self::eval`] for k = 0, 1, 2, so bit-identical.
+    #[inline]
+    fn eval012(&self, x: f64, length: f64) -> [f64; 3] {
+        let b = self.beta;
+        let bx = b * x;
+        let grow = self.a * (-(b * (length - x))).exp();
+        let decay = self.half_1ps * (-bx).exp();
+        let (s, c) = bx.sin_cos();
+        let sg = self.sigma;
+        // ±1·decay and ·β⁰, ·β¹ are exact, so these are eval's values.
+        [grow + decay + (-c + sg * s), (grow - decay + (s + sg * c)) * b, (grow + decay + (c - sg * s)) * b.powi(2)]
+    }
 }
 
 /// β_n L, n = 1..=count, the roots of `cos z cosh z = −1` (clamped-free
@@ -425,6 +439,52 @@ impl Basis {
         self.eval_sided(f, x_order, x, Side::Inboard, out)
     }
 
+    /// The x-derivatives of orders 0, 1 and 2 (0 and 1 for φ) of every
+    /// shape function of `f` at `x` into `out[k][..self.len(f)]`: the values
+    /// of [`Self::eval`] (bit for bit), with the exponentials and the sine
+    /// and cosine of each function computed once. Allocation-free.
+    pub fn eval_012(&self, f: Field, x: f64, out: &mut [[f64; Self::MAX_SERIES_LEN]; 3]) {
+        let n = self.len(f);
+        match f {
+            Field::V | Field::W => {
+                let (count, modes) = if f == Field::V { (self.coords.lag, &self.lag) } else { (self.coords.flap, &self.flap) };
+                let mut i = 0;
+                if self.coords.root_translation {
+                    (out[0][i], out[1][i], out[2][i]) = (1.0, 0.0, 0.0);
+                    i += 1;
+                }
+                if count >= 1 {
+                    (out[0][i], out[1][i], out[2][i]) = (x, 1.0, 0.0);
+                    i += 1;
+                }
+                for (j, m) in modes.iter().enumerate() {
+                    let v = m.eval012(x, self.length);
+                    for (k, o) in out.iter_mut().enumerate() {
+                        o[i + j] = v[k];
+                    }
+                }
+            }
+            Field::Phi => {
+                if n == 0 {
+                    return;
+                }
+                (out[0][0], out[1][0]) = (1.0, 0.0);
+                for (j, &kw) in self.torsion.iter().enumerate() {
+                    let (s, c) = (kw * x).sin_cos();
+                    out[0][1 + j] = kw.powi(0) * s;
+                    out[1][1 + j] = kw.powi(1) * c;
+                }
+            }
+        }
+        let nr = self.release_count(f);
+        let orders = if f == Field::Phi { 2 } else { 3 };
+        for (j, r) in self.releases.iter().filter(|r| r.field == f).enumerate() {
+            for (k, o) in out.iter_mut().enumerate().take(orders) {
+                o[n - nr + j] = r.eval(k, x, false);
+            }
+        }
+    }
+
     /// [`Self::eval`] with the release functions of a joint at exactly `x`
     /// taken on `side`.
     pub fn eval_sided(&self, f: Field, x_order: usize, x: f64, side: Side, out: &mut [f64]) -> Result<(), BasisError> {
@@ -529,6 +589,23 @@ mod tests {
         assert!(b.field_row(Field::W, 4, 0.3, &mut row).is_ok());
         let mut short = vec![0.0; 2];
         assert!(b.eval(Field::V, 0, 0.3, &mut short).is_err());
+    }
+
+    #[test]
+    fn eval_012_is_eval_bit_for_bit() {
+        let c = Coordinates { lag: 12, flap: 30, torsion: 9, root_translation: true };
+        let b = Basis::new(c, 7.3).with_releases(&[Release { field: Field::W, station: 2.0 }, Release { field: Field::Phi, station: 5.0 }]);
+        let mut all = [[0.0; Basis::MAX_SERIES_LEN]; 3];
+        for x in [0.0, 0.31, 2.0, 3.3, 5.0, 7.3] {
+            for f in Field::ALL {
+                b.eval_012(f, x, &mut all);
+                for (k, got) in all.iter().enumerate().take(if f == Field::Phi { 2 } else { 3 }) {
+                    let mut one = vec![0.0; b.len(f)];
+                    b.eval(f, k, x, &mut one).unwrap();
+                    assert_eq!(&got[..b.len(f)], &one[..], "{f:?} order {k} at {x}");
+                }
+            }
+        }
     }
 
     #[test]

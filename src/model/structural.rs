@@ -235,7 +235,16 @@ impl StructuralModel {
         let blade = &self.blade;
         let tension = Tension::new(blade);
         let mut ev = [[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3];
-        let field_of = |i: usize| Field::ALL.into_iter().find(|&f| basis.range(f).contains(&i)).expect("index in q");
+        // Per index of q: its series and its place in the series; the
+        // release indices.
+        let at: Vec<(Field, usize, bool)> = Field::ALL
+            .into_iter()
+            .flat_map(|f| {
+                let (r, rr) = (basis.range(f), basis.release_range(f));
+                r.clone().map(move |i| (f, i - r.start, rr.contains(&i)))
+            })
+            .collect();
+        let rel_idx = basis.release_indices();
         // Breakpoints of the border integrals: the blade's stations and the
         // joints, from the innermost joint out.
         let a0 = basis.releases().iter().map(|r| r.station).fold(blade.length, f64::min);
@@ -255,24 +264,21 @@ impl StructuralModel {
                 let (x, wq) = (c + h * t, h * wt);
                 let d = Density::at(blade, &tension, x);
                 eval_point(&basis, x, &mut ev);
-                for p in basis.release_indices() {
-                    let fp = field_of(p);
-                    let kp = p - basis.offset(fp);
+                for &p in &rel_idx {
+                    let (fp, kp, _) = at[p];
                     let ep = &ev[fp as usize];
                     let dp = [ep[0][kp], ep[1][kp], ep[2][kp]];
                     if dp == [0.0; 3] {
                         continue;
                     }
-                    for i in 0..n {
+                    for (i, &(fi, ki, is_rel)) in at.iter().enumerate() {
                         // Each release–release pair once.
-                        if basis.is_release(i) && i > p {
+                        if is_rel && i > p {
                             continue;
                         }
-                        let fi = field_of(i);
                         if fi != fp && d.plain {
                             continue;
                         }
-                        let ki = i - basis.offset(fi);
                         let e = &ev[fi as usize];
                         let [da, d0, d2] = d.pair(wq, fp, dp, fi, [e[0][ki], e[1][ki], e[2][ki]]);
                         for (m, v) in [(&mut a, da), (&mut c0, d0), (&mut c2, d2)] {
@@ -468,11 +474,7 @@ impl StructuralModel {
 /// F, F', F'' of every series at `x` into `ev[field][order][function]`.
 fn eval_point(basis: &Basis, x: f64, ev: &mut [[[f64; Basis::MAX_SERIES_LEN]; 3]; 3]) {
     for f in Field::ALL {
-        let len = basis.len(f);
-        let e = &mut ev[f as usize];
-        for (k, buf) in e.iter_mut().enumerate().take(if f == Field::Phi { 2 } else { 3 }) {
-            basis.eval(f, k, x, &mut buf[..len]).expect("basis orders 0..=2 are always available");
-        }
+        basis.eval_012(f, x, &mut ev[f as usize]);
     }
 }
 

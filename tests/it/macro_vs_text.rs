@@ -220,7 +220,7 @@ fn joints_agree_and_move_with_their_parameter() {
     assert_eq!(a.n(), MODEL.n() + 3, "one coordinate per joint");
     assert!(max_abs_diff(&a.a, &b.a) > 0.0, "moving the hinge changes the border of A");
     // The moment M_c = 20 of the pitch joint is the constant load on jump(phi).
-    assert!(a.f.iter().any(|&v| v == 20.0), "{:?}", a.f);
+    assert!(a.f.contains(&20.0), "{:?}", a.f);
 }
 
 #[test]

@@ -45,6 +45,33 @@ fn check_reports_all_errors_with_positions_and_exit_1() {
 }
 
 #[test]
+fn a_side_missing_at_a_joint_is_a_located_error() {
+    let dir = std::env::temp_dir().join(format!("auxblade_joint_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // Written in the joint's block: the compiler finds it.
+    let same = dir.join("same.aux");
+    std::fs::write(&same, "at x = 0: v' = 0; w' = 0; phi = 0\nat x = 0.3*L:\n  flap hinge\n  w' = 0\n").unwrap();
+    let (code, out, err) = run(&["check", same.to_str().unwrap()]);
+    assert_eq!(code, 1, "{out}");
+    assert!(err.contains("aux::joint_side"), "{err}");
+    assert!(err.contains(":4:3:"), "{err}");
+    assert!(err.contains("inboard(w')"), "{err}");
+    // Written with another expression of the same station: the assembly.
+    let other = dir.join("other.aux");
+    std::fs::write(&other, "param a = 0.3\nat x = 0: v' = 0; w' = 0; phi = 0\nat x = a*L: flap hinge\nat x = 0.3*L: w' = 0\n").unwrap();
+    let (code, _, err) = run(&["modes", "--aux", other.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("aux::joint_side") && err.contains(":4:15:") && err.contains("jumps at the joint of line 3"), "{err}");
+    // A joint at the root.
+    let root = dir.join("root.aux");
+    std::fs::write(&root, "at x = 0: flap hinge\n").unwrap();
+    let (code, _, err) = run(&["check", root.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("aux::joint") && err.contains("root condition"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn modes_json_has_the_documented_shape_and_physics() {
     let (code, out, err) = run(&["modes", "--aux", "examples/constraints/delta3_hinge.aux", "--format", "json"]);
     assert_eq!(code, 0, "{err}");

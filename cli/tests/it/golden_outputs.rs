@@ -107,6 +107,35 @@ fn cases() -> Vec<(String, Vec<String>)> {
             ]),
         ),
         ("shapes_mode1.csv".into(), s(&["shapes", "--aux", d, "--mode", "1", "--points", "11"])),
+        // Joints (issue 14): the expansion, a mechanism at rest, joint loads
+        // in JSON, a shape across a pitch joint, a hinge-placement sweep.
+        ("check_free_tip".into(), s(&["check", "examples/constraints/free_tip.aux"])),
+        (
+            "modes_hinge_at_rest.table".into(),
+            s(&["modes", "--aux", "examples/constraints/outboard_hinge.aux", "--set", "rotor_speed_rpm=0"]),
+        ),
+        (
+            "modes_hinge_spring.json".into(),
+            s(&["modes", "--aux", "examples/constraints/outboard_hinge.aux", "--set", "k_h=1000", "--format", "json", "--count", "4"]),
+        ),
+        (
+            "shapes_free_tip.csv".into(),
+            s(&["shapes", "--aux", "examples/constraints/free_tip.aux", "--set", "k_p=20", "--mode", "2", "--points", "11"]),
+        ),
+        (
+            "sweep_hinge_station.csv".into(),
+            s(&[
+                "sweep",
+                "--aux",
+                "examples/constraints/outboard_hinge.aux",
+                "--vary",
+                "a=lin:0.1:0.9:9",
+                "--count",
+                "4",
+                "--threads",
+                "2",
+            ]),
+        ),
         ("shapes_mode4.json".into(), s(&["shapes", "--aux", d, "--mode", "4", "--points", "6", "--format", "json"])),
         ("shapes_damped.csv".into(), s(&["shapes", "--aux", t1, "--blade", b0, "--set", "c_theta=100", "--mode", "1", "--points", "6"])),
         (

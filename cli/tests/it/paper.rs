@@ -42,6 +42,9 @@ fn every_file_exists_and_is_nonempty() {
         "fig4.svg",
         "fig4.png",
         "fig4.csv",
+        "hinge.svg",
+        "hinge.png",
+        "hinge.csv",
         "campbell.svg",
         "campbell.png",
         "campbell.csv",
@@ -160,6 +163,9 @@ fn report_states_every_comparison() {
         let e10 = number_after(&r, &format!("{fig} (10 coordinates) vs FE: max relative difference "));
         assert!(e5 <= tol5 && e10 <= tol10, "{fig}: {e5} (5), {e10} (10)");
     }
+    // The outboard hinge (issue 14): 10 coordinates within 0.5 % of FE.
+    let h10 = number_after(&r, "Outboard hinge (10 coordinates) vs FE: max relative difference ");
+    assert!(h10 <= 5e-3, "outboard hinge at 10 coordinates: {h10}");
     let root_with = number_after(&r, "root moment / max |M_eta|: ");
     assert!(root_with < 1e-8, "root moment with (29c): {root_with}");
     for link in ["(table1.md)", "(table1.csv)", "(fig2.png)", "(fig3a.svg)", "(fig3c.csv)", "(fig4.png)", "(campbell.png)"] {
@@ -181,7 +187,7 @@ fn cli_paper_writes_the_report() {
         .output()
         .unwrap();
     assert!(out.status.success(), "stderr: {}", String::from_utf8_lossy(&out.stderr));
-    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote 21 files"));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("wrote 24 files"));
     for f in FILES {
         assert!(d.join(f).metadata().map(|m| m.len() > 0).unwrap_or(false), "{f}");
     }

@@ -72,6 +72,18 @@ pub struct ErrorEstimates {
     pub per_mode: Vec<Option<f64>>,
 }
 
+/// True when mode `m` is reported unstable (Re s > 0 beyond rounding,
+/// [`modal::Mode::stable`] false) but its real part is within its estimated
+/// discretisation error `estimate` (|Δs|/|s|, [`ErrorEstimates`]): Re s ≤
+/// estimate·|s|. Its instability is then not resolved at these coordinate
+/// counts: a damped natural condition in a coarse series can put a lightly
+/// damped mode on either side of the axis (docs/joints.md). Front ends say
+/// so rather than let the verdict stand.
+pub fn instability_unresolved(m: &modal::Mode, estimate: f64) -> bool {
+    let re = m.eigenvalue[0];
+    !m.stable && m.kind == modal::Kind::Blade && re > 0.0 && re <= estimate * re.hypot(m.eigenvalue[1])
+}
+
 impl Study {
     /// The same problem with other coordinate counts: A, B, C and the rows
     /// rebuilt (Eqs. 1, 2), the parameters and rotor speed kept.

@@ -211,14 +211,24 @@ pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
     }
     for r in &sys.negative_rates {
         let o = &r.origin;
+        // On a joint, the natural condition of the sugar holds the jump to
+        // the moment, which in a truncated series can hide the divergence
+        // a negative spring causes (docs/joints.md).
+        let joint =
+            matches!(set.conditions[r.condition].kind, ConditionKind::Load { target } if target.side == auxblade::constraints::Side::Jump);
         out.push(format!(
-            "warning: {}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade",
+            "warning: {}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade{}",
             set.name,
             o.line,
             o.col,
             o.text,
             r.what,
-            auxblade_grammar::print::fmt_g(r.rate)
+            auxblade_grammar::print::fmt_g(r.rate),
+            if joint {
+                "; on a joint, its natural condition can hide a divergence in a truncated series: compare with the bare `release` form and more coordinates"
+            } else {
+                ""
+            }
         ));
     }
     out
@@ -530,6 +540,18 @@ fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<S
                 }
             }
         }
+        // With every parameter at its default, assemble against the blade:
+        // what only values show (a station or joint outside the blade, a
+        // side at a joint written another way, a non-finite rate) is an
+        // error here too, as in `modes`.
+        if prog.params.iter().all(|p| p.default.is_some()) {
+            if let Err(StudyError::Assemble(e)) = Study::new(blade.clone(), set.clone(), &[], Options::default()) {
+                match assemble_error(&name, &src, e) {
+                    CliError::User(text) => errors.push_str(&text),
+                    other => return Err(other),
+                }
+            }
+        }
     }
     if errors.is_empty() {
         Ok(out)
@@ -614,6 +636,25 @@ fn modes(
     note_hidden_artefacts(a, &sol.modes);
     let rows = listed(a, &sol.modes, est.as_ref().map(|e| e.per_mode.as_slice()));
     let rows = &rows[..count.unwrap_or(rows.len()).min(rows.len())];
+    // An instability within the mode's estimated error is not resolved
+    // (auxblade::study::instability_unresolved).
+    let unresolved: Vec<(usize, f64, f64)> = rows
+        .iter()
+        .enumerate()
+        .filter_map(|(k, (m, e))| {
+            let abs = m.eigenvalue[0].hypot(m.eigenvalue[1]);
+            e.filter(|&e| auxblade::study::instability_unresolved(m, e)).map(|e| (k + 1, m.eigenvalue[0], e * abs))
+        })
+        .collect();
+    if let Some(&(k, re, err)) = unresolved.first() {
+        eprintln!(
+            "warning: mode(s) {} are reported unstable, but Re s is within the estimated discretisation error (mode {k}: Re s = {re:.2e}, error ≈ {err:.2e}): \
+             the sign of their damping, and so the instability, is not resolved at {} coordinates per series; \
+             solve with more (--coordinates N, or --coordinates auto --tol T)",
+            unresolved.iter().map(|u| u.0.to_string()).collect::<Vec<_>>().join(", "),
+            p.blade.coordinates.flap
+        );
+    }
     let modes: Vec<modal::Mode> = rows.iter().map(|(m, _)| (*m).clone()).collect();
     let estimates: Vec<Option<f64>> = rows.iter().map(|(_, e)| *e).collect();
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());

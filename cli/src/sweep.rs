@@ -195,6 +195,16 @@ pub fn sweep(
         }
     }
     let p = load_study(a)?;
+    // Sweeps carry no error estimate; joints are where a coarse series is
+    // furthest off (docs/joints.md: 6 % at 5 per series in rotation).
+    let per_series = p.blade.coordinates.lag.min(p.blade.coordinates.flap).min(p.blade.coordinates.torsion);
+    if !p.set.joints.is_empty() && per_series < 10 {
+        eprintln!(
+            "note: {}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md): \
+             sweeps carry no error estimate, so use a blade file with [coordinates] of 10 or more, and `modes` at a few points to see the error",
+            p.set.name
+        );
+    }
     let grid = grid(&p, vary)?;
     if grid.len() > MAX_POINTS {
         return Err(user(format!(
@@ -245,7 +255,17 @@ pub fn sweep(
     // sweep keeps its complete rows; JSON into a temporary file renamed at
     // the end, as a JSON document is only valid whole. Memory stays flat.
     let csv = matches!(format, ShapeFormat::Csv);
-    let mut stream = if csv { crate::output::Stream::open(out)? } else { crate::output::Stream::open_atomic(out)? };
+    // An existing file is never clobbered by a sweep that then fails: CSV
+    // over an existing file goes through a temporary file renamed at the
+    // end, like JSON. A new CSV file is streamed into directly (a killed
+    // sweep keeps its complete rows) and removed if the sweep fails.
+    let fresh = out.filter(|p| p.as_os_str() != "-" && !p.exists());
+    let mut stream = if csv && fresh.is_some() { crate::output::Stream::open(out)? } else { crate::output::Stream::open_atomic(out)? };
+    let discard = |fresh: Option<&Path>| {
+        if let Some(p) = fresh {
+            let _ = std::fs::remove_file(p);
+        }
+    };
     // Into the empty buffer: this cannot write, so it cannot fail.
     let _ = stream.record(if csv { header.as_bytes() } else { b"{\n  \"points\": [\n" });
     let mut first = true;
@@ -314,10 +334,14 @@ pub fn sweep(
     match res {
         Ok(()) => {}
         Err(auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Assemble { point, source })) => {
+            drop(stream);
+            discard(fresh);
             let at = point_label(&sweep.grid, point);
             return Err(crate::cli::assemble_error_at(&p.set.name, &p.set.source, source, Some(&at)));
         }
         Err(auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Eigen { point, source })) => {
+            drop(stream);
+            discard(fresh);
             return Err(user(format!("error: {}: {}: {source}", p.set.name, point_label(&sweep.grid, point))));
         }
         Err(auxblade::sweep::RunError::Io(e)) => {
@@ -326,7 +350,11 @@ pub fn sweep(
                 return Err(err);
             }
         }
-        Err(other) => return Err(CliError::Internal(other.to_string())),
+        Err(other) => {
+            drop(stream);
+            discard(fresh);
+            return Err(CliError::Internal(other.to_string()));
+        }
     }
     if let Some(path) = plot {
         if let Some(note) = crate::sweep_plot::draw(path, &sweep.grid, &kept, &p.set).map_err(|e| crate::plot::plot_error(path, e))? {

@@ -304,6 +304,14 @@ impl<'s> Cx<'s> {
                 (*kind, f, options)
             }
             StatementKind::Release { target } => {
+                if !FIELD_NAMES.contains(&target.name.name.as_str()) {
+                    self.errors.push(
+                        Diagnostic::error(Code::BadJoint, target.span, format!("`release {target}` is not a joint"))
+                            .with_label("cannot be released")
+                            .with_help("a joint releases the lag slope `v'`, the flap slope `w'` or the twist `phi`: `release w'`"),
+                    );
+                    return Vec::new();
+                }
                 let Some(q) = self.target(target) else { return Vec::new() };
                 let QuantityKind::Field(f) = q.kind else { return Vec::new() };
                 if q.side != Side::Plain || q.x_order != Joint::order(f) {

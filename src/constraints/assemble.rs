@@ -31,7 +31,7 @@ pub enum AssembleError {
     #[error("{count} constraints for {n} generalized coordinates: there must be fewer conditions than coordinates (Nλ < N)")]
     TooManyConstraints { count: usize, n: usize },
     /// A joint's station is not strictly inside the blade.
-    #[error("{line}:{col}: the joint `{text}` at x = {x} is not inside the blade (0, {length})", line = .origin.line, col = .origin.col, text = .origin.text)]
+    #[error("{line}:{col}: the joint `{text}` at x = {} is not inside the blade (0, {length})", show_x(*.x), line = .origin.line, col = .origin.col, text = .origin.text)]
     JointStation { origin: Origin, x: f64, length: f64 },
     /// Two joints release the same quantity at the same station.
     #[error("{line}:{col}: `{text}` releases the same quantity at x = {x} as the joint of line {other}", line = .origin.line, col = .origin.col, text = .origin.text)]
@@ -40,8 +40,13 @@ pub enum AssembleError {
     #[error("{line}:{col}: `{quantity}` jumps at the joint of line {joint} (x = {x}): write inboard({quantity}), outboard({quantity}) or jump({quantity})", line = .origin.line, col = .origin.col)]
     Ambiguous { origin: Origin, quantity: String, x: f64, joint: usize },
     /// A sided quantity (`jump(w')`) at a station with no joint of its field.
-    #[error("{line}:{col}: `{quantity}` at x = {x}: no joint is there", line = .origin.line, col = .origin.col)]
-    NoJoint { origin: Origin, quantity: String, x: f64 },
+    #[error("{line}:{col}: {detail}", line = .origin.line, col = .origin.col)]
+    NoJoint {
+        origin: Origin,
+        x: f64,
+        /// `` `jump(v')` at x = …: no joint releases v' there (…)``.
+        detail: String,
+    },
     /// The model's joints are not the set's ([`jointed`] builds the model).
     #[error("the structural model has {model} joint(s) where the conditions have {set}: build it with `constraints::assemble::jointed`")]
     JointsNotInModel { model: usize, set: usize },
@@ -72,13 +77,13 @@ impl AssembleError {
             AssembleError::NonFinite { origin, what, value, .. } => format!("{what} of `{}` is not finite ({value})", origin.text),
             AssembleError::Basis { message, .. } => message.clone(),
             AssembleError::JointStation { origin, x, length } => {
-                format!("the joint `{}` at x = {x} is not inside the blade (0, {length})", origin.text)
+                format!("the joint `{}` at x = {} is not inside the blade (0, {length})", origin.text, show_x(*x))
             }
             AssembleError::JointTwice { origin, x, other } => {
                 format!("`{}` releases the same quantity at x = {x} as the joint of line {other}", origin.text)
             }
             AssembleError::Ambiguous { quantity, x, joint, .. } => format!("`{quantity}` jumps at the joint of line {joint} (x = {x})"),
-            AssembleError::NoJoint { quantity, x, .. } => format!("`{quantity}` at x = {x}: no joint is there"),
+            AssembleError::NoJoint { detail, .. } => detail.clone(),
             e @ (AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. }) => e.to_string(),
         }
     }
@@ -92,6 +97,16 @@ impl AssembleError {
             AssembleError::JointStation { .. } => Some("a joint sits strictly between the root and the tip; a root hinge is a root condition (a free root slope with `spring K on w'`)"),
             _ => None,
         }
+    }
+}
+
+/// A station for a message: plain decimals, or an exponent for tiny and
+/// huge values (`1e-300`, not three hundred zeros).
+fn show_x(x: f64) -> String {
+    if x != 0.0 && !(1e-4..1e7).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
     }
 }
 
@@ -160,7 +175,10 @@ pub fn releases(set: &ConstraintSet, blade: &crate::model::Blade, omega: f64, pa
                 hint: non_finite_hint(&j.origin.text),
             });
         }
-        if !(x > 0.0 && x < blade.length) {
+        // Within rounding of the root or the tip is at the root or the tip:
+        // a condition there would be taken as at the joint.
+        let tol = 1e-12 * blade.length;
+        if !(x > tol && x < blade.length - tol) {
             return Err(AssembleError::JointStation { origin: j.origin.clone(), x, length: blade.length });
         }
         if let Some(k) = out.iter().position(|r| r.field == j.field && (r.station - x).abs() <= 1e-12 * blade.length) {
@@ -198,6 +216,37 @@ fn same_releases(model: &StructuralModel, rel: &[Release]) -> bool {
 
 /// `Err` when a plain quantity of condition `c` at `x` jumps at a joint
 /// there, or a sided one has no joint there.
+/// A condition's station `x`, moved onto a joint's station when it is
+/// within rounding of it (1e-12 L): `0.3*L` and `a*L` with a = 0.3 may
+/// differ in the last bit, and a side or a jump is only defined at the
+/// joint's own x (a hair outboard, both sides of the step are 1 and the
+/// jump vanishes).
+pub fn snap_to_joint(model: &StructuralModel, x: f64) -> f64 {
+    let tol = 1e-12 * model.blade().length;
+    model.basis.releases().iter().map(|r| r.station).find(|a| (a - x).abs() <= tol).unwrap_or(x)
+}
+
+/// [`AssembleError::NoJoint`], naming the joints that are at `x`.
+fn no_joint(set: &ConstraintSet, c: &CompiledCondition, q: Quantity, x: f64, field: &str, here: &[(usize, &Release)]) -> AssembleError {
+    let others = if here.is_empty() {
+        String::new()
+    } else {
+        let list: Vec<String> = here
+            .iter()
+            .map(|(k, r)| {
+                format!(
+                    "the {} of line {} releases {}",
+                    set.joints[*k].kind.name(),
+                    set.joints[*k].origin.line,
+                    auxblade_grammar::ir::Joint::order_name(r.field)
+                )
+            })
+            .collect();
+        format!(" ({})", list.join("; "))
+    };
+    AssembleError::NoJoint { origin: c.origin.clone(), x, detail: format!("`{q}` at x = {x}: no joint releases {field} there{others}") }
+}
+
 /// `rel` are the set's joints in set order ([`releases`]).
 fn check_sides(model: &StructuralModel, set: &ConstraintSet, rel: &[Release], c: &CompiledCondition, x: f64) -> Result<(), AssembleError> {
     let tol = 1e-12 * model.blade().length;
@@ -216,11 +265,11 @@ fn check_sides(model: &StructuralModel, set: &ConstraintSet, rel: &[Release], c:
                 }
             }
             (QuantityKind::Field(f), _) if !here.iter().any(|(_, r)| r.field == f) => {
-                return Err(AssembleError::NoJoint { origin: c.origin.clone(), quantity: base.to_string(), x });
+                return Err(no_joint(set, c, base, x, auxblade_grammar::ir::Joint::order_name(f), &here));
             }
             (_, Side::Plain) => {}
             (_, _) if here.is_empty() => {
-                return Err(AssembleError::NoJoint { origin: c.origin.clone(), quantity: base.to_string(), x });
+                return Err(no_joint(set, c, base, x, "anything", &here));
             }
             _ => {}
         }
@@ -685,7 +734,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         if x < -1e-12 * blade.length || x > blade.length * (1.0 + 1e-12) {
             return Err(AssembleError::StationOutside { origin: origin.clone(), x, length: blade.length });
         }
-        let x = x.clamp(0.0, blade.length);
+        let x = snap_to_joint(model, x.clamp(0.0, blade.length));
         check_sides(model, set, &rel, cond, x)?;
         let bv = blade_values(blade, omega, x);
         let rest = cond.rest.eval(params, &bv);

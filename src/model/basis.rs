@@ -92,38 +92,37 @@ impl Cantilever {
         Cantilever { beta: z / length, a, sigma, half_1ps: 0.5 * (2.0 - one_minus_sigma) }
     }
 
+    /// The bounded pieces of F at x (module docs): `A e^{−β(L−x)}`,
+    /// `½(1+σ) e^{−βx}`, sin βx, cos βx.
+    #[inline]
+    fn parts(&self, x: f64, length: f64) -> (f64, f64, f64, f64) {
+        let b = self.beta;
+        let bx = b * x;
+        let grow = self.a * (-(b * (length - x))).exp();
+        let decay = self.half_1ps * (-bx).exp();
+        let (s, c) = bx.sin_cos();
+        (grow, decay, s, c)
+    }
+
     /// d^k F / dx^k at x, k ≤ 4 (caller checks).
     #[inline]
     fn eval(&self, k: usize, x: f64, length: f64) -> f64 {
-        let b = self.beta;
-        let bx = b * x;
-        let grow = self.a * (-(b * (length - x))).exp();
-        let decay = self.half_1ps * (-bx).exp();
-        let (s, c) = bx.sin_cos();
-        let sg = self.sigma;
-        // d^k/dξ^k of (−cos ξ + σ sin ξ), ξ = βx.
-        let (trig, sign_decay) = match k {
-            0 => (-c + sg * s, 1.0),
-            1 => (s + sg * c, -1.0),
-            2 => (c - sg * s, 1.0),
-            3 => (-s - sg * c, -1.0),
-            _ => (-c + sg * s, 1.0),
-        };
-        let val = grow + sign_decay * decay + trig;
+        if k <= 2 {
+            return self.eval012(x, length)[k];
+        }
+        let (grow, decay, s, c) = self.parts(x, length);
+        let (b, sg) = (self.beta, self.sigma);
+        // d^k/dξ^k of (−cos ξ + σ sin ξ), ξ = βx: the decaying term
+        // alternates in sign with k.
+        let val = if k == 3 { grow - decay + (-s - sg * c) } else { grow + decay + (-c + sg * s) };
         val * b.powi(k as i32)
     }
 
-    /// F, F', F'' at x with one exponential pair and one sin_cos: the same
-    /// operations as [`Self::eval`] for k = 0, 1, 2, so bit-identical.
+    /// F, F', F'' at x with one exponential pair and one sin_cos.
     #[inline]
     fn eval012(&self, x: f64, length: f64) -> [f64; 3] {
-        let b = self.beta;
-        let bx = b * x;
-        let grow = self.a * (-(b * (length - x))).exp();
-        let decay = self.half_1ps * (-bx).exp();
-        let (s, c) = bx.sin_cos();
-        let sg = self.sigma;
-        // ±1·decay and ·β⁰, ·β¹ are exact, so these are eval's values.
+        let (grow, decay, s, c) = self.parts(x, length);
+        let (b, sg) = (self.beta, self.sigma);
         [grow + decay + (-c + sg * s), (grow - decay + (s + sg * c)) * b, (grow + decay + (c - sg * s)) * b.powi(2)]
     }
 }

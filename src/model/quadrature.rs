@@ -65,8 +65,13 @@ pub fn quadrature_order(c: &Coordinates) -> usize {
 /// Quadrature nodes and weights on `[0, L]`, per smoothness interval of the
 /// blade (module docs).
 pub(crate) fn blade_quadrature(blade: &Blade, order: usize) -> Vec<(f64, f64)> {
+    piecewise_gauss(&blade.breakpoints(), order)
+}
+
+/// Gauss–Legendre nodes and weights of `order` points on each interval
+/// between consecutive breakpoints `bp` (sorted; empty intervals skipped).
+pub(crate) fn piecewise_gauss(bp: &[f64], order: usize) -> Vec<(f64, f64)> {
     let (gx, gw) = gauss_legendre(order);
-    let bp = blade.breakpoints();
     let mut out = Vec::with_capacity(order * bp.len());
     for win in bp.windows(2) {
         let (a, b) = (win[0], win[1]);

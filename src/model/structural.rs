@@ -253,39 +253,30 @@ impl StructuralModel {
         bp.push(a0);
         bp.sort_by(f64::total_cmp);
         bp.dedup();
-        let (gx, gw) = gauss_legendre(self.quadrature_order);
-        for win in bp.windows(2) {
-            let (lo, hi) = (win[0], win[1]);
-            let (h, c) = (0.5 * (hi - lo), 0.5 * (hi + lo));
-            if h <= 0.0 {
-                continue;
-            }
-            for (&t, &wt) in gx.iter().zip(&gw) {
-                let (x, wq) = (c + h * t, h * wt);
-                let d = Density::at(blade, &tension, x);
-                eval_point(&basis, x, &mut ev);
-                for &p in &rel_idx {
-                    let (fp, kp, _) = at[p];
-                    let ep = &ev[fp as usize];
-                    let dp = [ep[0][kp], ep[1][kp], ep[2][kp]];
-                    if dp == [0.0; 3] {
+        for (x, wq) in crate::model::quadrature::piecewise_gauss(&bp, self.quadrature_order) {
+            let d = Density::at(blade, &tension, x);
+            eval_point(&basis, x, &mut ev);
+            for &p in &rel_idx {
+                let (fp, kp, _) = at[p];
+                let ep = &ev[fp as usize];
+                let dp = [ep[0][kp], ep[1][kp], ep[2][kp]];
+                if dp == [0.0; 3] {
+                    continue;
+                }
+                for (i, &(fi, ki, is_rel)) in at.iter().enumerate() {
+                    // Each release–release pair once.
+                    if is_rel && i > p {
                         continue;
                     }
-                    for (i, &(fi, ki, is_rel)) in at.iter().enumerate() {
-                        // Each release–release pair once.
-                        if is_rel && i > p {
-                            continue;
-                        }
-                        if fi != fp && d.plain {
-                            continue;
-                        }
-                        let e = &ev[fi as usize];
-                        let [da, d0, d2] = d.pair(wq, fp, dp, fi, [e[0][ki], e[1][ki], e[2][ki]]);
-                        for (m, v) in [(&mut a, da), (&mut c0, d0), (&mut c2, d2)] {
-                            m[(p, i)] += v;
-                            if i != p {
-                                m[(i, p)] += v;
-                            }
+                    if fi != fp && d.plain {
+                        continue;
+                    }
+                    let e = &ev[fi as usize];
+                    let [da, d0, d2] = d.pair(wq, fp, dp, fi, [e[0][ki], e[1][ki], e[2][ki]]);
+                    for (m, v) in [(&mut a, da), (&mut c0, d0), (&mut c2, d2)] {
+                        m[(p, i)] += v;
+                        if i != p {
+                            m[(i, p)] += v;
                         }
                     }
                 }

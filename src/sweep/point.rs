@@ -237,6 +237,7 @@ impl<'a> Sweep<'a> {
         for c in &set.conditions {
             dynamic_station |= c.station_uses_params;
             let x = c.station.eval(&base, &crate::constraints::station_values(blade, model.omega())).clamp(0.0, blade.length);
+            let x = crate::constraints::assemble::snap_to_joint(model, x);
             let rows = ConditionRows::at(model, c, x).map_err(|message| AssembleError::Basis { origin: c.origin.clone(), message })?;
             conds.push(CondRows { blade: blade_values(blade, model.omega(), x), rows });
         }

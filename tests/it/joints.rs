@@ -172,7 +172,7 @@ fn hinge_placement_sweep_equals_single_solves() {
     let sw = Sweep::new(&st.model, &st.set, st.params.clone(), Grid { axes: vec![axis] }, Options::default()).unwrap();
     let mut s = sw.scratch();
     let dofs = st.dofs();
-    for (p, &a) in values.iter().enumerate().step_by(8) {
+    for (p, &a) in values.iter().enumerate() {
         let point = sw.solve_point(p, &mut s, &dofs).unwrap();
         let single = solve_text(&b, &src, &[("a", a)]);
         let got: Vec<f64> = point.modes.iter().take(8).map(|m| m.frequency_rad_s).collect();
@@ -192,10 +192,17 @@ fn ambiguity_at_a_joint_is_an_error() {
     let s = set(&format!("{CLAMPED}param a = 0.3\nat x = a*L: flap hinge\nat x = 0.3*L: w' = 0\n"));
     let err = Study::new(blade(0.0, 8), s, &[], Options::default()).unwrap_err();
     assert!(err.to_string().contains("jumps at the joint of line 3"), "{err}");
+    // A joint within rounding of the root or the tip is at the root or the
+    // tip, not a joint (a root condition would be taken as at the joint).
+    for at in ["1e-300", "L*(1-1e-15)", "L"] {
+        let s = set(&format!("{CLAMPED}at x = {at}: flap hinge\n"));
+        let err = Study::new(blade(0.0, 8), s, &[], Options::default()).unwrap_err();
+        assert!(err.to_string().contains("is not inside the blade"), "{at}: {err}");
+    }
     // A side where no joint is.
     let s = set(&format!("{CLAMPED}at x = 0.5*L: jump(w') = 0\n"));
     let err = Study::new(blade(0.0, 8), s, &[], Options::default()).unwrap_err();
-    assert!(err.to_string().contains("no joint is there"), "{err}");
+    assert!(err.to_string().contains("no joint releases w' there"), "{err}");
     // Sided forms are fine, and continuous quantities need no side.
     let pinned = solve_text(&blade(0.0, 8), &format!("{CLAMPED}at x = 0.3*L: flap hinge; w = 0\n"), &[]);
     assert_eq!(pinned.modes[0].frequency_rad_s, 0.0, "the outer part still turns about the pin");

@@ -62,12 +62,72 @@ fn a_side_missing_at_a_joint_is_a_located_error() {
     let (code, _, err) = run(&["modes", "--aux", other.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("aux::joint_side") && err.contains(":4:15:") && err.contains("jumps at the joint of line 3"), "{err}");
+    // Only values show a joint at the tip: `check` assembles at the defaults.
+    let tip = dir.join("tip.aux");
+    std::fs::write(&tip, "at x = 0: v' = 0; w' = 0; phi = 0\nat x = L: flap hinge\n").unwrap();
+    let (code, _, err) = run(&["check", tip.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("aux::joint") && err.contains("is not inside the blade"), "{err}");
+    // A side at a joint of another field names the joint that is there.
+    let other_field = dir.join("other_field.aux");
+    std::fs::write(&other_field, "at x = 0: v' = 0; w' = 0; phi = 0\nat x = 0.3*L: flap hinge; jump(v') = 0\n").unwrap();
+    let (code, _, err) = run(&["check", other_field.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no joint releases v' there (the flap hinge of line 2 releases w')"), "{err}");
     // A joint at the root.
     let root = dir.join("root.aux");
     std::fs::write(&root, "at x = 0: flap hinge\n").unwrap();
     let (code, _, err) = run(&["check", root.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("aux::joint") && err.contains("root condition"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_unresolved_damping_sign_is_said() {
+    // A damped hinge at 5 per series: Re s of three flap modes is positive
+    // but within the error estimate (docs/joints.md).
+    let (code, _, err) =
+        run(&["modes", "--aux", "examples/constraints/outboard_hinge.aux", "--set", "k_h=5e4", "--set", "c_h=200", "--count", "6"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("mode(s) 2, 3, 5 are reported unstable, but Re s is within the estimated discretisation error"), "{err}");
+    assert!(err.contains("is not resolved at 5 coordinates per series"), "{err}");
+    // An undamped problem never gets it.
+    let (_, _, err) = run(&["modes", "--aux", "examples/constraints/outboard_hinge.aux", "--set", "k_h=5e4"]);
+    assert!(!err.contains("not resolved"), "{err}");
+}
+
+#[test]
+fn a_failed_sweep_clobbers_no_file() {
+    let dir = std::env::temp_dir().join(format!("auxblade_failed_sweep_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The hinge leaves the blade at a = 1: the sweep fails part-way.
+    let args = |out: &std::path::Path| {
+        vec![
+            "sweep".to_string(),
+            "--aux".into(),
+            "examples/constraints/outboard_hinge.aux".into(),
+            "--vary".into(),
+            "a=lin:0.5:1.2:8".into(),
+            "--threads".into(),
+            "1".into(),
+            "--out".into(),
+            out.display().to_string(),
+        ]
+    };
+    let existing = dir.join("existing.csv");
+    std::fs::write(&existing, "keep me\n").unwrap();
+    let a = args(&existing);
+    let (code, _, err) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("not inside the blade"), "{err}");
+    assert_eq!(std::fs::read_to_string(&existing).unwrap(), "keep me\n", "an existing output is left as it was");
+    let fresh = dir.join("fresh.csv");
+    let a = args(&fresh);
+    let (code, _, _) = run(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 1);
+    assert!(!fresh.exists(), "a failed sweep leaves no half-written file");
+    assert_eq!(std::fs::read_dir(&dir).unwrap().count(), 1, "no temporary files are left");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -13,6 +13,7 @@ const CASES: &[(&str, &str)] = &[
     ("joint_at_root", "at x = 0: pitch joint, spring 5\n"),
     ("joint_option_twice", "at x = 0.5*L: lag hinge, spring 1, damper 2, spring 3\n"),
     ("joint_release_bad", "at x = 0.5*L: release w''\n"),
+    ("joint_release_moment", "at x = 0.5*L: release M_eta\n"),
     ("joint_side_nested", "at x = 0.5*L: flap hinge; jump(inboard(w')) = 0\n"),
     (
         "syntax_missing_rhs",

@@ -283,3 +283,27 @@ fn natural_conditions_hold_the_joint_moment() {
         }
     }
 }
+
+/// The border's coupling terms: a twisted blade with a cg offset (flap, lag
+/// and torsion coupled in A and C2, docs/blade.md) with a flap hinge and a
+/// pitch joint, against FE, whose double nodes carry the same couplings.
+#[test]
+fn joints_on_a_twisted_blade_with_a_cg_offset_match_fe() {
+    let src = "at x = 0: v' = 0; w' = 0; phi = 0\nat x = 0.35*L: flap hinge, spring 2e4\nat x = 0.8*L: pitch joint, spring 3e3\n";
+    let b = crate::twist::twisted_blade(300.0, 30, 1.0);
+    let l = b.length;
+    let joints =
+        vec![FeJoint { family: FeF::Flap, x: 0.35 * l, k: 2e4, c: 0.0 }, FeJoint { family: FeF::Torsion, x: 0.8 * l, k: 3e3, c: 0.0 }];
+    let reference = fe_modes_with(&b, &FeRoot::clamped(), &FeOptions { joints, ..FeOptions::new(240) }).unwrap();
+    let want: Vec<f64> = reference.modes.iter().take(8).map(|m| m.omega).collect();
+    // The natural conditions in rotation converge algebraically (30, 60, 90
+    // per series: 3.7e-4, 4.3e-5, 1.2e-5 on the first eight modes).
+    let mut last = f64::INFINITY;
+    for (n, tol) in [(30, 5e-4), (60, 6e-5)] {
+        let sol = solve_text(&crate::twist::twisted_blade(300.0, n, 1.0), src, &[]);
+        let got: Vec<f64> = sol.modes.iter().filter(|m| m.eigenvalue[1] > 0.0).take(8).map(|m| m.frequency_rad_s).collect();
+        let err = max_rel(&got, &want);
+        assert!(err < tol && err < last, "{n} per series: {got:?} vs FE {want:?} ({err:.2e})");
+        last = err;
+    }
+}

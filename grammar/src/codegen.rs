@@ -132,9 +132,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
                 quote!(::auxblade::constraints::ConditionKind::Load { target: #t })
             }
         };
-        let mut used = Vec::new();
-        c.station.params_used(&mut used);
-        let station_uses = !used.is_empty();
+        let station_uses = c.station.uses_params();
         let station = coef(&c.station, &mut fns);
         let Body::Linear { terms, rest } = &c.body;
         let terms: Vec<_> = terms
@@ -162,9 +160,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
     }
     let mut joints = Vec::new();
     for j in &program.joints {
-        let mut used = Vec::new();
-        j.station.params_used(&mut used);
-        let station_uses = !used.is_empty();
+        let station_uses = j.station.uses_params();
         let station = coef(&j.station, &mut fns);
         let kind = match j.kind {
             JointKind::FlapHinge => quote!(FlapHinge),

@@ -303,6 +303,13 @@ impl Scalar {
             Scalar::Bin(_, a, b) => a.uses_blade() || b.uses_blade(),
         }
     }
+    /// True when the value depends on a parameter (a station that does is
+    /// re-evaluated per point, and a joint there moves).
+    pub fn uses_params(&self) -> bool {
+        let mut used = Vec::new();
+        self.params_used(&mut used);
+        !used.is_empty()
+    }
     /// Parameter indices this expression reads.
     pub fn params_used(&self, out: &mut Vec<usize>) {
         match self {

@@ -140,9 +140,10 @@ pub fn quantity_row(model: &StructuralModel, q: Quantity, x: f64, row: &mut [f64
                     model.basis.field_row_sided(f, o, x, B::Outboard, row).map_err(err)?;
                     let mut inb = vec![0.0; row.len()];
                     model.basis.field_row_sided(f, o, x, B::Inboard, &mut inb).map_err(err)?;
-                    // Only the joint's own release differs between the sides.
+                    // Only the joint's own release differs between the sides:
+                    // the smooth entries are computed alike and cancel exactly.
                     for (r, i) in row.iter_mut().zip(&inb) {
-                        *r = if *r == *i { 0.0 } else { *r - *i };
+                        *r -= *i;
                     }
                     Ok(())
                 }
@@ -165,7 +166,7 @@ pub fn quantity_row(model: &StructuralModel, q: Quantity, x: f64, row: &mut [f64
 /// checked to lie strictly inside the blade and to be released once.
 pub fn releases(set: &ConstraintSet, blade: &crate::model::Blade, omega: f64, params: &[f64]) -> Result<Vec<Release>, AssembleError> {
     let mut out: Vec<Release> = Vec::with_capacity(set.joints.len());
-    for (i, j) in set.joints.iter().enumerate() {
+    for j in &set.joints {
         let x = j.station.eval(params, &crate::constraints::station_values(blade, omega));
         if !x.is_finite() {
             return Err(AssembleError::NonFinite {
@@ -184,7 +185,6 @@ pub fn releases(set: &ConstraintSet, blade: &crate::model::Blade, omega: f64, pa
         if let Some(k) = out.iter().position(|r| r.field == j.field && (r.station - x).abs() <= 1e-12 * blade.length) {
             return Err(AssembleError::JointTwice { origin: j.origin.clone(), x, other: set.joints[k].origin.line });
         }
-        let _ = i;
         out.push(Release { field: j.field, station: x });
     }
     Ok(out)
@@ -254,8 +254,8 @@ fn check_sides(model: &StructuralModel, set: &ConstraintSet, rel: &[Release], c:
         ConditionKind::Load { target } => Some(target),
         ConditionKind::Constraint => None,
     };
+    let here: Vec<(usize, &Release)> = rel.iter().enumerate().filter(|(_, r)| (r.station - x).abs() <= tol).collect();
     for q in c.terms.iter().map(|(q, _)| *q).chain(target) {
-        let here: Vec<(usize, &Release)> = rel.iter().enumerate().filter(|(_, r)| (r.station - x).abs() <= tol).collect();
         let base = Quantity { t_order: 0, ..q };
         match (q.kind, q.side) {
             (QuantityKind::Field(f), Side::Plain) => {

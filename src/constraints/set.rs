@@ -179,32 +179,24 @@ impl ConstraintSet {
         let conditions = p
             .conditions
             .iter()
-            .map(|c| {
-                let mut used = Vec::new();
-                c.station.params_used(&mut used);
-                CompiledCondition {
-                    kind: c.kind,
-                    station: Coef::Ir(c.station.clone()),
-                    station_uses_params: !used.is_empty(),
-                    terms: c.terms().iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
-                    rest: Coef::Ir(c.rest().clone()),
-                    origin: Origin { line: c.line, col: c.col, span: (c.span.start, c.span.end), text: c.text.clone() },
-                }
+            .map(|c| CompiledCondition {
+                kind: c.kind,
+                station: Coef::Ir(c.station.clone()),
+                station_uses_params: c.station.uses_params(),
+                terms: c.terms().iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
+                rest: Coef::Ir(c.rest().clone()),
+                origin: Origin { line: c.line, col: c.col, span: (c.span.start, c.span.end), text: c.text.clone() },
             })
             .collect();
         let joints = p
             .joints
             .iter()
-            .map(|j| {
-                let mut used = Vec::new();
-                j.station.params_used(&mut used);
-                CompiledJoint {
-                    kind: j.kind,
-                    field: j.field,
-                    station: Coef::Ir(j.station.clone()),
-                    station_uses_params: !used.is_empty(),
-                    origin: Origin { line: j.line, col: j.col, span: (j.span.start, j.span.end), text: j.text.clone() },
-                }
+            .map(|j| CompiledJoint {
+                kind: j.kind,
+                field: j.field,
+                station: Coef::Ir(j.station.clone()),
+                station_uses_params: j.station.uses_params(),
+                origin: Origin { line: j.line, col: j.col, span: (j.span.start, j.span.end), text: j.text.clone() },
             })
             .collect();
         let index = auxblade_grammar::LineIndex::new(source);

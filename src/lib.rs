@@ -21,6 +21,8 @@
 //!   [`constraints::System`] (Eqs. 2, 16–18);
 //! - [`modal`]: the eigen solution and the description of every mode;
 //! - [`sweep`]: design sweeps over parameter grids and mode tracking;
+//! - [`response`]: time response (generalized-α), frequency and periodic
+//!   response, and probes (issue 15);
 //! - [`study`]: a whole problem, blade + conditions + overrides → modes,
 //!   with warnings returned as values;
 //! - [`reference`](mod@reference): independent reference solutions (finite elements, the
@@ -37,6 +39,7 @@ pub mod constraints;
 pub mod modal;
 pub mod model;
 pub mod reference;
+pub mod response;
 pub mod study;
 pub mod sweep;
 

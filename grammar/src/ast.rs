@@ -14,6 +14,8 @@ pub enum Item {
     Param(ParamDecl),
     /// `at x = EXPR:`, opening a block.
     At(AtHeader),
+    /// `along span:`, opening a block of distributed loads (issue 15).
+    Along(Span),
     /// A condition or load statement.
     Statement(Statement),
 }

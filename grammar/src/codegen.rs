@@ -143,6 +143,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
                 quote!((#q, #f))
             })
             .collect();
+        let rest_uses_time = rest.uses_time();
         let rest = coef(rest, &mut fns);
         let (line, col, s0, s1, text) = (c.line, c.col, c.span.start, c.span.end, &c.text);
         conds.push(quote! {
@@ -152,6 +153,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
                 station_uses_params: #station_uses,
                 terms: ::std::vec![#(#terms),*],
                 rest: #rest,
+                rest_uses_time: #rest_uses_time,
                 origin: ::auxblade::constraints::Origin {
                     line: #line, col: #col, span: (#s0, #s1), text: ::std::string::String::from(#text),
                 },
@@ -182,6 +184,23 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             }
         });
     }
+    let mut distributed = Vec::new();
+    for d in &program.distributed {
+        let t = quantity_tokens(&d.target);
+        let uses_time = d.value.uses_time();
+        let value = coef(&d.value, &mut fns);
+        let (line, col, s0, s1, text) = (d.line, d.col, d.span.start, d.span.end, &d.text);
+        distributed.push(quote! {
+            ::auxblade::constraints::CompiledDistributed {
+                target: #t,
+                value: #value,
+                uses_time: #uses_time,
+                origin: ::auxblade::constraints::Origin {
+                    line: #line, col: #col, span: (#s0, #s1), text: ::std::string::String::from(#text),
+                },
+            }
+        });
+    }
     quote! {
         #(#fns)*
         ::auxblade::constraints::ConstraintSet {
@@ -190,6 +209,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             params: ::std::vec![#(#params),*],
             joints: ::std::vec![#(#joints),*],
             conditions: ::std::vec![#(#conds),*],
+            distributed: ::std::vec![#(#distributed),*],
         }
     }
 }

@@ -37,6 +37,13 @@ pub enum Code {
     BadJoint,
     /// A quantity that jumps at a joint, written without a side.
     AmbiguousAtJoint,
+    /// A coefficient of a field quantity, a rate or a station that depends
+    /// on `t` or `omega` (time enters only as a load or a right-hand side).
+    TimeCoefficient,
+    /// A statement an `along span:` block cannot hold, or a malformed one.
+    AlongSpan,
+    /// A malformed probe (`Q@x=X`).
+    BadProbe,
     /// An error in a blade file (TOML), not in the `.aux` language.
     BladeFile,
     /// An error in a BModes `.bmi` or section-property file.
@@ -67,6 +74,9 @@ impl Code {
             Code::NonFinite => "aux::non_finite",
             Code::BadJoint => "aux::joint",
             Code::AmbiguousAtJoint => "aux::joint_side",
+            Code::TimeCoefficient => "aux::time_coefficient",
+            Code::AlongSpan => "aux::along_span",
+            Code::BadProbe => "aux::probe",
             Code::BladeFile => "blade::file",
             Code::BladeBModes => "blade::bmodes",
             Code::BladeElastoDyn => "blade::elastodyn",
@@ -120,6 +130,17 @@ impl fmt::Display for Diagnostic {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{} error(s) in auxiliary conditions", .0.len())]
 pub struct Diagnostics(pub Vec<Diagnostic>);
+
+impl Diagnostics {
+    /// The same diagnostics with their spans moved on by `by` bytes (for a
+    /// piece parsed out of a longer text).
+    pub fn shifted(mut self, by: usize) -> Diagnostics {
+        for d in &mut self.0 {
+            d.span = Span::new(d.span.start + by, d.span.end + by);
+        }
+        self
+    }
+}
 
 /// Edit distance, for "did you mean" hints.
 pub fn levenshtein(a: &str, b: &str) -> usize {

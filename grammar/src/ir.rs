@@ -171,8 +171,11 @@ impl fmt::Display for Quantity {
     }
 }
 
-/// Blade symbols, evaluated at the station. `index()` is the position in the
-/// `[f64; BladeSym::COUNT]` array the coefficient functions receive.
+/// Blade symbols, evaluated at the station, and the symbols of place and
+/// time: `x` (the station, or the span coordinate of an `along span:` load),
+/// `t` (time, s) and `omega` (the forcing frequency of `respond`, rad/s).
+/// `index()` is the position in the `[f64; BladeSym::COUNT]` array the
+/// coefficient functions receive.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum BladeSym {
     L,
@@ -183,12 +186,33 @@ pub enum BladeSym {
     M,
     IChord,
     IFlap,
+    /// The span coordinate x (m).
+    X,
+    /// Time t (s): only in loads and in the right-hand side of constraints.
+    T,
+    /// The forcing frequency ω (rad/s) of a frequency response, likewise.
+    Forcing,
 }
 
 impl BladeSym {
-    pub const COUNT: usize = 8;
-    pub const ALL: [BladeSym; 8] =
-        [BladeSym::L, BladeSym::Omega, BladeSym::EiFlap, BladeSym::EiLag, BladeSym::Gj, BladeSym::M, BladeSym::IChord, BladeSym::IFlap];
+    pub const COUNT: usize = 11;
+    pub const ALL: [BladeSym; 11] = [
+        BladeSym::L,
+        BladeSym::Omega,
+        BladeSym::EiFlap,
+        BladeSym::EiLag,
+        BladeSym::Gj,
+        BladeSym::M,
+        BladeSym::IChord,
+        BladeSym::IFlap,
+        BladeSym::X,
+        BladeSym::T,
+        BladeSym::Forcing,
+    ];
+    /// True for `t` and `omega`, the symbols of a response.
+    pub fn is_time(self) -> bool {
+        matches!(self, BladeSym::T | BladeSym::Forcing)
+    }
     pub fn index(self) -> usize {
         self as usize
     }
@@ -202,6 +226,9 @@ impl BladeSym {
             BladeSym::M => "m",
             BladeSym::IChord => "I_chord",
             BladeSym::IFlap => "I_flap",
+            BladeSym::X => "x",
+            BladeSym::T => "t",
+            BladeSym::Forcing => "omega",
         }
     }
     pub fn from_name(s: &str) -> Option<BladeSym> {
@@ -301,6 +328,25 @@ impl Scalar {
             Scalar::Num(_) | Scalar::Param(_) => false,
             Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_blade(),
             Scalar::Bin(_, a, b) => a.uses_blade() || b.uses_blade(),
+        }
+    }
+    /// True when the value depends on time: on `t` or on the forcing
+    /// frequency `omega` (issue 15).
+    pub fn uses_time(&self) -> bool {
+        match self {
+            Scalar::Blade(b) => b.is_time(),
+            Scalar::Num(_) | Scalar::Param(_) => false,
+            Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_time(),
+            Scalar::Bin(_, a, b) => a.uses_time() || b.uses_time(),
+        }
+    }
+    /// True when the value depends on the span coordinate `x`.
+    pub fn uses_x(&self) -> bool {
+        match self {
+            Scalar::Blade(b) => *b == BladeSym::X,
+            Scalar::Num(_) | Scalar::Param(_) => false,
+            Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_x(),
+            Scalar::Bin(_, a, b) => a.uses_x() || b.uses_x(),
         }
     }
     /// True when the value depends on a parameter (a station that does is
@@ -575,6 +621,30 @@ impl Joint {
     }
 }
 
+/// A distributed load `along span: load on Q = EXPR` (issue 15): the
+/// generalized force ∫₀ᴸ EXPR(x, t)·δQ(x) dx (Eq. 15), EXPR free of field
+/// quantities.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Distributed {
+    /// The quantity the load does work on (v, w, phi or an x-derivative).
+    pub target: Quantity,
+    /// The load per unit span, in x, t, omega, parameters and blade symbols.
+    pub value: Scalar,
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
+}
+
+/// A field quantity sampled at a station: a probe of `simulate` and
+/// `respond` (`phi@x=L`, `dot(w)@x=0.5*L`, `M_eta@x=0`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    pub quantity: Quantity,
+    /// The station, an expression of numbers, parameters and L.
+    pub station: Scalar,
+}
+
 /// A compiled `.aux` text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Program {
@@ -582,6 +652,8 @@ pub struct Program {
     /// Joints (issue 14), in source order.
     pub joints: Vec<Joint>,
     pub conditions: Vec<Condition>,
+    /// Distributed loads (`along span:`), in source order.
+    pub distributed: Vec<Distributed>,
     /// Non-fatal findings.
     pub warnings: Vec<crate::Diagnostic>,
 }

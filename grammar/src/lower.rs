@@ -25,20 +25,12 @@ pub fn compile(src: &str) -> Result<Program, Diagnostics> {
 
 /// Lower a parsed file. `src` is the text it was parsed from (for positions).
 pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
-    let mut cx = Cx {
-        src,
-        index: LineIndex::new(src),
-        params: Vec::new(),
-        errors: Vec::new(),
-        by_name: std::collections::HashMap::new(),
-        defaults: Vec::new(),
-        param_pos: Vec::new(),
-        cursor: (0, 1, 1),
-        suggestions: 0,
-        joints: Vec::new(),
-    };
+    let mut cx = Cx::new(src);
     let mut conditions = Vec::new();
+    let mut distributed = Vec::new();
     let mut station: Option<Scalar> = None;
+    // Inside an `along span:` block (until the next `at`).
+    let mut along = false;
     // Whether an `at` header has been seen (a failed one reported its own
     // error, so its statements are not reported again).
     let mut seen_at = false;
@@ -47,8 +39,15 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
             Item::Param(p) => cx.declare(p),
             Item::At(h) => {
                 seen_at = true;
+                along = false;
                 station = cx.station(&h.station);
             }
+            Item::Along(_) => {
+                seen_at = true;
+                along = true;
+                station = None;
+            }
+            Item::Statement(s) if along => distributed.extend(cx.distributed(s)),
             Item::Statement(s) => match &station {
                 Some(x) => conditions.extend(cx.statement(s, x.clone())),
                 None => {
@@ -65,7 +64,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
     }
     cx.check_sides(&conditions);
     if cx.errors.is_empty() {
-        Ok(Program { params: cx.params, joints: cx.joints, conditions, warnings: Vec::new() })
+        Ok(Program { params: cx.params, joints: cx.joints, conditions, distributed, warnings: Vec::new() })
     } else {
         Err(Diagnostics(cx.errors))
     }
@@ -147,6 +146,21 @@ enum Resolved {
 }
 
 impl<'s> Cx<'s> {
+    fn new(src: &'s str) -> Cx<'s> {
+        Cx {
+            src,
+            index: LineIndex::new(src),
+            params: Vec::new(),
+            errors: Vec::new(),
+            by_name: std::collections::HashMap::new(),
+            defaults: Vec::new(),
+            param_pos: Vec::new(),
+            cursor: (0, 1, 1),
+            suggestions: 0,
+            joints: Vec::new(),
+        }
+    }
+
     /// 1-based line:col of byte offset `at`. Positions are asked in source
     /// order, so the column is counted on from the previous position when it
     /// is on the same line: linear overall even on a single 1 MB line.
@@ -174,7 +188,7 @@ impl<'s> Cx<'s> {
             || RESULTANT_NAMES.contains(&name)
             || BladeSym::from_name(name).is_some()
             || Func::from_name(name).is_some()
-            || matches!(name, "pi" | "dot" | "ddot" | "x" | "deg" | "rad")
+            || matches!(name, "pi" | "dot" | "ddot" | "deg" | "rad")
     }
 
     fn declare(&mut self, p: &ast::ParamDecl) {
@@ -183,7 +197,9 @@ impl<'s> Cx<'s> {
             self.errors.push(
                 Diagnostic::error(Code::ReservedName, p.name.span, format!("`{name}` is a reserved name"))
                     .with_label("cannot be a parameter")
-                    .with_help("field quantities, resultants, blade symbols, functions, `pi`, `x`, `deg` and `rad` are reserved"),
+                    .with_help(
+                        "field quantities, resultants, blade symbols, functions, `pi`, `x`, `t`, `omega`, `deg` and `rad` are reserved",
+                    ),
             );
             return;
         }
@@ -495,6 +511,40 @@ impl<'s> Cx<'s> {
         }
     }
 
+    /// A statement of an `along span:` block: `load on Q = EXPR`, EXPR in x,
+    /// t, omega, parameters and blade symbols, without field quantities.
+    fn distributed(&mut self, s: &ast::Statement) -> Option<Distributed> {
+        let StatementKind::Load { target, value } = &s.kind else {
+            self.errors.push(
+                Diagnostic::error(Code::AlongSpan, s.span, "an `along span:` block holds distributed loads only")
+                    .with_label("not `load on Q = EXPR`")
+                    .with_help("write `load on w = EXPR` with EXPR in x and t; conditions, springs, dampers, masses and joints belong in an `at x = ...:` block"),
+            );
+            return None;
+        };
+        let q = self.target(target);
+        let lin = self.lin(value, Ctx::Load);
+        let (q, lin) = (q?, lin?);
+        if q.side != Side::Plain {
+            self.errors.push(
+                Diagnostic::error(Code::AlongSpan, target.span, "a distributed load acts on a plain quantity")
+                    .with_label("a side of a joint")
+                    .with_help("a distributed load acts along the whole span: write `load on w = ...`"),
+            );
+            return None;
+        }
+        if let Some(t) = lin.terms.first() {
+            self.errors.push(
+                Diagnostic::error(Code::AlongSpan, t.span, format!("a distributed load cannot depend on `{}`", t.quantity))
+                    .with_label("a field quantity")
+                    .with_help("a distributed load is a prescribed force per unit span, in x, t, omega, parameters and blade symbols"),
+            );
+            return None;
+        }
+        let (line, col) = self.line_col(s.span.start);
+        Some(Distributed { target: q, value: lin.rest, span: s.span, line, col, text: self.src[s.span.range()].to_string() })
+    }
+
     fn statement(&mut self, s: &ast::Statement, station: Scalar) -> Vec<Condition> {
         if matches!(s.kind, StatementKind::Joint { .. } | StatementKind::Release { .. }) {
             return self.joint(s, station);
@@ -547,6 +597,14 @@ impl<'s> Cx<'s> {
             }
             StatementKind::Joint { .. } | StatementKind::Release { .. } => unreachable!("joints are lowered by joint()"),
         };
+        if let Some(t) = body.terms.iter().find(|t| t.coef.uses_time()) {
+            self.errors.push(
+                Diagnostic::error(Code::TimeCoefficient, t.span, format!("the coefficient of `{}` depends on time", t.quantity))
+                    .with_label("a time-varying coefficient")
+                    .with_help("`t` and `omega` may appear in a load's value and in a condition's right-hand side, not in a coefficient of v, w, phi or a moment (the system matrices are constant)"),
+            );
+            return None;
+        }
         let (line, col) = self.line_col(s.span.start);
         Some(Condition {
             kind,
@@ -582,7 +640,7 @@ impl<'s> Cx<'s> {
                     d.help = Some(match did_you_mean(n, names.iter().copied()) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None if Func::from_name(n).is_some() || n == "dot" || n == "ddot" => format!("`{n}` is a function: write `{n}(...)`"),
-                        None => format!("declare it with `param {} = VALUE`, or use one of: v, w, phi, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, pi", crate::diag::excerpt(n)),
+                        None => format!("declare it with `param {} = VALUE`, or use one of: v, w, phi, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, x, t, omega, pi", crate::diag::excerpt(n)),
                     });
                     self.errors.push(d);
                     return None;
@@ -595,6 +653,16 @@ impl<'s> Cx<'s> {
             (Resolved::Blade(_), Ctx::ParamDefault) => true,
             _ => false,
         };
+        if let (Resolved::Blade(b), Ctx::Coefficient) = (&r, cx) {
+            if b.is_time() {
+                self.errors.push(
+                    Diagnostic::error(Code::TimeCoefficient, id.span, format!("a rate cannot depend on `{n}`"))
+                        .with_label("a time-varying rate")
+                        .with_help("spring, damper and mass rates are constant; `t` and `omega` may appear in a load's value and in a condition's right-hand side"),
+                );
+                return None;
+            }
+        }
         if bad {
             let what = match cx {
                 Ctx::Station => "a station is an expression of numbers, parameters and L",
@@ -751,6 +819,14 @@ impl<'s> Cx<'s> {
                             return None;
                         }
                     }
+                    if l.rest.uses_time() {
+                        self.errors.push(
+                            Diagnostic::error(Code::BadCall, e.span, format!("`{n}` of a time-dependent expression"))
+                                .with_label("differentiates a function of t")
+                                .with_help("dot and ddot apply to field quantities; write the time derivative of a prescribed function out, e.g. `theta0*Omega*cos(Omega*t)`"),
+                        );
+                        return None;
+                    }
                     // The constant part is time-invariant: its derivative is 0.
                     l.rest = Scalar::zero();
                     return Some(l);
@@ -773,6 +849,50 @@ impl<'s> Cx<'s> {
                 Some(Lin::constant(Scalar::call(f, l.rest)))
             }
         }
+    }
+}
+
+/// Compile a probe `Q@x=X` of `simulate` and `respond` against the
+/// parameters `params` of a program: Q one field quantity or resultant,
+/// with its sides and time derivatives (`phi`, `dot(w')`, `jump(w')`,
+/// `M_eta`), X a station in numbers, parameters and L.
+pub fn compile_probe(text: &str, params: &[String]) -> Result<Probe, Diagnostics> {
+    let bad = |span: Span, msg: String| {
+        Diagnostics(vec![Diagnostic::error(Code::BadProbe, span, msg)
+            .with_label("not a probe")
+            .with_help("write a quantity and a station, e.g. `phi@x=L`, `dot(w)@x=0.5*L` or `M_eta@x=0`")])
+    };
+    let whole = Span::new(0, text.len());
+    let Some(at) = text.find('@') else {
+        return Err(bad(whole, format!("`{}` has no `@x=` station", crate::diag::excerpt(text))));
+    };
+    let (q_text, rest) = (&text[..at], &text[at + 1..]);
+    let after_x = rest.trim_start().strip_prefix('x').map(str::trim_start).and_then(|r| r.strip_prefix('='));
+    let Some(x_text) = after_x else {
+        return Err(bad(Span::new(at, text.len()), "the station is written `@x=X`".into()));
+    };
+    let x_off = text.len() - x_text.len();
+    let q_expr = crate::parse::parse_expr(q_text)?;
+    let x_expr = crate::parse::parse_expr(x_text).map_err(|d| d.shifted(x_off))?;
+    let x_expr = crate::parse::shift(x_expr, x_off as isize);
+    let mut cx = Cx::new(text);
+    for name in params {
+        cx.by_name.insert(name.clone(), cx.params.len());
+        cx.defaults.push(f64::NAN);
+        cx.param_pos.push((1, 1));
+        cx.params.push(Param { name: name.clone(), default: None, unit: None, span: whole });
+    }
+    let lin = cx.lin(&q_expr, Ctx::Condition);
+    let station = cx.station(&x_expr);
+    if !cx.errors.is_empty() {
+        return Err(Diagnostics(cx.errors));
+    }
+    let (Some(lin), Some(station)) = (lin, station) else {
+        return Err(bad(whole, "not a probe".into()));
+    };
+    match lin.terms.as_slice() {
+        [t] if t.coef == Scalar::Num(1.0) && lin.rest.is_zero() => Ok(Probe { quantity: t.quantity, station }),
+        _ => Err(bad(q_expr.span, format!("`{}` is not one field quantity", q_text.trim()))),
     }
 }
 

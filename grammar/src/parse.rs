@@ -52,6 +52,7 @@ pub fn parse(src: &str) -> Result<File, Diagnostics> {
                     Err(e) => errors.push(e),
                 }
             }
+            Rule::along_header => items.push(Item::Along(p.as_span().into())),
             _ => match statement(p) {
                 Ok(s) => items.push(Item::Statement(s)),
                 Err(e) => errors.push(e),
@@ -79,24 +80,28 @@ pub fn parse_expr(src: &str) -> Result<Expr, Diagnostics> {
         )
     })?;
     match f.items.into_iter().next() {
-        Some(Item::Param(ParamDecl { default: Some(e), .. })) => Ok(shift(e, 12)),
+        Some(Item::Param(ParamDecl { default: Some(e), .. })) => Ok(shift(e, -12)),
         _ => Err(Diagnostics(vec![Diagnostic::error(Code::Syntax, Span::new(0, src.len()), "expected an expression")])),
     }
 }
 
-fn shift(mut e: Expr, by: usize) -> Expr {
-    fn go(e: &mut Expr, by: usize) {
-        e.span = Span::new(e.span.start - by, e.span.end - by);
+/// `e` with every span moved by `by` bytes (back when negative).
+pub(crate) fn shift(mut e: Expr, by: isize) -> Expr {
+    fn mv(s: Span, by: isize) -> Span {
+        Span::new(s.start.saturating_add_signed(by), s.end.saturating_add_signed(by))
+    }
+    fn go(e: &mut Expr, by: isize) {
+        e.span = mv(e.span, by);
         match &mut e.kind {
             ExprKind::Number { .. } => {}
-            ExprKind::Name { ident, .. } => ident.span = Span::new(ident.span.start - by, ident.span.end - by),
+            ExprKind::Name { ident, .. } => ident.span = mv(ident.span, by),
             ExprKind::Neg(a) | ExprKind::Paren(a) => go(a, by),
             ExprKind::Binary { lhs, rhs, .. } => {
                 go(lhs, by);
                 go(rhs, by);
             }
             ExprKind::Call { func, args } => {
-                func.span = Span::new(func.span.start - by, func.span.end - by);
+                func.span = mv(func.span, by);
                 args.iter_mut().for_each(|a| go(a, by));
             }
         }
@@ -182,6 +187,7 @@ fn rule_words(r: &Rule) -> &'static str {
         Rule::comma => "`,`",
         Rule::kw_on => "`on`",
         Rule::x_var => "`x`",
+        Rule::along_header | Rule::kw_along | Rule::kw_span => "`along span:`",
         Rule::unit => "a unit (`deg` or `rad`)",
         Rule::primes => "`'`",
         Rule::param_decl | Rule::at_header | Rule::spring | Rule::damper | Rule::mass | Rule::load | Rule::constraint => "a statement",

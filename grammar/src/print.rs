@@ -102,6 +102,7 @@ impl fmt::Display for File {
                     None => writeln!(f, "param {}", p.name.name)?,
                 },
                 Item::At(h) => writeln!(f, "at x = {}:", h.station)?,
+                Item::Along(_) => writeln!(f, "along span:")?,
                 Item::Statement(s) => writeln!(f, "  {s}")?,
             }
         }

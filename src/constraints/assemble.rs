@@ -337,16 +337,21 @@ pub struct System {
     pub b: Mat<f64>,
     /// C̃ (at the rotor speed `omega`).
     pub c: Mat<f64>,
-    /// f̃ (here: d, the constant part of the loads).
+    /// f̃ (here: d, the constant part of the loads, with the distributed
+    /// loads of Eq. 15), at t = 0 and forcing frequency 0.
     pub f: Vec<f64>,
     /// R1 (Nλ × N).
     pub r1: Mat<f64>,
     /// R2 (Nλ × N).
     pub r2: Mat<f64>,
-    /// r (Nλ).
+    /// r (Nλ), at t = 0 and forcing frequency 0.
     pub r: Vec<f64>,
     /// For each constraint row, the index of its condition in the set.
     pub row_condition: Vec<usize>,
+    /// For each constraint row, what its condition was divided by (1 unless
+    /// the row holds a stiff spring's quantity, see [`add_condition`]):
+    /// r = −rest/divisor, also for a right-hand side that depends on time.
+    pub row_divisor: Vec<f64>,
     /// Rotor speed Ω (rad/s) the system was assembled at.
     pub omega: f64,
     /// Conditions left out because their row vanished (in set order).
@@ -709,6 +714,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
     let mut f = vec![0.0; n];
     let mut r = vec![0.0; n_lambda];
     let mut row_condition = Vec::with_capacity(n_lambda);
+    let mut row_divisor = Vec::with_capacity(n_lambda);
     let (mut warnings, mut negative_rates) = (Vec::new(), Vec::new());
     let mut stiff = Vec::new();
     let mut sys = SystemMut { n, a: &mut a, b: &mut b, c: &mut c, r1: &mut r1, r2: &mut r2, stiff: &mut stiff, omega2: omega * omega };
@@ -771,12 +777,28 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
             Added::Row { divisor, .. } => {
                 r[row] = -rest / divisor;
                 row_condition.push(ci);
+                row_divisor.push(divisor);
                 row += 1;
             }
             Added::Dropped { coefficients_vanish } => {
                 warnings.push(DroppedRow { condition: ci, origin: cond.origin.clone(), coefficients_vanish });
             }
             Added::Load { .. } => {}
+        }
+    }
+    for (di, d) in set.distributed.iter().enumerate() {
+        let g = distributed_force(model, d, params, omega, 0.0, 0.0)
+            .map_err(|message| AssembleError::Basis { origin: d.origin.clone(), message })?;
+        if let Some(v) = g.iter().find(|v| !v.is_finite()) {
+            return Err(AssembleError::NonFinite {
+                origin: set.distributed[di].origin.clone(),
+                what: "the distributed load".into(),
+                value: *v,
+                hint: non_finite_hint(&d.origin.text),
+            });
+        }
+        for (fi, gi) in f.iter_mut().zip(&g) {
+            *fi += gi;
         }
     }
     let mat = |v: &[f64], rows: usize| Mat::from_fn(rows, n, |i, j| v[i * n + j]);
@@ -790,11 +812,55 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         r2: mat(&r2, row),
         r,
         row_condition,
+        row_divisor,
         omega,
         warnings,
         negative_rates,
         stiff,
     })
+}
+
+/// The quadrature points of a distributed load: `(x, weight, row of the
+/// target at x)` on [0, L], split at the blade's stations and at the
+/// joints (where a release function has a kink or a step).
+pub fn span_points(model: &StructuralModel, target: Quantity) -> Result<Vec<(f64, f64, Vec<f64>)>, String> {
+    let blade = model.blade();
+    let mut bp = blade.breakpoints();
+    bp.extend(model.basis.releases().iter().map(|r| r.station));
+    bp.sort_by(f64::total_cmp);
+    bp.dedup();
+    let n = model.n();
+    crate::model::quadrature::piecewise_gauss(&bp, model.quadrature_order)
+        .into_iter()
+        .map(|(x, w)| {
+            let mut row = vec![0.0; n];
+            quantity_row(model, target, x, &mut row).map(|()| (x, w, row))
+        })
+        .collect()
+}
+
+/// The generalized force of distributed load `d` (Eq. 15) at time `t` and
+/// forcing frequency `forcing`: Σ_g w_g·EXPR(x_g, t)·s(x_g), s the row of
+/// its target, over [`span_points`].
+pub fn distributed_force(
+    model: &StructuralModel,
+    d: &crate::constraints::CompiledDistributed,
+    params: &[f64],
+    omega: f64,
+    t: f64,
+    forcing: f64,
+) -> Result<Vec<f64>, String> {
+    let mut g = vec![0.0; model.n()];
+    for (x, w, row) in span_points(model, d.target)? {
+        let mut bv = blade_values(model.blade(), omega, x);
+        bv[crate::constraints::BladeSym::T.index()] = t;
+        bv[crate::constraints::BladeSym::Forcing.index()] = forcing;
+        let p = w * d.value.eval(params, &bv);
+        for (gi, si) in g.iter_mut().zip(&row) {
+            *gi += p * si;
+        }
+    }
+    Ok(g)
 }
 
 /// `Err(NonFinite)` naming the first non-finite value of `values`: the

@@ -40,7 +40,8 @@ impl Coef {
     }
 }
 
-/// Blade symbols of `blade` at station `x`, with rotor speed `omega` (rad/s).
+/// Blade symbols of `blade` at station `x`, with rotor speed `omega` (rad/s),
+/// and `x` itself; time `t` and the forcing frequency are 0.
 pub fn blade_values(blade: &Blade, omega: f64, x: f64) -> BladeValues {
     let p = blade.props_at(x);
     let mut b = [0.0; BladeSym::COUNT];
@@ -52,6 +53,10 @@ pub fn blade_values(blade: &Blade, omega: f64, x: f64) -> BladeValues {
     b[BladeSym::M.index()] = p.mass;
     b[BladeSym::IChord.index()] = p.chordwise_inertia;
     b[BladeSym::IFlap.index()] = p.flapwise_inertia;
+    b[BladeSym::X.index()] = x;
+    // The static state at t = 0; a response sets both (crate::response).
+    b[BladeSym::T.index()] = 0.0;
+    b[BladeSym::Forcing.index()] = 0.0;
     b
 }
 
@@ -120,6 +125,23 @@ pub struct CompiledCondition {
     pub station_uses_params: bool,
     pub terms: Vec<(Quantity, Coef)>,
     pub rest: Coef,
+    /// Whether `rest` depends on time (`t` or `omega`, issue 15): a
+    /// time-dependent load or right-hand side, re-evaluated per time step
+    /// and per forcing frequency.
+    pub rest_uses_time: bool,
+    pub origin: Origin,
+}
+
+/// One compiled distributed load (`along span: load on Q = EXPR`, issue
+/// 15): the generalized force ∫₀ᴸ EXPR(x, t)·(row of Q at x) dx (Eq. 15).
+#[derive(Debug, Clone)]
+pub struct CompiledDistributed {
+    /// The quantity it does work on.
+    pub target: Quantity,
+    /// The load per unit span; blade symbols are those at x.
+    pub value: Coef,
+    /// Whether it depends on `t` or `omega`.
+    pub uses_time: bool,
     pub origin: Origin,
 }
 
@@ -149,6 +171,8 @@ pub struct ConstraintSet {
     /// Joints (issue 14), in source order.
     pub joints: Vec<CompiledJoint>,
     pub conditions: Vec<CompiledCondition>,
+    /// Distributed loads (issue 15), in source order.
+    pub distributed: Vec<CompiledDistributed>,
 }
 
 /// Errors binding parameter values. The messages name no front end: the
@@ -185,6 +209,7 @@ impl ConstraintSet {
                 station_uses_params: c.station.uses_params(),
                 terms: c.terms().iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
                 rest: Coef::Ir(c.rest().clone()),
+                rest_uses_time: c.rest().uses_time(),
                 origin: Origin { line: c.line, col: c.col, span: (c.span.start, c.span.end), text: c.text.clone() },
             })
             .collect();
@@ -199,8 +224,19 @@ impl ConstraintSet {
                 origin: Origin { line: j.line, col: j.col, span: (j.span.start, j.span.end), text: j.text.clone() },
             })
             .collect();
+        let distributed = p
+            .distributed
+            .iter()
+            .map(|d| CompiledDistributed {
+                target: d.target,
+                value: Coef::Ir(d.value.clone()),
+                uses_time: d.value.uses_time(),
+                origin: Origin { line: d.line, col: d.col, span: (d.span.start, d.span.end), text: d.text.clone() },
+            })
+            .collect();
         let index = auxblade_grammar::LineIndex::new(source);
         ConstraintSet {
+            distributed,
             name: name.to_string(),
             source: Arc::from(source),
             joints,
@@ -218,6 +254,12 @@ impl ConstraintSet {
     pub fn from_text(name: &str, source: &str) -> Result<ConstraintSet, auxblade_grammar::Diagnostics> {
         let p = auxblade_grammar::compile(source)?;
         Ok(ConstraintSet::from_program(name, source, &p))
+    }
+
+    /// True when a load or a right-hand side depends on time (`t` or
+    /// `omega`): the set describes a forced response.
+    pub fn uses_time(&self) -> bool {
+        self.conditions.iter().any(|c| c.rest_uses_time) || self.distributed.iter().any(|d| d.uses_time)
     }
 
     /// Number of constraint rows Nλ (loads excluded).

@@ -654,6 +654,7 @@ mod tests {
             r2: Mat::zeros(r1.len(), n),
             r: vec![0.0; r1.len()],
             row_condition: (0..r1.len()).collect(),
+            row_divisor: vec![1.0; r1.len()],
             omega: 0.0,
             warnings: Vec::new(),
             negative_rates: Vec::new(),

@@ -34,6 +34,9 @@ mod point_mass;
 mod real_blades;
 #[cfg(feature = "text")]
 mod reference;
+/// Time, frequency and periodic response (issue 15).
+#[cfg(feature = "text")]
+mod response;
 #[cfg(feature = "text")]
 mod robustness_input;
 #[cfg(feature = "text")]

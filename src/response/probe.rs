@@ -1,0 +1,108 @@
+//! Probes of a response: one field quantity or resultant at one station
+//! (`phi@x=L`, `dot(w)@x=0.5*L`, `M_eta@x=0`), read off q, q̇ and q̈ by its
+//! basis row (Eqs. 9, 11–14), the same row a condition on it would have.
+
+use crate::constraints::assemble::{quantity_row, snap_to_joint};
+use crate::constraints::{Quantity, QuantityKind, Side};
+use crate::study::Study;
+use faer::c64;
+
+/// A compiled probe against a study's model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    /// The name it was written with (`phi@x=L`): its column name.
+    pub name: String,
+    pub quantity: Quantity,
+    /// The station (m).
+    pub x: f64,
+    /// The basis row of the quantity at x (time order 0).
+    row: Vec<f64>,
+}
+
+/// Why a probe cannot be read.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ProbeError {
+    /// The text is not a probe (located diagnostics).
+    #[error("probe `{name}`: {}", .diagnostics.0.first().map(|d| d.message.as_str()).unwrap_or("not a probe"))]
+    Syntax { name: String, diagnostics: auxblade_grammar::Diagnostics },
+    /// The station is not on the blade or not finite.
+    #[error("probe `{name}`: station x = {x} is outside the blade [0, {length}]")]
+    Station { name: String, x: f64, length: f64 },
+    /// A plain quantity at a joint that releases it.
+    #[error("probe `{name}`: `{quantity}` jumps at the joint at x = {x}: write inboard(...), outboard(...) or jump(...)")]
+    Ambiguous { name: String, quantity: String, x: f64 },
+    /// The basis cannot give the quantity.
+    #[error("probe `{name}`: {message}")]
+    Basis { name: String, message: String },
+}
+
+impl ProbeError {
+    /// The probe's name.
+    pub fn name(&self) -> &str {
+        match self {
+            ProbeError::Syntax { name, .. }
+            | ProbeError::Station { name, .. }
+            | ProbeError::Ambiguous { name, .. }
+            | ProbeError::Basis { name, .. } => name,
+        }
+    }
+}
+
+impl Probe {
+    /// Compile `text` (`Q@x=X`) against `study`: X may use L and the set's
+    /// parameters, at their bound values.
+    #[cfg(feature = "text")]
+    pub fn new(study: &Study, text: &str) -> Result<Probe, ProbeError> {
+        let name = text.trim().to_string();
+        let names: Vec<String> = study.set.params.iter().map(|p| p.name.clone()).collect();
+        let p =
+            auxblade_grammar::compile_probe(text, &names).map_err(|diagnostics| ProbeError::Syntax { name: name.clone(), diagnostics })?;
+        let x = p.station.eval(&study.params, &crate::constraints::station_values(study.model.blade(), study.system.omega));
+        Probe::at(study, &name, p.quantity, x)
+    }
+
+    /// The probe of `quantity` at station `x` (m), named `name`.
+    pub fn at(study: &Study, name: &str, quantity: Quantity, x: f64) -> Result<Probe, ProbeError> {
+        let (name, p) = (name.to_string(), auxblade_grammar::ir::Probe { quantity, station: auxblade_grammar::ir::Scalar::Num(x) });
+        let model = &study.model;
+        let blade = model.blade();
+        let length = blade.length;
+        if !x.is_finite() || x < -1e-12 * length || x > length * (1.0 + 1e-12) {
+            return Err(ProbeError::Station { name, x, length });
+        }
+        let x = snap_to_joint(model, x.clamp(0.0, length));
+        let tol = 1e-12 * length;
+        if let (QuantityKind::Field(f), Side::Plain) = (p.quantity.kind, p.quantity.side) {
+            if model
+                .basis
+                .releases()
+                .iter()
+                .any(|r| r.field == f && r.order() == p.quantity.x_order as usize && (r.station - x).abs() <= tol)
+            {
+                return Err(ProbeError::Ambiguous { name, quantity: Quantity { t_order: 0, ..p.quantity }.to_string(), x });
+            }
+        }
+        let mut row = vec![0.0; model.n()];
+        quantity_row(model, Quantity { t_order: 0, ..p.quantity }, x, &mut row)
+            .map_err(|message| ProbeError::Basis { name: name.clone(), message })?;
+        Ok(Probe { name, quantity: p.quantity, x, row })
+    }
+
+    /// Its value in the time domain: the row times q, q̇ or q̈ by its time
+    /// order.
+    pub fn value(&self, q: &[f64], v: &[f64], acc: &[f64]) -> f64 {
+        let by = match self.quantity.t_order {
+            0 => q,
+            1 => v,
+            _ => acc,
+        };
+        self.row.iter().zip(by).map(|(a, b)| a * b).sum()
+    }
+
+    /// Its complex amplitude at forcing frequency ω from the amplitude X of
+    /// q: (iω)^k · row·X, k its time order.
+    pub fn amplitude(&self, x: &[c64], omega: f64) -> c64 {
+        let base: c64 = self.row.iter().zip(x).map(|(a, b)| b * *a).sum();
+        (0..self.quantity.t_order).fold(base, |acc, _| acc * c64::new(0.0, omega))
+    }
+}

@@ -1,0 +1,482 @@
+//! Time, frequency and periodic response (issue 15, docs/response.md),
+//! against exact solutions (Euler–Bernoulli receptance and static
+//! deflection, the exact torsion bar, the free decay of an eigenvalue), an
+//! independent integration (coordinate elimination through the null space
+//! of R1, classical Runge–Kutta on the reduced ODE) and the FE reference.
+
+use auxblade::modal::{Family, Options};
+use auxblade::response::{self, Alpha, Initial, Probe, SimulateOptions};
+use auxblade::{Blade, ConstraintSet, Study};
+
+fn set(src: &str) -> ConstraintSet {
+    ConstraintSet::from_text("test.aux", src).unwrap_or_else(|e| panic!("{e:?}"))
+}
+
+fn study(blade: Blade, src: &str, sets: &[(&str, f64)]) -> Study {
+    let sets: Vec<(String, f64)> = sets.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+    Study::new(blade, set(src), &sets, Options::default()).expect("study")
+}
+
+fn paper(rpm: f64, per_series: usize) -> Blade {
+    let b = Blade::paper_sample().with_rpm(rpm);
+    let c = auxblade::model::blade::Coordinates { lag: per_series, flap: per_series, torsion: per_series, ..b.coordinates };
+    b.with_coordinates(c)
+}
+
+fn table1() -> String {
+    std::fs::read_to_string("examples/constraints/table1.aux").unwrap()
+}
+
+/// Upward zero crossings (linear interpolation) and peaks (parabolic
+/// interpolation) of a sampled signal.
+fn crossings_and_peaks(t: &[f64], y: &[f64]) -> (Vec<f64>, Vec<(f64, f64)>) {
+    let mut up = Vec::new();
+    let mut peaks = Vec::new();
+    for i in 1..y.len() {
+        if y[i - 1] < 0.0 && y[i] >= 0.0 {
+            up.push(t[i - 1] + (t[i] - t[i - 1]) * (-y[i - 1]) / (y[i] - y[i - 1]));
+        }
+        if i + 1 < y.len() && y[i] > y[i - 1] && y[i] >= y[i + 1] && y[i] > 0.0 {
+            let (a, b, c) = (y[i - 1], y[i], y[i + 1]);
+            let d = a - 2.0 * b + c;
+            let off = if d != 0.0 { 0.5 * (a - c) / d } else { 0.0 };
+            let h = t[i] - t[i - 1];
+            peaks.push((t[i] + off * h, b - 0.25 * (a - c) * off));
+        }
+    }
+    (up, peaks)
+}
+
+/// Frequency (rad/s) and decay rate (1/s, negative when decaying) measured
+/// from a free decay: periods between the first and last upward crossing,
+/// log decrement between the first and last peak.
+fn measured(t: &[f64], y: &[f64]) -> (f64, f64) {
+    let (up, peaks) = crossings_and_peaks(t, y);
+    assert!(up.len() >= 3 && peaks.len() >= 3, "too few cycles: {} crossings, {} peaks", up.len(), peaks.len());
+    let period = (up[up.len() - 1] - up[0]) / (up.len() - 1) as f64;
+    let (p0, p1) = (peaks[0], peaks[peaks.len() - 1]);
+    (2.0 * std::f64::consts::PI / period, (p1.1 / p0.1).ln() / (p1.0 - p0.0))
+}
+
+/// A free decay from mode `m` of `st`, probed at `probe`: (ω, σ) measured
+/// against the eigenvalue, and the largest condition residual.
+fn free_decay(st: &Study, m: usize, probe: &str, periods: f64, per_period: f64) -> ((f64, f64), (f64, f64), f64) {
+    let sol = st.solve().unwrap();
+    let s = sol.modes[m].eigenvalue;
+    let period = 2.0 * std::f64::consts::PI / s[1];
+    let p = Probe::new(st, probe).unwrap();
+    let opts = SimulateOptions {
+        t_end: periods * period,
+        dt: period / per_period,
+        rho_inf: 1.0,
+        initial: Initial::Mode { index: m, amplitude: 0.01 },
+        ..Default::default()
+    };
+    let h = response::simulate(st, &[p], &opts).unwrap();
+    (measured(&h.t, &h.probes[0]), (s[1], s[0]), h.max_residual)
+}
+
+#[test]
+fn free_decay_matches_the_eigenvalue_table1_torsion_damped() {
+    // Table 1 torsion with C = 100 N m s/rad: a velocity row (Eq. 29d).
+    let st = study(paper(0.0, 5), &table1(), &[("c_theta", 100.0)]);
+    let sol = st.solve().unwrap();
+    let m = sol.modes.iter().position(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 0.0).unwrap();
+    let ((w, sigma), (w0, sigma0), res) = free_decay(&st, m, "phi@x=L", 12.0, 400.0);
+    assert!(((w - w0) / w0).abs() < 5e-3, "frequency {w} vs eigenvalue {w0}");
+    assert!(((sigma - sigma0) / sigma0).abs() < 5e-3, "decay rate {sigma} vs eigenvalue {sigma0}");
+    assert!(res <= 1e-9, "condition residual {res:e}");
+}
+
+#[test]
+fn free_decay_matches_the_eigenvalue_articulated_with_three_dampers() {
+    // The articulated blade at 286 rpm with all three root dampers: three
+    // velocity rows (Eqs. 29b–d) and B̃ ≠ 0.
+    let src = std::fs::read_to_string("examples/constraints/articulated.aux").unwrap();
+    let st = study(paper(286.0, 5), &src, &[("c_zeta", 2000.0), ("c_beta", 300.0), ("c_theta", 100.0)]);
+    let sol = st.solve().unwrap();
+    for (family, probe) in [(Family::Lag, "v@x=L"), (Family::Flap, "w@x=L"), (Family::Torsion, "phi@x=L")] {
+        let m = sol.modes.iter().position(|m| m.dominant == family && m.eigenvalue[1] > 0.0).unwrap();
+        let ((w, sigma), (w0, sigma0), res) = free_decay(&st, m, probe, 10.0, 400.0);
+        assert!(((w - w0) / w0).abs() < 5e-3, "{family:?}: frequency {w} vs eigenvalue {w0}");
+        assert!(((sigma - sigma0) / sigma0).abs() < 5e-3, "{family:?}: decay rate {sigma} vs eigenvalue {sigma0}");
+        assert!(res <= 1e-9, "{family:?}: condition residual {res:e}");
+    }
+}
+
+#[test]
+fn energy_is_kept_with_rho_one_and_lost_at_the_documented_rate_below() {
+    // The rotating cantilever (286 rpm), undamped, constant conditions: the
+    // Jacobi energy ½q̇ᵀÃq̇ + ½qᵀC̃q is invariant. Start from a mix of the
+    // first flap and first torsion modes.
+    let src = std::fs::read_to_string("examples/constraints/cantilever.aux").unwrap();
+    let st = study(paper(286.0, 5), &src, &[]);
+    let sol = st.solve().unwrap();
+    let flap = sol.modes.iter().position(|m| m.dominant == Family::Flap && m.eigenvalue[1] > 0.0).unwrap();
+    let w = sol.modes[flap].eigenvalue[1];
+    let period = 2.0 * std::f64::consts::PI / w;
+    let opts = SimulateOptions {
+        t_end: 100.0 * period,
+        dt: period / 50.0,
+        rho_inf: 1.0,
+        initial: Initial::Mode { index: flap, amplitude: 0.05 },
+        every: 50,
+        ..Default::default()
+    };
+    let h = response::simulate(&st, &[], &opts).unwrap();
+    let e0 = h.energy[0];
+    let drift = h.energy.iter().map(|e| ((e - e0) / e0).abs()).fold(0.0, f64::max);
+    assert!(drift <= 1e-6, "energy drift {drift:e} over 100 periods");
+    // ρ∞ = 0.6: a single mode loses energy by the square of the scheme's
+    // spectral radius at hω per step.
+    let alpha = Alpha::new(0.6);
+    let per_period = 20.0;
+    let opts = SimulateOptions { rho_inf: 0.6, dt: period / per_period, t_end: 10.0 * period, every: 1, ..opts };
+    let h = response::simulate(&st, &[], &opts).unwrap();
+    let steps = (h.t.len() - 1) as f64;
+    let got = (h.energy[h.energy.len() - 1] / h.energy[0]).ln() / steps;
+    let want = 2.0 * alpha.spectral_radius(w * h.dt).ln();
+    assert!(want < -1e-4, "the scheme dissipates at this step: {want}");
+    assert!(((got - want) / want).abs() < 2e-2, "energy loss per step {got:e}, scheme's rate {want:e}");
+}
+
+#[test]
+fn order_two_in_the_step_against_the_exact_modal_solution() {
+    // A damped mode of the articulated blade evolves as Re(X e^{st}); the
+    // error at t_end falls by 4 when the step halves.
+    let src = std::fs::read_to_string("examples/constraints/articulated.aux").unwrap();
+    let st = study(paper(286.0, 5), &src, &[("c_beta", 300.0)]);
+    let sol = st.solve().unwrap();
+    let m = sol.modes.iter().position(|m| m.dominant == Family::Flap && m.eigenvalue[1] > 0.0).unwrap();
+    let s = faer::c64::new(sol.modes[m].eigenvalue[0], sol.modes[m].eigenvalue[1]);
+    let q = &sol.modes[m].q;
+    let big = q.iter().copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap();
+    let period = 2.0 * std::f64::consts::PI / s.im;
+    let t_end = 2.0 * period;
+    let exact: Vec<f64> = q.iter().map(|x| (x / big * 0.01 * (s * t_end).exp()).re).collect();
+    let err = |per_period: f64| {
+        let opts = SimulateOptions {
+            t_end,
+            dt: period / per_period,
+            rho_inf: 0.8,
+            initial: Initial::Mode { index: m, amplitude: 0.01 },
+            ..Default::default()
+        };
+        let h = response::simulate(&st, &[], &opts).unwrap();
+        let last = h.q.last().unwrap();
+        last.iter().zip(&exact).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt() / exact.iter().map(|b| b * b).sum::<f64>().sqrt()
+    };
+    let (e1, e2, e3) = (err(50.0), err(100.0), err(200.0));
+    let (p1, p2) = ((e1 / e2).log2(), (e2 / e3).log2());
+    assert!((1.8..2.3).contains(&p1) && (1.8..2.3).contains(&p2), "orders {p1:.3}, {p2:.3} (errors {e1:e}, {e2:e}, {e3:e})");
+}
+
+/// The exact Euler–Bernoulli tip receptance w(L)/F of a uniform clamped–
+/// free beam under a tip force F cos ωt: (sin βL cosh βL − cos βL sinh βL)
+/// / (EI β³ (1 + cos βL cosh βL)), β⁴ = mω²/EI; L³/(3EI) at ω = 0.
+fn eb_tip_receptance(ei: f64, m: f64, l: f64, w: f64) -> f64 {
+    if w == 0.0 {
+        return l.powi(3) / (3.0 * ei);
+    }
+    let b = (m * w * w / ei).powf(0.25);
+    let bl = b * l;
+    (bl.sin() * bl.cosh() - bl.cos() * bl.sinh()) / (ei * b.powi(3) * (1.0 + bl.cos() * bl.cosh()))
+}
+
+const TIP_FORCE: &str = "param F0 = 100
+at x = 0:
+  v' = 0; w' = 0; phi = 0
+at x = L:
+  load on w = F0*cos(omega*t)
+";
+
+#[test]
+fn static_tip_deflection_is_fl3_over_3ei() {
+    // The cantilever modes have no tip shear, so a tip force converges
+    // algebraically (5.6e-5 at 10 per series): the error must fall fast.
+    let tip = |per: usize| {
+        let st = study(paper(0.0, per), TIP_FORCE, &[]);
+        let forcing = response::Forcing::new(&st).unwrap();
+        let p = Probe::new(&st, "w@x=L").unwrap();
+        let out = response::frequency_response(&st.system, &forcing, &[0.0]).unwrap();
+        let ei = st.blade.props_at(0.0).flap_stiffness;
+        (p.amplitude(&out[0].q, 0.0), 100.0 * st.blade.length.powi(3) / (3.0 * ei), st, out)
+    };
+    let (got10, want, _, _) = tip(10);
+    let (got20, _, st, out) = tip(20);
+    let (e10, e20) = (((got10.re - want) / want).abs(), ((got20.re - want) / want).abs());
+    assert!(got10.im == 0.0 && e10 < 1e-4 && e20 < e10 / 4.0, "static tip deflection {got10} (10), {got20} (20) vs FL³/3EI = {want}");
+    // The root reaction of the slope condition is the root bending moment
+    // F·L (λ = M_eta(0) sign by R3 = R1ᵀ: the condition's force is −R1ᵀλ).
+    let row = st.system.row_condition.iter().position(|&c| st.set.conditions[c].origin.text.trim() == "w' = 0").unwrap();
+    let moment = out[0].lambda[row].re;
+    assert!(((moment.abs() - 100.0 * st.blade.length) / (100.0 * st.blade.length)).abs() < 1e-3, "root moment {moment}");
+}
+
+#[test]
+fn distributed_static_load_gives_pl4_over_8ei() {
+    let src = "param p0 = 50
+at x = 0:
+  v' = 0; w' = 0; phi = 0
+along span:
+  load on w = p0
+";
+    let st = study(paper(0.0, 10), src, &[]);
+    let forcing = response::Forcing::new(&st).unwrap();
+    let p = Probe::new(&st, "w@x=L").unwrap();
+    let out = response::frequency_response(&st.system, &forcing, &[0.0]).unwrap();
+    let got = p.amplitude(&out[0].q, 0.0).re;
+    let ei = st.blade.props_at(0.0).flap_stiffness;
+    let want = 50.0 * st.blade.length.powi(4) / (8.0 * ei);
+    assert!(((got - want) / want).abs() < 1e-6, "uniform load tip deflection {got} vs pL⁴/8EI = {want}");
+}
+
+#[test]
+fn tip_receptance_matches_euler_bernoulli_away_from_resonance() {
+    let st = study(paper(0.0, 10), TIP_FORCE, &[]);
+    let forcing = response::Forcing::new(&st).unwrap();
+    let p = Probe::new(&st, "w@x=L").unwrap();
+    let props = st.blade.props_at(0.0);
+    let (ei, m, l) = (props.flap_stiffness, props.mass, st.blade.length);
+    // Undamped natural frequencies (β_n L = 1.875, 4.694, 7.855, 10.996, 14.137).
+    let wn: Vec<f64> = [1.8751f64, 4.6941, 7.8548, 10.9955, 14.1372].iter().map(|b| (b / l).powi(2) * (ei / m).sqrt()).collect();
+    let omegas: Vec<f64> = (1..400).map(|k| k as f64 * 0.5).filter(|w| wn.iter().all(|n| ((w - n) / n).abs() > 0.1)).collect();
+    let out = response::frequency_response(&st.system, &forcing, &omegas).unwrap();
+    let mut checked = 0;
+    for h in &out {
+        let got = p.amplitude(&h.q, h.omega) / 100.0;
+        let want = eb_tip_receptance(ei, m, l, h.omega);
+        assert!(got.im.abs() <= 1e-12 * got.norm(), "undamped receptance is real: {got}");
+        // Near an antiresonance the receptance is small and the same
+        // absolute error (the truncated modes' static share, 1e-4 of the
+        // static receptance) is a large relative one: there, the absolute.
+        let h0 = eb_tip_receptance(ei, m, l, 0.0);
+        if want.abs() < 0.02 * h0 {
+            assert!((got.re - want).abs() < 1e-4 * h0, "ω = {}: receptance {} vs Euler–Bernoulli {want}", h.omega, got.re);
+            continue;
+        }
+        assert!(((got.re - want) / want).abs() < 5e-3, "ω = {}: receptance {} vs Euler–Bernoulli {want}", h.omega, got.re);
+        checked += 1;
+    }
+    assert!(checked > 60, "only {checked} frequencies checked");
+}
+
+#[test]
+fn prescribed_root_pitch_reaction_is_the_exact_torsion_moment() {
+    // φ(0, t) = θ0 sin ωt on a free torsion bar: φ = θ0 sin ωt
+    // cos(κ(L−x))/cos κL, κ = ω√(I_p/GJ); the root moment
+    // M_x(0) = GJ φ'(0) = GJ κ tan(κL) θ0 sin ωt is the row's λ.
+    let src = "param theta0 = 0.02
+param Om = 40
+at x = 0:
+  v' = 0; w' = 0
+  phi = theta0*sin(Om*t)
+";
+    let st = study(paper(0.0, 10), src, &[]);
+    let props = st.blade.props_at(0.0);
+    let (gj, ip, l) = (props.torsion_stiffness, props.chordwise_inertia + props.flapwise_inertia, st.blade.length);
+    let w = 40.0;
+    let kappa = w * (ip / gj).sqrt();
+    let amp = gj * kappa * (kappa * l).tan() * 0.02;
+    let row = st.system.row_condition.iter().position(|&c| st.set.conditions[c].rest_uses_time).unwrap();
+    // Periodic response in Ωt with Ω = ω: harmonic 1 (sin ωt = Re(−i e^{iωt})).
+    let forcing = response::Forcing::new(&st).unwrap();
+    let (h, above) = response::periodic_response(&st.system, &forcing, w, &[1]).unwrap();
+    assert!(above < 1e-12, "a pure harmonic: {above:e}");
+    let lam = h[0].lambda[row];
+    assert!((lam.re.abs()) < 1e-9 * amp.abs() && ((-lam.im - amp) / amp).abs() < 1e-4, "λ̂ = {lam}, exact −i·{amp}");
+    // In time, from the steady state at t = 0: λ(t) follows the exact
+    // moment at every step.
+    let q0: Vec<f64> = h[0].q.iter().map(|x| x.re).collect();
+    let v0: Vec<f64> = h[0].q.iter().map(|x| (x * faer::c64::new(0.0, w)).re).collect();
+    let period = 2.0 * std::f64::consts::PI / w;
+    // ρ∞ < 1 damps the start-up oscillation of period 2h that the
+    // multipliers of a driven position row carry (docs/response.md).
+    let opts = SimulateOptions {
+        t_end: 3.0 * period,
+        dt: period / 400.0,
+        rho_inf: 0.9,
+        initial: Initial::State { q: q0, v: v0 },
+        ..Default::default()
+    };
+    let hist = response::simulate(&st, &[], &opts).unwrap();
+    assert!(hist.warnings.is_empty(), "a consistent start: {:?}", hist.warnings);
+    let err =
+        |skip: usize| hist.t.iter().zip(&hist.lambda).skip(skip).map(|(t, l)| (l[row] - amp * (w * t).sin()).abs()).fold(0.0, f64::max);
+    let (all, late) = (err(0), err(hist.t.len() / 2));
+    assert!(all < 2e-3 * amp.abs() && late < 2e-4 * amp.abs(), "λ(t) off the exact moment by {all} (after 1.5 periods {late}) of {amp}");
+    assert!(hist.max_residual <= 1e-9, "residual {:e}", hist.max_residual);
+}
+
+/// q(t) of `st` by the paper's coordinate elimination (Sec. II.D): q = Z y
+/// with Z an orthonormal basis of the null space of R1 (R2 = 0, r = 0), the
+/// plain ODE ZᵀÃZ ÿ + ZᵀB̃Z ẏ + ZᵀC̃Z y = Zᵀf̃(t) integrated by classical
+/// Runge–Kutta (a different method, sharing only Ã, B̃, C̃, R1 and f̃(t)).
+fn reduced_rk4(st: &Study, forcing_omega: f64, t_end: f64, steps: usize) -> Vec<f64> {
+    use nalgebra::{DMatrix, DVector};
+    let sys = &st.system;
+    assert!(sys.r2_is_zero() && sys.stiff.is_empty());
+    let (n, nl) = (sys.n(), sys.n_lambda());
+    let dm = |m: &faer::Mat<f64>| DMatrix::from_fn(m.nrows(), m.ncols(), |i, j| m[(i, j)]);
+    let (a, b, c, r1) = (dm(&sys.a), dm(&sys.b), dm(&sys.c), dm(&sys.r1));
+    let svd = r1.clone().svd(false, true);
+    let vt = svd.v_t.unwrap();
+    // Full V from the SVD of R1ᵀR1 padded: use the eigenvectors of R1ᵀR1.
+    let g = r1.transpose() * &r1;
+    let eig = nalgebra::SymmetricEigen::new(g);
+    let tol = 1e-10 * eig.eigenvalues.max();
+    let cols: Vec<usize> = (0..n).filter(|&i| eig.eigenvalues[i] <= tol).collect();
+    assert_eq!(cols.len(), n - nl, "rank of R1 ({} rows from the SVD)", vt.nrows());
+    let z = DMatrix::from_fn(n, cols.len(), |i, j| eig.eigenvectors[(i, cols[j])]);
+    let (ar, br, cr) = (z.transpose() * &a * &z, z.transpose() * &b * &z, z.transpose() * &c * &z);
+    let ainv = ar.try_inverse().unwrap();
+    let forcing = response::Forcing::new(st).unwrap();
+    let m = z.ncols();
+    let rhs = |t: f64, y: &DVector<f64>, yd: &DVector<f64>| {
+        let (mut f, mut r) = (vec![0.0; n], vec![0.0; nl]);
+        forcing.eval(t, forcing_omega, &mut f, &mut r);
+        let fr = z.transpose() * DVector::from_column_slice(&f);
+        &ainv * (fr - &br * yd - &cr * y)
+    };
+    let (mut y, mut yd) = (DVector::zeros(m), DVector::zeros(m));
+    let h = t_end / steps as f64;
+    for k in 0..steps {
+        let t = k as f64 * h;
+        let k1v = rhs(t, &y, &yd);
+        let k1x = yd.clone();
+        let k2v = rhs(t + h / 2.0, &(&y + &k1x * (h / 2.0)), &(&yd + &k1v * (h / 2.0)));
+        let k2x = &yd + &k1v * (h / 2.0);
+        let k3v = rhs(t + h / 2.0, &(&y + &k2x * (h / 2.0)), &(&yd + &k2v * (h / 2.0)));
+        let k3x = &yd + &k2v * (h / 2.0);
+        let k4v = rhs(t + h, &(&y + &k3x * h), &(&yd + &k3v * h));
+        let k4x = &yd + &k3v * h;
+        y += (k1x + k2x * 2.0 + k3x * 2.0 + k4x) * (h / 6.0);
+        yd += (k1v + k2v * 2.0 + k3v * 2.0 + k4v) * (h / 6.0);
+    }
+    (z * y).iter().copied().collect()
+}
+
+#[test]
+fn generalized_alpha_agrees_with_elimination_and_runge_kutta() {
+    // The rotating articulated blade with root springs (no dampers), a 1P
+    // tip flap load and a distributed lag load: forced from rest.
+    let src = std::fs::read_to_string("examples/constraints/articulated.aux").unwrap()
+        + "at x = L:\n  load on w = 200*sin(omega*t)\nalong span:\n  load on v = 10*(x/L)^2*cos(Omega*t)\n";
+    let st = study(paper(286.0, 5), &src, &[]);
+    let w = st.system.omega;
+    let t_end = 0.3;
+    let q_rk = reduced_rk4(&st, w, t_end, 60_000);
+    let opts = SimulateOptions { t_end, dt: 2e-5, rho_inf: 1.0, forcing_omega: w, ..Default::default() };
+    let h = response::simulate(&st, &[], &opts).unwrap();
+    assert!(h.warnings.is_empty(), "{:?}", h.warnings);
+    let q = h.q.last().unwrap();
+    let err = q.iter().zip(&q_rk).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt() / q_rk.iter().map(|b| b * b).sum::<f64>().sqrt();
+    assert!(err < 1e-5, "generalized-α vs elimination + RK4: {err:e}");
+    assert!(h.max_residual <= 1e-9, "{:e}", h.max_residual);
+}
+
+#[test]
+fn harmonic_response_is_the_steady_state_of_a_long_integration() {
+    // Table 1 torsion with a heavy damper and a tip torque M0 sin(ωt): the
+    // transient dies, the steady amplitude is the harmonic one.
+    let src = table1() + "param M0 = 50\nparam W = 150\nat x = L:\n  load on phi = M0*sin(W*t)\n";
+    let st = study(paper(0.0, 5), &src, &[("c_theta", 400.0)]);
+    let p = Probe::new(&st, "phi@x=L").unwrap();
+    let w = 150.0;
+    let forcing = response::Forcing::new(&st).unwrap();
+    let (hm, _) = response::periodic_response(&st.system, &forcing, w, &[1]).unwrap();
+    let amp = p.amplitude(&hm[0].q, w);
+    let sol = st.solve().unwrap();
+    let slowest = sol.modes.iter().map(|m| -m.eigenvalue[0]).filter(|s| *s > 0.0).fold(f64::INFINITY, f64::min);
+    let period = 2.0 * std::f64::consts::PI / w;
+    let t_end = (12.0 / slowest / period).ceil() * period;
+    let opts = SimulateOptions { t_end, dt: period / 200.0, rho_inf: 0.9, ..Default::default() };
+    let h = response::simulate(&st, &[p], &opts).unwrap();
+    // The last period: fit a cos + b sin.
+    let k0 = h.t.len() - 201;
+    let (mut a, mut b) = (0.0, 0.0);
+    for k in k0..h.t.len() - 1 {
+        let th = w * h.t[k];
+        a += h.probes[0][k] * th.cos() * 2.0 / 200.0;
+        b += h.probes[0][k] * th.sin() * 2.0 / 200.0;
+    }
+    // q = Re(X e^{iωt}) = Re X cos − Im X sin.
+    let (ra, rb) = (amp.re, -amp.im);
+    let e = ((a - ra).powi(2) + (b - rb).powi(2)).sqrt() / amp.norm();
+    assert!(e < 5e-3, "steady state ({a}, {b}) vs harmonic ({ra}, {rb}): {e:e}");
+}
+
+#[test]
+fn free_tip_static_pitch_is_mc_over_kp_at_zero_rpm() {
+    // The controller moment acts between the tip and the blade, the spring
+    // restrains it: at 0 rpm the inboard blade carries no torque and the
+    // tip pitches by exactly M_c/k_p, stiff or soft.
+    let src = std::fs::read_to_string("examples/constraints/free_tip.aux").unwrap();
+    for gj_scale in [1.0, 100.0] {
+        let mut blade = paper(0.0, 8);
+        blade = scale_gj(blade, gj_scale);
+        let st = study(blade, &src, &[("k_p", 5000.0), ("M_c", 30.0)]);
+        let forcing = response::Forcing::new(&st).unwrap();
+        let out = response::frequency_response(&st.system, &forcing, &[0.0]).unwrap();
+        let tip = Probe::new(&st, "phi@x=L").unwrap().amplitude(&out[0].q, 0.0).re;
+        let jump = Probe::new(&st, "jump(phi)@x=0.9*L").unwrap().amplitude(&out[0].q, 0.0).re;
+        let want = 30.0 / 5000.0;
+        assert!(
+            ((tip - want) / want).abs() < 1e-6 && ((jump - want) / want).abs() < 1e-6,
+            "GJ×{gj_scale}: tip {tip}, jump {jump}, M_c/k_p = {want}"
+        );
+    }
+}
+
+fn scale_gj(blade: Blade, k: f64) -> Blade {
+    let mut src = std::fs::read_to_string("examples/blades/paper_0rpm.toml").unwrap();
+    let gj = blade.props_at(0.0).torsion_stiffness;
+    src = src.replace("torsion_stiffness = 7.1746e4", &format!("torsion_stiffness = {}", gj * k));
+    src = src.replace("lag = 5 ", "lag = 8 ").replace("flap = 5\n", "flap = 8\n").replace("torsion = 5 ", "torsion = 8 ");
+    Blade::from_toml_str(&src).unwrap()
+}
+
+#[test]
+fn the_scheme_dissipates_rho_inf_at_infinite_frequency() {
+    for rho in [0.0, 0.5, 0.9, 1.0] {
+        let a = Alpha::new(rho);
+        let far = a.spectral_radius(1e6);
+        assert!((far - rho).abs() < 1e-3, "ρ∞ = {rho}: spectral radius at hω = 1e6 is {far}");
+        // Second order: 1 − ρ(hω) = O((hω)⁴) ... dissipation is small at small hω.
+        assert!(1.0 - a.spectral_radius(0.01) < 1e-6, "ρ∞ = {rho}: {}", a.spectral_radius(0.01));
+    }
+}
+
+#[test]
+fn time_enters_only_loads_and_right_hand_sides() {
+    use auxblade_grammar::Code;
+    for (src, code) in [
+        ("at x = 0:\n  phi - sin(t)*w' = 0", Code::TimeCoefficient),
+        ("at x = 0:\n  spring 1 + t on phi", Code::TimeCoefficient),
+        ("at x = t:\n  phi = 0", Code::BadStation),
+        ("at x = 0:\n  dot(phi) = dot(sin(t))", Code::BadCall),
+        ("along span:\n  phi = 0", Code::AlongSpan),
+        ("along span:\n  load on w = -w", Code::AlongSpan),
+        ("param t = 1", Code::ReservedName),
+    ] {
+        let e = auxblade_grammar::compile(src).expect_err(src);
+        assert_eq!(e.0[0].code, code, "{src}: {:?}", e.0[0]);
+    }
+    let p = auxblade_grammar::compile(
+        "param th = 0.1\nat x = 0:\n  phi = th*sin(Omega*t)\n  load on w = 3*cos(omega*t) - 2*w\nalong span:\n  load on w = x^2*sin(t)",
+    )
+    .unwrap();
+    assert!(p.conditions.iter().all(|c| c.rest().uses_time()) && p.distributed.len() == 1);
+}
+
+#[test]
+fn probes_compile_with_sides_rates_and_parameters() {
+    use auxblade_grammar::compile_probe;
+    let names = vec!["a".to_string()];
+    let p = compile_probe("dot(jump(w'))@x=a*L", &names).unwrap();
+    assert_eq!(p.quantity.to_string(), "dot(jump(w'))");
+    assert_eq!(compile_probe("M_eta@x=0", &names).unwrap().quantity.to_string(), "M_eta");
+    for bad in ["phi", "phi@L", "2*phi@x=L", "phi+w@x=0", "phi@x=b", "phi@x=EI_flap"] {
+        assert!(compile_probe(bad, &names).is_err(), "{bad} accepted");
+    }
+}

@@ -131,5 +131,28 @@ fn joints(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench, compile, stations, joints);
+/// Issue 15: the cost of one generalized-α step (forcing evaluated, the
+/// step solved on the factored matrix) and of one frequency of a frequency
+/// response, on the paper blade (N = 15) with the articulated root.
+fn response(c: &mut Criterion) {
+    use auxblade::response::{frequency_response, Alpha, Forcing, State, Stepper};
+    let src = std::fs::read_to_string("examples/constraints/articulated.aux").unwrap() + "at x = L:\n  load on w = 100*cos(omega*t)\n";
+    let set = ConstraintSet::from_text("articulated_tip_force.aux", &src).unwrap();
+    let st = auxblade::Study::new(Blade::paper_sample(), set, &[("c_beta".into(), 300.0)], Options::default()).unwrap();
+    let forcing = Forcing::new(&st).unwrap();
+    let (n, nl) = (st.system.n(), st.system.n_lambda());
+    let mut stepper = Stepper::new(&st.system, 1e-4, Alpha::new(0.9)).unwrap();
+    let mut s = State::new(0.0, vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; nl], vec![0.0; nl]);
+    let (mut f, mut r) = (vec![0.0; n], vec![0.0; nl]);
+    c.bench_function("response/linear_step", |b| {
+        b.iter(|| {
+            let t = s.t + 1e-4;
+            forcing.eval(t, 30.0, &mut f, &mut r);
+            stepper.step(black_box(&mut s), &f, &r);
+        });
+    });
+    c.bench_function("response/frf_point", |b| b.iter(|| frequency_response(&st.system, &forcing, black_box(&[40.0])).unwrap()));
+}
+
+criterion_group!(benches, bench, compile, stations, joints, response);
 criterion_main!(benches);

@@ -142,6 +142,97 @@ pub enum Command {
         #[arg(long)]
         plot: Option<PathBuf>,
     },
+    /// Time response from consistent initial values (index-3
+    /// generalized-α): probes, coordinates and reactions per step.
+    #[command(
+        after_help = "Examples:\n  auxblade simulate --aux examples/constraints/pitch_input.aux --t-end 0.5 --probe phi@x=L --probe M_x@x=0 --plot pitch.svg\n  auxblade simulate --aux examples/constraints/table1.aux --blade examples/blades/paper_0rpm.toml --set c_theta=100 --t-end 0.2 --initial mode=1,amplitude=0.01 --probe phi@x=L"
+    )]
+    Simulate {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// End time (s).
+        #[arg(long, value_parser = positive_f64)]
+        t_end: f64,
+        /// Time step (s; default 1/50 of the shortest period of the lowest
+        /// six modes). Shortened so that whole steps reach --t-end.
+        #[arg(long, value_parser = positive_f64)]
+        dt: Option<f64>,
+        /// Numerical dissipation: the scheme's spectral radius at infinite
+        /// frequency, 0..=1 (1: none, energy kept; below 1 damps the
+        /// unresolved high modes and the multipliers' start-up ripple).
+        #[arg(long, default_value_t = 0.9, value_parser = unit_interval)]
+        rho_inf: f64,
+        /// The forcing frequency `omega` (rad/s) for loads written in it.
+        #[arg(long, value_parser = finite_f64)]
+        omega: Option<f64>,
+        /// Start from a mode: mode=K,amplitude=A (K as printed by `modes`,
+        /// A its largest generalized coordinate at t = 0). Default: at rest.
+        #[arg(long, value_name = "mode=K,amplitude=A")]
+        initial: Option<String>,
+        /// Start from q(0) (N values) or q(0) then q̇(0) (2N values) in a
+        /// file; projected onto the conditions, the change reported.
+        #[arg(long)]
+        initial_file: Option<PathBuf>,
+        /// A quantity to record: Q@x=X, e.g. `phi@x=L`, `M_eta@x=0`,
+        /// `dot(w)@x=0.5*L`, `jump(w')@x=0.3*L`. Repeatable.
+        #[arg(long, value_name = "Q@x=X")]
+        probe: Vec<String>,
+        /// Keep every N-th step (t = 0 and the end are always kept).
+        #[arg(long, default_value_t = 1, value_parser = at_least(1))]
+        every: usize,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
+        format: ShapeFormat,
+        /// Write to this file (atomically) instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Draw the probes against time (SVG, or PNG by extension).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+    /// Steady harmonic response: frequency response functions over
+    /// --omega, the static response (`--omega list:0`), or the periodic
+    /// response to loads periodic in Ωt, harmonic by harmonic.
+    #[command(
+        after_help = "Examples:\n  auxblade respond --aux examples/constraints/tip_force.aux --blade examples/blades/paper_0rpm.toml --omega log:1:300:400 --probe w@x=L --plot frf.svg\n  auxblade respond --aux examples/constraints/tip_force.aux --omega list:0 --probe w@x=L\n  auxblade respond --aux examples/constraints/one_p_load.aux --harmonics 1..4 --probe w@x=L --probe M_eta@x=0"
+    )]
+    Respond {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// Forcing frequencies (rad/s): lin:A:B:N, log:A:B:N or list:a,b,c;
+        /// `list:0` is the static response.
+        #[arg(long, value_name = "SPEC", conflicts_with = "harmonics")]
+        omega: Option<String>,
+        /// Harmonics of the rotor speed: K1..K2 or K1,K2,… (0 = the mean).
+        #[arg(long, value_name = "K1..K2")]
+        harmonics: Option<String>,
+        /// A quantity to report: Q@x=X (see `simulate --probe`). Repeatable.
+        #[arg(long, value_name = "Q@x=X")]
+        probe: Vec<String>,
+        /// Output format.
+        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
+        format: ShapeFormat,
+        /// Write to this file (atomically) instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Bode plot of the probes, natural frequencies marked (SVG or PNG).
+        #[arg(long)]
+        plot: Option<PathBuf>,
+    },
+}
+
+fn unit_interval(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if (0.0..=1.0).contains(&v) => Ok(v),
+        _ => Err(format!("`{s}`: give a number from 0 to 1")),
+    }
+}
+
+fn finite_f64(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        _ => Err(format!("`{s}`: give a finite number")),
+    }
 }
 
 /// `--coordinates N` or `--coordinates auto`.

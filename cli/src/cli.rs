@@ -14,7 +14,7 @@ use auxblade_grammar::Code;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-fn user(s: impl Into<String>) -> CliError {
+pub(crate) fn user(s: impl Into<String>) -> CliError {
     CliError::User(s.into())
 }
 
@@ -414,6 +414,34 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Shapes { problem, mode, points, format, complex, plot } => {
             shapes(&problem, mode, points, format, complex.into(), plot.as_deref())
         }
+        Command::Simulate { problem, t_end, dt, rho_inf, omega, initial, initial_file, probe, every, format, out, plot } => {
+            let args = crate::respond::SimulateArgs {
+                t_end,
+                dt,
+                rho_inf,
+                omega,
+                initial: initial.as_deref(),
+                initial_file: initial_file.as_deref(),
+                probes: &probe,
+                every,
+                format,
+                out: out.as_deref(),
+                plot: plot.as_deref(),
+            };
+            crate::respond::simulate(&problem, &args)
+        }
+        Command::Respond { problem, omega, harmonics, probe, format, out, plot } => {
+            let mode = match (&omega, &harmonics) {
+                (Some(o), None) => crate::respond::RespondMode::Omega(o),
+                (None, Some(h)) => crate::respond::RespondMode::Harmonics(h),
+                _ => {
+                    return Err(user(
+                        "error: respond needs one of --omega SPEC (lin:A:B:N, log:A:B:N, list:a,b; rad/s) or --harmonics K1..K2",
+                    ))
+                }
+            };
+            crate::respond::respond(&problem, mode, &probe, format, out.as_deref(), plot.as_deref())
+        }
     }
 }
 
@@ -492,7 +520,10 @@ fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<S
         };
         let set = ConstraintSet::from_program(&name, &src, &prog);
         let n_c = set.n_constraints();
-        let joints = if prog.joints.is_empty() { String::new() } else { format!(", {} joint(s)", prog.joints.len()) };
+        let mut joints = if prog.joints.is_empty() { String::new() } else { format!(", {} joint(s)", prog.joints.len()) };
+        if !prog.distributed.is_empty() {
+            let _ = write!(joints, ", {} distributed load(s)", prog.distributed.len());
+        }
         let _ = writeln!(
             out,
             "{name}: {} parameter(s), {n_c} constraint(s), {} load(s){joints}",
@@ -539,6 +570,18 @@ fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<S
                     let _ = writeln!(out, "    warning: a coefficient is infinite at the defaults; write the condition multiplied through (e.g. `w'*sin(d3) - phi*cos(d3) = 0`)");
                 }
             }
+        }
+        for d in &prog.distributed {
+            let _ = writeln!(out, "  {}:{}: distributed load on {} along the span: {}", d.line, d.col, d.target, d.text.trim());
+            let _ = writeln!(
+                out,
+                "      per unit span {}{}; integrated against the basis by Gauss quadrature (Eq. 15)",
+                d.value.display(&names),
+                if d.value.uses_time() { ", re-evaluated at every time step" } else { "" }
+            );
+        }
+        if set.uses_time() {
+            let _ = writeln!(out, "  note: loads or right-hand sides depend on t or omega: they drive `simulate` and `respond`; `modes` and `sweep` do not see them");
         }
         // With every parameter at its default, assemble against the blade:
         // what only values show (a station or joint outside the blade, a
@@ -698,7 +741,7 @@ fn listed<'m>(a: &ProblemArgs, modes: &'m [modal::Mode], est: Option<&[Option<f6
 /// The modes a command lists and numbers: the blade's, plus the artefact
 /// roots of damped natural conditions with `--show-artefacts`. Hidden
 /// artefacts are named in a note on stderr.
-fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
+pub(crate) fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
     note_hidden_artefacts(a, modes);
     listed(a, modes, None).into_iter().map(|(m, _)| m.clone()).collect()
 }

@@ -4,7 +4,8 @@
 //! arguments ([`args`]), commands ([`cli`]), the one error type and its
 //! exit codes ([`error`]), output formats
 //! ([`formats`]: table, JSON, CSV), the one way output is written
-//! ([`output`]), sweeps with streamed output ([`sweep`]),
+//! ([`output`]), sweeps with streamed output ([`sweep`]), time and
+//! frequency response ([`respond`]),
 //! plots ([`plot`], [`sweep_plot`]), the paper's Sec. IV report
 //! ([`paper`]) and diagnostics rendered once with miette
 //! ([`diagnostics`]). `main` is thin: it parses, calls [`cli::run`] and
@@ -18,5 +19,6 @@ pub mod formats;
 pub mod output;
 pub mod paper;
 pub mod plot;
+pub mod respond;
 pub mod sweep;
 pub mod sweep_plot;

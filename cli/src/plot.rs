@@ -700,6 +700,9 @@ pub enum SeriesStyle {
     Dashed,
     /// Markers only (reference points).
     Markers,
+    /// A dashed grey vertical line at each point's x (its y is ignored):
+    /// natural frequencies on a Bode plot.
+    Vertical,
 }
 
 /// One named x–y series of a [`LinePlot`].
@@ -742,7 +745,8 @@ impl Paint for LinePaint<'_> {
         let pts: Vec<Vec<(f64, f64)>> =
             p.series.iter().map(|s| s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect()).collect();
         let xs: Vec<f64> = pts.iter().flatten().map(|q| q.0).collect();
-        let ys: Vec<f64> = pts.iter().flatten().map(|q| q.1).collect();
+        let ys: Vec<f64> =
+            p.series.iter().zip(&pts).filter(|(s, _)| s.style != SeriesStyle::Vertical).flat_map(|(_, p)| p.iter().map(|q| q.1)).collect();
         let (xlo, xhi) = {
             let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -788,6 +792,17 @@ impl Paint for LinePaint<'_> {
                         entries.push((s.label.clone(), LegendMark::Dashed(col)));
                     }
                 }
+                SeriesStyle::Vertical => {
+                    let grey = RGBColor(150, 150, 150);
+                    for &(x, _) in pts {
+                        if (xlo..=xhi).contains(&x) {
+                            chart.draw_series(DashedLineSeries::new([(x, ylo), (x, yhi)], 6, 4, grey.stroke_width(1)))?;
+                        }
+                    }
+                    if !pts.is_empty() {
+                        entries.push((s.label.clone(), LegendMark::Dashed(grey)));
+                    }
+                }
                 SeriesStyle::Markers => {
                     let i = marker_i;
                     marker_i += 1;
@@ -806,4 +821,29 @@ impl Paint for LinePaint<'_> {
 /// legend beside the plot.
 pub fn line_plot(path: &Path, p: &LinePlot) -> Result<(), Box<dyn std::error::Error>> {
     render(path, &LinePaint(p))
+}
+
+/// Two [`LinePlot`]s stacked (a Bode plot: amplitude above, phase below).
+struct StackPaint<'a>(&'a LinePlot, &'a LinePlot);
+
+impl Paint for StackPaint<'_> {
+    fn size(&self) -> (u32, u32) {
+        (1050, 1000)
+    }
+
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let (_, h) = root.dim_in_pixel();
+        let (top, bottom) = root.split_vertically(h / 2);
+        LinePaint(self.0).paint(&top)?;
+        LinePaint(self.1).paint(&bottom)
+    }
+}
+
+/// Draw `upper` above `lower` to `path` (SVG, or PNG by extension).
+pub fn stacked_plot(path: &Path, upper: &LinePlot, lower: &LinePlot) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &StackPaint(upper, lower))
 }

@@ -30,7 +30,9 @@ use nalgebra::{DMatrix, DVector};
 /// Where a time response starts.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Initial {
-    /// At rest: q = 0, q̇ = 0, projected onto the conditions at t = 0.
+    /// At rest: q = 0, q̇ = 0, projected onto the conditions at t = 0 (a
+    /// driven condition starts the blade on its r(0) and ṙ(0); this is
+    /// not reported as a projection).
     Rest,
     /// Mode `index` (0-based, in the order of [`Study::solve`]) with its
     /// largest generalized coordinate `amplitude` at t = 0: q(0) = Re(X̂),
@@ -253,7 +255,9 @@ fn initial_state(
         }
     };
     let (dq, dv) = (rel(&q, &q0, 1.0), rel(&v, &v0, w_ref));
-    if dq > 1e-8 || dv > 1e-8 {
+    // From rest the projection is the start itself (a driven condition
+    // sets q(0) and q̇(0)): nothing to report.
+    if (dq > 1e-8 || dv > 1e-8) && opts.initial != Initial::Rest {
         warnings.push(ResponseWarning::Projected { q: dq, v: dv });
     }
     // q̈, λ: Ã q̈ + R1ᵀλ = f − B̃ q̇ − C̃ q − R2ᵀλ̇, with R1_g q̈ = r̈_g and

@@ -1010,3 +1010,127 @@ fn real_blade_files_through_the_binary() {
     assert_eq!(out.lines().count(), 1 + 2 * 12);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A fresh scratch directory for one test.
+fn scratch(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("auxblade_{tag}_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+#[test]
+fn response_errors_are_located_with_exit_1() {
+    let tip = "examples/constraints/tip_force.aux";
+    let (code, out, err) = run(&["respond", "--aux", tip, "--omega", "list:1", "--probe", "phi@y=L"]);
+    assert_eq!(code, 1, "{out}");
+    golden("respond_bad_probe.stderr", &err);
+    let (code, _, err) = run(&["respond", "--aux", tip, "--omega", "list:1", "--probe", "phi+w@x=L"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("aux::probe") && err.contains("is not one field quantity"), "{err}");
+    let (code, _, err) = run(&["respond", "--aux", tip, "--omega", "list:1", "--probe", "phi@x=2*L"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("outside the blade"), "{err}");
+    // Neither --omega nor --harmonics; harmonics at 0 rpm; a load not harmonic at omega.
+    let (code, _, err) = run(&["respond", "--aux", tip, "--probe", "w@x=L"]);
+    assert!(code == 1 && err.contains("--omega SPEC"), "{err}");
+    let (code, _, err) = run(&["respond", "--aux", tip, "--blade", "examples/blades/paper_0rpm.toml", "--harmonics", "1..3"]);
+    assert!(code == 1 && err.contains("rotor speed is 0"), "{err}");
+    let (code, _, err) = run(&["respond", "--aux", "examples/constraints/one_p_load.aux", "--omega", "list:7", "--probe", "w@x=L"]);
+    assert!(code == 1 && err.contains("not harmonic at ω = 7"), "{err}");
+    // simulate: omega needed, bad initial, bad rho.
+    let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "0.1"]);
+    assert!(code == 1 && err.contains("--omega W"), "{err}");
+    let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "0.1", "--omega", "3", "--initial", "mode=99"]);
+    assert!(code == 1 && err.contains("there are"), "{err}");
+    let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "0.1", "--rho-inf", "2"]);
+    assert!(code == 2 || code == 1, "{err}");
+    assert!(err.contains("from 0 to 1"), "{err}");
+}
+
+#[test]
+fn simulate_writes_csv_json_and_plots_and_never_clobbers_on_failure() {
+    let dir = scratch("simulate");
+    let csv = dir.join("h.csv");
+    let svg = dir.join("h.svg");
+    let args = [
+        "simulate",
+        "--aux",
+        "examples/constraints/pitch_input.aux",
+        "--t-end",
+        "0.1",
+        "--dt",
+        "0.001",
+        "--probe",
+        "phi@x=0",
+        "--probe",
+        "M_x@x=0",
+        "--out",
+        csv.to_str().unwrap(),
+        "--plot",
+        svg.to_str().unwrap(),
+    ];
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.is_empty());
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(header.starts_with("t,phi@x=0,M_x@x=0,q_v1,"), "{header}");
+    assert!(header.ends_with(",lambda@11:3,lambda@13:3,lambda@14:3"), "{header}");
+    assert_eq!(text.lines().count(), 102, "t = 0 and 100 steps");
+    // The probe phi(0) is the prescribed pitch minus the delta-3 coupling:
+    // at t = 0 it is 0.
+    let first: Vec<f64> = text.lines().nth(1).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    assert_eq!(first[0], 0.0);
+    assert!(std::fs::read_to_string(&svg).unwrap().contains("<svg"));
+    // A failing run (a bad probe) leaves the existing output untouched.
+    let mut bad = args.to_vec();
+    bad[9] = "phi@x=-1";
+    let (code, _, _) = run(&bad);
+    assert_eq!(code, 1);
+    assert_eq!(std::fs::read_to_string(&csv).unwrap(), text);
+    // JSON names the scheme.
+    let (code, out, err) =
+        run(&["simulate", "--aux", "examples/constraints/pitch_input.aux", "--t-end", "0.01", "--dt", "0.001", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["scheme"]["rho_inf"], 0.9);
+    assert_eq!(v["t_s"].as_array().unwrap().len(), 11);
+    assert!(v["max_condition_residual"].as_f64().unwrap() <= 1e-9);
+}
+
+#[test]
+fn respond_static_is_fl3_over_3ei_and_bode_plot_is_drawn() {
+    let dir = scratch("respond");
+    let png = dir.join("bode.png");
+    let (code, out, err) = run(&[
+        "respond",
+        "--aux",
+        "examples/constraints/tip_force.aux",
+        "--blade",
+        "examples/blades/paper_0rpm.toml",
+        "--omega",
+        "list:0",
+        "--probe",
+        "w@x=L",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let row: Vec<f64> = out.lines().nth(1).unwrap().split(',').map(|v| v.parse().unwrap()).collect();
+    let want = 100.0 * 7.4676f64.powi(3) / (3.0 * 8.3225e4);
+    assert!(((row[1] - want) / want).abs() < 1e-3, "static tip deflection {} vs FL³/3EI {want}", row[1]);
+    let (code, _, err) = run(&[
+        "respond",
+        "--aux",
+        "examples/constraints/tip_force.aux",
+        "--omega",
+        "log:1:200:50",
+        "--probe",
+        "w@x=L",
+        "--plot",
+        png.to_str().unwrap(),
+        "--out",
+        dir.join("frf.csv").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
+    assert_eq!(std::fs::read_to_string(dir.join("frf.csv")).unwrap().lines().count(), 51);
+}

@@ -143,6 +143,61 @@ fn cases() -> Vec<(String, Vec<String>)> {
             s(&["check", "examples/constraints/delta3_hinge.aux", "examples/constraints/delta3_sincos.aux", art, t1]),
         ),
         ("codegen_articulated.rs".into(), s(&["codegen", art])),
+        // Response (issue 15): static and frequency response, harmonics, a
+        // free decay in time, the new examples checked, a bad probe.
+        (
+            "respond_tip_force.csv".into(),
+            s(&[
+                "respond",
+                "--aux",
+                "examples/constraints/tip_force.aux",
+                "--blade",
+                b0,
+                "--omega",
+                "list:0,2,10,40",
+                "--probe",
+                "w@x=L",
+                "--probe",
+                "M_eta@x=0",
+            ]),
+        ),
+        (
+            "respond_one_p.csv".into(),
+            s(&["respond", "--aux", "examples/constraints/one_p_load.aux", "--harmonics", "0..2", "--probe", "w@x=L"]),
+        ),
+        (
+            "simulate_table1_decay.csv".into(),
+            s(&[
+                "simulate",
+                "--aux",
+                t1,
+                "--blade",
+                b0,
+                "--set",
+                "c_theta=100",
+                "--t-end",
+                "0.02",
+                "--dt",
+                "0.001",
+                "--every",
+                "5",
+                "--initial",
+                "mode=1,amplitude=0.01",
+                "--probe",
+                "phi@x=L",
+                "--probe",
+                "M_x@x=0",
+            ]),
+        ),
+        (
+            "check_response_examples.txt".into(),
+            s(&[
+                "check",
+                "examples/constraints/pitch_input.aux",
+                "examples/constraints/tip_force.aux",
+                "examples/constraints/one_p_load.aux",
+            ]),
+        ),
     ]);
     cases
 }

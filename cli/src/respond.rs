@@ -1,0 +1,479 @@
+//! `auxblade simulate` and `auxblade respond`: the time response and the
+//! frequency or periodic response of a [`Study`] (issue 15,
+//! docs/response.md), with probes, CSV or JSON histories and plots.
+
+use crate::args::{ProblemArgs, ShapeFormat};
+use crate::cli::{load_study, solve, user};
+use crate::error::CliError;
+use crate::formats::push_num;
+use crate::plot::{LinePlot, NamedSeries, SeriesStyle};
+use auxblade::response::{self, Harmonic, Initial, Probe, ProbeError, ResponseError, ResponseWarning, SimulateOptions, TimeHistory};
+use auxblade::Study;
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// Compile every `--probe`, rendering a malformed one with miette.
+fn probes(study: &Study, texts: &[String]) -> Result<Vec<Probe>, CliError> {
+    let mut out: Vec<Probe> = Vec::new();
+    for t in texts {
+        let p = Probe::new(study, t).map_err(|e| probe_error(t, e))?;
+        if out.iter().any(|q| q.name == p.name) {
+            return Err(user(format!("error: --probe {t} is given twice")));
+        }
+        out.push(p);
+    }
+    Ok(out)
+}
+
+fn probe_error(text: &str, e: ProbeError) -> CliError {
+    match e {
+        ProbeError::Syntax { diagnostics, .. } => {
+            let name = "--probe".to_string();
+            let rendered: String = diagnostics.0.iter().map(|d| crate::diagnostics::render(&name, text, d)).collect();
+            user(rendered)
+        }
+        e => user(format!("error: {e}")),
+    }
+}
+
+fn response_error(study: &Study, e: ResponseError) -> CliError {
+    user(format!("error: {}: {e}", study.set.name))
+}
+
+/// Column names of the multipliers: `lambda@LINE:COL` of each row's
+/// condition (`#2`, `#3` for further rows of the same statement).
+fn multiplier_names(study: &Study) -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for &c in &study.system.row_condition {
+        let o = &study.set.conditions[c].origin;
+        let base = format!("lambda@{}:{}", o.line, o.col);
+        let k = names.iter().filter(|n| n.split('#').next() == Some(base.as_str())).count();
+        names.push(if k == 0 { base } else { format!("{base}#{}", k + 1) });
+    }
+    names
+}
+
+/// Column names of q: `q_v1 …`, `q_w1 …`, `q_phi1 …` in the order of Eq.
+/// (10) (joint coordinates last in their series).
+fn coordinate_names(study: &Study) -> Vec<String> {
+    let dofs = study.dofs();
+    let mut names = vec![String::new(); dofs.n()];
+    for f in auxblade::model::basis::Field::ALL {
+        let tag = match f {
+            auxblade::model::basis::Field::V => "v",
+            auxblade::model::basis::Field::W => "w",
+            auxblade::model::basis::Field::Phi => "phi",
+        };
+        for (k, i) in dofs.range(f).enumerate() {
+            names[i] = format!("q_{tag}{}", k + 1);
+        }
+    }
+    names
+}
+
+fn warn(study: &Study, w: &ResponseWarning) {
+    match w {
+        ResponseWarning::Projected { q, v } => eprintln!(
+            "note: {}: the initial state was projected onto the conditions at t = 0 (‖Δq‖ {q:.2e}, ‖Δq̇‖/ω_ref {v:.2e} of the state's size, mass-weighted)",
+            study.set.name
+        ),
+        ResponseWarning::Residual { max, t } => eprintln!(
+            "warning: {}: a condition's residual reached {max:.1e} of its terms at t = {t} s (above 1e-9): the step matrix is ill-conditioned; check for nearly dependent conditions",
+            study.set.name
+        ),
+        ResponseWarning::HarmonicsAbove { residual } => eprintln!(
+            "warning: {}: the loads hold harmonics above the largest asked ({residual:.1e} of their size is left out)",
+            study.set.name
+        ),
+    }
+}
+
+/// `--initial mode=K,amplitude=A`.
+fn parse_initial_mode(s: &str) -> Result<(usize, f64), CliError> {
+    let bad = || {
+        user(format!(
+            "error: --initial {s}: expected mode=K,amplitude=A (K as printed by `modes`, A the largest generalized coordinate at t = 0)"
+        ))
+    };
+    let mut k = None;
+    let mut a = None;
+    for part in s.split(',') {
+        let (name, v) = part.split_once('=').ok_or_else(bad)?;
+        match name.trim() {
+            "mode" => k = Some(v.trim().parse::<usize>().map_err(|_| bad())?),
+            "amplitude" => a = Some(v.trim().parse::<f64>().map_err(|_| bad())?),
+            _ => return Err(bad()),
+        }
+    }
+    match (k, a) {
+        (Some(k), Some(a)) if k >= 1 && a.is_finite() => Ok((k, a)),
+        (Some(k), None) if k >= 1 => Ok((k, 1e-2)),
+        _ => Err(bad()),
+    }
+}
+
+/// q(0) (and q̇(0)) from a file: N or 2N numbers, separated by commas,
+/// spaces or newlines (`#` comments and a header line of names allowed).
+fn read_initial(path: &Path, n: usize) -> Result<(Vec<f64>, Vec<f64>), CliError> {
+    crate::output::register_input(path);
+    let text = std::fs::read_to_string(path).map_err(|e| user(format!("error: cannot read `{}`: {e}", path.display())))?;
+    let mut vals = Vec::new();
+    for (ln, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for tok in line.split([',', ' ', '\t', ';']).map(str::trim).filter(|t| !t.is_empty()) {
+            match tok.parse::<f64>() {
+                Ok(v) if v.is_finite() => vals.push(v),
+                Ok(_) => return Err(user(format!("error: {}:{}: `{tok}` is not finite", path.display(), ln + 1))),
+                Err(_) if ln == 0 && vals.is_empty() => {} // a header of names
+                Err(_) => return Err(user(format!("error: {}:{}: `{tok}` is not a number", path.display(), ln + 1))),
+            }
+        }
+    }
+    match vals.len() {
+        m if m == n => Ok((vals, vec![0.0; n])),
+        m if m == 2 * n => Ok((vals[..n].to_vec(), vals[n..].to_vec())),
+        m => Err(user(format!(
+            "error: {}: {m} values; this problem has N = {n} coordinates: give q (N values) or q then q̇ (2N)",
+            path.display()
+        ))),
+    }
+}
+
+/// The options of `simulate`, as parsed.
+pub struct SimulateArgs<'a> {
+    pub t_end: f64,
+    pub dt: Option<f64>,
+    pub rho_inf: f64,
+    pub omega: Option<f64>,
+    pub initial: Option<&'a str>,
+    pub initial_file: Option<&'a Path>,
+    pub probes: &'a [String],
+    pub every: usize,
+    pub format: ShapeFormat,
+    pub out: Option<&'a Path>,
+    pub plot: Option<&'a Path>,
+}
+
+/// `auxblade simulate`.
+pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
+    if let Some(path) = s.plot {
+        crate::plot::check_path(path)?;
+    }
+    if let Some(out) = s.out {
+        crate::output::check_not_input(out)?;
+    }
+    let study = load_study(a)?;
+    let uses_omega = study.set.conditions.iter().any(|c| matches!(&c.rest, auxblade::constraints::Coef::Ir(e) if uses_forcing(e)))
+        || study.set.distributed.iter().any(|d| matches!(&d.value, auxblade::constraints::Coef::Ir(e) if uses_forcing(e)));
+    if uses_omega && s.omega.is_none() {
+        return Err(user(format!("error: {}: a load uses the forcing frequency `omega`: give it with --omega W (rad/s)", study.set.name)));
+    }
+    let probes = probes(&study, s.probes)?;
+    let initial = match (s.initial, s.initial_file) {
+        (Some(_), Some(_)) => return Err(user("error: give --initial or --initial-file, not both")),
+        (Some(text), None) => {
+            let (k, amplitude) = parse_initial_mode(text)?;
+            let sol = solve(&study)?;
+            let listed = crate::cli::listed_modes(a, &sol.modes);
+            let Some(mode) = listed.get(k - 1) else {
+                return Err(user(format!("error: --initial mode={k}: there are {} modes (1..={})", listed.len(), listed.len())));
+            };
+            let index = sol.modes.iter().position(|m| m.eigenvalue == mode.eigenvalue).unwrap_or(k - 1);
+            Initial::Mode { index, amplitude }
+        }
+        (None, Some(path)) => {
+            let (q, v) = read_initial(path, study.system.n())?;
+            Initial::State { q, v }
+        }
+        (None, None) => Initial::Rest,
+    };
+    let dt = match s.dt {
+        Some(dt) => dt,
+        None => {
+            // 1/50 of the shortest period among the lowest six blade modes.
+            let sol = solve(&study)?;
+            let w = sol
+                .modes
+                .iter()
+                .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0)
+                .take(6)
+                .map(|m| m.eigenvalue[1])
+                .fold(0.0, f64::max);
+            let dt = if w > 0.0 { 2.0 * std::f64::consts::PI / w / 50.0 } else { s.t_end / 1000.0 };
+            eprintln!("note: --dt {} s (1/50 of the shortest period of the lowest six modes)", crate::formats::num(dt));
+            dt.min(s.t_end)
+        }
+    };
+    let opts = SimulateOptions { t_end: s.t_end, dt, rho_inf: s.rho_inf, forcing_omega: s.omega.unwrap_or(0.0), initial, every: s.every };
+    let hist = response::simulate(&study, &probes, &opts).map_err(|e| response_error(&study, e))?;
+    for w in &hist.warnings {
+        warn(&study, w);
+    }
+    let body = match s.format {
+        ShapeFormat::Csv => history_csv(&study, &probes, &hist),
+        ShapeFormat::Json => history_json(&study, &probes, &hist, &opts)?,
+    };
+    if let Some(path) = s.plot {
+        let series = probes
+            .iter()
+            .zip(&hist.probes)
+            .map(|(p, ys)| NamedSeries {
+                label: p.name.clone(),
+                points: hist.t.iter().copied().zip(ys.iter().copied()).collect(),
+                style: SeriesStyle::Line,
+            })
+            .collect();
+        let plot = LinePlot {
+            title: Some(format!("{}: time response", study.set.name)),
+            x_label: "t (s)".into(),
+            y_label: "probe (SI units)".into(),
+            series,
+        };
+        if probes.is_empty() {
+            eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
+        }
+        crate::plot::line_plot(path, &plot).map_err(|e| crate::plot::plot_error(path, e))?;
+    }
+    emit(s.out, body)
+}
+
+fn uses_forcing(s: &auxblade::constraints::Scalar) -> bool {
+    use auxblade::constraints::{BladeSym, Scalar};
+    match s {
+        Scalar::Blade(b) => *b == BladeSym::Forcing,
+        Scalar::Num(_) | Scalar::Param(_) => false,
+        Scalar::Neg(a) | Scalar::Call(_, a) => uses_forcing(a),
+        Scalar::Bin(_, a, b) => uses_forcing(a) || uses_forcing(b),
+    }
+}
+
+fn emit(out: Option<&Path>, body: String) -> Result<String, CliError> {
+    match out {
+        Some(path) => {
+            crate::output::write_output(Some(path), body.as_bytes())?;
+            Ok(String::new())
+        }
+        None => Ok(body),
+    }
+}
+
+fn history_csv(study: &Study, probes: &[Probe], h: &TimeHistory) -> String {
+    let mut out = String::from("t");
+    for p in probes {
+        let _ = write!(out, ",{}", p.name);
+    }
+    for n in coordinate_names(study).iter().chain(&multiplier_names(study)) {
+        let _ = write!(out, ",{n}");
+    }
+    out.push('\n');
+    for k in 0..h.t.len() {
+        push_num(&mut out, h.t[k]);
+        for p in &h.probes {
+            out.push(',');
+            push_num(&mut out, p[k]);
+        }
+        for v in h.q[k].iter().chain(&h.lambda[k]) {
+            out.push(',');
+            push_num(&mut out, *v);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &SimulateOptions) -> Result<String, CliError> {
+    let alpha = response::Alpha::new(o.rho_inf);
+    let v = serde_json::json!({
+        "aux": study.set.name,
+        "scheme": {
+            "method": "index-3 generalized-alpha (Arnold-Bruls), second order",
+            "rho_inf": alpha.rho_inf, "alpha_m": alpha.alpha_m, "alpha_f": alpha.alpha_f,
+            "gamma": alpha.gamma, "beta": alpha.beta, "dt_s": h.dt,
+        },
+        "max_condition_residual": h.max_residual,
+        "t_s": h.t,
+        "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "values": ys})).collect::<Vec<_>>(),
+        "coordinates": coordinate_names(study),
+        "q": h.q,
+        "multipliers": multiplier_names(study),
+        "lambda": h.lambda,
+        "energy_j": h.energy,
+    });
+    serde_json::to_string_pretty(&v).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
+}
+
+/// What `respond` computes.
+pub enum RespondMode<'a> {
+    /// `--omega SPEC` (rad/s).
+    Omega(&'a str),
+    /// `--harmonics A..B` or `--harmonics 1,2,4`.
+    Harmonics(&'a str),
+}
+
+/// Parse `A..B` or a list `a,b,c` of harmonic numbers.
+fn parse_harmonics(s: &str) -> Result<Vec<usize>, CliError> {
+    let bad = || user(format!("error: --harmonics {s}: expected K1..K2 or a list K1,K2,… of whole numbers ≥ 0 (at most 256)"));
+    let ks: Vec<usize> = if let Some((a, b)) = s.split_once("..") {
+        let (a, b) = (a.trim().parse::<usize>().map_err(|_| bad())?, b.trim().parse::<usize>().map_err(|_| bad())?);
+        if b < a {
+            return Err(bad());
+        }
+        (a..=b).collect()
+    } else {
+        s.split(',').map(|k| k.trim().parse::<usize>().map_err(|_| bad())).collect::<Result<_, _>>()?
+    };
+    if ks.is_empty() || ks.iter().any(|&k| k > 256) {
+        return Err(bad());
+    }
+    Ok(ks)
+}
+
+/// `auxblade respond`.
+pub fn respond(
+    a: &ProblemArgs,
+    mode: RespondMode<'_>,
+    probe_texts: &[String],
+    format: ShapeFormat,
+    out: Option<&Path>,
+    plot: Option<&Path>,
+) -> Result<String, CliError> {
+    if let Some(path) = plot {
+        crate::plot::check_path(path)?;
+    }
+    if let Some(o) = out {
+        crate::output::check_not_input(o)?;
+    }
+    let study = load_study(a)?;
+    let probes = probes(&study, probe_texts)?;
+    let forcing = response::Forcing::new(&study).map_err(|e| user(format!("error: {}: {e}", study.set.name)))?;
+    if forcing.is_constant() && !matches!(mode, RespondMode::Omega(s) if s.trim() == "list:0") {
+        eprintln!("note: {}: no load or right-hand side depends on t or omega: the response at ω > 0 is zero (write e.g. `load on w = F0*cos(omega*t)`)", study.set.name);
+    }
+    let results: Vec<Harmonic> = match mode {
+        RespondMode::Omega(spec) => {
+            let (_, spec) = auxblade::sweep::grid::parse_vary(&format!("omega={spec}")).map_err(|e| user(format!("error: --omega {e}")))?;
+            let omegas = spec.values();
+            if omegas.iter().any(|&w| w < 0.0) {
+                return Err(user(format!("error: --omega {spec:?}: forcing frequencies must be ≥ 0 rad/s")));
+            }
+            response::frequency_response(&study.system, &forcing, &omegas).map_err(|e| response_error(&study, e.into()))?
+        }
+        RespondMode::Harmonics(text) => {
+            let ks = parse_harmonics(text)?;
+            let rotor = study.system.omega;
+            if rotor <= 0.0 {
+                return Err(user(
+                    "error: --harmonics: the rotor speed is 0, so the loads have no period in Ωt (set rotor_speed_rpm, or use --omega)",
+                ));
+            }
+            let (h, above) =
+                response::periodic_response(&study.system, &forcing, rotor, &ks).map_err(|e| response_error(&study, e.into()))?;
+            if above > 1e-9 {
+                warn(&study, &ResponseWarning::HarmonicsAbove { residual: above });
+            }
+            h
+        }
+    };
+    let body = match format {
+        ShapeFormat::Csv => frf_csv(&study, &probes, &results),
+        ShapeFormat::Json => frf_json(&study, &probes, &results)?,
+    };
+    if let Some(path) = plot {
+        bode(&study, &probes, &results, path)?;
+    }
+    emit(out, body)
+}
+
+/// Per probe then per multiplier: (name, amplitude per frequency).
+fn columns(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Vec<(String, Vec<faer::c64>)> {
+    let mut cols: Vec<(String, Vec<faer::c64>)> =
+        probes.iter().map(|p| (p.name.clone(), results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect())).collect();
+    for (i, n) in multiplier_names(study).into_iter().enumerate() {
+        cols.push((n, results.iter().map(|h| h.lambda[i]).collect()));
+    }
+    cols
+}
+
+fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String {
+    let harmonics = results.first().is_some_and(|h| h.k.is_some());
+    let cols = columns(study, probes, results);
+    let mut out = String::new();
+    if harmonics {
+        out.push_str("harmonic,");
+    }
+    out.push_str("omega_rad_s");
+    for (n, _) in &cols {
+        let _ = write!(out, ",{n}_amp,{n}_phase_deg,{n}_re,{n}_im");
+    }
+    out.push('\n');
+    for (k, h) in results.iter().enumerate() {
+        if let Some(kk) = h.k {
+            let _ = write!(out, "{kk},");
+        }
+        push_num(&mut out, h.omega);
+        for (_, v) in &cols {
+            let z = v[k];
+            for x in [z.norm(), z.im.atan2(z.re).to_degrees(), z.re, z.im] {
+                out.push(',');
+                push_num(&mut out, x);
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn frf_json(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Result<String, CliError> {
+    let cols = columns(study, probes, results);
+    let v = serde_json::json!({
+        "aux": study.set.name,
+        "convention": "q(t) = Re(X exp(i omega t)); amp = |X|, phase_deg = arg X",
+        "omega_rad_s": results.iter().map(|h| h.omega).collect::<Vec<_>>(),
+        "harmonic": results.iter().map(|h| h.k).collect::<Vec<_>>(),
+        "columns": cols.iter().map(|(n, v)| serde_json::json!({"name": n, "re": v.iter().map(|z| z.re).collect::<Vec<_>>(), "im": v.iter().map(|z| z.im).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+    });
+    serde_json::to_string_pretty(&v).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
+}
+
+/// Amplitude (dB re 1 SI unit) and phase of every probe against ω, the
+/// natural frequencies |s| of the blade's modes marked.
+fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path) -> Result<(), CliError> {
+    if probes.is_empty() {
+        eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
+    }
+    let sol = solve(study)?;
+    let (lo, hi) = results.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), h| (a.min(h.omega), b.max(h.omega)));
+    let natural: Vec<(f64, f64)> = sol
+        .modes
+        .iter()
+        .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0)
+        .map(|m| (m.frequency_rad_s, 0.0))
+        .filter(|(w, _)| *w >= lo && *w <= hi)
+        .collect();
+    let mut amp = Vec::new();
+    let mut phase = Vec::new();
+    for p in probes {
+        let z: Vec<(f64, faer::c64)> = results.iter().map(|h| (h.omega, p.amplitude(&h.q, h.omega))).collect();
+        amp.push(NamedSeries {
+            label: p.name.clone(),
+            points: z.iter().map(|(w, z)| (*w, 20.0 * z.norm().log10())).collect(),
+            style: SeriesStyle::Line,
+        });
+        phase.push(NamedSeries {
+            label: p.name.clone(),
+            points: z.iter().map(|(w, z)| (*w, z.im.atan2(z.re).to_degrees())).collect(),
+            style: SeriesStyle::Line,
+        });
+    }
+    for s in [&mut amp, &mut phase] {
+        s.push(NamedSeries { label: "natural frequency".into(), points: natural.clone(), style: SeriesStyle::Vertical });
+    }
+    let upper = LinePlot {
+        title: Some(format!("{}: frequency response", study.set.name)),
+        x_label: "ω (rad/s)".into(),
+        y_label: "amplitude (dB re 1 SI unit)".into(),
+        series: amp,
+    };
+    let lower = LinePlot { title: None, x_label: "ω (rad/s)".into(), y_label: "phase (deg)".into(), series: phase };
+    crate::plot::stacked_plot(path, &upper, &lower).map_err(|e| crate::plot::plot_error(path, e))
+}

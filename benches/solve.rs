@@ -148,10 +148,25 @@ fn response(c: &mut Criterion) {
         b.iter(|| {
             let t = s.t + 1e-4;
             forcing.eval(t, 30.0, &mut f, &mut r);
-            stepper.step(black_box(&mut s), &f, &r);
+            stepper.step(black_box(&mut s), &f, &r).unwrap();
         });
     });
     c.bench_function("response/frf_point", |b| b.iter(|| frequency_response(&st.system, &forcing, black_box(&[40.0])).unwrap()));
+    // A nonlinear step: the hydraulic damper (load and natural condition),
+    // Newton's method from the linear step, moving at a pitch rate where
+    // |φ̇|φ̇ matters.
+    let src = std::fs::read_to_string("examples/constraints/hydraulic_damper.aux").unwrap();
+    let set = ConstraintSet::from_text("hydraulic_damper.aux", &src).unwrap();
+    let st = auxblade::Study::new(Blade::paper_sample().with_rpm(0.0), set, &[], Options::default()).unwrap();
+    let (n, nl) = (st.system.n(), st.system.n_lambda());
+    let mut stepper = Stepper::for_study(&st, 1e-4, Alpha::new(0.9), 0.0).unwrap();
+    let mut v0 = vec![0.0; n];
+    v0[n - 4] = 1.0;
+    let start = State::new(0.0, vec![0.0; n], v0, vec![0.0; n], vec![0.0; nl], vec![0.0; nl]);
+    let (f, r) = (vec![0.0; n], vec![0.0; nl]);
+    c.bench_function("response/nonlinear_step", |b| {
+        b.iter_batched(|| start.clone(), |mut s| stepper.step(black_box(&mut s), &f, &r).unwrap(), criterion::BatchSize::SmallInput);
+    });
 }
 
 criterion_group!(benches, bench, compile, stations, joints, response);

@@ -297,6 +297,12 @@ pub struct ProblemArgs {
     /// Eigen method.
     #[arg(long, value_enum, default_value_t = MethodArg::Auto)]
     pub method: MethodArg,
+    /// Replace conditions and loads that are nonlinear in field quantities
+    /// by their linearization about the undeformed state (Q = 0). `modes`,
+    /// `sweep`, `shapes` and `respond` need it for a nonlinear file;
+    /// `simulate` solves nonlinear files as written without it.
+    #[arg(long)]
+    pub linearize: bool,
     /// Also list the roots that damped natural conditions add to Eq. (28)
     /// (kind `artefact`, not blade modes: docs/verification.md), and keep
     /// them in mode numbers, counts, tracks and plots.

@@ -237,9 +237,18 @@ pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
 /// Load the study a command names: the blade, the conditions and the
 /// `--set` overrides, assembled once. Prints the assembly's warnings.
 pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
+    load_study_for(a, false)
+}
+
+/// [`load_study`], where `nonlinear_ok` says whether the command solves
+/// nonlinear conditions and loads as such (`simulate`). The others solve
+/// linear systems: a nonlinear set is an error there unless `--linearize`
+/// asks for its linearization about the undeformed state (which
+/// `--linearize` also gives `simulate`).
+pub fn load_study_for(a: &ProblemArgs, nonlinear_ok: bool) -> Result<Study, CliError> {
     let input = load_blade(a.blade.as_deref(), &a.ignore)?;
     let mut blade = input.blade;
-    let set = match (&a.aux, &input.root_conditions, &a.blade) {
+    let mut set = match (&a.aux, &input.root_conditions, &a.blade) {
         (Some(aux), _, _) => load_set(aux)?,
         (None, Some(text), Some(bp)) => {
             let name = format!("{} (root conditions)", bp.display());
@@ -248,6 +257,31 @@ pub fn load_study(a: &ProblemArgs) -> Result<Study, CliError> {
         }
         _ => return Err(user("error: --aux FILE is required: the blade file implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)")),
     };
+    let nonlinear = set.nonlinear();
+    if a.linearize {
+        for &i in &nonlinear {
+            set.conditions[i].nonlinear = None;
+        }
+        if !nonlinear.is_empty() {
+            eprintln!(
+                "note: {}: {} nonlinear condition(s) or load(s) replaced by their linearization about the undeformed state (--linearize)",
+                set.name,
+                nonlinear.len()
+            );
+        }
+    } else if !nonlinear_ok {
+        if let Some(&i) = nonlinear.first() {
+            let o = &set.conditions[i].origin;
+            return Err(user(format!(
+                "error: {}:{}:{}: `{}` is nonlinear in field quantities, and this command solves a linear system\nhelp: give --linearize to use its linearization about the undeformed state (Q = 0), or run `auxblade simulate`, which solves it as written{}",
+                set.name,
+                o.line,
+                o.col,
+                o.text.trim(),
+                if nonlinear.len() > 1 { format!(" ({} nonlinear statements in all)", nonlinear.len()) } else { String::new() }
+            )));
+        }
+    }
     // `--set rotor_speed_rpm=N` (or `Nrpm`) sets the blade's rotor speed.
     let (speed, others): (Vec<&String>, Vec<&String>) =
         a.set.iter().partition(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == "rotor_speed_rpm"));
@@ -564,6 +598,17 @@ fn check(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<S
             let text = auxblade_grammar::print::normalized(&prog, c, Some(&v));
             for line in text.lines() {
                 let _ = writeln!(out, "  {line}");
+            }
+            if let Some(nl) = &c.nonlinear {
+                let _ = writeln!(
+                    out,
+                    "      nonlinear in field quantities: {} {}; the terms above are its linearization at rest (Q = 0)",
+                    if c.kind == ConditionKind::Constraint { "C =" } else { "value" },
+                    nl.residual.display(&names, &nl.quantities)
+                );
+                for (q, j) in nl.quantities.iter().zip(&nl.jacobian) {
+                    let _ = writeln!(out, "      ∂/∂{q} = {}", j.display(&names, &nl.quantities));
+                }
             }
             if let ConditionKind::Constraint = c.kind {
                 if v.iter().any(|x| x.is_infinite()) {

@@ -3,7 +3,7 @@
 //! docs/response.md), with probes, CSV or JSON histories and plots.
 
 use crate::args::{ProblemArgs, ShapeFormat};
-use crate::cli::{load_study, solve, user};
+use crate::cli::{load_study, load_study_for, solve, user};
 use crate::error::CliError;
 use crate::formats::push_num;
 use crate::plot::{LinePlot, NamedSeries, SeriesStyle};
@@ -79,6 +79,10 @@ fn warn(study: &Study, w: &ResponseWarning) {
         ),
         ResponseWarning::Residual { max, t } => eprintln!(
             "warning: {}: a condition's residual reached {max:.1e} of its terms at t = {t} s (above 1e-9): the step matrix is ill-conditioned; check for nearly dependent conditions",
+            study.set.name
+        ),
+        ResponseWarning::InitialNonlinear { residual } => eprintln!(
+            "note: {}: the initial state leaves a nonlinear condition's residual at {residual:.1e} of its terms (initial values satisfy the linearization); the first step moves the blade onto it",
             study.set.name
         ),
         ResponseWarning::HarmonicsAbove { residual } => eprintln!(
@@ -162,7 +166,7 @@ pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliErro
     if let Some(out) = s.out {
         crate::output::check_not_input(out)?;
     }
-    let study = load_study(a)?;
+    let study = load_study_for(a, true)?;
     let uses_omega = study.set.conditions.iter().any(|c| matches!(&c.rest, auxblade::constraints::Coef::Ir(e) if uses_forcing(e)))
         || study.set.distributed.iter().any(|d| matches!(&d.value, auxblade::constraints::Coef::Ir(e) if uses_forcing(e)));
     if uses_omega && s.omega.is_none() {

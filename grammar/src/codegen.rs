@@ -46,18 +46,53 @@ pub fn scalar_tokens(s: &Scalar) -> TokenStream {
                 BinOp::Pow => quote!(f64::powf(#a, #b)),
             }
         }
-        Scalar::Call(f, a) => {
-            let a = scalar_tokens(a);
-            match f {
-                Func::Sin => quote!(f64::sin(#a)),
-                Func::Cos => quote!(f64::cos(#a)),
-                Func::Tan => quote!(::auxblade::constraints::checked_tan(#a)),
-                Func::Sqrt => quote!(f64::sqrt(#a)),
-                Func::Exp => quote!(f64::exp(#a)),
-                Func::Ln => quote!(f64::ln(#a)),
-                Func::Abs => quote!(f64::abs(#a)),
+        Scalar::Call(f, a) => func_tokens(*f, scalar_tokens(a)),
+    }
+}
+
+/// A [`crate::jacobian::NExpr`] as a Rust expression over `p`, `b` and
+/// the quantity values `q`.
+pub fn nexpr_tokens(e: &crate::jacobian::NExpr) -> TokenStream {
+    use crate::jacobian::NExpr;
+    match e {
+        NExpr::Num(v) => float(*v),
+        NExpr::Param(i) => quote!(p[#i]),
+        NExpr::Blade(bs) => {
+            let i = bs.index();
+            quote!(b[#i])
+        }
+        NExpr::Q(k) => quote!(q[#k]),
+        NExpr::Neg(a) => {
+            let a = nexpr_tokens(a);
+            quote!((-(#a)))
+        }
+        NExpr::Bin(op, a, b) => {
+            let (a, b) = (nexpr_tokens(a), nexpr_tokens(b));
+            match op {
+                BinOp::Add => quote!((#a + #b)),
+                BinOp::Sub => quote!((#a - #b)),
+                BinOp::Mul => quote!((#a * #b)),
+                BinOp::Div => quote!((#a / #b)),
+                BinOp::Pow => quote!(f64::powf(#a, #b)),
             }
         }
+        NExpr::Call(f, a) => {
+            let a = nexpr_tokens(a);
+            func_tokens(*f, a)
+        }
+    }
+}
+
+fn func_tokens(f: Func, a: TokenStream) -> TokenStream {
+    match f {
+        Func::Sin => quote!(f64::sin(#a)),
+        Func::Cos => quote!(f64::cos(#a)),
+        Func::Tan => quote!(::auxblade::constraints::checked_tan(#a)),
+        Func::Sqrt => quote!(f64::sqrt(#a)),
+        Func::Exp => quote!(f64::exp(#a)),
+        Func::Ln => quote!(f64::ln(#a)),
+        Func::Abs => quote!(f64::abs(#a)),
+        Func::Sign => quote!(::auxblade::constraints::sign(#a)),
     }
 }
 
@@ -143,8 +178,30 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
                 quote!((#q, #f))
             })
             .collect();
-        let rest_uses_time = rest.uses_time();
+        let rest_uses_time = rest.uses_time() || c.nonlinear.as_ref().is_some_and(|n| n.residual.uses_time());
         let rest = coef(rest, &mut fns);
+        let nonlinear = match &c.nonlinear {
+            None => quote!(::core::option::Option::None),
+            Some(n) => {
+                let nl_fn = |e: &crate::jacobian::NExpr, fns: &mut Vec<TokenStream>| -> TokenStream {
+                    let id = format_ident!("__aux_nl_{}", fns.len());
+                    let body = nexpr_tokens(e);
+                    fns.push(quote! {
+                        #[allow(unused_variables, clippy::all)]
+                        fn #id(p: &[f64], b: &::auxblade::constraints::BladeValues, q: &[f64]) -> f64 { #body }
+                    });
+                    quote!(::auxblade::constraints::NCoef::Native(#id))
+                };
+                let qs: Vec<_> = n.quantities.iter().map(quantity_tokens).collect();
+                let residual = nl_fn(&n.residual, &mut fns);
+                let jac: Vec<_> = n.jacobian.iter().map(|j| nl_fn(j, &mut fns)).collect();
+                quote!(::core::option::Option::Some(::auxblade::constraints::CompiledNonlinear {
+                    quantities: ::std::vec![#(#qs),*],
+                    residual: #residual,
+                    jacobian: ::std::vec![#(#jac),*],
+                }))
+            }
+        };
         let (line, col, s0, s1, text) = (c.line, c.col, c.span.start, c.span.end, &c.text);
         conds.push(quote! {
             ::auxblade::constraints::CompiledCondition {
@@ -154,6 +211,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
                 terms: ::std::vec![#(#terms),*],
                 rest: #rest,
                 rest_uses_time: #rest_uses_time,
+                nonlinear: #nonlinear,
                 origin: ::auxblade::constraints::Origin {
                     line: #line, col: #col, span: (#s0, #s1), text: ::std::string::String::from(#text),
                 },

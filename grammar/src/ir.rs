@@ -246,10 +246,12 @@ pub enum Func {
     Exp,
     Ln,
     Abs,
+    /// sign(x): −1, 0 or 1 (the derivative of `abs`).
+    Sign,
 }
 
 impl Func {
-    pub const ALL: [Func; 7] = [Func::Sin, Func::Cos, Func::Tan, Func::Sqrt, Func::Exp, Func::Ln, Func::Abs];
+    pub const ALL: [Func; 8] = [Func::Sin, Func::Cos, Func::Tan, Func::Sqrt, Func::Exp, Func::Ln, Func::Abs, Func::Sign];
     pub fn name(self) -> &'static str {
         match self {
             Func::Sin => "sin",
@@ -259,6 +261,7 @@ impl Func {
             Func::Exp => "exp",
             Func::Ln => "ln",
             Func::Abs => "abs",
+            Func::Sign => "sign",
         }
     }
     pub fn from_name(s: &str) -> Option<Func> {
@@ -276,7 +279,19 @@ impl Func {
             Func::Exp => x.exp(),
             Func::Ln => x.ln(),
             Func::Abs => x.abs(),
+            Func::Sign => sign(x),
         }
+    }
+}
+
+/// sign(x): 1 for x > 0, −1 for x < 0, 0 at ±0 (and NaN for NaN).
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        x * 0.0
     }
 }
 
@@ -539,7 +554,12 @@ pub struct Condition {
     pub kind: ConditionKind,
     /// The station x, an expression of numbers, parameters and L.
     pub station: Scalar,
+    /// For a nonlinear condition or load, its linearization about the
+    /// undeformed state (Q = 0): the Jacobian and residual at Q = 0.
     pub body: Body,
+    /// A condition or load that is nonlinear in field quantities (issue
+    /// 15): its residual and exact Jacobian.
+    pub nonlinear: Option<crate::jacobian::Nonlinear>,
     /// The statement's source text and position.
     pub span: Span,
     pub line: usize,

@@ -19,6 +19,7 @@ pub mod ast;
 pub mod codegen;
 pub mod diag;
 pub mod ir;
+pub mod jacobian;
 #[cfg(feature = "parser")]
 pub mod lower;
 #[cfg(feature = "parser")]

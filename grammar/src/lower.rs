@@ -10,6 +10,10 @@ use crate::diag::{did_you_mean, Code, Diagnostic, Diagnostics};
 use crate::ir::*;
 use crate::span::{LineIndex, Span};
 
+/// The label of a nonlinear use of a field quantity inside a condition or a
+/// load's value: such statements are lowered as nonlinear (issue 15).
+const NONLINEAR_LABEL: &str = "not linear in v, w, phi";
+
 /// Most joints that may release one quantity (v', w' or phi) on a blade.
 pub const MAX_JOINTS_PER_FIELD: usize = 8;
 
@@ -441,6 +445,7 @@ impl<'s> Cx<'s> {
                 _ => format!("{word} {e} on {q}"),
             };
             out.push(Condition {
+                nonlinear: None,
                 kind: ConditionKind::Load { target: q },
                 station: station.clone(),
                 body: Body::Linear { terms, rest },
@@ -468,6 +473,7 @@ impl<'s> Cx<'s> {
                 _ => "M_x",
             };
             out.push(Condition {
+                nonlinear: None,
                 kind: ConditionKind::Constraint,
                 station,
                 body: Body::Linear { terms: nat_terms, rest: nat_rest },
@@ -555,7 +561,12 @@ impl<'s> Cx<'s> {
     fn condition(&mut self, s: &ast::Statement, station: Scalar) -> Option<Condition> {
         let (kind, body) = match &s.kind {
             StatementKind::Constraint { lhs, rhs } => {
+                let mark = self.errors.len();
                 let (l, r) = (self.lin(lhs, Ctx::Condition), self.lin(rhs, Ctx::Condition));
+                if (l.is_none() || r.is_none()) && self.only_nonlinear_since(mark) {
+                    self.errors.truncate(mark);
+                    return self.nonlinear_condition(s, station, ConditionKind::Constraint, lhs, Some(rhs));
+                }
                 let lin = l?.add(r?, -1.0);
                 if lin.is_constant() {
                     self.errors.push(
@@ -591,9 +602,14 @@ impl<'s> Cx<'s> {
                 (ConditionKind::Load { target: q }, lin)
             }
             StatementKind::Load { target, value } => {
-                let q = self.target(target);
+                let q = self.target(target)?;
+                let mark = self.errors.len();
                 let lin = self.lin(value, Ctx::Load);
-                (ConditionKind::Load { target: q? }, lin?)
+                if lin.is_none() && self.only_nonlinear_since(mark) {
+                    self.errors.truncate(mark);
+                    return self.nonlinear_condition(s, station, ConditionKind::Load { target: q }, value, None);
+                }
+                (ConditionKind::Load { target: q }, lin?)
             }
             StatementKind::Joint { .. } | StatementKind::Release { .. } => unreachable!("joints are lowered by joint()"),
         };
@@ -607,6 +623,7 @@ impl<'s> Cx<'s> {
         }
         let (line, col) = self.line_col(s.span.start);
         Some(Condition {
+            nonlinear: None,
             kind,
             station,
             body: Body::Linear { terms: body.terms, rest: body.rest },
@@ -614,6 +631,116 @@ impl<'s> Cx<'s> {
             line,
             col,
             text: self.src[s.span.range()].to_string(),
+        })
+    }
+
+    /// True when an error since `mark` is a nonlinear use of a field
+    /// quantity: the statement is lowered again as nonlinear, which reports
+    /// its other errors itself.
+    fn only_nonlinear_since(&self, mark: usize) -> bool {
+        self.errors[mark..].iter().any(|d| d.code == Code::NonLinear && d.label == NONLINEAR_LABEL)
+    }
+
+    /// A condition (`lhs − rhs`) or load (`value`) that is nonlinear in
+    /// field quantities: its expression tree, its Jacobian
+    /// ([`crate::jacobian`]), and as its body the linearization about Q = 0.
+    fn nonlinear_condition(
+        &mut self,
+        s: &ast::Statement,
+        station: Scalar,
+        kind: ConditionKind,
+        lhs: &Expr,
+        rhs: Option<&Expr>,
+    ) -> Option<Condition> {
+        let cx = if rhs.is_some() { Ctx::Condition } else { Ctx::Load };
+        let mut quantities = Vec::new();
+        let l = self.nexpr(lhs, cx, &mut quantities);
+        let r = rhs.map(|r| self.nexpr(r, cx, &mut quantities));
+        let residual = match (l, r) {
+            (Some(l), None) => l,
+            (Some(l), Some(Some(r))) => crate::jacobian::NExpr::bin(BinOp::Sub, l, r),
+            _ => return None,
+        };
+        if let Some(q) = quantities.iter().find(|q| q.t_order >= 2) {
+            let what = if rhs.is_some() { "a condition" } else { "a nonlinear load" };
+            self.errors.push(
+                Diagnostic::error(Code::DdotInConstraint, s.span, format!("`{q}` in {what}"))
+                    .with_label("second time derivative")
+                    .with_help("a nonlinear condition or load holds q and q' only; a mass belongs in a linear load: `mass M on Q`"),
+            );
+            return None;
+        }
+        let nl = crate::jacobian::Nonlinear::new(quantities, residual);
+        if let Some(k) = nl.jacobian.iter().position(|j| j.uses_time()) {
+            self.errors.push(
+                Diagnostic::error(Code::TimeCoefficient, s.span, format!("the derivative by `{}` depends on time", nl.quantities[k]))
+                    .with_label("a time-varying coefficient")
+                    .with_help("`t` and `omega` may appear in terms without field quantities only (a load's value, a right-hand side)"),
+            );
+            return None;
+        }
+        let terms = nl.quantities.iter().zip(&nl.jacobian).map(|(q, j)| Term { quantity: *q, coef: j.at_zero(), span: s.span }).collect();
+        let rest = nl.residual.at_zero();
+        let (line, col) = self.line_col(s.span.start);
+        Some(Condition {
+            kind,
+            station,
+            body: Body::Linear { terms, rest },
+            nonlinear: Some(nl),
+            span: s.span,
+            line,
+            col,
+            text: self.src[s.span.range()].to_string(),
+        })
+    }
+
+    /// An expression tree over field quantities. Time derivatives and sides
+    /// apply to linear arguments only (`dot(phi)`, not `dot(phi^2)`).
+    fn nexpr(&mut self, e: &Expr, cx: Ctx, qs: &mut Vec<Quantity>) -> Option<crate::jacobian::NExpr> {
+        use crate::jacobian::NExpr;
+        let index = |q: Quantity, qs: &mut Vec<Quantity>| match qs.iter().position(|p| *p == q) {
+            Some(k) => k,
+            None => {
+                qs.push(q);
+                qs.len() - 1
+            }
+        };
+        Some(match &e.kind {
+            ExprKind::Number { value, .. } => NExpr::Num(*value),
+            ExprKind::Paren(a) => self.nexpr(a, cx, qs)?,
+            ExprKind::Neg(a) => NExpr::negate(self.nexpr(a, cx, qs)?),
+            ExprKind::Name { .. } => {
+                let l = self.lin(e, cx)?;
+                let mut out = NExpr::from_scalar(&l.rest);
+                for t in l.terms {
+                    let k = index(t.quantity, qs);
+                    out = NExpr::bin(BinOp::Add, out, NExpr::bin(BinOp::Mul, NExpr::from_scalar(&t.coef), NExpr::Q(k)));
+                }
+                out
+            }
+            ExprKind::Binary { op, lhs, rhs } => {
+                let (a, b) = (self.nexpr(lhs, cx, qs), self.nexpr(rhs, cx, qs));
+                NExpr::bin(*op, a?, b?)
+            }
+            ExprKind::Call { func, args } => {
+                let n = func.name.as_str();
+                if n == "dot" || n == "ddot" || Side::from_function(n).is_some() || args.len() != 1 {
+                    // Linear in its argument (or an error lin reports).
+                    let l = self.lin(e, cx)?;
+                    let mut out = NExpr::from_scalar(&l.rest);
+                    for t in l.terms {
+                        let k = index(t.quantity, qs);
+                        out = NExpr::bin(BinOp::Add, out, NExpr::bin(BinOp::Mul, NExpr::from_scalar(&t.coef), NExpr::Q(k)));
+                    }
+                    return Some(out);
+                }
+                let Some(f) = Func::from_name(n) else {
+                    // lin reports the unknown function with its hints.
+                    self.lin(e, cx)?;
+                    return None;
+                };
+                NExpr::call(f, self.nexpr(&args[0], cx, qs)?)
+            }
         })
     }
 
@@ -692,9 +819,9 @@ impl<'s> Cx<'s> {
     fn nonlinear(&mut self, span: Span, what: &str) -> Option<Lin> {
         self.errors.push(
             Diagnostic::error(Code::NonLinear, span, format!("non-linear use of a field quantity: {what}"))
-                .with_label("not linear in v, w, phi")
+                .with_label(NONLINEAR_LABEL)
                 .with_help(
-                    "conditions and loads must be linear in v, w, phi and the moments (Eq. 2); move parameters into the coefficients",
+                    "a condition or a load's value may be nonlinear, but `dot`, `ddot` and the sides of a joint apply to linear expressions (write `dot(w)*phi + w*dot(phi)` for `dot(w*phi)`)",
                 ),
         );
         None

@@ -108,11 +108,11 @@ at x = 0: w' * tan(d3) - phi = 0"#
     fn errors_become_compile_error_with_line_col() {
         let out = expand(quote!(
             r#"at x = 0:
-  w * phi = 0"#
+  dot(w * phi) = 0"#
         ))
         .to_string();
         assert!(out.contains("compile_error"), "{out}");
-        assert!(out.contains("2:3: non-linear use of a field quantity"), "{out}");
+        assert!(out.contains("2:7: non-linear use of a field quantity"), "{out}");
     }
 
     #[test]

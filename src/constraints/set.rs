@@ -9,7 +9,7 @@
 
 use auxblade_grammar::diag::did_you_mean;
 pub use auxblade_grammar::ir::Unit;
-pub use auxblade_grammar::ir::{checked_tan, BladeSym, ConditionKind, Field, JointKind, Quantity, QuantityKind, Scalar, Side};
+pub use auxblade_grammar::ir::{checked_tan, sign, BladeSym, ConditionKind, Field, JointKind, Quantity, QuantityKind, Scalar, Side};
 use std::sync::Arc;
 
 use crate::model::blade::Blade;
@@ -20,6 +20,40 @@ pub type BladeValues = [f64; BladeSym::COUNT];
 /// A coefficient function emitted by `constraint!`: parameter values and
 /// blade symbols at the station → value.
 pub type CoefFn = fn(&[f64], &BladeValues) -> f64;
+
+/// A function of a nonlinear condition emitted by `constraint!`: parameter
+/// values, blade symbols at the station and quantity values → value.
+pub type NonlinearFn = fn(&[f64], &BladeValues, &[f64]) -> f64;
+
+/// The residual or one Jacobian entry of a nonlinear condition.
+#[derive(Debug, Clone)]
+pub enum NCoef {
+    /// Compiled Rust code (the macro path).
+    Native(NonlinearFn),
+    /// The expression tree (the text path).
+    Ir(auxblade_grammar::jacobian::NExpr),
+}
+
+impl NCoef {
+    #[inline]
+    pub fn eval(&self, params: &[f64], blade: &BladeValues, q: &[f64]) -> f64 {
+        match self {
+            NCoef::Native(f) => f(params, blade, q),
+            NCoef::Ir(e) => e.eval(params, blade, q),
+        }
+    }
+}
+
+/// A condition or load that is nonlinear in field quantities (issue 15):
+/// C(Q_1, …, Q_m, t) with its exact Jacobian ∂C/∂Q_k
+/// ([`auxblade_grammar::jacobian`]). Its `terms` and `rest` hold the
+/// linearization about Q = 0.
+#[derive(Debug, Clone)]
+pub struct CompiledNonlinear {
+    pub quantities: Vec<Quantity>,
+    pub residual: NCoef,
+    pub jacobian: Vec<NCoef>,
+}
 
 /// A coefficient of a linear form.
 #[derive(Debug, Clone)]
@@ -129,6 +163,10 @@ pub struct CompiledCondition {
     /// time-dependent load or right-hand side, re-evaluated per time step
     /// and per forcing frequency.
     pub rest_uses_time: bool,
+    /// For a condition or load nonlinear in field quantities, its residual
+    /// and Jacobian; `terms` and `rest` are then its linearization about
+    /// the undeformed state.
+    pub nonlinear: Option<CompiledNonlinear>,
     pub origin: Origin,
 }
 
@@ -209,7 +247,12 @@ impl ConstraintSet {
                 station_uses_params: c.station.uses_params(),
                 terms: c.terms().iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
                 rest: Coef::Ir(c.rest().clone()),
-                rest_uses_time: c.rest().uses_time(),
+                rest_uses_time: c.rest().uses_time() || c.nonlinear.as_ref().is_some_and(|n| n.residual.uses_time()),
+                nonlinear: c.nonlinear.as_ref().map(|n| CompiledNonlinear {
+                    quantities: n.quantities.clone(),
+                    residual: NCoef::Ir(n.residual.clone()),
+                    jacobian: n.jacobian.iter().cloned().map(NCoef::Ir).collect(),
+                }),
                 origin: Origin { line: c.line, col: c.col, span: (c.span.start, c.span.end), text: c.text.clone() },
             })
             .collect();
@@ -260,6 +303,13 @@ impl ConstraintSet {
     /// `omega`): the set describes a forced response.
     pub fn uses_time(&self) -> bool {
         self.conditions.iter().any(|c| c.rest_uses_time) || self.distributed.iter().any(|d| d.uses_time)
+    }
+
+    /// The conditions and loads that are nonlinear in field quantities
+    /// (indices into `conditions`). `modes` and `sweep` solve their
+    /// linearization about the undeformed state, and only when asked.
+    pub fn nonlinear(&self) -> Vec<usize> {
+        self.conditions.iter().enumerate().filter(|(_, c)| c.nonlinear.is_some()).map(|(i, _)| i).collect()
     }
 
     /// Number of constraint rows Nλ (loads excluded).

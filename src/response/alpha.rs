@@ -133,6 +133,12 @@ pub enum StepError {
     /// neither mass nor stiffness.
     #[error("the iteration matrix of the time step is singular (dependent conditions, or a motion with no mass)")]
     Singular,
+    /// Newton's method on a nonlinear step did not converge.
+    #[error("Newton's method did not converge at t = {t} s (a nonlinear condition or load): shorten the step")]
+    Newton { t: f64 },
+    /// A nonlinear term cannot be set up.
+    #[error("{0}")]
+    Nonlinear(String),
 }
 
 /// One step size's factored iteration matrix and the constant matrices.
@@ -147,6 +153,13 @@ pub struct Stepper {
     r1: DMatrix<f64>,
     r2: DMatrix<f64>,
     lu: nalgebra::LU<f64, nalgebra::Dyn, nalgebra::Dyn>,
+    /// The scaled step matrix (kept for Newton's method).
+    k: DMatrix<f64>,
+    /// Nonlinear conditions and loads, with the parameters and forcing
+    /// frequency they are evaluated at.
+    nonlinear: Vec<super::nonlinear::NlTerm>,
+    params: Vec<f64>,
+    forcing: f64,
     /// Row scale σ_i (constraint equation i multiplied by it).
     sigma: Vec<f64>,
     /// Multiplier scale τ_i (λ_i = τ_i ŷ_i).
@@ -198,7 +211,7 @@ impl Stepper {
                 k[(n + i, j)] = gv[(i, j)] * sigma[i];
             }
         }
-        let lu = k.lu();
+        let lu = k.clone().lu();
         // Reject a singular matrix: a pivot below rounding of its scale.
         let u = lu.u();
         let pivot_min = (0..n + nl).map(|i| u[(i, i)].abs()).fold(f64::INFINITY, f64::min);
@@ -215,6 +228,10 @@ impl Stepper {
             r1,
             r2,
             lu,
+            k,
+            nonlinear: Vec::new(),
+            params: Vec::new(),
+            forcing: 0.0,
             sigma,
             tau,
             ca,
@@ -232,6 +249,22 @@ impl Stepper {
         })
     }
 
+    /// The stepper of a whole study: [`Stepper::new`] on its system, plus
+    /// its nonlinear conditions and loads ([`super::nonlinear`]), solved by
+    /// Newton's method at each step; `forcing` is the value of `omega`.
+    pub fn for_study(study: &crate::Study, h: f64, p: Alpha, forcing: f64) -> Result<Stepper, StepError> {
+        let mut st = Stepper::new(&study.system, h, p)?;
+        st.nonlinear = super::nonlinear::terms(study).map_err(StepError::Nonlinear)?;
+        st.params = study.params.clone();
+        st.forcing = forcing;
+        Ok(st)
+    }
+
+    /// True when a step needs Newton's method.
+    pub fn is_nonlinear(&self) -> bool {
+        !self.nonlinear.is_empty()
+    }
+
     /// The step size h.
     pub fn h(&self) -> f64 {
         self.h
@@ -243,8 +276,10 @@ impl Stepper {
     }
 
     /// Advance `s` by one step, with f̃ and r at t_{n+1} in `f` and `r`.
+    /// Fails only for a nonlinear step whose Newton iteration does not
+    /// converge.
     #[allow(clippy::needless_range_loop)] // dense index arithmetic over several arrays
-    pub fn step(&mut self, s: &mut State, f: &[f64], r: &[f64]) {
+    pub fn step(&mut self, s: &mut State, f: &[f64], r: &[f64]) -> Result<(), StepError> {
         let (n, nl, h) = (self.n, self.nl, self.h);
         let Alpha { alpha_m: am, alpha_f: af, gamma: g, beta: b, .. } = self.p;
         for i in 0..n {
@@ -279,7 +314,11 @@ impl Stepper {
             }
             self.rhs[n + k] = self.sigma[k] * v;
         }
-        self.lu.solve_mut(&mut self.rhs);
+        if self.nonlinear.is_empty() {
+            self.lu.solve_mut(&mut self.rhs);
+        } else {
+            self.newton(s)?;
+        }
         s.t += h;
         for i in 0..n {
             let x = self.rhs[i];
@@ -295,6 +334,147 @@ impl Stepper {
             s.l[k] = (y - self.lp[k]) / (g * h);
             s.lambda[k] = y;
         }
+        Ok(())
+    }
+
+    /// Newton's method for a step with nonlinear terms (module docs of
+    /// [`super::nonlinear`]): on entry `rhs` holds the linear step's
+    /// right-hand side; on exit the solution (x, ŷ), as the linear path.
+    #[allow(clippy::needless_range_loop)]
+    fn newton(&mut self, s: &State) -> Result<(), StepError> {
+        use super::nonlinear::Acts;
+        let (n, h) = (self.n, self.h);
+        let t = s.t + h;
+        let b = self.rhs.clone();
+        // The linear step is the first iterate.
+        let mut zv = b.clone();
+        self.lu.solve_mut(&mut zv);
+        // J2 at the start of the step, per nonlinear row (for R5 = J̇2ᵀ).
+        let (mut qv, mut jac) = (Vec::new(), Vec::new());
+        let mut j2_start: Vec<Vec<f64>> = Vec::new();
+        for term in &self.nonlinear {
+            let mut j2 = vec![0.0; n];
+            if let Acts::Row(_, div) = term.acts {
+                term.values(&s.q, &s.v, &mut qv);
+                term.eval(&self.params, s.t, self.forcing, &qv, &mut jac);
+                for (k, g) in term.rows.iter().enumerate() {
+                    if term.order(k) == 1 {
+                        for j in 0..n {
+                            j2[j] += jac[k] * g[j] / div;
+                        }
+                    }
+                }
+            }
+            j2_start.push(j2);
+        }
+        let (mut x, mut v) = (vec![0.0; n], vec![0.0; n]);
+        let scale = |z: &DVector<f64>| z.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for _ in 0..30 {
+            for i in 0..n {
+                x[i] = zv[i];
+                v[i] = self.cv * x[i] + self.w[i];
+            }
+            let mut fres = &self.k * &zv - &b;
+            let mut jm = self.k.clone();
+            for (term, j2n) in self.nonlinear.iter().zip(&j2_start) {
+                term.values(&x, &v, &mut qv);
+                let (c, c0) = term.eval(&self.params, t, self.forcing, &qv, &mut jac);
+                let lin: f64 = term.jac0.iter().zip(&qv).map(|(a, b)| a * b).sum();
+                let extra = c - c0 - lin;
+                match &term.acts {
+                    Acts::Load(sv) => {
+                        for i in 0..n {
+                            fres[i] -= extra * sv[i];
+                        }
+                        for (k, g) in term.rows.iter().enumerate() {
+                            let d = (jac[k] - term.jac0[k]) * if term.order(k) == 0 { 1.0 } else { self.cv };
+                            if d != 0.0 {
+                                for i in 0..n {
+                                    if sv[i] != 0.0 {
+                                        for j in 0..n {
+                                            jm[(i, j)] -= sv[i] * d * g[j];
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                    }
+                    Acts::Row(row, div) => {
+                        let (row, div) = (*row, *div);
+                        let sig = self.sigma[row];
+                        fres[n + row] += sig * extra / div;
+                        let (mut dj1, mut dj2, mut j2) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+                        for (k, g) in term.rows.iter().enumerate() {
+                            let d = (jac[k] - term.jac0[k]) / div;
+                            let c_k = if term.order(k) == 0 { 1.0 } else { self.cv };
+                            for j in 0..n {
+                                jm[(n + row, j)] += sig * d * c_k * g[j];
+                                if term.order(k) == 0 {
+                                    dj1[j] += d * g[j];
+                                } else {
+                                    dj2[j] += d * g[j];
+                                    j2[j] += jac[k] * g[j] / div;
+                                }
+                            }
+                        }
+                        // The multiplier's force J1ᵀλ + J2ᵀλ̇ + J̇2ᵀλ beyond
+                        // the linear rows' R1ᵀλ + R2ᵀλ̇.
+                        let tau = self.tau[row];
+                        let y = tau * zv[n + row];
+                        let yd = self.cl * y + self.z[row];
+                        for j in 0..n {
+                            let r5 = (j2[j] - j2n[j]) / h;
+                            fres[j] += dj1[j] * y + dj2[j] * yd + r5 * y;
+                            jm[(j, n + row)] += tau * (dj1[j] + self.cl * dj2[j] + r5);
+                        }
+                    }
+                }
+            }
+            let lu = jm.lu();
+            let Some(dz) = lu.solve(&(-&fres)) else {
+                return Err(StepError::Newton { t });
+            };
+            zv += &dz;
+            if !zv.iter().all(|v| v.is_finite()) {
+                return Err(StepError::Newton { t });
+            }
+            if scale(&dz) <= 1e-12 * scale(&zv).max(1e-300) {
+                self.rhs.copy_from(&zv);
+                return Ok(());
+            }
+        }
+        Err(StepError::Newton { t })
+    }
+
+    /// The largest relative residual of the nonlinear conditions at state
+    /// `s` and time `t`: |C(Q, t)| against |C(0, t)| + Σ_k |∂C/∂Q_k Q_k|
+    /// (0 when there are none).
+    pub fn nonlinear_residual(&self, s: &State, t: f64) -> f64 {
+        let (mut qv, mut jac) = (Vec::new(), Vec::new());
+        let mut worst = 0.0f64;
+        for term in &self.nonlinear {
+            if let super::nonlinear::Acts::Row(..) = term.acts {
+                term.values(&s.q, &s.v, &mut qv);
+                let (c, c0) = term.eval(&self.params, t, self.forcing, &qv, &mut jac);
+                let scale = c0.abs() + jac.iter().zip(&qv).map(|(a, b)| (a * b).abs()).sum::<f64>();
+                if scale > 0.0 {
+                    worst = worst.max(c.abs() / scale);
+                }
+            }
+        }
+        worst
+    }
+
+    /// The rows that belong to nonlinear conditions (their residual is
+    /// [`Self::nonlinear_residual`]'s).
+    fn nonlinear_rows(&self) -> Vec<usize> {
+        self.nonlinear
+            .iter()
+            .filter_map(|t| match t.acts {
+                super::nonlinear::Acts::Row(r, _) => Some(r),
+                super::nonlinear::Acts::Load(_) => None,
+            })
+            .collect()
     }
 
     /// The largest relative residual of the conditions at state `s`:
@@ -306,7 +486,8 @@ impl Stepper {
         let norm = |x: &[f64]| x.iter().map(|v| v * v).sum::<f64>().sqrt();
         let (nq, nv) = (norm(&s.q), norm(&s.v));
         let mut worst = 0.0f64;
-        for k in 0..self.nl {
+        let skip = self.nonlinear_rows();
+        for k in (0..self.nl).filter(|k| !skip.contains(k)) {
             let (mut v, mut n1, mut n2) = (-r[k], 0.0, 0.0);
             for j in 0..self.n {
                 v += self.r1[(k, j)] * s.q[j] + self.r2[(k, j)] * s.v[j];

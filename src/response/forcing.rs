@@ -2,7 +2,7 @@
 //! for loads and conditions whose constant part depends on time `t` or on
 //! the forcing frequency `omega` (docs/response.md).
 //!
-//! [`crate::constraints::assemble`] writes f̃ and r at t = 0 and ω = 0. A
+//! [`assemble`](fn@crate::constraints::assemble) writes f̃ and r at t = 0 and ω = 0. A
 //! [`Forcing`] keeps, for every time-dependent load, its target row s at
 //! its station (f̃(t) = f̃_const + Σ rest(t)·s, Eq. 16), for every
 //! time-dependent condition its row index and divisor (r_i(t) =

@@ -17,6 +17,7 @@
 pub mod alpha;
 pub mod forcing;
 pub mod harmonic;
+pub mod nonlinear;
 pub mod probe;
 
 pub use alpha::{Alpha, State, StepError, Stepper};
@@ -79,6 +80,11 @@ pub enum ResponseWarning {
     Residual { max: f64, t: f64 },
     /// The loads hold harmonics above the largest one asked (relative size).
     HarmonicsAbove { residual: f64 },
+    /// The initial state does not satisfy a nonlinear condition (relative
+    /// residual; the projection holds the linearization only, and a mode
+    /// is one of the linearization): the first step's Newton iteration
+    /// moves it onto the condition.
+    InitialNonlinear { residual: f64 },
 }
 
 /// Why a response failed.
@@ -122,7 +128,9 @@ pub struct TimeHistory {
     pub probes: Vec<Vec<f64>>,
     /// The step used (s).
     pub dt: f64,
-    /// The largest relative condition residual over all steps.
+    /// The largest relative condition residual over all steps (a nonlinear
+    /// condition at t = 0 is reported apart, as
+    /// [`ResponseWarning::InitialNonlinear`]).
     pub max_residual: f64,
     /// The energy ½q̇ᵀÃq̇ + ½qᵀC̃q per kept step (C̃ symmetrised): the
     /// rotating-frame (Jacobi) energy, conserved by an undamped blade with
@@ -312,7 +320,7 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     let mut warnings = Vec::new();
     let opts_h = SimulateOptions { dt: h, ..opts.clone() };
     let mut s = initial_state(study, &forcing, &opts_h, &mut warnings)?;
-    let mut stepper = Stepper::new(&study.system, h, Alpha::new(opts.rho_inf))?;
+    let mut stepper = Stepper::for_study(study, h, Alpha::new(opts.rho_inf), opts.forcing_omega)?;
     let sys = study.system.folded();
     let (a, c) = (dm(&sys.a), dm(&sys.c));
     let c_sym = (&c + c.transpose()) * 0.5;
@@ -342,6 +350,10 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     };
     forcing.eval(0.0, opts.forcing_omega, &mut f, &mut r);
     hist.max_residual = stepper.constraint_residual(&s, &r);
+    let initial_nl = stepper.nonlinear_residual(&s, 0.0);
+    if initial_nl > RESIDUAL_TOL {
+        warnings.push(ResponseWarning::InitialNonlinear { residual: initial_nl });
+    }
     let mut worst_t = 0.0;
     keep(&mut hist, &s);
     for k in 1..=steps {
@@ -350,12 +362,12 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
         if f.iter().chain(&r).any(|v| !v.is_finite()) {
             return Err(ResponseError::NonFinite { t, what: "a load or a right-hand side".into() });
         }
-        stepper.step(&mut s, &f, &r);
+        stepper.step(&mut s, &f, &r)?;
         s.t = t;
         if s.q.iter().chain(&s.lambda).any(|v| !v.is_finite()) {
             return Err(ResponseError::NonFinite { t, what: "the coordinates".into() });
         }
-        let res = stepper.constraint_residual(&s, &r);
+        let res = stepper.constraint_residual(&s, &r).max(stepper.nonlinear_residual(&s, t));
         if res > hist.max_residual {
             hist.max_residual = res;
             worst_t = t;

@@ -480,3 +480,174 @@ fn probes_compile_with_sides_rates_and_parameters() {
         assert!(compile_probe(bad, &names).is_err(), "{bad} accepted");
     }
 }
+
+// ---------------------------------------------------------------------
+// Nonlinear conditions and loads (issue 15).
+
+/// The decay law of ẍ + ω²x + c|ẋ|ẋ = 0 by equivalent linearization:
+/// A(t) = A0 / (1 + (4/3π) c ω A0 t).
+#[test]
+fn quadratic_damper_on_one_torsion_mode_follows_the_decay_law() {
+    let mut blade = paper(0.0, 1);
+    blade = blade.with_coordinates(auxblade::model::blade::Coordinates { lag: 1, flap: 1, torsion: 1, ..blade.coordinates });
+    let p = blade.props_at(0.0);
+    let inertia = (p.chordwise_inertia + p.flapwise_inertia) * blade.length;
+    let (w, c, a0) = (20.0, 0.4, 0.05);
+    let src = "param k\nparam c2\nat x = 0:\n  v' = 0; w' = 0\n  spring k on phi\n  load on phi = -c2*dot(phi)*abs(dot(phi))\n";
+    let st = study(blade, src, &[("k", w * w * inertia), ("c2", c * inertia)]);
+    assert_eq!(st.set.nonlinear(), vec![3]);
+    let n = st.system.n();
+    let mut q = vec![0.0; n];
+    q[n - 1] = a0;
+    let period = 2.0 * std::f64::consts::PI / w;
+    let opts = SimulateOptions {
+        t_end: 40.0 * period,
+        dt: period / 200.0,
+        rho_inf: 1.0,
+        initial: Initial::State { q, v: vec![0.0; n] },
+        ..Default::default()
+    };
+    let probe = Probe::new(&st, "phi@x=L").unwrap();
+    let h = response::simulate(&st, &[probe], &opts).unwrap();
+    let (_, peaks) = crossings_and_peaks(&h.t, &h.probes[0]);
+    assert!(peaks.len() > 35, "{} peaks", peaks.len());
+    let law = |t: f64| a0 / (1.0 + 4.0 / (3.0 * std::f64::consts::PI) * c * w * a0 * t);
+    for &(t, a) in &peaks {
+        assert!(((a - law(t)) / law(t)).abs() < 0.02, "t = {t}: amplitude {a} vs the decay law {}", law(t));
+    }
+    // It did decay: by a factor of about 2 over the run.
+    assert!(peaks.last().unwrap().1 < 0.6 * a0);
+}
+
+const HYDRAULIC: &str = "param k_theta = 67787
+param c2 = 20
+at x = 0:
+  v' = 0; w' = 0
+  spring k_theta on phi
+  load on phi = -c2*dot(phi)*abs(dot(phi))
+  M_x - k_theta*phi - c2*dot(phi)*abs(dot(phi)) = 0
+";
+
+#[test]
+fn hydraulic_damper_on_the_full_blade_converges_in_the_step_and_holds_its_condition() {
+    // Table 1's blade with a quadratic root damper acting in two places:
+    // a nonlinear load and a nonlinear natural condition (Eq. 29d).
+    let st = study(paper(0.0, 5), HYDRAULIC, &[]);
+    assert_eq!(st.set.nonlinear().len(), 2);
+    let sol = st.solve().unwrap();
+    let m = sol.modes.iter().position(|m| m.dominant == Family::Torsion && m.eigenvalue[1] > 0.0).unwrap();
+    let period = 2.0 * std::f64::consts::PI / sol.modes[m].eigenvalue[1];
+    let run = |per: f64| {
+        let opts = SimulateOptions {
+            t_end: 5.0 * period,
+            dt: period / per,
+            rho_inf: 0.9,
+            initial: Initial::Mode { index: m, amplitude: 0.05 },
+            ..Default::default()
+        };
+        let p = Probe::new(&st, "phi@x=L").unwrap();
+        let h = response::simulate(&st, &[p], &opts).unwrap();
+        assert!(h.max_residual <= 1e-9, "condition residual {:e}", h.max_residual);
+        (*h.probes[0].last().unwrap(), h.probes[0][0])
+    };
+    // Second order in the step asymptotically (the kink of |φ̇| at each
+    // turn of the motion slows it at coarse steps: ratios 2.7, 3.5 from
+    // 100 per period): converging.
+    let (a, start) = run(200.0);
+    let (b, _) = run(400.0);
+    let (c, _) = run(800.0);
+    let (d1, d2) = ((a - b).abs(), (b - c).abs());
+    assert!(d2 < d1 / 3.0 && d2 < 1e-3 * start.abs(), "tip pitch at 5 periods: {a}, {b}, {c}");
+    // The damper took energy: the tip pitch amplitude fell.
+    let (_, peaks) = {
+        let opts = SimulateOptions {
+            t_end: 5.0 * period,
+            dt: period / 200.0,
+            rho_inf: 0.9,
+            initial: Initial::Mode { index: m, amplitude: 0.05 },
+            ..Default::default()
+        };
+        let h = response::simulate(&st, &[Probe::new(&st, "phi@x=L").unwrap()], &opts).unwrap();
+        crossings_and_peaks(&h.t, &h.probes[0])
+    };
+    assert!(peaks.last().unwrap().1 < 0.95 * peaks[0].1, "{peaks:?}");
+}
+
+#[test]
+fn symbolic_jacobians_match_central_differences() {
+    use proptest::prelude::*;
+    let src = "param a = 2
+param b = 0.7
+at x = 0.3*L:
+  M_x - a*phi - b*dot(phi)*abs(dot(phi)) + sin(w')*v^2 - exp(b*dot(w))/(2 + phi^2) + sqrt(1 + w'^2)*ln(3 + v) = 0
+";
+    let set = set(src);
+    let c = &set.conditions[0];
+    let nl = c.nonlinear.as_ref().expect("nonlinear");
+    let params = set.bind(&[]).unwrap();
+    let blade = Blade::paper_sample();
+    let bv = auxblade::constraints::blade_values(&blade, 30.0, 0.3 * blade.length);
+    let m = nl.quantities.len();
+    let mut runner = proptest::test_runner::TestRunner::new(proptest::test_runner::Config { cases: 256, ..Default::default() });
+    runner
+        .run(&proptest::collection::vec(-2.0f64..2.0, m), |q| {
+            for k in 0..m {
+                let h = 1e-6 * (1.0 + q[k].abs());
+                let (mut qp, mut qm) = (q.clone(), q.clone());
+                qp[k] += h;
+                qm[k] -= h;
+                let fd = (nl.residual.eval(&params, &bv, &qp) - nl.residual.eval(&params, &bv, &qm)) / (2.0 * h);
+                let exact = nl.jacobian[k].eval(&params, &bv, &q);
+                // abs(dot(phi)) has a kink at 0: skip states within the step of it.
+                if nl.quantities[k].t_order == 1 && q[k].abs() < 1e-5 {
+                    continue;
+                }
+                let scale = exact.abs().max(1.0);
+                prop_assert!((fd - exact).abs() <= 1e-7 * scale, "∂/∂{}: symbolic {exact}, central difference {fd}", nl.quantities[k]);
+            }
+            Ok(())
+        })
+        .unwrap();
+}
+
+#[test]
+fn macro_and_text_nonlinear_sets_agree() {
+    let text = set(HYDRAULIC);
+    let mac = auxblade::constraint!(
+        "param k_theta = 67787
+param c2 = 20
+at x = 0:
+  v' = 0; w' = 0
+  spring k_theta on phi
+  load on phi = -c2*dot(phi)*abs(dot(phi))
+  M_x - k_theta*phi - c2*dot(phi)*abs(dot(phi)) = 0
+"
+    );
+    let params = text.bind(&[]).unwrap();
+    let blade = Blade::paper_sample();
+    let bv = auxblade::constraints::blade_values(&blade, 30.0, 0.0);
+    for (a, b) in text.conditions.iter().zip(&mac.conditions) {
+        match (&a.nonlinear, &b.nonlinear) {
+            (None, None) => {}
+            (Some(x), Some(y)) => {
+                assert_eq!(x.quantities, y.quantities);
+                for q in [[0.1, -0.3, 2.0], [-1.0, 0.5, -0.25], [0.0, 0.0, 0.0]] {
+                    let q = &q[..x.quantities.len()];
+                    assert_eq!(x.residual.eval(&params, &bv, q), y.residual.eval(&params, &bv, q));
+                    for (j1, j2) in x.jacobian.iter().zip(&y.jacobian) {
+                        assert_eq!(j1.eval(&params, &bv, q), j2.eval(&params, &bv, q));
+                    }
+                }
+            }
+            _ => panic!("one is nonlinear, the other not: {}", a.origin.text),
+        }
+    }
+    // And the same time response.
+    let opts =
+        SimulateOptions { t_end: 0.05, dt: 5e-4, rho_inf: 0.9, initial: Initial::Mode { index: 0, amplitude: 0.02 }, ..Default::default() };
+    let s1 = Study::new(paper(0.0, 5), text, &[], Options::default()).unwrap();
+    let s2 = Study::new(paper(0.0, 5), mac, &[], Options::default()).unwrap();
+    let h1 = response::simulate(&s1, &[], &opts).unwrap();
+    let h2 = response::simulate(&s2, &[], &opts).unwrap();
+    assert_eq!(h1.q.last(), h2.q.last());
+}

@@ -40,7 +40,7 @@ fn check_reports_all_errors_with_positions_and_exit_1() {
     let (code, out, err) = run(&["check", "cli/tests/golden/bad.aux"]);
     assert_eq!(code, 1);
     assert!(out.is_empty());
-    assert!(err.contains("cli/tests/golden/bad.aux:4:3: non-linear use of a field quantity"), "{err}");
+    assert!(err.contains("cli/tests/golden/bad.aux:4:7: non-linear use of a field quantity"), "{err}");
     golden("check_bad.stderr", &err);
 }
 
@@ -1133,4 +1133,69 @@ fn respond_static_is_fl3_over_3ei_and_bode_plot_is_drawn() {
     assert_eq!(code, 0, "{err}");
     assert!(std::fs::read(&png).unwrap().starts_with(b"\x89PNG"));
     assert_eq!(std::fs::read_to_string(dir.join("frf.csv")).unwrap().lines().count(), 51);
+}
+
+#[test]
+fn nonlinear_files_need_linearize_for_linear_solves_and_simulate_solves_them() {
+    let aux = "examples/constraints/hydraulic_damper.aux";
+    let b0 = "examples/blades/paper_0rpm.toml";
+    let (code, out, err) = run(&["modes", "--aux", aux, "--blade", b0, "--count", "3"]);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        err.contains("hydraulic_damper.aux:14:3: `load on phi = -c2*dot(phi)*abs(dot(phi))` is nonlinear in field quantities"),
+        "{err}"
+    );
+    assert!(err.contains("--linearize"), "{err}");
+    for cmd in [&["sweep", "--vary", "c2=list:1,2"][..], &["respond", "--omega", "list:0"], &["shapes", "--mode", "1"]] {
+        let mut a = vec![cmd[0], "--aux", aux, "--blade", b0];
+        a.extend(&cmd[1..]);
+        let (code, _, err) = run(&a);
+        assert!(code == 1 && err.contains("nonlinear in field quantities"), "{cmd:?}: {err}");
+    }
+    let (code, out, err) = run(&["modes", "--aux", aux, "--blade", b0, "--count", "3", "--linearize"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("replaced by their linearization"), "{err}");
+    assert!(out.contains("flap"), "{out}");
+    // simulate solves it as written, the conditions holding.
+    let (code, out, err) = run(&[
+        "simulate",
+        "--aux",
+        aux,
+        "--blade",
+        b0,
+        "--t-end",
+        "0.05",
+        "--dt",
+        "5e-4",
+        "--initial-file",
+        "/dev/null",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 1, "an empty initial file is an error: {out}");
+    assert!(err.contains("0 values"), "{err}");
+    let dir = scratch("nonlinear");
+    let q0 = dir.join("q0.csv");
+    let mut q = vec!["0"; 15];
+    q[10] = "0.05";
+    std::fs::write(&q0, q.join(",")).unwrap();
+    let (code, out, err) = run(&[
+        "simulate",
+        "--aux",
+        aux,
+        "--blade",
+        b0,
+        "--t-end",
+        "0.05",
+        "--dt",
+        "5e-4",
+        "--initial-file",
+        q0.to_str().unwrap(),
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert!(v["max_condition_residual"].as_f64().unwrap() <= 1e-9, "{}", v["max_condition_residual"]);
+    assert!(err.contains("projected"), "a torsion-only q(0) is moved onto M_x = k phi at the root: {err}");
 }

@@ -196,6 +196,7 @@ fn cases() -> Vec<(String, Vec<String>)> {
                 "examples/constraints/pitch_input.aux",
                 "examples/constraints/tip_force.aux",
                 "examples/constraints/one_p_load.aux",
+                "examples/constraints/hydraulic_damper.aux",
             ]),
         ),
     ]);

@@ -255,32 +255,37 @@ fn reserved_names() {
 }
 
 #[test]
-fn product_of_field_quantities() {
-    let d = only("at x = 0:\n  w'*phi = 0\n", Code::NonLinear, "2:3", "w'*phi");
+fn product_of_field_quantities_inside_dot() {
+    // Nonlinear conditions are allowed (issue 15), but `dot` applies to a
+    // linear expression.
+    let d = only("at x = 0:\n  dot(w'*phi) = 0\n", Code::NonLinear, "2:7", "w'*phi");
     contains(&d, "product of two field quantities");
 }
 
 #[test]
-fn product_via_parenthesised_sums() {
-    only("at x = 0:\n  2 + (w + 1)*(phi - 1) = 0\n", Code::NonLinear, "2:7", "(w + 1)*(phi - 1)");
-}
-
-#[test]
-fn field_inside_a_function() {
-    let d = only("at x = 0:\n  sin(phi) = 0\n", Code::NonLinear, "2:7", "phi");
-    contains(&d, "inside `sin`");
-}
-
-#[test]
-fn field_as_a_divisor() {
-    let d = only("at x = 0:\n  1/w = 0\n", Code::NonLinear, "2:5", "w");
-    contains(&d, "divisor");
-}
-
-#[test]
-fn power_of_a_field() {
-    let d = only("at x = 0:\n  w^2 = 0\n", Code::NonLinear, "2:3", "w^2");
-    contains(&d, "power");
+fn nonlinear_conditions_compile_with_their_quantities() {
+    // Products, functions, divisors and powers of field quantities, in
+    // conditions and in load values: each is a nonlinear body whose
+    // linearization at rest is its `terms`.
+    for (src, quantities) in [
+        ("at x = 0:\n  w'*phi = 0\n", vec!["w'", "phi"]),
+        ("at x = 0:\n  2 + (w + 1)*(phi - 1) = 0\n", vec!["w", "phi"]),
+        ("at x = 0:\n  sin(phi) = 0\n", vec!["phi"]),
+        ("at x = 0:\n  1/(1 + w) = 1\n", vec!["w"]),
+        ("at x = 0:\n  w^2 + dot(phi)*abs(dot(phi)) = 0\n", vec!["w", "dot(phi)"]),
+        ("at x = 0:\n  load on phi = -2*dot(phi)*abs(dot(phi))\n", vec!["dot(phi)"]),
+    ] {
+        let p = compile(src).unwrap_or_else(|e| panic!("{src}: {e:?}"));
+        let nl = p.conditions[0].nonlinear.as_ref().unwrap_or_else(|| panic!("{src}: not nonlinear"));
+        let got: Vec<String> = nl.quantities.iter().map(|q| q.to_string()).collect();
+        assert_eq!(got, quantities, "{src}");
+    }
+    // The linearization of (w + 1)*(phi − 1) + 2 at rest: −w + phi + 1.
+    let p = compile("at x = 0:\n  2 + (w + 1)*(phi - 1) = 0\n").unwrap();
+    let c = &p.conditions[0];
+    let vals: Vec<f64> = c.terms().iter().map(|t| t.coef.eval(&[], &[0.0; 11])).collect();
+    assert_eq!(vals, [-1.0, 1.0]);
+    assert_eq!(c.rest().eval(&[], &[0.0; 11]), 1.0);
 }
 
 #[test]
@@ -492,40 +497,44 @@ fn all_errors_in_a_file_are_collected_in_source_order() {
 param k = 1
 param k = 2
 at x = 0:
-  w*v = 0
+  dot(w*v) = 0
   spring k on M_x
 ";
     let ds = errors(src);
     let got: Vec<(Code, String)> = ds.iter().map(|d| (d.code, d.plain(src).split(": ").next().unwrap().to_string())).collect();
     assert_eq!(
         got,
-        [(Code::DuplicateParam, "2:7".to_string()), (Code::NonLinear, "4:3".to_string()), (Code::BadLoadTarget, "5:15".to_string()),]
+        [(Code::DuplicateParam, "2:7".to_string()), (Code::NonLinear, "4:7".to_string()), (Code::BadLoadTarget, "5:15".to_string()),]
     );
 }
 
 #[test]
 fn both_sides_of_one_condition_report() {
+    // A nonlinear condition is lowered as such; only the unknown name is
+    // an error, and an error on the left side is kept beside it.
     let src = "at x = 0:\n  w + sin(phi) = zork\n";
     let ds = errors(src);
     let got: Vec<Code> = ds.iter().map(|d| d.code).collect();
-    assert_eq!(got, [Code::NonLinear, Code::UnknownName]);
-    assert!(ds[0].plain(src).starts_with("2:11:"));
-    assert!(ds[1].plain(src).starts_with("2:18:"));
+    assert_eq!(got, [Code::UnknownName]);
+    assert!(ds[0].plain(src).starts_with("2:18:"));
+    let src = "at x = 0:\n  foo + sin(phi) = zork\n";
+    let got: Vec<String> = errors(src).iter().map(|d| d.plain(src).split(": ").next().unwrap().to_string()).collect();
+    assert_eq!(got, ["2:3", "2:20"]);
 }
 
 #[test]
 fn errors_on_one_line_separated_by_semicolons() {
-    let src = "at x = 0: w = 1; zork = 2; at x = 1: v*v = 0";
+    let src = "at x = 0: w = 1; zork = 2; at x = 1: dot(v*v) = 0";
     let ds = errors(src);
     let got: Vec<String> = ds.iter().map(|d| d.plain(src).split(": ").next().unwrap().to_string()).collect();
-    assert_eq!(got, ["1:18", "1:38"]);
+    assert_eq!(got, ["1:18", "1:42"]);
 }
 
 #[test]
 fn a_failed_station_does_not_cascade() {
     // The block's conditions have no station; only the station is reported,
     // and later blocks are still checked.
-    let src = "at x = zork:\n  w = 0\nat x = 0:\n  v*w = 0\n";
+    let src = "at x = zork:\n  w = 0\nat x = 0:\n  dot(v*w) = 0\n";
     let ds = errors(src);
     let got: Vec<Code> = ds.iter().map(|d| d.code).collect();
     assert_eq!(got, [Code::UnknownName, Code::NonLinear]);

@@ -55,11 +55,12 @@ param c = L
         "nonlinear",
         "\
 at x = 0:
-  w' * phi = 0
-  sin(phi) = 0
-  1 / w = 0
-  w^2 = 0
+  dot(w' * phi) = 0
+  jump(sin(phi)) = 0
+  ddot(1 / w) = 0
+  w^2 = sin(t)*phi
   spring 3*w on w
+  load on w = ddot(w)*w
 ",
     ),
     (

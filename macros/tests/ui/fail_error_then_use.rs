@@ -6,7 +6,7 @@
 fn main() {
     let set = auxblade_macros::constraint!(
         r#"at x = 0:
-  w * phi = 0"#
+  dot(w * phi) = 0"#
     );
     let n = set.conditions.len();
     println!("{n}");

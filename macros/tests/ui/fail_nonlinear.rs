@@ -1,7 +1,7 @@
 fn main() {
     let _set = auxblade_macros::constraint!(
         r#"at x = 0:
-  w' * phi = 0
+  dot(w' * phi) = 0
 "#
     );
 }

@@ -4,7 +4,7 @@ fn main() {
         r#"param k = 1
 param k = 2
 at x = 0:
-  w*v = 0
+  dot(w*v) = 0
   spring k on M_x
 "#
     );

@@ -105,6 +105,7 @@
 //! element-wise from the Hermite (resp. quadratic) interpolant.
 
 use crate::model::blade::{Blade, SectionProps, Sections};
+use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{c64, Mat, Par, Side};
 use thiserror::Error;
@@ -1101,17 +1102,7 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
     let omega2 = mesh.omega2;
     let mut modes = Vec::new();
     let mut real_modes = Vec::new();
-    let mut blocks = build_blocks(root, &mesh, &options.joints);
-    if !blade.is_plain() {
-        // Twist or a cg offset couple every family: one block.
-        let mut one = Block { dofs: Vec::new(), springs: Vec::new() };
-        for b in blocks.drain(..) {
-            let shift = one.dofs.len();
-            one.springs.extend(b.springs.iter().map(|(s, k, c)| (s.iter().map(|&(r, cr)| (r + shift, cr)).collect(), *k, *c)));
-            one.dofs.extend(b.dofs);
-        }
-        blocks.push(one);
-    }
+    let blocks = model_blocks(blade, root, &mesh, &options.joints);
     for block in blocks {
         let m = reduce(&block, &fam, &cross, false);
         let k = reduce(&block, &fam, &cross, true);
@@ -1136,6 +1127,83 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
         x.total_cmp(&y)
     });
     Ok(FeSolution { blade: blade.clone(), root: *root, elements: mesh.points.len(), modes, real_modes })
+}
+
+/// The blocks of `mesh`: one per family (or the δ3 pair), or one for all
+/// when twist or a cg offset couple every family.
+fn model_blocks(blade: &Blade, root: &FeRoot, mesh: &Mesh, joints: &[FeJoint]) -> Vec<Block> {
+    let mut blocks = build_blocks(root, mesh, joints);
+    if !blade.is_plain() {
+        let mut one = Block { dofs: Vec::new(), springs: Vec::new() };
+        for b in blocks.drain(..) {
+            let shift = one.dofs.len();
+            one.springs.extend(b.springs.iter().map(|(s, k, c)| (s.iter().map(|&(r, cr)| (r + shift, cr)).collect(), *k, *c)));
+            one.dofs.extend(b.dofs);
+        }
+        blocks.push(one);
+    }
+    blocks
+}
+
+/// The static deflection of the FE model under a moment pair across each
+/// joint (issue 15): `moments[j]` does the virtual work M_j·δ(jump) at joint
+/// `j` of `options.joints` (+M_j on the outboard copy of the released DOF,
+/// −M_j on the inboard one), as a controller moment between a free-pitching
+/// tip and the blade does. Solves K u = F per block, K with the joints'
+/// springs and, on a rotating blade, the centrifugal terms. The shape is
+/// the deflection itself (not normalized).
+pub fn fe_static_joint_moments(blade: &Blade, root: &FeRoot, options: &FeOptions, moments: &[f64]) -> Result<FeShape, FeError> {
+    let n = options.elements;
+    validate(blade, root, n)?;
+    if moments.len() != options.joints.len() {
+        return Err(FeError::InvalidInput { name: "moments", value: moments.len() as f64, reason: "one per joint" });
+    }
+    let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass, &options.joints)?;
+    let (fam, cross) = mesh.assemble();
+    let sizes = [fam[0].m.nrows(), fam[1].m.nrows(), fam[2].m.nrows()];
+    let mut full: [Vec<c64>; 3] = sizes.map(|s| vec![c64::new(0.0, 0.0); s]);
+    for block in model_blocks(blade, root, &mesh, &options.joints) {
+        let nr = block.dofs.len();
+        let mut f = Mat::<f64>::zeros(nr, 1);
+        for (&(fj, node, extra), &m) in mesh.released.iter().zip(moments) {
+            let inboard = if fj == Family::Torsion { 2 * node } else { 2 * node + 1 };
+            if let (Some(p), Some(q)) = (block.index_of(fj, extra), block.index_of(fj, inboard)) {
+                f[(p, 0)] += m;
+                f[(q, 0)] -= m;
+            }
+        }
+        if (0..nr).all(|i| f[(i, 0)] == 0.0) {
+            continue;
+        }
+        let k = reduce(&block, &fam, &cross, true);
+        let x = k.partial_piv_lu().solve(&f);
+        if !(0..nr).all(|i| x[(i, 0)].is_finite()) {
+            return Err(FeError::Breakdown("singular stiffness under a joint moment (a free mechanism)"));
+        }
+        for (r, combo) in block.dofs.iter().enumerate() {
+            for &(fa, i, c) in combo {
+                full[fa as usize][i] += c64::new(x[(r, 0)] * c, 0.0);
+            }
+        }
+    }
+    Ok(shape_of(full, &mesh))
+}
+
+/// The nodal shape of full family vectors.
+fn shape_of(full: [Vec<c64>; 3], mesh: &Mesh) -> FeShape {
+    let released = mesh.released.iter().map(|&(f, node, i)| (f, node, full[f as usize][i])).collect();
+    let [lag, flap, tor] = full;
+    let (nb, nt) = (2 * (mesh.points.len() + 1), 2 * mesh.points.len() + 1);
+    FeShape {
+        nodes: mesh.nodes.clone(),
+        v: lag[..nb].iter().step_by(2).copied().collect(),
+        v_x: lag[..nb].iter().skip(1).step_by(2).copied().collect(),
+        w: flap[..nb].iter().step_by(2).copied().collect(),
+        w_x: flap[..nb].iter().skip(1).step_by(2).copied().collect(),
+        phi: tor[..nt].iter().step_by(2).copied().collect(),
+        phi_mid: tor[..nt].iter().skip(1).step_by(2).copied().collect(),
+        released,
+    }
 }
 
 /// Expand a reduced eigenvector to the full family DOFs, normalize, and
@@ -1195,18 +1263,6 @@ fn finish_mode(raw: &RawMode, block: &Block, fam: &[FamilyMatrices; 3], mesh: &M
             (s, unstable) = if lam >= 0.0 { (c64::new(0.0, lam.sqrt()), false) } else { (c64::new((-lam).sqrt(), 0.0), true) };
         }
     }
-    let released = mesh.released.iter().map(|&(f, node, i)| (f, node, full[f as usize][i])).collect();
-    let [lag, flap, tor] = full;
-    let (nb, nt) = (2 * (mesh.points.len() + 1), 2 * mesh.points.len() + 1);
-    let shape = FeShape {
-        nodes: mesh.nodes.clone(),
-        v: lag[..nb].iter().step_by(2).copied().collect(),
-        v_x: lag[..nb].iter().skip(1).step_by(2).copied().collect(),
-        w: flap[..nb].iter().step_by(2).copied().collect(),
-        w_x: flap[..nb].iter().skip(1).step_by(2).copied().collect(),
-        phi: tor[..nt].iter().step_by(2).copied().collect(),
-        phi_mid: tor[..nt].iter().skip(1).step_by(2).copied().collect(),
-        released,
-    };
+    let shape = shape_of(full, mesh);
     Ok(FeMode { s: (s.re, s.im), omega: if raw.real { 0.0 } else { s.im.abs() }, unstable, fractions, shape })
 }

@@ -651,3 +651,30 @@ at x = 0:
     let h2 = response::simulate(&s2, &[], &opts).unwrap();
     assert_eq!(h1.q.last(), h2.q.last());
 }
+
+#[test]
+fn free_tip_static_pitch_matches_the_fe_reference_when_rotating() {
+    // At 286 rpm the propeller moment stiffens the tip: the static pitch
+    // under M_c falls below M_c/k_p, and the inboard blade carries torque.
+    // The FE reference's own static solve (double node, K u = F with the
+    // moment pair across the joint) shares no code with the basis.
+    use auxblade::reference::fe::{fe_static_joint_moments, Family as FeFamily, FeJoint, FeOptions, FeRoot};
+    let src = std::fs::read_to_string("examples/constraints/free_tip.aux").unwrap();
+    let blade = paper(286.0, 12);
+    let (k_p, m_c) = (500.0, 30.0);
+    let st = study(blade.clone(), &src, &[("k_p", k_p), ("M_c", m_c)]);
+    let forcing = response::Forcing::new(&st).unwrap();
+    let out = response::frequency_response(&st.system, &forcing, &[0.0]).unwrap();
+    let tip = Probe::new(&st, "phi@x=L").unwrap().amplitude(&out[0].q, 0.0).re;
+    let jump = Probe::new(&st, "jump(phi)@x=0.9*L").unwrap().amplitude(&out[0].q, 0.0).re;
+    let inboard = Probe::new(&st, "inboard(phi)@x=0.9*L").unwrap().amplitude(&out[0].q, 0.0).re;
+    let mut opts = FeOptions::new(200);
+    opts.joints.push(FeJoint { family: FeFamily::Torsion, x: 0.9 * blade.length, k: k_p, c: 0.0 });
+    let fe = fe_static_joint_moments(&blade, &FeRoot::clamped(), &opts, &[m_c]).unwrap();
+    let fe_tip = fe.phi_at(blade.length).re;
+    let fe_inboard = fe.phi[180].re;
+    assert!(tip < 0.99 * m_c / k_p, "the propeller moment carries part of M_c: {tip} vs M_c/k_p {}", m_c / k_p);
+    assert!(((tip - fe_tip) / fe_tip).abs() < 1e-3, "tip pitch {tip} vs FE {fe_tip}");
+    assert!(((inboard - fe_inboard) / fe_inboard).abs() < 1e-2, "inboard pitch at the joint {inboard} vs FE {fe_inboard}");
+    assert!(((jump - (fe_tip - fe_inboard)) / jump).abs() < 2e-3, "jump {jump}");
+}

@@ -145,7 +145,7 @@ pub enum Command {
     /// Time response from consistent initial values (index-3
     /// generalized-α): probes, coordinates and reactions per step.
     #[command(
-        after_help = "Examples:\n  auxblade simulate --aux examples/constraints/pitch_input.aux --t-end 0.5 --probe phi@x=L --probe M_x@x=0 --plot pitch.svg\n  auxblade simulate --aux examples/constraints/table1.aux --blade examples/blades/paper_0rpm.toml --set c_theta=100 --t-end 0.2 --initial mode=1,amplitude=0.01 --probe phi@x=L"
+        after_help = "Examples:\n  auxblade simulate --aux examples/constraints/pitch_input.aux --t-end 0.5 --probe phi@x=L --probe M_x@x=0 --plot pitch.svg\n  auxblade simulate --aux examples/constraints/table1.aux --blade examples/blades/paper_0rpm.toml --set c_theta=100 --t-end 0.2 --initial mode=5,amplitude=0.01 --probe phi@x=L"
     )]
     Simulate {
         #[command(flatten)]

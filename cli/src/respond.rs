@@ -159,7 +159,19 @@ pub struct SimulateArgs<'a> {
 }
 
 /// `auxblade simulate`.
+/// `--out` and `--plot` naming one file would write one over the other.
+fn distinct(out: Option<&Path>, plot: Option<&Path>) -> Result<(), CliError> {
+    if let (Some(o), Some(p)) = (out, plot) {
+        let canon = |x: &Path| std::fs::canonicalize(x).unwrap_or_else(|_| x.to_path_buf());
+        if o == p || canon(o) == canon(p) {
+            return Err(user(format!("error: --out and --plot are the same file `{}`: give the plot its own name", o.display())));
+        }
+    }
+    Ok(())
+}
+
 pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
+    distinct(s.out, s.plot)?;
     if let Some(path) = s.plot {
         crate::plot::check_path(path)?;
     }
@@ -180,7 +192,11 @@ pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliErro
             let sol = solve(&study)?;
             let listed = crate::cli::listed_modes(a, &sol.modes);
             let Some(mode) = listed.get(k - 1) else {
-                return Err(user(format!("error: --initial mode={k}: there are {} modes (1..={})", listed.len(), listed.len())));
+                return Err(user(format!(
+                    "error: --initial mode={k}: there are {} modes, numbered 1 to {} as `modes` lists them",
+                    listed.len(),
+                    listed.len()
+                )));
             };
             let index = sol.modes.iter().position(|m| m.eigenvalue == mode.eigenvalue).unwrap_or(k - 1);
             Initial::Mode { index, amplitude }
@@ -204,8 +220,13 @@ pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliErro
                 .map(|m| m.eigenvalue[1])
                 .fold(0.0, f64::max);
             let dt = if w > 0.0 { 2.0 * std::f64::consts::PI / w / 50.0 } else { s.t_end / 1000.0 };
-            eprintln!("note: --dt {} s (1/50 of the shortest period of the lowest six modes)", crate::formats::num(dt));
-            dt.min(s.t_end)
+            let dt = dt.min(s.t_end);
+            let steps = (s.t_end / dt - 1e-9).ceil().max(1.0);
+            eprintln!(
+                "note: time step {} s ({steps} steps; about 1/50 of the shortest period of the lowest six modes, shortened so that whole steps reach --t-end)",
+                crate::formats::num(s.t_end / steps)
+            );
+            dt
         }
     };
     let opts = SimulateOptions { t_end: s.t_end, dt, rho_inf: s.rho_inf, forcing_omega: s.omega.unwrap_or(0.0), initial, every: s.every };
@@ -341,6 +362,7 @@ pub fn respond(
     out: Option<&Path>,
     plot: Option<&Path>,
 ) -> Result<String, CliError> {
+    distinct(out, plot)?;
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
     }
@@ -354,11 +376,18 @@ pub fn respond(
         eprintln!("note: {}: no load or right-hand side depends on t or omega: the response at ω > 0 is zero (write e.g. `load on w = F0*cos(omega*t)`)", study.set.name);
     }
     let results: Vec<Harmonic> = match mode {
-        RespondMode::Omega(spec) => {
-            let (_, spec) = auxblade::sweep::grid::parse_vary(&format!("omega={spec}")).map_err(|e| user(format!("error: --omega {e}")))?;
+        RespondMode::Omega(text) => {
+            let form = || user(format!("error: --omega {text}: expected lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s"));
+            if ["deg", "rad", "rpm"].iter().any(|u| text.contains(u)) {
+                return Err(user(format!("error: --omega {text}: forcing frequencies are in rad/s, written without a unit")));
+            }
+            if !text.contains(':') {
+                return Err(form());
+            }
+            let (_, spec) = auxblade::sweep::grid::parse_vary(&format!("omega={text}")).map_err(|_| form())?;
             let omegas = spec.values();
             if omegas.iter().any(|&w| w < 0.0) {
-                return Err(user(format!("error: --omega {spec:?}: forcing frequencies must be ≥ 0 rad/s")));
+                return Err(user(format!("error: --omega {text}: forcing frequencies must be ≥ 0 rad/s")));
             }
             response::frequency_response(&study.system, &forcing, &omegas).map_err(|e| response_error(&study, e.into()))?
         }
@@ -395,7 +424,25 @@ fn columns(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Vec<(String
     for (i, n) in multiplier_names(study).into_iter().enumerate() {
         cols.push((n, results.iter().map(|h| h.lambda[i]).collect()));
     }
-    cols
+    cols.into_iter().map(|(n, v)| (n, clean(&v))).collect()
+}
+
+/// `v` with parts below rounding of its column cleared: a component under
+/// 1e-12 of |z| is 0, and a value under 1e-13 of the column's largest is 0,
+/// so that the phase of an undamped response is 0 or 180° (not ±180° by
+/// the sign of a 1e-17 remainder) and a vanishing harmonic reads 0.
+fn clean(v: &[faer::c64]) -> Vec<faer::c64> {
+    let big = v.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+    v.iter()
+        .map(|z| {
+            let n = z.norm();
+            if n <= 1e-13 * big {
+                return faer::c64::new(0.0, 0.0);
+            }
+            let keep = |x: f64| if x.abs() <= 1e-12 * n { 0.0 } else { x };
+            faer::c64::new(keep(z.re), keep(z.im))
+        })
+        .collect()
 }
 
 fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String {
@@ -457,7 +504,8 @@ fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path) -> R
     let mut amp = Vec::new();
     let mut phase = Vec::new();
     for p in probes {
-        let z: Vec<(f64, faer::c64)> = results.iter().map(|h| (h.omega, p.amplitude(&h.q, h.omega))).collect();
+        let zs = clean(&results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect::<Vec<_>>());
+        let z: Vec<(f64, faer::c64)> = results.iter().map(|h| h.omega).zip(zs).collect();
         amp.push(NamedSeries {
             label: p.name.clone(),
             points: z.iter().map(|(w, z)| (*w, 20.0 * z.norm().log10())).collect(),

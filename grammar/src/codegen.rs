@@ -23,31 +23,10 @@ pub fn float(v: f64) -> TokenStream {
     }
 }
 
-/// A [`Scalar`] as a Rust expression over `p: &[f64]` and `b: &BladeValues`.
+/// A [`Scalar`] as a Rust expression over `p: &[f64]` and `b: &BladeValues`
+/// (the code of the same tree as an expression without quantities).
 pub fn scalar_tokens(s: &Scalar) -> TokenStream {
-    match s {
-        Scalar::Num(v) => float(*v),
-        Scalar::Param(i) => quote!(p[#i]),
-        Scalar::Blade(bs) => {
-            let i = bs.index();
-            quote!(b[#i])
-        }
-        Scalar::Neg(a) => {
-            let a = scalar_tokens(a);
-            quote!((-(#a)))
-        }
-        Scalar::Bin(op, a, b) => {
-            let (a, b) = (scalar_tokens(a), scalar_tokens(b));
-            match op {
-                BinOp::Add => quote!((#a + #b)),
-                BinOp::Sub => quote!((#a - #b)),
-                BinOp::Mul => quote!((#a * #b)),
-                BinOp::Div => quote!((#a / #b)),
-                BinOp::Pow => quote!(f64::powf(#a, #b)),
-            }
-        }
-        Scalar::Call(f, a) => func_tokens(*f, scalar_tokens(a)),
-    }
+    nexpr_tokens(&crate::jacobian::NExpr::of_scalar(s))
 }
 
 /// A [`crate::jacobian::NExpr`] as a Rust expression over `p`, `b` and

@@ -398,20 +398,15 @@ impl Scalar {
         }
     }
     pub fn bin(op: BinOp, a: Scalar, b: Scalar) -> Scalar {
-        use Scalar::Num;
-        match (op, &a, &b) {
-            (_, Num(x), Num(y)) => Num(binop(op, *x, *y)),
-            (BinOp::Mul, Num(z), _) | (BinOp::Mul, _, Num(z)) if *z == 0.0 => Num(0.0),
-            (BinOp::Div, Num(z), _) if *z == 0.0 => Num(0.0),
-            (BinOp::Add, Num(z), _) if *z == 0.0 => b,
-            (BinOp::Add | BinOp::Sub, _, Num(z)) if *z == 0.0 => a,
-            (BinOp::Sub, Num(z), _) if *z == 0.0 => Scalar::negate(b),
-            (BinOp::Mul, Num(o), _) if *o == 1.0 => b,
-            (BinOp::Mul | BinOp::Div, _, Num(o)) if *o == 1.0 => a,
-            (BinOp::Mul, Num(m), _) if *m == -1.0 => Scalar::negate(b),
-            (BinOp::Mul, _, Num(m)) if *m == -1.0 => Scalar::negate(a),
-            _ => Scalar::Bin(op, Box::new(a), Box::new(b)),
-        }
+        fold_bin(
+            op,
+            a,
+            b,
+            Scalar::Num,
+            Scalar::negate,
+            |a| if let Scalar::Num(v) = a { Some(*v) } else { None },
+            |op, a, b| Scalar::Bin(op, Box::new(a), Box::new(b)),
+        )
     }
     pub fn call(f: Func, a: Scalar) -> Scalar {
         match a {
@@ -420,20 +415,39 @@ impl Scalar {
         }
     }
 
-    fn prec(&self) -> u8 {
-        match self {
-            Scalar::Bin(BinOp::Add | BinOp::Sub, ..) => 1,
-            Scalar::Bin(BinOp::Mul | BinOp::Div, ..) => 2,
-            Scalar::Neg(_) => 3,
-            Scalar::Num(v) if *v < 0.0 => 3,
-            Scalar::Bin(BinOp::Pow, ..) => 4,
-            _ => 5,
-        }
-    }
-
     /// Render with parameter names, in the language's own syntax.
     pub fn display<'a>(&'a self, names: &'a [String]) -> ScalarDisplay<'a> {
         ScalarDisplay { s: self, names }
+    }
+}
+
+/// `a op b` with the constant folding both expression types share
+/// ([`Scalar`] and [`crate::jacobian::NExpr`]), so that printed
+/// coefficients and derivatives stay readable (`-1`, not `-(1*1)`):
+/// numbers fold, and 0, 1 and −1 drop out of sums, products and powers.
+#[allow(clippy::redundant_guards)] // `z == 0.0` reads as arithmetic, and matches −0 too
+pub(crate) fn fold_bin<T>(
+    op: BinOp,
+    a: T,
+    b: T,
+    num: impl Fn(f64) -> T,
+    neg: impl Fn(T) -> T,
+    value: impl Fn(&T) -> Option<f64>,
+    node: impl Fn(BinOp, T, T) -> T,
+) -> T {
+    match (op, value(&a), value(&b)) {
+        (_, Some(x), Some(y)) => num(binop(op, x, y)),
+        (BinOp::Mul, Some(z), _) | (BinOp::Mul, _, Some(z)) if z == 0.0 => num(0.0),
+        (BinOp::Div, Some(z), _) if z == 0.0 => num(0.0),
+        (BinOp::Add, Some(z), _) if z == 0.0 => b,
+        (BinOp::Add | BinOp::Sub, _, Some(z)) if z == 0.0 => a,
+        (BinOp::Sub, Some(z), _) if z == 0.0 => neg(b),
+        (BinOp::Mul, Some(o), _) if o == 1.0 => b,
+        (BinOp::Mul | BinOp::Div | BinOp::Pow, _, Some(o)) if o == 1.0 => a,
+        (BinOp::Pow, _, Some(z)) if z == 0.0 => num(1.0),
+        (BinOp::Mul, Some(m), _) if m == -1.0 => neg(b),
+        (BinOp::Mul, _, Some(m)) if m == -1.0 => neg(a),
+        _ => node(op, a, b),
     }
 }
 
@@ -464,42 +478,10 @@ pub struct ScalarDisplay<'a> {
 }
 
 impl fmt::Display for ScalarDisplay<'_> {
+    /// One renderer for both expression types: a [`Scalar`] is shown as
+    /// the [`crate::jacobian::NExpr`] of the same shape.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let names = self.names;
-        fn sub<'b>(s: &'b Scalar, names: &'b [String]) -> ScalarDisplay<'b> {
-            ScalarDisplay { s, names }
-        }
-        // Parenthesise a child whose precedence is lower than required.
-        let child = |f: &mut fmt::Formatter<'_>, c: &Scalar, min: u8| -> fmt::Result {
-            if c.prec() < min {
-                write!(f, "({})", sub(c, names))
-            } else {
-                write!(f, "{}", sub(c, names))
-            }
-        };
-        match self.s {
-            Scalar::Num(v) => f.write_str(&fmt_num(*v)),
-            Scalar::Param(i) => f.write_str(self.names.get(*i).map(String::as_str).unwrap_or("?")),
-            Scalar::Blade(b) => f.write_str(b.name()),
-            Scalar::Neg(a) => {
-                f.write_str("-")?;
-                child(f, a, 4)
-            }
-            Scalar::Bin(op, a, b) => {
-                let p = self.s.prec();
-                let (lmin, rmin) = match op {
-                    BinOp::Pow => (5, 4),
-                    _ => (p, p + 1),
-                };
-                child(f, a, lmin)?;
-                match op {
-                    BinOp::Pow => f.write_str("^")?,
-                    op => write!(f, " {} ", op.symbol())?,
-                }
-                child(f, b, rmin)
-            }
-            Scalar::Call(func, a) => write!(f, "{}({})", func.name(), sub(a, names)),
-        }
+        write!(f, "{}", crate::jacobian::NExpr::of_scalar(self.s).display(self.names, &[]))
     }
 }
 

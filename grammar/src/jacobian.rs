@@ -13,7 +13,7 @@
 //! This module has no parser and no linear algebra: the code the macro
 //! emits evaluates the same trees.
 
-use crate::ir::{binop, BinOp, BladeSym, Func, Quantity, Scalar};
+use crate::ir::{binop, fold_bin, BinOp, BladeSym, Func, Quantity, Scalar};
 use std::fmt;
 
 /// An expression over numbers, parameters, blade symbols and field
@@ -49,6 +49,20 @@ impl Nonlinear {
 }
 
 impl NExpr {
+    /// The same tree, node for node (no folding): for rendering and code
+    /// generation of a [`Scalar`].
+    pub fn of_scalar(s: &Scalar) -> NExpr {
+        match s {
+            Scalar::Num(v) => NExpr::Num(*v),
+            Scalar::Param(i) => NExpr::Param(*i),
+            Scalar::Blade(b) => NExpr::Blade(*b),
+            Scalar::Neg(a) => NExpr::Neg(Box::new(NExpr::of_scalar(a))),
+            Scalar::Bin(op, a, b) => NExpr::Bin(*op, Box::new(NExpr::of_scalar(a)), Box::new(NExpr::of_scalar(b))),
+            Scalar::Call(f, a) => NExpr::Call(*f, Box::new(NExpr::of_scalar(a))),
+        }
+    }
+
+    /// The same tree with the smart constructors' folding.
     pub fn from_scalar(s: &Scalar) -> NExpr {
         match s {
             Scalar::Num(v) => NExpr::Num(*v),
@@ -116,22 +130,15 @@ impl NExpr {
         }
     }
     pub fn bin(op: BinOp, a: NExpr, b: NExpr) -> NExpr {
-        use NExpr::Num;
-        match (op, &a, &b) {
-            (_, Num(x), Num(y)) => Num(binop(op, *x, *y)),
-            (BinOp::Mul, Num(z), _) | (BinOp::Mul, _, Num(z)) if *z == 0.0 => Num(0.0),
-            (BinOp::Div, Num(z), _) if *z == 0.0 => Num(0.0),
-            (BinOp::Add, Num(z), _) if *z == 0.0 => b,
-            (BinOp::Add | BinOp::Sub, _, Num(z)) if *z == 0.0 => a,
-            (BinOp::Sub, Num(z), _) if *z == 0.0 => NExpr::negate(b),
-            (BinOp::Mul, Num(o), _) if *o == 1.0 => b,
-            (BinOp::Mul | BinOp::Div, _, Num(o)) if *o == 1.0 => a,
-            (BinOp::Pow, _, Num(o)) if *o == 1.0 => a,
-            (BinOp::Pow, _, Num(z)) if *z == 0.0 => Num(1.0),
-            (BinOp::Mul, Num(m), _) if *m == -1.0 => NExpr::negate(b),
-            (BinOp::Mul, _, Num(m)) if *m == -1.0 => NExpr::negate(a),
-            _ => NExpr::Bin(op, Box::new(a), Box::new(b)),
-        }
+        fold_bin(
+            op,
+            a,
+            b,
+            NExpr::Num,
+            NExpr::negate,
+            |a| if let NExpr::Num(v) = a { Some(*v) } else { None },
+            |op, a, b| NExpr::Bin(op, Box::new(a), Box::new(b)),
+        )
     }
     pub fn call(f: Func, a: NExpr) -> NExpr {
         match a {

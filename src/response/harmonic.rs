@@ -50,18 +50,41 @@ pub enum HarmonicError {
     /// ω = 0, a mechanism with a static load).
     #[error("the response is unbounded at ω = {omega} rad/s: it is a natural frequency of the undamped blade (or, at ω = 0, a free motion that a static load drives)")]
     Resonance { omega: f64 },
-    /// The loads are not periodic at ω.
-    #[error("the loads or right-hand sides are not harmonic at ω = {omega} rad/s (the one-period Fourier transform leaves {residual:.1e} of their size): write them as functions of `omega*t`, or use `simulate`")]
+    /// The loads are not one harmonic at ω (plus a constant).
+    #[error("the loads or right-hand sides are not a single harmonic at ω = {omega} rad/s ({residual:.1e} of their size is at other frequencies): a frequency response needs loads in cos(omega*t) and sin(omega*t) only; use `--harmonics` for loads periodic in Omega*t, or `simulate`")]
     NotHarmonic { omega: f64, residual: f64 },
+    /// The loads hold harmonics the samples cannot resolve: their
+    /// amplitudes would alias onto the harmonics asked.
+    #[error("the loads hold harmonics of Ωt at or above {resolved} (the {samples} samples per period resolve fewer; {residual:.1e} of their size folds onto the harmonics asked): ask for harmonics up to the loads' highest, or use `simulate`")]
+    Aliased { resolved: usize, samples: usize, residual: f64 },
     /// A load is not finite at some sample.
     #[error("a load or right-hand side is not finite at t = {t} s")]
     NonFinite { t: f64 },
 }
 
-/// Complex amplitudes (f̂, r̂) of the forcing at ω over one period of
-/// `period` with M samples: harmonic `k` of the period (k = 0 the mean).
-/// Also returns the residual of reproducing the samples from harmonics
-/// 0..=k_max, relative to the largest sample.
+/// The forcing f̃(t), r(t) at `t` as one vector (f̃ then r), or the time at
+/// which it is not finite.
+fn sample(forcing: &Forcing, t: f64, forcing_omega: f64, f: &mut [f64], r: &mut [f64]) -> Result<Vec<f64>, HarmonicError> {
+    forcing.eval(t, forcing_omega, f, r);
+    if f.iter().chain(r.iter()).any(|v| !v.is_finite()) {
+        return Err(HarmonicError::NonFinite { t });
+    }
+    Ok(f.iter().chain(r.iter()).copied().collect())
+}
+
+/// Complex amplitudes (f̂, r̂) of the forcing over one period `period`,
+/// from `m` uniform samples: harmonic k of the period for each k of `ks`
+/// (k = 0 the mean). Returns them with two relative residuals, each the
+/// largest difference against the largest sample:
+///
+/// - **above**: the samples reproduced from harmonics 0..=k_max only, i.e.
+///   what harmonics above k_max carry;
+/// - **aliased**: the forcing at `m` further times between the samples
+///   (offset by the golden fraction of a sample step) reproduced from every
+///   harmonic the samples resolve (k < m/2). Content at or above m/2
+///   folds onto lower harmonics on the sample grid and is invisible there;
+///   between the samples it is not. A nonzero value means the amplitudes
+///   are wrong, not merely truncated.
 pub fn fourier(
     forcing: &Forcing,
     period: f64,
@@ -69,50 +92,49 @@ pub fn fourier(
     ks: &[usize],
     k_max: usize,
     m: usize,
-) -> Result<(Vec<Amplitudes>, f64), HarmonicError> {
+) -> Result<(Vec<Amplitudes>, f64, f64), HarmonicError> {
     let (n, nl) = forcing.sizes();
-    let mut samples = Vec::with_capacity(m);
     let (mut f, mut r) = (vec![0.0; n], vec![0.0; nl]);
-    for j in 0..m {
-        let t = period * j as f64 / m as f64;
-        forcing.eval(t, forcing_omega, &mut f, &mut r);
-        if f.iter().chain(&r).any(|v| !v.is_finite()) {
-            return Err(HarmonicError::NonFinite { t });
-        }
-        samples.push((f.clone(), r.clone()));
-    }
-    let coef = |k: usize| -> Amplitudes {
+    let samples =
+        (0..m).map(|j| sample(forcing, period * j as f64 / m as f64, forcing_omega, &mut f, &mut r)).collect::<Result<Vec<_>, _>>()?;
+    let width = n + nl;
+    let k_res = (m - 1) / 2; // harmonics the grid resolves
+    let coef = |k: usize| -> Vec<C> {
         let scale = if k == 0 { 1.0 / m as f64 } else { 2.0 / m as f64 };
-        let (mut gf, mut gr) = (vec![C::new(0.0, 0.0); n], vec![C::new(0.0, 0.0); nl]);
-        for (j, (f, r)) in samples.iter().enumerate() {
+        let mut g = vec![C::new(0.0, 0.0); width];
+        for (j, s) in samples.iter().enumerate() {
             let th = -2.0 * std::f64::consts::PI * (k * j) as f64 / m as f64;
             let e = C::new(th.cos(), th.sin()) * scale;
-            for (g, v) in gf.iter_mut().zip(f) {
-                *g += e * *v;
-            }
-            for (g, v) in gr.iter_mut().zip(r) {
-                *g += e * *v;
+            for (gi, v) in g.iter_mut().zip(s) {
+                *gi += e * *v;
             }
         }
-        (gf, gr)
+        g
     };
-    let all: Vec<Amplitudes> = (0..=k_max).map(coef).collect();
-    // Reproduce the samples from harmonics 0..=k_max.
-    let (mut worst, mut size) = (0.0f64, 0.0f64);
-    for (j, (f, r)) in samples.iter().enumerate() {
-        for (i, v) in f.iter().chain(r).enumerate() {
-            let mut rec = 0.0;
-            for (k, (gf, gr)) in all.iter().enumerate() {
-                let g = if i < n { gf[i] } else { gr[i - n] };
-                let th = 2.0 * std::f64::consts::PI * (k * j) as f64 / m as f64;
-                rec += (g * C::new(th.cos(), th.sin())).re;
-            }
-            worst = worst.max((rec - v).abs());
-            size = size.max(v.abs());
+    let all: Vec<Vec<C>> = (0..=k_res.max(k_max)).map(coef).collect();
+    let rebuild = |t: f64, upto: usize, i: usize| -> f64 {
+        (0..=upto).map(|k| (all[k][i] * C::new(0.0, 2.0 * std::f64::consts::PI * k as f64 * t / period).exp()).re).sum()
+    };
+    let size = samples.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
+    let rel = |d: f64| if size > 0.0 { d / size } else { d };
+    let mut above = 0.0f64;
+    for (j, s) in samples.iter().enumerate() {
+        let t = period * j as f64 / m as f64;
+        for (i, v) in s.iter().enumerate() {
+            above = above.max((rebuild(t, k_max, i) - v).abs());
         }
     }
-    let residual = if size > 0.0 { worst / size } else { 0.0 };
-    Ok((ks.iter().map(|&k| all[k].clone()).collect(), residual))
+    let offset = 0.5 * (5f64.sqrt() - 1.0);
+    let mut aliased = 0.0f64;
+    for j in 0..m {
+        let t = period * (j as f64 + offset) / m as f64;
+        let s = sample(forcing, t, forcing_omega, &mut f, &mut r)?;
+        for (i, v) in s.iter().enumerate() {
+            aliased = aliased.max((rebuild(t, k_res, i) - v).abs());
+        }
+    }
+    let split = |g: &Vec<C>| (g[..n].to_vec(), g[n..].to_vec());
+    Ok((ks.iter().map(|&k| split(&all[k])).collect(), rel(above), rel(aliased)))
 }
 
 /// Solve the harmonic system of `sys` (stiff springs folded in) at ω for
@@ -163,8 +185,9 @@ pub fn solve(sys: &System, omega: f64, gf: &[C], gr: &[C]) -> Result<(Vec<c64>, 
     Ok((q, lambda))
 }
 
-/// Samples per period for a frequency response (harmonic 1 and the mean
-/// are exact with any M ≥ 3; 8 also detects a second or third harmonic).
+/// Samples per period for a frequency response: harmonic 1 and the mean
+/// are exact with any M ≥ 3; anything else is detected between the samples
+/// ([`fourier`]).
 pub const FRF_SAMPLES: usize = 8;
 
 /// The frequency response at each ω of `omegas` (rad/s, ≥ 0).
@@ -182,7 +205,10 @@ pub fn frequency_response(sys: &System, forcing: &Forcing, omegas: &[f64]) -> Re
                 (f.iter().map(|&v| C::new(v, 0.0)).collect(), r.iter().map(|&v| C::new(v, 0.0)).collect())
             } else {
                 let period = 2.0 * std::f64::consts::PI / w;
-                let (mut g, residual) = fourier(forcing, period, w, &[1], 1, FRF_SAMPLES)?;
+                let (mut g, above, aliased) = fourier(forcing, period, w, &[1], 1, FRF_SAMPLES)?;
+                // Harmonic 1 and the mean only: anything above, on the
+                // grid or between it, is refused.
+                let residual = above.max(aliased);
                 if residual > 1e-9 {
                     return Err(HarmonicError::NotHarmonic { omega: w, residual });
                 }
@@ -202,7 +228,10 @@ pub fn periodic_response(sys: &System, forcing: &Forcing, rotor: f64, ks: &[usiz
     let k_max = ks.iter().copied().max().unwrap_or(0);
     let m = (4 * (k_max + 1)).max(64);
     let period = 2.0 * std::f64::consts::PI / rotor;
-    let (g, residual) = fourier(forcing, period, rotor, ks, k_max, m)?;
+    let (g, residual, aliased) = fourier(forcing, period, rotor, ks, k_max, m)?;
+    if aliased > 1e-9 {
+        return Err(HarmonicError::Aliased { resolved: (m - 1) / 2 + 1, samples: m, residual: aliased });
+    }
     let out = ks
         .iter()
         .zip(g)

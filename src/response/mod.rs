@@ -312,7 +312,9 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     }
     let steps = (opts.t_end / opts.dt - 1e-9).ceil().max(1.0);
     if steps > 1e8 {
-        return Err(ResponseError::Options(format!("{steps:.0} steps: shorten the run or lengthen the step")));
+        return Err(ResponseError::Options(format!(
+            "{steps:.2e} steps (--t-end / --dt): at most 1e8 are taken; shorten the run or lengthen the step"
+        )));
     }
     let steps = steps as usize;
     let h = opts.t_end / steps as f64;

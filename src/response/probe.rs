@@ -31,6 +31,10 @@ pub enum ProbeError {
     /// A plain quantity at a joint that releases it.
     #[error("probe `{name}`: `{quantity}` jumps at the joint at x = {x}: write inboard(...), outboard(...) or jump(...)")]
     Ambiguous { name: String, quantity: String, x: f64 },
+    /// A side of a joint (`jump`, `inboard`, `outboard`) where no joint
+    /// releases the quantity.
+    #[error("probe `{name}`: no joint releases {quantity} at x = {x}, so it has no sides: write it plainly, or put the probe at the joint's station")]
+    NoJoint { name: String, quantity: String, x: f64 },
     /// The basis cannot give the quantity.
     #[error("probe `{name}`: {message}")]
     Basis { name: String, message: String },
@@ -43,6 +47,7 @@ impl ProbeError {
             ProbeError::Syntax { name, .. }
             | ProbeError::Station { name, .. }
             | ProbeError::Ambiguous { name, .. }
+            | ProbeError::NoJoint { name, .. }
             | ProbeError::Basis { name, .. } => name,
         }
     }
@@ -72,15 +77,20 @@ impl Probe {
         }
         let x = snap_to_joint(model, x.clamp(0.0, length));
         let tol = 1e-12 * length;
-        if let (QuantityKind::Field(f), Side::Plain) = (p.quantity.kind, p.quantity.side) {
-            if model
-                .basis
-                .releases()
-                .iter()
-                .any(|r| r.field == f && r.order() == p.quantity.x_order as usize && (r.station - x).abs() <= tol)
-            {
-                return Err(ProbeError::Ambiguous { name, quantity: Quantity { t_order: 0, ..p.quantity }.to_string(), x });
+        let here: Vec<_> = model.basis.releases().iter().filter(|r| (r.station - x).abs() <= tol).collect();
+        let base = Quantity { t_order: 0, side: Side::Plain, ..p.quantity };
+        match (p.quantity.kind, p.quantity.side) {
+            (QuantityKind::Field(f), Side::Plain) if here.iter().any(|r| r.field == f && r.order() == p.quantity.x_order as usize) => {
+                return Err(ProbeError::Ambiguous { name, quantity: base.to_string(), x });
             }
+            (_, Side::Plain) => {}
+            // A field's sides need a joint of that field there (the joint's
+            // function reaches its derivatives too); a resultant's, any joint.
+            (QuantityKind::Field(f), _) if !here.iter().any(|r| r.field == f) => {
+                return Err(ProbeError::NoJoint { name, quantity: base.to_string(), x });
+            }
+            (_, _) if here.is_empty() => return Err(ProbeError::NoJoint { name, quantity: base.to_string(), x }),
+            _ => {}
         }
         let mut row = vec![0.0; model.n()];
         quantity_row(model, Quantity { t_order: 0, ..p.quantity }, x, &mut row)

@@ -678,3 +678,25 @@ fn free_tip_static_pitch_matches_the_fe_reference_when_rotating() {
     assert!(((inboard - fe_inboard) / fe_inboard).abs() < 1e-2, "inboard pitch at the joint {inboard} vs FE {fe_inboard}");
     assert!(((jump - (fe_tip - fe_inboard)) / jump).abs() < 2e-3, "jump {jump}");
 }
+
+#[test]
+fn loads_the_samples_cannot_resolve_are_refused_not_folded() {
+    // cos(9ωt) agrees with cos(ωt) on 8 samples per period and sin(65Ωt)
+    // with sin(Ωt) on 64; between the samples they do not, and both solves
+    // say so instead of reporting a 1P response.
+    let st = study(paper(286.0, 5), "at x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  load on w = 100*cos(9*omega*t)\n", &[]);
+    let forcing = response::Forcing::new(&st).unwrap();
+    let e = response::frequency_response(&st.system, &forcing, &[3.0]).unwrap_err();
+    assert!(matches!(e, response::HarmonicError::NotHarmonic { .. }), "{e}");
+    let st = study(paper(286.0, 5), "at x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  load on w = 100*sin(65*Omega*t)\n", &[]);
+    let forcing = response::Forcing::new(&st).unwrap();
+    let e = response::periodic_response(&st.system, &forcing, st.system.omega, &[0, 1, 2]).unwrap_err();
+    assert!(matches!(e, response::HarmonicError::Aliased { .. }), "{e}");
+    // Asked up to its harmonic, it is resolved: all of it at k = 65.
+    let ks: Vec<usize> = (0..=65).collect();
+    let (h, above) = response::periodic_response(&st.system, &forcing, st.system.omega, &ks).unwrap();
+    assert!(above < 1e-9);
+    let tip = Probe::new(&st, "w@x=L").unwrap();
+    let amp: Vec<f64> = h.iter().map(|x| tip.amplitude(&x.q, x.omega).norm()).collect();
+    assert!(amp[..65].iter().all(|a| *a < 1e-10 * amp[65]), "{amp:?}");
+}

@@ -1036,7 +1036,21 @@ fn response_errors_are_located_with_exit_1() {
     let (code, _, err) = run(&["respond", "--aux", tip, "--blade", "examples/blades/paper_0rpm.toml", "--harmonics", "1..3"]);
     assert!(code == 1 && err.contains("rotor speed is 0"), "{err}");
     let (code, _, err) = run(&["respond", "--aux", "examples/constraints/one_p_load.aux", "--omega", "list:7", "--probe", "w@x=L"]);
-    assert!(code == 1 && err.contains("not harmonic at ω = 7"), "{err}");
+    assert!(code == 1 && err.contains("not a single harmonic at ω = 7"), "{err}");
+    // Units on forcing frequencies, a bare number, --out over --plot, a
+    // side where no joint is.
+    let (code, _, err) = run(&["respond", "--aux", tip, "--omega", "list:10rpm", "--probe", "w@x=L"]);
+    assert!(code == 1 && err.contains("in rad/s, written without a unit"), "{err}");
+    let (code, _, err) = run(&["respond", "--aux", tip, "--omega", "5", "--probe", "w@x=L"]);
+    assert!(code == 1 && err.contains("expected lin:A:B:N"), "{err}");
+    let same = scratch("same").join("x.svg");
+    let (code, _, err) =
+        run(&["respond", "--aux", tip, "--omega", "list:1", "--out", same.to_str().unwrap(), "--plot", same.to_str().unwrap()]);
+    assert!(code == 1 && err.contains("the same file"), "{err}");
+    assert!(!same.exists());
+    let (code, _, err) =
+        run(&["respond", "--aux", "examples/constraints/outboard_hinge.aux", "--omega", "list:0", "--probe", "jump(w')@x=0.5*L"]);
+    assert!(code == 1 && err.contains("no joint releases w'"), "{err}");
     // simulate: omega needed, bad initial, bad rho.
     let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "0.1"]);
     assert!(code == 1 && err.contains("--omega W"), "{err}");
@@ -1075,7 +1089,7 @@ fn simulate_writes_csv_json_and_plots_and_never_clobbers_on_failure() {
     let text = std::fs::read_to_string(&csv).unwrap();
     let header = text.lines().next().unwrap();
     assert!(header.starts_with("t,phi@x=0,M_x@x=0,q_v1,"), "{header}");
-    assert!(header.ends_with(",lambda@11:3,lambda@13:3,lambda@14:3"), "{header}");
+    assert!(header.ends_with(",lambda@13:3,lambda@15:3,lambda@16:3"), "{header}");
     assert_eq!(text.lines().count(), 102, "t = 0 and 100 steps");
     // The probe phi(0) is the prescribed pitch minus the delta-3 coupling:
     // at t = 0 it is 0.

@@ -139,6 +139,10 @@ pub struct TimeHistory {
     pub warnings: Vec<ResponseWarning>,
 }
 
+/// The most numbers a [`TimeHistory`] holds (q, q̇, λ, probes and energy
+/// per kept step): 5e7, 400 MB.
+pub const MAX_HISTORY_VALUES: usize = 50_000_000;
+
 /// The residual above which a step's conditions are reported (relative to
 /// the terms' scale).
 pub const RESIDUAL_TOL: f64 = 1e-9;
@@ -317,6 +321,16 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
         )));
     }
     let steps = steps as usize;
+    // The history holds q, q̇ and λ (and the probes) of every kept step:
+    // refuse a run whose history would not fit in memory, before any work.
+    let kept = steps / opts.every.max(1) + 2;
+    let width = 2 * study.system.n() + study.system.n_lambda() + probes.len() + 2;
+    if (kept as f64) * (width as f64) > MAX_HISTORY_VALUES as f64 {
+        return Err(ResponseError::Options(format!(
+            "keeping {kept} steps of {width} values each would hold {:.1e} numbers (at most {MAX_HISTORY_VALUES:.0e}): keep every N-th step (--every) or shorten the run",
+            kept as f64 * width as f64
+        )));
+    }
     let h = opts.t_end / steps as f64;
     let forcing = Forcing::new(study).map_err(ResponseError::Forcing)?;
     let mut warnings = Vec::new();

@@ -1056,6 +1056,8 @@ fn response_errors_are_located_with_exit_1() {
     assert!(code == 1 && err.contains("--omega W"), "{err}");
     let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "0.1", "--omega", "3", "--initial", "mode=99"]);
     assert!(code == 1 && err.contains("there are"), "{err}");
+    let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "1e3", "--dt", "1e-5", "--omega", "3"]);
+    assert!(code == 1 && err.contains("--every"), "{err}");
     let (code, _, err) = run(&["simulate", "--aux", tip, "--t-end", "0.1", "--rho-inf", "2"]);
     assert!(code == 2 || code == 1, "{err}");
     assert!(err.contains("from 0 to 1"), "{err}");

@@ -38,6 +38,59 @@ pub enum StudyWarning {
     FreeRoot(Vec<modal::Family>),
 }
 
+impl StudyWarning {
+    /// The warning as one line, located at its condition
+    /// (`NAME:LINE:COL: …`), as every front end shows it (the command line
+    /// prefixes `warning: `).
+    pub fn describe(&self, set: &ConstraintSet) -> String {
+        match self {
+            StudyWarning::Dropped(d) => {
+                let o = &d.origin;
+                let why = if d.coefficients_vanish {
+                    "has all coefficients zero at these parameter values"
+                } else {
+                    "is satisfied by the basis (its row of [R1 R2] is zero)"
+                };
+                format!("{}:{}:{}: `{}` {why} and was dropped", set.name, o.line, o.col, o.text)
+            }
+            StudyWarning::NegativeRate(r) => {
+                let o = &r.origin;
+                // On a joint, the natural condition of the sugar holds the
+                // jump to the moment, which in a truncated series can hide
+                // the divergence a negative spring causes (docs/joints.md).
+                let joint = matches!(set.conditions[r.condition].kind, crate::constraints::ConditionKind::Load { target } if target.side == crate::constraints::Side::Jump);
+                format!(
+                    "{}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade{}",
+                    set.name,
+                    o.line,
+                    o.col,
+                    o.text,
+                    r.what,
+                    auxblade_grammar::diag::fmt_g(r.rate),
+                    if joint {
+                        "; on a joint, its natural condition can hide a divergence in a truncated series: compare with the bare `release` form and more coordinates"
+                    } else {
+                        ""
+                    }
+                )
+            }
+            StudyWarning::FreeRoot(free) => {
+                let names: Vec<&str> = free.iter().map(|f| if *f == modal::Family::Torsion { "pitch" } else { f.name() }).collect();
+                let list = match names.as_slice() {
+                    [a] => a.to_string(),
+                    [a, b] => format!("{a} and {b}"),
+                    _ => format!("{} and {}", names[..names.len() - 1].join(", "), names[names.len() - 1]),
+                };
+                let hinges = if names.len() == 1 { "hinge" } else { "hinges" };
+                format!(
+                    "{}: nothing restrains {list} at the root, so the conditions imply free {list} {hinges} there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0` at x = 0 (examples/constraints/cantilever.aux)",
+                    set.name
+                )
+            }
+        }
+    }
+}
+
 /// Why a study could not be built or solved.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum StudyError {
@@ -172,6 +225,56 @@ impl Study {
         let model = assemble::jointed(&StructuralModel::new(&blade), &set, &params)?.into_owned();
         let system = assemble(&model, model.omega(), &set, &params)?;
         Ok(Study { blade, model, set, params, system, options })
+    }
+
+    /// The same blade and conditions with `overrides` bound over the set's
+    /// defaults (not over this study's values) and, with `rpm`, another
+    /// rotor speed: the rows refilled (Eqs. 2, 16–18), A, B and C of Eq. (1)
+    /// kept unless a joint or the rotor speed changes them.
+    pub fn rebind(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Result<Study, StudyError> {
+        let params = self.set.bind(overrides)?;
+        let blade = match rpm {
+            Some(r) => self.blade.with_rpm(r),
+            None => self.blade.clone(),
+        };
+        let model = if self.set.joints.is_empty() && rpm.is_none() {
+            self.model.clone()
+        } else {
+            assemble::jointed(&StructuralModel::new(&blade), &self.set, &params)?.into_owned()
+        };
+        let system = assemble(&model, model.omega(), &self.set, &params)?;
+        Ok(Study { blade, model, set: self.set.clone(), params, system, options: self.options })
+    }
+
+    /// Names of the multipliers (output columns and keys): `lambda@LINE:COL` of each row's
+    /// condition (`#2`, `#3` for further rows of the same statement).
+    pub fn multiplier_names(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for &c in &self.system.row_condition {
+            let o = &self.set.conditions[c].origin;
+            let base = format!("lambda@{}:{}", o.line, o.col);
+            let k = names.iter().filter(|n| n.split('#').next() == Some(base.as_str())).count();
+            names.push(if k == 0 { base } else { format!("{base}#{}", k + 1) });
+        }
+        names
+    }
+
+    /// Column names of q: `q_v1 …`, `q_w1 …`, `q_phi1 …` in the order of Eq.
+    /// (10) (joint coordinates last in their series).
+    pub fn coordinate_names(&self) -> Vec<String> {
+        let dofs = self.dofs();
+        let mut names = vec![String::new(); dofs.n()];
+        for f in crate::model::basis::Field::ALL {
+            let tag = match f {
+                crate::model::basis::Field::V => "v",
+                crate::model::basis::Field::W => "w",
+                crate::model::basis::Field::Phi => "phi",
+            };
+            for (k, i) in dofs.range(f).enumerate() {
+                names[i] = format!("q_{tag}{}", k + 1);
+            }
+        }
+        names
     }
 
     /// The index range of every field in q.

@@ -102,6 +102,24 @@ pub enum Command {
         /// Keep the lowest N modes per point (at least 1; default 12).
         #[arg(long, value_parser = at_least(1))]
         count: Option<usize>,
+        /// Solve shard I of N (I from 0): the block I of the first --vary
+        /// axis split into N, all of the others. Needs --out FILE; writes
+        /// FILE.json beside it for `auxblade merge` (docs/scaling.md).
+        #[arg(long, value_name = "I/N", value_parser = crate::shard::parse_shard)]
+        shard: Option<(usize, usize)>,
+    },
+    /// Check and concatenate the CSV shards of `sweep --shard I/N` into one
+    /// CSV in grid order, with track ids unique across shards.
+    #[command(
+        after_help = "Example:\n  for i in 0 1 2 3; do auxblade sweep --aux a.aux --vary k=lin:0:1e5:40 --vary d3=lin:0:60:61 --shard $i/4 --out shard$i.csv; done\n  auxblade merge shard*.csv --out all.csv"
+    )]
+    Merge {
+        /// The shard files (each with its sidecar FILE.json).
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+        /// Write to this file instead of stdout.
+        #[arg(long)]
+        out: Option<PathBuf>,
     },
     /// Reproduce the paper's Sec. IV (Table 1, Figs. 2-4, a Campbell diagram)
     /// into a directory: Markdown, CSV, SVG and PNG, and a report of the errors.

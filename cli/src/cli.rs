@@ -6,7 +6,7 @@
 pub use crate::args::{Cli, Command, CoordinatesArg, Format, MethodArg, ProblemArgs, ShapeFormat};
 use crate::diagnostics;
 pub use crate::error::CliError;
-use auxblade::constraints::{blade_values, AssembleError, BindError, ConditionKind, ConstraintSet, System};
+use auxblade::constraints::{blade_values, AssembleError, BindError, ConditionKind, ConstraintSet};
 use auxblade::modal::{self, Method, Options, Solution};
 use auxblade::model::Blade;
 use auxblade::study::{ErrorEstimates, Study, StudyError};
@@ -147,7 +147,7 @@ fn bind_units(set: &ConstraintSet, raw: &str, name: &str, si: f64) -> Result<f64
         return Ok(si);
     };
     match (p.unit, written) {
-        (Some(auxblade::constraints::Unit::Deg), None) => Ok(si.to_radians()),
+        (Some(auxblade::constraints::Unit::Deg), None) => Ok(p.from_declared(si)),
         (None, Some(_)) => Err(user(format!(
             "error: `--set {raw}`: `{name}` is declared without a unit (line {}), so its values take none: write `--set {name}={}`",
             p.line,
@@ -194,44 +194,6 @@ pub(crate) fn assemble_error_at(name: &str, source: &str, e: AssembleError, at: 
             None => format!("error: {name}: {e}"),
         }),
     }
-}
-
-/// The warnings of an assembly, one line each: conditions dropped because
-/// their row vanished, and negative spring, damper or mass rates.
-pub fn assembly_warnings(set: &ConstraintSet, sys: &System) -> Vec<String> {
-    let mut out = Vec::new();
-    for d in &sys.warnings {
-        let o = &d.origin;
-        let why = if d.coefficients_vanish {
-            "has all coefficients zero at these parameter values"
-        } else {
-            "is satisfied by the basis (its row of [R1 R2] is zero)"
-        };
-        out.push(format!("warning: {}:{}:{}: `{}` {why} and was dropped", set.name, o.line, o.col, o.text));
-    }
-    for r in &sys.negative_rates {
-        let o = &r.origin;
-        // On a joint, the natural condition of the sugar holds the jump to
-        // the moment, which in a truncated series can hide the divergence
-        // a negative spring causes (docs/joints.md).
-        let joint =
-            matches!(set.conditions[r.condition].kind, ConditionKind::Load { target } if target.side == auxblade::constraints::Side::Jump);
-        out.push(format!(
-            "warning: {}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade{}",
-            set.name,
-            o.line,
-            o.col,
-            o.text,
-            r.what,
-            auxblade_grammar::print::fmt_g(r.rate),
-            if joint {
-                "; on a joint, its natural condition can hide a divergence in a truncated series: compare with the bare `release` form and more coordinates"
-            } else {
-                ""
-            }
-        ));
-    }
-    out
 }
 
 /// Load the study a command names: the blade, the conditions and the
@@ -313,8 +275,9 @@ pub fn load_study_for(a: &ProblemArgs, nonlinear_ok: bool) -> Result<Study, CliE
         StudyError::Bind(e) => bind_error(&name, &e),
         e => user(format!("error: {name}: {e}")),
     })?;
-    for w in assembly_warnings(&study.set, &study.system) {
-        eprintln!("{w}");
+    // Dropped rows and negative rates here; the free root after the lints.
+    for w in study.warnings().iter().filter(|w| !matches!(w, auxblade::study::StudyWarning::FreeRoot(_))) {
+        eprintln!("warning: {}", w.describe(&study.set));
     }
     // Each kind of lint is shown at most LINTS_SHOWN times, then counted: a
     // generated file with thousands of load-only springs gave as many notes.
@@ -345,17 +308,7 @@ pub fn load_study_for(a: &ProblemArgs, nonlinear_ok: bool) -> Result<Study, CliE
     }
     let free = study.free_root();
     if !free.is_empty() {
-        let names: Vec<&str> = free.iter().map(|f| if *f == modal::Family::Torsion { "pitch" } else { f.name() }).collect();
-        let list = match names.as_slice() {
-            [a] => a.to_string(),
-            [a, b] => format!("{a} and {b}"),
-            _ => format!("{} and {}", names[..names.len() - 1].join(", "), names[names.len() - 1]),
-        };
-        let hinges = if names.len() == 1 { "hinge" } else { "hinges" };
-        eprintln!(
-            "warning: {}: nothing restrains {list} at the root, so the conditions imply free {list} {hinges} there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0` at x = 0 (examples/constraints/cantilever.aux)",
-            study.set.name
-        );
+        eprintln!("warning: {}", auxblade::study::StudyWarning::FreeRoot(free).describe(&study.set));
     }
     Ok(study)
 }
@@ -440,9 +393,10 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Convert { file, out, aux, ignore } => convert(&file, &out, aux.as_deref(), &ignore),
         Command::Codegen { file } => codegen(&file),
         Command::Modes { problem, count, format, coordinates, tol } => modes(&problem, count, format, coordinates, tol),
-        Command::Sweep { problem, vary, format, out, plot, no_track, threads, count } => {
-            crate::sweep::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count)
+        Command::Sweep { problem, vary, format, out, plot, no_track, threads, count, shard } => {
+            crate::sweep::sweep(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count, shard)
         }
+        Command::Merge { files, out } => crate::shard::merge(&files, out.as_deref()),
         Command::Paper { out } => crate::paper::paper(&out),
         Command::Init { dir } => init(&dir),
         Command::Shapes { problem, mode, points, format, complex, plot } => {

@@ -4,7 +4,8 @@
 //! arguments ([`args`]), commands ([`cli`]), the one error type and its
 //! exit codes ([`error`]), output formats
 //! ([`formats`]: table, JSON, CSV), the one way output is written
-//! ([`output`]), sweeps with streamed output ([`sweep`]), time and
+//! ([`output`]), sweeps with streamed output ([`sweep`]) and their shards
+//! ([`shard`]: `--shard I/N`, `merge`), time and
 //! frequency response ([`respond`]),
 //! plots ([`plot`], [`sweep_plot`]), the paper's Sec. IV report
 //! ([`paper`]) and diagnostics rendered once with miette
@@ -20,5 +21,6 @@ pub mod output;
 pub mod paper;
 pub mod plot;
 pub mod respond;
+pub mod shard;
 pub mod sweep;
 pub mod sweep_plot;

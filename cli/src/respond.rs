@@ -40,37 +40,6 @@ fn response_error(study: &Study, e: ResponseError) -> CliError {
     user(format!("error: {}: {e}", study.set.name))
 }
 
-/// Column names of the multipliers: `lambda@LINE:COL` of each row's
-/// condition (`#2`, `#3` for further rows of the same statement).
-fn multiplier_names(study: &Study) -> Vec<String> {
-    let mut names: Vec<String> = Vec::new();
-    for &c in &study.system.row_condition {
-        let o = &study.set.conditions[c].origin;
-        let base = format!("lambda@{}:{}", o.line, o.col);
-        let k = names.iter().filter(|n| n.split('#').next() == Some(base.as_str())).count();
-        names.push(if k == 0 { base } else { format!("{base}#{}", k + 1) });
-    }
-    names
-}
-
-/// Column names of q: `q_v1 …`, `q_w1 …`, `q_phi1 …` in the order of Eq.
-/// (10) (joint coordinates last in their series).
-fn coordinate_names(study: &Study) -> Vec<String> {
-    let dofs = study.dofs();
-    let mut names = vec![String::new(); dofs.n()];
-    for f in auxblade::model::basis::Field::ALL {
-        let tag = match f {
-            auxblade::model::basis::Field::V => "v",
-            auxblade::model::basis::Field::W => "w",
-            auxblade::model::basis::Field::Phi => "phi",
-        };
-        for (k, i) in dofs.range(f).enumerate() {
-            names[i] = format!("q_{tag}{}", k + 1);
-        }
-    }
-    names
-}
-
 fn warn(study: &Study, w: &ResponseWarning) {
     match w {
         ResponseWarning::Projected { q, v } => eprintln!(
@@ -287,7 +256,7 @@ fn history_csv(study: &Study, probes: &[Probe], h: &TimeHistory) -> String {
     for p in probes {
         let _ = write!(out, ",{}", p.name);
     }
-    for n in coordinate_names(study).iter().chain(&multiplier_names(study)) {
+    for n in study.coordinate_names().iter().chain(&study.multiplier_names()) {
         let _ = write!(out, ",{n}");
     }
     out.push('\n');
@@ -318,9 +287,9 @@ fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &SimulateOp
         "max_condition_residual": h.max_residual,
         "t_s": h.t,
         "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "values": ys})).collect::<Vec<_>>(),
-        "coordinates": coordinate_names(study),
+        "coordinates": study.coordinate_names(),
         "q": h.q,
-        "multipliers": multiplier_names(study),
+        "multipliers": study.multiplier_names(),
         "lambda": h.lambda,
         "energy_j": h.energy,
     });
@@ -417,37 +386,9 @@ pub fn respond(
     emit(out, body)
 }
 
-/// Per probe then per multiplier: (name, amplitude per frequency).
-fn columns(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Vec<(String, Vec<faer::c64>)> {
-    let mut cols: Vec<(String, Vec<faer::c64>)> =
-        probes.iter().map(|p| (p.name.clone(), results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect())).collect();
-    for (i, n) in multiplier_names(study).into_iter().enumerate() {
-        cols.push((n, results.iter().map(|h| h.lambda[i]).collect()));
-    }
-    cols.into_iter().map(|(n, v)| (n, clean(&v))).collect()
-}
-
-/// `v` with parts below rounding of its column cleared: a component under
-/// 1e-12 of |z| is 0, and a value under 1e-13 of the column's largest is 0,
-/// so that the phase of an undamped response is 0 or 180° (not ±180° by
-/// the sign of a 1e-17 remainder) and a vanishing harmonic reads 0.
-fn clean(v: &[faer::c64]) -> Vec<faer::c64> {
-    let big = v.iter().fold(0.0f64, |m, z| m.max(z.norm()));
-    v.iter()
-        .map(|z| {
-            let n = z.norm();
-            if n <= 1e-13 * big {
-                return faer::c64::new(0.0, 0.0);
-            }
-            let keep = |x: f64| if x.abs() <= 1e-12 * n { 0.0 } else { x };
-            faer::c64::new(keep(z.re), keep(z.im))
-        })
-        .collect()
-}
-
 fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String {
     let harmonics = results.first().is_some_and(|h| h.k.is_some());
-    let cols = columns(study, probes, results);
+    let cols = response::harmonic::columns(study, probes, results);
     let mut out = String::new();
     if harmonics {
         out.push_str("harmonic,");
@@ -475,7 +416,7 @@ fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String {
 }
 
 fn frf_json(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Result<String, CliError> {
-    let cols = columns(study, probes, results);
+    let cols = response::harmonic::columns(study, probes, results);
     let v = serde_json::json!({
         "aux": study.set.name,
         "convention": "q(t) = Re(X exp(i omega t)); amp = |X|, phase_deg = arg X",
@@ -504,7 +445,7 @@ fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path) -> R
     let mut amp = Vec::new();
     let mut phase = Vec::new();
     for p in probes {
-        let zs = clean(&results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect::<Vec<_>>());
+        let zs = response::harmonic::clean(&results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect::<Vec<_>>());
         let z: Vec<(f64, faer::c64)> = results.iter().map(|h| h.omega).zip(zs).collect();
         amp.push(NamedSeries {
             label: p.name.clone(),

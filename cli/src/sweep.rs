@@ -1,7 +1,7 @@
 //! `auxblade sweep`: grid set-up, streaming CSV / JSON output and the plot.
 
 use crate::cli::{load_study, CliError, ProblemArgs, ShapeFormat};
-use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Spec, Sweep, Target};
+use auxblade::sweep::{parse_vary, Axis, AxisError, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target, Written};
 use auxblade::Study;
 use std::io::IsTerminal;
 use std::path::Path;
@@ -10,45 +10,21 @@ fn user(s: impl Into<String>) -> CliError {
     CliError::User(s.into())
 }
 
-/// The CSV header: varied names as given, then the fixed columns.
-/// With `kinds` (`--show-artefacts`) a last column `kind` says which rows
-/// are blade modes and which artefact roots.
+/// The CSV header: varied names as given, then the fixed columns
+/// ([`auxblade::sweep::COLUMNS`]). With `kinds` (`--show-artefacts`) a last
+/// column `kind` says which rows are blade modes and which artefact roots.
 pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
-    let mut h: Vec<String> = axes.iter().map(axis_column).collect();
-    h.extend(
-        [
-            "point",
-            "mode",
-            "track",
-            "eigenvalue_re",
-            "eigenvalue_im",
-            "frequency_rad_s",
-            "frequency_hz",
-            "per_rev",
-            "damping_ratio",
-            "dominant",
-        ]
-        .map(String::from),
-    );
+    let mut h: Vec<String> = axes.iter().map(Axis::column).collect();
+    h.extend(auxblade::sweep::COLUMNS.map(String::from));
     if kinds {
         h.push("kind".into());
     }
     h.join(",") + "\n"
 }
 
-/// The column (and JSON key) of a varied axis: its name, with `_deg` for an
-/// angle given in degrees, whose values are then written in degrees (the
-/// rotor speed's name already carries its unit).
-pub fn axis_column(a: &Axis) -> String {
-    match a.unit {
-        AxisUnit::Degrees => format!("{}_deg", a.name),
-        AxisUnit::Si | AxisUnit::Rpm => a.name.clone(),
-    }
-}
-
 /// CSV rows of one point, numbers in the one CSV format
 /// ([`crate::formats::push_num`]); axis values in the axes' `units`.
-pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit]) {
+pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit], first_point: usize) {
     let num = crate::formats::push_num;
     let mut ibuf = itoa::Buffer::new();
     // The varied values and the point index are the same on every row.
@@ -57,7 +33,7 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
         num(out, u.show(*v));
         out.push(',');
     }
-    out.push_str(ibuf.format(r.point));
+    out.push_str(ibuf.format(first_point + r.point));
     out.push(',');
     let prefix = start..out.len();
     if r.modes.is_empty() {
@@ -97,40 +73,20 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
     }
 }
 
-/// The largest grid one run takes (the values of every axis are held in
-/// memory, and the point index must fit).
-pub const MAX_POINTS: usize = 1_000_000_000;
+use auxblade::sweep::DEFAULT_COUNT;
+pub use auxblade::sweep::MAX_POINTS;
 
-/// Build the grid from `--vary` arguments.
+/// Build the grid from `--vary` arguments: each parsed here, and resolved
+/// against the conditions by the library ([`Axis::resolve`]).
 pub fn grid(p: &Study, vary: &[String]) -> Result<Grid, CliError> {
-    if vary.len() > 3 {
-        return Err(user(format!("error: at most three --vary axes, got {}", vary.len())));
+    if vary.len() > auxblade::sweep::MAX_AXES {
+        return Err(user(format!("error: at most {} --vary axes, got {}", auxblade::sweep::MAX_AXES, vary.len())));
     }
-    let mut axes = Vec::new();
+    let mut axes: Vec<Axis> = Vec::new();
     for v in vary {
         let (name, spec) = parse_vary(v).map_err(|e| user(format!("error: --vary {e}")))?;
-        let target = if name == "rotor_speed_rpm" {
-            Target::RotorSpeedRpm
-        } else {
-            match p.set.param_index(&name) {
-                Some(i) => Target::Param(i),
-                None => {
-                    let names: Vec<&str> = p.set.params.iter().map(|q| q.name.as_str()).chain(["rotor_speed_rpm"]).collect();
-                    let hint = auxblade_grammar::diag::did_you_mean(&name, names.iter().copied())
-                        .map(|s| format!(" (did you mean `{s}`?)"))
-                        .unwrap_or_default();
-                    return Err(user(format!(
-                        "error: --vary {v}: `{name}` is neither a parameter of {} nor `rotor_speed_rpm`{hint}",
-                        p.set.name
-                    )));
-                }
-            }
-        };
-        if axes.iter().any(|a: &Axis| a.name == name) {
+        if axes.iter().any(|a| a.name == name) {
             return Err(user(format!("error: --vary {name} given twice")));
-        }
-        if target == Target::RotorSpeedRpm && spec.values().iter().any(|&x| x < 0.0) {
-            return Err(user(format!("error: --vary {v}: rotor speeds must be ≥ 0 rpm")));
         }
         // Units: a bare value is in the parameter's declared unit (degrees
         // for `param d3 = 30 deg`); a unit on a parameter declared without
@@ -138,34 +94,12 @@ pub fn grid(p: &Study, vary: &[String]) -> Result<Grid, CliError> {
         let text = v.split_once('=').map_or("", |(_, s)| s);
         let values_text: Vec<&str> = text.split_once(':').map_or("", |(_, r)| r).split([':', ',']).map(str::trim).collect();
         let has = |u: &str| values_text.iter().any(|x| x.ends_with(u));
-        let declared = match target {
-            Target::Param(i) => p.set.params[i].unit,
-            Target::RotorSpeedRpm => None,
-        };
-        let angle_written = has("deg") || has("rad");
-        if target != Target::RotorSpeedRpm && has("rpm") {
-            return Err(user(format!("error: --vary {v}: `{name}` takes no rpm (only `rotor_speed_rpm` does)")));
-        }
-        if declared.is_none() && angle_written {
-            let what = if target == Target::RotorSpeedRpm {
-                "the rotor speed takes rpm".to_string()
-            } else {
-                format!("`{name}` is declared without a unit")
-            };
-            return Err(user(format!("error: --vary {v}: {what}, so its values take no angle unit")));
-        }
-        let mut spec = spec;
-        let mut unit = AxisUnit::of(text, target);
-        if declared == Some(auxblade::constraints::Unit::Deg) && !angle_written {
-            spec = match spec {
-                Spec::Lin { a, b, n } => Spec::Lin { a: a.to_radians(), b: b.to_radians(), n },
-                Spec::Log { a, b, n } => Spec::Log { a: a.to_radians(), b: b.to_radians(), n },
-                Spec::List(v) => Spec::List(v.into_iter().map(f64::to_radians).collect()),
-            };
-            unit = AxisUnit::Degrees;
-        }
-        let values = spec.values();
-        axes.push(Axis { name, target, spec, values, unit });
+        let written = Written { angle: has("deg") || has("rad"), degrees: has("deg"), rpm: has("rpm") };
+        let axis = Axis::resolve(&p.set, &name, spec, written).map_err(|e| match e {
+            AxisError::NegativeRpm => user(format!("error: --vary {v}: rotor speeds must be ≥ 0 rpm")),
+            e => user(format!("error: --vary {v}: {e}")),
+        })?;
+        axes.push(axis);
     }
     Ok(Grid { axes })
 }
@@ -180,10 +114,8 @@ pub fn sweep(
     track: bool,
     threads: usize,
     count: Option<usize>,
+    shard: Option<(usize, usize)>,
 ) -> Result<String, CliError> {
-    /// Modes kept per point when --count is not given (the paper blade's
-    /// 5-per-series problem has exactly 12).
-    const DEFAULT_COUNT: usize = 12;
     // Everything is checked before the first solve.
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
@@ -194,6 +126,7 @@ pub fn sweep(
             return Err(user(format!("error: --set {s} and --vary {v} both give `{name}`: drop one")));
         }
     }
+    let csv = matches!(format, ShapeFormat::Csv);
     let p = load_study(a)?;
     // Sweeps carry no error estimate; joints are where a coarse series is
     // furthest off (docs/joints.md: 6 % at 5 per series in rotation).
@@ -205,7 +138,22 @@ pub fn sweep(
             p.set.name
         );
     }
-    let grid = grid(&p, vary)?;
+    let full = grid(&p, vary)?;
+    // `--shard I/N`: the block of the outermost axis this job solves; the
+    // CSV's point numbers stay global and a sidecar records the spec.
+    let (grid, first_point) = match shard {
+        None => (full.clone(), 0),
+        Some((i, n)) => {
+            if !csv {
+                return Err(user("error: --shard writes CSV (merge concatenates CSV shards): drop --format json"));
+            }
+            if out.is_none_or(|o| o.as_os_str() == "-") {
+                return Err(user("error: --shard needs --out FILE: the shard's sidecar FILE.json goes beside it"));
+            }
+            let s = full.shard(i, n).map_err(|e| user(format!("error: --shard {i}/{n}: {e}")))?;
+            (s.grid, s.first_point)
+        }
+    };
     if grid.len() > MAX_POINTS {
         return Err(user(format!(
             "error: the grid has {} points, more than the {MAX_POINTS} one run takes: split it (a coarser grid, or several runs over parts of an axis)",
@@ -234,9 +182,7 @@ pub fn sweep(
             b.set_position(done as u64);
         }
     };
-    // Without --count, the lowest DEFAULT_COUNT modes: a real blade's 57
-    // modes at 20 per series reach its placeholder torsion at 1e6 Hz, and
-    // a plot of them all showed the modes of interest flat at the bottom.
+    // Without --count, the lowest DEFAULT_COUNT modes (see its docs).
     let n_modes = p.model.n() - p.system.n_lambda();
     let count = match count {
         Some(c) => Some(c),
@@ -254,7 +200,6 @@ pub fn sweep(
     // (see crate::output::Stream): CSV straight into the file, so a killed
     // sweep keeps its complete rows; JSON into a temporary file renamed at
     // the end, as a JSON document is only valid whole. Memory stays flat.
-    let csv = matches!(format, ShapeFormat::Csv);
     // An existing file is never clobbered by a sweep that then fails: CSV
     // over an existing file goes through a temporary file renamed at the
     // end, like JSON. A new CSV file is streamed into directly (a killed
@@ -268,16 +213,19 @@ pub fn sweep(
     };
     // Into the empty buffer: this cannot write, so it cannot fail.
     let _ = stream.record(if csv { header.as_bytes() } else { b"{\n  \"points\": [\n" });
+    let mut digest = crate::shard::Digest::default();
+    digest.add(header.as_bytes(), 0);
     let mut first = true;
     let res = sweep.run(
         opts,
         |r, s| {
             if csv {
-                csv_rows(r, s, a.show_artefacts, &units);
+                csv_rows(r, s, a.show_artefacts, &units, first_point);
             }
         },
         |r, rows| {
             if csv {
+                digest.add(rows.as_bytes(), r.modes.len());
                 stream.record(rows.as_bytes())?;
             } else {
                 let mut text = if first { String::new() } else { ",\n".to_string() };
@@ -299,7 +247,7 @@ pub fn sweep(
     let flushed = if csv || res.is_err() {
         stream.flush_records()
     } else {
-        let varied: Vec<String> = sweep.grid.axes.iter().map(axis_column).collect();
+        let varied: Vec<String> = sweep.grid.axes.iter().map(Axis::column).collect();
         let mut text = String::from("\n  ],\n  \"varied\": ");
         indent(&mut text, &serde_json::to_string_pretty(&varied).unwrap_or_default(), "  ", false);
         // What was solved, as `modes` JSON says it.
@@ -319,7 +267,7 @@ pub fn sweep(
                         (AxisUnit::Rpm, _) | (_, Target::RotorSpeedRpm) => "rpm",
                         (AxisUnit::Si, Target::Param(i)) => p.set.param_rate_unit(i).unwrap_or("SI"),
                     };
-                    (axis_column(ax), serde_json::Value::from(unit))
+                    (ax.column(), serde_json::Value::from(unit))
                 }).collect::<serde_json::Map<String, serde_json::Value>>(),
             },
         });
@@ -336,13 +284,13 @@ pub fn sweep(
         Err(auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Assemble { point, source })) => {
             drop(stream);
             discard(fresh);
-            let at = point_label(&sweep.grid, point);
+            let at = point_label(&full, first_point + point);
             return Err(crate::cli::assemble_error_at(&p.set.name, &p.set.source, source, Some(&at)));
         }
         Err(auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Eigen { point, source })) => {
             drop(stream);
             discard(fresh);
-            return Err(user(format!("error: {}: {}: {source}", p.set.name, point_label(&sweep.grid, point))));
+            return Err(user(format!("error: {}: {}: {source}", p.set.name, point_label(&full, first_point + point))));
         }
         Err(auxblade::sweep::RunError::Io(e)) => {
             // A closed pipe (`| head`) is a normal end of output.
@@ -362,6 +310,10 @@ pub fn sweep(
         }
     }
     stream.finish()?;
+    if let (Some((index, n_shards)), Some(out)) = (shard, out) {
+        let spec = crate::shard::Spec::of(a, vary, track, count, &header);
+        crate::shard::write_sidecar(out, &spec, &full, &sweep.grid, index, n_shards, first_point, &digest)?;
+    }
     Ok(String::new())
 }
 
@@ -406,7 +358,7 @@ fn indent(out: &mut String, text: &str, pad: &str, first: bool) {
 pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
     use serde_json::json;
     let values: serde_json::Map<String, serde_json::Value> =
-        grid.axes.iter().zip(&r.values).map(|(a, v)| (axis_column(a), json!(a.unit.show(*v)))).collect();
+        grid.axes.iter().zip(&r.values).map(|(a, v)| (a.column(), json!(a.unit.show(*v)))).collect();
     json!({
         "point": r.point,
         "values": values,

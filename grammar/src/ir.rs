@@ -492,6 +492,16 @@ pub enum Unit {
     Rad,
 }
 
+impl Unit {
+    /// `deg` or `rad`, as written.
+    pub fn name(self) -> &'static str {
+        match self {
+            Unit::Deg => "deg",
+            Unit::Rad => "rad",
+        }
+    }
+}
+
 /// A declared parameter.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Param {

@@ -142,21 +142,4 @@ pub fn normalized(p: &Program, c: &Condition, values: Option<&[f64]>) -> String 
     s
 }
 
-/// A compact, round-trippable-enough number for tables: `6.7787e4`, `0.5236`.
-pub fn fmt_g(v: f64) -> String {
-    if v == 0.0 {
-        return "0".into();
-    }
-    let a = v.abs();
-    if (1e-3..1e5).contains(&a) {
-        let s = format!("{v:.6}");
-        let s = s.trim_end_matches('0').trim_end_matches('.');
-        s.to_string()
-    } else {
-        let s = format!("{v:.6e}");
-        match s.split_once('e') {
-            Some((m, e)) => format!("{}e{e}", m.trim_end_matches('0').trim_end_matches('.')),
-            None => s,
-        }
-    }
-}
+pub use crate::diag::fmt_g;

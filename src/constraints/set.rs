@@ -117,6 +117,16 @@ pub struct ParamSpec {
 }
 
 impl ParamSpec {
+    /// A value given in the declared unit, in SI: degrees to radians for
+    /// `param d3 = 30 deg` (a bare `--set d3=45`, a Python `d3=45`).
+    pub fn from_declared(&self, v: f64) -> f64 {
+        if self.unit == Some(Unit::Deg) {
+            v.to_radians()
+        } else {
+            v
+        }
+    }
+
     /// A value held in SI (radians) in the declared unit. Degrees are
     /// rounded to 15 significant digits, so that `30 deg` shows as 30 and
     /// not as the 29.999999999999996 that the round trip through radians

@@ -243,3 +243,33 @@ pub fn periodic_response(sys: &System, forcing: &Forcing, rotor: f64, ks: &[usiz
         .collect::<Result<Vec<_>, HarmonicError>>()?;
     Ok((out, residual))
 }
+
+/// The output columns of a harmonic response, per probe then per
+/// multiplier: (name, amplitude per frequency), each [`clean`]ed. The
+/// command line's CSV/JSON and the Python `respond` both hold these.
+pub fn columns(study: &crate::Study, probes: &[crate::response::Probe], results: &[Harmonic]) -> Vec<(String, Vec<c64>)> {
+    let mut cols: Vec<(String, Vec<c64>)> =
+        probes.iter().map(|p| (p.name.clone(), results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect())).collect();
+    for (i, n) in study.multiplier_names().into_iter().enumerate() {
+        cols.push((n, results.iter().map(|h| h.lambda[i]).collect()));
+    }
+    cols.into_iter().map(|(n, v)| (n, clean(&v))).collect()
+}
+
+/// `v` with parts below rounding of its column cleared: a component under
+/// 1e-12 of |z| is 0, and a value under 1e-13 of the column's largest is 0,
+/// so that the phase of an undamped response is 0 or 180° (not ±180° by
+/// the sign of a 1e-17 remainder) and a vanishing harmonic reads 0.
+pub fn clean(v: &[c64]) -> Vec<c64> {
+    let big = v.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+    v.iter()
+        .map(|z| {
+            let n = z.norm();
+            if n <= 1e-13 * big {
+                return c64::new(0.0, 0.0);
+            }
+            let keep = |x: f64| if x.abs() <= 1e-12 * n { 0.0 } else { x };
+            c64::new(keep(z.re), keep(z.im))
+        })
+        .collect()
+}

@@ -228,3 +228,180 @@ impl Grid {
         Some(if !p.is_multiple_of(last) { p - 1 } else { p - last })
     }
 }
+
+/// The largest grid one run takes (the values of every axis are held in
+/// memory, and the point index must fit); larger grids are sharded.
+pub const MAX_POINTS: usize = 1_000_000_000;
+
+/// Modes kept per point when a sweep is not given a count (the paper
+/// blade's 5-per-series problem has exactly 12): a real blade's 57 modes
+/// at 20 per series reach its placeholder torsion at 1e6 Hz, and a plot of
+/// them all showed the modes of interest flat at the bottom.
+pub const DEFAULT_COUNT: usize = 12;
+
+/// The most axes one grid takes (its point order, tracking and shards work
+/// for any count; the limit keeps a typo from asking for a 10-D grid).
+pub const MAX_AXES: usize = 6;
+
+/// The fixed columns of a sweep's table, after the varied axes'
+/// ([`Axis::column`]): the CSV header, the JSON keys and the columns of the
+/// Python result all use these names.
+pub const COLUMNS: [&str; 10] =
+    ["point", "mode", "track", "eigenvalue_re", "eigenvalue_im", "frequency_rad_s", "frequency_hz", "per_rev", "damping_ratio", "dominant"];
+
+/// Why an axis could not be set up against a condition set.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum AxisError {
+    /// The name is neither a parameter of the set nor `rotor_speed_rpm`.
+    #[error("`{name}` is neither a parameter of {set} nor `rotor_speed_rpm`{}", suggestion.as_ref().map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default())]
+    Unknown { name: String, set: String, suggestion: Option<String> },
+    /// A rotor speed below 0 rpm.
+    #[error("rotor speeds must be ≥ 0 rpm")]
+    NegativeRpm,
+    /// `rpm` written on a parameter.
+    #[error("`{0}` takes no rpm (only `rotor_speed_rpm` does)")]
+    RpmOnParam(String),
+    /// An angle unit written on the rotor speed or on a parameter declared
+    /// without a unit.
+    #[error("{}, so its values take no angle unit", if *rotor { "the rotor speed takes rpm".to_string() } else { format!("`{name}` is declared without a unit") })]
+    AngleOnUnitless { name: String, rotor: bool },
+    /// An axis with no values, or a value that is not finite.
+    #[error("`{0}`: an axis needs at least one value, all finite")]
+    Values(String),
+}
+
+/// How the values of an axis were written: bare (in the parameter's
+/// declared unit), or with a unit on at least one value.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Written {
+    /// Some value carries `deg` or `rad` (already converted to radians).
+    pub angle: bool,
+    /// Some value carries `deg`: the axis is shown in degrees.
+    pub degrees: bool,
+    /// Some value carries `rpm`.
+    pub rpm: bool,
+}
+
+impl Axis {
+    /// The axis `name` of `set` over `spec`, resolved once for every front
+    /// end (the command line's `--vary`, the Python `sweep`). A bare value
+    /// is in the parameter's declared unit: degrees for `param d3 = 30
+    /// deg`, converted here to the radians the grid holds; rpm for
+    /// `rotor_speed_rpm`.
+    pub fn resolve(set: &crate::ConstraintSet, name: &str, spec: Spec, written: Written) -> Result<Axis, AxisError> {
+        let target = if name == "rotor_speed_rpm" {
+            Target::RotorSpeedRpm
+        } else {
+            match set.param_index(name) {
+                Some(i) => Target::Param(i),
+                None => {
+                    let names = set.params.iter().map(|q| q.name.as_str()).chain(["rotor_speed_rpm"]);
+                    return Err(AxisError::Unknown {
+                        name: name.into(),
+                        set: set.name.clone(),
+                        suggestion: auxblade_grammar::diag::did_you_mean(name, names).map(String::from),
+                    });
+                }
+            }
+        };
+        let declared = match target {
+            Target::Param(i) => set.params[i].unit,
+            Target::RotorSpeedRpm => None,
+        };
+        if target != Target::RotorSpeedRpm && written.rpm {
+            return Err(AxisError::RpmOnParam(name.into()));
+        }
+        if declared.is_none() && written.angle {
+            return Err(AxisError::AngleOnUnitless { name: name.into(), rotor: target == Target::RotorSpeedRpm });
+        }
+        let mut spec = spec;
+        let mut unit = match target {
+            Target::RotorSpeedRpm => AxisUnit::Rpm,
+            Target::Param(_) if written.degrees => AxisUnit::Degrees,
+            Target::Param(_) => AxisUnit::Si,
+        };
+        if declared == Some(crate::constraints::Unit::Deg) && !written.angle {
+            spec = match spec {
+                Spec::Lin { a, b, n } => Spec::Lin { a: a.to_radians(), b: b.to_radians(), n },
+                Spec::Log { a, b, n } => Spec::Log { a: a.to_radians(), b: b.to_radians(), n },
+                Spec::List(v) => Spec::List(v.into_iter().map(f64::to_radians).collect()),
+            };
+            unit = AxisUnit::Degrees;
+        }
+        let values = spec.values();
+        if values.is_empty() || values.iter().any(|v| !v.is_finite()) {
+            return Err(AxisError::Values(name.into()));
+        }
+        if target == Target::RotorSpeedRpm && values.iter().any(|&x| x < 0.0) {
+            return Err(AxisError::NegativeRpm);
+        }
+        Ok(Axis { name: name.into(), target, spec, values, unit })
+    }
+
+    /// The column (and JSON key) of this axis: its name, with `_deg` for an
+    /// angle shown in degrees, whose values are then written in degrees
+    /// (the rotor speed's name already carries its unit).
+    pub fn column(&self) -> String {
+        match self.unit {
+            AxisUnit::Degrees => format!("{}_deg", self.name),
+            AxisUnit::Si | AxisUnit::Rpm => self.name.clone(),
+        }
+    }
+}
+
+/// One shard of a grid ([`Grid::shard`]).
+#[derive(Debug, Clone)]
+pub struct Shard {
+    /// The sub-grid: the outermost axis cut to this shard's block of
+    /// values, the other axes whole.
+    pub grid: Grid,
+    /// The global index of the shard's first point: its local point p is
+    /// point `first_point + p` of the whole grid.
+    pub first_point: usize,
+    /// The block of the outermost axis's values this shard holds.
+    pub outer: std::ops::Range<usize>,
+}
+
+/// Why a grid cannot be split as asked.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ShardError {
+    #[error("shard {index}/{count}: the index must be below the count, and the count at least 1")]
+    Index { index: usize, count: usize },
+    #[error("{count} shards of an outermost axis (`{axis}`) of {len} values: at most {len} shards, one value each")]
+    TooMany { count: usize, axis: String, len: usize },
+    #[error("a grid with no axes cannot be split")]
+    NoAxes,
+}
+
+/// The block of `len` outer values that shard `index` of `count` holds:
+/// contiguous, in order, sizes differing by at most one (the first
+/// `len % count` shards one longer).
+pub fn shard_range(len: usize, index: usize, count: usize) -> std::ops::Range<usize> {
+    let (q, r) = (len / count, len % count);
+    let start = index * q + index.min(r);
+    start..start + q + usize::from(index < r)
+}
+
+impl Grid {
+    /// Shard `index` of `count` (from 0): the grid split on its outermost
+    /// (first, slowest) axis, so that every shard holds whole lines of the
+    /// inner axes and its tracking along them is complete. Only the track
+    /// links between the last line of one shard and the first of the next
+    /// are cut; merging gives the later shard's tracks new ids.
+    pub fn shard(&self, index: usize, count: usize) -> Result<Shard, ShardError> {
+        if count == 0 || index >= count {
+            return Err(ShardError::Index { index, count });
+        }
+        let outer = self.axes.first().ok_or(ShardError::NoAxes)?;
+        let len = outer.values.len();
+        if count > len {
+            return Err(ShardError::TooMany { count, axis: outer.name.clone(), len });
+        }
+        let range = shard_range(len, index, count);
+        let inner: usize = self.axes[1..].iter().map(|a| a.values.len()).product();
+        let mut axes = self.axes.clone();
+        axes[0].values = outer.values[range.clone()].to_vec();
+        axes[0].spec = Spec::List(axes[0].values.clone());
+        Ok(Shard { grid: Grid { axes }, first_point: range.start * inner, outer: range })
+    }
+}

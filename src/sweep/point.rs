@@ -286,8 +286,17 @@ impl<'a> Sweep<'a> {
 
     /// Parameters and Ω of point `p` into `params`; returns (Ω, axis values).
     fn point_values(&self, p: usize, params: &mut [f64]) -> (f64, Vec<f64>) {
-        let mut idx = [0usize; 3];
-        self.grid.indices(p, &mut idx[..self.grid.axes.len()]);
+        // Any number of axes (a 4-axis grid panicked on a fixed [_; 3]);
+        // up to MAX_AXES without an allocation per point.
+        let n_axes = self.grid.axes.len();
+        let (mut small, mut big) = ([0usize; super::grid::MAX_AXES], Vec::new());
+        let idx: &mut [usize] = if n_axes <= small.len() {
+            &mut small[..n_axes]
+        } else {
+            big.resize(n_axes, 0);
+            &mut big
+        };
+        self.grid.indices(p, idx);
         params.copy_from_slice(&self.base);
         let mut omega = self.model.omega();
         let mut vals = Vec::with_capacity(self.grid.axes.len());

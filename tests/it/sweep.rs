@@ -376,3 +376,105 @@ fn a_parameter_used_as_a_rate_carries_its_unit() {
     assert_eq!(unit("mixed"), None, "two uses with different units");
     assert_eq!(unit("free"), None, "not a load rate");
 }
+
+/// Shards are the grid's outermost axis cut into contiguous blocks whose
+/// sizes differ by at most one; together, in order, they are the grid.
+#[test]
+fn shards_partition_the_grid_in_order() {
+    let set = text("examples/constraints/articulated.aux");
+    let ax = |n: &str, v: Vec<f64>| Axis::resolve(&set, n, Spec::List(v), auxblade::sweep::Written::default()).unwrap();
+    let grid = Grid {
+        axes: vec![
+            ax("k_beta", (0..7).map(|i| 1e3 * (i + 1) as f64).collect()),
+            ax("k_zeta", vec![1e4, 1e5]),
+            ax("rotor_speed_rpm", vec![0.0, 200.0, 300.0]),
+        ],
+    };
+    for n in 1..=7 {
+        let mut next = 0;
+        let mut values = Vec::new();
+        let sizes: Vec<usize> = (0..n).map(|i| grid.shard(i, n).unwrap().outer.len()).collect();
+        assert!(sizes.iter().max().unwrap() - sizes.iter().min().unwrap() <= 1, "{sizes:?}");
+        for i in 0..n {
+            let s = grid.shard(i, n).unwrap();
+            assert_eq!(s.first_point, next, "shard {i}/{n}");
+            assert_eq!(s.grid.axes[1].values, grid.axes[1].values);
+            next += s.grid.len();
+            values.extend(s.grid.axes[0].values.clone());
+        }
+        assert_eq!(next, grid.len());
+        assert_eq!(values, grid.axes[0].values);
+    }
+    assert!(matches!(grid.shard(0, 8), Err(auxblade::sweep::ShardError::TooMany { len: 7, .. })));
+    assert!(matches!(grid.shard(3, 3), Err(auxblade::sweep::ShardError::Index { .. })));
+    assert!(matches!(grid.shard(0, 0), Err(auxblade::sweep::ShardError::Index { .. })));
+}
+
+/// A 4-axis grid (more than the three the command line once took): every
+/// point equals its single solve, and a shard's points are the whole
+/// sweep's, shifted by the shard's first point.
+#[test]
+fn a_four_axis_sweep_and_its_shards_equal_single_solves() {
+    let blade = Blade::paper_sample();
+    let model = StructuralModel::new(&blade);
+    let set = text("examples/constraints/articulated.aux");
+    let ax = |n: &str, v: Vec<f64>| Axis::resolve(&set, n, Spec::List(v), auxblade::sweep::Written::default()).unwrap();
+    let axes = vec![
+        ax("k_beta", vec![1e3, 1e4, 1e5]),
+        ax("k_zeta", vec![1e4, 1e6]),
+        ax("k_theta", vec![3e4, 7e4]),
+        ax("rotor_speed_rpm", vec![0.0, 286.0]),
+    ];
+    let whole = run(&model, &set, axes.clone(), true);
+    assert_eq!(whole.len(), 24);
+    for r in whole.iter().step_by(5) {
+        let [kb, kz, kt, rpm] = r.values[..] else { panic!() };
+        let study = auxblade::Study::new(
+            blade.with_rpm(rpm),
+            set.clone(),
+            &[("k_beta".into(), kb), ("k_zeta".into(), kz), ("k_theta".into(), kt)],
+            Options::default(),
+        )
+        .unwrap();
+        let sol = study.solve().unwrap();
+        for (m, s) in r.modes.iter().zip(&sol.modes) {
+            assert!(
+                (m.s.im - s.eigenvalue[1]).abs() <= 1e-9 * s.eigenvalue[1].abs().max(1.0),
+                "point {}: {} vs {}",
+                r.point,
+                m.s,
+                s.eigenvalue[1]
+            );
+        }
+    }
+    let grid = Grid { axes };
+    let shard = grid.shard(1, 2).unwrap();
+    let part = run(&model, &set, shard.grid.axes.clone(), true);
+    for r in &part {
+        let w = &whole[shard.first_point + r.point];
+        assert_eq!(r.values, w.values);
+        let (a, b): (Vec<_>, Vec<_>) = (r.modes.iter().map(|m| m.s).collect(), w.modes.iter().map(|m| m.s).collect());
+        assert_eq!(a, b, "point {}", w.point);
+    }
+}
+
+/// Axis names and units resolve once for every front end: bare values in
+/// the declared unit, units that do not apply refused.
+#[test]
+fn axes_resolve_names_and_units() {
+    use auxblade::sweep::{AxisError, AxisUnit, Written};
+    let set = text("examples/constraints/delta3_hinge.aux");
+    let a = Axis::resolve(&set, "d3", Spec::List(vec![30.0]), Written::default()).unwrap();
+    assert_eq!((a.unit, a.column()), (AxisUnit::Degrees, "d3_deg".to_string()));
+    assert!((a.values[0] - std::f64::consts::PI / 6.0).abs() < 1e-15);
+    let r = Axis::resolve(&set, "rotor_speed_rpm", Spec::List(vec![0.0, 300.0]), Written::default()).unwrap();
+    assert_eq!((r.unit, r.target, r.values.clone()), (AxisUnit::Rpm, Target::RotorSpeedRpm, vec![0.0, 300.0]));
+    let e = Axis::resolve(&set, "d4", Spec::List(vec![1.0]), Written::default()).unwrap_err();
+    assert!(matches!(&e, AxisError::Unknown { suggestion: Some(s), .. } if s == "d3"), "{e}");
+    let e = Axis::resolve(&set, "rotor_speed_rpm", Spec::List(vec![-1.0]), Written::default()).unwrap_err();
+    assert_eq!(e, AxisError::NegativeRpm);
+    let e = Axis::resolve(&set, "d3", Spec::List(vec![1.0]), Written { rpm: true, ..Written::default() }).unwrap_err();
+    assert_eq!(e, AxisError::RpmOnParam("d3".into()));
+    let e = Axis::resolve(&set, "d3", Spec::List(vec![f64::NAN]), Written::default()).unwrap_err();
+    assert_eq!(e, AxisError::Values("d3".into()));
+}

@@ -398,9 +398,22 @@ fn vary_specs_are_checked() {
         assert_eq!(code, 1, "{spec}: {err}");
         assert!(out.is_empty() && err.contains(needle), "{spec}: {err}");
     }
-    let (code, _, err) = sweep(&["k_beta=lin:1:2:2", "k_zeta=lin:1:2:2", "k_theta=lin:1:2:2", "rotor_speed_rpm=lin:0:1:2"]);
+    let (code, _, err) = sweep(&[
+        "k_beta=lin:1:2:2",
+        "k_zeta=lin:1:2:2",
+        "k_theta=lin:1:2:2",
+        "c_beta=lin:0:1:2",
+        "c_zeta=lin:0:1:2",
+        "c_theta=lin:0:1:2",
+        "rotor_speed_rpm=lin:0:1:2",
+    ]);
     assert_eq!(code, 1);
-    assert!(err.contains("at most three --vary axes, got 4"), "{err}");
+    assert!(err.contains("at most 6 --vary axes, got 7"), "{err}");
+    // Four axes are a grid like any other (the command line once took three).
+    let (code, out, err) = sweep(&["k_beta=lin:1e3:1e4:2", "k_zeta=lin:1e4:1e5:2", "k_theta=list:7e4", "rotor_speed_rpm=lin:0:300:2"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 1 + 8 * 12, "{out}");
+    assert!(out.starts_with("k_beta,k_zeta,k_theta,rotor_speed_rpm,point,mode,track,"));
 }
 
 #[test]
@@ -1214,4 +1227,116 @@ fn nonlinear_files_need_linearize_for_linear_solves_and_simulate_solves_them() {
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert!(v["max_condition_residual"].as_f64().unwrap() <= 1e-9, "{}", v["max_condition_residual"]);
     assert!(err.contains("projected"), "a torsion-only q(0) is moved onto M_x = k phi at the root: {err}");
+}
+
+/// `sweep --shard I/N` and `merge`: the merged shards are the whole sweep
+/// point for point (only track ids differ, past the first shard), and
+/// merge refuses shards that are missing, repeated, cut short, changed or
+/// of another sweep.
+#[test]
+fn shards_merge_into_the_whole_sweep_and_bad_sets_are_refused() {
+    let dir = std::env::temp_dir().join(format!("auxblade-shards-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let base = [
+        "sweep",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--vary",
+        "d3=lin:0:60:5",
+        "--vary",
+        "rotor_speed_rpm=list:0,286",
+        "--count",
+        "4",
+    ];
+    let shard = |i: usize, n: usize, name: &str| {
+        let out = dir.join(name);
+        let spec = format!("{i}/{n}");
+        let mut args: Vec<&str> = base.to_vec();
+        let o = out.to_str().unwrap().to_string();
+        args.extend(["--shard", &spec, "--out", &o]);
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        out
+    };
+    let files: Vec<std::path::PathBuf> = (0..3).map(|i| shard(i, 3, &format!("s{i}.csv"))).collect();
+    assert!(files.iter().all(|f| auxblade_cli::shard::sidecar_path(f).exists()));
+    let paths: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+    let merge = |extra: &[&str]| {
+        let mut args = vec!["merge"];
+        args.extend(extra.iter().copied());
+        run(&args)
+    };
+    // Given out of order: merge puts them in grid order.
+    let (code, merged, err) = merge(&[&paths[2], &paths[0], &paths[1]]);
+    assert_eq!(code, 0, "{err}");
+    let (_, whole, _) = run(&base);
+    let drop_track = |t: &str| {
+        t.lines()
+            .map(|l| l.split(',').enumerate().filter(|(i, _)| *i != 4).map(|(_, f)| f).collect::<Vec<_>>().join(","))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(drop_track(&merged), drop_track(&whole));
+    assert_eq!(merged.lines().count(), 1 + 10 * 4);
+    // Tracks: the first shard's are the whole sweep's; later shards' ids
+    // are past every earlier id.
+    let tracks = |t: &str, pts: std::ops::Range<usize>| -> Vec<usize> {
+        t.lines()
+            .skip(1)
+            .filter(|l| pts.contains(&l.split(',').nth(2).unwrap().parse::<usize>().unwrap()))
+            .map(|l| l.split(',').nth(4).unwrap().parse().unwrap())
+            .collect()
+    };
+    assert_eq!(tracks(&merged, 0..4), tracks(&whole, 0..4));
+    let first_max = tracks(&merged, 0..4).into_iter().max().unwrap();
+    assert!(tracks(&merged, 4..6).iter().all(|&t| t > first_max));
+    // A missing shard, a repeated one.
+    let (code, _, err) = merge(&[&paths[0], &paths[2]]);
+    assert_eq!(code, 1);
+    assert!(err.contains("shard(s) 1/3 of this sweep are missing"), "{err}");
+    let (code, _, err) = merge(&[&paths[0], &paths[1], &paths[1], &paths[2]]);
+    assert_eq!(code, 1);
+    assert!(err.contains("are both shard 1/3"), "{err}");
+    // Another sweep's shard.
+    let other = {
+        let mut args: Vec<&str> = base.to_vec();
+        let o = dir.join("o.csv").display().to_string();
+        args[4] = "d3=lin:0:50:5";
+        args.extend(["--shard", "1/3", "--out", &o]);
+        assert_eq!(run(&args).0, 0);
+        o
+    };
+    let (code, _, err) = merge(&[&paths[0], &other, &paths[2]]);
+    assert_eq!(code, 1);
+    assert!(err.contains("are shards of different sweeps (`vary`"), "{err}");
+    // A shard cut short, and one with no sidecar.
+    let text = std::fs::read_to_string(&files[1]).unwrap();
+    std::fs::write(&files[1], &text[..text.len() - 10]).unwrap();
+    let (code, _, err) = merge(&[&paths[0], &paths[1], &paths[2]]);
+    assert_eq!(code, 1);
+    assert!(err.contains("does not match its sidecar") && err.contains("run shard 1/3 again"), "{err}");
+    std::fs::remove_file(auxblade_cli::shard::sidecar_path(&files[1])).unwrap();
+    let (code, _, err) = merge(&[&paths[0], &paths[1], &paths[2]]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no sidecar") && err.contains("did not finish"), "{err}");
+    // --shard needs a file and CSV, and an index below the count.
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--shard", "0/2"]);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 1);
+    assert!(err.contains("--shard needs --out FILE"), "{err}");
+    let o = dir.join("j.json").display().to_string();
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--shard", "0/2", "--format", "json", "--out", &o]);
+    assert!(run(&args).2.contains("--shard writes CSV"));
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--shard", "2/2", "--out", &o]);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 1);
+    assert!(err.contains("the index runs from 0 to N − 1 = 1"), "{err}");
+    let mut args: Vec<&str> = base.to_vec();
+    args.extend(["--shard", "0/6", "--out", &o]);
+    let (code, _, err) = run(&args);
+    assert_eq!(code, 1);
+    assert!(err.contains("6 shards of an outermost axis (`d3`) of 5 values"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,0 +1,305 @@
+//! Sharded sweeps: `auxblade sweep … --shard I/N` and `auxblade merge`.
+//!
+//! A shard is the block of the grid's outermost axis that
+//! [`auxblade::sweep::Grid::shard`] gives (the Python `auxblade.shard`
+//! splits the same way), so every shard holds whole lines of the inner axes
+//! and its tracking along them is complete. Its CSV keeps the global point
+//! numbers. Beside it, `FILE.json` (the sidecar, written last and
+//! atomically) records the sweep's spec, the shard's place in the grid and a
+//! digest of the CSV, so that `merge` can check that its inputs are shards of
+//! one sweep, all present, each complete and unmodified, before it
+//! concatenates them in grid order and renumbers the tracks so that their
+//! ids are unique across shards.
+//!
+//! The digest is FNV-1a (64 bit) over the CSV's bytes: a check against
+//! truncation and accidental edits, not against tampering, for which it
+//! needs no cryptographic hash (and CI no extra crate).
+
+use crate::args::ProblemArgs;
+use crate::error::CliError;
+use auxblade::sweep::Grid;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+fn user(s: impl Into<String>) -> CliError {
+    CliError::User(s.into())
+}
+
+/// FNV-1a, 64 bit: the offset basis and prime of the published algorithm.
+fn fnv1a(mut h: u64, bytes: &[u8]) -> u64 {
+    for &b in bytes {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+const FNV_BASIS: u64 = 0xcbf2_9ce4_8422_2325;
+
+/// The digest of a CSV as it is written: bytes, data rows and FNV-1a.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Digest {
+    pub bytes: u64,
+    pub rows: u64,
+    pub fnv1a64: u64,
+}
+
+impl Default for Digest {
+    fn default() -> Digest {
+        Digest { bytes: 0, rows: 0, fnv1a64: FNV_BASIS }
+    }
+}
+
+impl Digest {
+    /// Add `bytes` holding `rows` data rows.
+    pub fn add(&mut self, bytes: &[u8], rows: usize) {
+        self.bytes += bytes.len() as u64;
+        self.rows += rows as u64;
+        self.fnv1a64 = fnv1a(self.fnv1a64, bytes);
+    }
+
+    /// The digest of a whole file.
+    fn of_file(path: &Path) -> std::io::Result<(Digest, Vec<u8>)> {
+        let bytes = std::fs::read(path)?;
+        let rows = bytes.iter().filter(|&&b| b == b'\n').count().saturating_sub(1);
+        let mut d = Digest::default();
+        d.add(&bytes, rows);
+        Ok((d, bytes))
+    }
+}
+
+/// What makes two shards parts of one sweep: every input and option that
+/// changes the rows. Inputs are recorded by content (FNV-1a of the file),
+/// so shards run from different directories still match.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Spec {
+    pub program: String,
+    pub blade: String,
+    pub aux: String,
+    pub set: Vec<String>,
+    pub vary: Vec<String>,
+    pub ignore: Vec<String>,
+    pub method: String,
+    pub linearize: bool,
+    pub show_artefacts: bool,
+    pub track: bool,
+    pub count: Option<usize>,
+    pub header: String,
+}
+
+/// A file's content hash as the spec records it; `built-in` without one.
+fn content(path: Option<&Path>) -> String {
+    match path {
+        None => "built-in".into(),
+        Some(p) => match std::fs::read(p) {
+            Ok(b) => format!("fnv1a64:{:016x}", fnv1a(FNV_BASIS, &b)),
+            Err(_) => format!("unreadable:{}", p.display()),
+        },
+    }
+}
+
+impl Spec {
+    /// The spec of the sweep `a` with `vary` describes.
+    pub fn of(a: &ProblemArgs, vary: &[String], track: bool, count: Option<usize>, header: &str) -> Spec {
+        Spec {
+            program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
+            blade: content(a.blade.as_deref()),
+            aux: content(a.aux.as_deref()),
+            set: a.set.clone(),
+            vary: vary.to_vec(),
+            ignore: a.ignore.clone(),
+            method: format!("{:?}", a.method),
+            linearize: a.linearize,
+            show_artefacts: a.show_artefacts,
+            track,
+            count,
+            header: header.trim_end().to_string(),
+        }
+    }
+}
+
+/// A shard's place in the grid.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Place {
+    pub index: usize,
+    pub count: usize,
+    /// The global index of its first point, and its point count.
+    pub first_point: usize,
+    pub points: usize,
+    /// The points of the whole grid.
+    pub total_points: usize,
+    /// The block `[start, end)` of the outermost axis's values.
+    pub outer: [usize; 2],
+}
+
+/// The sidecar `FILE.json` of a shard's `FILE`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sidecar {
+    pub sweep: Spec,
+    pub shard: Place,
+    pub csv: Digest,
+}
+
+/// The sidecar's path: the CSV's with `.json` appended.
+pub fn sidecar_path(csv: &Path) -> PathBuf {
+    let mut s = csv.as_os_str().to_owned();
+    s.push(".json");
+    PathBuf::from(s)
+}
+
+/// Write the sidecar of the shard just written to `out` (atomically, after
+/// the CSV is complete: a killed shard has none, and `merge` refuses it).
+#[allow(clippy::too_many_arguments)]
+pub fn write_sidecar(
+    out: &Path,
+    spec: &Spec,
+    full: &Grid,
+    shard: &Grid,
+    index: usize,
+    count: usize,
+    first_point: usize,
+    digest: &Digest,
+) -> Result<(), CliError> {
+    let outer = auxblade::sweep::shard_range(full.axes[0].values.len(), index, count);
+    let car = Sidecar {
+        sweep: spec.clone(),
+        shard: Place { index, count, first_point, points: shard.len(), total_points: full.len(), outer: [outer.start, outer.end] },
+        csv: *digest,
+    };
+    let text = serde_json::to_string_pretty(&car).map_err(|e| CliError::Internal(e.to_string()))? + "\n";
+    crate::output::write_output(Some(&sidecar_path(out)), text.as_bytes())
+}
+
+/// `--shard I/N`, I counted from 0.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected I/N, e.g. 0/4 (I from 0 to N − 1)"))?;
+    let i: usize = i.trim().parse().map_err(|_| format!("`{s}`: `{i}` is not a shard index (0 to N − 1)"))?;
+    let n: usize = n.trim().parse().map_err(|_| format!("`{s}`: `{n}` is not a shard count"))?;
+    if n == 0 || i >= n {
+        return Err(format!("`{s}`: the index runs from 0 to N − 1 = {}", n.saturating_sub(1)));
+    }
+    Ok((i, n))
+}
+
+/// `auxblade merge SHARDS… --out FILE`: check that the shards are one
+/// sweep's, all present and complete, and concatenate them in grid order
+/// with track ids made unique (each shard's ids moved past the last
+/// shard's largest).
+pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> {
+    if files.is_empty() {
+        return Err(user("error: merge needs the shard CSV files"));
+    }
+    let mut shards = Vec::new();
+    for f in files {
+        crate::output::register_input(f);
+        let car_path = sidecar_path(f);
+        let text = std::fs::read_to_string(&car_path).map_err(|e| {
+            user(format!(
+                "error: {}: no sidecar `{}` ({e}): not a shard of `auxblade sweep --shard`, or its run did not finish",
+                f.display(),
+                car_path.display()
+            ))
+        })?;
+        let car: Sidecar = serde_json::from_str(&text)
+            .map_err(|e| user(format!("error: {}:{}:{}: not a shard sidecar: {e}", car_path.display(), e.line(), e.column())))?;
+        let (digest, bytes) = Digest::of_file(f).map_err(|e| user(format!("error: cannot read `{}`: {e}", f.display())))?;
+        if digest != car.csv {
+            return Err(user(format!(
+                "error: {}: the file does not match its sidecar (it holds {} bytes and {} rows, the shard wrote {} bytes and {} rows{}): it was cut short or changed since; run shard {}/{} again",
+                f.display(),
+                digest.bytes,
+                digest.rows,
+                car.csv.bytes,
+                car.csv.rows,
+                if digest.bytes == car.csv.bytes { ", with other content" } else { "" },
+                car.shard.index,
+                car.shard.count
+            )));
+        }
+        shards.push((f.clone(), car, bytes));
+    }
+    let (f0, first, _) = &shards[0];
+    for (f, car, _) in &shards[1..] {
+        if car.sweep != first.sweep || car.shard.count != first.shard.count || car.shard.total_points != first.shard.total_points {
+            let what = spec_difference(&first.sweep, &car.sweep).unwrap_or_else(|| {
+                format!(
+                    "{} shards of {} points against {} of {}",
+                    first.shard.count, first.shard.total_points, car.shard.count, car.shard.total_points
+                )
+            });
+            return Err(user(format!("error: {} and {} are shards of different sweeps ({what})", f0.display(), f.display())));
+        }
+    }
+    let n = first.shard.count;
+    let mut by_index: Vec<Option<usize>> = vec![None; n];
+    for (k, (f, car, _)) in shards.iter().enumerate() {
+        if let Some(j) = by_index[car.shard.index] {
+            return Err(user(format!("error: {} and {} are both shard {}/{n}", shards[j].0.display(), f.display(), car.shard.index)));
+        }
+        by_index[car.shard.index] = Some(k);
+    }
+    let missing: Vec<String> = by_index.iter().enumerate().filter(|(_, k)| k.is_none()).map(|(i, _)| format!("{i}/{n}")).collect();
+    if !missing.is_empty() {
+        return Err(user(format!("error: merge: shard(s) {} of this sweep are missing", missing.join(", "))));
+    }
+    let header = first.sweep.header.clone();
+    let track_col = header.split(',').position(|c| c == "track").ok_or_else(|| CliError::Internal("no track column".into()))?;
+    let mut stream = crate::output::Stream::open_atomic(out)?;
+    let mut text = String::with_capacity(1 << 16);
+    text.push_str(&header);
+    text.push('\n');
+    let mut next_point = 0usize;
+    let mut offset = 0usize;
+    for k in by_index.into_iter().flatten() {
+        let (f, car, bytes) = &shards[k];
+        if car.shard.first_point != next_point {
+            return Err(user(format!(
+                "error: {}: shard {}/{n} starts at point {}, but the shards before it end at {next_point}",
+                f.display(),
+                car.shard.index,
+                car.shard.first_point
+            )));
+        }
+        next_point += car.shard.points;
+        let body = std::str::from_utf8(bytes).map_err(|_| user(format!("error: {}: not UTF-8 text", f.display())))?;
+        let mut lines = body.lines();
+        if lines.next() != Some(header.as_str()) {
+            return Err(user(format!("error: {}:1: the header is not the sweep's", f.display())));
+        }
+        let mut largest = 0usize;
+        for line in lines {
+            let mut cols = line.split(',');
+            for (c, field) in cols.by_ref().enumerate() {
+                if c > 0 {
+                    text.push(',');
+                }
+                if c == track_col && !field.is_empty() {
+                    let t: usize = field.parse().map_err(|_| user(format!("error: {}: track `{field}` is not a number", f.display())))?;
+                    largest = largest.max(t);
+                    text.push_str(itoa::Buffer::new().format(t + offset));
+                } else {
+                    text.push_str(field);
+                }
+            }
+            text.push('\n');
+            if text.len() > 1 << 20 {
+                stream.record(text.as_bytes()).map_err(|e| stream.error(e).unwrap_or_else(|| CliError::Internal("closed".into())))?;
+                text.clear();
+            }
+        }
+        offset += largest;
+    }
+    if next_point != first.shard.total_points {
+        return Err(user(format!("error: merge: the shards hold {next_point} of the sweep's {} points", first.shard.total_points)));
+    }
+    stream.record(text.as_bytes()).map_err(|e| stream.error(e).unwrap_or_else(|| CliError::Internal("closed".into())))?;
+    stream.finish()?;
+    Ok(String::new())
+}
+
+/// The first field in which two specs differ, for the message.
+fn spec_difference(a: &Spec, b: &Spec) -> Option<String> {
+    let (ja, jb) = (serde_json::to_value(a).ok()?, serde_json::to_value(b).ok()?);
+    let (oa, ob) = (ja.as_object()?, jb.as_object()?);
+    oa.iter().find(|(k, v)| ob.get(*k) != Some(v)).map(|(k, v)| format!("`{k}`: {v} against {}", ob.get(k).cloned().unwrap_or_default()))
+}

@@ -1,0 +1,301 @@
+"""auxblade: auxiliary conditions for rotor-blade dynamics, from Python.
+
+The bindings run the Rust library's own ``Study`` (the code behind the
+``auxblade`` command line): a blade and its conditions, assembled once,
+then solved for complex modes (Eq. 28 of the paper), swept over parameter
+grids, or driven in time and frequency.
+
+>>> import numpy as np, auxblade
+>>> m = auxblade.Model(aux="examples/constraints/delta3_hinge.aux")
+>>> m.modes().frequency_hz[:3]                        # doctest: +SKIP
+>>> r = m.sweep({"rotor_speed_rpm": np.linspace(0, 400, 41)})
+>>> r.to_pandas().pivot(index="rotor_speed_rpm", columns="track", values="frequency_hz")  # doctest: +SKIP
+
+Values of parameters are in their declared unit (degrees for
+``param d3 = 30 deg``), as bare values on the command line are; the rotor
+speed is ``rotor_speed_rpm``, in rpm. Bad input raises :class:`InputError`,
+whose ``diagnostics`` are the command line's located messages.
+
+For engines (Dask, Ray, multiprocessing): :func:`run_case` takes and gives
+plain, picklable types; :func:`shard` splits a grid on its outermost axis
+exactly as ``auxblade sweep --shard I/N`` does; :func:`merge` puts shard
+results back together with unique track ids, as ``auxblade merge`` does.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import os
+from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Union
+
+import numpy as np
+
+from . import _auxblade
+from ._auxblade import InputError, Modes
+
+__all__ = ["Model", "Modes", "SweepResult", "InputError", "run_case", "shard", "merge", "__version__"]
+__version__ = _auxblade.__version__
+
+_FAMILIES = np.array(_auxblade.FAMILIES)
+_KINDS = np.array(["blade", "artefact"])
+
+
+def _aux_source(aux: Union[str, os.PathLike, None]):
+    """(name, text) of ``aux``: a path (an ``os.PathLike``, or a string naming
+    an existing file or ending in ``.aux``) is read; any other string is the
+    conditions' text."""
+    if aux is None:
+        return None, None
+    if isinstance(aux, os.PathLike) or (isinstance(aux, str) and "\n" not in aux and (aux.endswith(".aux") or os.path.isfile(aux))):
+        path = os.fspath(aux)
+        try:
+            with open(path, encoding="utf-8") as f:
+                return path, f.read()
+        except OSError as e:
+            err = InputError(f"{path}: cannot read the conditions: {e.strerror}")
+            err.diagnostics = [(path, 0, 0, f"cannot read the conditions: {e.strerror}")]
+            raise err from None
+    if isinstance(aux, str):
+        return "<aux>", aux
+    raise TypeError(f"aux: expected the conditions' text or a path, got {type(aux).__name__}")
+
+
+class Model(_auxblade.Model):
+    """A blade and its auxiliary conditions, assembled once.
+
+    Parameters
+    ----------
+    blade:
+        A blade file (auxblade TOML, BModes ``.bmi``, ElastoDyn main
+        ``.dat``; told apart by content), a dict of the TOML blade format,
+        or None for the paper's sample blade.
+    aux:
+        The conditions: their text, or a path to an ``.aux`` file. May be
+        None when the blade file implies root conditions (BModes
+        ``hub_conn``, ElastoDyn's cantilever).
+    ignore:
+        Blade-file fields given but not modelled to drop with a warning
+        (``precone``, ``BldFlDmp``), as ``--ignore`` does.
+    linearize:
+        Replace nonlinear conditions and loads by their linearization at
+        Q = 0 (needed for ``modes``, ``sweep`` and ``respond`` of a nonlinear
+        file).
+    method:
+        ``auto``, ``pencil``, ``null-space`` or ``reduced``.
+    show_artefacts:
+        Also list the roots damped natural conditions add to Eq. (28).
+    coordinates:
+        Coordinates per series (overrides the blade file's).
+    """
+
+    def __new__(
+        cls,
+        blade: Union[str, os.PathLike, Mapping[str, Any], None] = None,
+        aux: Union[str, os.PathLike, None] = None,
+        *,
+        ignore: Sequence[str] = (),
+        linearize: bool = False,
+        method: str = "auto",
+        show_artefacts: bool = False,
+        coordinates: Optional[int] = None,
+    ):
+        blade_path = blade_json = None
+        if isinstance(blade, Mapping):
+            blade_json = _json(blade)
+        elif blade is not None:
+            blade_path = os.fspath(blade)
+        aux_name, aux_text = _aux_source(aux)
+        return super().__new__(
+            cls,
+            blade_path,
+            blade_json,
+            aux_name,
+            aux_text,
+            list(ignore),
+            bool(linearize),
+            str(method),
+            bool(show_artefacts),
+            coordinates,
+        )
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:  # the work is done in __new__
+        pass
+
+    def __repr__(self) -> str:
+        return f"<auxblade.Model {self.name!r}: N = {self.n_coordinates}, {self.rotor_speed_rpm:g} rpm, parameters {self.parameters}>"
+
+    def sweep(
+        self,
+        grid: Mapping[str, Iterable[float]],
+        track: bool = True,
+        threads: Optional[int] = None,
+        count: Optional[int] = None,
+        shard: Optional[Sequence[int]] = None,
+        **params: float,
+    ) -> "SweepResult":
+        """Sweep ``grid`` (name → values, the first axis outermost, the last
+        fastest; values in the declared unit, ``rotor_speed_rpm`` in rpm).
+        Returns the columns of the CLI's CSV as numpy arrays. ``shard=(i, n)``
+        solves shard i of n of the grid (see :func:`shard`), its points
+        numbered as in the whole grid. ``count`` keeps the lowest modes per
+        point (default: 12, as the CLI). The GIL is released while it runs."""
+        if shard is not None:
+            shard = (int(shard[0]), int(shard[1]))
+        g = {str(k): np.asarray(v, dtype=float).ravel().tolist() for k, v in grid.items()}
+        raw = super().sweep(g, track, threads, count, shard, **params)
+        return SweepResult._from_raw(raw)
+
+
+def _json(d: Mapping[str, Any]) -> str:
+    """A blade dict as JSON, which the Rust side turns into the TOML blade
+    format, so that the blade reader's own checks and messages apply."""
+    return json.dumps(d, default=_plain, allow_nan=False)
+
+
+def _plain(x: Any) -> Any:
+    if isinstance(x, np.ndarray):
+        return x.tolist()
+    if isinstance(x, np.generic):
+        return x.item()
+    raise TypeError(f"blade: {type(x).__name__} is not a number, string, list or table")
+
+
+class SweepResult(dict):
+    """The columns of a sweep, as the CLI's CSV has them: the varied axes
+    (``NAME`` or ``NAME_deg``), ``point``, ``mode``, ``track`` (from 1; −1
+    without tracking), ``eigenvalue_re``, ``eigenvalue_im``,
+    ``frequency_rad_s``, ``frequency_hz``, ``per_rev`` (NaN at Ω = 0),
+    ``damping_ratio``, ``dominant`` (``lag``/``flap``/``torsion``) and
+    ``kind`` (``blade``/``artefact``). ``points`` is the number of grid
+    points solved and ``first_point`` the global number of the first (0
+    unless the result is a shard's)."""
+
+    points: int = 0
+    first_point: int = 0
+
+    @classmethod
+    def _from_raw(cls, raw: Dict[str, Any]) -> "SweepResult":
+        points = raw.pop("__points__")
+        first = raw.pop("__first_point__")
+        raw["dominant"] = _FAMILIES[raw["dominant"]]
+        raw["kind"] = _KINDS[raw["kind"]]
+        return _sweep_result(raw, int(points), int(first))
+
+    def __reduce__(self):
+        return (_sweep_result, (dict(self), self.points, self.first_point))
+
+    def to_pandas(self):
+        """The columns as a ``pandas.DataFrame`` (needs pandas)."""
+        import pandas as pd
+
+        return pd.DataFrame(dict(self))
+
+    def __repr__(self) -> str:
+        return f"<auxblade.SweepResult: {self.points} points, {len(self.get('point', []))} rows, columns {list(self)}>"
+
+
+def _sweep_result(d: Dict[str, Any], points: int, first_point: int = 0) -> SweepResult:
+    r = SweepResult(d)
+    r.points = points
+    r.first_point = first_point
+    return r
+
+
+def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, list]:
+    """Shard ``i`` of ``n`` (from 0) of ``grid``: the outermost (first) axis
+    cut into ``n`` contiguous blocks whose sizes differ by at most one, the
+    other axes whole, exactly as ``auxblade sweep --shard I/N`` splits. Every
+    shard holds whole lines of the inner axes, so its tracking along them is
+    complete."""
+    items = [(str(k), np.asarray(v, dtype=float).ravel().tolist()) for k, v in grid.items()]
+    if not items:
+        raise InputError("shard: the grid has no axes")
+    start, end = _auxblade.shard_range(len(items[0][1]), int(i), int(n))
+    out = {items[0][0]: items[0][1][start:end]}
+    out.update(items[1:])
+    return out
+
+
+@functools.lru_cache(maxsize=8)
+def _cached_model(key: str) -> Model:
+    spec = json.loads(key)
+    return Model(
+        blade=spec.get("blade"),
+        aux=spec.get("aux"),
+        ignore=spec.get("ignore", ()),
+        linearize=spec.get("linearize", False),
+        method=spec.get("method", "auto"),
+        show_artefacts=spec.get("show_artefacts", False),
+        coordinates=spec.get("coordinates"),
+    )
+
+
+_MODEL_KEYS = ("blade", "aux", "ignore", "linearize", "method", "show_artefacts", "coordinates")
+
+
+def run_case(spec: Mapping[str, Any]) -> Dict[str, Any]:
+    """Run one case given as plain types, for engines that ship work between
+    processes (Dask, Ray, multiprocessing). ``spec`` holds the model
+    (``blade``, ``aux``, and optionally ``ignore``, ``linearize``,
+    ``method``, ``show_artefacts``, ``coordinates``), ``params`` (a dict of
+    values), and either ``grid`` (a sweep; with ``track``, ``count``,
+    ``threads``, and ``shard = [i, n]`` to solve shard i of n of it with
+    global point numbers) or nothing (the modes).
+
+    Returns a dict of numpy arrays: a sweep's columns (and ``points``), or the
+    modes' ``eigenvalues``, ``frequency_hz``, ``damping_ratio``, ``dominant``,
+    ``fractions``. The model is built once per process for repeated specs.
+    """
+    spec = dict(spec)
+    key = json.dumps({k: spec[k] for k in _MODEL_KEYS if k in spec}, sort_keys=True, default=_plain)
+    m = _cached_model(key)
+    params = dict(spec.get("params", {}))
+    if "grid" not in spec:
+        modes = m.modes(**params)
+        return {
+            "eigenvalues": modes.eigenvalues,
+            "frequency_hz": modes.frequency_hz,
+            "damping_ratio": modes.damping_ratio,
+            "dominant": np.array(modes.dominant),
+            "fractions": modes.fractions,
+        }
+    grid = {str(k): np.asarray(v, dtype=float).ravel().tolist() for k, v in spec["grid"].items()}
+    sh = spec.get("shard")
+    sh = None if sh is None else (int(sh[0]), int(sh[1]))
+    raw = _auxblade.Model.sweep(m, grid, spec.get("track", True), spec.get("threads"), spec.get("count"), sh, **params)
+    r = SweepResult._from_raw(raw)
+    out = dict(r)
+    out["points"] = r.points
+    out["first_point"] = r.first_point
+    return out
+
+
+def merge(results: Sequence[Mapping[str, Any]]) -> SweepResult:
+    """Concatenate shard results (of :func:`run_case` with ``shard``, or of
+    ``Model.sweep`` on :func:`shard` grids), given in shard order, into one
+    result in grid order, as ``auxblade merge`` does: points numbered on from
+    one shard to the next, each shard's track ids moved past the previous
+    shards' largest so that they are unique."""
+    if not results:
+        raise InputError("merge: no results")
+    meta = ("points", "first_point")
+    keys = [k for k in results[0] if k not in meta]
+    out: Dict[str, list] = {k: [] for k in keys}
+    next_point = track_offset = 0
+    for r in results:
+        if [k for k in r if k not in meta] != keys:
+            raise InputError("merge: the results have different columns (not shards of one sweep)")
+        first = int(r["first_point"] if "first_point" in r else getattr(r, "first_point", 0))
+        points = int(r["points"] if "points" in r else getattr(r, "points", 0))
+        track = np.asarray(r["track"])
+        for k in keys:
+            if k == "point":
+                out[k].append(np.asarray(r[k]) - first + next_point)
+            elif k == "track":
+                out[k].append(np.where(track > 0, track + track_offset, track))
+            else:
+                out[k].append(np.asarray(r[k]))
+        track_offset += int(track.max(initial=0))
+        next_point += points
+    return _sweep_result({k: np.concatenate(v) for k, v in out.items()}, next_point, 0)

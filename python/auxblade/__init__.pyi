@@ -1,0 +1,149 @@
+"""Type stubs of the auxblade package (docs/python.md)."""
+
+import os
+from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class InputError(ValueError):
+    """Bad input. ``diagnostics`` lists (file, line, col, message), line and
+    col 1-based, 0 when there is no location."""
+
+    diagnostics: List[Tuple[str, int, int, str]]
+
+class Modes:
+    """The modes of one solve, sorted by frequency (blade modes; artefact
+    roots too with ``show_artefacts=True``)."""
+
+    def __len__(self) -> int: ...
+    @property
+    def eigenvalues(self) -> npt.NDArray[np.complex128]:
+        """s = Re + i·Im (1/s)."""
+    @property
+    def frequency_hz(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def frequency_rad_s(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def per_rev(self) -> npt.NDArray[np.float64]:
+        """frequency / Ω; NaN at Ω = 0."""
+    @property
+    def damping_ratio(self) -> npt.NDArray[np.float64]:
+        """−Re s / |s|."""
+    @property
+    def residual(self) -> npt.NDArray[np.float64]:
+        """Relative residual on the unscaled pencil."""
+    @property
+    def dominant(self) -> List[str]:
+        """``lag``, ``flap`` or ``torsion``: the family with most kinetic energy."""
+    @property
+    def kind(self) -> List[str]:
+        """``blade`` or ``artefact``."""
+    @property
+    def stable(self) -> npt.NDArray[np.bool_]: ...
+    @property
+    def fractions(self) -> npt.NDArray[np.float64]:
+        """Kinetic-energy fractions, modes × 3 (lag, flap, torsion)."""
+    @property
+    def q(self) -> npt.NDArray[np.complex128]:
+        """Eigenvectors q, modes × N, largest component 1."""
+    @property
+    def reactions(self) -> npt.NDArray[np.complex128]:
+        """Lagrange multipliers λ (constraint reactions), modes × rows."""
+    @property
+    def method(self) -> str: ...
+    @property
+    def warnings(self) -> List[str]: ...
+    @property
+    def rotor_speed_rpm(self) -> float: ...
+    def to_dict(self) -> Dict[str, Any]:
+        """Plain Python types (lists, floats, complex), for JSON or pickling."""
+
+class SweepResult(Dict[str, np.ndarray]):
+    """A sweep's columns, named as the CLI's CSV columns."""
+
+    points: int
+    first_point: int
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame`` of the columns (needs pandas)."""
+
+class Model:
+    """A blade and its auxiliary conditions, assembled once."""
+
+    def __new__(
+        cls,
+        blade: Union[str, os.PathLike[str], Mapping[str, Any], None] = ...,
+        aux: Union[str, os.PathLike[str], None] = ...,
+        *,
+        ignore: Sequence[str] = ...,
+        linearize: bool = ...,
+        method: str = ...,
+        show_artefacts: bool = ...,
+        coordinates: Optional[int] = ...,
+    ) -> "Model": ...
+    @property
+    def parameters(self) -> Dict[str, Optional[float]]:
+        """Declared parameters and defaults, in the declared unit."""
+    @property
+    def parameter_units(self) -> Dict[str, Optional[str]]: ...
+    @property
+    def name(self) -> str: ...
+    @property
+    def n_coordinates(self) -> int: ...
+    @property
+    def rotor_speed_rpm(self) -> float: ...
+    @property
+    def coordinate_names(self) -> List[str]: ...
+    @property
+    def multiplier_names(self) -> List[str]: ...
+    @property
+    def warnings(self) -> List[str]: ...
+    def modes(self, **params: float) -> Modes:
+        """Solve Eq. (28) with ``params`` (declared units; ``rotor_speed_rpm``)."""
+    def error_estimates(self, **params: float) -> npt.NDArray[np.float64]:
+        """|s − s_fine| / |s_fine| per listed mode (NaN: no estimate)."""
+    def shapes(self, mode: int, points: int = ..., **params: float) -> Dict[str, npt.NDArray[Any]]:
+        """x and the complex v, w, phi, M_eta, M_zeta, M_x of mode ``mode`` (from 1)."""
+    def sweep(
+        self,
+        grid: Mapping[str, Iterable[float]],
+        track: bool = ...,
+        threads: Optional[int] = ...,
+        count: Optional[int] = ...,
+        shard: Optional[Sequence[int]] = ...,
+        **params: float,
+    ) -> SweepResult: ...
+    def simulate(
+        self,
+        t_end: float,
+        dt: float,
+        probes: Sequence[str] = ...,
+        rho_inf: float = ...,
+        forcing_omega: float = ...,
+        mode: Optional[int] = ...,
+        amplitude: float = ...,
+        q0: Optional[Sequence[float]] = ...,
+        v0: Optional[Sequence[float]] = ...,
+        every: int = ...,
+        **params: float,
+    ) -> Dict[str, Any]:
+        """t, the probes, q, v, lambda (steps × …), energy, dt, max_residual, warnings."""
+    def respond(
+        self,
+        omega: Optional[Sequence[float]] = ...,
+        harmonics: Optional[Sequence[int]] = ...,
+        probes: Sequence[str] = ...,
+        **params: float,
+    ) -> Dict[str, Any]:
+        """omega (and k), complex amplitudes per probe and per multiplier, q, lambda."""
+
+def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, List[float]]:
+    """Shard i of n (from 0) of ``grid``, split on its outermost axis."""
+
+def run_case(spec: Mapping[str, Any]) -> Dict[str, Any]:
+    """One picklable case: plain types in, numpy arrays out."""
+
+def merge(results: Sequence[Mapping[str, Any]]) -> SweepResult:
+    """Shard results, in shard order, as one result with unique track ids."""

@@ -1,0 +1,861 @@
+//! # auxblade-python
+//!
+//! The native module `auxblade._auxblade` behind `import auxblade`: thin
+//! pyo3 bindings over the library's [`auxblade::Study`], so Python runs the
+//! very code the command line runs (one assembly path, one mode
+//! description, one sweep pipeline; no second implementation). The pure
+//! Python package (`python/auxblade/`) adds argument normalisation,
+//! `run_case`, `shard`, `merge` and the result types.
+//!
+//! - `Model`: blade + conditions, built once ([`auxblade::Study::new`]);
+//!   `modes(**params)` refills the rows ([`auxblade::Study::rebind`], Eqs. 2,
+//!   16–18) and solves Eq. (28); `sweep` runs [`auxblade::sweep::Sweep::run`];
+//!   `simulate` and `respond` run [`auxblade::response`].
+//! - `Modes`: the solution, its numpy arrays made on first access (a solve
+//!   from Python costs the Rust solve plus one object).
+//! - `InputError`: located diagnostics, `(file, line, col, message)`, the
+//!   same the command line renders.
+//!
+//! Every solve releases the GIL (`Python::detach`).
+
+use auxblade::constraints::ConstraintSet;
+use auxblade::modal::{self, Kind, Method, Options, Solution};
+use auxblade::model::readers::{read_blade, ReadOptions};
+use auxblade::model::Blade;
+use auxblade::response::{self, Initial, Probe, SimulateOptions};
+use auxblade::study::{Study, StudyError};
+use auxblade::sweep::{Axis, Grid, RunOptions, Spec, Sweep, Written};
+use num_complex::Complex64;
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use pyo3::exceptions::PyRuntimeError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use std::sync::Arc;
+
+/// The CLI's allocator, for the same per-point allocation cost in sweeps
+/// (Rust allocations of this module only; Python's own are untouched).
+#[global_allocator]
+static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
+pyo3::create_exception!(
+    _auxblade,
+    InputError,
+    pyo3::exceptions::PyValueError,
+    "Bad input: a blade file, conditions or parameters that cannot be used. `.diagnostics` lists (file, line, col, message), line and col 1-based (0 when there is no location)."
+);
+
+/// One located problem: (file, line, col, message).
+type Diag = (String, u32, u32, String);
+
+/// An [`InputError`] with its message (one `file:line:col: message` line
+/// per diagnostic) and `.diagnostics`.
+fn input_error(py: Python<'_>, diags: Vec<Diag>) -> PyErr {
+    let text: Vec<String> =
+        diags.iter().map(|(f, l, c, m)| if *l == 0 { format!("{f}: {m}") } else { format!("{f}:{l}:{c}: {m}") }).collect();
+    let err = InputError::new_err(text.join("\n"));
+    let list: Vec<Bound<'_, PyTuple>> = diags
+        .into_iter()
+        .filter_map(|(f, l, c, m)| {
+            PyTuple::new(
+                py,
+                [
+                    f.into_pyobject(py).ok()?.into_any(),
+                    l.into_pyobject(py).ok()?.into_any(),
+                    c.into_pyobject(py).ok()?.into_any(),
+                    m.into_pyobject(py).ok()?.into_any(),
+                ],
+            )
+            .ok()
+        })
+        .collect();
+    if let Ok(list) = PyList::new(py, list) {
+        let _ = err.value(py).setattr("diagnostics", list);
+    }
+    err
+}
+
+/// A problem with no place in a file.
+fn plain_error(py: Python<'_>, file: &str, message: impl Into<String>) -> PyErr {
+    input_error(py, vec![(file.to_string(), 0, 0, message.into())])
+}
+
+/// A [`StudyError`] located at the condition it names, as the command line
+/// does.
+fn study_error(py: Python<'_>, set: &ConstraintSet, e: StudyError) -> PyErr {
+    match e {
+        StudyError::Assemble(a) => {
+            let (l, c) = a.origin().map_or((0, 0), |o| (o.line as u32, o.col as u32));
+            input_error(py, vec![(set.name.clone(), l, c, a.message())])
+        }
+        StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, dependent } => {
+            let mut d: Vec<Diag> = dependent
+                .iter()
+                .map(|&c| {
+                    let o = &set.conditions[c].origin;
+                    (
+                        set.name.clone(),
+                        o.line as u32,
+                        o.col as u32,
+                        format!("`{}` is linearly dependent on the others (rank {rank} of {rows} rows)", o.text),
+                    )
+                })
+                .collect();
+            if d.is_empty() {
+                d.push((set.name.clone(), 0, 0, format!("the conditions are linearly dependent (rank {rank} of {rows} rows)")));
+            }
+            input_error(py, d)
+        }
+        StudyError::Eigen { error: modal::EigenError::NoConvergence, .. } => {
+            PyRuntimeError::new_err("the eigen decomposition did not converge")
+        }
+        e => plain_error(py, &set.name, e.to_string()),
+    }
+}
+
+/// SI overrides and a rotor speed (rpm), if given.
+type Overrides = (Vec<(String, f64)>, Option<f64>);
+
+/// Parameter values from Python (in each parameter's declared unit:
+/// degrees for `param d3 = 30 deg`, as a bare `--set d3=30` is) as SI
+/// overrides, and `rotor_speed_rpm` apart.
+fn overrides(py: Python<'_>, set: &ConstraintSet, params: Option<&Bound<'_, PyDict>>) -> PyResult<Overrides> {
+    let mut out = Vec::new();
+    let mut rpm = None;
+    let Some(params) = params else { return Ok((out, rpm)) };
+    for (k, v) in params.iter() {
+        let name: String = k.extract()?;
+        let value: f64 = v.extract().map_err(|_| {
+            plain_error(
+                py,
+                &set.name,
+                format!("parameter `{name}`: expected a number, got {}", v.get_type().name().map(|n| n.to_string()).unwrap_or_default()),
+            )
+        })?;
+        if !value.is_finite() {
+            return Err(plain_error(py, &set.name, format!("parameter `{name}` = {value}: values must be finite")));
+        }
+        if name == "rotor_speed_rpm" {
+            if value < 0.0 {
+                return Err(plain_error(py, &set.name, "rotor_speed_rpm: the rotor speed must be ≥ 0 rpm"));
+            }
+            rpm = Some(value);
+            continue;
+        }
+        match set.param_index(&name) {
+            Some(i) => out.push((name, set.params[i].from_declared(value))),
+            None => {
+                let names = set.params.iter().map(|q| q.name.as_str()).chain(["rotor_speed_rpm"]);
+                let hint =
+                    auxblade_grammar::diag::did_you_mean(&name, names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+                return Err(plain_error(py, &set.name, format!("`{name}` is not a parameter of {}{hint}", set.name)));
+            }
+        }
+    }
+    Ok((out, rpm))
+}
+
+/// A blade and its conditions, assembled once (Eqs. 1, 2, 16–18).
+#[pyclass(subclass, module = "auxblade")]
+struct Model {
+    study: Arc<Study>,
+    show_artefacts: bool,
+}
+
+/// The method names of `method=`.
+fn method(name: &str) -> Option<Method> {
+    Some(match name {
+        "auto" => Method::Auto,
+        "pencil" => Method::Pencil,
+        "null-space" | "null_space" => Method::NullSpace,
+        "reduced" => Method::Reduced,
+        _ => return None,
+    })
+}
+
+impl Model {
+    fn with(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<Study>> {
+        let (o, rpm) = overrides(py, &self.study.set, params)?;
+        if o.is_empty() && rpm.is_none() {
+            return Ok(self.study.clone());
+        }
+        let study = &self.study;
+        py.detach(|| study.rebind(&o, rpm)).map(Arc::new).map_err(|e| study_error(py, &self.study.set, e))
+    }
+}
+
+#[pymethods]
+impl Model {
+    /// Build from normalised arguments (the Python `auxblade.Model` does the
+    /// normalising): a blade file path or a blade dict as JSON (None: the paper's
+    /// sample blade), the conditions' name and text (None: the blade file's
+    /// root conditions).
+    #[new]
+    #[pyo3(signature = (blade_path=None, blade_json=None, aux_name=None, aux_text=None, ignore=Vec::new(), linearize=false, method_name="auto", show_artefacts=false, coordinates=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        blade_path: Option<String>,
+        blade_json: Option<String>,
+        aux_name: Option<String>,
+        aux_text: Option<String>,
+        ignore: Vec<String>,
+        linearize: bool,
+        method_name: &str,
+        show_artefacts: bool,
+        coordinates: Option<usize>,
+    ) -> PyResult<Model> {
+        let (mut blade, implied) = match (&blade_path, &blade_json) {
+            (Some(p), _) => {
+                let input = read_blade(std::path::Path::new(p), &ReadOptions { ignore }).map_err(|e| {
+                    let file = e.file.as_ref().map_or_else(|| p.clone(), |f| f.display().to_string());
+                    let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+                    let msg = match &e.hint {
+                        Some(h) => format!("{msg} (hint: {h})"),
+                        None => msg,
+                    };
+                    input_error(py, vec![(file, e.line, e.col, msg)])
+                })?;
+                (input.blade, input.root_conditions)
+            }
+            (None, Some(json)) => {
+                // The dict in the TOML format (TOML has no null: a None in
+                // the dict is an error of the dict), read by the one reader.
+                let text = serde_json::from_str::<toml::Value>(json)
+                    .map_err(|e| e.to_string())
+                    .and_then(|v| toml::to_string(&v).map_err(|e| e.to_string()))
+                    .map_err(|e| plain_error(py, "<blade dict>", format!("not a blade table: {e}")))?;
+                let b = Blade::from_toml_str(&text).map_err(|e| {
+                    let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+                    input_error(py, vec![("<blade dict>".into(), 0, 0, msg)])
+                })?;
+                (b, None)
+            }
+            (None, None) => (Blade::paper_sample(), None),
+        };
+        if let Some(k) = coordinates {
+            if !(1..=auxblade::model::blade::Coordinates::MAX_PER_SERIES).contains(&k) {
+                return Err(plain_error(
+                    py,
+                    "coordinates",
+                    format!("coordinates = {k}: from 1 to {} per series", auxblade::model::blade::Coordinates::MAX_PER_SERIES),
+                ));
+            }
+            blade = blade.with_coordinates(auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..blade.coordinates });
+        }
+        let (name, text) =
+            match (aux_name, aux_text, implied) {
+                (Some(n), Some(t), _) => (n, t),
+                (None, Some(t), _) => ("<aux>".to_string(), t),
+                (_, None, Some(t)) => (format!("{} (root conditions)", blade_path.unwrap_or_default()), t),
+                _ => return Err(plain_error(
+                    py,
+                    "aux",
+                    "aux= is required: the blade implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)",
+                )),
+            };
+        let mut set = ConstraintSet::from_text(&name, &text).map_err(|ds| {
+            let index = auxblade_grammar::LineIndex::new(&text);
+            input_error(
+                py,
+                ds.0.iter()
+                    .map(|d| {
+                        let (l, c) = index.line_col(&text, d.span.start);
+                        let msg = match &d.help {
+                            Some(h) => format!("{} [{}] (hint: {h})", d.message, d.code.as_str()),
+                            None => format!("{} [{}]", d.message, d.code.as_str()),
+                        };
+                        (name.clone(), l as u32, c as u32, msg)
+                    })
+                    .collect(),
+            )
+        })?;
+        let nonlinear = set.nonlinear();
+        if linearize {
+            for &i in &nonlinear {
+                set.conditions[i].nonlinear = None;
+            }
+        }
+        let method = method(method_name)
+            .ok_or_else(|| plain_error(py, "method", format!("method `{method_name}`: one of auto, pencil, null-space, reduced")))?;
+        let study = py
+            .detach(|| Study::new(blade, set.clone(), &[], Options { method, ..Options::default() }))
+            .map_err(|e| study_error(py, &set, e))?;
+        Ok(Model { study: Arc::new(study), show_artefacts })
+    }
+
+    /// The declared parameters and their defaults, in the declared unit
+    /// (degrees for `param d3 = 30 deg`; None when there is no default).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for p in &self.study.set.params {
+            d.set_item(&p.name, p.default.map(|v| p.show(v)))?;
+        }
+        Ok(d)
+    }
+
+    /// The unit of each parameter's values: `deg`, `rad`, or None (SI).
+    #[getter]
+    fn parameter_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for p in &self.study.set.params {
+            d.set_item(&p.name, p.unit.map(|u| u.name()))?;
+        }
+        Ok(d)
+    }
+
+    /// The conditions' name (the file, or `<aux>`).
+    #[getter]
+    fn name(&self) -> String {
+        self.study.set.name.clone()
+    }
+
+    /// The number of generalized coordinates N (q has N entries).
+    #[getter]
+    fn n_coordinates(&self) -> usize {
+        self.study.model.n()
+    }
+
+    /// The rotor speed (rpm) of the blade.
+    #[getter]
+    fn rotor_speed_rpm(&self) -> f64 {
+        self.study.blade.rotor_speed_rpm
+    }
+
+    /// Names of the generalized coordinates (`q_v1`, …) and of the
+    /// multipliers (`lambda@LINE:COL`), as the command line's columns.
+    #[getter]
+    fn coordinate_names(&self) -> Vec<String> {
+        self.study.coordinate_names()
+    }
+
+    #[getter]
+    fn multiplier_names(&self) -> Vec<String> {
+        self.study.multiplier_names()
+    }
+
+    /// Seconds for `reps` Rust solves of this model ([`Study::solve`]),
+    /// timed inside Rust: the reference of the Python overhead benchmark
+    /// (python/benches/bench_python.py). Not part of the API.
+    fn _rust_solve_seconds(&self, py: Python<'_>, reps: usize) -> PyResult<f64> {
+        let study = &self.study;
+        py.detach(|| {
+            let t = std::time::Instant::now();
+            for _ in 0..reps {
+                std::hint::black_box(study.solve())?;
+            }
+            Ok::<_, StudyError>(t.elapsed().as_secs_f64())
+        })
+        .map_err(|e| study_error(py, &self.study.set, e))
+    }
+
+    /// The assembly's warnings, one line each.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.study.warnings().iter().map(|w| w.describe(&self.study.set)).collect()
+    }
+
+    /// Solve Eq. (28) with `params` bound over the defaults.
+    #[pyo3(signature = (**params))]
+    fn modes(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Modes> {
+        let study = self.with(py, params)?;
+        let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
+        Ok(Modes::new(study, sol, self.show_artefacts))
+    }
+
+    /// Error estimates of the listed modes (|s − s_fine| / |s_fine| against
+    /// a solve with more coordinates; None where no mode matched or at the
+    /// cap), as `auxblade modes` gives.
+    #[pyo3(signature = (**params))]
+    fn error_estimates<'py>(&self, py: Python<'py>, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let study = self.with(py, params)?;
+        let set = study.set.clone();
+        let show = self.show_artefacts;
+        let (sol, est) = py
+            .detach(|| {
+                let sol = study.solve()?;
+                let est = study.error_estimates(&sol)?;
+                Ok::<_, StudyError>((sol, est))
+            })
+            .map_err(|e| study_error(py, &set, e))?;
+        let v: Vec<f64> = sol
+            .modes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| show || m.kind == Kind::Blade)
+            .map(|(i, _)| est.as_ref().and_then(|e| e.per_mode[i]).unwrap_or(f64::NAN))
+            .collect();
+        Ok(PyArray1::from_vec(py, v))
+    }
+
+    /// Mode `mode` (1-based, as listed) sampled at `points` stations:
+    /// x and the complex fields v, w, phi, M_eta, M_zeta, M_x.
+    #[pyo3(signature = (mode, points=50, **params))]
+    fn shapes<'py>(
+        &self,
+        py: Python<'py>,
+        mode: usize,
+        points: usize,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let m = self.modes(py, params)?;
+        let Some(md) = mode.checked_sub(1).and_then(|i| m.listed.get(i)) else {
+            return Err(plain_error(
+                py,
+                &self.study.set.name,
+                format!("mode {mode}: there are {} modes (1..={})", m.listed.len(), m.listed.len()),
+            ));
+        };
+        if points < 2 {
+            return Err(plain_error(py, &self.study.set.name, "points: at least 2"));
+        }
+        let shape = py.detach(|| modal::shapes::shape(&m.study.model, md, points));
+        let d = PyDict::new(py);
+        d.set_item("x", PyArray1::from_slice(py, &shape.x))?;
+        for (name, _, vals) in shape.named_fields() {
+            d.set_item(name, PyArray1::from_slice(py, vals))?;
+        }
+        Ok(d)
+    }
+
+    /// A sweep over `grid` (name → values in the declared unit, first axis
+    /// outermost): the columns of the command line's CSV as arrays. With
+    /// `shard = (i, n)`, shard i of n of the grid
+    /// ([`auxblade::sweep::Grid::shard`], as `sweep --shard` solves it), its
+    /// points numbered as in the whole grid.
+    #[pyo3(signature = (grid, track=true, threads=None, count=None, shard=None, **params))]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        grid: &Bound<'py, PyDict>,
+        track: bool,
+        threads: Option<usize>,
+        count: Option<usize>,
+        shard: Option<(usize, usize)>,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let study = self.with(py, params)?;
+        let set = &study.set;
+        if grid.is_empty() || grid.len() > auxblade::sweep::MAX_AXES {
+            return Err(plain_error(py, &set.name, format!("grid: from 1 to {} axes, got {}", auxblade::sweep::MAX_AXES, grid.len())));
+        }
+        let mut axes = Vec::new();
+        for (k, v) in grid.iter() {
+            let name: String = k.extract()?;
+            let values: Vec<f64> =
+                v.extract().map_err(|_| plain_error(py, &set.name, format!("grid `{name}`: expected a sequence of numbers")))?;
+            if params.is_some_and(|p| p.contains(&name).unwrap_or(false)) {
+                return Err(plain_error(py, &set.name, format!("`{name}` is both varied and set: drop one")));
+            }
+            let axis = Axis::resolve(set, &name, Spec::List(values), Written::default())
+                .map_err(|e| plain_error(py, &set.name, format!("grid `{name}`: {e}")))?;
+            axes.push(axis);
+        }
+        let (grid, first_point) = match shard {
+            None => (Grid { axes }, 0),
+            Some((i, n)) => {
+                let s = Grid { axes }.shard(i, n).map_err(|e| plain_error(py, "shard", format!("shard {i}/{n}: {e}")))?;
+                (s.grid, s.first_point)
+            }
+        };
+        if grid.len() > auxblade::sweep::MAX_POINTS {
+            return Err(plain_error(
+                py,
+                &set.name,
+                format!("the grid has {} points, more than the {} one run takes: shard it", grid.len(), auxblade::sweep::MAX_POINTS),
+            ));
+        }
+        let units: Vec<auxblade::sweep::AxisUnit> = grid.axes.iter().map(|a| a.unit).collect();
+        let columns: Vec<String> = grid.axes.iter().map(Axis::column).collect();
+        let mut sw =
+            Sweep::new(&study.model, set, study.params.clone(), grid, study.options).map_err(|e| study_error(py, set, e.into()))?;
+        sw.show_artefacts = self.show_artefacts;
+        let n_modes = study.model.n() - study.system.n_lambda();
+        let count = count.or((n_modes > auxblade::sweep::DEFAULT_COUNT).then_some(auxblade::sweep::DEFAULT_COUNT));
+        let opts = RunOptions { threads: threads.unwrap_or(0), track, count, progress: None };
+        let mut cols = SweepColumns::new(columns.len());
+        let res = py.detach(|| {
+            sw.run(
+                opts,
+                |_, _| {},
+                |r, _| {
+                    cols.push(r, &units, first_point);
+                    Ok(())
+                },
+            )
+        });
+        if let Err(e) = res {
+            return Err(match e {
+                auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Assemble { point, source }) => {
+                    let at = source.origin().map(|o| (o.line as u32, o.col as u32)).unwrap_or((0, 0));
+                    input_error(py, vec![(set.name.clone(), at.0, at.1, format!("point {}: {}", first_point + point, source.message()))])
+                }
+                auxblade::sweep::RunError::Point(auxblade::sweep::SweepError::Eigen { point, source }) => {
+                    plain_error(py, &set.name, format!("point {}: {source}", first_point + point))
+                }
+                other => PyRuntimeError::new_err(other.to_string()),
+            });
+        }
+        cols.into_dict(py, &columns, first_point)
+    }
+
+    /// A time response (generalized-α): t, the probes, q, q̇, λ per kept step.
+    #[pyo3(signature = (t_end, dt, probes=Vec::new(), rho_inf=0.9, forcing_omega=0.0, mode=None, amplitude=1.0, q0=None, v0=None, every=1, **params))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        t_end: f64,
+        dt: f64,
+        probes: Vec<String>,
+        rho_inf: f64,
+        forcing_omega: f64,
+        mode: Option<usize>,
+        amplitude: f64,
+        q0: Option<Vec<f64>>,
+        v0: Option<Vec<f64>>,
+        every: usize,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let study = self.with(py, params)?;
+        let probes = self.probes(py, &study, &probes)?;
+        let n = study.model.n();
+        let initial = match (mode, q0, v0) {
+            (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+                return Err(plain_error(py, &study.set.name, "give mode= or q0=/v0=, not both"))
+            }
+            (Some(k), None, None) => Initial::Mode { index: self.solve_index(py, &study, k)?, amplitude },
+            (None, None, None) => Initial::Rest,
+            (None, q, v) => Initial::State { q: q.unwrap_or_else(|| vec![0.0; n]), v: v.unwrap_or_else(|| vec![0.0; n]) },
+        };
+        let opts = SimulateOptions { t_end, dt, rho_inf, forcing_omega, initial, every };
+        let hist = py.detach(|| response::simulate(&study, &probes, &opts)).map_err(|e| plain_error(py, &study.set.name, e.to_string()))?;
+        let d = PyDict::new(py);
+        d.set_item("t", PyArray1::from_slice(py, &hist.t))?;
+        for (p, v) in probes.iter().zip(&hist.probes) {
+            d.set_item(&p.name, PyArray1::from_slice(py, v))?;
+        }
+        d.set_item("q", matrix(py, &hist.q, n)?)?;
+        d.set_item("v", matrix(py, &hist.v, n)?)?;
+        d.set_item("lambda", matrix(py, &hist.lambda, study.system.n_lambda())?)?;
+        d.set_item("energy", PyArray1::from_slice(py, &hist.energy))?;
+        d.set_item("dt", hist.dt)?;
+        d.set_item("max_residual", hist.max_residual)?;
+        d.set_item("warnings", hist.warnings.iter().map(|w| format!("{w:?}")).collect::<Vec<_>>())?;
+        Ok(d)
+    }
+
+    /// The steady harmonic response: at forcing frequencies `omega` (rad/s),
+    /// or at harmonics k = `harmonics` of the rotor speed (periodic loads in
+    /// Ωt). Complex amplitudes of every probe and multiplier.
+    #[pyo3(signature = (omega=None, harmonics=None, probes=Vec::new(), **params))]
+    fn respond<'py>(
+        &self,
+        py: Python<'py>,
+        omega: Option<Vec<f64>>,
+        harmonics: Option<Vec<usize>>,
+        probes: Vec<String>,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let study = self.with(py, params)?;
+        let probes = self.probes(py, &study, &probes)?;
+        let name = study.set.name.clone();
+        let forcing = response::Forcing::new(&study).map_err(|e| plain_error(py, &name, e))?;
+        let results = match (omega, harmonics) {
+            (Some(w), None) => {
+                if w.iter().any(|&x| x.is_nan() || x < 0.0 || !x.is_finite()) {
+                    return Err(plain_error(py, &name, "omega: forcing frequencies must be finite and ≥ 0 rad/s"));
+                }
+                py.detach(|| response::frequency_response(&study.system, &forcing, &w))
+                    .map_err(|e| plain_error(py, &name, e.to_string()))?
+            }
+            (None, Some(ks)) => {
+                let rotor = study.system.omega;
+                if rotor <= 0.0 {
+                    return Err(plain_error(py, &name, "harmonics: the rotor speed is 0, so the loads have no period in Ωt"));
+                }
+                py.detach(|| response::periodic_response(&study.system, &forcing, rotor, &ks))
+                    .map_err(|e| plain_error(py, &name, e.to_string()))?
+                    .0
+            }
+            _ => return Err(plain_error(py, &name, "give omega= or harmonics=, one of them")),
+        };
+        let d = PyDict::new(py);
+        d.set_item("omega", PyArray1::from_vec(py, results.iter().map(|h| h.omega).collect::<Vec<_>>()))?;
+        if results.iter().any(|h| h.k.is_some()) {
+            d.set_item("k", results.iter().map(|h| h.k.unwrap_or(0)).collect::<Vec<_>>())?;
+        }
+        // The probes and multipliers as the command line writes them.
+        for (name, v) in response::harmonic::columns(&study, &probes, &results) {
+            d.set_item(name, PyArray1::from_vec(py, v))?;
+        }
+        let n = study.model.n();
+        let q: Vec<Vec<Complex64>> = results.iter().map(|h| h.q.clone()).collect();
+        d.set_item("q", matrix(py, &q, n)?)?;
+        let l: Vec<Vec<Complex64>> = results.iter().map(|h| h.lambda.clone()).collect();
+        d.set_item("lambda", matrix(py, &l, study.system.n_lambda())?)?;
+        Ok(d)
+    }
+}
+
+impl Model {
+    fn probes(&self, py: Python<'_>, study: &Study, texts: &[String]) -> PyResult<Vec<Probe>> {
+        texts.iter().map(|t| Probe::new(study, t).map_err(|e| plain_error(py, &format!("probe `{t}`"), e.to_string()))).collect()
+    }
+
+    /// The index in the solve's order of listed mode `k` (1-based).
+    fn solve_index(&self, py: Python<'_>, study: &Study, k: usize) -> PyResult<usize> {
+        let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
+        let listed: Vec<usize> = (0..sol.modes.len()).filter(|&i| self.show_artefacts || sol.modes[i].kind == Kind::Blade).collect();
+        k.checked_sub(1)
+            .and_then(|i| listed.get(i).copied())
+            .ok_or_else(|| plain_error(py, &study.set.name, format!("mode {k}: there are {} modes (1..={})", listed.len(), listed.len())))
+    }
+}
+
+/// Rows of equal length `n` as a 2-D array.
+fn matrix<'py, T: numpy::Element + Copy>(py: Python<'py>, rows: &[Vec<T>], n: usize) -> PyResult<Bound<'py, PyArray2<T>>> {
+    let flat: Vec<T> = rows.iter().flat_map(|r| r.iter().copied()).collect();
+    PyArray1::from_vec(py, flat).reshape([rows.len(), n])
+}
+
+/// The columns of a sweep as they are filled.
+struct SweepColumns {
+    values: Vec<Vec<f64>>,
+    point: Vec<i64>,
+    mode: Vec<i64>,
+    track: Vec<i64>,
+    re: Vec<f64>,
+    im: Vec<f64>,
+    freq: Vec<f64>,
+    per_rev: Vec<f64>,
+    zeta: Vec<f64>,
+    dominant: Vec<u8>,
+    kind: Vec<u8>,
+    points: usize,
+}
+
+impl SweepColumns {
+    fn new(n_axes: usize) -> SweepColumns {
+        SweepColumns {
+            values: vec![Vec::new(); n_axes],
+            point: Vec::new(),
+            mode: Vec::new(),
+            track: Vec::new(),
+            re: Vec::new(),
+            im: Vec::new(),
+            freq: Vec::new(),
+            per_rev: Vec::new(),
+            zeta: Vec::new(),
+            dominant: Vec::new(),
+            kind: Vec::new(),
+            points: 0,
+        }
+    }
+
+    /// The rows of one point, as the CSV's (track ids from 1, −1 when not
+    /// tracked; per_rev NaN at Ω = 0).
+    fn push(&mut self, r: &auxblade::sweep::PointResult, units: &[auxblade::sweep::AxisUnit], first_point: usize) {
+        self.points += 1;
+        for (k, m) in r.modes.iter().enumerate() {
+            for ((col, v), u) in self.values.iter_mut().zip(&r.values).zip(units) {
+                col.push(u.show(*v));
+            }
+            self.point.push((first_point + r.point) as i64);
+            self.mode.push(k as i64 + 1);
+            self.track.push(m.track.map_or(-1, |t| t as i64 + 1));
+            self.re.push(m.s.re);
+            self.im.push(m.s.im);
+            self.freq.push(m.frequency_rad_s);
+            self.per_rev.push(if r.omega > 0.0 { m.frequency_rad_s / r.omega } else { f64::NAN });
+            self.zeta.push(m.damping_ratio);
+            self.dominant.push(m.dominant as u8);
+            self.kind.push(u8::from(m.kind == Kind::Artefact));
+        }
+    }
+
+    fn into_dict<'py>(self, py: Python<'py>, axis_columns: &[String], first_point: usize) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (name, v) in axis_columns.iter().zip(self.values) {
+            d.set_item(name, PyArray1::from_vec(py, v))?;
+        }
+        let hz: Vec<f64> = self.freq.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect();
+        d.set_item("point", PyArray1::from_vec(py, self.point))?;
+        d.set_item("mode", PyArray1::from_vec(py, self.mode))?;
+        d.set_item("track", PyArray1::from_vec(py, self.track))?;
+        d.set_item("eigenvalue_re", PyArray1::from_vec(py, self.re))?;
+        d.set_item("eigenvalue_im", PyArray1::from_vec(py, self.im))?;
+        d.set_item("frequency_rad_s", PyArray1::from_vec(py, self.freq))?;
+        d.set_item("frequency_hz", PyArray1::from_vec(py, hz))?;
+        d.set_item("per_rev", PyArray1::from_vec(py, self.per_rev))?;
+        d.set_item("damping_ratio", PyArray1::from_vec(py, self.zeta))?;
+        // Family codes (0 lag, 1 flap, 2 torsion): the Python side maps
+        // them to the names the CSV holds.
+        d.set_item("dominant", PyArray1::from_vec(py, self.dominant))?;
+        d.set_item("kind", PyArray1::from_vec(py, self.kind))?;
+        d.set_item("__points__", self.points)?;
+        d.set_item("__first_point__", first_point)?;
+        Ok(d)
+    }
+}
+
+/// The modes of one solve, listed as the command line lists them (blade
+/// modes, plus artefact roots when the model shows them), sorted by
+/// frequency. Arrays are made on access.
+#[pyclass(frozen, module = "auxblade")]
+struct Modes {
+    study: Arc<Study>,
+    listed: Vec<modal::Mode>,
+    method: Method,
+    warnings: Vec<String>,
+}
+
+impl Modes {
+    fn new(study: Arc<Study>, sol: Solution, show_artefacts: bool) -> Modes {
+        let listed = sol.modes.into_iter().filter(|m| show_artefacts || m.kind == Kind::Blade).collect();
+        Modes { study, listed, method: sol.method, warnings: sol.warnings }
+    }
+
+    fn column<'py>(&self, py: Python<'py>, f: impl Fn(&modal::Mode) -> f64) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.listed.iter().map(f).collect())
+    }
+}
+
+#[pymethods]
+impl Modes {
+    fn __len__(&self) -> usize {
+        self.listed.len()
+    }
+
+    fn __repr__(&self) -> String {
+        let f: Vec<String> = self.listed.iter().take(6).map(|m| auxblade_grammar::diag::fmt_g(m.frequency_hz)).collect();
+        format!("<auxblade.Modes: {} modes, {} Hz{}>", self.listed.len(), f.join(", "), if self.listed.len() > 6 { ", …" } else { "" })
+    }
+
+    /// s = Re + i·Im (1/s), complex128.
+    #[getter]
+    fn eigenvalues<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<Complex64>> {
+        PyArray1::from_vec(py, self.listed.iter().map(|m| Complex64::new(m.eigenvalue[0], m.eigenvalue[1])).collect())
+    }
+    #[getter]
+    fn frequency_hz<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.frequency_hz)
+    }
+    #[getter]
+    fn frequency_rad_s<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.frequency_rad_s)
+    }
+    /// frequency / Ω; NaN at Ω = 0.
+    #[getter]
+    fn per_rev<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.per_rev.unwrap_or(f64::NAN))
+    }
+    #[getter]
+    fn damping_ratio<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.damping_ratio)
+    }
+    /// Relative residual of each mode on the unscaled pencil.
+    #[getter]
+    fn residual<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.column(py, |m| m.residual)
+    }
+    /// `lag`, `flap` or `torsion`: the family with most kinetic energy.
+    #[getter]
+    fn dominant(&self) -> Vec<&'static str> {
+        self.listed.iter().map(|m| m.dominant.name()).collect()
+    }
+    /// `blade` or `artefact`.
+    #[getter]
+    fn kind(&self) -> Vec<&'static str> {
+        self.listed.iter().map(|m| m.kind.name()).collect()
+    }
+    #[getter]
+    fn stable<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_vec(py, self.listed.iter().map(|m| m.stable).collect())
+    }
+    /// Kinetic-energy fractions (modes × 3: lag, flap, torsion).
+    #[getter]
+    fn fractions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows: Vec<Vec<f64>> = self.listed.iter().map(|m| m.fractions.to_vec()).collect();
+        matrix(py, &rows, 3)
+    }
+    /// Eigenvectors q (modes × N), largest component 1.
+    #[getter]
+    fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+        let rows: Vec<Vec<Complex64>> = self.listed.iter().map(|m| m.q.clone()).collect();
+        matrix(py, &rows, self.study.model.n())
+    }
+    /// Multipliers λ, the constraint reactions (modes × rows), same scaling.
+    #[getter]
+    fn reactions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
+        let rows: Vec<Vec<Complex64>> = self.listed.iter().map(|m| m.lambda.clone()).collect();
+        matrix(py, &rows, self.study.system.n_lambda())
+    }
+    /// The eigen method used (`null-space`, `reduced`, `pencil`).
+    #[getter]
+    fn method(&self) -> String {
+        format!("{:?}", self.method)
+    }
+    /// The solve's warnings.
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.warnings.clone()
+    }
+    /// The rotor speed (rpm) of this solve.
+    #[getter]
+    fn rotor_speed_rpm(&self) -> f64 {
+        self.study.blade.rotor_speed_rpm
+    }
+
+    /// The modes in plain Python types (lists of floats, complex numbers
+    /// and strings), for JSON or any consumer without numpy.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        let m = &self.listed;
+        d.set_item("eigenvalues", m.iter().map(|m| Complex64::new(m.eigenvalue[0], m.eigenvalue[1])).collect::<Vec<_>>())?;
+        d.set_item("frequency_hz", m.iter().map(|m| m.frequency_hz).collect::<Vec<_>>())?;
+        d.set_item("frequency_rad_s", m.iter().map(|m| m.frequency_rad_s).collect::<Vec<_>>())?;
+        d.set_item("per_rev", m.iter().map(|m| m.per_rev).collect::<Vec<_>>())?;
+        d.set_item("damping_ratio", m.iter().map(|m| m.damping_ratio).collect::<Vec<_>>())?;
+        d.set_item("residual", m.iter().map(|m| m.residual).collect::<Vec<_>>())?;
+        d.set_item("dominant", self.dominant())?;
+        d.set_item("kind", self.kind())?;
+        d.set_item("stable", m.iter().map(|m| m.stable).collect::<Vec<_>>())?;
+        d.set_item("fractions", m.iter().map(|m| m.fractions.to_vec()).collect::<Vec<_>>())?;
+        d.set_item("q", m.iter().map(|m| m.q.clone()).collect::<Vec<_>>())?;
+        d.set_item("reactions", m.iter().map(|m| m.lambda.clone()).collect::<Vec<_>>())?;
+        d.set_item("method", self.method())?;
+        d.set_item("rotor_speed_rpm", self.rotor_speed_rpm())?;
+        Ok(d)
+    }
+}
+
+/// The block of `n` outer values that shard `index` of `count` holds
+/// ([`auxblade::sweep::shard_range`], the split `sweep --shard` uses).
+#[pyfunction]
+fn shard_range(py: Python<'_>, n: usize, index: usize, count: usize) -> PyResult<(usize, usize)> {
+    if count == 0 || index >= count {
+        return Err(plain_error(
+            py,
+            "shard",
+            format!("shard {index}/{count}: the index must be below the count, and the count at least 1"),
+        ));
+    }
+    if count > n {
+        return Err(plain_error(py, "shard", format!("{count} shards of an outermost axis of {n} values: at most {n} shards")));
+    }
+    let r = auxblade::sweep::shard_range(n, index, count);
+    Ok((r.start, r.end))
+}
+
+#[pymodule]
+fn _auxblade(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<Model>()?;
+    m.add_class::<Modes>()?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add_function(wrap_pyfunction!(shard_range, m)?)?;
+    m.add("FAMILIES", (modal::Family::Lag.name(), modal::Family::Flap.name(), modal::Family::Torsion.name()))?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

@@ -35,6 +35,11 @@ pub fn register_input(path: &Path) {
     }
 }
 
+/// The files this run has read so far (canonical paths, in read order).
+pub fn inputs() -> Vec<PathBuf> {
+    INPUTS.lock().map(|v| v.clone()).unwrap_or_default()
+}
+
 /// Refuse a path that is an input of this run, before anything is written (a command with
 /// several outputs checks them all first).
 pub fn check_not_input(path: &Path) -> Result<(), CliError> {

@@ -41,24 +41,8 @@ fn response_error(study: &Study, e: ResponseError) -> CliError {
 }
 
 fn warn(study: &Study, w: &ResponseWarning) {
-    match w {
-        ResponseWarning::Projected { q, v } => eprintln!(
-            "note: {}: the initial state was projected onto the conditions at t = 0 (‖Δq‖ {q:.2e}, ‖Δq̇‖/ω_ref {v:.2e} of the state's size, mass-weighted)",
-            study.set.name
-        ),
-        ResponseWarning::Residual { max, t } => eprintln!(
-            "warning: {}: a condition's residual reached {max:.1e} of its terms at t = {t} s (above 1e-9): the step matrix is ill-conditioned; check for nearly dependent conditions",
-            study.set.name
-        ),
-        ResponseWarning::InitialNonlinear { residual } => eprintln!(
-            "note: {}: the initial state leaves a nonlinear condition's residual at {residual:.1e} of its terms (initial values satisfy the linearization); the first step moves the blade onto it",
-            study.set.name
-        ),
-        ResponseWarning::HarmonicsAbove { residual } => eprintln!(
-            "warning: {}: the loads hold harmonics above the largest asked ({residual:.1e} of their size is left out)",
-            study.set.name
-        ),
-    }
+    let (level, text) = w.describe(&study.set.name);
+    eprintln!("{level}: {text}");
 }
 
 /// `--initial mode=K,amplitude=A`.

@@ -58,24 +58,37 @@ impl Digest {
         self.fnv1a64 = fnv1a(self.fnv1a64, bytes);
     }
 
-    /// The digest of a whole file.
-    fn of_file(path: &Path) -> std::io::Result<(Digest, Vec<u8>)> {
-        let bytes = std::fs::read(path)?;
-        let rows = bytes.iter().filter(|&&b| b == b'\n').count().saturating_sub(1);
+    /// The digest of a whole file, read in blocks (a shard of a large sweep
+    /// need not fit in memory).
+    fn of_file(path: &Path) -> std::io::Result<Digest> {
+        use std::io::Read;
+        let mut f = std::fs::File::open(path)?;
+        let mut buf = vec![0u8; 1 << 16];
         let mut d = Digest::default();
-        d.add(&bytes, rows);
-        Ok((d, bytes))
+        let mut lines = 0usize;
+        loop {
+            let k = f.read(&mut buf)?;
+            if k == 0 {
+                break;
+            }
+            lines += buf[..k].iter().filter(|&&b| b == b'\n').count();
+            d.add(&buf[..k], 0);
+        }
+        d.rows = lines.saturating_sub(1) as u64;
+        Ok(d)
     }
 }
 
 /// What makes two shards parts of one sweep: every input and option that
-/// changes the rows. Inputs are recorded by content (FNV-1a of the file),
-/// so shards run from different directories still match.
+/// changes the rows. Inputs are recorded by content (FNV-1a of each file
+/// read: the blade file, its section-property or ElastoDyn blade file, the
+/// `.aux`), so shards run from different directories still match.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Spec {
     pub program: String,
-    pub blade: String,
-    pub aux: String,
+    /// `fnv1a64:…` of every file read, in read order (none for the
+    /// built-in blade and root conditions implied by the blade file).
+    pub inputs: Vec<String>,
     pub set: Vec<String>,
     pub vary: Vec<String>,
     pub ignore: Vec<String>,
@@ -87,14 +100,11 @@ pub struct Spec {
     pub header: String,
 }
 
-/// A file's content hash as the spec records it; `built-in` without one.
-fn content(path: Option<&Path>) -> String {
-    match path {
-        None => "built-in".into(),
-        Some(p) => match std::fs::read(p) {
-            Ok(b) => format!("fnv1a64:{:016x}", fnv1a(FNV_BASIS, &b)),
-            Err(_) => format!("unreadable:{}", p.display()),
-        },
+/// A file's content hash as the spec records it.
+fn content(path: &Path) -> String {
+    match std::fs::read(path) {
+        Ok(b) => format!("fnv1a64:{:016x}", fnv1a(FNV_BASIS, &b)),
+        Err(_) => format!("unreadable:{}", path.display()),
     }
 }
 
@@ -103,8 +113,7 @@ impl Spec {
     pub fn of(a: &ProblemArgs, vary: &[String], track: bool, count: Option<usize>, header: &str) -> Spec {
         Spec {
             program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
-            blade: content(a.blade.as_deref()),
-            aux: content(a.aux.as_deref()),
+            inputs: crate::output::inputs().iter().map(|p| content(p)).collect(),
             set: a.set.clone(),
             vary: vary.to_vec(),
             ignore: a.ignore.clone(),
@@ -202,7 +211,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
         })?;
         let car: Sidecar = serde_json::from_str(&text)
             .map_err(|e| user(format!("error: {}:{}:{}: not a shard sidecar: {e}", car_path.display(), e.line(), e.column())))?;
-        let (digest, bytes) = Digest::of_file(f).map_err(|e| user(format!("error: cannot read `{}`: {e}", f.display())))?;
+        let digest = Digest::of_file(f).map_err(|e| user(format!("error: cannot read `{}`: {e}", f.display())))?;
         if digest != car.csv {
             return Err(user(format!(
                 "error: {}: the file does not match its sidecar (it holds {} bytes and {} rows, the shard wrote {} bytes and {} rows{}): it was cut short or changed since; run shard {}/{} again",
@@ -216,10 +225,10 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
                 car.shard.count
             )));
         }
-        shards.push((f.clone(), car, bytes));
+        shards.push((f.clone(), car));
     }
-    let (f0, first, _) = &shards[0];
-    for (f, car, _) in &shards[1..] {
+    let (f0, first) = &shards[0];
+    for (f, car) in &shards[1..] {
         if car.sweep != first.sweep || car.shard.count != first.shard.count || car.shard.total_points != first.shard.total_points {
             let what = spec_difference(&first.sweep, &car.sweep).unwrap_or_else(|| {
                 format!(
@@ -232,7 +241,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
     }
     let n = first.shard.count;
     let mut by_index: Vec<Option<usize>> = vec![None; n];
-    for (k, (f, car, _)) in shards.iter().enumerate() {
+    for (k, (f, car)) in shards.iter().enumerate() {
         if let Some(j) = by_index[car.shard.index] {
             return Err(user(format!("error: {} and {} are both shard {}/{n}", shards[j].0.display(), f.display(), car.shard.index)));
         }
@@ -250,8 +259,14 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
     text.push('\n');
     let mut next_point = 0usize;
     let mut offset = 0usize;
+    let flush = |stream: &mut crate::output::Stream, text: &mut String| -> Result<(), CliError> {
+        let r = stream.record(text.as_bytes());
+        text.clear();
+        r.map_err(|e| stream.error(e).unwrap_or_else(|| CliError::Internal("output closed".into())))
+    };
     for k in by_index.into_iter().flatten() {
-        let (f, car, bytes) = &shards[k];
+        use std::io::BufRead;
+        let (f, car) = &shards[k];
         if car.shard.first_point != next_point {
             return Err(user(format!(
                 "error: {}: shard {}/{n} starts at point {}, but the shards before it end at {next_point}",
@@ -261,20 +276,21 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
             )));
         }
         next_point += car.shard.points;
-        let body = std::str::from_utf8(bytes).map_err(|_| user(format!("error: {}: not UTF-8 text", f.display())))?;
-        let mut lines = body.lines();
-        if lines.next() != Some(header.as_str()) {
+        let read_err = |e: std::io::Error| user(format!("error: cannot read `{}`: {e}", f.display()));
+        let mut lines = std::io::BufReader::new(std::fs::File::open(f).map_err(read_err)?).lines();
+        if lines.next().transpose().map_err(read_err)?.as_deref() != Some(header.as_str()) {
             return Err(user(format!("error: {}:1: the header is not the sweep's", f.display())));
         }
         let mut largest = 0usize;
-        for line in lines {
-            let mut cols = line.split(',');
-            for (c, field) in cols.by_ref().enumerate() {
+        for (i, line) in lines.enumerate() {
+            let line = line.map_err(read_err)?;
+            for (c, field) in line.split(',').enumerate() {
                 if c > 0 {
                     text.push(',');
                 }
                 if c == track_col && !field.is_empty() {
-                    let t: usize = field.parse().map_err(|_| user(format!("error: {}: track `{field}` is not a number", f.display())))?;
+                    let t: usize =
+                        field.parse().map_err(|_| user(format!("error: {}:{}: track `{field}` is not a number", f.display(), i + 2)))?;
                     largest = largest.max(t);
                     text.push_str(itoa::Buffer::new().format(t + offset));
                 } else {
@@ -283,8 +299,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
             }
             text.push('\n');
             if text.len() > 1 << 20 {
-                stream.record(text.as_bytes()).map_err(|e| stream.error(e).unwrap_or_else(|| CliError::Internal("closed".into())))?;
-                text.clear();
+                flush(&mut stream, &mut text)?;
             }
         }
         offset += largest;
@@ -292,7 +307,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
     if next_point != first.shard.total_points {
         return Err(user(format!("error: merge: the shards hold {next_point} of the sweep's {} points", first.shard.total_points)));
     }
-    stream.record(text.as_bytes()).map_err(|e| stream.error(e).unwrap_or_else(|| CliError::Internal("closed".into())))?;
+    flush(&mut stream, &mut text)?;
     stream.finish()?;
     Ok(String::new())
 }

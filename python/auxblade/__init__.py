@@ -106,18 +106,16 @@ class Model(_auxblade.Model):
         elif blade is not None:
             blade_path = os.fspath(blade)
         aux_name, aux_text = _aux_source(aux)
-        return super().__new__(
-            cls,
-            blade_path,
-            blade_json,
-            aux_name,
-            aux_text,
-            list(ignore),
-            bool(linearize),
-            str(method),
-            bool(show_artefacts),
-            coordinates,
-        )
+        args = (blade_path, blade_json, aux_name, aux_text, list(ignore), bool(linearize), str(method), bool(show_artefacts), coordinates)
+        obj = super().__new__(cls, *args)
+        # What pickling needs to build the model again elsewhere: the
+        # conditions' text itself, so no shared file system is needed (a
+        # blade file is read again by path).
+        obj._args = args
+        return obj
+
+    def __reduce__(self):
+        return (_rebuild, (type(self), self._args))
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:  # the work is done in __new__
         pass
@@ -145,6 +143,12 @@ class Model(_auxblade.Model):
         g = {str(k): np.asarray(v, dtype=float).ravel().tolist() for k, v in grid.items()}
         raw = super().sweep(g, track, threads, count, shard, **params)
         return SweepResult._from_raw(raw)
+
+
+def _rebuild(cls, args):
+    obj = _auxblade.Model.__new__(cls, *args)
+    obj._args = args
+    return obj
 
 
 def _json(d: Mapping[str, Any]) -> str:

@@ -542,7 +542,7 @@ impl Model {
         d.set_item("energy", PyArray1::from_slice(py, &hist.energy))?;
         d.set_item("dt", hist.dt)?;
         d.set_item("max_residual", hist.max_residual)?;
-        d.set_item("warnings", hist.warnings.iter().map(|w| format!("{w:?}")).collect::<Vec<_>>())?;
+        d.set_item("warnings", hist.warnings.iter().map(|w| describe(w, &study.set.name)).collect::<Vec<_>>())?;
         Ok(d)
     }
 
@@ -562,6 +562,7 @@ impl Model {
         let probes = self.probes(py, &study, &probes)?;
         let name = study.set.name.clone();
         let forcing = response::Forcing::new(&study).map_err(|e| plain_error(py, &name, e))?;
+        let mut warnings = Vec::new();
         let results = match (omega, harmonics) {
             (Some(w), None) => {
                 if w.iter().any(|&x| x.is_nan() || x < 0.0 || !x.is_finite()) {
@@ -575,9 +576,13 @@ impl Model {
                 if rotor <= 0.0 {
                     return Err(plain_error(py, &name, "harmonics: the rotor speed is 0, so the loads have no period in Ωt"));
                 }
-                py.detach(|| response::periodic_response(&study.system, &forcing, rotor, &ks))
-                    .map_err(|e| plain_error(py, &name, e.to_string()))?
-                    .0
+                let (h, above) = py
+                    .detach(|| response::periodic_response(&study.system, &forcing, rotor, &ks))
+                    .map_err(|e| plain_error(py, &name, e.to_string()))?;
+                if above > 1e-9 {
+                    warnings.push(describe(&response::ResponseWarning::HarmonicsAbove { residual: above }, &name));
+                }
+                h
             }
             _ => return Err(plain_error(py, &name, "give omega= or harmonics=, one of them")),
         };
@@ -595,6 +600,7 @@ impl Model {
         d.set_item("q", matrix(py, &q, n)?)?;
         let l: Vec<Vec<Complex64>> = results.iter().map(|h| h.lambda.clone()).collect();
         d.set_item("lambda", matrix(py, &l, study.system.n_lambda())?)?;
+        d.set_item("warnings", warnings)?;
         Ok(d)
     }
 }
@@ -612,6 +618,12 @@ impl Model {
             .and_then(|i| listed.get(i).copied())
             .ok_or_else(|| plain_error(py, &study.set.name, format!("mode {k}: there are {} modes (1..={})", listed.len(), listed.len())))
     }
+}
+
+/// A response warning as the command line prints it (`note: …`).
+fn describe(w: &response::ResponseWarning, name: &str) -> String {
+    let (level, text) = w.describe(name);
+    format!("{level}: {text}")
 }
 
 /// Rows of equal length `n` as a 2-D array.

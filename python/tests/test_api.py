@@ -196,6 +196,17 @@ def test_shard_splits_as_the_cli_does(cli, tmp_path):
         auxblade.shard(grid, 0, 8)
 
 
+def test_a_model_pickles_with_its_conditions_text(tmp_path):
+    path = tmp_path / "d.aux"
+    path.write_text(open(aux("delta3_hinge.aux")).read())
+    m = auxblade.Model(aux=str(path), coordinates=6)
+    data = pickle.dumps(m)
+    path.unlink()  # the text travels in the pickle
+    back = pickle.loads(data)
+    assert back.n_coordinates == m.n_coordinates == 18
+    assert back.modes(d3=40).eigenvalues.tolist() == m.modes(d3=40).eigenvalues.tolist()
+
+
 def test_run_case_is_plain_and_picklable():
     text = open(aux("delta3_hinge.aux")).read()
     spec = {"aux": text, "grid": {"d3": [0, 30, 60], "rotor_speed_rpm": [0, 286]}, "count": 3, "shard": [1, 3]}

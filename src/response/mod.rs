@@ -87,6 +87,31 @@ pub enum ResponseWarning {
     InitialNonlinear { residual: f64 },
 }
 
+impl ResponseWarning {
+    /// Its level (`note` or `warning`) and its text about the conditions
+    /// `name`, as every front end shows it.
+    pub fn describe(&self, name: &str) -> (&'static str, String) {
+        match self {
+            ResponseWarning::Projected { q, v } => (
+                "note",
+                format!("{name}: the initial state was projected onto the conditions at t = 0 (‖Δq‖ {q:.2e}, ‖Δq̇‖/ω_ref {v:.2e} of the state's size, mass-weighted)"),
+            ),
+            ResponseWarning::Residual { max, t } => (
+                "warning",
+                format!("{name}: a condition's residual reached {max:.1e} of its terms at t = {t} s (above 1e-9): the step matrix is ill-conditioned; check for nearly dependent conditions"),
+            ),
+            ResponseWarning::InitialNonlinear { residual } => (
+                "note",
+                format!("{name}: the initial state leaves a nonlinear condition's residual at {residual:.1e} of its terms (initial values satisfy the linearization); the first step moves the blade onto it"),
+            ),
+            ResponseWarning::HarmonicsAbove { residual } => (
+                "warning",
+                format!("{name}: the loads hold harmonics above the largest asked ({residual:.1e} of their size is left out)"),
+            ),
+        }
+    }
+}
+
 /// Why a response failed.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ResponseError {

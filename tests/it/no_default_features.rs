@@ -1,7 +1,8 @@
 //! Sets built by `constraint!` need no text front end at run time: this file
-//! uses no `from_text` and is run in CI with
-//! `cargo test --no-default-features --test no_default_features`
-//! (it passes with default features too).
+//! uses no `from_text`. CI runs it with default features (the macro path is
+//! the same code either way: only `from_text` and `Probe::new` are behind
+//! `text`); without them, by hand, as scripts/test explains:
+//! `cargo test -p auxblade --no-default-features --test it`.
 //!
 //! Expected rows are built independently from the basis rows
 //! (`model.field_row`) and closed-form coefficients.

@@ -215,7 +215,7 @@ def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, list
     items = [(str(k), np.asarray(v, dtype=float).ravel().tolist()) for k, v in grid.items()]
     if not items:
         raise InputError("shard: the grid has no axes")
-    start, end = _auxblade.shard_range(len(items[0][1]), int(i), int(n))
+    start, end = _auxblade.shard_range(len(items[0][1]), int(i), int(n), items[0][0])
     out = {items[0][0]: items[0][1][start:end]}
     out.update(items[1:])
     return out

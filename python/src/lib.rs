@@ -382,7 +382,7 @@ impl Model {
             .modes
             .iter()
             .enumerate()
-            .filter(|(_, m)| show || m.kind == Kind::Blade)
+            .filter(|(_, m)| listed(m, show))
             .map(|(i, _)| est.as_ref().and_then(|e| e.per_mode[i]).unwrap_or(f64::NAN))
             .collect();
         Ok(PyArray1::from_vec(py, v))
@@ -613,7 +613,7 @@ impl Model {
     /// The index in the solve's order of listed mode `k` (1-based).
     fn solve_index(&self, py: Python<'_>, study: &Study, k: usize) -> PyResult<usize> {
         let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
-        let listed: Vec<usize> = (0..sol.modes.len()).filter(|&i| self.show_artefacts || sol.modes[i].kind == Kind::Blade).collect();
+        let listed: Vec<usize> = (0..sol.modes.len()).filter(|&i| listed(&sol.modes[i], self.show_artefacts)).collect();
         k.checked_sub(1)
             .and_then(|i| listed.get(i).copied())
             .ok_or_else(|| plain_error(py, &study.set.name, format!("mode {k}: there are {} modes (1..={})", listed.len(), listed.len())))
@@ -723,9 +723,15 @@ struct Modes {
     warnings: Vec<String>,
 }
 
+/// Whether a mode is listed (numbered, counted, returned): a blade mode, or
+/// an artefact root with `show_artefacts`, as the command line lists them.
+fn listed(m: &modal::Mode, show_artefacts: bool) -> bool {
+    show_artefacts || m.kind == Kind::Blade
+}
+
 impl Modes {
     fn new(study: Arc<Study>, sol: Solution, show_artefacts: bool) -> Modes {
-        let listed = sol.modes.into_iter().filter(|m| show_artefacts || m.kind == Kind::Blade).collect();
+        let listed = sol.modes.into_iter().filter(|m| listed(m, show_artefacts)).collect();
         Modes { study, listed, method: sol.method, warnings: sol.warnings }
     }
 
@@ -843,22 +849,14 @@ impl Modes {
     }
 }
 
-/// The block of `n` outer values that shard `index` of `count` holds
-/// ([`auxblade::sweep::shard_range`], the split `sweep --shard` uses).
+/// The block of the `n` values of the outermost axis `axis` that shard
+/// `index` of `count` holds ([`auxblade::sweep::checked_shard_range`], the
+/// split and checks `sweep --shard` uses).
 #[pyfunction]
-fn shard_range(py: Python<'_>, n: usize, index: usize, count: usize) -> PyResult<(usize, usize)> {
-    if count == 0 || index >= count {
-        return Err(plain_error(
-            py,
-            "shard",
-            format!("shard {index}/{count}: the index must be below the count, and the count at least 1"),
-        ));
-    }
-    if count > n {
-        return Err(plain_error(py, "shard", format!("{count} shards of an outermost axis of {n} values: at most {n} shards")));
-    }
-    let r = auxblade::sweep::shard_range(n, index, count);
-    Ok((r.start, r.end))
+fn shard_range(py: Python<'_>, n: usize, index: usize, count: usize, axis: &str) -> PyResult<(usize, usize)> {
+    auxblade::sweep::checked_shard_range(n, index, count, axis)
+        .map(|r| (r.start, r.end))
+        .map_err(|e| plain_error(py, "shard", format!("shard {index}/{count}: {e}")))
 }
 
 #[pymodule]

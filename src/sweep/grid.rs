@@ -382,6 +382,19 @@ pub fn shard_range(len: usize, index: usize, count: usize) -> std::ops::Range<us
     start..start + q + usize::from(index < r)
 }
 
+/// [`shard_range`] after checking that `count` shards of an outermost axis
+/// `axis` of `len` values exist: the one check behind `Grid::shard` and the
+/// Python `auxblade.shard`.
+pub fn checked_shard_range(len: usize, index: usize, count: usize, axis: &str) -> Result<std::ops::Range<usize>, ShardError> {
+    if count == 0 || index >= count {
+        return Err(ShardError::Index { index, count });
+    }
+    if count > len {
+        return Err(ShardError::TooMany { count, axis: axis.into(), len });
+    }
+    Ok(shard_range(len, index, count))
+}
+
 impl Grid {
     /// Shard `index` of `count` (from 0): the grid split on its outermost
     /// (first, slowest) axis, so that every shard holds whole lines of the
@@ -389,15 +402,8 @@ impl Grid {
     /// links between the last line of one shard and the first of the next
     /// are cut; merging gives the later shard's tracks new ids.
     pub fn shard(&self, index: usize, count: usize) -> Result<Shard, ShardError> {
-        if count == 0 || index >= count {
-            return Err(ShardError::Index { index, count });
-        }
         let outer = self.axes.first().ok_or(ShardError::NoAxes)?;
-        let len = outer.values.len();
-        if count > len {
-            return Err(ShardError::TooMany { count, axis: outer.name.clone(), len });
-        }
-        let range = shard_range(len, index, count);
+        let range = checked_shard_range(outer.values.len(), index, count, &outer.name)?;
         let inner: usize = self.axes[1..].iter().map(|a| a.values.len()).product();
         let mut axes = self.axes.clone();
         axes[0].values = outer.values[range.clone()].to_vec();

@@ -192,20 +192,25 @@ impl Study {
     /// curvature there, so the tip moment such an inertia needs converges
     /// only as ~1/N (a tip disk J = I_p L: 1.9e-2 at 10, 6e-3 at 30
     /// coordinates per series) and [`Self::error_estimates`] underestimates
-    /// it several times: front ends say so.
+    /// it several times: front ends say so. A basis with tip functions
+    /// (a blade file's tip body with an offset or rotary inertia,
+    /// [`crate::model::basis::Basis::with_tip_functions`]) carries the tip
+    /// moment and torque: none is slow there.
     pub fn slow_tip_inertias(&self) -> Vec<usize> {
         use crate::constraints::{ConditionKind, Field, QuantityKind};
         let l = self.blade.length;
+        let basis = &self.model.basis;
+        let tip = |f: Field| basis.tip_count(f) > 0;
         self.set
             .conditions
             .iter()
             .enumerate()
             .filter(|(_, c)| {
                 let ConditionKind::Load { target } = c.kind else { return false };
-                let rotary = matches!(
-                    (target.kind, target.x_order),
-                    (QuantityKind::Field(Field::Phi), 0) | (QuantityKind::Field(Field::V | Field::W), 1)
-                );
+                let rotary = match (target.kind, target.x_order) {
+                    (QuantityKind::Field(f @ Field::Phi), 0) | (QuantityKind::Field(f @ (Field::V | Field::W)), 1) => !tip(f),
+                    _ => false,
+                };
                 let x = c.station.eval(&self.params, &crate::constraints::station_values(&self.blade, self.system.omega));
                 let mass = c.terms.iter().any(|(q, coef)| {
                     q.t_order == 2 && coef.eval(&self.params, &crate::constraints::blade_values(&self.blade, self.system.omega, x)) != 0.0

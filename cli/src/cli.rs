@@ -302,7 +302,7 @@ pub fn load_study_for(a: &ProblemArgs, nonlinear_ok: bool) -> Result<Study, CliE
     for ci in study.slow_tip_inertias() {
         let o = &study.set.conditions[ci].origin;
         eprintln!(
-            "warning: {}:{}:{}: `{}` puts a rotary inertia at the free tip, where the basis carries no tip moment (zero curvature of v and w, zero twist rate of phi there): the modes it moves converge only as ~1/N (a flap-slope inertia is 2 % off, a tip disk 0.6 %, at 30 coordinates per series) and their error estimate is several times too small; compare --coordinates 60",
+            "warning: {}:{}:{}: `{}` puts a rotary inertia at the free tip, where the basis carries no tip moment (zero curvature of v and w, zero twist rate of phi there): the modes it moves converge only as ~1/N (a flap-slope inertia is 2 % off, a tip disk 0.6 %, at 30 coordinates per series) and their error estimate is several times too small; give it as the blade file's [tip_mass] (pitch_inertia, flap_inertia, lag_inertia), whose basis gets tip functions (docs/blade.md, \"Point masses in rotation\"), or compare --coordinates 60",
             study.set.name, o.line, o.col, o.text
         );
     }

@@ -16,6 +16,33 @@
 //!
 //! The ordering inside q follows Eq. (10): the v series, then w, then φ.
 //!
+//! # Tip functions
+//!
+//! Every cantilever function has `F''(L) = F'''(L) = 0` and every torsion
+//! sine `cos` of an odd multiple of π/2 at the tip, so the series carry no
+//! moment and no torque at the free tip: a tip body with rotary inertia or
+//! an offset centre of mass (which needs both) converges only as ~1/N in
+//! them. [`Basis::with_tip_functions`] appends one function per series,
+//! after the cantilever functions and before any release: the static shape
+//! of the blade under a tip moment (v, w) or a tip torque (φ),
+//!
+//! ```text
+//! v, w:  P'' = (2/L) E(L)/E(x),  and  P'' = (2/L²) (L − x) E(L)/E(x),   P(0) = P'(0) = 0
+//! φ:     P'  = (1/L) GJ(L)/GJ(x),                                       P(0) = 0
+//! ```
+//!
+//! (E = EI_vv, EI_ww) with the stiffness linear between the blade's stations
+//! ([`TipShapes`]), integrated in closed form. On a uniform blade these are
+//! `x²/L`, the cubic `x²(3L − x)/3L²` and `x/L`. On a
+//! tapered blade the curvature under a tip moment gathers where the blade
+//! is soft, near the tip, which `x²` (constant curvature) cannot follow: on
+//! the NREL 5MW blade, whose last 0.3 m is 20 times softer in flap than the
+//! metre before it, a tip flap inertia rocks on that piece. They
+//! lie in the closure of the series (they have the clamped root
+//! conditions), so they change no converged result, only the rate: with them
+//! a rotary tip inertia converges as fast as a translational tip mass
+//! (docs/blade.md, "Point masses in rotation").
+//!
 //! # Numerically stable cantilever functions
 //!
 //! The textbook form `cosh βx − cos βx − σ (sinh βx − sin βx)` subtracts two
@@ -215,6 +242,123 @@ impl Release {
     }
 }
 
+/// The tip functions of a blade (module docs, "Tip functions"): the static
+/// shapes of the blade under a tip moment and a tip force (v, w) and a tip
+/// torque (φ), for stiffnesses linear between its stations, integrated in
+/// closed form.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TipShapes {
+    x: Vec<f64>,
+    /// Per field: the stiffness at each station (EI_vv, EI_ww, GJ).
+    stiffness: [Vec<f64>; 3],
+    /// Per function: its field, its kind, and at each station the lower
+    /// derivatives (P', P for bending; P for φ) accumulated from the root.
+    shapes: Vec<(Field, Load, Vec<[f64; 2]>)>,
+}
+
+/// The tip load a tip function is the static shape of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Load {
+    /// P'' = C/E(x) (v, w) or P' = C/GJ(x) (φ).
+    Moment,
+    /// P'' = C (L − x)/E(x).
+    Force,
+}
+
+/// `log1p(r)/r`, `((1+r) log1p(r) − r)/r²`, `(1 − L1)/r` and `(½ − L2)/r`:
+/// the integrals of `1/(1 + rτ/t)` against 1, `(t − τ)`, `τ` and
+/// `(t − τ)τ` over `[0, t]`, divided by `t`, `t²`, `t²` and `t³`. Series
+/// below |r| = 1e-2, where the closed forms cancel.
+fn kernels(r: f64) -> [f64; 4] {
+    if r.abs() < 1e-2 {
+        // Σ (−r)^n times 1/(n+1), 1/((n+1)(n+2)), 1/(n+2), 1/((n+2)(n+3)).
+        let mut out = [0.0; 4];
+        let mut p = 1.0;
+        for n in 0..10 {
+            let m = n as f64;
+            out[0] += p / (m + 1.0);
+            out[1] += p / ((m + 1.0) * (m + 2.0));
+            out[2] += p / (m + 2.0);
+            out[3] += p / ((m + 2.0) * (m + 3.0));
+            p *= -r;
+        }
+        return out;
+    }
+    let l = r.ln_1p();
+    let l1 = l / r;
+    let l2 = ((1.0 + r) * l - r) / (r * r);
+    [l1, l2, (1.0 - l1) / r, (0.5 - l2) / r]
+}
+
+impl TipShapes {
+    /// From the stations `x` (increasing, from 0 to L) and the stiffnesses
+    /// there, `[EI_vv, EI_ww, GJ]` per station (positive).
+    pub fn new(x: Vec<f64>, stiffness: &[[f64; 3]]) -> TipShapes {
+        assert!(x.len() >= 2 && x.len() == stiffness.len(), "two or more stations, one stiffness each");
+        let stiffness: [Vec<f64>; 3] = std::array::from_fn(|f| stiffness.iter().map(|s| s[f]).collect());
+        let mut t = TipShapes { x, stiffness, shapes: Vec::new() };
+        for f in Field::ALL {
+            let loads: &[Load] = if f == Field::Phi { &[Load::Moment] } else { &[Load::Moment, Load::Force] };
+            for &load in loads {
+                let mut at = vec![[0.0; 2]; t.x.len()];
+                for i in 1..t.x.len() {
+                    let d = t.interval(f, load, &at[i - 1], i - 1, t.x[i] - t.x[i - 1]);
+                    at[i] = if f == Field::Phi { [d[0], 0.0] } else { [d[1], d[0]] };
+                }
+                t.shapes.push((f, load, at));
+            }
+        }
+        t
+    }
+
+    /// Number of tip functions of field `f`.
+    pub fn count(&self, f: Field) -> usize {
+        self.shapes.iter().filter(|s| s.0 == f).count()
+    }
+
+    /// `[P, P', P'', P''']` (φ: `[P, P', P'', 0]`) at `t` into interval `i`
+    /// of one function, from its values `lower` = (P', P) (φ: (P, ·)) at
+    /// the interval's start.
+    fn interval(&self, f: Field, load: Load, lower: &[f64; 2], i: usize, t: f64) -> [f64; 4] {
+        let (x, e) = (&self.x, &self.stiffness[f as usize]);
+        let (l, h) = (x[x.len() - 1], x[i + 1] - x[i]);
+        let (e0, e1) = (e[i], e[i + 1]);
+        // E(τ) = e0 (1 + ρ τ) on the interval.
+        let rho = if h > 0.0 { (e1 / e0 - 1.0) / h } else { 0.0 };
+        let u = 1.0 + rho * t;
+        let tip = e[e.len() - 1];
+        let [f0, f1, g0, g1] = kernels(rho * t);
+        let (f0, f1, g0, g1) = (t * f0, t * t * f1, t * t * g0, t * t * t * g1);
+        match (f, load) {
+            (Field::Phi, _) => {
+                let c = tip / (l * e0);
+                [lower[0] + c * f0, c / u, -c * rho / (u * u), 0.0]
+            }
+            (_, Load::Moment) => {
+                let c = 2.0 * tip / (l * e0);
+                [lower[1] + lower[0] * t + c * f1, lower[0] + c * f0, c / u, -c * rho / (u * u)]
+            }
+            (_, Load::Force) => {
+                let c = 2.0 * tip / (l * l * e0);
+                let a = l - x[i];
+                [lower[1] + lower[0] * t + c * (a * f1 - g1), lower[0] + c * (a * f0 - g0), c * (a - t) / u, -c * (1.0 + rho * a) / (u * u)]
+            }
+        }
+    }
+
+    /// `[P, P', P'', P''']` of each tip function of field `f` at `x`, in
+    /// order, passed to `out(j, derivatives)` (φ: `[P, P', P'', 0]`, its
+    /// leading derivative being P').
+    #[inline]
+    fn eval(&self, f: Field, x: f64, mut out: impl FnMut(usize, [f64; 4])) {
+        let n = self.x.len();
+        let i = self.x[1..n - 1].partition_point(|&b| b <= x);
+        for (j, (_, load, at)) in self.shapes.iter().filter(|s| s.0 == f).enumerate() {
+            out(j, self.interval(f, *load, &at[i], i, x - self.x[i]));
+        }
+    }
+}
+
 /// Which side of a joint station a row is taken on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Side {
@@ -239,6 +383,8 @@ pub struct Basis {
     /// Released quantities, sorted by field then station; each series ends
     /// with the functions of its releases.
     releases: Vec<Release>,
+    /// One tip function per series ([`Basis::with_tip_functions`]).
+    tip: Option<TipShapes>,
     n_v: usize,
     n_w: usize,
     n_phi: usize,
@@ -250,7 +396,7 @@ impl Basis {
 
     /// Largest series length (rigid terms and releases included) of any
     /// field.
-    pub const MAX_SERIES_LEN: usize = Coordinates::MAX_PER_SERIES + 1 + Self::MAX_RELEASES;
+    pub const MAX_SERIES_LEN: usize = Coordinates::MAX_PER_SERIES + 3 + Self::MAX_RELEASES;
 
     /// Builds the basis.
     ///
@@ -273,6 +419,7 @@ impl Basis {
             flap: mk(coords.flap),
             torsion,
             releases: Vec::new(),
+            tip: None,
             n_v: rt + coords.lag,
             n_w: rt + coords.flap,
             n_phi: coords.torsion,
@@ -302,6 +449,31 @@ impl Basis {
             releases: rel,
             ..self.clone()
         }
+    }
+
+    /// The same basis with one tip function per series (module docs, "Tip
+    /// functions"): `x²/L` for v and w, `x/L` for φ, placed after the
+    /// cantilever functions. A basis that has them already is returned as is.
+    pub fn with_tip_functions(&self, shapes: TipShapes) -> Basis {
+        let n = |f: Field, len: usize| len - self.tip_count(f) + shapes.count(f);
+        Basis {
+            n_v: n(Field::V, self.n_v),
+            n_w: n(Field::W, self.n_w),
+            n_phi: n(Field::Phi, self.n_phi),
+            tip: Some(shapes),
+            ..self.clone()
+        }
+    }
+
+    /// Number of tip functions in the series of `f`.
+    pub fn tip_count(&self, f: Field) -> usize {
+        self.tip.as_ref().map_or(0, |t| t.count(f))
+    }
+
+    /// Range of q occupied by the tip functions of `f` (empty without them).
+    pub fn tip_range(&self, f: Field) -> std::ops::Range<usize> {
+        let end = self.release_range(f).start;
+        end - self.tip_count(f)..end
     }
 
     /// The released quantities, sorted by field then station.
@@ -376,7 +548,7 @@ impl Basis {
 
     /// Number of rigid terms (`1`, `x`) heading the series of `f`.
     pub fn rigid_count(&self, f: Field) -> usize {
-        self.len(f) - self.cantilever_count(f) - self.release_count(f)
+        self.len(f) - self.cantilever_count(f) - self.tip_count(f) - self.release_count(f)
     }
 
     /// Number of cantilever (Eq. 19c–e) shape functions of `f`.
@@ -390,7 +562,7 @@ impl Basis {
 
     /// Range of q occupied by the cantilever functions of `f`.
     pub fn cantilever_range(&self, f: Field) -> std::ops::Range<usize> {
-        let end = self.release_range(f).start;
+        let end = self.release_range(f).start - self.tip_count(f);
         end - self.cantilever_count(f)..end
     }
 
@@ -462,6 +634,10 @@ impl Basis {
                         o[i + j] = v[k];
                     }
                 }
+                if let Some(t) = &self.tip {
+                    let j0 = i + modes.len();
+                    t.eval(f, x, |j, p| (out[0][j0 + j], out[1][j0 + j], out[2][j0 + j]) = (p[0], p[1], p[2]));
+                }
             }
             Field::Phi => {
                 if n == 0 {
@@ -472,6 +648,10 @@ impl Basis {
                     let (s, c) = (kw * x).sin_cos();
                     out[0][1 + j] = kw.powi(0) * s;
                     out[1][1 + j] = kw.powi(1) * c;
+                }
+                if let Some(t) = &self.tip {
+                    let j0 = 1 + self.torsion.len();
+                    t.eval(f, x, |j, p| (out[0][j0 + j], out[1][j0 + j]) = (p[0], p[1]));
                 }
             }
         }
@@ -515,6 +695,10 @@ impl Basis {
                 for (o, m) in out[i..].iter_mut().zip(modes) {
                     *o = m.eval(k, x, self.length);
                 }
+                if let Some(t) = &self.tip {
+                    let j0 = i + modes.len();
+                    t.eval(f, x, |j, p| out[j0 + j] = p.get(k).copied().unwrap_or(0.0));
+                }
             }
             Field::Phi => {
                 if n == 0 {
@@ -530,6 +714,10 @@ impl Basis {
                         2 => -s,
                         _ => -c,
                     };
+                }
+                if let Some(t) = &self.tip {
+                    let j0 = 1 + self.torsion.len();
+                    t.eval(f, x, |j, p| out[j0 + j] = p.get(k).copied().unwrap_or(0.0));
                 }
             }
         }
@@ -593,7 +781,10 @@ mod tests {
     #[test]
     fn eval_012_is_eval_bit_for_bit() {
         let c = Coordinates { lag: 12, flap: 30, torsion: 9, root_translation: true };
-        let b = Basis::new(c, 7.3).with_releases(&[Release { field: Field::W, station: 2.0 }, Release { field: Field::Phi, station: 5.0 }]);
+        let shapes = TipShapes::new(vec![0.0, 3.0, 7.3], &[[1.0, 2.0, 3.0], [2.0, 2.5, 1.0], [4.0, 1.0, 2.0]]);
+        let b = Basis::new(c, 7.3)
+            .with_tip_functions(shapes)
+            .with_releases(&[Release { field: Field::W, station: 2.0 }, Release { field: Field::Phi, station: 5.0 }]);
         let mut all = [[0.0; Basis::MAX_SERIES_LEN]; 3];
         for x in [0.0, 0.31, 2.0, 3.3, 5.0, 7.3] {
             for f in Field::ALL {
@@ -618,5 +809,84 @@ mod tests {
         assert_eq!(b.index_of_rigid(Field::Phi, RigidTerm::Linear), None);
         assert_eq!(b.cantilever_range(Field::W), 6..9);
         assert_eq!(b.index_of_cantilever(Field::Phi, 0), Some(10));
+        // Tip functions sit after the cantilever functions, before releases.
+        let uniform = TipShapes::new(vec![0.0, 1.0], &[[1.0; 3], [1.0; 3]]);
+        let t = b.with_tip_functions(uniform).with_releases(&[Release { field: Field::W, station: 0.5 }]);
+        assert_eq!(t.n(), 6 + 8 + 3);
+        assert_eq!(t.cantilever_range(Field::W), 8..11);
+        assert_eq!(t.tip_range(Field::W), 11..13);
+        assert_eq!(t.release_range(Field::W), 13..14);
+        assert_eq!(t.tip_range(Field::Phi), 16..17);
+        assert_eq!(t.rigid_count(Field::W), 2);
+        // On a uniform blade (L = 1) the tip functions are x², the static
+        // shape x²(3 − x)/3 of a tip force, and x.
+        let mut row = vec![0.0; t.n()];
+        for x in [0.0, 0.3, 1.0] {
+            for (k, m, f) in [(0, x * x, x * x * (3.0 - x) / 3.0), (1, 2.0 * x, 2.0 * x - x * x), (2, 2.0, 2.0 - 2.0 * x), (3, 0.0, -2.0)] {
+                t.field_row(Field::W, k, x, &mut row).unwrap();
+                assert!((row[11] - m).abs() < 1e-15 && (row[12] - f).abs() < 1e-15, "{k} {x}: {} {}", row[11], row[12]);
+            }
+            t.field_row(Field::Phi, 0, x, &mut row).unwrap();
+            assert!((row[16] - x).abs() < 1e-15);
+        }
+    }
+
+    #[test]
+    fn tip_shapes_integrate_their_leading_derivative() {
+        // Stiffness linear between stations (one interval nearly 20× softer
+        // at its end, as the NREL 5MW tip); P', P the integrals of P'',
+        // checked by Gauss–Legendre on [0, x], and P'' E(x) (φ: P' GJ) the
+        // tip load's moment: constant for a tip moment, ∝ (L − x) for a
+        // tip force.
+        let st = [[1.0, 3.0, 2.0], [2.0, 1.0, 1.0], [5.0, 4.0, 3.0], [0.25, 0.2, 1.5]];
+        let xs = [0.0, 1.0, 2.5, 4.0];
+        let s = TipShapes::new(xs.to_vec(), &st);
+        let (gx, gw) = crate::model::quadrature::gauss_legendre(60);
+        let all = |f: Field, x: f64| {
+            let mut v = Vec::new();
+            s.eval(f, x, |_, p| v.push(p));
+            v
+        };
+        let stiff = |f: Field, x: f64| {
+            let i = if x < 1.0 {
+                0
+            } else if x < 2.5 {
+                1
+            } else {
+                2
+            };
+            let t = (x - xs[i]) / (xs[i + 1] - xs[i]);
+            st[i][f as usize] * (1.0 - t) + st[i + 1][f as usize] * t
+        };
+        for f in Field::ALL {
+            let lead = if f == Field::Phi { 1 } else { 2 };
+            for x in [0.4, 1.0, 1.7, 3.2, 3.9, 4.0] {
+                for (j, p) in all(f, x).into_iter().enumerate() {
+                    let moment = p[lead] * stiff(f, x) * if j == 1 { 1.0 / (4.0 - x) } else { 1.0 };
+                    let e_tip = st[3][f as usize];
+                    let want = if lead == 2 { 2.0 * e_tip / 4.0 / if j == 1 { 4.0 } else { 1.0 } } else { e_tip / 4.0 };
+                    if j == 0 || x < 4.0 {
+                        assert!((moment - want).abs() < 1e-13, "{f:?} {j} load at {x}: {moment} vs {want}");
+                    }
+                    for order in (0..lead).rev() {
+                        let mut bp: Vec<f64> = [0.0, 1.0, 2.5].into_iter().filter(|&b| b < x).collect();
+                        bp.push(x);
+                        let mut sum = 0.0;
+                        for w in bp.windows(2) {
+                            let h = 0.5 * (w[1] - w[0]);
+                            sum += gx.iter().zip(&gw).map(|(&t, &wt)| h * wt * all(f, w[0] + h * (t + 1.0))[j][order + 1]).sum::<f64>();
+                        }
+                        assert!((p[order] - sum).abs() < 1e-12, "{f:?} {j} order {order} at {x}: {} vs {sum}", p[order]);
+                    }
+                }
+            }
+        }
+        // Near-uniform intervals take the series: the same values.
+        for r in [-1e-2 + 1e-12, 1e-2 - 1e-12] {
+            let (a, b) = (kernels(r), kernels(r * (1.0 + 1e-9)));
+            for k in 0..4 {
+                assert!((a[k] - b[k]).abs() < 1e-9, "{k}");
+            }
+        }
     }
 }

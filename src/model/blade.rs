@@ -42,10 +42,13 @@ pub struct SectionProps {
     /// BModes.
     #[serde(default)]
     pub cg_offset: f64,
-    /// e_t, tension-centre offset from the elastic axis along the chord (m).
+    /// e_t, tension-centre offset along the chord (m), from the reference
+    /// axis as BModes gives it. The centrifugal tension couples torsion with
+    /// bending through `e_t − e_s` (docs/blade.md, "Pretwist and offsets").
     #[serde(default)]
     pub tension_centre_offset: f64,
-    /// e_s, shear-centre offset from the elastic axis along the chord (m).
+    /// e_s, shear-centre offset along the chord (m), from the reference
+    /// axis: it enters only through `e_t − e_s`, as in BModes.
     #[serde(default)]
     pub shear_centre_offset: f64,
 }
@@ -150,18 +153,133 @@ impl Coordinates {
     }
 }
 
-/// A point mass at the tip, x = L, on the elastic axis: the mass of BModes'
-/// tip-mass block. Part of the blade: it enters \[A\] and C2 of Eq. (1) (see
-/// [`crate::model::structural`]). Its offsets, products of inertia and rotary
-/// inertias are refused in a blade file: the rotary inertias because the
-/// cantilever basis has zero curvature and twist rate at the free tip, so a
-/// tip moment converges as ~1/N (a flap-slope inertia is still 2 % off at 30
-/// coordinates per series, with an error estimate 10× too small).
+/// The tip body at x = L: the data of BModes' tip-mass block (docs/blade.md,
+/// "Point masses in rotation"). Part of the blade: it enters \[A\] and C2 of
+/// Eq. (1) (see [`crate::model::structural`]).
+///
+/// The body is rigid and fixed to the tip section. Its centre of mass sits
+/// at `(d, e_v, e_w)` from the tip of the elastic axis, in the blade's
+/// (x, v, w) axes at rest (`cm_axial`, `cm_offset`, `cm_flap_offset`); its
+/// own inertias about that centre are about the same axes. A body with any
+/// offset or rotary inertia needs a moment and a torque at the free tip, so
+/// the basis then gets its tip functions
+/// ([`crate::model::basis::Basis::with_tip_functions`]).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct TipMass {
-    /// M (kg): inertia in v and w, centrifugal tension Ω² M (e + L) along the
-    /// span, in-plane softening −Ω² M v(L)².
+    /// M (kg): inertia in v and w, centrifugal tension Ω² M (e + L + d) along
+    /// the span, in-plane softening.
     pub mass: f64,
+    /// e_v (m): centre of mass ahead of the elastic axis along v (the chord
+    /// at zero twist).
+    #[serde(default)]
+    pub cm_offset: f64,
+    /// e_w (m): centre of mass off the elastic axis along w (flapwise).
+    #[serde(default)]
+    pub cm_flap_offset: f64,
+    /// d (m): centre of mass beyond the tip along the blade axis.
+    #[serde(default)]
+    pub cm_axial: f64,
+    /// J_p (kg m²): about the x axis through the centre of mass (turns with φ).
+    #[serde(default)]
+    pub pitch_inertia: f64,
+    /// J_f (kg m²): about the v axis (turns with the flap slope w′).
+    #[serde(default)]
+    pub flap_inertia: f64,
+    /// J_l (kg m²): about the w axis (turns with the lag slope v′).
+    #[serde(default)]
+    pub lag_inertia: f64,
+}
+
+/// Index of v, v′, w, w′, φ at the tip in [`TipMass::matrices`].
+pub const TIP_DOFS: usize = 5;
+
+impl TipMass {
+    /// True for a point mass on the elastic axis (no offset, no rotary
+    /// inertia): no tip moment, no tip functions.
+    pub fn is_point(&self) -> bool {
+        self.cm_offset == 0.0
+            && self.cm_flap_offset == 0.0
+            && self.cm_axial == 0.0
+            && self.pitch_inertia == 0.0
+            && self.flap_inertia == 0.0
+            && self.lag_inertia == 0.0
+    }
+
+    /// `R_t cos β`: the radius of the body's centre of mass from the shaft
+    /// times the cosine of the precone β, with `R_t = e + (L + d) cos β`. The
+    /// body pulls on the whole span with `Ω² M R_t cos β` (the axial share of
+    /// its centrifugal force).
+    pub fn pull_radius(&self, blade: &Blade) -> f64 {
+        let cb = blade.precone.cos();
+        (blade.hub_radius + (blade.length + self.cm_axial) * cb) * cb
+    }
+
+    /// The body's mass matrix and its stiffness per Ω² over the tip
+    /// kinematics `t = (v, v′, w, w′, φ)` at x = L, without the tension it
+    /// puts on the span (the `Ω² M R_t G(L)` of
+    /// [`crate::model::structural::StructuralModel::pull_stiffness`]):
+    /// `T = ½ ṫᵀ M_t ṫ`, `U = ½ Ω² tᵀ K_t t`.
+    ///
+    /// The centre of mass of a body fixed to the tip section moves by
+    /// `(−e_v v′ − e_w w′, v + d v′ − e_w φ, w + d w′ + e_v φ)` to first order
+    /// (the section turns by φ about x, then by the slopes), so
+    ///
+    /// ```text
+    /// M_t = M (a aᵀ + b bᵀ + c cᵀ) + diag(0, J_l, 0, J_f, J_p),
+    ///       a = (0, e_v, 0, e_w, 0), b = (1, d, 0, 0, −e_w), c = (0, 0, 1, d, e_v)
+    /// ```
+    ///
+    /// and its centrifugal potential `−½ Ω² M (X² + Y²)`, to second order,
+    /// with `R_t = e + L + d`, plus the propeller moment of its inertias
+    /// `−½ Ω² ẑᵀ R J Rᵀ ẑ` (ẑ the shaft axis), gives
+    ///
+    /// ```text
+    /// tᵀK_t t = −M (bᵀt)² − M sin²β w²
+    ///          + M R_t d (v′² + w′²) + 2 M R_t (e_v w′ − e_w v′) φ − M e_v e_w v′w′
+    ///          − M e_w² w′² + M e_v² φ² + (J_l − J_p) w′² + (J_l − J_f) φ²
+    /// ```
+    ///
+    /// (the e_v² v′² terms of X² and Y² cancel). A point mass keeps
+    /// only `−M (v² + sin²β w²)`. Offsets and rotary inertias with a precone
+    /// are refused on input, so the terms beyond the point mass are those of
+    /// β = 0 (docs/blade.md, "Point masses in rotation").
+    pub fn matrices(&self, blade: &Blade) -> ([[f64; TIP_DOFS]; TIP_DOFS], [[f64; TIP_DOFS]; TIP_DOFS]) {
+        let m = self.mass;
+        let (ev, ew, d) = (self.cm_offset, self.cm_flap_offset, self.cm_axial);
+        let a = [0.0, ev, 0.0, ew, 0.0];
+        let b = [1.0, d, 0.0, 0.0, -ew];
+        let c = [0.0, 0.0, 1.0, d, ev];
+        let mut mt = [[0.0; TIP_DOFS]; TIP_DOFS];
+        let mut kt = [[0.0; TIP_DOFS]; TIP_DOFS];
+        let sin2 = blade.precone.sin().powi(2);
+        for i in 0..TIP_DOFS {
+            for j in 0..TIP_DOFS {
+                mt[i][j] = m * (a[i] * a[j] + b[i] * b[j] + c[i] * c[j]);
+                kt[i][j] = -m * b[i] * b[j];
+            }
+        }
+        mt[1][1] += self.lag_inertia;
+        mt[3][3] += self.flap_inertia;
+        mt[4][4] += self.pitch_inertia;
+        kt[2][2] -= m * sin2;
+        if !self.is_point() {
+            let rt = blade.hub_radius + blade.length + d;
+            let (vp, wp, phi) = (1, 3, 4);
+            let mut add = |i: usize, j: usize, x: f64| {
+                kt[i][j] += x;
+                if i != j {
+                    kt[j][i] += x;
+                }
+            };
+            add(vp, vp, m * rt * d);
+            add(wp, wp, m * rt * d - m * ew * ew + self.lag_inertia - self.pitch_inertia);
+            add(wp, phi, m * rt * ev);
+            add(vp, phi, -m * rt * ew);
+            add(vp, wp, -0.5 * m * ev * ew);
+            add(phi, phi, m * ev * ev + self.lag_inertia - self.flap_inertia);
+        }
+        (mt, kt)
+    }
 }
 
 /// A rotor blade: the data behind Eq. (1)'s \[A\], \[B\], \[C\].
@@ -246,6 +364,22 @@ impl Blade {
             Sections::Uniform(p) => p.is_plain(),
             Sections::Tabulated(st) => st.iter().all(|s| s.props.is_plain()),
         }
+    }
+
+    /// The largest |value| of a section property over the stations (of the
+    /// one section of a uniform blade).
+    pub fn largest(&self, get: impl Fn(&SectionProps) -> f64) -> f64 {
+        match &self.sections {
+            Sections::Uniform(p) => get(p).abs(),
+            Sections::Tabulated(st) => st.iter().map(|s| get(&s.props).abs()).fold(0.0, f64::max),
+        }
+    }
+
+    /// True when some section has its tension centre off its shear centre
+    /// (e_t ≠ e_s): the centrifugal tension then couples torsion with
+    /// bending (docs/blade.md, "Pretwist and offsets").
+    pub fn has_tension_centre_offset(&self) -> bool {
+        self.largest(|p| p.tension_centre_offset - p.shear_centre_offset) != 0.0
     }
 
     /// Interval end points over which properties are smooth (for per-interval

@@ -15,19 +15,6 @@ const PROP_KEYS: [&str; 6] = ["flap_stiffness", "lag_stiffness", "torsion_stiffn
 const OPTIONAL_KEYS: [&str; 5] =
     ["structural_twist_deg", "inertial_twist_deg", "cg_offset", "tension_centre_offset", "shear_centre_offset"];
 
-/// Section columns that are read but not modelled: refused when nonzero
-/// unless ignored ([`crate::model::readers::ReadOptions::ignore`]).
-pub(crate) const NOT_MODELLED_SECTION: [(&str, &str); 2] = [
-    (
-        "tension_centre_offset",
-        "the tension-centre offset is not modelled: BModes couples it to axial stretch (EA), which this inextensional model (paper Sec. III.A) does not have, and its centrifugal coupling with torsion is not derived here",
-    ),
-    (
-        "shear_centre_offset",
-        "the shear-centre offset is not modelled: the model's reference axis is the elastic axis (shear centre), and BModes uses the shear-centre offset only with the tension-centre offset in the axial coupling",
-    ),
-];
-
 /// A TOML value with spans on every key and value.
 enum Node {
     Float(f64),
@@ -340,13 +327,6 @@ fn count(cx: &Ctx, t: &Table, k: &str, default: usize) -> Result<usize, BladeErr
 }
 
 pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
-    parse_with(src, &[]).map(|(b, _)| b)
-}
-
-/// [`parse`], with the not-modelled section columns named in `ignore`
-/// dropped (set to 0) instead of refused; returns one warning per dropped
-/// column.
-pub(crate) fn parse_with(src: &str, ignore: &[String]) -> Result<(Blade, Vec<String>), BladeError> {
     let cx = Ctx { src };
     let root: Node = toml::from_str(src).map_err(|e| {
         let mut err = cx.err(BladeErrorKind::Syntax, "", e.span(), e.message().trim().replace('\n', "; "));
@@ -437,111 +417,64 @@ pub(crate) fn parse_with(src: &str, ignore: &[String]) -> Result<(Blade, Vec<Str
         Some(v) => {
             let ks = top.key_span("tip_mass").unwrap_or(0..0);
             let t = top.sub_table(&cx, "tip_mass", v, ks, "tip_mass".into())?;
-            t.check_keys(&cx, &["mass", "lag_inertia", "flap_inertia", "pitch_inertia", "cm_offset", "cm_axial", "ixy", "izx", "iyz"])?;
+            t.check_keys(
+                &cx,
+                &["mass", "lag_inertia", "flap_inertia", "pitch_inertia", "cm_offset", "cm_flap_offset", "cm_axial", "ixy", "izx", "iyz"],
+            )?;
             // Given but not modelled: never ignored without a word.
-            for (k, why) in [
-                ("cm_offset", "tip-mass offsets are not modelled"),
-                ("cm_axial", "tip-mass offsets are not modelled"),
-                ("ixy", "products of inertia are not modelled"),
-                ("izx", "products of inertia are not modelled"),
-                ("iyz", "products of inertia are not modelled"),
-                ("lag_inertia", "a rotary inertia at the free tip converges too slowly in the cantilever basis (it has zero curvature there): 2 % off at 30 coordinates per series"),
-                ("flap_inertia", "a rotary inertia at the free tip converges too slowly in the cantilever basis (it has zero curvature there): 2 % off at 30 coordinates per series"),
-                ("pitch_inertia", "a pitch inertia at the free tip converges too slowly in the sine basis (it has zero twist rate there): 0.6 % off at 30 coordinates per series"),
-            ] {
+            for k in ["ixy", "izx", "iyz"] {
                 if let Some((x, span)) = t.number(&cx, k)? {
                     if x != 0.0 {
-                        let mut e = cx.err(BladeErrorKind::NotModelled, &t.key_path(k), Some(span), format!("{x}: {why}"));
-                        e.hint = Some("give 0 (or remove the key); only the tip `mass` on the elastic axis is modelled".into());
+                        let mut e = cx.err(
+                            BladeErrorKind::NotModelled,
+                            &t.key_path(k),
+                            Some(span),
+                            format!("{x}: products of inertia are not modelled"),
+                        );
+                        e.hint = Some(
+                            "give 0 (or remove the key): the tip body's inertias are taken about axes along the blade's x, v and w".into(),
+                        );
                         return Err(e);
                     }
                 }
             }
-            TipMass { mass: t.non_negative(&cx, "mass")? }
+            let offset = |k: &str| -> Result<f64, BladeError> { Ok(t.number(&cx, k)?.map_or(0.0, |(x, _)| x)) };
+            TipMass {
+                mass: t.non_negative(&cx, "mass")?,
+                cm_offset: offset("cm_offset")?,
+                cm_flap_offset: offset("cm_flap_offset")?,
+                cm_axial: offset("cm_axial")?,
+                pitch_inertia: t.non_negative(&cx, "pitch_inertia")?,
+                flap_inertia: t.non_negative(&cx, "flap_inertia")?,
+                lag_inertia: t.non_negative(&cx, "lag_inertia")?,
+            }
         }
     };
-    let mut blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone };
+    let blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone };
     if let Some(e) = precone_with_offset(&blade) {
         return Err(cx.err(BladeErrorKind::NotModelled, "precone_deg", top.get("precone_deg").map(|v| v.span()), e));
     }
-    let warnings = not_modelled(&mut blade, ignore, |k, i| {
-        let (table, path) = match (top.get("section"), top.get("station")) {
-            (Some(v), _) => (v, "section".to_string()),
-            (_, Some(v)) => match v.get_ref() {
-                Node::Array(items) => (items.get(i)?, format!("station[{i}]")),
-                _ => return None,
-            },
-            _ => return None,
-        };
-        let Node::Table(entries) = table.get_ref() else { return None };
-        let t = Table { entries, path, span: None };
-        Some((t.key_path(k), t.get(k)?.span(), line_col(src, t.get(k)?.span().start)))
-    })?;
-    Ok((blade, warnings))
+    Ok(blade)
 }
 
-/// The message when a precone and a cg offset come together: their joint
-/// centrifugal terms are not derived (docs/blade.md, "Precone").
+/// The message when a precone comes with a cg offset or a tip body with
+/// offsets or rotary inertia: their joint centrifugal terms are not derived
+/// (docs/blade.md, "Precone"). The tension-centre coupling needs only the
+/// (coned) tension, so it is not refused.
 pub(crate) fn precone_with_offset(blade: &Blade) -> Option<String> {
-    let cg = match &blade.sections {
-        Sections::Uniform(p) => p.cg_offset.abs(),
-        Sections::Tabulated(st) => st.iter().map(|s| s.props.cg_offset.abs()).fold(0.0, f64::max),
-    };
-    (blade.precone != 0.0 && cg != 0.0).then(|| {
-        format!(
-            "a precone ({} deg) together with a cg offset (largest {cg} m) is not modelled: their joint centrifugal terms are not derived",
-            blade.precone.to_degrees()
-        )
-    })
-}
-
-/// Refuse (or, when ignored, zero with a warning) the section columns of
-/// [`NOT_MODELLED_SECTION`]. `locate(key, station)` gives the key path, the
-/// span and the line:col of that station's value, for the error.
-pub(crate) fn not_modelled(
-    blade: &mut Blade,
-    ignore: &[String],
-    locate: impl Fn(&str, usize) -> Option<(String, Range<usize>, (usize, usize))>,
-) -> Result<Vec<String>, BladeError> {
-    let mut warnings = Vec::new();
-    for (k, why) in NOT_MODELLED_SECTION {
-        let get = |p: &SectionProps| if k == "tension_centre_offset" { p.tension_centre_offset } else { p.shear_centre_offset };
-        let values: Vec<f64> = match &blade.sections {
-            Sections::Uniform(p) => vec![get(p)],
-            Sections::Tabulated(st) => st.iter().map(|s| get(&s.props)).collect(),
-        };
-        let Some((i, &x)) = values.iter().enumerate().max_by(|a, b| a.1.abs().total_cmp(&b.1.abs())) else { continue };
-        if x == 0.0 {
-            continue;
-        }
-        if ignore.iter().any(|g| g == k) {
-            let zero = |p: &mut SectionProps| {
-                if k == "tension_centre_offset" {
-                    p.tension_centre_offset = 0.0;
-                } else {
-                    p.shear_centre_offset = 0.0;
-                }
-            };
-            match &mut blade.sections {
-                Sections::Uniform(p) => zero(p),
-                Sections::Tabulated(st) => st.iter_mut().for_each(|s| zero(&mut s.props)),
-            }
-            warnings.push(format!("`{k}` (largest value {x} m) is ignored (--ignore {k}): {why}"));
-            continue;
-        }
-        let (key, span, (line, col)) = locate(k, i).unwrap_or_else(|| (k.to_string(), 0..0, (0, 0)));
-        return Err(BladeError {
-            kind: BladeErrorKind::NotModelled,
-            message: format!("{x} m (the largest value): {why}"),
-            key,
-            line: line as u32,
-            col: col as u32,
-            span: Some(span),
-            hint: Some(format!("give 0, or run with `--ignore {k}` to go on without it (with a warning)")),
-            file: None,
-        });
+    if blade.precone == 0.0 {
+        return None;
     }
-    Ok(warnings)
+    let deg = blade.precone.to_degrees();
+    let cg = blade.largest(|p| p.cg_offset);
+    let what = if cg != 0.0 {
+        format!("a cg offset (largest {cg} m)")
+    } else if !blade.tip_mass.is_point() {
+        "a tip body with an offset or a rotary inertia".to_string()
+    } else {
+        return None;
+    };
+    Some(format!("a precone ({deg} deg) together with {what} is not modelled: their joint centrifugal terms are not derived"))
 }
 
 fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {

@@ -31,7 +31,7 @@ use std::path::{Path, PathBuf};
 pub struct ReadOptions {
     /// Fields that are given but not modelled and should be dropped with a
     /// warning instead of refused (the field names the error gives, e.g.
-    /// `precone`, `BldFlDmp`, `tension_centre_offset`).
+    /// `BldFlDmp`, `ixy_tip`).
     pub ignore: Vec<String>,
 }
 
@@ -122,8 +122,8 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
     let format = detect(&src);
     let mut input = match format {
         BladeFormat::Toml => {
-            let (blade, warnings) = blade_file::parse_with(&src, &options.ignore)?;
-            BladeInput { blade, format, warnings, notes: Vec::new(), root_conditions: None, sources: vec![path.to_path_buf()] }
+            let blade = blade_file::parse(&src)?;
+            BladeInput { blade, format, warnings: Vec::new(), notes: Vec::new(), root_conditions: None, sources: vec![path.to_path_buf()] }
         }
         BladeFormat::BModes => bmodes(path, &src, options)?,
         BladeFormat::ElastoDyn => elastodyn(path, &src, options)?,
@@ -463,22 +463,34 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
     };
     c.com();
     c.com();
-    let mut tip = 0.0;
+    // The tip-mass block, by its labels: cm_loc the transverse (chordwise,
+    // along v) offset, cm_axial the axial one; ixx, iyy, izz the lag, flap
+    // and torsion inertias (the file's own comments).
+    let mut tip = TipMass::default();
     for key in ["tip_mass", "cm_loc", "cm_axial", "ixx_tip", "iyy_tip", "izz_tip", "ixy_tip", "izx_tip", "iyz_tip"] {
         let (x, t) = c.num(key)?;
-        if key == "tip_mass" {
-            if x < 0.0 {
-                return Err(lines.error(BladeErrorKind::OutOfRange, key, Some(&t), format!("must not be negative, found {x}")));
+        let slot = match key {
+            "tip_mass" => &mut tip.mass,
+            "cm_loc" => &mut tip.cm_offset,
+            "cm_axial" => &mut tip.cm_axial,
+            "ixx_tip" => &mut tip.lag_inertia,
+            "iyy_tip" => &mut tip.flap_inertia,
+            "izz_tip" => &mut tip.pitch_inertia,
+            _ => {
+                not_modelled(&lines, options, &mut warnings, &mut refused, key, x, &t, "products of tip inertia are not modelled");
+                continue;
             }
-            tip = x;
-        } else {
-            let why = if key.starts_with('c') {
-                "tip-mass offsets are not modelled"
-            } else {
-                "tip-mass rotary inertias and products are not modelled (docs/blade.md, \"Point masses in rotation\")"
-            };
-            not_modelled(&lines, options, &mut warnings, &mut refused, key, x, &t, why);
+        };
+        if key != "cm_loc" && key != "cm_axial" && x < 0.0 {
+            return Err(lines.error(BladeErrorKind::OutOfRange, key, Some(&t), format!("must not be negative, found {x}")));
         }
+        *slot = x;
+    }
+    if tip.cm_offset != 0.0 || tip.cm_axial != 0.0 {
+        warnings.push(format!(
+            "tip-mass offsets read as labelled (cm_loc = {} m transverse, cm_axial = {} m axial); BModes, as ported by pyBmodes 1.19.1, takes a blade's cm_axial as the transverse offset and ignores cm_loc",
+            tip.cm_offset, tip.cm_axial
+        ));
     }
     c.com();
     c.com();
@@ -665,39 +677,17 @@ fn bmodes(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, B
     if axial {
         notes.push(AXIAL_NOTE.into());
     }
-    let mut blade = Blade {
+    let blade = Blade {
         length,
         rotor_speed_rpm: rpm * mult,
         hub_radius: hub_rad,
         sections: Sections::Tabulated(stations),
         coordinates: Coordinates { root_translation: matches!(hub_conn as i64, 2 | 3), ..Coordinates::uniform(DEFAULT_COORDINATES) },
-        tip_mass: TipMass { mass: tip },
+        tip_mass: tip,
         precone,
     };
     if let Some(m) = blade_file::precone_with_offset(&blade) {
         return Err(lines.error(BladeErrorKind::NotModelled, "precone", Some(&pc), m));
-    }
-    // The BModes column names are accepted for --ignore, as the error gives them.
-    let ignore: Vec<String> = options
-        .ignore
-        .iter()
-        .map(|g| match g.as_str() {
-            "tc_offst" => "tension_centre_offset".to_string(),
-            "sc_offst" => "shear_centre_offset".to_string(),
-            _ => g.clone(),
-        })
-        .collect();
-    match blade_file::not_modelled(&mut blade, &ignore, |k, i| {
-        let j = if k == "tension_centre_offset" { 12 } else { 11 };
-        let t = &table.get(i)?.1[j];
-        Some((if j == 12 { "tc_offst".into() } else { "sc_offst".into() }, t.span.clone(), (t.line, t.col)))
-    }) {
-        Ok(w) => warnings.extend(w),
-        Err(mut e) => {
-            e.file = Some(Box::new(sp_path.clone()));
-            e.hint = e.hint.map(|h| h.replace("tension_centre_offset", "tc_offst").replace("shear_centre_offset", "sc_offst"));
-            refused.push(e);
-        }
     }
     refusals(refused)?;
     Ok(BladeInput {
@@ -1012,7 +1002,7 @@ fn elastodyn(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput
         hub_radius: hub_rad,
         sections: Sections::Tabulated(stations),
         coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
-        tip_mass: TipMass { mass: tip },
+        tip_mass: TipMass { mass: tip, ..TipMass::default() },
         precone,
     };
     if let Some(m) = blade_file::precone_with_offset(&blade) {
@@ -1056,8 +1046,22 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
     let c = &blade.coordinates;
     let _ = writeln!(o, "\n[coordinates]   # per series; `--coordinates auto` grows them until the modes meet a tolerance");
     let _ = writeln!(o, "lag = {}\nflap = {}\ntorsion = {}\nroot_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);
-    if blade.tip_mass.mass != 0.0 {
-        let _ = writeln!(o, "\n[tip_mass]\nmass = {}   # kg at x = L, on the elastic axis", num(blade.tip_mass.mass));
+    let t = &blade.tip_mass;
+    if t.mass != 0.0 || !t.is_point() {
+        let _ = writeln!(o, "\n[tip_mass]   # the tip body at x = L (docs/blade.md, \"Point masses in rotation\")");
+        for (k, v, what) in [
+            ("mass", t.mass, "kg"),
+            ("cm_offset", t.cm_offset, "m, its centre of mass ahead of the elastic axis along v (chordwise)"),
+            ("cm_flap_offset", t.cm_flap_offset, "m, along w (flapwise)"),
+            ("cm_axial", t.cm_axial, "m, beyond the tip along the blade axis"),
+            ("pitch_inertia", t.pitch_inertia, "kg m^2 about x through its centre of mass"),
+            ("flap_inertia", t.flap_inertia, "kg m^2 about v (turns with the flap slope)"),
+            ("lag_inertia", t.lag_inertia, "kg m^2 about w (turns with the lag slope)"),
+        ] {
+            if v != 0.0 || k == "mass" {
+                let _ = writeln!(o, "{k} = {}   # {what}", num(v));
+            }
+        }
     }
     let write_props = |o: &mut String, p: &SectionProps| {
         let _ = writeln!(o, "flap_stiffness = {}      # EI flap (N m^2)", num(p.flap_stiffness));
@@ -1070,8 +1074,8 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
             ("structural_twist_deg", p.structural_twist.to_degrees(), "deg"),
             ("inertial_twist_deg", p.inertial_twist.to_degrees(), "deg"),
             ("cg_offset", p.cg_offset, "m"),
-            ("tension_centre_offset", p.tension_centre_offset, "m"),
-            ("shear_centre_offset", p.shear_centre_offset, "m"),
+            ("tension_centre_offset", p.tension_centre_offset, "m, e_t"),
+            ("shear_centre_offset", p.shear_centre_offset, "m, e_s (the coupling takes e_t − e_s)"),
         ] {
             if v != 0.0 {
                 let _ = writeln!(o, "{k} = {}   # {unit}", num(v));

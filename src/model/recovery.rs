@@ -5,7 +5,9 @@
 //! `φ_e,x = Σ q_φe Fφ'_e`. Here the curvature shape functions are the second
 //! derivatives of the cantilever bending functions of the v and w series
 //! (`N_ve = lag − 1`, `N_we = flap − 1`) and the twist shape functions the first
-//! derivatives of the torsion sines (`N_φe = torsion − 1`).
+//! derivatives of the torsion sines (`N_φe = torsion − 1`), each family with
+//! one more function, the constant derivative of the tip function, when the
+//! basis has tip functions ([`crate::model::basis::Basis::with_tip_functions`]).
 //!
 //! Equivalent strain energy gives Eq. (14), `q_e = D1⁻¹ (D2 + D3) q`, with
 //! `D1 = ∫ F_e F_eᵀ dx` and `D2 = ∫ F_e (∂ᵏ F_q)ᵀ dx` (k = 2 for bending, 1 for
@@ -87,7 +89,9 @@ impl Recovery {
             let n = basis.n();
             let len = basis.len(f);
             let rig = basis.rigid_count(f);
-            let ne = basis.cantilever_count(f);
+            // The curvature (twist) functions: those of the cantilever
+            // functions and of the tip function, if any.
+            let ne = basis.cantilever_count(f) + basis.tip_count(f);
             let off = basis.offset(f);
             if ne == 0 {
                 return Mat::zeros(0, n);
@@ -199,7 +203,7 @@ impl StructuralModel {
         let (f, k) = s.field_and_order();
         let len = self.basis.len(f);
         let rig = self.basis.rigid_count(f);
-        let ne = self.basis.cantilever_count(f);
+        let ne = self.basis.cantilever_count(f) + self.basis.tip_count(f);
         let mut buf = [0.0; Basis::MAX_SERIES_LEN];
         self.basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
         let fe = &buf[rig..rig + ne];

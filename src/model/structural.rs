@@ -1,6 +1,6 @@
 //! Structural matrices \[A\], \[B\], \[C\] of Eq. (1) for the linear free vibration
-//! of an untwisted blade (c.g. on the elastic axis) about its undeformed
-//! rotating state.
+//! of a blade about its undeformed rotating state (untwisted, c.g. on the
+//! elastic axis first; twist, offsets and the tip body below).
 //!
 //! Energies per series (x from the blade root, e = hub radius, Ω = rotor speed):
 //!
@@ -22,7 +22,17 @@
 //!   `½∫ EI_vv v''² + 2 EI_vw v''w'' + EI_ww w''²` (rotated principal values);
 //! * A: `∫ m e_g (−s v̇ + c ẇ) φ̇` (the offset cg moves as the section turns);
 //! * C2: `∫ m e_g (s (v − r v') + c r w') φ` (its centrifugal potential), and
-//!   the propeller term scaled by `cos 2θ_i`.
+//!   the propeller term scaled by `cos 2θ_i`;
+//! * C2, the tension centre at ẽ_t = e_t − e_s from the shear centre along
+//!   the chord: `−∫ T̂ ẽ_t φ (c w'' − s v'')` (the inextensional tension
+//!   centre makes the elastic axis stretch as the section turns; the
+//!   Hodges–Dowell `T e_A` coupling).
+//!
+//! The tip body ([`crate::model::blade::TipMass`]) adds its mass matrix and
+//! centrifugal stiffness over (v, v', w, w', φ) at x = L and its pull on the
+//! span ([`StructuralModel::pull_stiffness`]); with an offset or rotary
+//! inertia the basis gets tip functions
+//! ([`crate::model::basis::Basis::with_tip_functions`]).
 //!
 //! # Quadrature
 //!
@@ -37,7 +47,7 @@
 //! integrands stay entire there. `T̂(x)` is evaluated exactly (2-point Gauss on
 //! the quadratic `m(ξ)(e+ξ)` of each interval).
 
-use crate::model::basis::{Basis, BasisError, Field, Release};
+use crate::model::basis::{Basis, BasisError, Field, Release, TipShapes};
 use crate::model::blade::{Blade, BladeSymbols};
 use crate::model::recovery::Recovery;
 use faer::Mat;
@@ -133,7 +143,12 @@ impl StructuralModel {
     /// [`crate::model::blade::Coordinates::MAX_PER_SERIES`], non-positive length, or fewer than
     /// two stations.
     pub fn new(blade: &Blade) -> StructuralModel {
-        let basis = Basis::new(blade.coordinates, blade.length);
+        let mut basis = Basis::new(blade.coordinates, blade.length);
+        if !blade.tip_mass.is_point() {
+            // A tip body with a moment arm or rotary inertia: the tip needs
+            // functions with a tip moment and torque (basis docs).
+            basis = basis.with_tip_functions(tip_shapes(blade));
+        }
         let n = basis.n();
         let order = quadrature_order(&blade.coordinates);
         let quad = blade_quadrature(blade, order);
@@ -298,38 +313,55 @@ impl StructuralModel {
         model
     }
 
-    /// The blade's [`crate::model::blade::TipMass`] at x = L, as a point mass
-    /// of the conditions enters (see [`Self::slope_gram`]):
+    /// The blade's [`crate::model::blade::TipMass`] at x = L: its mass
+    /// matrix and stiffness over the tip kinematics t = (v, v′, w, w′, φ)(L)
+    /// ([`crate::model::blade::TipMass::matrices`]) and the pull on the span
+    /// ([`Self::pull_stiffness`]):
     ///
     /// ```text
-    /// A  += M (s_v s_vᵀ + s_w s_wᵀ)
-    /// C2 += M (e + L) (G_v(L) + G_w(L)) − M s_v s_vᵀ
+    /// A  += Sᵀ M_t S
+    /// C2 += M R_t cos β (P_v(L) + P_w(L)) + Sᵀ K_t S
     /// ```
     ///
-    /// with s the rows of v and w at the tip (Eq. 9). With `releases_only`,
+    /// with S the 5 × N rows of t (Eq. 9). A point mass on the elastic axis
+    /// is `mass M on v; mass M on w` at x = L exactly. With `releases_only`,
     /// only the entries of release coordinates (the smooth ones are in place
     /// already, see [`Self::with_joints`]).
     fn add_tip_mass(&mut self, releases_only: bool) {
-        let m = self.blade.tip_mass.mass;
-        if m == 0.0 {
+        let tip = self.blade.tip_mass;
+        if tip.mass == 0.0 && tip.is_point() {
             return;
         }
         let (n, l) = (self.n(), self.blade.length);
-        let mut row = vec![0.0; n];
         let rel: Vec<bool> = (0..n).map(|i| self.basis.is_release(i)).collect();
-        for f in [Field::V, Field::W] {
-            if self.basis.field_row(f, 0, l, &mut row).is_err() {
-                continue;
+        let keep = |i: usize, j: usize| !releases_only || rel[i] || rel[j];
+        // The rows of (v, v′, w, w′, φ) at the tip.
+        let mut rows = vec![vec![0.0; n]; crate::model::blade::TIP_DOFS];
+        for (r, (f, k)) in rows.iter_mut().zip([(Field::V, 0), (Field::V, 1), (Field::W, 0), (Field::W, 1), (Field::Phi, 0)]) {
+            if self.basis.field_row(f, k, l, r).is_err() {
+                r.fill(0.0);
             }
-            let k = self.point_mass_stiffness(f, l);
-            for i in 0..n {
-                for j in 0..n {
-                    if releases_only && !(rel[i] || rel[j]) {
+        }
+        let (mt, kt) = tip.matrices(&self.blade);
+        let radius = tip.pull_radius(&self.blade);
+        let pull: Vec<Vec<f64>> = [Field::V, Field::W].map(|f| self.pull_stiffness(f, l, radius)).into();
+        for i in 0..n {
+            for j in 0..n {
+                if !keep(i, j) {
+                    continue;
+                }
+                let (mut da, mut dc) = (0.0, 0.0);
+                for (a, ra) in rows.iter().enumerate() {
+                    if ra[i] == 0.0 {
                         continue;
                     }
-                    self.a[(i, j)] += m * row[i] * row[j];
-                    self.c2[(i, j)] += m * k[i * n + j];
+                    for (b, rb) in rows.iter().enumerate() {
+                        da += ra[i] * mt[a][b] * rb[j];
+                        dc += ra[i] * kt[a][b] * rb[j];
+                    }
                 }
+                self.a[(i, j)] += da;
+                self.c2[(i, j)] += tip.mass * (pull[0][i * n + j] + pull[1][i * n + j]) + dc;
             }
         }
     }
@@ -387,34 +419,24 @@ impl StructuralModel {
         self.basis.field_row(f, x_order, x, row)
     }
 
-    /// The slope Gram matrix `G(x_m) = ∫₀^{x_m} F_f'(x) F_f'(x)ᵀ dx` of field
-    /// `f` (N × N, row-major; zero outside f's block), by Gauss–Legendre of
-    /// [`Self::quadrature_order`] points: the basis is smooth, so this is
-    /// converged as the model's own matrices are.
-    ///
-    /// A point mass M at radius `e + x_m` pulls with `Ω² M (e + x_m)` on the
-    /// span inboard of it; its energy `½ Ω² M (e + x_m) ∫₀^{x_m} w'² dx` is
-    /// `½ qᵀ [Ω² M (e + x_m) G] q`, the point-mass analogue of the C2 tension
-    /// term `∫ T̂ F'F'ᵀ` (Eq. 1).
     /// The stiffness per unit mass and per Ω² of a point mass at `x_m` moving
-    /// in field `f` (v or w), N × N row-major: `(e + x_m cos β) cos β G_f(x_m)`,
-    /// minus `s sᵀ` (s the row of v at x_m) in the plane of rotation, or
-    /// `sin²β s sᵀ` for w (β the precone). The one
-    /// formula behind `mass M on v|w` ([`crate::constraints::assemble::add_condition`]) and
-    /// the blade's tip mass.
+    /// in field `f` (v or w), N × N row-major: `P_f(x_m)` of
+    /// [`Self::pull_stiffness`] at the radius `(e + x_m cos β) cos β`, minus
+    /// `s sᵀ` (s the row of v at x_m) in the plane of rotation, or
+    /// `sin²β s sᵀ` for w (β the precone). The one formula behind
+    /// `mass M on v|w` ([`crate::constraints::assemble::add_condition`]);
+    /// the blade's tip body adds the same pull (the `add_tip_mass` of [`Self::new`]).
     pub fn point_mass_stiffness(&self, f: Field, x_m: f64) -> Vec<f64> {
         let n = self.n();
         let (sb, cb) = self.blade.precone.sin_cos();
         // Its pull along the (preconed) blade axis, and its radial softening:
         // v moves it radially in full, w by −w sin β.
-        let r = self.blade.radius(x_m) * cb;
         let soft = match f {
             Field::V => 1.0,
             Field::W => sb * sb,
             Field::Phi => 0.0,
         };
-        let mut k = self.slope_gram(f, x_m);
-        k.iter_mut().for_each(|v| *v *= r);
+        let mut k = self.pull_stiffness(f, x_m, self.blade.radius(x_m) * cb);
         let mut s = vec![0.0; n];
         if soft != 0.0 && self.basis.field_row(f, 0, x_m, &mut s).is_ok() {
             for i in 0..n {
@@ -426,15 +448,55 @@ impl StructuralModel {
         k
     }
 
-    pub fn slope_gram(&self, f: Field, x_m: f64) -> Vec<f64> {
+    /// The pull of a point mass at `x_m` on the span inboard of it, per unit
+    /// mass and per Ω², in field `f` (v or w): N × N row-major,
+    /// `radius · P_f(x_m)` with
+    ///
+    /// ```text
+    /// P_w(x_m) = ∫₀^{x_m} [ F_w′F_w′ᵀ − ẽ_t c (F_w″F_φᵀ + F_φF_w″ᵀ) ] dx
+    /// P_v(x_m) = ∫₀^{x_m} [ F_v′F_v′ᵀ + ẽ_t s (F_v″F_φᵀ + F_φF_v″ᵀ) ] dx
+    /// ```
+    ///
+    /// (ẽ_t = e_t − e_s, s, c = sin, cos θ_s at x). A point mass M at radius
+    /// R pulls with `Ω² M R` on the span inboard of it; its energy
+    /// `½ Ω² M R ∫₀^{x_m} w′² dx` is the point-mass analogue of the C2
+    /// tension term `∫ T̂ F'F'ᵀ` (Eq. 1), and the second term is its share of
+    /// the tension-centre coupling `−Ω² ∫ T̂ ẽ_t φ (c w″ − s v″)` (module docs).
+    /// Gauss–Legendre of [`Self::quadrature_order`] points per interval: the
+    /// basis is smooth, so this is converged as the model's own matrices are.
+    pub fn pull_stiffness(&self, f: Field, x_m: f64, radius: f64) -> Vec<f64> {
         let n = self.n();
-        let mut g = vec![0.0; n * n];
+        let mut k = self.slope_gram(f, x_m);
+        let coupled = f != Field::Phi && self.blade.has_tension_centre_offset();
+        if coupled {
+            let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
+            self.gauss_to(x_m, |x, w| {
+                let p = self.blade.props_at(x);
+                let et = p.tension_centre_offset - p.shear_centre_offset;
+                let (s_t, c_t) = p.structural_twist.sin_cos();
+                let g = if f == Field::W { -et * c_t } else { et * s_t };
+                if g == 0.0 || self.basis.field_row(f, 2, x, &mut a).is_err() || self.basis.field_row(Field::Phi, 0, x, &mut b).is_err() {
+                    return;
+                }
+                for i in 0..n {
+                    for j in 0..n {
+                        k[i * n + j] += w * g * (a[i] * b[j] + b[i] * a[j]);
+                    }
+                }
+            });
+        }
+        k.iter_mut().for_each(|v| *v *= radius);
+        k
+    }
+
+    /// Gauss–Legendre nodes and weights of [`Self::quadrature_order`] points
+    /// on `[0, x_m]`, split at the joints inboard of x_m (a slope jump is a
+    /// kink there), passed to `each(x, weight)`.
+    fn gauss_to(&self, x_m: f64, mut each: impl FnMut(f64, f64)) {
         if x_m <= 0.0 {
-            return g;
+            return;
         }
         let (gx, gw) = gauss_legendre(self.quadrature_order);
-        let mut row = vec![0.0; n];
-        // Split at the joints inboard of x_m: a slope jump is a kink there.
         let mut bp: Vec<f64> = self.basis.releases().iter().map(|r| r.station).filter(|&a| a > 0.0 && a < x_m).collect();
         bp.push(0.0);
         bp.push(x_m);
@@ -444,22 +506,46 @@ impl StructuralModel {
             let (lo, hi) = (win[0], win[1]);
             let h = 0.5 * (hi - lo);
             for (&t, &wt) in gx.iter().zip(&gw) {
-                let x = lo + h * (t + 1.0);
-                if self.basis.field_row(f, 1, x, &mut row).is_err() {
-                    continue;
-                }
-                let w = h * wt;
-                for i in 0..n {
-                    if row[i] != 0.0 {
-                        for j in 0..n {
-                            g[i * n + j] += w * row[i] * row[j];
-                        }
+                each(lo + h * (t + 1.0), h * wt);
+            }
+        }
+    }
+
+    /// The slope Gram matrix `G_f(x_m) = ∫₀^{x_m} F_f′ F_f′ᵀ dx` of field
+    /// `f` (N × N, row-major; zero outside f's block).
+    pub fn slope_gram(&self, f: Field, x_m: f64) -> Vec<f64> {
+        let n = self.n();
+        let mut g = vec![0.0; n * n];
+        let mut row = vec![0.0; n];
+        self.gauss_to(x_m, |x, w| {
+            if self.basis.field_row(f, 1, x, &mut row).is_err() {
+                return;
+            }
+            for i in 0..n {
+                if row[i] != 0.0 {
+                    for j in 0..n {
+                        g[i * n + j] += w * row[i] * row[j];
                     }
                 }
             }
-        }
+        });
         g
     }
+}
+
+/// The blade's tip functions ([`TipShapes`]): its stiffnesses
+/// `EI_vv, EI_ww, GJ` at its stations.
+fn tip_shapes(blade: &Blade) -> TipShapes {
+    let x = blade.breakpoints();
+    let e: Vec<[f64; 3]> = x
+        .iter()
+        .map(|&x| {
+            let p = blade.props_at(x);
+            let (vv, ww, _) = p.bending_stiffness();
+            [vv, ww, p.torsion_stiffness]
+        })
+        .collect();
+    TipShapes::new(x, &e)
 }
 
 /// F, F', F'' of every series at `x` into `ev[field][order][function]`.
@@ -497,6 +583,9 @@ struct Density {
     /// m e_g sin θ_s, m e_g cos θ_s.
     meg_s: f64,
     meg_c: f64,
+    /// T̂ ẽ_t sin θ_s, T̂ ẽ_t cos θ_s (ẽ_t = e_t − e_s).
+    tet_s: f64,
+    tet_c: f64,
     /// Radius e + x cos β.
     r: f64,
     /// No twist and no offset: the families do not couple.
@@ -514,6 +603,8 @@ impl Density {
         let (sb, cb) = blade.precone.sin_cos();
         let cos2i = (2.0 * p.inertial_twist).cos();
         let meg = p.mass * p.cg_offset;
+        let t_hat = tension.at(x);
+        let tet = t_hat * (p.tension_centre_offset - p.shear_centre_offset);
         Density {
             mass: p.mass,
             ip: p.chordwise_inertia + p.flapwise_inertia,
@@ -521,10 +612,12 @@ impl Density {
             ei_ww,
             ei_vw,
             gj: p.torsion_stiffness,
-            tension: tension.at(x),
+            tension: t_hat,
             z2: [-p.mass, -p.mass * sb * sb, (p.chordwise_inertia - p.flapwise_inertia) * cos2i * cb * cb],
             meg_s: meg * s_s,
             meg_c: meg * c_s,
+            tet_s: tet * s_s,
+            tet_c: tet * c_s,
             r: blade.hub_radius + x * cb,
             plain: p.is_plain(),
         }
@@ -548,11 +641,11 @@ impl Density {
             // ∫ EI_vw v'' w''.
             (W, V) => [0.0, wq * self.ei_vw * i[2] * j[2], 0.0],
             (V, W) => self.pair(wq, W, j, V, i),
-            // T: −m e_g sinθ_s v̇ φ̇;  U/Ω²: m e_g sinθ_s (v − r v') φ.
-            (Phi, V) => [-(wq * self.meg_s * j[0] * i[0]), 0.0, wq * self.meg_s * (j[0] - self.r * j[1]) * i[0]],
+            // T: −m e_g sinθ_s v̇ φ̇;  U/Ω²: m e_g sinθ_s (v − r v') φ + T̂ ẽ_t sinθ_s v'' φ.
+            (Phi, V) => [-(wq * self.meg_s * j[0] * i[0]), 0.0, wq * (self.meg_s * (j[0] - self.r * j[1]) + self.tet_s * j[2]) * i[0]],
             (V, Phi) => self.pair(wq, Phi, j, V, i),
-            // T: +m e_g cosθ_s ẇ φ̇;  U/Ω²: m e_g cosθ_s r w' φ.
-            (Phi, W) => [wq * self.meg_c * j[0] * i[0], 0.0, wq * self.meg_c * self.r * j[1] * i[0]],
+            // T: +m e_g cosθ_s ẇ φ̇;  U/Ω²: m e_g cosθ_s r w' φ − T̂ ẽ_t cosθ_s w'' φ.
+            (Phi, W) => [wq * self.meg_c * j[0] * i[0], 0.0, wq * (self.meg_c * self.r * j[1] - self.tet_c * j[2]) * i[0]],
             (W, Phi) => self.pair(wq, Phi, j, W, i),
         }
     }

@@ -23,8 +23,12 @@
 //! A tip mass `M` ([`FeOptions::tip_mass`]) adds `½ M (v̇(L)² + ẇ(L)²)` to T,
 //! `Ω² M (e + L)` to the tension `T(x)` at every x (its centrifugal force,
 //! carried by the whole span) and `−½ M Ω² v(L)²` to V (the in-plane
-//! softening, as the distributed `−½∫ m Ω² v²`). The blade's own
-//! [`crate::model::blade::TipMass`] adds its mass the same way.
+//! softening, as the distributed `−½∫ m Ω² v²`). The blade's own tip body
+//! ([`crate::model::blade::TipMass`], with offsets and rotary inertias)
+//! pulls with `Ω² M R_t` and adds its mass and stiffness over the tip node's
+//! `(v, v', w, w', φ)` ([`crate::model::blade::TipMass::matrices`]): the
+//! slopes and the twist are nodal DOFs here, so the tip moment and torque it
+//! needs are in the mesh.
 //!
 //! A precone β ([`Blade::precone`]) takes the tension as
 //! `Ω² ∫ m (e + ξ cos β) cos β dξ`, adds `−½∫ m Ω² sin²β w²` (and the tip
@@ -33,8 +37,10 @@
 //! A twisted section with a cg offset adds the same energies as the modal
 //! model ([`crate::model::structural`]; docs/blade.md): the rotated bending
 //! stiffness with its v''–w'' coupling, `∫ m e_g (−s v̇ + c ẇ) φ̇` to T and
-//! `Ω² ∫ m e_g (s (v − r v') + c r w') φ` to V, and `cos 2θ_i` on the
-//! propeller term; all families are then solved as one block.
+//! `Ω² ∫ m e_g (s (v − r v') + c r w') φ` to V, `cos 2θ_i` on the
+//! propeller term, and for a tension centre off the shear centre
+//! `−∫ T ẽ_t φ (c w'' − s v'')` to V; all families are then solved as one
+//! block.
 //!
 //! plus root springs `½ k θ²` and root dampers (Rayleigh function `½ c θ̇²`)
 //! on the root slopes / root pitch.
@@ -104,7 +110,7 @@
 //! `M_η = −EI_flap w''`, `M_ζ = EI_lag v''`, `M_x = GJ φ'`, evaluated
 //! element-wise from the Hermite (resp. quadratic) interpolant.
 
-use crate::model::blade::{Blade, SectionProps, Sections};
+use crate::model::blade::{Blade, SectionProps, Sections, TipMass};
 use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{c64, Mat, Par, Side};
@@ -527,6 +533,8 @@ struct FamilyMatrices {
 /// of v–φ and w–φ (bending DOFs × torsion DOFs).
 struct Cross {
     k_vw: Mat<f64>,
+    /// v–w mass (a tip body with both offsets).
+    m_vw: Mat<f64>,
     m_vp: Mat<f64>,
     k_vp: Mat<f64>,
     m_wp: Mat<f64>,
@@ -540,8 +548,8 @@ impl Cross {
         use Family::*;
         let pick = |k: &Mat<f64>, m: &Mat<f64>, i: usize, j: usize| if stiffness { k[(i, j)] } else { m[(i, j)] };
         match (fa, fb) {
-            (Lag, Flap) if stiffness => self.k_vw[(ia, ib)],
-            (Flap, Lag) if stiffness => self.k_vw[(ib, ia)],
+            (Lag, Flap) => pick(&self.k_vw, &self.m_vw, ia, ib),
+            (Flap, Lag) => pick(&self.k_vw, &self.m_vw, ib, ia),
             (Lag, Torsion) => pick(&self.k_vp, &self.m_vp, ia, ib),
             (Torsion, Lag) => pick(&self.k_vp, &self.m_vp, ib, ia),
             (Flap, Torsion) => pick(&self.k_wp, &self.m_wp, ia, ib),
@@ -564,14 +572,19 @@ struct QPoint {
     r: f64,
 }
 
+/// A tip body's mass and stiffness per Ω² over (v, v', w, w', φ) at the tip
+/// ([`TipMass::matrices`]).
+type TipMatrices = ([[f64; 5]; 5], [[f64; 5]; 5]);
+
 /// Mesh and quadrature data shared by assembly and the energy evaluation.
 struct Mesh {
     nodes: Vec<f64>,
     omega2: f64,
     /// Quadrature points per element.
     points: Vec<Vec<QPoint>>,
-    /// Point mass at the tip node.
-    tip_mass: f64,
+    /// The tip bodies at the tip node: the blade's own and a point mass of
+    /// the options.
+    tips: [TipMatrices; 2],
     /// sin²β of the precone β: the radial softening share of w.
     sin2: f64,
     /// Joints: (family, node, index of the extra DOF in its family).
@@ -582,6 +595,7 @@ struct Mesh {
 
 impl Mesh {
     fn new(blade: &Blade, n: usize, tip_mass: f64, joints: &[FeJoint]) -> Result<Mesh, FeError> {
+        let tips = [blade.tip_mass, TipMass { mass: tip_mass, ..TipMass::default() }];
         let l = blade.length;
         let omega2 = blade.omega().powi(2);
         let e_hub = blade.hub_radius;
@@ -615,7 +629,7 @@ impl Mesh {
         };
         // Centrifugal tension at the nodes, tip to root; a tip mass pulls on
         // the whole span.
-        let mut t_node = vec![omega2 * tip_mass * (e_hub + l * cb) * cb; n + 1];
+        let mut t_node = vec![omega2 * tips.iter().map(|t| t.mass * t.pull_radius(blade)).sum::<f64>(); n + 1];
         for e in (0..n).rev() {
             t_node[e] = t_node[e + 1] + omega2 * cf(nodes[e], nodes[e + 1]);
         }
@@ -630,7 +644,8 @@ impl Mesh {
             }
             points.push(pts);
         }
-        Ok(Mesh { nodes, omega2, points, tip_mass, sin2: blade.precone.sin().powi(2), released, sizes })
+        let tips = tips.map(|t| t.matrices(blade));
+        Ok(Mesh { nodes, omega2, points, tips, sin2: blade.precone.sin().powi(2), released, sizes })
     }
 
     /// Global DOFs of element `e` in a bending family (`v, v'` resp. `w, w'`
@@ -673,6 +688,7 @@ impl Mesh {
         let (mut lag, mut flap, mut tor) = (zeros(nv), zeros(nw), zeros(nt));
         let mut cross = Cross {
             k_vw: Mat::zeros(nv, nw),
+            m_vw: Mat::zeros(nv, nw),
             m_vp: Mat::zeros(nv, nt),
             k_vp: Mat::zeros(nv, nt),
             m_wp: Mat::zeros(nw, nt),
@@ -716,14 +732,16 @@ impl Mesh {
                 // cg offset along the chord at θ_s: T ⊃ m e_g (−s v̇ + c ẇ) φ̇,
                 // V ⊃ Ω² m e_g (s (v − r v') + c r w') φ.
                 let meg = p.mass * p.cg_offset;
-                if meg != 0.0 {
+                // The tension off the shear centre: V ⊃ −T ẽ_t φ (c w'' − s v'').
+                let tet = q.tension * (p.tension_centre_offset - p.shear_centre_offset);
+                if meg != 0.0 || tet != 0.0 {
                     let (s_t, c_t) = p.structural_twist.sin_cos();
                     for i in 0..4 {
                         for j in 0..3 {
                             mvp[i][j] -= w * meg * s_t * n0[i] * q0[j];
                             mwp[i][j] += w * meg * c_t * n0[i] * q0[j];
-                            kvp[i][j] += w * omega2 * meg * s_t * (n0[i] - q.r * n1[i]) * q0[j];
-                            kwp[i][j] += w * omega2 * meg * c_t * q.r * n1[i] * q0[j];
+                            kvp[i][j] += w * (omega2 * meg * s_t * (n0[i] - q.r * n1[i]) + tet * s_t * n2[i]) * q0[j];
+                            kwp[i][j] += w * (omega2 * meg * c_t * q.r * n1[i] - tet * c_t * n2[i]) * q0[j];
                         }
                     }
                 }
@@ -751,13 +769,29 @@ impl Mesh {
                 }
             }
         }
-        // The tip mass on the tip displacements v(L) = DOF 2n, w(L) likewise.
+        // The tip bodies on (v, v', w, w', φ) at the tip: DOFs 2n, 2n + 1 of
+        // lag and flap, 2n of torsion.
         let tip = 2 * n;
-        lag.m[(tip, tip)] += self.tip_mass;
-        flap.m[(tip, tip)] += self.tip_mass;
-        lag.k[(tip, tip)] -= omega2 * self.tip_mass;
-        flap.k[(tip, tip)] -= omega2 * self.sin2 * self.tip_mass;
-        ([lag, flap, tor], cross)
+        let at = [(Family::Lag, tip), (Family::Lag, tip + 1), (Family::Flap, tip), (Family::Flap, tip + 1), (Family::Torsion, tip)];
+        let mut fams = [lag, flap, tor];
+        for (mt, kt) in &self.tips {
+            for (a, &(fa, ia)) in at.iter().enumerate() {
+                for (b, &(fb, ib)) in at.iter().enumerate() {
+                    let (dm, dk) = (mt[a][b], omega2 * kt[a][b]);
+                    let (m, k) = match (fa, fb) {
+                        _ if fa == fb => (&mut fams[fa as usize].m, &mut fams[fa as usize].k),
+                        (Family::Lag, Family::Flap) => (&mut cross.m_vw, &mut cross.k_vw),
+                        (Family::Lag, Family::Torsion) => (&mut cross.m_vp, &mut cross.k_vp),
+                        (Family::Flap, Family::Torsion) => (&mut cross.m_wp, &mut cross.k_wp),
+                        // The other triangle: Cross holds each pair once.
+                        _ => continue,
+                    };
+                    m[(ia, ib)] += dm;
+                    k[(ia, ib)] += dk;
+                }
+            }
+        }
+        (fams, cross)
     }
 
     /// Rayleigh quotient `2V / (2T/ω²)` of a real displacement field given by
@@ -792,20 +826,28 @@ impl Mesh {
                 let (ei_vv, ei_ww, ei_vw) = p.bending_stiffness();
                 let (s_t, c_t) = p.structural_twist.sin_cos();
                 let meg = p.mass * p.cg_offset;
+                let tet = q.tension * (p.tension_centre_offset - p.shear_centre_offset);
                 num += q.w
                     * (ei_ww * w2 * w2 + ei_vv * v2 * v2 + 2.0 * ei_vw * v2 * w2 + q.tension * (w1 * w1 + v1 * v1)
                         - omega2 * p.mass * (v * v + self.sin2 * w * w)
                         + p.torsion_stiffness * phi1 * phi1
                         + omega2 * dip * phi * phi
-                        + 2.0 * omega2 * meg * (s_t * (v - q.r * v1) + c_t * q.r * w1) * phi);
+                        + 2.0 * omega2 * meg * (s_t * (v - q.r * v1) + c_t * q.r * w1) * phi
+                        - 2.0 * tet * (c_t * w2 - s_t * v2) * phi);
                 den += q.w * (p.mass * (v * v + w * w) + ip * phi * phi + 2.0 * meg * (c_t * w - s_t * v) * phi);
             }
         }
-        // The tip mass (tension is in q.tension already).
+        // The tip bodies (their pull is in q.tension already).
         let tip = 2 * self.points.len();
-        let (vl, wl) = (full[0][tip], full[1][tip]);
-        num -= omega2 * self.tip_mass * (vl * vl + self.sin2 * wl * wl);
-        den += self.tip_mass * (vl * vl + wl * wl);
+        let t = [full[0][tip], full[0][tip + 1], full[1][tip], full[1][tip + 1], full[2][tip]];
+        for (mt, kt) in &self.tips {
+            for a in 0..5 {
+                for b in 0..5 {
+                    num += omega2 * t[a] * kt[a][b] * t[b];
+                    den += t[a] * mt[a][b] * t[b];
+                }
+            }
+        }
         (den > 0.0 && num.is_finite()).then(|| num / den)
     }
 }
@@ -1097,7 +1139,7 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
             return Err(FeError::InvalidInput { name: "joint k, c", value: j.k, reason: "must be finite and >= 0" });
         }
     }
-    let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass, &options.joints)?;
+    let mesh = Mesh::new(blade, n, options.tip_mass, &options.joints)?;
     let (fam, cross) = mesh.assemble();
     let omega2 = mesh.omega2;
     let mut modes = Vec::new();
@@ -1133,7 +1175,7 @@ pub fn fe_modes_with(blade: &Blade, root: &FeRoot, options: &FeOptions) -> Resul
 /// when twist or a cg offset couple every family.
 fn model_blocks(blade: &Blade, root: &FeRoot, mesh: &Mesh, joints: &[FeJoint]) -> Vec<Block> {
     let mut blocks = build_blocks(root, mesh, joints);
-    if !blade.is_plain() {
+    if !blade.is_plain() || !blade.tip_mass.is_point() {
         let mut one = Block { dofs: Vec::new(), springs: Vec::new() };
         for b in blocks.drain(..) {
             let shift = one.dofs.len();
@@ -1158,7 +1200,7 @@ pub fn fe_static_joint_moments(blade: &Blade, root: &FeRoot, options: &FeOptions
     if moments.len() != options.joints.len() {
         return Err(FeError::InvalidInput { name: "moments", value: moments.len() as f64, reason: "one per joint" });
     }
-    let mesh = Mesh::new(blade, n, options.tip_mass + blade.tip_mass.mass, &options.joints)?;
+    let mesh = Mesh::new(blade, n, options.tip_mass, &options.joints)?;
     let (fam, cross) = mesh.assemble();
     let sizes = [fam[0].m.nrows(), fam[1].m.nrows(), fam[2].m.nrows()];
     let mut full: [Vec<c64>; 3] = sizes.map(|s| vec![c64::new(0.0, 0.0); s]);

@@ -48,5 +48,8 @@ mod stiff_springs;
 #[cfg(feature = "text")]
 mod sweep;
 /// Pretwist and cg offsets against the FE reference (issue 13, item 2).
+/// The tip body and the tension-centre offset (issue 13).
+#[cfg(feature = "text")]
+mod tip_body;
 #[cfg(feature = "text")]
 mod twist;

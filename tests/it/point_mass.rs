@@ -125,7 +125,7 @@ fn a_sweep_over_the_mass_and_the_rotor_speed_equals_single_solves() {
 
 /// A blade with a `[tip_mass]` of `mass` kg.
 fn with_tip(blade: &Blade, mass: f64) -> Blade {
-    Blade { tip_mass: auxblade::model::blade::TipMass { mass }, ..blade.clone() }
+    Blade { tip_mass: auxblade::model::blade::TipMass { mass, ..Default::default() }, ..blade.clone() }
 }
 
 #[test]
@@ -154,48 +154,31 @@ fn a_blade_file_tip_mass_is_the_point_mass_of_the_conditions_and_matches_fe() {
     }
 }
 
-/// Independent bisection for the n-th root of `β tan β = I_p L / J` (a
-/// torsion bar clamped at x = 0 with a tip disk of inertia J; ω = β/L·√(GJ/I_p)).
-fn tip_disk_beta(ratio: f64, n: usize) -> f64 {
-    let pi = std::f64::consts::PI;
-    bisect(|b| b * b.sin() - ratio * b.cos(), (n as f64 - 1.0) * pi + 1e-12, (n as f64 - 0.5) * pi)
-}
-
-#[test]
-fn a_rotary_inertia_at_the_free_tip_converges_slowly_which_is_why_blade_files_refuse_it() {
-    // The measurement behind refusing `pitch_inertia` (and the slope
-    // inertias) in a blade file: `mass J on phi` at x = L against the exact
-    // tip-disk bar. The sine basis has φ'(L) = 0 where the disk needs
-    // GJ φ'(L) = J ω² φ(L), so the error falls only as ~1/N.
-    let ip = 1.1e-3;
-    let set =
-        ConstraintSet::from_text("disk.aux", "param j = 1\nat x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  mass j on phi\n").unwrap();
-    let second_mode_error = |n: usize| {
-        let sol = solve(&model(&unit_blade(0.0, n)), &set, &[("j", ip)]);
-        let w = sol.modes.iter().filter(|m| m.dominant == Family::Torsion).nth(1).unwrap().frequency_rad_s;
-        let exact = tip_disk_beta(1.0, 2) / ip.sqrt();
-        (w - exact).abs() / exact
-    };
-    let (e10, e30) = (second_mode_error(10), second_mode_error(30));
-    eprintln!("tip disk J = I_p L, second torsion mode: error {e10:.1e} at 10, {e30:.1e} at 30 per series");
-    assert!(e30 > 3e-3 && e30 < 1e-2, "{e30}");
-    assert!(e10 / e30 < 4.0, "slower than 1/N^1.3: {e10} vs {e30}");
-    let base = std::fs::read_to_string("examples/blades/paper.toml").unwrap();
-    let e = Blade::from_toml_str(&format!("{base}\n[tip_mass]\nmass = 1\npitch_inertia = 0.05\n")).unwrap_err();
-    assert!(e.to_string().contains("tip_mass.pitch_inertia") && e.to_string().contains("converges too slowly"), "{e}");
-}
-
 #[test]
 fn blade_file_tip_mass_parses_and_refuses_what_it_does_not_model() {
     let base = std::fs::read_to_string("examples/blades/paper.toml").unwrap();
     let b = Blade::from_toml_str(&format!("{base}\n[tip_mass]\nmass = 12.5\n")).unwrap();
     assert_eq!(b.tip_mass.mass, 12.5);
-    for key in ["cm_offset", "cm_axial", "ixy", "flap_inertia", "lag_inertia"] {
+    // The body's offsets and inertias are modelled (tests/it/tip_body.rs).
+    let b = Blade::from_toml_str(&format!(
+        "{base}\n[tip_mass]\nmass = 12.5\ncm_offset = 0.1\ncm_flap_offset = -0.02\ncm_axial = 0.3\npitch_inertia = 0.5\nflap_inertia = 2\nlag_inertia = 3\n"
+    ))
+    .unwrap();
+    let t = b.tip_mass;
+    assert_eq!(
+        [t.cm_offset, t.cm_flap_offset, t.cm_axial, t.pitch_inertia, t.flap_inertia, t.lag_inertia],
+        [0.1, -0.02, 0.3, 0.5, 2.0, 3.0]
+    );
+    // Products of inertia are not: refused, named, with the value.
+    for key in ["ixy", "izx", "iyz"] {
         let e = Blade::from_toml_str(&format!("{base}\n[tip_mass]\nmass = 12.5\n{key} = 0.05\n")).unwrap_err();
         let text = e.to_string();
         assert!(text.contains(&format!("tip_mass.{key}")) && text.contains("0.05"), "{text}");
         assert_eq!(e.kind, auxblade::model::blade::BladeErrorKind::NotModelled);
     }
-    // Zero is a body on the elastic axis with no rotary inertia: accepted.
-    assert!(Blade::from_toml_str(&format!("{base}\n[tip_mass]\nmass = 1\ncm_offset = 0\nflap_inertia = 0\n")).is_ok());
+    let e = Blade::from_toml_str(&format!("{base}\n[tip_mass]\nmass = 1\nflap_inertia = -2\n")).unwrap_err();
+    assert!(e.to_string().contains("tip_mass.flap_inertia") && e.to_string().contains("negative"), "{e}");
+    // A precone with a body that is more than a point is refused.
+    let e = Blade::from_toml_str(&format!("precone_deg = 2.5\n{base}\n[tip_mass]\nmass = 1\ncm_axial = 0.2\n")).unwrap_err();
+    assert!(e.to_string().contains("tip body"), "{e}");
 }

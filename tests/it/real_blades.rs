@@ -54,10 +54,27 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     std::fs::write(&p, cg.replacen("0.0        precone", "-2.5        precone", 1)).unwrap();
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "precone", 11), "{e}");
-    // A tip-mass rotary inertia, and a tension-centre offset in the section file.
+    // A tip-mass rotary inertia is read (as iyy_tip, the flap inertia) but,
+    // with this file's precone, refused: their joint terms are not derived.
     let p = nrel_copy(&d, |s| s.replacen("0.        iyy_tip", "2.5       iyy_tip", 1), |s| s.to_string());
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "iyy_tip", 23), "{e}");
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "precone", 11), "{e}");
+    assert!(e.message.contains("tip body"), "{e}");
+    let p = nrel_copy(
+        &d,
+        |s| s.replacen("0.        iyy_tip", "2.5       iyy_tip", 1).replacen("-2.5        precone", "0.0         precone", 1),
+        |s| s.to_string(),
+    );
+    let ok = read_blade(&p, &ReadOptions::default()).unwrap();
+    assert_eq!(ok.blade.tip_mass.flap_inertia, 2.5);
+    // A product of inertia is refused, and passes with --ignore.
+    let p = nrel_copy(&d, |s| s.replacen("0.        ixy_tip", "0.3       ixy_tip", 1), |s| s.to_string());
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "ixy_tip", 25), "{e}");
+    assert!(e.hint.as_deref().unwrap_or("").contains("--ignore ixy_tip"), "{e}");
+    let ok = read_blade(&p, &ReadOptions { ignore: vec!["ixy_tip".into()] }).unwrap();
+    assert!(ok.warnings.iter().any(|w| w.contains("ixy_tip") && w.contains("0.3")), "{:?}", ok.warnings);
+    // The tension-centre and shear-centre offsets are modelled: read.
     let p = nrel_copy(
         &d,
         |s| s.to_string(),
@@ -65,19 +82,16 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
             let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
             let row = &mut lines[9];
             let mut cols: Vec<&str> = row.split_whitespace().collect();
+            cols[11] = "0.05";
             cols[12] = "0.25";
             *row = cols.join("  ");
             lines.join("\n") + "\n"
         },
     );
-    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "tc_offst", 10), "{e}");
-    assert!(e.file.as_ref().is_some_and(|f| f.ends_with("01_nrel5mw_land_blade_sec_props.dat")), "{e:?}");
-    let ok = read_blade(&p, &ReadOptions { ignore: vec!["tension_centre_offset".into()] }).unwrap();
-    assert!(ok.warnings.iter().any(|w| w.contains("tension_centre_offset") && w.contains("0.25")), "{:?}", ok.warnings);
-    // The BModes column name the error suggests works as well.
-    assert!(e.hint.as_deref().unwrap_or("").contains("--ignore tc_offst"), "{e}");
-    assert!(read_blade(&p, &ReadOptions { ignore: vec!["tc_offst".into()] }).is_ok());
+    let ok = read_blade(&p, &ReadOptions::default()).unwrap();
+    let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
+    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.05, 0.25));
+    assert!(ok.blade.has_tension_centre_offset());
 }
 
 #[test]
@@ -184,16 +198,18 @@ fn convert_writes_toml_that_reads_back_as_the_same_blade() {
 }
 
 #[test]
-fn toml_twist_and_offset_columns_are_read_and_unmodelled_offsets_refused() {
+fn toml_twist_and_offset_columns_are_read() {
     let base = std::fs::read_to_string("examples/blades/tabulated.toml").unwrap();
     let twisted = base.replacen("[[station]]\n", "[[station]]\nstructural_twist_deg = 10\ncg_offset = 0.02\n", 1);
     let b = Blade::from_toml_str(&twisted).unwrap();
     let Sections::Tabulated(st) = &b.sections else { panic!() };
     assert!((st[0].props.structural_twist - 10f64.to_radians()).abs() < 1e-15 && st[0].props.cg_offset == 0.02);
     assert!(!b.is_plain());
-    let tc = base.replacen("[[station]]\n", "[[station]]\ntension_centre_offset = 0.1\n", 1);
-    let e = Blade::from_toml_str(&tc).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::NotModelled, "station[0].tension_centre_offset"), "{e}");
+    // The tension-centre and shear-centre offsets are modelled (tip_body.rs).
+    let tc = base.replacen("[[station]]\n", "[[station]]\ntension_centre_offset = 0.1\nshear_centre_offset = 0.02\n", 1);
+    let b = Blade::from_toml_str(&tc).unwrap();
+    let Sections::Tabulated(st) = &b.sections else { panic!() };
+    assert_eq!((st[0].props.tension_centre_offset, st[0].props.shear_centre_offset), (0.1, 0.02));
 }
 
 /// pyBmodes 1.19.1 (`pip install pybmodes==1.19.1`, numpy 2.4.6,
@@ -273,4 +289,47 @@ fn twist_and_cg_offset_match_pybmodes() {
         let fe: Vec<f64> = fe.modes.iter().take(6).map(|m| m.omega / (2.0 * std::f64::consts::PI)).collect();
         assert_rel(&format!("FE, cg blade at {rpm} rpm"), &fe, &want, 2e-6);
     }
+}
+
+/// pyBmodes 1.19.1 (as [`PYBMODES`]) run on 2026-12-20 by
+/// `benches/compare/pybmodes_tip_body.py`: the NREL 5MW blade with precone
+/// 0, 0 rpm and a tip body of 2000 kg, its centre 0.5 m along the chord,
+/// lag, flap and torsion inertias 3000, 2500 and 800 kg m² (pyBmodes given
+/// the 0.5 m as `cm_axial`, which it takes as the transverse lever arm of a
+/// blade). Hz, first six modes, k = 32 and 64 elements per station
+/// interval: mode 4 (the flap inertia rocking on the blade's soft last
+/// 0.3 m) still converges there (2.26947, 2.26446 at k = 8, 16), the others
+/// move by round-off (≤ 5e-5).
+const PYBMODES_TIP_BODY: [[f64; 6]; 2] = [
+    [0.35116714, 0.67800842, 1.35362674, 2.26276327, 2.69309915, 3.70150893],
+    [0.35117035, 0.67796072, 1.35361363, 2.26228107, 2.69311884, 3.70141748],
+];
+
+#[test]
+fn a_tip_body_with_offset_and_rotary_inertias_matches_pybmodes() {
+    // BModes has no centrifugal terms for its tip mass, so this is 0 rpm:
+    // the body's mass matrix and the tip functions on a real blade, whose
+    // last 0.3 m is 20 times softer in flap than the metre before it.
+    let d = scratch("tip_body");
+    let p = nrel_copy(
+        &d,
+        |s| {
+            let mut t = s.replacen("-2.5        precone", "0.0         precone", 1).replacen("12.1       rot_rpm", "0.0        rot_rpm", 1);
+            for (k, v) in [("tip_mass", "2000."), ("cm_loc", "0.5"), ("ixx_tip", "3000."), ("iyy_tip", "2500."), ("izz_tip", "800.")] {
+                t = t.replacen(&format!("0.        {k}"), &format!("{v:<10}{k}"), 1);
+            }
+            t
+        },
+        |s| s.to_string(),
+    );
+    let input = read_blade(&p, &ReadOptions::default()).unwrap();
+    let t = input.blade.tip_mass;
+    assert_eq!([t.mass, t.cm_offset, t.lag_inertia, t.flap_inertia, t.pitch_inertia], [2000.0, 0.5, 3000.0, 2500.0, 800.0]);
+    assert!(input.warnings.iter().any(|w| w.contains("cm_axial as the transverse offset")), "{:?}", input.warnings);
+    let got = hz(&input.blade.with_coordinates(Coordinates::uniform(60)), input.root_conditions.as_deref().unwrap());
+    eprintln!("tip body: {got:?}\n pyBmodes k=64: {:?}", PYBMODES_TIP_BODY[1]);
+    assert_rel("tip body vs pyBmodes k = 64", &got, &PYBMODES_TIP_BODY[1], 8e-5);
+    // On the converging mode auxblade is past pyBmodes' finest mesh, on the
+    // side its refinement goes.
+    assert!(got[3] < PYBMODES_TIP_BODY[1][3] && PYBMODES_TIP_BODY[1][3] < PYBMODES_TIP_BODY[0][3]);
 }

@@ -13,7 +13,7 @@ use auxblade::{Blade, ConstraintSet};
 
 /// The nondimensional uniform beam: L = 1, EI = 1, m = 1, so ω and
 /// λ = Ω √(m L⁴ / EI) are in units of √(EI / m L⁴).
-fn unit_blade(lambda: f64, per_series: usize) -> Blade {
+pub(crate) fn unit_blade(lambda: f64, per_series: usize) -> Blade {
     let mut b = Blade::paper_sample().with_coordinates(Coordinates::uniform(per_series));
     b.length = 1.0;
     b.hub_radius = 0.0;

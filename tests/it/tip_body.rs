@@ -35,25 +35,12 @@ fn fe_freqs(blade: &Blade, elements: usize, count: usize) -> Vec<f64> {
     fe_modes(blade, &FeRoot::clamped(), elements).unwrap().modes.iter().take(count).map(|m| m.omega).collect()
 }
 
-/// L = 1, m = 1, EI_flap = 1, EI_lag = 3, GJ = 1, I_p = 1.1e-3.
+/// L = 1, m = 1, EI_flap = 1, EI_lag = 3, GJ = 1, I_p = 1.1e-3 (the unit
+/// blade of point_mass.rs) with a tip body.
 fn unit_blade(rpm: f64, per_series: usize, tip: TipMass) -> Blade {
-    Blade {
-        length: 1.0,
-        rotor_speed_rpm: rpm,
-        hub_radius: 0.0,
-        sections: Sections::Uniform(SectionProps {
-            flap_stiffness: 1.0,
-            lag_stiffness: 3.0,
-            torsion_stiffness: 1.0,
-            mass: 1.0,
-            chordwise_inertia: 1e-3,
-            flapwise_inertia: 1e-4,
-            ..SectionProps::default()
-        }),
-        coordinates: Coordinates::uniform(per_series),
-        tip_mass: tip,
-        precone: 0.0,
-    }
+    let mut b = crate::point_mass::unit_blade(0.0, per_series).with_rpm(rpm);
+    b.tip_mass = tip;
+    b
 }
 
 fn body() -> TipMass {
@@ -211,6 +198,28 @@ fn a_rotating_twisted_blade_with_a_tip_body_and_tension_centre_offset_matches_fe
         moved(&point, &with_body)
     );
     assert!(moved(&base, &with_tc) > 1e-4 && moved(&point, &with_body) > 1e-2);
+}
+
+#[test]
+fn the_tension_centre_offset_with_a_precone_matches_fe() {
+    // The coupling needs only the tension, which the precone cones: allowed
+    // with a precone (a cg offset is not), and checked here.
+    for beta in [0.0f64, 6.0] {
+        let mk = |n: usize| {
+            let mut b = crate::twist::twisted_blade(300.0, n, 0.0);
+            if let Sections::Tabulated(st) = &mut b.sections {
+                for s in st.iter_mut() {
+                    s.props.tension_centre_offset = 0.06 - 0.003 * s.x;
+                }
+            }
+            b.precone = beta.to_radians();
+            b
+        };
+        let got = freqs(&mk(60), 8);
+        let want = fe_freqs(&mk(5), 240, 8);
+        eprintln!("precone {beta}: model {got:?}\n  fe {want:?}");
+        assert_rel(&format!("precone {beta} deg"), &got, &want, 5e-6);
+    }
 }
 
 /// The unit blade flexible over `[0, 1 − eps]`, with a near-rigid last

@@ -470,7 +470,7 @@ impl StructuralModel {
         let coupled = f != Field::Phi && self.blade.has_tension_centre_offset();
         if coupled {
             let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
-            self.gauss_to(x_m, |x, w| {
+            self.gauss_to(x_m, true, |x, w| {
                 let p = self.blade.props_at(x);
                 let et = p.tension_centre_offset - p.shear_centre_offset;
                 let (s_t, c_t) = p.structural_twist.sin_cos();
@@ -491,13 +491,16 @@ impl StructuralModel {
 
     /// Gauss–Legendre nodes and weights of [`Self::quadrature_order`] points
     /// on `[0, x_m]`, split at the joints inboard of x_m (a slope jump is a
-    /// kink there), passed to `each(x, weight)`.
-    fn gauss_to(&self, x_m: f64, mut each: impl FnMut(f64, f64)) {
+    /// kink there) and, when the integrand holds section properties
+    /// (`with_stations`), at the blade's stations (their kinks), passed to
+    /// `each(x, weight)`.
+    fn gauss_to(&self, x_m: f64, with_stations: bool, mut each: impl FnMut(f64, f64)) {
         if x_m <= 0.0 {
             return;
         }
         let (gx, gw) = gauss_legendre(self.quadrature_order);
-        let mut bp: Vec<f64> = self.basis.releases().iter().map(|r| r.station).filter(|&a| a > 0.0 && a < x_m).collect();
+        let stations = if with_stations { self.blade.breakpoints() } else { Vec::new() };
+        let mut bp: Vec<f64> = self.basis.releases().iter().map(|r| r.station).chain(stations).filter(|&a| a > 0.0 && a < x_m).collect();
         bp.push(0.0);
         bp.push(x_m);
         bp.sort_by(f64::total_cmp);
@@ -517,7 +520,7 @@ impl StructuralModel {
         let n = self.n();
         let mut g = vec![0.0; n * n];
         let mut row = vec![0.0; n];
-        self.gauss_to(x_m, |x, w| {
+        self.gauss_to(x_m, false, |x, w| {
             if self.basis.field_row(f, 1, x, &mut row).is_err() {
                 return;
             }

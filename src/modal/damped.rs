@@ -45,6 +45,7 @@
 //! allocation.
 
 use crate::constraints::assemble::SystemView;
+use crate::modal::blocks::Blocks;
 use auxblade_dense::real_eigen::{SchurError, SchurWorkspace};
 use faer::c64;
 
@@ -448,11 +449,11 @@ impl Block {
 /// Reusable work arrays for problems up to `nmax` coordinates.
 ///
 /// Coordinates that no entry of Ã, B̃, C̃ and no condition row couples fall
-/// into separate blocks (e.g. lag, flap and torsion of a straight blade
-/// with an articulated root), each reduced and solved on its own: the
-/// eigenvalues of a block-diagonal problem are those of its blocks, and the
-/// dense QR's cost drops from (2N′)³ to the sum over blocks. Coupling is
-/// tested on exact zeros, so nothing is neglected.
+/// into separate blocks ([`crate::modal::blocks`]; e.g. lag, flap and
+/// torsion of a straight blade with an articulated root), each reduced and
+/// solved on its own: the eigenvalues of a block-diagonal problem are those
+/// of its blocks, and the dense QR's cost drops from (2N′)³ to the sum over
+/// blocks. Coupling is tested on exact zeros, so nothing is neglected.
 #[derive(Debug, Clone)]
 pub struct DampedWorkspace {
     nmax: usize,
@@ -460,14 +461,8 @@ pub struct DampedWorkspace {
     nl: usize,
     blocks: Vec<Block>,
     nb: usize,
-    parent: Vec<usize>,
-    comp: Vec<usize>,
-    /// Coordinates (rows) grouped by block; block k owns
-    /// perm[cstart[k]..cstart[k+1]] (rperm[rstart[k]..rstart[k+1]]).
-    perm: Vec<usize>,
-    cstart: Vec<usize>,
-    rperm: Vec<usize>,
-    rstart: Vec<usize>,
+    /// The coordinates and rows of each block.
+    parts: Blocks,
     sa: Vec<f64>,
     sb: Vec<f64>,
     sc: Vec<f64>,
@@ -480,21 +475,6 @@ pub struct DampedWorkspace {
     lb: Vec<c64>,
 }
 
-fn find(parent: &mut [usize], mut i: usize) -> usize {
-    while parent[i] != i {
-        parent[i] = parent[parent[i]];
-        i = parent[i];
-    }
-    i
-}
-
-fn union(parent: &mut [usize], i: usize, j: usize) {
-    let (a, b) = (find(parent, i), find(parent, j));
-    if a != b {
-        parent[a.max(b)] = a.min(b);
-    }
-}
-
 impl DampedWorkspace {
     pub fn new(nmax: usize) -> DampedWorkspace {
         let z = |m: usize| vec![0.0; m];
@@ -505,12 +485,7 @@ impl DampedWorkspace {
             nl: 0,
             blocks: vec![Block::new(nmax)],
             nb: 0,
-            parent: vec![0; nmax],
-            comp: vec![0; nmax],
-            perm: vec![0; nmax],
-            cstart: vec![0; nmax + 1],
-            rperm: vec![0; nmax],
-            rstart: vec![0; nmax + 1],
+            parts: Blocks::new(),
             sa: z(nmax * nmax),
             sb: z(nmax * nmax),
             sc: z(nmax * nmax),
@@ -538,94 +513,20 @@ impl DampedWorkspace {
         self.n = n;
         self.nl = nl;
         // Blocks: connected components of the coupling graph.
-        let parent = &mut self.parent[..n];
-        for (i, p) in parent.iter_mut().enumerate() {
-            *p = i;
-        }
-        for i in 0..n {
-            for j in i + 1..n {
-                let (ij, ji) = (i * n + j, j * n + i);
-                if a[ij] != 0.0 || a[ji] != 0.0 || b[ij] != 0.0 || b[ji] != 0.0 || c[ij] != 0.0 || c[ji] != 0.0 {
-                    union(parent, i, j);
-                }
-            }
-        }
-        for k in 0..nl {
-            let nz = |j: usize| r1[k * n + j] != 0.0 || r2[k * n + j] != 0.0;
-            let Some(first) = (0..n).find(|&j| nz(j)) else {
-                return Err(DampedError::Dependent);
-            };
-            for j in first + 1..n {
-                if nz(j) {
-                    union(parent, first, j);
-                }
-            }
-        }
-        // Dense block ids in order of first coordinate; group coordinates.
-        let mut nb = 0;
-        for i in 0..n {
-            let r = find(parent, i);
-            self.comp[i] = if r == i {
-                nb += 1;
-                nb - 1
-            } else {
-                self.comp[r]
-            };
-        }
+        let nb = self.parts.find(n, nl, &[a, b, c], &[r1, r2]).map_err(|_| DampedError::Dependent)?;
         self.nb = nb;
-        let counts = &mut self.cstart[..=nb];
-        counts.fill(0);
-        for i in 0..n {
-            counts[self.comp[i] + 1] += 1;
-        }
-        for k in 0..nb {
-            counts[k + 1] += counts[k];
-        }
-        for i in 0..n {
-            let k = self.comp[i];
-            // Position: next free slot of block k (count placed so far).
-            let placed = (0..i).filter(|&j| self.comp[j] == k).count();
-            self.perm[self.cstart[k] + placed] = i;
-        }
-        let rs = &mut self.rstart[..=nb];
-        rs.fill(0);
-        let row_block = |k: usize, comp: &[usize]| -> usize {
-            let j = (0..n).find(|&j| r1[k * n + j] != 0.0 || r2[k * n + j] != 0.0).unwrap_or(0);
-            comp[j]
-        };
-        for k in 0..nl {
-            rs[row_block(k, &self.comp) + 1] += 1;
-        }
-        for k in 0..nb {
-            rs[k + 1] += rs[k];
-        }
-        for k in 0..nl {
-            let bk = row_block(k, &self.comp);
-            let placed = (0..k).filter(|&j| row_block(j, &self.comp) == bk).count();
-            self.rperm[self.rstart[bk] + placed] = k;
-        }
         while self.blocks.len() < nb {
             self.blocks.push(Block::new(self.nmax));
         }
         // Solve each block on gathered copies.
         let mut total = 0;
         for k in 0..nb {
-            let cs = &self.perm[self.cstart[k]..self.cstart[k + 1]];
-            let rsl = &self.rperm[self.rstart[k]..self.rstart[k + 1]];
-            let (nc, nlc) = (cs.len(), rsl.len());
-            for (ii, &i) in cs.iter().enumerate() {
-                for (jj, &j) in cs.iter().enumerate() {
-                    self.sa[ii * nc + jj] = a[i * n + j];
-                    self.sb[ii * nc + jj] = b[i * n + j];
-                    self.sc[ii * nc + jj] = c[i * n + j];
-                }
-            }
-            for (kk, &row) in rsl.iter().enumerate() {
-                for (jj, &j) in cs.iter().enumerate() {
-                    self.sr1[kk * nc + jj] = r1[row * n + j];
-                    self.sr2[kk * nc + jj] = r2[row * n + j];
-                }
-            }
+            let (nc, nlc) = (self.parts.coords(k).len(), self.parts.rows(k).len());
+            self.parts.gather(k, n, a, &mut self.sa);
+            self.parts.gather(k, n, b, &mut self.sb);
+            self.parts.gather(k, n, c, &mut self.sc);
+            self.parts.gather_rows(k, n, r1, &mut self.sr1);
+            self.parts.gather_rows(k, n, r2, &mut self.sr2);
             let (re, im) = self.blocks[k].solve(
                 nc,
                 &self.sa[..nc * nc],
@@ -651,8 +552,7 @@ impl DampedWorkspace {
     /// with `vectors`.
     pub fn vector(&mut self, idx: usize, q: &mut [c64], lambda: &mut [c64]) {
         let (k, j) = self.owner[idx];
-        let cs = &self.perm[self.cstart[k]..self.cstart[k + 1]];
-        let rsl = &self.rperm[self.rstart[k]..self.rstart[k + 1]];
+        let (cs, rsl) = (self.parts.coords(k), self.parts.rows(k));
         let (nc, nlc) = (cs.len(), rsl.len());
         self.blocks[k].vector(j, &mut self.qb[..nc], &mut self.lb[..nlc]);
         let zero = c64::new(0.0, 0.0);

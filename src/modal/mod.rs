@@ -6,6 +6,7 @@
 //! once ([`describe`]: frequency, damping, energy fractions, family) and
 //! its shape recovered along the span ([`shapes`]).
 
+pub mod blocks;
 pub mod damped;
 pub mod describe;
 pub mod null_space;

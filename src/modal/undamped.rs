@@ -14,6 +14,13 @@
 //! gives the same bits as a fresh factorisation; it saves about a quarter
 //! of an undamped point (docs/performance.md).
 //!
+//! A system that falls into uncoupled blocks ([`crate::modal::blocks`]) is
+//! reduced and solved block by block: with Pᵀ Ã P = diag(Ã_k), and so on,
+//! the eigenvalues are the union of the blocks' and each eigenvector is
+//! its block's, zero elsewhere. A straight blade under a δ3 hinge is two
+//! blocks (lag; flap with torsion), and its sweep point costs about a fifth
+//! less (docs/performance.md).
+//!
 //! The Cholesky factor, the triangular solves and the Householder QR are
 //! written out on fixed workspaces: at N ≈ 15 the per-call setup of a
 //! general library routine (allocation, dispatch, parallelism checks) costs
@@ -24,11 +31,207 @@
 //! against faer.
 
 use crate::constraints::assemble::SystemView;
+use crate::modal::blocks::Blocks;
 use auxblade_dense::symmetric_eigen::SymmetricEigen;
 
 /// Reusable work arrays for problems up to `n` coordinates.
+///
+/// A system that falls into uncoupled blocks ([`crate::modal::blocks`]: a
+/// straight blade's lag apart from its flap and torsion) is solved block by
+/// block, each with its own cached factorisation, and the eigenvalues
+/// merged in ascending order: the eigen solve's cost drops from m³ to the
+/// sum of the blocks' cubes (4³ + 8³ against 12³ for the δ3 hinge of the
+/// paper's blade). The whole system is solved as one block instead when
+/// stiff springs are split off ([`crate::modal::stiff`]), when a block
+/// would need the graded solve ([`GRADED_SPREAD`]) or when the merged
+/// spectrum is that wide (so that [`Workspace::scale`] means what it means
+/// for one solve), when a block has no free coordinate left, or when a
+/// block fails (the whole system then reports its own error).
 #[derive(Debug, Clone)]
 pub struct Workspace {
+    nmax: usize,
+    whole: Block,
+    parts: Blocks,
+    blocks: Vec<Block>,
+    /// Whether the last solve went block by block.
+    blocked: bool,
+    sa: Vec<f64>,
+    sc: Vec<f64>,
+    sr1: Vec<f64>,
+    /// The merged eigenvalues (ascending) and their (block, index).
+    values: Vec<f64>,
+    owner: Vec<(usize, usize)>,
+    raw_owner: Vec<(usize, usize)>,
+    order: Vec<usize>,
+    merged: Vec<f64>,
+    qb: Vec<f64>,
+}
+
+impl Workspace {
+    pub fn new(n: usize) -> Workspace {
+        Workspace {
+            nmax: n,
+            whole: Block::new(n),
+            parts: Blocks::new(),
+            blocks: Vec::new(),
+            blocked: false,
+            sa: vec![0.0; n * n],
+            sc: vec![0.0; n * n],
+            sr1: vec![0.0; n * n],
+            values: Vec::with_capacity(n),
+            owner: Vec::with_capacity(n),
+            raw_owner: Vec::with_capacity(n),
+            order: Vec::with_capacity(n),
+            merged: Vec::with_capacity(n),
+            qb: vec![0.0; n],
+        }
+    }
+
+    /// Eigenvalues μ = ω² (ascending) of the undamped constrained problem of
+    /// `sys` (Ã, C̃ symmetric; R2 and B̃ are not read).
+    /// With `vectors`, [`Workspace::vector`] then gives the q of each.
+    pub fn solve(&mut self, sys: &SystemView<'_>, vectors: bool) -> Result<&[f64], FastError> {
+        let (n, nl) = (sys.n, sys.n_lambda);
+        self.blocked = false;
+        if sys.stiff.is_empty() && nl < n && n <= self.nmax {
+            let rows = &sys.r1[..nl * n];
+            if let Ok(nb) = self.parts.find(n, nl, &[sys.a, sys.c], &[rows]) {
+                if nb > 1 && self.solve_blocks(sys, vectors) {
+                    self.blocked = true;
+                    return Ok(&self.values);
+                }
+            }
+        }
+        self.whole.solve(sys, vectors)
+    }
+
+    /// The blocks of the last [`Blocks::find`] solved one by one and merged;
+    /// false when the whole system is to be solved instead.
+    fn solve_blocks(&mut self, sys: &SystemView<'_>, vectors: bool) -> bool {
+        let n = sys.n;
+        let nb = self.parts.count();
+        while self.blocks.len() < nb {
+            self.blocks.push(Block::new(self.nmax));
+        }
+        self.merged.clear();
+        self.raw_owner.clear();
+        for k in 0..nb {
+            let (nc, nlc) = (self.parts.coords(k).len(), self.parts.rows(k).len());
+            if nlc >= nc {
+                return false;
+            }
+            self.parts.gather(k, n, sys.a, &mut self.sa);
+            self.parts.gather(k, n, sys.c, &mut self.sc);
+            self.parts.gather_rows(k, n, sys.r1, &mut self.sr1);
+            // B̃ and R2 are not read by the kernel.
+            let view = SystemView {
+                n: nc,
+                n_lambda: nlc,
+                a: &self.sa[..nc * nc],
+                b: &[],
+                c: &self.sc[..nc * nc],
+                r1: &self.sr1[..nlc * nc],
+                r2: &[],
+                stiff: &[],
+            };
+            let block = &mut self.blocks[k];
+            let Ok(values) = block.solve(&view, vectors) else {
+                return false;
+            };
+            self.merged.extend_from_slice(values);
+            self.raw_owner.extend((0..values.len()).map(|j| (k, j)));
+            if block.graded.is_some() {
+                return false;
+            }
+        }
+        // Ascending; a stable sort keeps equal values in block order.
+        self.order.clear();
+        self.order.extend(0..self.merged.len());
+        let merged = &self.merged;
+        self.order.sort_by(|&x, &y| merged[x].total_cmp(&merged[y]));
+        self.values.clear();
+        self.values.extend(self.order.iter().map(|&x| merged[x]));
+        let (lo, hi) = (self.values.first().copied().unwrap_or(0.0), self.values.last().copied().unwrap_or(0.0));
+        if lo > 0.0 && hi > GRADED_SPREAD * lo {
+            return false;
+        }
+        let raw = &self.raw_owner;
+        self.owner.clear();
+        self.owner.extend(self.order.iter().map(|&x| raw[x]));
+        true
+    }
+
+    /// The scale the last solve's eigenvalues are resolved against: the
+    /// largest |μ|, or with stiff springs split off the largest |μ| of the
+    /// soft modes.
+    pub fn scale(&self) -> f64 {
+        if self.blocked {
+            self.values.iter().fold(0.0f64, |a, v| a.max(v.abs()))
+        } else {
+            self.whole.scale()
+        }
+    }
+
+    /// The scale the last solve's resolution is reported against (|s| below
+    /// 1e-6·√scale is not told from 0): [`Self::scale`], or with the graded
+    /// solve 1e12 × the largest bound under which it read a mode as 0, so
+    /// that the bound named is √ of it.
+    pub fn resolution_scale(&self) -> f64 {
+        if self.blocked {
+            self.scale()
+        } else {
+            self.whole.resolution_scale()
+        }
+    }
+
+    /// The stiff springs' forces fᵢ = kᵢ sᵢᵀq of eigenvalue `j` of the last
+    /// solve (empty when no spring was split off).
+    pub fn forces(&self, j: usize) -> &[f64] {
+        if self.blocked {
+            &[]
+        } else {
+            self.whole.forces(j)
+        }
+    }
+
+    /// Drop the cached factorisations, so that the next solve factors Ã
+    /// again (what a point whose Ã or C̃ changed costs; benchmarks use it).
+    pub fn forget(&mut self) {
+        self.whole.forget();
+        self.blocks.iter_mut().for_each(Block::forget);
+    }
+
+    /// Uncoupled blocks the last [`Workspace::solve`] went through (1 when
+    /// it solved the whole system at once).
+    pub fn blocks(&self) -> usize {
+        if self.blocked {
+            self.parts.count()
+        } else {
+            1
+        }
+    }
+
+    /// q (length n) of eigenvalue `j` of the last [`Workspace::solve`] with
+    /// `vectors`: q = L⁻ᵀ Q [0; y_j], of its block and zero elsewhere.
+    pub fn vector(&mut self, n: usize, nl: usize, j: usize, q: &mut [f64]) {
+        if !self.blocked {
+            return self.whole.vector(n, nl, j, q);
+        }
+        let (k, jj) = self.owner[j];
+        let (cs, nlc) = (self.parts.coords(k), self.parts.rows(k).len());
+        let nc = cs.len();
+        self.blocks[k].vector(nc, nlc, jj, &mut self.qb[..nc]);
+        q[..n].fill(0.0);
+        for (t, &i) in cs.iter().enumerate() {
+            q[i] = self.qb[t];
+        }
+    }
+}
+
+/// The kernel on one block of coordinates (the whole system when it is
+/// one block): the reduction, the eigen solve and the vectors.
+#[derive(Debug, Clone)]
+struct Block {
     n: usize,
     l: Vec<f64>,
     c: Vec<f64>,
@@ -77,12 +280,12 @@ pub const GRADED_SPREAD: f64 = 1e6;
 struct Graded {
     values: Vec<f64>,
     vectors: Vec<Vec<f64>>,
-    /// The scale for [`Workspace::scale`]: 1e12 × the smallest rounding
+    /// The scale for [`Block::scale`]: 1e12 × the smallest rounding
     /// estimate of the modes kept from the inverse, so that `roots_of`
     /// snaps none of them.
     scale: f64,
     /// The largest μ-bound under which a mode was read as 0 (0 if none):
-    /// [`Workspace::resolution_scale`].
+    /// [`Block::resolution_scale`].
     zero_bound: f64,
 }
 
@@ -153,10 +356,10 @@ pub enum FastError {
     NoConvergence,
 }
 
-impl Workspace {
-    pub fn new(n: usize) -> Workspace {
+impl Block {
+    fn new(n: usize) -> Block {
         let z = |m: usize| vec![0.0; m];
-        Workspace {
+        Block {
             n,
             l: z(n * n),
             c: z(n * n),
@@ -178,8 +381,8 @@ impl Workspace {
 
     /// Eigenvalues μ = ω² (ascending) of the undamped constrained problem of
     /// `sys` (Ã, C̃ symmetric; R2 and B̃ are not read).
-    /// With `vectors`, [`Workspace::vector`] then gives the q of each.
-    pub fn solve(&mut self, sys: &SystemView<'_>, vectors: bool) -> Result<&[f64], FastError> {
+    /// With `vectors`, [`Block::vector`] then gives the q of each.
+    fn solve(&mut self, sys: &SystemView<'_>, vectors: bool) -> Result<&[f64], FastError> {
         let (n, nl, a, c) = (sys.n, sys.n_lambda, sys.a, sys.c);
         let r1 = &sys.r1[..nl * n];
         assert!(n <= self.n && nl < n, "workspace too small");
@@ -376,7 +579,7 @@ impl Workspace {
     /// The scale the last solve's eigenvalues are resolved against: the
     /// largest |μ|, or with stiff springs split off the largest |μ| of the
     /// soft modes.
-    pub fn scale(&self) -> f64 {
+    fn scale(&self) -> f64 {
         match (&self.split, &self.graded) {
             (Some(sp), _) => sp.soft_scale,
             (None, Some(g)) => g.scale,
@@ -388,7 +591,7 @@ impl Workspace {
     /// 1e-6·√scale is not told from 0): [`Self::scale`], or with the graded
     /// solve 1e12 × the largest bound under which it read a mode as 0, so
     /// that the bound named is √ of it.
-    pub fn resolution_scale(&self) -> f64 {
+    fn resolution_scale(&self) -> f64 {
         match &self.graded {
             Some(g) if self.split.is_none() && g.zero_bound > 0.0 => self.scale().max(1e12 * g.zero_bound),
             _ => self.scale(),
@@ -397,7 +600,7 @@ impl Workspace {
 
     /// The stiff springs' forces fᵢ = kᵢ sᵢᵀq of eigenvalue `j` of the last
     /// solve (empty when no spring was split off).
-    pub fn forces(&self, j: usize) -> &[f64] {
+    fn forces(&self, j: usize) -> &[f64] {
         self.split.as_ref().map_or(&[], |sp| &sp.forces[j])
     }
 
@@ -512,14 +715,14 @@ impl Workspace {
 
     /// Drop the cached factorisation, so that the next solve factors Ã
     /// again (what a point whose Ã or C̃ changed costs; benchmarks use it).
-    pub fn forget(&mut self) {
+    fn forget(&mut self) {
         self.cached_a.clear();
         self.cached_c.clear();
     }
 
-    /// q (length n) of eigenvalue `j` of the last [`Workspace::solve`] with
+    /// q (length n) of eigenvalue `j` of the last [`Block::solve`] with
     /// `vectors`: q = L⁻ᵀ Q [0; y_j].
-    pub fn vector(&self, n: usize, nl: usize, j: usize, q: &mut [f64]) {
+    fn vector(&self, n: usize, nl: usize, j: usize, q: &mut [f64]) {
         let m = n - nl;
         for (i, qi) in q.iter_mut().enumerate().take(n) {
             *qi = self.qs[i * m + j];
@@ -637,6 +840,9 @@ mod tests {
         let sys = SystemView { n, n_lambda: 0, a: &fa, b: &zero, c: &fc, r1: &[], r2: &zero, stiff: &[] };
         let mut ws = Workspace::new(n);
         let got = ws.solve(&sys, true).unwrap().to_vec();
+        // Two uncoupled blocks, but merged their spectrum is that wide: the
+        // whole system is solved at once, by the graded solve.
+        assert_eq!(ws.blocks(), 1);
         for i in 0..n {
             let err = (got[i] - mu[i]).abs() / mu[i];
             assert!(err < 1e-12, "mode {i}: {} vs {}, error {err:.1e}", got[i], mu[i]);
@@ -652,6 +858,79 @@ mod tests {
             ws.vector(n, 0, j, &mut q);
             let r: f64 = (0..n).map(|i| ((0..n).map(|k| c[(i, k)] * q[k]).sum::<f64>() - m * q[i]).powi(2)).sum::<f64>().sqrt();
             assert!(r <= 1e-10 * m, "vector {j}: residual {r:.1e}");
+        }
+    }
+    /// The constrained eigenvalues by faer, independently of the kernel:
+    /// Z from a QR of R1ᵀ, then (Zᵀ C Z) y = μ (Zᵀ A Z) y by Cholesky.
+    fn faer_reference(a: &Mat<f64>, c: &Mat<f64>, r1: &Mat<f64>) -> Vec<f64> {
+        let (n, nl) = (a.nrows(), r1.nrows());
+        let q = r1.transpose().to_owned().qr().compute_Q();
+        let z = Mat::<f64>::from_fn(n, n - nl, |i, j| q[(i, nl + j)]);
+        let (k, m) = (z.transpose() * c * &z, z.transpose() * a * &z);
+        let l = m.llt(faer::Side::Lower).unwrap().L().to_owned();
+        let li = faer::linalg::solvers::DenseSolveCore::inverse(&l.as_ref().partial_piv_lu());
+        let s = &li * k * li.transpose();
+        let s = Mat::<f64>::from_fn(n - nl, n - nl, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
+        s.self_adjoint_eigenvalues(faer::Side::Lower).unwrap()
+    }
+
+    #[test]
+    fn uncoupled_blocks_are_solved_one_by_one_with_the_whole_systems_results() {
+        // Three blocks on interleaved coordinates (i mod 3), each with its
+        // own random SPD Ã, symmetric C̃ and rows (2, 1 and 0 of them): the
+        // eigenvalues are those of the whole system (faer), the vectors
+        // satisfy the constrained equations, and each vector lives on its
+        // block's coordinates.
+        let mut seed = 23;
+        let n = 15usize;
+        let block = |i: usize| i % 3;
+        let g = Mat::<f64>::from_fn(n, n, |i, j| if block(i) == block(j) { lcg(&mut seed) } else { 0.0 });
+        let a = &g * g.transpose() + Mat::<f64>::identity(n, n) * 0.5;
+        let h = Mat::<f64>::from_fn(n, n, |i, j| if block(i) == block(j) { lcg(&mut seed) } else { 0.0 });
+        let c = &h + h.transpose() + Mat::<f64>::identity(n, n) * 4.0;
+        let owner = [0usize, 0, 1];
+        let r1 = Mat::<f64>::from_fn(3, n, |k, j| if block(j) == owner[k] { lcg(&mut seed) } else { 0.0 });
+        let flat = crate::constraints::assemble::row_major;
+        let (fa, fc, fr1, zero) = (flat(&a), flat(&c), flat(&r1), vec![0.0; n * n]);
+        let nl = 3;
+        let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero, stiff: &[] };
+        let mut ws = Workspace::new(n);
+        let mu = ws.solve(&sys, true).unwrap().to_vec();
+        assert_eq!(ws.blocks(), 3);
+        let want = faer_reference(&a, &c, &r1);
+        assert_eq!(mu.len(), want.len());
+        for (j, (&m, &w)) in mu.iter().zip(&want).enumerate() {
+            assert!((m - w).abs() <= 1e-12 * w.abs().max(1.0), "mode {j}: {m} vs {w}");
+        }
+        let qfull = r1.transpose().to_owned().qr().compute_Q();
+        let mut q = vec![0.0; n];
+        for (j, &m) in mu.iter().enumerate() {
+            ws.vector(n, nl, j, &mut q);
+            let on: Vec<usize> = (0..n).filter(|&i| q[i] != 0.0).map(block).collect();
+            assert!(!on.is_empty() && on.iter().all(|&b| b == on[0]), "mode {j} spans blocks {on:?}");
+            let qm = Mat::from_fn(n, 1, |i, _| q[i]);
+            let aq = (qm.transpose() * &a * &qm)[(0, 0)];
+            assert!((aq - 1.0).abs() < 1e-12, "mode {j}: qᵀÃq = {aq}");
+            let proj = qfull.transpose() * (&c * &qm - &a * &qm * m);
+            for i in nl..n {
+                assert!(proj[(i, 0)].abs() < 1e-10 * (1.0 + m.abs()), "mode {j}: residual {}", proj[(i, 0)]);
+            }
+            let rq = &r1 * &qm;
+            for i in 0..nl {
+                assert!(rq[(i, 0)].abs() < 1e-12, "mode {j}: constraint {i} violated");
+            }
+        }
+        // One coupling entry makes it one block, with the same checks.
+        let mut c2 = c.clone();
+        c2[(0, 1)] = 0.3;
+        c2[(1, 0)] = 0.3;
+        let fc2 = flat(&c2);
+        let sys = SystemView { c: &fc2, ..sys };
+        let mu = ws.solve(&sys, true).unwrap().to_vec();
+        assert_eq!(ws.blocks(), 2);
+        let want = faer_reference(&a, &c2, &r1);
+        for (j, (&m, &w)) in mu.iter().zip(&want).enumerate() {
+            assert!((m - w).abs() <= 1e-12 * w.abs().max(1.0), "coupled, mode {j}: {m} vs {w}");
         }
     }
 }

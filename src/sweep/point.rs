@@ -186,6 +186,12 @@ impl Scratch {
         self.sys.view()
     }
 
+    /// Uncoupled blocks the last undamped kernel solve went through
+    /// ([`Workspace::blocks`]).
+    pub fn undamped_blocks(&self) -> usize {
+        self.ws.blocks()
+    }
+
     /// Drop the undamped kernel's cached factorisation of Ã and C̃ (see
     /// [`crate::modal::undamped`]): the next point pays the full cost.
     pub fn forget(&mut self) {

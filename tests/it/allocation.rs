@@ -74,15 +74,21 @@ fn symmetric_eigen_allocations(m: usize, vectors: bool) -> usize {
 }
 
 #[test]
-fn refill_allocates_nothing_and_the_undamped_kernel_only_its_eigen_solver() {
+fn refill_allocates_nothing_and_the_undamped_kernel_only_its_eigen_solvers() {
     let model = StructuralModel::new(&Blade::paper_sample());
     for file in ["examples/constraints/delta3_hinge.aux", "examples/constraints/articulated.aux"] {
         let set = set(file);
         let sw = Sweep::new(&model, &set, set.bind(&[]).unwrap(), Grid { axes: vec![] }, Options::default()).unwrap();
         let mut s = sw.scratch();
+        // The kernel solves each uncoupled block on its own: a straight
+        // blade's lag apart from its flap and torsion, which the δ3 hinge
+        // couples (the articulated root leaves all three apart). nalgebra
+        // allocates a fixed number of times per solve, whatever its order.
+        let blocks = if file.contains("delta3") { 2 } else { 3 };
         let m = model.n() - set.n_constraints();
         let eig = symmetric_eigen_allocations(m, false) + symmetric_eigen_allocations(m, true);
         assert!(eig <= 16, "nalgebra's symmetric eigen allocates {eig} times");
+        assert_eq!(eig, symmetric_eigen_allocations(4, false) + symmetric_eigen_allocations(4, true));
         // The first solve sizes the eigen solver's buffers, once per worker.
         sw.refill(&mut s, 1.0).unwrap();
         sw.kernel_with_vectors(&mut s).unwrap();
@@ -100,7 +106,8 @@ fn refill_allocates_nothing_and_the_undamped_kernel_only_its_eigen_solver() {
             });
             assert_eq!(modes.0, modes.1);
             assert!(modes.0 >= 10, "{file}: {} modes", modes.0);
-            assert_eq!(n, eig, "{file} at Ω = {omega}: {n} allocations, of which {eig} are nalgebra's");
+            assert_eq!(s.undamped_blocks(), blocks, "{file} at Ω = {omega}");
+            assert_eq!(n, blocks * eig, "{file} at Ω = {omega}: {n} allocations, of which {eig} per block are nalgebra's");
         }
     }
 }
@@ -129,7 +136,7 @@ fn refill_and_the_damped_kernel_allocate_nothing() {
 }
 
 #[test]
-fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solver() {
+fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solvers() {
     // Undamped (the null-space kernel) and damped (the reduction with its
     // Rayleigh polish), tracked: values, modes and the one q buffer, plus,
     // undamped, the allocations of nalgebra's symmetric eigen solver.
@@ -147,13 +154,24 @@ fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solver() {
             Axis { target: Target::Param(set.param_index(&name).unwrap()), name, values: spec.values(), spec, unit: Default::default() };
         let sw = Sweep::new(&model, &set, set.bind(&sets).unwrap(), Grid { axes: vec![axis] }, Options::default()).unwrap();
         let mut s = sw.scratch();
-        sw.solve_point(4, &mut s, &blocks).unwrap(); // sizes the block workspaces
+        // The first solves size the block workspaces, once per worker: at
+        // d3 = 0 the hinge row reads no pitch, so flap and torsion are
+        // apart too (three blocks; two at every other point).
+        for p in 0..5 {
+            sw.solve_point(p, &mut s, &blocks).unwrap();
+        }
         for p in 0..5 {
             let mut r = None;
             let n = allocations(|| r = Some(sw.solve_point(p, &mut s, &blocks).unwrap()));
             let r = r.unwrap();
             assert!(r.modes.len() >= 10 && r.q.len() == r.modes.len() * model.n(), "{file} point {p}");
-            let eig = if sets.is_empty() { symmetric_eigen_allocations(model.n() - set.n_constraints(), true) } else { 0 };
+            let eig = if sets.is_empty() {
+                let parts = if p == 0 { 3 } else { 2 };
+                assert_eq!(s.undamped_blocks(), parts, "{file} point {p}");
+                parts * symmetric_eigen_allocations(4, true)
+            } else {
+                0
+            };
             assert_eq!(n, 3 + eig, "{file} point {p}: {n} allocations ({eig} of them nalgebra's)");
         }
     }

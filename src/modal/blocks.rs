@@ -1,0 +1,250 @@
+//! Uncoupled blocks of a constrained system: the connected components of
+//! its coupling graph, shared by the undamped ([`crate::modal::undamped`])
+//! and damped ([`crate::modal::damped`]) kernels.
+//!
+//! Coordinates i and j are coupled when an entry (i, j) or (j, i) of Ã, B̃
+//! or C̃ is nonzero, or when one condition row reads both. With a
+//! permutation P that groups each component's coordinates (and each row
+//! with the component it reads),
+//!
+//! ```text
+//! Pᵀ Ã P = diag(Ã₁, …, Ã_b),  Pᵀ C̃ P = diag(C̃₁, …),  R1 P = diag(R1₁, …),
+//! ```
+//!
+//! so the finite eigenvalues of the pencil of Eq. (28) are the union of
+//! the blocks' eigenvalues, and an eigenvector of block k, scattered back
+//! with zeros elsewhere, is an eigenvector of the whole. A straight blade
+//! falls into lag, flap and torsion (flap and torsion together under a δ3
+//! hinge); the dense eigen solve's O(n³) cost then drops to the sum over
+//! the blocks. Coupling is tested on exact zeros, so nothing is neglected:
+//! a twisted blade, whose sections couple lag and flap, is one block.
+
+/// The blocks found by the last [`Blocks::find`]: block k owns the
+/// coordinates [`Blocks::coords`]`(k)` and the rows [`Blocks::rows`]`(k)`,
+/// each in ascending order.
+#[derive(Debug, Clone, Default)]
+pub struct Blocks {
+    nb: usize,
+    parent: Vec<usize>,
+    comp: Vec<usize>,
+    row_comp: Vec<usize>,
+    perm: Vec<usize>,
+    cstart: Vec<usize>,
+    rperm: Vec<usize>,
+    rstart: Vec<usize>,
+    /// The last inputs (matrices by value, rows by their nonzero pattern):
+    /// a sweep over a condition parameter changes only the rows' values,
+    /// and the same inputs give the same blocks.
+    memo: Option<(usize, usize, usize)>,
+    memo_mats: Vec<f64>,
+    memo_rows: Vec<bool>,
+}
+
+/// A condition row reads no coordinate (all its entries are zero).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct EmptyRow;
+
+fn find(parent: &mut [usize], mut i: usize) -> usize {
+    while parent[i] != i {
+        parent[i] = parent[parent[i]];
+        i = parent[i];
+    }
+    i
+}
+
+fn union(parent: &mut [usize], i: usize, j: usize) {
+    let (a, b) = (find(parent, i), find(parent, j));
+    if a != b {
+        parent[a.max(b)] = a.min(b);
+    }
+}
+
+impl Blocks {
+    pub fn new() -> Blocks {
+        Blocks::default()
+    }
+
+    /// Group `n` coordinates and `nl` rows into blocks. `mats` are the
+    /// n × n row-major matrices whose nonzero entries couple coordinates,
+    /// `rows` the nl × n row-major row matrices (R1, and R2 where it is
+    /// read) whose nonzero entries tie a row to its coordinates. Block ids
+    /// follow their first coordinate. Returns the number of blocks.
+    pub fn find(&mut self, n: usize, nl: usize, mats: &[&[f64]], rows: &[&[f64]]) -> Result<usize, EmptyRow> {
+        let same = self.memo == Some((n, nl, mats.len()))
+            && mats.iter().zip(self.memo_mats.chunks_exact(n * n)).all(|(m, old)| &m[..n * n] == old)
+            && (0..nl * n).all(|x| rows.iter().any(|r| r[x] != 0.0) == self.memo_rows[x]);
+        if same {
+            return Ok(self.nb);
+        }
+        self.memo = None;
+        let nb = self.partition(n, nl, mats, rows)?;
+        self.memo_mats.clear();
+        for m in mats {
+            self.memo_mats.extend_from_slice(&m[..n * n]);
+        }
+        self.memo_rows.clear();
+        self.memo_rows.extend((0..nl * n).map(|x| rows.iter().any(|r| r[x] != 0.0)));
+        self.memo = Some((n, nl, mats.len()));
+        Ok(nb)
+    }
+
+    fn partition(&mut self, n: usize, nl: usize, mats: &[&[f64]], rows: &[&[f64]]) -> Result<usize, EmptyRow> {
+        for v in [&mut self.parent, &mut self.comp, &mut self.perm, &mut self.cstart, &mut self.rperm, &mut self.row_comp, &mut self.rstart]
+        {
+            v.resize(n.max(nl) + 1, 0);
+        }
+        let parent = &mut self.parent[..n];
+        for (i, p) in parent.iter_mut().enumerate() {
+            *p = i;
+        }
+        for m in mats {
+            let m = &m[..n * n];
+            for i in 0..n {
+                for j in i + 1..n {
+                    if m[i * n + j] != 0.0 || m[j * n + i] != 0.0 {
+                        union(parent, i, j);
+                    }
+                }
+            }
+        }
+        let nz = |k: usize, j: usize| rows.iter().any(|r| r[k * n + j] != 0.0);
+        for k in 0..nl {
+            let first = (0..n).find(|&j| nz(k, j)).ok_or(EmptyRow)?;
+            self.row_comp[k] = first;
+            for j in first + 1..n {
+                if nz(k, j) {
+                    union(parent, first, j);
+                }
+            }
+        }
+        // Dense block ids in order of first coordinate.
+        let mut nb = 0;
+        for i in 0..n {
+            let r = find(parent, i);
+            self.comp[i] = if r == i {
+                nb += 1;
+                nb - 1
+            } else {
+                self.comp[r]
+            };
+        }
+        self.nb = nb;
+        for k in 0..nl {
+            self.row_comp[k] = self.comp[self.row_comp[k]];
+        }
+        group(&self.comp[..n], nb, &mut self.cstart, &mut self.perm);
+        group(&self.row_comp[..nl], nb, &mut self.rstart, &mut self.rperm);
+        Ok(nb)
+    }
+
+    /// The number of blocks of the last [`Blocks::find`].
+    pub fn count(&self) -> usize {
+        self.nb
+    }
+
+    /// The coordinates of block `k`, ascending.
+    pub fn coords(&self, k: usize) -> &[usize] {
+        &self.perm[self.cstart[k]..self.cstart[k + 1]]
+    }
+
+    /// The rows of block `k`, ascending.
+    pub fn rows(&self, k: usize) -> &[usize] {
+        &self.rperm[self.rstart[k]..self.rstart[k + 1]]
+    }
+
+    /// Block `k` of the n × n row-major `src` into `dst` (nc × nc).
+    pub fn gather(&self, k: usize, n: usize, src: &[f64], dst: &mut [f64]) {
+        let cs = self.coords(k);
+        let nc = cs.len();
+        for (ii, &i) in cs.iter().enumerate() {
+            for (jj, &j) in cs.iter().enumerate() {
+                dst[ii * nc + jj] = src[i * n + j];
+            }
+        }
+    }
+
+    /// Block `k`'s rows of the nl × n row-major `src` into `dst` (nlc × nc).
+    pub fn gather_rows(&self, k: usize, n: usize, src: &[f64], dst: &mut [f64]) {
+        let (cs, rs) = (self.coords(k), self.rows(k));
+        let nc = cs.len();
+        for (kk, &row) in rs.iter().enumerate() {
+            for (jj, &j) in cs.iter().enumerate() {
+                dst[kk * nc + jj] = src[row * n + j];
+            }
+        }
+    }
+}
+
+/// Counting sort of the items by block id: `start[k]..start[k + 1]` of
+/// `order` lists block k's items in ascending order.
+fn group(ids: &[usize], nb: usize, start: &mut Vec<usize>, order: &mut Vec<usize>) {
+    start.clear();
+    start.resize(nb + 1, 0);
+    for &b in ids {
+        start[b + 1] += 1;
+    }
+    for k in 0..nb {
+        start[k + 1] += start[k];
+    }
+    order.resize(ids.len().max(order.len()), 0);
+    // start[b] as the next free slot of block b; afterwards it holds the
+    // block's end, shifted back into place.
+    for (i, &b) in ids.iter().enumerate() {
+        order[start[b]] = i;
+        start[b] += 1;
+    }
+    for k in (1..=nb).rev() {
+        start[k] = start[k - 1];
+    }
+    start[0] = 0;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn components_of_matrices_and_rows() {
+        // 6 coordinates: a couples 0–2, c couples 3–4, a row reads 1 and 5;
+        // another row reads 3 only.
+        let n = 6;
+        let mut a = vec![0.0; n * n];
+        let mut c = vec![0.0; n * n];
+        for i in 0..n {
+            a[i * n + i] = 1.0;
+        }
+        a[2 * n] = 0.5; // (2, 0)
+        c[3 * n + 4] = -1.0; // (3, 4)
+        let mut r = vec![0.0; 2 * n];
+        r[1] = 1.0;
+        r[5] = 2.0;
+        r[n + 3] = 1.0;
+        let mut b = Blocks::new();
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(3));
+        assert_eq!(b.coords(0), &[0, 2]);
+        assert_eq!(b.coords(1), &[1, 5]);
+        assert_eq!(b.coords(2), &[3, 4]);
+        assert_eq!(b.rows(0), &[] as &[usize]);
+        assert_eq!(b.rows(1), &[0]);
+        assert_eq!(b.rows(2), &[1]);
+        let mut g = vec![0.0; 4];
+        b.gather(0, n, &a, &mut g);
+        assert_eq!(g, [1.0, 0.0, 0.5, 1.0]);
+        let mut gr = vec![0.0; 2];
+        b.gather_rows(1, n, &r, &mut gr);
+        assert_eq!(gr, [1.0, 2.0]);
+        // New row values with the same pattern: the same blocks (from the
+        // memo); a new coupling entry merges two of them.
+        r[5] = -7.0;
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(3));
+        assert_eq!(b.coords(1), &[1, 5]);
+        c[n + 3] = 0.25; // (1, 3)
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(2));
+        assert_eq!(b.coords(1), &[1, 3, 4, 5]);
+        assert_eq!(b.rows(1), &[0, 1]);
+        // A row of zeros reads nothing.
+        r[n + 3] = 0.0;
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Err(EmptyRow));
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Err(EmptyRow));
+    }
+}

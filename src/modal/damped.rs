@@ -660,10 +660,28 @@ pub fn rayleigh_polish(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> c6
 pub fn polish_and_sensitivity(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]) -> (c64, c64) {
     let (n, nl, a, b, c, r1, r2) = (sys.n, sys.n_lambda, sys.a, sys.b, sys.c, sys.r1, sys.r2);
     let zero = c64::new(0.0, 0.0);
+    // Only the entries where q ≠ 0 contribute (a block's vector is zero
+    // off its block, crate::modal::blocks): the same sums in the same
+    // order, less the exact zeros.
+    let mut buf = [0usize; 64];
+    let long: Vec<usize>;
+    let on: &[usize] = if n <= buf.len() {
+        let mut k = 0;
+        for (j, v) in q[..n].iter().enumerate() {
+            if *v != zero {
+                buf[k] = j;
+                k += 1;
+            }
+        }
+        &buf[..k]
+    } else {
+        long = (0..n).filter(|&j| q[j] != zero).collect();
+        &long
+    };
     let (mut qaq, mut qbq, mut qcq) = (zero, zero, zero);
-    for i in 0..n {
+    for &i in on {
         let (mut ai, mut bi, mut ci) = (zero, zero, zero);
-        for j in 0..n {
+        for &j in on {
             ai += a[i * n + j] * q[j];
             bi += b[i * n + j] * q[j];
             ci += c[i * n + j] * q[j];
@@ -675,7 +693,7 @@ pub fn polish_and_sensitivity(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]
     let (mut l1, mut l2) = (zero, zero);
     for k in 0..nl {
         let (mut g, mut h) = (zero, zero);
-        for j in 0..n {
+        for &j in on {
             g += r1[k * n + j] * q[j];
             h += r2[k * n + j] * q[j];
         }

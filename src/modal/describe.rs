@@ -35,15 +35,15 @@ impl Family {
 /// 1e-13 of its Frobenius norm (the test that selects the symmetric
 /// undamped kernel and the Rayleigh polish).
 pub fn is_symmetric(n: usize, at: impl Fn(usize, usize) -> f64) -> bool {
-    // One running sum in row order, no index division: this runs twice per
-    // sweep point.
-    let mut s2 = 0.0;
+    // Four running sums (independent additions pipeline), no index
+    // division: this runs twice per sweep point.
+    let mut s2 = [0.0f64; 4];
     for i in 0..n {
         for j in 0..n {
-            s2 += at(i, j) * at(i, j);
+            s2[j & 3] += at(i, j) * at(i, j);
         }
     }
-    let s = s2.sqrt().max(1e-300);
+    let s = (s2[0] + s2[1] + s2[2] + s2[3]).sqrt().max(1e-300);
     (0..n).all(|i| (0..i).all(|j| (at(i, j) - at(j, i)).abs() <= 1e-13 * s))
 }
 
@@ -65,17 +65,25 @@ pub fn roots_of(mu: f64, mu_max: f64) -> [Option<faer::c64>; 2] {
 pub trait Amplitude: Copy {
     /// Re(ā · m · b), one term of the quadratic form aᴴ M b.
     fn quad(self, m: f64, b: Self) -> f64;
+    /// Exactly zero (every term of its row of a quadratic form is ±0).
+    fn is_zero(self) -> bool;
 }
 
 impl Amplitude for f64 {
     fn quad(self, m: f64, b: f64) -> f64 {
         self * m * b
     }
+    fn is_zero(self) -> bool {
+        self == 0.0
+    }
 }
 
 impl Amplitude for faer::c64 {
     fn quad(self, m: f64, b: faer::c64) -> f64 {
         (self.conj() * m * b).re
+    }
+    fn is_zero(self) -> bool {
+        self.re == 0.0 && self.im == 0.0
     }
 }
 
@@ -84,8 +92,14 @@ impl Amplitude for faer::c64 {
 /// they are the energy fractions; [`Family::dominant`] names the largest.
 pub fn block_energies<T: Amplitude>(dofs: &crate::model::DofMap, q: &[T], a: impl Fn(usize, usize) -> f64) -> [f64; 3] {
     dofs.ranges().clone().map(|r| {
+        // The sum starts at +0, so the ±0 terms of a row with q_i = 0 (a
+        // mode of another uncoupled block, crate::modal::blocks) change
+        // nothing: skipping them gives the same bits.
         let mut acc = 0.0;
         for i in r.clone() {
+            if q[i].is_zero() {
+                continue;
+            }
             for j in r.clone() {
                 acc += q[i].quad(a(i, j), q[j]);
             }

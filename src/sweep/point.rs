@@ -177,6 +177,12 @@ pub struct Scratch {
     r2_saved: Vec<f64>,
     dws_perturbed: DampedWorkspace,
     perturbed: Vec<c64>,
+    /// Whether Ã and C̃ were symmetric at the last test, and the copies
+    /// they were tested as: a sweep over a condition parameter keeps them,
+    /// and the same matrices give the same answer.
+    symmetric: Option<bool>,
+    sym_a: Vec<f64>,
+    sym_c: Vec<f64>,
 }
 
 impl Scratch {
@@ -184,6 +190,24 @@ impl Scratch {
     /// read it.
     pub fn view(&self) -> SystemView<'_> {
         self.sys.view()
+    }
+
+    /// Ã and C̃ of the refilled system are symmetric (to 1e-13 of their
+    /// norm; [`is_symmetric`]), tested again only when they changed.
+    fn symmetric_system(&mut self, n: usize) -> bool {
+        let (a, c) = (&self.sys.a[..n * n], &self.sys.c[..n * n]);
+        if let Some(known) = self.symmetric {
+            if self.sym_a.as_slice() == a && self.sym_c.as_slice() == c {
+                return known;
+            }
+        }
+        let sym = is_sym(a, n) && is_sym(c, n);
+        self.sym_a.clear();
+        self.sym_a.extend_from_slice(a);
+        self.sym_c.clear();
+        self.sym_c.extend_from_slice(c);
+        self.symmetric = Some(sym);
+        sym
     }
 
     /// Uncoupled blocks the last undamped kernel solve went through
@@ -287,6 +311,9 @@ impl<'a> Sweep<'a> {
             r2_saved: Vec::with_capacity(nl * n),
             dws_perturbed: DampedWorkspace::new(n),
             perturbed: Vec::with_capacity(2 * n),
+            symmetric: None,
+            sym_a: Vec::with_capacity(n * n),
+            sym_c: Vec::with_capacity(n * n),
         }
     }
 
@@ -389,7 +416,7 @@ impl<'a> Sweep<'a> {
         } else {
             self.refill(s, omega).map_err(|source| SweepError::Assemble { point: p, source })?
         };
-        let sym = undamped && is_sym(&s.sys.a, n) && is_sym(&s.sys.c, n);
+        let sym = undamped && s.symmetric_system(n);
         let auto = self.options.method == modal::Method::Auto;
         let kernel_splits = sym && auto;
         if !kernel_splits && !s.sys.stiff.is_empty() {
@@ -469,7 +496,7 @@ impl<'a> Sweep<'a> {
     fn damped_kernel(&self, s: &mut Scratch, dofs: &DofMap) -> Result<(), DampedError> {
         let (n, nl) = (self.cache.n, s.sys.n_lambda);
         let m = s.dws.solve(&s.sys.view(), true)?.0.len();
-        let symmetric = is_sym(&s.sys.a, n) && is_sym(&s.sys.b, n) && is_sym(&s.sys.c, n);
+        let symmetric = s.symmetric_system(n) && is_sym(&s.sys.b, n);
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);

@@ -52,9 +52,17 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
         out.push(',');
         num(out, m.s.re);
         out.push(',');
+        let im = out.len();
         num(out, m.s.im);
-        out.push(',');
-        num(out, m.frequency_rad_s);
+        // Undamped, ω is Im s: the same bits, so the same text.
+        if m.frequency_rad_s.to_bits() == m.s.im.to_bits() {
+            let text = im..out.len();
+            out.push(',');
+            out.extend_from_within(text);
+        } else {
+            out.push(',');
+            num(out, m.frequency_rad_s);
+        }
         out.push(',');
         num(out, m.frequency_rad_s / (2.0 * std::f64::consts::PI));
         out.push(',');
@@ -213,8 +221,12 @@ pub fn sweep(
     };
     // Into the empty buffer: this cannot write, so it cannot fail.
     let _ = stream.record(if csv { header.as_bytes() } else { b"{\n  \"points\": [\n" });
-    let mut digest = crate::shard::Digest::default();
-    digest.add(header.as_bytes(), 0);
+    // The CSV's digest, for a shard's sidecar only: FNV-1a reads every byte
+    // (about a tenth of an undamped point's cost), so plain sweeps skip it.
+    let mut digest = shard.map(|_| crate::shard::Digest::default());
+    if let Some(d) = digest.as_mut() {
+        d.add(header.as_bytes(), 0);
+    }
     let mut first = true;
     let res = sweep.run(
         opts,
@@ -225,7 +237,9 @@ pub fn sweep(
         },
         |r, rows| {
             if csv {
-                digest.add(rows.as_bytes(), r.modes.len());
+                if let Some(d) = digest.as_mut() {
+                    d.add(rows.as_bytes(), r.modes.len());
+                }
                 stream.record(rows.as_bytes())?;
             } else {
                 let mut text = if first { String::new() } else { ",\n".to_string() };
@@ -310,7 +324,7 @@ pub fn sweep(
         }
     }
     stream.finish()?;
-    if let (Some((index, n_shards)), Some(out)) = (shard, out) {
+    if let (Some((index, n_shards)), Some(out), Some(digest)) = (shard, out, digest) {
         let spec = crate::shard::Spec::of(a, vary, track, count, &header);
         crate::shard::write_sidecar(out, &spec, &full, &sweep.grid, index, n_shards, first_point, &digest)?;
     }

@@ -19,7 +19,7 @@ fn unconed(path: &str) -> auxblade::model::readers::BladeInput {
 
 /// A scratch directory for files a test writes (removed first).
 fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("auxblade-readers-{name}-{}", std::process::id()));
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-readers-{name}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d

@@ -46,7 +46,7 @@ fn check_reports_all_errors_with_positions_and_exit_1() {
 
 #[test]
 fn a_side_missing_at_a_joint_is_a_located_error() {
-    let dir = std::env::temp_dir().join(format!("auxblade_joint_{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade_joint_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // Written in the joint's block: the compiler finds it.
     let same = dir.join("same.aux");
@@ -99,7 +99,7 @@ fn an_unresolved_damping_sign_is_said() {
 
 #[test]
 fn a_failed_sweep_clobbers_no_file() {
-    let dir = std::env::temp_dir().join(format!("auxblade_failed_sweep_{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade_failed_sweep_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // The hinge leaves the blade at a = 1: the sweep fails part-way.
     let args = |out: &std::path::Path| {
@@ -221,7 +221,7 @@ fn tan_of_90_degrees_is_reported_with_the_multiplied_through_form() {
 
 #[test]
 fn missing_param_value_is_an_error() {
-    let dir = std::env::temp_dir().join(format!("auxblade-cli-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let f = dir.join("nodefault.aux");
     std::fs::write(&f, "param c_beta\nat x = 0:\n  damper c_beta on w'\n  v' = 0\n").unwrap();
@@ -234,7 +234,7 @@ fn missing_param_value_is_an_error() {
 fn shape_plot_ticks_have_no_float_noise() {
     // The δ3 hinge's third mode: a zero tick on the twist axis used to
     // print as `-0.0`, and moments as `-2000.0`.
-    let dir = std::env::temp_dir().join(format!("auxblade-ticks-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-ticks-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("m3.svg");
     let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/delta3_hinge.aux", "--mode", "3", "--plot", svg.to_str().unwrap()]);
@@ -247,7 +247,7 @@ fn shape_plot_ticks_have_no_float_noise() {
 
 #[test]
 fn shapes_csv_and_plot() {
-    let dir = std::env::temp_dir().join(format!("auxblade-shapes-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-shapes-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("m2.svg");
     let (code, out, err) = run(&[
@@ -473,7 +473,7 @@ fn modes_say_which_solution_path_was_taken() {
 
 #[test]
 fn interrupted_sweep_leaves_a_parsable_csv() {
-    let dir = std::env::temp_dir().join(format!("auxblade-sweep-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-sweep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let out = dir.join("big.csv");
     let mut child = Command::new(env!("CARGO_BIN_EXE_auxblade"))
@@ -510,7 +510,7 @@ fn interrupted_sweep_leaves_a_parsable_csv() {
 
 #[test]
 fn sweep_plot_axes_are_labelled_in_the_unit_given() {
-    let dir = std::env::temp_dir().join(format!("auxblade-axis-unit-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-axis-unit-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (aux, vary, label, not) in [
         ("examples/constraints/delta3_hinge.aux", "d3=lin:0:80deg:3", "d3 (deg)", "(rad)"),
@@ -562,7 +562,7 @@ fn artefact_roots_are_named_not_listed_and_shown_on_request() {
 
 #[test]
 fn instability_is_flagged_in_the_table_in_json_and_by_a_warning() {
-    let dir = std::env::temp_dir().join(format!("auxblade-unstable-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-unstable-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let aux = dir.join("neg.aux");
     std::fs::write(&aux, "param k_zeta = -1e8\nat x = 0:\n  spring k_zeta on v'\n  w' = 0\n  phi = 0\n").unwrap();
@@ -597,7 +597,7 @@ fn instability_is_flagged_in_the_table_in_json_and_by_a_warning() {
 
 #[test]
 fn an_empty_set_is_named_free_hinges_not_a_cantilever() {
-    let dir = std::env::temp_dir().join(format!("auxblade-free-root-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-free-root-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (text, needle) in [
         ("# nothing\n", "nothing restrains lag, flap and pitch at the root, so the conditions imply free lag, flap and pitch hinges there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0`"),
@@ -644,7 +644,7 @@ fn every_subcommand_has_a_purpose_and_a_worked_example() {
 
 #[test]
 fn init_writes_a_blade_and_a_cantilever_that_solve_and_never_overwrites() {
-    let dir = std::env::temp_dir().join(format!("auxblade-init-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-init-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.to_str().unwrap();
     let (code, out, err) = run(&["init", d]);
@@ -734,7 +734,7 @@ fn svg_vertices(svg: &str, x_max: f64) -> Vec<(f64, f64)> {
 #[test]
 fn sweep_plots_number_tracks_from_1_with_title_units_and_every_decade() {
     // Issue #12, item 13.
-    let dir = std::env::temp_dir().join(format!("auxblade-plot13-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-plot13-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (svg, csv) = (dir.join("kb.svg"), dir.join("kb.csv"));
     let (code, _, err) = run(&[
@@ -773,7 +773,7 @@ fn sweep_plots_number_tracks_from_1_with_title_units_and_every_decade() {
 
 #[test]
 fn per_rev_labels_sit_outside_the_data_and_apart() {
-    let dir = std::env::temp_dir().join(format!("auxblade-perrev-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-perrev-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     // At 1500 rpm the steep per-rev lines leave through the top and the
     // shallow ones end at the right edge.
@@ -818,7 +818,7 @@ fn per_rev_labels_sit_outside_the_data_and_apart() {
 
 #[test]
 fn two_parameter_sweeps_draw_curve_families_or_say_what_they_drew() {
-    let dir = std::env::temp_dir().join(format!("auxblade-families-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-families-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("f.svg");
     let (code, _, err) = run(&[
@@ -867,7 +867,7 @@ fn png_plots_are_the_svg_rasterised_with_anti_aliasing() {
     // plotters' bitmap backend drew 1-px lines (per-rev lines, grid) without
     // anti-aliasing. The PNG must be exactly that rasterisation of the SVG of
     // the same plot, and its track lines' edges must blend into the white.
-    let dir = std::env::temp_dir().join(format!("auxblade-aa-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-aa-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let plot = |ext: &str| {
         let path = dir.join(format!("c.{ext}"));
@@ -941,7 +941,7 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
     assert_eq!(code, 1);
     assert!(err.contains("--tol is the target of --coordinates auto"), "{err}");
     // When the finer solve fails, the table says why (not "at the cap").
-    let dir = std::env::temp_dir().join(format!("auxblade-est-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-est-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let neg = dir.join("neg.aux");
     std::fs::write(&neg, "at x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  mass -5 on w\n").unwrap();
@@ -953,7 +953,7 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
 
 #[test]
 fn real_blade_files_through_the_binary() {
-    let dir = std::env::temp_dir().join(format!("auxblade-readers-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-readers-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let bmi = dir.join("b.bmi");
@@ -1026,7 +1026,7 @@ fn real_blade_files_through_the_binary() {
 
 /// A fresh scratch directory for one test.
 fn scratch(tag: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("auxblade_{tag}_{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade_{tag}_{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
@@ -1235,7 +1235,7 @@ fn nonlinear_files_need_linearize_for_linear_solves_and_simulate_solves_them() {
 /// of another sweep.
 #[test]
 fn shards_merge_into_the_whole_sweep_and_bad_sets_are_refused() {
-    let dir = std::env::temp_dir().join(format!("auxblade-shards-{}", std::process::id()));
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-shards-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let base = [
         "sweep",

@@ -220,7 +220,7 @@ fn outputs_match_the_recorded_golden_set() {
 /// checked elsewhere; their bytes depend on the font rasteriser).
 #[test]
 fn paper_report_numbers_match_the_recorded_golden_set() {
-    let out = std::env::temp_dir().join(format!("auxblade-golden-paper-{}", std::process::id()));
+    let out = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-golden-paper-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
     let (code, stdout, err) = run(&["paper", "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{}", String::from_utf8_lossy(&err));

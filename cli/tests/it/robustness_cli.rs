@@ -27,7 +27,7 @@ fn run(args: &[&str]) -> (i32, String, String) {
 }
 
 fn dir() -> PathBuf {
-    let d = std::env::temp_dir().join(format!("auxblade-robust-cli-{}", std::process::id()));
+    let d = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-robust-cli-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }

@@ -144,6 +144,9 @@ struct Cache {
     /// per-term rows.
     conds: Vec<CondRows>,
     dynamic_station: bool,
+    /// B of the blade is zero (no structural damping): a point is then
+    /// undamped unless its loads or rows add velocity terms.
+    b_zero: bool,
 }
 
 struct CondRows {
@@ -278,7 +281,16 @@ impl<'a> Sweep<'a> {
             grid,
             options,
             show_artefacts: false,
-            cache: Cache { n, a: flat(&model.a), b: flat(&model.b), c0: flat(&model.c0), c2: flat(&model.c2), conds, dynamic_station },
+            cache: Cache {
+                n,
+                a: flat(&model.a),
+                b_zero: flat(&model.b).iter().all(|&v| v == 0.0),
+                b: flat(&model.b),
+                c0: flat(&model.c0),
+                c2: flat(&model.c2),
+                conds,
+                dynamic_station,
+            },
         })
     }
 
@@ -351,15 +363,15 @@ impl<'a> Sweep<'a> {
         let cache = &self.cache;
         let n = cache.n;
         let w2 = omega * omega;
-        for i in 0..n * n {
-            s.sys.a[i] = cache.a[i];
-            s.sys.b[i] = cache.b[i];
-            s.sys.c[i] = cache.c0[i] + w2 * cache.c2[i];
+        s.sys.a[..n * n].copy_from_slice(&cache.a[..n * n]);
+        s.sys.b[..n * n].copy_from_slice(&cache.b[..n * n]);
+        for ((c, &c0), &c2) in s.sys.c[..n * n].iter_mut().zip(&cache.c0[..n * n]).zip(&cache.c2[..n * n]) {
+            *c = c0 + w2 * c2;
         }
         let nl = self.set.n_constraints();
         s.sys.r1[..nl * n].fill(0.0);
         s.sys.r2[..nl * n].fill(0.0);
-        let mut undamped = cache.b.iter().all(|&v| v == 0.0);
+        let mut undamped = cache.b_zero;
         let mut row = 0;
         s.sys.stiff.clear();
         let mut m = SystemMut {

@@ -64,10 +64,10 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
             num(out, m.frequency_rad_s);
         }
         out.push(',');
-        num(out, m.frequency_rad_s / (2.0 * std::f64::consts::PI));
+        num(out, m.frequency_hz());
         out.push(',');
-        if r.omega > 0.0 {
-            num(out, m.frequency_rad_s / r.omega);
+        if let Some(p) = r.per_rev(m) {
+            num(out, p);
         }
         out.push(',');
         num(out, m.damping_ratio);
@@ -381,8 +381,8 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
             "track": m.track.map(|t| t + 1),
             "eigenvalue": [m.s.re, m.s.im],
             "frequency_rad_s": m.frequency_rad_s,
-            "frequency_hz": m.frequency_rad_s / (2.0 * std::f64::consts::PI),
-            "per_rev": if r.omega > 0.0 { Some(m.frequency_rad_s / r.omega) } else { None },
+            "frequency_hz": m.frequency_hz(),
+            "per_rev": r.per_rev(m),
             "damping_ratio": m.damping_ratio,
             "dominant": m.dominant.name(),
             "kind": m.kind.name(),

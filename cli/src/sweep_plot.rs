@@ -75,7 +75,7 @@ pub fn draw(
                 style: family,
                 points: Vec::new(),
             });
-            t.points.push((x, m.frequency_rad_s / (2.0 * std::f64::consts::PI), m.damping_ratio));
+            t.points.push((x, m.frequency_hz(), m.damping_ratio));
         }
     }
     let what = match ax.target {

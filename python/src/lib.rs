@@ -641,6 +641,7 @@ struct SweepColumns {
     re: Vec<f64>,
     im: Vec<f64>,
     freq: Vec<f64>,
+    hz: Vec<f64>,
     per_rev: Vec<f64>,
     zeta: Vec<f64>,
     dominant: Vec<u8>,
@@ -658,6 +659,7 @@ impl SweepColumns {
             re: Vec::new(),
             im: Vec::new(),
             freq: Vec::new(),
+            hz: Vec::new(),
             per_rev: Vec::new(),
             zeta: Vec::new(),
             dominant: Vec::new(),
@@ -680,7 +682,8 @@ impl SweepColumns {
             self.re.push(m.s.re);
             self.im.push(m.s.im);
             self.freq.push(m.frequency_rad_s);
-            self.per_rev.push(if r.omega > 0.0 { m.frequency_rad_s / r.omega } else { f64::NAN });
+            self.hz.push(m.frequency_hz());
+            self.per_rev.push(r.per_rev(m).unwrap_or(f64::NAN));
             self.zeta.push(m.damping_ratio);
             self.dominant.push(m.dominant as u8);
             self.kind.push(u8::from(m.kind == Kind::Artefact));
@@ -692,14 +695,13 @@ impl SweepColumns {
         for (name, v) in axis_columns.iter().zip(self.values) {
             d.set_item(name, PyArray1::from_vec(py, v))?;
         }
-        let hz: Vec<f64> = self.freq.iter().map(|w| w / (2.0 * std::f64::consts::PI)).collect();
         d.set_item("point", PyArray1::from_vec(py, self.point))?;
         d.set_item("mode", PyArray1::from_vec(py, self.mode))?;
         d.set_item("track", PyArray1::from_vec(py, self.track))?;
         d.set_item("eigenvalue_re", PyArray1::from_vec(py, self.re))?;
         d.set_item("eigenvalue_im", PyArray1::from_vec(py, self.im))?;
         d.set_item("frequency_rad_s", PyArray1::from_vec(py, self.freq))?;
-        d.set_item("frequency_hz", PyArray1::from_vec(py, hz))?;
+        d.set_item("frequency_hz", PyArray1::from_vec(py, self.hz))?;
         d.set_item("per_rev", PyArray1::from_vec(py, self.per_rev))?;
         d.set_item("damping_ratio", PyArray1::from_vec(py, self.zeta))?;
         // Family codes (0 lag, 1 flap, 2 torsion): the Python side maps

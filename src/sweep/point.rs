@@ -42,6 +42,11 @@ impl PointMode {
         let damping_ratio = if s.norm() > 0.0 { -s.re / s.norm() + 0.0 } else { 0.0 };
         PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None }
     }
+
+    /// f = ω / 2π, in Hz: the `frequency_hz` column of every sweep output.
+    pub fn frequency_hz(&self) -> f64 {
+        self.frequency_rad_s / (2.0 * std::f64::consts::PI)
+    }
 }
 
 /// All modes at one grid point.
@@ -61,6 +66,12 @@ pub struct PointResult {
 }
 
 impl PointResult {
+    /// ω / Ω of mode `m` at this point (the `per_rev` column); none at
+    /// Ω = 0.
+    pub fn per_rev(&self, m: &PointMode) -> Option<f64> {
+        (self.omega > 0.0).then(|| m.frequency_rad_s / self.omega)
+    }
+
     /// A point from modes solved elsewhere (by [`modal::solve`](fn@crate::modal::solve::solve)),
     /// with their eigenvectors for tracking (MAC is scale-invariant, so the
     /// modes' own normalisation serves); no track ids yet.

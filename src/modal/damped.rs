@@ -460,7 +460,6 @@ pub struct DampedWorkspace {
     n: usize,
     nl: usize,
     blocks: Vec<Block>,
-    nb: usize,
     /// The coordinates and rows of each block.
     parts: Blocks,
     sa: Vec<f64>,
@@ -484,7 +483,6 @@ impl DampedWorkspace {
             n: 0,
             nl: 0,
             blocks: vec![Block::new(nmax)],
-            nb: 0,
             parts: Blocks::new(),
             sa: z(nmax * nmax),
             sb: z(nmax * nmax),
@@ -514,7 +512,6 @@ impl DampedWorkspace {
         self.nl = nl;
         // Blocks: connected components of the coupling graph.
         let nb = self.parts.find(n, nl, &[a, b, c], &[r1, r2]).map_err(|_| DampedError::Dependent)?;
-        self.nb = nb;
         while self.blocks.len() < nb {
             self.blocks.push(Block::new(self.nmax));
         }
@@ -573,7 +570,7 @@ impl DampedWorkspace {
 
     /// Uncoupled blocks found by the last [`DampedWorkspace::solve`].
     pub fn blocks(&self) -> usize {
-        self.nb
+        self.parts.count()
     }
 }
 

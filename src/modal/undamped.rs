@@ -58,12 +58,11 @@ pub struct Workspace {
     sa: Vec<f64>,
     sc: Vec<f64>,
     sr1: Vec<f64>,
-    /// The merged eigenvalues (ascending) and their (block, index).
+    /// The merged eigenvalues (ascending) and their (block, index), and
+    /// the pairs they are sorted from.
     values: Vec<f64>,
     owner: Vec<(usize, usize)>,
-    raw_owner: Vec<(usize, usize)>,
-    order: Vec<usize>,
-    merged: Vec<f64>,
+    merged: Vec<(f64, (usize, usize))>,
     qb: Vec<f64>,
 }
 
@@ -80,8 +79,6 @@ impl Workspace {
             sr1: vec![0.0; n * n],
             values: Vec::with_capacity(n),
             owner: Vec::with_capacity(n),
-            raw_owner: Vec::with_capacity(n),
-            order: Vec::with_capacity(n),
             merged: Vec::with_capacity(n),
             qb: vec![0.0; n],
         }
@@ -114,7 +111,6 @@ impl Workspace {
             self.blocks.push(Block::new(self.nmax));
         }
         self.merged.clear();
-        self.raw_owner.clear();
         for k in 0..nb {
             let (nc, nlc) = (self.parts.coords(k).len(), self.parts.rows(k).len());
             if nlc >= nc {
@@ -138,27 +134,19 @@ impl Workspace {
             let Ok(values) = block.solve(&view, vectors) else {
                 return false;
             };
-            self.merged.extend_from_slice(values);
-            self.raw_owner.extend((0..values.len()).map(|j| (k, j)));
+            self.merged.extend(values.iter().enumerate().map(|(j, &v)| (v, (k, j))));
             if block.graded.is_some() {
                 return false;
             }
         }
         // Ascending; a stable sort keeps equal values in block order.
-        self.order.clear();
-        self.order.extend(0..self.merged.len());
-        let merged = &self.merged;
-        self.order.sort_by(|&x, &y| merged[x].total_cmp(&merged[y]));
+        self.merged.sort_by(|x, y| x.0.total_cmp(&y.0));
         self.values.clear();
-        self.values.extend(self.order.iter().map(|&x| merged[x]));
-        let (lo, hi) = (self.values.first().copied().unwrap_or(0.0), self.values.last().copied().unwrap_or(0.0));
-        if lo > 0.0 && hi > GRADED_SPREAD * lo {
-            return false;
-        }
-        let raw = &self.raw_owner;
+        self.values.extend(self.merged.iter().map(|p| p.0));
         self.owner.clear();
-        self.owner.extend(self.order.iter().map(|&x| raw[x]));
-        true
+        self.owner.extend(self.merged.iter().map(|p| p.1));
+        let (lo, hi) = (self.values.first().copied().unwrap_or(0.0), self.values.last().copied().unwrap_or(0.0));
+        !(lo > 0.0 && hi > GRADED_SPREAD * lo)
     }
 
     /// The scale the last solve's eigenvalues are resolved against: the

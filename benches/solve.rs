@@ -40,8 +40,21 @@ fn bench(c: &mut Criterion) {
                 sw.kernel_with_vectors(black_box(&mut s)).unwrap()
             });
         });
-        c.bench_function(&format!("undamped_eigenvalues_reused/{label}"), |b| b.iter(|| sw.kernel_eigenvalues(black_box(&mut s)).unwrap()));
+        c.bench_function(&format!("undamped_eigenvalues_reused/{label}"), |b| {
+            b.iter(|| {
+                s.forget_solutions();
+                sw.kernel_eigenvalues(black_box(&mut s)).unwrap()
+            });
+        });
         c.bench_function(&format!("undamped_with_vectors_reused/{label}"), |b| {
+            b.iter(|| {
+                s.forget_solutions();
+                sw.kernel_with_vectors(black_box(&mut s)).unwrap()
+            });
+        });
+        // Nothing changed since the last point: every block keeps its
+        // eigenpairs (the floor of the per-point kernel cost).
+        c.bench_function(&format!("undamped_with_vectors_unchanged/{label}"), |b| {
             b.iter(|| sw.kernel_with_vectors(black_box(&mut s)).unwrap());
         });
     }
@@ -53,16 +66,36 @@ fn bench(c: &mut Criterion) {
     let sw = Sweep::new(&model, &set, p.clone(), Grid { axes: vec![] }, Options::default()).unwrap();
     let mut s = sw.scratch();
     sw.refill(&mut s, model.omega()).unwrap();
-    c.bench_function("damped_eigenvalues/articulated_reduced_30", |b| b.iter(|| sw.damped_eigenvalues(black_box(&mut s)).unwrap()));
-    c.bench_function("damped_with_vectors/articulated_reduced_30", |b| b.iter(|| sw.damped_with_vectors(black_box(&mut s)).unwrap()));
+    c.bench_function("damped_eigenvalues/articulated_reduced_30", |b| {
+        b.iter(|| {
+            s.forget();
+            sw.damped_eigenvalues(black_box(&mut s)).unwrap()
+        });
+    });
+    c.bench_function("damped_with_vectors/articulated_reduced_30", |b| {
+        b.iter(|| {
+            s.forget();
+            sw.damped_with_vectors(black_box(&mut s)).unwrap()
+        });
+    });
     // One coupled block: a lag condition that reads M_eta and a δ3 hinge
     // with a damper (order 2(15 − 1) = 28, no block splitting).
     let coupled = ConstraintSet::from_text("coupled", COUPLED).unwrap();
     let cw = Sweep::new(&model, &coupled, coupled.bind(&[]).unwrap(), Grid { axes: vec![] }, Options::default()).unwrap();
     let mut cs = cw.scratch();
     cw.refill(&mut cs, model.omega()).unwrap();
-    c.bench_function("damped_eigenvalues/coupled_reduced_28", |b| b.iter(|| cw.damped_eigenvalues(black_box(&mut cs)).unwrap()));
-    c.bench_function("damped_with_vectors/coupled_reduced_28", |b| b.iter(|| cw.damped_with_vectors(black_box(&mut cs)).unwrap()));
+    c.bench_function("damped_eigenvalues/coupled_reduced_28", |b| {
+        b.iter(|| {
+            cs.forget();
+            cw.damped_eigenvalues(black_box(&mut cs)).unwrap()
+        });
+    });
+    c.bench_function("damped_with_vectors/coupled_reduced_28", |b| {
+        b.iter(|| {
+            cs.forget();
+            cw.damped_with_vectors(black_box(&mut cs)).unwrap()
+        });
+    });
     let sys = assemble(&model, model.omega(), &set, &p).unwrap();
     c.bench_function("damped_eigenvalues/articulated_pencil_33", |b| b.iter(|| pencil_eigenvalues(black_box(&sys)).unwrap()));
     let b3 = model.dofs();

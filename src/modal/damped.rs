@@ -35,7 +35,11 @@
 //! use the full-pencil QZ, which handles those cases.
 //!
 //! Coordinates that no entry of Ã, B̃, C̃ or of a row couples form separate
-//! blocks ([`DampedWorkspace`]), each reduced and solved on its own. Callers
+//! blocks ([`DampedWorkspace`]), each reduced and solved on its own. A block
+//! whose inputs are bit-for-bit those of its last successful solve keeps
+//! that solve (compared, not assumed): a sweep over one root spring
+//! (k_beta) solves the flap block only, and the lag and torsion blocks'
+//! eigenpairs carry over. Callers
 //! then polish each eigenvalue with [`rayleigh_polish`], which removes the
 //! ε·max|σ|² loss for the blade's own modes when the system is symmetric.
 //!
@@ -123,6 +127,16 @@ struct Block {
     cl: Vec<c64>,
     cg: Vec<c64>,
     schur: SchurWorkspace,
+    /// Ã, B̃, C̃, R1 and R2 of the last solve, one after the other, and
+    /// whether it succeeded on them (`Some(vectors)`): a point that leaves
+    /// the block's inputs bit-for-bit the same keeps the last solve's
+    /// eigenvalues and Schur vectors, which the same inputs would give
+    /// again (a spring's axis changes its own block only).
+    inputs: Vec<f64>,
+    solved: Option<bool>,
+    nn: usize,
+    /// The last solve kept the one before it.
+    kept: bool,
 }
 
 impl Block {
@@ -159,7 +173,24 @@ impl Block {
             cl: vec![c64::new(0.0, 0.0); nmax],
             cg: vec![c64::new(0.0, 0.0); nmax],
             schur: SchurWorkspace::new(2 * nmax),
+            inputs: Vec::with_capacity(3 * nmax * nmax + 2 * nmax * nmax),
+            solved: None,
+            nn: 0,
+            kept: false,
         }
+    }
+
+    /// The inputs are those of the last successful solve.
+    fn same_inputs(&self, n: usize, nl: usize, parts: [&[f64]; 5]) -> bool {
+        if self.n != n || self.nl != nl || self.inputs.len() != parts.iter().map(|p| p.len()).sum::<usize>() {
+            return false;
+        }
+        let mut at = 0;
+        parts.iter().all(|p| {
+            let same = &self.inputs[at..at + p.len()] == *p;
+            at += p.len();
+            same
+        })
     }
 
     /// As [`DampedWorkspace::solve`], for one block.
@@ -179,6 +210,14 @@ impl Block {
         if nl > n {
             return Err(DampedError::Dependent);
         }
+        let parts = [&a[..n * n], &b[..n * n], &c[..n * n], &r1[..nl * n], &r2[..nl * n]];
+        self.kept = self.solved.is_some_and(|had_vectors| had_vectors || !vectors) && self.same_inputs(n, nl, parts);
+        if self.kept {
+            return Ok((&self.sre[..self.nn], &self.sim[..self.nn]));
+        }
+        self.solved = None;
+        self.inputs.clear();
+        parts.iter().for_each(|p| self.inputs.extend_from_slice(p));
         self.n = n;
         self.nl = nl;
         let fro = |m: &[f64]| m.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -372,6 +411,8 @@ impl Block {
             self.sre[i] = wr[i] * w;
             self.sim[i] = wi[i] * w;
         }
+        self.nn = nn;
+        self.solved = Some(vectors);
         Ok((&self.sre[..nn], &self.sim[..nn]))
     }
 
@@ -563,6 +604,13 @@ impl DampedWorkspace {
         }
     }
 
+    /// Drop the blocks' kept solutions, so that the next solve reduces and
+    /// solves every block again (what a point costs whose inputs changed in
+    /// every block; benchmarks use it).
+    pub fn forget(&mut self) {
+        self.blocks.iter_mut().for_each(|b| b.solved = None);
+    }
+
     /// Eigenvalue `idx` of the last [`DampedWorkspace::solve`].
     pub fn eigenvalue(&self, idx: usize) -> c64 {
         c64::new(self.sre[idx], self.sim[idx])
@@ -571,6 +619,12 @@ impl DampedWorkspace {
     /// Uncoupled blocks found by the last [`DampedWorkspace::solve`].
     pub fn blocks(&self) -> usize {
         self.parts.count()
+    }
+
+    /// Blocks of the last [`DampedWorkspace::solve`] that kept their
+    /// previous solve (their inputs had not changed).
+    pub fn kept_blocks(&self) -> usize {
+        self.blocks[..self.parts.count()].iter().filter(|b| b.kept).count()
     }
 }
 
@@ -813,6 +867,66 @@ mod tests {
             let (sa, sb) = (ge.S_a().column_vector(), ge.S_b().column_vector());
             (0..m).filter(|&k| sb[k].norm() > 1e-9 * sa[k].norm()).map(|k| sa[k] / sb[k]).collect()
         }
+    }
+
+    /// Two systems side by side: coordinates and rows of `y` after `x`'s.
+    fn side_by_side(x: &Random, y: &Random) -> Random {
+        let (n, nl) = (x.n + y.n, x.nl + y.nl);
+        let square = |p: &[f64], q: &[f64]| {
+            let mut m = vec![0.0; n * n];
+            (0..x.n).for_each(|i| m[i * n..i * n + x.n].copy_from_slice(&p[i * x.n..(i + 1) * x.n]));
+            (0..y.n).for_each(|i| m[(x.n + i) * n + x.n..(x.n + i + 1) * n].copy_from_slice(&q[i * y.n..(i + 1) * y.n]));
+            m
+        };
+        let rows = |p: &[f64], q: &[f64]| {
+            let mut m = vec![0.0; nl * n];
+            (0..x.nl).for_each(|i| m[i * n..i * n + x.n].copy_from_slice(&p[i * x.n..(i + 1) * x.n]));
+            (0..y.nl).for_each(|i| m[(x.nl + i) * n + x.n..(x.nl + i + 1) * n].copy_from_slice(&q[i * y.n..(i + 1) * y.n]));
+            m
+        };
+        Random {
+            n,
+            nl,
+            a: square(&x.a, &y.a),
+            b: square(&x.b, &y.b),
+            c: square(&x.c, &y.c),
+            r1: rows(&x.r1, &y.r1),
+            r2: rows(&x.r2, &y.r2),
+        }
+    }
+
+    #[test]
+    fn an_unchanged_block_keeps_its_solve_and_gives_the_bits_of_a_fresh_one() {
+        let mut seed = 17;
+        let (x, y) = (Random::new(6, 1, 1, &mut seed), Random::new(5, 0, 1, &mut seed));
+        let mut sys = side_by_side(&x, &y);
+        let mut ws = DampedWorkspace::new(sys.n);
+        let mut kept = |sys: &Random, vectors| {
+            ws.solve(&sys.view(), vectors).unwrap();
+            (ws.blocks(), ws.kept_blocks())
+        };
+        assert_eq!([kept(&sys, false), kept(&sys, false), kept(&sys, true), kept(&sys, false)], [(2, 0), (2, 2), (2, 0), (2, 2)]);
+        // A damping entry of the second block changes: the first keeps.
+        let k = (x.n + 1) * sys.n + x.n + 2;
+        sys.b[k] += 0.05;
+        assert_eq!(kept(&sys, true), (2, 1));
+        let mut fresh = DampedWorkspace::new(sys.n);
+        let bits =
+            |ws: &DampedWorkspace, m: usize| (0..m).map(|j| ws.eigenvalue(j)).map(|s| (s.re.to_bits(), s.im.to_bits())).collect::<Vec<_>>();
+        let m = fresh.solve(&sys.view(), true).unwrap().0.len();
+        assert_eq!(bits(&ws, m), bits(&fresh, m));
+        let z = c64::new(0.0, 0.0);
+        let (mut q, mut l, mut qf, mut lf) = (vec![z; sys.n], vec![z; sys.nl], vec![z; sys.n], vec![z; sys.nl]);
+        for j in 0..m {
+            ws.vector(j, &mut q, &mut l);
+            fresh.vector(j, &mut qf, &mut lf);
+            assert_eq!(q, qf, "q of {j}");
+            assert_eq!(l, lf, "λ of {j}");
+            assert!(sys.residual(ws.eigenvalue(j), &q, &l) < 1e-12, "eigenpair {j}");
+        }
+        ws.forget();
+        ws.solve(&sys.view(), true).unwrap();
+        assert_eq!(ws.kept_blocks(), 0);
     }
 
     #[test]

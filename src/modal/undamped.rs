@@ -21,6 +21,13 @@
 //! blocks (lag; flap with torsion), and its sweep point costs about a fifth
 //! less (docs/performance.md).
 //!
+//! A block whose Ã, C̃ and rows are bit-for-bit those of its last
+//! successful solve keeps that solve's eigenpairs (compared, not assumed:
+//! the same inputs give the same bits). A sweep axis touches the blocks its
+//! parameter enters, so δ3 leaves the lag block alone and solves only the
+//! flap–torsion block at each point; an axis that changes every block (Ω)
+//! gains nothing.
+//!
 //! The Cholesky factor, the triangular solves and the Householder QR are
 //! written out on fixed workspaces: at N ≈ 15 the per-call setup of a
 //! general library routine (allocation, dispatch, parallelism checks) costs
@@ -189,6 +196,14 @@ impl Workspace {
         self.blocks.iter_mut().for_each(Block::forget);
     }
 
+    /// Drop the kept eigenpairs but not the factorisations, so that the next
+    /// solve reduces and solves every block again (what a point costs whose
+    /// rows changed in every block; benchmarks use it).
+    pub fn forget_solutions(&mut self) {
+        self.whole.forget_solution();
+        self.blocks.iter_mut().for_each(Block::forget_solution);
+    }
+
     /// Uncoupled blocks the last [`Workspace::solve`] went through (1 when
     /// it solved the whole system at once).
     pub fn blocks(&self) -> usize {
@@ -196,6 +211,16 @@ impl Workspace {
             self.parts.count()
         } else {
             1
+        }
+    }
+
+    /// Blocks of the last [`Workspace::solve`] that kept the eigenpairs of
+    /// their previous solve (their Ã, C̃ and rows had not changed).
+    pub fn kept_blocks(&self) -> usize {
+        if self.blocked {
+            self.blocks[..self.parts.count()].iter().filter(|b| b.kept).count()
+        } else {
+            usize::from(self.whole.kept)
         }
     }
 
@@ -237,6 +262,15 @@ struct Block {
     cached_a: Vec<f64>,
     cached_c: Vec<f64>,
     chat: Vec<f64>,
+    /// R1 of the last solve, and whether that solve succeeded on
+    /// `cached_a`, `cached_c` and these rows with no stiff spring
+    /// (`Some(vectors)`): a point that leaves the block's Ã, C̃ and rows
+    /// bit-for-bit the same (the lag block of a δ3 sweep) then keeps the
+    /// last solve's eigenpairs, which the same inputs would give again.
+    cached_r1: Vec<f64>,
+    solved: Option<bool>,
+    /// The last solve kept the one before it.
+    kept: bool,
     /// The eigenvectors q of the last solve, n × m (see `back_transform`).
     qs: Vec<f64>,
     /// The last solve's eigenpairs when stiff springs were split off.
@@ -361,6 +395,9 @@ impl Block {
             cached_a: Vec::new(),
             cached_c: Vec::new(),
             chat: z(n * n),
+            cached_r1: Vec::new(),
+            solved: None,
+            kept: false,
             qs: z(n * n),
             split: None,
             graded: None,
@@ -376,6 +413,14 @@ impl Block {
         assert!(n <= self.n && nl < n, "workspace too small");
         let m = n - nl;
         let reuse = self.cached_a.as_slice() == &a[..n * n] && self.cached_c.as_slice() == &c[..n * n];
+        let same_rows = reuse && self.cached_r1.as_slice() == r1 && sys.stiff.is_empty();
+        self.kept = same_rows && self.solved.is_some_and(|had_vectors| had_vectors || !vectors);
+        if self.kept {
+            return Ok(self.values());
+        }
+        self.solved = None;
+        self.cached_r1.clear();
+        self.cached_r1.extend_from_slice(r1);
         if reuse {
             self.c[..n * n].copy_from_slice(&self.chat[..n * n]);
         } else {
@@ -535,11 +580,19 @@ impl Block {
         if vectors {
             self.back_transform(n, nl);
         }
-        Ok(match (&self.split, &self.graded) {
+        if sys.stiff.is_empty() {
+            self.solved = Some(vectors);
+        }
+        Ok(self.values())
+    }
+
+    /// The eigenvalues of the last successful solve.
+    fn values(&self) -> &[f64] {
+        match (&self.split, &self.graded) {
             (Some(sp), _) => &sp.values,
             (None, Some(g)) => &g.values,
             (None, None) => self.sym.values(),
-        })
+        }
     }
 
     /// (Q̂ᵀ L⁻¹ s)[Nλ..]: a row s of C̃'s space in the reduced coordinates
@@ -706,6 +759,14 @@ impl Block {
     fn forget(&mut self) {
         self.cached_a.clear();
         self.cached_c.clear();
+        self.solved = None;
+    }
+
+    /// Drop the last solve's eigenpairs but keep the factorisation: the
+    /// next solve reduces and solves again (what a point whose rows changed
+    /// costs; benchmarks use it).
+    fn forget_solution(&mut self) {
+        self.solved = None;
     }
 
     /// q (length n) of eigenvalue `j` of the last [`Block::solve`] with
@@ -862,15 +923,11 @@ mod tests {
         s.self_adjoint_eigenvalues(faer::Side::Lower).unwrap()
     }
 
-    #[test]
-    fn uncoupled_blocks_are_solved_one_by_one_with_the_whole_systems_results() {
-        // Three blocks on interleaved coordinates (i mod 3), each with its
-        // own random SPD Ã, symmetric C̃ and rows (2, 1 and 0 of them): the
-        // eigenvalues are those of the whole system (faer), the vectors
-        // satisfy the constrained equations, and each vector lives on its
-        // block's coordinates.
+    /// Three blocks on interleaved coordinates (i mod 3) of an n-coordinate
+    /// system, each with its own random SPD Ã, symmetric C̃ and rows (2, 1
+    /// and 0 of them).
+    fn three_blocks(n: usize) -> (Mat<f64>, Mat<f64>, Mat<f64>) {
         let mut seed = 23;
-        let n = 15usize;
         let block = |i: usize| i % 3;
         let g = Mat::<f64>::from_fn(n, n, |i, j| if block(i) == block(j) { lcg(&mut seed) } else { 0.0 });
         let a = &g * g.transpose() + Mat::<f64>::identity(n, n) * 0.5;
@@ -878,6 +935,54 @@ mod tests {
         let c = &h + h.transpose() + Mat::<f64>::identity(n, n) * 4.0;
         let owner = [0usize, 0, 1];
         let r1 = Mat::<f64>::from_fn(3, n, |k, j| if block(j) == owner[k] { lcg(&mut seed) } else { 0.0 });
+        (a, c, r1)
+    }
+
+    #[test]
+    fn an_unchanged_block_keeps_its_solve_and_gives_the_bits_of_a_fresh_one() {
+        let (a, c, r1) = three_blocks(15);
+        let (n, nl) = (15, 3);
+        let flat = crate::constraints::assemble::row_major;
+        let (fa, fc, mut fr1, zero) = (flat(&a), flat(&c), flat(&r1), vec![0.0; n * n]);
+        let mut ws = Workspace::new(n);
+        {
+            let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero, stiff: &[] };
+            let mut kept = |vectors| {
+                ws.solve(&sys, vectors).unwrap();
+                ws.kept_blocks()
+            };
+            // Eigenvalues only, then again (kept); vectors need a solve,
+            // after which eigenvalues alone are kept.
+            assert_eq!([kept(false), kept(false), kept(true), kept(false), kept(true)], [0, 3, 0, 3, 3]);
+        }
+        // Row 2 reads block 1 (coordinates 1, 4, …): only that block moves.
+        fr1[2 * n + 4] += 0.25;
+        let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero, stiff: &[] };
+        let mu = ws.solve(&sys, true).unwrap().to_vec();
+        assert_eq!((ws.blocks(), ws.kept_blocks()), (3, 2));
+        let mut fresh = Workspace::new(n);
+        let want = fresh.solve(&sys, true).unwrap().to_vec();
+        assert_eq!(mu.iter().map(|v| v.to_bits()).collect::<Vec<_>>(), want.iter().map(|v| v.to_bits()).collect::<Vec<_>>());
+        let (mut q, mut qf) = (vec![0.0; n], vec![0.0; n]);
+        for j in 0..mu.len() {
+            ws.vector(n, nl, j, &mut q);
+            fresh.vector(n, nl, j, &mut qf);
+            assert!(q.iter().zip(&qf).all(|(x, y)| x.to_bits() == y.to_bits()), "mode {j}");
+        }
+        ws.forget_solutions();
+        ws.solve(&sys, true).unwrap();
+        assert_eq!(ws.kept_blocks(), 0);
+    }
+
+    #[test]
+    fn uncoupled_blocks_are_solved_one_by_one_with_the_whole_systems_results() {
+        // Three blocks on interleaved coordinates (i mod 3), each with its
+        // own random SPD Ã, symmetric C̃ and rows (2, 1 and 0 of them): the
+        // eigenvalues are those of the whole system (faer), the vectors
+        // satisfy the constrained equations, and each vector lives on its
+        // block's coordinates.
+        let (a, c, r1) = three_blocks(15);
+        let (n, block) = (15, |i: usize| i % 3);
         let flat = crate::constraints::assemble::row_major;
         let (fa, fc, fr1, zero) = (flat(&a), flat(&c), flat(&r1), vec![0.0; n * n]);
         let nl = 3;

@@ -197,6 +197,9 @@ pub struct Scratch {
     symmetric: Option<bool>,
     sym_a: Vec<f64>,
     sym_c: Vec<f64>,
+    /// The same for B̃ (read by the damped kernel only).
+    symmetric_b: Option<bool>,
+    sym_b: Vec<f64>,
 }
 
 impl Scratch {
@@ -224,16 +227,50 @@ impl Scratch {
         sym
     }
 
+    /// B̃ of the refilled system is symmetric, tested again only when it
+    /// changed (as [`Scratch::symmetric_system`]).
+    fn symmetric_damping(&mut self, n: usize) -> bool {
+        let b = &self.sys.b[..n * n];
+        if let Some(known) = self.symmetric_b {
+            if self.sym_b.as_slice() == b {
+                return known;
+            }
+        }
+        let sym = is_sym(b, n);
+        self.sym_b.clear();
+        self.sym_b.extend_from_slice(b);
+        self.symmetric_b = Some(sym);
+        sym
+    }
+
     /// Uncoupled blocks the last undamped kernel solve went through
     /// ([`Workspace::blocks`]).
     pub fn undamped_blocks(&self) -> usize {
         self.ws.blocks()
     }
 
-    /// Drop the undamped kernel's cached factorisation of Ã and C̃ (see
-    /// [`crate::modal::undamped`]): the next point pays the full cost.
+    /// Blocks of the last undamped and damped kernel solves that kept
+    /// their previous solve ([`Workspace::kept_blocks`],
+    /// [`DampedWorkspace::kept_blocks`]).
+    pub fn kept_blocks(&self) -> (usize, usize) {
+        (self.ws.kept_blocks(), self.dws.kept_blocks())
+    }
+
+    /// Drop the kernels' cached factorisations of Ã and C̃ and the blocks'
+    /// kept solutions (see [`crate::modal::undamped`] and
+    /// [`crate::modal::damped`]): the next point pays the full cost.
     pub fn forget(&mut self) {
         self.ws.forget();
+        self.dws.forget();
+        self.dws_perturbed.forget();
+    }
+
+    /// Drop the blocks' kept solutions but keep the factorisations: the next
+    /// point pays what a point whose rows changed in every block costs.
+    pub fn forget_solutions(&mut self) {
+        self.ws.forget_solutions();
+        self.dws.forget();
+        self.dws_perturbed.forget();
     }
 
     /// Start collecting a point's modes.
@@ -337,6 +374,8 @@ impl<'a> Sweep<'a> {
             symmetric: None,
             sym_a: Vec::with_capacity(n * n),
             sym_c: Vec::with_capacity(n * n),
+            symmetric_b: None,
+            sym_b: Vec::with_capacity(n * n),
         }
     }
 
@@ -519,7 +558,7 @@ impl<'a> Sweep<'a> {
     fn damped_kernel(&self, s: &mut Scratch, dofs: &DofMap) -> Result<(), DampedError> {
         let (n, nl) = (self.cache.n, s.sys.n_lambda);
         let m = s.dws.solve(&s.sys.view(), true)?.0.len();
-        let symmetric = s.symmetric_system(n) && is_sym(&s.sys.b, n);
+        let symmetric = s.symmetric_system(n) && s.symmetric_damping(n);
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);

@@ -165,11 +165,17 @@ fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solvers() {
             let n = allocations(|| r = Some(sw.solve_point(p, &mut s, &blocks).unwrap()));
             let r = r.unwrap();
             assert!(r.modes.len() >= 10 && r.q.len() == r.modes.len() * model.n(), "{file} point {p}");
+            // The axis moves one block: the lag block keeps its eigenpairs
+            // under d3 (and at d3 = 0 the torsion block too, as it was at
+            // the first pass's d3 = 0), flap and torsion theirs under the
+            // lag damper.
             let eig = if sets.is_empty() {
-                let parts = if p == 0 { 3 } else { 2 };
+                let (parts, kept) = if p == 0 { (3, 2) } else { (2, 1) };
                 assert_eq!(s.undamped_blocks(), parts, "{file} point {p}");
-                parts * symmetric_eigen_allocations(4, true)
+                assert_eq!(s.kept_blocks().0, kept, "{file} point {p}");
+                (parts - kept) * symmetric_eigen_allocations(4, true)
             } else {
+                assert_eq!(s.kept_blocks().1, 2, "{file} point {p}");
                 0
             };
             assert_eq!(n, 3 + eig, "{file} point {p}: {n} allocations ({eig} of them nalgebra's)");

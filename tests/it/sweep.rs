@@ -122,6 +122,43 @@ fn damped_sweep_equals_single_solves_on_both_damped_paths() {
     }
 }
 
+#[test]
+fn blocks_an_axis_leaves_alone_keep_their_solve_with_the_bits_of_a_fresh_one() {
+    // A sweep axis moves the blocks its parameter enters: d3 the flap and
+    // torsion block, k_beta the flap block, c_zeta the lag block. The other
+    // blocks keep their last solve; every point then equals, bit for bit,
+    // the same point solved on a scratch that kept nothing.
+    let blade = Blade::paper_sample();
+    let m = model(&blade);
+    let dofs = m.dofs();
+    let springs = [("c_beta".to_string(), 300.0), ("c_theta".into(), 10.0), ("c_zeta".into(), 100.0)];
+    for (file, sets, vary, kept) in [
+        ("examples/constraints/delta3_hinge.aux", &springs[..0], "d3=lin:5deg:60deg:6", (1, 0)),
+        ("examples/constraints/articulated.aux", &springs[..], "k_beta=log:1e2:1e6:6", (0, 2)),
+        ("examples/constraints/articulated.aux", &springs[..2], "c_zeta=log:30:1e5:6", (0, 2)),
+    ] {
+        let set = text(file);
+        let sw = Sweep::new(&m, &set, set.bind(sets).unwrap(), Grid { axes: vec![axis(&set, vary)] }, Options::default()).unwrap();
+        let (mut warm, mut cold) = (sw.scratch(), sw.scratch());
+        for p in 0..6 {
+            let got = sw.solve_point(p, &mut warm, &dofs).unwrap();
+            if p > 0 {
+                assert_eq!(warm.kept_blocks(), kept, "{vary}: point {p}");
+            }
+            cold.forget();
+            let want = sw.solve_point(p, &mut cold, &dofs).unwrap();
+            assert_eq!(cold.kept_blocks(), (0, 0), "{vary}: point {p}");
+            assert_eq!(got.modes.len(), want.modes.len(), "{vary}: point {p}");
+            for (a, b) in got.modes.iter().zip(&want.modes) {
+                assert_eq!((a.s.re.to_bits(), a.s.im.to_bits()), (b.s.re.to_bits(), b.s.im.to_bits()), "{vary}: point {p}");
+                assert_eq!((a.dominant, a.kind), (b.dominant, b.kind), "{vary}: point {p}");
+            }
+            assert!(got.q.iter().zip(&want.q).all(|(x, y)| x.re.to_bits() == y.re.to_bits() && x.im.to_bits() == y.im.to_bits()));
+            assert_eq!(got.q.len(), want.q.len());
+        }
+    }
+}
+
 /// Branches of a fine sweep followed by eigenvalue continuity alone (linear
 /// prediction, nearest frequency): the reference the tracker must agree with.
 fn continuity_branches(points: &[PointResult]) -> Vec<Vec<f64>> {

@@ -32,12 +32,33 @@ pub struct Blocks {
     cstart: Vec<usize>,
     rperm: Vec<usize>,
     rstart: Vec<usize>,
-    /// The last inputs (matrices by value, rows by their nonzero pattern):
-    /// a sweep over a condition parameter changes only the rows' values,
-    /// and the same inputs give the same blocks.
+    /// The nonzero patterns of the last inputs: the blocks depend on
+    /// nothing else, and a sweep changes values (of the rows under δ3, of
+    /// C̃ under a spring), seldom which entries are zero.
     memo: Option<(usize, usize, usize)>,
-    memo_mats: Vec<f64>,
+    memo_mats: Vec<bool>,
     memo_rows: Vec<bool>,
+}
+
+/// The two slices hold the same bits, element for element: the test of
+/// every memo of the kernels and sweeps (the same inputs give the same
+/// bits, where `==` would take −0 for +0). XOR-OR over chunks of 8, which
+/// vectorises: a slice `==` on f64 compares one element at a time.
+pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    if a.len() != b.len() {
+        return false;
+    }
+    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
+    let tail = ca.remainder().iter().zip(cb.remainder()).all(|(x, y)| x.to_bits() == y.to_bits());
+    tail && ca.zip(cb).all(|(x, y)| x.iter().zip(y).fold(0u64, |d, (p, q)| d | (p.to_bits() ^ q.to_bits())) == 0)
+}
+
+/// `m`'s nonzero entries are where `pattern` says (chunks of 8, as
+/// [`same_bits`]).
+fn same_pattern(m: &[f64], pattern: &[bool]) -> bool {
+    let (cm, cp) = (m.chunks_exact(8), pattern.chunks_exact(8));
+    let tail = cm.remainder().iter().zip(cp.remainder()).all(|(&v, &p)| (v != 0.0) == p);
+    tail && cm.zip(cp).all(|(x, y)| !x.iter().zip(y).fold(false, |d, (&v, &p)| d | ((v != 0.0) != p)))
 }
 
 /// A condition row reads no coordinate (all its entries are zero).
@@ -71,7 +92,7 @@ impl Blocks {
     /// follow their first coordinate. Returns the number of blocks.
     pub fn find(&mut self, n: usize, nl: usize, mats: &[&[f64]], rows: &[&[f64]]) -> Result<usize, EmptyRow> {
         let same = self.memo == Some((n, nl, mats.len()))
-            && mats.iter().zip(self.memo_mats.chunks_exact(n * n)).all(|(m, old)| &m[..n * n] == old)
+            && mats.iter().zip(self.memo_mats.chunks_exact(n * n)).all(|(m, old)| same_pattern(&m[..n * n], old))
             && (0..nl * n).all(|x| rows.iter().any(|r| r[x] != 0.0) == self.memo_rows[x]);
         if same {
             return Ok(self.nb);
@@ -80,7 +101,7 @@ impl Blocks {
         let nb = self.partition(n, nl, mats, rows)?;
         self.memo_mats.clear();
         for m in mats {
-            self.memo_mats.extend_from_slice(&m[..n * n]);
+            self.memo_mats.extend(m[..n * n].iter().map(|&v| v != 0.0));
         }
         self.memo_rows.clear();
         self.memo_rows.extend((0..nl * n).map(|x| rows.iter().any(|r| r[x] != 0.0)));
@@ -204,6 +225,23 @@ mod tests {
     use super::*;
 
     #[test]
+    fn same_bits_tells_every_element_and_the_sign_of_zero() {
+        let a: Vec<f64> = (0..19).map(|i| i as f64 * 0.1).collect();
+        assert!(same_bits(&a, &a.clone()));
+        assert!(!same_bits(&a, &a[..18]));
+        // One differing element anywhere: in a chunk of 8, in the tail.
+        for at in [0, 7, 8, 15, 16, 18] {
+            let mut b = a.clone();
+            b[at] = f64::from_bits(b[at].to_bits() ^ 1);
+            assert!(!same_bits(&a, &b), "element {at}");
+        }
+        // −0 is not +0 (1/x tells them apart); a NaN equals its own bits.
+        assert!(!same_bits(&[0.0], &[-0.0]));
+        assert!(same_bits(&[f64::NAN], &[f64::NAN]));
+        assert!(same_bits(&[], &[]));
+    }
+
+    #[test]
     fn components_of_matrices_and_rows() {
         // 6 coordinates: a couples 0–2, c couples 3–4, a row reads 1 and 5;
         // another row reads 3 only.
@@ -242,6 +280,16 @@ mod tests {
         assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(2));
         assert_eq!(b.coords(1), &[1, 3, 4, 5]);
         assert_eq!(b.rows(1), &[0, 1]);
+        // A new value where an entry was nonzero already: the same blocks;
+        // an entry back to zero splits them again.
+        a[0] = 3.0;
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(2));
+        assert_eq!(b.coords(1), &[1, 3, 4, 5]);
+        c[n + 3] = 0.0;
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(3));
+        assert_eq!(b.coords(2), &[3, 4]);
+        c[n + 3] = 0.25;
+        assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Ok(2));
         // A row of zeros reads nothing.
         r[n + 3] = 0.0;
         assert_eq!(b.find(n, 2, &[&a, &c], &[&r]), Err(EmptyRow));

@@ -49,7 +49,7 @@
 //! allocation.
 
 use crate::constraints::assemble::SystemView;
-use crate::modal::blocks::Blocks;
+use crate::modal::blocks::{same_bits, Blocks};
 use auxblade_dense::real_eigen::{SchurError, SchurWorkspace};
 use faer::c64;
 
@@ -137,6 +137,8 @@ struct Block {
     nn: usize,
     /// The last solve kept the one before it.
     kept: bool,
+    /// Names the solve the block holds (see [`DampedWorkspace::origin`]).
+    stamp: u64,
 }
 
 impl Block {
@@ -177,6 +179,7 @@ impl Block {
             solved: None,
             nn: 0,
             kept: false,
+            stamp: 0,
         }
     }
 
@@ -187,7 +190,7 @@ impl Block {
         }
         let mut at = 0;
         parts.iter().all(|p| {
-            let same = &self.inputs[at..at + p.len()] == *p;
+            let same = same_bits(&self.inputs[at..at + p.len()], p);
             at += p.len();
             same
         })
@@ -513,6 +516,8 @@ pub struct DampedWorkspace {
     owner: Vec<(usize, usize)>,
     qb: Vec<c64>,
     lb: Vec<c64>,
+    /// The last stamp given to a block's solve.
+    stamps: u64,
 }
 
 impl DampedWorkspace {
@@ -535,6 +540,7 @@ impl DampedWorkspace {
             owner: vec![(0, 0); 2 * nmax],
             qb: zc(nmax),
             lb: zc(nmax),
+            stamps: 0,
         }
     }
 
@@ -565,19 +571,34 @@ impl DampedWorkspace {
             self.parts.gather(k, n, c, &mut self.sc);
             self.parts.gather_rows(k, n, r1, &mut self.sr1);
             self.parts.gather_rows(k, n, r2, &mut self.sr2);
-            let (re, im) = self.blocks[k].solve(
-                nc,
-                &self.sa[..nc * nc],
-                &self.sb[..nc * nc],
-                &self.sc[..nc * nc],
-                nlc,
-                &self.sr1[..nlc * nc],
-                &self.sr2[..nlc * nc],
-                vectors,
-            )?;
-            for (j, (&x, &y)) in re.iter().zip(im).enumerate() {
-                self.sre[total] = x;
-                self.sim[total] = y;
+            let block = &mut self.blocks[k];
+            let solved = block
+                .solve(
+                    nc,
+                    &self.sa[..nc * nc],
+                    &self.sb[..nc * nc],
+                    &self.sc[..nc * nc],
+                    nlc,
+                    &self.sr1[..nlc * nc],
+                    &self.sr2[..nlc * nc],
+                    vectors,
+                )
+                .map(|(re, _)| re.len());
+            // A new solve gets a new stamp; a kept one keeps its own.
+            let count = match solved {
+                Ok(count) => count,
+                Err(e) => {
+                    block.stamp = 0;
+                    return Err(e);
+                }
+            };
+            if !block.kept {
+                self.stamps += 1;
+                block.stamp = self.stamps;
+            }
+            for j in 0..count {
+                self.sre[total] = block.sre[j];
+                self.sim[total] = block.sim[j];
                 self.owner[total] = (k, j);
                 total += 1;
             }
@@ -609,6 +630,21 @@ impl DampedWorkspace {
     /// every block; benchmarks use it).
     pub fn forget(&mut self) {
         self.blocks.iter_mut().for_each(|b| b.solved = None);
+    }
+
+    /// Where eigenvalue `idx` of the last [`DampedWorkspace::solve`] comes
+    /// from: its block, its index in the block, and a stamp naming the
+    /// block's solve. Every solve that is not kept gets a new stamp, so two
+    /// eigenvalues with the same block, index and stamp are the same
+    /// eigenpair of the same block inputs (the same bits).
+    pub fn origin(&self, idx: usize) -> (usize, usize, u64) {
+        let (k, j) = self.owner[idx];
+        (k, j, self.blocks[k].stamp)
+    }
+
+    /// The coordinates of block `k` of the last [`DampedWorkspace::solve`].
+    pub fn coords(&self, k: usize) -> &[usize] {
+        self.parts.coords(k)
     }
 
     /// Eigenvalue `idx` of the last [`DampedWorkspace::solve`].

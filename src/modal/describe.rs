@@ -35,6 +35,11 @@ impl Family {
 /// 1e-13 of its Frobenius norm (the test that selects the symmetric
 /// undamped kernel and the Rayleigh polish).
 pub fn is_symmetric(n: usize, at: impl Fn(usize, usize) -> f64) -> bool {
+    // Exactly symmetric and finite (the usual case: C̃ = C + k s sᵀ) meets
+    // any tolerance; the norm is then not needed.
+    if (0..n).all(|i| at(i, i).is_finite() && (0..i).all(|j| at(i, j) == at(j, i) && at(i, j).is_finite())) {
+        return true;
+    }
     // Four running sums (independent additions pipeline), no index
     // division: this runs twice per sweep point.
     let mut s2 = [0.0f64; 4];
@@ -90,18 +95,25 @@ impl Amplitude for faer::c64 {
 /// The kinetic energy of q in each field block of Ã, [lag, flap, torsion]:
 /// e_f = Re Σ_{i,j ∈ f} q̄_i Ã_ij q_j, clamped at 0. Divided by their sum
 /// they are the energy fractions; [`Family::dominant`] names the largest.
-pub fn block_energies<T: Amplitude>(dofs: &crate::model::DofMap, q: &[T], a: impl Fn(usize, usize) -> f64) -> [f64; 3] {
+/// `row(i, r)` gives the entries Ã_ij for j in r, in order (a slice of a
+/// row-major matrix, so the sum runs without an index check per term).
+pub fn block_energies<T: Amplitude, I: Iterator<Item = f64>>(
+    dofs: &crate::model::DofMap,
+    q: &[T],
+    row: impl Fn(usize, std::ops::Range<usize>) -> I,
+) -> [f64; 3] {
     dofs.ranges().clone().map(|r| {
         // The sum starts at +0, so the ±0 terms of a row with q_i = 0 (a
         // mode of another uncoupled block, crate::modal::blocks) change
         // nothing: skipping them gives the same bits.
         let mut acc = 0.0;
+        let qr = &q[r.clone()];
         for i in r.clone() {
             if q[i].is_zero() {
                 continue;
             }
-            for j in r.clone() {
-                acc += q[i].quad(a(i, j), q[j]);
+            for (aij, &qj) in row(i, r.clone()).zip(qr) {
+                acc += q[i].quad(aij, qj);
             }
         }
         acc.max(0.0)
@@ -171,4 +183,35 @@ pub fn is_artefact(si: faer::c64, perturbed: &[faer::c64]) -> bool {
     }
     // Re ln(sp/si) = ln|sp/si|: the real part of S.
     (sp.norm() / si.norm()).ln() / h < ARTEFACT_THRESHOLD
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn symmetric_means_to_1e_13_of_the_norm_and_finite() {
+        let n = 3;
+        let base = [4.0, 1.0, -2.0, 1.0, 5.0, 0.5, -2.0, 0.5, 6.0];
+        let sym = |m: &[f64]| is_symmetric(n, |i, j| m[i * n + j]);
+        assert!(sym(&base));
+        // Within the tolerance (‖·‖_F ≈ 8.9): 1e-13 of it passes, 1e-12 fails.
+        let mut m = base;
+        m[1] += 5e-13;
+        assert!(sym(&m));
+        m[1] = 1.0 + 1e-11;
+        assert!(!sym(&m));
+        // A non-finite mirrored pair is not symmetric; a diagonal entry has
+        // no pair, and the pairs still compare equal.
+        for bad in [f64::INFINITY, f64::NAN] {
+            let mut m = base;
+            m[2] = bad;
+            m[6] = bad;
+            assert!(!sym(&m), "{bad} off the diagonal");
+            let mut m = base;
+            m[4] = bad;
+            assert!(sym(&m), "{bad} on the diagonal");
+        }
+        assert!(is_symmetric(0, |_, _| 0.0));
+    }
 }

@@ -476,7 +476,7 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
     }
     let residual = residual(sys, s, &q, &l);
     // Kinetic-energy fractions from the diagonal family blocks of Ã.
-    let e = block_energies(dofs, &q, |i, j| sys.a[(i, j)]);
+    let e = block_energies(dofs, &q, |i, r| r.map(move |j| sys.a[(i, j)]));
     let tot: f64 = e.iter().sum();
     let fractions = if tot > 0.0 { e.map(|v| v / tot) } else { [0.0; 3] };
     let dominant = Family::dominant(&fractions);

@@ -38,7 +38,7 @@
 //! against faer.
 
 use crate::constraints::assemble::SystemView;
-use crate::modal::blocks::Blocks;
+use crate::modal::blocks::{same_bits, Blocks};
 use auxblade_dense::symmetric_eigen::SymmetricEigen;
 
 /// Reusable work arrays for problems up to `n` coordinates.
@@ -412,8 +412,8 @@ impl Block {
         let r1 = &sys.r1[..nl * n];
         assert!(n <= self.n && nl < n, "workspace too small");
         let m = n - nl;
-        let reuse = self.cached_a.as_slice() == &a[..n * n] && self.cached_c.as_slice() == &c[..n * n];
-        let same_rows = reuse && self.cached_r1.as_slice() == r1 && sys.stiff.is_empty();
+        let reuse = same_bits(&self.cached_a, &a[..n * n]) && same_bits(&self.cached_c, &c[..n * n]);
+        let same_rows = reuse && same_bits(&self.cached_r1, r1) && sys.stiff.is_empty();
         self.kept = same_rows && self.solved.is_some_and(|had_vectors| had_vectors || !vectors);
         if self.kept {
             return Ok(self.values());
@@ -433,75 +433,73 @@ impl Block {
         }
         let (l, cw) = (&self.l, &mut self.c);
         // R̂ = R1 L⁻ᵀ: each row solves L x = r, stored as rows of `r`.
+        // (Loops over slices: the same operations in the same order as
+        // indexed loops, without a bounds check per term.)
         let rw = &mut self.r;
-        for row in 0..nl {
+        for (row, rr) in rw[..nl * n].chunks_exact_mut(n).enumerate() {
             let mut norm = 0.0;
             for i in 0..n {
                 let mut s = r1[row * n + i];
-                for k in 0..i {
-                    s -= l[i * n + k] * rw[row * n + k];
+                for (lik, x) in l[i * n..i * n + i].iter().zip(&rr[..i]) {
+                    s -= lik * x;
                 }
                 let x = s / l[i * n + i];
-                rw[row * n + i] = x;
+                rr[i] = x;
                 norm += x * x;
             }
             let norm = norm.sqrt();
             if norm == 0.0 || !norm.is_finite() {
                 return Err(FastError::Dependent);
             }
-            for i in 0..n {
-                rw[row * n + i] /= norm;
-            }
+            rr.iter_mut().for_each(|x| *x /= norm);
         }
         // Householder QR of R̂ᵀ; apply each reflector to Ĉ from both sides.
         // Reflector k: H = I − β v vᵀ, v stored in row k of `v`.
         let (v, beta, tmp) = (&mut self.v, &mut self.beta, &mut self.tmp);
         for k in 0..nl {
-            let mut alpha = 0.0;
-            for i in k..n {
-                alpha += rw[k * n + i] * rw[k * n + i];
-            }
-            let alpha = alpha.sqrt();
+            let rk = &rw[k * n..(k + 1) * n];
+            let alpha = rk[k..].iter().fold(0.0, |a, x| a + x * x).sqrt();
             if alpha < 1e-10 {
                 return Err(FastError::Dependent);
             }
-            let x0 = rw[k * n + k];
-            let sgn = if x0 >= 0.0 { 1.0 } else { -1.0 };
-            for i in 0..n {
-                v[k * n + i] = if i < k { 0.0 } else { rw[k * n + i] };
-            }
-            v[k * n + k] += sgn * alpha;
-            let vv: f64 = (k..n).map(|i| v[k * n + i] * v[k * n + i]).sum();
+            let sgn = if rk[k] >= 0.0 { 1.0 } else { -1.0 };
+            let vk = &mut v[k * n..(k + 1) * n];
+            vk[..k].fill(0.0);
+            vk[k..].copy_from_slice(&rk[k..]);
+            vk[k] += sgn * alpha;
+            let vv: f64 = vk[k..].iter().map(|x| x * x).sum();
             beta[k] = 2.0 / vv;
             let b = beta[k];
+            let vk = &vk[k..];
             // Later constraint rows (columns of R̂ᵀ): x ← H x.
             for j in k + 1..nl {
-                let dot: f64 = (k..n).map(|i| v[k * n + i] * rw[j * n + i]).sum();
-                for i in k..n {
-                    rw[j * n + i] -= b * dot * v[k * n + i];
+                let rj = &mut rw[j * n + k..(j + 1) * n];
+                let dot: f64 = vk.iter().zip(rj.iter()).map(|(a, x)| a * x).sum();
+                for (x, a) in rj.iter_mut().zip(vk) {
+                    *x -= b * dot * a;
                 }
             }
             // Ĉ ← H Ĉ H.
             // tmp = β vᵀĈ, accumulated row by row (contiguous, vectorisable),
             // in the same order and from the same −0.0 as `Iterator::sum`.
             tmp[..n].fill(-0.0);
-            for i in k..n {
-                let vi = v[k * n + i];
-                for (t, &x) in tmp[..n].iter_mut().zip(&cw[i * n..i * n + n]) {
+            for (vi, ci) in vk.iter().zip(cw[k * n..n * n].chunks_exact(n)) {
+                for (t, &x) in tmp[..n].iter_mut().zip(ci) {
                     *t += vi * x;
                 }
             }
             tmp[..n].iter_mut().for_each(|t| *t *= b);
-            for i in k..n {
-                for col in 0..n {
-                    cw[i * n + col] -= v[k * n + i] * tmp[col];
+            for (vi, ci) in vk.iter().zip(cw[k * n..n * n].chunks_exact_mut(n)) {
+                for (x, t) in ci.iter_mut().zip(&tmp[..n]) {
+                    *x -= vi * t;
                 }
             }
-            for row in 0..n {
-                let dot: f64 = (k..n).map(|i| cw[row * n + i] * v[k * n + i]).sum();
+            for crow in cw[..n * n].chunks_exact_mut(n) {
+                let tail = &mut crow[k..];
+                let dot: f64 = tail.iter().zip(vk).map(|(x, a)| x * a).sum();
                 let t = b * dot;
-                for i in k..n {
-                    cw[row * n + i] -= t * v[k * n + i];
+                for (x, a) in tail.iter_mut().zip(vk) {
+                    *x -= t * a;
                 }
             }
         }

@@ -15,6 +15,7 @@ use super::grid::{Grid, Target};
 use crate::constraints::assemble::row_major as flat;
 use crate::constraints::assemble::{add_condition, assemble, Added, AssembleError, ConditionRows, RowMajor, System, SystemMut, SystemView};
 use crate::constraints::{blade_values, ConstraintSet};
+use crate::modal::blocks::same_bits;
 use crate::modal::damped::{DampedError, DampedWorkspace};
 use crate::modal::describe::{block_energies, is_artefact, is_symmetric, roots_of, Kind, ARTEFACT_STEP, ARTEFACT_THRESHOLD};
 use crate::modal::undamped::{FastError, Workspace};
@@ -191,15 +192,53 @@ pub struct Scratch {
     r2_saved: Vec<f64>,
     dws_perturbed: DampedWorkspace,
     perturbed: Vec<c64>,
-    /// Whether Ã and C̃ were symmetric at the last test, and the copies
-    /// they were tested as: a sweep over a condition parameter keeps them,
-    /// and the same matrices give the same answer.
-    symmetric: Option<bool>,
-    sym_a: Vec<f64>,
-    sym_c: Vec<f64>,
-    /// The same for B̃ (read by the damped kernel only).
-    symmetric_b: Option<bool>,
-    sym_b: Vec<f64>,
+    /// Whether Ã, B̃ and C̃ were symmetric at their last tests, with the
+    /// copies they were tested as: a sweep keeps Ã (and over a condition
+    /// parameter C̃ too), and the same matrix gives the same answer.
+    sym_a: SymmetryMemo,
+    sym_b: SymmetryMemo,
+    sym_c: SymmetryMemo,
+    /// Per damped block, its modes as described at one of its solves.
+    described: Vec<Described>,
+}
+
+/// Whether a matrix was symmetric ([`is_symmetric`]) at its last test, and
+/// the copy it was tested as.
+#[derive(Debug, Clone, Default)]
+struct SymmetryMemo {
+    known: Option<bool>,
+    copy: Vec<f64>,
+}
+
+impl SymmetryMemo {
+    fn test(&mut self, m: &[f64], n: usize) -> bool {
+        if let Some(known) = self.known {
+            if same_bits(&self.copy, m) {
+                return known;
+            }
+        }
+        let sym = is_sym(m, n);
+        self.copy.clear();
+        self.copy.extend_from_slice(m);
+        self.known = Some(sym);
+        sym
+    }
+}
+
+/// The modes of one damped block described at its solve `stamp`
+/// ([`DampedWorkspace::origin`]), on its coordinates, with the whole
+/// system's symmetry and row count: per eigenvalue of the block, the
+/// polished s, the artefact flag and the dominant family. A block the next
+/// point keeps has the same eigenpairs on the same entries of Ã, B̃, C̃
+/// and rows, which the polish and the energies read only (q and λ vanish
+/// off the block), so its modes are not polished and described again.
+#[derive(Debug, Clone, Default)]
+struct Described {
+    stamp: u64,
+    coords: Vec<usize>,
+    symmetric: bool,
+    nl: usize,
+    modes: Vec<Option<(c64, bool, Family)>>,
 }
 
 impl Scratch {
@@ -210,37 +249,14 @@ impl Scratch {
     }
 
     /// Ã and C̃ of the refilled system are symmetric (to 1e-13 of their
-    /// norm; [`is_symmetric`]), tested again only when they changed.
+    /// norm; [`is_symmetric`]), each tested again only when it changed.
     fn symmetric_system(&mut self, n: usize) -> bool {
-        let (a, c) = (&self.sys.a[..n * n], &self.sys.c[..n * n]);
-        if let Some(known) = self.symmetric {
-            if self.sym_a.as_slice() == a && self.sym_c.as_slice() == c {
-                return known;
-            }
-        }
-        let sym = is_sym(a, n) && is_sym(c, n);
-        self.sym_a.clear();
-        self.sym_a.extend_from_slice(a);
-        self.sym_c.clear();
-        self.sym_c.extend_from_slice(c);
-        self.symmetric = Some(sym);
-        sym
+        self.sym_a.test(&self.sys.a[..n * n], n) && self.sym_c.test(&self.sys.c[..n * n], n)
     }
 
-    /// B̃ of the refilled system is symmetric, tested again only when it
-    /// changed (as [`Scratch::symmetric_system`]).
+    /// B̃ of the refilled system is symmetric (as [`Scratch::symmetric_system`]).
     fn symmetric_damping(&mut self, n: usize) -> bool {
-        let b = &self.sys.b[..n * n];
-        if let Some(known) = self.symmetric_b {
-            if self.sym_b.as_slice() == b {
-                return known;
-            }
-        }
-        let sym = is_sym(b, n);
-        self.sym_b.clear();
-        self.sym_b.extend_from_slice(b);
-        self.symmetric_b = Some(sym);
-        sym
+        self.sym_b.test(&self.sys.b[..n * n], n)
     }
 
     /// Uncoupled blocks the last undamped kernel solve went through
@@ -371,11 +387,10 @@ impl<'a> Sweep<'a> {
             r2_saved: Vec::with_capacity(nl * n),
             dws_perturbed: DampedWorkspace::new(n),
             perturbed: Vec::with_capacity(2 * n),
-            symmetric: None,
-            sym_a: Vec::with_capacity(n * n),
-            sym_c: Vec::with_capacity(n * n),
-            symmetric_b: None,
-            sym_b: Vec::with_capacity(n * n),
+            sym_a: SymmetryMemo::default(),
+            sym_b: SymmetryMemo::default(),
+            sym_c: SymmetryMemo::default(),
+            described: Vec::new(),
         }
     }
 
@@ -566,22 +581,48 @@ impl<'a> Sweep<'a> {
             if !is_real && sv.im < 0.0 {
                 continue;
             }
-            s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
-            // The same polish as modal::solve, so sweeps equal `modes`; with it
-            // the root's sensitivity to R2 (the artefact test, no extra solve).
-            let (sv, artefact) = if symmetric {
-                let (p, sens) = modal::damped::polish_and_sensitivity(&s.sys.view(), sv, &s.cq, &s.cl[..nl]);
-                (p, nl > 0 && sens.re < ARTEFACT_THRESHOLD)
-            } else {
-                (sv, false)
+            let (k, jj, stamp) = s.dws.origin(j);
+            if s.described.len() <= k {
+                s.described.resize_with(k + 1, Described::default);
+            }
+            let d = &mut s.described[k];
+            if d.stamp != stamp || d.symmetric != symmetric || d.nl != nl || d.coords.as_slice() != s.dws.coords(k) {
+                d.stamp = stamp;
+                d.symmetric = symmetric;
+                d.nl = nl;
+                d.coords.clear();
+                d.coords.extend_from_slice(s.dws.coords(k));
+                d.modes.clear();
+            }
+            if d.modes.len() <= jj {
+                d.modes.resize(jj + 1, None);
+            }
+            let known = d.modes[jj];
+            if known.is_none() || s.keep_q {
+                s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
+            }
+            let (sv, artefact, dominant) = match known {
+                Some(m) => m,
+                None => {
+                    // The same polish as modal::solve, so sweeps equal `modes`; with it
+                    // the root's sensitivity to R2 (the artefact test, no extra solve).
+                    let (sv, artefact) = if symmetric {
+                        let (p, sens) = modal::damped::polish_and_sensitivity(&s.sys.view(), sv, &s.cq, &s.cl[..nl]);
+                        (p, nl > 0 && sens.re < ARTEFACT_THRESHOLD)
+                    } else {
+                        (sv, false)
+                    };
+                    let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
+                    let e = block_energies(dofs, &s.cq, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
+                    let mode = (sv, artefact, Family::dominant(&e));
+                    s.described[k].modes[jj] = Some(mode);
+                    mode
+                }
             };
-            let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
             let q = &s.cq;
             let quad = |r: std::ops::Range<usize>| -> f64 {
                 r.clone().map(|i| r.clone().map(|k| (q[i].conj() * s.sys.a[i * n + k] * q[k]).re).sum::<f64>()).sum()
             };
-            let e = block_energies(dofs, q, |i, k| s.sys.a[i * n + k]);
-            let dominant = Family::dominant(&e);
             if s.keep_q {
                 // Unit Ã-norm for MAC tracking (not needed without tracking).
                 let tot = quad(0..n);
@@ -634,7 +675,7 @@ impl<'a> Sweep<'a> {
             s.ws.vector(n, nl, j, &mut s.q);
             // Kinetic-energy fractions from the family blocks of Ã (q is
             // A-normalised by construction: qᵀÃq = 1).
-            let e = block_energies(dofs, &s.q, |i, k| s.sys.a[i * n + k]);
+            let e = block_energies(dofs, &s.q, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
             let dominant = Family::dominant(&e);
             for sv in roots_of(m, mu_max).into_iter().flatten() {
                 if s.keep_q {

@@ -38,6 +38,8 @@ pub struct Blocks {
     memo: Option<(usize, usize, usize)>,
     memo_mats: Vec<bool>,
     memo_rows: Vec<bool>,
+    /// How many times the blocks were partitioned anew.
+    generation: u64,
 }
 
 /// The two slices hold the same bits, element for element: the test of
@@ -91,13 +93,20 @@ impl Blocks {
     /// read) whose nonzero entries tie a row to its coordinates. Block ids
     /// follow their first coordinate. Returns the number of blocks.
     pub fn find(&mut self, n: usize, nl: usize, mats: &[&[f64]], rows: &[&[f64]]) -> Result<usize, EmptyRow> {
+        self.find_with(n, nl, mats, rows, false)
+    }
+
+    /// [`Blocks::find`], told by the caller that `mats` hold the bits of
+    /// the last call's (their patterns are then not compared again).
+    pub fn find_with(&mut self, n: usize, nl: usize, mats: &[&[f64]], rows: &[&[f64]], mats_unchanged: bool) -> Result<usize, EmptyRow> {
         let same = self.memo == Some((n, nl, mats.len()))
-            && mats.iter().zip(self.memo_mats.chunks_exact(n * n)).all(|(m, old)| same_pattern(&m[..n * n], old))
+            && (mats_unchanged || mats.iter().zip(self.memo_mats.chunks_exact(n * n)).all(|(m, old)| same_pattern(&m[..n * n], old)))
             && (0..nl * n).all(|x| rows.iter().any(|r| r[x] != 0.0) == self.memo_rows[x]);
         if same {
             return Ok(self.nb);
         }
         self.memo = None;
+        self.generation += 1;
         let nb = self.partition(n, nl, mats, rows)?;
         self.memo_mats.clear();
         for m in mats {
@@ -156,6 +165,13 @@ impl Blocks {
         group(&self.comp[..n], nb, &mut self.cstart, &mut self.perm);
         group(&self.row_comp[..nl], nb, &mut self.rstart, &mut self.rperm);
         Ok(nb)
+    }
+
+    /// Changes whenever the blocks were partitioned anew (a memo hit keeps
+    /// it): coordinates gathered under one generation are gathered alike
+    /// under it.
+    pub fn generation(&self) -> u64 {
+        self.generation
     }
 
     /// The number of blocks of the last [`Blocks::find`].

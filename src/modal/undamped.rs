@@ -71,6 +71,14 @@ pub struct Workspace {
     owner: Vec<(usize, usize)>,
     merged: Vec<(f64, (usize, usize))>,
     qb: Vec<f64>,
+    /// The last stamp given to a solve (of a block or of the whole).
+    stamps: u64,
+    /// Ã and C̃ of the last blocked solve, and a count of their changes:
+    /// while they and the blocks stay, each block's Ã and C̃ are those it
+    /// was factored from, and are neither gathered nor compared again.
+    whole_a: Vec<f64>,
+    whole_c: Vec<f64>,
+    mats_generation: u64,
 }
 
 impl Workspace {
@@ -88,6 +96,10 @@ impl Workspace {
             owner: Vec::with_capacity(n),
             merged: Vec::with_capacity(n),
             qb: vec![0.0; n],
+            stamps: 0,
+            whole_a: Vec::with_capacity(n * n),
+            whole_c: Vec::with_capacity(n * n),
+            mats_generation: 0,
         }
     }
 
@@ -99,14 +111,23 @@ impl Workspace {
         self.blocked = false;
         if sys.stiff.is_empty() && nl < n && n <= self.nmax {
             let rows = &sys.r1[..nl * n];
-            if let Ok(nb) = self.parts.find(n, nl, &[sys.a, sys.c], &[rows]) {
+            let (a, c) = (&sys.a[..n * n], &sys.c[..n * n]);
+            let unchanged = same_bits(&self.whole_a, a) && same_bits(&self.whole_c, c);
+            if !unchanged {
+                self.whole_a.clear();
+                self.whole_a.extend_from_slice(a);
+                self.whole_c.clear();
+                self.whole_c.extend_from_slice(c);
+                self.mats_generation += 1;
+            }
+            if let Ok(nb) = self.parts.find_with(n, nl, &[a, c], &[rows], unchanged) {
                 if nb > 1 && self.solve_blocks(sys, vectors) {
                     self.blocked = true;
                     return Ok(&self.values);
                 }
             }
         }
-        self.whole.solve(sys, vectors)
+        stamped(&mut self.whole, &mut self.stamps, sys, false, vectors)
     }
 
     /// The blocks of the last [`Blocks::find`] solved one by one and merged;
@@ -123,25 +144,25 @@ impl Workspace {
             if nlc >= nc {
                 return false;
             }
-            self.parts.gather(k, n, sys.a, &mut self.sa);
-            self.parts.gather(k, n, sys.c, &mut self.sc);
+            let generation = (self.mats_generation, self.parts.generation());
+            let block = &mut self.blocks[k];
+            // The block's Ã and C̃ are those of its factorisation when the
+            // whole matrices and the blocks are those it was gathered under.
+            let known = block.gathered == Some(generation) && block.cached_a.len() == nc * nc;
+            if !known {
+                self.parts.gather(k, n, sys.a, &mut self.sa);
+                self.parts.gather(k, n, sys.c, &mut self.sc);
+            }
             self.parts.gather_rows(k, n, sys.r1, &mut self.sr1);
             // B̃ and R2 are not read by the kernel.
-            let view = SystemView {
-                n: nc,
-                n_lambda: nlc,
-                a: &self.sa[..nc * nc],
-                b: &[],
-                c: &self.sc[..nc * nc],
-                r1: &self.sr1[..nlc * nc],
-                r2: &[],
-                stiff: &[],
-            };
-            let block = &mut self.blocks[k];
-            let Ok(values) = block.solve(&view, vectors) else {
+            let (a, c) = if known { (&[][..], &[][..]) } else { (&self.sa[..nc * nc], &self.sc[..nc * nc]) };
+            let view = SystemView { n: nc, n_lambda: nlc, a, b: &[], c, r1: &self.sr1[..nlc * nc], r2: &[], stiff: &[] };
+            block.gathered = None;
+            let Ok(values) = stamped(block, &mut self.stamps, &view, known, vectors) else {
                 return false;
             };
             self.merged.extend(values.iter().enumerate().map(|(j, &v)| (v, (k, j))));
+            block.gathered = Some(generation);
             if block.graded.is_some() {
                 return false;
             }
@@ -194,6 +215,8 @@ impl Workspace {
     pub fn forget(&mut self) {
         self.whole.forget();
         self.blocks.iter_mut().for_each(Block::forget);
+        self.whole_a.clear();
+        self.whole_c.clear();
     }
 
     /// Drop the kept eigenpairs but not the factorisations, so that the next
@@ -211,6 +234,30 @@ impl Workspace {
             self.parts.count()
         } else {
             1
+        }
+    }
+
+    /// Where eigenvalue `j` of the last [`Workspace::solve`] comes from: its
+    /// block (0 for the whole system), its index in the block, and a stamp
+    /// naming that block's solve. Every solve that is not kept gets a new
+    /// stamp, so two eigenvalues with the same block, index and stamp are
+    /// the same eigenpair of the same block inputs (the same bits).
+    pub fn origin(&self, j: usize) -> (usize, usize, u64) {
+        if self.blocked {
+            let (k, jj) = self.owner[j];
+            (k, jj, self.blocks[k].stamp)
+        } else {
+            (0, j, self.whole.stamp)
+        }
+    }
+
+    /// The coordinates of block `k` of [`Workspace::origin`] (empty, for
+    /// every coordinate, when the last solve was of the whole system).
+    pub fn coords(&self, k: usize) -> &[usize] {
+        if self.blocked {
+            self.parts.coords(k)
+        } else {
+            &[]
         }
     }
 
@@ -237,6 +284,24 @@ impl Workspace {
         q[..n].fill(0.0);
         for (t, &i) in cs.iter().enumerate() {
             q[i] = self.qb[t];
+        }
+    }
+}
+
+/// Solve `block`; a solve that is not kept gets a new stamp from `stamps`,
+/// a failed one the stamp 0 (which names no solve).
+fn stamped<'b>(block: &'b mut Block, stamps: &mut u64, sys: &SystemView<'_>, known: bool, vectors: bool) -> Result<&'b [f64], FastError> {
+    match block.solve(sys, known, vectors).map(|_| ()) {
+        Ok(()) => {
+            if !block.kept {
+                *stamps += 1;
+                block.stamp = *stamps;
+            }
+            Ok(block.values())
+        }
+        Err(e) => {
+            block.stamp = 0;
+            Err(e)
         }
     }
 }
@@ -271,6 +336,11 @@ struct Block {
     solved: Option<bool>,
     /// The last solve kept the one before it.
     kept: bool,
+    /// Names the solve the block holds ([`Workspace::origin`]).
+    stamp: u64,
+    /// The generations of the whole Ã, C̃ and of the blocks that
+    /// `cached_a` and `cached_c` were gathered under (blocked solves).
+    gathered: Option<(u64, u64)>,
     /// The eigenvectors q of the last solve, n × m (see `back_transform`).
     qs: Vec<f64>,
     /// The last solve's eigenpairs when stiff springs were split off.
@@ -398,6 +468,8 @@ impl Block {
             cached_r1: Vec::new(),
             solved: None,
             kept: false,
+            stamp: 0,
+            gathered: None,
             qs: z(n * n),
             split: None,
             graded: None,
@@ -406,13 +478,15 @@ impl Block {
 
     /// Eigenvalues μ = ω² (ascending) of the undamped constrained problem of
     /// `sys` (Ã, C̃ symmetric; R2 and B̃ are not read).
-    /// With `vectors`, [`Block::vector`] then gives the q of each.
-    fn solve(&mut self, sys: &SystemView<'_>, vectors: bool) -> Result<&[f64], FastError> {
+    /// With `vectors`, [`Block::vector`] then gives the q of each. With
+    /// `known`, Ã and C̃ are those of the cached factorisation and `sys.a`,
+    /// `sys.c` are not read.
+    fn solve(&mut self, sys: &SystemView<'_>, known: bool, vectors: bool) -> Result<&[f64], FastError> {
         let (n, nl, a, c) = (sys.n, sys.n_lambda, sys.a, sys.c);
         let r1 = &sys.r1[..nl * n];
         assert!(n <= self.n && nl < n, "workspace too small");
         let m = n - nl;
-        let reuse = same_bits(&self.cached_a, &a[..n * n]) && same_bits(&self.cached_c, &c[..n * n]);
+        let reuse = known || same_bits(&self.cached_a, &a[..n * n]) && same_bits(&self.cached_c, &c[..n * n]);
         let same_rows = reuse && same_bits(&self.cached_r1, r1) && sys.stiff.is_empty();
         self.kept = same_rows && self.solved.is_some_and(|had_vectors| had_vectors || !vectors);
         if self.kept {
@@ -970,6 +1044,29 @@ mod tests {
         ws.forget_solutions();
         ws.solve(&sys, true).unwrap();
         assert_eq!(ws.kept_blocks(), 0);
+        // A C̃ entry of block 2 changes (the whole matrices are gathered
+        // again), then a new coupling merges blocks 0 and 1: each time the
+        // bits of a fresh workspace.
+        let mut fc = fc.clone();
+        fc[2 * n + 5] += 0.5;
+        fc[5 * n + 2] += 0.5;
+        for (merge, blocks, kept) in [(false, 3, 2), (true, 2, 0)] {
+            if merge {
+                fc[1] = 0.125;
+                fc[n] = 0.125;
+            }
+            let sys = SystemView { n, n_lambda: nl, a: &fa, b: &zero, c: &fc, r1: &fr1, r2: &zero, stiff: &[] };
+            let mu = ws.solve(&sys, true).unwrap().to_vec();
+            assert_eq!((ws.blocks(), ws.kept_blocks()), (blocks, kept), "merge {merge}");
+            let mut fresh = Workspace::new(n);
+            let want = fresh.solve(&sys, true).unwrap().to_vec();
+            assert!(mu.iter().zip(&want).all(|(x, y)| x.to_bits() == y.to_bits()), "merge {merge}");
+            for j in 0..mu.len() {
+                ws.vector(n, nl, j, &mut q);
+                fresh.vector(n, nl, j, &mut qf);
+                assert!(q.iter().zip(&qf).all(|(x, y)| x.to_bits() == y.to_bits()), "merge {merge}: mode {j}");
+            }
+        }
     }
 
     #[test]

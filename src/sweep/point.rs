@@ -198,8 +198,10 @@ pub struct Scratch {
     sym_a: SymmetryMemo,
     sym_b: SymmetryMemo,
     sym_c: SymmetryMemo,
-    /// Per damped block, its modes as described at one of its solves.
-    described: Vec<Described>,
+    /// Per block of the damped and of the undamped kernel, its modes as
+    /// described at one of its solves.
+    described: Vec<Described<(c64, bool, Family)>>,
+    described_undamped: Vec<Described<Family>>,
 }
 
 /// Whether a matrix was symmetric ([`is_symmetric`]) at its last test, and
@@ -225,20 +227,47 @@ impl SymmetryMemo {
     }
 }
 
-/// The modes of one damped block described at its solve `stamp`
-/// ([`DampedWorkspace::origin`]), on its coordinates, with the whole
-/// system's symmetry and row count: per eigenvalue of the block, the
-/// polished s, the artefact flag and the dominant family. A block the next
-/// point keeps has the same eigenpairs on the same entries of Ã, B̃, C̃
-/// and rows, which the polish and the energies read only (q and λ vanish
-/// off the block), so its modes are not polished and described again.
-#[derive(Debug, Clone, Default)]
-struct Described {
+/// The modes of one block described at its solve `stamp`
+/// ([`DampedWorkspace::origin`], [`Workspace::origin`]), on its
+/// coordinates, with the whole system's symmetry and row count: per
+/// eigenvalue of the block, what was found for it (damped: the polished s,
+/// the artefact flag and the dominant family; undamped: the dominant
+/// family). A block the next point keeps has the same eigenpairs on the
+/// same entries of Ã, B̃, C̃ and rows, which the polish and the energies
+/// read only (q and λ vanish off the block), so its modes are not polished
+/// and described again.
+#[derive(Debug, Clone)]
+struct Described<T> {
     stamp: u64,
     coords: Vec<usize>,
     symmetric: bool,
     nl: usize,
-    modes: Vec<Option<(c64, bool, Family)>>,
+    modes: Vec<Option<T>>,
+}
+
+impl<T: Copy> Described<T> {
+    /// What is known of eigenvalue `jj` of block `k` under this key, in
+    /// `memo` (grown as needed); the block's entries start afresh when the
+    /// key changed.
+    fn entry<'m>(memo: &'m mut Vec<Described<T>>, k: usize, jj: usize, key: (u64, &[usize], bool, usize)) -> &'m mut Option<T> {
+        let (stamp, coords, symmetric, nl) = key;
+        if memo.len() <= k {
+            memo.resize_with(k + 1, || Described { stamp: 0, coords: Vec::new(), symmetric: false, nl: 0, modes: Vec::new() });
+        }
+        let d = &mut memo[k];
+        if d.stamp != stamp || d.symmetric != symmetric || d.nl != nl || d.coords.as_slice() != coords {
+            d.stamp = stamp;
+            d.symmetric = symmetric;
+            d.nl = nl;
+            d.coords.clear();
+            d.coords.extend_from_slice(coords);
+            d.modes.clear();
+        }
+        if d.modes.len() <= jj {
+            d.modes.resize(jj + 1, None);
+        }
+        &mut d.modes[jj]
+    }
 }
 
 impl Scratch {
@@ -391,6 +420,7 @@ impl<'a> Sweep<'a> {
             sym_b: SymmetryMemo::default(),
             sym_c: SymmetryMemo::default(),
             described: Vec::new(),
+            described_undamped: Vec::new(),
         }
     }
 
@@ -582,22 +612,8 @@ impl<'a> Sweep<'a> {
                 continue;
             }
             let (k, jj, stamp) = s.dws.origin(j);
-            if s.described.len() <= k {
-                s.described.resize_with(k + 1, Described::default);
-            }
-            let d = &mut s.described[k];
-            if d.stamp != stamp || d.symmetric != symmetric || d.nl != nl || d.coords.as_slice() != s.dws.coords(k) {
-                d.stamp = stamp;
-                d.symmetric = symmetric;
-                d.nl = nl;
-                d.coords.clear();
-                d.coords.extend_from_slice(s.dws.coords(k));
-                d.modes.clear();
-            }
-            if d.modes.len() <= jj {
-                d.modes.resize(jj + 1, None);
-            }
-            let known = d.modes[jj];
+            let slot = Described::entry(&mut s.described, k, jj, (stamp, s.dws.coords(k), symmetric, nl));
+            let known = *slot;
             if known.is_none() || s.keep_q {
                 s.dws.vector(j, &mut s.cq, &mut s.cl[..nl]);
             }
@@ -615,7 +631,7 @@ impl<'a> Sweep<'a> {
                     let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
                     let e = block_energies(dofs, &s.cq, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
                     let mode = (sv, artefact, Family::dominant(&e));
-                    s.described[k].modes[jj] = Some(mode);
+                    *slot = Some(mode);
                     mode
                 }
             };
@@ -672,11 +688,24 @@ impl<'a> Sweep<'a> {
         s.begin();
         for j in 0..s.mu.len() {
             let m = s.mu[j];
-            s.ws.vector(n, nl, j, &mut s.q);
-            // Kinetic-energy fractions from the family blocks of Ã (q is
-            // A-normalised by construction: qᵀÃq = 1).
-            let e = block_energies(dofs, &s.q, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
-            let dominant = Family::dominant(&e);
+            // A kept block's modes keep their family (see `Described`).
+            let (k, jj, stamp) = s.ws.origin(j);
+            let slot = Described::entry(&mut s.described_undamped, k, jj, (stamp, s.ws.coords(k), true, nl));
+            let known = *slot;
+            if known.is_none() || s.keep_q {
+                s.ws.vector(n, nl, j, &mut s.q);
+            }
+            let dominant = match known {
+                Some(f) => f,
+                None => {
+                    // Kinetic-energy fractions from the family blocks of Ã (q is
+                    // A-normalised by construction: qᵀÃq = 1).
+                    let e = block_energies(dofs, &s.q, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
+                    let f = Family::dominant(&e);
+                    *slot = Some(f);
+                    f
+                }
+            };
             for sv in roots_of(m, mu_max).into_iter().flatten() {
                 if s.keep_q {
                     s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));

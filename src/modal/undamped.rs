@@ -747,10 +747,12 @@ impl Block {
                     *d += vi * x;
                 }
             }
+            // (β d_j) v_i, as the product β·d_j·v_i reads: β d_j once per column.
+            dot[..m].iter_mut().for_each(|d| *d *= beta[k]);
             for i in k..n {
                 let vi = v[k * n + i];
-                for (x, &d) in qs[i * m..i * m + m].iter_mut().zip(&dot[..m]) {
-                    *x -= beta[k] * d * vi;
+                for (x, &bd) in qs[i * m..i * m + m].iter_mut().zip(&dot[..m]) {
+                    *x -= bd * vi;
                 }
             }
         }

@@ -202,6 +202,9 @@ pub struct Scratch {
     /// described at one of its solves.
     described: Vec<Described<(c64, bool, Family)>>,
     described_undamped: Vec<Described<Family>>,
+    /// The field ranges both were described under (the families depend
+    /// on them).
+    described_dofs: Option<[std::ops::Range<usize>; 3]>,
 }
 
 /// Whether a matrix was symmetric ([`is_symmetric`]) at its last test, and
@@ -318,6 +321,16 @@ impl Scratch {
         self.dws_perturbed.forget();
     }
 
+    /// Forget the kept descriptions when `dofs` is not the map they were
+    /// made with.
+    fn describe_with(&mut self, dofs: &DofMap) {
+        if self.described_dofs.as_ref() != Some(dofs.ranges()) {
+            self.described.clear();
+            self.described_undamped.clear();
+            self.described_dofs = Some(dofs.ranges().clone());
+        }
+    }
+
     /// Start collecting a point's modes.
     fn begin(&mut self) {
         self.modes.clear();
@@ -421,6 +434,7 @@ impl<'a> Sweep<'a> {
             sym_c: SymmetryMemo::default(),
             described: Vec::new(),
             described_undamped: Vec::new(),
+            described_dofs: None,
         }
     }
 
@@ -604,6 +618,7 @@ impl<'a> Sweep<'a> {
         let (n, nl) = (self.cache.n, s.sys.n_lambda);
         let m = s.dws.solve(&s.sys.view(), true)?.0.len();
         let symmetric = s.symmetric_system(n) && s.symmetric_damping(n);
+        s.describe_with(dofs);
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);
@@ -685,6 +700,7 @@ impl<'a> Sweep<'a> {
         s.mu.clear();
         s.mu.extend_from_slice(mu);
         let mu_max = s.ws.scale();
+        s.describe_with(dofs);
         s.begin();
         for j in 0..s.mu.len() {
             let m = s.mu[j];

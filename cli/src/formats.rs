@@ -495,7 +495,10 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: ShapeFormat) -> Result<Str
 /// back as the same f64 (ryu), `NaN`, `inf` or `-inf` otherwise. std's
 /// float formatting was most of a sweep's run time; ryu is not.
 pub fn push_num(out: &mut String, v: f64) {
-    if v.is_finite() {
+    if v == 0.0 {
+        // ryu's text for ±0, without the call (an undamped mode's Re s and ζ).
+        out.push_str(if v.is_sign_negative() { "-0.0" } else { "0.0" });
+    } else if v.is_finite() {
         out.push_str(ryu::Buffer::new().format_finite(v));
     } else {
         out.push_str(if v.is_nan() {

@@ -44,15 +44,12 @@ pub struct Blocks {
 
 /// The two slices hold the same bits, element for element: the test of
 /// every memo of the kernels and sweeps (the same inputs give the same
-/// bits, where `==` would take −0 for +0). XOR-OR over chunks of 8, which
-/// vectorises: a slice `==` on f64 compares one element at a time.
+/// bits, where `==` would take −0 for +0). Compared as u64 words
+/// (`bytemuck::cast_slice`, safe), which is one `memcmp`: a slice `==` on
+/// f64 compares one element at a time, and a hand-written XOR-OR over
+/// chunks took four times the instructions.
 pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    if a.len() != b.len() {
-        return false;
-    }
-    let (ca, cb) = (a.chunks_exact(8), b.chunks_exact(8));
-    let tail = ca.remainder().iter().zip(cb.remainder()).all(|(x, y)| x.to_bits() == y.to_bits());
-    tail && ca.zip(cb).all(|(x, y)| x.iter().zip(y).fold(0u64, |d, (p, q)| d | (p.to_bits() ^ q.to_bits())) == 0)
+    bytemuck::cast_slice::<f64, u64>(a) == bytemuck::cast_slice::<f64, u64>(b)
 }
 
 /// `m`'s nonzero entries are where `pattern` says (chunks of 8, as

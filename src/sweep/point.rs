@@ -341,9 +341,14 @@ impl Scratch {
     /// [`modal::solve`], with their vectors in the same order.
     fn finish(&mut self, n: usize) -> (Vec<PointMode>, Vec<c64>) {
         let m = &self.modes;
+        let by = |a: &PointMode, b: &PointMode| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.s.re.total_cmp(&b.s.re));
         self.order.clear();
         self.order.extend(0..m.len());
-        self.order.sort_by(|&a, &b| m[a].frequency_rad_s.total_cmp(&m[b].frequency_rad_s).then(m[a].s.re.total_cmp(&m[b].s.re)));
+        // The undamped kernel's modes come in order already; a stable sort
+        // of a sorted list leaves it as it is.
+        if !m.is_sorted_by(|a, b| by(a, b).is_le()) {
+            self.order.sort_by(|&a, &b| by(&m[a], &m[b]));
+        }
         let modes = self.order.iter().map(|&i| m[i]).collect();
         let q = if self.keep_q {
             let mut q = Vec::with_capacity(self.order.len() * n);

@@ -497,9 +497,19 @@ fn interrupted_sweep_leaves_a_parsable_csv() {
     let mut lines = text.lines();
     let header = lines.next().unwrap();
     assert_eq!(header, "k_beta,point,mode,track,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant");
-    let rows: Vec<&str> = lines.collect();
+    let mut rows: Vec<&str> = lines.collect();
     assert!(rows.len() > 100, "{} rows", rows.len());
-    assert!(text.ends_with('\n'), "last row complete");
+    // Each point goes out in whole-record writes, but a SIGKILL that lands
+    // inside a write(2) can stop it between pages (Linux checks for fatal
+    // signals per page), so only the last line may be cut short: it is
+    // then a prefix of a row, and every line before it is whole.
+    if !text.ends_with('\n') {
+        let last: Vec<&str> = rows.pop().unwrap().split(',').collect();
+        assert!(last.len() <= 11, "{last:?}");
+        if last.len() > 1 {
+            last[0].parse::<f64>().unwrap();
+        }
+    }
     for r in rows {
         let f: Vec<&str> = r.split(',').collect();
         assert_eq!(f.len(), 11, "{r}");

@@ -692,7 +692,9 @@ fn is_stiff(m: &SystemMut<'_>, k: f64, s: &[f64]) -> bool {
     let n = m.n;
     let diag = |v: &[f64], i: usize| v[i * n + i];
     let blade = (0..n).filter(|&i| diag(m.a, i) > 0.0).map(|i| diag(m.c, i) / diag(m.a, i)).fold(0.0f64, f64::max);
-    let own: f64 = (0..n).filter(|&i| diag(m.a, i) > 0.0).map(|i| s[i] * s[i] / diag(m.a, i)).sum();
+    // The terms of zero sᵢ are +0 and change no sum (which starts at −0, and
+    // −0 + +0 = +0 reads as 0 below): skipped, with their divisions.
+    let own: f64 = (0..n).filter(|&i| s[i] != 0.0 && diag(m.a, i) > 0.0).map(|i| s[i] * s[i] / diag(m.a, i)).sum();
     blade > 0.0 && k * own > STIFF_RATIO * blade
 }
 

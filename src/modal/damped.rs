@@ -789,14 +789,16 @@ pub fn polish_and_sensitivity(sys: &SystemView<'_>, s: c64, q: &[c64], l: &[c64]
     }
     let f = s * s * qaq + s * qbq + qcq + 2.0 * (l1 + s * l2);
     let fp = 2.0 * s * qaq + qbq + 2.0 * l2;
-    let scale = (s.norm() * s.norm() * qaq.norm() + s.norm() * qbq.norm() + qcq.norm()).max(1e-300);
-    let sensitivity = if fp.norm() > 0.0 { -2.0 * l2 / fp } else { c64::new(0.0, 0.0) };
-    if fp.norm() * (s.norm() + 1e-300) <= 1e-8 * scale {
+    // |s| and |f'| once each (the same values as computing them where used).
+    let (sn, fpn) = (s.norm(), fp.norm());
+    let scale = (sn * sn * qaq.norm() + sn * qbq.norm() + qcq.norm()).max(1e-300);
+    let sensitivity = if fpn > 0.0 { -2.0 * l2 / fp } else { c64::new(0.0, 0.0) };
+    if fpn * (sn + 1e-300) <= 1e-8 * scale {
         return (s, sensitivity);
     }
     let ds = f / fp;
     // A step is a correction: never let it move s by more than 1e-6 |s|.
-    if ds.norm() <= 1e-6 * s.norm().max(1e-300) {
+    if ds.norm() <= 1e-6 * sn.max(1e-300) {
         (s - ds, sensitivity)
     } else {
         (s, sensitivity)

@@ -627,8 +627,8 @@ impl<'a> Sweep<'a> {
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);
-            let is_real = sv.im.abs() <= 1e-9 * sv.norm().max(1e-12);
-            if !is_real && sv.im < 0.0 {
+            let is_real = || sv.im.abs() <= 1e-9 * sv.norm().max(1e-12);
+            if sv.im < 0.0 && !is_real() {
                 continue;
             }
             let (k, jj, stamp) = s.dws.origin(j);
@@ -648,7 +648,7 @@ impl<'a> Sweep<'a> {
                     } else {
                         (sv, false)
                     };
-                    let sv = if is_real { c64::new(sv.re, 0.0) } else { sv };
+                    let sv = if is_real() { c64::new(sv.re, 0.0) } else { sv };
                     let e = block_energies(dofs, &s.cq, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
                     let mode = (sv, artefact, Family::dominant(&e));
                     *slot = Some(mode);

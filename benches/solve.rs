@@ -5,7 +5,7 @@
 use auxblade::constraints::assemble::assemble;
 use auxblade::modal::{pencil_eigenvalues, solve, Options};
 use auxblade::model::structural::StructuralModel;
-use auxblade::sweep::{Grid, Sweep};
+use auxblade::sweep::{Grid, Scratch, Sweep};
 use auxblade::{Blade, ConstraintSet};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 
@@ -66,41 +66,37 @@ fn bench(c: &mut Criterion) {
     let sw = Sweep::new(&model, &set, p.clone(), Grid { axes: vec![] }, Options::default()).unwrap();
     let mut s = sw.scratch();
     sw.refill(&mut s, model.omega()).unwrap();
-    c.bench_function("damped_eigenvalues/articulated_reduced_30", |b| {
-        b.iter(|| {
-            s.forget();
-            sw.damped_eigenvalues(black_box(&mut s)).unwrap()
-        });
-    });
-    c.bench_function("damped_with_vectors/articulated_reduced_30", |b| {
-        b.iter(|| {
-            s.forget();
-            sw.damped_with_vectors(black_box(&mut s)).unwrap()
-        });
-    });
+    damped_kernel(c, "articulated_reduced_30", &sw, &mut s);
     // One coupled block: a lag condition that reads M_eta and a δ3 hinge
     // with a damper (order 2(15 − 1) = 28, no block splitting).
     let coupled = ConstraintSet::from_text("coupled", COUPLED).unwrap();
     let cw = Sweep::new(&model, &coupled, coupled.bind(&[]).unwrap(), Grid { axes: vec![] }, Options::default()).unwrap();
     let mut cs = cw.scratch();
     cw.refill(&mut cs, model.omega()).unwrap();
-    c.bench_function("damped_eigenvalues/coupled_reduced_28", |b| {
-        b.iter(|| {
-            cs.forget();
-            cw.damped_eigenvalues(black_box(&mut cs)).unwrap()
-        });
-    });
-    c.bench_function("damped_with_vectors/coupled_reduced_28", |b| {
-        b.iter(|| {
-            cs.forget();
-            cw.damped_with_vectors(black_box(&mut cs)).unwrap()
-        });
-    });
+    damped_kernel(c, "coupled_reduced_28", &cw, &mut cs);
     let sys = assemble(&model, model.omega(), &set, &p).unwrap();
     c.bench_function("damped_eigenvalues/articulated_pencil_33", |b| b.iter(|| pencil_eigenvalues(black_box(&sys)).unwrap()));
     let b3 = model.dofs();
     c.bench_function("damped_with_vectors/articulated_pencil_33", |b| {
         b.iter(|| solve(black_box(&sys), &b3, &Options { method: auxblade::modal::Method::Pencil, ..Options::default() }).unwrap());
+    });
+}
+
+/// The damped kernel on the refilled point of `sw`, eigenvalues alone and
+/// with every vector; each iteration first forgets the blocks' kept
+/// solves, so that it measures a full solve.
+fn damped_kernel(c: &mut Criterion, label: &str, sw: &Sweep<'_>, s: &mut Scratch) {
+    c.bench_function(&format!("damped_eigenvalues/{label}"), |b| {
+        b.iter(|| {
+            s.forget();
+            sw.damped_eigenvalues(black_box(&mut *s)).unwrap()
+        });
+    });
+    c.bench_function(&format!("damped_with_vectors/{label}"), |b| {
+        b.iter(|| {
+            s.forget();
+            sw.damped_with_vectors(black_box(&mut *s)).unwrap()
+        });
     });
 }
 

@@ -134,7 +134,6 @@ struct Block {
     /// again (a spring's axis changes its own block only).
     inputs: Vec<f64>,
     solved: Option<bool>,
-    nn: usize,
     /// The last solve kept the one before it.
     kept: bool,
     /// Names the solve the block holds (see [`DampedWorkspace::origin`]).
@@ -177,7 +176,6 @@ impl Block {
             schur: SchurWorkspace::new(2 * nmax),
             inputs: Vec::with_capacity(3 * nmax * nmax + 2 * nmax * nmax),
             solved: None,
-            nn: 0,
             kept: false,
             stamp: 0,
         }
@@ -216,7 +214,9 @@ impl Block {
         let parts = [&a[..n * n], &b[..n * n], &c[..n * n], &r1[..nl * n], &r2[..nl * n]];
         self.kept = self.solved.is_some_and(|had_vectors| had_vectors || !vectors) && self.same_inputs(n, nl, parts);
         if self.kept {
-            return Ok((&self.sre[..self.nn], &self.sim[..self.nn]));
+            // The state order 2(n − N_g) of that solve.
+            let nn = 2 * (n - self.m1);
+            return Ok((&self.sre[..nn], &self.sim[..nn]));
         }
         self.solved = None;
         self.inputs.clear();
@@ -414,7 +414,6 @@ impl Block {
             self.sre[i] = wr[i] * w;
             self.sim[i] = wi[i] * w;
         }
-        self.nn = nn;
         self.solved = Some(vectors);
         Ok((&self.sre[..nn], &self.sim[..nn]))
     }

@@ -649,7 +649,7 @@ impl<'a> Sweep<'a> {
                         (sv, false)
                     };
                     let sv = if is_real() { c64::new(sv.re, 0.0) } else { sv };
-                    let e = block_energies(dofs, &s.cq, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
+                    let e = block_energies(dofs, &s.cq, a_rows(&s.sys.a, n));
                     let mode = (sv, artefact, Family::dominant(&e));
                     *slot = Some(mode);
                     mode
@@ -721,7 +721,7 @@ impl<'a> Sweep<'a> {
                 None => {
                     // Kinetic-energy fractions from the family blocks of Ã (q is
                     // A-normalised by construction: qᵀÃq = 1).
-                    let e = block_energies(dofs, &s.q, |i, r| s.sys.a[i * n + r.start..i * n + r.end].iter().copied());
+                    let e = block_energies(dofs, &s.q, a_rows(&s.sys.a, n));
                     let f = Family::dominant(&e);
                     *slot = Some(f);
                     f
@@ -736,6 +736,11 @@ impl<'a> Sweep<'a> {
         }
         Ok(())
     }
+}
+
+/// The rows of the n × n row-major `a` as [`block_energies`] reads them.
+fn a_rows<'a>(a: &'a [f64], n: usize) -> impl Fn(usize, std::ops::Range<usize>) -> std::iter::Copied<std::slice::Iter<'a, f64>> + 'a {
+    move |i, r| a[i * n + r.start..i * n + r.end].iter().copied()
 }
 
 fn is_sym(m: &[f64], n: usize) -> bool {

@@ -22,9 +22,61 @@ pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
     h.join(",") + "\n"
 }
 
+/// The text of recently written row tails (from Re s to the end of the
+/// row), by what it is made of: a mode that a sweep point keeps from the
+/// one before (a block its axis does not enter, [`auxblade::modal`]'s kept
+/// solves) has the same s, ω, ζ, family and kind bit for bit, and so the
+/// same text, which is copied rather than formatted again. The key holds
+/// every input of the tail (Ω for the per-rev column), so a copy is the
+/// text a fresh format gives; the slots are direct-mapped, and a slot
+/// whose key differs is overwritten.
+///
+/// Under a δ3 axis a third of each point's rows (the lag block's modes),
+/// under a k_β axis two thirds (lag and torsion) are copies; formatting is
+/// about a sixth of an undamped sweep point (docs/performance.md).
+pub struct Tails {
+    slots: Vec<(Option<TailKey>, String)>,
+}
+
+/// What a row tail is formatted from (bits, so that −0 and +0 differ).
+#[derive(Clone, Copy, PartialEq, Eq)]
+struct TailKey {
+    bits: [u64; 5],
+    dominant: auxblade::modal::Family,
+    kind: Option<auxblade::modal::Kind>,
+}
+
+const TAIL_SLOTS: usize = 64;
+
+impl Default for Tails {
+    fn default() -> Tails {
+        Tails { slots: vec![(None, String::new()); TAIL_SLOTS] }
+    }
+}
+
+impl Tails {
+    fn slot(key: &TailKey) -> usize {
+        // Multiplicative hashing of the five words, then a finaliser
+        // (MurmurHash3's) so that the top bits depend on every word.
+        let h = key.bits.iter().fold(0u64, |h, &b| (h.rotate_left(5) ^ b).wrapping_mul(0x517c_c1b7_2722_0a95));
+        let h = (h ^ (h >> 33)).wrapping_mul(0xff51_afd7_ed55_8ccd);
+        ((h ^ (h >> 33)) >> 58) as usize % TAIL_SLOTS
+    }
+}
+
+thread_local! {
+    /// One per worker: [`csv_rows`] runs on the sweep's pool.
+    static TAILS: std::cell::RefCell<Tails> = std::cell::RefCell::new(Tails::default());
+}
+
 /// CSV rows of one point, numbers in the one CSV format
 /// ([`crate::formats::push_num`]); axis values in the axes' `units`.
 pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit], first_point: usize) {
+    TAILS.with(|t| csv_rows_with(r, out, kinds, units, first_point, &mut t.borrow_mut()));
+}
+
+/// [`csv_rows`] with the row tails of `tails`.
+pub fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit], first_point: usize, tails: &mut Tails) {
     let num = crate::formats::push_num;
     let mut ibuf = itoa::Buffer::new();
     // The varied values and the point index are the same on every row.
@@ -50,6 +102,17 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
             out.push_str(ibuf.format(t + 1));
         }
         out.push(',');
+        let key = TailKey {
+            bits: [m.s.re.to_bits(), m.s.im.to_bits(), m.frequency_rad_s.to_bits(), m.damping_ratio.to_bits(), r.omega.to_bits()],
+            dominant: m.dominant,
+            kind: kinds.then_some(m.kind),
+        };
+        let slot = &mut tails.slots[Tails::slot(&key)];
+        if slot.0 == Some(key) {
+            out.push_str(&slot.1);
+            continue;
+        }
+        let tail = out.len();
         num(out, m.s.re);
         out.push(',');
         let im = out.len();
@@ -78,6 +141,9 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
             out.push_str(m.kind.name());
         }
         out.push('\n');
+        slot.0 = Some(key);
+        slot.1.clear();
+        slot.1.push_str(&out[tail..]);
     }
 }
 
@@ -388,4 +454,58 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
             "kind": m.kind.name(),
         })).collect::<Vec<_>>(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use auxblade::modal::{Family, Kind};
+    use auxblade::sweep::PointMode;
+    use faer::c64;
+
+    fn lcg(seed: &mut u64) -> u64 {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        *seed >> 33
+    }
+
+    /// A mode from a small pool, so that points share modes bit for bit,
+    /// with the cases a copy must tell apart: −0 and +0, another family,
+    /// another kind, the same s with another ζ.
+    fn mode(seed: &mut u64) -> PointMode {
+        let k = lcg(seed) % 40;
+        let re = match k % 5 {
+            0 => 0.0,
+            1 => -0.0,
+            _ => -(k as f64) * 0.013,
+        };
+        let im = 3.0 + (k / 5) as f64 * 1.7;
+        // Drawn apart from s, so that one s comes with each of them.
+        let dominant = [Family::Lag, Family::Flap, Family::Torsion][(lcg(seed) % 3) as usize];
+        let kind = if lcg(seed).is_multiple_of(4) { Kind::Artefact } else { Kind::Blade };
+        let damping_ratio = if lcg(seed).is_multiple_of(4) { 0.25 } else { -re / im.hypot(re) };
+        let track = (lcg(seed).is_multiple_of(4)).then_some(k as usize);
+        PointMode { s: c64::new(re, im), frequency_rad_s: im, damping_ratio, dominant, kind, track }
+    }
+
+    #[test]
+    fn copied_row_tails_are_the_text_a_fresh_format_gives() {
+        let mut seed = 11;
+        for kinds in [false, true] {
+            let mut tails = Tails::default();
+            for p in 0..400 {
+                let omega = [0.0, 30.0, 31.5][p % 3];
+                let modes = (0..1 + p % 12).map(|_| mode(&mut seed)).collect();
+                let r = PointResult { point: p, values: vec![p as f64 * 0.5], omega, modes, q: Vec::new() };
+                let (mut shared, mut fresh) = (String::new(), String::new());
+                csv_rows_with(&r, &mut shared, kinds, &[AxisUnit::Si], 3, &mut tails);
+                csv_rows_with(&r, &mut fresh, kinds, &[AxisUnit::Si], 3, &mut Tails::default());
+                assert_eq!(shared, fresh, "point {p}, kinds {kinds}");
+                assert_eq!(shared.lines().count(), r.modes.len());
+            }
+            // Most rows came from the pool's 200 modes: the slots were hit and
+            // overwritten, not merely filled.
+            let filled = tails.slots.iter().filter(|(k, _)| k.is_some()).count();
+            assert!(filled == TAIL_SLOTS, "{filled} slots filled");
+        }
+    }
 }

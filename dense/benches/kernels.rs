@@ -30,7 +30,8 @@ const SIZES: [usize; 3] = [12, 24, 40];
 
 fn symmetric_eigen(c: &mut Criterion) {
     let mut g = c.benchmark_group("symmetric_eigen");
-    for n in SIZES {
+    // 8: the flap–torsion block of a δ3 sweep (a fixed-size order).
+    for n in [8].into_iter().chain(SIZES) {
         let s = symmetric(n, n as u64);
         for vectors in [false, true] {
             let tag = if vectors { "vectors" } else { "values" };

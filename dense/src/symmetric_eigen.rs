@@ -12,12 +12,20 @@
 //! was 1.36–1.51× faster. Below the 1.5× that justifies keeping a
 //! hand-written kernel, so the library does the work.
 //!
+//! Orders 2 to 10 (a blade block's at a few coordinates per series: 8 for
+//! the flap–torsion block of a δ3 sweep) use nalgebra's fixed-size
+//! matrices, the same algorithm on stack arrays, which gives the same bits
+//! (tested) without allocation: with vectors 5–11 % faster than the
+//! dynamic matrices at n = 4, 6, 8 and 10 in one criterion run (19 % at
+//! n = 8 in another), and 8 % fewer instructions per undamped δ3 sweep
+//! point (docs/performance.md). From n = 11 up the fixed
+//! size was no faster (at 11 and 12 slower: the matrices are copied by
+//! value), so larger orders stay dynamic.
+//!
 //! nalgebra returns the eigenvalues unordered; [`SymmetricEigen::solve`]
-//! sorts them (and the vectors with them) ascending. Each call allocates
-//! nalgebra's matrices (a few small blocks); the buffers of this type are
-//! reused.
-
-use nalgebra::DMatrix;
+//! sorts them (and the vectors with them) ascending. Above order 10 each
+//! call allocates nalgebra's matrices (a few small blocks); the buffers of
+//! this type are reused.
 
 /// The iteration did not converge, or the matrix has a non-finite entry.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -40,6 +48,7 @@ pub struct SymmetricEigen {
     vectors: Vec<f64>,
     order: Vec<usize>,
     raw: Vec<f64>,
+    raw_vectors: Vec<f64>,
 }
 
 impl SymmetricEigen {
@@ -56,17 +65,20 @@ impl SymmetricEigen {
             return Err(NoConvergence);
         }
         self.n = n;
-        // Column-major from the lower triangle: entry (i, j), i ≥ j, is a[i n + j].
-        let m = DMatrix::from_fn(n, n, |i, j| if i >= j { a[i * n + j] } else { a[j * n + i] });
         self.raw.clear();
-        let eigenvectors = if vectors {
-            let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 30 * n.max(10)).ok_or(NoConvergence)?;
-            self.raw.extend(e.eigenvalues.iter());
-            Some(e.eigenvectors)
-        } else {
-            self.raw.extend(m.symmetric_eigenvalues().iter());
-            None
-        };
+        self.raw_vectors.clear();
+        // Fixed-size matrices for the orders a blade block takes (the same
+        // algorithm and the same bits, without the dynamic matrices'
+        // allocation and bounds arithmetic); any other order dynamically.
+        macro_rules! fixed {
+            ($($k:literal)*) => {
+                match n {
+                    $($k => self.decompose::<nalgebra::Const<$k>>(nalgebra::Const::<$k>, a, vectors)?,)*
+                    _ => self.decompose::<nalgebra::Dyn>(nalgebra::Dyn(n), a, vectors)?,
+                }
+            };
+        }
+        fixed!(2 3 4 5 6 7 8 9 10);
         self.order.clear();
         self.order.extend(0..n);
         let raw = &self.raw;
@@ -74,13 +86,35 @@ impl SymmetricEigen {
         self.values.clear();
         self.values.extend(self.order.iter().map(|&k| raw[k]));
         self.vectors.clear();
-        if let Some(v) = eigenvectors {
+        if vectors {
             self.vectors.reserve(n * n);
             for &k in &self.order {
-                self.vectors.extend(v.column(k).iter());
+                self.vectors.extend_from_slice(&self.raw_vectors[k * n..(k + 1) * n]);
             }
         }
         Ok(&self.values)
+    }
+
+    /// nalgebra's decomposition at dimension `d` (n = d.value()) into `raw`
+    /// and, with `vectors`, `raw_vectors` (column-major).
+    fn decompose<D>(&mut self, d: D, a: &[f64], vectors: bool) -> Result<(), NoConvergence>
+    where
+        nalgebra::DefaultAllocator: nalgebra::allocator::Allocator<D, D>
+            + nalgebra::allocator::Allocator<D>
+            + nalgebra::allocator::Allocator<nalgebra::DimDiff<D, nalgebra::U1>>,
+        D: nalgebra::DimSub<nalgebra::U1>,
+    {
+        let n = d.value();
+        // Column-major from the lower triangle: entry (i, j), i ≥ j, is a[i n + j].
+        let m = nalgebra::OMatrix::<f64, D, D>::from_fn_generic(d, d, |i, j| if i >= j { a[i * n + j] } else { a[j * n + i] });
+        if vectors {
+            let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 30 * n.max(10)).ok_or(NoConvergence)?;
+            self.raw.extend(e.eigenvalues.iter());
+            self.raw_vectors.extend(e.eigenvectors.iter());
+        } else {
+            self.raw.extend(m.symmetric_eigenvalues().iter());
+        }
+        Ok(())
     }
 
     /// The eigenvalues of the last [`SymmetricEigen::solve`], ascending.
@@ -132,6 +166,27 @@ mod tests {
                     assert!((d[i] - want[i]).abs() <= 1e-12 * (1.0 + want[i].abs()), "n={n} i={i}: {} vs {}", d[i], want[i]);
                 }
                 assert!(d.windows(2).all(|w| w[0] <= w[1]), "n={n}: not ascending");
+            }
+        }
+    }
+
+    #[test]
+    fn fixed_size_orders_give_the_bits_of_the_dynamic_solve() {
+        // The orders 2..=10 go through nalgebra's fixed-size matrices; the
+        // same algorithm on the same entries must give the same bits.
+        let mut seed = 5;
+        for n in 2usize..=12 {
+            let s = random_symmetric(n, &mut seed);
+            let a: Vec<f64> = (0..n * n).map(|k| s[(k / n, k % n)]).collect();
+            for vectors in [false, true] {
+                let mut fixed = SymmetricEigen::new();
+                fixed.solve(n, &a, vectors).unwrap();
+                let mut dynamic = SymmetricEigen::new();
+                dynamic.decompose::<nalgebra::Dyn>(nalgebra::Dyn(n), &a, vectors).unwrap();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&fixed.raw), bits(&dynamic.raw), "n={n} vectors={vectors}: eigenvalues");
+                assert_eq!(bits(&fixed.raw_vectors), bits(&dynamic.raw_vectors), "n={n}: eigenvectors");
+                assert_eq!(fixed.raw_vectors.len(), if vectors { n * n } else { 0 });
             }
         }
     }

@@ -63,7 +63,8 @@ const OMEGAS: [f64; 4] = [0.0, 12.0, 29.95, 41.9];
 
 /// Allocations of one warm `SymmetricEigen::solve` of order `m`: nalgebra's
 /// matrices, which the undamped kernel now calls (a hand-written tred2/tql2
-/// was not 1.5× faster; auxblade_dense::symmetric_eigen).
+/// was not 1.5× faster; auxblade_dense::symmetric_eigen). None for the
+/// fixed-size orders 2..=10.
 fn symmetric_eigen_allocations(m: usize, vectors: bool) -> usize {
     let a: Vec<f64> = (0..m * m).map(|k| if k / m == k % m { 2.0 + k as f64 } else { 0.1 }).collect();
     let mut ws = auxblade_dense::symmetric_eigen::SymmetricEigen::new();
@@ -82,13 +83,18 @@ fn refill_allocates_nothing_and_the_undamped_kernel_only_its_eigen_solvers() {
         let mut s = sw.scratch();
         // The kernel solves each uncoupled block on its own: a straight
         // blade's lag apart from its flap and torsion, which the δ3 hinge
-        // couples (the articulated root leaves all three apart). nalgebra
-        // allocates a fixed number of times per solve, whatever its order.
+        // couples (the articulated root leaves all three apart). Their
+        // orders (4 and 8; 4, 4 and 4) are fixed-size ones, which allocate
+        // nothing; a larger (dynamic) order allocates a fixed number of
+        // times per solve, whatever the order.
         let blocks = if file.contains("delta3") { 2 } else { 3 };
-        let m = model.n() - set.n_constraints();
-        let eig = symmetric_eigen_allocations(m, false) + symmetric_eigen_allocations(m, true);
-        assert!(eig <= 16, "nalgebra's symmetric eigen allocates {eig} times");
-        assert_eq!(eig, symmetric_eigen_allocations(4, false) + symmetric_eigen_allocations(4, true));
+        let both = |m: usize| symmetric_eigen_allocations(m, false) + symmetric_eigen_allocations(m, true);
+        for m in 2..=10 {
+            assert_eq!(both(m), 0, "order {m} allocates");
+        }
+        let dynamic = both(model.n() - set.n_constraints());
+        assert!(dynamic > 0 && dynamic <= 16, "nalgebra's symmetric eigen allocates {dynamic} times");
+        assert_eq!(dynamic, both(20));
         // The first solve sizes the eigen solver's buffers, once per worker.
         sw.refill(&mut s, 1.0).unwrap();
         sw.kernel_with_vectors(&mut s).unwrap();
@@ -107,7 +113,7 @@ fn refill_allocates_nothing_and_the_undamped_kernel_only_its_eigen_solvers() {
             assert_eq!(modes.0, modes.1);
             assert!(modes.0 >= 10, "{file}: {} modes", modes.0);
             assert_eq!(s.undamped_blocks(), blocks, "{file} at Ω = {omega}");
-            assert_eq!(n, blocks * eig, "{file} at Ω = {omega}: {n} allocations, of which {eig} per block are nalgebra's");
+            assert_eq!(n, 0, "{file} at Ω = {omega}: {n} allocations");
         }
     }
 }
@@ -139,7 +145,8 @@ fn refill_and_the_damped_kernel_allocate_nothing() {
 fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solvers() {
     // Undamped (the null-space kernel) and damped (the reduction with its
     // Rayleigh polish), tracked: values, modes and the one q buffer, plus,
-    // undamped, the allocations of nalgebra's symmetric eigen solver.
+    // undamped, the allocations of nalgebra's symmetric eigen solver (none
+    // at these blocks' fixed-size orders).
     let model = StructuralModel::new(&Blade::paper_sample());
 
     let b = &model.basis;

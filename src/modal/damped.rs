@@ -407,7 +407,14 @@ impl Block {
             }
         }
         let (wr, wi) = if vectors { self.schur.eigen(nn, am)? } else { self.schur.eigenvalues(nn, am)? };
-        if wr.iter().zip(wi).any(|(r, i)| r.hypot(*i) > SIGMA_MAX) {
+        // |s| > SIGMA_MAX, with hypot only where |r| + |i| ≥ |s| does not
+        // already settle it (the margin keeps the answer that of hypot
+        // itself; a NaN goes to hypot, as before).
+        let far = |r: f64, i: f64| {
+            let sum = r.abs() + i.abs();
+            (sum > 0.5 * SIGMA_MAX || sum.is_nan()) && r.hypot(i) > SIGMA_MAX
+        };
+        if wr.iter().zip(wi).any(|(&r, &i)| far(r, i)) {
             return Err(DampedError::NeedsPencil("a weak damper leaves eigenvalues far beyond the blade's (|s| > 2e3 ω_ref)"));
         }
         for i in 0..nn {

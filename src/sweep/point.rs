@@ -40,7 +40,8 @@ impl PointMode {
     /// The mode of eigenvalue `s`: frequency |Im s|, damping ratio −Re s/|s|
     /// (0 for s = 0), no track yet.
     fn new(s: c64, dominant: Family) -> PointMode {
-        let damping_ratio = if s.norm() > 0.0 { -s.re / s.norm() + 0.0 } else { 0.0 };
+        let norm = s.norm();
+        let damping_ratio = if norm > 0.0 { -s.re / norm + 0.0 } else { 0.0 };
         PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None }
     }
 

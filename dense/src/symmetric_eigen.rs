@@ -109,10 +109,10 @@ impl SymmetricEigen {
         let m = nalgebra::OMatrix::<f64, D, D>::from_fn_generic(d, d, |i, j| if i >= j { a[i * n + j] } else { a[j * n + i] });
         if vectors {
             let e = nalgebra::SymmetricEigen::try_new(m, f64::EPSILON, 30 * n.max(10)).ok_or(NoConvergence)?;
-            self.raw.extend(e.eigenvalues.iter());
-            self.raw_vectors.extend(e.eigenvectors.iter());
+            self.raw.extend_from_slice(e.eigenvalues.as_slice());
+            self.raw_vectors.extend_from_slice(e.eigenvectors.as_slice());
         } else {
-            self.raw.extend(m.symmetric_eigenvalues().iter());
+            self.raw.extend_from_slice(m.symmetric_eigenvalues().as_slice());
         }
         Ok(())
     }

@@ -30,6 +30,14 @@ fn predecessor(p: usize, last: usize, first: usize) -> Pred {
     }
 }
 
+/// Points per worker in one pass of [`Sweep::run`]'s pipeline: a chunk is
+/// this many points times the thread count. Small enough that a chunk's
+/// results, eigenvectors and text stay in cache and that few fresh pages
+/// are touched; large enough that one barrier per pass costs little. On
+/// the 20 000-point sweeps of docs/performance.md, 64 against the 512-point
+/// chunks before: 4–9 % less time with one thread and 4–11 % with two.
+pub const CHUNK_PER_WORKER: usize = 64;
+
 /// A chunk's results with their track matches.
 type Matched = (Vec<PointResult>, Vec<Matches>);
 
@@ -106,7 +114,7 @@ impl<'a> Sweep<'a> {
         let total = self.grid.len();
         let dofs = self.model.dofs();
         let last = self.grid.axes.last().map(|a| a.values.len()).unwrap_or(1);
-        let chunk = 512usize.max(4 * pool.current_num_threads());
+        let chunk = CHUNK_PER_WORKER * pool.current_num_threads();
         let track = opts.track;
         // One scratch per worker for the whole run (rayon's map_init would
         // build one per split task).

@@ -258,9 +258,11 @@ fn rows_the_basis_satisfies_are_dropped_in_sweeps_as_in_single_solves() {
 
 #[test]
 fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
-    // 23 × 30 = 690 points: past the 512-point chunk, with line starts on
-    // both sides of the boundary. Track ids must not depend on the thread
+    // 23 × 30 = 690 points: several chunks (CHUNK_PER_WORKER points per
+    // worker: 64 with one thread, 128 with two), with line starts on both
+    // sides of the boundaries. Track ids must not depend on the thread
     // count or the chunking, and results reach the sink with q freed.
+    assert_eq!(512 % (2 * auxblade::sweep::CHUNK_PER_WORKER), 0, "512 is a chunk boundary for both");
     let set = text("examples/constraints/articulated.aux");
     let m = model(&Blade::paper_sample());
     let axes = || vec![axis(&set, "k_beta=log:1:1e8:23"), axis(&set, "rotor_speed_rpm=lin:0:400:30")];
@@ -282,8 +284,8 @@ fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
 
 #[test]
 fn pipelined_tracks_equal_point_by_point_linking() {
-    // 3 × 1300 points: eight chunks, so every pipeline stage runs beside
-    // the others, and chunks 3–4 hold no line start (the line-start copy
+    // 3 × 1300 points: many chunks, so every pipeline stage runs beside
+    // the others, and most chunks hold no line start (the line-start copy
     // must carry over them). The reference solves each point on its own
     // and links it to its grid predecessor in order, with no pipeline.
     let set = text("examples/constraints/articulated.aux");

@@ -102,22 +102,29 @@ pub fn block_energies<T: Amplitude, I: Iterator<Item = f64>>(
     q: &[T],
     row: impl Fn(usize, std::ops::Range<usize>) -> I,
 ) -> [f64; 3] {
-    dofs.ranges().clone().map(|r| {
-        // The sum starts at +0, so the ±0 terms of a row with q_i = 0 (a
-        // mode of another uncoupled block, crate::modal::blocks) change
-        // nothing: skipping them gives the same bits.
-        let mut acc = 0.0;
-        let qr = &q[r.clone()];
-        for i in r.clone() {
-            if q[i].is_zero() {
+    // The sums start at +0, so the ±0 terms of a row with q_i = 0 (a mode
+    // of another uncoupled block, crate::modal::blocks) change nothing:
+    // skipping them gives the same bits. The three sums are independent
+    // chains of additions, so their rows are taken in turn (row k of each
+    // family, then row k + 1): the CPU overlaps the chains, and each sum
+    // still adds its own terms in the same order (the same bits).
+    let ranges = dofs.ranges();
+    let mut acc = [0.0f64; 3];
+    let rows = ranges.iter().map(|r| r.len()).max().unwrap_or(0);
+    for k in 0..rows {
+        for (acc, r) in acc.iter_mut().zip(ranges) {
+            let i = r.start + k;
+            if i >= r.end || q[i].is_zero() {
                 continue;
             }
-            for (aij, &qj) in row(i, r.clone()).zip(qr) {
-                acc += q[i].quad(aij, qj);
+            let mut sum = *acc;
+            for (aij, &qj) in row(i, r.clone()).zip(&q[r.clone()]) {
+                sum += q[i].quad(aij, qj);
             }
+            *acc = sum;
         }
-        acc.max(0.0)
-    })
+    }
+    acc.map(|a| a.max(0.0))
 }
 
 /// What a root of Eq. (28) is.
@@ -213,5 +220,45 @@ mod tests {
             assert!(sym(&m), "{bad} on the diagonal");
         }
         assert!(is_symmetric(0, |_, _| 0.0));
+    }
+
+    #[test]
+    fn energies_are_each_familys_sum_in_order_bit_for_bit() {
+        // Families of unequal length (2, 5, 3), exact zeros in q, real and
+        // complex amplitudes: each energy equals its own sum taken row by
+        // row, left to right, bit for bit, whatever order the families' rows
+        // are interleaved in.
+        let mut seed = 3u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
+        };
+        let dofs = crate::model::DofMap::from_ranges([0..2, 2..7, 7..10]);
+        let n = 10;
+        for trial in 0..50 {
+            let a: Vec<f64> = (0..n * n).map(|_| next()).collect();
+            let mut q: Vec<faer::c64> = (0..n).map(|_| faer::c64::new(next(), next())).collect();
+            q[trial % n] = faer::c64::new(0.0, 0.0);
+            let row = |i: usize, r: std::ops::Range<usize>| a[i * n + r.start..i * n + r.end].iter().copied();
+            let want = |qs: &dyn Fn(usize) -> faer::c64, real: bool| -> [f64; 3] {
+                dofs.ranges().clone().map(|r| {
+                    let mut acc = 0.0f64;
+                    for i in r.clone() {
+                        let qi = qs(i);
+                        if qi.re == 0.0 && (real || qi.im == 0.0) {
+                            continue;
+                        }
+                        for j in r.clone() {
+                            acc += if real { qi.re * a[i * n + j] * qs(j).re } else { (qi.conj() * a[i * n + j] * qs(j)).re };
+                        }
+                    }
+                    acc.max(0.0)
+                })
+            };
+            let bits = |e: [f64; 3]| e.map(f64::to_bits);
+            assert_eq!(bits(block_energies(&dofs, &q, row)), bits(want(&|i| q[i], false)), "complex, trial {trial}");
+            let re: Vec<f64> = q.iter().map(|z| z.re).collect();
+            assert_eq!(bits(block_energies(&dofs, &re, row)), bits(want(&|i| q[i], true)), "real, trial {trial}");
+        }
     }
 }

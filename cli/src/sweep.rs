@@ -34,7 +34,7 @@ pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
 /// Under a δ3 axis a third of each point's rows (the lag block's modes),
 /// under a k_β axis two thirds (lag and torsion) are copies; formatting is
 /// about a sixth of an undamped sweep point (docs/performance.md).
-pub struct Tails {
+struct Tails {
     slots: Vec<(Option<TailKey>, String)>,
 }
 
@@ -76,7 +76,7 @@ pub fn csv_rows(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUni
 }
 
 /// [`csv_rows`] with the row tails of `tails`.
-pub fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit], first_point: usize, tails: &mut Tails) {
+fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUnit], first_point: usize, tails: &mut Tails) {
     let num = crate::formats::push_num;
     let mut ibuf = itoa::Buffer::new();
     // The varied values and the point index are the same on every row.
@@ -502,10 +502,10 @@ mod tests {
                 assert_eq!(shared, fresh, "point {p}, kinds {kinds}");
                 assert_eq!(shared.lines().count(), r.modes.len());
             }
-            // Most rows came from the pool's 200 modes: the slots were hit and
-            // overwritten, not merely filled.
+            // The rows came from a pool of 40 values of s: every slot was
+            // filled, and copies were made and slots overwritten.
             let filled = tails.slots.iter().filter(|(k, _)| k.is_some()).count();
-            assert!(filled == TAIL_SLOTS, "{filled} slots filled");
+            assert_eq!(filled, TAIL_SLOTS, "{filled} slots filled");
         }
     }
 }

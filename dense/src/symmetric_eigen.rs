@@ -18,9 +18,9 @@
 //! (tested) without allocation: with vectors 5–11 % faster than the
 //! dynamic matrices at n = 4, 6, 8 and 10 in one criterion run (19 % at
 //! n = 8 in another), and 8 % fewer instructions per undamped δ3 sweep
-//! point (docs/performance.md). From n = 11 up the fixed
-//! size was no faster (at 11 and 12 slower: the matrices are copied by
-//! value), so larger orders stay dynamic.
+//! point (docs/performance.md). At n = 11 and 12 the fixed size was
+//! slower (the matrices are moved by value), so larger orders stay
+//! dynamic.
 //!
 //! nalgebra returns the eigenvalues unordered; [`SymmetricEigen::solve`]
 //! sorts them (and the vectors with them) ascending. Above order 10 each

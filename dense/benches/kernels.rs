@@ -66,7 +66,9 @@ fn symmetric_eigen(c: &mut Criterion) {
 
 fn real_eigen(c: &mut Criterion) {
     let mut g = c.benchmark_group("real_eigen");
-    for n in SIZES {
+    // 10: the paper blade's damped flap block (a fixed order, see the
+    // kernel's `Order`).
+    for n in [10].into_iter().chain(SIZES) {
         let m = random(n, 100 + n as u64);
         let mut ws = SchurWorkspace::new(n);
         let mut a = vec![0.0; n * n];

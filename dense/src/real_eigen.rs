@@ -32,6 +32,10 @@
 //! --bench kernels`, docs/performance.md): 1.55× nalgebra's
 //! `complex_eigenvalues` at n = 12 and 24 and 1.8× at 40, and 3.4–4.3×
 //! faer, the only library with eigenvectors of a general real matrix.
+//! Measured again with both in one process, alternating (paired medians
+//! over five random matrices per order): 1.54–1.80× `complex_eigenvalues`
+//! at n = 8 to 40, and with vectors 1.47–1.60× nalgebra's `Schur`, which
+//! stops short of the eigenvectors.
 //!
 //! Written by hand rather than calling faer: at n ≈ 25 the per-call setup
 //! of a general library routine (allocation, dispatch, parallelism checks)
@@ -150,7 +154,25 @@ impl SchurWorkspace {
         }
     }
 
+    /// The even orders up to 16 (a damped block's state order
+    /// 2(n − N_g), e.g. 10 for the paper blade's flap block) run code
+    /// compiled for that order; the others the general code. The same
+    /// operations in the same order, so the same bits (tested); see
+    /// [`Order`].
     fn solve(&mut self, n: usize, a: &mut [f64], vectors: bool) -> Result<(), SchurError> {
+        macro_rules! fixed {
+            ($($k:literal)*) => {
+                match n {
+                    $($k => self.solve_at(Fixed::<$k>, a, vectors),)*
+                    _ => self.solve_at(n, a, vectors),
+                }
+            };
+        }
+        fixed!(2 4 6 8 10 12 14 16)
+    }
+
+    fn solve_at(&mut self, o: impl Order, a: &mut [f64], vectors: bool) -> Result<(), SchurError> {
+        let n = o.get();
         assert!(n <= self.nmax, "workspace too small");
         assert!(a.len() >= n * n, "matrix slice shorter than n²");
         self.n = n;
@@ -164,19 +186,19 @@ impl SchurWorkspace {
         let (wr, wi) = (&mut self.wr[..n], &mut self.wi[..n]);
         let (scale, work, perm) = (&mut self.scale[..n], &mut self.work[..n], &mut self.perm[..n]);
         let (c, r) = self.norms[..2 * n].split_at_mut(n);
-        balance(n, a, scale, c, r);
-        eliminate(n, a, perm, work);
+        balance(o, a, scale, c, r);
+        eliminate(o, a, perm, work);
         let mut norm = 0.0;
         for i in 0..n {
             norm += sum_abs(&a[i * n + i.saturating_sub(1)..(i + 1) * n]);
         }
         if vectors {
             let v = &mut self.v[..n * n];
-            accumulate_elimination(n, a, perm, v);
-            francis::<true>(n, a, wr, wi, v, norm)?;
+            accumulate_elimination(o, a, perm, v);
+            francis::<true>(o, a, wr, wi, v, norm)?;
             if norm > 0.0 {
-                back_substitute(n, a, wr, wi, norm);
-                back_transform(n, a, v);
+                back_substitute(o, a, wr, wi, norm);
+                back_transform(o, a, v);
             }
             for j in 0..n {
                 for (x, &d) in v[j * n..(j + 1) * n].iter_mut().zip(scale.iter()) {
@@ -184,13 +206,48 @@ impl SchurWorkspace {
                 }
             }
         } else {
-            francis::<false>(n, a, wr, wi, &mut [], norm)?;
+            francis::<false>(o, a, wr, wi, &mut [], norm)?;
         }
         if wr.iter().chain(wi.iter()).any(|x| !x.is_finite()) {
             return Err(SchurError::NoConvergence);
         }
         self.vectors = vectors;
         Ok(())
+    }
+}
+
+/// A matrix order: a run-time `usize`, or [`Fixed`], a compile-time one.
+///
+/// Each step takes its order as `impl Order`, so a fixed order gets its own
+/// copy of the step with n a constant: loops of known trip count, index
+/// arithmetic folded, bounds checks proven away. Rust never reassociates
+/// or contracts floating-point operations, so every copy performs the same
+/// operations in the same order as the general code and gives the same
+/// bits (`fixed_orders_give_the_bits_of_the_general_code`). Measured on
+/// random matrices with vectors, against the general code in the same
+/// binary (paired medians): 0.82× the time at n = 4, 0.87–0.89× at 6 to
+/// 10, 0.86–0.93× at 12 to 16; at 18 (general code) 0.96–0.99×, noise.
+/// The damped k_β sweep (flap block of order 10) takes 6–9 % less per
+/// point (docs/performance.md, "Sixth pass").
+trait Order: Copy {
+    fn get(self) -> usize;
+}
+
+impl Order for usize {
+    #[inline(always)]
+    fn get(self) -> usize {
+        self
+    }
+}
+
+/// The order `N`, known at compile time.
+#[derive(Clone, Copy)]
+struct Fixed<const N: usize>;
+
+impl<const N: usize> Order for Fixed<N> {
+    #[inline(always)]
+    fn get(self) -> usize {
+        N
     }
 }
 
@@ -225,7 +282,8 @@ fn dot(x: &[f64], y: &[f64]) -> f64 {
 /// by 5 % or more. The off-diagonal column and row norms (`c`, `r`) are
 /// computed in one row-wise pass and then updated as rows and columns are
 /// scaled; convergence is only accepted on freshly computed norms.
-fn balance(n: usize, a: &mut [f64], d: &mut [f64], c: &mut [f64], r: &mut [f64]) {
+fn balance(n: impl Order, a: &mut [f64], d: &mut [f64], c: &mut [f64], r: &mut [f64]) {
+    let n = n.get();
     const RADIX: f64 = 2.0;
     d.fill(1.0);
     if n == 0 {
@@ -306,7 +364,8 @@ fn balance(n: usize, a: &mut [f64], d: &mut [f64], c: &mut [f64], r: &mut [f64])
 /// `elmhes`): half the flops of a Householder reduction. The multipliers of step m
 /// are left below the subdiagonal of column m − 1 and the pivot row in
 /// `perm[m]`, for [`accumulate_elimination`].
-fn eliminate(n: usize, a: &mut [f64], perm: &mut [usize], y: &mut [f64]) {
+fn eliminate(n: impl Order, a: &mut [f64], perm: &mut [usize], y: &mut [f64]) {
+    let n = n.get();
     for m in 1..n.saturating_sub(1) {
         // Pivot: the first entry of largest magnitude of column m − 1 on or
         // below row m (two interleaved searches, for a shorter chain).
@@ -459,7 +518,8 @@ fn axpy_dot(x: &mut [f64], a: f64, p: &[f64], y: &[f64]) -> f64 {
 
 /// Forms the transformation of [`eliminate`] in `v` (column-major),
 /// EISPACK `eltran`.
-fn accumulate_elimination(n: usize, a: &[f64], perm: &[usize], v: &mut [f64]) {
+fn accumulate_elimination(n: impl Order, a: &[f64], perm: &[usize], v: &mut [f64]) {
+    let n = n.get();
     v.fill(0.0);
     for i in 0..n {
         v[i * n + i] = 1.0;
@@ -490,13 +550,14 @@ const SAFE_MAX: f64 = 1e280;
 /// the diagonal) and the transformations accumulate into `v`; without, each
 /// sweep touches only the active unreduced block.
 fn francis<const VECTORS: bool>(
-    n: usize,
+    n: impl Order,
     h: &mut [f64],
     wr: &mut [f64],
     wi: &mut [f64],
     v: &mut [f64],
     norm: f64,
 ) -> Result<(), SchurError> {
+    let n = n.get();
     let eps = f64::EPSILON;
     let max_sweeps = 30 * n.max(10);
     let mut sweeps = 0;
@@ -889,7 +950,8 @@ fn dot_columns<const C: usize>(h: &[f64], n: usize, i: usize, l: usize, en: usiz
 /// half of EISPACK `hqr2`), overwriting its upper triangle: column j holds
 /// the vector of a real eigenvalue j, columns j, j+1 the real and imaginary
 /// parts of the vector of the pair member with positive imaginary part.
-fn back_substitute(n: usize, h: &mut [f64], wr: &[f64], wi: &[f64], norm: f64) {
+fn back_substitute(n: impl Order, h: &mut [f64], wr: &[f64], wi: &[f64], norm: f64) {
+    let n = n.get();
     let eps = f64::EPSILON;
     let (mut z, mut s, mut r) = (0.0, 0.0, 0.0);
     for en in (0..n).rev() {
@@ -993,7 +1055,8 @@ fn back_substitute(n: usize, h: &mut [f64], wr: &[f64], wi: &[f64], norm: f64) {
 /// V ← V X with X the upper triangle of `h` left by [`back_substitute`]
 /// (`v` column-major; columns are done last to first so each reads only
 /// columns not yet overwritten).
-fn back_transform(n: usize, h: &[f64], v: &mut [f64]) {
+fn back_transform(n: impl Order, h: &[f64], v: &mut [f64]) {
+    let n = n.get();
     for j in (0..n).rev() {
         let (left, right) = v.split_at_mut(j * n);
         let col = &mut right[..n];
@@ -1273,6 +1336,40 @@ mod tests {
                 assert!(d <= 1e-12, "n = {n}: eigenvalues off by {d:e}");
             }
             assert!(max_residual(&mut ws, n, &a) <= 1e-12);
+        }
+    }
+
+    #[test]
+    fn fixed_orders_give_the_bits_of_the_general_code() {
+        // `solve` runs the even orders up to 16 through code compiled for
+        // that order; the general code (`solve_at` with a run-time order)
+        // must give the same bits: eigenvalues, the Schur form left in the
+        // matrix, and every eigenvector. Random, badly scaled (balancing at
+        // work) and cyclic (exceptional shifts) matrices, every order from
+        // 1 to 18, with and without vectors.
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        let mut seed = 11;
+        for n in 1usize..=18 {
+            let d: Vec<f64> = (0..n).map(|i| 10f64.powf(-3.0 + 6.0 * i as f64 / n as f64)).collect();
+            let graded: Vec<f64> = random(n, &mut seed).iter().enumerate().map(|(k, x)| d[k / n] * x / d[k % n]).collect();
+            let mut cyclic = vec![0.0; n * n];
+            for i in 0..n {
+                cyclic[((i + 1) % n) * n + i] = 1.0;
+            }
+            for a in [random(n, &mut seed), graded, cyclic] {
+                for vectors in [false, true] {
+                    let (mut fixed, mut general) = (SchurWorkspace::new(n), SchurWorkspace::new(n));
+                    let (mut hf, mut hg) = (a.clone(), a.clone());
+                    fixed.solve(n, &mut hf, vectors).unwrap();
+                    general.solve_at(n, &mut hg, vectors).unwrap();
+                    assert_eq!(bits(&fixed.wr[..n]), bits(&general.wr[..n]), "n = {n}: real parts");
+                    assert_eq!(bits(&fixed.wi[..n]), bits(&general.wi[..n]), "n = {n}: imaginary parts");
+                    assert_eq!(bits(&hf), bits(&hg), "n = {n}, vectors = {vectors}: the matrix left behind");
+                    if vectors {
+                        assert_eq!(bits(&fixed.v[..n * n]), bits(&general.v[..n * n]), "n = {n}: eigenvectors");
+                    }
+                }
+            }
         }
     }
 

@@ -13,6 +13,16 @@ The auxblade side is the whole process (start-up, compile, 20 000 points,
 CSV to a file) divided by the point count; the scipy side is only
 scipy.linalg.eig(-F, E, right=False) on one point's pencil (no assembly, no
 output): generous to scipy.
+
+Each round runs auxblade twice: into a new file (removed after the run,
+outside the timing), which `sweep` streams straight into, and over the
+file of the round before, which `sweep` replaces atomically (a temporary
+file renamed over it: an existing file is never clobbered by a failed
+sweep). The target is stated for the new file. Replacing costs the file
+system, not auxblade: on ext4 the rename starts the new file's writeback
+(auto_da_alloc) and frees the old file's blocks, which on a file system
+mounted with `discard` (this VM's root) waits for the discards, 10-25 ms
+per 26 MB file (docs/performance.md, "Sixth pass").
 """
 import json
 import os
@@ -56,19 +66,23 @@ def scipy_per_point(pencil, repeat=300):
 def main():
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 5
     binary = os.environ.get("AUXBLADE", "target/release/auxblade")
-    out = os.path.join(tempfile.mkdtemp(), "sweep.csv")
+    work = tempfile.mkdtemp()
+    new, replaced = os.path.join(work, "new.csv"), os.path.join(work, "replaced.csv")
+    us = lambda xs: ", ".join(f"{x * 1e6:.1f}" for x in xs)
     for case, args in CASES.items():
         pencil = json.load(open(f"/tmp/pencil-{case}.json"))
-        ours, theirs = [], []
+        ours, over, theirs = [], [], []
         for _ in range(rounds):
-            ours.append(auxblade_per_point(binary, args, out))
+            ours.append(auxblade_per_point(binary, args, new))
+            os.remove(new)
+            over.append(auxblade_per_point(binary, args, replaced))
             theirs.append(scipy_per_point(pencil))
-        a, s = float(np.median(ours)), float(np.median(theirs))
         # The machine drifts between rounds: the ratio of each round's pair,
         # then their median, is steadier than the ratio of the medians.
-        r = float(np.median([t / o for o, t in zip(ours, theirs)]))
-        print(f"{case}: auxblade {a * 1e6:.1f} us/point, scipy eig {s * 1e6:.1f} us/point, ratio {r:.1f}x (median of per-round ratios) "
-              f"(rounds: auxblade {', '.join(f'{x * 1e6:.1f}' for x in ours)}; scipy {', '.join(f'{x * 1e6:.1f}' for x in theirs)})")
+        ratio = lambda xs: float(np.median([t / o for o, t in zip(xs, theirs)]))
+        print(f"{case}: auxblade {np.median(ours) * 1e6:.1f} us/point into a new file, {np.median(over) * 1e6:.1f} replacing one; "
+              f"scipy eig {np.median(theirs) * 1e6:.1f} us/point; ratio {ratio(ours):.1f}x new file, {ratio(over):.1f}x replacing "
+              f"(medians of per-round ratios)\n  rounds: new {us(ours)}; replacing {us(over)}; scipy {us(theirs)}")
 
 
 if __name__ == "__main__":

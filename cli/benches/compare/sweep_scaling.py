@@ -30,6 +30,10 @@ for _ in range(rounds):
             t0 = time.perf_counter()
             subprocess.run([exe, "sweep", *args, "--out", out, "--threads", str(threads)], check=True)
             times.setdefault((name, threads), []).append(time.perf_counter() - t0)
+            # A new file each run (removed outside the timing): replacing the
+            # last run's file adds the file system's serial rename cost
+            # (end_to_end.py's docs), which is not the sweep's.
+            os.remove(out)
 print(f"| sweep | 1 thread | 2 threads | speed-up |  ({rounds} rounds, medians)")
 print("|---|---:|---:|---:|")
 for name in sweeps:

@@ -52,6 +52,29 @@ pub fn is_symmetric(n: usize, at: impl Fn(usize, usize) -> f64) -> bool {
     (0..n).all(|i| (0..i).all(|j| (at(i, j) - at(j, i)).abs() <= 1e-13 * s))
 }
 
+/// True when the root s is real to rounding: |Im s| ≤ 1e-9·max(|s|, 1e-12)
+/// (then reported with Im s = 0, one per conjugate pair otherwise).
+///
+/// The same answer as evaluating that test with |s| = hypot(Re s, Im s),
+/// with hypot only where its bounds do not already settle it: with
+/// m = max(|Re s|, |Im s|), m ≤ |s| ≤ 2m holds for hypot's result too
+/// (m and 2m are doubles on either side of the exact value), and
+/// x ↦ 1e-9·max(x, 1e-12) is non-decreasing in floating point, so the test
+/// on m passing, or the one on 2m failing, decides it. A complex mode
+/// fails on 2m and a real root passes on m; hypot is left for the band
+/// between (and for NaN, where every comparison is false).
+pub fn is_real(s: faer::c64) -> bool {
+    let (a, b) = (s.re.abs(), s.im.abs());
+    let m = a.max(b);
+    if b <= 1e-9 * m.max(1e-12) {
+        return true;
+    }
+    if b > 1e-9 * (2.0 * m).max(1e-12) {
+        return false;
+    }
+    b <= 1e-9 * s.norm().max(1e-12)
+}
+
 /// The eigenvalues s of one reduced undamped eigenvalue μ = ω² (s² = −μ):
 /// s = iω for μ > 0 (one per conjugate pair), s = ±√(−μ) for μ < 0, and
 /// s = 0 for |μ| ≤ 1e-12·max|μ|, below what the reduction resolves.
@@ -195,6 +218,57 @@ pub fn is_artefact(si: faer::c64, perturbed: &[faer::c64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn is_real_answers_as_the_test_with_hypot() {
+        use faer::c64;
+        // The test as written before, with hypot every time.
+        let plain = |s: c64| s.im.abs() <= 1e-9 * s.re.hypot(s.im).max(1e-12);
+        let mut seed = 7u64;
+        let mut next = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            seed
+        };
+        let mut cases = vec![];
+        // Around the threshold |Im s| = 1e-9 |s| (a few ulps either side),
+        // and around the 1e-12 floor, at many magnitudes.
+        for e in -330..=300 {
+            let re = 10f64.powi(e / 2) * (1.0 + (next() >> 11) as f64 / (1u64 << 53) as f64);
+            let edge = 1e-9 * re;
+            for k in -4i64..=4 {
+                let im = f64::from_bits((edge.to_bits() as i64 + k).max(0) as u64);
+                cases.extend([c64::new(re, im), c64::new(-re, -im), c64::new(im, re)]);
+            }
+            cases.push(c64::new(re, 0.0));
+            cases.push(c64::new(0.0, re));
+            cases.push(c64::new(re, re * 1e-3));
+        }
+        for k in -4i64..=4 {
+            let im = f64::from_bits((1e-21f64.to_bits() as i64 + k) as u64);
+            cases.extend([c64::new(0.0, im), c64::new(1e-13, im), c64::new(f64::NAN, im)]);
+        }
+        // Random bit patterns: every exponent, NaN and infinities included.
+        for _ in 0..20_000 {
+            cases.push(c64::new(f64::from_bits(next()), f64::from_bits(next())));
+        }
+        let specials = [0.0, -0.0, f64::NAN, f64::INFINITY, -f64::INFINITY, f64::MAX, f64::MIN_POSITIVE, 5e-324, 1.0];
+        for &re in &specials {
+            for &im in &specials {
+                cases.push(c64::new(re, im));
+            }
+        }
+        let band = cases.iter().filter(|s| is_real(**s) != plain(**s)).count();
+        assert_eq!(band, 0, "is_real differs from the hypot test on {band} of {} roots", cases.len());
+        // The band where hypot decides is reached (the cases are not all
+        // settled by the bounds).
+        let hypot_decides = |s: &c64| {
+            let (a, b) = (s.re.abs(), s.im.abs());
+            let m = a.max(b);
+            let settled = b <= 1e-9 * m.max(1e-12) || b > 1e-9 * (2.0 * m).max(1e-12);
+            !settled
+        };
+        assert!(cases.iter().filter(|s| hypot_decides(s)).count() > 100);
+    }
 
     #[test]
     fn symmetric_means_to_1e_13_of_the_norm_and_finite() {

@@ -272,7 +272,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         .filter(|((s, _, _), _)| s.im >= -1e-9 * s.norm().max(1e-300))
         .filter_map(|((s, q, l), artefact)| {
             // Keep one of each conjugate pair: real ones and those with Im > 0.
-            let is_real = s.im.abs() <= 1e-9 * s.norm().max(1e-12);
+            let is_real = describe::is_real(s);
             if !is_real && s.im < 0.0 {
                 return None;
             }

@@ -17,7 +17,7 @@ use crate::constraints::assemble::{add_condition, assemble, Added, AssembleError
 use crate::constraints::{blade_values, ConstraintSet};
 use crate::modal::blocks::same_bits;
 use crate::modal::damped::{DampedError, DampedWorkspace};
-use crate::modal::describe::{block_energies, is_artefact, is_symmetric, roots_of, Kind, ARTEFACT_STEP, ARTEFACT_THRESHOLD};
+use crate::modal::describe::{block_energies, is_artefact, is_real, is_symmetric, roots_of, Kind, ARTEFACT_STEP, ARTEFACT_THRESHOLD};
 use crate::modal::undamped::{FastError, Workspace};
 use crate::modal::{self, Family, Options};
 use crate::model::structural::StructuralModel;
@@ -628,8 +628,8 @@ impl<'a> Sweep<'a> {
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);
-            let is_real = || sv.im.abs() <= 1e-9 * sv.norm().max(1e-12);
-            if sv.im < 0.0 && !is_real() {
+            let real = || is_real(sv);
+            if sv.im < 0.0 && !real() {
                 continue;
             }
             let (k, jj, stamp) = s.dws.origin(j);
@@ -649,7 +649,7 @@ impl<'a> Sweep<'a> {
                     } else {
                         (sv, false)
                     };
-                    let sv = if is_real() { c64::new(sv.re, 0.0) } else { sv };
+                    let sv = if real() { c64::new(sv.re, 0.0) } else { sv };
                     let e = block_energies(dofs, &s.cq, a_rows(&s.sys.a, n));
                     let mode = (sv, artefact, Family::dominant(&e));
                     *slot = Some(mode);

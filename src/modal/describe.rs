@@ -62,7 +62,9 @@ pub fn is_symmetric(n: usize, at: impl Fn(usize, usize) -> f64) -> bool {
 /// x ↦ 1e-9·max(x, 1e-12) is non-decreasing in floating point, so the test
 /// on m passing, or the one on 2m failing, decides it. A complex mode
 /// fails on 2m and a real root passes on m; hypot is left for the band
-/// between (and for NaN, where every comparison is false).
+/// between, and for a NaN Im s, which fails both comparisons (`max`
+/// passes over a NaN Re s, and the bounds then give hypot's answer too;
+/// the unit test covers both).
 pub fn is_real(s: faer::c64) -> bool {
     let (a, b) = (s.re.abs(), s.im.abs());
     let m = a.max(b);

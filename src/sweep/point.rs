@@ -628,8 +628,8 @@ impl<'a> Sweep<'a> {
         s.begin();
         for j in 0..m {
             let sv = s.dws.eigenvalue(j);
-            let real = || is_real(sv);
-            if sv.im < 0.0 && !real() {
+            let real = is_real(sv);
+            if sv.im < 0.0 && !real {
                 continue;
             }
             let (k, jj, stamp) = s.dws.origin(j);
@@ -649,7 +649,7 @@ impl<'a> Sweep<'a> {
                     } else {
                         (sv, false)
                     };
-                    let sv = if real() { c64::new(sv.re, 0.0) } else { sv };
+                    let sv = if real { c64::new(sv.re, 0.0) } else { sv };
                     let e = block_energies(dofs, &s.cq, a_rows(&s.sys.a, n));
                     let mode = (sv, artefact, Family::dominant(&e));
                     *slot = Some(mode);

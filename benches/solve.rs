@@ -1,4 +1,4 @@
-//! Per-point solve costs of design sweeps (issue "Sweeps"), on the paper
+//! Per-point solve costs of design sweeps, on the paper
 //! blade (N = 15). Run: `cargo bench --bench solve`. Medians go to
 //! docs/performance.md.
 
@@ -114,8 +114,8 @@ fn compile(c: &mut Criterion) {
     c.bench_function("compile/20_statements", |b| b.iter(|| ConstraintSet::from_text("bench.aux", black_box(&src)).unwrap()));
 }
 
-/// Model assembly against the number of `[[station]]` tables (issue #12,
-/// item 9: linear since the station lookup bisects; it was quadratic).
+/// Model assembly against the number of `[[station]]` tables: linear, as the
+/// station lookup bisects (a linear scan would make it quadratic).
 fn stations(c: &mut Criterion) {
     use auxblade::model::blade::{Sections, Station};
     let base = Blade::paper_sample();
@@ -134,7 +134,7 @@ fn stations(c: &mut Criterion) {
     g.finish();
 }
 
-/// Joints (issue 14): what moving a hinge costs. `with_joints` copies the
+/// Joints: what moving a hinge costs. `with_joints` copies the
 /// smooth A, C0, C2 and integrates the hinge's border; a hinge-placement
 /// sweep point is that plus the full assemble and solve.
 fn joints(c: &mut Criterion) {
@@ -160,7 +160,7 @@ fn joints(c: &mut Criterion) {
     }
 }
 
-/// Issue 15: the cost of one generalized-α step (forcing evaluated, the
+/// Response: the cost of one generalized-α step (forcing evaluated, the
 /// step solved on the factored matrix) and of one frequency of a frequency
 /// response, on the paper blade (N = 15) with the articulated root.
 fn response(c: &mut Criterion) {

@@ -1,4 +1,4 @@
-//! Issue 15: a hydraulic (quadratic) root pitch damper on the paper's
+//! A hydraulic (quadratic) root pitch damper on the paper's
 //! blade at 0 rpm, the nonlinear condition of the paper's Sec. II.B. The
 //! damper moment −c2·φ̇|φ̇| acts as a root load and in its natural
 //! condition (Eq. 29d). The text is compiled once, with the damper's exact

@@ -1,4 +1,4 @@
-//! Issue 14: the hinge-placement study. A clamped blade with an outboard
+//! The hinge-placement study. A clamped blade with an outboard
 //! flap hinge at x = a·L (written inline with `constraint!`); for each a
 //! the first flap frequencies per rev, and the root flap moment of the
 //! first flap mode per metre of tip deflection. The smooth blade's A and C

@@ -1,4 +1,4 @@
-//! Issue 15: a prescribed root pitch on a δ3 blade. The pitch link drives
+//! A prescribed root pitch on a δ3 blade. The pitch link drives
 //! φ(0, t) + tan(δ3)·w'(0, t) = θ0 sin(Ωt), faded in over 0.3 s (a 1P
 //! cyclic input, written inline with `constraint!`; a sudden start would
 //! ring the undamped elastic torsion mode at ±150 N m); the flap hinge has a spring and a damper

@@ -22,8 +22,8 @@ with precone 0):
   printed too).
 
 Then a rotor-speed sweep of 0..rated in 41 points on each side, one thread,
-and the time ratio. Prints markdown tables; docs/blade.md and the session
-notes quote them, and tests/it/real_blades.rs records the numbers.
+and the time ratio. Prints markdown tables; docs/blade.md quotes them, and
+tests/it/real_blades.rs records the numbers.
 """
 import argparse, functools, json, os, pathlib, re, subprocess, sys, tempfile, time, warnings
 print = functools.partial(print, flush=True)

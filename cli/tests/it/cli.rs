@@ -178,7 +178,7 @@ fn set_binds_parameters_with_units() {
     let a = csv("d3=45deg");
     assert_eq!(a, csv("d3=45"));
     assert_eq!(a, csv(&format!("d3={}rad", 45f64.to_radians())));
-    // The issue's case: mode 4 is 126.6 rad/s at 45°, not 118.8 (45 rad).
+    // Mode 4 is 126.6 rad/s at 45°, not 118.8 (45 rad).
     let (code, out, err) = run(&["modes", "--aux", d3, "--set", "d3=45", "--count", "4"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.lines().last().unwrap().contains("126.5636"), "{out}");
@@ -232,8 +232,8 @@ fn missing_param_value_is_an_error() {
 
 #[test]
 fn shape_plot_ticks_have_no_float_noise() {
-    // The δ3 hinge's third mode: a zero tick on the twist axis used to
-    // print as `-0.0`, and moments as `-2000.0`.
+    // The δ3 hinge's third mode: a zero tick on the twist axis must not
+    // print as `-0.0`, nor moments as `-2000.0`.
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-ticks-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let svg = dir.join("m3.svg");
@@ -283,7 +283,7 @@ fn shapes_csv_and_plot() {
 
 #[test]
 fn damped_shapes_give_the_same_columns_in_csv_and_json_with_units() {
-    // Issue #12, item 12: a damped mode's shape is complex; CSV header and JSON
+    // A damped mode's shape is complex; CSV header and JSON
     // keys are the same names, with the unit as the suffix.
     let base = ["shapes", "--aux", "examples/constraints/articulated.aux", "--set", "c_zeta=3000", "--mode", "1", "--points", "5"];
     for form in ["re-im", "amp-phase"] {
@@ -743,7 +743,7 @@ fn svg_vertices(svg: &str, x_max: f64) -> Vec<(f64, f64)> {
 
 #[test]
 fn sweep_plots_number_tracks_from_1_with_title_units_and_every_decade() {
-    // Issue #12, item 13.
+    // Track numbers, titles, axis units and every decade's tick.
     let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-plot13-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let (svg, csv) = (dir.join("kb.svg"), dir.join("kb.csv"));
@@ -917,7 +917,7 @@ fn png_plots_are_the_svg_rasterised_with_anti_aliasing() {
 
 #[test]
 fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
-    // Issue #13, item 5: every mode carries its estimated discretisation error.
+    // Every mode carries its estimated discretisation error.
     let d = "examples/constraints/articulated.aux";
     let (code, json, err) = run(&["modes", "--aux", d, "--count", "6", "--format", "json"]);
     assert_eq!(code, 0, "{err}");

@@ -1,8 +1,7 @@
-//! Golden outputs of the binary, recorded before the architecture move of
-//! issue 11 and compared byte for byte after it: `modes` in every format for
-//! every example, a sweep CSV of each kind (undamped, damped, tracked and
-//! untracked, a Campbell diagram, JSON), `shapes`, `check`, `codegen` and the
-//! `paper` report's numbers (its Markdown and CSV files).
+//! Golden outputs of the binary, compared byte for byte: `modes` in every
+//! format for every example, a sweep CSV of each kind (undamped, damped,
+//! tracked and untracked, a Campbell diagram, JSON), `shapes`, `check`,
+//! `codegen` and the `paper` report's numbers (its Markdown and CSV files).
 //!
 //! Rewrite them with `BLESS=1` only when an output changes on purpose, and
 //! name the change in the commit message.
@@ -107,7 +106,7 @@ fn cases() -> Vec<(String, Vec<String>)> {
             ]),
         ),
         ("shapes_mode1.csv".into(), s(&["shapes", "--aux", d, "--mode", "1", "--points", "11"])),
-        // Joints (issue 14): the expansion, a mechanism at rest, joint loads
+        // Joints: the expansion, a mechanism at rest, joint loads
         // in JSON, a shape across a pitch joint, a hinge-placement sweep.
         ("check_free_tip".into(), s(&["check", "examples/constraints/free_tip.aux"])),
         (
@@ -143,8 +142,8 @@ fn cases() -> Vec<(String, Vec<String>)> {
             s(&["check", "examples/constraints/delta3_hinge.aux", "examples/constraints/delta3_sincos.aux", art, t1]),
         ),
         ("codegen_articulated.rs".into(), s(&["codegen", art])),
-        // Response (issue 15): static and frequency response, harmonics, a
-        // free decay in time, the new examples checked, a bad probe.
+        // Response: static and frequency response, harmonics, a free decay
+        // in time, the response examples checked, a bad probe.
         (
             "respond_tip_force.csv".into(),
             s(&[

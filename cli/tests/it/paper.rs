@@ -163,7 +163,7 @@ fn report_states_every_comparison() {
         let e10 = number_after(&r, &format!("{fig} (10 coordinates) vs FE: max relative difference "));
         assert!(e5 <= tol5 && e10 <= tol10, "{fig}: {e5} (5), {e10} (10)");
     }
-    // The outboard hinge (issue 14): 10 coordinates within 0.5 % of FE.
+    // The outboard hinge: 10 coordinates within 0.5 % of FE.
     let h10 = number_after(&r, "Outboard hinge (10 coordinates) vs FE: max relative difference ");
     assert!(h10 <= 5e-3, "outboard hinge at 10 coordinates: {h10}");
     let root_with = number_after(&r, "root moment / max |M_eta|: ");

@@ -390,7 +390,7 @@ fn sweeps_check_everything_before_the_first_solve() {
 
 #[test]
 fn a_rotary_inertia_at_the_free_tip_is_warned_about() {
-    // Issue #13: the basis cannot carry a tip moment, so these modes converge
+    // The basis cannot carry a tip moment, so these modes converge
     // as ~1/N and their error estimate is too small: say so.
     let aux = file("disk.aux", "param j = 1.1e-3\nat x = 0:\n  v' = 0; w' = 0; phi = 0\nat x = L:\n  mass j on phi\n  mass 2 on w\n");
     let (code, _, err) = run(&["modes", "--aux", &aux, "--count", "1"]);
@@ -422,7 +422,7 @@ fn repeated_lints_are_shown_five_times_then_counted() {
 
 #[test]
 fn sweep_errors_are_located_like_modes_errors_and_name_the_point() {
-    // Issue #12, item 8: a sweep point that cannot be assembled gets the same
+    // A sweep point that cannot be assembled gets the same
     // underlined, located diagnostic as `modes`, plus the point and its values.
     let aux = file("tan90.aux", "param d3 = 30 deg\nat x = 0:\n  v' = 0\n  w'*tan(d3) - phi = 0\n");
     let (code, modes_out, modes_err) = run(&["modes", "--aux", &aux, "--set", "d3=90deg"]);

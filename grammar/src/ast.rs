@@ -14,7 +14,7 @@ pub enum Item {
     Param(ParamDecl),
     /// `at x = EXPR:`, opening a block.
     At(AtHeader),
-    /// `along span:`, opening a block of distributed loads (issue 15).
+    /// `along span:`, opening a block of distributed loads.
     Along(Span),
     /// A condition or load statement.
     Statement(Statement),

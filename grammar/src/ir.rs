@@ -11,8 +11,8 @@
 //! The runtime fills R1 (time order 0), R2 (time order 1) and r = −rest for
 //! constraints; A_r, B_r, C_r and d for loads.
 //!
-//! The IR is kept open to non-linear conditions (a later issue): [`Body`] is
-//! the place a non-linear variant with its exact symbolic Jacobian will go.
+//! A nonlinear condition keeps its linearization about Q = 0 in [`Body`] and
+//! its residual and exact symbolic Jacobian beside it (`Condition::nonlinear`).
 
 use crate::span::Span;
 use std::fmt;
@@ -89,8 +89,8 @@ pub enum QuantityKind {
     MX,
 }
 
-/// Which side of a joint station a quantity is taken on (issue 14,
-/// docs/dsl.md "Joints"): `inboard(w')`, `outboard(w')`, `jump(w')`.
+/// Which side of a joint station a quantity is taken on (docs/dsl.md,
+/// "Joints"): `inboard(w')`, `outboard(w')`, `jump(w')`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
 pub enum Side {
     /// No side: the quantity must be continuous at the station.
@@ -346,7 +346,7 @@ impl Scalar {
         }
     }
     /// True when the value depends on time: on `t` or on the forcing
-    /// frequency `omega` (issue 15).
+    /// frequency `omega`.
     pub fn uses_time(&self) -> bool {
         match self {
             Scalar::Blade(b) => b.is_time(),
@@ -549,8 +549,8 @@ pub struct Condition {
     /// For a nonlinear condition or load, its linearization about the
     /// undeformed state (Q = 0): the Jacobian and residual at Q = 0.
     pub body: Body,
-    /// A condition or load that is nonlinear in field quantities (issue
-    /// 15): its residual and exact Jacobian.
+    /// A condition or load that is nonlinear in field quantities: its
+    /// residual and exact Jacobian.
     pub nonlinear: Option<crate::jacobian::Nonlinear>,
     /// The statement's source text and position.
     pub span: Span,
@@ -633,7 +633,7 @@ impl Joint {
     }
 }
 
-/// A distributed load `along span: load on Q = EXPR` (issue 15): the
+/// A distributed load `along span: load on Q = EXPR`: the
 /// generalized force ∫₀ᴸ EXPR(x, t)·δQ(x) dx (Eq. 15), EXPR free of field
 /// quantities.
 #[derive(Debug, Clone, PartialEq)]
@@ -661,7 +661,7 @@ pub struct Probe {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Program {
     pub params: Vec<Param>,
-    /// Joints (issue 14), in source order.
+    /// Joints, in source order.
     pub joints: Vec<Joint>,
     pub conditions: Vec<Condition>,
     /// Distributed loads (`along span:`), in source order.

@@ -1,5 +1,5 @@
 //! Nonlinear conditions and loads and their exact symbolic Jacobians
-//! (issue 15; docs/response.md, "Nonlinear conditions").
+//! (docs/response.md, "Nonlinear conditions").
 //!
 //! A nonlinear condition C(Q_1, …, Q_m, t) = 0, or a nonlinear load
 //! `load on Q = g(Q_1, …, Q_m, t)`, is an expression tree [`NExpr`] over

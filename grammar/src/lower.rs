@@ -11,7 +11,7 @@ use crate::ir::*;
 use crate::span::{LineIndex, Span};
 
 /// The label of a nonlinear use of a field quantity inside a condition or a
-/// load's value: such statements are lowered as nonlinear (issue 15).
+/// load's value: such statements are lowered as nonlinear.
 const NONLINEAR_LABEL: &str = "not linear in v, w, phi";
 
 /// Most joints that may release one quantity (v', w' or phi) on a blade.

@@ -256,7 +256,7 @@ fn reserved_names() {
 
 #[test]
 fn product_of_field_quantities_inside_dot() {
-    // Nonlinear conditions are allowed (issue 15), but `dot` applies to a
+    // Nonlinear conditions are allowed, but `dot` applies to a
     // linear expression.
     let d = only("at x = 0:\n  dot(w'*phi) = 0\n", Code::NonLinear, "2:7", "w'*phi");
     contains(&d, "product of two field quantities");

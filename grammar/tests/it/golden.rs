@@ -8,7 +8,7 @@ use auxblade_grammar::compile;
 use std::path::PathBuf;
 
 const CASES: &[(&str, &str)] = &[
-    // Joints (issue 14).
+    // Joints.
     ("joint_side", "at x = 0: v' = 0; w' = 0; phi = 0\nat x = 0.3*L: flap hinge\n  w' = 0\n  load on phi = -3*phi\n"),
     ("joint_at_root", "at x = 0: pitch joint, spring 5\n"),
     ("joint_option_twice", "at x = 0.5*L: lag hinge, spring 1, damper 2, spring 3\n"),

@@ -44,7 +44,7 @@ impl NCoef {
     }
 }
 
-/// A condition or load that is nonlinear in field quantities (issue 15):
+/// A condition or load that is nonlinear in field quantities:
 /// C(Q_1, …, Q_m, t) with its exact Jacobian ∂C/∂Q_k
 /// ([`auxblade_grammar::jacobian`]). Its `terms` and `rest` hold the
 /// linearization about Q = 0.
@@ -169,7 +169,7 @@ pub struct CompiledCondition {
     pub station_uses_params: bool,
     pub terms: Vec<(Quantity, Coef)>,
     pub rest: Coef,
-    /// Whether `rest` depends on time (`t` or `omega`, issue 15): a
+    /// Whether `rest` depends on time (`t` or `omega`): a
     /// time-dependent load or right-hand side, re-evaluated per time step
     /// and per forcing frequency.
     pub rest_uses_time: bool,
@@ -180,8 +180,8 @@ pub struct CompiledCondition {
     pub origin: Origin,
 }
 
-/// One compiled distributed load (`along span: load on Q = EXPR`, issue
-/// 15): the generalized force ∫₀ᴸ EXPR(x, t)·(row of Q at x) dx (Eq. 15).
+/// One compiled distributed load (`along span: load on Q = EXPR`): the
+/// generalized force ∫₀ᴸ EXPR(x, t)·(row of Q at x) dx (Eq. 15).
 #[derive(Debug, Clone)]
 pub struct CompiledDistributed {
     /// The quantity it does work on.
@@ -193,7 +193,7 @@ pub struct CompiledDistributed {
     pub origin: Origin,
 }
 
-/// One compiled joint (issue 14): `field` (v' for a lag hinge, w' for a
+/// One compiled joint: `field` (v' for a lag hinge, w' for a
 /// flap hinge, phi for a pitch joint) may jump at the station. Its springs,
 /// dampers and moment are loads on `jump(Q)` in
 /// [`ConstraintSet::conditions`].
@@ -216,10 +216,10 @@ pub struct ConstraintSet {
     /// The source text (for diagnostics).
     pub source: Arc<str>,
     pub params: Vec<ParamSpec>,
-    /// Joints (issue 14), in source order.
+    /// Joints, in source order.
     pub joints: Vec<CompiledJoint>,
     pub conditions: Vec<CompiledCondition>,
-    /// Distributed loads (issue 15), in source order.
+    /// Distributed loads, in source order.
     pub distributed: Vec<CompiledDistributed>,
 }
 

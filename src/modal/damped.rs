@@ -61,7 +61,7 @@ const R_MIN: f64 = 1e-7;
 /// natural condition gives eigenvalues σ ~ 1/c, and with them entries
 /// ~ 1/c² in the reduced matrix (λ = R⁻ᵀ(π − Jζ) cancels terms ~ 1/c), so
 /// the other eigenvalues carry errors ≈ ε·max|σ|². Measured on the paper
-/// blade's articulated root against QZ, before the Rayleigh polish:
+/// blade's articulated root against QZ, without the Rayleigh polish:
 /// max|σ| = 1.3e3 → relative error 4e-11; 2.6e3 → 1.5e-10; 2.6e4 → 2e-9.
 /// Above this bound the pencil's QZ, which never forms R⁻¹, is used.
 const SIGMA_MAX: f64 = 2e3;

@@ -162,7 +162,7 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
     s
 }
 
-/// What one joint carries in a mode (issue 14): its jump, and the internal
+/// What one joint carries in a mode: its jump, and the internal
 /// moment and force at the joint, in the mode's scaling (q as in
 /// [`Mode::q`]).
 #[derive(Debug, Clone, PartialEq)]

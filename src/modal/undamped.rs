@@ -34,7 +34,7 @@
 //! more than their arithmetic. The reduced symmetric eigenproblem is solved
 //! by nalgebra through [`auxblade_dense::symmetric_eigen`] (a hand-written
 //! tred2/tql2 was not 1.5× faster with eigenvectors; see that module). Its
-//! matrices are the only allocations of a solve. Tests check every result
+//! matrices above order 10 are the only allocations of a solve. Tests check every result
 //! against faer.
 
 use crate::constraints::assemble::SystemView;
@@ -357,8 +357,8 @@ struct Block {
 /// A symmetric eigensolver resolves every eigenvalue to about `ε ‖K‖`, so
 /// the lowest ones lose `log10(μ_max/μ_min)` digits: on a blade whose
 /// torsion is 100× stiffer than its bending (BModes' and pyBmodes'
-/// convention for ElastoDyn blades) `μ_max/μ_min ≈ 1e13`, and the first flap
-/// and lag modes were read as s = 0. The inverse `K⁻¹` (by Cholesky, when K
+/// convention for ElastoDyn blades) `μ_max/μ_min ≈ 1e13`, and one solve
+/// reads the first flap and lag modes as s = 0. The inverse `K⁻¹` (by Cholesky, when K
 /// is positive definite) resolves `ν = 1/μ` to `ε/μ_min`, i.e. each low mode
 /// to `ε μ/μ_min` of itself. Mode j is taken from the solve with the smaller
 /// bound: the inverse for `μ_j < √(μ_min μ_max)`, so no mode is worse than
@@ -940,10 +940,10 @@ mod tests {
         // Ã = I and C̃ = diag(Q₁ diag(μ_low) Q₁ᵀ, Q₂ diag(μ_high) Q₂ᵀ): a
         // blade whose torsion is 1e13 stiffer (in μ = ω²) than its bending,
         // as BModes' and pyBmodes' ElastoDyn convention GJ = 100·EI gives.
-        // The exact eigenvalues are the μ. Before the graded solve the scale
-        // was the largest μ, so `roots_of` read every μ below 1e-12 of it
-        // (here 1 … 3.2) as s = 0: the NREL 5MW blade's first flap and lag
-        // modes came out at 0 Hz.
+        // The exact eigenvalues are the μ. With the largest μ as the only
+        // scale, `roots_of` would read every μ below 1e-12 of it (here
+        // 1 … 3.2) as s = 0, as one solve puts the NREL 5MW blade's first
+        // flap and lag modes at 0 Hz.
         let mut seed = 7;
         let n = 14usize;
         let mu: Vec<f64> = (0..n).map(|i| if i < 7 { 1.0 + i as f64 * 0.37 } else { 1e13 * (1.0 + i as f64) }).collect();

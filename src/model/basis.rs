@@ -192,7 +192,7 @@ fn clamped_free_root(n: usize) -> f64 {
     z
 }
 
-/// A quantity released at a joint station (issue 14, docs/joints.md): the
+/// A quantity released at a joint station (docs/joints.md): the
 /// series of `field` gains one discontinuous function that is zero inboard
 /// of `station`,
 ///
@@ -426,7 +426,7 @@ impl Basis {
         }
     }
 
-    /// The same basis with `releases` appended to their series (issue 14):
+    /// The same basis with `releases` appended to their series:
     /// the smooth functions keep their order within each series, and each
     /// series ends with its releases sorted by station. Releases the basis
     /// had already are replaced.

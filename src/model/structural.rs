@@ -202,7 +202,7 @@ impl StructuralModel {
         model
     }
 
-    /// The model with joints (issue 14): `releases` appended to the basis
+    /// The model with joints: `releases` appended to the basis
     /// ([`Basis::with_releases`]). The smooth blocks of A, C0, C2 and the
     /// recovery are copied, never recomputed; only the border of the
     /// release functions is integrated, over `[a, L]` where they live (split

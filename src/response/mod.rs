@@ -1,5 +1,5 @@
 //! Time, periodic and frequency response of the constrained blade
-//! (issue 15, paper Sec. II.D; docs/response.md).
+//! (paper Sec. II.D; docs/response.md).
 //!
 //! - [`forcing`]: f̃(t) and r(t) of loads and conditions in `t` and `omega`,
 //!   and of distributed loads (Eq. 15);

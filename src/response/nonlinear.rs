@@ -1,5 +1,5 @@
 //! Conditions and loads nonlinear in field quantities in the time response
-//! (issue 15; docs/response.md, "Nonlinear conditions").
+//! (docs/response.md, "Nonlinear conditions").
 //!
 //! The assembled [`System`](crate::constraints::System) holds their
 //! linearization about Q = 0 (∂C/∂Q_k at 0 in the rows, or in Ã, B̃, C̃

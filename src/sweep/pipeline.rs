@@ -34,8 +34,8 @@ fn predecessor(p: usize, last: usize, first: usize) -> Pred {
 /// this many points times the thread count. Small enough that a chunk's
 /// results, eigenvectors and text stay in cache and that few fresh pages
 /// are touched; large enough that one barrier per pass costs little. On
-/// the 20 000-point sweeps of docs/performance.md, 64 against the 512-point
-/// chunks before: 4–9 % less time with one thread and 4–11 % with two.
+/// the 20 000-point sweeps of docs/performance.md, 64 against 512-point
+/// chunks: 4–9 % less time with one thread and 4–11 % with two.
 pub const CHUNK_PER_WORKER: usize = 64;
 
 /// A chunk's results with their track matches.
@@ -191,7 +191,7 @@ impl<'a> Sweep<'a> {
         let mut failed: Option<SweepError> = None;
         // The whole pipeline runs on the pool, so a pass starts without
         // waking a thread from outside it (in a VM, a woken thread placed
-        // beside its waker waited ≈ 0.3 ms per pass for the CPU).
+        // beside its waker waits ≈ 0.3 ms per pass for the CPU).
         let piped = pool.install(|| -> Result<(), RunError> {
             // Pipeline state: a chunk moves one slot per pass.
             let mut solved: Option<Vec<PointResult>> = None;

@@ -41,7 +41,7 @@ pub fn cost(prev: &PointResult, next: &PointResult) -> Vec<Vec<f64>> {
     // MAC as in [`mac`], with each vector's norm computed once, not per pair.
     let norm2 = |q: &[faer::c64]| q.iter().map(|x| x.norm_sqr()).sum::<f64>();
     let nb: Vec<f64> = (0..next.modes.len()).map(|j| norm2(next.q(j))).collect();
-    // |s| of each mode once, not per pair (hypot was 3 % of a sweep).
+    // |s| of each mode once, not per pair (hypot per pair is 3 % of a sweep).
     let sb: Vec<f64> = next.modes.iter().map(|b| b.s.norm()).collect();
     prev.modes
         .iter()

@@ -1,5 +1,5 @@
-"""Python overheads against the Rust library and the CLI (issue 16;
-docs/performance.md, "Python"). A benchmark, not a test: it prints ratios.
+"""Python overheads against the Rust library and the CLI
+(docs/performance.md, "Python"). A benchmark, not a test: it prints ratios.
 
 Build both in release first:
     cargo build --release -p auxblade-cli

@@ -1,12 +1,13 @@
 //! The per-point work of a sweep allocates almost nothing: refilling the
-//! rows and the damped kernel reuse the worker's scratch (issue "Sweeps":
-//! reuse workspaces, allocate nothing per point); the undamped kernel
-//! allocates only inside nalgebra's symmetric eigen solver, which replaced
-//! a hand-written one (issue 11); and a whole point, results included,
-//! costs three allocations more (its values, modes and eigenvector buffer). (The damped reduction sizes one workspace per
-//! uncoupled block at a worker's first point; that is not per point.) Counted by a global allocator that counts the
-//! allocations of the calling thread only, so other tests running
-//! beside these do not disturb the count.
+//! rows and the damped kernel reuse the worker's scratch; the undamped
+//! kernel allocates only inside nalgebra's symmetric eigen solver, above
+//! the fixed-size orders 2..=10 (the paper blade's blocks are fixed-size);
+//! and a whole point, results included, costs three allocations more (its
+//! values, modes and eigenvector buffer). (The damped reduction sizes one
+//! workspace per uncoupled block at a worker's first point; that is not per
+//! point.) Counted by a global allocator that counts the allocations of the
+//! calling thread only, so other tests running beside these do not disturb
+//! the count.
 
 use auxblade::modal::Options;
 use auxblade::model::structural::StructuralModel;
@@ -62,7 +63,7 @@ fn set(path: &str) -> ConstraintSet {
 const OMEGAS: [f64; 4] = [0.0, 12.0, 29.95, 41.9];
 
 /// Allocations of one warm `SymmetricEigen::solve` of order `m`: nalgebra's
-/// matrices, which the undamped kernel now calls (a hand-written tred2/tql2
+/// matrices, which the undamped kernel calls (a hand-written tred2/tql2
 /// was not 1.5× faster; auxblade_dense::symmetric_eigen). None for the
 /// fixed-size orders 2..=10.
 fn symmetric_eigen_allocations(m: usize, vectors: bool) -> usize {

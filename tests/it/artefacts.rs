@@ -1,5 +1,5 @@
-//! The roots that damped natural conditions add to Eq. (28) (issue 12,
-//! item 2): identified by their sensitivity to R2, not by their size;
+//! The roots that damped natural conditions add to Eq. (28): identified by
+//! their sensitivity to R2, not by their size;
 //! labelled, and kept out of sweeps by default. References: the exact
 //! torsion bar with a root spring and damper (Table 1's case) and the
 //! artefacts' own scaling with c.
@@ -42,7 +42,7 @@ fn table1_has_exactly_one_artefact_per_damped_row_at_every_damping() {
             assert!((got - e.s).norm() <= 2e-2 * e.s.norm(), "c = {c}, torsion mode {}: {got} vs exact {}", i + 1, e.s);
         }
     }
-    // The issue's report: −1370.8 ± 411.7i at c = 100, and 1/c scaling.
+    // −1370.8 ± 411.7i at c = 100, and 1/c scaling.
     let at = |c: f64| artefacts(&solve(&m, &set, &[("c_theta", c)]).modes)[0];
     let a100 = at(100.0);
     assert!((a100[0] + 1370.8).abs() < 0.1 && (a100[1] - 411.74).abs() < 0.01, "{a100:?}");

@@ -1,4 +1,4 @@
-//! Blade model against analytic references (issue 3).
+//! Blade model against analytic references.
 //!
 //! Every expected value here is computed independently of the code under
 //! test (closed-form beam/rod theory, published coefficients), never a
@@ -349,9 +349,9 @@ fn taper(p0: SectionProps, x: f64, l: f64) -> SectionProps {
 
 #[test]
 fn many_stations_describe_the_same_taper_as_three() {
-    // Issue #12, item 9: model assembly was quadratic in the station count (a
-    // linear scan per quadrature point; 16 000 stations took 5 s, now 0.8 s,
-    // measured by hand with the release binary and not asserted here). A
+    // Model assembly bisects for each quadrature point's interval (a linear
+    // scan is quadratic in the station count: 5 s at 16 000 stations against
+    // 0.8 s, measured by hand with the release binary, not asserted here). A
     // linear taper given by 3 stations or by 4 001 is the same function, so the
     // interpolated properties agree at arbitrary points and the matrices agree
     // to quadrature accuracy.
@@ -625,9 +625,9 @@ fn odd_toml_never_panics() {
 
 #[test]
 fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
-    // Issue #13, item 5: the cap was 30 functions per series. On the tapered
+    // The basis keeps converging past 30 functions per series. On the tapered
     // example blade, against the FE model at 400 elements, the first three
-    // flap modes go 2e-3 (5) → 5e-7 (30) → 2e-8 (60): the cap is now 60.
+    // flap modes go 2e-3 (5) → 5e-7 (30) → 2e-8 (60).
     use auxblade::reference::fe::{fe_modes, Family as FeFamily, FeRoot};
     let tab = Blade::from_path(std::path::Path::new("examples/blades/tabulated.toml")).unwrap();
     let fe = fe_modes(&tab, &FeRoot::clamped(), 400).unwrap();

@@ -1,4 +1,4 @@
-//! Per-mode discretisation error estimates (issue 13, item 5): the change
+//! Per-mode discretisation error estimates: the change
 //! against a solve with more coordinates, measured here against the error
 //! itself: the distance to a converged reference (the 60-per-series solve,
 //! checked against the FE model elsewhere, and the FE model directly).

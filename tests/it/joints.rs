@@ -1,4 +1,4 @@
-//! Joints anywhere on the blade (issue 14): outboard hinges and pitch
+//! Joints anywhere on the blade: outboard hinges and pitch
 //! joints, written as text, against exact solutions and against the FE
 //! reference with released DOFs (double nodes, `FeOptions::joints`), which
 //! shares no code with the enriched basis.

@@ -96,7 +96,7 @@ at x = L:
     )
 }
 
-/// Joints (issue 14): the sugar, the plain forms and sided quantities, at a
+/// Joints: the sugar, the plain forms and sided quantities, at a
 /// station that is a parameter.
 fn joints() -> (ConstraintSet, ConstraintSet) {
     both!(

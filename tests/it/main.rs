@@ -15,7 +15,7 @@ mod common;
 mod eigen_methods;
 #[cfg(feature = "text")]
 mod error_estimate;
-/// Joints anywhere on the blade (issue 14).
+/// Joints anywhere on the blade.
 #[cfg(feature = "text")]
 mod joints;
 #[cfg(feature = "text")]
@@ -29,12 +29,12 @@ mod paper_rows;
 mod paper_table1;
 #[cfg(feature = "text")]
 mod point_mass;
-/// Real blades through the BModes and ElastoDyn readers (issue 13).
+/// Real blades through the BModes and ElastoDyn readers.
 #[cfg(feature = "text")]
 mod real_blades;
 #[cfg(feature = "text")]
 mod reference;
-/// Time, frequency and periodic response (issue 15).
+/// Time, frequency and periodic response.
 #[cfg(feature = "text")]
 mod response;
 #[cfg(feature = "text")]
@@ -47,8 +47,8 @@ mod shapes;
 mod stiff_springs;
 #[cfg(feature = "text")]
 mod sweep;
-/// Pretwist and cg offsets against the FE reference (issue 13, item 2).
-/// The tip body and the tension-centre offset (issue 13).
+/// Pretwist and cg offsets against the FE reference.
+/// The tip body and the tension-centre offset.
 #[cfg(feature = "text")]
 mod tip_body;
 #[cfg(feature = "text")]

@@ -1,4 +1,4 @@
-//! Point masses on a rotating blade (issue 13, item 1): `mass M on w` (and
+//! Point masses on a rotating blade: `mass M on w` (and
 //! on v) carries its centrifugal tension inboard and, in the plane of
 //! rotation, its softening. References: Bir (2010), Table 5 (uniform
 //! cantilever with a tip mass, nondimensional), and the in-project FE model

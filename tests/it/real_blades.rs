@@ -1,4 +1,4 @@
-//! Real blades (issue 13, items 3 and 4): the BModes and ElastoDyn readers
+//! Real blades: the BModes and ElastoDyn readers
 //! on the NREL 5MW, IEA-3.4-130 and IEA-15-240 blades of tests/data/,
 //! against pyBmodes 1.19.1 results recorded once (provenance below) and
 //! against the in-project FE reference.
@@ -237,7 +237,7 @@ fn hz(blade: &Blade, root: &str) -> Vec<f64> {
 
 #[test]
 fn reference_blades_match_converged_pybmodes_within_1e_4() {
-    // The issue's target: within 1e-4 of converged pyBmodes on the first
+    // The target: within 1e-4 of converged pyBmodes on the first
     // six modes, at rated speed and at 0 rpm, twist on, precone 0 on both
     // sides. 80 per series: the IEA-3.4 blade's fifth mode (flap) converges
     // slowly in the smooth basis (8.7e-5 off at 60, 4.2e-5 at 80).

@@ -1,4 +1,4 @@
-//! Time, frequency and periodic response (issue 15, docs/response.md),
+//! Time, frequency and periodic response (docs/response.md),
 //! against exact solutions (Euler–Bernoulli receptance and static
 //! deflection, the exact torsion bar, the free decay of an eigenvalue), an
 //! independent integration (coordinate elimination through the null space
@@ -482,7 +482,7 @@ fn probes_compile_with_sides_rates_and_parameters() {
 }
 
 // ---------------------------------------------------------------------
-// Nonlinear conditions and loads (issue 15).
+// Nonlinear conditions and loads.
 
 /// The decay law of ẍ + ω²x + c|ẋ|ẋ = 0 by equivalent linearization:
 /// A(t) = A0 / (1 + (4/3π) c ω A0 t).

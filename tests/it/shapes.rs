@@ -1,4 +1,4 @@
-//! Complex mode shapes of damped modes (issue 12, item 12) against the FE
+//! Complex mode shapes of damped modes against the FE
 //! reference (`auxblade::reference::fe`, Hermite beam elements with root
 //! springs and dampers, no shared code with the modal path). Both shapes have
 //! an arbitrary complex scale, so each is divided by its own tip value; what

@@ -1,4 +1,4 @@
-//! Root springs from 1e-6 to 1e300 on every family (issue 12, item 1):
+//! Root springs from 1e-6 to 1e300 on every family:
 //! against the in-project FE reference up to 1e12, and above it against the
 //! limit of the same blade with the spring's quantity constrained to zero.
 //! Three forms: the spring as a load only, the spring in both places (load

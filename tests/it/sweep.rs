@@ -399,7 +399,7 @@ fn refill_writes_exactly_the_rows_of_assemble() {
 
 #[test]
 fn a_parameter_used_as_a_rate_carries_its_unit() {
-    // For plot axis labels (issue 12, item 13): the unit of a parameter that
+    // For plot axis labels: the unit of a parameter that
     // is a whole spring, damper or mass rate.
     let src = "param k = 1\nparam kt = 2\nparam c = 3\nparam cw = 4\nparam mt = 5\nparam j = 6\nparam mixed = 7\nparam free = 8\n\
                at x = 0:\n  spring k on w'; spring 2*kt on w\n  damper c on phi; damper -cw on v\n  mass mt on v; mass j on phi\n\

@@ -1,6 +1,6 @@
-//! The tip body of a blade file (issue 13, item 1: BModes' tip-mass block):
-//! a mass with chordwise, flapwise and axial offsets and its own pitch, flap
-//! and lag inertias, and the tension-centre offset (item 2). References:
+//! The tip body of a blade file (BModes' tip-mass block): a mass with
+//! chordwise, flapwise and axial offsets and its own pitch, flap and lag
+//! inertias, and the tension-centre offset. References:
 //!
 //! * the exact clamped–free beam and shaft with the body at the tip (a
 //!   transcendental frequency equation solved here by bisection, sharing

@@ -1,5 +1,5 @@
-//! Structural twist, inertial twist and the centre-of-mass offset (issue 13,
-//! item 2) against the in-project FE reference extended with the same
+//! Structural twist, inertial twist and the centre-of-mass offset against
+//! the in-project FE reference extended with the same
 //! energies (`reference::fe`, which shares no code with the modal path).
 
 use crate::common::*;

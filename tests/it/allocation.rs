@@ -175,7 +175,7 @@ fn a_whole_sweep_point_costs_three_allocations_plus_the_eigen_solvers() {
             assert!(r.modes.len() >= 10 && r.q.len() == r.modes.len() * model.n(), "{file} point {p}");
             // The axis moves one block: the lag block keeps its eigenpairs
             // under d3 (and at d3 = 0 the torsion block too, as it was at
-            // the first pass's d3 = 0), flap and torsion theirs under the
+            // the warm-up loop's d3 = 0), flap and torsion theirs under the
             // lag damper.
             let eig = if sets.is_empty() {
                 let (parts, kept) = if p == 0 { (3, 2) } else { (2, 1) };

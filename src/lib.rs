@@ -23,6 +23,9 @@
 //! - [`sweep`]: design sweeps over parameter grids and mode tracking;
 //! - [`response`]: time response (generalized-α), frequency and periodic
 //!   response, and probes (issue 15);
+//! - [`front`]: the front-end layer: a problem description and requests
+//!   → reports and typed notices, one [`Error`] (what every caller solves
+//!   and reports);
 //! - [`study`]: a whole problem, blade + conditions + overrides → modes,
 //!   with warnings returned as values;
 //! - [`reference`](mod@reference): independent reference solutions (finite elements, the
@@ -36,6 +39,8 @@
 extern crate self as auxblade;
 
 pub mod constraints;
+pub mod error;
+pub mod front;
 pub mod modal;
 pub mod model;
 pub mod reference;
@@ -45,5 +50,6 @@ pub mod sweep;
 
 pub use auxblade_macros::{constraint, include_constraints};
 pub use constraints::ConstraintSet;
+pub use error::Error;
 pub use model::Blade;
 pub use study::Study;

@@ -43,6 +43,23 @@ impl StudyWarning {
     /// (`NAME:LINE:COL: …`), as every front end shows it (the command line
     /// prefixes `warning: `).
     pub fn describe(&self, set: &ConstraintSet) -> String {
+        self.describe_named(&set.name, self.on_joint(set))
+    }
+
+    /// Whether the warning is a negative rate on a joint's jump.
+    pub fn on_joint(&self, set: &ConstraintSet) -> bool {
+        match self {
+            StudyWarning::NegativeRate(r) => matches!(
+                set.conditions[r.condition].kind,
+                crate::constraints::ConditionKind::Load { target } if target.side == crate::constraints::Side::Jump
+            ),
+            _ => false,
+        }
+    }
+
+    /// [`Self::describe`] for the set named `name`, with `on_joint` from
+    /// [`Self::on_joint`].
+    pub fn describe_named(&self, name: &str, on_joint: bool) -> String {
         match self {
             StudyWarning::Dropped(d) => {
                 let o = &d.origin;
@@ -51,23 +68,21 @@ impl StudyWarning {
                 } else {
                     "is satisfied by the basis (its row of [R1 R2] is zero)"
                 };
-                format!("{}:{}:{}: `{}` {why} and was dropped", set.name, o.line, o.col, o.text)
+                format!("{name}:{}:{}: `{}` {why} and was dropped", o.line, o.col, o.text)
             }
             StudyWarning::NegativeRate(r) => {
                 let o = &r.origin;
                 // On a joint, the natural condition of the sugar holds the
                 // jump to the moment, which in a truncated series can hide
                 // the divergence a negative spring causes (docs/joints.md).
-                let joint = matches!(set.conditions[r.condition].kind, crate::constraints::ConditionKind::Load { target } if target.side == crate::constraints::Side::Jump);
                 format!(
-                    "{}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade{}",
-                    set.name,
+                    "{name}:{}:{}: `{}`: negative {} rate ({}) may destabilise the blade{}",
                     o.line,
                     o.col,
                     o.text,
                     r.what,
                     auxblade_grammar::diag::fmt_g(r.rate),
-                    if joint {
+                    if on_joint {
                         "; on a joint, its natural condition can hide a divergence in a truncated series: compare with the bare `release` form and more coordinates"
                     } else {
                         ""
@@ -83,8 +98,7 @@ impl StudyWarning {
                 };
                 let hinges = if names.len() == 1 { "hinge" } else { "hinges" };
                 format!(
-                    "{}: nothing restrains {list} at the root, so the conditions imply free {list} {hinges} there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0` at x = 0 (examples/constraints/cantilever.aux)",
-                    set.name
+                    "{name}: nothing restrains {list} at the root, so the conditions imply free {list} {hinges} there (x = 0); a hingeless (cantilever) blade needs `v' = 0`, `w' = 0` and `phi = 0` at x = 0 (examples/constraints/cantilever.aux)"
                 )
             }
         }

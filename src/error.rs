@@ -1,0 +1,174 @@
+//! The one error of the front-end layer: every way a problem description
+//! or a request can fail, with [`From`] over the stages' own errors
+//! (diffsol's pattern). Messages name no front-end option: [`Error::help`]
+//! gives the hint in a front end's own terms ([`Dialect`]), and
+//! [`Error::origin`] the place in a file, where there is one.
+
+use crate::constraints::Origin;
+use crate::front::dialect::{Dialect, Entry, Opt};
+use crate::model::blade::BladeError;
+use crate::study::StudyError;
+use std::path::PathBuf;
+
+/// A place in a file: 1-based line and column (0 when there is none).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Location {
+    pub file: String,
+    pub line: usize,
+    pub col: usize,
+}
+
+/// What is wrong with a parameter override.
+#[derive(Debug, Clone, PartialEq)]
+pub enum OverrideProblem {
+    /// A unit is written on a parameter declared without one (at `line`).
+    UnitOnUnitless { line: usize },
+    /// The rotor speed is negative or not finite.
+    BadRotorSpeed,
+    /// The value is not finite.
+    NonFinite,
+}
+
+/// What is wrong with a request, before anything is solved.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RequestProblem {
+    /// Automatic coordinates need the count of modes to converge.
+    AutoNeedsCount,
+    /// A tolerance without automatic coordinates.
+    TolWithoutAuto,
+    /// Coordinates per series outside 1 to the cap.
+    CoordinatesRange { given: usize, max: usize },
+    /// A listed mode that does not exist (1-based).
+    NoSuchMode { given: usize, listed: usize },
+}
+
+/// Why a problem could not be loaded or a request answered.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Error {
+    /// A file could not be read.
+    #[error("cannot read `{}`: {message}", path.display())]
+    Read { path: PathBuf, message: String },
+    /// A blade file is malformed or holds what is not modelled.
+    #[error("{}: {}", path.display(), error.message)]
+    Blade { path: PathBuf, error: Box<BladeError> },
+    /// The conditions do not compile; `diagnostics` are located in `text`.
+    #[error("{name}: {} error(s) in the conditions", diagnostics.0.len())]
+    Conditions { name: String, text: String, diagnostics: auxblade_grammar::Diagnostics },
+    /// No conditions were given and the blade implies none.
+    #[error("no conditions: the blade file implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)")]
+    NoConditions,
+    /// A condition or load is nonlinear in field quantities where a linear
+    /// system is solved; `count` of them in all.
+    #[error("{name}:{}:{}: `{}` is nonlinear in field quantities, and this command solves a linear system", origin.line, origin.col, origin.text.trim())]
+    Nonlinear { name: String, origin: Origin, count: usize },
+    /// A parameter override that cannot be used; `text` is the override as
+    /// the user wrote it (`d3=45deg`).
+    #[error("`{text}`: {}", override_message(name, problem))]
+    Override { name: String, text: String, problem: OverrideProblem },
+    /// The study could not be built or solved; `name` and `text` are the
+    /// conditions', `dependent` the origins of dependent rows.
+    #[error("{name}: {error}")]
+    Study { name: String, text: String, error: Box<StudyError>, dependent: Vec<Origin> },
+    /// A request that cannot be answered as given.
+    #[error("{}", request_message(problem))]
+    Request { problem: RequestProblem },
+}
+
+fn override_message(name: &str, p: &OverrideProblem) -> String {
+    match p {
+        OverrideProblem::UnitOnUnitless { line } => format!("`{name}` is declared without a unit (line {line}), so its values take none"),
+        OverrideProblem::BadRotorSpeed => "the rotor speed must be a finite value ≥ 0 rpm".into(),
+        OverrideProblem::NonFinite => "values must be finite".into(),
+    }
+}
+
+fn request_message(p: &RequestProblem) -> String {
+    match p {
+        RequestProblem::AutoNeedsCount => {
+            "automatic coordinates need the count of modes to converge: the top modes of a series never do".into()
+        }
+        RequestProblem::TolWithoutAuto => "a tolerance is the target of automatic coordinates".into(),
+        RequestProblem::CoordinatesRange { given, max } => format!("{given} coordinates per series: from 1 to {max}"),
+        RequestProblem::NoSuchMode { given, listed } => format!("mode {given}: there are {listed} modes (1..={listed})"),
+    }
+}
+
+impl Error {
+    /// Where in a file the error is, when it has a place.
+    pub fn origin(&self) -> Option<Location> {
+        match self {
+            Error::Blade { path, error } if error.line > 0 => Some(Location {
+                file: error.file.as_deref().unwrap_or(path).display().to_string(),
+                line: error.line as usize,
+                col: error.col as usize,
+            }),
+            Error::Nonlinear { name, origin, .. } => Some(Location { file: name.clone(), line: origin.line, col: origin.col }),
+            Error::Study { name, error, .. } => match &**error {
+                StudyError::Assemble(a) => a.origin().map(|o| Location { file: name.clone(), line: o.line, col: o.col }),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
+    /// The message with the hint in the terms of `d`, as one text (no
+    /// level prefix): what a front end without located rendering shows.
+    pub fn describe(&self, d: &dyn Dialect) -> String {
+        let head = match self {
+            Error::NoConditions => format!(
+                "{} is required: the blade file implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)",
+                d.option(Opt::Aux, Some("FILE"))
+            ),
+            Error::Override { name, text, problem } => {
+                let head = format!("`{}`: {}", d.option(Opt::Set, Some(text)), override_message(name, problem));
+                match problem {
+                    OverrideProblem::UnitOnUnitless { .. } => {
+                        let value = text.split_once('=').map_or("", |(_, v)| v);
+                        let bare = value.trim().trim_end_matches("deg").trim_end_matches("rad").trim();
+                        format!("{head}: write `{}`", d.option(Opt::Set, Some(&format!("{name}={bare}"))))
+                    }
+                    _ => head,
+                }
+            }
+            Error::Request { problem } => match problem {
+                RequestProblem::AutoNeedsCount => format!(
+                    "{} needs {}, the modes to converge: the top modes of a series never do",
+                    d.option(Opt::Coordinates, Some("auto")),
+                    d.option(Opt::Count, Some("N"))
+                ),
+                RequestProblem::TolWithoutAuto => {
+                    format!("{} is the target of {}; give both", d.option(Opt::Tol, None), d.option(Opt::Coordinates, Some("auto")))
+                }
+                RequestProblem::NoSuchMode { given, listed } => {
+                    format!("{}: there are {listed} modes (1..={listed})", d.option(Opt::Mode, Some(&given.to_string())))
+                }
+                p => request_message(p),
+            },
+            e => e.to_string(),
+        };
+        match self.help(d) {
+            Some(h) => format!("{head}\nhelp: {h}"),
+            None => head,
+        }
+    }
+
+    /// A hint, in the terms of `d`.
+    pub fn help(&self, d: &dyn Dialect) -> Option<String> {
+        match self {
+            Error::Nonlinear { count, .. } => Some(format!(
+                "give {} to use its linearization about the undeformed state (Q = 0), or run {}, which solves it as written{}",
+                d.option(Opt::Linearize, None),
+                d.entry(Entry::Simulate),
+                if *count > 1 { format!(" ({count} nonlinear statements in all)") } else { String::new() }
+            )),
+            Error::Blade { error, .. } => error.hint.clone(),
+            _ => None,
+        }
+    }
+}
+
+impl From<RequestProblem> for Error {
+    fn from(problem: RequestProblem) -> Error {
+        Error::Request { problem }
+    }
+}

@@ -1,0 +1,46 @@
+//! How a front end names its options and commands, so that a hint in a
+//! library message reads in the caller's terms: `--coordinates 60` on the
+//! command line, `coordinates=60` in Python. The library's messages name
+//! an [`Opt`] and never a flag; each front end implements [`Dialect`].
+
+/// An option a hint may point the user to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Opt {
+    /// The conditions file or text.
+    Aux,
+    /// A parameter override (`NAME=VALUE`).
+    Set,
+    /// A blade-file field to drop with a warning.
+    Ignore,
+    /// Solve a nonlinear set's linearization about rest.
+    Linearize,
+    /// Coordinates per series (`N` or `auto`).
+    Coordinates,
+    /// The tolerance of automatic coordinates.
+    Tol,
+    /// How many modes to list or keep.
+    Count,
+    /// List the artefact roots of damped natural conditions.
+    ShowArtefacts,
+    /// The eigen method.
+    Method,
+    /// A mode, as listed (from 1).
+    Mode,
+}
+
+/// A command or entry point a hint may name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Entry {
+    /// The time response (`auxblade simulate`, `Model.simulate`).
+    Simulate,
+}
+
+/// A front end's names for options and entry points.
+pub trait Dialect {
+    /// Option `o` as the user writes it, with `value` when given:
+    /// `--coordinates 60` / `coordinates=60`; alone, the option itself:
+    /// `--show-artefacts` / `show_artefacts=True`.
+    fn option(&self, o: Opt, value: Option<&str>) -> String;
+    /// An entry point as the user calls it: `` `auxblade simulate` ``.
+    fn entry(&self, e: Entry) -> String;
+}

@@ -1,0 +1,23 @@
+//! The front-end layer: what to solve and what to report, decided once
+//! for every caller. The command line and the Python bindings turn their
+//! arguments into a [`Problem`] and a request, and render what comes back:
+//! a report, its [`Notice`]s (each with [`Notice::describe`]) and, on
+//! failure, one [`crate::Error`]. Hints name options through a front end's
+//! [`Dialect`], never a flag.
+//!
+//! - [`problem`]: the problem description and its loading into a
+//!   [`crate::Study`];
+//! - [`modes`]: the modes request (count, automatic coordinates, error
+//!   estimates) and its report;
+//! - [`notice`]: every warning and note, typed;
+//! - [`dialect`]: how a front end names its options.
+
+pub mod dialect;
+pub mod modes;
+pub mod notice;
+pub mod problem;
+
+pub use dialect::{Dialect, Entry, Opt};
+pub use modes::{ModesReport, ModesRequest};
+pub use notice::{Level, Notice};
+pub use problem::{BladeSource, Conditions, Loaded, Override, Problem, ValueUnit};

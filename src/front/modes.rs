@@ -1,0 +1,174 @@
+//! A modes request and its report: which modes are listed, their error
+//! estimates, the refinement of automatic coordinates, and the notices of
+//! the solve. Every front end lists, numbers and estimates modes this way.
+
+use crate::error::{Error, RequestProblem};
+use crate::front::notice::Notice;
+use crate::front::problem::study_error;
+use crate::modal::{Kind, Method, Mode, Solution};
+use crate::model::blade::Coordinates;
+use crate::study::{instability_unresolved, ErrorEstimates, Study};
+
+/// The tolerance of automatic coordinates when none is given.
+pub const DEFAULT_TOL: f64 = 1e-4;
+
+/// What to list.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ModesRequest {
+    /// The first `count` listed modes (None: all).
+    pub count: Option<usize>,
+    /// Grow the series until every listed mode's estimate is within the
+    /// tolerance (needs [`Self::count`]).
+    pub auto: bool,
+    /// The tolerance of [`Self::auto`] ([`DEFAULT_TOL`] when None).
+    pub tol: Option<f64>,
+    /// Also list the artefact roots of damped natural conditions.
+    pub show_artefacts: bool,
+}
+
+/// The answer to a [`ModesRequest`].
+#[derive(Debug, Clone)]
+pub struct ModesReport {
+    /// The study solved last (with the coordinates automatic refinement
+    /// reached).
+    pub study: Study,
+    /// The listed modes, numbered from 1 in this order.
+    pub modes: Vec<Mode>,
+    /// The error estimate of each listed mode (None: no partner in the
+    /// finer solve, or no finer solve).
+    pub estimates: Vec<Option<f64>>,
+    /// The coordinates of the estimate's finer solve.
+    pub refined: Option<Coordinates>,
+    /// Why the estimate's finer solve failed, when it did.
+    pub estimate_failed: Option<String>,
+    pub method: Method,
+    /// The notices of the solve, in the order they are shown.
+    pub notices: Vec<Notice>,
+}
+
+/// Whether a mode is listed (numbered, counted, returned): a blade mode,
+/// or an artefact root with `show_artefacts`.
+pub fn is_listed(m: &Mode, show_artefacts: bool) -> bool {
+    show_artefacts || m.kind == Kind::Blade
+}
+
+/// The index in `sol.modes` of listed mode `k` (from 1).
+pub fn listed_index(sol: &Solution, k: usize, show_artefacts: bool) -> Result<usize, Error> {
+    let listed: Vec<usize> = (0..sol.modes.len()).filter(|&i| is_listed(&sol.modes[i], show_artefacts)).collect();
+    k.checked_sub(1)
+        .and_then(|i| listed.get(i).copied())
+        .ok_or(Error::Request { problem: RequestProblem::NoSuchMode { given: k, listed: listed.len() } })
+}
+
+/// The notice of artefact roots that are not listed, if any.
+pub fn hidden_artefacts(modes: &[Mode], show_artefacts: bool) -> Option<Notice> {
+    let roots: Vec<[f64; 2]> = modes.iter().filter(|m| m.kind == Kind::Artefact).map(|m| m.eigenvalue).collect();
+    (!show_artefacts && !roots.is_empty()).then_some(Notice::HiddenArtefacts { roots })
+}
+
+/// Solve `study`, rendering its error with its conditions.
+pub fn solve(study: &Study) -> Result<Solution, Error> {
+    study.solve().map_err(|e| study_error(&study.set, e))
+}
+
+impl ModesRequest {
+    /// Check the request before anything is solved.
+    pub fn validate(&self) -> Result<(), Error> {
+        if self.auto && self.count.is_none() {
+            return Err(RequestProblem::AutoNeedsCount.into());
+        }
+        if self.tol.is_some() && !self.auto {
+            return Err(RequestProblem::TolWithoutAuto.into());
+        }
+        Ok(())
+    }
+
+    /// Solve `study`, estimate each mode's error by a finer solve
+    /// ([`Study::error_estimates`]), and with [`Self::auto`] grow the series
+    /// ([`Study::refined`]) until the listed modes meet the tolerance or the
+    /// cap is reached.
+    pub fn run(&self, study: Study) -> Result<ModesReport, Error> {
+        self.validate()?;
+        let tol = self.tol.unwrap_or(DEFAULT_TOL);
+        let mut notices = Vec::new();
+        let mut p = study;
+        let (mut sol, mut est, mut failed) = solve_and_estimate(&p)?;
+        if self.auto {
+            // A mode with no partner in the finer solve counts as not
+            // converged.
+            let mut last: Option<(usize, f64)> = None;
+            loop {
+                let e: Vec<Option<f64>> = self.listed(&sol, est.as_ref()).into_iter().map(|(_, e)| e).collect();
+                let worst = e.iter().map(|e| e.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
+                if worst <= tol {
+                    break;
+                }
+                if e.iter().any(Option::is_some) {
+                    last = Some((p.blade.coordinates.flap, worst));
+                }
+                let Some(next) = Study::refined(p.blade.coordinates) else {
+                    notices.push(Notice::AutoNotConverged { listed: e.len(), tol, cap: Coordinates::MAX_PER_SERIES, last });
+                    break;
+                };
+                p = p.with_coordinates(next).map_err(|e| study_error(&p.set, e))?;
+                (sol, est, failed) = solve_and_estimate(&p)?;
+            }
+        }
+        notices.extend(sol.warnings.iter().cloned().map(Notice::Solve));
+        notices.extend(hidden_artefacts(&sol.modes, self.show_artefacts));
+        let rows = self.listed(&sol, est.as_ref());
+        // An instability within the mode's estimated error is not resolved.
+        let unresolved: Vec<(usize, f64, f64)> = rows
+            .iter()
+            .enumerate()
+            .filter_map(|(k, (m, e))| {
+                let abs = m.eigenvalue[0].hypot(m.eigenvalue[1]);
+                e.filter(|&e| instability_unresolved(m, e)).map(|e| (k + 1, m.eigenvalue[0], e * abs))
+            })
+            .collect();
+        if let Some(&first) = unresolved.first() {
+            notices.push(Notice::UnresolvedInstability {
+                modes: unresolved.iter().map(|u| u.0).collect(),
+                first,
+                per_series: p.blade.coordinates.flap,
+            });
+        }
+        if let Some(why) = &failed {
+            notices.push(Notice::EstimateFailed(why.clone()));
+        }
+        let (modes, estimates) = rows.into_iter().map(|(m, e)| (m.clone(), e)).unzip();
+        Ok(ModesReport {
+            refined: est.as_ref().map(|e| e.refined),
+            modes,
+            estimates,
+            estimate_failed: failed,
+            method: sol.method,
+            notices,
+            study: p,
+        })
+    }
+
+    /// The first [`Self::count`] listed modes of `sol` with their estimates.
+    fn listed<'m>(&self, sol: &'m Solution, est: Option<&ErrorEstimates>) -> Vec<(&'m Mode, Option<f64>)> {
+        let mut rows: Vec<(&Mode, Option<f64>)> = sol
+            .modes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| is_listed(m, self.show_artefacts))
+            .map(|(i, m)| (m, est.and_then(|e| e.per_mode.get(i).copied().flatten())))
+            .collect();
+        rows.truncate(self.count.unwrap_or(rows.len()));
+        rows
+    }
+}
+
+/// Solve, and estimate each mode's discretisation error by a solve with
+/// more coordinates (none at the cap). A failed finer solve leaves the
+/// modes standing without an estimate, and says why.
+fn solve_and_estimate(p: &Study) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error> {
+    let sol = solve(p)?;
+    match p.error_estimates(&sol) {
+        Ok(e) => Ok((sol, e, None)),
+        Err(e) => Ok((sol, None, Some(e.to_string()))),
+    }
+}

@@ -1,0 +1,213 @@
+//! Every warning and note a front end shows, as a typed value. Loading a
+//! problem ([`crate::front::Problem::load`]) and answering a request
+//! ([`crate::front::ModesRequest::run`]) return them in the order they are
+//! to be shown; [`Notice::describe`] gives the one line each front end
+//! prints, in its own terms ([`Dialect`]).
+
+use crate::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
+use crate::constraints::{Origin, Quantity};
+use crate::front::dialect::{Dialect, Opt};
+use crate::study::StudyWarning;
+use auxblade_grammar::diag::fmt_g;
+use std::path::PathBuf;
+
+/// How loud a notice is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Level {
+    /// Something that may make a result wrong or misleading.
+    Warning,
+    /// A fact about what was done.
+    Note,
+}
+
+impl Level {
+    /// `warning` or `note`, as the command line prefixes a line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Level::Warning => "warning",
+            Level::Note => "note",
+        }
+    }
+}
+
+/// How many lints of one kind are given before the rest are counted
+/// ([`Notice::LintsMore`]): a generated file with thousands of load-only
+/// springs would otherwise give as many notes.
+pub const LINTS_SHOWN: usize = 5;
+
+/// One warning or note.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Notice {
+    /// What a blade-file reader says of a file (a field dropped on request,
+    /// a fact such as the torsion it invents for ElastoDyn).
+    Reader { path: PathBuf, level: Level, text: String },
+    /// A field asked to be ignored that no refusal of the file names.
+    IgnoreUnmatched { path: PathBuf, name: String },
+    /// No conditions were given: the blade file's implied root conditions
+    /// (BModes `hub_conn`) are used; `summary` is their first line.
+    ImpliedRoot { path: PathBuf, summary: String },
+    /// Nonlinear conditions or loads replaced by their linearization about
+    /// the undeformed state.
+    Linearized { set: String, count: usize },
+    /// A warning of the assembly ([`StudyWarning`]); `on_joint` for a
+    /// negative rate on a joint's jump.
+    Assembly { set: String, warning: StudyWarning, on_joint: bool },
+    /// A spring or damper that does not act in both its places (Eq. 29).
+    Lint { set: String, lint: Lint },
+    /// Lints of one kind beyond the [`LINTS_SHOWN`] given.
+    LintsMore { set: String, level: Level, more: usize },
+    /// A rotary inertia at the free tip, where the basis carries no tip
+    /// moment ([`crate::Study::slow_tip_inertias`]).
+    SlowTipInertia { set: String, origin: Origin },
+    /// A sweep of a set with joints at a coarse series, which carries no
+    /// error estimate.
+    JointsCoarse { set: String, per_series: usize },
+    /// A sweep keeps only the lowest modes per point.
+    DefaultCount { kept: usize, of: usize },
+    /// Automatic coordinates stopped at the cap before the listed modes met
+    /// the tolerance; `last` is the finest (per series, worst estimate)
+    /// with any estimate.
+    AutoNotConverged { listed: usize, tol: f64, cap: usize, last: Option<(usize, f64)> },
+    /// A warning of the eigen solve ([`crate::modal::Solution::warnings`]).
+    Solve(String),
+    /// Artefact roots of damped natural conditions that are not listed
+    /// (`s` of each).
+    HiddenArtefacts { roots: Vec<[f64; 2]> },
+    /// Modes reported unstable whose Re s is within their estimated error
+    /// ([`crate::study::instability_unresolved`]): listed numbers (from 1),
+    /// the first one's Re s and absolute error, and the series size.
+    UnresolvedInstability { modes: Vec<usize>, first: (usize, f64, f64), per_series: usize },
+    /// The finer solve of the error estimate failed: the modes stand, their
+    /// estimate is missing.
+    EstimateFailed(String),
+}
+
+impl Notice {
+    /// The notice's level.
+    pub fn level(&self) -> Level {
+        match self {
+            Notice::Reader { level, .. } | Notice::LintsMore { level, .. } => *level,
+            Notice::Lint { lint: Lint::LoadOnly { .. }, .. } => Level::Note,
+            Notice::ImpliedRoot { .. }
+            | Notice::Linearized { .. }
+            | Notice::JointsCoarse { .. }
+            | Notice::DefaultCount { .. }
+            | Notice::HiddenArtefacts { .. } => Level::Note,
+            _ => Level::Warning,
+        }
+    }
+
+    /// The notice as one line (without its level), located where it has a
+    /// place (`FILE:LINE:COL: …`), hints in the terms of `d`.
+    pub fn describe(&self, d: &dyn Dialect) -> String {
+        match self {
+            Notice::Reader { path, text, .. } => format!("{}: {text}", path.display()),
+            Notice::IgnoreUnmatched { path, name } => format!(
+                "{}: `{}` matched no refused field of this file (the names are those the refusals give, e.g. `precone`, `tc_offst`, `BldFlDmp`)",
+                path.display(),
+                d.option(Opt::Ignore, Some(name))
+            ),
+            Notice::ImpliedRoot { path, summary } => {
+                format!("no {}: using the root conditions {} implies ({summary})", d.option(Opt::Aux, None), path.display())
+            }
+            Notice::Linearized { set, count } => format!(
+                "{set}: {count} nonlinear condition(s) or load(s) replaced by their linearization about the undeformed state ({})",
+                d.option(Opt::Linearize, None)
+            ),
+            Notice::Assembly { set, warning, on_joint } => warning.describe_named(set, *on_joint),
+            Notice::Lint { set, lint } => lint_text(set, lint),
+            Notice::LintsMore { set, more, .. } => format!("{set}: … and {more} more like the {LINTS_SHOWN} above"),
+            Notice::SlowTipInertia { set, origin: o } => format!(
+                "{set}:{}:{}: `{}` puts a rotary inertia at the free tip, where the basis carries no tip moment (zero curvature of v and w, zero twist rate of phi there): the modes it moves converge only as ~1/N (a flap-slope inertia is 2 % off, a tip disk 0.6 %, at 30 coordinates per series) and their error estimate is several times too small; give it as the blade file's [tip_mass] (pitch_inertia, flap_inertia, lag_inertia), whose basis gets tip functions (docs/blade.md, \"Point masses in rotation\"), or compare {}",
+                o.line,
+                o.col,
+                o.text,
+                d.option(Opt::Coordinates, Some("60"))
+            ),
+            Notice::JointsCoarse { set, per_series } => format!(
+                "{set}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md): \
+                 sweeps carry no error estimate, so use a blade file with [coordinates] of 10 or more, and `modes` at a few points to see the error"
+            ),
+            Notice::DefaultCount { kept, of } => {
+                format!("keeping the lowest {kept} of {of} modes per point ({} for more or fewer)", d.option(Opt::Count, Some("N")))
+            }
+            Notice::AutoNotConverged { listed, tol, cap, last } => {
+                let at = match last {
+                    Some((n, w)) if w.is_finite() => format!("; the worst error estimate was {w:.1e} at {n} per series"),
+                    _ => "; some listed modes had no partner in the finer solve (their count or order changed)".to_string(),
+                };
+                format!(
+                    "{}: the first {listed} modes did not reach {} by the cap of {cap} coordinates per series{at}",
+                    d.option(Opt::Coordinates, Some("auto")),
+                    d.option(Opt::Tol, Some(&format!("{tol:e}")))
+                )
+            }
+            Notice::Solve(text) => text.clone(),
+            Notice::HiddenArtefacts { roots } => {
+                let roots: Vec<String> = roots
+                    .iter()
+                    .map(|s| if s[1] == 0.0 { format!("{:.4}", s[0]) } else { format!("{:.4} ± {:.4}i", s[0], s[1].abs()) })
+                    .collect();
+                format!(
+                    "{} root(s) that the damped natural conditions add to Eq. (28) are not blade modes and are not listed ({}); {} lists them (docs/verification.md)",
+                    roots.len(),
+                    roots.join(", "),
+                    d.option(Opt::ShowArtefacts, None)
+                )
+            }
+            Notice::UnresolvedInstability { modes, first: (k, re, err), per_series } => format!(
+                "mode(s) {} are reported unstable, but Re s is within the estimated discretisation error (mode {k}: Re s = {re:.2e}, error ≈ {err:.2e}): \
+                 the sign of their damping, and so the instability, is not resolved at {per_series} coordinates per series; \
+                 solve with more ({}, or {} {})",
+                modes.iter().map(ToString::to_string).collect::<Vec<_>>().join(", "),
+                d.option(Opt::Coordinates, Some("N")),
+                d.option(Opt::Coordinates, Some("auto")),
+                d.option(Opt::Tol, Some("T"))
+            ),
+            Notice::EstimateFailed(why) => format!("no error estimate: the solve with more coordinates failed: {why}"),
+        }
+    }
+}
+
+/// One line for a [`Lint`].
+fn lint_text(name: &str, l: &Lint) -> String {
+    let what = |q: &Quantity| if q.t_order == 1 { "damper" } else { "spring" };
+    match l {
+        Lint::NaturalOnly { constraint: o, quantity: q, rate, station } => {
+            let kind = what(q);
+            let q0 = Quantity { t_order: 0, ..*q };
+            format!(
+                "{name}:{}:{}: `{}` holds a {kind} term on {q0} (rate {}) but no `{kind} … on {q0}` acts at x = {}: a {kind} only in its natural condition gives wrong physics (Table 1: 93 rad/s instead of 114.8) that drifts as coordinates are added; add `{kind} RATE on {q0}` at that station, or end the line with `# {ALLOW_NATURAL_ONLY}` where this is intended",
+                o.line,
+                o.col,
+                o.text,
+                fmt_g(*rate),
+                fmt_g(*station)
+            )
+        }
+        Lint::RatesDiffer { constraint, load, quantity: q, in_constraint, in_load } => {
+            let kind = what(q);
+            format!(
+                "{name}:{}:{}: `{}` holds a {kind} rate {} on {q}, but `{}` ({name}:{}:{}) has rate {}: a {kind} must act with the same rate in both places",
+                constraint.line,
+                constraint.col,
+                constraint.text,
+                fmt_g(*in_constraint),
+                load.text,
+                load.line,
+                load.col,
+                fmt_g(*in_load)
+            )
+        }
+        Lint::LoadOnly { load: o, quantity: q, station } => {
+            let kind = what(q);
+            format!(
+                "{name}:{}:{}: `{}` acts only as a load (no natural condition holds {q} at x = {}): it converges, but more slowly than with its natural condition beside it (Table 1's form, e.g. `M_x - k*phi = 0` for a {kind} on phi)",
+                o.line,
+                o.col,
+                o.text,
+                fmt_g(*station)
+            )
+        }
+    }
+}

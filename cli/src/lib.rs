@@ -17,6 +17,7 @@ pub mod cli;
 pub mod diagnostics;
 pub mod error;
 pub mod formats;
+pub mod load;
 pub mod output;
 pub mod paper;
 pub mod plot;

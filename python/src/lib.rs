@@ -19,12 +19,13 @@
 //! Every solve releases the GIL (`Python::detach`).
 
 use auxblade::constraints::ConstraintSet;
-use auxblade::modal::{self, Kind, Method, Options, Solution};
-use auxblade::model::readers::{read_blade, ReadOptions};
-use auxblade::model::Blade;
+use auxblade::front::problem::{BladeSource, Conditions, Override, Problem};
+use auxblade::front::{Dialect, Entry, ModesRequest, Notice, Opt};
+use auxblade::modal::{self, Kind, Method, Solution};
 use auxblade::response::{self, Initial, Probe, SimulateOptions};
 use auxblade::study::{Study, StudyError};
 use auxblade::sweep::{Axis, Grid, RunOptions, Spec, Sweep, Written};
+use auxblade::Error;
 use num_complex::Complex64;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::exceptions::PyRuntimeError;
@@ -79,37 +80,117 @@ fn plain_error(py: Python<'_>, file: &str, message: impl Into<String>) -> PyErr 
     input_error(py, vec![(file.to_string(), 0, 0, message.into())])
 }
 
-/// A [`StudyError`] located at the condition it names, as the command line
-/// does.
-fn study_error(py: Python<'_>, set: &ConstraintSet, e: StudyError) -> PyErr {
-    match e {
-        StudyError::Assemble(a) => {
-            let (l, c) = a.origin().map_or((0, 0), |o| (o.line as u32, o.col as u32));
-            input_error(py, vec![(set.name.clone(), l, c, a.message())])
+/// Python's names for the library's options: keyword arguments.
+struct Keywords;
+
+impl Dialect for Keywords {
+    fn option(&self, o: Opt, value: Option<&str>) -> String {
+        let name = match o {
+            Opt::Set => return value.unwrap_or("NAME=VALUE").to_string(),
+            Opt::Aux => "aux",
+            Opt::Ignore => "ignore",
+            Opt::Linearize => "linearize",
+            Opt::Coordinates => "coordinates",
+            Opt::Tol => "tol",
+            Opt::Count => "count",
+            Opt::ShowArtefacts => "show_artefacts",
+            Opt::Method => "method",
+            Opt::Mode => "mode",
+        };
+        let flag = matches!(o, Opt::Linearize | Opt::ShowArtefacts);
+        match value {
+            None if flag => format!("{name}=True"),
+            None => format!("{name}="),
+            Some(v) if v.parse::<f64>().is_ok() || v.chars().all(|c| c.is_ascii_uppercase()) => format!("{name}={v}"),
+            Some(v) => format!("{name}='{v}'"),
         }
-        StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, dependent } => {
-            let mut d: Vec<Diag> = dependent
-                .iter()
-                .map(|&c| {
-                    let o = &set.conditions[c].origin;
-                    (
-                        set.name.clone(),
-                        o.line as u32,
-                        o.col as u32,
-                        format!("`{}` is linearly dependent on the others (rank {rank} of {rows} rows)", o.text),
-                    )
-                })
-                .collect();
-            if d.is_empty() {
-                d.push((set.name.clone(), 0, 0, format!("the conditions are linearly dependent (rank {rank} of {rows} rows)")));
-            }
-            input_error(py, d)
-        }
-        StudyError::Eigen { error: modal::EigenError::NoConvergence, .. } => {
-            PyRuntimeError::new_err("the eigen decomposition did not converge")
-        }
-        e => plain_error(py, &set.name, e.to_string()),
     }
+
+    fn entry(&self, e: Entry) -> String {
+        match e {
+            Entry::Simulate => "`Model.simulate`".into(),
+        }
+    }
+}
+
+/// A notice as Python shows it: `warning: …` or `note: …`, the command
+/// line's line with Python's names for options.
+fn notice(n: &Notice) -> String {
+    format!("{}: {}", n.level().name(), n.describe(&Keywords))
+}
+
+/// The library's error as a Python exception: [`InputError`] with its
+/// located diagnostics, or `RuntimeError` for a solve that did not
+/// converge.
+fn py_error(py: Python<'_>, e: Error) -> PyErr {
+    match e {
+        Error::Conditions { name, text: source, diagnostics } => {
+            let index = auxblade_grammar::LineIndex::new(&source);
+            input_error(
+                py,
+                diagnostics
+                    .0
+                    .iter()
+                    .map(|d| {
+                        let (l, c) = index.line_col(&source, d.span.start);
+                        let msg = match &d.help {
+                            Some(h) => format!("{} [{}] (hint: {h})", d.message, d.code.as_str()),
+                            None => format!("{} [{}]", d.message, d.code.as_str()),
+                        };
+                        (name.clone(), l as u32, c as u32, msg)
+                    })
+                    .collect(),
+            )
+        }
+        Error::Blade { path, error: e } => {
+            let file = e.file.as_ref().map_or_else(|| path.display().to_string(), |f| f.display().to_string());
+            let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+            let msg = match &e.hint {
+                Some(h) => format!("{msg} (hint: {h})"),
+                None => msg,
+            };
+            input_error(py, vec![(file, e.line, e.col, msg)])
+        }
+        Error::Study { name, error, dependent, .. } => match *error {
+            StudyError::Assemble(a) => {
+                let (l, c) = a.origin().map_or((0, 0), |o| (o.line as u32, o.col as u32));
+                input_error(py, vec![(name, l, c, a.message())])
+            }
+            StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, .. } => {
+                let mut d: Vec<Diag> = dependent
+                    .iter()
+                    .map(|o| {
+                        let msg = format!("`{}` is linearly dependent on the others (rank {rank} of {rows} rows)", o.text);
+                        (name.clone(), o.line as u32, o.col as u32, msg)
+                    })
+                    .collect();
+                if d.is_empty() {
+                    d.push((name, 0, 0, format!("the conditions are linearly dependent (rank {rank} of {rows} rows)")));
+                }
+                input_error(py, d)
+            }
+            StudyError::Eigen { error: modal::EigenError::NoConvergence, .. } => {
+                PyRuntimeError::new_err("the eigen decomposition did not converge")
+            }
+            error => plain_error(py, &name, error.to_string()),
+        },
+        e => {
+            let (file, l, c) = e.origin().map_or((String::new(), 0, 0), |o| (o.file, o.line as u32, o.col as u32));
+            let file = match (&e, file.is_empty()) {
+                (Error::Read { path, .. }, _) => path.display().to_string(),
+                (Error::NoConditions, _) => "aux".into(),
+                (Error::Request { .. }, _) => "request".into(),
+                (_, true) => "input".into(),
+                (_, false) => file,
+            };
+            input_error(py, vec![(file, l, c, e.describe(&Keywords))])
+        }
+    }
+}
+
+/// A [`StudyError`] of `set`, located at the condition it names.
+fn study_error(py: Python<'_>, set: &ConstraintSet, e: StudyError) -> PyErr {
+    py_error(py, auxblade::front::problem::study_error(set, e))
 }
 
 /// SI overrides and a rotor speed (rpm), if given.
@@ -117,41 +198,33 @@ type Overrides = (Vec<(String, f64)>, Option<f64>);
 
 /// Parameter values from Python (in each parameter's declared unit:
 /// degrees for `param d3 = 30 deg`, as a bare `--set d3=30` is) as SI
-/// overrides, and `rotor_speed_rpm` apart.
+/// overrides, and `rotor_speed_rpm` apart
+/// ([`auxblade::front::problem::resolve_overrides`]).
 fn overrides(py: Python<'_>, set: &ConstraintSet, params: Option<&Bound<'_, PyDict>>) -> PyResult<Overrides> {
-    let mut out = Vec::new();
-    let mut rpm = None;
-    let Some(params) = params else { return Ok((out, rpm)) };
-    for (k, v) in params.iter() {
-        let name: String = k.extract()?;
-        let value: f64 = v.extract().map_err(|_| {
-            plain_error(
-                py,
-                &set.name,
-                format!("parameter `{name}`: expected a number, got {}", v.get_type().name().map(|n| n.to_string()).unwrap_or_default()),
-            )
-        })?;
-        if !value.is_finite() {
-            return Err(plain_error(py, &set.name, format!("parameter `{name}` = {value}: values must be finite")));
-        }
-        if name == "rotor_speed_rpm" {
-            if value < 0.0 {
-                return Err(plain_error(py, &set.name, "rotor_speed_rpm: the rotor speed must be ≥ 0 rpm"));
-            }
-            rpm = Some(value);
-            continue;
-        }
-        match set.param_index(&name) {
-            Some(i) => out.push((name, set.params[i].from_declared(value))),
-            None => {
-                let names = set.params.iter().map(|q| q.name.as_str()).chain(["rotor_speed_rpm"]);
+    let mut given = Vec::new();
+    if let Some(params) = params {
+        for (k, v) in params.iter() {
+            let name: String = k.extract()?;
+            let value: f64 = v.extract().map_err(|_| {
+                plain_error(
+                    py,
+                    &set.name,
+                    format!(
+                        "parameter `{name}`: expected a number, got {}",
+                        v.get_type().name().map(|n| n.to_string()).unwrap_or_default()
+                    ),
+                )
+            })?;
+            if name != auxblade::front::problem::ROTOR_SPEED && set.param_index(&name).is_none() {
+                let names = set.params.iter().map(|q| q.name.as_str()).chain([auxblade::front::problem::ROTOR_SPEED]);
                 let hint =
                     auxblade_grammar::diag::did_you_mean(&name, names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
                 return Err(plain_error(py, &set.name, format!("`{name}` is not a parameter of {}{hint}", set.name)));
             }
+            given.push(Override::declared(name, value));
         }
     }
-    Ok((out, rpm))
+    auxblade::front::problem::resolve_overrides(set, &given).map_err(|e| py_error(py, e))
 }
 
 /// A blade and its conditions, assembled once (Eqs. 1, 2, 16–18).
@@ -159,6 +232,10 @@ fn overrides(py: Python<'_>, set: &ConstraintSet, params: Option<&Bound<'_, PyDi
 struct Model {
     study: Arc<Study>,
     show_artefacts: bool,
+    /// The notices of loading, as [`notice`] renders them.
+    notices: Vec<String>,
+    /// The notices of reading the inputs, shown again by every solve.
+    reading: Vec<Notice>,
 }
 
 /// The method names of `method=`.
@@ -174,6 +251,18 @@ fn method(name: &str) -> Option<Method> {
 
 impl Model {
     fn with(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<Study>> {
+        // The requests below solve linear systems: a nonlinear set needs
+        // `linearize=True` (only `simulate` solves it as written).
+        self.linear(py)?;
+        self.with_nonlinear(py, params)
+    }
+
+    /// Refuse a set with nonlinear conditions for a linear solve.
+    fn linear(&self, py: Python<'_>) -> PyResult<()> {
+        auxblade::front::problem::require_linear(&self.study.set).map_err(|e| py_error(py, e))
+    }
+
+    fn with_nonlinear(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<Study>> {
         let (o, rpm) = overrides(py, &self.study.set, params)?;
         if o.is_empty() && rpm.is_none() {
             return Ok(self.study.clone());
@@ -204,83 +293,35 @@ impl Model {
         show_artefacts: bool,
         coordinates: Option<usize>,
     ) -> PyResult<Model> {
-        let (mut blade, implied) = match (&blade_path, &blade_json) {
-            (Some(p), _) => {
-                let input = read_blade(std::path::Path::new(p), &ReadOptions { ignore }).map_err(|e| {
-                    let file = e.file.as_ref().map_or_else(|| p.clone(), |f| f.display().to_string());
-                    let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-                    let msg = match &e.hint {
-                        Some(h) => format!("{msg} (hint: {h})"),
-                        None => msg,
-                    };
-                    input_error(py, vec![(file, e.line, e.col, msg)])
-                })?;
-                (input.blade, input.root_conditions)
-            }
+        let blade = match (blade_path, blade_json) {
+            (Some(p), _) => BladeSource::File(p.into()),
             (None, Some(json)) => {
                 // The dict in the TOML format (TOML has no null: a None in
                 // the dict is an error of the dict), read by the one reader.
-                let text = serde_json::from_str::<toml::Value>(json)
+                let text = serde_json::from_str::<toml::Value>(&json)
                     .map_err(|e| e.to_string())
                     .and_then(|v| toml::to_string(&v).map_err(|e| e.to_string()))
                     .map_err(|e| plain_error(py, "<blade dict>", format!("not a blade table: {e}")))?;
-                let b = Blade::from_toml_str(&text).map_err(|e| {
-                    let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-                    input_error(py, vec![("<blade dict>".into(), 0, 0, msg)])
-                })?;
-                (b, None)
+                BladeSource::Toml { name: "<blade dict>".into(), text }
             }
-            (None, None) => (Blade::paper_sample(), None),
+            (None, None) => BladeSource::PaperSample,
         };
-        if let Some(k) = coordinates {
-            if !(1..=auxblade::model::blade::Coordinates::MAX_PER_SERIES).contains(&k) {
-                return Err(plain_error(
-                    py,
-                    "coordinates",
-                    format!("coordinates = {k}: from 1 to {} per series", auxblade::model::blade::Coordinates::MAX_PER_SERIES),
-                ));
-            }
-            blade = blade.with_coordinates(auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..blade.coordinates });
-        }
-        let (name, text) =
-            match (aux_name, aux_text, implied) {
-                (Some(n), Some(t), _) => (n, t),
-                (None, Some(t), _) => ("<aux>".to_string(), t),
-                (_, None, Some(t)) => (format!("{} (root conditions)", blade_path.unwrap_or_default()), t),
-                _ => return Err(plain_error(
-                    py,
-                    "aux",
-                    "aux= is required: the blade implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)",
-                )),
-            };
-        let mut set = ConstraintSet::from_text(&name, &text).map_err(|ds| {
-            let index = auxblade_grammar::LineIndex::new(&text);
-            input_error(
-                py,
-                ds.0.iter()
-                    .map(|d| {
-                        let (l, c) = index.line_col(&text, d.span.start);
-                        let msg = match &d.help {
-                            Some(h) => format!("{} [{}] (hint: {h})", d.message, d.code.as_str()),
-                            None => format!("{} [{}]", d.message, d.code.as_str()),
-                        };
-                        (name.clone(), l as u32, c as u32, msg)
-                    })
-                    .collect(),
-            )
-        })?;
-        let nonlinear = set.nonlinear();
-        if linearize {
-            for &i in &nonlinear {
-                set.conditions[i].nonlinear = None;
-            }
-        }
+        let conditions = match (aux_name, aux_text) {
+            (name, Some(text)) => Conditions::Text { name: name.unwrap_or_else(|| "<aux>".into()), text },
+            (_, None) => Conditions::Implied,
+        };
         let method = method(method_name)
             .ok_or_else(|| plain_error(py, "method", format!("method `{method_name}`: one of auto, pencil, null-space, reduced")))?;
-        let study = py
-            .detach(|| Study::new(blade, set.clone(), &[], Options { method, ..Options::default() }))
-            .map_err(|e| study_error(py, &set, e))?;
-        Ok(Model { study: Arc::new(study), show_artefacts })
+        // Built for every request: `simulate` solves nonlinear sets as
+        // written, the linear requests refuse them (`Model::with`).
+        let problem = Problem { blade, ignore, conditions, overrides: Vec::new(), linearize, solves_nonlinear: true, method, coordinates };
+        let loaded = py.detach(|| problem.load()).map_err(|e| py_error(py, e))?;
+        Ok(Model {
+            study: Arc::new(loaded.study),
+            show_artefacts,
+            notices: loaded.notices.iter().map(notice).collect(),
+            reading: loaded.reading,
+        })
     }
 
     /// The declared parameters and their defaults, in the declared unit
@@ -349,10 +390,12 @@ impl Model {
         .map_err(|e| study_error(py, &self.study.set, e))
     }
 
-    /// The assembly's warnings, one line each.
+    /// The warnings and notes of loading, one line each (`warning: …`,
+    /// `note: …`), as the command line prints them (options named as
+    /// Python's keyword arguments).
     #[getter]
     fn warnings(&self) -> Vec<String> {
-        self.study.warnings().iter().map(|w| w.describe(&self.study.set)).collect()
+        self.notices.clone()
     }
 
     /// Solve Eq. (28) with `params` bound over the defaults.
@@ -360,7 +403,11 @@ impl Model {
     fn modes(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Modes> {
         let study = self.with(py, params)?;
         let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
-        Ok(Modes::new(study, sol, self.show_artefacts))
+        // What the command line shows for `modes` with these values: the
+        // notices of reading, of this study, and of its solve.
+        let mut notices: Vec<Notice> = self.reading.clone();
+        notices.extend(auxblade::front::problem::study_notices(&study));
+        Ok(Modes::new(study, sol, self.show_artefacts, notices))
     }
 
     /// Error estimates of the listed modes (|s − s_fine| / |s_fine| against
@@ -369,22 +416,9 @@ impl Model {
     #[pyo3(signature = (**params))]
     fn error_estimates<'py>(&self, py: Python<'py>, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let study = self.with(py, params)?;
-        let set = study.set.clone();
-        let show = self.show_artefacts;
-        let (sol, est) = py
-            .detach(|| {
-                let sol = study.solve()?;
-                let est = study.error_estimates(&sol)?;
-                Ok::<_, StudyError>((sol, est))
-            })
-            .map_err(|e| study_error(py, &set, e))?;
-        let v: Vec<f64> = sol
-            .modes
-            .iter()
-            .enumerate()
-            .filter(|(_, m)| listed(m, show))
-            .map(|(i, _)| est.as_ref().and_then(|e| e.per_mode[i]).unwrap_or(f64::NAN))
-            .collect();
+        let request = ModesRequest { show_artefacts: self.show_artefacts, ..ModesRequest::default() };
+        let report = py.detach(|| request.run((*study).clone())).map_err(|e| py_error(py, e))?;
+        let v: Vec<f64> = report.estimates.iter().map(|e| e.unwrap_or(f64::NAN)).collect();
         Ok(PyArray1::from_vec(py, v))
     }
 
@@ -518,7 +552,7 @@ impl Model {
         every: usize,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let study = self.with(py, params)?;
+        let study = self.with_nonlinear(py, params)?;
         let probes = self.probes(py, &study, &probes)?;
         let n = study.model.n();
         let initial = match (mode, q0, v0) {
@@ -612,11 +646,8 @@ impl Model {
 
     /// The index in the solve's order of listed mode `k` (1-based).
     fn solve_index(&self, py: Python<'_>, study: &Study, k: usize) -> PyResult<usize> {
-        let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
-        let listed: Vec<usize> = (0..sol.modes.len()).filter(|&i| listed(&sol.modes[i], self.show_artefacts)).collect();
-        k.checked_sub(1)
-            .and_then(|i| listed.get(i).copied())
-            .ok_or_else(|| plain_error(py, &study.set.name, format!("mode {k}: there are {} modes (1..={})", listed.len(), listed.len())))
+        let sol = py.detach(|| auxblade::front::modes::solve(study)).map_err(|e| py_error(py, e))?;
+        auxblade::front::modes::listed_index(&sol, k, self.show_artefacts).map_err(|e| py_error(py, e))
     }
 }
 
@@ -725,16 +756,13 @@ struct Modes {
     warnings: Vec<String>,
 }
 
-/// Whether a mode is listed (numbered, counted, returned): a blade mode, or
-/// an artefact root with `show_artefacts`, as the command line lists them.
-fn listed(m: &modal::Mode, show_artefacts: bool) -> bool {
-    show_artefacts || m.kind == Kind::Blade
-}
-
 impl Modes {
-    fn new(study: Arc<Study>, sol: Solution, show_artefacts: bool) -> Modes {
-        let listed = sol.modes.into_iter().filter(|m| listed(m, show_artefacts)).collect();
-        Modes { study, listed, method: sol.method, warnings: sol.warnings }
+    fn new(study: Arc<Study>, sol: Solution, show_artefacts: bool, mut notices: Vec<Notice>) -> Modes {
+        notices.extend(sol.warnings.iter().cloned().map(Notice::Solve));
+        let mut warnings: Vec<String> = notices.iter().map(notice).collect();
+        warnings.extend(auxblade::front::modes::hidden_artefacts(&sol.modes, show_artefacts).as_ref().map(notice));
+        let listed = sol.modes.into_iter().filter(|m| auxblade::front::modes::is_listed(m, show_artefacts)).collect();
+        Modes { study, listed, method: sol.method, warnings }
     }
 
     fn column<'py>(&self, py: Python<'py>, f: impl Fn(&modal::Mode) -> f64) -> Bound<'py, PyArray1<f64>> {
@@ -815,9 +843,12 @@ impl Modes {
     /// The eigen method used (`null-space`, `reduced`, `pencil`).
     #[getter]
     fn method(&self) -> String {
-        format!("{:?}", self.method)
+        self.method.name().to_string()
     }
-    /// The solve's warnings.
+    /// The warnings and notes of this solve, one line each (`warning: …`,
+    /// `note: …`), as `auxblade modes` prints them for the same inputs and
+    /// values: those of reading the inputs, of the assembled study, of the
+    /// solve, and the artefact roots not listed.
     #[getter]
     fn warnings(&self) -> Vec<String> {
         self.warnings.clone()

@@ -1,0 +1,83 @@
+"""The command line and Python show the same warnings and notes: both take
+them from the library's front-end layer (`auxblade::front`), and only the
+names of options differ (``--coordinates 60`` on the command line,
+``coordinates=60`` in Python). Each case runs the real binary and compares
+its stderr, line for line, with ``Modes.warnings`` for the same inputs."""
+
+import os
+import re
+import subprocess
+
+import pytest
+
+import auxblade
+from conftest import ROOT, aux, blade
+
+NREL = os.path.join(ROOT, "tests", "data", "nrel5mw", "01_nrel5mw_land_blade.bmi")
+
+
+def cli_stderr(*args: str) -> list:
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    p = subprocess.run([exe, "modes", *args], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return p.stderr.splitlines()
+
+
+# Python's names for options, as the command line writes them.
+_BOOL = {"show_artefacts=True": "--show-artefacts", "linearize=True": "--linearize"}
+
+
+def as_cli(line: str) -> str:
+    for py, flag in _BOOL.items():
+        line = line.replace(py, flag)
+    # `coordinates=60`, `coordinates='auto'`, `count=N`, `aux=` → `--name value`
+    return re.sub(r"\b(coordinates|tol|count|mode|aux|ignore)=('?)([^\s',;:)]*)\2", lambda m: f"--{m[1]} {m[3]}".rstrip(), line)
+
+
+def compare(cli_lines, py_lines):
+    assert len(py_lines) == len(cli_lines), (cli_lines, py_lines)
+    for c, p in zip(cli_lines, py_lines):
+        assert as_cli(p) == c
+
+
+def test_nrel5mw_blade_file_notes():
+    # The reader's note on axial stiffness and the implied cantilever root.
+    cli = cli_stderr("--blade", NREL)
+    assert len(cli) == 2 and cli[0].startswith("note: ") and "hub_conn" in cli[1]
+    compare(cli, auxblade.Model(NREL).modes().warnings)
+
+
+def test_damped_table1_hidden_artefact():
+    # The damped natural condition's artefact root, named and not listed.
+    cli = cli_stderr("--aux", aux("table1.aux"), "--blade", blade("paper_0rpm.toml"), "--set", "c_theta=100")
+    assert any("not blade modes" in line for line in cli)
+    m = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux"))
+    compare(cli, m.modes(c_theta=100).warnings)
+
+
+def test_negative_joint_spring():
+    # A negative spring on a joint's jump: the warning names the joint.
+    cli = cli_stderr("--aux", aux("outboard_hinge.aux"), "--set", "k_h=-50")
+    assert any("on a joint" in line for line in cli), cli
+    compare(cli, auxblade.Model(aux=aux("outboard_hinge.aux")).modes(k_h=-50).warnings)
+
+
+def test_lints_tip_inertia_and_free_root(tmp_path):
+    # A spring only in its natural condition, a rotary inertia at the free
+    # tip (whose hint names an option), and free lag and flap hinges.
+    f = tmp_path / "lints.aux"
+    f.write_text("param k = 1e4\nat x = 0:\n  phi' = 0\n  M_x - k*phi = 0\nat x = L:\n  mass 0.5 on phi\n")
+    cli = cli_stderr("--aux", str(f))
+    kinds = [("holds a spring term", "warning"), ("rotary inertia at the free tip", "warning"), ("nothing restrains", "warning")]
+    for text, level in kinds:
+        assert any(line.startswith(level) and text in line for line in cli), (text, cli)
+    py = auxblade.Model(aux=str(f)).modes().warnings
+    assert any("coordinates=60" in line for line in py)
+    compare(cli, py)
+
+
+def test_model_warnings_are_the_loading_notices():
+    # Model.warnings: the notices of loading, at the defaults.
+    m = auxblade.Model(NREL)
+    assert m.warnings == m.modes().warnings[: len(m.warnings)]
+    assert len(m.warnings) == 2

@@ -1,14 +1,14 @@
 //! Paper Sec. IV.D / Table 1: torsion eigenvalues of the nonrotating blade
 //! with a root pitch spring and damper, beside the exact torsion-bar
-//! solution (an independent reference, `auxblade::reference::torsion_exact`).
+//! solution (an independent reference, `auxblade_reference::torsion_exact`).
 //!
 //! `cargo run --example table1`
 
 use auxblade::constraints::assemble::assemble;
 use auxblade::modal::{solve, Family, Options};
 use auxblade::model::structural::StructuralModel;
-use auxblade::reference::torsion_exact::torsion_bar_eigenvalues;
 use auxblade::{constraint, Blade};
+use auxblade_reference::torsion_exact::torsion_bar_eigenvalues;
 
 fn main() {
     // The spring and damper act twice: as root loads and through the natural

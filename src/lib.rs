@@ -27,9 +27,7 @@
 //!   → reports and typed notices, one [`Error`] (what every caller solves
 //!   and reports);
 //! - [`study`]: a whole problem, blade + conditions + overrides → modes,
-//!   with warnings returned as values;
-//! - [`reference`](mod@reference): independent reference solutions (finite elements, the
-//!   exact torsion bar) that the tests compare against.
+//!   with warnings returned as values.
 //!
 //! The library never prints: warnings are values, errors are typed.
 #![deny(clippy::print_stdout, clippy::print_stderr)]
@@ -43,7 +41,6 @@ pub mod error;
 pub mod front;
 pub mod modal;
 pub mod model;
-pub mod reference;
 pub mod response;
 pub mod study;
 pub mod sweep;

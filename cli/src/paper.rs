@@ -8,7 +8,7 @@
 //! Table 1), five generalized coordinates per series, the `.aux` files of
 //! `examples/constraints/` (compiled into the binary, so the command runs
 //! from any directory), and the in-project finite-element model
-//! ([`auxblade::reference::fe`], 120 elements) as the reference for the figures.
+//! ([`auxblade_reference::fe`], 120 elements) as the reference for the figures.
 
 use crate::cli::CliError;
 use crate::output::write_output;
@@ -18,9 +18,9 @@ use auxblade::constraints::ConstraintSet;
 use auxblade::modal::{self, Family, Kind, Mode, Options, Solution};
 use auxblade::model::blade::{Blade, Coordinates};
 use auxblade::model::structural::StructuralModel;
-use auxblade::reference::fe::{self, FeRoot, RootSlope};
-use auxblade::reference::torsion_exact::torsion_bar_eigenvalues;
 use auxblade::sweep::{track, PointResult};
+use auxblade_reference::fe::{self, FeRoot, RootSlope};
+use auxblade_reference::torsion_exact::torsion_bar_eigenvalues;
 use rayon::prelude::*;
 use std::fmt::Write as _;
 use std::path::Path;

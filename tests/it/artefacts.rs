@@ -6,9 +6,9 @@
 
 use crate::common::*;
 use auxblade::modal::{Family, Kind, Mode, Options};
-use auxblade::reference::torsion_exact::torsion_bar_eigenvalues;
 use auxblade::sweep::{parse_vary, Axis, Grid, RunOptions, Sweep, Target};
 use auxblade::Blade;
+use auxblade_reference::torsion_exact::torsion_bar_eigenvalues;
 
 fn blade_0rpm() -> Blade {
     Blade::from_toml_str(&std::fs::read_to_string("examples/blades/paper_0rpm.toml").unwrap()).unwrap()

@@ -628,7 +628,7 @@ fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
     // The basis keeps converging past 30 functions per series. On the tapered
     // example blade, against the FE model at 400 elements, the first three
     // flap modes go 2e-3 (5) → 5e-7 (30) → 2e-8 (60).
-    use auxblade::reference::fe::{fe_modes, Family as FeFamily, FeRoot};
+    use auxblade_reference::fe::{fe_modes, Family as FeFamily, FeRoot};
     let tab = Blade::from_path(std::path::Path::new("examples/blades/tabulated.toml")).unwrap();
     let fe = fe_modes(&tab, &FeRoot::clamped(), 400).unwrap();
     let fe_flap: Vec<f64> = fe.family_modes(FeFamily::Flap).iter().take(3).map(|x| x.omega).collect();

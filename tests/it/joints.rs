@@ -6,9 +6,9 @@
 use crate::common::*;
 use auxblade::modal::{Family, Options, Solution};
 use auxblade::model::blade::Coordinates;
-use auxblade::reference::fe::{fe_modes_with, Family as FeF, FeJoint, FeOptions, FeRoot, FeSolution};
 use auxblade::sweep::{parse_vary, Axis, Grid, Sweep, Target};
 use auxblade::{Blade, ConstraintSet, Study};
+use auxblade_reference::fe::{fe_modes_with, Family as FeF, FeJoint, FeOptions, FeRoot, FeSolution};
 
 const CLAMPED: &str = "at x = 0: v' = 0; w' = 0; phi = 0\n";
 
@@ -243,9 +243,9 @@ fn several_joints_and_a_root_hinge() {
     let sol = solve_text(&b, src, &[]);
     let l = b.length;
     let root = FeRoot::new(
-        auxblade::reference::fe::RootSlope::Clamped,
-        auxblade::reference::fe::RootSlope::Hinge { k: 2e4, c: 0.0 },
-        auxblade::reference::fe::RootSlope::Clamped,
+        auxblade_reference::fe::RootSlope::Clamped,
+        auxblade_reference::fe::RootSlope::Hinge { k: 2e4, c: 0.0 },
+        auxblade_reference::fe::RootSlope::Clamped,
     );
     let opts = FeOptions {
         joints: vec![

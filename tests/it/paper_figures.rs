@@ -1,12 +1,12 @@
 //! Figs. 2–4 of the paper against the in-project finite-element reference
-//! (`auxblade::reference::fe`, an independent code path with the root
+//! (`auxblade_reference::fe`, an independent code path with the root
 //! conditions built in kinematically).
 
 use crate::common::*;
 use auxblade::modal::{Family, Mode};
 use auxblade::model::blade::Coordinates;
-use auxblade::reference::fe::{self, FeRoot, RootSlope};
 use auxblade::Blade;
+use auxblade_reference::fe::{self, FeRoot, RootSlope};
 
 const FE_ELEMENTS: usize = 120;
 

@@ -8,8 +8,8 @@
 use crate::common::*;
 use auxblade::modal::{Family, Kind};
 use auxblade::model::blade::{Coordinates, SectionProps, Sections};
-use auxblade::reference::fe::{fe_modes_with, Family as FeFamily, FeOptions, FeRoot};
 use auxblade::{Blade, ConstraintSet};
+use auxblade_reference::fe::{fe_modes_with, Family as FeFamily, FeOptions, FeRoot};
 
 /// The nondimensional uniform beam: L = 1, EI = 1, m = 1, so ω and
 /// λ = Ω √(m L⁴ / EI) are in units of √(EI / m L⁴).

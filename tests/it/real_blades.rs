@@ -257,7 +257,7 @@ fn fe_reference_matches_pybmodes_on_the_twisted_nrel_5mw_blade() {
     // the rotated bending stiffness (with 200 elements it agrees to 5e-7).
     for (path, rpm, want) in &PYBMODES[..2] {
         let blade = unconed(path).blade.with_rpm(*rpm);
-        let fe = auxblade::reference::fe::fe_modes(&blade, &auxblade::reference::fe::FeRoot::clamped(), 60).unwrap();
+        let fe = auxblade_reference::fe::fe_modes(&blade, &auxblade_reference::fe::FeRoot::clamped(), 60).unwrap();
         let got: Vec<f64> = fe.modes.iter().take(6).map(|m| m.omega / (2.0 * std::f64::consts::PI)).collect();
         assert_rel(&format!("FE, {rpm} rpm"), &got, want, 2e-5);
     }
@@ -285,7 +285,7 @@ fn twist_and_cg_offset_match_pybmodes() {
         let blade = input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(60));
         let got = hz(&blade, input.root_conditions.as_deref().unwrap());
         assert_rel(&format!("cg blade at {rpm} rpm"), &got, &want, 2e-6);
-        let fe = auxblade::reference::fe::fe_modes(&blade, &auxblade::reference::fe::FeRoot::clamped(), 60).unwrap();
+        let fe = auxblade_reference::fe::fe_modes(&blade, &auxblade_reference::fe::FeRoot::clamped(), 60).unwrap();
         let fe: Vec<f64> = fe.modes.iter().take(6).map(|m| m.omega / (2.0 * std::f64::consts::PI)).collect();
         assert_rel(&format!("FE, cg blade at {rpm} rpm"), &fe, &want, 2e-6);
     }

@@ -1,10 +1,10 @@
-//! Tests of the independent reference solvers (`auxblade::reference`) against
+//! Tests of the independent reference solvers (`auxblade_reference`) against
 //! analytic values only: the exact torsion-bar roots (paper Table 1, "exact"
 //! column) and the FE blade model.
 
 use auxblade::model::blade::{Blade, SectionProps, Sections, Station};
-use auxblade::reference::fe::{fe_modes, fe_modes_with, Family, FeError, FeOptions, FeRoot, FeSolution, RootSlope};
-use auxblade::reference::torsion_exact::{torsion_bar_eigenvalues, ExactError, TorsionRoot};
+use auxblade_reference::fe::{fe_modes, fe_modes_with, Family, FeError, FeOptions, FeRoot, FeSolution, RootSlope};
+use auxblade_reference::torsion_exact::{torsion_bar_eigenvalues, ExactError, TorsionRoot};
 use faer::c64;
 use std::f64::consts::PI;
 

@@ -658,7 +658,7 @@ fn free_tip_static_pitch_matches_the_fe_reference_when_rotating() {
     // under M_c falls below M_c/k_p, and the inboard blade carries torque.
     // The FE reference's own static solve (double node, K u = F with the
     // moment pair across the joint) shares no code with the basis.
-    use auxblade::reference::fe::{fe_static_joint_moments, Family as FeFamily, FeJoint, FeOptions, FeRoot};
+    use auxblade_reference::fe::{fe_static_joint_moments, Family as FeFamily, FeJoint, FeOptions, FeRoot};
     let src = std::fs::read_to_string("examples/constraints/free_tip.aux").unwrap();
     let blade = paper(286.0, 12);
     let (k_p, m_c) = (500.0, 30.0);

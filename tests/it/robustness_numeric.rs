@@ -8,8 +8,8 @@
 use crate::common::*;
 use auxblade::modal::{Family, Method, Options, Solution};
 use auxblade::model::blade::Coordinates;
-use auxblade::reference::fe::{self, FeRoot, RootSlope};
 use auxblade::Blade;
+use auxblade_reference::fe::{self, FeRoot, RootSlope};
 
 const FE_ELEMENTS: usize = 120;
 const TOL: f64 = 0.005;

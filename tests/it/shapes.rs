@@ -1,5 +1,5 @@
 //! Complex mode shapes of damped modes against the FE
-//! reference (`auxblade::reference::fe`, Hermite beam elements with root
+//! reference (`auxblade_reference::fe`, Hermite beam elements with root
 //! springs and dampers, no shared code with the modal path). Both shapes have
 //! an arbitrary complex scale, so each is divided by its own tip value; what
 //! remains, u(x)/u(L), is a property of the mode, with a phase that varies
@@ -9,8 +9,8 @@ use crate::common::*;
 use auxblade::modal::shapes::{shape, ShapeForm};
 use auxblade::modal::{Family, Kind, Mode};
 use auxblade::model::blade::Coordinates;
-use auxblade::reference::fe::{fe_modes, Family as FeFamily, FeMode, FeRoot, FeSolution, RootSlope};
 use auxblade::Blade;
+use auxblade_reference::fe::{fe_modes, Family as FeFamily, FeMode, FeRoot, FeSolution, RootSlope};
 use faer::c64;
 
 const K_BETA: f64 = 1e4;

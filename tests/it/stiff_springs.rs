@@ -8,9 +8,9 @@
 use crate::common::*;
 use auxblade::constraints::assemble::assemble;
 use auxblade::modal::{self, Method, Options};
-use auxblade::reference::fe::{self, FeRoot, RootSlope};
 use auxblade::sweep::{Axis, Grid, RunOptions, Spec, Sweep, Target};
 use auxblade::{Blade, ConstraintSet};
+use auxblade_reference::fe::{self, FeRoot, RootSlope};
 
 /// (quantity, moment in the natural condition with its sign, the other
 /// two root slopes clamped).

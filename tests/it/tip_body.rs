@@ -5,7 +5,7 @@
 //! * the exact clamped–free beam and shaft with the body at the tip (a
 //!   transcendental frequency equation solved here by bisection, sharing
 //!   nothing with the model);
-//! * the in-project FE model (`reference::fe`), which has the tip slopes and
+//! * the in-project FE model (`auxblade_reference::fe`), which has the tip slopes and
 //!   twist as nodal DOFs and so carries a tip moment without tip functions;
 //! * the FE model of a blade whose body is part of the span: a near-rigid
 //!   heavy last segment with a distributed cg offset (the terms checked
@@ -14,8 +14,8 @@
 use crate::common::*;
 use auxblade::modal::Kind;
 use auxblade::model::blade::{Coordinates, SectionProps, Sections, Station, TipMass};
-use auxblade::reference::fe::{fe_modes, FeRoot};
 use auxblade::Blade;
+use auxblade_reference::fe::{fe_modes, FeRoot};
 
 fn cantilever() -> auxblade::ConstraintSet {
     text("examples/constraints/cantilever.aux")

@@ -1,12 +1,12 @@
 //! Structural twist, inertial twist and the centre-of-mass offset against
 //! the in-project FE reference extended with the same
-//! energies (`reference::fe`, which shares no code with the modal path).
+//! energies (`auxblade_reference::fe`, which shares no code with the modal path).
 
 use crate::common::*;
 use auxblade::modal::Kind;
 use auxblade::model::blade::{Coordinates, SectionProps, Sections, Station};
-use auxblade::reference::fe::{fe_modes, FeRoot};
 use auxblade::Blade;
+use auxblade_reference::fe::{fe_modes, FeRoot};
 
 /// A tapered blade with twist from 20° at the root to 0° at the tip, an
 /// inertial twist of its own and a cg offset that grows outboard.
@@ -126,7 +126,7 @@ fn precone_is_a_slower_rotor_with_a_radial_softening() {
     let fe = |b: &Blade| -> Vec<f64> {
         let s = fe_modes(b, &FeRoot::clamped(), 120).unwrap();
         let mut out = Vec::new();
-        for fam in [auxblade::reference::fe::Family::Lag, auxblade::reference::fe::Family::Flap, auxblade::reference::fe::Family::Torsion] {
+        for fam in [auxblade_reference::fe::Family::Lag, auxblade_reference::fe::Family::Flap, auxblade_reference::fe::Family::Torsion] {
             out.extend(s.family_modes(fam).iter().take(3).map(|m| m.omega));
         }
         out

@@ -24,9 +24,9 @@
 //! `Ω² M (e + L)` to the tension `T(x)` at every x (its centrifugal force,
 //! carried by the whole span) and `−½ M Ω² v(L)²` to V (the in-plane
 //! softening, as the distributed `−½∫ m Ω² v²`). The blade's own tip body
-//! ([`crate::model::blade::TipMass`], with offsets and rotary inertias)
+//! ([`auxblade::model::blade::TipMass`], with offsets and rotary inertias)
 //! pulls with `Ω² M R_t` and adds its mass and stiffness over the tip node's
-//! `(v, v', w, w', φ)` ([`crate::model::blade::TipMass::matrices`]): the
+//! `(v, v', w, w', φ)` ([`auxblade::model::blade::TipMass::matrices`]): the
 //! slopes and the twist are nodal DOFs here, so the tip moment and torque it
 //! needs are in the mesh.
 //!
@@ -35,7 +35,7 @@
 //! mass's share) and scales the propeller term by cos²β.
 //!
 //! A twisted section with a cg offset adds the same energies as the modal
-//! model ([`crate::model::structural`]; docs/blade.md): the rotated bending
+//! model ([`auxblade::model::structural`]; docs/blade.md): the rotated bending
 //! stiffness with its v''–w'' coupling, `∫ m e_g (−s v̇ + c ẇ) φ̇` to T and
 //! `Ω² ∫ m e_g (s (v − r v') + c r w') φ` to V, `cos 2θ_i` on the
 //! propeller term, and for a tension centre off the shear centre
@@ -110,7 +110,7 @@
 //! `M_η = −EI_flap w''`, `M_ζ = EI_lag v''`, `M_x = GJ φ'`, evaluated
 //! element-wise from the Hermite (resp. quadratic) interpolant.
 
-use crate::model::blade::{Blade, SectionProps, Sections, TipMass};
+use auxblade::model::blade::{Blade, SectionProps, Sections, TipMass};
 use faer::linalg::solvers::Solve;
 use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
 use faer::{c64, Mat, Par, Side};
@@ -1188,7 +1188,7 @@ fn model_blocks(blade: &Blade, root: &FeRoot, mesh: &Mesh, joints: &[FeJoint]) -
 }
 
 /// The static deflection of the FE model under a moment pair across each
-/// joint (issue 15): `moments[j]` does the virtual work M_j·δ(jump) at joint
+/// joint: `moments[j]` does the virtual work M_j·δ(jump) at joint
 /// `j` of `options.joints` (+M_j on the outboard copy of the released DOF,
 /// −M_j on the inboard one), as a controller moment between a free-pitching
 /// tip and the blade does. Solves K u = F per block, K with the joints'

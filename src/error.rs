@@ -6,8 +6,10 @@
 
 use crate::constraints::Origin;
 use crate::front::dialect::{Dialect, Entry, Opt};
+use crate::front::sweep::SweepProblem;
 use crate::model::blade::BladeError;
 use crate::study::StudyError;
+use crate::sweep::{MAX_AXES, MAX_POINTS};
 use std::path::PathBuf;
 
 /// A place in a file: 1-based line and column (0 when there is none).
@@ -72,6 +74,45 @@ pub enum Error {
     /// A request that cannot be answered as given.
     #[error("{}", request_message(problem))]
     Request { problem: RequestProblem },
+    /// A sweep that cannot be set up as asked.
+    #[error("{}", sweep_message(problem, &NAMES))]
+    Sweep { problem: SweepProblem },
+}
+
+/// The option names of [`Error`]'s `Display`, for messages read without a
+/// front end (logs, `?` in a program): the option's own name, bare.
+struct Names;
+
+const NAMES: Names = Names;
+
+impl Dialect for Names {
+    fn option(&self, o: Opt, value: Option<&str>) -> String {
+        let name = format!("{o:?}").to_lowercase();
+        match value {
+            Some(v) => format!("{name} {v}"),
+            None => name,
+        }
+    }
+
+    fn entry(&self, e: Entry) -> String {
+        format!("{e:?}").to_lowercase()
+    }
+}
+
+fn sweep_message(p: &SweepProblem, d: &dyn Dialect) -> String {
+    match p {
+        SweepProblem::AxesCount { given: 0 } => format!("a sweep needs at least one {} axis", d.option(Opt::Vary, None)),
+        SweepProblem::AxesCount { given } => format!("at most {MAX_AXES} {} axes, got {given}", d.option(Opt::Vary, None)),
+        SweepProblem::AxisTwice { name } => format!("{} given twice", d.option(Opt::Vary, Some(name))),
+        SweepProblem::SetAndVaried { name, set, vary } => {
+            format!("{} and {} both give `{name}`: drop one", d.option(Opt::Set, Some(set)), d.option(Opt::Vary, Some(vary)))
+        }
+        SweepProblem::Axis { text, error } => format!("{}: {error}", d.option(Opt::Vary, Some(text))),
+        SweepProblem::Shard { index, count, error } => format!("{}: {error}", d.option(Opt::Shard, Some(&format!("{index}/{count}")))),
+        SweepProblem::TooManyPoints { points } => format!(
+            "the grid has {points} points, more than the {MAX_POINTS} one run takes: split it (a coarser grid, or several runs over parts of an axis)"
+        ),
+    }
 }
 
 fn override_message(name: &str, p: &OverrideProblem) -> String {
@@ -144,6 +185,7 @@ impl Error {
                 }
                 p => request_message(p),
             },
+            Error::Sweep { problem } => sweep_message(problem, d),
             e => e.to_string(),
         };
         match self.help(d) {

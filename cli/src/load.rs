@@ -33,6 +33,8 @@ impl Dialect for Flags {
             Opt::ShowArtefacts => "--show-artefacts",
             Opt::Method => "--method",
             Opt::Mode => "--mode",
+            Opt::Vary => "--vary",
+            Opt::Shard => "--shard",
         };
         match value {
             Some(v) => format!("{flag} {v}"),

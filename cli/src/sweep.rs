@@ -1,14 +1,11 @@
 //! `auxblade sweep`: grid set-up, streaming CSV / JSON output and the plot.
 
 use crate::cli::{load_study, CliError, ProblemArgs, ShapeFormat};
-use auxblade::sweep::{parse_vary, Axis, AxisError, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target, Written};
-use auxblade::Study;
+use crate::load::{render, user};
+use auxblade::front::{AxisRequest, PreparedSweep, SweepRequest};
+use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target, Written};
 use std::io::IsTerminal;
 use std::path::Path;
-
-fn user(s: impl Into<String>) -> CliError {
-    CliError::User(s.into())
-}
 
 /// The CSV header: varied names as given, then the fixed columns
 /// ([`auxblade::sweep::COLUMNS`]). With `kinds` (`--show-artefacts`) a last
@@ -147,35 +144,26 @@ fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUn
     }
 }
 
-use auxblade::sweep::DEFAULT_COUNT;
 pub use auxblade::sweep::MAX_POINTS;
 
-/// Build the grid from `--vary` arguments: each parsed here, and resolved
-/// against the conditions by the library ([`Axis::resolve`]).
-pub fn grid(p: &Study, vary: &[String]) -> Result<Grid, CliError> {
-    if vary.len() > auxblade::sweep::MAX_AXES {
-        return Err(user(format!("error: at most {} --vary axes, got {}", auxblade::sweep::MAX_AXES, vary.len())));
-    }
-    let mut axes: Vec<Axis> = Vec::new();
-    for v in vary {
-        let (name, spec) = parse_vary(v).map_err(|e| user(format!("error: --vary {e}")))?;
-        if axes.iter().any(|a| a.name == name) {
-            return Err(user(format!("error: --vary {name} given twice")));
-        }
-        // Units: a bare value is in the parameter's declared unit (degrees
-        // for `param d3 = 30 deg`); a unit on a parameter declared without
-        // one, or an angle on the rotor speed, is an error.
-        let text = v.split_once('=').map_or("", |(_, s)| s);
-        let values_text: Vec<&str> = text.split_once(':').map_or("", |(_, r)| r).split([':', ',']).map(str::trim).collect();
-        let has = |u: &str| values_text.iter().any(|x| x.ends_with(u));
-        let written = Written { angle: has("deg") || has("rad"), degrees: has("deg"), rpm: has("rpm") };
-        let axis = Axis::resolve(&p.set, &name, spec, written).map_err(|e| match e {
-            AxisError::NegativeRpm => user(format!("error: --vary {v}: rotor speeds must be ≥ 0 rpm")),
-            e => user(format!("error: --vary {v}: {e}")),
-        })?;
-        axes.push(axis);
-    }
-    Ok(Grid { axes })
+/// The axes of `--vary` arguments, as the library's requests: each parsed
+/// here (the command line's syntax), and resolved against the conditions
+/// by the library ([`auxblade::front::SweepRequest::prepare`]).
+pub fn axes(vary: &[String]) -> Result<Vec<AxisRequest>, CliError> {
+    vary.iter()
+        .map(|v| {
+            let (name, spec) = parse_vary(v).map_err(|e| user(format!("error: --vary {e}")))?;
+            // Units: a bare value is in the parameter's declared unit
+            // (degrees for `param d3 = 30 deg`); a unit on a parameter
+            // declared without one, or an angle on the rotor speed, is an
+            // error.
+            let text = v.split_once('=').map_or("", |(_, s)| s);
+            let values_text: Vec<&str> = text.split_once(':').map_or("", |(_, r)| r).split([':', ',']).map(str::trim).collect();
+            let has = |u: &str| values_text.iter().any(|x| x.ends_with(u));
+            let written = Written { angle: has("deg") || has("rad"), degrees: has("deg"), rpm: has("rpm") };
+            Ok(AxisRequest { name, spec, written, text: v.clone() })
+        })
+        .collect()
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -194,46 +182,24 @@ pub fn sweep(
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
     }
-    for v in vary {
-        let name = v.split_once('=').map_or(v.as_str(), |(n, _)| n).trim();
-        if let Some(s) = a.set.iter().find(|s| s.split_once('=').is_some_and(|(n, _)| n.trim() == name)) {
-            return Err(user(format!("error: --set {s} and --vary {v} both give `{name}`: drop one")));
-        }
-    }
+    let name_of = |s: &String| s.split_once('=').map_or(s.as_str(), |(n, _)| n).trim().to_string();
+    let sets: Vec<(String, String)> = a.set.iter().map(|s| (name_of(s), s.clone())).collect();
+    let varied: Vec<(String, String)> = vary.iter().map(|v| (name_of(v), v.clone())).collect();
+    auxblade::front::sweep::check_set_and_varied(&sets, &varied).map_err(render)?;
     let csv = matches!(format, ShapeFormat::Csv);
     let p = load_study(a)?;
-    // Sweeps carry no error estimate; joints are where a coarse series is
-    // furthest off (docs/joints.md: 6 % at 5 per series in rotation).
-    let per_series = p.blade.coordinates.lag.min(p.blade.coordinates.flap).min(p.blade.coordinates.torsion);
-    if !p.set.joints.is_empty() && per_series < 10 {
-        eprintln!(
-            "note: {}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md): \
-             sweeps carry no error estimate, so use a blade file with [coordinates] of 10 or more, and `modes` at a few points to see the error",
-            p.set.name
-        );
-    }
-    let full = grid(&p, vary)?;
-    // `--shard I/N`: the block of the outermost axis this job solves; the
-    // CSV's point numbers stay global and a sidecar records the spec.
-    let (grid, first_point) = match shard {
-        None => (full.clone(), 0),
-        Some((i, n)) => {
-            if !csv {
-                return Err(user("error: --shard writes CSV (merge concatenates CSV shards): drop --format json"));
-            }
-            if out.is_none_or(|o| o.as_os_str() == "-") {
-                return Err(user("error: --shard needs --out FILE: the shard's sidecar FILE.json goes beside it"));
-            }
-            let s = full.shard(i, n).map_err(|e| user(format!("error: --shard {i}/{n}: {e}")))?;
-            (s.grid, s.first_point)
+    if shard.is_some() {
+        if !csv {
+            return Err(user("error: --shard writes CSV (merge concatenates CSV shards): drop --format json"));
         }
-    };
-    if grid.len() > MAX_POINTS {
-        return Err(user(format!(
-            "error: the grid has {} points, more than the {MAX_POINTS} one run takes: split it (a coarser grid, or several runs over parts of an axis)",
-            grid.len()
-        )));
+        if out.is_none_or(|o| o.as_os_str() == "-") {
+            return Err(user("error: --shard needs --out FILE: the shard's sidecar FILE.json goes beside it"));
+        }
     }
+    let request = SweepRequest { axes: axes(vary)?, count, shard };
+    let prepared = request.prepare(&p).map_err(render)?;
+    crate::load::print_notices(&prepared.notices);
+    let PreparedSweep { full, grid, first_point, count, .. } = prepared;
     // More workers than points only costs start-up time.
     let threads = if threads == 0 { 0 } else { threads.min(grid.len().max(1)) };
     let header = csv_header(&grid.axes, a.show_artefacts);
@@ -255,16 +221,6 @@ pub fn sweep(
             b.set_length(total as u64);
             b.set_position(done as u64);
         }
-    };
-    // Without --count, the lowest DEFAULT_COUNT modes (see its docs).
-    let n_modes = p.model.n() - p.system.n_lambda();
-    let count = match count {
-        Some(c) => Some(c),
-        None if n_modes > DEFAULT_COUNT => {
-            eprintln!("note: keeping the lowest {DEFAULT_COUNT} of {n_modes} modes per point (--count N for more or fewer)");
-            Some(DEFAULT_COUNT)
-        }
-        None => None,
     };
     let opts = RunOptions { threads, track, count, progress: Some(&report) };
     // Compact copy of the results for JSON and the plot.

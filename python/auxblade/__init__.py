@@ -177,14 +177,20 @@ class SweepResult(dict):
 
     points: int = 0
     first_point: int = 0
+    #: The warnings and notes of the sweep, as ``auxblade sweep`` prints
+    #: them (``warning: …``, ``note: …``).
+    warnings: list = []
 
     @classmethod
     def _from_raw(cls, raw: Dict[str, Any]) -> "SweepResult":
         points = raw.pop("__points__")
         first = raw.pop("__first_point__")
+        warnings = raw.pop("__warnings__", [])
         raw["dominant"] = _FAMILIES[raw["dominant"]]
         raw["kind"] = _KINDS[raw["kind"]]
-        return _sweep_result(raw, int(points), int(first))
+        r = _sweep_result(raw, int(points), int(first))
+        r.warnings = list(warnings)
+        return r
 
     def __reduce__(self):
         return (_sweep_result, (dict(self), self.points, self.first_point))

@@ -66,6 +66,7 @@ class SweepResult(Dict[str, np.ndarray]):
 
     points: int
     first_point: int
+    warnings: List[str]
     def to_pandas(self) -> Any:
         """A ``pandas.DataFrame`` of the columns (needs pandas)."""
 

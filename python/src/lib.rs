@@ -20,11 +20,11 @@
 
 use auxblade::constraints::ConstraintSet;
 use auxblade::front::problem::{BladeSource, Conditions, Override, Problem};
-use auxblade::front::{Dialect, Entry, ModesRequest, Notice, Opt};
+use auxblade::front::{AxisRequest, Dialect, Entry, ModesRequest, Notice, Opt, PreparedSweep, SweepRequest};
 use auxblade::modal::{self, Kind, Method, Solution};
 use auxblade::response::{self, Initial, Probe, SimulateOptions};
 use auxblade::study::{Study, StudyError};
-use auxblade::sweep::{Axis, Grid, RunOptions, Spec, Sweep, Written};
+use auxblade::sweep::{Axis, RunOptions, Spec, Sweep, Written};
 use auxblade::Error;
 use num_complex::Complex64;
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
@@ -96,6 +96,8 @@ impl Dialect for Keywords {
             Opt::ShowArtefacts => "show_artefacts",
             Opt::Method => "method",
             Opt::Mode => "mode",
+            Opt::Vary => return value.map_or("grid".into(), |v| format!("grid[{v:?}]")),
+            Opt::Shard => return value.map_or("shard".into(), |v| format!("shard=({})", v.replace('/', ", "))),
         };
         let flag = matches!(o, Opt::Linearize | Opt::ShowArtefacts);
         match value {
@@ -180,6 +182,7 @@ fn py_error(py: Python<'_>, e: Error) -> PyErr {
                 (Error::Read { path, .. }, _) => path.display().to_string(),
                 (Error::NoConditions, _) => "aux".into(),
                 (Error::Request { .. }, _) => "request".into(),
+                (Error::Sweep { .. }, _) => "grid".into(),
                 (_, true) => "input".into(),
                 (_, false) => file,
             };
@@ -471,42 +474,29 @@ impl Model {
     ) -> PyResult<Bound<'py, PyDict>> {
         let study = self.with(py, params)?;
         let set = &study.set;
-        if grid.is_empty() || grid.len() > auxblade::sweep::MAX_AXES {
-            return Err(plain_error(py, &set.name, format!("grid: from 1 to {} axes, got {}", auxblade::sweep::MAX_AXES, grid.len())));
-        }
         let mut axes = Vec::new();
         for (k, v) in grid.iter() {
             let name: String = k.extract()?;
             let values: Vec<f64> =
                 v.extract().map_err(|_| plain_error(py, &set.name, format!("grid `{name}`: expected a sequence of numbers")))?;
-            if params.is_some_and(|p| p.contains(&name).unwrap_or(false)) {
-                return Err(plain_error(py, &set.name, format!("`{name}` is both varied and set: drop one")));
-            }
-            let axis = Axis::resolve(set, &name, Spec::List(values), Written::default())
-                .map_err(|e| plain_error(py, &set.name, format!("grid `{name}`: {e}")))?;
-            axes.push(axis);
+            axes.push(AxisRequest { text: name.clone(), name, spec: Spec::List(values), written: Written::default() });
         }
-        let (grid, first_point) = match shard {
-            None => (Grid { axes }, 0),
-            Some((i, n)) => {
-                let s = Grid { axes }.shard(i, n).map_err(|e| plain_error(py, "shard", format!("shard {i}/{n}: {e}")))?;
-                (s.grid, s.first_point)
-            }
+        let given: Vec<(String, String)> = match params {
+            Some(p) => p
+                .iter()
+                .map(|(k, v)| Ok((k.extract::<String>()?, format!("{}={}", k.extract::<String>()?, v.str()?))))
+                .collect::<PyResult<_>>()?,
+            None => Vec::new(),
         };
-        if grid.len() > auxblade::sweep::MAX_POINTS {
-            return Err(plain_error(
-                py,
-                &set.name,
-                format!("the grid has {} points, more than the {} one run takes: shard it", grid.len(), auxblade::sweep::MAX_POINTS),
-            ));
-        }
+        let varied: Vec<(String, String)> = axes.iter().map(|a| (a.name.clone(), a.name.clone())).collect();
+        auxblade::front::sweep::check_set_and_varied(&given, &varied).map_err(|e| py_error(py, e))?;
+        let prepared = SweepRequest { axes, count, shard }.prepare(&study).map_err(|e| py_error(py, e))?;
+        let PreparedSweep { grid, first_point, count, notices, .. } = prepared;
         let units: Vec<auxblade::sweep::AxisUnit> = grid.axes.iter().map(|a| a.unit).collect();
         let columns: Vec<String> = grid.axes.iter().map(Axis::column).collect();
         let mut sw =
             Sweep::new(&study.model, set, study.params.clone(), grid, study.options).map_err(|e| study_error(py, set, e.into()))?;
         sw.show_artefacts = self.show_artefacts;
-        let n_modes = study.model.n() - study.system.n_lambda();
-        let count = count.or((n_modes > auxblade::sweep::DEFAULT_COUNT).then_some(auxblade::sweep::DEFAULT_COUNT));
         let opts = RunOptions { threads: threads.unwrap_or(0), track, count, progress: None };
         let mut cols = SweepColumns::new(columns.len());
         let res = py.detach(|| {
@@ -531,7 +521,12 @@ impl Model {
                 other => PyRuntimeError::new_err(other.to_string()),
             });
         }
-        cols.into_dict(py, &columns, first_point)
+        let d = cols.into_dict(py, &columns, first_point)?;
+        let mut shown: Vec<String> = self.reading.iter().map(notice).collect();
+        shown.extend(auxblade::front::problem::study_notices(&study).iter().map(notice));
+        shown.extend(notices.iter().map(notice));
+        d.set_item("__warnings__", shown)?;
+        Ok(d)
     }
 
     /// A time response (generalized-α): t, the probes, q, q̇, λ per kept step.

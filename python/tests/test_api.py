@@ -155,7 +155,7 @@ def test_sweep_without_tracking_and_bad_grids():
     assert r["track"].tolist() == [-1] * 4
     with pytest.raises(auxblade.InputError, match="did you mean `d3`"):
         m.sweep({"d4": [1, 2]})
-    with pytest.raises(auxblade.InputError, match="both varied and set"):
+    with pytest.raises(auxblade.InputError, match="both give `d3`: drop one"):
         m.sweep({"d3": [1, 2]}, d3=5)
     with pytest.raises(auxblade.InputError, match="≥ 0 rpm"):
         m.sweep({"rotor_speed_rpm": [-1, 2]})

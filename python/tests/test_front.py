@@ -81,3 +81,24 @@ def test_model_warnings_are_the_loading_notices():
     m = auxblade.Model(NREL)
     assert m.warnings == m.modes().warnings[: len(m.warnings)]
     assert len(m.warnings) == 2
+
+
+def cli_sweep_stderr(*args: str) -> list:
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    p = subprocess.run([exe, "sweep", *args], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return p.stderr.splitlines()
+
+
+def test_sweep_note_on_joints():
+    # A joint at a coarse series: sweeps carry no error estimate.
+    cli = cli_sweep_stderr("--aux", aux("outboard_hinge.aux"), "--vary", "a=list:0.2,0.4")
+    assert any("joints converge slowly" in line for line in cli), cli
+    compare(cli, auxblade.Model(aux=aux("outboard_hinge.aux")).sweep({"a": [0.2, 0.4]}).warnings)
+
+
+def test_sweep_note_on_the_default_count():
+    # The NREL 5MW deck has more modes than a sweep keeps by default.
+    cli = cli_sweep_stderr("--blade", NREL, "--vary", "rotor_speed_rpm=list:0,12.1")
+    assert any("keeping the lowest 12" in line for line in cli), cli
+    compare(cli, auxblade.Model(NREL).sweep({"rotor_speed_rpm": [0, 12.1]}).warnings)

@@ -26,6 +26,10 @@ pub enum Opt {
     Method,
     /// A mode, as listed (from 1).
     Mode,
+    /// A varied parameter of a sweep.
+    Vary,
+    /// A shard of a sweep's grid.
+    Shard,
 }
 
 /// A command or entry point a hint may name.

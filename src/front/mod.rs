@@ -9,6 +9,7 @@
 //!   [`crate::Study`];
 //! - [`modes`]: the modes request (count, automatic coordinates, error
 //!   estimates) and its report;
+//! - [`sweep`]: the sweep request (axes, shard, count) and its checks;
 //! - [`notice`]: every warning and note, typed;
 //! - [`dialect`]: how a front end names its options.
 
@@ -16,8 +17,10 @@ pub mod dialect;
 pub mod modes;
 pub mod notice;
 pub mod problem;
+pub mod sweep;
 
 pub use dialect::{Dialect, Entry, Opt};
 pub use modes::{ModesReport, ModesRequest};
 pub use notice::{Level, Notice};
 pub use problem::{BladeSource, Conditions, Loaded, Override, Problem, ValueUnit};
+pub use sweep::{AxisRequest, PreparedSweep, SweepRequest};

@@ -6,9 +6,11 @@
 //! Set-ups are those of `tests/it/paper_table1.rs` and `tests/it/paper_figures.rs`:
 //! the paper's sample blade ([`Blade::paper_sample`], 286 rpm; 0 rpm for
 //! Table 1), five generalized coordinates per series, the `.aux` files of
-//! `examples/constraints/` (compiled into the binary, so the command runs
-//! from any directory), and the in-project finite-element model
-//! ([`auxblade_reference::fe`], 120 elements) as the reference for the figures.
+//! `src/paper/cases/` (compiled into the binary, so the command runs from any
+//! directory; byte for byte the files of the same names in the workspace's
+//! `examples/constraints/`, which a test checks), and the in-project
+//! finite-element model ([`auxblade_reference::fe`], 120 elements) as the
+//! reference for the figures.
 
 use crate::cli::CliError;
 use crate::output::write_output;
@@ -26,11 +28,11 @@ use std::fmt::Write as _;
 use std::path::Path;
 use std::time::Instant;
 
-const DELTA3_HINGE: &str = include_str!("../../examples/constraints/delta3_hinge.aux");
-const DELTA3_SINCOS: &str = include_str!("../../examples/constraints/delta3_sincos.aux");
-const ARTICULATED: &str = include_str!("../../examples/constraints/articulated.aux");
-const TABLE1: &str = include_str!("../../examples/constraints/table1.aux");
-const OUTBOARD_HINGE: &str = include_str!("../../examples/constraints/outboard_hinge.aux");
+const DELTA3_HINGE: &str = include_str!("paper/cases/delta3_hinge.aux");
+const DELTA3_SINCOS: &str = include_str!("paper/cases/delta3_sincos.aux");
+const ARTICULATED: &str = include_str!("paper/cases/articulated.aux");
+const TABLE1: &str = include_str!("paper/cases/table1.aux");
+const OUTBOARD_HINGE: &str = include_str!("paper/cases/outboard_hinge.aux");
 
 /// Elements of the FE reference.
 pub const FE_ELEMENTS: usize = 120;

@@ -5,6 +5,7 @@
 mod cli;
 mod golden_outputs;
 mod paper;
+mod paper_cases;
 mod plots;
 mod robustness_cli;
 

@@ -6,6 +6,7 @@
 
 use crate::constraints::Origin;
 use crate::front::dialect::{Dialect, Entry, Opt};
+use crate::front::response::ResponseProblem;
 use crate::front::sweep::SweepProblem;
 use crate::model::blade::BladeError;
 use crate::study::StudyError;
@@ -77,6 +78,46 @@ pub enum Error {
     /// A sweep that cannot be set up as asked.
     #[error("{}", sweep_message(problem, &NAMES))]
     Sweep { problem: SweepProblem },
+    /// A time, frequency or periodic response that cannot be run as asked.
+    #[error("{}", response_message(problem, &NAMES))]
+    Response { problem: ResponseProblem },
+}
+
+fn response_message(p: &ResponseProblem, d: &dyn Dialect) -> String {
+    use crate::response::{HarmonicError, ResponseError};
+    match p {
+        ResponseProblem::NeedsOmega { set } => {
+            format!("{set}: a load uses the forcing frequency `omega`: give it with {} (rad/s)", d.option(Opt::Omega, Some("W")))
+        }
+        ResponseProblem::NoSuchStartMode { given, listed } => format!(
+            "{}: there are {listed} modes, numbered 1 to {listed} as `modes` lists them",
+            d.option(Opt::Initial, Some(&format!("mode={given}")))
+        ),
+        ResponseProblem::BadOmega => "forcing frequencies must be finite and ≥ 0 rad/s".into(),
+        ResponseProblem::NoRotorSpeed => format!(
+            "{}: the rotor speed is 0, so the loads have no period in Ωt (set rotor_speed_rpm, or use {})",
+            d.option(Opt::Harmonics, None),
+            d.option(Opt::Omega, None)
+        ),
+        ResponseProblem::Solve { set, error } => match error {
+            ResponseError::TooManySteps { steps } => format!(
+                "{set}: {steps:.2e} steps ({} / {}): at most 1e8 are taken; shorten the run or lengthen the step",
+                d.option(Opt::TEnd, None),
+                d.option(Opt::Dt, None)
+            ),
+            ResponseError::TooMuchHistory { kept, width, max } => format!(
+                "{set}: keeping {kept} steps of {width} values each would hold {:.1e} numbers (at most {max:.0e}): keep every N-th step ({}) or shorten the run",
+                *kept as f64 * *width as f64,
+                d.option(Opt::Every, None)
+            ),
+            ResponseError::Harmonic(HarmonicError::NotHarmonic { omega, residual }) => format!(
+                "{set}: the loads or right-hand sides are not a single harmonic at ω = {omega} rad/s ({residual:.1e} of their size is at other frequencies): a frequency response needs loads in cos(omega*t) and sin(omega*t) only; use {} for loads periodic in Omega*t, or {}",
+                d.option(Opt::Harmonics, None),
+                d.entry(Entry::Simulate)
+            ),
+            e => format!("{set}: {e}"),
+        },
+    }
 }
 
 /// The option names of [`Error`]'s `Display`, for messages read without a
@@ -186,6 +227,7 @@ impl Error {
                 p => request_message(p),
             },
             Error::Sweep { problem } => sweep_message(problem, d),
+            Error::Response { problem } => response_message(problem, d),
             e => e.to_string(),
         };
         match self.help(d) {

@@ -35,6 +35,12 @@ impl Dialect for Flags {
             Opt::Mode => "--mode",
             Opt::Vary => "--vary",
             Opt::Shard => "--shard",
+            Opt::Omega => "--omega",
+            Opt::Harmonics => "--harmonics",
+            Opt::TEnd => "--t-end",
+            Opt::Dt => "--dt",
+            Opt::Every => "--every",
+            Opt::Initial => "--initial",
         };
         match value {
             Some(v) => format!("{flag} {v}"),

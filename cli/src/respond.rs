@@ -3,11 +3,14 @@
 //! docs/response.md), with probes, CSV or JSON histories and plots.
 
 use crate::args::{ProblemArgs, ShapeFormat};
-use crate::cli::{load_study, load_study_for, solve, user};
+use crate::cli::{load_study, load_study_for, solve};
 use crate::error::CliError;
 use crate::formats::push_num;
+use crate::load::{print_notices, render, user};
 use crate::plot::{LinePlot, NamedSeries, SeriesStyle};
-use auxblade::response::{self, Harmonic, Initial, Probe, ProbeError, ResponseError, ResponseWarning, SimulateOptions, TimeHistory};
+use auxblade::front::response::ResponseProblem;
+use auxblade::front::{Notice, RespondRequest, SimulateRequest, Start};
+use auxblade::response::{self, Harmonic, Probe, ProbeError, ResponseError, SimulateOptions, TimeHistory};
 use auxblade::Study;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -36,13 +39,8 @@ fn probe_error(text: &str, e: ProbeError) -> CliError {
     }
 }
 
-fn response_error(study: &Study, e: ResponseError) -> CliError {
-    user(format!("error: {}: {e}", study.set.name))
-}
-
-fn warn(study: &Study, w: &ResponseWarning) {
-    let (level, text) = w.describe(&study.set.name);
-    eprintln!("{level}: {text}");
+fn response_error(study: &Study, error: ResponseError) -> CliError {
+    render(ResponseProblem::Solve { set: study.set.name.clone(), error }.into())
 }
 
 /// `--initial mode=K,amplitude=A`.
@@ -64,7 +62,7 @@ fn parse_initial_mode(s: &str) -> Result<(usize, f64), CliError> {
     }
     match (k, a) {
         (Some(k), Some(a)) if k >= 1 && a.is_finite() => Ok((k, a)),
-        (Some(k), None) if k >= 1 => Ok((k, 1e-2)),
+        (Some(k), None) if k >= 1 => Ok((k, auxblade::front::response::DEFAULT_AMPLITUDE)),
         _ => Err(bad()),
     }
 }
@@ -132,61 +130,32 @@ pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliErro
         crate::output::check_not_input(out)?;
     }
     let study = load_study_for(a, true)?;
-    let uses_omega = study.set.conditions.iter().any(|c| matches!(&c.rest, auxblade::constraints::Coef::Ir(e) if uses_forcing(e)))
-        || study.set.distributed.iter().any(|d| matches!(&d.value, auxblade::constraints::Coef::Ir(e) if uses_forcing(e)));
-    if uses_omega && s.omega.is_none() {
-        return Err(user(format!("error: {}: a load uses the forcing frequency `omega`: give it with --omega W (rad/s)", study.set.name)));
-    }
     let probes = probes(&study, s.probes)?;
-    let initial = match (s.initial, s.initial_file) {
+    let start = match (s.initial, s.initial_file) {
         (Some(_), Some(_)) => return Err(user("error: give --initial or --initial-file, not both")),
         (Some(text), None) => {
             let (k, amplitude) = parse_initial_mode(text)?;
-            let sol = solve(&study)?;
-            let listed = crate::cli::listed_modes(a, &sol.modes);
-            let Some(mode) = listed.get(k - 1) else {
-                return Err(user(format!(
-                    "error: --initial mode={k}: there are {} modes, numbered 1 to {} as `modes` lists them",
-                    listed.len(),
-                    listed.len()
-                )));
-            };
-            let index = sol.modes.iter().position(|m| m.eigenvalue == mode.eigenvalue).unwrap_or(k - 1);
-            Initial::Mode { index, amplitude }
+            Start::Mode { k, amplitude }
         }
         (None, Some(path)) => {
             let (q, v) = read_initial(path, study.system.n())?;
-            Initial::State { q, v }
+            Start::State { q, v }
         }
-        (None, None) => Initial::Rest,
+        (None, None) => Start::Rest,
     };
-    let dt = match s.dt {
-        Some(dt) => dt,
-        None => {
-            // 1/50 of the shortest period among the lowest six blade modes.
-            let sol = solve(&study)?;
-            let w = sol
-                .modes
-                .iter()
-                .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0)
-                .take(6)
-                .map(|m| m.eigenvalue[1])
-                .fold(0.0, f64::max);
-            let dt = if w > 0.0 { 2.0 * std::f64::consts::PI / w / 50.0 } else { s.t_end / 1000.0 };
-            let dt = dt.min(s.t_end);
-            let steps = (s.t_end / dt - 1e-9).ceil().max(1.0);
-            eprintln!(
-                "note: time step {} s ({steps} steps; about 1/50 of the shortest period of the lowest six modes, shortened so that whole steps reach --t-end)",
-                crate::formats::num(s.t_end / steps)
-            );
-            dt
-        }
+    let request = SimulateRequest {
+        t_end: s.t_end,
+        dt: s.dt,
+        rho_inf: s.rho_inf,
+        omega: s.omega,
+        start,
+        every: s.every,
+        show_artefacts: a.show_artefacts,
     };
-    let opts = SimulateOptions { t_end: s.t_end, dt, rho_inf: s.rho_inf, forcing_omega: s.omega.unwrap_or(0.0), initial, every: s.every };
+    let (opts, notices) = request.prepare(&study).map_err(render)?;
+    print_notices(&notices);
     let hist = response::simulate(&study, &probes, &opts).map_err(|e| response_error(&study, e))?;
-    for w in &hist.warnings {
-        warn(&study, w);
-    }
+    print_notices(&hist.warnings.iter().map(|w| Notice::Response { set: study.set.name.clone(), warning: w.clone() }).collect::<Vec<_>>());
     let body = match s.format {
         ShapeFormat::Csv => history_csv(&study, &probes, &hist),
         ShapeFormat::Json => history_json(&study, &probes, &hist, &opts)?,
@@ -213,16 +182,6 @@ pub fn simulate(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliErro
         crate::plot::line_plot(path, &plot).map_err(|e| crate::plot::plot_error(path, e))?;
     }
     emit(s.out, body)
-}
-
-fn uses_forcing(s: &auxblade::constraints::Scalar) -> bool {
-    use auxblade::constraints::{BladeSym, Scalar};
-    match s {
-        Scalar::Blade(b) => *b == BladeSym::Forcing,
-        Scalar::Num(_) | Scalar::Param(_) => false,
-        Scalar::Neg(a) | Scalar::Call(_, a) => uses_forcing(a),
-        Scalar::Bin(_, a, b) => uses_forcing(a) || uses_forcing(b),
-    }
 }
 
 fn emit(out: Option<&Path>, body: String) -> Result<String, CliError> {
@@ -324,11 +283,7 @@ pub fn respond(
     }
     let study = load_study(a)?;
     let probes = probes(&study, probe_texts)?;
-    let forcing = response::Forcing::new(&study).map_err(|e| user(format!("error: {}: {e}", study.set.name)))?;
-    if forcing.is_constant() && !matches!(mode, RespondMode::Omega(s) if s.trim() == "list:0") {
-        eprintln!("note: {}: no load or right-hand side depends on t or omega: the response at ω > 0 is zero (write e.g. `load on w = F0*cos(omega*t)`)", study.set.name);
-    }
-    let results: Vec<Harmonic> = match mode {
+    let request = match mode {
         RespondMode::Omega(text) => {
             let form = || user(format!("error: --omega {text}: expected lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s"));
             if ["deg", "rad", "rpm"].iter().any(|u| text.contains(u)) {
@@ -342,24 +297,12 @@ pub fn respond(
             if omegas.iter().any(|&w| w < 0.0) {
                 return Err(user(format!("error: --omega {text}: forcing frequencies must be ≥ 0 rad/s")));
             }
-            response::frequency_response(&study.system, &forcing, &omegas).map_err(|e| response_error(&study, e.into()))?
+            RespondRequest::Omega(omegas)
         }
-        RespondMode::Harmonics(text) => {
-            let ks = parse_harmonics(text)?;
-            let rotor = study.system.omega;
-            if rotor <= 0.0 {
-                return Err(user(
-                    "error: --harmonics: the rotor speed is 0, so the loads have no period in Ωt (set rotor_speed_rpm, or use --omega)",
-                ));
-            }
-            let (h, above) =
-                response::periodic_response(&study.system, &forcing, rotor, &ks).map_err(|e| response_error(&study, e.into()))?;
-            if above > 1e-9 {
-                warn(&study, &ResponseWarning::HarmonicsAbove { residual: above });
-            }
-            h
-        }
+        RespondMode::Harmonics(text) => RespondRequest::Harmonics(parse_harmonics(text)?),
     };
+    let (results, notices) = request.run(&study).map_err(render)?;
+    print_notices(&notices);
     let body = match format {
         ShapeFormat::Csv => frf_csv(&study, &probes, &results),
         ShapeFormat::Json => frf_json(&study, &probes, &results)?,

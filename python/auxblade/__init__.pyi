@@ -119,18 +119,20 @@ class Model:
     def simulate(
         self,
         t_end: float,
-        dt: float,
+        dt: Optional[float] = ...,
         probes: Sequence[str] = ...,
         rho_inf: float = ...,
-        forcing_omega: float = ...,
+        forcing_omega: Optional[float] = ...,
         mode: Optional[int] = ...,
-        amplitude: float = ...,
+        amplitude: Optional[float] = ...,
         q0: Optional[Sequence[float]] = ...,
         v0: Optional[Sequence[float]] = ...,
         every: int = ...,
         **params: float,
     ) -> Dict[str, Any]:
-        """t, the probes, q, v, lambda (steps × …), energy, dt, max_residual, warnings."""
+        """t, the probes, q, v, lambda (steps × …), energy, dt, max_residual, warnings.
+        Without ``dt``, the command line's default step (a note says which);
+        ``amplitude`` defaults to 0.01, as ``--initial mode=K`` does."""
     def respond(
         self,
         omega: Optional[Sequence[float]] = ...,
@@ -138,7 +140,7 @@ class Model:
         probes: Sequence[str] = ...,
         **params: float,
     ) -> Dict[str, Any]:
-        """omega (and k), complex amplitudes per probe and per multiplier, q, lambda."""
+        """omega (and k), complex amplitudes per probe and per multiplier, q, lambda, warnings."""
 
 def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, List[float]]:
     """Shard i of n (from 0) of ``grid``, split on its outermost axis."""

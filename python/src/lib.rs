@@ -20,9 +20,11 @@
 
 use auxblade::constraints::ConstraintSet;
 use auxblade::front::problem::{BladeSource, Conditions, Override, Problem};
-use auxblade::front::{AxisRequest, Dialect, Entry, ModesRequest, Notice, Opt, PreparedSweep, SweepRequest};
+use auxblade::front::{
+    AxisRequest, Dialect, Entry, ModesRequest, Notice, Opt, PreparedSweep, RespondRequest, SimulateRequest, Start, SweepRequest,
+};
 use auxblade::modal::{self, Kind, Method, Solution};
-use auxblade::response::{self, Initial, Probe, SimulateOptions};
+use auxblade::response::{self, Probe};
 use auxblade::study::{Study, StudyError};
 use auxblade::sweep::{Axis, RunOptions, Spec, Sweep, Written};
 use auxblade::Error;
@@ -98,6 +100,12 @@ impl Dialect for Keywords {
             Opt::Mode => "mode",
             Opt::Vary => return value.map_or("grid".into(), |v| format!("grid[{v:?}]")),
             Opt::Shard => return value.map_or("shard".into(), |v| format!("shard=({})", v.replace('/', ", "))),
+            Opt::Omega => "omega",
+            Opt::Harmonics => "harmonics",
+            Opt::TEnd => "t_end",
+            Opt::Dt => "dt",
+            Opt::Every => "every",
+            Opt::Initial => return value.unwrap_or("mode=K").to_string(),
         };
         let flag = matches!(o, Opt::Linearize | Opt::ShowArtefacts);
         match value {
@@ -530,18 +538,20 @@ impl Model {
     }
 
     /// A time response (generalized-α): t, the probes, q, q̇, λ per kept step.
-    #[pyo3(signature = (t_end, dt, probes=Vec::new(), rho_inf=0.9, forcing_omega=0.0, mode=None, amplitude=1.0, q0=None, v0=None, every=1, **params))]
+    /// Without `dt`, the step the command line takes
+    /// ([`auxblade::front::response::default_step`], a note says which).
+    #[pyo3(signature = (t_end, dt=None, probes=Vec::new(), rho_inf=0.9, forcing_omega=None, mode=None, amplitude=None, q0=None, v0=None, every=1, **params))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
         t_end: f64,
-        dt: f64,
+        dt: Option<f64>,
         probes: Vec<String>,
         rho_inf: f64,
-        forcing_omega: f64,
+        forcing_omega: Option<f64>,
         mode: Option<usize>,
-        amplitude: f64,
+        amplitude: Option<f64>,
         q0: Option<Vec<f64>>,
         v0: Option<Vec<f64>>,
         every: usize,
@@ -550,16 +560,20 @@ impl Model {
         let study = self.with_nonlinear(py, params)?;
         let probes = self.probes(py, &study, &probes)?;
         let n = study.model.n();
-        let initial = match (mode, q0, v0) {
+        let start = match (mode, q0, v0) {
             (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
                 return Err(plain_error(py, &study.set.name, "give mode= or q0=/v0=, not both"))
             }
-            (Some(k), None, None) => Initial::Mode { index: self.solve_index(py, &study, k)?, amplitude },
-            (None, None, None) => Initial::Rest,
-            (None, q, v) => Initial::State { q: q.unwrap_or_else(|| vec![0.0; n]), v: v.unwrap_or_else(|| vec![0.0; n]) },
+            (Some(k), None, None) => Start::Mode { k, amplitude: amplitude.unwrap_or(auxblade::front::response::DEFAULT_AMPLITUDE) },
+            (None, None, None) => Start::Rest,
+            (None, q, v) => Start::State { q: q.unwrap_or_else(|| vec![0.0; n]), v: v.unwrap_or_else(|| vec![0.0; n]) },
         };
-        let opts = SimulateOptions { t_end, dt, rho_inf, forcing_omega, initial, every };
-        let hist = py.detach(|| response::simulate(&study, &probes, &opts)).map_err(|e| plain_error(py, &study.set.name, e.to_string()))?;
+        let request = SimulateRequest { t_end, dt, rho_inf, omega: forcing_omega, start, every, show_artefacts: self.show_artefacts };
+        let (opts, mut notices) = py.detach(|| request.prepare(&study)).map_err(|e| py_error(py, e))?;
+        let hist = py.detach(|| response::simulate(&study, &probes, &opts)).map_err(|error| {
+            py_error(py, auxblade::front::response::ResponseProblem::Solve { set: study.set.name.clone(), error }.into())
+        })?;
+        notices.extend(hist.warnings.iter().map(|w| Notice::Response { set: study.set.name.clone(), warning: w.clone() }));
         let d = PyDict::new(py);
         d.set_item("t", PyArray1::from_slice(py, &hist.t))?;
         for (p, v) in probes.iter().zip(&hist.probes) {
@@ -571,7 +585,7 @@ impl Model {
         d.set_item("energy", PyArray1::from_slice(py, &hist.energy))?;
         d.set_item("dt", hist.dt)?;
         d.set_item("max_residual", hist.max_residual)?;
-        d.set_item("warnings", hist.warnings.iter().map(|w| describe(w, &study.set.name)).collect::<Vec<_>>())?;
+        d.set_item("warnings", notices.iter().map(notice).collect::<Vec<_>>())?;
         Ok(d)
     }
 
@@ -589,32 +603,13 @@ impl Model {
     ) -> PyResult<Bound<'py, PyDict>> {
         let study = self.with(py, params)?;
         let probes = self.probes(py, &study, &probes)?;
-        let name = study.set.name.clone();
-        let forcing = response::Forcing::new(&study).map_err(|e| plain_error(py, &name, e))?;
-        let mut warnings = Vec::new();
-        let results = match (omega, harmonics) {
-            (Some(w), None) => {
-                if w.iter().any(|&x| x.is_nan() || x < 0.0 || !x.is_finite()) {
-                    return Err(plain_error(py, &name, "omega: forcing frequencies must be finite and ≥ 0 rad/s"));
-                }
-                py.detach(|| response::frequency_response(&study.system, &forcing, &w))
-                    .map_err(|e| plain_error(py, &name, e.to_string()))?
-            }
-            (None, Some(ks)) => {
-                let rotor = study.system.omega;
-                if rotor <= 0.0 {
-                    return Err(plain_error(py, &name, "harmonics: the rotor speed is 0, so the loads have no period in Ωt"));
-                }
-                let (h, above) = py
-                    .detach(|| response::periodic_response(&study.system, &forcing, rotor, &ks))
-                    .map_err(|e| plain_error(py, &name, e.to_string()))?;
-                if above > 1e-9 {
-                    warnings.push(describe(&response::ResponseWarning::HarmonicsAbove { residual: above }, &name));
-                }
-                h
-            }
-            _ => return Err(plain_error(py, &name, "give omega= or harmonics=, one of them")),
+        let request = match (omega, harmonics) {
+            (Some(w), None) => RespondRequest::Omega(w),
+            (None, Some(ks)) => RespondRequest::Harmonics(ks),
+            _ => return Err(plain_error(py, &study.set.name, "give omega= or harmonics=, one of them")),
         };
+        let (results, notices) = py.detach(|| request.run(&study)).map_err(|e| py_error(py, e))?;
+        let warnings: Vec<String> = notices.iter().map(notice).collect();
         let d = PyDict::new(py);
         d.set_item("omega", PyArray1::from_vec(py, results.iter().map(|h| h.omega).collect::<Vec<_>>()))?;
         if results.iter().any(|h| h.k.is_some()) {
@@ -638,18 +633,6 @@ impl Model {
     fn probes(&self, py: Python<'_>, study: &Study, texts: &[String]) -> PyResult<Vec<Probe>> {
         texts.iter().map(|t| Probe::new(study, t).map_err(|e| plain_error(py, &format!("probe `{t}`"), e.to_string()))).collect()
     }
-
-    /// The index in the solve's order of listed mode `k` (1-based).
-    fn solve_index(&self, py: Python<'_>, study: &Study, k: usize) -> PyResult<usize> {
-        let sol = py.detach(|| auxblade::front::modes::solve(study)).map_err(|e| py_error(py, e))?;
-        auxblade::front::modes::listed_index(&sol, k, self.show_artefacts).map_err(|e| py_error(py, e))
-    }
-}
-
-/// A response warning as the command line prints it (`note: …`).
-fn describe(w: &response::ResponseWarning, name: &str) -> String {
-    let (level, text) = w.describe(name);
-    format!("{level}: {text}")
 }
 
 /// Rows of equal length `n` as a 2-D array.
@@ -711,7 +694,7 @@ impl SweepColumns {
             self.hz.push(m.frequency_hz());
             self.per_rev.push(r.per_rev(m).unwrap_or(f64::NAN));
             self.zeta.push(m.damping_ratio);
-            self.dominant.push(m.dominant as u8);
+            self.dominant.push(m.dominant.family as u8);
             self.kind.push(u8::from(m.kind == Kind::Artefact));
         }
     }
@@ -820,7 +803,7 @@ impl Modes {
     /// Kinetic-energy fractions (modes × 3: lag, flap, torsion).
     #[getter]
     fn fractions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        let rows: Vec<Vec<f64>> = self.listed.iter().map(|m| m.fractions.to_vec()).collect();
+        let rows: Vec<Vec<f64>> = self.listed.iter().map(|m| m.blade_fractions().to_vec()).collect();
         matrix(py, &rows, 3)
     }
     /// Eigenvectors q (modes × N), largest component 1.
@@ -868,7 +851,7 @@ impl Modes {
         d.set_item("dominant", self.dominant())?;
         d.set_item("kind", self.kind())?;
         d.set_item("stable", m.iter().map(|m| m.stable).collect::<Vec<_>>())?;
-        d.set_item("fractions", m.iter().map(|m| m.fractions.to_vec()).collect::<Vec<_>>())?;
+        d.set_item("fractions", m.iter().map(|m| m.blade_fractions().to_vec()).collect::<Vec<_>>())?;
         d.set_item("q", m.iter().map(|m| m.q.clone()).collect::<Vec<_>>())?;
         d.set_item("reactions", m.iter().map(|m| m.lambda.clone()).collect::<Vec<_>>())?;
         d.set_item("method", self.method())?;

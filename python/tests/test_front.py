@@ -31,7 +31,8 @@ def as_cli(line: str) -> str:
     for py, flag in _BOOL.items():
         line = line.replace(py, flag)
     # `coordinates=60`, `coordinates='auto'`, `count=N`, `aux=` → `--name value`
-    return re.sub(r"\b(coordinates|tol|count|mode|aux|ignore)=('?)([^\s',;:)]*)\2", lambda m: f"--{m[1]} {m[3]}".rstrip(), line)
+    names = "coordinates|tol|count|mode|aux|ignore|t_end|dt|every|omega|harmonics"
+    return re.sub(rf"\b({names})=('?)([^\s',;:)]*)\2", lambda m: f"--{m[1].replace('_', '-')} {m[3]}".rstrip(), line)
 
 
 def compare(cli_lines, py_lines):
@@ -102,3 +103,32 @@ def test_sweep_note_on_the_default_count():
     cli = cli_sweep_stderr("--blade", NREL, "--vary", "rotor_speed_rpm=list:0,12.1")
     assert any("keeping the lowest 12" in line for line in cli), cli
     compare(cli, auxblade.Model(NREL).sweep({"rotor_speed_rpm": [0, 12.1]}).warnings)
+
+
+def cli_run_stderr(*args: str) -> list:
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    p = subprocess.run([exe, *args], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    return p.stderr.splitlines()
+
+
+def test_simulate_default_step_and_start_mode():
+    # The default time step, and the artefact root not counted in `mode=1`.
+    cli = cli_run_stderr(
+        "simulate", "--aux", aux("table1.aux"), "--blade", blade("paper_0rpm.toml"), "--set", "c_theta=100",
+        "--t-end", "0.05", "--initial", "mode=1", "--out", os.devnull,
+    )
+    assert any(line.startswith("note: time step") for line in cli) and any("not blade modes" in line for line in cli), cli
+    m = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux"))
+    h = m.simulate(0.05, mode=1, c_theta=100)
+    # The reading and study notices are Model.warnings; the run's are its own.
+    compare(cli, m.warnings + h["warnings"])
+    assert h["dt"] == pytest.approx(0.05 / int(h["t"].size - 1))
+
+
+def test_respond_note_on_constant_loads():
+    # Loads that do not depend on t or omega give no response at ω > 0.
+    cli = cli_run_stderr("respond", "--aux", aux("table1.aux"), "--blade", blade("paper_0rpm.toml"), "--omega", "list:1,2")
+    assert any("no load or right-hand side depends on t or omega" in line for line in cli), cli
+    m = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux"))
+    compare(cli, m.warnings + m.respond(omega=[1.0, 2.0])["warnings"])

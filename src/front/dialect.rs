@@ -30,6 +30,18 @@ pub enum Opt {
     Vary,
     /// A shard of a sweep's grid.
     Shard,
+    /// Forcing frequencies (rad/s).
+    Omega,
+    /// Harmonics of the rotor speed.
+    Harmonics,
+    /// The end time of a time response.
+    TEnd,
+    /// The time step.
+    Dt,
+    /// Keep every N-th step.
+    Every,
+    /// Where a time response starts.
+    Initial,
 }
 
 /// A command or entry point a hint may name.

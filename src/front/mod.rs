@@ -10,6 +10,8 @@
 //! - [`modes`]: the modes request (count, automatic coordinates, error
 //!   estimates) and its report;
 //! - [`sweep`]: the sweep request (axes, shard, count) and its checks;
+//! - [`response`]: time, frequency and periodic response requests, their
+//!   checks and defaults;
 //! - [`notice`]: every warning and note, typed;
 //! - [`dialect`]: how a front end names its options.
 
@@ -17,10 +19,12 @@ pub mod dialect;
 pub mod modes;
 pub mod notice;
 pub mod problem;
+pub mod response;
 pub mod sweep;
 
 pub use dialect::{Dialect, Entry, Opt};
 pub use modes::{ModesReport, ModesRequest};
 pub use notice::{Level, Notice};
 pub use problem::{BladeSource, Conditions, Loaded, Override, Problem, ValueUnit};
+pub use response::{RespondRequest, SimulateRequest, Start};
 pub use sweep::{AxisRequest, PreparedSweep, SweepRequest};

@@ -7,6 +7,7 @@
 use crate::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
 use crate::constraints::{Origin, Quantity};
 use crate::front::dialect::{Dialect, Opt};
+use crate::response::ResponseWarning;
 use crate::study::StudyWarning;
 use auxblade_grammar::diag::fmt_g;
 use std::path::PathBuf;
@@ -80,6 +81,12 @@ pub enum Notice {
     /// The finer solve of the error estimate failed: the modes stand, their
     /// estimate is missing.
     EstimateFailed(String),
+    /// The time step chosen when none was given: `dt` (s), `steps` of it.
+    DefaultStep { dt: f64, steps: f64 },
+    /// No load or right-hand side depends on t or omega.
+    ConstantForcing { set: String },
+    /// A warning or note of a response ([`ResponseWarning`]).
+    Response { set: String, warning: ResponseWarning },
 }
 
 impl Notice {
@@ -87,12 +94,21 @@ impl Notice {
     pub fn level(&self) -> Level {
         match self {
             Notice::Reader { level, .. } | Notice::LintsMore { level, .. } => *level,
+            Notice::Response { set, warning } => {
+                if warning.describe(set).0 == "note" {
+                    Level::Note
+                } else {
+                    Level::Warning
+                }
+            }
             Notice::Lint { lint: Lint::LoadOnly { .. }, .. } => Level::Note,
             Notice::ImpliedRoot { .. }
             | Notice::Linearized { .. }
             | Notice::JointsCoarse { .. }
             | Notice::DefaultCount { .. }
-            | Notice::HiddenArtefacts { .. } => Level::Note,
+            | Notice::HiddenArtefacts { .. }
+            | Notice::DefaultStep { .. }
+            | Notice::ConstantForcing { .. } => Level::Note,
             _ => Level::Warning,
         }
     }
@@ -165,8 +181,36 @@ impl Notice {
                 d.option(Opt::Tol, Some("T"))
             ),
             Notice::EstimateFailed(why) => format!("no error estimate: the solve with more coordinates failed: {why}"),
+            Notice::DefaultStep { dt, steps } => format!(
+                "time step {} s ({steps} steps; about 1/50 of the shortest period of the lowest six modes, shortened so that whole steps reach {})",
+                num(*dt),
+                d.option(Opt::TEnd, None)
+            ),
+            Notice::ConstantForcing { set } => format!(
+                "{set}: no load or right-hand side depends on t or omega: the response at ω > 0 is zero (write e.g. `load on w = F0*cos(omega*t)`)"
+            ),
+            Notice::Response { set, warning } => warning.describe(set).1,
         }
     }
+}
+
+/// The shortest decimal that reads back as `v` (ryu), as every output
+/// file writes numbers.
+pub fn num(v: f64) -> String {
+    if v == 0.0 {
+        return if v.is_sign_negative() { "-0.0" } else { "0.0" }.into();
+    }
+    if v.is_finite() {
+        return ryu::Buffer::new().format_finite(v).to_string();
+    }
+    if v.is_nan() {
+        "NaN"
+    } else if v > 0.0 {
+        "inf"
+    } else {
+        "-inf"
+    }
+    .into()
 }
 
 /// One line for a [`Lint`].

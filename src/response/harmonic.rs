@@ -51,7 +51,7 @@ pub enum HarmonicError {
     #[error("the response is unbounded at ω = {omega} rad/s: it is a natural frequency of the undamped blade (or, at ω = 0, a free motion that a static load drives)")]
     Resonance { omega: f64 },
     /// The loads are not one harmonic at ω (plus a constant).
-    #[error("the loads or right-hand sides are not a single harmonic at ω = {omega} rad/s ({residual:.1e} of their size is at other frequencies): a frequency response needs loads in cos(omega*t) and sin(omega*t) only; use `--harmonics` for loads periodic in Omega*t, or `simulate`")]
+    #[error("the loads or right-hand sides are not a single harmonic at ω = {omega} rad/s ({residual:.1e} of their size is at other frequencies): a frequency response needs loads in cos(omega*t) and sin(omega*t) only; loads periodic in Omega*t take a periodic response (harmonics of the rotor speed), and any loads a time response")]
     NotHarmonic { omega: f64, residual: f64 },
     /// The loads hold harmonics the samples cannot resolve: their
     /// amplitudes would alias onto the harmonics asked.

@@ -124,6 +124,13 @@ pub enum ResponseError {
     /// The options are out of range.
     #[error("{0}")]
     Options(String),
+    /// More steps than a run takes.
+    #[error("{steps:.2e} steps (the end time over the time step): at most 1e8 are taken; shorten the run or lengthen the step")]
+    TooManySteps { steps: f64 },
+    /// A history that would not fit in memory: `kept` steps of `width`
+    /// values, at most `max` values.
+    #[error("keeping {kept} steps of {width} values each would hold {:.1e} numbers (at most {max:.0e}): keep every N-th step or shorten the run", *kept as f64 * *width as f64)]
+    TooMuchHistory { kept: usize, width: usize, max: usize },
     /// A load, a right-hand side or the response became non-finite.
     #[error("the response is not finite at t = {t} s ({what})")]
     NonFinite { t: f64, what: String },
@@ -341,9 +348,7 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     }
     let steps = (opts.t_end / opts.dt - 1e-9).ceil().max(1.0);
     if steps > 1e8 {
-        return Err(ResponseError::Options(format!(
-            "{steps:.2e} steps (--t-end / --dt): at most 1e8 are taken; shorten the run or lengthen the step"
-        )));
+        return Err(ResponseError::TooManySteps { steps });
     }
     let steps = steps as usize;
     // The history holds q, q̇ and λ (and the probes) of every kept step:
@@ -351,10 +356,7 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     let kept = steps / opts.every.max(1) + 2;
     let width = 2 * study.system.n() + study.system.n_lambda() + probes.len() + 2;
     if (kept as f64) * (width as f64) > MAX_HISTORY_VALUES as f64 {
-        return Err(ResponseError::Options(format!(
-            "keeping {kept} steps of {width} values each would hold {:.1e} numbers (at most {MAX_HISTORY_VALUES:.0e}): keep every N-th step (--every) or shorten the run",
-            kept as f64 * width as f64
-        )));
+        return Err(ResponseError::TooMuchHistory { kept, width, max: MAX_HISTORY_VALUES });
     }
     let h = opts.t_end / steps as f64;
     let forcing = Forcing::new(study).map_err(ResponseError::Forcing)?;

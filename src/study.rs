@@ -279,24 +279,13 @@ impl Study {
     }
 
     /// Column names of q: `q_v1 …`, `q_w1 …`, `q_phi1 …` in the order of Eq.
-    /// (10) (joint coordinates last in their series).
+    /// (10) (joint coordinates last in their series), as
+    /// [`DofMap::coordinate_names`] gives them.
     pub fn coordinate_names(&self) -> Vec<String> {
-        let dofs = self.dofs();
-        let mut names = vec![String::new(); dofs.n()];
-        for f in crate::model::basis::Field::ALL {
-            let tag = match f {
-                crate::model::basis::Field::V => "v",
-                crate::model::basis::Field::W => "w",
-                crate::model::basis::Field::Phi => "phi",
-            };
-            for (k, i) in dofs.range(f).enumerate() {
-                names[i] = format!("q_{tag}{}", k + 1);
-            }
-        }
-        names
+        self.dofs().coordinate_names()
     }
 
-    /// The index range of every field in q.
+    /// The components of q, their families and each family's q range.
     pub fn dofs(&self) -> DofMap {
         self.model.dofs()
     }
@@ -320,9 +309,10 @@ impl Study {
     pub fn free_root(&self) -> Vec<modal::Family> {
         let sys = &self.system;
         let c0 = self.model.c(sys.omega);
-        [modal::Family::Lag, modal::Family::Flap, modal::Family::Torsion]
+        let dofs = self.dofs();
+        modal::Family::BLADE
             .into_iter()
-            .zip(self.dofs().ranges().iter())
+            .zip(dofs.ranges())
             .filter(|(_, r)| {
                 let k = r.start;
                 let rows = (0..sys.n_lambda()).any(|i| sys.r1[(i, k)] != 0.0 || sys.r2[(i, k)] != 0.0);

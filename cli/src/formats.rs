@@ -204,7 +204,10 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         dominant: m.dominant.name(),
                         kind: m.kind.name(),
                         stable: m.stable,
-                        fractions: Fractions { lag: m.fractions[0], flap: m.fractions[1], torsion: m.fractions[2] },
+                        fractions: {
+                            let [lag, flap, torsion] = m.blade_fractions();
+                            Fractions { lag, flap, torsion }
+                        },
                         residual: m.residual,
                         error_estimate: estimate(i),
                         eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
@@ -255,7 +258,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 s.push(',');
                 push_num(&mut s, m.damping_ratio);
                 let _ = write!(s, ",{},", m.dominant.name());
-                for v in [m.fractions[0], m.fractions[1], m.fractions[2]] {
+                for v in m.blade_fractions() {
                     push_num(&mut s, v);
                     s.push(',');
                 }
@@ -357,9 +360,9 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     m.per_rev.map(|v| fixed_or_exp(v, 3)).unwrap_or_else(|| "-".into()),
                     m.damping_ratio,
                     if m.kind == auxblade::modal::Kind::Artefact { "artefact" } else { m.dominant.name() },
-                    100.0 * m.fractions[0],
-                    100.0 * m.fractions[1],
-                    100.0 * m.fractions[2],
+                    100.0 * m.blade_fractions()[0],
+                    100.0 * m.blade_fractions()[1],
+                    100.0 * m.blade_fractions()[2],
                     m.residual,
                     estimate(i).map_or_else(|| "-".to_string(), |e| format!("{e:.1e}"))
                 );

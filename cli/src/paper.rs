@@ -711,7 +711,7 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         let mut count = [0usize; 3];
         for (j, c) in path.iter().enumerate() {
             if let Some(c) = c {
-                count[steps[j][*c].dominant as usize] += 1;
+                count[steps[j][*c].dominant.family as usize] += 1;
             }
         }
         let best = (0..3).max_by_key(|&i| count[i]).unwrap_or(0);

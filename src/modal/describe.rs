@@ -1,33 +1,116 @@
 //! The description of a mode, shared by single solves and sweeps: from an
 //! eigenvalue s and its eigenvector q, the frequency |Im s|, the damping
 //! ratio −Re s/|s|, the kinetic-energy fractions qᴴÃ_ff q / qᴴÃq over the
-//! field blocks of Ã, the dominant family, and whether the root is an
-//! artefact of a damped natural condition ([`artefact_flags`]).
+//! family blocks of Ã (one per family of each component of the
+//! [`DofMap`], [`PerFamily`]), the dominant family named through its
+//! component ([`FamilyRef`]), and whether the root is an artefact of a
+//! damped natural condition ([`artefact_flags`]). A new component (a tower,
+//! a hub, more blades) adds its families to the [`DofMap`]; the energies,
+//! fractions and dominant family follow from the map with no change here.
 
 use serde::Serialize;
 
-/// Families for energy fractions and labels.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Family {
-    Lag,
-    Flap,
-    Torsion,
+pub use crate::model::dofs::{Family, FamilyRef, MAX_FAMILIES};
+use crate::model::DofMap;
+
+/// One value per family of a [`DofMap`], in its order ([`DofMap::families`]),
+/// each with the family it belongs to: the kinetic energies or energy
+/// fractions of a mode. Inline (at most [`MAX_FAMILIES`]), so that the sweep
+/// kernels describe a mode with no heap allocation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PerFamily {
+    len: u8,
+    of: [FamilyRef; MAX_FAMILIES],
+    value: [f64; MAX_FAMILIES],
 }
 
-impl Family {
-    /// The family with the largest of `e` = [lag, flap, torsion] (the last
-    /// of equal ones, as `Iterator::max_by` picks).
-    pub fn dominant(e: &[f64; 3]) -> Family {
-        [Family::Lag, Family::Flap, Family::Torsion][(0..3).max_by(|&a, &b| e[a].total_cmp(&e[b])).unwrap_or(0)]
+impl PerFamily {
+    /// Zero for every family of `dofs`.
+    pub fn zeros(dofs: &DofMap) -> PerFamily {
+        let mut p = PerFamily { len: 0, of: [FamilyRef::first(Family::Lag); MAX_FAMILIES], value: [0.0; MAX_FAMILIES] };
+        // A DofMap holds at most MAX_FAMILIES families.
+        for (slot, d) in p.of.iter_mut().zip(dofs.families()) {
+            *slot = d.family;
+            p.len += 1;
+        }
+        p
     }
 
-    pub fn name(self) -> &'static str {
-        match self {
-            Family::Lag => "lag",
-            Family::Flap => "flap",
-            Family::Torsion => "torsion",
+    /// How many families.
+    pub fn len(&self) -> usize {
+        self.len as usize
+    }
+
+    /// True with no family.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    /// The values in map order.
+    pub fn values(&self) -> &[f64] {
+        &self.value[..self.len()]
+    }
+
+    /// The families in map order.
+    pub fn families(&self) -> &[FamilyRef] {
+        &self.of[..self.len()]
+    }
+
+    /// Each family with its value, in map order.
+    pub fn iter(&self) -> impl Iterator<Item = (FamilyRef, f64)> + '_ {
+        self.families().iter().copied().zip(self.values().iter().copied())
+    }
+
+    /// The value of family `f`, if it is one of these.
+    pub fn get(&self, f: FamilyRef) -> Option<f64> {
+        self.iter().find(|(g, _)| *g == f).map(|(_, v)| v)
+    }
+
+    /// The family with the largest value (the last of equal ones, as
+    /// `Iterator::max_by` picks).
+    ///
+    /// # Panics
+    /// With no family (no [`DofMap`] gives that).
+    pub fn dominant(&self) -> FamilyRef {
+        let v = self.values();
+        let k = (0..v.len()).max_by(|&a, &b| v[a].total_cmp(&v[b])).expect("a PerFamily of no family");
+        self.of[k]
+    }
+
+    /// The values divided by their sum (all 0 when the sum is not
+    /// positive): energies to energy fractions.
+    pub fn normalised(&self) -> PerFamily {
+        let tot: f64 = self.values().iter().sum();
+        let mut p = *self;
+        for v in &mut p.value[..self.len()] {
+            *v = if tot > 0.0 { *v / tot } else { 0.0 };
         }
+        p
+    }
+
+    /// The sum over the families of component `c`: its share of a mode's
+    /// energy.
+    pub fn component(&self, c: u8) -> f64 {
+        self.iter().filter(|(f, _)| f.component == c).map(|(_, v)| v).sum()
+    }
+
+    /// Lag, flap and torsion of the first component (the blade of a
+    /// one-blade map), 0 for a family it does not have.
+    pub fn blade(&self) -> [f64; 3] {
+        Family::BLADE.map(|f| self.get(FamilyRef::first(f)).unwrap_or(0.0))
+    }
+}
+
+impl Serialize for PerFamily {
+    /// A list of `{component, family, value}`.
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> Result<S::Ok, S::Error> {
+        #[derive(Serialize)]
+        struct Entry {
+            component: u8,
+            family: Family,
+            value: f64,
+        }
+        ser.collect_seq(self.iter().map(|(f, value)| Entry { component: f.component, family: f.family, value }))
     }
 }
 
@@ -117,27 +200,29 @@ impl Amplitude for faer::c64 {
     }
 }
 
-/// The kinetic energy of q in each field block of Ã, [lag, flap, torsion]:
-/// e_f = Re Σ_{i,j ∈ f} q̄_i Ã_ij q_j, clamped at 0. Divided by their sum
-/// they are the energy fractions; [`Family::dominant`] names the largest.
-/// `row(i, r)` gives the entries Ã_ij for j in r, in order (a slice of a
-/// row-major matrix, so the sum runs without an index check per term).
+/// The kinetic energy of q in each family block of Ã, in the order of
+/// `dofs` ([`DofMap::families`]): e_f = Re Σ_{i,j ∈ f} q̄_i Ã_ij q_j,
+/// clamped at 0. [`PerFamily::normalised`] gives the energy fractions and
+/// [`PerFamily::dominant`] names the largest. `row(i, r)` gives the entries
+/// Ã_ij for j in r, in order (a slice of a row-major matrix, so the sum runs
+/// without an index check per term).
 pub fn block_energies<T: Amplitude, I: Iterator<Item = f64>>(
-    dofs: &crate::model::DofMap,
+    dofs: &DofMap,
     q: &[T],
     row: impl Fn(usize, std::ops::Range<usize>) -> I,
-) -> [f64; 3] {
+) -> PerFamily {
     // The sums start at +0, so the ±0 terms of a row with q_i = 0 (a mode
     // of another uncoupled block, crate::modal::blocks) change nothing:
-    // skipping them gives the same bits. The three sums are independent
+    // skipping them gives the same bits. The families' sums are independent
     // chains of additions, so their rows are taken in turn (row k of each
     // family, then row k + 1): the CPU overlaps the chains, and each sum
     // still adds its own terms in the same order (the same bits).
-    let ranges = dofs.ranges();
-    let mut acc = [0.0f64; 3];
-    let rows = ranges.iter().map(|r| r.len()).max().unwrap_or(0);
+    let families = dofs.families();
+    let mut e = PerFamily::zeros(dofs);
+    let rows = families.iter().map(|d| d.range.len()).max().unwrap_or(0);
     for k in 0..rows {
-        for (acc, r) in acc.iter_mut().zip(ranges) {
+        for (acc, d) in e.value.iter_mut().zip(families) {
+            let r = &d.range;
             let i = r.start + k;
             if i >= r.end || q[i].is_zero() {
                 continue;
@@ -149,7 +234,10 @@ pub fn block_energies<T: Amplitude, I: Iterator<Item = f64>>(
             *acc = sum;
         }
     }
-    acc.map(|a| a.max(0.0))
+    for v in &mut e.value[..families.len()] {
+        *v = v.max(0.0);
+    }
+    e
 }
 
 /// What a root of Eq. (28) is.
@@ -299,6 +387,36 @@ mod tests {
     }
 
     #[test]
+    fn fractions_and_the_dominant_family_name_their_component() {
+        use crate::model::dofs::ComponentKind;
+        // Two blades on a diagonal Ã = diag(1, …, 8): blade 1 has q 0..4,
+        // blade 2 q 4..8, each lag 1, flap 2, torsion 1 coordinates.
+        let blade = |name: &'static str, at: usize| {
+            (name, ComponentKind::Blade, Family::BLADE.into_iter().zip([at..at + 1, at + 1..at + 3, at + 3..at + 4]))
+        };
+        let dofs = DofMap::from_components([blade("blade 1", 0), blade("blade 2", 4)]);
+        let n = 8;
+        let a: Vec<f64> = (0..n * n).map(|k| if k / n == k % n { (k / n + 1) as f64 } else { 0.0 }).collect();
+        let row = |i: usize, r: std::ops::Range<usize>| a[i * n + r.start..i * n + r.end].iter().copied();
+        // Energies: q_i² Ã_ii, summed per family.
+        let q = [1.0, 0.0, 1.0, 0.0, 0.0, 2.0, 0.0, 1.0];
+        let e = block_energies(&dofs, &q, row);
+        assert_eq!(e.values(), [1.0, 3.0, 0.0, 0.0, 24.0, 8.0]);
+        assert_eq!(e.families()[4], FamilyRef { component: 1, family: Family::Flap });
+        let f = e.normalised();
+        assert!((f.values().iter().sum::<f64>() - 1.0).abs() < 1e-15);
+        assert_eq!(f.dominant(), FamilyRef { component: 1, family: Family::Flap });
+        assert_eq!(f.get(FamilyRef { component: 1, family: Family::Torsion }), Some(8.0 / 36.0));
+        assert!((f.component(0) - 4.0 / 36.0).abs() < 1e-15 && (f.component(1) - 32.0 / 36.0).abs() < 1e-15);
+        assert_eq!(f.blade(), [1.0 / 36.0, 3.0 / 36.0, 0.0]);
+        // Equal values: the last one, as before the map named components.
+        let tie = block_energies(&dofs, &[1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0], row);
+        assert_eq!(tie.dominant(), FamilyRef::first(Family::Torsion));
+        // No energy at all: every fraction 0.
+        assert!(block_energies(&dofs, &[0.0; 8], row).normalised().values().iter().all(|&v| v == 0.0));
+    }
+
+    #[test]
     fn energies_are_each_familys_sum_in_order_bit_for_bit() {
         // Families of unequal length (2, 5, 3), exact zeros in q, real and
         // complex amplitudes: each energy equals its own sum taken row by
@@ -309,32 +427,36 @@ mod tests {
             seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
             ((seed >> 11) as f64) / ((1u64 << 53) as f64) - 0.5
         };
-        let dofs = crate::model::DofMap::from_ranges([0..2, 2..7, 7..10]);
+        let dofs = DofMap::from_ranges([0..2, 2..7, 7..10]);
         let n = 10;
         for trial in 0..50 {
             let a: Vec<f64> = (0..n * n).map(|_| next()).collect();
             let mut q: Vec<faer::c64> = (0..n).map(|_| faer::c64::new(next(), next())).collect();
             q[trial % n] = faer::c64::new(0.0, 0.0);
             let row = |i: usize, r: std::ops::Range<usize>| a[i * n + r.start..i * n + r.end].iter().copied();
-            let want = |qs: &dyn Fn(usize) -> faer::c64, real: bool| -> [f64; 3] {
-                dofs.ranges().clone().map(|r| {
-                    let mut acc = 0.0f64;
-                    for i in r.clone() {
-                        let qi = qs(i);
-                        if qi.re == 0.0 && (real || qi.im == 0.0) {
-                            continue;
+            let want = |qs: &dyn Fn(usize) -> faer::c64, real: bool| -> Vec<f64> {
+                dofs.families()
+                    .iter()
+                    .map(|d| {
+                        let r = d.range.clone();
+                        let mut acc = 0.0f64;
+                        for i in r.clone() {
+                            let qi = qs(i);
+                            if qi.re == 0.0 && (real || qi.im == 0.0) {
+                                continue;
+                            }
+                            for j in r.clone() {
+                                acc += if real { qi.re * a[i * n + j] * qs(j).re } else { (qi.conj() * a[i * n + j] * qs(j)).re };
+                            }
                         }
-                        for j in r.clone() {
-                            acc += if real { qi.re * a[i * n + j] * qs(j).re } else { (qi.conj() * a[i * n + j] * qs(j)).re };
-                        }
-                    }
-                    acc.max(0.0)
-                })
+                        acc.max(0.0)
+                    })
+                    .collect()
             };
-            let bits = |e: [f64; 3]| e.map(f64::to_bits);
-            assert_eq!(bits(block_energies(&dofs, &q, row)), bits(want(&|i| q[i], false)), "complex, trial {trial}");
+            let bits = |e: &[f64]| e.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(block_energies(&dofs, &q, row).values()), bits(&want(&|i| q[i], false)), "complex, trial {trial}");
             let re: Vec<f64> = q.iter().map(|z| z.re).collect();
-            assert_eq!(bits(block_energies(&dofs, &re, row)), bits(want(&|i| q[i], true)), "real, trial {trial}");
+            assert_eq!(bits(block_energies(&dofs, &re, row).values()), bits(&want(&|i| q[i], true)), "real, trial {trial}");
         }
     }
 }

@@ -16,5 +16,5 @@ pub mod solve;
 pub mod stiff;
 pub mod undamped;
 
-pub use describe::Family;
+pub use describe::{Family, FamilyRef, PerFamily};
 pub use solve::*;

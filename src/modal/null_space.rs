@@ -9,6 +9,7 @@ use super::pencil::scaled_rows;
 use super::solve::{dominant_family, fro, EigenError, Options, Raw};
 use crate::constraints::assemble::System;
 use crate::modal::describe::roots_of;
+use crate::model::DofMap;
 use faer::linalg::solvers::{Solve, SolveLstsq};
 use faer::{c64, Mat, Side};
 
@@ -114,7 +115,7 @@ pub(crate) fn null_space(sys: &System, _opts: &Options) -> Result<Raw, EigenErro
 
 /// For a reduced mass matrix that is not positive definite: the family of
 /// its lowest eigenvector (mapped back to q).
-pub(crate) fn massless_motion(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option<EigenError> {
+pub(crate) fn massless_motion(sys: &System, dofs: &DofMap) -> Option<EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let z = if nl == 0 {
         Mat::<f64>::identity(n, n)
@@ -131,15 +132,15 @@ pub(crate) fn massless_motion(sys: &System, blocks: &[std::ops::Range<usize>; 3]
     let mu_max = (0..nr).map(|i| mu[i].abs()).fold(0.0, f64::max).max(1e-300);
     // Eigenvalues ascend: the first is the least massive motion.
     let q = &z * y.col(0);
-    let family = dominant_family(blocks, |i| q[i] * q[i])?;
+    let family = dominant_family(dofs, |i| q[i] * q[i])?;
     Some(EigenError::MasslessMotion { family, min_eig: mu[0] / mu_max })
 }
 
 /// `MassNotDefinite` with the family of the least massive motion, when it
 /// can be found.
-pub(crate) fn named_mass_error(sys: &System, blocks: &[std::ops::Range<usize>; 3], e: EigenError) -> EigenError {
+pub(crate) fn named_mass_error(sys: &System, dofs: &DofMap, e: EigenError) -> EigenError {
     match e {
-        EigenError::MassNotDefinite => massless_motion(sys, blocks).unwrap_or(e),
+        EigenError::MassNotDefinite => massless_motion(sys, dofs).unwrap_or(e),
         e => e,
     }
 }

@@ -10,7 +10,8 @@
 
 use super::solve::{dominant_family, fro, EigenError, Raw};
 use crate::constraints::assemble::System;
-use crate::modal::describe::Family;
+use crate::modal::describe::FamilyRef;
+use crate::model::DofMap;
 use faer::{c64, Mat};
 
 /// Row-normalised [R1 | ω_ref R2]; ω_ref = sqrt(‖C̃‖/‖Ã‖).
@@ -191,7 +192,7 @@ pub(crate) fn singular_pencil(e: &Mat<f64>, f: &Mat<f64>) -> Result<Option<f64>,
 /// vector of the scaled σE + F at a sample σ (as built in [`pencil`]);
 /// `None` when the null vector lies mostly in the multipliers λ (the
 /// constraint reactions are what is indeterminate).
-pub(crate) fn singular_family(sys: &System, blocks: &[std::ops::Range<usize>; 3]) -> Option<Family> {
+pub(crate) fn singular_family(sys: &System, dofs: &DofMap) -> Option<FamilyRef> {
     let n = sys.n();
     let (e, f, _, _, _) = scaled_pencil(sys);
     let (re, im) = SIGMA_SAMPLES[0];
@@ -201,7 +202,7 @@ pub(crate) fn singular_family(sys: &System, blocks: &[std::ops::Range<usize>; 3]
     if motion < 0.5 * total {
         return None;
     }
-    dominant_family(blocks, |i| x[i].norm_sqr() + x[n + i].norm_sqr())
+    dominant_family(dofs, |i| x[i].norm_sqr() + x[n + i].norm_sqr())
 }
 
 /// Right singular vector of the smallest singular value of σE + F.

@@ -38,7 +38,7 @@ pub use super::pencil::pencil_eigenvalues;
 use super::pencil::{pencil, scaled_rows, singular_family};
 use crate::constraints::assemble::System;
 use crate::modal::describe::{self, block_energies};
-pub use crate::modal::describe::{Family, Kind};
+pub use crate::modal::describe::{Family, FamilyRef, Kind, PerFamily};
 use crate::model::DofMap;
 use faer::{c64, Mat};
 use serde::Serialize;
@@ -116,9 +116,12 @@ pub struct Mode {
     pub per_rev: Option<f64>,
     /// −Re s / |s| (1 for a real negative eigenvalue, 0 for s = 0).
     pub damping_ratio: f64,
-    /// Kinetic-energy fractions over lag, flap, torsion (sum 1).
-    pub fractions: [f64; 3],
-    pub dominant: Family,
+    /// Kinetic-energy fractions per family of each component, in the
+    /// order of the solve's [`DofMap`] (sum 1); [`Mode::blade_fractions`]
+    /// gives a one-blade map's lag, flap and torsion.
+    pub fractions: PerFamily,
+    /// The family with the largest fraction, through its component.
+    pub dominant: FamilyRef,
     /// Relative residual on the unscaled pencil.
     pub residual: f64,
     /// A blade mode, or an artefact of a damped natural condition.
@@ -137,6 +140,14 @@ pub struct Mode {
     /// Lagrange multipliers λ (the constraint reactions), same scaling.
     #[serde(skip)]
     pub lambda: Vec<c64>,
+}
+
+impl Mode {
+    /// Lag, flap and torsion fractions of the blade of a one-blade map (of
+    /// the first component in general).
+    pub fn blade_fractions(&self) -> [f64; 3] {
+        self.fractions.blade()
+    }
 }
 
 /// All modes of one solve, sorted by frequency.
@@ -167,10 +178,10 @@ pub enum EigenError {
     /// det(sE + F) vanishes for every s (checked at three sample values of
     /// s on the scaled pencil): the eigenvalues are indeterminate.
     #[error("the pencil sE + F of Eq. (28) is singular for every s (smallest relative singular value {sigma_min:.1e} at three sample s), so it determines no eigenvalues — {}", match family { Some(f) => format!("the conditions and loads leave a {} motion with no mass, stiffness or constraint (check mass loads and velocity (dot) conditions)", f.name()), None => "the constraint reactions (Lagrange multipliers) are indeterminate: a velocity condition repeats the time derivative of a position condition (e.g. `dot(phi) = 0` beside `phi = 0`); remove one of them".into() })]
-    SingularPencil { sigma_min: f64, family: Option<Family> },
+    SingularPencil { sigma_min: f64, family: Option<FamilyRef> },
     /// ZᵀÃZ is not positive definite, with the offending motion's family.
-    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), match .family { Family::Lag => "v", Family::Flap => "w", Family::Torsion => "phi" })]
-    MasslessMotion { family: Family, min_eig: f64 },
+    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), .family.family.field())]
+    MasslessMotion { family: FamilyRef, min_eig: f64 },
 }
 
 impl EigenError {
@@ -201,7 +212,7 @@ pub(crate) fn fro(m: &Mat<f64>) -> f64 {
 }
 
 /// Solve the constrained eigenproblem of `sys`; `dofs` gives the q ranges of
-/// lag, flap and torsion for the energy fractions.
+/// every family of every component for the energy fractions.
 pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, EigenError> {
     let mut warnings = Vec::new();
     // Stiff springs kept out of C̃ are split off by the undamped kernel
@@ -214,7 +225,6 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         warnings.push(folded_warning(sys, &folded));
         &folded
     };
-    let blocks = dofs.ranges();
     for m in [&sys.a, &sys.b, &sys.c, &sys.r1, &sys.r2] {
         if !m.is_all_finite() {
             return Err(EigenError::NonFinite);
@@ -230,18 +240,18 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     check_rank(sys, opts)?;
     let full_pencil = || {
         pencil(sys).map_err(|e| match e {
-            EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil { sigma_min, family: singular_family(sys, blocks) },
+            EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil { sigma_min, family: singular_family(sys, dofs) },
             e => e,
         })
     };
     let mut kernel_scale = None;
     let (raw, method) = match method {
         Method::NullSpace if opts.method == Method::Auto && undamped => {
-            let (raw, scale) = fast_undamped(sys).map_err(|e| named_mass_error(sys, blocks, e))?;
+            let (raw, scale) = fast_undamped(sys).map_err(|e| named_mass_error(sys, dofs, e))?;
             kernel_scale = Some(scale);
             (raw, Method::NullSpace)
         }
-        Method::NullSpace => (null_space(sys, opts).map_err(|e| named_mass_error(sys, blocks, e))?, Method::NullSpace),
+        Method::NullSpace => (null_space(sys, opts).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
         Method::Auto => match reduced(sys) {
             Ok(raw) if raw.iter().all(|(s, q, l)| residual(sys, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),
             _ => (full_pencil()?, Method::Pencil),
@@ -458,11 +468,13 @@ fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
 
 pub(crate) type Raw = Vec<(c64, Vec<c64>, Vec<c64>)>;
 
-/// The family holding most of Σ weight(i) over its q range.
-pub(crate) fn dominant_family(blocks: &[std::ops::Range<usize>; 3], weight: impl Fn(usize) -> f64) -> Option<Family> {
-    let e = blocks.clone().map(|r| r.map(&weight).sum());
-    let f = Family::dominant(&e);
-    (e[f as usize] > 0.0).then_some(f)
+/// The family holding most of Σ weight(i) over its q range; none when
+/// that sum is not positive.
+pub(crate) fn dominant_family(dofs: &DofMap, weight: impl Fn(usize) -> f64) -> Option<FamilyRef> {
+    // The last of equal sums, as `Iterator::max_by` picks.
+    let sums = dofs.families().iter().map(|d| (d.family, d.range.clone().map(&weight).sum::<f64>()));
+    let (f, sum) = sums.max_by(|a, b| a.1.total_cmp(&b.1))?;
+    (sum > 0.0).then_some(f)
 }
 
 /// Residual, fractions and labels of one eigenpair.
@@ -476,10 +488,8 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
     }
     let residual = residual(sys, s, &q, &l);
     // Kinetic-energy fractions from the diagonal family blocks of Ã.
-    let e = block_energies(dofs, &q, |i, r| r.map(move |j| sys.a[(i, j)]));
-    let tot: f64 = e.iter().sum();
-    let fractions = if tot > 0.0 { e.map(|v| v / tot) } else { [0.0; 3] };
-    let dominant = Family::dominant(&fractions);
+    let fractions = block_energies(dofs, &q, |i, r| r.map(move |j| sys.a[(i, j)])).normalised();
+    let dominant = fractions.dominant();
     let freq = s.im.abs();
     Mode {
         eigenvalue: [s.re, s.im],

@@ -19,7 +19,7 @@ use crate::modal::blocks::same_bits;
 use crate::modal::damped::{DampedError, DampedWorkspace};
 use crate::modal::describe::{block_energies, is_artefact, is_real, is_symmetric, roots_of, Kind, ARTEFACT_STEP, ARTEFACT_THRESHOLD};
 use crate::modal::undamped::{FastError, Workspace};
-use crate::modal::{self, Family, Options};
+use crate::modal::{self, FamilyRef, Options};
 use crate::model::structural::StructuralModel;
 use crate::model::DofMap;
 use faer::c64;
@@ -30,7 +30,9 @@ pub struct PointMode {
     pub s: c64,
     pub frequency_rad_s: f64,
     pub damping_ratio: f64,
-    pub dominant: Family,
+    /// The family with the largest kinetic-energy fraction, through its
+    /// component.
+    pub dominant: FamilyRef,
     /// A blade mode, or an artefact root of a damped natural condition.
     pub kind: Kind,
     pub track: Option<usize>,
@@ -39,7 +41,7 @@ pub struct PointMode {
 impl PointMode {
     /// The mode of eigenvalue `s`: frequency |Im s|, damping ratio −Re s/|s|
     /// (0 for s = 0), no track yet.
-    fn new(s: c64, dominant: Family) -> PointMode {
+    fn new(s: c64, dominant: FamilyRef) -> PointMode {
         let norm = s.norm();
         let damping_ratio = if norm > 0.0 { -s.re / norm + 0.0 } else { 0.0 };
         PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None }
@@ -201,11 +203,11 @@ pub struct Scratch {
     sym_c: SymmetryMemo,
     /// Per block of the damped and of the undamped kernel, its modes as
     /// described at one of its solves.
-    described: Vec<Described<(c64, bool, Family)>>,
-    described_undamped: Vec<Described<Family>>,
-    /// The field ranges both were described under (the families depend
-    /// on them).
-    described_dofs: Option<[std::ops::Range<usize>; 3]>,
+    described: Vec<Described<(c64, bool, FamilyRef)>>,
+    described_undamped: Vec<Described<FamilyRef>>,
+    /// The map of components and families both were described under (the
+    /// families depend on it).
+    described_dofs: Option<DofMap>,
 }
 
 /// Whether a matrix was symmetric ([`is_symmetric`]) at its last test, and
@@ -325,10 +327,10 @@ impl Scratch {
     /// Forget the kept descriptions when `dofs` is not the map they were
     /// made with.
     fn describe_with(&mut self, dofs: &DofMap) {
-        if self.described_dofs.as_ref() != Some(dofs.ranges()) {
+        if self.described_dofs.as_ref() != Some(dofs) {
             self.described.clear();
             self.described_undamped.clear();
-            self.described_dofs = Some(dofs.ranges().clone());
+            self.described_dofs = Some(dofs.clone());
         }
     }
 
@@ -651,7 +653,7 @@ impl<'a> Sweep<'a> {
                     };
                     let sv = if real { c64::new(sv.re, 0.0) } else { sv };
                     let e = block_energies(dofs, &s.cq, a_rows(&s.sys.a, n));
-                    let mode = (sv, artefact, Family::dominant(&e));
+                    let mode = (sv, artefact, e.dominant());
                     *slot = Some(mode);
                     mode
                 }
@@ -723,7 +725,7 @@ impl<'a> Sweep<'a> {
                     // Kinetic-energy fractions from the family blocks of Ã (q is
                     // A-normalised by construction: qᵀÃq = 1).
                     let e = block_energies(dofs, &s.q, a_rows(&s.sys.a, n));
-                    let f = Family::dominant(&e);
+                    let f = e.dominant();
                     *slot = Some(f);
                     f
                 }

@@ -39,7 +39,7 @@ struct Tails {
 #[derive(Clone, Copy, PartialEq, Eq)]
 struct TailKey {
     bits: [u64; 5],
-    dominant: auxblade::modal::Family,
+    dominant: auxblade::modal::FamilyRef,
     kind: Option<auxblade::modal::Kind>,
 }
 
@@ -436,7 +436,7 @@ mod tests {
         };
         let im = 3.0 + (k / 5) as f64 * 1.7;
         // Drawn apart from s, so that one s comes with each of them.
-        let dominant = [Family::Lag, Family::Flap, Family::Torsion][(lcg(seed) % 3) as usize];
+        let dominant = auxblade::modal::FamilyRef::first([Family::Lag, Family::Flap, Family::Torsion][(lcg(seed) % 3) as usize]);
         let kind = if lcg(seed).is_multiple_of(4) { Kind::Artefact } else { Kind::Blade };
         let damping_ratio = if lcg(seed).is_multiple_of(4) { 0.25 } else { -re / im.hypot(re) };
         let track = (lcg(seed).is_multiple_of(4)).then_some(k as usize);

@@ -409,7 +409,7 @@ mod tests {
         assert_eq!(f.get(FamilyRef { component: 1, family: Family::Torsion }), Some(8.0 / 36.0));
         assert!((f.component(0) - 4.0 / 36.0).abs() < 1e-15 && (f.component(1) - 32.0 / 36.0).abs() < 1e-15);
         assert_eq!(f.blade(), [1.0 / 36.0, 3.0 / 36.0, 0.0]);
-        // Equal values: the last one, as before the map named components.
+        // Equal values: the last of them, as `Iterator::max_by` picks.
         let tie = block_energies(&dofs, &[1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0], row);
         assert_eq!(tie.dominant(), FamilyRef::first(Family::Torsion));
         // No energy at all: every fraction 0.

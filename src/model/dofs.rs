@@ -245,6 +245,10 @@ impl DofMap {
     }
 
     /// The coordinates of field `f` of the (first) blade.
+    ///
+    /// # Panics
+    /// When the map has no blade (as [`DofMap::ranges`] and
+    /// [`DofMap::len`]).
     pub fn range(&self, f: Field) -> Range<usize> {
         let family = Family::of_field(f);
         self.families_of(self.blade()).iter().find(|d| d.family.family == family).map_or(0..0, |d| d.range.clone())
@@ -273,13 +277,14 @@ impl DofMap {
 
     /// The name of every coordinate in q order: `q_v1 …`, `q_w1 …`,
     /// `q_phi1 …` per family (numbered from 1 within it), after the
-    /// component's name and `_` when the map has more than one component
-    /// (`q_blade 2_w1`).
+    /// component's name without spaces and `_` when the map has more than
+    /// one component (`q_blade2_w1`).
     pub fn coordinate_names(&self) -> Vec<String> {
         let mut names = vec![String::new(); self.n()];
         let several = self.components.len() > 1;
         for d in &self.families {
-            let prefix = if several { format!("{}_", self.components[d.family.component as usize].name) } else { String::new() };
+            let prefix =
+                if several { format!("{}_", self.components[d.family.component as usize].name.replace(' ', "")) } else { String::new() };
             let tag = d.family.family.field().name();
             for (k, i) in d.range.clone().enumerate() {
                 if let Some(slot) = names.get_mut(i) {
@@ -323,7 +328,7 @@ mod tests {
         assert_eq!(map.family_range(FamilyRef { component: 1, family: Family::Flap }), Some(5..7));
         // The one-blade accessors answer for the first blade.
         assert_eq!(map.ranges(), [0..1, 1..3, 3..4]);
-        assert_eq!(map.coordinate_names()[5], "q_blade 2_w1");
+        assert_eq!(map.coordinate_names()[5], "q_blade2_w1");
         // A family ref is a family of that name, whichever the component.
         assert!(map.families()[4].family == Family::Flap && Family::Flap == map.families()[1].family);
     }

@@ -12,6 +12,8 @@ mod blade_model;
 #[cfg(feature = "text")]
 mod common;
 #[cfg(feature = "text")]
+mod components;
+#[cfg(feature = "text")]
 mod eigen_methods;
 #[cfg(feature = "text")]
 mod error_estimate;

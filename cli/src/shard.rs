@@ -258,7 +258,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
     text.push_str(&header);
     text.push('\n');
     let mut next_point = 0usize;
-    let mut offset = 0usize;
+    let mut tracks = auxblade::sweep::table::TrackOffsets::default();
     let flush = |stream: &mut crate::output::Stream, text: &mut String| -> Result<(), CliError> {
         let r = stream.record(text.as_bytes());
         text.clear();
@@ -281,7 +281,6 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
         if lines.next().transpose().map_err(read_err)?.as_deref() != Some(header.as_str()) {
             return Err(user(format!("error: {}:1: the header is not the sweep's", f.display())));
         }
-        let mut largest = 0usize;
         for (i, line) in lines.enumerate() {
             let line = line.map_err(read_err)?;
             for (c, field) in line.split(',').enumerate() {
@@ -291,8 +290,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
                 if c == track_col && !field.is_empty() {
                     let t: usize =
                         field.parse().map_err(|_| user(format!("error: {}:{}: track `{field}` is not a number", f.display(), i + 2)))?;
-                    largest = largest.max(t);
-                    text.push_str(itoa::Buffer::new().format(t + offset));
+                    text.push_str(itoa::Buffer::new().format(tracks.map(t)));
                 } else {
                     text.push_str(field);
                 }
@@ -302,7 +300,7 @@ pub fn merge(files: &[PathBuf], out: Option<&Path>) -> Result<String, CliError> 
                 flush(&mut stream, &mut text)?;
             }
         }
-        offset += largest;
+        tracks.next_shard();
     }
     if next_point != first.shard.total_points {
         return Err(user(format!("error: merge: the shards hold {next_point} of the sweep's {} points", first.shard.total_points)));

@@ -7,15 +7,13 @@ use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions,
 use std::io::IsTerminal;
 use std::path::Path;
 
-/// The CSV header: varied names as given, then the fixed columns
-/// ([`auxblade::sweep::COLUMNS`]). With `kinds` (`--show-artefacts`) a last
-/// column `kind` says which rows are blade modes and which artefact roots.
+/// The CSV header: varied names as given, then the table's columns
+/// ([`auxblade::sweep::table::columns`]; with `kinds`, `--show-artefacts`,
+/// a last column `kind` says which rows are blade modes and which artefact
+/// roots).
 pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
     let mut h: Vec<String> = axes.iter().map(Axis::column).collect();
-    h.extend(auxblade::sweep::COLUMNS.map(String::from));
-    if kinds {
-        h.push("kind".into());
-    }
+    h.extend(auxblade::sweep::table::columns(kinds).map(|c| c.name.to_string()));
     h.join(",") + "\n"
 }
 
@@ -441,6 +439,43 @@ mod tests {
         let damping_ratio = if lcg(seed).is_multiple_of(4) { 0.25 } else { -re / im.hypot(re) };
         let track = (lcg(seed).is_multiple_of(4)).then_some(k as usize);
         PointMode { s: c64::new(re, im), frequency_rad_s: im, damping_ratio, dominant, kind, track }
+    }
+
+    /// The rows as the table defines them, cell by cell, in the CSV's
+    /// number format.
+    fn table_rows(r: &PointResult, kinds: bool, units: &[AxisUnit], first_point: usize) -> String {
+        use auxblade::sweep::table::{columns, Cell, Row};
+        let mut out = String::new();
+        for k in 0..r.modes.len() {
+            let mut cells: Vec<String> = r.values.iter().zip(units).map(|(v, u)| crate::formats::num(u.show(*v))).collect();
+            let row = Row { result: r, k, first_point };
+            cells.extend(columns(kinds).map(|c| match (c.cell)(&row) {
+                Cell::Index(i) | Cell::Track(Some(i)) => i.to_string(),
+                Cell::Track(None) | Cell::Maybe(None) => String::new(),
+                Cell::Num(x) | Cell::Maybe(Some(x)) => crate::formats::num(x),
+                Cell::Name(n) => n.to_string(),
+            }));
+            out.push_str(&cells.join(","));
+            out.push('\n');
+        }
+        out
+    }
+
+    #[test]
+    fn csv_rows_are_the_table_cell_for_cell() {
+        let mut seed = 5;
+        for kinds in [false, true] {
+            let mut tails = Tails::default();
+            for p in 0..300 {
+                let omega = [0.0, 30.0][p % 2];
+                let modes = (0..1 + p % 7).map(|_| mode(&mut seed)).collect();
+                let r = PointResult { point: p, values: vec![p as f64 * 0.25, 1.5], omega, modes, q: Vec::new() };
+                let units = [AxisUnit::Degrees, AxisUnit::Si];
+                let mut fast = String::new();
+                csv_rows_with(&r, &mut fast, kinds, &units, 7, &mut tails);
+                assert_eq!(fast, table_rows(&r, kinds, &units, 7), "point {p}, kinds {kinds}");
+            }
+        }
     }
 
     #[test]

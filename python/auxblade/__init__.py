@@ -37,8 +37,6 @@ from ._auxblade import InputError, Modes
 __all__ = ["Model", "Modes", "SweepResult", "InputError", "run_case", "shard", "merge", "__version__"]
 __version__ = _auxblade.__version__
 
-_FAMILIES = np.array(_auxblade.FAMILIES)
-_KINDS = np.array(["blade", "artefact"])
 
 
 def _aux_source(aux: Union[str, os.PathLike, None]):
@@ -186,8 +184,9 @@ class SweepResult(dict):
         points = raw.pop("__points__")
         first = raw.pop("__first_point__")
         warnings = raw.pop("__warnings__", [])
-        raw["dominant"] = _FAMILIES[raw["dominant"]]
-        raw["kind"] = _KINDS[raw["kind"]]
+        # Name columns come as codes into their values.
+        for name, values in raw.pop("__names__").items():
+            raw[name] = np.array(values)[raw[name]] if values else np.array([], dtype=str)
         r = _sweep_result(raw, int(points), int(first))
         r.warnings = list(warnings)
         return r
@@ -292,20 +291,19 @@ def merge(results: Sequence[Mapping[str, Any]]) -> SweepResult:
     meta = ("points", "first_point")
     keys = [k for k in results[0] if k not in meta]
     out: Dict[str, list] = {k: [] for k in keys}
-    next_point = track_offset = 0
+    next_point = 0
     for r in results:
         if [k for k in r if k not in meta] != keys:
             raise InputError("merge: the results have different columns (not shards of one sweep)")
         first = int(r["first_point"] if "first_point" in r else getattr(r, "first_point", 0))
         points = int(r["points"] if "points" in r else getattr(r, "points", 0))
-        track = np.asarray(r["track"])
         for k in keys:
             if k == "point":
                 out[k].append(np.asarray(r[k]) - first + next_point)
-            elif k == "track":
-                out[k].append(np.where(track > 0, track + track_offset, track))
-            else:
+            elif k != "track":
                 out[k].append(np.asarray(r[k]))
-        track_offset += int(track.max(initial=0))
         next_point += points
+    # The track renumbering of `auxblade merge`, from the library.
+    tracks = _auxblade.renumber_tracks([np.asarray(r["track"], dtype=np.int64).tolist() for r in results])
+    out["track"] = [np.asarray(t, dtype=np.int64) for t in tracks]
     return _sweep_result({k: np.concatenate(v) for k, v in out.items()}, next_point, 0)

@@ -23,7 +23,7 @@ use auxblade::front::problem::{BladeSource, Conditions, Override, Problem};
 use auxblade::front::{
     AxisRequest, Dialect, Entry, ModesRequest, Notice, Opt, PreparedSweep, RespondRequest, SimulateRequest, Start, SweepRequest,
 };
-use auxblade::modal::{self, Kind, Method, Solution};
+use auxblade::modal::{self, Method, Solution};
 use auxblade::response::{self, Probe};
 use auxblade::study::{Study, StudyError};
 use auxblade::sweep::{Axis, RunOptions, Spec, Sweep, Written};
@@ -506,7 +506,7 @@ impl Model {
             Sweep::new(&study.model, set, study.params.clone(), grid, study.options).map_err(|e| study_error(py, set, e.into()))?;
         sw.show_artefacts = self.show_artefacts;
         let opts = RunOptions { threads: threads.unwrap_or(0), track, count, progress: None };
-        let mut cols = SweepColumns::new(columns.len());
+        let mut cols = SweepColumns::new(columns.len(), true);
         let res = py.detach(|| {
             sw.run(
                 opts,
@@ -641,86 +641,106 @@ fn matrix<'py, T: numpy::Element + Copy>(py: Python<'py>, rows: &[Vec<T>], n: us
     PyArray1::from_vec(py, flat).reshape([rows.len(), n])
 }
 
-/// The columns of a sweep as they are filled.
+/// The columns of a sweep as they are filled: the axes', then those of
+/// [`auxblade::sweep::table::columns`], each as one array.
 struct SweepColumns {
     values: Vec<Vec<f64>>,
-    point: Vec<i64>,
-    mode: Vec<i64>,
-    track: Vec<i64>,
-    re: Vec<f64>,
-    im: Vec<f64>,
-    freq: Vec<f64>,
-    hz: Vec<f64>,
-    per_rev: Vec<f64>,
-    zeta: Vec<f64>,
-    dominant: Vec<u8>,
-    kind: Vec<u8>,
+    kinds: bool,
+    cells: Vec<Filled>,
     points: usize,
 }
 
+/// One table column being filled: whole numbers (−1 for an untracked
+/// row), numbers (NaN where missing), or names as codes into their
+/// distinct values.
+enum Filled {
+    Int(Vec<i64>),
+    Num(Vec<f64>),
+    Name(Vec<u8>, Vec<&'static str>),
+}
+
 impl SweepColumns {
-    fn new(n_axes: usize) -> SweepColumns {
-        SweepColumns {
-            values: vec![Vec::new(); n_axes],
-            point: Vec::new(),
-            mode: Vec::new(),
-            track: Vec::new(),
-            re: Vec::new(),
-            im: Vec::new(),
-            freq: Vec::new(),
-            hz: Vec::new(),
-            per_rev: Vec::new(),
-            zeta: Vec::new(),
-            dominant: Vec::new(),
-            kind: Vec::new(),
-            points: 0,
-        }
+    fn new(n_axes: usize, kinds: bool) -> SweepColumns {
+        use auxblade::sweep::table::{columns, CellKind};
+        let cells = columns(kinds)
+            .map(|c| match c.kind {
+                CellKind::Index | CellKind::Track => Filled::Int(Vec::new()),
+                CellKind::Num | CellKind::Maybe => Filled::Num(Vec::new()),
+                CellKind::Name => Filled::Name(Vec::new(), Vec::new()),
+            })
+            .collect();
+        SweepColumns { values: vec![Vec::new(); n_axes], kinds, cells, points: 0 }
     }
 
-    /// The rows of one point, as the CSV's (track ids from 1, −1 when not
-    /// tracked; per_rev NaN at Ω = 0).
+    /// The rows of one point, as the CSV's.
     fn push(&mut self, r: &auxblade::sweep::PointResult, units: &[auxblade::sweep::AxisUnit], first_point: usize) {
+        use auxblade::sweep::table::{columns, Cell, Row};
         self.points += 1;
-        for (k, m) in r.modes.iter().enumerate() {
+        for k in 0..r.modes.len() {
             for ((col, v), u) in self.values.iter_mut().zip(&r.values).zip(units) {
                 col.push(u.show(*v));
             }
-            self.point.push((first_point + r.point) as i64);
-            self.mode.push(k as i64 + 1);
-            self.track.push(m.track.map_or(-1, |t| t as i64 + 1));
-            self.re.push(m.s.re);
-            self.im.push(m.s.im);
-            self.freq.push(m.frequency_rad_s);
-            self.hz.push(m.frequency_hz());
-            self.per_rev.push(r.per_rev(m).unwrap_or(f64::NAN));
-            self.zeta.push(m.damping_ratio);
-            self.dominant.push(m.dominant.family as u8);
-            self.kind.push(u8::from(m.kind == Kind::Artefact));
+            let row = Row { result: r, k, first_point };
+            for (filled, c) in self.cells.iter_mut().zip(columns(self.kinds)) {
+                match (filled, (c.cell)(&row)) {
+                    (Filled::Int(v), Cell::Index(i)) => v.push(i as i64),
+                    (Filled::Int(v), Cell::Track(t)) => v.push(t.map_or(-1, |t| t as i64)),
+                    (Filled::Num(v), Cell::Num(x)) => v.push(x),
+                    (Filled::Num(v), Cell::Maybe(x)) => v.push(x.unwrap_or(f64::NAN)),
+                    (Filled::Name(v, names), Cell::Name(n)) => {
+                        let code = names.iter().position(|m| *m == n).unwrap_or_else(|| {
+                            names.push(n);
+                            names.len() - 1
+                        });
+                        v.push(code as u8);
+                    }
+                    // A column's cells are all of one kind.
+                    _ => {}
+                }
+            }
         }
     }
 
     fn into_dict<'py>(self, py: Python<'py>, axis_columns: &[String], first_point: usize) -> PyResult<Bound<'py, PyDict>> {
+        use auxblade::sweep::table::columns;
         let d = PyDict::new(py);
         for (name, v) in axis_columns.iter().zip(self.values) {
             d.set_item(name, PyArray1::from_vec(py, v))?;
         }
-        d.set_item("point", PyArray1::from_vec(py, self.point))?;
-        d.set_item("mode", PyArray1::from_vec(py, self.mode))?;
-        d.set_item("track", PyArray1::from_vec(py, self.track))?;
-        d.set_item("eigenvalue_re", PyArray1::from_vec(py, self.re))?;
-        d.set_item("eigenvalue_im", PyArray1::from_vec(py, self.im))?;
-        d.set_item("frequency_rad_s", PyArray1::from_vec(py, self.freq))?;
-        d.set_item("frequency_hz", PyArray1::from_vec(py, self.hz))?;
-        d.set_item("per_rev", PyArray1::from_vec(py, self.per_rev))?;
-        d.set_item("damping_ratio", PyArray1::from_vec(py, self.zeta))?;
-        // Family codes (0 lag, 1 flap, 2 torsion): the Python side maps
-        // them to the names the CSV holds.
-        d.set_item("dominant", PyArray1::from_vec(py, self.dominant))?;
-        d.set_item("kind", PyArray1::from_vec(py, self.kind))?;
+        // Names as codes and their values: the Python side makes the
+        // string arrays (`SweepResult._from_raw`).
+        let names = PyDict::new(py);
+        for (filled, c) in self.cells.into_iter().zip(columns(self.kinds)) {
+            match filled {
+                Filled::Int(v) => d.set_item(c.name, PyArray1::from_vec(py, v))?,
+                Filled::Num(v) => d.set_item(c.name, PyArray1::from_vec(py, v))?,
+                Filled::Name(v, values) => {
+                    d.set_item(c.name, PyArray1::from_vec(py, v))?;
+                    names.set_item(c.name, values)?;
+                }
+            }
+        }
+        d.set_item("__names__", names)?;
         d.set_item("__points__", self.points)?;
         d.set_item("__first_point__", first_point)?;
         Ok(d)
     }
+}
+
+/// Track ids of shards of one sweep, in shard order, renumbered as
+/// `auxblade merge` does ([`auxblade::sweep::table::TrackOffsets`]): −1
+/// (untracked) stays.
+#[pyfunction]
+fn renumber_tracks(shards: Vec<Vec<i64>>) -> Vec<Vec<i64>> {
+    let mut t = auxblade::sweep::table::TrackOffsets::default();
+    shards
+        .into_iter()
+        .map(|ids| {
+            let out = ids.into_iter().map(|i| if i > 0 { t.map(i as usize) as i64 } else { i }).collect();
+            t.next_shard();
+            out
+        })
+        .collect()
 }
 
 /// The modes of one solve, listed as the command line lists them (blade
@@ -876,6 +896,7 @@ fn _auxblade(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Modes>()?;
     m.add("InputError", m.py().get_type::<InputError>())?;
     m.add_function(wrap_pyfunction!(shard_range, m)?)?;
+    m.add_function(wrap_pyfunction!(renumber_tracks, m)?)?;
     m.add("FAMILIES", (modal::Family::Lag.name(), modal::Family::Flap.name(), modal::Family::Torsion.name()))?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())

@@ -243,12 +243,6 @@ pub const DEFAULT_COUNT: usize = 12;
 /// for any count; the limit keeps a typo from asking for a 10-D grid).
 pub const MAX_AXES: usize = 6;
 
-/// The fixed columns of a sweep's table, after the varied axes'
-/// ([`Axis::column`]): the CSV header, the JSON keys and the columns of the
-/// Python result all use these names.
-pub const COLUMNS: [&str; 10] =
-    ["point", "mode", "track", "eigenvalue_re", "eigenvalue_im", "frequency_rad_s", "frequency_hz", "per_rev", "damping_ratio", "dominant"];
-
 /// Why an axis could not be set up against a condition set.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum AxisError {

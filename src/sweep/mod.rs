@@ -6,6 +6,7 @@
 pub mod grid;
 pub mod pipeline;
 pub mod point;
+pub mod table;
 pub mod track;
 
 pub use grid::*;

@@ -57,6 +57,10 @@ pub enum Error {
     /// The conditions do not compile; `diagnostics` are located in `text`.
     #[error("{name}: {} error(s) in the conditions", diagnostics.0.len())]
     Conditions { name: String, text: String, diagnostics: auxblade_grammar::Diagnostics },
+    /// Conditions given as text to a library built without its `text`
+    /// feature (the parser).
+    #[error("{name}: conditions as text need auxblade's `text` feature (the parser); sets built by `constraint!` need none")]
+    NoParser { name: String },
     /// No conditions were given and the blade implies none.
     #[error("no conditions: the blade file implies no root conditions (examples/constraints/cantilever.aux holds a cantilever root)")]
     NoConditions,

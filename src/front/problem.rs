@@ -188,12 +188,20 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
 }
 
 /// Compile conditions text under `name`.
+#[cfg(feature = "text")]
 pub fn compile(name: &str, text: &str) -> Result<ConstraintSet, Error> {
     ConstraintSet::from_text(name, text).map_err(|diagnostics| Error::Conditions {
         name: name.to_string(),
         text: text.to_string(),
         diagnostics,
     })
+}
+
+/// Conditions as text need the parser: without the `text` feature only
+/// sets built by `constraint!` are used.
+#[cfg(not(feature = "text"))]
+pub fn compile(name: &str, _text: &str) -> Result<ConstraintSet, Error> {
+    Err(Error::NoParser { name: name.to_string() })
 }
 
 /// Read and compile an `.aux` file.

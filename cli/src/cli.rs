@@ -116,7 +116,7 @@ fn convert(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Re
     for n in &input.notes {
         source.push_str(&format!("\n# note: {n}"));
     }
-    let toml = auxblade::model::readers::to_toml(&input.blade, &source);
+    let toml = auxblade::model::io::to_toml(&input.blade, &source);
     let mut wrote = vec![out.display().to_string()];
     let aux_path = aux.map(Path::to_path_buf).unwrap_or_else(|| out.with_extension("aux"));
     if input.root_conditions.is_some() && aux_path == out {

@@ -10,7 +10,7 @@ use auxblade::constraints::{AssembleError, BindError};
 use auxblade::front::problem::{self, BladeSource, Conditions, LoadedBlade, Override, Problem, ValueUnit, ROTOR_SPEED};
 use auxblade::front::{Dialect, Entry, Loaded, Notice, Opt};
 use auxblade::modal::{self, Method};
-use auxblade::model::readers::BladeFormat;
+use auxblade::model::io::detect;
 use auxblade::study::StudyError;
 use auxblade::Error;
 use auxblade_grammar::Code;
@@ -101,12 +101,10 @@ pub fn render(e: Error) -> CliError {
             let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
             // The renderer adds FILE:LINE:COL and the hint itself.
             let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-            let code = match auxblade::model::readers::detect(&std::fs::read_to_string(&path).unwrap_or_default()) {
-                BladeFormat::Toml => Code::BladeFile,
-                BladeFormat::BModes => Code::BladeBModes,
-                BladeFormat::ElastoDyn | BladeFormat::ElastoDynBlade => Code::BladeElastoDyn,
-            };
-            user(diagnostics::render_at(&file.display().to_string(), &src, code, span, &msg, "here", e.hint.as_deref()))
+            // The code is the format's: the given file's, when the error
+            // is in a file it names.
+            let format = detect(&std::fs::read_to_string(&path).unwrap_or_default());
+            user(diagnostics::render_at(&file.display().to_string(), &src, format, span, &msg, "here", e.hint.as_deref()))
         }
         Error::Conditions { name, text, diagnostics } => user(render_diagnostics(&name, &text, &diagnostics.0)),
         Error::Study { name, text, error, dependent } => study_error(&name, &text, *error, &dependent),

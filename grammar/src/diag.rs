@@ -13,7 +13,8 @@ pub enum Severity {
     Warning,
 }
 
-/// Stable identifiers for every kind of diagnostic (used in tests and docs).
+/// Stable identifiers for every kind of diagnostic of the condition
+/// language, `aux::…` (used in tests and docs).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Code {
     Syntax,
@@ -44,12 +45,6 @@ pub enum Code {
     AlongSpan,
     /// A malformed probe (`Q@x=X`).
     BadProbe,
-    /// An error in a blade file (TOML), not in the `.aux` language.
-    BladeFile,
-    /// An error in a BModes `.bmi` or section-property file.
-    BladeBModes,
-    /// An error in an ElastoDyn main or blade file.
-    BladeElastoDyn,
 }
 
 impl Code {
@@ -77,9 +72,6 @@ impl Code {
             Code::TimeCoefficient => "aux::time_coefficient",
             Code::AlongSpan => "aux::along_span",
             Code::BadProbe => "aux::probe",
-            Code::BladeFile => "blade::file",
-            Code::BladeBModes => "blade::bmodes",
-            Code::BladeElastoDyn => "blade::elastodyn",
         }
     }
 }

@@ -10,7 +10,7 @@ use crate::error::{Error, OverrideProblem, RequestProblem};
 use crate::front::notice::{Level, Notice, LINTS_SHOWN};
 use crate::modal::{Method, Options};
 use crate::model::blade::Coordinates;
-use crate::model::readers::{read_blade, BladeFormat, ReadOptions};
+use crate::model::io::{read_blade, BladeFormat, ReadOptions};
 use crate::model::Blade;
 use crate::study::{Study, StudyError, StudyWarning};
 use std::path::{Path, PathBuf};

@@ -444,7 +444,7 @@ impl Blade {
     /// `examples/blades/`). Every error carries the key path and a source
     /// location; input never panics.
     pub fn from_toml_str(src: &str) -> Result<Blade, BladeError> {
-        crate::model::blade_file::parse(src)
+        crate::model::io::parse_toml(src)
     }
 
     /// Reads and parses a blade file. I/O errors have no location (`line = 0`).

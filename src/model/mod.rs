@@ -1,18 +1,18 @@
 //! The blade and its unconstrained equations \[A\] q̈ + \[B\] q̇ + \[C\] q = f
 //! (Eq. 1) over rigid plus cantilever generalized coordinates (Eq. 19),
-//! computed once per blade: [`blade`] (properties), [`blade_file`] (the
-//! TOML front end), [`readers`] (BModes and ElastoDyn files, and TOML
-//! written back), [`quadrature`] (Gauss–Legendre per smoothness interval),
+//! computed once per blade: [`blade`] (properties), [`io`] (blade files:
+//! format detection, the TOML, BModes and ElastoDyn readers with their
+//! shared geometry checks, and TOML written back), [`quadrature`]
+//! (Gauss–Legendre per smoothness interval),
 //! [`basis`] (the shape functions), [`structural`] (A, B, C0, C2 by
 //! quadrature), [`recovery`] (resultants from q, Eqs. 11–14) and
 //! [`DofMap`] (which coordinates belong to which field).
 
 pub mod basis;
 pub mod blade;
-pub mod blade_file;
 pub mod dofs;
+pub mod io;
 pub mod quadrature;
-pub mod readers;
 pub mod recovery;
 pub mod structural;
 

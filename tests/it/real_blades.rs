@@ -5,13 +5,13 @@
 
 use crate::common::*;
 use auxblade::model::blade::{BladeErrorKind, Coordinates, Sections};
-use auxblade::model::readers::{read_blade, to_toml, BladeFormat, ReadOptions};
+use auxblade::model::io::{read_blade, to_toml, BladeFormat, ReadOptions};
 use auxblade::Blade;
 use std::path::Path;
 
 /// The blade of `path` with its precone set to 0, as pyBmodes (which does
 /// not model precone) sees it.
-fn unconed(path: &str) -> auxblade::model::readers::BladeInput {
+fn unconed(path: &str) -> auxblade::model::io::BladeInput {
     let mut input = read_blade(Path::new(path), &ReadOptions::default()).unwrap();
     input.blade.precone = 0.0;
     input
@@ -123,6 +123,44 @@ fn malformed_bmodes_files_name_the_file_line_and_field() {
     let p = nrel_copy(&d, |s| s.replace("01_nrel5mw_land_blade_sec_props.dat", "gone.dat"), |s| s.to_string());
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::Io, "sec_props_file", 31), "{e}");
+}
+
+#[test]
+fn bmodes_and_elastodyn_files_are_held_to_the_toml_formats_geometry_rules() {
+    let d = scratch("geometry");
+    // A value in a column times its multiplier, outside the magnitudes the
+    // model resolves: refused at the column, as in a TOML file.
+    let row = |s: &str, col: usize, value: &str| {
+        let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
+        let mut cols: Vec<&str> = lines[5].split_whitespace().collect();
+        cols[col] = value;
+        lines[5] = cols.join("  ");
+        lines.join("\n") + "\n"
+    };
+    let p = nrel_copy(&d, |s| s.to_string(), |s| row(s, 3, "1e-300"));
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line, e.col), (BladeErrorKind::OutOfRange, "mass_den", 6, 29), "{e}");
+    assert!(
+        e.message.starts_with("mass_den (× multiplier 1) = 1e-300 is outside the range auxblade resolves (1e-20 … 1e20 in SI units)"),
+        "{e}"
+    );
+    // The first station within 1e-9 of the root is at the root.
+    let p = nrel_copy(&d, |s| s.to_string(), |s| row(s, 0, "1e-10"));
+    let Sections::Tabulated(st) = read_blade(&p, &ReadOptions::default()).unwrap().blade.sections else { panic!() };
+    assert_eq!(st[0].x, 0.0);
+    // A station count no file can hold is an error, not an allocation.
+    let p = nrel_copy(&d, |s| s.to_string(), |s| s.replacen("49         n_secs", "1e300      n_secs", 1));
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::Stations, "n_secs"), "{e}");
+    // ElastoDyn: the same rule at the column, after the adjustment factor.
+    let main = std::fs::read_to_string("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat").unwrap();
+    let blade = std::fs::read_to_string("tests/data/nrel5mw/NRELOffshrBsline5MW_Blade.dat").unwrap();
+    std::fs::write(d.join("ed.dat"), main).unwrap();
+    std::fs::write(d.join("NRELOffshrBsline5MW_Blade.dat"), blade.replacen("1.811000000000000E+10", "1.811000000000000E+25", 1)).unwrap();
+    let all = ReadOptions { ignore: ["BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
+    let e = read_blade(&d.join("ed.dat"), &all).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "FlpStff", 17), "{e}");
+    assert!(e.message.starts_with("FlpStff = 1.811e25 is outside the range"), "{e}");
 }
 
 #[test]

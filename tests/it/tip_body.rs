@@ -317,7 +317,7 @@ fn the_body_is_a_rigid_heavy_offset_tip_segment() {
 #[test]
 fn convert_writes_the_tip_body_and_the_offsets_and_reads_them_back() {
     let blade = real_ish(300.0, 12, 1.0, heavy_body());
-    let text = auxblade::model::readers::to_toml(&blade, "a test");
+    let text = auxblade::model::io::to_toml(&blade, "a test");
     let back = Blade::from_toml_str(&text).unwrap();
     assert_eq!(back.tip_mass, blade.tip_mass, "{text}");
     let (Sections::Tabulated(a), Sections::Tabulated(b)) = (&blade.sections, &back.sections) else { panic!() };

@@ -1,8 +1,13 @@
-//! Blade files: the TOML front end of [`crate::model::Blade`]. A
-//! span-preserving value tree, then validation by hand, so that every
-//! error names its key path and source location and no input panics
-//! (format in docs/blade.md and `examples/blades/`).
+//! auxblade's TOML blade format (docs/blade.md, `examples/blades/`): the
+//! top-level keys (`length`, `rotor_speed_rpm`, `hub_radius`,
+//! `precone_deg`), a uniform `[section]` or `[[station]]` tables at `x` in
+//! metres, `[coordinates]` per series and a `[tip_mass]` body; twists in
+//! degrees, everything else in SI units, optional section columns 0 when
+//! absent. Parsed into a span-preserving value tree, then validated by
+//! hand, so that every error names its key path and source location and no
+//! input panics.
 
+use super::geometry::{self, Fault, InertiaNames, Positions, Value};
 use crate::model::blade::*;
 use serde::de::{self, MapAccess, SeqAccess, Visitor};
 use serde::Deserialize;
@@ -112,6 +117,13 @@ impl Ctx<'_> {
             file: None,
         }
     }
+
+    /// A broken rule of [`geometry`] as an error at `span`.
+    fn fault(&self, key: &str, span: Option<Range<usize>>, f: Fault) -> BladeError {
+        let mut e = self.err(f.kind, key, span, f.message);
+        e.hint = f.hint;
+        e
+    }
 }
 
 /// 1-based line and column (characters) of byte offset `pos`.
@@ -137,13 +149,6 @@ struct Table<'n> {
     path: String,
     span: Option<Range<usize>>,
 }
-
-/// The magnitudes a positive blade quantity may take (SI units): far
-/// outside any blade, and inside what the model's double-precision
-/// matrices carry (a length of 1e-300 m made its stiffness matrix
-/// non-finite, a mass of 1e-300 kg/m made the constraint rows look
-/// dependent).
-pub const PHYSICAL_RANGE: (f64, f64) = (1e-20, 1e20);
 
 impl<'n> Table<'n> {
     fn key_path(&self, k: &str) -> String {
@@ -195,9 +200,7 @@ impl<'n> Table<'n> {
                 ))
             }
         };
-        if !x.is_finite() {
-            return Err(cx.err(BladeErrorKind::NonFinite, &self.key_path(k), Some(v.span()), format!("value must be finite, found {x}")));
-        }
+        let x = geometry::finite(Value::key(x)).map_err(|f| cx.fault(&self.key_path(k), Some(v.span()), f))?;
         Ok(Some((x, v.span())))
     }
 
@@ -205,40 +208,18 @@ impl<'n> Table<'n> {
         self.number(cx, k)?.ok_or_else(|| self.missing(cx, k))
     }
 
-    /// Required and > 0, within [`PHYSICAL_RANGE`].
+    /// Required and [`geometry::positive`].
     fn positive(&self, cx: &Ctx, k: &str) -> Result<(f64, Range<usize>), BladeError> {
         let (x, s) = self.required(cx, k)?;
-        if x <= 0.0 {
-            return Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must be positive, found {x}")));
-        }
-        if !(PHYSICAL_RANGE.0..=PHYSICAL_RANGE.1).contains(&x) {
-            return Err(cx.err(
-                BladeErrorKind::OutOfRange,
-                &self.key_path(k),
-                Some(s),
-                format!(
-                    "{x:e} is outside the range auxblade resolves ({:e} … {:e} in SI units): the model's matrices would underflow, overflow or lose every digit",
-                    PHYSICAL_RANGE.0, PHYSICAL_RANGE.1
-                ),
-            ));
-        }
+        let x = geometry::positive(Value::key(x)).map_err(|f| cx.fault(&self.key_path(k), Some(s.clone()), f))?;
         Ok((x, s))
     }
 
-    /// Optional (default 0) and ≥ 0, within [`PHYSICAL_RANGE`] when > 0.
-    fn non_negative(&self, cx: &Ctx, k: &str) -> Result<f64, BladeError> {
+    /// Optional (default 0) and a [`geometry::magnitude`].
+    fn magnitude(&self, cx: &Ctx, k: &str) -> Result<f64, BladeError> {
         match self.number(cx, k)? {
             None => Ok(0.0),
-            Some((x, s)) if x < 0.0 => {
-                Err(cx.err(BladeErrorKind::OutOfRange, &self.key_path(k), Some(s), format!("must not be negative, found {x}")))
-            }
-            Some((x, s)) if x > PHYSICAL_RANGE.1 || (x > 0.0 && x < PHYSICAL_RANGE.0) => Err(cx.err(
-                BladeErrorKind::OutOfRange,
-                &self.key_path(k),
-                Some(s),
-                format!("{x:e} is outside the range auxblade resolves ({:e} … {:e} in SI units)", PHYSICAL_RANGE.0, PHYSICAL_RANGE.1),
-            )),
-            Some((x, _)) => Ok(x),
+            Some((x, s)) => geometry::magnitude(Value::key(x)).map_err(|f| cx.fault(&self.key_path(k), Some(s), f)),
         }
     }
 
@@ -258,6 +239,17 @@ impl<'n> Table<'n> {
         self.entries.iter().find(|(key, _)| key.get_ref() == k).map(|(key, _)| key.span())
     }
 }
+
+/// The inertias by their keys, with their symbols.
+const INERTIA_NAMES: InertiaNames = InertiaNames {
+    chordwise: "chordwise_inertia",
+    flapwise: "flapwise_inertia",
+    symbols: true,
+    hint: "a real airfoil section has MI_yy (chordwise) >= MI_zz (flapwise); the \
+           propeller-moment stiffness Omega^2 (I_chord - I_flap) of torsion would be \
+           negative and soften torsion, which can go unstable at high rotor speed; \
+           check whether the two values are swapped (a Blade built in code is not checked)",
+};
 
 fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
     let mut v = [0.0; 6];
@@ -281,26 +273,8 @@ fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
         tension_centre_offset: o[3],
         shear_centre_offset: o[4],
     };
-    if p.chordwise_inertia < p.flapwise_inertia {
-        let span = t.get("chordwise_inertia").map(|s| s.span());
-        let mut e = cx.err(
-            BladeErrorKind::InertiaOrder,
-            &t.key_path("chordwise_inertia"),
-            span,
-            format!(
-                "chordwise_inertia (MI_yy = {}) is smaller than flapwise_inertia (MI_zz = {})",
-                p.chordwise_inertia, p.flapwise_inertia
-            ),
-        );
-        e.hint = Some(
-            "a real airfoil section has MI_yy (chordwise) >= MI_zz (flapwise); the \
-             propeller-moment stiffness Omega^2 (I_chord - I_flap) of torsion would be \
-             negative and soften torsion, which can go unstable at high rotor speed; \
-             check whether the two values are swapped (a Blade built in code is not checked)"
-                .to_string(),
-        );
-        return Err(e);
-    }
+    geometry::inertia_order(p.chordwise_inertia, p.flapwise_inertia, &INERTIA_NAMES)
+        .map_err(|f| cx.fault(&t.key_path("chordwise_inertia"), t.get("chordwise_inertia").map(|s| s.span()), f))?;
     Ok(p)
 }
 
@@ -342,21 +316,11 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
     top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "precone_deg", "section", "station", "coordinates", "tip_mass"])?;
     let (length, _) = top.positive(&cx, "length")?;
     let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
-    if rpm < 0.0 {
-        return Err(cx.err(BladeErrorKind::OutOfRange, "rotor_speed_rpm", Some(rpm_span), format!("must not be negative, found {rpm}")));
-    }
-    let hub_radius = top.non_negative(&cx, "hub_radius")?;
+    let rpm = geometry::not_negative(Value::key(rpm)).map_err(|f| cx.fault("rotor_speed_rpm", Some(rpm_span), f))?;
+    let hub_radius = top.magnitude(&cx, "hub_radius")?;
     let precone = match top.number(&cx, "precone_deg")? {
         None => 0.0,
-        Some((x, span)) if x.abs() >= 90.0 => {
-            return Err(cx.err(
-                BladeErrorKind::OutOfRange,
-                "precone_deg",
-                Some(span),
-                format!("the precone must be between -90 and 90 deg, found {x}"),
-            ))
-        }
-        Some((x, _)) => x.to_radians(),
+        Some((x, span)) => geometry::precone(x).map_err(|f| cx.fault("precone_deg", Some(span), f))?,
     };
 
     let sections = match (top.get("section"), top.get("station")) {
@@ -440,41 +404,19 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
             }
             let offset = |k: &str| -> Result<f64, BladeError> { Ok(t.number(&cx, k)?.map_or(0.0, |(x, _)| x)) };
             TipMass {
-                mass: t.non_negative(&cx, "mass")?,
+                mass: t.magnitude(&cx, "mass")?,
                 cm_offset: offset("cm_offset")?,
                 cm_flap_offset: offset("cm_flap_offset")?,
                 cm_axial: offset("cm_axial")?,
-                pitch_inertia: t.non_negative(&cx, "pitch_inertia")?,
-                flap_inertia: t.non_negative(&cx, "flap_inertia")?,
-                lag_inertia: t.non_negative(&cx, "lag_inertia")?,
+                pitch_inertia: t.magnitude(&cx, "pitch_inertia")?,
+                flap_inertia: t.magnitude(&cx, "flap_inertia")?,
+                lag_inertia: t.magnitude(&cx, "lag_inertia")?,
             }
         }
     };
     let blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone };
-    if let Some(e) = precone_with_offset(&blade) {
-        return Err(cx.err(BladeErrorKind::NotModelled, "precone_deg", top.get("precone_deg").map(|v| v.span()), e));
-    }
+    geometry::precone_with_offset(&blade).map_err(|f| cx.fault("precone_deg", top.get("precone_deg").map(|v| v.span()), f))?;
     Ok(blade)
-}
-
-/// The message when a precone comes with a cg offset or a tip body with
-/// offsets or rotary inertia: their joint centrifugal terms are not derived
-/// (docs/blade.md, "Precone"). The tension-centre coupling needs only the
-/// (coned) tension, so it is not refused.
-pub(crate) fn precone_with_offset(blade: &Blade) -> Option<String> {
-    if blade.precone == 0.0 {
-        return None;
-    }
-    let deg = blade.precone.to_degrees();
-    let cg = blade.largest(|p| p.cg_offset);
-    let what = if cg != 0.0 {
-        format!("a cg offset (largest {cg} m)")
-    } else if !blade.tip_mass.is_point() {
-        "a tip body with an offset or a rotary inertia".to_string()
-    } else {
-        return None;
-    };
-    Some(format!("a precone ({deg} deg) together with {what} is not modelled: their joint centrifugal terms are not derived"))
 }
 
 fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {
@@ -486,16 +428,8 @@ fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec
             format!("expected an array of tables (`[[station]]`), found {}", v.get_ref().type_name()),
         ));
     };
-    let key_span = top.key_span("station");
-    if items.len() < 2 {
-        return Err(cx.err(
-            BladeErrorKind::Stations,
-            "station",
-            key_span,
-            format!("need at least two stations (x = 0 and x = L), found {}", items.len()),
-        ));
-    }
-    let tol = 1e-9 * length;
+    let positions = Positions::Length(length);
+    positions.count(items.len() as f64).map_err(|f| cx.fault("station", top.key_span("station"), f))?;
     let mut out: Vec<Station> = Vec::with_capacity(items.len());
     for (i, item) in items.iter().enumerate() {
         let path = format!("station[{i}]");
@@ -512,24 +446,8 @@ fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec
         keys.extend(PROP_KEYS);
         keys.extend(OPTIONAL_KEYS);
         t.check_keys(cx, &keys)?;
-        let (mut x, xs) = t.required(cx, "x")?;
-        let bad = |msg: String| cx.err(BladeErrorKind::Stations, &format!("{path}.x"), Some(xs.clone()), msg);
-        if i == 0 {
-            if x.abs() > tol {
-                return Err(bad(format!("the first station must be at x = 0, found {x}")));
-            }
-            x = 0.0;
-        } else if x <= out[i - 1].x {
-            return Err(bad(format!("stations must be strictly increasing: x = {x} after x = {}", out[i - 1].x)));
-        }
-        if i == items.len() - 1 {
-            if (x - length).abs() > tol {
-                return Err(bad(format!("the last station must be at x = L = {length}, found {x}")));
-            }
-            x = length;
-        } else if x >= length - tol && i > 0 {
-            return Err(bad(format!("station x = {x} reaches x = L = {length} before the last station")));
-        }
+        let (x, xs) = t.required(cx, "x")?;
+        let x = positions.station(i, items.len(), x, out.last().map(|s| s.x)).map_err(|f| cx.fault(&format!("{path}.x"), Some(xs), f))?;
         let props = props(cx, &t)?;
         out.push(Station { x, props });
     }

@@ -1,0 +1,380 @@
+//! BModes blade input (`beam_type = 1`): the positional `.bmi` main file and
+//! the section-property file it names (`sec_props_file`).
+//!
+//! The facts of the format encoded here: values are read by position, each
+//! on its own line with its label after it (a missing or extra line shifts
+//! every later value, so a known label in the wrong place is an error);
+//! the blade length is `radius − hub_rad`, the rotor speed
+//! `rot_rpm · rpm_mult`; the tip-mass block gives `cm_loc` (chordwise,
+//! along v) and `cm_axial` offsets and `ixx`, `iyy`, `izz` the lag, flap and
+//! torsion inertias (products refused when nonzero); only isotropic
+//! sections (`id_mat = 1`); every section column has a multiplier; the
+//! section table is `sec_loc` (0…1 of the length) and 12 property columns;
+//! `bl_thp`, the pitch setting, turns the whole section. The element
+//! layout (`nselt`, `el_loc`) is BModes' mesh and has no physics here.
+//! Precone is modelled (docs/blade.md, "Precone"); pyBmodes ignores it.
+//!
+//! `hub_conn` becomes root conditions ([`BladeInput::root_conditions`],
+//! the text of an `.aux` file): 1 cantilever (`v' = w' = phi = 0`), 2
+//! free-free (root translation on, no condition), 3 axial and torsion only
+//! (root translation on, `phi = 0`), 4 pinned-free (`phi = 0`; `v(0) = w(0) = 0`
+//! by the basis), as pyBmodes' `_HUB_CONN_ROOT_LOCAL` locks them.
+
+use super::geometry::{self, Fault, InertiaNames, Positions, Value, AXIAL_NOTE};
+use super::tokens::{Lines, Token};
+use super::{not_modelled, read_text, refusals, BladeFormat, BladeInput, ReadOptions, DEFAULT_COORDINATES};
+use crate::model::blade::*;
+use std::path::Path;
+
+/// The labels of a BModes blade main file, in order.
+const BMODES_LABELS: [&str; 45] = [
+    "Echo",
+    "beam_type",
+    "rot_rpm",
+    "rpm_mult",
+    "radius",
+    "hub_rad",
+    "precone",
+    "bl_thp",
+    "hub_conn",
+    "modepr",
+    "TabDelim",
+    "mid_node_tw",
+    "tip_mass",
+    "cm_loc",
+    "cm_axial",
+    "ixx_tip",
+    "iyy_tip",
+    "izz_tip",
+    "ixy_tip",
+    "izx_tip",
+    "iyz_tip",
+    "id_mat",
+    "sec_props_file",
+    "sec_mass_mult",
+    "flp_iner_mult",
+    "lag_iner_mult",
+    "flp_stff_mult",
+    "edge_stff_mult",
+    "tor_stff_mult",
+    "axial_stff_mult",
+    "cg_offst_mult",
+    "sc_offst_mult",
+    "tc_offst_mult",
+    "nselt",
+    "tow_support",
+    "wire_stiff",
+    "th_wire",
+    "n_attach",
+    "mass_den",
+    "flp_stff",
+    "edge_stff",
+    "tor_stff",
+    "axial_stff",
+    "cg_offst",
+    "tc_offst",
+];
+
+/// Reads BModes' positional layout as BModes does: `com` skips a line as it
+/// is (blank or not), `var` takes the first token of the next non-blank
+/// line.
+struct Cursor<'l, 'a> {
+    lines: &'l Lines<'a>,
+    pos: usize,
+}
+
+impl<'a> Cursor<'_, 'a> {
+    fn com(&mut self) {
+        self.pos += 1;
+    }
+
+    fn var(&mut self, key: &str) -> Result<Token<'a>, BladeError> {
+        while self.pos < self.lines.len() && self.lines.is_blank(self.pos) {
+            self.pos += 1;
+        }
+        if self.pos >= self.lines.len() {
+            return Err(self.lines.error(BladeErrorKind::MissingKey, key, None, format!("the file ends where `{key}` was expected")));
+        }
+        let t = self.lines.tokens(self.pos);
+        self.pos += 1;
+        // BModes reads by position, so a missing or extra line shifts every
+        // value after it: the label beside the value must be the expected
+        // one (when the file gives one).
+        if let Some(label) = t.get(1).map(|l| l.text.trim_end_matches(':')) {
+            let known = BMODES_LABELS.iter().any(|k| k.eq_ignore_ascii_case(label));
+            if known && !label.eq_ignore_ascii_case(key) {
+                return Err(self.lines.error(
+                    BladeErrorKind::Syntax,
+                    key,
+                    Some(&t[1]),
+                    format!("expected the line of `{key}` here, found `{label}`: a line is missing or out of order"),
+                ));
+            }
+        }
+        Ok(t[0].clone())
+    }
+
+    fn num(&mut self, key: &str) -> Result<(f64, Token<'a>), BladeError> {
+        let t = self.var(key)?;
+        Ok((self.lines.number(key, &t)?, t))
+    }
+}
+
+/// The columns of the section-property table, in order.
+const COLS: [&str; 13] = [
+    "sec_loc",
+    "str_tw",
+    "tw_iner",
+    "mass_den",
+    "flp_iner",
+    "edge_iner",
+    "flp_stff",
+    "edge_stff",
+    "tor_stff",
+    "axial_stff",
+    "cg_offst",
+    "sc_offst",
+    "tc_offst",
+];
+
+/// The inertias by their columns.
+const INERTIA_NAMES: InertiaNames = InertiaNames {
+    chordwise: "edge_iner",
+    flapwise: "flp_iner",
+    symbols: false,
+    hint: "a real section has edge_iner (about the axis normal to the chord) >= flp_iner; check whether the columns are swapped",
+};
+
+/// BModes `.bmi` (blade, `beam_type = 1`) and its section-property file.
+pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
+    let lines = Lines::new(src, None);
+    let mut c = Cursor { lines: &lines, pos: 0 };
+    let mut warnings = Vec::new();
+    let mut refused = Vec::new();
+    let mut notes = Vec::new();
+    c.com();
+    c.com(); // title
+    c.com();
+    c.com();
+    let _echo = c.var("Echo")?;
+    let (beam_type, bt) = c.num("beam_type")?;
+    if beam_type != 1.0 {
+        return Err(lines.error(
+            BladeErrorKind::NotModelled,
+            "beam_type",
+            Some(&bt),
+            format!("beam_type {beam_type}: only blades (beam_type 1) are modelled (2 is a tower)"),
+        ));
+    }
+    let (rpm, rpm_t) = c.num("rot_rpm")?;
+    let (mult, _) = c.num("rpm_mult")?;
+    let (radius, radius_t) = c.num("radius")?;
+    let (hub_rad, hub_t) = c.num("hub_rad")?;
+    let (precone, pc) = c.num("precone")?;
+    let (pitch, _) = c.num("bl_thp")?;
+    let (hub_conn, hc) = c.num("hub_conn")?;
+    let _ = (c.var("modepr")?, c.var("TabDelim")?, c.var("mid_node_tw")?);
+    let rpm = geometry::not_negative(Value::derived("rotor speed rot_rpm·rpm_mult", rpm * mult))
+        .map_err(|f| lines.fault("rot_rpm", Some(&rpm_t), f))?;
+    let hub_rad = geometry::magnitude(Value::key(hub_rad)).map_err(|f| lines.fault("hub_rad", Some(&hub_t), f))?;
+    let length = geometry::positive(Value::derived("the blade length radius − hub_rad", radius - hub_rad))
+        .map_err(|f| lines.fault("radius", Some(&radius_t), f))?;
+    let precone = geometry::precone(precone).map_err(|f| lines.fault("precone", Some(&pc), f))?;
+    if pitch != 0.0 {
+        notes.push(format!(
+            "the pitch setting bl_thp = {pitch} deg is added to the structural and inertial twist (the section turns as a whole)"
+        ));
+    }
+    let root_conditions = match hub_conn {
+        1.0 => "# BModes hub_conn = 1: cantilever\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n",
+        2.0 => "# BModes hub_conn = 2: free-free (the blade file turns root translation on)\n",
+        3.0 => "# BModes hub_conn = 3: axial and torsion locked, bending free (root translation on)\nat x = 0:\n  phi = 0\n",
+        4.0 => "# BModes hub_conn = 4: pinned-free (translations and twist locked, slopes free)\nat x = 0:\n  phi = 0\n",
+        _ => {
+            return Err(lines.error(
+                BladeErrorKind::OutOfRange,
+                "hub_conn",
+                Some(&hc),
+                format!("hub_conn {hub_conn}: expected 1 (cantilever), 2 (free-free), 3 (axial and torsion only) or 4 (pinned-free)"),
+            ))
+        }
+    };
+    c.com();
+    c.com();
+    // The tip-mass block, by its labels: cm_loc the transverse (chordwise,
+    // along v) offset, cm_axial the axial one; ixx, iyy, izz the lag, flap
+    // and torsion inertias (the file's own comments).
+    let mut tip = TipMass::default();
+    for key in ["tip_mass", "cm_loc", "cm_axial", "ixx_tip", "iyy_tip", "izz_tip", "ixy_tip", "izx_tip", "iyz_tip"] {
+        let (x, t) = c.num(key)?;
+        let slot = match key {
+            "tip_mass" => &mut tip.mass,
+            "cm_loc" => &mut tip.cm_offset,
+            "cm_axial" => &mut tip.cm_axial,
+            "ixx_tip" => &mut tip.lag_inertia,
+            "iyy_tip" => &mut tip.flap_inertia,
+            "izz_tip" => &mut tip.pitch_inertia,
+            _ => {
+                not_modelled(&lines, options, &mut warnings, &mut refused, key, x, &t, "products of tip inertia are not modelled");
+                continue;
+            }
+        };
+        *slot = if key == "cm_loc" || key == "cm_axial" {
+            x
+        } else {
+            geometry::magnitude(Value::key(x)).map_err(|f| lines.fault(key, Some(&t), f))?
+        };
+    }
+    if tip.cm_offset != 0.0 || tip.cm_axial != 0.0 {
+        warnings.push(format!(
+            "tip-mass offsets read as labelled (cm_loc = {} m transverse, cm_axial = {} m axial); BModes, as ported by pyBmodes 1.19.1, takes a blade's cm_axial as the transverse offset and ignores cm_loc",
+            tip.cm_offset, tip.cm_axial
+        ));
+    }
+    c.com();
+    c.com();
+    let (id_mat, idt) = c.num("id_mat")?;
+    if id_mat != 1.0 {
+        return Err(lines.error(
+            BladeErrorKind::NotModelled,
+            "id_mat",
+            Some(&idt),
+            format!("id_mat {id_mat}: only isotropic sections (1) are modelled"),
+        ));
+    }
+    let sp_tok = c.var("sec_props_file")?;
+    let sp_name = sp_tok.text.trim_matches(['\'', '"']).replace('\\', "/");
+    c.com();
+    c.com();
+    let mut m = [0.0; 10];
+    let keys = [
+        "sec_mass_mult",
+        "flp_iner_mult",
+        "lag_iner_mult",
+        "flp_stff_mult",
+        "edge_stff_mult",
+        "tor_stff_mult",
+        "axial_stff_mult",
+        "cg_offst_mult",
+        "sc_offst_mult",
+        "tc_offst_mult",
+    ];
+    for (slot, k) in m.iter_mut().zip(keys) {
+        *slot = c.num(k)?.0;
+    }
+    // The element layout (nselt, el_loc) is BModes' mesh: auxblade's basis
+    // is global, so it has no physics here and is not read.
+
+    let sp_path = path.parent().unwrap_or(Path::new(".")).join(&sp_name);
+    let sp_src = read_text(&sp_path).map_err(|mut e| {
+        let t = &sp_tok;
+        e.message = format!("sec_props_file `{sp_name}`: {}", e.message);
+        (e.line, e.col, e.span, e.key, e.file) = (t.line as u32, t.col as u32, Some(t.span.clone()), "sec_props_file".into(), None);
+        e
+    })?;
+    let sp = Lines::new(&sp_src, Some(sp_path.clone()));
+    let rows: Vec<usize> = (0..sp.len()).filter(|&i| !sp.is_blank(i)).collect();
+    if rows.len() < 4 {
+        return Err(sp.error(
+            BladeErrorKind::Syntax,
+            "n_secs",
+            None,
+            "the section-property file needs a title, n_secs, a header, a units line and the rows",
+        ));
+    }
+    let positions = Positions::Fraction { length, column: "sec_loc", row: "section", root: " (the blade root)", tip: " (the tip)" };
+    let n_tok = sp.tokens(rows[1])[0].clone();
+    let n_secs = sp.number("n_secs", &n_tok)?;
+    let n_secs = positions.count(n_secs).map_err(|f| sp.fault("n_secs", Some(&n_tok), f))?;
+    // No more rows than lines, whatever n_secs says.
+    let mut table: Vec<([f64; 13], Vec<Token>)> = Vec::with_capacity(n_secs.min(rows.len()));
+    for k in 0..n_secs {
+        let Some(&i) = rows.get(4 + k) else {
+            return Err(sp.error(
+                BladeErrorKind::Stations,
+                "n_secs",
+                Some(&n_tok),
+                format!("n_secs = {n_secs}, but the file has only {k} rows"),
+            ));
+        };
+        let t = sp.tokens(i);
+        if t.len() != 13 {
+            return Err(sp.error(
+                BladeErrorKind::Syntax,
+                COLS[t.len().min(12)],
+                t.get(13).or(t.last()),
+                format!("row {} has {} columns, expected 13 ({})", k + 1, t.len(), COLS.join(" ")),
+            ));
+        }
+        let mut v = [0.0; 13];
+        for (j, slot) in v.iter_mut().enumerate() {
+            *slot = sp.number(COLS[j], &t[j])?;
+        }
+        table.push((v, t));
+    }
+    if let Some(&i) = rows.get(4 + n_secs) {
+        if sp.is_number_row(i, 13) {
+            return Err(sp.error(
+                BladeErrorKind::Stations,
+                "n_secs",
+                Some(&n_tok),
+                format!("n_secs = {n_secs}, but the table has more rows (line {} is one)", i + 1),
+            ));
+        }
+    }
+    let mut stations = Vec::with_capacity(n_secs);
+    let mut axial = false;
+    for (k, (v, t)) in table.iter().enumerate() {
+        let prev = k.checked_sub(1).map(|p| table[p].0[0]);
+        let x = positions.station(k, n_secs, v[0], prev).map_err(|f| sp.fault("sec_loc", Some(&t[0]), f))?;
+        // Column j times its multiplier, checked by `rule` at its token.
+        let scaled = |j: usize, mult: f64, rule: fn(Value) -> Result<f64, Fault>| {
+            rule(Value::field(COLS[j], v[j]).times_multiplier(mult)).map_err(|f| sp.fault(COLS[j], Some(&t[j]), f))
+        };
+        let mass = scaled(3, m[0], geometry::positive)?;
+        let flapwise_inertia = scaled(4, m[1], geometry::positive)?;
+        let chordwise_inertia = scaled(5, m[2], geometry::positive)?;
+        let flap_stiffness = scaled(6, m[3], geometry::positive)?;
+        let lag_stiffness = scaled(7, m[4], geometry::positive)?;
+        let torsion_stiffness = scaled(8, m[5], geometry::positive)?;
+        axial |= v[9] != 0.0;
+        let props = SectionProps {
+            mass,
+            flapwise_inertia,
+            chordwise_inertia,
+            flap_stiffness,
+            lag_stiffness,
+            torsion_stiffness,
+            structural_twist: geometry::twist(v[1], pitch),
+            inertial_twist: geometry::twist(v[2], pitch),
+            cg_offset: scaled(10, m[7], geometry::finite)?,
+            shear_centre_offset: scaled(11, m[8], geometry::finite)?,
+            tension_centre_offset: scaled(12, m[9], geometry::finite)?,
+        };
+        geometry::inertia_order(props.chordwise_inertia, props.flapwise_inertia, &INERTIA_NAMES)
+            .map_err(|f| sp.fault("edge_iner", Some(&t[5]), f))?;
+        stations.push(Station { x, props });
+    }
+    if axial {
+        notes.push(AXIAL_NOTE.into());
+    }
+    let blade = Blade {
+        length,
+        rotor_speed_rpm: rpm,
+        hub_radius: hub_rad,
+        sections: Sections::Tabulated(stations),
+        coordinates: Coordinates { root_translation: matches!(hub_conn as i64, 2 | 3), ..Coordinates::uniform(DEFAULT_COORDINATES) },
+        tip_mass: tip,
+        precone,
+    };
+    geometry::precone_with_offset(&blade).map_err(|f| lines.fault("precone", Some(&pc), f))?;
+    refusals(refused)?;
+    Ok(BladeInput {
+        blade,
+        format: BladeFormat::BModes,
+        warnings,
+        notes,
+        root_conditions: Some(root_conditions.to_string()),
+        sources: vec![path.to_path_buf(), sp_path],
+    })
+}

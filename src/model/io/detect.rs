@@ -1,0 +1,35 @@
+//! Which format a blade file is, from its text alone (an extension is never
+//! trusted): BModes and ElastoDyn files are told apart by the labels beside
+//! their values (the second token of a line) and by their header lines;
+//! any other text is taken for auxblade's TOML.
+
+use super::BladeFormat;
+
+/// BModes main-file labels: any one of them makes a file BModes.
+const BMODES_LABELS: [&str; 5] = ["hub_conn", "beam_type", "sec_props_file", "rot_rpm", "rpm_mult"];
+
+/// ElastoDyn main-file labels: any one of them makes a file an ElastoDyn
+/// main file.
+const ELASTODYN_LABELS: [&str; 5] = ["TipRad", "HubRad", "BldFile(1)", "BldFile1", "PreCone(1)"];
+
+/// ElastoDyn blade-file labels: the station count and the table's first
+/// column.
+const ELASTODYN_BLADE_LABELS: [&str; 2] = ["NBlInpSt", "BlFract"];
+
+/// The format of a blade file's text: ElastoDyn and BModes are told apart
+/// by their labels, everything else is taken for TOML.
+pub fn detect(src: &str) -> BladeFormat {
+    let has_label = |label: &str| src.lines().any(|l| l.split_whitespace().nth(1).is_some_and(|t| t.trim_end_matches(':') == label));
+    let first = src.lines().find(|l| !l.trim().is_empty()).unwrap_or("").to_ascii_uppercase();
+    // Any one of a format's own labels, or its header line: a file with a
+    // line missing is still told apart (and then gets that format's error).
+    if BMODES_LABELS.iter().any(|l| has_label(l)) || first.contains("MAIN INPUT FILE") {
+        BladeFormat::BModes
+    } else if ELASTODYN_BLADE_LABELS.iter().any(|l| has_label(l)) || (first.contains("ELASTODYN") && first.contains("BLADE")) {
+        BladeFormat::ElastoDynBlade
+    } else if ELASTODYN_LABELS.iter().any(|l| has_label(l)) || first.contains("ELASTODYN") {
+        BladeFormat::ElastoDyn
+    } else {
+        BladeFormat::Toml
+    }
+}

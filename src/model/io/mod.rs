@@ -1,0 +1,190 @@
+//! Blade files, read and written: auxblade's TOML (docs/blade.md), BModes
+//! `.bmi` files with their section-property file, and OpenFAST ElastoDyn
+//! main and blade `.dat` files. [`read_blade`] tells the format by content
+//! ([`detect`]), so an extension is never trusted alone; [`to_toml`] writes a
+//! [`Blade`] back as a commented TOML blade file (`auxblade convert`).
+//!
+//! The stages, one file each: `detect` (the format of a text), `tokens`
+//! (the line tokenizer of the fixed-format files), `toml`, `bmodes` and
+//! `elastodyn` (one reader per format), `geometry` (the rules of stations
+//! and sections every reader applies, with each format's names in the
+//! messages) and `write` (the TOML writer).
+//!
+//! The rule for every field (docs/blade.md, "Other blade formats"): a field
+//! is modelled, or it is an output or discretisation option with no
+//! physics (BModes' `el_loc`, ElastoDyn's mode-shape coefficients), or it is
+//! refused when nonzero with a [`BladeErrorKind::NotModelled`] error that
+//! names it and its largest value. [`ReadOptions::ignore`] turns such a
+//! refusal into a warning and drops the field. Axial stiffness is read and
+//! not used, because the model is inextensional (paper Sec. III.A): a note
+//! says so once.
+
+mod bmodes;
+mod detect;
+mod elastodyn;
+mod geometry;
+mod tokens;
+mod toml;
+mod write;
+
+pub use detect::detect;
+pub use geometry::PHYSICAL_RANGE;
+pub use write::to_toml;
+
+use crate::model::blade::{Blade, BladeError, BladeErrorKind};
+use std::path::{Path, PathBuf};
+use tokens::{Lines, Token};
+
+/// How to read a blade file.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ReadOptions {
+    /// Fields that are given but not modelled and should be dropped with a
+    /// warning instead of refused (the field names the error gives, e.g.
+    /// `BldFlDmp`, `ixy_tip`).
+    pub ignore: Vec<String>,
+}
+
+/// A blade file format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BladeFormat {
+    /// auxblade's TOML (docs/blade.md).
+    Toml,
+    /// A BModes main input file (`.bmi`) and its section-property file.
+    BModes,
+    /// An OpenFAST ElastoDyn main input file naming its blade file.
+    ElastoDyn,
+    /// An ElastoDyn blade file alone (refused: it has no length or speed).
+    ElastoDynBlade,
+}
+
+impl BladeFormat {
+    /// A short name for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            BladeFormat::Toml => "auxblade TOML",
+            BladeFormat::BModes => "BModes .bmi",
+            BladeFormat::ElastoDyn => "ElastoDyn main file",
+            BladeFormat::ElastoDynBlade => "ElastoDyn blade file",
+        }
+    }
+
+    /// The stable code of this format's diagnostics (docs/blade.md): an
+    /// ElastoDyn main file and its blade file share one.
+    pub fn code(self) -> &'static str {
+        match self {
+            BladeFormat::Toml => "blade::file",
+            BladeFormat::BModes => "blade::bmodes",
+            BladeFormat::ElastoDyn | BladeFormat::ElastoDynBlade => "blade::elastodyn",
+        }
+    }
+}
+
+/// A blade read from a file, with what the reader has to say about it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeInput {
+    pub blade: Blade,
+    pub format: BladeFormat,
+    /// Fields dropped on request ([`ReadOptions::ignore`]): one line each.
+    pub warnings: Vec<String>,
+    /// Facts the user should know (axial stiffness unused, torsion invented
+    /// for ElastoDyn, the pitch setting folded into the twist).
+    pub notes: Vec<String>,
+    /// Root conditions the file implies (BModes `hub_conn`), as `.aux` text.
+    pub root_conditions: Option<String>,
+    /// Every file read, the given one first.
+    pub sources: Vec<PathBuf>,
+}
+
+/// Coordinates per series for blades read from BModes or ElastoDyn files,
+/// which carry no count: real blades are tapered and stiff at the root, and
+/// 5 per series is 1e-2 off on them (docs/blade.md, "How many digits to
+/// trust").
+pub const DEFAULT_COORDINATES: usize = 20;
+
+/// Parses auxblade's TOML blade format ([`Blade::from_toml_str`]).
+pub(crate) fn parse_toml(src: &str) -> Result<Blade, BladeError> {
+    toml::parse(src)
+}
+
+/// The text of a file; BModes and OpenFAST files are often Latin-1, so
+/// bytes that are not UTF-8 are read one character each.
+fn read_text(p: &Path) -> Result<String, BladeError> {
+    let bytes = std::fs::read(p).map_err(|e| BladeError::io(p, &e))?;
+    Ok(match String::from_utf8(bytes) {
+        Ok(s) => s,
+        Err(e) => e.into_bytes().iter().map(|&b| b as char).collect(),
+    })
+}
+
+/// Read a blade file of any supported format.
+pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, BladeError> {
+    let src = read_text(path)?;
+    if src.trim().is_empty() {
+        return Err(BladeError {
+            kind: BladeErrorKind::Syntax,
+            message: "the blade file is empty".into(),
+            key: String::new(),
+            line: 0,
+            col: 0,
+            span: None,
+            hint: None,
+            file: Some(Box::new(path.to_path_buf())),
+        });
+    }
+    let format = detect(&src);
+    let mut input = match format {
+        BladeFormat::Toml => {
+            let blade = toml::parse(&src)?;
+            BladeInput { blade, format, warnings: Vec::new(), notes: Vec::new(), root_conditions: None, sources: vec![path.to_path_buf()] }
+        }
+        BladeFormat::BModes => bmodes::read(path, &src, options)?,
+        BladeFormat::ElastoDyn => elastodyn::read(path, &src, options)?,
+        BladeFormat::ElastoDynBlade => return Err(elastodyn::blade_file_alone(&src)),
+    };
+    input.format = format;
+    Ok(input)
+}
+
+/// A field given but not modelled: nothing when it is 0, a warning when it
+/// is ignored ([`ReadOptions::ignore`]), else a refusal kept in `refused`
+/// (every one is reported at once, by [`refusals`]).
+#[allow(clippy::too_many_arguments)]
+fn not_modelled(
+    lines: &Lines,
+    options: &ReadOptions,
+    warnings: &mut Vec<String>,
+    refused: &mut Vec<BladeError>,
+    key: &str,
+    value: f64,
+    at: &Token,
+    why: &str,
+) {
+    if value == 0.0 {
+        return;
+    }
+    if options.ignore.iter().any(|g| g == key) {
+        let at = lines.file.as_ref().map_or(format!("line {}", at.line), |f| format!("{}:{}", f.display(), at.line));
+        warnings.push(format!("`{key}` = {value} ({at}) is ignored (--ignore {key}): {why}"));
+        return;
+    }
+    let mut e = lines.error(BladeErrorKind::NotModelled, key, Some(at), format!("{value}: {why}"));
+    e.hint = Some(format!("give 0, or run with `--ignore {key}` to go on without it (with a warning)"));
+    refused.push(e);
+}
+
+/// The first refusal, its hint naming every refused field and the one
+/// `--ignore` list that lets them all through.
+fn refusals(mut refused: Vec<BladeError>) -> Result<(), BladeError> {
+    if refused.is_empty() {
+        return Ok(());
+    }
+    let all: Vec<String> = refused.iter().map(|e| e.key.clone()).collect();
+    let mut first = refused.remove(0);
+    if !refused.is_empty() {
+        let others: Vec<String> = refused.iter().map(|e| format!("`{}` (line {})", e.key, e.line)).collect();
+        let flags: Vec<String> = all.iter().map(|k| format!("--ignore {k}")).collect();
+        first.hint =
+            Some(format!("give 0; also refused: {}; `{}` goes on without all of them (with warnings)", others.join(", "), flags.join(" ")));
+    }
+    Err(first)
+}

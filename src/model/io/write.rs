@@ -1,0 +1,84 @@
+//! The TOML writer: a [`Blade`] as a commented auxblade TOML blade file
+//! (docs/blade.md), what `auxblade convert` writes. Every number is written
+//! as the shortest text that reads back as exactly that number, so reading
+//! the file gives the same blade.
+
+use crate::model::blade::*;
+
+/// Shortest text that reads back as exactly `x`.
+fn num(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains('e') || s.contains('.') {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// The blade as a commented auxblade TOML file (what `auxblade convert`
+/// writes); `source` names where it came from. Reading it back gives the
+/// same [`Blade`] (tested).
+pub fn to_toml(blade: &Blade, source: &str) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let _ = writeln!(o, "# auxblade blade file (SI units), converted from {source}");
+    let _ = writeln!(o, "# Format: docs/blade.md. x is measured from the blade root; hub_radius is its radius from the shaft.");
+    let _ = writeln!(o, "length = {}                # L (m)", num(blade.length));
+    let _ = writeln!(o, "rotor_speed_rpm = {}", num(blade.rotor_speed_rpm));
+    let _ = writeln!(o, "hub_radius = {}            # e (m)", num(blade.hub_radius));
+    if blade.precone != 0.0 {
+        let _ = writeln!(o, "precone_deg = {}       # the blade axis leans out of the rotor plane", num(blade.precone.to_degrees()));
+    }
+    let c = &blade.coordinates;
+    let _ = writeln!(o, "\n[coordinates]   # per series; `--coordinates auto` grows them until the modes meet a tolerance");
+    let _ = writeln!(o, "lag = {}\nflap = {}\ntorsion = {}\nroot_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);
+    let t = &blade.tip_mass;
+    if t.mass != 0.0 || !t.is_point() {
+        let _ = writeln!(o, "\n[tip_mass]   # the tip body at x = L (docs/blade.md, \"Point masses in rotation\")");
+        for (k, v, what) in [
+            ("mass", t.mass, "kg"),
+            ("cm_offset", t.cm_offset, "m, its centre of mass ahead of the elastic axis along v (chordwise)"),
+            ("cm_flap_offset", t.cm_flap_offset, "m, along w (flapwise)"),
+            ("cm_axial", t.cm_axial, "m, beyond the tip along the blade axis"),
+            ("pitch_inertia", t.pitch_inertia, "kg m^2 about x through its centre of mass"),
+            ("flap_inertia", t.flap_inertia, "kg m^2 about v (turns with the flap slope)"),
+            ("lag_inertia", t.lag_inertia, "kg m^2 about w (turns with the lag slope)"),
+        ] {
+            if v != 0.0 || k == "mass" {
+                let _ = writeln!(o, "{k} = {}   # {what}", num(v));
+            }
+        }
+    }
+    let write_props = |o: &mut String, p: &SectionProps| {
+        let _ = writeln!(o, "flap_stiffness = {}      # EI flap (N m^2)", num(p.flap_stiffness));
+        let _ = writeln!(o, "lag_stiffness = {}       # EI lead-lag (N m^2)", num(p.lag_stiffness));
+        let _ = writeln!(o, "torsion_stiffness = {}   # GJ (N m^2)", num(p.torsion_stiffness));
+        let _ = writeln!(o, "mass = {}                # kg/m", num(p.mass));
+        let _ = writeln!(o, "chordwise_inertia = {}   # MI_yy about the elastic axis (kg m)", num(p.chordwise_inertia));
+        let _ = writeln!(o, "flapwise_inertia = {}    # MI_zz about the elastic axis (kg m)", num(p.flapwise_inertia));
+        for (k, v, unit) in [
+            ("structural_twist_deg", p.structural_twist.to_degrees(), "deg"),
+            ("inertial_twist_deg", p.inertial_twist.to_degrees(), "deg"),
+            ("cg_offset", p.cg_offset, "m"),
+            ("tension_centre_offset", p.tension_centre_offset, "m, e_t"),
+            ("shear_centre_offset", p.shear_centre_offset, "m, e_s (the coupling takes e_t − e_s)"),
+        ] {
+            if v != 0.0 {
+                let _ = writeln!(o, "{k} = {}   # {unit}", num(v));
+            }
+        }
+    };
+    match &blade.sections {
+        Sections::Uniform(p) => {
+            let _ = writeln!(o, "\n[section]");
+            write_props(&mut o, p);
+        }
+        Sections::Tabulated(st) => {
+            for s in st {
+                let _ = writeln!(o, "\n[[station]]\nx = {}   # m", num(s.x));
+                write_props(&mut o, &s.props);
+            }
+        }
+    }
+    o
+}

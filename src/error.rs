@@ -249,7 +249,7 @@ impl Error {
                 d.entry(Entry::Simulate),
                 if *count > 1 { format!(" ({count} nonlinear statements in all)") } else { String::new() }
             )),
-            Error::Blade { error, .. } => error.hint.clone(),
+            Error::Blade { error, .. } => crate::front::problem::blade_hint(error, d),
             _ => None,
         }
     }

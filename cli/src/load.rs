@@ -104,7 +104,8 @@ pub fn render(e: Error) -> CliError {
             // The code is the format's: the given file's, when the error
             // is in a file it names.
             let format = detect(&std::fs::read_to_string(&path).unwrap_or_default());
-            user(diagnostics::render_at(&file.display().to_string(), &src, format, span, &msg, "here", e.hint.as_deref()))
+            let hint = problem::blade_hint(&e, &Flags);
+            user(diagnostics::render_at(&file.display().to_string(), &src, format, span, &msg, "here", hint.as_deref()))
         }
         Error::Conditions { name, text, diagnostics } => user(render_diagnostics(&name, &text, &diagnostics.0)),
         Error::Study { name, text, error, dependent } => study_error(&name, &text, *error, &dependent),

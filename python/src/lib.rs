@@ -90,7 +90,7 @@ impl Dialect for Keywords {
         let name = match o {
             Opt::Set => return value.unwrap_or("NAME=VALUE").to_string(),
             Opt::Aux => "aux",
-            Opt::Ignore => "ignore",
+            Opt::Ignore => return value.map_or("ignore=[...]".into(), |v| format!("ignore=[{v:?}]")),
             Opt::Linearize => "linearize",
             Opt::Coordinates => "coordinates",
             Opt::Tol => "tol",
@@ -113,6 +113,13 @@ impl Dialect for Keywords {
             None => format!("{name}="),
             Some(v) if v.parse::<f64>().is_ok() || v.chars().all(|c| c.is_ascii_uppercase()) => format!("{name}={v}"),
             Some(v) => format!("{name}='{v}'"),
+        }
+    }
+
+    fn options(&self, o: Opt, values: &[&str]) -> String {
+        match o {
+            Opt::Ignore => format!("ignore={values:?}"),
+            _ => values.iter().map(|v| self.option(o, Some(v))).collect::<Vec<_>>().join(" "),
         }
     }
 
@@ -155,7 +162,7 @@ fn py_error(py: Python<'_>, e: Error) -> PyErr {
         Error::Blade { path, error: e } => {
             let file = e.file.as_ref().map_or_else(|| path.display().to_string(), |f| f.display().to_string());
             let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
-            let msg = match &e.hint {
+            let msg = match auxblade::front::problem::blade_hint(&e, &Keywords) {
                 Some(h) => format!("{msg} (hint: {h})"),
                 None => msg,
             };

@@ -30,6 +30,9 @@ _BOOL = {"show_artefacts=True": "--show-artefacts", "linearize=True": "--lineari
 def as_cli(line: str) -> str:
     for py, flag in _BOOL.items():
         line = line.replace(py, flag)
+    # `ignore=["A", "B"]` → `--ignore A --ignore B`
+    names = lambda m: " ".join("--ignore " + k.strip(' "') for k in m[1].split(","))  # noqa: E731
+    line = re.sub(r"ignore=\[([^\]]*)\]", names, line)
     # `coordinates=60`, `coordinates='auto'`, `count=N`, `aux=` → `--name value`
     names = "coordinates|tol|count|mode|aux|ignore|t_end|dt|every|omega|harmonics"
     return re.sub(rf"\b({names})=('?)([^\s',;:)]*)\2", lambda m: f"--{m[1].replace('_', '-')} {m[3]}".rstrip(), line)
@@ -132,3 +135,24 @@ def test_respond_note_on_constant_loads():
     assert any("no load or right-hand side depends on t or omega" in line for line in cli), cli
     m = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux"))
     compare(cli, m.warnings + m.respond(omega=[1.0, 2.0])["warnings"])
+
+
+ED = os.path.join(ROOT, "tests", "data", "nrel5mw", "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat")
+
+
+def test_elastodyn_fields_ignored_and_a_name_that_matches_none():
+    # Fields dropped on request, a name that drops nothing, the torsion the
+    # reader invents, and the implied cantilever root.
+    cli = cli_stderr("--blade", ED, "--ignore", "BldFlDmp", "--ignore", "BldEdDmp", "--ignore", "Foo")
+    assert any("--ignore Foo` matched no refused field" in line for line in cli), cli
+    compare(cli, auxblade.Model(ED, ignore=["BldFlDmp", "BldEdDmp", "Foo"]).modes().warnings)
+
+
+def test_refused_fields_hint_in_each_front_ends_terms():
+    # The refusal's hint names the option the way each front end takes it.
+    with pytest.raises(auxblade.InputError) as e:
+        auxblade.Model(ED)
+    assert 'ignore=["BldFlDmp", "BldEdDmp"]` goes on without all of them' in str(e.value)
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    p = subprocess.run([exe, "modes", "--blade", ED], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 1 and "`--ignore BldFlDmp --ignore BldEdDmp` goes on without all of them" in p.stderr

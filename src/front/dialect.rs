@@ -57,6 +57,11 @@ pub trait Dialect {
     /// `--coordinates 60` / `coordinates=60`; alone, the option itself:
     /// `--show-artefacts` / `show_artefacts=True`.
     fn option(&self, o: Opt, value: Option<&str>) -> String;
+    /// Option `o` given once for each of `values`: `--ignore a --ignore b`
+    /// (the options, one after another, unless the front end has a list).
+    fn options(&self, o: Opt, values: &[&str]) -> String {
+        values.iter().map(|v| self.option(o, Some(v))).collect::<Vec<_>>().join(" ")
+    }
     /// An entry point as the user calls it: `` `auxblade simulate` ``.
     fn entry(&self, e: Entry) -> String;
 }

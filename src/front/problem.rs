@@ -168,8 +168,8 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
                     "sc_offst" => "shear_centre_offset",
                     n => n,
                 };
-                // The reader names each field it dropped as `(--ignore KEY)`.
-                let dropped = |k: &str| input.warnings.iter().any(|w| w.contains(&format!("--ignore {k}")));
+                // The reader names each field it dropped: "ignored as asked (`KEY`)".
+                let dropped = |k: &str| input.warnings.iter().any(|w| w.contains(&format!("ignored as asked (`{k}`)")));
                 if !dropped(name) && !dropped(alias) {
                     notices.push(Notice::IgnoreUnmatched { path: p.clone(), name: name.clone() });
                 }
@@ -183,6 +183,29 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
                 root_conditions: input.root_conditions,
                 inputs: input.sources,
             })
+        }
+    }
+}
+
+/// The hint of a blade-file error in the terms of `d`: the reader's own
+/// (`give 0`), and how to drop the refused fields with a warning.
+pub fn blade_hint(e: &crate::model::blade::BladeError, d: &dyn crate::front::Dialect) -> Option<String> {
+    use crate::front::Opt;
+    let hint = e.hint.clone();
+    match e.ignore.as_slice() {
+        [] => hint,
+        [k] => Some(format!(
+            "{}, or run with `{}` to go on without it (with a warning)",
+            hint.unwrap_or_else(|| "leave it out".into()),
+            d.option(Opt::Ignore, Some(k))
+        )),
+        keys => {
+            let keys: Vec<&str> = keys.iter().map(String::as_str).collect();
+            Some(format!(
+                "{}; `{}` goes on without all of them (with warnings)",
+                hint.unwrap_or_else(|| "leave them out".into()),
+                d.options(Opt::Ignore, &keys)
+            ))
         }
     }
 }

@@ -340,7 +340,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     let tiny = modes.iter().filter(|m| s_abs(m) <= resolution && s_abs(m) == 0.0 && !m.mechanism).count();
     if tiny > 0 && method == Method::NullSpace && undamped {
         warnings.push(format!(
-            "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; --method pencil works in the original coordinates and may resolve it"
+            "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; the pencil method works in the original coordinates and may resolve it"
         ));
     }
     Ok(Solution { modes, n_finite, method, warnings })
@@ -401,7 +401,7 @@ fn folded_warning(sys: &System, folded: &System) -> String {
     let bound = 1e3 * f64::EPSILON / 2.0 * n as f64 * scale;
     let names: Vec<String> = sys.stiff.iter().map(|sp| format!("condition {} (k = {:e})", sp.condition + 1, sp.k)).collect();
     format!(
-        "stiff spring(s) {}: far stiffer than the blade; with damping (or this --method) they stay in C̃, so |s|² is resolved only to about ±{bound:.1e} (rad/s)²: frequencies below {:.1e} rad/s are unreliable. The undamped solve splits stiff springs off exactly; a rigid connection is best written as a constraint (e.g. `phi = 0`)",
+        "stiff spring(s) {}: far stiffer than the blade; with damping (or with this method) they stay in C̃, so |s|² is resolved only to about ±{bound:.1e} (rad/s)²: frequencies below {:.1e} rad/s are unreliable. The undamped solve splits stiff springs off exactly; a rigid connection is best written as a constraint (e.g. `phi = 0`)",
         names.join(", "),
         bound.sqrt() * 1e3
     )

@@ -497,6 +497,10 @@ pub struct BladeError {
     pub span: Option<std::ops::Range<usize>>,
     /// Extra explanation, if any.
     pub hint: Option<String>,
+    /// Fields that, dropped on request ([`crate::model::io::ReadOptions::ignore`]),
+    /// would let the file through with warnings: the front end names the
+    /// way to ask ([`crate::front::problem::blade_hint`]).
+    pub ignore: Vec<String>,
     /// The file the location refers to, when it is not the file that was
     /// read (a BModes section-property file, an ElastoDyn blade file).
     pub file: Option<Box<std::path::PathBuf>>,
@@ -513,6 +517,7 @@ impl BladeError {
             col: 0,
             span: None,
             hint: None,
+            ignore: Vec::new(),
             file: Some(Box::new(p.to_path_buf())),
         }
     }

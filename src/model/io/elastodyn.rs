@@ -95,10 +95,11 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             let why =
                 "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)";
             if options.ignore.iter().any(|g| g == "FlStTunr") {
-                warnings.push(format!("`{key}` = {x} (line {}) is ignored (--ignore FlStTunr): {why}", t.line));
+                warnings.push(format!("`{key}` = {x} (line {}) is ignored as asked (`FlStTunr`): {why}", t.line));
             } else {
                 let mut e = b.error(BladeErrorKind::NotModelled, "FlStTunr", Some(&t), format!("{key} = {x}: {why}"));
-                e.hint = Some("give 1, or run with `--ignore FlStTunr` to go on without it (with a warning)".into());
+                e.hint = Some("give 1".into());
+                e.ignore = vec!["FlStTunr".into()];
                 refused.push(e);
             }
         }
@@ -290,6 +291,7 @@ pub(super) fn blade_file_alone(src: &str) -> BladeError {
         col: col as u32,
         span: Some(span),
         hint: Some("give the ElastoDyn main file (with TipRad, HubRad, RotSpeed and BldFile(1)) instead".into()),
+        ignore: Vec::new(),
         file: None,
     }
 }

@@ -128,6 +128,7 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
             col: 0,
             span: None,
             hint: None,
+            ignore: Vec::new(),
             file: Some(Box::new(path.to_path_buf())),
         });
     }
@@ -164,16 +165,17 @@ fn not_modelled(
     }
     if options.ignore.iter().any(|g| g == key) {
         let at = lines.file.as_ref().map_or(format!("line {}", at.line), |f| format!("{}:{}", f.display(), at.line));
-        warnings.push(format!("`{key}` = {value} ({at}) is ignored (--ignore {key}): {why}"));
+        warnings.push(format!("`{key}` = {value} ({at}) is ignored as asked (`{key}`): {why}"));
         return;
     }
     let mut e = lines.error(BladeErrorKind::NotModelled, key, Some(at), format!("{value}: {why}"));
-    e.hint = Some(format!("give 0, or run with `--ignore {key}` to go on without it (with a warning)"));
+    e.hint = Some("give 0".into());
+    e.ignore = vec![key.to_string()];
     refused.push(e);
 }
 
-/// The first refusal, its hint naming every refused field and the one
-/// `--ignore` list that lets them all through.
+/// The first refusal, its hint naming every refused field, and every
+/// field to ignore to let them all through.
 fn refusals(mut refused: Vec<BladeError>) -> Result<(), BladeError> {
     if refused.is_empty() {
         return Ok(());
@@ -182,9 +184,8 @@ fn refusals(mut refused: Vec<BladeError>) -> Result<(), BladeError> {
     let mut first = refused.remove(0);
     if !refused.is_empty() {
         let others: Vec<String> = refused.iter().map(|e| format!("`{}` (line {})", e.key, e.line)).collect();
-        let flags: Vec<String> = all.iter().map(|k| format!("--ignore {k}")).collect();
-        first.hint =
-            Some(format!("give 0; also refused: {}; `{}` goes on without all of them (with warnings)", others.join(", "), flags.join(" ")));
+        first.hint = Some(format!("give 0; also refused: {}", others.join(", ")));
     }
+    first.ignore = all;
     Err(first)
 }

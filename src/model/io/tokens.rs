@@ -108,6 +108,7 @@ impl<'a> Lines<'a> {
             col: col as u32,
             span: Some(span),
             hint: None,
+            ignore: Vec::new(),
             file: self.file.clone().map(Box::new),
         }
     }

@@ -114,6 +114,7 @@ impl Ctx<'_> {
             col: col as u32,
             span: span.or(Some(0..0)),
             hint: None,
+            ignore: Vec::new(),
             file: None,
         }
     }

@@ -30,7 +30,7 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
         let _ = writeln!(o, "precone_deg = {}       # the blade axis leans out of the rotor plane", num(blade.precone.to_degrees()));
     }
     let c = &blade.coordinates;
-    let _ = writeln!(o, "\n[coordinates]   # per series; `--coordinates auto` grows them until the modes meet a tolerance");
+    let _ = writeln!(o, "\n[coordinates]   # per series; each mode's error estimate says whether they are enough");
     let _ = writeln!(o, "lag = {}\nflap = {}\ntorsion = {}\nroot_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);
     let t = &blade.tip_mass;
     if t.mass != 0.0 || !t.is_point() {

@@ -105,7 +105,7 @@ pub enum Command {
         /// Solve shard I of N (I from 0): the block I of the first --vary
         /// axis split into N, all of the others. Needs --out FILE; writes
         /// FILE.json beside it for `auxblade merge` (docs/scaling.md).
-        #[arg(long, value_name = "I/N", value_parser = crate::shard::parse_shard)]
+        #[arg(long, value_name = "I/N", value_parser = values::parse_shard)]
         shard: Option<(usize, usize)>,
     },
     /// Check and concatenate the CSV shards of `sweep --shard I/N` into one
@@ -360,5 +360,66 @@ fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send
         Ok(n) if n >= min => Ok(n),
         Ok(n) => Err(format!("{n} is less than {min}")),
         Err(_) => Err(format!("`{s}` is not a whole number")),
+    }
+}
+
+/// Value parsers whose errors name the option as the user wrote it.
+///
+/// `--initial mode=K,amplitude=A`, `--harmonics K1..K2`, `--shard I/N`.
+pub mod values {
+    use crate::error::CliError;
+    use crate::load::user;
+
+    /// `--initial mode=K,amplitude=A`.
+    pub fn parse_initial_mode(s: &str) -> Result<(usize, f64), CliError> {
+        let bad = || {
+            user(format!(
+                "error: --initial {s}: expected mode=K,amplitude=A (K as printed by `modes`, A the largest generalized coordinate at t = 0)"
+            ))
+        };
+        let mut k = None;
+        let mut a = None;
+        for part in s.split(',') {
+            let (name, v) = part.split_once('=').ok_or_else(bad)?;
+            match name.trim() {
+                "mode" => k = Some(v.trim().parse::<usize>().map_err(|_| bad())?),
+                "amplitude" => a = Some(v.trim().parse::<f64>().map_err(|_| bad())?),
+                _ => return Err(bad()),
+            }
+        }
+        match (k, a) {
+            (Some(k), Some(a)) if k >= 1 && a.is_finite() => Ok((k, a)),
+            (Some(k), None) if k >= 1 => Ok((k, auxblade::front::response::DEFAULT_AMPLITUDE)),
+            _ => Err(bad()),
+        }
+    }
+
+    /// Parse `A..B` or a list `a,b,c` of harmonic numbers.
+    pub fn parse_harmonics(s: &str) -> Result<Vec<usize>, CliError> {
+        let bad = || user(format!("error: --harmonics {s}: expected K1..K2 or a list K1,K2,… of whole numbers ≥ 0 (at most 256)"));
+        let ks: Vec<usize> = if let Some((a, b)) = s.split_once("..") {
+            let (a, b) = (a.trim().parse::<usize>().map_err(|_| bad())?, b.trim().parse::<usize>().map_err(|_| bad())?);
+            if b < a {
+                return Err(bad());
+            }
+            (a..=b).collect()
+        } else {
+            s.split(',').map(|k| k.trim().parse::<usize>().map_err(|_| bad())).collect::<Result<_, _>>()?
+        };
+        if ks.is_empty() || ks.iter().any(|&k| k > 256) {
+            return Err(bad());
+        }
+        Ok(ks)
+    }
+
+    /// `--shard I/N`, I counted from 0.
+    pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+        let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected I/N, e.g. 0/4 (I from 0 to N − 1)"))?;
+        let i: usize = i.trim().parse().map_err(|_| format!("`{s}`: `{i}` is not a shard index (0 to N − 1)"))?;
+        let n: usize = n.trim().parse().map_err(|_| format!("`{s}`: `{n}` is not a shard count"))?;
+        if n == 0 || i >= n {
+            return Err(format!("`{s}`: the index runs from 0 to N − 1 = {}", n.saturating_sub(1)));
+        }
+        Ok((i, n))
     }
 }

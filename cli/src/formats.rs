@@ -1,9 +1,11 @@
 //! Output formats of `modes` and `shapes`: a table for people, JSON and CSV
 //! for programs. The JSON field names are part of the interface.
 
-use crate::cli::{CliError, Format, ShapeFormat};
+use crate::args::{Format, ShapeFormat};
+use crate::error::CliError;
 use auxblade::modal::shapes::{Column, Shape, ShapeForm};
 use auxblade::modal::Mode;
+use auxblade::response::{self, Harmonic, Probe, SimulateOptions, TimeHistory};
 use auxblade::Study;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -529,4 +531,94 @@ fn fixed_or_exp(v: f64, digits: usize) -> String {
     } else {
         format!("{v:.digits$}")
     }
+}
+
+/// A time history as CSV: t, the probes, q and λ per kept step.
+pub fn history_csv(study: &Study, probes: &[Probe], h: &TimeHistory) -> String {
+    let mut out = String::from("t");
+    for p in probes {
+        let _ = write!(out, ",{}", p.name);
+    }
+    for n in study.coordinate_names().iter().chain(&study.multiplier_names()) {
+        let _ = write!(out, ",{n}");
+    }
+    out.push('\n');
+    for k in 0..h.t.len() {
+        push_num(&mut out, h.t[k]);
+        for p in &h.probes {
+            out.push(',');
+            push_num(&mut out, p[k]);
+        }
+        for v in h.q[k].iter().chain(&h.lambda[k]) {
+            out.push(',');
+            push_num(&mut out, *v);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// A time history as JSON, with the scheme's constants.
+pub fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &SimulateOptions) -> Result<String, CliError> {
+    let alpha = response::Alpha::new(o.rho_inf);
+    let v = serde_json::json!({
+        "aux": study.set.name,
+        "scheme": {
+            "method": "index-3 generalized-alpha (Arnold-Bruls), second order",
+            "rho_inf": alpha.rho_inf, "alpha_m": alpha.alpha_m, "alpha_f": alpha.alpha_f,
+            "gamma": alpha.gamma, "beta": alpha.beta, "dt_s": h.dt,
+        },
+        "max_condition_residual": h.max_residual,
+        "t_s": h.t,
+        "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "values": ys})).collect::<Vec<_>>(),
+        "coordinates": study.coordinate_names(),
+        "q": h.q,
+        "multipliers": study.multiplier_names(),
+        "lambda": h.lambda,
+        "energy_j": h.energy,
+    });
+    serde_json::to_string_pretty(&v).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
+}
+/// A frequency or periodic response as CSV: amplitude, phase, real and
+/// imaginary parts per probe and reaction.
+pub fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String {
+    let harmonics = results.first().is_some_and(|h| h.k.is_some());
+    let cols = response::harmonic::columns(study, probes, results);
+    let mut out = String::new();
+    if harmonics {
+        out.push_str("harmonic,");
+    }
+    out.push_str("omega_rad_s");
+    for (n, _) in &cols {
+        let _ = write!(out, ",{n}_amp,{n}_phase_deg,{n}_re,{n}_im");
+    }
+    out.push('\n');
+    for (k, h) in results.iter().enumerate() {
+        if let Some(kk) = h.k {
+            let _ = write!(out, "{kk},");
+        }
+        push_num(&mut out, h.omega);
+        for (_, v) in &cols {
+            let z = v[k];
+            for x in [z.norm(), z.im.atan2(z.re).to_degrees(), z.re, z.im] {
+                out.push(',');
+                push_num(&mut out, x);
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// A frequency or periodic response as JSON.
+pub fn frf_json(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Result<String, CliError> {
+    let cols = response::harmonic::columns(study, probes, results);
+    let v = serde_json::json!({
+        "aux": study.set.name,
+        "convention": "q(t) = Re(X exp(i omega t)); amp = |X|, phase_deg = arg X",
+        "omega_rad_s": results.iter().map(|h| h.omega).collect::<Vec<_>>(),
+        "harmonic": results.iter().map(|h| h.k).collect::<Vec<_>>(),
+        "columns": cols.iter().map(|(n, v)| serde_json::json!({"name": n, "re": v.iter().map(|z| z.re).collect::<Vec<_>>(), "im": v.iter().map(|z| z.im).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+    });
+    serde_json::to_string_pretty(&v).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
 }

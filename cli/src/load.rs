@@ -6,16 +6,21 @@
 use crate::args::{MethodArg, ProblemArgs};
 use crate::diagnostics;
 use crate::error::CliError;
+use crate::output::Inputs;
 use auxblade::constraints::{AssembleError, BindError};
+use auxblade::front;
 use auxblade::front::problem::{self, BladeSource, Conditions, LoadedBlade, Override, Problem, ValueUnit, ROTOR_SPEED};
+use auxblade::front::response::ResponseProblem;
 use auxblade::front::{Dialect, Entry, Loaded, Notice, Opt};
+use auxblade::modal::Solution;
 use auxblade::modal::{self, Method};
 use auxblade::model::io::detect;
-use auxblade::study::StudyError;
+use auxblade::response::{Probe, ProbeError, ResponseError};
+use auxblade::study::{Study, StudyError};
 use auxblade::Error;
 use auxblade_grammar::Code;
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The command line's names for the library's options.
 pub struct Flags;
@@ -252,9 +257,6 @@ pub fn problem(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Problem, CliEr
 /// Load a problem, printing the notices of loading.
 pub fn load_problem(p: &Problem) -> Result<Loaded, CliError> {
     let loaded = p.load().map_err(render)?;
-    for f in &loaded.inputs {
-        crate::output::register_input(f);
-    }
     print_notices(&loaded.notices);
     Ok(loaded)
 }
@@ -269,14 +271,77 @@ pub fn load(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Loaded, CliError>
 pub fn load_blade(path: Option<&Path>, ignore: &[String]) -> Result<LoadedBlade, CliError> {
     let source = path.map_or(BladeSource::PaperSample, |p| BladeSource::File(p.to_path_buf()));
     let b = problem::load_blade(&source, ignore).map_err(render)?;
-    for f in &b.inputs {
-        crate::output::register_input(f);
-    }
     print_notices(&b.notices);
     Ok(b)
 }
 
-/// The canonical paths of files read, for the refusal to write over one.
-pub fn canonical(inputs: &[PathBuf]) -> Vec<PathBuf> {
-    inputs.iter().filter_map(|p| std::fs::canonicalize(p).ok()).collect()
+/// Solve a study, rendering its errors.
+pub fn solve(study: &Study) -> Result<Solution, CliError> {
+    front::modes::solve(study).map_err(render)
+}
+
+/// The modes a command lists and numbers: the blade's, plus the artefact
+/// roots of damped natural conditions with `--show-artefacts`. Hidden
+/// artefacts are named in a note on stderr.
+pub fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> {
+    if let Some(n) = front::modes::hidden_artefacts(modes, a.show_artefacts) {
+        print_notices(&[n]);
+    }
+    modes.iter().filter(|m| front::modes::is_listed(m, a.show_artefacts)).cloned().collect()
+}
+
+/// Compile every `--probe`, rendering a malformed one with miette.
+pub fn probes(study: &Study, texts: &[String]) -> Result<Vec<Probe>, CliError> {
+    let mut out: Vec<Probe> = Vec::new();
+    for t in texts {
+        let p = Probe::new(study, t).map_err(|e| probe_error(t, e))?;
+        if out.iter().any(|q| q.name == p.name) {
+            return Err(user(format!("error: --probe {t} is given twice")));
+        }
+        out.push(p);
+    }
+    Ok(out)
+}
+
+fn probe_error(text: &str, e: ProbeError) -> CliError {
+    match e {
+        ProbeError::Syntax { diagnostics, .. } => {
+            let name = "--probe".to_string();
+            let rendered: String = diagnostics.0.iter().map(|d| diagnostics::render(&name, text, d)).collect();
+            user(rendered)
+        }
+        e => user(format!("error: {e}")),
+    }
+}
+
+/// A response's error, rendered.
+pub fn response_error(study: &Study, error: ResponseError) -> CliError {
+    render(ResponseProblem::Solve { set: study.set.name.clone(), error }.into())
+}
+
+/// q(0) (and q̇(0)) from a file: N or 2N numbers, separated by commas,
+/// spaces or newlines (`#` comments and a header line of names allowed).
+pub fn read_initial(path: &Path, n: usize, inputs: &mut Inputs) -> Result<(Vec<f64>, Vec<f64>), CliError> {
+    inputs.add(path);
+    let text = std::fs::read_to_string(path).map_err(|e| user(format!("error: cannot read `{}`: {e}", path.display())))?;
+    let mut vals = Vec::new();
+    for (ln, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or("");
+        for tok in line.split([',', ' ', '\t', ';']).map(str::trim).filter(|t| !t.is_empty()) {
+            match tok.parse::<f64>() {
+                Ok(v) if v.is_finite() => vals.push(v),
+                Ok(_) => return Err(user(format!("error: {}:{}: `{tok}` is not finite", path.display(), ln + 1))),
+                Err(_) if ln == 0 && vals.is_empty() => {} // a header of names
+                Err(_) => return Err(user(format!("error: {}:{}: `{tok}` is not a number", path.display(), ln + 1))),
+            }
+        }
+    }
+    match vals.len() {
+        m if m == n => Ok((vals, vec![0.0; n])),
+        m if m == 2 * n => Ok((vals[..n].to_vec(), vals[n..].to_vec())),
+        m => Err(user(format!(
+            "error: {}: {m} values; this problem has N = {n} coordinates: give q (N values) or q then q̇ (2N)",
+            path.display()
+        ))),
+    }
 }

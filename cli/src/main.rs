@@ -18,7 +18,7 @@ fn main() {
         eprintln!("error: internal error{at}; please report it with the input that caused it");
     }));
     // Usage errors are user-input errors (exit 1); --help/--version exit 0.
-    let cli = match auxblade_cli::cli::Cli::try_parse() {
+    let cli = match auxblade_cli::args::Cli::try_parse() {
         Ok(cli) => cli,
         Err(e) => {
             let _ = e.print();
@@ -29,9 +29,9 @@ fn main() {
         // Lets the test suite check that a panic becomes exit code 2 with no
         // Rust panic text (nothing else in the CLI can be made to panic).
         assert!(std::env::var_os("AUXBLADE_TEST_INTERNAL_PANIC").is_none(), "deliberate panic for the exit-code test");
-        auxblade_cli::cli::run(cli)
+        auxblade_cli::commands::run(cli)
     }) {
-        Ok(Ok(out)) => match auxblade_cli::output::write_output(None, out.as_bytes()) {
+        Ok(Ok(out)) => match auxblade_cli::output::write_output(None, out.as_bytes(), &auxblade_cli::output::Inputs::none()) {
             Ok(()) => 0,
             Err(e) => {
                 eprintln!("{e}");

@@ -22,47 +22,65 @@ use std::fs::{File, OpenOptions};
 use std::io::{ErrorKind, Write};
 use std::path::{Path, PathBuf};
 
-/// The files this run reads (blade, section and `.aux` files), canonical:
-/// no output may be written over one of them.
-static INPUTS: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+/// The files a command read (blade, section-property, `.aux`, initial
+/// state, shards), canonical: no output may be written over one of them.
+/// The loaders return what they read; every write takes the command's
+/// inputs.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Inputs {
+    canonical: Vec<PathBuf>,
+}
 
-/// Record `path` as an input of this run: no output may replace it.
-pub fn register_input(path: &Path) {
-    if let Ok(p) = std::fs::canonicalize(path) {
-        if let Ok(mut v) = INPUTS.lock() {
-            v.push(p);
+impl Inputs {
+    /// No inputs (a command that reads no file).
+    pub fn none() -> Inputs {
+        Inputs::default()
+    }
+
+    /// The inputs `paths` (those that exist).
+    pub fn of<P: AsRef<Path>>(paths: &[P]) -> Inputs {
+        let mut i = Inputs::default();
+        for p in paths {
+            i.add(p.as_ref());
+        }
+        i
+    }
+
+    /// Add `path`, read by this command.
+    pub fn add(&mut self, path: &Path) {
+        if let Ok(p) = std::fs::canonicalize(path) {
+            self.canonical.push(p);
         }
     }
-}
 
-/// The files this run has read so far (canonical paths, in read order).
-pub fn inputs() -> Vec<PathBuf> {
-    INPUTS.lock().map(|v| v.clone()).unwrap_or_default()
-}
-
-/// Refuse a path that is an input of this run, before anything is written (a command with
-/// several outputs checks them all first).
-pub fn check_not_input(path: &Path) -> Result<(), CliError> {
-    refuse_inputs(&Target::of(Some(path)))
-}
-
-/// An output that would replace an input of this run is bad input (exit
-/// 1), caught before anything is written: `convert m.bmi --out m.bmi` and
-/// `sweep --out blade.toml` overwrote their own inputs.
-fn refuse_inputs(target: &Target) -> Result<(), CliError> {
-    let p = match target {
-        Target::Stdout => return Ok(()),
-        Target::Direct(p) | Target::InPlace(p) | Target::Replace(p) => p,
-    };
-    let real = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
-    let inputs = INPUTS.lock().map(|v| v.clone()).unwrap_or_default();
-    if inputs.contains(&real) {
-        return Err(CliError::User(format!(
-            "error: refusing to write `{}`: it is an input of this run; choose another output path",
-            p.display()
-        )));
+    /// The files read, canonical, in read order.
+    pub fn paths(&self) -> &[PathBuf] {
+        &self.canonical
     }
-    Ok(())
+
+    /// Refuse a path that is an input of this run, before anything is
+    /// written (a command with several outputs checks them all first).
+    pub fn check(&self, path: &Path) -> Result<(), CliError> {
+        self.refuse(&Target::of(Some(path)))
+    }
+
+    /// An output that would replace an input of this run is bad input
+    /// (exit 1), caught before anything is written: `convert m.bmi --out
+    /// m.bmi` and `sweep --out blade.toml` would overwrite their own inputs.
+    fn refuse(&self, target: &Target) -> Result<(), CliError> {
+        let p = match target {
+            Target::Stdout => return Ok(()),
+            Target::Direct(p) | Target::InPlace(p) | Target::Replace(p) => p,
+        };
+        let real = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
+        if self.canonical.contains(&real) {
+            return Err(CliError::User(format!(
+                "error: refusing to write `{}`: it is an input of this run; choose another output path",
+                p.display()
+            )));
+        }
+        Ok(())
+    }
 }
 
 /// How a path is to be written (see the module docs).
@@ -139,15 +157,16 @@ fn io_error(target: &Target, e: std::io::Error) -> CliError {
     CliError::Io { path: target.name(), source: e }
 }
 
-/// Write all of `bytes` to `path` (see the module docs).
-pub fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<(), CliError> {
-    write_with(&Target::of(path), |w| w.write_all(bytes))
+/// Write all of `bytes` to `path` (see the module docs), never over one
+/// of `inputs`.
+pub fn write_output(path: Option<&Path>, bytes: &[u8], inputs: &Inputs) -> Result<(), CliError> {
+    write_with(&Target::of(path), inputs, |w| w.write_all(bytes))
 }
 
 /// Write to `target` with `fill`, which may fail part-way (tests inject
 /// faults through it).
-pub fn write_with(target: &Target, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), CliError> {
-    refuse_inputs(target)?;
+pub fn write_with(target: &Target, inputs: &Inputs, fill: impl FnOnce(&mut dyn Write) -> std::io::Result<()>) -> Result<(), CliError> {
+    inputs.refuse(target)?;
     match target {
         Target::Stdout => {
             let mut out = std::io::stdout().lock();
@@ -225,9 +244,9 @@ impl Stream {
     /// permissions (rather than truncated: ext4 flushes a truncated and
     /// rewritten file on close, which cost a serial 50 ms at the end of a
     /// 37 MB sweep); the others are written as [`write_output`] does.
-    pub fn open(path: Option<&Path>) -> Result<Stream, CliError> {
+    pub fn open(path: Option<&Path>, inputs: &Inputs) -> Result<Stream, CliError> {
         let target = Target::of(path);
-        refuse_inputs(&target)?;
+        inputs.refuse(&target)?;
         let (out, file): (Box<dyn Write + Send>, Option<File>) = match &target {
             Target::Stdout => (Box::new(std::io::stdout()), None),
             Target::Direct(p) => (Box::new(OpenOptions::new().write(true).open(p).map_err(|e| io_error(&target, e))?), None),
@@ -255,11 +274,11 @@ impl Stream {
     /// (with its permissions), renamed over it by [`Stream::finish`] and
     /// removed if the stream is dropped unfinished; the other targets are
     /// streamed as [`Stream::open`] does.
-    pub fn open_atomic(path: Option<&Path>) -> Result<Stream, CliError> {
+    pub fn open_atomic(path: Option<&Path>, inputs: &Inputs) -> Result<Stream, CliError> {
         let target = Target::of(path);
-        refuse_inputs(&target)?;
+        inputs.refuse(&target)?;
         let Target::Replace(p) = &target else {
-            return Stream::open(path);
+            return Stream::open(path, inputs);
         };
         let dir = p.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
         let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("out");
@@ -341,6 +360,28 @@ impl Stream {
     }
 }
 
+/// `--out` and `--plot` naming one file would write one over the other.
+pub fn distinct(out: Option<&Path>, plot: Option<&Path>) -> Result<(), CliError> {
+    if let (Some(o), Some(p)) = (out, plot) {
+        let canon = |x: &Path| std::fs::canonicalize(x).unwrap_or_else(|_| x.to_path_buf());
+        if o == p || canon(o) == canon(p) {
+            return Err(CliError::User(format!("error: --out and --plot are the same file `{}`: give the plot its own name", o.display())));
+        }
+    }
+    Ok(())
+}
+
+/// `body` to `out`, or returned for standard output.
+pub fn emit(out: Option<&Path>, body: String, inputs: &Inputs) -> Result<String, CliError> {
+    match out {
+        Some(path) => {
+            write_output(Some(path), body.as_bytes(), inputs)?;
+            Ok(String::new())
+        }
+        None => Ok(body),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -402,7 +443,7 @@ mod tests {
         std::fs::write(&p, "old\n").unwrap();
         let t = Target::of(Some(&p));
         assert!(matches!(t, Target::Replace(_)));
-        let e = write_with(&t, |w| {
+        let e = write_with(&t, &Inputs::none(), |w| {
             w.write_all(b"half")?;
             Err(std::io::Error::from_raw_os_error(28))
         })
@@ -424,20 +465,20 @@ mod tests {
         std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o600)).unwrap();
         let link = d.join("link.csv");
         symlink(&target, &link).unwrap();
-        write_output(Some(&link), b"new\n").unwrap();
+        write_output(Some(&link), b"new\n", &Inputs::none()).unwrap();
         assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new\n");
         assert_eq!(std::fs::metadata(&target).unwrap().permissions().mode() & 0o777, 0o600);
         // A dangling link creates its target.
         let dangling = d.join("dangling.csv");
         symlink(d.join("made.csv"), &dangling).unwrap();
-        write_output(Some(&dangling), b"x\n").unwrap();
+        write_output(Some(&dangling), b"x\n", &Inputs::none()).unwrap();
         assert_eq!(std::fs::read_to_string(d.join("made.csv")).unwrap(), "x\n");
         // A hard-linked file is rewritten in place: both names see it.
         let other = d.join("other.csv");
         std::fs::hard_link(&target, &other).unwrap();
         assert!(matches!(Target::of(Some(&target)), Target::InPlace(_)));
-        write_output(Some(&target), b"both\n").unwrap();
+        write_output(Some(&target), b"both\n", &Inputs::none()).unwrap();
         assert_eq!(std::fs::read_to_string(&other).unwrap(), "both\n");
     }
 
@@ -447,7 +488,7 @@ mod tests {
             return;
         }
         assert_eq!(Target::of(Some(Path::new("/dev/full"))), Target::Direct("/dev/full".into()));
-        let e = write_output(Some(Path::new("/dev/full")), b"data").unwrap_err();
+        let e = write_output(Some(Path::new("/dev/full")), b"data", &Inputs::none()).unwrap_err();
         assert_eq!(e.exit_code(), 3);
         assert!(e.to_string().contains("/dev/full"), "{e}");
         assert!(!std::fs::metadata("/dev/full").unwrap().file_type().is_file());
@@ -474,7 +515,7 @@ mod tests {
         // A real file behind a writer that fails part-way through a record.
         let d = dir("stream");
         let p = d.join("s.csv");
-        let mut s = Stream::open(Some(&p)).unwrap();
+        let mut s = Stream::open(Some(&p), &Inputs::none()).unwrap();
         s.record(b"a,1\n").unwrap();
         s.flush_records().unwrap();
         let f = s.file.as_ref().unwrap().try_clone().unwrap();

@@ -12,8 +12,8 @@
 //! finite-element model ([`auxblade_reference::fe`], 120 elements) as the
 //! reference for the figures.
 
-use crate::cli::CliError;
-use crate::output::write_output;
+use crate::error::CliError;
+use crate::output::{write_output, Inputs};
 use crate::plot::{self, LinePlot, NamedSeries, OverlaySeries, PlotTrack, SeriesStyle, SweepPlot};
 use auxblade::constraints::assemble::{assemble, jointed};
 use auxblade::constraints::ConstraintSet;
@@ -229,7 +229,7 @@ fn plot_both(stem: &str, out: &Path, draw: impl Fn(&Path) -> Result<(), Box<dyn 
 
 fn write(out: &Path, name: &str, text: &str) -> Result<(), CliError> {
     let path = out.join(name);
-    write_output(Some(&path), text.as_bytes())
+    write_output(Some(&path), text.as_bytes(), &Inputs::none())
 }
 
 // ---------------------------------------------------------------------------
@@ -449,7 +449,7 @@ fn sweep_vs_fe(
         }],
         families: vec![],
     };
-    plot_both(stem, out, |path| plot::sweep_plot_titled(path, &p, Some(title)))?;
+    plot_both(stem, out, |path| plot::sweep_plot_titled(path, &p, Some(title), &Inputs::none()))?;
     Ok(Compared { err })
 }
 
@@ -646,7 +646,7 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
             },
         ],
     };
-    plot_both("fig4", out, |path| plot::line_plot(path, &p))?;
+    plot_both("fig4", out, |path| plot::line_plot(path, &p, &Inputs::none()))?;
     Ok(r)
 }
 
@@ -758,7 +758,7 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
     };
     let k = p.tracks.len();
     plot_both("campbell", out, |path| {
-        plot::sweep_plot_titled(path, &p, Some("Campbell diagram, delta3 = 30 deg hinge (tracks by eigenvector MAC)"))
+        plot::sweep_plot_titled(path, &p, Some("Campbell diagram, delta3 = 30 deg hinge (tracks by eigenvector MAC)"), &Inputs::none())
     })?;
     Ok(Campbell { min_mac, tracks: k })
 }

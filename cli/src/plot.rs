@@ -7,9 +7,11 @@
 //! rename). Text uses an embedded font so PNGs render the same everywhere.
 
 use crate::error::CliError;
-use crate::output::write_output;
+use crate::output::{write_output, Inputs};
 use auxblade::modal::shapes::Shape;
 use auxblade::modal::Mode;
+use auxblade::response::{self, Harmonic, Probe};
+use auxblade::Study;
 use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -63,7 +65,7 @@ pub fn plot_error(path: &Path, e: DynErr) -> CliError {
 /// A PNG is the SVG rasterised by resvg (anti-aliased lines and text, the
 /// same embedded DejaVu font). plotters' own bitmap backend draws lines
 /// without anti-aliasing, which made every diagonal of a PNG plot jagged.
-fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
+fn render<P: Paint>(path: &Path, p: &P, inputs: &Inputs) -> Result<(), DynErr> {
     register_fonts();
     let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let mut svg = String::new();
@@ -73,9 +75,9 @@ fn render<P: Paint>(path: &Path, p: &P) -> Result<(), DynErr> {
         root.present()?;
     }
     if png {
-        write_output(Some(path), &rasterise(&svg)?)?;
+        write_output(Some(path), &rasterise(&svg)?, inputs)?;
     } else {
-        write_output(Some(path), svg.as_bytes())?;
+        write_output(Some(path), svg.as_bytes(), inputs)?;
     }
     Ok(())
 }
@@ -177,8 +179,8 @@ impl Paint for ShapePaint<'_> {
 }
 
 /// Draw shape and moments of mode `k` to `path` (SVG, or PNG by extension).
-pub fn shape_plot(path: &Path, s: &Shape, k: usize, m: &Mode) -> Result<(), DynErr> {
-    render(path, &ShapePaint { s, k, m })
+pub fn shape_plot(path: &Path, s: &Shape, k: usize, m: &Mode, inputs: &Inputs) -> Result<(), DynErr> {
+    render(path, &ShapePaint { s, k, m }, inputs)
 }
 
 // ---------------------------------------------------------------------------
@@ -680,13 +682,13 @@ impl Paint for SweepPaint<'_> {
 /// a log x axis when `p.log_x`, the per-rev lines 1P..6P when
 /// `p.campbell_rpm`, and a second panel "damping ratio" when any track has
 /// |damping| > 1e-9.
-pub fn sweep_plot(path: &Path, p: &SweepPlot) -> Result<(), Box<dyn std::error::Error>> {
-    sweep_plot_titled(path, p, None)
+pub fn sweep_plot(path: &Path, p: &SweepPlot, inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
+    sweep_plot_titled(path, p, None, inputs)
 }
 
 /// [`sweep_plot`] with a title above the plot.
-pub fn sweep_plot_titled(path: &Path, p: &SweepPlot, title: Option<&str>) -> Result<(), Box<dyn std::error::Error>> {
-    render(path, &SweepPaint { p, title })
+pub fn sweep_plot_titled(path: &Path, p: &SweepPlot, title: Option<&str>, inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &SweepPaint { p, title }, inputs)
 }
 
 // ---------------------------------------------------------------------------
@@ -819,8 +821,8 @@ impl Paint for LinePaint<'_> {
 
 /// Draw x against several named series to `path` (SVG, or PNG by extension),
 /// legend beside the plot.
-pub fn line_plot(path: &Path, p: &LinePlot) -> Result<(), Box<dyn std::error::Error>> {
-    render(path, &LinePaint(p))
+pub fn line_plot(path: &Path, p: &LinePlot, inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &LinePaint(p), inputs)
 }
 
 /// Two [`LinePlot`]s stacked (a Bode plot: amplitude above, phase below).
@@ -844,6 +846,49 @@ impl Paint for StackPaint<'_> {
 }
 
 /// Draw `upper` above `lower` to `path` (SVG, or PNG by extension).
-pub fn stacked_plot(path: &Path, upper: &LinePlot, lower: &LinePlot) -> Result<(), Box<dyn std::error::Error>> {
-    render(path, &StackPaint(upper, lower))
+pub fn stacked_plot(path: &Path, upper: &LinePlot, lower: &LinePlot, inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &StackPaint(upper, lower), inputs)
+}
+/// Amplitude (dB re 1 SI unit) and phase of every probe against ω, the
+/// natural frequencies |s| of the blade's modes marked.
+pub fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path, inputs: &Inputs) -> Result<(), CliError> {
+    if probes.is_empty() {
+        eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
+    }
+    let sol = crate::load::solve(study)?;
+    let (lo, hi) = results.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), h| (a.min(h.omega), b.max(h.omega)));
+    let natural: Vec<(f64, f64)> = sol
+        .modes
+        .iter()
+        .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0)
+        .map(|m| (m.frequency_rad_s, 0.0))
+        .filter(|(w, _)| *w >= lo && *w <= hi)
+        .collect();
+    let mut amp = Vec::new();
+    let mut phase = Vec::new();
+    for p in probes {
+        let zs = response::harmonic::clean(&results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect::<Vec<_>>());
+        let z: Vec<(f64, faer::c64)> = results.iter().map(|h| h.omega).zip(zs).collect();
+        amp.push(NamedSeries {
+            label: p.name.clone(),
+            points: z.iter().map(|(w, z)| (*w, 20.0 * z.norm().log10())).collect(),
+            style: SeriesStyle::Line,
+        });
+        phase.push(NamedSeries {
+            label: p.name.clone(),
+            points: z.iter().map(|(w, z)| (*w, z.im.atan2(z.re).to_degrees())).collect(),
+            style: SeriesStyle::Line,
+        });
+    }
+    for s in [&mut amp, &mut phase] {
+        s.push(NamedSeries { label: "natural frequency".into(), points: natural.clone(), style: SeriesStyle::Vertical });
+    }
+    let upper = LinePlot {
+        title: Some(format!("{}: frequency response", study.set.name)),
+        x_label: "ω (rad/s)".into(),
+        y_label: "amplitude (dB re 1 SI unit)".into(),
+        series: amp,
+    };
+    let lower = LinePlot { title: None, x_label: "ω (rad/s)".into(), y_label: "phase (deg)".into(), series: phase };
+    stacked_plot(path, &upper, &lower, inputs).map_err(|e| plot_error(path, e))
 }

@@ -50,6 +50,7 @@ pub fn draw(
     grid: &Grid,
     points: &[PointResult],
     set: &ConstraintSet,
+    inputs: &crate::output::Inputs,
 ) -> Result<Option<String>, Box<dyn std::error::Error>> {
     let ax = &grid.axes[0];
     let x_label = axis_label(ax, set);
@@ -110,6 +111,6 @@ pub fn draw(
         overlay: Vec::new(),
         families: family_labels,
     };
-    crate::plot::sweep_plot_titled(path, &p, Some(&title))?;
+    crate::plot::sweep_plot_titled(path, &p, Some(&title), inputs)?;
     Ok(note)
 }

@@ -1,6 +1,7 @@
 //! `plot::sweep_plot` and `plot::line_plot`: valid SVG and PNG, log axes,
 //! Campbell per-rev lines, the damping panel only when there is damping.
 
+use auxblade_cli::output::Inputs;
 use auxblade_cli::plot::{line_plot, sweep_plot, LinePlot, NamedSeries, OverlaySeries, PlotTrack, SeriesStyle, SweepPlot};
 use std::path::PathBuf;
 
@@ -44,8 +45,8 @@ fn sweep(x_label: &str, xs: &[f64], zeta: f64) -> SweepPlot {
 fn both(d: &std::path::Path, p: &SweepPlot) -> String {
     let svg = d.join("p.svg");
     let png = d.join("p.png");
-    sweep_plot(&svg, p).unwrap();
-    sweep_plot(&png, p).unwrap();
+    sweep_plot(&svg, p, &Inputs::none()).unwrap();
+    sweep_plot(&png, p, &Inputs::none()).unwrap();
     let bytes = std::fs::read(&png).unwrap();
     assert!(bytes.len() > 1000 && bytes[..8] == PNG_SIGNATURE, "PNG signature");
     // Atomic writes leave no temporary files behind.
@@ -118,13 +119,13 @@ fn damping_panel_only_with_damping() {
 fn empty_and_degenerate_sweeps_still_render() {
     let d = dir("empty");
     let p = SweepPlot { x_label: "x".into(), log_x: true, ..SweepPlot::default() };
-    sweep_plot(&d.join("e.svg"), &p).unwrap();
+    sweep_plot(&d.join("e.svg"), &p, &Inputs::none()).unwrap();
     let one = SweepPlot {
         x_label: "x".into(),
         tracks: vec![PlotTrack { id: 1, family: "flap".into(), style: 0, points: vec![(1.0, 5.0, 0.0), (2.0, f64::NAN, 0.0)] }],
         ..SweepPlot::default()
     };
-    sweep_plot(&d.join("one.png"), &one).unwrap();
+    sweep_plot(&d.join("one.png"), &one, &Inputs::none()).unwrap();
 }
 
 #[test]
@@ -145,8 +146,8 @@ fn line_plot_svg_and_png() {
             },
         ],
     };
-    line_plot(&d.join("l.svg"), &p).unwrap();
-    line_plot(&d.join("l.png"), &p).unwrap();
+    line_plot(&d.join("l.svg"), &p, &Inputs::none()).unwrap();
+    line_plot(&d.join("l.png"), &p, &Inputs::none()).unwrap();
     let svg = std::fs::read_to_string(d.join("l.svg")).unwrap();
     assert!(svg.starts_with("<svg"));
     for s in ["moments", "x (m)", "M_eta (N m)", "with", "without", "reference"] {

@@ -1,0 +1,65 @@
+//! `auxblade respond`: the library's [`RespondRequest`] from `--omega` or
+//! `--harmonics`, the amplitudes as CSV or JSON, and the Bode plot.
+
+use crate::args::values::parse_harmonics;
+use crate::args::{ProblemArgs, ShapeFormat};
+use crate::error::CliError;
+use crate::load::{print_notices, probes, render, user};
+use crate::output::{distinct, emit, Inputs};
+use auxblade::front::RespondRequest;
+use std::path::Path;
+
+/// What `respond` computes.
+pub enum RespondMode<'a> {
+    /// `--omega SPEC` (rad/s).
+    Omega(&'a str),
+    /// `--harmonics A..B` or `--harmonics 1,2,4`.
+    Harmonics(&'a str),
+}
+
+/// `auxblade respond`.
+pub fn run(
+    a: &ProblemArgs,
+    mode: RespondMode<'_>,
+    probe_texts: &[String],
+    format: ShapeFormat,
+    out: Option<&Path>,
+    plot: Option<&Path>,
+) -> Result<String, CliError> {
+    distinct(out, plot)?;
+    if let Some(path) = plot {
+        crate::plot::check_path(path)?;
+    }
+    let loaded = crate::load::load(a, false)?;
+    let inputs = Inputs::of(&loaded.inputs);
+    let study = loaded.study;
+    let probes = probes(&study, probe_texts)?;
+    let request = match mode {
+        RespondMode::Omega(text) => {
+            let form = || user(format!("error: --omega {text}: expected lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s"));
+            if ["deg", "rad", "rpm"].iter().any(|u| text.contains(u)) {
+                return Err(user(format!("error: --omega {text}: forcing frequencies are in rad/s, written without a unit")));
+            }
+            if !text.contains(':') {
+                return Err(form());
+            }
+            let (_, spec) = auxblade::sweep::grid::parse_vary(&format!("omega={text}")).map_err(|_| form())?;
+            let omegas = spec.values();
+            if omegas.iter().any(|&w| w < 0.0) {
+                return Err(user(format!("error: --omega {text}: forcing frequencies must be ≥ 0 rad/s")));
+            }
+            RespondRequest::Omega(omegas)
+        }
+        RespondMode::Harmonics(text) => RespondRequest::Harmonics(parse_harmonics(text)?),
+    };
+    let (results, notices) = request.run(&study).map_err(render)?;
+    print_notices(&notices);
+    let body = match format {
+        ShapeFormat::Csv => crate::formats::frf_csv(&study, &probes, &results),
+        ShapeFormat::Json => crate::formats::frf_json(&study, &probes, &results)?,
+    };
+    if let Some(path) = plot {
+        crate::plot::bode(&study, &probes, &results, path, &inputs)?;
+    }
+    emit(out, body, &inputs)
+}

@@ -1,0 +1,39 @@
+//! `auxblade shapes`: a mode's v, w, φ and resultants along the span, as
+//! CSV or JSON, and its plot.
+
+use crate::args::{ProblemArgs, ShapeFormat};
+use crate::error::CliError;
+use crate::load::render;
+use crate::output::Inputs;
+use auxblade::error::RequestProblem;
+use auxblade::modal;
+use std::path::Path;
+
+/// `auxblade shapes`: mode `k` along the span.
+pub fn run(
+    a: &ProblemArgs,
+    k: usize,
+    points: usize,
+    format: ShapeFormat,
+    form: modal::shapes::ShapeForm,
+    plot: Option<&Path>,
+) -> Result<String, CliError> {
+    if let Some(path) = plot {
+        crate::plot::check_path(path)?;
+    }
+    let loaded = crate::load::load(a, false)?;
+    let inputs = Inputs::of(&loaded.inputs);
+    let p = loaded.study;
+    let sol = crate::load::solve(&p)?;
+    let listed = crate::load::listed_modes(a, &sol.modes);
+    let Some(mode) = k.checked_sub(1).and_then(|i| listed.get(i)) else {
+        return Err(render(RequestProblem::NoSuchMode { given: k, listed: listed.len() }.into()));
+    };
+    let shape = modal::shapes::shape(&p.model, mode, points);
+    if let Some(path) = plot {
+        inputs.check(path)?;
+        crate::plot::shape_plot(path, &shape, k, mode, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
+    }
+    let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
+    crate::formats::shape(&p, &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form }, format)
+}

@@ -1,0 +1,90 @@
+//! `auxblade simulate`: the library's [`SimulateRequest`] from the command
+//! line, its time history as CSV or JSON, and the probes' plot.
+
+use crate::args::values::parse_initial_mode;
+use crate::args::{ProblemArgs, ShapeFormat};
+use crate::error::CliError;
+use crate::load::{print_notices, probes, render, response_error, user};
+use crate::output::{distinct, emit, Inputs};
+use crate::plot::{LinePlot, NamedSeries, SeriesStyle};
+use auxblade::front::{Notice, SimulateRequest, Start};
+use auxblade::response;
+use std::path::Path;
+
+/// The options of `simulate`, as parsed.
+pub struct SimulateArgs<'a> {
+    pub t_end: f64,
+    pub dt: Option<f64>,
+    pub rho_inf: f64,
+    pub omega: Option<f64>,
+    pub initial: Option<&'a str>,
+    pub initial_file: Option<&'a Path>,
+    pub probes: &'a [String],
+    pub every: usize,
+    pub format: ShapeFormat,
+    pub out: Option<&'a Path>,
+    pub plot: Option<&'a Path>,
+}
+
+/// `auxblade simulate`.
+pub fn run(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
+    distinct(s.out, s.plot)?;
+    if let Some(path) = s.plot {
+        crate::plot::check_path(path)?;
+    }
+    let loaded = crate::load::load(a, true)?;
+    let mut inputs = Inputs::of(&loaded.inputs);
+    let study = loaded.study;
+    let probes = probes(&study, s.probes)?;
+    let start = match (s.initial, s.initial_file) {
+        (Some(_), Some(_)) => return Err(user("error: give --initial or --initial-file, not both")),
+        (Some(text), None) => {
+            let (k, amplitude) = parse_initial_mode(text)?;
+            Start::Mode { k, amplitude }
+        }
+        (None, Some(path)) => {
+            let (q, v) = crate::load::read_initial(path, study.system.n(), &mut inputs)?;
+            Start::State { q, v }
+        }
+        (None, None) => Start::Rest,
+    };
+    let request = SimulateRequest {
+        t_end: s.t_end,
+        dt: s.dt,
+        rho_inf: s.rho_inf,
+        omega: s.omega,
+        start,
+        every: s.every,
+        show_artefacts: a.show_artefacts,
+    };
+    let (opts, notices) = request.prepare(&study).map_err(render)?;
+    print_notices(&notices);
+    let hist = response::simulate(&study, &probes, &opts).map_err(|e| response_error(&study, e))?;
+    print_notices(&hist.warnings.iter().map(|w| Notice::Response { set: study.set.name.clone(), warning: w.clone() }).collect::<Vec<_>>());
+    let body = match s.format {
+        ShapeFormat::Csv => crate::formats::history_csv(&study, &probes, &hist),
+        ShapeFormat::Json => crate::formats::history_json(&study, &probes, &hist, &opts)?,
+    };
+    if let Some(path) = s.plot {
+        let series = probes
+            .iter()
+            .zip(&hist.probes)
+            .map(|(p, ys)| NamedSeries {
+                label: p.name.clone(),
+                points: hist.t.iter().copied().zip(ys.iter().copied()).collect(),
+                style: SeriesStyle::Line,
+            })
+            .collect();
+        let plot = LinePlot {
+            title: Some(format!("{}: time response", study.set.name)),
+            x_label: "t (s)".into(),
+            y_label: "probe (SI units)".into(),
+            series,
+        };
+        if probes.is_empty() {
+            eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
+        }
+        crate::plot::line_plot(path, &plot, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
+    }
+    emit(s.out, body, &inputs)
+}

@@ -22,7 +22,7 @@
 //! - [`modal`]: the eigen solution and the description of every mode;
 //! - [`sweep`]: design sweeps over parameter grids and mode tracking;
 //! - [`response`]: time response (generalized-α), frequency and periodic
-//!   response, and probes (issue 15);
+//!   response, and probes;
 //! - [`front`]: the front-end layer: a problem description and requests
 //!   → reports and typed notices, one [`Error`] (what every caller solves
 //!   and reports);

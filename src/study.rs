@@ -120,8 +120,8 @@ pub enum StudyError {
     Eigen { error: EigenError, dependent: Vec<usize> },
 }
 
-/// The estimated discretisation error of each mode of a solve (issue 13,
-/// item 5): `|s − s_fine| / |s_fine|`, with `s_fine` the matching mode of the
+/// The estimated discretisation error of each mode of a solve:
+/// `|s − s_fine| / |s_fine|`, with `s_fine` the matching mode of the
 /// same problem solved with [`refined`](Self::refined) coordinates.
 ///
 /// The series of Eq. (9) is a Ritz basis, so the frequencies of an undamped

@@ -3,7 +3,7 @@
 //! "Sweeps": ≥ 1.8× from 1 to 2 threads). Each sample runs the release
 //! binary, full CSV output to a new file. Run: `cargo bench --bench sweep`;
 //! the speed-up is the ratio of the two medians of a sweep.
-//! (`benches/compare/sweep_scaling.py` alternates the 1- and 2-thread runs
+//! (`cli/benches/compare/sweep_scaling.py` alternates the 1- and 2-thread runs
 //! instead, which is steadier on a machine whose speed drifts.)
 
 use criterion::{criterion_group, criterion_main, Criterion};

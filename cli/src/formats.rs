@@ -32,7 +32,7 @@ struct Reaction {
     value: [f64; 2],
 }
 
-/// What a joint carries in one mode (issue 14).
+/// What a joint carries in one mode.
 #[derive(Serialize)]
 struct JointOut {
     /// `line:col: text` of the joint statement.

@@ -1,5 +1,5 @@
 //! This crate's kernels against nalgebra and faer at the sizes auxblade
-//! solves (issue 11, "hand-written kernels, measured"): the symmetric
+//! solves (hand-written kernels, measured): the symmetric
 //! eigenproblem (the undamped reduced problem, order N − Nλ; now nalgebra
 //! behind a sorting wrapper, since the hand-written tred2/tql2 was not 1.5×
 //! faster) and the real nonsymmetric one (the damped reduction, order

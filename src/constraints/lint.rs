@@ -1,4 +1,4 @@
-//! The two-places lint (issue 12, item 14). A root spring or damper must
+//! The two-places lint. A root spring or damper must
 //! act twice to reproduce Table 1: in the energy (`spring k on Q`, C̃ = C +
 //! k s sᵀ) and through its natural condition (`M_x - k*phi = 0`, Eq. 29) as a
 //! constraint. Written only in the natural condition it gives wrong physics

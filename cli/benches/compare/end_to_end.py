@@ -2,7 +2,7 @@
 """End-to-end cost per point of a one-thread `auxblade sweep --no-track`
 with the full CSV written to a file, against scipy solving the same Eq. (28)
 pencil per point, measured in the same run, alternating, medians of several
-rounds (issue 11's target: >= 20x undamped, >= 8x damped).
+rounds (the targets: >= 20x undamped, >= 8x damped).
 
     cargo build --release -p auxblade-cli
     cargo run --release --example export_pencil -- undamped > /tmp/pencil-undamped.json
@@ -22,7 +22,7 @@ sweep). The target is stated for the new file. Replacing costs the file
 system, not auxblade: on ext4 the rename starts the new file's writeback
 (auto_da_alloc) and frees the old file's blocks, which on a file system
 mounted with `discard` (this VM's root) waits for the discards, 10-25 ms
-per 26 MB file (docs/performance.md, "Sixth pass").
+per 26 MB file (docs/performance.md, "Writing the output file").
 """
 import json
 import os

@@ -2,11 +2,11 @@
 """Solve the same Eq. (28) pencil with scipy, for a ratio against auxblade.
 
     cargo run --release --example export_pencil -- damped > /tmp/pencil.json
-    python3 benches/compare/scipy_pencil.py /tmp/pencil.json
+    python3 cli/benches/compare/scipy_pencil.py /tmp/pencil.json
 
 Prints the median time of scipy.linalg.eig(-F, E) (eigenvalues only, and
 with right eigenvectors) and the lowest finite eigenvalues, which must match
-`auxblade modes` for the same case. `benches/compare/run.sh` runs both sides
+`auxblade modes` for the same case. `cli/benches/compare/run.sh` runs both sides
 in one go.
 """
 import json

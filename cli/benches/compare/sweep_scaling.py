@@ -5,7 +5,7 @@ Runs each sweep with --threads 1 and --threads 2, alternating, ROUNDS times
 (default 15), full CSV output to a new file, and prints the median
 whole-process wall times and their ratio. Build first:
 
-    cargo build --release && python3 benches/compare/sweep_scaling.py [ROUNDS]
+    cargo build --release && python3 cli/benches/compare/sweep_scaling.py [ROUNDS]
 
 Medians of alternated runs, because a shared machine's timings drift by
 5-10 % between runs and single pairs say little.

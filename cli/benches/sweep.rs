@@ -1,6 +1,6 @@
 //! Whole-process time of the three 20 000-point CLI sweeps of
-//! docs/performance.md with `--threads 1` and `--threads 2` (issue
-//! "Sweeps": ≥ 1.8× from 1 to 2 threads). Each sample runs the release
+//! docs/performance.md with `--threads 1` and `--threads 2` (the target:
+//! ≥ 1.8× from 1 to 2 threads). Each sample runs the release
 //! binary, full CSV output to a new file. Run: `cargo bench --bench sweep`;
 //! the speed-up is the ratio of the two medians of a sweep.
 //! (`cli/benches/compare/sweep_scaling.py` alternates the 1- and 2-thread runs

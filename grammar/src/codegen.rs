@@ -6,7 +6,7 @@
 //! IR, so that the proc-macro (`auxblade-macros`) and `auxblade codegen`
 //! print the same code, as pest keeps its generator apart from its derive.
 
-use crate::ir::{BinOp, Body, ConditionKind, Field, Func, JointKind, Program, Quantity, QuantityKind, Scalar, Side};
+use crate::ir::{BinOp, Body, ConditionKind, Field, Func, JointKind, NExpr, Program, Quantity, QuantityKind, Scalar, Side};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -26,13 +26,12 @@ pub fn float(v: f64) -> TokenStream {
 /// A [`Scalar`] as a Rust expression over `p: &[f64]` and `b: &BladeValues`
 /// (the code of the same tree as an expression without quantities).
 pub fn scalar_tokens(s: &Scalar) -> TokenStream {
-    nexpr_tokens(&crate::jacobian::NExpr::of_scalar(s))
+    nexpr_tokens(&NExpr::of_scalar(s))
 }
 
-/// A [`crate::jacobian::NExpr`] as a Rust expression over `p`, `b` and
-/// the quantity values `q`.
-pub fn nexpr_tokens(e: &crate::jacobian::NExpr) -> TokenStream {
-    use crate::jacobian::NExpr;
+/// A [`NExpr`] as a Rust expression over `p`, `b` and the quantity values
+/// `q`.
+pub fn nexpr_tokens(e: &NExpr) -> TokenStream {
     match e {
         NExpr::Num(v) => float(*v),
         NExpr::Param(i) => quote!(p[#i]),
@@ -162,7 +161,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         let nonlinear = match &c.nonlinear {
             None => quote!(::core::option::Option::None),
             Some(n) => {
-                let nl_fn = |e: &crate::jacobian::NExpr, fns: &mut Vec<TokenStream>| -> TokenStream {
+                let nl_fn = |e: &NExpr, fns: &mut Vec<TokenStream>| -> TokenStream {
                     let id = format_ident!("__aux_nl_{}", fns.len());
                     let body = nexpr_tokens(e);
                     fns.push(quote! {

@@ -12,10 +12,15 @@
 //! constraints; A_r, B_r, C_r and d for loads.
 //!
 //! A nonlinear condition keeps its linearization about Q = 0 in [`Body`] and
-//! its residual and exact symbolic Jacobian beside it (`Condition::nonlinear`).
+//! beside it (`Condition::nonlinear`) a [`Nonlinear`]: its residual, an
+//! expression tree [`NExpr`] over the field quantities (paper Sec. II.B),
+//! and the exact symbolic Jacobian that `crate::jacobian` derives from it.
 
 use crate::span::Span;
 use std::fmt;
+
+mod nexpr;
+pub use nexpr::{NExpr, NExprDisplay, Nonlinear};
 
 /// Binary operators of the language.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -422,11 +427,11 @@ impl Scalar {
 }
 
 /// `a op b` with the constant folding both expression types share
-/// ([`Scalar`] and [`crate::jacobian::NExpr`]), so that printed
+/// ([`Scalar`] and [`NExpr`]), so that printed
 /// coefficients and derivatives stay readable (`-1`, not `-(1*1)`):
 /// numbers fold, and 0, 1 and −1 drop out of sums, products and powers.
 #[allow(clippy::redundant_guards)] // `z == 0.0` reads as arithmetic, and matches −0 too
-pub(crate) fn fold_bin<T>(
+fn fold_bin<T>(
     op: BinOp,
     a: T,
     b: T,
@@ -479,9 +484,9 @@ pub struct ScalarDisplay<'a> {
 
 impl fmt::Display for ScalarDisplay<'_> {
     /// One renderer for both expression types: a [`Scalar`] is shown as
-    /// the [`crate::jacobian::NExpr`] of the same shape.
+    /// the [`NExpr`] of the same shape.
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}", crate::jacobian::NExpr::of_scalar(self.s).display(self.names, &[]))
+        write!(f, "{}", NExpr::of_scalar(self.s).display(self.names, &[]))
     }
 }
 
@@ -551,7 +556,7 @@ pub struct Condition {
     pub body: Body,
     /// A condition or load that is nonlinear in field quantities: its
     /// residual and exact Jacobian.
-    pub nonlinear: Option<crate::jacobian::Nonlinear>,
+    pub nonlinear: Option<Nonlinear>,
     /// The statement's source text and position.
     pub span: Span,
     pub line: usize,

@@ -1,279 +1,78 @@
-//! Nonlinear conditions and loads and their exact symbolic Jacobians
-//! (docs/response.md, "Nonlinear conditions").
+//! The exact symbolic Jacobian of nonlinear conditions and loads
+//! (docs/response.md, "Residual and exact Jacobian").
 //!
-//! A nonlinear condition C(Q_1, …, Q_m, t) = 0, or a nonlinear load
-//! `load on Q = g(Q_1, …, Q_m, t)`, is an expression tree [`NExpr`] over
-//! the field quantities Q_k at its station (each a row of the basis times
-//! q, q̇ or q̈). Its Jacobian ∂C/∂Q_k is derived here symbolically, once,
-//! by the chain rule with constant folding. The runtime forms
-//! ∂C/∂q = Σ_k ∂C/∂Q_k g_k (time order 0) and ∂C/∂q̇ likewise (time order
-//! 1), g_k the basis row of Q_k. The linearization about the undeformed
-//! state (Q = 0), which `modes` and `sweep` use under `--linearize`, is
-//! the Jacobian and the residual evaluated at Q = 0 ([`NExpr::at_zero`]).
-//! This module has no parser and no linear algebra: the code the macro
-//! emits evaluates the same trees.
+//! For a residual C(Q_1, …, Q_m, t), an IR tree [`NExpr`] over the field
+//! quantities Q_k at its station, this module derives every ∂C/∂Q_k by the
+//! chain rule with the tree's constant folding, once, at compile time. The
+//! runtime forms the rows J1 = ∂C/∂q = Σ_k ∂C/∂Q_k g_k over the Q_k of q
+//! and J2 = ∂C/∂q̇ likewise over those of q̇, g_k the basis row of Q_k. At
+//! Q = 0 the derivatives are the coefficients of the linearization: the
+//! rows R1 and R2 of a condition (Eq. 2), the rate terms of a load
+//! (Eq. 16). This module has no parser and no linear algebra.
 
-use crate::ir::{binop, fold_bin, BinOp, BladeSym, Func, Quantity, Scalar};
-use std::fmt;
+use crate::ir::{BinOp, Func, NExpr, Nonlinear, Quantity};
 
-/// An expression over numbers, parameters, blade symbols and field
-/// quantities (by index into [`Nonlinear::quantities`]).
-#[derive(Debug, Clone, PartialEq)]
-pub enum NExpr {
-    Num(f64),
-    Param(usize),
-    Blade(BladeSym),
-    /// The k-th quantity's value.
-    Q(usize),
-    Neg(Box<NExpr>),
-    Bin(BinOp, Box<NExpr>, Box<NExpr>),
-    Call(Func, Box<NExpr>),
+/// A nonlinear body from its residual: every ∂residual/∂Q_k, k in the
+/// order of `quantities`.
+pub fn nonlinear(quantities: Vec<Quantity>, residual: NExpr) -> Nonlinear {
+    let jacobian = (0..quantities.len()).map(|k| derivative(&residual, k)).collect();
+    Nonlinear { quantities, residual, jacobian }
 }
 
-/// A nonlinear body: the residual (a condition's LHS − RHS, or a load's
-/// value) and its Jacobian, one entry per quantity.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Nonlinear {
-    pub quantities: Vec<Quantity>,
-    pub residual: NExpr,
-    /// ∂residual/∂Q_k, k in the order of `quantities`.
-    pub jacobian: Vec<NExpr>,
+fn mul(a: NExpr, b: NExpr) -> NExpr {
+    NExpr::bin(BinOp::Mul, a, b)
 }
 
-impl Nonlinear {
-    /// Build from the residual: derive every ∂/∂Q_k.
-    pub fn new(quantities: Vec<Quantity>, residual: NExpr) -> Nonlinear {
-        let jacobian = (0..quantities.len()).map(|k| residual.derivative(k)).collect();
-        Nonlinear { quantities, residual, jacobian }
-    }
-}
-
-impl NExpr {
-    /// The same tree, node for node (no folding): for rendering and code
-    /// generation of a [`Scalar`].
-    pub fn of_scalar(s: &Scalar) -> NExpr {
-        match s {
-            Scalar::Num(v) => NExpr::Num(*v),
-            Scalar::Param(i) => NExpr::Param(*i),
-            Scalar::Blade(b) => NExpr::Blade(*b),
-            Scalar::Neg(a) => NExpr::Neg(Box::new(NExpr::of_scalar(a))),
-            Scalar::Bin(op, a, b) => NExpr::Bin(*op, Box::new(NExpr::of_scalar(a)), Box::new(NExpr::of_scalar(b))),
-            Scalar::Call(f, a) => NExpr::Call(*f, Box::new(NExpr::of_scalar(a))),
-        }
-    }
-
-    /// The same tree with the smart constructors' folding.
-    pub fn from_scalar(s: &Scalar) -> NExpr {
-        match s {
-            Scalar::Num(v) => NExpr::Num(*v),
-            Scalar::Param(i) => NExpr::Param(*i),
-            Scalar::Blade(b) => NExpr::Blade(*b),
-            Scalar::Neg(a) => NExpr::negate(NExpr::from_scalar(a)),
-            Scalar::Bin(op, a, b) => NExpr::bin(*op, NExpr::from_scalar(a), NExpr::from_scalar(b)),
-            Scalar::Call(f, a) => NExpr::call(*f, NExpr::from_scalar(a)),
-        }
-    }
-
-    /// Evaluate with parameters, blade symbols and quantity values.
-    pub fn eval(&self, params: &[f64], blade: &[f64; BladeSym::COUNT], q: &[f64]) -> f64 {
-        match self {
-            NExpr::Num(v) => *v,
-            NExpr::Param(i) => params[*i],
-            NExpr::Blade(b) => blade[b.index()],
-            NExpr::Q(k) => q[*k],
-            NExpr::Neg(a) => -a.eval(params, blade, q),
-            NExpr::Bin(op, a, b) => binop(*op, a.eval(params, blade, q), b.eval(params, blade, q)),
-            NExpr::Call(f, a) => f.apply(a.eval(params, blade, q)),
-        }
-    }
-
-    /// True when the expression reads a quantity.
-    pub fn uses_quantity(&self) -> bool {
-        match self {
-            NExpr::Q(_) => true,
-            NExpr::Num(_) | NExpr::Param(_) | NExpr::Blade(_) => false,
-            NExpr::Neg(a) | NExpr::Call(_, a) => a.uses_quantity(),
-            NExpr::Bin(_, a, b) => a.uses_quantity() || b.uses_quantity(),
-        }
-    }
-
-    /// True when it depends on `t` or `omega`.
-    pub fn uses_time(&self) -> bool {
-        match self {
-            NExpr::Blade(b) => b.is_time(),
-            NExpr::Num(_) | NExpr::Param(_) | NExpr::Q(_) => false,
-            NExpr::Neg(a) | NExpr::Call(_, a) => a.uses_time(),
-            NExpr::Bin(_, a, b) => a.uses_time() || b.uses_time(),
-        }
-    }
-
-    /// The expression with every quantity set to 0, as a [`Scalar`]
-    /// (constant-folded): the linearization point of `--linearize`.
-    pub fn at_zero(&self) -> Scalar {
-        match self {
-            NExpr::Num(v) => Scalar::Num(*v),
-            NExpr::Param(i) => Scalar::Param(*i),
-            NExpr::Blade(b) => Scalar::Blade(*b),
-            NExpr::Q(_) => Scalar::Num(0.0),
-            NExpr::Neg(a) => Scalar::negate(a.at_zero()),
-            NExpr::Bin(op, a, b) => Scalar::bin(*op, a.at_zero(), b.at_zero()),
-            NExpr::Call(f, a) => Scalar::call(*f, a.at_zero()),
-        }
-    }
-
-    // Smart constructors with constant folding (as Scalar's).
-    pub fn negate(a: NExpr) -> NExpr {
-        match a {
-            NExpr::Num(v) => NExpr::Num(-v),
-            NExpr::Neg(x) => *x,
-            a => NExpr::Neg(Box::new(a)),
-        }
-    }
-    pub fn bin(op: BinOp, a: NExpr, b: NExpr) -> NExpr {
-        fold_bin(
-            op,
-            a,
-            b,
-            NExpr::Num,
-            NExpr::negate,
-            |a| if let NExpr::Num(v) = a { Some(*v) } else { None },
-            |op, a, b| NExpr::Bin(op, Box::new(a), Box::new(b)),
-        )
-    }
-    pub fn call(f: Func, a: NExpr) -> NExpr {
-        match a {
-            NExpr::Num(v) => NExpr::Num(f.apply(v)),
-            a => NExpr::Call(f, Box::new(a)),
-        }
-    }
-    fn mul(a: NExpr, b: NExpr) -> NExpr {
-        NExpr::bin(BinOp::Mul, a, b)
-    }
-
-    /// ∂self/∂Q_k by the chain rule. d|u| = sign(u) du (0 at u = 0, the
-    /// subgradient the linearization about rest uses); d(u^v) = v u^(v−1)
-    /// du + u^v ln(u) dv (the second term only where v reads Q_k).
-    pub fn derivative(&self, k: usize) -> NExpr {
-        use NExpr::*;
-        match self {
-            Num(_) | Param(_) | Blade(_) => Num(0.0),
-            Q(j) => Num(if *j == k { 1.0 } else { 0.0 }),
-            Neg(a) => NExpr::negate(a.derivative(k)),
-            Bin(op, a, b) => {
-                let (da, db) = (a.derivative(k), b.derivative(k));
-                let (a, b) = ((**a).clone(), (**b).clone());
-                match op {
-                    BinOp::Add => NExpr::bin(BinOp::Add, da, db),
-                    BinOp::Sub => NExpr::bin(BinOp::Sub, da, db),
-                    BinOp::Mul => NExpr::bin(BinOp::Add, NExpr::mul(da, b), NExpr::mul(a, db)),
-                    BinOp::Div => {
-                        // (a/b)' = a'/b − a b'/b²
-                        let first = NExpr::bin(BinOp::Div, da, b.clone());
-                        let second = NExpr::bin(BinOp::Div, NExpr::mul(a, db), NExpr::bin(BinOp::Pow, b, Num(2.0)));
-                        NExpr::bin(BinOp::Sub, first, second)
-                    }
-                    BinOp::Pow => {
-                        let power = NExpr::mul(
-                            NExpr::mul(b.clone(), NExpr::bin(BinOp::Pow, a.clone(), NExpr::bin(BinOp::Sub, b.clone(), Num(1.0)))),
-                            da,
-                        );
-                        if b.uses_quantity() {
-                            let exp = NExpr::mul(NExpr::mul(NExpr::bin(BinOp::Pow, a.clone(), b), NExpr::call(Func::Ln, a)), db);
-                            NExpr::bin(BinOp::Add, power, exp)
-                        } else {
-                            power
-                        }
+/// ∂e/∂Q_k by the chain rule. d|u| = sign(u) du (0 at u = 0, the
+/// subgradient the linearization about rest uses); d(u^v) = v u^(v−1)
+/// du + u^v ln(u) dv (the second term only where v reads Q_k).
+pub fn derivative(e: &NExpr, k: usize) -> NExpr {
+    use NExpr::*;
+    match e {
+        Num(_) | Param(_) | Blade(_) => Num(0.0),
+        Q(j) => Num(if *j == k { 1.0 } else { 0.0 }),
+        Neg(a) => NExpr::negate(derivative(a, k)),
+        Bin(op, a, b) => {
+            let (da, db) = (derivative(a, k), derivative(b, k));
+            let (a, b) = ((**a).clone(), (**b).clone());
+            match op {
+                BinOp::Add => NExpr::bin(BinOp::Add, da, db),
+                BinOp::Sub => NExpr::bin(BinOp::Sub, da, db),
+                BinOp::Mul => NExpr::bin(BinOp::Add, mul(da, b), mul(a, db)),
+                BinOp::Div => {
+                    // (a/b)' = a'/b − a b'/b²
+                    let first = NExpr::bin(BinOp::Div, da, b.clone());
+                    let second = NExpr::bin(BinOp::Div, mul(a, db), NExpr::bin(BinOp::Pow, b, Num(2.0)));
+                    NExpr::bin(BinOp::Sub, first, second)
+                }
+                BinOp::Pow => {
+                    let power = mul(mul(b.clone(), NExpr::bin(BinOp::Pow, a.clone(), NExpr::bin(BinOp::Sub, b.clone(), Num(1.0)))), da);
+                    if b.uses_quantity() {
+                        let exp = mul(mul(NExpr::bin(BinOp::Pow, a.clone(), b), NExpr::call(Func::Ln, a)), db);
+                        NExpr::bin(BinOp::Add, power, exp)
+                    } else {
+                        power
                     }
                 }
             }
-            Call(f, a) => {
-                let da = a.derivative(k);
-                if da == Num(0.0) {
-                    return Num(0.0);
-                }
-                let u = (**a).clone();
-                let outer = match f {
-                    Func::Sin => NExpr::call(Func::Cos, u),
-                    Func::Cos => NExpr::negate(NExpr::call(Func::Sin, u)),
-                    Func::Tan => NExpr::bin(BinOp::Add, Num(1.0), NExpr::bin(BinOp::Pow, NExpr::call(Func::Tan, u), Num(2.0))),
-                    Func::Sqrt => NExpr::bin(BinOp::Div, Num(0.5), NExpr::call(Func::Sqrt, u)),
-                    Func::Exp => NExpr::call(Func::Exp, u),
-                    Func::Ln => NExpr::bin(BinOp::Div, Num(1.0), u),
-                    Func::Abs => NExpr::call(Func::Sign, u),
-                    Func::Sign => Num(0.0),
-                };
-                NExpr::mul(outer, da)
-            }
         }
-    }
-
-    fn prec(&self) -> u8 {
-        match self {
-            NExpr::Bin(BinOp::Add | BinOp::Sub, ..) => 1,
-            NExpr::Bin(BinOp::Mul | BinOp::Div, ..) => 2,
-            NExpr::Neg(_) => 3,
-            NExpr::Num(v) if *v < 0.0 => 3,
-            NExpr::Bin(BinOp::Pow, ..) => 4,
-            _ => 5,
-        }
-    }
-
-    /// Render with parameter and quantity names, in the language's syntax.
-    pub fn display<'a>(&'a self, names: &'a [String], quantities: &'a [Quantity]) -> NExprDisplay<'a> {
-        NExprDisplay { e: self, names, quantities }
-    }
-}
-
-pub struct NExprDisplay<'a> {
-    e: &'a NExpr,
-    names: &'a [String],
-    quantities: &'a [Quantity],
-}
-
-impl fmt::Display for NExprDisplay<'_> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let (names, quantities) = (self.names, self.quantities);
-        let sub = |e: &NExpr| -> String { NExprDisplay { e, names, quantities }.to_string() };
-        let child = |f: &mut fmt::Formatter<'_>, c: &NExpr, min: u8| -> fmt::Result {
-            if c.prec() < min {
-                write!(f, "({})", sub(c))
-            } else {
-                write!(f, "{}", sub(c))
+        Call(f, a) => {
+            let da = derivative(a, k);
+            if da == Num(0.0) {
+                return Num(0.0);
             }
-        };
-        match self.e {
-            NExpr::Num(v) => f.write_str(&crate::ir::fmt_num(*v)),
-            NExpr::Param(i) => f.write_str(self.names.get(*i).map(String::as_str).unwrap_or("?")),
-            NExpr::Blade(b) => f.write_str(b.name()),
-            NExpr::Q(k) => match self.quantities.get(*k) {
-                Some(q) => write!(f, "{q}"),
-                None => f.write_str("?"),
-            },
-            NExpr::Neg(a) => {
-                f.write_str("-")?;
-                child(f, a, 4)
-            }
-            // a + -b reads a - b.
-            NExpr::Bin(BinOp::Add, a, b) if matches!(**b, NExpr::Neg(_)) => {
-                let NExpr::Neg(inner) = &**b else { unreachable!() };
-                child(f, a, 1)?;
-                f.write_str(" - ")?;
-                child(f, inner, 2)
-            }
-            NExpr::Bin(op, a, b) => {
-                let p = self.e.prec();
-                let (lmin, rmin) = match op {
-                    BinOp::Pow => (5, 4),
-                    _ => (p, p + 1),
-                };
-                child(f, a, lmin)?;
-                match op {
-                    BinOp::Pow => f.write_str("^")?,
-                    op => write!(f, " {} ", op.symbol())?,
-                }
-                child(f, b, rmin)
-            }
-            NExpr::Call(func, a) => write!(f, "{}({})", func.name(), sub(a)),
+            let u = (**a).clone();
+            let outer = match f {
+                Func::Sin => NExpr::call(Func::Cos, u),
+                Func::Cos => NExpr::negate(NExpr::call(Func::Sin, u)),
+                Func::Tan => NExpr::bin(BinOp::Add, Num(1.0), NExpr::bin(BinOp::Pow, NExpr::call(Func::Tan, u), Num(2.0))),
+                Func::Sqrt => NExpr::bin(BinOp::Div, Num(0.5), NExpr::call(Func::Sqrt, u)),
+                Func::Exp => NExpr::call(Func::Exp, u),
+                Func::Ln => NExpr::bin(BinOp::Div, Num(1.0), u),
+                Func::Abs => NExpr::call(Func::Sign, u),
+                Func::Sign => Num(0.0),
+            };
+            mul(outer, da)
         }
     }
 }

@@ -2,7 +2,9 @@
 //!
 //! The auxiliary-condition language of auxblade: a pest grammar, a typed AST
 //! with spans, semantic checks, and the lowering to an IR of linear forms
-//! Σ coef_k(params, blade)·Quantity_k + rest(params) (paper Eqs. 2 and 16).
+//! Σ coef_k(params, blade)·Quantity_k + rest(params) (paper Eqs. 2 and 16)
+//! and, for conditions nonlinear in field quantities, of expression trees
+//! with their exact symbolic Jacobians (module `jacobian`).
 //!
 //! Both front ends — `.aux` text files read at run time and the
 //! `constraint!` proc-macro — go through [`compile`], so they cannot disagree.
@@ -10,8 +12,8 @@
 
 //!
 //! The `parser` feature (default) holds the pest grammar, the AST, the
-//! checks and the lowering. Without it only the IR types remain: that is all
-//! code emitted by `constraint!` needs at run time.
+//! checks, the lowering and the Jacobian. Without it only the IR types
+//! remain: that is all code emitted by `constraint!` needs at run time.
 
 #[cfg(feature = "parser")]
 pub mod ast;
@@ -19,6 +21,7 @@ pub mod ast;
 pub mod codegen;
 pub mod diag;
 pub mod ir;
+#[cfg(feature = "parser")]
 pub mod jacobian;
 #[cfg(feature = "parser")]
 pub mod lower;

@@ -643,7 +643,8 @@ impl<'s> Cx<'s> {
 
     /// A condition (`lhs − rhs`) or load (`value`) that is nonlinear in
     /// field quantities: its expression tree, its Jacobian
-    /// ([`crate::jacobian`]), and as its body the linearization about Q = 0.
+    /// ([`crate::jacobian::nonlinear`]), and as its body the linearization
+    /// about Q = 0.
     fn nonlinear_condition(
         &mut self,
         s: &ast::Statement,
@@ -658,7 +659,7 @@ impl<'s> Cx<'s> {
         let r = rhs.map(|r| self.nexpr(r, cx, &mut quantities));
         let residual = match (l, r) {
             (Some(l), None) => l,
-            (Some(l), Some(Some(r))) => crate::jacobian::NExpr::bin(BinOp::Sub, l, r),
+            (Some(l), Some(Some(r))) => NExpr::bin(BinOp::Sub, l, r),
             _ => return None,
         };
         if let Some(q) = quantities.iter().find(|q| q.t_order >= 2) {
@@ -670,7 +671,7 @@ impl<'s> Cx<'s> {
             );
             return None;
         }
-        let nl = crate::jacobian::Nonlinear::new(quantities, residual);
+        let nl = crate::jacobian::nonlinear(quantities, residual);
         if let Some(k) = nl.jacobian.iter().position(|j| j.uses_time()) {
             self.errors.push(
                 Diagnostic::error(Code::TimeCoefficient, s.span, format!("the derivative by `{}` depends on time", nl.quantities[k]))
@@ -696,8 +697,7 @@ impl<'s> Cx<'s> {
 
     /// An expression tree over field quantities. Time derivatives and sides
     /// apply to linear arguments only (`dot(phi)`, not `dot(phi^2)`).
-    fn nexpr(&mut self, e: &Expr, cx: Ctx, qs: &mut Vec<Quantity>) -> Option<crate::jacobian::NExpr> {
-        use crate::jacobian::NExpr;
+    fn nexpr(&mut self, e: &Expr, cx: Ctx, qs: &mut Vec<Quantity>) -> Option<NExpr> {
         let index = |q: Quantity, qs: &mut Vec<Quantity>| match qs.iter().position(|p| *p == q) {
             Some(k) => k,
             None => {

@@ -31,7 +31,7 @@ pub enum NCoef {
     /// Compiled Rust code (the macro path).
     Native(NonlinearFn),
     /// The expression tree (the text path).
-    Ir(auxblade_grammar::jacobian::NExpr),
+    Ir(auxblade_grammar::ir::NExpr),
 }
 
 impl NCoef {
@@ -46,7 +46,7 @@ impl NCoef {
 
 /// A condition or load that is nonlinear in field quantities:
 /// C(Q_1, …, Q_m, t) with its exact Jacobian ∂C/∂Q_k
-/// ([`auxblade_grammar::jacobian`]). Its `terms` and `rest` hold the
+/// ([`auxblade_grammar::ir::Nonlinear`]). Its `terms` and `rest` hold the
 /// linearization about Q = 0.
 #[derive(Debug, Clone)]
 pub struct CompiledNonlinear {

@@ -83,9 +83,9 @@ pub enum Command {
         /// rad, rpm); NAME a declared parameter or `rotor_speed_rpm`.
         #[arg(long, value_name = "NAME=SPEC", required = true)]
         vary: Vec<String>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
-        format: ShapeFormat,
+        /// Output format: `csv` or `json`.
+        #[arg(long, default_value = "csv", value_parser = data_format)]
+        format: Format,
         /// Write to this file instead of stdout (CSV is streamed as points
         /// are solved; JSON is written atomically at the end).
         #[arg(long)]
@@ -147,9 +147,9 @@ pub enum Command {
         /// Stations along the span, root and tip included (at least 2).
         #[arg(long, default_value_t = 51, value_parser = at_least(2))]
         points: usize,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
-        format: ShapeFormat,
+        /// Output format: `csv` or `json`.
+        #[arg(long, default_value = "csv", value_parser = data_format)]
+        format: Format,
         /// How each complex field is written: real and imaginary parts
         /// (`v_re_m`, `v_im_m`, …) or amplitude and phase (`v_amp_m`,
         /// `v_phase_deg`, …). The motion is Re[(re + i·im)·e^(s t)]; the
@@ -198,9 +198,9 @@ pub enum Command {
         /// Keep every N-th step (t = 0 and the end are always kept).
         #[arg(long, default_value_t = 1, value_parser = at_least(1))]
         every: usize,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
-        format: ShapeFormat,
+        /// Output format: `csv` or `json`.
+        #[arg(long, default_value = "csv", value_parser = data_format)]
+        format: Format,
         /// Write to this file (atomically) instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -227,9 +227,9 @@ pub enum Command {
         /// A quantity to report: Q@x=X (see `simulate --probe`). Repeatable.
         #[arg(long, value_name = "Q@x=X")]
         probe: Vec<String>,
-        /// Output format.
-        #[arg(long, value_enum, default_value_t = ShapeFormat::Csv)]
-        format: ShapeFormat,
+        /// Output format: `csv` or `json`.
+        #[arg(long, default_value = "csv", value_parser = data_format)]
+        format: Format,
         /// Write to this file (atomically) instead of stdout.
         #[arg(long)]
         out: Option<PathBuf>,
@@ -328,17 +328,23 @@ pub struct ProblemArgs {
     pub show_artefacts: bool,
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
+/// The one data format of every command's output: `modes` writes all
+/// three; the commands that write data files (`shapes`, `sweep`,
+/// `simulate`, `respond`) take CSV or JSON ([`data_format`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Table,
     Json,
     Csv,
 }
 
-#[derive(Debug, Clone, Copy, ValueEnum)]
-pub enum ShapeFormat {
-    Csv,
-    Json,
+/// `--format` of a command that writes a data file: `csv` or `json`.
+fn data_format(s: &str) -> Result<Format, String> {
+    match s {
+        "csv" => Ok(Format::Csv),
+        "json" => Ok(Format::Json),
+        _ => Err(format!("`{s}`: a data file is `csv` or `json`")),
+    }
 }
 
 #[derive(Debug, Clone, Copy, ValueEnum)]

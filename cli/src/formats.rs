@@ -1,7 +1,7 @@
 //! Output formats of `modes` and `shapes`: a table for people, JSON and CSV
 //! for programs. The JSON field names are part of the interface.
 
-use crate::args::{Format, ShapeFormat};
+use crate::args::Format;
 use crate::error::CliError;
 use auxblade::modal::shapes::{Column, Shape, ShapeForm};
 use auxblade::modal::Mode;
@@ -449,10 +449,10 @@ pub struct ShapeView<'a> {
 
 /// Render a mode shape. CSV and JSON share [`Shape::columns`]' names
 /// (`x_m`, `v_re_m`, …, `M_x_im_N_m`, units as the suffix).
-pub fn shape(p: &Study, view: &ShapeView<'_>, format: ShapeFormat) -> Result<String, CliError> {
+pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, CliError> {
     let cols = view.shape.columns(view.form);
     match format {
-        ShapeFormat::Json => {
+        Format::Json => {
             let m = view.mode;
             let out = ShapeOut {
                 program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
@@ -479,7 +479,8 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: ShapeFormat) -> Result<Str
             };
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
-        ShapeFormat::Csv => {
+        // `--format` of a data file is csv or json (args::data_format).
+        Format::Csv | Format::Table => {
             let mut o = cols.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(",");
             o.push('\n');
             for i in 0..view.shape.x.len() {

@@ -2,7 +2,7 @@
 //! `--harmonics`, the amplitudes as CSV or JSON, and the Bode plot.
 
 use crate::args::values::parse_harmonics;
-use crate::args::{ProblemArgs, ShapeFormat};
+use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::{print_notices, probes, render, user};
 use crate::output::{distinct, emit, Inputs};
@@ -22,7 +22,7 @@ pub fn run(
     a: &ProblemArgs,
     mode: RespondMode<'_>,
     probe_texts: &[String],
-    format: ShapeFormat,
+    format: Format,
     out: Option<&Path>,
     plot: Option<&Path>,
 ) -> Result<String, CliError> {
@@ -55,8 +55,9 @@ pub fn run(
     let (results, notices) = request.run(&study).map_err(render)?;
     print_notices(&notices);
     let body = match format {
-        ShapeFormat::Csv => crate::formats::frf_csv(&study, &probes, &results),
-        ShapeFormat::Json => crate::formats::frf_json(&study, &probes, &results)?,
+        Format::Json => crate::formats::frf_json(&study, &probes, &results)?,
+        // `--format` of a data file is csv or json (args::data_format).
+        Format::Csv | Format::Table => crate::formats::frf_csv(&study, &probes, &results),
     };
     if let Some(path) = plot {
         crate::plot::bode(&study, &probes, &results, path, &inputs)?;

@@ -1,7 +1,7 @@
 //! `auxblade shapes`: a mode's v, w, φ and resultants along the span, as
 //! CSV or JSON, and its plot.
 
-use crate::args::{ProblemArgs, ShapeFormat};
+use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::render;
 use crate::output::Inputs;
@@ -14,7 +14,7 @@ pub fn run(
     a: &ProblemArgs,
     k: usize,
     points: usize,
-    format: ShapeFormat,
+    format: Format,
     form: modal::shapes::ShapeForm,
     plot: Option<&Path>,
 ) -> Result<String, CliError> {

@@ -2,7 +2,7 @@
 //! line, its time history as CSV or JSON, and the probes' plot.
 
 use crate::args::values::parse_initial_mode;
-use crate::args::{ProblemArgs, ShapeFormat};
+use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::{print_notices, probes, render, response_error, user};
 use crate::output::{distinct, emit, Inputs};
@@ -21,7 +21,7 @@ pub struct SimulateArgs<'a> {
     pub initial_file: Option<&'a Path>,
     pub probes: &'a [String],
     pub every: usize,
-    pub format: ShapeFormat,
+    pub format: Format,
     pub out: Option<&'a Path>,
     pub plot: Option<&'a Path>,
 }
@@ -62,8 +62,9 @@ pub fn run(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
     let hist = response::simulate(&study, &probes, &opts).map_err(|e| response_error(&study, e))?;
     print_notices(&hist.warnings.iter().map(|w| Notice::Response { set: study.set.name.clone(), warning: w.clone() }).collect::<Vec<_>>());
     let body = match s.format {
-        ShapeFormat::Csv => crate::formats::history_csv(&study, &probes, &hist),
-        ShapeFormat::Json => crate::formats::history_json(&study, &probes, &hist, &opts)?,
+        Format::Json => crate::formats::history_json(&study, &probes, &hist, &opts)?,
+        // `--format` of a data file is csv or json (args::data_format).
+        Format::Csv | Format::Table => crate::formats::history_csv(&study, &probes, &hist),
     };
     if let Some(path) = s.plot {
         let series = probes

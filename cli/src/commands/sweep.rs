@@ -1,7 +1,7 @@
 //! `auxblade sweep`: the library's [`SweepRequest`] from `--vary`, the run
 //! streamed to CSV or JSON, the plot, and a shard's sidecar.
 
-use crate::args::{ProblemArgs, ShapeFormat};
+use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::{render, user};
 use crate::output::Inputs;
@@ -34,7 +34,7 @@ pub fn axes(vary: &[String]) -> Result<Vec<AxisRequest>, CliError> {
 pub fn run(
     a: &ProblemArgs,
     vary: &[String],
-    format: ShapeFormat,
+    format: Format,
     out: Option<&Path>,
     plot: Option<&Path>,
     track: bool,
@@ -50,7 +50,7 @@ pub fn run(
     let sets: Vec<(String, String)> = a.set.iter().map(|s| (name_of(s), s.clone())).collect();
     let varied: Vec<(String, String)> = vary.iter().map(|v| (name_of(v), v.clone())).collect();
     auxblade::front::sweep::check_set_and_varied(&sets, &varied).map_err(render)?;
-    let csv = matches!(format, ShapeFormat::Csv);
+    let csv = matches!(format, Format::Csv);
     let loaded = crate::load::load(a, false)?;
     let inputs = Inputs::of(&loaded.inputs);
     let p = loaded.study;

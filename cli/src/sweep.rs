@@ -142,7 +142,7 @@ fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUn
 /// Append `text` to `out` with every line but the first (or every line,
 /// with `first`) indented by `pad`: a pretty-printed value nested in the
 /// document being streamed.
-pub fn indent(out: &mut String, text: &str, pad: &str, first: bool) {
+fn indent(out: &mut String, text: &str, pad: &str, first: bool) {
     for (i, line) in text.lines().enumerate() {
         if i > 0 {
             out.push('\n');
@@ -174,6 +174,56 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
             "kind": m.kind.name(),
         })).collect::<Vec<_>>(),
     })
+}
+
+/// One point of the JSON sweep as it is streamed: its object, indented
+/// in the `points` array, after a comma unless it is the `first`.
+pub fn json_point(grid: &Grid, r: &PointResult, first: bool) -> String {
+    let mut text = if first { String::new() } else { ",\n".to_string() };
+    indent(&mut text, &serde_json::to_string_pretty(&point_json(grid, r)).unwrap_or_default(), "    ", true);
+    text
+}
+
+/// The end of the JSON sweep after its points: the varied columns, what
+/// was solved (as `modes` JSON says it) and the units, those of the
+/// columns from [`auxblade::sweep::table::TABLE`].
+pub fn json_trailer(grid: &Grid, set: &auxblade::ConstraintSet, blade: &str) -> String {
+    use auxblade::sweep::table::TABLE;
+    use auxblade::sweep::Target;
+    let varied: Vec<String> = grid.axes.iter().map(Axis::column).collect();
+    let mut text = String::from("\n  ],\n  \"varied\": ");
+    indent(&mut text, &serde_json::to_string_pretty(&varied).unwrap_or_default(), "  ", false);
+    let unit = |name: &str| TABLE.iter().find(|c| c.name == name).map_or("", |c| c.unit);
+    let mut units = serde_json::Map::new();
+    units.insert("eigenvalue".into(), unit("eigenvalue_re").into());
+    for name in ["frequency_rad_s", "frequency_hz", "per_rev", "damping_ratio"] {
+        units.insert(name.into(), unit(name).into());
+    }
+    let axes: serde_json::Map<String, serde_json::Value> = grid
+        .axes
+        .iter()
+        .map(|ax| {
+            let unit = match (ax.unit, ax.target) {
+                (AxisUnit::Degrees, _) => "deg",
+                (AxisUnit::Rpm, _) | (_, Target::RotorSpeedRpm) => "rpm",
+                (AxisUnit::Si, Target::Param(i)) => set.param_rate_unit(i).unwrap_or("SI"),
+            };
+            (ax.column(), serde_json::Value::from(unit))
+        })
+        .collect();
+    units.insert("axes".into(), axes.into());
+    let about = serde_json::json!({
+        "program": format!("auxblade {}", env!("CARGO_PKG_VERSION")),
+        "blade": blade,
+        "conditions": set.name,
+        "units": units,
+    });
+    for key in ["program", "blade", "conditions", "units"] {
+        text.push_str(&format!(",\n  \"{key}\": "));
+        indent(&mut text, &serde_json::to_string_pretty(&about[key]).unwrap_or_default(), "  ", false);
+    }
+    text.push_str("\n}\n");
+    text
 }
 
 #[cfg(test)]

@@ -6,7 +6,7 @@ use crate::error::CliError;
 use crate::load::{render, user};
 use crate::output::Inputs;
 use auxblade::front::{AxisRequest, PreparedSweep, SweepRequest};
-use auxblade::sweep::{parse_vary, Axis, AxisUnit, Grid, PointResult, RunOptions, Sweep, Target, Written};
+use auxblade::sweep::{parse_vary, AxisUnit, Grid, PointResult, RunOptions, Sweep, Written};
 use std::io::IsTerminal;
 use std::path::Path;
 
@@ -131,14 +131,8 @@ pub fn run(
                 }
                 stream.record(rows.as_bytes())?;
             } else {
-                let mut text = if first { String::new() } else { ",\n".to_string() };
+                let text = crate::sweep::json_point(&sweep.grid, r, first);
                 first = false;
-                crate::sweep::indent(
-                    &mut text,
-                    &serde_json::to_string_pretty(&crate::sweep::point_json(&sweep.grid, r)).unwrap_or_default(),
-                    "    ",
-                    true,
-                );
                 stream.record(text.as_bytes())?;
             }
             if keep {
@@ -155,35 +149,8 @@ pub fn run(
     let flushed = if csv || res.is_err() {
         stream.flush_records()
     } else {
-        let varied: Vec<String> = sweep.grid.axes.iter().map(Axis::column).collect();
-        let mut text = String::from("\n  ],\n  \"varied\": ");
-        crate::sweep::indent(&mut text, &serde_json::to_string_pretty(&varied).unwrap_or_default(), "  ", false);
-        // What was solved, as `modes` JSON says it.
-        let about = serde_json::json!({
-            "program": format!("auxblade {}", env!("CARGO_PKG_VERSION")),
-            "blade": a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string()),
-            "conditions": p.set.name,
-            "units": {
-                "eigenvalue": "1/s",
-                "frequency_rad_s": "rad/s",
-                "frequency_hz": "Hz",
-                "per_rev": "1 (frequency / rotor speed)",
-                "damping_ratio": "1",
-                "axes": sweep.grid.axes.iter().map(|ax| {
-                    let unit = match (ax.unit, ax.target) {
-                        (AxisUnit::Degrees, _) => "deg",
-                        (AxisUnit::Rpm, _) | (_, Target::RotorSpeedRpm) => "rpm",
-                        (AxisUnit::Si, Target::Param(i)) => p.set.param_rate_unit(i).unwrap_or("SI"),
-                    };
-                    (ax.column(), serde_json::Value::from(unit))
-                }).collect::<serde_json::Map<String, serde_json::Value>>(),
-            },
-        });
-        for key in ["program", "blade", "conditions", "units"] {
-            text.push_str(&format!(",\n  \"{key}\": "));
-            crate::sweep::indent(&mut text, &serde_json::to_string_pretty(&about[key]).unwrap_or_default(), "  ", false);
-        }
-        text.push_str("\n}\n");
+        let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
+        let text = crate::sweep::json_trailer(&sweep.grid, &p.set, &blade);
         stream.record(text.as_bytes()).and_then(|()| stream.flush_records())
     };
     let res = res.and_then(|()| flushed.map_err(auxblade::sweep::RunError::Io));

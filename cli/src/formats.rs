@@ -243,36 +243,25 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         Format::Csv => {
-            let mut s = String::from(
-                "mode,eigenvalue_re,eigenvalue_im,frequency_rad_s,frequency_hz,per_rev,damping_ratio,dominant,fraction_lag,fraction_flap,fraction_torsion,residual,error_estimate,stable",
-            );
-            // With --show-artefacts the rows are of two kinds: say which.
-            s.push_str(if kinds { ",kind\n" } else { "\n" });
-            for (i, m) in modes.iter().enumerate() {
-                let _ = write!(s, "{},", i + 1);
-                for v in [m.eigenvalue[0], m.eigenvalue[1], m.frequency_rad_s, m.frequency_hz] {
-                    push_num(&mut s, v);
-                    s.push(',');
-                }
-                if let Some(v) = m.per_rev {
-                    push_num(&mut s, v);
-                }
-                s.push(',');
-                push_num(&mut s, m.damping_ratio);
-                let _ = write!(s, ",{},", m.dominant.name());
-                for v in m.blade_fractions() {
-                    push_num(&mut s, v);
-                    s.push(',');
-                }
-                push_num(&mut s, m.residual);
-                s.push(',');
-                if let Some(e) = estimate(i) {
-                    push_num(&mut s, e);
-                }
-                // false for a divergence or flutter (Re s > 0), as in the JSON.
-                s.push_str(if m.stable { ",true" } else { ",false" });
-                if kinds {
-                    let _ = write!(s, ",{}", m.kind.name());
+            use auxblade::front::modes::{mode_columns, ModeRow};
+            use auxblade::sweep::table::Cell;
+            // The columns of the one modes table (with --show-artefacts,
+            // `kind` says which rows are blade modes).
+            let mut s = mode_columns(kinds).map(|c| c.name).collect::<Vec<_>>().join(",");
+            s.push('\n');
+            for (k, m) in modes.iter().enumerate() {
+                let row = ModeRow { mode: m, k, estimate: estimate(k) };
+                for (j, c) in mode_columns(kinds).enumerate() {
+                    if j > 0 {
+                        s.push(',');
+                    }
+                    match (c.cell)(&row) {
+                        Cell::Index(i) | Cell::Track(Some(i)) => s.push_str(itoa::Buffer::new().format(i)),
+                        Cell::Num(x) | Cell::Maybe(Some(x)) => push_num(&mut s, x),
+                        Cell::Track(None) | Cell::Maybe(None) => {}
+                        Cell::Name(n) => s.push_str(n),
+                        Cell::Flag(b) => s.push_str(if b { "true" } else { "false" }),
+                    }
                 }
                 s.push('\n');
             }

@@ -105,7 +105,7 @@ pub fn render(e: Error) -> CliError {
                 .unwrap_or_default();
             let span = e.span.clone().map(|r| (r.start, r.end)).unwrap_or((0, 0));
             // The renderer adds FILE:LINE:COL and the hint itself.
-            let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+            let msg = if e.key.is_empty() { e.message.to_string() } else { format!("key `{}`: {}", e.key, e.message) };
             // The code is the format's: the given file's, when the error
             // is in a file it names.
             let format = detect(&std::fs::read_to_string(&path).unwrap_or_default());

@@ -270,6 +270,7 @@ mod tests {
                 Cell::Track(None) | Cell::Maybe(None) => String::new(),
                 Cell::Num(x) | Cell::Maybe(Some(x)) => crate::formats::num(x),
                 Cell::Name(n) => n.to_string(),
+                Cell::Flag(b) => b.to_string(),
             }));
             out.push_str(&cells.join(","));
             out.push('\n');

@@ -54,6 +54,10 @@ class Modes:
         """Lagrange multipliers λ (constraint reactions), modes × rows."""
     @property
     def method(self) -> str: ...
+    def table(self) -> Dict[str, Any]:
+        """The columns of ``auxblade modes --format csv`` as arrays (``error_estimate`` NaN)."""
+    def to_pandas(self) -> Any:
+        """``table()`` as a ``pandas.DataFrame`` (needs pandas)."""
     @property
     def warnings(self) -> List[str]: ...
     @property

@@ -161,7 +161,7 @@ fn py_error(py: Python<'_>, e: Error) -> PyErr {
         }
         Error::Blade { path, error: e } => {
             let file = e.file.as_ref().map_or_else(|| path.display().to_string(), |f| f.display().to_string());
-            let msg = if e.key.is_empty() { e.message.clone() } else { format!("key `{}`: {}", e.key, e.message) };
+            let msg = if e.key.is_empty() { e.message.to_string() } else { format!("key `{}`: {}", e.key, e.message) };
             let msg = match auxblade::front::problem::blade_hint(&e, &Keywords) {
                 Some(h) => format!("{msg} (hint: {h})"),
                 None => msg,
@@ -662,26 +662,70 @@ struct SweepColumns {
 /// distinct values.
 enum Filled {
     Int(Vec<i64>),
+    Flag(Vec<bool>),
     Num(Vec<f64>),
     Name(Vec<u8>, Vec<&'static str>),
 }
 
+impl Filled {
+    /// An empty column of cells of `kind`.
+    fn of(kind: auxblade::sweep::table::CellKind) -> Filled {
+        use auxblade::sweep::table::CellKind;
+        match kind {
+            CellKind::Index | CellKind::Track => Filled::Int(Vec::new()),
+            CellKind::Num | CellKind::Maybe => Filled::Num(Vec::new()),
+            CellKind::Name => Filled::Name(Vec::new(), Vec::new()),
+            CellKind::Flag => Filled::Flag(Vec::new()),
+        }
+    }
+
+    /// Append one cell (a column's cells are all of its kind).
+    fn push(&mut self, cell: auxblade::sweep::table::Cell) {
+        use auxblade::sweep::table::Cell;
+        match (self, cell) {
+            (Filled::Int(v), Cell::Index(i)) => v.push(i as i64),
+            (Filled::Int(v), Cell::Track(t)) => v.push(t.map_or(-1, |t| t as i64)),
+            (Filled::Num(v), Cell::Num(x)) => v.push(x),
+            (Filled::Num(v), Cell::Maybe(x)) => v.push(x.unwrap_or(f64::NAN)),
+            (Filled::Flag(v), Cell::Flag(b)) => v.push(b),
+            (Filled::Name(v, names), Cell::Name(n)) => {
+                let code = names.iter().position(|m| *m == n).unwrap_or_else(|| {
+                    names.push(n);
+                    names.len() - 1
+                });
+                v.push(code as u8);
+            }
+            _ => {}
+        }
+    }
+
+    /// The column as `d[name]`: an array, names as codes into the values
+    /// given in `names[name]` (or, with `names` None, as strings).
+    fn set<'py>(self, py: Python<'py>, d: &Bound<'py, PyDict>, name: &str, names: Option<&Bound<'py, PyDict>>) -> PyResult<()> {
+        match self {
+            Filled::Int(v) => d.set_item(name, PyArray1::from_vec(py, v)),
+            Filled::Num(v) => d.set_item(name, PyArray1::from_vec(py, v)),
+            Filled::Flag(v) => d.set_item(name, PyArray1::from_vec(py, v)),
+            Filled::Name(v, values) => match names {
+                Some(names) => {
+                    d.set_item(name, PyArray1::from_vec(py, v))?;
+                    names.set_item(name, values)
+                }
+                None => d.set_item(name, v.iter().map(|&c| values[c as usize]).collect::<Vec<_>>()),
+            },
+        }
+    }
+}
+
 impl SweepColumns {
     fn new(n_axes: usize, kinds: bool) -> SweepColumns {
-        use auxblade::sweep::table::{columns, CellKind};
-        let cells = columns(kinds)
-            .map(|c| match c.kind {
-                CellKind::Index | CellKind::Track => Filled::Int(Vec::new()),
-                CellKind::Num | CellKind::Maybe => Filled::Num(Vec::new()),
-                CellKind::Name => Filled::Name(Vec::new(), Vec::new()),
-            })
-            .collect();
+        let cells = auxblade::sweep::table::columns(kinds).map(|c| Filled::of(c.kind)).collect();
         SweepColumns { values: vec![Vec::new(); n_axes], kinds, cells, points: 0 }
     }
 
     /// The rows of one point, as the CSV's.
     fn push(&mut self, r: &auxblade::sweep::PointResult, units: &[auxblade::sweep::AxisUnit], first_point: usize) {
-        use auxblade::sweep::table::{columns, Cell, Row};
+        use auxblade::sweep::table::{columns, Row};
         self.points += 1;
         for k in 0..r.modes.len() {
             for ((col, v), u) in self.values.iter_mut().zip(&r.values).zip(units) {
@@ -689,21 +733,7 @@ impl SweepColumns {
             }
             let row = Row { result: r, k, first_point };
             for (filled, c) in self.cells.iter_mut().zip(columns(self.kinds)) {
-                match (filled, (c.cell)(&row)) {
-                    (Filled::Int(v), Cell::Index(i)) => v.push(i as i64),
-                    (Filled::Int(v), Cell::Track(t)) => v.push(t.map_or(-1, |t| t as i64)),
-                    (Filled::Num(v), Cell::Num(x)) => v.push(x),
-                    (Filled::Num(v), Cell::Maybe(x)) => v.push(x.unwrap_or(f64::NAN)),
-                    (Filled::Name(v, names), Cell::Name(n)) => {
-                        let code = names.iter().position(|m| *m == n).unwrap_or_else(|| {
-                            names.push(n);
-                            names.len() - 1
-                        });
-                        v.push(code as u8);
-                    }
-                    // A column's cells are all of one kind.
-                    _ => {}
-                }
+                filled.push((c.cell)(&row));
             }
         }
     }
@@ -718,14 +748,7 @@ impl SweepColumns {
         // string arrays (`SweepResult._from_raw`).
         let names = PyDict::new(py);
         for (filled, c) in self.cells.into_iter().zip(columns(self.kinds)) {
-            match filled {
-                Filled::Int(v) => d.set_item(c.name, PyArray1::from_vec(py, v))?,
-                Filled::Num(v) => d.set_item(c.name, PyArray1::from_vec(py, v))?,
-                Filled::Name(v, values) => {
-                    d.set_item(c.name, PyArray1::from_vec(py, v))?;
-                    names.set_item(c.name, values)?;
-                }
-            }
+            filled.set(py, &d, c.name, Some(&names))?;
         }
         d.set_item("__names__", names)?;
         d.set_item("__points__", self.points)?;
@@ -862,6 +885,32 @@ impl Modes {
     #[getter]
     fn rotor_speed_rpm(&self) -> f64 {
         self.study.blade.rotor_speed_rpm
+    }
+
+    /// The columns of the command line's modes CSV
+    /// ([`auxblade::front::modes::MODES_TABLE`]) as arrays; `error_estimate`
+    /// is NaN (`Model.error_estimates` gives them).
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        use auxblade::front::modes::{mode_columns, ModeRow};
+        let kinds = self.listed.iter().any(|m| m.kind != modal::Kind::Blade);
+        let mut cols: Vec<Filled> = mode_columns(kinds).map(|c| Filled::of(c.kind)).collect();
+        for (k, mode) in self.listed.iter().enumerate() {
+            let row = ModeRow { mode, k, estimate: None };
+            for (filled, c) in cols.iter_mut().zip(mode_columns(kinds)) {
+                filled.push((c.cell)(&row));
+            }
+        }
+        let d = PyDict::new(py);
+        for (filled, c) in cols.into_iter().zip(mode_columns(kinds)) {
+            filled.set(py, &d, c.name, None)?;
+        }
+        Ok(d)
+    }
+
+    /// [`Self::table`] as a `pandas.DataFrame` (needs pandas).
+    fn to_pandas<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let pd = py.import("pandas")?;
+        pd.getattr("DataFrame")?.call1((self.table(py)?,))
     }
 
     /// The modes in plain Python types (lists of floats, complex numbers

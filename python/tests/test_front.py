@@ -156,3 +156,35 @@ def test_refused_fields_hint_in_each_front_ends_terms():
     exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
     p = subprocess.run([exe, "modes", "--blade", ED], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 1 and "`--ignore BldFlDmp --ignore BldEdDmp` goes on without all of them" in p.stderr
+
+
+def test_modes_table_is_the_cli_csv():
+    # One definition of the modes table: Modes.table() has the CSV's columns,
+    # and every number reads back bit for bit (the CSV is shortest round-trip).
+    import csv
+    import io
+    import math
+
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    args = ["modes", "--aux", aux("table1.aux"), "--blade", blade("paper_0rpm.toml"), "--set", "c_theta=100", "--format", "csv"]
+    p = subprocess.run([exe, *args], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    rows = list(csv.DictReader(io.StringIO(p.stdout)))
+    t = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux")).modes(c_theta=100).table()
+    assert list(t) == list(rows[0])
+    assert len(t["mode"]) == len(rows) > 5
+    for name, col in t.items():
+        for got, row in zip(col, rows):
+            text = row[name]
+            if name == "error_estimate":
+                assert math.isnan(got)  # Model.error_estimates gives them
+            elif name in ("dominant", "kind"):
+                assert got == text
+            elif name == "stable":
+                assert bool(got) == (text == "true")
+            elif text == "":
+                assert math.isnan(got)
+            else:
+                assert float(got) == float(text), (name, got, text)
+    df = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux")).modes(c_theta=100).to_pandas()
+    assert list(df.columns) == list(t)

@@ -8,6 +8,7 @@ use crate::front::problem::study_error;
 use crate::modal::{Kind, Method, Mode, Solution};
 use crate::model::blade::Coordinates;
 use crate::study::{instability_unresolved, ErrorEstimates, Study};
+use crate::sweep::table::{Cell, CellKind};
 
 /// The tolerance of automatic coordinates when none is given.
 pub const DEFAULT_TOL: f64 = 1e-4;
@@ -44,6 +45,61 @@ pub struct ModesReport {
     pub method: Method,
     /// The notices of the solve, in the order they are shown.
     pub notices: Vec<Notice>,
+}
+
+/// One row of the modes table: listed mode `k` (from 0) and its error
+/// estimate.
+#[derive(Debug, Clone, Copy)]
+pub struct ModeRow<'a> {
+    pub mode: &'a Mode,
+    pub k: usize,
+    pub estimate: Option<f64>,
+}
+
+/// One column of the modes table: its name (the CSV header and array
+/// name), its unit, what its cells are, and its cell in a row.
+#[derive(Clone, Copy)]
+pub struct ModeColumn {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub kind: CellKind,
+    pub cell: fn(&ModeRow<'_>) -> Cell,
+}
+
+impl std::fmt::Debug for ModeColumn {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "ModeColumn({}, {})", self.name, self.unit)
+    }
+}
+
+/// The one definition of the modes table: the CLI's CSV and Python's
+/// `Modes.to_pandas` are taken from it (the JSON and the text table carry
+/// more, per mode, than one row holds).
+pub const MODES_TABLE: [ModeColumn; 14] = [
+    ModeColumn { name: "mode", unit: "1", kind: CellKind::Index, cell: |r| Cell::Index(r.k + 1) },
+    ModeColumn { name: "eigenvalue_re", unit: "1/s", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.eigenvalue[0]) },
+    ModeColumn { name: "eigenvalue_im", unit: "1/s", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.eigenvalue[1]) },
+    ModeColumn { name: "frequency_rad_s", unit: "rad/s", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.frequency_rad_s) },
+    ModeColumn { name: "frequency_hz", unit: "Hz", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.frequency_hz) },
+    ModeColumn { name: "per_rev", unit: "1 (frequency / rotor speed)", kind: CellKind::Maybe, cell: |r| Cell::Maybe(r.mode.per_rev) },
+    ModeColumn { name: "damping_ratio", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.damping_ratio) },
+    ModeColumn { name: "dominant", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.mode.dominant.name()) },
+    ModeColumn { name: "fraction_lag", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.blade_fractions()[0]) },
+    ModeColumn { name: "fraction_flap", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.blade_fractions()[1]) },
+    ModeColumn { name: "fraction_torsion", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.blade_fractions()[2]) },
+    ModeColumn { name: "residual", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.residual) },
+    ModeColumn { name: "error_estimate", unit: "1", kind: CellKind::Maybe, cell: |r| Cell::Maybe(r.estimate) },
+    // false for a divergence or flutter (Re s > 0).
+    ModeColumn { name: "stable", unit: "", kind: CellKind::Flag, cell: |r| Cell::Flag(r.mode.stable) },
+];
+
+/// The column the modes table has when artefact roots are listed.
+pub const MODES_KIND: ModeColumn = ModeColumn { name: "kind", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.mode.kind.name()) };
+
+/// The columns of the modes table: [`MODES_TABLE`], and [`MODES_KIND`]
+/// with `kinds`.
+pub fn mode_columns(kinds: bool) -> impl Iterator<Item = &'static ModeColumn> {
+    MODES_TABLE.iter().chain(kinds.then_some(&MODES_KIND))
 }
 
 /// Whether a mode is listed (numbered, counted, returned): a blade mode,

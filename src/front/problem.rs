@@ -192,7 +192,7 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
 pub fn blade_hint(e: &crate::model::blade::BladeError, d: &dyn crate::front::Dialect) -> Option<String> {
     use crate::front::Opt;
     let hint = e.hint.clone();
-    match e.ignore.as_slice() {
+    match e.ignorable() {
         [] => hint,
         [k] => Some(format!(
             "{}, or run with `{}` to go on without it (with a warning)",

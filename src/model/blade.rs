@@ -486,7 +486,7 @@ pub enum BladeErrorKind {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub struct BladeError {
     pub kind: BladeErrorKind,
-    pub message: String,
+    pub message: Box<str>,
     /// Key path, e.g. `section.mass`, `station[2].x`; empty for syntax errors.
     pub key: String,
     /// 1-based line (0 when there is no location, e.g. I/O errors).
@@ -499,25 +499,31 @@ pub struct BladeError {
     pub hint: Option<String>,
     /// Fields that, dropped on request ([`crate::model::io::ReadOptions::ignore`]),
     /// would let the file through with warnings: the front end names the
-    /// way to ask ([`crate::front::problem::blade_hint`]).
-    pub ignore: Vec<String>,
+    /// way to ask ([`crate::front::problem::blade_hint`]). Boxed: most
+    /// errors have none, and the error stays small.
+    pub ignore: Option<Box<Vec<String>>>,
     /// The file the location refers to, when it is not the file that was
     /// read (a BModes section-property file, an ElastoDyn blade file).
     pub file: Option<Box<std::path::PathBuf>>,
 }
 
 impl BladeError {
+    /// The fields of [`Self::ignore`] (none for most errors).
+    pub fn ignorable(&self) -> &[String] {
+        self.ignore.as_deref().map_or(&[], Vec::as_slice)
+    }
+
     /// A file that could not be read: no location (`line = 0`), the file named.
     pub fn io(p: &std::path::Path, e: &std::io::Error) -> BladeError {
         BladeError {
             kind: BladeErrorKind::Io,
-            message: format!("cannot read {}: {e}", p.display()),
+            message: format!("cannot read {}: {e}", p.display()).into(),
             key: String::new(),
             line: 0,
             col: 0,
             span: None,
             hint: None,
-            ignore: Vec::new(),
+            ignore: None,
             file: Some(Box::new(p.to_path_buf())),
         }
     }

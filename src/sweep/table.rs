@@ -23,6 +23,8 @@ pub enum Cell {
     Maybe(Option<f64>),
     /// A name (a family, a kind).
     Name(&'static str),
+    /// A yes or no (a mode's stability).
+    Flag(bool),
 }
 
 /// The row of mode `k` of `result`, whose points are numbered from
@@ -42,6 +44,7 @@ pub enum CellKind {
     Num,
     Maybe,
     Name,
+    Flag,
 }
 
 /// One column: its name (the CSV header and JSON key), its unit, what its
@@ -160,6 +163,7 @@ mod tests {
                         Cell::Num(_) => CellKind::Num,
                         Cell::Maybe(_) => CellKind::Maybe,
                         Cell::Name(_) => CellKind::Name,
+                        Cell::Flag(_) => CellKind::Flag,
                     };
                     assert_eq!(kind, c.kind, "{}", c.name);
                 }

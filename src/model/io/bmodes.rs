@@ -268,7 +268,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let sp_path = path.parent().unwrap_or(Path::new(".")).join(&sp_name);
     let sp_src = read_text(&sp_path).map_err(|mut e| {
         let t = &sp_tok;
-        e.message = format!("sec_props_file `{sp_name}`: {}", e.message);
+        e.message = format!("sec_props_file `{sp_name}`: {}", e.message).into();
         (e.line, e.col, e.span, e.key, e.file) = (t.line as u32, t.col as u32, Some(t.span.clone()), "sec_props_file".into(), None);
         e
     })?;

@@ -55,7 +55,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let name = bt.text.trim_matches(['\'', '"']).replace('\\', "/");
     let bpath = path.parent().unwrap_or(Path::new(".")).join(&name);
     let bsrc = read_text(&bpath).map_err(|mut e| {
-        e.message = format!("BldFile(1) `{name}`: {}", e.message);
+        e.message = format!("BldFile(1) `{name}`: {}", e.message).into();
         (e.line, e.col, e.span, e.key, e.file) = (bt.line as u32, bt.col as u32, Some(bt.span.clone()), "BldFile(1)".into(), None);
         e
     })?;
@@ -99,7 +99,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             } else {
                 let mut e = b.error(BladeErrorKind::NotModelled, "FlStTunr", Some(&t), format!("{key} = {x}: {why}"));
                 e.hint = Some("give 1".into());
-                e.ignore = vec!["FlStTunr".into()];
+                e.ignore = Some(Box::new(vec!["FlStTunr".into()]));
                 refused.push(e);
             }
         }
@@ -291,7 +291,7 @@ pub(super) fn blade_file_alone(src: &str) -> BladeError {
         col: col as u32,
         span: Some(span),
         hint: Some("give the ElastoDyn main file (with TipRad, HubRad, RotSpeed and BldFile(1)) instead".into()),
-        ignore: Vec::new(),
+        ignore: None,
         file: None,
     }
 }

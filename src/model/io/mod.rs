@@ -128,7 +128,7 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
             col: 0,
             span: None,
             hint: None,
-            ignore: Vec::new(),
+            ignore: None,
             file: Some(Box::new(path.to_path_buf())),
         });
     }
@@ -170,7 +170,7 @@ fn not_modelled(
     }
     let mut e = lines.error(BladeErrorKind::NotModelled, key, Some(at), format!("{value}: {why}"));
     e.hint = Some("give 0".into());
-    e.ignore = vec![key.to_string()];
+    e.ignore = Some(Box::new(vec![key.to_string()]));
     refused.push(e);
 }
 
@@ -186,6 +186,6 @@ fn refusals(mut refused: Vec<BladeError>) -> Result<(), BladeError> {
         let others: Vec<String> = refused.iter().map(|e| format!("`{}` (line {})", e.key, e.line)).collect();
         first.hint = Some(format!("give 0; also refused: {}", others.join(", ")));
     }
-    first.ignore = all;
+    first.ignore = Some(Box::new(all));
     Err(first)
 }

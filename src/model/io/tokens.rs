@@ -102,13 +102,13 @@ impl<'a> Lines<'a> {
         };
         BladeError {
             kind,
-            message: message.into(),
+            message: message.into().into_boxed_str(),
             key: key.into(),
             line: line as u32,
             col: col as u32,
             span: Some(span),
             hint: None,
-            ignore: Vec::new(),
+            ignore: None,
             file: self.file.clone().map(Box::new),
         }
     }

@@ -108,13 +108,13 @@ impl Ctx<'_> {
         };
         BladeError {
             kind,
-            message: message.into(),
+            message: message.into().into_boxed_str(),
             key: key.to_string(),
             line: line as u32,
             col: col as u32,
             span: span.or(Some(0..0)),
             hint: None,
-            ignore: Vec::new(),
+            ignore: None,
             file: None,
         }
     }

@@ -330,7 +330,7 @@ pub struct ProblemArgs {
 
 /// The one data format of every command's output: `modes` writes all
 /// three; the commands that write data files (`shapes`, `sweep`,
-/// `simulate`, `respond`) take CSV or JSON ([`data_format`]).
+/// `simulate`, `respond`) take CSV or JSON.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     Table,

@@ -1,5 +1,5 @@
 //! The loader every command uses: command-line arguments → the library's
-//! [`Problem`](auxblade::front::Problem), loaded, with its notices printed
+//! [`auxblade::front::Problem`], loaded, with its notices printed
 //! and its errors rendered once ([`render`]), in the command line's terms
 //! ([`Flags`]).
 
@@ -81,7 +81,7 @@ pub fn print_notices(notices: &[Notice]) {
 /// and scans the source: tens of thousands of them would take minutes).
 const MAX_RENDERED: usize = 50;
 
-/// Render the first [`MAX_RENDERED`] diagnostics, and count the rest.
+/// Render the first 50 diagnostics, and count the rest.
 pub fn render_diagnostics(name: &str, src: &str, ds: &[auxblade_grammar::Diagnostic]) -> String {
     let mut out: String = ds.iter().take(MAX_RENDERED).map(|d| diagnostics::render(name, src, d)).collect();
     if ds.len() > MAX_RENDERED {
@@ -261,7 +261,7 @@ pub fn load_problem(p: &Problem) -> Result<Loaded, CliError> {
     Ok(loaded)
 }
 
-/// Load the problem the arguments describe (see [`problem`]).
+/// Load the problem the arguments describe (see [`problem()`]).
 pub fn load(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Loaded, CliError> {
     load_problem(&problem(a, solves_nonlinear)?)
 }

@@ -18,6 +18,12 @@
 //! hinge); the dense eigen solve's O(n³) cost then drops to the sum over
 //! the blocks. Coupling is tested on exact zeros, so nothing is neglected:
 //! a twisted blade, whose sections couple lag and flap, is one block.
+//!
+//! Both kernels keep each block's last solve the same way (`BlockCache`): a
+//! block whose inputs are bit-for-bit those of its last successful solve
+//! keeps that solve, since the same inputs give the same bits, and each
+//! solve carries a stamp, so that (block, index, stamp) names one eigenpair
+//! of one set of inputs (`origin(j)` of both kernels).
 
 /// The blocks found by the last [`Blocks::find`]: block k owns the
 /// coordinates [`Blocks::coords`]`(k)` and the rows [`Blocks::rows`]`(k)`,
@@ -50,6 +56,113 @@ pub struct Blocks {
 /// chunks took four times the instructions.
 pub(crate) fn same_bits(a: &[f64], b: &[f64]) -> bool {
     bytemuck::cast_slice::<f64, u64>(a) == bytemuck::cast_slice::<f64, u64>(b)
+}
+
+/// The most input slices a [`BlockCache`] compares (Ã, B̃, C̃, R1, R2).
+const MAX_PARTS: usize = 5;
+
+/// One block's last solve, as both kernels keep it: the inputs it was
+/// computed from, whether it succeeded (and with vectors), whether the
+/// last call kept it, and the stamp that names it.
+///
+/// A solve whose inputs are bit-for-bit those of the block's last
+/// successful solve (compared with [`same_bits`], not assumed), asked for
+/// vectors only if that solve had them, is kept: the kernel returns that
+/// solve's results, which the same inputs would give again. Every solve
+/// that is not kept takes a new stamp from its workspace's counter, a
+/// failed one the stamp 0 (which names no solve), so two eigenvalues with
+/// the same block, index and stamp are the same eigenpair of the same
+/// inputs.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct BlockCache {
+    /// The input slices of the last solve, one after the other, and their
+    /// lengths.
+    inputs: Vec<f64>,
+    lens: [usize; MAX_PARTS],
+    parts: usize,
+    /// `Some(vectors)` when the last solve succeeded on `inputs`.
+    solved: Option<bool>,
+    /// The last call kept the solve before it.
+    kept: bool,
+    stamp: u64,
+}
+
+impl BlockCache {
+    /// An empty cache whose inputs take `capacity` values without
+    /// allocating.
+    pub(crate) fn with_capacity(capacity: usize) -> BlockCache {
+        BlockCache { inputs: Vec::with_capacity(capacity), ..BlockCache::default() }
+    }
+
+    /// Whether the solve about to run on `parts` (at most five slices) keeps
+    /// the last one: that one succeeded, with vectors if `vectors`, `also`
+    /// holds (the kernel's own test of the inputs it compares itself), and
+    /// `parts` hold its inputs' bits. When not, the last solve is dropped
+    /// and `parts` are recorded as the inputs of the one about to run.
+    #[inline]
+    pub(crate) fn keep<const N: usize>(&mut self, also: bool, parts: [&[f64]; N], vectors: bool) -> bool {
+        const { assert!(N <= MAX_PARTS, "too many inputs") };
+        self.kept = also && self.solved.is_some_and(|had_vectors| had_vectors || !vectors) && self.same(parts);
+        if !self.kept {
+            self.solved = None;
+            self.inputs.clear();
+            for (len, p) in self.lens.iter_mut().zip(&parts) {
+                *len = p.len();
+                self.inputs.extend_from_slice(p);
+            }
+            self.parts = N;
+        }
+        self.kept
+    }
+
+    /// `parts` are, slice for slice, the recorded inputs.
+    #[inline]
+    fn same<const N: usize>(&self, parts: [&[f64]; N]) -> bool {
+        if N != self.parts || self.lens.iter().zip(&parts).any(|(&len, p)| len != p.len()) {
+            return false;
+        }
+        let mut rest = self.inputs.as_slice();
+        parts.iter().all(|p| match rest.split_at_checked(p.len()) {
+            Some((head, tail)) => {
+                rest = tail;
+                same_bits(head, p)
+            }
+            None => false,
+        })
+    }
+
+    /// The solve that [`BlockCache::keep`] did not keep succeeded on the
+    /// recorded inputs, with vectors or not.
+    pub(crate) fn solved(&mut self, vectors: bool) {
+        self.solved = Some(vectors);
+    }
+
+    /// Drop the kept solve, so that the next one runs whatever its inputs.
+    pub(crate) fn forget(&mut self) {
+        self.solved = None;
+    }
+
+    /// After a solve (`ok` when it succeeded): a new stamp from the
+    /// workspace's counter `stamps` unless the solve was kept, 0 if it
+    /// failed.
+    pub(crate) fn stamp_after(&mut self, ok: bool, stamps: &mut u64) {
+        if !ok {
+            self.stamp = 0;
+        } else if !self.kept {
+            *stamps += 1;
+            self.stamp = *stamps;
+        }
+    }
+
+    /// The last call kept the solve before it.
+    pub(crate) fn kept(&self) -> bool {
+        self.kept
+    }
+
+    /// The stamp of the solve the block holds (0 after a failed one).
+    pub(crate) fn stamp(&self) -> u64 {
+        self.stamp
+    }
 }
 
 /// `m`'s nonzero entries are where `pattern` says (chunks of 8, as
@@ -252,6 +365,42 @@ mod tests {
         assert!(!same_bits(&[0.0], &[-0.0]));
         assert!(same_bits(&[f64::NAN], &[f64::NAN]));
         assert!(same_bits(&[], &[]));
+    }
+
+    /// A solve through `cache` on (`parts`, `vectors`) that succeeds:
+    /// whether it was kept, and its stamp.
+    fn run<const N: usize>(cache: &mut BlockCache, stamps: &mut u64, also: bool, parts: [&[f64]; N], vectors: bool) -> (bool, u64) {
+        let kept = cache.keep(also, parts, vectors);
+        if !kept {
+            cache.solved(vectors);
+        }
+        cache.stamp_after(true, stamps);
+        assert_eq!(cache.kept(), kept);
+        (kept, cache.stamp())
+    }
+
+    #[test]
+    fn a_block_cache_keeps_a_solve_of_the_same_bits_and_stamps_every_new_one() {
+        let (a, r) = ([1.0, 2.0, 3.0, 4.0], [0.5, -0.0]);
+        let (c, s) = (&mut BlockCache::default(), &mut 0);
+        assert_eq!(run(c, s, true, [&a, &r], false), (false, 1));
+        assert_eq!(run(c, s, true, [&a, &r], false), (true, 1));
+        // Vectors need a solve that had them; after it, values alone keep it.
+        assert_eq!(run(c, s, true, [&a, &r], true), (false, 2));
+        assert_eq!(run(c, s, true, [&a, &r], false), (true, 2));
+        // The kernel's own test, +0 for −0, the same values split into other
+        // slices, one slice fewer: each a new solve.
+        assert_eq!(run(c, s, false, [&a, &r], false), (false, 3));
+        assert_eq!(run(c, s, true, [&a, &[0.5, 0.0]], false), (false, 4));
+        assert_eq!(run(c, s, true, [&a[..3], &[4.0, 0.5, 0.0]], false), (false, 5));
+        assert_eq!(run(c, s, true, [&a], false), (false, 6));
+        assert_eq!(run(c, s, true, [&a], false), (true, 6));
+        // Forgotten, then failed: the stamp 0, and nothing kept.
+        c.forget();
+        assert!(!c.keep(true, [&a], false));
+        c.stamp_after(false, s);
+        assert_eq!(c.stamp(), 0);
+        assert!(!c.keep(true, [&a], false));
     }
 
     #[test]

@@ -48,9 +48,10 @@
 //! more than the arithmetic, and sweeps want tens of µs per point with no
 //! allocation.
 
+pub use super::error::DampedError;
 use crate::constraints::assemble::SystemView;
-use crate::modal::blocks::{same_bits, Blocks};
-use auxblade_dense::real_eigen::{SchurError, SchurWorkspace};
+use crate::modal::blocks::{BlockCache, Blocks};
+use auxblade_dense::real_eigen::SchurWorkspace;
 use faer::c64;
 
 /// Smallest |R_ii| (damped rows' velocity parts in the mass metric, on the
@@ -65,28 +66,6 @@ const R_MIN: f64 = 1e-7;
 /// max|σ| = 1.3e3 → relative error 4e-11; 2.6e3 → 1.5e-10; 2.6e4 → 2e-9.
 /// Above this bound the pencil's QZ, which never forms R⁻¹, is used.
 const SIGMA_MAX: f64 = 2e3;
-
-/// Why the kernel did not solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-pub enum DampedError {
-    /// The reduction does not apply or would be ill-conditioned; use the
-    /// full pencil.
-    #[error("the damped reduction does not apply ({0}); use the full pencil")]
-    NeedsPencil(&'static str),
-    #[error("condition rows are linearly dependent")]
-    Dependent,
-    #[error("the QR iteration did not converge")]
-    NoConvergence,
-}
-
-impl From<SchurError> for DampedError {
-    fn from(e: SchurError) -> DampedError {
-        match e {
-            SchurError::NoConvergence => DampedError::NoConvergence,
-            SchurError::NonFinite => DampedError::NeedsPencil("non-finite reduced matrix"),
-        }
-    }
-}
 
 /// The reduction of one uncoupled block of coordinates.
 #[derive(Debug, Clone)]
@@ -127,17 +106,12 @@ struct Block {
     cl: Vec<c64>,
     cg: Vec<c64>,
     schur: SchurWorkspace,
-    /// Ã, B̃, C̃, R1 and R2 of the last solve, one after the other, and
-    /// whether it succeeded on them (`Some(vectors)`): a point that leaves
-    /// the block's inputs bit-for-bit the same keeps the last solve's
-    /// eigenvalues and Schur vectors, which the same inputs would give
-    /// again (a spring's axis changes its own block only).
-    inputs: Vec<f64>,
-    solved: Option<bool>,
-    /// The last solve kept the one before it.
-    kept: bool,
-    /// Names the solve the block holds (see [`DampedWorkspace::origin`]).
-    stamp: u64,
+    /// Ã, B̃, C̃, R1 and R2 of the last solve, whether it succeeded on
+    /// them, and its stamp (see [`DampedWorkspace::origin`]): a point that
+    /// leaves the block's inputs bit-for-bit the same keeps the last
+    /// solve's eigenvalues and Schur vectors, which the same inputs would
+    /// give again (a spring's axis changes its own block only).
+    cache: BlockCache,
 }
 
 impl Block {
@@ -174,24 +148,8 @@ impl Block {
             cl: vec![c64::new(0.0, 0.0); nmax],
             cg: vec![c64::new(0.0, 0.0); nmax],
             schur: SchurWorkspace::new(2 * nmax),
-            inputs: Vec::with_capacity(3 * nmax * nmax + 2 * nmax * nmax),
-            solved: None,
-            kept: false,
-            stamp: 0,
+            cache: BlockCache::with_capacity(3 * nmax * nmax + 2 * nmax * nmax),
         }
-    }
-
-    /// The inputs are those of the last successful solve.
-    fn same_inputs(&self, n: usize, nl: usize, parts: [&[f64]; 5]) -> bool {
-        if self.n != n || self.nl != nl || self.inputs.len() != parts.iter().map(|p| p.len()).sum::<usize>() {
-            return false;
-        }
-        let mut at = 0;
-        parts.iter().all(|p| {
-            let same = same_bits(&self.inputs[at..at + p.len()], p);
-            at += p.len();
-            same
-        })
     }
 
     /// As [`DampedWorkspace::solve`], for one block.
@@ -212,15 +170,11 @@ impl Block {
             return Err(DampedError::Dependent);
         }
         let parts = [&a[..n * n], &b[..n * n], &c[..n * n], &r1[..nl * n], &r2[..nl * n]];
-        self.kept = self.solved.is_some_and(|had_vectors| had_vectors || !vectors) && self.same_inputs(n, nl, parts);
-        if self.kept {
+        if self.cache.keep(true, parts, vectors) {
             // The state order 2(n − N_g) of that solve.
             let nn = 2 * (n - self.m1);
             return Ok((&self.sre[..nn], &self.sim[..nn]));
         }
-        self.solved = None;
-        self.inputs.clear();
-        parts.iter().for_each(|p| self.inputs.extend_from_slice(p));
         self.n = n;
         self.nl = nl;
         let fro = |m: &[f64]| m.iter().map(|v| v * v).sum::<f64>().sqrt();
@@ -421,7 +375,7 @@ impl Block {
             self.sre[i] = wr[i] * w;
             self.sim[i] = wi[i] * w;
         }
-        self.solved = Some(vectors);
+        self.cache.solved(vectors);
         Ok((&self.sre[..nn], &self.sim[..nn]))
     }
 
@@ -591,17 +545,8 @@ impl DampedWorkspace {
                 )
                 .map(|(re, _)| re.len());
             // A new solve gets a new stamp; a kept one keeps its own.
-            let count = match solved {
-                Ok(count) => count,
-                Err(e) => {
-                    block.stamp = 0;
-                    return Err(e);
-                }
-            };
-            if !block.kept {
-                self.stamps += 1;
-                block.stamp = self.stamps;
-            }
+            block.cache.stamp_after(solved.is_ok(), &mut self.stamps);
+            let count = solved?;
             for j in 0..count {
                 self.sre[total] = block.sre[j];
                 self.sim[total] = block.sim[j];
@@ -635,7 +580,7 @@ impl DampedWorkspace {
     /// solves every block again (what a point costs whose inputs changed in
     /// every block; benchmarks use it).
     pub fn forget(&mut self) {
-        self.blocks.iter_mut().for_each(|b| b.solved = None);
+        self.blocks.iter_mut().for_each(|b| b.cache.forget());
     }
 
     /// Where eigenvalue `idx` of the last [`DampedWorkspace::solve`] comes
@@ -645,7 +590,7 @@ impl DampedWorkspace {
     /// eigenpair of the same block inputs (the same bits).
     pub fn origin(&self, idx: usize) -> (usize, usize, u64) {
         let (k, j) = self.owner[idx];
-        (k, j, self.blocks[k].stamp)
+        (k, j, self.blocks[k].cache.stamp())
     }
 
     /// The coordinates of block `k` of the last [`DampedWorkspace::solve`].
@@ -666,7 +611,7 @@ impl DampedWorkspace {
     /// Blocks of the last [`DampedWorkspace::solve`] that kept their
     /// previous solve (their inputs had not changed).
     pub fn kept_blocks(&self) -> usize {
-        self.blocks[..self.parts.count()].iter().filter(|b| b.kept).count()
+        self.blocks[..self.parts.count()].iter().filter(|b| b.cache.kept()).count()
     }
 }
 

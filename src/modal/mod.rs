@@ -4,11 +4,16 @@
 //! reduction ([`damped`]) or QZ on the whole pencil ([`pencil`]), with
 //! springs far stiffer than the blade split off ([`stiff`]), each mode described
 //! once ([`describe`]: frequency, damping, energy fractions, family) and
-//! its shape recovered along the span ([`shapes`]).
+//! its shape recovered along the span ([`shapes`]). The errors of every
+//! path are in [`error`]; the pieces the solve paths share (the scaled
+//! condition rows, the norm, the dominant family) in `common`; both
+//! depend on no other module here.
 
 pub mod blocks;
+mod common;
 pub mod damped;
 pub mod describe;
+pub mod error;
 pub mod null_space;
 pub mod pencil;
 pub mod shapes;
@@ -17,4 +22,5 @@ pub mod stiff;
 pub mod undamped;
 
 pub use describe::{Family, FamilyRef, PerFamily};
+pub use error::EigenError;
 pub use solve::*;

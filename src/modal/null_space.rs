@@ -5,8 +5,8 @@
 //! its companion form when not. No infinite eigenvalues arise; λ follows
 //! from R1ᵀλ = −(s²Ã + sB̃ + C̃)q.
 
-use super::pencil::scaled_rows;
-use super::solve::{dominant_family, fro, EigenError, Options, Raw};
+use super::common::{dominant_family, fro, scaled_rows, Raw};
+use super::error::EigenError;
 use crate::constraints::assemble::System;
 use crate::modal::describe::roots_of;
 use crate::model::DofMap;
@@ -36,18 +36,24 @@ pub(crate) fn fast_undamped(sys: &System) -> Result<(Raw, f64), EigenError> {
     Ok((out, ws.resolution_scale()))
 }
 
-/// Null-space reduction (R2 = 0).
-pub(crate) fn null_space(sys: &System, _opts: &Options) -> Result<Raw, EigenError> {
+/// Z, an orthonormal basis of the null space of R1 (N × (N − Nλ)): the
+/// last N − Nλ right singular vectors of the scaled R1 (the rows' rank was
+/// checked), or I when there are no rows.
+fn null_basis(sys: &System) -> Result<Mat<f64>, EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
-    let z = if nl == 0 {
-        Mat::<f64>::identity(n, n)
-    } else {
-        let (r1, _, _, _) = scaled_rows(sys);
-        let svd = r1.svd().map_err(|_| EigenError::NoConvergence)?;
-        let v = svd.V();
-        // Rank was checked: the last N − Nλ right singular vectors span null(R1).
-        Mat::from_fn(n, n - nl, |i, j| v[(i, nl + j)])
-    };
+    if nl == 0 {
+        return Ok(Mat::<f64>::identity(n, n));
+    }
+    let (r1, _, _, _) = scaled_rows(sys);
+    let svd = r1.svd().map_err(|_| EigenError::NoConvergence)?;
+    let v = svd.V();
+    Ok(Mat::from_fn(n, n - nl, |i, j| v[(i, nl + j)]))
+}
+
+/// Null-space reduction (R2 = 0).
+pub(crate) fn null_space(sys: &System) -> Result<Raw, EigenError> {
+    let (n, nl) = (sys.n(), sys.n_lambda());
+    let z = null_basis(sys)?;
     let nr = n - nl;
     let mr = z.transpose() * &sys.a * &z;
     let kr = z.transpose() * &sys.c * &z;
@@ -116,14 +122,7 @@ pub(crate) fn null_space(sys: &System, _opts: &Options) -> Result<Raw, EigenErro
 /// For a reduced mass matrix that is not positive definite: the family of
 /// its lowest eigenvector (mapped back to q).
 pub(crate) fn massless_motion(sys: &System, dofs: &DofMap) -> Option<EigenError> {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let z = if nl == 0 {
-        Mat::<f64>::identity(n, n)
-    } else {
-        let (r1, _, _, _) = scaled_rows(sys);
-        let v = r1.svd().ok()?.V().to_owned();
-        Mat::from_fn(n, n - nl, |i, j| v[(i, nl + j)])
-    };
+    let z = null_basis(sys).ok()?;
     let mr = z.transpose() * &sys.a * &z;
     let nr = mr.nrows();
     let mr = Mat::from_fn(nr, nr, |i, j| 0.5 * (mr[(i, j)] + mr[(j, i)]));

@@ -6,52 +6,19 @@
 //! rows divided by ‖C̃‖, ω_ref = √(‖C̃‖/‖Ã‖)) every block is O(1), so very
 //! large or very small spring and damper rates do not blur finite and
 //! infinite eigenvalues; infinite ones are filtered by |α/β|. A pencil that
-//! is singular for every s is detected at three sample σ.
+//! is singular for every s is detected at three sample σ. The rows' scaling
+//! ρ and ω_ref is shared with the other paths (`modal::common`).
 
-use super::solve::{dominant_family, fro, EigenError, Raw};
+use super::common::{dominant_family, fro, scaled_rows, Raw};
+use super::error::EigenError;
 use crate::constraints::assemble::System;
-use crate::modal::describe::FamilyRef;
+use crate::model::dofs::FamilyRef;
 use crate::model::DofMap;
 use faer::{c64, Mat};
 
-/// Row-normalised [R1 | ω_ref R2]; ω_ref = sqrt(‖C̃‖/‖Ã‖).
-pub(crate) fn scaled_rows(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64) {
-    let (n, nl) = (sys.n(), sys.n_lambda());
-    let w = omega_ref(sys);
-    let mut r1 = sys.r1.clone();
-    let mut r2 = Mat::zeros(nl, n);
-    let mut rho = vec![1.0; nl];
-    for i in 0..nl {
-        let mut s2 = 0.0;
-        for j in 0..n {
-            r2[(i, j)] = w * sys.r2[(i, j)];
-            s2 += r1[(i, j)].powi(2) + r2[(i, j)].powi(2);
-        }
-        let s = s2.sqrt();
-        if s > 0.0 {
-            rho[i] = s;
-            for j in 0..n {
-                r1[(i, j)] /= s;
-                r2[(i, j)] /= s;
-            }
-        }
-    }
-    (r1, r2, rho, w)
-}
-
-pub(crate) fn omega_ref(sys: &System) -> f64 {
-    let (c, a) = (fro(&sys.c), fro(&sys.a));
-    if c > 0.0 && a > 0.0 {
-        (c / a).sqrt()
-    } else {
-        1.0
-    }
-}
-
-/// Full pencil (Eq. 28) by QZ, in scaled variables: u = q̇/ω_ref,
-/// λ = ‖C̃‖·diag(1/ρ)·λ', σ = s/ω_ref, block rows divided by ‖C̃‖.
 /// The scaled pencil: (E', F') with u = q̇/ω_ref, λ = ‖C̃‖·diag(1/ρ)·λ',
-/// σ = s/ω_ref, block rows divided by ‖C̃‖; also returns ρ, ω_ref, ‖C̃‖.
+/// σ = s/ω_ref, block rows divided by ‖C̃‖ and the condition rows those of
+/// [`scaled_rows`]; also returns ρ, ω_ref, ‖C̃‖.
 pub(crate) fn scaled_pencil(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64, f64) {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let (r1, r2, rho, w) = scaled_rows(sys);

@@ -33,9 +33,12 @@
 //! Every reported pair is checked on the unscaled pencil by the relative
 //! residual ‖(sE+F)X‖ / ((|s|‖E‖ + ‖F‖)‖X‖).
 
+use super::common::{fro, scaled_rows, Raw};
+use super::error::DampedError;
+pub use super::error::EigenError;
 use super::null_space::{fast_undamped, named_mass_error, null_space};
 pub use super::pencil::pencil_eigenvalues;
-use super::pencil::{pencil, scaled_rows, singular_family};
+use super::pencil::{pencil, singular_family};
 use crate::constraints::assemble::System;
 use crate::modal::describe::{self, block_energies};
 pub use crate::modal::describe::{Family, FamilyRef, Kind, PerFamily};
@@ -160,57 +163,6 @@ pub struct Solution {
     pub warnings: Vec<String>,
 }
 
-/// Errors of the eigen solve.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-pub enum EigenError {
-    #[error("the eigen decomposition did not converge")]
-    NoConvergence,
-    #[error("the null-space method needs R2 = 0 (no velocity terms in the conditions)")]
-    NeedsR2Zero,
-    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a massless motion")]
-    MassNotDefinite,
-    #[error("condition rows are linearly dependent (rank {rank} of {rows}); rows {dependent:?} depend on the others")]
-    DependentRows { rank: usize, rows: usize, dependent: Vec<usize> },
-    #[error("non-finite entries in the system matrices")]
-    NonFinite,
-    #[error("the damped reduction does not apply: {0}; use the pencil method")]
-    ReductionNotApplicable(&'static str),
-    /// det(sE + F) vanishes for every s (checked at three sample values of
-    /// s on the scaled pencil): the eigenvalues are indeterminate.
-    #[error("the pencil sE + F of Eq. (28) is singular for every s (smallest relative singular value {sigma_min:.1e} at three sample s), so it determines no eigenvalues — {}", match family { Some(f) => format!("the conditions and loads leave a {} motion with no mass, stiffness or constraint (check mass loads and velocity (dot) conditions)", f.name()), None => "the constraint reactions (Lagrange multipliers) are indeterminate: a velocity condition repeats the time derivative of a position condition (e.g. `dot(phi) = 0` beside `phi = 0`); remove one of them".into() })]
-    SingularPencil { sigma_min: f64, family: Option<FamilyRef> },
-    /// ZᵀÃZ is not positive definite, with the offending motion's family.
-    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), .family.family.field())]
-    MasslessMotion { family: FamilyRef, min_eig: f64 },
-}
-
-impl EigenError {
-    /// The damped kernel's failure in this module's terms.
-    pub fn from_damped(e: crate::modal::damped::DampedError) -> EigenError {
-        match e {
-            crate::modal::damped::DampedError::NeedsPencil(why) => EigenError::ReductionNotApplicable(why),
-            crate::modal::damped::DampedError::Dependent => EigenError::from_kernel(crate::modal::undamped::FastError::Dependent, 0),
-            crate::modal::damped::DampedError::NoConvergence => EigenError::NoConvergence,
-        }
-    }
-
-    /// The kernel's failure in this module's terms (`nl` condition rows; the
-    /// kernel does not say which rows depend on which, so all are named).
-    pub fn from_kernel(e: crate::modal::undamped::FastError, nl: usize) -> EigenError {
-        match e {
-            crate::modal::undamped::FastError::MassNotDefinite => EigenError::MassNotDefinite,
-            crate::modal::undamped::FastError::Dependent => {
-                EigenError::DependentRows { rank: nl.saturating_sub(1), rows: nl, dependent: (0..nl).collect() }
-            }
-            crate::modal::undamped::FastError::NoConvergence => EigenError::NoConvergence,
-        }
-    }
-}
-
-pub(crate) fn fro(m: &Mat<f64>) -> f64 {
-    m.norm_l2()
-}
-
 /// Solve the constrained eigenproblem of `sys`; `dofs` gives the q ranges of
 /// every family of every component for the energy fractions.
 pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, EigenError> {
@@ -251,7 +203,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             kernel_scale = Some(scale);
             (raw, Method::NullSpace)
         }
-        Method::NullSpace => (null_space(sys, opts).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
+        Method::NullSpace => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
         Method::Auto => match reduced(sys) {
             Ok(raw) if raw.iter().all(|(s, q, l)| residual(sys, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),
             _ => (full_pencil()?, Method::Pencil),
@@ -409,7 +361,7 @@ fn folded_warning(sys: &System, folded: &System) -> String {
 
 /// The damped reduction of [`crate::modal::damped`], with q and λ of every
 /// eigenvalue.
-fn reduced(sys: &System) -> Result<Raw, crate::modal::damped::DampedError> {
+fn reduced(sys: &System) -> Result<Raw, DampedError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::damped::DampedWorkspace::new(n);
     let rm = sys.row_major();
@@ -464,17 +416,6 @@ fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
         return Err(EigenError::DependentRows { rank, rows: nl, dependent });
     }
     Ok(())
-}
-
-pub(crate) type Raw = Vec<(c64, Vec<c64>, Vec<c64>)>;
-
-/// The family holding most of Σ weight(i) over its q range; none when
-/// that sum is not positive.
-pub(crate) fn dominant_family(dofs: &DofMap, weight: impl Fn(usize) -> f64) -> Option<FamilyRef> {
-    // The last of equal sums, as `Iterator::max_by` picks.
-    let sums = dofs.families().iter().map(|d| (d.family, d.range.clone().map(&weight).sum::<f64>()));
-    let (f, sum) = sums.max_by(|a, b| a.1.total_cmp(&b.1))?;
-    (sum > 0.0).then_some(f)
 }
 
 /// Residual, fractions and labels of one eigenpair.

@@ -37,8 +37,9 @@
 //! matrices above order 10 are the only allocations of a solve. Tests check every result
 //! against faer.
 
+pub use super::error::FastError;
 use crate::constraints::assemble::SystemView;
-use crate::modal::blocks::{same_bits, Blocks};
+use crate::modal::blocks::{same_bits, BlockCache, Blocks};
 use auxblade_dense::symmetric_eigen::SymmetricEigen;
 
 /// Reusable work arrays for problems up to `n` coordinates.
@@ -245,9 +246,9 @@ impl Workspace {
     pub fn origin(&self, j: usize) -> (usize, usize, u64) {
         if self.blocked {
             let (k, jj) = self.owner[j];
-            (k, jj, self.blocks[k].stamp)
+            (k, jj, self.blocks[k].cache.stamp())
         } else {
-            (0, j, self.whole.stamp)
+            (0, j, self.whole.cache.stamp())
         }
     }
 
@@ -265,9 +266,9 @@ impl Workspace {
     /// their previous solve (their Ã, C̃ and rows had not changed).
     pub fn kept_blocks(&self) -> usize {
         if self.blocked {
-            self.blocks[..self.parts.count()].iter().filter(|b| b.kept).count()
+            self.blocks[..self.parts.count()].iter().filter(|b| b.cache.kept()).count()
         } else {
-            usize::from(self.whole.kept)
+            usize::from(self.whole.cache.kept())
         }
     }
 
@@ -291,19 +292,9 @@ impl Workspace {
 /// Solve `block`; a solve that is not kept gets a new stamp from `stamps`,
 /// a failed one the stamp 0 (which names no solve).
 fn stamped<'b>(block: &'b mut Block, stamps: &mut u64, sys: &SystemView<'_>, known: bool, vectors: bool) -> Result<&'b [f64], FastError> {
-    match block.solve(sys, known, vectors).map(|_| ()) {
-        Ok(()) => {
-            if !block.kept {
-                *stamps += 1;
-                block.stamp = *stamps;
-            }
-            Ok(block.values())
-        }
-        Err(e) => {
-            block.stamp = 0;
-            Err(e)
-        }
-    }
+    let solved = block.solve(sys, known, vectors).map(|_| ());
+    block.cache.stamp_after(solved.is_ok(), stamps);
+    solved.map(|()| block.values())
 }
 
 /// The kernel on one block of coordinates (the whole system when it is
@@ -327,17 +318,12 @@ struct Block {
     cached_a: Vec<f64>,
     cached_c: Vec<f64>,
     chat: Vec<f64>,
-    /// R1 of the last solve, and whether that solve succeeded on
-    /// `cached_a`, `cached_c` and these rows with no stiff spring
-    /// (`Some(vectors)`): a point that leaves the block's Ã, C̃ and rows
-    /// bit-for-bit the same (the lag block of a δ3 sweep) then keeps the
-    /// last solve's eigenpairs, which the same inputs would give again.
-    cached_r1: Vec<f64>,
-    solved: Option<bool>,
-    /// The last solve kept the one before it.
-    kept: bool,
-    /// Names the solve the block holds ([`Workspace::origin`]).
-    stamp: u64,
+    /// R1 of the last solve, whether it succeeded on `cached_a`,
+    /// `cached_c` and these rows with no stiff spring, and its stamp
+    /// ([`Workspace::origin`]): a point that leaves the block's Ã, C̃ and
+    /// rows bit-for-bit the same (the lag block of a δ3 sweep) then keeps
+    /// the last solve's eigenpairs, which the same inputs would give again.
+    cache: BlockCache,
     /// The generations of the whole Ã, C̃ and of the blocks that
     /// `cached_a` and `cached_c` were gathered under (blocked solves).
     gathered: Option<(u64, u64)>,
@@ -348,6 +334,15 @@ struct Block {
     /// The last solve's eigenpairs when its spectrum was too wide for one
     /// standard solve (see [`GRADED_SPREAD`]).
     graded: Option<Graded>,
+}
+
+/// [`BlockCache::keep`] on a block's rows, out of line: inlined into
+/// [`Block::solve`] it changes the code generated for the reduction's
+/// loops, which then cost about 0.4 % more instructions per δ3 sweep point
+/// (callgrind).
+#[inline(never)]
+fn keep_rows(cache: &mut BlockCache, also: bool, r1: &[f64], vectors: bool) -> bool {
+    cache.keep(also, [r1], vectors)
 }
 
 /// Above this ratio `μ_max / μ_min` of the reduced eigenvalues (μ = ω²),
@@ -437,17 +432,6 @@ fn inverted(m: usize, k: &[f64]) -> Option<(Vec<f64>, Vec<Vec<f64>>, Vec<(f64, b
     Some((values, vecs, spread))
 }
 
-/// Why the kernel could not solve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
-pub enum FastError {
-    #[error("Ã is not positive definite")]
-    MassNotDefinite,
-    #[error("condition rows are linearly dependent")]
-    Dependent,
-    #[error("the QL iteration did not converge")]
-    NoConvergence,
-}
-
 impl Block {
     fn new(n: usize) -> Block {
         let z = |m: usize| vec![0.0; m];
@@ -465,10 +449,7 @@ impl Block {
             cached_a: Vec::new(),
             cached_c: Vec::new(),
             chat: z(n * n),
-            cached_r1: Vec::new(),
-            solved: None,
-            kept: false,
-            stamp: 0,
+            cache: BlockCache::default(),
             gathered: None,
             qs: z(n * n),
             split: None,
@@ -487,14 +468,11 @@ impl Block {
         assert!(n <= self.n && nl < n, "workspace too small");
         let m = n - nl;
         let reuse = known || same_bits(&self.cached_a, &a[..n * n]) && same_bits(&self.cached_c, &c[..n * n]);
-        let same_rows = reuse && same_bits(&self.cached_r1, r1) && sys.stiff.is_empty();
-        self.kept = same_rows && self.solved.is_some_and(|had_vectors| had_vectors || !vectors);
-        if self.kept {
+        // Ã and C̃ are compared with the factorisation's copies; the rows
+        // by the cache.
+        if keep_rows(&mut self.cache, reuse && sys.stiff.is_empty(), r1, vectors) {
             return Ok(self.values());
         }
-        self.solved = None;
-        self.cached_r1.clear();
-        self.cached_r1.extend_from_slice(r1);
         if reuse {
             self.c[..n * n].copy_from_slice(&self.chat[..n * n]);
         } else {
@@ -653,7 +631,7 @@ impl Block {
             self.back_transform(n, nl);
         }
         if sys.stiff.is_empty() {
-            self.solved = Some(vectors);
+            self.cache.solved(vectors);
         }
         Ok(self.values())
     }
@@ -833,14 +811,14 @@ impl Block {
     fn forget(&mut self) {
         self.cached_a.clear();
         self.cached_c.clear();
-        self.solved = None;
+        self.cache.forget();
     }
 
     /// Drop the last solve's eigenpairs but keep the factorisation: the
     /// next solve reduces and solves again (what a point whose rows changed
     /// costs; benchmarks use it).
     fn forget_solution(&mut self) {
-        self.solved = None;
+        self.cache.forget();
     }
 
     /// q (length n) of eigenvalue `j` of the last [`Block::solve`] with

@@ -67,11 +67,12 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     );
     let ok = read_blade(&p, &ReadOptions::default()).unwrap();
     assert_eq!(ok.blade.tip_mass.flap_inertia, 2.5);
-    // A product of inertia is refused, and passes with --ignore.
+    // A product of inertia is refused, and passes when it is ignored.
     let p = nrel_copy(&d, |s| s.replacen("0.        ixy_tip", "0.3       ixy_tip", 1), |s| s.to_string());
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "ixy_tip", 25), "{e}");
-    assert!(e.hint.as_deref().unwrap_or("").contains("--ignore ixy_tip"), "{e}");
+    assert_eq!(e.ignorable(), ["ixy_tip"], "{e}");
+    assert_eq!(e.hint.as_deref(), Some("give 0"), "{e}");
     let ok = read_blade(&p, &ReadOptions { ignore: vec!["ixy_tip".into()] }).unwrap();
     assert!(ok.warnings.iter().any(|w| w.contains("ixy_tip") && w.contains("0.3")), "{:?}", ok.warnings);
     // The tension-centre and shear-centre offsets are modelled: read.
@@ -185,11 +186,9 @@ fn elastodyn_main_file_reads_the_blade_it_names() {
     let all = ReadOptions { ignore: ["BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
     let e = read_blade(main, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "BldFlDmp", 5), "{e}");
-    // Every refused field at once, with the --ignore list that passes them.
-    assert!(
-        e.hint.as_deref().is_some_and(|h| h.contains("`BldEdDmp` (line 7)") && h.contains("--ignore BldFlDmp --ignore BldEdDmp")),
-        "{e}"
-    );
+    // Every refused field at once, with every field to ignore to pass them.
+    assert!(e.hint.as_deref().is_some_and(|h| h.contains("`BldEdDmp` (line 7)")), "{e}");
+    assert_eq!(e.ignorable(), ["BldFlDmp", "BldEdDmp"], "{e}");
     let ed = read_blade(main, &all).unwrap();
     assert_eq!(ed.format, BladeFormat::ElastoDyn);
     assert!(ed.notes.iter().any(|n| n.contains("no torsion")), "{:?}", ed.notes);

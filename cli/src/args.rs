@@ -371,7 +371,8 @@ fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send
 
 /// Value parsers whose errors name the option as the user wrote it.
 ///
-/// `--initial mode=K,amplitude=A`, `--harmonics K1..K2`, `--shard I/N`.
+/// `--initial mode=K,amplitude=A`, `--harmonics K1..K2`, `--shard I/N`,
+/// `--vary NAME=SPEC`.
 pub mod values {
     use crate::error::CliError;
     use crate::load::user;
@@ -427,5 +428,23 @@ pub mod values {
             return Err(format!("`{s}`: the index runs from 0 to N − 1 = {}", n.saturating_sub(1)));
         }
         Ok((i, n))
+    }
+
+    /// The axes of `--vary` arguments, as the library's requests: each parsed
+    /// here (the command line's syntax), and resolved against the conditions
+    /// by the library ([`auxblade::front::SweepRequest::prepare`]). A bare
+    /// value is in the parameter's declared unit; the units written are
+    /// recorded for the library's checks.
+    pub fn parse_axes(vary: &[String]) -> Result<Vec<auxblade::front::AxisRequest>, CliError> {
+        vary.iter()
+            .map(|v| {
+                let (name, spec) = auxblade::sweep::parse_vary(v).map_err(|e| user(format!("error: --vary {e}")))?;
+                let text = v.split_once('=').map_or("", |(_, s)| s);
+                let values_text: Vec<&str> = text.split_once(':').map_or("", |(_, r)| r).split([':', ',']).map(str::trim).collect();
+                let has = |u: &str| values_text.iter().any(|x| x.ends_with(u));
+                let written = auxblade::sweep::Written { angle: has("deg") || has("rad"), degrees: has("deg"), rpm: has("rpm") };
+                Ok(auxblade::front::AxisRequest { name, spec, written, text: v.clone() })
+            })
+            .collect()
     }
 }

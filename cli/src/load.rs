@@ -11,7 +11,7 @@ use auxblade::constraints::{AssembleError, BindError};
 use auxblade::front;
 use auxblade::front::problem::{self, BladeSource, Conditions, LoadedBlade, Override, Problem, ValueUnit, ROTOR_SPEED};
 use auxblade::front::response::ResponseProblem;
-use auxblade::front::{Dialect, Entry, Loaded, Notice, Opt};
+use auxblade::front::{Dialect, Entry, Loaded, Notice, Opt, Start};
 use auxblade::modal::Solution;
 use auxblade::modal::{self, Method};
 use auxblade::model::io::detect;
@@ -317,6 +317,23 @@ fn probe_error(text: &str, e: ProbeError) -> CliError {
 /// A response's error, rendered.
 pub fn response_error(study: &Study, error: ResponseError) -> CliError {
     render(ResponseProblem::Solve { set: study.set.name.clone(), error }.into())
+}
+
+/// Where a time response starts: `--initial mode=K,amplitude=A`, a file
+/// of q(0) (and q̇(0)), or rest.
+pub fn start(initial: Option<&str>, file: Option<&Path>, n: usize, inputs: &mut Inputs) -> Result<Start, CliError> {
+    match (initial, file) {
+        (Some(_), Some(_)) => Err(user("error: give --initial or --initial-file, not both")),
+        (Some(text), None) => {
+            let (k, amplitude) = crate::args::values::parse_initial_mode(text)?;
+            Ok(Start::Mode { k, amplitude })
+        }
+        (None, Some(path)) => {
+            let (q, v) = read_initial(path, n, inputs)?;
+            Ok(Start::State { q, v })
+        }
+        (None, None) => Ok(Start::Rest),
+    }
 }
 
 /// q(0) (and q̇(0)) from a file: N or 2N numbers, separated by commas,

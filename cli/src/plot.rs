@@ -849,6 +849,29 @@ impl Paint for StackPaint<'_> {
 pub fn stacked_plot(path: &Path, upper: &LinePlot, lower: &LinePlot, inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
     render(path, &StackPaint(upper, lower), inputs)
 }
+/// Every probe of a time response against t.
+pub fn history(study: &Study, probes: &[Probe], hist: &response::TimeHistory, path: &Path, inputs: &Inputs) -> Result<(), CliError> {
+    let series = probes
+        .iter()
+        .zip(&hist.probes)
+        .map(|(p, ys)| NamedSeries {
+            label: p.name.clone(),
+            points: hist.t.iter().copied().zip(ys.iter().copied()).collect(),
+            style: SeriesStyle::Line,
+        })
+        .collect();
+    let plot = LinePlot {
+        title: Some(format!("{}: time response", study.set.name)),
+        x_label: "t (s)".into(),
+        y_label: "probe (SI units)".into(),
+        series,
+    };
+    if probes.is_empty() {
+        eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
+    }
+    line_plot(path, &plot, inputs).map_err(|e| plot_error(path, e))
+}
+
 /// Amplitude (dB re 1 SI unit) and phase of every probe against ω, the
 /// natural frequencies |s| of the blade's modes marked.
 pub fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path, inputs: &Inputs) -> Result<(), CliError> {

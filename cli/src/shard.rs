@@ -17,6 +17,7 @@
 
 use crate::args::ProblemArgs;
 use crate::error::CliError;
+use crate::load::user;
 use crate::output::Inputs;
 use auxblade::sweep::Grid;
 use serde::{Deserialize, Serialize};
@@ -182,4 +183,108 @@ pub fn spec_difference(a: &Spec, b: &Spec) -> Option<String> {
     let (ja, jb) = (serde_json::to_value(a).ok()?, serde_json::to_value(b).ok()?);
     let (oa, ob) = (ja.as_object()?, jb.as_object()?);
     oa.iter().find(|(k, v)| ob.get(*k) != Some(v)).map(|(k, v)| format!("`{k}`: {v} against {}", ob.get(k).cloned().unwrap_or_default()))
+}
+
+/// The shards of one sweep, checked and in grid order: each file with its
+/// sidecar, complete and unmodified (its digest), all of one spec, every
+/// index present once, their points contiguous.
+pub struct Shards {
+    /// Each file and its sidecar, by shard index.
+    pub files: Vec<(PathBuf, Sidecar)>,
+}
+
+impl Shards {
+    /// Read and check the sidecars of `files`; `inputs` records every file
+    /// read (no output may overwrite one).
+    pub fn open(files: &[PathBuf], inputs: &mut Inputs) -> Result<Shards, CliError> {
+        if files.is_empty() {
+            return Err(user("error: merge needs the shard CSV files"));
+        }
+        let mut shards = Vec::new();
+        for f in files {
+            inputs.add(f);
+            shards.push((f.clone(), Sidecar::of(f)?));
+        }
+        let (f0, first) = &shards[0];
+        for (f, car) in &shards[1..] {
+            if car.sweep != first.sweep || car.shard.count != first.shard.count || car.shard.total_points != first.shard.total_points {
+                let what = spec_difference(&first.sweep, &car.sweep).unwrap_or_else(|| {
+                    format!(
+                        "{} shards of {} points against {} of {}",
+                        first.shard.count, first.shard.total_points, car.shard.count, car.shard.total_points
+                    )
+                });
+                return Err(user(format!("error: {} and {} are shards of different sweeps ({what})", f0.display(), f.display())));
+            }
+        }
+        let n = first.shard.count;
+        let mut by_index: Vec<Option<usize>> = vec![None; n];
+        for (k, (f, car)) in shards.iter().enumerate() {
+            if let Some(j) = by_index[car.shard.index] {
+                return Err(user(format!("error: {} and {} are both shard {}/{n}", shards[j].0.display(), f.display(), car.shard.index)));
+            }
+            by_index[car.shard.index] = Some(k);
+        }
+        let missing: Vec<String> = by_index.iter().enumerate().filter(|(_, k)| k.is_none()).map(|(i, _)| format!("{i}/{n}")).collect();
+        if !missing.is_empty() {
+            return Err(user(format!("error: merge: shard(s) {} of this sweep are missing", missing.join(", "))));
+        }
+        let mut slots: Vec<Option<(PathBuf, Sidecar)>> = shards.into_iter().map(Some).collect();
+        let files: Vec<(PathBuf, Sidecar)> = by_index.into_iter().flatten().filter_map(|k| slots[k].take()).collect();
+        let mut next_point = 0usize;
+        for (f, car) in &files {
+            if car.shard.first_point != next_point {
+                return Err(user(format!(
+                    "error: {}: shard {}/{n} starts at point {}, but the shards before it end at {next_point}",
+                    f.display(),
+                    car.shard.index,
+                    car.shard.first_point
+                )));
+            }
+            next_point += car.shard.points;
+        }
+        if next_point != files[0].1.shard.total_points {
+            return Err(user(format!(
+                "error: merge: the shards hold {next_point} of the sweep's {} points",
+                files[0].1.shard.total_points
+            )));
+        }
+        Ok(Shards { files })
+    }
+
+    /// The sweep's CSV header.
+    pub fn header(&self) -> &str {
+        &self.files[0].1.sweep.header
+    }
+}
+
+impl Sidecar {
+    /// The sidecar of the shard `csv`, checked against the file's digest.
+    pub fn of(csv: &Path) -> Result<Sidecar, CliError> {
+        let car_path = sidecar_path(csv);
+        let text = std::fs::read_to_string(&car_path).map_err(|e| {
+            user(format!(
+                "error: {}: no sidecar `{}` ({e}): not a shard of `auxblade sweep --shard`, or its run did not finish",
+                csv.display(),
+                car_path.display()
+            ))
+        })?;
+        let car: Sidecar = serde_json::from_str(&text)
+            .map_err(|e| user(format!("error: {}:{}:{}: not a shard sidecar: {e}", car_path.display(), e.line(), e.column())))?;
+        let digest = Digest::of_file(csv).map_err(|e| user(format!("error: cannot read `{}`: {e}", csv.display())))?;
+        if digest != car.csv {
+            return Err(user(format!(
+                "error: {}: the file does not match its sidecar (it holds {} bytes and {} rows, the shard wrote {} bytes and {} rows{}): it was cut short or changed since; run shard {}/{} again",
+                csv.display(),
+                digest.bytes,
+                digest.rows,
+                car.csv.bytes,
+                car.csv.rows,
+                if digest.bytes == car.csv.bytes { ", with other content" } else { "" },
+                car.shard.index,
+                car.shard.count
+            )));
+        }
+        Ok(car)
+    }
 }

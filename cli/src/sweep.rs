@@ -1,8 +1,14 @@
 //! A sweep's output: the CSV header and rows of [`auxblade::sweep::table`]
-//! (streamed a point at a time, with the row-tail memo) and the JSON of a
-//! point. The command is [`crate::commands::sweep`].
+//! (with the row-tail memo), the JSON of a point, and the [`Sink`] that
+//! streams them as the points are solved. The command is
+//! [`crate::commands::sweep`].
 
-use auxblade::sweep::{Axis, AxisUnit, Grid, PointResult};
+use crate::error::CliError;
+use crate::load::user;
+use crate::output::{Inputs, Stream};
+use crate::shard::Digest;
+use auxblade::sweep::{Axis, AxisUnit, Grid, PointResult, RunError, RunOptions, Sweep, SweepError};
+use std::path::Path;
 
 /// The CSV header: varied names as given, then the table's columns
 /// ([`auxblade::sweep::table::columns`]; with `kinds`, `--show-artefacts`,
@@ -224,6 +230,167 @@ pub fn json_trailer(grid: &Grid, set: &auxblade::ConstraintSet, blade: &str) -> 
     }
     text.push_str("\n}\n");
     text
+}
+
+/// Where a sweep's points go as they are solved: CSV rows or JSON points
+/// streamed a whole point at a time into the file or standard output
+/// ([`Stream`]), the CSV's digest for a shard's sidecar, and a compact copy
+/// of the results for the plot. Memory stays flat.
+///
+/// - CSV into a new file is streamed directly, so a killed sweep keeps its
+///   complete rows; the file is removed if the sweep fails.
+/// - CSV over an existing file, and JSON (valid only whole), go through a
+///   temporary file renamed at the end: an existing file is never
+///   clobbered by a sweep that then fails.
+pub struct Sink<'a> {
+    stream: Stream,
+    /// The new CSV file streamed into directly, removed on failure.
+    fresh: Option<&'a Path>,
+    csv: bool,
+    kinds: bool,
+    /// FNV-1a over every byte (about a tenth of an undamped point's
+    /// cost), so only a shard computes it.
+    digest: Option<Digest>,
+    first: bool,
+    kept: Option<Vec<PointResult>>,
+}
+
+/// What a finished [`Sink`] leaves: the stream to finish, the kept
+/// results and the CSV's digest.
+pub struct Finished {
+    pub stream: Stream,
+    pub kept: Vec<PointResult>,
+    pub digest: Option<Digest>,
+}
+
+impl<'a> Sink<'a> {
+    /// Open `out` for CSV (with `header`) or JSON. `shard` computes the
+    /// digest; `keep` keeps the results for a plot.
+    pub fn open(
+        csv: bool,
+        out: Option<&'a Path>,
+        header: &str,
+        shard: bool,
+        keep: bool,
+        kinds: bool,
+        inputs: &Inputs,
+    ) -> Result<Sink<'a>, CliError> {
+        let fresh = out.filter(|p| csv && p.as_os_str() != "-" && !p.exists());
+        let mut stream = if fresh.is_some() { Stream::open(out, inputs)? } else { Stream::open_atomic(out, inputs)? };
+        // Into the empty buffer: this cannot write, so it cannot fail.
+        let _ = stream.record(if csv { header.as_bytes() } else { b"{\n  \"points\": [\n" });
+        let mut digest = shard.then(Digest::default);
+        if let Some(d) = digest.as_mut() {
+            d.add(header.as_bytes(), 0);
+        }
+        Ok(Sink { stream, fresh, csv, kinds, digest, first: true, kept: keep.then(Vec::new) })
+    }
+
+    /// Run `sweep` into the sink; `first_point` numbers the rows (a shard's
+    /// are global), `full` labels a failed point. The JSON trailer names
+    /// `blade`.
+    pub fn run(mut self, sweep: &Sweep, opts: RunOptions, full: &Grid, first_point: usize, blade: &str) -> Result<Finished, CliError> {
+        let units: Vec<AxisUnit> = sweep.grid.axes.iter().map(|ax| ax.unit).collect();
+        let (csv, kinds) = (self.csv, self.kinds);
+        let res = sweep.run(
+            opts,
+            |r, s| {
+                if csv {
+                    csv_rows(r, s, kinds, &units, first_point);
+                }
+            },
+            |r, rows| self.point(&sweep.grid, r, rows),
+        );
+        let flushed = if csv || res.is_err() {
+            self.stream.flush_records()
+        } else {
+            let text = json_trailer(&sweep.grid, sweep.set, blade);
+            self.stream.record(text.as_bytes()).and_then(|()| self.stream.flush_records())
+        };
+        let fail = |sink: Sink, e: CliError| {
+            drop(sink.stream);
+            if let Some(p) = sink.fresh {
+                let _ = std::fs::remove_file(p);
+            }
+            Err(e)
+        };
+        match res.and_then(|()| flushed.map_err(RunError::Io)) {
+            Ok(()) => {}
+            Err(RunError::Point(SweepError::Assemble { point, source })) => {
+                let at = point_label(full, first_point + point);
+                let set = sweep.set;
+                return fail(self, crate::load::assemble_error_at(&set.name, &set.source, source, Some(&at)));
+            }
+            Err(RunError::Point(SweepError::Eigen { point, source })) => {
+                let e = user(format!("error: {}: {}: {source}", sweep.set.name, point_label(full, first_point + point)));
+                return fail(self, e);
+            }
+            // A closed pipe (`| head`) is a normal end of output.
+            Err(RunError::Io(e)) => {
+                if let Some(err) = self.stream.error(e) {
+                    return Err(err);
+                }
+            }
+            Err(other) => return fail(self, CliError::Internal(other.to_string())),
+        }
+        Ok(Finished { stream: self.stream, kept: self.kept.unwrap_or_default(), digest: self.digest })
+    }
+
+    /// Write one point's rows (CSV, formatted by the workers) or its JSON.
+    fn point(&mut self, grid: &Grid, r: &PointResult, rows: &str) -> std::io::Result<()> {
+        if self.csv {
+            if let Some(d) = self.digest.as_mut() {
+                d.add(rows.as_bytes(), r.modes.len());
+            }
+            self.stream.record(rows.as_bytes())?;
+        } else {
+            let text = json_point(grid, r, self.first);
+            self.first = false;
+            self.stream.record(text.as_bytes())?;
+        }
+        if let Some(kept) = self.kept.as_mut() {
+            let mut c = r.clone();
+            c.q = Vec::new();
+            kept.push(c);
+        }
+        Ok(())
+    }
+}
+
+/// `point 3 (d3 = 90 deg, k = 1e4)`: a sweep point (numbered as the CSV's
+/// `point` column) and its axis values, in the units the axes were given in.
+fn point_label(grid: &Grid, point: usize) -> String {
+    let mut idx = vec![0usize; grid.axes.len()];
+    grid.indices(point, &mut idx);
+    let values: Vec<String> = grid
+        .axes
+        .iter()
+        .zip(&idx)
+        .map(|(a, &i)| {
+            // 12 significant digits: 90 deg, not 90.00000000000001.
+            let v: f64 = format!("{:.11e}", a.unit.show(a.values[i])).parse().unwrap_or(f64::NAN);
+            match a.unit {
+                AxisUnit::Degrees => format!("{} = {v} deg", a.name),
+                AxisUnit::Rpm => format!("{} = {v} rpm", a.name),
+                AxisUnit::Si => format!("{} = {v}", a.name),
+            }
+        })
+        .collect();
+    format!("point {point} ({})", values.join(", "))
+}
+
+/// A progress bar on standard error when it is a terminal (the library
+/// only reports counts).
+pub fn progress_bar() -> Option<indicatif::ProgressBar> {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal().then(|| {
+        let b = indicatif::ProgressBar::new(0);
+        b.set_style(
+            indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} points, {per_sec}, eta {eta}")
+                .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar()),
+        );
+        b
+    })
 }
 
 #[cfg(test)]

@@ -12,9 +12,13 @@
 //! - [`sweep`]: the sweep request (axes, shard, count) and its checks;
 //! - [`response`]: time, frequency and periodic response requests, their
 //!   checks and defaults;
+//! - `check` (with the `text` feature): what a conditions file lowers to,
+//!   as `check` prints it;
 //! - [`notice`]: every warning and note, typed;
 //! - [`dialect`]: how a front end names its options.
 
+#[cfg(feature = "text")]
+pub mod check;
 pub mod dialect;
 pub mod modes;
 pub mod notice;

@@ -1,13 +1,11 @@
 //! `auxblade simulate`: the library's [`SimulateRequest`] from the command
 //! line, its time history as CSV or JSON, and the probes' plot.
 
-use crate::args::values::parse_initial_mode;
 use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
-use crate::load::{print_notices, probes, render, response_error, user};
+use crate::load::{print_notices, probes, render, response_error};
 use crate::output::{distinct, emit, Inputs};
-use crate::plot::{LinePlot, NamedSeries, SeriesStyle};
-use auxblade::front::{Notice, SimulateRequest, Start};
+use auxblade::front::{Notice, SimulateRequest};
 use auxblade::response;
 use std::path::Path;
 
@@ -36,18 +34,7 @@ pub fn run(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
     let mut inputs = Inputs::of(&loaded.inputs);
     let study = loaded.study;
     let probes = probes(&study, s.probes)?;
-    let start = match (s.initial, s.initial_file) {
-        (Some(_), Some(_)) => return Err(user("error: give --initial or --initial-file, not both")),
-        (Some(text), None) => {
-            let (k, amplitude) = parse_initial_mode(text)?;
-            Start::Mode { k, amplitude }
-        }
-        (None, Some(path)) => {
-            let (q, v) = crate::load::read_initial(path, study.system.n(), &mut inputs)?;
-            Start::State { q, v }
-        }
-        (None, None) => Start::Rest,
-    };
+    let start = crate::load::start(s.initial, s.initial_file, study.system.n(), &mut inputs)?;
     let request = SimulateRequest {
         t_end: s.t_end,
         dt: s.dt,
@@ -67,25 +54,7 @@ pub fn run(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
         Format::Csv | Format::Table => crate::formats::history_csv(&study, &probes, &hist),
     };
     if let Some(path) = s.plot {
-        let series = probes
-            .iter()
-            .zip(&hist.probes)
-            .map(|(p, ys)| NamedSeries {
-                label: p.name.clone(),
-                points: hist.t.iter().copied().zip(ys.iter().copied()).collect(),
-                style: SeriesStyle::Line,
-            })
-            .collect();
-        let plot = LinePlot {
-            title: Some(format!("{}: time response", study.set.name)),
-            x_label: "t (s)".into(),
-            y_label: "probe (SI units)".into(),
-            series,
-        };
-        if probes.is_empty() {
-            eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
-        }
-        crate::plot::line_plot(path, &plot, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
+        crate::plot::history(&study, &probes, &hist, path, &inputs)?;
     }
     emit(s.out, body, &inputs)
 }

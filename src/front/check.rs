@@ -1,0 +1,105 @@
+//! What `check` reports of a conditions file: every lowered condition and
+//! load, its coefficients as expressions and as values at the defaults
+//! (the rows of Eq. 2 before binding), each joint's released coordinate,
+//! each distributed load's integrand (Eq. 15), and the errors that only
+//! values show (a station or joint outside the blade), found by assembling
+//! against the blade with every parameter at its default.
+
+use crate::constraints::{blade_values, station_values, ConditionKind, ConstraintSet};
+use crate::front::problem::study_error;
+use crate::front::{Dialect, Opt};
+use crate::modal::Options;
+use crate::model::Blade;
+use crate::study::{Study, StudyError};
+use crate::Error;
+use auxblade_grammar::ir::{Field, Joint};
+use auxblade_grammar::print::{fmt_g, normalized};
+use std::fmt::Write as _;
+
+/// The report of the conditions `text` (named `name`) against `blade`, or
+/// the first error: the diagnostics of the text ([`Error::Conditions`]) or
+/// an assembly error at the defaults ([`Error::Study`]). Hints name
+/// options in `d`'s terms.
+pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Result<String, Error> {
+    let prog = auxblade_grammar::compile(text).map_err(|diagnostics| Error::Conditions {
+        name: name.to_string(),
+        text: text.to_string(),
+        diagnostics,
+    })?;
+    let set = ConstraintSet::from_program(name, text, &prog);
+    let mut out = String::new();
+    let n_c = set.n_constraints();
+    let mut joints = if prog.joints.is_empty() { String::new() } else { format!(", {} joint(s)", prog.joints.len()) };
+    if !prog.distributed.is_empty() {
+        let _ = write!(joints, ", {} distributed load(s)", prog.distributed.len());
+    }
+    let _ =
+        writeln!(out, "{name}: {} parameter(s), {n_c} constraint(s), {} load(s){joints}", prog.params.len(), set.conditions.len() - n_c);
+    for p in &prog.params {
+        match p.default {
+            Some(v) => {
+                let _ = writeln!(out, "  param {} = {}", p.name, fmt_g(v));
+            }
+            None => {
+                let _ = writeln!(out, "  param {} (no default: bind with {})", p.name, d.option(Opt::Set, None));
+            }
+        }
+    }
+    let vals: Vec<f64> = prog.params.iter().map(|p| p.default.unwrap_or(f64::NAN)).collect();
+    let names = prog.param_names();
+    for j in &prog.joints {
+        let q = Joint::order_name(j.field);
+        let (what, function) = match j.field {
+            Field::Phi => ("phi", "the step H(x - a)"),
+            Field::V => ("v", "the ramp (x - a)+"),
+            Field::W => ("w", "the ramp (x - a)+"),
+        };
+        let _ = writeln!(out, "  {}:{}: joint at x = {}: {}", j.line, j.col, j.station.display(&names), j.text.trim());
+        let _ = writeln!(
+            out,
+            "      releases {q}: one coordinate, {function} in the {what} series, whose value is jump({q}); \
+             its spring, damper and moment are the loads on jump({q}) below"
+        );
+    }
+    for (c, cc) in prog.conditions.iter().zip(&set.conditions) {
+        let x = cc.station.eval(&vals, &station_values(blade, blade.omega()));
+        let bv = blade_values(blade, blade.omega(), if x.is_finite() { x.clamp(0.0, blade.length) } else { 0.0 });
+        let mut v: Vec<f64> = cc.terms.iter().map(|(_, k)| k.eval(&vals, &bv)).collect();
+        v.push(cc.rest.eval(&vals, &bv));
+        for line in normalized(&prog, c, Some(&v)).lines() {
+            let _ = writeln!(out, "  {line}");
+        }
+        if let Some(nl) = &c.nonlinear {
+            let _ = writeln!(
+                out,
+                "      nonlinear in field quantities: {} {}; the terms above are its linearization at rest (Q = 0)",
+                if c.kind == ConditionKind::Constraint { "C =" } else { "value" },
+                nl.residual.display(&names, &nl.quantities)
+            );
+            for (q, j) in nl.quantities.iter().zip(&nl.jacobian) {
+                let _ = writeln!(out, "      ∂/∂{q} = {}", j.display(&names, &nl.quantities));
+            }
+        }
+        if c.kind == ConditionKind::Constraint && v.iter().any(|x| x.is_infinite()) {
+            let _ = writeln!(out, "    warning: a coefficient is infinite at the defaults; write the condition multiplied through (e.g. `w'*sin(d3) - phi*cos(d3) = 0`)");
+        }
+    }
+    for d in &prog.distributed {
+        let _ = writeln!(out, "  {}:{}: distributed load on {} along the span: {}", d.line, d.col, d.target, d.text.trim());
+        let _ = writeln!(
+            out,
+            "      per unit span {}{}; integrated against the basis by Gauss quadrature (Eq. 15)",
+            d.value.display(&names),
+            if d.value.uses_time() { ", re-evaluated at every time step" } else { "" }
+        );
+    }
+    if set.uses_time() {
+        let _ = writeln!(out, "  note: loads or right-hand sides depend on t or omega: they drive `simulate` and `respond`; `modes` and `sweep` do not see them");
+    }
+    if prog.params.iter().all(|p| p.default.is_some()) {
+        if let Err(e @ StudyError::Assemble(_)) = Study::new(blade.clone(), set.clone(), &[], Options::default()) {
+            return Err(study_error(&set, e));
+        }
+    }
+    Ok(out)
+}

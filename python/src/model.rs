@@ -1,0 +1,309 @@
+//! `Model`: a [`Problem`] loaded once (blade, conditions, method,
+//! coordinates), its values bound per call over the defaults
+//! ([`auxblade::front::problem::resolve_overrides`], [`Study::rebind`]),
+//! and its requests: `modes`, `error_estimates`, `shapes`, and `sweep`,
+//! `simulate` and `respond` (in [`crate::sweep`] and [`crate::response`]).
+
+use crate::error::{plain_error, py_error, shown, study_error};
+use crate::modes::Modes;
+use auxblade::constraints::ConstraintSet;
+use auxblade::error::RequestProblem;
+use auxblade::front::problem::{
+    require_linear, resolve_overrides, study_notices, BladeSource, Conditions, Override, Problem, Resolved, ROTOR_SPEED,
+};
+use auxblade::front::{ModesRequest, Notice, SimulateRequest};
+use auxblade::modal::{self, Method};
+use auxblade::study::{Study, StudyError};
+use auxblade::sweep::RunOptions;
+use auxblade::Error;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::{IntoPyDict, PyDict};
+use std::sync::Arc;
+
+/// The methods `method=` names, each by its [`Method::name`] (or with `_`
+/// for `-`: `null_space`).
+const METHODS: [Method; 4] = [Method::Auto, Method::Pencil, Method::NullSpace, Method::Reduced];
+
+/// Parameter values from Python (in each parameter's declared unit:
+/// degrees for `param d3 = 30 deg`, as a bare `--set d3=30` is) as SI
+/// overrides, and `rotor_speed_rpm` apart ([`resolve_overrides`]).
+fn overrides(py: Python<'_>, set: &ConstraintSet, params: Option<&Bound<'_, PyDict>>) -> PyResult<Resolved> {
+    let mut given = Vec::new();
+    for (k, v) in params.into_iter().flat_map(|p| p.iter()) {
+        let name: String = k.extract()?;
+        let value: f64 = v.extract().map_err(|_| {
+            let kind = v.get_type().name().map(|n| n.to_string()).unwrap_or_default();
+            plain_error(py, &set.name, format!("parameter `{name}`: expected a number, got {kind}"))
+        })?;
+        if name != ROTOR_SPEED && set.param_index(&name).is_none() {
+            let names = set.params.iter().map(|q| q.name.as_str()).chain([ROTOR_SPEED]);
+            let hint = auxblade_grammar::diag::did_you_mean(&name, names).map(|s| format!(" (did you mean `{s}`?)")).unwrap_or_default();
+            return Err(plain_error(py, &set.name, format!("`{name}` is not a parameter of {}{hint}", set.name)));
+        }
+        given.push(Override::declared(name, value));
+    }
+    resolve_overrides(set, &given).map_err(|e| py_error(py, e))
+}
+
+/// A blade and its conditions, assembled once (Eqs. 1, 2, 16–18).
+#[pyclass(subclass, module = "auxblade")]
+pub(crate) struct Model {
+    study: Arc<Study>,
+    pub(crate) show_artefacts: bool,
+    /// The notices of loading, as Python shows them.
+    notices: Vec<String>,
+    /// The notices of reading the inputs, shown again by every solve.
+    reading: Vec<Notice>,
+}
+
+impl Model {
+    /// The study with `params` bound, for a request that solves a linear
+    /// system: a nonlinear set needs `linearize=True` (only `simulate`
+    /// solves it as written).
+    pub(crate) fn with(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<Study>> {
+        require_linear(&self.study.set).map_err(|e| py_error(py, e))?;
+        self.with_nonlinear(py, params)
+    }
+
+    /// The study with `params` bound, nonlinear conditions as written.
+    pub(crate) fn with_nonlinear(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Arc<Study>> {
+        let (o, rpm) = overrides(py, &self.study.set, params)?;
+        if o.is_empty() && rpm.is_none() {
+            return Ok(self.study.clone());
+        }
+        let study = &self.study;
+        py.detach(|| study.rebind(&o, rpm)).map(Arc::new).map_err(|e| study_error(py, &self.study.set, e))
+    }
+
+    /// What the command line shows for the same inputs and values before
+    /// a request's own notices: those of reading, and of `study`.
+    pub(crate) fn notices(&self, study: &Study) -> Vec<Notice> {
+        self.reading.iter().cloned().chain(study_notices(study)).collect()
+    }
+}
+
+#[pymethods]
+impl Model {
+    /// Build from normalised arguments (the Python `auxblade.Model` does the
+    /// normalising): a blade file path or a blade dict as JSON (None: the paper's
+    /// sample blade), the conditions' name and text (None: the blade file's
+    /// root conditions).
+    #[new]
+    #[pyo3(signature = (blade_path=None, blade_json=None, aux_name=None, aux_text=None, ignore=Vec::new(), linearize=false, method_name="auto", show_artefacts=false, coordinates=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn new(
+        py: Python<'_>,
+        blade_path: Option<String>,
+        blade_json: Option<String>,
+        aux_name: Option<String>,
+        aux_text: Option<String>,
+        ignore: Vec<String>,
+        linearize: bool,
+        method_name: &str,
+        show_artefacts: bool,
+        coordinates: Option<usize>,
+    ) -> PyResult<Model> {
+        let blade = match (blade_path, blade_json) {
+            (Some(p), _) => BladeSource::File(p.into()),
+            (None, Some(json)) => {
+                // The dict in the TOML format (TOML has no null: a None in
+                // the dict is an error of the dict), read by the one reader.
+                let text = serde_json::from_str::<toml::Value>(&json)
+                    .map_err(|e| e.to_string())
+                    .and_then(|v| toml::to_string(&v).map_err(|e| e.to_string()))
+                    .map_err(|e| plain_error(py, "<blade dict>", format!("not a blade table: {e}")))?;
+                BladeSource::Toml { name: "<blade dict>".into(), text }
+            }
+            (None, None) => BladeSource::PaperSample,
+        };
+        let conditions = match (aux_name, aux_text) {
+            (name, Some(text)) => Conditions::Text { name: name.unwrap_or_else(|| "<aux>".into()), text },
+            (_, None) => Conditions::Implied,
+        };
+        let method = METHODS.into_iter().find(|m| m.name() == method_name.replace('_', "-")).ok_or_else(|| {
+            let names = METHODS.map(Method::name).join(", ");
+            plain_error(py, "method", format!("method `{method_name}`: one of {names}"))
+        })?;
+        // Built for every request: `simulate` solves nonlinear sets as
+        // written, the linear requests refuse them (`Model::with`).
+        let problem = Problem { blade, ignore, conditions, overrides: Vec::new(), linearize, solves_nonlinear: true, method, coordinates };
+        let loaded = py.detach(|| problem.load()).map_err(|e| py_error(py, e))?;
+        Ok(Model { study: Arc::new(loaded.study), show_artefacts, notices: shown(&loaded.notices), reading: loaded.reading })
+    }
+
+    /// The declared parameters and their defaults, in the declared unit
+    /// (degrees for `param d3 = 30 deg`; None when there is no default).
+    #[getter]
+    fn parameters<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.study.set.params.iter().map(|p| (&p.name, p.default.map(|v| p.show(v)))).into_py_dict(py)
+    }
+
+    /// The unit of each parameter's values: `deg`, `rad`, or None (SI).
+    #[getter]
+    fn parameter_units<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        self.study.set.params.iter().map(|p| (&p.name, p.unit.map(|u| u.name()))).into_py_dict(py)
+    }
+
+    /// The conditions' name (the file, or `<aux>`).
+    #[getter]
+    fn name(&self) -> String {
+        self.study.set.name.clone()
+    }
+
+    /// The number of generalized coordinates N (q has N entries).
+    #[getter]
+    fn n_coordinates(&self) -> usize {
+        self.study.model.n()
+    }
+
+    /// The rotor speed (rpm) of the blade.
+    #[getter]
+    fn rotor_speed_rpm(&self) -> f64 {
+        self.study.blade.rotor_speed_rpm
+    }
+
+    /// Names of the generalized coordinates (`q_v1`, …) and of the
+    /// multipliers (`lambda@LINE:COL`), as the command line's columns.
+    #[getter]
+    fn coordinate_names(&self) -> Vec<String> {
+        self.study.coordinate_names()
+    }
+
+    #[getter]
+    fn multiplier_names(&self) -> Vec<String> {
+        self.study.multiplier_names()
+    }
+
+    /// Seconds for `reps` Rust solves of this model ([`Study::solve`]),
+    /// timed inside Rust: the reference of the Python overhead benchmark
+    /// (python/benches/bench_python.py). Not part of the API.
+    fn _rust_solve_seconds(&self, py: Python<'_>, reps: usize) -> PyResult<f64> {
+        let study = &self.study;
+        py.detach(|| {
+            let t = std::time::Instant::now();
+            for _ in 0..reps {
+                std::hint::black_box(study.solve())?;
+            }
+            Ok::<_, StudyError>(t.elapsed().as_secs_f64())
+        })
+        .map_err(|e| study_error(py, &self.study.set, e))
+    }
+
+    /// The warnings and notes of loading, one line each (`warning: …`,
+    /// `note: …`), as the command line prints them (options named as
+    /// Python's keyword arguments).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        self.notices.clone()
+    }
+
+    /// Solve Eq. (28) with `params` bound over the defaults.
+    #[pyo3(signature = (**params))]
+    fn modes(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Modes> {
+        let study = self.with(py, params)?;
+        let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
+        let notices = self.notices(&study);
+        Ok(Modes::new(study, sol, self.show_artefacts, notices))
+    }
+
+    /// Error estimates of the listed modes (|s − s_fine| / |s_fine| against
+    /// a solve with more coordinates; None where no mode matched or at the
+    /// cap), as `auxblade modes` gives.
+    #[pyo3(signature = (**params))]
+    fn error_estimates<'py>(&self, py: Python<'py>, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        let study = self.with(py, params)?;
+        let request = ModesRequest { show_artefacts: self.show_artefacts, ..ModesRequest::default() };
+        let report = py.detach(|| request.run((*study).clone())).map_err(|e| py_error(py, e))?;
+        Ok(PyArray1::from_vec(py, report.estimates.iter().map(|e| e.unwrap_or(f64::NAN)).collect()))
+    }
+
+    /// Mode `mode` (1-based, as listed) sampled at `points` stations:
+    /// x and the complex fields v, w, phi, M_eta, M_zeta, M_x.
+    #[pyo3(signature = (mode, points=50, **params))]
+    fn shapes<'py>(
+        &self,
+        py: Python<'py>,
+        mode: usize,
+        points: usize,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let m = self.modes(py, params)?;
+        let Some(md) = mode.checked_sub(1).and_then(|i| m.listed.get(i)) else {
+            let e = Error::from(RequestProblem::NoSuchMode { given: mode, listed: m.listed.len() });
+            return Err(plain_error(py, &self.study.set.name, e.to_string()));
+        };
+        if points < 2 {
+            return Err(plain_error(py, &self.study.set.name, "points: at least 2"));
+        }
+        let shape = py.detach(|| modal::shapes::shape(&m.study.model, md, points));
+        let d = PyDict::new(py);
+        d.set_item("x", PyArray1::from_slice(py, &shape.x))?;
+        for (name, _, vals) in shape.named_fields() {
+            d.set_item(name, PyArray1::from_slice(py, vals))?;
+        }
+        Ok(d)
+    }
+
+    /// A sweep over `grid` (name → values in the declared unit, first axis
+    /// outermost): the columns of the command line's CSV as arrays. With
+    /// `shard = (i, n)`, shard i of n of the grid
+    /// ([`auxblade::sweep::Grid::shard`], as `sweep --shard` solves it), its
+    /// points numbered as in the whole grid.
+    #[pyo3(signature = (grid, track=true, threads=None, count=None, shard=None, **params))]
+    #[allow(clippy::too_many_arguments)]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        grid: &Bound<'py, PyDict>,
+        track: bool,
+        threads: Option<usize>,
+        count: Option<usize>,
+        shard: Option<(usize, usize)>,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let opts = RunOptions { threads: threads.unwrap_or(0), track, count, progress: None };
+        crate::sweep::run(self, py, grid, opts, shard, params)
+    }
+
+    /// A time response (generalized-α): t, the probes, q, q̇, λ per kept step.
+    /// Without `dt`, the step the command line takes
+    /// ([`auxblade::front::response::default_step`], a note says which).
+    #[pyo3(signature = (t_end, dt=None, probes=Vec::new(), rho_inf=0.9, forcing_omega=None, mode=None, amplitude=None, q0=None, v0=None, every=1, **params))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        t_end: f64,
+        dt: Option<f64>,
+        probes: Vec<String>,
+        rho_inf: f64,
+        forcing_omega: Option<f64>,
+        mode: Option<usize>,
+        amplitude: Option<f64>,
+        q0: Option<Vec<f64>>,
+        v0: Option<Vec<f64>>,
+        every: usize,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let show_artefacts = self.show_artefacts;
+        let request = SimulateRequest { t_end, dt, rho_inf, omega: forcing_omega, start: Default::default(), every, show_artefacts };
+        let start = crate::response::StartArgs { mode, amplitude, q0, v0 };
+        crate::response::simulate(self, py, request, start, &probes, params)
+    }
+
+    /// The steady harmonic response: at forcing frequencies `omega` (rad/s),
+    /// or at harmonics k = `harmonics` of the rotor speed (periodic loads in
+    /// Ωt). Complex amplitudes of every probe and multiplier.
+    #[pyo3(signature = (omega=None, harmonics=None, probes=Vec::new(), **params))]
+    fn respond<'py>(
+        &self,
+        py: Python<'py>,
+        omega: Option<Vec<f64>>,
+        harmonics: Option<Vec<usize>>,
+        probes: Vec<String>,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        crate::response::respond(self, py, omega, harmonics, &probes, params)
+    }
+}

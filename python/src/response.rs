@@ -1,0 +1,102 @@
+//! Responses: `Model.simulate` as a [`SimulateRequest`] run by
+//! [`response::simulate`], `Model.respond` as a [`RespondRequest`], their
+//! histories and amplitudes as arrays.
+
+use crate::arrays::matrix;
+use crate::error::{plain_error, py_error, shown};
+use crate::model::Model;
+use auxblade::front::response::{ResponseProblem, DEFAULT_AMPLITUDE};
+use auxblade::front::{Notice, RespondRequest, SimulateRequest, Start};
+use auxblade::response::{self, Probe};
+use auxblade::Study;
+use numpy::PyArray1;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Every probe of `texts`, compiled for `study`.
+fn probes(py: Python<'_>, study: &Study, texts: &[String]) -> PyResult<Vec<Probe>> {
+    texts.iter().map(|t| Probe::new(study, t).map_err(|e| plain_error(py, &format!("probe `{t}`"), e.to_string()))).collect()
+}
+
+/// Where `Model.simulate` starts: in listed mode `mode`, at `q0`/`v0`
+/// (zero where not given), or at rest.
+pub(crate) struct StartArgs {
+    pub(crate) mode: Option<usize>,
+    pub(crate) amplitude: Option<f64>,
+    pub(crate) q0: Option<Vec<f64>>,
+    pub(crate) v0: Option<Vec<f64>>,
+}
+
+/// `Model.simulate`: `request` with the start of `start`, the probes of
+/// `texts` and the model's values bound over `params`.
+pub(crate) fn simulate<'py>(
+    model: &Model,
+    py: Python<'py>,
+    mut request: SimulateRequest,
+    start: StartArgs,
+    texts: &[String],
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let study = model.with_nonlinear(py, params)?;
+    let probes = probes(py, &study, texts)?;
+    let n = study.model.n();
+    request.start = match start {
+        StartArgs { mode: Some(_), q0: Some(_), .. } | StartArgs { mode: Some(_), v0: Some(_), .. } => {
+            return Err(plain_error(py, &study.set.name, "give mode= or q0=/v0=, not both"))
+        }
+        StartArgs { mode: Some(k), amplitude, .. } => Start::Mode { k, amplitude: amplitude.unwrap_or(DEFAULT_AMPLITUDE) },
+        StartArgs { q0: None, v0: None, .. } => Start::Rest,
+        StartArgs { q0, v0, .. } => Start::State { q: q0.unwrap_or_else(|| vec![0.0; n]), v: v0.unwrap_or_else(|| vec![0.0; n]) },
+    };
+    let (opts, mut notices) = py.detach(|| request.prepare(&study)).map_err(|e| py_error(py, e))?;
+    let hist = py
+        .detach(|| response::simulate(&study, &probes, &opts))
+        .map_err(|error| py_error(py, ResponseProblem::Solve { set: study.set.name.clone(), error }.into()))?;
+    notices.extend(hist.warnings.iter().map(|w| Notice::Response { set: study.set.name.clone(), warning: w.clone() }));
+    let d = PyDict::new(py);
+    d.set_item("t", PyArray1::from_slice(py, &hist.t))?;
+    for (p, v) in probes.iter().zip(&hist.probes) {
+        d.set_item(&p.name, PyArray1::from_slice(py, v))?;
+    }
+    d.set_item("q", matrix(py, &hist.q, n)?)?;
+    d.set_item("v", matrix(py, &hist.v, n)?)?;
+    d.set_item("lambda", matrix(py, &hist.lambda, study.system.n_lambda())?)?;
+    d.set_item("energy", PyArray1::from_slice(py, &hist.energy))?;
+    d.set_item("dt", hist.dt)?;
+    d.set_item("max_residual", hist.max_residual)?;
+    d.set_item("warnings", shown(&notices))?;
+    Ok(d)
+}
+
+/// `Model.respond`: at forcing frequencies `omega` or at `harmonics` of
+/// the rotor speed, one of them.
+pub(crate) fn respond<'py>(
+    model: &Model,
+    py: Python<'py>,
+    omega: Option<Vec<f64>>,
+    harmonics: Option<Vec<usize>>,
+    texts: &[String],
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let study = model.with(py, params)?;
+    let probes = probes(py, &study, texts)?;
+    let request = match (omega, harmonics) {
+        (Some(w), None) => RespondRequest::Omega(w),
+        (None, Some(ks)) => RespondRequest::Harmonics(ks),
+        _ => return Err(plain_error(py, &study.set.name, "give omega= or harmonics=, one of them")),
+    };
+    let (results, notices) = py.detach(|| request.run(&study)).map_err(|e| py_error(py, e))?;
+    let d = PyDict::new(py);
+    d.set_item("omega", PyArray1::from_vec(py, results.iter().map(|h| h.omega).collect::<Vec<_>>()))?;
+    if results.iter().any(|h| h.k.is_some()) {
+        d.set_item("k", results.iter().map(|h| h.k.unwrap_or(0)).collect::<Vec<_>>())?;
+    }
+    // The probes and multipliers as the command line writes them.
+    for (name, v) in response::harmonic::columns(&study, &probes, &results) {
+        d.set_item(name, PyArray1::from_vec(py, v))?;
+    }
+    d.set_item("q", matrix(py, results.iter().map(|h| &h.q), study.model.n())?)?;
+    d.set_item("lambda", matrix(py, results.iter().map(|h| &h.lambda), study.system.n_lambda())?)?;
+    d.set_item("warnings", shown(&notices))?;
+    Ok(d)
+}

@@ -10,7 +10,6 @@ use auxblade::study::StudyError;
 use auxblade::Error;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
-use pyo3::types::{PyList, PyTuple};
 
 pyo3::create_exception!(
     _auxblade,
@@ -28,24 +27,7 @@ pub(crate) fn input_error(py: Python<'_>, diags: Vec<Diag>) -> PyErr {
     let text: Vec<String> =
         diags.iter().map(|(f, l, c, m)| if *l == 0 { format!("{f}: {m}") } else { format!("{f}:{l}:{c}: {m}") }).collect();
     let err = InputError::new_err(text.join("\n"));
-    let list: Vec<Bound<'_, PyTuple>> = diags
-        .into_iter()
-        .filter_map(|(f, l, c, m)| {
-            PyTuple::new(
-                py,
-                [
-                    f.into_pyobject(py).ok()?.into_any(),
-                    l.into_pyobject(py).ok()?.into_any(),
-                    c.into_pyobject(py).ok()?.into_any(),
-                    m.into_pyobject(py).ok()?.into_any(),
-                ],
-            )
-            .ok()
-        })
-        .collect();
-    if let Ok(list) = PyList::new(py, list) {
-        let _ = err.value(py).setattr("diagnostics", list);
-    }
+    let _ = err.value(py).setattr("diagnostics", diags);
     err
 }
 

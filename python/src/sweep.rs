@@ -79,7 +79,11 @@ pub(crate) fn run<'py>(
     let given: Vec<(String, String)> = match params {
         Some(p) => p
             .iter()
-            .map(|(k, v)| Ok((k.extract::<String>()?, format!("{}={}", k.extract::<String>()?, v.str()?))))
+            .map(|(k, v)| {
+                let name: String = k.extract()?;
+                let text = format!("{name}={}", v.str()?);
+                Ok((name, text))
+            })
             .collect::<PyResult<_>>()?,
         None => Vec::new(),
     };

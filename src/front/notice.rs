@@ -7,6 +7,8 @@
 use crate::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
 use crate::constraints::{Origin, Quantity};
 use crate::front::dialect::{Dialect, Opt};
+use crate::modal::SolveWarning;
+use crate::model::io::ReadNote;
 use crate::response::ResponseWarning;
 use crate::study::StudyWarning;
 use auxblade_grammar::diag::fmt_g;
@@ -41,7 +43,7 @@ pub const LINTS_SHOWN: usize = 5;
 pub enum Notice {
     /// What a blade-file reader says of a file (a field dropped on request,
     /// a fact such as the torsion it invents for ElastoDyn).
-    Reader { path: PathBuf, level: Level, text: String },
+    Reader { path: PathBuf, note: ReadNote },
     /// A field asked to be ignored that no refusal of the file names.
     IgnoreUnmatched { path: PathBuf, name: String },
     /// No conditions were given: the blade file's implied root conditions
@@ -70,7 +72,7 @@ pub enum Notice {
     /// with any estimate.
     AutoNotConverged { listed: usize, tol: f64, cap: usize, last: Option<(usize, f64)> },
     /// A warning of the eigen solve ([`crate::modal::Solution::warnings`]).
-    Solve(String),
+    Solve(SolveWarning),
     /// Artefact roots of damped natural conditions that are not listed
     /// (`s` of each).
     HiddenArtefacts { roots: Vec<[f64; 2]> },
@@ -93,7 +95,14 @@ impl Notice {
     /// The notice's level.
     pub fn level(&self) -> Level {
         match self {
-            Notice::Reader { level, .. } | Notice::LintsMore { level, .. } => *level,
+            Notice::Reader { note, .. } => {
+                if note.is_warning() {
+                    Level::Warning
+                } else {
+                    Level::Note
+                }
+            }
+            Notice::LintsMore { level, .. } => *level,
             Notice::Response { set, warning } => {
                 if warning.describe(set).0 == "note" {
                     Level::Note
@@ -117,7 +126,7 @@ impl Notice {
     /// place (`FILE:LINE:COL: …`), hints in the terms of `d`.
     pub fn describe(&self, d: &dyn Dialect) -> String {
         match self {
-            Notice::Reader { path, text, .. } => format!("{}: {text}", path.display()),
+            Notice::Reader { path, note } => format!("{}: {note}", path.display()),
             Notice::IgnoreUnmatched { path, name } => format!(
                 "{}: `{}` matched no refused field of this file (the names are those the refusals give, e.g. `precone`, `tc_offst`, `BldFlDmp`)",
                 path.display(),
@@ -158,7 +167,7 @@ impl Notice {
                     d.option(Opt::Tol, Some(&format!("{tol:e}")))
                 )
             }
-            Notice::Solve(text) => text.clone(),
+            Notice::Solve(w) => w.to_string(),
             Notice::HiddenArtefacts { roots } => {
                 let roots: Vec<String> = roots
                     .iter()

@@ -10,7 +10,7 @@ use crate::error::{Error, OverrideProblem, RequestProblem};
 use crate::front::notice::{Level, Notice, LINTS_SHOWN};
 use crate::modal::{Method, Options};
 use crate::model::blade::Coordinates;
-use crate::model::io::{read_blade, BladeFormat, ReadOptions};
+use crate::model::io::{read_blade, BladeFormat, ReadNote, ReadOptions};
 use crate::model::Blade;
 use crate::study::{Study, StudyError, StudyWarning};
 use std::path::{Path, PathBuf};
@@ -119,8 +119,7 @@ pub struct LoadedBlade {
     pub notices: Vec<Notice>,
     /// The reader's warnings and notes as it gave them (a converted file
     /// keeps them as comments).
-    pub warnings: Vec<String>,
-    pub notes: Vec<String>,
+    pub notes: Vec<ReadNote>,
     /// Root conditions the file implies, as `.aux` text.
     pub root_conditions: Option<String>,
     pub inputs: Vec<PathBuf>,
@@ -134,7 +133,6 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
             blade: Blade::paper_sample(),
             format: None,
             notices: Vec::new(),
-            warnings: Vec::new(),
             notes: Vec::new(),
             root_conditions: None,
             inputs: Vec::new(),
@@ -145,7 +143,6 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
                 blade,
                 format: Some(BladeFormat::Toml),
                 notices: Vec::new(),
-                warnings: Vec::new(),
                 notes: Vec::new(),
                 root_conditions: None,
                 inputs: Vec::new(),
@@ -154,12 +151,10 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
         BladeSource::File(p) => {
             let input = read_blade(p, &ReadOptions { ignore: ignore.to_vec() })
                 .map_err(|error| Error::Blade { path: p.clone(), error: Box::new(error) })?;
-            let mut notices: Vec<Notice> = input
-                .warnings
-                .iter()
-                .map(|w| Notice::Reader { path: p.clone(), level: Level::Warning, text: w.clone() })
-                .chain(input.notes.iter().map(|n| Notice::Reader { path: p.clone(), level: Level::Note, text: n.clone() }))
-                .collect();
+            // Warnings first, then notes, each in the order read.
+            let (warnings, notes): (Vec<&ReadNote>, Vec<&ReadNote>) = input.notes.iter().partition(|n| n.is_warning());
+            let mut notices: Vec<Notice> =
+                warnings.into_iter().chain(notes).map(|n| Notice::Reader { path: p.clone(), note: n.clone() }).collect();
             // A field to ignore that matched nothing is a typo or a field of
             // another format: say so rather than accept it without a word.
             for name in ignore {
@@ -168,8 +163,7 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
                     "sc_offst" => "shear_centre_offset",
                     n => n,
                 };
-                // The reader names each field it dropped: "ignored as asked (`KEY`)".
-                let dropped = |k: &str| input.warnings.iter().any(|w| w.contains(&format!("ignored as asked (`{k}`)")));
+                let dropped = |k: &str| input.notes.iter().any(|n| n.ignored() == Some(k));
                 if !dropped(name) && !dropped(alias) {
                     notices.push(Notice::IgnoreUnmatched { path: p.clone(), name: name.clone() });
                 }
@@ -178,7 +172,6 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
                 blade: input.blade,
                 format: Some(input.format),
                 notices,
-                warnings: input.warnings,
                 notes: input.notes,
                 root_conditions: input.root_conditions,
                 inputs: input.sources,

@@ -20,7 +20,9 @@ pub mod shapes;
 pub mod solve;
 pub mod stiff;
 pub mod undamped;
+pub mod warning;
 
 pub use describe::{Family, FamilyRef, PerFamily};
 pub use error::EigenError;
 pub use solve::*;
+pub use warning::SolveWarning;

@@ -42,6 +42,7 @@ use super::pencil::{pencil, singular_family};
 use crate::constraints::assemble::System;
 use crate::modal::describe::{self, block_energies};
 pub use crate::modal::describe::{Family, FamilyRef, Kind, PerFamily};
+use crate::modal::SolveWarning;
 use crate::model::DofMap;
 use faer::{c64, Mat};
 use serde::Serialize;
@@ -160,7 +161,8 @@ pub struct Solution {
     /// Finite eigenvalues found (counting both of a pair).
     pub n_finite: usize,
     pub method: Method,
-    pub warnings: Vec<String>,
+    /// What the solve warns of ([`SolveWarning`]).
+    pub warnings: Vec<SolveWarning>,
 }
 
 /// Solve the constrained eigenproblem of `sys`; `dofs` gives the q ranges of
@@ -249,26 +251,12 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
     for m in &modes {
         if m.residual > opts.residual_warn {
-            warnings.push(format!(
-                "mode at {:.6} rad/s has a relative residual {:.1e}: do not trust it beyond {} digits",
-                m.frequency_rad_s,
-                m.residual,
-                (-m.residual.log10()).floor().max(0.0)
-            ));
+            warnings.push(SolveWarning::Residual { frequency_rad_s: m.frequency_rad_s, residual: m.residual });
         }
     }
-    let unstable: Vec<String> = modes
-        .iter()
-        .filter(|m| !m.stable && m.kind == Kind::Blade)
-        .map(|m| format!("s = {:.6e} {} {:.6e}i", m.eigenvalue[0], if m.eigenvalue[1] < 0.0 { '-' } else { '+' }, m.eigenvalue[1].abs()))
-        .map(|t| t.replace(" + 0.000000e0i", ""))
-        .collect();
+    let unstable: Vec<[f64; 2]> = modes.iter().filter(|m| !m.stable && m.kind == Kind::Blade).map(|m| m.eigenvalue).collect();
     if !unstable.is_empty() {
-        warnings.push(format!(
-            "{} mode(s) with Re s > 0: the blade is unstable at these parameters (divergence if s is real, flutter if not): {}",
-            unstable.len(),
-            unstable.join(", ")
-        ));
+        warnings.push(SolveWarning::Unstable { eigenvalues: unstable });
     }
     // Eigenvalues far below the largest are not resolved by the undamped
     // paths (they snap |s|² ≤ 1e-12 max|s|² to 0): say so rather than let a
@@ -282,18 +270,13 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     for m in modes.iter_mut().filter(|m| s_abs(m) == 0.0) {
         m.mechanism = is_mechanism(sys, &free, &m.q);
     }
-    let mechanisms: Vec<String> = modes.iter().enumerate().filter(|(_, m)| m.mechanism).map(|(i, _)| (i + 1).to_string()).collect();
+    let mechanisms: Vec<usize> = modes.iter().enumerate().filter(|(_, m)| m.mechanism).map(|(i, _)| i + 1).collect();
     if !mechanisms.is_empty() {
-        warnings.push(format!(
-            "mode(s) {} are mechanisms: s = 0 exactly, a motion of coordinates that no stiffness, spring or condition restrains: a free rigid motion of the blade or of a part of it, such as a joint with no spring at rest",
-            mechanisms.join(", ")
-        ));
+        warnings.push(SolveWarning::Mechanisms { modes: mechanisms });
     }
     let tiny = modes.iter().filter(|m| s_abs(m) <= resolution && s_abs(m) == 0.0 && !m.mechanism).count();
     if tiny > 0 && method == Method::NullSpace && undamped {
-        warnings.push(format!(
-            "{tiny} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; the pencil method works in the original coordinates and may resolve it"
-        ));
+        warnings.push(SolveWarning::BelowResolution { count: tiny, resolution });
     }
     Ok(Solution { modes, n_finite, method, warnings })
 }
@@ -347,16 +330,11 @@ fn undamped_problem(sys: &System) -> bool {
 /// What folding stiff springs back into C̃ costs: the eigenvalues s² of
 /// the folded system carry absolute errors of about 1e3·u·max C̃ᵢᵢ/Ãᵢᵢ
 /// (the bound measured for these kernels, docs/verification.md).
-fn folded_warning(sys: &System, folded: &System) -> String {
+fn folded_warning(sys: &System, folded: &System) -> SolveWarning {
     let n = sys.n();
     let scale = (0..n).filter(|&i| folded.a[(i, i)] > 0.0).map(|i| folded.c[(i, i)] / folded.a[(i, i)]).fold(0.0f64, f64::max);
     let bound = 1e3 * f64::EPSILON / 2.0 * n as f64 * scale;
-    let names: Vec<String> = sys.stiff.iter().map(|sp| format!("condition {} (k = {:e})", sp.condition + 1, sp.k)).collect();
-    format!(
-        "stiff spring(s) {}: far stiffer than the blade; with damping (or with this method) they stay in C̃, so |s|² is resolved only to about ±{bound:.1e} (rad/s)²: frequencies below {:.1e} rad/s are unreliable. The undamped solve splits stiff springs off exactly; a rigid connection is best written as a constraint (e.g. `phi = 0`)",
-        names.join(", "),
-        bound.sqrt() * 1e3
-    )
+    SolveWarning::StiffSprings { springs: sys.stiff.iter().map(|sp| (sp.condition + 1, sp.k)).collect(), bound }
 }
 
 /// The damped reduction of [`crate::modal::damped`], with q and λ of every

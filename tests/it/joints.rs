@@ -4,7 +4,7 @@
 //! shares no code with the enriched basis.
 
 use crate::common::*;
-use auxblade::modal::{Family, Options, Solution};
+use auxblade::modal::{Family, Options, Solution, SolveWarning};
 use auxblade::model::blade::Coordinates;
 use auxblade::sweep::{parse_vary, Axis, Grid, Sweep, Target};
 use auxblade::{Blade, ConstraintSet, Study};
@@ -80,7 +80,7 @@ fn free_hinge_at_rest_is_a_mechanism_reported_as_zero() {
     let first = &sol.modes[0];
     assert_eq!(first.dominant, Family::Flap);
     assert!(first.mechanism, "reported as a mechanism");
-    assert!(sol.warnings.iter().any(|w| w.contains("mode(s) 1 are mechanisms")), "{:?}", sol.warnings);
+    assert!(sol.warnings.contains(&SolveWarning::Mechanisms { modes: vec![1] }), "{:?}", sol.warnings);
     // A hinge spring, however soft, is not a mechanism.
     let soft = solve_text(&blade(0.0, 10), &format!("{CLAMPED}at x = 0.3*L: flap hinge, spring 1e-3\n"), &[]);
     assert!(soft.modes.iter().all(|m| !m.mechanism));

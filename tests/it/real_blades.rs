@@ -5,7 +5,7 @@
 
 use crate::common::*;
 use auxblade::model::blade::{BladeErrorKind, Coordinates, Sections};
-use auxblade::model::io::{read_blade, to_toml, BladeFormat, ReadOptions};
+use auxblade::model::io::{read_blade, to_toml, BladeFormat, ReadNote, ReadOptions};
 use auxblade::Blade;
 use std::path::Path;
 
@@ -44,8 +44,7 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     let ok = read_blade(&p, &ReadOptions::default()).unwrap();
     assert_eq!(ok.format, BladeFormat::BModes);
     assert!((ok.blade.precone - (-2.5f64).to_radians()).abs() < 1e-15);
-    assert!(ok.warnings.is_empty(), "{:?}", ok.warnings);
-    assert!(ok.notes.iter().any(|n| n.contains("axial stiffness")), "{:?}", ok.notes);
+    assert_eq!(ok.notes, [ReadNote::AxialUnused]);
     assert_eq!(ok.sources.len(), 2);
     // A precone with a cg offset is not: their joint terms are not derived.
     let cg = std::fs::read_to_string("tests/data/cg_twist/cg_blade.bmi").unwrap();
@@ -74,7 +73,12 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     assert_eq!(e.ignorable(), ["ixy_tip"], "{e}");
     assert_eq!(e.hint.as_deref(), Some("give 0"), "{e}");
     let ok = read_blade(&p, &ReadOptions { ignore: vec!["ixy_tip".into()] }).unwrap();
-    assert!(ok.warnings.iter().any(|w| w.contains("ixy_tip") && w.contains("0.3")), "{:?}", ok.warnings);
+    let ignored: Vec<_> = ok.notes.iter().filter(|n| n.is_warning()).collect();
+    assert!(
+        matches!(ignored[..], [ReadNote::Ignored { key, group, value: 0.3, at, .. }] if key == "ixy_tip" && group == "ixy_tip" && at.ends_with("25")),
+        "{ignored:?}"
+    );
+    assert_eq!(ok.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["ixy_tip"]);
     // The tension-centre and shear-centre offsets are modelled: read.
     let p = nrel_copy(
         &d,
@@ -191,7 +195,7 @@ fn elastodyn_main_file_reads_the_blade_it_names() {
     assert_eq!(e.ignorable(), ["BldFlDmp", "BldEdDmp"], "{e}");
     let ed = read_blade(main, &all).unwrap();
     assert_eq!(ed.format, BladeFormat::ElastoDyn);
-    assert!(ed.notes.iter().any(|n| n.contains("no torsion")), "{:?}", ed.notes);
+    assert!(ed.notes.contains(&ReadNote::InventedTorsion), "{:?}", ed.notes);
     // The same blade as the BModes file pyBmodes derived from it, except
     // AdjBlMs = 1.04536, which the BModes file leaves out; 5 printed digits.
     let bm = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ReadOptions::default()).unwrap().blade;
@@ -362,7 +366,7 @@ fn a_tip_body_with_offset_and_rotary_inertias_matches_pybmodes() {
     let input = read_blade(&p, &ReadOptions::default()).unwrap();
     let t = input.blade.tip_mass;
     assert_eq!([t.mass, t.cm_offset, t.lag_inertia, t.flap_inertia, t.pitch_inertia], [2000.0, 0.5, 3000.0, 2500.0, 800.0]);
-    assert!(input.warnings.iter().any(|w| w.contains("cm_axial as the transverse offset")), "{:?}", input.warnings);
+    assert!(input.notes.contains(&ReadNote::TipOffsets { transverse: 0.5, axial: 0.0 }), "{:?}", input.notes);
     let got = hz(&input.blade.with_coordinates(Coordinates::uniform(60)), input.root_conditions.as_deref().unwrap());
     eprintln!("tip body: {got:?}\n pyBmodes k=64: {:?}", PYBMODES_TIP_BODY[1]);
     assert_rel("tip body vs pyBmodes k = 64", &got, &PYBMODES_TIP_BODY[1], 8e-5);

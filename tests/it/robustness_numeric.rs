@@ -6,7 +6,7 @@
 //! and next to 90°, 20 coordinates per series, Ω = 0 and 1000 rpm.
 
 use crate::common::*;
-use auxblade::modal::{Family, Method, Options, Solution};
+use auxblade::modal::{Family, Method, Options, Solution, SolveWarning};
 use auxblade::model::blade::Coordinates;
 use auxblade::Blade;
 use auxblade_reference::fe::{self, FeRoot, RootSlope};
@@ -60,13 +60,13 @@ fn compare(label: &str, sol: &Solution, fe: &fe::FeSolution, family: Family, cou
     let (unresolved, want): (Modes, Modes) = all.into_iter().partition(|s| s.0.hypot(s.1) <= resolution && !matched(s));
     if !unresolved.is_empty() {
         assert!(
-            sol.warnings.iter().any(|w| w.contains("below what the solve resolves")),
+            sol.warnings.iter().any(|w| matches!(w, SolveWarning::BelowResolution { .. })),
             "{label}: FE modes {unresolved:?} are below the resolution {resolution:e} but no warning: {:?}",
             sol.warnings
         );
         eprintln!("{label}: FE modes {unresolved:?} below the resolution {resolution:.1e} rad/s, warned");
     }
-    let warned = sol.warnings.iter().any(|w| w.contains("residual"));
+    let warned = sol.warnings.iter().any(|w| matches!(w, SolveWarning::Residual { .. }));
     assert!(ours.len() >= count && want.len() >= count, "{label}: {} modes vs FE {}", ours.len(), want.len());
     let mut worst = 0.0f64;
     for i in 0..count {

@@ -7,7 +7,7 @@
 
 use crate::common::*;
 use auxblade::constraints::assemble::assemble;
-use auxblade::modal::{self, Method, Options};
+use auxblade::modal::{self, Method, Options, SolveWarning};
 use auxblade::sweep::{Axis, Grid, RunOptions, Spec, Sweep, Target};
 use auxblade::{Blade, ConstraintSet};
 use auxblade_reference::fe::{self, FeRoot, RootSlope};
@@ -152,10 +152,15 @@ fn damped_paths_keep_stiff_springs_in_c_and_say_so() {
     let sys = assemble(&m, m.omega(), &s, &s.bind(&[]).unwrap()).unwrap();
     assert_eq!(sys.stiff.len(), 1);
     let sol = modal::solve(&sys, &blocks(&m), &Options::default()).unwrap();
-    assert!(sol.warnings.iter().any(|w| w.contains("stiff spring(s) condition 1 (k = 1e15)")), "{:?}", sol.warnings);
+    assert!(
+        sol.warnings.iter().any(|w| matches!(w, SolveWarning::StiffSprings { springs, .. } if springs[..] == [(1, 1e15)])),
+        "{:?}",
+        sol.warnings
+    );
+    assert!(sol.warnings.iter().any(|w| w.to_string().contains("stiff spring(s) condition 1 (k = 1e15)")), "{:?}", sol.warnings);
     // And --method pencil on an undamped file says so too.
     let s = set("at x = 0:\n  spring 1e15 on phi\n  v' = 0\n  w' = 0\n");
     let sys = assemble(&m, m.omega(), &s, &[]).unwrap();
     let sol = modal::solve(&sys, &blocks(&m), &Options { method: Method::Pencil, ..Options::default() }).unwrap();
-    assert!(sol.warnings.iter().any(|w| w.contains("stiff spring(s)")), "{:?}", sol.warnings);
+    assert!(sol.warnings.iter().any(|w| matches!(w, SolveWarning::StiffSprings { .. })), "{:?}", sol.warnings);
 }

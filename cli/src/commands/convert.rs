@@ -13,10 +13,10 @@ pub fn run(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Re
     let input = load_blade(Some(file), ignore)?;
     let inputs = Inputs::of(&input.inputs);
     let mut source = format!("{} ({})", file.display(), input.format.map_or("auxblade TOML", |f| f.name()));
-    for w in &input.warnings {
-        source.push_str(&format!("\n# warning: {w}"));
+    for n in input.notes.iter().filter(|n| n.is_warning()) {
+        source.push_str(&format!("\n# warning: {n}"));
     }
-    for n in &input.notes {
+    for n in input.notes.iter().filter(|n| !n.is_warning()) {
         source.push_str(&format!("\n# note: {n}"));
     }
     let toml = auxblade::model::io::to_toml(&input.blade, &source);

@@ -20,9 +20,9 @@
 //! (root translation on, `phi = 0`), 4 pinned-free (`phi = 0`; `v(0) = w(0) = 0`
 //! by the basis), as pyBmodes' `_HUB_CONN_ROOT_LOCAL` locks them.
 
-use super::geometry::{self, Fault, InertiaNames, Positions, Value, AXIAL_NOTE};
+use super::geometry::{self, Fault, InertiaNames, Positions, Value};
 use super::tokens::{Lines, Token};
-use super::{not_modelled, read_text, refusals, BladeFormat, BladeInput, ReadOptions, DEFAULT_COORDINATES};
+use super::{not_modelled, read_text, refusals, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
 use std::path::Path;
 
@@ -149,7 +149,6 @@ const INERTIA_NAMES: InertiaNames = InertiaNames {
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let lines = Lines::new(src, None);
     let mut c = Cursor { lines: &lines, pos: 0 };
-    let mut warnings = Vec::new();
     let mut refused = Vec::new();
     let mut notes = Vec::new();
     c.com();
@@ -181,9 +180,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         .map_err(|f| lines.fault("radius", Some(&radius_t), f))?;
     let precone = geometry::precone(precone).map_err(|f| lines.fault("precone", Some(&pc), f))?;
     if pitch != 0.0 {
-        notes.push(format!(
-            "the pitch setting bl_thp = {pitch} deg is added to the structural and inertial twist (the section turns as a whole)"
-        ));
+        notes.push(ReadNote::PitchInTwist { key: "bl_thp", degrees: pitch, inertial: true });
     }
     let root_conditions = match hub_conn {
         1.0 => "# BModes hub_conn = 1: cantilever\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n",
@@ -215,7 +212,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             "iyy_tip" => &mut tip.flap_inertia,
             "izz_tip" => &mut tip.pitch_inertia,
             _ => {
-                not_modelled(&lines, options, &mut warnings, &mut refused, key, x, &t, "products of tip inertia are not modelled");
+                not_modelled(&lines, options, &mut notes, &mut refused, key, x, &t, "products of tip inertia are not modelled");
                 continue;
             }
         };
@@ -226,10 +223,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         };
     }
     if tip.cm_offset != 0.0 || tip.cm_axial != 0.0 {
-        warnings.push(format!(
-            "tip-mass offsets read as labelled (cm_loc = {} m transverse, cm_axial = {} m axial); BModes, as ported by pyBmodes 1.19.1, takes a blade's cm_axial as the transverse offset and ignores cm_loc",
-            tip.cm_offset, tip.cm_axial
-        ));
+        notes.push(ReadNote::TipOffsets { transverse: tip.cm_offset, axial: tip.cm_axial });
     }
     c.com();
     c.com();
@@ -356,7 +350,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         stations.push(Station { x, props });
     }
     if axial {
-        notes.push(AXIAL_NOTE.into());
+        notes.push(ReadNote::AxialUnused);
     }
     let blade = Blade {
         length,
@@ -372,7 +366,6 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     Ok(BladeInput {
         blade,
         format: BladeFormat::BModes,
-        warnings,
         notes,
         root_conditions: Some(root_conditions.to_string()),
         sources: vec![path.to_path_buf(), sp_path],

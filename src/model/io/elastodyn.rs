@@ -14,8 +14,9 @@
 //! columns give them. `BlPitch(1)` turns the whole section. The blade is
 //! cantilevered at the root.
 
-use super::geometry::{self, Positions, Value, AXIAL_NOTE};
+use super::geometry::{self, Positions, Value};
 use super::tokens::{Lines, Token};
+use super::ReadNote;
 use super::{not_modelled, read_text, refusals, BladeFormat, BladeInput, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
 use std::path::Path;
@@ -24,7 +25,6 @@ use std::path::Path;
 /// BlPitch(1), BldFile(1)) and the blade file it names.
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let lines = Lines::new(src, None);
-    let mut warnings = Vec::new();
     let mut refused = Vec::new();
     let mut notes = Vec::new();
     let get = |key: &str| -> Result<(f64, Token), BladeError> {
@@ -46,7 +46,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         .map_err(|f| lines.fault("TipRad", Some(&tt), f))?;
     let precone = geometry::precone(precone).map_err(|f| lines.fault("PreCone(1)", Some(&pc), f))?;
     if pitch != 0.0 {
-        notes.push(format!("the initial pitch BlPitch(1) = {pitch} deg is added to the structural twist (the section turns as a whole)"));
+        notes.push(ReadNote::PitchInTwist { key: "BlPitch(1)", degrees: pitch, inertial: false });
     }
     let bt = lines
         .find("BldFile(1)")
@@ -84,7 +84,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         }
         if let Some((x, t)) = worst {
             let why = "structural damping is not modelled (the blade is undamped; damping enters through conditions)";
-            not_modelled(&b, options, &mut warnings, &mut refused, base, x, &t, why);
+            not_modelled(&b, options, &mut notes, &mut refused, base, x, &t, why);
         }
     }
     for key in ["FlStTunr(1)", "FlStTunr(2)"] {
@@ -95,7 +95,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             let why =
                 "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)";
             if options.ignore.iter().any(|g| g == "FlStTunr") {
-                warnings.push(format!("`{key}` = {x} (line {}) is ignored as asked (`FlStTunr`): {why}", t.line));
+                notes.push(ReadNote::Ignored { key: key.into(), group: "FlStTunr".into(), value: x, at: format!("line {}", t.line), why });
             } else {
                 let mut e = b.error(BladeErrorKind::NotModelled, "FlStTunr", Some(&t), format!("{key} = {x}: {why}"));
                 e.hint = Some("give 1".into());
@@ -221,7 +221,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
                     "Alpha" => "bend–twist coupling is not modelled",
                     _ => "flapwise cg and elastic-axis offsets are not modelled (only the chordwise cg offset is)",
                 };
-                not_modelled(&b, options, &mut warnings, &mut refused, name, x, tok, why);
+                not_modelled(&b, options, &mut notes, &mut refused, name, x, tok, why);
             }
         }
         axial |= val("EAStff").is_some_and(|(x, _)| x != 0.0);
@@ -249,13 +249,10 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         });
     }
     if col("GJStff").is_none() {
-        notes.push(
-            "ElastoDyn blades have no torsion: GJ = 100·max(FlpStff, EdgStff) and rotary inertias 1.6e-5·m, as pyBmodes builds them, so torsion modes are placeholders"
-                .into(),
-        );
+        notes.push(ReadNote::InventedTorsion);
     }
     if axial {
-        notes.push(AXIAL_NOTE.into());
+        notes.push(ReadNote::AxialUnused);
     }
     let blade = Blade {
         length,
@@ -271,7 +268,6 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     Ok(BladeInput {
         blade,
         format: BladeFormat::ElastoDyn,
-        warnings,
         notes,
         root_conditions: Some("# ElastoDyn blades are cantilevered at the root\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n".into()),
         sources: vec![path.to_path_buf(), bpath],

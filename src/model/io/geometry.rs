@@ -24,8 +24,6 @@ use crate::model::blade::{Blade, BladeErrorKind};
 pub const PHYSICAL_RANGE: (f64, f64) = (1e-20, 1e20);
 
 /// The note for a file that gives axial stiffness.
-pub(super) const AXIAL_NOTE: &str = "axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)";
-
 /// A rule a value breaks: the reader turns it into a located
 /// [`BladeError`](crate::model::blade::BladeError) at that value.
 #[derive(Debug, Clone, PartialEq)]

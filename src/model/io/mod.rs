@@ -23,12 +23,14 @@ mod bmodes;
 mod detect;
 mod elastodyn;
 mod geometry;
+mod note;
 mod tokens;
 mod toml;
 mod write;
 
 pub use detect::detect;
 pub use geometry::PHYSICAL_RANGE;
+pub use note::ReadNote;
 pub use write::to_toml;
 
 use crate::model::blade::{Blade, BladeError, BladeErrorKind};
@@ -84,11 +86,11 @@ impl BladeFormat {
 pub struct BladeInput {
     pub blade: Blade,
     pub format: BladeFormat,
-    /// Fields dropped on request ([`ReadOptions::ignore`]): one line each.
-    pub warnings: Vec<String>,
-    /// Facts the user should know (axial stiffness unused, torsion invented
-    /// for ElastoDyn, the pitch setting folded into the twist).
-    pub notes: Vec<String>,
+    /// What the reader says of the file, in the order it read it: fields
+    /// dropped on request ([`ReadOptions::ignore`]; warnings) and facts the
+    /// user should know (axial stiffness unused, torsion invented for
+    /// ElastoDyn, the pitch setting folded into the twist; notes).
+    pub notes: Vec<ReadNote>,
     /// Root conditions the file implies (BModes `hub_conn`), as `.aux` text.
     pub root_conditions: Option<String>,
     /// Every file read, the given one first.
@@ -136,7 +138,7 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
     let mut input = match format {
         BladeFormat::Toml => {
             let blade = toml::parse(&src)?;
-            BladeInput { blade, format, warnings: Vec::new(), notes: Vec::new(), root_conditions: None, sources: vec![path.to_path_buf()] }
+            BladeInput { blade, format, notes: Vec::new(), root_conditions: None, sources: vec![path.to_path_buf()] }
         }
         BladeFormat::BModes => bmodes::read(path, &src, options)?,
         BladeFormat::ElastoDyn => elastodyn::read(path, &src, options)?,
@@ -153,19 +155,19 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
 fn not_modelled(
     lines: &Lines,
     options: &ReadOptions,
-    warnings: &mut Vec<String>,
+    notes: &mut Vec<ReadNote>,
     refused: &mut Vec<BladeError>,
     key: &str,
     value: f64,
     at: &Token,
-    why: &str,
+    why: &'static str,
 ) {
     if value == 0.0 {
         return;
     }
     if options.ignore.iter().any(|g| g == key) {
         let at = lines.file.as_ref().map_or(format!("line {}", at.line), |f| format!("{}:{}", f.display(), at.line));
-        warnings.push(format!("`{key}` = {value} ({at}) is ignored as asked (`{key}`): {why}"));
+        notes.push(ReadNote::Ignored { key: key.into(), group: key.into(), value, at, why });
         return;
     }
     let mut e = lines.error(BladeErrorKind::NotModelled, key, Some(at), format!("{value}: {why}"));

@@ -1,0 +1,71 @@
+//! What an eigen solve ([`crate::modal::solve()`]) warns of, typed: the
+//! loss of accuracy it detects and the modes a user should not read as
+//! ordinary ones.
+
+use std::fmt;
+
+/// A warning of one eigen solve.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SolveWarning {
+    /// Stiff springs (condition number from 1, k) kept in C̃ by a path that
+    /// does not split them off: |s|² is resolved only to about `bound`
+    /// ((rad/s)²), as 1e3·ε/2·n·max(C̃ᵢᵢ/Ãᵢᵢ).
+    StiffSprings { springs: Vec<(usize, f64)>, bound: f64 },
+    /// A mode (at `frequency_rad_s`) whose relative residual of Eq. (28)
+    /// exceeds the warning level.
+    Residual { frequency_rad_s: f64, residual: f64 },
+    /// Blade modes with Re s > 0 (each `[Re s, Im s]`).
+    Unstable { eigenvalues: Vec<[f64; 2]> },
+    /// Modes (listed numbers, from 1) with s = 0 exactly that move
+    /// coordinates nothing restrains.
+    Mechanisms { modes: Vec<usize> },
+    /// Modes read as s ≈ 0 below what the null-space solve resolves
+    /// (`resolution`, rad/s).
+    BelowResolution { count: usize, resolution: f64 },
+}
+
+impl fmt::Display for SolveWarning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveWarning::StiffSprings { springs, bound } => {
+                let names: Vec<String> = springs.iter().map(|(c, k)| format!("condition {c} (k = {k:e})")).collect();
+                write!(
+                    f,
+                    "stiff spring(s) {}: far stiffer than the blade; with damping (or with this method) they stay in C̃, so |s|² is resolved only to about ±{bound:.1e} (rad/s)²: frequencies below {:.1e} rad/s are unreliable. The undamped solve splits stiff springs off exactly; a rigid connection is best written as a constraint (e.g. `phi = 0`)",
+                    names.join(", "),
+                    bound.sqrt() * 1e3
+                )
+            }
+            SolveWarning::Residual { frequency_rad_s, residual } => write!(
+                f,
+                "mode at {frequency_rad_s:.6} rad/s has a relative residual {residual:.1e}: do not trust it beyond {} digits",
+                (-residual.log10()).floor().max(0.0)
+            ),
+            SolveWarning::Unstable { eigenvalues } => {
+                let list: Vec<String> = eigenvalues
+                    .iter()
+                    .map(|[re, im]| format!("s = {re:.6e} {} {:.6e}i", if *im < 0.0 { '-' } else { '+' }, im.abs()))
+                    .map(|t| t.replace(" + 0.000000e0i", ""))
+                    .collect();
+                write!(
+                    f,
+                    "{} mode(s) with Re s > 0: the blade is unstable at these parameters (divergence if s is real, flutter if not): {}",
+                    list.len(),
+                    list.join(", ")
+                )
+            }
+            SolveWarning::Mechanisms { modes } => {
+                let list: Vec<String> = modes.iter().map(usize::to_string).collect();
+                write!(
+                    f,
+                    "mode(s) {} are mechanisms: s = 0 exactly, a motion of coordinates that no stiffness, spring or condition restrains: a free rigid motion of the blade or of a part of it, such as a joint with no spring at rest",
+                    list.join(", ")
+                )
+            }
+            SolveWarning::BelowResolution { count, resolution } => write!(
+                f,
+                "{count} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; the pencil method works in the original coordinates and may resolve it"
+            ),
+        }
+    }
+}

@@ -73,9 +73,10 @@ pub enum Error {
     #[error("`{text}`: {}", override_message(name, problem))]
     Override { name: String, text: String, problem: OverrideProblem },
     /// The study could not be built or solved; `name` and `text` are the
-    /// conditions', `dependent` the origins of dependent rows.
-    #[error("{name}: {error}")]
-    Study { name: String, text: String, error: Box<StudyError>, dependent: Vec<Origin> },
+    /// conditions', `dependent` the origins of dependent rows, `at` the
+    /// sweep point it happened at (`point 3 (d3 = 90 deg, k = 1e4)`).
+    #[error("{name}: {}{error}", at.as_ref().map_or(String::new(), |a| format!("{a}: ")))]
+    Study { name: String, text: String, error: Box<StudyError>, dependent: Vec<Origin>, at: Option<String> },
     /// A request that cannot be answered as given.
     #[error("{}", request_message(problem))]
     Request { problem: RequestProblem },

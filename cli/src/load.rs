@@ -113,25 +113,26 @@ pub fn render(e: Error) -> CliError {
             user(diagnostics::render_at(&file.display().to_string(), &src, format, span, &msg, "here", hint.as_deref()))
         }
         Error::Conditions { name, text, diagnostics } => user(render_diagnostics(&name, &text, &diagnostics.0)),
-        Error::Study { name, text, error, dependent } => study_error(&name, &text, *error, &dependent),
+        Error::Study { name, text, error, dependent, at } => study_error(&name, &text, *error, &dependent, at.as_deref()),
         e => user(format!("error: {}", e.describe(&Flags))),
     }
 }
 
 /// A [`StudyError`] of the conditions `name` (text `source`).
-fn study_error(name: &str, source: &str, e: StudyError, dependent: &[auxblade::constraints::Origin]) -> CliError {
-    match e {
-        StudyError::Assemble(e) => assemble_error_at(name, source, e, None),
-        StudyError::Bind(e) => bind_error(name, &e),
-        StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, .. } => {
+fn study_error(name: &str, source: &str, e: StudyError, dependent: &[auxblade::constraints::Origin], at: Option<&str>) -> CliError {
+    match (e, at) {
+        (StudyError::Assemble(e), at) => assemble_error_at(name, source, e, at),
+        (e, Some(at)) => user(format!("error: {name}: {at}: {e}")),
+        (StudyError::Bind(e), None) => bind_error(name, &e),
+        (StudyError::Eigen { error: modal::EigenError::DependentRows { rank, rows, .. }, .. }, None) => {
             let conds: Vec<String> = dependent.iter().map(|o| format!("  {name}:{}:{}: {}", o.line, o.col, o.text)).collect();
             user(format!(
                 "error: the conditions are linearly dependent (rank {rank} of {rows} rows, tolerance 1e-10 relative):\n{}\nhelp: remove or change one of them",
                 conds.join("\n")
             ))
         }
-        StudyError::Eigen { error: error @ modal::EigenError::NoConvergence, .. } => CliError::Internal(error.to_string()),
-        e => user(format!("error: {name}: {e}")),
+        (StudyError::Eigen { error: error @ modal::EigenError::NoConvergence, .. }, None) => CliError::Internal(error.to_string()),
+        (e, None) => user(format!("error: {name}: {e}")),
     }
 }
 

@@ -4,10 +4,11 @@
 //! [`crate::commands::sweep`].
 
 use crate::error::CliError;
-use crate::load::user;
+use crate::load::render;
 use crate::output::{Inputs, Stream};
 use crate::shard::Digest;
-use auxblade::sweep::{Axis, AxisUnit, Grid, PointResult, RunError, RunOptions, Sweep, SweepError};
+use auxblade::front::sweep::point_error;
+use auxblade::sweep::{Axis, AxisUnit, Grid, PointResult, RunError, RunOptions, Sweep};
 use std::path::Path;
 
 /// The CSV header: varied names as given, then the table's columns
@@ -316,15 +317,7 @@ impl<'a> Sink<'a> {
         };
         match res.and_then(|()| flushed.map_err(RunError::Io)) {
             Ok(()) => {}
-            Err(RunError::Point(SweepError::Assemble { point, source })) => {
-                let at = point_label(full, first_point + point);
-                let set = sweep.set;
-                return fail(self, crate::load::assemble_error_at(&set.name, &set.source, source, Some(&at)));
-            }
-            Err(RunError::Point(SweepError::Eigen { point, source })) => {
-                let e = user(format!("error: {}: {}: {source}", sweep.set.name, point_label(full, first_point + point)));
-                return fail(self, e);
-            }
+            Err(RunError::Point(e)) => return fail(self, render(point_error(sweep.set, full, first_point, e))),
             // A closed pipe (`| head`) is a normal end of output.
             Err(RunError::Io(e)) => {
                 if let Some(err) = self.stream.error(e) {
@@ -355,28 +348,6 @@ impl<'a> Sink<'a> {
         }
         Ok(())
     }
-}
-
-/// `point 3 (d3 = 90 deg, k = 1e4)`: a sweep point (numbered as the CSV's
-/// `point` column) and its axis values, in the units the axes were given in.
-fn point_label(grid: &Grid, point: usize) -> String {
-    let mut idx = vec![0usize; grid.axes.len()];
-    grid.indices(point, &mut idx);
-    let values: Vec<String> = grid
-        .axes
-        .iter()
-        .zip(&idx)
-        .map(|(a, &i)| {
-            // 12 significant digits: 90 deg, not 90.00000000000001.
-            let v: f64 = format!("{:.11e}", a.unit.show(a.values[i])).parse().unwrap_or(f64::NAN);
-            match a.unit {
-                AxisUnit::Degrees => format!("{} = {v} deg", a.name),
-                AxisUnit::Rpm => format!("{} = {v} rpm", a.name),
-                AxisUnit::Si => format!("{} = {v}", a.name),
-            }
-        })
-        .collect();
-    format!("point {point} ({})", values.join(", "))
 }
 
 /// A progress bar on standard error when it is a terminal (the library

@@ -122,6 +122,13 @@ pub(crate) fn py_error(py: Python<'_>, e: Error) -> PyErr {
             };
             input_error(py, vec![(file, e.line, e.col, msg)])
         }
+        Error::Study { name, error, at: Some(at), .. } => match *error {
+            StudyError::Assemble(a) => {
+                let (l, c) = a.origin().map_or((0, 0), |o| (o.line as u32, o.col as u32));
+                input_error(py, vec![(name, l, c, format!("{at}: {}", a.message()))])
+            }
+            error => plain_error(py, &name, format!("{at}: {error}")),
+        },
         Error::Study { name, error, dependent, .. } => match *error {
             StudyError::Assemble(a) => {
                 let (l, c) = a.origin().map_or((0, 0), |o| (o.line as u32, o.col as u32));

@@ -21,10 +21,6 @@ use pyo3::prelude::*;
 use pyo3::types::{IntoPyDict, PyDict};
 use std::sync::Arc;
 
-/// The methods `method=` names, each by its [`Method::name`] (or with `_`
-/// for `-`: `null_space`).
-const METHODS: [Method; 4] = [Method::Auto, Method::Pencil, Method::NullSpace, Method::Reduced];
-
 /// Parameter values from Python (in each parameter's declared unit:
 /// degrees for `param d3 = 30 deg`, as a bare `--set d3=30` is) as SI
 /// overrides, and `rotor_speed_rpm` apart ([`resolve_overrides`]).
@@ -121,8 +117,8 @@ impl Model {
             (name, Some(text)) => Conditions::Text { name: name.unwrap_or_else(|| "<aux>".into()), text },
             (_, None) => Conditions::Implied,
         };
-        let method = METHODS.into_iter().find(|m| m.name() == method_name.replace('_', "-")).ok_or_else(|| {
-            let names = METHODS.map(Method::name).join(", ");
+        let method = Method::from_name(method_name).ok_or_else(|| {
+            let names = Method::ALL.map(Method::name).join(", ");
             plain_error(py, "method", format!("method `{method_name}`: one of {names}"))
         })?;
         // Built for every request: `simulate` solves nonlinear sets as

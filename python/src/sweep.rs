@@ -4,12 +4,12 @@
 //! `auxblade.shard` and `auxblade.merge`.
 
 use crate::arrays::Table;
-use crate::error::{input_error, plain_error, py_error, shown, study_error};
+use crate::error::{plain_error, py_error, shown, study_error};
 use crate::model::Model;
-use auxblade::front::sweep::check_set_and_varied;
+use auxblade::front::sweep::{check_set_and_varied, point_error};
 use auxblade::front::{AxisRequest, PreparedSweep, SweepRequest};
 use auxblade::sweep::table::{columns, Row, TrackOffsets};
-use auxblade::sweep::{Axis, AxisUnit, PointResult, RunError, RunOptions, Spec, Sweep, SweepError, Written};
+use auxblade::sweep::{Axis, AxisUnit, PointResult, RunError, RunOptions, Spec, Sweep, Written};
 use numpy::PyArray1;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
@@ -90,7 +90,7 @@ pub(crate) fn run<'py>(
     let varied: Vec<(String, String)> = axes.iter().map(|a| (a.name.clone(), a.name.clone())).collect();
     check_set_and_varied(&given, &varied).map_err(|e| py_error(py, e))?;
     let prepared = SweepRequest { axes, count: opts.count, shard }.prepare(&study).map_err(|e| py_error(py, e))?;
-    let PreparedSweep { grid, first_point, count, notices, .. } = prepared;
+    let PreparedSweep { full, grid, first_point, count, notices, .. } = prepared;
     let units: Vec<AxisUnit> = grid.axes.iter().map(|a| a.unit).collect();
     let names: Vec<String> = grid.axes.iter().map(Axis::column).collect();
     let mut sw = Sweep::new(&study.model, set, study.params.clone(), grid, study.options).map_err(|e| study_error(py, set, e.into()))?;
@@ -109,13 +109,7 @@ pub(crate) fn run<'py>(
     });
     if let Err(e) = res {
         return Err(match e {
-            RunError::Point(SweepError::Assemble { point, source }) => {
-                let at = source.origin().map(|o| (o.line as u32, o.col as u32)).unwrap_or((0, 0));
-                input_error(py, vec![(set.name.clone(), at.0, at.1, format!("point {}: {}", first_point + point, source.message()))])
-            }
-            RunError::Point(SweepError::Eigen { point, source }) => {
-                plain_error(py, &set.name, format!("point {}: {source}", first_point + point))
-            }
+            RunError::Point(e) => py_error(py, point_error(set, &full, first_point, e)),
             other => PyRuntimeError::new_err(other.to_string()),
         });
     }

@@ -188,3 +188,17 @@ def test_modes_table_is_the_cli_csv():
                 assert float(got) == float(text), (name, got, text)
     df = auxblade.Model(blade("paper_0rpm.toml"), aux("table1.aux")).modes(c_theta=100).to_pandas()
     assert list(df.columns) == list(t)
+
+
+def test_a_failed_sweep_point_is_labelled_alike():
+    # The library labels a failed point with its axis values
+    # (`front::sweep::point_error`); both front ends show that label.
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    args = ["sweep", "--aux", aux("outboard_hinge.aux"), "--vary", "a=list:0.2,50"]
+    p = subprocess.run([exe, *args], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 1
+    label = "point 1 (a = 50): the joint `flap hinge, spring k_h, damper c_h` at x = 373.38 is not inside the blade (0, 7.4676)"
+    assert label in p.stderr, p.stderr
+    with pytest.raises(auxblade.InputError) as e:
+        auxblade.Model(aux=aux("outboard_hinge.aux")).sweep({"a": [0.2, 50]})
+    assert e.value.diagnostics[0][1:] == (12, 3, label)

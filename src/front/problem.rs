@@ -242,7 +242,7 @@ pub fn study_error(set: &ConstraintSet, error: StudyError) -> Error {
         StudyError::Eigen { dependent, .. } => dependent.iter().map(|&c| set.conditions[c].origin.clone()).collect(),
         _ => Vec::new(),
     };
-    Error::Study { name: set.name.clone(), text: set.source.to_string(), error: Box::new(error), dependent }
+    Error::Study { name: set.name.clone(), text: set.source.to_string(), error: Box::new(error), dependent, at: None }
 }
 
 /// SI parameter values by name, and the rotor speed (rpm) if given.

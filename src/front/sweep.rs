@@ -4,10 +4,12 @@
 //! front end then runs [`crate::sweep::Sweep::run`] on the prepared grid
 //! and writes the rows ([`crate::sweep::table`]).
 
+use crate::constraints::ConstraintSet;
 use crate::error::Error;
 use crate::front::notice::Notice;
-use crate::study::Study;
-use crate::sweep::{Axis, AxisError, Grid, ShardError, Spec, Written, DEFAULT_COUNT, MAX_AXES, MAX_POINTS};
+use crate::front::problem::study_error;
+use crate::study::{Study, StudyError};
+use crate::sweep::{Axis, AxisError, Grid, ShardError, Spec, SweepError, Written, DEFAULT_COUNT, MAX_AXES, MAX_POINTS};
 
 /// One varied parameter (or `rotor_speed_rpm`), as the user gave it.
 #[derive(Debug, Clone, PartialEq)]
@@ -120,6 +122,22 @@ impl SweepRequest {
             None => None,
         };
         Ok(PreparedSweep { full, grid, first_point, count, notices })
+    }
+}
+
+/// The error of a failed sweep point of `set`: `point` is the shard's
+/// (from 0), `first_point` the shard's first in the `full` grid, so the
+/// label numbers it as the table does.
+pub fn point_error(set: &ConstraintSet, full: &Grid, first_point: usize, e: SweepError) -> Error {
+    let (point, error) = match e {
+        SweepError::Assemble { point, source } => (point, StudyError::Assemble(source)),
+        SweepError::Eigen { point, source } => (point, StudyError::Eigen { error: source, dependent: Vec::new() }),
+    };
+    match study_error(set, error) {
+        Error::Study { name, text, error, dependent, .. } => {
+            Error::Study { name, text, error, dependent, at: Some(full.point_label(first_point + point)) }
+        }
+        other => other,
     }
 }
 

@@ -65,6 +65,15 @@ pub enum Method {
 }
 
 impl Method {
+    /// Every method, in the order listed to users.
+    pub const ALL: [Method; 4] = [Method::Auto, Method::Pencil, Method::NullSpace, Method::Reduced];
+
+    /// The method named `name` ([`Method::name`], with `_` accepted for
+    /// `-`: `null_space`).
+    pub fn from_name(name: &str) -> Option<Method> {
+        Method::ALL.into_iter().find(|m| m.name() == name.replace('_', "-"))
+    }
+
     /// The name used on the command line and in JSON output.
     pub fn name(self) -> &'static str {
         match self {

@@ -210,6 +210,29 @@ impl Grid {
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
+    /// `point 3 (d3 = 90 deg, k = 1e4)`: point `p` (numbered as the
+    /// table's `point` column) and its axis values, in the units the axes
+    /// were given in, to 12 significant digits (90 deg, not
+    /// 90.00000000000001).
+    pub fn point_label(&self, p: usize) -> String {
+        let mut idx = vec![0usize; self.axes.len()];
+        self.indices(p, &mut idx);
+        let values: Vec<String> = self
+            .axes
+            .iter()
+            .zip(&idx)
+            .map(|(a, &i)| {
+                let v: f64 = format!("{:.11e}", a.unit.show(a.values[i])).parse().unwrap_or(f64::NAN);
+                match a.unit {
+                    AxisUnit::Degrees => format!("{} = {v} deg", a.name),
+                    AxisUnit::Rpm => format!("{} = {v} rpm", a.name),
+                    AxisUnit::Si => format!("{} = {v}", a.name),
+                }
+            })
+            .collect();
+        format!("point {p} ({})", values.join(", "))
+    }
+
     /// Per-axis indices of point `p`.
     pub fn indices(&self, mut p: usize, out: &mut [usize]) {
         for (k, a) in self.axes.iter().enumerate().rev() {

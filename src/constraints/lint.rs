@@ -19,6 +19,46 @@ pub enum Lint {
     RatesDiffer { constraint: Origin, load: Origin, quantity: Quantity, in_constraint: f64, in_load: f64 },
     /// A spring or damper that acts only as a load. A note.
     LoadOnly { load: Origin, quantity: Quantity, station: f64 },
+    /// A natural condition at the root or the tip whose spring or damper
+    /// term has the sign of one that pushes rather than resists, against
+    /// the right-hand resultants (M_x = GJ·φ′, M_zeta = EI·v″,
+    /// M_eta = −EI·w″). `expected` is the condition as Eq. (29) writes it
+    /// for the load's rate (`M_x - k*phi = 0` at the root). A warning.
+    SignsDisagree { constraint: Origin, load: Origin, quantity: Quantity, resultant: QuantityKind, station: f64, expected: String },
+}
+
+/// The resultant whose natural condition a spring on `q` enters, and the
+/// sign s of its definition by the field (R = s·EI·q′: +1 for M_x = GJ·φ′
+/// and M_zeta = EI·v″, −1 for M_eta = −EI·w″).
+fn partner(q: &Quantity) -> Option<(QuantityKind, f64)> {
+    use auxblade_grammar::ir::Field;
+    match (q.kind, q.x_order) {
+        (QuantityKind::Field(Field::Phi), 0) => Some((QuantityKind::MX, 1.0)),
+        (QuantityKind::Field(Field::V), 1) => Some((QuantityKind::MZeta, 1.0)),
+        (QuantityKind::Field(Field::W), 1) => Some((QuantityKind::MEta, -1.0)),
+        _ => None,
+    }
+}
+
+fn resultant_name(r: QuantityKind) -> &'static str {
+    match r {
+        QuantityKind::MX => "M_x",
+        QuantityKind::MZeta => "M_zeta",
+        _ => "M_eta",
+    }
+}
+
+/// The sign the term `rate`·Q must have against its resultant R (the
+/// ratio of their coefficients in the condition) at the root (`at_root`)
+/// or the tip. At the root the blade's section balances the spring:
+/// EI·q′(0) = k·q(0), so R = s·k·Q and the condition is R − s·k·Q = 0; at
+/// the tip the outward normal turns: R + s·k·Q = 0 (Eq. 29).
+fn expected_ratio(s: f64, rate: f64, at_root: bool) -> f64 {
+    if at_root {
+        -s * rate
+    } else {
+        s * rate
+    }
 }
 
 /// The marker that silences [`Lint::NaturalOnly`] on a line where a
@@ -75,6 +115,27 @@ pub fn two_places(set: &ConstraintSet, params: &[f64], blade: &Blade, omega: f64
             match found {
                 Some((i, (_, rate, _, load))) => {
                     matched[i] = true;
+                    let ends = (same(x, 0.0), same(x, blade.length));
+                    let resultant = partner(q).and_then(|(r, s)| {
+                        let a = c.terms.iter().zip(&k).find(|((p, _), _)| p.kind == r && p.t_order == 0 && p.side == q.side)?;
+                        Some((r, *a.1, s))
+                    });
+                    if let (Some((r, a, s)), true) = (resultant, ends.0 || ends.1) {
+                        let want = expected_ratio(s, *rate, ends.0);
+                        if a != 0.0 && (kq / a).signum() != want.signum() {
+                            let sym = if q.t_order == 1 { "c" } else { "k" };
+                            let sign = if want < 0.0 { '-' } else { '+' };
+                            out.push(Lint::SignsDisagree {
+                                constraint: c.origin.clone(),
+                                load: (*load).clone(),
+                                quantity: *q,
+                                resultant: r,
+                                station: x,
+                                expected: format!("{} {sign} {sym}*{q} = 0", resultant_name(r)),
+                            });
+                            continue;
+                        }
+                    }
                     if (rate.abs() - kq.abs()).abs() > 1e-9 * rate.abs().max(kq.abs()) {
                         out.push(Lint::RatesDiffer {
                             constraint: c.origin.clone(),

@@ -6,7 +6,8 @@
 //! against the blade with every parameter at its default.
 
 use crate::constraints::{blade_values, station_values, ConditionKind, ConstraintSet};
-use crate::front::problem::study_error;
+use crate::front::problem::{study_error, study_notices};
+use crate::front::Notice;
 use crate::front::{Dialect, Opt};
 use crate::modal::Options;
 use crate::model::Blade;
@@ -16,11 +17,12 @@ use auxblade_grammar::ir::{Field, Joint};
 use auxblade_grammar::print::{fmt_g, normalized};
 use std::fmt::Write as _;
 
-/// The report of the conditions `text` (named `name`) against `blade`, or
-/// the first error: the diagnostics of the text ([`Error::Conditions`]) or
-/// an assembly error at the defaults ([`Error::Study`]). Hints name
-/// options in `d`'s terms.
-pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Result<String, Error> {
+/// The report of the conditions `text` (named `name`) against `blade`, and
+/// the notices of the study at the defaults (the lints, a free root: what
+/// `modes` would warn of), or the first error: the diagnostics of the text
+/// ([`Error::Conditions`]) or an assembly error at the defaults
+/// ([`Error::Study`]). Hints name options in `d`'s terms.
+pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Result<(String, Vec<Notice>), Error> {
     let prog = auxblade_grammar::compile(text).map_err(|diagnostics| Error::Conditions {
         name: name.to_string(),
         text: text.to_string(),
@@ -96,10 +98,13 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
     if set.uses_time() {
         let _ = writeln!(out, "  note: loads or right-hand sides depend on t or omega: they drive `simulate` and `respond`; `modes` and `sweep` do not see them");
     }
+    let mut notices = Vec::new();
     if prog.params.iter().all(|p| p.default.is_some()) {
-        if let Err(e @ StudyError::Assemble(_)) = Study::new(blade.clone(), set.clone(), &[], Options::default()) {
-            return Err(study_error(&set, e));
+        match Study::new(blade.clone(), set.clone(), &[], Options::default()) {
+            Err(e @ StudyError::Assemble(_)) => return Err(study_error(&set, e)),
+            Ok(study) => notices = study_notices(&study),
+            Err(_) => {}
         }
     }
-    Ok(out)
+    Ok((out, notices))
 }

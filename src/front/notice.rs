@@ -5,7 +5,7 @@
 //! prints, in its own terms ([`Dialect`]).
 
 use crate::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
-use crate::constraints::{Origin, Quantity};
+use crate::constraints::{Origin, Quantity, QuantityKind};
 use crate::front::dialect::{Dialect, Opt};
 use crate::modal::SolveWarning;
 use crate::model::io::ReadNote;
@@ -250,6 +250,24 @@ fn lint_text(name: &str, l: &Lint) -> String {
                 load.line,
                 load.col,
                 fmt_g(*in_load)
+            )
+        }
+        Lint::SignsDisagree { constraint, load, quantity: q, resultant, station, expected } => {
+            let definition = match resultant {
+                QuantityKind::MX => "M_x = GJ·phi′",
+                QuantityKind::MZeta => "M_zeta = EI_lag·v″",
+                _ => "M_eta = −EI_flap·w″",
+            };
+            format!(
+                "{name}:{}:{}: `{}`: the sign of {q} disagrees with `{}` ({name}:{}:{}): with the right-hand resultants ({definition}) a {} at x = {} resists only as `{expected}` (Eq. 29); with this sign it pushes, and the frequencies are wrong",
+                constraint.line,
+                constraint.col,
+                constraint.text,
+                load.text,
+                load.line,
+                load.col,
+                what(q),
+                fmt_g(*station)
             )
         }
         Lint::LoadOnly { load: o, quantity: q, station } => {

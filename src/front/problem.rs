@@ -349,7 +349,7 @@ pub fn study_notices(study: &Study) -> Vec<Notice> {
     for lint in crate::constraints::lint::two_places(set, &study.params, &study.blade, study.system.omega) {
         let kind = match lint {
             crate::constraints::lint::Lint::NaturalOnly { .. } => 0,
-            crate::constraints::lint::Lint::RatesDiffer { .. } => 1,
+            crate::constraints::lint::Lint::RatesDiffer { .. } | crate::constraints::lint::Lint::SignsDisagree { .. } => 1,
             crate::constraints::lint::Lint::LoadOnly { .. } => 2,
         };
         shown[kind] += 1;

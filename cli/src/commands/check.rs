@@ -2,12 +2,13 @@
 //! ([`auxblade::front::check::describe`]), and every error of the files.
 
 use crate::error::CliError;
-use crate::load::{load_blade, read, render, user, Flags};
+use crate::load::{load_blade, print_notices, read, render, user, Flags};
 use std::path::{Path, PathBuf};
 
 /// `auxblade check FILE...`: every lowered condition and load, its
 /// coefficients as expressions and as values at the defaults, and every
-/// error of the files (all of them, then exit 1).
+/// error of the files (all of them, then exit 1); the warnings `modes`
+/// would give at the defaults go to stderr.
 pub fn run(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<String, CliError> {
     let blade = load_blade(blade, ignore)?.blade;
     let mut out = String::new();
@@ -15,7 +16,10 @@ pub fn run(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result
     for f in files {
         let src = read(f)?;
         match auxblade::front::check::describe(&f.display().to_string(), &src, &blade, &Flags) {
-            Ok(text) => out.push_str(&text),
+            Ok((text, notices)) => {
+                out.push_str(&text);
+                print_notices(&notices);
+            }
             Err(e) => match render(e) {
                 CliError::User(text) => errors.push_str(&text),
                 other => return Err(other),

@@ -511,3 +511,75 @@ fn a_spring_in_only_one_place_is_linted() {
         assert!(!err.contains("natural condition gives") && !err.contains("acts only as a load") && !err.contains("rates"), "{f}: {err}");
     }
 }
+
+/// A natural condition whose spring term has the wrong sign against the
+/// right-hand resultants (M_x = GJ·phi′, M_eta = −EI·w″) gives wrong
+/// frequencies with exit 0: `check` and `modes` warn. The numbers are
+/// Table 1's (114.8 rad/s, published) against what the slip gives.
+#[test]
+fn a_sign_slip_in_a_natural_condition_is_linted() {
+    let blade = "examples/blades/paper_0rpm.toml";
+    let phi = |sign: &str| format!("param k = 67787\nat x = 0:\n  v' = 0\n  w' = 0\n  spring k on phi\n  M_x {sign} k*phi = 0\n");
+    let torsion_1 = |out: &str| -> f64 {
+        let row = out
+            .lines()
+            .find(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit()) && l.contains("torsion"))
+            .expect("a torsion mode");
+        row.split_whitespace().nth(3).unwrap().parse().unwrap()
+    };
+    let slip = file("slip_phi.aux", &phi("+"));
+    let (code, out, err) = run(&["modes", "--aux", &slip, "--blade", blade]);
+    assert_eq!(code, 0, "{err}");
+    assert!((torsion_1(&out) - 149.51).abs() < 0.01, "{out}");
+    let said = "slip_phi.aux:6:3: `M_x + k*phi = 0`: the sign of phi disagrees with `spring k on phi`";
+    assert!(err.contains(said) && err.contains("resists only as `M_x - k*phi = 0`"), "{err}");
+    let (code, _, err) = run(&["check", &slip, "--blade", blade]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains(said), "check: {err}");
+    // Written as Eq. (29d): Table 1's 114.8 rad/s, and no lint.
+    let right = file("right_phi.aux", &phi("-"));
+    let (_, out, err) = run(&["modes", "--aux", &right, "--blade", blade]);
+    assert!((torsion_1(&out) - 114.8).abs() < 0.05, "{out}");
+    assert!(!err.contains("disagrees"), "{err}");
+    // The flap slope: M_eta + k*w' = 0 at the root (flap 1 at 2.0354 rad/s
+    // for k = 1e4), its slip M_eta - k*w' = 0 (2.2407) warned. A root
+    // spring is softer than a clamp (Rayleigh): at k = 67787 the right form
+    // stays below the clamped blade's flap 1, the slip passes it.
+    let w = |k: &str, sign: &str| format!("param k = {k}\nat x = 0:\n  v' = 0\n  phi = 0\n  spring k on w'\n  M_eta {sign} k*w' = 0\n");
+    let flap_1 = |out: &str| -> f64 {
+        let row =
+            out.lines().find(|l| l.trim_start().starts_with(|c: char| c.is_ascii_digit()) && l.contains("flap")).expect("a flap mode");
+        row.split_whitespace().nth(3).unwrap().parse().unwrap()
+    };
+    let clamped = file("clamped.aux", "at x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\n");
+    let (_, out_clamped, _) = run(&["modes", "--aux", &clamped, "--blade", blade]);
+    let (_, out, err) = run(&["modes", "--aux", &file("slip_w.aux", &w("1e4", "-")), "--blade", blade]);
+    assert!((flap_1(&out) - 2.2407).abs() < 1e-3, "{out}");
+    assert!(err.contains("the sign of w' disagrees") && err.contains("resists only as `M_eta + k*w' = 0`"), "{err}");
+    let (_, out, err) = run(&["modes", "--aux", &file("right_w.aux", &w("1e4", "+")), "--blade", blade]);
+    assert!((flap_1(&out) - 2.0354).abs() < 1e-3, "{out}");
+    assert!(!err.contains("disagrees"), "{err}");
+    let (_, right, _) = run(&["modes", "--aux", &file("right_w_stiff.aux", &w("67787", "+")), "--blade", blade]);
+    let (_, slip, _) = run(&["modes", "--aux", &file("slip_w_stiff.aux", &w("67787", "-")), "--blade", blade]);
+    assert!(flap_1(&right) < flap_1(&out_clamped) && flap_1(&slip) > flap_1(&out_clamped), "{right}\n{slip}\n{out_clamped}");
+    // At the tip the outward normal turns: M_eta - k*w' = 0 is the right
+    // form there, and a resisting spring can only raise flap 1 above the
+    // free tip's (Rayleigh).
+    let tip = |sign: &str| {
+        format!("param k = 1e5\nat x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\nat x = L:\n  spring k on w'\n  M_eta {sign} k*w' = 0\n")
+    };
+    let out_free = out_clamped;
+    let (_, out, err) = run(&["modes", "--aux", &file("tip_right.aux", &tip("-")), "--blade", blade]);
+    assert!(!err.contains("disagrees"), "{err}");
+    assert!(flap_1(&out) > flap_1(&out_free), "{out}\n{out_free}");
+    let (_, _, err) = run(&["modes", "--aux", &file("tip_slip.aux", &tip("+")), "--blade", blade]);
+    assert!(err.contains("the sign of w' disagrees") && err.contains("resists only as `M_eta - k*w' = 0`"), "{err}");
+    // No example file of the project trips it.
+    for f in std::fs::read_dir(crate::root().join("examples/constraints")).unwrap() {
+        let f = f.unwrap().path();
+        if f.extension().is_some_and(|e| e == "aux") {
+            let (_, _, err) = run(&["check", f.to_str().unwrap()]);
+            assert!(!err.contains("disagrees"), "{}: {err}", f.display());
+        }
+    }
+}

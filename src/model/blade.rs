@@ -48,7 +48,9 @@ pub struct SectionProps {
     #[serde(default)]
     pub tension_centre_offset: f64,
     /// e_s, shear-centre offset along the chord (m), from the reference
-    /// axis: it enters only through `e_t − e_s`, as in BModes.
+    /// axis: it enters only through `e_t − e_s`. BModes also couples lag
+    /// and torsion at rest through it, which is not modelled (the BModes
+    /// reader refuses `sc_offst` ≠ `tc_offst`; docs/blade.md).
     #[serde(default)]
     pub shear_centre_offset: f64,
 }

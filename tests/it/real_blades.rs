@@ -79,24 +79,41 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
         "{ignored:?}"
     );
     assert_eq!(ok.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["ixy_tip"]);
-    // The tension-centre and shear-centre offsets are modelled: read.
-    let p = nrel_copy(
-        &d,
-        |s| s.to_string(),
-        |s| {
-            let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
-            let row = &mut lines[9];
-            let mut cols: Vec<&str> = row.split_whitespace().collect();
-            cols[11] = "0.05";
-            cols[12] = "0.25";
-            *row = cols.join("  ");
-            lines.join("\n") + "\n"
-        },
-    );
-    let ok = read_blade(&p, &ReadOptions::default()).unwrap();
+    // The tension-centre offset is modelled: read. A shear centre at the
+    // tension centre is read too; one off it couples lag and torsion at
+    // rest in BModes, which is not modelled: refused, at its row, unless
+    // ignored (then the column is 0).
+    let offsets = |sc: &'static str, tc: &'static str| {
+        nrel_copy(
+            &d,
+            |s| s.to_string(),
+            move |s| {
+                let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
+                let row = &mut lines[9];
+                let mut cols: Vec<&str> = row.split_whitespace().collect();
+                cols[11] = sc;
+                cols[12] = tc;
+                *row = cols.join("  ");
+                lines.join("\n") + "\n"
+            },
+        )
+    };
+    let ok = read_blade(&offsets("0", "0.25"), &ReadOptions::default()).unwrap();
     let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
-    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.05, 0.25));
+    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.0, 0.25));
     assert!(ok.blade.has_tension_centre_offset());
+    let ok = read_blade(&offsets("0.05", "0.05"), &ReadOptions::default()).unwrap();
+    let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
+    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.05, 0.05));
+    let p = offsets("0.05", "0.25");
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "sc_offst", 10), "{e}");
+    assert!(e.message.contains("couples lag bending with torsion at rest"), "{e}");
+    assert_eq!((e.ignorable(), e.hint.as_deref()), (&["sc_offst".to_string()][..], Some("give 0, or the row's tc_offst")), "{e}");
+    let ok = read_blade(&p, &ReadOptions { ignore: vec!["sc_offst".into()] }).unwrap();
+    let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
+    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.0, 0.25));
+    assert_eq!(ok.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["sc_offst"]);
 }
 
 #[test]

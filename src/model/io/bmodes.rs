@@ -146,6 +146,9 @@ const INERTIA_NAMES: InertiaNames = InertiaNames {
 };
 
 /// BModes `.bmi` (blade, `beam_type = 1`) and its section-property file.
+/// Why a shear centre off the tension centre is refused.
+const SHEAR_CENTRE_WHY: &str = "a shear centre off the tension centre couples lag bending with torsion at rest in BModes (offsets from a reference axis), which is not modelled: e_s enters only the centrifugal tension term Ω²T(e_t − e_s), and lag and torsion frequencies would be off (1 % on lag 2 of BModes' CertTest Test01)";
+
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let lines = Lines::new(src, None);
     let mut c = Cursor { lines: &lines, pos: 0 };
@@ -318,6 +321,8 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     }
     let mut stations = Vec::with_capacity(n_secs);
     let mut axial = false;
+    // The first shear centre off its tension centre, and its token.
+    let mut shear_off: Option<(f64, Token)> = None;
     for (k, (v, t)) in table.iter().enumerate() {
         let prev = k.checked_sub(1).map(|p| table[p].0[0]);
         let x = positions.station(k, n_secs, v[0], prev).map_err(|f| sp.fault("sec_loc", Some(&t[0]), f))?;
@@ -347,7 +352,27 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         };
         geometry::inertia_order(props.chordwise_inertia, props.flapwise_inertia, &INERTIA_NAMES)
             .map_err(|f| sp.fault("edge_iner", Some(&t[5]), f))?;
+        let (e_s, e_t) = (props.shear_centre_offset, props.tension_centre_offset);
+        if shear_off.is_none() && e_s != 0.0 && e_s != e_t {
+            shear_off = Some((e_s, t[11].clone()));
+        }
         stations.push(Station { x, props });
+    }
+    // BModes measures every offset from a reference axis, and a shear
+    // centre off it couples lag bending with torsion at rest; the model
+    // here takes e_s only through the tension term Ω²T(e_t − e_s)
+    // (docs/blade.md). Refused rather than dropped; ignored, the column is 0.
+    if let Some((e_s, tok)) = shear_off {
+        let before = refused.len();
+        not_modelled(&sp, options, &mut notes, &mut refused, "sc_offst", e_s, &tok, SHEAR_CENTRE_WHY);
+        if let Some(e) = refused.get_mut(before) {
+            e.hint = Some("give 0, or the row's tc_offst".into());
+        }
+        if options.ignore.iter().any(|g| g == "sc_offst") {
+            for s in &mut stations {
+                s.props.shear_centre_offset = 0.0;
+            }
+        }
     }
     if axial {
         notes.push(ReadNote::AxialUnused);

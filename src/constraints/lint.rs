@@ -1,3 +1,6 @@
+//! The lints of a conditions file: the two-places lint ([`two_places`])
+//! and bare angles ([`bare_angles`]).
+//!
 //! The two-places lint. A root spring or damper must
 //! act twice to reproduce Table 1: in the energy (`spring k on Q`, C̃ = C +
 //! k s sᵀ) and through its natural condition (`M_x - k*phi = 0`, Eq. 29) as a
@@ -5,7 +8,7 @@
 //! (93 rad/s instead of 114.8 in Table 1's case) that drifts as coordinates
 //! are added; written only as a load it converges, but more slowly.
 
-use super::{blade_values, station_values, CompiledCondition, ConditionKind, ConstraintSet, Origin, Quantity, QuantityKind};
+use super::{blade_values, station_values, Coef, CompiledCondition, ConditionKind, ConstraintSet, Origin, Quantity, QuantityKind};
 use crate::model::Blade;
 
 /// What the lint found.
@@ -156,6 +159,52 @@ pub fn two_places(set: &ConstraintSet, params: &[f64], blade: &Blade, omega: f64
     for (i, (q, _, x, load)) in loads.iter().enumerate() {
         if !matched[i] {
             out.push(Lint::LoadOnly { load: (*load).clone(), quantity: *q, station: *x });
+        }
+    }
+    out
+}
+
+/// A parameter declared without a unit whose value, more than a full turn
+/// (|v| > 2π), is the argument of `sin`, `cos` or `tan`: read as radians,
+/// `param d3 = 30` in `sin(d3)` is 30 rad, where 30° was likely meant.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BareAngle {
+    /// The parameter (index into [`ConstraintSet::params`]) and its value.
+    pub param: usize,
+    pub value: f64,
+    /// The first condition or load that takes it in a trigonometric
+    /// function.
+    pub origin: Origin,
+}
+
+/// The parameters of [`BareAngle`] in `set` at values `params`, each once.
+pub fn bare_angles(set: &ConstraintSet, params: &[f64]) -> Vec<BareAngle> {
+    use auxblade_grammar::ir::{Func, Scalar};
+    use std::f64::consts::TAU;
+    fn in_trig(s: &Scalar, inside: bool, out: &mut Vec<usize>) {
+        match s {
+            Scalar::Param(i) if inside => out.push(*i),
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) => {}
+            Scalar::Neg(a) => in_trig(a, inside, out),
+            Scalar::Bin(_, a, b) => {
+                in_trig(a, inside, out);
+                in_trig(b, inside, out);
+            }
+            Scalar::Call(f, a) => in_trig(a, inside || matches!(f, Func::Sin | Func::Cos | Func::Tan), out),
+        }
+    }
+    let mut out: Vec<BareAngle> = Vec::new();
+    let coefs =
+        set.conditions.iter().flat_map(|c| c.terms.iter().map(|(_, k)| k).chain([&c.rest, &c.station]).map(move |k| (k, &c.origin)));
+    for (coef, origin) in coefs.chain(set.distributed.iter().map(|d| (&d.value, &d.origin))) {
+        let Coef::Ir(s) = coef else { continue };
+        let mut found = Vec::new();
+        in_trig(s, false, &mut found);
+        for i in found {
+            let v = params.get(i).copied().unwrap_or(f64::NAN);
+            if set.params[i].unit.is_none() && v.abs() > TAU && !out.iter().any(|b| b.param == i) {
+                out.push(BareAngle { param: i, value: v, origin: origin.clone() });
+            }
         }
     }
     out

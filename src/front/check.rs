@@ -37,10 +37,12 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
     }
     let _ =
         writeln!(out, "{name}: {} parameter(s), {n_c} constraint(s), {} load(s){joints}", prog.params.len(), set.conditions.len() - n_c);
-    for p in &prog.params {
+    for (p, spec) in prog.params.iter().zip(&set.params) {
         match p.default {
+            // In its declared unit: `param d3 = 45 deg` shows as 45 deg.
             Some(v) => {
-                let _ = writeln!(out, "  param {} = {}", p.name, fmt_g(v));
+                let unit = spec.unit_symbol().map(|u| format!(" {u}")).unwrap_or_default();
+                let _ = writeln!(out, "  param {} = {}{unit}", p.name, fmt_g(spec.show(v)));
             }
             None => {
                 let _ = writeln!(out, "  param {} (no default: bind with {})", p.name, d.option(Opt::Set, None));

@@ -57,6 +57,9 @@ pub enum Notice {
     Assembly { set: String, warning: StudyWarning, on_joint: bool },
     /// A spring or damper that does not act in both its places (Eq. 29).
     Lint { set: String, lint: Lint },
+    /// A parameter without a unit, more than a full turn, taken by a
+    /// trigonometric function ([`crate::constraints::lint::bare_angles`]).
+    BareAngle { set: String, name: String, value: f64, origin: Origin },
     /// Lints of one kind beyond the [`LINTS_SHOWN`] given.
     LintsMore { set: String, level: Level, more: usize },
     /// A rotary inertia at the free tip, where the basis carries no tip
@@ -140,6 +143,16 @@ impl Notice {
                 d.option(Opt::Linearize, None)
             ),
             Notice::Assembly { set, warning, on_joint } => warning.describe_named(set, *on_joint),
+            Notice::BareAngle { set, name, value, origin } => format!(
+                "{set}:{}:{}: `{}`: `{name}` = {} has no unit and is the argument of a trigonometric function, so it is read as {} rad ({}°); declare it `param {name} = {} deg` if degrees are meant",
+                origin.line,
+                origin.col,
+                origin.text,
+                fmt_g(*value),
+                fmt_g(*value),
+                fmt_g(value.to_degrees()),
+                fmt_g(*value)
+            ),
             Notice::Lint { set, lint } => lint_text(set, lint),
             Notice::LintsMore { set, more, .. } => format!("{set}: … and {more} more like the {LINTS_SHOWN} above"),
             Notice::SlowTipInertia { set, origin: o } => format!(

@@ -363,6 +363,10 @@ pub fn study_notices(study: &Study) -> Vec<Notice> {
             out.push(Notice::LintsMore { set: set.name.clone(), level, more: n - LINTS_SHOWN });
         }
     }
+    for b in crate::constraints::lint::bare_angles(set, &study.params) {
+        let name = set.params[b.param].name.clone();
+        out.push(Notice::BareAngle { set: set.name.clone(), name, value: b.value, origin: b.origin });
+    }
     for ci in study.slow_tip_inertias() {
         out.push(Notice::SlowTipInertia { set: set.name.clone(), origin: set.conditions[ci].origin.clone() });
     }

@@ -583,3 +583,31 @@ fn a_sign_slip_in_a_natural_condition_is_linted() {
         }
     }
 }
+
+/// A parameter without a unit used as an angle beyond a full turn is
+/// almost surely degrees read as radians: `modes` and `check` warn; `check`
+/// prints a parameter in its declared unit.
+#[test]
+fn a_bare_angle_over_a_turn_is_warned() {
+    let sincos = std::fs::read_to_string(crate::root().join("examples/constraints/delta3_sincos.aux")).unwrap();
+    assert!(sincos.contains("param d3 = 30 deg"), "{sincos}");
+    let bare = file("bare_d3.aux", &sincos.replace("param d3 = 30 deg", "param d3 = 30"));
+    let (code, _, err) = run(&["modes", "--aux", &bare, "--count", "3"]);
+    assert_eq!(code, 0, "{err}");
+    let said = "`d3` = 30 has no unit and is the argument of a trigonometric function, so it is read as 30 rad";
+    assert!(err.contains(said) && err.contains("declare it `param d3 = 30 deg`"), "{err}");
+    assert_eq!(err.matches(said).count(), 1, "once per parameter: {err}");
+    let (_, out, err) = run(&["check", &bare]);
+    assert!(err.contains(said), "{err}");
+    assert!(out.contains("  param d3 = 30\n"), "{out}");
+    // Declared in degrees, or a bare value within a turn: no warning; the
+    // declared unit is what `check` prints.
+    let (_, out, err) = run(&["check", "examples/constraints/delta3_sincos.aux"]);
+    assert!(!err.contains("no unit") && out.contains("  param d3 = 30 deg\n"), "{out}{err}");
+    let radians = file("rad_d3.aux", &sincos.replace("param d3 = 30 deg", "param d3 = 0.5"));
+    let (_, _, err) = run(&["modes", "--aux", &radians, "--count", "3"]);
+    assert!(!err.contains("no unit"), "{err}");
+    // A value set on the command line is what is judged.
+    let (_, _, err) = run(&["modes", "--aux", &radians, "--count", "3", "--set", "d3=45"]);
+    assert!(err.contains("`d3` = 45 has no unit"), "{err}");
+}

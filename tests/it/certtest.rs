@@ -1,0 +1,151 @@
+//! BModes' certification case Test01 (a non-uniform blade at 60 rpm, twist,
+//! cg offset, shear-centre offset up to 0.098 m, tension-centre offset 0):
+//! the reader's refusal of its `sc_offst`, and, with it ignored, auxblade
+//! against converged pyBmodes on the same blade with `sc_offst` zeroed.
+//!
+//! The input files are old-NWTC/BModes' `CertTest/Test01_nonunif_blade.bmi`
+//! and `CertTest/blade_sec_props.dat` (commit c8a0b485439863b1943d4c76959206658b16347f).
+//! They are not in this repository: that repository carries no licence (its
+//! licence file was removed in 22fccb1: "removed liceinse because I'm not
+//! sure that is is Apache").
+//! The tests look for the pair in `$AUXBLADE_BMODES_CERTTEST`, then in
+//! `tests/data/bmodes_certtest/`, then in `../shared/data/bmodes-certtest/`
+//! (beside the work tree, as CI lays shared/ out), and say so and pass
+//! without checking anything when none has it
+//! (tests/data/bmodes_certtest/README.md).
+
+use crate::common::*;
+use auxblade::modal::Family;
+use auxblade::model::blade::{BladeErrorKind, Coordinates, Sections};
+use auxblade::model::io::{read_blade, BladeInput, ReadNote, ReadOptions};
+use auxblade::Blade;
+use std::path::{Path, PathBuf};
+
+const BMI: &str = "Test01_nonunif_blade.bmi";
+
+/// The directory holding Test01's two files, if one does.
+fn certtest_dir() -> Option<PathBuf> {
+    let mut dirs: Vec<PathBuf> = std::env::var_os("AUXBLADE_BMODES_CERTTEST").map(PathBuf::from).into_iter().collect();
+    dirs.push(PathBuf::from("tests/data/bmodes_certtest"));
+    dirs.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/bmodes-certtest"));
+    let found = dirs.into_iter().find(|d| d.join(BMI).is_file() && d.join("blade_sec_props.dat").is_file());
+    if found.is_none() {
+        eprintln!("certtest: no {BMI} (see tests/data/bmodes_certtest/README.md): not checked");
+    }
+    found
+}
+
+fn read_ignoring_sc(dir: &Path) -> BladeInput {
+    read_blade(&dir.join(BMI), &ReadOptions { ignore: vec!["sc_offst".into()] }).unwrap()
+}
+
+/// pyBmodes 1.19.1 (`python3 -m venv /tmp/pyb && /tmp/pyb/bin/pip install
+/// pybmodes==1.19.1`; numpy 2.4.6, scipy 1.17.1, OPENBLAS_NUM_THREADS=1), run
+/// on 2026-12-23 by `tests/data/bmodes_certtest/pybmodes_certtest.py DIR` on
+/// Test01 (rot_rpm 60, hub_conn 1, precone 0). Hz, first ten modes.
+///
+/// `A`: the files as given. `B`: the same with `sc_offst` set to 0 on every
+/// row. Both on element boundaries at every one of the 21 section stations,
+/// each interval split into k = 8, 16, 32, 64 elements; pyBmodes takes
+/// midpoint properties, so h²: the ratios of successive changes are 3.2–4.2
+/// from k = 16 on, and the value is R = f32 + (f32 − f16)/3. R from k = 8,
+/// 16 differs by ≤ 4.5e-6 and f64 by ≤ 3.1e-6 (the torsion modes 6 and 9
+/// are the slowest): pyBmodes is converged to a few 1e-6.
+///
+/// On the deck's own 12 elements pyBmodes gives 1.75165, 1.94437, 4.19119,
+/// 6.34915, 8.29126, 10.24977, 14.02093, 14.53619, 18.85474, 21.60675, BModes'
+/// own `CertTest/TestFiles/Test01_nonunif_blade.out` (v3.00.00, 2008) prints
+/// 1.7517, 1.9444, 4.1912, 6.3492, 8.2913, 10.250, 14.021, 14.536, 18.855,
+/// 21.607: the same to every printed digit, so pyBmodes is BModes here.
+const PYBMODES_A: [f64; 10] =
+    [1.7791571, 2.0005508, 4.3344688, 6.5982318, 8.6594161, 10.2339002, 14.7066789, 15.3004256, 19.0812382, 22.7939686];
+/// See [`PYBMODES_A`].
+const PYBMODES_B: [f64; 10] =
+    [1.7792533, 2.0034951, 4.3345098, 6.6642187, 8.6599800, 10.2339680, 14.8668006, 15.3761268, 19.0817493, 22.7975139];
+/// `B` with its table resampled onto 32 equal sub-intervals of every station
+/// interval, every column linearly (the same script; k = 1, 2 elements per
+/// sub-interval, R = f2 + (f2 − f1)/3; 16 sub-intervals differ by ≤ 1.1e-5).
+/// pyBmodes, like BModes, interpolates a rotary inertia as I/m between
+/// stations, auxblade interpolates I: the same table is two blades to them.
+/// Resampled, pyBmodes' I is auxblade's. Only the two torsion modes (6, 9)
+/// move, by −2.2e-3 and −3.4e-3; with I ∝ m in the table (and cg offset 0,
+/// 0 rpm; not recorded here) the two codes agree on them to 6e-5 unresampled.
+const PYBMODES_B_LINEAR_I: [f64; 10] =
+    [1.7792534, 2.0034944, 4.3344943, 6.6642170, 8.6599255, 10.2112843, 14.8666293, 15.3759068, 19.0159789, 22.7947466];
+
+/// Blade modes by frequency: (Hz, torsion-dominated).
+fn modes(blade: &Blade, root: &str, n: usize) -> Vec<(f64, bool)> {
+    let set = auxblade::ConstraintSet::from_text("root.aux", root).unwrap();
+    let sol = solve(&model(blade), &set, &[]);
+    sol.modes
+        .iter()
+        .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0)
+        .take(n)
+        .map(|m| (m.frequency_hz, m.dominant == Family::Torsion))
+        .collect()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs()
+}
+
+#[test]
+fn test01_shear_centre_is_refused_and_reads_as_zero_when_ignored() {
+    let Some(dir) = certtest_dir() else { return };
+    let e = read_blade(&dir.join(BMI), &ReadOptions::default()).unwrap_err();
+    // The first row with sc_offst ≠ 0 (= −0.005, tc_offst 0).
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "sc_offst", 8), "{e}");
+    assert_eq!(e.ignorable(), ["sc_offst"], "{e}");
+    let input = read_ignoring_sc(&dir);
+    assert_eq!(input.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["sc_offst"]);
+    let Sections::Tabulated(st) = &input.blade.sections else { panic!() };
+    assert_eq!(st.len(), 21);
+    assert!(st.iter().all(|s| s.props.shear_centre_offset == 0.0 && s.props.tension_centre_offset == 0.0));
+    assert!(st.iter().any(|s| s.props.cg_offset > 0.2), "cg offset kept");
+    assert_eq!((input.blade.rotor_speed_rpm, input.blade.length, input.blade.hub_radius), (60.0, 33.25, 1.75));
+}
+
+#[test]
+fn test01_shear_centre_offset_moves_pybmodes_lag_2_by_1_percent() {
+    // Recorded numbers only: why the reader refuses rather than drops the
+    // column. Lag 2 (mode 4) and the third lag mode (7) move by 1 %.
+    let lag2 = rel(PYBMODES_A[3], PYBMODES_B[3]);
+    assert!(lag2 > 5e-3, "lag 2: {lag2:.2e}");
+    assert!(rel(PYBMODES_A[6], PYBMODES_B[6]) > 5e-3);
+    // The torsion modes are not what the offset moves.
+    assert!(rel(PYBMODES_A[5], PYBMODES_B[5]) < 1e-5 && rel(PYBMODES_A[8], PYBMODES_B[8]) < 5e-5);
+}
+
+#[test]
+fn test01_with_shear_centre_zeroed_matches_converged_pybmodes() {
+    let Some(dir) = certtest_dir() else { return };
+    let input = read_ignoring_sc(&dir);
+    let root = input.root_conditions.as_deref().unwrap();
+    // 60 per series: auxblade converges from above, slowly on this blade
+    // (its root and tip tables are steep): measured against
+    // PYBMODES_B_LINEAR_I, 2.5e-4 … 7.1e-4 at 60 (largest on lag 1 and lag
+    // 2: 7.1e-4, 6.8e-4), 0.9e-4 … 2.5e-4 at 80, 0.3e-4 … 1.1e-4 at 120.
+    // So 1e-3 at 60 and 1.5e-4 at 120.
+    for (n, tol) in [(60, 1e-3), (120, 1.5e-4)] {
+        let got = modes(&input.blade.with_coordinates(Coordinates::uniform(n)), root, 10);
+        eprintln!("Test01, sc_offst 0, {n} per series: {got:?}");
+        let hz: Vec<f64> = got.iter().map(|m| m.0).collect();
+        let torsion: Vec<usize> = (0..10).filter(|&i| got[i].1).collect();
+        assert_eq!(torsion, [5, 8], "torsion-dominated modes");
+        assert_rel(&format!("{n} per series vs pyBmodes, linear I"), &hz, &PYBMODES_B_LINEAR_I, tol);
+        // From above (a Ritz bound on the blade both model).
+        for (i, (g, w)) in hz.iter().zip(PYBMODES_B_LINEAR_I).enumerate() {
+            assert!(*g > w * (1.0 - 1e-6), "mode {}: {g} below {w}", i + 1);
+        }
+        // The bending modes against the table as given to pyBmodes, too.
+        let bending = |v: &[f64]| -> Vec<f64> { (0..10).filter(|i| !torsion.contains(i)).map(|i| v[i]).collect() };
+        assert_rel(&format!("{n} per series vs pyBmodes, bending"), &bending(&hz[..]), &bending(&PYBMODES_B[..]), tol);
+        // The torsion modes differ from it by the interpolation of I alone.
+        for i in [5, 8] {
+            let (d, want) = (hz[i] / PYBMODES_B[i] - 1.0, PYBMODES_B_LINEAR_I[i] / PYBMODES_B[i] - 1.0);
+            assert!((d - want).abs() < tol, "mode {}: {d:.2e} from pyBmodes, {want:.2e} by the interpolation", i + 1);
+        }
+        // Lag 2: off the shear-centred pyBmodes by 1 %, on the zeroed one.
+        assert!(rel(hz[3], PYBMODES_A[3]) > 9e-3 && rel(hz[3], PYBMODES_B[3]) < tol);
+    }
+}

@@ -8,11 +8,14 @@
 //! They are not in this repository: that repository carries no licence (its
 //! licence file was removed in 22fccb1: "removed liceinse because I'm not
 //! sure that is is Apache").
-//! The tests look for the pair in `$AUXBLADE_BMODES_CERTTEST`, then in
-//! `tests/data/bmodes_certtest/`, then in `../shared/data/bmodes-certtest/`
-//! (beside the work tree, as CI lays shared/ out), and say so and pass
-//! without checking anything when none has it
+//! The tests are ignored by default and run with `--ignored` where the pair
+//! is found: in `$AUXBLADE_BMODES_CERTTEST`, then `tests/data/bmodes_certtest/`,
+//! then `../shared/data/bmodes-certtest/`. Run so, they fail when none has it
 //! (tests/data/bmodes_certtest/README.md).
+//!
+//! Recorded with the numbers below: the shear-centre offset moves converged
+//! pyBmodes' lag 2 by 0.99 % (6.5982318 Hz as given, 6.6642187 Hz with
+//! `sc_offst` zeroed), which is why the reader refuses rather than drops it.
 
 use crate::common::*;
 use auxblade::modal::Family;
@@ -23,16 +26,16 @@ use std::path::{Path, PathBuf};
 
 const BMI: &str = "Test01_nonunif_blade.bmi";
 
-/// The directory holding Test01's two files, if one does.
-fn certtest_dir() -> Option<PathBuf> {
+/// Why the tests are ignored by default.
+const NEEDS: &str = "needs BModes CertTest Test01 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR and run with --ignored";
+
+/// The directory holding Test01's two files; a test run without them fails.
+fn certtest_dir() -> PathBuf {
     let mut dirs: Vec<PathBuf> = std::env::var_os("AUXBLADE_BMODES_CERTTEST").map(PathBuf::from).into_iter().collect();
     dirs.push(PathBuf::from("tests/data/bmodes_certtest"));
     dirs.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/bmodes-certtest"));
     let found = dirs.into_iter().find(|d| d.join(BMI).is_file() && d.join("blade_sec_props.dat").is_file());
-    if found.is_none() {
-        eprintln!("certtest: no {BMI} (see tests/data/bmodes_certtest/README.md): not checked");
-    }
-    found
+    found.unwrap_or_else(|| panic!("no {BMI}: {NEEDS} (tests/data/bmodes_certtest/README.md)"))
 }
 
 fn read_ignoring_sc(dir: &Path) -> BladeInput {
@@ -90,8 +93,9 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 #[test]
+#[ignore = "needs BModes CertTest Test01 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
 fn test01_shear_centre_is_refused_and_reads_as_zero_when_ignored() {
-    let Some(dir) = certtest_dir() else { return };
+    let dir = certtest_dir();
     let e = read_blade(&dir.join(BMI), &ReadOptions::default()).unwrap_err();
     // The first row with sc_offst ≠ 0 (= −0.005, tc_offst 0).
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "sc_offst", 8), "{e}");
@@ -106,19 +110,9 @@ fn test01_shear_centre_is_refused_and_reads_as_zero_when_ignored() {
 }
 
 #[test]
-fn test01_shear_centre_offset_moves_pybmodes_lag_2_by_1_percent() {
-    // Recorded numbers only: why the reader refuses rather than drops the
-    // column. Lag 2 (mode 4) and the third lag mode (7) move by 1 %.
-    let lag2 = rel(PYBMODES_A[3], PYBMODES_B[3]);
-    assert!(lag2 > 5e-3, "lag 2: {lag2:.2e}");
-    assert!(rel(PYBMODES_A[6], PYBMODES_B[6]) > 5e-3);
-    // The torsion modes are not what the offset moves.
-    assert!(rel(PYBMODES_A[5], PYBMODES_B[5]) < 1e-5 && rel(PYBMODES_A[8], PYBMODES_B[8]) < 5e-5);
-}
-
-#[test]
+#[ignore = "needs BModes CertTest Test01 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
 fn test01_with_shear_centre_zeroed_matches_converged_pybmodes() {
-    let Some(dir) = certtest_dir() else { return };
+    let dir = certtest_dir();
     let input = read_ignoring_sc(&dir);
     let root = input.root_conditions.as_deref().unwrap();
     // 60 per series: auxblade converges from above, slowly on this blade

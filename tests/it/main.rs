@@ -10,6 +10,8 @@ mod artefacts;
 #[cfg(feature = "text")]
 mod blade_model;
 #[cfg(feature = "text")]
+mod certtest;
+#[cfg(feature = "text")]
 mod common;
 #[cfg(feature = "text")]
 mod components;

@@ -7,6 +7,7 @@
 use crate::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
 use crate::constraints::{Origin, Quantity, QuantityKind};
 use crate::front::dialect::{Dialect, Opt};
+use crate::front::response::{StepFor, MIN_STEPS_PER_PERIOD};
 use crate::modal::SolveWarning;
 use crate::model::io::ReadNote;
 use crate::response::ResponseWarning;
@@ -88,6 +89,13 @@ pub enum Notice {
     EstimateFailed(String),
     /// The time step chosen when none was given: `dt` (s), `steps` of it.
     DefaultStep { dt: f64, steps: f64 },
+    /// A time step given that whole steps do not reach the end: the run
+    /// uses `dt` (s), `steps` of it.
+    StepShortened { given: f64, dt: f64, steps: f64 },
+    /// A time step (s) with fewer than
+    /// [`crate::front::response::MIN_STEPS_PER_PERIOD`] steps per `period`
+    /// (s) of a started mode or of the forcing.
+    StepCoarse { dt: f64, period: f64, what: StepFor },
     /// No load or right-hand side depends on t or omega.
     ConstantForcing { set: String },
     /// A warning or note of a response ([`ResponseWarning`]).
@@ -120,6 +128,7 @@ impl Notice {
             | Notice::DefaultCount { .. }
             | Notice::HiddenArtefacts { .. }
             | Notice::DefaultStep { .. }
+            | Notice::StepShortened { .. }
             | Notice::ConstantForcing { .. } => Level::Note,
             _ => Level::Warning,
         }
@@ -203,6 +212,37 @@ impl Notice {
                 d.option(Opt::Tol, Some("T"))
             ),
             Notice::EstimateFailed(why) => format!("no error estimate: the solve with more coordinates failed: {why}"),
+            Notice::StepShortened { given, dt, steps } => format!(
+                "time step {} s shortened to {} s, so that {steps} whole step{} reach {}",
+                num(*given),
+                num(*dt),
+                if *steps == 1.0 { "" } else { "s" },
+                d.option(Opt::TEnd, None)
+            ),
+            Notice::StepCoarse { dt, period, what } => {
+                let of = match what {
+                    StepFor::Mode { k } => format!("mode {k}, which the run starts from"),
+                    StepFor::Forcing { omega } => format!("the forcing at omega = {} rad/s", fmt_g(*omega)),
+                };
+                let ratio = if dt < period {
+                    format!("{:.1} steps per period", period / dt)
+                } else {
+                    format!("{:.1} periods", dt / period)
+                };
+                // Two significant digits, rounded down: 20 steps or more.
+                let suggest = {
+                    let x = period / 20.0;
+                    let scale = 10f64.powi(x.log10().floor() as i32 - 1);
+                    fmt_g((x / scale).floor() * scale)
+                };
+                format!(
+                    "time step {} s is {ratio} of {of} (period {} s): fewer than {} steps per period do not resolve it (the motion is damped and shifted, and may flip sign each step); give {} or shorter",
+                    num(*dt),
+                    fmt_g(*period),
+                    MIN_STEPS_PER_PERIOD,
+                    d.option(Opt::Dt, Some(&suggest))
+                )
+            }
             Notice::DefaultStep { dt, steps } => format!(
                 "time step {} s ({steps} steps; about 1/50 of the shortest period of the lowest six modes, shortened so that whole steps reach {})",
                 num(*dt),

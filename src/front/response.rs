@@ -67,6 +67,11 @@ pub const DEFAULT_AMPLITUDE: f64 = 1e-2;
 /// [`DEFAULT_STEP_MODES`] blade modes that the default step is.
 pub const DEFAULT_STEPS_PER_PERIOD: f64 = 50.0;
 
+/// Fewer steps than this per period of a started mode or of the forcing
+/// warn: the generalized-α scheme damps and shifts such a motion beyond
+/// use (at 4.6 steps per period φ flips sign each step).
+pub const MIN_STEPS_PER_PERIOD: f64 = 10.0;
+
 /// How many of the lowest blade modes the default step resolves.
 pub const DEFAULT_STEP_MODES: usize = 6;
 
@@ -84,6 +89,21 @@ pub fn default_step(study: &Study, t_end: f64) -> Result<f64, Error> {
         .fold(0.0, f64::max);
     let dt = if w > 0.0 { 2.0 * std::f64::consts::PI / w / DEFAULT_STEPS_PER_PERIOD } else { t_end / 1000.0 };
     Ok(dt.min(t_end))
+}
+
+/// What has the period a time step must resolve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum StepFor {
+    /// The listed mode (from 1) the run starts from.
+    Mode { k: usize },
+    /// The forcing frequency (rad/s) of loads in `omega`.
+    Forcing { omega: f64 },
+}
+
+/// Whether a load or right-hand side depends on time or the forcing
+/// frequency.
+fn uses_time(study: &Study) -> bool {
+    study.set.uses_time()
 }
 
 /// Whether a condition's right-hand side or a distributed load uses the
@@ -111,6 +131,11 @@ impl SimulateRequest {
         if uses_forcing(study) && self.omega.is_none() {
             return Err(ResponseProblem::NeedsOmega { set: study.set.name.clone() }.into());
         }
+        // The period a step must resolve, and what has it.
+        let mut periods: Vec<(f64, StepFor)> = Vec::new();
+        if let Some(w) = self.omega.filter(|w| *w > 0.0 && uses_time(study)) {
+            periods.push((2.0 * std::f64::consts::PI / w, StepFor::Forcing { omega: w }));
+        }
         let initial = match &self.start {
             Start::Rest => Initial::Rest,
             Start::State { q, v } => Initial::State { q: q.clone(), v: v.clone() },
@@ -123,18 +148,41 @@ impl SimulateRequest {
                     }
                     e => e,
                 })?;
+                let s = sol.modes[index].eigenvalue;
+                let w = s[0].hypot(s[1]);
+                if w > 0.0 {
+                    periods.push((2.0 * std::f64::consts::PI / w, StepFor::Mode { k: *k }));
+                }
                 Initial::Mode { index, amplitude: *amplitude }
             }
         };
+        // Whole steps reach t_end: the step run is t_end / ceil(t_end / dt)
+        // (response::simulate).
+        let run_step = |dt: f64| {
+            let steps = (self.t_end / dt - 1e-9).ceil().max(1.0);
+            (self.t_end / steps, steps)
+        };
         let dt = match self.dt {
-            Some(dt) => dt,
+            Some(dt) => {
+                let (run, steps) = run_step(dt);
+                if (run - dt).abs() > 1e-12 * dt {
+                    notices.push(Notice::StepShortened { given: dt, dt: run, steps });
+                }
+                dt
+            }
             None => {
                 let dt = default_step(study, self.t_end)?;
-                let steps = (self.t_end / dt - 1e-9).ceil().max(1.0);
-                notices.push(Notice::DefaultStep { dt: self.t_end / steps, steps });
+                let (run, steps) = run_step(dt);
+                notices.push(Notice::DefaultStep { dt: run, steps });
                 dt
             }
         };
+        let run = run_step(dt).0;
+        if let Some((period, what)) = periods.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
+            if period / run < MIN_STEPS_PER_PERIOD {
+                notices.push(Notice::StepCoarse { dt: run, period, what });
+            }
+        }
         let options = SimulateOptions {
             t_end: self.t_end,
             dt,

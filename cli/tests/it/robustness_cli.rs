@@ -611,3 +611,50 @@ fn a_bare_angle_over_a_turn_is_warned() {
     let (_, _, err) = run(&["modes", "--aux", &radians, "--count", "3", "--set", "d3=45"]);
     assert!(err.contains("`d3` = 45 has no unit"), "{err}");
 }
+
+/// A step the user gave is not changed silently, and a step too coarse for
+/// the mode a run starts from is warned (4.6 periods of it per step here).
+#[test]
+fn a_changed_or_coarse_time_step_is_said() {
+    let base = [
+        "simulate",
+        "--aux",
+        "examples/constraints/table1.aux",
+        "--blade",
+        "examples/blades/paper_0rpm.toml",
+        "--set",
+        "c_theta=100",
+        "--t-end",
+        "1",
+        "--initial",
+        "mode=5,amplitude=0.01",
+    ];
+    let with = |dt: &str| {
+        let mut a = base.to_vec();
+        a.extend(["--dt", dt]);
+        run(&a)
+    };
+    let (code, _, err) = with("0.3");
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("note: time step 0.3 s shortened to 0.25 s, so that 4 whole steps reach --t-end"), "{err}");
+    assert!(
+        err.contains("warning: time step 0.25 s is 4.6 periods of mode 5, which the run starts from (period 0.054566 s)")
+            && err.contains("give --dt 0.0027 or shorter"),
+        "{err}"
+    );
+    let (_, _, err) = with("0.01");
+    assert!(!err.contains("shortened") && err.contains("time step 0.01 s is 5.5 steps per period of mode 5"), "{err}");
+    // 25 steps a period, dividing t_end: nothing to say.
+    let (_, _, err) = with("0.002");
+    assert!(!err.contains("time step"), "{err}");
+    // The forcing's period too.
+    let forced = ["simulate", "--aux", "examples/constraints/tip_force.aux", "--omega", "100", "--t-end", "0.2", "--dt"];
+    let (_, _, err) = run(&[&forced[..], &["0.02"]].concat());
+    assert!(
+        err.contains("time step 0.02 s is 3.1 steps per period of the forcing at omega = 100 rad/s (period 0.062832 s)")
+            && err.contains("give --dt 0.0031 or shorter"),
+        "{err}"
+    );
+    let (_, _, err) = run(&[&forced[..], &["0.002"]].concat());
+    assert!(!err.contains("steps per period"), "{err}");
+}

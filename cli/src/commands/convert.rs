@@ -8,7 +8,8 @@ use crate::output::{write_output, Inputs};
 use std::path::Path;
 
 /// `auxblade convert FILE --out blade.toml`: the blade as TOML with
-/// comments, and its root conditions (if the format implies any) as `.aux`.
+/// comments, and its root conditions (if the format implies any) as `.aux`:
+/// at `--aux`, else beside `--out` (`blade.aux`) when no file is there.
 pub fn run(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Result<String, CliError> {
     let input = load_blade(Some(file), ignore)?;
     let inputs = Inputs::of(&input.inputs);
@@ -24,6 +25,14 @@ pub fn run(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Re
     let aux_path = aux.map(Path::to_path_buf).unwrap_or_else(|| out.with_extension("aux"));
     if input.root_conditions.is_some() && aux_path == out {
         return Err(user(format!("error: --aux {} is the same file as --out", aux_path.display())));
+    }
+    // A path derived from --out is written only when nothing is there: the
+    // user named the TOML, not this file (as `init` never overwrites).
+    if input.root_conditions.is_some() && aux.is_none() && aux_path.exists() {
+        return Err(user(format!(
+            "error: `{}` exists: convert writes the root conditions the file implies beside --out only when nothing is there; name their file with --aux FILE",
+            aux_path.display()
+        )));
     }
     // Both or neither: a directory that is not there fails before either
     // file is written.

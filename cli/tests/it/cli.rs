@@ -1009,6 +1009,17 @@ fn real_blade_files_through_the_binary() {
     let (code, out, err) = run(&["convert", b, "--out", dir.join("n.toml").to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("n.toml") && dir.join("n.aux").exists());
+    // The derived .aux is never written over a file there: --aux names it.
+    std::fs::write(dir.join("keep.aux"), "at x = 0:\n  phi = 0\n").unwrap();
+    let (code, _, err) = run(&["convert", b, "--out", dir.join("keep.toml").to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("keep.aux` exists") && err.contains("--aux FILE"), "{err}");
+    assert_eq!(std::fs::read_to_string(dir.join("keep.aux")).unwrap(), "at x = 0:\n  phi = 0\n");
+    assert!(!dir.join("keep.toml").exists(), "nothing written");
+    let named = dir.join("named.aux");
+    let (code, _, err) = run(&["convert", b, "--out", dir.join("keep.toml").to_str().unwrap(), "--aux", named.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(named.exists() && dir.join("keep.toml").exists());
     // And what it wrote reads back to the same first mode.
     let (code, out, err) = run(&[
         "modes",

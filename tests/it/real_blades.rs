@@ -391,3 +391,48 @@ fn a_tip_body_with_offset_and_rotary_inertias_matches_pybmodes() {
     // side its refinement goes.
     assert!(got[3] < PYBMODES_TIP_BODY[1][3] && PYBMODES_TIP_BODY[1][3] < PYBMODES_TIP_BODY[0][3]);
 }
+
+/// Every number of two blades, in the order serialized, with its path.
+fn numbers(b: &Blade) -> Vec<(String, f64)> {
+    fn walk(v: &toml::Value, at: String, out: &mut Vec<(String, f64)>) {
+        match v {
+            toml::Value::Float(x) => out.push((at, *x)),
+            toml::Value::Integer(i) => out.push((at, *i as f64)),
+            toml::Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| walk(x, format!("{at}[{i}]"), out)),
+            toml::Value::Table(t) => t.iter().for_each(|(k, x)| walk(x, format!("{at}.{k}"), out)),
+            _ => {}
+        }
+    }
+    let mut out = Vec::new();
+    walk(&toml::Value::try_from(b).unwrap(), String::new(), &mut out);
+    out
+}
+
+/// `convert`'s TOML reads back as the blade it was written from, for both
+/// file formats, every property to 1e-12; detection goes by structure, not
+/// by the source format that the TOML's comments name.
+#[test]
+fn converted_blades_read_back_to_1e_12() {
+    let d = scratch("round_trip");
+    let ed = ReadOptions { ignore: vec!["BldFlDmp".into(), "BldEdDmp".into()] };
+    for (file, options) in [
+        ("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", ReadOptions::default()),
+        ("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat", ed),
+        ("tests/data/iea15/05_iea15_monopile_blade.bmi", ReadOptions::default()),
+    ] {
+        let input = read_blade(Path::new(file), &options).unwrap();
+        let text = to_toml(&input.blade, &format!("{file} ({})", input.format.name()));
+        assert!(text.lines().next().unwrap().contains(input.format.name()), "the comment names the source format");
+        let p = d.join("back.toml");
+        std::fs::write(&p, &text).unwrap();
+        let back = read_blade(&p, &ReadOptions::default()).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(back.format, BladeFormat::Toml, "{file}");
+        let (a, b) = (numbers(&input.blade), numbers(&back.blade));
+        assert_eq!(a.len(), b.len(), "{file}");
+        assert!(a.len() > 100, "{file}: {} numbers", a.len());
+        for ((pa, x), (pb, y)) in a.iter().zip(&b) {
+            assert_eq!(pa, pb, "{file}");
+            assert!((x - y).abs() <= 1e-12 * x.abs().max(y.abs()), "{file}: {pa}: {x} read back as {y}");
+        }
+    }
+}

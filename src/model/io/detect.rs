@@ -1,7 +1,10 @@
 //! Which format a blade file is, from its text alone (an extension is never
-//! trusted): BModes and ElastoDyn files are told apart by the labels beside
-//! their values (the second token of a line) and by their header lines;
-//! any other text is taken for auxblade's TOML.
+//! trusted), by structure and never by words in comments: text that parses
+//! as a TOML table is auxblade's TOML (a converted file names its source
+//! format in its comments); BModes and ElastoDyn files are told apart by
+//! the labels beside their values (the second token of a line) and by
+//! their header lines; any other text is taken for TOML, whose reader then
+//! says what is wrong.
 
 use super::BladeFormat;
 
@@ -19,8 +22,11 @@ const ELASTODYN_BLADE_LABELS: [&str; 2] = ["NBlInpSt", "BlFract"];
 /// The format of a blade file's text: ElastoDyn and BModes are told apart
 /// by their labels, everything else is taken for TOML.
 pub fn detect(src: &str) -> BladeFormat {
+    if src.parse::<toml::Table>().is_ok_and(|t| !t.is_empty()) {
+        return BladeFormat::Toml;
+    }
     let has_label = |label: &str| src.lines().any(|l| l.split_whitespace().nth(1).is_some_and(|t| t.trim_end_matches(':') == label));
-    let first = src.lines().find(|l| !l.trim().is_empty()).unwrap_or("").to_ascii_uppercase();
+    let first = src.lines().find(|l| !l.trim().is_empty() && !l.trim_start().starts_with('#')).unwrap_or("").to_ascii_uppercase();
     // Any one of a format's own labels, or its header line: a file with a
     // line missing is still told apart (and then gets that format's error).
     if BMODES_LABELS.iter().any(|l| has_label(l)) || first.contains("MAIN INPUT FILE") {

@@ -67,11 +67,21 @@ impl Inputs {
     /// An output that would replace an input of this run is bad input
     /// (exit 1), caught before anything is written: `convert m.bmi --out
     /// m.bmi` and `sweep --out blade.toml` would overwrite their own inputs.
+    /// A read-only file (no write permission bit, or none for this user)
+    /// is not replaced either, as `cp` would not (exit 3).
     fn refuse(&self, target: &Target) -> Result<(), CliError> {
         let p = match target {
             Target::Stdout => return Ok(()),
             Target::Direct(p) | Target::InPlace(p) | Target::Replace(p) => p,
         };
+        if let Ok(m) = std::fs::metadata(p) {
+            let denied = m.permissions().readonly()
+                || (m.is_file() && OpenOptions::new().write(true).open(p).is_err_and(|e| e.kind() == ErrorKind::PermissionDenied));
+            if denied {
+                let source = std::io::Error::new(ErrorKind::PermissionDenied, "the file is read-only: not replaced");
+                return Err(io_error(target, source));
+            }
+        }
         let real = std::fs::canonicalize(p).unwrap_or_else(|_| p.clone());
         if self.canonical.contains(&real) {
             return Err(CliError::User(format!(

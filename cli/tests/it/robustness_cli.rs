@@ -658,3 +658,27 @@ fn a_changed_or_coarse_time_step_is_said() {
     let (_, _, err) = run(&[&forced[..], &["0.002"]].concat());
     assert!(!err.contains("steps per period"), "{err}");
 }
+
+/// A read-only output file is not replaced (as `cp` would not), by any
+/// command, whoever runs it; its content and mode stay.
+#[test]
+#[cfg(unix)]
+fn a_read_only_output_is_not_replaced() {
+    use std::os::unix::fs::PermissionsExt;
+    let ro = dir().join("ro.csv");
+    std::fs::write(&ro, "keep\n").unwrap();
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o444)).unwrap();
+    let out = ro.to_str().unwrap();
+    for args in [
+        vec!["sweep", "--aux", "examples/constraints/articulated.aux", "--vary", "k_beta=list:1,2", "--out", out],
+        vec!["sweep", "--aux", "examples/constraints/articulated.aux", "--vary", "k_beta=list:1,2", "--format", "json", "--out", out],
+        vec!["respond", "--aux", "examples/constraints/tip_force.aux", "--omega", "list:0", "--out", out],
+    ] {
+        let (code, _, err) = run(&args);
+        assert_eq!(code, 3, "{args:?}: {err}");
+        assert!(err.contains("ro.csv`: the file is read-only: not replaced"), "{args:?}: {err}");
+        assert_eq!(std::fs::read_to_string(&ro).unwrap(), "keep\n");
+        assert_eq!(std::fs::metadata(&ro).unwrap().permissions().mode() & 0o777, 0o444);
+    }
+    std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o644)).unwrap();
+}

@@ -17,6 +17,13 @@ fn main() {
         let at = info.location().map(|l| format!(" at {}:{}", l.file(), l.line())).unwrap_or_default();
         eprintln!("error: internal error{at}; please report it with the input that caused it");
     }));
+    // Ctrl-C or SIGTERM: no temporary file left behind, and said (exit 130,
+    // the shell's code for SIGINT).
+    let _ = ctrlc::set_handler(|| {
+        auxblade_cli::output::on_interrupt();
+        eprintln!("error: interrupted");
+        std::process::exit(130);
+    });
     // Usage errors are user-input errors (exit 1); --help/--version exit 0.
     let cli = match auxblade_cli::args::Cli::try_parse() {
         Ok(cli) => cli,

@@ -15,12 +15,40 @@
 //! A failure is [`CliError::Io`] (exit code 3): it names the path and
 //! leaves no temporary file behind. A file rewritten in place is left
 //! empty, never half written. A closed pipe (`| head`) is a normal end of
-//! output, not an error.
+//! output, not an error. On SIGINT or SIGTERM the temporary files in
+//! flight are removed ([`on_interrupt`]): the one process-wide state of the
+//! command line, since a signal handler has no other way to reach them.
 
 use crate::error::CliError;
 use std::fs::{File, OpenOptions};
 use std::io::{ErrorKind, Write};
 use std::path::{Path, PathBuf};
+
+/// Temporary files being written, removed by [`on_interrupt`].
+static IN_FLIGHT: std::sync::Mutex<Vec<PathBuf>> = std::sync::Mutex::new(Vec::new());
+
+fn in_flight(add: Option<&Path>, remove: Option<&Path>) {
+    if let Ok(mut v) = IN_FLIGHT.lock() {
+        if let Some(p) = remove {
+            v.retain(|q| q != p);
+        }
+        if let Some(p) = add {
+            v.push(p.to_path_buf());
+        }
+    }
+}
+
+/// Remove every temporary file in flight (what Ctrl-C on a sweep into
+/// `--out FILE` would leave): the target keeps its old content, a file
+/// streamed into directly its complete rows. Called from the signal
+/// handler, which then exits with 130.
+pub fn on_interrupt() {
+    if let Ok(v) = IN_FLIGHT.lock() {
+        for p in v.iter() {
+            let _ = std::fs::remove_file(p);
+        }
+    }
+}
 
 /// The files a command read (blade, section-property, `.aux`, initial
 /// state, shards), canonical: no output may be written over one of them.
@@ -204,6 +232,7 @@ pub fn write_with(target: &Target, inputs: &Inputs, fill: impl FnOnce(&mut dyn W
             let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("out");
             let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
             let perms = std::fs::metadata(p).ok().map(|m| m.permissions());
+            in_flight(Some(&tmp), None);
             let res = (|| {
                 let mut f = File::create(&tmp)?;
                 fill(&mut f)?;
@@ -214,6 +243,7 @@ pub fn write_with(target: &Target, inputs: &Inputs, fill: impl FnOnce(&mut dyn W
                 drop(f);
                 std::fs::rename(&tmp, p)
             })();
+            in_flight(None, Some(&tmp));
             res.map_err(|e| {
                 let _ = std::fs::remove_file(&tmp);
                 io_error(target, e)
@@ -243,7 +273,8 @@ impl Drop for Stream {
     /// An unfinished atomic stream leaves no temporary file.
     fn drop(&mut self) {
         if let Some((tmp, _)) = self.rename.take() {
-            let _ = std::fs::remove_file(tmp);
+            let _ = std::fs::remove_file(&tmp);
+            in_flight(None, Some(&tmp));
         }
     }
 }
@@ -295,7 +326,9 @@ impl Stream {
         let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
         let perms = std::fs::metadata(p).ok().map(|m| m.permissions());
         let f = File::create(&tmp).map_err(|e| io_error(&target, e))?;
+        in_flight(Some(&tmp), None);
         let fail = |e| {
+            in_flight(None, Some(&tmp));
             let _ = std::fs::remove_file(&tmp);
             io_error(&target, e)
         };
@@ -314,7 +347,9 @@ impl Stream {
             return self.error(e).map_or(Ok(()), Err);
         }
         if let Some((tmp, to)) = self.rename.take() {
-            if let Err(e) = std::fs::rename(&tmp, &to) {
+            let renamed = std::fs::rename(&tmp, &to);
+            in_flight(None, Some(&tmp));
+            if let Err(e) = renamed {
                 let _ = std::fs::remove_file(&tmp);
                 return Err(io_error(&self.target, e));
             }

@@ -682,3 +682,34 @@ fn a_read_only_output_is_not_replaced() {
     }
     std::fs::set_permissions(&ro, std::fs::Permissions::from_mode(0o644)).unwrap();
 }
+
+/// Ctrl-C (SIGINT) on a sweep into an existing file: exit 130, "interrupted",
+/// the file keeps its old content, and no temporary file is left beside it.
+#[test]
+#[cfg(unix)]
+fn an_interrupted_sweep_leaves_no_temporary_file() {
+    let d = dir().join("interrupt");
+    std::fs::create_dir_all(&d).unwrap();
+    let keep = d.join("keep.csv");
+    std::fs::write(&keep, "old\n").unwrap();
+    let aux = crate::root().join("examples/constraints/articulated.aux");
+    let child = Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .args(["sweep", "--aux", aux.to_str().unwrap(), "--vary", "k_beta=log:1:1e9:2000000", "--out", keep.to_str().unwrap()])
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let temporary = || std::fs::read_dir(&d).unwrap().flatten().any(|e| e.file_name().to_string_lossy().starts_with(".keep.csv.tmp"));
+    // Signalled once its temporary file exists.
+    let start = std::time::Instant::now();
+    while !temporary() && start.elapsed() < std::time::Duration::from_secs(60) {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    assert!(temporary(), "the sweep never started writing");
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(130));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("error: interrupted"));
+    assert!(!temporary(), "a temporary file is left");
+    assert_eq!(std::fs::read_to_string(&keep).unwrap(), "old\n");
+}

@@ -144,8 +144,8 @@ pub enum Command {
         /// Mode index as printed by `modes` (1-based).
         #[arg(long, value_parser = at_least(1))]
         mode: usize,
-        /// Stations along the span, root and tip included (at least 2).
-        #[arg(long, default_value_t = 51, value_parser = at_least(2))]
+        /// Stations along the span, root and tip included (2 to 100001).
+        #[arg(long, default_value_t = 51, value_parser = between(2, auxblade::modal::shapes::MAX_POINTS))]
         points: usize,
         /// Output format: `csv` or `json`.
         #[arg(long, default_value = "csv", value_parser = data_format)]
@@ -366,6 +366,15 @@ fn at_least(min: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send
         Ok(n) if n >= min => Ok(n),
         Ok(n) => Err(format!("{n} is less than {min}")),
         Err(_) => Err(format!("`{s}` is not a whole number")),
+    }
+}
+
+/// A whole number in `min..=max` (`--points 100000000` would exhaust
+/// memory).
+fn between(min: usize, max: usize) -> impl Fn(&str) -> Result<usize, String> + Clone + Send + Sync + 'static {
+    move |s: &str| match at_least(min)(s)? {
+        n if n <= max => Ok(n),
+        n => Err(format!("{n} is more than {max}")),
     }
 }
 

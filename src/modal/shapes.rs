@@ -127,11 +127,16 @@ impl Shape {
     }
 }
 
-/// Sample `mode` at `points` (≥ 2) evenly spaced stations, plus both sides
+/// The most stations a shape is sampled at: a mode shape is smooth, and
+/// 100 001 stations (about 30 MB of columns) resolve any basis this model
+/// builds; more only exhausts memory.
+pub const MAX_POINTS: usize = 100_001;
+
+/// Sample `mode` at `points` (2 to [`MAX_POINTS`]) evenly spaced stations, plus both sides
 /// of every joint (the same x twice, inboard then outboard: a jump of phi at
 /// a pitch joint shows as two values at one x).
 pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
-    let points = points.max(2);
+    let points = points.clamp(2, MAX_POINTS);
     let n = model.n();
     let l = model.blade().length;
     let mut row = vec![0.0; n];

@@ -713,3 +713,14 @@ fn an_interrupted_sweep_leaves_no_temporary_file() {
     assert!(!temporary(), "a temporary file is left");
     assert_eq!(std::fs::read_to_string(&keep).unwrap(), "old\n");
 }
+
+/// Sizes that would exhaust memory are refused up front, with the bound.
+#[test]
+fn shapes_points_are_bounded() {
+    let (code, _, err) = run(&["shapes", "--aux", "examples/constraints/table1.aux", "--mode", "1", "--points", "100000000"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("invalid value '100000000' for '--points <POINTS>': 100000000 is more than 100001"), "{err}");
+    let (code, out, err) = run(&["shapes", "--aux", "examples/constraints/table1.aux", "--mode", "1", "--points", "3"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(out.lines().count(), 4, "{out}");
+}

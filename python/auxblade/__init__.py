@@ -24,39 +24,73 @@ results back together with unique track ids, as ``auxblade merge`` does.
 
 from __future__ import annotations
 
-import functools
-import json
-import os
-from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Union
+# Imported under private names (and the annotations' types for type
+# checkers only, as strings): the public namespace is the API, `__all__`.
+import functools as _functools
+import json as _json
+import os as _os
+import typing as _typing
+from collections import abc as _abc
 
-import numpy as np
+import numpy as _np
 
 from . import _auxblade
 from ._auxblade import InputError, Modes
+
+if _typing.TYPE_CHECKING:
+    import os
+    from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Union
+
+del annotations  # the name the `__future__` import binds; the feature stays
 
 __all__ = ["Model", "Modes", "SweepResult", "InputError", "run_case", "shard", "merge", "__version__"]
 __version__ = _auxblade.__version__
 
 
+def _is_path_like_word(text: str) -> bool:
+    """Whether ``text`` can only be a file name: one word (no whitespace, no
+    ``:`` or ``=``, not a ``#`` comment), which no statement of the
+    conditions' grammar is."""
+    return bool(text) and not text.startswith("#") and not any(c.isspace() or c in ":=" for c in text)
+
 
 def _aux_source(aux: Union[str, os.PathLike, None]):
     """(name, text) of ``aux``: a path (an ``os.PathLike``, or a string naming
-    an existing file or ending in ``.aux``) is read; any other string is the
-    conditions' text."""
+    an existing file, ending in ``.aux``, or of one word) is read; any other
+    string is the conditions' text."""
     if aux is None:
         return None, None
-    if isinstance(aux, os.PathLike) or (isinstance(aux, str) and "\n" not in aux and (aux.endswith(".aux") or os.path.isfile(aux))):
-        path = os.fspath(aux)
+    if isinstance(aux, _os.PathLike) or (
+        isinstance(aux, str) and "\n" not in aux and (aux.endswith(".aux") or _os.path.isfile(aux) or _is_path_like_word(aux))
+    ):
+        path = _os.fspath(aux)
         try:
             with open(path, encoding="utf-8") as f:
                 return path, f.read()
         except OSError as e:
-            err = InputError(f"{path}: cannot read the conditions: {e.strerror}")
-            err.diagnostics = [(path, 0, 0, f"cannot read the conditions: {e.strerror}")]
+            why = f"cannot read the conditions: {e.strerror}"
+            if isinstance(aux, str) and not aux.endswith(".aux") and _is_path_like_word(aux):
+                why += " (one word is taken as a file name: conditions' text has statements such as `at x = 0:`)"
+            err = InputError(f"{path}: {why}")
+            err.diagnostics = [(path, 0, 0, why)]
             raise err from None
     if isinstance(aux, str):
         return "<aux>", aux
     raise TypeError(f"aux: expected the conditions' text or a path, got {type(aux).__name__}")
+
+
+def _probes(probes: Union[str, Iterable[str]]) -> list:
+    """``probes`` as a list of probe strings: one string (``"w@x=L"``) or an
+    iterable of them; anything else is a ``TypeError`` naming ``probes``."""
+    if isinstance(probes, str):
+        return [probes]
+    if isinstance(probes, (bytes, bytearray, _abc.Mapping)) or not isinstance(probes, _abc.Iterable):
+        raise TypeError(f'probes: expected a probe such as "w@x=L" or a list of them, got {type(probes).__name__}')
+    out = list(probes)
+    for p in out:
+        if not isinstance(p, str):
+            raise TypeError(f'probes: expected a probe such as "w@x=L" or a list of them, got {type(p).__name__} in the list')
+    return out
 
 
 class Model(_auxblade.Model):
@@ -69,9 +103,12 @@ class Model(_auxblade.Model):
         ``.dat``; told apart by content), a dict of the TOML blade format,
         or None for the paper's sample blade.
     aux:
-        The conditions: their text, or a path to an ``.aux`` file. May be
-        None when the blade file implies root conditions (BModes
-        ``hub_conn``, ElastoDyn's cantilever).
+        The conditions: their text, or a path (an ``os.PathLike``, or a
+        string naming an existing file, ending in ``.aux``, or of one word:
+        no whitespace, ``:`` or ``=``; a missing one is an
+        :class:`InputError` saying so). May be None when the blade file
+        implies root conditions (BModes ``hub_conn``, ElastoDyn's
+        cantilever).
     ignore:
         Blade-file fields given but not modelled to drop with a warning
         (``precone``, ``BldFlDmp``), as ``--ignore`` does.
@@ -99,10 +136,10 @@ class Model(_auxblade.Model):
         coordinates: Optional[int] = None,
     ):
         blade_path = blade_json = None
-        if isinstance(blade, Mapping):
-            blade_json = _json(blade)
+        if isinstance(blade, _abc.Mapping):
+            blade_json = _blade_json(blade)
         elif blade is not None:
-            blade_path = os.fspath(blade)
+            blade_path = _os.fspath(blade)
         aux_name, aux_text = _aux_source(aux)
         args = (blade_path, blade_json, aux_name, aux_text, list(ignore), bool(linearize), str(method), bool(show_artefacts), coordinates)
         obj = super().__new__(cls, *args)
@@ -138,9 +175,44 @@ class Model(_auxblade.Model):
         point (default: 12, as the CLI). The GIL is released while it runs."""
         if shard is not None:
             shard = (int(shard[0]), int(shard[1]))
-        g = {str(k): np.asarray(v, dtype=float).ravel().tolist() for k, v in grid.items()}
+        g = {str(k): _np.asarray(v, dtype=float).ravel().tolist() for k, v in grid.items()}
         raw = super().sweep(g, track, threads, count, shard, **params)
         return SweepResult._from_raw(raw)
+
+    def simulate(
+        self,
+        t_end: float,
+        dt: Optional[float] = None,
+        probes: Union[str, Iterable[str]] = (),
+        rho_inf: float = 0.9,
+        forcing_omega: Optional[float] = None,
+        mode: Optional[int] = None,
+        amplitude: Optional[float] = None,
+        q0: Optional[Sequence[float]] = None,
+        v0: Optional[Sequence[float]] = None,
+        every: int = 1,
+        **params: float,
+    ) -> Dict[str, Any]:
+        """The generalized-α time response of ``auxblade simulate``: ``t``,
+        one array per probe (``probes``: one probe such as ``"phi@x=L"`` or a
+        list of them), ``q``, ``v``, ``lambda``, ``energy``, ``dt``,
+        ``max_residual`` and ``warnings``. Without ``dt``, the command line's
+        default step (a note says which)."""
+        return super().simulate(t_end, dt, _probes(probes), rho_inf, forcing_omega, mode, amplitude, q0, v0, every, **params)
+
+    def respond(
+        self,
+        omega: Optional[Sequence[float]] = None,
+        harmonics: Optional[Sequence[int]] = None,
+        probes: Union[str, Iterable[str]] = (),
+        **params: float,
+    ) -> Dict[str, Any]:
+        """The steady harmonic response of ``auxblade respond``, at forcing
+        frequencies ``omega`` (rad/s) or at ``harmonics`` of the rotor speed:
+        ``omega`` (and ``k``), one complex array per probe (``probes``: one
+        probe such as ``"w@x=L"`` or a list of them) and per multiplier,
+        ``q``, ``lambda`` and ``warnings``."""
+        return super().respond(omega, harmonics, _probes(probes), **params)
 
 
 def _rebuild(cls, args):
@@ -149,16 +221,16 @@ def _rebuild(cls, args):
     return obj
 
 
-def _json(d: Mapping[str, Any]) -> str:
+def _blade_json(d: Mapping[str, Any]) -> str:
     """A blade dict as JSON, which the Rust side turns into the TOML blade
     format, so that the blade reader's own checks and messages apply."""
-    return json.dumps(d, default=_plain, allow_nan=False)
+    return _json.dumps(d, default=_plain, allow_nan=False)
 
 
 def _plain(x: Any) -> Any:
-    if isinstance(x, np.ndarray):
+    if isinstance(x, _np.ndarray):
         return x.tolist()
-    if isinstance(x, np.generic):
+    if isinstance(x, _np.generic):
         return x.item()
     raise TypeError(f"blade: {type(x).__name__} is not a number, string, list or table")
 
@@ -186,7 +258,7 @@ class SweepResult(dict):
         warnings = raw.pop("__warnings__", [])
         # Name columns come as codes into their values.
         for name, values in raw.pop("__names__").items():
-            raw[name] = np.array(values)[raw[name]] if values else np.array([], dtype=str)
+            raw[name] = _np.array(values)[raw[name]] if values else _np.array([], dtype=str)
         r = _sweep_result(raw, int(points), int(first))
         r.warnings = list(warnings)
         return r
@@ -217,7 +289,7 @@ def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, list
     other axes whole, exactly as ``auxblade sweep --shard I/N`` splits. Every
     shard holds whole lines of the inner axes, so its tracking along them is
     complete."""
-    items = [(str(k), np.asarray(v, dtype=float).ravel().tolist()) for k, v in grid.items()]
+    items = [(str(k), _np.asarray(v, dtype=float).ravel().tolist()) for k, v in grid.items()]
     if not items:
         raise InputError("shard: the grid has no axes")
     start, end = _auxblade.shard_range(len(items[0][1]), int(i), int(n), items[0][0])
@@ -226,9 +298,9 @@ def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, list
     return out
 
 
-@functools.lru_cache(maxsize=8)
+@_functools.lru_cache(maxsize=8)
 def _cached_model(key: str) -> Model:
-    spec = json.loads(key)
+    spec = _json.loads(key)
     return Model(
         blade=spec.get("blade"),
         aux=spec.get("aux"),
@@ -257,7 +329,7 @@ def run_case(spec: Mapping[str, Any]) -> Dict[str, Any]:
     ``fractions``. The model is built once per process for repeated specs.
     """
     spec = dict(spec)
-    key = json.dumps({k: spec[k] for k in _MODEL_KEYS if k in spec}, sort_keys=True, default=_plain)
+    key = _json.dumps({k: spec[k] for k in _MODEL_KEYS if k in spec}, sort_keys=True, default=_plain)
     m = _cached_model(key)
     params = dict(spec.get("params", {}))
     if "grid" not in spec:
@@ -266,10 +338,10 @@ def run_case(spec: Mapping[str, Any]) -> Dict[str, Any]:
             "eigenvalues": modes.eigenvalues,
             "frequency_hz": modes.frequency_hz,
             "damping_ratio": modes.damping_ratio,
-            "dominant": np.array(modes.dominant),
+            "dominant": _np.array(modes.dominant),
             "fractions": modes.fractions,
         }
-    grid = {str(k): np.asarray(v, dtype=float).ravel().tolist() for k, v in spec["grid"].items()}
+    grid = {str(k): _np.asarray(v, dtype=float).ravel().tolist() for k, v in spec["grid"].items()}
     sh = spec.get("shard")
     sh = None if sh is None else (int(sh[0]), int(sh[1]))
     raw = _auxblade.Model.sweep(m, grid, spec.get("track", True), spec.get("threads"), spec.get("count"), sh, **params)
@@ -299,11 +371,11 @@ def merge(results: Sequence[Mapping[str, Any]]) -> SweepResult:
         points = int(r["points"] if "points" in r else getattr(r, "points", 0))
         for k in keys:
             if k == "point":
-                out[k].append(np.asarray(r[k]) - first + next_point)
+                out[k].append(_np.asarray(r[k]) - first + next_point)
             elif k != "track":
-                out[k].append(np.asarray(r[k]))
+                out[k].append(_np.asarray(r[k]))
         next_point += points
     # The track renumbering of `auxblade merge`, from the library.
-    tracks = _auxblade.renumber_tracks([np.asarray(r["track"], dtype=np.int64).tolist() for r in results])
-    out["track"] = [np.asarray(t, dtype=np.int64) for t in tracks]
-    return _sweep_result({k: np.concatenate(v) for k, v in out.items()}, next_point, 0)
+    tracks = _auxblade.renumber_tracks([_np.asarray(r["track"], dtype=_np.int64).tolist() for r in results])
+    out["track"] = [_np.asarray(t, dtype=_np.int64) for t in tracks]
+    return _sweep_result({k: _np.concatenate(v) for k, v in out.items()}, next_point, 0)

@@ -124,7 +124,7 @@ class Model:
         self,
         t_end: float,
         dt: Optional[float] = ...,
-        probes: Sequence[str] = ...,
+        probes: Union[str, Sequence[str]] = ...,
         rho_inf: float = ...,
         forcing_omega: Optional[float] = ...,
         mode: Optional[int] = ...,
@@ -141,7 +141,7 @@ class Model:
         self,
         omega: Optional[Sequence[float]] = ...,
         harmonics: Optional[Sequence[int]] = ...,
-        probes: Sequence[str] = ...,
+        probes: Union[str, Sequence[str]] = ...,
         **params: float,
     ) -> Dict[str, Any]:
         """omega (and k), complex amplitudes per probe and per multiplier, q, lambda, warnings."""

@@ -257,6 +257,18 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             Some(m)
         })
         .collect();
+    // Eigenvalues far below the largest blade root are not resolved: the
+    // undamped paths snap |s|² ≤ 1e-12 max|s|² to 0, and the damped and
+    // pencil paths leave rounding there (+4.4e-8 for the zero root of a
+    // free damped root hinge, which would read as a divergence). Those are
+    // read as s = 0 on every path, and judged alike below.
+    let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
+    // Judged against the soft modes when stiff springs were split off.
+    let resolution =
+        1e-6 * kernel_scale.map_or_else(|| modes.iter().filter(|m| m.kind == Kind::Blade).map(s_abs).fold(0.0, f64::max), f64::sqrt);
+    for m in modes.iter_mut().filter(|m| m.kind == Kind::Blade && s_abs(m) > 0.0 && s_abs(m) <= resolution) {
+        *m = describe(sys, dofs, c64::new(0.0, 0.0), std::mem::take(&mut m.q), std::mem::take(&mut m.lambda));
+    }
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
     for m in &modes {
         if m.residual > opts.residual_warn {
@@ -267,14 +279,9 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     if !unstable.is_empty() {
         warnings.push(SolveWarning::Unstable { eigenvalues: unstable });
     }
-    // Eigenvalues far below the largest are not resolved by the undamped
-    // paths (they snap |s|² ≤ 1e-12 max|s|² to 0): say so rather than let a
-    // nearly free motion pass for a free one.
-    let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
-    // Judged against the soft modes when stiff springs were split off.
-    let resolution = 1e-6 * kernel_scale.map_or_else(|| modes.iter().map(s_abs).fold(0.0, f64::max), f64::sqrt);
-    // Those read as 0: the graded solve may keep modes below the standard
-    // resolution, resolved.
+    // Roots read as 0 (the graded solve may keep modes below the standard
+    // resolution, resolved): a mechanism, or a nearly free motion that
+    // must not pass for a free one.
     let free = free_coordinates(sys);
     for m in modes.iter_mut().filter(|m| s_abs(m) == 0.0) {
         m.mechanism = is_mechanism(sys, &free, &m.q);
@@ -284,8 +291,8 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         warnings.push(SolveWarning::Mechanisms { modes: mechanisms });
     }
     let tiny = modes.iter().filter(|m| s_abs(m) <= resolution && s_abs(m) == 0.0 && !m.mechanism).count();
-    if tiny > 0 && method == Method::NullSpace && undamped {
-        warnings.push(SolveWarning::BelowResolution { count: tiny, resolution });
+    if tiny > 0 {
+        warnings.push(SolveWarning::BelowResolution { count: tiny, resolution, pencil_may_resolve: method != Method::Pencil });
     }
     Ok(Solution { modes, n_finite, method, warnings })
 }
@@ -296,12 +303,14 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
 /// spring at rest, the root slope of a free root at rest.
 pub fn free_coordinates(sys: &System) -> Vec<usize> {
     let n = sys.n();
+    // At s = 0 the velocity terms vanish (B̃ s q, R2 s q): a damper does not
+    // restrain a constant displacement, so only C̃, R1 and stiff springs
+    // count.
     (0..n)
         .filter(|&k| {
             (0..n).all(|j| sys.c[(k, j)] == 0.0)
-                && (0..sys.n_lambda()).all(|i| sys.r1[(i, k)] == 0.0 && sys.r2[(i, k)] == 0.0)
+                && (0..sys.n_lambda()).all(|i| sys.r1[(i, k)] == 0.0)
                 && sys.stiff.iter().all(|sp| sp.s[k] == 0.0)
-                && (0..n).all(|j| sys.b[(k, j)] == 0.0)
         })
         .collect()
 }

@@ -19,9 +19,10 @@ pub enum SolveWarning {
     /// Modes (listed numbers, from 1) with s = 0 exactly that move
     /// coordinates nothing restrains.
     Mechanisms { modes: Vec<usize> },
-    /// Modes read as s ≈ 0 below what the null-space solve resolves
-    /// (`resolution`, rad/s).
-    BelowResolution { count: usize, resolution: f64 },
+    /// Modes read as s ≈ 0 below what the solve resolves (`resolution`,
+    /// rad/s); `pencil_may_resolve` when another path than the pencil
+    /// solved them.
+    BelowResolution { count: usize, resolution: f64, pencil_may_resolve: bool },
 }
 
 impl fmt::Display for SolveWarning {
@@ -62,9 +63,10 @@ impl fmt::Display for SolveWarning {
                     list.join(", ")
                 )
             }
-            SolveWarning::BelowResolution { count, resolution } => write!(
+            SolveWarning::BelowResolution { count, resolution, pencil_may_resolve } => write!(
                 f,
-                "{count} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s; the pencil method works in the original coordinates and may resolve it"
+                "{count} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s{}",
+                if *pencil_may_resolve { "; the pencil method works in the original coordinates and may resolve it" } else { "" }
             ),
         }
     }

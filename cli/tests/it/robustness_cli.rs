@@ -724,3 +724,32 @@ fn shapes_points_are_bounded() {
     assert_eq!(code, 0, "{err}");
     assert_eq!(out.lines().count(), 4, "{out}");
 }
+
+/// A free joint at rest is a mechanism with or without a damper on it (a
+/// damper does not restrain a constant rotation), and the rounding the
+/// damped solve leaves in a zero root never reads as an instability.
+#[test]
+fn a_zero_root_reads_alike_with_and_without_damping() {
+    let hinge =
+        ["modes", "--aux", "examples/constraints/outboard_hinge.aux", "--set", "rotor_speed_rpm=0", "--set", "k_h=0", "--count", "3"];
+    for (c, k) in [("c_h=0", 1), ("c_h=50", 2)] {
+        let (code, out, err) = run(&[&hinge[..], &["--set", c]].concat());
+        assert_eq!(code, 0, "{err}");
+        assert!(err.contains(&format!("warning: mode(s) {k} are mechanisms: s = 0 exactly")), "{c}: {err}");
+        let row = out.lines().find(|l| l.trim_start().starts_with(&format!("{k} "))).unwrap();
+        assert!(row.contains(" 0.000000e0        0.0000 "), "{c}: {row}");
+    }
+    // The damped decay of the hinged part beside it: s = -c/J, real.
+    let (_, out, _) = run(&[&hinge[..], &["--set", "c_h=50"]].concat());
+    assert!(out.lines().any(|l| l.trim_start().starts_with("1 ") && l.contains("1.000e0  flap")), "{out}");
+    // A free damped root hinge at zero offset, rotating: its zero root is
+    // not resolved apart from 0 (the undamped solve says so too), and is
+    // never a divergence.
+    let lag = |damper: &str| file(&format!("lag{}.aux", damper.len()), &format!("at x = 0:\n{damper}  w' = 0\n  phi = 0\n"));
+    for aux in [lag("  damper 100 on v'\n  M_zeta - 100*dot(v') = 0\n"), lag("  M_zeta = 0\n")] {
+        let (code, out, err) = run(&["modes", "--aux", &aux, "--count", "3"]);
+        assert_eq!(code, 0, "{err}");
+        assert!(!out.contains("UNSTABLE") && !err.contains("Re s > 0"), "{out}{err}");
+        assert!(err.contains("1 mode(s) with |s| ≤ 9.2e-4 rad/s are below what the solve resolves"), "{err}");
+    }
+}

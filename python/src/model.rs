@@ -229,8 +229,9 @@ impl Model {
             let e = Error::from(RequestProblem::NoSuchMode { given: mode, listed: m.listed.len() });
             return Err(plain_error(py, &self.study.set.name, e.to_string()));
         };
-        if points < 2 {
-            return Err(plain_error(py, &self.study.set.name, "points: at least 2"));
+        if !(2..=modal::shapes::MAX_POINTS).contains(&points) {
+            let max = modal::shapes::MAX_POINTS;
+            return Err(plain_error(py, &self.study.set.name, format!("points = {points}: from 2 to {max}")));
         }
         let shape = py.detach(|| modal::shapes::shape(&m.study.model, md, points));
         let d = PyDict::new(py);

@@ -108,3 +108,13 @@ def test_sweep_kind_column_equals_the_cli_with_show_artefacts(cli):
     assert "artefact" in ref["kind"]
     assert np.array_equal(r["frequency_hz"], np.array([float(x) for x in ref["frequency_hz"]]))
     assert r.to_pandas()["kind"].tolist() == ref["kind"]
+
+
+def test_shape_points_are_bounded():
+    # As `auxblade shapes --points`: 2 to 100001 (modal::shapes::MAX_POINTS).
+    m = auxblade.Model(aux=aux("table1.aux"))
+    with pytest.raises(auxblade.InputError, match=r"points = 100000000: from 2 to 100001"):
+        m.shapes(1, points=100_000_000)
+    with pytest.raises(auxblade.InputError, match=r"points = 1: from 2 to 100001"):
+        m.shapes(1, points=1)
+    assert len(m.shapes(1, points=3)["x"]) == 3

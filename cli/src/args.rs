@@ -236,6 +236,15 @@ pub enum Command {
         /// Bode plot of the probes, natural frequencies marked (SVG or PNG).
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Coordinates per series (1..=120), or `auto`: grow the series until
+        /// every mode up to 1.5 times the highest frequency asked has an
+        /// error estimate below --tol. Default: the blade file's counts, with
+        /// a warning when that band is not resolved.
+        #[arg(long, value_parser = parse_coordinates)]
+        coordinates: Option<CoordinatesArg>,
+        /// The relative error the band's modes must meet (default 1e-4).
+        #[arg(long, value_parser = positive_f64)]
+        tol: Option<f64>,
     },
 }
 

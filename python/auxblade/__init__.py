@@ -205,14 +205,18 @@ class Model(_auxblade.Model):
         omega: Optional[Sequence[float]] = None,
         harmonics: Optional[Sequence[int]] = None,
         probes: Union[str, Iterable[str]] = (),
+        coordinates: Union[None, int, str] = None,
+        tol: Optional[float] = None,
         **params: float,
     ) -> Dict[str, Any]:
         """The steady harmonic response of ``auxblade respond``, at forcing
         frequencies ``omega`` (rad/s) or at ``harmonics`` of the rotor speed:
         ``omega`` (and ``k``), one complex array per probe (``probes``: one
         probe such as ``"w@x=L"`` or a list of them) and per multiplier,
-        ``q``, ``lambda`` and ``warnings``."""
-        return super().respond(omega, harmonics, _probes(probes), **params)
+        ``q``, ``lambda`` and ``warnings``. ``coordinates`` (per series, or
+        ``"auto"``: grow the series until the band's modes and the response
+        meet ``tol``, default 1e-4) as ``auxblade respond --coordinates``."""
+        return super().respond(omega, harmonics, _probes(probes), coordinates, tol, **params)
 
 
 def _rebuild(cls, args):

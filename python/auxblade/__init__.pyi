@@ -142,6 +142,8 @@ class Model:
         omega: Optional[Sequence[float]] = ...,
         harmonics: Optional[Sequence[int]] = ...,
         probes: Union[str, Sequence[str]] = ...,
+        coordinates: Union[None, int, str] = ...,
+        tol: Optional[float] = ...,
         **params: float,
     ) -> Dict[str, Any]:
         """omega (and k), complex amplitudes per probe and per multiplier, q, lambda, warnings."""

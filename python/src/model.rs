@@ -291,16 +291,21 @@ impl Model {
 
     /// The steady harmonic response: at forcing frequencies `omega` (rad/s),
     /// or at harmonics k = `harmonics` of the rotor speed (periodic loads in
-    /// Ωt). Complex amplitudes of every probe and multiplier.
-    #[pyo3(signature = (omega=None, harmonics=None, probes=Vec::new(), **params))]
+    /// Ωt). Complex amplitudes of every probe and multiplier. `coordinates`
+    /// (per series, or `"auto"`) and `tol` as `auxblade respond` takes them.
+    #[pyo3(signature = (omega=None, harmonics=None, probes=Vec::new(), coordinates=None, tol=None, **params))]
+    #[allow(clippy::too_many_arguments)]
     fn respond<'py>(
         &self,
         py: Python<'py>,
         omega: Option<Vec<f64>>,
         harmonics: Option<Vec<usize>>,
         probes: Vec<String>,
+        coordinates: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        crate::response::respond(self, py, omega, harmonics, &probes, params)
+        let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
+        crate::response::respond(self, py, omega, harmonics, &probes, band, params)
     }
 }

@@ -3,7 +3,7 @@
 //! histories and amplitudes as arrays.
 
 use crate::arrays::matrix;
-use crate::error::{plain_error, py_error, shown};
+use crate::error::{plain_error, py_error, shown, study_error};
 use crate::model::Model;
 use auxblade::front::response::{ResponseProblem, DEFAULT_AMPLITUDE};
 use auxblade::front::{Notice, RespondRequest, SimulateRequest, Start};
@@ -68,6 +68,33 @@ pub(crate) fn simulate<'py>(
     Ok(d)
 }
 
+/// `coordinates=` and `tol=` of `respond`: a count per series, `"auto"`,
+/// or None (the model's, with a warning when the band is not resolved).
+pub(crate) struct Band {
+    per_series: Option<usize>,
+    auto: bool,
+    tol: Option<f64>,
+}
+
+impl Band {
+    pub(crate) fn of(py: Python<'_>, set: &str, coordinates: Option<&Bound<'_, PyAny>>, tol: Option<f64>) -> PyResult<Band> {
+        let max = auxblade::model::blade::Coordinates::MAX_PER_SERIES;
+        let bad = || plain_error(py, set, format!("coordinates: give a count per series from 1 to {max}, or 'auto'"));
+        let (per_series, auto) = match coordinates {
+            None => (None, false),
+            Some(c) if c.extract::<String>().is_ok_and(|s| s == "auto") => (None, true),
+            Some(c) => match c.extract::<usize>() {
+                Ok(n) if (1..=max).contains(&n) => (Some(n), false),
+                _ => return Err(bad()),
+            },
+        };
+        if tol.is_some_and(|t| !(t.is_finite() && t > 0.0)) {
+            return Err(plain_error(py, set, "tol: give a positive number, e.g. 1e-4"));
+        }
+        Ok(Band { per_series, auto, tol })
+    }
+}
+
 /// `Model.respond`: at forcing frequencies `omega` or at `harmonics` of
 /// the rotor speed, one of them.
 pub(crate) fn respond<'py>(
@@ -76,16 +103,25 @@ pub(crate) fn respond<'py>(
     omega: Option<Vec<f64>>,
     harmonics: Option<Vec<usize>>,
     texts: &[String],
+    band: Band,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let study = model.with(py, params)?;
-    let probes = probes(py, &study, texts)?;
+    let mut study: Study = (*model.with(py, params)?).clone();
+    if let Some(k) = band.per_series {
+        let c = study.blade.coordinates;
+        let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..c };
+        study = study.with_coordinates(c).map_err(|e| study_error(py, &study.set, e))?;
+    }
+    probes(py, &study, texts)?;
     let request = match (omega, harmonics) {
         (Some(w), None) => RespondRequest::Omega(w),
         (None, Some(ks)) => RespondRequest::Harmonics(ks),
         _ => return Err(plain_error(py, &study.set.name, "give omega= or harmonics=, one of them")),
     };
-    let (results, notices) = py.detach(|| request.run(&study)).map_err(|e| py_error(py, e))?;
+    let (study, mut notices) = py.detach(|| request.resolve(study, texts, band.auto, band.tol)).map_err(|e| py_error(py, e))?;
+    let probes = probes(py, &study, texts)?;
+    let (results, more) = py.detach(|| request.run(&study)).map_err(|e| py_error(py, e))?;
+    notices.extend(more);
     let d = PyDict::new(py);
     d.set_item("omega", PyArray1::from_vec(py, results.iter().map(|h| h.omega).collect::<Vec<_>>()))?;
     if results.iter().any(|h| h.k.is_some()) {

@@ -202,3 +202,26 @@ def test_a_failed_sweep_point_is_labelled_alike():
     with pytest.raises(auxblade.InputError) as e:
         auxblade.Model(aux=aux("outboard_hinge.aux")).sweep({"a": [0.2, 50]})
     assert e.value.diagnostics[0][1:] == (12, 3, label)
+
+
+def test_respond_band_warning_and_auto_coordinates():
+    # The README's tip receptance at 5 per series lacks the fifth flap mode
+    # (273 rad/s): both front ends warn alike; coordinates="auto" grows the
+    # series as `--coordinates auto` does, to the same numbers.
+    args = ["respond", "--aux", aux("tip_force.aux"), "--blade", blade("paper_0rpm.toml"), "--omega", "list:100,201,300", "--probe", "w@x=L"]
+    cli = cli_run_stderr(*args)
+    assert any("is not resolved to 1e-4 at 5 coordinates per series" in line for line in cli), cli
+    m = auxblade.Model(blade("paper_0rpm.toml"), aux("tip_force.aux"))
+    compare(cli, m.warnings + m.respond(omega=[100.0, 201.0, 300.0], probes="w@x=L")["warnings"])
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+    p = subprocess.run([exe, *args, "--coordinates", "auto"], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 0 and p.stderr == "", p.stderr
+    r = m.respond(omega=[100.0, 201.0, 300.0], probes="w@x=L", coordinates="auto")
+    assert r["warnings"] == []
+    rows = [line.split(",") for line in p.stdout.splitlines()[1:]]
+    head = p.stdout.splitlines()[0].split(",")
+    re_col, im_col = head.index("w@x=L_re"), head.index("w@x=L_im")
+    for row, z in zip(rows, r["w@x=L"]):
+        assert float(row[re_col]) == z.real and float(row[im_col]) == z.imag
+    with pytest.raises(auxblade.InputError, match="coordinates: give a count per series from 1 to 120, or 'auto'"):
+        m.respond(omega=[1.0], coordinates="fine")

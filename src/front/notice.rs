@@ -7,7 +7,7 @@
 use crate::constraints::lint::{Lint, ALLOW_NATURAL_ONLY};
 use crate::constraints::{Origin, Quantity, QuantityKind};
 use crate::front::dialect::{Dialect, Opt};
-use crate::front::response::{StepFor, MIN_STEPS_PER_PERIOD};
+use crate::front::response::{StepFor, BAND_FACTOR, MIN_STEPS_PER_PERIOD};
 use crate::modal::SolveWarning;
 use crate::model::io::ReadNote;
 use crate::response::ResponseWarning;
@@ -96,6 +96,15 @@ pub enum Notice {
     /// [`crate::front::response::MIN_STEPS_PER_PERIOD`] steps per `period`
     /// (s) of a started mode or of the forcing.
     StepCoarse { dt: f64, period: f64, what: StepFor },
+    /// A mode (at `mode` rad/s) within [`crate::front::response::BAND_FACTOR`]
+    /// of the highest forcing frequency asked is not resolved to `tol` at
+    /// `per_series` (its `estimate`, None: no partner in the finer solve);
+    /// `capped` when automatic coordinates stopped at the cap.
+    BandUnresolved { set: String, omega_max: f64, mode: f64, estimate: Option<f64>, tol: f64, per_series: usize, capped: bool },
+    /// The response changes by up to `change` (relative, away from
+    /// resonances) against a finer basis, more than `tol`, at
+    /// `per_series`; `capped` at the cap of automatic coordinates.
+    ResponseUnresolved { set: String, change: f64, tol: f64, per_series: usize, capped: bool },
     /// No load or right-hand side depends on t or omega.
     ConstantForcing { set: String },
     /// A warning or note of a response ([`ResponseWarning`]).
@@ -241,6 +250,31 @@ impl Notice {
                     fmt_g(*period),
                     MIN_STEPS_PER_PERIOD,
                     d.option(Opt::Dt, Some(&suggest))
+                )
+            }
+            Notice::BandUnresolved { set, omega_max, mode, estimate, tol, per_series, capped } => {
+                let est = estimate.map_or_else(|| "a finer basis has it, this one does not".to_string(), |e| format!("estimated error {e:.1e}"));
+                let fix = if *capped {
+                    format!("even at the cap of {per_series} per series")
+                } else {
+                    format!("give {} to grow the series until it is", d.option(Opt::Coordinates, Some("auto")))
+                };
+                format!(
+                    "{set}: the response reaches {} rad/s, but the mode at {} rad/s, within {BAND_FACTOR}× of it, is not resolved to {} at {per_series} coordinates per series ({est}), so amplitudes near and above it are not to be trusted; {fix}",
+                    fmt_g(*omega_max),
+                    fmt_g(*mode),
+                    fmt_g(*tol)
+                )
+            }
+            Notice::ResponseUnresolved { set, change, tol, per_series, capped } => {
+                let fix = if *capped {
+                    format!("even at the cap of {per_series} per series")
+                } else {
+                    format!("give {} to grow the series until it is", d.option(Opt::Coordinates, Some("auto")))
+                };
+                format!(
+                    "{set}: the response at {per_series} coordinates per series moves by up to {change:.1e} (relative, away from resonances) against a finer basis, more than {}: it is not resolved; {fix}",
+                    fmt_g(*tol)
                 )
             }
             Notice::DefaultStep { dt, steps } => format!(

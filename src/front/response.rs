@@ -8,6 +8,7 @@ use crate::front::notice::Notice;
 use crate::modal::Kind;
 use crate::response::{self, Forcing, Harmonic, Initial, ResponseError, ResponseWarning, SimulateOptions};
 use crate::study::Study;
+use faer::c64;
 
 /// What is wrong with a response request.
 #[derive(Debug, Clone, PartialEq)]
@@ -208,7 +209,162 @@ pub enum RespondRequest {
 /// above which a periodic response warns.
 pub const HARMONICS_ABOVE: f64 = 1e-9;
 
+/// The frequencies [`RespondRequest::resolve`] compares bases at, at most.
+const CHECKED: usize = 100;
+
+/// A response's columns at one basis ([`RespondRequest::resolve`]).
+struct Columns {
+    coordinates: crate::model::blade::Coordinates,
+    omegas: Vec<f64>,
+    columns: Vec<(String, Vec<c64>)>,
+}
+
+/// A frequency response must resolve every mode up to this many times the
+/// highest frequency asked: the modes just above the band shape it too.
+pub const BAND_FACTOR: f64 = 1.5;
+
 impl RespondRequest {
+    /// The highest forcing frequency asked (rad/s): the largest ω, or the
+    /// largest harmonic times the rotor speed.
+    pub fn omega_max(&self, study: &Study) -> f64 {
+        match self {
+            RespondRequest::Omega(w) => w.iter().copied().fold(0.0, f64::max),
+            RespondRequest::Harmonics(ks) => ks.iter().copied().max().unwrap_or(0) as f64 * study.system.omega,
+        }
+    }
+
+    /// The study to respond with, resolved to `tol`
+    /// ([`crate::front::modes::DEFAULT_TOL`] when None) in two ways:
+    ///
+    /// - every blade mode up to [`BAND_FACTOR`] times [`Self::omega_max`]
+    ///   has an error estimate within `tol`, and a finer basis has no mode
+    ///   there that this one lacks;
+    /// - the response itself (every probe of `probes` and every multiplier)
+    ///   changes by at most `tol`, relative, against the [`Study::refined`]
+    ///   basis at every frequency asked except within 1 % of a mode (where
+    ///   the modes' estimates govern) and at near-zeros of the column
+    ///   (below 2 % of its median amplitude): it converges more slowly than
+    ///   the modes, since no basis function carries the load's shear.
+    ///
+    /// With `auto` the series grow until both hold (to the cap); otherwise,
+    /// or at the cap, a warning says which does not.
+    pub fn resolve(&self, study: Study, probes: &[String], auto: bool, tol: Option<f64>) -> Result<(Study, Vec<Notice>), Error> {
+        let tol = tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
+        let omega_max = self.omega_max(&study);
+        let top = BAND_FACTOR * omega_max;
+        let mut p = study;
+        if top <= 0.0 {
+            return Ok((p, Vec::new()));
+        }
+        // The band's blade modes of a solve, by frequency.
+        // The finer basis's response of the last check: the next check's
+        // own when the series grow to it.
+        let mut fine_columns: Option<Columns> = None;
+        let band = |sol: &crate::modal::Solution| -> Vec<f64> {
+            sol.modes.iter().filter(|m| m.kind == Kind::Blade && m.frequency_rad_s <= top).map(|m| m.frequency_rad_s).collect()
+        };
+        loop {
+            let sol = solve(&p)?;
+            let est = p.error_estimates(&sol).ok().flatten();
+            let mut first_unresolved = sol
+                .modes
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| m.kind == Kind::Blade && m.frequency_rad_s <= top)
+                .map(|(i, m)| (m.frequency_rad_s, est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten())))
+                .find(|(_, e)| e.is_none_or(|e| e > tol));
+            // A mode of the band that only a finer basis has (the fifth flap
+            // mode of a 5-per-series blade) has no estimate: it is missing.
+            if first_unresolved.is_none() {
+                if let Some(c) = Study::refined(p.blade.coordinates) {
+                    let fine = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?;
+                    let (coarse, fine) = (band(&sol), band(&solve(&fine)?));
+                    if fine.len() > coarse.len() {
+                        let missing = fine.iter().copied().find(|f| !coarse.iter().any(|g| (g - f).abs() <= 1e-2 * f.abs()));
+                        first_unresolved = Some((missing.unwrap_or(fine[coarse.len()]), None));
+                    }
+                }
+            }
+            let next = if auto { Study::refined(p.blade.coordinates) } else { None };
+            let Some((m, e)) = first_unresolved else {
+                let modes: Vec<f64> = sol.modes.iter().filter(|m| m.kind == Kind::Blade).map(|m| m.frequency_rad_s).collect();
+                let Some(change) = self.response_change(&p, probes, &modes, &mut fine_columns)? else { return Ok((p, Vec::new())) };
+                if change <= tol {
+                    return Ok((p, Vec::new()));
+                }
+                match next {
+                    Some(c) => {
+                        p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?;
+                        continue;
+                    }
+                    None => {
+                        let per_series = p.blade.coordinates.flap;
+                        let notice = Notice::ResponseUnresolved { set: p.set.name.clone(), change, tol, per_series, capped: auto };
+                        return Ok((p, vec![notice]));
+                    }
+                }
+            };
+            match next {
+                Some(c) => p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?,
+                None => {
+                    let notice = Notice::BandUnresolved {
+                        set: p.set.name.clone(),
+                        omega_max,
+                        mode: m,
+                        estimate: e,
+                        tol,
+                        per_series: p.blade.coordinates.flap,
+                        capped: auto,
+                    };
+                    return Ok((p, vec![notice]));
+                }
+            }
+        }
+    }
+
+    /// The largest relative change of the response between `study` and its
+    /// [`Study::refined`] basis (probes of `probes` that parse, and
+    /// multipliers), away from the `modes` (rad/s) and from each column's
+    /// near-zeros ([`Self::resolve`]); None at the cap.
+    fn response_change(&self, study: &Study, probes: &[String], modes: &[f64], cache: &mut Option<Columns>) -> Result<Option<f64>, Error> {
+        let Some(c) = Study::refined(study.blade.coordinates) else { return Ok(None) };
+        let fine = study.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&study.set, e))?;
+        // At most CHECKED frequencies, spread over those asked (the last
+        // among them): the change varies smoothly between them.
+        let checked = match self {
+            RespondRequest::Omega(w) if w.len() > CHECKED => {
+                RespondRequest::Omega((0..CHECKED).map(|i| w[i * (w.len() - 1) / (CHECKED - 1)]).collect())
+            }
+            r => r.clone(),
+        };
+        let columns = |s: &Study| -> Result<Columns, Error> {
+            let probes: Vec<response::Probe> = probes.iter().filter_map(|t| response::Probe::new(s, t).ok()).collect();
+            let (results, _) = checked.run(s)?;
+            let omegas = results.iter().map(|h| h.omega).collect();
+            Ok(Columns { coordinates: s.blade.coordinates, omegas, columns: response::harmonic::columns(s, &probes, &results) })
+        };
+        let coarse = match cache.take() {
+            Some(c) if c.coordinates == study.blade.coordinates => c,
+            _ => columns(study)?,
+        };
+        let finer = columns(&fine)?;
+        let (omegas, a, b) = (&coarse.omegas, &coarse.columns, &finer.columns);
+        let away = |w: f64| modes.iter().all(|f| (w - f).abs() > 1e-2 * f);
+        let mut worst = 0.0f64;
+        for ((_, x), (_, y)) in a.iter().zip(b) {
+            let mut amps: Vec<f64> = y.iter().map(|z| z.norm()).collect();
+            amps.sort_by(f64::total_cmp);
+            let floor = 2e-2 * amps.get(amps.len() / 2).copied().unwrap_or(0.0);
+            for ((p, q), &w) in x.iter().zip(y).zip(omegas) {
+                if away(w) && q.norm() > floor && q.norm() > 0.0 {
+                    worst = worst.max((p - q).norm() / q.norm());
+                }
+            }
+        }
+        *cache = Some(finer);
+        Ok(Some(worst))
+    }
+
     /// Solve the response of `study` ((iωE + F)X = G per frequency, or per
     /// harmonic), with its notices.
     pub fn run(&self, study: &Study) -> Result<(Vec<Harmonic>, Vec<Notice>), Error> {

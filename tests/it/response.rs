@@ -700,3 +700,42 @@ fn loads_the_samples_cannot_resolve_are_refused_not_folded() {
     let amp: Vec<f64> = h.iter().map(|x| tip.amplitude(&x.q, x.omega).norm()).collect();
     assert!(amp[..65].iter().all(|a| *a < 1e-10 * amp[65]), "{amp:?}");
 }
+
+/// `respond`'s band resolution (`front::RespondRequest::resolve`) on the
+/// README's example, a tip force on the 0 rpm paper blade from 1 to 300
+/// rad/s: at 5 per series the fifth flap mode (273 rad/s) is missing and
+/// the tip receptance is 3 % off away from resonances (42 % near the
+/// antiresonance at 201 rad/s), which it warns of; `auto`
+/// grows the series until the Euler–Bernoulli receptance is met across the
+/// band (away from resonances and antiresonances, as above).
+#[test]
+fn respond_auto_resolves_the_band_against_euler_bernoulli() {
+    use auxblade::front::{Notice, RespondRequest};
+    let omegas: Vec<f64> = (0..100).map(|k| 300f64.powf(k as f64 / 99.0)).collect();
+    let request = RespondRequest::Omega(omegas.clone());
+    let base = study(paper(0.0, 5), TIP_FORCE, &[]);
+    let props = base.blade.props_at(0.0);
+    let (ei, m, l) = (props.flap_stiffness, props.mass, base.blade.length);
+    let wn: Vec<f64> = [1.8751f64, 4.6941, 7.8548, 10.9955, 14.1372].iter().map(|b| (b / l).powi(2) * (ei / m).sqrt()).collect();
+    let h0 = eb_tip_receptance(ei, m, l, 0.0);
+    let worst = |st: &Study| {
+        let (out, _) = request.run(st).unwrap();
+        let p = Probe::new(st, "w@x=L").unwrap();
+        out.iter()
+            .filter(|h| wn.iter().all(|n| ((h.omega - n) / n).abs() > 0.1))
+            .map(|h| (h.omega, p.amplitude(&h.q, h.omega).re / 100.0, eb_tip_receptance(ei, m, l, h.omega)))
+            .filter(|(_, _, want)| want.abs() >= 0.02 * h0)
+            .map(|(_, got, want)| ((got - want) / want).abs())
+            .fold(0.0f64, f64::max)
+    };
+    let probes = ["w@x=L".to_string()];
+    let (kept, notices) = request.resolve(base.clone(), &probes, false, None).unwrap();
+    assert_eq!(kept.blade.coordinates.flap, 5);
+    assert!(matches!(notices[..], [Notice::BandUnresolved { mode, estimate: None, .. }] if (mode - 273.02).abs() < 0.1), "{notices:?}");
+    assert!(worst(&kept) > 2e-2, "5 per series: {:.2e}", worst(&kept));
+    let (auto, notices) = request.resolve(base, &probes, true, None).unwrap();
+    assert!(notices.is_empty(), "{notices:?}");
+    let e = worst(&auto);
+    eprintln!("respond auto: {} per series, worst relative error {e:.2e} against Euler–Bernoulli", auto.blade.coordinates.flap);
+    assert!(e < 5e-3, "auto ({} per series): {e:.2e}", auto.blade.coordinates.flap);
+}

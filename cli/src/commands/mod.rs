@@ -50,7 +50,7 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
             };
             simulate::run(&problem, &args)
         }
-        Command::Respond { problem, omega, harmonics, probe, format, out, plot } => {
+        Command::Respond { problem, omega, harmonics, probe, format, out, plot, coordinates, tol } => {
             let mode = match (&omega, &harmonics) {
                 (Some(o), None) => respond::RespondMode::Omega(o),
                 (None, Some(h)) => respond::RespondMode::Harmonics(h),
@@ -60,7 +60,8 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
                     ))
                 }
             };
-            respond::run(&problem, mode, &probe, format, out.as_deref(), plot.as_deref())
+            let band = respond::Band { coordinates, tol };
+            respond::run(&problem, mode, &probe, format, out.as_deref(), plot.as_deref(), band)
         }
     }
 }

@@ -2,7 +2,7 @@
 //! `--harmonics`, the amplitudes as CSV or JSON, and the Bode plot.
 
 use crate::args::values::parse_harmonics;
-use crate::args::{Format, ProblemArgs};
+use crate::args::{CoordinatesArg, Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::{print_notices, probes, render, user};
 use crate::output::{distinct, emit, Inputs};
@@ -17,6 +17,12 @@ pub enum RespondMode<'a> {
     Harmonics(&'a str),
 }
 
+/// `--coordinates` and `--tol` of `respond`.
+pub struct Band {
+    pub coordinates: Option<CoordinatesArg>,
+    pub tol: Option<f64>,
+}
+
 /// `auxblade respond`.
 pub fn run(
     a: &ProblemArgs,
@@ -25,15 +31,20 @@ pub fn run(
     format: Format,
     out: Option<&Path>,
     plot: Option<&Path>,
+    band: Band,
 ) -> Result<String, CliError> {
     distinct(out, plot)?;
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
     }
-    let loaded = crate::load::load(a, false)?;
+    let mut problem = crate::load::problem(a, false)?;
+    if let Some(CoordinatesArg::PerSeries(k)) = band.coordinates {
+        problem.coordinates = Some(k);
+    }
+    let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
-    let study = loaded.study;
-    let probes = probes(&study, probe_texts)?;
+    // Checked before any solve.
+    probes(&loaded.study, probe_texts)?;
     let request = match mode {
         RespondMode::Omega(text) => {
             let form = || user(format!("error: --omega {text}: expected lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s"));
@@ -52,6 +63,10 @@ pub fn run(
         }
         RespondMode::Harmonics(text) => RespondRequest::Harmonics(parse_harmonics(text)?),
     };
+    let auto = band.coordinates == Some(CoordinatesArg::Auto);
+    let (study, band_notices) = request.resolve(loaded.study, probe_texts, auto, band.tol).map_err(render)?;
+    print_notices(&band_notices);
+    let probes = probes(&study, probe_texts)?;
     let (results, notices) = request.run(&study).map_err(render)?;
     print_notices(&notices);
     let body = match format {

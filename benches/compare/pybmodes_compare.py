@@ -103,16 +103,17 @@ def main():
             print()
     # Sweep time: rotor speed 0..rated, one thread, on the NREL 5MW blade,
     # at matched accuracy: pyBmodes on k = 4 elements per station interval
-    # (196 elements; its first six modes change by ≤ 1.7e-4 from k = 2) and
-    # on the deck's own 20 elements (≈ 1e-3), auxblade with the readers'
-    # 20 per series (error estimates ≤ 2e-4).
+    # (192 elements; up to 5.5e-5 from converged over the first eight modes
+    # at 12.1 rpm) and on the deck's own 20 elements (1.3e-2 on flap 1, up to
+    # 3.0e-2 over the first eight), auxblade with the readers' 20 per series
+    # (error estimates ≤ 2e-4).
     name, bmi = BLADES[0]
     r = rated(bmi)
     speeds = np.linspace(0.0, r, a.points)
     times = {}
     with tempfile.TemporaryDirectory() as t:
         p = prepared(bmi, None, pathlib.Path(t))
-        for label, k in (("deck mesh, 20 elements", None), ("k = 4, 196 elements", 4)):
+        for label, k in (("deck mesh, 20 elements", None), ("k = 4, 192 elements", 4)):
             b = RotatingBlade(p)
             if k is not None:
                 sp = read_sec_props(b._bmi.resolve_sec_props_path())

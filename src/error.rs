@@ -99,6 +99,11 @@ fn response_message(p: &ResponseProblem, d: &dyn Dialect) -> String {
             d.option(Opt::Initial, Some(&format!("mode={given}")))
         ),
         ResponseProblem::BadOmega => "forcing frequencies must be finite and ≥ 0 rad/s".into(),
+        ResponseProblem::UndampedNonlinear { set } => format!(
+            "{set}: {} is refused with conditions nonlinear in field quantities: without numerical dissipation Newton's iteration fails (the natural conditions' multipliers ripple with period 2h, and no step converges on the hydraulic-damper example); give {} or less",
+            d.option(Opt::RhoInf, Some("1")),
+            d.option(Opt::RhoInf, Some("0.9"))
+        ),
         ResponseProblem::NoRotorSpeed => format!(
             "{}: the rotor speed is 0, so the loads have no period in Ωt (set rotor_speed_rpm, or use {})",
             d.option(Opt::Harmonics, None),

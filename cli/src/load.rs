@@ -46,6 +46,7 @@ impl Dialect for Flags {
             Opt::Dt => "--dt",
             Opt::Every => "--every",
             Opt::Initial => "--initial",
+            Opt::RhoInf => "--rho-inf",
         };
         match value {
             Some(v) => format!("{flag} {v}"),

@@ -60,6 +60,7 @@ impl Dialect for Keywords {
             Opt::Dt => "dt",
             Opt::Every => "every",
             Opt::Initial => return value.unwrap_or("mode=K").to_string(),
+            Opt::RhoInf => "rho_inf",
         };
         let flag = matches!(o, Opt::Linearize | Opt::ShowArtefacts);
         match value {

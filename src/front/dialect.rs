@@ -42,6 +42,8 @@ pub enum Opt {
     Every,
     /// Where a time response starts.
     Initial,
+    /// The generalized-α scheme's spectral radius at infinity.
+    RhoInf,
 }
 
 /// A command or entry point a hint may name.

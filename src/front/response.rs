@@ -21,6 +21,10 @@ pub enum ResponseProblem {
     BadOmega,
     /// Harmonics of the rotor speed at rest.
     NoRotorSpeed,
+    /// ρ∞ = 1 (no numerical dissipation) with conditions nonlinear in field
+    /// quantities: Newton's iteration does not converge there, the
+    /// multipliers of natural conditions carrying a period-2h ripple.
+    UndampedNonlinear { set: String },
     /// The response itself failed.
     Solve { set: String, error: ResponseError },
 }
@@ -129,6 +133,9 @@ impl SimulateRequest {
     /// mode).
     pub fn prepare(&self, study: &Study) -> Result<(SimulateOptions, Vec<Notice>), Error> {
         let mut notices = Vec::new();
+        if self.rho_inf >= 1.0 && !study.set.nonlinear().is_empty() {
+            return Err(ResponseProblem::UndampedNonlinear { set: study.set.name.clone() }.into());
+        }
         if uses_forcing(study) && self.omega.is_none() {
             return Err(ResponseProblem::NeedsOmega { set: study.set.name.clone() }.into());
         }

@@ -753,3 +753,21 @@ fn a_zero_root_reads_alike_with_and_without_damping() {
         assert!(err.contains("1 mode(s) with |s| ≤ 9.2e-4 rad/s are below what the solve resolves"), "{err}");
     }
 }
+
+/// ρ∞ = 1 with a nonlinear set: refused with a reason and the remedy, not
+/// a Newton failure at t ≈ 0.52 s whatever the step; ρ∞ < 1 runs.
+#[test]
+fn undamped_scheme_with_nonlinear_conditions_is_refused() {
+    let base = ["simulate", "--aux", "examples/constraints/hydraulic_damper.aux", "--t-end", "0.05", "--initial", "mode=1,amplitude=0.01"];
+    let (code, _, err) = run(&[&base[..], &["--rho-inf", "1"]].concat());
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("hydraulic_damper.aux: --rho-inf 1 is refused with conditions nonlinear in field quantities"), "{err}");
+    assert!(err.contains("give --rho-inf 0.9 or less"), "{err}");
+    let (code, out, err) = run(&[&base[..], &["--rho-inf", "0.9"]].concat());
+    assert_eq!(code, 0, "{err}");
+    assert!(out.lines().count() > 10, "{out}");
+    // A linear set runs at ρ∞ = 1.
+    let (code, _, err) =
+        run(&["simulate", "--aux", "examples/constraints/table1.aux", "--t-end", "0.01", "--rho-inf", "1", "--initial", "mode=1"]);
+    assert_eq!(code, 0, "{err}");
+}

@@ -259,14 +259,13 @@ impl RespondRequest {
         let tol = tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
         let omega_max = self.omega_max(&study);
         let top = BAND_FACTOR * omega_max;
+        // A static response (ω = 0) has no band of modes; its own change is
+        // still checked.
         let mut p = study;
-        if top <= 0.0 {
-            return Ok((p, Vec::new()));
-        }
-        // The band's blade modes of a solve, by frequency.
         // The finer basis's response of the last check: the next check's
         // own when the series grow to it.
         let mut fine_columns: Option<Columns> = None;
+        // The band's blade modes of a solve, by frequency.
         let band = |sol: &crate::modal::Solution| -> Vec<f64> {
             sol.modes.iter().filter(|m| m.kind == Kind::Blade && m.frequency_rad_s <= top).map(|m| m.frequency_rad_s).collect()
         };

@@ -91,17 +91,63 @@ struct Units {
 }
 
 impl Default for Units {
+    /// The units of the modes table's columns
+    /// ([`auxblade::front::modes::MODES_TABLE`]), and the rotor speed's.
     fn default() -> Units {
+        let unit = |name: &str| auxblade::front::modes::MODES_TABLE.iter().find(|c| c.name == name).map_or("", |c| c.unit);
         Units {
-            eigenvalue: "1/s",
-            frequency_rad_s: "rad/s",
-            frequency_hz: "Hz",
-            per_rev: "1 (frequency / rotor speed)",
-            damping_ratio: "1",
-            fractions: "1 (kinetic-energy share)",
+            eigenvalue: unit("eigenvalue_re"),
+            frequency_rad_s: unit("frequency_rad_s"),
+            frequency_hz: unit("frequency_hz"),
+            per_rev: unit("per_rev"),
+            damping_ratio: unit("damping_ratio"),
+            fractions: unit("fraction_lag"),
             rotor_speed_rad_s: "rad/s",
             rotor_speed_rpm: "rpm",
         }
+    }
+}
+
+/// The text table's header and rows, from the modes table's text columns
+/// ([`auxblade::front::modes::TextColumn`]); a row of a mode with Re s > 0
+/// is marked at its end.
+fn modes_text(s: &mut String, modes: &[Mode], estimate: impl Fn(usize) -> Option<f64>) {
+    use auxblade::front::modes::{ModeRow, TextForm, MODES_TABLE};
+    use auxblade::sweep::table::Cell;
+    let cols: Vec<_> = MODES_TABLE.iter().filter_map(|c| c.text.map(|t| (c, t))).collect();
+    let pad = |s: &mut String, t: &auxblade::front::modes::TextColumn, text: &str| {
+        s.push_str(&" ".repeat(t.gap));
+        let fill = " ".repeat(t.width.saturating_sub(text.chars().count()));
+        if t.left {
+            s.push_str(text);
+            s.push_str(&fill);
+        } else {
+            s.push_str(&fill);
+            s.push_str(text);
+        }
+    };
+    for (_, t) in &cols {
+        pad(s, t, t.header);
+    }
+    s.push('\n');
+    for (k, m) in modes.iter().enumerate() {
+        let row = ModeRow { mode: m, k, estimate: estimate(k) };
+        for (c, t) in &cols {
+            let text = match ((c.cell)(&row), t.form) {
+                (Cell::Index(i), _) => i.to_string(),
+                (_, TextForm::Family) if m.kind == auxblade::modal::Kind::Artefact => "artefact".into(),
+                (Cell::Name(n), _) => n.to_string(),
+                (Cell::Num(x) | Cell::Maybe(Some(x)), TextForm::Sci(d)) => format!("{x:.d$e}"),
+                (Cell::Num(x) | Cell::Maybe(Some(x)), TextForm::FixedOrExp(d)) => fixed_or_exp(x, d),
+                (Cell::Num(x), TextForm::Percent) => format!("{:.1}", 100.0 * x),
+                _ => "-".into(),
+            };
+            pad(s, t, &text);
+        }
+        if !m.stable {
+            s.push_str("  UNSTABLE (Re s > 0)");
+        }
+        s.push('\n');
     }
 }
 
@@ -322,47 +368,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     }
                 },
             }
-            let _ = writeln!(
-                s,
-                "{:>4}  {:>13}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10}  {:<7}  {:>5} {:>5} {:>5}  {:>8}  {:>8}",
-                "mode",
-                "Re s (1/s)",
-                "Im s (rad/s)",
-                "freq (rad/s)",
-                "freq (Hz)",
-                "per-rev",
-                "damping ζ",
-                "family",
-                "lag%",
-                "flap%",
-                "tor%",
-                "residual",
-                "err est"
-            );
-            for (i, m) in modes.iter().enumerate() {
-                let _ = writeln!(
-                    s,
-                    "{:>4}  {:>13.6e}  {:>12}  {:>11}  {:>10}  {:>7}  {:>10.3e}  {:<7}  {:>5.1} {:>5.1} {:>5.1}  {:>8.1e}  {:>8}",
-                    i + 1,
-                    m.eigenvalue[0],
-                    fixed_or_exp(m.eigenvalue[1], 4),
-                    fixed_or_exp(m.frequency_rad_s, 4),
-                    fixed_or_exp(m.frequency_hz, 4),
-                    m.per_rev.map(|v| fixed_or_exp(v, 3)).unwrap_or_else(|| "-".into()),
-                    m.damping_ratio,
-                    if m.kind == auxblade::modal::Kind::Artefact { "artefact" } else { m.dominant.name() },
-                    100.0 * m.blade_fractions()[0],
-                    100.0 * m.blade_fractions()[1],
-                    100.0 * m.blade_fractions()[2],
-                    m.residual,
-                    estimate(i).map_or_else(|| "-".to_string(), |e| format!("{e:.1e}"))
-                );
-                if !m.stable {
-                    // The row just written, marked at its end.
-                    s.pop();
-                    s.push_str("  UNSTABLE (Re s > 0)\n");
-                }
-            }
+            modes_text(&mut s, modes, estimate);
             Ok(s)
         }
     }

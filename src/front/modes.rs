@@ -57,13 +57,46 @@ pub struct ModeRow<'a> {
 }
 
 /// One column of the modes table: its name (the CSV header and array
-/// name), its unit, what its cells are, and its cell in a row.
+/// name), its unit (the JSON's `units`), what its cells are, its cell in a
+/// row, and how the text table for people shows it (None: not shown).
 #[derive(Clone, Copy)]
 pub struct ModeColumn {
     pub name: &'static str,
     pub unit: &'static str,
     pub kind: CellKind,
     pub cell: fn(&ModeRow<'_>) -> Cell,
+    pub text: Option<TextColumn>,
+}
+
+/// How the text table shows a column: its header, width (right-aligned
+/// unless `left`), the spaces before it, and the form of its cells.
+#[derive(Debug, Clone, Copy)]
+pub struct TextColumn {
+    pub header: &'static str,
+    pub width: usize,
+    pub left: bool,
+    pub gap: usize,
+    pub form: TextForm,
+}
+
+/// The form of a text-table cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum TextForm {
+    /// A whole number.
+    Index,
+    /// Scientific, with this many decimals (`-2.307713e0`).
+    Sci(usize),
+    /// Fixed with this many decimals, scientific when very large or small;
+    /// `-` for a missing value.
+    FixedOrExp(usize),
+    /// A fraction as a percentage with one decimal.
+    Percent,
+    /// A name; an artefact root's row shows `artefact`.
+    Family,
+}
+
+const fn text(header: &'static str, width: usize, gap: usize, form: TextForm) -> Option<TextColumn> {
+    Some(TextColumn { header, width, left: false, gap, form })
 }
 
 impl std::fmt::Debug for ModeColumn {
@@ -72,29 +105,110 @@ impl std::fmt::Debug for ModeColumn {
     }
 }
 
-/// The one definition of the modes table: the CLI's CSV and Python's
-/// `Modes.to_pandas` are taken from it (the JSON and the text table carry
-/// more, per mode, than one row holds).
+/// The one definition of the modes table: the CLI's CSV, its text table
+/// (headers, widths, forms), the units of its JSON and Python's
+/// `Modes.to_pandas` are taken from it (the JSON carries more per mode than
+/// a row: the eigenvector, the reactions, the joint loads).
 pub const MODES_TABLE: [ModeColumn; 14] = [
-    ModeColumn { name: "mode", unit: "1", kind: CellKind::Index, cell: |r| Cell::Index(r.k + 1) },
-    ModeColumn { name: "eigenvalue_re", unit: "1/s", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.eigenvalue[0]) },
-    ModeColumn { name: "eigenvalue_im", unit: "1/s", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.eigenvalue[1]) },
-    ModeColumn { name: "frequency_rad_s", unit: "rad/s", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.frequency_rad_s) },
-    ModeColumn { name: "frequency_hz", unit: "Hz", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.frequency_hz) },
-    ModeColumn { name: "per_rev", unit: "1 (frequency / rotor speed)", kind: CellKind::Maybe, cell: |r| Cell::Maybe(r.mode.per_rev) },
-    ModeColumn { name: "damping_ratio", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.damping_ratio) },
-    ModeColumn { name: "dominant", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.mode.dominant.name()) },
-    ModeColumn { name: "fraction_lag", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.blade_fractions()[0]) },
-    ModeColumn { name: "fraction_flap", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.blade_fractions()[1]) },
-    ModeColumn { name: "fraction_torsion", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.blade_fractions()[2]) },
-    ModeColumn { name: "residual", unit: "1", kind: CellKind::Num, cell: |r| Cell::Num(r.mode.residual) },
-    ModeColumn { name: "error_estimate", unit: "1", kind: CellKind::Maybe, cell: |r| Cell::Maybe(r.estimate) },
-    // false for a divergence or flutter (Re s > 0).
-    ModeColumn { name: "stable", unit: "", kind: CellKind::Flag, cell: |r| Cell::Flag(r.mode.stable) },
+    ModeColumn {
+        name: "mode",
+        unit: "1",
+        kind: CellKind::Index,
+        cell: |r| Cell::Index(r.k + 1),
+        text: text("mode", 4, 0, TextForm::Index),
+    },
+    ModeColumn {
+        name: "eigenvalue_re",
+        unit: "1/s",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.eigenvalue[0]),
+        text: text("Re s (1/s)", 13, 2, TextForm::Sci(6)),
+    },
+    ModeColumn {
+        name: "eigenvalue_im",
+        unit: "1/s",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.eigenvalue[1]),
+        text: text("Im s (rad/s)", 12, 2, TextForm::FixedOrExp(4)),
+    },
+    ModeColumn {
+        name: "frequency_rad_s",
+        unit: "rad/s",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.frequency_rad_s),
+        text: text("freq (rad/s)", 11, 2, TextForm::FixedOrExp(4)),
+    },
+    ModeColumn {
+        name: "frequency_hz",
+        unit: "Hz",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.frequency_hz),
+        text: text("freq (Hz)", 10, 2, TextForm::FixedOrExp(4)),
+    },
+    ModeColumn {
+        name: "per_rev",
+        unit: "1 (frequency / rotor speed)",
+        kind: CellKind::Maybe,
+        cell: |r| Cell::Maybe(r.mode.per_rev),
+        text: text("per-rev", 7, 2, TextForm::FixedOrExp(3)),
+    },
+    ModeColumn {
+        name: "damping_ratio",
+        unit: "1",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.damping_ratio),
+        text: text("damping ζ", 10, 2, TextForm::Sci(3)),
+    },
+    ModeColumn {
+        name: "dominant",
+        unit: "",
+        kind: CellKind::Name,
+        cell: |r| Cell::Name(r.mode.dominant.name()),
+        text: Some(TextColumn { header: "family", width: 7, left: true, gap: 2, form: TextForm::Family }),
+    },
+    ModeColumn {
+        name: "fraction_lag",
+        unit: "1 (kinetic-energy share)",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.blade_fractions()[0]),
+        text: text("lag%", 5, 2, TextForm::Percent),
+    },
+    ModeColumn {
+        name: "fraction_flap",
+        unit: "1 (kinetic-energy share)",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.blade_fractions()[1]),
+        text: text("flap%", 5, 1, TextForm::Percent),
+    },
+    ModeColumn {
+        name: "fraction_torsion",
+        unit: "1 (kinetic-energy share)",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.blade_fractions()[2]),
+        text: text("tor%", 5, 1, TextForm::Percent),
+    },
+    ModeColumn {
+        name: "residual",
+        unit: "1",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.residual),
+        text: text("residual", 8, 2, TextForm::Sci(1)),
+    },
+    ModeColumn {
+        name: "error_estimate",
+        unit: "1",
+        kind: CellKind::Maybe,
+        cell: |r| Cell::Maybe(r.estimate),
+        text: text("err est", 8, 2, TextForm::Sci(1)),
+    },
+    // false for a divergence or flutter (Re s > 0); the text table marks
+    // such a row `UNSTABLE (Re s > 0)` at its end.
+    ModeColumn { name: "stable", unit: "", kind: CellKind::Flag, cell: |r| Cell::Flag(r.mode.stable), text: None },
 ];
 
 /// The column the modes table has when artefact roots are listed.
-pub const MODES_KIND: ModeColumn = ModeColumn { name: "kind", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.mode.kind.name()) };
+pub const MODES_KIND: ModeColumn =
+    ModeColumn { name: "kind", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.mode.kind.name()), text: None };
 
 /// The columns of the modes table: [`MODES_TABLE`], and [`MODES_KIND`]
 /// with `kinds`.

@@ -344,7 +344,14 @@ impl RespondRequest {
             r => r.clone(),
         };
         let columns = |s: &Study| -> Result<Columns, Error> {
+            // Probes are text: without the parser only the multipliers count.
+            #[cfg(feature = "text")]
             let probes: Vec<response::Probe> = probes.iter().filter_map(|t| response::Probe::new(s, t).ok()).collect();
+            #[cfg(not(feature = "text"))]
+            let probes: Vec<response::Probe> = {
+                let _ = probes;
+                Vec::new()
+            };
             let (results, _) = checked.run(s)?;
             let omegas = results.iter().map(|h| h.omega).collect();
             Ok(Columns { coordinates: s.blade.coordinates, omegas, columns: response::harmonic::columns(s, &probes, &results) })

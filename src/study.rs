@@ -179,6 +179,14 @@ impl Study {
             return Ok(None);
         };
         let fine = self.with_coordinates(refined)?.solve()?;
+        Ok(Some(ErrorEstimates::against(sol, &fine, refined)))
+    }
+}
+
+impl ErrorEstimates {
+    /// The estimates of `sol`'s modes against `fine`, a solve of the same
+    /// problem with `refined` coordinates ([`Study::error_estimates`]).
+    pub fn against(sol: &Solution, fine: &Solution, refined: Coordinates) -> ErrorEstimates {
         let mut used = vec![false; fine.modes.len()];
         let per_mode = sol
             .modes
@@ -197,9 +205,11 @@ impl Study {
                 Some(if scale > 0.0 { (best.1 - s).norm() / scale } else { (best.1 - s).norm() })
             })
             .collect();
-        Ok(Some(ErrorEstimates { refined, per_mode }))
+        ErrorEstimates { refined, per_mode }
     }
+}
 
+impl Study {
     /// The loads that put a rotary inertia (`mass J on phi`, `on v'`, `on
     /// w'`) at the free tip, x = L, as indices into
     /// [`ConstraintSet::conditions`]. The basis has zero twist rate and

@@ -105,12 +105,6 @@ pub enum StepFor {
     Forcing { omega: f64 },
 }
 
-/// Whether a load or right-hand side depends on time or the forcing
-/// frequency.
-fn uses_time(study: &Study) -> bool {
-    study.set.uses_time()
-}
-
 /// Whether a condition's right-hand side or a distributed load uses the
 /// forcing frequency `omega`.
 fn uses_forcing(study: &Study) -> bool {
@@ -141,7 +135,7 @@ impl SimulateRequest {
         }
         // The period a step must resolve, and what has it.
         let mut periods: Vec<(f64, StepFor)> = Vec::new();
-        if let Some(w) = self.omega.filter(|w| *w > 0.0 && uses_time(study)) {
+        if let Some(w) = self.omega.filter(|w| *w > 0.0 && study.set.uses_time()) {
             periods.push((2.0 * std::f64::consts::PI / w, StepFor::Forcing { omega: w }));
         }
         let initial = match &self.start {
@@ -164,28 +158,17 @@ impl SimulateRequest {
                 Initial::Mode { index, amplitude: *amplitude }
             }
         };
-        // Whole steps reach t_end: the step run is t_end / ceil(t_end / dt)
-        // (response::simulate).
-        let run_step = |dt: f64| {
-            let steps = (self.t_end / dt - 1e-9).ceil().max(1.0);
-            (self.t_end / steps, steps)
-        };
+        // The step run is response::whole_steps's.
         let dt = match self.dt {
-            Some(dt) => {
-                let (run, steps) = run_step(dt);
-                if (run - dt).abs() > 1e-12 * dt {
-                    notices.push(Notice::StepShortened { given: dt, dt: run, steps });
-                }
-                dt
-            }
-            None => {
-                let dt = default_step(study, self.t_end)?;
-                let (run, steps) = run_step(dt);
-                notices.push(Notice::DefaultStep { dt: run, steps });
-                dt
-            }
+            Some(dt) => dt,
+            None => default_step(study, self.t_end)?,
         };
-        let run = run_step(dt).0;
+        let (run, steps) = response::whole_steps(self.t_end, dt);
+        match self.dt {
+            Some(given) if (run - given).abs() > 1e-12 * given => notices.push(Notice::StepShortened { given, dt: run, steps }),
+            Some(_) => {}
+            None => notices.push(Notice::DefaultStep { dt: run, steps }),
+        }
         if let Some((period, what)) = periods.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
             if period / run < MIN_STEPS_PER_PERIOD {
                 notices.push(Notice::StepCoarse { dt: run, period, what });
@@ -271,7 +254,11 @@ impl RespondRequest {
         };
         loop {
             let sol = solve(&p)?;
-            let est = p.error_estimates(&sol).ok().flatten();
+            // One finer solve for both: the estimates and the band's count.
+            // A finer solve that fails leaves the modes without estimates.
+            let fine =
+                Study::refined(p.blade.coordinates).and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (c, f)));
+            let est = fine.as_ref().map(|(c, f)| crate::study::ErrorEstimates::against(&sol, f, *c));
             let mut first_unresolved = sol
                 .modes
                 .iter()
@@ -282,9 +269,8 @@ impl RespondRequest {
             // A mode of the band that only a finer basis has (the fifth flap
             // mode of a 5-per-series blade) has no estimate: it is missing.
             if first_unresolved.is_none() {
-                if let Some(c) = Study::refined(p.blade.coordinates) {
-                    let fine = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?;
-                    let (coarse, fine) = (band(&sol), band(&solve(&fine)?));
+                if let Some((_, fine)) = &fine {
+                    let (coarse, fine) = (band(&sol), band(fine));
                     if fine.len() > coarse.len() {
                         let missing = fine.iter().copied().find(|f| !coarse.iter().any(|g| (g - f).abs() <= 1e-2 * f.abs()));
                         first_unresolved = Some((missing.unwrap_or(fine[coarse.len()]), None));

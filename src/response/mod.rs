@@ -335,6 +335,13 @@ fn energy(a: &DMatrix<f64>, c: &DMatrix<f64>, q: &[f64], v: &[f64]) -> f64 {
     0.5 * vv.dot(&(a * &vv)) + 0.5 * qv.dot(&(c * &qv))
 }
 
+/// The step a run to `t_end` takes for a step `dt` asked, and how many:
+/// whole steps reach `t_end`, so the step is t_end / ceil(t_end / dt).
+pub fn whole_steps(t_end: f64, dt: f64) -> (f64, f64) {
+    let steps = (t_end / dt - 1e-9).ceil().max(1.0);
+    (t_end / steps, steps)
+}
+
 /// Run a time response of `study` (Eq. 7 by [`alpha`]) with `probes`.
 pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Result<TimeHistory, ResponseError> {
     if !(opts.t_end > 0.0 && opts.t_end.is_finite()) {
@@ -346,7 +353,7 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     if !(0.0..=1.0).contains(&opts.rho_inf) {
         return Err(ResponseError::Options(format!("rho_inf = {} is outside [0, 1]", opts.rho_inf)));
     }
-    let steps = (opts.t_end / opts.dt - 1e-9).ceil().max(1.0);
+    let (h, steps) = whole_steps(opts.t_end, opts.dt);
     if steps > 1e8 {
         return Err(ResponseError::TooManySteps { steps });
     }
@@ -358,7 +365,6 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     if (kept as f64) * (width as f64) > MAX_HISTORY_VALUES as f64 {
         return Err(ResponseError::TooMuchHistory { kept, width, max: MAX_HISTORY_VALUES });
     }
-    let h = opts.t_end / steps as f64;
     let forcing = Forcing::new(study).map_err(ResponseError::Forcing)?;
     let mut warnings = Vec::new();
     let opts_h = SimulateOptions { dt: h, ..opts.clone() };

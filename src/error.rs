@@ -86,6 +86,9 @@ pub enum Error {
     /// A time, frequency or periodic response that cannot be run as asked.
     #[error("{}", response_message(problem, &NAMES))]
     Response { problem: ResponseProblem },
+    /// A probe that cannot be read; `text` is the probe as written.
+    #[error("{error}")]
+    Probe { text: String, error: crate::response::ProbeError },
 }
 
 fn response_message(p: &ResponseProblem, d: &dyn Dialect) -> String {
@@ -99,6 +102,7 @@ fn response_message(p: &ResponseProblem, d: &dyn Dialect) -> String {
             d.option(Opt::Initial, Some(&format!("mode={given}")))
         ),
         ResponseProblem::BadOmega => "forcing frequencies must be finite and ≥ 0 rad/s".into(),
+        ResponseProblem::ProbeTwice { text } => format!("{} is given twice", d.option(Opt::Probe, Some(text))),
         ResponseProblem::UndampedNonlinear { set } => format!(
             "{set}: {} is refused with conditions nonlinear in field quantities: without numerical dissipation Newton's iteration fails (the natural conditions' multipliers ripple with period 2h, and no step converges on the hydraulic-damper example); give {} or less",
             d.option(Opt::RhoInf, Some("1")),
@@ -199,6 +203,11 @@ impl Error {
                 StudyError::Assemble(a) => a.origin().map(|o| Location { file: name.clone(), line: o.line, col: o.col }),
                 _ => None,
             },
+            // A probe is one line of text: its column is the byte's, from 1.
+            Error::Probe { text, error: crate::response::ProbeError::Syntax { diagnostics, .. } } => diagnostics
+                .0
+                .first()
+                .map(|d| Location { file: text.clone(), line: 1, col: text[..d.span.start.min(text.len())].chars().count() + 1 }),
             _ => None,
         }
     }

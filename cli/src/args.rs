@@ -437,6 +437,23 @@ pub mod values {
         Ok(ks)
     }
 
+    /// `--omega SPEC`: lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s, each ≥ 0.
+    pub fn parse_omega(text: &str) -> Result<Vec<f64>, CliError> {
+        let form = || user(format!("error: --omega {text}: expected lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s"));
+        if ["deg", "rad", "rpm"].iter().any(|u| text.contains(u)) {
+            return Err(user(format!("error: --omega {text}: forcing frequencies are in rad/s, written without a unit")));
+        }
+        if !text.contains(':') {
+            return Err(form());
+        }
+        let (_, spec) = auxblade::sweep::grid::parse_vary(&format!("omega={text}")).map_err(|_| form())?;
+        let omegas = spec.values();
+        if omegas.iter().any(|&w| w < 0.0) {
+            return Err(user(format!("error: --omega {text}: forcing frequencies must be ≥ 0 rad/s")));
+        }
+        Ok(omegas)
+    }
+
     /// `--shard I/N`, I counted from 0.
     pub fn parse_shard(s: &str) -> Result<(usize, usize), String> {
         let (i, n) = s.split_once('/').ok_or_else(|| format!("`{s}`: expected I/N, e.g. 0/4 (I from 0 to N − 1)"))?;

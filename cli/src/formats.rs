@@ -531,23 +531,15 @@ fn fixed_or_exp(v: f64, digits: usize) -> String {
 
 /// A time history as CSV: t, the probes, q and λ per kept step.
 pub fn history_csv(study: &Study, probes: &[Probe], h: &TimeHistory) -> String {
-    let mut out = String::from("t");
-    for p in probes {
-        let _ = write!(out, ",{}", p.name);
-    }
-    for n in study.coordinate_names().iter().chain(&study.multiplier_names()) {
-        let _ = write!(out, ",{n}");
-    }
+    let columns = response::table::history(study, probes);
+    let mut out = columns.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(",");
     out.push('\n');
     for k in 0..h.t.len() {
-        push_num(&mut out, h.t[k]);
-        for p in &h.probes {
-            out.push(',');
-            push_num(&mut out, p[k]);
-        }
-        for v in h.q[k].iter().chain(&h.lambda[k]) {
-            out.push(',');
-            push_num(&mut out, *v);
+        for (i, c) in columns.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            push_num(&mut out, c.at(h, k));
         }
         out.push('\n');
     }
@@ -566,7 +558,8 @@ pub fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &Simula
         },
         "max_condition_residual": h.max_residual,
         "t_s": h.t,
-        "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "values": ys})).collect::<Vec<_>>(),
+        "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "unit": p.quantity.unit(), "values": ys})).collect::<Vec<_>>(),
+        "units": {"t": "s", "q": response::table::Q_UNIT, "lambda": response::table::LAMBDA_UNIT},
         "coordinates": study.coordinate_names(),
         "q": h.q,
         "multipliers": study.multiplier_names(),
@@ -579,13 +572,14 @@ pub fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &Simula
 /// imaginary parts per probe and reaction.
 pub fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String {
     let harmonics = results.first().is_some_and(|h| h.k.is_some());
-    let cols = response::harmonic::columns(study, probes, results);
+    let cols = response::table::harmonic_table(study, probes, results);
     let mut out = String::new();
     if harmonics {
         out.push_str("harmonic,");
     }
     out.push_str("omega_rad_s");
-    for (n, _) in &cols {
+    for (c, _) in &cols {
+        let n = &c.name;
         let _ = write!(out, ",{n}_amp,{n}_phase_deg,{n}_re,{n}_im");
     }
     out.push('\n');
@@ -608,13 +602,13 @@ pub fn frf_csv(study: &Study, probes: &[Probe], results: &[Harmonic]) -> String 
 
 /// A frequency or periodic response as JSON.
 pub fn frf_json(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Result<String, CliError> {
-    let cols = response::harmonic::columns(study, probes, results);
+    let cols = response::table::harmonic_table(study, probes, results);
     let v = serde_json::json!({
         "aux": study.set.name,
         "convention": "q(t) = Re(X exp(i omega t)); amp = |X|, phase_deg = arg X",
         "omega_rad_s": results.iter().map(|h| h.omega).collect::<Vec<_>>(),
         "harmonic": results.iter().map(|h| h.k).collect::<Vec<_>>(),
-        "columns": cols.iter().map(|(n, v)| serde_json::json!({"name": n, "re": v.iter().map(|z| z.re).collect::<Vec<_>>(), "im": v.iter().map(|z| z.im).collect::<Vec<_>>()})).collect::<Vec<_>>(),
+        "columns": cols.iter().map(|(c, v)| serde_json::json!({"name": c.name, "unit": c.unit, "re": v.iter().map(|z| z.re).collect::<Vec<_>>(), "im": v.iter().map(|z| z.im).collect::<Vec<_>>()})).collect::<Vec<_>>(),
     });
     serde_json::to_string_pretty(&v).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
 }

@@ -15,7 +15,7 @@ use auxblade::front::{Dialect, Entry, Loaded, Notice, Opt, Start};
 use auxblade::modal::Solution;
 use auxblade::modal::{self, Method};
 use auxblade::model::io::detect;
-use auxblade::response::{Probe, ProbeError, ResponseError};
+use auxblade::response::{ProbeError, ResponseError};
 use auxblade::study::{Study, StudyError};
 use auxblade::Error;
 use auxblade_grammar::Code;
@@ -47,6 +47,7 @@ impl Dialect for Flags {
             Opt::Every => "--every",
             Opt::Initial => "--initial",
             Opt::RhoInf => "--rho-inf",
+            Opt::Probe => "--probe",
         };
         match value {
             Some(v) => format!("{flag} {v}"),
@@ -114,6 +115,7 @@ pub fn render(e: Error) -> CliError {
             user(diagnostics::render_at(&file.display().to_string(), &src, format, span, &msg, "here", hint.as_deref()))
         }
         Error::Conditions { name, text, diagnostics } => user(render_diagnostics(&name, &text, &diagnostics.0)),
+        Error::Probe { text, error: ProbeError::Syntax { diagnostics, .. } } => user(render_diagnostics("--probe", &text, &diagnostics.0)),
         Error::Study { name, text, error, dependent, at } => study_error(&name, &text, *error, &dependent, at.as_deref()),
         e => user(format!("error: {}", e.describe(&Flags))),
     }
@@ -290,30 +292,6 @@ pub fn listed_modes(a: &ProblemArgs, modes: &[modal::Mode]) -> Vec<modal::Mode> 
         print_notices(&[n]);
     }
     modes.iter().filter(|m| front::modes::is_listed(m, a.show_artefacts)).cloned().collect()
-}
-
-/// Compile every `--probe`, rendering a malformed one with miette.
-pub fn probes(study: &Study, texts: &[String]) -> Result<Vec<Probe>, CliError> {
-    let mut out: Vec<Probe> = Vec::new();
-    for t in texts {
-        let p = Probe::new(study, t).map_err(|e| probe_error(t, e))?;
-        if out.iter().any(|q| q.name == p.name) {
-            return Err(user(format!("error: --probe {t} is given twice")));
-        }
-        out.push(p);
-    }
-    Ok(out)
-}
-
-fn probe_error(text: &str, e: ProbeError) -> CliError {
-    match e {
-        ProbeError::Syntax { diagnostics, .. } => {
-            let name = "--probe".to_string();
-            let rendered: String = diagnostics.0.iter().map(|d| diagnostics::render(&name, text, d)).collect();
-            user(rendered)
-        }
-        e => user(format!("error: {e}")),
-    }
 }
 
 /// A response's error, rendered.

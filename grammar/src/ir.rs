@@ -156,6 +156,32 @@ impl Quantity {
     }
 }
 
+impl Quantity {
+    /// The SI unit of the quantity: v, w in m, their slopes and φ in rad,
+    /// each further x-derivative per m, the moments in N m, each time
+    /// derivative per s (`dot(w')` is rad/s, `w''` rad/m, `ddot(phi')`
+    /// rad/(m s^2)).
+    pub fn unit(&self) -> String {
+        let (num, per_m) = match self.kind {
+            QuantityKind::Field(Field::V | Field::W) if self.x_order == 0 => ("m", 0),
+            QuantityKind::Field(Field::V | Field::W) => ("rad", self.x_order - 1),
+            QuantityKind::Field(Field::Phi) => ("rad", self.x_order),
+            QuantityKind::MEta | QuantityKind::MZeta | QuantityKind::MX => ("N m", 0),
+        };
+        let power = |u: &str, k: u8| match k {
+            0 => None,
+            1 => Some(u.to_string()),
+            k => Some(format!("{u}^{k}")),
+        };
+        let den: Vec<String> = [power("m", per_m), power("s", self.t_order)].into_iter().flatten().collect();
+        match den.len() {
+            0 => num.to_string(),
+            1 => format!("{num}/{}", den[0]),
+            _ => format!("{num}/({})", den.join(" ")),
+        }
+    }
+}
+
 impl fmt::Display for Quantity {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let base = match self.kind {

@@ -196,7 +196,8 @@ class Model(_auxblade.Model):
         """The generalized-α time response of ``auxblade simulate``: ``t``,
         one array per probe (``probes``: one probe such as ``"phi@x=L"`` or a
         list of them), ``q``, ``v``, ``lambda``, ``energy``, ``dt``,
-        ``max_residual`` and ``warnings``. Without ``dt``, the command line's
+        ``max_residual``, ``warnings`` and ``units`` (``{name: unit}`` of
+        ``t``, each probe, ``q`` and ``lambda``). Without ``dt``, the command line's
         default step (a note says which)."""
         return super().simulate(t_end, dt, _probes(probes), rho_inf, forcing_omega, mode, amplitude, q0, v0, every, **params)
 
@@ -213,7 +214,8 @@ class Model(_auxblade.Model):
         frequencies ``omega`` (rad/s) or at ``harmonics`` of the rotor speed:
         ``omega`` (and ``k``), one complex array per probe (``probes``: one
         probe such as ``"w@x=L"`` or a list of them) and per multiplier,
-        ``q``, ``lambda`` and ``warnings``. ``coordinates`` (per series, or
+        ``q``, ``lambda``, ``warnings`` and ``units`` (``{name: unit}`` of
+        each probe and of ``lambda``). ``coordinates`` (per series, or
         ``"auto"``: grow the series until the band's modes and the response
         meet ``tol``, default 1e-4) as ``auxblade respond --coordinates``."""
         return super().respond(omega, harmonics, _probes(probes), coordinates, tol, **params)

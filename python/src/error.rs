@@ -61,6 +61,7 @@ impl Dialect for Keywords {
             Opt::Every => "every",
             Opt::Initial => return value.unwrap_or("mode=K").to_string(),
             Opt::RhoInf => "rho_inf",
+            Opt::Probe => return value.map_or("probes".into(), |v| format!("probes=['{v}']")),
         };
         let flag = matches!(o, Opt::Linearize | Opt::ShowArtefacts);
         match value {
@@ -160,6 +161,9 @@ pub(crate) fn py_error(py: Python<'_>, e: Error) -> PyErr {
                 (Error::NoConditions, _) => "aux".into(),
                 (Error::Request { .. }, _) => "request".into(),
                 (Error::Sweep { .. }, _) => "grid".into(),
+                (Error::Probe { .. } | Error::Response { problem: auxblade::front::response::ResponseProblem::ProbeTwice { .. } }, _) => {
+                    "probes".into()
+                }
                 (_, true) => "input".into(),
                 (_, false) => file,
             };

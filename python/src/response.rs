@@ -13,9 +13,24 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-/// Every probe of `texts`, compiled for `study`.
+/// Every probe of `texts`, compiled for `study` (the library's check).
 fn probes(py: Python<'_>, study: &Study, texts: &[String]) -> PyResult<Vec<Probe>> {
-    texts.iter().map(|t| Probe::new(study, t).map_err(|e| plain_error(py, &format!("probe `{t}`"), e.to_string()))).collect()
+    auxblade::front::response::probes(study, texts).map_err(|e| py_error(py, e))
+}
+
+/// `{name: unit}` of a response table's columns ([`response::table`]):
+/// the probes and `t` by name, the arrays `q` and `lambda` by theirs.
+fn units<'py>(py: Python<'py>, columns: &[response::table::Column]) -> PyResult<Bound<'py, PyDict>> {
+    use response::table::Source;
+    let d = PyDict::new(py);
+    for c in columns {
+        match c.source {
+            Source::Time | Source::Probe(_) => d.set_item(&c.name, &c.unit)?,
+            Source::Coordinate(_) => d.set_item("q", &c.unit)?,
+            Source::Multiplier(_) => d.set_item("lambda", &c.unit)?,
+        }
+    }
+    Ok(d)
 }
 
 /// Where `Model.simulate` starts: in listed mode `mode`, at `q0`/`v0`
@@ -58,6 +73,7 @@ pub(crate) fn simulate<'py>(
     for (p, v) in probes.iter().zip(&hist.probes) {
         d.set_item(&p.name, PyArray1::from_slice(py, v))?;
     }
+    d.set_item("units", units(py, &response::table::history(&study, &probes))?)?;
     d.set_item("q", matrix(py, &hist.q, n)?)?;
     d.set_item("v", matrix(py, &hist.v, n)?)?;
     d.set_item("lambda", matrix(py, &hist.lambda, study.system.n_lambda())?)?;
@@ -128,8 +144,10 @@ pub(crate) fn respond<'py>(
         d.set_item("k", results.iter().map(|h| h.k.unwrap_or(0)).collect::<Vec<_>>())?;
     }
     // The probes and multipliers as the command line writes them.
-    for (name, v) in response::harmonic::columns(&study, &probes, &results) {
-        d.set_item(name, PyArray1::from_vec(py, v))?;
+    let table = response::table::harmonic_table(&study, &probes, &results);
+    d.set_item("units", units(py, &table.iter().map(|(c, _)| c.clone()).collect::<Vec<_>>())?)?;
+    for (c, v) in table {
+        d.set_item(c.name, PyArray1::from_vec(py, v))?;
     }
     d.set_item("q", matrix(py, results.iter().map(|h| &h.q), study.model.n())?)?;
     d.set_item("lambda", matrix(py, results.iter().map(|h| &h.lambda), study.system.n_lambda())?)?;

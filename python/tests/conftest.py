@@ -38,4 +38,17 @@ def cli():
     return run
 
 
+@pytest.fixture(scope="session")
+def cli_fails():
+    """Run the `auxblade` binary on bad input: it must exit 1; its stderr."""
+    exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
+
+    def run(*args: str):
+        p = subprocess.run([exe, *args], cwd=ROOT, capture_output=True, text=True)
+        assert p.returncode == 1, f"auxblade {' '.join(args)} exited {p.returncode}:\n{p.stderr}"
+        return p.stderr
+
+    return run
+
+
 sys.path.insert(0, os.path.join(ROOT, "examples", "python"))

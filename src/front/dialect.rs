@@ -44,6 +44,8 @@ pub enum Opt {
     Initial,
     /// The generalized-α scheme's spectral radius at infinity.
     RhoInf,
+    /// A quantity to record or report (`Q@x=X`).
+    Probe,
 }
 
 /// A command or entry point a hint may name.

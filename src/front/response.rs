@@ -27,12 +27,29 @@ pub enum ResponseProblem {
     UndampedNonlinear { set: String },
     /// The response itself failed.
     Solve { set: String, error: ResponseError },
+    /// A probe given twice (its name is its column's).
+    ProbeTwice { text: String },
 }
 
 impl From<ResponseProblem> for Error {
     fn from(problem: ResponseProblem) -> Error {
         Error::Response { problem }
     }
+}
+
+/// The probes `texts` (`Q@x=X`) compiled against `study`, in order; each
+/// name once (it is a column's).
+#[cfg(feature = "text")]
+pub fn probes(study: &Study, texts: &[String]) -> Result<Vec<response::Probe>, Error> {
+    let mut out: Vec<response::Probe> = Vec::new();
+    for t in texts {
+        let p = response::Probe::new(study, t).map_err(|error| Error::Probe { text: t.clone(), error })?;
+        if out.iter().any(|q| q.name == p.name) {
+            return Err(ResponseProblem::ProbeTwice { text: t.clone() }.into());
+        }
+        out.push(p);
+    }
+    Ok(out)
 }
 
 /// Where a time response starts.
@@ -206,7 +223,7 @@ const CHECKED: usize = 100;
 struct Columns {
     coordinates: crate::model::blade::Coordinates,
     omegas: Vec<f64>,
-    columns: Vec<(String, Vec<c64>)>,
+    columns: Vec<(response::table::Column, Vec<c64>)>,
 }
 
 /// A frequency response must resolve every mode up to this many times the
@@ -340,7 +357,7 @@ impl RespondRequest {
             };
             let (results, _) = checked.run(s)?;
             let omegas = results.iter().map(|h| h.omega).collect();
-            Ok(Columns { coordinates: s.blade.coordinates, omegas, columns: response::harmonic::columns(s, &probes, &results) })
+            Ok(Columns { coordinates: s.blade.coordinates, omegas, columns: response::table::harmonic_table(s, &probes, &results) })
         };
         let coarse = match cache.take() {
             Some(c) if c.coordinates == study.blade.coordinates => c,

@@ -244,18 +244,6 @@ pub fn periodic_response(sys: &System, forcing: &Forcing, rotor: f64, ks: &[usiz
     Ok((out, residual))
 }
 
-/// The output columns of a harmonic response, per probe then per
-/// multiplier: (name, amplitude per frequency), each [`clean`]ed. The
-/// command line's CSV/JSON and the Python `respond` both hold these.
-pub fn columns(study: &crate::Study, probes: &[crate::response::Probe], results: &[Harmonic]) -> Vec<(String, Vec<c64>)> {
-    let mut cols: Vec<(String, Vec<c64>)> =
-        probes.iter().map(|p| (p.name.clone(), results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect())).collect();
-    for (i, n) in study.multiplier_names().into_iter().enumerate() {
-        cols.push((n, results.iter().map(|h| h.lambda[i]).collect()));
-    }
-    cols.into_iter().map(|(n, v)| (n, clean(&v))).collect()
-}
-
 /// `v` with parts below rounding of its column cleared: a component under
 /// 1e-12 of |z| is 0, and a value under 1e-13 of the column's largest is 0,
 /// so that the phase of an undamped response is 0 or 180° (not ±180° by

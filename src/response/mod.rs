@@ -8,7 +8,8 @@
 //! - [`harmonic`]: the steady response per forcing frequency, (iωE + F)X = G,
 //!   for frequency response functions, the static response and periodic
 //!   response harmonic by harmonic;
-//! - [`probe`]: field quantities and resultants at stations, read off q.
+//! - [`probe`]: field quantities and resultants at stations, read off q;
+//! - [`table`]: the columns of each response table, named, with units.
 //!
 //! [`simulate`] runs a time response of a [`Study`] from consistent
 //! initial values. The library never prints: the projection of initial
@@ -19,6 +20,7 @@ pub mod forcing;
 pub mod harmonic;
 pub mod nonlinear;
 pub mod probe;
+pub mod table;
 
 pub use alpha::{Alpha, State, StepError, Stepper};
 pub use forcing::Forcing;

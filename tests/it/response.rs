@@ -739,3 +739,53 @@ fn respond_auto_resolves_the_band_against_euler_bernoulli() {
     eprintln!("respond auto: {} per series, worst relative error {e:.2e} against Euler–Bernoulli", auto.blade.coordinates.flap);
     assert!(e < 5e-3, "auto ({} per series): {e:.2e}", auto.blade.coordinates.flap);
 }
+
+#[test]
+fn response_tables_name_each_column_with_its_unit_and_source() {
+    use auxblade::response::table::{self, Source};
+    let st = study(paper(0.0, 6), TIP_FORCE, &[]);
+    let texts: Vec<String> = ["w@x=L", "dot(w')@x=0", "M_eta@x=0", "ddot(phi')@x=L", "w''@x=0.5*L"].map(String::from).to_vec();
+    let probes = auxblade::front::response::probes(&st, &texts).unwrap();
+    // The units of docs/response.md, "Units": each written out by hand.
+    let units: Vec<String> = probes.iter().map(|p| p.quantity.unit()).collect();
+    assert_eq!(units, ["m", "rad/s", "N m", "rad/(m s^2)", "rad/m"]);
+    // The harmonic table: the probes, then λ; the static response's `w' = 0`
+    // reaction is the root moment F·L, its probe F L³/3EI.
+    let forcing = response::Forcing::new(&st).unwrap();
+    let out = response::frequency_response(&st.system, &forcing, &[0.0]).unwrap();
+    let t = table::harmonic_table(&st, &probes, &out);
+    assert_eq!(t.len(), probes.len() + st.system.n_lambda());
+    let row = st.system.row_condition.iter().position(|&c| st.set.conditions[c].origin.text.trim() == "w' = 0").unwrap();
+    let (c, v) = &t[probes.len() + row];
+    assert_eq!((c.source, c.unit.as_str()), (Source::Multiplier(row), table::LAMBDA_UNIT));
+    let fl = 100.0 * st.blade.length;
+    assert!((v[0].re.abs() - fl).abs() < 1e-3 * fl, "{c:?}: {} vs F L = {fl}", v[0]);
+    let ei = st.blade.props_at(0.0).flap_stiffness;
+    let want = 100.0 * st.blade.length.powi(3) / (3.0 * ei);
+    assert!((t[0].1[0].re - want).abs() < 1e-3 * want && t[0].0.unit == "m", "{:?}", t[0]);
+    // The time table: t, probes, q, λ, each read from its own place.
+    let opts = SimulateOptions { t_end: 0.02, dt: 0.002, forcing_omega: 10.0, ..SimulateOptions::default() };
+    let h = response::simulate(&st, &probes, &opts).unwrap();
+    let cols = table::history(&st, &probes);
+    assert_eq!(cols.len(), 1 + probes.len() + st.model.n() + st.system.n_lambda());
+    assert_eq!((cols[0].name.as_str(), cols[0].unit.as_str()), ("t", "s"));
+    let k = h.t.len() - 1;
+    assert_eq!(cols[0].at(&h, k), h.t[k]);
+    assert_eq!(cols[1].at(&h, k), h.probes[0][k]);
+    assert_eq!(cols[1 + probes.len()].at(&h, k), h.q[k][0]);
+    assert_eq!(cols.last().unwrap().at(&h, k), *h.lambda[k].last().unwrap());
+    assert_eq!(cols[1 + probes.len()].name, st.coordinate_names()[0]);
+}
+
+#[test]
+fn a_probe_error_is_one_of_the_library_errors_located_in_its_text() {
+    let st = study(paper(0.0, 5), TIP_FORCE, &[]);
+    let e = auxblade::front::response::probes(&st, &["w@y=L".to_string()]).unwrap_err();
+    let at = e.origin().expect("a syntax error has a place");
+    assert_eq!((at.file.as_str(), at.line, at.col), ("w@y=L", 1, 2), "{e}"); // at `@`, as the CLI underlines it
+    let twice = ["w@x=L".to_string(), "w@x=L".to_string()];
+    let e = auxblade::front::response::probes(&st, &twice).unwrap_err();
+    assert_eq!(e.to_string(), "probe w@x=L is given twice");
+    let e = auxblade::front::response::probes(&st, &["phi@x=2*L".to_string()]).unwrap_err();
+    assert!(e.to_string().contains("outside the blade"), "{e}");
+}

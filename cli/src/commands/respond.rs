@@ -1,11 +1,12 @@
 //! `auxblade respond`: the library's [`RespondRequest`] from `--omega` or
 //! `--harmonics`, the amplitudes as CSV or JSON, and the Bode plot.
 
-use crate::args::values::parse_harmonics;
+use crate::args::values::{parse_harmonics, parse_omega};
 use crate::args::{CoordinatesArg, Format, ProblemArgs};
 use crate::error::CliError;
-use crate::load::{print_notices, probes, render, user};
+use crate::load::{print_notices, render};
 use crate::output::{distinct, emit, Inputs};
+use auxblade::front::response::probes;
 use auxblade::front::RespondRequest;
 use std::path::Path;
 
@@ -44,29 +45,15 @@ pub fn run(
     let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
     // Checked before any solve.
-    probes(&loaded.study, probe_texts)?;
+    probes(&loaded.study, probe_texts).map_err(render)?;
     let request = match mode {
-        RespondMode::Omega(text) => {
-            let form = || user(format!("error: --omega {text}: expected lin:A:B:N, log:A:B:N or list:a,b,c, in rad/s"));
-            if ["deg", "rad", "rpm"].iter().any(|u| text.contains(u)) {
-                return Err(user(format!("error: --omega {text}: forcing frequencies are in rad/s, written without a unit")));
-            }
-            if !text.contains(':') {
-                return Err(form());
-            }
-            let (_, spec) = auxblade::sweep::grid::parse_vary(&format!("omega={text}")).map_err(|_| form())?;
-            let omegas = spec.values();
-            if omegas.iter().any(|&w| w < 0.0) {
-                return Err(user(format!("error: --omega {text}: forcing frequencies must be ≥ 0 rad/s")));
-            }
-            RespondRequest::Omega(omegas)
-        }
+        RespondMode::Omega(text) => RespondRequest::Omega(parse_omega(text)?),
         RespondMode::Harmonics(text) => RespondRequest::Harmonics(parse_harmonics(text)?),
     };
     let auto = band.coordinates == Some(CoordinatesArg::Auto);
     let (study, band_notices) = request.resolve(loaded.study, probe_texts, auto, band.tol).map_err(render)?;
     print_notices(&band_notices);
-    let probes = probes(&study, probe_texts)?;
+    let probes = probes(&study, probe_texts).map_err(render)?;
     let (results, notices) = request.run(&study).map_err(render)?;
     print_notices(&notices);
     let body = match format {

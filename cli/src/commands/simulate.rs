@@ -3,8 +3,9 @@
 
 use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
-use crate::load::{print_notices, probes, render, response_error};
+use crate::load::{print_notices, render, response_error};
 use crate::output::{distinct, emit, Inputs};
+use auxblade::front::response::probes;
 use auxblade::front::{Notice, SimulateRequest};
 use auxblade::response;
 use std::path::Path;
@@ -33,7 +34,7 @@ pub fn run(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
     let loaded = crate::load::load(a, true)?;
     let mut inputs = Inputs::of(&loaded.inputs);
     let study = loaded.study;
-    let probes = probes(&study, s.probes)?;
+    let probes = probes(&study, s.probes).map_err(render)?;
     let start = crate::load::start(s.initial, s.initial_file, study.system.n(), &mut inputs)?;
     let request = SimulateRequest {
         t_end: s.t_end,

@@ -52,7 +52,11 @@ pub fn probes(study: &Study, texts: &[String]) -> Result<Vec<response::Probe>, E
     Ok(out)
 }
 
-/// Where a time response starts.
+/// Where a time response starts, as a front end names it: a mode by its
+/// number in the listing (from 1, artefact roots hidden or shown as
+/// asked). [`SimulateRequest::prepare`] resolves it to the solver's
+/// [`Initial`], whose mode is an index into the solution; the two differ
+/// exactly by that listing.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum Start {
     /// At rest.

@@ -515,19 +515,42 @@ impl BladeError {
         self.ignore.as_deref().map_or(&[], Vec::as_slice)
     }
 
-    /// A file that could not be read: no location (`line = 0`), the file named.
-    pub fn io(p: &std::path::Path, e: &std::io::Error) -> BladeError {
+    /// An error of `kind` on `key` (empty for a syntax error), with no
+    /// place yet ([`Self::at`]), hint or file: the one constructor every
+    /// reader uses.
+    pub fn new(kind: BladeErrorKind, key: impl Into<String>, message: impl Into<String>) -> BladeError {
         BladeError {
-            kind: BladeErrorKind::Io,
-            message: format!("cannot read {}: {e}", p.display()).into(),
-            key: String::new(),
+            kind,
+            message: message.into().into_boxed_str(),
+            key: key.into(),
             line: 0,
             col: 0,
             span: None,
             hint: None,
             ignore: None,
-            file: Some(Box::new(p.to_path_buf())),
+            file: None,
         }
+    }
+
+    /// The error at 1-based `line` and `col` (in characters), byte range `span`.
+    pub fn at(self, line: usize, col: usize, span: std::ops::Range<usize>) -> BladeError {
+        BladeError { line: line as u32, col: col as u32, span: Some(span), ..self }
+    }
+
+    /// The error with a hint.
+    pub fn with_hint(self, hint: Option<String>) -> BladeError {
+        BladeError { hint, ..self }
+    }
+
+    /// The error located in `file`, a file other than the one read (None:
+    /// the file read).
+    pub fn in_file(self, file: Option<std::path::PathBuf>) -> BladeError {
+        BladeError { file: file.map(Box::new), ..self }
+    }
+
+    /// A file that could not be read: no location (`line = 0`), the file named.
+    pub fn io(p: &std::path::Path, e: &std::io::Error) -> BladeError {
+        BladeError::new(BladeErrorKind::Io, "", format!("cannot read {}: {e}", p.display())).in_file(Some(p.to_path_buf()))
     }
 }
 

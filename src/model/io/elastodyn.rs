@@ -279,15 +279,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
 pub(super) fn blade_file_alone(src: &str) -> BladeError {
     let lines = Lines::new(src, None);
     let (line, col, span) = lines.find("NBlInpSt").map_or((1, 1, 0..0), |t| (t.line, t.col, t.span));
-    BladeError {
-        kind: BladeErrorKind::MissingKey,
-        message: "an ElastoDyn blade file has no blade length, hub radius or rotor speed".into(),
-        key: "NBlInpSt".into(),
-        line: line as u32,
-        col: col as u32,
-        span: Some(span),
-        hint: Some("give the ElastoDyn main file (with TipRad, HubRad, RotSpeed and BldFile(1)) instead".into()),
-        ignore: None,
-        file: None,
-    }
+    BladeError::new(BladeErrorKind::MissingKey, "NBlInpSt", "an ElastoDyn blade file has no blade length, hub radius or rotor speed")
+        .at(line, col, span)
+        .with_hint(Some("give the ElastoDyn main file (with TipRad, HubRad, RotSpeed and BldFile(1)) instead".into()))
 }

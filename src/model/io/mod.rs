@@ -122,17 +122,7 @@ fn read_text(p: &Path) -> Result<String, BladeError> {
 pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let src = read_text(path)?;
     if src.trim().is_empty() {
-        return Err(BladeError {
-            kind: BladeErrorKind::Syntax,
-            message: "the blade file is empty".into(),
-            key: String::new(),
-            line: 0,
-            col: 0,
-            span: None,
-            hint: None,
-            ignore: None,
-            file: Some(Box::new(path.to_path_buf())),
-        });
+        return Err(BladeError::new(BladeErrorKind::Syntax, "", "the blade file is empty").in_file(Some(path.to_path_buf())));
     }
     let format = detect(&src);
     let mut input = match format {

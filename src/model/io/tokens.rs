@@ -100,24 +100,12 @@ impl<'a> Lines<'a> {
             Some(t) => (t.line, t.col, t.span.clone()),
             None => (self.lines.len().max(1), 1, self.src.len()..self.src.len()),
         };
-        BladeError {
-            kind,
-            message: message.into().into_boxed_str(),
-            key: key.into(),
-            line: line as u32,
-            col: col as u32,
-            span: Some(span),
-            hint: None,
-            ignore: None,
-            file: self.file.clone().map(Box::new),
-        }
+        BladeError::new(kind, key, message).at(line, col, span).in_file(self.file.clone())
     }
 
     /// A broken rule of [`geometry`] as an error at token `at`.
     pub(super) fn fault(&self, key: &str, at: Option<&Token>, f: Fault) -> BladeError {
-        let mut e = self.error(f.kind, key, at, f.message);
-        e.hint = f.hint;
-        e
+        self.error(f.kind, key, at, f.message).with_hint(f.hint)
     }
 
     /// Token `t` as a finite number (the value of `key`).

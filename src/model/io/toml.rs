@@ -106,24 +106,12 @@ impl Ctx<'_> {
             Some(s) => line_col(self.src, s.start),
             None => (1, 1),
         };
-        BladeError {
-            kind,
-            message: message.into().into_boxed_str(),
-            key: key.to_string(),
-            line: line as u32,
-            col: col as u32,
-            span: span.or(Some(0..0)),
-            hint: None,
-            ignore: None,
-            file: None,
-        }
+        BladeError::new(kind, key, message).at(line, col, span.unwrap_or(0..0))
     }
 
     /// A broken rule of [`geometry`] as an error at `span`.
     fn fault(&self, key: &str, span: Option<Range<usize>>, f: Fault) -> BladeError {
-        let mut e = self.err(f.kind, key, span, f.message);
-        e.hint = f.hint;
-        e
+        self.err(f.kind, key, span, f.message).with_hint(f.hint)
     }
 }
 

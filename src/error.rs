@@ -102,6 +102,11 @@ fn response_message(p: &ResponseProblem, d: &dyn Dialect) -> String {
             d.option(Opt::Initial, Some(&format!("mode={given}")))
         ),
         ResponseProblem::BadOmega => "forcing frequencies must be finite and ≥ 0 rad/s".into(),
+        ResponseProblem::AutoWithState => format!(
+            "{} cannot start from a given state: q(0) is in the coordinates of one basis; give {}",
+            d.option(Opt::Coordinates, Some("auto")),
+            d.option(Opt::Coordinates, Some("N"))
+        ),
         ResponseProblem::ProbeTwice { text } => format!("{} is given twice", d.option(Opt::Probe, Some(text))),
         ResponseProblem::UndampedNonlinear { set } => format!(
             "{set}: {} is refused with conditions nonlinear in field quantities: without numerical dissipation Newton's iteration fails (the natural conditions' multipliers ripple with period 2h, and no step converges on the hydraulic-damper example); give {} or less",

@@ -145,7 +145,7 @@ pub enum Command {
         #[arg(long, value_parser = at_least(1))]
         mode: usize,
         /// Stations along the span, root and tip included (2 to 100001).
-        #[arg(long, default_value_t = 51, value_parser = between(2, auxblade::modal::shapes::MAX_POINTS))]
+        #[arg(long, default_value_t = auxblade::modal::shapes::DEFAULT_POINTS, value_parser = between(2, auxblade::modal::shapes::MAX_POINTS))]
         points: usize,
         /// Output format: `csv` or `json`.
         #[arg(long, default_value = "csv", value_parser = data_format)]
@@ -159,6 +159,14 @@ pub enum Command {
         /// Also draw the shapes to this SVG (or PNG) file.
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Coordinates per series (1..=120), or `auto`: grow the series until
+        /// modes 1 to --mode have error estimates below --tol (as `modes
+        /// --coordinates auto --count K`). Default: the blade file's counts.
+        #[arg(long, value_parser = parse_coordinates)]
+        coordinates: Option<CoordinatesArg>,
+        /// The relative error of `--coordinates auto` (default 1e-4).
+        #[arg(long, value_parser = positive_f64, requires = "coordinates")]
+        tol: Option<f64>,
     },
     /// Time response from consistent initial values (index-3
     /// generalized-α): probes, coordinates and reactions per step.
@@ -207,6 +215,16 @@ pub enum Command {
         /// Draw the probes against time (SVG, or PNG by extension).
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Coordinates per series (1..=120), or `auto`: grow the series until
+        /// every mode up to 1.5 times the highest frequency of the run (the
+        /// forcing, the started mode, else the sixth mode) has an error
+        /// estimate below --tol. Default: the blade file's counts, with a
+        /// warning when that band is not resolved.
+        #[arg(long, value_parser = parse_coordinates)]
+        coordinates: Option<CoordinatesArg>,
+        /// The relative error the band's modes must meet (default 1e-4).
+        #[arg(long, value_parser = positive_f64)]
+        tol: Option<f64>,
     },
     /// Steady harmonic response: frequency response functions over
     /// --omega, the static response (`--omega list:0`), or the periodic

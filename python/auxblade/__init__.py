@@ -191,15 +191,20 @@ class Model(_auxblade.Model):
         q0: Optional[Sequence[float]] = None,
         v0: Optional[Sequence[float]] = None,
         every: int = 1,
+        coordinates: Union[None, int, str] = None,
+        tol: Optional[float] = None,
         **params: float,
     ) -> Dict[str, Any]:
         """The generalized-α time response of ``auxblade simulate``: ``t``,
         one array per probe (``probes``: one probe such as ``"phi@x=L"`` or a
         list of them), ``q``, ``v``, ``lambda``, ``energy``, ``dt``,
         ``max_residual``, ``warnings`` and ``units`` (``{name: unit}`` of
-        ``t``, each probe, ``q`` and ``lambda``). Without ``dt``, the command line's
+        ``t``, each probe, ``q`` and ``lambda``). ``coordinates`` (per
+        series, or ``"auto"``: grow the series until the run's band of modes
+        meets ``tol``, default 1e-4) as ``auxblade simulate --coordinates``.
+        Without ``dt``, the command line's
         default step (a note says which)."""
-        return super().simulate(t_end, dt, _probes(probes), rho_inf, forcing_omega, mode, amplitude, q0, v0, every, **params)
+        return super().simulate(t_end, dt, _probes(probes), rho_inf, forcing_omega, mode, amplitude, q0, v0, every, coordinates, tol, **params)
 
     def respond(
         self,

@@ -215,30 +215,47 @@ impl Model {
     }
 
     /// Mode `mode` (1-based, as listed) sampled at `points` stations:
-    /// x and the complex fields v, w, phi, M_eta, M_zeta, M_x.
-    #[pyo3(signature = (mode, points=50, **params))]
+    /// x and the complex fields v, w, phi, M_eta, M_zeta, M_x, and
+    /// `warnings`. `coordinates` (per series, or `"auto"`: grow the series
+    /// until modes 1 to `mode` meet `tol`) as `auxblade shapes` takes them.
+    #[pyo3(signature = (mode, points=modal::shapes::DEFAULT_POINTS, coordinates=None, tol=None, **params))]
     fn shapes<'py>(
         &self,
         py: Python<'py>,
         mode: usize,
         points: usize,
+        coordinates: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let m = self.modes(py, params)?;
-        let Some(md) = mode.checked_sub(1).and_then(|i| m.listed.get(i)) else {
-            let e = Error::from(RequestProblem::NoSuchMode { given: mode, listed: m.listed.len() });
-            return Err(plain_error(py, &self.study.set.name, e.to_string()));
-        };
         if !(2..=modal::shapes::MAX_POINTS).contains(&points) {
             let max = modal::shapes::MAX_POINTS;
             return Err(plain_error(py, &self.study.set.name, format!("points = {points}: from 2 to {max}")));
         }
-        let shape = py.detach(|| modal::shapes::shape(&m.study.model, md, points));
+        let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
+        let study = band.basis(py, (*self.with(py, params)?).clone())?;
+        let show_artefacts = self.show_artefacts;
+        let (study, listed, notices) = if band.auto {
+            let request = ModesRequest { count: Some(mode), auto: true, tol: band.tol, show_artefacts };
+            let report = py.detach(|| request.run(study)).map_err(|e| py_error(py, e))?;
+            (report.study, report.modes, report.notices)
+        } else {
+            let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
+            let hidden = auxblade::front::modes::hidden_artefacts(&sol.modes, show_artefacts);
+            let listed = sol.modes.into_iter().filter(|m| auxblade::front::modes::is_listed(m, show_artefacts)).collect();
+            (study, listed, hidden.into_iter().collect())
+        };
+        let Some(md) = mode.checked_sub(1).and_then(|i| listed.get(i)) else {
+            let e = Error::from(RequestProblem::NoSuchMode { given: mode, listed: listed.len() });
+            return Err(plain_error(py, &self.study.set.name, e.to_string()));
+        };
+        let shape = py.detach(|| modal::shapes::shape(&study.model, md, points));
         let d = PyDict::new(py);
         d.set_item("x", PyArray1::from_slice(py, &shape.x))?;
         for (name, _, vals) in shape.named_fields() {
             d.set_item(name, PyArray1::from_slice(py, vals))?;
         }
+        d.set_item("warnings", shown(&notices))?;
         Ok(d)
     }
 
@@ -266,7 +283,7 @@ impl Model {
     /// A time response (generalized-α): t, the probes, q, q̇, λ per kept step.
     /// Without `dt`, the step the command line takes
     /// ([`auxblade::front::response::default_step`], a note says which).
-    #[pyo3(signature = (t_end, dt=None, probes=Vec::new(), rho_inf=0.9, forcing_omega=None, mode=None, amplitude=None, q0=None, v0=None, every=1, **params))]
+    #[pyo3(signature = (t_end, dt=None, probes=Vec::new(), rho_inf=0.9, forcing_omega=None, mode=None, amplitude=None, q0=None, v0=None, every=1, coordinates=None, tol=None, **params))]
     #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
@@ -281,12 +298,15 @@ impl Model {
         q0: Option<Vec<f64>>,
         v0: Option<Vec<f64>>,
         every: usize,
+        coordinates: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
         let show_artefacts = self.show_artefacts;
         let request = SimulateRequest { t_end, dt, rho_inf, omega: forcing_omega, start: Default::default(), every, show_artefacts };
         let start = crate::response::StartArgs { mode, amplitude, q0, v0 };
-        crate::response::simulate(self, py, request, start, &probes, params)
+        crate::response::simulate(self, py, request, start, &probes, band, params)
     }
 
     /// The steady harmonic response: at forcing frequencies `omega` (rad/s),

@@ -50,9 +50,19 @@ pub(crate) fn simulate<'py>(
     mut request: SimulateRequest,
     start: StartArgs,
     texts: &[String],
+    band: Band,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let study = model.with_nonlinear(py, params)?;
+    let study = band.basis(py, (*model.with_nonlinear(py, params)?).clone())?;
+    probes(py, &study, texts)?;
+    // A state is in one basis's coordinates: automatic coordinates refuse it.
+    if band.auto && (start.q0.is_some() || start.v0.is_some()) {
+        return Err(py_error(py, ResponseProblem::AutoWithState.into()));
+    }
+    if let StartArgs { mode: Some(k), amplitude, .. } = start {
+        request.start = Start::Mode { k, amplitude: amplitude.unwrap_or(DEFAULT_AMPLITUDE) };
+    }
+    let (study, mut notices) = py.detach(|| request.resolve(study, band.auto, band.tol)).map_err(|e| py_error(py, e))?;
     let probes = probes(py, &study, texts)?;
     let n = study.model.n();
     request.start = match start {
@@ -63,7 +73,8 @@ pub(crate) fn simulate<'py>(
         StartArgs { q0: None, v0: None, .. } => Start::Rest,
         StartArgs { q0, v0, .. } => Start::State { q: q0.unwrap_or_else(|| vec![0.0; n]), v: v0.unwrap_or_else(|| vec![0.0; n]) },
     };
-    let (opts, mut notices) = py.detach(|| request.prepare(&study)).map_err(|e| py_error(py, e))?;
+    let (opts, more) = py.detach(|| request.prepare(&study)).map_err(|e| py_error(py, e))?;
+    notices.extend(more);
     let hist = py
         .detach(|| response::simulate(&study, &probes, &opts))
         .map_err(|error| py_error(py, ResponseProblem::Solve { set: study.set.name.clone(), error }.into()))?;
@@ -88,8 +99,8 @@ pub(crate) fn simulate<'py>(
 /// or None (the model's, with a warning when the band is not resolved).
 pub(crate) struct Band {
     per_series: Option<usize>,
-    auto: bool,
-    tol: Option<f64>,
+    pub(crate) auto: bool,
+    pub(crate) tol: Option<f64>,
 }
 
 impl Band {
@@ -109,6 +120,13 @@ impl Band {
         }
         Ok(Band { per_series, auto, tol })
     }
+
+    /// `study` in the basis of [`Self::per_series`], when given.
+    pub(crate) fn basis(&self, py: Python<'_>, study: Study) -> PyResult<Study> {
+        let Some(k) = self.per_series else { return Ok(study) };
+        let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..study.blade.coordinates };
+        study.with_coordinates(c).map_err(|e| study_error(py, &study.set, e))
+    }
 }
 
 /// `Model.respond`: at forcing frequencies `omega` or at `harmonics` of
@@ -122,12 +140,7 @@ pub(crate) fn respond<'py>(
     band: Band,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let mut study: Study = (*model.with(py, params)?).clone();
-    if let Some(k) = band.per_series {
-        let c = study.blade.coordinates;
-        let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..c };
-        study = study.with_coordinates(c).map_err(|e| study_error(py, &study.set, e))?;
-    }
+    let study = band.basis(py, (*model.with(py, params)?).clone())?;
     probes(py, &study, texts)?;
     let request = match (omega, harmonics) {
         (Some(w), None) => RespondRequest::Omega(w),

@@ -46,3 +46,37 @@ def test_a_malformed_probe_is_located_at_its_column():
     with pytest.raises(auxblade.InputError) as e:
         m.respond(omega=[1.0], probes="phi@y=L")
     assert e.value.diagnostics[0][:3] == ("probes", 1, 4)
+
+
+def read_csv(text: str):
+    lines = text.strip().splitlines()
+    head = lines[0].split(",")
+    return {h: [float(r.split(",")[i]) for r in lines[1:]] for i, h in enumerate(head)}
+
+
+def test_shapes_default_points_and_auto_coordinates_are_the_clis(cli):
+    m = auxblade.Model(blade="examples/blades/paper_0rpm.toml", aux=aux("table1.aux"))
+    s = m.shapes(5)
+    ref = read_csv(cli("shapes", "--blade", "examples/blades/paper_0rpm.toml", "--aux", "examples/constraints/table1.aux", "--mode", "5"))
+    assert len(s["x"]) == len(ref["x_m"]) == 51
+    a = m.shapes(5, coordinates="auto")
+    out = json.loads(cli("shapes", "--blade", "examples/blades/paper_0rpm.toml", "--aux", "examples/constraints/table1.aux", "--mode", "5", "--coordinates", "auto", "--format", "json"))
+    # Table 1's torsion mode, published at 114.8 rad/s.
+    assert abs(out["mode"]["frequency_rad_s"] - 114.8) < 0.05
+    assert a["phi"].real.tolist() == out["columns"]["phi_re_rad"]
+    b = m.shapes(5, coordinates=12)
+    assert len(b["x"]) == 51 and b["phi"].tolist() != s["phi"].tolist()
+
+
+def test_simulate_coordinates_are_the_clis(cli):
+    m = auxblade.Model(blade="examples/blades/paper_0rpm.toml", aux=aux("tip_force.aux"))
+    h = m.simulate(0.01, 1e-4, probes="w@x=L", forcing_omega=200.0)
+    assert any("the response reaches 200 rad/s" in w and "coordinates='auto'" in w for w in h["warnings"]), h["warnings"]
+    a = m.simulate(0.01, 1e-4, probes="w@x=L", forcing_omega=200.0, coordinates="auto")
+    assert not any("not resolved" in w for w in a["warnings"]), a["warnings"]
+    args = ["simulate", "--blade", "examples/blades/paper_0rpm.toml", "--aux", "examples/constraints/tip_force.aux", "--t-end", "0.01", "--dt", "1e-4", "--omega", "200", "--probe", "w@x=L", "--coordinates", "auto"]
+    ref = read_csv(cli(*args))
+    assert a["w@x=L"].tolist() == ref["w@x=L"]
+    assert a["q"].shape[1] == sum(1 for k in ref if k.startswith("q_")) > 15
+    with pytest.raises(auxblade.InputError, match=r"coordinates='auto' cannot start from a given state.*give coordinates="):
+        m.simulate(0.01, 1e-4, forcing_omega=200.0, coordinates="auto", q0=[0.0] * 15)

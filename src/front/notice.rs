@@ -254,7 +254,7 @@ impl Notice {
             }
             Notice::BandUnresolved { set, omega_max, mode, estimate, tol, per_series, capped } => {
                 let est = estimate.map_or_else(|| "a finer basis has it, this one does not".to_string(), |e| format!("estimated error {e:.1e}"));
-                let fix = grow_hint(*capped, *per_series, d);
+                let fix = grow_hint(*capped, d);
                 format!(
                     "{set}: the response reaches {} rad/s, but the mode at {} rad/s, within {BAND_FACTOR}× of it, is not resolved to {} at {per_series} coordinates per series ({est}), so amplitudes near and above it are not to be trusted; {fix}",
                     fmt_g(*omega_max),
@@ -263,7 +263,7 @@ impl Notice {
                 )
             }
             Notice::ResponseUnresolved { set, change, tol, per_series, capped } => {
-                let fix = grow_hint(*capped, *per_series, d);
+                let fix = grow_hint(*capped, d);
                 format!(
                     "{set}: the response at {per_series} coordinates per series moves by up to {change:.1e} (relative, away from resonances) against a finer basis, more than {}: it is not resolved; {fix}",
                     fmt_g(*tol)
@@ -303,9 +303,9 @@ pub fn num(v: f64) -> String {
 
 /// What to do about an unresolved response: grow the series (`auto`), or
 /// nothing more at the cap.
-fn grow_hint(capped: bool, per_series: usize, d: &dyn Dialect) -> String {
+fn grow_hint(capped: bool, d: &dyn Dialect) -> String {
     if capped {
-        format!("even at the cap of {per_series} per series")
+        format!("even at the cap of {} per series", crate::model::blade::Coordinates::MAX_PER_SERIES)
     } else {
         format!("give {} to grow the series until it is", d.option(Opt::Coordinates, Some("auto")))
     }

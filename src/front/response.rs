@@ -29,6 +29,9 @@ pub enum ResponseProblem {
     Solve { set: String, error: ResponseError },
     /// A probe given twice (its name is its column's).
     ProbeTwice { text: String },
+    /// Automatic coordinates with a start given as a state: q(0) is in the
+    /// coordinates of one basis.
+    AutoWithState,
 }
 
 impl From<ResponseProblem> for Error {
@@ -143,6 +146,37 @@ fn uses_forcing(study: &Study) -> bool {
 }
 
 impl SimulateRequest {
+    /// The highest frequency the run must carry (rad/s): the forcing
+    /// frequency of loads in t, and the started mode's |s|; from rest or a
+    /// given state with neither, the highest of the lowest
+    /// [`DEFAULT_STEP_MODES`] blade modes (those the default step
+    /// resolves).
+    pub fn omega_max(&self, study: &Study) -> Result<f64, Error> {
+        let sol = solve(study)?;
+        let mut top: f64 = self.omega.filter(|w| *w > 0.0 && study.set.uses_time()).unwrap_or(0.0);
+        if let Start::Mode { k, .. } = &self.start {
+            if let Ok(i) = listed_index(&sol, *k, self.show_artefacts) {
+                let s = sol.modes[i].eigenvalue;
+                top = top.max(s[0].hypot(s[1]));
+            }
+        }
+        if top == 0.0 {
+            top =
+                sol.modes.iter().filter(|m| m.kind == Kind::Blade).take(DEFAULT_STEP_MODES).map(|m| m.frequency_rad_s).fold(0.0, f64::max);
+        }
+        Ok(top)
+    }
+
+    /// The study to run, with every blade mode up to [`BAND_FACTOR`] ×
+    /// [`Self::omega_max`] resolved to `tol` ([`resolve_band`]; the
+    /// series grown with `auto`, a warning otherwise when they are not).
+    pub fn resolve(&self, study: Study, auto: bool, tol: Option<f64>) -> Result<(Study, Vec<Notice>), Error> {
+        let omega_max = self.omega_max(&study)?;
+        let tol = tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
+        let (study, _, notice) = resolve_band(study, omega_max, auto, tol)?;
+        Ok((study, notice.into_iter().collect()))
+    }
+
     /// The integrator's options for `study`, and the notices that go with
     /// them (the default step, hidden artefact roots when starting from a
     /// mode).
@@ -234,6 +268,75 @@ struct Columns {
 /// highest frequency asked: the modes just above the band shape it too.
 pub const BAND_FACTOR: f64 = 1.5;
 
+/// `study` with every blade mode up to [`BAND_FACTOR`] × `omega_max`
+/// resolved to `tol`: each has an error estimate within `tol` against the
+/// [`Study::refined`] basis, and that basis has no mode there that this one
+/// lacks (the fifth flap mode of a 5-per-series blade). With `auto` the
+/// series grow until it holds, to the cap; otherwise, or at the cap, the
+/// notice says which mode is not resolved. Also the blade modes'
+/// frequencies of the study returned (rad/s).
+pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Result<(Study, Vec<f64>, Option<Notice>), Error> {
+    let top = BAND_FACTOR * omega_max;
+    // A root is in the band by |s|: an overdamped root (a hinge damper's,
+    // s = −127 1/s) shapes the response as much as an oscillating one.
+    let size = |m: &crate::modal::Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
+    let band = |sol: &crate::modal::Solution| -> Vec<f64> {
+        sol.modes.iter().filter(|m| m.kind == Kind::Blade && size(m) <= top).map(size).collect()
+    };
+    let mut p = study;
+    // The unresolved mode of the last basis that had a finer one: what is
+    // reported at the cap, where there is none to estimate against.
+    let mut last: Option<(f64, Option<f64>, usize)> = None;
+    loop {
+        let sol = solve(&p)?;
+        // One finer solve for both: the estimates and the band's count.
+        // A finer solve that fails leaves the modes without estimates.
+        let fine =
+            Study::refined(p.blade.coordinates).and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (c, f)));
+        let est = fine.as_ref().map(|(c, f)| crate::study::ErrorEstimates::against(&sol, f, *c));
+        let mut first_unresolved = sol
+            .modes
+            .iter()
+            .enumerate()
+            .filter(|(_, m)| m.kind == Kind::Blade && size(m) <= top)
+            .map(|(i, m)| (size(m), est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten())))
+            .find(|(_, e)| e.is_none_or(|e| e > tol));
+        let capped = Study::refined(p.blade.coordinates).is_none();
+        if capped {
+            // At the cap there is no finer basis: the last estimate stands,
+            // or nothing is known to be unresolved.
+            first_unresolved = last.map(|(m, e, _)| (m, e));
+        }
+        if first_unresolved.is_none() {
+            if let Some((_, fine)) = &fine {
+                let (coarse, fine) = (band(&sol), band(fine));
+                if fine.len() > coarse.len() {
+                    let missing = fine.iter().copied().find(|f| !coarse.iter().any(|g| (g - f).abs() <= 1e-2 * f.abs()));
+                    first_unresolved = Some((missing.unwrap_or(fine[coarse.len()]), None));
+                }
+            }
+        }
+        let Some((mode, estimate)) = first_unresolved else {
+            let modes = sol.modes.iter().filter(|m| m.kind == Kind::Blade).map(|m| m.frequency_rad_s).collect();
+            return Ok((p, modes, None));
+        };
+        let per_series = match (capped, last) {
+            (true, Some((_, _, per))) => per,
+            _ => p.blade.coordinates.flap,
+        };
+        if !capped {
+            last = Some((mode, estimate, per_series));
+        }
+        match auto.then(|| Study::refined(p.blade.coordinates)).flatten() {
+            Some(c) => p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?,
+            None => {
+                let notice = Notice::BandUnresolved { set: p.set.name.clone(), omega_max, mode, estimate, tol, per_series, capped: auto };
+                return Ok((p, Vec::new(), Some(notice)));
+            }
+        }
+    }
+}
+
 impl RespondRequest {
     /// The highest forcing frequency asked (rad/s): the largest ω, or the
     /// largest harmonic times the rotor speed.
@@ -262,73 +365,34 @@ impl RespondRequest {
     pub fn resolve(&self, study: Study, probes: &[String], auto: bool, tol: Option<f64>) -> Result<(Study, Vec<Notice>), Error> {
         let tol = tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
         let omega_max = self.omega_max(&study);
-        let top = BAND_FACTOR * omega_max;
         // A static response (ω = 0) has no band of modes; its own change is
         // still checked.
         let mut p = study;
         // The finer basis's response of the last check: the next check's
         // own when the series grow to it.
         let mut fine_columns: Option<Columns> = None;
-        // The band's blade modes of a solve, by frequency.
-        let band = |sol: &crate::modal::Solution| -> Vec<f64> {
-            sol.modes.iter().filter(|m| m.kind == Kind::Blade && m.frequency_rad_s <= top).map(|m| m.frequency_rad_s).collect()
-        };
+        // The change of the last basis that had a finer one: what is
+        // reported at the cap.
+        let mut last: Option<(f64, usize)> = None;
         loop {
-            let sol = solve(&p)?;
-            // One finer solve for both: the estimates and the band's count.
-            // A finer solve that fails leaves the modes without estimates.
-            let fine =
-                Study::refined(p.blade.coordinates).and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (c, f)));
-            let est = fine.as_ref().map(|(c, f)| crate::study::ErrorEstimates::against(&sol, f, *c));
-            let mut first_unresolved = sol
-                .modes
-                .iter()
-                .enumerate()
-                .filter(|(_, m)| m.kind == Kind::Blade && m.frequency_rad_s <= top)
-                .map(|(i, m)| (m.frequency_rad_s, est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten())))
-                .find(|(_, e)| e.is_none_or(|e| e > tol));
-            // A mode of the band that only a finer basis has (the fifth flap
-            // mode of a 5-per-series blade) has no estimate: it is missing.
-            if first_unresolved.is_none() {
-                if let Some((_, fine)) = &fine {
-                    let (coarse, fine) = (band(&sol), band(fine));
-                    if fine.len() > coarse.len() {
-                        let missing = fine.iter().copied().find(|f| !coarse.iter().any(|g| (g - f).abs() <= 1e-2 * f.abs()));
-                        first_unresolved = Some((missing.unwrap_or(fine[coarse.len()]), None));
-                    }
-                }
+            let (q, modes, band) = resolve_band(p, omega_max, auto, tol)?;
+            p = q;
+            if let Some(notice) = band {
+                return Ok((p, vec![notice]));
             }
-            let next = if auto { Study::refined(p.blade.coordinates) } else { None };
-            let Some((m, e)) = first_unresolved else {
-                let modes: Vec<f64> = sol.modes.iter().filter(|m| m.kind == Kind::Blade).map(|m| m.frequency_rad_s).collect();
-                let Some(change) = self.response_change(&p, probes, &modes, &mut fine_columns)? else { return Ok((p, Vec::new())) };
-                if change <= tol {
-                    return Ok((p, Vec::new()));
-                }
-                match next {
-                    Some(c) => {
-                        p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?;
-                        continue;
-                    }
-                    None => {
-                        let per_series = p.blade.coordinates.flap;
-                        let notice = Notice::ResponseUnresolved { set: p.set.name.clone(), change, tol, per_series, capped: auto };
-                        return Ok((p, vec![notice]));
-                    }
-                }
+            let (change, per_series) = match (self.response_change(&p, probes, &modes, &mut fine_columns)?, last) {
+                (Some(c), _) => (c, p.blade.coordinates.flap),
+                (None, Some(l)) => l,
+                (None, None) => return Ok((p, Vec::new())),
             };
-            match next {
+            if change <= tol {
+                return Ok((p, Vec::new()));
+            }
+            last = Some((change, per_series));
+            match auto.then(|| Study::refined(p.blade.coordinates)).flatten() {
                 Some(c) => p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?,
                 None => {
-                    let notice = Notice::BandUnresolved {
-                        set: p.set.name.clone(),
-                        omega_max,
-                        mode: m,
-                        estimate: e,
-                        tol,
-                        per_series: p.blade.coordinates.flap,
-                        capped: auto,
-                    };
+                    let notice = Notice::ResponseUnresolved { set: p.set.name.clone(), change, tol, per_series, capped: auto };
                     return Ok((p, vec![notice]));
                 }
             }

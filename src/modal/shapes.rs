@@ -127,6 +127,10 @@ impl Shape {
     }
 }
 
+/// The stations a shape is sampled at unless asked otherwise, root and
+/// tip included (every 2 % of the span): the CLI's and Python's default.
+pub const DEFAULT_POINTS: usize = 51;
+
 /// The most stations a shape is sampled at: a mode shape is smooth, and
 /// 100 001 stations (about 30 MB of columns) resolve any basis this model
 /// builds; more only exhausts memory.

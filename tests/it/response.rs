@@ -789,3 +789,60 @@ fn a_probe_error_is_one_of_the_library_errors_located_in_its_text() {
     let e = auxblade::front::response::probes(&st, &["phi@x=2*L".to_string()]).unwrap_err();
     assert!(e.to_string().contains("outside the blade"), "{e}");
 }
+
+/// The roots βL of 1 + cos βL cosh βL = 0 (the clamped-free beam), by
+/// bisection between the asymptotes (2n − 1)π/2 ± 1.
+fn cantilever_beta_l(count: usize) -> Vec<f64> {
+    let f = |x: f64| 1.0 + x.cos() * x.cosh();
+    (1..=count)
+        .map(|n| {
+            let c = (2 * n - 1) as f64 * std::f64::consts::FRAC_PI_2;
+            let (mut a, mut b) = (c - 1.0 + 0.5 * (n == 1) as u8 as f64, c + 1.0);
+            for _ in 0..200 {
+                let m = 0.5 * (a + b);
+                if f(a) * f(m) <= 0.0 {
+                    b = m;
+                } else {
+                    a = m;
+                }
+            }
+            0.5 * (a + b)
+        })
+        .collect()
+}
+
+#[test]
+fn simulate_resolves_the_band_of_its_forcing_or_warns() {
+    use auxblade::front::{Notice, SimulateRequest};
+    // Forcing at 200 rad/s on the uniform 0 rpm blade: the band (1.5 × 200
+    // = 300 rad/s) holds the fifth flap mode (273 rad/s), which 5 per
+    // series lack.
+    let st = study(paper(0.0, 5), TIP_FORCE, &[]);
+    let request = SimulateRequest {
+        t_end: 0.05,
+        dt: Some(1e-4),
+        rho_inf: 0.9,
+        omega: Some(200.0),
+        start: Default::default(),
+        every: 1,
+        show_artefacts: false,
+    };
+    assert!((request.omega_max(&st).unwrap() - 200.0).abs() < 1e-12);
+    let (_, notices) = request.resolve(st.clone(), false, None).unwrap();
+    assert!(matches!(notices.as_slice(), [Notice::BandUnresolved { estimate: None, per_series: 5, capped: false, .. }]), "{notices:?}");
+    // Grown, every flap mode in the band is the Euler–Bernoulli cantilever's
+    // (the exact roots of 1 + cos βL cosh βL = 0).
+    let (fine, notices) = request.resolve(st.clone(), true, Some(1e-4)).unwrap();
+    assert!(notices.is_empty(), "{notices:?}");
+    assert!(fine.blade.coordinates.flap > 5);
+    let p = fine.blade.props_at(0.0);
+    let l = fine.blade.length;
+    let exact: Vec<f64> = cantilever_beta_l(6).iter().map(|bl| bl * bl * (p.flap_stiffness / (p.mass * l.powi(4))).sqrt()).collect();
+    let sol = fine.solve().unwrap();
+    let flap: Vec<f64> =
+        sol.modes.iter().filter(|m| m.dominant == Family::Flap && m.frequency_rad_s <= 300.0).map(|m| m.frequency_rad_s).collect();
+    assert_eq!(flap.len(), exact.iter().filter(|w| **w <= 300.0).count(), "{flap:?} vs {exact:?}");
+    for (got, want) in flap.iter().zip(&exact) {
+        assert!(((got - want) / want).abs() < 1e-4, "flap {got} vs exact {want}");
+    }
+}

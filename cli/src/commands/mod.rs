@@ -31,10 +31,25 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Merge { files, out } => merge::run(&files, out.as_deref()),
         Command::Paper { out } => crate::paper::paper(&out),
         Command::Init { dir } => init::run(&dir),
-        Command::Shapes { problem, mode, points, format, complex, plot } => {
-            shapes::run(&problem, mode, points, format, complex.into(), plot.as_deref())
+        Command::Shapes { problem, mode, points, format, complex, plot, coordinates, tol } => {
+            shapes::run(&problem, mode, points, format, complex.into(), plot.as_deref(), (coordinates, tol))
         }
-        Command::Simulate { problem, t_end, dt, rho_inf, omega, initial, initial_file, probe, every, format, out, plot } => {
+        Command::Simulate {
+            problem,
+            t_end,
+            dt,
+            rho_inf,
+            omega,
+            initial,
+            initial_file,
+            probe,
+            every,
+            format,
+            out,
+            plot,
+            coordinates,
+            tol,
+        } => {
             let args = simulate::SimulateArgs {
                 t_end,
                 dt,
@@ -47,6 +62,8 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
                 format,
                 out: out.as_deref(),
                 plot: plot.as_deref(),
+                coordinates,
+                tol,
             };
             simulate::run(&problem, &args)
         }

@@ -1,15 +1,18 @@
 //! `auxblade shapes`: a mode's v, w, φ and resultants along the span, as
 //! CSV or JSON, and its plot.
 
-use crate::args::{Format, ProblemArgs};
+use crate::args::{CoordinatesArg, Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::render;
 use crate::output::Inputs;
 use auxblade::error::RequestProblem;
+use auxblade::front::ModesRequest;
 use auxblade::modal;
 use std::path::Path;
 
-/// `auxblade shapes`: mode `k` along the span.
+/// `auxblade shapes`: mode `k` along the span, in the blade file's basis,
+/// `N` per series, or with `auto` the basis that resolves modes 1 to `k`
+/// (the library's [`ModesRequest`]).
 pub fn run(
     a: &ProblemArgs,
     k: usize,
@@ -17,15 +20,27 @@ pub fn run(
     format: Format,
     form: modal::shapes::ShapeForm,
     plot: Option<&Path>,
+    (coordinates, tol): (Option<CoordinatesArg>, Option<f64>),
 ) -> Result<String, CliError> {
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
     }
-    let loaded = crate::load::load(a, false)?;
+    let mut problem = crate::load::problem(a, false)?;
+    if let Some(CoordinatesArg::PerSeries(n)) = coordinates {
+        problem.coordinates = Some(n);
+    }
+    let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
-    let p = loaded.study;
-    let sol = crate::load::solve(&p)?;
-    let listed = crate::load::listed_modes(a, &sol.modes);
+    let (p, listed) = if coordinates == Some(CoordinatesArg::Auto) {
+        let request = ModesRequest { count: Some(k), auto: true, tol, show_artefacts: a.show_artefacts };
+        let report = request.run(loaded.study).map_err(render)?;
+        crate::load::print_notices(&report.notices);
+        (report.study, report.modes)
+    } else {
+        let sol = crate::load::solve(&loaded.study)?;
+        let listed = crate::load::listed_modes(a, &sol.modes);
+        (loaded.study, listed)
+    };
     let Some(mode) = k.checked_sub(1).and_then(|i| listed.get(i)) else {
         return Err(render(RequestProblem::NoSuchMode { given: k, listed: listed.len() }.into()));
     };

@@ -771,3 +771,81 @@ fn undamped_scheme_with_nonlinear_conditions_is_refused() {
         run(&["simulate", "--aux", "examples/constraints/table1.aux", "--t-end", "0.01", "--rho-inf", "1", "--initial", "mode=1"]);
     assert_eq!(code, 0, "{err}");
 }
+
+/// `simulate --coordinates`: the band of a run forced at 200 rad/s holds
+/// the fifth flap mode (273 rad/s), which 5 per series lack; `auto` grows
+/// the series until it is resolved; a state from a file is refused with
+/// `auto` (it is in one basis's coordinates).
+#[test]
+fn simulate_takes_coordinates_and_warns_of_an_unresolved_band() {
+    let base = [
+        "simulate",
+        "--aux",
+        "examples/constraints/tip_force.aux",
+        "--blade",
+        "examples/blades/paper_0rpm.toml",
+        "--t-end",
+        "0.01",
+        "--dt",
+        "1e-4",
+        "--omega",
+        "200",
+        "--probe",
+        "w@x=L",
+    ];
+    let (code, out, err) = run(&base);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: examples/constraints/tip_force.aux: the response reaches 200 rad/s")
+            && err.contains("a finer basis has it, this one does not"),
+        "{err}"
+    );
+    let q_w = |csv: &str| csv.lines().next().unwrap().split(',').filter(|c| c.starts_with("q_w")).count();
+    assert_eq!(q_w(&out), 5);
+    let mut auto = base.to_vec();
+    auto.extend(["--coordinates", "auto"]);
+    let (code, out, err) = run(&auto);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("not resolved"), "{err}");
+    assert!(q_w(&out) > 5, "{}", out.lines().next().unwrap());
+    let mut fixed = base.to_vec();
+    fixed.extend(["--coordinates", "8"]);
+    let (_, out, _) = run(&fixed);
+    assert_eq!(q_w(&out), 8);
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade_sim_coordinates_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let q0 = dir.join("q0.csv");
+    std::fs::write(&q0, "0\n".repeat(15)).unwrap();
+    let mut state = auto.clone();
+    state.extend(["--initial-file", q0.to_str().unwrap()]);
+    let (code, _, err) = run(&state);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("error: --coordinates auto cannot start from a given state") && err.contains("give --coordinates N"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `shapes --coordinates auto` takes the basis that resolves modes 1 to
+/// --mode: Table 1's torsion mode at its published 114.8 rad/s.
+#[test]
+fn shapes_take_coordinates_auto() {
+    let args = [
+        "shapes",
+        "--aux",
+        "examples/constraints/table1.aux",
+        "--blade",
+        "examples/blades/paper_0rpm.toml",
+        "--mode",
+        "5",
+        "--format",
+        "json",
+        "--coordinates",
+        "auto",
+    ];
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let w = v["mode"]["frequency_rad_s"].as_f64().unwrap();
+    assert!((w - 114.8).abs() < 0.05 && v["mode"]["dominant"] == "torsion", "{w}");
+    let (code, _, err) = run(&["shapes", "--mode", "1", "--tol", "1e-3"]);
+    assert!(code != 0 && err.contains("required arguments were not provided") && err.contains("--coordinates"), "{code}: {err}");
+}

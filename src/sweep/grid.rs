@@ -241,14 +241,25 @@ impl Grid {
             p /= n;
         }
     }
-    /// The neighbour a point is tracked from: the previous point on the
-    /// fastest axis, or the first point of the previous line.
-    pub fn predecessor(&self, p: usize) -> Option<usize> {
-        if p == 0 {
-            return None;
+    /// Points per value of the first axis: the step back from a point to
+    /// the previous value of the first axis at the same values of the
+    /// others (1 for one axis).
+    pub fn first_axis_stride(&self) -> usize {
+        self.axes.iter().skip(1).map(|a| a.values.len().max(1)).product()
+    }
+
+    /// The neighbour a point is tracked from, `stride` the step back along
+    /// the first axis ([`Self::first_axis_stride`]; 1 tracks in point
+    /// order): the point `stride` back, at the same values of the other
+    /// axes, so that a mode is followed along the first axis within each
+    /// value of the others; on the first axis's first value, the previous
+    /// point, so that a mode keeps one id across the others' values.
+    pub fn predecessor(&self, p: usize, stride: usize) -> Option<usize> {
+        match p {
+            0 => None,
+            p if p >= stride => Some(p - stride),
+            p => Some(p - 1),
         }
-        let last = self.axes.last().map(|a| a.values.len()).unwrap_or(1);
-        Some(if !p.is_multiple_of(last) { p - 1 } else { p - last })
     }
 }
 

@@ -8,25 +8,43 @@ use super::point::{PointMode, PointResult, Scratch, Sweep, SweepError};
 /// the first point (see [`crate::sweep::track::matches`]).
 type Matches = Option<Vec<Option<usize>>>;
 
-/// Where point p's predecessor (p − 1 along the last axis, else p −
-/// `last`) is: in p's own chunk (at this index, the chunk's first point
-/// being `first`), else the previous chunk's last point, or, for a 2- or
-/// 3-axis grid, the latest line start before the chunk.
-#[derive(Clone, Copy)]
-enum Pred {
-    InChunk(usize),
-    PrevLast,
-    LineStart,
+/// The most bytes of eigenvectors the tracker holds from earlier chunks:
+/// tracking along the first axis keeps the last [`Grid::first_axis_stride`]
+/// points. A grid whose stride would hold more (a 100 × 100 × 100 grid at
+/// 20 coordinates per series, 57 modes a point: 0.55 GB) is tracked in
+/// point order instead.
+///
+/// [`Grid::first_axis_stride`]: crate::sweep::Grid::first_axis_stride
+pub const TRACK_WINDOW_BYTES: usize = 256 << 20;
+
+/// The last `stride` results (or their modes) of earlier chunks, by point.
+struct Window<T> {
+    items: std::collections::VecDeque<(usize, T)>,
+    stride: usize,
 }
 
-fn predecessor(p: usize, last: usize, first: usize) -> Pred {
-    let q = if !p.is_multiple_of(last) { p - 1 } else { p - last };
-    if q >= first {
-        Pred::InChunk(q - first)
-    } else if !p.is_multiple_of(last) {
-        Pred::PrevLast
-    } else {
-        Pred::LineStart
+impl<T: Clone> Window<T> {
+    fn new(stride: usize) -> Self {
+        Window { items: std::collections::VecDeque::new(), stride }
+    }
+
+    /// Keep the last of `chunk`'s items (their points, in order).
+    fn push<'c>(&mut self, chunk: impl DoubleEndedIterator<Item = (usize, &'c T)> + ExactSizeIterator)
+    where
+        T: 'c,
+    {
+        let keep = self.stride.min(chunk.len());
+        let skip = chunk.len() - keep;
+        self.items.extend(chunk.skip(skip).map(|(p, t)| (p, t.clone())));
+        while self.items.len() > self.stride {
+            self.items.pop_front();
+        }
+    }
+
+    /// The item of point `q`, if held.
+    fn get(&self, q: usize) -> Option<&T> {
+        let first = self.items.front()?.0;
+        self.items.get(q.checked_sub(first)?).filter(|(p, _)| *p == q).map(|(_, t)| t)
     }
 }
 
@@ -84,6 +102,21 @@ impl std::fmt::Debug for RunOptions<'_> {
 }
 
 impl<'a> Sweep<'a> {
+    /// The step back a point is tracked from ([`Grid::predecessor`](crate::sweep::Grid::predecessor)):
+    /// along the first axis when its window of eigenvectors fits in
+    /// [`TRACK_WINDOW_BYTES`] (at most `count` modes a point), else 1.
+    pub fn track_stride(&self, count: Option<usize>) -> usize {
+        let n = self.model.n();
+        let modes = count.unwrap_or(2 * n).min(2 * n).max(1);
+        let per_point = modes * n * size_of::<faer::c64>() + 256;
+        let stride = self.grid.first_axis_stride();
+        if stride.saturating_mul(per_point) <= TRACK_WINDOW_BYTES {
+            stride
+        } else {
+            1
+        }
+    }
+
     /// Solve every point in parallel, in chunks, and hand the results to
     /// `sink` in point order as soon as each chunk is done (so output can be
     /// streamed and a killed sweep leaves everything before it).
@@ -113,7 +146,7 @@ impl<'a> Sweep<'a> {
             .map_err(|e| RunError::Threads(opts.threads, e.to_string()))?;
         let total = self.grid.len();
         let dofs = self.model.dofs();
-        let last = self.grid.axes.last().map(|a| a.values.len()).unwrap_or(1);
+        let stride = if opts.track { self.track_stride(opts.count) } else { 1 };
         let chunk = CHUNK_PER_WORKER * pool.current_num_threads();
         let track = opts.track;
         // One scratch per worker for the whole run (rayon's map_init would
@@ -151,17 +184,14 @@ impl<'a> Sweep<'a> {
             }
             (ok, None)
         };
-        let match_chunk = |c: &[PointResult], prev: &Option<PointResult>, line: &Option<PointResult>| -> Vec<Matches> {
+        let match_chunk = |c: &[PointResult], window: &Window<PointResult>| -> Vec<Matches> {
             c.par_iter()
                 .with_max_len(8)
                 .map(|r| {
-                    if r.point == 0 {
-                        return None;
-                    }
-                    let pm = match predecessor(r.point, last, c[0].point) {
-                        Pred::InChunk(i) => c.get(i),
-                        Pred::PrevLast => prev.as_ref(),
-                        Pred::LineStart => line.as_ref(),
+                    let q = self.grid.predecessor(r.point, stride)?;
+                    let pm = match q.checked_sub(c[0].point) {
+                        Some(i) => c.get(i),
+                        None => window.get(q),
                     };
                     pm.map(|pm| crate::sweep::track::matches(pm, r))
                 })
@@ -201,8 +231,8 @@ impl<'a> Sweep<'a> {
             let mut written: Option<Formatted> = None;
             // Copies (with q) that the match stage needs from earlier chunks,
             // and copies (with track ids) that the apply stage needs.
-            let (mut match_prev, mut match_line): (Option<PointResult>, Option<PointResult>) = (None, None);
-            let (mut apply_prev, mut apply_line): (Option<Vec<PointMode>>, Option<Vec<PointMode>>) = (None, None);
+            let mut match_window: Window<PointResult> = Window::new(stride);
+            let mut apply_window: Window<Vec<PointMode>> = Window::new(stride);
             let mut next_id = 0usize;
             let mut start = 0;
             while start < total || solved.is_some() || matched.is_some() || applied.is_some() || formatted.is_some() {
@@ -212,7 +242,7 @@ impl<'a> Sweep<'a> {
                 let to_format = applied.take();
                 let to_write = formatted.take();
                 let to_free = written.take();
-                let (mp, ml) = (&match_prev, &match_line);
+                let mw = &match_window;
                 // The pool's share of a pass: every stage that can run in parallel.
                 let parallel = || {
                     rayon::join(
@@ -221,7 +251,7 @@ impl<'a> Sweep<'a> {
                             rayon::join(
                                 || {
                                     to_match.map(|c| {
-                                        let found = if track { match_chunk(&c, mp, ml) } else { Vec::new() };
+                                        let found = if track { match_chunk(&c, mw) } else { Vec::new() };
                                         (c, found)
                                     })
                                 },
@@ -255,19 +285,16 @@ impl<'a> Sweep<'a> {
                                 match m {
                                     None => crate::sweep::track::start(&mut rest[0].modes, &mut next_id),
                                     Some(m) => {
-                                        let pm = match predecessor(p, last, first) {
-                                            Pred::InChunk(i) => Some(before[i].modes.as_slice()),
-                                            Pred::PrevLast => apply_prev.as_deref(),
-                                            Pred::LineStart => apply_line.as_deref(),
+                                        let q = self.grid.predecessor(p, stride).unwrap_or(0);
+                                        let pm = match q.checked_sub(first) {
+                                            Some(i) => Some(before[i].modes.as_slice()),
+                                            None => apply_window.get(q).map(Vec::as_slice),
                                         };
                                         crate::sweep::track::apply(pm.unwrap_or_default(), &mut rest[0].modes, m, &mut next_id);
                                     }
                                 }
                             }
-                            if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
-                                apply_line = Some(r.modes.clone());
-                            }
-                            apply_prev = c.last().map(|r| r.modes.clone());
+                            apply_window.push(c.iter().map(|r| (r.point, &r.modes)));
                         }
                         // The matches go back to the pool to be freed.
                         (c, found)
@@ -291,11 +318,8 @@ impl<'a> Sweep<'a> {
                 applied = new_applied;
                 if let Some((c, found)) = new_matched {
                     if track {
-                        // The next match stage's predecessors from this chunk.
-                        if let Some(r) = c.iter().rev().find(|r| r.point.is_multiple_of(last)) {
-                            match_line = Some(r.clone());
-                        }
-                        match_prev = c.last().cloned();
+                        // The next match stages' predecessors from this chunk.
+                        match_window.push(c.iter().map(|r| (r.point, r)));
                     }
                     matched = Some((c, found));
                 }

@@ -285,9 +285,10 @@ fn tracked_grids_agree_between_one_and_two_threads_across_chunks() {
 #[test]
 fn pipelined_tracks_equal_point_by_point_linking() {
     // 3 × 1300 points: many chunks, so every pipeline stage runs beside
-    // the others, and most chunks hold no line start (the line-start copy
-    // must carry over them). The reference solves each point on its own
-    // and links it to its grid predecessor in order, with no pipeline.
+    // the others, and a point's predecessor (1300 points back, along the
+    // first axis) lies chunks behind it, in the tracker's window. The
+    // reference solves each point on its own and links it to its grid
+    // predecessor in order, with no pipeline.
     let set = text("examples/constraints/articulated.aux");
     let m = model(&Blade::paper_sample());
     let axes = || vec![axis(&set, "k_beta=list:0,300,1e5"), axis(&set, "rotor_speed_rpm=lin:0:400:1300")];
@@ -300,7 +301,7 @@ fn pipelined_tracks_equal_point_by_point_linking() {
     let mut next_id = 0;
     for p in 0..sw.grid.len() {
         let mut r = sw.solve_point(p, &mut s, &blocks).unwrap();
-        match sw.grid.predecessor(p) {
+        match sw.grid.predecessor(p, sw.track_stride(None)) {
             None => auxblade::sweep::track::start(&mut r.modes, &mut next_id),
             Some(q) => auxblade::sweep::track::link(&seq[q], &mut r, &mut next_id),
         }

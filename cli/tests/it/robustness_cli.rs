@@ -849,3 +849,42 @@ fn shapes_take_coordinates_auto() {
     let (code, _, err) = run(&["shapes", "--mode", "1", "--tol", "1e-3"]);
     assert!(code != 0 && err.contains("required arguments were not provided") && err.contains("--coordinates"), "{code}: {err}");
 }
+
+/// A two-axis sweep tracks along the first axis within each value of the
+/// second: at 286 rpm every one of the 6 modes is one track over the 30
+/// values of k_beta (tracked along the rotor speed, the 1P flap mode below
+/// k_beta = 4.5e4 was cut into 15 one-point tracks).
+#[test]
+fn two_axis_sweeps_track_along_the_first_axis() {
+    let (code, out, err) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/articulated.aux",
+        "--vary",
+        "k_beta=log:1:1e9:30",
+        "--vary",
+        "rotor_speed_rpm=list:0,150,286",
+        "--count",
+        "6",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
+    let (rpm, track, f) = (col("rotor_speed_rpm"), col("track"), col("frequency_rad_s"));
+    let mut tracks: std::collections::BTreeMap<(String, String), Vec<f64>> = Default::default();
+    for l in lines {
+        let c: Vec<&str> = l.split(',').collect();
+        tracks.entry((c[rpm].to_string(), c[track].to_string())).or_default().push(c[f].parse().unwrap());
+    }
+    for speed in ["0.0", "150.0", "286.0"] {
+        let lens: Vec<usize> = tracks.iter().filter(|((s, _), _)| s == speed).map(|(_, v)| v.len()).collect();
+        assert_eq!(lens, vec![30; 6], "at {speed} rpm: track lengths {lens:?}");
+    }
+    // The 1P flap mode of the hinged blade at 286 rpm (k_beta → 0: the
+    // rotating flap frequency of a zero-offset hinge is Ω) is one track,
+    // rising with the spring.
+    let one_p: Vec<f64> = tracks.iter().filter(|((s, _), _)| s == "286.0").map(|(_, v)| v[0]).collect();
+    let omega = 286.0 * std::f64::consts::PI / 30.0;
+    assert!(one_p.iter().any(|w| (w - omega).abs() < 1e-2 * omega), "{one_p:?} vs Ω = {omega}");
+}

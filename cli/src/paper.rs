@@ -637,14 +637,24 @@ fn fig4(out: &Path) -> Result<Fig4, CliError> {
         x_label: "x (m)".into(),
         y_label: "M_eta / max |M_eta|".into(),
         series: vec![
-            NamedSeries { label: "with Eq. (29c)".into(), points: zip(&with_n), style: SeriesStyle::Line },
-            NamedSeries { label: "without Eq. (29c)".into(), points: zip(&wo_n), style: SeriesStyle::Dashed },
+            NamedSeries { label: "with Eq. (29c)".into(), points: zip(&with_n), style: SeriesStyle::Line, marks: Vec::new(), colour: None },
+            NamedSeries {
+                label: "without Eq. (29c)".into(),
+                points: zip(&wo_n),
+                style: SeriesStyle::Dashed,
+                marks: Vec::new(),
+                colour: None,
+            },
             NamedSeries {
                 label: format!("FE, {FE_ELEMENTS} elements"),
                 points: zip(&fe_n).into_iter().step_by(4).collect(),
                 style: SeriesStyle::Markers,
+                marks: Vec::new(),
+                colour: None,
             },
         ],
+        log_x: false,
+        x_range: None,
     };
     plot_both("fig4", out, |path| plot::line_plot(path, &p, &Inputs::none()))?;
     Ok(r)

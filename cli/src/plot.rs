@@ -118,11 +118,65 @@ struct ShapePaint<'a> {
     s: &'a Shape,
     k: usize,
     m: &'a Mode,
+    form: auxblade::modal::shapes::ShapeForm,
+}
+
+/// One curve of a shape panel: its name, solid and (for a damped mode's
+/// imaginary part) dashed values, colour.
+type ShapeCurve = (&'static str, Vec<f64>, Option<Vec<f64>>, RGBColor);
+
+impl ShapePaint<'_> {
+    /// The panels: (y description, curves). Re and Im (dashed, when the
+    /// mode is complex) of the displacements and of the moments; or their
+    /// amplitudes, and the phases of the displacements in a third panel.
+    fn panels(&self) -> Vec<(&'static str, Vec<ShapeCurve>)> {
+        use auxblade::modal::shapes::ShapeForm;
+        let f = &self.s.fields;
+        let complex = self.s.imaginary_share() > 1e-6;
+        let fields: [(&'static str, &[faer::c64], RGBColor, bool); 6] = [
+            ("v (lag)", &f.v, PALETTE[0], true),
+            ("w (flap)", &f.w, PALETTE[1], true),
+            ("phi (torsion)", &f.phi, PALETTE[2], true),
+            ("M_zeta (lag)", &f.m_zeta, PALETTE[0], false),
+            ("M_eta (flap)", &f.m_eta, PALETTE[1], false),
+            ("M_x (torsion)", &f.m_x, PALETTE[2], false),
+        ];
+        let re_im = |disp: bool| -> Vec<ShapeCurve> {
+            fields
+                .iter()
+                .filter(|c| c.3 == disp)
+                .map(|&(n, v, col, _)| (n, v.iter().map(|z| z.re).collect(), complex.then(|| v.iter().map(|z| z.im).collect()), col))
+                .collect()
+        };
+        let amp = |disp: bool| -> Vec<ShapeCurve> {
+            fields.iter().filter(|c| c.3 == disp).map(|&(n, v, col, _)| (n, v.iter().map(|z| z.norm()).collect(), None, col)).collect()
+        };
+        match self.form {
+            ShapeForm::ReIm => vec![("displacement (m), twist (rad)", re_im(true)), ("moment (N m)", re_im(false))],
+            ShapeForm::AmpPhase => {
+                // The phase where the field has one: 0 below 1e-12 of its largest.
+                let phase: Vec<ShapeCurve> = fields
+                    .iter()
+                    .filter(|c| c.3)
+                    .map(|&(n, v, col, _)| {
+                        let big = v.iter().fold(0.0f64, |m, z| m.max(z.norm()));
+                        (
+                            n,
+                            v.iter().map(|z| if z.norm() <= 1e-12 * big { 0.0 } else { z.im.atan2(z.re).to_degrees() }).collect(),
+                            None,
+                            col,
+                        )
+                    })
+                    .collect();
+                vec![("amplitude (m, rad)", amp(true)), ("moment amplitude (N m)", amp(false)), ("phase (deg)", phase)]
+            }
+        }
+    }
 }
 
 impl Paint for ShapePaint<'_> {
     fn size(&self) -> (u32, u32) {
-        (900, 800)
+        (900, 400 * self.panels().len() as u32)
     }
     fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
     where
@@ -130,28 +184,22 @@ impl Paint for ShapePaint<'_> {
     {
         let (s, k, m) = (self.s, self.k, self.m);
         root.fill(&WHITE)?;
-        let (top, bottom) = root.split_vertically(root.dim_in_pixel().1 / 2);
+        let panels = self.panels();
+        let areas = root.split_evenly((panels.len(), 1));
         let l = *s.x.last().unwrap_or(&1.0);
-        // A damped mode's phase varies along the span: draw Im dashed beside Re.
-        let complex = s.imaginary_share() > 1e-6;
+        // A joint is sampled on both sides: its station appears twice.
+        let joints: Vec<f64> = s.x.windows(2).filter(|w| w[0] == w[1]).map(|w| w[0]).collect();
         let zeta = if m.damping_ratio != 0.0 { format!(", ζ = {:.4}", m.damping_ratio) } else { String::new() };
         let title = format!("Mode {k}: {:.3} rad/s ({:.3} Hz){zeta}, {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name());
-        let f = &s.fields;
-        let parts = |v: &[faer::c64]| -> (Vec<f64>, Vec<f64>) { (v.iter().map(|z| z.re).collect(), v.iter().map(|z| z.im).collect()) };
-        let panels = [
-            (
-                "displacement (m), twist (rad)",
-                [("v (lag)", parts(&f.v), BLUE), ("w (flap)", parts(&f.w), RED), ("phi (torsion)", parts(&f.phi), GREEN)],
-            ),
-            (
-                "moment (N m)",
-                [("M_zeta (lag)", parts(&f.m_zeta), BLUE), ("M_eta (flap)", parts(&f.m_eta), RED), ("M_x (torsion)", parts(&f.m_x), GREEN)],
-            ),
-        ];
-        for (pi, (area, (y_desc, series))) in [top, bottom].iter().zip(panels.iter()).enumerate() {
-            let all: Vec<&[f64]> =
-                series.iter().flat_map(|(_, (re, im), _)| if complex { vec![&re[..], &im[..]] } else { vec![&re[..]] }).collect();
-            let (lo, hi) = range(&all);
+        for (pi, (area, (y_desc, curves))) in areas.iter().zip(&panels).enumerate() {
+            let all: Vec<&[f64]> = curves.iter().flat_map(|(_, a, b, _)| std::iter::once(&a[..]).chain(b.as_deref())).collect();
+            let big = all.iter().flat_map(|v| v.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
+            // A curve that is zero all along (lag of an uncoupled flap mode)
+            // is named in the legend, not drawn over the axis.
+            let zero = |c: &ShapeCurve| std::iter::once(&c.1).chain(c.2.as_ref()).all(|v| v.iter().all(|x| x.abs() <= 1e-12 * big));
+            let drawn: Vec<&[f64]> =
+                curves.iter().filter(|c| !zero(c)).flat_map(|(_, a, b, _)| std::iter::once(&a[..]).chain(b.as_deref())).collect();
+            let (lo, hi) = range(if drawn.is_empty() { &all } else { &drawn });
             let mut b = ChartBuilder::on(area);
             if pi == 0 {
                 b.caption(title.as_str(), ("sans-serif", 20));
@@ -160,13 +208,31 @@ impl Paint for ShapePaint<'_> {
             let xfmt = |v: &f64| tick_in(*v, l);
             let yfmt = |v: &f64| tick_in(*v, hi - lo);
             c.configure_mesh().x_desc("x (m)").y_desc(*y_desc).x_label_formatter(&xfmt).y_label_formatter(&yfmt).draw()?;
-            for (name, (re, im), col) in series.iter() {
+            for &x in &joints {
+                let grey = RGBColor(120, 120, 120);
+                c.draw_series(DashedLineSeries::new([(x, lo), (x, hi)], 6, 4, grey.stroke_width(1)))?;
+            }
+            if let Some(&x) = joints.first() {
+                // One legend entry for the joints.
+                let grey = RGBColor(120, 120, 120);
+                c.draw_series(std::iter::once(PathElement::new(vec![(x, lo), (x, lo)], grey.stroke_width(1))))?
+                    .label(if joints.len() == 1 { "joint" } else { "joints" })
+                    .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], grey.stroke_width(1)));
+            }
+            for curve in curves {
+                let (name, re, im, col) = curve;
                 let col = *col;
-                let label = if complex { format!("{name}, Re") } else { name.to_string() };
+                if zero(curve) {
+                    c.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
+                        .label(format!("{name} ≡ 0"))
+                        .legend(move |(x, y)| EmptyElement::at((x, y)));
+                    continue;
+                }
+                let label = if im.is_some() { format!("{name}, Re") } else { name.to_string() };
                 c.draw_series(LineSeries::new(s.x.iter().copied().zip(re.iter().copied()), col.stroke_width(2)))?
                     .label(label)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
-                if complex {
+                if let Some(im) = im {
                     c.draw_series(DashedLineSeries::new(s.x.iter().copied().zip(im.iter().copied()), 6, 4, col.stroke_width(2)))?
                         .label(format!("{name}, Im"))
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], col.stroke_width(2)));
@@ -178,9 +244,18 @@ impl Paint for ShapePaint<'_> {
     }
 }
 
-/// Draw shape and moments of mode `k` to `path` (SVG, or PNG by extension).
-pub fn shape_plot(path: &Path, s: &Shape, k: usize, m: &Mode, inputs: &Inputs) -> Result<(), DynErr> {
-    render(path, &ShapePaint { s, k, m }, inputs)
+/// Draw shape and moments of mode `k` to `path` (SVG, or PNG by
+/// extension): Re and Im, or amplitude and phase (`form`); joints dashed;
+/// a field that is zero all along named, not drawn.
+pub fn shape_plot(
+    path: &Path,
+    s: &Shape,
+    k: usize,
+    m: &Mode,
+    form: auxblade::modal::shapes::ShapeForm,
+    inputs: &Inputs,
+) -> Result<(), DynErr> {
+    render(path, &ShapePaint { s, k, m, form }, inputs)
 }
 
 // ---------------------------------------------------------------------------
@@ -285,10 +360,11 @@ fn tick(v: f64) -> String {
     if !(1e-3..1e6).contains(&a) {
         let e = a.log10().floor() as i32;
         let m = v / 10f64.powi(e);
-        if (m - m.round()).abs() < 1e-9 {
-            return format!("{}e{e}", m.round());
-        }
-        return format!("{m:.2}e{e}");
+        // One form for every tick: the mantissa to two decimals, trailing
+        // zeros dropped (`1.2e7` beside `1e7`, never `1.20e7`).
+        let m = format!("{m:.2}");
+        let m = m.trim_end_matches('0').trim_end_matches('.');
+        return format!("{m}e{e}");
     }
     let s = format!("{v:.6}");
     let s = s.trim_end_matches('0').trim_end_matches('.');
@@ -324,6 +400,8 @@ fn log_tick(v: f64) -> String {
 /// What the legend column shows for one entry.
 enum LegendMark {
     Line(RGBColor),
+    /// A filled dot (values at discrete abscissae).
+    Dot(RGBColor),
     /// A curve family's dash pattern, in black.
     Pattern((u32, u32)),
     Dashed(RGBColor),
@@ -374,6 +452,7 @@ where
         let y = top + row * i as i32;
         match mark {
             LegendMark::Line(c) => area.draw(&PathElement::new(vec![(8, y), (40, y)], c.stroke_width(3)))?,
+            LegendMark::Dot(c) => area.draw(&Circle::new((24, y), 4, c.filled()))?,
             LegendMark::Dashed(c) => area.draw(&PathElement::new(vec![(8, y), (18, y)], c.stroke_width(2)))?,
             LegendMark::Marker(k) => marker(area, *k, (24, y))?,
             LegendMark::Pattern((0, _)) => area.draw(&PathElement::new(vec![(8, y), (40, y)], BLACK.stroke_width(2)))?,
@@ -448,7 +527,7 @@ where
     // With a damping panel below, the x label is drawn once, under it.
     let x_desc = if panel == Panel::Frequency && has_damping(p) { "" } else { p.x_label.as_str() };
     // Room outside the plot for the per-rev labels (right and top).
-    let (mt, mr) = if p.campbell_rpm && panel == Panel::Frequency { (24, 40) } else { (12, 18) };
+    let (mt, mr) = if p.campbell_rpm && panel == Panel::Frequency { (24, 50) } else { (12, 18) };
     let mut chart = ChartBuilder::on(area)
         .margin_top(mt)
         .margin_left(8)
@@ -478,8 +557,9 @@ where
         // Labels go outside the plotting area, where there is no data: beside
         // the right edge for a line that ends there, above the top edge for one
         // that leaves through it; then pushed apart so none overlaps another.
-        // (x px, y px, n) of each label.
-        let mut right: Vec<(i32, i32, usize)> = Vec::new();
+        // (x px, y px, n) of each label; beside the right edge also the y
+        // px where its line ends, for a leader when the label is pushed off it.
+        let mut right: Vec<(i32, i32, usize, i32)> = Vec::new();
         let mut top: Vec<(i32, i32, usize)> = Vec::new();
         let (px_range, py_range) = chart.plotting_area().get_pixel_range();
         let base = area.get_base_pixel();
@@ -503,7 +583,7 @@ where
             if x1 < xr.end {
                 top.push((px - base.0, py_range.start - base.1 - 3, n));
             } else {
-                right.push((px_range.end - base.0 + 4, py - base.1, n));
+                right.push((px_range.end - base.0 + 4, py - base.1, n, py - base.1));
             }
         }
         right.sort_by_key(|l| l.1);
@@ -523,7 +603,15 @@ where
         for i in 1..top.len() {
             top[i].0 = top[i].0.max(top[i - 1].0 + 2 * PER_REV_LABEL_GAP);
         }
-        for (x, y, n) in right {
+        for (x, y, n, end) in right {
+            // Crowded lines (a low top speed) push labels apart: a leader
+            // joins each to its line's end.
+            let x = if (y - end).abs() > 3 {
+                area.draw(&PathElement::new(vec![(x - 4, end), (x + 8, y)], PER_REV_GREY.stroke_width(1)))?;
+                x + 10
+            } else {
+                x
+            };
             area.draw_text(&format!("{n}P"), &label_style.pos(Pos::new(HPos::Left, VPos::Center)), (x, y))?;
         }
         for (x, y, n) in top {
@@ -647,7 +735,8 @@ impl Paint for SweepPaint<'_> {
             None => root.clone(),
         };
         let (w, h) = root.dim_in_pixel();
-        let (plots, side) = root.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
+        let entries = self.legend_entries();
+        let (plots, side) = root.split_horizontally(w.saturating_sub(legend_width(entries.iter().map(|e| e.0.as_str()))));
         let unit = if p.unit_hz { "Hz" } else { "rad/s" };
         let freq_desc = format!("frequency ({unit})");
         let damping = has_damping(p);
@@ -672,7 +761,7 @@ impl Paint for SweepPaint<'_> {
                 sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
             }
         }
-        legend(&side, &self.legend_entries(), 24)?;
+        legend(&side, &entries, 24)?;
         Ok(())
     }
 }
@@ -702,8 +791,12 @@ pub enum SeriesStyle {
     Dashed,
     /// Markers only (reference points).
     Markers,
-    /// A dashed grey vertical line at each point's x (its y is ignored):
-    /// natural frequencies on a Bode plot.
+    /// Filled dots in the series' colour, not joined: values at discrete
+    /// abscissae (the harmonics of a periodic response).
+    Points,
+    /// A dashed grey vertical line at each point's x (its y is ignored),
+    /// labelled with [`NamedSeries::marks`]: natural frequencies on a Bode
+    /// plot, joints on a mode shape.
     Vertical,
 }
 
@@ -713,6 +806,12 @@ pub struct NamedSeries {
     pub label: String,
     pub points: Vec<(f64, f64)>,
     pub style: SeriesStyle,
+    /// A label per point, drawn above the plot at its x (a
+    /// [`SeriesStyle::Vertical`] line's mode number); empty: none.
+    pub marks: Vec<String>,
+    /// The palette index of its colour, so that a probe keeps its colour
+    /// across stacked panels; None: the next in turn.
+    pub colour: Option<usize>,
 }
 
 /// x against several named series, e.g. a moment distribution along the span.
@@ -723,6 +822,113 @@ pub struct LinePlot {
     pub x_label: String,
     pub y_label: String,
     pub series: Vec<NamedSeries>,
+    /// A logarithmic x axis (points at x ≤ 0 are not drawn).
+    pub log_x: bool,
+    /// The x range (None: the points'), so that stacked panels share it.
+    pub x_range: Option<(f64, f64)>,
+}
+
+/// The width of a legend column for `labels`: room for the longest at
+/// the label font (about 0.55 em a character), within 120–250 px.
+fn legend_width<'l>(labels: impl Iterator<Item = &'l str>) -> u32 {
+    let chars = labels.map(|l| l.chars().count()).max().unwrap_or(0) as u32;
+    (56 + chars * LABEL_FONT * 55 / 100).clamp(120, LEGEND_WIDTH)
+}
+
+/// The panel of a [`LinePlot`] on x coordinate `xc`; the legend's entries.
+fn line_panel<DB, X>(
+    plot: &DrawingArea<DB, Shift>,
+    xc: X,
+    (xlo, xhi): (f64, f64),
+    p: &LinePlot,
+    pts: &[Vec<(f64, f64)>],
+) -> Result<Vec<(String, LegendMark)>, DynErr>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    let ys: Vec<f64> =
+        p.series.iter().zip(pts).filter(|(s, _)| s.style != SeriesStyle::Vertical).flat_map(|(_, p)| p.iter().map(|q| q.1)).collect();
+    let (ylo, yhi) = range(&[&ys]);
+    let marked = p.series.iter().any(|s| !s.marks.is_empty());
+    let mut chart = ChartBuilder::on(plot)
+        .margin_top(if marked { 26 } else { 12 })
+        .margin_left(8)
+        .margin_right(18)
+        .margin_bottom(6)
+        .x_label_area_size(52)
+        .y_label_area_size(78)
+        .build_cartesian_2d(xc, ylo..yhi)?;
+    let xfmt = |v: &f64| if p.log_x { log_tick(*v) } else { tick_in(*v, xhi - xlo) };
+    let yfmt = |v: &f64| tick_in(*v, yhi - ylo);
+    chart
+        .configure_mesh()
+        .x_desc(p.x_label.as_str())
+        .y_desc(p.y_label.as_str())
+        .x_labels(if p.log_x { 12 } else { 10 })
+        .x_label_formatter(&xfmt)
+        .y_label_formatter(&yfmt)
+        .label_style(("sans-serif", LABEL_FONT))
+        .axis_desc_style(("sans-serif", DESC_FONT))
+        .light_line_style(RGBColor(246, 246, 246))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()?;
+    let mut entries = Vec::new();
+    let (mut line_i, mut marker_i) = (0, 0);
+    for (s, pts) in p.series.iter().zip(pts) {
+        match s.style {
+            SeriesStyle::Line | SeriesStyle::Dashed | SeriesStyle::Points => {
+                let col = colour(s.colour.unwrap_or(line_i));
+                line_i += 1;
+                match s.style {
+                    SeriesStyle::Line => {
+                        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+                        entries.push((s.label.clone(), LegendMark::Line(col)));
+                    }
+                    SeriesStyle::Dashed => {
+                        chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, col.stroke_width(2)))?;
+                        entries.push((s.label.clone(), LegendMark::Dashed(col)));
+                    }
+                    _ => {
+                        chart.draw_series(pts.iter().map(|&c| Circle::new(c, 4, col.filled())))?;
+                        entries.push((s.label.clone(), LegendMark::Dot(col)));
+                    }
+                }
+            }
+            SeriesStyle::Vertical => {
+                let grey = RGBColor(150, 150, 150);
+                let style = ("sans-serif", LABEL_FONT - 2).into_font().color(&RGBColor(90, 90, 90));
+                let mut last_px: Option<i32> = None;
+                for (i, &(x, _)) in pts.iter().enumerate() {
+                    if !(xlo..=xhi).contains(&x) {
+                        continue;
+                    }
+                    chart.draw_series(DashedLineSeries::new([(x, ylo), (x, yhi)], 6, 4, grey.stroke_width(1)))?;
+                    // A label where it does not crowd the last one drawn.
+                    if let Some(m) = s.marks.get(i) {
+                        let (px, py) = chart.backend_coord(&(x, yhi));
+                        let base = plot.get_base_pixel();
+                        if last_px.is_none_or(|l| px - l >= 9 * m.chars().count() as i32 + 6) {
+                            plot.draw_text(m, &style.pos(Pos::new(HPos::Center, VPos::Bottom)), (px - base.0, py - base.1 - 3))?;
+                            last_px = Some(px);
+                        }
+                    }
+                }
+                if !pts.is_empty() {
+                    entries.push((s.label.clone(), LegendMark::Dashed(grey)));
+                }
+            }
+            SeriesStyle::Markers => {
+                let i = marker_i;
+                marker_i += 1;
+                let col = overlay_colour(i);
+                draw_markers(&mut chart, pts, i, col)?;
+                entries.push((s.label.clone(), LegendMark::Marker(i)));
+            }
+        }
+    }
+    Ok(entries)
 }
 
 struct LinePaint<'a>(&'a LinePlot);
@@ -743,77 +949,33 @@ impl Paint for LinePaint<'_> {
             None => root.clone(),
         };
         let (w, _) = root.dim_in_pixel();
-        let (plot, side) = root.split_horizontally(w.saturating_sub(LEGEND_WIDTH));
-        let pts: Vec<Vec<(f64, f64)>> =
-            p.series.iter().map(|s| s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect()).collect();
+        let (plot, side) = root.split_horizontally(w.saturating_sub(legend_width(p.series.iter().map(|s| s.label.as_str()))));
+        let pts: Vec<Vec<(f64, f64)>> = p
+            .series
+            .iter()
+            .map(|s| s.points.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite() && (!p.log_x || *x > 0.0)).collect())
+            .collect();
         let xs: Vec<f64> = pts.iter().flatten().map(|q| q.0).collect();
-        let ys: Vec<f64> =
-            p.series.iter().zip(&pts).filter(|(s, _)| s.style != SeriesStyle::Vertical).flat_map(|(_, p)| p.iter().map(|q| q.1)).collect();
         let (xlo, xhi) = {
-            let lo = xs.iter().copied().fold(f64::INFINITY, f64::min);
-            let hi = xs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if lo.is_finite() && hi > lo {
-                (lo, hi)
-            } else {
-                range(&[&xs])
+            let (lo, hi) = match p.x_range {
+                Some(r) => r,
+                None => (xs.iter().copied().fold(f64::INFINITY, f64::min), xs.iter().copied().fold(f64::NEG_INFINITY, f64::max)),
+            };
+            match (lo.is_finite() && hi > lo, p.log_x) {
+                (true, _) => (lo, hi),
+                (false, true) if lo.is_finite() => (lo / 10.0, lo * 10.0),
+                (false, true) => (1.0, 10.0),
+                (false, false) => range(&[&xs]),
             }
         };
-        let (ylo, yhi) = range(&[&ys]);
-        let mut chart = ChartBuilder::on(&plot)
-            .margin_top(12)
-            .margin_left(8)
-            .margin_right(18)
-            .margin_bottom(6)
-            .x_label_area_size(52)
-            .y_label_area_size(78)
-            .build_cartesian_2d(xlo..xhi, ylo..yhi)?;
-        let fmt = |v: &f64| tick(*v);
-        chart
-            .configure_mesh()
-            .x_desc(p.x_label.as_str())
-            .y_desc(p.y_label.as_str())
-            .x_label_formatter(&fmt)
-            .y_label_formatter(&fmt)
-            .label_style(("sans-serif", LABEL_FONT))
-            .axis_desc_style(("sans-serif", DESC_FONT))
-            .light_line_style(RGBColor(246, 246, 246))
-            .bold_line_style(RGBColor(220, 220, 220))
-            .draw()?;
-        let mut entries = Vec::new();
-        let (mut line_i, mut marker_i) = (0, 0);
-        for (s, pts) in p.series.iter().zip(&pts) {
-            match s.style {
-                SeriesStyle::Line | SeriesStyle::Dashed => {
-                    let col = colour(line_i);
-                    line_i += 1;
-                    if s.style == SeriesStyle::Line {
-                        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
-                        entries.push((s.label.clone(), LegendMark::Line(col)));
-                    } else {
-                        chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, col.stroke_width(2)))?;
-                        entries.push((s.label.clone(), LegendMark::Dashed(col)));
-                    }
-                }
-                SeriesStyle::Vertical => {
-                    let grey = RGBColor(150, 150, 150);
-                    for &(x, _) in pts {
-                        if (xlo..=xhi).contains(&x) {
-                            chart.draw_series(DashedLineSeries::new([(x, ylo), (x, yhi)], 6, 4, grey.stroke_width(1)))?;
-                        }
-                    }
-                    if !pts.is_empty() {
-                        entries.push((s.label.clone(), LegendMark::Dashed(grey)));
-                    }
-                }
-                SeriesStyle::Markers => {
-                    let i = marker_i;
-                    marker_i += 1;
-                    let col = overlay_colour(i);
-                    draw_markers(&mut chart, pts, i, col)?;
-                    entries.push((s.label.clone(), LegendMark::Marker(i)));
-                }
-            }
-        }
+        let entries = if p.log_x {
+            let pad = 10f64.powf(0.01);
+            let xc: LogCoord<f64> = (xlo / pad..xhi * pad).log_scale().into();
+            line_panel(&plot, xc, (xlo, xhi), p, &pts)?
+        } else {
+            let xc: plotters::coord::types::RangedCoordf64 = (xlo..xhi).into();
+            line_panel(&plot, xc, (xlo, xhi), p, &pts)?
+        };
         legend(&side, &entries, 24)?;
         Ok(())
     }
@@ -825,12 +987,13 @@ pub fn line_plot(path: &Path, p: &LinePlot, inputs: &Inputs) -> Result<(), Box<d
     render(path, &LinePaint(p), inputs)
 }
 
-/// Two [`LinePlot`]s stacked (a Bode plot: amplitude above, phase below).
-struct StackPaint<'a>(&'a LinePlot, &'a LinePlot);
+/// [`LinePlot`]s stacked top to bottom (a Bode plot: amplitude above,
+/// phase below; one panel per unit).
+struct StackPaint<'a>(&'a [LinePlot]);
 
 impl Paint for StackPaint<'_> {
     fn size(&self) -> (u32, u32) {
-        (1050, 1000)
+        (1050, (450 * self.0.len() as u32).max(600))
     }
 
     fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
@@ -838,80 +1001,153 @@ impl Paint for StackPaint<'_> {
         DB::ErrorType: 'static,
     {
         root.fill(&WHITE)?;
-        let (_, h) = root.dim_in_pixel();
-        let (top, bottom) = root.split_vertically(h / 2);
-        LinePaint(self.0).paint(&top)?;
-        LinePaint(self.1).paint(&bottom)
+        let n = self.0.len().max(1);
+        for (area, p) in root.split_evenly((n, 1)).iter().zip(self.0) {
+            LinePaint(p).paint(area)?;
+        }
+        Ok(())
     }
 }
 
-/// Draw `upper` above `lower` to `path` (SVG, or PNG by extension).
-pub fn stacked_plot(path: &Path, upper: &LinePlot, lower: &LinePlot, inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
-    render(path, &StackPaint(upper, lower), inputs)
+/// Draw `plots` one above the other to `path` (SVG, or PNG by extension).
+pub fn stacked_plot(path: &Path, plots: &[LinePlot], inputs: &Inputs) -> Result<(), Box<dyn std::error::Error>> {
+    render(path, &StackPaint(plots), inputs)
 }
-/// Every probe of a time response against t.
+
+/// The probes grouped by unit, in order of first appearance: one panel
+/// each, so that φ (rad) and M_x (N m) never share an axis.
+fn by_unit(probes: &[Probe]) -> Vec<(String, Vec<usize>)> {
+    let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
+    for (i, p) in probes.iter().enumerate() {
+        let u = p.quantity.unit();
+        match groups.iter_mut().find(|(g, _)| *g == u) {
+            Some((_, v)) => v.push(i),
+            None => groups.push((u, vec![i])),
+        }
+    }
+    groups
+}
+
+/// Every probe of a time response against t, one panel per unit.
 pub fn history(study: &Study, probes: &[Probe], hist: &response::TimeHistory, path: &Path, inputs: &Inputs) -> Result<(), CliError> {
-    let series = probes
-        .iter()
-        .zip(&hist.probes)
-        .map(|(p, ys)| NamedSeries {
-            label: p.name.clone(),
-            points: hist.t.iter().copied().zip(ys.iter().copied()).collect(),
-            style: SeriesStyle::Line,
-        })
-        .collect();
-    let plot = LinePlot {
-        title: Some(format!("{}: time response", study.set.name)),
-        x_label: "t (s)".into(),
-        y_label: "probe (SI units)".into(),
-        series,
-    };
     if probes.is_empty() {
         eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
     }
-    line_plot(path, &plot, inputs).map_err(|e| plot_error(path, e))
+    let groups = by_unit(probes);
+    let plots: Vec<LinePlot> = groups
+        .iter()
+        .enumerate()
+        .map(|(g, (unit, members))| LinePlot {
+            title: (g == 0).then(|| format!("{}: time response", study.set.name)),
+            x_label: "t (s)".into(),
+            y_label: format!("probe ({unit})"),
+            series: members
+                .iter()
+                .map(|&i| NamedSeries {
+                    label: probes[i].name.clone(),
+                    points: hist.t.iter().copied().zip(hist.probes[i].iter().copied()).collect(),
+                    colour: Some(i),
+                    ..NamedSeries::default()
+                })
+                .collect(),
+            x_range: hist.t.first().zip(hist.t.last()).map(|(a, b)| (*a, *b)),
+            log_x: false,
+        })
+        .collect();
+    let plots = if plots.is_empty() {
+        let title = Some(format!("{}: time response", study.set.name));
+        vec![LinePlot {
+            title,
+            x_label: "t (s)".into(),
+            x_range: hist.t.first().zip(hist.t.last()).map(|(a, b)| (*a, *b)),
+            ..LinePlot::default()
+        }]
+    } else {
+        plots
+    };
+    stacked_plot(path, &plots, inputs).map_err(|e| plot_error(path, e))
 }
 
-/// Amplitude (dB re 1 SI unit) and phase of every probe against ω, the
-/// natural frequencies |s| of the blade's modes marked.
+/// The Bode plot of a harmonic response: the amplitude of every probe in
+/// dB re 1 of its unit (one panel per unit), then the phase, against ω on
+/// a log axis when the frequencies span more than a decade from above 0.
+/// Blade modes that the loads drive and the probes see are marked at |s|
+/// with their number as `modes` lists them. Harmonics of a periodic
+/// response are dots, not a curve: only those frequencies exist.
 pub fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path, inputs: &Inputs) -> Result<(), CliError> {
     if probes.is_empty() {
         eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
     }
     let sol = crate::load::solve(study)?;
     let (lo, hi) = results.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), h| (a.min(h.omega), b.max(h.omega)));
-    let natural: Vec<(f64, f64)> = sol
-        .modes
-        .iter()
-        .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.eigenvalue[1] > 0.0)
-        .map(|m| (m.frequency_rad_s, 0.0))
-        .filter(|(w, _)| *w >= lo && *w <= hi)
+    let harmonics = results.first().is_some_and(|h| h.k.is_some());
+    let log_x = !harmonics && lo > 0.0 && hi > 10.0 * lo;
+    let seen = response::harmonic::excited_modes(study, probes, &sol.modes);
+    let listed: Vec<&Mode> = sol.modes.iter().filter(|m| auxblade::front::modes::is_listed(m, false)).collect();
+    let (mut natural, mut marks) = (Vec::new(), Vec::new());
+    for (k, m) in listed.iter().enumerate() {
+        let i = sol.modes.iter().position(|x| std::ptr::eq(x, *m)).unwrap_or(0);
+        let w = m.eigenvalue[0].hypot(m.eigenvalue[1]);
+        if m.eigenvalue[1] > 0.0 && seen[i] && (lo..=hi).contains(&w) {
+            natural.push((w, 0.0));
+            marks.push((k + 1).to_string());
+        }
+    }
+    let style = if harmonics { SeriesStyle::Points } else { SeriesStyle::Line };
+    let x_label = if harmonics { "ω = kΩ (rad/s)" } else { "ω (rad/s)" };
+    let modes =
+        NamedSeries { label: "natural frequency (mode)".into(), points: natural, style: SeriesStyle::Vertical, marks, colour: None };
+    let amplitudes: Vec<Vec<faer::c64>> =
+        probes.iter().map(|p| response::harmonic::clean(&results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect::<Vec<_>>())).collect();
+    let mut plots: Vec<LinePlot> = by_unit(probes)
+        .into_iter()
+        .map(|(unit, members)| {
+            let mut series: Vec<NamedSeries> = members
+                .iter()
+                .map(|&i| NamedSeries {
+                    label: probes[i].name.clone(),
+                    points: results.iter().zip(&amplitudes[i]).map(|(h, z)| (h.omega, 20.0 * z.norm().log10())).collect(),
+                    style,
+                    marks: Vec::new(),
+                    colour: Some(i),
+                })
+                .collect();
+            series.push(modes.clone());
+            let y_label = format!("amplitude (dB re 1 {unit})");
+            LinePlot { title: None, x_label: x_label.into(), y_label, series, log_x, x_range: Some((lo, hi)) }
+        })
         .collect();
-    let mut amp = Vec::new();
-    let mut phase = Vec::new();
-    for p in probes {
-        let zs = response::harmonic::clean(&results.iter().map(|h| p.amplitude(&h.q, h.omega)).collect::<Vec<_>>());
-        let z: Vec<(f64, faer::c64)> = results.iter().map(|h| h.omega).zip(zs).collect();
-        amp.push(NamedSeries {
+    // A zero amplitude (a harmonic the loads do not hold) has no phase.
+    let mut phase: Vec<NamedSeries> = probes
+        .iter()
+        .zip(&amplitudes)
+        .enumerate()
+        .map(|(i, (p, zs))| NamedSeries {
             label: p.name.clone(),
-            points: z.iter().map(|(w, z)| (*w, 20.0 * z.norm().log10())).collect(),
-            style: SeriesStyle::Line,
-        });
-        phase.push(NamedSeries {
-            label: p.name.clone(),
-            points: z.iter().map(|(w, z)| (*w, z.im.atan2(z.re).to_degrees())).collect(),
-            style: SeriesStyle::Line,
-        });
+            points: results.iter().zip(zs).filter(|(_, z)| z.norm() > 0.0).map(|(h, z)| (h.omega, z.im.atan2(z.re).to_degrees())).collect(),
+            style,
+            marks: Vec::new(),
+            colour: Some(i),
+        })
+        .collect();
+    phase.push(NamedSeries { marks: Vec::new(), ..modes });
+    let x_range = Some((lo, hi));
+    plots.push(LinePlot { title: None, x_label: x_label.into(), y_label: "phase (deg)".into(), series: phase, log_x, x_range });
+    plots[0].title = Some(format!("{}: response to the loads as written", study.set.name));
+    stacked_plot(path, &plots, inputs).map_err(|e| plot_error(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{log_tick, tick, tick_in};
+
+    #[test]
+    fn ticks_have_one_form_and_no_float_noise() {
+        // One mantissa form: `1.2e7` beside `1e7`, never `1.20e7`.
+        assert_eq!([tick(1.2e7), tick(1e7), tick(2.5e-5), tick(-3e8)], ["1.2e7", "1e7", "2.5e-5", "-3e8"]);
+        assert_eq!([tick(0.1 + 0.2), tick(150.0), tick(0.0)], ["0.3", "150", "0"]);
+        // A tick at −1.73e-18 on an axis spanning 0.07 is zero.
+        assert_eq!(tick_in(-1.73e-18, 0.07), "0");
+        assert_eq!([log_tick(1000.0), log_tick(10.0), log_tick(1e-3)], ["1e3", "10", "1e-3"]);
     }
-    for s in [&mut amp, &mut phase] {
-        s.push(NamedSeries { label: "natural frequency".into(), points: natural.clone(), style: SeriesStyle::Vertical });
-    }
-    let upper = LinePlot {
-        title: Some(format!("{}: frequency response", study.set.name)),
-        x_label: "ω (rad/s)".into(),
-        y_label: "amplitude (dB re 1 SI unit)".into(),
-        series: amp,
-    };
-    let lower = LinePlot { title: None, x_label: "ω (rad/s)".into(), y_label: "phase (deg)".into(), series: phase };
-    stacked_plot(path, &upper, &lower, inputs).map_err(|e| plot_error(path, e))
 }

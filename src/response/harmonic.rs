@@ -261,3 +261,53 @@ pub fn clean(v: &[c64]) -> Vec<c64> {
         })
         .collect()
 }
+
+/// Relative share below which a mode counts as not driven or not seen by
+/// [`excited_modes`].
+pub const EXCITED_SHARE: f64 = 1e-6;
+
+/// Which of `modes` the loads of `study` drive and one of `probes` sees,
+/// the modes a frequency response can show a resonance of. A mode is
+/// driven when its share of the load, |φᵀf̃| at three samples of the loads'
+/// time functions, is above [`EXCITED_SHARE`] of the largest among the
+/// modes; seen when a probe's reading of φ is, likewise (φ scaled as the
+/// solve gives it). A condition driven in time (a prescribed motion)
+/// reaches every mode through its multiplier, and then only the probes
+/// decide; with no probes, or loads that cannot be evaluated, every mode
+/// counts.
+pub fn excited_modes(study: &crate::Study, probes: &[crate::response::Probe], modes: &[crate::modal::Mode]) -> Vec<bool> {
+    let relative = |v: Vec<f64>| -> Vec<bool> {
+        let big = v.iter().copied().fold(0.0f64, f64::max);
+        v.iter().map(|&x| big == 0.0 || x > EXCITED_SHARE * big).collect()
+    };
+    let driven = match Forcing::new(study) {
+        Ok(forcing) if forcing.driven_rows().is_empty() => {
+            let (n, nl) = forcing.sizes();
+            let (mut f, mut r) = (vec![0.0; n], vec![0.0; nl]);
+            let samples: Vec<Vec<f64>> = [(0.0, 1.0), (0.31, 1.7), (1.13, 0.9)]
+                .iter()
+                .map(|&(t, w)| {
+                    forcing.eval(t, w, &mut f, &mut r);
+                    f.clone()
+                })
+                .collect();
+            relative(
+                modes
+                    .iter()
+                    .map(|m| samples.iter().map(|f| m.q.iter().zip(f).map(|(q, f)| q * f).sum::<c64>().norm()).fold(0.0, f64::max))
+                    .collect(),
+            )
+        }
+        _ => vec![true; modes.len()],
+    };
+    let seen = if probes.is_empty() {
+        vec![true; modes.len()]
+    } else {
+        let per_probe: Vec<Vec<bool>> = probes
+            .iter()
+            .map(|p| relative(modes.iter().map(|m| p.amplitude(&m.q, m.eigenvalue[0].hypot(m.eigenvalue[1])).norm()).collect()))
+            .collect();
+        (0..modes.len()).map(|k| per_probe.iter().any(|v| v[k])).collect()
+    };
+    driven.iter().zip(&seen).map(|(d, s)| *d && *s).collect()
+}

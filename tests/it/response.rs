@@ -846,3 +846,21 @@ fn simulate_resolves_the_band_of_its_forcing_or_warns() {
         assert!(((got - want) / want).abs() < 1e-4, "flap {got} vs exact {want}");
     }
 }
+
+#[test]
+fn a_flap_force_drives_exactly_the_flap_modes_of_an_uncoupled_blade() {
+    // At 0 rpm with no offsets or twist the paper blade's families are
+    // uncoupled: a tip flap force has no share in a lag or torsion mode, and
+    // a tip-deflection probe sees none of them either.
+    let st = study(paper(0.0, 6), TIP_FORCE, &[]);
+    let probes = auxblade::front::response::probes(&st, &["w@x=L".to_string()]).unwrap();
+    let sol = st.solve().unwrap();
+    let seen = response::harmonic::excited_modes(&st, &probes, &sol.modes);
+    for (m, s) in sol.modes.iter().zip(&seen) {
+        assert_eq!(*s, m.dominant == Family::Flap, "mode at {} rad/s ({:?})", m.frequency_rad_s, m.dominant);
+    }
+    assert!(seen.iter().filter(|s| **s).count() >= 5);
+    // A torsion probe sees no flap mode: nothing is both driven and seen.
+    let twist = auxblade::front::response::probes(&st, &["phi@x=L".to_string()]).unwrap();
+    assert!(response::harmonic::excited_modes(&st, &twist, &sol.modes).iter().all(|s| !s));
+}

@@ -47,7 +47,7 @@ pub fn run(
     let shape = modal::shapes::shape(&p.model, mode, points);
     if let Some(path) = plot {
         inputs.check(path)?;
-        crate::plot::shape_plot(path, &shape, k, mode, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
+        crate::plot::shape_plot(path, &shape, k, mode, form, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
     }
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
     crate::formats::shape(&p, &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form }, format)

@@ -724,20 +724,17 @@ fn svg_texts(svg: &str) -> Vec<(f64, f64, String)> {
         .collect()
 }
 
-/// Every polyline vertex of a plotters SVG left of `x_max` (the legend).
-fn svg_vertices(svg: &str, x_max: f64) -> Vec<(f64, f64)> {
-    svg.split("points=\"")
+/// The ends of the mesh lines (`<line>` elements in the mesh's greys).
+fn mesh_vertices(svg: &str) -> Vec<(f64, f64)> {
+    let attr = |t: &str, k: &str| -> f64 {
+        let i = t.find(&format!(" {k}=\"")).unwrap() + k.len() + 3;
+        t[i..i + t[i..].find('"').unwrap()].parse().unwrap()
+    };
+    svg.split("<line ")
         .skip(1)
-        .flat_map(|t| {
-            t[..t.find('"').unwrap()]
-                .split_whitespace()
-                .map(|p| {
-                    let (x, y) = p.split_once(',').unwrap();
-                    (x.parse::<f64>().unwrap(), y.parse::<f64>().unwrap())
-                })
-                .collect::<Vec<_>>()
-        })
-        .filter(|&(x, _)| x < x_max)
+        .map(|t| &t[..t.find("/>").unwrap()])
+        .filter(|t| t.contains("stroke=\"#F6F6F6\"") || t.contains("stroke=\"#DCDCDC\""))
+        .flat_map(|t| [(attr(t, "x1"), attr(t, "y1")), (attr(t, "x2"), attr(t, "y2"))])
         .collect()
 }
 
@@ -803,8 +800,8 @@ fn per_rev_labels_sit_outside_the_data_and_apart() {
         ]);
         assert_eq!(code, 0, "{err}");
         let text = std::fs::read_to_string(&svg).unwrap();
-        let legend_x = 1050.0 - 250.0;
-        let v = svg_vertices(&text, legend_x);
+        // The plotting area: the extent of its mesh lines.
+        let v = mesh_vertices(&text);
         let right = v.iter().map(|p| p.0).fold(f64::MIN, f64::max);
         let top = v.iter().map(|p| p.1).fold(f64::MAX, f64::min);
         let bottom = v.iter().map(|p| p.1).fold(f64::MIN, f64::max);

@@ -137,14 +137,30 @@ fn line_plot_svg_and_png() {
         x_label: "x (m)".into(),
         y_label: "M_eta (N m)".into(),
         series: vec![
-            NamedSeries { label: "with".into(), points: x.iter().map(|&x| (x, x.sin())).collect(), style: SeriesStyle::Line },
-            NamedSeries { label: "without".into(), points: x.iter().map(|&x| (x, x.sin() + 0.05)).collect(), style: SeriesStyle::Dashed },
+            NamedSeries {
+                label: "with".into(),
+                points: x.iter().map(|&x| (x, x.sin())).collect(),
+                style: SeriesStyle::Line,
+                marks: Vec::new(),
+                colour: None,
+            },
+            NamedSeries {
+                label: "without".into(),
+                points: x.iter().map(|&x| (x, x.sin() + 0.05)).collect(),
+                style: SeriesStyle::Dashed,
+                marks: Vec::new(),
+                colour: None,
+            },
             NamedSeries {
                 label: "reference".into(),
                 points: x.iter().step_by(5).map(|&x| (x, x.sin())).collect(),
                 style: SeriesStyle::Markers,
+                marks: Vec::new(),
+                colour: None,
             },
         ],
+        log_x: false,
+        x_range: None,
     };
     line_plot(&d.join("l.svg"), &p, &Inputs::none()).unwrap();
     line_plot(&d.join("l.png"), &p, &Inputs::none()).unwrap();
@@ -154,4 +170,108 @@ fn line_plot_svg_and_png() {
         assert!(svg.contains(s), "SVG lacks `{s}`");
     }
     assert_eq!(std::fs::read(d.join("l.png")).unwrap()[..8], PNG_SIGNATURE);
+}
+
+/// Whether `svg` has a text element reading exactly `t` (plotters writes
+/// the text on its own line).
+fn has_text(svg: &str, t: &str) -> bool {
+    svg.contains(&format!("\n{t}\n")) || svg.contains(&format!(">{t}<"))
+}
+
+/// The CLI's response and shape plots, as SVG text: what each axis says.
+fn cli_svg(args: &[&str], name: &str) -> String {
+    let d = dir(name);
+    let path = d.join(format!("{name}.svg"));
+    let mut a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    a.extend(["--plot".to_string(), path.to_str().unwrap().to_string()]);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .args(&a)
+        .current_dir(env!("CARGO_MANIFEST_DIR").to_string() + "/..")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::read_to_string(path).unwrap()
+}
+
+#[test]
+fn bode_plots_take_a_log_axis_one_panel_per_unit_and_mark_the_driven_modes() {
+    let svg = cli_svg(
+        &[
+            "respond",
+            "--aux",
+            "examples/constraints/tip_force.aux",
+            "--blade",
+            "examples/blades/paper_0rpm.toml",
+            "--omega",
+            "log:1:300:60",
+            "--probe",
+            "w@x=L",
+            "--probe",
+            "M_eta@x=0",
+        ],
+        "bode",
+    );
+    // Decades on the ω axis; the amplitude is the response to the loads, in
+    // each probe's own unit, one panel each.
+    for s in ["10", "100", "amplitude (dB re 1 m)", "amplitude (dB re 1 N m)", "phase (deg)"] {
+        assert!(has_text(&svg, s), "Bode SVG lacks `{s}`");
+    }
+    assert!(svg.contains("response to the loads as written"));
+    assert!(!svg.contains("SI unit"));
+    // The modes marked are the flap modes in the band, numbered as `modes`
+    // lists them (a tip flap force drives no lag or torsion mode of the
+    // uncoupled blade): the labels of the first panel, grey text.
+    assert!(has_text(&svg, "natural frequency (mode)"));
+    let lines: Vec<&str> = svg.lines().collect();
+    let labels: Vec<usize> = lines.windows(2).filter(|w| w[0].contains("fill=\"#5A5A5A\"")).map(|w| w[1].trim().parse().unwrap()).collect();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_auxblade"))
+        .args(["modes", "--aux", "examples/constraints/tip_force.aux", "--blade", "examples/blades/paper_0rpm.toml", "--format", "json"])
+        .current_dir(env!("CARGO_MANIFEST_DIR").to_string() + "/..")
+        .output()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let flap: Vec<usize> = v["modes"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .enumerate()
+        .filter(|(_, m)| m["dominant"] == "flap" && (1.0..=300.0).contains(&m["frequency_rad_s"].as_f64().unwrap()))
+        .map(|(i, _)| i + 1)
+        .collect();
+    assert!(
+        flap.len() >= 4 && labels.len() == 2 * flap.len() && labels[..flap.len()] == flap[..],
+        "marked {labels:?}, flap modes {flap:?}"
+    );
+}
+
+#[test]
+fn time_histories_put_each_unit_on_its_own_axis() {
+    let svg = cli_svg(
+        &["simulate", "--aux", "examples/constraints/pitch_input.aux", "--t-end", "0.05", "--probe", "phi@x=0", "--probe", "M_x@x=0"],
+        "history",
+    );
+    assert!(svg.contains("probe (rad)") && svg.contains("probe (N m)") && !svg.contains("SI units"));
+}
+
+#[test]
+fn shape_plots_mark_joints_name_zero_fields_and_take_amplitude_and_phase() {
+    let svg = cli_svg(&["shapes", "--aux", "examples/constraints/outboard_hinge.aux", "--mode", "2"], "hinge");
+    assert!(has_text(&svg, "joint") && svg.contains("v (lag) ≡ 0") && svg.contains("phi (torsion) ≡ 0"), "hinge shape");
+    let svg = cli_svg(
+        &[
+            "shapes",
+            "--aux",
+            "examples/constraints/table1.aux",
+            "--blade",
+            "examples/blades/paper_0rpm.toml",
+            "--set",
+            "c_theta=100",
+            "--mode",
+            "5",
+            "--complex",
+            "amp-phase",
+        ],
+        "amp_phase",
+    );
+    assert!(svg.contains("amplitude (m, rad)") && svg.contains("phase (deg)") && !svg.contains(", Re"), "amp-phase shape");
 }

@@ -31,12 +31,118 @@ fn register_fonts() {
     });
 }
 
-/// Something that draws itself on any plotters backend.
+/// Something that draws itself on any plotters backend; its data curves
+/// go to `fine`, at full precision.
 trait Paint {
     fn size(&self) -> (u32, u32);
-    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, fine: &Fine) -> Result<(), DynErr>
     where
         DB::ErrorType: 'static;
+}
+
+/// Data curves at full precision. plotters' SVG backend writes every
+/// vertex as a whole pixel, so a nearly flat curve became a staircase of
+/// one-pixel steps; these curves are written as `<polyline>`s with
+/// fractional coordinates once plotters has drawn the rest (axes, ticks,
+/// markers, labels), each clipped to its panel.
+#[derive(Default)]
+pub struct Fine(std::cell::RefCell<Vec<FineCurve>>);
+
+struct FineCurve {
+    points: Vec<(f64, f64)>,
+    colour: RGBColor,
+    width: u32,
+    /// (dash, gap) in px; None: solid.
+    dash: Option<(u32, u32)>,
+    /// The panel's plotting area: x and y pixel ranges.
+    clip: (Range<i32>, Range<i32>),
+}
+
+/// A panel's map from data to backend pixels, fractional: exact at the
+/// corners of the plotting area (where plotters' own map is read), linear
+/// (or logarithmic in x) between.
+struct PixelMap {
+    x: (f64, f64),
+    y: (f64, f64),
+    log_x: bool,
+    px: (f64, f64),
+    py: (f64, f64),
+    clip: (Range<i32>, Range<i32>),
+}
+
+impl PixelMap {
+    fn of<DB: DrawingBackend, X>(
+        chart: &ChartContext<'_, DB, Cartesian2d<X, plotters::coord::types::RangedCoordf64>>,
+        log_x: bool,
+    ) -> PixelMap
+    where
+        X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+    {
+        let (xr, yr) = (chart.x_range(), chart.y_range());
+        let (a, b) = (chart.backend_coord(&(xr.start, yr.start)), chart.backend_coord(&(xr.end, yr.end)));
+        PixelMap {
+            x: (xr.start, xr.end),
+            y: (yr.start, yr.end),
+            log_x,
+            px: (a.0 as f64, b.0 as f64),
+            py: (a.1 as f64, b.1 as f64),
+            clip: chart.plotting_area().get_pixel_range(),
+        }
+    }
+
+    fn map(&self, (x, y): (f64, f64)) -> (f64, f64) {
+        let tx = if self.log_x { (x / self.x.0).ln() / (self.x.1 / self.x.0).ln() } else { (x - self.x.0) / (self.x.1 - self.x.0) };
+        let ty = (y - self.y.0) / (self.y.1 - self.y.0);
+        (self.px.0 + tx * (self.px.1 - self.px.0), self.py.0 + ty * (self.py.1 - self.py.0))
+    }
+}
+
+impl Fine {
+    /// Draw `pts` (data coordinates) through `map`.
+    fn curve(&self, map: &PixelMap, pts: &[(f64, f64)], colour: RGBColor, width: u32, dash: Option<(u32, u32)>) {
+        if pts.len() < 2 {
+            return;
+        }
+        let points = pts.iter().map(|&p| map.map(p)).filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
+        self.0.borrow_mut().push(FineCurve { points, colour, width, dash, clip: map.clip.clone() });
+    }
+
+    /// `svg` with the curves written before its end, each with its clip.
+    fn finish(&self, svg: &mut String) {
+        use std::fmt::Write as _;
+        let curves = self.0.borrow();
+        if curves.is_empty() {
+            return;
+        }
+        let mut out = String::from("<defs>\n");
+        for (i, c) in curves.iter().enumerate() {
+            let (x, y) = &c.clip;
+            let _ = writeln!(
+                out,
+                r#"<clipPath id="fine{i}"><rect x="{}" y="{}" width="{}" height="{}"/></clipPath>"#,
+                x.start,
+                y.start,
+                x.end - x.start,
+                y.end - y.start
+            );
+        }
+        out.push_str("</defs>\n");
+        for (i, c) in curves.iter().enumerate() {
+            let RGBColor(r, g, b) = c.colour;
+            let dash = c.dash.map_or(String::new(), |(d, g)| format!(r#" stroke-dasharray="{d} {g}""#));
+            let _ = write!(
+                out,
+                r##"<polyline fill="none" stroke="#{r:02X}{g:02X}{b:02X}" stroke-width="{}"{dash} clip-path="url(#fine{i})" points=""##,
+                c.width
+            );
+            for (k, (x, y)) in c.points.iter().enumerate() {
+                let _ = write!(out, "{}{x:.2},{y:.2}", if k == 0 { "" } else { " " });
+            }
+            out.push_str("\"/>\n");
+        }
+        let end = svg.rfind("</svg>").unwrap_or(svg.len());
+        svg.insert_str(end, &out);
+    }
 }
 
 /// The plot formats: `.svg` and `.png`. Anything else is refused before
@@ -69,11 +175,13 @@ fn render<P: Paint>(path: &Path, p: &P, inputs: &Inputs) -> Result<(), DynErr> {
     register_fonts();
     let png = path.extension().and_then(|e| e.to_str()).is_some_and(|e| e.eq_ignore_ascii_case("png"));
     let mut svg = String::new();
+    let fine = Fine::default();
     {
         let root = SVGBackend::with_string(&mut svg, p.size()).into_drawing_area();
-        p.paint(&root)?;
+        p.paint(&root, &fine)?;
         root.present()?;
     }
+    fine.finish(&mut svg);
     if png {
         write_output(Some(path), &rasterise(&svg)?, inputs)?;
     } else {
@@ -178,7 +286,7 @@ impl Paint for ShapePaint<'_> {
     fn size(&self) -> (u32, u32) {
         (900, 400 * self.panels().len() as u32)
     }
-    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, fine: &Fine) -> Result<(), DynErr>
     where
         DB::ErrorType: 'static,
     {
@@ -205,6 +313,7 @@ impl Paint for ShapePaint<'_> {
                 b.caption(title.as_str(), ("sans-serif", 20));
             }
             let mut c = b.margin(10).x_label_area_size(40).y_label_area_size(70).build_cartesian_2d(0.0..l, lo..hi)?;
+            let map = PixelMap::of(&c, false);
             let xfmt = |v: &f64| tick_in(*v, l);
             let yfmt = |v: &f64| tick_in(*v, hi - lo);
             c.configure_mesh().x_desc("x (m)").y_desc(*y_desc).x_label_formatter(&xfmt).y_label_formatter(&yfmt).draw()?;
@@ -229,11 +338,13 @@ impl Paint for ShapePaint<'_> {
                     continue;
                 }
                 let label = if im.is_some() { format!("{name}, Re") } else { name.to_string() };
-                c.draw_series(LineSeries::new(s.x.iter().copied().zip(re.iter().copied()), col.stroke_width(2)))?
+                fine.curve(&map, &s.x.iter().copied().zip(re.iter().copied()).collect::<Vec<_>>(), col, 2, None);
+                c.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
                     .label(label)
                     .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], col.stroke_width(2)));
                 if let Some(im) = im {
-                    c.draw_series(DashedLineSeries::new(s.x.iter().copied().zip(im.iter().copied()), 6, 4, col.stroke_width(2)))?
+                    fine.curve(&map, &s.x.iter().copied().zip(im.iter().copied()).collect::<Vec<_>>(), col, 2, Some((6, 4)));
+                    c.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
                         .label(format!("{name}, Im"))
                         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 8, y)], col.stroke_width(2)));
                 }
@@ -518,6 +629,7 @@ fn sweep_panel<DB, X>(
     p: &SweepPlot,
     panel: Panel,
     y_desc: &str,
+    fine: &Fine,
 ) -> Result<(), DynErr>
 where
     DB: DrawingBackend,
@@ -619,16 +731,14 @@ where
         }
     }
     let colours = track_colours(p);
+    let map = PixelMap::of(&chart, p.log_x);
     for (t, &col) in p.tracks.iter().zip(&colours) {
         let pts = track_points(p, t, panel);
-        match FAMILY_DASHES[t.style % FAMILY_DASHES.len()] {
-            (0, _) => {
-                chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
-            }
-            (dash, gap) => {
-                chart.draw_series(DashedLineSeries::new(pts.iter().copied(), dash, gap, col.stroke_width(2)))?;
-            }
-        }
+        let dash = match FAMILY_DASHES[t.style % FAMILY_DASHES.len()] {
+            (0, _) => None,
+            d => Some(d),
+        };
+        fine.curve(&map, &pts, col, 2, dash);
         if pts.len() <= 80 && p.families.len() <= 1 {
             chart.draw_series(pts.iter().map(|&c| Circle::new(c, 2, col.filled())))?;
         }
@@ -724,7 +834,7 @@ impl Paint for SweepPaint<'_> {
         (1050, base.max(80 + 24 * rows))
     }
 
-    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, fine: &Fine) -> Result<(), DynErr>
     where
         DB::ErrorType: 'static,
     {
@@ -755,10 +865,10 @@ impl Paint for SweepPaint<'_> {
                 // the range (1e9 of `log:1:1e9:N`) lost its tick to rounding.
                 let pad = 10f64.powf(0.01);
                 let xc: LogCoord<f64> = (xr.start / pad..xr.end * pad).log_scale().into();
-                sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
+                sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc, fine)?;
             } else {
                 let xc: plotters::coord::types::RangedCoordf64 = xr.clone().into();
-                sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc)?;
+                sweep_panel(area, xc, xr.clone(), yr, p, *panel, desc, fine)?;
             }
         }
         legend(&side, &entries, 24)?;
@@ -842,6 +952,7 @@ fn line_panel<DB, X>(
     (xlo, xhi): (f64, f64),
     p: &LinePlot,
     pts: &[Vec<(f64, f64)>],
+    fine: &Fine,
 ) -> Result<Vec<(String, LegendMark)>, DynErr>
 where
     DB: DrawingBackend,
@@ -876,6 +987,7 @@ where
         .draw()?;
     let mut entries = Vec::new();
     let (mut line_i, mut marker_i) = (0, 0);
+    let map = PixelMap::of(&chart, p.log_x);
     for (s, pts) in p.series.iter().zip(pts) {
         match s.style {
             SeriesStyle::Line | SeriesStyle::Dashed | SeriesStyle::Points => {
@@ -883,11 +995,11 @@ where
                 line_i += 1;
                 match s.style {
                     SeriesStyle::Line => {
-                        chart.draw_series(LineSeries::new(pts.iter().copied(), col.stroke_width(2)))?;
+                        fine.curve(&map, pts, col, 2, None);
                         entries.push((s.label.clone(), LegendMark::Line(col)));
                     }
                     SeriesStyle::Dashed => {
-                        chart.draw_series(DashedLineSeries::new(pts.iter().copied(), 8, 5, col.stroke_width(2)))?;
+                        fine.curve(&map, pts, col, 2, Some((8, 5)));
                         entries.push((s.label.clone(), LegendMark::Dashed(col)));
                     }
                     _ => {
@@ -938,7 +1050,7 @@ impl Paint for LinePaint<'_> {
         (1050, 600)
     }
 
-    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, fine: &Fine) -> Result<(), DynErr>
     where
         DB::ErrorType: 'static,
     {
@@ -971,10 +1083,10 @@ impl Paint for LinePaint<'_> {
         let entries = if p.log_x {
             let pad = 10f64.powf(0.01);
             let xc: LogCoord<f64> = (xlo / pad..xhi * pad).log_scale().into();
-            line_panel(&plot, xc, (xlo, xhi), p, &pts)?
+            line_panel(&plot, xc, (xlo, xhi), p, &pts, fine)?
         } else {
             let xc: plotters::coord::types::RangedCoordf64 = (xlo..xhi).into();
-            line_panel(&plot, xc, (xlo, xhi), p, &pts)?
+            line_panel(&plot, xc, (xlo, xhi), p, &pts, fine)?
         };
         legend(&side, &entries, 24)?;
         Ok(())
@@ -996,14 +1108,14 @@ impl Paint for StackPaint<'_> {
         (1050, (450 * self.0.len() as u32).max(600))
     }
 
-    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), DynErr>
+    fn paint<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>, fine: &Fine) -> Result<(), DynErr>
     where
         DB::ErrorType: 'static,
     {
         root.fill(&WHITE)?;
         let n = self.0.len().max(1);
         for (area, p) in root.split_evenly((n, 1)).iter().zip(self.0) {
-            LinePaint(p).paint(area)?;
+            LinePaint(p).paint(area, fine)?;
         }
         Ok(())
     }

@@ -275,3 +275,22 @@ fn shape_plots_mark_joints_name_zero_fields_and_take_amplitude_and_phase() {
     );
     assert!(svg.contains("amplitude (m, rad)") && svg.contains("phase (deg)") && !svg.contains(", Re"), "amp-phase shape");
 }
+
+/// A nearly flat curve is drawn with fractional pixel coordinates, not as a
+/// staircase of whole-pixel steps (plotters rounds every vertex it writes).
+#[test]
+fn curves_keep_sub_pixel_coordinates() {
+    let d = dir("fine");
+    let xs: Vec<f64> = (0..=200).map(|i| i as f64).collect();
+    let mut p = sweep("x (1)", &xs, 0.0);
+    // 10 → 10.2 over 200 points: a rise of about one pixel in all.
+    p.tracks[0].points = xs.iter().map(|&x| (x, 10.0 + 1e-3 * x, 0.0)).collect();
+    let svg = both(&d, &p);
+    let curve = svg.split("<polyline").find(|e| e.contains("clip-path=\"url(#fine0)\"")).expect("a full-precision curve");
+    let pts = &curve[curve.find("points=\"").unwrap() + 8..];
+    let ys: Vec<f64> = pts[..pts.find('"').unwrap()].split(' ').map(|q| q.split_once(',').unwrap().1.parse().unwrap()).collect();
+    assert_eq!(ys.len(), 201);
+    let distinct: std::collections::BTreeSet<i64> = ys.iter().map(|y| (y * 100.0).round() as i64).collect();
+    assert!(distinct.len() > 100, "{} distinct heights: a staircase", distinct.len());
+    assert!(ys.windows(2).all(|w| w[1] <= w[0]), "a rising frequency goes up the page monotonically");
+}

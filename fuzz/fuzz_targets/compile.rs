@@ -16,10 +16,7 @@ fuzz_target!(|data: &[u8]| {
         Err(ds) => {
             assert!(!ds.0.is_empty());
             for d in &ds.0 {
-                assert!(
-                    d.span.start <= d.span.end && d.span.end <= src.len(),
-                    "{d:?}"
-                );
+                assert!(d.span.start <= d.span.end && d.span.end <= src.len(), "{d:?}");
                 let _ = d.plain(&src);
             }
         }

@@ -1,0 +1,13 @@
+//! `cargo fuzz run bmodes`: the BModes reader on arbitrary input. The
+//! input is a main file and, after the first NUL byte, the section-property
+//! file it names as `side.dat`. Any panic is a bug; a blade that reads has
+//! finite properties, and an error's line is inside the file it names.
+#![no_main]
+
+use auxblade_fuzz::{check_read, two_files};
+use libfuzzer_sys::fuzz_target;
+
+fuzz_target!(|data: &[u8]| {
+    let dir = two_files(data, "main.bmi");
+    check_read(&dir, "main.bmi", &[]);
+});

@@ -606,6 +606,39 @@ fn overlay_points(p: &SweepPlot, o: &OverlaySeries) -> Vec<(f64, f64)> {
     o.points.iter().copied().filter(|(x, f)| finite_x(p, *x) && f.is_finite()).collect()
 }
 
+/// A tick label formatter.
+type TickFormat<'f> = &'f dyn Fn(&f64) -> String;
+
+/// The mesh, ticks and axis labels of a sweep or line panel: 12 ticks on a
+/// log x axis (every decade), 10 on a linear one, `y_labels` on y.
+fn draw_mesh<DB, X>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<X, plotters::coord::types::RangedCoordf64>>,
+    (x_desc, y_desc): (&str, &str),
+    log_x: bool,
+    y_labels: usize,
+    (xfmt, yfmt): (TickFormat<'_>, TickFormat<'_>),
+) -> Result<(), DynErr>
+where
+    DB: DrawingBackend,
+    DB::ErrorType: 'static,
+    X: Ranged<ValueType = f64> + ValueFormatter<f64>,
+{
+    chart
+        .configure_mesh()
+        .x_desc(x_desc)
+        .y_desc(y_desc)
+        .x_labels(if log_x { 12 } else { 10 })
+        .y_labels(y_labels)
+        .x_label_formatter(xfmt)
+        .y_label_formatter(yfmt)
+        .label_style(("sans-serif", LABEL_FONT))
+        .axis_desc_style(("sans-serif", DESC_FONT))
+        .light_line_style(RGBColor(246, 246, 246))
+        .bold_line_style(RGBColor(220, 220, 220))
+        .draw()?;
+    Ok(())
+}
+
 /// Frequency per unit rotor speed in rpm, in the plot's unit.
 fn per_rev_slope(p: &SweepPlot) -> f64 {
     if p.unit_hz {
@@ -650,19 +683,7 @@ where
         .build_cartesian_2d(xc, yr.clone())?;
     let xfmt = |v: &f64| if p.log_x { log_tick(*v) } else { tick(*v) };
     let yfmt = |v: &f64| tick_in(*v, yr.end - yr.start);
-    chart
-        .configure_mesh()
-        .x_desc(x_desc)
-        .y_desc(y_desc)
-        .x_labels(if p.log_x { 12 } else { 10 })
-        .y_labels(8)
-        .x_label_formatter(&xfmt)
-        .y_label_formatter(&yfmt)
-        .label_style(("sans-serif", LABEL_FONT))
-        .axis_desc_style(("sans-serif", DESC_FONT))
-        .light_line_style(RGBColor(246, 246, 246))
-        .bold_line_style(RGBColor(220, 220, 220))
-        .draw()?;
+    draw_mesh(&mut chart, (x_desc, y_desc), p.log_x, 8, (&xfmt, &yfmt))?;
     if panel == Panel::Frequency && p.campbell_rpm {
         let k = per_rev_slope(p);
         let label_style = ("sans-serif", LABEL_FONT).into_font().color(&RGBColor(110, 110, 110));
@@ -973,18 +994,7 @@ where
         .build_cartesian_2d(xc, ylo..yhi)?;
     let xfmt = |v: &f64| if p.log_x { log_tick(*v) } else { tick_in(*v, xhi - xlo) };
     let yfmt = |v: &f64| tick_in(*v, yhi - ylo);
-    chart
-        .configure_mesh()
-        .x_desc(p.x_label.as_str())
-        .y_desc(p.y_label.as_str())
-        .x_labels(if p.log_x { 12 } else { 10 })
-        .x_label_formatter(&xfmt)
-        .y_label_formatter(&yfmt)
-        .label_style(("sans-serif", LABEL_FONT))
-        .axis_desc_style(("sans-serif", DESC_FONT))
-        .light_line_style(RGBColor(246, 246, 246))
-        .bold_line_style(RGBColor(220, 220, 220))
-        .draw()?;
+    draw_mesh(&mut chart, (&p.x_label, &p.y_label), p.log_x, 10, (&xfmt, &yfmt))?;
     let mut entries = Vec::new();
     let (mut line_i, mut marker_i) = (0, 0);
     let map = PixelMap::of(&chart, p.log_x);

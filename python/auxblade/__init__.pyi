@@ -109,8 +109,16 @@ class Model:
         """Solve Eq. (28) with ``params`` (declared units; ``rotor_speed_rpm``)."""
     def error_estimates(self, **params: float) -> npt.NDArray[np.float64]:
         """|s − s_fine| / |s_fine| per listed mode (NaN: no estimate)."""
-    def shapes(self, mode: int, points: int = ..., **params: float) -> Dict[str, npt.NDArray[Any]]:
-        """x and the complex v, w, phi, M_eta, M_zeta, M_x of mode ``mode`` (from 1)."""
+    def shapes(
+        self,
+        mode: int,
+        points: int = ...,
+        coordinates: Union[None, int, str] = ...,
+        tol: Optional[float] = ...,
+        **params: float,
+    ) -> Dict[str, Any]:
+        """x and the complex v, w, phi, M_eta, M_zeta, M_x of mode ``mode`` (from 1), and warnings;
+        51 points by default; ``coordinates`` per series or ``"auto"`` (modes 1 to ``mode`` within ``tol``)."""
     def sweep(
         self,
         grid: Mapping[str, Iterable[float]],
@@ -132,9 +140,11 @@ class Model:
         q0: Optional[Sequence[float]] = ...,
         v0: Optional[Sequence[float]] = ...,
         every: int = ...,
+        coordinates: Union[None, int, str] = ...,
+        tol: Optional[float] = ...,
         **params: float,
     ) -> Dict[str, Any]:
-        """t, the probes, q, v, lambda (steps × …), energy, dt, max_residual, warnings.
+        """t, the probes, q, v, lambda (steps × …), energy, dt, max_residual, warnings, units.
         Without ``dt``, the command line's default step (a note says which);
         ``amplitude`` defaults to 0.01, as ``--initial mode=K`` does."""
     def respond(
@@ -146,7 +156,7 @@ class Model:
         tol: Optional[float] = ...,
         **params: float,
     ) -> Dict[str, Any]:
-        """omega (and k), complex amplitudes per probe and per multiplier, q, lambda, warnings."""
+        """omega (and k), complex amplitudes per probe and per multiplier, q, lambda, warnings, units."""
 
 def shard(grid: Mapping[str, Iterable[float]], i: int, n: int) -> Dict[str, List[float]]:
     """Shard i of n (from 0) of ``grid``, split on its outermost axis."""

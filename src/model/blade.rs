@@ -18,7 +18,9 @@ use serde::{Deserialize, Serialize};
 pub struct SectionProps {
     /// EI flap, bending about the chord line, `w''` (N m^2).
     pub flap_stiffness: f64,
-    /// EI lead-lag, `v''` (N m^2).
+    /// EI lead-lag, `v''` (N m^2), about the tension centre: the axis the
+    /// inextensional section bends about edgewise. (The BModes reader
+    /// refers `edge_stff`, given about the shear centre, to it.)
     pub lag_stiffness: f64,
     /// GJ (N m^2).
     pub torsion_stiffness: f64,
@@ -48,9 +50,10 @@ pub struct SectionProps {
     #[serde(default)]
     pub tension_centre_offset: f64,
     /// e_s, shear-centre offset along the chord (m), from the reference
-    /// axis: it enters only through `e_t − e_s`. BModes also couples lag
-    /// and torsion at rest through it, which is not modelled (the BModes
-    /// reader refuses `sc_offst` ≠ `tc_offst`; docs/blade.md).
+    /// axis: it enters only through `e_t − e_s`, as in BModes (whose other
+    /// use of it, the edgewise stiffness about the tension centre, the
+    /// reader folds into `lag_stiffness`; docs/blade.md, "Offsets as BModes
+    /// defines them").
     #[serde(default)]
     pub shear_centre_offset: f64,
 }

@@ -1,7 +1,8 @@
 //! BModes' certification case Test01 (a non-uniform blade at 60 rpm, twist,
 //! cg offset, shear-centre offset up to 0.098 m, tension-centre offset 0):
-//! the reader's refusal of its `sc_offst`, and, with it ignored, auxblade
-//! against converged pyBmodes on the same blade with `sc_offst` zeroed.
+//! read as BModes defines its offsets (the edgewise stiffness referred to
+//! the tension centre, docs/blade.md, "Offsets as BModes defines them"),
+//! against converged pyBmodes on the same files.
 //!
 //! The input files are old-NWTC/BModes' `CertTest/Test01_nonunif_blade.bmi`
 //! and `CertTest/blade_sec_props.dat` (commit c8a0b485439863b1943d4c76959206658b16347f).
@@ -15,11 +16,11 @@
 //!
 //! Recorded with the numbers below: the shear-centre offset moves converged
 //! pyBmodes' lag 2 by 0.99 % (6.5982318 Hz as given, 6.6642187 Hz with
-//! `sc_offst` zeroed), which is why the reader refuses rather than drops it.
+//! `sc_offst` zeroed).
 
 use crate::common::*;
 use auxblade::modal::Family;
-use auxblade::model::blade::{BladeErrorKind, Coordinates, Sections};
+use auxblade::model::blade::{Coordinates, Sections};
 use auxblade::model::io::{read_blade, BladeInput, ReadNote, ReadOptions};
 use auxblade::Blade;
 use std::path::{Path, PathBuf};
@@ -38,8 +39,8 @@ fn certtest_dir() -> PathBuf {
     found.unwrap_or_else(|| panic!("no {BMI}: {NEEDS} (tests/data/bmodes_certtest/README.md)"))
 }
 
-fn read_ignoring_sc(dir: &Path) -> BladeInput {
-    read_blade(&dir.join(BMI), &ReadOptions { ignore: vec!["sc_offst".into()] }).unwrap()
+fn read(dir: &Path) -> BladeInput {
+    read_blade(&dir.join(BMI), &ReadOptions::default()).unwrap()
 }
 
 /// pyBmodes 1.19.1 (`python3 -m venv /tmp/pyb && /tmp/pyb/bin/pip install
@@ -62,6 +63,10 @@ fn read_ignoring_sc(dir: &Path) -> BladeInput {
 /// 21.607: the same to every printed digit, so pyBmodes is BModes here.
 const PYBMODES_A: [f64; 10] =
     [1.7791571, 2.0005508, 4.3344688, 6.5982318, 8.6594161, 10.2339002, 14.7066789, 15.3004256, 19.0812382, 22.7939686];
+/// `A` at 0 rpm (`rot_rpm` 0; the same script, k = 16, 32, run on
+/// 2026-12-23).
+const PYBMODES_A_AT_REST: [f64; 10] =
+    [1.2293099, 1.8682248, 3.6604463, 6.2890359, 7.9759777, 10.2067222, 14.2676807, 14.7759850, 19.0680272, 22.1774811];
 /// See [`PYBMODES_A`].
 const PYBMODES_B: [f64; 10] =
     [1.7792533, 2.0034951, 4.3345098, 6.6642187, 8.6599800, 10.2339680, 14.8668006, 15.3761268, 19.0817493, 22.7975139];
@@ -94,52 +99,50 @@ fn rel(a: f64, b: f64) -> f64 {
 
 #[test]
 #[ignore = "needs BModes CertTest Test01 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
-fn test01_shear_centre_is_refused_and_reads_as_zero_when_ignored() {
-    let dir = certtest_dir();
-    let e = read_blade(&dir.join(BMI), &ReadOptions::default()).unwrap_err();
-    // The first row with sc_offst ≠ 0 (= −0.005, tc_offst 0).
-    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "sc_offst", 8), "{e}");
-    assert_eq!(e.ignorable(), ["sc_offst"], "{e}");
-    let input = read_ignoring_sc(&dir);
-    assert_eq!(input.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["sc_offst"]);
+fn test01_reads_its_offsets_as_bmodes_defines_them() {
+    let input = read(&certtest_dir());
+    // 19 of the 21 rows have sc_offst ≠ tc_offst = 0.
+    assert!(input.notes.iter().any(|n| matches!(n, ReadNote::EdgeAboutTensionCentre { rows: 19, .. })), "{:?}", input.notes);
     let Sections::Tabulated(st) = &input.blade.sections else { panic!() };
     assert_eq!(st.len(), 21);
-    assert!(st.iter().all(|s| s.props.shear_centre_offset == 0.0 && s.props.tension_centre_offset == 0.0));
+    assert!(st.iter().any(|s| s.props.shear_centre_offset != 0.0) && st.iter().all(|s| s.props.tension_centre_offset == 0.0));
     assert!(st.iter().any(|s| s.props.cg_offset > 0.2), "cg offset kept");
     assert_eq!((input.blade.rotor_speed_rpm, input.blade.length, input.blade.hub_radius), (60.0, 33.25, 1.75));
 }
 
 #[test]
 #[ignore = "needs BModes CertTest Test01 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
-fn test01_with_shear_centre_zeroed_matches_converged_pybmodes() {
-    let dir = certtest_dir();
-    let input = read_ignoring_sc(&dir);
+fn test01_matches_converged_pybmodes_at_rest_and_at_60_rpm() {
+    let input = read(&certtest_dir());
     let root = input.root_conditions.as_deref().unwrap();
-    // 60 per series: auxblade converges from above, slowly on this blade
-    // (its root and tip tables are steep): measured against
-    // PYBMODES_B_LINEAR_I, 2.5e-4 … 7.1e-4 at 60 (largest on lag 1 and lag
-    // 2: 7.1e-4, 6.8e-4), 0.9e-4 … 2.5e-4 at 80, 0.3e-4 … 1.1e-4 at 120.
-    // So 1e-3 at 60 and 1.5e-4 at 120.
-    for (n, tol) in [(60, 1e-3), (120, 1.5e-4)] {
-        let got = modes(&input.blade.with_coordinates(Coordinates::uniform(n)), root, 10);
-        eprintln!("Test01, sc_offst 0, {n} per series: {got:?}");
-        let hz: Vec<f64> = got.iter().map(|m| m.0).collect();
-        let torsion: Vec<usize> = (0..10).filter(|&i| got[i].1).collect();
-        assert_eq!(torsion, [5, 8], "torsion-dominated modes");
-        assert_rel(&format!("{n} per series vs pyBmodes, linear I"), &hz, &PYBMODES_B_LINEAR_I, tol);
-        // From above (a Ritz bound on the blade both model).
-        for (i, (g, w)) in hz.iter().zip(PYBMODES_B_LINEAR_I).enumerate() {
-            assert!(*g > w * (1.0 - 1e-6), "mode {}: {g} below {w}", i + 1);
-        }
-        // The bending modes against the table as given to pyBmodes, too.
-        let bending = |v: &[f64]| -> Vec<f64> { (0..10).filter(|i| !torsion.contains(i)).map(|i| v[i]).collect() };
-        assert_rel(&format!("{n} per series vs pyBmodes, bending"), &bending(&hz[..]), &bending(&PYBMODES_B[..]), tol);
-        // The torsion modes differ from it by the interpolation of I alone.
-        for i in [5, 8] {
-            let (d, want) = (hz[i] / PYBMODES_B[i] - 1.0, PYBMODES_B_LINEAR_I[i] / PYBMODES_B[i] - 1.0);
-            assert!((d - want).abs() < tol, "mode {}: {d:.2e} from pyBmodes, {want:.2e} by the interpolation", i + 1);
-        }
-        // Lag 2: off the shear-centred pyBmodes by 1 %, on the zeroed one.
-        assert!(rel(hz[3], PYBMODES_A[3]) > 9e-3 && rel(hz[3], PYBMODES_B[3]) < tol);
+    // 120 per series: auxblade converges from above, slowly on this blade
+    // (its root and tip tables are steep: 0.3e-4 … 1.1e-4 at 120 with the
+    // offset zeroed). At rest the bending modes are within 2.7e-4 of
+    // pyBmodes: convergence, and BModes' axial inertia, which the static
+    // axial condensation leaves out (1.3e-4 on lag 2: pyBmodes with the
+    // edgewise stiffness referred by hand gives 6.28986 Hz against 6.28904).
+    let got = modes(&input.blade.with_rpm(0.0).with_coordinates(Coordinates::uniform(120)), root, 10);
+    eprintln!("Test01 at rest, 120 per series: {got:?}");
+    let hz: Vec<f64> = got.iter().map(|m| m.0).collect();
+    let torsion: Vec<usize> = (0..10).filter(|&i| got[i].1).collect();
+    assert_eq!(torsion, [5, 8], "torsion-dominated modes");
+    for i in (0..10).filter(|i| !torsion.contains(i)) {
+        assert!(rel(hz[i], PYBMODES_A_AT_REST[i]) < 3e-4, "mode {} at rest: {} vs {}", i + 1, hz[i], PYBMODES_A_AT_REST[i]);
+    }
+    // The torsion modes differ by the interpolation of I alone (measured
+    // on the zeroed deck, resampled: PYBMODES_B_LINEAR_I).
+    for i in [5, 8] {
+        let (d, want) = (hz[i] / PYBMODES_A_AT_REST[i] - 1.0, PYBMODES_B_LINEAR_I[i] / PYBMODES_B[i] - 1.0);
+        assert!((d - want).abs() < 3e-4, "mode {}: {d:.2e} from pyBmodes, {want:.2e} by the interpolation", i + 1);
+    }
+    // At 60 rpm the lag modes stay as close; the flap modes move by up to
+    // −1.9e-3 through the Hodges–Dowell T·e_A coupling of the tension
+    // centre off the shear centre, which BModes' linear model leaves out.
+    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 10);
+    eprintln!("Test01 at 60 rpm, 120 per series: {got:?}");
+    let hz: Vec<f64> = got.iter().map(|m| m.0).collect();
+    for (i, lag) in [(1, true), (3, true), (0, false), (2, false), (4, false)] {
+        let d = rel(hz[i], PYBMODES_A[i]);
+        assert!(if lag { d < 3e-4 } else { d < 2.5e-3 }, "mode {} at 60 rpm: {} vs {} ({d:.1e})", i + 1, hz[i], PYBMODES_A[i]);
     }
 }

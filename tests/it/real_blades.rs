@@ -79,10 +79,7 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
         "{ignored:?}"
     );
     assert_eq!(ok.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["ixy_tip"]);
-    // The tension-centre offset is modelled: read. A shear centre at the
-    // tension centre is read too; one off it couples lag and torsion at
-    // rest in BModes, which is not modelled: refused, at its row, unless
-    // ignored (then the column is 0).
+    // Tension- and shear-centre offsets, as BModes defines them.
     let offsets = |sc: &'static str, tc: &'static str| {
         nrel_copy(
             &d,
@@ -98,22 +95,33 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
             },
         )
     };
-    let ok = read_blade(&offsets("0", "0.25"), &ReadOptions::default()).unwrap();
-    let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
-    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.0, 0.25));
-    assert!(ok.blade.has_tension_centre_offset());
+    // The tension centre off the shear centre refers the edgewise stiffness
+    // to it: edge_stff − axial_stff·d². This deck's EA is pyBmodes'
+    // placeholder 1e6·EI, so any d above 1 mm leaves none: refused, where
+    // BModes' solve returns frequencies of 0.
+    let e = read_blade(&offsets("0", "0.25"), &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "axial_stff", 10), "{e}");
+    assert!(e.message.contains("is not positive"), "{e}");
+    let e = read_blade(&offsets("0.05", "0.25"), &ReadOptions::default()).unwrap_err();
+    assert_eq!(e.key, "axial_stff", "{e}");
     let ok = read_blade(&offsets("0.05", "0.05"), &ReadOptions::default()).unwrap();
     let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
     assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.05, 0.05));
-    let p = offsets("0.05", "0.25");
-    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "sc_offst", 10), "{e}");
-    assert!(e.message.contains("couples lag bending with torsion at rest"), "{e}");
-    assert_eq!((e.ignorable(), e.hint.as_deref()), (&["sc_offst".to_string()][..], Some("give 0, or the row's tc_offst")), "{e}");
-    let ok = read_blade(&p, &ReadOptions { ignore: vec!["sc_offst".into()] }).unwrap();
+    assert!(!ok.notes.iter().any(|n| matches!(n, ReadNote::EdgeAboutTensionCentre { .. })));
+    let ok = read_blade(&offsets("1e-4", "0"), &ReadOptions::default()).unwrap();
     let Sections::Tabulated(st) = &ok.blade.sections else { panic!() };
-    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (0.0, 0.25));
-    assert_eq!(ok.notes.iter().filter_map(ReadNote::ignored).collect::<Vec<_>>(), ["sc_offst"]);
+    let row: Vec<f64> = std::fs::read_to_string("tests/data/nrel5mw/01_nrel5mw_land_blade_sec_props.dat")
+        .unwrap()
+        .lines()
+        .nth(9)
+        .unwrap()
+        .split_whitespace()
+        .map(|c| c.parse().unwrap())
+        .collect();
+    let (edge, ea) = (row[7], row[9]);
+    assert!(((st[4].props.lag_stiffness - (edge - ea * 1e-8)) / edge).abs() < 1e-12, "{} vs {edge} − {ea}·1e-8", st[4].props.lag_stiffness);
+    assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (1e-4, 0.0));
+    assert!(ok.notes.iter().any(|n| matches!(n, ReadNote::EdgeAboutTensionCentre { rows: 1, .. })), "{:?}", ok.notes);
 }
 
 #[test]
@@ -433,6 +441,65 @@ fn converted_blades_read_back_to_1e_12() {
         for ((pa, x), (pb, y)) in a.iter().zip(&b) {
             assert_eq!(pa, pb, "{file}");
             assert!((x - y).abs() <= 1e-12 * x.abs().max(y.abs()), "{file}: {pa}: {x} read back as {y}");
+        }
+    }
+}
+
+/// pyBmodes 1.19.1 (numpy 2.4.6, OPENBLAS_NUM_THREADS=1) run on 2026-12-23
+/// by `tests/data/offsets/pybmodes_offsets.py` on the offsets decks: one
+/// tapered, twisted blade with no offset, a shear-centre offset of 0.3 m
+/// alone, a tension-centre offset of 0.3 m alone, and a cg offset of 0.2 m
+/// alone, at 0 and 20 rpm. Elements on every station, each interval split
+/// into k = 16, 32, 64 (ratios of successive changes 3.99–4.00: h²); the
+/// value is R = f64 + (f64 − f32)/3, f64 within 1.1e-5 of it. Hz, first six
+/// modes. BModes' `sc` and `tc` decks give the same frequencies: only
+/// tc_offst − sc_offst enters, squared, through its axial coupling.
+const PYBMODES_OFFSETS: [(&str, f64, [f64; 6]); 8] = [
+    ("none", 0.0, [2.1207034, 3.6631805, 10.1993227, 17.5316827, 26.0880100, 27.9587080]),
+    ("none", 20.0, [2.1533553, 3.6683912, 10.2294368, 17.5463242, 26.1172408, 27.9601009]),
+    ("sc", 0.0, [2.1206467, 3.5181957, 10.1961475, 16.7754974, 26.0662856, 27.9587080]),
+    ("sc", 20.0, [2.1532970, 3.5236229, 10.2262714, 16.7906871, 26.0955664, 27.9601009]),
+    ("tc", 0.0, [2.1206467, 3.5181957, 10.1961475, 16.7754974, 26.0662856, 27.9587080]),
+    ("tc", 20.0, [2.1532970, 3.5236229, 10.2262714, 16.7906871, 26.0955664, 27.9601009]),
+    ("cg", 0.0, [2.1187546, 3.6629837, 10.1483140, 17.5286216, 25.7681527, 34.5630122]),
+    ("cg", 20.0, [2.1514823, 3.6681946, 10.1778269, 17.5432836, 25.7967422, 34.5638291]),
+];
+
+#[test]
+fn each_section_offset_alone_matches_converged_pybmodes() {
+    // docs/blade.md, "Offsets as BModes defines them". With no offset and
+    // with the cg offset alone the two models are one: within 3e-7. A
+    // tension centre off the shear centre (either offset alone) refers the
+    // edgewise stiffness to it, EI − EA d², which moves lag 1 by −4.0 % and
+    // lag 2 by −4.3 % at rest; the axial motion is static here and dynamic
+    // in BModes, whose axial inertia lowers them by 3.0e-4 and 1.9e-3 more
+    // (the first axial frequency is about 41 Hz, lag 2 at 16.8 Hz). The
+    // Hodges–Dowell T·e_A coupling that this model adds at speed is 1e-8 at
+    // 20 rpm here.
+    let at = |name: &str, rpm: f64| PYBMODES_OFFSETS.iter().find(|p| p.0 == name && p.1 == rpm).unwrap().2;
+    for (name, rpm, want) in PYBMODES_OFFSETS {
+        let input = read_blade(Path::new(&format!("tests/data/offsets/offsets_{name}.bmi")), &ReadOptions::default()).unwrap();
+        let referred = input.notes.iter().any(|n| matches!(n, ReadNote::EdgeAboutTensionCentre { rows: 5, .. }));
+        assert_eq!(referred, name == "sc" || name == "tc", "{name}: {:?}", input.notes);
+        let blade = input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(30));
+        let got = hz(&blade, input.root_conditions.as_deref().unwrap());
+        eprintln!("offsets {name} at {rpm} rpm: {got:?}");
+        if referred {
+            // The offset's whole effect, as pyBmodes has it, to 5 % (and
+            // 1e-4 of the frequency, for the modes it barely moves); every
+            // mode within 2e-3.
+            let none = at("none", rpm);
+            for i in 0..6 {
+                let (ours, theirs) = (got[i] - none[i], want[i] - none[i]);
+                assert!(
+                    (ours - theirs).abs() <= 0.05 * theirs.abs() + 1e-4 * none[i],
+                    "{name} at {rpm} rpm, mode {}: moved {ours:.5} Hz, pyBmodes {theirs:.5}",
+                    i + 1
+                );
+            }
+            assert_rel(&format!("{name} at {rpm} rpm"), &got, &want, 2e-3);
+        } else {
+            assert_rel(&format!("{name} at {rpm} rpm"), &got, &want, 1e-6);
         }
     }
 }

@@ -145,10 +145,35 @@ const INERTIA_NAMES: InertiaNames = InertiaNames {
     hint: "a real section has edge_iner (about the axis normal to the chord) >= flp_iner; check whether the columns are swapped",
 };
 
-/// BModes `.bmi` (blade, `beam_type = 1`) and its section-property file.
-/// Why a shear centre off the tension centre is refused.
-const SHEAR_CENTRE_WHY: &str = "a shear centre off the tension centre couples lag bending with torsion at rest in BModes (offsets from a reference axis), which is not modelled: e_s enters only the centrifugal tension term Ω²T(e_t − e_s), and lag and torsion frequencies would be off (1 % on lag 2 of BModes' CertTest Test01)";
+/// The first axial natural frequency (Hz) of the fixed–free blade, a
+/// Rayleigh quotient with sin(πx/2L) on the rows' EA and m, linear between
+/// rows: ω² = ∫ EA φ′² / ∫ m φ² (upper bound, within a few per cent on a
+/// tapered blade). The static axial condensation that refers the edgewise
+/// stiffness to the tension centre neglects the axial inertia, which
+/// matters as the modes approach this frequency.
+fn first_axial_hz(rows: &[(f64, f64, f64)]) -> f64 {
+    let (Some(first), Some(last)) = (rows.first(), rows.last()) else { return f64::NAN };
+    let l = last.0 - first.0;
+    let at = |x: f64| -> (f64, f64) {
+        let i = rows.partition_point(|r| r.0 <= x).clamp(1, rows.len() - 1);
+        let (a, b) = (rows[i - 1], rows[i]);
+        let t = if b.0 > a.0 { (x - a.0) / (b.0 - a.0) } else { 0.0 };
+        (a.1 + t * (b.1 - a.1), a.2 + t * (b.2 - a.2))
+    };
+    let n = 400;
+    let k = std::f64::consts::FRAC_PI_2 / l;
+    let (mut num, mut den) = (0.0, 0.0);
+    for j in 0..n {
+        let x = first.0 + (j as f64 + 0.5) * l / n as f64;
+        let (ea, m) = at(x);
+        let s = x - first.0;
+        num += ea * (k * (k * s).cos()).powi(2);
+        den += m * (k * s).sin().powi(2);
+    }
+    (num / den).sqrt() / (2.0 * std::f64::consts::PI)
+}
 
+/// BModes `.bmi` (blade, `beam_type = 1`) and its section-property file.
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let lines = Lines::new(src, None);
     let mut c = Cursor { lines: &lines, pos: 0 };
@@ -321,8 +346,12 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     }
     let mut stations = Vec::with_capacity(n_secs);
     let mut axial = false;
-    // The first shear centre off its tension centre, and its token.
-    let mut shear_off: Option<(f64, Token)> = None;
+    // Rows whose tension centre is off the shear centre: their edgewise
+    // stiffness is referred to the tension centre (docs/blade.md,
+    // "Offsets as BModes defines them").
+    let mut referred = 0usize;
+    // (x, EA, m) of every row, for the first axial frequency.
+    let mut axial_rows: Vec<(f64, f64, f64)> = Vec::with_capacity(n_secs);
     for (k, (v, t)) in table.iter().enumerate() {
         let prev = k.checked_sub(1).map(|p| table[p].0[0]);
         let x = positions.station(k, n_secs, v[0], prev).map_err(|f| sp.fault("sec_loc", Some(&t[0]), f))?;
@@ -334,9 +363,33 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         let flapwise_inertia = scaled(4, m[1], geometry::positive)?;
         let chordwise_inertia = scaled(5, m[2], geometry::positive)?;
         let flap_stiffness = scaled(6, m[3], geometry::positive)?;
-        let lag_stiffness = scaled(7, m[4], geometry::positive)?;
+        let edge_stiffness = scaled(7, m[4], geometry::positive)?;
         let torsion_stiffness = scaled(8, m[5], geometry::positive)?;
         axial |= v[9] != 0.0;
+        let shear_centre_offset = scaled(11, m[8], geometry::finite)?;
+        let tension_centre_offset = scaled(12, m[9], geometry::finite)?;
+        // BModes' edge_stff is about its beam line, the shear centre; its
+        // axial stiffness acts at the tension centre, d = tc − sc along the
+        // chord, and the free axial motion leaves the section bending about
+        // the tension centre: EI_edge − EA d² (parallel axes).
+        let d = tension_centre_offset - shear_centre_offset;
+        let lag_stiffness = if d == 0.0 {
+            edge_stiffness
+        } else {
+            let ea = scaled(9, m[6], geometry::finite)?;
+            referred += 1;
+            let about = edge_stiffness - ea * d * d;
+            if !(ea > 0.0 && about > 0.0) {
+                let why = if ea > 0.0 {
+                    format!("edge_stff − axial_stff·(tc_offst − sc_offst)² = {about:e} N m² is not positive: the edgewise stiffness about the tension centre must be")
+                } else {
+                    "tc_offst differs from sc_offst, so the edgewise stiffness about the tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)², needs a positive axial_stff".to_string()
+                };
+                return Err(sp.error(BladeErrorKind::OutOfRange, "axial_stff", Some(&t[9]), why));
+            }
+            about
+        };
+        axial_rows.push((x, v[9] * m[6], mass));
         let props = SectionProps {
             mass,
             flapwise_inertia,
@@ -347,34 +400,16 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             structural_twist: geometry::twist(v[1], pitch),
             inertial_twist: geometry::twist(v[2], pitch),
             cg_offset: scaled(10, m[7], geometry::finite)?,
-            shear_centre_offset: scaled(11, m[8], geometry::finite)?,
-            tension_centre_offset: scaled(12, m[9], geometry::finite)?,
+            shear_centre_offset,
+            tension_centre_offset,
         };
         geometry::inertia_order(props.chordwise_inertia, props.flapwise_inertia, &INERTIA_NAMES)
             .map_err(|f| sp.fault("edge_iner", Some(&t[5]), f))?;
-        let (e_s, e_t) = (props.shear_centre_offset, props.tension_centre_offset);
-        if shear_off.is_none() && e_s != 0.0 && e_s != e_t {
-            shear_off = Some((e_s, t[11].clone()));
-        }
         stations.push(Station { x, props });
     }
-    // BModes measures every offset from a reference axis, and a shear
-    // centre off it couples lag bending with torsion at rest; the model
-    // here takes e_s only through the tension term Ω²T(e_t − e_s)
-    // (docs/blade.md). Refused rather than dropped; ignored, the column is 0.
-    if let Some((e_s, tok)) = shear_off {
-        let before = refused.len();
-        not_modelled(&sp, options, &mut notes, &mut refused, "sc_offst", e_s, &tok, SHEAR_CENTRE_WHY);
-        if let Some(e) = refused.get_mut(before) {
-            e.hint = Some("give 0, or the row's tc_offst".into());
-        }
-        if options.ignore.iter().any(|g| g == "sc_offst") {
-            for s in &mut stations {
-                s.props.shear_centre_offset = 0.0;
-            }
-        }
-    }
-    if axial {
+    if referred > 0 {
+        notes.push(ReadNote::EdgeAboutTensionCentre { rows: referred, axial_hz: first_axial_hz(&axial_rows) });
+    } else if axial {
         notes.push(ReadNote::AxialUnused);
     }
     let blade = Blade {

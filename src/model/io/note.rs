@@ -23,6 +23,13 @@ pub enum ReadNote {
     InventedTorsion,
     /// Axial stiffness is read and not used (the model is inextensional).
     AxialUnused,
+    /// `rows` rows have their tension centre off the shear centre: their
+    /// edgewise stiffness is referred to the tension centre,
+    /// edge_stff − axial_stff·(tc_offst − sc_offst)² (the only use of the
+    /// axial stiffness in an inextensional model). The axial motion is
+    /// taken as static; BModes keeps its inertia, which moves the modes
+    /// near the first axial frequency `axial_hz` (Hz, estimated).
+    EdgeAboutTensionCentre { rows: usize, axial_hz: f64 },
 }
 
 impl ReadNote {
@@ -58,6 +65,10 @@ impl fmt::Display for ReadNote {
                 "ElastoDyn blades have no torsion: GJ = 100·max(FlpStff, EdgStff) and rotary inertias 1.6e-5·m, as pyBmodes builds them, so torsion modes are placeholders",
             ),
             ReadNote::AxialUnused => f.write_str("axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)"),
+            ReadNote::EdgeAboutTensionCentre { rows, axial_hz } => write!(
+                f,
+                "{rows} row(s) have tc_offst ≠ sc_offst: their edgewise stiffness is taken about the tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)², the axial motion static; BModes keeps its inertia, which moves modes as they near the first axial frequency, about {axial_hz:.3} Hz here (docs/blade.md, \"Offsets as BModes defines them\")"
+            ),
         }
     }
 }

@@ -1205,12 +1205,11 @@ pub fn bode(study: &Study, probes: &[Probe], results: &[Harmonic], path: &Path, 
     let harmonics = results.first().is_some_and(|h| h.k.is_some());
     let log_x = !harmonics && lo > 0.0 && hi > 10.0 * lo;
     let seen = response::harmonic::excited_modes(study, probes, &sol.modes);
-    let listed: Vec<&Mode> = sol.modes.iter().filter(|m| auxblade::front::modes::is_listed(m, false)).collect();
+    let listed = sol.modes.iter().zip(&seen).filter(|(m, _)| auxblade::front::modes::is_listed(m, false));
     let (mut natural, mut marks) = (Vec::new(), Vec::new());
-    for (k, m) in listed.iter().enumerate() {
-        let i = sol.modes.iter().position(|x| std::ptr::eq(x, *m)).unwrap_or(0);
+    for (k, (m, &seen)) in listed.enumerate() {
         let w = m.eigenvalue[0].hypot(m.eigenvalue[1]);
-        if m.eigenvalue[1] > 0.0 && seen[i] && (lo..=hi).contains(&w) {
+        if m.eigenvalue[1] > 0.0 && seen && (lo..=hi).contains(&w) {
             natural.push((w, 0.0));
             marks.push((k + 1).to_string());
         }

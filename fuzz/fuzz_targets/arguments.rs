@@ -52,9 +52,7 @@ fuzz_target!(|data: &[u8]| {
             }
         }
         Command::Respond { problem, omega, harmonics, probe, coordinates, tol, .. } => {
-            let mut fixed = fixed(&problem);
-            fixed.set = problem.set.clone();
-            let Ok(mut p) = auxblade_cli::load::problem(&fixed, false) else { return };
+            let Ok(mut p) = auxblade_cli::load::problem(&fixed(&problem), false) else { return };
             if let Some(CoordinatesArg::PerSeries(k)) = coordinates {
                 p.coordinates = Some(k.min(8));
             }

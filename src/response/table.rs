@@ -51,11 +51,8 @@ pub const Q_UNIT: &str = "generalized";
 pub const LAMBDA_UNIT: &str = "J per unit of its condition";
 
 fn coordinates_and_multipliers(study: &Study, with_q: bool) -> Vec<Column> {
-    let q = study.coordinate_names().into_iter().enumerate().filter(|_| with_q).map(|(i, name)| Column {
-        name,
-        unit: Q_UNIT.into(),
-        source: Source::Coordinate(i),
-    });
+    let names = if with_q { study.coordinate_names() } else { Vec::new() };
+    let q = names.into_iter().enumerate().map(|(i, name)| Column { name, unit: Q_UNIT.into(), source: Source::Coordinate(i) });
     let lambda = study.multiplier_names().into_iter().enumerate().map(|(i, name)| Column {
         name,
         unit: LAMBDA_UNIT.into(),

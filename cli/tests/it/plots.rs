@@ -180,16 +180,11 @@ fn has_text(svg: &str, t: &str) -> bool {
 
 /// The CLI's response and shape plots, as SVG text: what each axis says.
 fn cli_svg(args: &[&str], name: &str) -> String {
-    let d = dir(name);
-    let path = d.join(format!("{name}.svg"));
-    let mut a: Vec<String> = args.iter().map(|s| s.to_string()).collect();
-    a.extend(["--plot".to_string(), path.to_str().unwrap().to_string()]);
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_auxblade"))
-        .args(&a)
-        .current_dir(env!("CARGO_MANIFEST_DIR").to_string() + "/..")
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let path = dir(name).join(format!("{name}.svg"));
+    let mut a = args.to_vec();
+    a.extend(["--plot", path.to_str().unwrap()]);
+    let (code, _, err) = crate::cli::run(&a);
+    assert_eq!(code, 0, "{err}");
     std::fs::read_to_string(path).unwrap()
 }
 
@@ -224,12 +219,16 @@ fn bode_plots_take_a_log_axis_one_panel_per_unit_and_mark_the_driven_modes() {
     assert!(has_text(&svg, "natural frequency (mode)"));
     let lines: Vec<&str> = svg.lines().collect();
     let labels: Vec<usize> = lines.windows(2).filter(|w| w[0].contains("fill=\"#5A5A5A\"")).map(|w| w[1].trim().parse().unwrap()).collect();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_auxblade"))
-        .args(["modes", "--aux", "examples/constraints/tip_force.aux", "--blade", "examples/blades/paper_0rpm.toml", "--format", "json"])
-        .current_dir(env!("CARGO_MANIFEST_DIR").to_string() + "/..")
-        .output()
-        .unwrap();
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (_, out, _) = crate::cli::run(&[
+        "modes",
+        "--aux",
+        "examples/constraints/tip_force.aux",
+        "--blade",
+        "examples/blades/paper_0rpm.toml",
+        "--format",
+        "json",
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let flap: Vec<usize> = v["modes"]
         .as_array()
         .unwrap()

@@ -508,12 +508,12 @@ fn hinge(out: &Path, g: &Grids) -> Result<Compared, CliError> {
     )
 }
 
-fn fig3(out: &Path, g: &Grids, family: Family) -> Result<Compared, CliError> {
+fn fig3(out: &Path, g: &Grids, fe_fam: fe::Family) -> Result<Compared, CliError> {
     let set = load("articulated.aux", ARTICULATED)?;
-    let (stem, name, fe_fam, modes, what) = match family {
-        Family::Flap => ("fig3a", "k_beta", fe::Family::Flap, 3, "first three flap"),
-        Family::Lag => ("fig3b", "k_zeta", fe::Family::Lag, 2, "first two lag"),
-        Family::Torsion => ("fig3c", "k_theta", fe::Family::Torsion, 2, "first two torsion"),
+    let (stem, name, family, modes, what) = match fe_fam {
+        fe::Family::Flap => ("fig3a", "k_beta", Family::Flap, 3, "first three flap"),
+        fe::Family::Lag => ("fig3b", "k_zeta", Family::Lag, 2, "first two lag"),
+        fe::Family::Torsion => ("fig3c", "k_theta", Family::Torsion, 2, "first two torsion"),
     };
     let pd = g.k_per_decade;
     let mut xs = vec![0.0];
@@ -521,11 +521,7 @@ fn fig3(out: &Path, g: &Grids, family: Family) -> Result<Compared, CliError> {
     let mut fe_xs = vec![0.0];
     fe_xs.extend((0..=9).step_by(g.fe_decade_step).map(|e| 10f64.powi(e)));
     let defaults = [param_default(&set, "k_zeta")?, param_default(&set, "k_beta")?, param_default(&set, "k_theta")?];
-    let slot = match family {
-        Family::Lag => 0,
-        Family::Flap => 1,
-        Family::Torsion => 2,
-    };
+    let slot = fe_fam as usize;
     sweep_vs_fe(
         out,
         stem,
@@ -794,10 +790,10 @@ pub fn paper_with(out: &Path, fidelity: Fidelity) -> Result<String, CliError> {
         || rayon::join(table1, || fig2(out, &g)),
         || {
             rayon::join(
-                || rayon::join(|| fig3(out, &g, Family::Flap), || fig3(out, &g, Family::Lag)),
+                || rayon::join(|| fig3(out, &g, fe::Family::Flap), || fig3(out, &g, fe::Family::Lag)),
                 || {
                     rayon::join(
-                        || rayon::join(|| fig3(out, &g, Family::Torsion), || hinge(out, &g)),
+                        || rayon::join(|| fig3(out, &g, fe::Family::Torsion), || hinge(out, &g)),
                         || rayon::join(|| fig4(out), || campbell(out, &g)),
                     )
                 },

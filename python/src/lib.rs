@@ -46,7 +46,7 @@ fn _auxblade(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("InputError", m.py().get_type::<error::InputError>())?;
     m.add_function(wrap_pyfunction!(sweep::shard_range, m)?)?;
     m.add_function(wrap_pyfunction!(sweep::renumber_tracks, m)?)?;
-    m.add("FAMILIES", (Family::Lag.name(), Family::Flap.name(), Family::Torsion.name()))?;
+    m.add("FAMILIES", (Family::Lag.name(), Family::Flap.name(), Family::Torsion.name(), Family::Axial.name()))?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -32,7 +32,7 @@ pub enum EigenError {
     #[error("the pencil sE + F of Eq. (28) is singular for every s (smallest relative singular value {sigma_min:.1e} at three sample s), so it determines no eigenvalues — {}", match family { Some(f) => format!("the conditions and loads leave a {} motion with no mass, stiffness or constraint (check mass loads and velocity (dot) conditions)", f.name()), None => "the constraint reactions (Lagrange multipliers) are indeterminate: a velocity condition repeats the time derivative of a position condition (e.g. `dot(phi) = 0` beside `phi = 0`); remove one of them".into() })]
     SingularPencil { sigma_min: f64, family: Option<FamilyRef> },
     /// ZᵀÃZ is not positive definite, with the offending motion's family.
-    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), .family.family.field())]
+    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), .family.family.symbol())]
     MasslessMotion { family: FamilyRef, min_eig: f64 },
 }
 

@@ -161,6 +161,12 @@ impl Mode {
     pub fn blade_fractions(&self) -> [f64; 3] {
         self.fractions.blade()
     }
+
+    /// The axial family's fraction of the first component, when its map
+    /// has one (a blade that stretches).
+    pub fn axial_fraction(&self) -> Option<f64> {
+        self.fractions.get(FamilyRef::first(Family::Axial))
+    }
 }
 
 /// All modes of one solve, sorted by frequency.

@@ -16,6 +16,17 @@
 //!
 //! The ordering inside q follows Eq. (10): the v series, then w, then φ.
 //!
+//! # The axial field
+//!
+//! A blade that stretches ([`crate::model::blade::Blade::has_axial_field`])
+//! carries a fourth series after φ, the axial motion u of its beam line:
+//! `1` (root translation, only with [`Coordinates::root_translation`]),
+//! `x/L`, then the fixed–free rod modes `sin((2l−1)πx/2L)`, l = 1..lag−1
+//! ([`Basis::with_axial`]). Every sine has u′(L) = 0; `x/L` lets the series
+//! carry the tip strain that a tip body's inertia or a tip curvature
+//! (u′ = d κ_c) needs. It is not a [`Field`]: no condition names u (the
+//! root holds it), and it enters only the blade's own energies.
+//!
 //! # Tip functions
 //!
 //! Every cantilever function has `F''(L) = F'''(L) = 0` and every torsion
@@ -388,6 +399,10 @@ pub struct Basis {
     n_v: usize,
     n_w: usize,
     n_phi: usize,
+    /// Wavenumbers (2l−1)π/2L of the axial sines ([`Basis::with_axial`]).
+    axial: Vec<f64>,
+    /// The axial series' length (constant included).
+    n_u: usize,
 }
 
 impl Basis {
@@ -423,6 +438,42 @@ impl Basis {
             n_v: rt + coords.lag,
             n_w: rt + coords.flap,
             n_phi: coords.torsion,
+            axial: Vec::new(),
+            n_u: 0,
+        }
+    }
+
+    /// The same basis with an axial series of `count` functions after φ,
+    /// `x/L` and `count − 1` sines `sin((2l−1)πx/2L)`, headed by `1` when the
+    /// root translates (module docs, "The axial field"); `count = 0`
+    /// removes it.
+    pub fn with_axial(&self, count: usize) -> Basis {
+        let axial: Vec<f64> = (1..count).map(|l| (2 * l - 1) as f64 * PI / (2.0 * self.length)).collect();
+        let n_u = if count == 0 { 0 } else { count + usize::from(self.coords.root_translation) };
+        Basis { axial, n_u, ..self.clone() }
+    }
+
+    /// Range of q occupied by the axial series (empty without it).
+    pub fn axial_range(&self) -> std::ops::Range<usize> {
+        let o = self.n_v + self.n_w + self.n_phi;
+        o..o + self.n_u
+    }
+
+    /// u and u′ of every axial function at `x` into `out[0..2][..n_u]`.
+    pub fn eval_axial(&self, x: f64, out: &mut [[f64; Self::MAX_SERIES_LEN]; 2]) {
+        if self.n_u == 0 {
+            return;
+        }
+        let mut i = 0;
+        if self.coords.root_translation {
+            (out[0][0], out[1][0]) = (1.0, 0.0);
+            i = 1;
+        }
+        (out[0][i], out[1][i]) = (x / self.length, 1.0 / self.length);
+        i += 1;
+        for (j, &kw) in self.axial.iter().enumerate() {
+            let (s, c) = (kw * x).sin_cos();
+            (out[0][i + j], out[1][i + j]) = (s, kw * c);
         }
     }
 
@@ -507,9 +558,9 @@ impl Basis {
         Field::ALL.iter().any(|&f| self.release_range(f).contains(&i))
     }
 
-    /// N, the order of q (Eq. 10).
+    /// N, the order of q (Eq. 10, and the axial series when there is one).
     pub fn n(&self) -> usize {
-        self.n_v + self.n_w + self.n_phi
+        self.n_v + self.n_w + self.n_phi + self.n_u
     }
 
     /// Number of shape functions of the series of `f`.

@@ -56,6 +56,13 @@ pub struct SectionProps {
     /// defines them").
     #[serde(default)]
     pub shear_centre_offset: f64,
+    /// EA, axial stiffness (N), acting at the tension centre; 0 (the
+    /// default) for an inextensional blade. Where the tension centre is off
+    /// the shear centre, a positive EA gives the blade its axial field u
+    /// (docs/blade.md, "Offsets as BModes defines them"); elsewhere it is
+    /// not used.
+    #[serde(default)]
+    pub axial_stiffness: f64,
 }
 
 impl SectionProps {
@@ -92,6 +99,7 @@ impl SectionProps {
             cg_offset: l(self.cg_offset, other.cg_offset),
             tension_centre_offset: l(self.tension_centre_offset, other.tension_centre_offset),
             shear_centre_offset: l(self.shear_centre_offset, other.shear_centre_offset),
+            axial_stiffness: l(self.axial_stiffness, other.axial_stiffness),
         }
     }
 }
@@ -385,6 +393,15 @@ impl Blade {
     /// bending (docs/blade.md, "Pretwist and offsets").
     pub fn has_tension_centre_offset(&self) -> bool {
         self.largest(|p| p.tension_centre_offset - p.shear_centre_offset) != 0.0
+    }
+
+    /// True when the blade stretches: some section has its tension centre
+    /// off its shear centre and the blade has an axial stiffness
+    /// ([`SectionProps::axial_stiffness`]), so the axial motion u couples
+    /// with edgewise bending and the model carries it as a family of
+    /// coordinates ([`crate::model::basis::Basis::with_axial`]).
+    pub fn has_axial_field(&self) -> bool {
+        self.has_tension_centre_offset() && self.largest(|p| p.axial_stiffness) > 0.0
     }
 
     /// Interval end points over which properties are smooth (for per-interval

@@ -67,6 +67,9 @@ pub enum Family {
     Lag,
     Flap,
     Torsion,
+    /// The axial motion u of a blade that stretches
+    /// ([`crate::model::basis::Basis::with_axial`]).
+    Axial,
 }
 
 impl Family {
@@ -78,6 +81,15 @@ impl Family {
             Family::Lag => "lag",
             Family::Flap => "flap",
             Family::Torsion => "torsion",
+            Family::Axial => "axial",
+        }
+    }
+
+    /// The field's symbol in coordinate names: `v`, `w`, `phi`, `u`.
+    pub fn symbol(self) -> &'static str {
+        match self.field() {
+            Some(f) => f.name(),
+            None => "u",
         }
     }
 
@@ -91,12 +103,14 @@ impl Family {
     }
 
     /// The displacement field of a blade family (the inverse of
-    /// [`Family::of_field`]).
-    pub fn field(self) -> Field {
+    /// [`Family::of_field`]); none for the axial family, which no condition
+    /// names.
+    pub fn field(self) -> Option<Field> {
         match self {
-            Family::Lag => Field::V,
-            Family::Flap => Field::W,
-            Family::Torsion => Field::Phi,
+            Family::Lag => Some(Field::V),
+            Family::Flap => Some(Field::W),
+            Family::Torsion => Some(Field::Phi),
+            Family::Axial => None,
         }
     }
 }
@@ -174,9 +188,13 @@ pub struct DofMap {
 }
 
 impl DofMap {
-    /// The map of `basis`: one blade.
+    /// The map of `basis`: one blade, with its axial family when it has
+    /// one.
     pub fn new(basis: &Basis) -> DofMap {
-        DofMap::from_ranges(Field::ALL.map(|f| basis.range(f)))
+        let axial = basis.axial_range();
+        let families = Family::BLADE.into_iter().zip(Field::ALL.map(|f| basis.range(f)));
+        let families = families.chain((!axial.is_empty()).then_some((Family::Axial, axial)));
+        DofMap::from_components([("blade", ComponentKind::Blade, families)])
     }
 
     /// One blade from explicit ranges in field order (lag, flap, torsion).
@@ -276,7 +294,7 @@ impl DofMap {
     }
 
     /// The name of every coordinate in q order: `q_v1 …`, `q_w1 …`,
-    /// `q_phi1 …` per family (numbered from 1 within it), after the
+    /// `q_phi1 …`, `q_u1 …` per family (numbered from 1 within it), after the
     /// component's name without spaces and `_` when the map has more than
     /// one component (`q_blade2_w1`).
     pub fn coordinate_names(&self) -> Vec<String> {
@@ -285,7 +303,7 @@ impl DofMap {
         for d in &self.families {
             let prefix =
                 if several { format!("{}_", self.components[d.family.component as usize].name.replace(' ', "")) } else { String::new() };
-            let tag = d.family.family.field().name();
+            let tag = d.family.family.symbol();
             for (k, i) in d.range.clone().enumerate() {
                 if let Some(slot) = names.get_mut(i) {
                     *slot = format!("q_{prefix}{tag}{}", k + 1);

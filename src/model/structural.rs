@@ -47,6 +47,7 @@
 //! integrands stay entire there. `T̂(x)` is evaluated exactly (2-point Gauss on
 //! the quadratic `m(ξ)(e+ξ)` of each interval).
 
+use crate::model::axial;
 use crate::model::basis::{Basis, BasisError, Field, Release, TipShapes};
 use crate::model::blade::{Blade, BladeSymbols};
 use crate::model::recovery::Recovery;
@@ -149,6 +150,10 @@ impl StructuralModel {
             // functions with a tip moment and torque (basis docs).
             basis = basis.with_tip_functions(tip_shapes(blade));
         }
+        if blade.has_axial_field() {
+            // A blade that stretches: the axial series, as many as lag's.
+            basis = basis.with_axial(blade.coordinates.lag);
+        }
         let n = basis.n();
         let order = quadrature_order(&blade.coordinates);
         let quad = blade_quadrature(blade, order);
@@ -184,6 +189,10 @@ impl StructuralModel {
         }
         for m in [&mut a, &mut c0, &mut c2] {
             symmetrize_lower(m);
+        }
+        if !basis.axial_range().is_empty() {
+            axial::add(&basis, blade, &quad, None, &mut a, &mut c0, &mut c2);
+            axial::add_tip(&basis, blade, &mut a, &mut c2);
         }
         let recovery = Recovery::new(&basis, &quad);
         let mut model = StructuralModel {
@@ -237,6 +246,7 @@ impl StructuralModel {
             let eo = basis.offset(f);
             map.extend((0..self.basis.len(f)).map(|k| eo + k));
         }
+        map.extend(basis.axial_range());
         let embed = |m: &Mat<f64>| {
             let mut out = Mat::<f64>::zeros(n, n);
             for (sj, &ej) in map.iter().enumerate() {
@@ -296,6 +306,11 @@ impl StructuralModel {
                     }
                 }
             }
+        }
+        if !basis.axial_range().is_empty() {
+            let rel: Vec<bool> = (0..n).map(|i| basis.is_release(i)).collect();
+            let quad = crate::model::quadrature::piecewise_gauss(&bp, self.quadrature_order);
+            axial::add(&basis, blade, &quad, Some(&rel), &mut a, &mut c0, &mut c2);
         }
         let mut model = StructuralModel {
             a,

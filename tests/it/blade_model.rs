@@ -596,6 +596,27 @@ fn toml_station_errors() {
     assert_eq!(e.line as usize, s[..second].matches('\n').count() + 1, "{e}");
     let s = sub("mass = 15.0", "mass = -15.0");
     expect_err(&s, BladeErrorKind::OutOfRange, "station[1].mass", "mass = -15.0");
+    // An axial stiffness with the tension centre off the shear centre: the
+    // blade stretches, and every station needs it.
+    let stretch =
+        |s: &str| s.replace("flapwise_inertia = 0.011", "flapwise_inertia = 0.011\ntension_centre_offset = 0.02\naxial_stiffness = 3e8");
+    let s = stretch(&sub("mass = 15.0", "mass = 15.0\naxial_stiffness = 2e8"));
+    let e = expect_err(&s, BladeErrorKind::Stations, "station[2].axial_stiffness", "[[station]]\nx = 7.4676");
+    assert!(e.message.contains("every station"), "{e}");
+    let s = stretch(&sub("mass = 15.0", "mass = 15.0\naxial_stiffness = -2e8"));
+    expect_err(&s, BladeErrorKind::OutOfRange, "station[1].axial_stiffness", "axial_stiffness = -2e8");
+    // Given everywhere, it is read and the model gets the axial family.
+    let s = stretch(&sub("mass = 15.0", "mass = 15.0\naxial_stiffness = 2e8").replace("mass = 12.0", "mass = 12.0\naxial_stiffness = 1e8"));
+    let b = Blade::from_toml_str(&s).unwrap();
+    assert!(b.has_axial_field());
+    let m = StructuralModel::new(&b);
+    let dofs = m.dofs();
+    let axial = dofs.families().iter().find(|d| d.family == auxblade::modal::Family::Axial).expect("an axial family");
+    assert_eq!(axial.range.len(), b.coordinates.lag);
+    assert_eq!(dofs.coordinate_names()[axial.range.start], "q_u1");
+    // Without the offset the axial stiffness is not used.
+    let s = sub("mass = 15.0", "mass = 15.0\naxial_stiffness = 2e8");
+    assert!(!Blade::from_toml_str(&s).unwrap().has_axial_field());
 }
 
 #[test]

@@ -116,11 +116,9 @@ fn test01_matches_converged_pybmodes_at_rest_and_at_60_rpm() {
     let input = read(&certtest_dir());
     let root = input.root_conditions.as_deref().unwrap();
     // 120 per series: auxblade converges from above, slowly on this blade
-    // (its root and tip tables are steep: 0.3e-4 … 1.1e-4 at 120 with the
-    // offset zeroed). At rest the bending modes are within 2.7e-4 of
-    // pyBmodes: convergence, and BModes' axial inertia, which the static
-    // axial condensation leaves out (1.3e-4 on lag 2: pyBmodes with the
-    // edgewise stiffness referred by hand gives 6.28986 Hz against 6.28904).
+    // (its root and tip tables are steep: 100 → 120 per series still moves
+    // lag 2 by 1.0e-4). At rest the bending modes are within 1.5e-4 of
+    // pyBmodes, the axial field on (it lowers lag 2 by 8.6e-5 here).
     let got = modes(&input.blade.with_rpm(0.0).with_coordinates(Coordinates::uniform(120)), root, 10);
     eprintln!("Test01 at rest, 120 per series: {got:?}");
     let hz: Vec<f64> = got.iter().map(|m| m.0).collect();

@@ -7,6 +7,9 @@
 mod allocation;
 #[cfg(feature = "text")]
 mod artefacts;
+/// The axial field of a blade that stretches.
+#[cfg(feature = "text")]
+mod axial_field;
 #[cfg(feature = "text")]
 mod blade_model;
 #[cfg(feature = "text")]

@@ -122,6 +122,26 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     assert!(((st[4].props.lag_stiffness - (edge - ea * 1e-8)) / edge).abs() < 1e-12, "{} vs {edge} − {ea}·1e-8", st[4].props.lag_stiffness);
     assert_eq!((st[4].props.shear_centre_offset, st[4].props.tension_centre_offset), (1e-4, 0.0));
     assert!(ok.notes.iter().any(|n| matches!(n, ReadNote::EdgeAboutTensionCentre { rows: 1, .. })), "{:?}", ok.notes);
+    // The blade stretches: every row keeps its EA, and needs one.
+    assert!(ok.blade.has_axial_field());
+    assert_eq!(st[4].props.axial_stiffness, ea);
+    assert!(st.iter().all(|s| s.props.axial_stiffness > 0.0));
+    let p = nrel_copy(
+        &d,
+        |s| s.to_string(),
+        |s| {
+            let mut lines: Vec<String> = s.lines().map(str::to_string).collect();
+            for (row, col, value) in [(9, 11, "1e-4"), (12, 9, "0")] {
+                let mut cols: Vec<&str> = lines[row].split_whitespace().collect();
+                cols[col] = value;
+                lines[row] = cols.join("  ");
+            }
+            lines.join("\n") + "\n"
+        },
+    );
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "axial_stff", 13), "{e}");
+    assert!(e.message.contains("on every row"), "{e}");
 }
 
 #[test]
@@ -468,14 +488,14 @@ const PYBMODES_OFFSETS: [(&str, f64, [f64; 6]); 8] = [
 #[test]
 fn each_section_offset_alone_matches_converged_pybmodes() {
     // docs/blade.md, "Offsets as BModes defines them". With no offset and
-    // with the cg offset alone the two models are one: within 3e-7. A
-    // tension centre off the shear centre (either offset alone) refers the
-    // edgewise stiffness to it, EI − EA d², which moves lag 1 by −4.0 % and
-    // lag 2 by −4.3 % at rest; the axial motion is static here and dynamic
-    // in BModes, whose axial inertia lowers them by 3.0e-4 and 1.9e-3 more
-    // (the first axial frequency is about 41 Hz, lag 2 at 16.8 Hz). The
-    // Hodges–Dowell T·e_A coupling that this model adds at speed is 1e-8 at
-    // 20 rpm here.
+    // with the cg offset alone the two models are one: within 1e-6. A
+    // tension centre off the shear centre (either offset alone) makes the
+    // blade stretch: its axial field couples with edgewise bending through
+    // EA (u′ − d κ_c), which moves lag 1 by −4.0 % and lag 2 by −4.3 % at
+    // rest. That effect agrees with pyBmodes to 2e-5 of itself, and every
+    // mode to 3e-6: at 20 rpm this model softens the axial motion by
+    // −m Ω² u², which BModes leaves out (−2.8e-6 on lag 1, (Ω/ω_u)² of the
+    // offset's effect, the first axial frequency ω_u about 41 Hz).
     let at = |name: &str, rpm: f64| PYBMODES_OFFSETS.iter().find(|p| p.0 == name && p.1 == rpm).unwrap().2;
     for (name, rpm, want) in PYBMODES_OFFSETS {
         let input = read_blade(Path::new(&format!("tests/data/offsets/offsets_{name}.bmi")), &ReadOptions::default()).unwrap();
@@ -485,19 +505,19 @@ fn each_section_offset_alone_matches_converged_pybmodes() {
         let got = hz(&blade, input.root_conditions.as_deref().unwrap());
         eprintln!("offsets {name} at {rpm} rpm: {got:?}");
         if referred {
-            // The offset's whole effect, as pyBmodes has it, to 5 % (and
-            // 1e-4 of the frequency, for the modes it barely moves); every
-            // mode within 2e-3.
+            // The offset's whole effect, as pyBmodes has it, to 2e-5 of
+            // itself (and 3e-6 of the frequency, for the modes it barely
+            // moves); every mode within 3e-6.
             let none = at("none", rpm);
             for i in 0..6 {
                 let (ours, theirs) = (got[i] - none[i], want[i] - none[i]);
                 assert!(
-                    (ours - theirs).abs() <= 0.05 * theirs.abs() + 1e-4 * none[i],
-                    "{name} at {rpm} rpm, mode {}: moved {ours:.5} Hz, pyBmodes {theirs:.5}",
+                    (ours - theirs).abs() <= 2e-5 * theirs.abs() + 3e-6 * none[i],
+                    "{name} at {rpm} rpm, mode {}: moved {ours:.7} Hz, pyBmodes {theirs:.7}",
                     i + 1
                 );
             }
-            assert_rel(&format!("{name} at {rpm} rpm"), &got, &want, 2e-3);
+            assert_rel(&format!("{name} at {rpm} rpm"), &got, &want, 3e-6);
         } else {
             assert_rel(&format!("{name} at {rpm} rpm"), &got, &want, 1e-6);
         }

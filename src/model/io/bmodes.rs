@@ -373,14 +373,14 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         // chord, and the free axial motion leaves the section bending about
         // the tension centre: EI_edge − EA d² (parallel axes).
         let d = tension_centre_offset - shear_centre_offset;
+        let axial_stiffness = scaled(9, m[6], geometry::finite)?;
         let lag_stiffness = if d == 0.0 {
             edge_stiffness
         } else {
-            let ea = scaled(9, m[6], geometry::finite)?;
             referred += 1;
-            let about = edge_stiffness - ea * d * d;
-            if !(ea > 0.0 && about > 0.0) {
-                let why = if ea > 0.0 {
+            let about = edge_stiffness - axial_stiffness * d * d;
+            if !(axial_stiffness > 0.0 && about > 0.0) {
+                let why = if axial_stiffness > 0.0 {
                     format!("edge_stff − axial_stff·(tc_offst − sc_offst)² = {about:e} N m² is not positive: the edgewise stiffness about the tension centre must be")
                 } else {
                     "tc_offst differs from sc_offst, so the edgewise stiffness about the tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)², needs a positive axial_stff".to_string()
@@ -402,15 +402,26 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             cg_offset: scaled(10, m[7], geometry::finite)?,
             shear_centre_offset,
             tension_centre_offset,
+            axial_stiffness,
         };
         geometry::inertia_order(props.chordwise_inertia, props.flapwise_inertia, &INERTIA_NAMES)
             .map_err(|f| sp.fault("edge_iner", Some(&t[5]), f))?;
         stations.push(Station { x, props });
     }
     if referred > 0 {
+        // The blade stretches: its axial field needs EA on the whole span.
+        if let Some(k) = stations.iter().position(|s| s.props.axial_stiffness <= 0.0) {
+            let why = "some row has tc_offst ≠ sc_offst, so the blade stretches (an axial field coupled through the offset) and needs a positive axial_stff on every row";
+            return Err(sp.error(BladeErrorKind::OutOfRange, "axial_stff", Some(&table[k].1[9]), why.to_string()));
+        }
         notes.push(ReadNote::EdgeAboutTensionCentre { rows: referred, axial_hz: first_axial_hz(&axial_rows) });
-    } else if axial {
-        notes.push(ReadNote::AxialUnused);
+    } else {
+        for s in &mut stations {
+            s.props.axial_stiffness = 0.0;
+        }
+        if axial {
+            notes.push(ReadNote::AxialUnused);
+        }
     }
     let blade = Blade {
         length,

@@ -23,12 +23,12 @@ pub enum ReadNote {
     InventedTorsion,
     /// Axial stiffness is read and not used (the model is inextensional).
     AxialUnused,
-    /// `rows` rows have their tension centre off the shear centre: their
-    /// edgewise stiffness is referred to the tension centre,
-    /// edge_stff − axial_stff·(tc_offst − sc_offst)² (the only use of the
-    /// axial stiffness in an inextensional model). The axial motion is
-    /// taken as static; BModes keeps its inertia, which moves the modes
-    /// near the first axial frequency `axial_hz` (Hz, estimated).
+    /// `rows` rows have their tension centre off the shear centre, so the
+    /// blade stretches: it gets its axial field u, coupled with edgewise
+    /// bending through the offset (first axial frequency about `axial_hz`
+    /// Hz, estimated), and its edgewise stiffness is referred to the
+    /// tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)²
+    /// (docs/blade.md, "Offsets as BModes defines them").
     EdgeAboutTensionCentre { rows: usize, axial_hz: f64 },
 }
 
@@ -67,7 +67,7 @@ impl fmt::Display for ReadNote {
             ReadNote::AxialUnused => f.write_str("axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)"),
             ReadNote::EdgeAboutTensionCentre { rows, axial_hz } => write!(
                 f,
-                "{rows} row(s) have tc_offst ≠ sc_offst: their edgewise stiffness is taken about the tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)², the axial motion static; BModes keeps its inertia, which moves modes as they near the first axial frequency, about {axial_hz:.3} Hz here (docs/blade.md, \"Offsets as BModes defines them\")"
+                "{rows} row(s) have tc_offst ≠ sc_offst: the blade stretches, its axial motion coupled with edgewise bending through the offset (an axial family of coordinates; first axial frequency about {axial_hz:.3} Hz), and lag_stiffness is edge_stff − axial_stff·(tc_offst − sc_offst)², the edgewise stiffness about the tension centre (docs/blade.md, \"Offsets as BModes defines them\")"
             ),
         }
     }

@@ -261,6 +261,7 @@ fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
         cg_offset: o[2],
         tension_centre_offset: o[3],
         shear_centre_offset: o[4],
+        axial_stiffness: t.magnitude(cx, "axial_stiffness")?,
     };
     geometry::inertia_order(p.chordwise_inertia, p.flapwise_inertia, &INERTIA_NAMES)
         .map_err(|f| cx.fault(&t.key_path("chordwise_inertia"), t.get("chordwise_inertia").map(|s| s.span()), f))?;
@@ -434,11 +435,25 @@ fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec
         let mut keys = vec!["x"];
         keys.extend(PROP_KEYS);
         keys.extend(OPTIONAL_KEYS);
+        keys.push("axial_stiffness");
         t.check_keys(cx, &keys)?;
         let (x, xs) = t.required(cx, "x")?;
         let x = positions.station(i, items.len(), x, out.last().map(|s| s.x)).map_err(|f| cx.fault(&format!("{path}.x"), Some(xs), f))?;
         let props = props(cx, &t)?;
         out.push(Station { x, props });
+    }
+    // An axial stiffness gives the blade its axial field, which needs it
+    // on the whole span.
+    let offset = out.iter().any(|s| s.props.tension_centre_offset != s.props.shear_centre_offset);
+    if offset && out.iter().any(|s| s.props.axial_stiffness > 0.0) {
+        if let Some(i) = out.iter().position(|s| s.props.axial_stiffness == 0.0) {
+            return Err(cx.err(
+                BladeErrorKind::Stations,
+                &format!("station[{i}].axial_stiffness"),
+                Some(items[i].span()),
+                "other stations give axial_stiffness and the tension centre is off the shear centre, so the blade stretches (an axial field u) and needs a positive axial_stiffness at every station",
+            ));
+        }
     }
     Ok(out)
 }

@@ -62,6 +62,7 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
             ("cg_offset", p.cg_offset, "m"),
             ("tension_centre_offset", p.tension_centre_offset, "m, e_t"),
             ("shear_centre_offset", p.shear_centre_offset, "m, e_s (the coupling takes e_t − e_s)"),
+            ("axial_stiffness", p.axial_stiffness, "N, EA at the tension centre: the blade stretches"),
         ] {
             if v != 0.0 {
                 let _ = writeln!(o, "{k} = {}   # {unit}", num(v));

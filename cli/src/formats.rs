@@ -16,6 +16,9 @@ struct Coordinates {
     lag: usize,
     flap: usize,
     torsion: usize,
+    /// Only for a blade that stretches.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    axial: Option<usize>,
     total: usize,
 }
 
@@ -24,6 +27,9 @@ struct Fractions {
     lag: f64,
     flap: f64,
     torsion: f64,
+    /// Only for a blade that stretches.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    axial: Option<f64>,
 }
 
 #[derive(Serialize)]
@@ -112,9 +118,9 @@ impl Default for Units {
 /// ([`auxblade::front::modes::TextColumn`]); a row of a mode with Re s > 0
 /// is marked at its end.
 fn modes_text(s: &mut String, modes: &[Mode], estimate: impl Fn(usize) -> Option<f64>) {
-    use auxblade::front::modes::{ModeRow, TextForm, MODES_TABLE};
+    use auxblade::front::modes::{has_axial, mode_columns, ModeRow, TextForm};
     use auxblade::sweep::table::Cell;
-    let cols: Vec<_> = MODES_TABLE.iter().filter_map(|c| c.text.map(|t| (c, t))).collect();
+    let cols: Vec<_> = mode_columns(false, has_axial(modes)).filter_map(|c| c.text.map(|t| (c, t))).collect();
     let pad = |s: &mut String, t: &auxblade::front::modes::TextColumn, text: &str| {
         s.push_str(&" ".repeat(t.gap));
         let fill = " ".repeat(t.width.saturating_sub(text.chars().count()));
@@ -218,6 +224,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
         lag: c.lag + usize::from(c.root_translation),
         flap: c.flap + usize::from(c.root_translation),
         torsion: c.torsion,
+        axial: None,
         total: 0,
     };
     use auxblade::model::basis::Field;
@@ -225,7 +232,13 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
     match format {
         Format::Json => {
             let out = ModesOut {
-                coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), total: b.n() },
+                coordinates: Coordinates {
+                    lag: b.len(Field::V),
+                    flap: b.len(Field::W),
+                    torsion: b.len(Field::Phi),
+                    axial: Some(b.axial_range().len()).filter(|&n| n > 0),
+                    total: b.n(),
+                },
                 constraints: p.system.n_lambda(),
                 parameters: parameters(p),
                 rotor_speed_rad_s: p.system.omega,
@@ -254,7 +267,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         stable: m.stable,
                         fractions: {
                             let [lag, flap, torsion] = m.blade_fractions();
-                            Fractions { lag, flap, torsion }
+                            Fractions { lag, flap, torsion, axial: m.axial_fraction() }
                         },
                         residual: m.residual,
                         error_estimate: estimate(i),
@@ -289,15 +302,16 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         Format::Csv => {
-            use auxblade::front::modes::{mode_columns, ModeRow};
+            use auxblade::front::modes::{has_axial, mode_columns, ModeRow};
             use auxblade::sweep::table::Cell;
+            let axial = has_axial(modes);
             // The columns of the one modes table (with --show-artefacts,
             // `kind` says which rows are blade modes).
-            let mut s = mode_columns(kinds).map(|c| c.name).collect::<Vec<_>>().join(",");
+            let mut s = mode_columns(kinds, axial).map(|c| c.name).collect::<Vec<_>>().join(",");
             s.push('\n');
             for (k, m) in modes.iter().enumerate() {
                 let row = ModeRow { mode: m, k, estimate: estimate(k) };
-                for (j, c) in mode_columns(kinds).enumerate() {
+                for (j, c) in mode_columns(kinds, axial).enumerate() {
                     if j > 0 {
                         s.push(',');
                     }
@@ -334,12 +348,16 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             );
             let _ = writeln!(
                 s,
-                "{}: N = {} coordinates ({} lag, {} flap, {} torsion), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",
+                "{}: N = {} coordinates ({} lag, {} flap, {} torsion{}), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",
                 p.set.name,
                 b.n(),
                 b.len(Field::V),
                 b.len(Field::W),
                 b.len(Field::Phi),
+                match b.axial_range().len() {
+                    0 => String::new(),
+                    n => format!(", {n} axial"),
+                },
                 p.system.n_lambda(),
                 p.system.omega,
                 if params.is_empty() { "" } else { "; " },

@@ -210,10 +210,27 @@ pub const MODES_TABLE: [ModeColumn; 14] = [
 pub const MODES_KIND: ModeColumn =
     ModeColumn { name: "kind", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.mode.kind.name()), text: None };
 
-/// The columns of the modes table: [`MODES_TABLE`], and [`MODES_KIND`]
-/// with `kinds`.
-pub fn mode_columns(kinds: bool) -> impl Iterator<Item = &'static ModeColumn> {
-    MODES_TABLE.iter().chain(kinds.then_some(&MODES_KIND))
+/// The column the modes table has when the blade stretches: the axial
+/// family's share ([`crate::modal::Family::Axial`]).
+pub const MODES_AXIAL: ModeColumn = ModeColumn {
+    name: "fraction_axial",
+    unit: "1 (kinetic-energy share)",
+    kind: CellKind::Num,
+    cell: |r| Cell::Num(r.mode.axial_fraction().unwrap_or(0.0)),
+    text: text("ax%", 5, 1, TextForm::Percent),
+};
+
+/// The columns of the modes table: [`MODES_TABLE`], with [`MODES_AXIAL`]
+/// after the torsion share when `axial`, and [`MODES_KIND`] with `kinds`.
+pub fn mode_columns(kinds: bool, axial: bool) -> impl Iterator<Item = &'static ModeColumn> {
+    let at = MODES_TABLE.iter().position(|c| c.name == "fraction_torsion").map_or(MODES_TABLE.len(), |i| i + 1);
+    MODES_TABLE[..at].iter().chain(axial.then_some(&MODES_AXIAL)).chain(&MODES_TABLE[at..]).chain(kinds.then_some(&MODES_KIND))
+}
+
+/// Whether the modes come from a blade that stretches (their map has the
+/// axial family), so that the table has [`MODES_AXIAL`].
+pub fn has_axial(modes: &[Mode]) -> bool {
+    modes.first().is_some_and(|m| m.axial_fraction().is_some())
 }
 
 /// Whether a mode is listed (numbered, counted, returned): a blade mode,

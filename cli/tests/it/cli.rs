@@ -1359,3 +1359,36 @@ fn shards_merge_into_the_whole_sweep_and_bad_sets_are_refused() {
     assert!(err.contains("6 shards of an outermost axis (`d3`) of 5 values"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_blade_that_stretches_lists_its_axial_family_in_every_format() {
+    // tests/data/offsets: a shear-centre offset of 0.3 m, EA given, so the
+    // blade has its axial field (docs/blade.md, "Offsets as BModes defines
+    // them"); its first axial mode is the 7th (about 40 Hz; the reader's
+    // Rayleigh estimate is 40.7 Hz).
+    let deck = "tests/data/offsets/offsets_sc.bmi";
+    let (code, out, err) = run(&["modes", "--blade", deck, "--count", "7"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("the blade stretches"), "{err}");
+    assert!(out.contains("(20 lag, 20 flap, 20 torsion, 20 axial)"), "{out}");
+    let header = out.lines().find(|l| l.starts_with("mode ")).unwrap();
+    assert!(header.contains("tor%   ax%"), "{header}");
+    let seventh = out.lines().find(|l| l.trim_start().starts_with("7 ")).unwrap();
+    assert!(seventh.contains(" axial "), "{seventh}");
+    let (code, csv, err) = run(&["modes", "--blade", deck, "--count", "7", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    let names: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = names.iter().position(|&n| n == "fraction_axial").expect("fraction_axial");
+    assert_eq!(names[col - 1], "fraction_torsion");
+    let row: Vec<&str> = csv.lines().nth(7).unwrap().split(',').collect();
+    let share: f64 = row[col].parse().unwrap();
+    assert!(row[7] == "axial" && share > 0.9, "{row:?}");
+    let (code, json, err) = run(&["modes", "--blade", deck, "--count", "1", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(v["coordinates"]["axial"], 20);
+    assert!(v["modes"][0]["fractions"]["axial"].as_f64().unwrap() < 1e-3, "{json}");
+    // A blade that does not stretch has no axial column.
+    let (_, out, _) = run(&["modes", "--count", "1", "--format", "csv"]);
+    assert!(!out.contains("fraction_axial"), "{out}");
+}

@@ -77,37 +77,23 @@ impl AxialRows {
 }
 
 /// Adds the axial energies of every quadrature point `quad` (x, weight) to
-/// `a`, `c0` and `c2` (module docs). With `only`, only the entries of the
-/// q indices it marks (the border of a joint's release functions, whose
-/// smooth block is in place already).
-pub(crate) fn add(
-    basis: &Basis,
-    blade: &Blade,
-    quad: &[(f64, f64)],
-    only: Option<&[bool]>,
-    a: &mut Mat<f64>,
-    c0: &mut Mat<f64>,
-    c2: &mut Mat<f64>,
-) {
+/// `a`, `c0` and `c2` (module docs). A joint's release functions need no
+/// border here: off its station they have no curvature.
+pub(crate) fn add(basis: &Basis, blade: &Blade, quad: &[(f64, f64)], a: &mut Mat<f64>, c0: &mut Mat<f64>, c2: &mut Mat<f64>) {
     let cb2 = blade.precone.cos().powi(2);
-    let keep = |i: usize, j: usize| only.is_none_or(|o| o[i] || o[j]);
     for &(x, wq) in quad {
         let r = AxialRows::at(basis, blade, x);
         let k = wq * r.ea;
         for &(i, gi) in &r.g {
             for &(j, gj) in &r.g {
-                if keep(i, j) {
-                    c0[(i, j)] += k * gi * gj;
-                }
+                c0[(i, j)] += k * gi * gj;
             }
         }
-        if only.is_none() {
-            let m = wq * r.mass;
-            for &(i, hi) in &r.h {
-                for &(j, hj) in &r.h {
-                    a[(i, j)] += m * hi * hj;
-                    c2[(i, j)] -= m * cb2 * hi * hj;
-                }
+        let m = wq * r.mass;
+        for &(i, hi) in &r.h {
+            for &(j, hj) in &r.h {
+                a[(i, j)] += m * hi * hj;
+                c2[(i, j)] -= m * cb2 * hi * hj;
             }
         }
     }

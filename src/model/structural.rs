@@ -191,7 +191,7 @@ impl StructuralModel {
             symmetrize_lower(m);
         }
         if !basis.axial_range().is_empty() {
-            axial::add(&basis, blade, &quad, None, &mut a, &mut c0, &mut c2);
+            axial::add(&basis, blade, &quad, &mut a, &mut c0, &mut c2);
             axial::add_tip(&basis, blade, &mut a, &mut c2);
         }
         let recovery = Recovery::new(&basis, &quad);
@@ -307,11 +307,10 @@ impl StructuralModel {
                 }
             }
         }
-        if !basis.axial_range().is_empty() {
-            let rel: Vec<bool> = (0..n).map(|i| basis.is_release(i)).collect();
-            let quad = crate::model::quadrature::piecewise_gauss(&bp, self.quadrature_order);
-            axial::add(&basis, blade, &quad, Some(&rel), &mut a, &mut c0, &mut c2);
-        }
+        // The axial field adds no border: a release function has no
+        // curvature off its station (its kink is a point, which the axial
+        // coupling, like the bending energy, does not see) and no axial
+        // motion.
         let mut model = StructuralModel {
             a,
             b: Mat::zeros(n, n),

@@ -43,6 +43,12 @@ pub enum RequestProblem {
     CoordinatesRange { given: usize, max: usize },
     /// A listed mode that does not exist (1-based).
     NoSuchMode { given: usize, listed: usize },
+    /// An ElastoDyn shape whose mode is not among the listed modes: `shape`
+    /// needs mode `nth` (1-based) of `family`, and the `listed` modes hold
+    /// `found` of that family.
+    ElastoDynModeMissing { shape: &'static str, family: crate::modal::Family, nth: usize, found: usize, listed: usize },
+    /// An ElastoDyn shape that has no polynomial.
+    ElastoDynFit { shape: &'static str, error: crate::elastodyn::FitError },
 }
 
 /// Why a problem could not be loaded or a request answered.
@@ -191,6 +197,11 @@ fn request_message(p: &RequestProblem) -> String {
         RequestProblem::TolWithoutAuto => "a tolerance is the target of automatic coordinates".into(),
         RequestProblem::CoordinatesRange { given, max } => format!("{given} coordinates per series: from 1 to {max}"),
         RequestProblem::NoSuchMode { given, listed } => format!("mode {given}: there are {listed} modes (1..={listed})"),
+        RequestProblem::ElastoDynModeMissing { shape, family, nth, found, listed } => format!(
+            "{shape} is fitted to {family} mode {nth}, and the lowest {listed} modes hold {found} {family} mode(s)",
+            family = family.name()
+        ),
+        RequestProblem::ElastoDynFit { shape, error } => format!("{shape}: {error}"),
     }
 }
 

@@ -37,6 +37,7 @@
 extern crate self as auxblade;
 
 pub mod constraints;
+pub mod elastodyn;
 pub mod error;
 pub mod front;
 pub mod modal;

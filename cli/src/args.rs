@@ -71,6 +71,27 @@ pub enum Command {
         #[arg(long, value_parser = positive_f64)]
         tol: Option<f64>,
     },
+    /// ElastoDyn's blade mode shapes: BldFl1Sh, BldFl2Sh and BldEdgSh,
+    /// fitted to the first two flap modes and the first edge mode of the
+    /// blade as ElastoDyn expects them (no twist, no offsets, no precone).
+    #[command(
+        after_help = "Examples:\n  auxblade elastodyn --blade tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat\n  auxblade elastodyn --blade tests/data/nrel5mw/01_nrel5mw_land_blade.bmi --coordinates auto --format json"
+    )]
+    Elastodyn {
+        #[command(flatten)]
+        problem: ProblemArgs,
+        /// Output format: the table and the ElastoDyn file's lines, or JSON.
+        #[arg(long, default_value = "table", value_parser = table_or_json)]
+        format: Format,
+        /// Coordinates per series (1..=120), or `auto`: grow the series until
+        /// the lowest modes have error estimates below --tol. Default: the
+        /// blade file's counts.
+        #[arg(long, value_parser = parse_coordinates)]
+        coordinates: Option<CoordinatesArg>,
+        /// The relative error of `--coordinates auto` (default 1e-4).
+        #[arg(long, value_parser = positive_f64, requires = "coordinates")]
+        tol: Option<f64>,
+    },
     /// Solve over a grid of up to three varied parameters or the rotor
     /// speed (a Campbell diagram), with mode tracking.
     #[command(
@@ -363,6 +384,15 @@ pub enum Format {
     Table,
     Json,
     Csv,
+}
+
+/// `--format` of a command that prints a table or JSON.
+fn table_or_json(s: &str) -> Result<Format, String> {
+    match s {
+        "table" => Ok(Format::Table),
+        "json" => Ok(Format::Json),
+        _ => Err(format!("`{s}`: expected `table` or `json`")),
+    }
 }
 
 /// `--format` of a command that writes a data file: `csv` or `json`.

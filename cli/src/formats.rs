@@ -630,3 +630,86 @@ pub fn frf_json(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Result
     });
     serde_json::to_string_pretty(&v).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
 }
+
+/// Render ElastoDyn's blade shapes: a table per shape (the mode used, the
+/// coefficients, the misfit) and the ElastoDyn blade file's lines, or JSON.
+pub fn elastodyn(report: &auxblade::front::ElastoDynReport, blade: &str, format: Format) -> Result<String, CliError> {
+    let p = &report.study;
+    let rpm = p.blade.rotor_speed_rpm;
+    let b = &p.model.basis;
+    use auxblade::model::basis::Field;
+    if format == Format::Json {
+        #[derive(Serialize)]
+        struct Out<'a> {
+            blade: &'a str,
+            rotor_speed_rpm: f64,
+            coordinates: Coordinates,
+            shapes: &'a [auxblade::front::elastodyn::FittedShape],
+        }
+        let out = Out {
+            blade,
+            rotor_speed_rpm: rpm,
+            coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), axial: None, total: b.n() },
+            shapes: &report.shapes,
+        };
+        return serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()));
+    }
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "ElastoDyn blade mode shapes of {blade} at {} rpm ({} lag, {} flap coordinates); p(x) = c2 x^2 + … + c6 x^6, x = r/L, p(1) = 1",
+        auxblade_grammar::print::fmt_g(rpm),
+        b.len(Field::V),
+        b.len(Field::W)
+    );
+    let _ = writeln!(
+        s,
+        "shape     mode  family  share%   freq (Hz)  implied (Hz)              c2              c3              c4              c5              c6       rms     cond"
+    );
+    for f in &report.shapes {
+        let c = f.fit.coefficients;
+        let _ = writeln!(
+            s,
+            "{:<8} {:>5}  {:<7} {:>6.1} {:>11.6} {:>13.6} {:>15} {:>15} {:>15} {:>15} {:>15} {:>9.1e} {:>8.1e}",
+            f.name,
+            f.mode,
+            f.family.name(),
+            100.0 * f.share,
+            f.frequency_hz,
+            f.implied_hz,
+            fortran_e(c[0]),
+            fortran_e(c[1]),
+            fortran_e(c[2]),
+            fortran_e(c[3]),
+            fortran_e(c[4]),
+            f.fit.rms,
+            f.fit.condition
+        );
+    }
+    let _ = writeln!(s, "\n# the ElastoDyn blade file's lines");
+    for f in &report.shapes {
+        let what = match f.name {
+            "BldFl1Sh" => "Flap mode 1",
+            "BldFl2Sh" => "Flap mode 2",
+            _ => "Edge mode 1",
+        };
+        for (k, c) in f.fit.coefficients.iter().enumerate() {
+            let label = if k == 0 { what } else { "           " };
+            let _ = writeln!(s, "{:>19}   {}({}) - {label}, coeff of x^{}", fortran_e(*c), f.name, k + 2, k + 2);
+        }
+    }
+    Ok(s)
+}
+
+/// `x` as the ElastoDyn decks write a coefficient: 8 significant digits
+/// and a signed two-digit exponent (`-6.9507088E-02`).
+fn fortran_e(x: f64) -> String {
+    let t = format!("{x:.7E}");
+    match t.split_once('E') {
+        Some((m, e)) => {
+            let e: i32 = e.parse().unwrap_or(0);
+            format!("{m}E{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
+        }
+        None => t,
+    }
+}

@@ -9,6 +9,7 @@
 //!   [`crate::Study`];
 //! - [`modes`]: the modes request (count, automatic coordinates, error
 //!   estimates) and its report;
+//! - [`elastodyn`]: ElastoDyn's blade mode shapes, fitted;
 //! - [`sweep`]: the sweep request (axes, shard, count) and its checks;
 //! - [`response`]: time, frequency and periodic response requests, their
 //!   checks and defaults;
@@ -20,6 +21,7 @@
 #[cfg(feature = "text")]
 pub mod check;
 pub mod dialect;
+pub mod elastodyn;
 pub mod modes;
 pub mod notice;
 pub mod problem;
@@ -27,6 +29,7 @@ pub mod response;
 pub mod sweep;
 
 pub use dialect::{Dialect, Entry, Opt};
+pub use elastodyn::{ElastoDynReport, ElastoDynRequest};
 pub use modes::{ModesReport, ModesRequest};
 pub use notice::{Level, Notice};
 pub use problem::{BladeSource, Conditions, Loaded, Override, Problem, ValueUnit};

@@ -109,6 +109,19 @@ pub enum Notice {
     ConstantForcing { set: String },
     /// A warning or note of a response ([`ResponseWarning`]).
     Response { set: String, warning: ResponseWarning },
+    /// ElastoDyn's shapes are computed on the blade of Jonkman's recipe
+    /// ([`mod@crate::elastodyn::recipe`]) at `rpm`; `dropped` is what it took
+    /// out.
+    ElastoDynRecipe { rpm: f64, dropped: crate::elastodyn::Dropped },
+    /// The blade has section offsets, which ElastoDyn's blade cannot carry.
+    ElastoDynOffsets { dropped: crate::elastodyn::Dropped },
+    /// On the blade as given (twisted), the mode an ElastoDyn shape stands
+    /// for is only `share` of its family: the twist (up to `twist`, rad)
+    /// couples flap and lag more than ElastoDyn's separate shapes carry.
+    ElastoDynTwistCoupling { shape: &'static str, share: f64, twist: f64 },
+    /// An ElastoDyn shape fitted to a mode whose family holds only `share`
+    /// of its kinetic energy (listed mode number `mode`).
+    ElastoDynMixed { shape: &'static str, mode: usize, share: f64 },
 }
 
 impl Notice {
@@ -135,6 +148,7 @@ impl Notice {
             | Notice::Linearized { .. }
             | Notice::JointsCoarse { .. }
             | Notice::DefaultCount { .. }
+            | Notice::ElastoDynRecipe { .. }
             | Notice::HiddenArtefacts { .. }
             | Notice::DefaultStep { .. }
             | Notice::StepShortened { .. }
@@ -183,6 +197,26 @@ impl Notice {
             Notice::JointsCoarse { set, per_series } => format!(
                 "{set}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md): \
                  sweeps carry no error estimate, so use a blade file with [coordinates] of 10 or more, and `modes` at a few points to see the error"
+            ),
+            Notice::ElastoDynRecipe { rpm, dropped } => format!(
+                "the shapes are computed as ElastoDyn expects them (Jonkman's recipe, OpenFAST issue 631), at {} rpm: no structural twist (ElastoDyn twists the shapes itself by StrcTwst{}), no section offsets, no precone{}, and the tip body as a point mass",
+                fmt_g(*rpm),
+                if dropped.structural_twist > 0.0 { format!("; this blade's is up to {:.3} deg", dropped.structural_twist.to_degrees()) } else { String::new() },
+                if dropped.precone != 0.0 { format!(" (this blade's {:.3} deg: ElastoDyn cones the blade itself)", dropped.precone.to_degrees()) } else { String::new() },
+            ),
+            Notice::ElastoDynOffsets { dropped } => format!(
+                "this blade has section offsets (cg up to {} m, tension centre off the shear centre up to {} m), which ElastoDyn's blade has not: the shapes are fitted without them, and ElastoDyn's frequencies will differ from this blade's (compare with `modes`)",
+                fmt_g(dropped.cg_offset),
+                fmt_g(dropped.tension_centre_offset)
+            ),
+            Notice::ElastoDynTwistCoupling { shape, share, twist } => format!(
+                "{shape}: on the blade as given, with its twist (up to {:.3} deg), that mode is only {:.1} % of its family: the twist couples flap and lag more than ElastoDyn's separate flap and edge shapes carry",
+                twist.to_degrees(),
+                100.0 * share
+            ),
+            Notice::ElastoDynMixed { shape, mode, share } => format!(
+                "{shape}: mode {mode} is only {:.1} % of its family; the polynomial stands for that part of it alone",
+                100.0 * share
             ),
             Notice::DefaultCount { kept, of } => {
                 format!("keeping the lowest {kept} of {of} modes per point ({} for more or fewer)", d.option(Opt::Count, Some("N")))

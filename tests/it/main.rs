@@ -20,6 +20,9 @@ mod common;
 mod components;
 #[cfg(feature = "text")]
 mod eigen_methods;
+/// ElastoDyn's blade mode shapes.
+#[cfg(feature = "text")]
+mod elastodyn;
 #[cfg(feature = "text")]
 mod error_estimate;
 /// Joints anywhere on the blade.

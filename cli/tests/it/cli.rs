@@ -1392,3 +1392,37 @@ fn a_blade_that_stretches_lists_its_axial_family_in_every_format() {
     let (_, out, _) = run(&["modes", "--count", "1", "--format", "csv"]);
     assert!(!out.contains("fraction_axial"), "{out}");
 }
+
+#[test]
+fn elastodyn_prints_the_shapes_and_the_file_lines() {
+    let deck = "tests/data/nrel5mw/01_nrel5mw_land_blade.bmi";
+    let (code, out, err) = run(&["elastodyn", "--blade", deck]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("Jonkman's recipe") && err.contains("no structural twist"), "{err}");
+    for name in ["BldFl1Sh", "BldFl2Sh", "BldEdgSh"] {
+        assert!(out.lines().any(|l| l.starts_with(name)), "{out}");
+        for k in 2..=6 {
+            let line = out.lines().find(|l| l.contains(&format!("{name}({k}) -"))).unwrap_or_else(|| panic!("{name}({k}) in {out}"));
+            // The deck's form: a coefficient with a two-digit exponent.
+            let c = line.split_whitespace().next().unwrap();
+            assert!(c.parse::<f64>().is_ok() && c.rsplit_once('E').is_some_and(|(m, e)| m.len() >= 9 && e.len() == 3), "{line}");
+        }
+    }
+    let (code, json, err) = run(&["elastodyn", "--blade", deck, "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let shapes = v["shapes"].as_array().unwrap();
+    assert_eq!(shapes.len(), 3);
+    for s in shapes {
+        let c: Vec<f64> = s["fit"]["coefficients"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert!((c.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{s}");
+        assert!(s["fit"]["rms"].as_f64().unwrap() < 1e-2 && s["fit"]["condition"].as_f64().unwrap() > 1.0, "{s}");
+        assert!(s["mode"].as_u64().unwrap() >= 1 && s["frequency_hz"].as_f64().unwrap() > 0.0, "{s}");
+    }
+    assert_eq!(shapes[0]["name"], "BldFl1Sh");
+    assert_eq!(shapes[2]["family"], "lag");
+    // A format it does not write is refused by the parser.
+    let (code, _, err) = run(&["elastodyn", "--blade", deck, "--format", "csv"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("expected `table` or `json`"), "{err}");
+}

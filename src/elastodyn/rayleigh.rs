@@ -1,0 +1,66 @@
+//! The frequency an ElastoDyn polynomial implies on a blade, by Rayleigh's
+//! quotient over the blade's own properties (ξ = x/L, p from
+//! [`super::fit::PolyFit`], untwisted, no offsets, no precone):
+//!
+//! ```text
+//! ω² = [ ∫ EI p″² / L⁴ + Ω² ∫ T̂ p′² / L² − s Ω² (∫ m p² + M p(1)²) ] / [ ∫ m p² + M p(1)² ]
+//! ```
+//!
+//! EI the flap or lag stiffness, T̂(x) = ∫ₓᴸ m (e + ξ) dξ + M (e + L) the
+//! centrifugal tension per Ω² (M the tip mass), s = 1 for lag (the
+//! in-plane softening) and 0 for flap. Gauss–Legendre of 40 points on each
+//! station interval; T̂ by the same rule on every interval outboard. An
+//! upper bound for the first mode of the family, and a check of any shape
+//! against the mode it stands for.
+
+use crate::model::blade::Blade;
+
+use super::fit::PolyFit;
+
+/// Which bending direction a shape is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Direction {
+    Flap,
+    Lag,
+}
+
+/// The frequency (rad/s) that `p` implies in `direction` on `blade`
+/// (module docs).
+pub fn frequency(blade: &Blade, p: &PolyFit, direction: Direction) -> f64 {
+    let (l, e, w2, tip) = (blade.length, blade.hub_radius, blade.omega().powi(2), blade.tip_mass.mass);
+    let (gx, gw) = crate::model::quadrature::gauss_legendre(40);
+    let bp = blade.breakpoints();
+    // (x, weight) over the span.
+    let nodes: Vec<(f64, f64)> = bp
+        .windows(2)
+        .flat_map(|iv| {
+            let (a, b) = (iv[0], iv[1]);
+            gx.iter().zip(&gw).map(move |(&t, &wt)| (a + 0.5 * (b - a) * (t + 1.0), 0.5 * (b - a) * wt))
+        })
+        .collect();
+    // T̂ at each node: the tip's pull plus ∫ₓᴸ m (e + ξ) dξ, by the same rule
+    // on [x, next breakpoint] and the whole intervals outboard.
+    let pull = |x0: f64| -> f64 {
+        let mut t = tip * (e + l);
+        let mut lo = x0;
+        for &hi in bp.iter().filter(|&&b| b > x0) {
+            for (&g, &wt) in gx.iter().zip(&gw) {
+                let xi = lo + 0.5 * (hi - lo) * (g + 1.0);
+                t += 0.5 * (hi - lo) * wt * blade.props_at(xi).mass * (e + xi);
+            }
+            lo = hi;
+        }
+        t
+    };
+    let soft = if direction == Direction::Lag { 1.0 } else { 0.0 };
+    let (mut stiff, mut mass) = (0.0, tip * p.value(1.0).powi(2));
+    for &(x, wq) in &nodes {
+        let props = blade.props_at(x);
+        let ei = if direction == Direction::Lag { props.lag_stiffness } else { props.flap_stiffness };
+        let xi = x / l;
+        stiff += wq * (ei * (p.derivative(2, xi) / (l * l)).powi(2) + w2 * pull(x) * (p.derivative(1, xi) / l).powi(2));
+        mass += wq * props.mass * p.value(xi).powi(2);
+    }
+    ((stiff - soft * w2 * mass) / mass).max(0.0).sqrt()
+}

@@ -1,0 +1,147 @@
+//! The ElastoDyn request: a blade's BldFl1Sh, BldFl2Sh and BldEdgSh, fitted
+//! to its first two flap modes and its first edge (lag) mode on the blade of
+//! Jonkman's recipe ([`mod@crate::elastodyn::recipe`]), with the same conditions
+//! and parameters.
+//!
+//! Each shape is the mode's own displacement (w for flap, v for edge),
+//! divided by its tip value and fitted by the continuous least squares of
+//! [`crate::elastodyn::fit`] on [`FIT_POINTS`] Gauss–Legendre points over
+//! the span. The report gives, per shape, the listed mode used (number,
+//! family, its share of the family, frequency), the coefficients, the RMS
+//! misfit, the condition number, and the frequency the polynomial implies
+//! by Rayleigh's quotient ([`crate::elastodyn::rayleigh`]).
+
+use crate::elastodyn::{self, Direction, PolyFit};
+use crate::error::{Error, RequestProblem};
+use crate::front::modes::ModesRequest;
+use crate::front::notice::Notice;
+use crate::modal::{Family, Mode};
+use crate::model::basis::Field;
+use crate::Study;
+use faer::c64;
+
+/// Gauss–Legendre points of the fit on [0, L]: the integrand is a
+/// polynomial of degree 12 times the mode, which the fit resolves far
+/// below its own misfit at this count.
+pub const FIT_POINTS: usize = 64;
+
+/// How many modes are solved for to find the three (the lowest flap, edge
+/// and second flap modes are among the first few of every real blade).
+pub const MODES_SEARCHED: usize = 12;
+
+/// The least share of its family a mode of an ElastoDyn shape may have
+/// without a warning.
+pub const MIN_SHARE: f64 = 0.9;
+
+/// The blade shapes ElastoDyn reads: name, family, which mode of it.
+pub const BLADE_SHAPES: [(&str, Family, usize); 3] =
+    [("BldFl1Sh", Family::Flap, 1), ("BldFl2Sh", Family::Flap, 2), ("BldEdgSh", Family::Lag, 1)];
+
+/// What to fit: automatic coordinates to `tol` (as [`ModesRequest`]), or
+/// the blade file's counts.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ElastoDynRequest {
+    pub auto: bool,
+    pub tol: Option<f64>,
+}
+
+/// One fitted shape.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct FittedShape {
+    /// ElastoDyn's name (`BldFl1Sh`).
+    pub name: &'static str,
+    /// The listed mode used (from 1), its family and that family's share
+    /// of its kinetic energy.
+    pub mode: usize,
+    pub family: Family,
+    pub share: f64,
+    /// The mode's frequency (Hz) on the recipe's blade.
+    pub frequency_hz: f64,
+    /// c₂…c₆, RMS misfit, condition number.
+    pub fit: PolyFit,
+    /// The frequency the polynomial implies on the same blade (Hz).
+    pub implied_hz: f64,
+}
+
+/// The shapes, the study they were solved on (the recipe's blade) and the
+/// notices.
+#[derive(Debug, Clone)]
+pub struct ElastoDynReport {
+    pub study: Study,
+    pub shapes: Vec<FittedShape>,
+    pub notices: Vec<Notice>,
+}
+
+impl ElastoDynRequest {
+    /// Solves the recipe's blade of `study` and fits the three blade shapes.
+    pub fn run(&self, study: Study) -> Result<ElastoDynReport, Error> {
+        let (blade, dropped) = elastodyn::recipe(&study.blade);
+        let mut notices = vec![Notice::ElastoDynRecipe { rpm: blade.rotor_speed_rpm, dropped }];
+        if dropped.has_offsets() {
+            notices.push(Notice::ElastoDynOffsets { dropped });
+        }
+        if dropped.coupling_twist > 0.0 {
+            // The modes of the blade as given: how pure are its lowest flap
+            // and edge modes with the twist in?
+            let sol = crate::front::modes::solve(&study)?;
+            let listed: Vec<&Mode> = sol.modes.iter().filter(|m| m.kind == crate::modal::Kind::Blade).take(MODES_SEARCHED).collect();
+            for (name, family, nth) in BLADE_SHAPES {
+                if let Some(m) = listed.iter().filter(|m| m.dominant == family).nth(nth - 1) {
+                    let share = m.fractions.get(m.dominant).unwrap_or(0.0);
+                    if share < MIN_SHARE {
+                        notices.push(Notice::ElastoDynTwistCoupling { shape: name, share, twist: dropped.coupling_twist });
+                    }
+                }
+            }
+        }
+        let overrides: Vec<(String, f64)> = study.set.params.iter().zip(&study.params).map(|(p, &v)| (p.name.clone(), v)).collect();
+        let recipe = Study::new(blade, study.set.clone(), &overrides, study.options)
+            .map_err(|e| crate::front::problem::study_error(&study.set, e))?;
+        let modes = ModesRequest { count: Some(MODES_SEARCHED), auto: self.auto, tol: self.tol, show_artefacts: false };
+        let report = modes.run(recipe)?;
+        notices.extend(report.notices);
+        let p = report.study;
+        let mut shapes = Vec::with_capacity(BLADE_SHAPES.len());
+        for (name, family, nth) in BLADE_SHAPES {
+            let of_family: Vec<(usize, &Mode)> = report.modes.iter().enumerate().filter(|(_, m)| m.dominant == family).collect();
+            let Some(&(i, mode)) = of_family.get(nth - 1) else {
+                return Err(Error::Request {
+                    problem: RequestProblem::ElastoDynModeMissing {
+                        shape: name,
+                        family,
+                        nth,
+                        found: of_family.len(),
+                        listed: report.modes.len(),
+                    },
+                });
+            };
+            let share = mode.fractions.get(mode.dominant).unwrap_or(0.0);
+            if share < MIN_SHARE {
+                notices.push(Notice::ElastoDynMixed { shape: name, mode: i + 1, share });
+            }
+            let (field, direction) = if family == Family::Flap { (Field::W, Direction::Flap) } else { (Field::V, Direction::Lag) };
+            let l = p.blade.length;
+            let at = |x: f64| -> c64 {
+                let mut row = vec![0.0; p.model.n()];
+                if p.model.field_row(field, 0, x, &mut row).is_err() {
+                    return c64::new(0.0, 0.0);
+                }
+                row.iter().zip(&mode.q).map(|(r, q)| q * *r).sum()
+            };
+            let tip = at(l);
+            if tip.norm() == 0.0 {
+                return Err(Error::Request {
+                    problem: RequestProblem::ElastoDynFit { shape: name, error: elastodyn::FitError::ZeroTip { tip: 0.0 } },
+                });
+            }
+            // The shape over its tip value: real for an undamped mode (the
+            // imaginary part is round-off), the in-phase part otherwise.
+            let samples = elastodyn::fit::gauss_samples(FIT_POINTS, |xi| (at(xi * l) / tip).re);
+            let fit = PolyFit::new(&samples, 1.0)
+                .map_err(|error| Error::Request { problem: RequestProblem::ElastoDynFit { shape: name, error } })?;
+            let implied_hz = elastodyn::rayleigh::frequency(&p.blade, &fit, direction) / (2.0 * std::f64::consts::PI);
+            shapes.push(FittedShape { name, mode: i + 1, family, share, frequency_hz: mode.frequency_hz, fit, implied_hz });
+        }
+        Ok(ElastoDynReport { study: p, shapes, notices })
+    }
+}

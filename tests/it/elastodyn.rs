@@ -1,0 +1,114 @@
+//! ElastoDyn's blade mode shapes (`front::elastodyn`): the fit of an exact
+//! cantilever mode, the frequency its polynomial implies, and the NREL 5MW
+//! blade against pyBmodes' own fit.
+
+use crate::common::*;
+use auxblade::front::{ElastoDynRequest, Notice};
+use auxblade::model::blade::{Coordinates, Sections};
+use auxblade::model::io::{read_blade, ReadOptions};
+use auxblade::{Blade, Study};
+use std::path::Path;
+
+fn study(blade: Blade, root: &str) -> Study {
+    let set = auxblade::ConstraintSet::from_text("root.aux", root).unwrap();
+    Study::new(blade, set, &[], Default::default()).unwrap()
+}
+
+/// The clamped–free uniform beam's mode n (from 1) at ξ = x/L over its tip
+/// value, in closed form: cosh − cos − σ (sinh − sin), σ = (cosh z + cos z)/(sinh z + sin z).
+fn cantilever(n: usize, xi: f64) -> f64 {
+    let z: f64 = [1.875104068711961, 4.694091132974175][n - 1];
+    let s = (z.cosh() + z.cos()) / (z.sinh() + z.sin());
+    let f = |t: f64| (z * t).cosh() - (z * t).cos() - s * ((z * t).sinh() - (z * t).sin());
+    f(xi) / f(1.0)
+}
+
+fn poly(c: &[f64; 5], x: f64) -> f64 {
+    c.iter().enumerate().map(|(k, ci)| ci * x.powi(k as i32 + 2)).sum()
+}
+
+#[test]
+fn an_exact_cantilever_mode_is_fitted_and_implies_its_frequency() {
+    // The paper's uniform blade at rest: the shapes are the uniform beam's,
+    // whose frequencies are (z/L)² √(EI/m).
+    let b = Blade::paper_sample().with_rpm(0.0).with_coordinates(Coordinates::uniform(20));
+    let Sections::Uniform(p) = b.sections else { unreachable!() };
+    let exact_hz = |z: f64, ei: f64| (z / b.length).powi(2) * (ei / p.mass).sqrt() / (2.0 * std::f64::consts::PI);
+    let r = ElastoDynRequest::default().run(study(b.clone(), "at x = 0:\n  v' = 0; w' = 0; phi = 0\n")).unwrap();
+    assert!(matches!(r.notices[0], Notice::ElastoDynRecipe { rpm: 0.0, .. }), "{:?}", r.notices);
+    let names: Vec<_> = r.shapes.iter().map(|s| (s.name, s.family.name(), s.mode)).collect();
+    assert_eq!(names, [("BldFl1Sh", "flap", 1), ("BldFl2Sh", "flap", 3), ("BldEdgSh", "lag", 2)]);
+    for (s, n, ei) in [(&r.shapes[0], 1, p.flap_stiffness), (&r.shapes[1], 2, p.flap_stiffness), (&r.shapes[2], 1, p.lag_stiffness)] {
+        let c = s.fit.coefficients;
+        assert!((c.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{}: Σc = {}", s.name, c.iter().sum::<f64>());
+        let worst = (0..=200).map(|i| i as f64 / 200.0).map(|x| (poly(&c, x) - cantilever(n, x)).abs()).fold(0.0, f64::max);
+        let z = [1.875104068711961, 4.694091132974175][n - 1];
+        let want = exact_hz(z, ei);
+        assert_rel(&format!("{} mode frequency", s.name), &[s.frequency_hz], &[want], 1e-6);
+        eprintln!(
+            "{}: shape within {worst:.1e} of the exact mode, rms {:.1e}, implies {:.6} Hz for {want:.6}",
+            s.name, s.fit.rms, s.implied_hz
+        );
+        if n == 1 {
+            // The first modes: the polynomial is the mode to 1e-5 of its
+            // tip value and implies its frequency to 1e-5 (the issue asks
+            // 1e-3).
+            assert!(worst < 1e-5, "{}: {worst:.1e}", s.name);
+            assert_rel(&format!("{} implied", s.name), &[s.implied_hz], &[want], 1e-5);
+        } else {
+            // A sextic holds the second mode to 6e-4; Rayleigh's quotient
+            // is an upper bound, here 3.7e-5 above.
+            assert!(worst < 1e-3, "{}: {worst:.1e}", s.name);
+            assert!(s.implied_hz > want && s.implied_hz < (1.0 + 1e-4) * want, "{}: {} vs {want}", s.name, s.implied_hz);
+        }
+    }
+}
+
+/// pyBmodes 1.19.1 (numpy 2.4.6, OPENBLAS_NUM_THREADS=1) run on
+/// 2026-12-24 by `tests/data/nrel5mw/pybmodes_elastodyn.py`: its
+/// `compute_blade_params` on the NREL 5MW BModes deck with the twist and
+/// precone taken out (Jonkman's recipe), elements on every station and
+/// each interval split in 4, at the deck's 12.1 rpm. c₂…c₆.
+const PYBMODES_FITS: [(&str, [f64; 5]); 3] = [
+    ("BldFl1Sh", [-0.03495519417123245, 2.6014180093276926, -5.864291679993254, 7.784552163645483, -3.4867232988086885]),
+    ("BldFl2Sh", [-1.698722455265551, 10.422912500123998, -40.20586601895556, 56.374347155215894, -23.89267118111878]),
+    ("BldEdgSh", [0.31985078184464766, 2.955194774411705, -4.72903850590403, 3.6059899270541442, -1.151996977406467]),
+];
+
+#[test]
+fn the_nrel5mw_blade_shapes_match_pybmodes_fit() {
+    // pyBmodes fits its FE shapes at its nodes, this fit the modes over the
+    // span: the coefficients differ (the fit's condition number is 1.7e3),
+    // the shapes agree to 2e-3 of the tip value (the issue's bound: 2e-2).
+    let input = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ReadOptions::default()).unwrap();
+    let r = ElastoDynRequest::default().run(study(input.blade, input.root_conditions.as_deref().unwrap())).unwrap();
+    assert!(r.notices.iter().any(|n| matches!(n, Notice::ElastoDynRecipe { .. })));
+    assert!(
+        !r.notices.iter().any(|n| matches!(n, Notice::ElastoDynOffsets { .. } | Notice::ElastoDynTwistCoupling { .. })),
+        "{:?}",
+        r.notices
+    );
+    for ((name, want), s) in PYBMODES_FITS.iter().zip(&r.shapes) {
+        assert_eq!(*name, s.name);
+        let worst = (0..=200).map(|i| i as f64 / 200.0).map(|x| (poly(&s.fit.coefficients, x) - poly(want, x)).abs()).fold(0.0, f64::max);
+        eprintln!("{name}: within {worst:.1e} of pyBmodes' fit; rms {:.1e}, cond {:.1e}", s.fit.rms, s.fit.condition);
+        assert!(worst < 3e-3, "{name}: {worst:.1e}");
+        assert!((s.fit.coefficients.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn offsets_are_dropped_with_a_warning() {
+    // The cg and tension-centre offsets of tests/data/offsets: ElastoDyn's
+    // blade has none, so the shapes are fitted without them, and said so.
+    let input = read_blade(Path::new("tests/data/offsets/offsets_cg.bmi"), &ReadOptions::default()).unwrap();
+    let root = input.root_conditions.clone().unwrap();
+    let r = ElastoDynRequest::default().run(study(input.blade.clone(), &root)).unwrap();
+    assert!(r.notices.iter().any(|n| matches!(n, Notice::ElastoDynOffsets { dropped } if dropped.cg_offset == 0.2)), "{:?}", r.notices);
+    // The shapes are those of the blade without twist and offsets.
+    let (plain, _) = auxblade::elastodyn::recipe(&input.blade);
+    let direct = ElastoDynRequest::default().run(study(plain, &root)).unwrap();
+    for (a, b) in r.shapes.iter().zip(&direct.shapes) {
+        assert_eq!(a.fit.coefficients, b.fit.coefficients);
+    }
+}

@@ -119,6 +119,14 @@ class Model:
     ) -> Dict[str, Any]:
         """x and the complex v, w, phi, M_eta, M_zeta, M_x of mode ``mode`` (from 1), and warnings;
         51 points by default; ``coordinates`` per series or ``"auto"`` (modes 1 to ``mode`` within ``tol``)."""
+    def elastodyn(
+        self,
+        coordinates: Union[None, int, str] = ...,
+        tol: Optional[float] = ...,
+        **params: float,
+    ) -> Dict[str, Any]:
+        """ElastoDyn's BldFl1Sh, BldFl2Sh, BldEdgSh as ``auxblade elastodyn`` fits them: ``shapes`` (name, mode,
+        family, share, frequency_hz, coefficients c2..c6, rms, condition, implied_hz) and ``warnings``."""
     def sweep(
         self,
         grid: Mapping[str, Iterable[float]],

@@ -259,6 +259,43 @@ impl Model {
         Ok(d)
     }
 
+    /// ElastoDyn's blade mode shapes, as `auxblade elastodyn` fits them
+    /// (docs/elastodyn.md): a dict with `shapes`, one dict per shape
+    /// (`name`, `mode`, `family`, `share`, `frequency_hz`, `coefficients`
+    /// c2..c6, `rms`, `condition`, `implied_hz`), and `warnings`.
+    /// `coordinates` (per series, or `"auto"` to `tol`) as `shapes` takes them.
+    #[pyo3(signature = (coordinates=None, tol=None, **params))]
+    fn elastodyn<'py>(
+        &self,
+        py: Python<'py>,
+        coordinates: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
+        params: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
+        let study = band.basis(py, (*self.with(py, params)?).clone())?;
+        let request = auxblade::front::ElastoDynRequest { auto: band.auto, tol: band.tol };
+        let report = py.detach(|| request.run(study)).map_err(|e| py_error(py, e))?;
+        let shapes = pyo3::types::PyList::empty(py);
+        for f in &report.shapes {
+            let d = PyDict::new(py);
+            d.set_item("name", f.name)?;
+            d.set_item("mode", f.mode)?;
+            d.set_item("family", f.family.name())?;
+            d.set_item("share", f.share)?;
+            d.set_item("frequency_hz", f.frequency_hz)?;
+            d.set_item("coefficients", f.fit.coefficients.to_vec())?;
+            d.set_item("rms", f.fit.rms)?;
+            d.set_item("condition", f.fit.condition)?;
+            d.set_item("implied_hz", f.implied_hz)?;
+            shapes.append(d)?;
+        }
+        let out = PyDict::new(py);
+        out.set_item("shapes", shapes)?;
+        out.set_item("warnings", shown(&report.notices))?;
+        Ok(out)
+    }
+
     /// A sweep over `grid` (name → values in the declared unit, first axis
     /// outermost): the columns of the command line's CSV as arrays. With
     /// `shard = (i, n)`, shard i of n of the grid

@@ -80,3 +80,19 @@ def test_simulate_coordinates_are_the_clis(cli):
     assert a["q"].shape[1] == sum(1 for k in ref if k.startswith("q_")) > 15
     with pytest.raises(auxblade.InputError, match=r"coordinates='auto' cannot start from a given state.*give coordinates="):
         m.simulate(0.01, 1e-4, forcing_omega=200.0, coordinates="auto", q0=[0.0] * 15)
+
+
+def test_elastodyn_is_the_clis(cli):
+    deck = "tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"
+    m = auxblade.Model(blade=deck)
+    e = m.elastodyn()
+    out = json.loads(cli("elastodyn", "--blade", deck, "--format", "json"))
+    assert [s["name"] for s in e["shapes"]] == ["BldFl1Sh", "BldFl2Sh", "BldEdgSh"]
+    for ours, theirs in zip(e["shapes"], out["shapes"]):
+        assert ours["coefficients"] == theirs["fit"]["coefficients"]
+        assert ours["mode"] == theirs["mode"] and ours["family"] == theirs["family"]
+        assert abs(sum(ours["coefficients"]) - 1.0) < 1e-12
+    assert any("Jonkman's recipe" in w for w in e["warnings"])
+    # At rest the shapes change (no centrifugal stiffening).
+    rest = m.elastodyn(rotor_speed_rpm=0.0)
+    assert rest["shapes"][0]["coefficients"] != e["shapes"][0]["coefficients"]

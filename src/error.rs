@@ -95,6 +95,9 @@ pub enum Error {
     /// A probe that cannot be read; `text` is the probe as written.
     #[error("{error}")]
     Probe { text: String, error: crate::response::ProbeError },
+    /// An ElastoDyn file's mode-shape lines that cannot be read or patched.
+    #[error("{}{}: {}", path.display(), if error.line > 0 { format!(":{}", error.line) } else { String::new() }, error.message)]
+    Deck { path: PathBuf, error: crate::elastodyn::DeckError },
 }
 
 fn response_message(p: &ResponseProblem, d: &dyn Dialect) -> String {
@@ -215,6 +218,7 @@ impl Error {
                 col: error.col as usize,
             }),
             Error::Nonlinear { name, origin, .. } => Some(Location { file: name.clone(), line: origin.line, col: origin.col }),
+            Error::Deck { path, error } if error.line > 0 => Some(Location { file: path.display().to_string(), line: error.line, col: 1 }),
             Error::Study { name, error, .. } => match &**error {
                 StudyError::Assemble(a) => a.origin().map(|o| Location { file: name.clone(), line: o.line, col: o.col }),
                 _ => None,

@@ -91,6 +91,14 @@ pub enum Command {
         /// The relative error of `--coordinates auto` (default 1e-4).
         #[arg(long, value_parser = positive_f64, requires = "coordinates")]
         tol: Option<f64>,
+        /// Check an ElastoDyn blade file's shapes: for each, the RMS of its
+        /// polynomial against the computed mode and the frequency it implies.
+        #[arg(long, value_name = "FILE.dat")]
+        check: Option<PathBuf>,
+        /// Rewrite the shapes' coefficient lines of this ElastoDyn blade
+        /// file with the fitted ones, every other byte kept (atomically).
+        #[arg(long, value_name = "FILE.dat")]
+        patch: Option<PathBuf>,
     },
     /// Solve over a grid of up to three varied parameters or the rotor
     /// speed (a Campbell diagram), with mode tracking.

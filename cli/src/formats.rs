@@ -633,7 +633,12 @@ pub fn frf_json(study: &Study, probes: &[Probe], results: &[Harmonic]) -> Result
 
 /// Render ElastoDyn's blade shapes: a table per shape (the mode used, the
 /// coefficients, the misfit) and the ElastoDyn blade file's lines, or JSON.
-pub fn elastodyn(report: &auxblade::front::ElastoDynReport, blade: &str, format: Format) -> Result<String, CliError> {
+pub fn elastodyn(
+    report: &auxblade::front::ElastoDynReport,
+    blade: &str,
+    format: Format,
+    checks: Option<(&[auxblade::front::elastodyn::DeckCheck], &std::path::Path)>,
+) -> Result<String, CliError> {
     let p = &report.study;
     let rpm = p.blade.rotor_speed_rpm;
     let b = &p.model.basis;
@@ -645,12 +650,15 @@ pub fn elastodyn(report: &auxblade::front::ElastoDynReport, blade: &str, format:
             rotor_speed_rpm: f64,
             coordinates: Coordinates,
             shapes: &'a [auxblade::front::elastodyn::FittedShape],
+            #[serde(skip_serializing_if = "Option::is_none")]
+            check: Option<&'a [auxblade::front::elastodyn::DeckCheck]>,
         }
         let out = Out {
             blade,
             rotor_speed_rpm: rpm,
             coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), axial: None, total: b.n() },
             shapes: &report.shapes,
+            check: checks.map(|c| c.0),
         };
         return serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()));
     }
@@ -677,14 +685,26 @@ pub fn elastodyn(report: &auxblade::front::ElastoDynReport, blade: &str, format:
             100.0 * f.share,
             f.frequency_hz,
             f.implied_hz,
-            fortran_e(c[0]),
-            fortran_e(c[1]),
-            fortran_e(c[2]),
-            fortran_e(c[3]),
-            fortran_e(c[4]),
+            auxblade::elastodyn::deck::fortran_e(c[0]),
+            auxblade::elastodyn::deck::fortran_e(c[1]),
+            auxblade::elastodyn::deck::fortran_e(c[2]),
+            auxblade::elastodyn::deck::fortran_e(c[3]),
+            auxblade::elastodyn::deck::fortran_e(c[4]),
             f.fit.rms,
             f.fit.condition
         );
+    }
+    if let Some((checks, path)) = checks {
+        let _ =
+            writeln!(s, "\nthe shapes of {} against these modes (rms of the file's polynomial less the mode, tip value 1)", path.display());
+        let _ = writeln!(s, "shape        rms   fit rms   implied (Hz)   mode (Hz)     sum c");
+        for c in checks {
+            let _ = writeln!(
+                s,
+                "{:<8} {:>8.1e} {:>9.1e} {:>14.6} {:>11.6} {:>9.6}",
+                c.name, c.rms, c.fit_rms, c.implied_hz, c.frequency_hz, c.sum
+            );
+        }
     }
     let _ = writeln!(s, "\n# the ElastoDyn blade file's lines");
     for f in &report.shapes {
@@ -695,21 +715,8 @@ pub fn elastodyn(report: &auxblade::front::ElastoDynReport, blade: &str, format:
         };
         for (k, c) in f.fit.coefficients.iter().enumerate() {
             let label = if k == 0 { what } else { "           " };
-            let _ = writeln!(s, "{:>19}   {}({}) - {label}, coeff of x^{}", fortran_e(*c), f.name, k + 2, k + 2);
+            let _ = writeln!(s, "{:>19}   {}({}) - {label}, coeff of x^{}", auxblade::elastodyn::deck::fortran_e(*c), f.name, k + 2, k + 2);
         }
     }
     Ok(s)
-}
-
-/// `x` as the ElastoDyn decks write a coefficient: 8 significant digits
-/// and a signed two-digit exponent (`-6.9507088E-02`).
-fn fortran_e(x: f64) -> String {
-    let t = format!("{x:.7E}");
-    match t.split_once('E') {
-        Some((m, e)) => {
-            let e: i32 = e.parse().unwrap_or(0);
-            format!("{m}E{}{:02}", if e < 0 { '-' } else { '+' }, e.abs())
-        }
-        None => t,
-    }
 }

@@ -61,6 +61,28 @@ pub struct FittedShape {
     pub fit: PolyFit,
     /// The frequency the polynomial implies on the same blade (Hz).
     pub implied_hz: f64,
+    /// The mode's shape over its tip value at the fit's points, (ξ, y,
+    /// weight).
+    #[serde(skip)]
+    pub samples: Vec<(f64, f64, f64)>,
+}
+
+/// A file's polynomial for one shape, checked against the computed mode
+/// ([`ElastoDynReport::check`]).
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DeckCheck {
+    pub name: &'static str,
+    /// The file's c₂…c₆ and their sum.
+    pub coefficients: [f64; 5],
+    pub sum: f64,
+    /// The RMS of the file's polynomial less the computed mode (tip value
+    /// 1) over the span, as the fit's misfit is measured.
+    pub rms: f64,
+    /// The frequency the file's polynomial implies (Hz), and the mode's.
+    pub implied_hz: f64,
+    pub frequency_hz: f64,
+    /// The RMS of this blade's own fit, for comparison.
+    pub fit_rms: f64,
 }
 
 /// The shapes, the study they were solved on (the recipe's blade) and the
@@ -140,8 +162,37 @@ impl ElastoDynRequest {
             let fit = PolyFit::new(&samples, 1.0)
                 .map_err(|error| Error::Request { problem: RequestProblem::ElastoDynFit { shape: name, error } })?;
             let implied_hz = elastodyn::rayleigh::frequency(&p.blade, &fit, direction) / (2.0 * std::f64::consts::PI);
-            shapes.push(FittedShape { name, mode: i + 1, family, share, frequency_hz: mode.frequency_hz, fit, implied_hz });
+            shapes.push(FittedShape { name, mode: i + 1, family, share, frequency_hz: mode.frequency_hz, fit, implied_hz, samples });
         }
         Ok(ElastoDynReport { study: p, shapes, notices })
+    }
+}
+
+impl ElastoDynReport {
+    /// Each of a file's shapes (read by [`crate::elastodyn::deck::read`])
+    /// against the mode this report fitted for it: the RMS of the file's
+    /// polynomial less the mode, and the frequency the polynomial implies.
+    pub fn check(&self, deck: &[elastodyn::DeckShape]) -> Vec<DeckCheck> {
+        deck.iter()
+            .filter_map(|d| {
+                let f = self.shapes.iter().find(|f| f.name == d.name)?;
+                let p = PolyFit { coefficients: d.coefficients, rms: 0.0, condition: 0.0 };
+                let (mut sq, mut wsum) = (0.0, 0.0);
+                for &(x, y, w) in &f.samples {
+                    sq += w * (p.value(x) - y).powi(2);
+                    wsum += w;
+                }
+                let direction = if f.family == Family::Flap { Direction::Flap } else { Direction::Lag };
+                Some(DeckCheck {
+                    name: d.name,
+                    coefficients: d.coefficients,
+                    sum: d.coefficients.iter().sum(),
+                    rms: (sq / wsum).sqrt(),
+                    implied_hz: elastodyn::rayleigh::frequency(&self.study.blade, &p, direction) / (2.0 * std::f64::consts::PI),
+                    frequency_hz: f.frequency_hz,
+                    fit_rms: f.fit.rms,
+                })
+            })
+            .collect()
     }
 }

@@ -26,7 +26,9 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Convert { file, out, aux, ignore } => convert::run(&file, &out, aux.as_deref(), &ignore),
         Command::Codegen { file } => codegen::run(&file),
         Command::Modes { problem, count, format, coordinates, tol } => modes::run(&problem, count, format, coordinates, tol),
-        Command::Elastodyn { problem, format, coordinates, tol } => elastodyn::run(&problem, format, coordinates, tol),
+        Command::Elastodyn { problem, format, coordinates, tol, check, patch } => {
+            elastodyn::run(&problem, format, (coordinates, tol), check.as_deref(), patch.as_deref())
+        }
         Command::Sweep { problem, vary, format, out, plot, no_track, threads, count, shard } => {
             sweep::run(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count, shard)
         }

@@ -1426,3 +1426,90 @@ fn elastodyn_prints_the_shapes_and_the_file_lines() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("expected `table` or `json`"), "{err}");
 }
+
+/// The NREL 5MW ElastoDyn deck (main and blade file) in a scratch
+/// directory, its blade file's shapes replaced by the stock OpenFAST
+/// coefficients (NRELOffshrBsline5MW_Blade.dat as distributed with
+/// OpenFAST; tests/data holds pyBmodes' patched copy).
+fn stock_nrel5mw_deck(tag: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-ed-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let data = crate::root().join("tests/data/nrel5mw");
+    std::fs::copy(data.join("NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"), dir.join("main.dat")).unwrap();
+    let stock = [
+        ("BldFl1Sh", ["0.0622", "1.7254", "-3.2452", "4.7131", "-2.2555"]),
+        ("BldFl2Sh", ["-0.5809", "1.2067", "-15.5349", "29.7347", "-13.8255"]),
+        ("BldEdgSh", ["0.3627", "2.5337", "-3.5772", "2.376", "-0.6952"]),
+    ];
+    let text = std::fs::read_to_string(data.join("NRELOffshrBsline5MW_Blade.dat")).unwrap();
+    let lines: Vec<String> = text
+        .lines()
+        .map(|l| {
+            for (name, c) in &stock {
+                for (k, v) in c.iter().enumerate() {
+                    if l.contains(&format!("{name}({}) -", k + 2)) {
+                        return format!("    {v}   {}", l.trim_start().split_once(' ').unwrap().1.trim_start());
+                    }
+                }
+            }
+            l.to_string()
+        })
+        .collect();
+    std::fs::write(dir.join("NRELOffshrBsline5MW_Blade.dat"), lines.join("\n") + "\n").unwrap();
+    (dir.join("main.dat"), dir.join("NRELOffshrBsline5MW_Blade.dat"))
+}
+
+#[test]
+fn elastodyn_checks_and_patches_a_deck() {
+    let (main, blade) = stock_nrel5mw_deck("check");
+    let (m, b) = (main.to_str().unwrap(), blade.to_str().unwrap());
+    let ignore = ["--ignore", "BldFlDmp", "--ignore", "BldEdDmp"];
+    let args =
+        |extra: &[&str]| -> Vec<String> { ["elastodyn", "--blade", m].iter().chain(&ignore).chain(extra).map(|s| s.to_string()).collect() };
+    let run_s = |v: Vec<String>| run(&v.iter().map(String::as_str).collect::<Vec<_>>());
+    let (code, json, err) = run_s(args(&["--check", b, "--format", "json"]));
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let check = v["check"].as_array().unwrap();
+    // pyBmodes 1.19.1's validator on the stock deck
+    // (`pybmodes/_examples/reference_decks/nrel5mw_land/before_patch.txt`)
+    // gives file RMS 0.0018, 0.0087, 0.0006 at its FE nodes; this RMS is
+    // over the span (module docs of elastodyn::fit), on the untwisted
+    // blade: the same figures within 35 %, each well above the fit's own.
+    for (c, pyb) in check.iter().zip([0.0018, 0.0087, 0.0006]) {
+        let (rms, fit) = (c["rms"].as_f64().unwrap(), c["fit_rms"].as_f64().unwrap());
+        assert!((rms / pyb - 1.0).abs() < 0.35 && rms > 2.0 * fit, "{c}");
+    }
+    assert!((check[1]["sum"].as_f64().unwrap() - 1.0001).abs() < 1e-9, "{}", check[1]);
+    // Patch the deck's own blade file: only the 15 values change.
+    let before = std::fs::read_to_string(&blade).unwrap();
+    let main_before = std::fs::read(&main).unwrap();
+    let (code, _, err) = run_s(args(&["--patch", b]));
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("patched") && err.contains("15 coefficient lines"), "{err}");
+    let after = std::fs::read_to_string(&blade).unwrap();
+    assert_eq!(std::fs::read(&main).unwrap(), main_before, "the main file is not written");
+    let (la, lb): (Vec<&str>, Vec<&str>) = (before.lines().collect(), after.lines().collect());
+    assert_eq!(la.len(), lb.len());
+    let changed: Vec<usize> = (0..la.len()).filter(|&i| la[i] != lb[i]).collect();
+    assert_eq!(changed.len(), 15, "{changed:?}");
+    for &i in &changed {
+        assert_eq!(la[i].split_whitespace().skip(1).collect::<Vec<_>>(), lb[i].split_whitespace().skip(1).collect::<Vec<_>>());
+    }
+    // Checked again, the file's polynomials are the fit's (to its 8
+    // significant digits).
+    let (_, json, _) = run_s(args(&["--check", b, "--format", "json"]));
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    for (c, s) in v["check"].as_array().unwrap().iter().zip(v["shapes"].as_array().unwrap()) {
+        assert!((c["rms"].as_f64().unwrap() - s["fit"]["rms"].as_f64().unwrap()).abs() < 1e-7, "{c} {s}");
+        assert!((c["sum"].as_f64().unwrap() - 1.0).abs() < 5e-7, "{c}");
+    }
+    // A file without the lines is refused, located, and left as it was.
+    std::fs::write(&blade, before.replace("BldEdgSh(4)", "BldEdgSh(7)")).unwrap();
+    let broken = std::fs::read(&blade).unwrap();
+    let (code, _, err) = run_s(args(&["--patch", b]));
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains(&format!("{b}:79: `BldEdgSh(7)`")), "{err}");
+    assert_eq!(std::fs::read(&blade).unwrap(), broken);
+}

@@ -362,7 +362,7 @@ pub struct ProblemArgs {
     #[arg(long)]
     pub aux: Option<PathBuf>,
     /// Go on without a blade-file field that is given but not modelled
-    /// (e.g. `precone`, `BldFlDmp`), with a warning. Repeatable.
+    /// (e.g. `precone`, `FlStTunr`), with a warning. Repeatable.
     #[arg(long, value_name = "FIELD")]
     pub ignore: Vec<String>,
     /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).

@@ -1,10 +1,8 @@
 //! `cargo fuzz run elastodyn`: the ElastoDyn reader on arbitrary input. The
 //! input is a main file and, after the first NUL byte, the blade file it
 //! names as `side.dat`. Any panic is a bug; a blade that reads has finite
-//! properties, and an error's line is inside the file it names. The
-//! structural damping that reference decks give (and auxblade refuses) is
-//! dropped, as `--ignore BldFlDmp --ignore BldEdDmp` does, so that inputs
-//! reach the blade's assembly.
+//! properties, and an error's line is inside the file it names. The file
+//! is read as the command line reads it, structural damping included.
 #![no_main]
 
 use auxblade_fuzz::{check_read, two_files};
@@ -12,5 +10,5 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let dir = two_files(data, "main.dat");
-    check_read(&dir, "main.dat", &["BldFlDmp", "BldEdDmp"]);
+    check_read(&dir, "main.dat", &[]);
 });

@@ -111,7 +111,7 @@ class Model(_auxblade.Model):
         cantilever).
     ignore:
         Blade-file fields given but not modelled to drop with a warning
-        (``precone``, ``BldFlDmp``), as ``--ignore`` does.
+        (``precone``, ``ixy_tip``), as ``--ignore`` does.
     linearize:
         Replace nonlinear conditions and loads by their linearization at
         Q = 0 (needed for ``modes``, ``sweep`` and ``respond`` of a nonlinear

@@ -6,6 +6,7 @@ its stderr, line for line, with ``Modes.warnings`` for the same inputs."""
 
 import os
 import re
+import shutil
 import subprocess
 
 import pytest
@@ -140,22 +141,29 @@ def test_respond_note_on_constant_loads():
 ED = os.path.join(ROOT, "tests", "data", "nrel5mw", "NRELOffshrBsline5MW_Onshore_ElastoDyn.dat")
 
 
-def test_elastodyn_fields_ignored_and_a_name_that_matches_none():
-    # Fields dropped on request, a name that drops nothing, the torsion the
-    # reader invents, and the implied cantilever root.
-    cli = cli_stderr("--blade", ED, "--ignore", "BldFlDmp", "--ignore", "BldEdDmp", "--ignore", "Foo")
+def test_elastodyn_notes_and_a_name_that_matches_none():
+    # A name that drops nothing, the damping the reader takes in, the
+    # torsion it invents, and the implied cantilever root.
+    cli = cli_stderr("--blade", ED, "--ignore", "Foo")
     assert any("--ignore Foo` matched no refused field" in line for line in cli), cli
-    compare(cli, auxblade.Model(ED, ignore=["BldFlDmp", "BldEdDmp", "Foo"]).modes().warnings)
+    assert any("structural damping 0.477465 %" in line for line in cli), cli
+    compare(cli, auxblade.Model(ED, ignore=["Foo"]).modes().warnings)
 
 
-def test_refused_fields_hint_in_each_front_ends_terms():
-    # The refusal's hint names the option the way each front end takes it.
+def test_refused_fields_hint_in_each_front_ends_terms(tmp_path):
+    # The refusal's hint names the option the way each front end takes it:
+    # the NREL 5MW BModes deck with two products of inertia of its tip body.
+    src = os.path.join(ROOT, "tests", "data", "nrel5mw")
+    bmi = open(os.path.join(src, "01_nrel5mw_land_blade.bmi")).read()
+    bmi = bmi.replace("0.        ixy_tip", "0.3       ixy_tip", 1).replace("0.        izx_tip", "0.2       izx_tip", 1)
+    (tmp_path / "b.bmi").write_text(bmi)
+    shutil.copy(os.path.join(src, "01_nrel5mw_land_blade_sec_props.dat"), tmp_path)
     with pytest.raises(auxblade.InputError) as e:
-        auxblade.Model(ED)
-    assert 'ignore=["BldFlDmp", "BldEdDmp"]` goes on without all of them' in str(e.value)
+        auxblade.Model(str(tmp_path / "b.bmi"))
+    assert 'ignore=["ixy_tip", "izx_tip"]` goes on without all of them' in str(e.value)
     exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
-    p = subprocess.run([exe, "modes", "--blade", ED], cwd=ROOT, capture_output=True, text=True)
-    assert p.returncode == 1 and "`--ignore BldFlDmp --ignore BldEdDmp` goes on without all of them" in p.stderr
+    p = subprocess.run([exe, "modes", "--blade", str(tmp_path / "b.bmi")], cwd=ROOT, capture_output=True, text=True)
+    assert p.returncode == 1 and "`--ignore ixy_tip --ignore izx_tip` goes on without all of them" in p.stderr
 
 
 def test_modes_table_is_the_cli_csv():

@@ -8,7 +8,9 @@
 //!   field: ElastoDyn's blade has none of them;
 //! - no precone: ElastoDyn cones the blade itself;
 //! - the tip body as a point mass (ElastoDyn's `TipMass`), with no offsets
-//!   and no rotary inertia.
+//!   and no rotary inertia;
+//! - no structural damping: ElastoDyn damps its modes itself, by
+//!   `BldFlDmp` and `BldEdDmp`.
 //!
 //! With no twist and no offsets the families do not couple, so torsion
 //! cannot enter the flap and edge shapes, and the bending has no rotary
@@ -75,5 +77,7 @@ pub fn recipe(blade: &Blade) -> (Blade, Dropped) {
     };
     out.precone = 0.0;
     out.tip_mass = TipMass { mass: blade.tip_mass.mass, ..TipMass::default() };
+    // The shapes are the undamped modes (ElastoDyn damps them itself).
+    out.structural_damping = Default::default();
     (out, d)
 }

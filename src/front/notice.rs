@@ -163,7 +163,7 @@ impl Notice {
         match self {
             Notice::Reader { path, note } => format!("{}: {note}", path.display()),
             Notice::IgnoreUnmatched { path, name } => format!(
-                "{}: `{}` matched no refused field of this file (the names are those the refusals give, e.g. `precone`, `tc_offst`, `BldFlDmp`)",
+                "{}: `{}` matched no refused field of this file (the names are those the refusals give, e.g. `precone`, `ixy_tip`, `FlStTunr`)",
                 path.display(),
                 d.option(Opt::Ignore, Some(name))
             ),

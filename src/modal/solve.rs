@@ -269,11 +269,22 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // free damped root hinge, which would read as a divergence). Those are
     // read as s = 0 on every path, and judged alike below.
     let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
-    // Judged against the soft modes when stiff springs were split off.
-    let resolution =
-        1e-6 * kernel_scale.map_or_else(|| modes.iter().filter(|m| m.kind == Kind::Blade).map(s_abs).fold(0.0, f64::max), f64::sqrt);
-    for m in modes.iter_mut().filter(|m| m.kind == Kind::Blade && s_abs(m) > 0.0 && s_abs(m) <= resolution) {
-        *m = describe(sys, dofs, c64::new(0.0, 0.0), std::mem::take(&mut m.q), std::mem::take(&mut m.lambda));
+    // Judged against the soft modes when stiff springs were split off;
+    // otherwise against the largest root of the mode's own uncoupled block
+    // (the damped kernel solves each block on its own, so a block of soft
+    // modes keeps its digits beside a block of stiff ones: a twisted blade
+    // with placeholder torsion 1e7 rad/s up).
+    let resolutions: Vec<f64> = match kernel_scale {
+        Some(k) => vec![1e-6 * k.sqrt(); modes.len()],
+        None => {
+            block_maxima(&modes, sys.n(), |m| if m.kind == Kind::Blade { s_abs(m) } else { 0.0 }).into_iter().map(|x| 1e-6 * x).collect()
+        }
+    };
+    let resolution = resolutions.iter().copied().fold(0.0, f64::max);
+    for (m, &res) in modes.iter_mut().zip(&resolutions) {
+        if m.kind == Kind::Blade && s_abs(m) > 0.0 && s_abs(m) <= res {
+            *m = describe(sys, dofs, c64::new(0.0, 0.0), std::mem::take(&mut m.q), std::mem::take(&mut m.lambda));
+        }
     }
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
     for m in &modes {
@@ -301,6 +312,41 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         warnings.push(SolveWarning::BelowResolution { count: tiny, resolution, pencil_may_resolve: method != Method::Pencil });
     }
     Ok(Solution { modes, n_finite, method, warnings })
+}
+
+/// For each mode, the largest `value` over the modes of its uncoupled
+/// block: modes whose eigenvectors share a nonzero coordinate are joined
+/// (union–find over the coordinates), which for exactly decoupled blocks
+/// ([`crate::modal::blocks`]) groups each block's modes and for a coupled
+/// system puts all in one.
+fn block_maxima(modes: &[Mode], n: usize, value: impl Fn(&Mode) -> f64) -> Vec<f64> {
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
+        }
+        i
+    }
+    let first: Vec<Option<usize>> = modes.iter().map(|m| m.q.iter().position(|z| z.re != 0.0 || z.im != 0.0)).collect();
+    for (m, f) in modes.iter().zip(&first) {
+        let Some(f) = *f else { continue };
+        for (k, z) in m.q.iter().enumerate().skip(f + 1) {
+            if z.re != 0.0 || z.im != 0.0 {
+                let (a, b) = (root(&mut parent, f), root(&mut parent, k));
+                parent[a] = b;
+            }
+        }
+    }
+    let mut best = vec![0.0f64; n];
+    let comps: Vec<Option<usize>> = first.iter().map(|f| f.map(|f| root(&mut parent, f))).collect();
+    for (m, c) in modes.iter().zip(&comps) {
+        if let Some(c) = *c {
+            best[c] = best[c].max(value(m));
+        }
+    }
+    let global = best.iter().copied().fold(0.0, f64::max);
+    comps.iter().map(|c| c.map_or(global, |c| best[c])).collect()
 }
 
 /// The coordinates that nothing restrains: their row of C̃ is exactly zero,

@@ -314,6 +314,28 @@ pub struct Blade {
     /// shaft ([`Blade::radius`]). See docs/blade.md, "Precone".
     #[serde(default)]
     pub precone: f64,
+    /// Structural damping of the blade's own cantilever modes, as ElastoDyn
+    /// applies it ([`StructuralDamping`]; none by default).
+    #[serde(default)]
+    pub structural_damping: StructuralDamping,
+}
+
+/// Structural damping as ElastoDyn applies it: ratios of critical damping
+/// of the blade's own non-rotating cantilever modes, flap modes 1, 2, …
+/// and edge (lag) modes 1, 2, … (docs/blade.md, "Structural damping";
+/// [`crate::model::damping`]). ElastoDyn's `BldFlDmp(k)` and `BldEdDmp(k)`
+/// are these in percent.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct StructuralDamping {
+    pub flap: Vec<f64>,
+    pub edge: Vec<f64>,
+}
+
+impl StructuralDamping {
+    /// True when no mode is damped.
+    pub fn is_none(&self) -> bool {
+        self.flap.iter().chain(&self.edge).all(|&z| z == 0.0)
+    }
 }
 
 impl Blade {
@@ -336,6 +358,7 @@ impl Blade {
             coordinates: Coordinates::paper(),
             tip_mass: TipMass::default(),
             precone: 0.0,
+            structural_damping: StructuralDamping::default(),
         }
     }
 

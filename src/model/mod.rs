@@ -5,12 +5,14 @@
 //! shared geometry checks, and TOML written back), [`quadrature`]
 //! (Gauss–Legendre per smoothness interval),
 //! [`basis`] (the shape functions), [`structural`] (A, B, C0, C2 by
-//! quadrature), [`axial`] (the axial field of a blade that stretches), [`recovery`] (resultants from q, Eqs. 11–14) and
+//! quadrature), [`axial`] (the axial field of a blade that stretches),
+//! [`damping`] (structural damping as ElastoDyn applies it), [`recovery`] (resultants from q, Eqs. 11–14) and
 //! [`DofMap`] (which coordinates belong to which field).
 
 pub mod axial;
 pub mod basis;
 pub mod blade;
+pub mod damping;
 pub mod dofs;
 pub mod io;
 pub mod quadrature;

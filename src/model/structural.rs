@@ -12,7 +12,8 @@
 //! with the centrifugal tension `T(x) = Ω² T̂(x)`, `T̂(x) = ∫ₓᴸ m(ξ)(e + ξ) dξ`.
 //! Substituting Eq. (9) gives `A q̈ + B q̇ + C q = 0` with `C = C0 + Ω² C2`;
 //! `C2` collects `∫ T̂ F'F'ᵀ`, `−∫ m FV FVᵀ` and `∫ (I_c − I_f) Fφ Fφᵀ`. \[B\] is
-//! zero in this linear model (kept for gyroscopic terms).
+//! the blade's structural damping ([`crate::model::damping`]), zero without
+//! it; there are no gyroscopic terms in this linear model.
 //!
 //! A twisted section with a cg offset ([`crate::model::blade::SectionProps`]:
 //! θ_s, θ_i, e_g; docs/blade.md, "Pretwist and offsets") adds, with
@@ -119,7 +120,8 @@ pub struct StructuralModel {
     pub basis: Basis,
     /// Mass matrix \[A\] (N × N, symmetric positive definite).
     pub a: Mat<f64>,
-    /// Gyroscopic/damping matrix \[B\]; zero in this linear untwisted model.
+    /// Damping matrix \[B\]: the blade's structural damping
+    /// ([`crate::model::damping`]), zero without it.
     pub b: Mat<f64>,
     /// Ω-independent stiffness (EI, GJ terms).
     pub c0: Mat<f64>,
@@ -208,6 +210,7 @@ impl StructuralModel {
             smooth: None,
         };
         model.add_tip_mass(false);
+        model.b = crate::model::damping::matrix(&model, &blade.structural_damping);
         model
     }
 
@@ -313,7 +316,7 @@ impl StructuralModel {
         // motion.
         let mut model = StructuralModel {
             a,
-            b: Mat::zeros(n, n),
+            b: embed(&self.b),
             c0,
             c2,
             recovery: self.recovery.embed(&map, n),

@@ -563,6 +563,16 @@ fn toml_errors_are_located() {
     expect_err(&s, BladeErrorKind::OutOfRange, "coordinates.flap", "flap = 121");
     let s = sub("root_translation = false", "root_translation = 1");
     expect_err(&s, BladeErrorKind::WrongType, "coordinates.root_translation", "root_translation = 1");
+    // Structural damping: ratios of critical, not percent.
+    let damped = format!("{PAPER}\n[structural_damping]\nflap = [0.01, 0.005]\nedge = [0.02]\n");
+    let b = Blade::from_toml_str(&damped).unwrap();
+    assert_eq!((b.structural_damping.flap.as_slice(), b.structural_damping.edge.as_slice()), ([0.01, 0.005].as_slice(), [0.02].as_slice()));
+    let back = Blade::from_toml_str(&auxblade::model::io::to_toml(&b, "paper")).unwrap();
+    assert_eq!(back.structural_damping, b.structural_damping);
+    let e = expect_err(&damped.replace("[0.02]", "[2.0]"), BladeErrorKind::OutOfRange, "structural_damping.edge", "2.0");
+    assert!(e.message.contains("not percent"), "{e}");
+    expect_err(&damped.replace("[0.02]", "0.02"), BladeErrorKind::WrongType, "structural_damping.edge", "edge = 0.02");
+    expect_err(&damped.replace("edge =", "lag ="), BladeErrorKind::UnknownKey, "structural_damping.lag", "lag = [0.02]");
 }
 
 #[test]

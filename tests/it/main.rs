@@ -18,6 +18,9 @@ mod certtest;
 mod common;
 #[cfg(feature = "text")]
 mod components;
+/// Structural damping as ElastoDyn applies it.
+#[cfg(feature = "text")]
+mod damping;
 #[cfg(feature = "text")]
 mod eigen_methods;
 /// ElastoDyn's blade mode shapes.

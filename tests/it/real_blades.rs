@@ -207,7 +207,7 @@ fn bmodes_and_elastodyn_files_are_held_to_the_toml_formats_geometry_rules() {
     let blade = std::fs::read_to_string("tests/data/nrel5mw/NRELOffshrBsline5MW_Blade.dat").unwrap();
     std::fs::write(d.join("ed.dat"), main).unwrap();
     std::fs::write(d.join("NRELOffshrBsline5MW_Blade.dat"), blade.replacen("1.811000000000000E+10", "1.811000000000000E+25", 1)).unwrap();
-    let all = ReadOptions { ignore: ["BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
+    let all = ReadOptions::default();
     let e = read_blade(&d.join("ed.dat"), &all).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "FlpStff", 17), "{e}");
     assert!(e.message.starts_with("FlpStff = 1.811e25 is outside the range"), "{e}");
@@ -232,15 +232,17 @@ fn hub_conn_maps_to_root_conditions() {
 #[test]
 fn elastodyn_main_file_reads_the_blade_it_names() {
     let main = Path::new("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");
-    let all = ReadOptions { ignore: ["BldFlDmp", "BldEdDmp"].map(String::from).to_vec() };
-    let e = read_blade(main, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "BldFlDmp", 5), "{e}");
-    // Every refused field at once, with every field to ignore to pass them.
-    assert!(e.hint.as_deref().is_some_and(|h| h.contains("`BldEdDmp` (line 7)")), "{e}");
-    assert_eq!(e.ignorable(), ["BldFlDmp", "BldEdDmp"], "{e}");
+    let all = ReadOptions::default();
     let ed = read_blade(main, &all).unwrap();
     assert_eq!(ed.format, BladeFormat::ElastoDyn);
     assert!(ed.notes.contains(&ReadNote::InventedTorsion), "{:?}", ed.notes);
+    // Its structural damping is read, in percent, as ratios.
+    let z = 0.477465 / 100.0;
+    assert_eq!(
+        (ed.blade.structural_damping.flap.as_slice(), ed.blade.structural_damping.edge.as_slice()),
+        ([z, z].as_slice(), [z].as_slice())
+    );
+    assert!(ed.notes.iter().any(|n| matches!(n, ReadNote::StructuralDamping { .. })), "{:?}", ed.notes);
     // The same blade as the BModes file pyBmodes derived from it, except
     // AdjBlMs = 1.04536, which the BModes file leaves out; 5 printed digits.
     let bm = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ReadOptions::default()).unwrap().blade;
@@ -442,7 +444,7 @@ fn numbers(b: &Blade) -> Vec<(String, f64)> {
 #[test]
 fn converted_blades_read_back_to_1e_12() {
     let d = scratch("round_trip");
-    let ed = ReadOptions { ignore: vec!["BldFlDmp".into(), "BldEdDmp".into()] };
+    let ed = ReadOptions::default();
     for (file, options) in [
         ("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", ReadOptions::default()),
         ("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat", ed),

@@ -260,6 +260,7 @@ fn smeared(rpm: f64, mass: f64, offset: f64, theta: f64, eps: f64) -> Blade {
         coordinates: Coordinates::uniform(5),
         tip_mass: TipMass::default(),
         precone: 0.0,
+        structural_damping: Default::default(),
     }
 }
 

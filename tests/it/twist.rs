@@ -32,6 +32,7 @@ pub(crate) fn twisted_blade(rpm: f64, per_series: usize, cg: f64) -> Blade {
         coordinates: Coordinates::uniform(per_series),
         tip_mass: Default::default(),
         precone: 0.0,
+        structural_damping: Default::default(),
     }
 }
 

@@ -1464,7 +1464,7 @@ fn stock_nrel5mw_deck(tag: &str) -> (std::path::PathBuf, std::path::PathBuf) {
 fn elastodyn_checks_and_patches_a_deck() {
     let (main, blade) = stock_nrel5mw_deck("check");
     let (m, b) = (main.to_str().unwrap(), blade.to_str().unwrap());
-    let ignore = ["--ignore", "BldFlDmp", "--ignore", "BldEdDmp"];
+    let ignore: [&str; 0] = [];
     let args =
         |extra: &[&str]| -> Vec<String> { ["elastodyn", "--blade", m].iter().chain(&ignore).chain(extra).map(|s| s.to_string()).collect() };
     let run_s = |v: Vec<String>| run(&v.iter().map(String::as_str).collect::<Vec<_>>());

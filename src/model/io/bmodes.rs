@@ -431,6 +431,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         coordinates: Coordinates { root_translation: matches!(hub_conn as i64, 2 | 3), ..Coordinates::uniform(DEFAULT_COORDINATES) },
         tip_mass: tip,
         precone,
+        structural_damping: StructuralDamping::default(),
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("precone", Some(&pc), f))?;
     refusals(refused)?;

@@ -72,20 +72,26 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let nt = nt.expect("found");
     let positions = Positions::Fraction { length, column: "BlFract", row: "station", root: "", tip: "" };
     let n = positions.count(n).map_err(|f| b.fault("NBlInpSt", Some(&nt), f))?;
-    for base in ["BldFlDmp", "BldEdDmp"] {
-        // One refusal (or warning) per field, for its largest value.
-        let mut worst: Option<(f64, Token)> = None;
+    // Structural damping (percent of critical) of ElastoDyn's blade modes:
+    // modal damping of the cantilever's own modes (crate::model::damping).
+    let mut damping = StructuralDamping::default();
+    for (base, out) in [("BldFlDmp", &mut damping.flap), ("BldEdDmp", &mut damping.edge)] {
         for key in [format!("{base}(1)"), format!("{base}(2)")] {
             if let (x, Some(t)) = bget(&key, Some(0.0))? {
-                if worst.as_ref().is_none_or(|(w, _)| x.abs() > w.abs()) {
-                    worst = Some((x, t));
+                if !(0.0..100.0).contains(&x) {
+                    return Err(b.error(
+                        BladeErrorKind::OutOfRange,
+                        &key,
+                        Some(&t),
+                        format!("{key} = {x}: a damping ratio in percent of critical is from 0 to below 100"),
+                    ));
                 }
+                out.push(x / 100.0);
             }
         }
-        if let Some((x, t)) = worst {
-            let why = "structural damping is not modelled (the blade is undamped; damping enters through conditions)";
-            not_modelled(&b, options, &mut notes, &mut refused, base, x, &t, why);
-        }
+    }
+    if !damping.is_none() {
+        notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone() });
     }
     for key in ["FlStTunr(1)", "FlStTunr(2)"] {
         if let (x, Some(t)) = bget(key, Some(1.0))? {
@@ -262,6 +268,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
         tip_mass: TipMass { mass: tip, ..TipMass::default() },
         precone,
+        structural_damping: damping,
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("PreCone(1)", Some(&pc), f))?;
     refusals(refused)?;

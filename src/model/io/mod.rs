@@ -42,7 +42,7 @@ use tokens::{Lines, Token};
 pub struct ReadOptions {
     /// Fields that are given but not modelled and should be dropped with a
     /// warning instead of refused (the field names the error gives, e.g.
-    /// `BldFlDmp`, `ixy_tip`).
+    /// `FlStTunr`, `ixy_tip`).
     pub ignore: Vec<String>,
 }
 

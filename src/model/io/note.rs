@@ -30,6 +30,9 @@ pub enum ReadNote {
     /// tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)²
     /// (docs/blade.md, "Offsets as BModes defines them").
     EdgeAboutTensionCentre { rows: usize, axial_hz: f64 },
+    /// ElastoDyn's structural damping, as ratios of critical of the flap
+    /// and edge modes (docs/blade.md, "Structural damping").
+    StructuralDamping { flap: Vec<f64>, edge: Vec<f64> },
 }
 
 impl ReadNote {
@@ -65,6 +68,21 @@ impl fmt::Display for ReadNote {
                 "ElastoDyn blades have no torsion: GJ = 100·max(FlpStff, EdgStff) and rotary inertias 1.6e-5·m, as pyBmodes builds them, so torsion modes are placeholders",
             ),
             ReadNote::AxialUnused => f.write_str("axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)"),
+            ReadNote::StructuralDamping { flap, edge } => {
+                // Percent as the file gives it (6 decimals, trailing zeros off).
+                let pct = |z: &[f64]| {
+                    z.iter()
+                        .map(|z| format!("{:.6}", 100.0 * z).trim_end_matches('0').trim_end_matches('.').to_string() + " %")
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                write!(
+                    f,
+                    "structural damping {} of critical on flap modes 1.. and {} on edge modes 1.., applied as ElastoDyn applies it: to the blade's own non-rotating cantilever modes, whatever the conditions and rotor speed",
+                    pct(flap),
+                    pct(edge)
+                )
+            }
             ReadNote::EdgeAboutTensionCentre { rows, axial_hz } => write!(
                 f,
                 "{rows} row(s) have tc_offst ≠ sc_offst: the blade stretches, its axial motion coupled with edgewise bending through the offset (an axial family of coordinates; first axial frequency about {axial_hz:.3} Hz), and lag_stiffness is edge_stff − axial_stff·(tc_offst − sc_offst)², the edgewise stiffness about the tension centre (docs/blade.md, \"Offsets as BModes defines them\")"

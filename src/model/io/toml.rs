@@ -268,6 +268,58 @@ fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
     Ok(p)
 }
 
+/// A list of damping ratios (`[structural_damping]`): numbers in [0, 1),
+/// at most [`MAX_DAMPED_MODES`].
+fn ratios(cx: &Ctx, t: &Table, k: &str) -> Result<Vec<f64>, BladeError> {
+    let Some(v) = t.get(k) else { return Ok(Vec::new()) };
+    let path = t.key_path(k);
+    let Node::Array(items) = v.get_ref() else {
+        return Err(cx.err(
+            BladeErrorKind::WrongType,
+            &path,
+            Some(v.span()),
+            format!("expected an array of damping ratios, found {}", v.get_ref().type_name()),
+        ));
+    };
+    if items.len() > MAX_DAMPED_MODES {
+        return Err(cx.err(
+            BladeErrorKind::OutOfRange,
+            &path,
+            Some(v.span()),
+            format!("{} ratios: at most {MAX_DAMPED_MODES} modes are damped", items.len()),
+        ));
+    }
+    items
+        .iter()
+        .map(|it| {
+            let x = match it.get_ref() {
+                Node::Float(x) => *x,
+                Node::Int(i) => *i as f64,
+                other => {
+                    return Err(cx.err(
+                        BladeErrorKind::WrongType,
+                        &path,
+                        Some(it.span()),
+                        format!("expected a number, found {}", other.type_name()),
+                    ))
+                }
+            };
+            if !(0.0..1.0).contains(&x) {
+                return Err(cx.err(
+                    BladeErrorKind::OutOfRange,
+                    &path,
+                    Some(it.span()),
+                    format!("{x}: a damping ratio (of critical, not percent) is from 0 to below 1"),
+                ));
+            }
+            Ok(x)
+        })
+        .collect()
+}
+
+/// The most modes of one family `[structural_damping]` damps.
+const MAX_DAMPED_MODES: usize = 8;
+
 fn count(cx: &Ctx, t: &Table, k: &str, default: usize) -> Result<usize, BladeError> {
     let Some(v) = t.get(k) else {
         return Ok(default);
@@ -303,7 +355,10 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
         return Err(cx.err(BladeErrorKind::Syntax, "", None, "expected a TOML table"));
     };
     let top = Table { entries, path: String::new(), span: Some(0..0) };
-    top.check_keys(&cx, &["length", "rotor_speed_rpm", "hub_radius", "precone_deg", "section", "station", "coordinates", "tip_mass"])?;
+    top.check_keys(
+        &cx,
+        &["length", "rotor_speed_rpm", "hub_radius", "precone_deg", "section", "station", "coordinates", "tip_mass", "structural_damping"],
+    )?;
     let (length, _) = top.positive(&cx, "length")?;
     let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
     let rpm = geometry::not_negative(Value::key(rpm)).map_err(|f| cx.fault("rotor_speed_rpm", Some(rpm_span), f))?;
@@ -404,7 +459,16 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
             }
         }
     };
-    let blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone };
+    let structural_damping = match top.get("structural_damping") {
+        None => StructuralDamping::default(),
+        Some(v) => {
+            let ks = top.key_span("structural_damping").unwrap_or(0..0);
+            let t = top.sub_table(&cx, "structural_damping", v, ks, "structural_damping".into())?;
+            t.check_keys(&cx, &["flap", "edge"])?;
+            StructuralDamping { flap: ratios(&cx, &t, "flap")?, edge: ratios(&cx, &t, "edge")? }
+        }
+    };
+    let blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone, structural_damping };
     geometry::precone_with_offset(&blade).map_err(|f| cx.fault("precone_deg", top.get("precone_deg").map(|v| v.span()), f))?;
     Ok(blade)
 }

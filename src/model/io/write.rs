@@ -49,6 +49,16 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
             }
         }
     }
+    let d = &blade.structural_damping;
+    if !d.is_none() {
+        let list = |z: &[f64]| z.iter().map(|&z| num(z)).collect::<Vec<_>>().join(", ");
+        let _ = writeln!(
+            o,
+            "\n[structural_damping]   # ratios of critical of the blade's own cantilever modes (docs/blade.md, \"Structural damping\")"
+        );
+        let _ = writeln!(o, "flap = [{}]   # flap modes 1, 2, …", list(&d.flap));
+        let _ = writeln!(o, "edge = [{}]   # edge modes 1, …", list(&d.edge));
+    }
     let write_props = |o: &mut String, p: &SectionProps| {
         let _ = writeln!(o, "flap_stiffness = {}      # EI flap (N m^2)", num(p.flap_stiffness));
         let _ = writeln!(o, "lag_stiffness = {}       # EI lead-lag (N m^2)", num(p.lag_stiffness));

@@ -185,6 +185,12 @@ pub enum Command {
         /// eigenvector is scaled so its largest generalized coordinate is real and 1.
         #[arg(long, value_enum, default_value_t = ComplexForm::ReIm)]
         complex: ComplexForm,
+        /// How the shape is scaled: the eigenvector's largest generalized
+        /// coordinate 1 (`coordinate`), the dominant family's displacement at
+        /// the tip 1 (`tip`), its largest along the span 1 (`max`), or the
+        /// modal mass 1 (`mass`). JSON gives the modal mass as scaled.
+        #[arg(long, value_enum, default_value_t = NormalizeArg::Coordinate)]
+        normalize: NormalizeArg,
         /// Also draw the shapes to this SVG (or PNG) file.
         #[arg(long)]
         plot: Option<PathBuf>,
@@ -331,6 +337,25 @@ fn positive_f64(s: &str) -> Result<f64, String> {
     match s.parse::<f64>() {
         Ok(v) if v.is_finite() && v > 0.0 => Ok(v),
         _ => Err(format!("`{s}`: give a positive number, e.g. 1e-4")),
+    }
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum NormalizeArg {
+    Coordinate,
+    Tip,
+    Max,
+    Mass,
+}
+
+impl From<NormalizeArg> for auxblade::modal::shapes::Normalize {
+    fn from(n: NormalizeArg) -> Self {
+        match n {
+            NormalizeArg::Coordinate => Self::Coordinate,
+            NormalizeArg::Tip => Self::Tip,
+            NormalizeArg::Max => Self::Max,
+            NormalizeArg::Mass => Self::Mass,
+        }
     }
 }
 

@@ -392,9 +392,6 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
     }
 }
 
-/// The scaling of every shape, as written into the JSON.
-pub const SHAPE_NORMALISATION: &str = "eigenvector q scaled so that its largest component is real and 1 (1 rad for a rigid rotation, 1 m for a cantilever-mode amplitude); each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]";
-
 /// Columns as one JSON object, in output order (serde_json's map sorts).
 struct Ordered<'a>(&'a [Column]);
 
@@ -443,6 +440,8 @@ struct ShapeOut<'a> {
     parameters: BTreeMap<&'a str, Param>,
     mode: ShapeMode<'a>,
     normalisation: &'static str,
+    /// conj(q)ᵀ A q of the mode as scaled.
+    modal_mass: f64,
     /// `re-im` or `amp-phase`.
     form: &'static str,
     /// Unit of each column (the names carry it as a suffix too).
@@ -458,6 +457,8 @@ pub struct ShapeView<'a> {
     pub mode: &'a Mode,
     pub blade: &'a str,
     pub form: ShapeForm,
+    pub normalize: auxblade::modal::shapes::Normalize,
+    pub modal_mass: f64,
 }
 
 /// Render a mode shape. CSV and JSON share [`Shape::columns`]' names
@@ -482,7 +483,8 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                     kind: m.kind.name(),
                     stable: m.stable,
                 },
-                normalisation: SHAPE_NORMALISATION,
+                normalisation: view.normalize.describe(),
+                modal_mass: view.modal_mass,
                 form: match view.form {
                     ShapeForm::ReIm => "re-im",
                     ShapeForm::AmpPhase => "amp-phase",

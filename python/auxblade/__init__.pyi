@@ -115,10 +115,12 @@ class Model:
         points: int = ...,
         coordinates: Union[None, int, str] = ...,
         tol: Optional[float] = ...,
+        normalize: str = ...,
         **params: float,
     ) -> Dict[str, Any]:
-        """x and the complex v, w, phi, M_eta, M_zeta, M_x of mode ``mode`` (from 1), and warnings;
-        51 points by default; ``coordinates`` per series or ``"auto"`` (modes 1 to ``mode`` within ``tol``)."""
+        """x and the complex v, w, phi, M_eta, M_zeta, M_x, dv_dx, dw_dx, d2v_dx2, d2w_dx2, dphi_dx of mode ``mode``
+        (from 1), ``modal_mass`` and warnings; 51 points by default; ``coordinates`` per series or ``"auto"`` (modes 1 to
+        ``mode`` within ``tol``); ``normalize`` ``"coordinate"``, ``"tip"``, ``"max"`` or ``"mass"``."""
     def elastodyn(
         self,
         coordinates: Union[None, int, str] = ...,

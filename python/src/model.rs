@@ -218,7 +218,8 @@ impl Model {
     /// x and the complex fields v, w, phi, M_eta, M_zeta, M_x, and
     /// `warnings`. `coordinates` (per series, or `"auto"`: grow the series
     /// until modes 1 to `mode` meet `tol`) as `auxblade shapes` takes them.
-    #[pyo3(signature = (mode, points=modal::shapes::DEFAULT_POINTS, coordinates=None, tol=None, **params))]
+    #[pyo3(signature = (mode, points=modal::shapes::DEFAULT_POINTS, coordinates=None, tol=None, normalize="coordinate", **params))]
+    #[allow(clippy::too_many_arguments)]
     fn shapes<'py>(
         &self,
         py: Python<'py>,
@@ -226,8 +227,22 @@ impl Model {
         points: usize,
         coordinates: Option<&Bound<'py, PyAny>>,
         tol: Option<f64>,
+        normalize: &str,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        let how = match normalize {
+            "coordinate" => modal::shapes::Normalize::Coordinate,
+            "tip" => modal::shapes::Normalize::Tip,
+            "max" => modal::shapes::Normalize::Max,
+            "mass" => modal::shapes::Normalize::Mass,
+            other => {
+                return Err(plain_error(
+                    py,
+                    &self.study.set.name,
+                    format!("normalize = {other:?}: expected \"coordinate\", \"tip\", \"max\" or \"mass\""),
+                ))
+            }
+        };
         if !(2..=modal::shapes::MAX_POINTS).contains(&points) {
             let max = modal::shapes::MAX_POINTS;
             return Err(plain_error(py, &self.study.set.name, format!("points = {points}: from 2 to {max}")));
@@ -249,8 +264,9 @@ impl Model {
             let e = Error::from(RequestProblem::NoSuchMode { given: mode, listed: listed.len() });
             return Err(plain_error(py, &self.study.set.name, e.to_string()));
         };
-        let shape = py.detach(|| modal::shapes::shape(&study.model, md, points));
+        let (shape, c) = py.detach(|| modal::shapes::normalize(&study.model, md, modal::shapes::shape(&study.model, md, points), how));
         let d = PyDict::new(py);
+        d.set_item("modal_mass", modal::shapes::modal_mass(&study.model, &md.q) * c.norm_sqr())?;
         d.set_item("x", PyArray1::from_slice(py, &shape.x))?;
         for (name, _, vals) in shape.named_fields() {
             d.set_item(name, PyArray1::from_slice(py, vals))?;

@@ -96,3 +96,15 @@ def test_elastodyn_is_the_clis(cli):
     # At rest the shapes change (no centrifugal stiffening).
     rest = m.elastodyn(rotor_speed_rpm=0.0)
     assert rest["shapes"][0]["coefficients"] != e["shapes"][0]["coefficients"]
+
+
+def test_shapes_normalize_and_modal_mass_are_the_clis(cli):
+    m = auxblade.Model(blade="examples/blades/paper_0rpm.toml", aux=aux("cantilever.aux"))
+    s = m.shapes(1, normalize="tip")
+    out = json.loads(cli("shapes", "--blade", "examples/blades/paper_0rpm.toml", "--aux", "examples/constraints/cantilever.aux", "--mode", "1", "--normalize", "tip", "--format", "json"))
+    assert s["w"].real.tolist() == out["columns"]["w_re_m"]
+    assert s["d2w_dx2"].real.tolist() == out["columns"]["d2w_dx2_re_1_per_m"]
+    assert s["modal_mass"] == out["modal_mass"]
+    assert abs(s["w"][-1] - 1.0) < 1e-14
+    with pytest.raises(auxblade.InputError, match="normalize"):
+        m.shapes(1, normalize="bogus")

@@ -20,6 +20,12 @@
 //! and N m (moments) for the mode so scaled: the largest generalized coordinate
 //! is 1 rad for a rigid rotation or 1 m for a cantilever-mode amplitude.
 //!
+//! [`normalize`] rescales a shape ([`Normalize`]: the dominant family's tip
+//! or largest displacement 1, or unit modal mass conj(q)ᵀ A q,
+//! [`modal_mass`]). Besides v, w, φ and the moments, a shape has the slopes
+//! v′, w′, curvatures v″, w″ and twist rate φ′, from the same rows (Eq. 9)
+//! at derivative orders 1 and 2.
+//!
 //! [`Shape::columns`] is the one list of column names and units; the CLI's CSV
 //! header and JSON keys both come from it.
 
@@ -29,7 +35,8 @@ use crate::model::recovery::Resultant;
 use crate::model::structural::StructuralModel;
 use faer::c64;
 
-/// Complex values of the six fields at each station.
+/// Complex values of the fields at each station: displacements,
+/// resultants, slopes and curvatures.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Fields {
     pub v: Vec<c64>,
@@ -38,6 +45,26 @@ pub struct Fields {
     pub m_eta: Vec<c64>,
     pub m_zeta: Vec<c64>,
     pub m_x: Vec<c64>,
+    /// v′, w′ (rad), v″, w″ (1/m), φ′ (rad/m).
+    pub dv_dx: Vec<c64>,
+    pub dw_dx: Vec<c64>,
+    pub d2v_dx2: Vec<c64>,
+    pub d2w_dx2: Vec<c64>,
+    pub dphi_dx: Vec<c64>,
+}
+
+/// How a shape is scaled (`--normalize`): the eigenvector's own rule (the
+/// largest generalized coordinate real and 1), the dominant family's
+/// displacement at the tip 1, its largest displacement along the span 1,
+/// or the modal mass q̄ᵀ A q 1 (kg for a displacement, kg m² for a
+/// rotation, in q's units).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Normalize {
+    #[default]
+    Coordinate,
+    Tip,
+    Max,
+    Mass,
 }
 
 /// Shape of one mode at evenly spaced stations from root to tip.
@@ -70,8 +97,8 @@ pub struct Column {
 }
 
 impl Shape {
-    /// The six fields with their output names and units, in output order.
-    pub fn named_fields(&self) -> [(&'static str, &'static str, &[c64]); 6] {
+    /// The fields with their output names and units, in output order.
+    pub fn named_fields(&self) -> [(&'static str, &'static str, &[c64]); 11] {
         let f = &self.fields;
         [
             ("v", "m", &f.v),
@@ -80,7 +107,33 @@ impl Shape {
             ("M_eta", "N_m", &f.m_eta),
             ("M_zeta", "N_m", &f.m_zeta),
             ("M_x", "N_m", &f.m_x),
+            ("dv_dx", "rad", &f.dv_dx),
+            ("dw_dx", "rad", &f.dw_dx),
+            ("d2v_dx2", "1_per_m", &f.d2v_dx2),
+            ("d2w_dx2", "1_per_m", &f.d2w_dx2),
+            ("dphi_dx", "rad_per_m", &f.dphi_dx),
         ]
+    }
+
+    /// Every field times `c`.
+    fn scaled(mut self, c: c64) -> Shape {
+        let f = &mut self.fields;
+        for v in [
+            &mut f.v,
+            &mut f.w,
+            &mut f.phi,
+            &mut f.m_eta,
+            &mut f.m_zeta,
+            &mut f.m_x,
+            &mut f.dv_dx,
+            &mut f.dw_dx,
+            &mut f.d2v_dx2,
+            &mut f.d2w_dx2,
+            &mut f.dphi_dx,
+        ] {
+            v.iter_mut().for_each(|z| *z *= c);
+        }
+        self
     }
 
     /// `x_m`, then two columns per field in `form`. The names are those of the
@@ -167,8 +220,68 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
             model.resultant_row(r, x, &mut row);
             out.push(dot(&row));
         }
+        for (field, k, out) in [
+            (Field::V, 1, &mut f.dv_dx),
+            (Field::W, 1, &mut f.dw_dx),
+            (Field::V, 2, &mut f.d2v_dx2),
+            (Field::W, 2, &mut f.d2w_dx2),
+            (Field::Phi, 1, &mut f.dphi_dx),
+        ] {
+            model.basis.field_row_sided(field, k, x, side, &mut row).expect("orders 1 and 2 exist");
+            out.push(dot(&row));
+        }
     }
     s
+}
+
+/// The modal mass q̄ᵀ A q of `q` (real for a real mode; the Hermitian
+/// form, so positive, for a complex one).
+pub fn modal_mass(model: &StructuralModel, q: &[c64]) -> f64 {
+    let n = model.n();
+    let mut m = 0.0;
+    for j in 0..n {
+        for i in 0..n {
+            m += model.a[(i, j)] * (q[i].conj() * q[j]).re;
+        }
+    }
+    m
+}
+
+impl Normalize {
+    /// What the scaling is, in words (the JSON's `normalisation`).
+    pub fn describe(self) -> &'static str {
+        match self {
+            Normalize::Coordinate => "eigenvector q scaled so that its largest component is real and 1 (1 rad for a rigid rotation, 1 m for a cantilever-mode amplitude); each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]",
+            Normalize::Tip => "scaled so that the dominant family's displacement at the tip (v or w in m, phi in rad) is real and 1; each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]",
+            Normalize::Max => "scaled so that the dominant family's largest displacement along the span (v or w in m, phi in rad) is real and 1; each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]",
+            Normalize::Mass => "scaled so that the modal mass conj(q)ᵀ A q is 1; each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]",
+        }
+    }
+}
+
+/// `shape` of `mode` scaled as `how` asks (see [`Normalize`]), and the
+/// factor it was multiplied by.
+pub fn normalize(model: &StructuralModel, mode: &Mode, shape: Shape, how: Normalize) -> (Shape, c64) {
+    let field = match mode.dominant.family {
+        crate::model::dofs::Family::Lag => &shape.fields.v,
+        crate::model::dofs::Family::Flap => &shape.fields.w,
+        _ => &shape.fields.phi,
+    };
+    let c = match how {
+        Normalize::Coordinate => c64::new(1.0, 0.0),
+        Normalize::Tip => field.last().copied().filter(|z| z.norm() > 0.0).map_or(c64::new(1.0, 0.0), |z| c64::new(1.0, 0.0) / z),
+        Normalize::Max => field
+            .iter()
+            .copied()
+            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
+            .filter(|z| z.norm() > 0.0)
+            .map_or(c64::new(1.0, 0.0), |z| c64::new(1.0, 0.0) / z),
+        Normalize::Mass => {
+            let m = modal_mass(model, &mode.q);
+            c64::new(if m > 0.0 { 1.0 / m.sqrt() } else { 1.0 }, 0.0)
+        }
+    };
+    (shape.scaled(c), c)
 }
 
 /// What one joint carries in a mode: its jump, and the internal

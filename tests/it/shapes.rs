@@ -122,3 +122,53 @@ fn undamped_shapes_are_real_and_both_forms_describe_the_same_field() {
         }
     }
 }
+
+/// The uniform clamped–free beam's mode n (from 1) over its tip value and
+/// its first two derivatives (per m), in closed form.
+fn cantilever_mode(n: usize, l: f64, x: f64) -> [f64; 3] {
+    let z: f64 = [1.875104068711961, 4.694091132974175][n - 1];
+    let s = (z.cosh() + z.cos()) / (z.sinh() + z.sin());
+    let b = z / l;
+    let f = |t: f64| {
+        [
+            (b * t).cosh() - (b * t).cos() - s * ((b * t).sinh() - (b * t).sin()),
+            b * ((b * t).sinh() + (b * t).sin() - s * ((b * t).cosh() - (b * t).cos())),
+            b * b * ((b * t).cosh() + (b * t).cos() - s * ((b * t).sinh() + (b * t).sin())),
+        ]
+    };
+    let (v, tip) = (f(x), f(l)[0]);
+    v.map(|y| y / tip)
+}
+
+#[test]
+fn normalised_shapes_slopes_curvatures_and_modal_mass_of_the_exact_cantilever() {
+    use auxblade::modal::shapes::{modal_mass, normalize, Normalize};
+    // The paper's uniform blade at rest, clamped: its flap modes are the
+    // uniform beam's, whose tip-normalised modal mass is m L / 4 for every
+    // mode (∫ F² = L/4 when F(L) = 1).
+    let blade = Blade::paper_sample().with_rpm(0.0).with_coordinates(Coordinates::uniform(14));
+    let m = model(&blade);
+    let sol = solve(&m, &text("examples/constraints/cantilever.aux"), &[]);
+    let (mass, l) = (14.341, blade.length);
+    for n in [1, 2] {
+        let mode = sol.modes.iter().filter(|x| x.kind == Kind::Blade && x.dominant == Family::Flap).nth(n - 1).unwrap();
+        let (s, c) = normalize(&m, mode, shape(&m, mode, 41), Normalize::Tip);
+        assert!((s.fields.w.last().unwrap() - c64::new(1.0, 0.0)).norm() < 1e-14);
+        assert_rel(&format!("flap {n} modal mass at unit tip"), &[modal_mass(&m, &mode.q) * c.norm_sqr()], &[mass * l / 4.0], 1e-8);
+        let ei = 8.3225e4;
+        for (i, &x) in s.x.iter().enumerate() {
+            let [w, w1, w2] = cantilever_mode(n, l, x);
+            assert!((s.fields.w[i].re - w).abs() < 1e-8, "w at {x}");
+            assert!((s.fields.dw_dx[i].re - w1).abs() < 1e-7 / l, "w' at {x}: {} vs {w1}", s.fields.dw_dx[i].re);
+            assert!((s.fields.d2w_dx2[i].re - w2).abs() < 2e-5 / (l * l), "w'' at {x}: {} vs {w2}", s.fields.d2w_dx2[i].re);
+            // M_eta = −EI w″ (right-hand moments), through the recovery of
+            // Eq. 14: the curvature column and the moment column agree.
+            assert!((s.fields.m_eta[i].re + ei * s.fields.d2w_dx2[i].re).abs() < 1e-6 * ei * w2.abs().max(1.0 / (l * l)), "M_eta at {x}");
+        }
+        let (mx, _) = normalize(&m, mode, shape(&m, mode, 41), Normalize::Max);
+        assert!((mx.fields.w.iter().map(|z| z.norm()).fold(0.0, f64::max) - 1.0).abs() < 1e-14);
+        let (ms, c) = normalize(&m, mode, shape(&m, mode, 41), Normalize::Mass);
+        assert!((modal_mass(&m, &mode.q) * c.norm_sqr() - 1.0).abs() < 1e-12);
+        assert_rel("mass-normalised tip", &[ms.fields.w.last().unwrap().norm()], &[(4.0 / (mass * l)).sqrt()], 1e-8);
+    }
+}

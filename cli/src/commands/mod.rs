@@ -35,8 +35,8 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Merge { files, out } => merge::run(&files, out.as_deref()),
         Command::Paper { out } => crate::paper::paper(&out),
         Command::Init { dir } => init::run(&dir),
-        Command::Shapes { problem, mode, points, format, complex, plot, coordinates, tol } => {
-            shapes::run(&problem, mode, points, format, complex.into(), plot.as_deref(), (coordinates, tol))
+        Command::Shapes { problem, mode, points, format, complex, normalize, plot, coordinates, tol } => {
+            shapes::run(&problem, mode, points, format, (complex.into(), normalize.into()), plot.as_deref(), (coordinates, tol))
         }
         Command::Simulate {
             problem,

@@ -18,7 +18,7 @@ pub fn run(
     k: usize,
     points: usize,
     format: Format,
-    form: modal::shapes::ShapeForm,
+    (form, normalize): (modal::shapes::ShapeForm, modal::shapes::Normalize),
     plot: Option<&Path>,
     (coordinates, tol): (Option<CoordinatesArg>, Option<f64>),
 ) -> Result<String, CliError> {
@@ -44,11 +44,12 @@ pub fn run(
     let Some(mode) = k.checked_sub(1).and_then(|i| listed.get(i)) else {
         return Err(render(RequestProblem::NoSuchMode { given: k, listed: listed.len() }.into()));
     };
-    let shape = modal::shapes::shape(&p.model, mode, points);
+    let (shape, c) = modal::shapes::normalize(&p.model, mode, modal::shapes::shape(&p.model, mode, points), normalize);
+    let modal_mass = modal::shapes::modal_mass(&p.model, &mode.q) * c.norm_sqr();
     if let Some(path) = plot {
         inputs.check(path)?;
         crate::plot::shape_plot(path, &shape, k, mode, form, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
     }
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
-    crate::formats::shape(&p, &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form }, format)
+    crate::formats::shape(&p, &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form, normalize, modal_mass }, format)
 }

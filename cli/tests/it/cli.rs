@@ -268,7 +268,9 @@ fn shapes_csv_and_plot() {
     let lines: Vec<&str> = out.lines().collect();
     assert_eq!(
         lines[0],
-        "x_m,v_re_m,v_im_m,w_re_m,w_im_m,phi_re_rad,phi_im_rad,M_eta_re_N_m,M_eta_im_N_m,M_zeta_re_N_m,M_zeta_im_N_m,M_x_re_N_m,M_x_im_N_m"
+        "x_m,v_re_m,v_im_m,w_re_m,w_im_m,phi_re_rad,phi_im_rad,M_eta_re_N_m,M_eta_im_N_m,M_zeta_re_N_m,M_zeta_im_N_m,M_x_re_N_m,M_x_im_N_m,\
+         dv_dx_re_rad,dv_dx_im_rad,dw_dx_re_rad,dw_dx_im_rad,d2v_dx2_re_1_per_m,d2v_dx2_im_1_per_m,d2w_dx2_re_1_per_m,d2w_dx2_im_1_per_m,\
+         dphi_dx_re_rad_per_m,dphi_dx_im_rad_per_m"
     );
     assert_eq!(lines.len(), 12);
     let text = std::fs::read_to_string(&svg).unwrap();
@@ -1512,4 +1514,36 @@ fn elastodyn_checks_and_patches_a_deck() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains(&format!("{b}:79: `BldEdgSh(7)`")), "{err}");
     assert_eq!(std::fs::read(&blade).unwrap(), broken);
+}
+
+#[test]
+fn shapes_normalize_and_report_the_modal_mass() {
+    // The paper's blade at rest, clamped: flap mode 1 at unit tip has the
+    // uniform beam's modal mass m L / 4.
+    let base = [
+        "shapes",
+        "--blade",
+        "examples/blades/paper_0rpm.toml",
+        "--aux",
+        "examples/constraints/cantilever.aux",
+        "--mode",
+        "1",
+        "--format",
+        "json",
+    ];
+    let get = |how: &str| -> serde_json::Value {
+        let (code, out, err) = run(&[&base[..], &["--normalize", how]].concat());
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str(&out).unwrap()
+    };
+    let tip = get("tip");
+    assert_eq!(tip["mode"]["dominant"], "flap");
+    let w = tip["columns"]["w_re_m"].as_array().unwrap();
+    assert!((w.last().unwrap().as_f64().unwrap() - 1.0).abs() < 1e-14, "{w:?}");
+    let mm = tip["modal_mass"].as_f64().unwrap();
+    assert!((mm / (14.341 * 7.4676 / 4.0) - 1.0).abs() < 1e-6, "{mm}");
+    assert!(tip["normalisation"].as_str().unwrap().contains("at the tip"));
+    assert!((get("mass")["modal_mass"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    let (code, _, err) = run(&[&base[..], &["--normalize", "bogus"]].concat());
+    assert_eq!(code, 1, "{err}");
 }

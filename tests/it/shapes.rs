@@ -104,11 +104,21 @@ fn undamped_shapes_are_real_and_both_forms_describe_the_same_field() {
             "M_zeta_re_N_m",
             "M_zeta_im_N_m",
             "M_x_re_N_m",
-            "M_x_im_N_m"
+            "M_x_im_N_m",
+            "dv_dx_re_rad",
+            "dv_dx_im_rad",
+            "dw_dx_re_rad",
+            "dw_dx_im_rad",
+            "d2v_dx2_re_1_per_m",
+            "d2v_dx2_im_1_per_m",
+            "d2w_dx2_re_1_per_m",
+            "d2w_dx2_im_1_per_m",
+            "dphi_dx_re_rad_per_m",
+            "dphi_dx_im_rad_per_m"
         ]
     );
     assert_eq!(ap[2].name, "v_phase_deg");
-    for k in 0..6 {
+    for k in 0..11 {
         // Phases of values below 1e-12 of the field's largest are written as 0.
         let floor = 1e-12 * ap[1 + 2 * k].values.iter().copied().fold(0.0, f64::max);
         for i in 0..sh.x.len() {

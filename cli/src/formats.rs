@@ -442,12 +442,28 @@ struct ShapeOut<'a> {
     normalisation: &'static str,
     /// conj(q)ᵀ A q of the mode as scaled.
     modal_mass: f64,
+    /// Participation factors and effective masses per family (lag, flap,
+    /// torsion) of the mode as scaled.
+    participation: ParticipationOut,
     /// `re-im` or `amp-phase`.
     form: &'static str,
     /// Unit of each column (the names carry it as a suffix too).
     units: OrderedUnits<'a>,
     /// The columns, named as in the CSV header.
     columns: Ordered<'a>,
+}
+
+#[derive(Serialize)]
+struct ParticipationOut {
+    factor: Fractions,
+    effective_mass: Fractions,
+    units: ParticipationUnits,
+}
+
+#[derive(Serialize)]
+struct ParticipationUnits {
+    factor: &'static str,
+    effective_mass: &'static str,
 }
 
 /// What `shapes` writes: mode `k` of `p` sampled along the span.
@@ -459,6 +475,7 @@ pub struct ShapeView<'a> {
     pub form: ShapeForm,
     pub normalize: auxblade::modal::shapes::Normalize,
     pub modal_mass: f64,
+    pub participation: auxblade::modal::shapes::Participation,
 }
 
 /// Render a mode shape. CSV and JSON share [`Shape::columns`]' names
@@ -485,6 +502,17 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                 },
                 normalisation: view.normalize.describe(),
                 modal_mass: view.modal_mass,
+                participation: {
+                    let (f, e) = (view.participation.factor, view.participation.effective_mass);
+                    ParticipationOut {
+                        factor: Fractions { lag: f[0], flap: f[1], torsion: f[2], axial: None },
+                        effective_mass: Fractions { lag: e[0], flap: e[1], torsion: e[2], axial: None },
+                        units: ParticipationUnits {
+                            factor: "L/m of the mode as scaled (L = ∫ m u dx, m the modal mass)",
+                            effective_mass: "kg for lag and flap, kg m^2 for torsion",
+                        },
+                    }
+                },
                 form: match view.form {
                     ShapeForm::ReIm => "re-im",
                     ShapeForm::AmpPhase => "amp-phase",

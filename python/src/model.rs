@@ -267,6 +267,10 @@ impl Model {
         let (shape, c) = py.detach(|| modal::shapes::normalize(&study.model, md, modal::shapes::shape(&study.model, md, points), how));
         let d = PyDict::new(py);
         d.set_item("modal_mass", modal::shapes::modal_mass(&study.model, &md.q) * c.norm_sqr())?;
+        let scaled: Vec<_> = md.q.iter().map(|z| z * c).collect();
+        let part = modal::shapes::participation(&study.model, &scaled);
+        d.set_item("participation_factor", part.factor.to_vec())?;
+        d.set_item("effective_mass", part.effective_mass.to_vec())?;
         d.set_item("x", PyArray1::from_slice(py, &shape.x))?;
         for (name, _, vals) in shape.named_fields() {
             d.set_item(name, PyArray1::from_slice(py, vals))?;

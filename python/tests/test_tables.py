@@ -105,6 +105,8 @@ def test_shapes_normalize_and_modal_mass_are_the_clis(cli):
     assert s["w"].real.tolist() == out["columns"]["w_re_m"]
     assert s["d2w_dx2"].real.tolist() == out["columns"]["d2w_dx2_re_1_per_m"]
     assert s["modal_mass"] == out["modal_mass"]
+    assert s["effective_mass"][1] == out["participation"]["effective_mass"]["flap"]
+    assert s["participation_factor"][1] == out["participation"]["factor"]["flap"]
     assert abs(s["w"][-1] - 1.0) < 1e-14
     with pytest.raises(auxblade.InputError, match="normalize"):
         m.shapes(1, normalize="bogus")

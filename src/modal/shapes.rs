@@ -22,7 +22,8 @@
 //!
 //! [`normalize`] rescales a shape ([`Normalize`]: the dominant family's tip
 //! or largest displacement 1, or unit modal mass conj(q)ᵀ A q,
-//! [`modal_mass`]). Besides v, w, φ and the moments, a shape has the slopes
+//! [`modal_mass`]), and [`participation`] gives each family's participation
+//! factor and effective mass. Besides v, w, φ and the moments, a shape has the slopes
 //! v′, w′, curvatures v″, w″ and twist rate φ′, from the same rows (Eq. 9)
 //! at derivative orders 1 and 2.
 //!
@@ -257,6 +258,57 @@ impl Normalize {
             Normalize::Mass => "scaled so that the modal mass conj(q)ᵀ A q is 1; each field u(x) is complex and the blade moves as Re[u(x) e^(s t)]",
         }
     }
+}
+
+/// A mode's participation in rigid motion of the root, per family: the
+/// factor `Γ_f = L_f / m` and the effective mass `L_f² / m`, with the modal
+/// mass m = conj(q)ᵀ A q and
+///
+/// ```text
+/// L_v = ∫ m v dx + M v(L),   L_w = ∫ m w dx + M w(L),   L_φ = ∫ (I_c + I_f) φ dx + I_p φ(L)
+/// ```
+///
+/// (M the tip mass, I_p its pitch inertia): the load a unit acceleration
+/// of the root in v or w, or about x, puts into the mode. The effective
+/// masses of all modes of a cantilever sum to the blade's mass (its
+/// torsional inertia for φ); the factors scale with the mode, the
+/// effective masses do not.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Participation {
+    /// Γ for lag (v), flap (w) and torsion (φ).
+    pub factor: [f64; 3],
+    /// L²/m for lag (kg), flap (kg) and torsion (kg m²).
+    pub effective_mass: [f64; 3],
+}
+
+/// The [`Participation`] of the mode with eigenvector `q` as scaled (the
+/// factor's real part: the in-phase share of a damped mode).
+pub fn participation(model: &StructuralModel, q: &[c64]) -> Participation {
+    let blade = model.blade();
+    let n = model.n();
+    let mut row = vec![0.0; n];
+    let dot = |row: &[f64]| -> c64 { row.iter().zip(q).fold(c64::new(0.0, 0.0), |acc, (r, q)| acc + *q * *r) };
+    let mut l = [c64::new(0.0, 0.0); 3];
+    for (x, w) in crate::model::quadrature::blade_quadrature(blade, model.quadrature_order) {
+        let p = blade.props_at(x);
+        for (k, (f, density)) in
+            [(Field::V, p.mass), (Field::W, p.mass), (Field::Phi, p.chordwise_inertia + p.flapwise_inertia)].into_iter().enumerate()
+        {
+            if model.basis.field_row(f, 0, x, &mut row).is_ok() {
+                l[k] += dot(&row) * (w * density);
+            }
+        }
+    }
+    let tip = blade.tip_mass;
+    for (k, (f, m)) in [(Field::V, tip.mass), (Field::W, tip.mass), (Field::Phi, tip.pitch_inertia)].into_iter().enumerate() {
+        if m != 0.0 && model.basis.field_row(f, 0, blade.length, &mut row).is_ok() {
+            l[k] += dot(&row) * m;
+        }
+    }
+    let mm = modal_mass(model, q);
+    let factor = l.map(|z| if mm > 0.0 { z.re / mm } else { 0.0 });
+    let effective_mass = l.map(|z| if mm > 0.0 { z.norm_sqr() / mm } else { 0.0 });
+    Participation { factor, effective_mass }
 }
 
 /// `shape` of `mode` scaled as `how` asks (see [`Normalize`]), and the

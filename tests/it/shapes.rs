@@ -177,6 +177,28 @@ fn normalised_shapes_slopes_curvatures_and_modal_mass_of_the_exact_cantilever() 
         }
         let (mx, _) = normalize(&m, mode, shape(&m, mode, 41), Normalize::Max);
         assert!((mx.fields.w.iter().map(|z| z.norm()).fold(0.0, f64::max) - 1.0).abs() < 1e-14);
+        // The effective mass (∫ m φ)² / ∫ m φ² of the closed-form mode, by
+        // Simpson's rule on 2000 intervals: 61.3 % and 18.8 % of the mass.
+        let k = 2000;
+        let (mut lsum, mut msum) = (0.0, 0.0);
+        for i in 0..=k {
+            let x = l * i as f64 / k as f64;
+            let wgt = if i == 0 || i == k {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            } * l
+                / (3.0 * k as f64);
+            let phi = cantilever_mode(n, l, x)[0];
+            lsum += wgt * mass * phi;
+            msum += wgt * mass * phi * phi;
+        }
+        let p = auxblade::modal::shapes::participation(&m, &mode.q);
+        assert_rel(&format!("flap {n} effective mass"), &[p.effective_mass[1]], &[lsum * lsum / msum], 1e-7);
+        assert!(p.effective_mass[0] < 1e-20 && p.effective_mass[2] < 1e-20, "{p:?}");
+        eprintln!("flap {n}: effective mass {:.4} of the blade's", p.effective_mass[1] / (mass * l));
         let (ms, c) = normalize(&m, mode, shape(&m, mode, 41), Normalize::Mass);
         assert!((modal_mass(&m, &mode.q) * c.norm_sqr() - 1.0).abs() < 1e-12);
         assert_rel("mass-normalised tip", &[ms.fields.w.last().unwrap().norm()], &[(4.0 / (mass * l)).sqrt()], 1e-8);

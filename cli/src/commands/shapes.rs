@@ -46,10 +46,16 @@ pub fn run(
     };
     let (shape, c) = modal::shapes::normalize(&p.model, mode, modal::shapes::shape(&p.model, mode, points), normalize);
     let modal_mass = modal::shapes::modal_mass(&p.model, &mode.q) * c.norm_sqr();
+    let scaled: Vec<_> = mode.q.iter().map(|z| z * c).collect();
+    let participation = modal::shapes::participation(&p.model, &scaled);
     if let Some(path) = plot {
         inputs.check(path)?;
         crate::plot::shape_plot(path, &shape, k, mode, form, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
     }
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
-    crate::formats::shape(&p, &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form, normalize, modal_mass }, format)
+    crate::formats::shape(
+        &p,
+        &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form, normalize, modal_mass, participation },
+        format,
+    )
 }

@@ -1544,6 +1544,13 @@ fn shapes_normalize_and_report_the_modal_mass() {
     assert!((mm / (14.341 * 7.4676 / 4.0) - 1.0).abs() < 1e-6, "{mm}");
     assert!(tip["normalisation"].as_str().unwrap().contains("at the tip"));
     assert!((get("mass")["modal_mass"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    // The first cantilever mode carries 61.31 % of the mass (the uniform
+    // beam's textbook figure), whatever the scaling.
+    let total = 14.341 * 7.4676;
+    for t in [&tip, &get("mass")] {
+        let e = t["participation"]["effective_mass"]["flap"].as_f64().unwrap();
+        assert!((e / total - 0.6131).abs() < 1e-4, "{e}");
+    }
     let (code, _, err) = run(&[&base[..], &["--normalize", "bogus"]].concat());
     assert_eq!(code, 1, "{err}");
 }

@@ -155,7 +155,12 @@ impl Study {
     /// The same problem with other coordinate counts: A, B, C and the rows
     /// rebuilt (Eqs. 1, 2), the parameters and rotor speed kept.
     pub fn with_coordinates(&self, c: Coordinates) -> Result<Study, StudyError> {
-        let blade = self.blade.with_coordinates(c);
+        self.with_blade(self.blade.with_coordinates(c))
+    }
+
+    /// The same conditions, parameters and rotor speed on another blade:
+    /// A, B, C and the rows rebuilt (Eqs. 1, 2).
+    pub fn with_blade(&self, blade: Blade) -> Result<Study, StudyError> {
         let model = assemble::jointed(&StructuralModel::new(&blade), &self.set, &self.params)?.into_owned();
         let system = assemble(&model, self.system.omega, &self.set, &self.params)?;
         Ok(Study { blade, model, set: self.set.clone(), params: self.params.clone(), system, options: self.options })

@@ -74,12 +74,18 @@ impl PolyFit {
         let mut coefficients = [c[0], c[1], c[2], c[3], 0.0];
         coefficients[4] = 1.0 - c.iter().sum::<f64>();
         let fit = PolyFit { coefficients, rms: 0.0, condition: if smin > 0.0 { smax / smin } else { f64::INFINITY } };
+        Ok(PolyFit { rms: fit.rms_of(samples, tip), ..fit })
+    }
+
+    /// The weighted RMS of p − y/tip over samples `(ξ, y, weight)`: the
+    /// fit's misfit, and a file's polynomial against a mode.
+    pub fn rms_of(&self, samples: &[(f64, f64, f64)], tip: f64) -> f64 {
         let (mut sq, mut wsum) = (0.0, 0.0);
         for &(x, y, w) in samples {
-            sq += w * (fit.value(x) - y / tip).powi(2);
+            sq += w * (self.value(x) - y / tip).powi(2);
             wsum += w;
         }
-        Ok(PolyFit { rms: (sq / wsum).sqrt(), ..fit })
+        (sq / wsum).sqrt()
     }
 
     /// p(ξ).

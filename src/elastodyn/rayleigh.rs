@@ -9,7 +9,7 @@
 //! EI the flap or lag stiffness, T̂(x) = ∫ₓᴸ m (e + ξ) dξ + M (e + L) the
 //! centrifugal tension per Ω² (M the tip mass), s = 1 for lag (the
 //! in-plane softening) and 0 for flap. Gauss–Legendre of 40 points on each
-//! station interval; T̂ by the same rule on every interval outboard. An
+//! station interval; T̂ by the same rule, each interval's integral once. An
 //! upper bound for the first mode of the family, and a check of any shape
 //! against the mode it stands for.
 
@@ -39,19 +39,25 @@ pub fn frequency(blade: &Blade, p: &PolyFit, direction: Direction) -> f64 {
             gx.iter().zip(&gw).map(move |(&t, &wt)| (a + 0.5 * (b - a) * (t + 1.0), 0.5 * (b - a) * wt))
         })
         .collect();
-    // T̂ at each node: the tip's pull plus ∫ₓᴸ m (e + ξ) dξ, by the same rule
-    // on [x, next breakpoint] and the whole intervals outboard.
-    let pull = |x0: f64| -> f64 {
-        let mut t = tip * (e + l);
-        let mut lo = x0;
-        for &hi in bp.iter().filter(|&&b| b > x0) {
-            for (&g, &wt) in gx.iter().zip(&gw) {
+    // T̂ at a node: the tip's pull, the whole intervals outboard (each
+    // integral once, summed from the tip) and the rest of its own
+    // interval, by the same rule.
+    let part = |lo: f64, hi: f64| -> f64 {
+        gx.iter()
+            .zip(&gw)
+            .map(|(&g, &wt)| {
                 let xi = lo + 0.5 * (hi - lo) * (g + 1.0);
-                t += 0.5 * (hi - lo) * wt * blade.props_at(xi).mass * (e + xi);
-            }
-            lo = hi;
-        }
-        t
+                0.5 * (hi - lo) * wt * blade.props_at(xi).mass * (e + xi)
+            })
+            .sum()
+    };
+    let mut tail = vec![tip * (e + l); bp.len()];
+    for i in (0..bp.len().saturating_sub(1)).rev() {
+        tail[i] = tail[i + 1] + part(bp[i], bp[i + 1]);
+    }
+    let pull = |x0: f64| -> f64 {
+        let i = bp.partition_point(|&b| b <= x0).min(bp.len() - 1);
+        tail[i] + part(x0, bp[i])
     };
     let soft = if direction == Direction::Lag { 1.0 } else { 0.0 };
     let (mut stiff, mut mass) = (0.0, tip * p.value(1.0).powi(2));

@@ -116,9 +116,7 @@ impl ElastoDynRequest {
                 }
             }
         }
-        let overrides: Vec<(String, f64)> = study.set.params.iter().zip(&study.params).map(|(p, &v)| (p.name.clone(), v)).collect();
-        let recipe = Study::new(blade, study.set.clone(), &overrides, study.options)
-            .map_err(|e| crate::front::problem::study_error(&study.set, e))?;
+        let recipe = study.with_blade(blade).map_err(|e| crate::front::problem::study_error(&study.set, e))?;
         let modes = ModesRequest { count: Some(MODES_SEARCHED), auto: self.auto, tol: self.tol, show_artefacts: false };
         let report = modes.run(recipe)?;
         notices.extend(report.notices);
@@ -177,17 +175,12 @@ impl ElastoDynReport {
             .filter_map(|d| {
                 let f = self.shapes.iter().find(|f| f.name == d.name)?;
                 let p = PolyFit { coefficients: d.coefficients, rms: 0.0, condition: 0.0 };
-                let (mut sq, mut wsum) = (0.0, 0.0);
-                for &(x, y, w) in &f.samples {
-                    sq += w * (p.value(x) - y).powi(2);
-                    wsum += w;
-                }
                 let direction = if f.family == Family::Flap { Direction::Flap } else { Direction::Lag };
                 Some(DeckCheck {
                     name: d.name,
                     coefficients: d.coefficients,
                     sum: d.coefficients.iter().sum(),
-                    rms: (sq / wsum).sqrt(),
+                    rms: p.rms_of(&f.samples, 1.0),
                     implied_hz: elastodyn::rayleigh::frequency(&self.study.blade, &p, direction) / (2.0 * std::f64::consts::PI),
                     frequency_hz: f.frequency_hz,
                     fit_rms: f.fit.rms,

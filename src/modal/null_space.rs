@@ -13,27 +13,31 @@ use crate::model::DofMap;
 use faer::linalg::solvers::{Solve, SolveLstsq};
 use faer::{c64, Mat, Side};
 
-/// The undamped case through the allocation-free kernel of [`crate::modal::undamped`].
-pub(crate) fn fast_undamped(sys: &System) -> Result<(Raw, f64), EigenError> {
+/// The undamped case through the allocation-free kernel of
+/// [`crate::modal::undamped`]: the roots, and per root the scale its
+/// resolution is judged against (that of its own uncoupled block,
+/// [`crate::modal::undamped::Workspace::resolution_scale_of`]).
+pub(crate) fn fast_undamped(sys: &System) -> Result<(Raw, Vec<f64>), EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::undamped::Workspace::new(n);
     let rm = sys.row_major();
     let mu = ws.solve(&rm.view(), true).map_err(|e| EigenError::from_kernel(e, nl))?.to_vec();
-    let mu_max = ws.scale();
     let mut out = Vec::new();
+    let mut scales = Vec::new();
     let mut q = vec![0.0; n];
     for (j, &m) in mu.iter().enumerate() {
         ws.vector(n, nl, j, &mut q);
         let forces: Vec<c64> = ws.forces(j).iter().map(|&f| c64::new(f, 0.0)).collect();
-        for s in roots_of(m, mu_max).into_iter().flatten() {
+        for s in roots_of(m, ws.scale_of(j)).into_iter().flatten() {
             let qc: Vec<c64> = q.iter().map(|&v| c64::new(v, 0.0)).collect();
             // λ, then the stiff springs' forces (see solve::residual).
             let mut l = multipliers_with(sys, s, &qc, &forces);
             l.extend_from_slice(&forces);
             out.push((s, qc, l));
+            scales.push(ws.resolution_scale_of(j));
         }
     }
-    Ok((out, ws.resolution_scale()))
+    Ok((out, scales))
 }
 
 /// Z, an orthonormal basis of the null space of R1 (N × (N − Nλ)): the

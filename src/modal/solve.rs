@@ -213,11 +213,13 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             e => e,
         })
     };
-    let mut kernel_scale = None;
+    // Per raw root, the scale the undamped kernel resolved it against
+    // (its block's, or the soft modes' with stiff springs split off).
+    let mut kernel_scale: Option<Vec<f64>> = None;
     let (raw, method) = match method {
         Method::NullSpace if opts.method == Method::Auto && undamped => {
-            let (raw, scale) = fast_undamped(sys).map_err(|e| named_mass_error(sys, dofs, e))?;
-            kernel_scale = Some(scale);
+            let (raw, scales) = fast_undamped(sys).map_err(|e| named_mass_error(sys, dofs, e))?;
+            kernel_scale = Some(scales);
             (raw, Method::NullSpace)
         }
         Method::NullSpace => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
@@ -245,11 +247,13 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         let roots: Vec<c64> = raw.iter().map(|r| r.0).collect();
         describe::artefact_flags(&roots, &perturbed_roots(sys, method)?)
     };
-    let mut modes: Vec<Mode> = raw
+    let scales = kernel_scale.clone().unwrap_or_else(|| vec![0.0; raw.len()]);
+    let (mut modes, scales): (Vec<Mode>, Vec<f64>) = raw
         .into_iter()
         .zip(artefact)
-        .filter(|((s, _, _), _)| s.im >= -1e-9 * s.norm().max(1e-300))
-        .filter_map(|((s, q, l), artefact)| {
+        .zip(scales)
+        .filter(|(((s, _, _), _), _)| s.im >= -1e-9 * s.norm().max(1e-300))
+        .filter_map(|(((s, q, l), artefact), scale)| {
             // Keep one of each conjugate pair: real ones and those with Im > 0.
             let is_real = describe::is_real(s);
             if !is_real && s.im < 0.0 {
@@ -260,22 +264,23 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             if artefact {
                 m.kind = Kind::Artefact;
             }
-            Some(m)
+            Some((m, scale))
         })
-        .collect();
+        .unzip();
     // Eigenvalues far below the largest blade root are not resolved: the
     // undamped paths snap |s|² ≤ 1e-12 max|s|² to 0, and the damped and
     // pencil paths leave rounding there (+4.4e-8 for the zero root of a
     // free damped root hinge, which would read as a divergence). Those are
     // read as s = 0 on every path, and judged alike below.
     let s_abs = |m: &Mode| m.eigenvalue[0].hypot(m.eigenvalue[1]);
-    // Judged against the soft modes when stiff springs were split off;
-    // otherwise against the largest root of the mode's own uncoupled block
-    // (the damped kernel solves each block on its own, so a block of soft
-    // modes keeps its digits beside a block of stiff ones: a twisted blade
-    // with placeholder torsion 1e7 rad/s up).
+    // Judged against the scale the undamped kernel resolved each root
+    // against (its uncoupled block's, the soft modes' when stiff springs
+    // were split off); otherwise against the largest root of the mode's
+    // own uncoupled block (the damped kernel solves each block on its own,
+    // so a block of soft modes keeps its digits beside a block of stiff
+    // ones: a twisted blade with placeholder torsion 1e7 rad/s up).
     let resolutions: Vec<f64> = match kernel_scale {
-        Some(k) => vec![1e-6 * k.sqrt(); modes.len()],
+        Some(_) => scales.iter().map(|k| 1e-6 * k.sqrt()).collect(),
         None => {
             block_maxima(&modes, sys.n(), |m| if m.kind == Kind::Blade { s_abs(m) } else { 0.0 }).into_iter().map(|x| 1e-6 * x).collect()
         }

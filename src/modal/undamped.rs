@@ -70,6 +70,9 @@ pub struct Workspace {
     /// the pairs they are sorted from.
     values: Vec<f64>,
     owner: Vec<(usize, usize)>,
+    /// Per block of the last blocked solve: its scale and resolution
+    /// scale ([`Self::scale_of`], [`Self::resolution_scale_of`]).
+    block_scales: Vec<(f64, f64)>,
     merged: Vec<(f64, (usize, usize))>,
     qb: Vec<f64>,
     /// The last stamp given to a solve (of a block or of the whole).
@@ -95,6 +98,7 @@ impl Workspace {
             sr1: vec![0.0; n * n],
             values: Vec::with_capacity(n),
             owner: Vec::with_capacity(n),
+            block_scales: Vec::with_capacity(n),
             merged: Vec::with_capacity(n),
             qb: vec![0.0; n],
             stamps: 0,
@@ -164,9 +168,6 @@ impl Workspace {
             };
             self.merged.extend(values.iter().enumerate().map(|(j, &v)| (v, (k, j))));
             block.gathered = Some(generation);
-            if block.graded.is_some() {
-                return false;
-            }
         }
         // Ascending; a stable sort keeps equal values in block order.
         self.merged.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -174,8 +175,59 @@ impl Workspace {
         self.values.extend(self.merged.iter().map(|p| p.0));
         self.owner.clear();
         self.owner.extend(self.merged.iter().map(|p| p.1));
+        // A wide spectrum, or a block that needed the graded solve, is
+        // solved whole by the graded solve (measured more accurate on the
+        // low modes: 5e-7 against 3.6e-4 on a flap hinge beside flap 1e9
+        // times stiffer, whose block forms K with the stiff rows' rounding),
+        // unless the whole spectrum is wider than its inverse resolves
+        // ([`WHOLE_SPREAD_MAX`]). Each block is then resolved against its own
+        // scale ([`Self::scale_of`]): a block of soft modes keeps its digits
+        // beside a block of stiff ones (a tower's bending beside placeholder
+        // torsion 1e8 times faster).
         let (lo, hi) = (self.values.first().copied().unwrap_or(0.0), self.values.last().copied().unwrap_or(0.0));
-        !(lo > 0.0 && hi > GRADED_SPREAD * lo)
+        let graded = self.blocks[..nb].iter().any(|b| b.graded.is_some());
+        let wide = lo > 0.0 && hi > GRADED_SPREAD * lo;
+        // The spread of the resolved values: a root below 1e-12 of its own
+        // block's largest (a free hinge at rest) widens no spectrum.
+        // (`block_scales` holds each block's largest |μ| meanwhile.)
+        self.block_scales.clear();
+        self.block_scales.resize(nb, (0.0, 0.0));
+        for (v, (k, _)) in &self.merged {
+            self.block_scales[*k].0 = self.block_scales[*k].0.max(v.abs());
+        }
+        let tops = &self.block_scales;
+        let resolved = self.merged.iter().filter(|(v, (k, _))| *v > 1e-12 * tops[*k].0).map(|p| p.0).next();
+        let unresolvable = resolved.is_some_and(|r| hi > WHOLE_SPREAD_MAX * r);
+        if (graded || wide) && !unresolvable {
+            return false;
+        }
+        self.block_scales.clear();
+        self.block_scales.extend(self.blocks[..nb].iter().map(|b| (b.scale(), b.resolution_scale())));
+        true
+    }
+
+    /// The scale eigenvalue `j` of the last [`Workspace::solve`] is
+    /// resolved against ([`describe::roots_of`](crate::modal::describe::roots_of)
+    /// reads |μ| ≤ 1e-12 of it as 0): its block's largest |μ| (or the
+    /// graded or split solve's scale), the whole system's when it was
+    /// solved whole.
+    pub fn scale_of(&self, j: usize) -> f64 {
+        if self.blocked {
+            self.block_scales[self.owner[j].0].0
+        } else {
+            self.whole.scale()
+        }
+    }
+
+    /// The scale eigenvalue `j`'s resolution is reported against (|s| below
+    /// 1e-6·√scale is not told from 0): [`Self::resolution_scale`] of its
+    /// block.
+    pub fn resolution_scale_of(&self, j: usize) -> f64 {
+        if self.blocked {
+            self.block_scales[self.owner[j].0].1
+        } else {
+            self.whole.resolution_scale()
+        }
     }
 
     /// The scale the last solve's eigenvalues are resolved against: the
@@ -361,6 +413,14 @@ fn keep_rows(cache: &mut BlockCache, also: bool, r1: &[f64], vectors: bool) -> b
 /// from the inverse disagree (cond(K) near 1/ε, or a free motion) keeps
 /// the standard solve's value and its floor: never worse than before.
 pub const GRADED_SPREAD: f64 = 1e6;
+
+/// Above this spread `μ_max / μ_min` of uncoupled blocks merged, the whole
+/// system's inverse is not resolved (cond(K) ε ≈ 0.2 at 1e15, where the
+/// graded solve's two values must agree to 1e-2), so the blocks are kept,
+/// each resolved against its own scale ([`Workspace::scale_of`]): a tower
+/// whose placeholder torsion is 1e8 times faster than its bending (a
+/// spread of 1e16) keeps its bending modes.
+pub const WHOLE_SPREAD_MAX: f64 = 1e15;
 
 /// Eigenpairs merged from the standard and the inverted solve.
 #[derive(Debug, Clone)]
@@ -948,8 +1008,8 @@ mod tests {
             let err = (got[i] - mu[i]).abs() / mu[i];
             assert!(err < 1e-12, "mode {i}: {} vs {}, error {err:.1e}", got[i], mu[i]);
         }
-        for &m in &mu[..7] {
-            let [s, _] = crate::modal::describe::roots_of(m, ws.scale());
+        for (j, &m) in mu[..7].iter().enumerate() {
+            let [s, _] = crate::modal::describe::roots_of(m, ws.scale_of(j));
             let s = s.expect("an oscillatory root");
             assert!((s.im - m.sqrt()).abs() <= 1e-12 * m.sqrt(), "μ = {m} read as s = {s}");
         }

@@ -707,7 +707,6 @@ impl<'a> Sweep<'a> {
         let mu = s.ws.solve(&s.sys.view(), true).map_err(|e| modal::EigenError::from_kernel(e, nl))?;
         s.mu.clear();
         s.mu.extend_from_slice(mu);
-        let mu_max = s.ws.scale();
         s.describe_with(dofs);
         s.begin();
         for j in 0..s.mu.len() {
@@ -730,7 +729,7 @@ impl<'a> Sweep<'a> {
                     f
                 }
             };
-            for sv in roots_of(m, mu_max).into_iter().flatten() {
+            for sv in roots_of(m, s.ws.scale_of(j)).into_iter().flatten() {
                 if s.keep_q {
                     s.qs.extend(s.q.iter().map(|&v| c64::new(v, 0.0)));
                 }

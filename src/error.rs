@@ -28,6 +28,8 @@ pub enum OverrideProblem {
     UnitOnUnitless { line: usize },
     /// The rotor speed is negative or not finite.
     BadRotorSpeed,
+    /// A rotor speed other than 0 on a tower, which does not rotate.
+    TowerRotorSpeed,
     /// The value is not finite.
     NonFinite,
 }
@@ -178,6 +180,7 @@ fn sweep_message(p: &SweepProblem, d: &dyn Dialect) -> String {
         }
         SweepProblem::Axis { text, error } => format!("{}: {error}", d.option(Opt::Vary, Some(text))),
         SweepProblem::Shard { index, count, error } => format!("{}: {error}", d.option(Opt::Shard, Some(&format!("{index}/{count}")))),
+        SweepProblem::TowerRotorSpeed => "the beam is a tower, which does not rotate: `rotor_speed_rpm` cannot be varied on it".into(),
         SweepProblem::TooManyPoints { points } => format!(
             "the grid has {points} points, more than the {MAX_POINTS} one run takes: split it (a coarser grid, or several runs over parts of an axis)"
         ),
@@ -188,6 +191,7 @@ fn override_message(name: &str, p: &OverrideProblem) -> String {
     match p {
         OverrideProblem::UnitOnUnitless { line } => format!("`{name}` is declared without a unit (line {line}), so its values take none"),
         OverrideProblem::BadRotorSpeed => "the rotor speed must be a finite value ≥ 0 rpm".into(),
+        OverrideProblem::TowerRotorSpeed => "the beam is a tower, which does not rotate: its rotor speed is 0 rpm".into(),
         OverrideProblem::NonFinite => "values must be finite".into(),
     }
 }

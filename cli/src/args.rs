@@ -24,6 +24,9 @@ pub enum Command {
         /// Go on without a blade-file field that is not modelled (see `modes --ignore`).
         #[arg(long, value_name = "FIELD")]
         ignore: Vec<String>,
+        /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
+        #[arg(long)]
+        bmodes_compat: bool,
     },
     /// Write a BModes or ElastoDyn blade as an auxblade TOML blade file with
     /// comments, and the root conditions it implies as an `.aux` file.
@@ -41,6 +44,9 @@ pub enum Command {
         /// Go on without a field that is not modelled (see `modes --ignore`).
         #[arg(long, value_name = "FIELD")]
         ignore: Vec<String>,
+        /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
+        #[arg(long)]
+        bmodes_compat: bool,
     },
     /// Print the Rust code `constraint!` would emit for a file.
     #[command(after_help = "Example:\n  auxblade codegen examples/constraints/articulated.aux > articulated.rs")]
@@ -390,6 +396,12 @@ pub struct ProblemArgs {
     /// (e.g. `precone`, `FlStTunr`), with a warning. Repeatable.
     #[arg(long, value_name = "FIELD")]
     pub ignore: Vec<String>,
+    /// Read and model a BModes tip mass as BModes itself does (its
+    /// `cm_axial` as the transverse offset, `cm_loc` ignored, and in the
+    /// mass matrix only), to reproduce an old deck's numbers; by default
+    /// the fields are read as labelled and the body modelled in full.
+    #[arg(long)]
+    pub bmodes_compat: bool,
     /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,

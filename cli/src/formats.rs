@@ -11,25 +11,65 @@ use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-#[derive(Serialize)]
+/// Coordinates per family: `lag`, `flap`, `torsion` (a tower's
+/// `fore_aft`, `side_side`, `torsion`), `axial` for a beam that stretches,
+/// and `total`.
 struct Coordinates {
     lag: usize,
     flap: usize,
     torsion: usize,
-    /// Only for a blade that stretches.
-    #[serde(skip_serializing_if = "Option::is_none")]
     axial: Option<usize>,
     total: usize,
+    tower: bool,
 }
 
-#[derive(Serialize)]
+/// Per-family values, named as [`Coordinates`] names them.
 struct Fractions {
     lag: f64,
     flap: f64,
     torsion: f64,
-    /// Only for a blade that stretches.
-    #[serde(skip_serializing_if = "Option::is_none")]
     axial: Option<f64>,
+    tower: bool,
+}
+
+/// The JSON keys of the v and w families.
+fn vw_keys(tower: bool) -> [&'static str; 2] {
+    if tower {
+        ["fore_aft", "side_side"]
+    } else {
+        ["lag", "flap"]
+    }
+}
+
+impl Serialize for Coordinates {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let [v, w] = vw_keys(self.tower);
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry(v, &self.lag)?;
+        m.serialize_entry(w, &self.flap)?;
+        m.serialize_entry("torsion", &self.torsion)?;
+        if let Some(a) = self.axial {
+            m.serialize_entry("axial", &a)?;
+        }
+        m.serialize_entry("total", &self.total)?;
+        m.end()
+    }
+}
+
+impl Serialize for Fractions {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let [v, w] = vw_keys(self.tower);
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry(v, &self.lag)?;
+        m.serialize_entry(w, &self.flap)?;
+        m.serialize_entry("torsion", &self.torsion)?;
+        if let Some(a) = self.axial {
+            m.serialize_entry("axial", &a)?;
+        }
+        m.end()
+    }
 }
 
 #[derive(Serialize)]
@@ -118,9 +158,9 @@ impl Default for Units {
 /// ([`auxblade::front::modes::TextColumn`]); a row of a mode with Re s > 0
 /// is marked at its end.
 fn modes_text(s: &mut String, modes: &[Mode], estimate: impl Fn(usize) -> Option<f64>) {
-    use auxblade::front::modes::{has_axial, mode_columns, ModeRow, TextForm};
+    use auxblade::front::modes::{mode_columns, ModeRow, TextForm};
     use auxblade::sweep::table::Cell;
-    let cols: Vec<_> = mode_columns(false, has_axial(modes)).filter_map(|c| c.text.map(|t| (c, t))).collect();
+    let cols: Vec<_> = mode_columns(false, modes).filter_map(|c| c.text.map(|t| (c, t))).collect();
     let pad = |s: &mut String, t: &auxblade::front::modes::TextColumn, text: &str| {
         s.push_str(&" ".repeat(t.gap));
         let fill = " ".repeat(t.width.saturating_sub(text.chars().count()));
@@ -220,15 +260,18 @@ pub struct ModesView<'a> {
 pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, CliError> {
     let ModesView { modes, method, kinds, blade, estimates, refined, estimate_failed } = *view;
     let estimate = |i: usize| estimates.get(i).copied().flatten();
+    let tower = p.blade.kind == auxblade::model::ComponentKind::Tower;
     let refined_counts = |c: auxblade::model::blade::Coordinates| Coordinates {
         lag: c.lag + usize::from(c.root_translation),
         flap: c.flap + usize::from(c.root_translation),
         torsion: c.torsion,
         axial: None,
         total: 0,
+        tower,
     };
     use auxblade::model::basis::Field;
     let b = &p.model.basis;
+    let [vn, wn] = [auxblade::modal::Family::Lag, auxblade::modal::Family::Flap].map(|f| p.blade.kind.family_name(f));
     match format {
         Format::Json => {
             let out = ModesOut {
@@ -238,6 +281,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     torsion: b.len(Field::Phi),
                     axial: Some(b.axial_range().len()).filter(|&n| n > 0),
                     total: b.n(),
+                    tower,
                 },
                 constraints: p.system.n_lambda(),
                 parameters: parameters(p),
@@ -267,7 +311,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         stable: m.stable,
                         fractions: {
                             let [lag, flap, torsion] = m.blade_fractions();
-                            Fractions { lag, flap, torsion, axial: m.axial_fraction() }
+                            Fractions { lag, flap, torsion, axial: m.axial_fraction(), tower }
                         },
                         residual: m.residual,
                         error_estimate: estimate(i),
@@ -302,16 +346,15 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         Format::Csv => {
-            use auxblade::front::modes::{has_axial, mode_columns, ModeRow};
+            use auxblade::front::modes::{mode_columns, ModeRow};
             use auxblade::sweep::table::Cell;
-            let axial = has_axial(modes);
             // The columns of the one modes table (with --show-artefacts,
             // `kind` says which rows are blade modes).
-            let mut s = mode_columns(kinds, axial).map(|c| c.name).collect::<Vec<_>>().join(",");
+            let mut s = mode_columns(kinds, modes).map(|c| c.name).collect::<Vec<_>>().join(",");
             s.push('\n');
             for (k, m) in modes.iter().enumerate() {
                 let row = ModeRow { mode: m, k, estimate: estimate(k) };
-                for (j, c) in mode_columns(kinds, axial).enumerate() {
+                for (j, c) in mode_columns(kinds, modes).enumerate() {
                     if j > 0 {
                         s.push(',');
                     }
@@ -341,14 +384,15 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 .collect();
             let _ = writeln!(
                 s,
-                "auxblade {}; blade: {blade}; rotor speed {} rpm (Ω = {:.4} rad/s)",
+                "auxblade {}; {}: {blade}; rotor speed {} rpm (Ω = {:.4} rad/s)",
                 env!("CARGO_PKG_VERSION"),
+                p.blade.kind.name(),
                 auxblade_grammar::print::fmt_g(p.system.omega * 30.0 / std::f64::consts::PI),
                 p.system.omega
             );
             let _ = writeln!(
                 s,
-                "{}: N = {} coordinates ({} lag, {} flap, {} torsion{}), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",
+                "{}: N = {} coordinates ({} {vn}, {} {wn}, {} torsion{}), {} constraints, Ω = {:.4} rad/s{}{}; solved by {}",
                 p.set.name,
                 b.n(),
                 b.len(Field::V),
@@ -369,7 +413,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     let k = refined_counts(c);
                     let _ = writeln!(
                         s,
-                        "error estimate: |Δs|/|s| against a solve with {} lag, {} flap, {} torsion coordinates (--coordinates auto --tol T grows the series)",
+                        "error estimate: |Δs|/|s| against a solve with {} {vn}, {} {wn}, {} torsion coordinates (--coordinates auto --tol T grows the series)",
                         k.lag, k.flap, k.torsion
                     );
                 }
@@ -482,6 +526,7 @@ pub struct ShapeView<'a> {
 /// (`x_m`, `v_re_m`, …, `M_x_im_N_m`, units as the suffix).
 pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, CliError> {
     let cols = view.shape.columns(view.form);
+    let tower = p.blade.kind == auxblade::model::ComponentKind::Tower;
     match format {
         Format::Json => {
             let m = view.mode;
@@ -505,8 +550,8 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                 participation: {
                     let (f, e) = (view.participation.factor, view.participation.effective_mass);
                     ParticipationOut {
-                        factor: Fractions { lag: f[0], flap: f[1], torsion: f[2], axial: None },
-                        effective_mass: Fractions { lag: e[0], flap: e[1], torsion: e[2], axial: None },
+                        factor: Fractions { lag: f[0], flap: f[1], torsion: f[2], axial: None, tower },
+                        effective_mass: Fractions { lag: e[0], flap: e[1], torsion: e[2], axial: None, tower },
                         units: ParticipationUnits {
                             factor: "L/m of the mode as scaled (L = ∫ m u dx, m the modal mass)",
                             effective_mass: "kg for lag and flap, kg m^2 for torsion",
@@ -686,7 +731,14 @@ pub fn elastodyn(
         let out = Out {
             blade,
             rotor_speed_rpm: rpm,
-            coordinates: Coordinates { lag: b.len(Field::V), flap: b.len(Field::W), torsion: b.len(Field::Phi), axial: None, total: b.n() },
+            coordinates: Coordinates {
+                lag: b.len(Field::V),
+                flap: b.len(Field::W),
+                torsion: b.len(Field::Phi),
+                axial: None,
+                total: b.n(),
+                tower: false,
+            },
             shapes: &report.shapes,
             check: checks.map(|c| c.0),
         };

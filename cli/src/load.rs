@@ -244,6 +244,7 @@ pub fn problem(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Problem, CliEr
     Ok(Problem {
         blade: a.blade.clone().map_or(BladeSource::PaperSample, BladeSource::File),
         ignore: a.ignore.clone(),
+        bmodes_compat: a.bmodes_compat,
         conditions: a.aux.clone().map_or(Conditions::Implied, Conditions::File),
         overrides,
         linearize: a.linearize,
@@ -272,9 +273,9 @@ pub fn load(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Loaded, CliError>
 
 /// Read a blade file of any format, or the built-in paper blade; prints
 /// the reader's warnings and notes.
-pub fn load_blade(path: Option<&Path>, ignore: &[String]) -> Result<LoadedBlade, CliError> {
+pub fn load_blade(path: Option<&Path>, read: &auxblade::model::io::ReadOptions) -> Result<LoadedBlade, CliError> {
     let source = path.map_or(BladeSource::PaperSample, |p| BladeSource::File(p.to_path_buf()));
-    let b = problem::load_blade(&source, ignore).map_err(render)?;
+    let b = problem::load_blade(&source, read).map_err(render)?;
     print_notices(&b.notices);
     Ok(b)
 }

@@ -90,6 +90,9 @@ pub struct Spec {
     pub set: Vec<String>,
     pub vary: Vec<String>,
     pub ignore: Vec<String>,
+    /// The BModes reading of a tip mass (only written when asked).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub bmodes_compat: bool,
     pub method: String,
     pub linearize: bool,
     pub show_artefacts: bool,
@@ -115,6 +118,7 @@ impl Spec {
             set: a.set.clone(),
             vary: vary.to_vec(),
             ignore: a.ignore.clone(),
+            bmodes_compat: a.bmodes_compat,
             method: format!("{:?}", a.method),
             linearize: a.linearize,
             show_artefacts: a.show_artefacts,

@@ -29,8 +29,15 @@ pub fn two_files(data: &[u8], main: &str) -> PathBuf {
 /// length; an error is located in a file the reader was given, within its
 /// lines.
 pub fn check_read(dir: &Path, main: &str, ignore: &[&str]) {
+    for bmodes_compat in [false, true] {
+        check_read_with(dir, main, ignore, bmodes_compat);
+    }
+}
+
+/// [`check_read`] with one reading of a BModes tip mass.
+fn check_read_with(dir: &Path, main: &str, ignore: &[&str], bmodes_compat: bool) {
     let path = dir.join(main);
-    let options = auxblade::model::io::ReadOptions { ignore: ignore.iter().map(|s| s.to_string()).collect() };
+    let options = auxblade::model::io::ReadOptions { ignore: ignore.iter().map(|s| s.to_string()).collect(), bmodes_compat };
     match auxblade::model::io::read_blade(&path, &options) {
         Ok(input) => {
             let b = &input.blade;

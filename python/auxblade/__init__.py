@@ -122,6 +122,11 @@ class Model(_auxblade.Model):
         Also list the roots damped natural conditions add to Eq. (28).
     coordinates:
         Coordinates per series (overrides the blade file's).
+    bmodes_compat:
+        Read a BModes tip-mass block as BModes itself reads it (its
+        ``cm_axial`` as the transverse offset, ``cm_loc`` ignored), as
+        ``--bmodes-compat`` does; by default the fields are read as
+        labelled. A warning says which reading was used.
     """
 
     def __new__(
@@ -134,6 +139,7 @@ class Model(_auxblade.Model):
         method: str = "auto",
         show_artefacts: bool = False,
         coordinates: Optional[int] = None,
+        bmodes_compat: bool = False,
     ):
         blade_path = blade_json = None
         if isinstance(blade, _abc.Mapping):
@@ -141,7 +147,7 @@ class Model(_auxblade.Model):
         elif blade is not None:
             blade_path = _os.fspath(blade)
         aux_name, aux_text = _aux_source(aux)
-        args = (blade_path, blade_json, aux_name, aux_text, list(ignore), bool(linearize), str(method), bool(show_artefacts), coordinates)
+        args = (blade_path, blade_json, aux_name, aux_text, list(ignore), bool(linearize), str(method), bool(show_artefacts), coordinates, bool(bmodes_compat))
         obj = super().__new__(cls, *args)
         # What pickling needs to build the model again elsewhere: the
         # conditions' text itself, so no shared file system is needed (a
@@ -320,10 +326,11 @@ def _cached_model(key: str) -> Model:
         method=spec.get("method", "auto"),
         show_artefacts=spec.get("show_artefacts", False),
         coordinates=spec.get("coordinates"),
+        bmodes_compat=spec.get("bmodes_compat", False),
     )
 
 
-_MODEL_KEYS = ("blade", "aux", "ignore", "linearize", "method", "show_artefacts", "coordinates")
+_MODEL_KEYS = ("blade", "aux", "ignore", "linearize", "method", "show_artefacts", "coordinates", "bmodes_compat")
 
 
 def run_case(spec: Mapping[str, Any]) -> Dict[str, Any]:

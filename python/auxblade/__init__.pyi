@@ -87,6 +87,7 @@ class Model:
         method: str = ...,
         show_artefacts: bool = ...,
         coordinates: Optional[int] = ...,
+        bmodes_compat: bool = ...,
     ) -> "Model": ...
     @property
     def parameters(self) -> Dict[str, Optional[float]]:

@@ -86,7 +86,7 @@ impl Model {
     /// sample blade), the conditions' name and text (None: the blade file's
     /// root conditions).
     #[new]
-    #[pyo3(signature = (blade_path=None, blade_json=None, aux_name=None, aux_text=None, ignore=Vec::new(), linearize=false, method_name="auto", show_artefacts=false, coordinates=None))]
+    #[pyo3(signature = (blade_path=None, blade_json=None, aux_name=None, aux_text=None, ignore=Vec::new(), linearize=false, method_name="auto", show_artefacts=false, coordinates=None, bmodes_compat=false))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -99,6 +99,7 @@ impl Model {
         method_name: &str,
         show_artefacts: bool,
         coordinates: Option<usize>,
+        bmodes_compat: bool,
     ) -> PyResult<Model> {
         let blade = match (blade_path, blade_json) {
             (Some(p), _) => BladeSource::File(p.into()),
@@ -123,7 +124,17 @@ impl Model {
         })?;
         // Built for every request: `simulate` solves nonlinear sets as
         // written, the linear requests refuse them (`Model::with`).
-        let problem = Problem { blade, ignore, conditions, overrides: Vec::new(), linearize, solves_nonlinear: true, method, coordinates };
+        let problem = Problem {
+            blade,
+            ignore,
+            bmodes_compat,
+            conditions,
+            overrides: Vec::new(),
+            linearize,
+            solves_nonlinear: true,
+            method,
+            coordinates,
+        };
         let loaded = py.detach(|| problem.load()).map_err(|e| py_error(py, e))?;
         Ok(Model { study: Arc::new(loaded.study), show_artefacts, notices: shown(&loaded.notices), reading: loaded.reading })
     }

@@ -4,7 +4,7 @@
 
 use crate::arrays::{matrix, Table};
 use crate::error::shown;
-use auxblade::front::modes::{has_axial, hidden_artefacts, is_listed, mode_columns, ModeRow};
+use auxblade::front::modes::{hidden_artefacts, is_listed, mode_columns, ModeRow};
 use auxblade::front::Notice;
 use auxblade::modal::{Kind, Method, Mode, Solution};
 use auxblade::Study;
@@ -141,14 +141,13 @@ impl Modes {
     /// is NaN (`Model.error_estimates` gives them).
     fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let kinds = self.listed.iter().any(|m| m.kind != Kind::Blade);
-        let axial = has_axial(&self.listed);
-        let mut t = Table::new(mode_columns(kinds, axial).map(|c| c.kind));
+        let mut t = Table::new(mode_columns(kinds, &self.listed).map(|c| c.kind));
         for (k, mode) in self.listed.iter().enumerate() {
             let row = ModeRow { mode, k, estimate: None };
-            t.push(mode_columns(kinds, axial).map(|c| (c.cell)(&row)));
+            t.push(mode_columns(kinds, &self.listed).map(|c| (c.cell)(&row)));
         }
         let d = PyDict::new(py);
-        t.set_into(py, &d, mode_columns(kinds, axial).map(|c| c.name), None)?;
+        t.set_into(py, &d, mode_columns(kinds, &self.listed).map(|c| c.name), None)?;
         Ok(d)
     }
 

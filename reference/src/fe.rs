@@ -629,7 +629,7 @@ impl Mesh {
         };
         // Centrifugal tension at the nodes, tip to root; a tip mass pulls on
         // the whole span.
-        let mut t_node = vec![omega2 * tips.iter().map(|t| t.mass * t.pull_radius(blade)).sum::<f64>(); n + 1];
+        let mut t_node = vec![omega2 * tips.iter().filter(|t| !t.inertia_only).map(|t| t.mass * t.pull_radius(blade)).sum::<f64>(); n + 1];
         for e in (0..n).rev() {
             t_node[e] = t_node[e + 1] + omega2 * cf(nodes[e], nodes[e + 1]);
         }
@@ -644,7 +644,11 @@ impl Mesh {
             }
             points.push(pts);
         }
-        let tips = tips.map(|t| t.matrices(blade));
+        // BModes' tip mass (`inertia_only`) has no centrifugal terms.
+        let tips = tips.map(|t| {
+            let (mt, kt) = t.matrices(blade);
+            (mt, if t.inertia_only { [[0.0; 5]; 5] } else { kt })
+        });
         Ok(Mesh { nodes, omega2, points, tips, sin2: blade.precone.sin().powi(2), released, sizes })
     }
 

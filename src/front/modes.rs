@@ -220,11 +220,43 @@ pub const MODES_AXIAL: ModeColumn = ModeColumn {
     text: text("ax%", 5, 1, TextForm::Percent),
 };
 
-/// The columns of the modes table: [`MODES_TABLE`], with [`MODES_AXIAL`]
-/// after the torsion share when `axial`, and [`MODES_KIND`] with `kinds`.
-pub fn mode_columns(kinds: bool, axial: bool) -> impl Iterator<Item = &'static ModeColumn> {
+/// A tower's shares in place of lag and flap: fore-aft (v) and side-side
+/// (w).
+pub const MODES_TOWER: [ModeColumn; 2] = [
+    ModeColumn {
+        name: "fraction_fore_aft",
+        unit: "1 (kinetic-energy share)",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.blade_fractions()[0]),
+        text: text("fa%", 5, 2, TextForm::Percent),
+    },
+    ModeColumn {
+        name: "fraction_side_side",
+        unit: "1 (kinetic-energy share)",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.blade_fractions()[1]),
+        text: text("ss%", 5, 1, TextForm::Percent),
+    },
+];
+
+/// The columns of the table of `modes`: [`MODES_TABLE`], with a tower's
+/// [`MODES_TOWER`] for the lag and flap shares, [`MODES_AXIAL`] after the
+/// torsion share when the beam stretches ([`has_axial`]), and
+/// [`MODES_KIND`] with `kinds`.
+pub fn mode_columns(kinds: bool, modes: &[Mode]) -> impl Iterator<Item = &'static ModeColumn> {
+    let (axial, tower) = (has_axial(modes), is_tower(modes));
     let at = MODES_TABLE.iter().position(|c| c.name == "fraction_torsion").map_or(MODES_TABLE.len(), |i| i + 1);
-    MODES_TABLE[..at].iter().chain(axial.then_some(&MODES_AXIAL)).chain(&MODES_TABLE[at..]).chain(kinds.then_some(&MODES_KIND))
+    let named = move |c: &'static ModeColumn| match (tower, c.name) {
+        (true, "fraction_lag") => &MODES_TOWER[0],
+        (true, "fraction_flap") => &MODES_TOWER[1],
+        _ => c,
+    };
+    MODES_TABLE[..at].iter().map(named).chain(axial.then_some(&MODES_AXIAL)).chain(&MODES_TABLE[at..]).chain(kinds.then_some(&MODES_KIND))
+}
+
+/// Whether the modes are a tower's (their map's component is one).
+pub fn is_tower(modes: &[Mode]) -> bool {
+    modes.first().is_some_and(|m| m.dominant.kind == crate::model::ComponentKind::Tower)
 }
 
 /// Whether the modes come from a blade that stretches (their map has the

@@ -77,6 +77,9 @@ pub struct Problem {
     pub blade: BladeSource,
     /// Blade-file fields given but not modelled, to drop with a warning.
     pub ignore: Vec<String>,
+    /// Read a BModes tip-mass block as BModes reads it
+    /// ([`ReadOptions::bmodes_compat`]).
+    pub bmodes_compat: bool,
     pub conditions: Conditions,
     pub overrides: Vec<Override>,
     /// Replace nonlinear conditions and loads by their linearization about
@@ -125,9 +128,10 @@ pub struct LoadedBlade {
     pub inputs: Vec<PathBuf>,
 }
 
-/// Read the blade of `source`, dropping the fields of `ignore` with a
-/// warning.
-pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade, Error> {
+/// Read the blade of `source` as `read` says (dropping the fields of its
+/// `ignore` with a warning).
+pub fn load_blade(source: &BladeSource, read: &ReadOptions) -> Result<LoadedBlade, Error> {
+    let ignore = &read.ignore;
     match source {
         BladeSource::PaperSample => Ok(LoadedBlade {
             blade: Blade::paper_sample(),
@@ -149,8 +153,7 @@ pub fn load_blade(source: &BladeSource, ignore: &[String]) -> Result<LoadedBlade
             })
         }
         BladeSource::File(p) => {
-            let input = read_blade(p, &ReadOptions { ignore: ignore.to_vec() })
-                .map_err(|error| Error::Blade { path: p.clone(), error: Box::new(error) })?;
+            let input = read_blade(p, read).map_err(|error| Error::Blade { path: p.clone(), error: Box::new(error) })?;
             // Warnings first, then notes, each in the order read.
             let (warnings, notes): (Vec<&ReadNote>, Vec<&ReadNote>) = input.notes.iter().partition(|n| n.is_warning());
             let mut notices: Vec<Notice> =
@@ -283,7 +286,7 @@ impl Problem {
     /// overrides, assemble the study (Eqs. 1, 2, 16–18), and gather the
     /// notices of loading.
     pub fn load(&self) -> Result<Loaded, Error> {
-        let lb = load_blade(&self.blade, &self.ignore)?;
+        let lb = load_blade(&self.blade, &ReadOptions { ignore: self.ignore.clone(), bmodes_compat: self.bmodes_compat })?;
         let mut notices = lb.notices;
         let mut inputs = lb.inputs;
         let mut set = match (&self.conditions, &lb.root_conditions, &self.blade) {
@@ -313,6 +316,12 @@ impl Problem {
         }
         let (overrides, rpm) = resolve_overrides(&set, &self.overrides)?;
         let mut blade = lb.blade;
+        if let (Some(r), crate::model::ComponentKind::Tower) = (rpm, blade.kind) {
+            if r != 0.0 {
+                let o = self.overrides.iter().rev().find(|o| o.name == ROTOR_SPEED).expect("a rotor speed comes from an override");
+                return Err(Error::Override { name: o.name.clone(), text: o.text.clone(), problem: OverrideProblem::TowerRotorSpeed });
+            }
+        }
         if let Some(r) = rpm {
             blade = blade.with_rpm(r);
         }

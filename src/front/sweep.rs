@@ -36,6 +36,8 @@ pub enum SweepProblem {
     Shard { index: usize, count: usize, error: ShardError },
     /// More points than one run takes.
     TooManyPoints { points: usize },
+    /// `rotor_speed_rpm` varied on a tower.
+    TowerRotorSpeed,
 }
 
 /// A sweep as asked.
@@ -99,6 +101,9 @@ impl SweepRequest {
             }
             let axis = Axis::resolve(&study.set, &a.name, a.spec.clone(), a.written)
                 .map_err(|error| SweepProblem::Axis { text: a.text.clone(), error })?;
+            if axis.target == crate::sweep::Target::RotorSpeedRpm && study.blade.kind == crate::model::ComponentKind::Tower {
+                return Err(SweepProblem::TowerRotorSpeed.into());
+            }
             axes.push(axis);
         }
         let full = Grid { axes };

@@ -107,10 +107,10 @@ impl Serialize for PerFamily {
         #[derive(Serialize)]
         struct Entry {
             component: u8,
-            family: Family,
+            family: &'static str,
             value: f64,
         }
-        ser.collect_seq(self.iter().map(|(f, value)| Entry { component: f.component, family: f.family, value }))
+        ser.collect_seq(self.iter().map(|(f, value)| Entry { component: f.component, family: f.name(), value }))
     }
 }
 
@@ -402,11 +402,11 @@ mod tests {
         let q = [1.0, 0.0, 1.0, 0.0, 0.0, 2.0, 0.0, 1.0];
         let e = block_energies(&dofs, &q, row);
         assert_eq!(e.values(), [1.0, 3.0, 0.0, 0.0, 24.0, 8.0]);
-        assert_eq!(e.families()[4], FamilyRef { component: 1, family: Family::Flap });
+        assert_eq!(e.families()[4], FamilyRef { component: 1, family: Family::Flap, kind: ComponentKind::Blade });
         let f = e.normalised();
         assert!((f.values().iter().sum::<f64>() - 1.0).abs() < 1e-15);
-        assert_eq!(f.dominant(), FamilyRef { component: 1, family: Family::Flap });
-        assert_eq!(f.get(FamilyRef { component: 1, family: Family::Torsion }), Some(8.0 / 36.0));
+        assert_eq!(f.dominant(), FamilyRef { component: 1, family: Family::Flap, kind: ComponentKind::Blade });
+        assert_eq!(f.get(FamilyRef { component: 1, family: Family::Torsion, kind: ComponentKind::Blade }), Some(8.0 / 36.0));
         assert!((f.component(0) - 4.0 / 36.0).abs() < 1e-15 && (f.component(1) - 32.0 / 36.0).abs() < 1e-15);
         assert_eq!(f.blade(), [1.0 / 36.0, 3.0 / 36.0, 0.0]);
         // Equal values: the last of them, as `Iterator::max_by` picks.

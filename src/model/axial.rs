@@ -99,18 +99,39 @@ pub(crate) fn add(basis: &Basis, blade: &Blade, quad: &[(f64, f64)], a: &mut Mat
     }
 }
 
-/// The tip body's axial share, `A += M h(L) h(L)ᵀ`, `C2 −= M cos²β h hᵀ`.
+/// The tip body's axial share: its centre of mass moves axially by
+/// `u(L) − e_v v′(L) − e_w w′(L)` (the slopes' part is in
+/// [`crate::model::blade::TipMass::matrices`]), so
+/// `A += M h hᵀ − M (h aᵀ + a hᵀ)` with a the row of `e_v v′ + e_w w′` at
+/// L (BModes' tip-mass block: axial–v′ entry −M cm_loc), and
+/// `C2 −= M cos²β h hᵀ`. The centrifugal cross term of u with the slopes
+/// is not modelled: it matters only on a rotating blade that stretches and
+/// carries an offset tip body.
 pub(crate) fn add_tip(basis: &Basis, blade: &Blade, a: &mut Mat<f64>, c2: &mut Mat<f64>) {
-    let m = blade.tip_mass.mass;
+    let tip = &blade.tip_mass;
+    let m = tip.mass;
     if m == 0.0 || basis.axial_range().is_empty() {
         return;
     }
-    let cb2 = blade.precone.cos().powi(2);
+    let cb2 = if tip.inertia_only { 0.0 } else { blade.precone.cos().powi(2) };
     let r = AxialRows::at(basis, blade, blade.length);
     for &(i, hi) in &r.h {
         for &(j, hj) in &r.h {
             a[(i, j)] += m * hi * hj;
             c2[(i, j)] -= m * cb2 * hi * hj;
+        }
+    }
+    let mut slopes = vec![0.0; basis.n()];
+    let mut row = vec![0.0; basis.n()];
+    for (f, e) in [(Field::V, tip.cm_offset), (Field::W, tip.cm_flap_offset)] {
+        if e != 0.0 && basis.field_row(f, 1, blade.length, &mut row).is_ok() {
+            slopes.iter_mut().zip(&row).for_each(|(s, r)| *s += e * r);
+        }
+    }
+    for &(i, hi) in &r.h {
+        for (j, &sj) in slopes.iter().enumerate().filter(|(_, s)| **s != 0.0) {
+            a[(i, j)] -= m * hi * sj;
+            a[(j, i)] -= m * hi * sj;
         }
     }
 }

@@ -201,6 +201,20 @@ pub struct TipMass {
     /// J_l (kg m²): about the w axis (turns with the lag slope v′).
     #[serde(default)]
     pub lag_inertia: f64,
+    /// The products of inertia as the cross terms of the body's rotary
+    /// kinetic energy `T ⊃ P_lf v̇′ẇ′ + P_lp v̇′φ̇ + P_fp ẇ′φ̇` (kg m²): the
+    /// entries (v′, w′), (v′, φ), (w′, φ) of [`TipMass::matrices`]' M_t.
+    /// Only a body that does not rotate (a tower's top, [`Blade::kind`])
+    /// has them: their centrifugal terms are not modelled.
+    #[serde(default)]
+    pub products: [f64; 3],
+    /// BModes' tip mass: it enters only \[A\] (no centrifugal tension on the
+    /// span, in-plane softening or propeller moment), as BModes' and
+    /// pyBmodes' element has it; what [`crate::model::io::ReadOptions::bmodes_compat`]
+    /// reads, to reproduce an old deck's numbers. Off by default: the body
+    /// in rotation is modelled in full.
+    #[serde(default)]
+    pub inertia_only: bool,
 }
 
 /// Index of v, v′, w, w′, φ at the tip in [`TipMass::matrices`].
@@ -216,6 +230,7 @@ impl TipMass {
             && self.pitch_inertia == 0.0
             && self.flap_inertia == 0.0
             && self.lag_inertia == 0.0
+            && self.products == [0.0; 3]
     }
 
     /// `R_t cos β`: the radius of the body's centre of mass from the shaft
@@ -274,6 +289,10 @@ impl TipMass {
         mt[1][1] += self.lag_inertia;
         mt[3][3] += self.flap_inertia;
         mt[4][4] += self.pitch_inertia;
+        for ((i, j), p) in [(1, 3), (1, 4), (3, 4)].into_iter().zip(self.products) {
+            mt[i][j] += p;
+            mt[j][i] += p;
+        }
         kt[2][2] -= m * sin2;
         if !self.is_point() {
             let rt = blade.hub_radius + blade.length + d;
@@ -306,9 +325,15 @@ pub struct Blade {
     pub hub_radius: f64,
     pub sections: Sections,
     pub coordinates: Coordinates,
-    /// The tip body (zero by default).
+    /// The tip body (zero by default): a tower's top body.
     #[serde(default)]
     pub tip_mass: TipMass,
+    /// A blade, or a tower: a beam that does not rotate, whose v is
+    /// fore-aft and w side-side, named so in every output
+    /// ([`crate::model::ComponentKind::family_name`]). A tower's rotor speed
+    /// and precone are 0.
+    #[serde(default)]
+    pub kind: crate::model::ComponentKind,
     /// β_p, the precone (rad): the blade axis leans out of the plane of
     /// rotation by β_p, so a point at x is at radius `e + x cos β_p` from the
     /// shaft ([`Blade::radius`]). See docs/blade.md, "Precone".
@@ -359,6 +384,7 @@ impl Blade {
             tip_mass: TipMass::default(),
             precone: 0.0,
             structural_damping: StructuralDamping::default(),
+            kind: crate::model::ComponentKind::Blade,
         }
     }
 
@@ -418,13 +444,15 @@ impl Blade {
         self.largest(|p| p.tension_centre_offset - p.shear_centre_offset) != 0.0
     }
 
-    /// True when the blade stretches: some section has its tension centre
-    /// off its shear centre and the blade has an axial stiffness
-    /// ([`SectionProps::axial_stiffness`]), so the axial motion u couples
-    /// with edgewise bending and the model carries it as a family of
+    /// True when the blade stretches: it has an axial stiffness
+    /// ([`SectionProps::axial_stiffness`]) and some section has its tension
+    /// centre off its shear centre, so the axial motion u couples with
+    /// edgewise bending, or it is a tower, whose axial motion couples with
+    /// bending through its top body's offset and has modes of its own (as in
+    /// BModes' tower element); the model then carries u as a family of
     /// coordinates ([`crate::model::basis::Basis::with_axial`]).
     pub fn has_axial_field(&self) -> bool {
-        self.has_tension_centre_offset() && self.largest(|p| p.axial_stiffness) > 0.0
+        (self.has_tension_centre_offset() || self.kind == crate::model::ComponentKind::Tower) && self.largest(|p| p.axial_stiffness) > 0.0
     }
 
     /// Interval end points over which properties are smooth (for per-interval

@@ -14,10 +14,14 @@
 //! ([`DofMap::new`]). The one-blade accessors ([`DofMap::range`],
 //! [`DofMap::ranges`], [`DofMap::len`]) answer for that blade.
 //!
+//! A **tower** is a component of kind [`ComponentKind::Tower`] over the
+//! same three fields: its v family is fore-aft, its w family side-side (as
+//! BModes' tower element has them), and the kind names them in every
+//! output ([`FamilyRef::name`]); the families themselves stay
+//! [`Family::Lag`], [`Family::Flap`] and [`Family::Torsion`], so that every
+//! stage that works per field works on a tower unchanged.
+//!
 //! Where a new component goes:
-//! - a **tower** is one more [`ComponentKind`] (`Tower`) with its own
-//!   families: [`Family`] gains fore-aft and side-side, and a tower's
-//!   torsion is [`Family::Torsion`];
 //! - a **hub** is a component of kind `Hub` whose families are the
 //!   coordinates its file declares (teeter, tilts, translations): [`Family`]
 //!   gains a variant that carries the coordinate's index among the hub's
@@ -44,17 +48,44 @@ use std::ops::Range;
 pub const MAX_FAMILIES: usize = 32;
 
 /// What a component is.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, serde::Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum ComponentKind {
     /// A rotating blade: lag, flap and torsion.
+    #[default]
     Blade,
+    /// A tower: a beam that does not rotate, with fore-aft (v), side-side
+    /// (w) and torsion (φ).
+    Tower,
 }
 
 impl ComponentKind {
     pub fn name(self) -> &'static str {
         match self {
             ComponentKind::Blade => "blade",
+            ComponentKind::Tower => "tower",
+        }
+    }
+
+    /// The name of family `f` on a component of this kind: a tower's v is
+    /// `fore-aft`, its w `side-side`.
+    pub fn family_name(self, f: Family) -> &'static str {
+        match (self, f) {
+            (ComponentKind::Tower, Family::Lag) => "fore-aft",
+            (ComponentKind::Tower, Family::Flap) => "side-side",
+            _ => f.name(),
+        }
+    }
+
+    /// The short name of family `f` in column headings: `lag`, `flap`,
+    /// `tor`, `ax`; a tower's `fa` and `ss`.
+    pub fn family_abbreviation(self, f: Family) -> &'static str {
+        match (self, f) {
+            (ComponentKind::Tower, Family::Lag) => "fa",
+            (ComponentKind::Tower, Family::Flap) => "ss",
+            (_, Family::Torsion) => "tor",
+            (_, Family::Axial) => "ax",
+            _ => f.name(),
         }
     }
 }
@@ -120,22 +151,42 @@ impl Family {
 ///
 /// It compares equal to a bare [`Family`] when its family is that one,
 /// whatever the component (`m.dominant == Family::Flap`: a flap mode).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+/// The component's kind names the family and takes no part in comparisons.
+#[derive(Debug, Clone, Copy, Serialize)]
 pub struct FamilyRef {
     pub component: u8,
     pub family: Family,
+    /// The kind of the component, for the family's name.
+    #[serde(skip)]
+    pub kind: ComponentKind,
+}
+
+impl PartialEq for FamilyRef {
+    fn eq(&self, other: &FamilyRef) -> bool {
+        (self.component, self.family) == (other.component, other.family)
+    }
+}
+
+impl Eq for FamilyRef {}
+
+impl std::hash::Hash for FamilyRef {
+    fn hash<H: std::hash::Hasher>(&self, h: &mut H) {
+        (self.component, self.family).hash(h);
+    }
 }
 
 impl FamilyRef {
     /// Family `family` of the first component (the blade of a one-blade
     /// map).
     pub fn first(family: Family) -> FamilyRef {
-        FamilyRef { component: 0, family }
+        FamilyRef { component: 0, family, kind: ComponentKind::Blade }
     }
 
-    /// The family's name (`lag`, `flap`, `torsion`), without the component.
+    /// The family's name through its component's kind (`lag`, `flap`,
+    /// `torsion`; a tower's `fore-aft`, `side-side`), without the
+    /// component.
     pub fn name(self) -> &'static str {
-        self.family.name()
+        self.kind.family_name(self.family)
     }
 }
 
@@ -191,10 +242,16 @@ impl DofMap {
     /// The map of `basis`: one blade, with its axial family when it has
     /// one.
     pub fn new(basis: &Basis) -> DofMap {
+        DofMap::of_kind(basis, ComponentKind::Blade)
+    }
+
+    /// [`DofMap::new`] for a component of `kind` (a tower's families are
+    /// named fore-aft and side-side).
+    pub fn of_kind(basis: &Basis, kind: ComponentKind) -> DofMap {
         let axial = basis.axial_range();
         let families = Family::BLADE.into_iter().zip(Field::ALL.map(|f| basis.range(f)));
         let families = families.chain((!axial.is_empty()).then_some((Family::Axial, axial)));
-        DofMap::from_components([("blade", ComponentKind::Blade, families)])
+        DofMap::from_components([(kind.name(), kind, families)])
     }
 
     /// One blade from explicit ranges in field order (lag, flap, torsion).
@@ -224,7 +281,7 @@ impl DofMap {
                     "family {} given twice in one component",
                     family.name()
                 );
-                map.families.push(FamilyDofs { family: FamilyRef { component, family }, range });
+                map.families.push(FamilyDofs { family: FamilyRef { component, family, kind }, range });
             }
             map.components.push(Component { name: name.into(), kind, families: start..map.families.len() });
         }
@@ -257,9 +314,9 @@ impl DofMap {
     /// The first blade component.
     ///
     /// # Panics
-    /// When the map has no blade.
+    /// When the map has no blade (or tower).
     fn blade(&self) -> &Component {
-        self.components.iter().find(|c| c.kind == ComponentKind::Blade).expect("the DofMap has no blade")
+        self.components.iter().find(|c| matches!(c.kind, ComponentKind::Blade | ComponentKind::Tower)).expect("the DofMap has no blade")
     }
 
     /// The coordinates of field `f` of the (first) blade.
@@ -329,7 +386,7 @@ mod tests {
         assert_eq!(map.ranges(), [0..2, 2..7, 7..10]);
         assert_eq!((map.range(Field::W), map.len(Field::Phi), map.n()), (2..7, 3, 10));
         assert_eq!(map.family_range(FamilyRef::first(Family::Torsion)), Some(7..10));
-        assert_eq!(map.family_range(FamilyRef { component: 1, family: Family::Lag }), None);
+        assert_eq!(map.family_range(FamilyRef { component: 1, family: Family::Lag, kind: ComponentKind::Blade }), None);
         assert_eq!(map.coordinate_names()[..3], ["q_v1", "q_v2", "q_w1"]);
         assert_eq!(map.coordinate_names()[9], "q_phi3");
     }
@@ -342,8 +399,8 @@ mod tests {
         let map = DofMap::from_components([blade("blade 1", 0), blade("blade 2", 4)]);
         assert_eq!(map.n(), 8);
         assert_eq!(map.families().len(), 6);
-        assert_eq!(map.families()[4].family, FamilyRef { component: 1, family: Family::Flap });
-        assert_eq!(map.family_range(FamilyRef { component: 1, family: Family::Flap }), Some(5..7));
+        assert_eq!(map.families()[4].family, FamilyRef { component: 1, family: Family::Flap, kind: ComponentKind::Blade });
+        assert_eq!(map.family_range(FamilyRef { component: 1, family: Family::Flap, kind: ComponentKind::Blade }), Some(5..7));
         // The one-blade accessors answer for the first blade.
         assert_eq!(map.ranges(), [0..1, 1..3, 3..4]);
         assert_eq!(map.coordinate_names()[5], "q_blade2_w1");

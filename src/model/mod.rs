@@ -21,5 +21,5 @@ pub mod structural;
 
 pub use basis::Field;
 pub use blade::Blade;
-pub use dofs::DofMap;
+pub use dofs::{ComponentKind, DofMap};
 pub use structural::StructuralModel;

@@ -359,8 +359,15 @@ impl StructuralModel {
                 r.fill(0.0);
             }
         }
-        let (mt, kt) = tip.matrices(&self.blade);
+        let (mt, mut kt) = tip.matrices(&self.blade);
         let radius = tip.pull_radius(&self.blade);
+        // BModes' tip mass is inertia only: no pull, no softening.
+        let pull_scale = if tip.inertia_only {
+            kt = [[0.0; crate::model::blade::TIP_DOFS]; crate::model::blade::TIP_DOFS];
+            0.0
+        } else {
+            tip.mass
+        };
         let pull: Vec<Vec<f64>> = [Field::V, Field::W].map(|f| self.pull_stiffness(f, l, radius)).into();
         for i in 0..n {
             for j in 0..n {
@@ -378,7 +385,7 @@ impl StructuralModel {
                     }
                 }
                 self.a[(i, j)] += da;
-                self.c2[(i, j)] += tip.mass * (pull[0][i * n + j] + pull[1][i * n + j]) + dc;
+                self.c2[(i, j)] += pull_scale * (pull[0][i * n + j] + pull[1][i * n + j]) + dc;
             }
         }
     }
@@ -391,7 +398,7 @@ impl StructuralModel {
     /// The blade's own rotor speed Ω (rad/s).
     /// The index range of every field in q.
     pub fn dofs(&self) -> crate::model::DofMap {
-        crate::model::DofMap::new(&self.basis)
+        crate::model::DofMap::of_kind(&self.basis, self.blade.kind)
     }
 
     pub fn omega(&self) -> f64 {

@@ -144,3 +144,68 @@ fn test01_matches_converged_pybmodes_at_rest_and_at_60_rpm() {
         assert!(if lag { d < 3e-4 } else { d < 2.5e-3 }, "mode {} at 60 rpm: {} vs {} ({d:.1e})", i + 1, hz[i], PYBMODES_A[i]);
     }
 }
+
+/// pyBmodes 1.19.1 on CertTest Test02–Test04 (the same venv, 2026-12-24,
+/// `tests/data/towers/pybmodes_towers.py DIR/Test0N_….bmi`): element
+/// boundaries on every station (and wire attachment), k = 8, 16, 32 per
+/// interval, R = f32 + (f32 − f16)/3; R from k = 8, 16 differs by ≤ 4.3e-6
+/// (Test02), ≤ 1e-7 (Test03, Test04). Hz, first eight modes. pyBmodes reads
+/// the tip masses as BModes does ([`ReadOptions::bmodes_compat`]).
+const PYB_TEST02: [f64; 8] = [1.6479809, 1.8788677, 3.7089691, 5.8390849, 7.5517391, 9.9851170, 13.0135489, 13.4205711];
+/// Test02 with `romg` 0 (the same script).
+const PYB_TEST02_AT_REST: [f64; 8] = [1.1269118, 1.7517234, 3.1736384, 5.5827294, 7.0215864, 9.9154950, 12.6420642, 13.0106770];
+/// See [`PYB_TEST02`]: Test03, the tower with a top mass (its 8th mode is
+/// axial: the top body's offset couples it with fore-aft bending).
+const PYB_TEST03: [f64; 8] = [0.4218115, 0.4220591, 1.9512922, 2.4718545, 2.5405359, 5.0888023, 5.2416150, 10.0041223];
+/// See [`PYB_TEST02`]: Test04, the tower on two sets of wires.
+const PYB_TEST04: [f64; 8] = [1.1475174, 1.1546484, 1.9559342, 5.0925797, 5.2975439, 9.9238879, 19.2863833, 19.2920768];
+
+/// `name` of the CertTest directory, read as BModes reads it.
+fn read_bmodes_way(name: &str) -> BladeInput {
+    let dir = certtest_dir();
+    let p = dir.join(name);
+    assert!(p.is_file(), "no {name} beside {BMI}: {NEEDS}");
+    read_blade(&p, &ReadOptions { bmodes_compat: true, ..ReadOptions::default() }).unwrap()
+}
+
+#[test]
+#[ignore = "needs BModes CertTest Test02 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
+fn test02_blade_with_tip_mass_matches_converged_pybmodes() {
+    let input = read_bmodes_way("Test02_blade_with_tip_mass.bmi");
+    assert!(input.blade.tip_mass.inertia_only && input.notes.contains(&ReadNote::TipInertiaOnly));
+    let root = input.root_conditions.as_deref().unwrap();
+    // At rest the bending modes agree to 7e-5 (the torsion mode, 6, by the
+    // interpolation of I, as in Test01: −2.2e-3).
+    let got = modes(&input.blade.with_rpm(0.0).with_coordinates(Coordinates::uniform(120)), root, 8);
+    for (i, (hz, torsion)) in got.iter().enumerate() {
+        let d = rel(*hz, PYB_TEST02_AT_REST[i]);
+        assert!(if *torsion { d < 3e-3 } else { d < 1e-4 }, "mode {} at rest: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02_AT_REST[i]);
+    }
+    // At 60 rpm the lag modes stay within 7e-4; the flap modes move by up
+    // to −3.1e-3 through the T·e_A coupling BModes leaves out (Test01).
+    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 8);
+    for (i, (hz, _)) in got.iter().enumerate() {
+        let d = rel(*hz, PYB_TEST02[i]);
+        assert!(d < 3.5e-3, "mode {} at 60 rpm: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02[i]);
+    }
+    assert!(rel(got[0].0, PYB_TEST02[0]) < 1e-4 && rel(got[1].0, PYB_TEST02[1]) < 1e-4, "{got:?}");
+    // Modelled in full (the tip mass's tension and softening), the first flap
+    // mode is 4 % higher than BModes'.
+    let full = Blade { tip_mass: auxblade::model::blade::TipMass { inertia_only: false, ..input.blade.tip_mass }, ..input.blade.clone() };
+    let got = modes(&full.with_coordinates(Coordinates::uniform(30)), root, 1);
+    assert!(got[0].0 > 1.03 * PYB_TEST02[0], "{got:?}");
+}
+
+#[test]
+#[ignore = "needs BModes CertTest Test03 and Test04 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
+fn test03_and_test04_towers_match_converged_pybmodes_to_1e_4() {
+    for (name, want) in [("Test03_tower.bmi", PYB_TEST03), ("Test04_wires_supported_tower.bmi", PYB_TEST04)] {
+        let input = read_bmodes_way(name);
+        let root = input.root_conditions.as_deref().unwrap();
+        let got = modes(&input.blade.with_coordinates(Coordinates::uniform(30)), root, 8);
+        for (i, (hz, _)) in got.iter().enumerate() {
+            let d = rel(*hz, want[i]);
+            assert!(d < 1e-4, "{name} mode {}: {hz} vs {} ({d:.1e})", i + 1, want[i]);
+        }
+    }
+}

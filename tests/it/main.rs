@@ -64,5 +64,6 @@ mod sweep;
 /// The tip body and the tension-centre offset.
 #[cfg(feature = "text")]
 mod tip_body;
+mod tower;
 #[cfg(feature = "text")]
 mod twist;

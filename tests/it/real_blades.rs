@@ -72,7 +72,7 @@ fn bmodes_fields_that_are_not_modelled_are_refused_with_their_location() {
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "ixy_tip", 25), "{e}");
     assert_eq!(e.ignorable(), ["ixy_tip"], "{e}");
     assert_eq!(e.hint.as_deref(), Some("give 0"), "{e}");
-    let ok = read_blade(&p, &ReadOptions { ignore: vec!["ixy_tip".into()] }).unwrap();
+    let ok = read_blade(&p, &ReadOptions { ignore: vec!["ixy_tip".into()], ..Default::default() }).unwrap();
     let ignored: Vec<_> = ok.notes.iter().filter(|n| n.is_warning()).collect();
     assert!(
         matches!(ignored[..], [ReadNote::Ignored { key, group, value: 0.3, at, .. }] if key == "ixy_tip" && group == "ixy_tip" && at.ends_with("25")),
@@ -413,7 +413,7 @@ fn a_tip_body_with_offset_and_rotary_inertias_matches_pybmodes() {
     let input = read_blade(&p, &ReadOptions::default()).unwrap();
     let t = input.blade.tip_mass;
     assert_eq!([t.mass, t.cm_offset, t.lag_inertia, t.flap_inertia, t.pitch_inertia], [2000.0, 0.5, 3000.0, 2500.0, 800.0]);
-    assert!(input.notes.contains(&ReadNote::TipOffsets { transverse: 0.5, axial: 0.0 }), "{:?}", input.notes);
+    assert!(input.notes.contains(&ReadNote::TipOffsets { transverse: 0.5, axial: 0.0, bmodes: false }), "{:?}", input.notes);
     let got = hz(&input.blade.with_coordinates(Coordinates::uniform(60)), input.root_conditions.as_deref().unwrap());
     eprintln!("tip body: {got:?}\n pyBmodes k=64: {:?}", PYBMODES_TIP_BODY[1]);
     assert_rel("tip body vs pyBmodes k = 64", &got, &PYBMODES_TIP_BODY[1], 8e-5);

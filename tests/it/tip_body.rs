@@ -44,7 +44,17 @@ fn unit_blade(rpm: f64, per_series: usize, tip: TipMass) -> Blade {
 }
 
 fn body() -> TipMass {
-    TipMass { mass: 0.5, cm_offset: 0.05, cm_flap_offset: 0.0, cm_axial: 0.1, pitch_inertia: 5e-4, flap_inertia: 0.02, lag_inertia: 0.03 }
+    TipMass {
+        mass: 0.5,
+        cm_offset: 0.05,
+        cm_flap_offset: 0.0,
+        cm_axial: 0.1,
+        pitch_inertia: 5e-4,
+        flap_inertia: 0.02,
+        lag_inertia: 0.03,
+        products: [0.0; 3],
+        inertia_only: false,
+    }
 }
 
 /// The exact frequencies of the non-rotating unit blade with the body at
@@ -173,7 +183,17 @@ fn real_ish(rpm: f64, per_series: usize, tc: f64, tip: TipMass) -> Blade {
 }
 
 fn heavy_body() -> TipMass {
-    TipMass { mass: 8.0, cm_offset: 0.15, cm_flap_offset: -0.04, cm_axial: 0.3, pitch_inertia: 0.4, flap_inertia: 1.5, lag_inertia: 2.0 }
+    TipMass {
+        mass: 8.0,
+        cm_offset: 0.15,
+        cm_flap_offset: -0.04,
+        cm_axial: 0.3,
+        pitch_inertia: 0.4,
+        flap_inertia: 1.5,
+        lag_inertia: 2.0,
+        products: [0.0; 3],
+        inertia_only: false,
+    }
 }
 
 #[test]
@@ -261,6 +281,7 @@ fn smeared(rpm: f64, mass: f64, offset: f64, theta: f64, eps: f64) -> Blade {
         tip_mass: TipMass::default(),
         precone: 0.0,
         structural_damping: Default::default(),
+        kind: Default::default(),
     }
 }
 
@@ -291,8 +312,17 @@ fn the_body_is_a_rigid_heavy_offset_tip_segment() {
         // The segment's own section inertia, 1e-3 per length, is the body's
         // pitch inertia.
         let jp = 1e-3 * eps;
-        lumped.tip_mass =
-            TipMass { mass, cm_offset: ev, cm_flap_offset: ew, cm_axial: eps / 2.0, pitch_inertia: jp, flap_inertia: j, lag_inertia: j };
+        lumped.tip_mass = TipMass {
+            mass,
+            cm_offset: ev,
+            cm_flap_offset: ew,
+            cm_axial: eps / 2.0,
+            pitch_inertia: jp,
+            flap_inertia: j,
+            lag_inertia: j,
+            products: [0.0; 3],
+            inertia_only: false,
+        };
         lumped.coordinates = Coordinates::uniform(40);
         let mut m = model(&lumped);
         let n = m.n();

@@ -33,6 +33,7 @@ pub(crate) fn twisted_blade(rpm: f64, per_series: usize, cg: f64) -> Blade {
         tip_mass: Default::default(),
         precone: 0.0,
         structural_damping: Default::default(),
+        kind: Default::default(),
     }
 }
 

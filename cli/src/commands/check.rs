@@ -9,8 +9,8 @@ use std::path::{Path, PathBuf};
 /// coefficients as expressions and as values at the defaults, and every
 /// error of the files (all of them, then exit 1); the warnings `modes`
 /// would give at the defaults go to stderr.
-pub fn run(files: &[PathBuf], blade: Option<&Path>, ignore: &[String]) -> Result<String, CliError> {
-    let blade = load_blade(blade, ignore)?.blade;
+pub fn run(files: &[PathBuf], blade: Option<&Path>, options: &auxblade::model::io::ReadOptions) -> Result<String, CliError> {
+    let blade = load_blade(blade, options)?.blade;
     let mut out = String::new();
     let mut errors = String::new();
     for f in files {

@@ -10,8 +10,8 @@ use std::path::Path;
 /// `auxblade convert FILE --out blade.toml`: the blade as TOML with
 /// comments, and its root conditions (if the format implies any) as `.aux`:
 /// at `--aux`, else beside `--out` (`blade.aux`) when no file is there.
-pub fn run(file: &Path, out: &Path, aux: Option<&Path>, ignore: &[String]) -> Result<String, CliError> {
-    let input = load_blade(Some(file), ignore)?;
+pub fn run(file: &Path, out: &Path, aux: Option<&Path>, read: &auxblade::model::io::ReadOptions) -> Result<String, CliError> {
+    let input = load_blade(Some(file), read)?;
     let inputs = Inputs::of(&input.inputs);
     let mut source = format!("{} ({})", file.display(), input.format.map_or("auxblade TOML", |f| f.name()));
     for n in input.notes.iter().filter(|n| n.is_warning()) {

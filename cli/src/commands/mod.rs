@@ -18,12 +18,17 @@ pub mod sweep;
 use crate::args::{Cli, Command};
 use crate::error::CliError;
 use crate::load::user;
+use auxblade::model::io::ReadOptions;
 
 /// Run a parsed command line, returning what goes to stdout.
 pub fn run(cli: Cli) -> Result<String, CliError> {
     match cli.command {
-        Command::Check { files, blade, ignore } => check::run(&files, blade.as_deref(), &ignore),
-        Command::Convert { file, out, aux, ignore } => convert::run(&file, &out, aux.as_deref(), &ignore),
+        Command::Check { files, blade, ignore, bmodes_compat } => {
+            check::run(&files, blade.as_deref(), &ReadOptions { ignore, bmodes_compat })
+        }
+        Command::Convert { file, out, aux, ignore, bmodes_compat } => {
+            convert::run(&file, &out, aux.as_deref(), &ReadOptions { ignore, bmodes_compat })
+        }
         Command::Codegen { file } => codegen::run(&file),
         Command::Modes { problem, count, format, coordinates, tol } => modes::run(&problem, count, format, coordinates, tol),
         Command::Elastodyn { problem, format, coordinates, tol, check, patch } => {

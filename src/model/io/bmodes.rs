@@ -1,5 +1,6 @@
-//! BModes blade input (`beam_type = 1`): the positional `.bmi` main file and
-//! the section-property file it names (`sec_props_file`).
+//! BModes input, blades (`beam_type = 1`) and towers (`beam_type = 2`):
+//! the positional `.bmi` main file and the section-property file it names
+//! (`sec_props_file`).
 //!
 //! The facts of the format encoded here: values are read by position, each
 //! on its own line with its label after it (a missing or extra line shifts
@@ -11,7 +12,23 @@
 //! sections (`id_mat = 1`); every section column has a multiplier; the
 //! section table is `sec_loc` (0…1 of the length) and 12 property columns;
 //! `bl_thp`, the pitch setting, turns the whole section. The element
-//! layout (`nselt`, `el_loc`) is BModes' mesh and has no physics here.
+//! layout (`nselt`, `el_loc`) is BModes' mesh and has no physics here,
+//! except where a tower's wires attach (`node_attach` numbers its nodes).
+//!
+//! A tower ([`crate::model::ComponentKind::Tower`]) reads by its labels:
+//! v is fore-aft (BModes' tower element prints its lag column as f-a), w
+//! side-side; `flp_stff`, `flp_iner` are fore-aft, `edge_stff`,
+//! `edge_iner` side-side; the tower-top body's `cm_loc` is along the
+//! fore-aft x axis, `ixx_tip` its side-side and `iyy_tip` its fore-aft
+//! inertia, its products of inertia are modelled. `rot_rpm`, `precone` and
+//! `bl_thp` are set to 0, as BModes sets them. `tow_support = 1`, tension
+//! wires, becomes grounded springs `n_wires·wire_stfness·cos² th_wire` on v
+//! and w at the attachment nodes (BModes' definition; the wires' tension
+//! is not modelled, nor by BModes); `tow_support = 2` is refused.
+//!
+//! [`super::ReadOptions::bmodes_compat`] reads the tip-mass offsets as
+//! BModes does (`cm_axial` into `cm_loc`); the default reads them as
+//! labelled.
 //! Precone is modelled (docs/blade.md, "Precone"); pyBmodes ignores it.
 //!
 //! `hub_conn` becomes root conditions ([`BladeInput::root_conditions`],
@@ -118,6 +135,28 @@ impl<'a> Cursor<'_, 'a> {
         let t = self.var(key)?;
         Ok((self.lines.number(key, &t)?, t))
     }
+
+    /// BModes' `ReadAry`: the first `n` numbers of the next non-blank
+    /// line.
+    fn array(&mut self, key: &str, n: usize) -> Result<Vec<(f64, Token<'a>)>, BladeError> {
+        while self.pos < self.lines.len() && self.lines.is_blank(self.pos) {
+            self.pos += 1;
+        }
+        if self.pos >= self.lines.len() {
+            return Err(self.lines.error(BladeErrorKind::MissingKey, key, None, format!("the file ends where `{key}` was expected")));
+        }
+        let t = self.lines.tokens(self.pos);
+        self.pos += 1;
+        if t.len() < n {
+            return Err(self.lines.error(
+                BladeErrorKind::Syntax,
+                key,
+                t.last(),
+                format!("`{key}` needs {n} values on its line, found {}", t.len()),
+            ));
+        }
+        t[..n].iter().map(|t| Ok((self.lines.number(key, t)?, t.clone()))).collect()
+    }
 }
 
 /// The columns of the section-property table, in order.
@@ -173,6 +212,107 @@ fn first_axial_hz(rows: &[(f64, f64, f64)]) -> f64 {
     (num / den).sqrt() / (2.0 * std::f64::consts::PI)
 }
 
+/// A grounded lateral spring of a tower's wires: its height x (m) and
+/// stiffness (N/m).
+type Wire = (f64, f64);
+
+/// The tower-support block after the element layout: `tow_support` 0
+/// (none) or 1 (tension wires, at element nodes of `el_loc`); 2, a
+/// platform or monopile, is refused as not modelled.
+fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire>, BladeError> {
+    c.com();
+    c.com();
+    let (nselt, nt) = c.num("nselt")?;
+    if !(nselt >= 1.0 && nselt.fract() == 0.0 && nselt <= 10_000.0) {
+        return Err(lines.error(
+            BladeErrorKind::OutOfRange,
+            "nselt",
+            Some(&nt),
+            format!("nselt {nselt}: expected a whole number of elements, 1 to 10000"),
+        ));
+    }
+    let nselt = nselt as usize;
+    c.com();
+    let el_loc = c.array("el_loc", nselt + 1)?;
+    let mut prev = f64::NEG_INFINITY;
+    for (x, t) in &el_loc {
+        if !(0.0..=1.0).contains(x) || *x <= prev {
+            return Err(lines.error(
+                BladeErrorKind::Stations,
+                "el_loc",
+                Some(t),
+                format!("el_loc {x}: the nodes must increase within 0…1 (fractions of the tower length)"),
+            ));
+        }
+        prev = *x;
+    }
+    c.com();
+    c.com();
+    let (support, st) = c.num("tow_support")?;
+    match support {
+        0.0 => Ok(Vec::new()),
+        1.0 => {
+            c.com();
+            let (n, ntok) = c.num("n_attachments")?;
+            if !(0.0..=2.0).contains(&n) || n.fract() != 0.0 {
+                return Err(lines.error(BladeErrorKind::OutOfRange, "n_attachments", Some(&ntok), format!("n_attachments {n}: BModes takes 0, 1 or 2 wire-attachment locations")));
+            }
+            let n = n as usize;
+            if n == 0 {
+                return Ok(Vec::new());
+            }
+            let wires = c.array("n_wires", n)?;
+            let nodes = c.array("node_attach", n)?;
+            let stiff = c.array("wire_stfness", n)?;
+            let angle = c.array("th_wire", n)?;
+            let mut out = Vec::with_capacity(n);
+            for i in 0..n {
+                let (w, wt) = &wires[i];
+                if !(*w >= 3.0 && w.fract() == 0.0) {
+                    return Err(lines.error(BladeErrorKind::OutOfRange, "n_wires", Some(wt), format!("n_wires {w}: each attachment needs 3 or more wires (BModes' rule)")));
+                }
+                let (node, nt) = &nodes[i];
+                if !(node.fract() == 0.0 && *node > 1.0 && *node < nselt as f64 + 2.0) {
+                    return Err(lines.error(BladeErrorKind::OutOfRange, "node_attach", Some(nt), format!("node_attach {node}: a node number above 1 and at most nselt + 1 = {}", nselt + 1)));
+                }
+                let (k, kt) = &stiff[i];
+                let k = geometry::positive(Value::key(*k)).map_err(|f| lines.fault("wire_stfness", Some(kt), f))?;
+                let (th, tt) = &angle[i];
+                if !(0.0..=90.0).contains(th) {
+                    return Err(lines.error(BladeErrorKind::OutOfRange, "th_wire", Some(tt), format!("th_wire {th} deg: the wire's angle from the tower axis is 0 to 90 deg")));
+                }
+                let x = el_loc[*node as usize - 1].0 * length;
+                out.push((x, w * k * th.to_radians().cos().powi(2)));
+            }
+            Ok(out)
+        }
+        2.0 => Err(lines.error(
+            BladeErrorKind::NotModelled,
+            "tow_support",
+            Some(&st),
+            "tow_support 2: an offshore platform or monopile support is not modelled yet (a cantilevered tower, 0, and tension wires, 1, are)",
+        )),
+        _ => Err(lines.error(BladeErrorKind::OutOfRange, "tow_support", Some(&st), format!("tow_support {support}: expected 0 (none), 1 (tension wires) or 2 (platform or monopile)"))),
+    }
+}
+
+/// The wires as `.aux` text: a grounded spring on v and on w at each
+/// attachment (a note says so).
+fn wire_conditions(wires: &[Wire], notes: &mut Vec<ReadNote>) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    for (x, k) in wires {
+        let _ = write!(
+            o,
+            "# BModes tension wires: n_wires·wire_stfness·cos²(th_wire)\nat x = {x:?}:\n  spring {k:?} on v\n  spring {k:?} on w\n"
+        );
+    }
+    if !wires.is_empty() {
+        notes.push(ReadNote::TowerWires { at: wires.to_vec() });
+    }
+    o
+}
+
 /// BModes `.bmi` (blade, `beam_type = 1`) and its section-property file.
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let lines = Lines::new(src, None);
@@ -185,20 +325,35 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     c.com();
     let _echo = c.var("Echo")?;
     let (beam_type, bt) = c.num("beam_type")?;
-    if beam_type != 1.0 {
-        return Err(lines.error(
-            BladeErrorKind::NotModelled,
-            "beam_type",
-            Some(&bt),
-            format!("beam_type {beam_type}: only blades (beam_type 1) are modelled (2 is a tower)"),
-        ));
-    }
-    let (rpm, rpm_t) = c.num("rot_rpm")?;
+    let tower = match beam_type {
+        1.0 => false,
+        2.0 => true,
+        _ => {
+            return Err(lines.error(
+                BladeErrorKind::OutOfRange,
+                "beam_type",
+                Some(&bt),
+                format!("beam_type {beam_type}: expected 1 (blade) or 2 (tower)"),
+            ))
+        }
+    };
+    let (mut rpm, rpm_t) = c.num("rot_rpm")?;
     let (mult, _) = c.num("rpm_mult")?;
     let (radius, radius_t) = c.num("radius")?;
     let (hub_rad, hub_t) = c.num("hub_rad")?;
-    let (precone, pc) = c.num("precone")?;
-    let (pitch, _) = c.num("bl_thp")?;
+    let (mut precone, pc) = c.num("precone")?;
+    let (mut pitch, _) = c.num("bl_thp")?;
+    // A tower does not rotate, lean or pitch: BModes sets these to 0.
+    let mut zeroed = Vec::new();
+    if tower {
+        for (k, v) in [("rot_rpm", &mut rpm), ("precone", &mut precone), ("bl_thp", &mut pitch)] {
+            if *v != 0.0 {
+                zeroed.push((k, *v));
+                *v = 0.0;
+            }
+        }
+        notes.push(ReadNote::Tower { zeroed });
+    }
     let (hub_conn, hc) = c.num("hub_conn")?;
     let _ = (c.var("modepr")?, c.var("TabDelim")?, c.var("mid_node_tw")?);
     let rpm = geometry::not_negative(Value::derived("rotor speed rot_rpm·rpm_mult", rpm * mult))
@@ -229,18 +384,37 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     // The tip-mass block, by its labels: cm_loc the transverse (chordwise,
     // along v) offset, cm_axial the axial one; ixx, iyy, izz the lag, flap
     // and torsion inertias (the file's own comments).
+    //
+    // A tower's top body (the file's labels, and BModes' tower element):
+    // x is fore-aft (our v), y side-side (our w), z the tower axis; cm_loc
+    // is along x, ixx the side-side inertia (about x, turning with w′),
+    // iyy the fore-aft one (about y, turning with v′), izz yaw; its
+    // products enter as the cross terms of BModes' tower element
+    // (v′w′: −ixy, v′φ: +iyz, w′φ: −izx).
     let mut tip = TipMass::default();
     for key in ["tip_mass", "cm_loc", "cm_axial", "ixx_tip", "iyy_tip", "izz_tip", "ixy_tip", "izx_tip", "iyz_tip"] {
         let (x, t) = c.num(key)?;
-        let slot = match key {
-            "tip_mass" => &mut tip.mass,
-            "cm_loc" => &mut tip.cm_offset,
-            "cm_axial" => &mut tip.cm_axial,
-            "ixx_tip" => &mut tip.lag_inertia,
-            "iyy_tip" => &mut tip.flap_inertia,
-            "izz_tip" => &mut tip.pitch_inertia,
+        let slot = match (key, tower) {
+            ("tip_mass", _) => &mut tip.mass,
+            ("cm_loc", _) => &mut tip.cm_offset,
+            ("cm_axial", _) => &mut tip.cm_axial,
+            ("ixx_tip", false) | ("iyy_tip", true) => &mut tip.lag_inertia,
+            ("iyy_tip", false) | ("ixx_tip", true) => &mut tip.flap_inertia,
+            ("izz_tip", _) => &mut tip.pitch_inertia,
+            ("ixy_tip", true) => {
+                tip.products[0] = -x;
+                continue;
+            }
+            ("iyz_tip", true) => {
+                tip.products[1] = x;
+                continue;
+            }
+            ("izx_tip", true) => {
+                tip.products[2] = -x;
+                continue;
+            }
             _ => {
-                not_modelled(&lines, options, &mut notes, &mut refused, key, x, &t, "products of tip inertia are not modelled");
+                not_modelled(&lines, options, &mut notes, &mut refused, key, x, &t, "products of a blade's tip inertia are not modelled");
                 continue;
             }
         };
@@ -250,8 +424,22 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             geometry::magnitude(Value::key(x)).map_err(|f| lines.fault(key, Some(&t), f))?
         };
     }
+    if options.bmodes_compat && tip.mass != 0.0 {
+        // BModes' element: the tip mass in the mass matrix only.
+        tip.inertia_only = true;
+        notes.push(ReadNote::TipInertiaOnly);
+    }
     if tip.cm_offset != 0.0 || tip.cm_axial != 0.0 {
-        notes.push(ReadNote::TipOffsets { transverse: tip.cm_offset, axial: tip.cm_axial });
+        let (transverse, axial) = (tip.cm_offset, tip.cm_axial);
+        if options.bmodes_compat {
+            (tip.cm_offset, tip.cm_axial) = (axial, 0.0);
+        }
+        let transverse = if options.bmodes_compat { axial } else { transverse };
+        notes.push(ReadNote::TipOffsets {
+            transverse,
+            axial: if options.bmodes_compat { 0.0 } else { axial },
+            bmodes: options.bmodes_compat,
+        });
     }
     c.com();
     c.com();
@@ -285,7 +473,9 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         *slot = c.num(k)?.0;
     }
     // The element layout (nselt, el_loc) is BModes' mesh: auxblade's basis
-    // is global, so it has no physics here and is not read.
+    // is global, so it has no physics here, except that a tower's wires
+    // attach at its nodes.
+    let supports = if tower { tower_supports(&mut c, &lines, length)? } else { Vec::new() };
 
     let sp_path = path.parent().unwrap_or(Path::new(".")).join(&sp_name);
     let sp_src = read_text(&sp_path).map_err(|mut e| {
@@ -360,10 +550,27 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             rule(Value::field(COLS[j], v[j]).times_multiplier(mult)).map_err(|f| sp.fault(COLS[j], Some(&t[j]), f))
         };
         let mass = scaled(3, m[0], geometry::positive)?;
-        let flapwise_inertia = scaled(4, m[1], geometry::positive)?;
-        let chordwise_inertia = scaled(5, m[2], geometry::positive)?;
-        let flap_stiffness = scaled(6, m[3], geometry::positive)?;
-        let edge_stiffness = scaled(7, m[4], geometry::positive)?;
+        let mut flapwise_inertia = scaled(4, m[1], geometry::positive)?;
+        let mut chordwise_inertia = scaled(5, m[2], geometry::positive)?;
+        let mut flap_stiffness = scaled(6, m[3], geometry::positive)?;
+        let mut edge_stiffness = scaled(7, m[4], geometry::positive)?;
+        if tower {
+            // A tower's flp_ columns are fore-aft (our v, the lag slot) and
+            // its edge_ columns side-side (our w, the flap slot); its twists
+            // and offsets BModes sets to 0.
+            std::mem::swap(&mut flapwise_inertia, &mut chordwise_inertia);
+            std::mem::swap(&mut flap_stiffness, &mut edge_stiffness);
+            for j in [1, 2, 10, 11, 12] {
+                if v[j] != 0.0 {
+                    return Err(sp.error(
+                        BladeErrorKind::NotModelled,
+                        COLS[j],
+                        Some(&t[j]),
+                        format!("{} = {} on a tower: BModes sets a tower's twists and offsets to 0; give 0", COLS[j], v[j]),
+                    ));
+                }
+            }
+        }
         let torsion_stiffness = scaled(8, m[5], geometry::positive)?;
         axial |= v[9] != 0.0;
         let shear_centre_offset = scaled(11, m[8], geometry::finite)?;
@@ -404,11 +611,16 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             tension_centre_offset,
             axial_stiffness,
         };
-        geometry::inertia_order(props.chordwise_inertia, props.flapwise_inertia, &INERTIA_NAMES)
-            .map_err(|f| sp.fault("edge_iner", Some(&t[5]), f))?;
+        if !tower {
+            geometry::inertia_order(props.chordwise_inertia, props.flapwise_inertia, &INERTIA_NAMES)
+                .map_err(|f| sp.fault("edge_iner", Some(&t[5]), f))?;
+        }
         stations.push(Station { x, props });
     }
-    if referred > 0 {
+    if tower && stations.iter().all(|s| s.props.axial_stiffness > 0.0) {
+        // A tower keeps its EA: its axial motion has modes of its own and
+        // couples with bending through the top body's offset.
+    } else if referred > 0 {
         // The blade stretches: its axial field needs EA on the whole span.
         if let Some(k) = stations.iter().position(|s| s.props.axial_stiffness <= 0.0) {
             let why = "some row has tc_offst ≠ sc_offst, so the blade stretches (an axial field coupled through the offset) and needs a positive axial_stff on every row";
@@ -432,14 +644,16 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         tip_mass: tip,
         precone,
         structural_damping: StructuralDamping::default(),
+        kind: if tower { crate::model::ComponentKind::Tower } else { crate::model::ComponentKind::Blade },
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("precone", Some(&pc), f))?;
     refusals(refused)?;
+    let root_conditions = root_conditions.to_string() + &wire_conditions(&supports, &mut notes);
     Ok(BladeInput {
         blade,
         format: BladeFormat::BModes,
         notes,
-        root_conditions: Some(root_conditions.to_string()),
+        root_conditions: Some(root_conditions),
         sources: vec![path.to_path_buf(), sp_path],
     })
 }

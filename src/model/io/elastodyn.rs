@@ -269,6 +269,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         tip_mass: TipMass { mass: tip, ..TipMass::default() },
         precone,
         structural_damping: damping,
+        kind: crate::model::ComponentKind::Blade,
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("PreCone(1)", Some(&pc), f))?;
     refusals(refused)?;

@@ -44,6 +44,11 @@ pub struct ReadOptions {
     /// warning instead of refused (the field names the error gives, e.g.
     /// `FlStTunr`, `ixy_tip`).
     pub ignore: Vec<String>,
+    /// Read a BModes tip-mass block as BModes reads it (BModes.f90, line
+    /// 449: `cm_axial` is read into `cm_loc`, so the transverse offset is
+    /// `cm_axial` and there is no axial one), to reproduce an old deck's
+    /// numbers; by default the fields are read as labelled.
+    pub bmodes_compat: bool,
 }
 
 /// A blade file format.

@@ -15,9 +15,23 @@ pub enum ReadNote {
     /// into the structural twist, and into the inertial twist when
     /// `inertial`.
     PitchInTwist { key: &'static str, degrees: f64, inertial: bool },
-    /// BModes tip-mass offsets, read as labelled where BModes as ported by
-    /// pyBmodes reads them otherwise (m).
-    TipOffsets { transverse: f64, axial: f64 },
+    /// BModes tip-mass offsets (m): read as labelled, where BModes reads
+    /// them otherwise, or (`bmodes`) as BModes reads them
+    /// ([`super::ReadOptions::bmodes_compat`]): `cm_axial` taken as the
+    /// transverse offset and `cm_loc` ignored.
+    TipOffsets { transverse: f64, axial: f64, bmodes: bool },
+    /// The tip mass as BModes models it, as asked
+    /// ([`super::ReadOptions::bmodes_compat`]): in the mass matrix only.
+    TipInertiaOnly,
+    /// A BModes tower (`beam_type = 2`): v is fore-aft and w side-side; the
+    /// general parameters a tower does not have (`rot_rpm`, `precone`,
+    /// `bl_thp`), given nonzero, are set to 0 as BModes sets them.
+    Tower { zeroed: Vec<(&'static str, f64)> },
+    /// BModes tension wires (`tow_support = 1`): per attachment, its height
+    /// x (m from the flexible base) and the lateral stiffness
+    /// `n_wires · wire_stfness · cos² th_wire` (N/m, BModes' definition),
+    /// a grounded spring on v and on w.
+    TowerWires { at: Vec<(f64, f64)> },
     /// An ElastoDyn blade has no torsion: GJ and the rotary inertias are
     /// made up, as pyBmodes makes them.
     InventedTorsion,
@@ -38,7 +52,7 @@ pub enum ReadNote {
 impl ReadNote {
     /// A warning (else a note).
     pub fn is_warning(&self) -> bool {
-        matches!(self, ReadNote::Ignored { .. } | ReadNote::TipOffsets { .. })
+        matches!(self, ReadNote::Ignored { .. } | ReadNote::TipOffsets { .. } | ReadNote::TipInertiaOnly)
     }
 
     /// The name asked to be ignored that this note answers, if any.
@@ -60,10 +74,31 @@ impl fmt::Display for ReadNote {
                 if *inertial { "pitch setting" } else { "initial pitch" },
                 if *inertial { "and inertial " } else { "" }
             ),
-            ReadNote::TipOffsets { transverse, axial } => write!(
+            ReadNote::TipOffsets { transverse, axial, bmodes: false } => write!(
                 f,
-                "tip-mass offsets read as labelled (cm_loc = {transverse} m transverse, cm_axial = {axial} m axial); BModes, as ported by pyBmodes 1.19.1, takes a blade's cm_axial as the transverse offset and ignores cm_loc"
+                "tip-mass offsets read as labelled (cm_loc = {transverse} m transverse, cm_axial = {axial} m axial); BModes (BModes.f90, line 449) reads cm_axial into cm_loc, so its outputs take cm_axial as the transverse offset and ignore cm_loc"
             ),
+            ReadNote::TipOffsets { transverse, axial, bmodes: true } => write!(
+                f,
+                "tip-mass offsets read as BModes reads them, as asked: cm_axial = {transverse} m taken as the transverse offset, cm_loc ignored, no axial offset (axial {axial} m); as labelled, cm_loc is the transverse offset and cm_axial the axial one"
+            ),
+            ReadNote::TipInertiaOnly => f.write_str(
+                "the tip mass enters the mass matrix only, as BModes' element has it (as asked): its centrifugal tension on the span, in-plane softening and propeller moment are left out, which changes a rotating blade's modes (4 % on CertTest Test02's first flap mode at 60 rpm)",
+            ),
+            ReadNote::Tower { zeroed } => {
+                write!(f, "a tower (beam_type 2): v is fore-aft and w side-side, flp_stff and flp_iner fore-aft, edge_stff and edge_iner side-side, ixx_tip the side-side and iyy_tip the fore-aft inertia of the tower-top body")?;
+                for (k, v) in zeroed {
+                    write!(f, "; {k} = {v} set to 0, as BModes sets it for a tower")?;
+                }
+                Ok(())
+            }
+            ReadNote::TowerWires { at } => {
+                write!(f, "tension wires as grounded springs on v and w, n_wires·wire_stfness·cos²(th_wire) as BModes defines them:")?;
+                for (x, k) in at {
+                    write!(f, " {k:e} N/m at x = {x} m;")?;
+                }
+                f.write_str(" the wires' tension on the tower is not modelled (nor by BModes)")
+            }
             ReadNote::InventedTorsion => f.write_str(
                 "ElastoDyn blades have no torsion: GJ = 100·max(FlpStff, EdgStff) and rotary inertias 1.6e-5·m, as pyBmodes builds them, so torsion modes are placeholders",
             ),

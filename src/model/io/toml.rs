@@ -96,6 +96,7 @@ impl<'de> Deserialize<'de> for Node {
     }
 }
 
+#[derive(Clone, Copy)]
 struct Ctx<'a> {
     src: &'a str,
 }
@@ -240,7 +241,9 @@ const INERTIA_NAMES: InertiaNames = InertiaNames {
            check whether the two values are swapped (a Blade built in code is not checked)",
 };
 
-fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
+/// A section's properties; a tower's (`tower`) rotary inertias may be in
+/// either order.
+fn props(cx: &Ctx, t: &Table, tower: bool) -> Result<SectionProps, BladeError> {
     let mut v = [0.0; 6];
     for (slot, k) in v.iter_mut().zip(PROP_KEYS) {
         *slot = t.positive(cx, k)?.0;
@@ -263,8 +266,10 @@ fn props(cx: &Ctx, t: &Table) -> Result<SectionProps, BladeError> {
         shear_centre_offset: o[4],
         axial_stiffness: t.magnitude(cx, "axial_stiffness")?,
     };
-    geometry::inertia_order(p.chordwise_inertia, p.flapwise_inertia, &INERTIA_NAMES)
-        .map_err(|f| cx.fault(&t.key_path("chordwise_inertia"), t.get("chordwise_inertia").map(|s| s.span()), f))?;
+    if !tower {
+        geometry::inertia_order(p.chordwise_inertia, p.flapwise_inertia, &INERTIA_NAMES)
+            .map_err(|f| cx.fault(&t.key_path("chordwise_inertia"), t.get("chordwise_inertia").map(|s| s.span()), f))?;
+    }
     Ok(p)
 }
 
@@ -342,18 +347,147 @@ fn count(cx: &Ctx, t: &Table, k: &str, default: usize) -> Result<usize, BladeErr
     }
 }
 
+/// The tower form's names (a file with a `[tower]` table): each table's
+/// tower key and the blade key it is read as. A tower's v is fore-aft and
+/// its w side-side ([`crate::model::ComponentKind::Tower`]).
+const TOWER_NAMES: [(&str, &[(&str, &str)]); 5] = [
+    (
+        "section",
+        &[
+            ("fore_aft_stiffness", "lag_stiffness"),
+            ("side_side_stiffness", "flap_stiffness"),
+            ("fore_aft_inertia", "chordwise_inertia"),
+            ("side_side_inertia", "flapwise_inertia"),
+            ("torsion_stiffness", "torsion_stiffness"),
+            ("mass", "mass"),
+            ("axial_stiffness", "axial_stiffness"),
+        ],
+    ),
+    (
+        "top_mass",
+        &[
+            ("mass", "mass"),
+            ("cm_fore_aft", "cm_offset"),
+            ("cm_side_side", "cm_flap_offset"),
+            ("cm_axial", "cm_axial"),
+            ("fore_aft_inertia", "lag_inertia"),
+            ("side_side_inertia", "flap_inertia"),
+            ("yaw_inertia", "pitch_inertia"),
+            ("fore_aft_side_side_product", "fore_aft_side_side_product"),
+            ("fore_aft_yaw_product", "fore_aft_yaw_product"),
+            ("side_side_yaw_product", "side_side_yaw_product"),
+            ("inertia_only", "inertia_only"),
+        ],
+    ),
+    ("coordinates", &[("fore_aft", "lag"), ("side_side", "flap"), ("torsion", "torsion"), ("base_translation", "root_translation")]),
+    ("structural_damping", &[("fore_aft", "edge"), ("side_side", "flap")]),
+    ("tower", &[("height", "length"), ("base_height", "hub_radius")]),
+];
+
+/// The products of inertia of a tower's top body, by key: the cross terms
+/// of [`TipMass::products`].
+const TOWER_PRODUCTS: [&str; 3] = ["fore_aft_side_side_product", "fore_aft_yaw_product", "side_side_yaw_product"];
+
+/// The tower form read as the blade form: checks each table's keys under
+/// their tower names, renames them, lifts `[tower]`'s keys to the top
+/// (with `rotor_speed_rpm = 0`) and `[top_mass]` to `tip_mass`.
+fn tower_as_blade(cx: &Ctx, entries: &mut Entries) -> Result<(), BladeError> {
+    let top_keys = ["tower", "section", "station", "coordinates", "top_mass", "structural_damping"];
+    Table { entries, path: String::new(), span: Some(0..0) }.check_keys(cx, &top_keys)?;
+    let tower_span = entries.iter().find(|(k, _)| k.get_ref() == "tower").map(|(k, _)| k.span()).unwrap_or(0..0);
+    let mut lifted = Vec::new();
+    for (key, value) in entries.iter_mut() {
+        let table = if key.get_ref() == "station" { "section" } else { key.get_ref().as_str() };
+        let Some((_, names)) = TOWER_NAMES.iter().find(|(t, _)| *t == table) else { continue };
+        let mut items: Vec<(String, &mut Spanned<Node>)> = Vec::new();
+        if matches!(value.get_ref(), Node::Array(_)) {
+            if let Node::Array(a) = value.get_mut() {
+                items.extend(a.iter_mut().enumerate().map(|(i, v)| (format!("station[{i}]"), v)));
+            }
+        } else {
+            items.push((key.get_ref().clone(), &mut *value));
+        }
+        for (path, item) in items {
+            let span = item.span();
+            let Node::Table(t) = item.get_mut() else {
+                return Err(cx.err(BladeErrorKind::WrongType, &path, Some(span), "expected a table"));
+            };
+            let mut allowed: Vec<&str> = names.iter().map(|n| n.0).collect();
+            if table == "section" {
+                allowed.push("x");
+            }
+            Table { entries: t, path: path.clone(), span: Some(span) }.check_keys(cx, &allowed)?;
+            for (k, _) in t.iter_mut() {
+                if let Some((_, blade)) = names.iter().find(|(tw, _)| tw == k.get_ref()) {
+                    *k = Spanned::new(k.span(), blade.to_string());
+                }
+            }
+        }
+        if key.get_ref() == "tower" {
+            if let Node::Table(t) = value.get_mut() {
+                lifted.append(t);
+            }
+        } else if key.get_ref() == "top_mass" {
+            *key = Spanned::new(key.span(), "tip_mass".to_string());
+        }
+    }
+    entries.retain(|(k, _)| k.get_ref() != "tower");
+    if !lifted.iter().any(|(k, _)| k.get_ref() == "length") {
+        return Err(cx.err(BladeErrorKind::MissingKey, "tower.height", Some(tower_span), "missing key `height` in `tower`"));
+    }
+    entries.extend(lifted);
+    entries.push((Spanned::new(tower_span.clone(), "rotor_speed_rpm".into()), Spanned::new(tower_span, Node::Int(0))));
+    Ok(())
+}
+
+/// An error of the tower form read as the blade form, in the tower's names.
+fn in_tower_names(mut e: BladeError) -> BladeError {
+    let swap = |s: &str| -> String {
+        let mut out = s.to_string();
+        for (_, names) in TOWER_NAMES {
+            for (tower, blade) in names.iter() {
+                if tower != blade {
+                    out = out.replace(&format!("`{blade}`"), &format!("`{tower}`")).replace(&format!(".{blade}"), &format!(".{tower}"));
+                }
+            }
+        }
+        out.replace("tip_mass", "top_mass")
+    };
+    let key = if e.key == "length" {
+        "tower.height".to_string()
+    } else if e.key == "hub_radius" {
+        "tower.base_height".to_string()
+    } else {
+        swap(&format!(".{}", e.key))[1..].to_string()
+    };
+    e.key = key;
+    e.message = swap(&e.message).into();
+    e.hint = e.hint.map(|h| swap(&h));
+    e
+}
+
 pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
     let cx = Ctx { src };
-    let root: Node = toml::from_str(src).map_err(|e| {
+    let mut root: Node = toml::from_str(src).map_err(|e| {
         let mut err = cx.err(BladeErrorKind::Syntax, "", e.span(), e.message().trim().replace('\n', "; "));
         if e.span().is_none() {
             err.span = None;
         }
         err
     })?;
-    let Node::Table(entries) = &root else {
+    let Node::Table(entries) = &mut root else {
         return Err(cx.err(BladeErrorKind::Syntax, "", None, "expected a TOML table"));
     };
+    let tower = entries.iter().any(|(k, _)| k.get_ref() == "tower");
+    if tower {
+        tower_as_blade(&cx, entries)?;
+    }
+    parse_tree(&cx, entries, tower).map_err(|e| if tower { in_tower_names(e) } else { e })
+}
+
+/// The blade form, validated (a tower's already renamed, `tower`).
+fn parse_tree(cx: &Ctx, entries: &Entries, tower: bool) -> Result<Blade, BladeError> {
+    let cx = *cx;
     let top = Table { entries, path: String::new(), span: Some(0..0) };
     top.check_keys(
         &cx,
@@ -387,9 +521,9 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
             let t = top.sub_table(&cx, "section", v, ks, "section".into())?;
             let keys: Vec<&str> = PROP_KEYS.iter().chain(&OPTIONAL_KEYS).copied().collect();
             t.check_keys(&cx, &keys)?;
-            Sections::Uniform(props(&cx, &t)?)
+            Sections::Uniform(props(&cx, &t, tower)?)
         }
-        (None, Some(v)) => Sections::Tabulated(stations(&cx, &top, v, length)?),
+        (None, Some(v)) => Sections::Tabulated(stations(&cx, &top, v, length, tower)?),
     };
 
     let coordinates = match top.get("coordinates") {
@@ -426,12 +560,12 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
         Some(v) => {
             let ks = top.key_span("tip_mass").unwrap_or(0..0);
             let t = top.sub_table(&cx, "tip_mass", v, ks, "tip_mass".into())?;
-            t.check_keys(
-                &cx,
-                &["mass", "lag_inertia", "flap_inertia", "pitch_inertia", "cm_offset", "cm_flap_offset", "cm_axial", "ixy", "izx", "iyz"],
-            )?;
+            let mut keys =
+                vec!["mass", "lag_inertia", "flap_inertia", "pitch_inertia", "cm_offset", "cm_flap_offset", "cm_axial", "inertia_only"];
+            keys.extend(if tower { TOWER_PRODUCTS } else { ["ixy", "izx", "iyz"] });
+            t.check_keys(&cx, &keys)?;
             // Given but not modelled: never ignored without a word.
-            for k in ["ixy", "izx", "iyz"] {
+            for k in if tower { [].as_slice() } else { ["ixy", "izx", "iyz"].as_slice() } {
                 if let Some((x, span)) = t.number(&cx, k)? {
                     if x != 0.0 {
                         let mut e = cx.err(
@@ -456,6 +590,23 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
                 pitch_inertia: t.magnitude(&cx, "pitch_inertia")?,
                 flap_inertia: t.magnitude(&cx, "flap_inertia")?,
                 lag_inertia: t.magnitude(&cx, "lag_inertia")?,
+                inertia_only: match t.get("inertia_only").map(|v| v.get_ref()) {
+                    None => false,
+                    Some(Node::Bool(b)) => *b,
+                    Some(other) => {
+                        return Err(cx.err(
+                            BladeErrorKind::WrongType,
+                            &t.key_path("inertia_only"),
+                            t.get("inertia_only").map(|v| v.span()),
+                            format!("expected a boolean, found {}", other.type_name()),
+                        ))
+                    }
+                },
+                products: if tower {
+                    [offset(TOWER_PRODUCTS[0])?, offset(TOWER_PRODUCTS[1])?, offset(TOWER_PRODUCTS[2])?]
+                } else {
+                    [0.0; 3]
+                },
             }
         }
     };
@@ -468,12 +619,22 @@ pub(super) fn parse(src: &str) -> Result<Blade, BladeError> {
             StructuralDamping { flap: ratios(&cx, &t, "flap")?, edge: ratios(&cx, &t, "edge")? }
         }
     };
-    let blade = Blade { length, rotor_speed_rpm: rpm, hub_radius, sections, coordinates, tip_mass, precone, structural_damping };
+    let blade = Blade {
+        length,
+        rotor_speed_rpm: rpm,
+        hub_radius,
+        sections,
+        coordinates,
+        tip_mass,
+        precone,
+        structural_damping,
+        kind: if tower { crate::model::ComponentKind::Tower } else { crate::model::ComponentKind::Blade },
+    };
     geometry::precone_with_offset(&blade).map_err(|f| cx.fault("precone_deg", top.get("precone_deg").map(|v| v.span()), f))?;
     Ok(blade)
 }
 
-fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec<Station>, BladeError> {
+fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64, tower: bool) -> Result<Vec<Station>, BladeError> {
     let Node::Array(items) = v.get_ref() else {
         return Err(cx.err(
             BladeErrorKind::WrongType,
@@ -503,7 +664,7 @@ fn stations(cx: &Ctx, top: &Table, v: &Spanned<Node>, length: f64) -> Result<Vec
         t.check_keys(cx, &keys)?;
         let (x, xs) = t.required(cx, "x")?;
         let x = positions.station(i, items.len(), x, out.last().map(|s| s.x)).map_err(|f| cx.fault(&format!("{path}.x"), Some(xs), f))?;
-        let props = props(cx, &t)?;
+        let props = props(cx, &t, tower)?;
         out.push(Station { x, props });
     }
     // An axial stiffness gives the blade its axial field, which needs it

@@ -19,6 +19,9 @@ fn num(x: f64) -> String {
 /// writes); `source` names where it came from. Reading it back gives the
 /// same [`Blade`] (tested).
 pub fn to_toml(blade: &Blade, source: &str) -> String {
+    if blade.kind == crate::model::ComponentKind::Tower {
+        return tower_toml(blade, source);
+    }
     use std::fmt::Write;
     let mut o = String::new();
     let _ = writeln!(o, "# auxblade blade file (SI units), converted from {source}");
@@ -47,6 +50,9 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
             if v != 0.0 || k == "mass" {
                 let _ = writeln!(o, "{k} = {}   # {what}", num(v));
             }
+        }
+        if t.inertia_only {
+            let _ = writeln!(o, "inertia_only = true   # as BModes: in the mass matrix only, no centrifugal terms");
         }
     }
     let d = &blade.structural_damping;
@@ -80,6 +86,73 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
         }
     };
     match &blade.sections {
+        Sections::Uniform(p) => {
+            let _ = writeln!(o, "\n[section]");
+            write_props(&mut o, p);
+        }
+        Sections::Tabulated(st) => {
+            for s in st {
+                let _ = writeln!(o, "\n[[station]]\nx = {}   # m", num(s.x));
+                write_props(&mut o, &s.props);
+            }
+        }
+    }
+    o
+}
+
+/// A tower as the `[tower]` form of the TOML blade file (docs/blade.md,
+/// "Towers"): v is fore-aft, w side-side.
+fn tower_toml(t: &Blade, source: &str) -> String {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let _ = writeln!(o, "# auxblade tower file (SI units), converted from {source}");
+    let _ = writeln!(o, "# Format: docs/blade.md, \"Towers\". x is measured from the flexible base; v is fore-aft, w side-side.");
+    let _ = writeln!(o, "[tower]\nheight = {}         # the flexible length (m)", num(t.length));
+    let _ = writeln!(o, "base_height = {}    # the rigid base below it (m)", num(t.hub_radius));
+    let c = &t.coordinates;
+    let _ = writeln!(o, "\n[coordinates]   # per series; each mode's error estimate says whether they are enough");
+    let _ = writeln!(o, "fore_aft = {}\nside_side = {}\ntorsion = {}\nbase_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);
+    let b = &t.tip_mass;
+    if b.mass != 0.0 || !b.is_point() {
+        let _ = writeln!(o, "\n[top_mass]   # the tower-top body at x = height (the rotor-nacelle assembly)");
+        for (k, v, what) in [
+            ("mass", b.mass, "kg"),
+            ("cm_fore_aft", b.cm_offset, "m, its centre of mass fore-aft of the tower axis (along v)"),
+            ("cm_side_side", b.cm_flap_offset, "m, side-side (along w)"),
+            ("cm_axial", b.cm_axial, "m, above the tower top"),
+            ("fore_aft_inertia", b.lag_inertia, "kg m^2, turning with the fore-aft slope v′"),
+            ("side_side_inertia", b.flap_inertia, "kg m^2, turning with the side-side slope w′"),
+            ("yaw_inertia", b.pitch_inertia, "kg m^2 about the tower axis"),
+            ("fore_aft_side_side_product", b.products[0], "kg m^2, the cross term of v̇′ ẇ′ in the kinetic energy"),
+            ("fore_aft_yaw_product", b.products[1], "kg m^2, of v̇′ φ̇"),
+            ("side_side_yaw_product", b.products[2], "kg m^2, of ẇ′ φ̇"),
+        ] {
+            if v != 0.0 || k == "mass" {
+                let _ = writeln!(o, "{k} = {}   # {what}", num(v));
+            }
+        }
+        if b.inertia_only {
+            let _ = writeln!(o, "inertia_only = true   # as BModes: in the mass matrix only");
+        }
+    }
+    let d = &t.structural_damping;
+    if !d.is_none() {
+        let list = |z: &[f64]| z.iter().map(|&z| num(z)).collect::<Vec<_>>().join(", ");
+        let _ = writeln!(o, "\n[structural_damping]   # ratios of critical of the tower's own cantilever modes");
+        let _ = writeln!(o, "fore_aft = [{}]\nside_side = [{}]", list(&d.edge), list(&d.flap));
+    }
+    let write_props = |o: &mut String, p: &SectionProps| {
+        let _ = writeln!(o, "fore_aft_stiffness = {}    # EI fore-aft, v'' (N m^2)", num(p.lag_stiffness));
+        let _ = writeln!(o, "side_side_stiffness = {}   # EI side-side, w'' (N m^2)", num(p.flap_stiffness));
+        let _ = writeln!(o, "torsion_stiffness = {}     # GJ (N m^2)", num(p.torsion_stiffness));
+        let _ = writeln!(o, "mass = {}                  # kg/m", num(p.mass));
+        let _ = writeln!(o, "fore_aft_inertia = {}      # rotary inertia turning with v' (kg m)", num(p.chordwise_inertia));
+        let _ = writeln!(o, "side_side_inertia = {}     # rotary inertia turning with w' (kg m)", num(p.flapwise_inertia));
+        if p.axial_stiffness != 0.0 {
+            let _ = writeln!(o, "axial_stiffness = {}       # EA (N): the tower stretches", num(p.axial_stiffness));
+        }
+    };
+    match &t.sections {
         Sections::Uniform(p) => {
             let _ = writeln!(o, "\n[section]");
             write_props(&mut o, p);

@@ -1,0 +1,33 @@
+"""Towers from Python: the BModes tower deck, its two readings of the top
+body, and the tower's columns, against converged pyBmodes 1.19.1
+(tests/it/tower.rs records the numbers and how they were made) and the
+command line."""
+
+import csv
+import io
+
+import auxblade
+
+TOWER = "tests/data/towers/01_nrel5mw_land_tower.bmi"
+# Converged pyBmodes 1.19.1 (tests/data/towers/pybmodes_towers.py), Hz.
+PYBMODES = [0.3305194, 0.3335543, 1.8777717, 2.2460881]
+
+
+def test_the_bmodes_reading_matches_converged_pybmodes():
+    m = auxblade.Model(blade=TOWER, bmodes_compat=True, coordinates=30)
+    r = m.modes()
+    t = {k: list(v)[:4] for k, v in r.table().items()}
+    for got, want in zip(t["frequency_hz"], PYBMODES):
+        assert abs(got - want) < 1e-4 * want
+    assert list(t["dominant"]) == ["side-side", "fore-aft", "side-side", "fore-aft"]
+    assert "fraction_fore_aft" in t and "fraction_side_side" in t and "fraction_lag" not in t
+    assert any("read as BModes reads them" in w for w in r.warnings)
+
+
+def test_the_labelled_reading_is_the_default_and_agrees_with_the_command_line(cli):
+    m = auxblade.Model(blade=TOWER)
+    t = {k: list(v) for k, v in m.modes().table().items()}
+    assert t["frequency_hz"][0] < 0.97 * PYBMODES[0]
+    rows = list(csv.DictReader(io.StringIO(cli("modes", "--blade", TOWER, "--format", "csv"))))
+    assert [float(r["frequency_hz"]) for r in rows] == t["frequency_hz"]
+    assert [r["dominant"] for r in rows] == t["dominant"]

@@ -1,0 +1,255 @@
+//! Towers (`beam_type = 2`): the BModes reader's tower, its top body and
+//! tension wires, against converged pyBmodes 1.19.1 on the towers pyBmodes
+//! ships, against the FE reference with the body's offsets as labelled,
+//! and against the exact uniform tower with a top mass.
+
+use crate::common::*;
+use auxblade::modal::Family;
+use auxblade::model::blade::{BladeErrorKind, Coordinates, SectionProps, Sections, TipMass};
+use auxblade::model::io::{read_blade, BladeInput, ReadNote, ReadOptions};
+use auxblade::model::ComponentKind;
+use auxblade::Blade;
+use std::path::Path;
+
+fn read(path: &str, bmodes_compat: bool) -> BladeInput {
+    read_blade(Path::new(path), &ReadOptions { bmodes_compat, ..Default::default() }).unwrap()
+}
+
+/// The first `n` oscillatory modes of `input` under the root conditions
+/// its file implies, with `k` coordinates per series: (Hz, dominant).
+fn modes(input: &BladeInput, k: usize, n: usize) -> Vec<(f64, Family)> {
+    let blade = input.blade.with_coordinates(Coordinates { lag: k, flap: k, torsion: k, ..input.blade.coordinates });
+    let set = auxblade::ConstraintSet::from_text("root.aux", input.root_conditions.as_deref().unwrap()).unwrap();
+    let sol = solve(&model(&blade), &set, &[]);
+    sol.modes.iter().filter(|m| m.eigenvalue[1] > 1e-6).take(n).map(|m| (m.frequency_hz, m.dominant.family)).collect()
+}
+
+/// pyBmodes 1.19.1 (`python3 -m venv /tmp/pyb && /tmp/pyb/bin/pip install
+/// pybmodes==1.19.1`; numpy 2.4.6, OPENBLAS_NUM_THREADS=1), run on
+/// 2026-12-24 by `tests/data/towers/pybmodes_towers.py` on each deck: element
+/// boundaries on every station and wire attachment, each interval split
+/// into k = 8, 16, 32 elements, R = f32 + (f32 − f16)/3 (midpoint
+/// properties, h²); R from k = 8, 16 differs by ≤ 1.3e-7. Hz, first eight
+/// modes (bending, with Test03's axial mode). pyBmodes reads a `hub_conn =
+/// 1` tower's tip mass as BModes does, so these compare with the BModes
+/// reading ([`ReadOptions::bmodes_compat`]).
+const PYB_NREL5MW_LAND: [f64; 8] = [0.3305194, 0.3335543, 1.8777717, 2.2460881, 4.6383399, 5.0114668, 11.2908583, 11.4313682];
+/// See [`PYB_NREL5MW_LAND`]: `nrel5mw_land_tower_wires.bmi`, the same tower
+/// with two sets of wires.
+const PYB_NREL5MW_WIRES: [f64; 8] = [0.3987138, 0.4031849, 1.9322506, 2.3131836, 4.6708403, 5.0328945, 11.3335536, 11.4731963];
+/// See [`PYB_NREL5MW_LAND`]: `03_iea34_land_tower.bmi`.
+const PYB_IEA34_LAND: [f64; 8] = [0.4182014, 0.4205148, 1.8791151, 2.0675182, 3.7967326, 4.3839778, 8.0171884, 8.2895424];
+
+fn worst(got: &[(f64, Family)], want: &[f64]) -> f64 {
+    assert_eq!(got.len(), want.len());
+    got.iter().zip(want).map(|(g, w)| (g.0 - w).abs() / w).fold(0.0, f64::max)
+}
+
+#[test]
+fn reference_towers_match_converged_pybmodes_to_1e_4() {
+    for (path, want) in [
+        ("tests/data/towers/01_nrel5mw_land_tower.bmi", PYB_NREL5MW_LAND),
+        ("tests/data/towers/nrel5mw_land_tower_wires.bmi", PYB_NREL5MW_WIRES),
+        ("tests/data/towers/03_iea34_land_tower.bmi", PYB_IEA34_LAND),
+    ] {
+        let input = read(path, true);
+        assert_eq!(input.blade.kind, ComponentKind::Tower);
+        assert!(input.notes.iter().any(|n| matches!(n, ReadNote::TipOffsets { bmodes: true, .. })), "{path}: the reading is said");
+        let got = modes(&input, 30, 8);
+        let err = worst(&got, &want);
+        assert!(err < 1e-4, "{path}: worst relative difference {err:.2e}: {got:?}");
+        // Fore-aft and side-side alternate: the pairs of a round tower.
+        assert!(got.iter().all(|(_, f)| matches!(f, Family::Lag | Family::Flap)), "{path}: {got:?}");
+    }
+}
+
+#[test]
+fn wires_are_springs_at_their_nodes_and_stiffen_the_tower() {
+    let input = read("tests/data/towers/nrel5mw_land_tower_wires.bmi", true);
+    let Some(ReadNote::TowerWires { at }) = input.notes.iter().find(|n| matches!(n, ReadNote::TowerWires { .. })) else {
+        panic!("no wires note: {:?}", input.notes)
+    };
+    // node_attach 6 and 15 of el_loc 0, 0.05, …, 1 on 87.6 m; 3 wires of
+    // 2e6 N/m at 45° and of 1.5e6 N/m at 30°: n k cos² θ.
+    assert_eq!(at.len(), 2);
+    assert!((at[0].0 - 0.25 * 87.6).abs() < 1e-12 && (at[1].0 - 0.70 * 87.6).abs() < 1e-12, "{at:?}");
+    assert!((at[0].1 - 3.0 * 2e6 * 0.5).abs() < 1e-6 && (at[1].1 - 3.0 * 1.5e6 * 0.75).abs() < 1e-6, "{at:?}");
+    let plain = modes(&read("tests/data/towers/01_nrel5mw_land_tower.bmi", true), 20, 2);
+    let wired = modes(&input, 20, 2);
+    assert!(wired[0].0 > 1.15 * plain[0].0, "{plain:?} {wired:?}");
+}
+
+#[test]
+fn labelled_tower_top_body_matches_the_fe_reference() {
+    use auxblade_reference::fe::{fe_modes, FeRoot};
+    // As labelled: cm_loc −0.41378 m fore-aft, cm_axial 1.96256 m, the
+    // inertias and izx of the RNA. The deck's EA is a placeholder (1e6 EI),
+    // so the FE's inextensional beam is its limit. Its rotary inertias are
+    // placeholders too (1.6e-5 m); those of a thin tube of 3 m radius
+    // (4.5 m² · m each) keep its torsion modes within the FE's range.
+    let mut input = read("tests/data/towers/01_nrel5mw_land_tower.bmi", false);
+    if let Sections::Tabulated(st) = &mut input.blade.sections {
+        for s in st {
+            (s.props.chordwise_inertia, s.props.flapwise_inertia) = (4.5 * s.props.mass, 4.5 * s.props.mass);
+        }
+    }
+    let t = input.blade.tip_mass;
+    assert_eq!((t.cm_offset, t.cm_axial), (-0.413780, 1.962560));
+    assert_eq!((t.lag_inertia, t.flap_inertia, t.pitch_inertia), (2.3530e7, 4.3700e7, 2.5420e7));
+    assert_eq!(t.products, [0.0, 0.0, -1.1690e6]);
+    let got = modes(&input, 30, 6);
+    let fe = fe_modes(&input.blade, &FeRoot::clamped(), 400).unwrap();
+    let want: Vec<f64> =
+        fe.modes.iter().filter(|m| m.s_c64().im > 1e-6).take(6).map(|m| m.s_c64().im / (2.0 * std::f64::consts::PI)).collect();
+    let err = worst(&got, &want);
+    assert!(err < 1e-5, "worst {err:.2e}: {got:?} against {want:?}");
+    // The labelled reading is another tower than BModes': 3 % lower first
+    // modes (the published 0.32 Hz first fore-aft mode, not pyBmodes' 0.33).
+    assert!(got[0].0 < 0.97 * PYB_NREL5MW_LAND[0], "{got:?}");
+}
+
+/// The roots λ = βL of `1 + cos λ cosh λ − μ λ (sin λ cosh λ − cos λ sinh λ) = 0`,
+/// a cantilever with a point mass μ m L at its free end (Blevins, Table
+/// 8-1), by bisection.
+fn top_mass_roots(mu: f64, n: usize) -> Vec<f64> {
+    let f = |l: f64| 1.0 + l.cos() * l.cosh() - mu * l * (l.sin() * l.cosh() - l.cos() * l.sinh());
+    let mut roots = Vec::new();
+    let mut a = 0.1;
+    while roots.len() < n {
+        let b = a + 0.01;
+        if f(a) * f(b) < 0.0 {
+            let (mut lo, mut hi) = (a, b);
+            for _ in 0..200 {
+                let mid = 0.5 * (lo + hi);
+                if f(lo) * f(mid) <= 0.0 {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            roots.push(0.5 * (lo + hi));
+        }
+        a = b;
+    }
+    roots
+}
+
+#[test]
+fn uniform_tower_with_a_top_mass_is_exact() {
+    let (l, m, ei) = (80.0, 5000.0, 5e10);
+    let section = SectionProps {
+        flap_stiffness: ei,
+        lag_stiffness: ei,
+        torsion_stiffness: 1e11,
+        mass: m,
+        chordwise_inertia: 1e-6,
+        flapwise_inertia: 1e-6,
+        ..SectionProps::default()
+    };
+    let tower = Blade {
+        length: l,
+        rotor_speed_rpm: 0.0,
+        hub_radius: 0.0,
+        sections: Sections::Uniform(section),
+        coordinates: Coordinates::uniform(60),
+        tip_mass: TipMass { mass: m * l, ..TipMass::default() },
+        precone: 0.0,
+        structural_damping: Default::default(),
+        kind: ComponentKind::Tower,
+    };
+    let set = auxblade::ConstraintSet::from_text("clamped.aux", "at x = 0:\n  v' = 0; w' = 0; phi = 0\n").unwrap();
+    let sol = solve(&model(&tower), &set, &[]);
+    let exact: Vec<f64> = top_mass_roots(1.0, 3).iter().map(|b| (b / l).powi(2) * (ei / m).sqrt()).collect();
+    assert!((top_mass_roots(1.0, 1)[0] - 1.24792).abs() < 1e-5);
+    // A round tower: each root twice, one fore-aft and one side-side mode
+    // (any combination of the two, so the pair is named by either). The
+    // rotary inertias are 1e-6 kg m, so torsion is 1e8 times faster than
+    // bending: each block is resolved on its own. A point mass converges
+    // as about N⁻³ on this basis (1.6e-8, 5.6e-7, 2.1e-6 estimated at 60).
+    let bending: Vec<_> = sol.modes.iter().filter(|m| m.eigenvalue[1] > 0.0 && m.dominant != Family::Torsion).take(6).collect();
+    for (pair, w) in bending.chunks(2).zip(&exact) {
+        for g in pair {
+            assert!(["fore-aft", "side-side"].contains(&g.dominant.name()), "{}", g.dominant.name());
+            assert!((g.frequency_rad_s - w).abs() < 1e-5 * w, "{} against {w}", g.frequency_rad_s);
+        }
+    }
+}
+
+/// A copy of the NREL 5MW tower deck with `edit` applied, in a scratch
+/// directory.
+fn edited(name: &str, edit: impl Fn(&str) -> String) -> std::path::PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-tower-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    let sp = "01_nrel5mw_land_tower_sec_props.dat";
+    std::fs::copy(Path::new("tests/data/towers").join(sp), d.join(sp)).unwrap();
+    let main = std::fs::read_to_string("tests/data/towers/nrel5mw_land_tower_wires.bmi").unwrap();
+    let p = d.join("tower.bmi");
+    std::fs::write(&p, edit(&main)).unwrap();
+    p
+}
+
+#[test]
+fn tower_support_errors_are_located() {
+    for (edit, kind, key, line) in [
+        (("1         tow_support", "2         tow_support"), BladeErrorKind::NotModelled, "tow_support", 51),
+        (("1         tow_support", "7         tow_support"), BladeErrorKind::OutOfRange, "tow_support", 51),
+        (("6 15      node_attach", "6 23      node_attach"), BladeErrorKind::OutOfRange, "node_attach", 55),
+        (("6 15      node_attach", "1 15      node_attach"), BladeErrorKind::OutOfRange, "node_attach", 55),
+        (("3 3       n_wires", "3 2       n_wires"), BladeErrorKind::OutOfRange, "n_wires", 54),
+        (("45. 30.   th_wire", "45. 95.   th_wire"), BladeErrorKind::OutOfRange, "th_wire", 57),
+        (("2.e6 1.5e6 wire_stfness", "2.e6 -1.5e6 wire_stfness"), BladeErrorKind::OutOfRange, "wire_stfness", 56),
+        (("6 15      node_attach", "6         node_attach"), BladeErrorKind::WrongType, "node_attach", 55),
+        (("2         beam_type", "3         beam_type"), BladeErrorKind::OutOfRange, "beam_type", 6),
+    ] {
+        let p = edited(key, |s| {
+            assert!(s.contains(edit.0), "{}", edit.0);
+            s.replace(edit.0, edit.1)
+        });
+        let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+        assert_eq!((e.kind, e.key.as_str(), e.line as usize), (kind, key, line), "{}: {e}", edit.1);
+    }
+}
+
+#[test]
+fn a_tower_does_not_rotate() {
+    use auxblade::front::problem::{BladeSource, Conditions, Override, Problem};
+    let p = Problem {
+        blade: BladeSource::File("tests/data/towers/01_nrel5mw_land_tower.bmi".into()),
+        conditions: Conditions::Implied,
+        overrides: vec![Override::declared("rotor_speed_rpm", 10.0)],
+        ..Problem::default()
+    };
+    let e = p.load().unwrap_err();
+    assert!(e.to_string().contains("tower, which does not rotate"), "{e}");
+}
+
+#[test]
+fn a_tower_converts_to_the_tower_form_and_reads_back_the_same() {
+    use auxblade::model::io::to_toml;
+    for bmodes_compat in [false, true] {
+        let input = read("tests/data/towers/nrel5mw_land_tower_wires.bmi", bmodes_compat);
+        let text = to_toml(&input.blade, "test");
+        assert!(text.contains("[tower]") && text.contains("side_side_yaw_product = -1169000.0"), "{text}");
+        assert_eq!(Blade::from_toml_str(&text).unwrap(), input.blade);
+    }
+}
+
+#[test]
+fn tower_form_errors_use_the_tower_names() {
+    let good = "[tower]\nheight = 80.0\n[section]\nfore_aft_stiffness = 5e10\nside_side_stiffness = 5e10\ntorsion_stiffness = 1e11\nmass = 5000\nfore_aft_inertia = 1e3\nside_side_inertia = 1e3\n[top_mass]\nmass = 4e5\nyaw_inertia = 1e6\nfore_aft_yaw_product = 1e4\n";
+    let t = Blade::from_toml_str(good).unwrap();
+    assert_eq!((t.kind, t.length, t.rotor_speed_rpm, t.tip_mass.products), (ComponentKind::Tower, 80.0, 0.0, [0.0, 1e4, 0.0]));
+    for (edit, key, kind) in [
+        (("fore_aft_stiffness = 5e10", "fore_aft_stiffness = -5e10"), "section.fore_aft_stiffness", BladeErrorKind::OutOfRange),
+        (("fore_aft_stiffness = 5e10", "lag_stiffness = 5e10"), "section.lag_stiffness", BladeErrorKind::UnknownKey),
+        (("height = 80.0", "heigth = 80.0"), "tower.heigth", BladeErrorKind::UnknownKey),
+        (("height = 80.0", "height = 0.0"), "tower.height", BladeErrorKind::OutOfRange),
+        (("[tower]", "rotor_speed_rpm = 10\n[tower]"), "rotor_speed_rpm", BladeErrorKind::UnknownKey),
+        (("yaw_inertia = 1e6", "yaw_inertia = -1e6"), "top_mass.yaw_inertia", BladeErrorKind::OutOfRange),
+    ] {
+        let e = Blade::from_toml_str(&good.replace(edit.0, edit.1)).unwrap_err();
+        assert_eq!((e.key.as_str(), e.kind), (key, kind), "{}: {e}", edit.1);
+        assert!(!e.to_string().contains("lag_stiffness") || key.contains("lag_stiffness"), "{e}");
+    }
+}

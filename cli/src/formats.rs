@@ -717,6 +717,8 @@ pub fn elastodyn(
     let p = &report.study;
     let rpm = p.blade.rotor_speed_rpm;
     let b = &p.model.basis;
+    let kind = p.blade.kind;
+    let [vn, wn] = [auxblade::modal::Family::Lag, auxblade::modal::Family::Flap].map(|f| kind.family_name(f));
     use auxblade::model::basis::Field;
     if format == Format::Json {
         #[derive(Serialize)]
@@ -737,7 +739,7 @@ pub fn elastodyn(
                 torsion: b.len(Field::Phi),
                 axial: None,
                 total: b.n(),
-                tower: false,
+                tower: kind == auxblade::model::ComponentKind::Tower,
             },
             shapes: &report.shapes,
             check: checks.map(|c| c.0),
@@ -747,7 +749,8 @@ pub fn elastodyn(
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "ElastoDyn blade mode shapes of {blade} at {} rpm ({} lag, {} flap coordinates); p(x) = c2 x^2 + … + c6 x^6, x = r/L, p(1) = 1",
+        "ElastoDyn {} mode shapes of {blade} at {} rpm ({} {vn}, {} {wn} coordinates); p(x) = c2 x^2 + … + c6 x^6, x = r/L, p(1) = 1",
+        kind.name(),
         auxblade_grammar::print::fmt_g(rpm),
         b.len(Field::V),
         b.len(Field::W)
@@ -763,7 +766,7 @@ pub fn elastodyn(
             "{:<8} {:>5}  {:<7} {:>6.1} {:>11.6} {:>13.6} {:>15} {:>15} {:>15} {:>15} {:>15} {:>9.1e} {:>8.1e}",
             f.name,
             f.mode,
-            f.family.name(),
+            kind.family_name(f.family),
             100.0 * f.share,
             f.frequency_hz,
             f.implied_hz,
@@ -788,11 +791,15 @@ pub fn elastodyn(
             );
         }
     }
-    let _ = writeln!(s, "\n# the ElastoDyn blade file's lines");
+    let _ = writeln!(s, "\n# the ElastoDyn {} file's lines", kind.name());
     for f in &report.shapes {
         let what = match f.name {
             "BldFl1Sh" => "Flap mode 1",
             "BldFl2Sh" => "Flap mode 2",
+            "TwFAM1Sh" => "Mode 1",
+            "TwFAM2Sh" => "Mode 2",
+            "TwSSM1Sh" => "Mode 1",
+            "TwSSM2Sh" => "Mode 2",
             _ => "Edge mode 1",
         };
         for (k, c) in f.fit.coefficients.iter().enumerate() {

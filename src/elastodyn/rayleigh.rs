@@ -3,12 +3,17 @@
 //! [`super::fit::PolyFit`], untwisted, no offsets, no precone):
 //!
 //! ```text
-//! ω² = [ ∫ EI p″² / L⁴ + Ω² ∫ T̂ p′² / L² − s Ω² (∫ m p² + M p(1)²) ] / [ ∫ m p² + M p(1)² ]
+//! ω² = [ ∫ EI p″² / L⁴ + Ω² ∫ T̂ p′² / L² − s Ω² 𝓜 ] / 𝓜,
+//! 𝓜 = ∫ m p² + M (p(1) + d p′(1)/L)² + (M e² + J) (p′(1)/L)²
 //! ```
 //!
 //! EI the flap or lag stiffness, T̂(x) = ∫ₓᴸ m (e + ξ) dξ + M (e + L) the
 //! centrifugal tension per Ω² (M the tip mass), s = 1 for lag (the
-//! in-plane softening) and 0 for flap. Gauss–Legendre of 40 points on each
+//! in-plane softening) and 0 for flap. The tip body's kinetic energy in the
+//! direction (its centre of mass `d` beyond the tip and `e` across, J its
+//! inertia turning with the slope: [`crate::model::blade::TipMass::matrices`])
+//! is 𝓜's last terms: a tower's top body; the recipe's blade has a point
+//! mass, so d = e = J = 0 there. Gauss–Legendre of 40 points on each
 //! station interval; T̂ by the same rule, each interval's integral once. An
 //! upper bound for the first mode of the family, and a check of any shape
 //! against the mode it stands for.
@@ -60,7 +65,12 @@ pub fn frequency(blade: &Blade, p: &PolyFit, direction: Direction) -> f64 {
         tail[i] + part(x0, bp[i])
     };
     let soft = if direction == Direction::Lag { 1.0 } else { 0.0 };
-    let (mut stiff, mut mass) = (0.0, tip * p.value(1.0).powi(2));
+    let body = &blade.tip_mass;
+    let (across, inertia) =
+        if direction == Direction::Lag { (body.cm_offset, body.lag_inertia) } else { (body.cm_flap_offset, body.flap_inertia) };
+    let slope = p.derivative(1, 1.0) / l;
+    let top = tip * (p.value(1.0) + body.cm_axial * slope).powi(2) + (tip * across * across + inertia) * slope * slope;
+    let (mut stiff, mut mass) = (0.0, top);
     for &(x, wq) in &nodes {
         let props = blade.props_at(x);
         let ei = if direction == Direction::Lag { props.lag_stiffness } else { props.flap_stiffness };

@@ -76,7 +76,12 @@ pub fn recipe(blade: &Blade) -> (Blade, Dropped) {
         }
     };
     out.precone = 0.0;
-    out.tip_mass = TipMass { mass: blade.tip_mass.mass, ..TipMass::default() };
+    // A blade's tip body as a point mass (ElastoDyn's TipMass); a tower
+    // keeps its top body, the rotor-nacelle assembly ElastoDyn carries as a
+    // rigid body on the tower top (BModes' manual models it so).
+    if blade.kind != crate::model::ComponentKind::Tower {
+        out.tip_mass = TipMass { mass: blade.tip_mass.mass, ..TipMass::default() };
+    }
     // The shapes are the undamped modes (ElastoDyn damps them itself).
     out.structural_damping = Default::default();
     (out, d)

@@ -1,7 +1,8 @@
 //! The ElastoDyn request: a blade's BldFl1Sh, BldFl2Sh and BldEdgSh, fitted
 //! to its first two flap modes and its first edge (lag) mode on the blade of
 //! Jonkman's recipe ([`mod@crate::elastodyn::recipe`]), with the same conditions
-//! and parameters.
+//! and parameters; a tower's TwFAM1Sh, TwFAM2Sh, TwSSM1Sh and TwSSM2Sh, to
+//! its first two fore-aft and side-side modes, with its top body.
 //!
 //! Each shape is the mode's own displacement (w for flap, v for edge),
 //! divided by its tip value and fitted by the continuous least squares of
@@ -37,6 +38,19 @@ pub const MIN_SHARE: f64 = 0.9;
 pub const BLADE_SHAPES: [(&str, Family, usize); 3] =
     [("BldFl1Sh", Family::Flap, 1), ("BldFl2Sh", Family::Flap, 2), ("BldEdgSh", Family::Lag, 1)];
 
+/// The tower shapes ElastoDyn reads: fore-aft (v, [`Family::Lag`]) and
+/// side-side (w, [`Family::Flap`]) modes 1 and 2.
+pub const TOWER_SHAPES: [(&str, Family, usize); 4] =
+    [("TwFAM1Sh", Family::Lag, 1), ("TwFAM2Sh", Family::Lag, 2), ("TwSSM1Sh", Family::Flap, 1), ("TwSSM2Sh", Family::Flap, 2)];
+
+/// The shapes of a beam of `kind`: [`BLADE_SHAPES`] or [`TOWER_SHAPES`].
+pub fn shapes_of(kind: crate::model::ComponentKind) -> &'static [(&'static str, Family, usize)] {
+    match kind {
+        crate::model::ComponentKind::Tower => &TOWER_SHAPES,
+        _ => &BLADE_SHAPES,
+    }
+}
+
 /// What to fit: automatic coordinates to `tol` (as [`ModesRequest`]), or
 /// the blade file's counts.
 #[derive(Debug, Clone, Copy, Default)]
@@ -53,7 +67,12 @@ pub struct FittedShape {
     /// The listed mode used (from 1), its family and that family's share
     /// of its kinetic energy.
     pub mode: usize,
+    #[serde(skip)]
     pub family: Family,
+    /// The family's name on this beam (`flap`, `lag`; a tower's
+    /// `fore-aft`, `side-side`).
+    #[serde(rename = "family")]
+    pub family_name: &'static str,
     pub share: f64,
     /// The mode's frequency (Hz) on the recipe's blade.
     pub frequency_hz: f64,
@@ -98,7 +117,8 @@ impl ElastoDynRequest {
     /// Solves the recipe's blade of `study` and fits the three blade shapes.
     pub fn run(&self, study: Study) -> Result<ElastoDynReport, Error> {
         let (blade, dropped) = elastodyn::recipe(&study.blade);
-        let mut notices = vec![Notice::ElastoDynRecipe { rpm: blade.rotor_speed_rpm, dropped }];
+        let tower = blade.kind == crate::model::ComponentKind::Tower;
+        let mut notices = vec![Notice::ElastoDynRecipe { rpm: blade.rotor_speed_rpm, dropped, tower }];
         if dropped.has_offsets() {
             notices.push(Notice::ElastoDynOffsets { dropped });
         }
@@ -107,7 +127,7 @@ impl ElastoDynRequest {
             // and edge modes with the twist in?
             let sol = crate::front::modes::solve(&study)?;
             let listed: Vec<&Mode> = sol.modes.iter().filter(|m| m.kind == crate::modal::Kind::Blade).take(MODES_SEARCHED).collect();
-            for (name, family, nth) in BLADE_SHAPES {
+            for &(name, family, nth) in shapes_of(study.blade.kind) {
                 if let Some(m) = listed.iter().filter(|m| m.dominant == family).nth(nth - 1) {
                     let share = m.fractions.get(m.dominant).unwrap_or(0.0);
                     if share < MIN_SHARE {
@@ -121,8 +141,9 @@ impl ElastoDynRequest {
         let report = modes.run(recipe)?;
         notices.extend(report.notices);
         let p = report.study;
-        let mut shapes = Vec::with_capacity(BLADE_SHAPES.len());
-        for (name, family, nth) in BLADE_SHAPES {
+        let wanted = shapes_of(p.blade.kind);
+        let mut shapes = Vec::with_capacity(wanted.len());
+        for &(name, family, nth) in wanted {
             let of_family: Vec<(usize, &Mode)> = report.modes.iter().enumerate().filter(|(_, m)| m.dominant == family).collect();
             let Some(&(i, mode)) = of_family.get(nth - 1) else {
                 return Err(Error::Request {
@@ -160,7 +181,18 @@ impl ElastoDynRequest {
             let fit = PolyFit::new(&samples, 1.0)
                 .map_err(|error| Error::Request { problem: RequestProblem::ElastoDynFit { shape: name, error } })?;
             let implied_hz = elastodyn::rayleigh::frequency(&p.blade, &fit, direction) / (2.0 * std::f64::consts::PI);
-            shapes.push(FittedShape { name, mode: i + 1, family, share, frequency_hz: mode.frequency_hz, fit, implied_hz, samples });
+            let family_name = p.blade.kind.family_name(family);
+            shapes.push(FittedShape {
+                name,
+                mode: i + 1,
+                family,
+                family_name,
+                share,
+                frequency_hz: mode.frequency_hz,
+                fit,
+                implied_hz,
+                samples,
+            });
         }
         Ok(ElastoDynReport { study: p, shapes, notices })
     }

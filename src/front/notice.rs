@@ -112,7 +112,7 @@ pub enum Notice {
     /// ElastoDyn's shapes are computed on the blade of Jonkman's recipe
     /// ([`mod@crate::elastodyn::recipe`]) at `rpm`; `dropped` is what it took
     /// out.
-    ElastoDynRecipe { rpm: f64, dropped: crate::elastodyn::Dropped },
+    ElastoDynRecipe { rpm: f64, dropped: crate::elastodyn::Dropped, tower: bool },
     /// The blade has section offsets, which ElastoDyn's blade cannot carry.
     ElastoDynOffsets { dropped: crate::elastodyn::Dropped },
     /// On the blade as given (twisted), the mode an ElastoDyn shape stands
@@ -198,7 +198,10 @@ impl Notice {
                 "{set}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md): \
                  sweeps carry no error estimate, so use a blade file with [coordinates] of 10 or more, and `modes` at a few points to see the error"
             ),
-            Notice::ElastoDynRecipe { rpm, dropped } => format!(
+            Notice::ElastoDynRecipe { tower: true, .. } => {
+                "the tower's shapes are those of the tower carrying its top body as given (the rotor-nacelle assembly ElastoDyn puts on the tower top), without its axial motion or structural damping".to_string()
+            }
+            Notice::ElastoDynRecipe { rpm, dropped, tower: false } => format!(
                 "the shapes are computed as ElastoDyn expects them (Jonkman's recipe, OpenFAST issue 631), at {} rpm: no structural twist (ElastoDyn twists the shapes itself by StrcTwst{}), no section offsets, no precone{}, and the tip body as a point mass",
                 fmt_g(*rpm),
                 if dropped.structural_twist > 0.0 { format!("; this blade's is up to {:.3} deg", dropped.structural_twist.to_degrees()) } else { String::new() },

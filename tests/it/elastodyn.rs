@@ -112,3 +112,67 @@ fn offsets_are_dropped_with_a_warning() {
         assert_eq!(a.fit.coefficients, b.fit.coefficients);
     }
 }
+
+/// The uniform tower of `tower::uniform_tower_with_a_top_mass_is_exact`'s
+/// kind with a top body of mass μ m L, μ = 1, and rotary inertia J.
+fn uniform_tower(j: f64) -> Blade {
+    let text = format!(
+        "[tower]\nheight = 80.0\n[section]\nfore_aft_stiffness = 5e10\nside_side_stiffness = 4e10\ntorsion_stiffness = 1e11\nmass = 5000\nfore_aft_inertia = 1e3\nside_side_inertia = 1e3\n[top_mass]\nmass = 4e5\nfore_aft_inertia = {j}\nside_side_inertia = {j}\ncm_axial = 2.0\n[coordinates]\nfore_aft = 30\nside_side = 30\ntorsion = 10\n"
+    );
+    Blade::from_toml_str(&text).unwrap()
+}
+
+#[test]
+fn a_towers_four_shapes_are_its_fore_aft_and_side_side_modes_and_imply_their_frequencies() {
+    // A uniform tower under a heavy top body with rotary inertia and an
+    // axial offset: the first modes' polynomials imply their frequencies
+    // by Rayleigh's quotient with the body's kinetic energy, to 1e-3 (an
+    // upper bound); the second modes' to 2e-2.
+    let r = ElastoDynRequest::default().run(study(uniform_tower(1e9), "at x = 0:\n  v' = 0; w' = 0; phi = 0\n")).unwrap();
+    assert!(matches!(r.notices[0], Notice::ElastoDynRecipe { tower: true, .. }), "{:?}", r.notices);
+    let names: Vec<_> = r.shapes.iter().map(|s| (s.name, s.family_name)).collect();
+    assert_eq!(names, [("TwFAM1Sh", "fore-aft"), ("TwFAM2Sh", "fore-aft"), ("TwSSM1Sh", "side-side"), ("TwSSM2Sh", "side-side")]);
+    for s in &r.shapes {
+        assert!((s.fit.coefficients.iter().sum::<f64>() - 1.0).abs() < 1e-12, "{}", s.name);
+        assert!(
+            s.implied_hz >= s.frequency_hz * (1.0 - 1e-9),
+            "{}: Rayleigh is an upper bound: {} < {}",
+            s.name,
+            s.implied_hz,
+            s.frequency_hz
+        );
+        let tol = if s.name.contains("M1") { 1e-3 } else { 2e-2 };
+        assert!(s.implied_hz < s.frequency_hz * (1.0 + tol), "{}: implied {} for {}", s.name, s.implied_hz, s.frequency_hz);
+    }
+    // The body's inertia (1e9 kg m², 1/2.6 of M L²) lowers the first
+    // fore-aft mode by more than 1 %: the quotient above carries it.
+    let bare = ElastoDynRequest::default().run(study(uniform_tower(0.0), "at x = 0:\n  v' = 0; w' = 0; phi = 0\n")).unwrap();
+    assert!(bare.shapes[0].frequency_hz > 1.01 * r.shapes[0].frequency_hz, "{} {}", bare.shapes[0].frequency_hz, r.shapes[0].frequency_hz);
+}
+
+#[test]
+fn the_stock_nrel_5mw_tower_second_modes_are_inconsistent() {
+    // pyBmodes 1.19.1's validator (its `reference_decks/nrel5mw_land/
+    // before_patch.txt`) finds the stock NREL 5MW tower's TwFAM2Sh and
+    // TwSSM2Sh inconsistent (RMS 5.08 and 5.90 on its own tower model)
+    // and the first modes consistent (8e-3). On pyBmodes' BModes tower of
+    // the same turbine (BModes' reading of the top body) the second modes
+    // are as far off here, the first as close.
+    use auxblade::elastodyn::deck;
+    let input =
+        read_blade(Path::new("tests/data/towers/01_nrel5mw_land_tower.bmi"), &ReadOptions { bmodes_compat: true, ..Default::default() })
+            .unwrap();
+    let st = study(input.blade, input.root_conditions.as_deref().unwrap());
+    let r = ElastoDynRequest::default().run(st).unwrap();
+    let text = std::fs::read_to_string("tests/data/towers/NRELOffshrBsline5MW_Tower.dat").unwrap();
+    let names: Vec<&'static str> = auxblade::front::elastodyn::TOWER_SHAPES.iter().map(|s| s.0).collect();
+    let checks = r.check(&deck::read(&text, &names).unwrap());
+    let rms: Vec<f64> = checks.iter().map(|c| c.rms).collect();
+    eprintln!("stock NREL 5MW tower against the BModes reading: {rms:?}");
+    assert!(rms[0] < 1e-2 && rms[2] < 1e-2, "{rms:?}");
+    assert!(rms[1] > 1.0 && rms[3] > 1.0, "{rms:?}");
+    assert!((rms[1] - 5.08).abs() < 0.5, "TwFAM2Sh {} (pyBmodes 5.08)", rms[1]);
+    for s in &r.shapes {
+        assert!(s.fit.rms < 1e-2, "{}: own fit {}", s.name, s.fit.rms);
+    }
+}

@@ -8,14 +8,14 @@ use crate::error::CliError;
 use crate::load::render;
 use crate::output::Inputs;
 use auxblade::elastodyn::deck;
-use auxblade::front::elastodyn::BLADE_SHAPES;
+use auxblade::front::elastodyn::shapes_of;
 use auxblade::front::ElastoDynRequest;
 use auxblade::Error;
 use std::path::Path;
 
-/// The shape names of a blade file.
-fn names() -> Vec<&'static str> {
-    BLADE_SHAPES.iter().map(|s| s.0).collect()
+/// The shape names of a blade (or tower) file.
+fn names(kind: auxblade::model::ComponentKind) -> Vec<&'static str> {
+    shapes_of(kind).iter().map(|s| s.0).collect()
 }
 
 fn read_text(path: &Path) -> Result<String, CliError> {
@@ -35,20 +35,21 @@ pub fn run(
         problem.coordinates = Some(k);
     }
     // Both files are read, and checked, before anything is solved or
-    // written.
+    // written (the beam is read first: a tower's file has other names).
+    let loaded = crate::load::load_problem(&problem)?;
+    let names = names(loaded.study.blade.kind);
     let checked = match check {
-        Some(p) => Some(deck::read(&read_text(p)?, &names()).map_err(|error| render(Error::Deck { path: p.to_path_buf(), error }))?),
+        Some(p) => Some(deck::read(&read_text(p)?, &names).map_err(|error| render(Error::Deck { path: p.to_path_buf(), error }))?),
         None => None,
     };
     let patch_text = match patch {
         Some(p) => {
             let t = read_text(p)?;
-            deck::read(&t, &names()).map_err(|error| render(Error::Deck { path: p.to_path_buf(), error }))?;
+            deck::read(&t, &names).map_err(|error| render(Error::Deck { path: p.to_path_buf(), error }))?;
             Some(t)
         }
         None => None,
     };
-    let loaded = crate::load::load_problem(&problem)?;
     let request = ElastoDynRequest { auto: coordinates == Some(CoordinatesArg::Auto), tol };
     let report = request.run(loaded.study).map_err(render)?;
     crate::load::print_notices(&report.notices);
@@ -62,7 +63,7 @@ pub fn run(
         let real = std::fs::canonicalize(path).ok();
         let others: Vec<_> = loaded.inputs.iter().filter(|p| std::fs::canonicalize(p).ok() != real).collect();
         crate::output::write_output(Some(path), patched.as_bytes(), &Inputs::of(&others))?;
-        eprintln!("note: patched {}: the {} coefficient lines of {}", path.display(), 5 * shapes.len(), names().join(", "));
+        eprintln!("note: patched {}: the {} coefficient lines of {}", path.display(), 5 * shapes.len(), names.join(", "));
     }
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
     crate::formats::elastodyn(&report, &blade, format, checks.as_deref().zip(check))

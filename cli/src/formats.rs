@@ -495,6 +495,10 @@ struct ShapeOut<'a> {
     units: OrderedUnits<'a>,
     /// The columns, named as in the CSV header.
     columns: Ordered<'a>,
+    /// With joints: the side of the joint each row is on (`inboard`,
+    /// `outboard`, empty elsewhere), as the CSV's `side` column.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    side: Option<Vec<&'static str>>,
 }
 
 #[derive(Serialize)]
@@ -564,12 +568,19 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                 },
                 units: OrderedUnits(&cols),
                 columns: Ordered(&cols),
+                side: view.shape.side_names(),
             };
             serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
         }
         // `--format` of a data file is csv or json (args::data_format).
         Format::Csv | Format::Table => {
-            let mut o = cols.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(",");
+            // With joints, `side` after x: which side of a joint a row is on.
+            let sides = view.shape.side_names();
+            let mut names: Vec<&str> = cols.iter().map(|c| c.name.as_str()).collect();
+            if sides.is_some() {
+                names.insert(1, "side");
+            }
+            let mut o = names.join(",");
             o.push('\n');
             for i in 0..view.shape.x.len() {
                 for (k, c) in cols.iter().enumerate() {
@@ -577,6 +588,10 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                         o.push(',');
                     }
                     push_num(&mut o, c.values[i]);
+                    if let (0, Some(s)) = (k, &sides) {
+                        o.push(',');
+                        o.push_str(s[i]);
+                    }
                 }
                 o.push('\n');
             }

@@ -283,6 +283,9 @@ impl Model {
         d.set_item("participation_factor", part.factor.to_vec())?;
         d.set_item("effective_mass", part.effective_mass.to_vec())?;
         d.set_item("x", PyArray1::from_slice(py, &shape.x))?;
+        if let Some(sides) = shape.side_names() {
+            d.set_item("side", sides)?;
+        }
         for (name, _, vals) in shape.named_fields() {
             d.set_item(name, PyArray1::from_slice(py, vals))?;
         }

@@ -31,3 +31,13 @@ def test_the_labelled_reading_is_the_default_and_agrees_with_the_command_line(cl
     rows = list(csv.DictReader(io.StringIO(cli("modes", "--blade", TOWER, "--format", "csv"))))
     assert [float(r["frequency_hz"]) for r in rows] == t["frequency_hz"]
     assert [r["dominant"] for r in rows] == t["dominant"]
+
+
+def test_shapes_at_a_joint_name_the_side_of_each_row():
+    from conftest import aux
+
+    m = auxblade.Model(aux=aux("outboard_hinge.aux"))
+    s = m.shapes(2, points=5, k_h=1000.0)
+    assert list(s["side"]) == ["", "", "inboard", "outboard", "", "", ""]
+    assert s["x"][2] == s["x"][3]
+    assert "side" not in auxblade.Model(aux=aux("cantilever.aux")).shapes(1, points=3)

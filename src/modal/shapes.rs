@@ -73,6 +73,9 @@ pub enum Normalize {
 pub struct Shape {
     /// Stations (m).
     pub x: Vec<f64>,
+    /// The side of a joint each station is taken on: `Some` at a joint's
+    /// station (inboard, then outboard, at the same x), `None` elsewhere.
+    pub side: Vec<Option<Side>>,
     /// The complex fields `r(x)ᵀ q` (see the module docs for the scaling).
     pub fields: Fields,
 }
@@ -98,6 +101,22 @@ pub struct Column {
 }
 
 impl Shape {
+    /// The `side` column of a shape with joints: `inboard` or `outboard`
+    /// at a joint's two rows, empty elsewhere; `None` without joints (the
+    /// column is then left out).
+    pub fn side_names(&self) -> Option<Vec<&'static str>> {
+        self.side.iter().any(Option::is_some).then(|| {
+            self.side
+                .iter()
+                .map(|s| match s {
+                    Some(Side::Inboard) => "inboard",
+                    Some(Side::Outboard) => "outboard",
+                    None => "",
+                })
+                .collect()
+        })
+    }
+
     /// The fields with their output names and units, in output order.
     pub fn named_fields(&self) -> [(&'static str, &'static str, &[c64]); 11] {
         let f = &self.fields;
@@ -209,9 +228,11 @@ pub fn shape(model: &StructuralModel, mode: &Mode, points: usize) -> Shape {
     }
     at.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1 == Side::Outboard).cmp(&(b.1 == Side::Outboard))));
     at.dedup();
-    let mut s = Shape { x: Vec::with_capacity(at.len()), fields: Fields::default() };
+    let joints: Vec<f64> = model.basis.releases().iter().map(|r| r.station).collect();
+    let mut s = Shape { x: Vec::with_capacity(at.len()), side: Vec::with_capacity(at.len()), fields: Fields::default() };
     for &(x, side) in &at {
         s.x.push(x);
+        s.side.push(joints.contains(&x).then_some(side));
         let f = &mut s.fields;
         for (field, out) in [(Field::V, &mut f.v), (Field::W, &mut f.w), (Field::Phi, &mut f.phi)] {
             model.basis.field_row_sided(field, 0, x, side, &mut row).expect("order 0 exists");

@@ -65,3 +65,21 @@ fn the_nrel5mw_elastodyn_blade_has_its_damping() {
     let m = nth(&ms, Family::Flap, 1);
     assert_rel("flap 1 |s|", &[m.eigenvalue[0].hypot(m.eigenvalue[1])], &[f], 1e-8);
 }
+
+#[test]
+fn a_damped_tower_under_its_top_body_has_exactly_the_given_ratios() {
+    // A tower's `[structural_damping]` names its families: fore_aft damps
+    // v, side_side w; with the top body (mass, offset, inertia) in the
+    // modes. Clamped at rest the damped modes decouple exactly.
+    let text = "[tower]\nheight = 80.0\n[section]\nfore_aft_stiffness = 5e10\nside_side_stiffness = 4e10\ntorsion_stiffness = 1e11\nmass = 5000\nfore_aft_inertia = 1e3\nside_side_inertia = 1e3\n[top_mass]\nmass = 4e5\nfore_aft_inertia = 1e8\nside_side_inertia = 2e8\ncm_axial = 2.0\n[coordinates]\nfore_aft = 16\nside_side = 16\ntorsion = 6\n";
+    let plain = Blade::from_toml_str(text).unwrap();
+    let damped = Blade::from_toml_str(&format!("{text}[structural_damping]\nfore_aft = [0.01, 0.005]\nside_side = [0.02]\n")).unwrap();
+    assert_eq!(damped.structural_damping, StructuralDamping { flap: vec![0.02], edge: vec![0.01, 0.005] });
+    let (u, d) = (modes(&plain), modes(&damped));
+    for (family, n, zeta) in [(Family::Lag, 1, 0.01), (Family::Lag, 2, 0.005), (Family::Flap, 1, 0.02), (Family::Flap, 2, 0.0)] {
+        let (a, b) = (nth(&u, family, n), nth(&d, family, n));
+        assert!((b.damping_ratio - zeta).abs() <= 1e-6 * zeta.max(1e-3), "{} {n}: ζ = {:e}", b.dominant.name(), b.damping_ratio);
+        let s = b.eigenvalue[0].hypot(b.eigenvalue[1]);
+        assert_rel(&format!("{} {n} |s|", b.dominant.name()), &[s], &[a.frequency_rad_s], 1e-9);
+    }
+}

@@ -1554,3 +1554,34 @@ fn shapes_normalize_and_report_the_modal_mass() {
     let (code, _, err) = run(&[&base[..], &["--normalize", "bogus"]].concat());
     assert_eq!(code, 1, "{err}");
 }
+
+#[test]
+fn shapes_at_a_joint_name_the_side_of_each_row() {
+    // The outboard flap hinge at 0.3 L: its station twice, inboard then
+    // outboard, named in a `side` column after x (CSV) and a `side` list
+    // (JSON); w is continuous across the hinge and its slope jumps.
+    let args = ["shapes", "--aux", "examples/constraints/outboard_hinge.aux", "--set", "k_h=1000", "--mode", "2", "--points", "5"];
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<&str> = out.lines().collect();
+    let head: Vec<&str> = lines[0].split(',').collect();
+    assert_eq!(&head[..3], ["x_m", "side", "v_re_m"]);
+    let (iw, islope) = (head.iter().position(|h| *h == "w_re_m").unwrap(), head.iter().position(|h| *h == "dw_dx_re_rad").unwrap());
+    let rows: Vec<Vec<&str>> = lines[1..].iter().map(|l| l.split(',').collect()).collect();
+    let at: Vec<&Vec<&str>> = rows.iter().filter(|r| !r[1].is_empty()).collect();
+    assert_eq!(at.iter().map(|r| r[1]).collect::<Vec<_>>(), ["inboard", "outboard"]);
+    assert_eq!(at[0][0], at[1][0]);
+    assert!((at[0][0].parse::<f64>().unwrap() - 0.3 * 7.4676).abs() < 1e-9, "{}", at[0][0]);
+    let num = |r: &Vec<&str>, i: usize| r[i].parse::<f64>().unwrap();
+    assert!((num(at[0], iw) - num(at[1], iw)).abs() <= 1e-12 * num(at[0], iw).abs().max(1e-12), "w is continuous");
+    assert!((num(at[0], islope) - num(at[1], islope)).abs() > 1e-3 * num(at[0], islope).abs(), "the slope jumps");
+    assert_eq!(rows.len(), 7);
+    let (code, out, err) = run(&[&args[..], &["--format", "json"]].concat());
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let side: Vec<&str> = j["side"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    assert_eq!(side, rows.iter().map(|r| r[1]).collect::<Vec<_>>());
+    // No joint, no column.
+    let (_, out, _) = run(&["shapes", "--aux", "examples/constraints/cantilever.aux", "--mode", "1", "--points", "3"]);
+    assert!(out.starts_with("x_m,v_re_m,"), "{out}");
+}

@@ -41,34 +41,39 @@ fn vw_keys(tower: bool) -> [&'static str; 2] {
     }
 }
 
+/// `{v, w, torsion[, axial][, total]}` with the v and w keys of
+/// [`vw_keys`]: the one layout of [`Coordinates`] and [`Fractions`].
+fn per_family<S: serde::Serializer, T: Serialize>(
+    s: S,
+    tower: bool,
+    [v, w, t]: [&T; 3],
+    axial: Option<&T>,
+    total: Option<&T>,
+) -> Result<S::Ok, S::Error> {
+    use serde::ser::SerializeMap;
+    let [kv, kw] = vw_keys(tower);
+    let mut m = s.serialize_map(None)?;
+    m.serialize_entry(kv, v)?;
+    m.serialize_entry(kw, w)?;
+    m.serialize_entry("torsion", t)?;
+    if let Some(a) = axial {
+        m.serialize_entry("axial", a)?;
+    }
+    if let Some(n) = total {
+        m.serialize_entry("total", n)?;
+    }
+    m.end()
+}
+
 impl Serialize for Coordinates {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let [v, w] = vw_keys(self.tower);
-        let mut m = s.serialize_map(None)?;
-        m.serialize_entry(v, &self.lag)?;
-        m.serialize_entry(w, &self.flap)?;
-        m.serialize_entry("torsion", &self.torsion)?;
-        if let Some(a) = self.axial {
-            m.serialize_entry("axial", &a)?;
-        }
-        m.serialize_entry("total", &self.total)?;
-        m.end()
+        per_family(s, self.tower, [&self.lag, &self.flap, &self.torsion], self.axial.as_ref(), Some(&self.total))
     }
 }
 
 impl Serialize for Fractions {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        let [v, w] = vw_keys(self.tower);
-        let mut m = s.serialize_map(None)?;
-        m.serialize_entry(v, &self.lag)?;
-        m.serialize_entry(w, &self.flap)?;
-        m.serialize_entry("torsion", &self.torsion)?;
-        if let Some(a) = self.axial {
-            m.serialize_entry("axial", &a)?;
-        }
-        m.end()
+        per_family(s, self.tower, [&self.lag, &self.flap, &self.torsion], self.axial.as_ref(), None)
     }
 }
 

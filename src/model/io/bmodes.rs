@@ -105,15 +105,20 @@ impl<'a> Cursor<'_, 'a> {
         self.pos += 1;
     }
 
-    fn var(&mut self, key: &str) -> Result<Token<'a>, BladeError> {
+    /// The tokens of the next non-blank line, where `key` is expected.
+    fn next_line(&mut self, key: &str) -> Result<Vec<Token<'a>>, BladeError> {
         while self.pos < self.lines.len() && self.lines.is_blank(self.pos) {
             self.pos += 1;
         }
         if self.pos >= self.lines.len() {
             return Err(self.lines.error(BladeErrorKind::MissingKey, key, None, format!("the file ends where `{key}` was expected")));
         }
-        let t = self.lines.tokens(self.pos);
         self.pos += 1;
+        Ok(self.lines.tokens(self.pos - 1))
+    }
+
+    fn var(&mut self, key: &str) -> Result<Token<'a>, BladeError> {
+        let t = self.next_line(key)?;
         // BModes reads by position, so a missing or extra line shifts every
         // value after it: the label beside the value must be the expected
         // one (when the file gives one).
@@ -139,14 +144,7 @@ impl<'a> Cursor<'_, 'a> {
     /// BModes' `ReadAry`: the first `n` numbers of the next non-blank
     /// line.
     fn array(&mut self, key: &str, n: usize) -> Result<Vec<(f64, Token<'a>)>, BladeError> {
-        while self.pos < self.lines.len() && self.lines.is_blank(self.pos) {
-            self.pos += 1;
-        }
-        if self.pos >= self.lines.len() {
-            return Err(self.lines.error(BladeErrorKind::MissingKey, key, None, format!("the file ends where `{key}` was expected")));
-        }
-        let t = self.lines.tokens(self.pos);
-        self.pos += 1;
+        let t = self.next_line(key)?;
         if t.len() < n {
             return Err(self.lines.error(
                 BladeErrorKind::Syntax,

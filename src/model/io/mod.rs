@@ -15,9 +15,11 @@
 //! physics (BModes' `el_loc`, ElastoDyn's mode-shape coefficients), or it is
 //! refused when nonzero with a [`BladeErrorKind::NotModelled`] error that
 //! names it and its largest value. [`ReadOptions::ignore`] turns such a
-//! refusal into a warning and drops the field. Axial stiffness is read and
-//! not used, because the model is inextensional (paper Sec. III.A): a note
-//! says so once.
+//! refusal into a warning and drops the field. Axial stiffness is used
+//! where the beam stretches (a tension centre off the shear centre, or a
+//! tower: [`crate::model::blade::Blade::has_axial_field`]); elsewhere it
+//! is read and not used, the blade being inextensional (paper Sec.
+//! III.A), and a note says so once.
 
 mod bmodes;
 mod detect;

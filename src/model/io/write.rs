@@ -15,6 +15,47 @@ fn num(x: f64) -> String {
     }
 }
 
+/// `key = value   # what` for each entry that is nonzero (and `mass`
+/// always): a body's fields.
+fn write_entries(o: &mut String, entries: &[(&str, f64, &str)]) {
+    use std::fmt::Write;
+    for (k, v, what) in entries {
+        if *v != 0.0 || *k == "mass" {
+            let _ = writeln!(o, "{k} = {}   # {what}", num(*v));
+        }
+    }
+}
+
+/// `[structural_damping]` with its `(key, ratios, what)` lists, unless
+/// there is none.
+fn write_damping(o: &mut String, d: &StructuralDamping, header: &str, lists: [(&str, &[f64], &str); 2]) {
+    use std::fmt::Write;
+    if d.is_none() {
+        return;
+    }
+    let _ = writeln!(o, "\n[structural_damping]   # {header}");
+    for (k, z, what) in lists {
+        let _ = writeln!(o, "{k} = [{}]{what}", z.iter().map(|&z| num(z)).collect::<Vec<_>>().join(", "));
+    }
+}
+
+/// `[section]` or each `[[station]]`, its properties by `props`.
+fn write_sections(o: &mut String, sections: &Sections, props: impl Fn(&mut String, &SectionProps)) {
+    use std::fmt::Write;
+    match sections {
+        Sections::Uniform(p) => {
+            let _ = writeln!(o, "\n[section]");
+            props(o, p);
+        }
+        Sections::Tabulated(st) => {
+            for s in st {
+                let _ = writeln!(o, "\n[[station]]\nx = {}   # m", num(s.x));
+                props(o, &s.props);
+            }
+        }
+    }
+}
+
 /// The blade as a commented auxblade TOML file (what `auxblade convert`
 /// writes); `source` names where it came from. Reading it back gives the
 /// same [`Blade`] (tested).
@@ -38,33 +79,29 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
     let t = &blade.tip_mass;
     if t.mass != 0.0 || !t.is_point() {
         let _ = writeln!(o, "\n[tip_mass]   # the tip body at x = L (docs/blade.md, \"Point masses in rotation\")");
-        for (k, v, what) in [
-            ("mass", t.mass, "kg"),
-            ("cm_offset", t.cm_offset, "m, its centre of mass ahead of the elastic axis along v (chordwise)"),
-            ("cm_flap_offset", t.cm_flap_offset, "m, along w (flapwise)"),
-            ("cm_axial", t.cm_axial, "m, beyond the tip along the blade axis"),
-            ("pitch_inertia", t.pitch_inertia, "kg m^2 about x through its centre of mass"),
-            ("flap_inertia", t.flap_inertia, "kg m^2 about v (turns with the flap slope)"),
-            ("lag_inertia", t.lag_inertia, "kg m^2 about w (turns with the lag slope)"),
-        ] {
-            if v != 0.0 || k == "mass" {
-                let _ = writeln!(o, "{k} = {}   # {what}", num(v));
-            }
-        }
+        write_entries(
+            &mut o,
+            &[
+                ("mass", t.mass, "kg"),
+                ("cm_offset", t.cm_offset, "m, its centre of mass ahead of the elastic axis along v (chordwise)"),
+                ("cm_flap_offset", t.cm_flap_offset, "m, along w (flapwise)"),
+                ("cm_axial", t.cm_axial, "m, beyond the tip along the blade axis"),
+                ("pitch_inertia", t.pitch_inertia, "kg m^2 about x through its centre of mass"),
+                ("flap_inertia", t.flap_inertia, "kg m^2 about v (turns with the flap slope)"),
+                ("lag_inertia", t.lag_inertia, "kg m^2 about w (turns with the lag slope)"),
+            ],
+        );
         if t.inertia_only {
             let _ = writeln!(o, "inertia_only = true   # as BModes: in the mass matrix only, no centrifugal terms");
         }
     }
     let d = &blade.structural_damping;
-    if !d.is_none() {
-        let list = |z: &[f64]| z.iter().map(|&z| num(z)).collect::<Vec<_>>().join(", ");
-        let _ = writeln!(
-            o,
-            "\n[structural_damping]   # ratios of critical of the blade's own cantilever modes (docs/blade.md, \"Structural damping\")"
-        );
-        let _ = writeln!(o, "flap = [{}]   # flap modes 1, 2, …", list(&d.flap));
-        let _ = writeln!(o, "edge = [{}]   # edge modes 1, …", list(&d.edge));
-    }
+    write_damping(
+        &mut o,
+        d,
+        "ratios of critical of the blade's own cantilever modes (docs/blade.md, \"Structural damping\")",
+        [("flap", &d.flap, "   # flap modes 1, 2, …"), ("edge", &d.edge, "   # edge modes 1, …")],
+    );
     let write_props = |o: &mut String, p: &SectionProps| {
         let _ = writeln!(o, "flap_stiffness = {}      # EI flap (N m^2)", num(p.flap_stiffness));
         let _ = writeln!(o, "lag_stiffness = {}       # EI lead-lag (N m^2)", num(p.lag_stiffness));
@@ -85,18 +122,7 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
             }
         }
     };
-    match &blade.sections {
-        Sections::Uniform(p) => {
-            let _ = writeln!(o, "\n[section]");
-            write_props(&mut o, p);
-        }
-        Sections::Tabulated(st) => {
-            for s in st {
-                let _ = writeln!(o, "\n[[station]]\nx = {}   # m", num(s.x));
-                write_props(&mut o, &s.props);
-            }
-        }
-    }
+    write_sections(&mut o, &blade.sections, write_props);
     o
 }
 
@@ -115,32 +141,32 @@ fn tower_toml(t: &Blade, source: &str) -> String {
     let b = &t.tip_mass;
     if b.mass != 0.0 || !b.is_point() {
         let _ = writeln!(o, "\n[top_mass]   # the tower-top body at x = height (the rotor-nacelle assembly)");
-        for (k, v, what) in [
-            ("mass", b.mass, "kg"),
-            ("cm_fore_aft", b.cm_offset, "m, its centre of mass fore-aft of the tower axis (along v)"),
-            ("cm_side_side", b.cm_flap_offset, "m, side-side (along w)"),
-            ("cm_axial", b.cm_axial, "m, above the tower top"),
-            ("fore_aft_inertia", b.lag_inertia, "kg m^2, turning with the fore-aft slope v′"),
-            ("side_side_inertia", b.flap_inertia, "kg m^2, turning with the side-side slope w′"),
-            ("yaw_inertia", b.pitch_inertia, "kg m^2 about the tower axis"),
-            ("fore_aft_side_side_product", b.products[0], "kg m^2, the cross term of v̇′ ẇ′ in the kinetic energy"),
-            ("fore_aft_yaw_product", b.products[1], "kg m^2, of v̇′ φ̇"),
-            ("side_side_yaw_product", b.products[2], "kg m^2, of ẇ′ φ̇"),
-        ] {
-            if v != 0.0 || k == "mass" {
-                let _ = writeln!(o, "{k} = {}   # {what}", num(v));
-            }
-        }
+        write_entries(
+            &mut o,
+            &[
+                ("mass", b.mass, "kg"),
+                ("cm_fore_aft", b.cm_offset, "m, its centre of mass fore-aft of the tower axis (along v)"),
+                ("cm_side_side", b.cm_flap_offset, "m, side-side (along w)"),
+                ("cm_axial", b.cm_axial, "m, above the tower top"),
+                ("fore_aft_inertia", b.lag_inertia, "kg m^2, turning with the fore-aft slope v′"),
+                ("side_side_inertia", b.flap_inertia, "kg m^2, turning with the side-side slope w′"),
+                ("yaw_inertia", b.pitch_inertia, "kg m^2 about the tower axis"),
+                ("fore_aft_side_side_product", b.products[0], "kg m^2, the cross term of v̇′ ẇ′ in the kinetic energy"),
+                ("fore_aft_yaw_product", b.products[1], "kg m^2, of v̇′ φ̇"),
+                ("side_side_yaw_product", b.products[2], "kg m^2, of ẇ′ φ̇"),
+            ],
+        );
         if b.inertia_only {
             let _ = writeln!(o, "inertia_only = true   # as BModes: in the mass matrix only");
         }
     }
     let d = &t.structural_damping;
-    if !d.is_none() {
-        let list = |z: &[f64]| z.iter().map(|&z| num(z)).collect::<Vec<_>>().join(", ");
-        let _ = writeln!(o, "\n[structural_damping]   # ratios of critical of the tower's own cantilever modes");
-        let _ = writeln!(o, "fore_aft = [{}]\nside_side = [{}]", list(&d.edge), list(&d.flap));
-    }
+    write_damping(
+        &mut o,
+        d,
+        "ratios of critical of the tower's own cantilever modes",
+        [("fore_aft", &d.edge, "   # fore-aft modes 1, 2, …"), ("side_side", &d.flap, "   # side-side modes 1, …")],
+    );
     let write_props = |o: &mut String, p: &SectionProps| {
         let _ = writeln!(o, "fore_aft_stiffness = {}    # EI fore-aft, v'' (N m^2)", num(p.lag_stiffness));
         let _ = writeln!(o, "side_side_stiffness = {}   # EI side-side, w'' (N m^2)", num(p.flap_stiffness));
@@ -152,17 +178,6 @@ fn tower_toml(t: &Blade, source: &str) -> String {
             let _ = writeln!(o, "axial_stiffness = {}       # EA (N): the tower stretches", num(p.axial_stiffness));
         }
     };
-    match &t.sections {
-        Sections::Uniform(p) => {
-            let _ = writeln!(o, "\n[section]");
-            write_props(&mut o, p);
-        }
-        Sections::Tabulated(st) => {
-            for s in st {
-                let _ = writeln!(o, "\n[[station]]\nx = {}   # m", num(s.x));
-                write_props(&mut o, &s.props);
-            }
-        }
-    }
+    write_sections(&mut o, &t.sections, write_props);
     o
 }

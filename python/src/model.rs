@@ -293,7 +293,7 @@ impl Model {
         Ok(d)
     }
 
-    /// ElastoDyn's blade mode shapes, as `auxblade elastodyn` fits them
+    /// ElastoDyn's blade (or tower) mode shapes, as `auxblade elastodyn` fits them
     /// (docs/elastodyn.md): a dict with `shapes`, one dict per shape
     /// (`name`, `mode`, `family`, `share`, `frequency_hz`, `coefficients`
     /// c2..c6, `rms`, `condition`, `implied_hz`), and `warnings`.
@@ -315,7 +315,7 @@ impl Model {
             let d = PyDict::new(py);
             d.set_item("name", f.name)?;
             d.set_item("mode", f.mode)?;
-            d.set_item("family", f.family.name())?;
+            d.set_item("family", f.family_name)?;
             d.set_item("share", f.share)?;
             d.set_item("frequency_hz", f.frequency_hz)?;
             d.set_item("coefficients", f.fit.coefficients.to_vec())?;

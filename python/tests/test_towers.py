@@ -41,3 +41,11 @@ def test_shapes_at_a_joint_name_the_side_of_each_row():
     assert list(s["side"]) == ["", "", "inboard", "outboard", "", "", ""]
     assert s["x"][2] == s["x"][3]
     assert "side" not in auxblade.Model(aux=aux("cantilever.aux")).shapes(1, points=3)
+
+
+def test_elastodyn_fits_a_towers_four_shapes_with_their_names():
+    r = auxblade.Model(blade=TOWER, bmodes_compat=True).elastodyn()
+    names = [(s["name"], s["family"]) for s in r["shapes"]]
+    assert names == [("TwFAM1Sh", "fore-aft"), ("TwFAM2Sh", "fore-aft"), ("TwSSM1Sh", "side-side"), ("TwSSM2Sh", "side-side")]
+    for s in r["shapes"]:
+        assert abs(sum(s["coefficients"]) - 1.0) < 1e-12

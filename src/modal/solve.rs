@@ -247,7 +247,8 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         let roots: Vec<c64> = raw.iter().map(|r| r.0).collect();
         describe::artefact_flags(&roots, &perturbed_roots(sys, method)?)
     };
-    let scales = kernel_scale.clone().unwrap_or_else(|| vec![0.0; raw.len()]);
+    let per_root = kernel_scale.is_some();
+    let scales = kernel_scale.unwrap_or_else(|| vec![0.0; raw.len()]);
     let (mut modes, scales): (Vec<Mode>, Vec<f64>) = raw
         .into_iter()
         .zip(artefact)
@@ -279,11 +280,10 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // own uncoupled block (the damped kernel solves each block on its own,
     // so a block of soft modes keeps its digits beside a block of stiff
     // ones: a twisted blade with placeholder torsion 1e7 rad/s up).
-    let resolutions: Vec<f64> = match kernel_scale {
-        Some(_) => scales.iter().map(|k| 1e-6 * k.sqrt()).collect(),
-        None => {
-            block_maxima(&modes, sys.n(), |m| if m.kind == Kind::Blade { s_abs(m) } else { 0.0 }).into_iter().map(|x| 1e-6 * x).collect()
-        }
+    let resolutions: Vec<f64> = if per_root {
+        scales.iter().map(|k| 1e-6 * k.sqrt()).collect()
+    } else {
+        block_maxima(&modes, sys.n(), |m| if m.kind == Kind::Blade { s_abs(m) } else { 0.0 }).into_iter().map(|x| 1e-6 * x).collect()
     };
     let resolution = resolutions.iter().copied().fold(0.0, f64::max);
     for (m, &res) in modes.iter_mut().zip(&resolutions) {

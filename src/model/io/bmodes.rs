@@ -428,16 +428,10 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         notes.push(ReadNote::TipInertiaOnly);
     }
     if tip.cm_offset != 0.0 || tip.cm_axial != 0.0 {
-        let (transverse, axial) = (tip.cm_offset, tip.cm_axial);
         if options.bmodes_compat {
-            (tip.cm_offset, tip.cm_axial) = (axial, 0.0);
+            (tip.cm_offset, tip.cm_axial) = (tip.cm_axial, 0.0);
         }
-        let transverse = if options.bmodes_compat { axial } else { transverse };
-        notes.push(ReadNote::TipOffsets {
-            transverse,
-            axial: if options.bmodes_compat { 0.0 } else { axial },
-            bmodes: options.bmodes_compat,
-        });
+        notes.push(ReadNote::TipOffsets { transverse: tip.cm_offset, axial: tip.cm_axial, bmodes: options.bmodes_compat });
     }
     c.com();
     c.com();

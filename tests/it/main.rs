@@ -67,3 +67,6 @@ mod tip_body;
 mod tower;
 #[cfg(feature = "text")]
 mod twist;
+// WindIO and BeamDyn 6×6 sections.
+#[cfg(feature = "text")]
+mod windio;

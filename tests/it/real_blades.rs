@@ -449,6 +449,7 @@ fn converted_blades_read_back_to_1e_12() {
         ("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi", ReadOptions::default()),
         ("tests/data/nrel5mw/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat", ed),
         ("tests/data/iea15/05_iea15_monopile_blade.bmi", ReadOptions::default()),
+        ("tests/data/iea15_windio/IEA-15-240-RWT.yaml", ReadOptions::default()),
     ] {
         let input = read_blade(Path::new(file), &options).unwrap();
         let text = to_toml(&input.blade, &format!("{file} ({})", input.format.name()));

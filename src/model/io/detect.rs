@@ -3,7 +3,8 @@
 //! as a TOML table is auxblade's TOML (a converted file names its source
 //! format in its comments); BModes and ElastoDyn files are told apart by
 //! the labels beside their values (the second token of a line) and by
-//! their header lines; any other text is taken for TOML, whose reader then
+//! their header lines, BeamDyn by its labels and header, WindIO by its
+//! top-level `components` mapping; any other text is taken for TOML, whose reader then
 //! says what is wrong.
 
 use super::BladeFormat;
@@ -19,8 +20,21 @@ const ELASTODYN_LABELS: [&str; 5] = ["TipRad", "HubRad", "BldFile(1)", "BldFile1
 /// column.
 const ELASTODYN_BLADE_LABELS: [&str; 2] = ["NBlInpSt", "BlFract"];
 
-/// The format of a blade file's text: ElastoDyn and BModes are told apart
-/// by their labels, everything else is taken for TOML.
+/// BeamDyn primary-file labels.
+const BEAMDYN_LABELS: [&str; 3] = ["kp_total", "member_total", "BldFile"];
+
+/// BeamDyn blade-file labels.
+const BEAMDYN_BLADE_LABELS: [&str; 2] = ["station_total", "damp_type"];
+
+/// A WindIO turbine yaml: a top-level `components:` mapping (a line that
+/// is exactly that key at no indentation).
+fn is_windio(src: &str) -> bool {
+    src.lines().any(|l| l.trim_end() == "components:")
+}
+
+/// The format of a blade file's text: ElastoDyn, BeamDyn and BModes are
+/// told apart by their labels, WindIO by its top-level `components`
+/// mapping, everything else is taken for TOML.
 pub fn detect(src: &str) -> BladeFormat {
     if src.parse::<toml::Table>().is_ok_and(|t| !t.is_empty()) {
         return BladeFormat::Toml;
@@ -31,10 +45,16 @@ pub fn detect(src: &str) -> BladeFormat {
     // line missing is still told apart (and then gets that format's error).
     if BMODES_LABELS.iter().any(|l| has_label(l)) || first.contains("MAIN INPUT FILE") {
         BladeFormat::BModes
+    } else if BEAMDYN_BLADE_LABELS.iter().any(|l| has_label(l)) || (first.contains("BEAMDYN") && first.contains("BLADE")) {
+        BladeFormat::BeamDynBlade
+    } else if BEAMDYN_LABELS.iter().any(|l| has_label(l)) || first.contains("BEAMDYN") {
+        BladeFormat::BeamDyn
     } else if ELASTODYN_BLADE_LABELS.iter().any(|l| has_label(l)) || (first.contains("ELASTODYN") && first.contains("BLADE")) {
         BladeFormat::ElastoDynBlade
     } else if ELASTODYN_LABELS.iter().any(|l| has_label(l)) || first.contains("ELASTODYN") {
         BladeFormat::ElastoDyn
+    } else if is_windio(src) {
+        BladeFormat::WindIo
     } else {
         BladeFormat::Toml
     }

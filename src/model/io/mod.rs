@@ -1,12 +1,14 @@
 //! Blade files, read and written: auxblade's TOML (docs/blade.md), BModes
-//! `.bmi` files with their section-property file, and OpenFAST ElastoDyn
-//! main and blade `.dat` files. [`read_blade`] tells the format by content
+//! `.bmi` files with their section-property file, OpenFAST ElastoDyn
+//! main and blade `.dat` files, WindIO turbine yaml and OpenFAST BeamDyn
+//! primary and blade files (6×6 sections). [`read_blade`] tells the format by content
 //! ([`detect`]), so an extension is never trusted alone; [`to_toml`] writes a
 //! [`Blade`] back as a commented TOML blade file (`auxblade convert`).
 //!
 //! The stages, one file each: `detect` (the format of a text), `tokens`
-//! (the line tokenizer of the fixed-format files), `toml`, `bmodes` and
-//! `elastodyn` (one reader per format), `geometry` (the rules of stations
+//! (the line tokenizer of the fixed-format files), `toml`, `bmodes`,
+//! `elastodyn`, `windio` and `beamdyn` (one reader per format), `section6`
+//! (a 6×6 section reduced to the model's properties), `geometry` (the rules of stations
 //! and sections every reader applies, with each format's names in the
 //! messages) and `write` (the TOML writer).
 //!
@@ -21,13 +23,16 @@
 //! is read and not used, the blade being inextensional (paper Sec.
 //! III.A), and a note says so once.
 
+mod beamdyn;
 mod bmodes;
 mod detect;
 mod elastodyn;
 mod geometry;
 mod note;
+mod section6;
 mod tokens;
 mod toml;
+mod windio;
 mod write;
 
 pub use detect::detect;
@@ -64,6 +69,12 @@ pub enum BladeFormat {
     ElastoDyn,
     /// An ElastoDyn blade file alone (refused: it has no length or speed).
     ElastoDynBlade,
+    /// A WindIO turbine yaml (its blade's 6×6 sections).
+    WindIo,
+    /// An OpenFAST BeamDyn primary file and the blade file it names.
+    BeamDyn,
+    /// A BeamDyn blade file alone (refused: it has no length).
+    BeamDynBlade,
 }
 
 impl BladeFormat {
@@ -74,6 +85,9 @@ impl BladeFormat {
             BladeFormat::BModes => "BModes .bmi",
             BladeFormat::ElastoDyn => "ElastoDyn main file",
             BladeFormat::ElastoDynBlade => "ElastoDyn blade file",
+            BladeFormat::WindIo => "WindIO yaml",
+            BladeFormat::BeamDyn => "BeamDyn primary file",
+            BladeFormat::BeamDynBlade => "BeamDyn blade file",
         }
     }
 
@@ -84,6 +98,8 @@ impl BladeFormat {
             BladeFormat::Toml => "blade::file",
             BladeFormat::BModes => "blade::bmodes",
             BladeFormat::ElastoDyn | BladeFormat::ElastoDynBlade => "blade::elastodyn",
+            BladeFormat::WindIo => "blade::windio",
+            BladeFormat::BeamDyn | BladeFormat::BeamDynBlade => "blade::beamdyn",
         }
     }
 }
@@ -140,6 +156,9 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
         BladeFormat::BModes => bmodes::read(path, &src, options)?,
         BladeFormat::ElastoDyn => elastodyn::read(path, &src, options)?,
         BladeFormat::ElastoDynBlade => return Err(elastodyn::blade_file_alone(&src)),
+        BladeFormat::WindIo => windio::read(path, &src, options)?,
+        BladeFormat::BeamDyn => beamdyn::read(path, &src, options)?,
+        BladeFormat::BeamDynBlade => return Err(beamdyn::blade_file_alone(&src)),
     };
     input.format = format;
     Ok(input)

@@ -44,6 +44,19 @@ pub enum ReadNote {
     /// tension centre, edge_stff − axial_stff·(tc_offst − sc_offst)²
     /// (docs/blade.md, "Offsets as BModes defines them").
     EdgeAboutTensionCentre { rows: usize, axial_hz: f64 },
+    /// 6×6 sections (WindIO, BeamDyn) reduced to the model's properties at
+    /// `stations` stations (docs/blade.md, "6×6 sections"), with what the
+    /// reduction drops at its largest: the offsets (m) of the mass and
+    /// tension centres from the shear centre normal to the principal
+    /// chord, and the bend–twist and extension–twist couplings (as
+    /// fractions of the geometric mean of the diagonal terms they join).
+    SectionsReduced { stations: usize, flapwise_offset: f64, bend_twist: f64, extension_twist: f64 },
+    /// The reference axis leaves the straight line by up to `prebend`
+    /// (flapwise) and `sweep` (edgewise), in metres: the blade is taken
+    /// straight along it.
+    Straightened { prebend: f64, sweep: f64 },
+    /// A quantity the file does not give, and the value taken for it.
+    Assumed(String),
     /// ElastoDyn's structural damping, as ratios of critical of the flap
     /// and edge modes (docs/blade.md, "Structural damping").
     StructuralDamping { flap: Vec<f64>, edge: Vec<f64> },
@@ -99,6 +112,15 @@ impl fmt::Display for ReadNote {
                 }
                 f.write_str(" the wires' tension on the tower is not modelled (nor by BModes)")
             }
+            ReadNote::SectionsReduced { stations, flapwise_offset, bend_twist, extension_twist } => write!(
+                f,
+                "6×6 sections reduced at {stations} stations to the beam's properties at the tension and shear centres and principal axes (docs/blade.md, \"6×6 sections\"); dropped: shear flexibility, offsets normal to the chord (largest {flapwise_offset:.3e} m), bend–twist coupling (largest {bend_twist:.2e}) and extension–twist coupling (largest {extension_twist:.2e})"
+            ),
+            ReadNote::Straightened { prebend, sweep } => write!(
+                f,
+                "the reference axis is taken straight: its prebend (up to {prebend} m) and sweep (up to {sweep} m) are not modelled"
+            ),
+            ReadNote::Assumed(what) => f.write_str(what),
             ReadNote::InventedTorsion => f.write_str(
                 "ElastoDyn blades have no torsion: GJ = 100·max(FlpStff, EdgStff) and rotary inertias 1.6e-5·m, as pyBmodes builds them, so torsion modes are placeholders",
             ),

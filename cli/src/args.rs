@@ -27,12 +27,17 @@ pub enum Command {
         /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
         #[arg(long)]
         bmodes_compat: bool,
+        /// The component of a WindIO file (see `modes --component`).
+        #[arg(long, value_enum)]
+        component: Option<ComponentArg>,
     },
-    /// Write a BModes or ElastoDyn blade as an auxblade TOML blade file with
-    /// comments, and the root conditions it implies as an `.aux` file.
+    /// Write a BModes, ElastoDyn, WindIO or BeamDyn blade or tower as an
+    /// auxblade TOML file with comments, and the root conditions it implies
+    /// as an `.aux` file.
     #[command(after_help = "Example:\n  auxblade convert tests/data/nrel5mw/01_nrel5mw_land_blade.bmi --out nrel5mw.toml")]
     Convert {
-        /// The blade file (BModes `.bmi`, ElastoDyn main `.dat` or TOML).
+        /// The blade file (BModes `.bmi`, ElastoDyn main `.dat`, WindIO yaml,
+        /// BeamDyn primary `.dat` or TOML).
         file: PathBuf,
         /// The TOML blade file to write.
         #[arg(long)]
@@ -47,6 +52,9 @@ pub enum Command {
         /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
         #[arg(long)]
         bmodes_compat: bool,
+        /// The component of a WindIO file (see `modes --component`).
+        #[arg(long, value_enum)]
+        component: Option<ComponentArg>,
     },
     /// Print the Rust code `constraint!` would emit for a file.
     #[command(after_help = "Example:\n  auxblade codegen examples/constraints/articulated.aux > articulated.rs")]
@@ -384,8 +392,9 @@ impl From<ComplexForm> for auxblade::modal::shapes::ShapeForm {
 
 #[derive(Debug, clap::Args)]
 pub struct ProblemArgs {
-    /// Blade file: auxblade TOML, BModes `.bmi` or ElastoDyn main `.dat`,
-    /// told apart by content (default: the paper's sample blade).
+    /// Blade file: auxblade TOML, BModes `.bmi`, ElastoDyn main `.dat`,
+    /// WindIO yaml or BeamDyn primary `.dat`, told apart by content
+    /// (default: the paper's sample blade).
     #[arg(long)]
     pub blade: Option<PathBuf>,
     /// Auxiliary conditions (`.aux`). May be left out when the blade file
@@ -402,6 +411,10 @@ pub struct ProblemArgs {
     /// the fields are read as labelled and the body modelled in full.
     #[arg(long)]
     pub bmodes_compat: bool,
+    /// The component to read from a file that holds several: a WindIO
+    /// yaml's blade (the default) or tower.
+    #[arg(long, value_enum)]
+    pub component: Option<ComponentArg>,
     /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
@@ -446,6 +459,21 @@ fn data_format(s: &str) -> Result<Format, String> {
         "csv" => Ok(Format::Csv),
         "json" => Ok(Format::Json),
         _ => Err(format!("`{s}`: a data file is `csv` or `json`")),
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum ComponentArg {
+    Blade,
+    Tower,
+}
+
+impl From<ComponentArg> for auxblade::model::ComponentKind {
+    fn from(c: ComponentArg) -> Self {
+        match c {
+            ComponentArg::Blade => auxblade::model::ComponentKind::Blade,
+            ComponentArg::Tower => auxblade::model::ComponentKind::Tower,
+        }
     }
 }
 

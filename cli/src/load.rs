@@ -245,6 +245,7 @@ pub fn problem(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Problem, CliEr
         blade: a.blade.clone().map_or(BladeSource::PaperSample, BladeSource::File),
         ignore: a.ignore.clone(),
         bmodes_compat: a.bmodes_compat,
+        component: a.component.map(Into::into),
         conditions: a.aux.clone().map_or(Conditions::Implied, Conditions::File),
         overrides,
         linearize: a.linearize,

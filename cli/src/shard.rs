@@ -93,6 +93,9 @@ pub struct Spec {
     /// The BModes reading of a tip mass (only written when asked).
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub bmodes_compat: bool,
+    /// The component read from the blade file (only written when asked).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub component: Option<String>,
     pub method: String,
     pub linearize: bool,
     pub show_artefacts: bool,
@@ -119,6 +122,7 @@ impl Spec {
             vary: vary.to_vec(),
             ignore: a.ignore.clone(),
             bmodes_compat: a.bmodes_compat,
+            component: a.component.map(|c| auxblade::model::ComponentKind::from(c).name().to_string()),
             method: format!("{:?}", a.method),
             linearize: a.linearize,
             show_artefacts: a.show_artefacts,

@@ -37,7 +37,7 @@ pub fn check_read(dir: &Path, main: &str, ignore: &[&str]) {
 /// [`check_read`] with one reading of a BModes tip mass.
 fn check_read_with(dir: &Path, main: &str, ignore: &[&str], bmodes_compat: bool) {
     let path = dir.join(main);
-    let options = auxblade::model::io::ReadOptions { ignore: ignore.iter().map(|s| s.to_string()).collect(), bmodes_compat };
+    let options = auxblade::model::io::ReadOptions { ignore: ignore.iter().map(|s| s.to_string()).collect(), bmodes_compat, component: None };
     match auxblade::model::io::read_blade(&path, &options) {
         Ok(input) => {
             let b = &input.blade;

@@ -127,6 +127,10 @@ class Model(_auxblade.Model):
         ``cm_axial`` as the transverse offset, ``cm_loc`` ignored), as
         ``--bmodes-compat`` does; by default the fields are read as
         labelled. A warning says which reading was used.
+    component:
+        ``"blade"`` (the default) or ``"tower"``: the component to read
+        from a file that holds several (a WindIO yaml), as
+        ``--component`` does.
     """
 
     def __new__(
@@ -140,6 +144,7 @@ class Model(_auxblade.Model):
         show_artefacts: bool = False,
         coordinates: Optional[int] = None,
         bmodes_compat: bool = False,
+        component: Optional[str] = None,
     ):
         blade_path = blade_json = None
         if isinstance(blade, _abc.Mapping):
@@ -147,7 +152,7 @@ class Model(_auxblade.Model):
         elif blade is not None:
             blade_path = _os.fspath(blade)
         aux_name, aux_text = _aux_source(aux)
-        args = (blade_path, blade_json, aux_name, aux_text, list(ignore), bool(linearize), str(method), bool(show_artefacts), coordinates, bool(bmodes_compat))
+        args = (blade_path, blade_json, aux_name, aux_text, list(ignore), bool(linearize), str(method), bool(show_artefacts), coordinates, bool(bmodes_compat), component)
         obj = super().__new__(cls, *args)
         # What pickling needs to build the model again elsewhere: the
         # conditions' text itself, so no shared file system is needed (a
@@ -327,17 +332,19 @@ def _cached_model(key: str) -> Model:
         show_artefacts=spec.get("show_artefacts", False),
         coordinates=spec.get("coordinates"),
         bmodes_compat=spec.get("bmodes_compat", False),
+        component=spec.get("component"),
     )
 
 
-_MODEL_KEYS = ("blade", "aux", "ignore", "linearize", "method", "show_artefacts", "coordinates", "bmodes_compat")
+_MODEL_KEYS = ("blade", "aux", "ignore", "linearize", "method", "show_artefacts", "coordinates", "bmodes_compat", "component")
 
 
 def run_case(spec: Mapping[str, Any]) -> Dict[str, Any]:
     """Run one case given as plain types, for engines that ship work between
     processes (Dask, Ray, multiprocessing). ``spec`` holds the model
     (``blade``, ``aux``, and optionally ``ignore``, ``linearize``,
-    ``method``, ``show_artefacts``, ``coordinates``), ``params`` (a dict of
+    ``method``, ``show_artefacts``, ``coordinates``, ``bmodes_compat``,
+    ``component``), ``params`` (a dict of
     values), and either ``grid`` (a sweep; with ``track``, ``count``,
     ``threads``, and ``shard = [i, n]`` to solve shard i of n of it with
     global point numbers) or nothing (the modes).

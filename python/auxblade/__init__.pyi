@@ -88,6 +88,7 @@ class Model:
         show_artefacts: bool = ...,
         coordinates: Optional[int] = ...,
         bmodes_compat: bool = ...,
+        component: Optional[str] = ...,
     ) -> "Model": ...
     @property
     def parameters(self) -> Dict[str, Optional[float]]:

@@ -86,7 +86,7 @@ impl Model {
     /// sample blade), the conditions' name and text (None: the blade file's
     /// root conditions).
     #[new]
-    #[pyo3(signature = (blade_path=None, blade_json=None, aux_name=None, aux_text=None, ignore=Vec::new(), linearize=false, method_name="auto", show_artefacts=false, coordinates=None, bmodes_compat=false))]
+    #[pyo3(signature = (blade_path=None, blade_json=None, aux_name=None, aux_text=None, ignore=Vec::new(), linearize=false, method_name="auto", show_artefacts=false, coordinates=None, bmodes_compat=false, component=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -100,7 +100,14 @@ impl Model {
         show_artefacts: bool,
         coordinates: Option<usize>,
         bmodes_compat: bool,
+        component: Option<String>,
     ) -> PyResult<Model> {
+        let component = match component.as_deref() {
+            None => None,
+            Some("blade") => Some(auxblade::model::ComponentKind::Blade),
+            Some("tower") => Some(auxblade::model::ComponentKind::Tower),
+            Some(other) => return Err(plain_error(py, "component", format!("component `{other}`: one of blade, tower"))),
+        };
         let blade = match (blade_path, blade_json) {
             (Some(p), _) => BladeSource::File(p.into()),
             (None, Some(json)) => {
@@ -128,6 +135,7 @@ impl Model {
             blade,
             ignore,
             bmodes_compat,
+            component,
             conditions,
             overrides: Vec::new(),
             linearize,

@@ -80,6 +80,9 @@ pub struct Problem {
     /// Read a BModes tip-mass block as BModes reads it
     /// ([`ReadOptions::bmodes_compat`]).
     pub bmodes_compat: bool,
+    /// The component of a file that holds several
+    /// ([`ReadOptions::component`]).
+    pub component: Option<crate::model::ComponentKind>,
     pub conditions: Conditions,
     pub overrides: Vec<Override>,
     /// Replace nonlinear conditions and loads by their linearization about
@@ -286,7 +289,10 @@ impl Problem {
     /// overrides, assemble the study (Eqs. 1, 2, 16–18), and gather the
     /// notices of loading.
     pub fn load(&self) -> Result<Loaded, Error> {
-        let lb = load_blade(&self.blade, &ReadOptions { ignore: self.ignore.clone(), bmodes_compat: self.bmodes_compat })?;
+        let lb = load_blade(
+            &self.blade,
+            &ReadOptions { ignore: self.ignore.clone(), bmodes_compat: self.bmodes_compat, component: self.component },
+        )?;
         let mut notices = lb.notices;
         let mut inputs = lb.inputs;
         let mut set = match (&self.conditions, &lb.root_conditions, &self.blade) {

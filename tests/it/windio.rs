@@ -235,3 +235,42 @@ fn a_windio_blade_converts_to_toml_and_reads_back() {
     // Every property reads back to 1e-12 (real_blades::converted_blades_read_back_to_1e_12).
     assert_rel("converted", &hz(&back, 12, 6), &hz(&input, 12, 6), 1e-9);
 }
+
+/// pyBmodes 1.19.1 (`python3 -m venv /tmp/pyb && /tmp/pyb/bin/pip install
+/// pybmodes==1.19.1 pyyaml`; numpy 2.4.6, OPENBLAS_NUM_THREADS=1), run on
+/// 2026-12-24 by `tests/data/iea15_windio/pybmodes_windio_tower.py` on the
+/// IEA-15-240-RWT yaml: its own WindIO tube reader and exact tube
+/// properties, bare and clamped, every grid interval split into k = 8, 16,
+/// 32 elements (h², ratio 4.0), R = f32 + (f32 − f16)/3; R from k = 8, 16
+/// differs by ≤ 2e-7. Hz, the first six (bending) modes.
+const PYB_IEA15_WINDIO_TOWER: [f64; 6] = [0.7741861, 0.7741861, 3.2527801, 3.2527802, 8.3781827, 8.3781828];
+
+#[test]
+fn the_iea15_windio_tower_matches_converged_pybmodes() {
+    use auxblade::model::ComponentKind;
+    use auxblade_reference::fe::{fe_modes, FeRoot};
+    let options = ReadOptions { component: Some(ComponentKind::Tower), ..Default::default() };
+    let input = read_blade(Path::new(YAML), &options).unwrap();
+    assert_eq!((input.blade.kind, input.blade.length, input.blade.hub_radius), (ComponentKind::Tower, 129.386, 15.0));
+    // The reading: the FE reference on the tube auxblade reads, against
+    // pyBmodes' own reading of the yaml (its torsion takes G = E/2(1+ν),
+    // auxblade the yaml's G, so the bending modes compare).
+    let fe = fe_modes(&input.blade, &FeRoot::clamped(), 800).unwrap();
+    let want: Vec<f64> =
+        fe.modes.iter().filter(|m| m.s_c64().im > 1e-6).take(6).map(|m| m.s_c64().im / (2.0 * std::f64::consts::PI)).collect();
+    assert_rel("FE on the WindIO tower vs pyBmodes", &want, &PYB_IEA15_WINDIO_TOWER, 1e-5);
+    // The modal solve: the wall's steps slow the basis (a smooth series
+    // across a jump in EI), 1e-4 at 60 per series.
+    assert_rel("auxblade vs pyBmodes", &hz(&input, 60, 6), &PYB_IEA15_WINDIO_TOWER, 1.5e-4);
+    // A one-component file asked for a tower is refused; a tower converts
+    // to the [tower] form and reads back.
+    let e = read_blade(Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &options).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "component"), "{e}");
+    let d = scratch("tower");
+    let p = d.join("tower.toml");
+    std::fs::write(&p, to_toml(&input.blade, "IEA-15-240-RWT.yaml (WindIO yaml)")).unwrap();
+    let back = read_blade(&p, &ReadOptions::default()).unwrap();
+    assert_eq!(back.blade.kind, ComponentKind::Tower);
+    let back = BladeInput { root_conditions: input.root_conditions.clone(), ..back };
+    assert_rel("converted tower", &hz(&back, 12, 6), &hz(&input, 12, 6), 1e-9);
+}

@@ -23,11 +23,11 @@ use auxblade::model::io::ReadOptions;
 /// Run a parsed command line, returning what goes to stdout.
 pub fn run(cli: Cli) -> Result<String, CliError> {
     match cli.command {
-        Command::Check { files, blade, ignore, bmodes_compat } => {
-            check::run(&files, blade.as_deref(), &ReadOptions { ignore, bmodes_compat })
+        Command::Check { files, blade, ignore, bmodes_compat, component } => {
+            check::run(&files, blade.as_deref(), &ReadOptions { ignore, bmodes_compat, component: component.map(Into::into) })
         }
-        Command::Convert { file, out, aux, ignore, bmodes_compat } => {
-            convert::run(&file, &out, aux.as_deref(), &ReadOptions { ignore, bmodes_compat })
+        Command::Convert { file, out, aux, ignore, bmodes_compat, component } => {
+            convert::run(&file, &out, aux.as_deref(), &ReadOptions { ignore, bmodes_compat, component: component.map(Into::into) })
         }
         Command::Codegen { file } => codegen::run(&file),
         Command::Modes { problem, count, format, coordinates, tol } => modes::run(&problem, count, format, coordinates, tol),

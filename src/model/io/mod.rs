@@ -56,6 +56,11 @@ pub struct ReadOptions {
     /// `cm_axial` and there is no axial one), to reproduce an old deck's
     /// numbers; by default the fields are read as labelled.
     pub bmodes_compat: bool,
+    /// The component to read from a file that holds several (a WindIO
+    /// yaml's `blade` or `tower`); `None` reads the blade of those, and
+    /// whatever a one-component file holds. Asking a one-component file
+    /// for another is an error.
+    pub component: Option<crate::model::ComponentKind>,
 }
 
 /// A blade file format.
@@ -161,6 +166,14 @@ pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, Blad
         BladeFormat::BeamDynBlade => return Err(beamdyn::blade_file_alone(&src)),
     };
     input.format = format;
+    if let Some(kind) = options.component.filter(|k| *k != input.blade.kind) {
+        return Err(BladeError::new(
+            BladeErrorKind::MissingKey,
+            "component",
+            format!("asked for the {}, but this {} holds a {} only", kind.name(), format.name(), input.blade.kind.name()),
+        )
+        .in_file(Some(path.to_path_buf())));
+    }
     Ok(input)
 }
 

@@ -7,6 +7,22 @@
 //! [`super::section6`]. The yaml is read by saphyr, whose node spans
 //! locate every error; anchors and aliases (`*id001`) resolve as YAML says.
 //!
+//! The tower (`components.tower`, asked for by [`ReadOptions::component`])
+//! is a steel tube: `outer_shape_bem.outer_diameter` and the summed wall
+//! thickness of `internal_structure_2d_fem.layers` (one material, found in
+//! `materials` by name: `E`, `G` or else E/2(1+ν), `rho`), its height the
+//! span of `reference_axis.z` and its base the first z. Each station's
+//! properties are the exact tube's, A = π(D² − d²)/4, I = π(D⁴ − d⁴)/64,
+//! J = 2I: EI = E·I fore-aft and side-side, GJ = G·J, EA = E·A, mass
+//! ρ·A times `outfitting_factor`, rotary inertias ρ·I (the outfitting
+//! mass is taken as carrying none, as pyBmodes takes it). Stations are the
+//! yaml's grid with each interval split until the diameter and the wall
+//! change by at most 0.35 % across a part ([`TOWER_STEP`]), so the linear
+//! interpolation between stations follows the tube's EI ∝ D³t to about
+//! 1e-5. The yaml's wall steps (two stations 1 mm apart) are kept as they
+//! are. A WindIO tower has no lumped rotor-nacelle
+//! body (IEA-15's yaml gives none): it is read bare, and a note says so.
+//!
 //! WindIO gives no operating speed for the structure: the blade is read at
 //! 0 rpm (override `rotor_speed_rpm` to spin it), and the hub's cone angle
 //! is not applied (the model takes no precone together with section
@@ -15,6 +31,7 @@
 use super::section6::{self, Bad, Table};
 use super::{BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
+use crate::model::ComponentKind;
 use saphyr::{LoadableYamlNode, MarkedYaml, Marker};
 use std::path::Path;
 
@@ -132,14 +149,16 @@ fn matrices(doc: &Doc, n: &MarkedYaml, name: &str) -> Result<(Table, Vec<Marker>
 }
 
 /// The WindIO blade.
-/// (WindIO has no field this model refuses, so `_options` has nothing to
-/// ignore.)
-pub(super) fn read(path: &Path, src: &str, _options: &ReadOptions) -> Result<BladeInput, BladeError> {
+/// The WindIO blade, or its tower when asked ([`ReadOptions::component`]).
+pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let doc = Doc { src, path };
     let docs = MarkedYaml::load_from_str(src).map_err(|e| {
         doc.error(BladeErrorKind::Syntax, "", Some(*e.marker()), format!("YAML: {}", e.info())).in_file(Some(path.to_path_buf()))
     })?;
     let root = docs.first().ok_or_else(|| doc.error(BladeErrorKind::Syntax, "", None, "the WindIO file is empty"))?;
+    if options.component == Some(ComponentKind::Tower) {
+        return tower(&doc, root);
+    }
     let blade = get(root, &["components", "blade"]).ok_or_else(|| doc.missing("components.blade", root))?;
     let s6 = match get(blade, &["elastic_properties_mb", "six_x_six"]) {
         Some(s) => s,
@@ -232,11 +251,171 @@ pub(super) fn read(path: &Path, src: &str, _options: &ReadOptions) -> Result<Bla
             tip_mass: TipMass::default(),
             precone: 0.0,
             structural_damping: StructuralDamping::default(),
-            kind: crate::model::ComponentKind::Blade,
+            kind: ComponentKind::Blade,
         },
         format: BladeFormat::WindIo,
         notes,
         root_conditions: Some(CANTILEVER.into()),
+        sources: vec![doc.path.to_path_buf()],
+    })
+}
+
+/// The largest relative change of diameter or wall across the interval
+/// between two tower stations: the model interpolates EI linearly between
+/// stations, and the tube's EI goes as D³t, so its interpolation error is
+/// about (6/8)·r² (here 1e-5).
+const TOWER_STEP: f64 = 3.5e-3;
+
+/// A `{grid, values}` table's value at `f` (linear).
+fn value_at(t: &[(f64, f64)], f: f64) -> f64 {
+    section6::at(t, f, |a, b, s| a + (b - a) * s)
+}
+
+/// The WindIO tower (see the module docs).
+fn tower(doc: &Doc, root: &MarkedYaml) -> Result<BladeInput, BladeError> {
+    let comp = get(root, &["components", "tower"]).ok_or_else(|| doc.missing("components.tower", root))?;
+    let shape = get(comp, &["outer_shape_bem"])
+        .or_else(|| get(comp, &["outer_shape"]))
+        .ok_or_else(|| doc.missing("tower.outer_shape_bem", comp))?;
+    let structure = get(comp, &["internal_structure_2d_fem"])
+        .or_else(|| get(comp, &["structure"]))
+        .ok_or_else(|| doc.missing("tower.internal_structure_2d_fem", comp))?;
+    let zn = get(shape, &["reference_axis", "z"])
+        .or_else(|| get(structure, &["reference_axis", "z"]))
+        .ok_or_else(|| doc.missing("tower.reference_axis.z", shape))?;
+    let z = table(doc, zn, "reference_axis.z")?;
+    let (base, height) = (z[0].1, z[z.len() - 1].1 - z[0].1);
+    if !(height > 0.0 && height < super::PHYSICAL_RANGE.1) || base < 0.0 {
+        return Err(doc.error(
+            BladeErrorKind::OutOfRange,
+            "reference_axis.z",
+            Some(zn.span.start),
+            format!("the tower runs from z = {base} m to {} m: it must rise, from a base at or above 0", z[z.len() - 1].1),
+        ));
+    }
+    let dn = get(shape, &["outer_diameter"]).ok_or_else(|| doc.missing("tower.outer_diameter", shape))?;
+    let diameter = table(doc, dn, "outer_diameter")?;
+    let ln = get(structure, &["layers"]).ok_or_else(|| doc.missing("tower.layers", structure))?;
+    let layers = ln
+        .data
+        .as_sequence()
+        .filter(|l| !l.is_empty())
+        .ok_or_else(|| doc.error(BladeErrorKind::WrongType, "tower.layers", Some(ln.span.start), "expected a list of wall layers"))?;
+    let mut material: Option<(&str, Marker)> = None;
+    let mut walls = Vec::new();
+    for l in layers {
+        let mn = get(l, &["material"]).ok_or_else(|| doc.missing("layers.material", l))?;
+        let name = mn
+            .data
+            .as_str()
+            .ok_or_else(|| doc.error(BladeErrorKind::WrongType, "layers.material", Some(mn.span.start), "expected a material name"))?;
+        match material {
+            Some((m, _)) if m != name => {
+                return Err(doc.error(
+                    BladeErrorKind::NotModelled,
+                    "layers.material",
+                    Some(mn.span.start),
+                    format!("a tower wall of `{m}` and `{name}`: only a wall of one material is modelled"),
+                ))
+            }
+            _ => material = Some((name, mn.span.start)),
+        }
+        let tn = get(l, &["thickness"]).ok_or_else(|| doc.missing("layers.thickness", l))?;
+        walls.push(table(doc, tn, "layers.thickness")?);
+    }
+    let (name, at) = material.expect("at least one layer");
+    let mats = get(root, &["materials"]).and_then(|m| m.data.as_sequence());
+    let mat = mats.and_then(|ms| ms.iter().find(|m| get(m, &["name"]).and_then(|n| n.data.as_str()) == Some(name))).ok_or_else(|| {
+        doc.error(BladeErrorKind::MissingKey, "materials", Some(at), format!("no material named `{name}` in `materials`"))
+    })?;
+    let scalar = |key: &str| -> Result<Option<f64>, BladeError> {
+        match get(mat, &[key]) {
+            None => Ok(None),
+            Some(n) => number(n).filter(|v| v.is_finite() && *v > 0.0).map(Some).ok_or_else(|| {
+                doc.error(
+                    BladeErrorKind::OutOfRange,
+                    &format!("materials.{key}"),
+                    Some(n.span.start),
+                    format!("`{name}`.{key}: expected one positive number (an isotropic wall)"),
+                )
+            }),
+        }
+    };
+    let e = scalar("E")?.ok_or_else(|| doc.missing("materials.E", mat))?;
+    let rho = scalar("rho")?.ok_or_else(|| doc.missing("materials.rho", mat))?;
+    let g = match scalar("G")? {
+        Some(g) => g,
+        None => e / (2.0 * (1.0 + get(mat, &["nu"]).and_then(number).unwrap_or(0.3))),
+    };
+    let outfit = match get(structure, &["outfitting_factor"]) {
+        None => 1.0,
+        Some(n) => number(n)
+            .filter(|v| v.is_finite() && *v > 0.0)
+            .ok_or_else(|| doc.error(BladeErrorKind::OutOfRange, "outfitting_factor", Some(n.span.start), "expected a positive factor"))?,
+    };
+    // Stations: every grid point, every interval split (see the module docs).
+    let mut grid: Vec<f64> = diameter.iter().chain(walls.iter().flatten()).map(|(f, _)| *f).collect();
+    grid.sort_by(f64::total_cmp);
+    grid.dedup_by(|a, b| (*a - *b).abs() <= 1e-12);
+    let mut points = vec![grid[0]];
+    let wall = |f: f64| -> f64 { walls.iter().map(|w| value_at(w, f)).sum() };
+    for w in grid.windows(2) {
+        // Just inside the interval: a step (two stations 1 mm apart) is
+        // not a change across it.
+        let (a, b) = (w[0] + 1e-9 * (w[1] - w[0]), w[1] - 1e-9 * (w[1] - w[0]));
+        let (da, db, ta, tb) = (value_at(&diameter, a), value_at(&diameter, b), wall(a), wall(b));
+        let r = ((da - db).abs() / da.min(db).max(1e-300)).max((ta - tb).abs() / ta.min(tb).max(1e-300));
+        let n = ((r / TOWER_STEP).ceil() as usize).clamp(1, 64);
+        points.extend((1..=n).map(|i| w[0] + (w[1] - w[0]) * i as f64 / n as f64));
+    }
+    let mut stations = Vec::with_capacity(points.len());
+    for f in points {
+        let d = value_at(&diameter, f);
+        let t = wall(f);
+        if !(d > 0.0 && t > 0.0 && 2.0 * t <= d) {
+            return Err(doc.error(
+                BladeErrorKind::OutOfRange,
+                "outer_diameter",
+                Some(dn.span.start),
+                format!("at {f} of the height the diameter is {d} m and the wall {t} m: a tube needs 0 < 2t ≤ D"),
+            ));
+        }
+        let di = d - 2.0 * t;
+        let area = std::f64::consts::PI * (d * d - di * di) / 4.0;
+        let i = std::f64::consts::PI * (d.powi(4) - di.powi(4)) / 64.0;
+        stations.push(Station {
+            x: f * height,
+            props: SectionProps {
+                flap_stiffness: e * i,
+                lag_stiffness: e * i,
+                torsion_stiffness: g * 2.0 * i,
+                mass: rho * area * outfit,
+                chordwise_inertia: rho * i,
+                flapwise_inertia: rho * i,
+                axial_stiffness: e * area,
+                ..SectionProps::default()
+            },
+        });
+    }
+    let notes = vec![ReadNote::Assumed(format!(
+        "a WindIO tower of `{name}` (E = {e:e} Pa, G = {g:e} Pa, ρ = {rho} kg/m³, outfitting factor {outfit} on the mass), {height} m from its base at z = {base} m, at {} stations; the yaml gives no lumped rotor-nacelle body, so the tower is read bare (a [top_mass] in TOML gives it one)",
+        stations.len()
+    ))];
+    Ok(BladeInput {
+        blade: Blade {
+            length: height,
+            rotor_speed_rpm: 0.0,
+            hub_radius: base,
+            sections: Sections::Tabulated(stations),
+            coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
+            tip_mass: TipMass::default(),
+            precone: 0.0,
+            structural_damping: StructuralDamping::default(),
+            kind: ComponentKind::Tower,
+        },
+        format: BladeFormat::WindIo,
+        notes,
+        root_conditions: Some("# a WindIO tower, clamped at its base\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n".into()),
         sources: vec![doc.path.to_path_buf()],
     })
 }

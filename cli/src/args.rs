@@ -27,7 +27,7 @@ pub enum Command {
         /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
         #[arg(long)]
         bmodes_compat: bool,
-        /// The component of a WindIO file (see `modes --component`).
+        /// The component of a WindIO or ElastoDyn file (see `modes --component`).
         #[arg(long, value_enum)]
         component: Option<ComponentArg>,
     },
@@ -52,7 +52,7 @@ pub enum Command {
         /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
         #[arg(long)]
         bmodes_compat: bool,
-        /// The component of a WindIO file (see `modes --component`).
+        /// The component of a WindIO or ElastoDyn file (see `modes --component`).
         #[arg(long, value_enum)]
         component: Option<ComponentArg>,
     },
@@ -412,7 +412,7 @@ pub struct ProblemArgs {
     #[arg(long)]
     pub bmodes_compat: bool,
     /// The component to read from a file that holds several: a WindIO
-    /// yaml's blade (the default) or tower.
+    /// yaml's or an ElastoDyn main file's blade (the default) or tower.
     #[arg(long, value_enum)]
     pub component: Option<ComponentArg>,
     /// Bind a parameter: NAME=VALUE with an optional unit (`d3=45deg`).

@@ -129,8 +129,8 @@ class Model(_auxblade.Model):
         labelled. A warning says which reading was used.
     component:
         ``"blade"`` (the default) or ``"tower"``: the component to read
-        from a file that holds several (a WindIO yaml), as
-        ``--component`` does.
+        from a file that holds several (a WindIO yaml, an ElastoDyn main
+        file), as ``--component`` does.
     """
 
     def __new__(

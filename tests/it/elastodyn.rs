@@ -176,3 +176,23 @@ fn the_stock_nrel_5mw_tower_second_modes_are_inconsistent() {
         assert!(s.fit.rms < 1e-2, "{}: own fit {}", s.name, s.fit.rms);
     }
 }
+
+#[test]
+fn the_stock_nrel_5mw_tower_against_its_elastodyn_deck() {
+    // The same stock shapes against the tower ElastoDyn's own deck gives
+    // (its tower file, the rotor-nacelle assembly of its main file): the
+    // second modes are inconsistent, the first consistent, as pyBmodes
+    // finds on its model of the deck (5.08, 5.90; 8e-3). The figures differ
+    // from pyBmodes' by the assembly's roll and tilt inertia, which
+    // ElastoDyn does not give and the second modes feel.
+    use auxblade::elastodyn::deck;
+    let options = ReadOptions { component: Some(auxblade::model::ComponentKind::Tower), ..Default::default() };
+    let input = read_blade(Path::new("tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"), &options).unwrap();
+    let st = study(input.blade, input.root_conditions.as_deref().unwrap());
+    let r = ElastoDynRequest::default().run(st).unwrap();
+    let text = std::fs::read_to_string("tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Tower.dat").unwrap();
+    let names: Vec<&'static str> = auxblade::front::elastodyn::TOWER_SHAPES.iter().map(|s| s.0).collect();
+    let rms: Vec<f64> = r.check(&deck::read(&text, &names).unwrap()).iter().map(|c| c.rms).collect();
+    assert!(rms[0] < 1e-2 && rms[2] < 1e-2, "{rms:?}");
+    assert!(rms[1] > 1.0 && rms[3] > 1.0, "{rms:?}");
+}

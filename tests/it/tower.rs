@@ -253,3 +253,94 @@ fn tower_form_errors_use_the_tower_names() {
         assert!(!e.to_string().contains("lag_stiffness") || key.contains("lag_stiffness"), "{e}");
     }
 }
+
+const ED_MAIN: &str = "tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat";
+
+fn ed_tower(path: &Path) -> Result<BladeInput, auxblade::model::blade::BladeError> {
+    read_blade(path, &ReadOptions { component: Some(ComponentKind::Tower), ..Default::default() })
+}
+
+/// ∫ f over a piecewise-linear table by Simpson's rule per interval (exact
+/// for the products of two linear functions the moments are).
+fn simpson(x: &[f64], f: impl Fn(usize, f64) -> f64) -> f64 {
+    (0..x.len() - 1)
+        .map(|i| {
+            let (a, b) = (x[i], x[i + 1]);
+            (b - a) / 6.0 * (f(i, 0.0) + 4.0 * f(i, 0.5) + f(i, 1.0))
+        })
+        .sum()
+}
+
+#[test]
+fn an_elastodyn_tower_carries_its_rotor_nacelle_assembly_and_damping() {
+    let input = ed_tower(Path::new(ED_MAIN)).unwrap();
+    assert_eq!((input.blade.kind, input.blade.length, input.blade.hub_radius), (ComponentKind::Tower, 87.6, 0.0));
+    // The assembly, summed here from the files' numbers: the blade's mass
+    // and first moment about the apex from its table (AdjBlMs = 1.04536,
+    // r = HubRad + BlFract·(TipRad − HubRad)).
+    let bl = std::fs::read_to_string("tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Blade.dat").unwrap();
+    let rows: Vec<Vec<f64>> = bl
+        .lines()
+        .map(|l| l.split_whitespace().filter_map(|t| t.parse::<f64>().ok()).collect::<Vec<_>>())
+        .filter(|v| v.len() == 5)
+        .collect();
+    assert_eq!(rows.len(), 49);
+    let (x, m): (Vec<f64>, Vec<f64>) = rows.iter().map(|r| (1.5 + r[0] * 61.5, r[2] * 1.04536)).unzip();
+    let lin = |v: &[f64], i: usize, t: f64| v[i] + (v[i + 1] - v[i]) * t;
+    let m_b = simpson(&x, |i, t| lin(&m, i, t));
+    let s1 = simpson(&x, |i, t| lin(&m, i, t) * lin(&x, i, t));
+    let (tilt, beta) = ((-5f64).to_radians(), (-2.5f64).to_radians());
+    let apex = [-5.0191 * tilt.cos(), 1.96256 - 5.0191 * tilt.sin()];
+    let rotor = [apex[0] + s1 * beta.sin() / m_b * tilt.cos(), apex[1] + s1 * beta.sin() / m_b * tilt.sin()];
+    let total = 240000.0 + 56780.0 + 3.0 * m_b;
+    let cm = [
+        (240000.0 * 1.9 + 56780.0 * apex[0] + 3.0 * m_b * rotor[0]) / total,
+        (240000.0 * 1.75 + 56780.0 * apex[1] + 3.0 * m_b * rotor[1]) / total,
+    ];
+    let t = input.blade.tip_mass;
+    assert!((t.mass / total - 1.0).abs() < 1e-12, "{} vs {total}", t.mass);
+    assert!((t.cm_offset - cm[0]).abs() < 1e-9 && (t.cm_axial - cm[1]).abs() < 1e-9 && t.cm_flap_offset == 0.0, "{t:?} vs {cm:?}");
+    // The published rotor mass (Jonkman et al. 2009, Table 1-1: 110,000 kg)
+    // and, from pyBmodes' BModes deck of the same tower, the tilt and yaw
+    // inertias of the assembly.
+    assert!(((56780.0 + 3.0 * m_b) / 110_000.0 - 1.0).abs() < 5e-3, "rotor {}", 56780.0 + 3.0 * m_b);
+    assert!((t.lag_inertia / 2.353e7 - 1.0).abs() < 0.02 && (t.pitch_inertia / 2.542e7 - 1.0).abs() < 0.02, "{t:?}");
+    // TwrFADmp and TwrSSDmp (1 %) on the first two modes of each, exactly.
+    let set = auxblade::ConstraintSet::from_text("root.aux", input.root_conditions.as_deref().unwrap()).unwrap();
+    let sol =
+        solve(&model(&input.blade.with_coordinates(Coordinates { lag: 24, flap: 24, torsion: 20, ..input.blade.coordinates })), &set, &[]);
+    let osc: Vec<_> = sol.modes.iter().filter(|m| m.eigenvalue[1] > 1e-6).take(4).collect();
+    for m in &osc {
+        assert!((m.damping_ratio - 0.01).abs() < 1e-6, "{} Hz: ζ = {}", m.frequency_hz, m.damping_ratio);
+    }
+    // FAST's full-system first tower modes (Jonkman et al. 2009, Table 9-1:
+    // 0.3240 Hz fore-aft, 0.3120 side-side, with the rotor's and the
+    // drivetrain's flexibility, which this tower has not): within 3 %.
+    let (ss, fa) = (osc[0].frequency_hz, osc[1].frequency_hz);
+    assert_eq!((osc[0].dominant.family, osc[1].dominant.family), (Family::Flap, Family::Lag));
+    assert!((fa / 0.3240 - 1.0).abs() < 0.03 && (ss / 0.3120 - 1.0).abs() < 0.03, "{fa} {ss}");
+}
+
+#[test]
+fn elastodyn_tower_errors_are_located() {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-edtower-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    for f in ["NRELOffshrBsline5MW_Onshore_ElastoDyn.dat", "NRELOffshrBsline5MW_Blade.dat", "NRELOffshrBsline5MW_Tower.dat"] {
+        std::fs::copy(Path::new("tests/data/nrel5mw_ed").join(f), d.join(f)).unwrap();
+    }
+    let main = std::fs::read_to_string(d.join("NRELOffshrBsline5MW_Onshore_ElastoDyn.dat")).unwrap();
+    let tower = std::fs::read_to_string(d.join("NRELOffshrBsline5MW_Tower.dat")).unwrap();
+    let p = d.join("NRELOffshrBsline5MW_Onshore_ElastoDyn.dat");
+    std::fs::write(&p, main.replacen("       87.6   TowerHt", "        0.0   TowerHt", 1)).unwrap();
+    let e = ed_tower(&p).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "TowerHt", 65), "{e}");
+    std::fs::write(&p, &main).unwrap();
+    std::fs::write(d.join("NRELOffshrBsline5MW_Tower.dat"), tower.replacen("          1   FAStTunr(1)", "        1.1   FAStTunr(1)", 1))
+        .unwrap();
+    let e = ed_tower(&p).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "FAStTunr", 10), "{e}");
+    assert!(e.file.as_deref().is_some_and(|f| f.ends_with("NRELOffshrBsline5MW_Tower.dat")), "{e:?}");
+    // The blade is still the default.
+    assert_eq!(read_blade(&p, &ReadOptions::default()).unwrap().blade.kind, ComponentKind::Blade);
+}

@@ -22,8 +22,14 @@ use crate::model::blade::*;
 use std::path::Path;
 
 /// ElastoDyn main file (TipRad, HubRad, PreCone(1), RotSpeed, TipMass(1),
-/// BlPitch(1), BldFile(1)) and the blade file it names.
+/// BlPitch(1), BldFile(1)) and the blade file it names; its tower when
+/// asked ([`ReadOptions::component`], `elastodyn_tower`).
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
+    if options.component == Some(crate::model::ComponentKind::Tower) {
+        // The tower's top body needs the rotor's blades.
+        let blade = read(path, src, &ReadOptions { component: None, ..options.clone() })?.blade;
+        return super::elastodyn_tower::read(path, src, options, &blade);
+    }
     let lines = Lines::new(src, None);
     let mut refused = Vec::new();
     let mut notes = Vec::new();

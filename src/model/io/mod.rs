@@ -7,7 +7,8 @@
 //!
 //! The stages, one file each: `detect` (the format of a text), `tokens`
 //! (the line tokenizer of the fixed-format files), `toml`, `bmodes`,
-//! `elastodyn`, `windio` and `beamdyn` (one reader per format), `section6`
+//! `elastodyn` (and `elastodyn_tower`, its tower and rotor-nacelle
+//! assembly), `windio` and `beamdyn` (one reader per format), `section6`
 //! (a 6×6 section reduced to the model's properties), `geometry` (the rules of stations
 //! and sections every reader applies, with each format's names in the
 //! messages) and `write` (the TOML writer).
@@ -27,6 +28,7 @@ mod beamdyn;
 mod bmodes;
 mod detect;
 mod elastodyn;
+mod elastodyn_tower;
 mod geometry;
 mod note;
 mod section6;
@@ -57,9 +59,9 @@ pub struct ReadOptions {
     /// numbers; by default the fields are read as labelled.
     pub bmodes_compat: bool,
     /// The component to read from a file that holds several (a WindIO
-    /// yaml's `blade` or `tower`); `None` reads the blade of those, and
-    /// whatever a one-component file holds. Asking a one-component file
-    /// for another is an error.
+    /// yaml's `blade` or `tower`, an ElastoDyn main file's blade or tower);
+    /// `None` reads the blade of those, and whatever a one-component file
+    /// holds. Asking a one-component file for another is an error.
     pub component: Option<crate::model::ComponentKind>,
 }
 

@@ -39,6 +39,15 @@ const PYB_NREL5MW_LAND: [f64; 8] = [0.3305194, 0.3335543, 1.8777717, 2.2460881, 
 const PYB_NREL5MW_WIRES: [f64; 8] = [0.3987138, 0.4031849, 1.9322506, 2.3131836, 4.6708403, 5.0328945, 11.3335536, 11.4731963];
 /// See [`PYB_NREL5MW_LAND`]: `03_iea34_land_tower.bmi`.
 const PYB_IEA34_LAND: [f64; 8] = [0.4182014, 0.4205148, 1.8791151, 2.0675182, 3.7967326, 4.3839778, 8.0171884, 8.2895424];
+/// See [`PYB_NREL5MW_LAND`]: `05_iea15_monopile_tower.bmi`, the IEA-15
+/// monopile and tower clamped at the seabed (BModes 3's platform block
+/// empty, its wall steps as pairs of stations 6e-6 apart, each pair one
+/// element boundary at its midpoint).
+const PYB_IEA15_MONOPILE: [f64; 8] = [0.1882747, 0.1887011, 1.1735011, 1.2291894, 2.6199563, 2.8822986, 4.5519572, 5.3458441];
+/// See [`PYB_NREL5MW_LAND`]: `02_nrel5mw_oc3monopile_tower.bmi`, the NREL
+/// 5MW tower on the OC3 monopile, clamped at the seabed (its 7th mode is
+/// torsion).
+const PYB_NREL5MW_OC3_MONOPILE: [f64; 8] = [0.2872424, 0.2895812, 1.5925880, 1.8780007, 3.5283145, 3.8566182, 4.8924685, 7.8744218];
 
 fn worst(got: &[(f64, Family)], want: &[f64]) -> f64 {
     assert_eq!(got.len(), want.len());
@@ -51,6 +60,7 @@ fn reference_towers_match_converged_pybmodes_to_1e_4() {
         ("tests/data/towers/01_nrel5mw_land_tower.bmi", PYB_NREL5MW_LAND),
         ("tests/data/towers/nrel5mw_land_tower_wires.bmi", PYB_NREL5MW_WIRES),
         ("tests/data/towers/03_iea34_land_tower.bmi", PYB_IEA34_LAND),
+        ("tests/data/towers/02_nrel5mw_oc3monopile_tower.bmi", PYB_NREL5MW_OC3_MONOPILE),
     ] {
         let input = read(path, true);
         assert_eq!(input.blade.kind, ComponentKind::Tower);
@@ -59,7 +69,7 @@ fn reference_towers_match_converged_pybmodes_to_1e_4() {
         let err = worst(&got, &want);
         assert!(err < 1e-4, "{path}: worst relative difference {err:.2e}: {got:?}");
         // Fore-aft and side-side alternate: the pairs of a round tower.
-        assert!(got.iter().all(|(_, f)| matches!(f, Family::Lag | Family::Flap)), "{path}: {got:?}");
+        assert!(got[..6].iter().all(|(_, f)| matches!(f, Family::Lag | Family::Flap)), "{path}: {got:?}");
     }
 }
 
@@ -343,4 +353,29 @@ fn elastodyn_tower_errors_are_located() {
     assert!(e.file.as_deref().is_some_and(|f| f.ends_with("NRELOffshrBsline5MW_Tower.dat")), "{e:?}");
     // The blade is still the default.
     assert_eq!(read_blade(&p, &ReadOptions::default()).unwrap().blade.kind, ComponentKind::Blade);
+}
+
+#[test]
+fn the_iea15_monopile_matches_converged_pybmodes() {
+    // The deck's placeholder EA (1e6·EI) couples the axial field with
+    // fore-aft bending through the top body's 4.35 m lever (BModes'
+    // reading of cm_axial): its third fore-aft mode converges slowly,
+    // 8e-4 at 30 per series, 2.5e-4 at 90; the others are within 1e-4.
+    let input = read("tests/data/towers/05_iea15_monopile_tower.bmi", true);
+    assert!(input.notes.iter().any(|n| n.to_string().contains("a step in the properties")), "{:?}", input.notes);
+    let got = modes(&input, 90, 8);
+    for (i, ((g, _), w)) in got.iter().zip(PYB_IEA15_MONOPILE).enumerate() {
+        let tol = if i == 5 { 3e-4 } else { 1e-4 };
+        assert!((g - w).abs() < tol * w, "mode {}: {g} against {w}", i + 1);
+    }
+    // A floating platform is refused at its value, not misread.
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-float-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::copy("tests/data/towers/05_iea15_monopile_tower_sec_props.dat", d.join("05_iea15_monopile_tower_sec_props.dat")).unwrap();
+    let bmi = std::fs::read_to_string("tests/data/towers/05_iea15_monopile_tower.bmi").unwrap();
+    let p = d.join("floating.bmi");
+    std::fs::write(&p, bmi.replacen("0.0        mass_pform", "7.466e6    mass_pform", 1)).unwrap();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "mass_pform", 54), "{e}");
 }

@@ -24,7 +24,10 @@
 //! `bl_thp` are set to 0, as BModes sets them. `tow_support = 1`, tension
 //! wires, becomes grounded springs `n_wires·wire_stfness·cos² th_wire` on v
 //! and w at the attachment nodes (BModes' definition; the wires' tension
-//! is not modelled, nor by BModes); `tow_support = 2` is refused.
+//! is not modelled, nor by BModes); BModes 3's platform block before the
+//! wires (`draft` … `n_secs_k_distr`) is read and refused where it holds
+//! anything, so an empty one is a plain tower; `tow_support = 2` is
+//! refused. Two rows at one `sec_loc` are a step in the properties.
 //!
 //! [`super::ReadOptions::bmodes_compat`] reads the tip-mass offsets as
 //! BModes does (`cm_axial` into `cm_loc`); the default reads them as
@@ -141,6 +144,32 @@ impl<'a> Cursor<'_, 'a> {
         Ok((self.lines.number(key, &t)?, t))
     }
 
+    /// The label of the next non-blank line, without moving.
+    fn peek_label(&self) -> Option<&'a str> {
+        (self.pos..self.lines.len())
+            .find(|&i| !self.lines.is_blank(i))
+            .and_then(|i| self.lines.tokens(i).get(1).map(|t| t.text.trim_end_matches(':')))
+    }
+
+    /// Moves to the next line whose text holds `word` (a header line of a
+    /// matrix or block, which BModes skips by position), past it.
+    fn past(&mut self, word: &str) -> Result<(), BladeError> {
+        let i = (self.pos..self.lines.len())
+            .find(|&i| self.lines.tokens(i).iter().any(|t| t.text.trim_matches(['(', ')', ':', ',']).eq_ignore_ascii_case(word)))
+            .ok_or_else(|| self.lines.error(BladeErrorKind::MissingKey, word, None, format!("missing the `{word}` block")))?;
+        self.pos = i + 1;
+        Ok(())
+    }
+
+    /// Moves to the next line labelled `key`, to read it.
+    fn seek(&mut self, key: &str) -> Result<(), BladeError> {
+        let i = (self.pos..self.lines.len())
+            .find(|&i| self.lines.tokens(i).get(1).is_some_and(|t| t.text.trim_end_matches(':') == key))
+            .ok_or_else(|| self.lines.error(BladeErrorKind::MissingKey, key, None, format!("missing `{key}`")))?;
+        self.pos = i;
+        Ok(())
+    }
+
     /// BModes' `ReadAry`: the first `n` numbers of the next non-blank
     /// line.
     fn array(&mut self, key: &str, n: usize) -> Result<Vec<(f64, Token<'a>)>, BladeError> {
@@ -156,6 +185,9 @@ impl<'a> Cursor<'_, 'a> {
         t[..n].iter().map(|t| Ok((self.lines.number(key, t)?, t.clone()))).collect()
     }
 }
+
+/// A step's second row lies this fraction of the length above its first.
+const STEP: f64 = 1e-9;
 
 /// The columns of the section-property table, in order.
 const COLS: [&str; 13] = [
@@ -250,7 +282,10 @@ fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire
     match support {
         0.0 => Ok(Vec::new()),
         1.0 => {
-            c.com();
+            if c.peek_label() == Some("draft") {
+                platform(c)?;
+            }
+            c.seek("n_attachments")?;
             let (n, ntok) = c.num("n_attachments")?;
             if !(0.0..=2.0).contains(&n) || n.fract() != 0.0 {
                 return Err(lines.error(BladeErrorKind::OutOfRange, "n_attachments", Some(&ntok), format!("n_attachments {n}: BModes takes 0, 1 or 2 wire-attachment locations")));
@@ -291,6 +326,59 @@ fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire
             "tow_support 2: an offshore platform or monopile support is not modelled yet (a cantilevered tower, 0, and tension wires, 1, are)",
         )),
         _ => Err(lines.error(BladeErrorKind::OutOfRange, "tow_support", Some(&st), format!("tow_support {support}: expected 0 (none), 1 (tension wires) or 2 (platform or monopile)"))),
+    }
+}
+
+/// BModes 3's platform block of `tow_support = 1` (its `draft`,
+/// `cm_pform`, `mass_pform`, `i_matrix_pform`, `ref_msl`, `hydro_M`,
+/// `hydro_K`, `mooring_K`, and the distributed added mass and stiffness
+/// along the tower): read, and refused where it holds anything (a floating
+/// platform, a monopile's soil springs and hydrodynamic mass are not
+/// modelled yet), so that a deck with an empty block is a plain tower.
+fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<(), BladeError> {
+    let mut first: Option<(String, f64, Token<'a>)> = None;
+    let mut note = |key: &str, x: f64, t: &Token<'a>| {
+        if x != 0.0 && first.is_none() {
+            first = Some((key.to_string(), x, t.clone()));
+        }
+    };
+    for key in ["draft", "cm_pform"] {
+        c.num(key)?;
+    }
+    let (m, mt) = c.num("mass_pform")?;
+    note("mass_pform", m, &mt);
+    for (block, n) in [("i_matrix_pform", 3), ("hydro_M", 6), ("hydro_K", 6), ("mooring_K", 6)] {
+        c.past(block)?;
+        for _ in 0..n {
+            for (x, t) in c.array(block, n)? {
+                note(block, x, &t);
+            }
+        }
+        if block == "i_matrix_pform" {
+            c.num("ref_msl")?;
+        }
+    }
+    for (count, at, values) in [("n_secs_m_distr", "z_distr_m", "distr_m"), ("n_secs_k_distr", "z_distr_k", "distr_k")] {
+        c.seek(count)?;
+        let (n, nt) = c.num(count)?;
+        note(count, n, &nt);
+        let _ = (at, values);
+    }
+    match first {
+        None => Ok(()),
+        Some((key, x, t)) => {
+            let what = match key.as_str() {
+                "n_secs_m_distr" => "distributed hydrodynamic added mass along the tower",
+                "n_secs_k_distr" => "distributed foundation stiffness along the tower (a monopile's soil)",
+                _ => "a platform (its mass, inertia, hydrodynamic mass and stiffness, mooring)",
+            };
+            Err(c.lines.error(
+                BladeErrorKind::NotModelled,
+                &key,
+                Some(&t),
+                format!("{key} = {x}: {what} is not modelled yet; a deck whose platform block is all zeros reads as a plain tower"),
+            ))
+        }
     }
 }
 
@@ -534,9 +622,19 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let mut referred = 0usize;
     // (x, EA, m) of every row, for the first axial frequency.
     let mut axial_rows: Vec<(f64, f64, f64)> = Vec::with_capacity(n_secs);
+    let mut steps = 0usize;
     for (k, (v, t)) in table.iter().enumerate() {
         let prev = k.checked_sub(1).map(|p| table[p].0[0]);
-        let x = positions.station(k, n_secs, v[0], prev).map_err(|f| sp.fault("sec_loc", Some(&t[0]), f))?;
+        // Two rows at one sec_loc are a step in the properties, as BModes
+        // interpolates them: the second row is put a hair (1e-9 of the
+        // length) above the first. (Not at the tip, which is one row.)
+        let step = prev.is_some_and(|p| v[0] == p && k + 1 < n_secs);
+        let x = if step {
+            steps += 1;
+            positions.station(k, n_secs, v[0] + STEP, prev).map_err(|f| sp.fault("sec_loc", Some(&t[0]), f))?
+        } else {
+            positions.station(k, n_secs, v[0], prev).map_err(|f| sp.fault("sec_loc", Some(&t[0]), f))?
+        };
         // Column j times its multiplier, checked by `rule` at its token.
         let scaled = |j: usize, mult: f64, rule: fn(Value) -> Result<f64, Fault>| {
             rule(Value::field(COLS[j], v[j]).times_multiplier(mult)).map_err(|f| sp.fault(COLS[j], Some(&t[j]), f))
@@ -626,6 +724,11 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         if axial {
             notes.push(ReadNote::AxialUnused);
         }
+    }
+    if steps > 0 {
+        notes.push(ReadNote::Assumed(format!(
+            "{steps} pair(s) of rows at one sec_loc: a step in the properties there (the second row {STEP:e} of the length above the first)"
+        )));
     }
     let blade = Blade {
         length,

@@ -22,6 +22,10 @@ from pybmodes.models import Tower, RotatingBlade
 from pybmodes.io.sec_props import read_sec_props
 
 MODES = 8
+# The refinement levels (elements per station interval); PYB_LEVELS
+# changes them.
+STEP = 1e-4
+LEVELS = tuple(int(k) for k in os.environ.get("PYB_LEVELS", "8,16,32").split(","))
 
 
 def refined(path, k):
@@ -32,6 +36,18 @@ def refined(path, k):
     sup = bmi.support if getattr(bmi, "tow_support", 0) == 1 else None
     attach = [float(bmi.el_loc[n - 1]) for n in sup.node_attach] if sup is not None else []
     cuts = sorted(set(st + attach + [0.0, 1.0]))
+    # A property step written as two stations closer than STEP (the
+    # IEA-15 monopile deck's pairs 6e-6 apart) is one element boundary at
+    # the pair's midpoint: pyBmodes takes an element's properties at its
+    # midpoint, so each side keeps its own, and no micro-element spoils
+    # the conditioning.
+    merged = [cuts[0]]
+    for x in cuts[1:]:
+        if x - merged[-1] < STEP and 0.0 < merged[-1] and x < 1.0:
+            merged[-1] = 0.5 * (merged[-1] + x)
+        else:
+            merged.append(x)
+    cuts = merged
     el = [cuts[0]]
     for p, q in zip(cuts[:-1], cuts[1:]):
         el.extend(np.linspace(p, q, k + 1)[1:].tolist())
@@ -55,10 +71,11 @@ def main():
     out = {"pybmodes": pybmodes.__version__, "numpy": np.__version__,
            "OPENBLAS_NUM_THREADS": os.environ["OPENBLAS_NUM_THREADS"]}
     for path in sys.argv[1:]:
-        f = {k: refined(path, k) for k in (8, 16, 32)}
-        r = f[32] + (f[32] - f[16]) / 3.0
-        r0 = f[16] + (f[16] - f[8]) / 3.0
-        out[os.path.basename(path)] = {"f": {k: v.tolist() for k, v in f.items()}, "R": r.tolist(), "R_8_16": r0.tolist()}
+        a, b, c = LEVELS
+        f = {k: refined(path, k) for k in LEVELS}
+        r = f[c] + (f[c] - f[b]) / 3.0
+        r0 = f[b] + (f[b] - f[a]) / 3.0
+        out[os.path.basename(path)] = {"f": {k: v.tolist() for k, v in f.items()}, "R": r.tolist(), f"R_{a}_{b}": r0.tolist()}
     print(json.dumps(out, indent=1))
 
 

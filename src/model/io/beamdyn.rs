@@ -16,7 +16,7 @@
 use super::geometry::Positions;
 use super::section6::{self, Bad, Table};
 use super::tokens::{Lines, Token};
-use super::{not_modelled, read_text, refusals, windio::CANTILEVER, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
+use super::{named_file, not_modelled, refusals, windio::CANTILEVER, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
 use std::path::Path;
 
@@ -103,13 +103,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let bt = lines
         .find("BldFile")
         .ok_or_else(|| lines.error(BladeErrorKind::MissingKey, "BldFile", None, "missing `BldFile` in the BeamDyn primary file"))?;
-    let name = bt.text.trim_matches(['\'', '"']).replace('\\', "/");
-    let bpath = path.parent().unwrap_or(Path::new(".")).join(&name);
-    let bsrc = read_text(&bpath).map_err(|mut e| {
-        e.message = format!("BldFile `{name}`: {}", e.message).into();
-        (e.line, e.col, e.span, e.key, e.file) = (bt.line as u32, bt.col as u32, Some(bt.span.clone()), "BldFile".into(), None);
-        e
-    })?;
+    let (bpath, bsrc) = named_file(&lines, path, "BldFile", &bt)?;
     let b = Lines::new(&bsrc, Some(bpath.clone()));
     let mut notes = Vec::new();
     let mut refused = Vec::new();

@@ -17,7 +17,7 @@
 use super::geometry::{self, Positions, Value};
 use super::tokens::{Lines, Token};
 use super::ReadNote;
-use super::{not_modelled, read_text, refusals, BladeFormat, BladeInput, ReadOptions, DEFAULT_COORDINATES};
+use super::{named_file, not_modelled, refusals, BladeFormat, BladeInput, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
 use std::path::Path;
 
@@ -58,64 +58,19 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         .find("BldFile(1)")
         .or_else(|| lines.find("BldFile1"))
         .ok_or_else(|| lines.error(BladeErrorKind::MissingKey, "BldFile(1)", None, "missing `BldFile(1)`"))?;
-    let name = bt.text.trim_matches(['\'', '"']).replace('\\', "/");
-    let bpath = path.parent().unwrap_or(Path::new(".")).join(&name);
-    let bsrc = read_text(&bpath).map_err(|mut e| {
-        e.message = format!("BldFile(1) `{name}`: {}", e.message).into();
-        (e.line, e.col, e.span, e.key, e.file) = (bt.line as u32, bt.col as u32, Some(bt.span.clone()), "BldFile(1)".into(), None);
-        e
-    })?;
+    let (bpath, bsrc) = named_file(&lines, path, "BldFile(1)", &bt)?;
     let b = Lines::new(&bsrc, Some(bpath.clone()));
-    let bget = |key: &str, default: Option<f64>| -> Result<(f64, Option<Token>), BladeError> {
-        match b.find(key) {
-            Some(t) => Ok((b.number(key, &t)?, Some(t))),
-            None => default
-                .map(|d| (d, None))
-                .ok_or_else(|| b.error(BladeErrorKind::MissingKey, key, None, format!("missing `{key}` in the ElastoDyn blade file"))),
-        }
-    };
+    let bget = |key: &str, default: Option<f64>| value(&b, key, default, "blade");
     let (n, nt) = bget("NBlInpSt", None)?;
     let nt = nt.expect("found");
     let positions = Positions::Fraction { length, column: "BlFract", row: "station", root: "", tip: "" };
     let n = positions.count(n).map_err(|f| b.fault("NBlInpSt", Some(&nt), f))?;
-    // Structural damping (percent of critical) of ElastoDyn's blade modes:
-    // modal damping of the cantilever's own modes (crate::model::damping).
     let mut damping = StructuralDamping::default();
-    for (base, out) in [("BldFlDmp", &mut damping.flap), ("BldEdDmp", &mut damping.edge)] {
-        for key in [format!("{base}(1)"), format!("{base}(2)")] {
-            if let (x, Some(t)) = bget(&key, Some(0.0))? {
-                if !(0.0..100.0).contains(&x) {
-                    return Err(b.error(
-                        BladeErrorKind::OutOfRange,
-                        &key,
-                        Some(&t),
-                        format!("{key} = {x}: a damping ratio in percent of critical is from 0 to below 100"),
-                    ));
-                }
-                out.push(x / 100.0);
-            }
-        }
-    }
+    damping_ratios(&b, "blade", [("BldFlDmp", &mut damping.flap), ("BldEdDmp", &mut damping.edge)])?;
     if !damping.is_none() {
         notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone() });
     }
-    for key in ["FlStTunr(1)", "FlStTunr(2)"] {
-        if let (x, Some(t)) = bget(key, Some(1.0))? {
-            if x == 1.0 {
-                continue;
-            }
-            let why =
-                "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)";
-            if options.ignore.iter().any(|g| g == "FlStTunr") {
-                notes.push(ReadNote::Ignored { key: key.into(), group: "FlStTunr".into(), value: x, at: format!("line {}", t.line), why });
-            } else {
-                let mut e = b.error(BladeErrorKind::NotModelled, "FlStTunr", Some(&t), format!("{key} = {x}: {why}"));
-                e.hint = Some("give 1".into());
-                e.ignore = Some(Box::new(vec!["FlStTunr".into()]));
-                refused.push(e);
-            }
-        }
-    }
+    tuners(&b, "blade", &["FlStTunr(1)", "FlStTunr(2)"], options, &mut notes, &mut refused)?;
     // Required by ElastoDyn, and never defaulted here: a missing line would
     // change the blade without a word.
     let adj = |key: &str| -> Result<f64, BladeError> {
@@ -124,23 +79,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     };
     let (adj_ms, adj_fl, adj_ed) = (adj("AdjBlMs")?, adj("AdjFlSt")?, adj("AdjEdSt")?);
     // The table: the header line holding BlFract, a units line, n rows.
-    let head = (0..b.len()).find(|&i| b.tokens(i).iter().any(|t| t.text == "BlFract")).ok_or_else(|| {
-        b.error(BladeErrorKind::MissingKey, "BlFract", None, "missing the distributed-properties table (a header line with BlFract)")
-    })?;
-    let cols: Vec<String> = b.tokens(head).iter().map(|t| t.text.to_string()).collect();
-    let col = |name: &str| cols.iter().position(|c| c == name);
-    for need in ["BlFract", "StrcTwst", "BMassDen", "FlpStff", "EdgStff"] {
-        if col(need).is_none() {
-            let t = b.tokens(head);
-            return Err(b.error(
-                BladeErrorKind::MissingKey,
-                need,
-                t.first(),
-                format!("the distributed-properties table has no `{need}` column"),
-            ));
-        }
-    }
-    const KNOWN: [&str; 17] = [
+    const KNOWN: [&str; 18] = [
         "BlFract",
         "PitchAxis",
         "AeroCent",
@@ -158,57 +97,11 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         "FlpcgOf",
         "EdgcgOf",
         "FlpEAOf",
+        "EdgEAOf",
     ];
-    for (j, c) in cols.iter().enumerate() {
-        if !KNOWN.contains(&c.as_str()) && c != "EdgEAOf" {
-            let t = &b.tokens(head)[j];
-            return Err(b.error(
-                BladeErrorKind::UnknownKey,
-                c,
-                Some(t),
-                format!("unknown column `{c}` in the distributed-properties table"),
-            ));
-        }
-    }
-    // No more rows than lines, whatever NBlInpSt says.
-    let mut rows = Vec::with_capacity(n.min(b.len()));
-    let mut i = head + 2;
-    while rows.len() < n {
-        if i >= b.len() {
-            return Err(b.error(
-                BladeErrorKind::Stations,
-                "NBlInpSt",
-                Some(&nt),
-                format!("NBlInpSt = {n}, but the table has only {} rows", rows.len()),
-            ));
-        }
-        let t = b.tokens(i);
-        i += 1;
-        if t.is_empty() {
-            continue;
-        }
-        if t.len() != cols.len() {
-            return Err(b.error(
-                BladeErrorKind::Syntax,
-                &cols[t.len().min(cols.len() - 1)],
-                t.get(cols.len()).or(t.last()),
-                format!("this row has {} columns, the header {}", t.len(), cols.len()),
-            ));
-        }
-        let v = cols.iter().zip(&t).map(|(c, tok)| b.number(c, tok)).collect::<Result<Vec<f64>, _>>()?;
-        rows.push((v, t));
-    }
-    while i < b.len() && b.is_blank(i) {
-        i += 1;
-    }
-    if i < b.len() && b.is_number_row(i, cols.len()) {
-        return Err(b.error(
-            BladeErrorKind::Stations,
-            "NBlInpSt",
-            Some(&nt),
-            format!("NBlInpSt = {n}, but the table has more rows (line {} is one)", i + 1),
-        ));
-    }
+    let table = b.table("BlFract", &["BlFract", "StrcTwst", "BMassDen", "FlpStff", "EdgStff"], &KNOWN, n, "NBlInpSt", &nt)?;
+    let rows = &table.rows;
+    let col = |name: &str| table.col(name);
     let fract = col("BlFract").expect("checked");
     let mut axial = false;
     let mut stations = Vec::with_capacity(n);
@@ -286,6 +179,71 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         root_conditions: Some("# ElastoDyn blades are cantilevered at the root\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n".into()),
         sources: vec![path.to_path_buf(), bpath],
     })
+}
+
+/// The value labelled `key` in a blade or tower file (`which` names it in
+/// the message), or `default` when the line is absent (`None`: required).
+pub(super) fn value<'a>(b: &Lines<'a>, key: &str, default: Option<f64>, which: &str) -> Result<(f64, Option<Token<'a>>), BladeError> {
+    match b.find(key) {
+        Some(t) => Ok((b.number(key, &t)?, Some(t))),
+        None => default
+            .map(|d| (d, None))
+            .ok_or_else(|| b.error(BladeErrorKind::MissingKey, key, None, format!("missing `{key}` in the ElastoDyn {which} file"))),
+    }
+}
+
+/// ElastoDyn's structural damping `{base}(1)`, `{base}(2)` (percent of
+/// critical) of each family, as ratios into its list: modal damping of
+/// the beam's own cantilever modes (crate::model::damping).
+pub(super) fn damping_ratios(b: &Lines, which: &str, families: [(&str, &mut Vec<f64>); 2]) -> Result<(), BladeError> {
+    for (base, out) in families {
+        for key in [format!("{base}(1)"), format!("{base}(2)")] {
+            if let (x, Some(t)) = value(b, &key, Some(0.0), which)? {
+                if !(0.0..100.0).contains(&x) {
+                    return Err(b.error(
+                        BladeErrorKind::OutOfRange,
+                        &key,
+                        Some(&t),
+                        format!("{key} = {x}: a damping ratio in percent of critical is from 0 to below 100"),
+                    ));
+                }
+                out.push(x / 100.0);
+            }
+        }
+    }
+    Ok(())
+}
+
+/// ElastoDyn's modal stiffness tuners `keys` (`FlStTunr(1)`, …): 1, or
+/// refused (dropped with a warning when their group, the key less its
+/// index, is ignored).
+pub(super) fn tuners(
+    b: &Lines,
+    which: &str,
+    keys: &[&str],
+    options: &ReadOptions,
+    notes: &mut Vec<ReadNote>,
+    refused: &mut Vec<BladeError>,
+) -> Result<(), BladeError> {
+    for key in keys {
+        if let (x, Some(t)) = value(b, key, Some(1.0), which)? {
+            if x == 1.0 {
+                continue;
+            }
+            let group = key.split('(').next().unwrap_or(key);
+            let why =
+                "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)";
+            if options.ignore.iter().any(|g| g == group) {
+                notes.push(ReadNote::Ignored { key: key.to_string(), group: group.into(), value: x, at: format!("line {}", t.line), why });
+            } else {
+                let mut e = b.error(BladeErrorKind::NotModelled, group, Some(&t), format!("{key} = {x}: {why}"));
+                e.hint = Some("give 1".into());
+                e.ignore = Some(Box::new(vec![group.to_string()]));
+                refused.push(e);
+            }
+        }
+    }
+    Ok(())
 }
 
 /// An ElastoDyn blade file given alone: refused, at its `NBlInpSt`, for it

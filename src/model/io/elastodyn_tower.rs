@@ -38,9 +38,10 @@
 // Index loops read as the 3×3 tensor algebra they implement.
 #![allow(clippy::needless_range_loop)]
 
+use super::elastodyn::{damping_ratios, tuners, value};
 use super::geometry::{self, Positions, Value};
 use super::tokens::{Lines, Token};
-use super::{read_text, refusals, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
+use super::{named_file, refusals, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
 use crate::model::ComponentKind;
 use std::path::Path;
@@ -237,122 +238,32 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions, blade: &Blade)
     let tt = lines
         .find("TwrFile")
         .ok_or_else(|| lines.error(BladeErrorKind::MissingKey, "TwrFile", None, "missing `TwrFile` in the ElastoDyn main file"))?;
-    let name = tt.text.trim_matches(['\'', '"']).replace('\\', "/");
-    let tpath = path.parent().unwrap_or(Path::new(".")).join(&name);
-    let tsrc = read_text(&tpath).map_err(|mut e| {
-        e.message = format!("TwrFile `{name}`: {}", e.message).into();
-        (e.line, e.col, e.span, e.key, e.file) = (tt.line as u32, tt.col as u32, Some(tt.span.clone()), "TwrFile".into(), None);
-        e
-    })?;
+    let (tpath, tsrc) = named_file(&lines, path, "TwrFile", &tt)?;
     let b = Lines::new(&tsrc, Some(tpath.clone()));
-    let bget = |key: &str, default: Option<f64>| -> Result<(f64, Option<Token>), BladeError> {
-        match b.find(key) {
-            Some(t) => Ok((b.number(key, &t)?, Some(t))),
-            None => default
-                .map(|d| (d, None))
-                .ok_or_else(|| b.error(BladeErrorKind::MissingKey, key, None, format!("missing `{key}` in the ElastoDyn tower file"))),
-        }
-    };
+    let bget = |key: &str, default: Option<f64>| value(&b, key, default, "tower");
     let (nst, nt) = bget("NTwInpSt", None)?;
     let nt = nt.expect("found");
     let positions = Positions::Fraction { length: height, column: "HtFract", row: "station", root: "", tip: "" };
     let nst = positions.count(nst).map_err(|f| b.fault("NTwInpSt", Some(&nt), f))?;
     let mut damping = StructuralDamping::default();
-    for (base_key, out) in [("TwrFADmp", &mut damping.edge), ("TwrSSDmp", &mut damping.flap)] {
-        for key in [format!("{base_key}(1)"), format!("{base_key}(2)")] {
-            if let (x, Some(t)) = bget(&key, Some(0.0))? {
-                if !(0.0..100.0).contains(&x) {
-                    return Err(b.error(
-                        BladeErrorKind::OutOfRange,
-                        &key,
-                        Some(&t),
-                        format!("{key} = {x}: a damping ratio in percent of critical is from 0 to below 100"),
-                    ));
-                }
-                out.push(x / 100.0);
-            }
-        }
-    }
+    damping_ratios(&b, "tower", [("TwrFADmp", &mut damping.edge), ("TwrSSDmp", &mut damping.flap)])?;
     if !damping.is_none() {
         notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone() });
     }
     let mut refused = Vec::new();
-    for key in ["FAStTunr(1)", "FAStTunr(2)", "SSStTunr(1)", "SSStTunr(2)"] {
-        if let (x, Some(t)) = bget(key, Some(1.0))? {
-            if x == 1.0 {
-                continue;
-            }
-            let group = &key[..8];
-            let why =
-                "modal stiffness tuners other than 1 are not modelled (they scale ElastoDyn's assumed modes, which auxblade does not use)";
-            if options.ignore.iter().any(|g| g == group) {
-                notes.push(ReadNote::Ignored { key: key.into(), group: group.into(), value: x, at: format!("line {}", t.line), why });
-            } else {
-                let mut e = b.error(BladeErrorKind::NotModelled, group, Some(&t), format!("{key} = {x}: {why}"));
-                e.hint = Some("give 1".into());
-                e.ignore = Some(Box::new(vec![group.to_string()]));
-                refused.push(e);
-            }
-        }
-    }
+    tuners(&b, "tower", &["FAStTunr(1)", "FAStTunr(2)", "SSStTunr(1)", "SSStTunr(2)"], options, &mut notes, &mut refused)?;
     let adj = |key: &str| -> Result<f64, BladeError> {
         let (x, t) = bget(key, None)?;
         geometry::factor(Value::field(key, x)).map_err(|f| b.fault(key, t.as_ref(), f))
     };
     let (adj_ma, adj_fa, adj_ss) = (adj("AdjTwMa")?, adj("AdjFASt")?, adj("AdjSSSt")?);
-    let head = (0..b.len()).find(|&i| b.tokens(i).iter().any(|t| t.text == "HtFract")).ok_or_else(|| {
-        b.error(BladeErrorKind::MissingKey, "HtFract", None, "missing the distributed-properties table (a header line with HtFract)")
-    })?;
-    let cols: Vec<String> = b.tokens(head).iter().map(|t| t.text.to_string()).collect();
-    let col = |name: &str| cols.iter().position(|c| c == name);
-    for need in ["HtFract", "TMassDen", "TwFAStif", "TwSSStif"] {
-        if col(need).is_none() {
-            return Err(b.error(
-                BladeErrorKind::MissingKey,
-                need,
-                b.tokens(head).first(),
-                format!("the distributed-properties table has no `{need}` column"),
-            ));
-        }
-    }
     const KNOWN: [&str; 10] =
         ["HtFract", "TMassDen", "TwFAStif", "TwSSStif", "TwGJStif", "TwEAStif", "TwFAIner", "TwSSIner", "TwFAcgOf", "TwSScgOf"];
-    for (j, c) in cols.iter().enumerate() {
-        if !KNOWN.contains(&c.as_str()) {
-            return Err(b.error(
-                BladeErrorKind::UnknownKey,
-                c,
-                Some(&b.tokens(head)[j]),
-                format!("unknown column `{c}` in the distributed-properties table"),
-            ));
-        }
-    }
+    let table = b.table("HtFract", &["HtFract", "TMassDen", "TwFAStif", "TwSSStif"], &KNOWN, nst, "NTwInpSt", &nt)?;
+    let col = |name: &str| table.col(name);
     let mut stations: Vec<Station> = Vec::with_capacity(nst);
     let mut prev = None;
-    let mut i = head + 2;
-    while stations.len() < nst {
-        if i >= b.len() {
-            return Err(b.error(
-                BladeErrorKind::Stations,
-                "NTwInpSt",
-                Some(&nt),
-                format!("NTwInpSt = {nst}, but the table has only {} rows", stations.len()),
-            ));
-        }
-        let t = b.tokens(i);
-        i += 1;
-        if t.is_empty() {
-            continue;
-        }
-        if t.len() != cols.len() {
-            return Err(b.error(
-                BladeErrorKind::Syntax,
-                &cols[t.len().min(cols.len() - 1)],
-                t.get(cols.len()).or(t.last()),
-                format!("this row has {} columns, the header {}", t.len(), cols.len()),
-            ));
-        }
-        let v = cols.iter().zip(&t).map(|(c, tok)| b.number(c, tok)).collect::<Result<Vec<f64>, _>>()?;
+    for (v, t) in &table.rows {
         let val = |name: &str| col(name).map(|j| (v[j], &t[j]));
         let (frac, ft) = val("HtFract").expect("checked");
         let x = positions.station(stations.len(), nst, frac, prev).map_err(|f| b.fault("HtFract", Some(ft), f))?;

@@ -148,6 +148,21 @@ fn read_text(p: &Path) -> Result<String, BladeError> {
     })
 }
 
+/// The file a line of `lines` names (`BldFile(1)`, `TwrFile`, BeamDyn's
+/// `BldFile`), beside `path`, and its text; a failure to read it is an
+/// error at that line.
+fn named_file(lines: &Lines, path: &Path, key: &str, at: &Token) -> Result<(PathBuf, String), BladeError> {
+    let name = at.text.trim_matches(['\'', '"']).replace('\\', "/");
+    let p = path.parent().unwrap_or(Path::new(".")).join(&name);
+    let text = read_text(&p).map_err(|mut e| {
+        e.message = format!("{key} `{name}`: {}", e.message).into();
+        (e.line, e.col, e.span, e.key, e.file) =
+            (at.line as u32, at.col as u32, Some(at.span.clone()), key.into(), lines.file.clone().map(Box::new));
+        e
+    })?;
+    Ok((p, text))
+}
+
 /// Read a blade file of any supported format.
 pub fn read_blade(path: &Path, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let src = read_text(path)?;

@@ -118,4 +118,103 @@ impl<'a> Lines<'a> {
             }
         }
     }
+
+    /// An OpenFAST table: the header line holding column `first`, a units
+    /// line, then `n` rows (`count` names the count, `count_at` its token),
+    /// every column in `known`, those of `need` present, each row a number
+    /// per column, and no more numeric rows after them.
+    pub(super) fn table(
+        &self,
+        first: &str,
+        need: &[&str],
+        known: &[&str],
+        n: usize,
+        count: &str,
+        count_at: &Token,
+    ) -> Result<Table<'a>, BladeError> {
+        let head = (0..self.len()).find(|&i| self.tokens(i).iter().any(|t| t.text == first)).ok_or_else(|| {
+            self.error(
+                BladeErrorKind::MissingKey,
+                first,
+                None,
+                format!("missing the distributed-properties table (a header line with {first})"),
+            )
+        })?;
+        let header = self.tokens(head);
+        let cols: Vec<String> = header.iter().map(|t| t.text.to_string()).collect();
+        for want in need {
+            if !cols.iter().any(|c| c == want) {
+                return Err(self.error(
+                    BladeErrorKind::MissingKey,
+                    want,
+                    header.first(),
+                    format!("the distributed-properties table has no `{want}` column"),
+                ));
+            }
+        }
+        for (j, c) in cols.iter().enumerate() {
+            if !known.contains(&c.as_str()) {
+                return Err(self.error(
+                    BladeErrorKind::UnknownKey,
+                    c,
+                    Some(&header[j]),
+                    format!("unknown column `{c}` in the distributed-properties table"),
+                ));
+            }
+        }
+        // No more rows than lines, whatever the count says.
+        let mut rows = Vec::with_capacity(n.min(self.len()));
+        let mut i = head + 2;
+        while rows.len() < n {
+            if i >= self.len() {
+                return Err(self.error(
+                    BladeErrorKind::Stations,
+                    count,
+                    Some(count_at),
+                    format!("{count} = {n}, but the table has only {} rows", rows.len()),
+                ));
+            }
+            let t = self.tokens(i);
+            i += 1;
+            if t.is_empty() {
+                continue;
+            }
+            if t.len() != cols.len() {
+                return Err(self.error(
+                    BladeErrorKind::Syntax,
+                    &cols[t.len().min(cols.len() - 1)],
+                    t.get(cols.len()).or(t.last()),
+                    format!("this row has {} columns, the header {}", t.len(), cols.len()),
+                ));
+            }
+            let v = cols.iter().zip(&t).map(|(c, tok)| self.number(c, tok)).collect::<Result<Vec<f64>, _>>()?;
+            rows.push((v, t));
+        }
+        while i < self.len() && self.is_blank(i) {
+            i += 1;
+        }
+        if i < self.len() && self.is_number_row(i, cols.len()) {
+            return Err(self.error(
+                BladeErrorKind::Stations,
+                count,
+                Some(count_at),
+                format!("{count} = {n}, but the table has more rows (line {} is one)", i + 1),
+            ));
+        }
+        Ok(Table { cols, rows })
+    }
+}
+
+/// An OpenFAST table read by [`Lines::table`]: its columns and its rows
+/// (values and their tokens).
+pub(super) struct Table<'a> {
+    pub(super) cols: Vec<String>,
+    pub(super) rows: Vec<(Vec<f64>, Vec<Token<'a>>)>,
+}
+
+impl Table<'_> {
+    /// The index of column `name`.
+    pub(super) fn col(&self, name: &str) -> Option<usize> {
+        self.cols.iter().position(|c| c == name)
+    }
 }

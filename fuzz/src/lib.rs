@@ -25,19 +25,23 @@ pub fn two_files(data: &[u8], main: &str) -> PathBuf {
 }
 
 /// Read `dir/main` as a blade file, dropping the fields of `ignore` with a
-/// warning: no panic; a blade that reads has finite properties along its
-/// length; an error is located in a file the reader was given, within its
-/// lines.
+/// warning, in both readings of a BModes tip mass and as its blade and its
+/// tower (WindIO, ElastoDyn): no panic; a blade that reads has finite
+/// properties along its length; an error is located in a file the reader
+/// was given, within its lines.
 pub fn check_read(dir: &Path, main: &str, ignore: &[&str]) {
+    use auxblade::model::ComponentKind;
     for bmodes_compat in [false, true] {
-        check_read_with(dir, main, ignore, bmodes_compat);
+        for component in [None, Some(ComponentKind::Tower)] {
+            check_read_with(dir, main, ignore, bmodes_compat, component);
+        }
     }
 }
 
-/// [`check_read`] with one reading of a BModes tip mass.
-fn check_read_with(dir: &Path, main: &str, ignore: &[&str], bmodes_compat: bool) {
+/// [`check_read`] with one reading of a BModes tip mass and one component.
+fn check_read_with(dir: &Path, main: &str, ignore: &[&str], bmodes_compat: bool, component: Option<auxblade::model::ComponentKind>) {
     let path = dir.join(main);
-    let options = auxblade::model::io::ReadOptions { ignore: ignore.iter().map(|s| s.to_string()).collect(), bmodes_compat, component: None };
+    let options = auxblade::model::io::ReadOptions { ignore: ignore.iter().map(|s| s.to_string()).collect(), bmodes_compat, component };
     match auxblade::model::io::read_blade(&path, &options) {
         Ok(input) => {
             let b = &input.blade;

@@ -204,6 +204,11 @@ fn windio_and_beamdyn_errors_are_located() {
     // A blade file alone has no length.
     let e = read_blade(Path::new("tests/data/iea15_windio/IEA-15-240-RWT_BeamDyn_blade.dat"), &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::MissingKey, "station_total", 4), "{e}");
+    // A syntax error at the end of the input is on its last line.
+    let p = d.join("cut.yaml");
+    std::fs::write(&p, "components:\n  blade: [1, 2\n").unwrap();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.line), (BladeErrorKind::Syntax, 3), "{e}");
     // A yaml syntax error, a missing block and a bad row, each at its line.
     let yaml = std::fs::read_to_string(YAML).unwrap();
     for (edit, kind, key, line) in [

@@ -47,11 +47,14 @@ impl Doc<'_> {
         let e = BladeError::new(kind, key, message);
         match at {
             Some(m) => {
-                let line = m.line().max(1);
+                // A marker past the end (a syntax error at end of input)
+                // is put on the last line.
+                let last = self.src.split('\n').count().max(1);
+                let (line, col) = if m.line() > last { (last, 0) } else { (m.line().max(1), m.col()) };
                 let start: usize = self.src.split_inclusive('\n').take(line - 1).map(str::len).sum();
                 let rest = self.src.get(start..).unwrap_or("");
-                let off: usize = rest.chars().take(m.col()).map(char::len_utf8).sum();
-                e.at(line, m.col() + 1, start + off..start + off)
+                let off: usize = rest.chars().take_while(|c| *c != '\n').take(col).map(char::len_utf8).sum();
+                e.at(line, col + 1, start + off..start + off)
             }
             None => e,
         }

@@ -358,11 +358,10 @@ fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<(), BladeError> {
             c.num("ref_msl")?;
         }
     }
-    for (count, at, values) in [("n_secs_m_distr", "z_distr_m", "distr_m"), ("n_secs_k_distr", "z_distr_k", "distr_k")] {
+    for count in ["n_secs_m_distr", "n_secs_k_distr"] {
         c.seek(count)?;
         let (n, nt) = c.num(count)?;
         note(count, n, &nt);
-        let _ = (at, values);
     }
     match first {
         None => Ok(()),

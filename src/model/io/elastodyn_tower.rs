@@ -41,9 +41,8 @@
 use super::elastodyn::{damping_ratios, tuners, value};
 use super::geometry::{self, Positions, Value};
 use super::tokens::{Lines, Token};
-use super::{named_file, refusals, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
+use super::{clamped_base, named_file, refusals, tower, BladeFormat, BladeInput, ReadNote, ReadOptions};
 use crate::model::blade::*;
-use crate::model::ComponentKind;
 use std::path::Path;
 
 /// The steel of [`read`]'s invented rotary inertia: ρ (kg/m³, the
@@ -300,20 +299,10 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions, blade: &Blade)
     }
     refusals(refused)?;
     Ok(BladeInput {
-        blade: Blade {
-            length: height,
-            rotor_speed_rpm: 0.0,
-            hub_radius: base,
-            sections: Sections::Tabulated(stations),
-            coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
-            tip_mass: top,
-            precone: 0.0,
-            structural_damping: damping,
-            kind: ComponentKind::Tower,
-        },
+        blade: tower(height, base, stations, top, damping),
         format: BladeFormat::ElastoDyn,
         notes,
-        root_conditions: Some("# ElastoDyn towers are cantilevered at the base\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n".into()),
+        root_conditions: Some(clamped_base("an ElastoDyn tower")),
         sources: vec![path.to_path_buf(), tpath],
     })
 }

@@ -148,6 +148,36 @@ fn read_text(p: &Path) -> Result<String, BladeError> {
     })
 }
 
+/// A tower read from a file: `height` above its base at `base`, its
+/// stations, top body and structural damping, with the file format's
+/// default coordinates; a tower does not rotate and has no precone.
+fn tower(
+    height: f64,
+    base: f64,
+    stations: Vec<crate::model::blade::Station>,
+    top: crate::model::blade::TipMass,
+    damping: crate::model::blade::StructuralDamping,
+) -> Blade {
+    use crate::model::blade::{Coordinates, Sections};
+    Blade {
+        length: height,
+        rotor_speed_rpm: 0.0,
+        hub_radius: base,
+        sections: Sections::Tabulated(stations),
+        coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
+        tip_mass: top,
+        precone: 0.0,
+        structural_damping: damping,
+        kind: crate::model::ComponentKind::Tower,
+    }
+}
+
+/// The root conditions of a tower clamped at its base (`what` names it in
+/// the comment line).
+fn clamped_base(what: &str) -> String {
+    format!("# {what}, clamped at its base\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n")
+}
+
 /// The file a line of `lines` names (`BldFile(1)`, `TwrFile`, BeamDyn's
 /// `BldFile`), beside `path`, and its text; a failure to read it is an
 /// error at that line.

@@ -405,20 +405,10 @@ fn tower(doc: &Doc, root: &MarkedYaml) -> Result<BladeInput, BladeError> {
         stations.len()
     ))];
     Ok(BladeInput {
-        blade: Blade {
-            length: height,
-            rotor_speed_rpm: 0.0,
-            hub_radius: base,
-            sections: Sections::Tabulated(stations),
-            coordinates: Coordinates::uniform(DEFAULT_COORDINATES),
-            tip_mass: TipMass::default(),
-            precone: 0.0,
-            structural_damping: StructuralDamping::default(),
-            kind: ComponentKind::Tower,
-        },
+        blade: super::tower(height, base, stations, TipMass::default(), StructuralDamping::default()),
         format: BladeFormat::WindIo,
         notes,
-        root_conditions: Some("# a WindIO tower, clamped at its base\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n".into()),
+        root_conditions: Some(super::clamped_base("a WindIO tower")),
         sources: vec![doc.path.to_path_buf()],
     })
 }

@@ -157,6 +157,7 @@ pub fn assemble_error_at(name: &str, source: &str, e: AssembleError, at: Option<
     let code = match e {
         AssembleError::StationOutside { .. } => Code::BadStation,
         AssembleError::Basis { .. } => Code::DerivativeOrder,
+        AssembleError::NoAxialField { .. } => Code::NoAxialField,
         AssembleError::JointStation { .. } | AssembleError::JointTwice { .. } | AssembleError::JointsNotInModel { .. } => Code::BadJoint,
         AssembleError::Ambiguous { .. } | AssembleError::NoJoint { .. } => Code::AmbiguousAtJoint,
         _ => Code::NonFinite,

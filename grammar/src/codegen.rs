@@ -79,6 +79,7 @@ fn field_tokens(f: Field) -> TokenStream {
         Field::V => quote!(V),
         Field::W => quote!(W),
         Field::Phi => quote!(Phi),
+        Field::U => quote!(U),
     };
     quote!(::auxblade::constraints::Field::#f)
 }

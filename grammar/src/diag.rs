@@ -45,6 +45,8 @@ pub enum Code {
     AlongSpan,
     /// A malformed probe (`Q@x=X`).
     BadProbe,
+    /// `u` on a beam that has no axial field.
+    NoAxialField,
 }
 
 impl Code {
@@ -72,6 +74,7 @@ impl Code {
             Code::TimeCoefficient => "aux::time_coefficient",
             Code::AlongSpan => "aux::along_span",
             Code::BadProbe => "aux::probe",
+            Code::NoAxialField => "aux::no_axial_field",
         }
     }
 }

@@ -53,10 +53,15 @@ pub enum Field {
     W,
     /// Elastic torsion φ about x.
     Phi,
+    /// Axial displacement u along x, of a beam that stretches (a tower,
+    /// or a blade with a tension-centre offset): no joint releases it and
+    /// it is not in [`Field::ALL`].
+    U,
 }
 
 impl Field {
-    /// All fields in q order (Eq. 10).
+    /// The bending and torsion fields in q order (Eq. 10); the axial field
+    /// [`Field::U`], which a beam has only when it stretches, follows them.
     pub const ALL: [Field; 3] = [Field::V, Field::W, Field::Phi];
 
     /// Highest x-derivative the basis recovers for this field.
@@ -64,6 +69,7 @@ impl Field {
         match self {
             Field::V | Field::W => 3,
             Field::Phi => 2,
+            Field::U => 1,
         }
     }
     pub fn name(self) -> &'static str {
@@ -71,6 +77,7 @@ impl Field {
             Field::V => "v",
             Field::W => "w",
             Field::Phi => "phi",
+            Field::U => "u",
         }
     }
 }
@@ -163,7 +170,8 @@ impl Quantity {
     /// rad/(m s^2)).
     pub fn unit(&self) -> String {
         let (num, per_m) = match self.kind {
-            QuantityKind::Field(Field::V | Field::W) if self.x_order == 0 => ("m", 0),
+            QuantityKind::Field(Field::V | Field::W | Field::U) if self.x_order == 0 => ("m", 0),
+            QuantityKind::Field(Field::U) => ("1", 0),
             QuantityKind::Field(Field::V | Field::W) => ("rad", self.x_order - 1),
             QuantityKind::Field(Field::Phi) => ("rad", self.x_order),
             QuantityKind::MEta | QuantityKind::MZeta | QuantityKind::MX => ("N m", 0),
@@ -647,19 +655,21 @@ impl Joint {
     pub fn quantity(&self) -> Quantity {
         Quantity::field(self.field, Self::order(self.field))
     }
-    /// `v'`, `w'` or `phi`: what a joint of `field` releases.
+    /// `v'`, `w'` or `phi`: what a joint of `field` releases (no joint
+    /// releases u; its slot is u itself).
     pub fn order_name(field: Field) -> &'static str {
         match field {
             Field::V => "v'",
             Field::W => "w'",
             Field::Phi => "phi",
+            Field::U => "u",
         }
     }
     /// The x-derivative order a joint of `field` releases.
     pub fn order(field: Field) -> u8 {
         match field {
             Field::V | Field::W => 1,
-            Field::Phi => 0,
+            Field::Phi | Field::U => 0,
         }
     }
 }

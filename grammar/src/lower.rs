@@ -18,7 +18,7 @@ const NONLINEAR_LABEL: &str = "not linear in v, w, phi";
 pub const MAX_JOINTS_PER_FIELD: usize = 8;
 
 /// Names with a fixed meaning in the language.
-pub const FIELD_NAMES: [&str; 3] = ["v", "w", "phi"];
+pub const FIELD_NAMES: [&str; 4] = ["v", "w", "phi", "u"];
 pub const RESULTANT_NAMES: [&str; 3] = ["M_eta", "M_zeta", "M_x"];
 
 /// Parse and lower a text in one go.
@@ -270,11 +270,12 @@ impl<'s> Cx<'s> {
             "v" => Field::V,
             "w" => Field::W,
             "phi" => Field::Phi,
+            "u" => Field::U,
             _ => {
                 self.errors.push(
                     Diagnostic::error(Code::BadLoadTarget, t.span, format!("a load acts on a field quantity, not on `{name}`"))
-                        .with_label("not v, w or phi")
-                        .with_help("write the quantity the load does work on: v, w, phi or an x-derivative such as w'"),
+                        .with_label("not v, w, phi or u")
+                        .with_help("write the quantity the load does work on: v, w, phi, u or an x-derivative such as w'"),
                 );
                 return None;
             }
@@ -300,7 +301,7 @@ impl<'s> Cx<'s> {
                 )
                 .with_label("derivative order too high")
                 .with_help(format!(
-                    "{} is defined up to {}{}: the basis recovers v and w to the third x-derivative, phi to the second",
+                    "{} is defined up to {}{}: the basis recovers v and w to the third x-derivative, phi to the second, u to the first",
                     f.name(),
                     f.name(),
                     "'".repeat(f.max_x_order() as usize)
@@ -324,7 +325,7 @@ impl<'s> Cx<'s> {
                 (*kind, f, options)
             }
             StatementKind::Release { target } => {
-                if !FIELD_NAMES.contains(&target.name.name.as_str()) {
+                if !["v", "w", "phi"].contains(&target.name.name.as_str()) {
                     self.errors.push(
                         Diagnostic::error(Code::BadJoint, target.span, format!("`release {target}` is not a joint"))
                             .with_label("cannot be released")
@@ -401,7 +402,8 @@ impl<'s> Cx<'s> {
         let (moment, sign) = match field {
             Field::W => (QuantityKind::MEta, 1.0),
             Field::V => (QuantityKind::MZeta, -1.0),
-            Field::Phi => (QuantityKind::MX, -1.0),
+            // No joint is on u (`release u` is refused above).
+            Field::Phi | Field::U => (QuantityKind::MX, -1.0),
         };
         let mut nat_terms = vec![Term { quantity: Quantity::resultant(moment), coef: Scalar::Num(1.0), span: s.span }];
         let mut nat_rest = Scalar::zero();
@@ -750,6 +752,7 @@ impl<'s> Cx<'s> {
             "v" => Resolved::Field(Field::V),
             "w" => Resolved::Field(Field::W),
             "phi" => Resolved::Field(Field::Phi),
+            "u" => Resolved::Field(Field::U),
             "M_eta" => Resolved::Resultant(QuantityKind::MEta),
             "M_zeta" => Resolved::Resultant(QuantityKind::MZeta),
             "M_x" => Resolved::Resultant(QuantityKind::MX),
@@ -767,7 +770,7 @@ impl<'s> Cx<'s> {
                     d.help = Some(match did_you_mean(n, names.iter().copied()) {
                         Some(s) => format!("did you mean `{s}`?"),
                         None if Func::from_name(n).is_some() || n == "dot" || n == "ddot" => format!("`{n}` is a function: write `{n}(...)`"),
-                        None => format!("declare it with `param {} = VALUE`, or use one of: v, w, phi, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, x, t, omega, pi", crate::diag::excerpt(n)),
+                        None => format!("declare it with `param {} = VALUE`, or use one of: v, w, phi, u, M_eta, M_zeta, M_x, L, Omega, EI_flap, EI_lag, GJ, m, I_chord, I_flap, x, t, omega, pi", crate::diag::excerpt(n)),
                     });
                     self.errors.push(d);
                     return None;

@@ -47,6 +47,9 @@ pub enum AssembleError {
         /// `` `jump(v')` at x = …: no joint releases v' there (…)``.
         detail: String,
     },
+    /// A condition names `u` on a beam without an axial field.
+    #[error("{line}:{col}: `{text}` names u, the axial displacement, but this beam has no axial field", line = .origin.line, col = .origin.col, text = .origin.text)]
+    NoAxialField { origin: Origin },
     /// The model's joints are not the set's ([`jointed`] builds the model).
     #[error("the structural model has {model} joint(s) where the conditions have {set}: build it with `constraints::assemble::jointed`")]
     JointsNotInModel { model: usize, set: usize },
@@ -62,7 +65,8 @@ impl AssembleError {
             | AssembleError::JointStation { origin, .. }
             | AssembleError::JointTwice { origin, .. }
             | AssembleError::Ambiguous { origin, .. }
-            | AssembleError::NoJoint { origin, .. } => Some(origin),
+            | AssembleError::NoJoint { origin, .. }
+            | AssembleError::NoAxialField { origin } => Some(origin),
             AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. } => None,
         }
     }
@@ -84,6 +88,9 @@ impl AssembleError {
             }
             AssembleError::Ambiguous { quantity, x, joint, .. } => format!("`{quantity}` jumps at the joint of line {joint} (x = {x})"),
             AssembleError::NoJoint { detail, .. } => detail.clone(),
+            AssembleError::NoAxialField { origin } => {
+                format!("`{}` names u, the axial displacement, but this beam has no axial field", origin.text)
+            }
             e @ (AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. }) => e.to_string(),
         }
     }
@@ -94,6 +101,7 @@ impl AssembleError {
             AssembleError::NonFinite { hint, .. } => hint.strip_prefix(" — ").filter(|h| !h.is_empty()),
             AssembleError::Ambiguous { .. } => Some("at a joint the released quantity has two values: name the side, inboard(Q), outboard(Q), or the jump, jump(Q)"),
             AssembleError::NoJoint { .. } => Some("inboard, outboard and jump are defined at a joint's station: put the condition in the joint's `at` block"),
+            AssembleError::NoAxialField { .. } => Some("u is a coordinate of a beam that stretches: a tower with a positive axial stiffness on every station, or a blade whose tension centre is off its shear centre"),
             AssembleError::JointStation { .. } => Some("a joint sits strictly between the root and the tip; a root hinge is a root condition (a free root slope with `spring K on w'`)"),
             _ => None,
         }
@@ -131,6 +139,9 @@ pub fn quantity_row(model: &StructuralModel, q: Quantity, x: f64, row: &mut [f64
     use crate::model::basis::Side as B;
     let r = match q.kind {
         QuantityKind::Field(f) => {
+            if f == Field::U && model.basis.len(Field::U) == 0 {
+                return Err("u, the axial displacement, is not a coordinate of this beam: it has no axial field".into());
+            }
             let o = q.x_order as usize;
             let err = |e: crate::model::basis::BasisError| e.to_string();
             return match q.side {
@@ -750,6 +761,12 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         k.clear();
         k.extend(cond.terms.iter().map(|(_, coef)| coef.eval(params, &bv)));
         coefficient_values(cond, "", k.iter().copied())?;
+        let names_u = |q: &Quantity| q.kind == QuantityKind::Field(Field::U);
+        if model.basis.len(Field::U) == 0
+            && (cond.terms.iter().any(|(q, _)| names_u(q)) || matches!(&cond.kind, ConditionKind::Load { target } if names_u(target)))
+        {
+            return Err(AssembleError::NoAxialField { origin: origin.clone() });
+        }
         let rows = ConditionRows::at(model, cond, x).map_err(|message| AssembleError::Basis { origin: origin.clone(), message })?;
         let ConditionKind::Load { target } = cond.kind else {
             pending.push((ci, rest, k.clone(), rows));
@@ -789,6 +806,9 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         }
     }
     for (di, d) in set.distributed.iter().enumerate() {
+        if d.target.kind == QuantityKind::Field(Field::U) && model.basis.len(Field::U) == 0 {
+            return Err(AssembleError::NoAxialField { origin: d.origin.clone() });
+        }
         let g = distributed_force(model, d, params, omega, 0.0, 0.0)
             .map_err(|message| AssembleError::Basis { origin: d.origin.clone(), message })?;
         if let Some(v) = g.iter().find(|v| !v.is_finite()) {

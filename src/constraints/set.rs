@@ -373,7 +373,7 @@ impl ConstraintSet {
             let ConditionKind::Load { target } = c.kind else { continue };
             let QuantityKind::Field(f) = target.kind else { continue };
             // Rotational for slopes and for the twist; translational otherwise.
-            let rotational = f == Field::Phi || target.x_order == 1;
+            let rotational = f == Field::Phi || (f != Field::U && target.x_order == 1);
             if target.x_order > 1 {
                 continue;
             }

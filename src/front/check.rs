@@ -57,6 +57,8 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
             Field::Phi => ("phi", "the step H(x - a)"),
             Field::V => ("v", "the ramp (x - a)+"),
             Field::W => ("w", "the ramp (x - a)+"),
+            // No joint is on u.
+            Field::U => ("u", "none"),
         };
         let _ = writeln!(out, "  {}:{}: joint at x = {}: {}", j.line, j.col, j.station.display(&names), j.text.trim());
         let _ = writeln!(

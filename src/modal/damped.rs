@@ -852,8 +852,8 @@ mod tests {
                 }
             }
             let neg_f = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
-            let ge = neg_f.generalized_eigen(&e).unwrap();
-            let (sa, sb) = (ge.S_a().column_vector(), ge.S_b().column_vector());
+            let ge = auxblade_dense::qz::generalized_eigen(neg_f.as_ref(), e.as_ref()).unwrap();
+            let (sa, sb) = (&ge.alpha, &ge.beta);
             (0..m).filter(|&k| sb[k].norm() > 1e-9 * sa[k].norm()).map(|k| sa[k] / sb[k]).collect()
         }
     }

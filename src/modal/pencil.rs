@@ -50,28 +50,9 @@ pub(crate) fn scaled_pencil(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64,
 pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
     let (e, f, _, w, _) = scaled_pencil(sys);
     let m = e.nrows();
-    let par = faer::Par::Seq;
-    let mut a = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
+    let a = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
     let e_norm = e.norm_l2();
-    let mut b = e;
-    let (mut sre, mut sim, mut beta) =
-        (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
-    let none = faer::linalg::evd::ComputeEigenvectors::No;
-    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, Default::default()));
-    faer::linalg::gevd::gevd_real(
-        a.as_mut(),
-        b.as_mut(),
-        sre.as_mut(),
-        sim.as_mut(),
-        beta.as_mut(),
-        None,
-        None,
-        par,
-        faer::dyn_stack::MemStack::new(&mut mem),
-        Default::default(),
-    )
-    .map_err(|_| EigenError::NoConvergence)?;
-    let (sre, sim, beta) = (sre.column_vector(), sim.column_vector(), beta.column_vector());
+    let (sre, sim, beta) = auxblade_dense::qz::generalized_eigenvalues(a, e).map_err(|_| EigenError::NoConvergence)?;
     let (en, fnm) = (e_norm, f.norm_l2());
     if (0..m).any(|k| sre[k].hypot(sim[k]) <= 1e-10 * fnm && beta[k].abs() <= 1e-10 * en) {
         // (b was overwritten by QZ: rebuild E for the check; rare path.)
@@ -94,8 +75,8 @@ pub(crate) fn pencil(sys: &System) -> Result<Raw, EigenError> {
     let m = 2 * n + nl;
     // (σE + F)X = 0  ⇔  (−F) X = σ E X.
     let neg_f = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
-    let ge = neg_f.generalized_eigen(&e).map_err(|_| EigenError::NoConvergence)?;
-    let (sa, sb, u) = (ge.S_a().column_vector(), ge.S_b().column_vector(), ge.U());
+    let ge = auxblade_dense::qz::generalized_eigen(neg_f.as_ref(), e.as_ref()).map_err(|_| EigenError::NoConvergence)?;
+    let (sa, sb, u) = (&ge.alpha, &ge.beta, &ge.vectors);
     // A singular pencil shows as a pair with α ≈ β ≈ 0; confirm it by the
     // smallest singular value of σE + F at three sample σ (on this O(1)
     // pencil a regular one is far from singular at a generic σ).

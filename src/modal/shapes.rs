@@ -404,7 +404,8 @@ pub fn joint_loads(
         let (res, ei) = match r.field {
             Field::W => (Resultant::MEta, model.blade().props_at(r.station).flap_stiffness),
             Field::V => (Resultant::MZeta, model.blade().props_at(r.station).lag_stiffness),
-            Field::Phi => (Resultant::MX, 0.0),
+            // No joint is on u.
+            Field::Phi | Field::U => (Resultant::MX, 0.0),
         };
         model.resultant_row(res, r.station, &mut row);
         let moment = dot(&row);

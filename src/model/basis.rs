@@ -83,6 +83,7 @@ pub fn max_order(f: Field) -> usize {
     match f {
         Field::V | Field::W => 4,
         Field::Phi => 3,
+        Field::U => 2,
     }
 }
 
@@ -230,7 +231,7 @@ impl Release {
     pub fn order(&self) -> usize {
         match self.field {
             Field::V | Field::W => 1,
-            Field::Phi => 0,
+            Field::Phi | Field::U => 0,
         }
     }
 
@@ -459,6 +460,28 @@ impl Basis {
         o..o + self.n_u
     }
 
+    /// d^k u/dx^k of every axial function at `x` into `out[..n_u]`: `1`
+    /// (with root translation), `x/L`, then `sin κ_l x`.
+    fn axial_derivative(&self, k: usize, x: f64, out: &mut [f64]) {
+        if self.n_u == 0 {
+            return;
+        }
+        let mut i = 0;
+        if self.coords.root_translation {
+            out[0] = if k == 0 { 1.0 } else { 0.0 };
+            i = 1;
+        }
+        out[i] = match k {
+            0 => x / self.length,
+            1 => 1.0 / self.length,
+            _ => 0.0,
+        };
+        for (o, &kw) in out[i + 1..].iter_mut().zip(&self.axial) {
+            let (s, c) = (kw * x).sin_cos();
+            *o = kw.powi(k as i32) * [s, c, -s, -c][k % 4];
+        }
+    }
+
     /// u and u′ of every axial function at `x` into `out[0..2][..n_u]`.
     pub fn eval_axial(&self, x: f64, out: &mut [[f64; Self::MAX_SERIES_LEN]; 2]) {
         if self.n_u == 0 {
@@ -569,6 +592,7 @@ impl Basis {
             Field::V => self.n_v,
             Field::W => self.n_w,
             Field::Phi => self.n_phi,
+            Field::U => self.n_u,
         }
     }
 
@@ -578,6 +602,7 @@ impl Basis {
             Field::V => 0,
             Field::W => self.n_v,
             Field::Phi => self.n_v + self.n_w,
+            Field::U => self.n_v + self.n_w + self.n_phi,
         }
     }
 
@@ -608,6 +633,7 @@ impl Basis {
             Field::V => self.lag.len(),
             Field::W => self.flap.len(),
             Field::Phi => self.torsion.len(),
+            Field::U => self.axial.len(),
         }
     }
 
@@ -630,6 +656,7 @@ impl Basis {
         match (f, t) {
             (Field::Phi, RigidTerm::Constant) => (self.n_phi >= 1).then_some(off),
             (Field::Phi, RigidTerm::Linear) => None,
+            (Field::U, RigidTerm::Linear) => (self.n_u >= 1).then_some(off + usize::from(rt)),
             (_, RigidTerm::Constant) => rt.then_some(off),
             (Field::V | Field::W, RigidTerm::Linear) => {
                 let count = if f == Field::V { self.coords.lag } else { self.coords.flap };
@@ -644,7 +671,7 @@ impl Basis {
         match f {
             Field::V => self.lag.iter().map(|c| c.beta).collect(),
             Field::W => self.flap.iter().map(|c| c.beta).collect(),
-            Field::Phi => Vec::new(),
+            Field::Phi | Field::U => Vec::new(),
         }
     }
 
@@ -690,6 +717,12 @@ impl Basis {
                     t.eval(f, x, |j, p| (out[0][j0 + j], out[1][j0 + j], out[2][j0 + j]) = (p[0], p[1], p[2]));
                 }
             }
+            Field::U => {
+                for (k, o) in out.iter_mut().enumerate() {
+                    self.axial_derivative(k, x, &mut o[..n]);
+                }
+                return;
+            }
             Field::Phi => {
                 if n == 0 {
                     return;
@@ -728,6 +761,10 @@ impl Basis {
         }
         let k = x_order;
         match f {
+            Field::U => {
+                self.axial_derivative(k, x, out);
+                return Ok(());
+            }
             Field::V | Field::W => {
                 let (count, modes) = if f == Field::V { (self.coords.lag, &self.lag) } else { (self.coords.flap, &self.flap) };
                 let mut i = 0;

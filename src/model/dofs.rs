@@ -130,6 +130,7 @@ impl Family {
             Field::V => Family::Lag,
             Field::W => Family::Flap,
             Field::Phi => Family::Torsion,
+            Field::U => Family::Axial,
         }
     }
 

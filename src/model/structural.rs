@@ -458,7 +458,7 @@ impl StructuralModel {
         let soft = match f {
             Field::V => 1.0,
             Field::W => sb * sb,
-            Field::Phi => 0.0,
+            Field::Phi | Field::U => 0.0,
         };
         let mut k = self.pull_stiffness(f, x_m, self.blade.radius(x_m) * cb);
         let mut s = vec![0.0; n];
@@ -674,6 +674,9 @@ impl Density {
             // T: +m e_g cosθ_s ẇ φ̇;  U/Ω²: m e_g cosθ_s r w' φ − T̂ ẽ_t cosθ_s w'' φ.
             (Phi, W) => [wq * self.meg_c * j[0] * i[0], 0.0, wq * (self.meg_c * self.r * j[1] - self.tet_c * j[2]) * i[0]],
             (W, Phi) => self.pair(wq, Phi, j, W, i),
+            // The axial field is not in Field::ALL: its energies are
+            // crate::model::axial's.
+            (U, _) | (_, U) => [0.0; 3],
         }
     }
 }

@@ -16,7 +16,7 @@
 use crate::common::*;
 use auxblade::modal::{Family, Kind};
 use auxblade::model::blade::{Coordinates, SectionProps, Sections, TipMass};
-use auxblade::Blade;
+use auxblade::{Blade, ConstraintSet};
 
 const EA: f64 = 2.0e8;
 
@@ -81,4 +81,47 @@ fn a_micrometre_offset_leaves_the_bending_modes_where_they_were() {
             .collect()
     };
     assert_rel("bending", &bending(&b), &bending(&plain), 1e-9);
+}
+
+/// `u` in the language: a rod free at the top on a spring k and a mass M
+/// at its base (`spring k on u`, `mass M on u` at x = 0, root translation
+/// on), whose base balances M ü(0) = EA u′(0) − k u(0). With u = cos κ(L −
+/// x), κ² = m ω²/EA: `EA κ sin κL = (k − M ω²) cos κL`. And `u = 0` at the
+/// base is the fixed–free rod again, cos κL = 0.
+#[test]
+fn u_names_the_axial_field_in_conditions_and_loads() {
+    let mut blade = stretching(0.0, 0.0);
+    blade.coordinates = Coordinates { root_translation: true, ..Coordinates::uniform(40) };
+    let (l, m) = (blade.length, 14.341);
+    let (k, mass) = (0.7 * EA / l, 0.3 * m * l);
+    let clamp = "at x = 0:\n  v = 0; w = 0; v' = 0; w' = 0; phi = 0\n";
+    let axial_of = |aux: &str| -> Vec<f64> {
+        let set = ConstraintSet::from_text("u.aux", aux).unwrap();
+        let sol = solve(&model(&blade), &set, &[]);
+        sol.modes.iter().filter(|m| m.kind == Kind::Blade && m.dominant == Family::Axial).map(|m| m.frequency_rad_s).take(3).collect()
+    };
+    let got = axial_of(&format!("{clamp}  spring {k:?} on u\n  mass {mass:?} on u\n"));
+    let f = |z: f64| {
+        // z = κL; ω² = EA κ²/m.
+        let w2 = EA / m * (z / l).powi(2);
+        EA * (z / l) * z.sin() - (k - mass * w2) * z.cos()
+    };
+    let want: Vec<f64> = (0..3)
+        .map(|n| {
+            let pi = std::f64::consts::PI;
+            // One root of f in each (nπ − π/2, nπ + π/2) past the first.
+            let z = bisect(f, (n as f64 * pi - 0.5 * pi).max(1e-9), n as f64 * pi + 0.5 * pi - 1e-9);
+            (EA / m).sqrt() * z / l
+        })
+        .collect();
+    assert_rel("spring and mass on u", &got, &want, 1e-6);
+    let fixed = axial_of(&format!("{clamp}  u = 0\n"));
+    assert_rel("u = 0", &fixed, &exact(&blade, 3), 1e-6);
+    // A blade with no axial field has no u: a located error, not a
+    // silently empty row.
+    let plain = Blade::paper_sample();
+    let set = ConstraintSet::from_text("u.aux", "at x = 0:\n  v' = 0; w' = 0; phi = 0\n  u = 0\n").unwrap();
+    let e = auxblade::constraints::assemble::assemble(&model(&plain), plain.omega(), &set, &set.bind(&[]).unwrap()).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.starts_with("3:3:") && msg.contains("axial"), "{msg}");
 }

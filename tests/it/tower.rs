@@ -243,6 +243,10 @@ fn a_tower_converts_to_the_tower_form_and_reads_back_the_same() {
         assert!(text.contains("[tower]") && text.contains("side_side_yaw_product = -1169000.0"), "{text}");
         assert_eq!(Blade::from_toml_str(&text).unwrap(), input.blade);
     }
+    // A floating tower: free base, axial field and all; its platform is in
+    // the root conditions, which `convert` writes beside.
+    let input = read("tests/data/towers/07_nrel5mw_oc3hywind_spar_tower.bmi", false);
+    assert_eq!(Blade::from_toml_str(&to_toml(&input.blade, "test")).unwrap(), input.blade);
 }
 
 #[test]
@@ -368,7 +372,8 @@ fn the_iea15_monopile_matches_converged_pybmodes() {
         let tol = if i == 5 { 3e-4 } else { 1e-4 };
         assert!((g - w).abs() < tol * w, "mode {}: {g} against {w}", i + 1);
     }
-    // A floating platform is refused at its value, not misread.
+    // A platform under a clamped base (hub_conn 1) would do nothing: it is
+    // refused at hub_conn, not silently dropped.
     let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-float-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
@@ -377,5 +382,78 @@ fn the_iea15_monopile_matches_converged_pybmodes() {
     let p = d.join("floating.bmi");
     std::fs::write(&p, bmi.replacen("0.0        mass_pform", "7.466e6    mass_pform", 1)).unwrap();
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::NotModelled, "mass_pform", 54), "{e}");
+    assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "hub_conn", 13), "{e}");
+    // Distributed foundation springs are refused at their count.
+    std::fs::write(&p, bmi.replacen("0           n_secs_k_distr", "2           n_secs_k_distr", 1)).unwrap();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::NotModelled, "n_secs_k_distr"), "{e}");
+}
+
+/// See [`PYB_NREL5MW_LAND`] (here twelve modes, `PYB_MODES=12`):
+/// `07_nrel5mw_oc3hywind_spar_tower.bmi`, the NREL 5MW tower on the OC3
+/// Hywind spar (Jonkman 2010's platform, hydrodynamic and mooring
+/// matrices; `hub_conn = 2`, free-free), with its real EA and GJ: surge,
+/// sway, heave, roll, pitch, yaw, then the tower. pyBmodes reads a `hub_conn
+/// = 2` tower's tip mass as labelled, as auxblade does by default. R from k
+/// = 8, 16 differs from R by ≤ 2.8e-6 (surge and sway) and ≤ 3e-8 else.
+const PYB_OC3_HYWIND: [f64; 12] =
+    [0.008119059, 0.008119069, 0.03243356, 0.03936147, 0.03937708, 0.1205100, 0.4825941, 0.4918394, 1.569287, 2.052179, 2.553761, 6.002474];
+
+#[test]
+fn the_oc3_hywind_spar_matches_converged_pybmodes() {
+    let input = read("tests/data/towers/07_nrel5mw_oc3hywind_spar_tower.bmi", false);
+    let aux = input.root_conditions.as_deref().unwrap();
+    // The platform is loads at the base, written out: heave on u, and the
+    // rigid arm's surge–pitch term on v (−M_b(v, v′) = m d + …).
+    assert!(aux.contains("load on u = ") && aux.contains("load on v' = ") && aux.contains("load on phi = "), "{aux}");
+    assert!(input.notes.iter().any(|n| matches!(n, ReadNote::Platform { heave: true, .. })), "{:?}", input.notes);
+    // The tower is radius + draft = 87.6 − 10 m long.
+    assert!((input.blade.length - 77.6).abs() < 1e-12);
+    for k in [10, 20] {
+        let got = modes(&input, k, 12);
+        let err = worst(&got, &PYB_OC3_HYWIND);
+        assert!(err < 2e-5, "{k} per series: worst relative difference {err:.2e}: {got:?}");
+        // Heave is the axial family, yaw torsion; then the tower's pair.
+        let fam: Vec<Family> = got.iter().map(|g| g.1).collect();
+        assert_eq!((fam[2], fam[5]), (Family::Axial, Family::Torsion), "{got:?}");
+        assert!(matches!(fam[6], Family::Lag | Family::Flap) && matches!(fam[7], Family::Lag | Family::Flap), "{got:?}");
+    }
+}
+
+/// See [`PYB_OC3_HYWIND`]: the semisubmersibles pyBmodes ships,
+/// `08_nrel5mw_oc4semi_tower.bmi` (the OC4 DeepCwind semi, its centre of
+/// mass 2e-6 m off the axis in pyBmodes' `cm_pform x y` form) and
+/// `09_iea15_umainesemi_tower.bmi` (the IEA-15 on the VolturnUS-S). Here R
+/// is from k = 8, 16: pyBmodes' own round-off on the finer meshes moves
+/// the rigid-body modes by up to 2.3e-4 (R from 16, 32 against it), while
+/// at k = 8 they agree with auxblade to 2e-6.
+const PYB_OC4_SEMI: [f64; 12] =
+    [0.008841805, 0.00884208, 0.01245802, 0.03901563, 0.03903942, 0.05785025, 0.429014, 0.4354044, 1.459058, 2.012196, 2.50965, 5.922988];
+/// See [`PYB_OC4_SEMI`].
+const PYB_IEA15_VOLTURNUS: [f64; 12] = [
+    0.007400943,
+    0.007401036,
+    0.01138612,
+    0.03596568,
+    0.03598272,
+    0.04924254,
+    0.5272249,
+    0.5315139,
+    1.992426,
+    2.138143,
+    2.414804,
+    4.378983,
+];
+
+#[test]
+fn the_semisubmersibles_match_converged_pybmodes() {
+    for (path, want) in [
+        ("tests/data/towers/08_nrel5mw_oc4semi_tower.bmi", PYB_OC4_SEMI),
+        ("tests/data/towers/09_iea15_umainesemi_tower.bmi", PYB_IEA15_VOLTURNUS),
+    ] {
+        let input = read(path, false);
+        let got = modes(&input, 20, 12);
+        let err = worst(&got, &want);
+        assert!(err < 1e-4, "{path}: worst relative difference {err:.2e}: {got:?}");
+    }
 }

@@ -41,6 +41,7 @@
 //! by the basis), as pyBmodes' `_HUB_CONN_ROOT_LOCAL` locks them.
 
 use super::geometry::{self, Fault, InertiaNames, Positions, Value};
+use super::platform::Platform;
 use super::tokens::{Lines, Token};
 use super::{not_modelled, read_text, refusals, BladeFormat, BladeInput, ReadNote, ReadOptions, DEFAULT_COORDINATES};
 use crate::model::blade::*;
@@ -242,14 +243,23 @@ fn first_axial_hz(rows: &[(f64, f64, f64)]) -> f64 {
     (num / den).sqrt() / (2.0 * std::f64::consts::PI)
 }
 
-/// A grounded lateral spring of a tower's wires: its height x (m) and
-/// stiffness (N/m).
+/// A grounded lateral spring of a tower's wires: its height x (as a
+/// fraction of the tower length) and stiffness (N/m).
 type Wire = (f64, f64);
 
+/// What holds a tower up besides its base condition.
+#[derive(Default)]
+struct Supports<'a> {
+    wires: Vec<Wire>,
+    /// BModes 3's platform, with `draft` and its token.
+    platform: Option<(Option<Platform>, f64, Token<'a>)>,
+}
+
 /// The tower-support block after the element layout: `tow_support` 0
-/// (none) or 1 (tension wires, at element nodes of `el_loc`); 2, a
-/// platform or monopile, is refused as not modelled.
-fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire>, BladeError> {
+/// (none) or 1 (BModes 3's platform block, if the file has one, and
+/// tension wires at element nodes of `el_loc`); 2 is refused as not
+/// modelled.
+fn tower_supports<'a>(c: &mut Cursor<'_, 'a>, lines: &Lines<'a>) -> Result<Supports<'a>, BladeError> {
     c.com();
     c.com();
     let (nselt, nt) = c.num("nselt")?;
@@ -279,11 +289,12 @@ fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire
     c.com();
     c.com();
     let (support, st) = c.num("tow_support")?;
+    let mut out = Supports::default();
     match support {
-        0.0 => Ok(Vec::new()),
+        0.0 => Ok(out),
         1.0 => {
             if c.peek_label() == Some("draft") {
-                platform(c)?;
+                out.platform = Some(platform(c)?);
             }
             c.seek("n_attachments")?;
             let (n, ntok) = c.num("n_attachments")?;
@@ -292,13 +303,12 @@ fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire
             }
             let n = n as usize;
             if n == 0 {
-                return Ok(Vec::new());
+                return Ok(out);
             }
             let wires = c.array("n_wires", n)?;
             let nodes = c.array("node_attach", n)?;
             let stiff = c.array("wire_stfness", n)?;
             let angle = c.array("th_wire", n)?;
-            let mut out = Vec::with_capacity(n);
             for i in 0..n {
                 let (w, wt) = &wires[i];
                 if !(*w >= 3.0 && w.fract() == 0.0) {
@@ -314,8 +324,7 @@ fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire
                 if !(0.0..=90.0).contains(th) {
                     return Err(lines.error(BladeErrorKind::OutOfRange, "th_wire", Some(tt), format!("th_wire {th} deg: the wire's angle from the tower axis is 0 to 90 deg")));
                 }
-                let x = el_loc[*node as usize - 1].0 * length;
-                out.push((x, w * k * th.to_radians().cos().powi(2)));
+                out.wires.push((el_loc[*node as usize - 1].0, w * k * th.to_radians().cos().powi(2)));
             }
             Ok(out)
         }
@@ -332,53 +341,58 @@ fn tower_supports(c: &mut Cursor, lines: &Lines, length: f64) -> Result<Vec<Wire
 /// BModes 3's platform block of `tow_support = 1` (its `draft`,
 /// `cm_pform`, `mass_pform`, `i_matrix_pform`, `ref_msl`, `hydro_M`,
 /// `hydro_K`, `mooring_K`, and the distributed added mass and stiffness
-/// along the tower): read, and refused where it holds anything (a floating
-/// platform, a monopile's soil springs and hydrodynamic mass are not
-/// modelled yet), so that a deck with an empty block is a plain tower.
-fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<(), BladeError> {
-    let mut first: Option<(String, f64, Token<'a>)> = None;
-    let mut note = |key: &str, x: f64, t: &Token<'a>| {
-        if x != 0.0 && first.is_none() {
-            first = Some((key.to_string(), x, t.clone()));
-        }
-    };
-    for key in ["draft", "cm_pform"] {
-        c.num(key)?;
+/// along the tower). A block of zeros is no platform (`None`); otherwise
+/// the platform ([`super::platform`]), with its depths still below still
+/// water: `draft` is returned beside it. The distributed added mass and
+/// stiffness are refused where they hold anything.
+fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<(Option<Platform>, f64, Token<'a>), BladeError> {
+    let mut any = false;
+    let (draft, dt) = c.num("draft")?;
+    let (cm, cmt) = c.num("cm_pform")?;
+    // pyBmodes' extension of the cm_pform line: `cm_pform x y`, the centre
+    // of mass's horizontal offset from the tower axis (fore-aft, side-side).
+    let line = c.lines.tokens(c.pos - 1);
+    let mut cm_offset = [0.0; 2];
+    if line.len() >= 3 && line[1].text.parse::<f64>().is_ok() && line[2].text.parse::<f64>().is_ok() {
+        cm_offset = [c.lines.number("cm_pform", &line[1])?, c.lines.number("cm_pform", &line[2])?];
     }
-    let (m, mt) = c.num("mass_pform")?;
-    note("mass_pform", m, &mt);
+    let (mass, _) = c.num("mass_pform")?;
+    any |= mass != 0.0 || cm != 0.0 || cm_offset != [0.0; 2];
+    let mut inertia = [[0.0; 6]; 6];
+    for (i, row) in inertia.iter_mut().enumerate().take(3) {
+        row[i] = mass;
+    }
+    let mut ref_msl = 0.0;
+    let mut added_mass = [[0.0; 6]; 6];
+    let mut stiffness = [[0.0; 6]; 6];
     for (block, n) in [("i_matrix_pform", 3), ("hydro_M", 6), ("hydro_K", 6), ("mooring_K", 6)] {
         c.past(block)?;
-        for _ in 0..n {
-            for (x, t) in c.array(block, n)? {
-                note(block, x, &t);
+        for i in 0..n {
+            for (j, (x, _)) in c.array(block, n)?.into_iter().enumerate() {
+                any |= x != 0.0;
+                match block {
+                    "i_matrix_pform" => inertia[3 + i][3 + j] = x,
+                    "hydro_M" => added_mass[i][j] = x,
+                    _ => stiffness[i][j] += x,
+                }
             }
         }
         if block == "i_matrix_pform" {
-            c.num("ref_msl")?;
+            ref_msl = c.num("ref_msl")?.0;
         }
     }
-    for count in ["n_secs_m_distr", "n_secs_k_distr"] {
+    for (count, what) in [
+        ("n_secs_m_distr", "distributed hydrodynamic added mass along the tower"),
+        ("n_secs_k_distr", "distributed foundation stiffness along the tower (a monopile's soil)"),
+    ] {
         c.seek(count)?;
         let (n, nt) = c.num(count)?;
-        note(count, n, &nt);
-    }
-    match first {
-        None => Ok(()),
-        Some((key, x, t)) => {
-            let what = match key.as_str() {
-                "n_secs_m_distr" => "distributed hydrodynamic added mass along the tower",
-                "n_secs_k_distr" => "distributed foundation stiffness along the tower (a monopile's soil)",
-                _ => "a platform (its mass, inertia, hydrodynamic mass and stiffness, mooring)",
-            };
-            Err(c.lines.error(
-                BladeErrorKind::NotModelled,
-                &key,
-                Some(&t),
-                format!("{key} = {x}: {what} is not modelled yet; a deck whose platform block is all zeros reads as a plain tower"),
-            ))
+        if n != 0.0 {
+            return Err(c.lines.error(BladeErrorKind::NotModelled, count, Some(&nt), format!("{count} = {n}: {what} is not modelled yet")));
         }
     }
+    let _ = cmt;
+    Ok((any.then_some(Platform { cm_depth: cm, cm_offset, inertia, ref_depth: ref_msl, added_mass, stiffness }), draft, dt))
 }
 
 /// The wires as `.aux` text: a grounded spring on v and on w at each
@@ -554,7 +568,29 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     // The element layout (nselt, el_loc) is BModes' mesh: auxblade's basis
     // is global, so it has no physics here, except that a tower's wires
     // attach at its nodes.
-    let supports = if tower { tower_supports(&mut c, &lines, length)? } else { Vec::new() };
+    let supports = if tower { tower_supports(&mut c, &lines)? } else { Supports::default() };
+    // A platform block puts the tower base `draft` below still water, and
+    // `radius` is the height above it: the tower is radius + draft − hub_rad
+    // long (pyBmodes' reading, `fem/nondim.py`).
+    let mut length = length;
+    let mut platform = None;
+    if let Some((p, draft, dt)) = &supports.platform {
+        if *draft != 0.0 {
+            length = geometry::positive(Value::derived("the tower length radius + draft − hub_rad", radius + draft - hub_rad))
+                .map_err(|f| lines.fault("draft", Some(dt), f))?;
+        }
+        if let Some(p) = p {
+            if hub_conn != 2.0 && hub_conn != 3.0 {
+                return Err(lines.error(
+                    BladeErrorKind::OutOfRange,
+                    "hub_conn",
+                    Some(&hc),
+                    format!("hub_conn {hub_conn} with a platform (mass_pform, hydro_M, hydro_K or mooring_K nonzero): the platform moves the tower base, so the base must be free, hub_conn 2 (or 3, axial and torsion locked)"),
+                ));
+            }
+            platform = Some(Platform { cm_depth: p.cm_depth - draft + hub_rad, ref_depth: p.ref_depth - draft + hub_rad, ..p.clone() });
+        }
+    }
 
     let sp_path = path.parent().unwrap_or(Path::new(".")).join(&sp_name);
     let sp_src = read_text(&sp_path).map_err(|mut e| {
@@ -706,7 +742,8 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         }
         stations.push(Station { x, props });
     }
-    if tower && stations.iter().all(|s| s.props.axial_stiffness > 0.0) {
+    let keeps_axial = tower && stations.iter().all(|s| s.props.axial_stiffness > 0.0);
+    if keeps_axial {
         // A tower keeps its EA: its axial motion has modes of its own and
         // couples with bending through the top body's offset.
     } else if referred > 0 {
@@ -742,7 +779,26 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("precone", Some(&pc), f))?;
     refusals(refused)?;
-    let root_conditions = root_conditions.to_string() + &wire_conditions(&supports, &mut notes);
+    let wires: Vec<Wire> = supports.wires.iter().map(|&(x, k)| (x * length, k)).collect();
+    let mut root_conditions = root_conditions.to_string() + &wire_conditions(&wires, &mut notes);
+    // The tower's axial field, when it keeps one: hub_conn 3 locks its root
+    // translation; a platform's heave moves it.
+    if hub_conn == 3.0 && keeps_axial {
+        root_conditions += "at x = 0:\n  u = 0\n";
+    }
+    if let Some(p) = &platform {
+        let free = [keeps_axial && hub_conn == 2.0, true, true, true, true, hub_conn == 2.0];
+        if !free[0] && !p.heave_decoupled() {
+            return Err(lines.error(
+                BladeErrorKind::NotModelled,
+                "axial_stff",
+                None,
+                "the platform's heave couples with its other motions, and the tower has no axial field to carry it (it needs a positive axial_stff on every row)",
+            ));
+        }
+        root_conditions += &p.aux(free);
+        notes.push(ReadNote::Platform { cm_depth: p.cm_depth, ref_depth: p.ref_depth, heave: free[0] });
+    }
     Ok(BladeInput {
         blade,
         format: BladeFormat::BModes,

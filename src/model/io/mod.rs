@@ -31,6 +31,7 @@ mod elastodyn;
 mod elastodyn_tower;
 mod geometry;
 mod note;
+pub mod platform;
 mod section6;
 mod tokens;
 mod toml;

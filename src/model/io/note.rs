@@ -32,6 +32,11 @@ pub enum ReadNote {
     /// `n_wires · wire_stfness · cos² th_wire` (N/m, BModes' definition),
     /// a grounded spring on v and on w.
     TowerWires { at: Vec<(f64, f64)> },
+    /// A platform under the tower (BModes 3's `tow_support = 1` block):
+    /// loads at the base ([`super::platform`]), its centre of mass and
+    /// hydrodynamic reference point `cm_depth` and `ref_depth` (m) below
+    /// the base; heave modelled or not (a tower without an axial field).
+    Platform { cm_depth: f64, ref_depth: f64, heave: bool },
     /// An ElastoDyn blade has no torsion: GJ and the rotary inertias are
     /// made up, as pyBmodes makes them.
     InventedTorsion,
@@ -111,6 +116,13 @@ impl fmt::Display for ReadNote {
                     write!(f, " {k:e} N/m at x = {x} m;")?;
                 }
                 f.write_str(" the wires' tension on the tower is not modelled (nor by BModes)")
+            }
+            ReadNote::Platform { cm_depth, ref_depth, heave } => {
+                write!(f, "a rigid platform under the tower, as loads at its base (docs/blade.md, \"Towers\"): its centre of mass {cm_depth} m and its hydrodynamic reference point {ref_depth} m below the base")?;
+                if !heave {
+                    f.write_str("; heave is not modelled (the tower has no axial field, and the platform's heave couples with nothing)")?;
+                }
+                Ok(())
             }
             ReadNote::SectionsReduced { stations, flapwise_offset, bend_twist, extension_twist } => write!(
                 f,

@@ -21,7 +21,7 @@ import numpy as np, pybmodes
 from pybmodes.models import Tower, RotatingBlade
 from pybmodes.io.sec_props import read_sec_props
 
-MODES = 8
+MODES = int(os.environ.get("PYB_MODES", "8"))
 # The refinement levels (elements per station interval); PYB_LEVELS
 # changes them.
 STEP = 1e-4

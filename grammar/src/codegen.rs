@@ -58,6 +58,14 @@ pub fn nexpr_tokens(e: &NExpr) -> TokenStream {
             let a = nexpr_tokens(a);
             func_tokens(*f, a)
         }
+        NExpr::Table(a, p) => {
+            let a = nexpr_tokens(a);
+            let pts = p.iter().map(|(x, y)| {
+                let (x, y) = (float(*x), float(*y));
+                quote!((#x, #y))
+            });
+            quote!(::auxblade::constraints::table(&[#(#pts),*], #a))
+        }
     }
 }
 
@@ -102,6 +110,23 @@ fn quantity_tokens(q: &Quantity) -> TokenStream {
         Side::Jump => quote!(Jump),
     };
     quote!(::auxblade::constraints::Quantity { kind: #kind, x_order: #x, t_order: #t, side: ::auxblade::constraints::Side::#side })
+}
+
+/// `(quantity, coefficient)` pairs of `terms`, each coefficient a function
+/// `coef` emits.
+fn term_tokens(
+    terms: &[crate::ir::Term],
+    coef: &mut impl FnMut(&Scalar, &mut Vec<TokenStream>) -> TokenStream,
+    fns: &mut Vec<TokenStream>,
+) -> Vec<TokenStream> {
+    terms
+        .iter()
+        .map(|t| {
+            let q = quantity_tokens(&t.quantity);
+            let f = coef(&t.coef, fns);
+            quote!((#q, #f))
+        })
+        .collect()
 }
 
 /// The Rust code building the `ConstraintSet` for `program`.
@@ -149,14 +174,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         let station_uses = c.station.uses_params();
         let station = coef(&c.station, &mut fns);
         let Body::Linear { terms, rest } = &c.body;
-        let terms: Vec<_> = terms
-            .iter()
-            .map(|t| {
-                let q = quantity_tokens(&t.quantity);
-                let f = coef(&t.coef, &mut fns);
-                quote!((#q, #f))
-            })
-            .collect();
+        let terms = term_tokens(terms, &mut coef, &mut fns);
         let rest_uses_time = rest.uses_time() || c.nonlinear.as_ref().is_some_and(|n| n.residual.uses_time());
         let rest = coef(rest, &mut fns);
         let nonlinear = match &c.nonlinear {
@@ -226,10 +244,14 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
         let t = quantity_tokens(&d.target);
         let uses_time = d.value.uses_time();
         let value = coef(&d.value, &mut fns);
+        let terms = term_tokens(&d.terms, &mut coef, &mut fns);
+        let knots = d.knots().into_iter().map(float);
         let (line, col, s0, s1, text) = (d.line, d.col, d.span.start, d.span.end, &d.text);
         distributed.push(quote! {
             ::auxblade::constraints::CompiledDistributed {
                 target: #t,
+                terms: ::std::vec![#(#terms),*],
+                knots: ::std::vec![#(#knots),*],
                 value: #value,
                 uses_time: #uses_time,
                 origin: ::auxblade::constraints::Origin {

@@ -334,6 +334,23 @@ pub fn sign(x: f64) -> f64 {
     }
 }
 
+/// `table(x, x_1, y_1, …, x_n, y_n)`: y linear between the stations
+/// x_1 < … < x_n, and 0 outside [x_1, x_n] (a foundation or added mass
+/// over part of the span is zero elsewhere). Both the text path and the
+/// code the macro emits call this.
+pub fn table(points: &[(f64, f64)], x: f64) -> f64 {
+    let (Some(first), Some(last)) = (points.first(), points.last()) else { return 0.0 };
+    if !(x >= first.0 && x <= last.0) {
+        return if x.is_nan() { x } else { 0.0 };
+    }
+    let i = points.partition_point(|p| p.0 <= x).clamp(1, points.len().max(2) - 1);
+    if points.len() == 1 {
+        return first.1;
+    }
+    let (a, b) = (points[i - 1], points[i]);
+    a.1 + (x - a.0) / (b.0 - a.0) * (b.1 - a.1)
+}
+
 /// tan x, or ±∞ where cos x vanishes to rounding (|cos x| < 1e-12).
 pub fn checked_tan(x: f64) -> f64 {
     let (s, c) = x.sin_cos();
@@ -354,6 +371,8 @@ pub enum Scalar {
     Neg(Box<Scalar>),
     Bin(BinOp, Box<Scalar>, Box<Scalar>),
     Call(Func, Box<Scalar>),
+    /// `table(arg, x_1, y_1, …)`: [`table`] of the points at arg.
+    Table(Box<Scalar>, Vec<(f64, f64)>),
 }
 
 impl Scalar {
@@ -373,6 +392,7 @@ impl Scalar {
             Scalar::Neg(a) => -a.eval(params, blade),
             Scalar::Bin(op, a, b) => binop(*op, a.eval(params, blade), b.eval(params, blade)),
             Scalar::Call(f, a) => f.apply(a.eval(params, blade)),
+            Scalar::Table(a, p) => table(p, a.eval(params, blade)),
         }
     }
     /// True when the value depends on a blade symbol.
@@ -380,7 +400,7 @@ impl Scalar {
         match self {
             Scalar::Blade(_) => true,
             Scalar::Num(_) | Scalar::Param(_) => false,
-            Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_blade(),
+            Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.uses_blade(),
             Scalar::Bin(_, a, b) => a.uses_blade() || b.uses_blade(),
         }
     }
@@ -390,7 +410,7 @@ impl Scalar {
         match self {
             Scalar::Blade(b) => b.is_time(),
             Scalar::Num(_) | Scalar::Param(_) => false,
-            Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_time(),
+            Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.uses_time(),
             Scalar::Bin(_, a, b) => a.uses_time() || b.uses_time(),
         }
     }
@@ -399,7 +419,7 @@ impl Scalar {
         match self {
             Scalar::Blade(b) => *b == BladeSym::X,
             Scalar::Num(_) | Scalar::Param(_) => false,
-            Scalar::Neg(a) | Scalar::Call(_, a) => a.uses_x(),
+            Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.uses_x(),
             Scalar::Bin(_, a, b) => a.uses_x() || b.uses_x(),
         }
     }
@@ -419,7 +439,7 @@ impl Scalar {
                 }
             }
             Scalar::Num(_) | Scalar::Blade(_) => {}
-            Scalar::Neg(a) | Scalar::Call(_, a) => a.params_used(out),
+            Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.params_used(out),
             Scalar::Bin(_, a, b) => {
                 a.params_used(out);
                 b.params_used(out);
@@ -451,6 +471,31 @@ impl Scalar {
         match a {
             Scalar::Num(v) => Scalar::Num(f.apply(v)),
             a => Scalar::Call(f, Box::new(a)),
+        }
+    }
+    pub fn table(a: Scalar, points: Vec<(f64, f64)>) -> Scalar {
+        match a {
+            Scalar::Num(v) => Scalar::Num(table(&points, v)),
+            a => Scalar::Table(Box::new(a), points),
+        }
+    }
+    /// The stations of the tables of `x` in this expression (where the
+    /// integrand of a distributed load has a kink, so that the quadrature
+    /// splits there), into `out`.
+    pub fn x_knots(&self, out: &mut Vec<f64>) {
+        match self {
+            Scalar::Table(a, p) => {
+                if a.uses_x() {
+                    out.extend(p.iter().map(|p| p.0));
+                }
+                a.x_knots(out);
+            }
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) => {}
+            Scalar::Neg(a) | Scalar::Call(_, a) => a.x_knots(out),
+            Scalar::Bin(_, a, b) => {
+                a.x_knots(out);
+                b.x_knots(out);
+            }
         }
     }
 
@@ -675,18 +720,38 @@ impl Joint {
 }
 
 /// A distributed load `along span: load on Q = EXPR`: the
-/// generalized force ∫₀ᴸ EXPR(x, t)·δQ(x) dx (Eq. 15), EXPR free of field
-/// quantities.
+/// generalized force ∫₀ᴸ EXPR(x, t)·δQ(x) dx (Eq. 15), EXPR linear in the
+/// field quantities at x: Σ_k c_k(x)·Q_k(x) + value(x, t) (a foundation,
+/// `load on w = -k*w`, or distributed added mass, `-m_a*ddot(w)`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Distributed {
-    /// The quantity the load does work on (v, w, phi or an x-derivative).
+    /// The quantity the load does work on (v, w, phi, u or an x-derivative).
     pub target: Quantity,
-    /// The load per unit span, in x, t, omega, parameters and blade symbols.
+    /// The field quantities at x and their coefficients (in x, parameters
+    /// and blade symbols, not time): stiffness, damping and mass per unit
+    /// span.
+    pub terms: Vec<Term>,
+    /// The prescribed load per unit span, in x, t, omega, parameters and
+    /// blade symbols.
     pub value: Scalar,
     pub span: Span,
     pub line: usize,
     pub col: usize,
     pub text: String,
+}
+
+impl Distributed {
+    /// The stations of its tables of x ([`Scalar::x_knots`]), sorted.
+    pub fn knots(&self) -> Vec<f64> {
+        let mut k = Vec::new();
+        self.value.x_knots(&mut k);
+        for t in &self.terms {
+            t.coef.x_knots(&mut k);
+        }
+        k.sort_by(f64::total_cmp);
+        k.dedup();
+        k
+    }
 }
 
 /// A field quantity sampled at a station: a probe of `simulate` and

@@ -192,7 +192,7 @@ impl<'s> Cx<'s> {
             || RESULTANT_NAMES.contains(&name)
             || BladeSym::from_name(name).is_some()
             || Func::from_name(name).is_some()
-            || matches!(name, "pi" | "dot" | "ddot" | "deg" | "rad")
+            || matches!(name, "pi" | "dot" | "ddot" | "deg" | "rad" | "table")
     }
 
     fn declare(&mut self, p: &ast::ParamDecl) {
@@ -520,7 +520,8 @@ impl<'s> Cx<'s> {
     }
 
     /// A statement of an `along span:` block: `load on Q = EXPR`, EXPR in x,
-    /// t, omega, parameters and blade symbols, without field quantities.
+    /// t, omega, parameters and blade symbols, and linear in the field
+    /// quantities at x with coefficients free of time.
     fn distributed(&mut self, s: &ast::Statement) -> Option<Distributed> {
         let StatementKind::Load { target, value } = &s.kind else {
             self.errors.push(
@@ -541,16 +542,32 @@ impl<'s> Cx<'s> {
             );
             return None;
         }
-        if let Some(t) = lin.terms.first() {
+        if let Some(t) = lin.terms.iter().find(|t| t.quantity.side != Side::Plain) {
             self.errors.push(
                 Diagnostic::error(Code::AlongSpan, t.span, format!("a distributed load cannot depend on `{}`", t.quantity))
-                    .with_label("a field quantity")
-                    .with_help("a distributed load is a prescribed force per unit span, in x, t, omega, parameters and blade symbols"),
+                    .with_label("a side of a joint")
+                    .with_help("a distributed load acts along the whole span, on the plain quantities at x: `load on w = -k*w`"),
+            );
+            return None;
+        }
+        if let Some(t) = lin.terms.iter().find(|t| t.coef.uses_time()) {
+            self.errors.push(
+                Diagnostic::error(Code::TimeCoefficient, t.span, format!("the coefficient of `{}` depends on time", t.quantity))
+                    .with_label("a time-varying coefficient")
+                    .with_help("`t` and `omega` may appear in a load's prescribed part, not in a coefficient of a field quantity (the system matrices are constant)"),
             );
             return None;
         }
         let (line, col) = self.line_col(s.span.start);
-        Some(Distributed { target: q, value: lin.rest, span: s.span, line, col, text: self.src[s.span.range()].to_string() })
+        Some(Distributed {
+            target: q,
+            terms: lin.terms,
+            value: lin.rest,
+            span: s.span,
+            line,
+            col,
+            text: self.src[s.span.range()].to_string(),
+        })
     }
 
     fn statement(&mut self, s: &ast::Statement, station: Scalar) -> Vec<Condition> {
@@ -746,6 +763,50 @@ impl<'s> Cx<'s> {
         })
     }
 
+    /// `table(arg, x_1, y_1, …, x_n, y_n)`: piecewise linear in arg (free of
+    /// field quantities) through n ≥ 2 points of numbers, x increasing, 0
+    /// outside [x_1, x_n].
+    fn table(&mut self, e: &Expr, args: &[Expr], cx: Ctx) -> Option<Lin> {
+        let bad = |this: &mut Self, span: Span, msg: String, label: &str| {
+            this.errors.push(Diagnostic::error(Code::BadCall, span, msg).with_label(label).with_help(
+                "write `table(x, x1, y1, x2, y2, …)`: two or more points (numbers, x increasing), linear between them and 0 outside",
+            ));
+            None
+        };
+        if args.len() < 5 || args.len().is_multiple_of(2) {
+            return bad(
+                self,
+                e.span,
+                format!("`table` takes an argument and two or more points (x, y), found {} argument(s)", args.len()),
+                "wrong number of arguments",
+            );
+        }
+        let arg = self.lin(&args[0], cx)?;
+        if !arg.is_constant() {
+            return self.nonlinear(args[0].span, "a field quantity inside `table`");
+        }
+        let mut points = Vec::with_capacity(args.len() / 2);
+        for pair in args[1..].chunks(2) {
+            let mut xy = [0.0; 2];
+            for (slot, a) in xy.iter_mut().zip(pair) {
+                match self.lin(a, cx)?.rest {
+                    Scalar::Num(v) if v.is_finite() => *slot = v,
+                    _ => return bad(self, a.span, "a table's points are numbers".into(), "not a number"),
+                }
+            }
+            if points.last().is_some_and(|&(x, _): &(f64, f64)| xy[0] <= x) {
+                return bad(
+                    self,
+                    pair[0].span,
+                    format!("the table's stations must increase: {} follows {}", xy[0], points.last().unwrap().0),
+                    "not increasing",
+                );
+            }
+            points.push((xy[0], xy[1]));
+        }
+        Some(Lin::constant(Scalar::table(arg.rest, points)))
+    }
+
     fn resolve(&mut self, id: &ast::Ident, cx: Ctx) -> Option<Resolved> {
         let n = id.name.as_str();
         let r = match n {
@@ -893,6 +954,7 @@ impl<'s> Cx<'s> {
                     }
                 }
             }
+            ExprKind::Call { func, args } if func.name == "table" => self.table(e, args, cx),
             ExprKind::Call { func, args } => {
                 let n = func.name.as_str();
                 if args.len() != 1 {
@@ -962,12 +1024,12 @@ impl<'s> Cx<'s> {
                     return Some(l);
                 }
                 let Some(f) = Func::from_name(n) else {
-                    let names = Func::ALL.iter().map(|f| f.name()).chain(["dot", "ddot", "jump", "inboard", "outboard"]);
+                    let names = Func::ALL.iter().map(|f| f.name()).chain(["table", "dot", "ddot", "jump", "inboard", "outboard"]);
                     let mut d =
                         Diagnostic::error(Code::UnknownName, func.span, format!("unknown function `{n}`")).with_label("not a function");
                     d.help = Some(match did_you_mean(n, names) {
                         Some(s) => format!("did you mean `{s}`?"),
-                        None => "functions are sin, cos, tan, sqrt, exp, ln, abs, dot, ddot, and jump, inboard, outboard at a joint".into(),
+                        None => "functions are sin, cos, tan, sqrt, exp, ln, abs, sign, table, dot, ddot, and jump, inboard, outboard at a joint".into(),
                     });
                     self.errors.push(d);
                     return None;

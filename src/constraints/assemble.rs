@@ -723,6 +723,7 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
         return Err(AssembleError::JointsNotInModel { model: model.basis.releases().len(), set: rel.len() });
     }
     let (mut a, mut b, mut c) = (row_major(&model.a), row_major(&model.b), row_major(&model.c(omega)));
+    add_distributed_terms(model, set, params, omega, [&mut a, &mut b, &mut c])?;
     let (mut r1, mut r2) = (vec![0.0; n_lambda * n], vec![0.0; n_lambda * n]);
     let mut f = vec![0.0; n];
     let mut r = vec![0.0; n_lambda];
@@ -842,13 +843,81 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
     })
 }
 
-/// The quadrature points of a distributed load: `(x, weight, row of the
-/// target at x)` on [0, L], split at the blade's stations and at the
-/// joints (where a release function has a kink or a step).
-pub fn span_points(model: &StructuralModel, target: Quantity) -> Result<Vec<(f64, f64, Vec<f64>)>, String> {
+/// The field terms of the distributed loads (`along span: load on Q =
+/// Σ c_k(x) Q_k + …`), Eq. (15) with EXPR linear in q: the generalized
+/// force ∫ c_k(x) s(x) g_k(x)ᵀ q^(t_k) dx, s the row of Q and g_k of Q_k,
+/// moves to the left-hand side as `[A, B, C][t_k] −= Σ_g w_g c_k s g_kᵀ`
+/// over [`span_points`] (a foundation `-k*w` stiffens C̃, an added mass
+/// `-m_a*ddot(w)` adds to Ã). Returns whether any term is a damping (t_k =
+/// 1, nonzero). `abc` are row-major N × N.
+pub(crate) fn add_distributed_terms(
+    model: &StructuralModel,
+    set: &ConstraintSet,
+    params: &[f64],
+    omega: f64,
+    abc: [&mut [f64]; 3],
+) -> Result<bool, AssembleError> {
+    if set.distributed.iter().all(|d| d.terms.is_empty()) {
+        return Ok(false);
+    }
+    let n = model.n();
+    let [a, b, c] = abc;
+    let mut damping = false;
+    let mut g = vec![0.0; n];
+    for d in set.distributed.iter().filter(|d| !d.terms.is_empty()) {
+        let names_u = |q: &Quantity| q.kind == QuantityKind::Field(Field::U);
+        if model.basis.len(Field::U) == 0 && (names_u(&d.target) || d.terms.iter().any(|(q, _)| names_u(q))) {
+            return Err(AssembleError::NoAxialField { origin: d.origin.clone() });
+        }
+        let basis_error = |message| AssembleError::Basis { origin: d.origin.clone(), message };
+        for (x, w, s) in span_points(model, d).map_err(basis_error)? {
+            let bv = blade_values(model.blade(), omega, x);
+            for (q, coef) in &d.terms {
+                let k = coef.eval(params, &bv);
+                if !k.is_finite() {
+                    return Err(AssembleError::NonFinite {
+                        origin: d.origin.clone(),
+                        what: format!("the coefficient of {q} at x = {x}"),
+                        value: k,
+                        hint: non_finite_hint(&d.origin.text),
+                    });
+                }
+                if k == 0.0 {
+                    continue;
+                }
+                quantity_row(model, q.with_t_order(0), x, &mut g).map_err(basis_error)?;
+                let m = match q.t_order {
+                    0 => &mut *c,
+                    1 => {
+                        damping = true;
+                        &mut *b
+                    }
+                    _ => &mut *a,
+                };
+                for (i, &si) in s.iter().enumerate() {
+                    if si != 0.0 {
+                        let ks = w * k * si;
+                        for (mij, gj) in m[i * n..(i + 1) * n].iter_mut().zip(&g) {
+                            *mij -= ks * gj;
+                        }
+                    }
+                }
+            }
+        }
+    }
+    Ok(damping)
+}
+
+/// The quadrature points of distributed load `d`: `(x, weight, row of its
+/// target at x)` on [0, L], split at the blade's stations, at the joints
+/// (where a release function has a kink or a step) and at the stations of
+/// the load's tables of x (its kinks).
+pub fn span_points(model: &StructuralModel, d: &crate::constraints::CompiledDistributed) -> Result<Vec<(f64, f64, Vec<f64>)>, String> {
     let blade = model.blade();
+    let target = d.target;
     let mut bp = blade.breakpoints();
     bp.extend(model.basis.releases().iter().map(|r| r.station));
+    bp.extend(d.knots.iter().filter(|&&x| x > 0.0 && x < blade.length));
     bp.sort_by(f64::total_cmp);
     bp.dedup();
     let n = model.n();
@@ -873,7 +942,7 @@ pub fn distributed_force(
     forcing: f64,
 ) -> Result<Vec<f64>, String> {
     let mut g = vec![0.0; model.n()];
-    for (x, w, row) in span_points(model, d.target)? {
+    for (x, w, row) in span_points(model, d)? {
         let mut bv = blade_values(model.blade(), omega, x);
         bv[crate::constraints::BladeSym::T.index()] = t;
         bv[crate::constraints::BladeSym::Forcing.index()] = forcing;

@@ -185,7 +185,7 @@ pub fn bare_angles(set: &ConstraintSet, params: &[f64]) -> Vec<BareAngle> {
         match s {
             Scalar::Param(i) if inside => out.push(*i),
             Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) => {}
-            Scalar::Neg(a) => in_trig(a, inside, out),
+            Scalar::Neg(a) | Scalar::Table(a, _) => in_trig(a, inside, out),
             Scalar::Bin(_, a, b) => {
                 in_trig(a, inside, out);
                 in_trig(b, inside, out);

@@ -9,7 +9,7 @@
 
 use auxblade_grammar::diag::did_you_mean;
 pub use auxblade_grammar::ir::Unit;
-pub use auxblade_grammar::ir::{checked_tan, sign, BladeSym, ConditionKind, Field, JointKind, Quantity, QuantityKind, Scalar, Side};
+pub use auxblade_grammar::ir::{checked_tan, sign, table, BladeSym, ConditionKind, Field, JointKind, Quantity, QuantityKind, Scalar, Side};
 use std::sync::Arc;
 
 use crate::model::blade::Blade;
@@ -186,6 +186,12 @@ pub struct CompiledCondition {
 pub struct CompiledDistributed {
     /// The quantity it does work on.
     pub target: Quantity,
+    /// The field quantities at x with their coefficients per unit span
+    /// (blade symbols those at x): a distributed stiffness, damping or mass.
+    pub terms: Vec<(Quantity, Coef)>,
+    /// The stations (m) of its tables of x (`table(x, …)`), where the
+    /// integrand has a kink: the quadrature splits there.
+    pub knots: Vec<f64>,
     /// The load per unit span; blade symbols are those at x.
     pub value: Coef,
     /// Whether it depends on `t` or `omega`.
@@ -282,6 +288,8 @@ impl ConstraintSet {
             .iter()
             .map(|d| CompiledDistributed {
                 target: d.target,
+                terms: d.terms.iter().map(|t| (t.quantity, Coef::Ir(t.coef.clone()))).collect(),
+                knots: d.knots(),
                 value: Coef::Ir(d.value.clone()),
                 uses_time: d.value.uses_time(),
                 origin: Origin { line: d.line, col: d.col, span: (d.span.start, d.span.end), text: d.text.clone() },

@@ -92,6 +92,15 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
     }
     for d in &prog.distributed {
         let _ = writeln!(out, "  {}:{}: distributed load on {} along the span: {}", d.line, d.col, d.target, d.text.trim());
+        for t in &d.terms {
+            let what = match t.quantity.t_order {
+                0 => "a stiffness in C̃",
+                1 => "a damping in B̃",
+                _ => "a mass in Ã",
+            };
+            let _ =
+                writeln!(out, "      {:<12} × {} per unit span ({what}: −∫ coef s gᵀ dx)", t.quantity.to_string(), t.coef.display(&names));
+        }
         let _ = writeln!(
             out,
             "      per unit span {}{}; integrated against the basis by Gauss quadrature (Eq. 15)",

@@ -137,7 +137,7 @@ fn uses_forcing(study: &Study) -> bool {
         match s {
             Scalar::Blade(b) => *b == BladeSym::Forcing,
             Scalar::Num(_) | Scalar::Param(_) => false,
-            Scalar::Neg(a) | Scalar::Call(_, a) => walk(a),
+            Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => walk(a),
             Scalar::Bin(_, a, b) => walk(a) || walk(b),
         }
     }

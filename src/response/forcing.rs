@@ -92,8 +92,7 @@ impl Forcing {
         }
         let mut distributed = Vec::new();
         for d in set.distributed.iter().filter(|d| d.uses_time) {
-            let points: Vec<_> =
-                span_points(model, d.target)?.into_iter().map(|(x, w, row)| (blade_values(blade, omega, x), w, row)).collect();
+            let points: Vec<_> = span_points(model, d)?.into_iter().map(|(x, w, row)| (blade_values(blade, omega, x), w, row)).collect();
             for (bv, w, row) in &points {
                 let p = w * d.value.eval(params, bv);
                 for (f, s) in f_const.iter_mut().zip(row) {

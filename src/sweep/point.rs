@@ -485,10 +485,17 @@ impl<'a> Sweep<'a> {
         for ((c, &c0), &c2) in s.sys.c[..n * n].iter_mut().zip(&cache.c0[..n * n]).zip(&cache.c2[..n * n]) {
             *c = c0 + w2 * c2;
         }
+        let distributed_damping = crate::constraints::assemble::add_distributed_terms(
+            self.model,
+            self.set,
+            &s.params,
+            omega,
+            [&mut s.sys.a[..n * n], &mut s.sys.b[..n * n], &mut s.sys.c[..n * n]],
+        )?;
         let nl = self.set.n_constraints();
         s.sys.r1[..nl * n].fill(0.0);
         s.sys.r2[..nl * n].fill(0.0);
-        let mut undamped = cache.b_zero;
+        let mut undamped = cache.b_zero && !distributed_damping;
         let mut row = 0;
         s.sys.stiff.clear();
         let mut m = SystemMut {

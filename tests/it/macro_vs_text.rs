@@ -73,6 +73,9 @@ at x = a*7.4676:
   damper c*Omega on v
 at x = 7.4676:
   M_eta - EI_flap*k/1e4 * w' = exp(-c/1e4) - 1
+along span:
+  load on w = -table(x, 0, 2e4, 3.7338, 1e4, 7.4676, 0)*w - mm*ddot(w) + 2*x
+  load on v = -c*x/L*dot(v) - table(Omega, 0, 1, 100, 3)*k*v
 "#
     )
 }

@@ -28,6 +28,9 @@ mod eigen_methods;
 mod elastodyn;
 #[cfg(feature = "text")]
 mod error_estimate;
+/// Distributed loads on field quantities: foundations and added mass.
+#[cfg(feature = "text")]
+mod foundation;
 /// Joints anywhere on the blade.
 #[cfg(feature = "text")]
 mod joints;

@@ -456,7 +456,8 @@ fn time_enters_only_loads_and_right_hand_sides() {
         ("at x = t:\n  phi = 0", Code::BadStation),
         ("at x = 0:\n  dot(phi) = dot(sin(t))", Code::BadCall),
         ("along span:\n  phi = 0", Code::AlongSpan),
-        ("along span:\n  load on w = -w", Code::AlongSpan),
+        ("along span:\n  load on w = -jump(w)", Code::AlongSpan),
+        ("along span:\n  load on w = -sin(t)*w", Code::TimeCoefficient),
         ("param t = 1", Code::ReservedName),
     ] {
         let e = auxblade_grammar::compile(src).expect_err(src);

@@ -185,16 +185,21 @@ fn uniform_tower_with_a_top_mass_is_exact() {
     }
 }
 
+/// The path of a main file to write in a fresh scratch directory `tag`
+/// that holds a copy of `sec_props` from tests/data/towers.
+fn scratch_deck(tag: &str, sec_props: &str) -> std::path::PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::copy(Path::new("tests/data/towers").join(sec_props), d.join(sec_props)).unwrap();
+    d.join(format!("{tag}.bmi"))
+}
+
 /// A copy of the NREL 5MW tower deck with `edit` applied, in a scratch
 /// directory.
 fn edited(name: &str, edit: impl Fn(&str) -> String) -> std::path::PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-tower-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    let sp = "01_nrel5mw_land_tower_sec_props.dat";
-    std::fs::copy(Path::new("tests/data/towers").join(sp), d.join(sp)).unwrap();
+    let p = scratch_deck(&format!("tower-{name}"), "01_nrel5mw_land_tower_sec_props.dat");
     let main = std::fs::read_to_string("tests/data/towers/nrel5mw_land_tower_wires.bmi").unwrap();
-    let p = d.join("tower.bmi");
     std::fs::write(&p, edit(&main)).unwrap();
     p
 }
@@ -374,19 +379,16 @@ fn the_iea15_monopile_matches_converged_pybmodes() {
     }
     // A platform under a clamped base (hub_conn 1) would do nothing: it is
     // refused at hub_conn, not silently dropped.
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-float-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    std::fs::copy("tests/data/towers/05_iea15_monopile_tower_sec_props.dat", d.join("05_iea15_monopile_tower_sec_props.dat")).unwrap();
     let bmi = std::fs::read_to_string("tests/data/towers/05_iea15_monopile_tower.bmi").unwrap();
-    let p = d.join("floating.bmi");
+    let p = scratch_deck("float", "05_iea15_monopile_tower_sec_props.dat");
     std::fs::write(&p, bmi.replacen("0.0        mass_pform", "7.466e6    mass_pform", 1)).unwrap();
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str(), e.line), (BladeErrorKind::OutOfRange, "hub_conn", 13), "{e}");
-    // Distributed foundation springs are refused at their count.
+    // A count of soil stations over the deck's placeholder rows of zeros
+    // is refused at the stations, which do not increase.
     std::fs::write(&p, bmi.replacen("0           n_secs_k_distr", "2           n_secs_k_distr", 1)).unwrap();
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::NotModelled, "n_secs_k_distr"), "{e}");
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::Stations, "z_distr_k"), "{e}");
 }
 
 /// See [`PYB_NREL5MW_LAND`] (here twelve modes, `PYB_MODES=12`):
@@ -455,5 +457,47 @@ fn the_semisubmersibles_match_converged_pybmodes() {
         let got = modes(&input, 20, 12);
         let err = worst(&got, &want);
         assert!(err < 1e-4, "{path}: worst relative difference {err:.2e}: {got:?}");
+    }
+}
+
+/// See [`PYB_NREL5MW_LAND`] (ten modes, `PYB_MODES=10`; element
+/// boundaries also at the soil's stations):
+/// `02_nrel5mw_oc3monopile_soil_tower.bmi`, an auxblade test deck: pyBmodes'
+/// OC3 monopile tower with `hub_conn = 3` (axial and torsion locked, the
+/// base free to translate and rock), held by distributed soil springs
+/// `distr_k` = 6e7, 3e7, 1.5e7, 0 N/m² at 0, 5, 10, 15 m, and steel-tube
+/// rotary inertias in place of the deck's placeholders. R from k = 8, 16
+/// differs by ≤ 3.9e-6.
+const PYB_OC3_MONOPILE_SOIL: [f64; 10] =
+    [0.1381227, 0.1385641, 1.156183, 1.275275, 2.733435, 3.188242, 4.715317, 6.084752, 6.276219, 9.501829];
+
+#[test]
+fn a_monopile_on_soil_springs_matches_converged_pybmodes() {
+    let input = read("tests/data/towers/02_nrel5mw_oc3monopile_soil_tower.bmi", false);
+    let aux = input.root_conditions.as_deref().unwrap();
+    // The soil is a distributed load on v and w, a table of x, and hub_conn
+    // 3 locks u and phi at the base.
+    assert!(
+        aux.contains("along span:\n  load on v = -table(x, 0.0, 60000000.0, 5.0, 30000000.0, 10.0, 15000000.0, 15.0, 0.0)*v\n"),
+        "{aux}"
+    );
+    assert!(aux.contains("  u = 0\n") && aux.contains("  phi = 0\n"), "{aux}");
+    let got = modes(&input, 20, 10);
+    let err = worst(&got, &PYB_OC3_MONOPILE_SOIL);
+    assert!(err < 1e-4, "worst relative difference {err:.2e}: {got:?}");
+    // A bad soil table is refused on its line.
+    let bmi = std::fs::read_to_string("tests/data/towers/02_nrel5mw_oc3monopile_soil_tower.bmi").unwrap();
+    let p = scratch_deck("soil", "02_nrel5mw_oc3monopile_soil_tower_sec_props.dat");
+    for (from, to, key, kind) in [
+        ("0.  5.  10.  15.    : z_distr_k", "0.  5.  5.  15.    : z_distr_k", "z_distr_k", BladeErrorKind::Stations),
+        ("6.e7  3.e7  1.5e7  0.    : distr_k", "6.e7  -3.e7  1.5e7  0.    : distr_k", "distr_k", BladeErrorKind::OutOfRange),
+        ("0.  5.  10.  15.    : z_distr_k", "0.  5.  10.  150.    : z_distr_k", "z_distr_k", BladeErrorKind::Stations),
+        ("4           n_secs_k_distr", "1           n_secs_k_distr", "n_secs_k_distr", BladeErrorKind::OutOfRange),
+    ] {
+        assert!(bmi.contains(from), "{from}");
+        std::fs::write(&p, bmi.replacen(from, to, 1)).unwrap();
+        let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+        assert_eq!((e.kind, e.key.as_str()), (kind, key), "{to}: {e}");
+        assert!(e.line > 80, "{to}: located on its line, {e}");
     }
 }

@@ -27,6 +27,9 @@ pub enum NExpr {
     Neg(Box<NExpr>),
     Bin(BinOp, Box<NExpr>, Box<NExpr>),
     Call(Func, Box<NExpr>),
+    /// `table(arg, x_1, y_1, …)` ([`super::table`]); its argument holds no
+    /// field quantity (the lowering refuses one).
+    Table(Box<NExpr>, Vec<(f64, f64)>),
 }
 
 /// A nonlinear body: the residual (a condition's LHS − RHS, or a load's
@@ -50,6 +53,7 @@ impl NExpr {
             Scalar::Neg(a) => NExpr::Neg(Box::new(NExpr::of_scalar(a))),
             Scalar::Bin(op, a, b) => NExpr::Bin(*op, Box::new(NExpr::of_scalar(a)), Box::new(NExpr::of_scalar(b))),
             Scalar::Call(f, a) => NExpr::Call(*f, Box::new(NExpr::of_scalar(a))),
+            Scalar::Table(a, p) => NExpr::Table(Box::new(NExpr::of_scalar(a)), p.clone()),
         }
     }
 
@@ -62,6 +66,7 @@ impl NExpr {
             Scalar::Neg(a) => NExpr::negate(NExpr::from_scalar(a)),
             Scalar::Bin(op, a, b) => NExpr::bin(*op, NExpr::from_scalar(a), NExpr::from_scalar(b)),
             Scalar::Call(f, a) => NExpr::call(*f, NExpr::from_scalar(a)),
+            Scalar::Table(a, p) => NExpr::Table(Box::new(NExpr::from_scalar(a)), p.clone()),
         }
     }
 
@@ -75,6 +80,7 @@ impl NExpr {
             NExpr::Neg(a) => -a.eval(params, blade, q),
             NExpr::Bin(op, a, b) => binop(*op, a.eval(params, blade, q), b.eval(params, blade, q)),
             NExpr::Call(f, a) => f.apply(a.eval(params, blade, q)),
+            NExpr::Table(a, p) => super::table(p, a.eval(params, blade, q)),
         }
     }
 
@@ -83,7 +89,7 @@ impl NExpr {
         match self {
             NExpr::Q(_) => true,
             NExpr::Num(_) | NExpr::Param(_) | NExpr::Blade(_) => false,
-            NExpr::Neg(a) | NExpr::Call(_, a) => a.uses_quantity(),
+            NExpr::Neg(a) | NExpr::Call(_, a) | NExpr::Table(a, _) => a.uses_quantity(),
             NExpr::Bin(_, a, b) => a.uses_quantity() || b.uses_quantity(),
         }
     }
@@ -93,7 +99,7 @@ impl NExpr {
         match self {
             NExpr::Blade(b) => b.is_time(),
             NExpr::Num(_) | NExpr::Param(_) | NExpr::Q(_) => false,
-            NExpr::Neg(a) | NExpr::Call(_, a) => a.uses_time(),
+            NExpr::Neg(a) | NExpr::Call(_, a) | NExpr::Table(a, _) => a.uses_time(),
             NExpr::Bin(_, a, b) => a.uses_time() || b.uses_time(),
         }
     }
@@ -109,6 +115,7 @@ impl NExpr {
             NExpr::Neg(a) => Scalar::negate(a.at_zero()),
             NExpr::Bin(op, a, b) => Scalar::bin(*op, a.at_zero(), b.at_zero()),
             NExpr::Call(f, a) => Scalar::call(*f, a.at_zero()),
+            NExpr::Table(a, p) => Scalar::table(a.at_zero(), p.clone()),
         }
     }
 
@@ -205,6 +212,13 @@ impl fmt::Display for NExprDisplay<'_> {
                 child(f, b, rmin)
             }
             NExpr::Call(func, a) => write!(f, "{}({})", func.name(), sub(a)),
+            NExpr::Table(a, p) => {
+                write!(f, "table({}", sub(a))?;
+                for (x, y) in p {
+                    write!(f, ", {}, {}", fmt_num(*x), fmt_num(*y))?;
+                }
+                f.write_str(")")
+            }
         }
     }
 }

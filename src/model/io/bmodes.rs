@@ -251,8 +251,8 @@ type Wire = (f64, f64);
 #[derive(Default)]
 struct Supports<'a> {
     wires: Vec<Wire>,
-    /// BModes 3's platform, with `draft` and its token.
-    platform: Option<(Option<Platform>, f64, Token<'a>)>,
+    /// BModes 3's platform block.
+    platform: Option<PlatformBlock<'a>>,
 }
 
 /// The tower-support block after the element layout: `tow_support` 0
@@ -338,14 +338,30 @@ fn tower_supports<'a>(c: &mut Cursor<'_, 'a>, lines: &Lines<'a>) -> Result<Suppo
     }
 }
 
+/// A table along the tower: (x from the flexible base in m, value).
+type Along = Vec<(f64, f64)>;
+
+/// What BModes 3's platform block holds.
+struct PlatformBlock<'a> {
+    /// The rigid platform, its depths still below still water; `None` when
+    /// its entries are all zero.
+    platform: Option<Platform>,
+    draft: f64,
+    draft_token: Token<'a>,
+    /// Distributed added mass (kg/m) and foundation stiffness (N/m²) along
+    /// the tower, each empty when its count is 0, with the token of its
+    /// last station.
+    added_mass: Along,
+    foundation: Along,
+    tops: [Option<Token<'a>>; 2],
+}
+
 /// BModes 3's platform block of `tow_support = 1` (its `draft`,
 /// `cm_pform`, `mass_pform`, `i_matrix_pform`, `ref_msl`, `hydro_M`,
 /// `hydro_K`, `mooring_K`, and the distributed added mass and stiffness
-/// along the tower). A block of zeros is no platform (`None`); otherwise
-/// the platform ([`super::platform`]), with its depths still below still
-/// water: `draft` is returned beside it. The distributed added mass and
-/// stiffness are refused where they hold anything.
-fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<(Option<Platform>, f64, Token<'a>), BladeError> {
+/// along the tower): the platform ([`super::platform`]) and the two
+/// tables.
+fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<PlatformBlock<'a>, BladeError> {
     let mut any = false;
     let (draft, dt) = c.num("draft")?;
     let (cm, cmt) = c.num("cm_pform")?;
@@ -381,18 +397,88 @@ fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<(Option<Platform>, f64, Token<
             ref_msl = c.num("ref_msl")?.0;
         }
     }
-    for (count, what) in [
-        ("n_secs_m_distr", "distributed hydrodynamic added mass along the tower"),
-        ("n_secs_k_distr", "distributed foundation stiffness along the tower (a monopile's soil)"),
-    ] {
+    let mut tables: [Along; 2] = [Vec::new(), Vec::new()];
+    let mut tops = [None, None];
+    for ((slot, top), (count, z, value)) in
+        tables.iter_mut().zip(&mut tops).zip([("n_secs_m_distr", "z_distr_m", "distr_m"), ("n_secs_k_distr", "z_distr_k", "distr_k")])
+    {
         c.seek(count)?;
         let (n, nt) = c.num(count)?;
-        if n != 0.0 {
-            return Err(c.lines.error(BladeErrorKind::NotModelled, count, Some(&nt), format!("{count} = {n}: {what} is not modelled yet")));
+        if n == 0.0 {
+            continue;
+        }
+        if !(n >= 2.0 && n.fract() == 0.0 && n <= 10_000.0) {
+            return Err(c.lines.error(
+                BladeErrorKind::OutOfRange,
+                count,
+                Some(&nt),
+                format!("{count} {n}: 0 (none), or 2 or more stations (a table linear between them)"),
+            ));
+        }
+        let n = n as usize;
+        let zs = c.array(z, n)?;
+        let vs = c.array(value, n)?;
+        for (k, ((x, xt), (v, vt))) in zs.into_iter().zip(vs).enumerate() {
+            if slot.last().is_some_and(|&(p, _)| x <= p) || x < 0.0 {
+                return Err(c.lines.error(
+                    BladeErrorKind::Stations,
+                    z,
+                    Some(&xt),
+                    format!("{z} {x} m (station {}): the stations increase from 0 (m above the tower's flexible base)", k + 1),
+                ));
+            }
+            let v = geometry::not_negative(Value::key(v)).map_err(|f| c.lines.fault(value, Some(&vt), f))?;
+            slot.push((x, v));
+            *top = Some(xt);
         }
     }
+    let [distributed_mass, foundation] = tables;
     let _ = cmt;
-    Ok((any.then_some(Platform { cm_depth: cm, cm_offset, inertia, ref_depth: ref_msl, added_mass, stiffness }), draft, dt))
+    Ok(PlatformBlock {
+        platform: any.then_some(Platform { cm_depth: cm, cm_offset, inertia, ref_depth: ref_msl, added_mass, stiffness }),
+        draft,
+        draft_token: dt,
+        added_mass: distributed_mass,
+        foundation,
+        tops,
+    })
+}
+
+/// The distributed added mass and foundation stiffness as `.aux` loads
+/// along the span, on v and on w (the lateral motions; BModes' soil and
+/// hydrodynamic mass act sideways): `load on v = -table(x, …)*v` and
+/// `-table(x, …)*ddot(v)`.
+fn distributed_supports(b: &PlatformBlock, length: f64, lines: &Lines) -> Result<String, BladeError> {
+    use std::fmt::Write;
+    let mut o = String::new();
+    let tables = [
+        (&b.foundation, &b.tops[1], "z_distr_k", "", "foundation stiffness (N/m²)"),
+        (&b.added_mass, &b.tops[0], "z_distr_m", "ddot", "added mass (kg/m)"),
+    ];
+    for (table, top, key, rate, what) in tables {
+        let Some(&(x, _)) = table.last() else { continue };
+        if x > length * (1.0 + 1e-12) {
+            return Err(lines.error(
+                BladeErrorKind::Stations,
+                key,
+                top.as_ref(),
+                format!("{key} {x} m is above the tower top ({length} m from its flexible base)"),
+            ));
+        }
+        let pts: Vec<String> = table.iter().map(|(x, v)| format!("{x:?}, {v:?}")).collect();
+        let coef = format!("table(x, {})", pts.join(", "));
+        let _ = write!(
+            o,
+            "# BModes distributed {what} along the tower, linear between its stations and 0 outside them
+along span:
+"
+        );
+        for f in ["v", "w"] {
+            let q = if rate.is_empty() { f.to_string() } else { format!("{rate}({f})") };
+            let _ = writeln!(o, "  load on {f} = -{coef}*{q}");
+        }
+    }
+    Ok(o)
 }
 
 /// The wires as `.aux` text: a grounded spring on v and on w at each
@@ -574,7 +660,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     // long (pyBmodes' reading, `fem/nondim.py`).
     let mut length = length;
     let mut platform = None;
-    if let Some((p, draft, dt)) = &supports.platform {
+    if let Some(PlatformBlock { platform: p, draft, draft_token: dt, .. }) = &supports.platform {
         if *draft != 0.0 {
             length = geometry::positive(Value::derived("the tower length radius + draft − hub_rad", radius + draft - hub_rad))
                 .map_err(|f| lines.fault("draft", Some(dt), f))?;
@@ -798,6 +884,20 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         }
         root_conditions += &p.aux(free);
         notes.push(ReadNote::Platform { cm_depth: p.cm_depth, ref_depth: p.ref_depth, heave: free[0] });
+    }
+    if let Some(b) = &supports.platform {
+        root_conditions += &distributed_supports(b, length, &lines)?;
+        if !b.added_mass.is_empty() || !b.foundation.is_empty() {
+            let what = match (b.added_mass.is_empty(), b.foundation.is_empty()) {
+                (false, false) => "added mass (distr_m) and foundation stiffness (distr_k) act",
+                (false, true) => "added mass (distr_m) acts",
+                _ => "foundation stiffness (distr_k) acts",
+            };
+            let pyb = if b.added_mass.is_empty() { "" } else { "; pyBmodes 1.19.1 reads distr_m and leaves it out" };
+            notes.push(ReadNote::Assumed(format!(
+                "the tower's distributed {what} on v and w (fore-aft and side-side), linear between its stations and 0 outside them{pyb}"
+            )));
+        }
     }
     Ok(BladeInput {
         blade,

@@ -5,8 +5,9 @@
     OPENBLAS_NUM_THREADS=1 /tmp/pyb/bin/python pybmodes_towers.py FILE.bmi ...
 
 Each tower is solved with its element boundaries on every station of its
-section table and at every wire attachment (node_attach renumbered onto
-the new mesh), each interval split into k = 8, 16, 32 elements. pyBmodes'
+section table, at every wire attachment (node_attach renumbered onto
+the new mesh) and at every station of a distributed foundation
+stiffness, each interval split into k = 8, 16, 32 elements. pyBmodes'
 elements take midpoint properties, so the error goes as h²:
 R = f32 + (f32 − f16)/3. pyBmodes reads a tower's tip mass as BModes does
 for hub_conn 1 (cm_axial as the transverse offset), so these compare with
@@ -34,8 +35,14 @@ def refined(path, k):
     bmi = m._bmi
     st = list(np.asarray(read_sec_props(bmi.resolve_sec_props_path()).span_loc, float))
     sup = bmi.support if getattr(bmi, "tow_support", 0) == 1 else None
-    attach = [float(bmi.el_loc[n - 1]) for n in sup.node_attach] if sup is not None else []
-    cuts = sorted(set(st + attach + [0.0, 1.0]))
+    attach = [float(bmi.el_loc[n - 1]) for n in sup.node_attach] if sup is not None and hasattr(sup, "node_attach") else []
+    # A platform block's distributed foundation stiffness has kinks at its
+    # stations (m from the flexible base): element boundaries there too.
+    soil = []
+    if sup is not None and len(getattr(sup, "distr_k_z", [])) > 0:
+        length = bmi.radius + getattr(sup, "draft", 0.0) - bmi.hub_rad
+        soil = [float(z) / length for z in sup.distr_k_z if 0.0 < z / length < 1.0]
+    cuts = sorted(set(st + attach + soil + [0.0, 1.0]))
     # A property step written as two stations closer than STEP (the
     # IEA-15 monopile deck's pairs 6e-6 apart) is one element boundary at
     # the pair's midpoint: pyBmodes takes an element's properties at its

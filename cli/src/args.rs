@@ -117,7 +117,7 @@ pub enum Command {
     /// Solve over a grid of up to three varied parameters or the rotor
     /// speed (a Campbell diagram), with mode tracking.
     #[command(
-        after_help = "Examples:\n  auxblade sweep --aux examples/constraints/delta3_hinge.aux --vary d3=lin:0:80:81 --out d3.csv --plot d3.svg\n  auxblade sweep --aux examples/constraints/delta3_hinge.aux --vary rotor_speed_rpm=lin:0:400:41 --plot campbell.svg"
+        after_help = "Examples:\n  auxblade sweep --aux examples/constraints/delta3_hinge.aux --vary d3=lin:0:80:81 --out d3.csv --plot d3.svg\n  auxblade sweep --aux examples/constraints/delta3_hinge.aux --vary rotor_speed_rpm=lin:0:400:41 --plot campbell.svg\n  auxblade modes --blade turbine.yaml --component tower --count 4 --format json > tower.json\n  auxblade sweep --blade turbine.yaml --vary rotor_speed_rpm=lin:0:7.55:16 --plot campbell.svg --levels tower.json"
     )]
     Sweep {
         #[command(flatten)]
@@ -136,6 +136,11 @@ pub enum Command {
         /// Also draw frequency (and damping) against the first varied name.
         #[arg(long)]
         plot: Option<PathBuf>,
+        /// Draw the modes of FILE, the JSON of `auxblade modes --format json`
+        /// (a tower's, say), as horizontal lines on the --plot: the tower on a
+        /// blade's Campbell diagram.
+        #[arg(long, value_name = "FILE", requires = "plot")]
+        levels: Option<PathBuf>,
         /// Skip mode tracking (eigenvalues only; the track column stays empty).
         #[arg(long)]
         no_track: bool,

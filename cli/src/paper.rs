@@ -448,6 +448,7 @@ fn sweep_vs_fe(
             points: fe_xs.iter().zip(&at_fe).flat_map(|(&x, (r, _))| r.iter().map(move |&f| (x, f))).collect(),
         }],
         families: vec![],
+        ..SweepPlot::default()
     };
     plot_both(stem, out, |path| plot::sweep_plot_titled(path, &p, Some(title), &Inputs::none()))?;
     Ok(Compared { err })
@@ -753,15 +754,8 @@ fn campbell(out: &Path, g: &Grids) -> Result<Campbell, CliError> {
         csv.push('\n');
     }
     write(out, "campbell.csv", &csv)?;
-    let p = SweepPlot {
-        x_label: "rotor speed (rpm)".into(),
-        log_x: false,
-        campbell_rpm: true,
-        unit_hz: true,
-        tracks,
-        overlay: vec![],
-        families: vec![],
-    };
+    let p =
+        SweepPlot { x_label: "rotor speed (rpm)".into(), log_x: false, campbell_rpm: true, unit_hz: true, tracks, ..SweepPlot::default() };
     let k = p.tracks.len();
     plot_both("campbell", out, |path| {
         plot::sweep_plot_titled(path, &p, Some("Campbell diagram, delta3 = 30 deg hinge (tracks by eigenvector MAC)"), &Inputs::none())

@@ -388,11 +388,28 @@ pub struct SweepPlot {
     pub tracks: Vec<PlotTrack>,
     /// Reference points (e.g. FE), drawn as markers.
     pub overlay: Vec<OverlaySeries>,
+    /// Frequencies that do not move along x (the modes of a tower on a
+    /// blade's Campbell diagram), drawn as horizontal lines with labels.
+    pub levels: Vec<Level>,
+    /// The legend entry of the levels (their source).
+    pub levels_label: String,
     /// Curve families (e.g. `k_zeta = 1e4`, one per value of a second
     /// varied parameter): track `style` `i` is drawn with dash pattern `i`
     /// and the legend names each. Empty: one family, solid lines.
     pub families: Vec<String>,
 }
+
+/// A frequency drawn across the whole x range.
+#[derive(Debug, Clone, Default)]
+pub struct Level {
+    /// Its label on the plot (`tower fore-aft 1`).
+    pub label: String,
+    /// In the plot's frequency unit.
+    pub value: f64,
+}
+
+/// The colour of [`SweepPlot::levels`].
+const LEVEL_COLOUR: RGBColor = RGBColor(90, 60, 30);
 
 /// One mode followed across the sweep.
 #[derive(Debug, Clone, Default)]
@@ -770,6 +787,15 @@ where
             let col = overlay_colour(i);
             draw_markers(&mut chart, &pts, i, col)?;
         }
+        let label_style = ("sans-serif", LABEL_FONT).into_font().color(&LEVEL_COLOUR);
+        for l in p.levels.iter().filter(|l| l.value.is_finite() && yr.contains(&l.value)) {
+            chart.draw_series(DashedLineSeries::new([(xr.start, l.value), (xr.end, l.value)], 12, 4, LEVEL_COLOUR.stroke_width(1)))?;
+            if !l.label.is_empty() {
+                let (px, py) = chart.backend_coord(&(xr.start, l.value));
+                let base = area.get_base_pixel();
+                area.draw_text(&l.label, &label_style.pos(Pos::new(HPos::Left, VPos::Bottom)), (px - base.0 + 4, py - base.1 - 2))?;
+            }
+        }
     }
     Ok(())
 }
@@ -807,6 +833,7 @@ impl SweepPaint<'_> {
         let mut vals: Vec<f64> = p.tracks.iter().flat_map(|t| track_points(p, t, panel)).map(|q| q.1).collect();
         if panel == Panel::Frequency {
             vals.extend(p.overlay.iter().flat_map(|o| overlay_points(p, o)).map(|q| q.1));
+            vals.extend(p.levels.iter().map(|l| l.value).filter(|v| v.is_finite()));
             let hi = vals.iter().copied().fold(0.0f64, f64::max);
             let lo = vals.iter().copied().fold(0.0f64, f64::min);
             let hi = if hi > lo { hi } else { lo + 1.0 };
@@ -841,6 +868,9 @@ impl SweepPaint<'_> {
             e.extend(p.families.iter().enumerate().map(|(i, f)| (f.clone(), LegendMark::Pattern(FAMILY_DASHES[i % FAMILY_DASHES.len()]))));
         }
         e.extend(p.overlay.iter().enumerate().map(|(i, o)| (o.label.clone(), LegendMark::Marker(i))));
+        if !p.levels.is_empty() {
+            e.push((p.levels_label.clone(), LegendMark::Dashed(LEVEL_COLOUR)));
+        }
         if p.campbell_rpm {
             e.push(("per-rev 1P..6P".into(), LegendMark::Dashed(PER_REV_GREY)));
         }

@@ -50,6 +50,7 @@ pub fn draw(
     grid: &Grid,
     points: &[PointResult],
     set: &ConstraintSet,
+    levels: Option<&(Vec<crate::plot::Level>, String)>,
     inputs: &crate::output::Inputs,
 ) -> Result<Option<String>, Box<dyn std::error::Error>> {
     let ax = &grid.axes[0];
@@ -109,8 +110,70 @@ pub fn draw(
         unit_hz: true,
         tracks: tracks.into_values().collect(),
         overlay: Vec::new(),
+        levels: levels.map(|l| l.0.clone()).unwrap_or_default(),
+        levels_label: levels.map(|l| l.1.clone()).unwrap_or_default(),
         families: family_labels,
     };
     crate::plot::sweep_plot_titled(path, &p, Some(&title), inputs)?;
     Ok(note)
+}
+
+/// The levels of `sweep --levels FILE`: each mode of FILE, the JSON of
+/// `auxblade modes --format json`, as a horizontal line (Hz) labelled with
+/// its component, family and number within the family (`tower fore-aft
+/// 1`); modes within 2 % of each other (a round tower's pairs) share one
+/// label; the legend names the file. A file that is not such a JSON is a
+/// located error.
+pub fn read_levels(path: &std::path::Path) -> Result<(Vec<crate::plot::Level>, String), crate::error::CliError> {
+    let bad = |why: String| crate::load::user(format!("error: --levels {}: {why}", path.display()));
+    let text = std::fs::read_to_string(path).map_err(|e| bad(e.to_string()))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| bad(format!("line {}, column {}: {e}: expected the JSON of `auxblade modes --format json`", e.line(), e.column())))?;
+    let modes = v
+        .get("modes")
+        .and_then(|m| m.as_array())
+        .ok_or_else(|| bad("no `modes` list: expected the JSON of `auxblade modes --format json`".into()))?;
+    let tower = v.get("coordinates").is_some_and(|c| c.get("fore_aft").is_some());
+    let component = if tower { "tower" } else { "blade" };
+    let mut counts: BTreeMap<String, usize> = BTreeMap::new();
+    let mut out = Vec::new();
+    for (i, m) in modes.iter().enumerate() {
+        let hz = m.get("frequency_hz").and_then(|f| f.as_f64()).ok_or_else(|| bad(format!("mode {}: no `frequency_hz` number", i + 1)))?;
+        if m.get("kind").and_then(|k| k.as_str()).is_some_and(|k| k != "blade") || hz <= 0.0 {
+            continue;
+        }
+        let family = m.get("dominant").and_then(|d| d.as_str()).unwrap_or("mode").to_string();
+        let k = counts.entry(family.clone()).or_insert(0);
+        *k += 1;
+        out.push((format!("{family} {k}"), hz));
+    }
+    let mut grouped: Vec<(Vec<String>, Vec<f64>)> = Vec::new();
+    for (name, hz) in out {
+        match grouped.last_mut() {
+            Some((names, values)) if (hz - values[0]).abs() <= 2e-2 * values[0] => {
+                names.push(name);
+                values.push(hz);
+            }
+            _ => grouped.push((vec![name], vec![hz])),
+        }
+    }
+    let out: Vec<crate::plot::Level> = grouped
+        .into_iter()
+        .flat_map(|(names, values)| {
+            let shown: Vec<String> = values.iter().map(|v| format!("{v:.3}")).collect();
+            let label = format!("{component} {} ({} Hz)", names.join(", "), shown.join(", "));
+            values
+                .into_iter()
+                .enumerate()
+                .map(move |(i, value)| crate::plot::Level { label: if i == 0 { label.clone() } else { String::new() }, value })
+        })
+        .collect();
+    if out.is_empty() {
+        return Err(bad("no mode with a positive frequency".into()));
+    }
+    let file = |s: &str| std::path::Path::new(s).file_name().map_or(s.to_string(), |f| f.to_string_lossy().into_owned());
+    let source = v.get("blade").and_then(|b| b.as_str()).map(file).unwrap_or_else(|| file(&path.to_string_lossy()));
+    let label = format!("{component} modes");
+    let _ = source;
+    Ok((out, label))
 }

@@ -34,9 +34,17 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Elastodyn { problem, format, coordinates, tol, check, patch } => {
             elastodyn::run(&problem, format, (coordinates, tol), check.as_deref(), patch.as_deref())
         }
-        Command::Sweep { problem, vary, format, out, plot, no_track, threads, count, shard } => {
-            sweep::run(&problem, &vary, format, out.as_deref(), plot.as_deref(), !no_track, threads.unwrap_or(0), count, shard)
-        }
+        Command::Sweep { problem, vary, format, out, plot, levels, no_track, threads, count, shard } => sweep::run(
+            &problem,
+            &vary,
+            format,
+            out.as_deref(),
+            (plot.as_deref(), levels.as_deref()),
+            !no_track,
+            threads.unwrap_or(0),
+            count,
+            shard,
+        ),
         Command::Merge { files, out } => merge::run(&files, out.as_deref()),
         Command::Paper { out } => crate::paper::paper(&out),
         Command::Init { dir } => init::run(&dir),

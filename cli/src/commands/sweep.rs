@@ -16,7 +16,7 @@ pub fn run(
     vary: &[String],
     format: Format,
     out: Option<&Path>,
-    plot: Option<&Path>,
+    (plot, levels): (Option<&Path>, Option<&Path>),
     track: bool,
     threads: usize,
     count: Option<usize>,
@@ -26,6 +26,7 @@ pub fn run(
     if let Some(path) = plot {
         crate::plot::check_path(path)?;
     }
+    let levels = levels.map(crate::sweep_plot::read_levels).transpose()?;
     let name_of = |s: &String| s.split_once('=').map_or(s.as_str(), |(n, _)| n).trim().to_string();
     let sets: Vec<(String, String)> = a.set.iter().map(|s| (name_of(s), s.clone())).collect();
     let varied: Vec<(String, String)> = vary.iter().map(|v| (name_of(v), v.clone())).collect();
@@ -64,8 +65,8 @@ pub fn run(
     }
     let written = written?;
     if let Some(path) = plot {
-        let note =
-            crate::sweep_plot::draw(path, &sweep.grid, &written.kept, &p.set, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
+        let note = crate::sweep_plot::draw(path, &sweep.grid, &written.kept, &p.set, levels.as_ref(), &inputs)
+            .map_err(|e| crate::plot::plot_error(path, e))?;
         if let Some(note) = note {
             eprintln!("{note}");
         }

@@ -1585,3 +1585,47 @@ fn shapes_at_a_joint_name_the_side_of_each_row() {
     let (_, out, _) = run(&["shapes", "--aux", "examples/constraints/cantilever.aux", "--mode", "1", "--points", "3"]);
     assert!(out.starts_with("x_m,v_re_m,"), "{out}");
 }
+
+#[test]
+fn sweep_levels_draw_a_towers_modes_on_a_campbell_diagram() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-levels-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (code, json, err) = run(&["modes", "--blade", "tests/data/towers/01_nrel5mw_land_tower.bmi", "--count", "3", "--format", "json"]);
+    assert_eq!(code, 0, "{err}");
+    let levels = dir.join("tower.json");
+    std::fs::write(&levels, json).unwrap();
+    let svg = dir.join("campbell.svg");
+    let (code, _, err) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--vary",
+        "rotor_speed_rpm=lin:0:400:3",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--levels",
+        levels.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&svg).unwrap();
+    // The round tower's first pair shares one label; its legend entry.
+    assert!(text.contains("tower side-side 1, fore-aft 1 (") || text.contains("tower fore-aft 1, side-side 1 ("), "{text}");
+    assert!(text.contains("tower modes"), "no legend entry");
+    // Not such a JSON: refused before anything is solved, exit 1.
+    let bad = dir.join("bad.json");
+    std::fs::write(&bad, "{\"points\": []}").unwrap();
+    let (code, _, err) = run(&[
+        "sweep",
+        "--aux",
+        "examples/constraints/delta3_hinge.aux",
+        "--vary",
+        "rotor_speed_rpm=lin:0:400:3",
+        "--plot",
+        svg.to_str().unwrap(),
+        "--levels",
+        bad.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--levels") && err.contains("no `modes` list"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

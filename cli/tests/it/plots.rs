@@ -38,6 +38,7 @@ fn sweep(x_label: &str, xs: &[f64], zeta: f64) -> SweepPlot {
             points: xs.iter().step_by(3).map(|&x| (x, 10.0 + (1.0 + x.abs()).ln())).collect(),
         }],
         families: vec![],
+        ..SweepPlot::default()
     }
 }
 

@@ -1595,17 +1595,21 @@ fn sweep_levels_draw_a_towers_modes_on_a_campbell_diagram() {
     let levels = dir.join("tower.json");
     std::fs::write(&levels, json).unwrap();
     let svg = dir.join("campbell.svg");
-    let (code, _, err) = run(&[
-        "sweep",
-        "--aux",
-        "examples/constraints/delta3_hinge.aux",
-        "--vary",
-        "rotor_speed_rpm=lin:0:400:3",
-        "--plot",
-        svg.to_str().unwrap(),
-        "--levels",
-        levels.to_str().unwrap(),
-    ]);
+    let campbell = |levels: &std::path::Path| {
+        let (svg, levels) = (svg.to_str().unwrap(), levels.to_str().unwrap());
+        run(&[
+            "sweep",
+            "--aux",
+            "examples/constraints/delta3_hinge.aux",
+            "--vary",
+            "rotor_speed_rpm=lin:0:400:3",
+            "--plot",
+            svg,
+            "--levels",
+            levels,
+        ])
+    };
+    let (code, _, err) = campbell(&levels);
     assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(&svg).unwrap();
     // The round tower's first pair shares one label; its legend entry.
@@ -1614,17 +1618,7 @@ fn sweep_levels_draw_a_towers_modes_on_a_campbell_diagram() {
     // Not such a JSON: refused before anything is solved, exit 1.
     let bad = dir.join("bad.json");
     std::fs::write(&bad, "{\"points\": []}").unwrap();
-    let (code, _, err) = run(&[
-        "sweep",
-        "--aux",
-        "examples/constraints/delta3_hinge.aux",
-        "--vary",
-        "rotor_speed_rpm=lin:0:400:3",
-        "--plot",
-        svg.to_str().unwrap(),
-        "--levels",
-        bad.to_str().unwrap(),
-    ]);
+    let (code, _, err) = campbell(&bad);
     assert_eq!(code, 1);
     assert!(err.contains("--levels") && err.contains("no `modes` list"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);

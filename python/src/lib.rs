@@ -26,6 +26,7 @@
 
 mod arrays;
 mod error;
+mod io;
 mod model;
 mod modes;
 mod response;

@@ -306,16 +306,33 @@ impl Model {
     /// (`name`, `mode`, `family`, `share`, `frequency_hz`, `coefficients`
     /// c2..c6, `rms`, `condition`, `implied_hz`), and `warnings`.
     /// `coordinates` (per series, or `"auto"` to `tol`) as `shapes` takes them.
-    #[pyo3(signature = (coordinates=None, tol=None, **params))]
+    /// `check=FILE.dat`: also `check`, per shape of that ElastoDyn file its
+    /// `rms` against the computed mode, `fit_rms`, `implied_hz`,
+    /// `frequency_hz`, `sum` and `coefficients`. `patch=FILE.dat`: that
+    /// file's coefficient lines rewritten with the fitted ones, every other
+    /// byte kept, the file replaced whole (`patched` names it). Both files
+    /// are read and checked before anything is solved.
+    #[pyo3(signature = (coordinates=None, tol=None, check=None, patch=None, **params))]
+    #[allow(clippy::too_many_arguments)]
     fn elastodyn<'py>(
         &self,
         py: Python<'py>,
         coordinates: Option<&Bound<'py, PyAny>>,
         tol: Option<f64>,
+        check: Option<std::path::PathBuf>,
+        patch: Option<std::path::PathBuf>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
         let study = band.basis(py, (*self.with(py, params)?).clone())?;
+        let names: Vec<&'static str> = auxblade::front::elastodyn::shapes_of(study.blade.kind).iter().map(|s| s.0).collect();
+        let deck = |path: &std::path::Path| -> Result<(String, Vec<auxblade::elastodyn::DeckShape>), Error> {
+            let text = std::fs::read_to_string(path).map_err(|e| Error::Read { path: path.to_path_buf(), message: e.to_string() })?;
+            let shapes = auxblade::elastodyn::deck::read(&text, &names).map_err(|error| Error::Deck { path: path.to_path_buf(), error })?;
+            Ok((text, shapes))
+        };
+        let checked = check.as_deref().map(deck).transpose().map_err(|e| py_error(py, e))?;
+        let to_patch = patch.as_deref().map(deck).transpose().map_err(|e| py_error(py, e))?;
         let request = auxblade::front::ElastoDynRequest { auto: band.auto, tol: band.tol };
         let report = py.detach(|| request.run(study)).map_err(|e| py_error(py, e))?;
         let shapes = pyo3::types::PyList::empty(py);
@@ -334,6 +351,27 @@ impl Model {
         }
         let out = PyDict::new(py);
         out.set_item("shapes", shapes)?;
+        if let Some((_, deck)) = &checked {
+            let list = pyo3::types::PyList::empty(py);
+            for c in report.check(deck) {
+                let d = PyDict::new(py);
+                d.set_item("name", c.name)?;
+                d.set_item("rms", c.rms)?;
+                d.set_item("fit_rms", c.fit_rms)?;
+                d.set_item("implied_hz", c.implied_hz)?;
+                d.set_item("frequency_hz", c.frequency_hz)?;
+                d.set_item("sum", c.sum)?;
+                d.set_item("coefficients", c.coefficients.to_vec())?;
+                list.append(d)?;
+            }
+            out.set_item("check", list)?;
+        }
+        if let (Some(path), Some((text, _))) = (&patch, &to_patch) {
+            let patched = report.patched(text).map_err(|error| py_error(py, Error::Deck { path: path.clone(), error }))?;
+            crate::io::replace(path, patched.as_bytes())
+                .map_err(|e| pyo3::exceptions::PyOSError::new_err(format!("{}: not patched: {e}", path.display())))?;
+            out.set_item("patched", path.display().to_string())?;
+        }
         out.set_item("warnings", shown(&report.notices))?;
         Ok(out)
     }

@@ -202,6 +202,24 @@ impl ElastoDynReport {
     /// Each of a file's shapes (read by [`crate::elastodyn::deck::read`])
     /// against the mode this report fitted for it: the RMS of the file's
     /// polynomial less the mode, and the frequency the polynomial implies.
+    /// The shape names of this beam's ElastoDyn file (a blade's or a
+    /// tower's).
+    pub fn names(&self) -> Vec<&'static str> {
+        shapes_of(self.study.blade.kind).iter().map(|s| s.0).collect()
+    }
+
+    /// The shapes of an ElastoDyn file's text (this beam's names), read.
+    pub fn read_deck(&self, text: &str) -> Result<Vec<elastodyn::DeckShape>, elastodyn::DeckError> {
+        elastodyn::deck::read(text, &self.names())
+    }
+
+    /// `text` with its coefficient lines replaced by the fitted ones, every
+    /// other byte kept ([`elastodyn::deck::patch`]).
+    pub fn patched(&self, text: &str) -> Result<String, elastodyn::DeckError> {
+        let shapes: Vec<(&'static str, [f64; 5])> = self.shapes.iter().map(|s| (s.name, s.fit.coefficients)).collect();
+        elastodyn::deck::patch(text, &shapes)
+    }
+
     pub fn check(&self, deck: &[elastodyn::DeckShape]) -> Vec<DeckCheck> {
         deck.iter()
             .filter_map(|d| {

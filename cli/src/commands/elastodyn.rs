@@ -55,15 +55,14 @@ pub fn run(
     crate::load::print_notices(&report.notices);
     let checks = checked.as_deref().map(|d| report.check(d));
     if let (Some(path), Some(text)) = (patch, patch_text) {
-        let shapes: Vec<(&'static str, [f64; 5])> = report.shapes.iter().map(|s| (s.name, s.fit.coefficients)).collect();
-        let patched = deck::patch(&text, &shapes).map_err(|error| render(Error::Deck { path: path.to_path_buf(), error }))?;
+        let patched = report.patched(&text).map_err(|error| render(Error::Deck { path: path.to_path_buf(), error }))?;
         // The file named to be patched may be one this run read (its
         // coefficient lines are not read by the blade reader); the other
         // inputs are never written.
         let real = std::fs::canonicalize(path).ok();
         let others: Vec<_> = loaded.inputs.iter().filter(|p| std::fs::canonicalize(p).ok() != real).collect();
         crate::output::write_output(Some(path), patched.as_bytes(), &Inputs::of(&others))?;
-        eprintln!("note: patched {}: the {} coefficient lines of {}", path.display(), 5 * shapes.len(), names.join(", "));
+        eprintln!("note: patched {}: the {} coefficient lines of {}", path.display(), 5 * report.shapes.len(), names.join(", "));
     }
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
     crate::formats::elastodyn(&report, &blade, format, checks.as_deref().zip(check))

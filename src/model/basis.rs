@@ -24,8 +24,10 @@
 //! `x/L`, then the fixed–free rod modes `sin((2l−1)πx/2L)`, l = 1..lag−1
 //! ([`Basis::with_axial`]). Every sine has u′(L) = 0; `x/L` lets the series
 //! carry the tip strain that a tip body's inertia or a tip curvature
-//! (u′ = d κ_c) needs. It is not a [`Field`]: no condition names u (the
-//! root holds it), and it enters only the blade's own energies.
+//! (u′ = d κ_c) needs. Where EA steps, x is replaced by the compliance
+//! coordinate s = ∫ EA*/EA ([`Basis::with_axial_flexibility`],
+//! [`crate::model::axial_flex`]). It is [`Field::U`] of the conditions
+//! (`u`, `u'`: a platform's heave, a locked axial root).
 //!
 //! # Tip functions
 //!
@@ -404,6 +406,9 @@ pub struct Basis {
     axial: Vec<f64>,
     /// The axial series' length (constant included).
     n_u: usize,
+    /// The axial functions in the compliance coordinate, where EA varies
+    /// ([`Basis::with_axial_flexibility`]); shared, as it is built once.
+    axial_flex: Option<std::sync::Arc<crate::model::axial_flex::AxialFlex>>,
 }
 
 impl Basis {
@@ -441,6 +446,7 @@ impl Basis {
             n_phi: coords.torsion,
             axial: Vec::new(),
             n_u: 0,
+            axial_flex: None,
         }
     }
 
@@ -451,7 +457,18 @@ impl Basis {
     pub fn with_axial(&self, count: usize) -> Basis {
         let axial: Vec<f64> = (1..count).map(|l| (2 * l - 1) as f64 * PI / (2.0 * self.length)).collect();
         let n_u = if count == 0 { 0 } else { count + usize::from(self.coords.root_translation) };
-        Basis { axial, n_u, ..self.clone() }
+        Basis { axial, n_u, axial_flex: None, ..self.clone() }
+    }
+
+    /// The same basis with its axial series (after [`Self::with_axial`]) in
+    /// the compliance coordinate s = ∫ EA*/EA of EA given at `stations` as
+    /// (x, EA) and linear between them ([`crate::model::axial_flex`]):
+    /// `x/L` becomes s/L and each sine sin κ s. A constant EA leaves the
+    /// basis as it is.
+    pub fn with_axial_flexibility(&self, stations: &[(f64, f64)]) -> Basis {
+        let (x, ea): (Vec<f64>, Vec<f64>) = stations.iter().copied().unzip();
+        let flex = crate::model::axial_flex::AxialFlex::new(self.length, x, ea, self.axial.clone()).map(std::sync::Arc::new);
+        Basis { axial_flex: flex, ..self.clone() }
     }
 
     /// Range of q occupied by the axial series (empty without it).
@@ -471,6 +488,10 @@ impl Basis {
             out[0] = if k == 0 { 1.0 } else { 0.0 };
             i = 1;
         }
+        if let Some(f) = &self.axial_flex {
+            f.eval(k, x, &mut out[i..i + f.len()]);
+            return;
+        }
         out[i] = match k {
             0 => x / self.length,
             1 => 1.0 / self.length,
@@ -485,6 +506,12 @@ impl Basis {
     /// u and u′ of every axial function at `x` into `out[0..2][..n_u]`.
     pub fn eval_axial(&self, x: f64, out: &mut [[f64; Self::MAX_SERIES_LEN]; 2]) {
         if self.n_u == 0 {
+            return;
+        }
+        if self.axial_flex.is_some() {
+            for (k, o) in out.iter_mut().enumerate() {
+                self.axial_derivative(k, x, &mut o[..self.n_u]);
+            }
             return;
         }
         let mut i = 0;

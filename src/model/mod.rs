@@ -6,10 +6,12 @@
 //! (Gauss–Legendre per smoothness interval),
 //! [`basis`] (the shape functions), [`structural`] (A, B, C0, C2 by
 //! quadrature), [`axial`] (the axial field of a blade that stretches),
+//! [`axial_flex`] (its series in the compliance coordinate where EA varies),
 //! [`damping`] (structural damping as ElastoDyn applies it), [`recovery`] (resultants from q, Eqs. 11–14) and
 //! [`DofMap`] (which coordinates belong to which field).
 
 pub mod axial;
+pub mod axial_flex;
 pub mod basis;
 pub mod blade;
 pub mod damping;

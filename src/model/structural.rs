@@ -153,8 +153,21 @@ impl StructuralModel {
             basis = basis.with_tip_functions(tip_shapes(blade));
         }
         if blade.has_axial_field() {
-            // A blade that stretches: the axial series, as many as lag's.
+            // A blade that stretches: the axial series, as many as lag's,
+            // in the compliance coordinate where EA varies (axial_flex).
             basis = basis.with_axial(blade.coordinates.lag);
+            if let crate::model::blade::Sections::Tabulated(st) = &blade.sections {
+                // Over [0, L], EA held past the end stations as props_at holds it.
+                let mut stations: Vec<(f64, f64)> = st.iter().map(|s| (s.x, s.props.axial_stiffness)).collect();
+                if stations[0].0 > 0.0 {
+                    stations.insert(0, (0.0, stations[0].1));
+                }
+                if let Some(&(x, ea)) = stations.last().filter(|s| s.0 < blade.length) {
+                    let _ = x;
+                    stations.push((blade.length, ea));
+                }
+                basis = basis.with_axial_flexibility(&stations);
+            }
         }
         let n = basis.n();
         let order = quadrature_order(&blade.coordinates);

@@ -366,15 +366,19 @@ fn elastodyn_tower_errors_are_located() {
 
 #[test]
 fn the_iea15_monopile_matches_converged_pybmodes() {
-    // The deck's placeholder EA (1e6·EI) couples the axial field with
-    // fore-aft bending through the top body's 4.35 m lever (BModes'
-    // reading of cm_axial): its third fore-aft mode converges slowly,
-    // 8e-4 at 30 per series, 2.5e-4 at 90; the others are within 1e-4.
+    // The pile's real EA steps up by 1e7 to the tower's placeholder (1e6
+    // EI) and along the wall; the axial field couples with fore-aft
+    // bending through the top body's 4.35 m lever (BModes' reading of
+    // cm_axial). In the compliance coordinate (model::axial_flex) the
+    // third fore-aft mode is 1.4e-5 off at 60 per series (the smooth sines
+    // gave 8e-4 at 30, 2.5e-4 at 90); the last, 5.35 Hz, is 1.2e-4 off:
+    // the wall's steps in EI, which the smooth bending series converges
+    // to slowly.
     let input = read("tests/data/towers/05_iea15_monopile_tower.bmi", true);
     assert!(input.notes.iter().any(|n| n.to_string().contains("a step in the properties")), "{:?}", input.notes);
-    let got = modes(&input, 90, 8);
+    let got = modes(&input, 60, 8);
     for (i, ((g, _), w)) in got.iter().zip(PYB_IEA15_MONOPILE).enumerate() {
-        let tol = if i == 5 { 3e-4 } else { 1e-4 };
+        let tol = if i == 7 { 2e-4 } else { 5e-5 };
         assert!((g - w).abs() < tol * w, "mode {}: {g} against {w}", i + 1);
     }
     // A platform under a clamped base (hub_conn 1) would do nothing: it is

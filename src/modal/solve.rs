@@ -290,6 +290,14 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         if m.kind == Kind::Blade && s_abs(m) > 0.0 && s_abs(m) <= res {
             *m = describe(sys, dofs, c64::new(0.0, 0.0), std::mem::take(&mut m.q), std::mem::take(&mut m.lambda));
         }
+        // A real part is not resolved below 1e-9 of the largest root it was
+        // solved beside (1e-3 of the resolution): an undamped mode of a
+        // damped tower reads Re s = +7.8e-6 at 2630 rad/s, beside roots of
+        // 1.7e4 rad/s, and is not a flutter. Only a real part above that
+        // (and above 1e-9 |s|) is an instability.
+        if m.stable || m.eigenvalue[0] <= 1e-3 * res {
+            m.stable = true;
+        }
     }
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
     for m in &modes {

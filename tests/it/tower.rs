@@ -505,3 +505,17 @@ fn a_monopile_on_soil_springs_matches_converged_pybmodes() {
         assert!(e.line > 80, "{to}: located on its line, {e}");
     }
 }
+
+#[test]
+fn a_damped_towers_undamped_high_modes_are_not_called_unstable() {
+    // The IEA-15 monopile ElastoDyn tower: TwrFADmp/TwrSSDmp damp its first
+    // two modes per direction; the rest are undamped, their Re s rounding
+    // (+7.8e-6 at 2630 rad/s beside roots of 1.7e4 rad/s) — not a flutter.
+    let input = ed_tower(Path::new("tests/data/iea15_windio/IEA-15-240-RWT-Monopile_ElastoDyn.dat")).unwrap();
+    let set = auxblade::ConstraintSet::from_text("root.aux", input.root_conditions.as_deref().unwrap()).unwrap();
+    let sol = solve(&model(&input.blade), &set, &[]);
+    assert!(sol.modes.iter().all(|m| m.stable), "{:?}", sol.modes.iter().filter(|m| !m.stable).map(|m| m.eigenvalue).collect::<Vec<_>>());
+    assert!(!sol.warnings.iter().any(|w| matches!(w, auxblade::modal::SolveWarning::Unstable { .. })), "{:?}", sol.warnings);
+    // Its damped modes keep their ratio.
+    assert!((sol.modes[0].damping_ratio - 0.01).abs() < 1e-6, "{}", sol.modes[0].damping_ratio);
+}

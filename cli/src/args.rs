@@ -410,10 +410,12 @@ pub struct ProblemArgs {
     /// (e.g. `precone`, `FlStTunr`), with a warning. Repeatable.
     #[arg(long, value_name = "FIELD")]
     pub ignore: Vec<String>,
-    /// Read and model a BModes tip mass as BModes itself does (its
-    /// `cm_axial` as the transverse offset, `cm_loc` ignored, and in the
-    /// mass matrix only), to reproduce an old deck's numbers; by default
-    /// the fields are read as labelled and the body modelled in full.
+    /// Read and model a BModes file as BModes itself does, to reproduce an
+    /// old deck's numbers: its tip mass with `cm_axial` as the transverse
+    /// offset, `cm_loc` ignored, in the mass matrix only, and a blade with
+    /// a tension centre off its shear centre as BModes' linear beam (no
+    /// T·e_A coupling); by default the fields are read as labelled and
+    /// modelled in full.
     #[arg(long)]
     pub bmodes_compat: bool,
     /// The component to read from a file that holds several: a WindIO

@@ -123,10 +123,13 @@ class Model(_auxblade.Model):
     coordinates:
         Coordinates per series (overrides the blade file's).
     bmodes_compat:
-        Read a BModes tip-mass block as BModes itself reads it (its
-        ``cm_axial`` as the transverse offset, ``cm_loc`` ignored), as
-        ``--bmodes-compat`` does; by default the fields are read as
-        labelled. A warning says which reading was used.
+        Read and model a BModes file as BModes itself does, as
+        ``--bmodes-compat`` does: its tip-mass block with ``cm_axial`` as
+        the transverse offset, ``cm_loc`` ignored, in the mass matrix only,
+        and a blade whose tension centre is off its shear centre as BModes'
+        linear beam (no T·e_A coupling); by default the fields are read as
+        labelled and modelled in full. A warning says which reading was
+        used.
     component:
         ``"blade"`` (the default) or ``"tower"``: the component to read
         from a file that holds several (a WindIO yaml, an ElastoDyn main

@@ -343,6 +343,13 @@ pub struct Blade {
     /// applies it ([`StructuralDamping`]; none by default).
     #[serde(default)]
     pub structural_damping: StructuralDamping,
+    /// BModes' linear beam: without the Hodges–Dowell T·e_A coupling of a
+    /// tension centre off the shear centre (C2's `−∫ T̂ ẽ_t φ (c w″ − s v″)`
+    /// and a point mass's share of it, [`crate::model::structural`]), which
+    /// BModes' model leaves out. Set by the BModes reader's compat reading
+    /// ([`crate::model::io::ReadOptions::bmodes_compat`]); off by default.
+    #[serde(default)]
+    pub bmodes_linear: bool,
 }
 
 /// Structural damping as ElastoDyn applies it: ratios of critical damping
@@ -385,6 +392,7 @@ impl Blade {
             precone: 0.0,
             structural_damping: StructuralDamping::default(),
             kind: crate::model::ComponentKind::Blade,
+            bmodes_linear: false,
         }
     }
 

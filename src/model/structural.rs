@@ -504,7 +504,7 @@ impl StructuralModel {
     pub fn pull_stiffness(&self, f: Field, x_m: f64, radius: f64) -> Vec<f64> {
         let n = self.n();
         let mut k = self.slope_gram(f, x_m);
-        let coupled = f != Field::Phi && self.blade.has_tension_centre_offset();
+        let coupled = f != Field::Phi && self.blade.has_tension_centre_offset() && !self.blade.bmodes_linear;
         if coupled {
             let (mut a, mut b) = (vec![0.0; n], vec![0.0; n]);
             self.gauss_to(x_m, true, |x, w| {
@@ -644,7 +644,7 @@ impl Density {
         let cos2i = (2.0 * p.inertial_twist).cos();
         let meg = p.mass * p.cg_offset;
         let t_hat = tension.at(x);
-        let tet = t_hat * (p.tension_centre_offset - p.shear_centre_offset);
+        let tet = if blade.bmodes_linear { 0.0 } else { t_hat * (p.tension_centre_offset - p.shear_centre_offset) };
         Density {
             mass: p.mass,
             ip: p.chordwise_inertia + p.flapwise_inertia,

@@ -143,6 +143,18 @@ fn test01_matches_converged_pybmodes_at_rest_and_at_60_rpm() {
         let d = rel(hz[i], PYBMODES_A[i]);
         assert!(if lag { d < 3e-4 } else { d < 2.5e-3 }, "mode {} at 60 rpm: {} vs {} ({d:.1e})", i + 1, hz[i], PYBMODES_A[i]);
     }
+    // Read as BModes reads it (`--bmodes-compat`: its linear beam, no
+    // T·e_A), every bending mode at 60 rpm is as close as at rest: within
+    // 1.4e-4 at 120 per series (converging from above), the flap modes
+    // that moved by 1.9e-3 now 4.8e-5.
+    let input = read_bmodes_way(BMI);
+    assert!(input.blade.bmodes_linear && input.notes.contains(&ReadNote::BModesLinear));
+    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 10);
+    eprintln!("Test01 at 60 rpm, BModes' beam, 120 per series: {got:?}");
+    for i in (0..10).filter(|i| ![5, 8].contains(i)) {
+        let d = rel(got[i].0, PYBMODES_A[i]);
+        assert!(d < 2e-4, "mode {} at 60 rpm, BModes' beam: {} vs {} ({d:.1e})", i + 1, got[i].0, PYBMODES_A[i]);
+    }
 }
 
 /// pyBmodes 1.19.1 on CertTest Test02–Test04 (the same venv, 2026-12-24,
@@ -181,14 +193,15 @@ fn test02_blade_with_tip_mass_matches_converged_pybmodes() {
         let d = rel(*hz, PYB_TEST02_AT_REST[i]);
         assert!(if *torsion { d < 3e-3 } else { d < 1e-4 }, "mode {} at rest: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02_AT_REST[i]);
     }
-    // At 60 rpm the lag modes stay within 7e-4; the flap modes move by up
-    // to −3.1e-3 through the T·e_A coupling BModes leaves out (Test01).
+    // At 60 rpm, read as BModes reads it (its linear beam, no T·e_A
+    // coupling), every bending mode within 1e-4 (7.7e-5 seen at 120 per
+    // series); the torsion mode by the interpolation of I, as at rest.
+    assert!(input.blade.bmodes_linear);
     let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 8);
-    for (i, (hz, _)) in got.iter().enumerate() {
+    for (i, (hz, torsion)) in got.iter().enumerate() {
         let d = rel(*hz, PYB_TEST02[i]);
-        assert!(d < 3.5e-3, "mode {} at 60 rpm: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02[i]);
+        assert!(if *torsion { d < 3e-3 } else { d < 1e-4 }, "mode {} at 60 rpm: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02[i]);
     }
-    assert!(rel(got[0].0, PYB_TEST02[0]) < 1e-4 && rel(got[1].0, PYB_TEST02[1]) < 1e-4, "{got:?}");
     // Modelled in full (the tip mass's tension and softening), the first flap
     // mode is 4 % higher than BModes'.
     let full = Blade { tip_mass: auxblade::model::blade::TipMass { inertia_only: false, ..input.blade.tip_mass }, ..input.blade.clone() };

@@ -526,3 +526,32 @@ fn each_section_offset_alone_matches_converged_pybmodes() {
         }
     }
 }
+
+#[test]
+fn bmodes_compat_leaves_out_the_tension_centre_coupling_as_bmodes_does() {
+    // docs/blade.md, "Which reading": `--bmodes-compat` models a blade whose
+    // tension centre is off its shear centre as BModes' linear beam, without
+    // the Hodges–Dowell T·e_A coupling. At 20 rpm the flap modes (1, 3, 5)
+    // then agree with converged pyBmodes to 1e-7 (with the coupling,
+    // 7e-7 to 1.2e-6); the lag modes keep this model's −m Ω² u², which
+    // BModes also leaves out (−2.8e-6 on lag 1).
+    for name in ["sc", "tc"] {
+        let p = format!("tests/data/offsets/offsets_{name}.bmi");
+        let full = read_blade(Path::new(&p), &ReadOptions::default()).unwrap();
+        let compat = read_blade(Path::new(&p), &ReadOptions { bmodes_compat: true, ..ReadOptions::default() }).unwrap();
+        assert!(!full.blade.bmodes_linear && compat.blade.bmodes_linear);
+        assert!(compat.notes.contains(&ReadNote::BModesLinear) && compat.notes.iter().any(|n| n.is_warning()), "{:?}", compat.notes);
+        let want = PYBMODES_OFFSETS.iter().find(|p| p.0 == name && p.1 == 20.0).unwrap().2;
+        let root = compat.root_conditions.as_deref().unwrap();
+        let with = hz(&full.blade.with_rpm(20.0).with_coordinates(Coordinates::uniform(30)), root);
+        let without = hz(&compat.blade.with_rpm(20.0).with_coordinates(Coordinates::uniform(30)), root);
+        for i in [0, 2, 4] {
+            assert!((without[i] / want[i] - 1.0).abs() < 1e-7, "{name} mode {}: {} against {}", i + 1, without[i], want[i]);
+            assert!((with[i] / want[i] - 1.0).abs() > 5e-7, "{name} mode {}: the coupling moves it", i + 1);
+        }
+        // The TOML keeps it.
+        let text = to_toml(&compat.blade, "test");
+        assert!(text.contains("bmodes_linear = true"), "{text}");
+        assert_eq!(Blade::from_toml_str(&text).unwrap(), compat.blade);
+    }
+}

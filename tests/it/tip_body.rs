@@ -282,6 +282,7 @@ fn smeared(rpm: f64, mass: f64, offset: f64, theta: f64, eps: f64) -> Blade {
         precone: 0.0,
         structural_damping: Default::default(),
         kind: Default::default(),
+        bmodes_linear: false,
     }
 }
 

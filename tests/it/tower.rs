@@ -166,6 +166,7 @@ fn uniform_tower_with_a_top_mass_is_exact() {
         precone: 0.0,
         structural_damping: Default::default(),
         kind: ComponentKind::Tower,
+        bmodes_linear: false,
     };
     let set = auxblade::ConstraintSet::from_text("clamped.aux", "at x = 0:\n  v' = 0; w' = 0; phi = 0\n").unwrap();
     let sol = solve(&model(&tower), &set, &[]);

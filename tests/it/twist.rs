@@ -34,6 +34,7 @@ pub(crate) fn twisted_blade(rpm: f64, per_series: usize, cg: f64) -> Blade {
         precone: 0.0,
         structural_damping: Default::default(),
         kind: Default::default(),
+        bmodes_linear: false,
     }
 }
 

@@ -142,6 +142,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             precone: 0.0,
             structural_damping: StructuralDamping::default(),
             kind: crate::model::ComponentKind::Blade,
+            bmodes_linear: false,
         },
         format: BladeFormat::BeamDyn,
         notes,

@@ -862,8 +862,15 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         precone,
         structural_damping: StructuralDamping::default(),
         kind: if tower { crate::model::ComponentKind::Tower } else { crate::model::ComponentKind::Blade },
+        bmodes_linear: false,
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("precone", Some(&pc), f))?;
+    let mut blade = blade;
+    if options.bmodes_compat && !tower && blade.has_tension_centre_offset() {
+        // BModes' linear beam: no T·e_A coupling (docs/blade.md).
+        blade.bmodes_linear = true;
+        notes.push(ReadNote::BModesLinear);
+    }
     refusals(refused)?;
     let wires: Vec<Wire> = supports.wires.iter().map(|&(x, k)| (x * length, k)).collect();
     let mut root_conditions = root_conditions.to_string() + &wire_conditions(&wires, &mut notes);

@@ -169,6 +169,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         precone,
         structural_damping: damping,
         kind: crate::model::ComponentKind::Blade,
+        bmodes_linear: false,
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("PreCone(1)", Some(&pc), f))?;
     refusals(refused)?;

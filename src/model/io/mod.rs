@@ -170,6 +170,7 @@ fn tower(
         precone: 0.0,
         structural_damping: damping,
         kind: crate::model::ComponentKind::Tower,
+        bmodes_linear: false,
     }
 }
 

@@ -23,6 +23,11 @@ pub enum ReadNote {
     /// The tip mass as BModes models it, as asked
     /// ([`super::ReadOptions::bmodes_compat`]): in the mass matrix only.
     TipInertiaOnly,
+    /// The beam as BModes' linear model has it, as asked
+    /// ([`super::ReadOptions::bmodes_compat`]): without the T·e_A coupling
+    /// of its tension centre off the shear centre
+    /// ([`crate::model::Blade::bmodes_linear`]).
+    BModesLinear,
     /// A BModes tower (`beam_type = 2`): v is fore-aft and w side-side; the
     /// general parameters a tower does not have (`rot_rpm`, `precone`,
     /// `bl_thp`), given nonzero, are set to 0 as BModes sets them.
@@ -70,7 +75,7 @@ pub enum ReadNote {
 impl ReadNote {
     /// A warning (else a note).
     pub fn is_warning(&self) -> bool {
-        matches!(self, ReadNote::Ignored { .. } | ReadNote::TipOffsets { .. } | ReadNote::TipInertiaOnly)
+        matches!(self, ReadNote::Ignored { .. } | ReadNote::TipOffsets { .. } | ReadNote::TipInertiaOnly | ReadNote::BModesLinear)
     }
 
     /// The name asked to be ignored that this note answers, if any.
@@ -102,6 +107,9 @@ impl fmt::Display for ReadNote {
             ),
             ReadNote::TipInertiaOnly => f.write_str(
                 "the tip mass enters the mass matrix only, as BModes' element has it (as asked): its centrifugal tension on the span, in-plane softening and propeller moment are left out, which changes a rotating blade's modes (4 % on CertTest Test02's first flap mode at 60 rpm)",
+            ),
+            ReadNote::BModesLinear => f.write_str(
+                "the blade is modelled as BModes' linear beam (as asked): without the Hodges–Dowell T·e_A coupling of its tension centre off the shear centre, which BModes leaves out and which moves CertTest Test01's flap modes by up to 1.9e-3 at 60 rpm",
             ),
             ReadNote::Tower { zeroed } => {
                 write!(f, "a tower (beam_type 2): v is fore-aft and w side-side, flp_stff and flp_iner fore-aft, edge_stff and edge_iner side-side, ixx_tip the side-side and iyy_tip the fore-aft inertia of the tower-top body")?;

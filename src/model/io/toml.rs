@@ -491,8 +491,31 @@ fn parse_tree(cx: &Ctx, entries: &Entries, tower: bool) -> Result<Blade, BladeEr
     let top = Table { entries, path: String::new(), span: Some(0..0) };
     top.check_keys(
         &cx,
-        &["length", "rotor_speed_rpm", "hub_radius", "precone_deg", "section", "station", "coordinates", "tip_mass", "structural_damping"],
+        &[
+            "length",
+            "rotor_speed_rpm",
+            "hub_radius",
+            "precone_deg",
+            "bmodes_linear",
+            "section",
+            "station",
+            "coordinates",
+            "tip_mass",
+            "structural_damping",
+        ],
     )?;
+    let bmodes_linear = match top.get("bmodes_linear").map(|v| v.get_ref()) {
+        None => false,
+        Some(Node::Bool(b)) => *b,
+        Some(other) => {
+            return Err(cx.err(
+                BladeErrorKind::WrongType,
+                "bmodes_linear",
+                top.get("bmodes_linear").map(|v| v.span()),
+                format!("expected a boolean, found {}", other.type_name()),
+            ))
+        }
+    };
     let (length, _) = top.positive(&cx, "length")?;
     let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
     let rpm = geometry::not_negative(Value::key(rpm)).map_err(|f| cx.fault("rotor_speed_rpm", Some(rpm_span), f))?;
@@ -629,6 +652,7 @@ fn parse_tree(cx: &Ctx, entries: &Entries, tower: bool) -> Result<Blade, BladeEr
         precone,
         structural_damping,
         kind: if tower { crate::model::ComponentKind::Tower } else { crate::model::ComponentKind::Blade },
+        bmodes_linear,
     };
     geometry::precone_with_offset(&blade).map_err(|f| cx.fault("precone_deg", top.get("precone_deg").map(|v| v.span()), f))?;
     Ok(blade)

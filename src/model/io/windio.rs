@@ -255,6 +255,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             precone: 0.0,
             structural_damping: StructuralDamping::default(),
             kind: ComponentKind::Blade,
+            bmodes_linear: false,
         },
         format: BladeFormat::WindIo,
         notes,

@@ -73,6 +73,9 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
     if blade.precone != 0.0 {
         let _ = writeln!(o, "precone_deg = {}       # the blade axis leans out of the rotor plane", num(blade.precone.to_degrees()));
     }
+    if blade.bmodes_linear {
+        let _ = writeln!(o, "bmodes_linear = true   # as BModes: no T·e_A coupling of the tension centre (docs/blade.md)");
+    }
     let c = &blade.coordinates;
     let _ = writeln!(o, "\n[coordinates]   # per series; each mode's error estimate says whether they are enough");
     let _ = writeln!(o, "lag = {}\nflap = {}\ntorsion = {}\nroot_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);

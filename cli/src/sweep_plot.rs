@@ -122,7 +122,7 @@ pub fn draw(
 /// `auxblade modes --format json`, as a horizontal line (Hz) labelled with
 /// its component, family and number within the family (`tower fore-aft
 /// 1`); modes within 2 % of each other (a round tower's pairs) share one
-/// label; the legend names the file. A file that is not such a JSON is a
+/// label; the legend names the component. A file that is not such a JSON is a
 /// located error.
 pub fn read_levels(path: &std::path::Path) -> Result<(Vec<crate::plot::Level>, String), crate::error::CliError> {
     let bad = |why: String| crate::load::user(format!("error: --levels {}: {why}", path.display()));
@@ -171,9 +171,5 @@ pub fn read_levels(path: &std::path::Path) -> Result<(Vec<crate::plot::Level>, S
     if out.is_empty() {
         return Err(bad("no mode with a positive frequency".into()));
     }
-    let file = |s: &str| std::path::Path::new(s).file_name().map_or(s.to_string(), |f| f.to_string_lossy().into_owned());
-    let source = v.get("blade").and_then(|b| b.as_str()).map(file).unwrap_or_else(|| file(&path.to_string_lossy()));
-    let label = format!("{component} modes");
-    let _ = source;
-    Ok((out, label))
+    Ok((out, format!("{component} modes")))
 }

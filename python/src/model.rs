@@ -325,7 +325,7 @@ impl Model {
     ) -> PyResult<Bound<'py, PyDict>> {
         let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
         let study = band.basis(py, (*self.with(py, params)?).clone())?;
-        let names: Vec<&'static str> = auxblade::front::elastodyn::shapes_of(study.blade.kind).iter().map(|s| s.0).collect();
+        let names = auxblade::front::elastodyn::shape_names(study.blade.kind);
         let deck = |path: &std::path::Path| -> Result<(String, Vec<auxblade::elastodyn::DeckShape>), Error> {
             let text = std::fs::read_to_string(path).map_err(|e| Error::Read { path: path.to_path_buf(), message: e.to_string() })?;
             let shapes = auxblade::elastodyn::deck::read(&text, &names).map_err(|error| Error::Deck { path: path.to_path_buf(), error })?;

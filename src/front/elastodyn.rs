@@ -44,6 +44,12 @@ pub const TOWER_SHAPES: [(&str, Family, usize); 4] =
     [("TwFAM1Sh", Family::Lag, 1), ("TwFAM2Sh", Family::Lag, 2), ("TwSSM1Sh", Family::Flap, 1), ("TwSSM2Sh", Family::Flap, 2)];
 
 /// The shapes of a beam of `kind`: [`BLADE_SHAPES`] or [`TOWER_SHAPES`].
+/// The shape names of a blade's (or a tower's) ElastoDyn file, in
+/// [`shapes_of`] order: the lines `--check` and `--patch` read.
+pub fn shape_names(kind: crate::model::ComponentKind) -> Vec<&'static str> {
+    shapes_of(kind).iter().map(|s| s.0).collect()
+}
+
 pub fn shapes_of(kind: crate::model::ComponentKind) -> &'static [(&'static str, Family, usize)] {
     match kind {
         crate::model::ComponentKind::Tower => &TOWER_SHAPES,
@@ -202,17 +208,6 @@ impl ElastoDynReport {
     /// Each of a file's shapes (read by [`crate::elastodyn::deck::read`])
     /// against the mode this report fitted for it: the RMS of the file's
     /// polynomial less the mode, and the frequency the polynomial implies.
-    /// The shape names of this beam's ElastoDyn file (a blade's or a
-    /// tower's).
-    pub fn names(&self) -> Vec<&'static str> {
-        shapes_of(self.study.blade.kind).iter().map(|s| s.0).collect()
-    }
-
-    /// The shapes of an ElastoDyn file's text (this beam's names), read.
-    pub fn read_deck(&self, text: &str) -> Result<Vec<elastodyn::DeckShape>, elastodyn::DeckError> {
-        elastodyn::deck::read(text, &self.names())
-    }
-
     /// `text` with its coefficient lines replaced by the fitted ones, every
     /// other byte kept ([`elastodyn::deck::patch`]).
     pub fn patched(&self, text: &str) -> Result<String, elastodyn::DeckError> {

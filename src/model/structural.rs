@@ -162,8 +162,7 @@ impl StructuralModel {
                 if stations[0].0 > 0.0 {
                     stations.insert(0, (0.0, stations[0].1));
                 }
-                if let Some(&(x, ea)) = stations.last().filter(|s| s.0 < blade.length) {
-                    let _ = x;
+                if let Some(&(_, ea)) = stations.last().filter(|s| s.0 < blade.length) {
                     stations.push((blade.length, ea));
                 }
                 basis = basis.with_axial_flexibility(&stations);

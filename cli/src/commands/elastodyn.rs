@@ -8,15 +8,10 @@ use crate::error::CliError;
 use crate::load::render;
 use crate::output::Inputs;
 use auxblade::elastodyn::deck;
-use auxblade::front::elastodyn::shapes_of;
+use auxblade::front::elastodyn::shape_names;
 use auxblade::front::ElastoDynRequest;
 use auxblade::Error;
 use std::path::Path;
-
-/// The shape names of a blade (or tower) file.
-fn names(kind: auxblade::model::ComponentKind) -> Vec<&'static str> {
-    shapes_of(kind).iter().map(|s| s.0).collect()
-}
 
 fn read_text(path: &Path) -> Result<String, CliError> {
     std::fs::read_to_string(path).map_err(|e| render(Error::Read { path: path.to_path_buf(), message: e.to_string() }))
@@ -37,7 +32,7 @@ pub fn run(
     // Both files are read, and checked, before anything is solved or
     // written (the beam is read first: a tower's file has other names).
     let loaded = crate::load::load_problem(&problem)?;
-    let names = names(loaded.study.blade.kind);
+    let names = shape_names(loaded.study.blade.kind);
     let checked = match check {
         Some(p) => Some(deck::read(&read_text(p)?, &names).map_err(|error| render(Error::Deck { path: p.to_path_buf(), error }))?),
         None => None,

@@ -364,7 +364,7 @@ struct PlatformBlock<'a> {
 fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<PlatformBlock<'a>, BladeError> {
     let mut any = false;
     let (draft, dt) = c.num("draft")?;
-    let (cm, cmt) = c.num("cm_pform")?;
+    let (cm, _) = c.num("cm_pform")?;
     // pyBmodes' extension of the cm_pform line: `cm_pform x y`, the centre
     // of mass's horizontal offset from the tower axis (fore-aft, side-side).
     let line = c.lines.tokens(c.pos - 1);
@@ -433,7 +433,6 @@ fn platform<'a>(c: &mut Cursor<'_, 'a>) -> Result<PlatformBlock<'a>, BladeError>
         }
     }
     let [distributed_mass, foundation] = tables;
-    let _ = cmt;
     Ok(PlatformBlock {
         platform: any.then_some(Platform { cm_depth: cm, cm_offset, inertia, ref_depth: ref_msl, added_mass, stiffness }),
         draft,

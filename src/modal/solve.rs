@@ -295,7 +295,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         // damped tower reads Re s = +7.8e-6 at 2630 rad/s, beside roots of
         // 1.7e4 rad/s, and is not a flutter. Only a real part above that
         // (and above 1e-9 |s|) is an instability.
-        if m.stable || m.eigenvalue[0] <= 1e-3 * res {
+        if m.stable || m.eigenvalue[0] <= 1e-3 * res || m.eigenvalue[0] <= real_part_resolution(sys, m) {
             m.stable = true;
         }
     }
@@ -645,6 +645,43 @@ fn residual_scaled(sys: &System, s: c64, q: &[c64], l: &[c64], power: f64, scale
         xs.ssq = qd.iter().chain(q).chain(l).map(|v| v.norm_sqr()).sum::<f64>() + fsum;
     }
     r2sum.norm() / ((s.norm() * en + fnn) * xs.norm()).max(1e-300)
+}
+
+/// How far rounding can move the real part of a mode's root: the
+/// first-order perturbation of a simple root s of `(s²A + sB + C) q = 0`
+/// (A, B, C symmetric, so the left vector is q itself) by a backward error
+/// of `n ε` in each matrix,
+///
+/// ```text
+/// |δs| ≤ n ε (|s|² ‖A‖ + |s| ‖B‖ + ‖C‖) ‖q‖² / |qᵀ (2sA + B) q|
+/// ```
+///
+/// (Frobenius norms), times 10. A mode whose Re s is within it is not
+/// called unstable: on a basis whose functions are far from orthogonal in
+/// A (the flexibility-weighted series beside a tower's tip functions) the
+/// undamped modes of a modally damped tower read Re s ≈ 1e-8 |s| > 0,
+/// inside this bound and far outside the blade-scale one above.
+fn real_part_resolution(sys: &System, m: &Mode) -> f64 {
+    let q = &m.q;
+    let n = sys.a.nrows();
+    if q.len() != n || m.eigenvalue[0] <= 0.0 {
+        return 0.0;
+    }
+    let s = c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+    let mut d = c64::new(0.0, 0.0);
+    for (j, &qj) in q.iter().enumerate() {
+        let mut y = c64::new(0.0, 0.0);
+        for (i, &qi) in q.iter().enumerate() {
+            y += qi * (s * (2.0 * sys.a[(i, j)]) + sys.b[(i, j)]);
+        }
+        d += y * qj;
+    }
+    let x2: f64 = q.iter().map(|z| z.norm_sqr()).sum();
+    let scale = s.norm_sqr() * sys.a.norm_l2() + s.norm() * sys.b.norm_l2() + sys.c.norm_l2();
+    if d.norm() == 0.0 {
+        return f64::INFINITY;
+    }
+    10.0 * n as f64 * f64::EPSILON * scale * x2 / d.norm()
 }
 
 #[cfg(test)]

@@ -112,7 +112,7 @@ pub enum BasisError {
 
 /// One clamped-free bending eigenfunction in the stable form (module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct Cantilever {
+pub(crate) struct Cantilever {
     /// β (1/m).
     beta: f64,
     /// A (see module docs).
@@ -124,7 +124,7 @@ struct Cantilever {
 }
 
 impl Cantilever {
-    fn new(z: f64, length: f64) -> Self {
+    pub(crate) fn new(z: f64, length: f64) -> Self {
         let ez = (-z).exp();
         let (s, c) = z.sin_cos();
         let a = (s - c - ez) / (1.0 - ez * ez + 2.0 * ez * s);
@@ -145,9 +145,14 @@ impl Cantilever {
         (grow, decay, s, c)
     }
 
+    /// β (1/m).
+    pub(crate) fn beta(&self) -> f64 {
+        self.beta
+    }
+
     /// d^k F / dx^k at x, k ≤ 4 (caller checks).
     #[inline]
-    fn eval(&self, k: usize, x: f64, length: f64) -> f64 {
+    pub(crate) fn eval(&self, k: usize, x: f64, length: f64) -> f64 {
         if k <= 2 {
             return self.eval012(x, length)[k];
         }
@@ -409,6 +414,15 @@ pub struct Basis {
     /// The axial functions in the compliance coordinate, where EA varies
     /// ([`Basis::with_axial_flexibility`]); shared, as it is built once.
     axial_flex: Option<std::sync::Arc<crate::model::axial_flex::AxialFlex>>,
+    /// The v and w cantilever functions weighted by the flexibility, where
+    /// EI varies steeply ([`Basis::with_bending_flexibility`]).
+    bending_flex: [Option<std::sync::Arc<crate::model::bending_flex::BendingFlex>>; 2],
+    /// The torsion sines in the compliance coordinate s = ∫ GJ*/GJ, where GJ
+    /// varies steeply ([`Basis::with_torsion_flexibility`]): `sin κ_l s`.
+    torsion_flex: Option<std::sync::Arc<crate::model::bending_flex::BendingFlex>>,
+    /// The axial series weighted by the flexibility where EA varies steeply
+    /// but does not step ([`Basis::with_axial_flexibility`]).
+    axial_weighted: Option<std::sync::Arc<crate::model::bending_flex::BendingFlex>>,
 }
 
 impl Basis {
@@ -447,6 +461,9 @@ impl Basis {
             axial: Vec::new(),
             n_u: 0,
             axial_flex: None,
+            bending_flex: [None, None],
+            torsion_flex: None,
+            axial_weighted: None,
         }
     }
 
@@ -457,7 +474,7 @@ impl Basis {
     pub fn with_axial(&self, count: usize) -> Basis {
         let axial: Vec<f64> = (1..count).map(|l| (2 * l - 1) as f64 * PI / (2.0 * self.length)).collect();
         let n_u = if count == 0 { 0 } else { count + usize::from(self.coords.root_translation) };
-        Basis { axial, n_u, axial_flex: None, ..self.clone() }
+        Basis { axial, n_u, axial_flex: None, axial_weighted: None, ..self.clone() }
     }
 
     /// The same basis with its axial series (after [`Self::with_axial`]) in
@@ -467,8 +484,52 @@ impl Basis {
     /// basis as it is.
     pub fn with_axial_flexibility(&self, stations: &[(f64, f64)]) -> Basis {
         let (x, ea): (Vec<f64>, Vec<f64>) = stations.iter().copied().unzip();
+        use crate::model::bending_flex::{wanted, BendingFlex, Family};
+        let weighted = (self.n_u > 0 && wanted(self.length, &x, &ea))
+            .then(|| std::sync::Arc::new(BendingFlex::new(self.length, &x, &ea, Family::Axial(self.axial.clone()))));
         let flex = crate::model::axial_flex::AxialFlex::new(self.length, x, ea, self.axial.clone()).map(std::sync::Arc::new);
-        Basis { axial_flex: flex, ..self.clone() }
+        let weighted = weighted.filter(|_| flex.is_none());
+        Basis { axial_flex: flex, axial_weighted: weighted, ..self.clone() }
+    }
+
+    /// The same basis with the cantilever functions of v and w weighted by
+    /// the flexibility ([`crate::model::bending_flex`]): `G_n″ = F_n″ E*/E`
+    /// with E = EI_vv, EI_ww given at `stations` as (x, [EI_vv, EI_ww]) and
+    /// linear between them, for each field whose E varies steeply
+    /// ([`crate::model::bending_flex::wanted`]); the others keep F_n.
+    pub fn with_bending_flexibility(&self, stations: &[(f64, [f64; 2])]) -> Basis {
+        use crate::model::bending_flex::{wanted, BendingFlex, Family};
+        let x: Vec<f64> = stations.iter().map(|s| s.0).collect();
+        let flex = |j: usize, modes: &[Cantilever]| {
+            let e: Vec<f64> = stations.iter().map(|s| s.1[j]).collect();
+            (!modes.is_empty() && wanted(self.length, &x, &e))
+                .then(|| std::sync::Arc::new(BendingFlex::new(self.length, &x, &e, Family::Bending(modes.to_vec()))))
+        };
+        Basis { bending_flex: [flex(0, &self.lag), flex(1, &self.flap)], ..self.clone() }
+    }
+
+    /// The same basis with its torsion sines weighted by the flexibility,
+    /// `G_l′ = κ_l cos(κ_l x) GJ*/GJ(x)`, `G_l(0) = 0`, of GJ given at
+    /// `stations` as (x, GJ) and linear between them, when GJ varies steeply
+    /// ([`crate::model::bending_flex`]): the torque `GJ G_l′` is smooth and
+    /// vanishes at the tip.
+    pub fn with_torsion_flexibility(&self, stations: &[(f64, f64)]) -> Basis {
+        use crate::model::bending_flex::{wanted, BendingFlex, Family};
+        let (x, gj): (Vec<f64>, Vec<f64>) = stations.iter().copied().unzip();
+        let flex = (!self.torsion.is_empty() && wanted(self.length, &x, &gj))
+            .then(|| std::sync::Arc::new(BendingFlex::new(self.length, &x, &gj, Family::Torsion(self.torsion.clone()))));
+        Basis { torsion_flex: flex, ..self.clone() }
+    }
+
+    /// Whether the bending series of `f` is weighted by the flexibility
+    /// ([`Self::with_bending_flexibility`]).
+    pub fn is_flexibility_weighted(&self, f: Field) -> bool {
+        match f {
+            Field::V => self.bending_flex[0].is_some(),
+            Field::W => self.bending_flex[1].is_some(),
+            Field::Phi => self.torsion_flex.is_some(),
+            Field::U => self.axial_flex.is_some(),
+        }
     }
 
     /// Range of q occupied by the axial series (empty without it).
@@ -492,6 +553,10 @@ impl Basis {
             f.eval(k, x, &mut out[i..i + f.len()]);
             return;
         }
+        if let Some(f) = &self.axial_weighted {
+            f.eval(k, x, &mut out[i..i + f.len()]);
+            return;
+        }
         out[i] = match k {
             0 => x / self.length,
             1 => 1.0 / self.length,
@@ -508,7 +573,7 @@ impl Basis {
         if self.n_u == 0 {
             return;
         }
-        if self.axial_flex.is_some() {
+        if self.axial_flex.is_some() || self.axial_weighted.is_some() {
             for (k, o) in out.iter_mut().enumerate() {
                 self.axial_derivative(k, x, &mut o[..self.n_u]);
             }
@@ -733,10 +798,14 @@ impl Basis {
                     (out[0][i], out[1][i], out[2][i]) = (x, 1.0, 0.0);
                     i += 1;
                 }
-                for (j, m) in modes.iter().enumerate() {
-                    let v = m.eval012(x, self.length);
-                    for (k, o) in out.iter_mut().enumerate() {
-                        o[i + j] = v[k];
+                if let Some(flex) = &self.bending_flex[f as usize] {
+                    flex.eval012(x, out, i);
+                } else {
+                    for (j, m) in modes.iter().enumerate() {
+                        let v = m.eval012(x, self.length);
+                        for (k, o) in out.iter_mut().enumerate() {
+                            o[i + j] = v[k];
+                        }
                     }
                 }
                 if let Some(t) = &self.tip {
@@ -755,10 +824,14 @@ impl Basis {
                     return;
                 }
                 (out[0][0], out[1][0]) = (1.0, 0.0);
-                for (j, &kw) in self.torsion.iter().enumerate() {
-                    let (s, c) = (kw * x).sin_cos();
-                    out[0][1 + j] = kw.powi(0) * s;
-                    out[1][1 + j] = kw.powi(1) * c;
+                if let Some(flex) = &self.torsion_flex {
+                    flex.eval012(x, out, 1);
+                } else {
+                    for (j, &kw) in self.torsion.iter().enumerate() {
+                        let (s, c) = (kw * x).sin_cos();
+                        out[0][1 + j] = kw.powi(0) * s;
+                        out[1][1 + j] = kw.powi(1) * c;
+                    }
                 }
                 if let Some(t) = &self.tip {
                     let j0 = 1 + self.torsion.len();
@@ -807,8 +880,12 @@ impl Basis {
                     };
                     i += 1;
                 }
-                for (o, m) in out[i..].iter_mut().zip(modes) {
-                    *o = m.eval(k, x, self.length);
+                if let Some(flex) = &self.bending_flex[f as usize] {
+                    flex.eval(k, x, &mut out[i..i + modes.len()]);
+                } else {
+                    for (o, m) in out[i..].iter_mut().zip(modes) {
+                        *o = m.eval(k, x, self.length);
+                    }
                 }
                 if let Some(t) = &self.tip {
                     let j0 = i + modes.len();
@@ -820,7 +897,10 @@ impl Basis {
                     return Ok(());
                 }
                 out[0] = if k == 0 { 1.0 } else { 0.0 };
-                for (o, &kw) in out[1..].iter_mut().zip(&self.torsion) {
+                if let Some(flex) = &self.torsion_flex {
+                    flex.eval(k, x, &mut out[1..1 + flex.len()]);
+                }
+                for (o, &kw) in out[1..].iter_mut().zip(&self.torsion).filter(|_| self.torsion_flex.is_none()) {
                     let (s, c) = (kw * x).sin_cos();
                     let p = kw.powi(k as i32);
                     *o = p * match k {

@@ -350,6 +350,14 @@ pub struct Blade {
     /// ([`crate::model::io::ReadOptions::bmodes_compat`]); off by default.
     #[serde(default)]
     pub bmodes_linear: bool,
+    /// Rotary inertias interpolated per unit mass between stations, as BModes
+    /// and pyBmodes do: `I(x) = m(x) · lerp(I/m)` (BModes interpolates the
+    /// squared radii of gyration `sq_km = I/m` and the mass, each linearly),
+    /// not `lerp(I)`. The two readings of one table are two blades: on
+    /// CertTest Test01 they differ by 2–3e-3 in the torsion modes. Set by the
+    /// BModes reader's compat reading; off by default.
+    #[serde(default)]
+    pub inertia_per_mass: bool,
 }
 
 /// Structural damping as ElastoDyn applies it: ratios of critical damping
@@ -393,6 +401,7 @@ impl Blade {
             structural_damping: StructuralDamping::default(),
             kind: crate::model::ComponentKind::Blade,
             bmodes_linear: false,
+            inertia_per_mass: false,
         }
     }
 
@@ -422,7 +431,16 @@ impl Blade {
                 };
                 let (a, b) = (&st[i - 1], &st[i]);
                 let t = if b.x > a.x { (x - a.x) / (b.x - a.x) } else { 1.0 };
-                a.props.lerp(&b.props, t)
+                let mut p = a.props.lerp(&b.props, t);
+                if self.inertia_per_mass && a.props.mass > 0.0 && b.props.mass > 0.0 {
+                    // I(x) = m(x) · lerp(I/m) ([`Blade::inertia_per_mass`]).
+                    let per_mass = |f: fn(&SectionProps) -> f64| {
+                        p.mass * (f(&a.props) / a.props.mass + (f(&b.props) / b.props.mass - f(&a.props) / a.props.mass) * t)
+                    };
+                    p.chordwise_inertia = per_mass(|s| s.chordwise_inertia);
+                    p.flapwise_inertia = per_mass(|s| s.flapwise_inertia);
+                }
+                p
             }
         }
     }

@@ -7,12 +7,14 @@
 //! [`basis`] (the shape functions), [`structural`] (A, B, C0, C2 by
 //! quadrature), [`axial`] (the axial field of a blade that stretches),
 //! [`axial_flex`] (its series in the compliance coordinate where EA varies),
+//! [`bending_flex`] (the series weighted by the flexibility where the stiffness kinks or steps),
 //! [`damping`] (structural damping as ElastoDyn applies it), [`recovery`] (resultants from q, Eqs. 11–14) and
 //! [`DofMap`] (which coordinates belong to which field).
 
 pub mod axial;
 pub mod axial_flex;
 pub mod basis;
+pub mod bending_flex;
 pub mod blade;
 pub mod damping;
 pub mod dofs;

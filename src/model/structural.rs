@@ -50,7 +50,7 @@
 
 use crate::model::axial;
 use crate::model::basis::{Basis, BasisError, Field, Release, TipShapes};
-use crate::model::blade::{Blade, BladeSymbols};
+use crate::model::blade::{Blade, BladeSymbols, SectionProps};
 use crate::model::recovery::Recovery;
 use faer::Mat;
 
@@ -151,6 +151,28 @@ impl StructuralModel {
             // A tip body with a moment arm or rotary inertia: the tip needs
             // functions with a tip moment and torque (basis docs).
             basis = basis.with_tip_functions(tip_shapes(blade));
+        }
+        if let crate::model::blade::Sections::Tabulated(st) = &blade.sections {
+            // Where the stiffness kinks or steps steeply, the series weighted
+            // by the flexibility (bending_flex).
+            let mut x: Vec<f64> = st.iter().map(|s| s.x).collect();
+            if x[0] > 0.0 {
+                x.insert(0, 0.0);
+            }
+            if x[x.len() - 1] < blade.length {
+                x.push(blade.length);
+            }
+            let props: Vec<SectionProps> = x.iter().map(|&x| blade.props_at(x)).collect();
+            let bending: Vec<(f64, [f64; 2])> = x
+                .iter()
+                .zip(&props)
+                .map(|(&x, p)| {
+                    let (vv, ww, _) = p.bending_stiffness();
+                    (x, [vv, ww])
+                })
+                .collect();
+            let torsion: Vec<(f64, f64)> = x.iter().zip(&props).map(|(&x, p)| (x, p.torsion_stiffness)).collect();
+            basis = basis.with_bending_flexibility(&bending).with_torsion_flexibility(&torsion);
         }
         if blade.has_axial_field() {
             // A blade that stretches: the axial series, as many as lag's,

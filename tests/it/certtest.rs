@@ -115,16 +115,17 @@ fn test01_reads_its_offsets_as_bmodes_defines_them() {
 fn test01_matches_converged_pybmodes_at_rest_and_at_60_rpm() {
     let input = read(&certtest_dir());
     let root = input.root_conditions.as_deref().unwrap();
-    // 120 per series: auxblade converges from above, slowly on this blade
-    // (its root and tip tables are steep: 100 → 120 per series still moves
-    // lag 2 by 1.0e-4). At rest the bending modes are within 1.5e-4 of
-    // pyBmodes, the axial field on (it lowers lag 2 by 8.6e-5 here).
-    let got = modes(&input.blade.with_rpm(0.0).with_coordinates(Coordinates::uniform(120)), root, 10);
-    eprintln!("Test01 at rest, 120 per series: {got:?}");
+    // Read as labelled, 40 per series (the series weighted by the
+    // flexibility, model::bending_flex: the smooth series needed 120 to
+    // come within 1.5e-4 on this blade's steep root and tip tables).
+    let got = modes(&input.blade.with_rpm(0.0).with_coordinates(Coordinates::uniform(40)), root, 10);
+    eprintln!("Test01 at rest, 40 per series: {got:?}");
     let hz: Vec<f64> = got.iter().map(|m| m.0).collect();
     let torsion: Vec<usize> = (0..10).filter(|&i| got[i].1).collect();
     assert_eq!(torsion, [5, 8], "torsion-dominated modes");
     for i in (0..10).filter(|i| !torsion.contains(i)) {
+        // (Mode 10 is −1.2e-4: it shares the torsion modes' difference of
+        // interpolated inertia.)
         assert!(rel(hz[i], PYBMODES_A_AT_REST[i]) < 3e-4, "mode {} at rest: {} vs {}", i + 1, hz[i], PYBMODES_A_AT_REST[i]);
     }
     // The torsion modes differ by the interpolation of I alone (measured
@@ -136,24 +137,28 @@ fn test01_matches_converged_pybmodes_at_rest_and_at_60_rpm() {
     // At 60 rpm the lag modes stay as close; the flap modes move by up to
     // −1.9e-3 through the Hodges–Dowell T·e_A coupling of the tension
     // centre off the shear centre, which BModes' linear model leaves out.
-    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 10);
-    eprintln!("Test01 at 60 rpm, 120 per series: {got:?}");
+    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(40)), root, 10);
+    eprintln!("Test01 at 60 rpm, 40 per series: {got:?}");
     let hz: Vec<f64> = got.iter().map(|m| m.0).collect();
     for (i, lag) in [(1, true), (3, true), (0, false), (2, false), (4, false)] {
         let d = rel(hz[i], PYBMODES_A[i]);
         assert!(if lag { d < 3e-4 } else { d < 2.5e-3 }, "mode {} at 60 rpm: {} vs {} ({d:.1e})", i + 1, hz[i], PYBMODES_A[i]);
     }
     // Read as BModes reads it (`--bmodes-compat`: its linear beam, no
-    // T·e_A), every bending mode at 60 rpm is as close as at rest: within
-    // 1.4e-4 at 120 per series (converging from above), the flap modes
-    // that moved by 1.9e-3 now 4.8e-5.
+    // T·e_A, and its inertias interpolated as m·(I/m)), every mode at rest
+    // and at 60 rpm, torsion included, within 1e-4 of converged pyBmodes
+    // (≤ 4.6e-5 seen at 40 per series, the lag modes −2.1e-5 to +4.5e-5 from
+    // 20 per series on; the torsion modes 1.6e-7).
     let input = read_bmodes_way(BMI);
     assert!(input.blade.bmodes_linear && input.notes.contains(&ReadNote::BModesLinear));
-    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 10);
-    eprintln!("Test01 at 60 rpm, BModes' beam, 120 per series: {got:?}");
-    for i in (0..10).filter(|i| ![5, 8].contains(i)) {
-        let d = rel(got[i].0, PYBMODES_A[i]);
-        assert!(d < 2e-4, "mode {} at 60 rpm, BModes' beam: {} vs {} ({d:.1e})", i + 1, got[i].0, PYBMODES_A[i]);
+    assert!(input.blade.inertia_per_mass && input.notes.contains(&ReadNote::InertiaPerMass));
+    for (rpm, want) in [(0.0, PYBMODES_A_AT_REST), (60.0, PYBMODES_A)] {
+        let got = modes(&input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(40)), root, 10);
+        eprintln!("Test01 at {rpm} rpm, BModes' reading, 40 per series: {got:?}");
+        for i in 0..10 {
+            let d = rel(got[i].0, want[i]);
+            assert!(d < 1e-4, "mode {} at {rpm} rpm, BModes' reading: {} vs {} ({d:.1e})", i + 1, got[i].0, want[i]);
+        }
     }
 }
 
@@ -185,22 +190,17 @@ fn read_bmodes_way(name: &str) -> BladeInput {
 fn test02_blade_with_tip_mass_matches_converged_pybmodes() {
     let input = read_bmodes_way("Test02_blade_with_tip_mass.bmi");
     assert!(input.blade.tip_mass.inertia_only && input.notes.contains(&ReadNote::TipInertiaOnly));
+    assert!(input.blade.bmodes_linear && input.blade.inertia_per_mass);
     let root = input.root_conditions.as_deref().unwrap();
-    // At rest the bending modes agree to 7e-5 (the torsion mode, 6, by the
-    // interpolation of I, as in Test01: −2.2e-3).
-    let got = modes(&input.blade.with_rpm(0.0).with_coordinates(Coordinates::uniform(120)), root, 8);
-    for (i, (hz, torsion)) in got.iter().enumerate() {
-        let d = rel(*hz, PYB_TEST02_AT_REST[i]);
-        assert!(if *torsion { d < 3e-3 } else { d < 1e-4 }, "mode {} at rest: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02_AT_REST[i]);
-    }
-    // At 60 rpm, read as BModes reads it (its linear beam, no T·e_A
-    // coupling), every bending mode within 1e-4 (7.7e-5 seen at 120 per
-    // series); the torsion mode by the interpolation of I, as at rest.
-    assert!(input.blade.bmodes_linear);
-    let got = modes(&input.blade.with_coordinates(Coordinates::uniform(120)), root, 8);
-    for (i, (hz, torsion)) in got.iter().enumerate() {
-        let d = rel(*hz, PYB_TEST02[i]);
-        assert!(if *torsion { d < 3e-3 } else { d < 1e-4 }, "mode {} at 60 rpm: {hz} vs {} ({d:.1e})", i + 1, PYB_TEST02[i]);
+    // Read as BModes reads it, every mode at rest and at 60 rpm, the
+    // torsion mode (6) included, within 1e-4 (40 per series).
+    for (rpm, want) in [(0.0, PYB_TEST02_AT_REST), (60.0, PYB_TEST02)] {
+        let got = modes(&input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(40)), root, 8);
+        eprintln!("Test02 at {rpm} rpm, 40 per series: {got:?}");
+        for (i, (hz, _)) in got.iter().enumerate() {
+            let d = rel(*hz, want[i]);
+            assert!(d < 1e-4, "mode {} at {rpm} rpm: {hz} vs {} ({d:.1e})", i + 1, want[i]);
+        }
     }
     // Modelled in full (the tip mass's tension and softening), the first flap
     // mode is 4 % higher than BModes'.

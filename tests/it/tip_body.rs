@@ -283,6 +283,7 @@ fn smeared(rpm: f64, mass: f64, offset: f64, theta: f64, eps: f64) -> Blade {
         structural_damping: Default::default(),
         kind: Default::default(),
         bmodes_linear: false,
+        inertia_per_mass: false,
     }
 }
 

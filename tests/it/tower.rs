@@ -167,6 +167,7 @@ fn uniform_tower_with_a_top_mass_is_exact() {
         structural_damping: Default::default(),
         kind: ComponentKind::Tower,
         bmodes_linear: false,
+        inertia_per_mass: false,
     };
     let set = auxblade::ConstraintSet::from_text("clamped.aux", "at x = 0:\n  v' = 0; w' = 0; phi = 0\n").unwrap();
     let sol = solve(&model(&tower), &set, &[]);
@@ -370,17 +371,20 @@ fn the_iea15_monopile_matches_converged_pybmodes() {
     // The pile's real EA steps up by 1e7 to the tower's placeholder (1e6
     // EI) and along the wall; the axial field couples with fore-aft
     // bending through the top body's 4.35 m lever (BModes' reading of
-    // cm_axial). In the compliance coordinate (model::axial_flex) the
-    // third fore-aft mode is 1.4e-5 off at 60 per series (the smooth sines
-    // gave 8e-4 at 30, 2.5e-4 at 90); the last, 5.35 Hz, is 1.2e-4 off:
-    // the wall's steps in EI, which the smooth bending series converges
-    // to slowly.
+    // cm_axial); the axial series is in the compliance coordinate
+    // (model::axial_flex: the smooth sines gave 8e-4 at 30 on the third
+    // fore-aft mode, 2.5e-4 at 90).
     let input = read("tests/data/towers/05_iea15_monopile_tower.bmi", true);
     assert!(input.notes.iter().any(|n| n.to_string().contains("a step in the properties")), "{:?}", input.notes);
-    let got = modes(&input, 60, 8);
-    for (i, ((g, _), w)) in got.iter().zip(PYB_IEA15_MONOPILE).enumerate() {
-        let tol = if i == 7 { 2e-4 } else { 5e-5 };
-        assert!((g - w).abs() < tol * w, "mode {}: {g} against {w}", i + 1);
+    // With the bending and torsion series weighted by the flexibility
+    // (model::bending_flex), which carries the wall's steps in EI, all
+    // eight are within 8.3e-7 at 15 and at 30 per series (the smooth series
+    // left 5e-4 on the eighth at 15, 1.2e-4 at 60).
+    for n in [15, 30] {
+        let got = modes(&input, n, 8);
+        for (i, ((g, _), w)) in got.iter().zip(PYB_IEA15_MONOPILE).enumerate() {
+            assert!((g - w).abs() < 2e-6 * w, "{n} per series, mode {}: {g} against {w}", i + 1);
+        }
     }
     // A platform under a clamped base (hub_conn 1) would do nothing: it is
     // refused at hub_conn, not silently dropped.

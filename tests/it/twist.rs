@@ -35,6 +35,7 @@ pub(crate) fn twisted_blade(rpm: f64, per_series: usize, cg: f64) -> Blade {
         structural_damping: Default::default(),
         kind: Default::default(),
         bmodes_linear: false,
+        inertia_per_mass: false,
     }
 }
 

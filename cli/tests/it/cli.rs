@@ -1505,7 +1505,10 @@ fn elastodyn_checks_and_patches_a_deck() {
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     for (c, s) in v["check"].as_array().unwrap().iter().zip(v["shapes"].as_array().unwrap()) {
         assert!((c["rms"].as_f64().unwrap() - s["fit"]["rms"].as_f64().unwrap()).abs() < 1e-7, "{c} {s}");
-        assert!((c["sum"].as_f64().unwrap() - 1.0).abs() < 5e-7, "{c}");
+        // Σc = 1 to the rounding of 8 significant digits per coefficient.
+        let rounding: f64 =
+            c["coefficients"].as_array().unwrap().iter().map(|x| 0.5 * 10f64.powf(x.as_f64().unwrap().abs().log10().floor() - 7.0)).sum();
+        assert!((c["sum"].as_f64().unwrap() - 1.0).abs() <= rounding, "{c}");
     }
     // A file without the lines is refused, located, and left as it was.
     std::fs::write(&blade, before.replace("BldEdgSh(4)", "BldEdgSh(7)")).unwrap();

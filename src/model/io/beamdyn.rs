@@ -143,6 +143,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             structural_damping: StructuralDamping::default(),
             kind: crate::model::ComponentKind::Blade,
             bmodes_linear: false,
+            inertia_per_mass: false,
         },
         format: BladeFormat::BeamDyn,
         notes,

@@ -862,6 +862,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         structural_damping: StructuralDamping::default(),
         kind: if tower { crate::model::ComponentKind::Tower } else { crate::model::ComponentKind::Blade },
         bmodes_linear: false,
+        inertia_per_mass: false,
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("precone", Some(&pc), f))?;
     let mut blade = blade;
@@ -869,6 +870,11 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         // BModes' linear beam: no T·e_A coupling (docs/blade.md).
         blade.bmodes_linear = true;
         notes.push(ReadNote::BModesLinear);
+    }
+    if options.bmodes_compat && inertia_per_mass_differs(&blade) {
+        // BModes interpolates sq_km = I/m and m, each linearly (docs/blade.md).
+        blade.inertia_per_mass = true;
+        notes.push(ReadNote::InertiaPerMass);
     }
     refusals(refused)?;
     let wires: Vec<Wire> = supports.wires.iter().map(|&(x, k)| (x * length, k)).collect();
@@ -911,5 +917,20 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         notes,
         root_conditions: Some(root_conditions),
         sources: vec![path.to_path_buf(), sp_path],
+    })
+}
+
+/// True when interpolating the rotary inertias per unit mass
+/// ([`Blade::inertia_per_mass`]) gives another blade than interpolating them:
+/// some station interval where I/m changes.
+fn inertia_per_mass_differs(blade: &Blade) -> bool {
+    let Sections::Tabulated(st) = &blade.sections else { return false };
+    let changes = |a: f64, b: f64| (a - b).abs() > 1e-12 * a.abs().max(b.abs());
+    st.windows(2).any(|w| {
+        let (a, b) = (&w[0].props, &w[1].props);
+        a.mass > 0.0
+            && b.mass > 0.0
+            && (changes(a.chordwise_inertia / a.mass, b.chordwise_inertia / b.mass)
+                || changes(a.flapwise_inertia / a.mass, b.flapwise_inertia / b.mass))
     })
 }

@@ -170,6 +170,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         structural_damping: damping,
         kind: crate::model::ComponentKind::Blade,
         bmodes_linear: false,
+        inertia_per_mass: false,
     };
     geometry::precone_with_offset(&blade).map_err(|f| lines.fault("PreCone(1)", Some(&pc), f))?;
     refusals(refused)?;

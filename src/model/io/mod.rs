@@ -171,6 +171,7 @@ fn tower(
         structural_damping: damping,
         kind: crate::model::ComponentKind::Tower,
         bmodes_linear: false,
+        inertia_per_mass: false,
     }
 }
 

@@ -28,6 +28,10 @@ pub enum ReadNote {
     /// of its tension centre off the shear centre
     /// ([`crate::model::Blade::bmodes_linear`]).
     BModesLinear,
+    /// The rotary inertias interpolated per unit mass between stations, as
+    /// BModes does, as asked ([`super::ReadOptions::bmodes_compat`],
+    /// [`crate::model::Blade::inertia_per_mass`]).
+    InertiaPerMass,
     /// A BModes tower (`beam_type = 2`): v is fore-aft and w side-side; the
     /// general parameters a tower does not have (`rot_rpm`, `precone`,
     /// `bl_thp`), given nonzero, are set to 0 as BModes sets them.
@@ -75,7 +79,14 @@ pub enum ReadNote {
 impl ReadNote {
     /// A warning (else a note).
     pub fn is_warning(&self) -> bool {
-        matches!(self, ReadNote::Ignored { .. } | ReadNote::TipOffsets { .. } | ReadNote::TipInertiaOnly | ReadNote::BModesLinear)
+        matches!(
+            self,
+            ReadNote::Ignored { .. }
+                | ReadNote::TipOffsets { .. }
+                | ReadNote::TipInertiaOnly
+                | ReadNote::BModesLinear
+                | ReadNote::InertiaPerMass
+        )
     }
 
     /// The name asked to be ignored that this note answers, if any.
@@ -110,6 +121,9 @@ impl fmt::Display for ReadNote {
             ),
             ReadNote::BModesLinear => f.write_str(
                 "the blade is modelled as BModes' linear beam (as asked): without the Hodges–Dowell T·e_A coupling of its tension centre off the shear centre, which BModes leaves out and which moves CertTest Test01's flap modes by up to 1.9e-3 at 60 rpm",
+            ),
+            ReadNote::InertiaPerMass => f.write_str(
+                "the rotary inertias are interpolated between stations as BModes interpolates them (as asked): m·(I/m), the mass and the squared radius of gyration each linearly, not I linearly; the two readings of one table move CertTest Test01's torsion modes by 2–3e-3",
             ),
             ReadNote::Tower { zeroed } => {
                 write!(f, "a tower (beam_type 2): v is fore-aft and w side-side, flp_stff and flp_iner fore-aft, edge_stff and edge_iner side-side, ixx_tip the side-side and iyy_tip the fore-aft inertia of the tower-top body")?;

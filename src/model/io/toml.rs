@@ -381,7 +381,7 @@ const TOWER_NAMES: [(&str, &[(&str, &str)]); 5] = [
     ),
     ("coordinates", &[("fore_aft", "lag"), ("side_side", "flap"), ("torsion", "torsion"), ("base_translation", "root_translation")]),
     ("structural_damping", &[("fore_aft", "edge"), ("side_side", "flap")]),
-    ("tower", &[("height", "length"), ("base_height", "hub_radius")]),
+    ("tower", &[("height", "length"), ("base_height", "hub_radius"), ("inertia_per_mass", "inertia_per_mass")]),
 ];
 
 /// The products of inertia of a tower's top body, by key: the cross terms
@@ -497,6 +497,7 @@ fn parse_tree(cx: &Ctx, entries: &Entries, tower: bool) -> Result<Blade, BladeEr
             "hub_radius",
             "precone_deg",
             "bmodes_linear",
+            "inertia_per_mass",
             "section",
             "station",
             "coordinates",
@@ -504,18 +505,18 @@ fn parse_tree(cx: &Ctx, entries: &Entries, tower: bool) -> Result<Blade, BladeEr
             "structural_damping",
         ],
     )?;
-    let bmodes_linear = match top.get("bmodes_linear").map(|v| v.get_ref()) {
-        None => false,
-        Some(Node::Bool(b)) => *b,
-        Some(other) => {
-            return Err(cx.err(
-                BladeErrorKind::WrongType,
-                "bmodes_linear",
-                top.get("bmodes_linear").map(|v| v.span()),
-                format!("expected a boolean, found {}", other.type_name()),
-            ))
-        }
+    let flag = |key: &str| match top.get(key).map(|v| v.get_ref()) {
+        None => Ok(false),
+        Some(Node::Bool(b)) => Ok(*b),
+        Some(other) => Err(cx.err(
+            BladeErrorKind::WrongType,
+            key,
+            top.get(key).map(|v| v.span()),
+            format!("expected a boolean, found {}", other.type_name()),
+        )),
     };
+    let bmodes_linear = flag("bmodes_linear")?;
+    let inertia_per_mass = flag("inertia_per_mass")?;
     let (length, _) = top.positive(&cx, "length")?;
     let (rpm, rpm_span) = top.required(&cx, "rotor_speed_rpm")?;
     let rpm = geometry::not_negative(Value::key(rpm)).map_err(|f| cx.fault("rotor_speed_rpm", Some(rpm_span), f))?;
@@ -653,6 +654,7 @@ fn parse_tree(cx: &Ctx, entries: &Entries, tower: bool) -> Result<Blade, BladeEr
         structural_damping,
         kind: if tower { crate::model::ComponentKind::Tower } else { crate::model::ComponentKind::Blade },
         bmodes_linear,
+        inertia_per_mass,
     };
     geometry::precone_with_offset(&blade).map_err(|f| cx.fault("precone_deg", top.get("precone_deg").map(|v| v.span()), f))?;
     Ok(blade)

@@ -76,6 +76,10 @@ pub fn to_toml(blade: &Blade, source: &str) -> String {
     if blade.bmodes_linear {
         let _ = writeln!(o, "bmodes_linear = true   # as BModes: no T·e_A coupling of the tension centre (docs/blade.md)");
     }
+    if blade.inertia_per_mass {
+        let _ =
+            writeln!(o, "inertia_per_mass = true   # as BModes: rotary inertias interpolated as m·(I/m) between stations (docs/blade.md)");
+    }
     let c = &blade.coordinates;
     let _ = writeln!(o, "\n[coordinates]   # per series; each mode's error estimate says whether they are enough");
     let _ = writeln!(o, "lag = {}\nflap = {}\ntorsion = {}\nroot_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);
@@ -138,6 +142,10 @@ fn tower_toml(t: &Blade, source: &str) -> String {
     let _ = writeln!(o, "# Format: docs/blade.md, \"Towers\". x is measured from the flexible base; v is fore-aft, w side-side.");
     let _ = writeln!(o, "[tower]\nheight = {}         # the flexible length (m)", num(t.length));
     let _ = writeln!(o, "base_height = {}    # the rigid base below it (m)", num(t.hub_radius));
+    if t.inertia_per_mass {
+        let _ =
+            writeln!(o, "inertia_per_mass = true   # as BModes: rotary inertias interpolated as m·(I/m) between stations (docs/blade.md)");
+    }
     let c = &t.coordinates;
     let _ = writeln!(o, "\n[coordinates]   # per series; each mode's error estimate says whether they are enough");
     let _ = writeln!(o, "fore_aft = {}\nside_side = {}\ntorsion = {}\nbase_translation = {}", c.lag, c.flap, c.torsion, c.root_translation);

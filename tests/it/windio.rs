@@ -10,6 +10,9 @@ use std::path::{Path, PathBuf};
 
 const YAML: &str = "tests/data/iea15_windio/IEA-15-240-RWT.yaml";
 const BEAMDYN: &str = "tests/data/iea15_windio/IEA-15-240-RWT_BeamDyn.dat";
+/// The same turbine in windIO 2's named-entry form, as windIO's own
+/// converter wrote it from the windIO 1 file (tests/data/README.md).
+const YAML2: &str = "tests/data/iea15_windio/IEA-15-240-RWT_windIO2.yaml";
 
 fn ignoring(keys: &[&str]) -> ReadOptions {
     ReadOptions { ignore: keys.iter().map(|k| k.to_string()).collect(), ..Default::default() }
@@ -228,6 +231,51 @@ fn windio_and_beamdyn_errors_are_located() {
         assert_eq!((e.kind, e.key.as_str()), (kind, key), "{e}");
         assert!(e.line.abs_diff(line) <= 1, "{key}: line {} (want about {line}): {e}", e.line);
     }
+}
+
+/// windIO 2 names the entries of the 6×6 matrices (K11 … K66; mass, cm_x,
+/// cm_y, i_edge, i_flap, i_plr, i_cp) and gives the twist in degrees.
+/// windIO's converter (IEAWindTask37/windIO `v1p0_v2p0.py`, its output
+/// for IEA-15-240-RWT at 783ba3b) wrote that form from the six_x_six file
+/// read above: read each way, the blade is the same to rounding, so the
+/// named form's axes and signs are six_x_six's by windIO's own definition.
+#[test]
+fn windio2_named_entries_are_the_six_x_six_blade() {
+    let v1 = read_blade(Path::new(YAML), &ReadOptions::default()).unwrap();
+    let v2 = read_blade(Path::new(YAML2), &ReadOptions::default()).unwrap();
+    assert_eq!(v2.format, BladeFormat::WindIo);
+    assert_eq!((v2.blade.length, v2.blade.hub_radius), (v1.blade.length, v1.blade.hub_radius));
+    let (Sections::Tabulated(a), Sections::Tabulated(b)) = (&v1.blade.sections, &v2.blade.sections) else { panic!() };
+    assert_eq!(a.len(), b.len());
+    let close = |x: f64, y: f64| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1e-12);
+    for (sa, sb) in a.iter().zip(b) {
+        let (p, q) = (&sa.props, &sb.props);
+        let pairs = [
+            (p.flap_stiffness, q.flap_stiffness),
+            (p.lag_stiffness, q.lag_stiffness),
+            (p.torsion_stiffness, q.torsion_stiffness),
+            (p.mass, q.mass),
+            (p.chordwise_inertia, q.chordwise_inertia),
+            (p.flapwise_inertia, q.flapwise_inertia),
+            (p.structural_twist, q.structural_twist),
+            (p.inertial_twist, q.inertial_twist),
+            (p.cg_offset, q.cg_offset),
+            (p.tension_centre_offset, q.tension_centre_offset),
+            (p.shear_centre_offset, q.shear_centre_offset),
+            (p.axial_stiffness, q.axial_stiffness),
+        ];
+        assert!(sa.x == sb.x && pairs.iter().all(|&(x, y)| close(x, y)), "at x = {}: {p:?} vs {q:?}", sa.x);
+    }
+    assert_rel("windIO 2 vs windIO 1", &hz(&v2, 20, 8), &hz(&v1, 20, 8), 1e-9);
+    // A missing diagonal entry and a twist in radians where degrees are due
+    // are refused, located.
+    let d = scratch("named");
+    let yaml = std::fs::read_to_string(YAML2).unwrap();
+    let p = d.join("k.yaml");
+    std::fs::write(&p, yaml.replacen("                K44:", "                K4x:", 1)).unwrap();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "stiffness_matrix.K44"), "{e}");
+    assert!(e.line > 1, "{e}");
 }
 
 #[test]

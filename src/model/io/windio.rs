@@ -1,6 +1,9 @@
 //! A WindIO turbine yaml's blade: `components.blade.elastic_properties_mb.six_x_six`,
 //! its `stiff_matrix` and `inertia_matrix` (rows of the 21 upper-triangle
-//! entries of each station's 6×6, on their own `grid`), its reference axis
+//! entries of each station's 6×6, on their own `grid`; or windIO 2's named
+//! entries, `stiffness_matrix` K11 … K66 and `inertia_matrix` mass, cm_x,
+//! cm_y, i_edge, i_flap, i_plr, i_cp, with the twist in degrees:
+//! `named_matrix`), its reference axis
 //! (`z` gives the length, `x` and `y` the prebend and sweep, which are not
 //! modelled) and its `twist` (radians, towards feather); the hub radius is
 //! half `components.hub.diameter`. The 6×6 sections are reduced by
@@ -151,7 +154,77 @@ fn matrices(doc: &Doc, n: &MarkedYaml, name: &str) -> Result<(Table, Vec<Marker>
     Ok((out, rows.iter().map(|r| r.span.start).collect()))
 }
 
-/// The WindIO blade.
+/// Which named-entry matrix (windIO 2).
+#[derive(Clone, Copy, PartialEq)]
+enum Named {
+    Stiffness,
+    Inertia,
+}
+
+/// The 21 names of windIO 2's stiffness entries, in the order of a six_x_six
+/// row (the upper triangle, row by row).
+const K_NAMES: [&str; 21] = [
+    "K11", "K12", "K13", "K14", "K15", "K16", "K22", "K23", "K24", "K25", "K26", "K33", "K34", "K35", "K36", "K44", "K45", "K46", "K55",
+    "K56", "K66",
+];
+
+/// The names of windIO 2's inertia entries.
+const I_NAMES: [&str; 7] = ["mass", "cm_x", "cm_y", "i_edge", "i_flap", "i_plr", "i_cp"];
+
+/// A windIO 2 named-entry matrix (`{grid, K11, …, K66}` or `{grid, mass,
+/// cm_x, cm_y, i_edge, i_flap, i_plr, i_cp}`) as the six_x_six rows it
+/// names. The stiffness entries are the upper triangle by name; the inertia
+/// matrix is windIO's converter's (v1p0_v2p0.py, the inverse of its
+/// `cm_x = M₂₆/m`, `cm_y = −M₁₆/m`, `i_cp = −M₄₅`): M₁₁ = M₂₂ = M₃₃ = m,
+/// M₁₆ = −m cm_y, M₂₆ = m cm_x, M₃₄ = m cm_y, M₃₅ = −m cm_x, M₄₄ = i_edge,
+/// M₄₅ = −i_cp, M₅₅ = i_flap, M₆₆ = i_plr. Entries left out are 0 (the
+/// stiffness's couplings; an inertia entry other than `mass` and the three
+/// inertias), as the schema allows. Each row is located at its grid value.
+fn named_matrix(doc: &Doc, n: &MarkedYaml, name: &str, kind: Named) -> Result<(Table, Vec<Marker>), BladeError> {
+    let g = grid(doc, n, name)?;
+    let at: Vec<Marker> =
+        get(n, &["grid"]).and_then(|s| s.data.as_sequence()).map(|s| s.iter().map(|x| x.span.start).collect()).unwrap_or_default();
+    let names: &[&str] = if kind == Named::Stiffness { &K_NAMES } else { &I_NAMES };
+    let required: &[&str] =
+        if kind == Named::Stiffness { &["K11", "K22", "K33", "K44", "K55", "K66"] } else { &["mass", "i_edge", "i_flap", "i_plr"] };
+    let mut cols = Vec::with_capacity(names.len());
+    for &k in names {
+        let col = match get(n, &[k]) {
+            Some(_) => numbers(doc, n, k, name)?,
+            None if required.contains(&k) => return Err(doc.missing(&format!("{name}.{k}"), n)),
+            None => vec![0.0; g.len()],
+        };
+        if col.len() != g.len() {
+            return Err(doc.error(
+                BladeErrorKind::Stations,
+                &format!("{name}.{k}"),
+                get(n, &[k]).map(|v| v.span.start),
+                format!("{} values for a grid of {}", col.len(), g.len()),
+            ));
+        }
+        cols.push(col);
+    }
+    let mut out = Vec::with_capacity(g.len());
+    for (i, &f) in g.iter().enumerate() {
+        let row: Vec<f64> = if kind == Named::Stiffness {
+            cols.iter().map(|c| c[i]).collect()
+        } else {
+            let [m, cx, cy, ie, ifl, ip, icp] = std::array::from_fn(|j| cols[j][i]);
+            let mut r = vec![0.0; 21];
+            (r[0], r[6], r[11]) = (m, m, m);
+            (r[5], r[10], r[12], r[13]) = (-m * cy, m * cx, m * cy, -m * cx);
+            (r[15], r[16], r[18], r[20]) = (ie, -icp, ifl, ip);
+            r
+        };
+        let m = section6::from_upper(&row).ok_or_else(|| {
+            doc.error(BladeErrorKind::WrongType, &format!("{name}.{}", names[0]), at.get(i).copied(), "expected finite numbers")
+        })?;
+        out.push((f, m));
+    }
+    let markers = if at.len() == g.len() { at } else { vec![n.span.start; g.len()] };
+    Ok((out, markers))
+}
+
 /// The WindIO blade, or its tower when asked ([`ReadOptions::component`]).
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let doc = Doc { src, path };
@@ -163,25 +236,23 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         return tower(&doc, root);
     }
     let blade = get(root, &["components", "blade"]).ok_or_else(|| doc.missing("components.blade", root))?;
-    let s6 = match get(blade, &["elastic_properties_mb", "six_x_six"]) {
-        Some(s) => s,
-        None => {
-            let other = get(blade, &["structure", "elastic_properties"]).or_else(|| get(blade, &["elastic_properties"]));
-            return Err(match other {
-                Some(o) => doc
-                    .error(
-                        BladeErrorKind::NotModelled,
-                        "components.blade.elastic_properties",
-                        Some(o.span.start),
-                        "the named-entry form of a blade's elastic properties (K11 … K66, mass, cm_x, i_flap, …) is not read: its axes are not those of six_x_six",
-                    )
-                    .with_hint(Some("give components.blade.elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix)".into())),
-                None => doc.missing("components.blade.elastic_properties_mb.six_x_six", blade),
-            });
-        }
+    // windIO 1.x: `elastic_properties_mb.six_x_six` with rows of 21 numbers
+    // and the twist in radians; windIO 2.x: named entries (K11 … K66; mass,
+    // cm_x, …) under `elastic_properties_mb` or `elastic_properties`, angles
+    // in degrees.
+    let named = [&["elastic_properties_mb"][..], &["elastic_properties"], &["structure", "elastic_properties"]]
+        .into_iter()
+        .filter_map(|p| get(blade, p))
+        .find(|n| get(n, &["stiffness_matrix", "K11"]).is_some() || get(n, &["inertia_matrix", "mass"]).is_some());
+    let (s6, named) = match (get(blade, &["elastic_properties_mb", "six_x_six"]), named) {
+        (Some(s), _) => (s, false),
+        (None, Some(n)) => (n, true),
+        (None, None) => return Err(doc.missing("components.blade.elastic_properties_mb.six_x_six", blade)),
     };
     let axis = get(s6, &["reference_axis"])
+        .or_else(|| get(blade, &["reference_axis"]))
         .or_else(|| get(blade, &["outer_shape_bem", "reference_axis"]))
+        .or_else(|| get(blade, &["outer_shape", "reference_axis"]))
         .ok_or_else(|| doc.missing("six_x_six.reference_axis", s6))?;
     let zn = get(axis, &["z"]).ok_or_else(|| doc.missing("reference_axis.z", axis))?;
     let z = table(&doc, zn, "reference_axis.z")?;
@@ -200,21 +271,37 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
             off_axis[i] = table(&doc, n, &format!("reference_axis.{k}"))?.iter().fold(0.0, |a, (_, v)| a.max(v.abs()));
         }
     }
-    let tn = get(s6, &["twist"]).or_else(|| get(blade, &["outer_shape_bem", "twist"])).ok_or_else(|| doc.missing("six_x_six.twist", s6))?;
-    let twist = table(&doc, tn, "twist")?;
-    if let Some(i) = twist.iter().position(|(_, t)| t.abs() > std::f64::consts::FRAC_PI_2) {
+    let tn = get(s6, &["twist"])
+        .or_else(|| get(blade, &["outer_shape_bem", "twist"]))
+        .or_else(|| get(blade, &["outer_shape", "twist"]))
+        .ok_or_else(|| doc.missing("six_x_six.twist", s6))?;
+    let mut twist = table(&doc, tn, "twist")?;
+    let (unit, limit) = if named { ("deg", 90.0) } else { ("rad", std::f64::consts::FRAC_PI_2) };
+    if let Some(i) = twist.iter().position(|(_, t)| t.abs() > limit) {
         let at = get(tn, &["values"]).and_then(|v| v.data.as_sequence_get(i)).map_or(tn.span.start, |v| v.span.start);
+        let hint = if named { "windIO 2 gives the twist in degrees" } else { "windIO 1 (six_x_six) gives the twist in radians" };
         return Err(doc
-            .error(BladeErrorKind::OutOfRange, "twist.values", Some(at), format!("a twist of {} rad is beyond ±90°", twist[i].1))
-            .with_hint(Some("WindIO gives the twist in radians".into())));
+            .error(BladeErrorKind::OutOfRange, "twist.values", Some(at), format!("a twist of {} {unit} is beyond ±90°", twist[i].1))
+            .with_hint(Some(hint.into())));
     }
-    let kn = get(s6, &["stiff_matrix"]).ok_or_else(|| doc.missing("six_x_six.stiff_matrix", s6))?;
-    let mn = get(s6, &["inertia_matrix"]).ok_or_else(|| doc.missing("six_x_six.inertia_matrix", s6))?;
-    let (stiff, krows) = matrices(&doc, kn, "stiff_matrix")?;
-    let (inertia, mrows) = matrices(&doc, mn, "inertia_matrix")?;
+    if named {
+        twist.iter_mut().for_each(|t| t.1 = t.1.to_radians());
+    }
+    let (kname, mname) = if named { ("stiffness_matrix", "inertia_matrix") } else { ("stiff_matrix", "inertia_matrix") };
+    let kn = get(s6, &[kname]).ok_or_else(|| doc.missing(&format!("elastic_properties.{kname}"), s6))?;
+    let mn = get(s6, &[mname]).ok_or_else(|| doc.missing(&format!("elastic_properties.{mname}"), s6))?;
+    let ((stiff, krows), (inertia, mrows)) = if named {
+        (named_matrix(&doc, kn, kname, Named::Stiffness)?, named_matrix(&doc, mn, mname, Named::Inertia)?)
+    } else {
+        (matrices(&doc, kn, kname)?, matrices(&doc, mn, mname)?)
+    };
     let (stations, dropped) = section6::stations(length, &stiff, &inertia, &twist).map_err(|b| match b {
-        Bad::Stiffness(i, m) => doc.error(BladeErrorKind::OutOfRange, "stiff_matrix.values", Some(krows[i]), format!("row {}: {m}", i + 1)),
-        Bad::Inertia(i, m) => doc.error(BladeErrorKind::OutOfRange, "inertia_matrix.values", Some(mrows[i]), format!("row {}: {m}", i + 1)),
+        Bad::Stiffness(i, m) => {
+            doc.error(BladeErrorKind::OutOfRange, &format!("{kname}.values"), Some(krows[i]), format!("row {}: {m}", i + 1))
+        }
+        Bad::Inertia(i, m) => {
+            doc.error(BladeErrorKind::OutOfRange, &format!("{mname}.values"), Some(mrows[i]), format!("row {}: {m}", i + 1))
+        }
     })?;
     let mut hub_radius = 0.0;
     let mut notes = vec![ReadNote::SectionsReduced {

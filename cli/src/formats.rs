@@ -802,12 +802,14 @@ pub fn elastodyn(
     if let Some((checks, path)) = checks {
         let _ =
             writeln!(s, "\nthe shapes of {} against these modes (rms of the file's polynomial less the mode, tip value 1)", path.display());
-        let _ = writeln!(s, "shape        rms   fit rms   implied (Hz)   mode (Hz)     sum c");
+        let _ =
+            writeln!(s, "(rms over the span; rms at stations: over the beam's stations, root included, as pyBmodes' validator takes it)");
+        let _ = writeln!(s, "shape        rms  rms at stations   fit rms   implied (Hz)   mode (Hz)     sum c");
         for c in checks {
             let _ = writeln!(
                 s,
-                "{:<8} {:>8.1e} {:>9.1e} {:>14.6} {:>11.6} {:>9.6}",
-                c.name, c.rms, c.fit_rms, c.implied_hz, c.frequency_hz, c.sum
+                "{:<8} {:>8.1e} {:>16.4e} {:>9.1e} {:>14.6} {:>11.6} {:>9.6}",
+                c.name, c.rms, c.rms_stations, c.fit_rms, c.implied_hz, c.frequency_hz, c.sum
             );
         }
     }

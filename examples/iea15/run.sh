@@ -40,5 +40,5 @@ chmod u+w "$out"/*.dat
 "$bin" elastodyn --blade "$deck" --component tower --check $data/IEA-15-240-RWT-Monopile_ElastoDyn_tower.dat \
   --patch "$out/IEA-15-240-RWT-Monopile_ElastoDyn_tower.dat" | tee "$out/tower_elastodyn_fit.txt"
 "$bin" elastodyn --blade tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat --component tower \
-  --check tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Tower.dat > "$out/nrel5mw_tower_check.txt"
+  --check tests/data/nrel5mw_stock/NRELOffshrBsline5MW_Onshore_ElastoDyn_Tower.dat --bmodes-compat > "$out/nrel5mw_tower_check.txt"
 echo "wrote $out/: blade_windio.txt, blade_beamdyn.txt, tower_elastodyn.txt, tower.json, campbell.csv/.svg, tower_windio.txt, iea15_blade.toml/.aux, iea15_tower.toml/.aux, blade_elastodyn.txt, tower_elastodyn_fit.txt, the patched IEA-15-240-RWT_ElastoDyn_blade.dat and IEA-15-240-RWT-Monopile_ElastoDyn_tower.dat, nrel5mw_tower_check.txt"

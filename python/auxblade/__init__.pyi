@@ -133,7 +133,7 @@ class Model:
     ) -> Dict[str, Any]:
         """ElastoDyn's BldFl1Sh, BldFl2Sh, BldEdgSh (a tower's TwFAM1Sh … TwSSM2Sh) as ``auxblade elastodyn`` fits
         them: ``shapes`` (name, mode, family, share, frequency_hz, coefficients c2..c6, rms, condition, implied_hz)
-        and ``warnings``; with ``check=FILE``, ``check`` (per shape of the file: name, rms, fit_rms, implied_hz,
+        and ``warnings``; with ``check=FILE``, ``check`` (per shape of the file: name, rms, rms_stations, fit_rms, implied_hz,
         frequency_hz, sum, coefficients); with ``patch=FILE``, that file's coefficient lines rewritten in place
         (replaced whole; a read-only file raises OSError) and ``patched``."""
     def sweep(

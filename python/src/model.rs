@@ -307,7 +307,8 @@ impl Model {
     /// c2..c6, `rms`, `condition`, `implied_hz`), and `warnings`.
     /// `coordinates` (per series, or `"auto"` to `tol`) as `shapes` takes them.
     /// `check=FILE.dat`: also `check`, per shape of that ElastoDyn file its
-    /// `rms` against the computed mode, `fit_rms`, `implied_hz`,
+    /// `rms` against the computed mode (over the span), `rms_stations` (over
+    /// the beam's stations, as pyBmodes' validator), `fit_rms`, `implied_hz`,
     /// `frequency_hz`, `sum` and `coefficients`. `patch=FILE.dat`: that
     /// file's coefficient lines rewritten with the fitted ones, every other
     /// byte kept, the file replaced whole (`patched` names it). Both files
@@ -357,6 +358,7 @@ impl Model {
                 let d = PyDict::new(py);
                 d.set_item("name", c.name)?;
                 d.set_item("rms", c.rms)?;
+                d.set_item("rms_stations", c.rms_stations)?;
                 d.set_item("fit_rms", c.fit_rms)?;
                 d.set_item("implied_hz", c.implied_hz)?;
                 d.set_item("frequency_hz", c.frequency_hz)?;

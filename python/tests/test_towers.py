@@ -49,3 +49,15 @@ def test_elastodyn_fits_a_towers_four_shapes_with_their_names():
     assert names == [("TwFAM1Sh", "fore-aft"), ("TwFAM2Sh", "fore-aft"), ("TwSSM1Sh", "side-side"), ("TwSSM2Sh", "side-side")]
     for s in r["shapes"]:
         assert abs(sum(s["coefficients"]) - 1.0) < 1e-12
+
+
+def test_pybmodes_reading_of_an_elastodyn_tower_checks_the_stock_file_as_its_validator():
+    # The NREL 5MW deck's tower read as pyBmodes builds it (bmodes_compat),
+    # checked against OpenFAST's stock tower file: the RMS at the stations
+    # is pyBmodes' converged figure (tests/it/elastodyn.rs records them).
+    deck = "tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"
+    stock = "tests/data/nrel5mw_stock/NRELOffshrBsline5MW_Onshore_ElastoDyn_Tower.dat"
+    r = auxblade.Model(blade=deck, component="tower", bmodes_compat=True).elastodyn(check=stock)
+    got = {c["name"]: c["rms_stations"] for c in r["check"]}
+    for name, want in {"TwFAM1Sh": 0.007729, "TwFAM2Sh": 5.075312, "TwSSM1Sh": 0.007273, "TwSSM2Sh": 5.893578}.items():
+        assert abs(got[name] - want) < 1e-6 + 5e-6 * want, (name, got[name], want)

@@ -90,6 +90,11 @@ pub struct FittedShape {
     /// weight).
     #[serde(skip)]
     pub samples: Vec<(f64, f64, f64)>,
+    /// The same at the beam's stations, root included, weight 1: the
+    /// points pyBmodes' validator measures a file's polynomial at (its FE
+    /// nodes, the deck's stations).
+    #[serde(skip)]
+    pub station_samples: Vec<(f64, f64, f64)>,
 }
 
 /// A file's polynomial for one shape, checked against the computed mode
@@ -103,6 +108,10 @@ pub struct DeckCheck {
     /// The RMS of the file's polynomial less the computed mode (tip value
     /// 1) over the span, as the fit's misfit is measured.
     pub rms: f64,
+    /// The same over the beam's stations, root included, each weighted
+    /// alike: `(Σᵢ (p(ξᵢ) − yᵢ)² / n)^{1/2}`, as pyBmodes' validator takes it
+    /// over its FE nodes (an ElastoDyn tower's HtFract stations).
+    pub rms_stations: f64,
     /// The frequency the file's polynomial implies (Hz), and the mode's.
     pub implied_hz: f64,
     pub frequency_hz: f64,
@@ -188,6 +197,7 @@ impl ElastoDynRequest {
                 .map_err(|error| Error::Request { problem: RequestProblem::ElastoDynFit { shape: name, error } })?;
             let implied_hz = elastodyn::rayleigh::frequency(&p.blade, &fit, direction) / (2.0 * std::f64::consts::PI);
             let family_name = p.blade.kind.family_name(family);
+            let station_samples = p.blade.breakpoints().iter().map(|&x| (x / l, (at(x) / tip).re, 1.0)).collect();
             shapes.push(FittedShape {
                 name,
                 mode: i + 1,
@@ -198,6 +208,7 @@ impl ElastoDynRequest {
                 fit,
                 implied_hz,
                 samples,
+                station_samples,
             });
         }
         Ok(ElastoDynReport { study: p, shapes, notices })
@@ -226,6 +237,7 @@ impl ElastoDynReport {
                     coefficients: d.coefficients,
                     sum: d.coefficients.iter().sum(),
                     rms: p.rms_of(&f.samples, 1.0),
+                    rms_stations: p.rms_of(&f.station_samples, 1.0),
                     implied_hz: elastodyn::rayleigh::frequency(&self.study.blade, &p, direction) / (2.0 * std::f64::consts::PI),
                     frequency_hz: f.frequency_hz,
                     fit_rms: f.fit.rms,

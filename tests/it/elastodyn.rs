@@ -150,49 +150,78 @@ fn a_towers_four_shapes_are_its_fore_aft_and_side_side_modes_and_imply_their_fre
     assert!(bare.shapes[0].frequency_hz > 1.01 * r.shapes[0].frequency_hz, "{} {}", bare.shapes[0].frequency_hz, r.shapes[0].frequency_hz);
 }
 
-#[test]
-fn the_stock_nrel_5mw_tower_second_modes_are_inconsistent() {
-    // pyBmodes 1.19.1's validator (its `reference_decks/nrel5mw_land/
-    // before_patch.txt`) finds the stock NREL 5MW tower's TwFAM2Sh and
-    // TwSSM2Sh inconsistent (RMS 5.08 and 5.90 on its own tower model)
-    // and the first modes consistent (8e-3). On pyBmodes' BModes tower of
-    // the same turbine (BModes' reading of the top body) the second modes
-    // are as far off here, the first as close.
+/// OpenFAST's stock NREL 5MW onshore tower file (old-NWTC/FAST 0badc8d,
+/// tests/data/nrel5mw_stock/): TwFAM2Sh(2) = −70.5319 …
+const STOCK_TOWER: &str = "tests/data/nrel5mw_stock/NRELOffshrBsline5MW_Onshore_ElastoDyn_Tower.dat";
+
+/// pyBmodes 1.19.1's validator (`pybmodes validate`) on the NREL 5MW
+/// onshore deck with the stock tower file, and its tower model converged
+/// (`tests/data/nrel5mw_stock/pybmodes_validate.py`, run on 2026-12-24).
+/// The validator prints (as its `reference_decks/nrel5mw_land/
+/// before_patch.txt` does) the RMS of TwFAM1Sh, TwFAM2Sh, TwSSM1Sh,
+/// TwSSM2Sh over its FE nodes, the 11 HtFract stations of its 10-element
+/// mesh of midpoint properties: 0.0081, 5.0784, 0.0075, 5.9007, its modes
+/// there 0.3356073, 2.9656969, 0.3348269, 2.7834742 Hz (FA1, FA2, SS1,
+/// SS2). The same model refined (`Tower.from_elastodyn(…, n_nodes)`, 161
+/// and 321 nodes, h², R = f₃₂₁ + (f₃₂₁ − f₁₆₁)/3) converges to the values
+/// below, the RMS taken at the same 11 stations.
+const PYB_CONVERGED_HZ: [f64; 4] = [0.33617547, 2.97213767, 0.33539167, 2.78816393];
+const PYB_CONVERGED_RMS: [f64; 4] = [0.007729, 5.075312, 0.007273, 5.893578];
+/// The validator's printed figures (its own 10-element mesh).
+const PYB_VALIDATOR_RMS: [f64; 4] = [0.0081, 5.0784, 0.0075, 5.9007];
+
+fn tower_check(bmodes_compat: bool) -> (auxblade::front::ElastoDynReport, Vec<auxblade::front::elastodyn::DeckCheck>) {
     use auxblade::elastodyn::deck;
-    let input =
-        read_blade(Path::new("tests/data/towers/01_nrel5mw_land_tower.bmi"), &ReadOptions { bmodes_compat: true, ..Default::default() })
-            .unwrap();
+    let options = ReadOptions { component: Some(auxblade::model::ComponentKind::Tower), bmodes_compat, ..Default::default() };
+    let input = read_blade(Path::new("tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"), &options).unwrap();
     let st = study(input.blade, input.root_conditions.as_deref().unwrap());
     let r = ElastoDynRequest::default().run(st).unwrap();
-    let text = std::fs::read_to_string("tests/data/towers/NRELOffshrBsline5MW_Tower.dat").unwrap();
     let names: Vec<&'static str> = auxblade::front::elastodyn::TOWER_SHAPES.iter().map(|s| s.0).collect();
-    let checks = r.check(&deck::read(&text, &names).unwrap());
-    let rms: Vec<f64> = checks.iter().map(|c| c.rms).collect();
-    eprintln!("stock NREL 5MW tower against the BModes reading: {rms:?}");
-    assert!(rms[0] < 1e-2 && rms[2] < 1e-2, "{rms:?}");
+    let checks = r.check(&deck::read(&std::fs::read_to_string(STOCK_TOWER).unwrap(), &names).unwrap());
+    (r, checks)
+}
+
+#[test]
+fn the_stock_nrel_5mw_tower_second_modes_are_inconsistent() {
+    // On the deck's own tower and assembly (parked and rigid, its rotor's
+    // inertia included) the stock second-mode polynomials are far from the
+    // modes, the first close, as pyBmodes' validator finds on its model.
+    let (r, checks) = tower_check(false);
+    let rms: Vec<f64> = checks.iter().map(|c| c.rms_stations).collect();
+    eprintln!(
+        "stock NREL 5MW tower, the deck's assembly: {rms:?}; modes {:?}",
+        r.shapes.iter().map(|s| s.frequency_hz).collect::<Vec<_>>()
+    );
+    assert!(rms[0] < 2e-2 && rms[2] < 2e-2, "{rms:?}");
     assert!(rms[1] > 1.0 && rms[3] > 1.0, "{rms:?}");
-    assert!((rms[1] - 5.08).abs() < 0.5, "TwFAM2Sh {} (pyBmodes 5.08)", rms[1]);
     for s in &r.shapes {
         assert!(s.fit.rms < 1e-2, "{}: own fit {}", s.name, s.fit.rms);
     }
 }
 
 #[test]
-fn the_stock_nrel_5mw_tower_against_its_elastodyn_deck() {
-    // The same stock shapes against the tower ElastoDyn's own deck gives
-    // (its tower file, the rotor-nacelle assembly of its main file): the
-    // second modes are inconsistent, the first consistent, as pyBmodes
-    // finds on its model of the deck (5.08, 5.90; 8e-3). The figures differ
-    // from pyBmodes' by the assembly's roll and tilt inertia, which
-    // ElastoDyn does not give and the second modes feel.
-    use auxblade::elastodyn::deck;
-    let options = ReadOptions { component: Some(auxblade::model::ComponentKind::Tower), ..Default::default() };
-    let input = read_blade(Path::new("tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Onshore_ElastoDyn.dat"), &options).unwrap();
-    let st = study(input.blade, input.root_conditions.as_deref().unwrap());
-    let r = ElastoDynRequest::default().run(st).unwrap();
-    let text = std::fs::read_to_string("tests/data/nrel5mw_ed/NRELOffshrBsline5MW_Tower.dat").unwrap();
-    let names: Vec<&'static str> = auxblade::front::elastodyn::TOWER_SHAPES.iter().map(|s| s.0).collect();
-    let rms: Vec<f64> = r.check(&deck::read(&text, &names).unwrap()).iter().map(|c| c.rms).collect();
-    assert!(rms[0] < 1e-2 && rms[2] < 1e-2, "{rms:?}");
-    assert!(rms[1] > 1.0 && rms[3] > 1.0, "{rms:?}");
+fn read_as_pybmodes_reads_it_the_stock_tower_check_is_pybmodes_validator() {
+    // `--bmodes-compat` on an ElastoDyn tower builds the top body as
+    // pyBmodes builds it from the deck (model::io::elastodyn_tower): the
+    // modes are then its tower's, converged, to 5e-7, and the RMS at the
+    // stations its validator's figure on that converged tower to 5e-6. Its
+    // printed figures are on its 10-element mesh, whose first modes are
+    // 1.7e-3 low: 4 % on TwFAM1Sh's small RMS, 0.1 % on the second modes'.
+    let (r, checks) = tower_check(true);
+    let hz: Vec<f64> = r.shapes.iter().map(|s| s.frequency_hz).collect();
+    let rms: Vec<f64> = checks.iter().map(|c| c.rms_stations).collect();
+    eprintln!("pyBmodes' reading: modes {hz:?}, rms at stations {rms:?}");
+    for i in 0..4 {
+        let name = r.shapes[i].name;
+        assert_eq!(name, checks[i].name);
+        assert!((hz[i] / PYB_CONVERGED_HZ[i] - 1.0).abs() < 2e-6, "{name}: {} vs pyBmodes {}", hz[i], PYB_CONVERGED_HZ[i]);
+        // (the converged figures to their 6 printed decimals)
+        assert!(
+            (rms[i] - PYB_CONVERGED_RMS[i]).abs() < 1e-6 + 5e-6 * PYB_CONVERGED_RMS[i],
+            "{name}: rms {} vs pyBmodes {}",
+            rms[i],
+            PYB_CONVERGED_RMS[i]
+        );
+        assert!((rms[i] / PYB_VALIDATOR_RMS[i] - 1.0).abs() < 5e-2, "{name}: rms {} vs the validator's {}", rms[i], PYB_VALIDATOR_RMS[i]);
+    }
 }

@@ -229,10 +229,20 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions, blade: &Blade)
         products: [-j[0][1], j[1][2], -j[0][2]],
         inertia_only: false,
     };
-    notes.push(ReadNote::Assumed(format!(
+    if options.bmodes_compat {
+        notes.push(ReadNote::TipInertiaOnly);
+    }
+    let top = if options.bmodes_compat {
+        pybmodes_top(nac, nac_cm, nac_yiner, hub, along(apex, hub_cm), hub_iner, n as f64 * (m_b - blade.tip_mass.mass), apex, &mut notes)
+    } else {
+        top
+    };
+    if !options.bmodes_compat {
+        notes.push(ReadNote::Assumed(format!(
         "the tower's top body is the rotor-nacelle assembly of the main file, parked and rigid: {total:.6e} kg (nacelle {nac:e}, yaw bearing {yaw_br:e}, hub {hub:e}, {n} blades {m_rot:.6e}) with its centre at {:.4} m fore-aft, {:.4} m side-side, {:.4} m above the tower top; inertias about it {:.4e} (fore-aft tilt), {:.4e} (side-side roll), {:.4e} (yaw) kg m²; the nacelle and hub have no roll or tilt inertia of their own (ElastoDyn gives none)",
         cm[0], cm[1], cm[2], j[1][1], j[0][0], j[2][2]
     )));
+    }
     // The tower file.
     let tt = lines
         .find("TwrFile")
@@ -305,6 +315,63 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions, blade: &Blade)
         root_conditions: Some(clamped_base("an ElastoDyn tower")),
         sources: vec![path.to_path_buf(), tpath],
     })
+}
+
+/// The top body as pyBmodes 1.19.1 builds it from an ElastoDyn deck for
+/// its tower ([`ReadOptions::bmodes_compat`]; docs/elastodyn.md,
+/// "pyBmodes' reading"). The lumping: the nacelle with ½NacYIner,
+/// ½NacYIner, NacYIner about its centre (NacYIner taken as its own), the
+/// hub with HubIner about the tower-top x axis and ½HubIner about y and z,
+/// the blades as one point mass at the apex (their `BMassDen·AdjBlMs`, no
+/// inertia, no tip masses), no yaw bearing; its mass m, the height d of its
+/// centre, and its inertia tensor I about the tower top, Σ (I_body +
+/// m_i(|r_i|² E − r_i r_iᵀ)). The terms pyBmodes' tower element then takes
+/// (measured on the NREL 5MW deck) are those of a rigid body with its
+/// centre d off the axis side-side, I_xx turning with the fore-aft slope,
+/// I_yy with the side-side slope (to which the offset adds m d² again),
+/// I_zz with the twist, I_zx coupling the fore-aft slope with the twist
+/// (the sign with which the modes are pyBmodes' converged tower's to 5e-7;
+/// the other sign moves FA2 by 5.7e-5), in the mass matrix only.
+#[allow(clippy::too_many_arguments)]
+fn pybmodes_top(
+    nac: f64,
+    nac_cm: V3,
+    nac_yiner: f64,
+    hub: f64,
+    hub_at: V3,
+    hub_iner: f64,
+    blades: f64,
+    apex: V3,
+    notes: &mut Vec<ReadNote>,
+) -> TipMass {
+    let diag = |a: f64, b: f64, c: f64| [[a, 0.0, 0.0], [0.0, b, 0.0], [0.0, 0.0, c]];
+    let parts = [
+        (nac, nac_cm, diag(0.5 * nac_yiner, 0.5 * nac_yiner, nac_yiner)),
+        (hub, hub_at, diag(hub_iner, 0.5 * hub_iner, 0.5 * hub_iner)),
+        (blades, apex, [[0.0; 3]; 3]),
+    ];
+    let m: f64 = parts.iter().map(|p| p.0).sum();
+    let d = parts.iter().map(|p| p.0 * p.1[2]).sum::<f64>() / m.max(f64::MIN_POSITIVE);
+    let mut j = [[0.0; 3]; 3];
+    for (mi, r, own) in &parts {
+        add(&mut j, own, 1.0);
+        add(&mut j, &point(*mi, *r), 1.0);
+    }
+    let (ixx, iyy, izz, izx) = (j[0][0], j[1][1], j[2][2], j[2][0]);
+    notes.push(ReadNote::Assumed(format!(
+        "the tower's top body as pyBmodes builds it from the deck (as asked): {m:.6e} kg (nacelle {nac:e}, hub {hub:e}, blades {blades:.6e} as a point at the apex; no yaw bearing, tip masses or rotor inertia), its centre's height {d:.6} m above the tower top taken as a side-side offset, inertias about the tower top {ixx:.6e} (x, turning with the fore-aft slope), {iyy:.6e} (y, with the side-side slope), {izz:.6e} (yaw), product {izx:.6e} kg m², in the mass matrix only"
+    )));
+    TipMass {
+        mass: m,
+        cm_offset: 0.0,
+        cm_flap_offset: d,
+        cm_axial: 0.0,
+        pitch_inertia: izz,
+        flap_inertia: iyy,
+        lag_inertia: ixx,
+        products: [0.0, izx, 0.0],
+        inertia_only: true,
+    }
 }
 
 /// A blade's mass, and its first and second moments about the rotor apex

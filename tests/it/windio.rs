@@ -276,6 +276,12 @@ fn windio2_named_entries_are_the_six_x_six_blade() {
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "stiffness_matrix.K44"), "{e}");
     assert!(e.line > 1, "{e}");
+    // windIO 1's per-quantity HAWC2 form is refused at its key.
+    let six = std::fs::read_to_string(YAML).unwrap();
+    std::fs::write(&p, six.replacen("            six_x_six:", "            timoschenko_hawc:", 1)).unwrap();
+    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::NotModelled, "elastic_properties_mb.timoschenko_hawc"), "{e}");
+    assert!(e.line > 1 && e.hint.is_some(), "{e}");
 }
 
 #[test]

@@ -247,7 +247,22 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let (s6, named) = match (get(blade, &["elastic_properties_mb", "six_x_six"]), named) {
         (Some(s), _) => (s, false),
         (None, Some(n)) => (n, true),
-        (None, None) => return Err(doc.missing("components.blade.elastic_properties_mb.six_x_six", blade)),
+        (None, None) => {
+            return Err(match get(blade, &["elastic_properties_mb", "timoschenko_hawc"]) {
+                // windIO 1's per-quantity HAWC2 form (E, G, A, I_x, I_y, K,
+                // x_sh, …): no published file gives a blade in it beside its
+                // six_x_six to check the axes and signs against.
+                Some(t) => doc
+                    .error(
+                        BladeErrorKind::NotModelled,
+                        "elastic_properties_mb.timoschenko_hawc",
+                        Some(t.span.start),
+                        "the per-quantity HAWC2 form of a blade's elastic properties (timoschenko_hawc) is not read",
+                    )
+                    .with_hint(Some("give elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix), or windIO 2's named K11 … K66 and mass, cm_x, …".into())),
+                None => doc.missing("components.blade.elastic_properties_mb.six_x_six", blade),
+            });
+        }
     };
     let axis = get(s6, &["reference_axis"])
         .or_else(|| get(blade, &["reference_axis"]))

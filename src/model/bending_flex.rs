@@ -114,21 +114,15 @@ pub struct BendingFlex {
     gauss: [(f64, f64); NODES],
 }
 
-/// Whether E varies steeply enough to want the weighted series: its
-/// slope changes by more than 0.5 of the mean E per 1 % of the span at a
-/// station (a kink), or it steps (changes by more than 0.1 % over less than
-/// 1e-3 of the length), while staying within [`MAX_RATIO`] of itself.
-pub fn wanted(length: f64, x: &[f64], e: &[f64]) -> bool {
+/// Whether the weighted series is used: wherever E varies along the beam
+/// (a tabulated stiffness that is not constant), within [`MAX_RATIO`] of
+/// itself. Measured against the smooth series on the reference blades
+/// (docs/blade.md, "Basis"): at 15 per series the weighted one is 10 to 40
+/// times closer to the converged modes on the NREL 5MW, IEA-3.4 and IEA-15
+/// blades, CertTest Test01 and the IEA-15 monopile, and never further.
+pub fn wanted(_length: f64, x: &[f64], e: &[f64]) -> bool {
     let (lo, hi) = e.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
-    if !(lo > 0.0 && hi.is_finite()) || hi / lo > MAX_RATIO || x.len() < 2 {
-        return false;
-    }
-    if crate::model::axial_flex::steps(length, x, e) {
-        return true;
-    }
-    let mean = e.iter().sum::<f64>() / e.len() as f64;
-    let slope = |i: usize| (e[i + 1] - e[i]) / (x[i + 1] - x[i]).max(f64::MIN_POSITIVE);
-    (1..x.len() - 1).any(|i| (slope(i) - slope(i - 1)).abs() * 0.01 * length > 0.5 * mean)
+    lo > 0.0 && hi.is_finite() && hi / lo <= MAX_RATIO && x.len() >= 2 && hi - lo > 1e-12 * hi
 }
 
 /// Largest ratio of E over the beam for which the weighted series is
@@ -375,9 +369,9 @@ mod tests {
 
     /// Which beams want it.
     #[test]
-    fn steep_or_stepped_stiffness_wants_it_and_smooth_or_huge_ratios_do_not() {
+    fn varying_stiffness_wants_it_and_constant_or_huge_ratios_do_not() {
         assert!(!wanted(1.0, &[0.0, 1.0], &[3.0, 3.0]));
-        assert!(!wanted(1.0, &[0.0, 0.5, 1.0], &[3.0, 2.0, 1.0]));
+        assert!(wanted(1.0, &[0.0, 0.5, 1.0], &[3.0, 2.0, 1.0]));
         assert!(wanted(1.0, &[0.0, 0.5, 0.5 + 1e-9, 1.0], &[3.0, 3.0, 1.0, 1.0]));
         assert!(wanted(1.0, &[0.0, 0.02, 1.0], &[7.0, 1.2, 0.1]));
         assert!(!wanted(1.0, &[0.0, 0.5, 0.5 + 1e-9, 1.0], &[1e10, 1e10, 1.0, 1.0]));

@@ -658,7 +658,8 @@ fn odd_toml_never_panics() {
 fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
     // The basis keeps converging past 30 functions per series. On the tapered
     // example blade, against the FE model at 400 elements, the first three
-    // flap modes go 2e-3 (5) → 5e-7 (30) → 2e-8 (60).
+    // flap modes are 1.1e-6 off at 30 and 3.5e-8 at 60 (the series weighted
+    // by the flexibility; the smooth series: 5e-7 and 2e-8).
     use auxblade_reference::fe::{fe_modes, Family as FeFamily, FeRoot};
     let tab = Blade::from_path(std::path::Path::new("examples/blades/tabulated.toml")).unwrap();
     let fe = fe_modes(&tab, &FeRoot::clamped(), 400).unwrap();
@@ -675,5 +676,5 @@ fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
     let (e30, e60) = (worst(30), worst(60));
     eprintln!("tapered blade, worst of flap 1-3 against FE: {e30:.1e} at 30, {e60:.1e} at 60 per series");
     assert_eq!(Coordinates::MAX_PER_SERIES, 120);
-    assert!(e30 < 1e-6 && e60 < 5e-8 && e60 < e30 / 10.0, "{e30:e} → {e60:e}");
+    assert!(e30 < 2e-6 && e60 < 5e-8 && e60 < e30 / 10.0, "{e30:e} → {e60:e}");
 }

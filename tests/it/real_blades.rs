@@ -325,17 +325,17 @@ fn hz(blade: &Blade, root: &str) -> Vec<f64> {
 
 #[test]
 fn reference_blades_match_converged_pybmodes_within_1e_4() {
-    // The target: within 1e-4 of converged pyBmodes on the first
-    // six modes, at rated speed and at 0 rpm, twist on, precone 0 on both
-    // sides. 80 per series: the IEA-3.4 blade's fifth mode (flap) converges
-    // slowly in the smooth basis (8.7e-5 off at 60, 4.2e-5 at 80).
+    // Within 1e-5 of converged pyBmodes on the first six modes, at rated
+    // speed and at 0 rpm, twist on, precone 0 on both sides (≤ 2.5e-6 seen:
+    // the series weighted by the flexibility; the smooth series left
+    // IEA-3.4's fifth mode 8.7e-5 off at 60 and 4.2e-5 at 80).
     for (path, rpm, want) in PYBMODES {
         let input = unconed(path);
         let n = if path.contains("iea34") { 80 } else { 60 };
         let blade = input.blade.with_rpm(rpm).with_coordinates(Coordinates::uniform(n));
         let got = hz(&blade, input.root_conditions.as_deref().unwrap());
         eprintln!("{path} at {rpm} rpm: {got:?}");
-        assert_rel(&format!("{path} at {rpm} rpm"), &got, &want, 1e-4);
+        assert_rel(&format!("{path} at {rpm} rpm"), &got, &want, 1e-5);
     }
 }
 

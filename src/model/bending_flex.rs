@@ -29,8 +29,15 @@
 //! [`NODES`] points (F_n″ E*/E is analytic on the piece: the error is below
 //! 1e-13 relative to the function's scale). Hand-written, since no crate
 //! here integrates a family of functions cumulatively; it costs [`NODES`]
-//! evaluations of F_n″ per point, which the model's quadrature (3N + 20
-//! points per interval, each adding n² to the matrices) dwarfs.
+//! evaluations of F_n″ per point. Chebyshev interpolants per piece (one F″
+//! and two recurrences per evaluation) agreed with these sums to 4e-11 and
+//! were no faster end to end (docs/performance.md, "Real blades").
+//!
+//! The torsion sines and the axial series are weighted alike in their slope
+//! ([`Family`]). The weighted basis reaches a round-off floor of about 1e-6
+//! on the NREL 5MW blade past 40 per series: against converged pyBmodes its
+//! second edge mode is +5.7e-7 at 40, +4.4e-7 at 60 and −2.9e-6 at 80 per
+//! series, the other five within 5e-7 from 40 on.
 
 use super::basis::Cantilever;
 

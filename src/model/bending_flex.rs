@@ -34,7 +34,7 @@
 //! were no faster end to end (docs/performance.md, "Real blades").
 //!
 //! The torsion sines and the axial series are weighted alike in their slope
-//! ([`Family`]). The weighted basis reaches a round-off floor of about 1e-6
+//! (`Family`). The weighted basis reaches a round-off floor of about 1e-6
 //! on the NREL 5MW blade past 40 per series: against converged pyBmodes its
 //! second edge mode is +5.7e-7 at 40, +4.4e-7 at 60 and −2.9e-6 at 80 per
 //! series, the other five within 5e-7 from 40 on.

@@ -24,7 +24,7 @@ pub enum Command {
         /// Go on without a blade-file field that is not modelled (see `modes --ignore`).
         #[arg(long, value_name = "FIELD")]
         ignore: Vec<String>,
-        /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
+        /// Read a BModes file (and an ElastoDyn tower's top body) as BModes and pyBmodes do (see `modes --bmodes-compat`).
         #[arg(long)]
         bmodes_compat: bool,
         /// The component of a WindIO or ElastoDyn file (see `modes --component`).
@@ -49,7 +49,7 @@ pub enum Command {
         /// Go on without a field that is not modelled (see `modes --ignore`).
         #[arg(long, value_name = "FIELD")]
         ignore: Vec<String>,
-        /// Read a BModes tip mass as BModes does (see `modes --bmodes-compat`).
+        /// Read a BModes file (and an ElastoDyn tower's top body) as BModes and pyBmodes do (see `modes --bmodes-compat`).
         #[arg(long)]
         bmodes_compat: bool,
         /// The component of a WindIO or ElastoDyn file (see `modes --component`).
@@ -412,10 +412,12 @@ pub struct ProblemArgs {
     pub ignore: Vec<String>,
     /// Read and model a BModes file as BModes itself does, to reproduce an
     /// old deck's numbers: its tip mass with `cm_axial` as the transverse
-    /// offset, `cm_loc` ignored, in the mass matrix only, and a blade with
-    /// a tension centre off its shear centre as BModes' linear beam (no
-    /// T·e_A coupling); by default the fields are read as labelled and
-    /// modelled in full.
+    /// offset, `cm_loc` ignored, in the mass matrix only; a blade with a
+    /// tension centre off its shear centre as BModes' linear beam (no T·e_A
+    /// coupling); the rotary inertias interpolated as m·(I/m) between
+    /// stations. An ElastoDyn tower's top body is then built as pyBmodes
+    /// builds it (for its validator's figures). By default the fields are
+    /// read as labelled and modelled in full.
     #[arg(long)]
     pub bmodes_compat: bool,
     /// The component to read from a file that holds several: a WindIO

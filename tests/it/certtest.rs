@@ -189,7 +189,7 @@ fn read_bmodes_way(name: &str) -> BladeInput {
 #[ignore = "needs BModes CertTest Test02 (not shipped: no licence); set AUXBLADE_BMODES_CERTTEST=DIR"]
 fn test02_blade_with_tip_mass_matches_converged_pybmodes() {
     let input = read_bmodes_way("Test02_blade_with_tip_mass.bmi");
-    assert!(input.blade.tip_mass.inertia_only && input.notes.contains(&ReadNote::TipInertiaOnly));
+    assert!(input.blade.tip_mass.inertia_only && input.notes.contains(&ReadNote::TipInertiaOnly { tower: false }));
     assert!(input.blade.bmodes_linear && input.blade.inertia_per_mass);
     let root = input.root_conditions.as_deref().unwrap();
     // Read as BModes reads it, every mode at rest and at 60 rpm, the

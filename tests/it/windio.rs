@@ -267,6 +267,11 @@ fn windio2_named_entries_are_the_six_x_six_blade() {
         assert!(sa.x == sb.x && pairs.iter().all(|&(x, y)| close(x, y)), "at x = {}: {p:?} vs {q:?}", sa.x);
     }
     assert_rel("windIO 2 vs windIO 1", &hz(&v2, 20, 8), &hz(&v1, 20, 8), 1e-9);
+    // windIO 2 gives the hub's cone angle in degrees, windIO 1 in radians:
+    // both files' 4° read as 4°.
+    for input in [&v1, &v2] {
+        assert!(input.notes.iter().any(|n| n.to_string().contains("cone angle 4.0000 deg")), "{:?}", input.notes);
+    }
     // A missing diagonal entry and a twist in radians where degrees are due
     // are refused, located.
     let d = scratch("named");

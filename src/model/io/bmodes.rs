@@ -611,7 +611,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     if options.bmodes_compat && tip.mass != 0.0 {
         // BModes' element: the tip mass in the mass matrix only.
         tip.inertia_only = true;
-        notes.push(ReadNote::TipInertiaOnly);
+        notes.push(ReadNote::TipInertiaOnly { tower });
     }
     if tip.cm_offset != 0.0 || tip.cm_axial != 0.0 {
         if options.bmodes_compat {

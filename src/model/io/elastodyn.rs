@@ -68,7 +68,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let mut damping = StructuralDamping::default();
     damping_ratios(&b, "blade", [("BldFlDmp", &mut damping.flap), ("BldEdDmp", &mut damping.edge)])?;
     if !damping.is_none() {
-        notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone() });
+        notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone(), tower: false });
     }
     tuners(&b, "blade", &["FlStTunr(1)", "FlStTunr(2)"], options, &mut notes, &mut refused)?;
     // Required by ElastoDyn, and never defaulted here: a missing line would

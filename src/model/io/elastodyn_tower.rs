@@ -230,7 +230,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions, blade: &Blade)
         inertia_only: false,
     };
     if options.bmodes_compat {
-        notes.push(ReadNote::TipInertiaOnly);
+        notes.push(ReadNote::TipInertiaOnly { tower: true });
     }
     let top = if options.bmodes_compat {
         pybmodes_top(nac, nac_cm, nac_yiner, hub, along(apex, hub_cm), hub_iner, n as f64 * (m_b - blade.tip_mass.mass), apex, &mut notes)
@@ -257,7 +257,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions, blade: &Blade)
     let mut damping = StructuralDamping::default();
     damping_ratios(&b, "tower", [("TwrFADmp", &mut damping.edge), ("TwrSSDmp", &mut damping.flap)])?;
     if !damping.is_none() {
-        notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone() });
+        notes.push(ReadNote::StructuralDamping { flap: damping.flap.clone(), edge: damping.edge.clone(), tower: true });
     }
     let mut refused = Vec::new();
     tuners(&b, "tower", &["FAStTunr(1)", "FAStTunr(2)", "SSStTunr(1)", "SSStTunr(2)"], options, &mut notes, &mut refused)?;

@@ -22,7 +22,7 @@ pub enum ReadNote {
     TipOffsets { transverse: f64, axial: f64, bmodes: bool },
     /// The tip mass as BModes models it, as asked
     /// ([`super::ReadOptions::bmodes_compat`]): in the mass matrix only.
-    TipInertiaOnly,
+    TipInertiaOnly { tower: bool },
     /// The beam as BModes' linear model has it, as asked
     /// ([`super::ReadOptions::bmodes_compat`]): without the T·e_A coupling
     /// of its tension centre off the shear centre
@@ -73,7 +73,7 @@ pub enum ReadNote {
     Assumed(String),
     /// ElastoDyn's structural damping, as ratios of critical of the flap
     /// and edge modes (docs/blade.md, "Structural damping").
-    StructuralDamping { flap: Vec<f64>, edge: Vec<f64> },
+    StructuralDamping { flap: Vec<f64>, edge: Vec<f64>, tower: bool },
 }
 
 impl ReadNote {
@@ -83,7 +83,7 @@ impl ReadNote {
             self,
             ReadNote::Ignored { .. }
                 | ReadNote::TipOffsets { .. }
-                | ReadNote::TipInertiaOnly
+                | ReadNote::TipInertiaOnly { .. }
                 | ReadNote::BModesLinear
                 | ReadNote::InertiaPerMass
         )
@@ -116,8 +116,11 @@ impl fmt::Display for ReadNote {
                 f,
                 "tip-mass offsets read as BModes reads them, as asked: cm_axial = {transverse} m taken as the transverse offset, cm_loc ignored, no axial offset (axial {axial} m); as labelled, cm_loc is the transverse offset and cm_axial the axial one"
             ),
-            ReadNote::TipInertiaOnly => f.write_str(
+            ReadNote::TipInertiaOnly { tower: false } => f.write_str(
                 "the tip mass enters the mass matrix only, as BModes' element has it (as asked): its centrifugal tension on the span, in-plane softening and propeller moment are left out, which changes a rotating blade's modes (4 % on CertTest Test02's first flap mode at 60 rpm)",
+            ),
+            ReadNote::TipInertiaOnly { tower: true } => f.write_str(
+                "the tower-top body is taken in the mass matrix only, as BModes' element has it (as asked): for a tower, which does not rotate, that leaves nothing out",
             ),
             ReadNote::BModesLinear => f.write_str(
                 "the blade is modelled as BModes' linear beam (as asked): without the Hodges–Dowell T·e_A coupling of its tension centre off the shear centre, which BModes leaves out and which moves CertTest Test01's flap modes by up to 1.9e-3 at 60 rpm",
@@ -159,7 +162,7 @@ impl fmt::Display for ReadNote {
                 "ElastoDyn blades have no torsion: GJ = 100·max(FlpStff, EdgStff) and rotary inertias 1.6e-5·m, as pyBmodes builds them, so torsion modes are placeholders",
             ),
             ReadNote::AxialUnused => f.write_str("axial stiffness is read and not used: the model is inextensional (paper Sec. III.A)"),
-            ReadNote::StructuralDamping { flap, edge } => {
+            ReadNote::StructuralDamping { flap, edge, tower } => {
                 // Percent as the file gives it (6 decimals, trailing zeros off).
                 let pct = |z: &[f64]| {
                     z.iter()
@@ -167,12 +170,21 @@ impl fmt::Display for ReadNote {
                         .collect::<Vec<_>>()
                         .join(", ")
                 };
-                write!(
-                    f,
-                    "structural damping {} of critical on flap modes 1.. and {} on edge modes 1.., applied as ElastoDyn applies it: to the blade's own non-rotating cantilever modes, whatever the conditions and rotor speed",
-                    pct(flap),
-                    pct(edge)
-                )
+                if *tower {
+                    write!(
+                        f,
+                        "structural damping {} of critical on fore-aft modes 1.. (TwrFADmp) and {} on side-side modes 1.. (TwrSSDmp), applied as ElastoDyn applies it: to the tower's own cantilever modes, whatever the conditions",
+                        pct(edge),
+                        pct(flap)
+                    )
+                } else {
+                    write!(
+                        f,
+                        "structural damping {} of critical on flap modes 1.. and {} on edge modes 1.., applied as ElastoDyn applies it: to the blade's own non-rotating cantilever modes, whatever the conditions and rotor speed",
+                        pct(flap),
+                        pct(edge)
+                    )
+                }
             }
             ReadNote::EdgeAboutTensionCentre { rows, axial_hz } => write!(
                 f,

@@ -260,7 +260,9 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
                         "the per-quantity HAWC2 form of a blade's elastic properties (timoschenko_hawc) is not read",
                     )
                     .with_hint(Some("give elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix), or windIO 2's named K11 … K66 and mass, cm_x, …".into())),
-                None => doc.missing("components.blade.elastic_properties_mb.six_x_six", blade),
+                None => doc.missing("components.blade.elastic_properties_mb.six_x_six", blade).with_hint(Some(
+                    "a blade's 6×6 sections: windIO 1's elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix), or windIO 2's elastic_properties(_mb) with stiffness_matrix (K11 … K66) and inertia_matrix (mass, cm_x, …)".into(),
+                )),
             });
         }
     };
@@ -341,9 +343,10 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         "WindIO gives no rotor speed for the structure: the blade is read at 0 rpm (set rotor_speed_rpm to spin it)".into(),
     ));
     if let Some(c) = get(root, &["components", "hub", "cone_angle"]).and_then(number).filter(|c| *c != 0.0) {
+        // windIO 1 gives it in radians, windIO 2 in degrees.
+        let deg = if named { c } else { c.to_degrees() };
         notes.push(ReadNote::Assumed(format!(
-            "the hub's cone angle {:.4} deg is not applied: the model takes no precone together with section offsets",
-            c.to_degrees()
+            "the hub's cone angle {deg:.4} deg is not applied: the model takes no precone together with section offsets"
         )));
     }
     Ok(BladeInput {

@@ -32,8 +32,25 @@ pub enum EigenError {
     #[error("the pencil sE + F of Eq. (28) is singular for every s (smallest relative singular value {sigma_min:.1e} at three sample s), so it determines no eigenvalues — {}", match family { Some(f) => format!("the conditions and loads leave a {} motion with no mass, stiffness or constraint (check mass loads and velocity (dot) conditions)", f.name()), None => "the constraint reactions (Lagrange multipliers) are indeterminate: a velocity condition repeats the time derivative of a position condition (e.g. `dot(phi) = 0` beside `phi = 0`); remove one of them".into() })]
     SingularPencil { sigma_min: f64, family: Option<FamilyRef> },
     /// ZᵀÃZ is not positive definite, with the offending motion's family.
-    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); check `mass` loads on {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), .family.family.symbol())]
+    #[error("the reduced mass matrix ZᵀÃZ is not positive definite: the conditions and mass loads leave a {} motion, mostly {} (smallest eigenvalue of ZᵀÃZ {min_eig:.1e} × the largest in magnitude); {}", if *.min_eig < 0.0 { "negative-mass" } else { "massless" }, .family.name(), massless_advice(*.min_eig, .family))]
     MasslessMotion { family: FamilyRef, min_eig: f64 },
+}
+
+/// What to check for a massless motion: a `mass` load, or, where the
+/// smallest eigenvalue is at the rounding of the largest (|λ| ≤ 1e-12 of
+/// it), a family whose own inertia is that far below the others' — a
+/// blade file's placeholder rotary inertias, whose series the solve can no
+/// longer tell apart at this many coordinates.
+fn massless_advice(min_eig: f64, family: &FamilyRef) -> String {
+    let sym = family.family.symbol();
+    if min_eig.abs() <= 1e-12 {
+        format!(
+            "that is at the rounding of the matrix: the {} inertia may be far below the rest (a placeholder rotary inertia in the blade file) for this many coordinates; fewer coordinates, or the section's real inertia, resolve it; else check `mass` loads on {sym}",
+            family.name()
+        )
+    } else {
+        format!("check `mass` loads on {sym}")
+    }
 }
 
 impl EigenError {
@@ -87,5 +104,25 @@ impl From<SchurError> for DampedError {
             SchurError::NoConvergence => DampedError::NoConvergence,
             SchurError::NonFinite => DampedError::NeedsPencil("non-finite reduced matrix"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::dofs::Family;
+
+    /// A massless motion at the matrix's rounding names the placeholder
+    /// inertia; a clearly negative one, the `mass` loads.
+    #[test]
+    fn a_massless_motion_at_the_rounding_points_at_placeholder_inertias() {
+        let phi = FamilyRef::first(Family::Torsion);
+        let e = EigenError::MasslessMotion { family: phi, min_eig: 3.8e-19 }.to_string();
+        assert!(
+            e.contains("at the rounding of the matrix") && e.contains("placeholder rotary inertia") && e.contains("fewer coordinates"),
+            "{e}"
+        );
+        let e = EigenError::MasslessMotion { family: FamilyRef::first(Family::Flap), min_eig: -0.3 }.to_string();
+        assert!(e.contains("negative-mass") && e.contains("check `mass` loads on w") && !e.contains("rounding"), "{e}");
     }
 }

@@ -415,13 +415,13 @@ pub struct Basis {
     /// ([`Basis::with_axial_flexibility`]); shared, as it is built once.
     axial_flex: Option<std::sync::Arc<crate::model::axial_flex::AxialFlex>>,
     /// The v and w cantilever functions weighted by the flexibility, where
-    /// EI varies steeply ([`Basis::with_bending_flexibility`]).
+    /// EI varies ([`Basis::with_bending_flexibility`]).
     bending_flex: [Option<std::sync::Arc<crate::model::bending_flex::BendingFlex>>; 2],
-    /// The torsion sines in the compliance coordinate s = ∫ GJ*/GJ, where GJ
-    /// varies steeply ([`Basis::with_torsion_flexibility`]): `sin κ_l s`.
+    /// The torsion sines weighted by the flexibility, where GJ varies
+    /// ([`Basis::with_torsion_flexibility`]).
     torsion_flex: Option<std::sync::Arc<crate::model::bending_flex::BendingFlex>>,
-    /// The axial series weighted by the flexibility where EA varies steeply
-    /// but does not step ([`Basis::with_axial_flexibility`]).
+    /// The axial series weighted by the flexibility where EA varies but
+    /// does not step ([`Basis::with_axial_flexibility`]).
     axial_weighted: Option<std::sync::Arc<crate::model::bending_flex::BendingFlex>>,
 }
 
@@ -485,7 +485,7 @@ impl Basis {
     pub fn with_axial_flexibility(&self, stations: &[(f64, f64)]) -> Basis {
         let (x, ea): (Vec<f64>, Vec<f64>) = stations.iter().copied().unzip();
         use crate::model::bending_flex::{wanted, BendingFlex, Family};
-        let weighted = (self.n_u > 0 && wanted(self.length, &x, &ea))
+        let weighted = (self.n_u > 0 && wanted(&x, &ea))
             .then(|| std::sync::Arc::new(BendingFlex::new(self.length, &x, &ea, Family::Axial(self.axial.clone()))));
         let flex = crate::model::axial_flex::AxialFlex::new(self.length, x, ea, self.axial.clone()).map(std::sync::Arc::new);
         let weighted = weighted.filter(|_| flex.is_none());
@@ -495,14 +495,14 @@ impl Basis {
     /// The same basis with the cantilever functions of v and w weighted by
     /// the flexibility ([`crate::model::bending_flex`]): `G_n″ = F_n″ E*/E`
     /// with E = EI_vv, EI_ww given at `stations` as (x, [EI_vv, EI_ww]) and
-    /// linear between them, for each field whose E varies steeply
+    /// linear between them, for each field whose E varies
     /// ([`crate::model::bending_flex::wanted`]); the others keep F_n.
     pub fn with_bending_flexibility(&self, stations: &[(f64, [f64; 2])]) -> Basis {
         use crate::model::bending_flex::{wanted, BendingFlex, Family};
         let x: Vec<f64> = stations.iter().map(|s| s.0).collect();
         let flex = |j: usize, modes: &[Cantilever]| {
             let e: Vec<f64> = stations.iter().map(|s| s.1[j]).collect();
-            (!modes.is_empty() && wanted(self.length, &x, &e))
+            (!modes.is_empty() && wanted(&x, &e))
                 .then(|| std::sync::Arc::new(BendingFlex::new(self.length, &x, &e, Family::Bending(modes.to_vec()))))
         };
         Basis { bending_flex: [flex(0, &self.lag), flex(1, &self.flap)], ..self.clone() }
@@ -510,26 +510,15 @@ impl Basis {
 
     /// The same basis with its torsion sines weighted by the flexibility,
     /// `G_l′ = κ_l cos(κ_l x) GJ*/GJ(x)`, `G_l(0) = 0`, of GJ given at
-    /// `stations` as (x, GJ) and linear between them, when GJ varies steeply
+    /// `stations` as (x, GJ) and linear between them, when GJ varies
     /// ([`crate::model::bending_flex`]): the torque `GJ G_l′` is smooth and
     /// vanishes at the tip.
     pub fn with_torsion_flexibility(&self, stations: &[(f64, f64)]) -> Basis {
         use crate::model::bending_flex::{wanted, BendingFlex, Family};
         let (x, gj): (Vec<f64>, Vec<f64>) = stations.iter().copied().unzip();
-        let flex = (!self.torsion.is_empty() && wanted(self.length, &x, &gj))
+        let flex = (!self.torsion.is_empty() && wanted(&x, &gj))
             .then(|| std::sync::Arc::new(BendingFlex::new(self.length, &x, &gj, Family::Torsion(self.torsion.clone()))));
         Basis { torsion_flex: flex, ..self.clone() }
-    }
-
-    /// Whether the bending series of `f` is weighted by the flexibility
-    /// ([`Self::with_bending_flexibility`]).
-    pub fn is_flexibility_weighted(&self, f: Field) -> bool {
-        match f {
-            Field::V => self.bending_flex[0].is_some(),
-            Field::W => self.bending_flex[1].is_some(),
-            Field::Phi => self.torsion_flex.is_some(),
-            Field::U => self.axial_flex.is_some(),
-        }
     }
 
     /// Range of q occupied by the axial series (empty without it).

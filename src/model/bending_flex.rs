@@ -1,10 +1,10 @@
-//! The bending series of a beam whose EI varies steeply, weighted by its
+//! The bending series of a beam whose EI varies, weighted by its
 //! flexibility: functions whose curvature is a cantilever function's
 //! curvature over EI, so that w″ = M(x)/EI(x) of a smooth bending moment is
 //! in their span where EI kinks or steps.
 //!
 //! A uniform cantilever function F_n (Eq. 19c, d) has a smooth curvature.
-//! On a beam whose EI changes slope steeply (CertTest Test01's root, where
+//! On a beam whose EI changes slope at its stations (CertTest Test01's root, where
 //! EI falls 6.6 times over 2 % of the span, then turns) or steps (a tower's
 //! wall), the curvature M/EI of its motion kinks or jumps there, and the
 //! smooth series converges only algebraically: N⁻³ for a kink (Test01's lag
@@ -127,7 +127,7 @@ pub struct BendingFlex {
 /// (docs/blade.md, "Basis"): at 15 per series the weighted one is 10 to 40
 /// times closer to the converged modes on the NREL 5MW, IEA-3.4 and IEA-15
 /// blades, CertTest Test01 and the IEA-15 monopile, and never further.
-pub fn wanted(_length: f64, x: &[f64], e: &[f64]) -> bool {
+pub fn wanted(x: &[f64], e: &[f64]) -> bool {
     let (lo, hi) = e.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &v| (lo.min(v), hi.max(v)));
     lo > 0.0 && hi.is_finite() && hi / lo <= MAX_RATIO && x.len() >= 2 && hi - lo > 1e-12 * hi
 }
@@ -377,10 +377,10 @@ mod tests {
     /// Which beams want it.
     #[test]
     fn varying_stiffness_wants_it_and_constant_or_huge_ratios_do_not() {
-        assert!(!wanted(1.0, &[0.0, 1.0], &[3.0, 3.0]));
-        assert!(wanted(1.0, &[0.0, 0.5, 1.0], &[3.0, 2.0, 1.0]));
-        assert!(wanted(1.0, &[0.0, 0.5, 0.5 + 1e-9, 1.0], &[3.0, 3.0, 1.0, 1.0]));
-        assert!(wanted(1.0, &[0.0, 0.02, 1.0], &[7.0, 1.2, 0.1]));
-        assert!(!wanted(1.0, &[0.0, 0.5, 0.5 + 1e-9, 1.0], &[1e10, 1e10, 1.0, 1.0]));
+        assert!(!wanted(&[0.0, 1.0], &[3.0, 3.0]));
+        assert!(wanted(&[0.0, 0.5, 1.0], &[3.0, 2.0, 1.0]));
+        assert!(wanted(&[0.0, 0.5, 0.5 + 1e-9, 1.0], &[3.0, 3.0, 1.0, 1.0]));
+        assert!(wanted(&[0.0, 0.02, 1.0], &[7.0, 1.2, 0.1]));
+        assert!(!wanted(&[0.0, 0.5, 0.5 + 1e-9, 1.0], &[1e10, 1e10, 1.0, 1.0]));
     }
 }

@@ -281,12 +281,115 @@ fn windio2_named_entries_are_the_six_x_six_blade() {
     let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
     assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::MissingKey, "stiffness_matrix.K44"), "{e}");
     assert!(e.line > 1, "{e}");
-    // windIO 1's per-quantity HAWC2 form is refused at its key.
-    let six = std::fs::read_to_string(YAML).unwrap();
-    std::fs::write(&p, six.replacen("            six_x_six:", "            timoschenko_hawc:", 1)).unwrap();
-    let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
-    assert_eq!((e.kind, e.key.as_str()), (BladeErrorKind::NotModelled, "elastic_properties_mb.timoschenko_hawc"), "{e}");
-    assert!(e.line > 1 && e.hint.is_some(), "{e}");
+}
+
+/// windIO 1's per-quantity HAWC2 form, written from the IEA-15 HAWC2 model's
+/// st file and c2_def (tests/data/iea15_hawc2/, make_timoschenko_hawc.py).
+const HAWC: &str = "tests/data/iea15_hawc2/IEA-15-240-RWT_timoschenko_hawc.yaml";
+
+/// A tabulated blade's section properties at `x` (linear between stations).
+fn props_at(input: &BladeInput, x: f64) -> SectionProps {
+    let Sections::Tabulated(st) = &input.blade.sections else { panic!("not tabulated") };
+    let i = st.partition_point(|s| s.x <= x).clamp(1, st.len() - 1);
+    let (a, b) = (&st[i - 1], &st[i]);
+    let t = (x - a.x) / (b.x - a.x);
+    let l = |p: f64, q: f64| p + (q - p) * t;
+    let (p, q) = (&a.props, &b.props);
+    SectionProps {
+        flap_stiffness: l(p.flap_stiffness, q.flap_stiffness),
+        lag_stiffness: l(p.lag_stiffness, q.lag_stiffness),
+        torsion_stiffness: l(p.torsion_stiffness, q.torsion_stiffness),
+        mass: l(p.mass, q.mass),
+        chordwise_inertia: l(p.chordwise_inertia, q.chordwise_inertia),
+        flapwise_inertia: l(p.flapwise_inertia, q.flapwise_inertia),
+        structural_twist: l(p.structural_twist, q.structural_twist),
+        inertial_twist: l(p.inertial_twist, q.inertial_twist),
+        cg_offset: l(p.cg_offset, q.cg_offset),
+        tension_centre_offset: l(p.tension_centre_offset, q.tension_centre_offset),
+        shear_centre_offset: l(p.shear_centre_offset, q.shear_centre_offset),
+        axial_stiffness: l(p.axial_stiffness, q.axial_stiffness),
+    }
+}
+
+/// The IEA-15 HAWC2 st file and the BeamDyn 6×6 file come from the same
+/// section analysis (their masses and stiffnesses agree to 0.3 % inboard of
+/// the last station), so the HAWC2 quantities read through the per-quantity
+/// form must give the BeamDyn blade: this checks the frame map (x → −x₂,
+/// y → x₁), the pitch's sense and the radii of gyration's point, each of
+/// which, taken the other way, moves a checked quantity by far more than
+/// its tolerance (the offsets change sign; the twist moves by twice the
+/// pitch, up to 8°; about the elastic centre the chordwise inertia is 9 %
+/// low at mid-span).
+#[test]
+fn the_iea15_hawc2_blade_in_windio_per_quantity_form_is_its_beamdyn_blade() {
+    let h = read_blade(Path::new(HAWC), &ReadOptions::default()).unwrap();
+    let b = read_blade(Path::new(BEAMDYN), &ignoring(&["mu"])).unwrap();
+    assert_eq!(h.format, BladeFormat::WindIo);
+    assert!((h.blade.length - 117.0).abs() < 1e-3, "{}", h.blade.length);
+    assert!(h.notes.iter().any(|n| n.to_string().contains("about the mass centre")), "{:?}", h.notes);
+    let (Sections::Tabulated(st), Sections::Tabulated(sb)) = (&h.blade.sections, &b.blade.sections) else { panic!() };
+    // At the stations the two files share (the st file's; the reading adds
+    // the twist's, where each file interpolates its own way).
+    let shared: Vec<_> = st.iter().filter(|s| s.x >= 8.0 && s.x <= 112.0 && sb.iter().any(|t| (t.x - s.x).abs() < 1e-3)).collect();
+    assert!(shared.len() >= 15, "{}", shared.len());
+    let mut worst = [0.0f64; 6];
+    for s in shared {
+        let (p, q) = (&s.props, props_at(&b, s.x));
+        let rel = |a: f64, b: f64| (a / b - 1.0).abs();
+        for (w, v) in worst.iter_mut().zip([
+            rel(p.flap_stiffness, q.flap_stiffness).max(rel(p.lag_stiffness, q.lag_stiffness)),
+            rel(p.torsion_stiffness, q.torsion_stiffness).max(rel(p.mass, q.mass)),
+            rel(p.chordwise_inertia, q.chordwise_inertia),
+            (p.cg_offset - q.cg_offset).abs(),
+            (p.tension_centre_offset - q.tension_centre_offset).abs(),
+            (p.structural_twist - q.structural_twist).abs().to_degrees(),
+        ]) {
+            *w = w.max(v);
+        }
+    }
+    // Measured: 3.2e-3, 1.9e-3, 1.4e-2 (the root transition), 6 mm, 6 mm, 0.09°.
+    let limits = [1e-2, 1e-2, 3e-2, 0.015, 0.015, 0.3];
+    assert!(worst.iter().zip(limits).all(|(w, l)| *w < l), "{worst:?} against {limits:?}");
+    // Mid-span, where the HAWC2 reading matters most: the mass centre is
+    // 1 m ahead of the shear centre and both files agree on it.
+    let (p, q) = (props_at(&h, 35.0), props_at(&b, 35.0));
+    assert!(p.cg_offset < -0.8 && (p.cg_offset - q.cg_offset).abs() < 0.01, "{p:?} vs {q:?}");
+    // The first eight modes at 0 rpm within 0.3 % of the BeamDyn blade's
+    // (measured: 9.8e-4, torsion 1; with the radii about the elastic centre
+    // torsion 1 is 4.7 % higher).
+    assert_rel("HAWC2 per quantity vs BeamDyn", &hz(&h, 20, 8), &hz(&b, 20, 8), 3e-3);
+}
+
+#[test]
+fn per_quantity_errors_are_located() {
+    let d = scratch("hawc");
+    let yaml = std::fs::read_to_string(HAWC).unwrap();
+    let p = d.join("h.yaml");
+    let cases = [
+        // A quantity left out.
+        (yaml.replacen("        K:\n", "        Kt:\n", 1), BladeErrorKind::MissingKey, "timoschenko_hawc.K", false),
+        // A negative modulus.
+        (
+            yaml.replacen("values: [18877163007.3", "values: [-18877163007.3", 1),
+            BladeErrorKind::OutOfRange,
+            "timoschenko_hawc.E.values",
+            false,
+        ),
+        // A pitch in degrees.
+        (
+            yaml.replacen("values: [-0.10472127463675579", "values: [-6.0000870619165", 1),
+            BladeErrorKind::OutOfRange,
+            "timoschenko_hawc.pitch.values",
+            true,
+        ),
+    ];
+    for (text, kind, key, hint) in cases {
+        assert_ne!(text, yaml, "{key}: the case did not change the file");
+        std::fs::write(&p, text).unwrap();
+        let e = read_blade(&p, &ReadOptions::default()).unwrap_err();
+        assert_eq!((e.kind, e.key.as_str()), (kind, key), "{e}");
+        assert!(e.line > 5 && e.hint.is_some() == hint, "{e}");
+    }
 }
 
 #[test]

@@ -108,6 +108,86 @@ pub(super) struct Dropped {
     pub(super) extension_twist: f64,
 }
 
+/// A section given per quantity, as HAWC2 gives it (windIO 1's
+/// `timoschenko_hawc`), in this module's frame: principal axes turned by β
+/// from axes 1, 2 (towards 2), the tension centre, shear centre and mass
+/// centre at points of the frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct PerQuantity {
+    pub(super) ea: f64,
+    /// About the principal axis nearest axis 1 (edgewise bending).
+    pub(super) lag: f64,
+    /// About the other principal axis (flapwise bending).
+    pub(super) flap: f64,
+    /// About the shear centre.
+    pub(super) gj: f64,
+    /// Shear stiffnesses k·G·A along the principal axis nearest axis 1 and
+    /// along the other.
+    pub(super) shear_stiffness: [f64; 2],
+    pub(super) beta: f64,
+    pub(super) tension: [f64; 2],
+    pub(super) shear: [f64; 2],
+    pub(super) mass: f64,
+    pub(super) centre: [f64; 2],
+    /// Rotary inertias about the mass centre, about the principal axis
+    /// nearest axis 1 (the chordwise spread of the mass) and the other;
+    /// their sum is the polar inertia (a thin section).
+    pub(super) rotary: [f64; 2],
+}
+
+/// The stiffness and inertia 6×6 of a [`PerQuantity`] section about the
+/// reference axis: the inverse of stages 1–5. The stiffness is the Hessian
+/// of the strain energy, K = Σ w a aᵀ over the linear strain measures a
+/// and their stiffnesses w:
+/// EA·(ε + t₂κ₁ − t₁κ₂)², the bending curvatures about the principal axes
+/// (cos β κ₁ + sin β κ₂, −sin β κ₁ + cos β κ₂) with the lag and flap
+/// stiffnesses, GJ·κ₃², and the shear strains at the shear centre,
+/// (γ₁ − s₂κ₃, γ₂ + s₁κ₃), turned to the principal axes. The inertia is
+/// the mass at its centre (a point's velocity u₁ = −x₂θ₃, u₂ = x₁θ₃,
+/// u₃ = x₂θ₁ − x₁θ₂) plus the rotary tensor about the centre turned by β:
+/// J₁₁ = r₁cos²β + r₂sin²β, J₂₂ = r₁sin²β + r₂cos²β,
+/// M₄₅ = (r₁ − r₂) sin β cos β, M₆₆ = J₁₁ + J₂₂.
+pub(super) fn per_quantity_matrices(p: &PerQuantity) -> (M6, M6) {
+    let (sb, cb) = p.beta.sin_cos();
+    let [t1, t2] = p.tension;
+    let [s1, s2] = p.shear;
+    let q1 = [1.0, 0.0, 0.0, 0.0, 0.0, -s2];
+    let q2 = [0.0, 1.0, 0.0, 0.0, 0.0, s1];
+    let turn = |a: [f64; 6], b: [f64; 6], c: f64, s: f64| -> [f64; 6] { std::array::from_fn(|i| c * a[i] + s * b[i]) };
+    let terms = [
+        (p.ea, [0.0, 0.0, 1.0, t2, -t1, 0.0]),
+        (p.lag, [0.0, 0.0, 0.0, cb, sb, 0.0]),
+        (p.flap, [0.0, 0.0, 0.0, -sb, cb, 0.0]),
+        (p.gj, [0.0, 0.0, 0.0, 0.0, 0.0, 1.0]),
+        (p.shear_stiffness[0], turn(q1, q2, cb, sb)),
+        (p.shear_stiffness[1], turn(q2, q1, cb, -sb)),
+    ];
+    let mut k = [[0.0; 6]; 6];
+    for (w, a) in terms {
+        for i in 0..6 {
+            for j in 0..6 {
+                k[i][j] += w * a[i] * a[j];
+            }
+        }
+    }
+    let (m, [g1, g2], [r1, r2]) = (p.mass, p.centre, p.rotary);
+    let mut mm = [[0.0; 6]; 6];
+    for r in [[1.0, 0.0, 0.0, 0.0, 0.0, -g2], [0.0, 1.0, 0.0, 0.0, 0.0, g1], [0.0, 0.0, 1.0, g2, -g1, 0.0]] {
+        for i in 0..6 {
+            for j in 0..6 {
+                mm[i][j] += m * r[i] * r[j];
+            }
+        }
+    }
+    let (j11, j22, j12) = (r1 * cb * cb + r2 * sb * sb, r1 * sb * sb + r2 * cb * cb, (r1 - r2) * sb * cb);
+    mm[3][3] += j11;
+    mm[4][4] += j22;
+    mm[3][4] += j12;
+    mm[4][3] += j12;
+    mm[5][5] += j11 + j22;
+    (k, mm)
+}
+
 /// Stages 1–4; the error says why a section cannot be reduced.
 pub(super) fn reduce_stiffness(k: &M6) -> Result<Stiffness, String> {
     let sym = |i: usize, j: usize| 0.5 * (k[i][j] + k[j][i]);
@@ -364,6 +444,48 @@ mod tests {
             assert!((r.tension[i] - t[i]).abs() < 1e-12 && (r.shear[i] - s[i]).abs() < 1e-12, "{r:?}");
         }
         assert!(r.bend_twist < 1e-12 && r.extension_twist < 1e-12);
+    }
+
+    #[test]
+    fn a_per_quantity_section_is_its_strain_energy_and_reduces_to_itself() {
+        let (t, s, beta) = ([0.03, -0.4], [-0.02, 0.15], 0.3);
+        let p = PerQuantity {
+            ea: 4e9,
+            lag: 2e9,
+            flap: 5e8,
+            gj: 3e8,
+            shear_stiffness: [1e9, 1e9],
+            beta,
+            tension: t,
+            shear: s,
+            mass: 300.0,
+            centre: [0.05, -0.6],
+            rotary: [90.0, 12.0],
+        };
+        let (k, m) = per_quantity_matrices(&p);
+        let e = offset_section(4e9, 2e9, 5e8, 3e8, 1e9, t, s, beta);
+        for i in 0..6 {
+            for j in 0..6 {
+                assert!(
+                    (k[i][j] - e[i][j]).abs() <= 1e-6 * e[i][i].abs().max(e[j][j].abs()),
+                    "K{}{}: {} vs {}",
+                    i + 1,
+                    j + 1,
+                    k[i][j],
+                    e[i][j]
+                );
+            }
+        }
+        // Unequal shear stiffnesses leave the condensed section as it is.
+        let r = reduce_stiffness(&per_quantity_matrices(&PerQuantity { shear_stiffness: [7e8, 2e8], ..p }).0).unwrap();
+        let rel = |a: f64, b: f64| ((a - b) / b).abs();
+        assert!(rel(r.lag, 2e9) < 1e-12 && rel(r.flap, 5e8) < 1e-12 && rel(r.gj, 3e8) < 1e-12 && (r.beta - beta).abs() < 1e-12, "{r:?}");
+        assert!((0..2).all(|i| (r.tension[i] - t[i]).abs() < 1e-12 && (r.shear[i] - s[i]).abs() < 1e-12), "{r:?}");
+        let q = reduce_inertia(&m).unwrap();
+        assert!((q.mass - 300.0).abs() < 1e-12 && (q.centre[0] - 0.05).abs() < 1e-14 && (q.centre[1] + 0.6).abs() < 1e-14, "{q:?}");
+        let (j1, j2, bi) = principal(q.rotary[0], q.rotary[1], q.rotary[2]);
+        assert!(rel(j1, 90.0) < 1e-12 && rel(j2, 12.0) < 1e-12 && (bi - beta).abs() < 1e-12, "{q:?}");
+        assert!(rel(m[5][5], 102.0 + 300.0 * (0.05f64.powi(2) + 0.36)) < 1e-12);
     }
 
     #[test]

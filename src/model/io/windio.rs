@@ -3,7 +3,8 @@
 //! entries of each station's 6×6, on their own `grid`; or windIO 2's named
 //! entries, `stiffness_matrix` K11 … K66 and `inertia_matrix` mass, cm_x,
 //! cm_y, i_edge, i_flap, i_plr, i_cp, with the twist in degrees:
-//! `named_matrix`), its reference axis
+//! `named_matrix`; or windIO 1's per-quantity HAWC2 form,
+//! `timoschenko_hawc`, built into the same 6×6: `per_quantity`), its reference axis
 //! (`z` gives the length, `x` and `y` the prebend and sweep, which are not
 //! modelled) and its `twist` (radians, towards feather); the hub radius is
 //! half `components.hub.diameter`. The 6×6 sections are reduced by
@@ -225,6 +226,108 @@ fn named_matrix(doc: &Doc, n: &MarkedYaml, name: &str, kind: Named) -> Result<(T
     Ok((out, markers))
 }
 
+/// The form a blade's sections are given in.
+#[derive(Clone, Copy, PartialEq)]
+enum Form {
+    /// windIO 1's `six_x_six`: rows of 21 upper-triangle entries.
+    SixBySix,
+    /// windIO 2's named entries (K11 … K66; mass, cm_x, …).
+    Named,
+    /// windIO 1's `timoschenko_hawc`: HAWC2's st-file quantities.
+    PerQuantity,
+}
+
+/// The quantities of windIO 1's `timoschenko_hawc` (HAWC2's st-file
+/// columns, r aside), and whether each must be positive.
+const PER_QUANTITY: [(&str, bool); 18] = [
+    ("A", true),
+    ("E", true),
+    ("G", true),
+    ("I_x", true),
+    ("I_y", true),
+    ("K", true),
+    ("dm", true),
+    ("k_x", true),
+    ("k_y", true),
+    ("ri_x", true),
+    ("ri_y", true),
+    ("pitch", false),
+    ("x_cg", false),
+    ("x_e", false),
+    ("x_sh", false),
+    ("y_cg", false),
+    ("y_e", false),
+    ("y_sh", false),
+];
+
+/// windIO 1's per-quantity HAWC2 form (`timoschenko_hawc`) as the stiffness
+/// and inertia 6×6 tables of [`section6`], at every point of any
+/// quantity's grid (each quantity interpolated linearly there), located at
+/// the form's key; and the largest fraction by which the polar inertia
+/// would fall if the radii of gyration were about the elastic centre.
+///
+/// HAWC2's quantities are in its c2 frame (x along the chord towards the
+/// leading edge, y normal to it, z along the span), turned by the twist;
+/// this module's frame has axis 1 = y and axis 2 = −x, so a point (x, y)
+/// is (y, −x) here, and the structural pitch, a turn about z, is β. The
+/// stiffnesses: EA = E·A, lag = E·I_y (about the principal axis y_e, nearest
+/// axis 1), flap = E·I_x, GJ = G·K (at the shear centre), shear k_y·G·A
+/// along y_e and k_x·G·A along x_e; the elastic centre (x_e, y_e) is the
+/// tension centre. The inertia: the mass dm at (x_cg, y_cg), rotary
+/// dm·ri_y² about y_e and dm·ri_x² about x_e through the mass centre.
+/// That last reading is measured, not assumed: the IEA-15-240-RWT HAWC2
+/// st file gives rotary inertias that match its BeamDyn 6×6 sections to
+/// 0.1 % about the mass centre and are 9 % off about the elastic centre
+/// (docs/blade.md, "6×6 sections"). The pitch is in radians, as windIO 1
+/// gives every angle.
+#[allow(clippy::type_complexity)]
+fn per_quantity(doc: &Doc, t: &MarkedYaml) -> Result<(Table, Table, Vec<Marker>, f64), BladeError> {
+    let mut tables = Vec::with_capacity(PER_QUANTITY.len());
+    for (name, positive) in PER_QUANTITY {
+        let n = get(t, &[name]).ok_or_else(|| doc.missing(&format!("timoschenko_hawc.{name}"), t))?;
+        let tab = table(doc, n, &format!("timoschenko_hawc.{name}"))?;
+        let limit = if name == "pitch" { std::f64::consts::FRAC_PI_2 } else { f64::INFINITY };
+        if let Some(i) = tab.iter().position(|(_, v)| (positive && *v <= 0.0) || v.abs() > limit) {
+            let at = get(n, &["values"]).and_then(|v| v.data.as_sequence_get(i)).map_or(n.span.start, |v| v.span.start);
+            let (message, hint) = if positive {
+                (format!("{name} must be positive, found {}", tab[i].1), None)
+            } else {
+                (format!("a structural pitch of {} rad is beyond ±90°", tab[i].1), Some("windIO 1 gives angles in radians".to_string()))
+            };
+            return Err(doc
+                .error(BladeErrorKind::OutOfRange, &format!("timoschenko_hawc.{name}.values"), Some(at), message)
+                .with_hint(hint));
+        }
+        tables.push(tab);
+    }
+    let mut points: Vec<f64> = tables.iter().flatten().map(|(f, _)| *f).collect();
+    points.sort_by(f64::total_cmp);
+    points.dedup_by(|a, b| (*a - *b).abs() <= 1e-12);
+    let (mut stiff, mut inertia, mut polar) = (Vec::with_capacity(points.len()), Vec::with_capacity(points.len()), 0.0f64);
+    for &f in &points {
+        let [a, e, g, ix, iy, k, dm, kx, ky, rix, riy, pitch, xcg, xe, xsh, ycg, ye, ysh]: [f64; 18] =
+            std::array::from_fn(|i| value_at(&tables[i], f));
+        let p = section6::PerQuantity {
+            ea: e * a,
+            lag: e * iy,
+            flap: e * ix,
+            gj: g * k,
+            shear_stiffness: [ky * g * a, kx * g * a],
+            beta: pitch,
+            tension: [ye, -xe],
+            shear: [ysh, -xsh],
+            mass: dm,
+            centre: [ycg, -xcg],
+            rotary: [dm * riy * riy, dm * rix * rix],
+        };
+        polar = polar.max(((xcg - xe).powi(2) + (ycg - ye).powi(2)) / (rix * rix + riy * riy));
+        let (km, mm) = section6::per_quantity_matrices(&p);
+        stiff.push((f, km));
+        inertia.push((f, mm));
+    }
+    Ok((stiff, inertia, vec![t.span.start; points.len()], polar))
+}
+
 /// The WindIO blade, or its tower when asked ([`ReadOptions::component`]).
 pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<BladeInput, BladeError> {
     let doc = Doc { src, path };
@@ -244,28 +347,19 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         .into_iter()
         .filter_map(|p| get(blade, p))
         .find(|n| get(n, &["stiffness_matrix", "K11"]).is_some() || get(n, &["inertia_matrix", "mass"]).is_some());
-    let (s6, named) = match (get(blade, &["elastic_properties_mb", "six_x_six"]), named) {
-        (Some(s), _) => (s, false),
-        (None, Some(n)) => (n, true),
-        (None, None) => {
-            return Err(match get(blade, &["elastic_properties_mb", "timoschenko_hawc"]) {
-                // windIO 1's per-quantity HAWC2 form (E, G, A, I_x, I_y, K,
-                // x_sh, …): no published file gives a blade in it beside its
-                // six_x_six to check the axes and signs against.
-                Some(t) => doc
-                    .error(
-                        BladeErrorKind::NotModelled,
-                        "elastic_properties_mb.timoschenko_hawc",
-                        Some(t.span.start),
-                        "the per-quantity HAWC2 form of a blade's elastic properties (timoschenko_hawc) is not read",
-                    )
-                    .with_hint(Some("give elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix), or windIO 2's named K11 … K66 and mass, cm_x, …".into())),
-                None => doc.missing("components.blade.elastic_properties_mb.six_x_six", blade).with_hint(Some(
-                    "a blade's 6×6 sections: windIO 1's elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix), or windIO 2's elastic_properties(_mb) with stiffness_matrix (K11 … K66) and inertia_matrix (mass, cm_x, …)".into(),
-                )),
-            });
-        }
+    let (s6, form) = match (get(blade, &["elastic_properties_mb", "six_x_six"]), named) {
+        (Some(s), _) => (s, Form::SixBySix),
+        (None, Some(n)) => (n, Form::Named),
+        (None, None) => match get(blade, &["elastic_properties_mb", "timoschenko_hawc"]) {
+            Some(t) => (t, Form::PerQuantity),
+            None => {
+                return Err(doc.missing("components.blade.elastic_properties_mb.six_x_six", blade).with_hint(Some(
+                    "a blade's sections: windIO 1's elastic_properties_mb.six_x_six (stiff_matrix, inertia_matrix) or timoschenko_hawc (E, G, A, I_x, …), or windIO 2's elastic_properties(_mb) with stiffness_matrix (K11 … K66) and inertia_matrix (mass, cm_x, …)".into(),
+                )));
+            }
+        },
     };
+    let named = form == Form::Named;
     let axis = get(s6, &["reference_axis"])
         .or_else(|| get(blade, &["reference_axis"]))
         .or_else(|| get(blade, &["outer_shape_bem", "reference_axis"]))
@@ -304,29 +398,49 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     if named {
         twist.iter_mut().for_each(|t| t.1 = t.1.to_radians());
     }
-    let (kname, mname) = if named { ("stiffness_matrix", "inertia_matrix") } else { ("stiff_matrix", "inertia_matrix") };
-    let kn = get(s6, &[kname]).ok_or_else(|| doc.missing(&format!("elastic_properties.{kname}"), s6))?;
-    let mn = get(s6, &[mname]).ok_or_else(|| doc.missing(&format!("elastic_properties.{mname}"), s6))?;
-    let ((stiff, krows), (inertia, mrows)) = if named {
-        (named_matrix(&doc, kn, kname, Named::Stiffness)?, named_matrix(&doc, mn, mname, Named::Inertia)?)
-    } else {
-        (matrices(&doc, kn, kname)?, matrices(&doc, mn, mname)?)
+    let mut notes = Vec::new();
+    let (kname, mname) = match form {
+        Form::Named => ("stiffness_matrix", "inertia_matrix"),
+        Form::SixBySix => ("stiff_matrix", "inertia_matrix"),
+        Form::PerQuantity => ("timoschenko_hawc", "timoschenko_hawc"),
+    };
+    let ((stiff, krows), (inertia, mrows)) = match form {
+        Form::PerQuantity => {
+            let (k, m, rows, polar) = per_quantity(&doc, s6)?;
+            notes.push(ReadNote::Assumed(format!(
+                "timoschenko_hawc's ri_x, ri_y are read as radii of gyration about the mass centre in the principal bending axes (the IEA-15-240-RWT HAWC2 st file agrees so with its BeamDyn 6×6 sections); taken about the elastic centre, as HAWC2's manual words them, the polar inertia would be up to {:.1} % lower",
+                100.0 * polar
+            )));
+            ((k, rows.clone()), (m, rows))
+        }
+        _ => {
+            let kn = get(s6, &[kname]).ok_or_else(|| doc.missing(&format!("elastic_properties.{kname}"), s6))?;
+            let mn = get(s6, &[mname]).ok_or_else(|| doc.missing(&format!("elastic_properties.{mname}"), s6))?;
+            if named {
+                (named_matrix(&doc, kn, kname, Named::Stiffness)?, named_matrix(&doc, mn, mname, Named::Inertia)?)
+            } else {
+                (matrices(&doc, kn, kname)?, matrices(&doc, mn, mname)?)
+            }
+        }
     };
     let (stations, dropped) = section6::stations(length, &stiff, &inertia, &twist).map_err(|b| match b {
         Bad::Stiffness(i, m) => {
-            doc.error(BladeErrorKind::OutOfRange, &format!("{kname}.values"), Some(krows[i]), format!("row {}: {m}", i + 1))
+            doc.error(BladeErrorKind::OutOfRange, &format!("{kname}.values"), krows.get(i).copied(), format!("row {}: {m}", i + 1))
         }
         Bad::Inertia(i, m) => {
-            doc.error(BladeErrorKind::OutOfRange, &format!("{mname}.values"), Some(mrows[i]), format!("row {}: {m}", i + 1))
+            doc.error(BladeErrorKind::OutOfRange, &format!("{mname}.values"), mrows.get(i).copied(), format!("row {}: {m}", i + 1))
         }
     })?;
     let mut hub_radius = 0.0;
-    let mut notes = vec![ReadNote::SectionsReduced {
-        stations: stations.len(),
-        flapwise_offset: dropped.flapwise_offset,
-        bend_twist: dropped.bend_twist,
-        extension_twist: dropped.extension_twist,
-    }];
+    notes.insert(
+        0,
+        ReadNote::SectionsReduced {
+            stations: stations.len(),
+            flapwise_offset: dropped.flapwise_offset,
+            bend_twist: dropped.bend_twist,
+            extension_twist: dropped.extension_twist,
+        },
+    );
     if off_axis.iter().any(|&d| d > 0.0) {
         notes.push(ReadNote::Straightened { prebend: off_axis[0], sweep: off_axis[1] });
     }

@@ -217,11 +217,17 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // (its block's, or the soft modes' with stiff springs split off).
     let mut kernel_scale: Option<Vec<f64>> = None;
     let (raw, method) = match method {
-        Method::NullSpace if opts.method == Method::Auto && undamped => {
-            let (raw, scales) = fast_undamped(sys).map_err(|e| named_mass_error(sys, dofs, e))?;
-            kernel_scale = Some(scales);
-            (raw, Method::NullSpace)
-        }
+        Method::NullSpace if opts.method == Method::Auto && undamped => match fast_undamped(sys) {
+            Ok((raw, scales)) => {
+                kernel_scale = Some(scales);
+                (raw, Method::NullSpace)
+            }
+            // The kernel factors Ã itself; a coordinate with no inertia that
+            // the rows determine (a rotor's free teeter) leaves Ã singular
+            // and ZᵀÃZ definite: the reduction of Z's basis solves it.
+            Err(EigenError::MassNotDefinite) => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
+            Err(e) => return Err(named_mass_error(sys, dofs, e)),
+        },
         Method::NullSpace => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
         Method::Auto => match reduced(sys) {
             Ok(raw) if raw.iter().all(|(s, q, l)| residual(sys, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),

@@ -57,6 +57,11 @@ pub enum ComponentKind {
     /// A tower: a beam that does not rotate, with fore-aft (v), side-side
     /// (w) and torsion (φ).
     Tower,
+    /// A coordinate of a rotor's hub (`crate::rotor`): one family,
+    /// [`Family::Hub`], the component named after the coordinate. No blade
+    /// file is of this kind.
+    #[serde(skip_deserializing)]
+    Hub,
 }
 
 impl ComponentKind {
@@ -64,6 +69,7 @@ impl ComponentKind {
         match self {
             ComponentKind::Blade => "blade",
             ComponentKind::Tower => "tower",
+            ComponentKind::Hub => "hub",
         }
     }
 
@@ -101,6 +107,9 @@ pub enum Family {
     /// The axial motion u of a blade that stretches
     /// ([`crate::model::basis::Basis::with_axial`]).
     Axial,
+    /// A hub coordinate of a rotor (teeter, a tilt, …): the one family of a
+    /// [`ComponentKind::Hub`] component.
+    Hub,
 }
 
 impl Family {
@@ -113,14 +122,16 @@ impl Family {
             Family::Flap => "flap",
             Family::Torsion => "torsion",
             Family::Axial => "axial",
+            Family::Hub => "hub",
         }
     }
 
     /// The field's symbol in coordinate names: `v`, `w`, `phi`, `u`.
     pub fn symbol(self) -> &'static str {
-        match self.field() {
-            Some(f) => f.name(),
-            None => "u",
+        match (self, self.field()) {
+            (_, Some(f)) => f.name(),
+            (Family::Hub, None) => "hub",
+            (_, None) => "u",
         }
     }
 
@@ -142,7 +153,7 @@ impl Family {
             Family::Lag => Some(Field::V),
             Family::Flap => Some(Field::W),
             Family::Torsion => Some(Field::Phi),
-            Family::Axial => None,
+            Family::Axial | Family::Hub => None,
         }
     }
 }

@@ -68,7 +68,7 @@ fn articulated_case(blade: &Blade, family: Family, k: f64) -> (Vec<f64>, Vec<f64
         Family::Lag => ("k_zeta", fe::Family::Lag),
         Family::Flap => ("k_beta", fe::Family::Flap),
         Family::Torsion => ("k_theta", fe::Family::Torsion),
-        Family::Axial => unreachable!("the paper's blade does not stretch"),
+        Family::Axial | Family::Hub => unreachable!("the paper's blade does not stretch and has no hub"),
     };
     let sol = solve(&m, &set, &[(name, k)]);
     assert!(sol.modes.iter().all(|m| m.residual <= 1e-10), "residuals, {name} = {k}");

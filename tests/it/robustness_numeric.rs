@@ -19,7 +19,7 @@ fn fe_fam(f: Family) -> fe::Family {
         Family::Lag => fe::Family::Lag,
         Family::Flap => fe::Family::Flap,
         Family::Torsion => fe::Family::Torsion,
-        Family::Axial => unreachable!("the paper's blade does not stretch"),
+        Family::Axial | Family::Hub => unreachable!("the paper's blade does not stretch and has no hub"),
     }
 }
 
@@ -84,7 +84,7 @@ fn param_names(f: Family) -> (&'static str, &'static str) {
         Family::Lag => ("k_zeta", "c_zeta"),
         Family::Flap => ("k_beta", "c_beta"),
         Family::Torsion => ("k_theta", "c_theta"),
-        Family::Axial => unreachable!("the paper's blade does not stretch"),
+        Family::Axial | Family::Hub => unreachable!("the paper's blade does not stretch and has no hub"),
     }
 }
 

@@ -26,6 +26,8 @@
 //! - [`front`]: the front-end layer: a problem description and requests
 //!   → reports and typed notices, one [`Error`] (what every caller solves
 //!   and reports);
+//! - [`rotor`]: N copies of a blade on a hub with declared coordinates,
+//!   joined by rotor conditions and solved as one system;
 //! - [`study`]: a whole problem, blade + conditions + overrides → modes,
 //!   with warnings returned as values.
 //!
@@ -43,6 +45,7 @@ pub mod front;
 pub mod modal;
 pub mod model;
 pub mod response;
+pub mod rotor;
 pub mod study;
 pub mod sweep;
 

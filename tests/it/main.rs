@@ -57,6 +57,9 @@ mod response;
 mod robustness_input;
 #[cfg(feature = "text")]
 mod robustness_numeric;
+/// Rotors of identical blades on a hub.
+#[cfg(feature = "text")]
+mod rotor;
 #[cfg(feature = "text")]
 mod shapes;
 #[cfg(feature = "text")]

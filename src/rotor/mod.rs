@@ -1,0 +1,270 @@
+//! A rotor of N identical blades on a hub whose coordinates the problem
+//! declares, solved as one system (docs/rotor.md).
+//!
+//! The blades are copies of one [`Study`]: its Ã, B̃, C̃ (Eqs. 1, 16–18,
+//! with the blade's own loads) and its condition rows R1, R2, r (Eq. 2),
+//! assembled once and placed on the diagonal, blade k's coordinates after
+//! blade k − 1's:
+//!
+//! ```text
+//! q = [q₁ … q_N  h],   Ã = diag(Ã_b, …, Ã_b, I_h),   B̃ = diag(B̃_b, …, c_h),
+//! C̃ = diag(C̃_b, …, k_h),   R1 = [diag(R1_b, …, R1_b)  0 ; G1],   R2 alike,
+//! ```
+//!
+//! where h holds the hub coordinates, each with its own inertia I, damper c
+//! and spring k (I ḧ + c ḣ + k h on its diagonal), and the rows G of the
+//! rotor's conditions join them: Σ c_t·(term) = 0, a term being a quantity
+//! of one blade at a station (its basis row, [`quantity_row`], in that
+//! blade's block; a rate in G2) or a hub coordinate (its rate in G2). The
+//! augmented pencil of Eq. (28) is then solved as a blade's is
+//! ([`modal::solve()`]), over the rotor's [`DofMap`]: components `blade 1` …
+//! `blade N` with the blade's families, then one component per hub
+//! coordinate ([`ComponentKind::Hub`]), so that every mode's energy
+//! fractions and dominant family name the blade or hub coordinate they
+//! belong to.
+//!
+//! A hub coordinate reaches the blades only through the conditions: the
+//! blades' coordinates stay measured in the rotating frame of the shaft,
+//! and no hub coordinate moves that frame. That is exact for a teeter (or
+//! flap) hinge on the shaft axis with no undersling, whose angle is the
+//! root slope it imposes (`w'[1] − teeter = 0`); hub translations and
+//! tilts that carry the blades' frame need the root-motion coupling of
+//! Eqs. (16)–(17), which this stage does not hold.
+
+use crate::constraints::assemble::quantity_row;
+use crate::constraints::{Quantity, System};
+use crate::modal::{self, EigenError, Solution};
+use crate::model::blade::Coordinates;
+use crate::model::dofs::{ComponentKind, Family, MAX_FAMILIES};
+use crate::model::DofMap;
+use crate::study::{ErrorEstimates, StudyError};
+use crate::Study;
+use faer::Mat;
+
+/// A coordinate of the hub: its name and its own inertia, damper and
+/// spring (I ḧ + c ḣ + k h = the conditions' reactions), each finite and
+/// ≥ 0; all zero for a coordinate the conditions alone determine (a free
+/// teeter with no teeter inertia).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HubCoordinate {
+    pub name: String,
+    pub inertia: f64,
+    pub damper: f64,
+    pub spring: f64,
+}
+
+impl HubCoordinate {
+    /// A coordinate with no inertia, damper or spring of its own.
+    pub fn free(name: impl Into<String>) -> HubCoordinate {
+        HubCoordinate { name: name.into(), inertia: 0.0, damper: 0.0, spring: 0.0 }
+    }
+}
+
+/// One term of a rotor condition.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Term {
+    /// Quantity `quantity` of blade `blade` (from 0) at station `x` (m):
+    /// a field or its x-derivative, or a resultant (M_eta, M_zeta, M_x);
+    /// its time order 0 or 1.
+    Blade { blade: usize, quantity: Quantity, x: f64 },
+    /// Hub coordinate `coordinate` (its index), or its rate (`t_order` 1).
+    Hub { coordinate: usize, t_order: u8 },
+}
+
+/// A rotor condition: Σ coefficient·term = 0.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Condition {
+    pub terms: Vec<(f64, Term)>,
+}
+
+/// N copies of a blade on a hub.
+#[derive(Debug, Clone)]
+pub struct Rotor {
+    /// The blade, its own conditions and parameter values: every blade's.
+    pub blade: Study,
+    /// How many blades.
+    pub blades: usize,
+    pub hub: Vec<HubCoordinate>,
+    pub conditions: Vec<Condition>,
+}
+
+/// Why a rotor cannot be built or solved.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum RotorError {
+    #[error("a rotor needs at least one blade")]
+    NoBlades,
+    #[error("the rotor has {families} families of coordinates (blades × families, plus hub coordinates), more than {MAX_FAMILIES}")]
+    TooManyFamilies { families: usize },
+    #[error("hub coordinate `{name}`: its inertia, damper and spring must be finite and ≥ 0")]
+    HubProperty { name: String },
+    #[error("rotor condition {condition}: blade {blade} (from 1) is not one of the rotor's {blades}")]
+    NoSuchBlade { condition: usize, blade: usize, blades: usize },
+    #[error("rotor condition {condition}: hub coordinate {coordinate} (from 0) is not one of the hub's {count}")]
+    NoSuchHubCoordinate { condition: usize, coordinate: usize, count: usize },
+    #[error("rotor condition {condition}: a condition holds displacements and rates (time order 0 or 1), found order {t_order}")]
+    TimeOrder { condition: usize, t_order: u8 },
+    #[error("rotor condition {condition}: {message}")]
+    Quantity { condition: usize, message: String },
+    #[error("rotor condition {condition}: a coefficient must be finite, found {value}")]
+    Coefficient { condition: usize, value: f64 },
+    #[error("rotor condition {condition}: its row vanishes (every coefficient is zero, or the basis already satisfies it)")]
+    EmptyRow { condition: usize },
+    #[error(transparent)]
+    Eigen(#[from] EigenError),
+    #[error(transparent)]
+    Study(#[from] StudyError),
+}
+
+impl Rotor {
+    /// The rotor's coordinates: `blade 1` … `blade N`, each with the
+    /// blade's families, then one component per hub coordinate.
+    pub fn dofs(&self) -> Result<DofMap, RotorError> {
+        let blade = self.blade.dofs();
+        let nb = self.blade.system.n();
+        let families = self.blades * blade.families().len() + self.hub.len();
+        if families > MAX_FAMILIES {
+            return Err(RotorError::TooManyFamilies { families });
+        }
+        let blades = (0..self.blades).map(|k| {
+            let shifted: Vec<_> =
+                blade.families().iter().map(|f| (f.family.family, f.range.start + k * nb..f.range.end + k * nb)).collect();
+            (format!("blade {}", k + 1), ComponentKind::Blade, shifted)
+        });
+        let hub = self.hub.iter().enumerate().map(|(j, h)| {
+            let at = self.blades * nb + j;
+            (h.name.clone(), ComponentKind::Hub, vec![(Family::Hub, at..at + 1)])
+        });
+        Ok(DofMap::from_components(blades.chain(hub)))
+    }
+
+    /// The rotor's constrained system (see the module docs). Its
+    /// `row_condition` gives a blade row its condition in the blade's set
+    /// and rotor condition i the index `blade.set.conditions.len() + i`.
+    pub fn system(&self) -> Result<System, RotorError> {
+        if self.blades == 0 {
+            return Err(RotorError::NoBlades);
+        }
+        for h in &self.hub {
+            if ![h.inertia, h.damper, h.spring].iter().all(|v| v.is_finite() && *v >= 0.0) {
+                return Err(RotorError::HubProperty { name: h.name.clone() });
+            }
+        }
+        let b = &self.blade.system;
+        let (nb, lb, nh, nk) = (b.n(), b.n_lambda(), self.hub.len(), self.blades);
+        let (n, nl) = (nb * nk + nh, lb * nk + self.conditions.len());
+        let (mut a, mut bm, mut c) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
+        let (mut r1, mut r2) = (Mat::<f64>::zeros(nl, n), Mat::<f64>::zeros(nl, n));
+        let (mut f, mut r) = (vec![0.0; n], vec![0.0; nl]);
+        let (mut row_condition, mut row_divisor) = (Vec::with_capacity(nl), Vec::with_capacity(nl));
+        let mut stiff = Vec::new();
+        for k in 0..nk {
+            let (o, p) = (k * nb, k * lb);
+            for i in 0..nb {
+                for j in 0..nb {
+                    a[(o + i, o + j)] = b.a[(i, j)];
+                    bm[(o + i, o + j)] = b.b[(i, j)];
+                    c[(o + i, o + j)] = b.c[(i, j)];
+                }
+                f[o + i] = b.f[i];
+            }
+            for i in 0..lb {
+                for j in 0..nb {
+                    r1[(p + i, o + j)] = b.r1[(i, j)];
+                    r2[(p + i, o + j)] = b.r2[(i, j)];
+                }
+                r[p + i] = b.r[i];
+            }
+            row_condition.extend_from_slice(&b.row_condition);
+            row_divisor.extend_from_slice(&b.row_divisor);
+            for sp in &b.stiff {
+                let mut s = vec![0.0; n];
+                s[o..o + nb].copy_from_slice(&sp.s);
+                stiff.push(modal::stiff::StiffSpring { k: sp.k, s, condition: sp.condition });
+            }
+        }
+        for (j, h) in self.hub.iter().enumerate() {
+            let i = nk * nb + j;
+            (a[(i, i)], bm[(i, i)], c[(i, i)]) = (h.inertia, h.damper, h.spring);
+        }
+        let mut row = vec![0.0; nb];
+        for (ci, cond) in self.conditions.iter().enumerate() {
+            let at = lb * nk + ci;
+            for &(coef, term) in &cond.terms {
+                if !coef.is_finite() {
+                    return Err(RotorError::Coefficient { condition: ci, value: coef });
+                }
+                match term {
+                    Term::Blade { blade, quantity, x } => {
+                        if blade >= nk {
+                            return Err(RotorError::NoSuchBlade { condition: ci, blade: blade + 1, blades: nk });
+                        }
+                        if quantity.t_order > 1 {
+                            return Err(RotorError::TimeOrder { condition: ci, t_order: quantity.t_order });
+                        }
+                        row.fill(0.0);
+                        quantity_row(&self.blade.model, quantity, x, &mut row)
+                            .map_err(|message| RotorError::Quantity { condition: ci, message })?;
+                        let m = if quantity.t_order == 0 { &mut r1 } else { &mut r2 };
+                        for (j, v) in row.iter().enumerate() {
+                            m[(at, blade * nb + j)] += coef * v;
+                        }
+                    }
+                    Term::Hub { coordinate, t_order } => {
+                        if coordinate >= nh {
+                            return Err(RotorError::NoSuchHubCoordinate { condition: ci, coordinate, count: nh });
+                        }
+                        if t_order > 1 {
+                            return Err(RotorError::TimeOrder { condition: ci, t_order });
+                        }
+                        let m = if t_order == 0 { &mut r1 } else { &mut r2 };
+                        m[(at, nk * nb + coordinate)] += coef;
+                    }
+                }
+            }
+            // The same rule as a blade's rows: a row at rounding of its
+            // terms' size is no condition.
+            let size: f64 = (0..n).map(|j| r1[(at, j)].abs().max(r2[(at, j)].abs())).fold(0.0, f64::max);
+            let scale: f64 = cond.terms.iter().map(|(k, _)| k.abs()).fold(0.0, f64::max);
+            if size.is_nan() || size <= 1e-14 * scale {
+                return Err(RotorError::EmptyRow { condition: ci });
+            }
+            row_condition.push(self.blade.set.conditions.len() + ci);
+            row_divisor.push(1.0);
+        }
+        Ok(System {
+            a,
+            b: bm,
+            c,
+            f,
+            r1,
+            r2,
+            r,
+            row_condition,
+            row_divisor,
+            omega: b.omega,
+            warnings: b.warnings.clone(),
+            negative_rates: b.negative_rates.clone(),
+            stiff,
+        })
+    }
+
+    /// The rotor's modes (Eq. 28), described over [`Self::dofs`].
+    pub fn solve(&self) -> Result<Solution, RotorError> {
+        let sys = self.system()?;
+        Ok(modal::solve(&sys, &self.dofs()?, &self.blade.options)?)
+    }
+
+    /// The same rotor on blades with `c` coordinates per series.
+    pub fn with_coordinates(&self, c: Coordinates) -> Result<Rotor, RotorError> {
+        Ok(Rotor { blade: self.blade.with_coordinates(c)?, ..self.clone() })
+    }
+
+    /// Each mode's error estimate against a solve on blades with the
+    /// [`Study::refined`] series, as a blade's ([`Study::error_estimates`]);
+    /// None at the cap.
+    pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, RotorError> {
+        let Some(refined) = Study::refined(self.blade.blade.coordinates) else { return Ok(None) };
+        let fine = self.with_coordinates(refined)?.solve()?;
+        Ok(Some(ErrorEstimates::against(sol, &fine, refined)))
+    }
+}

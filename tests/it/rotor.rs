@@ -1,0 +1,136 @@
+//! Rotors of identical blades on a hub (`auxblade::rotor`), against exact
+//! identities: a two-bladed teetering rotor splits into the blade's
+//! symmetric modes, clamped at the root, and its antisymmetric modes,
+//! hinged there (or sprung, with half the teeter spring per blade).
+
+use auxblade::constraints::{Field, Quantity, QuantityKind};
+use auxblade::modal::{Family, Options, Solution};
+use auxblade::model::dofs::ComponentKind;
+use auxblade::rotor::{Condition, HubCoordinate, Rotor, RotorError, Term};
+use auxblade::{Blade, ConstraintSet, Study};
+
+/// The paper's blade (Sec. IV.A) at `rpm`, with `aux` at its root.
+fn study(rpm: f64, aux: &str) -> Study {
+    let set = ConstraintSet::from_text("blade.aux", aux).unwrap();
+    Study::new(Blade::paper_sample().with_rpm(rpm), set, &[], Options::default()).unwrap()
+}
+
+fn frequencies(sol: &Solution) -> Vec<f64> {
+    let mut f: Vec<f64> = sol.modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).collect();
+    f.sort_by(f64::total_cmp);
+    f
+}
+
+fn blade(k: usize, quantity: Quantity) -> Term {
+    Term::Blade { blade: k, quantity, x: 0.0 }
+}
+
+/// A two-bladed teetering rotor: each blade's lag slope and pitch held at
+/// the root, its flap slope the teeter angle (blade 2 opposite), and the
+/// teeter's natural condition M_eta[1] − M_eta[2] + k·teeter = 0 with the
+/// teeter spring k.
+fn teetering(rpm: f64, spring: f64) -> Rotor {
+    let slope = Quantity::field(Field::W, 1);
+    let m_eta = Quantity::resultant(QuantityKind::MEta);
+    let teeter = Term::Hub { coordinate: 0, t_order: 0 };
+    Rotor {
+        blade: study(rpm, "at x = 0:\n  v' = 0\n  phi = 0\n"),
+        blades: 2,
+        hub: vec![HubCoordinate { spring, ..HubCoordinate::free("teeter") }],
+        conditions: vec![
+            Condition { terms: vec![(1.0, blade(0, slope)), (-1.0, teeter)] },
+            Condition { terms: vec![(1.0, blade(1, slope)), (1.0, teeter)] },
+            Condition { terms: vec![(1.0, blade(0, m_eta)), (-1.0, blade(1, m_eta)), (spring, teeter)] },
+        ],
+    }
+}
+
+/// The rotor's modes against the union of `a`'s and `b`'s, to `tol`.
+fn assert_union(label: &str, rotor: &Solution, a: &Solution, b: &Solution, tol: f64) {
+    let got = frequencies(rotor);
+    let mut want = [frequencies(a), frequencies(b)].concat();
+    want.sort_by(f64::total_cmp);
+    assert_eq!(got.len(), want.len(), "{label}: {got:?} vs {want:?}");
+    // Relative, and against the largest root for a zero one (the rigid
+    // teeter at rest).
+    let top = want.last().copied().unwrap_or(1.0);
+    let worst = got.iter().zip(&want).map(|(g, w)| (g - w).abs() / w.max(top * 1e-9)).fold(0.0, f64::max);
+    assert!(worst.is_finite() && want.iter().all(|w| w.is_finite()), "{label}: {got:?}");
+    assert!(worst <= tol, "{label}: worst {worst:e}\n{got:?}\n{want:?}");
+}
+
+/// Issue #32's teetering identity: zero undersling, no teeter inertia.
+#[test]
+fn a_free_teetering_pair_is_the_clamped_and_the_hinged_blade() {
+    for rpm in [0.0, 286.0] {
+        let rotor = teetering(rpm, 0.0).solve().unwrap();
+        let clamped = study(rpm, "at x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\n").solve().unwrap();
+        let hinged = study(rpm, "at x = 0:\n  v' = 0\n  phi = 0\n  M_eta = 0\n").solve().unwrap();
+        assert_union(&format!("{rpm} rpm"), &rotor, &clamped, &hinged, 1e-9);
+        // The rigid flap of the hinged blade is the teeter mode: at 286 rpm
+        // its frequency is Ω (the hinge is at the shaft), and it is among
+        // the rotor's.
+        if rpm > 0.0 {
+            let omega = rpm * std::f64::consts::PI / 30.0;
+            assert!(frequencies(&rotor).iter().any(|f| (f / omega - 1.0).abs() < 1e-6), "{:?}", frequencies(&rotor));
+        }
+    }
+}
+
+/// A teeter spring k is, on each blade of the antisymmetric modes, a root
+/// flap spring k/2 (in the energy and in its natural condition, Eq. 29c).
+#[test]
+fn a_sprung_teeter_is_half_its_spring_on_each_blade() {
+    let k = 2.0e4;
+    let rotor = teetering(286.0, k).solve().unwrap();
+    let clamped = study(286.0, "at x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\n").solve().unwrap();
+    let sprung =
+        study(286.0, &format!("at x = 0:\n  v' = 0\n  phi = 0\n  spring {h} on w'\n  M_eta + {h}*w' = 0\n", h = k / 2.0)).solve().unwrap();
+    assert_union("sprung teeter", &rotor, &clamped, &sprung, 1e-9);
+}
+
+#[test]
+fn the_rotor_names_each_blade_and_its_hub_coordinates() {
+    let rotor = teetering(286.0, 0.0);
+    let dofs = rotor.dofs().unwrap();
+    let names: Vec<(&str, ComponentKind)> = dofs.components().iter().map(|c| (c.name(), c.kind())).collect();
+    assert_eq!(names, [("blade 1", ComponentKind::Blade), ("blade 2", ComponentKind::Blade), ("teeter", ComponentKind::Hub)]);
+    let n = rotor.blade.system.n();
+    assert_eq!(dofs.n(), 2 * n + 1);
+    let sol = rotor.solve().unwrap();
+    for m in &sol.modes {
+        // Each mode is symmetric or antisymmetric: both blades carry half
+        // its kinetic energy (the teeter coordinate has no inertia). A pair
+        // of modes at one frequency (lag and torsion are clamped alike in
+        // both) may mix, so only the sum is checked there.
+        let (one, two) = (m.fractions.component(0), m.fractions.component(1));
+        assert!((one + two - 1.0).abs() < 1e-9 && m.fractions.component(2).abs() < 1e-12, "{:?}", m.fractions);
+        assert_ne!(m.dominant.family, Family::Hub);
+    }
+    // The error estimate pairs modes through a finer blade basis.
+    let est = rotor.error_estimates(&sol).unwrap().unwrap();
+    assert_eq!(est.per_mode.len(), sol.modes.len());
+    assert!(est.per_mode.iter().take(4).all(|e| e.is_some_and(|e| e < 1e-2)), "{:?}", est.per_mode);
+}
+
+#[test]
+fn a_rotor_refuses_what_it_cannot_hold() {
+    let mut r = teetering(0.0, 0.0);
+    r.conditions[0].terms[0].1 = blade(2, Quantity::field(Field::W, 1));
+    assert_eq!(r.system().unwrap_err(), RotorError::NoSuchBlade { condition: 0, blade: 3, blades: 2 });
+    let mut r = teetering(0.0, 0.0);
+    r.conditions[1].terms[1].1 = Term::Hub { coordinate: 1, t_order: 0 };
+    assert!(matches!(r.system(), Err(RotorError::NoSuchHubCoordinate { condition: 1, .. })));
+    let mut r = teetering(0.0, 0.0);
+    r.hub[0].inertia = -1.0;
+    assert!(matches!(r.system(), Err(RotorError::HubProperty { .. })));
+    // v(0) = 0 holds in the basis already: the row vanishes.
+    let mut r = teetering(0.0, 0.0);
+    r.conditions.push(Condition { terms: vec![(1.0, blade(0, Quantity::field(Field::V, 0)))] });
+    assert_eq!(r.system().unwrap_err(), RotorError::EmptyRow { condition: 3 });
+    let mut r = teetering(0.0, 0.0);
+    r.conditions[2].terms[0].0 = f64::NAN;
+    assert!(matches!(r.system(), Err(RotorError::Coefficient { condition: 2, .. })));
+    let r = Rotor { blades: 0, ..teetering(0.0, 0.0) };
+    assert_eq!(r.system().unwrap_err(), RotorError::NoBlades);
+}

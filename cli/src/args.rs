@@ -155,6 +155,15 @@ pub enum Command {
         /// FILE.json beside it for `auxblade merge` (docs/scaling.md).
         #[arg(long, value_name = "I/N", value_parser = values::parse_shard)]
         shard: Option<(usize, usize)>,
+        /// Coordinates per series (1..=120), or `auto`: grow the series
+        /// until the kept modes have error estimates below --tol at the
+        /// grid's corners and centre. Default: the blade file's counts; the
+        /// estimate at those points is reported either way.
+        #[arg(long, value_parser = parse_coordinates)]
+        coordinates: Option<CoordinatesArg>,
+        /// The relative error of `--coordinates auto` (default 1e-4).
+        #[arg(long, value_parser = positive_f64)]
+        tol: Option<f64>,
     },
     /// Check and concatenate the CSV shards of `sweep --shard I/N` into one
     /// CSV in grid order, with track ids unique across shards.

@@ -179,6 +179,8 @@ class Model(_auxblade.Model):
         threads: Optional[int] = None,
         count: Optional[int] = None,
         shard: Optional[Sequence[int]] = None,
+        coordinates: Union[None, int, str] = None,
+        tol: Optional[float] = None,
         **params: float,
     ) -> "SweepResult":
         """Sweep ``grid`` (name → values, the first axis outermost, the last
@@ -186,11 +188,16 @@ class Model(_auxblade.Model):
         Returns the columns of the CLI's CSV as numpy arrays. ``shard=(i, n)``
         solves shard i of n of the grid (see :func:`shard`), its points
         numbered as in the whole grid. ``count`` keeps the lowest modes per
-        point (default: 12, as the CLI). The GIL is released while it runs."""
+        point (default: 12, as the CLI). ``coordinates`` (per series, or
+        ``"auto"``: grow the series until the kept modes at the grid's
+        corners and centre meet ``tol``, default 1e-4) as ``auxblade sweep
+        --coordinates``; the result's ``coordinates_per_series`` and
+        ``worst_estimate`` say what was reached. The GIL is released while it
+        runs."""
         if shard is not None:
             shard = (int(shard[0]), int(shard[1]))
         g = {str(k): _np.asarray(v, dtype=float).ravel().tolist() for k, v in grid.items()}
-        raw = super().sweep(g, track, threads, count, shard, **params)
+        raw = super().sweep(g, track, threads, count, shard, coordinates, tol, **params)
         return SweepResult._from_raw(raw)
 
     def simulate(
@@ -275,17 +282,26 @@ class SweepResult(dict):
     #: The warnings and notes of the sweep, as ``auxblade sweep`` prints
     #: them (``warning: …``, ``note: …``).
     warnings: list = []
+    #: The coordinates per series the sweep ran at.
+    coordinates_per_series: int = 0
+    #: The worst error estimate of the kept modes at the grid's corners and
+    #: centre (None where one is missing).
+    worst_estimate: Optional[float] = None
 
     @classmethod
     def _from_raw(cls, raw: Dict[str, Any]) -> "SweepResult":
         points = raw.pop("__points__")
         first = raw.pop("__first_point__")
         warnings = raw.pop("__warnings__", [])
+        per_series = raw.pop("__coordinates_per_series__", 0)
+        worst = raw.pop("__worst_estimate__", None)
         # Name columns come as codes into their values.
         for name, values in raw.pop("__names__").items():
             raw[name] = _np.array(values)[raw[name]] if values else _np.array([], dtype=str)
         r = _sweep_result(raw, int(points), int(first))
         r.warnings = list(warnings)
+        r.coordinates_per_series = int(per_series)
+        r.worst_estimate = worst
         return r
 
     def __reduce__(self):

@@ -71,6 +71,8 @@ class SweepResult(Dict[str, np.ndarray]):
     points: int
     first_point: int
     warnings: List[str]
+    coordinates_per_series: int
+    worst_estimate: Optional[float]
     def to_pandas(self) -> Any:
         """A ``pandas.DataFrame`` of the columns (needs pandas)."""
 
@@ -143,6 +145,8 @@ class Model:
         threads: Optional[int] = ...,
         count: Optional[int] = ...,
         shard: Optional[Sequence[int]] = ...,
+        coordinates: Union[None, int, str] = ...,
+        tol: Optional[float] = ...,
         **params: float,
     ) -> SweepResult: ...
     def simulate(

@@ -383,7 +383,11 @@ impl Model {
     /// `shard = (i, n)`, shard i of n of the grid
     /// ([`auxblade::sweep::Grid::shard`], as `sweep --shard` solves it), its
     /// points numbered as in the whole grid.
-    #[pyo3(signature = (grid, track=true, threads=None, count=None, shard=None, **params))]
+    /// `coordinates` (per series, or `"auto"`) and `tol` as `auxblade sweep`
+    /// takes them; the accuracy at the grid's corners and centre is in the
+    /// result's warnings and in its `coordinates_per_series` and
+    /// `worst_estimate`.
+    #[pyo3(signature = (grid, track=true, threads=None, count=None, shard=None, coordinates=None, tol=None, **params))]
     #[allow(clippy::too_many_arguments)]
     fn sweep<'py>(
         &self,
@@ -393,10 +397,13 @@ impl Model {
         threads: Option<usize>,
         count: Option<usize>,
         shard: Option<(usize, usize)>,
+        coordinates: Option<&Bound<'py, PyAny>>,
+        tol: Option<f64>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
         let opts = RunOptions { threads: threads.unwrap_or(0), track, count, progress: None };
-        crate::sweep::run(self, py, grid, opts, shard, params)
+        let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
+        crate::sweep::run(self, py, grid, opts, shard, band, params)
     }
 
     /// A time response (generalized-α): t, the probes, q, q̇, λ per kept step.

@@ -6,6 +6,7 @@
 use crate::arrays::Table;
 use crate::error::{plain_error, py_error, shown, study_error};
 use crate::model::Model;
+use crate::response::Band;
 use auxblade::front::sweep::{check_set_and_varied, point_error};
 use auxblade::front::{AxisRequest, PreparedSweep, SweepRequest};
 use auxblade::sweep::table::{columns, Row, TrackOffsets};
@@ -65,15 +66,16 @@ pub(crate) fn run<'py>(
     grid: &Bound<'py, PyDict>,
     opts: RunOptions<'_>,
     shard: Option<(usize, usize)>,
+    band: Band,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let study = model.with(py, params)?;
-    let set = &study.set;
+    let study = band.basis(py, (*model.with(py, params)?).clone())?;
+    let set_name = study.set.name.clone();
     let mut axes = Vec::new();
     for (k, v) in grid.iter() {
         let name: String = k.extract()?;
         let values: Vec<f64> =
-            v.extract().map_err(|_| plain_error(py, &set.name, format!("grid `{name}`: expected a sequence of numbers")))?;
+            v.extract().map_err(|_| plain_error(py, &set_name, format!("grid `{name}`: expected a sequence of numbers")))?;
         axes.push(AxisRequest { text: name.clone(), name, spec: Spec::List(values), written: Written::default() });
     }
     let given: Vec<(String, String)> = match params {
@@ -89,8 +91,12 @@ pub(crate) fn run<'py>(
     };
     let varied: Vec<(String, String)> = axes.iter().map(|a| (a.name.clone(), a.name.clone())).collect();
     check_set_and_varied(&given, &varied).map_err(|e| py_error(py, e))?;
-    let prepared = SweepRequest { axes, count: opts.count, shard }.prepare(&study).map_err(|e| py_error(py, e))?;
-    let PreparedSweep { full, grid, first_point, count, notices, .. } = prepared;
+    let request = SweepRequest { axes, count: opts.count, shard, auto: band.auto, tol: band.tol };
+    let prepared = request.prepare(&study).map_err(|e| py_error(py, e))?;
+    let (study, accuracy, notice) = py.detach(|| request.resolve(study, &prepared)).map_err(|e| py_error(py, e))?;
+    let PreparedSweep { full, grid, first_point, count, mut notices, .. } = prepared;
+    notices.push(notice);
+    let set = &study.set;
     let units: Vec<AxisUnit> = grid.axes.iter().map(|a| a.unit).collect();
     let names: Vec<String> = grid.axes.iter().map(Axis::column).collect();
     let mut sw = Sweep::new(&study.model, set, study.params.clone(), grid, study.options).map_err(|e| study_error(py, set, e.into()))?;
@@ -114,6 +120,8 @@ pub(crate) fn run<'py>(
         });
     }
     let d = cols.into_dict(py, &names, first_point)?;
+    d.set_item("__coordinates_per_series__", accuracy.per_series)?;
+    d.set_item("__worst_estimate__", accuracy.worst)?;
     d.set_item("__warnings__", shown(model.notices(&study).iter().chain(&notices)))?;
     Ok(d)
 }

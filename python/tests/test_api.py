@@ -139,6 +139,23 @@ def test_sweep_equals_the_cli_csv(cli):
     assert set(r["kind"]) == {"blade"}
 
 
+def test_sweep_coordinates_and_accuracy_equal_the_cli(cli):
+    m = auxblade.Model(aux=aux("cantilever.aux"))
+    grid = {"rotor_speed_rpm": np.linspace(0, 286, 5)}
+    r = m.sweep(grid, count=6)
+    assert r.coordinates_per_series == 5 and r.worst_estimate > 1e-4
+    assert any(w.startswith("warning: ") and "checked at the grid's corners and centre" in w for w in r.warnings), r.warnings
+    a = m.sweep(grid, count=6, coordinates="auto", tol=1e-6)
+    assert a.coordinates_per_series > 5 and a.worst_estimate <= 1e-6
+    assert "coordinates_per_series" not in a and "worst_estimate" not in a
+    ref = read_csv(
+        cli("sweep", "--aux", "examples/constraints/cantilever.aux", "--vary", "rotor_speed_rpm=lin:0:286:5", "--count", "6", "--coordinates", "auto", "--tol", "1e-6")
+    )
+    assert np.array_equal(np.asarray(a["frequency_hz"], dtype=float), num(ref["frequency_hz"]))
+    with pytest.raises(auxblade.InputError, match="tol= is the target of coordinates='auto'"):
+        m.sweep(grid, tol=1e-6)
+
+
 def test_sweep_to_pandas_and_pickle():
     pd = pytest.importorskip("pandas")
     m = auxblade.Model(aux=aux("delta3_hinge.aux"))

@@ -34,4 +34,4 @@ pub use modes::{ModesReport, ModesRequest};
 pub use notice::{Level, Notice};
 pub use problem::{BladeSource, Conditions, Loaded, Override, Problem, ValueUnit};
 pub use response::{RespondRequest, SimulateRequest, Start};
-pub use sweep::{AxisRequest, PreparedSweep, SweepRequest};
+pub use sweep::{AxisRequest, PreparedSweep, SweepAccuracy, SweepRequest};

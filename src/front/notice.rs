@@ -66,11 +66,15 @@ pub enum Notice {
     /// A rotary inertia at the free tip, where the basis carries no tip
     /// moment ([`crate::Study::slow_tip_inertias`]).
     SlowTipInertia { set: String, origin: Origin },
-    /// A sweep of a set with joints at a coarse series, which carries no
-    /// error estimate.
+    /// A sweep of a set with joints at a coarse series, whose error
+    /// estimates understate the error.
     JointsCoarse { set: String, per_series: usize },
     /// A sweep keeps only the lowest modes per point.
     DefaultCount { kept: usize, of: usize },
+    /// How far a sweep's kept modes are resolved at its checked points
+    /// ([`crate::front::SweepRequest::resolve`]); `resolved` when the worst
+    /// estimate meets the tolerance asked (or [`crate::front::modes::DEFAULT_TOL`]).
+    SweepAccuracy { set: String, accuracy: crate::front::sweep::SweepAccuracy, resolved: bool },
     /// Automatic coordinates stopped at the cap before the listed modes met
     /// the tolerance; `last` is the finest (per series, worst estimate)
     /// with any estimate.
@@ -144,6 +148,13 @@ impl Notice {
                 }
             }
             Notice::Lint { lint: Lint::LoadOnly { .. }, .. } => Level::Note,
+            Notice::SweepAccuracy { resolved, .. } => {
+                if *resolved {
+                    Level::Note
+                } else {
+                    Level::Warning
+                }
+            }
             Notice::ImpliedRoot { .. }
             | Notice::Linearized { .. }
             | Notice::JointsCoarse { .. }
@@ -195,8 +206,9 @@ impl Notice {
                 d.option(Opt::Coordinates, Some("60"))
             ),
             Notice::JointsCoarse { set, per_series } => format!(
-                "{set}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md): \
-                 sweeps carry no error estimate, so use a blade file with [coordinates] of 10 or more, and `modes` at a few points to see the error"
+                "{set}: joints converge slowly at {per_series} coordinates per series (up to 6 % off the FE reference at 5 in rotation, within 0.5 % at 10; docs/joints.md), \
+                 and their error estimates understate it: give {} or more",
+                d.option(Opt::Coordinates, Some("10"))
             ),
             Notice::ElastoDynRecipe { tower: true, .. } => {
                 "the tower's shapes are those of the tower carrying its top body as given (the rotor-nacelle assembly ElastoDyn puts on the tower top), without its axial motion or structural damping".to_string()
@@ -223,6 +235,23 @@ impl Notice {
             ),
             Notice::DefaultCount { kept, of } => {
                 format!("keeping the lowest {kept} of {of} modes per point ({} for more or fewer)", d.option(Opt::Count, Some("N")))
+            }
+            Notice::SweepAccuracy { set, accuracy: a, resolved } => {
+                let worst = a.worst.map_or_else(
+                    || "some kept modes have no error estimate (none at the cap, or no partner in the finer solve)".to_string(),
+                    |w| format!("their worst error estimate is {w:.1e}, at {}", a.at),
+                );
+                let tol = a.tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
+                let verdict = match (resolved, a.tol) {
+                    (true, Some(_)) => format!("within {} as asked", fmt_g(tol)),
+                    (true, None) => format!("within {}", fmt_g(tol)),
+                    (false, Some(_)) => format!("not within {}, even at the cap of {} per series", fmt_g(tol), crate::model::blade::Coordinates::MAX_PER_SERIES),
+                    (false, None) => format!("above {}: {}", fmt_g(tol), grow_hint(false, d)),
+                };
+                format!(
+                    "{set}: the kept modes at {} coordinates per series, checked at the grid's corners and centre ({} points): {worst}; {verdict}",
+                    a.per_series, a.points
+                )
             }
             Notice::AutoNotConverged { listed, tol, cap, last } => {
                 let at = match last {

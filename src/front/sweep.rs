@@ -6,6 +6,8 @@
 
 use crate::constraints::ConstraintSet;
 use crate::error::Error;
+use crate::error::RequestProblem;
+use crate::front::modes::{is_listed, DEFAULT_TOL};
 use crate::front::notice::Notice;
 use crate::front::problem::study_error;
 use crate::study::{Study, StudyError};
@@ -49,6 +51,28 @@ pub struct SweepRequest {
     pub count: Option<usize>,
     /// Shard `index` of `count` of the grid (from 0).
     pub shard: Option<(usize, usize)>,
+    /// Grow the series until the kept modes meet [`Self::tol`] at the
+    /// checked points ([`SweepRequest::resolve`]).
+    pub auto: bool,
+    /// The tolerance of [`Self::auto`] ([`DEFAULT_TOL`] when None).
+    pub tol: Option<f64>,
+}
+
+/// How far a sweep's kept modes are resolved at the points it checked
+/// ([`SweepRequest::resolve`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepAccuracy {
+    /// Coordinates per series of the sweep.
+    pub per_series: usize,
+    /// How many points were checked: the grid's corners and its centre.
+    pub points: usize,
+    /// The worst error estimate of the kept modes over those points (None:
+    /// no finer solve at the cap, or a mode with no partner in it).
+    pub worst: Option<f64>,
+    /// The point of the worst estimate, labelled as the table numbers it.
+    pub at: String,
+    /// The tolerance asked ([`SweepRequest::auto`]), if any.
+    pub tol: Option<f64>,
 }
 
 /// A sweep ready to run.
@@ -127,6 +151,95 @@ impl SweepRequest {
             None => None,
         };
         Ok(PreparedSweep { full, grid, first_point, count, notices })
+    }
+}
+
+/// The points of `grid` a sweep's accuracy is checked at: every corner
+/// (each axis at its first and last value) and the centre (each axis at its
+/// middle value), in grid order without repeats.
+pub fn checked_points(grid: &Grid) -> Vec<usize> {
+    let lens: Vec<usize> = grid.axes.iter().map(|a| a.values.len()).collect();
+    let index = |pick: &dyn Fn(usize, usize) -> usize| lens.iter().enumerate().fold(0, |p, (k, &n)| p * n + pick(k, n));
+    let mut points: Vec<usize> = (0..1usize << lens.len()).map(|c| index(&|k, n| if c >> k & 1 == 1 { n - 1 } else { 0 })).collect();
+    points.push(index(&|_, n| n / 2));
+    points.sort_unstable();
+    points.dedup();
+    points
+}
+
+impl SweepRequest {
+    /// How far the kept modes (the lowest `prepared.count`, artefacts
+    /// aside) are resolved: at each [`checked_points`] of the full grid,
+    /// `study` bound to the point's values ([`Study::rebind`]) is solved and
+    /// each mode's error estimated against the [`Study::refined`] series
+    /// ([`Study::error_estimates`]); the worst of them all is the sweep's.
+    /// With [`Self::auto`] the series grow until that worst meets the
+    /// tolerance or the cap is reached. Returns the study the sweep runs
+    /// on, its accuracy, and the notice that says it (a warning where the
+    /// worst estimate is above the tolerance, or above [`DEFAULT_TOL`]
+    /// without one).
+    pub fn resolve(&self, study: Study, prepared: &PreparedSweep) -> Result<(Study, SweepAccuracy, Notice), Error> {
+        if self.tol.is_some() && !self.auto {
+            return Err(RequestProblem::TolWithoutAuto.into());
+        }
+        let tol = self.tol.unwrap_or(DEFAULT_TOL);
+        let points = checked_points(&prepared.full);
+        let mut p = study;
+        loop {
+            let (worst, at) = self.worst_at(&p, prepared, &points);
+            let done = worst.is_some_and(|w| w <= tol);
+            let next = if self.auto && !done { Study::refined(p.blade.coordinates) } else { None };
+            match next {
+                Some(c) => p = p.with_coordinates(c).map_err(|e| study_error(&p.set, e))?,
+                None => {
+                    let accuracy = SweepAccuracy {
+                        per_series: p.blade.coordinates.flap,
+                        points: points.len(),
+                        worst,
+                        at: prepared.full.point_label(at),
+                        tol: self.auto.then_some(tol),
+                    };
+                    let notice = Notice::SweepAccuracy { set: p.set.name.clone(), accuracy: accuracy.clone(), resolved: done };
+                    return Ok((p, accuracy, notice));
+                }
+            }
+        }
+    }
+
+    /// The worst estimate of the kept modes over the points of `points`
+    /// that solve (None where one is missing), and the point it is at.
+    fn worst_at(&self, study: &Study, prepared: &PreparedSweep, points: &[usize]) -> (Option<f64>, usize) {
+        let grid = &prepared.full;
+        let mut idx = vec![0usize; grid.axes.len()];
+        let (mut worst, mut at) = (Some(0.0f64), points[0]);
+        for &pt in points {
+            grid.indices(pt, &mut idx);
+            let mut overrides: Vec<(String, f64)> = study.set.params.iter().zip(&study.params).map(|(q, &v)| (q.name.clone(), v)).collect();
+            let mut rpm = None;
+            for (axis, &i) in grid.axes.iter().zip(&idx) {
+                match axis.target {
+                    crate::sweep::Target::Param(k) => overrides[k].1 = axis.values[i],
+                    crate::sweep::Target::RotorSpeedRpm => rpm = Some(axis.values[i]),
+                }
+            }
+            // A point that cannot be solved is left to the sweep, which
+            // reports it located and labelled after the points before it.
+            let Ok((at_point, sol)) = study.rebind(&overrides, rpm).and_then(|s| s.solve().map(|sol| (s, sol))) else { continue };
+            let est = at_point.error_estimates(&sol).ok().flatten();
+            let kept = sol.modes.iter().enumerate().filter(|(_, m)| is_listed(m, false)).take(prepared.count.unwrap_or(usize::MAX));
+            let here = kept
+                .map(|(i, _)| est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten()))
+                .try_fold(0.0f64, |w, e| e.map(|e| w.max(e)));
+            let worse = match (here, worst) {
+                (None, Some(_)) => true,
+                (Some(h), Some(w)) => h > w,
+                _ => false,
+            };
+            if worse {
+                (worst, at) = (here, pt);
+            }
+        }
+        (worst, at)
     }
 }
 

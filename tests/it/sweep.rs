@@ -518,3 +518,53 @@ fn axes_resolve_names_and_units() {
     let e = Axis::resolve(&set, "d3", Spec::List(vec![f64::NAN]), Written::default()).unwrap_err();
     assert_eq!(e, AxisError::Values("d3".into()));
 }
+
+/// The sweep's accuracy check and automatic coordinates
+/// (`front::SweepRequest::resolve`): on the paper's cantilever blade over
+/// 0–286 rpm, the default five per series are reported as not within 1e-4
+/// at the checked points; `auto` to 1e-6 grows them until the estimate
+/// there meets it, and the kept modes there then agree with a converged
+/// solve (60 per series, which moves them by less than 1e-6 from 40)
+/// to within 10× the tolerance.
+#[test]
+fn a_sweep_checks_its_accuracy_and_grows_its_series_to_a_tolerance() {
+    use auxblade::front::{AxisRequest, SweepRequest};
+    use auxblade::model::blade::Coordinates;
+    use auxblade::sweep::Written;
+    let set = text("examples/constraints/cantilever.aux");
+    let study = auxblade::Study::new(Blade::paper_sample(), set, &[], Options::default()).unwrap();
+    let axes = vec![AxisRequest {
+        name: "rotor_speed_rpm".into(),
+        spec: Spec::List(vec![0.0, 100.0, 200.0, 286.0]),
+        written: Written::default(),
+        text: "rotor_speed_rpm=list:0,100,200,286".into(),
+    }];
+    assert_eq!(
+        auxblade::front::sweep::checked_points(&SweepRequest { axes: axes.clone(), ..Default::default() }.prepare(&study).unwrap().full),
+        [0, 2, 3]
+    );
+    let fixed = SweepRequest { axes: axes.clone(), count: Some(6), ..Default::default() };
+    let prepared = fixed.prepare(&study).unwrap();
+    let (_, acc, notice) = fixed.resolve(study.clone(), &prepared).unwrap();
+    assert_eq!((acc.per_series, acc.points, acc.tol), (5, 3, None));
+    assert!(acc.worst.is_some_and(|w| w > 1e-4), "{acc:?}");
+    assert_eq!(notice.level(), auxblade::front::Level::Warning, "{notice:?}");
+    let auto = SweepRequest { axes, count: Some(6), auto: true, tol: Some(1e-6), ..Default::default() };
+    let (resolved, acc, notice) = auto.resolve(study.clone(), &prepared).unwrap();
+    assert!(acc.per_series > 5 && acc.worst.is_some_and(|w| w <= 1e-6), "{acc:?}");
+    assert_eq!(notice.level(), auxblade::front::Level::Note, "{notice:?}");
+    assert_eq!(resolved.blade.coordinates.flap, acc.per_series);
+    let low = |s: &auxblade::Study, rpm: f64| {
+        let sol = s.rebind(&[], Some(rpm)).unwrap().solve().unwrap();
+        sol.modes.iter().take(6).map(|m| m.frequency_hz).collect::<Vec<f64>>()
+    };
+    let fine = |k: usize| study.with_coordinates(Coordinates { lag: k, flap: k, torsion: k, ..study.blade.coordinates }).unwrap();
+    let (f40, f60) = (fine(40), fine(60));
+    for rpm in [0.0, 200.0, 286.0] {
+        assert_rel("40 vs 60 per series", &low(&f40, rpm), &low(&f60, rpm), 1e-6);
+        assert_rel(&format!("auto at {rpm} rpm"), &low(&resolved, rpm), &low(&f60, rpm), 1e-5);
+    }
+    // A tolerance without auto is refused.
+    let e = SweepRequest { tol: Some(1e-6), ..auto.clone() };
+    assert!(SweepRequest { auto: false, ..e }.resolve(study, &prepared).is_err());
+}

@@ -34,7 +34,7 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
         Command::Elastodyn { problem, format, coordinates, tol, check, patch } => {
             elastodyn::run(&problem, format, (coordinates, tol), check.as_deref(), patch.as_deref())
         }
-        Command::Sweep { problem, vary, format, out, plot, levels, no_track, threads, count, shard } => sweep::run(
+        Command::Sweep { problem, vary, format, out, plot, levels, no_track, threads, count, shard, coordinates, tol } => sweep::run(
             &problem,
             &vary,
             format,
@@ -42,8 +42,8 @@ pub fn run(cli: Cli) -> Result<String, CliError> {
             (plot.as_deref(), levels.as_deref()),
             !no_track,
             threads.unwrap_or(0),
-            count,
-            shard,
+            (count, shard),
+            (coordinates, tol),
         ),
         Command::Merge { files, out } => merge::run(&files, out.as_deref()),
         Command::Paper { out } => crate::paper::paper(&out),

@@ -2,6 +2,7 @@
 //! streamed to CSV or JSON ([`crate::sweep::Sink`]), the plot, and a
 //! shard's sidecar.
 
+use crate::args::CoordinatesArg;
 use crate::args::{Format, ProblemArgs};
 use crate::error::CliError;
 use crate::load::{render, user};
@@ -19,8 +20,8 @@ pub fn run(
     (plot, levels): (Option<&Path>, Option<&Path>),
     track: bool,
     threads: usize,
-    count: Option<usize>,
-    shard: Option<(usize, usize)>,
+    (count, shard): (Option<usize>, Option<(usize, usize)>),
+    (coordinates, tol): (Option<CoordinatesArg>, Option<f64>),
 ) -> Result<String, CliError> {
     // Everything is checked before the first solve.
     if let Some(path) = plot {
@@ -38,11 +39,21 @@ pub fn run(
     if shard.is_some() && out.is_none_or(|o| o.as_os_str() == "-") {
         return Err(user("error: --shard needs --out FILE: the shard's sidecar FILE.json goes beside it"));
     }
-    let loaded = crate::load::load(a, false)?;
+    let request =
+        SweepRequest { axes: crate::args::values::parse_axes(vary)?, count, shard, auto: coordinates == Some(CoordinatesArg::Auto), tol };
+    if tol.is_some() && !request.auto {
+        return Err(render(auxblade::error::RequestProblem::TolWithoutAuto.into()));
+    }
+    let mut problem = crate::load::problem(a, false)?;
+    if let Some(CoordinatesArg::PerSeries(k)) = coordinates {
+        problem.coordinates = Some(k);
+    }
+    let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
-    let p = loaded.study;
-    let prepared = SweepRequest { axes: crate::args::values::parse_axes(vary)?, count, shard }.prepare(&p).map_err(render)?;
+    let prepared = request.prepare(&loaded.study).map_err(render)?;
     crate::load::print_notices(&prepared.notices);
+    let (p, _, accuracy) = request.resolve(loaded.study, &prepared).map_err(render)?;
+    crate::load::print_notices(std::slice::from_ref(&accuracy));
     let PreparedSweep { full, grid, first_point, count, .. } = prepared;
     // More workers than points only costs start-up time.
     let threads = if threads == 0 { 0 } else { threads.min(grid.len().max(1)) };

@@ -1626,3 +1626,27 @@ fn sweep_levels_draw_a_towers_modes_on_a_campbell_diagram() {
     assert!(err.contains("--levels") && err.contains("no `modes` list"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sweep_reports_its_accuracy_and_takes_coordinates() {
+    let d = "examples/constraints/cantilever.aux";
+    let vary = "rotor_speed_rpm=lin:0:286:5";
+    // The default five per series: the estimate at the checked points, a
+    // warning above 1e-4.
+    let (code, _, err) = run(&["sweep", "--aux", d, "--vary", vary, "--count", "6"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("warning: ") && err.contains("at 5 coordinates per series, checked at the grid's corners and centre (3 points)"),
+        "{err}"
+    );
+    // A fixed count is used as given; auto grows it to the tolerance.
+    let (code, csv, err) = run(&["sweep", "--aux", d, "--vary", vary, "--count", "6", "--coordinates", "12"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("at 12 coordinates per series") && csv.lines().count() == 1 + 5 * 6, "{err}");
+    let (code, _, err) = run(&["sweep", "--aux", d, "--vary", vary, "--count", "6", "--coordinates", "auto", "--tol", "1e-6"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("note: ") && err.contains("within 1e-6 as asked") && !err.contains("warning"), "{err}");
+    let (code, _, err) = run(&["sweep", "--aux", d, "--vary", vary, "--tol", "1e-6"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--tol is the target of --coordinates auto"), "{err}");
+}

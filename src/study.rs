@@ -271,8 +271,11 @@ impl Study {
             Some(r) => self.blade.with_rpm(r),
             None => self.blade.clone(),
         };
-        let model = if self.set.joints.is_empty() && rpm.is_none() {
-            self.model.clone()
+        let model = if self.set.joints.is_empty() {
+            match rpm {
+                Some(_) => self.model.at_speed(&blade),
+                None => self.model.clone(),
+            }
         } else {
             assemble::jointed(&StructuralModel::new(&blade), &self.set, &params)?.into_owned()
         };

@@ -211,6 +211,10 @@ impl SweepRequest {
     fn worst_at(&self, study: &Study, prepared: &PreparedSweep, points: &[usize]) -> (Option<f64>, usize) {
         let grid = &prepared.full;
         let mut idx = vec![0usize; grid.axes.len()];
+        // The finer study is built once and bound to each point as the
+        // study is ([`Study::rebind`] keeps A, B and C across points).
+        let refined = Study::refined(study.blade.coordinates);
+        let fine = refined.and_then(|c| study.with_coordinates(c).ok().map(|f| (c, f)));
         let (mut worst, mut at) = (Some(0.0f64), points[0]);
         for &pt in points {
             grid.indices(pt, &mut idx);
@@ -224,8 +228,11 @@ impl SweepRequest {
             }
             // A point that cannot be solved is left to the sweep, which
             // reports it located and labelled after the points before it.
-            let Ok((at_point, sol)) = study.rebind(&overrides, rpm).and_then(|s| s.solve().map(|sol| (s, sol))) else { continue };
-            let est = at_point.error_estimates(&sol).ok().flatten();
+            let Ok(sol) = study.rebind(&overrides, rpm).and_then(|s| s.solve()) else { continue };
+            let est = fine.as_ref().and_then(|(c, f)| {
+                let fine_sol = f.rebind(&overrides, rpm).and_then(|f| f.solve()).ok()?;
+                Some(crate::study::ErrorEstimates::against(&sol, &fine_sol, *c))
+            });
             let kept = sol.modes.iter().enumerate().filter(|(_, m)| is_listed(m, false)).take(prepared.count.unwrap_or(usize::MAX));
             let here = kept
                 .map(|(i, _)| est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten()))

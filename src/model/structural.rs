@@ -439,6 +439,15 @@ impl StructuralModel {
         self.omega
     }
 
+    /// The same model at the rotor speed of `blade`, which is this model's
+    /// blade but for `rotor_speed_rpm`: A, B, C0, C2 and the recovery do not
+    /// depend on Ω (C = C0 + Ω²C2, Eq. 1), so only Ω changes, as a sweep
+    /// over the rotor speed refills its rows. [`Self::new`] of that blade
+    /// gives the same matrices, bit for bit.
+    pub fn at_speed(&self, blade: &Blade) -> StructuralModel {
+        StructuralModel { blade: blade.clone(), omega: blade.omega(), ..self.clone() }
+    }
+
     /// The blade this model was built from.
     pub fn blade(&self) -> &Blade {
         &self.blade

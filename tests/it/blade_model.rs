@@ -678,3 +678,21 @@ fn the_basis_keeps_converging_past_30_on_a_tapered_blade() {
     assert_eq!(Coordinates::MAX_PER_SERIES, 120);
     assert!(e30 < 2e-6 && e60 < 5e-8 && e60 < e30 / 10.0, "{e30:e} → {e60:e}");
 }
+
+/// A model moved to another rotor speed (`StructuralModel::at_speed`, what
+/// `Study::rebind` and the sweep's accuracy check use) is the model built at
+/// that speed, bit for bit: A, B, C0, C2 and the recovery do not depend on Ω.
+#[test]
+fn a_model_at_another_speed_is_the_model_built_there() {
+    use auxblade::model::io::{read_blade, ReadOptions};
+    let nrel = read_blade(std::path::Path::new("tests/data/nrel5mw/01_nrel5mw_land_blade.bmi"), &ReadOptions::default()).unwrap().blade;
+    for (blade, rpm) in [(Blade::paper_sample(), 120.0), (nrel, 7.0)] {
+        let there = blade.with_rpm(rpm);
+        let (moved, built) = (StructuralModel::new(&blade).at_speed(&there), StructuralModel::new(&there));
+        assert_eq!(moved.omega().to_bits(), built.omega().to_bits());
+        for (m, b) in [(&moved.a, &built.a), (&moved.b, &built.b), (&moved.c0, &built.c0), (&moved.c2, &built.c2)] {
+            assert!(m.nrows() == b.nrows() && (0..m.nrows()).all(|i| (0..m.ncols()).all(|j| m[(i, j)].to_bits() == b[(i, j)].to_bits())));
+        }
+        assert_eq!(moved.c(moved.omega()), built.c(built.omega()));
+    }
+}

@@ -116,15 +116,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         b.error(BladeErrorKind::OutOfRange, "eta", Some(&etas[i]), format!("station {} ({what} matrix): {m}", i + 1))
     })?;
     refusals(refused)?;
-    notes.insert(
-        0,
-        ReadNote::SectionsReduced {
-            stations: stations.len(),
-            flapwise_offset: dropped.flapwise_offset,
-            bend_twist: dropped.bend_twist,
-            extension_twist: dropped.extension_twist,
-        },
-    );
+    notes.insert(0, dropped.note(stations.len()));
     if prebend > 0.0 || sweep > 0.0 {
         notes.push(ReadNote::Straightened { prebend, sweep });
     }

@@ -188,6 +188,19 @@ pub(super) fn per_quantity_matrices(p: &PerQuantity) -> (M6, M6) {
     (k, mm)
 }
 
+impl Dropped {
+    /// The note a reader gives for `stations` reduced sections that
+    /// dropped this.
+    pub(super) fn note(&self, stations: usize) -> super::ReadNote {
+        super::ReadNote::SectionsReduced {
+            stations,
+            flapwise_offset: self.flapwise_offset,
+            bend_twist: self.bend_twist,
+            extension_twist: self.extension_twist,
+        }
+    }
+}
+
 /// Stages 1–4; the error says why a section cannot be reduced.
 pub(super) fn reduce_stiffness(k: &M6) -> Result<Stiffness, String> {
     let sym = |i: usize, j: usize| 0.5 * (k[i][j] + k[j][i]);

@@ -432,15 +432,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         }
     })?;
     let mut hub_radius = 0.0;
-    notes.insert(
-        0,
-        ReadNote::SectionsReduced {
-            stations: stations.len(),
-            flapwise_offset: dropped.flapwise_offset,
-            bend_twist: dropped.bend_twist,
-            extension_twist: dropped.extension_twist,
-        },
-    );
+    notes.insert(0, dropped.note(stations.len()));
     if off_axis.iter().any(|&d| d > 0.0) {
         notes.push(ReadNote::Straightened { prebend: off_axis[0], sweep: off_axis[1] });
     }

@@ -15,7 +15,9 @@
 //! and spring k (I ḧ + c ḣ + k h on its diagonal), and the rows G of the
 //! rotor's conditions join them: Σ c_t·(term) = 0, a term being a quantity
 //! of one blade at a station (its basis row, [`quantity_row`], in that
-//! blade's block; a rate in G2) or a hub coordinate (its rate in G2). The
+//! blade's block; a rate in G2) or a hub coordinate (its rate in G2).
+//! Rotor loads ([`Load`]) put a spring, damper or mass on such a
+//! combination s·q: C̃, B̃ or Ã gains rate·s sᵀ (an interblade damper). The
 //! augmented pencil of Eq. (28) is then solved as a blade's is
 //! ([`modal::solve()`]), over the rotor's [`DofMap`]: components `blade 1` …
 //! `blade N` with the blade's families, then one component per hub
@@ -63,7 +65,8 @@ impl HubCoordinate {
 /// One term of a rotor condition.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Term {
-    /// Quantity `quantity` of blade `blade` (from 0) at station `x` (m):
+    /// Quantity `quantity` of blade `blade` (an index from 0: the text's
+    /// `w'[1]` is blade 0) at station `x` (m from the blade's root):
     /// a field or its x-derivative, or a resultant (M_eta, M_zeta, M_x);
     /// its time order 0 or 1.
     Blade { blade: usize, quantity: Quantity, x: f64 },
@@ -77,6 +80,30 @@ pub struct Condition {
     pub terms: Vec<(f64, Term)>,
 }
 
+/// What a rotor load's rate multiplies: its quantity, its rate or its
+/// acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Rate {
+    Spring,
+    Damper,
+    Mass,
+}
+
+/// A spring, damper or mass on a combination s·q = Σ c_t·term_t of blade
+/// quantities and hub coordinates (time order 0): the energy ½k(s·q)²
+/// (½c(s·q̇)² dissipated, ½m(s·q̇)² kinetic), so C̃ (B̃, Ã) gains k s sᵀ
+/// (Eq. 16 with a combination for its target). `damper c on v'[1] − v'[2]`
+/// is an interblade damper. Like a blade's, it acts in the energy only: a
+/// free root's natural condition that it loads is a rotor condition of its
+/// own (the two places of Eq. 29).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Load {
+    pub rate: Rate,
+    /// k, c or m, finite and ≥ 0.
+    pub value: f64,
+    pub terms: Vec<(f64, Term)>,
+}
+
 /// N copies of a blade on a hub.
 #[derive(Debug, Clone)]
 pub struct Rotor {
@@ -86,6 +113,7 @@ pub struct Rotor {
     pub blades: usize,
     pub hub: Vec<HubCoordinate>,
     pub conditions: Vec<Condition>,
+    pub loads: Vec<Load>,
 }
 
 /// Why a rotor cannot be built or solved.
@@ -97,9 +125,9 @@ pub enum RotorError {
     TooManyFamilies { families: usize },
     #[error("hub coordinate `{name}`: its inertia, damper and spring must be finite and ≥ 0")]
     HubProperty { name: String },
-    #[error("rotor condition {condition}: blade {blade} (from 1) is not one of the rotor's {blades}")]
+    #[error("rotor condition {condition} (from 0): blade index {blade} (from 0) is not below the rotor's {blades} blades")]
     NoSuchBlade { condition: usize, blade: usize, blades: usize },
-    #[error("rotor condition {condition}: hub coordinate {coordinate} (from 0) is not one of the hub's {count}")]
+    #[error("rotor condition {condition} (from 0): hub coordinate index {coordinate} (from 0) is not below the hub's {count}")]
     NoSuchHubCoordinate { condition: usize, coordinate: usize, count: usize },
     #[error("rotor condition {condition}: a condition holds displacements and rates (time order 0 or 1), found order {t_order}")]
     TimeOrder { condition: usize, t_order: u8 },
@@ -109,6 +137,10 @@ pub enum RotorError {
     Coefficient { condition: usize, value: f64 },
     #[error("rotor condition {condition}: its row vanishes (every coefficient is zero, or the basis already satisfies it)")]
     EmptyRow { condition: usize },
+    #[error("rotor load {load}: its rate must be finite and ≥ 0, found {value}")]
+    LoadRate { load: usize, value: f64 },
+    #[error("rotor load {load}: {why}")]
+    LoadTerm { load: usize, why: String },
     #[error(transparent)]
     Eigen(#[from] EigenError),
     #[error(transparent)]
@@ -186,40 +218,12 @@ impl Rotor {
             let i = nk * nb + j;
             (a[(i, i)], bm[(i, i)], c[(i, i)]) = (h.inertia, h.damper, h.spring);
         }
-        let mut row = vec![0.0; nb];
         for (ci, cond) in self.conditions.iter().enumerate() {
             let at = lb * nk + ci;
-            for &(coef, term) in &cond.terms {
-                if !coef.is_finite() {
-                    return Err(RotorError::Coefficient { condition: ci, value: coef });
-                }
-                match term {
-                    Term::Blade { blade, quantity, x } => {
-                        if blade >= nk {
-                            return Err(RotorError::NoSuchBlade { condition: ci, blade: blade + 1, blades: nk });
-                        }
-                        if quantity.t_order > 1 {
-                            return Err(RotorError::TimeOrder { condition: ci, t_order: quantity.t_order });
-                        }
-                        row.fill(0.0);
-                        quantity_row(&self.blade.model, quantity, x, &mut row)
-                            .map_err(|message| RotorError::Quantity { condition: ci, message })?;
-                        let m = if quantity.t_order == 0 { &mut r1 } else { &mut r2 };
-                        for (j, v) in row.iter().enumerate() {
-                            m[(at, blade * nb + j)] += coef * v;
-                        }
-                    }
-                    Term::Hub { coordinate, t_order } => {
-                        if coordinate >= nh {
-                            return Err(RotorError::NoSuchHubCoordinate { condition: ci, coordinate, count: nh });
-                        }
-                        if t_order > 1 {
-                            return Err(RotorError::TimeOrder { condition: ci, t_order });
-                        }
-                        let m = if t_order == 0 { &mut r1 } else { &mut r2 };
-                        m[(at, nk * nb + coordinate)] += coef;
-                    }
-                }
+            let [g1, g2] = self.combination(ci, &cond.terms)?;
+            for j in 0..n {
+                r1[(at, j)] = g1[j];
+                r2[(at, j)] = g2[j];
             }
             // The same rule as a blade's rows: a row at rounding of its
             // terms' size is no condition.
@@ -230,6 +234,29 @@ impl Rotor {
             }
             row_condition.push(self.blade.set.conditions.len() + ci);
             row_divisor.push(1.0);
+        }
+        for (li, load) in self.loads.iter().enumerate() {
+            if !(load.value.is_finite() && load.value >= 0.0) {
+                return Err(RotorError::LoadRate { load: li, value: load.value });
+            }
+            let why = |e: RotorError| RotorError::LoadTerm { load: li, why: e.to_string() };
+            let [g, rates] = self.combination(li, &load.terms).map_err(why)?;
+            if rates.iter().any(|v| *v != 0.0) {
+                return Err(RotorError::LoadTerm {
+                    load: li,
+                    why: "a load's terms are displacements (time order 0); its rate says what it multiplies".into(),
+                });
+            }
+            let m = match load.rate {
+                Rate::Spring => &mut c,
+                Rate::Damper => &mut bm,
+                Rate::Mass => &mut a,
+            };
+            for i in 0..n {
+                for j in 0..n {
+                    m[(i, j)] += load.value * g[i] * g[j];
+                }
+            }
         }
         Ok(System {
             a,
@@ -246,6 +273,47 @@ impl Rotor {
             negative_rates: b.negative_rates.clone(),
             stiff,
         })
+    }
+
+    /// The rows [g1, g2] (length N) of Σ c_t·term_t: displacements in g1,
+    /// rates in g2; `at` is the condition's or load's index, for errors.
+    fn combination(&self, at: usize, terms: &[(f64, Term)]) -> Result<[Vec<f64>; 2], RotorError> {
+        let (nb, nk, nh) = (self.blade.system.n(), self.blades, self.hub.len());
+        let n = nb * nk + nh;
+        let (mut g1, mut g2, mut row) = (vec![0.0; n], vec![0.0; n], vec![0.0; nb]);
+        for &(coef, term) in terms {
+            if !coef.is_finite() {
+                return Err(RotorError::Coefficient { condition: at, value: coef });
+            }
+            match term {
+                Term::Blade { blade, quantity, x } => {
+                    if blade >= nk {
+                        return Err(RotorError::NoSuchBlade { condition: at, blade, blades: nk });
+                    }
+                    if quantity.t_order > 1 {
+                        return Err(RotorError::TimeOrder { condition: at, t_order: quantity.t_order });
+                    }
+                    row.fill(0.0);
+                    quantity_row(&self.blade.model, quantity, x, &mut row)
+                        .map_err(|message| RotorError::Quantity { condition: at, message })?;
+                    let g = if quantity.t_order == 0 { &mut g1 } else { &mut g2 };
+                    for (j, v) in row.iter().enumerate() {
+                        g[blade * nb + j] += coef * v;
+                    }
+                }
+                Term::Hub { coordinate, t_order } => {
+                    if coordinate >= nh {
+                        return Err(RotorError::NoSuchHubCoordinate { condition: at, coordinate, count: nh });
+                    }
+                    if t_order > 1 {
+                        return Err(RotorError::TimeOrder { condition: at, t_order });
+                    }
+                    let g = if t_order == 0 { &mut g1 } else { &mut g2 };
+                    g[nk * nb + coordinate] += coef;
+                }
+            }
+        }
+        Ok([g1, g2])
     }
 
     /// The rotor's modes (Eq. 28), described over [`Self::dofs`].

@@ -6,7 +6,7 @@
 use auxblade::constraints::{Field, Quantity, QuantityKind};
 use auxblade::modal::{Family, Options, Solution};
 use auxblade::model::dofs::ComponentKind;
-use auxblade::rotor::{Condition, HubCoordinate, Rotor, RotorError, Term};
+use auxblade::rotor::{Condition, HubCoordinate, Load, Rate, Rotor, RotorError, Term};
 use auxblade::{Blade, ConstraintSet, Study};
 
 /// The paper's blade (Sec. IV.A) at `rpm`, with `aux` at its root.
@@ -19,6 +19,10 @@ fn frequencies(sol: &Solution) -> Vec<f64> {
     let mut f: Vec<f64> = sol.modes.iter().map(|m| m.eigenvalue[0].hypot(m.eigenvalue[1])).collect();
     f.sort_by(f64::total_cmp);
     f
+}
+
+fn teeter_term() -> Term {
+    Term::Hub { coordinate: 0, t_order: 0 }
 }
 
 fn blade(k: usize, quantity: Quantity) -> Term {
@@ -42,6 +46,7 @@ fn teetering(rpm: f64, spring: f64) -> Rotor {
             Condition { terms: vec![(1.0, blade(1, slope)), (1.0, teeter)] },
             Condition { terms: vec![(1.0, blade(0, m_eta)), (-1.0, blade(1, m_eta)), (spring, teeter)] },
         ],
+        loads: Vec::new(),
     }
 }
 
@@ -117,7 +122,7 @@ fn the_rotor_names_each_blade_and_its_hub_coordinates() {
 fn a_rotor_refuses_what_it_cannot_hold() {
     let mut r = teetering(0.0, 0.0);
     r.conditions[0].terms[0].1 = blade(2, Quantity::field(Field::W, 1));
-    assert_eq!(r.system().unwrap_err(), RotorError::NoSuchBlade { condition: 0, blade: 3, blades: 2 });
+    assert_eq!(r.system().unwrap_err(), RotorError::NoSuchBlade { condition: 0, blade: 2, blades: 2 });
     let mut r = teetering(0.0, 0.0);
     r.conditions[1].terms[1].1 = Term::Hub { coordinate: 1, t_order: 0 };
     assert!(matches!(r.system(), Err(RotorError::NoSuchHubCoordinate { condition: 1, .. })));
@@ -131,6 +136,55 @@ fn a_rotor_refuses_what_it_cannot_hold() {
     let mut r = teetering(0.0, 0.0);
     r.conditions[2].terms[0].0 = f64::NAN;
     assert!(matches!(r.system(), Err(RotorError::Coefficient { condition: 2, .. })));
+    let mut r = teetering(0.0, 0.0);
+    r.loads.push(Load { rate: Rate::Damper, value: -1.0, terms: vec![(1.0, teeter_term())] });
+    assert!(matches!(r.system(), Err(RotorError::LoadRate { load: 0, .. })));
     let r = Rotor { blades: 0, ..teetering(0.0, 0.0) };
     assert_eq!(r.system().unwrap_err(), RotorError::NoBlades);
+}
+
+/// An interblade damper c on v'[1] − v'[2] between two blades with free lag
+/// hinges at the root (zero offset), with its natural conditions
+/// M_zeta[1] − c·(v̇'[1] − v̇'[2]) = 0 and M_zeta[2] + c·(v̇'[1] − v̇'[2]) = 0:
+/// the symmetric modes do not stretch it (the free-hinged blade), the
+/// antisymmetric ones stretch it twice over (v'[1] − v'[2] = 2v'), so
+/// each blade carries a root lag damper 2c, in the energy and its natural
+/// condition (Eq. 29b). Damped, complex modes.
+#[test]
+fn an_interblade_damper_is_twice_its_rate_on_each_blade_of_the_antisymmetric_modes() {
+    let c = 300.0;
+    let rpm = 286.0;
+    let lag = Quantity::field(Field::V, 1);
+    let lag_rate = Quantity { t_order: 1, ..lag };
+    let m_zeta = Quantity::resultant(QuantityKind::MZeta);
+    let rotor = Rotor {
+        blade: study(rpm, "at x = 0:\n  w' = 0\n  phi = 0\n"),
+        blades: 2,
+        hub: Vec::new(),
+        conditions: vec![
+            Condition { terms: vec![(1.0, blade(0, m_zeta)), (-c, blade(0, lag_rate)), (c, blade(1, lag_rate))] },
+            Condition { terms: vec![(1.0, blade(1, m_zeta)), (c, blade(0, lag_rate)), (-c, blade(1, lag_rate))] },
+        ],
+        loads: vec![Load { rate: Rate::Damper, value: c, terms: vec![(1.0, blade(0, lag)), (-1.0, blade(1, lag))] }],
+    };
+    let sol = rotor.solve().unwrap();
+    let free = study(rpm, "at x = 0:\n  w' = 0\n  phi = 0\n  M_zeta = 0\n").solve().unwrap();
+    let damped = study(rpm, &format!("at x = 0:\n  w' = 0\n  phi = 0\n  damper {d} on v'\n  M_zeta - {d}*dot(v') = 0\n", d = 2.0 * c))
+        .solve()
+        .unwrap();
+    // Compare the roots themselves (Re and Im), sorted by |s| then Im.
+    let roots = |s: &Solution| {
+        let mut r: Vec<(f64, f64)> = s.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect();
+        r.sort_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)).then(a.1.total_cmp(&b.1)));
+        r
+    };
+    let got = roots(&sol);
+    let mut want = [roots(&free), roots(&damped)].concat();
+    want.sort_by(|a, b| a.0.hypot(a.1).total_cmp(&b.0.hypot(b.1)).then(a.1.total_cmp(&b.1)));
+    assert_eq!(got.len(), want.len(), "{got:?}\n{want:?}");
+    let top = want.iter().map(|w| w.0.hypot(w.1)).fold(0.0, f64::max);
+    let worst = got.iter().zip(&want).map(|(g, w)| (g.0 - w.0).hypot(g.1 - w.1) / w.0.hypot(w.1).max(1e-9 * top)).fold(0.0, f64::max);
+    assert!(worst <= 1e-9, "worst {worst:e}\n{got:?}\n{want:?}");
+    // The damper damps: some root has Re s < 0 well beyond rounding.
+    assert!(got.iter().any(|g| g.0 < -1e-3 * g.1.abs()), "{got:?}");
 }

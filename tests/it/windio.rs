@@ -383,6 +383,8 @@ fn per_quantity_errors_are_located() {
             true,
         ),
     ];
+    let huge = yaml.replacen("values: [18877163007.3", "values: [1.88771630073e30", 1);
+    let cases = [cases[0].clone(), cases[1].clone(), cases[2].clone(), (huge, BladeErrorKind::OutOfRange, "timoschenko_hawc", false)];
     for (text, kind, key, hint) in cases {
         assert_ne!(text, yaml, "{key}: the case did not change the file");
         std::fs::write(&p, text).unwrap();

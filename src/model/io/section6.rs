@@ -396,7 +396,27 @@ pub(super) fn stations(
         let next = |tab: &[(f64, M6)]| tab.partition_point(|(g, _)| *g < f).min(tab.len() - 1);
         let k = reduce_stiffness(&kf).map_err(|e| Bad::Stiffness(next(stiffness), e))?;
         let m = reduce_inertia(&mf).map_err(|e| Bad::Inertia(next(inertia), e))?;
-        out.push(Station { x: f * length, props: props(&k, &m, tw, &mut dropped) });
+        let p = props(&k, &m, tw, &mut dropped);
+        // The reduced section is held to every format's rules (geometry):
+        // each stiffness, the mass and the inertias within the magnitudes
+        // the model resolves.
+        let check = |what: &'static str, v: f64| super::geometry::positive(super::geometry::Value::derived(what, v)).map_err(|f| f.message);
+        for (what, v) in [
+            ("the reduced flap stiffness", p.flap_stiffness),
+            ("the reduced lag stiffness", p.lag_stiffness),
+            ("the reduced torsion stiffness", p.torsion_stiffness),
+            ("the reduced axial stiffness", p.axial_stiffness),
+        ] {
+            check(what, v).map_err(|e| Bad::Stiffness(next(stiffness), e))?;
+        }
+        for (what, v) in [
+            ("the mass", p.mass),
+            ("the reduced chordwise inertia", p.chordwise_inertia),
+            ("the reduced flapwise inertia", p.flapwise_inertia),
+        ] {
+            check(what, v).map_err(|e| Bad::Inertia(next(inertia), e))?;
+        }
+        out.push(Station { x: f * length, props: p });
     }
     Ok((out, dropped))
 }

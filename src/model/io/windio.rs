@@ -390,7 +390,7 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
     let (unit, limit) = if named { ("deg", 90.0) } else { ("rad", std::f64::consts::FRAC_PI_2) };
     if let Some(i) = twist.iter().position(|(_, t)| t.abs() > limit) {
         let at = get(tn, &["values"]).and_then(|v| v.data.as_sequence_get(i)).map_or(tn.span.start, |v| v.span.start);
-        let hint = if named { "windIO 2 gives the twist in degrees" } else { "windIO 1 (six_x_six) gives the twist in radians" };
+        let hint = if named { "windIO 2 gives the twist in degrees" } else { "windIO 1 gives the twist in radians" };
         return Err(doc
             .error(BladeErrorKind::OutOfRange, "twist.values", Some(at), format!("a twist of {} {unit} is beyond ±90°", twist[i].1))
             .with_hint(Some(hint.into())));
@@ -424,6 +424,11 @@ pub(super) fn read(path: &Path, src: &str, options: &ReadOptions) -> Result<Blad
         }
     };
     let (stations, dropped) = section6::stations(length, &stiff, &inertia, &twist).map_err(|b| match b {
+        // The per-quantity form's sections are built at the union of its
+        // grids: a station, not a row of one table.
+        Bad::Stiffness(i, m) | Bad::Inertia(i, m) if form == Form::PerQuantity => {
+            doc.error(BladeErrorKind::OutOfRange, kname, krows.get(i).copied(), format!("station {} (x/L = {}): {m}", i + 1, stiff[i].0))
+        }
         Bad::Stiffness(i, m) => {
             doc.error(BladeErrorKind::OutOfRange, &format!("{kname}.values"), krows.get(i).copied(), format!("row {}: {m}", i + 1))
         }

@@ -100,6 +100,10 @@ pub struct Spec {
     pub linearize: bool,
     pub show_artefacts: bool,
     pub track: bool,
+    /// Coordinates per series the shard ran at (after `--coordinates auto`
+    /// grew them); 0 in sidecars written before it was recorded.
+    #[serde(default)]
+    pub coordinates: usize,
     pub count: Option<usize>,
     pub header: String,
 }
@@ -114,7 +118,13 @@ fn content(path: &Path) -> String {
 
 impl Spec {
     /// The spec of the sweep `a` with `vary` describes.
-    pub fn of(a: &ProblemArgs, vary: &[String], track: bool, count: Option<usize>, header: &str, inputs: &Inputs) -> Spec {
+    pub fn of(
+        a: &ProblemArgs,
+        vary: &[String],
+        (track, coordinates, count): (bool, usize, Option<usize>),
+        header: &str,
+        inputs: &Inputs,
+    ) -> Spec {
         Spec {
             program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
             inputs: inputs.paths().iter().map(|p| content(p)).collect(),
@@ -127,6 +137,7 @@ impl Spec {
             linearize: a.linearize,
             show_artefacts: a.show_artefacts,
             track,
+            coordinates,
             count,
             header: header.trim_end().to_string(),
         }

@@ -305,7 +305,7 @@ class SweepResult(dict):
         return r
 
     def __reduce__(self):
-        return (_sweep_result, (dict(self), self.points, self.first_point))
+        return (_sweep_result, (dict(self), self.points, self.first_point, list(self.warnings), self.coordinates_per_series, self.worst_estimate))
 
     def to_pandas(self):
         """The columns as a ``pandas.DataFrame`` (needs pandas)."""
@@ -317,10 +317,15 @@ class SweepResult(dict):
         return f"<auxblade.SweepResult: {self.points} points, {len(self.get('point', []))} rows, columns {list(self)}>"
 
 
-def _sweep_result(d: Dict[str, Any], points: int, first_point: int = 0) -> SweepResult:
+def _sweep_result(
+    d: Dict[str, Any], points: int, first_point: int = 0, warnings: Sequence[str] = (), per_series: int = 0, worst: Optional[float] = None
+) -> SweepResult:
     r = SweepResult(d)
     r.points = points
     r.first_point = first_point
+    r.warnings = list(warnings)
+    r.coordinates_per_series = per_series
+    r.worst_estimate = worst
     return r
 
 
@@ -422,4 +427,11 @@ def merge(results: Sequence[Mapping[str, Any]]) -> SweepResult:
     # The track renumbering of `auxblade merge`, from the library.
     tracks = _auxblade.renumber_tracks([_np.asarray(r["track"], dtype=_np.int64).tolist() for r in results])
     out["track"] = [_np.asarray(t, dtype=_np.int64) for t in tracks]
-    return _sweep_result({k: _np.concatenate(v) for k, v in out.items()}, next_point, 0)
+    # Shards of one sweep ran at one series; their accuracy is the worst.
+    series = {getattr(r, "coordinates_per_series", 0) for r in results}
+    if len(series - {0}) > 1:
+        raise InputError(f"merge: the results ran at different coordinates per series ({sorted(series - {0})}): not shards of one sweep")
+    worst = [getattr(r, "worst_estimate", None) for r in results]
+    worst_all = None if any(w is None for w in worst) else max(worst)
+    warnings = [w for r in results for w in getattr(r, "warnings", [])]
+    return _sweep_result({k: _np.concatenate(v) for k, v in out.items()}, next_point, 0, list(dict.fromkeys(warnings)), max(series), worst_all)

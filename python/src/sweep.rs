@@ -92,8 +92,8 @@ pub(crate) fn run<'py>(
     let varied: Vec<(String, String)> = axes.iter().map(|a| (a.name.clone(), a.name.clone())).collect();
     check_set_and_varied(&given, &varied).map_err(|e| py_error(py, e))?;
     let request = SweepRequest { axes, count: opts.count, shard, auto: band.auto, tol: band.tol };
-    let prepared = request.prepare(&study).map_err(|e| py_error(py, e))?;
-    let (study, accuracy, notice) = py.detach(|| request.resolve(study, &prepared)).map_err(|e| py_error(py, e))?;
+    let mut prepared = request.prepare(&study).map_err(|e| py_error(py, e))?;
+    let (study, accuracy, notice) = py.detach(|| request.resolve(study, &mut prepared)).map_err(|e| py_error(py, e))?;
     let PreparedSweep { full, grid, first_point, count, mut notices, .. } = prepared;
     notices.push(notice);
     let set = &study.set;

@@ -148,6 +148,8 @@ def test_sweep_coordinates_and_accuracy_equal_the_cli(cli):
     a = m.sweep(grid, count=6, coordinates="auto", tol=1e-6)
     assert a.coordinates_per_series > 5 and a.worst_estimate <= 1e-6
     assert "coordinates_per_series" not in a and "worst_estimate" not in a
+    back = pickle.loads(pickle.dumps(a))
+    assert (back.coordinates_per_series, back.worst_estimate, back.warnings) == (a.coordinates_per_series, a.worst_estimate, a.warnings)
     ref = read_csv(
         cli("sweep", "--aux", "examples/constraints/cantilever.aux", "--vary", "rotor_speed_rpm=lin:0:286:5", "--count", "6", "--coordinates", "auto", "--tol", "1e-6")
     )

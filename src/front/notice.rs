@@ -237,20 +237,29 @@ impl Notice {
                 format!("keeping the lowest {kept} of {of} modes per point ({} for more or fewer)", d.option(Opt::Count, Some("N")))
             }
             Notice::SweepAccuracy { set, accuracy: a, resolved } => {
-                let worst = a.worst.map_or_else(
-                    || "some kept modes have no error estimate (none at the cap, or no partner in the finer solve)".to_string(),
-                    |w| format!("their worst error estimate is {w:.1e}, at {}", a.at),
-                );
-                let tol = a.tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
-                let verdict = match (resolved, a.tol) {
-                    (true, Some(_)) => format!("within {} as asked", fmt_g(tol)),
-                    (true, None) => format!("within {}", fmt_g(tol)),
-                    (false, Some(_)) => format!("not within {}, even at the cap of {} per series", fmt_g(tol), crate::model::blade::Coordinates::MAX_PER_SERIES),
-                    (false, None) => format!("above {}: {}", fmt_g(tol), grow_hint(false, d)),
+                let cap = crate::model::blade::Coordinates::MAX_PER_SERIES;
+                let which = a.mode.map_or_else(String::new, |(k, f)| format!("mode {k} ({f:.4} Hz) "));
+                let worst = match a.worst {
+                    Some(w) => format!("worst error estimate {w:.1e}, {which}at {}", a.at),
+                    None if a.capped => format!("no error estimate: there is no finer solve at the cap of {cap} per series"),
+                    None => format!("{which}at {} has no error estimate (no partner in the finer solve)", a.at),
                 };
+                let tol = a.tol.unwrap_or(crate::front::modes::DEFAULT_TOL);
+                let verdict = match (resolved, a.tol.is_some(), a.capped) {
+                    (true, true, _) => format!("within {} as asked", fmt_g(tol)),
+                    (true, false, _) => format!("within {}", fmt_g(tol)),
+                    (false, _, true) => "the series are at the cap".to_string(),
+                    (false, true, false) => format!("not within {}", fmt_g(tol)),
+                    (false, false, false) => format!(
+                        "above {}: give {} to grow the series until the estimate is below it",
+                        fmt_g(tol),
+                        d.option(Opt::Coordinates, Some("auto"))
+                    ),
+                };
+                let points = if a.points == 1 { "1 point".to_string() } else { format!("{} points", a.points) };
                 format!(
-                    "{set}: the kept modes at {} coordinates per series, checked at the grid's corners and centre ({} points): {worst}; {verdict}",
-                    a.per_series, a.points
+                    "{set}: the kept modes at {} coordinates per series, checked at the grid's corners and centre ({points}): {worst}; {verdict}",
+                    a.per_series
                 )
             }
             Notice::AutoNotConverged { listed, tol, cap, last } => {

@@ -71,6 +71,12 @@ pub struct SweepAccuracy {
     pub worst: Option<f64>,
     /// The point of the worst estimate, labelled as the table numbers it.
     pub at: String,
+    /// The mode of the worst estimate there: its number among the kept
+    /// modes (from 1) and its frequency (Hz).
+    pub mode: Option<(usize, f64)>,
+    /// The series are at the cap: there is no finer solve to estimate
+    /// against.
+    pub capped: bool,
     /// The tolerance asked ([`SweepRequest::auto`]), if any.
     pub tol: Option<f64>,
 }
@@ -141,16 +147,21 @@ impl SweepRequest {
         if grid.len() > MAX_POINTS {
             return Err(SweepProblem::TooManyPoints { points: grid.len() }.into());
         }
-        let n_modes = study.model.n() - study.system.n_lambda();
-        let count = match self.count {
-            Some(c) => Some(c),
-            None if n_modes > DEFAULT_COUNT => {
-                notices.push(Notice::DefaultCount { kept: DEFAULT_COUNT, of: n_modes });
-                Some(DEFAULT_COUNT)
-            }
-            None => None,
-        };
+        let (count, note) = self.kept(study);
+        notices.extend(note);
         Ok(PreparedSweep { full, grid, first_point, count, notices })
+    }
+
+    /// The modes kept per point on `study`: [`Self::count`], else
+    /// [`DEFAULT_COUNT`] when it has more (with the note that says so), else
+    /// all.
+    fn kept(&self, study: &Study) -> (Option<usize>, Option<Notice>) {
+        let n_modes = study.model.n() - study.system.n_lambda();
+        match self.count {
+            Some(c) => (Some(c), None),
+            None if n_modes > DEFAULT_COUNT => (Some(DEFAULT_COUNT), Some(Notice::DefaultCount { kept: DEFAULT_COUNT, of: n_modes })),
+            None => (None, None),
+        }
     }
 }
 
@@ -178,7 +189,11 @@ impl SweepRequest {
     /// on, its accuracy, and the notice that says it (a warning where the
     /// worst estimate is above the tolerance, or above [`DEFAULT_TOL`]
     /// without one).
-    pub fn resolve(&self, study: Study, prepared: &PreparedSweep) -> Result<(Study, SweepAccuracy, Notice), Error> {
+    ///
+    /// `prepared` keeps the count of modes it decided for the study it was
+    /// prepared on; the series grown, the default count is decided again
+    /// on the study returned (and its note with it).
+    pub fn resolve(&self, study: Study, prepared: &mut PreparedSweep) -> Result<(Study, SweepAccuracy, Notice), Error> {
         if self.tol.is_some() && !self.auto {
             return Err(RequestProblem::TolWithoutAuto.into());
         }
@@ -186,17 +201,24 @@ impl SweepRequest {
         let points = checked_points(&prepared.full);
         let mut p = study;
         loop {
-            let (worst, at) = self.worst_at(&p, prepared, &points);
+            let kept = self.kept(&p).0;
+            let (worst, at, mode) = self.worst_at(&p, &prepared.full, kept, &points);
             let done = worst.is_some_and(|w| w <= tol);
             let next = if self.auto && !done { Study::refined(p.blade.coordinates) } else { None };
             match next {
                 Some(c) => p = p.with_coordinates(c).map_err(|e| study_error(&p.set, e))?,
                 None => {
+                    let (count, note) = self.kept(&p);
+                    prepared.count = count;
+                    prepared.notices.retain(|n| !matches!(n, Notice::DefaultCount { .. }));
+                    prepared.notices.extend(note);
                     let accuracy = SweepAccuracy {
                         per_series: p.blade.coordinates.flap,
                         points: points.len(),
                         worst,
                         at: prepared.full.point_label(at),
+                        mode,
+                        capped: Study::refined(p.blade.coordinates).is_none(),
                         tol: self.auto.then_some(tol),
                     };
                     let notice = Notice::SweepAccuracy { set: p.set.name.clone(), accuracy: accuracy.clone(), resolved: done };
@@ -208,14 +230,14 @@ impl SweepRequest {
 
     /// The worst estimate of the kept modes over the points of `points`
     /// that solve (None where one is missing), and the point it is at.
-    fn worst_at(&self, study: &Study, prepared: &PreparedSweep, points: &[usize]) -> (Option<f64>, usize) {
-        let grid = &prepared.full;
+    #[allow(clippy::type_complexity)]
+    fn worst_at(&self, study: &Study, grid: &Grid, kept: Option<usize>, points: &[usize]) -> (Option<f64>, usize, Option<(usize, f64)>) {
         let mut idx = vec![0usize; grid.axes.len()];
         // The finer study is built once and bound to each point as the
         // study is ([`Study::rebind`] keeps A, B and C across points).
         let refined = Study::refined(study.blade.coordinates);
         let fine = refined.and_then(|c| study.with_coordinates(c).ok().map(|f| (c, f)));
-        let (mut worst, mut at) = (Some(0.0f64), points[0]);
+        let (mut worst, mut at, mut mode) = (Some(0.0f64), points[0], None);
         for &pt in points {
             grid.indices(pt, &mut idx);
             let mut overrides: Vec<(String, f64)> = study.set.params.iter().zip(&study.params).map(|(q, &v)| (q.name.clone(), v)).collect();
@@ -233,20 +255,26 @@ impl SweepRequest {
                 let fine_sol = f.rebind(&overrides, rpm).and_then(|f| f.solve()).ok()?;
                 Some(crate::study::ErrorEstimates::against(&sol, &fine_sol, *c))
             });
-            let kept = sol.modes.iter().enumerate().filter(|(_, m)| is_listed(m, false)).take(prepared.count.unwrap_or(usize::MAX));
-            let here = kept
-                .map(|(i, _)| est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten()))
-                .try_fold(0.0f64, |w, e| e.map(|e| w.max(e)));
-            let worse = match (here, worst) {
-                (None, Some(_)) => true,
-                (Some(h), Some(w)) => h > w,
-                _ => false,
-            };
-            if worse {
-                (worst, at) = (here, pt);
+            // The kept modes' estimates here, with each one's number and
+            // frequency; None for a mode with no estimate.
+            let here: Vec<(Option<f64>, usize, f64)> = sol
+                .modes
+                .iter()
+                .enumerate()
+                .filter(|(_, m)| is_listed(m, false))
+                .take(kept.unwrap_or(usize::MAX))
+                .enumerate()
+                .map(|(k, (i, m))| (est.as_ref().and_then(|e| e.per_mode.get(i).copied().flatten()), k + 1, m.frequency_hz))
+                .collect();
+            let missing = here.iter().find(|h| h.0.is_none());
+            let top = here.iter().filter_map(|h| h.0.map(|e| (e, h.1, h.2))).max_by(|a, b| a.0.total_cmp(&b.0));
+            match (missing, top, worst) {
+                (Some(&(_, k, f)), _, Some(_)) => (worst, at, mode) = (None, pt, Some((k, f))),
+                (None, Some((e, k, f)), Some(w)) if e > w => (worst, at, mode) = (Some(e), pt, Some((k, f))),
+                _ => {}
             }
         }
-        (worst, at)
+        (worst, at, mode)
     }
 }
 

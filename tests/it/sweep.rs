@@ -544,13 +544,22 @@ fn a_sweep_checks_its_accuracy_and_grows_its_series_to_a_tolerance() {
         [0, 2, 3]
     );
     let fixed = SweepRequest { axes: axes.clone(), count: Some(6), ..Default::default() };
-    let prepared = fixed.prepare(&study).unwrap();
-    let (_, acc, notice) = fixed.resolve(study.clone(), &prepared).unwrap();
+    let mut prepared = fixed.prepare(&study).unwrap();
+    let (_, acc, notice) = fixed.resolve(study.clone(), &mut prepared).unwrap();
     assert_eq!((acc.per_series, acc.points, acc.tol), (5, 3, None));
     assert!(acc.worst.is_some_and(|w| w > 1e-4), "{acc:?}");
     assert_eq!(notice.level(), auxblade::front::Level::Warning, "{notice:?}");
+    // Without a count, auto keeps the default 12 once the grown series hold
+    // more modes (at 5 per series there are 12, all kept).
+    let free = SweepRequest { axes: axes.clone(), auto: true, ..Default::default() };
+    let mut prep = free.prepare(&study).unwrap();
+    assert_eq!(prep.count, None);
+    let (_, acc, _) = free.resolve(study.clone(), &mut prep).unwrap();
+    assert!(acc.per_series < 60 && acc.worst.is_some_and(|w| w <= 1e-4), "{acc:?}");
+    assert_eq!(prep.count, Some(auxblade::sweep::DEFAULT_COUNT));
+    assert!(prep.notices.iter().any(|n| matches!(n, auxblade::front::Notice::DefaultCount { .. })), "{:?}", prep.notices);
     let auto = SweepRequest { axes, count: Some(6), auto: true, tol: Some(1e-6), ..Default::default() };
-    let (resolved, acc, notice) = auto.resolve(study.clone(), &prepared).unwrap();
+    let (resolved, acc, notice) = auto.resolve(study.clone(), &mut prepared).unwrap();
     assert!(acc.per_series > 5 && acc.worst.is_some_and(|w| w <= 1e-6), "{acc:?}");
     assert_eq!(notice.level(), auxblade::front::Level::Note, "{notice:?}");
     assert_eq!(resolved.blade.coordinates.flap, acc.per_series);
@@ -566,5 +575,5 @@ fn a_sweep_checks_its_accuracy_and_grows_its_series_to_a_tolerance() {
     }
     // A tolerance without auto is refused.
     let e = SweepRequest { tol: Some(1e-6), ..auto.clone() };
-    assert!(SweepRequest { auto: false, ..e }.resolve(study, &prepared).is_err());
+    assert!(SweepRequest { auto: false, ..e }.resolve(study, &mut prepared).is_err());
 }

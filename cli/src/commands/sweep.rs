@@ -50,9 +50,9 @@ pub fn run(
     }
     let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
-    let prepared = request.prepare(&loaded.study).map_err(render)?;
+    let mut prepared = request.prepare(&loaded.study).map_err(render)?;
+    let (p, _, accuracy) = request.resolve(loaded.study, &mut prepared).map_err(render)?;
     crate::load::print_notices(&prepared.notices);
-    let (p, _, accuracy) = request.resolve(loaded.study, &prepared).map_err(render)?;
     crate::load::print_notices(std::slice::from_ref(&accuracy));
     let PreparedSweep { full, grid, first_point, count, .. } = prepared;
     // More workers than points only costs start-up time.
@@ -84,7 +84,7 @@ pub fn run(
     }
     written.stream.finish()?;
     if let (Some((index, n_shards)), Some(out), Some(digest)) = (shard, out, written.digest) {
-        let spec = crate::shard::Spec::of(a, vary, track, count, &header, &inputs);
+        let spec = crate::shard::Spec::of(a, vary, (track, p.blade.coordinates.flap, count), &header, &inputs);
         crate::shard::write_sidecar(out, &spec, &full, &sweep.grid, index, n_shards, first_point, &digest, &inputs)?;
     }
     Ok(String::new())

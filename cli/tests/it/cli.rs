@@ -1649,4 +1649,23 @@ fn sweep_reports_its_accuracy_and_takes_coordinates() {
     let (code, _, err) = run(&["sweep", "--aux", d, "--vary", vary, "--tol", "1e-6"]);
     assert_eq!(code, 1);
     assert!(err.contains("--tol is the target of --coordinates auto"), "{err}");
+    // Without --count, auto keeps the default 12 modes of the grown series
+    // (not all of them), and says which mode is the worst.
+    let (code, csv, err) =
+        run(&["sweep", "--aux", "examples/constraints/delta3_hinge.aux", "--vary", "rotor_speed_rpm=lin:0:400:5", "--coordinates", "auto"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(csv.lines().count() == 1 + 5 * 12 && err.contains("keeping the lowest 12") && err.contains("within 1e-4"), "{err}");
+    assert!(err.contains(", mode 4 (21.55"), "{err}");
+    // Shards run at different series are not one sweep: merge names it.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-sweep-coords-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("a.csv"), dir.join("b.csv"));
+    for (shard, k, out) in [("0/2", "10", &a), ("1/2", "12", &b)] {
+        let (code, _, err) =
+            run(&["sweep", "--aux", d, "--vary", vary, "--coordinates", k, "--shard", shard, "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let (code, _, err) = run(&["merge", a.to_str().unwrap(), b.to_str().unwrap()]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("`coordinates`: 10 against 12"), "{err}");
 }

@@ -262,7 +262,11 @@ impl Error {
                     d.option(Opt::Count, Some("N"))
                 ),
                 RequestProblem::TolWithoutAuto => {
-                    format!("{} is the target of {}; give both", d.option(Opt::Tol, None), d.option(Opt::Coordinates, Some("auto")))
+                    format!(
+                        "{} is the target of {}; give it with that, or drop it",
+                        d.option(Opt::Tol, None),
+                        d.option(Opt::Coordinates, Some("auto"))
+                    )
                 }
                 RequestProblem::NoSuchMode { given, listed } => {
                     format!("{}: there are {listed} modes (1..={listed})", d.option(Opt::Mode, Some(&given.to_string())))

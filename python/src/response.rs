@@ -110,6 +110,8 @@ impl Band {
         let (per_series, auto) = match coordinates {
             None => (None, false),
             Some(c) if c.extract::<String>().is_ok_and(|s| s == "auto") => (None, true),
+            // `True` would extract as 1.
+            Some(c) if c.is_instance_of::<pyo3::types::PyBool>() => return Err(bad()),
             Some(c) => match c.extract::<usize>() {
                 Ok(n) if (1..=max).contains(&n) => (Some(n), false),
                 _ => return Err(bad()),

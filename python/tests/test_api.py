@@ -156,6 +156,8 @@ def test_sweep_coordinates_and_accuracy_equal_the_cli(cli):
     assert np.array_equal(np.asarray(a["frequency_hz"], dtype=float), num(ref["frequency_hz"]))
     with pytest.raises(auxblade.InputError, match="tol= is the target of coordinates='auto'"):
         m.sweep(grid, tol=1e-6)
+    with pytest.raises(auxblade.InputError, match="give a count per series from 1 to 120, or 'auto'"):
+        m.sweep(grid, coordinates=True)
 
 
 def test_sweep_to_pandas_and_pickle():

@@ -322,6 +322,15 @@ impl Rotor {
         Ok(modal::solve(&sys, &self.dofs()?, &self.blade.options)?)
     }
 
+    /// The same rotor at another rotor speed (rpm): the blade's parameters
+    /// kept, its rows refilled and its model moved there
+    /// ([`Study::rebind`]); a fan plot is this over a grid of speeds.
+    pub fn at_rpm(&self, rpm: f64) -> Result<Rotor, RotorError> {
+        let b = &self.blade;
+        let keep: Vec<(String, f64)> = b.set.params.iter().zip(&b.params).map(|(p, &v)| (p.name.clone(), v)).collect();
+        Ok(Rotor { blade: b.rebind(&keep, Some(rpm))?, ..self.clone() })
+    }
+
     /// The same rotor on blades with `c` coordinates per series.
     pub fn with_coordinates(&self, c: Coordinates) -> Result<Rotor, RotorError> {
         Ok(Rotor { blade: self.blade.with_coordinates(c)?, ..self.clone() })

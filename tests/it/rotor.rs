@@ -188,3 +188,19 @@ fn an_interblade_damper_is_twice_its_rate_on_each_blade_of_the_antisymmetric_mod
     // The damper damps: some root has Re s < 0 well beyond rounding.
     assert!(got.iter().any(|g| g.0 < -1e-3 * g.1.abs()), "{got:?}");
 }
+
+/// Over rotor speeds (a fan plot), the free teeter's rigid mode stays at
+/// exactly Ω (a flap hinge on the shaft axis), and the rotor at each speed
+/// is the rotor built there.
+#[test]
+fn the_rigid_teeter_follows_the_rotor_speed() {
+    let base = teetering(0.0, 0.0);
+    for rpm in [50.0, 150.0, 286.0, 400.0] {
+        let moved = base.at_rpm(rpm).unwrap().solve().unwrap();
+        let built = teetering(rpm, 0.0).solve().unwrap();
+        assert_eq!(frequencies(&moved), frequencies(&built), "{rpm} rpm");
+        let omega = rpm * std::f64::consts::PI / 30.0;
+        let nearest = frequencies(&moved).into_iter().map(|f| (f / omega - 1.0).abs()).fold(f64::INFINITY, f64::min);
+        assert!(nearest < 1e-9, "{rpm} rpm: nearest root to Ω is {nearest:e} off");
+    }
+}

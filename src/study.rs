@@ -264,7 +264,8 @@ impl Study {
     /// The same blade and conditions with `overrides` bound over the set's
     /// defaults (not over this study's values) and, with `rpm`, another
     /// rotor speed: the rows refilled (Eqs. 2, 16–18), A, B and C of Eq. (1)
-    /// kept unless a joint or the rotor speed changes them.
+    /// kept unless a joint changes them (a rotor speed moves the model
+    /// there, [`StructuralModel::at_speed`]).
     pub fn rebind(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Result<Study, StudyError> {
         let params = self.set.bind(overrides)?;
         let blade = match rpm {
@@ -281,6 +282,12 @@ impl Study {
         };
         let system = assemble(&model, model.omega(), &self.set, &params)?;
         Ok(Study { blade, model, set: self.set.clone(), params, system, options: self.options })
+    }
+
+    /// The study's parameter values as overrides, each by its name: what
+    /// [`Self::rebind`] takes to keep them while something else changes.
+    pub fn overrides(&self) -> Vec<(String, f64)> {
+        self.set.params.iter().zip(&self.params).map(|(p, &v)| (p.name.clone(), v)).collect()
     }
 
     /// Names of the multipliers (output columns and keys): `lambda@LINE:COL` of each row's

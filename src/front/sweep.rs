@@ -240,7 +240,7 @@ impl SweepRequest {
         let (mut worst, mut at, mut mode) = (Some(0.0f64), points[0], None);
         for &pt in points {
             grid.indices(pt, &mut idx);
-            let mut overrides: Vec<(String, f64)> = study.set.params.iter().zip(&study.params).map(|(q, &v)| (q.name.clone(), v)).collect();
+            let mut overrides = study.overrides();
             let mut rpm = None;
             for (axis, &i) in grid.axes.iter().zip(&idx) {
                 match axis.target {

@@ -33,7 +33,7 @@
 //! tilts that carry the blades' frame need the root-motion coupling of
 //! Eqs. (16)–(17), which this stage does not hold.
 
-use crate::constraints::assemble::quantity_row;
+use crate::constraints::assemble::{quantity_row, row_is_negligible};
 use crate::constraints::{Quantity, System};
 use crate::modal::{self, EigenError, Solution};
 use crate::model::blade::Coordinates;
@@ -225,11 +225,9 @@ impl Rotor {
                 r1[(at, j)] = g1[j];
                 r2[(at, j)] = g2[j];
             }
-            // The same rule as a blade's rows: a row at rounding of its
-            // terms' size is no condition.
-            let size: f64 = (0..n).map(|j| r1[(at, j)].abs().max(r2[(at, j)].abs())).fold(0.0, f64::max);
-            let scale: f64 = cond.terms.iter().map(|(k, _)| k.abs()).fold(0.0, f64::max);
-            if size.is_nan() || size <= 1e-14 * scale {
+            // The rule a blade's rows are dropped by, here refused.
+            let scale: f64 = cond.terms.iter().map(|(k, _)| k.abs()).sum();
+            if row_is_negligible(&g1, &g2, scale) || g1.iter().chain(&g2).any(|v| v.is_nan()) {
                 return Err(RotorError::EmptyRow { condition: ci });
             }
             row_condition.push(self.blade.set.conditions.len() + ci);
@@ -326,9 +324,7 @@ impl Rotor {
     /// kept, its rows refilled and its model moved there
     /// ([`Study::rebind`]); a fan plot is this over a grid of speeds.
     pub fn at_rpm(&self, rpm: f64) -> Result<Rotor, RotorError> {
-        let b = &self.blade;
-        let keep: Vec<(String, f64)> = b.set.params.iter().zip(&b.params).map(|(p, &v)| (p.name.clone(), v)).collect();
-        Ok(Rotor { blade: b.rebind(&keep, Some(rpm))?, ..self.clone() })
+        Ok(Rotor { blade: self.blade.rebind(&self.blade.overrides(), Some(rpm))?, ..self.clone() })
     }
 
     /// The same rotor on blades with `c` coordinates per series.

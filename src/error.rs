@@ -97,6 +97,14 @@ pub enum Error {
     /// A probe that cannot be read; `text` is the probe as written.
     #[error("{error}")]
     Probe { text: String, error: crate::response::ProbeError },
+    /// A rotor that cannot be built or solved; `origin` is the rotor row or
+    /// declaration of `name` (text `text`) it is about, when one.
+    #[error("{name}:{}{error}", origin.as_ref().map_or(String::new(), |o| format!("{}:{}: ", o.line, o.col)))]
+    Rotor { name: String, text: String, error: Box<crate::rotor::RotorError>, origin: Option<Origin> },
+    /// The conditions declare a rotor (on `line`) and the request solves
+    /// one blade.
+    #[error("{name}:{line}: the conditions declare a rotor; a rotor is solved for its modes (and checked), not yet by this request")]
+    RotorNotSolved { name: String, line: usize },
     /// An ElastoDyn file's mode-shape lines that cannot be read or patched.
     #[error("{}{}: {}", path.display(), if error.line > 0 { format!(":{}", error.line) } else { String::new() }, error.message)]
     Deck { path: PathBuf, error: crate::elastodyn::DeckError },
@@ -222,6 +230,8 @@ impl Error {
                 col: error.col as usize,
             }),
             Error::Nonlinear { name, origin, .. } => Some(Location { file: name.clone(), line: origin.line, col: origin.col }),
+            Error::Rotor { name, origin: Some(o), .. } => Some(Location { file: name.clone(), line: o.line, col: o.col }),
+            Error::RotorNotSolved { name, line } => Some(Location { file: name.clone(), line: *line, col: 1 }),
             Error::Deck { path, error } if error.line > 0 => Some(Location { file: path.display().to_string(), line: error.line, col: 1 }),
             Error::Study { name, error, .. } => match &**error {
                 StudyError::Assemble(a) => a.origin().map(|o| Location { file: name.clone(), line: o.line, col: o.col }),

@@ -126,6 +126,88 @@ struct ModeOut<'a> {
     /// s = 0 exactly, a motion nothing restrains (absent when false).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     mechanism: bool,
+    /// A rotor's mode: how its blades and hub share it (absent for a blade).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rotor: Option<RotorModeOut>,
+}
+
+/// A rotor's mode: the hub's share of the kinetic energy, each component's
+/// (`blade 1` … and the hub coordinates), the blades' multiblade pattern
+/// and the share of each harmonic n = 0 … N−1 of their energy.
+#[derive(Serialize)]
+struct RotorModeOut {
+    hub: f64,
+    components: Vec<(String, f64)>,
+    pattern: Option<auxblade::rotor::PatternShare>,
+    harmonics: Option<Vec<f64>>,
+}
+
+/// The JSON's rotor: its blade count and hub coordinates.
+#[derive(Serialize)]
+struct RotorOut {
+    blades: usize,
+    hub: Vec<HubOut>,
+    /// The rows between blades and hub (conditions) and the springs,
+    /// dampers and masses on combinations (loads).
+    conditions: usize,
+    loads: usize,
+}
+
+#[derive(Serialize)]
+struct HubOut {
+    name: String,
+    inertia: f64,
+    damper: f64,
+    spring: f64,
+}
+
+/// Each multiplier of mode `m` with the condition it belongs to: a blade's
+/// (`blade k: LINE:COL: TEXT`, each blade's rows in turn) or a rotor row.
+fn reactions(p: &Study, rotor: Option<&auxblade::rotor::Rotor>, m: &Mode) -> Vec<Reaction> {
+    let label = |o: &auxblade::constraints::Origin| format!("{}:{}: {}", o.line, o.col, o.text);
+    let lb = p.system.row_condition.len();
+    m.lambda
+        .iter()
+        .enumerate()
+        .filter_map(|(i, l)| {
+            let condition = match rotor {
+                None => label(&p.set.conditions[*p.system.row_condition.get(i)?].origin),
+                Some(r) if i < lb * r.blades => {
+                    format!("blade {}: {}", i / lb + 1, label(&p.set.conditions[p.system.row_condition[i % lb]].origin))
+                }
+                Some(_) => p
+                    .set
+                    .rotor
+                    .as_ref()
+                    .and_then(|s| s.condition_origin(i - lb * rotor.map_or(0, |r| r.blades)))
+                    .map_or_else(|| format!("rotor condition {}", i - lb * rotor.map_or(0, |r| r.blades) + 1), label),
+            };
+            Some(Reaction { condition, value: [l.re, l.im] })
+        })
+        .collect()
+}
+
+/// Each joint's jump, moment and force in mode `m` (a rotor's per blade,
+/// `blade k: …`).
+fn joints(p: &Study, rotor: Option<&auxblade::rotor::Rotor>, m: &Mode) -> Vec<JointOut> {
+    let nb = p.system.n();
+    let blades = rotor.map_or(1, |r| r.blades);
+    let mut out = Vec::new();
+    for k in 0..blades {
+        let mk = Mode { q: m.q.get(k * nb..(k + 1) * nb).map(<[_]>::to_vec).unwrap_or_default(), ..m.clone() };
+        for j in auxblade::modal::shapes::joint_loads(&p.model, &p.set, &p.params, &mk).unwrap_or_default() {
+            let o = &p.set.joints[j.joint].origin;
+            let at = if rotor.is_some() { format!("blade {}: ", k + 1) } else { String::new() };
+            out.push(JointOut {
+                joint: format!("{at}{}:{}: {}", o.line, o.col, o.text),
+                x_m: j.x,
+                jump: [j.jump.re, j.jump.im],
+                moment: [j.moment.re, j.moment.im],
+                force: [j.force.re, j.force.im],
+            });
+        }
+    }
+    out
 }
 
 /// The units of the JSON fields (SI; parameters carry their own).
@@ -162,7 +244,12 @@ impl Default for Units {
 /// The text table's header and rows, from the modes table's text columns
 /// ([`auxblade::front::modes::TextColumn`]); a row of a mode with Re s > 0
 /// is marked at its end.
-fn modes_text(s: &mut String, modes: &[Mode], estimate: impl Fn(usize) -> Option<f64>) {
+fn modes_text(
+    s: &mut String,
+    modes: &[Mode],
+    estimate: impl Fn(usize) -> Option<f64>,
+    pattern: impl Fn(usize) -> Option<auxblade::rotor::PatternShare>,
+) {
     use auxblade::front::modes::{mode_columns, ModeRow, TextForm};
     use auxblade::sweep::table::Cell;
     let cols: Vec<_> = mode_columns(false, modes).filter_map(|c| c.text.map(|t| (c, t))).collect();
@@ -182,7 +269,7 @@ fn modes_text(s: &mut String, modes: &[Mode], estimate: impl Fn(usize) -> Option
     }
     s.push('\n');
     for (k, m) in modes.iter().enumerate() {
-        let row = ModeRow { mode: m, k, estimate: estimate(k) };
+        let row = ModeRow { mode: m, k, estimate: estimate(k), pattern: pattern(k) };
         for (c, t) in &cols {
             let text = match ((c.cell)(&row), t.form) {
                 (Cell::Index(i), _) => i.to_string(),
@@ -190,7 +277,7 @@ fn modes_text(s: &mut String, modes: &[Mode], estimate: impl Fn(usize) -> Option
                 (Cell::Name(n), _) => n.to_string(),
                 (Cell::Num(x) | Cell::Maybe(Some(x)), TextForm::Sci(d)) => format!("{x:.d$e}"),
                 (Cell::Num(x) | Cell::Maybe(Some(x)), TextForm::FixedOrExp(d)) => fixed_or_exp(x, d),
-                (Cell::Num(x), TextForm::Percent) => format!("{:.1}", 100.0 * x),
+                (Cell::Num(x) | Cell::Maybe(Some(x)), TextForm::Percent) => format!("{:.1}", 100.0 * x),
                 _ => "-".into(),
             };
             pad(s, t, &text);
@@ -231,6 +318,10 @@ struct ModesOut<'a> {
     method: &'static str,
     /// How each mode's `error_estimate` was obtained; null at the cap.
     error_estimate: Option<EstimateOut>,
+    /// The rotor, when the conditions declare one (`coordinates` and
+    /// `constraints` are then one blade's).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    rotor: Option<RotorOut>,
     modes: Vec<ModeOut<'a>>,
 }
 
@@ -259,12 +350,17 @@ pub struct ModesView<'a> {
     pub refined: Option<auxblade::model::blade::Coordinates>,
     /// Why the finer solve failed, when it did.
     pub estimate_failed: Option<&'a str>,
+    /// The rotor solved, when the conditions declare one.
+    pub rotor: Option<&'a auxblade::rotor::Rotor>,
+    /// A rotor's modes' multiblade patterns (empty for a blade).
+    pub patterns: &'a [Option<auxblade::rotor::PatternShare>],
 }
 
 /// Render `modes` in `format`.
 pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, CliError> {
-    let ModesView { modes, method, kinds, blade, estimates, refined, estimate_failed } = *view;
+    let ModesView { modes, method, kinds, blade, estimates, refined, estimate_failed, rotor, patterns } = *view;
     let estimate = |i: usize| estimates.get(i).copied().flatten();
+    let pattern = |i: usize| patterns.get(i).copied().flatten();
     let tower = p.blade.kind == auxblade::model::ComponentKind::Tower;
     let refined_counts = |c: auxblade::model::blade::Coordinates| Coordinates {
         lag: c.lag + usize::from(c.root_translation),
@@ -301,6 +397,16 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     k.total = k.lag + k.flap + k.torsion;
                     EstimateOut { method: ESTIMATE_METHOD, refined_coordinates: k }
                 }),
+                rotor: rotor.map(|r| RotorOut {
+                    blades: r.blades,
+                    hub: r
+                        .hub
+                        .iter()
+                        .map(|h| HubOut { name: h.name.clone(), inertia: h.inertia, damper: h.damper, spring: h.spring })
+                        .collect(),
+                    conditions: r.conditions.len(),
+                    loads: r.loads.len(),
+                }),
                 modes: modes
                     .iter()
                     .enumerate()
@@ -321,30 +427,24 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         residual: m.residual,
                         error_estimate: estimate(i),
                         eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
-                        reactions: m
-                            .lambda
-                            .iter()
-                            .zip(&p.system.row_condition)
-                            .map(|(l, &c)| {
-                                let o = &p.set.conditions[c].origin;
-                                Reaction { condition: format!("{}:{}: {}", o.line, o.col, o.text), value: [l.re, l.im] }
-                            })
-                            .collect(),
-                        joints: auxblade::modal::shapes::joint_loads(&p.model, &p.set, &p.params, m)
-                            .unwrap_or_default()
-                            .into_iter()
-                            .map(|j| {
-                                let o = &p.set.joints[j.joint].origin;
-                                JointOut {
-                                    joint: format!("{}:{}: {}", o.line, o.col, o.text),
-                                    x_m: j.x,
-                                    jump: [j.jump.re, j.jump.im],
-                                    moment: [j.moment.re, j.moment.im],
-                                    force: [j.force.re, j.force.im],
-                                }
-                            })
-                            .collect(),
+                        reactions: reactions(p, rotor, m),
+                        joints: joints(p, rotor, m),
                         mechanism: m.mechanism,
+                        rotor: rotor.map(|r| RotorModeOut {
+                            hub: m.fractions.hub(),
+                            components: r
+                                .dofs()
+                                .map(|d| {
+                                    d.components()
+                                        .iter()
+                                        .enumerate()
+                                        .map(|(c, k)| (k.name().to_string(), m.fractions.component(c as u8)))
+                                        .collect()
+                                })
+                                .unwrap_or_default(),
+                            pattern: pattern(i),
+                            harmonics: r.harmonics(m),
+                        }),
                     })
                     .collect(),
             };
@@ -358,7 +458,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             let mut s = mode_columns(kinds, modes).map(|c| c.name).collect::<Vec<_>>().join(",");
             s.push('\n');
             for (k, m) in modes.iter().enumerate() {
-                let row = ModeRow { mode: m, k, estimate: estimate(k) };
+                let row = ModeRow { mode: m, k, estimate: estimate(k), pattern: pattern(k) };
                 for (j, c) in mode_columns(kinds, modes).enumerate() {
                     if j > 0 {
                         s.push(',');
@@ -435,7 +535,31 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     }
                 },
             }
-            modes_text(&mut s, modes, estimate);
+            if let Some(r) = rotor {
+                let hub: Vec<String> = r
+                    .hub
+                    .iter()
+                    .map(|h| {
+                        format!(
+                            "{} (inertia {}, spring {}, damper {})",
+                            h.name,
+                            auxblade_grammar::print::fmt_g(h.inertia),
+                            auxblade_grammar::print::fmt_g(h.spring),
+                            auxblade_grammar::print::fmt_g(h.damper)
+                        )
+                    })
+                    .collect();
+                let _ = writeln!(
+                    s,
+                    "rotor: {} blades, each as above; hub: {}; {} rotor condition(s), {} rotor load(s); N = {} coordinates in all; blades: the dominant multiblade pattern and its share of the blades' energy",
+                    r.blades,
+                    if hub.is_empty() { "no coordinates".to_string() } else { hub.join(", ") },
+                    r.conditions.len(),
+                    r.loads.len(),
+                    r.blades * b.n() + r.hub.len()
+                );
+            }
+            modes_text(&mut s, modes, estimate, pattern);
             Ok(s)
         }
     }

@@ -117,6 +117,15 @@ pub fn render(e: Error) -> CliError {
         Error::Conditions { name, text, diagnostics } => user(render_diagnostics(&name, &text, &diagnostics.0)),
         Error::Probe { text, error: ProbeError::Syntax { diagnostics, .. } } => user(render_diagnostics("--probe", &text, &diagnostics.0)),
         Error::Study { name, text, error, dependent, at } => study_error(&name, &text, *error, &dependent, at.as_deref()),
+        Error::Rotor { name, text, error, origin: Some(o) } => user(diagnostics::render_at(
+            &name,
+            &text,
+            Code::Rotor,
+            o.span,
+            &error.to_string(),
+            "here",
+            Some("docs/rotor.md says what a rotor holds"),
+        )),
         e => user(format!("error: {}", e.describe(&Flags))),
     }
 }
@@ -258,6 +267,7 @@ pub fn problem(a: &ProblemArgs, solves_nonlinear: bool) -> Result<Problem, CliEr
             MethodArg::Reduced => Method::Reduced,
         },
         coordinates: None,
+        solves_rotor: false,
     })
 }
 

@@ -18,6 +18,83 @@ pub enum Item {
     Along(Span),
     /// A condition or load statement.
     Statement(Statement),
+    /// `rotor: N blades`: the file is a rotor of N copies of the blade.
+    Rotor(RotorDecl),
+    /// `hub coordinate NAME[: inertia I, spring K, damper C]`.
+    Hub(HubDecl),
+    /// `hub translation X, Y[: mass MX, MY; spring KX, KY; damper CX, CY]`.
+    Translation(TranslationDecl),
+}
+
+/// `rotor: N blades`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RotorDecl {
+    /// N as written (0 and overflow are reported when lowering).
+    pub blades: Option<u32>,
+    /// The span of N.
+    pub count: Span,
+    pub span: Span,
+}
+
+/// A property of a hub coordinate: `inertia I`, `spring K`, `damper C`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HubOption {
+    Inertia,
+    Spring,
+    Damper,
+}
+
+impl HubOption {
+    pub fn name(self) -> &'static str {
+        match self {
+            HubOption::Inertia => "inertia",
+            HubOption::Spring => "spring",
+            HubOption::Damper => "damper",
+        }
+    }
+}
+
+/// `hub coordinate NAME[: OPTION VALUE, …]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HubDecl {
+    pub name: Ident,
+    pub options: Vec<(HubOption, Expr, Span)>,
+    pub span: Span,
+}
+
+/// A property of the hub's translations, one value per direction:
+/// `mass MX, MY`, `spring KX, KY`, `damper CX, CY`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PairOption {
+    Mass,
+    Spring,
+    Damper,
+}
+
+impl PairOption {
+    pub fn name(self) -> &'static str {
+        match self {
+            PairOption::Mass => "mass",
+            PairOption::Spring => "spring",
+            PairOption::Damper => "damper",
+        }
+    }
+}
+
+/// `hub translation X, Y[: OPTION VX, VY; …]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TranslationDecl {
+    pub names: [Ident; 2],
+    pub options: Vec<(PairOption, Expr, Expr, Span)>,
+    pub span: Span,
+}
+
+/// `[k]` after a quantity: of blade k (from 1), with its span.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct BladeIndex {
+    /// k as written; None when it overflows (reported when lowering).
+    pub k: Option<u32>,
+    pub span: Span,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -52,6 +129,8 @@ pub struct Target {
     pub primes: u32,
     /// `jump(...)`, `inboard(...)` or `outboard(...)` around it.
     pub side: crate::ir::Side,
+    /// `[k]`: of blade k of a rotor.
+    pub blade: Option<BladeIndex>,
     pub span: Span,
 }
 
@@ -73,6 +152,10 @@ pub enum StatementKind {
     Damper { rate: Expr, target: Target },
     /// `mass M on Q` ≡ `load on Q = -M*ddot(Q)`
     Mass { rate: Expr, target: Target },
+    /// `spring K on S`, `damper C on S`, `mass M on S` with S a linear
+    /// combination of quantities (`v'[1] - v'[2]`): the energy ½K·S²
+    /// (of S's rate for a damper, kinetic for a mass). Rotors only.
+    OnCombination { word: crate::ir::Rate, rate: Expr, on: Expr },
     /// `load on Q = EXPR`: virtual work EXPR·δQ.
     Load { target: Target, value: Expr },
     /// `flap hinge`, `lag hinge`, `pitch joint`, with options.
@@ -104,6 +187,8 @@ pub enum ExprKind {
     Name {
         ident: Ident,
         primes: u32,
+        /// `[k]`: of blade k of a rotor.
+        blade: Option<BladeIndex>,
     },
     Neg(Box<Expr>),
     Binary {

@@ -10,6 +10,10 @@ use crate::ir::{BinOp, Body, ConditionKind, Field, Func, JointKind, NExpr, Progr
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
+/// Why a rotor's text (`rotor: N blades`) has no generated code: the code
+/// is one blade's [`ConstraintSet`](../../auxblade/constraints/struct.ConstraintSet.html).
+pub const ROTOR_TEXT_ONLY: &str = "a rotor (`rotor: N blades`) is read from its text at run time (ConstraintSet::from_text, then auxblade::rotor::Rotor::from_study); generated code holds one blade's conditions";
+
 pub fn float(v: f64) -> TokenStream {
     if v.is_nan() {
         quote!(::core::f64::NAN)
@@ -101,6 +105,7 @@ fn quantity_tokens(q: &Quantity) -> TokenStream {
         QuantityKind::MEta => quote!(::auxblade::constraints::QuantityKind::MEta),
         QuantityKind::MZeta => quote!(::auxblade::constraints::QuantityKind::MZeta),
         QuantityKind::MX => quote!(::auxblade::constraints::QuantityKind::MX),
+        QuantityKind::Hub => quote!(::auxblade::constraints::QuantityKind::Hub),
     };
     let (x, t) = (q.x_order, q.t_order);
     let side = match q.side {
@@ -169,6 +174,10 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             ConditionKind::Load { target } => {
                 let t = quantity_tokens(&target);
                 quote!(::auxblade::constraints::ConditionKind::Load { target: #t })
+            }
+            ConditionKind::Combination { rate } => {
+                let r = format_ident!("{}", format!("{rate:?}"));
+                quote!(::auxblade::constraints::ConditionKind::Combination { rate: ::auxblade::constraints::Rate::#r })
             }
         };
         let station_uses = c.station.uses_params();
@@ -269,6 +278,7 @@ pub fn emit(program: &Program, src: &str, name: &str) -> TokenStream {
             joints: ::std::vec![#(#joints),*],
             conditions: ::std::vec![#(#conds),*],
             distributed: ::std::vec![#(#distributed),*],
+            rotor: ::core::option::Option::None,
         }
     }
 }

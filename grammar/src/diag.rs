@@ -47,6 +47,9 @@ pub enum Code {
     BadProbe,
     /// `u` on a beam that has no axial field.
     NoAxialField,
+    /// A malformed rotor declaration, hub coordinate or blade index, or a
+    /// rotor statement where no rotor is declared.
+    Rotor,
 }
 
 impl Code {
@@ -75,6 +78,7 @@ impl Code {
             Code::AlongSpan => "aux::along_span",
             Code::BadProbe => "aux::probe",
             Code::NoAxialField => "aux::no_axial_field",
+            Code::Rotor => "aux::rotor",
         }
     }
 }

@@ -99,6 +99,23 @@ pub enum QuantityKind {
     MZeta,
     /// M_x = GJ·φ_e,x (torsion moment).
     MX,
+    /// A hub coordinate of a rotor (`hub coordinate teeter`): which one is
+    /// the term's [`Member::Hub`]. Never in a blade's conditions.
+    Hub,
+}
+
+/// Whose quantity a term is. A blade's conditions hold every blade's
+/// ([`Member::Every`]); a rotor's may name one blade (`w'[1]`) or a hub
+/// coordinate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum Member {
+    /// The blade's own (on a rotor: every blade's).
+    #[default]
+    Every,
+    /// Blade k of a rotor, counted from 0 (the text's `[1]` is 0).
+    Blade(u32),
+    /// Hub coordinate k (from 0, in declaration order).
+    Hub(u32),
 }
 
 /// Which side of a joint station a quantity is taken on (docs/dsl.md,
@@ -175,6 +192,7 @@ impl Quantity {
             QuantityKind::Field(Field::V | Field::W) => ("rad", self.x_order - 1),
             QuantityKind::Field(Field::Phi) => ("rad", self.x_order),
             QuantityKind::MEta | QuantityKind::MZeta | QuantityKind::MX => ("N m", 0),
+            QuantityKind::Hub => ("(hub)", 0),
         };
         let power = |u: &str, k: u8| match k {
             0 => None,
@@ -190,23 +208,38 @@ impl Quantity {
     }
 }
 
-impl fmt::Display for Quantity {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let base = match self.kind {
-            QuantityKind::Field(fl) => format!("{}{}", fl.name(), "'".repeat(self.x_order as usize)),
-            QuantityKind::MEta => "M_eta".into(),
-            QuantityKind::MZeta => "M_zeta".into(),
-            QuantityKind::MX => "M_x".into(),
+impl Quantity {
+    /// The quantity as the text writes it for `member`: `w'[1]` for blade
+    /// 1's (from 0 in `Member::Blade(0)`), a hub coordinate by its name in
+    /// `hub` (declaration order), with its side and time derivatives.
+    pub fn name_of(&self, member: Member, hub: &[String]) -> String {
+        let base = match (self.kind, member) {
+            (QuantityKind::Hub, Member::Hub(k)) => hub.get(k as usize).cloned().unwrap_or_else(|| format!("hub#{k}")),
+            (QuantityKind::Field(fl), _) => format!("{}{}", fl.name(), "'".repeat(self.x_order as usize)),
+            (QuantityKind::MEta, _) => "M_eta".into(),
+            (QuantityKind::MZeta, _) => "M_zeta".into(),
+            (QuantityKind::MX, _) => "M_x".into(),
+            (QuantityKind::Hub, _) => "hub".into(),
+        };
+        let base = match member {
+            Member::Blade(k) => format!("{base}[{}]", k + 1),
+            _ => base,
         };
         let base = match self.side.function() {
             Some(f) => format!("{f}({base})"),
             None => base,
         };
         match self.t_order {
-            0 => f.write_str(&base),
-            1 => write!(f, "dot({base})"),
-            _ => write!(f, "ddot({base})"),
+            0 => base,
+            1 => format!("dot({base})"),
+            _ => format!("ddot({base})"),
         }
+    }
+}
+
+impl fmt::Display for Quantity {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.name_of(Member::Every, &[]))
     }
 }
 
@@ -605,6 +638,34 @@ pub struct Term {
     pub coef: Scalar,
     /// Where the quantity first appears in the source.
     pub span: Span,
+    /// Whose quantity it is (a rotor's blade or hub coordinate).
+    pub member: Member,
+}
+
+impl Term {
+    /// coef · quantity of the blade's own (every blade's).
+    pub fn new(quantity: Quantity, coef: Scalar, span: Span) -> Term {
+        Term { quantity, coef, span, member: Member::Every }
+    }
+}
+
+/// What a `spring`, `damper` or `mass` multiplies: the quantity, its rate
+/// or its acceleration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Rate {
+    Spring,
+    Damper,
+    Mass,
+}
+
+impl Rate {
+    pub fn name(self) -> &'static str {
+        match self {
+            Rate::Spring => "spring",
+            Rate::Damper => "damper",
+            Rate::Mass => "mass",
+        }
+    }
 }
 
 /// The body of a condition.
@@ -622,6 +683,11 @@ pub enum ConditionKind {
     /// A_r, B_r, C_r and d (Eq. 16). `spring`, `damper` and `mass` are
     /// shorthands.
     Load { target: Quantity },
+    /// A rotor's `spring K on S` (`damper`, `mass`) with S = Σ terms a
+    /// combination of quantities of its blades and hub coordinates (time
+    /// order 0): the energy ½K·S² (½C·Ṡ² dissipated, ½M·Ṡ² kinetic). The
+    /// condition's terms are S's; its rest is K.
+    Combination { rate: Rate },
 }
 
 /// One lowered condition or load.
@@ -763,9 +829,54 @@ pub struct Probe {
     pub station: Scalar,
 }
 
+/// A hub coordinate of a rotor: `hub coordinate NAME[: inertia I, spring
+/// K, damper C]`, each a constant (0 when not given).
+#[derive(Debug, Clone, PartialEq)]
+pub struct HubCoordinate {
+    pub name: String,
+    pub inertia: Scalar,
+    pub spring: Scalar,
+    pub damper: Scalar,
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
+}
+
+/// The hub's in-plane translations: `hub translation X, Y[: mass MX, MY;
+/// spring KX, KY; damper CX, CY]`, the hub's own mass, springs and dampers
+/// in the fixed frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HubTranslation {
+    pub names: [String; 2],
+    pub mass: [Scalar; 2],
+    pub spring: [Scalar; 2],
+    pub damper: [Scalar; 2],
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
+}
+
+/// `rotor: N blades` and the hub: the file is a rotor of N copies of the
+/// blade. Its conditions of [`Member::Every`] terms hold on every blade;
+/// a condition that names a blade (`w'[1]`) or a hub coordinate is one
+/// row of the rotor (one per blade when its blade quantities carry no
+/// index: `w' - teeter = 0` is each blade's).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rotor {
+    pub blades: u32,
+    pub hub: Vec<HubCoordinate>,
+    pub translation: Option<HubTranslation>,
+    pub span: Span,
+    pub line: usize,
+}
+
 /// A compiled `.aux` text.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Program {
+    /// The rotor it declares, if any.
+    pub rotor: Option<Rotor>,
     pub params: Vec<Param>,
     /// Joints, in source order.
     pub joints: Vec<Joint>,
@@ -774,6 +885,16 @@ pub struct Program {
     pub distributed: Vec<Distributed>,
     /// Non-fatal findings.
     pub warnings: Vec<crate::Diagnostic>,
+}
+
+impl Rotor {
+    /// The names of its hub coordinates, then of its translations, in the
+    /// order of [`Member::Hub`].
+    pub fn hub_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.hub.iter().map(|h| h.name.clone()).collect();
+        v.extend(self.translation.iter().flat_map(|t| t.names.clone()));
+        v
+    }
 }
 
 impl Program {

@@ -14,6 +14,9 @@ use crate::span::{LineIndex, Span};
 /// load's value: such statements are lowered as nonlinear.
 const NONLINEAR_LABEL: &str = "not linear in v, w, phi";
 
+mod rotor;
+pub use rotor::MAX_BLADES;
+
 /// Most joints that may release one quantity (v', w' or phi) on a blade.
 pub const MAX_JOINTS_PER_FIELD: usize = 8;
 
@@ -41,6 +44,9 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
     for item in &file.items {
         match item {
             Item::Param(p) => cx.declare(p),
+            Item::Rotor(r) => cx.rotor_decl(r, seen_at),
+            Item::Hub(h) => cx.hub_decl(h, seen_at),
+            Item::Translation(t) => cx.translation_decl(t, seen_at),
             Item::At(h) => {
                 seen_at = true;
                 along = false;
@@ -67,8 +73,9 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
         }
     }
     cx.check_sides(&conditions);
+    let conditions = cx.expand_per_blade(conditions);
     if cx.errors.is_empty() {
-        Ok(Program { params: cx.params, joints: cx.joints, conditions, distributed, warnings: Vec::new() })
+        Ok(Program { rotor: cx.rotor, params: cx.params, joints: cx.joints, conditions, distributed, warnings: Vec::new() })
     } else {
         Err(Diagnostics(cx.errors))
     }
@@ -93,6 +100,8 @@ struct Cx<'s> {
     suggestions: usize,
     /// Joints so far.
     joints: Vec<Joint>,
+    /// The rotor declared (`rotor: N blades`) and its hub coordinates so far.
+    rotor: Option<Rotor>,
 }
 
 /// Unknown names beyond this many get no "did you mean" search (each search
@@ -130,7 +139,7 @@ impl Lin {
     fn add(mut self, other: Lin, sign: f64) -> Lin {
         for t in other.terms {
             let coef = if sign < 0.0 { Scalar::negate(t.coef) } else { t.coef };
-            match self.terms.iter_mut().find(|s| s.quantity == t.quantity) {
+            match self.terms.iter_mut().find(|s| s.quantity == t.quantity && s.member == t.member) {
                 Some(s) => s.coef = Scalar::bin(BinOp::Add, std::mem::replace(&mut s.coef, Scalar::zero()), coef),
                 None => self.terms.push(Term { coef, ..t }),
             }
@@ -142,6 +151,8 @@ impl Lin {
 }
 
 enum Resolved {
+    /// Hub coordinate k of the rotor.
+    Hub(u32),
     Field(Field),
     Resultant(QuantityKind),
     Blade(BladeSym),
@@ -162,6 +173,7 @@ impl<'s> Cx<'s> {
             cursor: (0, 1, 1),
             suggestions: 0,
             joints: Vec::new(),
+            rotor: None,
         }
     }
 
@@ -265,6 +277,7 @@ impl<'s> Cx<'s> {
     }
 
     fn target(&mut self, t: &Target) -> Option<Quantity> {
+        self.no_index(t.blade)?;
         let name = t.name.name.as_str();
         let field = match name {
             "v" => Field::V,
@@ -347,17 +360,14 @@ impl<'s> Cx<'s> {
             }
             _ => unreachable!("joint() is called for joint statements"),
         };
-        if let Scalar::Num(v) = station {
-            if v <= 0.0 {
-                self.errors.push(
-                    Diagnostic::error(Code::BadJoint, s.span, format!("a joint at x = {} is at the root", fmt_num(v)))
-                        .with_label("joint at the root")
-                        .with_help("a root hinge is a root condition: leave the root slope free (no `w' = 0`) and add `spring K on w'`; joints sit strictly inside the blade"),
-                );
-                return Vec::new();
-            }
+        // A joint at x = 0 is a root hinge: the root's slope (twist) is
+        // free, its spring and damper load it in the energy and in its
+        // natural condition (Eq. 29), as a joint's load its jump.
+        let root = matches!(station, Scalar::Num(v) if v <= 0.0);
+        if root && kind == JointKind::Release {
+            return Vec::new();
         }
-        if let Some(j) = self.joints.iter().find(|j| j.field == field && j.station == station) {
+        if let Some(j) = self.joints.iter().find(|j| !root && j.field == field && j.station == station) {
             let (l, c) = (j.line, j.col);
             self.errors.push(
                 Diagnostic::error(Code::BadJoint, s.span, format!("a second joint releases {} at this station", Joint::order_name(field)))
@@ -366,7 +376,7 @@ impl<'s> Cx<'s> {
             );
             return Vec::new();
         }
-        if self.joints.iter().filter(|j| j.field == field).count() >= MAX_JOINTS_PER_FIELD {
+        if !root && self.joints.iter().filter(|j| j.field == field).count() >= MAX_JOINTS_PER_FIELD {
             self.errors.push(
                 Diagnostic::error(
                     Code::BadJoint,
@@ -379,16 +389,19 @@ impl<'s> Cx<'s> {
             return Vec::new();
         }
         let (line, col) = self.line_col(s.span.start);
-        self.joints.push(Joint {
-            kind,
-            field,
-            station: station.clone(),
-            span: s.span,
-            line,
-            col,
-            text: self.src[s.span.range()].to_string(),
-        });
-        let q = Quantity::field(field, Joint::order(field)).with_side(Side::Jump);
+        if !root {
+            self.joints.push(Joint {
+                kind,
+                field,
+                station: station.clone(),
+                span: s.span,
+                line,
+                col,
+                text: self.src[s.span.range()].to_string(),
+            });
+        }
+        let side = if root { Side::Plain } else { Side::Jump };
+        let q = Quantity::field(field, Joint::order(field)).with_side(side);
         let mut out = Vec::new();
         let mut seen: Vec<ast::JointOption> = Vec::new();
         // The joint's natural condition, imposed as a constraint (as a root
@@ -405,7 +418,7 @@ impl<'s> Cx<'s> {
             // No joint is on u (`release u` is refused above).
             Field::Phi | Field::U => (QuantityKind::MX, -1.0),
         };
-        let mut nat_terms = vec![Term { quantity: Quantity::resultant(moment), coef: Scalar::Num(1.0), span: s.span }];
+        let mut nat_terms = vec![Term::new(Quantity::resultant(moment), Scalar::Num(1.0), s.span)];
         let mut nat_rest = Scalar::zero();
         let mut nat_text: Vec<String> = Vec::new();
         for (opt, e, ospan) in options {
@@ -422,23 +435,19 @@ impl<'s> Cx<'s> {
             let signed = |x: Scalar| if sign < 0.0 { Scalar::negate(x) } else { x };
             match opt {
                 ast::JointOption::Spring => {
-                    nat_terms.push(Term { quantity: q, coef: signed(v.rest.clone()), span: *ospan });
+                    nat_terms.push(Term::new(q, signed(v.rest.clone()), *ospan));
                     nat_text.push(format!("{} ({e})*{q}", if sign < 0.0 { "-" } else { "+" }));
                 }
                 ast::JointOption::Damper => {
-                    nat_terms.push(Term { quantity: q.with_t_order(1), coef: signed(v.rest.clone()), span: *ospan });
+                    nat_terms.push(Term::new(q.with_t_order(1), signed(v.rest.clone()), *ospan));
                     nat_text.push(format!("{} ({e})*dot({q})", if sign < 0.0 { "-" } else { "+" }));
                 }
                 // lhs − rhs = 0 with rhs = sign·M.
                 ast::JointOption::Moment => nat_rest = Scalar::negate(signed(v.rest.clone())),
             }
             let (word, terms, rest) = match opt {
-                ast::JointOption::Spring => {
-                    ("spring", vec![Term { quantity: q, coef: Scalar::negate(v.rest), span: *ospan }], Scalar::zero())
-                }
-                ast::JointOption::Damper => {
-                    ("damper", vec![Term { quantity: q.with_t_order(1), coef: Scalar::negate(v.rest), span: *ospan }], Scalar::zero())
-                }
+                ast::JointOption::Spring => ("spring", vec![Term::new(q, Scalar::negate(v.rest), *ospan)], Scalar::zero()),
+                ast::JointOption::Damper => ("damper", vec![Term::new(q.with_t_order(1), Scalar::negate(v.rest), *ospan)], Scalar::zero()),
                 ast::JointOption::Moment => ("moment", Vec::new(), v.rest),
             };
             let (line, col) = self.line_col(ospan.start);
@@ -497,7 +506,7 @@ impl<'s> Cx<'s> {
             let joints: Vec<&Joint> = self.joints.iter().filter(|j| j.station == c.station).collect();
             let target = match c.kind {
                 ConditionKind::Load { target } => Some((target, c.span)),
-                ConditionKind::Constraint => None,
+                ConditionKind::Constraint | ConditionKind::Combination { .. } => None,
             };
             for (q, span) in c.terms().iter().map(|t| (t.quantity, t.span)).chain(target) {
                 let QuantityKind::Field(f) = q.kind else { continue };
@@ -534,6 +543,7 @@ impl<'s> Cx<'s> {
         let q = self.target(target);
         let lin = self.lin(value, Ctx::Load);
         let (q, lin) = (q?, lin?);
+        self.linear_on_rotor(&lin)?;
         if q.side != Side::Plain {
             self.errors.push(
                 Diagnostic::error(Code::AlongSpan, target.span, "a distributed load acts on a plain quantity")
@@ -587,6 +597,7 @@ impl<'s> Cx<'s> {
                     return self.nonlinear_condition(s, station, ConditionKind::Constraint, lhs, Some(rhs));
                 }
                 let lin = l?.add(r?, -1.0);
+                self.rotor_terms(&lin, s.span)?;
                 if lin.is_constant() {
                     self.errors.push(
                         Diagnostic::error(Code::NoFieldQuantity, s.span, "this condition has no field quantity")
@@ -605,6 +616,21 @@ impl<'s> Cx<'s> {
                 }
                 (ConditionKind::Constraint, lin)
             }
+            StatementKind::OnCombination { word, rate, on } => self.combination(s, *word, rate, on)?,
+            StatementKind::Spring { rate, target } | StatementKind::Damper { rate, target } | StatementKind::Mass { rate, target }
+                if target.blade.is_some() || self.hub_index(&target.name.name).is_some() =>
+            {
+                let word = match s.kind {
+                    StatementKind::Spring { .. } => Rate::Spring,
+                    StatementKind::Damper { .. } => Rate::Damper,
+                    _ => Rate::Mass,
+                };
+                let on = Expr {
+                    kind: ExprKind::Name { ident: target.name.clone(), primes: target.primes, blade: target.blade },
+                    span: target.span,
+                };
+                self.combination(s, word, rate, &on)?
+            }
             StatementKind::Spring { rate, target } | StatementKind::Damper { rate, target } | StatementKind::Mass { rate, target } => {
                 let t_order = match s.kind {
                     StatementKind::Spring { .. } => 0,
@@ -614,16 +640,34 @@ impl<'s> Cx<'s> {
                 let q = self.target(target);
                 let k = self.lin(rate, Ctx::Coefficient);
                 let (q, k) = (q?, k?);
-                let lin = Lin {
-                    terms: vec![Term { quantity: q.with_t_order(t_order), coef: Scalar::negate(k.rest), span: target.span }],
-                    rest: Scalar::zero(),
-                };
+                let lin =
+                    Lin { terms: vec![Term::new(q.with_t_order(t_order), Scalar::negate(k.rest), target.span)], rest: Scalar::zero() };
                 (ConditionKind::Load { target: q }, lin)
             }
             StatementKind::Load { target, value } => {
+                if let Some(ix) = target.blade {
+                    self.rotor_error(
+                        ix.span,
+                        "a load on one blade's quantity",
+                        "a rotor's load",
+                        "a load without an index acts on every blade; between blades and the hub write `spring`, `damper` or `mass` on the combination",
+                    );
+                    return None;
+                }
                 let q = self.target(target)?;
                 let mark = self.errors.len();
                 let lin = self.lin(value, Ctx::Load);
+                if let Some(l) = &lin {
+                    if let Some(t) = l.terms.iter().find(|t| t.member != Member::Every) {
+                        self.rotor_error(
+                            t.span,
+                            "a load that depends on another blade or the hub",
+                            "a rotor's quantity",
+                            "a load's value holds the blade's own quantities; between blades and the hub write `spring`, `damper` or `mass` on the combination",
+                        );
+                        return None;
+                    }
+                }
                 if lin.is_none() && self.only_nonlinear_since(mark) {
                     self.errors.truncate(mark);
                     return self.nonlinear_condition(s, station, ConditionKind::Load { target: q }, value, None);
@@ -699,7 +743,7 @@ impl<'s> Cx<'s> {
             );
             return None;
         }
-        let terms = nl.quantities.iter().zip(&nl.jacobian).map(|(q, j)| Term { quantity: *q, coef: j.at_zero(), span: s.span }).collect();
+        let terms = nl.quantities.iter().zip(&nl.jacobian).map(|(q, j)| Term::new(*q, j.at_zero(), s.span)).collect();
         let rest = nl.residual.at_zero();
         let (line, col) = self.line_col(s.span.start);
         Some(Condition {
@@ -730,6 +774,7 @@ impl<'s> Cx<'s> {
             ExprKind::Neg(a) => NExpr::negate(self.nexpr(a, cx, qs)?),
             ExprKind::Name { .. } => {
                 let l = self.lin(e, cx)?;
+                self.linear_on_rotor(&l)?;
                 let mut out = NExpr::from_scalar(&l.rest);
                 for t in l.terms {
                     let k = index(t.quantity, qs);
@@ -746,6 +791,7 @@ impl<'s> Cx<'s> {
                 if n == "dot" || n == "ddot" || Side::from_function(n).is_some() || args.len() != 1 {
                     // Linear in its argument (or an error lin reports).
                     let l = self.lin(e, cx)?;
+                    self.linear_on_rotor(&l)?;
                     let mut out = NExpr::from_scalar(&l.rest);
                     for t in l.terms {
                         let k = index(t.quantity, qs);
@@ -819,7 +865,9 @@ impl<'s> Cx<'s> {
             "M_x" => Resolved::Resultant(QuantityKind::MX),
             "pi" => Resolved::Pi,
             _ => {
-                if let Some(&i) = self.by_name.get(n) {
+                if let Some(k) = self.hub_index(n) {
+                    Resolved::Hub(k)
+                } else if let Some(&i) = self.by_name.get(n) {
                     Resolved::Param(i)
                 } else if let Some(b) = BladeSym::from_name(n) {
                     Resolved::Blade(b)
@@ -839,7 +887,7 @@ impl<'s> Cx<'s> {
             }
         };
         let bad = match (&r, cx) {
-            (Resolved::Field(_) | Resolved::Resultant(_), Ctx::Station | Ctx::ParamDefault | Ctx::Coefficient) => true,
+            (Resolved::Field(_) | Resolved::Resultant(_) | Resolved::Hub(_), Ctx::Station | Ctx::ParamDefault | Ctx::Coefficient) => true,
             (Resolved::Blade(b), Ctx::Station) => *b != BladeSym::L,
             (Resolved::Blade(_), Ctx::ParamDefault) => true,
             _ => false,
@@ -900,9 +948,23 @@ impl<'s> Cx<'s> {
                 let l = self.lin(a, cx)?;
                 Some(l.scale(&Scalar::Num(-1.0)))
             }
-            ExprKind::Name { ident, primes } => {
+            ExprKind::Name { ident, primes, blade } => {
                 let r = self.resolve(ident, cx)?;
+                let member = self.member(ident, &r, *blade)?;
                 let q = match r {
+                    Resolved::Hub(_) if *primes > 0 => {
+                        self.errors.push(
+                            Diagnostic::error(
+                                Code::PrimesOnNonField,
+                                e.span,
+                                format!("hub coordinate `{}` cannot take x-derivatives", ident.name),
+                            )
+                            .with_label("primes here")
+                            .with_help("a hub coordinate is one number; primes (x-derivatives) apply to v, w and phi"),
+                        );
+                        return None;
+                    }
+                    Resolved::Hub(_) => Quantity::resultant(QuantityKind::Hub),
                     Resolved::Field(f) => {
                         self.check_order(f, *primes, e.span)?;
                         Quantity::field(f, *primes as u8)
@@ -921,11 +983,11 @@ impl<'s> Cx<'s> {
                             Resolved::Blade(b) => return Some(Lin::constant(Scalar::Blade(b))),
                             Resolved::Param(i) => return Some(Lin::constant(Scalar::Param(i))),
                             Resolved::Pi => return Some(Lin::constant(Scalar::Num(std::f64::consts::PI))),
-                            Resolved::Field(_) => unreachable!(),
+                            Resolved::Field(_) | Resolved::Hub(_) => unreachable!("matched above"),
                         }
                     }
                 };
-                Some(Lin { terms: vec![Term { quantity: q, coef: Scalar::Num(1.0), span: e.span }], rest: Scalar::zero() })
+                Some(Lin { terms: vec![Term { member, ..Term::new(q, Scalar::Num(1.0), e.span) }], rest: Scalar::zero() })
             }
             ExprKind::Binary { op, lhs, rhs } => {
                 let (a, b) = (self.lin(lhs, cx), self.lin(rhs, cx));
@@ -975,6 +1037,14 @@ impl<'s> Cx<'s> {
                     }
                     let mut l = self.lin(arg, cx)?;
                     for t in &mut l.terms {
+                        if t.quantity.kind == QuantityKind::Hub {
+                            self.errors.push(
+                                Diagnostic::error(Code::Rotor, e.span, format!("`{n}` of a hub coordinate"))
+                                    .with_label("a hub coordinate has no sides")
+                                    .with_help("sides belong to a blade quantity at a joint"),
+                            );
+                            return None;
+                        }
                         if t.quantity.side != Side::Plain {
                             self.errors.push(
                                 Diagnostic::error(Code::BadCall, e.span, format!("`{n}` of a quantity that already has a side"))

@@ -53,6 +53,15 @@ pub fn parse(src: &str) -> Result<File, Diagnostics> {
                 }
             }
             Rule::along_header => items.push(Item::Along(p.as_span().into())),
+            Rule::rotor_decl => items.push(Item::Rotor(rotor_decl(p))),
+            Rule::hub_decl => match hub_decl(p) {
+                Ok(h) => items.push(Item::Hub(h)),
+                Err(e) => errors.push(e),
+            },
+            Rule::hub_translation => match translation_decl(p) {
+                Ok(t) => items.push(Item::Translation(t)),
+                Err(e) => errors.push(e),
+            },
             _ => match statement(p) {
                 Ok(s) => items.push(Item::Statement(s)),
                 Err(e) => errors.push(e),
@@ -174,6 +183,14 @@ fn rule_words(r: &Rule) -> &'static str {
     match r {
         Rule::expr | Rule::primary | Rule::quantity_num | Rule::number | Rule::call | Rule::paren | Rule::name => "an expression",
         Rule::ident | Rule::target | Rule::plain_target | Rule::sided_target => "a name",
+        Rule::combination => "an expression",
+        Rule::blade_index => "`[k]`",
+        Rule::blade_count => "a number of blades",
+        Rule::kw_blades => "`blades`",
+        Rule::hub_opt | Rule::hub_word => "a hub coordinate's `inertia I`, `spring K` or `damper C`",
+        Rule::pair_opt | Rule::pair_word => "a translation's `mass MX, MY`, `spring KX, KY` or `damper CX, CY`",
+        Rule::rotor_decl | Rule::hub_decl | Rule::hub_translation | Rule::kw_rotor | Rule::kw_hub => "a statement",
+        Rule::kw_coordinate | Rule::kw_translation => "`coordinate` or `translation`",
         Rule::side_fn => "`jump`, `inboard` or `outboard`",
         Rule::joint | Rule::joint_kind | Rule::release | Rule::kw_release => "a statement",
         Rule::joint_opt | Rule::joint_word => "a joint option (`spring K`, `damper C`, `moment M`)",
@@ -293,6 +310,69 @@ fn param_decl(p: Pair<Rule>) -> Result<ParamDecl, Diagnostic> {
     Ok(ParamDecl { name: name.expect("param has a name"), default, span })
 }
 
+fn rotor_decl(p: Pair<Rule>) -> RotorDecl {
+    let span = trimmed_span(&p);
+    let n = p.into_inner().find(|q| q.as_rule() == Rule::blade_count).expect("rotor has a blade count");
+    RotorDecl { blades: n.as_str().parse().ok(), count: n.as_span().into(), span }
+}
+
+fn hub_decl(p: Pair<Rule>) -> Result<HubDecl, Diagnostic> {
+    let span = trimmed_span(&p);
+    let mut name = None;
+    let mut options = Vec::new();
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::ident => name = Some(ident(q)),
+            Rule::hub_opt => {
+                let ospan: Span = q.as_span().into();
+                let mut it = q.into_inner();
+                let which = match it.next().expect("hub option word").as_str() {
+                    "inertia" => HubOption::Inertia,
+                    "spring" => HubOption::Spring,
+                    _ => HubOption::Damper,
+                };
+                options.push((which, expr(it.next().expect("hub option value"))?.0, ospan));
+            }
+            _ => {}
+        }
+    }
+    Ok(HubDecl { name: name.expect("hub coordinate has a name"), options, span })
+}
+
+fn translation_decl(p: Pair<Rule>) -> Result<TranslationDecl, Diagnostic> {
+    let span = trimmed_span(&p);
+    let mut names = Vec::new();
+    let mut options = Vec::new();
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::ident => names.push(ident(q)),
+            Rule::pair_opt => {
+                let ospan: Span = q.as_span().into();
+                let mut it = q.into_inner();
+                let which = match it.next().expect("translation option word").as_str() {
+                    "mass" => PairOption::Mass,
+                    "spring" => PairOption::Spring,
+                    _ => PairOption::Damper,
+                };
+                let mut vals = it.filter(|r| r.as_rule() == Rule::expr);
+                let a = expr(vals.next().expect("first value"))?.0;
+                let b = expr(vals.next().expect("second value"))?.0;
+                options.push((which, a, b, ospan));
+            }
+            _ => {}
+        }
+    }
+    let [x, y]: [Ident; 2] = names.try_into().expect("a translation has two names");
+    Ok(TranslationDecl { names: [x, y], options, span })
+}
+
+fn blade_index(p: Option<Pair<Rule>>) -> Option<BladeIndex> {
+    let p = p?;
+    let span: Span = p.as_span().into();
+    let k = p.into_inner().next().and_then(|n| n.as_str().parse().ok());
+    Some(BladeIndex { k, span })
+}
+
 fn target(p: Pair<Rule>) -> Target {
     let span = p.as_span().into();
     let inner = p.into_inner().next().expect("target has a body");
@@ -305,9 +385,10 @@ fn target(p: Pair<Rule>) -> Target {
         }
         _ => (crate::ir::Side::Plain, inner),
     };
-    let mut it = plain.into_inner();
+    let mut it = plain.into_inner().peekable();
     let name = ident(it.next().expect("target has a name"));
-    Target { name, primes: primes_of(it.next()), side, span }
+    let primes = primes_of(it.next_if(|q| q.as_rule() == Rule::primes));
+    Target { name, primes, side, blade: blade_index(it.next()), span }
 }
 
 /// The statement's span without trailing blanks and comment.
@@ -325,10 +406,15 @@ fn statement(p: Pair<Rule>) -> Result<Statement, Diagnostic> {
     let mut tgt = None;
     let mut joint = None;
     let mut options = Vec::new();
+    let mut on = None;
     for q in p.into_inner() {
         match q.as_rule() {
             Rule::expr => exprs.push(expr(q)?.0),
             Rule::target => tgt = Some(target(q)),
+            Rule::combination => {
+                let e = q.into_inner().next().expect("combination has an expression");
+                on = Some(expr(e)?.0);
+            }
             Rule::joint_kind => {
                 let words: Vec<&str> = q.as_str().split_whitespace().collect();
                 joint = Some(match words.first() {
@@ -354,6 +440,15 @@ fn statement(p: Pair<Rule>) -> Result<Statement, Diagnostic> {
     }
     let mut exprs = exprs.into_iter();
     let mut next = || exprs.next().expect("grammar guarantees the expressions");
+    let word = match rule {
+        Rule::spring => Some(crate::ir::Rate::Spring),
+        Rule::damper => Some(crate::ir::Rate::Damper),
+        Rule::mass => Some(crate::ir::Rate::Mass),
+        _ => None,
+    };
+    if let (Some(word), Some(on)) = (word, on) {
+        return Ok(Statement { kind: StatementKind::OnCombination { word, rate: next(), on }, span });
+    }
     let kind = match rule {
         Rule::constraint => StatementKind::Constraint { lhs: next(), rhs: next() },
         Rule::spring => StatementKind::Spring { rate: next(), target: tgt.expect("target") },
@@ -421,9 +516,10 @@ fn primary(p: Pair<Rule>) -> Built {
             node(ExprKind::Number { value, unit }, span, 1)
         }
         Rule::name => {
-            let mut it = p.into_inner();
+            let mut it = p.into_inner().peekable();
             let id = ident(it.next().expect("name"));
-            node(ExprKind::Name { ident: id, primes: primes_of(it.next()) }, span, 1)
+            let primes = primes_of(it.next_if(|q| q.as_rule() == Rule::primes));
+            node(ExprKind::Name { ident: id, primes, blade: blade_index(it.next()) }, span, 1)
         }
         Rule::paren => {
             let inner = p.into_inner().find(|q| q.as_rule() == Rule::expr).expect("paren has expr");

@@ -40,7 +40,13 @@ impl fmt::Display for Expr {
                 Some(Unit::Rad) => write!(f, "{} rad", fmt_num(*value)),
                 None => f.write_str(&fmt_num(*value)),
             },
-            ExprKind::Name { ident, primes } => write!(f, "{}{}", ident.name, "'".repeat(*primes as usize)),
+            ExprKind::Name { ident, primes, blade } => {
+                write!(f, "{}{}", ident.name, "'".repeat(*primes as usize))?;
+                match blade.and_then(|b| b.k) {
+                    Some(k) => write!(f, "[{k}]"),
+                    None => Ok(()),
+                }
+            }
             ExprKind::Neg(a) => write!(f, "-{a}"),
             ExprKind::Binary { op, lhs, rhs } => write!(f, "{lhs} {} {rhs}", op.symbol()),
             ExprKind::Call { func, args } => {
@@ -60,7 +66,10 @@ impl fmt::Display for Expr {
 
 impl fmt::Display for Target {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let q = format!("{}{}", self.name.name, "'".repeat(self.primes as usize));
+        let mut q = format!("{}{}", self.name.name, "'".repeat(self.primes as usize));
+        if let Some(k) = self.blade.and_then(|b| b.k) {
+            q = format!("{q}[{k}]");
+        }
         match self.side.function() {
             Some(s) => write!(f, "{s}({q})"),
             None => f.write_str(&q),
@@ -75,6 +84,7 @@ impl fmt::Display for Statement {
             StatementKind::Spring { rate, target } => write!(f, "spring {rate} on {target}"),
             StatementKind::Damper { rate, target } => write!(f, "damper {rate} on {target}"),
             StatementKind::Mass { rate, target } => write!(f, "mass {rate} on {target}"),
+            StatementKind::OnCombination { word, rate, on } => write!(f, "{} {rate} on {on}", word.name()),
             StatementKind::Load { target, value } => write!(f, "load on {target} = {value}"),
             StatementKind::Joint { kind, options } => {
                 f.write_str(kind.name())?;
@@ -104,6 +114,24 @@ impl fmt::Display for File {
                 Item::At(h) => writeln!(f, "at x = {}:", h.station)?,
                 Item::Along(_) => writeln!(f, "along span:")?,
                 Item::Statement(s) => writeln!(f, "  {s}")?,
+                Item::Rotor(r) => match r.blades {
+                    Some(n) => writeln!(f, "rotor: {n} blades")?,
+                    None => writeln!(f, "rotor: ? blades")?,
+                },
+                Item::Hub(h) => {
+                    write!(f, "hub coordinate {}", h.name.name)?;
+                    for (i, (o, e, _)) in h.options.iter().enumerate() {
+                        write!(f, "{} {} {e}", if i == 0 { ":" } else { "," }, o.name())?;
+                    }
+                    writeln!(f)?;
+                }
+                Item::Translation(t) => {
+                    write!(f, "hub translation {}, {}", t.names[0].name, t.names[1].name)?;
+                    for (i, (o, a, b, _)) in t.options.iter().enumerate() {
+                        write!(f, "{} {} {a}, {b}", if i == 0 { ":" } else { ";" }, o.name())?;
+                    }
+                    writeln!(f)?;
+                }
             }
         }
         Ok(())
@@ -116,13 +144,15 @@ impl fmt::Display for File {
 pub fn normalized(p: &Program, c: &Condition, values: Option<&[f64]>) -> String {
     let names = p.param_names();
     let mut s = String::new();
+    let hub = p.rotor.as_ref().map(|r| r.hub_names()).unwrap_or_default();
     let kind = match c.kind {
         ConditionKind::Constraint => "constraint".to_string(),
         ConditionKind::Load { target } => format!("load on {target}"),
+        ConditionKind::Combination { rate } => format!("{} on a combination", rate.name()),
     };
     let _ = writeln!(s, "{}:{}: {kind} at x = {}: {}", c.line, c.col, c.station.display(&names), c.text.trim());
     for (i, t) in c.terms().iter().enumerate() {
-        let _ = write!(s, "    {:<12} × {}", t.quantity.to_string(), t.coef.display(&names));
+        let _ = write!(s, "    {:<12} × {}", t.quantity.name_of(t.member, &hub), t.coef.display(&names));
         if let Some(v) = values {
             let _ = write!(s, "  = {}", fmt_g(v[i]));
         }
@@ -132,6 +162,7 @@ pub fn normalized(p: &Program, c: &Condition, values: Option<&[f64]>) -> String 
         let label = match c.kind {
             ConditionKind::Constraint => "constant",
             ConditionKind::Load { .. } => "force",
+            ConditionKind::Combination { rate } => rate.name(),
         };
         let _ = write!(s, "    {label:<12}   {}", c.rest().display(&names));
         if let Some(v) = values {

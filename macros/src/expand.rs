@@ -36,6 +36,11 @@ pub(crate) fn expand_include(input: TokenStream) -> TokenStream {
 
 fn expand_text(src: &str, lit: &syn::LitStr, name: &str, track: Option<String>) -> TokenStream {
     let program = match auxblade_grammar::compile(src) {
+        Ok(p) if p.rotor.is_some() => {
+            let span = p.rotor.as_ref().map_or(Span::call_site(), |r| sub_span(lit, src, r.span.start, r.span.end, track.is_some()));
+            let msg = auxblade_grammar::codegen::ROTOR_TEXT_ONLY;
+            return quote::quote_spanned!(span=> ::core::compile_error!(#msg));
+        }
         Ok(p) => p,
         Err(ds) => {
             // Every error but the last as a statement, the last as the block's

@@ -142,6 +142,8 @@ impl Model {
             solves_nonlinear: true,
             method,
             coordinates,
+            // A rotor is solved by the command line's `modes` so far.
+            solves_rotor: false,
         };
         let loaded = py.detach(|| problem.load()).map_err(|e| py_error(py, e))?;
         Ok(Model { study: Arc::new(loaded.study), show_artefacts, notices: shown(&loaded.notices), reading: loaded.reading })

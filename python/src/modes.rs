@@ -143,7 +143,7 @@ impl Modes {
         let kinds = self.listed.iter().any(|m| m.kind != Kind::Blade);
         let mut t = Table::new(mode_columns(kinds, &self.listed).map(|c| c.kind));
         for (k, mode) in self.listed.iter().enumerate() {
-            let row = ModeRow { mode, k, estimate: None };
+            let row = ModeRow { mode, k, estimate: None, pattern: None };
             t.push(mode_columns(kinds, &self.listed).map(|c| (c.cell)(&row)));
         }
         let d = PyDict::new(py);

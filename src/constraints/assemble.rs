@@ -50,6 +50,10 @@ pub enum AssembleError {
     /// A condition names `u` on a beam without an axial field.
     #[error("{line}:{col}: `{text}` names u, the axial displacement, but this beam has no axial field", line = .origin.line, col = .origin.col, text = .origin.text)]
     NoAxialField { origin: Origin },
+    /// A rotor's row (a hub coordinate, a combination) in a blade's set: it
+    /// belongs to [`crate::rotor::Rotor`].
+    #[error("{line}:{col}: `{text}` is a rotor's row, not a blade's", line = .origin.line, col = .origin.col, text = .origin.text)]
+    RotorRow { origin: Origin },
     /// The model's joints are not the set's ([`jointed`] builds the model).
     #[error("the structural model has {model} joint(s) where the conditions have {set}: build it with `constraints::assemble::jointed`")]
     JointsNotInModel { model: usize, set: usize },
@@ -66,7 +70,8 @@ impl AssembleError {
             | AssembleError::JointTwice { origin, .. }
             | AssembleError::Ambiguous { origin, .. }
             | AssembleError::NoJoint { origin, .. }
-            | AssembleError::NoAxialField { origin } => Some(origin),
+            | AssembleError::NoAxialField { origin }
+            | AssembleError::RotorRow { origin } => Some(origin),
             AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. } => None,
         }
     }
@@ -91,6 +96,7 @@ impl AssembleError {
             AssembleError::NoAxialField { origin } => {
                 format!("`{}` names u, the axial displacement, but this beam has no axial field", origin.text)
             }
+            AssembleError::RotorRow { origin } => format!("`{}` is a rotor's row, not a blade's", origin.text),
             e @ (AssembleError::TooManyConstraints { .. } | AssembleError::JointsNotInModel { .. }) => e.to_string(),
         }
     }
@@ -163,6 +169,7 @@ pub fn quantity_row(model: &StructuralModel, q: Quantity, x: f64, row: &mut [f64
         QuantityKind::MEta => Resultant::MEta,
         QuantityKind::MZeta => Resultant::MZeta,
         QuantityKind::MX => Resultant::MX,
+        QuantityKind::Hub => return Err("a hub coordinate is a rotor's coordinate, not a blade quantity".into()),
     };
     if q.side == Side::Jump {
         row.fill(0.0);
@@ -263,7 +270,7 @@ fn check_sides(model: &StructuralModel, set: &ConstraintSet, rel: &[Release], c:
     let tol = 1e-12 * model.blade().length;
     let target = match c.kind {
         ConditionKind::Load { target } => Some(target),
-        ConditionKind::Constraint => None,
+        ConditionKind::Constraint | ConditionKind::Combination { .. } => None,
     };
     let here: Vec<(usize, &Release)> = rel.iter().enumerate().filter(|(_, r)| (r.station - x).abs() <= tol).collect();
     for q in c.terms.iter().map(|(q, _)| *q).chain(target) {
@@ -526,6 +533,7 @@ impl ConditionRows {
                 t
             }
             ConditionKind::Constraint => Vec::new(),
+            ConditionKind::Combination { .. } => return Err("a combination is a rotor's row, not a blade's".into()),
         };
         // A mass on a displacement v or w is a point mass at radius e + x:
         // it carries centrifugal tension on the span inboard of it.
@@ -676,6 +684,8 @@ pub fn add_condition(m: &mut SystemMut<'_>, row: usize, ci: usize, c: &CompiledC
             }
             Added::Load { damping }
         }
+        // A rotor's row, refused by `assemble` before any row is written.
+        ConditionKind::Combination { .. } => Added::Load { damping: false },
     }
 }
 
@@ -716,6 +726,13 @@ pub fn assemble(model: &StructuralModel, omega: f64, set: &ConstraintSet, params
     let n_lambda = set.n_constraints();
     if n_lambda >= n {
         return Err(AssembleError::TooManyConstraints { count: n_lambda, n });
+    }
+    if let Some(c) = set
+        .conditions
+        .iter()
+        .find(|c| matches!(c.kind, ConditionKind::Combination { .. }) || c.terms.iter().any(|(q, _)| q.kind == QuantityKind::Hub))
+    {
+        return Err(AssembleError::RotorRow { origin: c.origin.clone() });
     }
     let blade = model.blade();
     let rel = releases(set, blade, omega, params)?;

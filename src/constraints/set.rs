@@ -9,7 +9,9 @@
 
 use auxblade_grammar::diag::did_you_mean;
 pub use auxblade_grammar::ir::Unit;
-pub use auxblade_grammar::ir::{checked_tan, sign, table, BladeSym, ConditionKind, Field, JointKind, Quantity, QuantityKind, Scalar, Side};
+pub use auxblade_grammar::ir::{
+    checked_tan, sign, table, BladeSym, ConditionKind, Field, JointKind, Member, Quantity, QuantityKind, Rate, Scalar, Side,
+};
 use std::sync::Arc;
 
 use crate::model::blade::Blade;
@@ -227,6 +229,68 @@ pub struct ConstraintSet {
     pub conditions: Vec<CompiledCondition>,
     /// Distributed loads, in source order.
     pub distributed: Vec<CompiledDistributed>,
+    /// The rotor the text declares (`rotor: N blades`): its hub and the
+    /// rows between its blades and the hub. The set's own conditions,
+    /// joints and loads are then every blade's.
+    pub rotor: Option<RotorSpec>,
+}
+
+/// A rotor's declaration and rows, as compiled (docs/rotor.md, "The
+/// language").
+#[derive(Debug, Clone)]
+pub struct RotorSpec {
+    pub blades: usize,
+    pub hub: Vec<HubSpec>,
+    /// The hub's in-plane translations, when declared.
+    pub translation: Option<TranslationSpec>,
+    /// The rows of the rotor, in source order (a row over plain quantities
+    /// and a hub coordinate once per blade): conditions (Eq. 2) and
+    /// springs, dampers and masses on combinations.
+    pub rows: Vec<RotorRow>,
+    /// The `rotor:` line.
+    pub line: usize,
+}
+
+/// A hub coordinate: `hub coordinate NAME[: inertia I, spring K, damper C]`.
+#[derive(Debug, Clone)]
+pub struct HubSpec {
+    pub name: String,
+    pub inertia: Coef,
+    pub spring: Coef,
+    pub damper: Coef,
+    pub origin: Origin,
+}
+
+/// The hub's translations: `hub translation X, Y: mass …; spring …; damper …`.
+#[derive(Debug, Clone)]
+pub struct TranslationSpec {
+    pub names: [String; 2],
+    pub mass: [Coef; 2],
+    pub spring: [Coef; 2],
+    pub damper: [Coef; 2],
+    pub origin: Origin,
+}
+
+/// One row of a rotor: Σ coef·(quantity of member) + rest = 0 for a
+/// [`ConditionKind::Constraint`]; for a [`ConditionKind::Combination`] the
+/// terms are the combination S and `rest` its rate.
+#[derive(Debug, Clone)]
+pub struct RotorRow {
+    pub kind: ConditionKind,
+    pub station: Coef,
+    pub terms: Vec<(Member, Quantity, Coef)>,
+    pub rest: Coef,
+    pub origin: Origin,
+}
+
+impl RotorSpec {
+    /// The names of the hub coordinates, then of the translations, in the
+    /// order of [`Member::Hub`].
+    pub fn hub_names(&self) -> Vec<String> {
+        let mut v: Vec<String> = self.hub.iter().map(|h| h.name.clone()).collect();
+        v.extend(self.translation.iter().flat_map(|t| t.names.clone()));
+        v
+    }
 }
 
 /// Errors binding parameter values. The messages name no front end: the
@@ -254,9 +318,53 @@ fn hint(s: &Option<String>) -> String {
 impl ConstraintSet {
     /// Build from the grammar's IR (the text path).
     pub fn from_program(name: &str, source: &str, p: &auxblade_grammar::Program) -> ConstraintSet {
+        let origin = |line, col, span: auxblade_grammar::Span, text: &str| Origin {
+            line,
+            col,
+            span: (span.start, span.end),
+            text: text.to_string(),
+        };
+        let of_rotor = |c: &auxblade_grammar::ir::Condition| {
+            matches!(c.kind, ConditionKind::Combination { .. }) || c.terms().iter().any(|t| t.member != Member::Every)
+        };
+        let rotor = p.rotor.as_ref().map(|r| RotorSpec {
+            blades: r.blades as usize,
+            hub: r
+                .hub
+                .iter()
+                .map(|h| HubSpec {
+                    name: h.name.clone(),
+                    inertia: Coef::Ir(h.inertia.clone()),
+                    spring: Coef::Ir(h.spring.clone()),
+                    damper: Coef::Ir(h.damper.clone()),
+                    origin: origin(h.line, h.col, h.span, &h.text),
+                })
+                .collect(),
+            translation: r.translation.as_ref().map(|t| TranslationSpec {
+                names: t.names.clone(),
+                mass: t.mass.clone().map(Coef::Ir),
+                spring: t.spring.clone().map(Coef::Ir),
+                damper: t.damper.clone().map(Coef::Ir),
+                origin: origin(t.line, t.col, t.span, &t.text),
+            }),
+            rows: p
+                .conditions
+                .iter()
+                .filter(|c| of_rotor(c))
+                .map(|c| RotorRow {
+                    kind: c.kind,
+                    station: Coef::Ir(c.station.clone()),
+                    terms: c.terms().iter().map(|t| (t.member, t.quantity, Coef::Ir(t.coef.clone()))).collect(),
+                    rest: Coef::Ir(c.rest().clone()),
+                    origin: origin(c.line, c.col, c.span, &c.text),
+                })
+                .collect(),
+            line: r.line,
+        });
         let conditions = p
             .conditions
             .iter()
+            .filter(|c| !of_rotor(c))
             .map(|c| CompiledCondition {
                 kind: c.kind,
                 station: Coef::Ir(c.station.clone()),
@@ -307,6 +415,7 @@ impl ConstraintSet {
                 .map(|q| ParamSpec { name: q.name.clone(), default: q.default, unit: q.unit, line: index.line(q.span.start) })
                 .collect(),
             conditions,
+            rotor,
         }
     }
 

@@ -6,7 +6,7 @@
 //! against the blade with every parameter at its default.
 
 use crate::constraints::{blade_values, station_values, ConditionKind, ConstraintSet};
-use crate::front::problem::{study_error, study_notices};
+use crate::front::problem::{rotor_error, study_error, study_notices};
 use crate::front::Notice;
 use crate::front::{Dialect, Opt};
 use crate::modal::Options;
@@ -37,6 +37,10 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
     }
     let _ =
         writeln!(out, "{name}: {} parameter(s), {n_c} constraint(s), {} load(s){joints}", prog.params.len(), set.conditions.len() - n_c);
+    if let Some(r) = &set.rotor {
+        let c = r.rows.iter().filter(|r| r.kind == ConditionKind::Constraint).count();
+        let _ = writeln!(out, "  (on every blade) and {c} rotor condition row(s), {} rotor load(s)", r.rows.len() - c);
+    }
     for (p, spec) in prog.params.iter().zip(&set.params) {
         match p.default {
             // In its declared unit: `param d3 = 45 deg` shows as 45 deg.
@@ -67,11 +71,37 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
              its spring, damper and moment are the loads on jump({q}) below"
         );
     }
-    for (c, cc) in prog.conditions.iter().zip(&set.conditions) {
-        let x = cc.station.eval(&vals, &station_values(blade, blade.omega()));
+    if let Some(r) = &prog.rotor {
+        let hub: Vec<String> = r
+            .hub
+            .iter()
+            .map(|h| {
+                let v = |s: &auxblade_grammar::ir::Scalar| fmt_g(s.eval(&vals, &station_values(blade, blade.omega())));
+                format!("{} (inertia {}, spring {}, damper {})", h.name, v(&h.inertia), v(&h.spring), v(&h.damper))
+            })
+            .collect();
+        let _ = writeln!(
+            out,
+            "  rotor: {} blades (line {}); hub coordinates: {}{}",
+            r.blades,
+            r.line,
+            if hub.is_empty() { "none".to_string() } else { hub.join(", ") },
+            r.translation
+                .as_ref()
+                .map_or(String::new(), |t| format!("; hub translations {}, {} (line {})", t.names[0], t.names[1], t.line))
+        );
+        let _ = writeln!(
+            out,
+            "  conditions without a blade index hold on every blade; a row with an index or a hub coordinate is the rotor's (one per blade where its quantities carry no index)"
+        );
+    }
+    for c in &prog.conditions {
+        // Evaluated from the IR itself: a rotor's rows are not in the
+        // blade's set.
+        let x = c.station.eval(&vals, &station_values(blade, blade.omega()));
         let bv = blade_values(blade, blade.omega(), if x.is_finite() { x.clamp(0.0, blade.length) } else { 0.0 });
-        let mut v: Vec<f64> = cc.terms.iter().map(|(_, k)| k.eval(&vals, &bv)).collect();
-        v.push(cc.rest.eval(&vals, &bv));
+        let mut v: Vec<f64> = c.terms().iter().map(|t| t.coef.eval(&vals, &bv)).collect();
+        v.push(c.rest().eval(&vals, &bv));
         for line in normalized(&prog, c, Some(&v)).lines() {
             let _ = writeln!(out, "  {line}");
         }
@@ -115,7 +145,13 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
     if prog.params.iter().all(|p| p.default.is_some()) {
         match Study::new(blade.clone(), set.clone(), &[], Options::default()) {
             Err(e @ StudyError::Assemble(_)) => return Err(study_error(&set, e)),
-            Ok(study) => notices = study_notices(&study),
+            Ok(study) => {
+                notices = study_notices(&study);
+                // A rotor's rows are checked by building its system.
+                if set.rotor.is_some() {
+                    crate::rotor::Rotor::from_study(study).and_then(|r| r.system()).map_err(|e| rotor_error(&set, e))?;
+                }
+            }
             Err(_) => {}
         }
     }

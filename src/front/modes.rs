@@ -4,9 +4,10 @@
 
 use crate::error::{Error, RequestProblem};
 use crate::front::notice::Notice;
-use crate::front::problem::study_error;
+use crate::front::problem::{rotor_error, study_error};
 use crate::modal::{Kind, Method, Mode, Solution};
 use crate::model::blade::Coordinates;
+use crate::rotor::{PatternShare, Rotor};
 use crate::study::{instability_unresolved, ErrorEstimates, Study};
 use crate::sweep::table::{Cell, CellKind};
 
@@ -45,6 +46,12 @@ pub struct ModesReport {
     pub method: Method,
     /// The notices of the solve, in the order they are shown.
     pub notices: Vec<Notice>,
+    /// The rotor solved (with the coordinates refinement reached), when the
+    /// request was [`ModesRequest::run_rotor`].
+    pub rotor: Option<Rotor>,
+    /// A rotor's listed modes' multiblade patterns ([`Rotor::pattern`];
+    /// None where the blades do not move); empty for a blade.
+    pub patterns: Vec<Option<PatternShare>>,
 }
 
 /// One row of the modes table: listed mode `k` (from 0) and its error
@@ -54,6 +61,8 @@ pub struct ModeRow<'a> {
     pub mode: &'a Mode,
     pub k: usize,
     pub estimate: Option<f64>,
+    /// A rotor's mode's multiblade pattern.
+    pub pattern: Option<PatternShare>,
 }
 
 /// One column of the modes table: its name (the CSV header and array
@@ -220,6 +229,33 @@ pub const MODES_AXIAL: ModeColumn = ModeColumn {
     text: text("ax%", 5, 1, TextForm::Percent),
 };
 
+/// The columns a rotor's modes table has after the torsion share: the hub
+/// coordinates' share and the blades' multiblade pattern
+/// ([`crate::rotor::Pattern`]) with its share of their energy.
+pub const MODES_ROTOR: [ModeColumn; 3] = [
+    ModeColumn {
+        name: "fraction_hub",
+        unit: "1 (kinetic-energy share)",
+        kind: CellKind::Num,
+        cell: |r| Cell::Num(r.mode.fractions.hub()),
+        text: text("hub%", 5, 1, TextForm::Percent),
+    },
+    ModeColumn {
+        name: "pattern",
+        unit: "",
+        kind: CellKind::Name,
+        cell: |r| Cell::Name(r.pattern.map_or("-", |p| p.label())),
+        text: Some(TextColumn { header: "blades", width: 12, left: true, gap: 2, form: TextForm::Family }),
+    },
+    ModeColumn {
+        name: "pattern_share",
+        unit: "1 (share of the blades' kinetic energy)",
+        kind: CellKind::Maybe,
+        cell: |r| Cell::Maybe(r.pattern.map(|p| p.share)),
+        text: text("pat%", 5, 1, TextForm::Percent),
+    },
+];
+
 /// A tower's shares in place of lag and flap: fore-aft (v) and side-side
 /// (w).
 pub const MODES_TOWER: [ModeColumn; 2] = [
@@ -241,17 +277,31 @@ pub const MODES_TOWER: [ModeColumn; 2] = [
 
 /// The columns of the table of `modes`: [`MODES_TABLE`], with a tower's
 /// [`MODES_TOWER`] for the lag and flap shares, [`MODES_AXIAL`] after the
-/// torsion share when the beam stretches ([`has_axial`]), and
-/// [`MODES_KIND`] with `kinds`.
+/// torsion share when the beam stretches ([`has_axial`]), a rotor's
+/// [`MODES_ROTOR`] after them ([`is_rotor`]), and [`MODES_KIND`] with
+/// `kinds`.
 pub fn mode_columns(kinds: bool, modes: &[Mode]) -> impl Iterator<Item = &'static ModeColumn> {
-    let (axial, tower) = (has_axial(modes), is_tower(modes));
+    let (axial, tower, rotor) = (has_axial(modes), is_tower(modes), is_rotor(modes));
     let at = MODES_TABLE.iter().position(|c| c.name == "fraction_torsion").map_or(MODES_TABLE.len(), |i| i + 1);
     let named = move |c: &'static ModeColumn| match (tower, c.name) {
         (true, "fraction_lag") => &MODES_TOWER[0],
         (true, "fraction_flap") => &MODES_TOWER[1],
         _ => c,
     };
-    MODES_TABLE[..at].iter().map(named).chain(axial.then_some(&MODES_AXIAL)).chain(&MODES_TABLE[at..]).chain(kinds.then_some(&MODES_KIND))
+    let rotor: &'static [ModeColumn] = if rotor { &MODES_ROTOR } else { &[] };
+    MODES_TABLE[..at]
+        .iter()
+        .map(named)
+        .chain(axial.then_some(&MODES_AXIAL))
+        .chain(rotor)
+        .chain(&MODES_TABLE[at..])
+        .chain(kinds.then_some(&MODES_KIND))
+}
+
+/// Whether the modes are a rotor's (their map has more than one
+/// component), so that the table has [`MODES_ROTOR`].
+pub fn is_rotor(modes: &[Mode]) -> bool {
+    modes.first().is_some_and(|m| m.fractions.iter().any(|(f, _)| f.component > 0))
 }
 
 /// Whether the modes are a tower's (their map's component is one).
@@ -307,11 +357,25 @@ impl ModesRequest {
     /// ([`Study::refined`]) until the listed modes meet the tolerance or the
     /// cap is reached.
     pub fn run(&self, study: Study) -> Result<ModesReport, Error> {
+        let (study, r) = self.run_on(study)?;
+        Ok(ModesReport { study, rotor: None, patterns: Vec::new(), ..r })
+    }
+
+    /// [`Self::run`] for a rotor ([`Rotor::solve`], its estimates through
+    /// finer blades, [`Rotor::with_coordinates`]); each listed mode's
+    /// multiblade pattern is in [`ModesReport::patterns`].
+    pub fn run_rotor(&self, rotor: Rotor) -> Result<ModesReport, Error> {
+        let (rotor, r) = self.run_on(rotor)?;
+        let patterns = r.modes.iter().map(|m| rotor.pattern(m)).collect();
+        Ok(ModesReport { study: rotor.blade.clone(), rotor: Some(rotor), patterns, ..r })
+    }
+
+    fn run_on<S: Subject>(&self, subject: S) -> Result<(S, ModesReport), Error> {
         self.validate()?;
         let tol = self.tol.unwrap_or(DEFAULT_TOL);
         let mut notices = Vec::new();
-        let mut p = study;
-        let (mut sol, mut est, mut failed) = solve_and_estimate(&p)?;
+        let mut p = subject;
+        let (mut sol, mut est, mut failed) = p.solve_and_estimate()?;
         if self.auto {
             // A mode with no partner in the finer solve counts as not
             // converged.
@@ -323,14 +387,14 @@ impl ModesRequest {
                     break;
                 }
                 if e.iter().any(Option::is_some) {
-                    last = Some((p.blade.coordinates.flap, worst));
+                    last = Some((p.study().blade.coordinates.flap, worst));
                 }
-                let Some(next) = Study::refined(p.blade.coordinates) else {
+                let Some(next) = Study::refined(p.study().blade.coordinates) else {
                     notices.push(Notice::AutoNotConverged { listed: e.len(), tol, cap: Coordinates::MAX_PER_SERIES, last });
                     break;
                 };
-                p = p.with_coordinates(next).map_err(|e| study_error(&p.set, e))?;
-                (sol, est, failed) = solve_and_estimate(&p)?;
+                p = p.refine(next)?;
+                (sol, est, failed) = p.solve_and_estimate()?;
             }
         }
         notices.extend(sol.warnings.iter().cloned().map(Notice::Solve));
@@ -349,22 +413,25 @@ impl ModesRequest {
             notices.push(Notice::UnresolvedInstability {
                 modes: unresolved.iter().map(|u| u.0).collect(),
                 first,
-                per_series: p.blade.coordinates.flap,
+                per_series: p.study().blade.coordinates.flap,
             });
         }
         if let Some(why) = &failed {
             notices.push(Notice::EstimateFailed(why.clone()));
         }
         let (modes, estimates) = rows.into_iter().map(|(m, e)| (m.clone(), e)).unzip();
-        Ok(ModesReport {
+        let report = ModesReport {
             refined: est.as_ref().map(|e| e.refined),
             modes,
             estimates,
             estimate_failed: failed,
             method: sol.method,
             notices,
-            study: p,
-        })
+            study: p.study().clone(),
+            rotor: None,
+            patterns: Vec::new(),
+        };
+        Ok((p, report))
     }
 
     /// The first [`Self::count`] listed modes of `sol` with their estimates.
@@ -381,13 +448,46 @@ impl ModesRequest {
     }
 }
 
-/// Solve, and estimate each mode's discretisation error by a solve with
-/// more coordinates (none at the cap). A failed finer solve leaves the
-/// modes standing without an estimate, and says why.
-fn solve_and_estimate(p: &Study) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error> {
-    let sol = solve(p)?;
-    match p.error_estimates(&sol) {
-        Ok(e) => Ok((sol, e, None)),
-        Err(e) => Ok((sol, None, Some(e.to_string()))),
+/// What a modes request solves: a blade's study or a rotor.
+trait Subject: Sized {
+    /// The blade study (a rotor's blade).
+    fn study(&self) -> &Study;
+    /// Solve, and estimate each mode's discretisation error by a solve
+    /// with more coordinates (none at the cap). A failed finer solve leaves
+    /// the modes standing without an estimate, and says why.
+    fn solve_and_estimate(&self) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error>;
+    /// The same on blades with `c` coordinates per series.
+    fn refine(&self, c: Coordinates) -> Result<Self, Error>;
+}
+
+impl Subject for Study {
+    fn study(&self) -> &Study {
+        self
+    }
+    fn solve_and_estimate(&self) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error> {
+        let sol = solve(self)?;
+        match self.error_estimates(&sol) {
+            Ok(e) => Ok((sol, e, None)),
+            Err(e) => Ok((sol, None, Some(e.to_string()))),
+        }
+    }
+    fn refine(&self, c: Coordinates) -> Result<Study, Error> {
+        self.with_coordinates(c).map_err(|e| study_error(&self.set, e))
+    }
+}
+
+impl Subject for Rotor {
+    fn study(&self) -> &Study {
+        &self.blade
+    }
+    fn solve_and_estimate(&self) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error> {
+        let sol = self.solve().map_err(|e| rotor_error(&self.blade.set, e))?;
+        match self.error_estimates(&sol) {
+            Ok(e) => Ok((sol, e, None)),
+            Err(e) => Ok((sol, None, Some(e.to_string()))),
+        }
+    }
+    fn refine(&self, c: Coordinates) -> Result<Rotor, Error> {
+        self.with_coordinates(c).map_err(|e| rotor_error(&self.blade.set, e))
     }
 }

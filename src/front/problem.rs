@@ -95,6 +95,9 @@ pub struct Problem {
     pub method: Method,
     /// Coordinates per series for every family (None: the blade file's).
     pub coordinates: Option<usize>,
+    /// The request solves a rotor that the conditions declare (`modes`);
+    /// every other request refuses one ([`Error::RotorNotSolved`]).
+    pub solves_rotor: bool,
 }
 
 /// A loaded problem.
@@ -114,6 +117,9 @@ pub struct Loaded {
     pub inputs: Vec<PathBuf>,
     /// The blade file's format, when the blade came from a file.
     pub blade_format: Option<BladeFormat>,
+    /// The rotor the conditions declare, on [`Self::study`]'s blade (with
+    /// [`Problem::solves_rotor`]).
+    pub rotor: Option<crate::rotor::Rotor>,
 }
 
 /// A blade read from its source, with the reader's notices.
@@ -251,6 +257,16 @@ pub fn study_error(set: &ConstraintSet, error: StudyError) -> Error {
     Error::Study { name: set.name.clone(), text: set.source.to_string(), error: Box::new(error), dependent, at: None }
 }
 
+/// A [`crate::rotor::RotorError`] of the rotor `set` declares, located at
+/// its row.
+pub fn rotor_error(set: &ConstraintSet, error: crate::rotor::RotorError) -> Error {
+    if let crate::rotor::RotorError::Study(e) = error {
+        return study_error(set, e);
+    }
+    let origin = set.rotor.as_ref().and_then(|spec| error.origin(spec)).cloned();
+    Error::Rotor { name: set.name.clone(), text: set.source.to_string(), error: Box::new(error), origin }
+}
+
 /// SI parameter values by name, and the rotor speed (rpm) if given.
 pub type Resolved = (Vec<(String, f64)>, Option<f64>);
 
@@ -337,12 +353,41 @@ impl Problem {
             }
             blade = blade.with_coordinates(Coordinates { lag: k, flap: k, torsion: k, ..blade.coordinates });
         }
+        if let (Some(r), false) = (&set.rotor, self.solves_rotor) {
+            return Err(Error::RotorNotSolved { name: set.name.clone(), line: r.line });
+        }
         let options = Options { method: self.method, ..Options::default() };
         let study = Study::new(blade, set.clone(), &overrides, options).map_err(|e| study_error(&set, e))?;
         let reading = notices.clone();
         notices.extend(study_notices(&study));
-        Ok(Loaded { study, notices, reading, inputs, blade_format: lb.format })
+        let rotor = match &set.rotor {
+            Some(_) => Some(crate::rotor::Rotor::from_study(study.clone()).map_err(|e| rotor_error(&set, e))?),
+            None => None,
+        };
+        Ok(Loaded { study, notices, reading, inputs, blade_format: lb.format, rotor })
     }
+}
+
+/// The blade families that the rows of the rotor `set` declares name (a
+/// field of that family, or its moment).
+fn rotor_families(set: &ConstraintSet) -> Vec<crate::modal::Family> {
+    use crate::constraints::{Member, QuantityKind};
+    use crate::modal::Family;
+    let Some(r) = &set.rotor else { return Vec::new() };
+    let mut out = Vec::new();
+    for (m, q, _) in r.rows.iter().flat_map(|row| &row.terms) {
+        let f = match (m, q.kind) {
+            (Member::Blade(_), QuantityKind::Field(f)) => Family::of_field(f),
+            (Member::Blade(_), QuantityKind::MEta) => Family::Flap,
+            (Member::Blade(_), QuantityKind::MZeta) => Family::Lag,
+            (Member::Blade(_), QuantityKind::MX) => Family::Torsion,
+            _ => continue,
+        };
+        if !out.contains(&f) {
+            out.push(f);
+        }
+    }
+    out
 }
 
 /// The notices of an assembled study, in the order they are shown: the
@@ -354,8 +399,11 @@ pub fn study_notices(study: &Study) -> Vec<Notice> {
     let mut out = Vec::new();
     let mut free = None;
     for w in study.warnings() {
-        if matches!(w, StudyWarning::FreeRoot(_)) {
-            free = Some(w);
+        if let StudyWarning::FreeRoot(families) = &w {
+            // On a rotor, a family that a rotor row names is held there.
+            let held = rotor_families(set);
+            let left: Vec<_> = families.iter().copied().filter(|f| !held.contains(f)).collect();
+            free = (!left.is_empty()).then_some(StudyWarning::FreeRoot(left));
             continue;
         }
         out.push(Notice::Assembly { set: set.name.clone(), on_joint: w.on_joint(set), warning: w });

@@ -94,10 +94,16 @@ impl PerFamily {
         self.iter().filter(|(f, _)| f.component == c).map(|(_, v)| v).sum()
     }
 
-    /// Lag, flap and torsion of the first component (the blade of a
-    /// one-blade map), 0 for a family it does not have.
+    /// Lag, flap and torsion, each summed over the components that have
+    /// it (the blade of a one-blade map; every blade of a rotor), 0 for a
+    /// family none has.
     pub fn blade(&self) -> [f64; 3] {
-        Family::BLADE.map(|f| self.get(FamilyRef::first(f)).unwrap_or(0.0))
+        Family::BLADE.map(|fam| self.iter().filter(|(f, _)| f.family == fam).fold(0.0, |a, (_, v)| a + v))
+    }
+
+    /// The hub coordinates' share (the [`Family::Hub`] components').
+    pub fn hub(&self) -> f64 {
+        self.iter().filter(|(f, _)| f.family == Family::Hub).fold(0.0, |a, (_, v)| a + v)
     }
 }
 
@@ -408,7 +414,9 @@ mod tests {
         assert_eq!(f.dominant(), FamilyRef { component: 1, family: Family::Flap, kind: ComponentKind::Blade });
         assert_eq!(f.get(FamilyRef { component: 1, family: Family::Torsion, kind: ComponentKind::Blade }), Some(8.0 / 36.0));
         assert!((f.component(0) - 4.0 / 36.0).abs() < 1e-15 && (f.component(1) - 32.0 / 36.0).abs() < 1e-15);
-        assert_eq!(f.blade(), [1.0 / 36.0, 3.0 / 36.0, 0.0]);
+        // Each family summed over the blades (a rotor's lag, flap, torsion).
+        assert_eq!(f.blade(), [1.0 / 36.0, 27.0 / 36.0, 8.0 / 36.0]);
+        assert_eq!(f.hub(), 0.0);
         // Equal values: the last of them, as `Iterator::max_by` picks.
         let tie = block_energies(&dofs, &[1.0, 0.0, 0.0, 0.5, 0.0, 0.0, 0.0, 0.0], row);
         assert_eq!(tie.dominant(), FamilyRef::first(Family::Torsion));

@@ -157,7 +157,7 @@ pub struct Mode {
 
 impl Mode {
     /// Lag, flap and torsion fractions of the blade of a one-blade map (of
-    /// the first component in general).
+    /// every blade of a rotor together).
     pub fn blade_fractions(&self) -> [f64; 3] {
         self.fractions.blade()
     }

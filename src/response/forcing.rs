@@ -88,6 +88,8 @@ impl Forcing {
                         rows.push(TimeRow { rest: c.rest.clone(), symbols, row, divisor });
                     }
                 }
+                // A rotor's row never reaches a blade's system.
+                ConditionKind::Combination { .. } => {}
             }
         }
         let mut distributed = Vec::new();

@@ -109,6 +109,7 @@ pub(crate) fn terms(study: &Study) -> Result<Vec<NlTerm>, String> {
                 // cannot be imposed by its multiplier at rest.
                 None => return Err(format!("{}:{}: `{}`: its linearization at rest is zero, so its multiplier is undetermined at rest; add a linear part or write it as a load", c.origin.line, c.origin.col, c.origin.text.trim())),
             },
+            ConditionKind::Combination { .. } => return Err(format!("{}:{}: `{}` is a rotor's row, not a blade's", c.origin.line, c.origin.col, c.origin.text.trim())),
         };
         out.push(NlTerm { nl: nl.clone(), symbols, rows, jac0, acts });
     }

@@ -33,7 +33,13 @@
 //! tilts that carry the blades' frame need the root-motion coupling of
 //! Eqs. (16)–(17), which this stage does not hold.
 
+mod pattern;
+mod spec;
+
+pub use pattern::{Pattern, PatternShare, PATTERN_NAMED};
+
 use crate::constraints::assemble::{quantity_row, row_is_negligible};
+use crate::constraints::Origin;
 use crate::constraints::{Quantity, System};
 use crate::modal::{self, EigenError, Solution};
 use crate::model::blade::Coordinates;
@@ -121,6 +127,14 @@ pub struct Rotor {
 pub enum RotorError {
     #[error("a rotor needs at least one blade")]
     NoBlades,
+    #[error("the conditions declare no rotor (`rotor: N blades`)")]
+    NoRotor,
+    /// Located at `origin` (the `hub translation` line).
+    #[error("the hub's translations are not solved yet: their root-motion coupling (Eqs. 16–17) is not built")]
+    Translation { origin: Origin },
+    /// Rotor row `origin` of a text cannot be built.
+    #[error("`{text}`: {why}", text = .origin.text)]
+    Row { origin: Origin, why: String },
     #[error("the rotor has {families} families of coordinates (blades × families, plus hub coordinates), more than {MAX_FAMILIES}")]
     TooManyFamilies { families: usize },
     #[error("hub coordinate `{name}`: its inertia, damper and spring must be finite and ≥ 0")]
@@ -145,6 +159,25 @@ pub enum RotorError {
     Eigen(#[from] EigenError),
     #[error(transparent)]
     Study(#[from] StudyError),
+}
+
+impl RotorError {
+    /// The origin in the text of the rotor row or declaration the error is
+    /// about, when the rotor came from `spec`.
+    pub fn origin<'a>(&'a self, spec: &'a crate::constraints::RotorSpec) -> Option<&'a Origin> {
+        match self {
+            RotorError::Translation { origin } | RotorError::Row { origin, .. } => Some(origin),
+            RotorError::NoSuchBlade { condition, .. }
+            | RotorError::NoSuchHubCoordinate { condition, .. }
+            | RotorError::TimeOrder { condition, .. }
+            | RotorError::Quantity { condition, .. }
+            | RotorError::Coefficient { condition, .. }
+            | RotorError::EmptyRow { condition } => spec.condition_origin(*condition),
+            RotorError::LoadRate { load, .. } | RotorError::LoadTerm { load, .. } => spec.load_origin(*load),
+            RotorError::HubProperty { name } => spec.hub.iter().find(|h| &h.name == name).map(|h| &h.origin),
+            _ => None,
+        }
+    }
 }
 
 impl Rotor {
@@ -324,12 +357,23 @@ impl Rotor {
     /// kept, its rows refilled and its model moved there
     /// ([`Study::rebind`]); a fan plot is this over a grid of speeds.
     pub fn at_rpm(&self, rpm: f64) -> Result<Rotor, RotorError> {
-        Ok(Rotor { blade: self.blade.rebind(&self.blade.overrides(), Some(rpm))?, ..self.clone() })
+        self.on(self.blade.rebind(&self.blade.overrides(), Some(rpm))?)
     }
 
     /// The same rotor on blades with `c` coordinates per series.
     pub fn with_coordinates(&self, c: Coordinates) -> Result<Rotor, RotorError> {
-        Ok(Rotor { blade: self.blade.with_coordinates(c)?, ..self.clone() })
+        self.on(self.blade.with_coordinates(c)?)
+    }
+
+    /// The same rotor on the blade `study`: a rotor its text declares is
+    /// evaluated again there ([`Rotor::from_study`]), so that coefficients
+    /// in Ω follow the speed; one built in code keeps its rows.
+    fn on(&self, study: Study) -> Result<Rotor, RotorError> {
+        if study.set.rotor.is_some() {
+            Rotor::from_study(study)
+        } else {
+            Ok(Rotor { blade: study, ..self.clone() })
+        }
     }
 
     /// Each mode's error estimate against a solve on blades with the

@@ -204,3 +204,143 @@ fn the_rigid_teeter_follows_the_rotor_speed() {
         assert!(nearest < 1e-9, "{rpm} rpm: nearest root to Ω is {nearest:e} off");
     }
 }
+
+/// The rotor of a conditions text (`rotor: 2 blades`, issue #32's exact
+/// syntax), built by `Rotor::from_study`.
+fn text_rotor(rpm: f64, aux: &str) -> Result<Rotor, RotorError> {
+    Rotor::from_study(study(rpm, aux))
+}
+
+const TEETER: &str = "rotor: 2 blades
+hub coordinate teeter                 # rad; a rigid rotation of the hub about the teeter axis
+at x = 0:
+  v' = 0
+  phi = 0
+  w'[1] - teeter = 0                  # Q[k] is quantity Q of blade k; Q alone means every blade
+  w'[2] + teeter = 0
+  M_eta[1] - M_eta[2] = 0             # the free teeter's natural condition
+";
+
+/// The issue's teetering text has the union of the clamped and the
+/// zero-offset hinged blade (both as blade texts, solved without the rotor
+/// code) at 0 and 286 rpm, to 1e-9.
+#[test]
+fn the_teetering_text_is_the_clamped_and_the_hinged_blade() {
+    for rpm in [0.0, 286.0] {
+        let rotor = text_rotor(rpm, TEETER).unwrap();
+        assert_eq!((rotor.blades, rotor.hub.len(), rotor.conditions.len()), (2, 1, 3));
+        let sol = rotor.solve().unwrap();
+        let clamped = study(rpm, "at x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\n").solve().unwrap();
+        let hinged = study(rpm, "at x = 0:\n  v' = 0\n  phi = 0\n  M_eta = 0\n").solve().unwrap();
+        assert_union(&format!("text, {rpm} rpm"), &sol, &clamped, &hinged, 1e-9);
+        // The same text at another speed, moved there.
+        let moved = text_rotor(0.0, TEETER).unwrap().at_rpm(rpm).unwrap().solve().unwrap();
+        assert_eq!(frequencies(&moved), frequencies(&sol));
+    }
+}
+
+/// A hub coordinate's own spring, with parameters (`hub coordinate teeter:
+/// spring k_t`), and a per-blade expansion (`w' - s*teeter = 0` is each
+/// blade's, s = ±1 written through blade-indexed rows): the sprung teeter
+/// is the clamped blade and the blade with a root flap spring k/2.
+#[test]
+fn a_sprung_teeter_text_is_half_its_spring_on_each_blade() {
+    let k = 2.0e4;
+    let text = "param k_t = 2e4
+rotor: 2 blades
+hub coordinate teeter: spring k_t
+at x = 0:
+  v' = 0; phi = 0
+  w'[1] - teeter = 0
+  w'[2] + teeter = 0
+  M_eta[1] - M_eta[2] + k_t*teeter = 0
+";
+    let rotor = text_rotor(286.0, text).unwrap();
+    assert_eq!(rotor.hub[0].spring, k);
+    let sol = rotor.solve().unwrap();
+    let clamped = study(286.0, "at x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\n").solve().unwrap();
+    let sprung =
+        study(286.0, &format!("at x = 0:\n  v' = 0\n  phi = 0\n  spring {h} on w'\n  M_eta + {h}*w' = 0\n", h = k / 2.0)).solve().unwrap();
+    assert_union("sprung text", &sol, &clamped, &sprung, 1e-9);
+}
+
+/// The interblade damper as text: `damper c on v'[1] - v'[2]` with root
+/// lag hinges written per blade: the free hinged blade and the blade with
+/// a root lag damper 2c.
+#[test]
+fn an_interblade_damper_text_is_twice_its_rate_on_each_blade() {
+    let c = 300.0;
+    let text = format!(
+        "rotor: 2 blades
+at x = 0:
+  w' = 0
+  phi = 0
+  damper {c} on v'[1] - v'[2]
+  M_zeta[1] - {c}*(dot(v'[1]) - dot(v'[2])) = 0
+  M_zeta[2] + {c}*(dot(v'[1]) - dot(v'[2])) = 0
+"
+    );
+    let rotor = text_rotor(286.0, &text).unwrap();
+    assert_eq!((rotor.conditions.len(), rotor.loads.len()), (2, 1));
+    let sol = rotor.solve().unwrap();
+    let free = study(286.0, "at x = 0:\n  w' = 0\n  phi = 0\n  M_zeta = 0\n").solve().unwrap();
+    let damped = study(286.0, &format!("at x = 0:\n  w' = 0\n  phi = 0\n  damper {d} on v'\n  M_zeta - {d}*dot(v') = 0\n", d = 2.0 * c))
+        .solve()
+        .unwrap();
+    let f = |s: &Solution| frequencies(s);
+    let mut want = [f(&free), f(&damped)].concat();
+    want.sort_by(f64::total_cmp);
+    let got = f(&sol);
+    assert_eq!(got.len(), want.len());
+    let worst = got.iter().zip(&want).map(|(g, w)| (g - w).abs() / w).fold(0.0, f64::max);
+    assert!(worst <= 1e-9, "worst {worst:e}");
+}
+
+/// A root `lag hinge, damper C` (the issue's second example's root) is
+/// the blade's root lag damper in both places (Eq. 29b), on every blade.
+#[test]
+fn a_root_lag_hinge_with_a_damper_is_the_root_damper_in_both_places() {
+    let hinge = study(286.0, "at x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n").solve().unwrap();
+    let written = study(286.0, "at x = 0:\n  damper 4067.5 on v'\n  M_zeta - 4067.5*dot(v') = 0\n  w' = 0\n  phi = 0\n").solve().unwrap();
+    let roots = |s: &Solution| s.modes.iter().map(|m| m.eigenvalue).collect::<Vec<_>>();
+    assert_eq!(roots(&hinge), roots(&written));
+}
+
+/// What the language refuses, located at its line.
+#[test]
+fn rotor_texts_that_cannot_be_are_located_errors() {
+    let err = |text: &str| match ConstraintSet::from_text("r.aux", text) {
+        Ok(_) => panic!("accepted: {text}"),
+        Err(d) => d.0.iter().map(|d| format!("{}..{} {}", d.span.start, d.span.end, d.message)).collect::<Vec<_>>().join("; "),
+    };
+    let e = err("at x = 0:\n  w'[1] = 0\n");
+    assert!(e.contains("declares no rotor"), "{e}");
+    let e = err("rotor: 2 blades\nat x = 0:\n  w'[3] = 0\n");
+    assert!(e.contains("blades are 1 to 2") && e.starts_with("30..33"), "{e}");
+    let e = err("rotor: 2 blades\nhub coordinate teeter\nat x = 0:\n  w'[1] - w' = 0\n");
+    assert!(e.contains("with and without an index"), "{e}");
+    let e = err("rotor: 0 blades\n");
+    assert!(e.contains("1 to 64 blades"), "{e}");
+    let e = err("hub coordinate teeter\n");
+    assert!(e.contains("needs a rotor"), "{e}");
+    let e = err("rotor: 2 blades\nhub coordinate phi\n");
+    assert!(e.contains("reserved"), "{e}");
+    let e = err("rotor: 2 blades\nhub coordinate t1: inertia -1\n");
+    assert!(e.contains("negative"), "{e}");
+    let e = err("at x = 0:\n  damper 3 on v' - w'\n");
+    assert!(e.contains("needs a rotor"), "{e}");
+    let e = err("rotor: 2 blades\nhub coordinate teeter\nat x = 0:\n  w'[1] - teeter' = 0\n");
+    assert!(e.contains("x-derivatives"), "{e}");
+    let e = err("rotor: 2 blades\nat x = 0:\n  load on w[1] = 3\n");
+    assert!(e.contains("one blade"), "{e}");
+    let e = err("rotor: 2 blades\nat x = 0:\n  w'[1]*w'[2] = 0\n");
+    assert!(e.contains("not linear"), "{e}");
+    // A right-hand side, and translations, are refused when the rotor is built.
+    let r = text_rotor(0.0, "rotor: 2 blades\nat x = 0:\n  v' = 0; phi = 0\n  w'[1] - w'[2] = 0.1\n").unwrap_err();
+    assert!(
+        matches!(&r, RotorError::Row { origin, .. } if origin.line == 4 && origin.col == 3) && r.to_string().contains("homogeneous"),
+        "{r}"
+    );
+    let r = text_rotor(0.0, "rotor: 4 blades\nhub translation x_h, y_h: mass 8026.6, 3283.6; spring 1.2405e6, 1.2405e6; damper 51078.7, 25539.3\nat x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n").unwrap_err();
+    assert!(matches!(&r, RotorError::Translation { origin } if origin.line == 2) && r.to_string().contains("Eqs. 16–17"), "{r}");
+}

@@ -20,8 +20,13 @@ pub fn run(
     if let Some(CoordinatesArg::PerSeries(k)) = coordinates {
         problem.coordinates = Some(k);
     }
+    problem.solves_rotor = true;
     let loaded = crate::load::load_problem(&problem)?;
-    let report = request.run(loaded.study).map_err(render)?;
+    let report = match loaded.rotor {
+        Some(rotor) => request.run_rotor(rotor),
+        None => request.run(loaded.study),
+    }
+    .map_err(render)?;
     crate::load::print_notices(&report.notices);
     let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
     let view = crate::formats::ModesView {
@@ -32,6 +37,8 @@ pub fn run(
         estimates: &report.estimates,
         refined: report.refined,
         estimate_failed: report.estimate_failed.as_deref(),
+        rotor: report.rotor.as_ref(),
+        patterns: &report.patterns,
     };
     crate::formats::modes(&report.study, &view, format)
 }

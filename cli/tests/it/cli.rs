@@ -75,12 +75,13 @@ fn a_side_missing_at_a_joint_is_a_located_error() {
     let (code, _, err) = run(&["check", other_field.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("no joint releases v' there (the flap hinge of line 2 releases w')"), "{err}");
-    // A joint at the root.
+    // A joint at the root is a root hinge: its natural condition (Eq. 29c)
+    // and its spring as a root load, no joint coordinate.
     let root = dir.join("root.aux");
-    std::fs::write(&root, "at x = 0: flap hinge\n").unwrap();
-    let (code, _, err) = run(&["check", root.to_str().unwrap()]);
-    assert_eq!(code, 1);
-    assert!(err.contains("aux::joint") && err.contains("root condition"), "{err}");
+    std::fs::write(&root, "at x = 0: flap hinge, spring 3e4; v' = 0; phi = 0\n").unwrap();
+    let (code, out, err) = run(&["check", root.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!out.contains("joint at x") && out.contains("M_eta + (30000)*w' = 0") && out.contains("load on w'"), "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -8,6 +8,7 @@ mod paper;
 mod paper_cases;
 mod plots;
 mod robustness_cli;
+mod rotor_cli;
 
 /// The workspace root: the binary runs there, so that the example paths it
 /// prints are the ones users type (`examples/constraints/...`).

@@ -10,7 +10,24 @@ use std::path::PathBuf;
 const CASES: &[(&str, &str)] = &[
     // Joints.
     ("joint_side", "at x = 0: v' = 0; w' = 0; phi = 0\nat x = 0.3*L: flap hinge\n  w' = 0\n  load on phi = -3*phi\n"),
-    ("joint_at_root", "at x = 0: pitch joint, spring 5\n"),
+    (
+        "rotor",
+        "\
+hub coordinate early
+rotor: 2 blades
+rotor: 3 blades
+hub coordinate teeter: inertia -1, spring 2, spring 3
+hub coordinate teeter
+at x = 0:
+  w'[3] - teeter = 0
+  w'[1] - w' = 0
+  M_eta[1]*M_eta[2] = 0
+  jump(teeter) = 0
+  load on v[1] = 2
+  spring 4 on v'[1] - 1
+hub coordinate late
+",
+    ),
     ("joint_option_twice", "at x = 0.5*L: lag hinge, spring 1, damper 2, spring 3\n"),
     ("joint_release_bad", "at x = 0.5*L: release w''\n"),
     ("joint_release_moment", "at x = 0.5*L: release M_eta\n"),

@@ -132,14 +132,14 @@ at x = 0:
     };
     match stmt(3).kind {
         StatementKind::Constraint { lhs, rhs } => {
-            assert!(matches!(&lhs.kind, ExprKind::Name { ident, primes: 1 } if ident.name == "w"));
+            assert!(matches!(&lhs.kind, ExprKind::Name { ident, primes: 1, .. } if ident.name == "w"));
             assert!(matches!(rhs.kind, ExprKind::Number { value, .. } if value == 0.0));
         }
         k => panic!("{k:?}"),
     }
     match stmt(4).kind {
         StatementKind::Spring { rate, target } => {
-            assert!(matches!(&rate.kind, ExprKind::Name { ident, primes: 0 } if ident.name == "k"));
+            assert!(matches!(&rate.kind, ExprKind::Name { ident, primes: 0, .. } if ident.name == "k"));
             assert_eq!((target.name.name.as_str(), target.primes), ("w", 1));
         }
         k => panic!("{k:?}"),

@@ -1,0 +1,113 @@
+//! A rotor through the `auxblade` binary: `modes` on the teetering pair of
+//! `examples/rotor/teetering.aux` against the union of two blade runs of
+//! the same binary (the clamped blade and the zero-offset flap-hinged
+//! blade, no rotor code on their path), each mode's multiblade pattern,
+//! the JSON's rotor block, `check`, and the requests that refuse a rotor.
+
+use std::process::Command;
+
+fn run(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_auxblade")).current_dir(crate::root()).args(args).output().expect("run auxblade");
+    let s = |b: &[u8]| String::from_utf8_lossy(b).into_owned();
+    (out.status.code().unwrap_or(-1), s(&out.stdout), s(&out.stderr))
+}
+
+/// (frequency, pattern) per row of a `modes --format csv`.
+fn csv_modes(out: &str) -> Vec<(f64, String)> {
+    let mut lines = out.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |n: &str| head.iter().position(|h| *h == n);
+    let (f, p) = (col("frequency_rad_s").unwrap(), col("pattern"));
+    lines
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[f].parse().unwrap(), p.map_or(String::new(), |p| c[p].to_string()))
+        })
+        .collect()
+}
+
+fn blade(aux: &str) -> Vec<f64> {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-rotor-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join(format!("b{}.aux", aux.len()));
+    std::fs::write(&path, aux).unwrap();
+    let (code, out, err) = run(&["modes", "--aux", path.to_str().unwrap(), "--set", "rotor_speed_rpm=286", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    csv_modes(&out).into_iter().map(|(f, _)| f).collect()
+}
+
+#[test]
+fn the_teetering_example_is_the_clamped_and_the_hinged_blade_by_pattern() {
+    let (code, out, err) = run(&["modes", "--aux", "examples/rotor/teetering.aux", "--set", "rotor_speed_rpm=286", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(!err.contains("free"), "no free-root warning: the rotor's rows hold w': {err}");
+    let rotor = csv_modes(&out);
+    let clamped = blade("at x = 0:\n  v' = 0\n  w' = 0\n  phi = 0\n");
+    let hinged = blade("at x = 0:\n  v' = 0\n  phi = 0\n  M_eta = 0\n");
+    assert_eq!(rotor.len(), clamped.len() + hinged.len());
+    // Each flap mode of the clamped blade is a collective mode of the
+    // rotor, each of the hinged blade a differential one (the lag and
+    // torsion modes, equal in both, come in equal pairs).
+    let near = |f: f64, set: &[f64]| set.iter().any(|g| (f - g).abs() <= 1e-9 * g.max(1.0));
+    for (f, p) in &rotor {
+        assert!(near(*f, &clamped) || near(*f, &hinged), "{f} is in neither blade");
+        match (near(*f, &clamped), near(*f, &hinged)) {
+            (true, false) => assert_eq!(p, "collective", "{f}"),
+            (false, true) => assert_eq!(p, "differential", "{f}"),
+            _ => {}
+        }
+    }
+    // The rigid teeter at Ω = 286 rpm, differential.
+    let omega = 286.0 * std::f64::consts::PI / 30.0;
+    assert!(rotor.iter().any(|(f, p)| (f / omega - 1.0).abs() < 1e-9 && p == "differential"), "{rotor:?}");
+}
+
+#[test]
+fn the_rotor_json_and_check_say_what_the_rotor_is() {
+    let (code, out, err) = run(&[
+        "modes",
+        "--aux",
+        "examples/rotor/interblade_damper.aux",
+        "--set",
+        "rotor_speed_rpm=286",
+        "--format",
+        "json",
+        "--count",
+        "4",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["rotor"]["blades"], 2);
+    assert_eq!(v["rotor"]["loads"], 1);
+    let m = &v["modes"][0];
+    assert!(m["rotor"]["harmonics"].as_array().is_some_and(|h| h.len() == 2), "{m}");
+    // Reactions name the blade of each blade row and the rotor rows' lines.
+    let reactions: Vec<String> = m["reactions"].as_array().unwrap().iter().map(|r| r["condition"].as_str().unwrap().to_string()).collect();
+    assert!(
+        reactions.iter().any(|r| r.starts_with("blade 2: ")) && reactions.iter().any(|r| r.starts_with("13:3: M_zeta[1]")),
+        "{reactions:?}"
+    );
+    let (code, out, err) = run(&["check", "examples/rotor/teetering.aux"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("rotor: 2 blades") && out.contains("w'[2]") && out.contains("teeter       × 1"), "{out}");
+}
+
+#[test]
+fn a_rotor_is_refused_where_it_is_not_solved_and_located_where_it_cannot_be() {
+    for args in [
+        &["sweep", "--aux", "examples/rotor/teetering.aux", "--vary", "rotor_speed_rpm=lin:0:300:3"][..],
+        &["shapes", "--aux", "examples/rotor/teetering.aux", "--mode", "1"][..],
+        &["codegen", "examples/rotor/teetering.aux"][..],
+    ] {
+        let (code, _, err) = run(args);
+        assert_eq!(code, 1, "{args:?}: {err}");
+        assert!(err.contains("examples/rotor/teetering.aux:8"), "{args:?}: {err}");
+    }
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-rotor-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("rhs.aux");
+    std::fs::write(&bad, "rotor: 2 blades\nat x = 0:\n  v' = 0; phi = 0\n  w'[1] + w'[2] = 0.1\n").unwrap();
+    let (code, _, err) = run(&["modes", "--aux", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("aux::rotor") && err.contains("rhs.aux:4:3") && err.contains("homogeneous"), "{err}");
+}

@@ -1,0 +1,403 @@
+//! The rotor statements of the language (docs/rotor.md, "The language"):
+//! `rotor: N blades`, `hub coordinate`, `hub translation`, blade indices
+//! `Q[k]`, and the rows they give.
+//!
+//! A condition whose terms are all the blade's own ([`Member::Every`]) is
+//! the blade's and holds on every blade. A condition that names a blade
+//! (`w'[1]`) or a hub coordinate is a row of the rotor; where it names a
+//! hub coordinate and quantities without an index (`w' - teeter = 0`), it
+//! is expanded into one row per blade, blade k's quantities in place of the
+//! plain ones ([`Cx::expand_per_blade`]). Indexed and plain quantities are
+//! not mixed in one condition.
+
+use super::{Ctx, Cx, Lin, Resolved};
+use crate::ast::{self, Expr, HubOption, PairOption};
+use crate::diag::{Code, Diagnostic};
+use crate::ir::*;
+use crate::span::Span;
+
+/// Most blades a rotor may have.
+pub const MAX_BLADES: u32 = 64;
+
+impl Cx<'_> {
+    pub(super) fn rotor_error(&mut self, span: Span, message: impl Into<String>, label: &str, help: impl Into<String>) {
+        self.errors.push(Diagnostic::error(Code::Rotor, span, message).with_label(label).with_help(help));
+    }
+
+    /// `rotor: N blades`: once, before every block and hub declaration.
+    pub(super) fn rotor_decl(&mut self, r: &ast::RotorDecl, seen_at: bool) {
+        if let Some(prev) = &self.rotor {
+            let line = prev.line;
+            return self.rotor_error(
+                r.span,
+                "the rotor is declared twice",
+                "second declaration",
+                format!("the first is on line {line}; remove one"),
+            );
+        }
+        if seen_at {
+            return self.rotor_error(
+                r.span,
+                "`rotor:` comes after a block",
+                "too late",
+                "declare the rotor before the first `at x = ...:` block (with the parameters and hub coordinates)",
+            );
+        }
+        let blades = match r.blades {
+            Some(n) if (1..=MAX_BLADES).contains(&n) => n,
+            _ => {
+                return self.rotor_error(
+                    r.count,
+                    format!("a rotor has 1 to {MAX_BLADES} blades"),
+                    "not a blade count",
+                    "write `rotor: 2 blades`, `rotor: 4 blades`, …",
+                )
+            }
+        };
+        let (line, _) = self.line_col(r.span.start);
+        self.rotor = Some(Rotor { blades, hub: Vec::new(), translation: None, span: r.span, line });
+    }
+
+    /// The index of hub coordinate `name`, if declared.
+    pub(super) fn hub_index(&self, name: &str) -> Option<u32> {
+        let r = self.rotor.as_ref()?;
+        r.hub
+            .iter()
+            .position(|h| h.name == name)
+            .map(|k| k as u32)
+            .or_else(|| r.translation.as_ref().and_then(|t| t.names.iter().position(|n| n == name)).map(|k| (r.hub.len() + k) as u32))
+    }
+
+    /// A name a hub coordinate may take: not reserved, no parameter, no
+    /// other hub coordinate.
+    fn hub_name_free(&mut self, id: &ast::Ident) -> bool {
+        let name = id.name.as_str();
+        if Self::reserved(name) {
+            self.rotor_error(id.span, format!("`{name}` is a reserved name"), "cannot be a hub coordinate", "choose another name");
+            return false;
+        }
+        if self.by_name.contains_key(name) || self.hub_index(name).is_some() {
+            self.rotor_error(
+                id.span,
+                format!("`{name}` is declared twice"),
+                "second declaration",
+                "a hub coordinate needs a name of its own",
+            );
+            return false;
+        }
+        true
+    }
+
+    /// The rotor a hub statement needs, or an error at `span`.
+    fn need_rotor(&mut self, span: Span, what: &str) -> bool {
+        if self.rotor.is_none() {
+            self.rotor_error(span, format!("{what} needs a rotor"), "no `rotor:` declared", "declare it first: `rotor: 2 blades`");
+            return false;
+        }
+        true
+    }
+
+    /// A constant of a hub declaration (≥ 0).
+    fn hub_constant(&mut self, e: &Expr) -> Option<Scalar> {
+        let v = self.lin(e, Ctx::Coefficient)?;
+        if let Scalar::Num(x) = v.rest {
+            if x < 0.0 {
+                self.rotor_error(
+                    e.span,
+                    format!("{} is negative", fmt_num(x)),
+                    "negative",
+                    "a hub's inertia, mass, spring and damper are ≥ 0",
+                );
+                return None;
+            }
+        }
+        Some(v.rest)
+    }
+
+    /// `hub coordinate NAME[: inertia I, spring K, damper C]`.
+    pub(super) fn hub_decl(&mut self, h: &ast::HubDecl, seen_at: bool) {
+        if !self.need_rotor(h.span, "a hub coordinate") || !self.before_blocks(h.span, seen_at) || !self.hub_name_free(&h.name) {
+            return;
+        }
+        let mut values = [None, None, None];
+        for (opt, e, span) in &h.options {
+            let slot = match opt {
+                HubOption::Inertia => 0,
+                HubOption::Spring => 1,
+                HubOption::Damper => 2,
+            };
+            if values[slot].is_some() {
+                self.rotor_error(
+                    *span,
+                    format!("`{}` is given twice", opt.name()),
+                    "second time",
+                    "give each of inertia, spring and damper once",
+                );
+                continue;
+            }
+            values[slot] = Some(self.hub_constant(e).unwrap_or(Scalar::zero()));
+        }
+        let [inertia, spring, damper] = values.map(|v| v.unwrap_or(Scalar::zero()));
+        let (line, col) = self.line_col(h.span.start);
+        let text = self.src[h.span.range()].to_string();
+        let r = self.rotor.as_mut().expect("checked above");
+        r.hub.push(HubCoordinate { name: h.name.name.clone(), inertia, spring, damper, span: h.span, line, col, text });
+    }
+
+    /// Hub declarations come before the first block.
+    fn before_blocks(&mut self, span: Span, seen_at: bool) -> bool {
+        if seen_at {
+            self.rotor_error(
+                span,
+                "a hub declaration after a block",
+                "too late",
+                "declare the hub's coordinates before the first `at x = ...:` block",
+            );
+            return false;
+        }
+        true
+    }
+
+    /// `hub translation X, Y[: mass MX, MY; spring KX, KY; damper CX, CY]`.
+    pub(super) fn translation_decl(&mut self, t: &ast::TranslationDecl, seen_at: bool) {
+        if !self.need_rotor(t.span, "a hub translation") || !self.before_blocks(t.span, seen_at) {
+            return;
+        }
+        if self.rotor.as_ref().is_some_and(|r| r.translation.is_some()) {
+            return self.rotor_error(
+                t.span,
+                "the hub translation is declared twice",
+                "second declaration",
+                "declare both directions in one statement",
+            );
+        }
+        if !self.hub_name_free(&t.names[0]) || !self.hub_name_free(&t.names[1]) {
+            return;
+        }
+        if t.names[0].name == t.names[1].name {
+            return self.rotor_error(
+                t.names[1].span,
+                "the two directions have one name",
+                "same name",
+                "name them apart: `hub translation x_h, y_h`",
+            );
+        }
+        let mut values: [Option<[Scalar; 2]>; 3] = [None, None, None];
+        for (opt, a, b, span) in &t.options {
+            let slot = match opt {
+                PairOption::Mass => 0,
+                PairOption::Spring => 1,
+                PairOption::Damper => 2,
+            };
+            if values[slot].is_some() {
+                self.rotor_error(
+                    *span,
+                    format!("`{}` is given twice", opt.name()),
+                    "second time",
+                    "give each of mass, spring and damper once, as `mass MX, MY`",
+                );
+                continue;
+            }
+            let (x, y) = (self.hub_constant(a), self.hub_constant(b));
+            values[slot] = Some([x.unwrap_or(Scalar::zero()), y.unwrap_or(Scalar::zero())]);
+        }
+        let [mass, spring, damper] = values.map(|v| v.unwrap_or([Scalar::zero(), Scalar::zero()]));
+        let (line, col) = self.line_col(t.span.start);
+        let text = self.src[t.span.range()].to_string();
+        let names = [t.names[0].name.clone(), t.names[1].name.clone()];
+        let r = self.rotor.as_mut().expect("checked above");
+        r.translation = Some(HubTranslation { names, mass, spring, damper, span: t.span, line, col, text });
+    }
+
+    /// Whose quantity a name is: a hub coordinate's, blade k's (`Q[k]`),
+    /// or the blade's own. None (with an error) for a misplaced index.
+    pub(super) fn member(&mut self, id: &ast::Ident, r: &Resolved, index: Option<ast::BladeIndex>) -> Option<Member> {
+        if let Resolved::Hub(k) = r {
+            if let Some(ix) = index {
+                self.rotor_error(
+                    ix.span,
+                    format!("hub coordinate `{}` takes no blade index", id.name),
+                    "not a blade's",
+                    "a hub coordinate is the hub's: write it without `[k]`",
+                );
+                return None;
+            }
+            return Some(Member::Hub(*k));
+        }
+        let Some(ix) = index else { return Some(Member::Every) };
+        if !matches!(r, Resolved::Field(_) | Resolved::Resultant(_)) {
+            self.rotor_error(
+                ix.span,
+                format!("`{}` takes no blade index", id.name),
+                "not a quantity of a blade",
+                "`[k]` picks blade k's v, w, phi, u or moment; parameters and blade symbols are every blade's",
+            );
+            return None;
+        }
+        let Some(blades) = self.rotor.as_ref().map(|r| r.blades) else {
+            self.rotor_error(
+                ix.span,
+                format!("`{}[…]` names a blade, but the file declares no rotor", id.name),
+                "no rotor",
+                "declare one before the first block: `rotor: 2 blades`",
+            );
+            return None;
+        };
+        match ix.k {
+            Some(k) if (1..=blades).contains(&k) => Some(Member::Blade(k - 1)),
+            _ => {
+                self.rotor_error(
+                    ix.span,
+                    format!("the rotor's blades are 1 to {blades}"),
+                    "no such blade",
+                    format!("index a blade from 1 to {blades}: `{}[1]`", id.name),
+                );
+                None
+            }
+        }
+    }
+
+    /// Whether the linear form holds a rotor's term (a blade index or a
+    /// hub coordinate); an error where its plain and indexed blade
+    /// quantities mix, or a hub coordinate has a side.
+    pub(super) fn rotor_terms(&mut self, lin: &Lin, span: Span) -> Option<bool> {
+        let indexed = lin.terms.iter().any(|t| matches!(t.member, Member::Blade(_)));
+        let plain = lin.terms.iter().any(|t| t.member == Member::Every);
+        let hub = lin.terms.iter().any(|t| matches!(t.member, Member::Hub(_)));
+        if let Some(t) = lin.terms.iter().find(|t| matches!(t.member, Member::Hub(_)) && t.quantity.side != Side::Plain) {
+            self.rotor_error(
+                t.span,
+                "a hub coordinate has no sides",
+                "not a joint's",
+                "write the hub coordinate itself; sides belong to a blade quantity at a joint",
+            );
+            return None;
+        }
+        if indexed && plain {
+            self.rotor_error(
+                span,
+                "blade quantities with and without an index in one condition",
+                "mixed",
+                "give every blade quantity its blade (`w'[1]`), or none: a condition without indices holds on every blade",
+            );
+            return None;
+        }
+        Some(indexed || hub)
+    }
+
+    /// A rotor's `spring`, `damper` or `mass` on a combination (or on one
+    /// blade's quantity, or a hub coordinate): S = Σ terms, time order 0,
+    /// no constant part; K a constant.
+    pub(super) fn combination(&mut self, s: &ast::Statement, rate: Rate, k: &Expr, on: &Expr) -> Option<(ConditionKind, Lin)> {
+        if self.rotor.is_none() {
+            self.rotor_error(
+                on.span,
+                format!("a {} on a combination of quantities needs a rotor", rate.name()),
+                "a combination",
+                format!(
+                    "on one blade, write it on one quantity (`{} K on w'`); a rotor's joins blades: declare `rotor: 2 blades`",
+                    rate.name()
+                ),
+            );
+            return None;
+        }
+        let (lin, value) = (self.lin(on, Ctx::Condition), self.lin(k, Ctx::Coefficient));
+        let (lin, value) = (lin?, value?);
+        if lin.is_constant() {
+            self.rotor_error(
+                on.span,
+                format!("a {} acts on quantities", rate.name()),
+                "no quantity",
+                "write the combination it acts on: `v'[1] - v'[2]`",
+            );
+            return None;
+        }
+        if !matches!(lin.rest, Scalar::Num(v) if v == 0.0) {
+            self.rotor_error(
+                on.span,
+                "a combination with a constant part",
+                "a constant here",
+                "a spring, damper or mass acts on a sum of quantities: drop the constant",
+            );
+            return None;
+        }
+        if let Some(t) = lin.terms.iter().find(|t| t.quantity.t_order > 0) {
+            self.rotor_error(
+                t.span,
+                format!("`{}` in a combination", t.quantity),
+                "a rate",
+                "write the displacements: a damper acts on their rate, a mass on their acceleration",
+            );
+            return None;
+        }
+        if let Some(t) = lin.terms.iter().find(|t| t.quantity.side != Side::Plain) {
+            self.rotor_error(
+                t.span,
+                "a side of a joint in a rotor's combination",
+                "a side",
+                "a rotor's spring, damper or mass acts on plain quantities",
+            );
+            return None;
+        }
+        self.rotor_terms(&lin, s.span)?;
+        // The terms are S's; the rate K is held as the condition's rest.
+        Some((ConditionKind::Combination { rate }, Lin { terms: lin.terms, rest: value.rest }))
+    }
+
+    /// Each rotor row whose blade quantities carry no index, as one row per
+    /// blade (blade k's in place of the plain ones); every other condition
+    /// as it is.
+    pub(super) fn expand_per_blade(&self, conditions: Vec<Condition>) -> Vec<Condition> {
+        let Some(blades) = self.rotor.as_ref().map(|r| r.blades) else { return conditions };
+        let mut out = Vec::with_capacity(conditions.len());
+        for c in conditions {
+            let hub = c.terms().iter().any(|t| matches!(t.member, Member::Hub(_)));
+            let plain = c.terms().iter().any(|t| t.member == Member::Every);
+            let combination = matches!(c.kind, ConditionKind::Combination { .. });
+            if !(plain && (hub || combination)) {
+                out.push(c);
+                continue;
+            }
+            for k in 0..blades {
+                let mut ck = c.clone();
+                let Body::Linear { terms, .. } = &mut ck.body;
+                for t in terms.iter_mut().filter(|t| t.member == Member::Every) {
+                    t.member = Member::Blade(k);
+                }
+                out.push(ck);
+            }
+        }
+        out
+    }
+}
+
+impl Cx<'_> {
+    /// A nonlinear condition or load holds the blade's own quantities only.
+    pub(super) fn linear_on_rotor(&mut self, l: &Lin) -> Option<()> {
+        if let Some(t) = l.terms.iter().find(|t| t.member != Member::Every) {
+            self.rotor_error(
+                t.span,
+                "a rotor's condition that is not linear",
+                "in a nonlinear condition",
+                "conditions between blades and the hub are linear in their quantities",
+            );
+            return None;
+        }
+        Some(())
+    }
+
+    /// A blade index where a statement holds on every blade (a joint, a
+    /// load's target, a distributed load).
+    pub(super) fn no_index(&mut self, ix: Option<ast::BladeIndex>) -> Option<()> {
+        if let Some(ix) = ix {
+            self.rotor_error(
+                ix.span,
+                "a blade index here",
+                "holds on every blade",
+                "joints, loads and distributed loads hold on every blade: write them without `[k]`",
+            );
+            return None;
+        }
+        Some(())
+    }
+}

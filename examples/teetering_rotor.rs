@@ -34,6 +34,7 @@ fn main() {
         blade: study("at x = 0:\n  v' = 0\n  phi = 0\n"),
         blades: 2,
         hub: vec![HubCoordinate::free("teeter")],
+        translation: None,
         conditions: vec![
             Condition { terms: vec![(1.0, blade(0, slope)), (-1.0, teeter)] },
             Condition { terms: vec![(1.0, blade(1, slope)), (1.0, teeter)] },

@@ -192,6 +192,18 @@ impl ErrorEstimates {
     /// The estimates of `sol`'s modes against `fine`, a solve of the same
     /// problem with `refined` coordinates ([`Study::error_estimates`]).
     pub fn against(sol: &Solution, fine: &Solution, refined: Coordinates) -> ErrorEstimates {
+        Self::against_by(sol, fine, refined, |m, f| f.dominant == m.dominant)
+    }
+
+    /// [`Self::against`], pairing a mode only with finer modes of its kind
+    /// that `same` accepts (a rotor's: of the same family on any blade,
+    /// since equal blades trade the dominant component between solves).
+    pub fn against_by(
+        sol: &Solution,
+        fine: &Solution,
+        refined: Coordinates,
+        same: impl Fn(&modal::Mode, &modal::Mode) -> bool,
+    ) -> ErrorEstimates {
         let mut used = vec![false; fine.modes.len()];
         let per_mode = sol
             .modes
@@ -202,7 +214,7 @@ impl ErrorEstimates {
                     .modes
                     .iter()
                     .enumerate()
-                    .filter(|(j, f)| !used[*j] && f.kind == m.kind && f.dominant == m.dominant)
+                    .filter(|(j, f)| !used[*j] && f.kind == m.kind && same(m, f))
                     .map(|(j, f)| (j, faer::c64::new(f.eigenvalue[0], f.eigenvalue[1])))
                     .min_by(|a, b| (a.1 - s).norm().total_cmp(&(b.1 - s).norm()))?;
                 used[best.0] = true;

@@ -670,7 +670,11 @@ fn residual_scaled(sys: &System, s: c64, q: &[c64], l: &[c64], power: f64, scale
 fn real_part_resolution(sys: &System, m: &Mode) -> f64 {
     let q = &m.q;
     let n = sys.a.nrows();
-    if q.len() != n || m.eigenvalue[0] <= 0.0 {
+    // The bound takes qᵀ for the left eigenvector, which it is only when
+    // Ã, B̃, C̃ are symmetric; a gyroscopic B̃ (a rotor on a translating
+    // hub) has other left vectors, and qᵀ(2sÃ + B̃)q vanishes near a
+    // coalescence, where ground resonance starts: no bound then.
+    if q.len() != n || m.eigenvalue[0] <= 0.0 || !(is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c)) {
         return 0.0;
     }
     let s = c64::new(m.eigenvalue[0], m.eigenvalue[1]);

@@ -35,8 +35,10 @@
 
 mod pattern;
 mod spec;
+mod translation;
 
 pub use pattern::{Pattern, PatternShare, PATTERN_NAMED};
+pub use translation::HubTranslation;
 
 use crate::constraints::assemble::{quantity_row, row_is_negligible};
 use crate::constraints::Origin;
@@ -118,6 +120,9 @@ pub struct Rotor {
     /// How many blades.
     pub blades: usize,
     pub hub: Vec<HubCoordinate>,
+    /// The hub's in-plane translations on their support, if any: two
+    /// coordinates after [`Self::hub`]'s (`translation` module).
+    pub translation: Option<HubTranslation>,
     pub conditions: Vec<Condition>,
     pub loads: Vec<Load>,
 }
@@ -130,8 +135,12 @@ pub enum RotorError {
     #[error("the conditions declare no rotor (`rotor: N blades`)")]
     NoRotor,
     /// Located at `origin` (the `hub translation` line).
-    #[error("the hub's translations are not solved yet: their root-motion coupling (Eqs. 16–17) is not built")]
-    Translation { origin: Origin },
+    #[error("the support's mass, spring and damper differ in x and y: the rotor's coefficients are then periodic, which needs Floquet analysis (not built); give equal values in x and y")]
+    AnisotropicSupport,
+    #[error("a translating hub: the blade cannot be coupled, since {why}")]
+    TranslationBlade { why: String },
+    #[error("rotor condition {condition}: a hub translation is a coordinate of the turning frame; a condition on it is not held")]
+    TranslationTerm { condition: usize },
     /// Rotor row `origin` of a text cannot be built.
     #[error("`{text}`: {why}", text = .origin.text)]
     Row { origin: Origin, why: String },
@@ -166,7 +175,9 @@ impl RotorError {
     /// about, when the rotor came from `spec`.
     pub fn origin<'a>(&'a self, spec: &'a crate::constraints::RotorSpec) -> Option<&'a Origin> {
         match self {
-            RotorError::Translation { origin } | RotorError::Row { origin, .. } => Some(origin),
+            RotorError::Row { origin, .. } => Some(origin),
+            RotorError::AnisotropicSupport | RotorError::TranslationBlade { .. } => spec.translation.as_ref().map(|t| &t.origin),
+            RotorError::TranslationTerm { condition } => spec.condition_origin(*condition),
             RotorError::NoSuchBlade { condition, .. }
             | RotorError::NoSuchHubCoordinate { condition, .. }
             | RotorError::TimeOrder { condition, .. }
@@ -181,12 +192,17 @@ impl RotorError {
 }
 
 impl Rotor {
+    /// The hub's coordinates: [`Self::hub`]'s, then the two translations.
+    pub fn n_hub(&self) -> usize {
+        self.hub.len() + if self.translation.is_some() { 2 } else { 0 }
+    }
+
     /// The rotor's coordinates: `blade 1` … `blade N`, each with the
     /// blade's families, then one component per hub coordinate.
     pub fn dofs(&self) -> Result<DofMap, RotorError> {
         let blade = self.blade.dofs();
         let nb = self.blade.system.n();
-        let families = self.blades * blade.families().len() + self.hub.len();
+        let families = self.blades * blade.families().len() + self.n_hub();
         if families > MAX_FAMILIES {
             return Err(RotorError::TooManyFamilies { families });
         }
@@ -195,9 +211,10 @@ impl Rotor {
                 blade.families().iter().map(|f| (f.family.family, f.range.start + k * nb..f.range.end + k * nb)).collect();
             (format!("blade {}", k + 1), ComponentKind::Blade, shifted)
         });
-        let hub = self.hub.iter().enumerate().map(|(j, h)| {
+        let names = self.hub.iter().map(|h| h.name.clone()).chain(self.translation.iter().flat_map(|t| t.names.clone()));
+        let hub = names.enumerate().map(|(j, name)| {
             let at = self.blades * nb + j;
-            (h.name.clone(), ComponentKind::Hub, vec![(Family::Hub, at..at + 1)])
+            (name, ComponentKind::Hub, vec![(Family::Hub, at..at + 1)])
         });
         Ok(DofMap::from_components(blades.chain(hub)))
     }
@@ -215,7 +232,7 @@ impl Rotor {
             }
         }
         let b = &self.blade.system;
-        let (nb, lb, nh, nk) = (b.n(), b.n_lambda(), self.hub.len(), self.blades);
+        let (nb, lb, nh, nk) = (b.n(), b.n_lambda(), self.n_hub(), self.blades);
         let (n, nl) = (nb * nk + nh, lb * nk + self.conditions.len());
         let (mut a, mut bm, mut c) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
         let (mut r1, mut r2) = (Mat::<f64>::zeros(nl, n), Mat::<f64>::zeros(nl, n));
@@ -250,6 +267,9 @@ impl Rotor {
         for (j, h) in self.hub.iter().enumerate() {
             let i = nk * nb + j;
             (a[(i, i)], bm[(i, i)], c[(i, i)]) = (h.inertia, h.damper, h.spring);
+        }
+        if let Some(t) = &self.translation {
+            translation::couple(self, t, nk * nb + self.hub.len(), [&mut a, &mut bm, &mut c])?;
         }
         for (ci, cond) in self.conditions.iter().enumerate() {
             let at = lb * nk + ci;
@@ -309,7 +329,7 @@ impl Rotor {
     /// The rows [g1, g2] (length N) of Σ c_t·term_t: displacements in g1,
     /// rates in g2; `at` is the condition's or load's index, for errors.
     fn combination(&self, at: usize, terms: &[(f64, Term)]) -> Result<[Vec<f64>; 2], RotorError> {
-        let (nb, nk, nh) = (self.blade.system.n(), self.blades, self.hub.len());
+        let (nb, nk, nh) = (self.blade.system.n(), self.blades, self.n_hub());
         let n = nb * nk + nh;
         let (mut g1, mut g2, mut row) = (vec![0.0; n], vec![0.0; n], vec![0.0; nb]);
         for &(coef, term) in terms {
@@ -335,6 +355,9 @@ impl Rotor {
                 Term::Hub { coordinate, t_order } => {
                     if coordinate >= nh {
                         return Err(RotorError::NoSuchHubCoordinate { condition: at, coordinate, count: nh });
+                    }
+                    if coordinate >= self.hub.len() {
+                        return Err(RotorError::TranslationTerm { condition: at });
                     }
                     if t_order > 1 {
                         return Err(RotorError::TimeOrder { condition: at, t_order });
@@ -382,6 +405,6 @@ impl Rotor {
     pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, RotorError> {
         let Some(refined) = Study::refined(self.blade.blade.coordinates) else { return Ok(None) };
         let fine = self.with_coordinates(refined)?.solve()?;
-        Ok(Some(ErrorEstimates::against(sol, &fine, refined)))
+        Ok(Some(ErrorEstimates::against_by(sol, &fine, refined, |m, f| f.dominant.family == m.dominant.family)))
     }
 }

@@ -3,7 +3,7 @@
 //! parameter values and rotor speed: its hub coordinates and the rows
 //! between its blades and the hub, as a [`Rotor`].
 
-use super::{Condition, HubCoordinate, Load, Rate, Rotor, RotorError, Term};
+use super::{Condition, HubCoordinate, HubTranslation, Load, Rate, Rotor, RotorError, Term};
 use crate::constraints::{blade_values, station_values, ConditionKind, Member, Origin, QuantityKind, RotorRow};
 use crate::Study;
 
@@ -12,15 +12,15 @@ impl Rotor {
     /// N copies of the study's blade, the declared hub coordinates, and
     /// each rotor row at its station, its coefficients evaluated at the
     /// study's parameter values and rotor speed. A set that declares no
-    /// rotor is [`RotorError::NoRotor`]; hub translations, whose root-motion
-    /// coupling (Eqs. 16–17) is not built, are [`RotorError::Translation`].
+    /// rotor is [`RotorError::NoRotor`].
     pub fn from_study(study: Study) -> Result<Rotor, RotorError> {
         let spec = study.set.rotor.clone().ok_or(RotorError::NoRotor)?;
-        if let Some(t) = &spec.translation {
-            return Err(RotorError::Translation { origin: t.origin.clone() });
-        }
         let (params, omega) = (&study.params, study.system.omega);
         let at = station_values(&study.blade, omega);
+        let translation = spec.translation.as_ref().map(|t| {
+            let v = |c: &[crate::constraints::Coef; 2]| [c[0].eval(params, &at), c[1].eval(params, &at)];
+            HubTranslation { names: t.names.clone(), mass: v(&t.mass), damper: v(&t.damper), spring: v(&t.spring) }
+        });
         let hub = spec
             .hub
             .iter()
@@ -61,7 +61,7 @@ impl Rotor {
                 ConditionKind::Load { .. } => return Err(located("a load on a rotor's quantity".into())),
             }
         }
-        Ok(Rotor { blade: study, blades: spec.blades, hub, conditions, loads })
+        Ok(Rotor { blade: study, blades: spec.blades, hub, translation, conditions, loads })
     }
 }
 

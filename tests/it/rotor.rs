@@ -41,6 +41,7 @@ fn teetering(rpm: f64, spring: f64) -> Rotor {
         blade: study(rpm, "at x = 0:\n  v' = 0\n  phi = 0\n"),
         blades: 2,
         hub: vec![HubCoordinate { spring, ..HubCoordinate::free("teeter") }],
+        translation: None,
         conditions: vec![
             Condition { terms: vec![(1.0, blade(0, slope)), (-1.0, teeter)] },
             Condition { terms: vec![(1.0, blade(1, slope)), (1.0, teeter)] },
@@ -161,6 +162,7 @@ fn an_interblade_damper_is_twice_its_rate_on_each_blade_of_the_antisymmetric_mod
         blade: study(rpm, "at x = 0:\n  w' = 0\n  phi = 0\n"),
         blades: 2,
         hub: Vec::new(),
+        translation: None,
         conditions: vec![
             Condition { terms: vec![(1.0, blade(0, m_zeta)), (-c, blade(0, lag_rate)), (c, blade(1, lag_rate))] },
             Condition { terms: vec![(1.0, blade(1, m_zeta)), (c, blade(0, lag_rate)), (-c, blade(1, lag_rate))] },
@@ -335,12 +337,109 @@ fn rotor_texts_that_cannot_be_are_located_errors() {
     assert!(e.contains("one blade"), "{e}");
     let e = err("rotor: 2 blades\nat x = 0:\n  w'[1]*w'[2] = 0\n");
     assert!(e.contains("not linear"), "{e}");
-    // A right-hand side, and translations, are refused when the rotor is built.
+    // A right-hand side, and an anisotropic support, are refused when the rotor is built.
     let r = text_rotor(0.0, "rotor: 2 blades\nat x = 0:\n  v' = 0; phi = 0\n  w'[1] - w'[2] = 0.1\n").unwrap_err();
     assert!(
         matches!(&r, RotorError::Row { origin, .. } if origin.line == 4 && origin.col == 3) && r.to_string().contains("homogeneous"),
         "{r}"
     );
-    let r = text_rotor(0.0, "rotor: 4 blades\nhub translation x_h, y_h: mass 8026.6, 3283.6; spring 1.2405e6, 1.2405e6; damper 51078.7, 25539.3\nat x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n").unwrap_err();
-    assert!(matches!(&r, RotorError::Translation { origin } if origin.line == 2) && r.to_string().contains("Eqs. 16–17"), "{r}");
+    let r = text_rotor(0.0, "rotor: 4 blades\nhub translation x_h, y_h: mass 8026.6, 3283.6; spring 1.2405e6, 1.2405e6; damper 51078.7, 25539.3\nat x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n").and_then(|r| r.system()).unwrap_err();
+    assert!(matches!(&r, RotorError::AnisotropicSupport) && r.to_string().contains("Floquet"), "{r}");
+}
+
+/// A uniform blade of `mass` kg on length `l` m, hinge offset (hub radius)
+/// `e`, lag stiffness `ei_lag`, at `rpm`, with `aux` at its root.
+fn uniform(l: f64, e: f64, mass: f64, ei_lag: f64, rpm: f64, aux: &str) -> Study {
+    let toml = format!(
+        "length = {l}\nrotor_speed_rpm = {rpm}\nhub_radius = {e}\n[section]\nflap_stiffness = 2e5\nlag_stiffness = {ei_lag}\ntorsion_stiffness = 1e5\nmass = {m}\nchordwise_inertia = 0.1\nflapwise_inertia = 0.01\n[coordinates]\nlag = 5\nflap = 5\ntorsion = 5\nroot_translation = false\n",
+        m = mass / l
+    );
+    let set = ConstraintSet::from_text("hinge.aux", aux).unwrap();
+    Study::new(Blade::from_toml_str(&toml).unwrap(), set, &[], Options::default()).unwrap()
+}
+
+/// Coleman's multiblade equations of N ≥ 3 rigid lag blades (inertia I,
+/// first moment S about the hinge, lag spring K_ζ = e S Ω² at offset e,
+/// lag damper c) on an isotropic support (mass M_t with the blades', spring
+/// k, damper c_h), in the fixed frame over [ζ_1c, ζ_1s, x, y]. They are
+/// written out here from the rotating-frame blade equation
+/// I ζ̈ + c ζ̇ + K ζ + S·(ÿ cos ψ − ẍ sin ψ) = 0 and the hub's balance, and
+/// their eigenvalues come from the first-order form (nalgebra's Schur
+/// decomposition), with no rotor code involved.
+#[allow(clippy::too_many_arguments)]
+fn coleman(nb: f64, i: f64, s: f64, kz: f64, c: f64, mt: f64, k: f64, ch: f64, om: f64) -> Vec<(f64, f64)> {
+    use nalgebra::{DMatrix, Matrix4};
+    // M q'' + D q' + K q = 0, q = [ζc, ζs, x, y].
+    let m = Matrix4::new(i, 0.0, 0.0, s, 0.0, i, -s, 0.0, 0.0, -nb / 2.0 * s, mt, 0.0, nb / 2.0 * s, 0.0, 0.0, mt);
+    let d = Matrix4::new(c, 2.0 * om * i, 0.0, 0.0, -2.0 * om * i, c, 0.0, 0.0, 0.0, 0.0, ch, 0.0, 0.0, 0.0, 0.0, ch);
+    let kk = Matrix4::new(kz - i * om * om, c * om, 0.0, 0.0, -c * om, kz - i * om * om, 0.0, 0.0, 0.0, 0.0, k, 0.0, 0.0, 0.0, 0.0, k);
+    let minv = m.try_inverse().unwrap();
+    let (mk, md) = (minv * kk, minv * d);
+    // [0 I; −M⁻¹K −M⁻¹D].
+    let a = DMatrix::from_fn(8, 8, |r, cc| match (r < 4, cc < 4) {
+        (true, true) => 0.0,
+        (true, false) => f64::from(u8::from(cc - 4 == r)),
+        (false, true) => -mk[(r - 4, cc)],
+        (false, false) => -md[(r - 4, cc - 4)],
+    });
+    a.complex_eigenvalues().iter().map(|z| (z.re, z.im)).collect()
+}
+
+/// Issue #32's ground-resonance check: a 4-bladed rotor of rigid lag blades
+/// (lag stiffness 1e10 N m², 1e5 times a 1e5 N m² blade's: the first
+/// elastic lag mode some 600 times the rigid one) on lag hinges at offset
+/// e, with a lag damper, on an isotropic translating support, solved in the
+/// turning frame, against Coleman's fixed-frame equations: every Coleman
+/// root s has s − iΩ or s + iΩ among the rotor's (the whirl seen from the
+/// turning frame), to 1e-4; the collective and differential lag roots are
+/// the isolated hinged blade's.
+#[test]
+fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
+    let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
+    let (mh, k, ch, cz) = (8026.6, 1.2405e6, 51078.7, 4067.5);
+    for rpm in [100.0, 165.0, 250.0] {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        let blade = uniform(l, e, mb, 1e10, rpm, &format!("at x = 0:\n  lag hinge, damper {cz}\n  w' = 0\n  phi = 0\n"));
+        let rotor = Rotor {
+            blade,
+            blades: 4,
+            hub: Vec::new(),
+            translation: Some(auxblade::rotor::HubTranslation {
+                names: ["x_h".into(), "y_h".into()],
+                mass: [mh; 2],
+                damper: [ch; 2],
+                spring: [k; 2],
+            }),
+            conditions: Vec::new(),
+            loads: Vec::new(),
+        };
+        let sol = rotor.solve().unwrap();
+        let roots: Vec<(f64, f64)> =
+            sol.modes.iter().flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])]).collect();
+        let (i, s) = (mb * l * l / 3.0, mb * l / 2.0);
+        let reference = coleman(4.0, i, s, e * s * om * om, cz, mh + 4.0 * mb, k, ch, om);
+        let mut worst: f64 = 0.0;
+        for &(re, im) in &reference {
+            let scale = re.hypot(im).max(om);
+            let d = roots
+                .iter()
+                .map(|&(r, j)| ((r - re).hypot(j - (im - om))).min((r - re).hypot(j - (im + om))))
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(d / scale);
+        }
+        assert!(worst <= 1e-4, "{rpm} rpm: worst {worst:e}\nreference {reference:?}");
+        // Collective and differential lag: the hinged blade alone.
+        let isolated = [cz * cz - 4.0 * i * e * s * om * om].map(|disc| {
+            let re = -cz / (2.0 * i);
+            if disc < 0.0 {
+                (re, (-disc).sqrt() / (2.0 * i))
+            } else {
+                (re + disc.sqrt() / (2.0 * i), 0.0)
+            }
+        });
+        for (re, im) in isolated {
+            let hits = roots.iter().filter(|&&(r, j)| (r - re).hypot(j - im) <= 1e-4 * re.hypot(im).max(1e-3 * om)).count();
+            assert!(hits >= 2, "{rpm} rpm: the isolated lag root {re} {im} appears {hits} times\n{roots:?}");
+        }
+    }
 }

@@ -10,6 +10,7 @@ use crate::error::RequestProblem;
 use crate::front::modes::{is_listed, DEFAULT_TOL};
 use crate::front::notice::Notice;
 use crate::front::problem::study_error;
+use crate::model::blade::Coordinates;
 use crate::study::{Study, StudyError};
 use crate::sweep::{Axis, AxisError, Grid, ShardError, Spec, SweepError, Written, DEFAULT_COUNT, MAX_AXES, MAX_POINTS};
 
@@ -193,22 +194,24 @@ impl SweepRequest {
     /// `prepared` keeps the count of modes it decided for the study it was
     /// prepared on; the series grown, the default count is decided again
     /// on the study returned (and its note with it).
-    pub fn resolve(&self, study: Study, prepared: &mut PreparedSweep) -> Result<(Study, SweepAccuracy, Notice), Error> {
+    pub fn resolve<S: Swept>(&self, subject: S, prepared: &mut PreparedSweep) -> Result<(S, SweepAccuracy, Notice), Error> {
         if self.tol.is_some() && !self.auto {
             return Err(RequestProblem::TolWithoutAuto.into());
         }
         let tol = self.tol.unwrap_or(DEFAULT_TOL);
         let points = checked_points(&prepared.full);
-        let mut p = study;
+        let mut s = subject;
         loop {
-            let kept = self.kept(&p).0;
-            let (worst, at, mode) = self.worst_at(&p, &prepared.full, kept, &points);
+            let p = s.study();
+            let kept = self.kept(p).0;
+            let (worst, at, mode) = self.worst_at(&s, &prepared.full, kept, &points);
             let done = worst.is_some_and(|w| w <= tol);
             let next = if self.auto && !done { Study::refined(p.blade.coordinates) } else { None };
             match next {
-                Some(c) => p = p.with_coordinates(c).map_err(|e| study_error(&p.set, e))?,
+                Some(c) => s = s.refine(c)?,
                 None => {
-                    let (count, note) = self.kept(&p);
+                    let p = s.study();
+                    let (count, note) = self.kept(p);
                     prepared.count = count;
                     prepared.notices.retain(|n| !matches!(n, Notice::DefaultCount { .. }));
                     prepared.notices.extend(note);
@@ -222,7 +225,7 @@ impl SweepRequest {
                         tol: self.auto.then_some(tol),
                     };
                     let notice = Notice::SweepAccuracy { set: p.set.name.clone(), accuracy: accuracy.clone(), resolved: done };
-                    return Ok((p, accuracy, notice));
+                    return Ok((s, accuracy, notice));
                 }
             }
         }
@@ -231,12 +234,19 @@ impl SweepRequest {
     /// The worst estimate of the kept modes over the points of `points`
     /// that solve (None where one is missing), and the point it is at.
     #[allow(clippy::type_complexity)]
-    fn worst_at(&self, study: &Study, grid: &Grid, kept: Option<usize>, points: &[usize]) -> (Option<f64>, usize, Option<(usize, f64)>) {
+    fn worst_at<S: Swept>(
+        &self,
+        subject: &S,
+        grid: &Grid,
+        kept: Option<usize>,
+        points: &[usize],
+    ) -> (Option<f64>, usize, Option<(usize, f64)>) {
+        let study = subject.study();
         let mut idx = vec![0usize; grid.axes.len()];
         // The finer study is built once and bound to each point as the
         // study is ([`Study::rebind`] keeps A, B and C across points).
         let refined = Study::refined(study.blade.coordinates);
-        let fine = refined.and_then(|c| study.with_coordinates(c).ok().map(|f| (c, f)));
+        let fine = refined.and_then(|c| subject.refine(c).ok().map(|f| (c, f)));
         let (mut worst, mut at, mut mode) = (Some(0.0f64), points[0], None);
         for &pt in points {
             grid.indices(pt, &mut idx);
@@ -250,11 +260,8 @@ impl SweepRequest {
             }
             // A point that cannot be solved is left to the sweep, which
             // reports it located and labelled after the points before it.
-            let Ok(sol) = study.rebind(&overrides, rpm).and_then(|s| s.solve()) else { continue };
-            let est = fine.as_ref().and_then(|(c, f)| {
-                let fine_sol = f.rebind(&overrides, rpm).and_then(|f| f.solve()).ok()?;
-                Some(crate::study::ErrorEstimates::against(&sol, &fine_sol, *c))
-            });
+            let Some(sol) = subject.solve_at(&overrides, rpm) else { continue };
+            let est = fine.as_ref().and_then(|(c, f)| Some(S::estimates(&sol, &f.solve_at(&overrides, rpm)?, *c)));
             // The kept modes' estimates here, with each one's number and
             // frequency; None for a mode with no estimate.
             let here: Vec<(Option<f64>, usize, f64)> = sol
@@ -278,6 +285,50 @@ impl SweepRequest {
     }
 }
 
+/// What a sweep solves at each point: a blade's study, or a rotor of such
+/// blades ([`crate::rotor::Rotor`]); its accuracy is checked alike.
+pub trait Swept: Sized {
+    /// The blade's study.
+    fn study(&self) -> &Study;
+    /// The modes at parameter values `overrides` and rotor speed `rpm`
+    /// (None where they cannot be solved: the sweep reports that point).
+    fn solve_at(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Option<crate::modal::Solution>;
+    /// The same on blades with `c` coordinates per series.
+    fn refine(&self, c: Coordinates) -> Result<Self, Error>;
+    /// Each mode's estimate against the finer solve.
+    fn estimates(sol: &crate::modal::Solution, fine: &crate::modal::Solution, c: Coordinates) -> crate::study::ErrorEstimates;
+}
+
+impl Swept for Study {
+    fn study(&self) -> &Study {
+        self
+    }
+    fn solve_at(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Option<crate::modal::Solution> {
+        self.rebind(overrides, rpm).and_then(|s| s.solve()).ok()
+    }
+    fn refine(&self, c: Coordinates) -> Result<Study, Error> {
+        self.with_coordinates(c).map_err(|e| study_error(&self.set, e))
+    }
+    fn estimates(sol: &crate::modal::Solution, fine: &crate::modal::Solution, c: Coordinates) -> crate::study::ErrorEstimates {
+        crate::study::ErrorEstimates::against(sol, fine, c)
+    }
+}
+
+impl Swept for crate::rotor::Rotor {
+    fn study(&self) -> &Study {
+        &self.blade
+    }
+    fn solve_at(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Option<crate::modal::Solution> {
+        self.bound(overrides, rpm).and_then(|r| r.solve()).ok()
+    }
+    fn refine(&self, c: Coordinates) -> Result<Self, Error> {
+        self.with_coordinates(c).map_err(|e| crate::front::problem::rotor_error(&self.blade.set, e))
+    }
+    fn estimates(sol: &crate::modal::Solution, fine: &crate::modal::Solution, c: Coordinates) -> crate::study::ErrorEstimates {
+        crate::rotor::Rotor::pair(sol, fine, c)
+    }
+}
+
 /// The error of a failed sweep point of `set`: `point` is the shard's
 /// (from 0), `first_point` the shard's first in the `full` grid, so the
 /// label numbers it as the table does.
@@ -285,6 +336,18 @@ pub fn point_error(set: &ConstraintSet, full: &Grid, first_point: usize, e: Swee
     let (point, error) = match e {
         SweepError::Assemble { point, source } => (point, StudyError::Assemble(source)),
         SweepError::Eigen { point, source } => (point, StudyError::Eigen { error: source, dependent: Vec::new() }),
+        SweepError::Rotor { point, source } => match *source {
+            crate::rotor::RotorError::Study(e) => (point, e),
+            crate::rotor::RotorError::Eigen(e) => (point, StudyError::Eigen { error: e, dependent: Vec::new() }),
+            e => {
+                return match crate::front::problem::rotor_error(set, e) {
+                    Error::Rotor { name, text, error, origin } => {
+                        Error::Rotor { name: format!("{name}: {}", full.point_label(first_point + point)), text, error, origin }
+                    }
+                    other => other,
+                }
+            }
+        },
     };
     match study_error(set, error) {
         Error::Study { name, text, error, dependent, .. } => {

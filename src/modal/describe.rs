@@ -295,20 +295,36 @@ pub fn artefact_flags(s: &[faer::c64], perturbed: &[faer::c64]) -> Vec<bool> {
     s.iter().map(|&si| is_artefact(si, perturbed)).collect()
 }
 
+/// The step of the second look at a root [`artefact_flags`] flags
+/// (`modal::solve`): R2 → (1 + H₂)·R2. At [`ARTEFACT_STEP`] a root solved
+/// to 1e-7 (a rotor of stiff blades on a gyroscopic hub) moves by rounding
+/// as far as an artefact moves by the step, and a blade mode reads as one;
+/// at 1e-3 rounding moves S by 1e-4. A flagged root whose S there is a
+/// blade mode's (above [`BLADE_SENSITIVITY`]) is a blade mode.
+pub const ARTEFACT_CONFIRM_STEP: f64 = 1e-3;
+
+/// Re S above which the second look calls a flagged root a blade mode
+/// (a blade mode's S ≥ −0.003, an artefact's near −1 or −2).
+pub const BLADE_SENSITIVITY: f64 = -0.05;
+
 /// [`artefact_flags`] for one root `si` (no allocation).
 pub fn is_artefact(si: faer::c64, perturbed: &[faer::c64]) -> bool {
-    let h = (1.0 + ARTEFACT_STEP).ln();
+    sensitivity(si, perturbed, ARTEFACT_STEP).is_some_and(|s| s < ARTEFACT_THRESHOLD)
+}
+
+/// Re S of root `si` from the roots perturbed by R2 → (1 + `step`)·R2,
+/// each root matched to the nearest perturbed one; None for s = 0.
+pub fn sensitivity(si: faer::c64, perturbed: &[faer::c64], step: f64) -> Option<f64> {
+    let h = (1.0 + step).ln();
     if si.norm() == 0.0 {
-        return false;
+        return None;
     }
-    let Some(&sp) = perturbed.iter().min_by(|a, b| (**a - si).norm().total_cmp(&(**b - si).norm())) else {
-        return false;
-    };
+    let &sp = perturbed.iter().min_by(|a, b| (**a - si).norm().total_cmp(&(**b - si).norm()))?;
     if sp.norm() == 0.0 {
-        return false;
+        return None;
     }
     // Re ln(sp/si) = ln|sp/si|: the real part of S.
-    (sp.norm() / si.norm()).ln() / h < ARTEFACT_THRESHOLD
+    Some((sp.norm() / si.norm()).ln() / h)
 }
 
 #[cfg(test)]

@@ -251,7 +251,19 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             .collect()
     } else {
         let roots: Vec<c64> = raw.iter().map(|r| r.0).collect();
-        describe::artefact_flags(&roots, &perturbed_roots(sys, method)?)
+        let mut flags = describe::artefact_flags(&roots, &perturbed_roots(sys, method, describe::ARTEFACT_STEP)?);
+        // A second look at a larger step, where rounding cannot pass for
+        // the step's effect (see `ARTEFACT_CONFIRM_STEP`): a flagged root
+        // that moves there as a blade mode does is one.
+        if flags.iter().any(|&f| f) {
+            let wide = perturbed_roots(sys, method, describe::ARTEFACT_CONFIRM_STEP)?;
+            for (f, &s) in flags.iter_mut().zip(&roots) {
+                if *f && describe::sensitivity(s, &wide, describe::ARTEFACT_CONFIRM_STEP).is_some_and(|x| x > describe::BLADE_SENSITIVITY) {
+                    *f = false;
+                }
+            }
+        }
+        flags
     };
     let per_root = kernel_scale.is_some();
     let scales = kernel_scale.unwrap_or_else(|| vec![0.0; raw.len()]);
@@ -518,9 +530,9 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
 
 /// The roots of `sys` with every velocity row scaled R2 → (1 + h)R2, by
 /// `method` (eigenvalues only), for [`describe::artefact_flags`].
-fn perturbed_roots(sys: &System, method: Method) -> Result<Vec<c64>, EigenError> {
+fn perturbed_roots(sys: &System, method: Method, step: f64) -> Result<Vec<c64>, EigenError> {
     let mut p = sys.clone();
-    let step = 1.0 + describe::ARTEFACT_STEP;
+    let step = 1.0 + step;
     for i in 0..p.r2.nrows() {
         for j in 0..p.r2.ncols() {
             p.r2[(i, j)] *= step;

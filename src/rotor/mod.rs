@@ -383,6 +383,20 @@ impl Rotor {
         self.on(self.blade.rebind(&self.blade.overrides(), Some(rpm))?)
     }
 
+    /// The same rotor at parameter values `overrides` and rotor speed
+    /// `rpm` (None: the blade's), the blade rebound there
+    /// ([`Study::rebind`]): a sweep's point.
+    pub fn bound(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Result<Rotor, RotorError> {
+        self.on(self.blade.rebind(overrides, rpm)?)
+    }
+
+    /// A rotor's error estimates, each mode paired with the finer solve's
+    /// mode of its kind and family on any blade (equal blades trade the
+    /// dominant component between solves).
+    pub fn pair(sol: &Solution, fine: &Solution, refined: Coordinates) -> ErrorEstimates {
+        ErrorEstimates::against_by(sol, fine, refined, |m, f| f.dominant.family == m.dominant.family)
+    }
+
     /// The same rotor on blades with `c` coordinates per series.
     pub fn with_coordinates(&self, c: Coordinates) -> Result<Rotor, RotorError> {
         self.on(self.blade.with_coordinates(c)?)
@@ -405,6 +419,6 @@ impl Rotor {
     pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, RotorError> {
         let Some(refined) = Study::refined(self.blade.blade.coordinates) else { return Ok(None) };
         let fine = self.with_coordinates(refined)?.solve()?;
-        Ok(Some(ErrorEstimates::against_by(sol, &fine, refined, |m, f| f.dominant.family == m.dominant.family)))
+        Ok(Some(Rotor::pair(sol, &fine, refined)))
     }
 }

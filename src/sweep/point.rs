@@ -131,6 +131,8 @@ pub enum SweepError {
     Assemble { point: usize, source: AssembleError },
     #[error("point {point}: {source}")]
     Eigen { point: usize, source: modal::EigenError },
+    #[error("point {point}: {source}")]
+    Rotor { point: usize, source: Box<crate::rotor::RotorError> },
 }
 
 /// A compiled sweep: model, set, base parameters and cached rows.
@@ -144,6 +146,9 @@ pub struct Sweep<'a> {
     /// (labelled [`Kind::Artefact`]); by default they are dropped before
     /// counting and tracking.
     pub show_artefacts: bool,
+    /// A rotor of the set's blade: each point solves it, rebound there
+    /// ([`crate::rotor::Rotor::bound`]), instead of one blade.
+    pub rotor: Option<&'a crate::rotor::Rotor>,
     cache: Cache,
 }
 
@@ -395,6 +400,7 @@ impl<'a> Sweep<'a> {
             grid,
             options,
             show_artefacts: false,
+            rotor: None,
             cache: Cache {
                 n,
                 a: flat(&model.a),
@@ -546,6 +552,9 @@ impl<'a> Sweep<'a> {
         let mut params = std::mem::take(&mut s.params);
         let (omega, values) = self.point_values(p, &mut params);
         s.params = params;
+        if let Some(rotor) = self.rotor {
+            return self.rotor_point(rotor, p, s, omega, values);
+        }
         let n = self.cache.n;
         let undamped = if self.cache.dynamic_station {
             false
@@ -598,6 +607,48 @@ impl<'a> Sweep<'a> {
                 .collect();
             (modes, q)
         };
+        let mut r = PointResult { point: p, values, omega, modes, q };
+        if !self.show_artefacts && r.modes.iter().any(|m| m.kind == Kind::Artefact) {
+            r.drop_artefacts();
+        }
+        Ok(r)
+    }
+
+    /// Point `p` of a rotor sweep: the rotor at the point's parameters and
+    /// speed, its full system solved (`modal::solve`), its eigenvectors
+    /// Ã-normalised for tracking as a blade's.
+    fn rotor_point(
+        &self,
+        rotor: &crate::rotor::Rotor,
+        p: usize,
+        s: &Scratch,
+        omega: f64,
+        values: Vec<f64>,
+    ) -> Result<PointResult, SweepError> {
+        let err = |e: crate::rotor::RotorError| SweepError::Rotor { point: p, source: Box::new(e) };
+        let overrides: Vec<(String, f64)> = self.set.params.iter().zip(&s.params).map(|(q, &v)| (q.name.clone(), v)).collect();
+        let r = rotor.bound(&overrides, Some(omega * 30.0 / std::f64::consts::PI)).map_err(err)?;
+        let sys = r.system().map_err(err)?;
+        let dofs = r.dofs().map_err(err)?;
+        let sol = modal::solve(&sys, &dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
+        let mut q = Vec::new();
+        let modes = sol
+            .modes
+            .into_iter()
+            .map(|m| {
+                if s.keep_q {
+                    q.extend(a_normalised(&sys.a, m.q));
+                }
+                PointMode {
+                    s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
+                    frequency_rad_s: m.frequency_rad_s,
+                    damping_ratio: m.damping_ratio,
+                    dominant: m.dominant,
+                    kind: m.kind,
+                    track: None,
+                }
+            })
+            .collect();
         let mut r = PointResult { point: p, values, omega, modes, q };
         if !self.show_artefacts && r.modes.iter().any(|m| m.kind == Kind::Artefact) {
             r.drop_artefacts();

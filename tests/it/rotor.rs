@@ -397,9 +397,18 @@ fn coleman(nb: f64, i: f64, s: f64, kz: f64, c: f64, mt: f64, k: f64, ch: f64, o
 fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
     let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
     let (mh, k, ch, cz) = (8026.6, 1.2405e6, 51078.7, 4067.5);
-    for rpm in [100.0, 165.0, 250.0] {
+    // At 8 per series too: there the lag roots are solved to ~1e-7, and a
+    // forward difference of R2 at 1e-6 alone took two of them for
+    // artefacts of the damped natural conditions.
+    // Without the lag damper at 165 and 250 rpm: ground resonance, where
+    // Coleman's equations have a root with Re s > 0.
+    for (rpm, per_series, cz) in [(100.0, 5, cz), (165.0, 5, cz), (250.0, 5, cz), (250.0, 8, cz), (165.0, 5, 0.0), (250.0, 5, 0.0)] {
         let om = rpm * std::f64::consts::PI / 30.0;
         let blade = uniform(l, e, mb, 1e10, rpm, &format!("at x = 0:\n  lag hinge, damper {cz}\n  w' = 0\n  phi = 0\n"));
+        let c = blade.blade.coordinates;
+        let blade = blade
+            .with_coordinates(auxblade::model::blade::Coordinates { lag: per_series, flap: per_series, torsion: per_series, ..c })
+            .unwrap();
         let rotor = Rotor {
             blade,
             blades: 4,
@@ -414,8 +423,13 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
             loads: Vec::new(),
         };
         let sol = rotor.solve().unwrap();
-        let roots: Vec<(f64, f64)> =
-            sol.modes.iter().flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])]).collect();
+        // The modes listed (artefacts of the damped natural conditions are not).
+        let roots: Vec<(f64, f64)> = sol
+            .modes
+            .iter()
+            .filter(|m| m.kind == auxblade::modal::Kind::Blade)
+            .flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])])
+            .collect();
         let (i, s) = (mb * l * l / 3.0, mb * l / 2.0);
         let reference = coleman(4.0, i, s, e * s * om * om, cz, mh + 4.0 * mb, k, ch, om);
         let mut worst: f64 = 0.0;
@@ -427,7 +441,12 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
                 .fold(f64::INFINITY, f64::min);
             worst = worst.max(d / scale);
         }
-        assert!(worst <= 1e-4, "{rpm} rpm: worst {worst:e}\nreference {reference:?}");
+        assert!(worst <= 1e-4, "{rpm} rpm, {per_series} per series, c = {cz}: worst {worst:e}\nreference {reference:?}");
+        // Unstable exactly where Coleman's are, and said so.
+        let coleman_unstable = reference.iter().any(|r| r.0 > 1e-6);
+        let rotor_unstable = sol.modes.iter().any(|m| m.kind == auxblade::modal::Kind::Blade && !m.stable);
+        assert_eq!(rotor_unstable, coleman_unstable, "{rpm} rpm, c = {cz}");
+        assert_eq!(coleman_unstable, cz == 0.0, "{rpm} rpm, c = {cz}: {reference:?}");
         // Collective and differential lag: the hinged blade alone.
         let isolated = [cz * cz - 4.0 * i * e * s * om * om].map(|disc| {
             let re = -cz / (2.0 * i);

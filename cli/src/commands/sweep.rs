@@ -48,10 +48,22 @@ pub fn run(
     if let Some(CoordinatesArg::PerSeries(k)) = coordinates {
         problem.coordinates = Some(k);
     }
+    problem.solves_rotor = true;
     let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
     let mut prepared = request.prepare(&loaded.study).map_err(render)?;
-    let (p, _, accuracy) = request.resolve(loaded.study, &mut prepared).map_err(render)?;
+    // A rotor's points solve the rotor; its blade's study gives the grid's
+    // parameters and the sweep's rows.
+    let (p, rotor, accuracy) = match loaded.rotor {
+        Some(r) => {
+            let (r, _, accuracy) = request.resolve(r, &mut prepared).map_err(render)?;
+            (r.blade.clone(), Some(r), accuracy)
+        }
+        None => {
+            let (p, _, accuracy) = request.resolve(loaded.study, &mut prepared).map_err(render)?;
+            (p, None, accuracy)
+        }
+    };
     crate::load::print_notices(&prepared.notices);
     crate::load::print_notices(std::slice::from_ref(&accuracy));
     let PreparedSweep { full, grid, first_point, count, .. } = prepared;
@@ -61,6 +73,7 @@ pub fn run(
     let mut sweep =
         Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
     sweep.show_artefacts = a.show_artefacts;
+    sweep.rotor = rotor.as_ref();
     let sink = crate::sweep::Sink::open(csv, out, &header, shard.is_some(), plot.is_some(), a.show_artefacts, &inputs)?;
     let bar = crate::sweep::progress_bar();
     let report = |done: usize, total: usize| {

@@ -95,7 +95,7 @@ fn the_rotor_json_and_check_say_what_the_rotor_is() {
 #[test]
 fn a_rotor_is_refused_where_it_is_not_solved_and_located_where_it_cannot_be() {
     for args in [
-        &["sweep", "--aux", "examples/rotor/teetering.aux", "--vary", "rotor_speed_rpm=lin:0:300:3"][..],
+        &["simulate", "--aux", "examples/rotor/teetering.aux", "--t-end", "1"][..],
         &["shapes", "--aux", "examples/rotor/teetering.aux", "--mode", "1"][..],
         &["codegen", "examples/rotor/teetering.aux"][..],
     ] {
@@ -110,4 +110,50 @@ fn a_rotor_is_refused_where_it_is_not_solved_and_located_where_it_cannot_be() {
     let (code, _, err) = run(&["modes", "--aux", bad.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("aux::rotor") && err.contains("rhs.aux:4:3") && err.contains("homogeneous"), "{err}");
+}
+
+/// `sweep --vary rotor_speed_rpm` over a rotor (the fan and damping plot of
+/// ground resonance, `examples/rotor/ground_resonance.aux`): each point is
+/// the rotor's `modes` at that speed, and without its lag dampers the
+/// rotor is unstable where Coleman's equations say (the library's test
+/// checks them root by root); with them it is stable over 50–400 rpm.
+#[test]
+fn a_rotor_sweep_is_its_modes_point_by_point_and_finds_ground_resonance() {
+    let base = ["--blade", "examples/rotor/ground_resonance_blade.toml", "--aux", "examples/rotor/ground_resonance.aux"];
+    let sweep = |c: &str| {
+        let mut args = vec!["sweep"];
+        args.extend(base);
+        args.extend(["--vary", "rotor_speed_rpm=lin:50:400:8", "--count", "5", "--set", c]);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        out.lines()
+            .skip(1)
+            .map(|l| {
+                let c: Vec<&str> = l.split(',').collect();
+                (c[0].parse::<f64>().unwrap(), c[4].parse::<f64>().unwrap(), c[5].parse::<f64>().unwrap())
+            })
+            .collect::<Vec<_>>()
+    };
+    let damped = sweep("c_lag=4067.5");
+    assert_eq!(damped.len(), 8 * 5);
+    assert!(damped.iter().all(|p| p.1 < 0.0), "{damped:?}");
+    // The point at 250 rpm is `modes` there.
+    let mut args = vec!["modes"];
+    args.extend(base);
+    args.extend(["--set", "rotor_speed_rpm=250", "--count", "5", "--format", "csv"]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let modes: Vec<(f64, f64)> = out
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let c: Vec<&str> = l.split(',').collect();
+            (c[1].parse().unwrap(), c[2].parse().unwrap())
+        })
+        .collect();
+    let at: Vec<(f64, f64)> = damped.iter().filter(|p| p.0 == 250.0).map(|p| (p.1, p.2)).collect();
+    assert_eq!(at, modes);
+    let free = sweep("c_lag=0");
+    let unstable: Vec<f64> = free.iter().filter(|p| p.1 > 0.0).map(|p| p.0).collect();
+    assert!(!unstable.is_empty(), "{free:?}");
 }

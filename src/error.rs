@@ -99,8 +99,9 @@ pub enum Error {
     Probe { text: String, error: crate::response::ProbeError },
     /// A rotor that cannot be built or solved; `origin` is the rotor row or
     /// declaration of `name` (text `text`) it is about, when one.
-    #[error("{name}:{}{error}", origin.as_ref().map_or(String::new(), |o| format!("{}:{}: ", o.line, o.col)))]
-    Rotor { name: String, text: String, error: Box<crate::rotor::RotorError>, origin: Option<Origin> },
+    /// `at` is the sweep point it happened at.
+    #[error("{name}:{}{}{error}", origin.as_ref().map_or(String::new(), |o| format!("{}:{}: ", o.line, o.col)), at.as_ref().map_or(String::new(), |a| format!("{a}: ")))]
+    Rotor { name: String, text: String, error: Box<crate::rotor::RotorError>, origin: Option<Box<Origin>>, at: Option<String> },
     /// The conditions declare a rotor (on `line`) and the request solves
     /// one blade.
     #[error("{name}:{line}: the conditions declare a rotor; a rotor is solved for its modes (and checked), not yet by this request")]

@@ -117,12 +117,12 @@ pub fn render(e: Error) -> CliError {
         Error::Conditions { name, text, diagnostics } => user(render_diagnostics(&name, &text, &diagnostics.0)),
         Error::Probe { text, error: ProbeError::Syntax { diagnostics, .. } } => user(render_diagnostics("--probe", &text, &diagnostics.0)),
         Error::Study { name, text, error, dependent, at } => study_error(&name, &text, *error, &dependent, at.as_deref()),
-        Error::Rotor { name, text, error, origin: Some(o) } => user(diagnostics::render_at(
+        Error::Rotor { name, text, error, origin: Some(o), at } => user(diagnostics::render_at(
             &name,
             &text,
             Code::Rotor,
             o.span,
-            &error.to_string(),
+            &at.map_or_else(|| error.to_string(), |a| format!("{a}: {error}")),
             "here",
             Some("docs/rotor.md says what a rotor holds"),
         )),

@@ -195,6 +195,10 @@ impl<'s> Cx<'s> {
         let mut v: Vec<&str> = FIELD_NAMES.iter().chain(RESULTANT_NAMES.iter()).copied().collect();
         v.extend(BladeSym::ALL.iter().map(|b| b.name()));
         v.extend(self.params.iter().map(|p| p.name.as_str()));
+        if let Some(r) = &self.rotor {
+            v.extend(r.hub.iter().map(|h| h.name.as_str()));
+            v.extend(r.translation.iter().flat_map(|t| t.names.iter().map(String::as_str)));
+        }
         v.push("pi");
         v
     }

@@ -260,11 +260,33 @@ pub fn study_error(set: &ConstraintSet, error: StudyError) -> Error {
 /// A [`crate::rotor::RotorError`] of the rotor `set` declares, located at
 /// its row.
 pub fn rotor_error(set: &ConstraintSet, error: crate::rotor::RotorError) -> Error {
-    if let crate::rotor::RotorError::Study(e) = error {
-        return study_error(set, e);
+    use crate::rotor::RotorError;
+    match error {
+        RotorError::Study(e) => return study_error(set, e),
+        RotorError::Dependent { rank, rows, conditions } => {
+            // A blade's row names its condition in the set, a rotor row its
+            // own after them.
+            let n = set.conditions.len();
+            let dependent = conditions
+                .iter()
+                .filter_map(|&c| match c.checked_sub(n) {
+                    None => set.conditions.get(c).map(|k| k.origin.clone()),
+                    Some(i) => set.rotor.as_ref().and_then(|r| r.condition_origin(i)).cloned(),
+                })
+                .collect();
+            let error = crate::modal::EigenError::DependentRows { rank, rows, dependent: Vec::new() };
+            return Error::Study {
+                name: set.name.clone(),
+                text: set.source.to_string(),
+                error: Box::new(StudyError::Eigen { error, dependent: Vec::new() }),
+                dependent,
+                at: None,
+            };
+        }
+        _ => {}
     }
-    let origin = set.rotor.as_ref().and_then(|spec| error.origin(spec)).cloned();
-    Error::Rotor { name: set.name.clone(), text: set.source.to_string(), error: Box::new(error), origin }
+    let origin = set.rotor.as_ref().and_then(|spec| error.origin(spec)).cloned().map(Box::new);
+    Error::Rotor { name: set.name.clone(), text: set.source.to_string(), error: Box::new(error), origin, at: None }
 }
 
 /// SI parameter values by name, and the rotor speed (rpm) if given.

@@ -248,6 +248,7 @@ impl SweepRequest {
         let refined = Study::refined(study.blade.coordinates);
         let fine = refined.and_then(|c| subject.refine(c).ok().map(|f| (c, f)));
         let (mut worst, mut at, mut mode) = (Some(0.0f64), points[0], None);
+        let mut solved = false;
         for &pt in points {
             grid.indices(pt, &mut idx);
             let mut overrides = study.overrides();
@@ -261,6 +262,7 @@ impl SweepRequest {
             // A point that cannot be solved is left to the sweep, which
             // reports it located and labelled after the points before it.
             let Some(sol) = subject.solve_at(&overrides, rpm) else { continue };
+            solved = true;
             let est = fine.as_ref().and_then(|(c, f)| Some(S::estimates(&sol, &f.solve_at(&overrides, rpm)?, *c)));
             // The kept modes' estimates here, with each one's number and
             // frequency; None for a mode with no estimate.
@@ -280,6 +282,11 @@ impl SweepRequest {
                 (None, Some((e, k, f)), Some(w)) if e > w => (worst, at, mode) = (Some(e), pt, Some((k, f))),
                 _ => {}
             }
+        }
+        // No checked point solved: nothing is known of the accuracy (the
+        // sweep reports the point that fails).
+        if !solved {
+            return (None, points[0], None);
         }
         (worst, at, mode)
     }
@@ -341,8 +348,11 @@ pub fn point_error(set: &ConstraintSet, full: &Grid, first_point: usize, e: Swee
             crate::rotor::RotorError::Eigen(e) => (point, StudyError::Eigen { error: e, dependent: Vec::new() }),
             e => {
                 return match crate::front::problem::rotor_error(set, e) {
-                    Error::Rotor { name, text, error, origin } => {
-                        Error::Rotor { name: format!("{name}: {}", full.point_label(first_point + point)), text, error, origin }
+                    Error::Rotor { name, text, error, origin, .. } => {
+                        Error::Rotor { name, text, error, origin, at: Some(full.point_label(first_point + point)) }
+                    }
+                    Error::Study { name, text, error, dependent, .. } => {
+                        Error::Study { name, text, error, dependent, at: Some(full.point_label(first_point + point)) }
                     }
                     other => other,
                 }

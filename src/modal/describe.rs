@@ -295,17 +295,26 @@ pub fn artefact_flags(s: &[faer::c64], perturbed: &[faer::c64]) -> Vec<bool> {
     s.iter().map(|&si| is_artefact(si, perturbed)).collect()
 }
 
-/// The step of the second look at a root [`artefact_flags`] flags
-/// (`modal::solve`): R2 → (1 + H₂)·R2. At [`ARTEFACT_STEP`] a root solved
-/// to 1e-7 (a rotor of stiff blades on a gyroscopic hub) moves by rounding
-/// as far as an artefact moves by the step, and a blade mode reads as one;
-/// at 1e-3 rounding moves S by 1e-4. A flagged root whose S there is a
-/// blade mode's (above [`BLADE_SENSITIVITY`]) is a blade mode.
+/// The step `modal::solve` perturbs R2 by, R2 → (1 + H)·R2, to tell
+/// artefacts from blade modes where Ã, B̃, C̃ are not symmetric: a root
+/// that [`stays`] is a blade mode. At [`ARTEFACT_STEP`] (the sweep's
+/// kernel) a root solved to 1e-7 (a rotor of stiff blades on a gyroscopic
+/// hub) moves by rounding as far as an artefact moves by the step, and
+/// equal roots of a rotor's blades lend each other their matches; at 1e-3
+/// rounding moves S by 1e-4 and each root is judged by where it goes.
 pub const ARTEFACT_CONFIRM_STEP: f64 = 1e-3;
 
-/// Re S above which the second look calls a flagged root a blade mode
-/// (a blade mode's S ≥ −0.003, an artefact's near −1 or −2).
-pub const BLADE_SENSITIVITY: f64 = -0.05;
+/// Whether root `si` stays put under R2 → (1 + `step`)·R2, as a blade
+/// mode does, rather than moving to si/(1 + step) or si/(1 + step)², as an
+/// artefact does (S = −1, −2): the perturbed root nearest to its own place
+/// is nearer than those nearest to the artefact's two places. Clusters of
+/// equal roots (the blades of a rotor) then cannot lend a blade mode's
+/// match to an artefact, as nearest-root matching alone can.
+pub fn stays(si: faer::c64, perturbed: &[faer::c64], step: f64) -> bool {
+    let nearest = |t: faer::c64| perturbed.iter().map(|p| (*p - t).norm()).fold(f64::INFINITY, f64::min);
+    let k = 1.0 + step;
+    nearest(si) < nearest(si / k).min(nearest(si / (k * k)))
+}
 
 /// [`artefact_flags`] for one root `si` (no allocation).
 pub fn is_artefact(si: faer::c64, perturbed: &[faer::c64]) -> bool {

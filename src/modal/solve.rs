@@ -251,19 +251,13 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             .collect()
     } else {
         let roots: Vec<c64> = raw.iter().map(|r| r.0).collect();
-        let mut flags = describe::artefact_flags(&roots, &perturbed_roots(sys, method, describe::ARTEFACT_STEP)?);
-        // A second look at a larger step, where rounding cannot pass for
-        // the step's effect (see `ARTEFACT_CONFIRM_STEP`): a flagged root
-        // that moves there as a blade mode does is one.
-        if flags.iter().any(|&f| f) {
-            let wide = perturbed_roots(sys, method, describe::ARTEFACT_CONFIRM_STEP)?;
-            for (f, &s) in flags.iter_mut().zip(&roots) {
-                if *f && describe::sensitivity(s, &wide, describe::ARTEFACT_CONFIRM_STEP).is_some_and(|x| x > describe::BLADE_SENSITIVITY) {
-                    *f = false;
-                }
-            }
-        }
-        flags
+        // R2 → (1 + 1e-3)·R2, each root judged by where it goes
+        // (`describe::stays`): at 1e-6 a root solved to 1e-7 moves by
+        // rounding as far as by the step, and nearest-root matching in a
+        // cluster of equal roots (a rotor's blades) pairs a root with
+        // another's image.
+        let wide = perturbed_roots(sys, method, describe::ARTEFACT_CONFIRM_STEP)?;
+        roots.iter().map(|&s| s.norm() > 0.0 && !describe::stays(s, &wide, describe::ARTEFACT_CONFIRM_STEP)).collect()
     };
     let per_root = kernel_scale.is_some();
     let scales = kernel_scale.unwrap_or_else(|| vec![0.0; raw.len()]);

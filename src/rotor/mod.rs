@@ -141,6 +141,18 @@ pub enum RotorError {
     TranslationBlade { why: String },
     #[error("rotor condition {condition}: a hub translation is a coordinate of the turning frame; a condition on it is not held")]
     TranslationTerm { condition: usize },
+    /// A condition on moments and a hub coordinate with inertia: the hub's
+    /// balance then holds I·ḧ, which a condition of Eq. 2 cannot.
+    #[error("rotor condition {condition} reads as the natural condition of hub coordinate `{name}`, which has inertia: its balance holds the inertia's acceleration, which a condition cannot (Eq. 2 has q and q̇ only); leave it out, the hub's equation of motion holds it")]
+    NaturalWithInertia { condition: usize, name: String },
+    /// A hub coordinate that no condition or load names.
+    #[error("hub coordinate `{name}` is in no rotor condition or load: it moves nothing and nothing moves it")]
+    UnusedHub { name: String },
+    /// The rows of the rotor are linearly dependent; `conditions` are
+    /// their conditions (the blade's set's indices, then the rotor's after
+    /// them, as [`Rotor::system`]'s `row_condition`).
+    #[error("the rotor's condition rows are linearly dependent (rank {rank} of {rows})")]
+    Dependent { rank: usize, rows: usize, conditions: Vec<usize> },
     /// Rotor row `origin` of a text cannot be built.
     #[error("`{text}`: {why}", text = .origin.text)]
     Row { origin: Origin, why: String },
@@ -185,7 +197,10 @@ impl RotorError {
             | RotorError::Coefficient { condition, .. }
             | RotorError::EmptyRow { condition } => spec.condition_origin(*condition),
             RotorError::LoadRate { load, .. } | RotorError::LoadTerm { load, .. } => spec.load_origin(*load),
-            RotorError::HubProperty { name } => spec.hub.iter().find(|h| &h.name == name).map(|h| &h.origin),
+            RotorError::HubProperty { name } | RotorError::UnusedHub { name } => {
+                spec.hub.iter().find(|h| &h.name == name).map(|h| &h.origin)
+            }
+            RotorError::NaturalWithInertia { condition, .. } => spec.condition_origin(*condition),
             _ => None,
         }
     }
@@ -267,6 +282,23 @@ impl Rotor {
         for (j, h) in self.hub.iter().enumerate() {
             let i = nk * nb + j;
             (a[(i, i)], bm[(i, i)], c[(i, i)]) = (h.inertia, h.damper, h.spring);
+            let named = |terms: &[(f64, Term)]| terms.iter().any(|(_, t)| matches!(t, Term::Hub { coordinate, .. } if *coordinate == j));
+            if !self.conditions.iter().any(|c| named(&c.terms)) && !self.loads.iter().any(|l| named(&l.terms)) {
+                return Err(RotorError::UnusedHub { name: h.name.clone() });
+            }
+        }
+        for (ci, cond) in self.conditions.iter().enumerate() {
+            use crate::constraints::QuantityKind;
+            let moment = cond.terms.iter().any(|(_, t)| {
+                matches!(t, Term::Blade { quantity, .. } if matches!(quantity.kind, QuantityKind::MEta | QuantityKind::MZeta | QuantityKind::MX))
+            });
+            let heavy = cond.terms.iter().find_map(|(_, t)| match t {
+                Term::Hub { coordinate, .. } => self.hub.get(*coordinate).filter(|h| h.inertia > 0.0),
+                _ => None,
+            });
+            if let (true, Some(h)) = (moment, heavy) {
+                return Err(RotorError::NaturalWithInertia { condition: ci, name: h.name.clone() });
+            }
         }
         if let Some(t) = &self.translation {
             translation::couple(self, t, nk * nb + self.hub.len(), [&mut a, &mut bm, &mut c])?;
@@ -373,7 +405,15 @@ impl Rotor {
     /// The rotor's modes (Eq. 28), described over [`Self::dofs`].
     pub fn solve(&self) -> Result<Solution, RotorError> {
         let sys = self.system()?;
-        Ok(modal::solve(&sys, &self.dofs()?, &self.blade.options)?)
+        modal::solve(&sys, &self.dofs()?, &self.blade.options).map_err(|e| match e {
+            EigenError::DependentRows { rank, rows, dependent } => {
+                let mut conditions: Vec<usize> = dependent.iter().filter_map(|&r| sys.row_condition.get(r).copied()).collect();
+                conditions.sort_unstable();
+                conditions.dedup();
+                RotorError::Dependent { rank, rows, conditions }
+            }
+            e => RotorError::Eigen(e),
+        })
     }
 
     /// The same rotor at another rotor speed (rpm): the blade's parameters

@@ -462,3 +462,63 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
         }
     }
 }
+
+/// A hub coordinate with inertia takes no natural condition (its balance
+/// holds I·ḧ, which Eq. 2 cannot): refused at the condition's line. A hub
+/// coordinate that nothing names is refused at its declaration.
+#[test]
+fn a_heavy_hub_natural_condition_and_an_unused_hub_coordinate_are_refused() {
+    let text = "rotor: 3 blades
+hub coordinate cone: inertia 3000, spring 2e4
+at x = 0:
+  v' = 0; phi = 0
+  w' - cone = 0
+  M_eta[1] + M_eta[2] + M_eta[3] + 2e4*cone = 0
+";
+    let r = text_rotor(286.0, text).and_then(|r| r.system()).unwrap_err();
+    assert!(matches!(&r, RotorError::NaturalWithInertia { condition: 3, name } if name == "cone"), "{r}");
+    let origin = study(286.0, text).set.rotor.as_ref().unwrap().condition_origin(3).unwrap().clone();
+    assert_eq!((origin.line, origin.col), (6, 3));
+    // Without it the rotor solves.
+    let without = text.replace("  M_eta[1] + M_eta[2] + M_eta[3] + 2e4*cone = 0\n", "");
+    text_rotor(286.0, &without).unwrap().solve().unwrap();
+    let unused = "rotor: 2 blades\nhub coordinate foo\nat x = 0:\n  v' = 0; w' = 0; phi = 0\n";
+    let r = text_rotor(0.0, unused).and_then(|r| r.system()).unwrap_err();
+    assert!(matches!(&r, RotorError::UnusedHub { name } if name == "foo"), "{r}");
+}
+
+/// Each blade's damped root lag hinge adds one artefact pair (its
+/// natural condition's, docs/verification.md), and no more: on the
+/// ground-resonance rotor of stiff blades, at rotor speeds where the
+/// blades' equal roots cluster, the four pairs are artefacts and every
+/// rigid lag root is listed (the collective and differential ones the
+/// hinged blade's).
+#[test]
+fn each_blade_of_a_rotor_adds_one_artefact_pair_and_no_more() {
+    let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
+    for rpm in [100.0, 165.0, 250.0] {
+        let blade = uniform(l, e, mb, 1e8, rpm, "at x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n");
+        let rotor = Rotor {
+            blade,
+            blades: 4,
+            hub: Vec::new(),
+            translation: Some(auxblade::rotor::HubTranslation {
+                names: ["x_h".into(), "y_h".into()],
+                mass: [8026.6; 2],
+                damper: [51078.7; 2],
+                spring: [1.2405e6; 2],
+            }),
+            conditions: Vec::new(),
+            loads: Vec::new(),
+        };
+        let sol = rotor.solve().unwrap();
+        let artefacts = sol.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Artefact).count();
+        assert_eq!(artefacts, 4, "{rpm} rpm");
+        let lag_below = sol
+            .modes
+            .iter()
+            .filter(|m| m.kind == auxblade::modal::Kind::Blade && m.dominant.family == Family::Lag && m.frequency_rad_s < 20.0)
+            .count();
+        assert!(lag_below >= 4, "{rpm} rpm: {lag_below} rigid lag modes listed");
+    }
+}

@@ -110,6 +110,13 @@ fn a_rotor_is_refused_where_it_is_not_solved_and_located_where_it_cannot_be() {
     let (code, _, err) = run(&["modes", "--aux", bad.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(err.contains("aux::rotor") && err.contains("rhs.aux:4:3") && err.contains("homogeneous"), "{err}");
+    // Dependent rows name their lines, a rotor row's too.
+    let dep = dir.join("dep.aux");
+    let teeter = std::fs::read_to_string(crate::root().join("examples/rotor/teetering.aux")).unwrap();
+    std::fs::write(&dep, format!("{teeter}  w'[1] + w'[2] = 0\n")).unwrap();
+    let (code, _, err) = run(&["modes", "--aux", dep.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(err.contains("linearly dependent") && err.contains("dep.aux:16:3: w'[1] + w'[2] = 0") && err.contains("dep.aux:13:3"), "{err}");
 }
 
 /// `sweep --vary rotor_speed_rpm` over a rotor (the fan and damping plot of

@@ -25,6 +25,7 @@ at x = 0:
   jump(teeter) = 0
   load on v[1] = 2
   spring 4 on v'[1] - 1
+  w'[1] - teeterr = 0
 hub coordinate late
 ",
     ),

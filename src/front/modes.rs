@@ -230,9 +230,11 @@ pub const MODES_AXIAL: ModeColumn = ModeColumn {
 };
 
 /// The columns a rotor's modes table has after the torsion share: the hub
-/// coordinates' share and the blades' multiblade pattern
-/// ([`crate::rotor::Pattern`]) with its share of their energy.
-pub const MODES_ROTOR: [ModeColumn; 3] = [
+/// coordinates' share, the blades' multiblade pattern
+/// ([`crate::rotor::Pattern`]) with its share of their energy, and a
+/// translating hub's whirl in the fixed frame ([`crate::rotor::Whirl`]:
+/// its direction, frequency and damping ratio; `-` without one).
+pub const MODES_ROTOR: [ModeColumn; 6] = [
     ModeColumn {
         name: "fraction_hub",
         unit: "1 (kinetic-energy share)",
@@ -253,6 +255,34 @@ pub const MODES_ROTOR: [ModeColumn; 3] = [
         kind: CellKind::Maybe,
         cell: |r| Cell::Maybe(r.pattern.map(|p| p.share)),
         text: text("pat%", 5, 1, TextForm::Percent),
+    },
+    // A translating hub's whirl in the fixed frame (`rotor::Whirl`).
+    ModeColumn {
+        name: "whirl",
+        unit: "",
+        kind: CellKind::Name,
+        cell: |r| {
+            Cell::Name(match r.pattern.and_then(|p| p.whirl) {
+                Some(w) if w.progressive => "progressive",
+                Some(_) => "regressive",
+                None => "-",
+            })
+        },
+        text: Some(TextColumn { header: "whirl", width: 11, left: true, gap: 2, form: TextForm::Family }),
+    },
+    ModeColumn {
+        name: "fixed_frequency_rad_s",
+        unit: "rad/s (the hub's whirl, fixed frame)",
+        kind: CellKind::Maybe,
+        cell: |r| Cell::Maybe(r.pattern.and_then(|p| p.whirl).map(|w| w.frequency_rad_s)),
+        text: text("fixed (rad/s)", 13, 1, TextForm::FixedOrExp(4)),
+    },
+    ModeColumn {
+        name: "fixed_damping_ratio",
+        unit: "1 (fixed frame)",
+        kind: CellKind::Maybe,
+        cell: |r| Cell::Maybe(r.pattern.and_then(|p| p.whirl).map(|w| w.damping_ratio)),
+        text: text("fixed ζ", 10, 2, TextForm::Sci(3)),
     },
 ];
 

@@ -37,7 +37,7 @@ mod pattern;
 mod spec;
 mod translation;
 
-pub use pattern::{Pattern, PatternShare, PATTERN_NAMED};
+pub use pattern::{Pattern, PatternShare, Whirl, PATTERN_NAMED, WHIRL_SHARE};
 pub use translation::HubTranslation;
 
 use crate::constraints::assemble::{quantity_row, row_is_negligible};

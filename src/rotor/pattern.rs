@@ -76,11 +76,40 @@ impl Pattern {
     }
 }
 
+/// The hub's share of a mode's kinetic energy at or below which the hub is
+/// at rest in it (rounding): no [`Whirl`] is named.
+pub const WHIRL_SHARE: f64 = 1e-6;
+
 /// A mode's pattern and the share of the blades' kinetic energy it holds.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct PatternShare {
     pub pattern: Pattern,
     /// Its share of the blades' kinetic energy, in [0, 1].
+    pub share: f64,
+    /// How the hub whirls in the fixed frame, on a translating hub.
+    pub whirl: Option<Whirl>,
+}
+
+/// The fixed-frame whirl of a translating hub in a mode s of the turning
+/// frame. With the hub's turning-frame translations ξ = Re(ξ̂ e^{st}),
+/// η = Re(η̂ e^{st}), its fixed-frame position x + iy = e^{iΩt}(ξ + iη) is
+///
+/// ```text
+/// x + iy = P e^{(s + iΩ)t} + R e^{(s̄ + iΩ)t},   P = (ξ̂ + iη̂)/2,  R = (ξ̂* + iη̂*)/2,
+/// ```
+///
+/// two circular whirls at Ω + Im s and Ω − Im s; the larger of |P|, |R|
+/// is the mode's whirl. Re s is the same in both frames.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Whirl {
+    /// The whirl's frequency in the fixed frame, |Ω ± Im s| (rad/s).
+    pub frequency_rad_s: f64,
+    /// −Re s / |Re s + i·frequency|: the damping ratio in the fixed frame.
+    pub damping_ratio: f64,
+    /// At Ω + Im s (progressive) or at |Ω − Im s| (regressive: the
+    /// regressive lag mode of ground resonance).
+    pub progressive: bool,
+    /// The whirl's share of the hub's motion, |W|² / (|P|² + |R|²).
     pub share: f64,
 }
 
@@ -137,6 +166,33 @@ impl Rotor {
         Some(out.into_iter().map(|e| e / total).collect())
     }
 
+    /// The hub's fixed-frame whirl in `mode` (see [`Whirl`]); None without
+    /// hub translations or where the hub does not move.
+    pub fn whirl(&self, mode: &Mode) -> Option<Whirl> {
+        self.translation.as_ref()?;
+        let at = self.blades * self.blade.system.n() + self.hub.len();
+        let (xi, eta) = (*mode.q.get(at)?, *mode.q.get(at + 1)?);
+        let i = c64::new(0.0, 1.0);
+        let p = (xi + i * eta) * 0.5;
+        let r = (xi.conj() + i * eta.conj()) * 0.5;
+        let (pp, rr) = (p.norm_sqr(), r.norm_sqr());
+        // A hub at rest but for rounding (a collective or differential
+        // mode, which the hub does not feel: its energy share below
+        // `WHIRL_SHARE`) has no whirl.
+        let at_rest = mode.fractions.hub() <= WHIRL_SHARE;
+        if at_rest || pp + rr == 0.0 || pp.is_nan() || rr.is_nan() {
+            return None;
+        }
+        let om = self.blade.system.omega;
+        let (re, im) = (mode.eigenvalue[0], mode.eigenvalue[1]);
+        // P turns at Ω + Im s, R at Ω − Im s (signed: negative is against
+        // the rotation).
+        let (signed, share) = if pp >= rr { (om + im, pp / (pp + rr)) } else { (om - im, rr / (pp + rr)) };
+        let f = signed.abs();
+        let mag = re.hypot(f);
+        Some(Whirl { frequency_rad_s: f, damping_ratio: if mag > 0.0 { -re / mag } else { 0.0 }, progressive: pp >= rr, share })
+    }
+
     /// The mode's dominant multiblade pattern and its share; None when
     /// the blades do not move.
     pub fn pattern(&self, mode: &Mode) -> Option<PatternShare> {
@@ -152,9 +208,9 @@ impl Rotor {
                 (Pattern::Cyclic(n as u8), h[n] + h[nk - n])
             };
             if best.is_none_or(|b| share > b.share) {
-                best = Some(PatternShare { pattern, share });
+                best = Some(PatternShare { pattern, share, whirl: None });
             }
         }
-        best
+        best.map(|b| PatternShare { whirl: self.whirl(mode), ..b })
     }
 }

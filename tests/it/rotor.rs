@@ -442,6 +442,20 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
             worst = worst.max(d / scale);
         }
         assert!(worst <= 1e-4, "{rpm} rpm, {per_series} per series, c = {cz}: worst {worst:e}\nreference {reference:?}");
+        // Each whirling mode of the rigid lag and the hub's range (the
+        // elastic lag modes, beyond Coleman's, whirl too) has a Coleman
+        // root's fixed-frame frequency (`Rotor::whirl`).
+        let mut whirls = 0;
+        for m in sol.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Blade && m.frequency_rad_s < 10.0 * om) {
+            let Some(w) = rotor.whirl(m) else { continue };
+            whirls += 1;
+            let (re, f) = (m.eigenvalue[0], w.frequency_rad_s);
+            let d = reference.iter().map(|&(cr, ci)| (cr - re).hypot(ci.abs() - f) / cr.hypot(ci).max(om)).fold(f64::INFINITY, f64::min);
+            assert!(d <= 1e-4, "{rpm} rpm, c = {cz}: whirl at {f} rad/s, Re s {re}, is {d:e} from Coleman's roots {reference:?}");
+            let zeta = -re / re.hypot(f);
+            assert!((w.damping_ratio - zeta).abs() <= 1e-12, "{rpm} rpm");
+        }
+        assert!(whirls >= 4, "{rpm} rpm: {whirls} modes whirl");
         // Unstable exactly where Coleman's are, and said so.
         let coleman_unstable = reference.iter().any(|r| r.0 > 1e-6);
         let rotor_unstable = sol.modes.iter().any(|m| m.kind == auxblade::modal::Kind::Blade && !m.stable);

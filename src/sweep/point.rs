@@ -369,6 +369,30 @@ impl Scratch {
     }
 }
 
+/// A full solve's modes as a point's, with their eigenvectors
+/// Ã-normalised for tracking when `keep_q`.
+fn solution_modes(a: &faer::Mat<f64>, sol: modal::Solution, keep_q: bool) -> (Vec<PointMode>, Vec<c64>) {
+    let mut q = Vec::new();
+    let modes = sol
+        .modes
+        .into_iter()
+        .map(|m| {
+            if keep_q {
+                q.extend(a_normalised(a, m.q));
+            }
+            PointMode {
+                s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
+                frequency_rad_s: m.frequency_rad_s,
+                damping_ratio: m.damping_ratio,
+                dominant: m.dominant,
+                kind: m.kind,
+                track: None,
+            }
+        })
+        .collect();
+    (modes, q)
+}
+
 impl<'a> Sweep<'a> {
     pub fn new(
         model: &'a StructuralModel,
@@ -587,31 +611,18 @@ impl<'a> Sweep<'a> {
                 .map_err(|source| SweepError::Assemble { point: p, source })?;
             let sys: System = assemble(&model, omega, self.set, &s.params).map_err(|source| SweepError::Assemble { point: p, source })?;
             let sol = modal::solve(&sys, dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
-            let mut q = Vec::new();
-            let modes = sol
-                .modes
-                .into_iter()
-                .map(|m| {
-                    if s.keep_q {
-                        q.extend(a_normalised(&sys.a, m.q));
-                    }
-                    PointMode {
-                        s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
-                        frequency_rad_s: m.frequency_rad_s,
-                        damping_ratio: m.damping_ratio,
-                        dominant: m.dominant,
-                        kind: m.kind,
-                        track: None,
-                    }
-                })
-                .collect();
-            (modes, q)
+            solution_modes(&sys.a, sol, s.keep_q)
         };
-        let mut r = PointResult { point: p, values, omega, modes, q };
+        Ok(self.result(p, values, omega, modes, q))
+    }
+
+    /// The point's result, without the artefact roots unless they are shown.
+    fn result(&self, point: usize, values: Vec<f64>, omega: f64, modes: Vec<PointMode>, q: Vec<c64>) -> PointResult {
+        let mut r = PointResult { point, values, omega, modes, q };
         if !self.show_artefacts && r.modes.iter().any(|m| m.kind == Kind::Artefact) {
             r.drop_artefacts();
         }
-        Ok(r)
+        r
     }
 
     /// Point `p` of a rotor sweep: the rotor at the point's parameters and
@@ -631,29 +642,8 @@ impl<'a> Sweep<'a> {
         let sys = r.system().map_err(err)?;
         let dofs = r.dofs().map_err(err)?;
         let sol = modal::solve(&sys, &dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
-        let mut q = Vec::new();
-        let modes = sol
-            .modes
-            .into_iter()
-            .map(|m| {
-                if s.keep_q {
-                    q.extend(a_normalised(&sys.a, m.q));
-                }
-                PointMode {
-                    s: c64::new(m.eigenvalue[0], m.eigenvalue[1]),
-                    frequency_rad_s: m.frequency_rad_s,
-                    damping_ratio: m.damping_ratio,
-                    dominant: m.dominant,
-                    kind: m.kind,
-                    track: None,
-                }
-            })
-            .collect();
-        let mut r = PointResult { point: p, values, omega, modes, q };
-        if !self.show_artefacts && r.modes.iter().any(|m| m.kind == Kind::Artefact) {
-            r.drop_artefacts();
-        }
-        Ok(r)
+        let (modes, q) = solution_modes(&sys.a, sol, s.keep_q);
+        Ok(self.result(p, values, omega, modes, q))
     }
 
     /// Eigenvalues μ = ω² of the refilled undamped point (no vectors);

@@ -149,7 +149,7 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
                 notices = study_notices(&study);
                 // A rotor's rows are checked by building its system.
                 if set.rotor.is_some() {
-                    crate::rotor::Rotor::from_study(study).and_then(|r| r.system()).map_err(|e| rotor_error(&set, e))?;
+                    crate::rotor::Rotor::from_study(study).and_then(|r| r.averaged().system()).map_err(|e| rotor_error(&set, e))?;
                 }
             }
             Err(_) => {}

@@ -148,6 +148,7 @@ impl Notice {
                 }
             }
             Notice::Lint { lint: Lint::LoadOnly { .. }, .. } => Level::Note,
+            Notice::Solve(SolveWarning::Floquet { converged: true, .. }) => Level::Note,
             Notice::SweepAccuracy { resolved, .. } => {
                 if *resolved {
                     Level::Note

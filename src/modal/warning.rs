@@ -23,6 +23,11 @@ pub enum SolveWarning {
     /// rad/s); `pencil_may_resolve` when another path than the pencil
     /// solved them.
     BelowResolution { count: usize, resolution: f64, pencil_may_resolve: bool },
+    /// A periodic rotor's modes are Floquet exponents
+    /// ([`crate::rotor::floquet`]): integrated in `steps` per period π/Ω,
+    /// the largest move at the last doubling `worst` (relative to
+    /// max(|s|, Ω)); `converged` when that met `tol`.
+    Floquet { steps: usize, worst: f64, tol: f64, converged: bool, loop_size: usize },
 }
 
 impl fmt::Display for SolveWarning {
@@ -68,6 +73,19 @@ impl fmt::Display for SolveWarning {
                 "{count} mode(s) with |s| ≤ {resolution:.1e} rad/s are below what the solve resolves and read as s ≈ 0: a rigid or free-hinge motion, or a nearly free one (e.g. a very soft spring, or a hinge held only by centrifugal force) whose frequency is not known to better than {resolution:.1e} rad/s{}",
                 if *pencil_may_resolve { "; the pencil method works in the original coordinates and may resolve it" } else { "" }
             ),
+            SolveWarning::Floquet { steps, worst, tol, converged, loop_size } => {
+                if *converged {
+                    write!(
+                        f,
+                        "the support differs in x and y: the modes are Floquet exponents in the turning frame (the monodromy over half a revolution in {steps} steps, {loop_size} modes reached by the periodic terms), each within {worst:.1e} of max(|s|, Ω) of its integration; energy shares, patterns and whirl are those of the averaged support's mode it continues"
+                    )
+                } else {
+                    write!(
+                        f,
+                        "the Floquet exponents reached only {worst:.1e} of max(|s|, Ω) at {steps} steps per half revolution, not the {tol:.0e} asked: their last digits are not resolved"
+                    )
+                }
+            }
         }
     }
 }

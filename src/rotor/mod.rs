@@ -33,10 +33,12 @@
 //! tilts that carry the blades' frame need the root-motion coupling of
 //! Eqs. (16)–(17), which this stage does not hold.
 
+pub mod floquet;
 mod pattern;
 mod spec;
 mod translation;
 
+pub use floquet::{Exponent, Floquet, FloquetOptions};
 pub use pattern::{Pattern, PatternShare, Whirl, PATTERN_NAMED, WHIRL_SHARE};
 pub use translation::HubTranslation;
 
@@ -135,8 +137,11 @@ pub enum RotorError {
     #[error("the conditions declare no rotor (`rotor: N blades`)")]
     NoRotor,
     /// Located at `origin` (the `hub translation` line).
-    #[error("the support's mass, spring and damper differ in x and y: the rotor's coefficients are then periodic, which needs Floquet analysis (not built); give equal values in x and y")]
+    #[error("the support's mass, spring or damper differ in x and y: the rotor's coefficients are periodic in the turning frame, and its modes are Floquet exponents (Rotor::floquet), not the eigenvalues of one system")]
     AnisotropicSupport,
+    /// The Floquet analysis cannot be done.
+    #[error("Floquet analysis: {why}")]
+    Floquet { why: String },
     #[error("a translating hub: the blade cannot be coupled, since {why}")]
     TranslationBlade { why: String },
     #[error("rotor condition {condition}: a hub translation is a coordinate of the turning frame; a condition on it is not held")]
@@ -234,10 +239,41 @@ impl Rotor {
         Ok(DofMap::from_components(blades.chain(hub)))
     }
 
+    /// Whether the rotor's coefficients are periodic in the turning frame
+    /// (a translating hub on an anisotropic support, Ω ≠ 0): its stability
+    /// is then [`Self::floquet`]'s.
+    pub fn periodic(&self) -> bool {
+        self.translation.as_ref().is_some_and(|t| !t.isotropic()) && self.blade.system.omega != 0.0
+    }
+
+    /// The same rotor on the support's means in x and y: the constant part
+    /// of a periodic rotor's coefficients ([`floquet`]'s averaged system).
+    pub fn averaged(&self) -> Rotor {
+        let mean = |v: [f64; 2]| [0.5 * (v[0] + v[1]); 2];
+        let translation = self.translation.as_ref().map(|t| HubTranslation {
+            names: t.names.clone(),
+            mass: mean(t.mass),
+            damper: mean(t.damper),
+            spring: mean(t.spring),
+        });
+        Rotor { translation, ..self.clone() }
+    }
+
     /// The rotor's constrained system (see the module docs). Its
     /// `row_condition` gives a blade row its condition in the blade's set
     /// and rotor condition i the index `blade.set.conditions.len() + i`.
+    /// A periodic rotor ([`Self::periodic`]) has no one system and is
+    /// refused ([`RotorError::AnisotropicSupport`]).
     pub fn system(&self) -> Result<System, RotorError> {
+        match self.assemble()? {
+            (_, Some(_)) => Err(RotorError::AnisotropicSupport),
+            (sys, None) => Ok(sys),
+        }
+    }
+
+    /// The system with the support's means, and the periodic rest of an
+    /// anisotropic one.
+    fn assemble(&self) -> Result<(System, Option<floquet::Periodic>), RotorError> {
         if self.blades == 0 {
             return Err(RotorError::NoBlades);
         }
@@ -300,9 +336,10 @@ impl Rotor {
                 return Err(RotorError::NaturalWithInertia { condition: ci, name: h.name.clone() });
             }
         }
-        if let Some(t) = &self.translation {
-            translation::couple(self, t, nk * nb + self.hub.len(), [&mut a, &mut bm, &mut c])?;
-        }
+        let periodic = match &self.translation {
+            Some(t) => translation::couple(self, t, nk * nb + self.hub.len(), [&mut a, &mut bm, &mut c])?,
+            None => None,
+        };
         for (ci, cond) in self.conditions.iter().enumerate() {
             let at = lb * nk + ci;
             let [g1, g2] = self.combination(ci, &cond.terms)?;
@@ -341,7 +378,7 @@ impl Rotor {
                 }
             }
         }
-        Ok(System {
+        let sys = System {
             a,
             b: bm,
             c,
@@ -355,7 +392,8 @@ impl Rotor {
             warnings: b.warnings.clone(),
             negative_rates: b.negative_rates.clone(),
             stiff,
-        })
+        };
+        Ok((sys, periodic))
     }
 
     /// The rows [g1, g2] (length N) of Σ c_t·term_t: displacements in g1,
@@ -402,10 +440,31 @@ impl Rotor {
         Ok([g1, g2])
     }
 
-    /// The rotor's modes (Eq. 28), described over [`Self::dofs`].
+    /// The rotor's modes (Eq. 28), described over [`Self::dofs`]; a
+    /// periodic rotor's are [`Self::solve_periodic`]'s.
     pub fn solve(&self) -> Result<Solution, RotorError> {
+        if self.periodic() {
+            return self.solve_periodic(&self.blade.options, &FloquetOptions::default()).map(|(sol, _)| sol);
+        }
+        self.solve_with(&self.blade.options)
+    }
+
+    /// A periodic rotor's modes: the averaged rotor's ([`Self::averaged`]),
+    /// each with the characteristic exponent that continues it in place of
+    /// its root ([`Self::floquet`]; its energy shares, pattern and vector
+    /// stay the averaged mode's), sorted by frequency again, with the
+    /// Floquet analysis's accuracy among the warnings
+    /// ([`modal::SolveWarning::Floquet`]).
+    pub fn solve_periodic(&self, modal: &modal::Options, opts: &FloquetOptions) -> Result<(Solution, Floquet), RotorError> {
+        let mut sol = self.averaged().solve_with(modal)?;
+        let fl = self.floquet_on(opts, &sol)?;
+        floquet::carry(&mut sol, &fl, opts.tol);
+        Ok((sol, fl))
+    }
+
+    fn solve_with(&self, options: &modal::Options) -> Result<Solution, RotorError> {
         let sys = self.system()?;
-        modal::solve(&sys, &self.dofs()?, &self.blade.options).map_err(|e| match e {
+        modal::solve(&sys, &self.dofs()?, options).map_err(|e| match e {
             EigenError::DependentRows { rank, rows, dependent } => {
                 let mut conditions: Vec<usize> = dependent.iter().filter_map(|&r| sys.row_condition.get(r).copied()).collect();
                 conditions.sort_unstable();

@@ -27,15 +27,21 @@
 //! skew gyroscopic one, C̃ the symmetric centripetal one and the support
 //! damper's circulatory term. On an isotropic support (equal masses,
 //! springs and dampers in x and y) every coefficient is constant in this
-//! frame, for any N ≥ 2; an anisotropic one makes them periodic (Floquet
-//! analysis, not built). A whirl of the hub at fixed-frame frequency ω
-//! shows here at ω ∓ Ω; damping and stability do not depend on the frame.
+//! frame, for any N ≥ 2. An anisotropic one, mass, damper and spring
+//! diag(x, y) in the fixed frame, is R(Ωt)ᵀ diag(x, y) R(Ωt) =
+//! x̄·I + Δ·P(2Ωt) in this one (x̄ = (x + y)/2, Δ = (x − y)/2,
+//! P(2ψ) = [cos 2ψ, −sin 2ψ; −sin 2ψ, −cos 2ψ]): the means enter Ã, B̃, C̃
+//! as above and the rest, periodic with period π/Ω, is [`Periodic`]
+//! (Floquet analysis, [`super::floquet`]). A whirl of the hub at
+//! fixed-frame frequency ω shows here at ω ∓ Ω; damping and stability do
+//! not depend on the frame.
 //!
 //! In-plane hub motion reaches the blade through its lag displacement at
 //! the elastic axis: a blade with a chordwise mass-centre offset, a tip
 //! body off its axis or point masses from its conditions would need their
 //! own terms, and is refused ([`RotorError::TranslationBlade`]).
 
+use super::floquet::Periodic;
 use super::{Rotor, RotorError};
 use crate::constraints::ConditionKind;
 use crate::model::basis::Field;
@@ -100,25 +106,28 @@ fn lag_inertia(rotor: &Rotor) -> Result<(Vec<f64>, f64), RotorError> {
 }
 
 /// Add the hub's translations ξ, η (at `at`, `at + 1`) and their coupling
-/// to the rotor's Ã, B̃, C̃ (see the module docs).
-pub(super) fn couple(rotor: &Rotor, t: &HubTranslation, at: usize, [a, b, c]: [&mut Mat<f64>; 3]) -> Result<(), RotorError> {
-    if !t.isotropic() {
-        return Err(RotorError::AnisotropicSupport);
-    }
+/// to the rotor's Ã, B̃, C̃ with the support's means (see the module
+/// docs); the periodic rest of an anisotropic support comes back, except
+/// at Ω = 0, where P(0) = diag(1, −1) is constant and enters Ã, B̃, C̃ too.
+pub(super) fn couple(rotor: &Rotor, t: &HubTranslation, at: usize, [a, b, c]: [&mut Mat<f64>; 3]) -> Result<Option<Periodic>, RotorError> {
     if rotor.blades < 2 {
         return Err(RotorError::TranslationBlade {
             why: "a translating hub needs two or more blades (one blade's centrifugal pull does not cancel)".into(),
         });
     }
-    if ![t.mass[0], t.damper[0], t.spring[0]].iter().all(|v| v.is_finite() && *v >= 0.0) {
-        return Err(RotorError::HubProperty { name: t.names[0].clone() });
+    for (axis, name) in t.names.iter().enumerate() {
+        if ![t.mass[axis], t.damper[axis], t.spring[axis]].iter().all(|v| v.is_finite() && *v >= 0.0) {
+            return Err(RotorError::HubProperty { name: name.clone() });
+        }
     }
     let (s, mb) = lag_inertia(rotor)?;
     let (nb, nk) = (rotor.blade.system.n(), rotor.blades);
     let om = rotor.blade.system.omega;
     let (xi, eta) = (at, at + 1);
-    let mt = t.mass[0] + nk as f64 * mb;
-    let (ch, kh) = (t.damper[0], t.spring[0]);
+    let mean = |v: [f64; 2]| 0.5 * (v[0] + v[1]);
+    let half = |v: [f64; 2]| 0.5 * (v[0] - v[1]);
+    let mt = mean(t.mass) + nk as f64 * mb;
+    let (ch, kh) = (mean(t.damper), mean(t.spring));
     for h in [xi, eta] {
         a[(h, h)] += mt;
         b[(h, h)] += ch;
@@ -150,5 +159,20 @@ pub(super) fn couple(rotor: &Rotor, t: &HubTranslation, at: usize, [a, b, c]: [&
             c[(eta, q)] += -om * om * cs * sj;
         }
     }
-    Ok(())
+    if t.isotropic() {
+        return Ok(None);
+    }
+    let periodic = Periodic { at, dm: half(t.mass), dc: half(t.damper), dk: half(t.spring) };
+    if om != 0.0 {
+        return Ok(Some(periodic));
+    }
+    let [ma, mb, mc] = periodic.blocks(0.0, 0.0);
+    for r in 0..2 {
+        for s in 0..2 {
+            a[(at + r, at + s)] += ma[r][s];
+            b[(at + r, at + s)] += mb[r][s];
+            c[(at + r, at + s)] += mc[r][s];
+        }
+    }
+    Ok(None)
 }

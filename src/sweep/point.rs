@@ -639,9 +639,17 @@ impl<'a> Sweep<'a> {
         let err = |e: crate::rotor::RotorError| SweepError::Rotor { point: p, source: Box::new(e) };
         let overrides: Vec<(String, f64)> = self.set.params.iter().zip(&s.params).map(|(q, &v)| (q.name.clone(), v)).collect();
         let r = rotor.bound(&overrides, Some(omega * 30.0 / std::f64::consts::PI)).map_err(err)?;
-        let sys = r.system().map_err(err)?;
-        let dofs = r.dofs().map_err(err)?;
-        let sol = modal::solve(&sys, &dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
+        let (sys, sol) = if r.periodic() {
+            // Floquet exponents on the averaged rotor's modes.
+            let sys = r.averaged().system().map_err(err)?;
+            let (sol, _) = r.solve_periodic(&self.options, &crate::rotor::FloquetOptions::default()).map_err(err)?;
+            (sys, sol)
+        } else {
+            let sys = r.system().map_err(err)?;
+            let dofs = r.dofs().map_err(err)?;
+            let sol = modal::solve(&sys, &dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
+            (sys, sol)
+        };
         let (modes, q) = solution_modes(&sys.a, sol, s.keep_q);
         Ok(self.result(p, values, omega, modes, q))
     }

@@ -28,6 +28,8 @@ mod eigen_methods;
 mod elastodyn;
 #[cfg(feature = "text")]
 mod error_estimate;
+#[cfg(feature = "text")]
+mod floquet;
 /// Distributed loads on field quantities: foundations and added mass.
 #[cfg(feature = "text")]
 mod foundation;

@@ -343,13 +343,24 @@ fn rotor_texts_that_cannot_be_are_located_errors() {
         matches!(&r, RotorError::Row { origin, .. } if origin.line == 4 && origin.col == 3) && r.to_string().contains("homogeneous"),
         "{r}"
     );
-    let r = text_rotor(0.0, "rotor: 4 blades\nhub translation x_h, y_h: mass 8026.6, 3283.6; spring 1.2405e6, 1.2405e6; damper 51078.7, 25539.3\nat x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n").and_then(|r| r.system()).unwrap_err();
+    // An anisotropic support has no one system while the rotor turns (its
+    // modes are Floquet's); at rest its coefficients are constant, the
+    // hub's masses those of x and y with the blades'.
+    let anisotropic = "rotor: 4 blades\nhub translation x_h, y_h: mass 8026.6, 3283.6; spring 1.2405e6, 1.2405e6; damper 51078.7, 25539.3\nat x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n";
+    let r = text_rotor(250.0, anisotropic).and_then(|r| r.system()).unwrap_err();
     assert!(matches!(&r, RotorError::AnisotropicSupport) && r.to_string().contains("Floquet"), "{r}");
+    let rotor = text_rotor(0.0, anisotropic).unwrap();
+    assert!(!rotor.periodic());
+    let sys = rotor.system().unwrap();
+    let x = sys.n() - 2;
+    let dm = sys.a[(x, x)] - sys.a[(x + 1, x + 1)];
+    assert!((dm - (8026.6 - 3283.6)).abs() <= 1e-9 * sys.a[(x, x)], "{dm}");
+    assert!((sys.b[(x, x)] - 51078.7).abs() <= 1e-9 * 51078.7 && (sys.b[(x + 1, x + 1)] - 25539.3).abs() <= 1e-9 * 51078.7);
 }
 
 /// A uniform blade of `mass` kg on length `l` m, hinge offset (hub radius)
 /// `e`, lag stiffness `ei_lag`, at `rpm`, with `aux` at its root.
-fn uniform(l: f64, e: f64, mass: f64, ei_lag: f64, rpm: f64, aux: &str) -> Study {
+pub(super) fn uniform(l: f64, e: f64, mass: f64, ei_lag: f64, rpm: f64, aux: &str) -> Study {
     let toml = format!(
         "length = {l}\nrotor_speed_rpm = {rpm}\nhub_radius = {e}\n[section]\nflap_stiffness = 2e5\nlag_stiffness = {ei_lag}\ntorsion_stiffness = 1e5\nmass = {m}\nchordwise_inertia = 0.1\nflapwise_inertia = 0.01\n[coordinates]\nlag = 5\nflap = 5\ntorsion = 5\nroot_translation = false\n",
         m = mass / l
@@ -368,11 +379,30 @@ fn uniform(l: f64, e: f64, mass: f64, ei_lag: f64, rpm: f64, aux: &str) -> Study
 /// decomposition), with no rotor code involved.
 #[allow(clippy::too_many_arguments)]
 fn coleman(nb: f64, i: f64, s: f64, kz: f64, c: f64, mt: f64, k: f64, ch: f64, om: f64) -> Vec<(f64, f64)> {
+    coleman_support(nb, i, s, kz, c, [mt; 2], [k; 2], [ch; 2], om)
+}
+
+/// Coleman's equations on a support that may differ in x and y (masses
+/// `mt` with the blades', springs `k`, dampers `ch`): for N ≥ 3 still
+/// constant in the fixed frame (Coleman and Feingold; Hammond 1974).
+#[allow(clippy::too_many_arguments)]
+pub(super) fn coleman_support(
+    nb: f64,
+    i: f64,
+    s: f64,
+    kz: f64,
+    c: f64,
+    mt: [f64; 2],
+    k: [f64; 2],
+    ch: [f64; 2],
+    om: f64,
+) -> Vec<(f64, f64)> {
     use nalgebra::{DMatrix, Matrix4};
     // M q'' + D q' + K q = 0, q = [ζc, ζs, x, y].
-    let m = Matrix4::new(i, 0.0, 0.0, s, 0.0, i, -s, 0.0, 0.0, -nb / 2.0 * s, mt, 0.0, nb / 2.0 * s, 0.0, 0.0, mt);
-    let d = Matrix4::new(c, 2.0 * om * i, 0.0, 0.0, -2.0 * om * i, c, 0.0, 0.0, 0.0, 0.0, ch, 0.0, 0.0, 0.0, 0.0, ch);
-    let kk = Matrix4::new(kz - i * om * om, c * om, 0.0, 0.0, -c * om, kz - i * om * om, 0.0, 0.0, 0.0, 0.0, k, 0.0, 0.0, 0.0, 0.0, k);
+    let m = Matrix4::new(i, 0.0, 0.0, s, 0.0, i, -s, 0.0, 0.0, -nb / 2.0 * s, mt[0], 0.0, nb / 2.0 * s, 0.0, 0.0, mt[1]);
+    let d = Matrix4::new(c, 2.0 * om * i, 0.0, 0.0, -2.0 * om * i, c, 0.0, 0.0, 0.0, 0.0, ch[0], 0.0, 0.0, 0.0, 0.0, ch[1]);
+    let kk =
+        Matrix4::new(kz - i * om * om, c * om, 0.0, 0.0, -c * om, kz - i * om * om, 0.0, 0.0, 0.0, 0.0, k[0], 0.0, 0.0, 0.0, 0.0, k[1]);
     let minv = m.try_inverse().unwrap();
     let (mk, md) = (minv * kk, minv * d);
     // [0 I; −M⁻¹K −M⁻¹D].

@@ -1,0 +1,199 @@
+//! Floquet analysis of rotors whose coefficients are periodic in the
+//! turning frame (`Rotor::floquet`, docs/rotor.md): against the rotor's
+//! own constant-coefficient solve where nothing is periodic, against
+//! Coleman's fixed-frame equations of four rigid lag blades on an
+//! anisotropic support (constant there for N ≥ 3), and against a
+//! fixed-frame monodromy of two rigid lag blades, integrated here.
+
+use super::rotor::{coleman_support, uniform};
+use auxblade::rotor::{FloquetOptions, HubTranslation, Rotor};
+
+const L: f64 = 5.5 - 0.3048;
+const E: f64 = 0.3048;
+const MB: f64 = 94.9;
+
+/// N rigid-lag blades (lag stiffness 1e10 N m², 5 per series) with lag
+/// damper `cz` on the support of Hammond's rotor (issue #32), or the
+/// isotropic one of its x values.
+fn hammond(blades: usize, rpm: f64, cz: f64, anisotropic: bool) -> Rotor {
+    hammond_with(blades, rpm, cz, anisotropic, 1e10)
+}
+
+fn hammond_with(blades: usize, rpm: f64, cz: f64, anisotropic: bool, ei_lag: f64) -> Rotor {
+    let blade = uniform(L, E, MB, ei_lag, rpm, &format!("at x = 0:\n  lag hinge, damper {cz}\n  w' = 0\n  phi = 0\n"));
+    let y = |a: f64, b: f64| if anisotropic { [a, b] } else { [a, a] };
+    Rotor {
+        blade,
+        blades,
+        hub: Vec::new(),
+        translation: Some(HubTranslation {
+            names: ["x_h".into(), "y_h".into()],
+            mass: y(8026.6, 3283.6),
+            damper: y(51078.7, 25539.3),
+            spring: [1.2405e6; 2],
+        }),
+        conditions: Vec::new(),
+        loads: Vec::new(),
+    }
+}
+
+/// Where nothing is periodic the exponents are the rotor's roots, from
+/// its reduced ODE: every root of the pencil's solve (modes and
+/// artefacts, each with its conjugate) is an exponent to 1e-8, and there
+/// are as many.
+#[test]
+fn a_constant_rotors_exponents_are_its_roots() {
+    for rpm in [100.0, 250.0] {
+        let rotor = hammond_with(4, rpm, 4067.5, false, 1e8);
+        assert!(!rotor.periodic());
+        let sol = rotor.solve().unwrap();
+        let fl = rotor.floquet(&FloquetOptions::default()).unwrap();
+        assert_eq!(fl.loop_size, 0);
+        assert_eq!(fl.exponents.len(), sol.n_finite, "{rpm} rpm");
+        for m in &sol.modes {
+            for im in [m.eigenvalue[1], -m.eigenvalue[1]] {
+                let scale = m.eigenvalue[0].hypot(im).max(1.0);
+                let d = fl.exponents.iter().map(|e| (e.s.re - m.eigenvalue[0]).hypot(e.s.im - im)).fold(f64::INFINITY, f64::min);
+                assert!(d <= 1e-8 * scale, "{rpm} rpm: root {:?} is {d:e} from every exponent", m.eigenvalue);
+            }
+        }
+    }
+}
+
+/// Hammond's rotor (four blades, the support of issue #32, x and y
+/// different): its fixed-frame multiblade equations are constant, and
+/// each of their roots r is an exponent as r − iΩ or r + iΩ seen from the
+/// turning frame (an elliptic whirl holds both, 2Ω apart: the
+/// ambiguity the harmonic content resolves), to 1e-4; without the lag
+/// damper the rotor is unstable exactly where Coleman's equations are.
+#[test]
+fn hammonds_rotor_on_its_anisotropic_support_is_colemans() {
+    let (i, s) = (MB * L * L / 3.0, MB * L / 2.0);
+    for (rpm, cz) in [(100.0, 4067.5), (165.0, 4067.5), (250.0, 4067.5), (165.0, 0.0), (250.0, 0.0), (400.0, 0.0)] {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        let rotor = hammond(4, rpm, cz, true);
+        assert!(rotor.periodic());
+        let fl = rotor.floquet(&FloquetOptions::default()).unwrap();
+        assert!(fl.converged, "{rpm} rpm: worst {:e} at {} steps", fl.worst, fl.steps);
+        assert!(fl.loop_size > 0);
+        let mt = [8026.6 + 4.0 * MB, 3283.6 + 4.0 * MB];
+        let reference = coleman_support(4.0, i, s, E * s * om * om, cz, mt, [1.2405e6; 2], [51078.7, 25539.3], om);
+        let mut worst: f64 = 0.0;
+        for &(re, im) in &reference {
+            let scale = re.hypot(im).max(om);
+            let d = fl
+                .exponents
+                .iter()
+                .map(|e| (e.s.re - re).hypot(e.s.im - (im - om)).min((e.s.re - re).hypot(e.s.im - (im + om))))
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(d / scale);
+        }
+        assert!(worst <= 1e-4, "{rpm} rpm, c = {cz}: worst {worst:e}\nreference {reference:?}");
+        let coleman_unstable = reference.iter().any(|r| r.0 > 1e-6);
+        let unstable = fl.exponents.iter().any(|e| e.s.re > 1e-9 * e.s.norm());
+        assert_eq!(unstable, coleman_unstable, "{rpm} rpm, c = {cz}: {reference:?}");
+        if cz > 0.0 {
+            assert!(!unstable, "{rpm} rpm");
+        }
+    }
+}
+
+/// Two rigid lag blades (inertia I, first moment S about the hinge at e)
+/// on the anisotropic support, in the fixed frame: blade k at
+/// ψ_k = Ωt + πk obeys I ζ̈ + c ζ̇ + eSΩ² ζ + S(ÿ cos ψ_k − ẍ sin ψ_k) = 0
+/// and the hub M_x ẍ + c_x ẋ + k_x x + S Σ_k d²/dt²(−ζ_k sin ψ_k) = 0 (y
+/// alike with cos): coefficients of period 2π/Ω. The monodromy over a
+/// revolution, by classical Runge–Kutta in 4000 steps (nalgebra, no rotor
+/// code), gives the multipliers μ and s = ln μ / T modulo iΩ.
+fn two_blades_fixed_frame(rpm: f64, cz: f64) -> Vec<(f64, f64)> {
+    use nalgebra::{DMatrix, Matrix4};
+    let om = rpm * std::f64::consts::PI / 30.0;
+    let (i, s) = (MB * L * L / 3.0, MB * L / 2.0);
+    let kz = E * s * om * om;
+    let (mx, my) = (8026.6 + 2.0 * MB, 3283.6 + 2.0 * MB);
+    let (cx, cy, kh) = (51078.7, 25539.3, 1.2405e6);
+    // q = [ζ1, ζ2, x, y].
+    let f = |t: f64, y: &DMatrix<f64>| -> DMatrix<f64> {
+        let mut m = Matrix4::zeros();
+        let mut d = Matrix4::zeros();
+        let mut k = Matrix4::zeros();
+        m[(2, 2)] = mx;
+        m[(3, 3)] = my;
+        d[(2, 2)] = cx;
+        d[(3, 3)] = cy;
+        k[(2, 2)] = kh;
+        k[(3, 3)] = kh;
+        for b in 0..2 {
+            let psi = om * t + std::f64::consts::PI * b as f64;
+            let (sn, cs) = psi.sin_cos();
+            m[(b, b)] = i;
+            d[(b, b)] = cz;
+            k[(b, b)] = kz;
+            m[(b, 2)] = -s * sn;
+            m[(b, 3)] = s * cs;
+            m[(2, b)] = -s * sn;
+            m[(3, b)] = s * cs;
+            d[(2, b)] = -2.0 * om * s * cs;
+            d[(3, b)] = -2.0 * om * s * sn;
+            k[(2, b)] = om * om * s * sn;
+            k[(3, b)] = -om * om * s * cs;
+        }
+        let minv = m.try_inverse().unwrap();
+        let mut out = DMatrix::zeros(8, y.ncols());
+        for c in 0..y.ncols() {
+            let q = nalgebra::Vector4::new(y[(0, c)], y[(1, c)], y[(2, c)], y[(3, c)]);
+            let v = nalgebra::Vector4::new(y[(4, c)], y[(5, c)], y[(6, c)], y[(7, c)]);
+            let a = -(minv * (d * v + k * q));
+            for r in 0..4 {
+                out[(r, c)] = v[r];
+                out[(4 + r, c)] = a[r];
+            }
+        }
+        out
+    };
+    let period = 2.0 * std::f64::consts::PI / om;
+    let steps = 4000;
+    let h = period / steps as f64;
+    let mut y = DMatrix::<f64>::identity(8, 8);
+    for n in 0..steps {
+        let t = n as f64 * h;
+        let k1 = f(t, &y);
+        let k2 = f(t + h / 2.0, &(&y + &k1 * (h / 2.0)));
+        let k3 = f(t + h / 2.0, &(&y + &k2 * (h / 2.0)));
+        let k4 = f(t + h, &(&y + &k3 * h));
+        y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
+    }
+    y.complex_eigenvalues().iter().map(|mu| (mu.norm().ln() / period, mu.im.atan2(mu.re) / period)).collect()
+}
+
+/// Two blades on a translating anisotropic support, the periodic case
+/// Coleman's transformation cannot make constant: every fixed-frame
+/// multiplier's exponent (decay rate, and frequency modulo Ω) is one of
+/// the rotor's, to 1e-4 of max(|s|, Ω), stable with the lag damper and
+/// unstable where the fixed-frame monodromy is without it.
+#[test]
+fn two_blades_on_an_anisotropic_support_match_the_fixed_frame_monodromy() {
+    for (rpm, cz) in [(120.0, 4067.5), (250.0, 4067.5), (200.0, 0.0), (300.0, 0.0)] {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        let rotor = hammond(2, rpm, cz, true);
+        let fl = rotor.floquet(&FloquetOptions::default()).unwrap();
+        assert!(fl.converged, "{rpm} rpm");
+        let reference = two_blades_fixed_frame(rpm, cz);
+        let circular = |a: f64| {
+            let r = a.rem_euclid(om);
+            r.min(om - r)
+        };
+        let mut worst: f64 = 0.0;
+        for &(re, im) in &reference {
+            let scale = re.hypot(im).max(om);
+            let d = fl.exponents.iter().map(|e| (e.s.re - re).hypot(circular(e.s.im - im))).fold(f64::INFINITY, f64::min);
+            worst = worst.max(d / scale);
+        }
+        assert!(worst <= 1e-4, "{rpm} rpm, c = {cz}: worst {worst:e}\nreference {reference:?}");
+        let reference_unstable = reference.iter().any(|r| r.0 > 1e-6);
+        let unstable = fl.exponents.iter().any(|e| e.s.re > 1e-9 * e.s.norm());
+        assert_eq!(unstable, reference_unstable, "{rpm} rpm, c = {cz}: {reference:?}");
+        // The blades' own flap and torsion modes are out of the loop, exact.
+        assert!(fl.exponents.iter().filter(|e| !e.periodic).count() > fl.loop_size, "{rpm} rpm");
+    }
+}

@@ -254,6 +254,7 @@ pub struct Sink<'a> {
     digest: Option<Digest>,
     first: bool,
     kept: Option<Vec<PointResult>>,
+    unstable: Vec<(usize, bool)>,
 }
 
 /// What a finished [`Sink`] leaves: the stream to finish, the kept
@@ -262,6 +263,8 @@ pub struct Finished {
     pub stream: Stream,
     pub kept: Vec<PointResult>,
     pub digest: Option<Digest>,
+    /// Each point's index and whether a kept blade mode is unstable there.
+    pub unstable: Vec<(usize, bool)>,
 }
 
 impl<'a> Sink<'a> {
@@ -284,7 +287,7 @@ impl<'a> Sink<'a> {
         if let Some(d) = digest.as_mut() {
             d.add(header.as_bytes(), 0);
         }
-        Ok(Sink { stream, fresh, csv, kinds, digest, first: true, kept: keep.then(Vec::new) })
+        Ok(Sink { stream, fresh, csv, kinds, digest, first: true, kept: keep.then(Vec::new), unstable: Vec::new() })
     }
 
     /// Run `sweep` into the sink; `first_point` numbers the rows (a shard's
@@ -326,7 +329,7 @@ impl<'a> Sink<'a> {
             }
             Err(other) => return fail(self, CliError::Internal(other.to_string())),
         }
-        Ok(Finished { stream: self.stream, kept: self.kept.unwrap_or_default(), digest: self.digest })
+        Ok(Finished { stream: self.stream, kept: self.kept.unwrap_or_default(), digest: self.digest, unstable: self.unstable })
     }
 
     /// Write one point's rows (CSV, formatted by the workers) or its JSON.
@@ -341,6 +344,7 @@ impl<'a> Sink<'a> {
             self.first = false;
             self.stream.record(text.as_bytes())?;
         }
+        self.unstable.push((r.point, r.unstable()));
         if let Some(kept) = self.kept.as_mut() {
             let mut c = r.clone();
             c.q = Vec::new();
@@ -392,7 +396,7 @@ mod tests {
         let kind = if lcg(seed).is_multiple_of(4) { Kind::Artefact } else { Kind::Blade };
         let damping_ratio = if lcg(seed).is_multiple_of(4) { 0.25 } else { -re / im.hypot(re) };
         let track = (lcg(seed).is_multiple_of(4)).then_some(k as usize);
-        PointMode { s: c64::new(re, im), frequency_rad_s: im, damping_ratio, dominant, kind, track }
+        PointMode { s: c64::new(re, im), frequency_rad_s: im, damping_ratio, dominant, kind, track, stable: true }
     }
 
     /// The rows as the table defines them, cell by cell, in the CSV's

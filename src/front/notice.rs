@@ -75,6 +75,10 @@ pub enum Notice {
     /// ([`crate::front::SweepRequest::resolve`]); `resolved` when the worst
     /// estimate meets the tolerance asked (or [`crate::front::modes::DEFAULT_TOL`]).
     SweepAccuracy { set: String, accuracy: crate::front::sweep::SweepAccuracy, resolved: bool },
+    /// A sweep's points where a listed blade mode is unstable (Re s > 0):
+    /// `unstable` of `points`, and along a one-axis grid their ranges
+    /// ([`crate::front::sweep::instability`]).
+    Unstable { axis: String, unit: &'static str, unstable: usize, points: usize, ranges: Vec<crate::front::sweep::UnstableRange> },
     /// Automatic coordinates stopped at the cap before the listed modes met
     /// the tolerance; `last` is the finest (per series, worst estimate)
     /// with any estimate.
@@ -236,6 +240,24 @@ impl Notice {
             ),
             Notice::DefaultCount { kept, of } => {
                 format!("keeping the lowest {kept} of {of} modes per point ({} for more or fewer)", d.option(Opt::Count, Some("N")))
+            }
+            Notice::Unstable { axis, unit, unstable, points, ranges } => {
+                let v = |x: f64| if unit.is_empty() { fmt_g(x) } else { format!("{} {unit}", fmt_g(x)) };
+                let spans: Vec<String> = ranges
+                    .iter()
+                    .map(|r| {
+                        let span = if r.first == r.last { format!("at {}", v(r.first)) } else { format!("from {} to {}", v(r.first), v(r.last)) };
+                        let bounds = match (r.below, r.above) {
+                            (Some(b), Some(a)) => format!(" (stable at {} and {})", v(b), v(a)),
+                            (Some(b), None) => format!(" (stable at {}; unstable to the grid's end)", v(b)),
+                            (None, Some(a)) => format!(" (unstable from the grid's start; stable at {})", v(a)),
+                            (None, None) => " (over the whole grid)".to_string(),
+                        };
+                        format!("{axis} {span}{bounds}")
+                    })
+                    .collect();
+                let at = if spans.is_empty() { String::new() } else { format!(": {}", spans.join("; ")) };
+                format!("unstable (a listed mode with Re s > 0) at {unstable} of {points} points{at}")
             }
             Notice::SweepAccuracy { set, accuracy: a, resolved } => {
                 let cap = crate::model::blade::Coordinates::MAX_PER_SERIES;

@@ -372,3 +372,60 @@ impl From<SweepProblem> for Error {
         Error::Sweep { problem }
     }
 }
+
+/// A run of unstable points along a one-axis grid: the first and last
+/// unstable values and the stable values either side (None at the grid's
+/// ends), in the axis's unit as shown.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnstableRange {
+    pub first: f64,
+    pub last: f64,
+    pub below: Option<f64>,
+    pub above: Option<f64>,
+}
+
+/// The notice of a sweep's unstable points ([`Notice::Unstable`]), from
+/// each point's index and whether a listed blade mode is unstable there
+/// ([`crate::sweep::PointResult::unstable`]); None when none is. Along a
+/// one-axis grid the unstable points' runs become ranges.
+pub fn instability(grid: &Grid, flags: &[(usize, bool)]) -> Option<Notice> {
+    let unstable = flags.iter().filter(|f| f.1).count();
+    if unstable == 0 {
+        return None;
+    }
+    let mut ranges = Vec::new();
+    let (axis, unit) = match grid.axes.as_slice() {
+        [a] => {
+            let mut by_point: Vec<Option<bool>> = vec![None; a.values.len()];
+            for &(p, u) in flags {
+                if let Some(slot) = by_point.get_mut(p) {
+                    *slot = Some(u);
+                }
+            }
+            let show = |i: usize| a.unit.show(a.values[i]);
+            let mut i = 0;
+            while i < by_point.len() {
+                if by_point[i] != Some(true) {
+                    i += 1;
+                    continue;
+                }
+                let start = i;
+                while i + 1 < by_point.len() && by_point[i + 1] == Some(true) {
+                    i += 1;
+                }
+                let below = start.checked_sub(1).filter(|&b| by_point[b] == Some(false)).map(show);
+                let above = (i + 1 < by_point.len() && by_point[i + 1] == Some(false)).then(|| show(i + 1));
+                ranges.push(UnstableRange { first: show(start), last: show(i), below, above });
+                i += 1;
+            }
+            let unit = match a.unit {
+                crate::sweep::AxisUnit::Rpm => "rpm",
+                crate::sweep::AxisUnit::Degrees => "deg",
+                crate::sweep::AxisUnit::Si => "",
+            };
+            (a.name.clone(), unit)
+        }
+        _ => (String::new(), ""),
+    };
+    Some(Notice::Unstable { axis, unit, unstable, points: flags.len(), ranges })
+}

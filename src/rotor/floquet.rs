@@ -28,8 +28,9 @@
 //! (orthonormal, in the scaled state of [`scales`]) reduces J₀ to
 //! A₀ = Tᵀ J₀ T of order 2(N − N_P): the finite roots of the pencil of
 //! Eq. (28), which the isotropic case checks against `modal::solve`. With
-//! A₀ = X Λ X⁻¹ (X's columns of unit Ã₀-norm in q), modal coordinates c
-//! (y = T X c) obey
+//! A₀ = X Λ X⁻¹ ([`modal_basis`]: unit columns, equal roots given an
+//! orthonormal basis of their subspace; each mode weighed by the Ã₀-norm
+//! of its q), modal coordinates c (y = S T X c) obey
 //!
 //! ```text
 //! ċ = Λ c + G u,   u = W(t) c = −(I + Δm P H)⁻¹ P L̂ c,
@@ -42,8 +43,18 @@
 //!
 //! **The loop.** A mode with G_j = 0 (no hub force reaches it) or L̂_j = 0
 //! (it moves no hub) keeps its exponent Λ_j exactly: the system is block
-//! triangular. Only the modes with both, ‖G_j‖‖L̂_j‖ > 1e-12 of the
-//! largest (the cyclic lag and the hub for N ≥ 3), are integrated.
+//! triangular. Only the modes with both, ‖G_j‖‖L̂_j‖ > 1e-10 of the
+//! largest (the cyclic lag and the hub for N ≥ 3), are integrated; the
+//! rest keep the averaged rotor's roots as its own solve gives them.
+//! Within the loop, a mode above 100 harmonics of the coefficients
+//! (|Λ_j| > 200Ω) rings too fast to integrate at any useful step and is
+//! quasi-static, c_j = −G_j u/Λ_j: it enters the gain as
+//! u = (I + W D_f)⁻¹ W L̂c, D_f = Σ L̂_j G_jᵀ/Λ_j (the static correction of
+//! the hub's high modes; the next term is of order (ω/Λ_j)² of theirs),
+//! and its own exponent is Λ_j moved by the mean of its self-coupling
+//! (first-order averaging), with the amplitude of the rest as its stated
+//! accuracy. A mode that decays by e¹⁸ more than the slowest over a period
+//! has a multiplier below the monodromy's rounding and gets the same.
 //!
 //! **The monodromy.** Over the coefficients' period T_p = π/Ω (half a
 //! revolution; the revolution's monodromy is its square) the loop's
@@ -602,62 +613,115 @@ impl Loop {
     }
 }
 
-/// An orthonormal basis of the subspace the hub force reaches,
-/// span{Ê, A₀Ê, A₀²Ê, …}: block Arnoldi with twice-repeated Gram–Schmidt,
-/// a new direction kept when more than 1e-9 of it is left.
-fn reachable(a0: &Mat<f64>, e: &Mat<f64>) -> Mat<f64> {
+/// A₀'s roots and a basis of eigenvectors (columns of unit norm) that
+/// stays independent where roots are equal: the blades' uncoupled modes
+/// (flap of every blade alike) are equal to rounding, and the eigenvector
+/// solve returns nearly parallel vectors for them. Each cluster of roots
+/// within 1e-8 of max(|λ|, 1) of one another gets instead an orthonormal
+/// basis of its invariant subspace, by two steps of inverse iteration
+/// from its computed vectors at a shift 1e-10 off the cluster's mean and
+/// Gram–Schmidt; its roots are the diagonal of A₀ there (the rest is of
+/// the order of the cluster's spread).
+fn modal_basis(a0: &Mat<f64>) -> Result<(Vec<c64>, Mat<c64>), super::RotorError> {
     let m = a0.nrows();
-    let mut basis: Vec<Vec<f64>> = Vec::new();
-    let add = |basis: &mut Vec<Vec<f64>>, mut w: Vec<f64>| -> bool {
-        let before = w.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if before == 0.0 {
-            return false;
+    let (mut lam, mut x) = real_eigen(a0, true)?;
+    let normalise = |x: &mut Mat<c64>, j: usize| {
+        let norm = (0..m).map(|i| x[(i, j)].norm_sqr()).sum::<f64>().sqrt();
+        for i in 0..m {
+            x[(i, j)] /= norm;
         }
+    };
+    for j in 0..m {
+        normalise(&mut x, j);
+    }
+    let mut cluster_of: Vec<usize> = (0..m).collect();
+    for i in 0..m {
+        for j in 0..i {
+            if (lam[i] - lam[j]).norm() <= 1e-8 * lam[i].norm().max(1.0) {
+                cluster_of[i] = cluster_of[j];
+                break;
+            }
+        }
+    }
+    let ac = Mat::from_fn(m, m, |i, j| c64::new(a0[(i, j)], 0.0));
+    for c in 0..m {
+        let members: Vec<usize> = (0..m).filter(|&j| cluster_of[j] == c).collect();
+        if members.len() < 2 {
+            continue;
+        }
+        let mean = members.iter().map(|&j| lam[j]).sum::<c64>() / members.len() as f64;
+        let shift = mean + c64::new(1e-10, 1e-10) * mean.norm().max(1.0);
+        let shifted = Mat::from_fn(m, m, |i, j| ac[(i, j)] - if i == j { shift } else { c64::new(0.0, 0.0) });
+        let lu = shifted.partial_piv_lu();
+        let mut v = Mat::from_fn(m, members.len(), |i, k| x[(i, members[k])]);
         for _ in 0..2 {
-            for b in basis.iter() {
-                let d: f64 = b.iter().zip(&w).map(|(x, y)| x * y).sum();
-                for (wi, bi) in w.iter_mut().zip(b) {
-                    *wi -= d * bi;
+            v = lu.solve(&v);
+            for k in 0..v.ncols() {
+                for _ in 0..2 {
+                    for p in 0..k {
+                        let d: c64 = (0..m).map(|i| v[(i, p)].conj() * v[(i, k)]).sum();
+                        for i in 0..m {
+                            let vp = v[(i, p)];
+                            v[(i, k)] -= d * vp;
+                        }
+                    }
+                }
+                let norm = (0..m).map(|i| v[(i, k)].norm_sqr()).sum::<f64>().sqrt();
+                if !(norm > 0.0 && norm.is_finite()) {
+                    return Err(fail("an invariant subspace of equal roots could not be formed"));
+                }
+                for i in 0..m {
+                    v[(i, k)] /= norm;
                 }
             }
         }
-        let after = w.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if after <= 1e-9 * before {
-            return false;
+        let av = &ac * &v;
+        for (k, &j) in members.iter().enumerate() {
+            lam[j] = (0..m).map(|i| v[(i, k)].conj() * av[(i, k)]).sum();
+            for i in 0..m {
+                x[(i, j)] = v[(i, k)];
+            }
         }
-        basis.push(w.into_iter().map(|v| v / after).collect());
-        true
-    };
-    let mut next = 0;
-    for c in 0..e.ncols() {
-        add(&mut basis, (0..m).map(|i| e[(i, c)]).collect());
     }
-    while next < basis.len() && basis.len() < m {
-        let v = &basis[next];
-        let w: Vec<f64> = (0..m).map(|i| (0..m).map(|j| a0[(i, j)] * v[j]).sum()).collect();
-        add(&mut basis, w);
-        next += 1;
-    }
-    Mat::from_fn(m, basis.len(), |i, j| basis[j][i])
+    Ok((lam, x))
 }
 
 fn roots_of(a: &Mat<f64>) -> Result<Vec<c64>, super::RotorError> {
-    if a.nrows() == 0 {
-        return Ok(Vec::new());
+    Ok(real_eigen(a, false)?.0)
+}
+
+/// Eigenvalues (and with `vectors` eigenvectors, unit norm) of a real
+/// matrix by the balanced EISPACK path of `auxblade_dense::real_eigen`:
+/// faer's real Schur form was measured to take minutes on these matrices
+/// (its deflation swaps on the blades' clusters of equal roots, at 10
+/// per series), and balancing keeps the rounding of a stiff blade's
+/// roots to ‖D⁻¹A₀D‖ rather than ‖A₀‖.
+fn real_eigen(a: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Mat<c64>), super::RotorError> {
+    let m = a.nrows();
+    if m == 0 {
+        return Ok((Vec::new(), Mat::zeros(0, 0)));
     }
-    let ev = a.eigen().map_err(|_| fail("the averaged rotor's roots did not converge"))?;
-    Ok((0..a.nrows()).map(|j| ev.S().column_vector()[j]).collect())
+    let mut ws = auxblade_dense::real_eigen::SchurWorkspace::new(m);
+    let mut rows: Vec<f64> = (0..m).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| a[(i, j)]).collect();
+    let (wr, wi) = if vectors { ws.eigen(m, &mut rows) } else { ws.eigenvalues(m, &mut rows) }
+        .map_err(|e| fail(format!("the averaged rotor's roots: {e}")))?;
+    let lam: Vec<c64> = wr.iter().zip(wi).map(|(&r, &i)| c64::new(r, i)).collect();
+    let mut x = Mat::<c64>::zeros(if vectors { m } else { 0 }, if vectors { m } else { 0 });
+    if vectors {
+        let (mut re, mut im) = (vec![0.0; m], vec![0.0; m]);
+        for j in 0..m {
+            ws.vector(j, &mut re, &mut im);
+            for i in 0..m {
+                x[(i, j)] = c64::new(re[i], im[i]);
+            }
+        }
+    }
+    Ok((lam, x))
 }
 
 /// The Floquet analysis of the averaged system `sys` with periodic part
-/// `periodic` (none: the averaged roots themselves).
-///
-/// The hub force reaches an A₀-invariant subspace C ([`reachable`]); in
-/// the basis [P_C P_⊥] A₀ is block triangular, so the roots of P_⊥ᵀA₀P_⊥
-/// are exponents as they stand, and only A_C = P_CᵀA₀P_C is put in modal
-/// coordinates. (The blades' equal, uncoupled roots, flap of every blade
-/// alike, stay out of that eigenvector basis, which they would make
-/// nearly dependent.)
+/// `periodic` (none: the averaged roots themselves), in the modal
+/// coordinates of [`modal_basis`].
 pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOptions) -> Result<Floquet, super::RotorError> {
     let om = sys.omega;
     if periodic.is_some() && om <= 0.0 {
@@ -678,36 +742,15 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     };
     let (Some(p), Some(e)) = (periodic, red.e.as_ref()) else { return Ok(constant(roots_of(&red.a0)?)) };
     let n = sys.n();
-    // Ê in the manifold's coordinates, and the subspace it reaches.
+    // Ê in the manifold's coordinates; modal coordinates of A₀.
     let eh = Mat::from_fn(e.nrows(), 2, |i, c| e[(i, c)] / red.s[i]);
     let et = red.t.transpose() * &eh;
-    let pc = reachable(&red.a0, &et);
-    let nc = pc.ncols();
-    let complement = if nc < m {
-        let svd = pc.svd().map_err(|_| fail("the reached subspace's complement did not converge"))?;
-        let u = svd.U();
-        Mat::from_fn(m, m - nc, |i, j| u[(i, nc + j)])
-    } else {
-        Mat::<f64>::zeros(m, 0)
-    };
-    let ac = pc.transpose() * &red.a0 * &pc;
-    let outside = roots_of(&(complement.transpose() * &red.a0 * &complement))?;
-    if nc == 0 {
-        return Ok(constant(outside));
-    }
-    let ev = ac.eigen().map_err(|_| fail("the averaged rotor's roots did not converge"))?;
-    let lam: Vec<c64> = (0..nc).map(|j| ev.S().column_vector()[j]).collect();
-    // X (of A_C) with columns of unit norm, and each mode's weight, the
-    // Ã-norm of its q (y = S T P_C X c).
-    let mut x = ev.U().to_owned();
-    for j in 0..nc {
-        let norm = (0..nc).map(|i| x[(i, j)].norm_sqr()).sum::<f64>().sqrt();
-        for i in 0..nc {
-            x[(i, j)] /= norm;
-        }
-    }
-    let tp = &red.t * &pc;
-    let stp = Mat::from_fn(red.t.nrows(), nc, |i, j| c64::new(red.s[i] * tp[(i, j)], 0.0));
+    let nc = m;
+    let (lam, x0) = modal_basis(&red.a0)?;
+    // X with columns of unit norm, and each mode's weight, the Ã-norm of
+    // its q (y = S T X c).
+    let x = x0;
+    let stp = Mat::from_fn(red.t.nrows(), nc, |i, j| c64::new(red.s[i] * red.t[(i, j)], 0.0));
     let y = &stp * &x;
     let weight: Vec<f64> = (0..nc)
         .map(|j| {
@@ -728,11 +771,10 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     if !cond.is_finite() || cond > 1e10 {
         return Err(fail(format!("the modes the hub reaches are nearly dependent (condition {cond:.1e})")));
     }
-    // G = X⁻¹ P_Cᵀ Tᵀ S⁻¹ E.
-    let pe = pc.transpose() * &et;
-    let etc = Mat::from_fn(nc, 2, |i, c| c64::new(pe[(i, c)], 0.0));
+    // G = X⁻¹ Tᵀ S⁻¹ E.
+    let etc = Mat::from_fn(nc, 2, |i, c| c64::new(et[(i, c)], 0.0));
     let g = &xinv * &etc;
-    // L (2 × ny): Δm·ζ̈ rows of J₀ + brackets on ζ̇ and ζ; L̂ = L S T P_C X.
+    // L (2 × ny): Δm·ζ̈ rows of J₀ + brackets on ζ̇ and ζ; L̂ = L S T X.
     let ny = red.j0.nrows();
     let (bv, cv) = p.brackets(om);
     let mut l = Mat::<f64>::zeros(2, ny);
@@ -753,9 +795,8 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
         .map(|j| (g[(j, 0)].norm_sqr() + g[(j, 1)].norm_sqr()).sqrt() * (lh[(0, j)].norm_sqr() + lh[(1, j)].norm_sqr()).sqrt())
         .collect();
     let top = strength.iter().copied().fold(0.0, f64::max);
-    let inside: Vec<usize> = (0..nc).filter(|&j| top > 0.0 && strength[j] > 1e-12 * top).collect();
-    let mut averaged = lam.clone();
-    averaged.extend_from_slice(&outside);
+    let inside: Vec<usize> = (0..nc).filter(|&j| top > 0.0 && strength[j] > 1e-10 * top).collect();
+    let averaged = lam.clone();
     if inside.is_empty() {
         return Ok(constant(averaged));
     }

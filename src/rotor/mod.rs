@@ -463,8 +463,25 @@ impl Rotor {
     }
 
     fn solve_with(&self, options: &modal::Options) -> Result<Solution, RotorError> {
-        let sys = self.system()?;
-        modal::solve(&sys, &self.dofs()?, options).map_err(|e| match e {
+        Self::solve_system(&self.system()?, &self.dofs()?, options)
+    }
+
+    /// [`modal::solve`] of a rotor's system; where the diagonal of Ã spans
+    /// more than [`MASS_SPAN`], in coordinates of unit mass: q = D q̂,
+    /// D = diag(1/√Ã_ii) (1 where Ã_ii = 0), so that Ã, B̃, C̃ become DÃD,
+    /// DB̃D, DC̃D and R1, R2 become R1 D, R2 D (λ unchanged). A hub far
+    /// heavier than its blades would otherwise set the solve's scale, and
+    /// the blades' roots would carry errors of ε times that ratio (real
+    /// parts 1e-3 off on a hub 1e9 times heavier, measured). Each mode's q
+    /// is mapped back and normalised as [`modal::solve`] normalises it.
+    /// (Below the span the system is solved as it stands: the scaling
+    /// changes which rounding a solve has, and rotors of ordinary hubs
+    /// keep the blade's.)
+    pub(crate) fn solve_system(sys: &System, dofs: &DofMap, options: &modal::Options) -> Result<Solution, RotorError> {
+        let diag = (0..sys.n()).map(|i| sys.a[(i, i)]).filter(|&v| v > 0.0);
+        let (lo, hi) = diag.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let (scaled, d) = if hi > MASS_SPAN * lo { unit_mass(sys) } else { (sys.clone(), vec![1.0; sys.n()]) };
+        let mut sol = modal::solve(&scaled, dofs, options).map_err(|e| match e {
             EigenError::DependentRows { rank, rows, dependent } => {
                 let mut conditions: Vec<usize> = dependent.iter().filter_map(|&r| sys.row_condition.get(r).copied()).collect();
                 conditions.sort_unstable();
@@ -472,7 +489,19 @@ impl Rotor {
                 RotorError::Dependent { rank, rows, conditions }
             }
             e => RotorError::Eigen(e),
-        })
+        })?;
+        for m in sol.modes.iter_mut().filter(|_| d.iter().any(|&v| v != 1.0)) {
+            for (v, di) in m.q.iter_mut().zip(&d) {
+                *v *= *di;
+            }
+            let (imax, qmax) = m.q.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.norm() > acc.1 { (i, v.norm()) } else { acc });
+            if qmax > 0.0 {
+                let ph = m.q[imax].conj() / (qmax * qmax);
+                m.q.iter_mut().for_each(|v| *v *= ph);
+                m.lambda.iter_mut().for_each(|v| *v *= ph);
+            }
+        }
+        Ok(sol)
     }
 
     /// The same rotor at another rotor speed (rpm): the blade's parameters
@@ -520,4 +549,38 @@ impl Rotor {
         let fine = self.with_coordinates(refined)?.solve()?;
         Ok(Some(Rotor::pair(sol, &fine, refined)))
     }
+}
+
+/// The span of Ã's diagonal above which a rotor is solved in coordinates
+/// of unit mass ([`Rotor::solve_system`]).
+pub const MASS_SPAN: f64 = 1e6;
+
+/// `sys` in coordinates of unit mass, q = D q̂ with D = diag(1/√Ã_ii) (1
+/// where Ã_ii = 0): DÃD, DB̃D, DC̃D, D f̃, R1 D, R2 D, the stiff springs'
+/// rows D s; and D.
+pub(crate) fn unit_mass(sys: &System) -> (System, Vec<f64>) {
+    let n = sys.n();
+    let d: Vec<f64> = (0..n).map(|i| if sys.a[(i, i)] > 0.0 { 1.0 / sys.a[(i, i)].sqrt() } else { 1.0 }).collect();
+    let mut scaled = sys.clone();
+    for i in 0..n {
+        for j in 0..n {
+            let dd = d[i] * d[j];
+            scaled.a[(i, j)] *= dd;
+            scaled.b[(i, j)] *= dd;
+            scaled.c[(i, j)] *= dd;
+        }
+        scaled.f[i] *= d[i];
+    }
+    for r in 0..sys.n_lambda() {
+        for (j, dj) in d.iter().enumerate() {
+            scaled.r1[(r, j)] *= dj;
+            scaled.r2[(r, j)] *= dj;
+        }
+    }
+    for sp in &mut scaled.stiff {
+        for (v, di) in sp.s.iter_mut().zip(&d) {
+            *v *= di;
+        }
+    }
+    (scaled, d)
 }

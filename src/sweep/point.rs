@@ -36,6 +36,9 @@ pub struct PointMode {
     /// A blade mode, or an artefact root of a damped natural condition.
     pub kind: Kind,
     pub track: Option<usize>,
+    /// As [`crate::modal::Mode::stable`]: Re s ≤ 1e-9 |s| (a full solve's
+    /// judgement where it made one).
+    pub stable: bool,
 }
 
 impl PointMode {
@@ -44,7 +47,7 @@ impl PointMode {
     fn new(s: c64, dominant: FamilyRef) -> PointMode {
         let norm = s.norm();
         let damping_ratio = if norm > 0.0 { -s.re / norm + 0.0 } else { 0.0 };
-        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None }
+        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None, stable: s.re <= 1e-9 * norm }
     }
 
     /// f = ω / 2π, in Hz: the `frequency_hz` column of every sweep output.
@@ -70,6 +73,11 @@ pub struct PointResult {
 }
 
 impl PointResult {
+    /// Whether a blade mode here is unstable (not [`PointMode::stable`]).
+    pub fn unstable(&self) -> bool {
+        self.modes.iter().any(|m| m.kind == Kind::Blade && !m.stable)
+    }
+
     /// ω / Ω of mode `m` at this point (the `per_rev` column); none at
     /// Ω = 0.
     pub fn per_rev(&self, m: &PointMode) -> Option<f64> {
@@ -86,7 +94,11 @@ impl PointResult {
             omega,
             modes: modes
                 .iter()
-                .map(|m| PointMode { kind: m.kind, ..PointMode::new(c64::new(m.eigenvalue[0], m.eigenvalue[1]), m.dominant) })
+                .map(|m| PointMode {
+                    kind: m.kind,
+                    stable: m.stable,
+                    ..PointMode::new(c64::new(m.eigenvalue[0], m.eigenvalue[1]), m.dominant)
+                })
                 .collect(),
             q: modes.iter().flat_map(|m| m.q.iter().copied()).collect(),
         }
@@ -387,6 +399,7 @@ fn solution_modes(a: &faer::Mat<f64>, sol: modal::Solution, keep_q: bool) -> (Ve
                 dominant: m.dominant,
                 kind: m.kind,
                 track: None,
+                stable: m.stable,
             }
         })
         .collect();
@@ -647,7 +660,7 @@ impl<'a> Sweep<'a> {
         } else {
             let sys = r.system().map_err(err)?;
             let dofs = r.dofs().map_err(err)?;
-            let sol = modal::solve(&sys, &dofs, &self.options).map_err(|source| SweepError::Eigen { point: p, source })?;
+            let sol = crate::rotor::Rotor::solve_system(&sys, &dofs, &self.options).map_err(err)?;
             (sys, sol)
         };
         let (modes, q) = solution_modes(&sys.a, sol, s.keep_q);

@@ -151,6 +151,7 @@ mod tests {
             dominant: FamilyRef::first(Family::Flap),
             kind: Kind::Blade,
             track,
+            stable: true,
         };
         for omega in [0.0, 3.0] {
             let r = PointResult { point: 4, values: vec![], omega, modes: vec![mode(-0.2, None), mode(-0.1, Some(0))], q: vec![] };

@@ -197,3 +197,99 @@ fn two_blades_on_an_anisotropic_support_match_the_fixed_frame_monodromy() {
         assert!(fl.exponents.iter().filter(|e| !e.periodic).count() > fl.loop_size, "{rpm} rpm");
     }
 }
+
+/// Issue #32's rigid-hub limit: on a hub 1e9 times heavier than its
+/// blades (its spring and damper scaled with it, so that its own
+/// frequency and damping ratio stay Hammond's), the hub does not move and
+/// every mode of the single blade on its lag hinge appears N times among
+/// the rotor's, to 1e-8 of max(|s|, 1). (At rest the hinge's free lag,
+/// s = 0, is left out: the hub's spring lends the cyclic pair a stiffness
+/// of the order of √(m_b/M) of its own, which moves a zero root by that.)
+#[test]
+fn on_a_hub_a_billion_times_heavier_every_blade_mode_appears_n_times() {
+    for (rpm, anisotropic) in [(0.0, false), (0.0, true), (250.0, false)] {
+        let mut rotor = hammond_with(4, rpm, 4067.5, anisotropic, 1e8);
+        let scale = 1e9 * 4.0 * MB / 8026.6;
+        let t = rotor.translation.as_mut().unwrap();
+        for v in t.mass.iter_mut().chain(t.spring.iter_mut()).chain(t.damper.iter_mut()) {
+            *v *= scale;
+        }
+        let sol = rotor.solve().unwrap();
+        let single = rotor.blade.solve().unwrap();
+        let roots: Vec<(f64, f64)> = sol.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect();
+        let mut checked = 0;
+        for m in single.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Blade && m.frequency_rad_s < 2000.0 && !m.mechanism) {
+            let (re, im) = (m.eigenvalue[0], m.eigenvalue[1]);
+            let tol = 1e-8 * re.hypot(im).max(1.0);
+            let hits = roots.iter().filter(|&&(r, i)| (r - re).hypot(i - im) <= tol).count();
+            assert_eq!(hits, 4, "{rpm} rpm, anisotropic {anisotropic}: the blade's root {re} {im} appears {hits} times\n{roots:?}");
+            checked += 1;
+        }
+        assert!(checked >= 8, "{rpm} rpm: {checked}");
+    }
+}
+
+/// Issue #32's Coleman–Feingold boundary: with neither lag nor hub
+/// damping, a four-bladed rotor on an isotropic support is unstable
+/// exactly over the band of rotor speed where the regressive lag mode
+/// meets the hub's mode; its two ends, found by bisection on the rotor's
+/// own stability, are Coleman's (found alike on the closed form) to 1e-4.
+/// Deutsch's criterion follows: over that band the damping of either
+/// alone does not stabilise the rotor (the rotor with hub damping only is
+/// unstable at the band's centre, as is the one with lag damping only),
+/// while both together do, as they do in Coleman's equations.
+#[test]
+fn the_undamped_instability_band_is_coleman_and_feingolds() {
+    let (i, s) = (MB * L * L / 3.0, MB * L / 2.0);
+    let (mh, k) = (8026.6, 1.2405e6);
+    let rotor_at = |rpm: f64, cz: f64, ch: f64| {
+        let mut r = hammond(4, rpm, cz, false);
+        let t = r.translation.as_mut().unwrap();
+        t.damper = [ch; 2];
+        r
+    };
+    let unstable = |rpm: f64, cz: f64, ch: f64| {
+        rotor_at(rpm, cz, ch).solve().unwrap().modes.iter().any(|m| m.kind == auxblade::modal::Kind::Blade && !m.stable)
+    };
+    let coleman_unstable = |rpm: f64, cz: f64, ch: f64| {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        coleman_support(4.0, i, s, E * s * om * om, cz, [mh + 4.0 * MB; 2], [k; 2], [ch; 2], om).iter().any(|r| r.0 > 1e-6 * r.0.hypot(r.1))
+    };
+    let bisect = |f: &dyn Fn(f64) -> bool, mut lo: f64, mut hi: f64| {
+        let at_lo = f(lo);
+        while hi - lo > 1e-6 * hi {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) == at_lo {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    // Coleman's band, scanned then bisected.
+    let scan: Vec<f64> = (0..=80).map(|j| 50.0 + 5.0 * j as f64).collect();
+    let flags: Vec<bool> = scan.iter().map(|&r| coleman_unstable(r, 0.0, 0.0)).collect();
+    let first = flags.iter().position(|&u| u).expect("Coleman's equations have a band");
+    let last = flags.iter().rposition(|&u| u).unwrap();
+    assert!(first > 0 && last < scan.len() - 1, "the band lies inside the scan: {first} {last}");
+    let coleman_band = [
+        bisect(&|r| coleman_unstable(r, 0.0, 0.0), scan[first - 1], scan[first]),
+        bisect(&|r| coleman_unstable(r, 0.0, 0.0), scan[last], scan[last + 1]),
+    ];
+    let band =
+        [bisect(&|r| unstable(r, 0.0, 0.0), scan[first - 1], scan[first]), bisect(&|r| unstable(r, 0.0, 0.0), scan[last], scan[last + 1])];
+    for (a, b) in band.iter().zip(&coleman_band) {
+        assert!((a - b).abs() <= 1e-4 * b, "band {band:?}, Coleman's {coleman_band:?}");
+    }
+    // Outside the band the undamped rotor is stable, inside unstable.
+    assert!(!unstable(0.5 * (scan[first - 1] + 50.0).max(50.0), 0.0, 0.0) || first == 1);
+    let centre = 0.5 * (band[0] + band[1]);
+    assert!(unstable(centre, 0.0, 0.0));
+    // Deutsch: hub damping alone, lag damping alone, both.
+    let (cz, ch) = (4067.5, 51078.7);
+    for (c1, c2, expect) in [(0.0, ch, true), (cz, 0.0, true), (cz, ch, false)] {
+        assert_eq!(unstable(centre, c1, c2), expect, "lag damper {c1}, hub damper {c2} at {centre} rpm");
+        assert_eq!(coleman_unstable(centre, c1, c2), expect, "Coleman: lag damper {c1}, hub damper {c2} at {centre} rpm");
+    }
+}

@@ -88,6 +88,7 @@ pub fn run(
         b.finish_and_clear();
     }
     let written = written?;
+    crate::load::print_notices(&auxblade::front::sweep::instability(&sweep.grid, &written.unstable).into_iter().collect::<Vec<_>>());
     if let Some(path) = plot {
         let note = crate::sweep_plot::draw(path, &sweep.grid, &written.kept, &p.set, levels.as_ref(), &inputs)
             .map_err(|e| crate::plot::plot_error(path, e))?;

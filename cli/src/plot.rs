@@ -397,7 +397,13 @@ pub struct SweepPlot {
     /// varied parameter): track `style` `i` is drawn with dash pattern `i`
     /// and the legend names each. Empty: one family, solid lines.
     pub families: Vec<String>,
+    /// Ranges of x where a mode is unstable, shaded in both panels (the
+    /// sweep's notice names them).
+    pub unstable: Vec<(f64, f64)>,
 }
+
+/// The shade of an unstable range.
+const UNSTABLE_SHADE: RGBColor = RGBColor(250, 215, 215);
 
 /// A frequency drawn across the whole x range.
 #[derive(Debug, Clone, Default)]
@@ -701,6 +707,9 @@ where
     let xfmt = |v: &f64| if p.log_x { log_tick(*v) } else { tick(*v) };
     let yfmt = |v: &f64| tick_in(*v, yr.end - yr.start);
     draw_mesh(&mut chart, (x_desc, y_desc), p.log_x, 8, (&xfmt, &yfmt))?;
+    for &(a, b) in &p.unstable {
+        chart.draw_series(std::iter::once(Rectangle::new([(a, yr.start), (b, yr.end)], UNSTABLE_SHADE.filled())))?;
+    }
     if panel == Panel::Frequency && p.campbell_rpm {
         let k = per_rev_slope(p);
         let label_style = ("sans-serif", LABEL_FONT).into_font().color(&RGBColor(110, 110, 110));

@@ -113,6 +113,7 @@ pub fn draw(
         levels: levels.map(|l| l.0.clone()).unwrap_or_default(),
         levels_label: levels.map(|l| l.1.clone()).unwrap_or_default(),
         families: family_labels,
+        unstable: unstable_spans(grid, points),
     };
     crate::plot::sweep_plot_titled(path, &p, Some(&title), inputs)?;
     Ok(note)
@@ -172,4 +173,16 @@ pub fn read_levels(path: &std::path::Path) -> Result<(Vec<crate::plot::Level>, S
         return Err(bad("no mode with a positive frequency".into()));
     }
     Ok((out, format!("{component} modes")))
+}
+
+/// The x spans a one-axis sweep's unstable ranges shade
+/// ([`auxblade::front::sweep::unstable_ranges`]): each from halfway to its
+/// stable neighbour below to halfway to the one above (to the grid's end
+/// where there is none).
+fn unstable_spans(grid: &Grid, points: &[PointResult]) -> Vec<(f64, f64)> {
+    let flags: Vec<(usize, bool)> = points.iter().map(|r| (r.point, r.unstable())).collect();
+    auxblade::front::sweep::unstable_ranges(grid, &flags)
+        .into_iter()
+        .map(|r| (r.below.map_or(r.first, |b| 0.5 * (b + r.first)), r.above.map_or(r.last, |a| 0.5 * (r.last + a))))
+        .collect()
 }

@@ -393,39 +393,47 @@ pub fn instability(grid: &Grid, flags: &[(usize, bool)]) -> Option<Notice> {
     if unstable == 0 {
         return None;
     }
-    let mut ranges = Vec::new();
     let (axis, unit) = match grid.axes.as_slice() {
-        [a] => {
-            let mut by_point: Vec<Option<bool>> = vec![None; a.values.len()];
-            for &(p, u) in flags {
-                if let Some(slot) = by_point.get_mut(p) {
-                    *slot = Some(u);
-                }
-            }
-            let show = |i: usize| a.unit.show(a.values[i]);
-            let mut i = 0;
-            while i < by_point.len() {
-                if by_point[i] != Some(true) {
-                    i += 1;
-                    continue;
-                }
-                let start = i;
-                while i + 1 < by_point.len() && by_point[i + 1] == Some(true) {
-                    i += 1;
-                }
-                let below = start.checked_sub(1).filter(|&b| by_point[b] == Some(false)).map(show);
-                let above = (i + 1 < by_point.len() && by_point[i + 1] == Some(false)).then(|| show(i + 1));
-                ranges.push(UnstableRange { first: show(start), last: show(i), below, above });
-                i += 1;
-            }
-            let unit = match a.unit {
+        [a] => (
+            a.name.clone(),
+            match a.unit {
                 crate::sweep::AxisUnit::Rpm => "rpm",
                 crate::sweep::AxisUnit::Degrees => "deg",
                 crate::sweep::AxisUnit::Si => "",
-            };
-            (a.name.clone(), unit)
-        }
+            },
+        ),
         _ => (String::new(), ""),
     };
-    Some(Notice::Unstable { axis, unit, unstable, points: flags.len(), ranges })
+    Some(Notice::Unstable { axis, unit, unstable, points: flags.len(), ranges: unstable_ranges(grid, flags) })
+}
+
+/// The runs of unstable points along a one-axis grid (none for more
+/// axes), from each point's index and whether it is unstable.
+pub fn unstable_ranges(grid: &Grid, flags: &[(usize, bool)]) -> Vec<UnstableRange> {
+    let mut ranges = Vec::new();
+    if let [a] = grid.axes.as_slice() {
+        let mut by_point: Vec<Option<bool>> = vec![None; a.values.len()];
+        for &(p, u) in flags {
+            if let Some(slot) = by_point.get_mut(p) {
+                *slot = Some(u);
+            }
+        }
+        let show = |i: usize| a.unit.show(a.values[i]);
+        let mut i = 0;
+        while i < by_point.len() {
+            if by_point[i] != Some(true) {
+                i += 1;
+                continue;
+            }
+            let start = i;
+            while i + 1 < by_point.len() && by_point[i + 1] == Some(true) {
+                i += 1;
+            }
+            let below = start.checked_sub(1).filter(|&b| by_point[b] == Some(false)).map(show);
+            let above = (i + 1 < by_point.len() && by_point[i + 1] == Some(false)).then(|| show(i + 1));
+            ranges.push(UnstableRange { first: show(start), last: show(i), below, above });
+            i += 1;
+        }
+    }
+    ranges
 }

@@ -4,7 +4,7 @@
 //!
 //! **The periodic system.** The support's means give the averaged rotor,
 //! Ã₀, B̃₀, C̃₀ with the rows R1, R2 of Eq. (2); the rest acts in the hub's
-//! rows ζ = (ξ, η) only ([`Periodic`]):
+//! rows ζ = (ξ, η) only (`Periodic`):
 //!
 //! ```text
 //! Ã₀q̈ + B̃₀q̇ + C̃₀q + R1ᵀλ + R2ᵀλ̇ = U u(t),   R1 q + R2 q̇ = 0,
@@ -25,10 +25,10 @@
 //!
 //! ẏ = J₀ y + E u, on the manifold R1_P q = 0, R1_P q̇ = 0,
 //! R1_V q + R2_V q̇ = 0, which J₀ and E keep (checked). Its basis T
-//! (orthonormal, in the scaled state of [`scales`]) reduces J₀ to
+//! (orthonormal, in the scaled state of `scales`) reduces J₀ to
 //! A₀ = Tᵀ J₀ T of order 2(N − N_P): the finite roots of the pencil of
 //! Eq. (28), which the isotropic case checks against `modal::solve`. With
-//! A₀ = X Λ X⁻¹ ([`modal_basis`]: unit columns, equal roots given an
+//! A₀ = X Λ X⁻¹ (`modal_basis`: unit columns, equal roots given an
 //! orthonormal basis of their subspace; each mode weighed by the Ã₀-norm
 //! of its q), modal coordinates c (y = S T X c) obey
 //!
@@ -721,7 +721,7 @@ fn real_eigen(a: &Mat<f64>, vectors: bool) -> Result<(Vec<c64>, Mat<c64>), super
 
 /// The Floquet analysis of the averaged system `sys` with periodic part
 /// `periodic` (none: the averaged roots themselves), in the modal
-/// coordinates of [`modal_basis`].
+/// coordinates of `modal_basis`.
 pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOptions) -> Result<Floquet, super::RotorError> {
     let om = sys.omega;
     if periodic.is_some() && om <= 0.0 {

@@ -552,7 +552,7 @@ impl Rotor {
 }
 
 /// The span of Ã's diagonal above which a rotor is solved in coordinates
-/// of unit mass ([`Rotor::solve_system`]).
+/// of unit mass (`Rotor::solve_system`).
 pub const MASS_SPAN: f64 = 1e6;
 
 /// `sys` in coordinates of unit mass, q = D q̂ with D = diag(1/√Ã_ii) (1

@@ -31,7 +31,7 @@
 //! diag(x, y) in the fixed frame, is R(Ωt)ᵀ diag(x, y) R(Ωt) =
 //! x̄·I + Δ·P(2Ωt) in this one (x̄ = (x + y)/2, Δ = (x − y)/2,
 //! P(2ψ) = [cos 2ψ, −sin 2ψ; −sin 2ψ, −cos 2ψ]): the means enter Ã, B̃, C̃
-//! as above and the rest, periodic with period π/Ω, is [`Periodic`]
+//! as above and the rest, periodic with period π/Ω, is `Periodic`
 //! (Floquet analysis, [`super::floquet`]). A whirl of the hub at
 //! fixed-frame frequency ω shows here at ω ∓ Ω; damping and stability do
 //! not depend on the frame.

@@ -164,3 +164,65 @@ fn a_rotor_sweep_is_its_modes_point_by_point_and_finds_ground_resonance() {
     let unstable: Vec<f64> = free.iter().filter(|p| p.1 > 0.0).map(|p| p.0).collect();
     assert!(!unstable.is_empty(), "{free:?}");
 }
+
+/// Hammond's rotor (`examples/rotor/hammond.aux`, its support different in
+/// x and y): `modes` gives its Floquet exponents and says so, every one
+/// stable with the lag damper; a sweep's notice of unstable points names
+/// exactly the points whose rows have Re s > 0, and along the Coleman–
+/// Feingold band of an undamped rotor it gives that band's ends.
+#[test]
+fn hammonds_rotor_is_floquets_and_a_sweep_says_where_a_rotor_is_unstable() {
+    let base = ["--blade", "examples/rotor/hammond_blade.toml", "--aux", "examples/rotor/hammond.aux"];
+    let mut args = vec!["modes"];
+    args.extend(base);
+    args.extend(["--set", "rotor_speed_rpm=250", "--count", "8", "--format", "csv"]);
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("Floquet exponents") && !err.contains("warning"), "{err}");
+    let re: Vec<f64> = out.lines().skip(1).map(|l| l.split(',').nth(1).unwrap().parse().unwrap()).collect();
+    assert_eq!(re.len(), 8);
+    assert!(re.iter().all(|&r| r <= 0.0), "{re:?}");
+    // Undamped hub and hinge: unstable only in the band.
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-rotor-band-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let aux = dir.join("band.aux");
+    std::fs::write(
+        &aux,
+        "rotor: 4 blades\nhub translation x_h, y_h: mass 8026.6, 8026.6; spring 1.2405e6, 1.2405e6; damper 0, 0\nat x = 0:\n  lag hinge\n  w' = 0\n  phi = 0\n",
+    )
+    .unwrap();
+    let args = [
+        "sweep",
+        "--blade",
+        "examples/rotor/hammond_blade.toml",
+        "--aux",
+        aux.to_str().unwrap(),
+        "--vary",
+        "rotor_speed_rpm=lin:100:400:31",
+        "--count",
+        "8",
+    ];
+    let (code, out, err) = run(&args);
+    assert_eq!(code, 0, "{err}");
+    let mut unstable: Vec<f64> = Vec::new();
+    for l in out.lines().skip(1) {
+        let c: Vec<&str> = l.split(',').collect();
+        let (rpm, re, im): (f64, f64, f64) = (c[0].parse().unwrap(), c[4].parse().unwrap(), c[5].parse().unwrap());
+        if re > 1e-9 * re.hypot(im) && unstable.last() != Some(&rpm) {
+            unstable.push(rpm);
+        }
+    }
+    assert!(unstable.len() >= 2 && unstable[0] > 100.0 && *unstable.last().unwrap() < 400.0, "{unstable:?}\n{err}");
+    // One contiguous band, named with its neighbours.
+    for w in unstable.windows(2) {
+        assert!((w[1] - w[0] - 10.0).abs() < 1e-9, "{unstable:?}");
+    }
+    let (first, last) = (unstable[0], *unstable.last().unwrap());
+    let line = format!(
+        "warning: unstable (a listed mode with Re s > 0) at {} of 31 points: rotor_speed_rpm from {first} rpm to {last} rpm (stable at {} rpm and {} rpm)",
+        unstable.len(),
+        first - 10.0,
+        last + 10.0
+    );
+    assert!(err.contains(&line), "{line}\n{err}");
+}

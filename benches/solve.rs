@@ -1,6 +1,6 @@
-//! Per-point solve costs of design sweeps, on the paper
-//! blade (N = 15). Run: `cargo bench --bench solve`. Medians go to
-//! docs/performance.md.
+//! Per-point solve costs of design sweeps, on the paper blade (N = 15),
+//! and of a rotor's point (Hammond's four blades). Run: `cargo bench
+//! --bench solve`. Medians go to docs/performance.md.
 
 use auxblade::constraints::assemble::assemble;
 use auxblade::modal::{pencil_eigenvalues, solve, Options};
@@ -198,5 +198,27 @@ fn response(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, bench, compile, stations, joints, response);
+/// Rotors: one point of a rotor's fan plot, Hammond's four blades
+/// (`examples/rotor/hammond.aux`, 5 per series) at 250 rpm, on the
+/// isotropic support of its x values (constant coefficients, one solve of
+/// the rotor) and on its own anisotropic one (the averaged rotor's solve
+/// and its Floquet analysis), against the single blade's solve.
+fn rotor(c: &mut Criterion) {
+    use auxblade::rotor::Rotor;
+    let blade = Blade::from_toml_str(&std::fs::read_to_string("examples/rotor/hammond_blade.toml").unwrap()).unwrap().with_rpm(250.0);
+    let text = std::fs::read_to_string("examples/rotor/hammond.aux").unwrap();
+    let isotropic =
+        text.replace("mass 8026.6, 3283.6", "mass 8026.6, 8026.6").replace("damper 51078.7, 25539.3", "damper 51078.7, 51078.7");
+    let rotor = |src: &str| {
+        let set = ConstraintSet::from_text("hammond.aux", src).unwrap();
+        Rotor::from_study(auxblade::Study::new(blade.clone(), set, &[], Options::default()).unwrap()).unwrap()
+    };
+    let (constant, periodic) = (rotor(&isotropic), rotor(&text));
+    assert!(!constant.periodic() && periodic.periodic());
+    c.bench_function("rotor/blade_point", |b| b.iter(|| black_box(&constant.blade).solve().unwrap()));
+    c.bench_function("rotor/constant_point", |b| b.iter(|| black_box(&constant).solve().unwrap()));
+    c.bench_function("rotor/floquet_point", |b| b.iter(|| black_box(&periodic).solve().unwrap()));
+}
+
+criterion_group!(benches, bench, compile, stations, joints, response, rotor);
 criterion_main!(benches);

@@ -899,6 +899,21 @@ impl super::Rotor {
     pub(super) fn floquet_on(&self, opts: &FloquetOptions, averaged: &crate::modal::Solution) -> Result<Floquet, super::RotorError> {
         let (sys, periodic) = self.assemble()?;
         let sys = if sys.stiff.is_empty() { sys } else { sys.folded() };
+        // A hub far heavier than its blades: in coordinates of unit mass,
+        // as `Rotor::solve_system`; the hub's two share one scale d (the
+        // averaged support is isotropic), so its periodic terms scale by d².
+        let diag = (0..sys.n()).map(|i| sys.a[(i, i)]).filter(|&v| v > 0.0);
+        let (lo, hi) = diag.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+        let (sys, periodic) = if hi > super::MASS_SPAN * lo {
+            let (scaled, d) = super::unit_mass(&sys);
+            let periodic = periodic.map(|p| {
+                let dd = d[p.at] * d[p.at + 1];
+                Periodic { dm: p.dm * dd, dc: p.dc * dd, dk: p.dk * dd, ..p }
+            });
+            (scaled, periodic)
+        } else {
+            (sys, periodic)
+        };
         let mut fl = analyse(&sys, periodic, opts)?;
         snap(&mut fl, averaged);
         Ok(fl)

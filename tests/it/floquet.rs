@@ -207,7 +207,7 @@ fn two_blades_on_an_anisotropic_support_match_the_fixed_frame_monodromy() {
 /// of the order of √(m_b/M) of its own, which moves a zero root by that.)
 #[test]
 fn on_a_hub_a_billion_times_heavier_every_blade_mode_appears_n_times() {
-    for (rpm, anisotropic) in [(0.0, false), (0.0, true), (250.0, false)] {
+    for (rpm, anisotropic) in [(0.0, false), (0.0, true), (250.0, false), (250.0, true)] {
         let mut rotor = hammond_with(4, rpm, 4067.5, anisotropic, 1e8);
         let scale = 1e9 * 4.0 * MB / 8026.6;
         let t = rotor.translation.as_mut().unwrap();

@@ -164,6 +164,14 @@ pub struct Exponent {
     pub periodic: bool,
 }
 
+impl Exponent {
+    /// An averaged root the periodic terms do not reach: an exponent as it
+    /// stands.
+    fn unreached(s: c64) -> Exponent {
+        Exponent { s, accuracy: 0.0, purity: 1.0, periodic: false }
+    }
+}
+
 /// The rotor's characteristic exponents, one per finite root of the
 /// averaged rotor (`exponents[j]` continues `averaged[j]`).
 #[derive(Debug, Clone, PartialEq)]
@@ -390,6 +398,14 @@ fn phis(z: c64) -> [c64; 4] {
     }
 }
 
+/// A level's principal exponents and the monodromy's eigenvectors they
+/// belong to.
+struct Principal {
+    steps: usize,
+    s0: Vec<c64>,
+    vectors: Vec<Vec<c64>>,
+}
+
 /// The loop in modal coordinates: ċ = Λc + G·A(t)·(L̂c).
 struct Loop {
     lam: Vec<c64>,
@@ -499,15 +515,15 @@ impl Loop {
         }
     }
 
-    /// The loop's exponents at `steps` per period but for the `fast`
-    /// smallest multipliers, each with its purity and its share per loop
-    /// coordinate in its leading harmonic. Each coordinate i's content is
+    /// The principal exponents ln μ / T_p of the monodromy at `steps` per
+    /// period but for the `decaying` smallest multipliers, and their
+    /// eigenvectors; [`Self::resolve`] resolves their frequencies. Each
+    /// coordinate i's content is
     /// taken about its own averaged frequency: the harmonics K + k,
     /// K = round((Im Λ_i − Im s₀)/2Ω), |k| ≤ 3, so that a blade's high
     /// mode, which the hub barely moves, is not read at a harmonic of Ω
     /// thousands away from where it rings.
-    /// Without `resolve` the principal exponents ln μ / T_p alone.
-    fn exponents(&self, steps: usize, fast: usize, resolve: bool) -> Result<Vec<(c64, f64, Vec<f64>)>, super::RotorError> {
+    fn principal(&self, steps: usize, decaying: usize) -> Result<Principal, super::RotorError> {
         let m = self.lam.len();
         let tp = std::f64::consts::PI / self.om;
         let mut u = vec![c64::new(0.0, 0.0); m * m];
@@ -523,13 +539,20 @@ impl Loop {
         let mut order: Vec<usize> = (0..m).collect();
         let mu: Vec<c64> = (0..m).map(|j| ev.S().column_vector()[j]).collect();
         order.sort_by(|&a, &b| mu[b].norm().total_cmp(&mu[a].norm()));
-        order.truncate(m - fast);
-        let r = order.len();
-        let v = ev.U().to_owned();
-        let s0: Vec<c64> = order.iter().map(|&j| c64::new(mu[j].norm().max(f64::MIN_POSITIVE).ln(), mu[j].arg()) / tp).collect();
-        if !resolve {
-            return Ok(s0.into_iter().map(|s| (s, f64::NAN, Vec::new())).collect());
-        }
+        order.truncate(m - decaying);
+        let v = ev.U();
+        Ok(Principal {
+            steps,
+            s0: order.iter().map(|&j| c64::new(mu[j].norm().max(f64::MIN_POSITIVE).ln(), mu[j].arg()) / tp).collect(),
+            vectors: order.iter().map(|&j| (0..m).map(|i| v[(i, j)]).collect()).collect(),
+        })
+    }
+
+    /// The exponents of `p` with their frequencies resolved, each with its
+    /// purity and its share per loop coordinate in its leading harmonic:
+    /// a second pass of the integration from the monodromy's eigenvectors.
+    fn resolve(&self, p: &Principal) -> Vec<(c64, f64, Vec<f64>)> {
+        let (m, r, steps, s0) = (self.lam.len(), p.s0.len(), p.steps, &p.s0);
         // Second pass: the harmonic content of p_j(t) = e^{−s0 t} c_j(t).
         let om2 = 2.0 * self.om;
         const KMAX: i64 = 3;
@@ -538,10 +561,8 @@ impl Loop {
             (0..r).flat_map(|j| (0..m).map(move |i| (j, i))).map(|(j, i)| ((self.lam[i].im - s0[j].im) / om2).round() as i64).collect();
         let mut content = vec![c64::new(0.0, 0.0); nh * m * r];
         let mut w = vec![c64::new(0.0, 0.0); m * r];
-        for (jj, &j) in order.iter().enumerate() {
-            for i in 0..m {
-                w[jj * m + i] = v[(i, j)];
-            }
+        for (jj, vj) in p.vectors.iter().enumerate() {
+            w[jj * m..(jj + 1) * m].copy_from_slice(vj);
         }
         // `integrate` propagates square blocks: pad with zero columns.
         w.resize(m * m, c64::new(0.0, 0.0));
@@ -578,7 +599,7 @@ impl Loop {
                 .collect();
             out.push((s + c64::new(0.0, best as f64 * om2), top / total.max(1e-300), shares));
         }
-        Ok(out)
+        out
     }
 
     /// For a loop mode i whose multiplier is too small to resolve: its
@@ -731,7 +752,7 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     let m = red.a0.nrows();
     let period = if om > 0.0 { std::f64::consts::PI / om } else { f64::INFINITY };
     let constant = |lam: Vec<c64>| Floquet {
-        exponents: lam.iter().map(|&s| Exponent { s, accuracy: 0.0, purity: 1.0, periodic: false }).collect(),
+        exponents: lam.iter().map(|&s| Exponent::unreached(s)).collect(),
         averaged: lam,
         omega: om,
         period,
@@ -824,8 +845,8 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     // Loop modes that decay by more than e^18 more than the slowest over
     // a period: their multipliers are below the monodromy's rounding.
     let slowest = lp.lam.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
-    let fast: Vec<usize> = (0..lp.lam.len()).filter(|&i| (lp.lam[i].re - slowest) * period < -18.0).collect();
-    let mut exponents: Vec<Exponent> = averaged.iter().map(|&s| Exponent { s, accuracy: 0.0, purity: 1.0, periodic: false }).collect();
+    let decaying: Vec<usize> = (0..lp.lam.len()).filter(|&i| (lp.lam[i].re - slowest) * period < -18.0).collect();
+    let mut exponents: Vec<Exponent> = averaged.iter().map(|&s| Exponent::unreached(s)).collect();
     for &j in &quasi {
         let (s, accuracy) = lp.averaged_exponent(lam[j], [g[(j, 0)], g[(j, 1)]], [lh[(0, j)], lh[(1, j)]]);
         exponents[j] = Exponent { s, accuracy, purity: f64::NAN, periodic: true };
@@ -840,22 +861,21 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
         (a.re - b.re).hypot(d.min(2.0 * om - d))
     };
     let mut steps = opts.steps.max(8);
-    let mut previous = lp.exponents(steps, fast.len(), false)?;
-    let (accuracy, converged) = loop {
+    let mut previous = lp.principal(steps, decaying.len())?;
+    let (last, accuracy, converged) = loop {
         let next = steps * 2;
-        let current = lp.exponents(next, fast.len(), false)?;
-        let acc: Vec<f64> =
-            current.iter().map(|(s, _, _)| previous.iter().map(|(q, _, _)| apart(*s, *q)).fold(f64::INFINITY, f64::min)).collect();
+        let current = lp.principal(next, decaying.len())?;
+        let acc: Vec<f64> = current.s0.iter().map(|s| previous.s0.iter().map(|q| apart(*s, *q)).fold(f64::INFINITY, f64::min)).collect();
         steps = next;
         // Each against the size of the averaged root it is nearest modulo 2Ω.
         let size = |s: c64| lp.lam.iter().min_by(|a, b| apart(s, **a).total_cmp(&apart(s, **b))).map_or(s.norm(), |l| l.norm());
-        let ok = current.iter().zip(&acc).all(|((s, _, _), a)| *a <= opts.tol * size(*s).max(om));
+        let ok = current.s0.iter().zip(&acc).all(|(s, a)| *a <= opts.tol * size(*s).max(om));
         if ok || steps * 2 > opts.max_steps {
-            break (acc, ok);
+            break (current, acc, ok);
         }
         previous = current;
     };
-    let level = lp.exponents(steps, fast.len(), true)?;
+    let level = lp.resolve(&last);
     // Each loop exponent to the loop's averaged mode it holds most of.
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (k, (_, _, shares)) in level.iter().enumerate() {
@@ -866,7 +886,7 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     }
     pairs.sort_by(|a, b| b.0.total_cmp(&a.0));
     let (mut taken_k, mut taken_i) = (vec![false; level.len()], vec![false; inside.len()]);
-    for &i in &fast {
+    for &i in &decaying {
         taken_i[i] = true;
         let (s, accuracy) = lp.averaged_exponent(lp.lam[i], lp.g[i], [lp.l[0][i], lp.l[1][i]]);
         exponents[inside[i]] = Exponent { s, accuracy, purity: f64::NAN, periodic: true };
@@ -902,17 +922,15 @@ impl super::Rotor {
         // A hub far heavier than its blades: in coordinates of unit mass,
         // as `Rotor::solve_system`; the hub's two share one scale d (the
         // averaged support is isotropic), so its periodic terms scale by d².
-        let diag = (0..sys.n()).map(|i| sys.a[(i, i)]).filter(|&v| v > 0.0);
-        let (lo, hi) = diag.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
-        let (sys, periodic) = if hi > super::MASS_SPAN * lo {
-            let (scaled, d) = super::unit_mass(&sys);
-            let periodic = periodic.map(|p| {
-                let dd = d[p.at] * d[p.at + 1];
-                Periodic { dm: p.dm * dd, dc: p.dc * dd, dk: p.dk * dd, ..p }
-            });
-            (scaled, periodic)
-        } else {
-            (sys, periodic)
+        let (sys, periodic) = match super::unit_mass_if_heavy(&sys) {
+            Some((scaled, d)) => {
+                let periodic = periodic.map(|p| {
+                    let dd = d[p.at] * d[p.at + 1];
+                    Periodic { dm: p.dm * dd, dc: p.dc * dd, dk: p.dk * dd, ..p }
+                });
+                (scaled, periodic)
+            }
+            None => (sys, periodic),
         };
         let mut fl = analyse(&sys, periodic, opts)?;
         snap(&mut fl, averaged);

@@ -478,9 +478,7 @@ impl Rotor {
     /// changes which rounding a solve has, and rotors of ordinary hubs
     /// keep the blade's.)
     pub(crate) fn solve_system(sys: &System, dofs: &DofMap, options: &modal::Options) -> Result<Solution, RotorError> {
-        let diag = (0..sys.n()).map(|i| sys.a[(i, i)]).filter(|&v| v > 0.0);
-        let (lo, hi) = diag.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
-        let (scaled, d) = if hi > MASS_SPAN * lo { unit_mass(sys) } else { (sys.clone(), vec![1.0; sys.n()]) };
+        let (scaled, d) = unit_mass_if_heavy(sys).unwrap_or_else(|| (sys.clone(), vec![1.0; sys.n()]));
         let mut sol = modal::solve(&scaled, dofs, options).map_err(|e| match e {
             EigenError::DependentRows { rank, rows, dependent } => {
                 let mut conditions: Vec<usize> = dependent.iter().filter_map(|&r| sys.row_condition.get(r).copied()).collect();
@@ -554,6 +552,14 @@ impl Rotor {
 /// The span of Ã's diagonal above which a rotor is solved in coordinates
 /// of unit mass (`Rotor::solve_system`).
 pub const MASS_SPAN: f64 = 1e6;
+
+/// [`unit_mass`] where Ã's diagonal spans more than [`MASS_SPAN`] (a hub
+/// far heavier than its blades); None otherwise.
+pub(crate) fn unit_mass_if_heavy(sys: &System) -> Option<(System, Vec<f64>)> {
+    let diag = (0..sys.n()).map(|i| sys.a[(i, i)]).filter(|&v| v > 0.0);
+    let (lo, hi) = diag.fold((f64::INFINITY, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    (hi > MASS_SPAN * lo).then(|| unit_mass(sys))
+}
 
 /// `sys` in coordinates of unit mass, q = D q̂ with D = diag(1/√Ã_ii) (1
 /// where Ã_ii = 0): DÃD, DB̃D, DC̃D, D f̃, R1 D, R2 D, the stiff springs'

@@ -5,8 +5,8 @@
 //! anisotropic support (constant there for N ≥ 3), and against a
 //! fixed-frame monodromy of two rigid lag blades, integrated here.
 
-use super::rotor::{coleman_support, uniform};
-use auxblade::rotor::{FloquetOptions, HubTranslation, Rotor};
+use super::rotor::{coleman_support, on_support, uniform};
+use auxblade::rotor::{FloquetOptions, Rotor};
 
 const L: f64 = 5.5 - 0.3048;
 const E: f64 = 0.3048;
@@ -22,19 +22,7 @@ fn hammond(blades: usize, rpm: f64, cz: f64, anisotropic: bool) -> Rotor {
 fn hammond_with(blades: usize, rpm: f64, cz: f64, anisotropic: bool, ei_lag: f64) -> Rotor {
     let blade = uniform(L, E, MB, ei_lag, rpm, &format!("at x = 0:\n  lag hinge, damper {cz}\n  w' = 0\n  phi = 0\n"));
     let y = |a: f64, b: f64| if anisotropic { [a, b] } else { [a, a] };
-    Rotor {
-        blade,
-        blades,
-        hub: Vec::new(),
-        translation: Some(HubTranslation {
-            names: ["x_h".into(), "y_h".into()],
-            mass: y(8026.6, 3283.6),
-            damper: y(51078.7, 25539.3),
-            spring: [1.2405e6; 2],
-        }),
-        conditions: Vec::new(),
-        loads: Vec::new(),
-    }
+    Rotor { blades, ..on_support(blade, y(8026.6, 3283.6), y(51078.7, 25539.3), [1.2405e6; 2]) }
 }
 
 /// Where nothing is periodic the exponents are the rotor's roots, from

@@ -369,6 +369,19 @@ pub(super) fn uniform(l: f64, e: f64, mass: f64, ei_lag: f64, rpm: f64, aux: &st
     Study::new(Blade::from_toml_str(&toml).unwrap(), set, &[], Options::default()).unwrap()
 }
 
+/// Four of `blade` on a translating hub with the support's mass, damper
+/// and spring in x and y.
+pub(super) fn on_support(blade: Study, mass: [f64; 2], damper: [f64; 2], spring: [f64; 2]) -> Rotor {
+    Rotor {
+        blade,
+        blades: 4,
+        hub: Vec::new(),
+        translation: Some(auxblade::rotor::HubTranslation { names: ["x_h".into(), "y_h".into()], mass, damper, spring }),
+        conditions: Vec::new(),
+        loads: Vec::new(),
+    }
+}
+
 /// Coleman's multiblade equations of N ≥ 3 rigid lag blades (inertia I,
 /// first moment S about the hinge, lag spring K_ζ = e S Ω² at offset e,
 /// lag damper c) on an isotropic support (mass M_t with the blades', spring
@@ -439,19 +452,7 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
         let blade = blade
             .with_coordinates(auxblade::model::blade::Coordinates { lag: per_series, flap: per_series, torsion: per_series, ..c })
             .unwrap();
-        let rotor = Rotor {
-            blade,
-            blades: 4,
-            hub: Vec::new(),
-            translation: Some(auxblade::rotor::HubTranslation {
-                names: ["x_h".into(), "y_h".into()],
-                mass: [mh; 2],
-                damper: [ch; 2],
-                spring: [k; 2],
-            }),
-            conditions: Vec::new(),
-            loads: Vec::new(),
-        };
+        let rotor = on_support(blade, [mh; 2], [ch; 2], [k; 2]);
         let sol = rotor.solve().unwrap();
         // The modes listed (artefacts of the damped natural conditions are not).
         let roots: Vec<(f64, f64)> = sol
@@ -542,19 +543,7 @@ fn each_blade_of_a_rotor_adds_one_artefact_pair_and_no_more() {
     let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
     for rpm in [100.0, 165.0, 250.0] {
         let blade = uniform(l, e, mb, 1e8, rpm, "at x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n");
-        let rotor = Rotor {
-            blade,
-            blades: 4,
-            hub: Vec::new(),
-            translation: Some(auxblade::rotor::HubTranslation {
-                names: ["x_h".into(), "y_h".into()],
-                mass: [8026.6; 2],
-                damper: [51078.7; 2],
-                spring: [1.2405e6; 2],
-            }),
-            conditions: Vec::new(),
-            loads: Vec::new(),
-        };
+        let rotor = on_support(blade, [8026.6; 2], [51078.7; 2], [1.2405e6; 2]);
         let sol = rotor.solve().unwrap();
         let artefacts = sol.modes.iter().filter(|m| m.kind == auxblade::modal::Kind::Artefact).count();
         assert_eq!(artefacts, 4, "{rpm} rpm");

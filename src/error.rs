@@ -104,7 +104,7 @@ pub enum Error {
     Rotor { name: String, text: String, error: Box<crate::rotor::RotorError>, origin: Option<Box<Origin>>, at: Option<String> },
     /// The conditions declare a rotor (on `line`) and the request solves
     /// one blade.
-    #[error("{name}:{line}: the conditions declare a rotor; a rotor is solved for its modes (and checked), not yet by this request")]
+    #[error("{name}:{line}: the conditions declare a rotor; a rotor is solved for its modes, swept, simulated and checked, not yet by this request")]
     RotorNotSolved { name: String, line: usize },
     /// An ElastoDyn file's mode-shape lines that cannot be read or patched.
     #[error("{}{}: {}", path.display(), if error.line > 0 { format!(":{}", error.line) } else { String::new() }, error.message)]

@@ -767,8 +767,8 @@ fn fixed_or_exp(v: f64, digits: usize) -> String {
 }
 
 /// A time history as CSV: t, the probes, q and λ per kept step.
-pub fn history_csv(study: &Study, probes: &[Probe], h: &TimeHistory) -> String {
-    let columns = response::table::history(study, probes);
+pub fn history_csv(names: &response::table::Names, probes: &[Probe], h: &TimeHistory) -> String {
+    let columns = response::table::history(names, probes);
     let mut out = columns.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(",");
     out.push('\n');
     for k in 0..h.t.len() {
@@ -783,11 +783,18 @@ pub fn history_csv(study: &Study, probes: &[Probe], h: &TimeHistory) -> String {
     out
 }
 
-/// A time history as JSON, with the scheme's constants.
-pub fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &SimulateOptions) -> Result<String, CliError> {
+/// A time history as JSON, with the scheme's constants; `aux` names the
+/// conditions file, `names` the q and λ of what ran (a blade or a rotor).
+pub fn history_json(
+    aux: &str,
+    names: &response::table::Names,
+    probes: &[Probe],
+    h: &TimeHistory,
+    o: &SimulateOptions,
+) -> Result<String, CliError> {
     let alpha = response::Alpha::new(o.rho_inf);
     let v = serde_json::json!({
-        "aux": study.set.name,
+        "aux": aux,
         "scheme": {
             "method": "index-3 generalized-alpha (Arnold-Bruls), second order",
             "rho_inf": alpha.rho_inf, "alpha_m": alpha.alpha_m, "alpha_f": alpha.alpha_f,
@@ -795,11 +802,11 @@ pub fn history_json(study: &Study, probes: &[Probe], h: &TimeHistory, o: &Simula
         },
         "max_condition_residual": h.max_residual,
         "t_s": h.t,
-        "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "unit": p.quantity.unit(), "values": ys})).collect::<Vec<_>>(),
+        "probes": probes.iter().zip(&h.probes).map(|(p, ys)| serde_json::json!({"name": p.name, "x_m": p.x, "unit": p.unit, "values": ys})).collect::<Vec<_>>(),
         "units": {"t": "s", "q": response::table::Q_UNIT, "lambda": response::table::LAMBDA_UNIT},
-        "coordinates": study.coordinate_names(),
+        "coordinates": names.coordinates,
         "q": h.q,
-        "multipliers": study.multiplier_names(),
+        "multipliers": names.multipliers,
         "lambda": h.lambda,
         "energy_j": h.energy,
     });

@@ -1180,7 +1180,7 @@ pub fn stacked_plot(path: &Path, plots: &[LinePlot], inputs: &Inputs) -> Result<
 fn by_unit(probes: &[Probe]) -> Vec<(String, Vec<usize>)> {
     let mut groups: Vec<(String, Vec<usize>)> = Vec::new();
     for (i, p) in probes.iter().enumerate() {
-        let u = p.quantity.unit();
+        let u = p.unit.clone();
         match groups.iter_mut().find(|(g, _)| *g == u) {
             Some((_, v)) => v.push(i),
             None => groups.push((u, vec![i])),
@@ -1190,7 +1190,7 @@ fn by_unit(probes: &[Probe]) -> Vec<(String, Vec<usize>)> {
 }
 
 /// Every probe of a time response against t, one panel per unit.
-pub fn history(study: &Study, probes: &[Probe], hist: &response::TimeHistory, path: &Path, inputs: &Inputs) -> Result<(), CliError> {
+pub fn history(aux: &str, probes: &[Probe], hist: &response::TimeHistory, path: &Path, inputs: &Inputs) -> Result<(), CliError> {
     if probes.is_empty() {
         eprintln!("note: --plot draws the probes; none were given (--probe Q@x=X)");
     }
@@ -1199,7 +1199,7 @@ pub fn history(study: &Study, probes: &[Probe], hist: &response::TimeHistory, pa
         .iter()
         .enumerate()
         .map(|(g, (unit, members))| LinePlot {
-            title: (g == 0).then(|| format!("{}: time response", study.set.name)),
+            title: (g == 0).then(|| format!("{aux}: time response")),
             x_label: "t (s)".into(),
             y_label: format!("probe ({unit})"),
             series: members
@@ -1216,7 +1216,7 @@ pub fn history(study: &Study, probes: &[Probe], hist: &response::TimeHistory, pa
         })
         .collect();
     let plots = if plots.is_empty() {
-        let title = Some(format!("{}: time response", study.set.name));
+        let title = Some(format!("{aux}: time response"));
         vec![LinePlot {
             title,
             x_label: "t (s)".into(),

@@ -825,8 +825,12 @@ impl Distributed {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Probe {
     pub quantity: Quantity,
-    /// The station, an expression of numbers, parameters and L.
+    /// The station, an expression of numbers, parameters and L (0 for a
+    /// hub coordinate).
     pub station: Scalar,
+    /// Whose quantity: the blade's own ([`Member::Every`]), a rotor's blade
+    /// k, or a hub coordinate.
+    pub member: Member,
 }
 
 /// A hub coordinate of a rotor: `hub coordinate NAME[: inertia I, spring

@@ -34,7 +34,7 @@ pub mod span;
 pub use diag::{Code, Diagnostic, Diagnostics, Severity};
 pub use ir::Program;
 #[cfg(feature = "parser")]
-pub use lower::{compile, compile_probe, lower};
+pub use lower::{compile, compile_probe, compile_probe_on, lower};
 #[cfg(feature = "parser")]
 pub use parse::{parse, parse_expr};
 pub use span::{LineIndex, Span};

@@ -1123,25 +1123,68 @@ impl<'s> Cx<'s> {
 /// with its sides and time derivatives (`phi`, `dot(w')`, `jump(w')`,
 /// `M_eta`), X a station in numbers, parameters and L.
 pub fn compile_probe(text: &str, params: &[String]) -> Result<Probe, Diagnostics> {
+    compile_probe_on(text, params, None)
+}
+
+/// [`compile_probe`] on a rotor of `rotor.0` blades whose hub coordinates
+/// are named `rotor.1` (translations last, in the order of
+/// [`Member::Hub`]), when given: Q may then be blade k's (`w[2]@x=L`,
+/// `dot(v'[1])@x=0`) or a hub coordinate, which has no station (`x_h`,
+/// `dot(teeter)`); the probe's [`Probe::member`] says whose.
+pub fn compile_probe_on(text: &str, params: &[String], rotor: Option<(u32, &[String])>) -> Result<Probe, Diagnostics> {
     let bad = |span: Span, msg: String| {
-        Diagnostics(vec![Diagnostic::error(Code::BadProbe, span, msg)
-            .with_label("not a probe")
-            .with_help("write a quantity and a station, e.g. `phi@x=L`, `dot(w)@x=0.5*L` or `M_eta@x=0`")])
+        let help = if rotor.is_some() {
+            "write a quantity and a station, e.g. `phi[1]@x=L`, `dot(w[2])@x=0.5*L` or `phi@x=L` (one per blade), or a hub coordinate alone (`x_h`)"
+        } else {
+            "write a quantity and a station, e.g. `phi@x=L`, `dot(w)@x=0.5*L` or `M_eta@x=0`"
+        };
+        Diagnostics(vec![Diagnostic::error(Code::BadProbe, span, msg).with_label("not a probe").with_help(help)])
     };
     let whole = Span::new(0, text.len());
-    let Some(at) = text.find('@') else {
-        return Err(bad(whole, format!("`{}` has no `@x=` station", crate::diag::excerpt(text))));
+    let (q_text, x_part) = match text.find('@') {
+        Some(at) => (&text[..at], Some((at, &text[at + 1..]))),
+        None if rotor.is_some() => (text, None),
+        None => return Err(bad(whole, format!("`{}` has no `@x=` station", crate::diag::excerpt(text)))),
     };
-    let (q_text, rest) = (&text[..at], &text[at + 1..]);
-    let after_x = rest.trim_start().strip_prefix('x').map(str::trim_start).and_then(|r| r.strip_prefix('='));
-    let Some(x_text) = after_x else {
-        return Err(bad(Span::new(at, text.len()), "the station is written `@x=X`".into()));
+    let x_text = match x_part {
+        Some((at, rest)) => {
+            let after_x = rest.trim_start().strip_prefix('x').map(str::trim_start).and_then(|r| r.strip_prefix('='));
+            let Some(x_text) = after_x else {
+                return Err(bad(Span::new(at, text.len()), "the station is written `@x=X`".into()));
+            };
+            Some(x_text)
+        }
+        None => None,
     };
-    let x_off = text.len() - x_text.len();
     let q_expr = crate::parse::parse_expr(q_text)?;
-    let x_expr = crate::parse::parse_expr(x_text).map_err(|d| d.shifted(x_off))?;
-    let x_expr = crate::parse::shift(x_expr, x_off as isize);
+    let x_expr = match x_text {
+        Some(x_text) => {
+            let x_off = text.len() - x_text.len();
+            let x_expr = crate::parse::parse_expr(x_text).map_err(|d| d.shifted(x_off))?;
+            Some(crate::parse::shift(x_expr, x_off as isize))
+        }
+        None => None,
+    };
     let mut cx = Cx::new(text);
+    cx.rotor = rotor.map(|(blades, hub)| Rotor {
+        blades,
+        hub: hub
+            .iter()
+            .map(|name| HubCoordinate {
+                name: name.clone(),
+                inertia: Scalar::zero(),
+                spring: Scalar::zero(),
+                damper: Scalar::zero(),
+                span: whole,
+                line: 1,
+                col: 1,
+                text: String::new(),
+            })
+            .collect(),
+        translation: None,
+        span: whole,
+        line: 1,
+    });
     for name in params {
         cx.by_name.insert(name.clone(), cx.params.len());
         cx.defaults.push(f64::NAN);
@@ -1149,7 +1192,10 @@ pub fn compile_probe(text: &str, params: &[String]) -> Result<Probe, Diagnostics
         cx.params.push(Param { name: name.clone(), default: None, unit: None, span: whole });
     }
     let lin = cx.lin(&q_expr, Ctx::Condition);
-    let station = cx.station(&x_expr);
+    let station = match &x_expr {
+        Some(x) => cx.station(x),
+        None => Some(Scalar::Num(0.0)),
+    };
     if !cx.errors.is_empty() {
         return Err(Diagnostics(cx.errors));
     }
@@ -1157,7 +1203,14 @@ pub fn compile_probe(text: &str, params: &[String]) -> Result<Probe, Diagnostics
         return Err(bad(whole, "not a probe".into()));
     };
     match lin.terms.as_slice() {
-        [t] if t.coef == Scalar::Num(1.0) && lin.rest.is_zero() => Ok(Probe { quantity: t.quantity, station }),
+        [t] if t.coef == Scalar::Num(1.0) && lin.rest.is_zero() => match (t.member, &x_expr) {
+            (Member::Hub(_), Some(x)) => Err(bad(
+                Span::new(q_text.len(), x.span.end),
+                "a hub coordinate has no station: write it alone, as `x_h` or `dot(teeter)`".into(),
+            )),
+            (Member::Blade(_) | Member::Every, None) => Err(bad(whole, format!("`{}` has no `@x=` station", crate::diag::excerpt(text)))),
+            _ => Ok(Probe { quantity: t.quantity, station, member: t.member }),
+        },
         _ => Err(bad(q_expr.span, format!("`{}` is not one field quantity", q_text.trim()))),
     }
 }

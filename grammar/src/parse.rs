@@ -103,7 +103,12 @@ pub(crate) fn shift(mut e: Expr, by: isize) -> Expr {
         e.span = mv(e.span, by);
         match &mut e.kind {
             ExprKind::Number { .. } => {}
-            ExprKind::Name { ident, .. } => ident.span = mv(ident.span, by),
+            ExprKind::Name { ident, blade, .. } => {
+                ident.span = mv(ident.span, by);
+                if let Some(b) = blade {
+                    b.span = mv(b.span, by);
+                }
+            }
             ExprKind::Neg(a) | ExprKind::Paren(a) => go(a, by),
             ExprKind::Binary { lhs, rhs, .. } => {
                 go(lhs, by);

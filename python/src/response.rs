@@ -84,7 +84,7 @@ pub(crate) fn simulate<'py>(
     for (p, v) in probes.iter().zip(&hist.probes) {
         d.set_item(&p.name, PyArray1::from_slice(py, v))?;
     }
-    d.set_item("units", units(py, &response::table::history(&study, &probes))?)?;
+    d.set_item("units", units(py, &response::table::history(&response::table::Names::of(&study), &probes))?)?;
     d.set_item("q", matrix(py, &hist.q, n)?)?;
     d.set_item("v", matrix(py, &hist.v, n)?)?;
     d.set_item("lambda", matrix(py, &hist.lambda, study.system.n_lambda())?)?;

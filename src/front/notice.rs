@@ -95,8 +95,9 @@ pub enum Notice {
     /// The finer solve of the error estimate failed: the modes stand, their
     /// estimate is missing.
     EstimateFailed(String),
-    /// The time step chosen when none was given: `dt` (s), `steps` of it.
-    DefaultStep { dt: f64, steps: f64 },
+    /// The time step chosen when none was given: `dt` (s), `steps` of it;
+    /// `support` when a periodic rotor's coefficients set it.
+    DefaultStep { dt: f64, steps: f64, support: bool },
     /// A time step given that whole steps do not reach the end: the run
     /// uses `dt` (s), `steps` of it.
     StepShortened { given: f64, dt: f64, steps: f64 },
@@ -330,6 +331,9 @@ impl Notice {
                 let of = match what {
                     StepFor::Mode { k } => format!("mode {k}, which the run starts from"),
                     StepFor::Forcing { omega } => format!("the forcing at omega = {} rad/s", fmt_g(*omega)),
+                    StepFor::Support { omega } => {
+                        format!("the anisotropic support's terms, periodic over half a revolution at {} rad/s", fmt_g(*omega))
+                    }
                 };
                 let ratio = if dt < period {
                     format!("{:.1} steps per period", period / dt)
@@ -367,9 +371,10 @@ impl Notice {
                     fmt_g(*tol)
                 )
             }
-            Notice::DefaultStep { dt, steps } => format!(
-                "time step {} s ({steps} steps; about 1/50 of the shortest period of the lowest six modes, shortened so that whole steps reach {})",
+            Notice::DefaultStep { dt, steps, support } => format!(
+                "time step {} s ({steps} steps; about 1/50 of the shortest period of {}, shortened so that whole steps reach {})",
                 num(*dt),
+                if *support { "the anisotropic support's terms (half a revolution)" } else { "the lowest six modes" },
                 d.option(Opt::TEnd, None)
             ),
             Notice::ConstantForcing { set } => format!(

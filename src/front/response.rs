@@ -5,8 +5,10 @@
 use crate::error::Error;
 use crate::front::modes::{hidden_artefacts, listed_index, solve};
 use crate::front::notice::Notice;
+use crate::front::problem::rotor_error;
 use crate::modal::Kind;
 use crate::response::{self, Forcing, Harmonic, Initial, ResponseError, ResponseWarning, SimulateOptions};
+use crate::rotor::Rotor;
 use crate::study::Study;
 use faer::c64;
 
@@ -51,6 +53,24 @@ pub fn probes(study: &Study, texts: &[String]) -> Result<Vec<response::Probe>, E
             return Err(ResponseProblem::ProbeTwice { text: t.clone() }.into());
         }
         out.push(p);
+    }
+    Ok(out)
+}
+
+/// The probes `texts` compiled against `rotor` ([`response::Probe::on_rotor`]:
+/// blade k's `Q[k]@x=X`, every blade's `Q@x=X` as one probe per blade, a
+/// hub coordinate alone), in order; each name once.
+#[cfg(feature = "text")]
+pub fn rotor_probes(rotor: &Rotor, texts: &[String]) -> Result<Vec<response::Probe>, Error> {
+    let mut out: Vec<response::Probe> = Vec::new();
+    for t in texts {
+        let ps = response::Probe::on_rotor(rotor, t).map_err(|error| Error::Probe { text: t.clone(), error })?;
+        for p in ps {
+            if out.iter().any(|q| q.name == p.name) {
+                return Err(ResponseProblem::ProbeTwice { text: p.name.clone() }.into());
+            }
+            out.push(p);
+        }
     }
     Ok(out)
 }
@@ -108,7 +128,11 @@ pub const DEFAULT_STEP_MODES: usize = 6;
 /// of the shortest period among the lowest [`DEFAULT_STEP_MODES`] blade
 /// modes (t_end/1000 without an oscillating mode), at most `t_end`.
 pub fn default_step(study: &Study, t_end: f64) -> Result<f64, Error> {
-    let sol = solve(study)?;
+    Ok(step_of(&solve(study)?, t_end))
+}
+
+/// [`default_step`] from the modes `sol` (a blade's or a rotor's).
+fn step_of(sol: &crate::modal::Solution, t_end: f64) -> f64 {
     let w = sol
         .modes
         .iter()
@@ -117,7 +141,7 @@ pub fn default_step(study: &Study, t_end: f64) -> Result<f64, Error> {
         .map(|m| m.eigenvalue[1])
         .fold(0.0, f64::max);
     let dt = if w > 0.0 { 2.0 * std::f64::consts::PI / w / DEFAULT_STEPS_PER_PERIOD } else { t_end / 1000.0 };
-    Ok(dt.min(t_end))
+    dt.min(t_end)
 }
 
 /// What has the period a time step must resolve.
@@ -127,6 +151,9 @@ pub enum StepFor {
     Mode { k: usize },
     /// The forcing frequency (rad/s) of loads in `omega`.
     Forcing { omega: f64 },
+    /// A periodic rotor's coefficients, of period π/Ω at rotor speed
+    /// `omega` (rad/s).
+    Support { omega: f64 },
 }
 
 /// Whether a condition's right-hand side or a distributed load uses the
@@ -181,6 +208,30 @@ impl SimulateRequest {
     /// them (the default step, hidden artefact roots when starting from a
     /// mode).
     pub fn prepare(&self, study: &Study) -> Result<(SimulateOptions, Vec<Notice>), Error> {
+        self.prepare_on(study, &|| solve(study), None)
+    }
+
+    /// [`Self::prepare`] for a rotor: its modes ([`Rotor::solve`]) number
+    /// a start from a mode and set the default step; a periodic rotor's
+    /// coefficients (period π/Ω) are a period the step resolves too, as a
+    /// mode's is.
+    pub fn prepare_rotor(&self, rotor: &Rotor) -> Result<(SimulateOptions, Vec<Notice>), Error> {
+        let om = rotor.blade.system.omega;
+        let support = rotor.periodic().then(|| (std::f64::consts::PI / om, StepFor::Support { omega: om }));
+        self.prepare_on(&rotor.blade, &|| rotor.solve().map_err(|e| rotor_error(&rotor.blade.set, e)), support)
+    }
+
+    /// [`Self::prepare`] with the modes from `modes` (solved once, when a
+    /// start from a mode or the default step asks for them), the loads and
+    /// conditions of `study`'s set, and `coefficients`, the period of
+    /// periodic coefficients (and what has it), which the default step
+    /// resolves as it does a mode's.
+    fn prepare_on(
+        &self,
+        study: &Study,
+        modes: &dyn Fn() -> Result<crate::modal::Solution, Error>,
+        coefficients: Option<(f64, StepFor)>,
+    ) -> Result<(SimulateOptions, Vec<Notice>), Error> {
         let mut notices = Vec::new();
         if self.rho_inf >= 1.0 && !study.set.nonlinear().is_empty() {
             return Err(ResponseProblem::UndampedNonlinear { set: study.set.name.clone() }.into());
@@ -188,8 +239,15 @@ impl SimulateRequest {
         if uses_forcing(study) && self.omega.is_none() {
             return Err(ResponseProblem::NeedsOmega { set: study.set.name.clone() }.into());
         }
+        let solved = std::cell::OnceCell::new();
+        let sol = || -> Result<&crate::modal::Solution, Error> {
+            if solved.get().is_none() {
+                let _ = solved.set(modes()?);
+            }
+            Ok(solved.get().expect("set above"))
+        };
         // The period a step must resolve, and what has it.
-        let mut periods: Vec<(f64, StepFor)> = Vec::new();
+        let mut periods: Vec<(f64, StepFor)> = coefficients.into_iter().collect();
         if let Some(w) = self.omega.filter(|w| *w > 0.0 && study.set.uses_time()) {
             periods.push((2.0 * std::f64::consts::PI / w, StepFor::Forcing { omega: w }));
         }
@@ -197,9 +255,9 @@ impl SimulateRequest {
             Start::Rest => Initial::Rest,
             Start::State { q, v } => Initial::State { q: q.clone(), v: v.clone() },
             Start::Mode { k, amplitude } => {
-                let sol = solve(study)?;
+                let sol = sol()?;
                 notices.extend(hidden_artefacts(&sol.modes, self.show_artefacts));
-                let index = listed_index(&sol, *k, self.show_artefacts).map_err(|e| match e {
+                let index = listed_index(sol, *k, self.show_artefacts).map_err(|e| match e {
                     Error::Request { problem: crate::error::RequestProblem::NoSuchMode { given, listed } } => {
                         ResponseProblem::NoSuchStartMode { given, listed }.into()
                     }
@@ -214,15 +272,21 @@ impl SimulateRequest {
             }
         };
         // The step run is response::whole_steps's.
+        let mut support_step = false;
         let dt = match self.dt {
             Some(dt) => dt,
-            None => default_step(study, self.t_end)?,
+            None => {
+                let of_modes = step_of(sol()?, self.t_end);
+                let of_support = coefficients.map_or(f64::INFINITY, |(p, _)| p / DEFAULT_STEPS_PER_PERIOD);
+                support_step = of_support < of_modes;
+                of_modes.min(of_support)
+            }
         };
         let (run, steps) = response::whole_steps(self.t_end, dt);
         match self.dt {
             Some(given) if (run - given).abs() > 1e-12 * given => notices.push(Notice::StepShortened { given, dt: run, steps }),
             Some(_) => {}
-            None => notices.push(Notice::DefaultStep { dt: run, steps }),
+            None => notices.push(Notice::DefaultStep { dt: run, steps, support: support_step }),
         }
         if let Some((period, what)) = periods.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)) {
             if period / run < MIN_STEPS_PER_PERIOD {

@@ -47,6 +47,15 @@
 //! al., which keeps the index-3 system's condition number independent of
 //! h); each step is then two matrix-vector products and one triangular
 //! solve.
+//!
+//! **A periodic rotor** (`Stepper::with_periodic`): an anisotropic
+//! support adds P(2Ωt)[Δm ζ̈ + (2ΩΔmJ + Δc) ζ̇ + (ΩΔcJ + Δk − Ω²Δm) ζ] to
+//! the hub's two translation rows (docs/rotor.md, "Floquet analysis"),
+//! taken at t_{n+1} like the rest. The step matrix is then K(t) = K₀ +
+//! E W(t) Eᵀ, E the hub's two columns and W = c_a M_p + c_v B_p + C_p, a
+//! rank-2 change solved by the Woodbury identity, x = y − Z (I + W Eᵀ Z)⁻¹
+//! W Eᵀ y with y = K₀⁻¹ b and Z = K₀⁻¹ E factored once: the step stays one
+//! triangular solve plus a 2×2 one.
 
 use crate::constraints::System;
 use nalgebra::{DMatrix, DVector};
@@ -160,6 +169,8 @@ pub struct Stepper {
     nonlinear: Vec<super::nonlinear::NlTerm>,
     params: Vec<f64>,
     forcing: f64,
+    /// A periodic rotor's terms in two hub rows, when it has them.
+    periodic: Option<PeriodicRows>,
     /// Row scale σ_i (constraint equation i multiplied by it).
     sigma: Vec<f64>,
     /// Multiplier scale τ_i (λ_i = τ_i ŷ_i).
@@ -177,6 +188,16 @@ pub struct Stepper {
     lp: Vec<f64>,
     accp: Vec<f64>,
     ldp: Vec<f64>,
+}
+
+/// The periodic part of a rotor in the step ([`Stepper::with_periodic`]):
+/// its terms, the rotor speed, and Z = K₀⁻¹E with EᵀZ.
+#[derive(Debug, Clone)]
+struct PeriodicRows {
+    part: crate::rotor::floquet::Periodic,
+    omega: f64,
+    z: DMatrix<f64>,
+    ez: [[f64; 2]; 2],
 }
 
 fn mat(m: &faer::Mat<f64>) -> DMatrix<f64> {
@@ -232,6 +253,7 @@ impl Stepper {
             nonlinear: Vec::new(),
             params: Vec::new(),
             forcing: 0.0,
+            periodic: None,
             sigma,
             tau,
             ca,
@@ -258,6 +280,54 @@ impl Stepper {
         st.params = study.params.clone();
         st.forcing = forcing;
         Ok(st)
+    }
+
+    /// The stepper of a periodic rotor: [`Stepper::new`] on its averaged
+    /// system `sys`, plus the periodic terms `part` of its hub rows at
+    /// rotor speed `omega` (module docs).
+    pub(crate) fn with_periodic(
+        sys: &System,
+        h: f64,
+        p: Alpha,
+        part: crate::rotor::floquet::Periodic,
+        omega: f64,
+    ) -> Result<Stepper, StepError> {
+        let mut st = Stepper::new(sys, h, p)?;
+        let m = st.n + st.nl;
+        let mut z = DMatrix::zeros(m, 2);
+        z[(part.at, 0)] = 1.0;
+        z[(part.at + 1, 1)] = 1.0;
+        if !st.lu.solve_mut(&mut z) {
+            return Err(StepError::Singular);
+        }
+        let ez = [[z[(part.at, 0)], z[(part.at, 1)]], [z[(part.at + 1, 0)], z[(part.at + 1, 1)]]];
+        st.periodic = Some(PeriodicRows { part, omega, z, ez });
+        Ok(st)
+    }
+
+    /// Solve K(t) x = rhs in place: K₀'s factors, and for a periodic rotor
+    /// the Woodbury correction of its hub rows at time `t` (module docs).
+    fn solve_step(&mut self, t: f64) {
+        self.lu.solve_mut(&mut self.rhs);
+        let Some(pr) = &self.periodic else { return };
+        let [m, b, c] = pr.part.blocks(t, pr.omega);
+        let w: [[f64; 2]; 2] = std::array::from_fn(|r| std::array::from_fn(|k| self.ca * m[r][k] + self.cv * b[r][k] + c[r][k]));
+        let at = pr.part.at;
+        let ey = [self.rhs[at], self.rhs[at + 1]];
+        // (I + W EᵀZ) c = W Eᵀy.
+        let mut g = [[0.0; 2]; 2];
+        for (r, row) in g.iter_mut().enumerate() {
+            for (k, v) in row.iter_mut().enumerate() {
+                *v = if r == k { 1.0 } else { 0.0 } + w[r][0] * pr.ez[0][k] + w[r][1] * pr.ez[1][k];
+            }
+        }
+        let rhs = [w[0][0] * ey[0] + w[0][1] * ey[1], w[1][0] * ey[0] + w[1][1] * ey[1]];
+        let det = g[0][0] * g[1][1] - g[0][1] * g[1][0];
+        let c0 = (rhs[0] * g[1][1] - g[0][1] * rhs[1]) / det;
+        let c1 = (g[0][0] * rhs[1] - g[1][0] * rhs[0]) / det;
+        for i in 0..self.rhs.len() {
+            self.rhs[i] -= pr.z[(i, 0)] * c0 + pr.z[(i, 1)] * c1;
+        }
     }
 
     /// True when a step needs Newton's method.
@@ -314,8 +384,18 @@ impl Stepper {
             }
             self.rhs[n + k] = self.sigma[k] * v;
         }
+        if let Some(pr) = &self.periodic {
+            // The hub rows' periodic terms on u and w: − M_p u_h − B_p w_h.
+            let [m, b, _] = pr.part.blocks(s.t + h, pr.omega);
+            let at = pr.part.at;
+            for r in 0..2 {
+                for k in 0..2 {
+                    self.rhs[at + r] -= m[r][k] * self.u[at + k] + b[r][k] * self.w[at + k];
+                }
+            }
+        }
         if self.nonlinear.is_empty() {
-            self.lu.solve_mut(&mut self.rhs);
+            self.solve_step(s.t + h);
         } else {
             self.newton(s)?;
         }

@@ -106,6 +106,19 @@ impl Forcing {
         Ok(Forcing { f_const, r_const, loads, rows, distributed, params: params.clone() })
     }
 
+    /// The constant forcing of `sys`: its f̃ and r, nothing in time (a
+    /// rotor's, whose blades' loads are constant).
+    pub fn constant(sys: &crate::constraints::System) -> Forcing {
+        Forcing {
+            f_const: sys.f.clone(),
+            r_const: sys.r.clone(),
+            loads: Vec::new(),
+            rows: Vec::new(),
+            distributed: Vec::new(),
+            params: Vec::new(),
+        }
+    }
+
     /// True when nothing depends on time: f̃ and r are constant.
     pub fn is_constant(&self) -> bool {
         self.loads.is_empty() && self.rows.is_empty() && self.distributed.is_empty()

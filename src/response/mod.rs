@@ -223,13 +223,18 @@ fn a_norm(a: &DMatrix<f64>, x: &[f64]) -> f64 {
 /// rows on q̇), then q̈ and λ from the equation of motion and the
 /// conditions' time derivative (Eq. 5a with λ̇(0) given: Re(sΛ̂) from a
 /// mode, else 0).
+///
+/// `sys` is the folded system; `frozen` a periodic rotor's hub-row terms
+/// at t = 0 (their first row's index and [M_p, B_p, C_p]), added to Ã, B̃,
+/// C̃ there; `solve` gives the modes a start from a mode is taken from.
 fn initial_state(
-    study: &Study,
+    sys: &crate::constraints::System,
+    frozen: Option<(usize, [[[f64; 2]; 2]; 3])>,
+    solve: &dyn Fn() -> Result<crate::modal::Solution, String>,
     forcing: &Forcing,
     opts: &SimulateOptions,
     warnings: &mut Vec<ResponseWarning>,
 ) -> Result<State, ResponseError> {
-    let sys = study.system.folded();
     let (n, nl) = (sys.n(), sys.n_lambda());
     let (q0, v0, lambda_rate) = match &opts.initial {
         Initial::Rest => (vec![0.0; n], vec![0.0; n], vec![0.0; nl]),
@@ -240,7 +245,7 @@ fn initial_state(
             (q.clone(), v.clone(), vec![0.0; nl])
         }
         Initial::Mode { index, amplitude } => {
-            let sol = study.solve().map_err(|e| ResponseError::Options(e.to_string()))?;
+            let sol = solve().map_err(ResponseError::Options)?;
             let m = sol.modes.get(*index).ok_or(ResponseError::NoMode { index: *index, count: sol.modes.len() })?;
             let big = m.q.iter().copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).unwrap_or(faer::c64::new(1.0, 0.0));
             let scale = faer::c64::new(*amplitude, 0.0) / big;
@@ -264,7 +269,16 @@ fn initial_state(
     }
     let r_dot: Vec<f64> = (0..nl).map(|i| (rp[i] - rm[i]) / (2.0 * d)).collect();
     let r_ddot: Vec<f64> = (0..nl).map(|i| (rp[i] - 2.0 * r[i] + rm[i]) / (d * d)).collect();
-    let (a, b, c, r1, r2) = (dm(&sys.a), dm(&sys.b), dm(&sys.c), dm(&sys.r1), dm(&sys.r2));
+    let (mut a, mut b, mut c, r1, r2) = (dm(&sys.a), dm(&sys.b), dm(&sys.c), dm(&sys.r1), dm(&sys.r2));
+    if let Some((at, blocks)) = frozen {
+        for (m, blk) in [&mut a, &mut b, &mut c].into_iter().zip(blocks) {
+            for (r, row) in blk.iter().enumerate() {
+                for (k, v) in row.iter().enumerate() {
+                    m[(at + r, at + k)] += v;
+                }
+            }
+        }
+    }
     let velocity: Vec<bool> = (0..nl).map(|i| r2.row(i).iter().any(|&v| v != 0.0)).collect();
     let geo: Vec<usize> = (0..nl).filter(|&i| !velocity[i]).collect();
     let vel: Vec<usize> = (0..nl).filter(|&i| velocity[i]).collect();
@@ -346,6 +360,17 @@ pub fn whole_steps(t_end: f64, dt: f64) -> (f64, f64) {
 
 /// Run a time response of `study` (Eq. 7 by [`alpha`]) with `probes`.
 pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Result<TimeHistory, ResponseError> {
+    let (h, steps) = run_length(opts, study.system.n(), study.system.n_lambda(), probes.len())?;
+    let forcing = Forcing::new(study).map_err(ResponseError::Forcing)?;
+    let stepper = Stepper::for_study(study, h, Alpha::new(opts.rho_inf), opts.forcing_omega)?;
+    let solve = || study.solve().map_err(|e| e.to_string());
+    run(&study.system.folded(), None, &solve, &forcing, stepper, probes, opts, steps)
+}
+
+/// The step and the number of steps of a run, checked: positive times,
+/// ρ∞ in [0, 1], at most 1e8 steps and a history that fits in memory, for a
+/// system of `n` coordinates and `nl` multipliers with `probes` probes.
+pub(crate) fn run_length(opts: &SimulateOptions, n: usize, nl: usize, probes: usize) -> Result<(f64, usize), ResponseError> {
     if !(opts.t_end > 0.0 && opts.t_end.is_finite()) {
         return Err(ResponseError::Options(format!("the end time {} s is not positive", opts.t_end)));
     }
@@ -363,16 +388,30 @@ pub fn simulate(study: &Study, probes: &[Probe], opts: &SimulateOptions) -> Resu
     // The history holds q, q̇ and λ (and the probes) of every kept step:
     // refuse a run whose history would not fit in memory, before any work.
     let kept = steps / opts.every.max(1) + 2;
-    let width = 2 * study.system.n() + study.system.n_lambda() + probes.len() + 2;
+    let width = 2 * n + nl + probes + 2;
     if (kept as f64) * (width as f64) > MAX_HISTORY_VALUES as f64 {
         return Err(ResponseError::TooMuchHistory { kept, width, max: MAX_HISTORY_VALUES });
     }
-    let forcing = Forcing::new(study).map_err(ResponseError::Forcing)?;
+    Ok((h, steps))
+}
+
+/// Integrate `sys` (folded) with `stepper` from the start `opts` gives;
+/// `frozen` and `solve` as [`initial_state`]'s.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn run(
+    sys: &crate::constraints::System,
+    frozen: Option<(usize, [[[f64; 2]; 2]; 3])>,
+    solve: &dyn Fn() -> Result<crate::modal::Solution, String>,
+    forcing: &Forcing,
+    mut stepper: Stepper,
+    probes: &[Probe],
+    opts: &SimulateOptions,
+    steps: usize,
+) -> Result<TimeHistory, ResponseError> {
+    let h = stepper.h();
     let mut warnings = Vec::new();
     let opts_h = SimulateOptions { dt: h, ..opts.clone() };
-    let mut s = initial_state(study, &forcing, &opts_h, &mut warnings)?;
-    let mut stepper = Stepper::for_study(study, h, Alpha::new(opts.rho_inf), opts.forcing_omega)?;
-    let sys = study.system.folded();
+    let mut s = initial_state(sys, frozen, solve, forcing, &opts_h, &mut warnings)?;
     let (a, c) = (dm(&sys.a), dm(&sys.c));
     let c_sym = (&c + c.transpose()) * 0.5;
     let (n, nl) = (sys.n(), sys.n_lambda());

@@ -4,7 +4,8 @@
 //! derived from these lists, so a column is named, ordered and labelled in
 //! one place.
 //!
-//! - a time history ([`history`]): t, the probes, q, λ;
+//! - a time history ([`history`]): t, the probes, q, λ, of a blade or a
+//!   rotor ([`Names`]);
 //! - a harmonic response ([`harmonic`]): the probes, then λ, complex
 //!   amplitudes per forcing frequency or harmonic ([`amplitudes`]).
 //!
@@ -50,10 +51,32 @@ pub const Q_UNIT: &str = "generalized";
 /// one on w' or φ).
 pub const LAMBDA_UNIT: &str = "J per unit of its condition";
 
-fn coordinates_and_multipliers(study: &Study, with_q: bool) -> Vec<Column> {
-    let names = if with_q { study.coordinate_names() } else { Vec::new() };
-    let q = names.into_iter().enumerate().map(|(i, name)| Column { name, unit: Q_UNIT.into(), source: Source::Coordinate(i) });
-    let lambda = study.multiplier_names().into_iter().enumerate().map(|(i, name)| Column {
+/// The names of what a response's q and λ columns hold: a blade study's
+/// ([`Study::coordinate_names`], [`Study::multiplier_names`]) or a
+/// rotor's ([`crate::rotor::Rotor::coordinate_names`],
+/// [`crate::rotor::Rotor::multiplier_names`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Names {
+    pub coordinates: Vec<String>,
+    pub multipliers: Vec<String>,
+}
+
+impl Names {
+    /// A blade study's.
+    pub fn of(study: &Study) -> Names {
+        Names { coordinates: study.coordinate_names(), multipliers: study.multiplier_names() }
+    }
+
+    /// A rotor's.
+    pub fn of_rotor(rotor: &crate::rotor::Rotor) -> Result<Names, crate::rotor::RotorError> {
+        Ok(Names { coordinates: rotor.coordinate_names()?, multipliers: rotor.multiplier_names() })
+    }
+}
+
+fn coordinates_and_multipliers(names: &Names, with_q: bool) -> Vec<Column> {
+    let q_names = if with_q { names.coordinates.clone() } else { Vec::new() };
+    let q = q_names.into_iter().enumerate().map(|(i, name)| Column { name, unit: Q_UNIT.into(), source: Source::Coordinate(i) });
+    let lambda = names.multipliers.iter().cloned().enumerate().map(|(i, name)| Column {
         name,
         unit: LAMBDA_UNIT.into(),
         source: Source::Multiplier(i),
@@ -62,13 +85,14 @@ fn coordinates_and_multipliers(study: &Study, with_q: bool) -> Vec<Column> {
 }
 
 fn probe_columns(probes: &[Probe]) -> impl Iterator<Item = Column> + '_ {
-    probes.iter().enumerate().map(|(i, p)| Column { name: p.name.clone(), unit: p.quantity.unit(), source: Source::Probe(i) })
+    probes.iter().enumerate().map(|(i, p)| Column { name: p.name.clone(), unit: p.unit.clone(), source: Source::Probe(i) })
 }
 
-/// The columns of a time history: t, the probes, q, then λ.
-pub fn history(study: &Study, probes: &[Probe]) -> Vec<Column> {
+/// The columns of a time history: t, the probes, q, then λ, of what
+/// `names` names.
+pub fn history(names: &Names, probes: &[Probe]) -> Vec<Column> {
     let t = Column { name: "t".into(), unit: "s".into(), source: Source::Time };
-    std::iter::once(t).chain(probe_columns(probes)).chain(coordinates_and_multipliers(study, true)).collect()
+    std::iter::once(t).chain(probe_columns(probes)).chain(coordinates_and_multipliers(names, true)).collect()
 }
 
 impl Column {
@@ -96,7 +120,7 @@ impl Column {
 
 /// The columns of a harmonic response: the probes, then λ.
 pub fn harmonic(study: &Study, probes: &[Probe]) -> Vec<Column> {
-    probe_columns(probes).chain(coordinates_and_multipliers(study, false)).collect()
+    probe_columns(probes).chain(coordinates_and_multipliers(&Names::of(study), false)).collect()
 }
 
 /// The harmonic response's columns with their amplitudes over `results`.

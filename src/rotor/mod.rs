@@ -35,6 +35,7 @@
 
 pub mod floquet;
 mod pattern;
+mod simulate;
 mod spec;
 mod translation;
 
@@ -181,6 +182,11 @@ pub enum RotorError {
     LoadRate { load: usize, value: f64 },
     #[error("rotor load {load}: {why}")]
     LoadTerm { load: usize, why: String },
+    /// A time response the rotor cannot run.
+    #[error("a rotor's time response: {why}")]
+    Simulate { why: String },
+    #[error(transparent)]
+    Response(#[from] crate::response::ResponseError),
     #[error(transparent)]
     Eigen(#[from] EigenError),
     #[error(transparent)]
@@ -217,6 +223,41 @@ impl Rotor {
         self.hub.len() + if self.translation.is_some() { 2 } else { 0 }
     }
 
+    /// The rotor's number of coordinates: the blades', then the hub's.
+    pub fn n(&self) -> usize {
+        self.blades * self.blade.system.n() + self.n_hub()
+    }
+
+    /// The hub coordinates' names: [`Self::hub`]'s, then the translations'.
+    pub fn hub_names(&self) -> Vec<String> {
+        self.hub.iter().map(|h| h.name.clone()).chain(self.translation.iter().flat_map(|t| t.names.clone())).collect()
+    }
+
+    /// Column names of the rotor's q ([`DofMap::coordinate_names`] of
+    /// [`Self::dofs`]: `q_blade1_v1` …, a hub coordinate's `q_NAME_…`).
+    pub fn coordinate_names(&self) -> Result<Vec<String>, RotorError> {
+        Ok(self.dofs()?.coordinate_names())
+    }
+
+    /// Column names of the rotor's λ, in row order: blade k's rows as the
+    /// blade's ([`Study::multiplier_names`]) with `[k]` after them, then
+    /// the rotor's own rows at their lines (`lambda@LINE:COL`, or
+    /// `lambda@rotor#i` for a rotor built in code).
+    pub fn multiplier_names(&self) -> Vec<String> {
+        let blade = self.blade.multiplier_names();
+        let mut names: Vec<String> = (0..self.blades).flat_map(|k| blade.iter().map(move |n| format!("{n}[{}]", k + 1))).collect();
+        let spec = self.blade.set.rotor.as_ref();
+        for i in 0..self.conditions.len() {
+            let base = match spec.and_then(|s| s.condition_origin(i)) {
+                Some(o) => format!("lambda@{}:{}", o.line, o.col),
+                None => format!("lambda@rotor#{}", i + 1),
+            };
+            let k = names.iter().filter(|n| n.split('#').next() == Some(base.as_str())).count();
+            names.push(if k == 0 { base } else { format!("{base}#{}", k + 1) });
+        }
+        names
+    }
+
     /// The rotor's coordinates: `blade 1` … `blade N`, each with the
     /// blade's families, then one component per hub coordinate.
     pub fn dofs(&self) -> Result<DofMap, RotorError> {
@@ -231,8 +272,7 @@ impl Rotor {
                 blade.families().iter().map(|f| (f.family.family, f.range.start + k * nb..f.range.end + k * nb)).collect();
             (format!("blade {}", k + 1), ComponentKind::Blade, shifted)
         });
-        let names = self.hub.iter().map(|h| h.name.clone()).chain(self.translation.iter().flat_map(|t| t.names.clone()));
-        let hub = names.enumerate().map(|(j, name)| {
+        let hub = self.hub_names().into_iter().enumerate().map(|(j, name)| {
             let at = self.blades * nb + j;
             (name, ComponentKind::Hub, vec![(Family::Hub, at..at + 1)])
         });

@@ -281,3 +281,126 @@ fn the_undamped_instability_band_is_coleman_and_feingolds() {
         assert_eq!(coleman_unstable(centre, c1, c2), expect, "Coleman: lag damper {c1}, hub damper {c2} at {centre} rpm");
     }
 }
+
+/// The decay rates of a stroboscopic sequence x_k = x(kT): x_{k+1} = Φ x_k
+/// for a system of period T, so the eigenvalues μ of Φ on the span the
+/// data reach are the multipliers. Fitted by dynamic mode decomposition
+/// (the SVD of X = [x_0 … x_{K−1}] truncated at 1e-10, the operator
+/// Uᵀ Y V Σ⁻¹ on Y = [x_1 … x_K]); each μ with its amplitude |b| in x_0,
+/// the largest first. Written here on nalgebra alone: no rotor code.
+fn stroboscopic_multipliers(x: &[Vec<f64>]) -> Vec<(nalgebra::Complex<f64>, f64)> {
+    use nalgebra::{Complex, DMatrix};
+    let (n, k) = (x[0].len(), x.len() - 1);
+    let xm = DMatrix::from_fn(n, k, |i, j| x[j][i]);
+    let ym = DMatrix::from_fn(n, k, |i, j| x[j + 1][i]);
+    let svd = xm.clone().svd(true, true);
+    let (u, vt, sv) = (svd.u.unwrap(), svd.v_t.unwrap(), svd.singular_values);
+    let r = sv.iter().filter(|&&s| s > 1e-10 * sv[0]).count();
+    let (u, vt) = (u.columns(0, r).into_owned(), vt.rows(0, r).into_owned());
+    let sinv = DMatrix::from_diagonal(&sv.rows(0, r).map(|s| 1.0 / s));
+    let op = u.transpose() * &ym * vt.transpose() * sinv;
+    let eig = op.clone().complex_eigenvalues();
+    // Amplitudes: x_0's coordinates u^T x_0 in the operator's eigenvectors,
+    // by a least-squares solve against each eigenvalue's null vector.
+    let x0 = u.transpose() * DMatrix::from_column_slice(n, 1, &x[0]);
+    let opc = op.map(|v| Complex::new(v, 0.0));
+    let mut vecs = DMatrix::<Complex<f64>>::zeros(r, r);
+    for (j, mu) in eig.iter().enumerate() {
+        let shifted = &opc - DMatrix::<Complex<f64>>::identity(r, r) * *mu;
+        let svd = shifted.svd(false, true);
+        let v = svd.v_t.unwrap().row(r - 1).adjoint();
+        vecs.set_column(j, &v);
+    }
+    let b = vecs.svd(true, true).solve(&x0.map(|v| Complex::new(v, 0.0)), 1e-14).unwrap();
+    let mut out: Vec<(Complex<f64>, f64)> = eig.iter().zip(b.iter()).map(|(m, a)| (*m, a.norm())).collect();
+    out.sort_by(|a, b| b.1.total_cmp(&a.1));
+    out
+}
+
+/// Issue #32: the Floquet exponents of Hammond's rotor agree with the
+/// decay rates fitted from long `simulate` runs (the rotor's generalized-α
+/// integration with the support's periodic terms at every step, ρ∞ = 1,
+/// 256 steps per period π/Ω) to 1e-3. Each of the lowest six listed modes
+/// is started from its vector; the run's state sampled once a period
+/// gives the multipliers (`stroboscopic_multipliers`), each a decay rate
+/// ln|μ|/T and a frequency arg μ/T modulo 2Ω. Both ways: the started
+/// mode's exponent is among the fitted ones, and every fitted one of
+/// amplitude above 1e-2 of the largest and rate above −10 1/s is an
+/// exponent of the rotor, to 1e-3 of its rate (and of max(|Im s|, Ω) in
+/// frequency). With the lag damper (stable) and without it (the
+/// regressive lag mode grows), and on the isotropic support (constant
+/// coefficients: the rotor's roots). Without the periodic terms in the run (the
+/// averaged rotor integrated) the regressive lag mode's rate is −1.60
+/// 1/s, not −0.765: this fails.
+#[test]
+fn hammonds_floquet_exponents_are_the_decay_rates_of_its_time_response() {
+    use auxblade::response::{Initial, SimulateOptions};
+    for (rpm, cz, anisotropic) in [(250.0, 4067.5, true), (250.0, 0.0, true), (250.0, 4067.5, false)] {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        let period = std::f64::consts::PI / om;
+        let rotor = hammond_with(4, rpm, cz, anisotropic, 1e8);
+        assert_eq!(rotor.periodic(), anisotropic);
+        let sol = rotor.solve().unwrap();
+        let circular = |a: f64| {
+            let r = a.rem_euclid(2.0 * om);
+            r.min(2.0 * om - r)
+        };
+        // Whether the fitted (rate, frequency) is exponent s, to 1e-3 (of
+        // the rate, or 1e-6 of |s| for a mode with none).
+        let matches = |rate: f64, freq: f64, s: [f64; 2]| {
+            let floor = 1e-3 * s[0].hypot(s[1]);
+            (rate - s[0]).abs() <= 1e-3 * s[0].abs().max(floor)
+                && circular(freq - s[1]).min(circular(freq + s[1])) <= 1e-3 * s[1].abs().max(om)
+        };
+        let listed: Vec<usize> = (0..sol.modes.len()).filter(|&i| sol.modes[i].kind == auxblade::modal::Kind::Blade).take(6).collect();
+        let mut grows = false;
+        for &i in &listed {
+            let s = sol.modes[i].eigenvalue;
+            let periods = 24.0;
+            let opts = SimulateOptions {
+                t_end: periods * period,
+                dt: period / 256.0,
+                rho_inf: 1.0,
+                forcing_omega: 0.0,
+                initial: Initial::Mode { index: i, amplitude: 1e-2 },
+                every: 256,
+            };
+            let hist = rotor.simulate(&[], &opts).unwrap();
+            assert_eq!(hist.t.len(), periods as usize + 1);
+            let x: Vec<Vec<f64>> = hist.q.iter().zip(&hist.v).map(|(q, v)| q.iter().chain(v.iter()).copied().collect()).collect();
+            // From the third sample: a part that dies within a period
+            // (the blades' second lag modes, the dampers' artefact roots)
+            // is then below the fit's truncation. A multiplier counts when
+            // the fits over the first and the last two thirds of the run
+            // find it too (to 1e-4): one the truncated data leave
+            // unresolved moves between windows.
+            let k = x.len() - 2;
+            let (whole, early, late) = (
+                stroboscopic_multipliers(&x[2..]),
+                stroboscopic_multipliers(&x[2..2 + 2 * k / 3]),
+                stroboscopic_multipliers(&x[2 + k / 3..]),
+            );
+            let found = |mu: nalgebra::Complex<f64>, other: &[(nalgebra::Complex<f64>, f64)]| {
+                other.iter().any(|(m, _)| (m - mu).norm() <= 1e-4 * mu.norm().max(1e-3))
+            };
+            let top = whole[0].1;
+            let fitted: Vec<(f64, f64, f64)> = whole
+                .iter()
+                .filter(|(mu, b)| *b >= 1e-2 * top && found(*mu, &early) && found(*mu, &late))
+                .map(|(mu, b)| (mu.norm().ln() / period, mu.arg() / period, *b))
+                .collect();
+            assert!(
+                fitted.iter().any(|&(rate, freq, _)| matches(rate, freq, s)),
+                "{rpm} rpm, c = {cz}, mode {i}: Floquet {s:?} is not among the fitted {fitted:?}"
+            );
+            for &(rate, freq, b) in fitted.iter().filter(|f| f.0 > -10.0) {
+                assert!(
+                    sol.modes.iter().any(|m| matches(rate, freq, m.eigenvalue)),
+                    "{rpm} rpm, c = {cz}, mode {i}: fitted {rate:e} {freq} (amplitude {b:e}) is no exponent"
+                );
+                grows |= rate > 0.0;
+            }
+        }
+        assert_eq!(grows, cz == 0.0, "{rpm} rpm, c = {cz}");
+    }
+}

@@ -767,7 +767,7 @@ fn response_tables_name_each_column_with_its_unit_and_source() {
     // The time table: t, probes, q, λ, each read from its own place.
     let opts = SimulateOptions { t_end: 0.02, dt: 0.002, forcing_omega: 10.0, ..SimulateOptions::default() };
     let h = response::simulate(&st, &probes, &opts).unwrap();
-    let cols = table::history(&st, &probes);
+    let cols = table::history(&table::Names::of(&st), &probes);
     assert_eq!(cols.len(), 1 + probes.len() + st.model.n() + st.system.n_lambda());
     assert_eq!((cols[0].name.as_str(), cols[0].unit.as_str()), ("t", "s"));
     let k = h.t.len() - 1;

@@ -94,11 +94,8 @@ fn the_rotor_json_and_check_say_what_the_rotor_is() {
 
 #[test]
 fn a_rotor_is_refused_where_it_is_not_solved_and_located_where_it_cannot_be() {
-    for args in [
-        &["simulate", "--aux", "examples/rotor/teetering.aux", "--t-end", "1"][..],
-        &["shapes", "--aux", "examples/rotor/teetering.aux", "--mode", "1"][..],
-        &["codegen", "examples/rotor/teetering.aux"][..],
-    ] {
+    for args in [&["shapes", "--aux", "examples/rotor/teetering.aux", "--mode", "1"][..], &["codegen", "examples/rotor/teetering.aux"][..]]
+    {
         let (code, _, err) = run(args);
         assert_eq!(code, 1, "{args:?}: {err}");
         assert!(err.contains("examples/rotor/teetering.aux:8"), "{args:?}: {err}");
@@ -225,4 +222,89 @@ fn hammonds_rotor_is_floquets_and_a_sweep_says_where_a_rotor_is_unstable() {
         last + 10.0
     );
     assert!(err.contains(&line), "{line}\n{err}");
+}
+
+/// `simulate` of a rotor: the teetering pair of
+/// `examples/rotor/teetering.aux` started in its differential flap mode
+/// (the teeter, exactly 1/rev for a zero-offset teeter) swings as
+/// teeter(0)·cos Ωt, the exact solution, to 1e-4 of its amplitude; each
+/// blade's root slope is the teeter (blade 2 opposite) at every kept step
+/// to 1e-9; a plain probe is one column per blade. Hammond's rotor on its
+/// anisotropic support runs with the hub's translation as a probe. A hub
+/// coordinate with a station, a blade beyond the rotor's, and automatic
+/// coordinates are refused with exit 1.
+#[test]
+fn a_rotor_simulates_and_its_teeter_swings_at_one_per_rev() {
+    let om = 286.0 * std::f64::consts::PI / 30.0;
+    let (code, out, err) = run(&[
+        "simulate",
+        "--aux",
+        "examples/rotor/teetering.aux",
+        "--set",
+        "rotor_speed_rpm=286",
+        "--t-end",
+        "0.5",
+        "--dt",
+        "1e-4",
+        "--initial",
+        "mode=3,amplitude=0.01",
+        "--probe",
+        "teeter",
+        "--probe",
+        "w'@x=0",
+        "--every",
+        "10",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(head[..4], ["t", "teeter", "w'[1]@x=0", "w'[2]@x=0"]);
+    assert!(head.contains(&"q_blade2_w1") && head.iter().any(|h| h.starts_with("q_teeter")), "{head:?}");
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').take(4).map(|v| v.parse().unwrap()).collect()).collect();
+    assert_eq!(rows.len(), 501);
+    let a0 = rows[0][1];
+    assert!(a0.abs() > 1e-4, "{a0}");
+    for r in &rows {
+        let (t, teeter) = (r[0], r[1]);
+        assert!((teeter - a0 * (om * t).cos()).abs() <= 1e-4 * a0.abs(), "t = {t}: teeter {teeter}, exact {}", a0 * (om * t).cos());
+        assert!((r[2] - teeter).abs() <= 1e-9 * a0.abs() && (r[3] + teeter).abs() <= 1e-9 * a0.abs(), "t = {t}: {r:?}");
+    }
+    let (code, out, err) = run(&[
+        "simulate",
+        "--aux",
+        "examples/rotor/hammond.aux",
+        "--blade",
+        "examples/rotor/hammond_blade.toml",
+        "--set",
+        "rotor_speed_rpm=250",
+        "--t-end",
+        "0.5",
+        "--initial",
+        "mode=3",
+        "--probe",
+        "x_h",
+        "--probe",
+        "dot(y_h)",
+        "--probe",
+        "v[2]@x=L",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let names: Vec<&str> = v["probes"].as_array().unwrap().iter().map(|p| p["name"].as_str().unwrap()).collect();
+    assert_eq!(names, ["x_h", "dot(y_h)", "v[2]@x=L"]);
+    assert_eq!(v["probes"][0]["unit"], "m");
+    assert_eq!(v["probes"][1]["unit"], "m/s");
+    assert_eq!(v["coordinates"].as_array().unwrap().len(), v["q"][0].as_array().unwrap().len());
+    let x_h: Vec<f64> = v["probes"][0]["values"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!(x_h.iter().any(|x| x.abs() > 1e-6), "the hub moves in a cyclic mode");
+    for (probe, needle) in [("teeter@x=0", "has no station"), ("w[3]@x=0", "blades are 1 to 2"), ("w[1]", "no `@x=` station")] {
+        let (code, _, err) = run(&["simulate", "--aux", "examples/rotor/teetering.aux", "--t-end", "0.1", "--probe", probe]);
+        assert_eq!(code, 1, "{probe}: {err}");
+        assert!(err.contains(needle) && err.contains("--probe:1:"), "{probe}: {err}");
+    }
+    let (code, _, err) = run(&["simulate", "--aux", "examples/rotor/teetering.aux", "--t-end", "0.1", "--coordinates", "auto"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(err.contains("--coordinates N"), "{err}");
 }

@@ -3,6 +3,16 @@
 //! `faer::linalg::gevd::gevd_real`, so that the QZ code is instantiated in
 //! this crate.
 //!
+//! **Unblocked.** Both calls run faer's unblocked double-shift QZ
+//! (`blocking_threshold` set past any size), not the blocked one with
+//! aggressive early deflation. On pencils with clusters of equal
+//! eigenvalues (a rotor of identical blades: every blade root N times) the
+//! blocked code's deflation windows reorder the Schur form again and again
+//! (`reorder_qz`, `swap_qz`): a four-bladed rotor's pencil of order 160
+//! took 61 s, against 0.2 s unblocked (measured, `cargo test --test it --
+//! own_value_in_text`). At these orders (≤ a few hundred) the unblocked
+//! sweep is the LAPACK choice anyway.
+//!
 //! Why a shell: faer 0.24.4's QZ (`qz_real::aggressive_early_deflation`)
 //! keeps LAPACK's KWBOT = KWTOP − 1 at KWTOP = 0 as `wrapping_sub(1)` and
 //! then computes `ihi - kwbot`, which is right in wrapping arithmetic and
@@ -30,10 +40,59 @@ pub struct Generalized {
 /// The eigenvalues and right eigenvectors of A x = λ B x.
 #[inline(never)]
 pub fn generalized_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Generalized, QzError> {
-    let ge = a.generalized_eigen(b).map_err(|_| QzError)?;
-    let (sa, sb) = (ge.S_a().column_vector(), ge.S_b().column_vector());
     let n = a.nrows();
-    Ok(Generalized { alpha: (0..n).map(|k| sa[k]).collect(), beta: (0..n).map(|k| sb[k]).collect(), vectors: ge.U().to_owned() })
+    let (mut a, mut b) = (a.to_owned(), b.to_owned());
+    let par = faer::Par::Seq;
+    let (mut sre, mut sim, mut beta) =
+        (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
+    let mut u = Mat::<f64>::zeros(n, n);
+    let (no, yes) = (faer::linalg::evd::ComputeEigenvectors::No, faer::linalg::evd::ComputeEigenvectors::Yes);
+    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(n, no, yes, par, unblocked()));
+    faer::linalg::gevd::gevd_real(
+        a.as_mut(),
+        b.as_mut(),
+        sre.as_mut(),
+        sim.as_mut(),
+        beta.as_mut(),
+        None,
+        Some(u.as_mut()),
+        par,
+        faer::dyn_stack::MemStack::new(&mut mem),
+        unblocked(),
+    )
+    .map_err(|_| QzError)?;
+    // A complex pair's vectors are the columns j, j+1 as re, im (LAPACK's
+    // packing), its eigenvalues α_re ± i α_im.
+    let (sre, sim, beta) = (sre.column_vector(), sim.column_vector(), beta.column_vector());
+    let mut alpha = Vec::with_capacity(n);
+    let mut vectors = Mat::<c64>::zeros(n, n);
+    let mut j = 0;
+    while j < n {
+        if sim[j] == 0.0 || j + 1 == n {
+            alpha.push(c64::new(sre[j], 0.0));
+            for i in 0..n {
+                vectors[(i, j)] = c64::new(u[(i, j)], 0.0);
+            }
+            j += 1;
+        } else {
+            alpha.push(c64::new(sre[j], sim[j]));
+            alpha.push(c64::new(sre[j], -sim[j]));
+            for i in 0..n {
+                vectors[(i, j)] = c64::new(u[(i, j)], u[(i, j + 1)]);
+                vectors[(i, j + 1)] = c64::new(u[(i, j)], -u[(i, j + 1)]);
+            }
+            j += 2;
+        }
+    }
+    Ok(Generalized { alpha, beta: (0..n).map(|k| c64::new(beta[k], 0.0)).collect(), vectors })
+}
+
+/// faer's QZ parameters with the unblocked sweep at every size (module
+/// docs).
+fn unblocked() -> faer::Spec<faer::linalg::gevd::GevdParams, f64> {
+    let mut p: faer::Spec<faer::linalg::gevd::GevdParams, f64> = Default::default();
+    p.schur.blocking_threshold = usize::MAX;
+    p
 }
 
 /// λ_k = (α_re + i α_im)_k / β_k of a real pencil.
@@ -48,7 +107,7 @@ pub fn generalized_eigenvalues(mut a: Mat<f64>, mut b: Mat<f64>) -> Result<Eigen
     let (mut sre, mut sim, mut beta) =
         (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
     let none = faer::linalg::evd::ComputeEigenvectors::No;
-    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, Default::default()));
+    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, unblocked()));
     faer::linalg::gevd::gevd_real(
         a.as_mut(),
         b.as_mut(),
@@ -59,7 +118,7 @@ pub fn generalized_eigenvalues(mut a: Mat<f64>, mut b: Mat<f64>) -> Result<Eigen
         None,
         par,
         faer::dyn_stack::MemStack::new(&mut mem),
-        Default::default(),
+        unblocked(),
     )
     .map_err(|_| QzError)?;
     let v = |d: &faer::diag::Diag<f64>| (0..m).map(|k| d.column_vector()[k]).collect::<Vec<f64>>();

@@ -147,10 +147,19 @@ struct RotorModeOut {
 struct RotorOut {
     blades: usize,
     hub: Vec<HubOut>,
+    /// Blades with their own parameter values (from 1), absent when none.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    differ: Vec<DifferOut>,
     /// The rows between blades and hub (conditions) and the springs,
     /// dampers and masses on combinations (loads).
     conditions: usize,
     loads: usize,
+}
+
+#[derive(Serialize)]
+struct DifferOut {
+    blade: usize,
+    values: BTreeMap<String, f64>,
 }
 
 #[derive(Serialize)]
@@ -165,22 +174,31 @@ struct HubOut {
 /// (`blade k: LINE:COL: TEXT`, each blade's rows in turn) or a rotor row.
 fn reactions(p: &Study, rotor: Option<&auxblade::rotor::Rotor>, m: &Mode) -> Vec<Reaction> {
     let label = |o: &auxblade::constraints::Origin| format!("{}:{}: {}", o.line, o.col, o.text);
-    let lb = p.system.row_condition.len();
+    // Each blade's rows in turn (a blade that differs may have dropped
+    // some), then the rotor's.
+    let studies: Vec<std::borrow::Cow<'_, Study>> = match rotor {
+        Some(r) => r.blade_studies().unwrap_or_else(|_| (0..r.blades).map(|_| std::borrow::Cow::Borrowed(p)).collect()),
+        None => vec![std::borrow::Cow::Borrowed(p)],
+    };
+    let mut rows: Vec<String> = Vec::new();
+    for (k, st) in studies.iter().enumerate() {
+        for &c in &st.system.row_condition {
+            let l = label(&st.set.conditions[c].origin);
+            rows.push(if rotor.is_some() { format!("blade {}: {l}", k + 1) } else { l });
+        }
+    }
+    let blade_rows = rows.len();
     m.lambda
         .iter()
         .enumerate()
         .filter_map(|(i, l)| {
-            let condition = match rotor {
-                None => label(&p.set.conditions[*p.system.row_condition.get(i)?].origin),
-                Some(r) if i < lb * r.blades => {
-                    format!("blade {}: {}", i / lb + 1, label(&p.set.conditions[p.system.row_condition[i % lb]].origin))
+            let condition = match rows.get(i) {
+                Some(c) => c.clone(),
+                None => {
+                    rotor?;
+                    let j = i - blade_rows;
+                    p.set.rotor.as_ref().and_then(|s| s.condition_origin(j)).map_or_else(|| format!("rotor condition {}", j + 1), label)
                 }
-                Some(_) => p
-                    .set
-                    .rotor
-                    .as_ref()
-                    .and_then(|s| s.condition_origin(i - lb * rotor.map_or(0, |r| r.blades)))
-                    .map_or_else(|| format!("rotor condition {}", i - lb * rotor.map_or(0, |r| r.blades) + 1), label),
             };
             Some(Reaction { condition, value: [l.re, l.im] })
         })
@@ -404,6 +422,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         .iter()
                         .map(|h| HubOut { name: h.name.clone(), inertia: h.inertia, damper: h.damper, spring: h.spring })
                         .collect(),
+                    differ: r.differ.iter().map(|d| DifferOut { blade: d.blade + 1, values: d.values.iter().cloned().collect() }).collect(),
                     conditions: r.conditions.len(),
                     loads: r.loads.len(),
                 }),
@@ -548,15 +567,26 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                             auxblade_grammar::print::fmt_g(h.damper)
                         )
                     })
+                    .chain(r.translation.iter().map(|t| format!("translations {}, {} on the support", t.names[0], t.names[1])))
+                    .collect();
+                let differ: Vec<String> = r
+                    .differ
+                    .iter()
+                    .map(|d| {
+                        let v: Vec<String> =
+                            d.values.iter().map(|(n, v)| format!("{n} = {}", auxblade_grammar::print::fmt_g(*v))).collect();
+                        format!("blade {}: {}", d.blade + 1, v.join(", "))
+                    })
                     .collect();
                 let _ = writeln!(
                     s,
-                    "rotor: {} blades, each as above; hub: {}; {} rotor condition(s), {} rotor load(s); N = {} coordinates in all; blades: the dominant multiblade pattern and its share of the blades' energy",
+                    "rotor: {} blades, each as above{}; hub: {}; {} rotor condition(s), {} rotor load(s); N = {} coordinates in all; blades: the dominant multiblade pattern and its share of the blades' energy",
                     r.blades,
+                    if differ.is_empty() { String::new() } else { format!(" except {}", differ.join("; ")) },
                     if hub.is_empty() { "no coordinates".to_string() } else { hub.join(", ") },
                     r.conditions.len(),
                     r.loads.len(),
-                    r.blades * b.n() + r.hub.len()
+                    r.n()
                 );
             }
             modes_text(&mut s, modes, estimate, pattern);

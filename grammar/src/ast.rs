@@ -24,6 +24,20 @@ pub enum Item {
     Hub(HubDecl),
     /// `hub translation X, Y[: mass MX, MY; spring KX, KY; damper CX, CY]`.
     Translation(TranslationDecl),
+    /// `blade K: NAME = VALUE, …`: blade K's own parameter values.
+    Blade(BladeDecl),
+}
+
+/// `blade K: NAME = VALUE[, NAME = VALUE]`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeDecl {
+    /// K as written (from 1; overflow is reported when lowering).
+    pub blade: Option<u32>,
+    /// The span of K.
+    pub count: Span,
+    /// Each parameter with its value and the span of `NAME = VALUE`.
+    pub values: Vec<(Ident, Expr, Span)>,
+    pub span: Span,
 }
 
 /// `rotor: N blades`.

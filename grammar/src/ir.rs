@@ -872,8 +872,27 @@ pub struct Rotor {
     pub blades: u32,
     pub hub: Vec<HubCoordinate>,
     pub translation: Option<HubTranslation>,
+    /// Blades' own parameter values (`blade 3: c_lag = 0`), in source order.
+    pub differ: Vec<BladeValue>,
     pub span: Span,
     pub line: usize,
+}
+
+/// One blade's own value of a parameter: `blade K: NAME = VALUE`. The
+/// blade's conditions and loads take `value` for parameter `param` there;
+/// the other blades keep the parameter's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BladeValue {
+    /// The blade, from 0 (the text's `blade 3` is 2).
+    pub blade: u32,
+    /// The parameter (index into [`Program::params`]).
+    pub param: usize,
+    /// Its value there: numbers and parameters.
+    pub value: Scalar,
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
 }
 
 /// A compiled `.aux` text.

@@ -47,6 +47,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
             Item::Rotor(r) => cx.rotor_decl(r, seen_at),
             Item::Hub(h) => cx.hub_decl(h, seen_at),
             Item::Translation(t) => cx.translation_decl(t, seen_at),
+            Item::Blade(b) => cx.blade_decl(b, seen_at),
             Item::At(h) => {
                 seen_at = true;
                 along = false;
@@ -1182,6 +1183,7 @@ pub fn compile_probe_on(text: &str, params: &[String], rotor: Option<(u32, &[Str
             })
             .collect(),
         translation: None,
+        differ: Vec::new(),
         span: whole,
         line: 1,
     });

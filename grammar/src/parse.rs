@@ -62,6 +62,10 @@ pub fn parse(src: &str) -> Result<File, Diagnostics> {
                 Ok(t) => items.push(Item::Translation(t)),
                 Err(e) => errors.push(e),
             },
+            Rule::blade_decl => match blade_decl(p) {
+                Ok(b) => items.push(Item::Blade(b)),
+                Err(e) => errors.push(e),
+            },
             _ => match statement(p) {
                 Ok(s) => items.push(Item::Statement(s)),
                 Err(e) => errors.push(e),
@@ -195,6 +199,8 @@ fn rule_words(r: &Rule) -> &'static str {
         Rule::hub_opt | Rule::hub_word => "a hub coordinate's `inertia I`, `spring K` or `damper C`",
         Rule::pair_opt | Rule::pair_word => "a translation's `mass MX, MY`, `spring KX, KY` or `damper CX, CY`",
         Rule::rotor_decl | Rule::hub_decl | Rule::hub_translation | Rule::kw_rotor | Rule::kw_hub => "a statement",
+        Rule::blade_decl | Rule::kw_blade => "a statement",
+        Rule::blade_value => "a parameter's value, `NAME = VALUE`",
         Rule::kw_coordinate | Rule::kw_translation => "`coordinate` or `translation`",
         Rule::side_fn => "`jump`, `inboard` or `outboard`",
         Rule::joint | Rule::joint_kind | Rule::release | Rule::kw_release => "a statement",
@@ -319,6 +325,28 @@ fn rotor_decl(p: Pair<Rule>) -> RotorDecl {
     let span = trimmed_span(&p);
     let n = p.into_inner().find(|q| q.as_rule() == Rule::blade_count).expect("rotor has a blade count");
     RotorDecl { blades: n.as_str().parse().ok(), count: n.as_span().into(), span }
+}
+
+fn blade_decl(p: Pair<Rule>) -> Result<BladeDecl, Diagnostic> {
+    let span = trimmed_span(&p);
+    let (mut blade, mut count, mut values) = (None, Span::new(0, 0), Vec::new());
+    for q in p.into_inner() {
+        match q.as_rule() {
+            Rule::blade_count => {
+                blade = q.as_str().parse().ok();
+                count = q.as_span().into();
+            }
+            Rule::blade_value => {
+                let vspan: Span = q.as_span().into();
+                let mut it = q.into_inner();
+                let name = ident(it.next().expect("a blade value names its parameter"));
+                let e = it.find(|r| r.as_rule() == Rule::expr).expect("a blade value has a value");
+                values.push((name, expr(e)?.0, vspan));
+            }
+            _ => {}
+        }
+    }
+    Ok(BladeDecl { blade, count, values, span })
 }
 
 fn hub_decl(p: Pair<Rule>) -> Result<HubDecl, Diagnostic> {

@@ -132,6 +132,16 @@ impl fmt::Display for File {
                     }
                     writeln!(f)?;
                 }
+                Item::Blade(b) => {
+                    match b.blade {
+                        Some(k) => write!(f, "blade {k}")?,
+                        None => write!(f, "blade ?")?,
+                    }
+                    for (i, (name, e, _)) in b.values.iter().enumerate() {
+                        write!(f, "{} {} = {e}", if i == 0 { ":" } else { "," }, name.name)?;
+                    }
+                    writeln!(f)?;
+                }
             }
         }
         Ok(())

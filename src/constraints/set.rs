@@ -243,6 +243,8 @@ pub struct RotorSpec {
     pub hub: Vec<HubSpec>,
     /// The hub's in-plane translations, when declared.
     pub translation: Option<TranslationSpec>,
+    /// Blades' own parameter values (`blade 3: c_lag = 0`), in source order.
+    pub differ: Vec<DifferSpec>,
     /// The rows of the rotor, in source order (a row over plain quantities
     /// and a hub coordinate once per blade): conditions (Eq. 2) and
     /// springs, dampers and masses on combinations.
@@ -268,6 +270,17 @@ pub struct TranslationSpec {
     pub mass: [Coef; 2],
     pub spring: [Coef; 2],
     pub damper: [Coef; 2],
+    pub origin: Origin,
+}
+
+/// One blade's own value of a parameter: `blade K: NAME = VALUE`.
+#[derive(Debug, Clone)]
+pub struct DifferSpec {
+    /// The blade, from 0.
+    pub blade: usize,
+    /// The parameter (index into [`ConstraintSet::params`]).
+    pub param: usize,
+    pub value: Coef,
     pub origin: Origin,
 }
 
@@ -347,6 +360,16 @@ impl ConstraintSet {
                 damper: t.damper.clone().map(Coef::Ir),
                 origin: origin(t.line, t.col, t.span, &t.text),
             }),
+            differ: r
+                .differ
+                .iter()
+                .map(|d| DifferSpec {
+                    blade: d.blade as usize,
+                    param: d.param,
+                    value: Coef::Ir(d.value.clone()),
+                    origin: origin(d.line, d.col, d.span, &d.text),
+                })
+                .collect(),
             rows: p
                 .conditions
                 .iter()

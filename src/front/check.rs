@@ -94,6 +94,17 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
             out,
             "  conditions without a blade index hold on every blade; a row with an index or a hub coordinate is the rotor's (one per blade where its quantities carry no index)"
         );
+        for d in &r.differ {
+            let v = d.value.eval(&vals, &station_values(blade, blade.omega()));
+            let _ = writeln!(
+                out,
+                "  blade {} (line {}): {} = {} on this blade only; its conditions and loads are the blade's at that value",
+                d.blade + 1,
+                d.line,
+                prog.params[d.param].name,
+                fmt_g(v)
+            );
+        }
     }
     for c in &prog.conditions {
         // Evaluated from the IR itself: a rotor's rows are not in the

@@ -4,7 +4,8 @@
 //! The blades are copies of one [`Study`]: its Ã, B̃, C̃ (Eqs. 1, 16–18,
 //! with the blade's own loads) and its condition rows R1, R2, r (Eq. 2),
 //! assembled once and placed on the diagonal, blade k's coordinates after
-//! blade k − 1's:
+//! blade k − 1's (a blade with its own parameter values, [`Differ`], is
+//! the study rebound there: its own rows and loads on the same A, B, C):
 //!
 //! ```text
 //! q = [q₁ … q_N  h],   Ã = diag(Ã_b, …, Ã_b, I_h),   B̃ = diag(B̃_b, …, c_h),
@@ -115,6 +116,18 @@ pub struct Load {
     pub terms: Vec<(f64, Term)>,
 }
 
+/// One blade's own parameter values, over the blade's: a dissimilar
+/// blade (`blade 3: c_lag = 0`, a failed damper). Its conditions and loads
+/// are the blade's, rebound there ([`Study::rebind`]); its A, B, C are the
+/// blade's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Differ {
+    /// The blade, from 0.
+    pub blade: usize,
+    /// Parameter names and values (SI), as overrides.
+    pub values: Vec<(String, f64)>,
+}
+
 /// N copies of a blade on a hub.
 #[derive(Debug, Clone)]
 pub struct Rotor {
@@ -128,6 +141,9 @@ pub struct Rotor {
     pub translation: Option<HubTranslation>,
     pub conditions: Vec<Condition>,
     pub loads: Vec<Load>,
+    /// Blades whose parameter values differ from the blade's (none: N
+    /// identical blades).
+    pub differ: Vec<Differ>,
 }
 
 /// Why a rotor cannot be built or solved.
@@ -166,6 +182,10 @@ pub enum RotorError {
     TooManyFamilies { families: usize },
     #[error("hub coordinate `{name}`: its inertia, damper and spring must be finite and ≥ 0")]
     HubProperty { name: String },
+    /// A blade's own values that name no blade of the rotor, or cannot be
+    /// bound there.
+    #[error("blade {blade} (from 0): its own parameter values: {why}")]
+    Differ { blade: usize, why: String },
     #[error("rotor condition {condition} (from 0): blade index {blade} (from 0) is not below the rotor's {blades} blades")]
     NoSuchBlade { condition: usize, blade: usize, blades: usize },
     #[error("rotor condition {condition} (from 0): hub coordinate index {coordinate} (from 0) is not below the hub's {count}")]
@@ -212,6 +232,7 @@ impl RotorError {
                 spec.hub.iter().find(|h| &h.name == name).map(|h| &h.origin)
             }
             RotorError::NaturalWithInertia { condition, .. } => spec.condition_origin(*condition),
+            RotorError::Differ { blade, .. } => spec.differ.iter().find(|d| d.blade == *blade).map(|d| &d.origin),
             _ => None,
         }
     }
@@ -244,8 +265,12 @@ impl Rotor {
     /// the rotor's own rows at their lines (`lambda@LINE:COL`, or
     /// `lambda@rotor#i` for a rotor built in code).
     pub fn multiplier_names(&self) -> Vec<String> {
-        let blade = self.blade.multiplier_names();
-        let mut names: Vec<String> = (0..self.blades).flat_map(|k| blade.iter().map(move |n| format!("{n}[{}]", k + 1))).collect();
+        let studies = self.blade_studies().unwrap_or_else(|_| (0..self.blades).map(|_| std::borrow::Cow::Borrowed(&self.blade)).collect());
+        let mut names: Vec<String> = studies
+            .iter()
+            .enumerate()
+            .flat_map(|(k, s)| s.multiplier_names().into_iter().map(move |n| format!("{n}[{}]", k + 1)))
+            .collect();
         let spec = self.blade.set.rotor.as_ref();
         for i in 0..self.conditions.len() {
             let base = match spec.and_then(|s| s.condition_origin(i)) {
@@ -311,6 +336,36 @@ impl Rotor {
         }
     }
 
+    /// Each blade's study, in order: the blade's, or for a blade that
+    /// differs ([`Self::differ`]) the blade rebound at its own values over
+    /// the blade's ([`Study::rebind`]; same model, so same A, B, C and the
+    /// same coordinates).
+    pub fn blade_studies(&self) -> Result<Vec<std::borrow::Cow<'_, Study>>, RotorError> {
+        let mut out: Vec<std::borrow::Cow<'_, Study>> = (0..self.blades).map(|_| std::borrow::Cow::Borrowed(&self.blade)).collect();
+        for d in &self.differ {
+            let slot = out.get_mut(d.blade).ok_or_else(|| RotorError::Differ {
+                blade: d.blade,
+                why: format!("the rotor has {} blades (0 to {})", self.blades, self.blades.saturating_sub(1)),
+            })?;
+            if matches!(slot, std::borrow::Cow::Owned(_)) {
+                return Err(RotorError::Differ { blade: d.blade, why: "given twice".into() });
+            }
+            let mut values = self.blade.overrides();
+            for (name, v) in &d.values {
+                match values.iter_mut().find(|(n, _)| n == name) {
+                    Some(slot) => slot.1 = *v,
+                    None => values.push((name.clone(), *v)),
+                }
+            }
+            let study = self.blade.rebind(&values, None).map_err(|e| RotorError::Differ { blade: d.blade, why: e.to_string() })?;
+            if study.system.n() != self.blade.system.n() {
+                return Err(RotorError::Differ { blade: d.blade, why: "its coordinates differ from the blade's".into() });
+            }
+            *slot = std::borrow::Cow::Owned(study);
+        }
+        Ok(out)
+    }
+
     /// The system with the support's means, and the periodic rest of an
     /// anisotropic one.
     fn assemble(&self) -> Result<(System, Option<floquet::Periodic>), RotorError> {
@@ -322,16 +377,27 @@ impl Rotor {
                 return Err(RotorError::HubProperty { name: h.name.clone() });
             }
         }
+        let studies = self.blade_studies()?;
         let b = &self.blade.system;
-        let (nb, lb, nh, nk) = (b.n(), b.n_lambda(), self.n_hub(), self.blades);
-        let (n, nl) = (nb * nk + nh, lb * nk + self.conditions.len());
+        let (nb, nh, nk) = (b.n(), self.n_hub(), self.blades);
+        let blade_rows: usize = studies.iter().map(|s| s.system.n_lambda()).sum();
+        let (n, nl) = (nb * nk + nh, blade_rows + self.conditions.len());
         let (mut a, mut bm, mut c) = (Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n), Mat::<f64>::zeros(n, n));
         let (mut r1, mut r2) = (Mat::<f64>::zeros(nl, n), Mat::<f64>::zeros(nl, n));
         let (mut f, mut r) = (vec![0.0; n], vec![0.0; nl]);
         let (mut row_condition, mut row_divisor) = (Vec::with_capacity(nl), Vec::with_capacity(nl));
         let mut stiff = Vec::new();
-        for k in 0..nk {
-            let (o, p) = (k * nb, k * lb);
+        let (mut warnings, mut negative_rates) = (b.warnings.clone(), b.negative_rates.clone());
+        let mut p = 0;
+        for (k, study) in studies.iter().enumerate() {
+            let b = &study.system;
+            let (o, lb) = (k * nb, b.n_lambda());
+            // A blade that differs may drop rows or carry negative rates of
+            // its own: its findings join the blade's, once each.
+            if matches!(study, std::borrow::Cow::Owned(_)) {
+                warnings.extend(b.warnings.iter().filter(|w| !warnings.contains(w)).cloned().collect::<Vec<_>>());
+                negative_rates.extend(b.negative_rates.iter().filter(|w| !negative_rates.contains(w)).cloned().collect::<Vec<_>>());
+            }
             for i in 0..nb {
                 for j in 0..nb {
                     a[(o + i, o + j)] = b.a[(i, j)];
@@ -354,6 +420,7 @@ impl Rotor {
                 s[o..o + nb].copy_from_slice(&sp.s);
                 stiff.push(modal::stiff::StiffSpring { k: sp.k, s, condition: sp.condition });
             }
+            p += lb;
         }
         for (j, h) in self.hub.iter().enumerate() {
             let i = nk * nb + j;
@@ -381,7 +448,7 @@ impl Rotor {
             None => None,
         };
         for (ci, cond) in self.conditions.iter().enumerate() {
-            let at = lb * nk + ci;
+            let at = blade_rows + ci;
             let [g1, g2] = self.combination(ci, &cond.terms)?;
             for j in 0..n {
                 r1[(at, j)] = g1[j];
@@ -418,21 +485,7 @@ impl Rotor {
                 }
             }
         }
-        let sys = System {
-            a,
-            b: bm,
-            c,
-            f,
-            r1,
-            r2,
-            r,
-            row_condition,
-            row_divisor,
-            omega: b.omega,
-            warnings: b.warnings.clone(),
-            negative_rates: b.negative_rates.clone(),
-            stiff,
-        };
+        let sys = System { a, b: bm, c, f, r1, r2, r, row_condition, row_divisor, omega: b.omega, warnings, negative_rates, stiff };
         Ok((sys, periodic))
     }
 

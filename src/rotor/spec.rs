@@ -3,7 +3,7 @@
 //! parameter values and rotor speed: its hub coordinates and the rows
 //! between its blades and the hub, as a [`Rotor`].
 
-use super::{Condition, HubCoordinate, HubTranslation, Load, Rate, Rotor, RotorError, Term};
+use super::{Condition, Differ, HubCoordinate, HubTranslation, Load, Rate, Rotor, RotorError, Term};
 use crate::constraints::{blade_values, station_values, ConditionKind, Member, Origin, QuantityKind, RotorRow};
 use crate::Study;
 
@@ -61,7 +61,22 @@ impl Rotor {
                 ConditionKind::Load { .. } => return Err(located("a load on a rotor's quantity".into())),
             }
         }
-        Ok(Rotor { blade: study, blades: spec.blades, hub, translation, conditions, loads })
+        let mut differ: Vec<Differ> = Vec::new();
+        for d in &spec.differ {
+            let value = d.value.eval(params, &at);
+            let name = study.set.params[d.param].name.clone();
+            if !value.is_finite() {
+                return Err(RotorError::Row {
+                    origin: d.origin.clone(),
+                    why: format!("blade {}'s `{name}` is not finite ({value})", d.blade + 1),
+                });
+            }
+            match differ.iter_mut().find(|x| x.blade == d.blade) {
+                Some(x) => x.values.push((name, value)),
+                None => differ.push(Differ { blade: d.blade, values: vec![(name, value)] }),
+            }
+        }
+        Ok(Rotor { blade: study, blades: spec.blades, hub, translation, conditions, loads, differ })
     }
 }
 

@@ -86,55 +86,57 @@ fn hammonds_rotor_on_its_anisotropic_support_is_colemans() {
     }
 }
 
-/// Two rigid lag blades (inertia I, first moment S about the hinge at e)
-/// on the anisotropic support, in the fixed frame: blade k at
-/// ψ_k = Ωt + πk obeys I ζ̈ + c ζ̇ + eSΩ² ζ + S(ÿ cos ψ_k − ẍ sin ψ_k) = 0
-/// and the hub M_x ẍ + c_x ẋ + k_x x + S Σ_k d²/dt²(−ζ_k sin ψ_k) = 0 (y
-/// alike with cos): coefficients of period 2π/Ω. The monodromy over a
-/// revolution, by classical Runge–Kutta in 4000 steps (nalgebra, no rotor
-/// code), gives the multipliers μ and s = ln μ / T modulo iΩ.
-fn two_blades_fixed_frame(rpm: f64, cz: f64) -> Vec<(f64, f64)> {
-    use nalgebra::{DMatrix, Matrix4};
+/// Rigid lag blades (inertia I, first moment S about the hinge at e), one
+/// per entry of `dampers` (blade k's lag damper), on a support of masses
+/// `mass`, dampers `damper` and Hammond's spring, in the fixed frame:
+/// blade k at ψ_k = Ωt + 2πk/N obeys I ζ̈ + c_k ζ̇ + eSΩ² ζ + S(ÿ cos ψ_k −
+/// ẍ sin ψ_k) = 0 and the hub (M_x + N m_b) ẍ + c_x ẋ + k x + S Σ_k
+/// d²/dt²(−ζ_k sin ψ_k) = 0 (y alike with cos): coefficients of period
+/// 2π/Ω. The monodromy over a revolution, by classical Runge–Kutta in 4000
+/// steps (nalgebra, no rotor code), gives the multipliers μ and s = ln μ /
+/// T modulo iΩ.
+fn fixed_frame(rpm: f64, dampers: &[f64], mass: [f64; 2], damper: [f64; 2]) -> Vec<(f64, f64)> {
+    use nalgebra::{DMatrix, DVector};
     let om = rpm * std::f64::consts::PI / 30.0;
     let (i, s) = (MB * L * L / 3.0, MB * L / 2.0);
     let kz = E * s * om * om;
-    let (mx, my) = (8026.6 + 2.0 * MB, 3283.6 + 2.0 * MB);
-    let (cx, cy, kh) = (51078.7, 25539.3, 1.2405e6);
-    // q = [ζ1, ζ2, x, y].
+    let nb = dampers.len();
+    let (mx, my) = (mass[0] + nb as f64 * MB, mass[1] + nb as f64 * MB);
+    let kh = 1.2405e6;
+    let (nq, (hx, hy)) = (nb + 2, (nb, nb + 1));
+    // q = [ζ_1 … ζ_N, x, y].
     let f = |t: f64, y: &DMatrix<f64>| -> DMatrix<f64> {
-        let mut m = Matrix4::zeros();
-        let mut d = Matrix4::zeros();
-        let mut k = Matrix4::zeros();
-        m[(2, 2)] = mx;
-        m[(3, 3)] = my;
-        d[(2, 2)] = cx;
-        d[(3, 3)] = cy;
-        k[(2, 2)] = kh;
-        k[(3, 3)] = kh;
-        for b in 0..2 {
-            let psi = om * t + std::f64::consts::PI * b as f64;
+        let (mut m, mut d, mut k) = (DMatrix::zeros(nq, nq), DMatrix::zeros(nq, nq), DMatrix::zeros(nq, nq));
+        m[(hx, hx)] = mx;
+        m[(hy, hy)] = my;
+        d[(hx, hx)] = damper[0];
+        d[(hy, hy)] = damper[1];
+        k[(hx, hx)] = kh;
+        k[(hy, hy)] = kh;
+        for (b, &cz) in dampers.iter().enumerate() {
+            let psi = om * t + 2.0 * std::f64::consts::PI * b as f64 / nb as f64;
             let (sn, cs) = psi.sin_cos();
             m[(b, b)] = i;
             d[(b, b)] = cz;
             k[(b, b)] = kz;
-            m[(b, 2)] = -s * sn;
-            m[(b, 3)] = s * cs;
-            m[(2, b)] = -s * sn;
-            m[(3, b)] = s * cs;
-            d[(2, b)] = -2.0 * om * s * cs;
-            d[(3, b)] = -2.0 * om * s * sn;
-            k[(2, b)] = om * om * s * sn;
-            k[(3, b)] = -om * om * s * cs;
+            m[(b, hx)] = -s * sn;
+            m[(b, hy)] = s * cs;
+            m[(hx, b)] = -s * sn;
+            m[(hy, b)] = s * cs;
+            d[(hx, b)] = -2.0 * om * s * cs;
+            d[(hy, b)] = -2.0 * om * s * sn;
+            k[(hx, b)] = om * om * s * sn;
+            k[(hy, b)] = -om * om * s * cs;
         }
         let minv = m.try_inverse().unwrap();
-        let mut out = DMatrix::zeros(8, y.ncols());
+        let mut out = DMatrix::zeros(2 * nq, y.ncols());
         for c in 0..y.ncols() {
-            let q = nalgebra::Vector4::new(y[(0, c)], y[(1, c)], y[(2, c)], y[(3, c)]);
-            let v = nalgebra::Vector4::new(y[(4, c)], y[(5, c)], y[(6, c)], y[(7, c)]);
-            let a = -(minv * (d * v + k * q));
-            for r in 0..4 {
+            let q = DVector::from_fn(nq, |r, _| y[(r, c)]);
+            let v = DVector::from_fn(nq, |r, _| y[(nq + r, c)]);
+            let a = -(&minv * (&d * &v + &k * &q));
+            for r in 0..nq {
                 out[(r, c)] = v[r];
-                out[(4 + r, c)] = a[r];
+                out[(nq + r, c)] = a[r];
             }
         }
         out
@@ -142,7 +144,7 @@ fn two_blades_fixed_frame(rpm: f64, cz: f64) -> Vec<(f64, f64)> {
     let period = 2.0 * std::f64::consts::PI / om;
     let steps = 4000;
     let h = period / steps as f64;
-    let mut y = DMatrix::<f64>::identity(8, 8);
+    let mut y = DMatrix::<f64>::identity(2 * nq, 2 * nq);
     for n in 0..steps {
         let t = n as f64 * h;
         let k1 = f(t, &y);
@@ -152,6 +154,25 @@ fn two_blades_fixed_frame(rpm: f64, cz: f64) -> Vec<(f64, f64)> {
         y += (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h / 6.0);
     }
     y.complex_eigenvalues().iter().map(|mu| (mu.norm().ln() / period, mu.im.atan2(mu.re) / period)).collect()
+}
+
+/// The worst distance of a `reference` root from every one of `roots`,
+/// the frequency taken modulo Ω (a fixed-frame root seen from the turning
+/// frame), relative to max(|s|, Ω).
+fn worst_modulo(reference: &[(f64, f64)], roots: &[(f64, f64)], om: f64) -> f64 {
+    let circular = |a: f64| {
+        let r = a.rem_euclid(om);
+        r.min(om - r)
+    };
+    reference.iter().fold(0.0, |worst: f64, &(re, im)| {
+        let d = roots.iter().map(|&(r, i)| (r - re).hypot(circular(i - im))).fold(f64::INFINITY, f64::min);
+        worst.max(d / re.hypot(im).max(om))
+    })
+}
+
+/// Two blades on Hammond's anisotropic support ([`fixed_frame`]).
+fn two_blades_fixed_frame(rpm: f64, cz: f64) -> Vec<(f64, f64)> {
+    fixed_frame(rpm, &[cz, cz], [8026.6, 3283.6], [51078.7, 25539.3])
 }
 
 /// Two blades on a translating anisotropic support, the periodic case
@@ -167,16 +188,7 @@ fn two_blades_on_an_anisotropic_support_match_the_fixed_frame_monodromy() {
         let fl = rotor.floquet(&FloquetOptions::default()).unwrap();
         assert!(fl.converged, "{rpm} rpm");
         let reference = two_blades_fixed_frame(rpm, cz);
-        let circular = |a: f64| {
-            let r = a.rem_euclid(om);
-            r.min(om - r)
-        };
-        let mut worst: f64 = 0.0;
-        for &(re, im) in &reference {
-            let scale = re.hypot(im).max(om);
-            let d = fl.exponents.iter().map(|e| (e.s.re - re).hypot(circular(e.s.im - im))).fold(f64::INFINITY, f64::min);
-            worst = worst.max(d / scale);
-        }
+        let worst = worst_modulo(&reference, &fl.exponents.iter().map(|e| (e.s.re, e.s.im)).collect::<Vec<_>>(), om);
         assert!(worst <= 1e-4, "{rpm} rpm, c = {cz}: worst {worst:e}\nreference {reference:?}");
         let reference_unstable = reference.iter().any(|r| r.0 > 1e-6);
         let unstable = fl.exponents.iter().any(|e| e.s.re > 1e-9 * e.s.norm());
@@ -402,5 +414,48 @@ fn hammonds_floquet_exponents_are_the_decay_rates_of_its_time_response() {
             }
         }
         assert_eq!(grows, cz == 0.0, "{rpm} rpm, c = {cz}");
+    }
+}
+
+/// Issue #32's dissimilar blades: four blades on Hammond's support, blade
+/// 3's lag damper failed (`Rotor::differ`, the blade rebound at c = 0). In
+/// the fixed frame this is periodic whatever the support; in the turning
+/// frame it is constant on the isotropic support (solved directly) and
+/// periodic with the support's 2Ω on the anisotropic one (Floquet). Every
+/// exponent of the fixed-frame monodromy ([`fixed_frame`], blade 3
+/// undamped) is one of the rotor's, modulo iΩ, to 1e-4 of max(|s|, Ω), at
+/// 120 and 250 rpm (isotropic) and 250 rpm (anisotropic); the intact
+/// rotor's roots are not all among them.
+#[test]
+fn one_failed_lag_damper_is_the_fixed_frame_monodromy() {
+    use auxblade::rotor::Differ;
+    for (rpm, anisotropic) in [(120.0, false), (250.0, false), (250.0, true)] {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        let cz = 4067.5;
+        let mut rotor = hammond(4, rpm, cz, anisotropic);
+        // The blade's damper is the text's literal: rebind a copy with the
+        // damper as a parameter so that one blade can differ.
+        let blade = uniform(L, E, MB, 1e10, rpm, "param c_lag = 4067.5\nat x = 0:\n  lag hinge, damper c_lag\n  w' = 0\n  phi = 0\n");
+        rotor.blade = blade;
+        let intact = rotor.solve().unwrap();
+        rotor.differ = vec![Differ { blade: 2, values: vec![("c_lag".into(), 0.0)] }];
+        assert_eq!(rotor.periodic(), anisotropic);
+        let sol = rotor.solve().unwrap();
+        let support = if anisotropic { ([8026.6, 3283.6], [51078.7, 25539.3]) } else { ([8026.6; 2], [51078.7; 2]) };
+        let reference = fixed_frame(rpm, &[cz, cz, 0.0, cz], support.0, support.1);
+        let roots: Vec<(f64, f64)> =
+            sol.modes.iter().flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])]).collect();
+        let worst = worst_modulo(&reference, &roots, om);
+        assert!(worst <= 1e-4, "{rpm} rpm, anisotropic {anisotropic}: worst {worst:e}\nreference {reference:?}");
+        // The failed damper moves the lag and hub roots: the intact rotor
+        // is not the reference's.
+        let moved = intact.modes.iter().any(|m| {
+            sol.modes
+                .iter()
+                .map(|n| (n.eigenvalue[0] - m.eigenvalue[0]).hypot(n.eigenvalue[1] - m.eigenvalue[1]))
+                .fold(f64::INFINITY, f64::min)
+                > 1e-2
+        });
+        assert!(moved, "{rpm} rpm: the failed damper changed nothing");
     }
 }

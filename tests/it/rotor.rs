@@ -48,6 +48,7 @@ fn teetering(rpm: f64, spring: f64) -> Rotor {
             Condition { terms: vec![(1.0, blade(0, m_eta)), (-1.0, blade(1, m_eta)), (spring, teeter)] },
         ],
         loads: Vec::new(),
+        differ: Vec::new(),
     }
 }
 
@@ -168,6 +169,7 @@ fn an_interblade_damper_is_twice_its_rate_on_each_blade_of_the_antisymmetric_mod
             Condition { terms: vec![(1.0, blade(1, m_zeta)), (c, blade(0, lag_rate)), (-c, blade(1, lag_rate))] },
         ],
         loads: vec![Load { rate: Rate::Damper, value: c, terms: vec![(1.0, blade(0, lag)), (-1.0, blade(1, lag))] }],
+        differ: Vec::new(),
     };
     let sol = rotor.solve().unwrap();
     let free = study(rpm, "at x = 0:\n  w' = 0\n  phi = 0\n  M_zeta = 0\n").solve().unwrap();
@@ -379,6 +381,7 @@ pub(super) fn on_support(blade: Study, mass: [f64; 2], damper: [f64; 2], spring:
         translation: Some(auxblade::rotor::HubTranslation { names: ["x_h".into(), "y_h".into()], mass, damper, spring }),
         conditions: Vec::new(),
         loads: Vec::new(),
+        differ: Vec::new(),
     }
 }
 
@@ -554,4 +557,54 @@ fn each_blade_of_a_rotor_adds_one_artefact_pair_and_no_more() {
             .count();
         assert!(lag_below >= 4, "{rpm} rpm: {lag_below} rigid lag modes listed");
     }
+}
+
+/// `blade K: NAME = VALUE` (issue #32's dissimilar blades): the text's
+/// rotor equals the one built with `Rotor::differ`, root for root; the
+/// value may use parameters, and `--set` moves every blade's but blade K's
+/// own; what cannot be is located.
+#[test]
+fn a_blades_own_value_in_text_is_a_dissimilar_blade() {
+    use auxblade::rotor::Differ;
+    let support = "hub translation x_h, y_h: mass 8026.6, 8026.6; spring 1.2405e6, 1.2405e6; damper 51078.7, 51078.7\n";
+    let root = "at x = 0:\n  lag hinge, damper c_lag\n  w' = 0\n  phi = 0\n";
+    let text = format!("param c_lag = 4067.5\nrotor: 4 blades\n{support}blade 3: c_lag = 0.25*c_lag\n{root}");
+    let l = 5.5 - 0.3048;
+    let from_text = Rotor::from_study(uniform(l, 0.3048, 94.9, 1e10, 250.0, &text)).unwrap();
+    assert_eq!(from_text.differ, vec![Differ { blade: 2, values: vec![("c_lag".into(), 0.25 * 4067.5)] }]);
+    let mut built =
+        Rotor::from_study(uniform(l, 0.3048, 94.9, 1e10, 250.0, &format!("param c_lag = 4067.5\nrotor: 4 blades\n{support}{root}")))
+            .unwrap();
+    let intact = built.solve().unwrap();
+    built.differ = vec![Differ { blade: 2, values: vec![("c_lag".into(), 0.25 * 4067.5)] }];
+    let roots = |s: &Solution| s.modes.iter().map(|m| (m.eigenvalue[0], m.eigenvalue[1])).collect::<Vec<_>>();
+    let (a, b) = (from_text.solve().unwrap(), built.solve().unwrap());
+    assert_eq!(roots(&a), roots(&b));
+    assert_ne!(roots(&a), roots(&intact));
+    // Blade 3's multipliers carry its own rows' names.
+    let names = from_text.multiplier_names();
+    assert_eq!(names.len(), from_text.system().unwrap().n_lambda());
+    assert!(names.iter().any(|n| n.ends_with("[3]")), "{names:?}");
+    // Rebinding keeps blade 3's value tied to its expression.
+    let moved = from_text.bound(&[("c_lag".into(), 1000.0)], None).unwrap();
+    assert_eq!(moved.differ[0].values, vec![("c_lag".into(), 250.0)]);
+    let err = |text: &str| match ConstraintSet::from_text("r.aux", text) {
+        Ok(_) => panic!("accepted: {text}"),
+        Err(d) => {
+            d.0.iter()
+                .map(|d| format!("{}..{} {}{}", d.span.start, d.span.end, d.message, d.help.clone().unwrap_or_default()))
+                .collect::<Vec<_>>()
+                .join("; ")
+        }
+    };
+    let e = err("param c = 1\nrotor: 2 blades\nblade 3: c = 0\n");
+    assert!(e.starts_with("34..35") && e.contains("blades are 1 to 2"), "{e}");
+    let e = err("param c_lag = 1\nrotor: 2 blades\nblade 1: c_lagg = 0\n");
+    assert!(e.contains("not a declared parameter") && e.contains("did you mean `c_lag`"), "{e}");
+    let e = err("param c = 1\nblade 1: c = 0\n");
+    assert!(e.contains("needs a rotor"), "{e}");
+    let e = err("param c = 1\nrotor: 2 blades\nblade 1: c = 0, c = 2\n");
+    assert!(e.contains("given twice"), "{e}");
+    let e = err("param c = 1\nrotor: 2 blades\nat x = 0:\n  w' = 0\nblade 1: c = 0\n");
+    assert!(e.contains("after a block"), "{e}");
 }

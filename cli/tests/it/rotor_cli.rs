@@ -308,3 +308,34 @@ fn a_rotor_simulates_and_its_teeter_swings_at_one_per_rev() {
     assert_eq!(code, 1, "{err}");
     assert!(err.contains("--coordinates N"), "{err}");
 }
+
+/// `examples/rotor/failed_damper.aux` (Hammond's rotor, blade 3's lag
+/// damper failed): `check` names the blade's own value, `modes` JSON
+/// carries it and labels blade 3's reactions, and at 250 rpm, where the
+/// intact rotor is stable (`examples/rotor/hammond.aux`), a listed mode
+/// grows; the library checks the failed rotor's exponents against a
+/// fixed-frame monodromy (`tests/it/floquet.rs`).
+#[test]
+fn one_failed_damper_is_a_blade_of_its_own_and_destabilises_hammonds_rotor() {
+    let (code, out, err) = run(&["check", "examples/rotor/failed_damper.aux"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("blade 3 (line 12): c_lag = 0 on this blade only"), "{out}");
+    let base = ["--blade", "examples/rotor/hammond_blade.toml", "--set", "rotor_speed_rpm=250", "--count", "8"];
+    let json = |aux: &str| {
+        let mut args = vec!["modes", "--aux", aux, "--format", "json"];
+        args.extend(base);
+        let (code, out, err) = run(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let failed = json("examples/rotor/failed_damper.aux");
+    assert_eq!(failed["rotor"]["differ"][0]["blade"], 3);
+    assert_eq!(failed["rotor"]["differ"][0]["values"]["c_lag"], 0.0);
+    let re =
+        |v: &serde_json::Value| v["modes"].as_array().unwrap().iter().map(|m| m["eigenvalue"][0].as_f64().unwrap()).collect::<Vec<f64>>();
+    assert!(re(&failed).iter().any(|&r| r > 0.0), "{:?}", re(&failed));
+    assert!(re(&json("examples/rotor/hammond.aux")).iter().all(|&r| r <= 0.0));
+    let labels: Vec<String> =
+        failed["modes"][0]["reactions"].as_array().unwrap().iter().map(|r| r["condition"].as_str().unwrap().to_string()).collect();
+    assert!(labels.iter().any(|l| l.starts_with("blade 3: ")) && labels.iter().any(|l| l.starts_with("blade 4: ")), "{labels:?}");
+}

@@ -55,7 +55,7 @@ impl Cx<'_> {
             }
         };
         let (line, _) = self.line_col(r.span.start);
-        self.rotor = Some(Rotor { blades, hub: Vec::new(), translation: None, span: r.span, line });
+        self.rotor = Some(Rotor { blades, hub: Vec::new(), translation: None, differ: Vec::new(), span: r.span, line });
     }
 
     /// The index of hub coordinate `name`, if declared.
@@ -142,6 +142,53 @@ impl Cx<'_> {
         let text = self.src[h.span.range()].to_string();
         let r = self.rotor.as_mut().expect("checked above");
         r.hub.push(HubCoordinate { name: h.name.name.clone(), inertia, spring, damper, span: h.span, line, col, text });
+    }
+
+    /// `blade K: NAME = VALUE, …`: blade K's own values of declared
+    /// parameters, each given once per blade.
+    pub(super) fn blade_decl(&mut self, b: &ast::BladeDecl, seen_at: bool) {
+        if !self.need_rotor(b.span, "a blade's own values") || !self.before_blocks(b.span, seen_at) {
+            return;
+        }
+        let blades = self.rotor.as_ref().map_or(0, |r| r.blades);
+        let k = match b.blade {
+            Some(k) if (1..=blades).contains(&k) => k - 1,
+            _ => {
+                return self.rotor_error(
+                    b.count,
+                    format!("the rotor's blades are 1 to {blades}"),
+                    "no such blade",
+                    format!("name a blade from 1 to {blades}: `blade 1: NAME = VALUE`"),
+                )
+            }
+        };
+        for (id, e, span) in &b.values {
+            let Some(&param) = self.by_name.get(id.name.as_str()) else {
+                let names: Vec<String> = self.params.iter().map(|p| p.name.clone()).collect();
+                let help = match crate::diag::did_you_mean(&id.name, names.iter().map(String::as_str)) {
+                    Some(s) => format!("did you mean `{s}`?"),
+                    None => {
+                        "declare the parameter first (`param NAME = VALUE`): a blade's own value replaces its value on that blade".into()
+                    }
+                };
+                self.rotor_error(id.span, format!("`{}` is not a declared parameter", id.name), "not a parameter", help);
+                continue;
+            };
+            if self.rotor.as_ref().is_some_and(|r| r.differ.iter().any(|d| d.blade == k && d.param == param)) {
+                self.rotor_error(
+                    *span,
+                    format!("blade {}'s `{}` is given twice", k + 1, id.name),
+                    "second time",
+                    "give each parameter once per blade",
+                );
+                continue;
+            }
+            let Some(v) = self.lin(e, Ctx::Coefficient) else { continue };
+            let (line, col) = self.line_col(span.start);
+            let text = self.src[span.range()].to_string();
+            let r = self.rotor.as_mut().expect("checked above");
+            r.differ.push(BladeValue { blade: k, param, value: v.rest, span: *span, line, col, text });
+        }
     }
 
     /// Hub declarations come before the first block.

@@ -9,10 +9,11 @@ use crate::modes::Modes;
 use auxblade::constraints::ConstraintSet;
 use auxblade::error::RequestProblem;
 use auxblade::front::problem::{
-    require_linear, resolve_overrides, study_notices, BladeSource, Conditions, Override, Problem, Resolved, ROTOR_SPEED,
+    require_linear, resolve_overrides, rotor_error, study_notices, BladeSource, Conditions, Override, Problem, Resolved, ROTOR_SPEED,
 };
 use auxblade::front::{ModesRequest, Notice, SimulateRequest};
 use auxblade::modal::{self, Method};
+use auxblade::rotor::Rotor;
 use auxblade::study::{Study, StudyError};
 use auxblade::sweep::RunOptions;
 use auxblade::Error;
@@ -46,6 +47,10 @@ fn overrides(py: Python<'_>, set: &ConstraintSet, params: Option<&Bound<'_, PyDi
 #[pyclass(subclass, module = "auxblade")]
 pub(crate) struct Model {
     study: Arc<Study>,
+    /// The rotor the conditions declare (`rotor: N blades`), on the study's
+    /// blade: `modes`, `sweep` and `simulate` solve it, the other requests
+    /// refuse it.
+    rotor: Option<Arc<Rotor>>,
     pub(crate) show_artefacts: bool,
     /// The notices of loading, as Python shows them.
     notices: Vec<String>,
@@ -70,6 +75,26 @@ impl Model {
         }
         let study = &self.study;
         py.detach(|| study.rebind(&o, rpm)).map(Arc::new).map_err(|e| study_error(py, &self.study.set, e))
+    }
+
+    /// The rotor with `params` bound ([`Rotor::bound`]), when the conditions
+    /// declare one.
+    pub(crate) fn rotor_with(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Option<Rotor>> {
+        let Some(rotor) = &self.rotor else { return Ok(None) };
+        let (o, rpm) = overrides(py, &self.study.set, params)?;
+        if o.is_empty() && rpm.is_none() {
+            return Ok(Some((**rotor).clone()));
+        }
+        py.detach(|| rotor.bound(&o, rpm)).map(Some).map_err(|e| py_error(py, rotor_error(&self.study.set, e)))
+    }
+
+    /// Refuse a rotor where a request solves one blade (the command line's
+    /// [`Error::RotorNotSolved`]).
+    pub(crate) fn blade_only(&self, py: Python<'_>) -> PyResult<()> {
+        match (&self.rotor, &self.study.set.rotor) {
+            (Some(_), Some(spec)) => Err(py_error(py, Error::RotorNotSolved { name: self.study.set.name.clone(), line: spec.line })),
+            _ => Ok(()),
+        }
     }
 
     /// What the command line shows for the same inputs and values before
@@ -142,11 +167,18 @@ impl Model {
             solves_nonlinear: true,
             method,
             coordinates,
-            // A rotor is solved by the command line's `modes` so far.
-            solves_rotor: false,
+            // `modes`, `sweep` and `simulate` solve a rotor; the other
+            // requests refuse it (`Model::blade_only`).
+            solves_rotor: true,
         };
         let loaded = py.detach(|| problem.load()).map_err(|e| py_error(py, e))?;
-        Ok(Model { study: Arc::new(loaded.study), show_artefacts, notices: shown(&loaded.notices), reading: loaded.reading })
+        Ok(Model {
+            study: Arc::new(loaded.study),
+            rotor: loaded.rotor.map(Arc::new),
+            show_artefacts,
+            notices: shown(&loaded.notices),
+            reading: loaded.reading,
+        })
     }
 
     /// The declared parameters and their defaults, in the declared unit
@@ -168,10 +200,17 @@ impl Model {
         self.study.set.name.clone()
     }
 
-    /// The number of generalized coordinates N (q has N entries).
+    /// The number of generalized coordinates N (q has N entries): a
+    /// rotor's, blades and hub, when the conditions declare one.
     #[getter]
     fn n_coordinates(&self) -> usize {
-        self.study.model.n()
+        self.rotor.as_ref().map_or(self.study.model.n(), |r| r.n())
+    }
+
+    /// The rotor's blade count (None for a blade).
+    #[getter]
+    fn blades(&self) -> Option<usize> {
+        self.rotor.as_ref().map(|r| r.blades)
     }
 
     /// The rotor speed (rpm) of the blade.
@@ -184,12 +223,18 @@ impl Model {
     /// multipliers (`lambda@LINE:COL`), as the command line's columns.
     #[getter]
     fn coordinate_names(&self) -> Vec<String> {
-        self.study.coordinate_names()
+        match &self.rotor {
+            Some(r) => r.coordinate_names().unwrap_or_default(),
+            None => self.study.coordinate_names(),
+        }
     }
 
     #[getter]
     fn multiplier_names(&self) -> Vec<String> {
-        self.study.multiplier_names()
+        match &self.rotor {
+            Some(r) => r.multiplier_names(),
+            None => self.study.multiplier_names(),
+        }
     }
 
     /// Seconds for `reps` Rust solves of this model ([`Study::solve`]),
@@ -218,6 +263,11 @@ impl Model {
     /// Solve Eq. (28) with `params` bound over the defaults.
     #[pyo3(signature = (**params))]
     fn modes(&self, py: Python<'_>, params: Option<&Bound<'_, PyDict>>) -> PyResult<Modes> {
+        if let Some(rotor) = self.rotor_with(py, params)? {
+            let sol = py.detach(|| rotor.solve()).map_err(|e| py_error(py, rotor_error(&rotor.blade.set, e)))?;
+            let notices = self.notices(&rotor.blade);
+            return Ok(Modes::new(Arc::new(rotor.blade.clone()), sol, self.show_artefacts, notices).on_rotor(&rotor));
+        }
         let study = self.with(py, params)?;
         let sol = py.detach(|| study.solve()).map_err(|e| study_error(py, &study.set, e))?;
         let notices = self.notices(&study);
@@ -229,6 +279,7 @@ impl Model {
     /// cap), as `auxblade modes` gives.
     #[pyo3(signature = (**params))]
     fn error_estimates<'py>(&self, py: Python<'py>, params: Option<&Bound<'py, PyDict>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        self.blade_only(py)?;
         let study = self.with(py, params)?;
         let request = ModesRequest { show_artefacts: self.show_artefacts, ..ModesRequest::default() };
         let report = py.detach(|| request.run((*study).clone())).map_err(|e| py_error(py, e))?;
@@ -251,6 +302,7 @@ impl Model {
         normalize: &str,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        self.blade_only(py)?;
         let how = match normalize {
             "coordinate" => modal::shapes::Normalize::Coordinate,
             "tip" => modal::shapes::Normalize::Tip,
@@ -326,6 +378,7 @@ impl Model {
         patch: Option<std::path::PathBuf>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        self.blade_only(py)?;
         let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
         let study = band.basis(py, (*self.with(py, params)?).clone())?;
         let names = auxblade::front::elastodyn::shape_names(study.blade.kind);
@@ -453,6 +506,7 @@ impl Model {
         tol: Option<f64>,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
+        self.blade_only(py)?;
         let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
         crate::response::respond(self, py, omega, harmonics, &probes, band, params)
     }

@@ -7,6 +7,7 @@ use crate::error::shown;
 use auxblade::front::modes::{hidden_artefacts, is_listed, mode_columns, ModeRow};
 use auxblade::front::Notice;
 use auxblade::modal::{Kind, Method, Mode, Solution};
+use auxblade::rotor::PatternShare;
 use auxblade::Study;
 use num_complex::Complex64;
 use numpy::{PyArray1, PyArray2};
@@ -23,6 +24,11 @@ pub(crate) struct Modes {
     pub(crate) listed: Vec<Mode>,
     method: Method,
     warnings: Vec<String>,
+    /// The solved q's and λ's lengths: the blade's, or a rotor's.
+    n: usize,
+    n_lambda: usize,
+    /// A rotor's listed modes' multiblade patterns (empty for a blade).
+    patterns: Vec<Option<PatternShare>>,
 }
 
 impl Modes {
@@ -32,7 +38,17 @@ impl Modes {
         notices.extend(sol.warnings.iter().cloned().map(Notice::Solve));
         notices.extend(hidden_artefacts(&sol.modes, show_artefacts));
         let listed = sol.modes.into_iter().filter(|m| is_listed(m, show_artefacts)).collect();
-        Modes { study, listed, method: sol.method, warnings: shown(&notices) }
+        let (n, n_lambda) = (study.model.n(), study.system.n_lambda());
+        Modes { study, listed, method: sol.method, warnings: shown(&notices), n, n_lambda, patterns: Vec::new() }
+    }
+
+    /// These modes as `rotor`'s (solved over its coordinates, q and λ of
+    /// its lengths), each with its multiblade pattern.
+    pub(crate) fn on_rotor(mut self, rotor: &auxblade::rotor::Rotor) -> Modes {
+        self.n = rotor.n();
+        self.n_lambda = self.listed.first().map_or(0, |m| m.lambda.len());
+        self.patterns = self.listed.iter().map(|m| rotor.pattern(m)).collect();
+        self
     }
 
     /// One value per listed mode.
@@ -110,12 +126,12 @@ impl Modes {
     /// Eigenvectors q (modes × N), largest component 1.
     #[getter]
     fn q<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
-        matrix(py, self.listed.iter().map(|m| &m.q), self.study.model.n())
+        matrix(py, self.listed.iter().map(|m| &m.q), self.n)
     }
     /// Multipliers λ, the constraint reactions (modes × rows), same scaling.
     #[getter]
     fn reactions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<Complex64>>> {
-        matrix(py, self.listed.iter().map(|m| &m.lambda), self.study.system.n_lambda())
+        matrix(py, self.listed.iter().map(|m| &m.lambda), self.n_lambda)
     }
     /// The eigen method used (`null-space`, `reduced`, `pencil`).
     #[getter]
@@ -143,7 +159,7 @@ impl Modes {
         let kinds = self.listed.iter().any(|m| m.kind != Kind::Blade);
         let mut t = Table::new(mode_columns(kinds, &self.listed).map(|c| c.kind));
         for (k, mode) in self.listed.iter().enumerate() {
-            let row = ModeRow { mode, k, estimate: None, pattern: None };
+            let row = ModeRow { mode, k, estimate: None, pattern: self.patterns.get(k).copied().flatten() };
             t.push(mode_columns(kinds, &self.listed).map(|c| (c.cell)(&row)));
         }
         let d = PyDict::new(py);

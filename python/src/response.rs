@@ -53,6 +53,9 @@ pub(crate) fn simulate<'py>(
     band: Band,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(rotor) = model.rotor_with(py, params)? {
+        return simulate_rotor(py, band.rotor_basis(py, rotor)?, request, start, texts, band.auto);
+    }
     let study = band.basis(py, (*model.with_nonlinear(py, params)?).clone())?;
     probes(py, &study, texts)?;
     // A state is in one basis's coordinates: automatic coordinates refuse it.
@@ -65,34 +68,85 @@ pub(crate) fn simulate<'py>(
     let (study, mut notices) = py.detach(|| request.resolve(study, band.auto, band.tol)).map_err(|e| py_error(py, e))?;
     let probes = probes(py, &study, texts)?;
     let n = study.model.n();
-    request.start = match start {
-        StartArgs { mode: Some(_), q0: Some(_), .. } | StartArgs { mode: Some(_), v0: Some(_), .. } => {
-            return Err(plain_error(py, &study.set.name, "give mode= or q0=/v0=, not both"))
-        }
-        StartArgs { mode: Some(k), amplitude, .. } => Start::Mode { k, amplitude: amplitude.unwrap_or(DEFAULT_AMPLITUDE) },
-        StartArgs { q0: None, v0: None, .. } => Start::Rest,
-        StartArgs { q0, v0, .. } => Start::State { q: q0.unwrap_or_else(|| vec![0.0; n]), v: v0.unwrap_or_else(|| vec![0.0; n]) },
-    };
+    request.start = start_of(py, &study.set.name, start, n)?;
     let (opts, more) = py.detach(|| request.prepare(&study)).map_err(|e| py_error(py, e))?;
     notices.extend(more);
     let hist = py
         .detach(|| response::simulate(&study, &probes, &opts))
         .map_err(|error| py_error(py, ResponseProblem::Solve { set: study.set.name.clone(), error }.into()))?;
     notices.extend(hist.warnings.iter().map(|w| Notice::Response { set: study.set.name.clone(), warning: w.clone() }));
+    history(py, &hist, &probes, response::table::Names::of(&study), n, &notices)
+}
+
+/// A time history as `Model.simulate` returns it: t, one array per probe,
+/// `units`, q, v, λ (over `names`' columns, q of `n`), the energy, the
+/// step, the largest residual, the columns' names and the notices.
+fn history<'py>(
+    py: Python<'py>,
+    hist: &response::TimeHistory,
+    probes: &[Probe],
+    names: response::table::Names,
+    n: usize,
+    notices: &[Notice],
+) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("t", PyArray1::from_slice(py, &hist.t))?;
     for (p, v) in probes.iter().zip(&hist.probes) {
         d.set_item(&p.name, PyArray1::from_slice(py, v))?;
     }
-    d.set_item("units", units(py, &response::table::history(&response::table::Names::of(&study), &probes))?)?;
+    d.set_item("units", units(py, &response::table::history(&names, probes))?)?;
     d.set_item("q", matrix(py, &hist.q, n)?)?;
     d.set_item("v", matrix(py, &hist.v, n)?)?;
-    d.set_item("lambda", matrix(py, &hist.lambda, study.system.n_lambda())?)?;
+    d.set_item("lambda", matrix(py, &hist.lambda, names.multipliers.len())?)?;
     d.set_item("energy", PyArray1::from_slice(py, &hist.energy))?;
     d.set_item("dt", hist.dt)?;
     d.set_item("max_residual", hist.max_residual)?;
-    d.set_item("warnings", shown(&notices))?;
+    d.set_item("coordinates", names.coordinates)?;
+    d.set_item("multipliers", names.multipliers)?;
+    d.set_item("warnings", shown(notices))?;
     Ok(d)
+}
+
+/// The start `start` asks for, over `n` coordinates.
+fn start_of(py: Python<'_>, set: &str, start: StartArgs, n: usize) -> PyResult<Start> {
+    Ok(match start {
+        StartArgs { mode: Some(_), q0: Some(_), .. } | StartArgs { mode: Some(_), v0: Some(_), .. } => {
+            return Err(plain_error(py, set, "give mode= or q0=/v0=, not both"))
+        }
+        StartArgs { mode: Some(k), amplitude, .. } => Start::Mode { k, amplitude: amplitude.unwrap_or(DEFAULT_AMPLITUDE) },
+        StartArgs { q0: None, v0: None, .. } => Start::Rest,
+        StartArgs { q0, v0, .. } => Start::State { q: q0.unwrap_or_else(|| vec![0.0; n]), v: v0.unwrap_or_else(|| vec![0.0; n]) },
+    })
+}
+
+/// `Model.simulate` of a rotor ([`auxblade::rotor::Rotor::simulate`], as
+/// `auxblade simulate` runs one): probes of blade k (`w[2]@x=L`) or of a
+/// hub coordinate (`x_h`), q over the rotor's coordinates.
+fn simulate_rotor<'py>(
+    py: Python<'py>,
+    rotor: auxblade::rotor::Rotor,
+    mut request: SimulateRequest,
+    start: StartArgs,
+    texts: &[String],
+    auto: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let set = rotor.blade.set.clone();
+    if auto {
+        return Err(plain_error(
+            py,
+            &set.name,
+            "coordinates='auto' refines a blade's series; a rotor runs with its blade's count (give coordinates=N)",
+        ));
+    }
+    let probes = auxblade::front::response::rotor_probes(&rotor, texts).map_err(|e| py_error(py, e))?;
+    let n = rotor.n();
+    request.start = start_of(py, &set.name, start, n)?;
+    let (opts, mut notices) = py.detach(|| request.prepare_rotor(&rotor)).map_err(|e| py_error(py, e))?;
+    let rotor_err = |e| py_error(py, auxblade::front::problem::rotor_error(&set, e));
+    let hist = py.detach(|| rotor.simulate(&probes, &opts)).map_err(rotor_err)?;
+    notices.extend(hist.warnings.iter().map(|w| Notice::Response { set: set.name.clone(), warning: w.clone() }));
+    let names = response::table::Names::of_rotor(&rotor).map_err(rotor_err)?;
+    history(py, &hist, &probes, names, n, &notices)
 }
 
 /// `coordinates=` and `tol=` of `respond`: a count per series, `"auto"`,
@@ -128,6 +182,13 @@ impl Band {
         let Some(k) = self.per_series else { return Ok(study) };
         let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..study.blade.coordinates };
         study.with_coordinates(c).map_err(|e| study_error(py, &study.set, e))
+    }
+
+    /// [`Self::basis`] of a rotor's blades.
+    pub(crate) fn rotor_basis(&self, py: Python<'_>, rotor: auxblade::rotor::Rotor) -> PyResult<auxblade::rotor::Rotor> {
+        let Some(k) = self.per_series else { return Ok(rotor) };
+        let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..rotor.blade.blade.coordinates };
+        rotor.with_coordinates(c).map_err(|e| py_error(py, auxblade::front::problem::rotor_error(&rotor.blade.set, e)))
     }
 }
 

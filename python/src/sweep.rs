@@ -93,7 +93,19 @@ pub(crate) fn run<'py>(
     check_set_and_varied(&given, &varied).map_err(|e| py_error(py, e))?;
     let request = SweepRequest { axes, count: opts.count, shard, auto: band.auto, tol: band.tol };
     let mut prepared = request.prepare(&study).map_err(|e| py_error(py, e))?;
-    let (study, accuracy, notice) = py.detach(|| request.resolve(study, &mut prepared)).map_err(|e| py_error(py, e))?;
+    // A rotor's points solve the rotor; its blade's study gives the grid's
+    // parameters and the sweep's rows (as `auxblade sweep`).
+    let (study, rotor, accuracy, notice) = match model.rotor_with(py, params)? {
+        Some(r) => {
+            let r = band.rotor_basis(py, r)?;
+            let (r, accuracy, notice) = py.detach(|| request.resolve(r, &mut prepared)).map_err(|e| py_error(py, e))?;
+            (r.blade.clone(), Some(r), accuracy, notice)
+        }
+        None => {
+            let (study, accuracy, notice) = py.detach(|| request.resolve(study, &mut prepared)).map_err(|e| py_error(py, e))?;
+            (study, None, accuracy, notice)
+        }
+    };
     let PreparedSweep { full, grid, first_point, count, mut notices, .. } = prepared;
     notices.push(notice);
     let set = &study.set;
@@ -101,6 +113,7 @@ pub(crate) fn run<'py>(
     let names: Vec<String> = grid.axes.iter().map(Axis::column).collect();
     let mut sw = Sweep::new(&study.model, set, study.params.clone(), grid, study.options).map_err(|e| study_error(py, set, e.into()))?;
     sw.show_artefacts = model.show_artefacts;
+    sw.rotor = rotor.as_ref();
     let opts = RunOptions { count, ..opts };
     let mut cols = SweepColumns::new(names.len(), true);
     let res = py.detach(|| {

@@ -170,39 +170,31 @@ struct HubOut {
     spring: f64,
 }
 
-/// Each multiplier of mode `m` with the condition it belongs to: a blade's
-/// (`blade k: LINE:COL: TEXT`, each blade's rows in turn) or a rotor row.
-fn reactions(p: &Study, rotor: Option<&auxblade::rotor::Rotor>, m: &Mode) -> Vec<Reaction> {
+/// The condition of each multiplier, in row order: a blade's (`blade k:
+/// LINE:COL: TEXT`, each blade's rows in turn; a blade that differs may
+/// have dropped some), then the rotor's rows. Made once per output.
+fn reaction_labels(p: &Study, rotor: Option<&auxblade::rotor::Rotor>) -> Vec<String> {
     let label = |o: &auxblade::constraints::Origin| format!("{}:{}: {}", o.line, o.col, o.text);
-    // Each blade's rows in turn (a blade that differs may have dropped
-    // some), then the rotor's.
-    let studies: Vec<std::borrow::Cow<'_, Study>> = match rotor {
-        Some(r) => r.blade_studies().unwrap_or_else(|_| (0..r.blades).map(|_| std::borrow::Cow::Borrowed(p)).collect()),
-        None => vec![std::borrow::Cow::Borrowed(p)],
+    let Some(r) = rotor else {
+        return p.system.row_condition.iter().map(|&c| label(&p.set.conditions[c].origin)).collect();
     };
+    let studies = r.blade_studies().unwrap_or_else(|_| (0..r.blades).map(|_| std::borrow::Cow::Borrowed(p)).collect());
     let mut rows: Vec<String> = Vec::new();
     for (k, st) in studies.iter().enumerate() {
-        for &c in &st.system.row_condition {
-            let l = label(&st.set.conditions[c].origin);
-            rows.push(if rotor.is_some() { format!("blade {}: {l}", k + 1) } else { l });
-        }
+        rows.extend(st.system.row_condition.iter().map(|&c| format!("blade {}: {}", k + 1, label(&st.set.conditions[c].origin))));
     }
-    let blade_rows = rows.len();
-    m.lambda
-        .iter()
-        .enumerate()
-        .filter_map(|(i, l)| {
-            let condition = match rows.get(i) {
-                Some(c) => c.clone(),
-                None => {
-                    rotor?;
-                    let j = i - blade_rows;
-                    p.set.rotor.as_ref().and_then(|s| s.condition_origin(j)).map_or_else(|| format!("rotor condition {}", j + 1), label)
-                }
-            };
-            Some(Reaction { condition, value: [l.re, l.im] })
-        })
-        .collect()
+    let spec = p.set.rotor.as_ref();
+    rows.extend(
+        (0..r.conditions.len())
+            .map(|j| spec.and_then(|s| s.condition_origin(j)).map_or_else(|| format!("rotor condition {}", j + 1), label)),
+    );
+    rows
+}
+
+/// Each multiplier of mode `m` with its condition (`labels`, from
+/// [`reaction_labels`]).
+fn reactions(labels: &[String], m: &Mode) -> Vec<Reaction> {
+    m.lambda.iter().zip(labels).map(|(l, condition)| Reaction { condition: condition.clone(), value: [l.re, l.im] }).collect()
 }
 
 /// Each joint's jump, moment and force in mode `m` (a rotor's per blade,
@@ -393,6 +385,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
     let [vn, wn] = [auxblade::modal::Family::Lag, auxblade::modal::Family::Flap].map(|f| p.blade.kind.family_name(f));
     match format {
         Format::Json => {
+            let labels = reaction_labels(p, rotor);
             let out = ModesOut {
                 coordinates: Coordinates {
                     lag: b.len(Field::V),
@@ -446,7 +439,7 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                         residual: m.residual,
                         error_estimate: estimate(i),
                         eigenvector_q: m.q.iter().map(|v| [v.re, v.im]).collect(),
-                        reactions: reactions(p, rotor, m),
+                        reactions: reactions(&labels, m),
                         joints: joints(p, rotor, m),
                         mechanism: m.mechanism,
                         rotor: rotor.map(|r| RotorModeOut {

@@ -41,29 +41,10 @@ pub struct Generalized {
 #[inline(never)]
 pub fn generalized_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Generalized, QzError> {
     let n = a.nrows();
-    let (mut a, mut b) = (a.to_owned(), b.to_owned());
-    let par = faer::Par::Seq;
-    let (mut sre, mut sim, mut beta) =
-        (faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n), faer::diag::Diag::<f64>::zeros(n));
     let mut u = Mat::<f64>::zeros(n, n);
-    let (no, yes) = (faer::linalg::evd::ComputeEigenvectors::No, faer::linalg::evd::ComputeEigenvectors::Yes);
-    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(n, no, yes, par, unblocked()));
-    faer::linalg::gevd::gevd_real(
-        a.as_mut(),
-        b.as_mut(),
-        sre.as_mut(),
-        sim.as_mut(),
-        beta.as_mut(),
-        None,
-        Some(u.as_mut()),
-        par,
-        faer::dyn_stack::MemStack::new(&mut mem),
-        unblocked(),
-    )
-    .map_err(|_| QzError)?;
+    let (sre, sim, beta) = qz(a.to_owned(), b.to_owned(), Some(&mut u))?;
     // A complex pair's vectors are the columns j, j+1 as re, im (LAPACK's
     // packing), its eigenvalues α_re ± i α_im.
-    let (sre, sim, beta) = (sre.column_vector(), sim.column_vector(), beta.column_vector());
     let mut alpha = Vec::with_capacity(n);
     let mut vectors = Mat::<c64>::zeros(n, n);
     let mut j = 0;
@@ -84,15 +65,7 @@ pub fn generalized_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Gener
             j += 2;
         }
     }
-    Ok(Generalized { alpha, beta: (0..n).map(|k| c64::new(beta[k], 0.0)).collect(), vectors })
-}
-
-/// faer's QZ parameters with the unblocked sweep at every size (module
-/// docs).
-fn unblocked() -> faer::Spec<faer::linalg::gevd::GevdParams, f64> {
-    let mut p: faer::Spec<faer::linalg::gevd::GevdParams, f64> = Default::default();
-    p.schur.blocking_threshold = usize::MAX;
-    p
+    Ok(Generalized { alpha, beta: beta.into_iter().map(|v| c64::new(v, 0.0)).collect(), vectors })
 }
 
 /// λ_k = (α_re + i α_im)_k / β_k of a real pencil.
@@ -101,13 +74,20 @@ pub type Eigenvalues = (Vec<f64>, Vec<f64>, Vec<f64>);
 /// The eigenvalues of A x = λ B x, (α_re, α_im, β) with λ = α/β, without
 /// eigenvectors. `a` and `b` are overwritten.
 #[inline(never)]
-pub fn generalized_eigenvalues(mut a: Mat<f64>, mut b: Mat<f64>) -> Result<Eigenvalues, QzError> {
+pub fn generalized_eigenvalues(a: Mat<f64>, b: Mat<f64>) -> Result<Eigenvalues, QzError> {
+    qz(a, b, None)
+}
+
+/// faer's real QZ of (a, b), unblocked (module docs): (α_re, α_im, β), and
+/// the right eigenvectors in LAPACK's packing into `vectors` when given.
+fn qz(mut a: Mat<f64>, mut b: Mat<f64>, vectors: Option<&mut Mat<f64>>) -> Result<Eigenvalues, QzError> {
     let m = a.nrows();
     let par = faer::Par::Seq;
     let (mut sre, mut sim, mut beta) =
         (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
+    let right = if vectors.is_some() { faer::linalg::evd::ComputeEigenvectors::Yes } else { faer::linalg::evd::ComputeEigenvectors::No };
     let none = faer::linalg::evd::ComputeEigenvectors::No;
-    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, none, par, unblocked()));
+    let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, right, par, unblocked()));
     faer::linalg::gevd::gevd_real(
         a.as_mut(),
         b.as_mut(),
@@ -115,7 +95,7 @@ pub fn generalized_eigenvalues(mut a: Mat<f64>, mut b: Mat<f64>) -> Result<Eigen
         sim.as_mut(),
         beta.as_mut(),
         None,
-        None,
+        vectors.map(|u| u.as_mut()),
         par,
         faer::dyn_stack::MemStack::new(&mut mem),
         unblocked(),
@@ -123,6 +103,14 @@ pub fn generalized_eigenvalues(mut a: Mat<f64>, mut b: Mat<f64>) -> Result<Eigen
     .map_err(|_| QzError)?;
     let v = |d: &faer::diag::Diag<f64>| (0..m).map(|k| d.column_vector()[k]).collect::<Vec<f64>>();
     Ok((v(&sre), v(&sim), v(&beta)))
+}
+
+/// faer's QZ parameters with the unblocked sweep at every size (module
+/// docs).
+fn unblocked() -> faer::Spec<faer::linalg::gevd::GevdParams, f64> {
+    let mut p: faer::Spec<faer::linalg::gevd::GevdParams, f64> = Default::default();
+    p.schur.blocking_threshold = usize::MAX;
+    p
 }
 
 #[cfg(test)]

@@ -41,6 +41,7 @@ fn main() {
             Condition { terms: vec![(1.0, blade(0, m_eta)), (-1.0, blade(1, m_eta))] },
         ],
         loads: Vec::new(),
+        tilts: Vec::new(),
         differ: Vec::new(),
     };
     let sol = rotor.solve().expect("the rotor solves");

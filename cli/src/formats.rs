@@ -548,18 +548,23 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 },
             }
             if let Some(r) = rotor {
+                let g = auxblade_grammar::print::fmt_g;
+                let in_tilt = |k: usize| r.tilts.iter().any(|t| t.coordinates.contains(&k));
                 let hub: Vec<String> = r
                     .hub
                     .iter()
-                    .map(|h| {
+                    .enumerate()
+                    .filter(|(k, _)| !in_tilt(*k))
+                    .map(|(_, h)| format!("{} (inertia {}, spring {}, damper {})", h.name, g(h.inertia), g(h.spring), g(h.damper)))
+                    .chain(r.tilts.iter().map(|t| {
+                        let [c, s] = t.coordinates.map(|k| r.hub[k].name.as_str());
                         format!(
-                            "{} (inertia {}, spring {}, damper {})",
-                            h.name,
-                            auxblade_grammar::print::fmt_g(h.inertia),
-                            auxblade_grammar::print::fmt_g(h.spring),
-                            auxblade_grammar::print::fmt_g(h.damper)
+                            "tilt {c}, {s} (inertia {}, spring {}, damper {}; in the turning frame)",
+                            g(t.inertia),
+                            g(t.spring),
+                            g(t.damper)
                         )
-                    })
+                    }))
                     .chain(r.translation.iter().map(|t| format!("translations {}, {} on the support", t.names[0], t.names[1])))
                     .collect();
                 let differ: Vec<String> = r

@@ -24,6 +24,8 @@ pub enum Item {
     Hub(HubDecl),
     /// `hub translation X, Y[: mass MX, MY; spring KX, KY; damper CX, CY]`.
     Translation(TranslationDecl),
+    /// `hub tilt C, S[: inertia I, spring K, damper C]`.
+    Tilt(TiltDecl),
     /// `blade K: NAME = VALUE, …`: blade K's own parameter values.
     Blade(BladeDecl),
 }
@@ -103,11 +105,24 @@ pub struct TranslationDecl {
     pub span: Span,
 }
 
+/// `hub tilt C, S[: OPTION VALUE, …]`: a tilt of the fixed frame by its
+/// cosine and sine components, one value of each option for both.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TiltDecl {
+    pub names: [Ident; 2],
+    pub options: Vec<(HubOption, Expr, Span)>,
+    pub span: Span,
+}
+
 /// `[k]` after a quantity: of blade k (from 1), with its span.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct BladeIndex {
-    /// k as written; None when it overflows (reported when lowering).
+    /// k as written; None when it overflows (reported when lowering) or
+    /// is the letter `k` ([`Self::every`]).
     pub k: Option<u32>,
+    /// `[k]` with the letter k: every blade's, as a quantity without an
+    /// index.
+    pub every: bool,
     pub span: Span,
 }
 

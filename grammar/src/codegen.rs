@@ -6,7 +6,7 @@
 //! IR, so that the proc-macro (`auxblade-macros`) and `auxblade codegen`
 //! print the same code, as pest keeps its generator apart from its derive.
 
-use crate::ir::{BinOp, Body, ConditionKind, Field, Func, JointKind, NExpr, Program, Quantity, QuantityKind, Scalar, Side};
+use crate::ir::{BinOp, BladeSym, Body, ConditionKind, Field, Func, JointKind, NExpr, Program, Quantity, QuantityKind, Scalar, Side};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
 
@@ -44,6 +44,10 @@ pub fn nexpr_tokens(e: &NExpr) -> TokenStream {
             quote!(b[#i])
         }
         NExpr::Q(k) => quote!(q[#k]),
+        NExpr::Azimuth { offset, .. } => {
+            let (i, o) = (BladeSym::Azimuth.index(), float(*offset));
+            quote!((b[#i] + #o))
+        }
         NExpr::Neg(a) => {
             let a = nexpr_tokens(a);
             quote!((-(#a)))

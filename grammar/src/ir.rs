@@ -264,11 +264,15 @@ pub enum BladeSym {
     T,
     /// The forcing frequency ω (rad/s) of a frequency response, likewise.
     Forcing,
+    /// The hub's azimuth Ωt (rad), blade 1's ψ, at which a rotor's row is
+    /// evaluated: only through [`Scalar::Azimuth`] (`psi`, `psi[k]`), in
+    /// a rotor's conditions.
+    Azimuth,
 }
 
 impl BladeSym {
-    pub const COUNT: usize = 11;
-    pub const ALL: [BladeSym; 11] = [
+    pub const COUNT: usize = 12;
+    pub const ALL: [BladeSym; 12] = [
         BladeSym::L,
         BladeSym::Omega,
         BladeSym::EiFlap,
@@ -280,6 +284,7 @@ impl BladeSym {
         BladeSym::X,
         BladeSym::T,
         BladeSym::Forcing,
+        BladeSym::Azimuth,
     ];
     /// True for `t` and `omega`, the symbols of a response.
     pub fn is_time(self) -> bool {
@@ -301,10 +306,13 @@ impl BladeSym {
             BladeSym::X => "x",
             BladeSym::T => "t",
             BladeSym::Forcing => "omega",
+            BladeSym::Azimuth => "psi",
         }
     }
+    /// The symbol a name reads (not `psi`, which is a blade's azimuth,
+    /// [`Scalar::Azimuth`]).
     pub fn from_name(s: &str) -> Option<BladeSym> {
-        BladeSym::ALL.into_iter().find(|b| b.name() == s)
+        BladeSym::ALL.into_iter().filter(|b| *b != BladeSym::Azimuth).find(|b| b.name() == s)
     }
 }
 
@@ -406,6 +414,22 @@ pub enum Scalar {
     Call(Func, Box<Scalar>),
     /// `table(arg, x_1, y_1, …)`: [`table`] of the points at arg.
     Table(Box<Scalar>, Vec<(f64, f64)>),
+    /// Blade k's azimuth ψ_k = Ωt + 2πk/N (`psi[k+1]`), k from 0: the
+    /// hub's azimuth [`BladeSym::Azimuth`] plus `offset` = 2πk/N. `blade`
+    /// is [`Azimuth::EVERY`] for a plain `psi`, each blade's own, until a
+    /// row per blade replaces it ([`Scalar::on_blade`]).
+    Azimuth {
+        blade: u32,
+        offset: f64,
+    },
+}
+
+/// Markers of [`Scalar::Azimuth`].
+pub struct Azimuth;
+
+impl Azimuth {
+    /// A plain `psi`: the azimuth of the blade whose row it is.
+    pub const EVERY: u32 = u32::MAX;
 }
 
 impl Scalar {
@@ -426,12 +450,43 @@ impl Scalar {
             Scalar::Bin(op, a, b) => binop(*op, a.eval(params, blade), b.eval(params, blade)),
             Scalar::Call(f, a) => f.apply(a.eval(params, blade)),
             Scalar::Table(a, p) => table(p, a.eval(params, blade)),
+            Scalar::Azimuth { offset, .. } => blade[BladeSym::Azimuth.index()] + offset,
+        }
+    }
+    /// True when the value depends on a blade's azimuth (`psi`).
+    pub fn uses_azimuth(&self) -> bool {
+        self.any_azimuth(&|_| true)
+    }
+    /// True when it holds a plain `psi` ([`Azimuth::EVERY`]).
+    pub fn uses_plain_azimuth(&self) -> bool {
+        self.any_azimuth(&|b| b == Azimuth::EVERY)
+    }
+    fn any_azimuth(&self, f: &impl Fn(u32) -> bool) -> bool {
+        match self {
+            Scalar::Azimuth { blade, .. } => f(*blade),
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) => false,
+            Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.any_azimuth(f),
+            Scalar::Bin(_, a, b) => a.any_azimuth(f) || b.any_azimuth(f),
+        }
+    }
+    /// The same value on blade `k` (from 0) of `blades`: a plain `psi` made
+    /// `psi[k+1]`.
+    pub fn on_blade(&self, k: u32, blades: u32) -> Scalar {
+        match self {
+            Scalar::Azimuth { blade, .. } if *blade == Azimuth::EVERY => {
+                Scalar::Azimuth { blade: k, offset: 2.0 * std::f64::consts::PI * k as f64 / blades as f64 }
+            }
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) | Scalar::Azimuth { .. } => self.clone(),
+            Scalar::Neg(a) => Scalar::Neg(Box::new(a.on_blade(k, blades))),
+            Scalar::Call(f, a) => Scalar::Call(*f, Box::new(a.on_blade(k, blades))),
+            Scalar::Table(a, p) => Scalar::Table(Box::new(a.on_blade(k, blades)), p.clone()),
+            Scalar::Bin(op, a, b) => Scalar::Bin(*op, Box::new(a.on_blade(k, blades)), Box::new(b.on_blade(k, blades))),
         }
     }
     /// True when the value depends on a blade symbol.
     pub fn uses_blade(&self) -> bool {
         match self {
-            Scalar::Blade(_) => true,
+            Scalar::Blade(_) | Scalar::Azimuth { .. } => true,
             Scalar::Num(_) | Scalar::Param(_) => false,
             Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.uses_blade(),
             Scalar::Bin(_, a, b) => a.uses_blade() || b.uses_blade(),
@@ -442,7 +497,7 @@ impl Scalar {
     pub fn uses_time(&self) -> bool {
         match self {
             Scalar::Blade(b) => b.is_time(),
-            Scalar::Num(_) | Scalar::Param(_) => false,
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Azimuth { .. } => false,
             Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.uses_time(),
             Scalar::Bin(_, a, b) => a.uses_time() || b.uses_time(),
         }
@@ -451,7 +506,7 @@ impl Scalar {
     pub fn uses_x(&self) -> bool {
         match self {
             Scalar::Blade(b) => *b == BladeSym::X,
-            Scalar::Num(_) | Scalar::Param(_) => false,
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Azimuth { .. } => false,
             Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.uses_x(),
             Scalar::Bin(_, a, b) => a.uses_x() || b.uses_x(),
         }
@@ -471,7 +526,7 @@ impl Scalar {
                     out.push(*i);
                 }
             }
-            Scalar::Num(_) | Scalar::Blade(_) => {}
+            Scalar::Num(_) | Scalar::Blade(_) | Scalar::Azimuth { .. } => {}
             Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => a.params_used(out),
             Scalar::Bin(_, a, b) => {
                 a.params_used(out);
@@ -523,7 +578,7 @@ impl Scalar {
                 }
                 a.x_knots(out);
             }
-            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) => {}
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) | Scalar::Azimuth { .. } => {}
             Scalar::Neg(a) | Scalar::Call(_, a) => a.x_knots(out),
             Scalar::Bin(_, a, b) => {
                 a.x_knots(out);
@@ -862,6 +917,23 @@ pub struct HubTranslation {
     pub text: String,
 }
 
+/// A tilt of the fixed frame, `hub tilt C, S[: inertia I, spring K, damper
+/// C]`: its cosine and sine components are the hub coordinates
+/// `coordinates` (indices into [`Rotor::hub`], whose own inertia, spring and
+/// damper are zero); `inertia`, `spring` and `damper` are the tilt's, the
+/// same about both axes of the fixed frame.
+#[derive(Debug, Clone, PartialEq)]
+pub struct HubTilt {
+    pub coordinates: [u32; 2],
+    pub inertia: Scalar,
+    pub spring: Scalar,
+    pub damper: Scalar,
+    pub span: Span,
+    pub line: usize,
+    pub col: usize,
+    pub text: String,
+}
+
 /// `rotor: N blades` and the hub: the file is a rotor of N copies of the
 /// blade. Its conditions of [`Member::Every`] terms hold on every blade;
 /// a condition that names a blade (`w'[1]`) or a hub coordinate is one
@@ -872,6 +944,9 @@ pub struct Rotor {
     pub blades: u32,
     pub hub: Vec<HubCoordinate>,
     pub translation: Option<HubTranslation>,
+    /// Tilts of the fixed frame (`hub tilt`), whose two components are hub
+    /// coordinates.
+    pub tilts: Vec<HubTilt>,
     /// Blades' own parameter values (`blade 3: c_lag = 0`), in source order.
     pub differ: Vec<BladeValue>,
     pub span: Span,

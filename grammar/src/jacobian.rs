@@ -30,7 +30,7 @@ pub fn derivative(e: &NExpr, k: usize) -> NExpr {
     use NExpr::*;
     match e {
         // A table's argument holds no field quantity (the lowering refuses one).
-        Num(_) | Param(_) | Blade(_) | Table(..) => Num(0.0),
+        Num(_) | Param(_) | Blade(_) | Azimuth { .. } | Table(..) => Num(0.0),
         Q(j) => Num(if *j == k { 1.0 } else { 0.0 }),
         Neg(a) => NExpr::negate(derivative(a, k)),
         Bin(op, a, b) => {

@@ -47,6 +47,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
             Item::Rotor(r) => cx.rotor_decl(r, seen_at),
             Item::Hub(h) => cx.hub_decl(h, seen_at),
             Item::Translation(t) => cx.translation_decl(t, seen_at),
+            Item::Tilt(t) => cx.tilt_decl(t, seen_at),
             Item::Blade(b) => cx.blade_decl(b, seen_at),
             Item::At(h) => {
                 seen_at = true;
@@ -74,6 +75,7 @@ pub fn lower(src: &str, file: &ast::File) -> Result<Program, Diagnostics> {
         }
     }
     cx.check_sides(&conditions);
+    cx.check_azimuths(&conditions, &distributed);
     let conditions = cx.expand_per_blade(conditions);
     if cx.errors.is_empty() {
         Ok(Program { rotor: cx.rotor, params: cx.params, joints: cx.joints, conditions, distributed, warnings: Vec::new() })
@@ -159,6 +161,8 @@ enum Resolved {
     Blade(BladeSym),
     Param(usize),
     Pi,
+    /// `psi`: a blade's azimuth.
+    Psi,
 }
 
 impl<'s> Cx<'s> {
@@ -209,7 +213,7 @@ impl<'s> Cx<'s> {
             || RESULTANT_NAMES.contains(&name)
             || BladeSym::from_name(name).is_some()
             || Func::from_name(name).is_some()
-            || matches!(name, "pi" | "dot" | "ddot" | "deg" | "rad" | "table")
+            || matches!(name, "pi" | "psi" | "dot" | "ddot" | "deg" | "rad" | "table")
     }
 
     fn declare(&mut self, p: &ast::ParamDecl) {
@@ -869,6 +873,7 @@ impl<'s> Cx<'s> {
             "M_zeta" => Resolved::Resultant(QuantityKind::MZeta),
             "M_x" => Resolved::Resultant(QuantityKind::MX),
             "pi" => Resolved::Pi,
+            "psi" => Resolved::Psi,
             _ => {
                 if let Some(k) = self.hub_index(n) {
                     Resolved::Hub(k)
@@ -895,6 +900,7 @@ impl<'s> Cx<'s> {
             (Resolved::Field(_) | Resolved::Resultant(_) | Resolved::Hub(_), Ctx::Station | Ctx::ParamDefault | Ctx::Coefficient) => true,
             (Resolved::Blade(b), Ctx::Station) => *b != BladeSym::L,
             (Resolved::Blade(_), Ctx::ParamDefault) => true,
+            (Resolved::Psi, Ctx::Station | Ctx::ParamDefault | Ctx::Coefficient | Ctx::Load) => true,
             _ => false,
         };
         if let (Resolved::Blade(b), Ctx::Coefficient) = (&r, cx) {
@@ -909,13 +915,16 @@ impl<'s> Cx<'s> {
         }
         if bad {
             let what = match cx {
+                _ if matches!(r, Resolved::Psi) => "`psi` is a blade's azimuth: it appears in a rotor's conditions between blades and the hub (`phi = theta_0 + theta_1c*cos(psi) + theta_1s*sin(psi)`)",
                 Ctx::Station => "a station is an expression of numbers, parameters and L",
                 Ctx::ParamDefault => "a parameter default is a constant: numbers, `pi` and earlier parameters",
                 _ => "a spring, damper or mass rate is a coefficient: it cannot contain field quantities",
             };
             self.errors.push(
                 Diagnostic::error(
-                    if cx == Ctx::Station {
+                    if matches!(r, Resolved::Psi) {
+                        Code::Rotor
+                    } else if cx == Ctx::Station {
                         Code::BadStation
                     } else if cx == Ctx::ParamDefault {
                         Code::BadParamDefault
@@ -955,6 +964,9 @@ impl<'s> Cx<'s> {
             }
             ExprKind::Name { ident, primes, blade } => {
                 let r = self.resolve(ident, cx)?;
+                if matches!(r, Resolved::Psi) {
+                    return self.azimuth(e.span, *primes, *blade).map(Lin::constant);
+                }
                 let member = self.member(ident, &r, *blade)?;
                 let q = match r {
                     Resolved::Hub(_) if *primes > 0 => {
@@ -988,7 +1000,7 @@ impl<'s> Cx<'s> {
                             Resolved::Blade(b) => return Some(Lin::constant(Scalar::Blade(b))),
                             Resolved::Param(i) => return Some(Lin::constant(Scalar::Param(i))),
                             Resolved::Pi => return Some(Lin::constant(Scalar::Num(std::f64::consts::PI))),
-                            Resolved::Field(_) | Resolved::Hub(_) => unreachable!("matched above"),
+                            Resolved::Field(_) | Resolved::Hub(_) | Resolved::Psi => unreachable!("matched above"),
                         }
                     }
                 };
@@ -1183,6 +1195,7 @@ pub fn compile_probe_on(text: &str, params: &[String], rotor: Option<(u32, &[Str
             })
             .collect(),
         translation: None,
+        tilts: Vec::new(),
         differ: Vec::new(),
         span: whole,
         line: 1,

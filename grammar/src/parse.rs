@@ -62,6 +62,10 @@ pub fn parse(src: &str) -> Result<File, Diagnostics> {
                 Ok(t) => items.push(Item::Translation(t)),
                 Err(e) => errors.push(e),
             },
+            Rule::hub_tilt => match tilt_decl(p) {
+                Ok(t) => items.push(Item::Tilt(t)),
+                Err(e) => errors.push(e),
+            },
             Rule::blade_decl => match blade_decl(p) {
                 Ok(b) => items.push(Item::Blade(b)),
                 Err(e) => errors.push(e),
@@ -198,10 +202,11 @@ fn rule_words(r: &Rule) -> &'static str {
         Rule::kw_blades => "`blades`",
         Rule::hub_opt | Rule::hub_word => "a hub coordinate's `inertia I`, `spring K` or `damper C`",
         Rule::pair_opt | Rule::pair_word => "a translation's `mass MX, MY`, `spring KX, KY` or `damper CX, CY`",
-        Rule::rotor_decl | Rule::hub_decl | Rule::hub_translation | Rule::kw_rotor | Rule::kw_hub => "a statement",
+        Rule::rotor_decl | Rule::hub_decl | Rule::hub_translation | Rule::hub_tilt | Rule::kw_rotor | Rule::kw_hub => "a statement",
         Rule::blade_decl | Rule::kw_blade => "a statement",
         Rule::blade_value => "a parameter's value, `NAME = VALUE`",
-        Rule::kw_coordinate | Rule::kw_translation => "`coordinate` or `translation`",
+        Rule::kw_coordinate | Rule::kw_translation | Rule::kw_tilt => "`coordinate`, `translation` or `tilt`",
+        Rule::every_blade => "`k`",
         Rule::side_fn => "`jump`, `inboard` or `outboard`",
         Rule::joint | Rule::joint_kind | Rule::release | Rule::kw_release => "a statement",
         Rule::joint_opt | Rule::joint_word => "a joint option (`spring K`, `damper C`, `moment M`)",
@@ -349,13 +354,15 @@ fn blade_decl(p: Pair<Rule>) -> Result<BladeDecl, Diagnostic> {
     Ok(BladeDecl { blade, count, values, span })
 }
 
-fn hub_decl(p: Pair<Rule>) -> Result<HubDecl, Diagnostic> {
-    let span = trimmed_span(&p);
-    let mut name = None;
-    let mut options = Vec::new();
+/// The names and `inertia I, spring K, damper C` options of a hub
+/// coordinate's or a tilt's declaration.
+type HubParts = (Vec<Ident>, Vec<(HubOption, Expr, Span)>);
+
+fn hub_parts(p: Pair<Rule>) -> Result<HubParts, Diagnostic> {
+    let (mut names, mut options) = (Vec::new(), Vec::new());
     for q in p.into_inner() {
         match q.as_rule() {
-            Rule::ident => name = Some(ident(q)),
+            Rule::ident => names.push(ident(q)),
             Rule::hub_opt => {
                 let ospan: Span = q.as_span().into();
                 let mut it = q.into_inner();
@@ -369,7 +376,21 @@ fn hub_decl(p: Pair<Rule>) -> Result<HubDecl, Diagnostic> {
             _ => {}
         }
     }
-    Ok(HubDecl { name: name.expect("hub coordinate has a name"), options, span })
+    Ok((names, options))
+}
+
+fn hub_decl(p: Pair<Rule>) -> Result<HubDecl, Diagnostic> {
+    let span = trimmed_span(&p);
+    let (names, options) = hub_parts(p)?;
+    let name = names.into_iter().next().expect("hub coordinate has a name");
+    Ok(HubDecl { name, options, span })
+}
+
+fn tilt_decl(p: Pair<Rule>) -> Result<TiltDecl, Diagnostic> {
+    let span = trimmed_span(&p);
+    let (names, options) = hub_parts(p)?;
+    let [c, s]: [Ident; 2] = names.try_into().expect("a tilt has two names");
+    Ok(TiltDecl { names: [c, s], options, span })
 }
 
 fn translation_decl(p: Pair<Rule>) -> Result<TranslationDecl, Diagnostic> {
@@ -402,8 +423,10 @@ fn translation_decl(p: Pair<Rule>) -> Result<TranslationDecl, Diagnostic> {
 fn blade_index(p: Option<Pair<Rule>>) -> Option<BladeIndex> {
     let p = p?;
     let span: Span = p.as_span().into();
-    let k = p.into_inner().next().and_then(|n| n.as_str().parse().ok());
-    Some(BladeIndex { k, span })
+    let inner = p.into_inner().next();
+    let every = inner.as_ref().is_some_and(|n| n.as_rule() == Rule::every_blade);
+    let k = inner.filter(|_| !every).and_then(|n| n.as_str().parse().ok());
+    Some(BladeIndex { k, every, span })
 }
 
 fn target(p: Pair<Rule>) -> Target {

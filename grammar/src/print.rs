@@ -42,9 +42,10 @@ impl fmt::Display for Expr {
             },
             ExprKind::Name { ident, primes, blade } => {
                 write!(f, "{}{}", ident.name, "'".repeat(*primes as usize))?;
-                match blade.and_then(|b| b.k) {
-                    Some(k) => write!(f, "[{k}]"),
-                    None => Ok(()),
+                match blade {
+                    Some(b) if b.every => f.write_str("[k]"),
+                    Some(BladeIndex { k: Some(k), .. }) => write!(f, "[{k}]"),
+                    _ => Ok(()),
                 }
             }
             ExprKind::Neg(a) => write!(f, "-{a}"),
@@ -67,8 +68,10 @@ impl fmt::Display for Expr {
 impl fmt::Display for Target {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let mut q = format!("{}{}", self.name.name, "'".repeat(self.primes as usize));
-        if let Some(k) = self.blade.and_then(|b| b.k) {
-            q = format!("{q}[{k}]");
+        match self.blade {
+            Some(b) if b.every => q.push_str("[k]"),
+            Some(BladeIndex { k: Some(k), .. }) => q = format!("{q}[{k}]"),
+            _ => {}
         }
         match self.side.function() {
             Some(s) => write!(f, "{s}({q})"),
@@ -121,6 +124,13 @@ impl fmt::Display for File {
                 Item::Hub(h) => {
                     write!(f, "hub coordinate {}", h.name.name)?;
                     for (i, (o, e, _)) in h.options.iter().enumerate() {
+                        write!(f, "{} {} {e}", if i == 0 { ":" } else { "," }, o.name())?;
+                    }
+                    writeln!(f)?;
+                }
+                Item::Tilt(t) => {
+                    write!(f, "hub tilt {}, {}", t.names[0].name, t.names[1].name)?;
+                    for (i, (o, e, _)) in t.options.iter().enumerate() {
                         write!(f, "{} {} {e}", if i == 0 { ":" } else { "," }, o.name())?;
                     }
                     writeln!(f)?;

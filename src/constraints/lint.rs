@@ -184,7 +184,7 @@ pub fn bare_angles(set: &ConstraintSet, params: &[f64]) -> Vec<BareAngle> {
     fn in_trig(s: &Scalar, inside: bool, out: &mut Vec<usize>) {
         match s {
             Scalar::Param(i) if inside => out.push(*i),
-            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) => {}
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Blade(_) | Scalar::Azimuth { .. } => {}
             Scalar::Neg(a) | Scalar::Table(a, _) => in_trig(a, inside, out),
             Scalar::Bin(_, a, b) => {
                 in_trig(a, inside, out);

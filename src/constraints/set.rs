@@ -67,6 +67,11 @@ pub enum Coef {
 }
 
 impl Coef {
+    /// Whether the coefficient reads a blade's azimuth (`psi`); a compiled
+    /// one does not (the macro refuses a rotor).
+    pub fn uses_azimuth(&self) -> bool {
+        matches!(self, Coef::Ir(s) if s.uses_azimuth())
+    }
     #[inline]
     pub fn eval(&self, params: &[f64], blade: &BladeValues) -> f64 {
         match self {
@@ -243,6 +248,9 @@ pub struct RotorSpec {
     pub hub: Vec<HubSpec>,
     /// The hub's in-plane translations, when declared.
     pub translation: Option<TranslationSpec>,
+    /// Tilts of the fixed frame (`hub tilt`), their components among
+    /// [`Self::hub`].
+    pub tilts: Vec<TiltSpec>,
     /// Blades' own parameter values (`blade 3: c_lag = 0`), in source order.
     pub differ: Vec<DifferSpec>,
     /// The rows of the rotor, in source order (a row over plain quantities
@@ -270,6 +278,18 @@ pub struct TranslationSpec {
     pub mass: [Coef; 2],
     pub spring: [Coef; 2],
     pub damper: [Coef; 2],
+    pub origin: Origin,
+}
+
+/// A tilt of the fixed frame: `hub tilt C, S: inertia …, spring …, damper …`,
+/// its components hub coordinates `coordinates` (indices into
+/// [`RotorSpec::hub`]).
+#[derive(Debug, Clone)]
+pub struct TiltSpec {
+    pub coordinates: [usize; 2],
+    pub inertia: Coef,
+    pub spring: Coef,
+    pub damper: Coef,
     pub origin: Origin,
 }
 
@@ -360,6 +380,17 @@ impl ConstraintSet {
                 damper: t.damper.clone().map(Coef::Ir),
                 origin: origin(t.line, t.col, t.span, &t.text),
             }),
+            tilts: r
+                .tilts
+                .iter()
+                .map(|t| TiltSpec {
+                    coordinates: t.coordinates.map(|c| c as usize),
+                    inertia: Coef::Ir(t.inertia.clone()),
+                    spring: Coef::Ir(t.spring.clone()),
+                    damper: Coef::Ir(t.damper.clone()),
+                    origin: origin(t.line, t.col, t.span, &t.text),
+                })
+                .collect(),
             differ: r
                 .differ
                 .iter()

@@ -72,13 +72,24 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
         );
     }
     if let Some(r) = &prog.rotor {
+        let v = |s: &auxblade_grammar::ir::Scalar| fmt_g(s.eval(&vals, &station_values(blade, blade.omega())));
+        let in_tilt = |k: usize| r.tilts.iter().any(|t| t.coordinates.contains(&(k as u32)));
         let hub: Vec<String> = r
             .hub
             .iter()
-            .map(|h| {
-                let v = |s: &auxblade_grammar::ir::Scalar| fmt_g(s.eval(&vals, &station_values(blade, blade.omega())));
-                format!("{} (inertia {}, spring {}, damper {})", h.name, v(&h.inertia), v(&h.spring), v(&h.damper))
-            })
+            .enumerate()
+            .filter(|(k, _)| !in_tilt(*k))
+            .map(|(_, h)| format!("{} (inertia {}, spring {}, damper {})", h.name, v(&h.inertia), v(&h.spring), v(&h.damper)))
+            .chain(r.tilts.iter().map(|t| {
+                let [c, s] = t.coordinates.map(|k| r.hub[k as usize].name.as_str());
+                format!(
+                    "tilt {c}, {s} of the fixed frame (line {}; inertia {}, spring {}, damper {} about each axis)",
+                    t.line,
+                    v(&t.inertia),
+                    v(&t.spring),
+                    v(&t.damper)
+                )
+            }))
             .collect();
         let _ = writeln!(
             out,
@@ -94,6 +105,13 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
             out,
             "  conditions without a blade index hold on every blade; a row with an index or a hub coordinate is the rotor's (one per blade where its quantities carry no index)"
         );
+        let turning = prog.conditions.iter().any(|c| c.rest().uses_azimuth() || c.terms().iter().any(|t| t.coef.uses_azimuth()));
+        if turning || !r.tilts.is_empty() {
+            let _ = writeln!(
+                out,
+                "  psi[k] is blade k's azimuth, shown below at the hub's azimuth 0; a tilt's components are solved in the turning frame, where rows in psi must be constant (docs/rotor.md, \"Tilts, the swashplate and psi\")"
+            );
+        }
         for d in &r.differ {
             let v = d.value.eval(&vals, &station_values(blade, blade.omega()));
             let _ = writeln!(

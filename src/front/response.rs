@@ -163,7 +163,7 @@ fn uses_forcing(study: &Study) -> bool {
     fn walk(s: &Scalar) -> bool {
         match s {
             Scalar::Blade(b) => *b == BladeSym::Forcing,
-            Scalar::Num(_) | Scalar::Param(_) => false,
+            Scalar::Num(_) | Scalar::Param(_) | Scalar::Azimuth { .. } => false,
             Scalar::Neg(a) | Scalar::Call(_, a) | Scalar::Table(a, _) => walk(a),
             Scalar::Bin(_, a, b) => walk(a) || walk(b),
         }

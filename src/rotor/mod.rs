@@ -30,18 +30,22 @@
 //! blades' coordinates stay measured in the rotating frame of the shaft,
 //! and no hub coordinate moves that frame. That is exact for a teeter (or
 //! flap) hinge on the shaft axis with no undersling, whose angle is the
-//! root slope it imposes (`w'[1] − teeter = 0`); hub translations and
-//! tilts that carry the blades' frame need the root-motion coupling of
-//! Eqs. (16)–(17), which this stage does not hold.
+//! root slope it imposes (`w'[1] − teeter = 0`), and for a gimbal's or a
+//! swashplate's tilts ([`HubTilt`], held in the turning frame, `tilt`
+//! module). Hub translations carry the blades' frame and add the
+//! root-motion coupling of Eqs. (16)–(17) (`translation` module); a
+//! tilting shaft, which turns it, is not held.
 
 pub mod floquet;
 mod pattern;
 mod simulate;
 mod spec;
+mod tilt;
 mod translation;
 
 pub use floquet::{Exponent, Floquet, FloquetOptions};
 pub use pattern::{Pattern, PatternShare, Whirl, PATTERN_NAMED, WHIRL_SHARE};
+pub use tilt::HubTilt;
 pub use translation::HubTranslation;
 
 use crate::constraints::assemble::{quantity_row, row_is_negligible};
@@ -139,6 +143,10 @@ pub struct Rotor {
     /// The hub's in-plane translations on their support, if any: two
     /// coordinates after [`Self::hub`]'s (`translation` module).
     pub translation: Option<HubTranslation>,
+    /// Tilts of the fixed frame (a swashplate's cyclic, a gimbal), whose
+    /// components are hub coordinates of [`Self::hub`] held in the turning
+    /// frame (`tilt` module).
+    pub tilts: Vec<HubTilt>,
     pub conditions: Vec<Condition>,
     pub loads: Vec<Load>,
     /// Blades whose parameter values differ from the blade's (none: N
@@ -182,6 +190,11 @@ pub enum RotorError {
     TooManyFamilies { families: usize },
     #[error("hub coordinate `{name}`: its inertia, damper and spring must be finite and ≥ 0")]
     HubProperty { name: String },
+    /// A tilt whose components are not two distinct hub coordinates
+    /// without properties of their own, or whose properties are not
+    /// finite and ≥ 0.
+    #[error("hub tilt {tilt} (from 0): {why}")]
+    Tilt { tilt: usize, why: String },
     /// A blade's own values that name no blade of the rotor, or cannot be
     /// bound there.
     #[error("blade {blade} (from 0): its own parameter values: {why}")]
@@ -231,6 +244,7 @@ impl RotorError {
             RotorError::HubProperty { name } | RotorError::UnusedHub { name } => {
                 spec.hub.iter().find(|h| &h.name == name).map(|h| &h.origin)
             }
+            RotorError::Tilt { tilt, .. } => spec.tilts.get(*tilt).map(|t| &t.origin),
             RotorError::NaturalWithInertia { condition, .. } => spec.condition_origin(*condition),
             RotorError::Differ { blade, .. } => spec.differ.iter().find(|d| d.blade == *blade).map(|d| &d.origin),
             _ => None,
@@ -422,13 +436,41 @@ impl Rotor {
             }
             p += lb;
         }
+        let named = |j: usize| {
+            let on = |terms: &[(f64, Term)]| terms.iter().any(|(_, t)| matches!(t, Term::Hub { coordinate, .. } if *coordinate == j));
+            self.conditions.iter().any(|c| on(&c.terms)) || self.loads.iter().any(|l| on(&l.terms))
+        };
         for (j, h) in self.hub.iter().enumerate() {
             let i = nk * nb + j;
             (a[(i, i)], bm[(i, i)], c[(i, i)]) = (h.inertia, h.damper, h.spring);
-            let named = |terms: &[(f64, Term)]| terms.iter().any(|(_, t)| matches!(t, Term::Hub { coordinate, .. } if *coordinate == j));
-            if !self.conditions.iter().any(|c| named(&c.terms)) && !self.loads.iter().any(|l| named(&l.terms)) {
+            // A tilt's component that no row names moves on its own
+            // inertia, if it has one (η of a two-bladed rotor's, which no
+            // blade's azimuth reaches; the text makes a massless one zero).
+            let tilt = self.tilts.iter().find(|t| t.coordinates.contains(&j));
+            let unused = match tilt {
+                Some(t) => !t.coordinates.iter().any(|&k| named(k)) || (!named(j) && t.inertia == 0.0),
+                None => !named(j),
+            };
+            if unused {
                 return Err(RotorError::UnusedHub { name: h.name.clone() });
             }
+        }
+        for (ti, t) in self.tilts.iter().enumerate() {
+            let why = |why: &str| Err(RotorError::Tilt { tilt: ti, why: why.into() });
+            if ![t.inertia, t.damper, t.spring].iter().all(|v| v.is_finite() && *v >= 0.0) {
+                return why("its inertia, damper and spring must be finite and ≥ 0");
+            }
+            let [x, y] = t.coordinates;
+            if x == y || x >= self.hub.len() || y >= self.hub.len() {
+                return why("its components are two distinct hub coordinates");
+            }
+            if [x, y].iter().any(|&k| [self.hub[k].inertia, self.hub[k].damper, self.hub[k].spring] != [0.0; 3]) {
+                return why("its components' inertia, damper and spring are the tilt's, not their own");
+            }
+            if self.tilts[..ti].iter().any(|u| u.coordinates.iter().any(|k| t.coordinates.contains(k))) {
+                return why("a hub coordinate is a component of one tilt only");
+            }
+            tilt::add(t, [nk * nb + x, nk * nb + y], b.omega, [&mut a, &mut bm, &mut c]);
         }
         for (ci, cond) in self.conditions.iter().enumerate() {
             use crate::constraints::QuantityKind;
@@ -436,7 +478,10 @@ impl Rotor {
                 matches!(t, Term::Blade { quantity, .. } if matches!(quantity.kind, QuantityKind::MEta | QuantityKind::MZeta | QuantityKind::MX))
             });
             let heavy = cond.terms.iter().find_map(|(_, t)| match t {
-                Term::Hub { coordinate, .. } => self.hub.get(*coordinate).filter(|h| h.inertia > 0.0),
+                Term::Hub { coordinate, .. } => self
+                    .hub
+                    .get(*coordinate)
+                    .filter(|h| h.inertia > 0.0 || self.tilts.iter().any(|t| t.inertia > 0.0 && t.coordinates.contains(coordinate))),
                 _ => None,
             });
             if let (true, Some(h)) = (moment, heavy) {

@@ -66,6 +66,9 @@ mod rotor;
 mod shapes;
 #[cfg(feature = "text")]
 mod stiff_springs;
+/// Tilts of the fixed frame and rows in `psi`: swashplates and gimbals.
+#[cfg(feature = "text")]
+mod swashplate;
 #[cfg(feature = "text")]
 mod sweep;
 /// Pretwist and cg offsets against the FE reference.

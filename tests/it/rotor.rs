@@ -48,6 +48,7 @@ fn teetering(rpm: f64, spring: f64) -> Rotor {
             Condition { terms: vec![(1.0, blade(0, m_eta)), (-1.0, blade(1, m_eta)), (spring, teeter)] },
         ],
         loads: Vec::new(),
+        tilts: Vec::new(),
         differ: Vec::new(),
     }
 }
@@ -169,6 +170,7 @@ fn an_interblade_damper_is_twice_its_rate_on_each_blade_of_the_antisymmetric_mod
             Condition { terms: vec![(1.0, blade(1, m_zeta)), (c, blade(0, lag_rate)), (-c, blade(1, lag_rate))] },
         ],
         loads: vec![Load { rate: Rate::Damper, value: c, terms: vec![(1.0, blade(0, lag)), (-1.0, blade(1, lag))] }],
+        tilts: Vec::new(),
         differ: Vec::new(),
     };
     let sol = rotor.solve().unwrap();
@@ -381,6 +383,7 @@ pub(super) fn on_support(blade: Study, mass: [f64; 2], damper: [f64; 2], spring:
         translation: Some(auxblade::rotor::HubTranslation { names: ["x_h".into(), "y_h".into()], mass, damper, spring }),
         conditions: Vec::new(),
         loads: Vec::new(),
+        tilts: Vec::new(),
         differ: Vec::new(),
     }
 }

@@ -339,3 +339,46 @@ fn one_failed_damper_is_a_blade_of_its_own_and_destabilises_hammonds_rotor() {
         failed["modes"][0]["reactions"].as_array().unwrap().iter().map(|r| r["condition"].as_str().unwrap().to_string()).collect();
     assert!(labels.iter().any(|l| l.starts_with("blade 3: ")) && labels.iter().any(|l| l.starts_with("blade 4: ")), "{labels:?}");
 }
+
+/// `examples/rotor/swashplate.aux` through the binary: `check` prints each
+/// blade's pitch-link row in its own azimuth and the swashplate's tilt,
+/// and `modes` names the torsion modes by pattern, each at the blade's
+/// root-spring frequency (a blade run of the same binary) of the links in
+/// series with the actuators' share: k_0/4 collective, k_1/2 cyclic, none
+/// differential, to the discretisation's difference (5e-5 at the blade
+/// file's 5 per series on the lowest of each; tests/it/swashplate.rs).
+#[test]
+fn the_swashplate_example_checks_per_blade_and_its_torsion_modes_are_the_links_in_series() {
+    let (code, out, err) = run(&["check", "examples/rotor/swashplate.aux"]);
+    assert_eq!(code, 0, "{err}");
+    for k in 1..=4 {
+        assert!(out.contains(&format!("theta_1s     × -sin(psi[{k}])")), "blade {k}'s row: {out}");
+    }
+    assert!(out.contains("tilt theta_1c, theta_1s of the fixed frame") && out.contains("psi[k] is blade k's azimuth"), "{out}");
+    let (code, out, err) = run(&["modes", "--aux", "examples/rotor/swashplate.aux", "--format", "csv", "--count", "64"]);
+    assert_eq!(code, 0, "{err}");
+    // (frequency, pattern) of the torsion rows.
+    let torsion = |out: &str| -> Vec<(f64, String)> {
+        let mut lines = out.lines();
+        let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+        let col = |n: &str| head.iter().position(|h| *h == n);
+        let (f, p, fam) = (col("frequency_rad_s").unwrap(), col("pattern"), col("dominant").unwrap());
+        lines
+            .map(|l| l.split(',').collect::<Vec<_>>())
+            .filter(|c| c[fam] == "torsion")
+            .map(|c| (c[f].parse().unwrap(), p.map_or(String::new(), |p| c[p].to_string())))
+            .collect()
+    };
+    let rotor = torsion(&out);
+    let series = |a: f64, b: f64| a * b / (a + b);
+    for (pattern, k) in [("collective", series(2e4, 1e4)), ("cyclic 1", series(2e4, 3e4)), ("differential", 2e4)] {
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-swash-{}-{k}.aux", std::process::id()));
+        std::fs::write(&path, format!("at x = 0:\n  v' = 0\n  w' = 0\n  spring {k:e} on phi\n  M_x - {k:e}*phi = 0\n")).unwrap();
+        let (code, out, err) = run(&["modes", "--aux", path.to_str().unwrap(), "--format", "csv", "--count", "64"]);
+        assert_eq!(code, 0, "{err}");
+        let want = torsion(&out)[0].0;
+        let got =
+            rotor.iter().find(|(_, p)| p == pattern).map(|(f, _)| *f).unwrap_or_else(|| panic!("no {pattern} torsion mode: {rotor:?}"));
+        assert!((got - want).abs() <= 5e-5 * want, "{pattern}: {got} vs the blade's {want}");
+    }
+}

@@ -30,6 +30,11 @@ pub enum NExpr {
     /// `table(arg, x_1, y_1, …)` ([`super::table`]); its argument holds no
     /// field quantity (the lowering refuses one).
     Table(Box<NExpr>, Vec<(f64, f64)>),
+    /// A blade's azimuth, as [`Scalar::Azimuth`].
+    Azimuth {
+        blade: u32,
+        offset: f64,
+    },
 }
 
 /// A nonlinear body: the residual (a condition's LHS − RHS, or a load's
@@ -54,6 +59,7 @@ impl NExpr {
             Scalar::Bin(op, a, b) => NExpr::Bin(*op, Box::new(NExpr::of_scalar(a)), Box::new(NExpr::of_scalar(b))),
             Scalar::Call(f, a) => NExpr::Call(*f, Box::new(NExpr::of_scalar(a))),
             Scalar::Table(a, p) => NExpr::Table(Box::new(NExpr::of_scalar(a)), p.clone()),
+            Scalar::Azimuth { blade, offset } => NExpr::Azimuth { blade: *blade, offset: *offset },
         }
     }
 
@@ -67,6 +73,7 @@ impl NExpr {
             Scalar::Bin(op, a, b) => NExpr::bin(*op, NExpr::from_scalar(a), NExpr::from_scalar(b)),
             Scalar::Call(f, a) => NExpr::call(*f, NExpr::from_scalar(a)),
             Scalar::Table(a, p) => NExpr::Table(Box::new(NExpr::from_scalar(a)), p.clone()),
+            Scalar::Azimuth { blade, offset } => NExpr::Azimuth { blade: *blade, offset: *offset },
         }
     }
 
@@ -81,6 +88,7 @@ impl NExpr {
             NExpr::Bin(op, a, b) => binop(*op, a.eval(params, blade, q), b.eval(params, blade, q)),
             NExpr::Call(f, a) => f.apply(a.eval(params, blade, q)),
             NExpr::Table(a, p) => super::table(p, a.eval(params, blade, q)),
+            NExpr::Azimuth { offset, .. } => blade[BladeSym::Azimuth.index()] + offset,
         }
     }
 
@@ -88,7 +96,7 @@ impl NExpr {
     pub fn uses_quantity(&self) -> bool {
         match self {
             NExpr::Q(_) => true,
-            NExpr::Num(_) | NExpr::Param(_) | NExpr::Blade(_) => false,
+            NExpr::Num(_) | NExpr::Param(_) | NExpr::Blade(_) | NExpr::Azimuth { .. } => false,
             NExpr::Neg(a) | NExpr::Call(_, a) | NExpr::Table(a, _) => a.uses_quantity(),
             NExpr::Bin(_, a, b) => a.uses_quantity() || b.uses_quantity(),
         }
@@ -98,7 +106,7 @@ impl NExpr {
     pub fn uses_time(&self) -> bool {
         match self {
             NExpr::Blade(b) => b.is_time(),
-            NExpr::Num(_) | NExpr::Param(_) | NExpr::Q(_) => false,
+            NExpr::Num(_) | NExpr::Param(_) | NExpr::Q(_) | NExpr::Azimuth { .. } => false,
             NExpr::Neg(a) | NExpr::Call(_, a) | NExpr::Table(a, _) => a.uses_time(),
             NExpr::Bin(_, a, b) => a.uses_time() || b.uses_time(),
         }
@@ -116,6 +124,7 @@ impl NExpr {
             NExpr::Bin(op, a, b) => Scalar::bin(*op, a.at_zero(), b.at_zero()),
             NExpr::Call(f, a) => Scalar::call(*f, a.at_zero()),
             NExpr::Table(a, p) => Scalar::table(a.at_zero(), p.clone()),
+            NExpr::Azimuth { blade, offset } => Scalar::Azimuth { blade: *blade, offset: *offset },
         }
     }
 
@@ -183,6 +192,8 @@ impl fmt::Display for NExprDisplay<'_> {
             NExpr::Num(v) => f.write_str(&fmt_num(*v)),
             NExpr::Param(i) => f.write_str(self.names.get(*i).map(String::as_str).unwrap_or("?")),
             NExpr::Blade(b) => f.write_str(b.name()),
+            NExpr::Azimuth { blade, .. } if *blade == super::Azimuth::EVERY => f.write_str("psi"),
+            NExpr::Azimuth { blade, .. } => write!(f, "psi[{}]", blade + 1),
             NExpr::Q(k) => match self.quantities.get(*k) {
                 Some(q) => write!(f, "{q}"),
                 None => f.write_str("?"),

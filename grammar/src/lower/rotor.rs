@@ -55,7 +55,7 @@ impl Cx<'_> {
             }
         };
         let (line, _) = self.line_col(r.span.start);
-        self.rotor = Some(Rotor { blades, hub: Vec::new(), translation: None, differ: Vec::new(), span: r.span, line });
+        self.rotor = Some(Rotor { blades, hub: Vec::new(), translation: None, tilts: Vec::new(), differ: Vec::new(), span: r.span, line });
     }
 
     /// The index of hub coordinate `name`, if declared.
@@ -119,8 +119,18 @@ impl Cx<'_> {
         if !self.need_rotor(h.span, "a hub coordinate") || !self.before_blocks(h.span, seen_at) || !self.hub_name_free(&h.name) {
             return;
         }
+        let [inertia, spring, damper] = self.hub_options(&h.options);
+        let (line, col) = self.line_col(h.span.start);
+        let text = self.src[h.span.range()].to_string();
+        let r = self.rotor.as_mut().expect("checked above");
+        r.hub.push(HubCoordinate { name: h.name.name.clone(), inertia, spring, damper, span: h.span, line, col, text });
+    }
+
+    /// `inertia I, spring K, damper C` of a hub declaration, each once
+    /// (zero where not given).
+    fn hub_options(&mut self, options: &[(HubOption, Expr, Span)]) -> [Scalar; 3] {
         let mut values = [None, None, None];
-        for (opt, e, span) in &h.options {
+        for (opt, e, span) in options {
             let slot = match opt {
                 HubOption::Inertia => 0,
                 HubOption::Spring => 1,
@@ -137,11 +147,116 @@ impl Cx<'_> {
             }
             values[slot] = Some(self.hub_constant(e).unwrap_or(Scalar::zero()));
         }
-        let [inertia, spring, damper] = values.map(|v| v.unwrap_or(Scalar::zero()));
-        let (line, col) = self.line_col(h.span.start);
-        let text = self.src[h.span.range()].to_string();
+        values.map(|v| v.unwrap_or(Scalar::zero()))
+    }
+
+    /// `hub tilt C, S[: inertia I, spring K, damper C]`: two hub
+    /// coordinates, the cosine and sine components of a tilt of the fixed
+    /// frame, with one inertia, spring and damper for both.
+    pub(super) fn tilt_decl(&mut self, t: &ast::TiltDecl, seen_at: bool) {
+        if !self.need_rotor(t.span, "a hub tilt") || !self.before_blocks(t.span, seen_at) {
+            return;
+        }
+        if !self.hub_name_free(&t.names[0]) || !self.hub_name_free(&t.names[1]) {
+            return;
+        }
+        if t.names[0].name == t.names[1].name {
+            return self.rotor_error(
+                t.names[1].span,
+                "the tilt's two components have one name",
+                "same name",
+                "name them apart: `hub tilt theta_1c, theta_1s`",
+            );
+        }
+        let [inertia, spring, damper] = self.hub_options(&t.options);
+        let (line, col) = self.line_col(t.span.start);
+        let text = self.src[t.span.range()].to_string();
         let r = self.rotor.as_mut().expect("checked above");
-        r.hub.push(HubCoordinate { name: h.name.name.clone(), inertia, spring, damper, span: h.span, line, col, text });
+        let at = r.hub.len() as u32;
+        for id in &t.names {
+            let (inertia, spring, damper) = (Scalar::zero(), Scalar::zero(), Scalar::zero());
+            r.hub.push(HubCoordinate { name: id.name.clone(), inertia, spring, damper, span: t.span, line, col, text: text.clone() });
+        }
+        r.tilts.push(HubTilt { coordinates: [at, at + 1], inertia, spring, damper, span: t.span, line, col, text });
+    }
+
+    /// `psi` or `psi[k]`: a blade's azimuth ψ_k = Ωt + 2π(k − 1)/N, or
+    /// (plain) the azimuth of the blade whose row it is.
+    pub(super) fn azimuth(&mut self, span: Span, primes: u32, index: Option<ast::BladeIndex>) -> Option<Scalar> {
+        if primes > 0 {
+            self.errors.push(
+                Diagnostic::error(Code::PrimesOnNonField, span, "`psi` cannot take x-derivatives")
+                    .with_label("primes here")
+                    .with_help("`psi` is a blade's azimuth; primes (x-derivatives) apply to v, w and phi"),
+            );
+            return None;
+        }
+        let Some(blades) = self.rotor.as_ref().map(|r| r.blades) else {
+            self.rotor_error(
+                span,
+                "`psi` is a rotor's blade azimuth, but the file declares no rotor",
+                "no rotor",
+                "declare one before the first block (`rotor: 4 blades`); on one blade, write the azimuth as `Omega*t`",
+            );
+            return None;
+        };
+        match index {
+            None => Some(Scalar::Azimuth { blade: Azimuth::EVERY, offset: 0.0 }),
+            Some(ix) if ix.every => Some(Scalar::Azimuth { blade: Azimuth::EVERY, offset: 0.0 }),
+            Some(ast::BladeIndex { k: Some(k), .. }) if (1..=blades).contains(&k) => {
+                Some(Scalar::Azimuth { blade: k - 1, offset: 2.0 * std::f64::consts::PI * (k - 1) as f64 / blades as f64 })
+            }
+            Some(ix) => {
+                self.rotor_error(
+                    ix.span,
+                    format!("the rotor's blades are 1 to {blades}"),
+                    "no such blade",
+                    format!("index a blade from 1 to {blades}: `psi[1]`"),
+                );
+                None
+            }
+        }
+    }
+
+    /// `psi` belongs to a rotor's rows: a blade's own condition, a load,
+    /// a nonlinear condition or a distributed load holding it is an error;
+    /// so is a plain `psi` in a row whose blades are named (`w'[2]`), where
+    /// it would not say whose azimuth it is.
+    pub(super) fn check_azimuths(&mut self, conditions: &[Condition], distributed: &[Distributed]) {
+        for d in distributed.iter().filter(|d| d.value.uses_azimuth() || d.terms.iter().any(|t| t.coef.uses_azimuth())) {
+            self.rotor_error(
+                d.span,
+                "`psi` in a distributed load",
+                "a blade's azimuth",
+                "`psi` appears in a rotor's conditions between blades and the hub",
+            );
+        }
+        for c in conditions {
+            let Body::Linear { terms, rest } = &c.body;
+            let used = rest.uses_azimuth() || terms.iter().any(|t| t.coef.uses_azimuth());
+            if !used {
+                continue;
+            }
+            let rotor_row = terms.iter().any(|t| t.member != Member::Every) || matches!(c.kind, ConditionKind::Combination { .. });
+            if c.nonlinear.is_some() || !rotor_row || matches!(c.kind, ConditionKind::Load { .. }) {
+                self.rotor_error(
+                    c.span,
+                    "`psi` in a blade's own condition",
+                    "a blade's azimuth",
+                    "`psi` appears in a rotor's linear conditions between blades and the hub (`phi = theta_0 + theta_1c*cos(psi) + theta_1s*sin(psi)`); a blade's own condition in time uses `Omega*t`",
+                );
+                continue;
+            }
+            let indexed = terms.iter().any(|t| matches!(t.member, Member::Blade(_)));
+            if indexed && (rest.uses_plain_azimuth() || terms.iter().any(|t| t.coef.uses_plain_azimuth())) {
+                self.rotor_error(
+                    c.span,
+                    "`psi` without a blade in a condition that names its blades",
+                    "whose azimuth?",
+                    "write the blade's: `psi[2]`",
+                );
+            }
+        }
     }
 
     /// `blade K: NAME = VALUE, …`: blade K's own values of declared
@@ -272,6 +387,18 @@ impl Cx<'_> {
             return Some(Member::Hub(*k));
         }
         let Some(ix) = index else { return Some(Member::Every) };
+        if ix.every && matches!(r, Resolved::Field(_) | Resolved::Resultant(_)) {
+            if self.rotor.is_none() {
+                self.rotor_error(
+                    ix.span,
+                    format!("`{}[k]` names every blade, but the file declares no rotor", id.name),
+                    "no rotor",
+                    "declare one before the first block: `rotor: 2 blades`",
+                );
+                return None;
+            }
+            return Some(Member::Every);
+        }
         if !matches!(r, Resolved::Field(_) | Resolved::Resultant(_)) {
             self.rotor_error(
                 ix.span,
@@ -407,10 +534,14 @@ impl Cx<'_> {
             }
             for k in 0..blades {
                 let mut ck = c.clone();
-                let Body::Linear { terms, .. } = &mut ck.body;
-                for t in terms.iter_mut().filter(|t| t.member == Member::Every) {
-                    t.member = Member::Blade(k);
+                let Body::Linear { terms, rest } = &mut ck.body;
+                for t in terms.iter_mut() {
+                    if t.member == Member::Every {
+                        t.member = Member::Blade(k);
+                    }
+                    t.coef = t.coef.on_blade(k, blades);
                 }
+                *rest = rest.on_blade(k, blades);
                 out.push(ck);
             }
         }

@@ -283,9 +283,9 @@ fn nonlinear_conditions_compile_with_their_quantities() {
     // The linearization of (w + 1)*(phi − 1) + 2 at rest: −w + phi + 1.
     let p = compile("at x = 0:\n  2 + (w + 1)*(phi - 1) = 0\n").unwrap();
     let c = &p.conditions[0];
-    let vals: Vec<f64> = c.terms().iter().map(|t| t.coef.eval(&[], &[0.0; 11])).collect();
+    let vals: Vec<f64> = c.terms().iter().map(|t| t.coef.eval(&[], &[0.0; 12])).collect();
     assert_eq!(vals, [-1.0, 1.0]);
-    assert_eq!(c.rest().eval(&[], &[0.0; 11]), 1.0);
+    assert_eq!(c.rest().eval(&[], &[0.0; 12]), 1.0);
 }
 
 #[test]

@@ -13,7 +13,7 @@ use std::f64::consts::PI;
 
 /// Blade symbols used to evaluate coefficients: distinct values so a wrong
 /// symbol lookup shows.
-const BLADE: [f64; BladeSym::COUNT] = [10.0, 40.0, 1.1e5, 2.2e5, 3.3e4, 14.0, 0.05, 0.07, 0.0, 0.0, 0.0];
+const BLADE: [f64; BladeSym::COUNT] = [10.0, 40.0, 1.1e5, 2.2e5, 3.3e4, 14.0, 0.05, 0.07, 0.0, 0.0, 0.0, 0.0];
 
 fn blade(sym: BladeSym) -> f64 {
     BLADE[sym.index()]

@@ -122,7 +122,7 @@ fn soup() -> impl Strategy<Value = String> {
 
 // -------------------------------------------------------------- checks
 
-const BLADE: [f64; BladeSym::COUNT] = [10.0, 40.0, 1.1e5, 2.2e5, 3.3e4, 14.0, 0.05, 0.07, 0.0, 0.0, 0.0];
+const BLADE: [f64; BladeSym::COUNT] = [10.0, 40.0, 1.1e5, 2.2e5, 3.3e4, 14.0, 0.05, 0.07, 0.0, 0.0, 0.0, 0.0];
 
 /// Every diagnostic is well-formed: spans inside the text on char
 /// boundaries, and `plain` renders.

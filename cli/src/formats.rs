@@ -757,6 +757,118 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
     }
 }
 
+/// What `shapes` writes of a rotor mode: every blade's shape, blade by
+/// blade, and the hub coordinates' values.
+#[derive(Serialize)]
+struct RotorShapeOut<'a> {
+    program: String,
+    blade: &'a str,
+    rotor_speed_rpm: f64,
+    parameters: BTreeMap<&'a str, Param>,
+    mode: ShapeMode<'a>,
+    normalisation: &'static str,
+    /// The blade the scale is taken on (from 1) and the blades' dominant
+    /// family.
+    reference_blade: usize,
+    family: &'static str,
+    /// conj(q)ᵀ Ã q of the rotor's mode as scaled.
+    modal_mass: f64,
+    form: &'static str,
+    units: OrderedUnits<'a>,
+    blades: Vec<RotorBladeOut<'a>>,
+    /// Each hub coordinate's value as scaled, [re, im] (rad, or m for a
+    /// translation; a translation's and a tilt's in the turning frame).
+    hub: BTreeMap<&'a str, [f64; 2]>,
+}
+
+#[derive(Serialize)]
+struct RotorBladeOut<'a> {
+    blade: usize,
+    columns: Ordered<'a>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    side: Option<Vec<&'static str>>,
+}
+
+/// What `shapes` writes of a rotor: mode `k`'s shapes.
+pub struct RotorShapeView<'a> {
+    pub shapes: &'a auxblade::rotor::RotorShape,
+    pub k: usize,
+    pub mode: &'a Mode,
+    pub blade: &'a str,
+    pub form: ShapeForm,
+    pub normalize: auxblade::modal::shapes::Normalize,
+}
+
+/// Render a rotor mode's shapes: CSV with a `blade` column (from 1) before
+/// [`Shape::columns`]' (the hub's values are in the JSON), or JSON with
+/// each blade's columns and the hub's values.
+pub fn rotor_shape(p: &Study, view: &RotorShapeView<'_>, format: Format) -> Result<String, CliError> {
+    let r = view.shapes;
+    let cols: Vec<Vec<Column>> = r.blades.iter().map(|s| s.columns(view.form)).collect();
+    let m = view.mode;
+    match format {
+        Format::Json => {
+            let out = RotorShapeOut {
+                program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
+                blade: view.blade,
+                rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
+                parameters: parameters(p),
+                mode: ShapeMode {
+                    index: view.k,
+                    eigenvalue: m.eigenvalue,
+                    frequency_rad_s: m.frequency_rad_s,
+                    frequency_hz: m.frequency_hz,
+                    damping_ratio: m.damping_ratio,
+                    dominant: m.dominant.name(),
+                    kind: m.kind.name(),
+                    stable: m.stable,
+                },
+                normalisation: view.normalize.describe(),
+                reference_blade: r.reference + 1,
+                family: r.family.name(),
+                modal_mass: r.modal_mass,
+                form: match view.form {
+                    ShapeForm::ReIm => "re-im",
+                    ShapeForm::AmpPhase => "amp-phase",
+                },
+                units: OrderedUnits(cols.first().map_or(&[][..], |c| &c[..])),
+                blades: cols
+                    .iter()
+                    .zip(&r.blades)
+                    .enumerate()
+                    .map(|(k, (c, s))| RotorBladeOut { blade: k + 1, columns: Ordered(c), side: s.side_names() })
+                    .collect(),
+                hub: r.hub.iter().map(|(n, z)| (n.as_str(), [z.re, z.im])).collect(),
+            };
+            serde_json::to_string_pretty(&out).map(|s| s + "\n").map_err(|e| CliError::Internal(e.to_string()))
+        }
+        Format::Csv | Format::Table => {
+            let sides = r.blades.first().and_then(|s| s.side_names());
+            let mut names: Vec<&str> = cols.first().map_or(Vec::new(), |c| c.iter().map(|c| c.name.as_str()).collect());
+            if sides.is_some() {
+                names.insert(1, "side");
+            }
+            let mut o = format!("blade,{}\n", names.join(","));
+            for (b, (c, s)) in cols.iter().zip(&r.blades).enumerate() {
+                let sides = s.side_names();
+                for i in 0..s.x.len() {
+                    o.push_str(&(b + 1).to_string());
+                    for (k, col) in c.iter().enumerate() {
+                        o.push(',');
+                        push_num(&mut o, col.values[i]);
+                        if let (0, Some(s)) = (k, &sides) {
+                            o.push(',');
+                            o.push_str(s[i]);
+                        }
+                    }
+                    o.push('\n');
+                }
+            }
+            Ok(o)
+        }
+    }
+}
+
 /// The one number format of every CSV file: the shortest decimal that reads
 /// back as the same f64 (ryu), `NaN`, `inf` or `-inf` otherwise. std's
 /// float formatting was most of a sweep's run time; ryu is not.

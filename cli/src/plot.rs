@@ -227,11 +227,14 @@ struct ShapePaint<'a> {
     k: usize,
     m: &'a Mode,
     form: auxblade::modal::shapes::ShapeForm,
+    /// A rotor mode: every blade's shape (`s` is the first), each drawn
+    /// in its dominant family's field and moment.
+    rotor: Option<&'a auxblade::rotor::RotorShape>,
 }
 
 /// One curve of a shape panel: its name, solid and (for a damped mode's
 /// imaginary part) dashed values, colour.
-type ShapeCurve = (&'static str, Vec<f64>, Option<Vec<f64>>, RGBColor);
+type ShapeCurve = (String, Vec<f64>, Option<Vec<f64>>, RGBColor);
 
 impl ShapePaint<'_> {
     /// The panels: (y description, curves). Re and Im (dashed, when the
@@ -239,6 +242,9 @@ impl ShapePaint<'_> {
     /// amplitudes, and the phases of the displacements in a third panel.
     fn panels(&self) -> Vec<(&'static str, Vec<ShapeCurve>)> {
         use auxblade::modal::shapes::ShapeForm;
+        if let Some(r) = self.rotor {
+            return rotor_panels(r, self.form);
+        }
         let f = &self.s.fields;
         let complex = self.s.imaginary_share() > 1e-6;
         let fields: [(&'static str, &[faer::c64], RGBColor, bool); 6] = [
@@ -253,11 +259,17 @@ impl ShapePaint<'_> {
             fields
                 .iter()
                 .filter(|c| c.3 == disp)
-                .map(|&(n, v, col, _)| (n, v.iter().map(|z| z.re).collect(), complex.then(|| v.iter().map(|z| z.im).collect()), col))
+                .map(|&(n, v, col, _)| {
+                    (n.to_string(), v.iter().map(|z| z.re).collect(), complex.then(|| v.iter().map(|z| z.im).collect()), col)
+                })
                 .collect()
         };
         let amp = |disp: bool| -> Vec<ShapeCurve> {
-            fields.iter().filter(|c| c.3 == disp).map(|&(n, v, col, _)| (n, v.iter().map(|z| z.norm()).collect(), None, col)).collect()
+            fields
+                .iter()
+                .filter(|c| c.3 == disp)
+                .map(|&(n, v, col, _)| (n.to_string(), v.iter().map(|z| z.norm()).collect(), None, col))
+                .collect()
         };
         match self.form {
             ShapeForm::ReIm => vec![("displacement (m), twist (rad)", re_im(true)), ("moment (N m)", re_im(false))],
@@ -269,7 +281,7 @@ impl ShapePaint<'_> {
                     .map(|&(n, v, col, _)| {
                         let big = v.iter().fold(0.0f64, |m, z| m.max(z.norm()));
                         (
-                            n,
+                            n.to_string(),
                             v.iter().map(|z| if z.norm() <= 1e-12 * big { 0.0 } else { z.im.atan2(z.re).to_degrees() }).collect(),
                             None,
                             col,
@@ -298,7 +310,16 @@ impl Paint for ShapePaint<'_> {
         // A joint is sampled on both sides: its station appears twice.
         let joints: Vec<f64> = s.x.windows(2).filter(|w| w[0] == w[1]).map(|w| w[0]).collect();
         let zeta = if m.damping_ratio != 0.0 { format!(", ζ = {:.4}", m.damping_ratio) } else { String::new() };
-        let title = format!("Mode {k}: {:.3} rad/s ({:.3} Hz){zeta}, {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name());
+        let title = match self.rotor {
+            Some(r) => format!(
+                "Mode {k}: {:.3} rad/s ({:.3} Hz){zeta}, {} of {} blades",
+                m.frequency_rad_s,
+                m.frequency_hz,
+                r.family.name(),
+                r.blades.len()
+            ),
+            None => format!("Mode {k}: {:.3} rad/s ({:.3} Hz){zeta}, {}", m.frequency_rad_s, m.frequency_hz, m.dominant.name()),
+        };
         for (pi, (area, (y_desc, curves))) in areas.iter().zip(&panels).enumerate() {
             let all: Vec<&[f64]> = curves.iter().flat_map(|(_, a, b, _)| std::iter::once(&a[..]).chain(b.as_deref())).collect();
             let big = all.iter().flat_map(|v| v.iter()).fold(0.0f64, |m, v| m.max(v.abs()));
@@ -337,7 +358,7 @@ impl Paint for ShapePaint<'_> {
                         .legend(move |(x, y)| EmptyElement::at((x, y)));
                     continue;
                 }
-                let label = if im.is_some() { format!("{name}, Re") } else { name.to_string() };
+                let label = if im.is_some() { format!("{name}, Re") } else { name.clone() };
                 fine.curve(&map, &s.x.iter().copied().zip(re.iter().copied()).collect::<Vec<_>>(), col, 2, None);
                 c.draw_series(std::iter::empty::<PathElement<(f64, f64)>>())?
                     .label(label)
@@ -366,7 +387,60 @@ pub fn shape_plot(
     form: auxblade::modal::shapes::ShapeForm,
     inputs: &Inputs,
 ) -> Result<(), DynErr> {
-    render(path, &ShapePaint { s, k, m, form }, inputs)
+    render(path, &ShapePaint { s, k, m, form, rotor: None }, inputs)
+}
+
+/// Draw rotor mode `k`'s shapes to `path`: each blade's dominant field and
+/// its moment, one colour per blade, as [`shape_plot`] draws a blade's.
+pub fn rotor_shape_plot(
+    path: &Path,
+    r: &auxblade::rotor::RotorShape,
+    k: usize,
+    m: &Mode,
+    form: auxblade::modal::shapes::ShapeForm,
+    inputs: &Inputs,
+) -> Result<(), DynErr> {
+    let s = r.blades.first().ok_or("a rotor of no blades")?;
+    render(path, &ShapePaint { s, k, m, form, rotor: Some(r) }, inputs)
+}
+
+/// A rotor mode's panels: the dominant family's field of every blade, and
+/// its moment, Re and Im or amplitude and phase.
+fn rotor_panels(r: &auxblade::rotor::RotorShape, form: auxblade::modal::shapes::ShapeForm) -> Vec<(&'static str, Vec<ShapeCurve>)> {
+    use auxblade::modal::shapes::ShapeForm;
+    use auxblade::modal::Family;
+    type Get = fn(&Shape) -> &[faer::c64];
+    let (field, moment): (Get, Get) = match r.family {
+        Family::Lag => (|s| &s.fields.v, |s| &s.fields.m_zeta),
+        Family::Flap => (|s| &s.fields.w, |s| &s.fields.m_eta),
+        _ => (|s| &s.fields.phi, |s| &s.fields.m_x),
+    };
+    let (fname, mname, unit) = match r.family {
+        Family::Lag => ("v", "M_zeta", "displacement v (m)"),
+        Family::Flap => ("w", "M_eta", "displacement w (m)"),
+        _ => ("phi", "M_x", "twist phi (rad)"),
+    };
+    let complex = r.blades.iter().any(|s| s.imaginary_share() > 1e-6);
+    let curves = |get: Get, name: &str, amp: bool| -> Vec<ShapeCurve> {
+        r.blades
+            .iter()
+            .enumerate()
+            .map(|(k, s)| {
+                let v = get(s);
+                let col = PALETTE[k % PALETTE.len()];
+                let label = format!("{name}, blade {}", k + 1);
+                if amp {
+                    (label, v.iter().map(|z| z.norm()).collect(), None, col)
+                } else {
+                    (label, v.iter().map(|z| z.re).collect(), complex.then(|| v.iter().map(|z| z.im).collect()), col)
+                }
+            })
+            .collect()
+    };
+    match form {
+        ShapeForm::ReIm => vec![(unit, curves(field, fname, false)), ("moment (N m)", curves(moment, mname, false))],
+        ShapeForm::AmpPhase => vec![(unit, curves(field, fname, true)), ("moment amplitude (N m)", curves(moment, mname, true))],
+    }
 }
 
 // ---------------------------------------------------------------------------

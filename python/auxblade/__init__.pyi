@@ -126,7 +126,9 @@ class Model:
     ) -> Dict[str, Any]:
         """x and the complex v, w, phi, M_eta, M_zeta, M_x, dv_dx, dw_dx, d2v_dx2, d2w_dx2, dphi_dx of mode ``mode``
         (from 1), ``modal_mass`` and warnings; 51 points by default; ``coordinates`` per series or ``"auto"`` (modes 1 to
-        ``mode`` within ``tol``); ``normalize`` ``"coordinate"``, ``"tip"``, ``"max"`` or ``"mass"``."""
+        ``mode`` within ``tol``); ``normalize`` ``"coordinate"``, ``"tip"``, ``"max"`` or ``"mass"``. For a rotor: x,
+        ``blades`` (each blade's fields, scaled together), ``hub`` (each hub coordinate's complex value),
+        ``reference_blade``, ``family``, ``modal_mass`` and warnings; ``coordinates`` per series only."""
     def elastodyn(
         self,
         coordinates: Union[None, int, str] = ...,

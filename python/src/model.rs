@@ -97,6 +97,61 @@ impl Model {
         }
     }
 
+    /// `shapes` of a rotor: every blade's fields of listed mode `mode`,
+    /// scaled together (`Rotor::shapes`), and the hub's values.
+    fn rotor_shapes<'py>(
+        &self,
+        py: Python<'py>,
+        rotor: Rotor,
+        mode: usize,
+        points: usize,
+        how: modal::shapes::Normalize,
+        auto: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let set = rotor.blade.set.clone();
+        if auto {
+            return Err(plain_error(
+                py,
+                &set.name,
+                "coordinates='auto' refines a blade's series; a rotor's shapes take its blade's count (give coordinates=N)",
+            ));
+        }
+        let located = |e| py_error(py, rotor_error(&set, e));
+        let sol = py.detach(|| rotor.solve()).map_err(located)?;
+        let hidden = auxblade::front::modes::hidden_artefacts(&sol.modes, self.show_artefacts);
+        let listed: Vec<_> = sol.modes.iter().filter(|m| auxblade::front::modes::is_listed(m, self.show_artefacts)).collect();
+        let Some(md) = mode.checked_sub(1).and_then(|i| listed.get(i)) else {
+            let e = Error::from(RequestProblem::NoSuchMode { given: mode, listed: listed.len() });
+            return Err(plain_error(py, &set.name, e.to_string()));
+        };
+        let shapes = py.detach(|| rotor.shapes(md, points, how)).map_err(|e| py_error(py, rotor_error(&set, e)))?;
+        let d = PyDict::new(py);
+        d.set_item("modal_mass", shapes.modal_mass)?;
+        d.set_item("reference_blade", shapes.reference + 1)?;
+        d.set_item("family", shapes.family.name())?;
+        d.set_item("x", PyArray1::from_slice(py, &shapes.blades[0].x))?;
+        let blades = pyo3::types::PyList::empty(py);
+        for s in &shapes.blades {
+            let b = PyDict::new(py);
+            if let Some(sides) = s.side_names() {
+                b.set_item("side", sides)?;
+            }
+            for (name, _, vals) in s.named_fields() {
+                b.set_item(name, PyArray1::from_slice(py, vals))?;
+            }
+            blades.append(b)?;
+        }
+        d.set_item("blades", blades)?;
+        let hub = PyDict::new(py);
+        for (n, z) in &shapes.hub {
+            hub.set_item(n, num_complex::Complex64::new(z.re, z.im))?;
+        }
+        d.set_item("hub", hub)?;
+        let notices: Vec<Notice> = self.notices(&rotor.blade).into_iter().chain(hidden).collect();
+        d.set_item("warnings", shown(&notices))?;
+        Ok(d)
+    }
+
     /// What the command line shows for the same inputs and values before
     /// a request's own notices: those of reading, and of `study`.
     pub(crate) fn notices(&self, study: &Study) -> Vec<Notice> {
@@ -302,7 +357,6 @@ impl Model {
         normalize: &str,
         params: Option<&Bound<'py, PyDict>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        self.blade_only(py)?;
         let how = match normalize {
             "coordinate" => modal::shapes::Normalize::Coordinate,
             "tip" => modal::shapes::Normalize::Tip,
@@ -321,6 +375,9 @@ impl Model {
             return Err(plain_error(py, &self.study.set.name, format!("points = {points}: from 2 to {max}")));
         }
         let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
+        if let Some(rotor) = self.rotor_with(py, params)? {
+            return self.rotor_shapes(py, band.rotor_basis(py, rotor)?, mode, points, how, band.auto);
+        }
         let study = band.basis(py, (*self.with(py, params)?).clone())?;
         let show_artefacts = self.show_artefacts;
         let (study, listed, notices) = if band.auto {

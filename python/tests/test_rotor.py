@@ -63,8 +63,30 @@ def test_a_rotor_simulates_its_teeter_at_one_per_rev():
 
 def test_a_rotor_is_refused_where_one_blade_is_solved():
     m = auxblade.Model(aux=TEETER)
-    for call in (lambda: m.shapes(1), lambda: m.respond(omega=[1.0]), lambda: m.error_estimates()):
+    for call in (lambda: m.respond(omega=[1.0]), lambda: m.error_estimates()):
         with pytest.raises(auxblade.InputError, match="declare a rotor"):
             call()
     with pytest.raises(auxblade.InputError, match="has no station"):
         m.simulate(0.1, probes="teeter@x=0")
+
+
+def test_a_rotor_modes_shapes_are_the_cli_json(cli):
+    """Every blade's fields and the hub's values of a rotor mode, as
+    `auxblade shapes --format json` gives them; the differential flap
+    modes move the two blades opposite, the teeter their root slope."""
+    import json
+
+    m = auxblade.Model(aux=TEETER)
+    for mode in (3, 6):
+        args = ("shapes", "--aux", TEETER, "--set", "rotor_speed_rpm=286", "--mode", str(mode), "--points", "11", "--normalize", "tip", "--format", "json")
+        want = json.loads(cli(*args))
+        got = m.shapes(mode, points=11, normalize="tip", rotor_speed_rpm=286)
+        assert len(got["blades"]) == len(want["blades"]) == 2
+        assert got["reference_blade"] == want["reference_blade"]
+        assert got["modal_mass"] == want["modal_mass"]
+        for b, wb in zip(got["blades"], want["blades"]):
+            assert list(b["w"].real) == wb["columns"]["w_re_m"]
+            assert list(b["phi"].imag) == wb["columns"]["phi_im_rad"]
+        assert got["hub"]["teeter"] == complex(*want["hub"]["teeter"])
+    with pytest.raises(auxblade.InputError, match="take its blade's count"):
+        m.shapes(1, coordinates="auto")

@@ -136,7 +136,7 @@ impl Shape {
     }
 
     /// Every field times `c`.
-    fn scaled(mut self, c: c64) -> Shape {
+    pub(crate) fn scaled(mut self, c: c64) -> Shape {
         let f = &mut self.fields;
         for v in [
             &mut f.v,
@@ -335,26 +335,36 @@ pub fn participation(model: &StructuralModel, q: &[c64]) -> Participation {
 /// `shape` of `mode` scaled as `how` asks (see [`Normalize`]), and the
 /// factor it was multiplied by.
 pub fn normalize(model: &StructuralModel, mode: &Mode, shape: Shape, how: Normalize) -> (Shape, c64) {
-    let field = match mode.dominant.family {
+    let c = factor(dominant_field(&shape, mode.dominant.family), how, || modal_mass(model, &mode.q));
+    (shape.scaled(c), c)
+}
+
+/// The displacement field of family `family` in `shape`: v for lag, w for
+/// flap, φ otherwise.
+pub(crate) fn dominant_field(shape: &Shape, family: crate::model::dofs::Family) -> &[c64] {
+    match family {
         crate::model::dofs::Family::Lag => &shape.fields.v,
         crate::model::dofs::Family::Flap => &shape.fields.w,
         _ => &shape.fields.phi,
-    };
-    let c = match how {
-        Normalize::Coordinate => c64::new(1.0, 0.0),
-        Normalize::Tip => field.last().copied().filter(|z| z.norm() > 0.0).map_or(c64::new(1.0, 0.0), |z| c64::new(1.0, 0.0) / z),
-        Normalize::Max => field
-            .iter()
-            .copied()
-            .max_by(|a, b| a.norm().total_cmp(&b.norm()))
-            .filter(|z| z.norm() > 0.0)
-            .map_or(c64::new(1.0, 0.0), |z| c64::new(1.0, 0.0) / z),
+    }
+}
+
+/// The factor that scales a shape as `how` asks, from its dominant
+/// `field` and its modal mass (`mass`, asked only for [`Normalize::Mass`]);
+/// 1 where the field or the mass is zero.
+pub(crate) fn factor(field: &[c64], how: Normalize, mass: impl FnOnce() -> f64) -> c64 {
+    let one = c64::new(1.0, 0.0);
+    match how {
+        Normalize::Coordinate => one,
+        Normalize::Tip => field.last().copied().filter(|z| z.norm() > 0.0).map_or(one, |z| one / z),
+        Normalize::Max => {
+            field.iter().copied().max_by(|a, b| a.norm().total_cmp(&b.norm())).filter(|z| z.norm() > 0.0).map_or(one, |z| one / z)
+        }
         Normalize::Mass => {
-            let m = modal_mass(model, &mode.q);
+            let m = mass();
             c64::new(if m > 0.0 { 1.0 / m.sqrt() } else { 1.0 }, 0.0)
         }
-    };
-    (shape.scaled(c), c)
+    }
 }
 
 /// What one joint carries in a mode: its jump, and the internal

@@ -38,6 +38,7 @@
 
 pub mod floquet;
 mod pattern;
+mod shapes;
 mod simulate;
 mod spec;
 mod tilt;
@@ -45,6 +46,7 @@ mod translation;
 
 pub use floquet::{Exponent, Floquet, FloquetOptions};
 pub use pattern::{Pattern, PatternShare, Whirl, PATTERN_NAMED, WHIRL_SHARE};
+pub use shapes::RotorShape;
 pub use tilt::HubTilt;
 pub use translation::HubTranslation;
 
@@ -215,6 +217,9 @@ pub enum RotorError {
     LoadRate { load: usize, value: f64 },
     #[error("rotor load {load}: {why}")]
     LoadTerm { load: usize, why: String },
+    /// A mode's shapes cannot be taken.
+    #[error("a rotor mode's shapes: {why}")]
+    Shape { why: String },
     /// A time response the rotor cannot run.
     #[error("a rotor's time response: {why}")]
     Simulate { why: String },

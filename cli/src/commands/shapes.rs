@@ -6,6 +6,7 @@ use crate::error::CliError;
 use crate::load::render;
 use crate::output::Inputs;
 use auxblade::error::RequestProblem;
+use auxblade::front::problem::rotor_error;
 use auxblade::front::ModesRequest;
 use auxblade::modal;
 use std::path::Path;
@@ -29,8 +30,32 @@ pub fn run(
     if let Some(CoordinatesArg::PerSeries(n)) = coordinates {
         problem.coordinates = Some(n);
     }
+    problem.solves_rotor = true;
     let loaded = crate::load::load_problem(&problem)?;
     let inputs = Inputs::of(&loaded.inputs);
+    let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
+    if let Some(rotor) = loaded.rotor {
+        let set = rotor.blade.set.clone();
+        if coordinates == Some(CoordinatesArg::Auto) {
+            return Err(crate::load::user(format!(
+                "error: {}: `--coordinates auto` refines a blade's series; a rotor's shapes take the count its blade has (give `--coordinates N`)",
+                set.name
+            )));
+        }
+        let located = |e| render(rotor_error(&set, e));
+        let sol = rotor.solve().map_err(located)?;
+        let listed = crate::load::listed_modes(a, &sol.modes);
+        let Some(mode) = k.checked_sub(1).and_then(|i| listed.get(i)) else {
+            return Err(render(RequestProblem::NoSuchMode { given: k, listed: listed.len() }.into()));
+        };
+        let shapes = rotor.shapes(mode, points, normalize).map_err(located)?;
+        if let Some(path) = plot {
+            inputs.check(path)?;
+            crate::plot::rotor_shape_plot(path, &shapes, k, mode, form, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
+        }
+        let view = crate::formats::RotorShapeView { shapes: &shapes, k, mode, blade: &blade, form, normalize };
+        return crate::formats::rotor_shape(&rotor.blade, &view, format);
+    }
     let (p, listed) = if coordinates == Some(CoordinatesArg::Auto) {
         let request = ModesRequest { count: Some(k), auto: true, tol, show_artefacts: a.show_artefacts };
         let report = request.run(loaded.study).map_err(render)?;
@@ -52,7 +77,6 @@ pub fn run(
         inputs.check(path)?;
         crate::plot::shape_plot(path, &shape, k, mode, form, &inputs).map_err(|e| crate::plot::plot_error(path, e))?;
     }
-    let blade = a.blade.as_ref().map_or_else(|| "built-in paper blade".to_string(), |b| b.display().to_string());
     crate::formats::shape(
         &p,
         &crate::formats::ShapeView { shape: &shape, k, mode, blade: &blade, form, normalize, modal_mass, participation },

@@ -94,8 +94,10 @@ fn the_rotor_json_and_check_say_what_the_rotor_is() {
 
 #[test]
 fn a_rotor_is_refused_where_it_is_not_solved_and_located_where_it_cannot_be() {
-    for args in [&["shapes", "--aux", "examples/rotor/teetering.aux", "--mode", "1"][..], &["codegen", "examples/rotor/teetering.aux"][..]]
-    {
+    for args in [
+        &["respond", "--aux", "examples/rotor/teetering.aux", "--omega", "lin:1:10:3", "--probe", "w@x=L"][..],
+        &["codegen", "examples/rotor/teetering.aux"][..],
+    ] {
         let (code, _, err) = run(args);
         assert_eq!(code, 1, "{args:?}: {err}");
         assert!(err.contains("examples/rotor/teetering.aux:8"), "{args:?}: {err}");
@@ -380,5 +382,86 @@ fn the_swashplate_example_checks_per_blade_and_its_torsion_modes_are_the_links_i
         let got =
             rotor.iter().find(|(_, p)| p == pattern).map(|(f, _)| *f).unwrap_or_else(|| panic!("no {pattern} torsion mode: {rotor:?}"));
         assert!((got - want).abs() <= 5e-5 * want, "{pattern}: {got} vs the blade's {want}");
+    }
+}
+
+/// The columns of a CSV, by name.
+fn csv_columns(out: &str) -> std::collections::HashMap<String, Vec<String>> {
+    let mut lines = out.lines();
+    let head: Vec<String> = lines.next().unwrap().split(',').map(str::to_string).collect();
+    let mut cols: std::collections::HashMap<String, Vec<String>> = head.iter().map(|h| (h.clone(), Vec::new())).collect();
+    for l in lines {
+        for (h, v) in head.iter().zip(l.split(',')) {
+            cols.get_mut(h).unwrap().push(v.to_string());
+        }
+    }
+    cols
+}
+
+/// `shapes` of a rotor mode: each blade's shape from its own coordinates,
+/// the blades scaled together. On the teetering pair at 286 rpm a
+/// differential flap mode moves the blades opposite, each as the
+/// zero-offset hinged blade's mode of that frequency (the blade's own
+/// `shapes`, the blade path alone), and the teeter is blade 1's root flap
+/// slope; the rigid teeter is the hinged blade's rigid flapping.
+#[test]
+fn a_rotor_modes_shapes_are_each_blades_and_the_differential_ones_are_the_hinged_blades() {
+    let (code, out, err) = run(&["modes", "--aux", "examples/rotor/teetering.aux", "--set", "rotor_speed_rpm=286", "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    let rotor = csv_modes(&out);
+    let hinged_aux = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-hinged-{}.aux", std::process::id()));
+    std::fs::write(&hinged_aux, "at x = 0:\n  v' = 0\n  phi = 0\n  M_eta = 0\n").unwrap();
+    let hinged_aux = hinged_aux.to_str().unwrap();
+    let (_, hout, _) = run(&["modes", "--aux", hinged_aux, "--set", "rotor_speed_rpm=286", "--format", "csv"]);
+    let hinged = csv_modes(&hout);
+    let omega = 286.0 * std::f64::consts::PI / 30.0;
+    let differential: Vec<(usize, f64)> =
+        rotor.iter().enumerate().filter(|(_, (_, p))| p == "differential").map(|(i, (f, _))| (i + 1, *f)).take(2).collect();
+    assert_eq!(differential.len(), 2, "{rotor:?}");
+    assert!((differential[0].1 / omega - 1.0).abs() < 1e-9, "the rigid teeter first: {differential:?}");
+    for (k, f) in differential {
+        let args =
+            ["shapes", "--aux", "examples/rotor/teetering.aux", "--set", "rotor_speed_rpm=286", "--normalize", "tip", "--points", "11"];
+        let (code, out, err) = run(&[&args[..], &["--mode", &k.to_string()]].concat());
+        assert_eq!(code, 0, "{err}");
+        let c = csv_columns(&out);
+        let num = |name: &str, blade: &str| -> Vec<f64> {
+            c[name].iter().zip(&c["blade"]).filter(|(_, b)| *b == blade).map(|(v, _)| v.parse().unwrap()).collect()
+        };
+        let (w1, w2) = (num("w_re_m", "1"), num("w_re_m", "2"));
+        assert_eq!(w1.len(), 11);
+        let tip = w1.last().unwrap().abs().max(w2.last().unwrap().abs());
+        assert!((tip - 1.0).abs() < 1e-12, "tip normalised: {w1:?} {w2:?}");
+        for (a, b) in w1.iter().zip(&w2) {
+            assert!((a + b).abs() <= 1e-9, "opposite blades: {w1:?} vs {w2:?}");
+        }
+        // The blade path's hinged mode of this frequency, tip-normalised.
+        let j = hinged.iter().position(|(g, _)| (g - f).abs() <= 1e-9 * f).expect("the hinged blade has it") + 1;
+        let (code, hs, err) = run(&[
+            "shapes",
+            "--aux",
+            hinged_aux,
+            "--set",
+            "rotor_speed_rpm=286",
+            "--normalize",
+            "tip",
+            "--points",
+            "11",
+            "--mode",
+            &j.to_string(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        let h: Vec<f64> = csv_columns(&hs)["w_re_m"].iter().map(|v| v.parse().unwrap()).collect();
+        let sign = w1.last().unwrap().signum();
+        for (a, b) in w1.iter().zip(&h) {
+            assert!((a - sign * b).abs() <= 1e-8, "mode {k}: {w1:?} vs the hinged blade's {h:?}");
+        }
+        // The teeter is blade 1's root slope (JSON's hub values).
+        let (code, js, err) = run(&[&args[..], &["--mode", &k.to_string(), "--format", "json"]].concat());
+        assert_eq!(code, 0, "{err}");
+        let v: serde_json::Value = serde_json::from_str(&js).unwrap();
+        let teeter = v["hub"]["teeter"][0].as_f64().unwrap();
+        let slope = v["blades"][0]["columns"]["dw_dx_re_rad"][0].as_f64().unwrap();
+        assert!((teeter - slope).abs() <= 1e-9 * slope.abs().max(1e-12), "teeter {teeter} vs w'[1](0) {slope}");
     }
 }

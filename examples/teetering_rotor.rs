@@ -42,6 +42,7 @@ fn main() {
         ],
         loads: Vec::new(),
         tilts: Vec::new(),
+        rotation: None,
         differ: Vec::new(),
     };
     let sol = rotor.solve().expect("the rotor solves");

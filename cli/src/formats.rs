@@ -555,7 +555,10 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                     .iter()
                     .enumerate()
                     .filter(|(k, _)| !in_tilt(*k))
-                    .map(|(_, h)| format!("{} (inertia {}, spring {}, damper {})", h.name, g(h.inertia), g(h.spring), g(h.damper)))
+                    .map(|(k, h)| {
+                        let what = if r.rotation == Some(k) { "rotation about the shaft; own " } else { "" };
+                        format!("{} ({what}inertia {}, spring {}, damper {})", h.name, g(h.inertia), g(h.spring), g(h.damper))
+                    })
                     .chain(r.tilts.iter().map(|t| {
                         let [c, s] = t.coordinates.map(|k| r.hub[k].name.as_str());
                         format!(

@@ -70,10 +70,12 @@ impl HubOption {
     }
 }
 
-/// `hub coordinate NAME[: OPTION VALUE, …]`.
+/// `hub coordinate NAME[: OPTION VALUE, …]`, or `hub rotation NAME[: …]`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HubDecl {
     pub name: Ident,
+    /// `hub rotation`: the hub's rotation about the shaft (shaft torsion).
+    pub rotation: bool,
     pub options: Vec<(HubOption, Expr, Span)>,
     pub span: Span,
 }

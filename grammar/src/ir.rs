@@ -947,6 +947,9 @@ pub struct Rotor {
     /// Tilts of the fixed frame (`hub tilt`), whose two components are hub
     /// coordinates.
     pub tilts: Vec<HubTilt>,
+    /// The hub coordinate that is the hub's rotation about the shaft
+    /// (`hub rotation`), if any (index into [`Self::hub`]).
+    pub rotation: Option<u32>,
     /// Blades' own parameter values (`blade 3: c_lag = 0`), in source order.
     pub differ: Vec<BladeValue>,
     pub span: Span,

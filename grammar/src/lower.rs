@@ -1196,6 +1196,7 @@ pub fn compile_probe_on(text: &str, params: &[String], rotor: Option<(u32, &[Str
             .collect(),
         translation: None,
         tilts: Vec::new(),
+        rotation: None,
         differ: Vec::new(),
         span: whole,
         line: 1,

@@ -205,7 +205,9 @@ fn rule_words(r: &Rule) -> &'static str {
         Rule::rotor_decl | Rule::hub_decl | Rule::hub_translation | Rule::hub_tilt | Rule::kw_rotor | Rule::kw_hub => "a statement",
         Rule::blade_decl | Rule::kw_blade => "a statement",
         Rule::blade_value => "a parameter's value, `NAME = VALUE`",
-        Rule::kw_coordinate | Rule::kw_translation | Rule::kw_tilt => "`coordinate`, `translation` or `tilt`",
+        Rule::kw_coordinate | Rule::kw_translation | Rule::kw_tilt | Rule::kw_rotation => {
+            "`coordinate`, `rotation`, `translation` or `tilt`"
+        }
         Rule::every_blade => "`k`",
         Rule::side_fn => "`jump`, `inboard` or `outboard`",
         Rule::joint | Rule::joint_kind | Rule::release | Rule::kw_release => "a statement",
@@ -356,12 +358,13 @@ fn blade_decl(p: Pair<Rule>) -> Result<BladeDecl, Diagnostic> {
 
 /// The names and `inertia I, spring K, damper C` options of a hub
 /// coordinate's or a tilt's declaration.
-type HubParts = (Vec<Ident>, Vec<(HubOption, Expr, Span)>);
+type HubParts = (Vec<Ident>, Vec<(HubOption, Expr, Span)>, bool);
 
 fn hub_parts(p: Pair<Rule>) -> Result<HubParts, Diagnostic> {
-    let (mut names, mut options) = (Vec::new(), Vec::new());
+    let (mut names, mut options, mut rotation) = (Vec::new(), Vec::new(), false);
     for q in p.into_inner() {
         match q.as_rule() {
+            Rule::kw_rotation => rotation = true,
             Rule::ident => names.push(ident(q)),
             Rule::hub_opt => {
                 let ospan: Span = q.as_span().into();
@@ -376,19 +379,19 @@ fn hub_parts(p: Pair<Rule>) -> Result<HubParts, Diagnostic> {
             _ => {}
         }
     }
-    Ok((names, options))
+    Ok((names, options, rotation))
 }
 
 fn hub_decl(p: Pair<Rule>) -> Result<HubDecl, Diagnostic> {
     let span = trimmed_span(&p);
-    let (names, options) = hub_parts(p)?;
+    let (names, options, rotation) = hub_parts(p)?;
     let name = names.into_iter().next().expect("hub coordinate has a name");
-    Ok(HubDecl { name, options, span })
+    Ok(HubDecl { name, rotation, options, span })
 }
 
 fn tilt_decl(p: Pair<Rule>) -> Result<TiltDecl, Diagnostic> {
     let span = trimmed_span(&p);
-    let (names, options) = hub_parts(p)?;
+    let (names, options, _) = hub_parts(p)?;
     let [c, s]: [Ident; 2] = names.try_into().expect("a tilt has two names");
     Ok(TiltDecl { names: [c, s], options, span })
 }

@@ -122,7 +122,7 @@ impl fmt::Display for File {
                     None => writeln!(f, "rotor: ? blades")?,
                 },
                 Item::Hub(h) => {
-                    write!(f, "hub coordinate {}", h.name.name)?;
+                    write!(f, "hub {} {}", if h.rotation { "rotation" } else { "coordinate" }, h.name.name)?;
                     for (i, (o, e, _)) in h.options.iter().enumerate() {
                         write!(f, "{} {} {e}", if i == 0 { ":" } else { "," }, o.name())?;
                     }

@@ -251,6 +251,9 @@ pub struct RotorSpec {
     /// Tilts of the fixed frame (`hub tilt`), their components among
     /// [`Self::hub`].
     pub tilts: Vec<TiltSpec>,
+    /// The hub coordinate that is the hub's rotation about the shaft
+    /// (`hub rotation`), an index into [`Self::hub`].
+    pub rotation: Option<usize>,
     /// Blades' own parameter values (`blade 3: c_lag = 0`), in source order.
     pub differ: Vec<DifferSpec>,
     /// The rows of the rotor, in source order (a row over plain quantities
@@ -380,6 +383,7 @@ impl ConstraintSet {
                 damper: t.damper.clone().map(Coef::Ir),
                 origin: origin(t.line, t.col, t.span, &t.text),
             }),
+            rotation: r.rotation.map(|k| k as usize),
             tilts: r
                 .tilts
                 .iter()

@@ -79,7 +79,10 @@ pub fn describe(name: &str, text: &str, blade: &Blade, d: &dyn Dialect) -> Resul
             .iter()
             .enumerate()
             .filter(|(k, _)| !in_tilt(*k))
-            .map(|(_, h)| format!("{} (inertia {}, spring {}, damper {})", h.name, v(&h.inertia), v(&h.spring), v(&h.damper)))
+            .map(|(k, h)| {
+                let what = if r.rotation == Some(k as u32) { "the hub's rotation about the shaft; own " } else { "" };
+                format!("{} ({what}inertia {}, spring {}, damper {})", h.name, v(&h.inertia), v(&h.spring), v(&h.damper))
+            })
             .chain(r.tilts.iter().map(|t| {
                 let [c, s] = t.coordinates.map(|k| r.hub[k as usize].name.as_str());
                 format!(

@@ -38,6 +38,7 @@
 
 pub mod floquet;
 mod pattern;
+mod rotation;
 mod shapes;
 mod simulate;
 mod spec;
@@ -149,6 +150,11 @@ pub struct Rotor {
     /// components are hub coordinates of [`Self::hub`] held in the turning
     /// frame (`tilt` module).
     pub tilts: Vec<HubTilt>,
+    /// The hub coordinate of [`Self::hub`] that is the hub's rotation about
+    /// the shaft (shaft torsion, `rotation` module): the blades' lag is
+    /// measured in the hub's frame, and the coordinate carries their
+    /// inertia beside its own.
+    pub rotation: Option<usize>,
     pub conditions: Vec<Condition>,
     pub loads: Vec<Load>,
     /// Blades whose parameter values differ from the blade's (none: N
@@ -171,6 +177,9 @@ pub enum RotorError {
     Floquet { why: String },
     #[error("a translating hub: the blade cannot be coupled, since {why}")]
     TranslationBlade { why: String },
+    /// Located at the `hub rotation` line.
+    #[error("the hub's rotation about the shaft: the blade cannot be coupled, since {why}")]
+    RotationBlade { why: String },
     #[error("rotor condition {condition}: a hub translation is a coordinate of the turning frame; a condition on it is not held")]
     TranslationTerm { condition: usize },
     /// A condition on moments and a hub coordinate with inertia: the hub's
@@ -246,6 +255,7 @@ impl RotorError {
             | RotorError::Coefficient { condition, .. }
             | RotorError::EmptyRow { condition } => spec.condition_origin(*condition),
             RotorError::LoadRate { load, .. } | RotorError::LoadTerm { load, .. } => spec.load_origin(*load),
+            RotorError::RotationBlade { .. } => spec.rotation.and_then(|k| spec.hub.get(k)).map(|h| &h.origin),
             RotorError::HubProperty { name } | RotorError::UnusedHub { name } => {
                 spec.hub.iter().find(|h| &h.name == name).map(|h| &h.origin)
             }
@@ -454,7 +464,8 @@ impl Rotor {
             let tilt = self.tilts.iter().find(|t| t.coordinates.contains(&j));
             let unused = match tilt {
                 Some(t) => !t.coordinates.iter().any(|&k| named(k)) || (!named(j) && t.inertia == 0.0),
-                None => !named(j),
+                // The hub's rotation carries the blades' lag inertia.
+                None => !named(j) && self.rotation != Some(j),
             };
             if unused {
                 return Err(RotorError::UnusedHub { name: h.name.clone() });
@@ -483,15 +494,22 @@ impl Rotor {
                 matches!(t, Term::Blade { quantity, .. } if matches!(quantity.kind, QuantityKind::MEta | QuantityKind::MZeta | QuantityKind::MX))
             });
             let heavy = cond.terms.iter().find_map(|(_, t)| match t {
-                Term::Hub { coordinate, .. } => self
-                    .hub
-                    .get(*coordinate)
-                    .filter(|h| h.inertia > 0.0 || self.tilts.iter().any(|t| t.inertia > 0.0 && t.coordinates.contains(coordinate))),
+                Term::Hub { coordinate, .. } => self.hub.get(*coordinate).filter(|h| {
+                    h.inertia > 0.0
+                        || self.rotation == Some(*coordinate)
+                        || self.tilts.iter().any(|t| t.inertia > 0.0 && t.coordinates.contains(coordinate))
+                }),
                 _ => None,
             });
             if let (true, Some(h)) = (moment, heavy) {
                 return Err(RotorError::NaturalWithInertia { condition: ci, name: h.name.clone() });
             }
+        }
+        if let Some(j) = self.rotation {
+            if j >= self.hub.len() || self.tilts.iter().any(|t| t.coordinates.contains(&j)) {
+                return Err(RotorError::RotationBlade { why: format!("its coordinate {j} is not a hub coordinate of its own") });
+            }
+            rotation::couple(self, nk * nb + j, &mut a)?;
         }
         let periodic = match &self.translation {
             Some(t) => translation::couple(self, t, nk * nb + self.hub.len(), [&mut a, &mut bm, &mut c])?,

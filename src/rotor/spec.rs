@@ -143,7 +143,7 @@ impl Rotor {
                 None => differ.push(Differ { blade: d.blade, values: vec![(name, value)] }),
             }
         }
-        Ok(Rotor { blade: study, blades: spec.blades, hub, translation, tilts, conditions, loads, differ })
+        Ok(Rotor { blade: study, blades: spec.blades, hub, translation, tilts, rotation: spec.rotation, conditions, loads, differ })
     }
 }
 

@@ -37,9 +37,10 @@
 //! not depend on the frame.
 //!
 //! In-plane hub motion reaches the blade through its lag displacement at
-//! the elastic axis: a blade with a chordwise mass-centre offset, a tip
-//! body off its axis or point masses from its conditions would need their
-//! own terms, and is refused ([`RotorError::TranslationBlade`]).
+//! the elastic axis (a tip body's at its centre, v(L) + d v′(L)): a blade
+//! with a chordwise mass-centre offset, a tip body off its axis or point
+//! masses from its conditions would need their own terms, and is refused
+//! ([`RotorError::TranslationBlade`]).
 
 use super::floquet::Periodic;
 use super::{Rotor, RotorError};
@@ -65,44 +66,68 @@ impl HubTranslation {
     }
 }
 
-/// The blade's lag participation s (one entry per blade coordinate) and
-/// its mass m_b.
-fn lag_inertia(rotor: &Rotor) -> Result<(Vec<f64>, f64), RotorError> {
+/// The blade's lag participation under a weight w(x) along the span, one
+/// entry per blade coordinate, and the weight's mass moment:
+///
+/// ```text
+/// s = ∫₀ᴸ m w g_v dx + M w(L + d)·(g_v(L) + d g_v′(L)) + J_l w′ g_v′(L),
+/// μ = ∫₀ᴸ m w² dx + M w(L + d)² + J_l w′²,
+/// ```
+///
+/// g_v the basis row of v, M, d and J_l the tip body's mass, its centre's
+/// distance beyond the tip and its inertia about the w axis (it moves in
+/// lag by v(L) + d v′(L) and turns with v′(L)). w = 1 is a translation's
+/// (s the lag participation, μ the blade's mass), w = e + x cos β a
+/// rotation's about the shaft (`rotation`). `why` names the motion in a
+/// refusal: a blade whose lag motion carries more than this (a chordwise
+/// mass-centre offset, a tip body off its axis, an axial field, point
+/// masses from its conditions) is refused ([`RotorError::TranslationBlade`]
+/// for a translation).
+pub(super) fn lag_participation(
+    rotor: &Rotor,
+    weight: impl Fn(f64) -> (f64, f64),
+    refuse: impl Fn(&str) -> RotorError,
+) -> Result<(Vec<f64>, f64), RotorError> {
     let study = &rotor.blade;
     let (model, blade) = (&study.model, &study.blade);
-    let refuse = |why: &str| Err(RotorError::TranslationBlade { why: why.to_string() });
     let tip = blade.tip_mass;
     if tip.mass != 0.0 && (tip.cm_offset != 0.0 || tip.cm_flap_offset != 0.0) {
-        return refuse("its tip body's centre of mass is off the elastic axis");
+        return Err(refuse("its tip body's centre of mass is off the elastic axis"));
     }
     if model.basis.len(Field::U) > 0 {
-        return refuse("it stretches (an axial field)");
+        return Err(refuse("it stretches (an axial field)"));
     }
     if study.set.conditions.iter().any(|c| matches!(c.kind, ConditionKind::Load { .. }) && c.terms.iter().any(|(q, _)| q.t_order == 2)) {
-        return refuse("its conditions put a mass on it");
+        return Err(refuse("its conditions put a mass on it"));
     }
     let n = model.n();
-    let (mut s, mut m) = (vec![0.0; n], 0.0);
+    let (mut s, mut mu) = (vec![0.0; n], 0.0);
     let mut row = vec![0.0; n];
-    for (x, w) in crate::model::quadrature::blade_quadrature(blade, model.quadrature_order) {
+    for (x, wq) in crate::model::quadrature::blade_quadrature(blade, model.quadrature_order) {
         let p = blade.props_at(x);
         if p.cg_offset != 0.0 {
-            return refuse("its mass centre is off the elastic axis along the chord");
+            return Err(refuse("its mass centre is off the elastic axis along the chord"));
         }
-        model.basis.field_row(Field::V, 0, x, &mut row).map_err(|e| RotorError::TranslationBlade { why: e.to_string() })?;
+        let (w, _) = weight(x);
+        model.basis.field_row(Field::V, 0, x, &mut row).map_err(|e| refuse(&e.to_string()))?;
         for (si, r) in s.iter_mut().zip(&row) {
-            *si += w * p.mass * r;
+            *si += wq * p.mass * w * r;
         }
-        m += w * p.mass;
+        mu += wq * p.mass * w * w;
     }
-    if tip.mass != 0.0 {
-        model.basis.field_row(Field::V, 0, blade.length, &mut row).map_err(|e| RotorError::TranslationBlade { why: e.to_string() })?;
-        for (si, r) in s.iter_mut().zip(&row) {
-            *si += tip.mass * r;
+    let (l, d) = (blade.length, tip.cm_axial);
+    if tip.mass != 0.0 || tip.lag_inertia != 0.0 {
+        let (w, _) = weight(l + d);
+        let (_, dw) = weight(l);
+        let mut slope = vec![0.0; n];
+        model.basis.field_row(Field::V, 0, l, &mut row).map_err(|e| refuse(&e.to_string()))?;
+        model.basis.field_row(Field::V, 1, l, &mut slope).map_err(|e| refuse(&e.to_string()))?;
+        for ((si, r), g) in s.iter_mut().zip(&row).zip(&slope) {
+            *si += tip.mass * w * (r + d * g) + tip.lag_inertia * dw * g;
         }
-        m += tip.mass;
+        mu += tip.mass * w * w + tip.lag_inertia * dw * dw;
     }
-    Ok((s, m))
+    Ok((s, mu))
 }
 
 /// Add the hub's translations ξ, η (at `at`, `at + 1`) and their coupling
@@ -120,7 +145,8 @@ pub(super) fn couple(rotor: &Rotor, t: &HubTranslation, at: usize, [a, b, c]: [&
             return Err(RotorError::HubProperty { name: name.clone() });
         }
     }
-    let (s, mb) = lag_inertia(rotor)?;
+    let refuse = |why: &str| RotorError::TranslationBlade { why: why.to_string() };
+    let (s, mb) = lag_participation(rotor, |_| (1.0, 0.0), refuse)?;
     let (nb, nk) = (rotor.blade.system.n(), rotor.blades);
     let om = rotor.blade.system.omega;
     let (xi, eta) = (at, at + 1);

@@ -49,6 +49,7 @@ fn teetering(rpm: f64, spring: f64) -> Rotor {
         ],
         loads: Vec::new(),
         tilts: Vec::new(),
+        rotation: None,
         differ: Vec::new(),
     }
 }
@@ -171,6 +172,7 @@ fn an_interblade_damper_is_twice_its_rate_on_each_blade_of_the_antisymmetric_mod
         ],
         loads: vec![Load { rate: Rate::Damper, value: c, terms: vec![(1.0, blade(0, lag)), (-1.0, blade(1, lag))] }],
         tilts: Vec::new(),
+        rotation: None,
         differ: Vec::new(),
     };
     let sol = rotor.solve().unwrap();
@@ -384,6 +386,7 @@ pub(super) fn on_support(blade: Study, mass: [f64; 2], damper: [f64; 2], spring:
         conditions: Vec::new(),
         loads: Vec::new(),
         tilts: Vec::new(),
+        rotation: None,
         differ: Vec::new(),
     }
 }
@@ -610,4 +613,80 @@ fn a_blades_own_value_in_text_is_a_dissimilar_blade() {
     assert!(e.contains("given twice"), "{e}");
     let e = err("param c = 1\nrotor: 2 blades\nat x = 0:\n  w' = 0\nblade 1: c = 0\n");
     assert!(e.contains("after a block"), "{e}");
+}
+
+/// The roots ω² of det(K − ω² M) = 0 for 2 × 2 symmetric M and diagonal K.
+fn two_dof(m: [[f64; 2]; 2], k: [f64; 2]) -> [f64; 2] {
+    let a = m[0][0] * m[1][1] - m[0][1] * m[0][1];
+    let b = -(k[0] * m[1][1] + k[1] * m[0][0]);
+    let c = k[0] * k[1];
+    let d = (b * b - 4.0 * a * c).sqrt();
+    [(-b - d) / (2.0 * a), (-b + d) / (2.0 * a)]
+}
+
+/// Shaft torsion (`hub rotation psi_s: inertia I_h, spring k_s`), three
+/// rigid lag blades on sprung lag hinges at e. In the hub's frame the
+/// collective lag ζ and the hub's rotation φ are two degrees of freedom,
+/// written out here from the energies
+///
+/// T = ½ I_h φ̇² + N·½ ∫ m ((e + x) φ̇ + x ζ̇)² dx,  V = ½ k_s φ² + N·½ (k_ζ + e S Ω²) ζ²
+///
+/// (S, I the blade's first and second moments about its hinge): M = [I_h +
+/// N J, N P; N P, N I] with P = I + e S and J = I + 2 e S + e² m_b. The
+/// rotor's two collective lag roots are these, on the uniform blade and on it
+/// with a tip body beyond its tip (its mass, the distance of its centre
+/// and its lag inertia in the moments), both stiff enough in lag (EI_lag
+/// 1e12) to be rigid to 1e-6; its
+/// cyclic lag roots are the single hinged blade's, each twice, which the
+/// hub's rotation does not reach.
+#[test]
+fn shaft_torsion_is_the_collective_lag_on_the_turning_hub() {
+    let (e, rpm, ih, ks, kz) = (0.3048, 250.0, 60.0, 4e6, 3e5);
+    let om = rpm * std::f64::consts::PI / 30.0;
+    let root = format!("at x = 0:\n  lag hinge, spring {kz:e}\n  w' = 0\n  phi = 0\n");
+    let text = format!("rotor: 3 blades\nhub rotation psi_s: inertia {ih:e}, spring {ks:e}\n{root}");
+    let l = 5.5 - e;
+    // The uniform blade with a tip body beyond its tip (mass M, centre d
+    // beyond it, inertia J_l about the flap axis): its moments about the
+    // hinge are m l + M, m l²/2 + M (l + d) and m l³/3 + M (l + d)² + J_l.
+    let (tm, d, jl) = (8.0, 0.2, 3.0);
+    let with_tip = |aux: &str| {
+        let base = uniform(l, e, 94.9, 1e12, rpm, "at x = 0:\n  phi = 0\n").blade;
+        let mut b = base.clone();
+        b.tip_mass.mass = tm;
+        b.tip_mass.cm_axial = d;
+        b.tip_mass.lag_inertia = jl;
+        Study::new(b, ConstraintSet::from_text("t.aux", aux).unwrap(), &[], Options::default()).unwrap()
+    };
+    let m = 94.9 / l;
+    let uniform_moments = (94.9, m * l * l / 2.0, m * l * l * l / 3.0);
+    let tip_moments = (94.9 + tm, m * l * l / 2.0 + tm * (l + d), m * l * l * l / 3.0 + tm * (l + d) * (l + d) + jl);
+    for (label, study, blade, (mb, s, i), tol) in [
+        ("uniform", uniform(l, e, 94.9, 1e12, rpm, &text), uniform(l, e, 94.9, 1e12, rpm, &root), uniform_moments, 1e-6),
+        ("with a tip body", with_tip(&text), with_tip(&root), tip_moments, 1e-6),
+    ] {
+        let rotor = Rotor::from_study(study).unwrap();
+        assert_eq!(rotor.rotation, Some(0));
+        let sol = rotor.solve().unwrap();
+        let (p, j) = (i + e * s, i + 2.0 * e * s + e * e * mb);
+        let w2 = two_dof([[ih + 3.0 * j, 3.0 * p], [3.0 * p, 3.0 * i]], [ks, 3.0 * (kz + e * s * om * om)]);
+        let f = frequencies(&sol);
+        for w in w2.map(f64::sqrt) {
+            let near = f.iter().map(|g| (g - w).abs() / w).fold(f64::INFINITY, f64::min);
+            assert!(near <= tol, "{label}: collective root {w} rad/s: nearest {near:e} off\n{f:?}");
+        }
+        // The hinged blade alone: its lag root is the rotor's twice (cyclic),
+        // and not the collective one (the hub's rotation moves it).
+        let single = blade.solve().unwrap();
+        let lag = single.modes.iter().find(|m| m.dominant.family == Family::Lag).unwrap();
+        let fl = lag.eigenvalue[1];
+        // (To 1e-6: the uniform blade's EI_lag of 1e12, stiff enough for
+        // the rigid closed form, rounds its roots there.)
+        let twice = f.iter().filter(|g| (*g - fl).abs() <= 1e-6 * fl).count();
+        assert_eq!(twice, 2, "{label}: the cyclic lag roots at {fl}: {f:?}");
+        assert!(w2.iter().all(|w| (w.sqrt() - fl).abs() > 1e-3 * fl), "{label}: the collective root moved");
+    }
+    // Declared twice is refused.
+    let e2 = ConstraintSet::from_text("r.aux", "rotor: 2 blades\nhub rotation a\nhub rotation b\nat x = 0:\n  phi = 0\n").err().unwrap();
+    assert!(format!("{e2:?}").contains("declared twice"), "{e2:?}");
 }

@@ -465,3 +465,19 @@ fn a_rotor_modes_shapes_are_each_blades_and_the_differential_ones_are_the_hinged
         assert!((teeter - slope).abs() <= 1e-9 * slope.abs().max(1e-12), "teeter {teeter} vs w'[1](0) {slope}");
     }
 }
+
+/// `hub rotation` through the binary: `check` says it is the hub's
+/// rotation about the shaft, and `modes` solves the rotor with it.
+#[test]
+fn the_hubs_rotation_is_checked_and_solved() {
+    let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-shaft-{}.aux", std::process::id()));
+    std::fs::write(&path, "rotor: 3 blades\nhub rotation psi_s: inertia 60, spring 4e6\nat x = 0:\n  lag hinge, spring 3e5\n  w' = 0\n  phi = 0\n").unwrap();
+    let p = path.to_str().unwrap();
+    let (code, out, err) = run(&["check", p]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("psi_s (the hub's rotation about the shaft; own inertia 60, spring 4e6"), "{out}");
+    let (code, out, err) = run(&["modes", "--aux", p, "--format", "csv"]);
+    assert_eq!(code, 0, "{err}");
+    let rows = csv_modes(&out);
+    assert!(rows.iter().any(|(_, pattern)| pattern == "collective"), "{rows:?}");
+}

@@ -55,7 +55,16 @@ impl Cx<'_> {
             }
         };
         let (line, _) = self.line_col(r.span.start);
-        self.rotor = Some(Rotor { blades, hub: Vec::new(), translation: None, tilts: Vec::new(), differ: Vec::new(), span: r.span, line });
+        self.rotor = Some(Rotor {
+            blades,
+            hub: Vec::new(),
+            translation: None,
+            tilts: Vec::new(),
+            rotation: None,
+            differ: Vec::new(),
+            span: r.span,
+            line,
+        });
     }
 
     /// The index of hub coordinate `name`, if declared.
@@ -119,10 +128,21 @@ impl Cx<'_> {
         if !self.need_rotor(h.span, "a hub coordinate") || !self.before_blocks(h.span, seen_at) || !self.hub_name_free(&h.name) {
             return;
         }
+        if h.rotation && self.rotor.as_ref().is_some_and(|r| r.rotation.is_some()) {
+            return self.rotor_error(
+                h.span,
+                "the hub's rotation is declared twice",
+                "second declaration",
+                "a hub turns about its shaft once: declare one `hub rotation`",
+            );
+        }
         let [inertia, spring, damper] = self.hub_options(&h.options);
         let (line, col) = self.line_col(h.span.start);
         let text = self.src[h.span.range()].to_string();
         let r = self.rotor.as_mut().expect("checked above");
+        if h.rotation {
+            r.rotation = Some(r.hub.len() as u32);
+        }
         r.hub.push(HubCoordinate { name: h.name.name.clone(), inertia, spring, damper, span: h.span, line, col, text });
     }
 

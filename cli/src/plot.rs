@@ -614,6 +614,8 @@ enum LegendMark {
     Pattern((u32, u32)),
     Dashed(RGBColor),
     Marker(usize),
+    /// A filled box (a shaded range).
+    Shade(RGBColor),
 }
 
 /// Draw a marker of overlay style `i` centred at pixel `c`.
@@ -663,6 +665,7 @@ where
             LegendMark::Dot(c) => area.draw(&Circle::new((24, y), 4, c.filled()))?,
             LegendMark::Dashed(c) => area.draw(&PathElement::new(vec![(8, y), (18, y)], c.stroke_width(2)))?,
             LegendMark::Marker(k) => marker(area, *k, (24, y))?,
+            LegendMark::Shade(c) => area.draw(&Rectangle::new([(8, y - 7), (40, y + 7)], c.filled()))?,
             LegendMark::Pattern((0, _)) => area.draw(&PathElement::new(vec![(8, y), (40, y)], BLACK.stroke_width(2)))?,
             LegendMark::Pattern((dash, gap)) => {
                 let mut x = 8;
@@ -956,6 +959,9 @@ impl SweepPaint<'_> {
         }
         if p.campbell_rpm {
             e.push(("per-rev 1P..6P".into(), LegendMark::Dashed(PER_REV_GREY)));
+        }
+        if !p.unstable.is_empty() {
+            e.push(("unstable (Re s > 0)".into(), LegendMark::Shade(UNSTABLE_SHADE)));
         }
         e
     }

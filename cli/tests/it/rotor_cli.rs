@@ -471,7 +471,11 @@ fn a_rotor_modes_shapes_are_each_blades_and_the_differential_ones_are_the_hinged
 #[test]
 fn the_hubs_rotation_is_checked_and_solved() {
     let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-shaft-{}.aux", std::process::id()));
-    std::fs::write(&path, "rotor: 3 blades\nhub rotation psi_s: inertia 60, spring 4e6\nat x = 0:\n  lag hinge, spring 3e5\n  w' = 0\n  phi = 0\n").unwrap();
+    std::fs::write(
+        &path,
+        "rotor: 3 blades\nhub rotation psi_s: inertia 60, spring 4e6\nat x = 0:\n  lag hinge, spring 3e5\n  w' = 0\n  phi = 0\n",
+    )
+    .unwrap();
     let p = path.to_str().unwrap();
     let (code, out, err) = run(&["check", p]);
     assert_eq!(code, 0, "{err}");
@@ -480,4 +484,33 @@ fn the_hubs_rotation_is_checked_and_solved() {
     assert_eq!(code, 0, "{err}");
     let rows = csv_modes(&out);
     assert!(rows.iter().any(|(_, pattern)| pattern == "collective"), "{rows:?}");
+}
+
+/// The fan plot of a rotor with one failed damper (Hammond's, unstable from
+/// 220 to 300 rpm) shades the unstable speeds and names the shade in its
+/// legend; the intact rotor's plot, stable throughout, has neither.
+#[test]
+fn a_fan_plot_shades_and_names_its_unstable_speeds() {
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("auxblade-fan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (aux, unstable) in [("examples/rotor/failed_damper.aux", true), ("examples/rotor/hammond.aux", false)] {
+        let svg = dir.join(format!("{unstable}.svg"));
+        let args = [
+            "sweep",
+            "--blade",
+            "examples/rotor/hammond_blade.toml",
+            "--aux",
+            aux,
+            "--vary",
+            "rotor_speed_rpm=lin:200:320:7",
+            "--count",
+            "6",
+        ];
+        let (code, _, err) = run(&[&args[..], &["--plot", svg.to_str().unwrap()]].concat());
+        assert_eq!(code, 0, "{err}");
+        let s = std::fs::read_to_string(&svg).unwrap();
+        // The shade's colour, RGB(250, 215, 215), and its legend entry.
+        let shaded = s.contains("#FAD7D7") || s.contains("#fad7d7");
+        assert_eq!((shaded, s.contains("unstable (Re s &gt; 0)") || s.contains("unstable (Re s > 0)")), (unstable, unstable), "{aux}");
+    }
 }

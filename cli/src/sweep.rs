@@ -12,12 +12,12 @@ use auxblade::sweep::{Axis, AxisUnit, Grid, PointResult, RunError, RunOptions, S
 use std::path::Path;
 
 /// The CSV header: varied names as given, then the table's columns
-/// ([`auxblade::sweep::table::columns`]; with `kinds`, `--show-artefacts`,
-/// a last column `kind` says which rows are blade modes and which artefact
-/// roots).
-pub fn csv_header(axes: &[Axis], kinds: bool) -> String {
+/// ([`auxblade::sweep::table::columns`]; a rotor's adds its hub share,
+/// pattern and whirl; with `kinds`, `--show-artefacts`, a last column
+/// `kind` says which rows are blade modes and which artefact roots).
+pub fn csv_header(axes: &[Axis], kinds: bool, rotor: bool) -> String {
     let mut h: Vec<String> = axes.iter().map(Axis::column).collect();
-    h.extend(auxblade::sweep::table::columns(kinds).map(|c| c.name.to_string()));
+    h.extend(auxblade::sweep::table::columns(kinds, rotor).map(|c| c.name.to_string()));
     h.join(",") + "\n"
 }
 
@@ -107,7 +107,9 @@ fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUn
             kind: kinds.then_some(m.kind),
         };
         let slot = &mut tails.slots[Tails::slot(&key)];
-        if slot.0 == Some(key) {
+        // A rotor's row carries its pattern too: formatted afresh (a
+        // rotor's point costs milliseconds, its text microseconds).
+        if slot.0 == Some(key) && m.rotor.is_none() {
             out.push_str(&slot.1);
             continue;
         }
@@ -135,11 +137,32 @@ fn csv_rows_with(r: &PointResult, out: &mut String, kinds: bool, units: &[AxisUn
         num(out, m.damping_ratio);
         out.push(',');
         out.push_str(m.dominant.name());
+        if let Some(c) = m.rotor {
+            let maybe = |out: &mut String, v: Option<f64>| {
+                out.push(',');
+                if let Some(v) = v {
+                    num(out, v);
+                }
+            };
+            out.push(',');
+            num(out, c.hub);
+            out.push(',');
+            out.push_str(c.pattern.map_or("-", |p| p.label()));
+            maybe(out, c.pattern.map(|p| p.share));
+            let whirl = c.pattern.and_then(|p| p.whirl);
+            out.push(',');
+            out.push_str(auxblade::rotor::Whirl::name(whirl.as_ref()));
+            maybe(out, whirl.map(|w| w.frequency_rad_s));
+            maybe(out, whirl.map(|w| w.damping_ratio));
+        }
         if kinds {
             out.push(',');
             out.push_str(m.kind.name());
         }
         out.push('\n');
+        if m.rotor.is_some() {
+            continue;
+        }
         slot.0 = Some(key);
         slot.1.clear();
         slot.1.push_str(&out[tail..]);
@@ -169,7 +192,8 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
     json!({
         "point": r.point,
         "values": values,
-        "modes": r.modes.iter().enumerate().map(|(k, m)| json!({
+        "modes": r.modes.iter().enumerate().map(|(k, m)| {
+            let mut o = json!({
             "mode": k + 1,
             "track": m.track.map(|t| t + 1),
             "eigenvalue": [m.s.re, m.s.im],
@@ -179,7 +203,18 @@ pub fn point_json(grid: &Grid, r: &PointResult) -> serde_json::Value {
             "damping_ratio": m.damping_ratio,
             "dominant": m.dominant.name(),
             "kind": m.kind.name(),
-        })).collect::<Vec<_>>(),
+            });
+            // A rotor's mode: its hub share, pattern and whirl.
+            if let Some(c) = m.rotor {
+                o["rotor"] = json!({
+                    "fraction_hub": c.hub,
+                    "pattern": c.pattern.map(|p| p.label()),
+                    "pattern_share": c.pattern.map(|p| p.share),
+                    "whirl": c.pattern.and_then(|p| p.whirl),
+                });
+            }
+            o
+        }).collect::<Vec<_>>(),
     })
 }
 
@@ -383,7 +418,7 @@ mod tests {
     /// A mode from a small pool, so that points share modes bit for bit,
     /// with the cases a copy must tell apart: −0 and +0, another family,
     /// another kind, the same s with another ζ.
-    fn mode(seed: &mut u64) -> PointMode {
+    fn mode(seed: &mut u64, rotor: bool) -> PointMode {
         let k = lcg(seed) % 40;
         let re = match k % 5 {
             0 => 0.0,
@@ -396,7 +431,19 @@ mod tests {
         let kind = if lcg(seed).is_multiple_of(4) { Kind::Artefact } else { Kind::Blade };
         let damping_ratio = if lcg(seed).is_multiple_of(4) { 0.25 } else { -re / im.hypot(re) };
         let track = (lcg(seed).is_multiple_of(4)).then_some(k as usize);
-        PointMode { s: c64::new(re, im), frequency_rad_s: im, damping_ratio, dominant, kind, track, stable: true }
+        // A rotor's cells: a pattern (cyclic with a whirl, collective
+        // without, or none: the hub alone).
+        let rotor = rotor.then(|| {
+            use auxblade::rotor::{Pattern, PatternShare, Whirl};
+            let whirl = Whirl { frequency_rad_s: 12.5, damping_ratio: 0.01, progressive: k.is_multiple_of(2), share: 0.9 };
+            let pattern = match k % 3 {
+                0 => Some(PatternShare { pattern: Pattern::Cyclic(1), share: 0.97, whirl: Some(whirl) }),
+                1 => Some(PatternShare { pattern: Pattern::Collective, share: 0.5, whirl: None }),
+                _ => None,
+            };
+            auxblade::sweep::RotorCells { hub: k as f64 * 0.01, pattern }
+        });
+        PointMode { s: c64::new(re, im), frequency_rad_s: im, damping_ratio, dominant, kind, track, stable: true, rotor }
     }
 
     /// The rows as the table defines them, cell by cell, in the CSV's
@@ -407,7 +454,8 @@ mod tests {
         for k in 0..r.modes.len() {
             let mut cells: Vec<String> = r.values.iter().zip(units).map(|(v, u)| crate::formats::num(u.show(*v))).collect();
             let row = Row { result: r, k, first_point };
-            cells.extend(columns(kinds).map(|c| match (c.cell)(&row) {
+            let rotor = r.modes.first().is_some_and(|m| m.rotor.is_some());
+            cells.extend(columns(kinds, rotor).map(|c| match (c.cell)(&row) {
                 Cell::Index(i) | Cell::Track(Some(i)) => i.to_string(),
                 Cell::Track(None) | Cell::Maybe(None) => String::new(),
                 Cell::Num(x) | Cell::Maybe(Some(x)) => crate::formats::num(x),
@@ -427,7 +475,7 @@ mod tests {
             let mut tails = Tails::default();
             for p in 0..300 {
                 let omega = [0.0, 30.0][p % 2];
-                let modes = (0..1 + p % 7).map(|_| mode(&mut seed)).collect();
+                let modes = (0..1 + p % 7).map(|_| mode(&mut seed, p.is_multiple_of(3))).collect();
                 let r = PointResult { point: p, values: vec![p as f64 * 0.25, 1.5], omega, modes, q: Vec::new() };
                 let units = [AxisUnit::Degrees, AxisUnit::Si];
                 let mut fast = String::new();
@@ -444,7 +492,7 @@ mod tests {
             let mut tails = Tails::default();
             for p in 0..400 {
                 let omega = [0.0, 30.0, 31.5][p % 3];
-                let modes = (0..1 + p % 12).map(|_| mode(&mut seed)).collect();
+                let modes = (0..1 + p % 12).map(|_| mode(&mut seed, p.is_multiple_of(5))).collect();
                 let r = PointResult { point: p, values: vec![p as f64 * 0.5], omega, modes, q: Vec::new() };
                 let (mut shared, mut fresh) = (String::new(), String::new());
                 csv_rows_with(&r, &mut shared, kinds, &[AxisUnit::Si], 3, &mut tails);

@@ -21,13 +21,15 @@ use pyo3::types::PyDict;
 struct SweepColumns {
     values: Vec<Vec<f64>>,
     kinds: bool,
+    /// A rotor's sweep: its hub share, pattern and whirl columns.
+    rotor: bool,
     cells: Table,
     points: usize,
 }
 
 impl SweepColumns {
-    fn new(n_axes: usize, kinds: bool) -> SweepColumns {
-        SweepColumns { values: vec![Vec::new(); n_axes], kinds, cells: Table::new(columns(kinds).map(|c| c.kind)), points: 0 }
+    fn new(n_axes: usize, kinds: bool, rotor: bool) -> SweepColumns {
+        SweepColumns { values: vec![Vec::new(); n_axes], kinds, rotor, cells: Table::new(columns(kinds, rotor).map(|c| c.kind)), points: 0 }
     }
 
     /// The rows of one point, as the CSV's.
@@ -38,7 +40,7 @@ impl SweepColumns {
                 col.push(u.show(*v));
             }
             let row = Row { result: r, k, first_point };
-            self.cells.push(columns(self.kinds).map(|c| (c.cell)(&row)));
+            self.cells.push(columns(self.kinds, self.rotor).map(|c| (c.cell)(&row)));
         }
     }
 
@@ -50,7 +52,7 @@ impl SweepColumns {
         // Names as codes and their values: the Python side makes the
         // string arrays (`SweepResult._from_raw`).
         let names = PyDict::new(py);
-        self.cells.set_into(py, &d, columns(self.kinds).map(|c| c.name), Some(&names))?;
+        self.cells.set_into(py, &d, columns(self.kinds, self.rotor).map(|c| c.name), Some(&names))?;
         d.set_item("__names__", names)?;
         d.set_item("__points__", self.points)?;
         d.set_item("__first_point__", first_point)?;
@@ -115,7 +117,7 @@ pub(crate) fn run<'py>(
     sw.show_artefacts = model.show_artefacts;
     sw.rotor = rotor.as_ref();
     let opts = RunOptions { count, ..opts };
-    let mut cols = SweepColumns::new(names.len(), true);
+    let mut cols = SweepColumns::new(names.len(), true, rotor.is_some());
     let res = py.detach(|| {
         sw.run(
             opts,

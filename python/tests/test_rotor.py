@@ -41,9 +41,12 @@ def test_a_rotor_sweep_is_the_cli_sweep(cli):
     rows = list(csv.DictReader(io.StringIO(cli("sweep", "--blade", blade, "--aux", aux, "--vary", "rotor_speed_rpm=list:100,250", "--count", "6"))))
     r = auxblade.Model(blade, aux).sweep({"rotor_speed_rpm": [100, 250]}, count=6)
     assert len(r["frequency_rad_s"]) == len(rows) == 12
-    for name in ("frequency_rad_s", "eigenvalue_re"):
+    for name in ("frequency_rad_s", "eigenvalue_re", "fraction_hub"):
         for f, row in zip(r["frequency_rad_s" if name == "frequency_rad_s" else name], rows):
             assert float(f) == float(row[name]), name
+    # The rotor's columns, as the CLI's.
+    for name in ("pattern", "whirl"):
+        assert [str(v) for v in r[name]] == [row[name] for row in rows], name
 
 
 def test_a_rotor_simulates_its_teeter_at_one_per_rev():

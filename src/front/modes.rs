@@ -234,57 +234,54 @@ pub const MODES_AXIAL: ModeColumn = ModeColumn {
 /// ([`crate::rotor::Pattern`]) with its share of their energy, and a
 /// translating hub's whirl in the fixed frame ([`crate::rotor::Whirl`]:
 /// its direction, frequency and damping ratio; `-` without one).
-pub const MODES_ROTOR: [ModeColumn; 6] = [
-    ModeColumn {
-        name: "fraction_hub",
-        unit: "1 (kinetic-energy share)",
-        kind: CellKind::Num,
-        cell: |r| Cell::Num(r.mode.fractions.hub()),
-        text: text("hub%", 5, 1, TextForm::Percent),
-    },
-    ModeColumn {
-        name: "pattern",
-        unit: "",
-        kind: CellKind::Name,
-        cell: |r| Cell::Name(r.pattern.map_or("-", |p| p.label())),
-        text: Some(TextColumn { header: "blades", width: 12, left: true, gap: 2, form: TextForm::Family }),
-    },
-    ModeColumn {
-        name: "pattern_share",
-        unit: "1 (share of the blades' kinetic energy)",
-        kind: CellKind::Maybe,
-        cell: |r| Cell::Maybe(r.pattern.map(|p| p.share)),
-        text: text("pat%", 5, 1, TextForm::Percent),
-    },
-    // A translating hub's whirl in the fixed frame (`rotor::Whirl`).
-    ModeColumn {
-        name: "whirl",
-        unit: "",
-        kind: CellKind::Name,
-        cell: |r| {
-            Cell::Name(match r.pattern.and_then(|p| p.whirl) {
-                Some(w) if w.progressive => "progressive",
-                Some(_) => "regressive",
-                None => "-",
-            })
+pub const MODES_ROTOR: [ModeColumn; 6] = {
+    use crate::rotor::ROTOR_COLUMNS as C;
+    [
+        ModeColumn {
+            name: C[0].0,
+            unit: C[0].1,
+            kind: CellKind::Num,
+            cell: |r| Cell::Num(r.mode.fractions.hub()),
+            text: text("hub%", 5, 1, TextForm::Percent),
         },
-        text: Some(TextColumn { header: "whirl", width: 11, left: true, gap: 2, form: TextForm::Family }),
-    },
-    ModeColumn {
-        name: "fixed_frequency_rad_s",
-        unit: "rad/s (the hub's whirl, fixed frame)",
-        kind: CellKind::Maybe,
-        cell: |r| Cell::Maybe(r.pattern.and_then(|p| p.whirl).map(|w| w.frequency_rad_s)),
-        text: text("fixed (rad/s)", 13, 1, TextForm::FixedOrExp(4)),
-    },
-    ModeColumn {
-        name: "fixed_damping_ratio",
-        unit: "1 (fixed frame)",
-        kind: CellKind::Maybe,
-        cell: |r| Cell::Maybe(r.pattern.and_then(|p| p.whirl).map(|w| w.damping_ratio)),
-        text: text("fixed ζ", 10, 2, TextForm::Sci(3)),
-    },
-];
+        ModeColumn {
+            name: C[1].0,
+            unit: C[1].1,
+            kind: CellKind::Name,
+            cell: |r| Cell::Name(r.pattern.map_or("-", |p| p.label())),
+            text: Some(TextColumn { header: "blades", width: 12, left: true, gap: 2, form: TextForm::Family }),
+        },
+        ModeColumn {
+            name: C[2].0,
+            unit: C[2].1,
+            kind: CellKind::Maybe,
+            cell: |r| Cell::Maybe(r.pattern.map(|p| p.share)),
+            text: text("pat%", 5, 1, TextForm::Percent),
+        },
+        // A translating hub's whirl in the fixed frame (`rotor::Whirl`).
+        ModeColumn {
+            name: C[3].0,
+            unit: C[3].1,
+            kind: CellKind::Name,
+            cell: |r| Cell::Name(crate::rotor::Whirl::name(r.pattern.and_then(|p| p.whirl).as_ref())),
+            text: Some(TextColumn { header: "whirl", width: 11, left: true, gap: 2, form: TextForm::Family }),
+        },
+        ModeColumn {
+            name: C[4].0,
+            unit: C[4].1,
+            kind: CellKind::Maybe,
+            cell: |r| Cell::Maybe(r.pattern.and_then(|p| p.whirl).map(|w| w.frequency_rad_s)),
+            text: text("fixed (rad/s)", 13, 1, TextForm::FixedOrExp(4)),
+        },
+        ModeColumn {
+            name: C[5].0,
+            unit: C[5].1,
+            kind: CellKind::Maybe,
+            cell: |r| Cell::Maybe(r.pattern.and_then(|p| p.whirl).map(|w| w.damping_ratio)),
+            text: text("fixed ζ", 10, 2, TextForm::Sci(3)),
+        },
+    ]
+};
 
 /// A tower's shares in place of lag and flap: fore-aft (v) and side-side
 /// (w).

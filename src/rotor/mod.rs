@@ -46,7 +46,7 @@ mod tilt;
 mod translation;
 
 pub use floquet::{Exponent, Floquet, FloquetOptions};
-pub use pattern::{Pattern, PatternShare, Whirl, PATTERN_NAMED, WHIRL_SHARE};
+pub use pattern::{Pattern, PatternShare, Whirl, PATTERN_NAMED, ROTOR_COLUMNS, WHIRL_SHARE};
 pub use shapes::RotorShape;
 pub use tilt::HubTilt;
 pub use translation::HubTranslation;

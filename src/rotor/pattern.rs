@@ -113,6 +113,32 @@ pub struct Whirl {
     pub share: f64,
 }
 
+/// The names and units of the columns a rotor's tables add (the modes
+/// table's and the sweep's: [`crate::front::modes::MODES_ROTOR`],
+/// [`crate::sweep::table::ROTOR`]): the hub coordinates' share of the
+/// kinetic energy, the blades' pattern and its share, and a translating
+/// hub's whirl, its fixed-frame frequency and damping ratio.
+pub const ROTOR_COLUMNS: [(&str, &str); 6] = [
+    ("fraction_hub", "1 (kinetic-energy share)"),
+    ("pattern", ""),
+    ("pattern_share", "1 (share of the blades' kinetic energy)"),
+    ("whirl", ""),
+    ("fixed_frequency_rad_s", "rad/s (the hub's whirl, fixed frame)"),
+    ("fixed_damping_ratio", "1 (fixed frame)"),
+];
+
+impl Whirl {
+    /// `progressive`, `regressive`, or `-` without a whirl: the `whirl`
+    /// column's cell.
+    pub fn name(w: Option<&Whirl>) -> &'static str {
+        match w {
+            Some(w) if w.progressive => "progressive",
+            Some(_) => "regressive",
+            None => "-",
+        }
+    }
+}
+
 /// The share below which a mode is named `mixed`: its blades move in more
 /// than one pattern (an eigenvector of equal roots of uncoupled blades
 /// mixes them arbitrarily).

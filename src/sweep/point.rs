@@ -39,6 +39,18 @@ pub struct PointMode {
     /// As [`crate::modal::Mode::stable`]: Re s ≤ 1e-9 |s| (a full solve's
     /// judgement where it made one).
     pub stable: bool,
+    /// A rotor's mode: its hub share and multiblade pattern (the rotor
+    /// columns of [`crate::sweep::table::ROTOR`]); None for a blade's.
+    pub rotor: Option<RotorCells>,
+}
+
+/// What a rotor sweep's row adds: the hub coordinates' share of the
+/// mode's kinetic energy, and the blades' pattern with a translating
+/// hub's whirl ([`crate::rotor::Rotor::pattern`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RotorCells {
+    pub hub: f64,
+    pub pattern: Option<crate::rotor::PatternShare>,
 }
 
 impl PointMode {
@@ -47,7 +59,16 @@ impl PointMode {
     fn new(s: c64, dominant: FamilyRef) -> PointMode {
         let norm = s.norm();
         let damping_ratio = if norm > 0.0 { -s.re / norm + 0.0 } else { 0.0 };
-        PointMode { s, frequency_rad_s: s.im.abs(), damping_ratio, dominant, kind: Kind::Blade, track: None, stable: s.re <= 1e-9 * norm }
+        PointMode {
+            s,
+            frequency_rad_s: s.im.abs(),
+            damping_ratio,
+            dominant,
+            kind: Kind::Blade,
+            track: None,
+            stable: s.re <= 1e-9 * norm,
+            rotor: None,
+        }
     }
 
     /// f = ω / 2π, in Hz: the `frequency_hz` column of every sweep output.
@@ -400,6 +421,7 @@ fn solution_modes(a: &faer::Mat<f64>, sol: modal::Solution, keep_q: bool) -> (Ve
                 kind: m.kind,
                 track: None,
                 stable: m.stable,
+                rotor: None,
             }
         })
         .collect();
@@ -663,7 +685,11 @@ impl<'a> Sweep<'a> {
             let sol = crate::rotor::Rotor::solve_system(&sys, &dofs, &self.options).map_err(err)?;
             (sys, sol)
         };
-        let (modes, q) = solution_modes(&sys.a, sol, s.keep_q);
+        let cells: Vec<RotorCells> = sol.modes.iter().map(|m| RotorCells { hub: m.fractions.hub(), pattern: r.pattern(m) }).collect();
+        let (mut modes, q) = solution_modes(&sys.a, sol, s.keep_q);
+        for (m, c) in modes.iter_mut().zip(cells) {
+            m.rotor = Some(c);
+        }
         Ok(self.result(p, values, omega, modes, q))
     }
 

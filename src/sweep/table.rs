@@ -91,9 +91,60 @@ pub const TABLE: [Column; 10] = [
 /// `artefact`.
 pub const KIND: Column = Column { name: "kind", unit: "", kind: CellKind::Name, cell: |r| Cell::Name(r.result.modes[r.k].kind.name()) };
 
-/// The columns of a table: [`TABLE`], and [`KIND`] with `kinds`.
-pub fn columns(kinds: bool) -> impl Iterator<Item = &'static Column> {
-    TABLE.iter().chain(kinds.then_some(&KIND))
+/// The rotor's cells of a row (none for a blade's sweep).
+fn rotor_cells(r: &Row<'_>) -> Option<crate::sweep::RotorCells> {
+    r.result.modes[r.k].rotor
+}
+
+/// The columns a rotor's sweep has after [`TABLE`]: those of a rotor's
+/// modes table, by the names and units of [`crate::rotor::ROTOR_COLUMNS`]
+/// (the hub's share, the blades' pattern and its share, a translating
+/// hub's whirl with its fixed-frame frequency and damping ratio).
+pub const ROTOR: [Column; 6] = {
+    use crate::rotor::ROTOR_COLUMNS as C;
+    [
+        Column { name: C[0].0, unit: C[0].1, kind: CellKind::Num, cell: |r| Cell::Num(rotor_cells(r).map_or(0.0, |c| c.hub)) },
+        Column {
+            name: C[1].0,
+            unit: C[1].1,
+            kind: CellKind::Name,
+            cell: |r| Cell::Name(rotor_cells(r).and_then(|c| c.pattern).map_or("-", |p| p.label())),
+        },
+        Column {
+            name: C[2].0,
+            unit: C[2].1,
+            kind: CellKind::Maybe,
+            cell: |r| Cell::Maybe(rotor_cells(r).and_then(|c| c.pattern).map(|p| p.share)),
+        },
+        Column {
+            name: C[3].0,
+            unit: C[3].1,
+            kind: CellKind::Name,
+            cell: |r| {
+                let w = rotor_cells(r).and_then(|c| c.pattern).and_then(|p| p.whirl);
+                Cell::Name(crate::rotor::Whirl::name(w.as_ref()))
+            },
+        },
+        Column {
+            name: C[4].0,
+            unit: C[4].1,
+            kind: CellKind::Maybe,
+            cell: |r| Cell::Maybe(rotor_cells(r).and_then(|c| c.pattern).and_then(|p| p.whirl).map(|w| w.frequency_rad_s)),
+        },
+        Column {
+            name: C[5].0,
+            unit: C[5].1,
+            kind: CellKind::Maybe,
+            cell: |r| Cell::Maybe(rotor_cells(r).and_then(|c| c.pattern).and_then(|p| p.whirl).map(|w| w.damping_ratio)),
+        },
+    ]
+};
+
+/// The columns of a table: [`TABLE`], a rotor's [`ROTOR`] with `rotor`,
+/// and [`KIND`] with `kinds`.
+pub fn columns(kinds: bool, rotor: bool) -> impl Iterator<Item = &'static Column> {
+    let rotor: &'static [Column] = if rotor { &ROTOR } else { &[] };
+    TABLE.iter().chain(rotor).chain(kinds.then_some(&KIND))
 }
 
 /// Whether a row is a blade mode (not an artefact root).
@@ -152,12 +203,13 @@ mod tests {
             kind: Kind::Blade,
             track,
             stable: true,
+            rotor: (re < -0.15).then_some(crate::sweep::RotorCells { hub: 0.25, pattern: None }),
         };
         for omega in [0.0, 3.0] {
             let r = PointResult { point: 4, values: vec![], omega, modes: vec![mode(-0.2, None), mode(-0.1, Some(0))], q: vec![] };
             for k in 0..2 {
                 let row = Row { result: &r, k, first_point: 10 };
-                for c in columns(true) {
+                for c in columns(true, true) {
                     let kind = match (c.cell)(&row) {
                         Cell::Index(_) => CellKind::Index,
                         Cell::Track(_) => CellKind::Track,

@@ -69,7 +69,7 @@ pub fn run(
     let PreparedSweep { full, grid, first_point, count, .. } = prepared;
     // More workers than points only costs start-up time.
     let threads = if threads == 0 { 0 } else { threads.min(grid.len().max(1)) };
-    let header = crate::sweep::csv_header(&grid.axes, a.show_artefacts);
+    let header = crate::sweep::csv_header(&grid.axes, a.show_artefacts, rotor.is_some());
     let mut sweep =
         Sweep::new(&p.model, &p.set, p.params.clone(), grid, p.options).map_err(|e| user(format!("error: {}: {e}", p.set.name)))?;
     sweep.show_artefacts = a.show_artefacts;

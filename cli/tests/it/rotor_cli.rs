@@ -514,3 +514,33 @@ fn a_fan_plot_shades_and_names_its_unstable_speeds() {
         assert_eq!((shaded, s.contains("unstable (Re s &gt; 0)") || s.contains("unstable (Re s > 0)")), (unstable, unstable), "{aux}");
     }
 }
+
+/// A rotor sweep's CSV carries the rotor's columns of `modes` (hub share,
+/// pattern, whirl with its fixed-frame frequency and damping), named and
+/// valued as `modes --format csv` gives them at the same speed, and its
+/// JSON the same per mode.
+#[test]
+fn a_rotor_sweeps_rows_carry_the_modes_rotor_columns() {
+    let base = ["--blade", "examples/rotor/ground_resonance_blade.toml", "--aux", "examples/rotor/ground_resonance.aux", "--count", "6"];
+    let (code, sweep, err) = run(&[&["sweep", "--vary", "rotor_speed_rpm=list:120,250"][..], &base[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    let (code, modes, err) = run(&[&["modes", "--set", "rotor_speed_rpm=250", "--format", "csv"][..], &base[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    let s = csv_columns(&sweep);
+    let m = csv_columns(&modes);
+    let rows: Vec<usize> = (0..s["rotor_speed_rpm"].len()).filter(|&i| s["rotor_speed_rpm"][i] == "250.0").collect();
+    assert_eq!(rows.len(), m["mode"].len());
+    for name in ["fraction_hub", "pattern", "pattern_share", "whirl", "fixed_frequency_rad_s", "fixed_damping_ratio", "eigenvalue_re"] {
+        let got: Vec<&String> = rows.iter().map(|&i| &s[name][i]).collect();
+        let want: Vec<&String> = m[name].iter().collect();
+        assert_eq!(got, want, "{name}");
+    }
+    assert!(s["whirl"].iter().any(|w| w == "regressive"), "{:?}", s["whirl"]);
+    let (code, json, err) = run(&[&["sweep", "--vary", "rotor_speed_rpm=list:250", "--format", "json"][..], &base[..]].concat());
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let first = &v["points"][0]["modes"];
+    for (k, i) in rows.iter().enumerate() {
+        assert_eq!(first[k]["rotor"]["pattern"].as_str().unwrap(), s["pattern"][*i]);
+    }
+}

@@ -62,7 +62,7 @@ pub enum Command {
         /// The `.aux` file.
         file: PathBuf,
     },
-    /// Complex eigenvalues of the constrained blade.
+    /// Complex eigenvalues of the constrained blade, tower or rotor.
     #[command(
         after_help = "Examples:\n  auxblade modes --aux examples/constraints/delta3_hinge.aux --set d3=45\n  auxblade modes --aux examples/constraints/table1.aux --blade examples/blades/paper_0rpm.toml --set c_theta=100 --format json"
     )]

@@ -14,10 +14,24 @@ pub enum Spec {
 impl Spec {
     pub fn values(&self) -> Vec<f64> {
         match self {
-            Spec::Lin { a, b, n } => (0..*n).map(|i| if *n == 1 { *a } else { a + (b - a) * i as f64 / (*n - 1) as f64 }).collect(),
+            // The ends are the values given, bit for bit (a log grid's last
+            // point read 999.9999999999998 for `log:1:1000:4`).
+            Spec::Lin { a, b, n } => (0..*n)
+                .map(|i| match i {
+                    0 => *a,
+                    _ if i + 1 == *n => *b,
+                    _ => a + (b - a) * i as f64 / (*n - 1) as f64,
+                })
+                .collect(),
             Spec::Log { a, b, n } => {
                 let (la, lb) = (a.ln(), b.ln());
-                (0..*n).map(|i| if *n == 1 { *a } else { (la + (lb - la) * i as f64 / (*n - 1) as f64).exp() }).collect()
+                (0..*n)
+                    .map(|i| match i {
+                        0 => *a,
+                        _ if i + 1 == *n => *b,
+                        _ => (la + (lb - la) * i as f64 / (*n - 1) as f64).exp(),
+                    })
+                    .collect()
             }
             Spec::List(v) => v.clone(),
         }

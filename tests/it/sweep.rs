@@ -42,6 +42,13 @@ fn specs_parse_with_units_and_reject_bad_ones() {
     let (_, s) = parse_vary("k=log:1:1e9:10").unwrap();
     let v = s.values();
     assert!((v[9] - 1e9).abs() < 1e-3 && (v[1] - 10.0).abs() < 1e-12);
+    // The ends are the values given, bit for bit.
+    for spec in ["k=log:1:1000:4", "k=lin:0.1:0.3:3", "k=log:0.1:7.3:9"] {
+        let v = parse_vary(spec).unwrap().1.values();
+        let (_, rest) = spec.split_once(':').unwrap();
+        let ends: Vec<f64> = rest.split(':').take(2).map(|t| t.parse().unwrap()).collect();
+        assert_eq!((v[0], *v.last().unwrap()), (ends[0], ends[1]), "{spec}: {v:?}");
+    }
     assert_eq!(parse_vary("rotor_speed_rpm=list:0,100rpm,286").unwrap().1, Spec::List(vec![0.0, 100.0, 286.0]));
     for bad in ["k=log:0:1:5", "k=lin:0:1:0", "k=lin:0:1", "k=cubic:0:1:3", "k=list:", "k=lin:0:1x:3", "k"] {
         assert!(parse_vary(bad).is_err(), "{bad} should be rejected");

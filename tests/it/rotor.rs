@@ -690,3 +690,50 @@ fn shaft_torsion_is_the_collective_lag_on_the_turning_hub() {
     let e2 = ConstraintSet::from_text("r.aux", "rotor: 2 blades\nhub rotation a\nhub rotation b\nat x = 0:\n  phi = 0\n").err().unwrap();
     assert!(format!("{e2:?}").contains("declared twice"), "{e2:?}");
 }
+
+/// The hub translations' coupling of a blade whose tip body sits beyond
+/// the tip (8 kg, its centre 0.2 m out, 3 kg m² about the flap axis): it
+/// moves in lag by v(L) + d v′(L), so Coleman's equations hold with the
+/// blade's moments about the hinge that include it, S = m l²/2 + M (l + d)
+/// and I = m l³/3 + M (l + d)² + J_l, and the hub's mass with the body's.
+/// Four rigid lag blades on Hammond's isotropic x support at 250 rpm, with
+/// and without the lag damper: every Coleman root is one of the rotor's,
+/// seen from the turning frame, to 1e-4. Leaving d out of the coupling
+/// (as it once was) misses the check.
+#[test]
+fn a_tip_body_beyond_the_tip_moves_with_the_hub_as_colemans_equations_say() {
+    let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
+    let (mh, k, ch) = (8026.6, 1.2405e6, 51078.7);
+    let (tm, d, jl) = (8.0, 0.2, 3.0);
+    for (rpm, cz) in [(250.0, 4067.5), (250.0, 0.0)] {
+        let om = rpm * std::f64::consts::PI / 30.0;
+        let base = uniform(l, e, mb, 1e12, rpm, "at x = 0:\n  phi = 0\n");
+        let mut b = base.blade.clone();
+        b.tip_mass.mass = tm;
+        b.tip_mass.cm_axial = d;
+        b.tip_mass.lag_inertia = jl;
+        let aux = format!("at x = 0:\n  lag hinge, damper {cz}\n  w' = 0\n  phi = 0\n");
+        let blade = Study::new(b, ConstraintSet::from_text("t.aux", &aux).unwrap(), &[], Options::default()).unwrap();
+        let sol = on_support(blade, [mh; 2], [ch; 2], [k; 2]).solve().unwrap();
+        let roots: Vec<(f64, f64)> = sol
+            .modes
+            .iter()
+            .filter(|m| m.kind == auxblade::modal::Kind::Blade)
+            .flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])])
+            .collect();
+        let m = mb / l;
+        let s = m * l * l / 2.0 + tm * (l + d);
+        let i = m * l * l * l / 3.0 + tm * (l + d) * (l + d) + jl;
+        let reference = coleman(4.0, i, s, e * s * om * om, cz, mh + 4.0 * (mb + tm), k, ch, om);
+        let mut worst: f64 = 0.0;
+        for &(re, im) in &reference {
+            let scale = re.hypot(im).max(om);
+            let dist = roots
+                .iter()
+                .map(|&(r, j)| ((r - re).hypot(j - (im - om))).min((r - re).hypot(j - (im + om))))
+                .fold(f64::INFINITY, f64::min);
+            worst = worst.max(dist / scale);
+        }
+        assert!(worst <= 1e-4, "{rpm} rpm, c = {cz}: worst {worst:e}\nreference {reference:?}");
+    }
+}

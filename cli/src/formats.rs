@@ -624,6 +624,14 @@ impl Serialize for OrderedUnits<'_> {
     }
 }
 
+/// `re-im` or `amp-phase`: a shape's form as its JSON names it.
+fn form_name(form: ShapeForm) -> &'static str {
+    match form {
+        ShapeForm::ReIm => "re-im",
+        ShapeForm::AmpPhase => "amp-phase",
+    }
+}
+
 #[derive(Serialize)]
 struct ShapeMode<'a> {
     index: usize,
@@ -634,6 +642,22 @@ struct ShapeMode<'a> {
     dominant: &'a str,
     kind: &'a str,
     stable: bool,
+}
+
+impl ShapeMode<'_> {
+    /// Listed mode `index` (from 1), `m`.
+    fn of(index: usize, m: &Mode) -> ShapeMode<'static> {
+        ShapeMode {
+            index,
+            eigenvalue: m.eigenvalue,
+            frequency_rad_s: m.frequency_rad_s,
+            frequency_hz: m.frequency_hz,
+            damping_ratio: m.damping_ratio,
+            dominant: m.dominant.name(),
+            kind: m.kind.name(),
+            stable: m.stable,
+        }
+    }
 }
 
 #[derive(Serialize)]
@@ -699,16 +723,7 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                 blade: view.blade,
                 rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
                 parameters: parameters(p),
-                mode: ShapeMode {
-                    index: view.k,
-                    eigenvalue: m.eigenvalue,
-                    frequency_rad_s: m.frequency_rad_s,
-                    frequency_hz: m.frequency_hz,
-                    damping_ratio: m.damping_ratio,
-                    dominant: m.dominant.name(),
-                    kind: m.kind.name(),
-                    stable: m.stable,
-                },
+                mode: ShapeMode::of(view.k, m),
                 normalisation: view.normalize.describe(),
                 modal_mass: view.modal_mass,
                 participation: {
@@ -722,10 +737,7 @@ pub fn shape(p: &Study, view: &ShapeView<'_>, format: Format) -> Result<String, 
                         },
                     }
                 },
-                form: match view.form {
-                    ShapeForm::ReIm => "re-im",
-                    ShapeForm::AmpPhase => "amp-phase",
-                },
+                form: form_name(view.form),
                 units: OrderedUnits(&cols),
                 columns: Ordered(&cols),
                 side: view.shape.side_names(),
@@ -816,24 +828,12 @@ pub fn rotor_shape(p: &Study, view: &RotorShapeView<'_>, format: Format) -> Resu
                 blade: view.blade,
                 rotor_speed_rpm: p.system.omega * 30.0 / std::f64::consts::PI,
                 parameters: parameters(p),
-                mode: ShapeMode {
-                    index: view.k,
-                    eigenvalue: m.eigenvalue,
-                    frequency_rad_s: m.frequency_rad_s,
-                    frequency_hz: m.frequency_hz,
-                    damping_ratio: m.damping_ratio,
-                    dominant: m.dominant.name(),
-                    kind: m.kind.name(),
-                    stable: m.stable,
-                },
+                mode: ShapeMode::of(view.k, m),
                 normalisation: view.normalize.describe(),
                 reference_blade: r.reference + 1,
                 family: r.family.name(),
                 modal_mass: r.modal_mass,
-                form: match view.form {
-                    ShapeForm::ReIm => "re-im",
-                    ShapeForm::AmpPhase => "amp-phase",
-                },
+                form: form_name(view.form),
                 units: OrderedUnits(cols.first().map_or(&[][..], |c| &c[..])),
                 blades: cols
                     .iter()

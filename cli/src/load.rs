@@ -62,6 +62,12 @@ impl Dialect for Flags {
     }
 }
 
+/// `--coordinates auto` on a rotor of `set`, whose request (`what`: "a
+/// rotor's run takes", "a rotor's shapes take") keeps its blade's count.
+pub fn rotor_auto(set: &str, what: &str) -> CliError {
+    user(format!("error: {set}: `--coordinates auto` refines a blade's series; {what} the count its blade has (give `--coordinates N`)"))
+}
+
 /// Bad input, already rendered (exit code 1).
 pub fn user(s: impl Into<String>) -> CliError {
     CliError::User(s.into())

@@ -106,16 +106,8 @@ impl Model {
         mode: usize,
         points: usize,
         how: modal::shapes::Normalize,
-        auto: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
         let set = rotor.blade.set.clone();
-        if auto {
-            return Err(plain_error(
-                py,
-                &set.name,
-                "coordinates='auto' refines a blade's series; a rotor's shapes take its blade's count (give coordinates=N)",
-            ));
-        }
         let located = |e| py_error(py, rotor_error(&set, e));
         let sol = py.detach(|| rotor.solve()).map_err(located)?;
         let hidden = auxblade::front::modes::hidden_artefacts(&sol.modes, self.show_artefacts);
@@ -376,7 +368,8 @@ impl Model {
         }
         let band = crate::response::Band::of(py, &self.study.set.name, coordinates, tol)?;
         if let Some(rotor) = self.rotor_with(py, params)? {
-            return self.rotor_shapes(py, band.rotor_basis(py, rotor)?, mode, points, how, band.auto);
+            band.fixed_on_rotor(py, &rotor.blade.set.name, "a rotor's shapes take")?;
+            return self.rotor_shapes(py, band.rotor_basis(py, rotor)?, mode, points, how);
         }
         let study = band.basis(py, (*self.with(py, params)?).clone())?;
         let show_artefacts = self.show_artefacts;

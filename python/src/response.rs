@@ -54,7 +54,8 @@ pub(crate) fn simulate<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     if let Some(rotor) = model.rotor_with(py, params)? {
-        return simulate_rotor(py, band.rotor_basis(py, rotor)?, request, start, texts, band.auto);
+        band.fixed_on_rotor(py, &rotor.blade.set.name, "a rotor runs with")?;
+        return simulate_rotor(py, band.rotor_basis(py, rotor)?, request, start, texts);
     }
     let study = band.basis(py, (*model.with_nonlinear(py, params)?).clone())?;
     probes(py, &study, texts)?;
@@ -128,16 +129,8 @@ fn simulate_rotor<'py>(
     mut request: SimulateRequest,
     start: StartArgs,
     texts: &[String],
-    auto: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
     let set = rotor.blade.set.clone();
-    if auto {
-        return Err(plain_error(
-            py,
-            &set.name,
-            "coordinates='auto' refines a blade's series; a rotor runs with its blade's count (give coordinates=N)",
-        ));
-    }
     let probes = auxblade::front::response::rotor_probes(&rotor, texts).map_err(|e| py_error(py, e))?;
     let n = rotor.n();
     request.start = start_of(py, &set.name, start, n)?;
@@ -182,6 +175,19 @@ impl Band {
         let Some(k) = self.per_series else { return Ok(study) };
         let c = auxblade::model::blade::Coordinates { lag: k, flap: k, torsion: k, ..study.blade.coordinates };
         study.with_coordinates(c).map_err(|e| study_error(py, &study.set, e))
+    }
+
+    /// Refuse `coordinates='auto'` where a rotor's request takes its
+    /// blade's count (`what`: "a rotor runs with", "a rotor's shapes take").
+    pub(crate) fn fixed_on_rotor(&self, py: Python<'_>, set: &str, what: &str) -> PyResult<()> {
+        if self.auto {
+            return Err(plain_error(
+                py,
+                set,
+                format!("coordinates='auto' refines a blade's series; {what} its blade's count (give coordinates=N)"),
+            ));
+        }
+        Ok(())
     }
 
     /// [`Self::basis`] of a rotor's blades.

@@ -391,6 +391,20 @@ pub(super) fn on_support(blade: Study, mass: [f64; 2], damper: [f64; 2], spring:
     }
 }
 
+/// The worst distance of Coleman's fixed-frame roots `reference` from the
+/// rotor's turning-frame `roots` (each root r as r − iΩ or r + iΩ),
+/// relative to max(|r|, Ω).
+fn worst_from_coleman(reference: &[(f64, f64)], roots: &[(f64, f64)], om: f64) -> f64 {
+    let mut worst: f64 = 0.0;
+    for &(re, im) in reference {
+        let scale = re.hypot(im).max(om);
+        let d =
+            roots.iter().map(|&(r, j)| ((r - re).hypot(j - (im - om))).min((r - re).hypot(j - (im + om)))).fold(f64::INFINITY, f64::min);
+        worst = worst.max(d / scale);
+    }
+    worst
+}
+
 /// Coleman's multiblade equations of N ≥ 3 rigid lag blades (inertia I,
 /// first moment S about the hinge, lag spring K_ζ = e S Ω² at offset e,
 /// lag damper c) on an isotropic support (mass M_t with the blades', spring
@@ -472,15 +486,7 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
             .collect();
         let (i, s) = (mb * l * l / 3.0, mb * l / 2.0);
         let reference = coleman(4.0, i, s, e * s * om * om, cz, mh + 4.0 * mb, k, ch, om);
-        let mut worst: f64 = 0.0;
-        for &(re, im) in &reference {
-            let scale = re.hypot(im).max(om);
-            let d = roots
-                .iter()
-                .map(|&(r, j)| ((r - re).hypot(j - (im - om))).min((r - re).hypot(j - (im + om))))
-                .fold(f64::INFINITY, f64::min);
-            worst = worst.max(d / scale);
-        }
+        let worst = worst_from_coleman(&reference, &roots, om);
         assert!(worst <= 1e-4, "{rpm} rpm, {per_series} per series, c = {cz}: worst {worst:e}\nreference {reference:?}");
         // Each whirling mode of the rigid lag and the hub's range (the
         // elastic lag modes, beyond Coleman's, whirl too) has a Coleman
@@ -725,15 +731,7 @@ fn a_tip_body_beyond_the_tip_moves_with_the_hub_as_colemans_equations_say() {
         let s = m * l * l / 2.0 + tm * (l + d);
         let i = m * l * l * l / 3.0 + tm * (l + d) * (l + d) + jl;
         let reference = coleman(4.0, i, s, e * s * om * om, cz, mh + 4.0 * (mb + tm), k, ch, om);
-        let mut worst: f64 = 0.0;
-        for &(re, im) in &reference {
-            let scale = re.hypot(im).max(om);
-            let dist = roots
-                .iter()
-                .map(|&(r, j)| ((r - re).hypot(j - (im - om))).min((r - re).hypot(j - (im + om))))
-                .fold(f64::INFINITY, f64::min);
-            worst = worst.max(dist / scale);
-        }
+        let worst = worst_from_coleman(&reference, &roots, om);
         assert!(worst <= 1e-4, "{rpm} rpm, c = {cz}: worst {worst:e}\nreference {reference:?}");
     }
 }

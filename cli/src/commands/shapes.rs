@@ -37,10 +37,7 @@ pub fn run(
     if let Some(rotor) = loaded.rotor {
         let set = rotor.blade.set.clone();
         if coordinates == Some(CoordinatesArg::Auto) {
-            return Err(crate::load::user(format!(
-                "error: {}: `--coordinates auto` refines a blade's series; a rotor's shapes take the count its blade has (give `--coordinates N`)",
-                set.name
-            )));
+            return Err(crate::load::rotor_auto(&set.name, "a rotor's shapes take"));
         }
         let located = |e| render(rotor_error(&set, e));
         let sol = rotor.solve().map_err(located)?;

@@ -82,10 +82,7 @@ pub fn run(a: &ProblemArgs, s: &SimulateArgs<'_>) -> Result<String, CliError> {
 fn run_rotor(rotor: Rotor, s: &SimulateArgs<'_>, mut request: SimulateRequest, auto: bool, mut inputs: Inputs) -> Result<String, CliError> {
     let set = rotor.blade.set.clone();
     if auto {
-        return Err(crate::load::user(format!(
-            "error: {}: `--coordinates auto` refines a blade's series; a rotor's run takes the count its blade has (give `--coordinates N`)",
-            set.name
-        )));
+        return Err(crate::load::rotor_auto(&set.name, "a rotor's run takes"));
     }
     let probes = rotor_probes(&rotor, s.probes).map_err(render)?;
     if s.initial_file.is_some() {

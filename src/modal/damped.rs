@@ -488,7 +488,7 @@ impl DampedWorkspace {
             nmax,
             n: 0,
             nl: 0,
-            blocks: vec![Block::new(nmax)],
+            blocks: Vec::new(),
             parts: Blocks::new(),
             sa: z(nmax * nmax),
             sb: z(nmax * nmax),
@@ -519,8 +519,16 @@ impl DampedWorkspace {
         self.nl = nl;
         // Blocks: connected components of the coupling graph.
         let nb = self.parts.find(n, nl, &[a, b, c], &[r1, r2]).map_err(|_| DampedError::Dependent)?;
-        while self.blocks.len() < nb {
-            self.blocks.push(Block::new(self.nmax));
+        // Each block's work arrays fit its own order (a rotor's many small
+        // blocks would otherwise each zero arrays of the whole system's);
+        // a block that outgrows its arrays gets new ones, and its cache.
+        for k in 0..nb {
+            let nc = self.parts.coords(k).len();
+            match self.blocks.get_mut(k) {
+                Some(block) if block.nmax >= nc => {}
+                Some(block) => *block = Block::new(nc),
+                None => self.blocks.push(Block::new(nc)),
+            }
         }
         // Solve each block on gathered copies.
         let mut total = 0;

@@ -207,6 +207,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         m => m,
     };
     check_rank(sys, opts)?;
+    let norms = PencilNorms::of(sys);
     let full_pencil = || {
         pencil(sys).map_err(|e| match e {
             EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil { sigma_min, family: singular_family(sys, dofs) },
@@ -230,7 +231,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         },
         Method::NullSpace => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
         Method::Auto => match reduced(sys) {
-            Ok(raw) if raw.iter().all(|(s, q, l)| residual(sys, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),
+            Ok(raw) if raw.iter().all(|(s, q, l)| residual_with(sys, &norms, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),
             _ => (full_pencil()?, Method::Pencil),
         },
         Method::Reduced => (reduced(sys).map_err(EigenError::from_damped)?, Method::Reduced),
@@ -273,7 +274,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
                 return None;
             }
             let s = if is_real { c64::new(s.re, 0.0) } else { s };
-            let mut m = describe(sys, dofs, s, q, l);
+            let mut m = describe(sys, dofs, &norms, s, q, l);
             if artefact {
                 m.kind = Kind::Artefact;
             }
@@ -300,7 +301,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     let resolution = resolutions.iter().copied().fold(0.0, f64::max);
     for (m, &res) in modes.iter_mut().zip(&resolutions) {
         if m.kind == Kind::Blade && s_abs(m) > 0.0 && s_abs(m) <= res {
-            *m = describe(sys, dofs, c64::new(0.0, 0.0), std::mem::take(&mut m.q), std::mem::take(&mut m.lambda));
+            *m = describe(sys, dofs, &norms, c64::new(0.0, 0.0), std::mem::take(&mut m.q), std::mem::take(&mut m.lambda));
         }
         // A real part is not resolved below 1e-9 of the largest root it was
         // solved beside (1e-3 of the resolution): an undamped mode of a
@@ -492,7 +493,7 @@ fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
 }
 
 /// Residual, fractions and labels of one eigenpair.
-fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
+fn describe(sys: &System, dofs: &DofMap, norms: &PencilNorms, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
     // Normalise: largest |q_i| = 1, real there.
     let (imax, qmax) = q.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.norm() > acc.1 { (i, v.norm()) } else { acc });
     if qmax > 0.0 {
@@ -500,7 +501,7 @@ fn describe(sys: &System, dofs: &DofMap, s: c64, mut q: Vec<c64>, mut l: Vec<c64
         q.iter_mut().for_each(|v| *v *= ph);
         l.iter_mut().for_each(|v| *v *= ph);
     }
-    let residual = residual(sys, s, &q, &l);
+    let residual = residual_with(sys, norms, s, &q, &l);
     // Kinetic-energy fractions from the diagonal family blocks of Ã.
     let fractions = block_energies(dofs, &q, |i, r| r.map(move |j| sys.a[(i, j)])).normalised();
     let dominant = fractions.dominant();
@@ -548,14 +549,37 @@ fn perturbed_roots(sys: &System, method: Method, step: f64) -> Result<Vec<c64>, 
 /// ‖(sE+F)X‖ / ((|s|‖E‖ + ‖F‖)‖X‖) on the unscaled pencil of Eq. (28),
 /// X = (s q, q, λ).
 pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
+    residual_with(sys, &PencilNorms::of(sys), s, q, l)
+}
+
+/// The Frobenius norms of Ã, B̃, C̃, R1 and R2 that [`residual`] divides
+/// by: taken once per system, not once per mode (a rotor's 108 roots
+/// would each take them again).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PencilNorms {
+    a: f64,
+    b: f64,
+    c: f64,
+    r1: f64,
+    r2: f64,
+}
+
+impl PencilNorms {
+    pub(crate) fn of(sys: &System) -> PencilNorms {
+        PencilNorms { a: fro(&sys.a), b: fro(&sys.b), c: fro(&sys.c), r1: fro(&sys.r1), r2: fro(&sys.r2) }
+    }
+}
+
+/// [`residual`] with the system's norms given.
+pub(crate) fn residual_with(sys: &System, norms: &PencilNorms, s: c64, q: &[c64], l: &[c64]) -> f64 {
     // The residual is homogeneous in X: X is scaled by a power of two
     // (exact), and the sums of squares are taken plainly or, where they
     // would overflow (a stiff spring's own mode near 1e154 rad/s), scaled.
-    let plain = residual_scaled(sys, s, q, l, 2.0, false);
+    let plain = residual_scaled(sys, norms, s, q, l, 2.0, false);
     if plain.is_finite() {
         plain
     } else {
-        residual_scaled(sys, s, q, l, 1.0, true)
+        residual_scaled(sys, norms, s, q, l, 1.0, true)
     }
 }
 
@@ -604,7 +628,7 @@ impl SumSq {
     }
 }
 
-fn residual_scaled(sys: &System, s: c64, q: &[c64], l: &[c64], power: f64, scaled: bool) -> f64 {
+fn residual_scaled(sys: &System, norms: &PencilNorms, s: c64, q: &[c64], l: &[c64], power: f64, scaled: bool) -> f64 {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let e = s.norm().max(1.0).log2().ceil();
     let sc = (-power * e).exp2();
@@ -612,25 +636,39 @@ fn residual_scaled(sys: &System, s: c64, q: &[c64], l: &[c64], power: f64, scale
     let (q, l) = (&times_sc(q)[..], times_sc(l));
     let (l, forces) = l.split_at(nl.min(l.len()));
     let qd: Vec<c64> = q.iter().map(|v| s * *v).collect();
+    // Only the entries where q or λ ≠ 0 contribute (a block's vector is
+    // zero off its block, crate::modal::blocks): the same sums in the same
+    // order, less the exact zeros.
+    let zero = c64::new(0.0, 0.0);
+    let on: Vec<usize> = (0..n).filter(|&j| q[j] != zero).collect();
+    let l_on: Vec<usize> = (0..l.len()).filter(|&k| l[k] != zero).collect();
     let mut r2sum = SumSq::new(scaled);
     // Block 1: s(Ã q̇ + R2ᵀλ) + B̃ q̇ + C̃ q + R1ᵀ λ (+ Σ sᵢ fᵢ, the stiff
     // springs kept out of C̃, with their forces after λ).
-    for i in 0..n {
-        let mut acc = c64::new(0.0, 0.0);
-        for j in 0..n {
-            acc += s * sys.a[(i, j)] * qd[j] + sys.b[(i, j)] * qd[j] + sys.c[(i, j)] * q[j];
+    // Column by column (each row's sum still taken in the order j, then k,
+    // then the springs).
+    let mut acc = vec![zero; n];
+    for &j in &on {
+        let (ca, cb, cc, qdj, qj) = (sys.a.col_as_slice(j), sys.b.col_as_slice(j), sys.c.col_as_slice(j), qd[j], q[j]);
+        for (i, v) in acc.iter_mut().enumerate() {
+            *v += s * ca[i] * qdj + cb[i] * qdj + cc[i] * qj;
         }
-        for (k, lk) in l.iter().enumerate() {
-            acc += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
-        }
-        for (sp, f) in sys.stiff.iter().zip(forces) {
-            acc += sp.s[i] * f;
-        }
-        r2sum.add_c(acc);
     }
+    for &k in &l_on {
+        let lk = l[k];
+        for (i, v) in acc.iter_mut().enumerate() {
+            *v += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
+        }
+    }
+    for (sp, f) in sys.stiff.iter().zip(forces) {
+        for (v, si) in acc.iter_mut().zip(&sp.s) {
+            *v += *si * f;
+        }
+    }
+    acc.iter().for_each(|v| r2sum.add_c(*v));
     // The springs' compliance rows sᵢᵀq − fᵢ/kᵢ = 0, scaled like block 1
     // (‖C̃‖ per unit of q).
-    let cn = fro(&sys.c).max(1e-300);
+    let cn = norms.c.max(1e-300);
     for (sp, f) in sys.stiff.iter().zip(forces) {
         let sq: c64 = sp.s.iter().zip(q).map(|(a, b)| *a * b).sum();
         r2sum.add_c(cn * (sq - f / sp.k));
@@ -638,14 +676,14 @@ fn residual_scaled(sys: &System, s: c64, q: &[c64], l: &[c64], power: f64, scale
     // Block 2: s q − q̇ = 0 holds by construction of X.
     // Block 3: R2 q̇ + R1 q.
     for k in 0..nl {
-        let mut acc = c64::new(0.0, 0.0);
-        for j in 0..n {
+        let mut acc = zero;
+        for &j in &on {
             acc += sys.r2[(k, j)] * qd[j] + sys.r1[(k, j)] * q[j];
         }
         r2sum.add_c(acc);
     }
     // Frobenius norms of E and F.
-    let (a, b, c, r1, r2) = (fro(&sys.a), fro(&sys.b), fro(&sys.c), fro(&sys.r1), fro(&sys.r2));
+    let PencilNorms { a, b, c, r1, r2 } = *norms;
     let en = (a * a + n as f64 + r2 * r2).sqrt();
     let fnn = (b * b + c * c + n as f64 + 2.0 * r1 * r1 + r2 * r2).sqrt();
     let mut xs = SumSq::new(scaled);

@@ -175,9 +175,11 @@ impl Rotor {
                     *v += mode.q[k * nb + j] * e;
                 }
             }
+            // Over the entries where qₙ ≠ 0: the same sum, less exact zeros.
+            let on: Vec<usize> = (0..nb).filter(|&j| qn[j] != c64::new(0.0, 0.0)).collect();
             let mut energy = 0.0;
-            for i in 0..nb {
-                for j in 0..nb {
+            for &i in &on {
+                for &j in &on {
                     energy += a[(i, j)] * (qn[i].conj() * qn[j]).re;
                 }
             }

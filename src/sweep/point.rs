@@ -846,10 +846,13 @@ fn is_sym(m: &[f64], n: usize) -> bool {
 
 /// Scale q to unit Ã-norm (qᴴÃq = 1) for MAC comparisons.
 fn a_normalised(a: &faer::Mat<f64>, mut q: Vec<c64>) -> Vec<c64> {
-    let n = q.len();
+    // Over the entries where q ≠ 0 (a block's vector, a rotor's mode of
+    // one blade family): the same sum in the same order, less exact zeros.
+    let zero = c64::new(0.0, 0.0);
+    let on: Vec<usize> = (0..q.len()).filter(|&j| q[j] != zero).collect();
     let mut acc = 0.0;
-    for i in 0..n {
-        for j in 0..n {
+    for &i in &on {
+        for &j in &on {
             acc += (q[i].conj() * a[(i, j)] * q[j]).re;
         }
     }

@@ -99,15 +99,23 @@ impl Recovery {
             let mut d1 = Mat::<f64>::zeros(ne, ne);
             let mut d2 = Mat::<f64>::zeros(ne, n);
             let mut buf = [0.0; Basis::MAX_SERIES_LEN];
+            let mut wfe = [0.0; Basis::MAX_SERIES_LEN];
             for &(x, w) in quad {
                 basis.eval(f, k, x, &mut buf[..len]).expect("orders 1, 2 always available");
                 let fe = &buf[rig..rig + ne];
-                for a in 0..ne {
-                    for b in 0..ne {
-                        d1[(a, b)] += w * fe[a] * fe[b];
+                // (w·feₐ)·f_b, column by column: each entry's sum over the
+                // points in the same order and its terms the same products.
+                for (v, &fa) in wfe[..ne].iter_mut().zip(fe) {
+                    *v = w * fa;
+                }
+                for (b, &fb) in fe.iter().enumerate() {
+                    for (v, &wa) in d1.col_as_slice_mut(b).iter_mut().zip(&wfe[..ne]) {
+                        *v += wa * fb;
                     }
-                    for (j, &fq) in buf[..len].iter().enumerate() {
-                        d2[(a, off + j)] += w * fe[a] * fq;
+                }
+                for (j, &fq) in buf[..len].iter().enumerate() {
+                    for (v, &wa) in d2.col_as_slice_mut(off + j).iter_mut().zip(&wfe[..ne]) {
+                        *v += wa * fq;
                     }
                 }
             }

@@ -199,26 +199,32 @@ impl StructuralModel {
         let mut c0 = Mat::<f64>::zeros(n, n);
         let mut c2 = Mat::<f64>::zeros(n, n);
 
-        // ev[field][order][function]: F, F', F'' of each series at x.
-        let mut ev = [[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3];
+        // ev[point][field][order][function]: F, F', F'' of each series at
+        // the points of one block of the quadrature. Each entry of A, C0, C2
+        // gains one term per point, in the points' order; the points are
+        // taken in blocks, each field pair's block of the matrices for all
+        // of them in turn, so that it stays in cache across the points (a
+        // pass over all three matrices per point streams 24n² bytes). The
+        // sums are the same, term by term and in order.
+        const POINTS: usize = 16;
+        let mut ev = vec![[[[0.0; Basis::MAX_SERIES_LEN]; 3]; 3]; POINTS.min(quad.len())];
+        let mut dens = Vec::with_capacity(POINTS);
+        let mut scratch = Box::new([[0.0; Basis::MAX_SERIES_LEN]; 4]);
         let ranges = Field::ALL.map(|f| basis.range(f));
-        for &(x, wq) in &quad {
-            let d = Density::at(blade, &tension, x);
-            eval_point(&basis, x, &mut ev);
+        for chunk in quad.chunks(POINTS) {
+            dens.clear();
+            for (k, &(x, _)) in chunk.iter().enumerate() {
+                dens.push(Density::at(blade, &tension, x));
+                eval_point(&basis, x, &mut ev[k]);
+            }
             for (fi, ri) in Field::ALL.into_iter().zip(&ranges) {
                 for (fj, rj) in Field::ALL.into_iter().zip(&ranges).take(fi as usize + 1) {
-                    if fi != fj && d.plain {
-                        continue;
-                    }
-                    let (ei, ej) = (&ev[fi as usize], &ev[fj as usize]);
-                    for (jj, j) in rj.clone().enumerate() {
-                        let lo = if fi == fj { jj } else { 0 };
-                        for (ii, i) in ri.clone().enumerate().skip(lo) {
-                            let [da, d0, d2] = d.pair(wq, fi, [ei[0][ii], ei[1][ii], ei[2][ii]], fj, [ej[0][jj], ej[1][jj], ej[2][jj]]);
-                            a[(i, j)] += da;
-                            c0[(i, j)] += d0;
-                            c2[(i, j)] += d2;
+                    for (k, (d, &(_, wq))) in dens.iter().zip(chunk).enumerate() {
+                        if fi != fj && d.plain {
+                            continue;
                         }
+                        let (ei, ej) = (&ev[k][fi as usize], &ev[k][fj as usize]);
+                        d.add_block(wq, (fi, ei, ri.clone()), (fj, ej, rj.clone()), [&mut a, &mut c0, &mut c2], &mut scratch);
                     }
                 }
             }
@@ -690,6 +696,129 @@ impl Density {
             tet_c: tet * c_s,
             r: blade.hub_radius + x * cb,
             plain: p.is_plain(),
+        }
+    }
+
+    /// [`Self::pair`] for every pair of a function i of series `fi` (values
+    /// `ei`: F, F′, F″, coordinates `ri`) and j of `fj` (`ej`, `rj`), fi
+    /// after fj in [`Field::ALL`], added into `m` = [A, C0, C2]: all of the
+    /// block for fi ≠ fj, its lower triangle (i ≥ j) for fi = fj. Each
+    /// product keeps [`Self::pair`]'s order of operations, with the factors
+    /// of one function taken once rather than once per pair, and the terms
+    /// [`Self::pair`] gives as 0 not added (an entry they reach gets nothing
+    /// else): the same sums, bit for bit, in loops the compiler vectorises
+    /// (a 120-per-series build of the NREL 5MW blade: 6.4 s before).
+    fn add_block(
+        &self,
+        wq: f64,
+        (fi, ei, ri): (Field, &[[f64; Basis::MAX_SERIES_LEN]; 3], std::ops::Range<usize>),
+        (fj, ej, rj): (Field, &[[f64; Basis::MAX_SERIES_LEN]; 3], std::ops::Range<usize>),
+        m: [&mut Mat<f64>; 3],
+        scratch: &mut [[f64; Basis::MAX_SERIES_LEN]; 4],
+    ) {
+        use Field::*;
+        let [a, c0, c2] = m;
+        let (ni, oi) = (ri.len(), ri.start);
+        let (e0, e1, e2) = (&ei[0][..ni], &ei[1][..ni], &ei[2][..ni]);
+        match (fi, fj) {
+            (V, V) | (W, W) | (Phi, Phi) => {
+                // pair(): A = ((wq·k_a)·Fᵢ)·Fⱼ, C0 = ((wq·k_0)·Fᵢ⁽ᵏ⁾)·Fⱼ⁽ᵏ⁾,
+                // C2 = wq·((T·F′ᵢ)·F′ⱼ + (z·Fᵢ)·Fⱼ) (bending, k = 2), or
+                // A, C0 with k = 1 and C2 = wq·((z·Fᵢ)·Fⱼ) (torsion).
+                let bending = fi != Phi;
+                let (k_a, k_0) = match fi {
+                    V => (self.mass, self.ei_vv),
+                    W => (self.mass, self.ei_ww),
+                    _ => (self.ip, self.gj),
+                };
+                let (wa, w0, t, z) = (wq * k_a, wq * k_0, self.tension, self.z2[fi as usize]);
+                let ek = if bending { e2 } else { e1 };
+                let f = scratch;
+                for i in 0..ni {
+                    f[0][i] = wa * e0[i];
+                    f[1][i] = w0 * ek[i];
+                    f[2][i] = t * e1[i];
+                    f[3][i] = z * e0[i];
+                }
+                for jj in 0..ni {
+                    let (j0, j1, jk) = (ej[0][jj], ej[1][jj], if bending { ej[2][jj] } else { ej[1][jj] });
+                    let j = oi + jj;
+                    let rows = j..oi + ni;
+                    let (fa, f0, ft, fz) = (&f[0][jj..ni], &f[1][jj..ni], &f[2][jj..ni], &f[3][jj..ni]);
+                    for (v, x) in a.col_as_slice_mut(j)[rows.clone()].iter_mut().zip(fa) {
+                        *v += x * j0;
+                    }
+                    for (v, x) in c0.col_as_slice_mut(j)[rows.clone()].iter_mut().zip(f0) {
+                        *v += x * jk;
+                    }
+                    let col = &mut c2.col_as_slice_mut(j)[rows];
+                    if bending {
+                        for ((v, xt), xz) in col.iter_mut().zip(ft).zip(fz) {
+                            *v += wq * (xt * j1 + xz * j0);
+                        }
+                    } else {
+                        for (v, xz) in col.iter_mut().zip(fz) {
+                            *v += wq * (xz * j0);
+                        }
+                    }
+                }
+            }
+            // pair(W, V): C0 = ((wq·EI_vw)·w″ᵢ)·v″ⱼ.
+            (W, V) => {
+                let w = wq * self.ei_vw;
+                let f = &mut scratch[0];
+                for i in 0..ni {
+                    f[i] = w * e2[i];
+                }
+                for (jj, j) in rj.enumerate() {
+                    let j2 = ej[2][jj];
+                    for (v, x) in c0.col_as_slice_mut(j)[ri.clone()].iter_mut().zip(&f[..ni]) {
+                        *v += x * j2;
+                    }
+                }
+            }
+            // pair(Phi, V): A = −(((wq·m e_g s)·vⱼ)·φᵢ),
+            // C2 = (wq·(m e_g s·(vⱼ − r v′ⱼ) + T̂ẽ_t s·v″ⱼ))·φᵢ.
+            (Phi, V) => {
+                for (jj, j) in rj.enumerate() {
+                    let (j0, j1, j2) = (ej[0][jj], ej[1][jj], ej[2][jj]);
+                    let sa = wq * self.meg_s * j0;
+                    let s2 = wq * (self.meg_s * (j0 - self.r * j1) + self.tet_s * j2);
+                    for (v, x) in a.col_as_slice_mut(j)[ri.clone()].iter_mut().zip(e0) {
+                        *v += -(sa * x);
+                    }
+                    for (v, x) in c2.col_as_slice_mut(j)[ri.clone()].iter_mut().zip(e0) {
+                        *v += s2 * x;
+                    }
+                }
+            }
+            // pair(Phi, W): A = ((wq·m e_g c)·wⱼ)·φᵢ,
+            // C2 = (wq·((m e_g c·r)·w′ⱼ − T̂ẽ_t c·w″ⱼ))·φᵢ.
+            (Phi, W) => {
+                for (jj, j) in rj.enumerate() {
+                    let (j0, j1, j2) = (ej[0][jj], ej[1][jj], ej[2][jj]);
+                    let sa = wq * self.meg_c * j0;
+                    let s2 = wq * (self.meg_c * self.r * j1 - self.tet_c * j2);
+                    for (v, x) in a.col_as_slice_mut(j)[ri.clone()].iter_mut().zip(e0) {
+                        *v += sa * x;
+                    }
+                    for (v, x) in c2.col_as_slice_mut(j)[ri.clone()].iter_mut().zip(e0) {
+                        *v += s2 * x;
+                    }
+                }
+            }
+            _ => {
+                // Any other order: pair() itself, entry by entry.
+                for (jj, j) in rj.enumerate() {
+                    let lo = if fi == fj { jj } else { 0 };
+                    for (ii, i) in ri.clone().enumerate().skip(lo) {
+                        let [da, d0, d2] = self.pair(wq, fi, [ei[0][ii], ei[1][ii], ei[2][ii]], fj, [ej[0][jj], ej[1][jj], ej[2][jj]]);
+                        a[(i, j)] += da;
+                        c0[(i, j)] += d0;
+                        c2[(i, j)] += d2;
+                    }
+                }
+            }
         }
     }
 

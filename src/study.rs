@@ -120,20 +120,33 @@ pub enum StudyError {
     Eigen { error: EigenError, dependent: Vec<usize> },
 }
 
-/// The estimated discretisation error of each mode of a solve:
-/// `|s − s_fine| / |s_fine|`, with `s_fine` the matching mode of the
-/// same problem solved with [`refined`](Self::refined) coordinates.
+/// The estimated discretisation error of each mode of a solve, relative
+/// (|Δs|/|s|), from the same problem solved again with
+/// [`refined`](Self::refined) coordinates and, where the cap allows, with
+/// [`finer`](Self::finer) ones (each [`Study::refined`] of the last):
 ///
-/// The series of Eq. (9) is a Ritz basis, so the frequencies of an undamped
-/// blade converge from above as coordinates are added and the change to a
-/// finer basis bounds the coarse basis's error from below; with the
-/// algebraic convergence of cantilever modes the change is, in practice, the
-/// same order as the error (tests/it/error_estimate.rs measures the ratio
-/// against converged and exact references).
+/// ```text
+/// e₀ ≈ F·(d₁ + d₂ / (1 − (N₁/N₂)^p)),   d₁ = |s₀ − s₁|/|s₁|,  d₂ = |s₁ − s₂|/|s₂|,
+/// ```
+///
+/// sᵢ the matching mode at Nᵢ per series. d₁ is the change to the finer
+/// basis; the rest is the finer basis's own error, Richardson's estimate of
+/// it from d₂ with the rate p that d₁/d₂ shows for errors ∝ N^−p:
+/// (N₀^−p − N₁^−p)/(N₁^−p − N₂^−p) = d₁/d₂, p in [[`SLOWEST_RATE`], 60]
+/// (the slowest where d₁/d₂ shows no convergence, where the series has not
+/// settled). F = [`ESTIMATE_SAFETY`]. With two solves only (the finer at the
+/// cap), e₀ ≈ F·d₁/(1 − (N₀/N₁)^p) at the slowest rate.
+///
+/// The change alone, d₁, bounds the error from below (the frequencies of
+/// an undamped blade converge from above in a Ritz basis) and flatters it,
+/// most where the series stalls; this estimate is 1.3–4.6 times the error
+/// on the 246 modes of docs/verification.md ("Error estimates").
 #[derive(Debug, Clone, PartialEq)]
 pub struct ErrorEstimates {
-    /// The coordinate counts of the reference solve.
+    /// The coordinate counts of the first finer solve.
     pub refined: Coordinates,
+    /// The coordinate counts of the second, None at the cap.
+    pub finer: Option<Coordinates>,
     /// Per mode of the solution, in its order; None where no mode of the
     /// same kind and family was left to match.
     pub per_mode: Vec<Option<f64>>,
@@ -175,55 +188,124 @@ impl Study {
         (r != c).then_some(r)
     }
 
-    /// Estimate each mode's discretisation error by a second solve with
-    /// [`Self::refined`] coordinates. Modes are matched in order, each to the
-    /// nearest unmatched mode of the same kind and family. None when the
-    /// series are already at the cap.
+    /// Estimate each mode's discretisation error ([`ErrorEstimates`]) by
+    /// solves with [`Self::refined`] coordinates and with the refinement of
+    /// those. Modes are matched in order, each to the nearest unmatched mode
+    /// of the same kind and family. None when the series are already at the
+    /// cap; the second solve's failure leaves the estimate of two.
     pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, StudyError> {
         let Some(refined) = Self::refined(self.blade.coordinates) else {
             return Ok(None);
         };
         let fine = self.with_coordinates(refined)?.solve()?;
-        Ok(Some(ErrorEstimates::against(sol, &fine, refined)))
+        let finer = Self::refined(refined).and_then(|c| Some((self.with_coordinates(c).ok()?.solve().ok()?, c)));
+        let ladder = Ladder { at: self.blade.coordinates, fine: (&fine, refined), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
+        Ok(Some(ErrorEstimates::against(sol, &ladder)))
     }
 }
 
+/// The factor F on the estimate of [`ErrorEstimates`] (the measured ratio
+/// to the error without it: 0.65–2.3).
+pub const ESTIMATE_SAFETY: f64 = 2.0;
+
+/// The slowest convergence [`ErrorEstimates`] assumes, errors ∝ N^−p with
+/// p = 1: the rate where the solves show none.
+pub const SLOWEST_RATE: f64 = 1.0;
+
+/// The fastest rate fitted (beyond it the finer basis's error is nil).
+const FASTEST_RATE: f64 = 60.0;
+
+/// The solves an estimate is taken against: the problem's own coordinate
+/// counts, the first finer solve and its counts, and the second, where the
+/// cap allows one.
+#[derive(Debug, Clone, Copy)]
+pub struct Ladder<'a> {
+    pub at: Coordinates,
+    pub fine: (&'a Solution, Coordinates),
+    pub finer: Option<(&'a Solution, Coordinates)>,
+}
+
+/// The count per series that sets a basis's resolution: its largest.
+fn per_series(c: Coordinates) -> f64 {
+    c.lag.max(c.flap).max(c.torsion) as f64
+}
+
+/// e₀ of [`ErrorEstimates`] from d₁ and, with a second finer solve, d₂.
+fn estimate(d1: f64, d2: Option<f64>, n: [f64; 3]) -> f64 {
+    let [n0, n1, n2] = n;
+    let Some(d2) = d2 else {
+        return ESTIMATE_SAFETY * d1 / (1.0 - (n0 / n1).powf(SLOWEST_RATE));
+    };
+    // (N₀^−p − N₁^−p)/(N₁^−p − N₂^−p) grows with p: bisection for the
+    // rate d₁/d₂ shows, within [SLOWEST_RATE, FASTEST_RATE].
+    let g = |p: f64| (n0.powf(-p) - n1.powf(-p)) / (n1.powf(-p) - n2.powf(-p));
+    let p = if d2 == 0.0 || d1 >= d2 * g(FASTEST_RATE) {
+        FASTEST_RATE
+    } else if d1 <= d2 * g(SLOWEST_RATE) {
+        SLOWEST_RATE
+    } else {
+        let (mut lo, mut hi) = (SLOWEST_RATE, FASTEST_RATE);
+        for _ in 0..60 {
+            let mid = 0.5 * (lo + hi);
+            if d2 * g(mid) < d1 {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    };
+    ESTIMATE_SAFETY * (d1 + d2 / (1.0 - (n1 / n2).powf(p)))
+}
+
 impl ErrorEstimates {
-    /// The estimates of `sol`'s modes against `fine`, a solve of the same
-    /// problem with `refined` coordinates ([`Study::error_estimates`]).
-    pub fn against(sol: &Solution, fine: &Solution, refined: Coordinates) -> ErrorEstimates {
-        Self::against_by(sol, fine, refined, |m, f| f.dominant == m.dominant)
+    /// The estimates of `sol`'s modes from the solves of `ladder`, each mode
+    /// paired with the finer solve's nearest unpaired mode of its kind and
+    /// dominant family.
+    pub fn against(sol: &Solution, ladder: &Ladder<'_>) -> ErrorEstimates {
+        Self::against_by(sol, ladder, |m, f| f.dominant == m.dominant)
     }
 
     /// [`Self::against`], pairing a mode only with finer modes of its kind
     /// that `same` accepts (a rotor's: of the same family on any blade,
     /// since equal blades trade the dominant component between solves).
-    pub fn against_by(
-        sol: &Solution,
-        fine: &Solution,
-        refined: Coordinates,
-        same: impl Fn(&modal::Mode, &modal::Mode) -> bool,
-    ) -> ErrorEstimates {
-        let mut used = vec![false; fine.modes.len()];
-        let per_mode = sol
-            .modes
+    pub fn against_by(sol: &Solution, ladder: &Ladder<'_>, same: impl Fn(&modal::Mode, &modal::Mode) -> bool) -> ErrorEstimates {
+        let (fine, refined) = ladder.fine;
+        let first = pairs(sol, fine, &same);
+        let second = ladder.finer.map(|(finer, _)| pairs(fine, finer, &same));
+        let n = [per_series(ladder.at), per_series(refined), ladder.finer.map_or(f64::NAN, |(_, c)| per_series(c))];
+        let per_mode = first
             .iter()
-            .map(|m| {
-                let s = faer::c64::new(m.eigenvalue[0], m.eigenvalue[1]);
-                let best = fine
-                    .modes
-                    .iter()
-                    .enumerate()
-                    .filter(|(j, f)| !used[*j] && f.kind == m.kind && same(m, f))
-                    .map(|(j, f)| (j, faer::c64::new(f.eigenvalue[0], f.eigenvalue[1])))
-                    .min_by(|a, b| (a.1 - s).norm().total_cmp(&(b.1 - s).norm()))?;
-                used[best.0] = true;
-                let scale = best.1.norm();
-                Some(if scale > 0.0 { (best.1 - s).norm() / scale } else { (best.1 - s).norm() })
+            .map(|p| {
+                let (j, d1) = (*p)?;
+                let d2 = second.as_ref().and_then(|s| s[j].map(|(_, d)| d));
+                Some(estimate(d1, d2, n))
             })
             .collect();
-        ErrorEstimates { refined, per_mode }
+        ErrorEstimates { refined, finer: ladder.finer.map(|(_, c)| c), per_mode }
     }
+}
+
+/// Each mode of `sol` paired in order with the nearest unpaired mode of
+/// `fine` of its kind that `same` accepts: its index there and |Δs|/|s_fine|.
+fn pairs(sol: &Solution, fine: &Solution, same: &impl Fn(&modal::Mode, &modal::Mode) -> bool) -> Vec<Option<(usize, f64)>> {
+    let mut used = vec![false; fine.modes.len()];
+    sol.modes
+        .iter()
+        .map(|m| {
+            let s = faer::c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+            let best = fine
+                .modes
+                .iter()
+                .enumerate()
+                .filter(|(j, f)| !used[*j] && f.kind == m.kind && same(m, f))
+                .map(|(j, f)| (j, faer::c64::new(f.eigenvalue[0], f.eigenvalue[1])))
+                .min_by(|a, b| (a.1 - s).norm().total_cmp(&(b.1 - s).norm()))?;
+            used[best.0] = true;
+            let scale = best.1.norm();
+            Some((best.0, if scale > 0.0 { (best.1 - s).norm() / scale } else { (best.1 - s).norm() }))
+        })
+        .collect()
 }
 
 impl Study {

@@ -339,10 +339,13 @@ struct ModesOut<'a> {
 struct EstimateOut {
     method: &'static str,
     refined_coordinates: Coordinates,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    finer_coordinates: Option<Coordinates>,
 }
 
 /// What the error estimates are, in the table header and the JSON.
-const ESTIMATE_METHOD: &str = "|s - s_fine| / |s_fine| against the same problem solved with more coordinates";
+const ESTIMATE_METHOD: &str =
+    "2 (d1 + d2 / (1 - (N1/N2)^p)), d1 = |s - s1|/|s1|, d2 = |s1 - s2|/|s2| from the same problem solved with the refined and the finer coordinates, p the rate d1/d2 shows (docs/verification.md, Error estimates)";
 
 /// What `modes` prints: the modes and how they were solved.
 #[derive(Clone, Copy)]
@@ -356,8 +359,9 @@ pub struct ModesView<'a> {
     /// Per mode, its estimated discretisation error.
     pub estimates: &'a [Option<f64>],
     /// The coordinate counts the estimates were measured against (None: at
-    /// the cap, or the finer solve failed).
+    /// the cap, or the finer solve failed), and the second finer solve's.
     pub refined: Option<auxblade::model::blade::Coordinates>,
+    pub finer: Option<auxblade::model::blade::Coordinates>,
     /// Why the finer solve failed, when it did.
     pub estimate_failed: Option<&'a str>,
     /// The rotor solved, when the conditions declare one.
@@ -368,7 +372,7 @@ pub struct ModesView<'a> {
 
 /// Render `modes` in `format`.
 pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, CliError> {
-    let ModesView { modes, method, kinds, blade, estimates, refined, estimate_failed, rotor, patterns } = *view;
+    let ModesView { modes, method, kinds, blade, estimates, refined, finer, estimate_failed, rotor, patterns } = *view;
     let estimate = |i: usize| estimates.get(i).copied().flatten();
     let pattern = |i: usize| patterns.get(i).copied().flatten();
     let tower = p.blade.kind == auxblade::model::ComponentKind::Tower;
@@ -404,9 +408,12 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
                 program: format!("auxblade {}", env!("CARGO_PKG_VERSION")),
                 method: method.name(),
                 error_estimate: refined.map(|c| {
-                    let mut k = refined_counts(c);
-                    k.total = k.lag + k.flap + k.torsion;
-                    EstimateOut { method: ESTIMATE_METHOD, refined_coordinates: k }
+                    let counts = |c| {
+                        let mut k = refined_counts(c);
+                        k.total = k.lag + k.flap + k.torsion;
+                        k
+                    };
+                    EstimateOut { method: ESTIMATE_METHOD, refined_coordinates: counts(c), finer_coordinates: finer.map(counts) }
                 }),
                 rotor: rotor.map(|r| RotorOut {
                     blades: r.blades,
@@ -528,9 +535,11 @@ pub fn modes(p: &Study, view: &ModesView<'_>, format: Format) -> Result<String, 
             match refined {
                 Some(c) => {
                     let k = refined_counts(c);
+                    let finer =
+                        finer.map(refined_counts).map(|f| format!(" and with {}, {}, {}", f.lag, f.flap, f.torsion)).unwrap_or_default();
                     let _ = writeln!(
                         s,
-                        "error estimate: |Δs|/|s| against a solve with {} {vn}, {} {wn}, {} torsion coordinates (--coordinates auto --tol T grows the series)",
+                        "error estimate: |Δs|/|s| from solves with {} {vn}, {} {wn}, {} torsion coordinates{finer} (docs/verification.md, \"Error estimates\"; --coordinates auto --tol T grows the series)",
                         k.lag, k.flap, k.torsion
                     );
                 }

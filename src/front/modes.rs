@@ -39,8 +39,10 @@ pub struct ModesReport {
     /// The error estimate of each listed mode (None: no partner in the
     /// finer solve, or no finer solve).
     pub estimates: Vec<Option<f64>>,
-    /// The coordinates of the estimate's finer solve.
+    /// The coordinates of the estimate's first finer solve.
     pub refined: Option<Coordinates>,
+    /// The coordinates of its second (None at the cap).
+    pub finer: Option<Coordinates>,
     /// Why the estimate's finer solve failed, when it did.
     pub estimate_failed: Option<String>,
     pub method: Method,
@@ -449,6 +451,7 @@ impl ModesRequest {
         let (modes, estimates) = rows.into_iter().map(|(m, e)| (m.clone(), e)).unzip();
         let report = ModesReport {
             refined: est.as_ref().map(|e| e.refined),
+            finer: est.as_ref().and_then(|e| e.finer),
             modes,
             estimates,
             estimate_failed: failed,

@@ -353,11 +353,19 @@ pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Resul
     let mut last: Option<(f64, Option<f64>, usize)> = None;
     loop {
         let sol = solve(&p)?;
-        // One finer solve for both: the estimates and the band's count.
-        // A finer solve that fails leaves the modes without estimates.
+        // The first finer solve serves both the estimates and the band's
+        // count; the second the estimates (ErrorEstimates). A first finer
+        // solve that fails leaves the modes without estimates.
         let fine =
             Study::refined(p.blade.coordinates).and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (c, f)));
-        let est = fine.as_ref().map(|(c, f)| crate::study::ErrorEstimates::against(&sol, f, *c));
+        let finer = fine
+            .as_ref()
+            .and_then(|(c, _)| Study::refined(*c))
+            .and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (f, c)));
+        let est = fine.as_ref().map(|(c, f)| {
+            let ladder = crate::study::Ladder { at: p.blade.coordinates, fine: (f, *c), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
+            crate::study::ErrorEstimates::against(&sol, &ladder)
+        });
         let mut first_unresolved = sol
             .modes
             .iter()

@@ -11,7 +11,7 @@ use crate::front::modes::{is_listed, DEFAULT_TOL};
 use crate::front::notice::Notice;
 use crate::front::problem::study_error;
 use crate::model::blade::Coordinates;
-use crate::study::{Study, StudyError};
+use crate::study::{Ladder, Study, StudyError};
 use crate::sweep::{Axis, AxisError, Grid, ShardError, Spec, SweepError, Written, DEFAULT_COUNT, MAX_AXES, MAX_POINTS};
 
 /// One varied parameter (or `rotor_speed_rpm`), as the user gave it.
@@ -247,6 +247,7 @@ impl SweepRequest {
         // study is ([`Study::rebind`] keeps A, B and C across points).
         let refined = Study::refined(study.blade.coordinates);
         let fine = refined.and_then(|c| subject.refine(c).ok().map(|f| (c, f)));
+        let finer = refined.and_then(Study::refined).and_then(|c| subject.refine(c).ok().map(|f| (c, f)));
         let (mut worst, mut at, mut mode) = (Some(0.0f64), points[0], None);
         let mut solved = false;
         for &pt in points {
@@ -263,7 +264,12 @@ impl SweepRequest {
             // reports it located and labelled after the points before it.
             let Some(sol) = subject.solve_at(&overrides, rpm) else { continue };
             solved = true;
-            let est = fine.as_ref().and_then(|(c, f)| Some(S::estimates(&sol, &f.solve_at(&overrides, rpm)?, *c)));
+            let est = fine.as_ref().and_then(|(c, f)| {
+                let fine = f.solve_at(&overrides, rpm)?;
+                let finer = finer.as_ref().and_then(|(c, f)| Some((f.solve_at(&overrides, rpm)?, *c)));
+                let ladder = Ladder { at: study.blade.coordinates, fine: (&fine, *c), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
+                Some(S::estimates(&sol, &ladder))
+            });
             // The kept modes' estimates here, with each one's number and
             // frequency; None for a mode with no estimate.
             let here: Vec<(Option<f64>, usize, f64)> = sol
@@ -302,8 +308,8 @@ pub trait Swept: Sized {
     fn solve_at(&self, overrides: &[(String, f64)], rpm: Option<f64>) -> Option<crate::modal::Solution>;
     /// The same on blades with `c` coordinates per series.
     fn refine(&self, c: Coordinates) -> Result<Self, Error>;
-    /// Each mode's estimate against the finer solve.
-    fn estimates(sol: &crate::modal::Solution, fine: &crate::modal::Solution, c: Coordinates) -> crate::study::ErrorEstimates;
+    /// Each mode's estimate against the finer solves.
+    fn estimates(sol: &crate::modal::Solution, ladder: &Ladder<'_>) -> crate::study::ErrorEstimates;
 }
 
 impl Swept for Study {
@@ -316,8 +322,8 @@ impl Swept for Study {
     fn refine(&self, c: Coordinates) -> Result<Study, Error> {
         self.with_coordinates(c).map_err(|e| study_error(&self.set, e))
     }
-    fn estimates(sol: &crate::modal::Solution, fine: &crate::modal::Solution, c: Coordinates) -> crate::study::ErrorEstimates {
-        crate::study::ErrorEstimates::against(sol, fine, c)
+    fn estimates(sol: &crate::modal::Solution, ladder: &Ladder<'_>) -> crate::study::ErrorEstimates {
+        crate::study::ErrorEstimates::against(sol, ladder)
     }
 }
 
@@ -331,8 +337,8 @@ impl Swept for crate::rotor::Rotor {
     fn refine(&self, c: Coordinates) -> Result<Self, Error> {
         self.with_coordinates(c).map_err(|e| crate::front::problem::rotor_error(&self.blade.set, e))
     }
-    fn estimates(sol: &crate::modal::Solution, fine: &crate::modal::Solution, c: Coordinates) -> crate::study::ErrorEstimates {
-        crate::rotor::Rotor::pair(sol, fine, c)
+    fn estimates(sol: &crate::modal::Solution, ladder: &Ladder<'_>) -> crate::study::ErrorEstimates {
+        crate::rotor::Rotor::pair(sol, ladder)
     }
 }
 

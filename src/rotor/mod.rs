@@ -58,7 +58,7 @@ use crate::modal::{self, EigenError, Solution};
 use crate::model::blade::Coordinates;
 use crate::model::dofs::{ComponentKind, Family, MAX_FAMILIES};
 use crate::model::DofMap;
-use crate::study::{ErrorEstimates, StudyError};
+use crate::study::{ErrorEstimates, Ladder, StudyError};
 use crate::Study;
 use faer::Mat;
 
@@ -677,11 +677,11 @@ impl Rotor {
         self.on(self.blade.rebind(overrides, rpm)?)
     }
 
-    /// A rotor's error estimates, each mode paired with the finer solve's
-    /// mode of its kind and family on any blade (equal blades trade the
-    /// dominant component between solves).
-    pub fn pair(sol: &Solution, fine: &Solution, refined: Coordinates) -> ErrorEstimates {
-        ErrorEstimates::against_by(sol, fine, refined, |m, f| f.dominant.family == m.dominant.family)
+    /// A rotor's error estimates ([`ErrorEstimates`]), each mode paired with
+    /// the finer solves' modes of its kind and family on any blade (equal
+    /// blades trade the dominant component between solves).
+    pub fn pair(sol: &Solution, ladder: &Ladder<'_>) -> ErrorEstimates {
+        ErrorEstimates::against_by(sol, ladder, |m, f| f.dominant.family == m.dominant.family)
     }
 
     /// The same rotor on blades with `c` coordinates per series.
@@ -700,13 +700,16 @@ impl Rotor {
         }
     }
 
-    /// Each mode's error estimate against a solve on blades with the
-    /// [`Study::refined`] series, as a blade's ([`Study::error_estimates`]);
-    /// None at the cap.
+    /// Each mode's error estimate against solves on blades with the
+    /// [`Study::refined`] series and the refinement of those, as a blade's
+    /// ([`Study::error_estimates`]); None at the cap.
     pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, RotorError> {
-        let Some(refined) = Study::refined(self.blade.blade.coordinates) else { return Ok(None) };
+        let at = self.blade.blade.coordinates;
+        let Some(refined) = Study::refined(at) else { return Ok(None) };
         let fine = self.with_coordinates(refined)?.solve()?;
-        Ok(Some(Rotor::pair(sol, &fine, refined)))
+        let finer = Study::refined(refined).and_then(|c| Some((self.with_coordinates(c).ok()?.solve().ok()?, c)));
+        let ladder = Ladder { at, fine: (&fine, refined), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
+        Ok(Some(Rotor::pair(sol, &ladder)))
     }
 }
 

@@ -36,6 +36,7 @@ pub fn run(
         blade: &blade,
         estimates: &report.estimates,
         refined: report.refined,
+        finer: report.finer,
         estimate_failed: report.estimate_failed.as_deref(),
         rotor: report.rotor.as_ref(),
         patterns: &report.patterns,

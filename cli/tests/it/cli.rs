@@ -924,10 +924,12 @@ fn modes_report_an_error_estimate_and_auto_coordinates_meet_the_tolerance() {
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["error_estimate"]["refined_coordinates"]["flap"], 8);
+    assert_eq!(v["error_estimate"]["finer_coordinates"]["flap"], 12);
     let est: Vec<f64> = v["modes"].as_array().unwrap().iter().map(|m| m["error_estimate"].as_f64().unwrap()).collect();
     assert_eq!(est.len(), 6);
-    // The sixth mode (second elastic flap) is the worst at 5 per series: 3e-3.
-    assert!(est[5] > 1e-3 && est.iter().take(5).all(|&e| e < 2e-4), "{est:?}");
+    // The sixth mode (second elastic flap) is the worst at 5 per series:
+    // 6e-3, about twice its error (tests/it/error_estimate.rs).
+    assert!(est[5] > 3e-3 && est.iter().take(5).all(|&e| e < 5e-4), "{est:?}");
     let (code, csv, _) = run(&["modes", "--aux", d, "--count", "1", "--format", "csv"]);
     assert_eq!(code, 0);
     assert!(csv.lines().next().unwrap().ends_with(",residual,error_estimate,stable"), "{csv}");

@@ -226,12 +226,13 @@ pub struct Ladder<'a> {
 }
 
 /// The count per series that sets a basis's resolution: its largest.
-fn per_series(c: Coordinates) -> f64 {
+pub(crate) fn per_series(c: Coordinates) -> f64 {
     c.lag.max(c.flap).max(c.torsion) as f64
 }
 
-/// e₀ of [`ErrorEstimates`] from d₁ and, with a second finer solve, d₂.
-fn estimate(d1: f64, d2: Option<f64>, n: [f64; 3]) -> f64 {
+/// e₀ of [`ErrorEstimates`] from d₁ and, with a second finer solve, d₂
+/// (`n`: the three counts per series; the third unused without d₂).
+pub(crate) fn estimate(d1: f64, d2: Option<f64>, n: [f64; 3]) -> f64 {
     let [n0, n1, n2] = n;
     let Some(d2) = d2 else {
         return ESTIMATE_SAFETY * d1 / (1.0 - (n0 / n1).powf(SLOWEST_RATE));

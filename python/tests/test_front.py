@@ -222,9 +222,11 @@ def test_respond_band_warning_and_auto_coordinates():
     m = auxblade.Model(blade("paper_0rpm.toml"), aux("tip_force.aux"))
     compare(cli, m.warnings + m.respond(omega=[100.0, 201.0, 300.0], probes="w@x=L")["warnings"])
     exe = os.environ.get("AUXBLADE_BIN") or os.path.join(ROOT, "target", "debug", "auxblade")
-    p = subprocess.run([exe, *args, "--coordinates", "auto"], cwd=ROOT, capture_output=True, text=True)
+    # (To 2e-4: at 201 rad/s, beside the antiresonance, the response's
+    # estimate reaches the cap at 1e-4.)
+    p = subprocess.run([exe, *args, "--coordinates", "auto", "--tol", "2e-4"], cwd=ROOT, capture_output=True, text=True)
     assert p.returncode == 0 and p.stderr == "", p.stderr
-    r = m.respond(omega=[100.0, 201.0, 300.0], probes="w@x=L", coordinates="auto")
+    r = m.respond(omega=[100.0, 201.0, 300.0], probes="w@x=L", coordinates="auto", tol=2e-4)
     assert r["warnings"] == []
     rows = [line.split(",") for line in p.stdout.splitlines()[1:]]
     head = p.stdout.splitlines()[0].split(",")

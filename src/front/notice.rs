@@ -367,7 +367,7 @@ impl Notice {
             Notice::ResponseUnresolved { set, change, tol, per_series, capped } => {
                 let fix = grow_hint(*capped, d);
                 format!(
-                    "{set}: the response at {per_series} coordinates per series moves by up to {change:.1e} (relative, away from resonances) against a finer basis, more than {}: it is not resolved; {fix}",
+                    "{set}: the response at {per_series} coordinates per series has an estimated error of up to {change:.1e} (relative, away from resonances, from two finer bases), more than {}: it is not resolved; {fix}",
                     fmt_g(*tol)
                 )
             }

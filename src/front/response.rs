@@ -426,11 +426,12 @@ impl RespondRequest {
     ///   has an error estimate within `tol`, and a finer basis has no mode
     ///   there that this one lacks;
     /// - the response itself (every probe of `probes` and every multiplier)
-    ///   changes by at most `tol`, relative, against the [`Study::refined`]
-    ///   basis at every frequency asked except within 1 % of a mode (where
-    ///   the modes' estimates govern) and at near-zeros of the column
-    ///   (below 2 % of its median amplitude): it converges more slowly than
-    ///   the modes, since no basis function carries the load's shear.
+    ///   has an estimated error of at most `tol`, relative (the modes'
+    ///   estimate from two finer bases, [`Self::response_change`]), at
+    ///   every frequency asked except within 1 % of a mode (where the
+    ///   modes' estimates govern) and at near-zeros of the column (below 2 %
+    ///   of its median amplitude): it converges more slowly than the modes,
+    ///   since no basis function carries the load's shear.
     ///
     /// With `auto` the series grow until both hold (to the cap); otherwise,
     /// or at the cap, a warning says which does not.
@@ -440,9 +441,9 @@ impl RespondRequest {
         // A static response (ω = 0) has no band of modes; its own change is
         // still checked.
         let mut p = study;
-        // The finer basis's response of the last check: the next check's
-        // own when the series grow to it.
-        let mut fine_columns: Option<Columns> = None;
+        // The finer bases' responses of the last check: the next check's
+        // own when the series grow to them.
+        let mut fine_columns: Vec<Columns> = Vec::new();
         // The change of the last basis that had a finer one: what is
         // reported at the cap.
         let mut last: Option<(f64, usize)> = None;
@@ -471,13 +472,18 @@ impl RespondRequest {
         }
     }
 
-    /// The largest relative change of the response between `study` and its
-    /// [`Study::refined`] basis (probes of `probes` that parse, and
-    /// multipliers), away from the `modes` (rad/s) and from each column's
-    /// near-zeros ([`Self::resolve`]); None at the cap.
-    fn response_change(&self, study: &Study, probes: &[String], modes: &[f64], cache: &mut Option<Columns>) -> Result<Option<f64>, Error> {
+    /// The largest estimated relative error of the response of `study`
+    /// (probes of `probes` that parse, and multipliers), away from the
+    /// `modes` (rad/s) and from each column's near-zeros ([`Self::resolve`]):
+    /// per entry, the estimate of the modes' [`ErrorEstimates`] from its
+    /// value at the [`Study::refined`] basis and at the refinement of that
+    /// (the change alone where only one fits under the cap); None at the
+    /// cap. `cache` keeps the finer bases' columns for the next check.
+    ///
+    /// [`ErrorEstimates`]: crate::study::ErrorEstimates
+    fn response_change(&self, study: &Study, probes: &[String], modes: &[f64], cache: &mut Vec<Columns>) -> Result<Option<f64>, Error> {
         let Some(c) = Study::refined(study.blade.coordinates) else { return Ok(None) };
-        let fine = study.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&study.set, e))?;
+        let c2 = Study::refined(c);
         // At most CHECKED frequencies, spread over those asked (the last
         // among them): the change varies smoothly between them.
         let checked = match self {
@@ -499,25 +505,39 @@ impl RespondRequest {
             let omegas = results.iter().map(|h| h.omega).collect();
             Ok(Columns { coordinates: s.blade.coordinates, omegas, columns: response::table::harmonic_table(s, &probes, &results) })
         };
-        let coarse = match cache.take() {
-            Some(c) if c.coordinates == study.blade.coordinates => c,
-            _ => columns(study)?,
+        let mut at = |c: crate::model::blade::Coordinates| -> Result<Columns, Error> {
+            match cache.iter().position(|k| k.coordinates == c) {
+                Some(i) => Ok(cache.swap_remove(i)),
+                None if c == study.blade.coordinates => columns(study),
+                None => columns(&study.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&study.set, e))?),
+            }
         };
-        let finer = columns(&fine)?;
-        let (omegas, a, b) = (&coarse.omegas, &coarse.columns, &finer.columns);
+        let coarse = at(study.blade.coordinates)?;
+        let fine = at(c)?;
+        let finer = match c2 {
+            Some(c2) => Some(at(c2)?),
+            None => None,
+        };
+        let n = [study.blade.coordinates, c, c2.unwrap_or(c)].map(crate::study::per_series);
+        let (omegas, a, b) = (&coarse.omegas, &coarse.columns, &fine.columns);
         let away = |w: f64| modes.iter().all(|f| (w - f).abs() > 1e-2 * f);
         let mut worst = 0.0f64;
-        for ((_, x), (_, y)) in a.iter().zip(b) {
+        for (k, ((_, x), (_, y))) in a.iter().zip(b).enumerate() {
             let mut amps: Vec<f64> = y.iter().map(|z| z.norm()).collect();
             amps.sort_by(f64::total_cmp);
             let floor = 2e-2 * amps.get(amps.len() / 2).copied().unwrap_or(0.0);
-            for ((p, q), &w) in x.iter().zip(y).zip(omegas) {
+            let z = finer.as_ref().map(|f| &f.columns[k].1);
+            for (i, ((p, q), &w)) in x.iter().zip(y).zip(omegas).enumerate() {
                 if away(w) && q.norm() > floor && q.norm() > 0.0 {
-                    worst = worst.max((p - q).norm() / q.norm());
+                    let d1 = (p - q).norm() / q.norm();
+                    let d2 = z.map(|z| if z[i].norm() > 0.0 { (q - z[i]).norm() / z[i].norm() } else { (q - z[i]).norm() });
+                    worst = worst.max(crate::study::estimate(d1, d2, n));
                 }
             }
         }
-        *cache = Some(finer);
+        cache.clear();
+        cache.push(fine);
+        cache.extend(finer);
         Ok(Some(worst))
     }
 

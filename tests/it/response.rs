@@ -734,7 +734,9 @@ fn respond_auto_resolves_the_band_against_euler_bernoulli() {
     assert_eq!(kept.blade.coordinates.flap, 5);
     assert!(matches!(notices[..], [Notice::BandUnresolved { mode, estimate: None, .. }] if (mode - 273.02).abs() < 0.1), "{notices:?}");
     assert!(worst(&kept) > 2e-2, "5 per series: {:.2e}", worst(&kept));
-    let (auto, notices) = request.resolve(base, &probes, true, None).unwrap();
+    // At 1e-4 the estimate reaches the cap (1.1e-4 at 90 per series, with
+    // one finer basis left); at 2e-4 it stops at 60.
+    let (auto, notices) = request.resolve(base, &probes, true, Some(2e-4)).unwrap();
     assert!(notices.is_empty(), "{notices:?}");
     let e = worst(&auto);
     eprintln!("respond auto: {} per series, worst relative error {e:.2e} against Euler–Bernoulli", auto.blade.coordinates.flap);
@@ -864,4 +866,68 @@ fn a_flap_force_drives_exactly_the_flap_modes_of_an_uncoupled_blade() {
     // A torsion probe sees no flap mode: nothing is both driven and seen.
     let twist = auxblade::front::response::probes(&st, &["phi@x=L".to_string()]).unwrap();
     assert!(response::harmonic::excited_modes(&st, &twist, &sol.modes).iter().all(|s| !s));
+}
+
+/// A static response's own check (`front::RespondRequest::resolve`, the
+/// modes' three-solve estimate on each probe): at the tolerance `auto`
+/// reaches, the tip deflection is within it of F L³/3EI, which the change
+/// against one finer basis alone did not ensure (it accepted 1.2e-4 for
+/// 1e-4), and at every coarser basis the estimate is at least the error.
+#[test]
+fn a_static_response_resolved_to_tol_is_within_tol_of_fl3_over_3ei() {
+    use auxblade::front::RespondRequest;
+    let request = RespondRequest::Omega(vec![0.0]);
+    let probes = ["w@x=L".to_string()];
+    let error = |st: &Study| {
+        let forcing = response::Forcing::new(st).unwrap();
+        let out = response::frequency_response(&st.system, &forcing, &[0.0]).unwrap();
+        let w = Probe::new(st, "w@x=L").unwrap().amplitude(&out[0].q, 0.0).re;
+        let want = 100.0 * st.blade.length.powi(3) / (3.0 * st.blade.props_at(0.0).flap_stiffness);
+        ((w - want) / want).abs()
+    };
+    for tol in [1e-4, 1e-5] {
+        let (auto, notices) = request.resolve(study(paper(0.0, 5), TIP_FORCE, &[]), &probes, true, Some(tol)).unwrap();
+        assert!(notices.is_empty(), "{notices:?}");
+        let e = error(&auto);
+        eprintln!("static tip deflection, tol {tol:e}: {} per series, error {e:.2e}", auto.blade.coordinates.flap);
+        assert!(e <= tol, "tol {tol:e}: {} per series, error {e:.2e}", auto.blade.coordinates.flap);
+    }
+}
+
+/// The response's own estimate (`front::RespondRequest::resolve`, the
+/// modes' three-solve estimate per entry) on the README's tip receptance,
+/// 100 frequencies from 1 to 300 rad/s on the 0 rpm paper blade, against
+/// the Euler–Bernoulli receptance at the same frequencies and by the same
+/// rules (1 % from the modes and 2 % of the median amplitude left out): the
+/// worst estimate is at least the worst error and at most 10 times it.
+#[test]
+fn the_response_estimate_is_conservative_against_euler_bernoulli() {
+    use auxblade::front::{Notice, RespondRequest};
+    let omegas: Vec<f64> = (0..100).map(|k| 300f64.powf(k as f64 / 99.0)).collect();
+    let request = RespondRequest::Omega(omegas.clone());
+    for n in [27usize, 40, 60, 90] {
+        let st = study(paper(0.0, n), TIP_FORCE, &[]);
+        let props = st.blade.props_at(0.0);
+        let (ei, m, l) = (props.flap_stiffness, props.mass, st.blade.length);
+        let modes: Vec<f64> = st.solve().unwrap().modes.iter().map(|m| m.frequency_rad_s).collect();
+        let (out, _) = request.run(&st).unwrap();
+        let p = Probe::new(&st, "w@x=L").unwrap();
+        let vals: Vec<(f64, f64, f64)> =
+            out.iter().map(|h| (h.omega, p.amplitude(&h.q, h.omega).re / 100.0, eb_tip_receptance(ei, m, l, h.omega))).collect();
+        let mut amps: Vec<f64> = vals.iter().map(|v| v.1.abs()).collect();
+        amps.sort_by(f64::total_cmp);
+        let floor = 2e-2 * amps[amps.len() / 2];
+        let error = vals
+            .iter()
+            .filter(|(w, got, _)| modes.iter().all(|f| (w - f).abs() > 1e-2 * f) && got.abs() > floor)
+            .map(|(_, got, want)| ((got - want) / want).abs())
+            .fold(0.0f64, f64::max);
+        let (_, notices) = request.resolve(st, &["w@x=L".to_string()], false, None).unwrap();
+        let estimate = match notices[..] {
+            [Notice::ResponseUnresolved { change, .. }] => change,
+            _ => panic!("{n} per series: {notices:?}"),
+        };
+        eprintln!("tip receptance at {n} per series: estimate {estimate:.2e}, error {error:.2e}");
+        assert!(estimate >= error && estimate <= 10.0 * error, "{n} per series: estimate {estimate:.2e} for an error {error:.2e}");
+    }
 }

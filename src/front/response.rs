@@ -427,7 +427,7 @@ impl RespondRequest {
     ///   there that this one lacks;
     /// - the response itself (every probe of `probes` and every multiplier)
     ///   has an estimated error of at most `tol`, relative (the modes'
-    ///   estimate from two finer bases, [`Self::response_change`]), at
+    ///   estimate from two finer bases, entry by entry), at
     ///   every frequency asked except within 1 % of a mode (where the
     ///   modes' estimates govern) and at near-zeros of the column (below 2 %
     ///   of its median amplitude): it converges more slowly than the modes,

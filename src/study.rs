@@ -194,13 +194,119 @@ impl Study {
     /// of the same kind and family. None when the series are already at the
     /// cap; the second solve's failure leaves the estimate of two.
     pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, StudyError> {
-        let Some(refined) = Self::refined(self.blade.coordinates) else {
+        Rungs::new(self.clone(), sol.clone()).estimates()
+    }
+}
+
+/// What an estimate solves at growing coordinate counts: a blade's study,
+/// or a rotor of such blades.
+pub trait Rung: Sized {
+    type Error;
+    /// Its coordinate counts.
+    fn coordinates(&self) -> Coordinates;
+    /// Its modes.
+    fn solve_modes(&self) -> Result<Solution, Self::Error>;
+    /// The same problem with counts `c` (its model built again).
+    fn with_counts(&self, c: Coordinates) -> Result<Self, Self::Error>;
+    /// Its modes' estimates from the solves of `ladder`.
+    fn pair(sol: &Solution, ladder: &Ladder<'_>) -> ErrorEstimates;
+}
+
+impl Rung for Study {
+    type Error = StudyError;
+    fn coordinates(&self) -> Coordinates {
+        self.blade.coordinates
+    }
+    fn solve_modes(&self) -> Result<Solution, StudyError> {
+        self.solve()
+    }
+    fn with_counts(&self, c: Coordinates) -> Result<Study, StudyError> {
+        self.with_coordinates(c)
+    }
+    fn pair(sol: &Solution, ladder: &Ladder<'_>) -> ErrorEstimates {
+        ErrorEstimates::against(sol, ladder)
+    }
+}
+
+/// A problem solved at its own counts and, as an estimate needs them, at
+/// each [`Study::refined`] step above ([`ErrorEstimates`]): each count's
+/// problem built and solved once, so that growing the series to the next
+/// step ([`Self::climb`]) reuses the two solves above it and adds one.
+pub struct Rungs<S: Rung> {
+    /// The problem at its counts, then each step up as far as built, with
+    /// its solve (None until solved).
+    rungs: Vec<(S, Option<Solution>)>,
+}
+
+impl<S: Rung> Rungs<S> {
+    /// The problem `at` and its solve `sol`.
+    pub fn new(at: S, sol: Solution) -> Rungs<S> {
+        Rungs { rungs: vec![(at, Some(sol))] }
+    }
+
+    /// The problem at its counts and its modes.
+    pub fn current(&self) -> (&S, &Solution) {
+        let (s, sol) = &self.rungs[0];
+        (s, sol.as_ref().expect("the current problem is solved"))
+    }
+
+    /// Build and solve step `k` above the problem (1 or 2) if it has not
+    /// been: Ok(false) at the cap.
+    fn step(&mut self, k: usize) -> Result<bool, S::Error> {
+        while self.rungs.len() <= k {
+            let last = &self.rungs[self.rungs.len() - 1].0;
+            let Some(c) = Study::refined(last.coordinates()) else { return Ok(false) };
+            let next = last.with_counts(c)?;
+            self.rungs.push((next, None));
+        }
+        if self.rungs[k].1.is_none() {
+            let sol = self.rungs[k].0.solve_modes();
+            match sol {
+                Ok(sol) => self.rungs[k].1 = Some(sol),
+                Err(e) => {
+                    self.rungs.truncate(k);
+                    return Err(e);
+                }
+            }
+        }
+        Ok(true)
+    }
+
+    /// The current modes' estimates ([`ErrorEstimates`]): None at the cap,
+    /// the first finer solve's error where it fails; the second's failure
+    /// leaves the estimate of two solves.
+    pub fn estimates(&mut self) -> Result<Option<ErrorEstimates>, S::Error> {
+        if !self.step(1)? {
             return Ok(None);
-        };
-        let fine = self.with_coordinates(refined)?.solve()?;
-        let finer = Self::refined(refined).and_then(|c| Some((self.with_coordinates(c).ok()?.solve().ok()?, c)));
-        let ladder = Ladder { at: self.blade.coordinates, fine: (&fine, refined), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
-        Ok(Some(ErrorEstimates::against(sol, &ladder)))
+        }
+        let two = matches!(self.step(2), Ok(true));
+        let solved = |k: usize| self.rungs[k].1.as_ref().map(|sol| (sol, self.rungs[k].0.coordinates()));
+        let fine = solved(1).expect("step 1 is solved");
+        let ladder = Ladder { at: self.rungs[0].0.coordinates(), fine, finer: if two { solved(2) } else { None } };
+        Ok(Some(S::pair(self.current().1, &ladder)))
+    }
+
+    /// Grow the series one step: the problem at the next counts becomes the
+    /// current one, solved (its model and solve kept from the last
+    /// estimate, or made now). False at the cap.
+    pub fn climb(&mut self) -> Result<bool, S::Error> {
+        let Some(c) = Study::refined(self.rungs[0].0.coordinates()) else { return Ok(false) };
+        if self.rungs.len() < 2 {
+            let next = self.rungs[0].0.with_counts(c)?;
+            self.rungs.push((next, None));
+        }
+        self.rungs.remove(0);
+        if self.rungs[0].1.is_none() {
+            let sol = self.rungs[0].0.solve_modes()?;
+            self.rungs[0].1 = Some(sol);
+        }
+        Ok(true)
+    }
+
+    /// The problem at its counts, and its modes.
+    pub fn into_current(mut self) -> (S, Solution) {
+        let (s, sol) = self.rungs.swap_remove(0);
+        (s, sol.expect("the current problem is solved"))
     }
 }
 

@@ -8,7 +8,7 @@ use crate::front::problem::{rotor_error, study_error};
 use crate::modal::{Kind, Method, Mode, Solution};
 use crate::model::blade::Coordinates;
 use crate::rotor::{PatternShare, Rotor};
-use crate::study::{instability_unresolved, ErrorEstimates, Study};
+use crate::study::{instability_unresolved, ErrorEstimates, Rung, Rungs, Study, StudyError};
 use crate::sweep::table::{Cell, CellKind};
 
 /// The tolerance of automatic coordinates when none is given.
@@ -403,29 +403,38 @@ impl ModesRequest {
         self.validate()?;
         let tol = self.tol.unwrap_or(DEFAULT_TOL);
         let mut notices = Vec::new();
-        let mut p = subject;
-        let (mut sol, mut est, mut failed) = p.solve_and_estimate()?;
+        let sol = subject.solve_modes().map_err(|e| subject.front_error(e))?;
+        // Each count's problem built and solved once: growing the series
+        // reuses the estimate's finer solves.
+        let mut rungs = Rungs::new(subject, sol);
+        // A failed finer solve leaves the modes standing without an
+        // estimate, and says why.
+        let estimate = |rungs: &mut Rungs<S>| match rungs.estimates() {
+            Ok(e) => (e, None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        let (mut est, mut failed) = estimate(&mut rungs);
         if self.auto {
             // A mode with no partner in the finer solve counts as not
             // converged.
             let mut last: Option<(usize, f64)> = None;
             loop {
-                let e: Vec<Option<f64>> = self.listed(&sol, est.as_ref()).into_iter().map(|(_, e)| e).collect();
+                let e: Vec<Option<f64>> = self.listed(rungs.current().1, est.as_ref()).into_iter().map(|(_, e)| e).collect();
                 let worst = e.iter().map(|e| e.unwrap_or(f64::INFINITY)).fold(0.0, f64::max);
                 if worst <= tol {
                     break;
                 }
                 if e.iter().any(Option::is_some) {
-                    last = Some((p.study().blade.coordinates.flap, worst));
+                    last = Some((rungs.current().0.study().blade.coordinates.flap, worst));
                 }
-                let Some(next) = Study::refined(p.study().blade.coordinates) else {
+                if !rungs.climb().map_err(|e| rungs.current().0.front_error(e))? {
                     notices.push(Notice::AutoNotConverged { listed: e.len(), tol, cap: Coordinates::MAX_PER_SERIES, last });
                     break;
-                };
-                p = p.refine(next)?;
-                (sol, est, failed) = p.solve_and_estimate()?;
+                }
+                (est, failed) = estimate(&mut rungs);
             }
         }
+        let (p, sol) = rungs.into_current();
         notices.extend(sol.warnings.iter().cloned().map(Notice::Solve));
         notices.extend(hidden_artefacts(&sol.modes, self.show_artefacts));
         let rows = self.listed(&sol, est.as_ref());
@@ -478,31 +487,21 @@ impl ModesRequest {
     }
 }
 
-/// What a modes request solves: a blade's study or a rotor.
-trait Subject: Sized {
+/// What a modes request solves: a blade's study or a rotor, at growing
+/// counts ([`Rung`]).
+trait Subject: Rung<Error: std::fmt::Display> {
     /// The blade study (a rotor's blade).
     fn study(&self) -> &Study;
-    /// Solve, and estimate each mode's discretisation error by a solve
-    /// with more coordinates (none at the cap). A failed finer solve leaves
-    /// the modes standing without an estimate, and says why.
-    fn solve_and_estimate(&self) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error>;
-    /// The same on blades with `c` coordinates per series.
-    fn refine(&self, c: Coordinates) -> Result<Self, Error>;
+    /// Its error, rendered with its conditions.
+    fn front_error(&self, e: Self::Error) -> Error;
 }
 
 impl Subject for Study {
     fn study(&self) -> &Study {
         self
     }
-    fn solve_and_estimate(&self) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error> {
-        let sol = solve(self)?;
-        match self.error_estimates(&sol) {
-            Ok(e) => Ok((sol, e, None)),
-            Err(e) => Ok((sol, None, Some(e.to_string()))),
-        }
-    }
-    fn refine(&self, c: Coordinates) -> Result<Study, Error> {
-        self.with_coordinates(c).map_err(|e| study_error(&self.set, e))
+    fn front_error(&self, e: StudyError) -> Error {
+        study_error(&self.set, e)
     }
 }
 
@@ -510,14 +509,7 @@ impl Subject for Rotor {
     fn study(&self) -> &Study {
         &self.blade
     }
-    fn solve_and_estimate(&self) -> Result<(Solution, Option<ErrorEstimates>, Option<String>), Error> {
-        let sol = self.solve().map_err(|e| rotor_error(&self.blade.set, e))?;
-        match self.error_estimates(&sol) {
-            Ok(e) => Ok((sol, e, None)),
-            Err(e) => Ok((sol, None, Some(e.to_string()))),
-        }
-    }
-    fn refine(&self, c: Coordinates) -> Result<Rotor, Error> {
-        self.with_coordinates(c).map_err(|e| rotor_error(&self.blade.set, e))
+    fn front_error(&self, e: crate::rotor::RotorError) -> Error {
+        rotor_error(&self.blade.set, e)
     }
 }

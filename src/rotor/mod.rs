@@ -58,7 +58,7 @@ use crate::modal::{self, EigenError, Solution};
 use crate::model::blade::Coordinates;
 use crate::model::dofs::{ComponentKind, Family, MAX_FAMILIES};
 use crate::model::DofMap;
-use crate::study::{ErrorEstimates, Ladder, StudyError};
+use crate::study::{ErrorEstimates, Ladder, Rung, Rungs, StudyError};
 use crate::Study;
 use faer::Mat;
 
@@ -704,12 +704,23 @@ impl Rotor {
     /// [`Study::refined`] series and the refinement of those, as a blade's
     /// ([`Study::error_estimates`]); None at the cap.
     pub fn error_estimates(&self, sol: &Solution) -> Result<Option<ErrorEstimates>, RotorError> {
-        let at = self.blade.blade.coordinates;
-        let Some(refined) = Study::refined(at) else { return Ok(None) };
-        let fine = self.with_coordinates(refined)?.solve()?;
-        let finer = Study::refined(refined).and_then(|c| Some((self.with_coordinates(c).ok()?.solve().ok()?, c)));
-        let ladder = Ladder { at, fine: (&fine, refined), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
-        Ok(Some(Rotor::pair(sol, &ladder)))
+        Rungs::new(self.clone(), sol.clone()).estimates()
+    }
+}
+
+impl Rung for Rotor {
+    type Error = RotorError;
+    fn coordinates(&self) -> Coordinates {
+        self.blade.blade.coordinates
+    }
+    fn solve_modes(&self) -> Result<Solution, RotorError> {
+        self.solve()
+    }
+    fn with_counts(&self, c: Coordinates) -> Result<Rotor, RotorError> {
+        self.with_coordinates(c)
+    }
+    fn pair(sol: &Solution, ladder: &Ladder<'_>) -> ErrorEstimates {
+        Rotor::pair(sol, ladder)
     }
 }
 

@@ -194,3 +194,30 @@ fn estimates_are_conservative_on_joints_against_fe() {
     eprintln!("joints: {} modes, estimate / error in [{:.2}, {:.2}]", all.len(), range.0, range.1);
     assert!(all.len() >= 100, "{} modes measured", all.len());
 }
+
+#[test]
+fn climbing_the_rungs_gives_the_estimates_of_a_fresh_solve() {
+    // `study::Rungs` keeps each count's problem and solve: a step up reuses
+    // the estimate's finer solves, and must give what solving there anew
+    // gives, to the bit.
+    use auxblade::study::Rungs;
+    let s = study("examples/constraints/articulated.aux", 5, &[("c_beta", 300.0)]);
+    let mut rungs = Rungs::new(s.clone(), s.solve().unwrap());
+    let first = rungs.estimates().unwrap().unwrap();
+    assert_eq!((first.refined.flap, first.finer.map(|c| c.flap)), (8, Some(12)));
+    for want in [8, 12, 18] {
+        assert!(rungs.climb().unwrap());
+        let fresh = s.with_coordinates(Coordinates::uniform(want)).unwrap();
+        let (at, sol) = rungs.current();
+        assert_eq!(at.blade.coordinates.flap, want);
+        let fresh_sol = fresh.solve().unwrap();
+        let e = |m: &auxblade::modal::Mode| m.eigenvalue;
+        assert_eq!(sol.modes.iter().map(e).collect::<Vec<_>>(), fresh_sol.modes.iter().map(e).collect::<Vec<_>>());
+        assert_eq!(rungs.estimates().unwrap(), fresh.error_estimates(&fresh_sol).unwrap());
+    }
+    // At the cap there is no step up.
+    let top = study("examples/constraints/articulated.aux", 120, &[]);
+    let mut rungs = Rungs::new(top.clone(), top.solve().unwrap());
+    assert_eq!(rungs.estimates().unwrap(), None);
+    assert!(!rungs.climb().unwrap());
+}

@@ -201,14 +201,25 @@ impl SweepRequest {
         let tol = self.tol.unwrap_or(DEFAULT_TOL);
         let points = checked_points(&prepared.full);
         let mut s = subject;
+        // The finer subjects of the estimate, each built once: a step up
+        // makes the first of them the subject.
+        let mut above: Vec<(Coordinates, Option<S>)> = Vec::new();
         loop {
             let p = s.study();
             let kept = self.kept(p).0;
-            let (worst, at, mode) = self.worst_at(&s, &prepared.full, kept, &points);
+            let (worst, at, mode) = self.worst_at(&s, &mut above, &prepared.full, kept, &points);
             let done = worst.is_some_and(|w| w <= tol);
             let next = if self.auto && !done { Study::refined(p.blade.coordinates) } else { None };
             match next {
-                Some(c) => s = s.refine(c)?,
+                Some(c) => {
+                    s = match above.first_mut() {
+                        Some((k, f)) if *k == c && f.is_some() => f.take().expect("built"),
+                        _ => s.refine(c)?,
+                    };
+                    if !above.is_empty() {
+                        above.remove(0);
+                    }
+                }
                 None => {
                     let p = s.study();
                     let (count, note) = self.kept(p);
@@ -237,17 +248,28 @@ impl SweepRequest {
     fn worst_at<S: Swept>(
         &self,
         subject: &S,
+        above: &mut Vec<(Coordinates, Option<S>)>,
         grid: &Grid,
         kept: Option<usize>,
         points: &[usize],
     ) -> (Option<f64>, usize, Option<(usize, f64)>) {
         let study = subject.study();
         let mut idx = vec![0usize; grid.axes.len()];
-        // The finer study is built once and bound to each point as the
-        // study is ([`Study::rebind`] keeps A, B and C across points).
-        let refined = Study::refined(study.blade.coordinates);
-        let fine = refined.and_then(|c| subject.refine(c).ok().map(|f| (c, f)));
-        let finer = refined.and_then(Study::refined).and_then(|c| subject.refine(c).ok().map(|f| (c, f)));
+        // The finer studies are built once (`above`, kept across steps up)
+        // and bound to each point as the study is ([`Study::rebind`] keeps
+        // A, B and C across points); one that cannot be built is None.
+        let mut c = study.blade.coordinates;
+        for k in 0..2 {
+            let Some(next) = Study::refined(c) else { break };
+            if above.get(k).is_none_or(|(kc, _)| *kc != next) {
+                above.truncate(k);
+                let built = above.last().and_then(|(_, f)| f.as_ref()).unwrap_or(subject).refine(next).ok();
+                above.push((next, built));
+            }
+            c = next;
+        }
+        let level = |k: usize| above.get(k).and_then(|(c, f)| f.as_ref().map(|f| (*c, f)));
+        let (fine, finer) = (level(0), level(1));
         let (mut worst, mut at, mut mode) = (Some(0.0f64), points[0], None);
         let mut solved = false;
         for &pt in points {

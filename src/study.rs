@@ -250,6 +250,12 @@ impl<S: Rung> Rungs<S> {
         (s, sol.as_ref().expect("the current problem is solved"))
     }
 
+    /// Step `k` above the problem (0: the problem itself) and its solve,
+    /// where it has been built and solved.
+    pub fn at(&self, k: usize) -> Option<(&S, &Solution)> {
+        self.rungs.get(k).and_then(|(s, sol)| sol.as_ref().map(|sol| (s, sol)))
+    }
+
     /// Build and solve step `k` above the problem (1 or 2) if it has not
     /// been: Ok(false) at the cap.
     fn step(&mut self, k: usize) -> Result<bool, S::Error> {

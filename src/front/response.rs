@@ -9,7 +9,7 @@ use crate::front::problem::rotor_error;
 use crate::modal::Kind;
 use crate::response::{self, Forcing, Harmonic, Initial, ResponseError, ResponseWarning, SimulateOptions};
 use crate::rotor::Rotor;
-use crate::study::Study;
+use crate::study::{Rungs, Study};
 use faer::c64;
 
 /// What is wrong with a response request.
@@ -340,6 +340,18 @@ pub const BAND_FACTOR: f64 = 1.5;
 /// notice says which mode is not resolved. Also the blade modes'
 /// frequencies of the study returned (rad/s).
 pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Result<(Study, Vec<f64>, Option<Notice>), Error> {
+    let sol = solve(&study)?;
+    let (rungs, modes, notice) = band_on(Rungs::new(study, sol), omega_max, auto, tol)?;
+    Ok((rungs.into_current().0, modes, notice))
+}
+
+/// What [`band_on`] gives: the solves stepped up as far as it went, the
+/// blade modes' frequencies there, and the notice of an unresolved band.
+type Banded = (Rungs<Study>, Vec<f64>, Option<Notice>);
+
+/// [`resolve_band`] on the solves of `rungs` (each count built and solved
+/// once).
+fn band_on(mut rungs: Rungs<Study>, omega_max: f64, auto: bool, tol: f64) -> Result<Banded, Error> {
     let top = BAND_FACTOR * omega_max;
     // A root is in the band by |s|: an overdamped root (a hinge damper's,
     // s = −127 1/s) shapes the response as much as an oscillating one.
@@ -347,25 +359,15 @@ pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Resul
     let band = |sol: &crate::modal::Solution| -> Vec<f64> {
         sol.modes.iter().filter(|m| m.kind == Kind::Blade && size(m) <= top).map(size).collect()
     };
-    let mut p = study;
     // The unresolved mode of the last basis that had a finer one: what is
     // reported at the cap, where there is none to estimate against.
     let mut last: Option<(f64, Option<f64>, usize)> = None;
     loop {
-        let sol = solve(&p)?;
         // The first finer solve serves both the estimates and the band's
-        // count; the second the estimates (ErrorEstimates). A first finer
-        // solve that fails leaves the modes without estimates.
-        let fine =
-            Study::refined(p.blade.coordinates).and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (c, f)));
-        let finer = fine
-            .as_ref()
-            .and_then(|(c, _)| Study::refined(*c))
-            .and_then(|c| p.with_coordinates(c).ok().and_then(|s| s.solve().ok()).map(|f| (f, c)));
-        let est = fine.as_ref().map(|(c, f)| {
-            let ladder = crate::study::Ladder { at: p.blade.coordinates, fine: (f, *c), finer: finer.as_ref().map(|(f, c)| (f, *c)) };
-            crate::study::ErrorEstimates::against(&sol, &ladder)
-        });
+        // count. A first finer solve that fails leaves the modes without
+        // estimates.
+        let est = rungs.estimates().ok().flatten();
+        let ((p, sol), fine) = (rungs.current(), rungs.at(1).map(|(_, f)| f));
         let mut first_unresolved = sol
             .modes
             .iter()
@@ -380,8 +382,8 @@ pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Resul
             first_unresolved = last.map(|(m, e, _)| (m, e));
         }
         if first_unresolved.is_none() {
-            if let Some((_, fine)) = &fine {
-                let (coarse, fine) = (band(&sol), band(fine));
+            if let Some(fine) = fine {
+                let (coarse, fine) = (band(sol), band(fine));
                 if fine.len() > coarse.len() {
                     let missing = fine.iter().copied().find(|f| !coarse.iter().any(|g| (g - f).abs() <= 1e-2 * f.abs()));
                     first_unresolved = Some((missing.unwrap_or(fine[coarse.len()]), None));
@@ -390,7 +392,7 @@ pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Resul
         }
         let Some((mode, estimate)) = first_unresolved else {
             let modes = sol.modes.iter().filter(|m| m.kind == Kind::Blade).map(|m| m.frequency_rad_s).collect();
-            return Ok((p, modes, None));
+            return Ok((rungs, modes, None));
         };
         let per_series = match (capped, last) {
             (true, Some((_, _, per))) => per,
@@ -399,14 +401,17 @@ pub fn resolve_band(study: Study, omega_max: f64, auto: bool, tol: f64) -> Resul
         if !capped {
             last = Some((mode, estimate, per_series));
         }
-        match auto.then(|| Study::refined(p.blade.coordinates)).flatten() {
-            Some(c) => p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?,
-            None => {
-                let notice = Notice::BandUnresolved { set: p.set.name.clone(), omega_max, mode, estimate, tol, per_series, capped: auto };
-                return Ok((p, Vec::new(), Some(notice)));
-            }
+        if !(auto && climb(&mut rungs)?) {
+            let set = rungs.current().0.set.name.clone();
+            let notice = Notice::BandUnresolved { set, omega_max, mode, estimate, tol, per_series, capped: auto };
+            return Ok((rungs, Vec::new(), Some(notice)));
         }
     }
+}
+
+/// [`Rungs::climb`] with the study's error rendered with its conditions.
+fn climb(rungs: &mut Rungs<Study>) -> Result<bool, Error> {
+    rungs.climb().map_err(|e| crate::front::problem::study_error(&rungs.current().0.set, e))
 }
 
 impl RespondRequest {
@@ -440,7 +445,10 @@ impl RespondRequest {
         let omega_max = self.omega_max(&study);
         // A static response (ω = 0) has no band of modes; its own change is
         // still checked.
-        let mut p = study;
+        // Each count's study built and solved once, for the band's check and
+        // the response's.
+        let sol = solve(&study)?;
+        let mut rungs = Rungs::new(study, sol);
         // The finer bases' responses of the last check: the next check's
         // own when the series grow to them.
         let mut fine_columns: Vec<Columns> = Vec::new();
@@ -448,26 +456,25 @@ impl RespondRequest {
         // reported at the cap.
         let mut last: Option<(f64, usize)> = None;
         loop {
-            let (q, modes, band) = resolve_band(p, omega_max, auto, tol)?;
-            p = q;
+            let (r, modes, band) = band_on(rungs, omega_max, auto, tol)?;
+            rungs = r;
             if let Some(notice) = band {
-                return Ok((p, vec![notice]));
+                return Ok((rungs.into_current().0, vec![notice]));
             }
-            let (change, per_series) = match (self.response_change(&p, probes, &modes, &mut fine_columns)?, last) {
-                (Some(c), _) => (c, p.blade.coordinates.flap),
+            let per_series = rungs.current().0.blade.coordinates.flap;
+            let (change, per_series) = match (self.response_change(&rungs, probes, &modes, &mut fine_columns)?, last) {
+                (Some(c), _) => (c, per_series),
                 (None, Some(l)) => l,
-                (None, None) => return Ok((p, Vec::new())),
+                (None, None) => return Ok((rungs.into_current().0, Vec::new())),
             };
             if change <= tol {
-                return Ok((p, Vec::new()));
+                return Ok((rungs.into_current().0, Vec::new()));
             }
             last = Some((change, per_series));
-            match auto.then(|| Study::refined(p.blade.coordinates)).flatten() {
-                Some(c) => p = p.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&p.set, e))?,
-                None => {
-                    let notice = Notice::ResponseUnresolved { set: p.set.name.clone(), change, tol, per_series, capped: auto };
-                    return Ok((p, vec![notice]));
-                }
+            if !(auto && climb(&mut rungs)?) {
+                let p = rungs.into_current().0;
+                let notice = Notice::ResponseUnresolved { set: p.set.name.clone(), change, tol, per_series, capped: auto };
+                return Ok((p, vec![notice]));
             }
         }
     }
@@ -481,9 +488,18 @@ impl RespondRequest {
     /// cap. `cache` keeps the finer bases' columns for the next check.
     ///
     /// [`ErrorEstimates`]: crate::study::ErrorEstimates
-    fn response_change(&self, study: &Study, probes: &[String], modes: &[f64], cache: &mut Vec<Columns>) -> Result<Option<f64>, Error> {
+    fn response_change(
+        &self,
+        rungs: &Rungs<Study>,
+        probes: &[String],
+        modes: &[f64],
+        cache: &mut Vec<Columns>,
+    ) -> Result<Option<f64>, Error> {
+        let study = rungs.current().0;
         let Some(c) = Study::refined(study.blade.coordinates) else { return Ok(None) };
         let c2 = Study::refined(c);
+        // The finer studies: those the band's check built (each count once).
+        let built: Vec<&Study> = (1..=2).filter_map(|k| rungs.at(k).map(|(s, _)| s)).collect();
         // At most CHECKED frequencies, spread over those asked (the last
         // among them): the change varies smoothly between them.
         let checked = match self {
@@ -509,7 +525,10 @@ impl RespondRequest {
             match cache.iter().position(|k| k.coordinates == c) {
                 Some(i) => Ok(cache.swap_remove(i)),
                 None if c == study.blade.coordinates => columns(study),
-                None => columns(&study.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&study.set, e))?),
+                None => match built.iter().find(|s| s.blade.coordinates == c) {
+                    Some(s) => columns(s),
+                    None => columns(&study.with_coordinates(c).map_err(|e| crate::front::problem::study_error(&study.set, e))?),
+                },
             }
         };
         let coarse = at(study.blade.coordinates)?;

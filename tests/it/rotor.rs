@@ -391,6 +391,16 @@ pub(super) fn on_support(blade: Study, mass: [f64; 2], damper: [f64; 2], spring:
     }
 }
 
+/// The listed roots of `sol` with their conjugates (artefacts of the damped
+/// natural conditions are not listed).
+fn listed_roots(sol: &Solution) -> Vec<(f64, f64)> {
+    sol.modes
+        .iter()
+        .filter(|m| m.kind == auxblade::modal::Kind::Blade)
+        .flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])])
+        .collect()
+}
+
 /// The worst distance of Coleman's fixed-frame roots `reference` from the
 /// rotor's turning-frame `roots` (each root r as r − iΩ or r + iΩ),
 /// relative to max(|r|, Ω).
@@ -477,13 +487,7 @@ fn a_four_bladed_rotor_on_an_isotropic_support_is_colemans() {
             .unwrap();
         let rotor = on_support(blade, [mh; 2], [ch; 2], [k; 2]);
         let sol = rotor.solve().unwrap();
-        // The modes listed (artefacts of the damped natural conditions are not).
-        let roots: Vec<(f64, f64)> = sol
-            .modes
-            .iter()
-            .filter(|m| m.kind == auxblade::modal::Kind::Blade)
-            .flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])])
-            .collect();
+        let roots = listed_roots(&sol);
         let (i, s) = (mb * l * l / 3.0, mb * l / 2.0);
         let reference = coleman(4.0, i, s, e * s * om * om, cz, mh + 4.0 * mb, k, ch, om);
         let worst = worst_from_coleman(&reference, &roots, om);
@@ -721,12 +725,7 @@ fn a_tip_body_beyond_the_tip_moves_with_the_hub_as_colemans_equations_say() {
         let aux = format!("at x = 0:\n  lag hinge, damper {cz}\n  w' = 0\n  phi = 0\n");
         let blade = Study::new(b, ConstraintSet::from_text("t.aux", &aux).unwrap(), &[], Options::default()).unwrap();
         let sol = on_support(blade, [mh; 2], [ch; 2], [k; 2]).solve().unwrap();
-        let roots: Vec<(f64, f64)> = sol
-            .modes
-            .iter()
-            .filter(|m| m.kind == auxblade::modal::Kind::Blade)
-            .flat_map(|m| [(m.eigenvalue[0], m.eigenvalue[1]), (m.eigenvalue[0], -m.eigenvalue[1])])
-            .collect();
+        let roots = listed_roots(&sol);
         let m = mb / l;
         let s = m * l * l / 2.0 + tm * (l + d);
         let i = m * l * l * l / 3.0 + tm * (l + d) * (l + d) + jl;

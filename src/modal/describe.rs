@@ -310,9 +310,17 @@ pub const ARTEFACT_CONFIRM_STEP: f64 = 1e-3;
 /// is nearer than those nearest to the artefact's two places. Clusters of
 /// equal roots (the blades of a rotor) then cannot lend a blade mode's
 /// match to an artefact, as nearest-root matching alone can.
+///
+/// The distances are compared squared (no square roots: a rotor's 200
+/// roots take 10⁵ of them), and as norms where a square overflows.
 pub fn stays(si: faer::c64, perturbed: &[faer::c64], step: f64) -> bool {
-    let nearest = |t: faer::c64| perturbed.iter().map(|p| (*p - t).norm()).fold(f64::INFINITY, f64::min);
     let k = 1.0 + step;
+    let squared = |t: faer::c64| perturbed.iter().map(|p| (*p - t).norm_sqr()).fold(f64::INFINITY, f64::min);
+    let (here, there) = (squared(si), squared(si / k).min(squared(si / (k * k))));
+    if here.is_finite() && there.is_finite() {
+        return here < there;
+    }
+    let nearest = |t: faer::c64| perturbed.iter().map(|p| (*p - t).norm()).fold(f64::INFINITY, f64::min);
     nearest(si) < nearest(si / k).min(nearest(si / (k * k)))
 }
 

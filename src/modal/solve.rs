@@ -492,15 +492,31 @@ fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
     Ok(())
 }
 
-/// Residual, fractions and labels of one eigenpair.
-fn describe(sys: &System, dofs: &DofMap, norms: &PencilNorms, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
-    // Normalise: largest |q_i| = 1, real there.
+/// Mode `m` described again over `dofs` after its q and λ were mapped
+/// into other coordinates of the same pencil (an orthogonal change of
+/// variables, as a rotor's multiblade coordinates): q normalised as
+/// [`solve`] normalises it, the kinetic-energy fractions from `sys`'s Ã
+/// and the dominant family taken again; the eigenvalue, residual, kind
+/// and flags stay.
+pub(crate) fn redescribe(sys: &System, dofs: &DofMap, m: &mut Mode) {
+    normalise(&mut m.q, &mut m.lambda);
+    m.fractions = block_energies(dofs, &m.q, |i, r| r.map(move |j| sys.a[(i, j)])).normalised();
+    m.dominant = m.fractions.dominant();
+}
+
+/// Largest |q_i| = 1, real there; λ by the same factor.
+fn normalise(q: &mut [c64], l: &mut [c64]) {
     let (imax, qmax) = q.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.norm() > acc.1 { (i, v.norm()) } else { acc });
     if qmax > 0.0 {
         let ph = q[imax].conj() / (qmax * qmax);
         q.iter_mut().for_each(|v| *v *= ph);
         l.iter_mut().for_each(|v| *v *= ph);
     }
+}
+
+/// Residual, fractions and labels of one eigenpair.
+fn describe(sys: &System, dofs: &DofMap, norms: &PencilNorms, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
+    normalise(&mut q, &mut l);
     let residual = residual_with(sys, norms, s, &q, &l);
     // Kinetic-energy fractions from the diagonal family blocks of Ã.
     let fractions = block_energies(dofs, &q, |i, r| r.map(move |j| sys.a[(i, j)])).normalised();
@@ -553,20 +569,33 @@ pub fn residual(sys: &System, s: c64, q: &[c64], l: &[c64]) -> f64 {
 }
 
 /// The Frobenius norms of Ã, B̃, C̃, R1 and R2 that [`residual`] divides
-/// by: taken once per system, not once per mode (a rotor's 108 roots
-/// would each take them again).
-#[derive(Debug, Clone, Copy)]
+/// by, and where the matrices are nonzero: taken once per system, not
+/// once per mode (a rotor's 216 roots would each take them again).
+#[derive(Debug, Clone)]
 pub(crate) struct PencilNorms {
     a: f64,
     b: f64,
     c: f64,
     r1: f64,
     r2: f64,
+    /// For each column j, the rows i where Ã, B̃ or C̃ is nonzero.
+    col_rows: Vec<Vec<u32>>,
+    /// For each row k of R1 and R2, the columns where either is nonzero.
+    row_cols: Vec<Vec<u32>>,
 }
 
 impl PencilNorms {
     pub(crate) fn of(sys: &System) -> PencilNorms {
-        PencilNorms { a: fro(&sys.a), b: fro(&sys.b), c: fro(&sys.c), r1: fro(&sys.r1), r2: fro(&sys.r2) }
+        let (n, nl) = (sys.n(), sys.n_lambda());
+        let col_rows = (0..n)
+            .map(|j| {
+                let (ca, cb, cc) = (sys.a.col_as_slice(j), sys.b.col_as_slice(j), sys.c.col_as_slice(j));
+                (0..n).filter(|&i| ca[i] != 0.0 || cb[i] != 0.0 || cc[i] != 0.0).map(|i| i as u32).collect()
+            })
+            .collect();
+        let row_cols =
+            (0..nl).map(|k| (0..n).filter(|&i| sys.r1[(k, i)] != 0.0 || sys.r2[(k, i)] != 0.0).map(|i| i as u32).collect()).collect();
+        PencilNorms { a: fro(&sys.a), b: fro(&sys.b), c: fro(&sys.c), r1: fro(&sys.r1), r2: fro(&sys.r2), col_rows, row_cols }
     }
 }
 
@@ -647,17 +676,36 @@ fn residual_scaled(sys: &System, norms: &PencilNorms, s: c64, q: &[c64], l: &[c6
     // springs kept out of C̃, with their forces after λ).
     // Column by column (each row's sum still taken in the order j, then k,
     // then the springs).
+    // Rows where a column's Ã, B̃ and C̃ all vanish add exact zeros to a
+    // sum that starts at +0 and so change nothing: only the nonzero rows
+    // are visited (the same bits), unless s, q or λ is not finite (where
+    // 0·∞ would count).
+    let finite = s.re.is_finite() && s.im.is_finite() && q.iter().chain(l).all(|v| v.re.is_finite() && v.im.is_finite());
     let mut acc = vec![zero; n];
     for &j in &on {
         let (ca, cb, cc, qdj, qj) = (sys.a.col_as_slice(j), sys.b.col_as_slice(j), sys.c.col_as_slice(j), qd[j], q[j]);
-        for (i, v) in acc.iter_mut().enumerate() {
-            *v += s * ca[i] * qdj + cb[i] * qdj + cc[i] * qj;
+        if finite {
+            for &i in &norms.col_rows[j] {
+                let i = i as usize;
+                acc[i] += s * ca[i] * qdj + cb[i] * qdj + cc[i] * qj;
+            }
+        } else {
+            for (i, v) in acc.iter_mut().enumerate() {
+                *v += s * ca[i] * qdj + cb[i] * qdj + cc[i] * qj;
+            }
         }
     }
     for &k in &l_on {
         let lk = l[k];
-        for (i, v) in acc.iter_mut().enumerate() {
-            *v += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
+        if finite {
+            for &i in &norms.row_cols[k] {
+                let i = i as usize;
+                acc[i] += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
+            }
+        } else {
+            for (i, v) in acc.iter_mut().enumerate() {
+                *v += s * sys.r2[(k, i)] * lk + sys.r1[(k, i)] * lk;
+            }
         }
     }
     for (sp, f) in sys.stiff.iter().zip(forces) {
@@ -683,7 +731,7 @@ fn residual_scaled(sys: &System, norms: &PencilNorms, s: c64, q: &[c64], l: &[c6
         r2sum.add_c(acc);
     }
     // Frobenius norms of E and F.
-    let PencilNorms { a, b, c, r1, r2 } = *norms;
+    let PencilNorms { a, b, c, r1, r2, .. } = *norms;
     let en = (a * a + n as f64 + r2 * r2).sqrt();
     let fnn = (b * b + c * c + n as f64 + 2.0 * r1 * r1 + r2 * r2).sqrt();
     let mut xs = SumSq::new(scaled);

@@ -37,6 +37,7 @@
 //! tilting shaft, which turns it, is not held.
 
 pub mod floquet;
+mod multiblade;
 mod pattern;
 mod rotation;
 mod shapes;
@@ -624,7 +625,32 @@ impl Rotor {
     }
 
     fn solve_with(&self, options: &modal::Options) -> Result<Solution, RotorError> {
-        Self::solve_system(&self.system()?, &self.dofs()?, options)
+        self.solve_system(&self.system()?, &self.dofs()?, options)
+    }
+
+    /// [`Self::solve_plain`] of the rotor's system `sys` in multiblade
+    /// coordinates (`multiblade` module), where its blocks are the blade
+    /// harmonics', each mode mapped back to the blades' coordinates and
+    /// described there (its energy fractions and dominant family over
+    /// `dofs`; its residual, invariant under the orthogonal change of
+    /// variables, the solve's). Blades that differ, and springs kept out of
+    /// C̃, are solved as they stand, and so is a system whose multiblade
+    /// solve fails (its error then named in the blades' coordinates).
+    pub(crate) fn solve_system(&self, sys: &System, dofs: &DofMap, options: &modal::Options) -> Result<Solution, RotorError> {
+        let lay = multiblade::Layout { blades: self.blades, nb: self.blade.system.n(), lb: self.blade.system.n_lambda() };
+        if self.differ.is_empty() {
+            if let Some((mb, t)) = multiblade::transform(sys, lay) {
+                if let Ok(mut sol) = Self::solve_plain(&mb, dofs, options) {
+                    for m in &mut sol.modes {
+                        let (q, l) = multiblade::back(&m.q, &m.lambda, &t, lay);
+                        (m.q, m.lambda) = (q, l);
+                        modal::solve::redescribe(sys, dofs, m);
+                    }
+                    return Ok(sol);
+                }
+            }
+        }
+        Self::solve_plain(sys, dofs, options)
     }
 
     /// [`modal::solve`] of a rotor's system; where the diagonal of Ã spans
@@ -638,7 +664,7 @@ impl Rotor {
     /// (Below the span the system is solved as it stands: the scaling
     /// changes which rounding a solve has, and rotors of ordinary hubs
     /// keep the blade's.)
-    pub(crate) fn solve_system(sys: &System, dofs: &DofMap, options: &modal::Options) -> Result<Solution, RotorError> {
+    pub(crate) fn solve_plain(sys: &System, dofs: &DofMap, options: &modal::Options) -> Result<Solution, RotorError> {
         let (scaled, d) = unit_mass_if_heavy(sys).unwrap_or_else(|| (sys.clone(), vec![1.0; sys.n()]));
         let mut sol = modal::solve(&scaled, dofs, options).map_err(|e| match e {
             EigenError::DependentRows { rank, rows, dependent } => {
@@ -725,7 +751,7 @@ impl Rung for Rotor {
 }
 
 /// The span of Ã's diagonal above which a rotor is solved in coordinates
-/// of unit mass (`Rotor::solve_system`).
+/// of unit mass (`Rotor::solve_plain`).
 pub const MASS_SPAN: f64 = 1e6;
 
 /// [`unit_mass`] where Ã's diagonal spans more than [`MASS_SPAN`] (a hub

@@ -682,7 +682,7 @@ impl<'a> Sweep<'a> {
         } else {
             let sys = r.system().map_err(err)?;
             let dofs = r.dofs().map_err(err)?;
-            let sol = crate::rotor::Rotor::solve_system(&sys, &dofs, &self.options).map_err(err)?;
+            let sol = r.solve_system(&sys, &dofs, &self.options).map_err(err)?;
             (sys, sol)
         };
         let cells: Vec<RotorCells> = sol.modes.iter().map(|m| RotorCells { hub: m.fractions.hub(), pattern: r.pattern(m) }).collect();

@@ -410,7 +410,10 @@ fn hammonds_floquet_exponents_are_the_decay_rates_of_its_time_response() {
                     sol.modes.iter().any(|m| matches(rate, freq, m.eigenvalue)),
                     "{rpm} rpm, c = {cz}, mode {i}: fitted {rate:e} {freq} (amplitude {b:e}) is no exponent"
                 );
-                grows |= rate > 0.0;
+                // An undamped mode (a flap mode beside lag dampers) fits a
+                // rate of rounding, either sign: growth is a rate above
+                // 1e-6 of its frequency.
+                grows |= rate > 1e-6 * freq.abs().max(om);
             }
         }
         assert_eq!(grows, cz == 0.0, "{rpm} rpm, c = {cz}");

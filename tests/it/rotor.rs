@@ -734,3 +734,43 @@ fn a_tip_body_beyond_the_tip_moves_with_the_hub_as_colemans_equations_say() {
         assert!(worst <= 1e-4, "{rpm} rpm, c = {cz}: worst {worst:e}\nreference {reference:?}");
     }
 }
+
+/// The isotropic rotor is solved in multiblade coordinates (docs/rotor.md,
+/// "Multiblade coordinates"), each mode mapped back to the blades'. On
+/// Hammond's four blades at 3, 5 and 7 blades' worth of a support, 250
+/// rpm: every root is one of the rotating-frame pencil's (QZ of the
+/// unreduced Eq. 28, `Method::Pencil`, another algorithm on the
+/// untransformed system) to 1e-9; every mapped-back eigenpair satisfies
+/// the rotating-frame equations (its residual there, `modal::residual`,
+/// below 1e-12); and each mode of a family the hub does not reach (flap,
+/// torsion, lag collective and differential), although N blades share its
+/// root, is one pure harmonic: its pattern holds all its energy.
+#[test]
+fn the_multiblade_solve_is_the_rotating_frames_with_pure_harmonics() {
+    let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
+    for blades in [3, 4, 5] {
+        let blade = uniform(l, e, mb, 1e8, 250.0, "at x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n");
+        let rotor = Rotor { blades, ..on_support(blade, [8026.6; 2], [51078.7; 2], [1.2405e6; 2]) };
+        let sol = rotor.solve().unwrap();
+        let sys = rotor.system().unwrap();
+        let opts = Options { method: auxblade::modal::Method::Pencil, ..Options::default() };
+        let pencil: Vec<faer::c64> = auxblade::modal::solve(&sys, &rotor.dofs().unwrap(), &opts)
+            .unwrap()
+            .modes
+            .iter()
+            .map(|m| faer::c64::new(m.eigenvalue[0], m.eigenvalue[1]))
+            .collect();
+        for m in &sol.modes {
+            let s = faer::c64::new(m.eigenvalue[0], m.eigenvalue[1]);
+            let r = auxblade::modal::residual(&sys, s, &m.q, &m.lambda);
+            assert!(r <= 1e-12, "{blades} blades: root {s}: rotating-frame residual {r:e}");
+            let d = pencil.iter().map(|p| (*p - s).norm()).fold(f64::INFINITY, f64::min);
+            assert!(d <= 1e-9 * s.norm().max(1.0), "{blades} blades: root {s} is {d:e} from the pencil's");
+            let hub = m.fractions.hub();
+            let p = rotor.pattern(m).expect("a rotor mode has a pattern");
+            if m.kind == auxblade::modal::Kind::Blade && hub == 0.0 {
+                assert!(p.share >= 1.0 - 1e-9, "{blades} blades: root {s}: {} {:.6}", p.pattern.name(), p.share);
+            }
+        }
+    }
+}

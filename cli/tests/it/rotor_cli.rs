@@ -415,8 +415,12 @@ fn a_rotor_modes_shapes_are_each_blades_and_the_differential_ones_are_the_hinged
     let (_, hout, _) = run(&["modes", "--aux", hinged_aux, "--set", "rotor_speed_rpm=286", "--format", "csv"]);
     let hinged = csv_modes(&hout);
     let omega = 286.0 * std::f64::consts::PI / 30.0;
+    // The differential flap modes: lag and torsion are held alike in both
+    // halves, so theirs come as a differential and a collective mode at
+    // one frequency.
+    let paired = |f: f64| rotor.iter().any(|(g, p)| p == "collective" && (g - f).abs() <= 1e-9 * f);
     let differential: Vec<(usize, f64)> =
-        rotor.iter().enumerate().filter(|(_, (_, p))| p == "differential").map(|(i, (f, _))| (i + 1, *f)).take(2).collect();
+        rotor.iter().enumerate().filter(|(_, (f, p))| p == "differential" && !paired(*f)).map(|(i, (f, _))| (i + 1, *f)).take(2).collect();
     assert_eq!(differential.len(), 2, "{rotor:?}");
     assert!((differential[0].1 / omega - 1.0).abs() < 1e-9, "the rigid teeter first: {differential:?}");
     for (k, f) in differential {

@@ -154,6 +154,13 @@ impl BlockCache {
         }
     }
 
+    /// The last solve succeeded, with vectors if `vectors`, on inputs that
+    /// are `parts` bit for bit: its results are those `parts` give.
+    #[inline]
+    pub(crate) fn holds<const N: usize>(&self, parts: [&[f64]; N], vectors: bool) -> bool {
+        self.solved.is_some_and(|had_vectors| had_vectors || !vectors) && self.same(parts)
+    }
+
     /// The last call kept the solve before it.
     pub(crate) fn kept(&self) -> bool {
         self.kept

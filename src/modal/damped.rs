@@ -474,6 +474,9 @@ pub struct DampedWorkspace {
     sre: Vec<f64>,
     sim: Vec<f64>,
     owner: Vec<(usize, usize)>,
+    /// Per block of the last solve, the earlier block whose solve it took
+    /// (the same inputs bit for bit), if any.
+    twin: Vec<Option<usize>>,
     qb: Vec<c64>,
     lb: Vec<c64>,
     /// The last stamp given to a block's solve.
@@ -498,6 +501,7 @@ impl DampedWorkspace {
             sre: z(2 * nmax),
             sim: z(2 * nmax),
             owner: vec![(0, 0); 2 * nmax],
+            twin: Vec::new(),
             qb: zc(nmax),
             lb: zc(nmax),
             stamps: 0,
@@ -532,6 +536,8 @@ impl DampedWorkspace {
         }
         // Solve each block on gathered copies.
         let mut total = 0;
+        self.twin.clear();
+        self.twin.resize(nb, None);
         for k in 0..nb {
             let (nc, nlc) = (self.parts.coords(k).len(), self.parts.rows(k).len());
             self.parts.gather(k, n, a, &mut self.sa);
@@ -539,6 +545,27 @@ impl DampedWorkspace {
             self.parts.gather(k, n, c, &mut self.sc);
             self.parts.gather_rows(k, n, r1, &mut self.sr1);
             self.parts.gather_rows(k, n, r2, &mut self.sr2);
+            // A block whose inputs are an earlier block's of this solve bit
+            // for bit (a rotor's blades in multiblade coordinates) takes
+            // that block's solve: the results the same inputs give.
+            let parts = [&self.sa[..nc * nc], &self.sb[..nc * nc], &self.sc[..nc * nc], &self.sr1[..nlc * nc], &self.sr2[..nlc * nc]];
+            let twin = (0..k).find(|&t| {
+                self.twin[t].is_none()
+                    && self.parts.coords(t).len() == nc
+                    && self.parts.rows(t).len() == nlc
+                    && self.blocks[t].cache.holds(parts, vectors)
+            });
+            if let Some(t) = twin {
+                self.twin[k] = Some(t);
+                let count = 2 * (nc - self.blocks[t].m1);
+                for j in 0..count {
+                    self.sre[total] = self.blocks[t].sre[j];
+                    self.sim[total] = self.blocks[t].sim[j];
+                    self.owner[total] = (k, j);
+                    total += 1;
+                }
+                continue;
+            }
             let block = &mut self.blocks[k];
             let solved = block
                 .solve(
@@ -572,7 +599,8 @@ impl DampedWorkspace {
         let (k, j) = self.owner[idx];
         let (cs, rsl) = (self.parts.coords(k), self.parts.rows(k));
         let (nc, nlc) = (cs.len(), rsl.len());
-        self.blocks[k].vector(j, &mut self.qb[..nc], &mut self.lb[..nlc]);
+        let solved_by = self.twin[k].unwrap_or(k);
+        self.blocks[solved_by].vector(j, &mut self.qb[..nc], &mut self.lb[..nlc]);
         let zero = c64::new(0.0, 0.0);
         q[..self.n].fill(zero);
         lambda[..self.nl].fill(zero);
@@ -598,7 +626,7 @@ impl DampedWorkspace {
     /// eigenpair of the same block inputs (the same bits).
     pub fn origin(&self, idx: usize) -> (usize, usize, u64) {
         let (k, j) = self.owner[idx];
-        (k, j, self.blocks[k].cache.stamp())
+        (k, j, self.blocks[self.twin[k].unwrap_or(k)].cache.stamp())
     }
 
     /// The coordinates of block `k` of the last [`DampedWorkspace::solve`].
@@ -619,7 +647,7 @@ impl DampedWorkspace {
     /// Blocks of the last [`DampedWorkspace::solve`] that kept their
     /// previous solve (their inputs had not changed).
     pub fn kept_blocks(&self) -> usize {
-        self.blocks[..self.parts.count()].iter().filter(|b| b.cache.kept()).count()
+        self.blocks[..self.parts.count()].iter().zip(&self.twin).filter(|(b, twin)| twin.is_none() && b.cache.kept()).count()
     }
 }
 
@@ -890,6 +918,46 @@ mod tests {
             r1: rows(&x.r1, &y.r1),
             r2: rows(&x.r2, &y.r2),
         }
+    }
+
+    /// Two blocks with the same inputs (a rotor's blades in multiblade
+    /// coordinates): the second takes the first's solve. Its eigenvalues
+    /// are the first's bits, its vectors the first's on its own
+    /// coordinates, each an eigenpair of the whole system; beside a third,
+    /// different block the same holds, and the third is solved.
+    #[test]
+    fn a_block_with_an_earlier_blocks_inputs_takes_its_solve() {
+        let mut seed = 29;
+        let (x, y) = (Random::new(5, 1, 1, &mut seed), Random::new(4, 0, 1, &mut seed));
+        let sys = side_by_side(&side_by_side(&x, &x), &y);
+        let mut ws = DampedWorkspace::new(sys.n);
+        let m = ws.solve(&sys.view(), true).unwrap().0.len();
+        assert_eq!(ws.blocks(), 3);
+        let owned = |k: usize| (0..m).filter(|&j| ws.origin(j).0 == k).collect::<Vec<_>>();
+        let (first, second, third) = (owned(0), owned(1), owned(2));
+        assert_eq!(first.len(), second.len());
+        assert!(!third.is_empty());
+        let z = c64::new(0.0, 0.0);
+        let (mut q1, mut l1, mut q2, mut l2) = (vec![z; sys.n], vec![z; sys.nl], vec![z; sys.n], vec![z; sys.nl]);
+        for (&i, &j) in first.iter().zip(&second) {
+            let (s1, s2) = (ws.eigenvalue(i), ws.eigenvalue(j));
+            assert_eq!((s1.re.to_bits(), s1.im.to_bits()), (s2.re.to_bits(), s2.im.to_bits()));
+            ws.vector(i, &mut q1, &mut l1);
+            ws.vector(j, &mut q2, &mut l2);
+            assert_eq!(q1[..x.n], q2[x.n..2 * x.n], "q of {j}");
+            assert_eq!(l1[..x.nl], l2[x.nl..2 * x.nl], "λ of {j}");
+            assert!(sys.residual(s2, &q2, &l2) < 1e-12, "eigenpair {j}");
+        }
+        for &j in &third {
+            ws.vector(j, &mut q1, &mut l1);
+            assert!(sys.residual(ws.eigenvalue(j), &q1, &l1) < 1e-12, "eigenpair {j}");
+        }
+        // The same roots as a solve of the first block alone.
+        let mut alone = DampedWorkspace::new(x.n);
+        let (re, im) = alone.solve(&x.view(), false).unwrap();
+        let roots: Vec<_> = re.iter().zip(im).map(|(r, i)| (r.to_bits(), i.to_bits())).collect();
+        let got: Vec<_> = second.iter().map(|&j| ws.eigenvalue(j)).map(|s| (s.re.to_bits(), s.im.to_bits())).collect();
+        assert_eq!(roots, got);
     }
 
     #[test]

@@ -217,6 +217,9 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // Per raw root, the scale the undamped kernel resolved it against
     // (its block's, or the soft modes' with stiff springs split off).
     let mut kernel_scale: Option<Vec<f64>> = None;
+    // The damped reduction's workspace, kept for the artefact test's second
+    // solve.
+    let mut reduction: Option<Reduction> = None;
     let (raw, method) = match method {
         Method::NullSpace if opts.method == Method::Auto && undamped => match fast_undamped(sys) {
             Ok((raw, scales)) => {
@@ -231,10 +234,17 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         },
         Method::NullSpace => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
         Method::Auto => match reduced(sys) {
-            Ok(raw) if raw.iter().all(|(s, q, l)| residual_with(sys, &norms, *s, q, l) <= REDUCED_RESIDUAL_MAX) => (raw, Method::Reduced),
+            Ok((raw, red)) if accepted(sys, &norms, &raw) => {
+                reduction = Some(red);
+                (raw, Method::Reduced)
+            }
             _ => (full_pencil()?, Method::Pencil),
         },
-        Method::Reduced => (reduced(sys).map_err(EigenError::from_damped)?, Method::Reduced),
+        Method::Reduced => {
+            let (raw, red) = reduced(sys).map_err(EigenError::from_damped)?;
+            reduction = Some(red);
+            (raw, Method::Reduced)
+        }
         _ => (full_pencil()?, Method::Pencil),
     };
     let n_finite = raw.len();
@@ -257,7 +267,10 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         // rounding as far as by the step, and nearest-root matching in a
         // cluster of equal roots (a rotor's blades) pairs a root with
         // another's image.
-        let wide = perturbed_roots(sys, method, describe::ARTEFACT_CONFIRM_STEP)?;
+        let wide = match reduction.as_mut() {
+            Some(red) if method == Method::Reduced => red.perturbed(describe::ARTEFACT_CONFIRM_STEP)?,
+            _ => perturbed_roots(sys, method, describe::ARTEFACT_CONFIRM_STEP)?,
+        };
         roots.iter().map(|&s| s.norm() > 0.0 && !describe::stays(s, &wide, describe::ARTEFACT_CONFIRM_STEP)).collect()
     };
     let per_root = kernel_scale.is_some();
@@ -435,7 +448,44 @@ fn folded_warning(sys: &System, folded: &System) -> SolveWarning {
 
 /// The damped reduction of [`crate::modal::damped`], with q and λ of every
 /// eigenvalue.
-fn reduced(sys: &System) -> Result<Raw, DampedError> {
+/// The damped reduction's workspace and the row-major system it solved.
+struct Reduction {
+    ws: crate::modal::damped::DampedWorkspace,
+    rm: crate::constraints::assemble::RowMajor,
+}
+
+impl Reduction {
+    /// The roots with every velocity row scaled R2 → (1 + `step`)·R2, as
+    /// [`perturbed_roots`] gives them by the reduction: on the same
+    /// workspace, so that a block without velocity rows, whose inputs stay
+    /// the same bits, keeps its solve (the roots a fresh solve gives).
+    fn perturbed(&mut self, step: f64) -> Result<Vec<c64>, EigenError> {
+        let step = 1.0 + step;
+        let nl = self.rm.n_lambda;
+        self.rm.r2[..nl * self.rm.n].iter_mut().for_each(|v| *v *= step);
+        let (re, im) = self.ws.solve(&self.rm.view(), false).map_err(EigenError::from_damped)?;
+        Ok(re.iter().zip(im).map(|(&r, &i)| c64::new(r, i)).collect())
+    }
+}
+
+/// Every root of the damped reduction has a residual of at most
+/// [`REDUCED_RESIDUAL_MAX`]. A root that is the exact conjugate of the one
+/// before it (s, q and λ conjugated bit for bit, as the reduction gives
+/// a pair) has its partner's residual to the bit, and is not taken again.
+fn accepted(sys: &System, norms: &PencilNorms, raw: &Raw) -> bool {
+    let conj = |a: &[c64], b: &[c64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.re == y.re && x.im == -y.im);
+    raw.iter().enumerate().all(|(i, (s, q, l))| {
+        let partner = i.checked_sub(1).map(|p| &raw[p]);
+        if let Some((sp, qp, lp)) = partner {
+            if s.re == sp.re && s.im == -sp.im && s.im != 0.0 && conj(q, qp) && conj(l, lp) {
+                return true;
+            }
+        }
+        residual_with(sys, norms, *s, q, l) <= REDUCED_RESIDUAL_MAX
+    })
+}
+
+fn reduced(sys: &System) -> Result<(Raw, Reduction), DampedError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::damped::DampedWorkspace::new(n);
     let rm = sys.row_major();
@@ -451,7 +501,7 @@ fn reduced(sys: &System) -> Result<Raw, DampedError> {
         let sk = if symmetric { crate::modal::damped::rayleigh_polish(&rm.view(), sk, &q, &l) } else { sk };
         out.push((sk, q, l));
     }
-    Ok(out)
+    Ok((out, Reduction { ws, rm }))
 }
 
 /// Rank-revealing check of the scaled [R1 R2] (SVD).

@@ -78,63 +78,60 @@ fn zero_factor(blades: usize) -> f64 {
 
 /// `out = Lᵀ M R` with L = (T ⊗ I_gl) ⊕ I over M's rows (gl = 0: L = I) and
 /// R = (T ⊗ I_gr) ⊕ I over its columns, each entry within the rounding of
-/// its terms set to 0.
+/// its terms set to 0. Column by column (faer's storage).
 fn mix(m: &Mat<f64>, t: &[f64], blades: usize, gl: usize, gr: usize) -> Mat<f64> {
     let (rows, cols) = (m.nrows(), m.ncols());
     let n = blades;
-    // Right: (M R)[i, (m', j)] = Σ_k' M[i, (k', j)] T[k'][m'], and |M| |R|.
+    // Right: column (h, j) of M R is Σ_k T[k][h] · column (k, j) of M; |M| |R| beside it.
     let mut mr = Mat::<f64>::zeros(rows, cols);
     let mut ar = Mat::<f64>::zeros(rows, cols);
-    for i in 0..rows {
-        for j in 0..cols {
-            if j >= n * gr {
-                mr[(i, j)] = m[(i, j)];
-                ar[(i, j)] = m[(i, j)].abs();
-            }
-        }
-        for k in 0..n {
-            for j in 0..gr {
-                let v = m[(i, k * gr + j)];
-                if v == 0.0 {
+    for c in n * gr..cols {
+        let src = m.col_as_slice(c);
+        mr.col_as_slice_mut(c).copy_from_slice(src);
+        ar.col_as_slice_mut(c).iter_mut().zip(src).for_each(|(a, v)| *a = v.abs());
+    }
+    for j in 0..gr {
+        for h in 0..n {
+            let c = h * gr + j;
+            for k in 0..n {
+                let w = t[k * n + h];
+                if w == 0.0 {
                     continue;
                 }
-                for h in 0..n {
-                    let w = t[k * n + h];
-                    mr[(i, h * gr + j)] += v * w;
-                    ar[(i, h * gr + j)] += (v * w).abs();
+                let src = m.col_as_slice(k * gr + j);
+                for (o, v) in mr.col_as_slice_mut(c).iter_mut().zip(src) {
+                    *o += v * w;
+                }
+                for (o, v) in ar.col_as_slice_mut(c).iter_mut().zip(src) {
+                    *o += (v * w).abs();
                 }
             }
         }
     }
-    // Left: (Lᵀ M R)[(m, i), c] = Σ_k T[k][m] (M R)[(k, i), c].
+    // Left: entry (h, i) of each column is Σ_k T[k][h] · entry (k, i).
     let mut out = Mat::<f64>::zeros(rows, cols);
-    let mut abs = Mat::<f64>::zeros(rows, cols);
-    for i in n * gl..rows {
-        for c in 0..cols {
-            out[(i, c)] = mr[(i, c)];
-            abs[(i, c)] = ar[(i, c)];
-        }
-    }
-    for k in 0..n {
-        for i in 0..gl {
-            for c in 0..cols {
-                let (v, a) = (mr[(k * gl + i, c)], ar[(k * gl + i, c)]);
-                if a == 0.0 {
-                    continue;
-                }
-                for h in 0..n {
-                    let w = t[k * n + h];
-                    out[(h * gl + i, c)] += w * v;
-                    abs[(h * gl + i, c)] += w.abs() * a;
-                }
-            }
-        }
-    }
     let tol = zero_factor(n);
     for c in 0..cols {
-        for i in 0..rows {
-            if out[(i, c)].abs() <= tol * abs[(i, c)] {
-                out[(i, c)] = 0.0;
+        let (x, xa) = (mr.col_as_slice(c), ar.col_as_slice(c));
+        let o = out.col_as_slice_mut(c);
+        o[n * gl..].copy_from_slice(&x[n * gl..]);
+        let mut abs = xa.to_vec();
+        abs[..n * gl].fill(0.0);
+        for h in 0..n {
+            for k in 0..n {
+                let w = t[k * n + h];
+                if w == 0.0 {
+                    continue;
+                }
+                for i in 0..gl {
+                    o[h * gl + i] += w * x[k * gl + i];
+                    abs[h * gl + i] += w.abs() * xa[k * gl + i];
+                }
+            }
+        }
+        for (v, a) in o.iter_mut().zip(&abs) {
+            if v.abs() <= tol * a {
+                *v = 0.0;
             }
         }
     }

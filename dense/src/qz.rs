@@ -71,11 +71,19 @@ pub fn generalized_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Gener
 /// λ_k = (α_re + i α_im)_k / β_k of a real pencil.
 pub type Eigenvalues = (Vec<f64>, Vec<f64>, Vec<f64>);
 
-/// The eigenvalues of A x = λ B x, (α_re, α_im, β) with λ = α/β, without
-/// eigenvectors. `a` and `b` are overwritten.
+/// The eigenvalues of A x = λ B x, (α_re, α_im, β) with λ = α/β, packed as
+/// faer packs them (a complex pair α_re ± i α_im from its first entry).
+/// `a` and `b` are overwritten.
+///
+/// They come from the QZ that also forms the eigenvectors, which are then
+/// dropped: faer's eigenvalue-only QZ returned wrong β on the damped
+/// pencils of Eq. (28), measured: 3 of a damped blade's 26 finite roots
+/// and 1 of a four-bladed rotor's 108 (`tests/it/rotor.rs`).
 #[inline(never)]
 pub fn generalized_eigenvalues(a: Mat<f64>, b: Mat<f64>) -> Result<Eigenvalues, QzError> {
-    qz(a, b, None)
+    let n = a.nrows();
+    let mut u = Mat::<f64>::zeros(n, n);
+    qz(a, b, Some(&mut u))
 }
 
 /// faer's real QZ of (a, b), unblocked (module docs): (α_re, α_im, β), and

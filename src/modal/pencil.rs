@@ -45,8 +45,8 @@ pub(crate) fn scaled_pencil(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64,
     (e, f, rho, w, cn)
 }
 
-/// Finite eigenvalues s of the full pencil (Eq. 28) by QZ without
-/// eigenvectors: the damped path of a sweep when tracking is off.
+/// Finite eigenvalues s of the full pencil (Eq. 28) by QZ, both of each
+/// conjugate pair (no eigenvectors returned).
 pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
     let (e, f, _, w, _) = scaled_pencil(sys);
     let m = e.nrows();
@@ -61,12 +61,20 @@ pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
             return Err(EigenError::SingularPencil { sigma_min, family: None });
         }
     }
-    Ok((0..m)
-        .filter_map(|k| {
-            let alpha = c64::new(sre[k], sim[k]);
-            (beta[k].abs() > 1e-9 * alpha.norm()).then(|| alpha / beta[k] * w)
-        })
-        .collect())
+    // A complex pair is packed as `generalized_eigen` reads it: α_re ± i α_im
+    // from the pair's first entry (the second's α is not its conjugate).
+    let mut alpha = Vec::with_capacity(m);
+    let mut j = 0;
+    while j < m {
+        if sim[j] == 0.0 || j + 1 == m {
+            alpha.push(c64::new(sre[j], 0.0));
+            j += 1;
+        } else {
+            alpha.extend([c64::new(sre[j], sim[j]), c64::new(sre[j], -sim[j])]);
+            j += 2;
+        }
+    }
+    Ok(alpha.into_iter().zip(&beta).filter(|(a, b)| b.abs() > 1e-9 * a.norm()).map(|(a, b)| a / *b * w).collect())
 }
 
 pub(crate) fn pencil(sys: &System) -> Result<Raw, EigenError> {

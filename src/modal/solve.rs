@@ -606,8 +606,8 @@ fn perturbed_roots(sys: &System, method: Method, step: f64) -> Result<Vec<c64>, 
             let (re, im) = ws.solve(&rm.view(), false).map_err(EigenError::from_damped)?;
             Ok(re.iter().zip(im).map(|(&r, &i)| c64::new(r, i)).collect())
         }
-        // (The full QZ with vectors: `pencil_eigenvalues` drops finite roots
-        // of weakly damped pencils.)
+        // (The pencil path's own QZ, so that its roots are those of the
+        // unperturbed solve's arithmetic.)
         _ => Ok(pencil(&p)?.into_iter().map(|r| r.0).collect()),
     }
 }

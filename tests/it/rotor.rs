@@ -774,3 +774,29 @@ fn the_multiblade_solve_is_the_rotating_frames_with_pure_harmonics() {
         }
     }
 }
+
+/// `modal::pencil_eigenvalues` (QZ of the full pencil, no vectors returned)
+/// gives every finite root: those of the damped reduction (`modal::solve`,
+/// another algorithm), each with its conjugate, to 1e-9, and as many, on
+/// a blade with a lag damper (26 roots) and on four of it on Hammond's
+/// isotropic support (108). faer's eigenvalue-only QZ returned 3 and 1 of
+/// them.
+#[test]
+fn the_pencils_eigenvalues_are_every_finite_root() {
+    let (l, e, mb) = (5.5 - 0.3048, 0.3048, 94.9);
+    let blade = uniform(l, e, mb, 1e8, 250.0, "at x = 0:\n  lag hinge, damper 4067.5\n  w' = 0\n  phi = 0\n");
+    let rotor = Rotor { blades: 4, ..on_support(blade.clone(), [8026.6; 2], [51078.7; 2], [1.2405e6; 2]) };
+    for (label, sys, sol) in
+        [("blade", blade.system.clone(), blade.solve().unwrap()), ("rotor", rotor.system().unwrap(), rotor.solve().unwrap())]
+    {
+        let got = auxblade::modal::pencil_eigenvalues(&sys).unwrap();
+        assert_eq!(got.len(), sol.n_finite, "{label}");
+        for m in &sol.modes {
+            for im in [m.eigenvalue[1], -m.eigenvalue[1]] {
+                let s = faer::c64::new(m.eigenvalue[0], im);
+                let d = got.iter().map(|p| (*p - s).norm()).fold(f64::INFINITY, f64::min);
+                assert!(d <= 1e-9 * s.norm().max(1.0), "{label}: root {s} is {d:e} from the pencil's");
+            }
+        }
+    }
+}

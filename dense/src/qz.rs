@@ -42,7 +42,7 @@ pub struct Generalized {
 pub fn generalized_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Generalized, QzError> {
     let n = a.nrows();
     let mut u = Mat::<f64>::zeros(n, n);
-    let (sre, sim, beta) = qz(a.to_owned(), b.to_owned(), Some(&mut u))?;
+    let (sre, sim, beta) = qz(a.to_owned(), b.to_owned(), &mut u)?;
     // A complex pair's vectors are the columns j, j+1 as re, im (LAPACK's
     // packing), its eigenvalues α_re ± i α_im.
     let mut alpha = Vec::with_capacity(n);
@@ -68,32 +68,20 @@ pub fn generalized_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>) -> Result<Gener
     Ok(Generalized { alpha, beta: beta.into_iter().map(|v| c64::new(v, 0.0)).collect(), vectors })
 }
 
-/// λ_k = (α_re + i α_im)_k / β_k of a real pencil.
-pub type Eigenvalues = (Vec<f64>, Vec<f64>, Vec<f64>);
-
-/// The eigenvalues of A x = λ B x, (α_re, α_im, β) with λ = α/β, packed as
-/// faer packs them (a complex pair α_re ± i α_im from its first entry).
-/// `a` and `b` are overwritten.
-///
-/// They come from the QZ that also forms the eigenvectors, which are then
-/// dropped: faer's eigenvalue-only QZ returned wrong β on the damped
-/// pencils of Eq. (28), measured: 3 of a damped blade's 26 finite roots
-/// and 1 of a four-bladed rotor's 108 (`tests/it/rotor.rs`).
-#[inline(never)]
-pub fn generalized_eigenvalues(a: Mat<f64>, b: Mat<f64>) -> Result<Eigenvalues, QzError> {
-    let n = a.nrows();
-    let mut u = Mat::<f64>::zeros(n, n);
-    qz(a, b, Some(&mut u))
-}
+/// (α_re, α_im, β) of each eigenvalue λ_k = (α_re + i α_im)_k / β_k.
+type Eigenvalues = (Vec<f64>, Vec<f64>, Vec<f64>);
 
 /// faer's real QZ of (a, b), unblocked (module docs): (α_re, α_im, β), and
-/// the right eigenvectors in LAPACK's packing into `vectors` when given.
-fn qz(mut a: Mat<f64>, mut b: Mat<f64>, vectors: Option<&mut Mat<f64>>) -> Result<Eigenvalues, QzError> {
+/// the right eigenvectors in LAPACK's packing into `vectors`. Always with
+/// the vectors: faer's eigenvalue-only QZ returned wrong β on the damped
+/// pencils of Eq. (28) (3 of a damped blade's 26 finite roots,
+/// `tests/it/rotor.rs`).
+fn qz(mut a: Mat<f64>, mut b: Mat<f64>, vectors: &mut Mat<f64>) -> Result<Eigenvalues, QzError> {
     let m = a.nrows();
     let par = faer::Par::Seq;
     let (mut sre, mut sim, mut beta) =
         (faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m), faer::diag::Diag::<f64>::zeros(m));
-    let right = if vectors.is_some() { faer::linalg::evd::ComputeEigenvectors::Yes } else { faer::linalg::evd::ComputeEigenvectors::No };
+    let right = faer::linalg::evd::ComputeEigenvectors::Yes;
     let none = faer::linalg::evd::ComputeEigenvectors::No;
     let mut mem = faer::dyn_stack::MemBuffer::new(faer::linalg::gevd::gevd_scratch::<f64>(m, none, right, par, unblocked()));
     faer::linalg::gevd::gevd_real(
@@ -103,7 +91,7 @@ fn qz(mut a: Mat<f64>, mut b: Mat<f64>, vectors: Option<&mut Mat<f64>>) -> Resul
         sim.as_mut(),
         beta.as_mut(),
         None,
-        vectors.map(|u| u.as_mut()),
+        Some(vectors.as_mut()),
         par,
         faer::dyn_stack::MemStack::new(&mut mem),
         unblocked(),
@@ -134,9 +122,5 @@ mod tests {
         let mut l: Vec<f64> = g.alpha.iter().zip(&g.beta).map(|(a, b)| (a / b).re).collect();
         l.sort_by(f64::total_cmp);
         assert!((l[0] - 0.75).abs() < 1e-15 && (l[1] - 2.0).abs() < 1e-15, "{l:?}");
-        let (re, im, beta) = generalized_eigenvalues(a, b).unwrap();
-        let mut l: Vec<f64> = re.iter().zip(&beta).map(|(a, b)| a / b).collect();
-        l.sort_by(f64::total_cmp);
-        assert!((l[0] - 0.75).abs() < 1e-15 && (l[1] - 2.0).abs() < 1e-15 && im.iter().all(|&x| x == 0.0), "{l:?}");
     }
 }

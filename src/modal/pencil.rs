@@ -48,33 +48,20 @@ pub(crate) fn scaled_pencil(sys: &System) -> (Mat<f64>, Mat<f64>, Vec<f64>, f64,
 /// Finite eigenvalues s of the full pencil (Eq. 28) by QZ, both of each
 /// conjugate pair (no eigenvectors returned).
 pub fn pencil_eigenvalues(sys: &System) -> Result<Vec<c64>, EigenError> {
+    // The QZ that forms the vectors, as `pencil` (faer's eigenvalue-only
+    // QZ returned wrong β on these pencils: 3 of a damped blade's 26 finite
+    // roots, `tests/it/rotor.rs`); the vectors are dropped.
     let (e, f, _, w, _) = scaled_pencil(sys);
     let m = e.nrows();
-    let a = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
-    let e_norm = e.norm_l2();
-    let (sre, sim, beta) = auxblade_dense::qz::generalized_eigenvalues(a, e).map_err(|_| EigenError::NoConvergence)?;
-    let (en, fnm) = (e_norm, f.norm_l2());
-    if (0..m).any(|k| sre[k].hypot(sim[k]) <= 1e-10 * fnm && beta[k].abs() <= 1e-10 * en) {
-        // (b was overwritten by QZ: rebuild E for the check; rare path.)
-        let (e, f, _, _, _) = scaled_pencil(sys);
+    let neg_f = Mat::from_fn(m, m, |i, j| -f[(i, j)]);
+    let ge = auxblade_dense::qz::generalized_eigen(neg_f.as_ref(), e.as_ref()).map_err(|_| EigenError::NoConvergence)?;
+    let (en, fnm) = (e.norm_l2(), f.norm_l2());
+    if (0..m).any(|k| ge.alpha[k].norm() <= 1e-10 * fnm && ge.beta[k].norm() <= 1e-10 * en) {
         if let Some(sigma_min) = singular_pencil(&e, &f)? {
             return Err(EigenError::SingularPencil { sigma_min, family: None });
         }
     }
-    // A complex pair is packed as `generalized_eigen` reads it: α_re ± i α_im
-    // from the pair's first entry (the second's α is not its conjugate).
-    let mut alpha = Vec::with_capacity(m);
-    let mut j = 0;
-    while j < m {
-        if sim[j] == 0.0 || j + 1 == m {
-            alpha.push(c64::new(sre[j], 0.0));
-            j += 1;
-        } else {
-            alpha.extend([c64::new(sre[j], sim[j]), c64::new(sre[j], -sim[j])]);
-            j += 2;
-        }
-    }
-    Ok(alpha.into_iter().zip(&beta).filter(|(a, b)| b.abs() > 1e-9 * a.norm()).map(|(a, b)| a / *b * w).collect())
+    Ok(ge.alpha.iter().zip(&ge.beta).filter(|(a, b)| b.norm() > 1e-9 * a.norm()).map(|(a, b)| a / b * w).collect())
 }
 
 pub(crate) fn pencil(sys: &System) -> Result<Raw, EigenError> {

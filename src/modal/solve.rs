@@ -446,8 +446,6 @@ fn folded_warning(sys: &System, folded: &System) -> SolveWarning {
     SolveWarning::StiffSprings { springs: sys.stiff.iter().map(|sp| (sp.condition + 1, sp.k)).collect(), bound }
 }
 
-/// The damped reduction of [`crate::modal::damped`], with q and λ of every
-/// eigenvalue.
 /// The damped reduction's workspace and the row-major system it solved.
 struct Reduction {
     ws: crate::modal::damped::DampedWorkspace,
@@ -485,6 +483,8 @@ fn accepted(sys: &System, norms: &PencilNorms, raw: &Raw) -> bool {
     })
 }
 
+/// The damped reduction of [`crate::modal::damped`], with q and λ of every
+/// eigenvalue, and its workspace for a second solve.
 fn reduced(sys: &System) -> Result<(Raw, Reduction), DampedError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::damped::DampedWorkspace::new(n);

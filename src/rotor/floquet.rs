@@ -920,7 +920,7 @@ impl super::Rotor {
         let (sys, periodic) = self.assemble()?;
         let sys = if sys.stiff.is_empty() { sys } else { sys.folded() };
         // A hub far heavier than its blades: in coordinates of unit mass,
-        // as `Rotor::solve_system`; the hub's two share one scale d (the
+        // as `Rotor::solve_plain`; the hub's two share one scale d (the
         // averaged support is isotropic), so its periodic terms scale by d².
         let (sys, periodic) = match super::unit_mass_if_heavy(&sys) {
             Some((scaled, d)) => {

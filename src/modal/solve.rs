@@ -208,6 +208,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     };
     check_rank(sys, opts)?;
     let norms = PencilNorms::of(sys);
+    let symmetric = is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c);
     let full_pencil = || {
         pencil(sys).map_err(|e| match e {
             EigenError::SingularPencil { sigma_min, .. } => EigenError::SingularPencil { sigma_min, family: singular_family(sys, dofs) },
@@ -220,6 +221,9 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // The damped reduction's workspace, kept for the artefact test's second
     // solve.
     let mut reduction: Option<Reduction> = None;
+    // The damped reduction's roots come normalised, with the residual that
+    // accepted them: each kept mode's own ([`describe_normalised`]).
+    let mut residuals: Option<Vec<f64>> = None;
     let (raw, method) = match method {
         Method::NullSpace if opts.method == Method::Auto && undamped => match fast_undamped(sys) {
             Ok((raw, scales)) => {
@@ -233,16 +237,19 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             Err(e) => return Err(named_mass_error(sys, dofs, e)),
         },
         Method::NullSpace => (null_space(sys).map_err(|e| named_mass_error(sys, dofs, e))?, Method::NullSpace),
-        Method::Auto => match reduced(sys) {
-            Ok((raw, red)) if accepted(sys, &norms, &raw) => {
-                reduction = Some(red);
-                (raw, Method::Reduced)
-            }
+        Method::Auto => match reduced(sys, symmetric) {
+            Ok((raw, red)) => match accepted(sys, &norms, &raw) {
+                Some(r) => {
+                    (reduction, residuals) = (Some(red), Some(r));
+                    (raw, Method::Reduced)
+                }
+                None => (full_pencil()?, Method::Pencil),
+            },
             _ => (full_pencil()?, Method::Pencil),
         },
         Method::Reduced => {
-            let (raw, red) = reduced(sys).map_err(EigenError::from_damped)?;
-            reduction = Some(red);
+            let (raw, red) = reduced(sys, symmetric).map_err(EigenError::from_damped)?;
+            (reduction, residuals) = (Some(red), Some(residuals_of(sys, &norms, &raw)));
             (raw, Method::Reduced)
         }
         _ => (full_pencil()?, Method::Pencil),
@@ -251,7 +258,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     // Roots that exist only through velocity rows (R2 ≠ 0): artefacts.
     let artefact = if r2_zero {
         vec![false; raw.len()]
-    } else if is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c) {
+    } else if symmetric {
         // Closed form from (q, λ), as the sweep's damped kernel does.
         let rm = sys.row_major();
         raw.iter()
@@ -277,17 +284,27 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
     let scales = kernel_scale.unwrap_or_else(|| vec![0.0; raw.len()]);
     let (mut modes, scales): (Vec<Mode>, Vec<f64>) = raw
         .into_iter()
+        .enumerate()
         .zip(artefact)
         .zip(scales)
-        .filter(|(((s, _, _), _), _)| s.im >= -1e-9 * s.norm().max(1e-300))
-        .filter_map(|(((s, q, l), artefact), scale)| {
+        .filter(|(((_, (s, _, _)), _), _)| s.im >= -1e-9 * s.norm().max(1e-300))
+        .filter_map(|(((i, (s, q, l)), artefact), scale)| {
             // Keep one of each conjugate pair: real ones and those with Im > 0.
             let is_real = describe::is_real(s);
             if !is_real && s.im < 0.0 {
                 return None;
             }
+            let root = s;
             let s = if is_real { c64::new(s.re, 0.0) } else { s };
-            let mut m = describe(sys, dofs, &norms, s, q, l);
+            let mut m = match &residuals {
+                // (A real root's imaginary rounding set to 0 changes s, and
+                // its residual is taken again at the s it is given.)
+                Some(r) => {
+                    let residual = if s == root { r[i] } else { residual_with(sys, &norms, s, &q, &l) };
+                    describe_normalised(sys, dofs, s, q, l, residual)
+                }
+                None => describe(sys, dofs, &norms, s, q, l),
+            };
             if artefact {
                 m.kind = Kind::Artefact;
             }
@@ -466,77 +483,129 @@ impl Reduction {
     }
 }
 
-/// Every root of the damped reduction has a residual of at most
-/// [`REDUCED_RESIDUAL_MAX`]. A root that is the exact conjugate of the one
-/// before it (s, q and λ conjugated bit for bit, as the reduction gives
-/// a pair) has its partner's residual to the bit, and is not taken again.
-fn accepted(sys: &System, norms: &PencilNorms, raw: &Raw) -> bool {
+/// Each root's residual ([`residual_with`]). A root that is the exact
+/// conjugate of the one before it (s, q and λ conjugated bit for bit, as
+/// the reduction gives a pair) has its partner's residual to the bit, and
+/// is not taken again.
+fn residuals_of(sys: &System, norms: &PencilNorms, raw: &Raw) -> Vec<f64> {
     let conj = |a: &[c64], b: &[c64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.re == y.re && x.im == -y.im);
-    raw.iter().enumerate().all(|(i, (s, q, l))| {
+    let mut out: Vec<f64> = Vec::with_capacity(raw.len());
+    for (i, (s, q, l)) in raw.iter().enumerate() {
         let partner = i.checked_sub(1).map(|p| &raw[p]);
-        if let Some((sp, qp, lp)) = partner {
-            if s.re == sp.re && s.im == -sp.im && s.im != 0.0 && conj(q, qp) && conj(l, lp) {
-                return true;
-            }
-        }
-        residual_with(sys, norms, *s, q, l) <= REDUCED_RESIDUAL_MAX
-    })
+        let res = match partner {
+            Some((sp, qp, lp)) if s.re == sp.re && s.im == -sp.im && s.im != 0.0 && conj(q, qp) && conj(l, lp) => out[i - 1],
+            _ => residual_with(sys, norms, *s, q, l),
+        };
+        out.push(res);
+    }
+    out
+}
+
+/// The damped reduction's roots are accepted when every residual is at
+/// most [`REDUCED_RESIDUAL_MAX`]; then their residuals.
+fn accepted(sys: &System, norms: &PencilNorms, raw: &Raw) -> Option<Vec<f64>> {
+    let r = residuals_of(sys, norms, raw);
+    r.iter().all(|&v| v <= REDUCED_RESIDUAL_MAX).then_some(r)
 }
 
 /// The damped reduction of [`crate::modal::damped`], with q and λ of every
-/// eigenvalue, and its workspace for a second solve.
-fn reduced(sys: &System) -> Result<(Raw, Reduction), DampedError> {
+/// eigenvalue, each pair normalised as [`describe`] normalises it, and
+/// its workspace for a second solve; `symmetric`: Ã, B̃ and C̃ are, and
+/// each root is polished ([`crate::modal::damped::rayleigh_polish`]).
+fn reduced(sys: &System, symmetric: bool) -> Result<(Raw, Reduction), DampedError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     let mut ws = crate::modal::damped::DampedWorkspace::new(n);
     let rm = sys.row_major();
     let (re, im) = ws.solve(&rm.view(), true)?;
     let (re, im) = (re.to_vec(), im.to_vec());
     let s: Vec<c64> = re.iter().zip(&im).map(|(&r, &i)| c64::new(r, i)).collect();
-    let symmetric = is_symmetric(&sys.a) && is_symmetric(&sys.b) && is_symmetric(&sys.c);
     let mut out = Vec::with_capacity(s.len());
     for (k, &sk) in s.iter().enumerate() {
         let mut q = vec![c64::new(0.0, 0.0); n];
         let mut l = vec![c64::new(0.0, 0.0); nl];
         ws.vector(k, &mut q, &mut l);
         let sk = if symmetric { crate::modal::damped::rayleigh_polish(&rm.view(), sk, &q, &l) } else { sk };
+        normalise(&mut q, &mut l);
         out.push((sk, q, l));
     }
     Ok((out, Reduction { ws, rm }))
 }
 
-/// Rank-revealing check of the scaled [R1 R2] (SVD).
+/// Rank-revealing check of the scaled [R1 R2] (SVD). Rows that share no
+/// column are independent blocks of it (G Gᵀ is block-diagonal), so its
+/// singular values and left singular vectors are their blocks': each
+/// group of rows joined through their columns is decomposed on its own
+/// (a row alone: its norm), against the largest singular value of all. A
+/// rotor's rows in multiblade coordinates fall into one group per blade
+/// harmonic and condition, where the whole SVD took a tenth of a point.
 fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
     let (n, nl) = (sys.n(), sys.n_lambda());
     if nl == 0 {
         return Ok(());
     }
     let (r1, r2, _, _) = scaled_rows(sys);
-    let mut g = Mat::zeros(nl, 2 * n);
-    for i in 0..nl {
-        for j in 0..n {
-            g[(i, j)] = r1[(i, j)];
-            g[(i, n + j)] = r2[(i, j)];
+    let at = |i: usize, j: usize| if j < n { r1[(i, j)] } else { r2[(i, j - n)] };
+    // Union–find of the rows over the columns they share.
+    let mut parent: Vec<usize> = (0..nl).collect();
+    fn root(p: &mut [usize], mut i: usize) -> usize {
+        while p[i] != i {
+            p[i] = p[p[i]];
+            i = p[i];
         }
+        i
     }
-    let svd = g.svd().map_err(|_| EigenError::NoConvergence)?;
-    let s = svd.S().column_vector();
-    let smax = (0..nl).map(|i| s[i]).fold(0.0, f64::max);
-    let rank = (0..nl).filter(|&i| s[i] > opts.rank_tol * smax.max(1e-300)).count();
-    if rank < nl {
-        // Rows involved in the dependency: the left singular vectors of the
-        // vanishing singular values.
-        let u = svd.U();
-        let mut dependent = Vec::new();
-        for k in 0..nl {
-            if s[k] <= opts.rank_tol * smax {
-                for i in 0..nl {
-                    if u[(i, k)].abs() > 1e-6 && !dependent.contains(&i) {
-                        dependent.push(i);
-                    }
+    for j in 0..2 * n {
+        let mut first = None;
+        for i in (0..nl).filter(|&i| at(i, j) != 0.0) {
+            match first {
+                None => first = Some(i),
+                Some(f) => {
+                    let (a, b) = (root(&mut parent, f), root(&mut parent, i));
+                    parent[a] = b;
                 }
             }
         }
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut group_of = vec![usize::MAX; nl];
+    for i in 0..nl {
+        let r = root(&mut parent, i);
+        if group_of[r] == usize::MAX {
+            group_of[r] = groups.len();
+            groups.push(Vec::new());
+        }
+        groups[group_of[r]].push(i);
+    }
+    // Each group's singular values with their left singular vectors over
+    // the group's rows.
+    let mut values: Vec<(f64, Vec<(usize, f64)>)> = Vec::with_capacity(nl);
+    for rows in &groups {
+        if let [i] = rows[..] {
+            let norm = (0..2 * n).map(|j| at(i, j).powi(2)).sum::<f64>().sqrt();
+            values.push((norm, vec![(i, 1.0)]));
+            continue;
+        }
+        let cols: Vec<usize> = (0..2 * n).filter(|&j| rows.iter().any(|&i| at(i, j) != 0.0)).collect();
+        // At least as wide as tall, so that there is one singular value per row.
+        let g = Mat::from_fn(rows.len(), cols.len().max(rows.len()), |a, b| cols.get(b).map_or(0.0, |&j| at(rows[a], j)));
+        let svd = g.svd().map_err(|_| EigenError::NoConvergence)?;
+        let (sv, u) = (svd.S().column_vector(), svd.U());
+        for k in 0..rows.len() {
+            values.push((sv[k], rows.iter().enumerate().map(|(a, &i)| (i, u[(a, k)])).collect()));
+        }
+    }
+    let smax = values.iter().map(|v| v.0).fold(0.0, f64::max);
+    let rank = values.iter().filter(|v| v.0 > opts.rank_tol * smax.max(1e-300)).count();
+    if rank < nl {
+        // Rows involved in the dependency: the left singular vectors of the
+        // vanishing singular values.
+        let mut dependent: Vec<usize> = values
+            .iter()
+            .filter(|v| v.0 <= opts.rank_tol * smax)
+            .flat_map(|v| v.1.iter().filter(|(_, u)| u.abs() > 1e-6).map(|(i, _)| *i))
+            .collect();
         dependent.sort_unstable();
+        dependent.dedup();
         return Err(EigenError::DependentRows { rank, rows: nl, dependent });
     }
     Ok(())
@@ -556,7 +625,20 @@ pub(crate) fn redescribe(sys: &System, dofs: &DofMap, m: &mut Mode) {
 
 /// Largest |q_i| = 1, real there; λ by the same factor.
 fn normalise(q: &mut [c64], l: &mut [c64]) {
-    let (imax, qmax) = q.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.norm() > acc.1 { (i, v.norm()) } else { acc });
+    // The first largest |q_i| (hypot), taken only where |q_i|² can exceed
+    // the largest so far: |q_i|² is within 2ε of hypot's square, so the
+    // margin never skips a larger one, and the choice is hypot's (squares
+    // near underflow, which lose that precision, are not used).
+    let (mut imax, mut qmax, mut bound) = (0, 0.0, 0.0);
+    for (i, v) in q.iter().enumerate() {
+        if v.norm_sqr() >= bound {
+            let h = v.norm();
+            if h > qmax {
+                let b = h * h * (1.0 - 1e-12);
+                (imax, qmax, bound) = (i, h, if b > 1e-290 { b } else { 0.0 });
+            }
+        }
+    }
     if qmax > 0.0 {
         let ph = q[imax].conj() / (qmax * qmax);
         q.iter_mut().for_each(|v| *v *= ph);
@@ -568,6 +650,11 @@ fn normalise(q: &mut [c64], l: &mut [c64]) {
 fn describe(sys: &System, dofs: &DofMap, norms: &PencilNorms, s: c64, mut q: Vec<c64>, mut l: Vec<c64>) -> Mode {
     normalise(&mut q, &mut l);
     let residual = residual_with(sys, norms, s, &q, &l);
+    describe_normalised(sys, dofs, s, q, l, residual)
+}
+
+/// [`describe`] of a pair already normalised, its residual given.
+fn describe_normalised(sys: &System, dofs: &DofMap, s: c64, q: Vec<c64>, l: Vec<c64>, residual: f64) -> Mode {
     // Kinetic-energy fractions from the diagonal family blocks of Ã.
     let fractions = block_energies(dofs, &q, |i, r| r.map(move |j| sys.a[(i, j)])).normalised();
     let dominant = fractions.dominant();

@@ -342,6 +342,7 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
             m.stable = true;
         }
     }
+    one_mode_per_rigid_motion(&mut modes);
     modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
     for m in &modes {
         if m.residual > opts.residual_warn {
@@ -368,6 +369,40 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         warnings.push(SolveWarning::BelowResolution { count: tiny, resolution, pencil_may_resolve: method != Method::Pencil });
     }
     Ok(Solution { modes, n_finite, method, warnings })
+}
+
+/// A motion free of stiffness and damping is one mode, s = 0, on every
+/// path. The undamped kernel gives its μ = 0 once; the damped reduction
+/// and the pencil give its double root s = 0 twice, a Jordan pair whose two
+/// eigenvectors are the same motion, and rounding decides whether they
+/// come as two real roots (both kept) or as ±iε (one kept). Of the blade
+/// modes read as s = 0, each whose q lies in the span of those kept before
+/// it (to 1e-6 of its norm, Gram–Schmidt) is dropped: two free motions
+/// stay two modes.
+fn one_mode_per_rigid_motion(modes: &mut Vec<Mode>) {
+    let zero = |m: &Mode| m.kind == Kind::Blade && m.eigenvalue == [0.0, 0.0];
+    if modes.iter().filter(|m| zero(m)).count() < 2 {
+        return;
+    }
+    let mut basis: Vec<Vec<c64>> = Vec::new();
+    modes.retain(|m| {
+        if !zero(m) {
+            return true;
+        }
+        let norm = m.q.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        let mut r = m.q.clone();
+        for b in &basis {
+            let dot: c64 = b.iter().zip(&r).map(|(x, y)| x.conj() * y).sum();
+            r.iter_mut().zip(b).for_each(|(y, x)| *y -= dot * x);
+        }
+        let rest = r.iter().map(|v| v.norm_sqr()).sum::<f64>().sqrt();
+        if rest.is_nan() || rest <= 1e-6 * norm {
+            return false;
+        }
+        r.iter_mut().for_each(|v| *v /= rest);
+        basis.push(r);
+        true
+    });
 }
 
 /// For each mode, the largest `value` over the modes of its uncoupled

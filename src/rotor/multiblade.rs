@@ -76,12 +76,39 @@ fn zero_factor(blades: usize) -> f64 {
     4.0 * (2 * blades + 2) as f64 * f64::EPSILON
 }
 
+/// Whether M's blade-by-blade part (its first N·gl rows and N·gr columns)
+/// is I_N ⊗ D: every blade's own block bit for bit the first blade's, and
+/// no block joining two blades. Its image Lᵀ M R is then I_N ⊗ D exactly
+/// (TᵀT = I), which [`mix`] writes without the sums.
+fn blade_diagonal(m: &Mat<f64>, blades: usize, gl: usize, gr: usize) -> bool {
+    (0..blades).all(|l| {
+        (0..gr).all(|j| {
+            let col = m.col_as_slice(l * gr + j);
+            (0..blades).all(|k| {
+                let block = &col[k * gl..(k + 1) * gl];
+                if k == l {
+                    block == &m.col_as_slice(j)[..gl]
+                } else {
+                    block.iter().all(|&v| v == 0.0)
+                }
+            })
+        })
+    })
+}
+
 /// `out = Lᵀ M R` with L = (T ⊗ I_gl) ⊕ I over M's rows (gl = 0: L = I) and
 /// R = (T ⊗ I_gr) ⊕ I over its columns, each entry within the rounding of
-/// its terms set to 0. Column by column (faer's storage).
+/// its terms set to 0. Column by column (faer's storage). Where the
+/// blades' part is I_N ⊗ D ([`blade_diagonal`]) that part is I_N ⊗ D,
+/// exactly: each harmonic's block is then the blade's own, bit for bit, and
+/// equal blocks share one solve (`modal::damped`'s twins).
 fn mix(m: &Mat<f64>, t: &[f64], blades: usize, gl: usize, gr: usize) -> Mat<f64> {
     let (rows, cols) = (m.nrows(), m.ncols());
     let n = blades;
+    let kron = blade_diagonal(m, n, gl, gr);
+    // The rows of a blade column that the right product must give: all,
+    // or only the hub's when the blades' part is I ⊗ D.
+    let from = if kron { n * gl } else { 0 };
     // Right: column (h, j) of M R is Σ_k T[k][h] · column (k, j) of M; |M| |R| beside it.
     let mut mr = Mat::<f64>::zeros(rows, cols);
     let mut ar = Mat::<f64>::zeros(rows, cols);
@@ -98,11 +125,11 @@ fn mix(m: &Mat<f64>, t: &[f64], blades: usize, gl: usize, gr: usize) -> Mat<f64>
                 if w == 0.0 {
                     continue;
                 }
-                let src = m.col_as_slice(k * gr + j);
-                for (o, v) in mr.col_as_slice_mut(c).iter_mut().zip(src) {
+                let src = &m.col_as_slice(k * gr + j)[from..];
+                for (o, v) in mr.col_as_slice_mut(c)[from..].iter_mut().zip(src) {
                     *o += v * w;
                 }
-                for (o, v) in ar.col_as_slice_mut(c).iter_mut().zip(src) {
+                for (o, v) in ar.col_as_slice_mut(c)[from..].iter_mut().zip(src) {
                     *o += (v * w).abs();
                 }
             }
@@ -111,21 +138,28 @@ fn mix(m: &Mat<f64>, t: &[f64], blades: usize, gl: usize, gr: usize) -> Mat<f64>
     // Left: entry (h, i) of each column is Σ_k T[k][h] · entry (k, i).
     let mut out = Mat::<f64>::zeros(rows, cols);
     let tol = zero_factor(n);
+    let mut abs = vec![0.0; rows];
     for c in 0..cols {
         let (x, xa) = (mr.col_as_slice(c), ar.col_as_slice(c));
         let o = out.col_as_slice_mut(c);
         o[n * gl..].copy_from_slice(&x[n * gl..]);
-        let mut abs = xa.to_vec();
+        abs.copy_from_slice(xa);
         abs[..n * gl].fill(0.0);
-        for h in 0..n {
-            for k in 0..n {
-                let w = t[k * n + h];
-                if w == 0.0 {
-                    continue;
-                }
-                for i in 0..gl {
-                    o[h * gl + i] += w * x[k * gl + i];
-                    abs[h * gl + i] += w.abs() * xa[k * gl + i];
+        if kron && c < n * gr {
+            // I ⊗ D: column (h, j) holds D's column j in harmonic h's rows.
+            let (h, j) = (c / gr, c % gr);
+            o[h * gl..(h + 1) * gl].copy_from_slice(&m.col_as_slice(j)[..gl]);
+        } else {
+            for h in 0..n {
+                for k in 0..n {
+                    let w = t[k * n + h];
+                    if w == 0.0 {
+                        continue;
+                    }
+                    for i in 0..gl {
+                        o[h * gl + i] += w * x[k * gl + i];
+                        abs[h * gl + i] += w.abs() * xa[k * gl + i];
+                    }
                 }
             }
         }

@@ -6,8 +6,28 @@
 use crate::model::blade::{Blade, Coordinates};
 
 /// Gauss–Legendre nodes and weights on `[−1, 1]` (`n ≥ 1`), computed by
-/// Newton's method on the three-term Legendre recurrence (no tables).
+/// Newton's method on the three-term Legendre recurrence (no tables), once
+/// per order and thread: a rotor rebuilt at each point of a sweep takes
+/// its blades' quadrature again, and the Newton iterations were a fortieth
+/// of its point.
 pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    /// An order and its nodes and weights.
+    type Rule = (usize, Vec<f64>, Vec<f64>);
+    thread_local! {
+        static RULES: std::cell::RefCell<Vec<Rule>> = const { std::cell::RefCell::new(Vec::new()) };
+    }
+    RULES.with_borrow_mut(|rules| {
+        if let Some((_, x, w)) = rules.iter().find(|r| r.0 == n) {
+            return (x.clone(), w.clone());
+        }
+        let (x, w) = newton_rule(n);
+        rules.push((n, x.clone(), w.clone()));
+        (x, w)
+    })
+}
+
+/// [`gauss_legendre`], computed.
+fn newton_rule(n: usize) -> (Vec<f64>, Vec<f64>) {
     let mut x = vec![0.0; n];
     let mut w = vec![0.0; n];
     let m = n.div_ceil(2);

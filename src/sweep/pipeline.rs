@@ -155,6 +155,7 @@ impl<'a> Sweep<'a> {
             .map(|_| {
                 let mut s = self.scratch();
                 s.keep_q = track;
+                s.count = opts.count;
                 std::sync::Mutex::new(s)
             })
             .collect();

@@ -223,6 +223,9 @@ pub struct Scratch {
     k: Vec<f64>,
     /// Store each mode's q in the results (tracking needs it).
     pub keep_q: bool,
+    /// The modes a point keeps, lowest first (None: all); a rotor point
+    /// takes its hub shares, patterns and vectors for those only.
+    pub count: Option<usize>,
     /// A point's modes and vectors before sorting, and the sort order.
     modes: Vec<PointMode>,
     qs: Vec<c64>,
@@ -495,6 +498,7 @@ impl<'a> Sweep<'a> {
             params: self.base.clone(),
             k: Vec::with_capacity(self.set.conditions.iter().map(|c| c.terms.len()).max().unwrap_or(0)),
             keep_q: true,
+            count: None,
             modes: Vec::with_capacity(2 * n),
             qs: Vec::with_capacity(2 * n * n),
             order: Vec::with_capacity(2 * n),
@@ -674,7 +678,7 @@ impl<'a> Sweep<'a> {
         let err = |e: crate::rotor::RotorError| SweepError::Rotor { point: p, source: Box::new(e) };
         let overrides: Vec<(String, f64)> = self.set.params.iter().zip(&s.params).map(|(q, &v)| (q.name.clone(), v)).collect();
         let r = rotor.bound(&overrides, Some(omega * 30.0 / std::f64::consts::PI)).map_err(err)?;
-        let (sys, sol) = if r.periodic() {
+        let (sys, mut sol) = if r.periodic() {
             // Floquet exponents on the averaged rotor's modes.
             let sys = r.averaged().system().map_err(err)?;
             let (sol, _) = r.solve_periodic(&self.options, &crate::rotor::FloquetOptions::default()).map_err(err)?;
@@ -685,6 +689,14 @@ impl<'a> Sweep<'a> {
             let sol = r.solve_system(&sys, &dofs, &self.options).map_err(err)?;
             (sys, sol)
         };
+        // The modes the point keeps (as `result` and the run's count would
+        // leave them), before their cells and vectors are taken.
+        if !self.show_artefacts {
+            sol.modes.retain(|m| m.kind != Kind::Artefact);
+        }
+        if let Some(k) = s.count {
+            sol.modes.truncate(k);
+        }
         let cells: Vec<RotorCells> = sol.modes.iter().map(|m| RotorCells { hub: m.fractions.hub(), pattern: r.pattern(m) }).collect();
         let (mut modes, q) = solution_modes(&sys.a, sol, s.keep_q);
         for (m, c) in modes.iter_mut().zip(cells) {

@@ -343,7 +343,22 @@ pub fn solve(sys: &System, dofs: &DofMap, opts: &Options) -> Result<Solution, Ei
         }
     }
     one_mode_per_rigid_motion(&mut modes);
-    modes.sort_by(|a, b| a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0])));
+    // By frequency, then Re s, ties kept in order (a stable sort of the
+    // indices, not of the modes: no buffer of half the modes to allocate).
+    let mut order: Vec<usize> = (0..modes.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (a, b) = (&modes[a], &modes[b]);
+        a.frequency_rad_s.total_cmp(&b.frequency_rad_s).then(a.eigenvalue[0].total_cmp(&b.eigenvalue[0]))
+    });
+    // modes[i] ← modes[order[i]] in place: an earlier slot's mode has
+    // been swapped on to where the chain of `order` leads.
+    for i in 0..order.len() {
+        let mut j = order[i];
+        while j < i {
+            j = order[j];
+        }
+        modes.swap(i, j);
+    }
     for m in &modes {
         if m.residual > opts.residual_warn {
             warnings.push(SolveWarning::Residual { frequency_rad_s: m.frequency_rad_s, residual: m.residual });

@@ -401,7 +401,6 @@ fn phis(z: c64) -> [c64; 4] {
 /// A level's principal exponents and the monodromy's eigenvectors they
 /// belong to.
 struct Principal {
-    steps: usize,
     s0: Vec<c64>,
     vectors: Vec<Vec<c64>>,
 }
@@ -542,7 +541,6 @@ impl Loop {
         order.truncate(m - decaying);
         let v = ev.U();
         Ok(Principal {
-            steps,
             s0: order.iter().map(|&j| c64::new(mu[j].norm().max(f64::MIN_POSITIVE).ln(), mu[j].arg()) / tp).collect(),
             vectors: order.iter().map(|&j| (0..m).map(|i| v[(i, j)]).collect()).collect(),
         })
@@ -550,9 +548,13 @@ impl Loop {
 
     /// The exponents of `p` with their frequencies resolved, each with its
     /// purity and its share per loop coordinate in its leading harmonic:
-    /// a second pass of the integration from the monodromy's eigenvectors.
-    fn resolve(&self, p: &Principal) -> Vec<(c64, f64, Vec<f64>)> {
-        let (m, r, steps, s0) = (self.lam.len(), p.s0.len(), p.steps, &p.s0);
+    /// a second pass of the integration from the monodromy's eigenvectors,
+    /// in `steps` per period (p's: a strongly damped exponent's content
+    /// weighs c(t) by e^{−s₀t}, up to e^{10} over a period on Hammond's
+    /// rotor, and at a quarter of the steps the integration's error, so
+    /// amplified, moved two exponents to another harmonic).
+    fn resolve(&self, p: &Principal, steps: usize) -> Vec<(c64, f64, Vec<f64>)> {
+        let (m, r, s0) = (self.lam.len(), p.s0.len(), &p.s0);
         // Second pass: the harmonic content of p_j(t) = e^{−s0 t} c_j(t).
         let om2 = 2.0 * self.om;
         const KMAX: i64 = 3;
@@ -566,12 +568,27 @@ impl Loop {
         }
         // `integrate` propagates square blocks: pad with zero columns.
         w.resize(m * m, c64::new(0.0, 0.0));
+        // e^{−i K 2Ω t} for each K the coordinates use, taken once per step.
+        let (kmin, kmax) = base_k.iter().fold((0, 0), |(a, b), &k| (a.min(k), b.max(k)));
+        let mut shift = vec![c64::new(0.0, 0.0); (kmax - kmin + 1) as usize];
+        let used: Vec<i64> = {
+            let mut u = base_k.clone();
+            u.sort_unstable();
+            u.dedup();
+            u
+        };
+        let mut turn = vec![c64::new(0.0, 0.0); nh];
         self.integrate(&mut w, steps, |t, u| {
-            let turn: Vec<c64> = (-KMAX..=KMAX).map(|k| c64::new(0.0, -(k as f64) * om2 * t).exp()).collect();
+            for (k, f) in (-KMAX..=KMAX).zip(turn.iter_mut()) {
+                *f = c64::new(0.0, -(k as f64) * om2 * t).exp();
+            }
+            for &k in &used {
+                shift[(k - kmin) as usize] = c64::new(0.0, -(k as f64) * om2 * t).exp();
+            }
             for (j, s) in s0.iter().enumerate() {
                 let damp = (-s * t).exp();
                 for i in 0..m {
-                    let x = damp * u[j * m + i] * c64::new(0.0, -(base_k[j * m + i] as f64) * om2 * t).exp();
+                    let x = damp * u[j * m + i] * shift[(base_k[j * m + i] - kmin) as usize];
                     for (ki, f) in turn.iter().enumerate() {
                         content[(ki * r + j) * m + i] += f * x;
                     }
@@ -862,10 +879,27 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     };
     let mut steps = opts.steps.max(8);
     let mut previous = lp.principal(steps, decaying.len())?;
+    // The moves at the doubling before, per exponent of `previous`.
+    let mut moves_before: Option<Vec<f64>> = None;
     let (last, accuracy, converged) = loop {
         let next = steps * 2;
         let current = lp.principal(next, decaying.len())?;
-        let acc: Vec<f64> = current.s0.iter().map(|s| previous.s0.iter().map(|q| apart(*s, *q)).fold(f64::INFINITY, f64::min)).collect();
+        let nearest = |s: c64| {
+            let d = previous.s0.iter().map(|q| apart(s, *q));
+            d.enumerate().fold((0, f64::INFINITY), |best, (j, d)| if d < best.1 { (j, d) } else { best })
+        };
+        let moved: Vec<(usize, f64)> = current.s0.iter().map(|s| nearest(*s)).collect();
+        // Each exponent's error at `next` steps: its move over the last
+        // doubling divided by r − 1, r the ratio of its last two moves
+        // (Richardson with the observed rate, r at most 16, the method's
+        // fourth order), or the move itself until two moves show r ≥ 4.
+        let acc: Vec<f64> = moved
+            .iter()
+            .map(|&(j, d)| match moves_before.as_ref().map(|b| b[j] / d) {
+                Some(r) if r >= 4.0 => d / (r.min(16.0) - 1.0),
+                _ => d,
+            })
+            .collect();
         steps = next;
         // Each against the size of the averaged root it is nearest modulo 2Ω.
         let size = |s: c64| lp.lam.iter().min_by(|a, b| apart(s, **a).total_cmp(&apart(s, **b))).map_or(s.norm(), |l| l.norm());
@@ -873,9 +907,10 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
         if ok || steps * 2 > opts.max_steps {
             break (current, acc, ok);
         }
+        moves_before = Some(moved.iter().map(|m| m.1).collect());
         previous = current;
     };
-    let level = lp.resolve(&last);
+    let level = lp.resolve(&last, steps);
     // Each loop exponent to the loop's averaged mode it holds most of.
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (k, (_, _, shares)) in level.iter().enumerate() {

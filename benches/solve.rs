@@ -218,6 +218,43 @@ fn rotor(c: &mut Criterion) {
     c.bench_function("rotor/blade_point", |b| b.iter(|| black_box(&constant.blade).solve().unwrap()));
     c.bench_function("rotor/constant_point", |b| b.iter(|| black_box(&constant).solve().unwrap()));
     c.bench_function("rotor/floquet_point", |b| b.iter(|| black_box(&periodic).solve().unwrap()));
+    fan_plots(c, &constant);
+}
+
+/// Issue #32's fan plots: 200 rotor speeds, 50–400 rpm, the lowest 8
+/// modes tracked, on one core ([`Sweep::run`], the sweep a `sweep --vary
+/// rotor_speed_rpm=lin:50:400:200 --count 8 --threads 1` runs once its
+/// grid is checked): the single blade's (its sweep kernel) and the
+/// isotropic rotor's of four such blades (its multiblade solve per point).
+fn fan_plots(c: &mut Criterion, rotor: &auxblade::rotor::Rotor) {
+    use auxblade::front::{AxisRequest, SweepRequest};
+    use auxblade::sweep::{parse_vary, RunOptions, Written};
+    let study = &rotor.blade;
+    let (name, spec) = parse_vary("rotor_speed_rpm=lin:50:400:200").unwrap();
+    let axis =
+        AxisRequest { name, spec, written: Written { rpm: true, ..Written::default() }, text: "rotor_speed_rpm=lin:50:400:200".into() };
+    let request = SweepRequest { axes: vec![axis], count: Some(8), ..SweepRequest::default() };
+    let grid = request.prepare(study).unwrap().grid;
+    let opts = RunOptions { threads: 1, track: true, count: Some(8), progress: None };
+    let run = |sweep: &Sweep<'_>| {
+        let mut modes = 0;
+        sweep
+            .run(
+                opts,
+                |_, _| {},
+                |r, _| {
+                    modes += r.modes.len();
+                    Ok(())
+                },
+            )
+            .unwrap();
+        assert_eq!(modes, 200 * 8);
+    };
+    let blade = Sweep::new(&study.model, &study.set, study.params.clone(), grid.clone(), study.options).unwrap();
+    c.bench_function("fan_plot/blade_200", |b| b.iter(|| run(black_box(&blade))));
+    let mut four = Sweep::new(&study.model, &study.set, study.params.clone(), grid, study.options).unwrap();
+    four.rotor = Some(rotor);
+    c.bench_function("fan_plot/rotor_200", |b| b.iter(|| run(black_box(&four))));
 }
 
 criterion_group!(benches, bench, compile, stations, joints, response, rotor);

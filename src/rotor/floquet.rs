@@ -420,6 +420,9 @@ struct Loop {
     h: [[f64; 2]; 2],
     dm: f64,
     om: f64,
+    /// Each mode's conjugate partner when the loop is closed under
+    /// conjugation ([`Loop::pair_conjugates`]).
+    partner: Option<Vec<usize>>,
 }
 
 impl Loop {
@@ -452,11 +455,11 @@ impl Loop {
         out
     }
 
-    /// N(u, t) for the columns of u (m × m, column-major).
+    /// N(u, t) for the columns of u (m rows, column-major).
     fn rate(&self, u: &[c64], t: f64, out: &mut [c64]) {
         let m = self.lam.len();
         let a = self.gain(t);
-        for col in 0..m {
+        for col in 0..u.len() / m {
             let uc = &u[col * m..(col + 1) * m];
             let mut w = [c64::new(0.0, 0.0); 2];
             for (r, wr) in w.iter_mut().enumerate() {
@@ -469,8 +472,8 @@ impl Loop {
         }
     }
 
-    /// Integrate u (m × m) over one period in `steps` ETDRK4 steps;
-    /// `each(t, u)` sees u at every step's start.
+    /// Integrate the columns of u (m rows, column-major) over one period in
+    /// `steps` ETDRK4 steps; `each(t, u)` sees u at every step's start.
     fn integrate(&self, u: &mut [c64], steps: usize, mut each: impl FnMut(f64, &[c64])) {
         let m = self.lam.len();
         let h = std::f64::consts::PI / self.om / steps as f64;
@@ -484,7 +487,7 @@ impl Loop {
                 [e, e2, q1 * (h / 2.0), (p1 - p2 * 3.0 + p3 * 4.0) * h, (p2 - p3 * 2.0) * h, (p3 * 4.0 - p2) * h]
             })
             .collect();
-        let len = m * m;
+        let len = u.len();
         let z0 = c64::new(0.0, 0.0);
         let (mut nu, mut na, mut nb, mut nc) = (vec![z0; len], vec![z0; len], vec![z0; len], vec![z0; len]);
         let (mut a, mut b, mut c) = (vec![z0; len], vec![z0; len], vec![z0; len]);
@@ -525,15 +528,32 @@ impl Loop {
     fn principal(&self, steps: usize, decaying: usize) -> Result<Principal, super::RotorError> {
         let m = self.lam.len();
         let tp = std::f64::consts::PI / self.om;
-        let mut u = vec![c64::new(0.0, 0.0); m * m];
-        for i in 0..m {
-            u[i * m + i] = c64::new(1.0, 0.0);
+        // One column of each conjugate pair integrated (`partners`), the
+        // other its image.
+        let partner = &self.partner;
+        let starts: Vec<usize> = (0..m).filter(|&i| partner.as_ref().is_none_or(|p| p[i] >= i)).collect();
+        let mut u = vec![c64::new(0.0, 0.0); m * starts.len()];
+        for (c, &i) in starts.iter().enumerate() {
+            u[c * m + i] = c64::new(1.0, 0.0);
         }
         self.integrate(&mut u, steps, |_, _| {});
         if u.iter().any(|v| !v.is_finite()) {
             return Err(fail("the monodromy matrix overflowed"));
         }
-        let phi = Mat::from_fn(m, m, |i, j| u[j * m + i]);
+        let mut phi = Mat::<c64>::zeros(m, m);
+        for (c, &j) in starts.iter().enumerate() {
+            let col = &u[c * m..(c + 1) * m];
+            for i in 0..m {
+                phi[(i, j)] = col[i];
+            }
+            if let Some(p) = &partner {
+                if p[j] != j {
+                    for i in 0..m {
+                        phi[(p[i], p[j])] = col[i].conj();
+                    }
+                }
+            }
+        }
         let ev = phi.eigen().map_err(|_| fail("the monodromy's eigenvalues did not converge"))?;
         let mut order: Vec<usize> = (0..m).collect();
         let mu: Vec<c64> = (0..m).map(|j| ev.S().column_vector()[j]).collect();
@@ -544,6 +564,55 @@ impl Loop {
             s0: order.iter().map(|&j| c64::new(mu[j].norm().max(f64::MIN_POSITIVE).ln(), mu[j].arg()) / tp).collect(),
             vectors: order.iter().map(|&j| (0..m).map(|i| v[(i, j)]).collect()).collect(),
         })
+    }
+
+    /// Pair each loop mode with its conjugate ([`Self::partner`]), where
+    /// the loop is closed under conjugation: Λ of the partner the exact
+    /// conjugate, its G and L̂ the conjugates to 1e-9 (the two are solved
+    /// separately: 1e-12 apart on Hammond's rotor), which are then set to
+    /// their mean and its conjugate; a real mode with real G and L̂ is its
+    /// own partner; D_f real. Then c(t) from e_j gives the solution from
+    /// e_{p(j)} as P c̄(t), P the permutation of the partners, and the
+    /// monodromy needs one column of each pair (half the integration).
+    /// Otherwise nothing changes, and every column is integrated.
+    fn pair_conjugates(&mut self) {
+        let m = self.lam.len();
+        if self.d_fast.iter().flatten().any(|v| v.im != 0.0) {
+            return;
+        }
+        let close = |a: c64, b: c64| (a - b).norm() <= 1e-9 * a.norm().max(b.norm());
+        let mut partner = vec![usize::MAX; m];
+        for i in 0..m {
+            if partner[i] != usize::MAX {
+                continue;
+            }
+            if self.lam[i].im == 0.0 {
+                let real = |v: c64| v.im == 0.0;
+                if !(real(self.g[i][0]) && real(self.g[i][1]) && real(self.l[0][i]) && real(self.l[1][i])) {
+                    return;
+                }
+                partner[i] = i;
+                continue;
+            }
+            let pairs = |j: usize| {
+                partner[j] == usize::MAX
+                    && self.lam[j] == self.lam[i].conj()
+                    && (0..2).all(|r| close(self.g[j][r], self.g[i][r].conj()) && close(self.l[r][j], self.l[r][i].conj()))
+            };
+            let Some(j) = (i + 1..m).find(|&j| pairs(j)) else { return };
+            (partner[i], partner[j]) = (j, i);
+        }
+        for (i, &j) in partner.iter().enumerate() {
+            if j > i {
+                for r in 0..2 {
+                    let g = (self.g[i][r] + self.g[j][r].conj()) * 0.5;
+                    (self.g[i][r], self.g[j][r]) = (g, g.conj());
+                    let l = (self.l[r][i] + self.l[r][j].conj()) * 0.5;
+                    (self.l[r][i], self.l[r][j]) = (l, l.conj());
+                }
+            }
+        }
+        self.partner = Some(partner);
     }
 
     /// The exponents of `p` with their frequencies resolved, each with its
@@ -566,8 +635,6 @@ impl Loop {
         for (jj, vj) in p.vectors.iter().enumerate() {
             w[jj * m..(jj + 1) * m].copy_from_slice(vj);
         }
-        // `integrate` propagates square blocks: pad with zero columns.
-        w.resize(m * m, c64::new(0.0, 0.0));
         // e^{−i K 2Ω t} for each K the coordinates use, taken once per step.
         let (kmin, kmax) = base_k.iter().fold((0, 0), |(a, b), &k| (a.min(k), b.max(k)));
         let mut shift = vec![c64::new(0.0, 0.0); (kmax - kmin + 1) as usize];
@@ -842,14 +909,28 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     // fast to integrate: quasi-static, c_i = −G_i u/Λ_i, in the gain.
     let (quasi, inside): (Vec<usize>, Vec<usize>) = inside.into_iter().partition(|&j| lam[j].norm() > FAST_HARMONICS * 2.0 * om);
     let mut d_fast = [[c64::new(0.0, 0.0); 2]; 2];
+    let mut d_terms = [[0.0f64; 2]; 2];
     for &j in &quasi {
         for r in 0..2 {
             for c in 0..2 {
-                d_fast[r][c] += lh[(r, j)] * g[(j, c)] / lam[j];
+                let term = lh[(r, j)] * g[(j, c)] / lam[j];
+                d_fast[r][c] += term;
+                d_terms[r][c] += term.norm();
             }
         }
     }
-    let lp = Loop {
+    // D_f is real: its quasi-static modes come in conjugate pairs (equal
+    // |Λ|) whose terms are conjugates; the imaginary part their sum leaves
+    // is rounding, and set to 0 keeps the loop closed under conjugation
+    // ([`Loop::pair_conjugates`]).
+    for r in 0..2 {
+        for c in 0..2 {
+            if d_fast[r][c].im.abs() <= 8.0 * (quasi.len() + 1) as f64 * f64::EPSILON * d_terms[r][c] {
+                d_fast[r][c].im = 0.0;
+            }
+        }
+    }
+    let mut lp = Loop {
         lam: inside.iter().map(|&j| lam[j]).collect(),
         g: inside.iter().map(|&j| [g[(j, 0)], g[(j, 1)]]).collect(),
         l: [inside.iter().map(|&j| lh[(0, j)]).collect(), inside.iter().map(|&j| lh[(1, j)]).collect()],
@@ -858,7 +939,9 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
         h,
         dm: p.dm,
         om,
+        partner: None,
     };
+    lp.pair_conjugates();
     // Loop modes that decay by more than e^18 more than the slowest over
     // a period: their multipliers are below the monodromy's rounding.
     let slowest = lp.lam.iter().map(|l| l.re).fold(f64::NEG_INFINITY, f64::max);
@@ -1027,4 +1110,57 @@ pub(crate) fn carry(sol: &mut crate::modal::Solution, fl: &Floquet, tol: f64) {
         sol.warnings.push(SolveWarning::Unstable { eigenvalues: unstable });
     }
     sol.warnings.push(SolveWarning::Floquet { steps: fl.steps, worst: fl.worst, tol, converged: fl.converged, loop_size: fl.loop_size });
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A loop of two conjugate pairs and a real mode, coupled through a
+    /// periodic hub: the monodromy from one column of each pair and its
+    /// conjugate images has the exponents of the monodromy integrated
+    /// column by column.
+    #[test]
+    fn a_conjugate_pair_is_integrated_once() {
+        let z = |re: f64, im: f64| c64::new(re, im);
+        let (l1, l2) = (z(-0.3, 14.0), z(-1.1, 37.0));
+        let (g1, g2) = ([z(0.4, 0.1), z(-0.2, 0.3)], [z(0.1, -0.5), z(0.3, 0.2)]);
+        let (k1, k2) = ([z(0.7, -0.2), z(0.1, 0.6)], [z(-0.4, 0.3), z(0.5, 0.1)]);
+        let conj2 = |v: [c64; 2]| [v[0].conj(), v[1].conj()];
+        let lam = vec![l1, l1.conj(), z(-2.0, 0.0), l2, l2.conj()];
+        let g = vec![g1, conj2(g1), [z(0.3, 0.0), z(-0.1, 0.0)], g2, conj2(g2)];
+        let ls = [k1, conj2(k1), [z(0.2, 0.0), z(0.4, 0.0)], k2, conj2(k2)];
+        let lp = |paired: bool| {
+            let mut lp = Loop {
+                lam: lam.clone(),
+                g: g.clone(),
+                l: [ls.iter().map(|v| v[0]).collect(), ls.iter().map(|v| v[1]).collect()],
+                weight: vec![1.0; 5],
+                d_fast: [[c64::new(0.0, 0.0); 2]; 2],
+                h: [[0.8, 0.1], [0.1, 0.6]],
+                dm: 0.3,
+                om: 5.0,
+                partner: None,
+            };
+            if paired {
+                lp.pair_conjugates();
+                assert_eq!(lp.partner, Some(vec![1, 0, 2, 4, 3]));
+            }
+            lp
+        };
+        let mut full = lp(false).principal(512, 0).unwrap().s0;
+        let mut half = lp(true).principal(512, 0).unwrap().s0;
+        let key = |a: &c64, b: &c64| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re));
+        full.sort_by(key);
+        half.sort_by(key);
+        assert_eq!(full.len(), 5);
+        for (a, b) in full.iter().zip(&half) {
+            assert!((a - b).norm() <= 1e-12 * a.norm().max(1.0), "{a} {b}");
+        }
+        // Not closed under conjugation: every column integrated.
+        let mut open = lp(false);
+        open.g[1][0] += c64::new(1e-3, 0.0);
+        open.pair_conjugates();
+        assert_eq!(open.partner, None);
+    }
 }

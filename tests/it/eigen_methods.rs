@@ -162,3 +162,22 @@ fn damped_reduction_splits_uncoupled_families_and_agrees_when_coupled() {
         assert_spectra(&set.name, &spectrum(&red), &spectrum(&qz), 1e-11);
     }
 }
+
+/// A lag hinge at the root with no offset, spring or damper, at 286 rpm:
+/// a free rigid lag, one mode at s = 0 on every path. The undamped kernel
+/// gives its μ = 0 once; the damped reduction and the pencil give the
+/// Jordan pair s = 0, s = 0, the same motion twice, and report it once.
+/// Every path lists the same modes.
+#[test]
+fn a_free_motion_is_one_mode_on_every_path() {
+    let m = model(&Blade::paper_sample().with_rpm(286.0));
+    let set = auxblade::ConstraintSet::from_text("free_lag.aux", "at x = 0:\n  w' = 0\n  phi = 0\n  M_zeta = 0\n").unwrap();
+    let mut counts = Vec::new();
+    for method in [Method::Auto, Method::NullSpace, Method::Reduced, Method::Pencil] {
+        let sol = solve_with(&m, &set, &[], &Options { method, ..Options::default() });
+        let zero = sol.modes.iter().filter(|m| m.eigenvalue == [0.0, 0.0]).count();
+        assert_eq!(zero, 1, "{method:?}: {:?}", sol.modes.iter().map(|m| m.eigenvalue).collect::<Vec<_>>());
+        counts.push(sol.modes.len());
+    }
+    assert!(counts.iter().all(|&c| c == counts[0]), "{counts:?}");
+}

@@ -25,8 +25,8 @@ pub enum SolveWarning {
     BelowResolution { count: usize, resolution: f64, pencil_may_resolve: bool },
     /// A periodic rotor's modes are Floquet exponents
     /// ([`crate::rotor::floquet`]): integrated in `steps` per period π/Ω,
-    /// the largest move at the last doubling `worst` (relative to
-    /// max(|s|, Ω)); `converged` when that met `tol`.
+    /// the largest stated accuracy `worst` (relative to max(|s|, Ω));
+    /// `converged` when that met `tol`.
     Floquet { steps: usize, worst: f64, tol: f64, converged: bool, loop_size: usize },
 }
 

@@ -74,11 +74,14 @@
 //! with (a greedy assignment, largest share first).
 //!
 //! **Accuracy.** The step count per period starts at
-//! [`FloquetOptions::steps`] and doubles until every exponent moves by at
-//! most `tol`·max(|s|, Ω) between levels; the move at the last doubling is
-//! each exponent's stated accuracy (for a fourth-order method about 15
-//! times the error of the finer level: conservative). The blade's basis
-//! error is the averaged rotor's, estimated as a rotor's modes are.
+//! [`FloquetOptions::steps`] and doubles until every exponent's stated
+//! accuracy is at most `tol`·max(|s|, Ω). Where an exponent's last two
+//! moves d_before, d show the method's order (r = d_before/d in 8 … 32),
+//! it is extrapolated, s + δ/(r − 1) with δ its last move and r at most
+//! 16 (Richardson), and its stated accuracy is d/(r − 1), the estimated
+//! error of s before the extrapolation, which bounds the extrapolated
+//! value's; otherwise it is s, with its move d. The blade's basis error is
+//! the averaged rotor's, estimated as a rotor's modes are.
 
 use crate::constraints::System;
 use faer::linalg::solvers::{DenseSolveCore, Solve};
@@ -154,8 +157,9 @@ pub struct Exponent {
     /// s (1/s) in the turning frame, e^{st}p(t) with p of period π/Ω; its
     /// frequency Im s resolved from p's harmonic content.
     pub s: c64,
-    /// |Δs| at the last doubling of the steps (rad/s): its stated
-    /// accuracy; 0 for an exponent the periodic terms do not reach.
+    /// Its stated accuracy (rad/s), from its moves at the last two
+    /// doublings (module docs); 0 for an exponent the periodic terms do not
+    /// reach.
     pub accuracy: f64,
     /// The share of p's mean square in its leading harmonic (1 where the
     /// periodic terms do not reach).
@@ -964,7 +968,7 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
     let mut previous = lp.principal(steps, decaying.len())?;
     // The moves at the doubling before, per exponent of `previous`.
     let mut moves_before: Option<Vec<f64>> = None;
-    let (last, accuracy, converged) = loop {
+    let (last, accuracy, converged, shift) = loop {
         let next = steps * 2;
         let current = lp.principal(next, decaying.len())?;
         let nearest = |s: c64| {
@@ -972,28 +976,39 @@ pub(crate) fn analyse(sys: &System, periodic: Option<Periodic>, opts: &FloquetOp
             d.enumerate().fold((0, f64::INFINITY), |best, (j, d)| if d < best.1 { (j, d) } else { best })
         };
         let moved: Vec<(usize, f64)> = current.s0.iter().map(|s| nearest(*s)).collect();
-        // Each exponent's error at `next` steps: its move over the last
-        // doubling divided by r − 1, r the ratio of its last two moves
-        // (Richardson with the observed rate, r at most 16, the method's
-        // fourth order), or the move itself until two moves show r ≥ 4.
-        let acc: Vec<f64> = moved
+        // Each exponent where its last two moves d_before, d show the
+        // method's order (r = d_before/d in 8 … 32, order 3 to 5): its
+        // Richardson extrapolation s + δ/(r − 1), δ its move (Im modulo
+        // 2Ω), r at most 16; its stated accuracy d/(r − 1), the estimated
+        // error of s itself, which bounds the extrapolated value's. Else
+        // s and the move d.
+        let (acc, shift): (Vec<f64>, Vec<c64>) = moved
             .iter()
-            .map(|&(j, d)| match moves_before.as_ref().map(|b| b[j] / d) {
-                Some(r) if r >= 4.0 => d / (r.min(16.0) - 1.0),
-                _ => d,
+            .zip(&current.s0)
+            .map(|(&(j, d), &s)| match moves_before.as_ref().map(|b| b[j] / d) {
+                Some(r) if (8.0..=32.0).contains(&r) => {
+                    let mut delta = s - previous.s0[j];
+                    delta.im -= 2.0 * om * (delta.im / (2.0 * om)).round();
+                    let k = r.min(16.0) - 1.0;
+                    (d / k, delta / k)
+                }
+                _ => (d, c64::new(0.0, 0.0)),
             })
-            .collect();
+            .unzip();
         steps = next;
         // Each against the size of the averaged root it is nearest modulo 2Ω.
         let size = |s: c64| lp.lam.iter().min_by(|a, b| apart(s, **a).total_cmp(&apart(s, **b))).map_or(s.norm(), |l| l.norm());
         let ok = current.s0.iter().zip(&acc).all(|(s, a)| *a <= opts.tol * size(*s).max(om));
         if ok || steps * 2 > opts.max_steps {
-            break (current, acc, ok);
+            break (current, acc, ok, shift);
         }
         moves_before = Some(moved.iter().map(|m| m.1).collect());
         previous = current;
     };
-    let level = lp.resolve(&last, steps);
+    // The content is read about the level's own exponents, then each
+    // extrapolated.
+    let level: Vec<(c64, f64, Vec<f64>)> =
+        lp.resolve(&last, steps).into_iter().zip(&shift).map(|((s, purity, shares), d)| (s + d, purity, shares)).collect();
     // Each loop exponent to the loop's averaged mode it holds most of.
     let mut pairs: Vec<(f64, usize, usize)> = Vec::new();
     for (k, (_, _, shares)) in level.iter().enumerate() {

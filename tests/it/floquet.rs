@@ -462,3 +462,32 @@ fn one_failed_lag_damper_is_the_fixed_frame_monodromy() {
         assert!(moved, "{rpm} rpm: the failed damper changed nothing");
     }
 }
+
+/// Each exponent's stated accuracy (its Richardson estimate from the last
+/// two doublings) covers its distance from the same exponent integrated
+/// to 1e-12 (with that reference's own accuracy and rounding), on
+/// Hammond's rotor (elastic lag blades with dampers, the anisotropic
+/// support) at three speeds.
+#[test]
+fn a_stated_floquet_accuracy_covers_the_error() {
+    for rpm in [120.0, 250.0, 380.0] {
+        let rotor = hammond_with(4, rpm, 4067.5, true, 2.0e7);
+        // A loose tolerance, so that the stated accuracies lie far above
+        // the rounding, and a tight one.
+        let fl = rotor.floquet(&FloquetOptions { tol: 1e-6, ..FloquetOptions::default() }).unwrap();
+        let fine = rotor.floquet(&FloquetOptions { tol: 1e-12, ..FloquetOptions::default() }).unwrap();
+        assert!(fl.converged && fine.steps > fl.steps, "{rpm} rpm: {} and {} steps", fl.steps, fine.steps);
+        let (mut checked, mut worst) = (0, 0.0f64);
+        for (e, f) in fl.exponents.iter().zip(&fine.exponents).filter(|(e, _)| e.periodic && e.purity.is_finite()) {
+            // The reference carries its own stated accuracy and the
+            // monodromy's rounding (a few 1e-13 of |s| here).
+            let d = (e.s - f.s).norm();
+            let allowed = e.accuracy + f.accuracy + 1e-12 * e.s.norm().max(fl.omega);
+            assert!(d <= allowed, "{rpm} rpm: {} is {d:e} from {} (stated {:e}, the reference's {:e})", e.s, f.s, e.accuracy, f.accuracy);
+            worst = worst.max(d / e.accuracy);
+            checked += 1;
+        }
+        assert!(checked > 0, "{rpm} rpm");
+        eprintln!("{rpm} rpm: {checked} exponents, {} steps, worst distance {worst:.2} of the stated accuracy", fl.steps);
+    }
+}

@@ -532,7 +532,7 @@ impl Loop {
     fn principal(&self, steps: usize, decaying: usize) -> Result<Principal, super::RotorError> {
         let m = self.lam.len();
         let tp = std::f64::consts::PI / self.om;
-        // One column of each conjugate pair integrated (`partners`), the
+        // One column of each conjugate pair integrated (`pair_conjugates`), the
         // other its image.
         let partner = &self.partner;
         let starts: Vec<usize> = (0..m).filter(|&i| partner.as_ref().is_none_or(|p| p[i] >= i)).collect();

@@ -184,7 +184,8 @@ fn same_pattern(m: &[f64], pattern: &[bool]) -> bool {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct EmptyRow;
 
-fn find(parent: &mut [usize], mut i: usize) -> usize {
+/// The root of `i` in the union–find forest `parent` (paths halved).
+pub(crate) fn find(parent: &mut [usize], mut i: usize) -> usize {
     while parent[i] != i {
         parent[i] = parent[parent[i]];
         i = parent[i];
@@ -192,7 +193,8 @@ fn find(parent: &mut [usize], mut i: usize) -> usize {
     i
 }
 
-fn union(parent: &mut [usize], i: usize, j: usize) {
+/// Join the sets of `i` and `j` in `parent`.
+pub(crate) fn union(parent: &mut [usize], i: usize, j: usize) {
     let (a, b) = (find(parent, i), find(parent, j));
     if a != b {
         parent[a.max(b)] = a.min(b);

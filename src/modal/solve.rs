@@ -426,21 +426,14 @@ fn one_mode_per_rigid_motion(modes: &mut Vec<Mode>) {
 /// ([`crate::modal::blocks`]) groups each block's modes and for a coupled
 /// system puts all in one.
 fn block_maxima(modes: &[Mode], n: usize, value: impl Fn(&Mode) -> f64) -> Vec<f64> {
+    use crate::modal::blocks::{find as root, union};
     let mut parent: Vec<usize> = (0..n).collect();
-    fn root(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
     let first: Vec<Option<usize>> = modes.iter().map(|m| m.q.iter().position(|z| z.re != 0.0 || z.im != 0.0)).collect();
     for (m, f) in modes.iter().zip(&first) {
         let Some(f) = *f else { continue };
         for (k, z) in m.q.iter().enumerate().skip(f + 1) {
             if z.re != 0.0 || z.im != 0.0 {
-                let (a, b) = (root(&mut parent, f), root(&mut parent, k));
-                parent[a] = b;
+                union(&mut parent, f, k);
             }
         }
     }
@@ -596,23 +589,14 @@ fn check_rank(sys: &System, opts: &Options) -> Result<(), EigenError> {
     let (r1, r2, _, _) = scaled_rows(sys);
     let at = |i: usize, j: usize| if j < n { r1[(i, j)] } else { r2[(i, j - n)] };
     // Union–find of the rows over the columns they share.
+    use crate::modal::blocks::{find as root, union};
     let mut parent: Vec<usize> = (0..nl).collect();
-    fn root(p: &mut [usize], mut i: usize) -> usize {
-        while p[i] != i {
-            p[i] = p[p[i]];
-            i = p[i];
-        }
-        i
-    }
     for j in 0..2 * n {
         let mut first = None;
         for i in (0..nl).filter(|&i| at(i, j) != 0.0) {
             match first {
                 None => first = Some(i),
-                Some(f) => {
-                    let (a, b) = (root(&mut parent, f), root(&mut parent, i));
-                    parent[a] = b;
-                }
+                Some(f) => union(&mut parent, f, i),
             }
         }
     }
